@@ -1,0 +1,26 @@
+cmake_minimum_required(VERSION 3.25)
+project(texel VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release or Debug)" FORCE)
+endif()
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" TEXEL_IS_TOP_LEVEL)
+option(TEXEL_BUILD_TESTS "Build texel's tests" ${TEXEL_IS_TOP_LEVEL})
+
+# All programs land in build/bin; shaders are copied to build/share/texel/shaders,
+# the same relative place an install puts them, so programs find them from any cwd.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(TexelDependencies)
+include(TexelHelpers)
+
+add_subdirectory(engine)
+add_subdirectory(shaders)
+add_subdirectory(samples)
+
+if(TEXEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,19 @@
+# Warnings and language level for texel's own targets only (never for dependencies).
+add_library(texel_warnings INTERFACE)
+add_library(texel::warnings ALIAS texel_warnings)
+target_compile_features(texel_warnings INTERFACE cxx_std_20)
+# -Wno-missing-field-initializers: Vulkan structs are written `VkFooInfo info{VK_STRUCTURE_TYPE_FOO}`,
+# which value-initialises every other member; -Wextra would flag each of them.
+target_compile_options(texel_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic -Wno-missing-field-initializers>)
+
+# texel_add_library(NAME SOURCES ... DEPS ...): one library target per engine layer,
+# with an alias texel::NAME and engine/ as the include root ("core/result.hpp").
+function(texel_add_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(texel_${name} STATIC ${ARG_SOURCES})
+  add_library(texel::${name} ALIAS texel_${name})
+  target_include_directories(texel_${name} PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+  target_link_libraries(texel_${name} PUBLIC ${ARG_DEPS} PRIVATE texel::warnings ${ARG_PRIVATE_DEPS})
+  set_target_properties(texel_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs the exact Debian 12 package list texel builds, tests and renders with.
+# Idempotent and non-interactive: packages already installed are skipped, and
+# apt-get runs only when something is missing. Must run as root (or via sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers
+  glslang-dev glslang-tools  # the CMake package references /usr/bin/glslangValidator
+  libglm-dev
+  libtinygltf-dev nlohmann-json3-dev
+  libopenimageio-dev openimageio-tools  # the CMake package references /usr/bin/iconvert etc.
+  libgtest-dev
+  libcli11-dev
+  fonts-dejavu-core
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "install_deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install_deps: installing ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

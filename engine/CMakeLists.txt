@@ -1,0 +1,33 @@
+# One library target per layer (see ../shared DESIGN). Only vk and render include Vulkan.
+
+texel_add_library(core
+  SOURCES core/result.cpp core/assert.cpp core/log.cpp core/hash.cpp core/paths.cpp)
+
+texel_add_library(math
+  SOURCES math/camera.cpp
+  DEPS texel::core glm::glm)
+
+texel_add_library(image
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp
+  DEPS texel::core
+  PRIVATE_DEPS OpenImageIO::OpenImageIO)
+# Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.
+
+texel_add_library(scene
+  SOURCES scene/scene.cpp scene/primitives.cpp scene/procedural.cpp scene/builtin_scenes.cpp
+  DEPS texel::core texel::math texel::image glm::glm)
+
+texel_add_library(shader
+  SOURCES shader/include_resolver.cpp shader/shader_compiler.cpp
+  DEPS texel::core
+  PRIVATE_DEPS glslang::SPIRV glslang::glslang glslang::glslang-default-resource-limits)
+
+texel_add_library(vk
+  SOURCES vk/check.cpp vk/context.cpp vk/memory.cpp vk/buffer.cpp vk/image.cpp vk/commands.cpp
+          vk/barrier.cpp vk/texture.cpp vk/sampler.cpp vk/gpu_timer.cpp vk/pipeline_cache.cpp
+  DEPS texel::core texel::image Vulkan::Vulkan)
+
+texel_add_library(render
+  SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
+          render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp
+  DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

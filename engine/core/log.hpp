@@ -1,0 +1,17 @@
+#pragma once
+// Minimal logging to stderr. Info messages show only when verbose logging is on
+// (`--verbose`); warnings and errors always show. Not thread-safe by design: texel
+// logs from the main thread only.
+
+#include <string_view>
+
+namespace texel::log {
+
+void set_verbose(bool verbose);
+bool verbose();
+
+void info(std::string_view message);
+void warn(std::string_view message);
+void error(std::string_view message);
+
+}  // namespace texel::log

@@ -1,0 +1,21 @@
+#pragma once
+// Wall-clock timing for the per-phase figures `--stats` prints.
+
+#include <chrono>
+
+namespace texel {
+
+class Timer {
+public:
+    Timer() : m_start(std::chrono::steady_clock::now()) {}
+    double elapsed_ms() const {
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_start)
+            .count();
+    }
+    void reset() { m_start = std::chrono::steady_clock::now(); }
+
+private:
+    std::chrono::steady_clock::time_point m_start;
+};
+
+}  // namespace texel

@@ -1,0 +1,68 @@
+#include "image/image_diff.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/assert.hpp"
+
+namespace texel::image {
+namespace {
+
+OIIO::ImageBuf wrap_as_float(const Image& image) {
+    // Convert to F32 so the comparison sees the same value scale whatever the storage.
+    Image f = image.converted(PixelType::F32, image.channels());
+    OIIO::ImageSpec spec(static_cast<int>(f.width()), static_cast<int>(f.height()),
+                         static_cast<int>(f.channels()), OIIO::TypeDesc::FLOAT);
+    OIIO::ImageBuf buf(spec);
+    buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, f.data());
+    return buf;
+}
+
+}  // namespace
+
+Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTolerance& tol) {
+    if (a.width() != b.width() || a.height() != b.height() || a.channels() != b.channels()) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "images differ in shape: " + std::to_string(a.width()) + "x" +
+                              std::to_string(a.height()) + "x" + std::to_string(a.channels()) +
+                              " vs " + std::to_string(b.width()) + "x" + std::to_string(b.height()) +
+                              "x" + std::to_string(b.channels()));
+    }
+    const OIIO::ImageBuf ba = wrap_as_float(a);
+    const OIIO::ImageBuf bb = wrap_as_float(b);
+    // nthreads = 1: the figures must not depend on thread scheduling.
+    const auto cr = OIIO::ImageBufAlgo::compare(ba, bb, tol.max_abs, tol.max_abs, OIIO::ROI(), 1);
+    DiffResult r;
+    r.max_abs = cr.maxerror;
+    r.mean_abs = cr.meanerror;
+    r.rmse = cr.rms_error;
+    r.psnr = cr.rms_error > 0.0 ? 20.0 * std::log10(1.0 / cr.rms_error)
+                                : std::numeric_limits<double>::infinity();
+    r.failing_pixels = static_cast<std::uint64_t>(cr.nfail);
+    r.pixels = static_cast<std::uint64_t>(a.width()) * a.height();
+    r.fail_fraction = r.pixels ? static_cast<double>(r.failing_pixels) / static_cast<double>(r.pixels) : 0.0;
+    r.max_x = cr.maxx;
+    r.max_y = cr.maxy;
+    r.passed = !cr.error && r.fail_fraction <= tol.max_fail_fraction;
+    return r;
+}
+
+Image difference_image(const Image& a, const Image& b, float gain) {
+    TEXEL_ASSERT(a.width() == b.width() && a.height() == b.height(), "difference of unequal sizes");
+    const std::uint32_t channels = std::min<std::uint32_t>(3, std::min(a.channels(), b.channels()));
+    Image out(a.width(), a.height(), channels, PixelType::U8);
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            for (std::uint32_t c = 0; c < channels; ++c) {
+                out.set(x, y, c, std::fabs(a.get(x, y, c) - b.get(x, y, c)) * gain);
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace texel::image

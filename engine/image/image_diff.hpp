@@ -1,0 +1,34 @@
+#pragma once
+// Image comparison in the manner of OpenImageIO's idiff (ImageBufAlgo::compare).
+// Values are compared as stored floats: U8 images as [0, 1], so 1/255 is one code value.
+
+#include "core/result.hpp"
+#include "image/image.hpp"
+
+namespace texel::image {
+
+struct DiffTolerance {
+    float max_abs = 0.0f;             // a pixel fails when any channel differs by more
+    double max_fail_fraction = 0.0;   // the comparison passes when at most this fraction fails
+};
+
+struct DiffResult {
+    double max_abs = 0.0;
+    double mean_abs = 0.0;
+    double rmse = 0.0;
+    double psnr = 0.0;  // dB, relative to a peak of 1.0; +infinity for identical images
+    std::uint64_t failing_pixels = 0;
+    std::uint64_t pixels = 0;
+    double fail_fraction = 0.0;
+    int max_x = 0;
+    int max_y = 0;
+    bool passed = false;
+};
+
+// Both images must have the same size and channel count (an error otherwise).
+Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTolerance& tol);
+
+// |a - b| per channel scaled by `gain` and clamped, as an 8-bit image, for looking at.
+Image difference_image(const Image& a, const Image& b, float gain = 8.0f);
+
+}  // namespace texel::image

@@ -1,0 +1,150 @@
+#include "image/image_io.hpp"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <system_error>
+
+namespace texel::image {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string lower_extension(const fs::path& path) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    return ext;
+}
+
+OIIO::TypeDesc oiio_type(PixelType type) {
+    switch (type) {
+        case PixelType::U8: return OIIO::TypeDesc::UINT8;
+        case PixelType::F16: return OIIO::TypeDesc::HALF;
+        case PixelType::F32: return OIIO::TypeDesc::FLOAT;
+    }
+    return OIIO::TypeDesc::UNKNOWN;
+}
+
+fs::path parent_or_dot(const fs::path& path) {
+    return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
+}  // namespace
+
+Result<FileKind> output_kind(const fs::path& path) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".png") {
+        return FileKind::Png;
+    }
+    if (ext == ".exr") {
+        return FileKind::Exr;
+    }
+    return make_error(ErrorCode::InvalidArgument,
+                      path.string() + ": unsupported output extension '" + ext +
+                          "' (use .png for 8-bit sRGB or .exr for linear half float)");
+}
+
+Status check_writable(const fs::path& path) {
+    TEXEL_TRY(output_kind(path));
+    const fs::path dir = parent_or_dot(path);
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) {
+        return make_error(ErrorCode::IoError,
+                          path.string() + ": cannot write: folder '" + dir.string() + "' does not exist");
+    }
+    if (::access(dir.c_str(), W_OK) != 0) {
+        return make_error(ErrorCode::IoError,
+                          path.string() + ": cannot write: folder '" + dir.string() + "' is not writable");
+    }
+    if (fs::is_directory(path, ec)) {
+        return make_error(ErrorCode::IoError, path.string() + ": cannot write: it is a folder");
+    }
+    return ok_status();
+}
+
+Status save_image(const fs::path& path, const Image& image) {
+    auto kind = output_kind(path);
+    TEXEL_TRY(kind);
+    if (image.empty()) {
+        return make_error(ErrorCode::InvalidArgument, path.string() + ": refusing to write an empty image");
+    }
+    if (*kind == FileKind::Png && image.type() != PixelType::U8) {
+        return make_error(ErrorCode::InvalidArgument, path.string() + ": PNG output needs 8-bit pixels");
+    }
+    if (*kind == FileKind::Exr && image.type() == PixelType::U8) {
+        return make_error(ErrorCode::InvalidArgument, path.string() + ": EXR output needs half or float pixels");
+    }
+    TEXEL_TRY(check_writable(path));
+
+    // The temporary keeps the extension: OpenImageIO picks the writer from it.
+    std::string tmp_name = ".";  // appended piecewise: GCC 12 warns falsely on "." + string
+    tmp_name += path.stem().string();
+    tmp_name += ".tmp" + std::to_string(::getpid());
+    tmp_name += path.extension().string();
+    const fs::path tmp = parent_or_dot(path) / tmp_name;
+    auto fail = [&](const std::string& why) -> Status {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        return make_error(ErrorCode::IoError, path.string() + ": write failed: " + why);
+    };
+
+    auto out = OIIO::ImageOutput::create(tmp.string());
+    if (!out) {
+        return fail(OIIO::geterror());
+    }
+    OIIO::ImageSpec spec(static_cast<int>(image.width()), static_cast<int>(image.height()),
+                         static_cast<int>(image.channels()), oiio_type(image.type()));
+    if (*kind == FileKind::Exr) {
+        spec.attribute("compression", "zip");
+    }
+    if (!out->open(tmp.string(), spec)) {
+        return fail(out->geterror());
+    }
+    if (!out->write_image(oiio_type(image.type()), image.data())) {
+        const std::string why = out->geterror();
+        out->close();
+        return fail(why);
+    }
+    if (!out->close()) {
+        return fail(out->geterror());
+    }
+    std::error_code ec;
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        return fail("rename: " + ec.message());
+    }
+    return ok_status();
+}
+
+Result<Image> load_image(const fs::path& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) {
+        return make_error(ErrorCode::NotFound, path.string() + ": file not found");
+    }
+    auto in = OIIO::ImageInput::open(path.string());
+    if (!in) {
+        return make_error(ErrorCode::ParseError, path.string() + ": cannot read image: " + OIIO::geterror());
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0) {
+        return make_error(ErrorCode::ParseError, path.string() + ": image has no pixels (" +
+                                                     std::to_string(spec.width) + "x" +
+                                                     std::to_string(spec.height) + ")");
+    }
+    if (spec.nchannels < 1 || spec.nchannels > 4) {
+        return make_error(ErrorCode::Unsupported, path.string() + ": " + std::to_string(spec.nchannels) +
+                                                      " channels (texel reads 1 to 4)");
+    }
+    const PixelType type = spec.format == OIIO::TypeDesc::UINT8 ? PixelType::U8 : PixelType::F32;
+    Image image(static_cast<std::uint32_t>(spec.width), static_cast<std::uint32_t>(spec.height),
+                static_cast<std::uint32_t>(spec.nchannels), type);
+    if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.data())) {
+        return make_error(ErrorCode::ParseError, path.string() + ": cannot decode image: " + in->geterror());
+    }
+    return image;
+}
+
+}  // namespace texel::image

@@ -1,0 +1,25 @@
+#pragma once
+// CPU reference mip pyramid: each level is a box filter of the one above it, computed on
+// linear values. Used where the device cannot blit a format and as the reference that
+// GPU-generated levels are tested against.
+
+#include <vector>
+
+#include "image/image.hpp"
+
+namespace texel::image {
+
+// sRGB transfer functions (IEC 61966-2-1), scalar.
+float srgb_to_linear(float v);
+float linear_to_srgb(float v);
+
+// One level down: max(1, w/2) x max(1, h/2). Odd sizes take the weighted footprint of
+// the source (a 3-texel box with weights 1/2, 1, 1/2 along an odd axis), so no source
+// texel is dropped. With `srgb`, channels 0-2 are decoded before filtering and encoded
+// after; alpha is always linear.
+Image downsample_box(const Image& src, bool srgb);
+
+// Level 0 (a copy of `base`) down to 1x1.
+std::vector<Image> build_pyramid(const Image& base, bool srgb);
+
+}  // namespace texel::image

@@ -1,0 +1,134 @@
+#include "render/gpu_scene.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "vk/commands.hpp"
+#include "vk/context.hpp"
+
+namespace texel::render {
+namespace {
+
+VkFilter to_vk(scene::Filter f) { return f == scene::Filter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR; }
+
+VkSamplerAddressMode to_vk(scene::Wrap w) {
+    switch (w) {
+        case scene::Wrap::Repeat: return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+        case scene::Wrap::MirroredRepeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+        case scene::Wrap::ClampToEdge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        case scene::Wrap::ClampToBorder: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    }
+    return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+}
+
+// Device-local buffer filled through a staging buffer.
+Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSize size, VkBufferUsageFlags usage,
+                                 const std::string& name) {
+    auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::device_local(size, usage), name);
+    TEXEL_TRY(buffer);
+    auto staging = vk::Buffer::create(ctx, vk::BufferDesc::staging(size), name + " (staging)");
+    TEXEL_TRY(staging);
+    staging->write(data, size);
+    TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        const VkBufferCopy copy{0, 0, size};
+        vkCmdCopyBuffer(cmd, staging->handle(), buffer->handle(), 1, &copy);
+        // The copy completes before the fence; the draw submission that follows is ordered
+        // after it by the fence wait, and its vertex-input reads see the data.
+    }));
+    return buffer;
+}
+
+}  // namespace
+
+vk::SamplerKey sampler_key(const scene::Sampler& s) {
+    vk::SamplerKey key;
+    key.mag_filter = to_vk(s.mag);
+    key.min_filter = to_vk(s.min);
+    key.mipmap_mode = s.mip == scene::Filter::Nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    key.address_u = to_vk(s.wrap_s);
+    key.address_v = to_vk(s.wrap_t);
+    key.address_w = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    key.max_anisotropy = s.max_anisotropy;
+    return key;
+}
+
+Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene) {
+    GpuScene g;
+    g.meshes.resize(scene.meshes.size());
+    g.textures.resize(scene.textures.size());
+
+    std::set<int> used_meshes;
+    std::set<int> used_textures;
+    for (const scene::Instance& inst : scene.instances) {
+        used_meshes.insert(inst.mesh);
+        const int tex = scene.materials[inst.material].base_color_texture;
+        if (tex >= 0) {
+            used_textures.insert(tex);
+        }
+    }
+
+    for (int i : used_meshes) {
+        const scene::Mesh& mesh = scene.meshes[i];
+        if (mesh.vertices.empty() || mesh.indices.empty()) {
+            return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
+                                                              "\"): no vertices or indices");
+        }
+        GpuMesh gm;
+        const VkDeviceSize vbytes = mesh.vertices.size() * sizeof(scene::Vertex);
+        const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
+        auto vb = upload_buffer(ctx, mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                "mesh \"" + mesh.name + "\" vertices");
+        TEXEL_TRY(vb);
+        auto ib = upload_buffer(ctx, mesh.indices.data(), ibytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                                "mesh \"" + mesh.name + "\" indices");
+        TEXEL_TRY(ib);
+        gm.vertices = std::move(*vb);
+        gm.indices = std::move(*ib);
+        gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
+        g.buffer_bytes += vbytes + ibytes;
+        g.meshes[i] = std::move(gm);
+    }
+
+    std::set<std::string> paths;
+    for (int i : used_textures) {
+        const scene::Texture& t = scene.textures[i];
+        if (t.pixels.channels() != 4 || t.pixels.type() != image::PixelType::U8) {
+            return make_error(ErrorCode::Unsupported, "texture " + std::to_string(i) + " (\"" + t.name +
+                                                          "\"): texel uploads 4-channel 8-bit images here");
+        }
+        const bool srgb = t.color_space == scene::ColorSpace::Srgb;
+        const VkFormat format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+        auto tex = vk::upload_texture(ctx, t.pixels, format, t.mipmapped, srgb, "texture \"" + t.name + "\"");
+        TEXEL_TRY(tex);
+        auto sampler = samplers.get(sampler_key(t.sampler));
+        TEXEL_TRY(sampler);
+        g.texture_bytes += tex->total_bytes;
+        g.texture_base_bytes += tex->base_bytes;
+        paths.insert(vk::mip_path_name(tex->mip_path));
+        g.textures[i] = GpuTexture{std::move(*tex), *sampler};
+        ++g.texture_count;
+    }
+    for (const auto& p : paths) {
+        g.mip_paths += (g.mip_paths.empty() ? "" : ", ") + p;
+    }
+    if (g.mip_paths.empty()) {
+        g.mip_paths = "none";
+    }
+
+    const VkDeviceSize align = std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
+    g.material_stride = (sizeof(MaterialUniforms) + align - 1) / align * align;
+    const VkDeviceSize material_bytes = g.material_stride * std::max<std::size_t>(scene.materials.size(), 1);
+    auto ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
+    TEXEL_TRY(ubo);
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const scene::Material& m = scene.materials[i];
+        MaterialUniforms u{{m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a},
+                           m.specular, m.shininess, {0.0f, 0.0f}};
+        ubo->write(&u, sizeof u, i * g.material_stride);
+    }
+    g.material_uniforms = std::move(*ubo);
+    g.buffer_bytes += material_bytes;
+    return g;
+}
+
+}  // namespace texel::render

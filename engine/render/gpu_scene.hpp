@@ -1,0 +1,57 @@
+#pragma once
+// A scene's data on the GPU: vertex and index buffers per mesh, textures with mips and
+// samplers, and one uniform block per material. Only what some instance uses goes up:
+// meshes and materials no instance references, and textures no such material samples,
+// are skipped.
+
+#include <vulkan/vulkan.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "scene/scene.hpp"
+#include "vk/buffer.hpp"
+#include "vk/sampler.hpp"
+#include "vk/texture.hpp"
+
+namespace texel::render {
+
+struct GpuMesh {
+    vk::Buffer vertices;
+    vk::Buffer indices;
+    std::uint32_t index_count = 0;
+};
+
+struct GpuTexture {
+    vk::Texture texture;
+    VkSampler sampler = VK_NULL_HANDLE;  // owned by the SamplerCache
+};
+
+// std140 layout of the Material block in shaders/include/material.glsl.
+struct MaterialUniforms {
+    float base_color[4];
+    float specular;
+    float shininess;
+    float pad[2];
+};
+static_assert(sizeof(MaterialUniforms) == 32);
+
+struct GpuScene {
+    std::vector<std::optional<GpuMesh>> meshes;        // indexed like Scene::meshes
+    std::vector<std::optional<GpuTexture>> textures;   // indexed like Scene::textures
+    vk::Buffer material_uniforms;                      // one aligned block per material
+    VkDeviceSize material_stride = 0;
+    std::uint64_t texture_bytes = 0;
+    std::uint64_t texture_base_bytes = 0;
+    std::uint64_t buffer_bytes = 0;
+    std::uint32_t texture_count = 0;
+    std::string mip_paths;
+
+    static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene);
+};
+
+vk::SamplerKey sampler_key(const scene::Sampler& sampler);
+
+}  // namespace texel::render

@@ -1,0 +1,49 @@
+#pragma once
+// Graphics pipelines for dynamic rendering (no render pass objects).
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/result.hpp"
+#include "vk/handle.hpp"
+
+namespace texel::vk {
+class Context;
+}
+
+namespace texel::render {
+
+vk::UniqueShaderModule create_shader_module(vk::Context& ctx, std::span<const std::uint32_t> spirv);
+
+struct DescriptorBinding {
+    std::uint32_t binding;
+    VkDescriptorType type;
+    VkShaderStageFlags stages;
+};
+vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx, std::span<const DescriptorBinding> bindings);
+
+vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<const VkDescriptorSetLayout> sets,
+                                                std::uint32_t push_constant_bytes);
+
+struct GraphicsPipelineDesc {
+    VkShaderModule vertex = VK_NULL_HANDLE;
+    VkShaderModule fragment = VK_NULL_HANDLE;
+    VkPipelineLayout layout = VK_NULL_HANDLE;
+    std::vector<VkVertexInputBindingDescription> vertex_bindings;
+    std::vector<VkVertexInputAttributeDescription> vertex_attributes;
+    VkFormat color_format = VK_FORMAT_UNDEFINED;
+    VkFormat depth_format = VK_FORMAT_UNDEFINED;  // UNDEFINED: no depth attachment
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+    VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+    VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    bool depth_test = true;
+};
+
+// Viewport, scissor, cull mode and front face are dynamic state: set them before drawing.
+Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,
+                                                    const GraphicsPipelineDesc& desc);
+
+}  // namespace texel::render

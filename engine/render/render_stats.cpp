@@ -1,0 +1,33 @@
+#include "render/render_stats.hpp"
+
+namespace texel::render {
+
+void print_stats(std::FILE* out, const RenderStats& s) {
+    std::fprintf(out, "device: %s%s\n", s.device.c_str(), s.validation ? " (validation on)" : "");
+    std::fprintf(out, "instance creation: %.1f ms\n", s.instance_ms);
+    std::fprintf(out, "device creation: %.1f ms\n", s.device_ms);
+    std::fprintf(out, "shader compilation: %.1f ms (%u compiled, %u cache hits)\n", s.shader_ms,
+                 s.shaders_compiled, s.shader_cache_hits);
+    std::fprintf(out, "shader variants: %zu\n", s.variants.size());
+    for (const auto& v : s.variants) {
+        std::fprintf(out, "  variant: %s\n", v.c_str());
+    }
+    std::fprintf(out, "pipeline creation: %.1f ms (pipeline cache %s)\n", s.pipeline_ms,
+                 s.pipeline_cache_loaded ? "loaded from disk" : "empty");
+    std::fprintf(out, "pipelines: %u\n", s.pipelines);
+    std::fprintf(out, "upload and mips: %.1f ms (mips: %s)\n", s.upload_ms, s.mip_paths.c_str());
+    std::fprintf(out, "textures: %u (%llu)\n", s.textures, static_cast<unsigned long long>(s.texture_bytes));
+    std::fprintf(out, "texture bytes without mips: %llu\n", static_cast<unsigned long long>(s.texture_base_bytes));
+    std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
+    if (s.draw_gpu_ms) {
+        std::fprintf(out, "draw: %.2f ms GPU (submit and wait %.1f ms)\n", *s.draw_gpu_ms, s.draw_submit_ms);
+    } else {
+        std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n", s.draw_submit_ms);
+    }
+    std::fprintf(out, "readback: %.1f ms\n", s.readback_ms);
+    std::fprintf(out, "file write: %.1f ms\n", s.write_ms);
+    std::fprintf(out, "device memory: %llu bytes peak, %u allocations\n",
+                 static_cast<unsigned long long>(s.memory_peak_bytes), s.memory_allocations);
+}
+
+}  // namespace texel::render

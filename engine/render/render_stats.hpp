@@ -1,0 +1,40 @@
+#pragma once
+// Per-phase figures of one render, printed by `texel render --stats`.
+
+#include <cstdint>
+#include <cstdio>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace texel::render {
+
+struct RenderStats {
+    std::string device;
+    bool validation = false;
+    double instance_ms = 0.0;
+    double device_ms = 0.0;
+    double shader_ms = 0.0;
+    std::uint32_t shaders_compiled = 0;
+    std::uint32_t shader_cache_hits = 0;
+    std::vector<std::string> variants;  // "file[DEFINES]" for every shader module made
+    double pipeline_ms = 0.0;
+    std::uint32_t pipelines = 0;
+    bool pipeline_cache_loaded = false;
+    double upload_ms = 0.0;
+    std::uint32_t textures = 0;
+    std::uint64_t texture_bytes = 0;       // texel data of all levels
+    std::uint64_t texture_base_bytes = 0;  // level 0 only
+    std::uint64_t buffer_bytes = 0;        // vertex, index and uniform data
+    std::string mip_paths;                 // how mips were made, e.g. "blit"
+    double draw_submit_ms = 0.0;           // wall time of the frame's submit + wait
+    std::optional<double> draw_gpu_ms;     // timestamp queries (scene + tonemap passes)
+    double readback_ms = 0.0;
+    double write_ms = 0.0;
+    std::uint64_t memory_peak_bytes = 0;
+    std::uint32_t memory_allocations = 0;
+};
+
+void print_stats(std::FILE* out, const RenderStats& stats);
+
+}  // namespace texel::render

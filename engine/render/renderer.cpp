@@ -1,0 +1,441 @@
+#include "render/renderer.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <map>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/timer.hpp"
+#include "image/image.hpp"
+#include "math/camera.hpp"
+#include "render/gpu_scene.hpp"
+#include "render/material_features.hpp"
+#include "render/pipeline.hpp"
+#include "render/render_target.hpp"
+#include "shader/shader_compiler.hpp"
+#include "vk/barrier.hpp"
+#include "vk/buffer.hpp"
+#include "vk/check.hpp"
+#include "vk/commands.hpp"
+#include "vk/context.hpp"
+#include "vk/gpu_timer.hpp"
+#include "vk/pipeline_cache.hpp"
+
+namespace texel::render {
+namespace {
+
+// std140 layout of the Frame block in shaders/include/frame.glsl.
+struct FrameUniforms {
+    glm::mat4 view_proj;
+    glm::vec4 camera_position;
+    glm::vec4 light_direction;  // towards the light, normalised
+    glm::vec4 light_color;      // rgb * intensity
+    glm::vec4 ambient;
+};
+
+struct DrawPush {
+    glm::mat4 model;
+    glm::mat4 normal_matrix;
+};
+static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size");
+
+struct TonemapPush {
+    float exposure_scale;
+};
+
+// One pipeline per material feature set; the key is a plain struct hashed as bytes.
+struct ScenePipeline {
+    vk::UniqueDescriptorSetLayout material_layout;
+    vk::UniquePipelineLayout layout;
+    vk::UniquePipeline pipeline;
+};
+
+constexpr const char* kLitVertex = "basic/lit.vert";
+constexpr const char* kLitFragment = "basic/lit.frag";
+constexpr const char* kFullscreenVertex = "post/fullscreen.vert";
+constexpr const char* kTonemapFragment = "post/tonemap.frag";
+
+std::string variant_label(const std::string& file, const shader::Defines& defines) {
+    std::string s = file + "[";
+    for (std::size_t i = 0; i < defines.size(); ++i) {
+        s += (i ? "," : "") + defines[i].first;
+    }
+    return s + "]";
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+    vk::Context& ctx;
+    shader::ShaderCompiler& compiler;
+    vk::PipelineCache* pipeline_cache;
+    vk::SamplerCache samplers;
+
+    Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
+        : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c) {}
+
+    VkPipelineCache cache_handle() const { return pipeline_cache ? pipeline_cache->handle() : VK_NULL_HANDLE; }
+
+    Result<vk::UniqueShaderModule> module(const std::string& file, const shader::Defines& defines,
+                                          RenderStats& stats) {
+        auto compiled = compiler.compile_file(file, defines);
+        TEXEL_TRY(compiled);
+        stats.variants.push_back(variant_label(file, defines));
+        return create_shader_module(ctx, compiled->spirv);
+    }
+
+    Result<RenderResult> render(const scene::Scene& scene, const RenderSettings& settings);
+};
+
+Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler, vk::PipelineCache* pipeline_cache)
+    : m_impl(std::make_unique<Impl>(ctx, compiler, pipeline_cache)) {}
+
+Renderer::~Renderer() = default;
+
+Result<RenderResult> Renderer::render(const scene::Scene& scene, const RenderSettings& settings) {
+    return m_impl->render(scene, settings);
+}
+
+Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const RenderSettings& settings) {
+    RenderResult result;
+    RenderStats& stats = result.stats;
+    stats.device = ctx.device_info().name;
+    stats.validation = ctx.validation_enabled();
+    stats.instance_ms = ctx.instance_ms();
+    stats.device_ms = ctx.device_ms();
+    const VkDevice device = ctx.device();
+
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        const scene::Instance& inst = scene.instances[i];
+        if (inst.mesh < 0 || static_cast<std::size_t>(inst.mesh) >= scene.meshes.size() || inst.material < 0 ||
+            static_cast<std::size_t>(inst.material) >= scene.materials.size()) {
+            return make_error(ErrorCode::InvalidArgument, "scene " + scene.name + ": instance " + std::to_string(i) +
+                                                              " refers to a missing mesh or material");
+        }
+    }
+
+    // Target first: a bad size or sample count fails before any work.
+    auto target_result = RenderTarget::create(ctx, settings.width, settings.height, settings.msaa);
+    TEXEL_TRY(target_result);
+    RenderTarget& target = *target_result;
+
+    // Shaders: only the variants the drawn materials need.
+    Timer timer;
+    const shader::CompilerStats before = compiler.stats();
+    std::map<std::uint32_t, bool> feature_sets;
+    for (const scene::Instance& inst : scene.instances) {
+        feature_sets[material_features(scene.materials[inst.material])] = true;
+    }
+    auto lit_vs = module(kLitVertex, {}, stats);
+    TEXEL_TRY(lit_vs);
+    std::map<std::uint32_t, vk::UniqueShaderModule> lit_fs;
+    for (const auto& [features, unused] : feature_sets) {
+        auto fs = module(kLitFragment, feature_defines(features), stats);
+        TEXEL_TRY(fs);
+        lit_fs.emplace(features, std::move(*fs));
+    }
+    auto post_vs = module(kFullscreenVertex, {}, stats);
+    TEXEL_TRY(post_vs);
+    const shader::Defines tonemap_defines = {{std::string("TONEMAP_") + (settings.tonemap == Tonemap::Aces ? "ACES" : "NONE"), "1"}};
+    auto tonemap_fs = module(kTonemapFragment, tonemap_defines, stats);
+    TEXEL_TRY(tonemap_fs);
+    stats.shader_ms = timer.elapsed_ms();
+    stats.shaders_compiled = compiler.stats().compiled - before.compiled;
+    stats.shader_cache_hits = compiler.stats().cache_hits - before.cache_hits;
+
+    // Layouts and pipelines.
+    timer.reset();
+    const DescriptorBinding frame_bindings[] = {
+        {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
+    vk::UniqueDescriptorSetLayout frame_layout = create_set_layout(ctx, frame_bindings);
+    const DescriptorBinding post_bindings[] = {
+        {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    vk::UniqueDescriptorSetLayout post_layout = create_set_layout(ctx, post_bindings);
+
+    std::map<std::uint32_t, ScenePipeline> pipelines;
+    for (auto& [features, fs] : lit_fs) {
+        ScenePipeline p;
+        std::vector<DescriptorBinding> bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+        if (features & kFeatureBaseColorTexture) {
+            bindings.push_back({1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        }
+        p.material_layout = create_set_layout(ctx, bindings);
+        const VkDescriptorSetLayout sets[] = {frame_layout, p.material_layout};
+        p.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
+        GraphicsPipelineDesc desc;
+        desc.vertex = *lit_vs;
+        desc.fragment = fs;
+        desc.layout = p.layout;
+        desc.vertex_bindings = {{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+        desc.vertex_attributes = {
+            {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, position)},
+            {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, normal)},
+            {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
+        };
+        desc.color_format = kHdrFormat;
+        desc.depth_format = kDepthFormat;
+        desc.samples = target.samples;
+        auto pipeline = create_graphics_pipeline(ctx, cache_handle(), desc);
+        TEXEL_TRY(pipeline);
+        p.pipeline = std::move(*pipeline);
+        pipelines.emplace(features, std::move(p));
+    }
+    const VkDescriptorSetLayout post_sets[] = {post_layout};
+    vk::UniquePipelineLayout post_pipeline_layout = create_pipeline_layout(ctx, post_sets, sizeof(TonemapPush));
+    GraphicsPipelineDesc post_desc;
+    post_desc.vertex = *post_vs;
+    post_desc.fragment = *tonemap_fs;
+    post_desc.layout = post_pipeline_layout;
+    post_desc.color_format = kLdrFormat;
+    post_desc.cull = VK_CULL_MODE_NONE;
+    post_desc.depth_test = false;
+    auto post_pipeline = create_graphics_pipeline(ctx, cache_handle(), post_desc);
+    TEXEL_TRY(post_pipeline);
+    stats.pipelines = static_cast<std::uint32_t>(pipelines.size() + 1);
+    stats.pipeline_ms = timer.elapsed_ms();
+    stats.pipeline_cache_loaded = pipeline_cache && pipeline_cache->loaded_from_disk();
+    if (pipeline_cache) {
+        pipeline_cache->save();
+    }
+
+    // Uploads.
+    timer.reset();
+    auto gpu_result = GpuScene::upload(ctx, samplers, scene);
+    TEXEL_TRY(gpu_result);
+    GpuScene& gpu = *gpu_result;
+    auto frame_ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof(FrameUniforms)), "frame uniforms");
+    TEXEL_TRY(frame_ubo);
+    const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
+    const scene::Camera& cam = scene.camera;
+    FrameUniforms frame{};
+    frame.view_proj = math::perspective_vk(cam.fov_y_deg, aspect, cam.near_plane, cam.far_plane) *
+                      math::view_matrix(cam.pose);
+    frame.camera_position = glm::vec4(cam.pose.eye, 1.0f);
+    const float light_len = glm::length(scene.light.direction);
+    frame.light_direction = glm::vec4(light_len > 0.0f ? scene.light.direction / light_len : glm::vec3(0, 1, 0), 0.0f);
+    frame.light_color = glm::vec4(scene.light.color * scene.light.intensity, 0.0f);
+    frame.ambient = glm::vec4(scene.light.ambient, 0.0f);
+    frame_ubo->write(&frame, sizeof frame);
+    stats.upload_ms = timer.elapsed_ms();
+    stats.textures = gpu.texture_count;
+    stats.texture_bytes = gpu.texture_bytes;
+    stats.texture_base_bytes = gpu.texture_base_bytes;
+    stats.buffer_bytes = gpu.buffer_bytes + sizeof(FrameUniforms);
+    stats.mip_paths = gpu.mip_paths;
+
+    // Descriptors.
+    const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(scene.materials.size(), 1));
+    const VkDescriptorPoolSize pool_sizes[] = {
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + material_count},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + material_count},
+    };
+    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pool_info.maxSets = 2 + material_count;
+    pool_info.poolSizeCount = 2;
+    pool_info.pPoolSizes = pool_sizes;
+    VkDescriptorPool pool_handle = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_handle));
+    vk::UniqueDescriptorPool pool(device, pool_handle);
+    auto allocate_set = [&](VkDescriptorSetLayout layout) {
+        VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        info.descriptorPool = pool;
+        info.descriptorSetCount = 1;
+        info.pSetLayouts = &layout;
+        VkDescriptorSet set = VK_NULL_HANDLE;
+        VK_CHECK(vkAllocateDescriptorSets(device, &info, &set));
+        return set;
+    };
+    auto write_buffer = [&](VkDescriptorSet set, std::uint32_t binding, VkBuffer buffer, VkDeviceSize offset,
+                            VkDeviceSize range) {
+        const VkDescriptorBufferInfo info{buffer, offset, range};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = set;
+        w.dstBinding = binding;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        w.pBufferInfo = &info;
+        vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
+    };
+    auto write_image = [&](VkDescriptorSet set, std::uint32_t binding, VkImageView view, VkSampler sampler) {
+        const VkDescriptorImageInfo info{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = set;
+        w.dstBinding = binding;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        w.pImageInfo = &info;
+        vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
+    };
+    const VkDescriptorSet frame_set = allocate_set(frame_layout);
+    write_buffer(frame_set, 0, frame_ubo->handle(), 0, sizeof(FrameUniforms));
+    std::map<int, VkDescriptorSet> material_sets;
+    for (const scene::Instance& inst : scene.instances) {
+        if (material_sets.count(inst.material)) {
+            continue;
+        }
+        const scene::Material& m = scene.materials[inst.material];
+        const std::uint32_t features = material_features(m);
+        const VkDescriptorSet set = allocate_set(pipelines.at(features).material_layout);
+        write_buffer(set, 0, gpu.material_uniforms.handle(), inst.material * gpu.material_stride,
+                     sizeof(MaterialUniforms));
+        if (features & kFeatureBaseColorTexture) {
+            const GpuTexture& t = *gpu.textures[m.base_color_texture];
+            write_image(set, 1, t.texture.image.view(), t.sampler);
+        }
+        material_sets[inst.material] = set;
+    }
+    auto hdr_sampler = samplers.get({VK_FILTER_NEAREST, VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                                     VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                                     VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE});
+    TEXEL_TRY(hdr_sampler);
+    const VkDescriptorSet post_set = allocate_set(post_layout);
+    write_image(post_set, 0, target.hdr.view(), *hdr_sampler);
+
+    // Readback buffers.
+    const VkDeviceSize pixels = static_cast<VkDeviceSize>(settings.width) * settings.height;
+    auto ldr_readback = vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 4), "sRGB readback");
+    TEXEL_TRY(ldr_readback);
+    auto hdr_readback = vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 8), "HDR readback");
+    TEXEL_TRY(hdr_readback);
+
+    // Record and submit the frame.
+    vk::GpuTimer gpu_timer(ctx);
+    timer.reset();
+    const VkExtent2D extent{settings.width, settings.height};
+    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
+                              0.0f, 1.0f};
+    const VkRect2D scissor{{0, 0}, extent};
+    const float exposure_scale = std::exp2(settings.exposure_ev);
+    TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        gpu_timer.begin(cmd);
+        const VkImageSubresourceRange color_range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        const VkImageSubresourceRange depth_range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+        const auto to_attachment = [&](VkImage image) {
+            vk::image_barrier(cmd, {image, color_range, VK_IMAGE_LAYOUT_UNDEFINED,
+                                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+        };
+        if (target.color_msaa) {
+            to_attachment(target.color_msaa->handle());
+        }
+        to_attachment(target.hdr.handle());
+        to_attachment(target.ldr.handle());
+        vk::image_barrier(cmd, {target.depth.handle(), depth_range, VK_IMAGE_LAYOUT_UNDEFINED,
+                                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT});
+
+        // Scene pass.
+        VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        color.imageView = target.scene_color().view();
+        color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        color.storeOp = target.color_msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+        std::memcpy(color.clearValue.color.float32, glm::value_ptr(scene.background), sizeof(float) * 4);
+        if (target.color_msaa) {
+            color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+            color.resolveImageView = target.hdr.view();
+            color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        }
+        VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        depth.imageView = target.depth.view();
+        depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+        depth.clearValue.depthStencil = {1.0f, 0};
+        VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        rendering.renderArea = scissor;
+        rendering.layerCount = 1;
+        rendering.colorAttachmentCount = 1;
+        rendering.pColorAttachments = &color;
+        rendering.pDepthAttachment = &depth;
+        vkCmdBeginRendering(cmd, &rendering);
+        vkCmdSetViewport(cmd, 0, 1, &viewport);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        for (const scene::Instance& inst : scene.instances) {
+            const ScenePipeline& p = pipelines.at(material_features(scene.materials[inst.material]));
+            const GpuMesh& mesh = *gpu.meshes[inst.mesh];
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
+            const VkDescriptorSet sets[] = {frame_set, material_sets.at(inst.material)};
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 2, sets, 0, nullptr);
+            // A mirroring transform reverses the winding of every triangle.
+            const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+            vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_BACK_BIT);
+            const DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+            vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                               sizeof push, &push);
+            const VkDeviceSize offset = 0;
+            const VkBuffer vb = mesh.vertices.handle();
+            vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+            vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+            vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
+        }
+        vkCmdEndRendering(cmd);
+
+        // Tonemap pass: HDR -> sRGB target (the _SRGB format encodes on store).
+        vk::image_barrier(cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        out.imageView = target.ldr.view();
+        out.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        out.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+        out.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        VkRenderingInfo post{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        post.renderArea = scissor;
+        post.layerCount = 1;
+        post.colorAttachmentCount = 1;
+        post.pColorAttachments = &out;
+        vkCmdBeginRendering(cmd, &post);
+        vkCmdSetViewport(cmd, 0, 1, &viewport);
+        vkCmdSetScissor(cmd, 0, 1, &scissor);
+        vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+        vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, *post_pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout, 0, 1, &post_set, 0,
+                                nullptr);
+        const TonemapPush tp{exposure_scale};
+        vkCmdPushConstants(cmd, post_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof tp, &tp);
+        vkCmdDraw(cmd, 3, 1, 0, 0);
+        vkCmdEndRendering(cmd);
+        gpu_timer.end(cmd);
+
+        // Readback of both images.
+        vk::image_barrier(cmd, {target.ldr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                VK_ACCESS_2_TRANSFER_READ_BIT});
+        vk::image_barrier(cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                VK_ACCESS_2_TRANSFER_READ_BIT});
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        copy.imageExtent = {extent.width, extent.height, 1};
+        vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, ldr_readback->handle(),
+                               1, &copy);
+        vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, hdr_readback->handle(),
+                               1, &copy);
+        vk::transfer_to_host_barrier(cmd);
+    }));
+    stats.draw_submit_ms = timer.elapsed_ms();
+    stats.draw_gpu_ms = gpu_timer.elapsed_ms();
+
+    timer.reset();
+    result.ldr = image::Image(settings.width, settings.height, 4, image::PixelType::U8);
+    ldr_readback->read(result.ldr.data(), result.ldr.size_bytes());
+    result.hdr = image::Image(settings.width, settings.height, 4, image::PixelType::F16);
+    hdr_readback->read(result.hdr.data(), result.hdr.size_bytes());
+    stats.readback_ms = timer.elapsed_ms();
+    stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
+    stats.memory_allocations = ctx.allocator().stats().total_allocations;
+    return result;
+}
+
+}  // namespace texel::render

@@ -1,0 +1,55 @@
+#pragma once
+// Renders a scene offscreen: scene pass into linear RGBA16F (+ D32, optional 4x MSAA with
+// resolve), tonemap pass into RGBA8 sRGB, both read back to the CPU.
+//
+// Only what the scene needs is built: one fragment-shader variant and one pipeline per
+// distinct material feature set among the drawn instances, and uploads per GpuScene.
+
+#include <memory>
+
+#include "core/result.hpp"
+#include "image/image.hpp"
+#include "render/render_stats.hpp"
+#include "render/tonemap.hpp"
+#include "scene/scene.hpp"
+
+namespace texel::vk {
+class Context;
+class PipelineCache;
+}  // namespace texel::vk
+namespace texel::shader {
+class ShaderCompiler;
+}
+
+namespace texel::render {
+
+struct RenderSettings {
+    std::uint32_t width = 256;
+    std::uint32_t height = 256;
+    std::uint32_t msaa = 1;  // 1 or 4
+    Tonemap tonemap = Tonemap::Aces;
+    float exposure_ev = 0.0f;  // linear colour is scaled by 2^exposure before tonemapping
+};
+
+struct RenderResult {
+    image::Image ldr;  // width x height x 4, U8, sRGB-encoded, tonemapped
+    image::Image hdr;  // width x height x 4, F16, linear scene colour (before exposure/tonemap)
+    RenderStats stats;
+};
+
+class Renderer {
+public:
+    // `pipeline_cache` may be null (no VkPipelineCache).
+    Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler, vk::PipelineCache* pipeline_cache);
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    Result<RenderResult> render(const scene::Scene& scene, const RenderSettings& settings);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace texel::render

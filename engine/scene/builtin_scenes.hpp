@@ -1,0 +1,21 @@
+#pragma once
+// Scenes built into texel, selected as builtin:NAME on the command line.
+//   sphere  textured, lit UV sphere (the default scene)
+//   plane   large textured ground plane seen at a grazing angle (filtering studies)
+//   cube    textured cube seen from above a corner
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/result.hpp"
+#include "scene/scene.hpp"
+
+namespace texel::scene {
+
+std::vector<std::string> builtin_scene_names();
+
+// `name` without the "builtin:" prefix. Unknown names list the known ones.
+Result<Scene> make_builtin_scene(std::string_view name);
+
+}  // namespace texel::scene

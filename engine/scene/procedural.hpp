@@ -1,0 +1,25 @@
+#pragma once
+// Textures the project generates itself, so built-in scenes need no files. All return
+// 4-channel U8 images holding sRGB-encoded colour.
+
+#include <cstdint>
+
+#include <glm/glm.hpp>
+
+#include "image/image.hpp"
+
+namespace texel::scene {
+
+// Checkerboard of `cells_x` x `cells_y` squares alternating between two colours (sRGB, 0..1).
+image::Image checker_texture(std::uint32_t width, std::uint32_t height, std::uint32_t cells_x,
+                             std::uint32_t cells_y, glm::vec3 a, glm::vec3 b);
+
+// Latitude/longitude grid for spheres: 2:1 image, a checker of 24 x 12 cells tinted by
+// longitude (hue goes once round the sphere), dark lines every 15 degrees, a thicker line
+// at the equator and the prime meridian (s = 0), so orientation and seams are visible.
+image::Image lat_long_texture(std::uint32_t width);
+
+// Checker with a marker in the top-left corner of the image (shows orientation per face).
+image::Image marked_checker_texture(std::uint32_t size, std::uint32_t cells);
+
+}  // namespace texel::scene

@@ -1,0 +1,102 @@
+#pragma once
+// The API-neutral scene: what a renderer draws, with no Vulkan types. Built-in scenes
+// make one of these; the glTF loader (a later issue) will too.
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "image/image.hpp"
+#include "math/camera.hpp"
+
+namespace texel::scene {
+
+// Interleaved vertex: position and normal in object space, texture coordinate (s, t) with
+// (0, 0) at the image's top-left texel corner (the glTF convention).
+struct Vertex {
+    glm::vec3 position;
+    glm::vec3 normal;
+    glm::vec2 uv;
+};
+static_assert(sizeof(Vertex) == 32);
+
+struct Mesh {
+    std::string name;
+    std::vector<Vertex> vertices;
+    std::vector<std::uint32_t> indices;  // triangle list, counter-clockwise front faces
+};
+
+enum class Filter : std::uint8_t { Nearest, Linear };
+enum class Wrap : std::uint8_t { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder };
+
+struct Sampler {
+    Filter mag = Filter::Linear;
+    Filter min = Filter::Linear;
+    Filter mip = Filter::Linear;
+    Wrap wrap_s = Wrap::Repeat;
+    Wrap wrap_t = Wrap::Repeat;
+    float max_anisotropy = 1.0f;
+};
+
+enum class ColorSpace : std::uint8_t { Srgb, Linear };
+
+struct Texture {
+    std::string name;
+    image::Image pixels;  // 4-channel U8
+    ColorSpace color_space = ColorSpace::Srgb;
+    bool mipmapped = true;
+    Sampler sampler;
+};
+
+// Blinn-Phong material: ambient + diffuse + specular, diffuse times the texture.
+struct Material {
+    std::string name;
+    glm::vec4 base_color{1.0f};
+    int base_color_texture = -1;  // index into Scene::textures, -1 = none
+    float specular = 0.15f;       // specular reflectance
+    float shininess = 32.0f;      // Blinn-Phong exponent
+};
+
+struct Instance {
+    int mesh = 0;
+    int material = 0;
+    glm::mat4 transform{1.0f};
+};
+
+struct Light {
+    glm::vec3 direction{0.4f, 0.8f, 0.45f};  // towards the light, world space
+    glm::vec3 color{1.0f};
+    float intensity = 1.0f;
+    glm::vec3 ambient{0.12f};
+};
+
+struct Camera {
+    math::CameraPose pose;
+    float fov_y_deg = 45.0f;
+    float near_plane = 0.05f;
+    float far_plane = 100.0f;
+};
+
+struct Bounds {
+    glm::vec3 min{0.0f};
+    glm::vec3 max{0.0f};
+    glm::vec3 center() const { return (min + max) * 0.5f; }
+    float radius() const { return glm::length(max - min) * 0.5f; }
+};
+
+struct Scene {
+    std::string name;
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Instance> instances;
+    Light light;
+    Camera camera;
+    glm::vec4 background{0.05f, 0.055f, 0.07f, 1.0f};  // linear
+
+    Bounds bounds() const;  // of every instance in world space
+};
+
+}  // namespace texel::scene

@@ -1,0 +1,338 @@
+#include "vk/context.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cstring>
+#include <string_view>
+
+#include "core/log.hpp"
+#include "core/timer.hpp"
+#include "vk/check.hpp"
+
+namespace texel::vk {
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                VkDebugUtilsMessageTypeFlagsEXT types,
+                                                const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                void* user) {
+    auto* counters = static_cast<Context::MessageCounters*>(user);
+    const bool is_error = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    const bool is_warning = severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT;
+    const char* text = data && data->pMessage ? data->pMessage : "(no message)";
+    // General messages come from the loader (driver manifests and the like), not from
+    // validating texel's API use: they are shown with --verbose and never counted.
+    const bool about_api_use = types & (VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                                        VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT);
+    if (about_api_use && (is_error || is_warning)) {
+        (is_error ? counters->errors : counters->warnings)++;
+        log::error(std::string("validation ") + (is_error ? "error: " : "warning: ") + text);
+    } else {
+        log::info(std::string("vulkan: ") + text);
+    }
+    return VK_FALSE;
+}
+
+VkDebugUtilsMessengerCreateInfoEXT messenger_info(Context::MessageCounters* counters) {
+    VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
+                           VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    info.pfnUserCallback = on_debug_message;
+    info.pUserData = counters;
+    return info;
+}
+
+bool layer_present(const char* name) {
+    std::uint32_t n = 0;
+    vkEnumerateInstanceLayerProperties(&n, nullptr);
+    std::vector<VkLayerProperties> layers(n);
+    vkEnumerateInstanceLayerProperties(&n, layers.data());
+    return std::any_of(layers.begin(), layers.end(),
+                       [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
+}
+
+Result<VkInstance> create_instance(bool validation, bool sync_validation,
+                                   Context::MessageCounters* counters) {
+    std::uint32_t loader_version = 0;
+    vkEnumerateInstanceVersion(&loader_version);
+    if (loader_version < VK_API_VERSION_1_3) {
+        return make_error(ErrorCode::Unsupported, "the Vulkan loader supports only " +
+                                                      std::to_string(VK_API_VERSION_MAJOR(loader_version)) + "." +
+                                                      std::to_string(VK_API_VERSION_MINOR(loader_version)) +
+                                                      "; texel needs Vulkan 1.3");
+    }
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "texel";
+    app.pEngineName = "texel";
+    app.apiVersion = VK_API_VERSION_1_3;
+
+    std::vector<const char*> layers;
+    std::vector<const char*> extensions;
+    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    info.pApplicationInfo = &app;
+
+    VkDebugUtilsMessengerCreateInfoEXT debug = messenger_info(counters);
+    const VkValidationFeatureEnableEXT sync_feature = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    if (validation) {
+        if (!layer_present(kValidationLayer)) {
+            return make_error(ErrorCode::NotFound,
+                              std::string(kValidationLayer) +
+                                  " is not installed, so validation cannot run "
+                                  "(on Debian: apt-get install vulkan-validationlayers)");
+        }
+        layers.push_back(kValidationLayer);
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+        info.pNext = &debug;  // also reports problems during vkCreateInstance itself
+        if (sync_validation) {
+            extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+            features.enabledValidationFeatureCount = 1;
+            features.pEnabledValidationFeatures = &sync_feature;
+            debug.pNext = &features;
+        }
+    }
+    info.enabledLayerCount = static_cast<std::uint32_t>(layers.size());
+    info.ppEnabledLayerNames = layers.data();
+    info.enabledExtensionCount = static_cast<std::uint32_t>(extensions.size());
+    info.ppEnabledExtensionNames = extensions.data();
+
+    VkInstance instance = VK_NULL_HANDLE;
+    const VkResult r = vkCreateInstance(&info, nullptr, &instance);
+    if (r != VK_SUCCESS) {
+        return vk_error(r, "vkCreateInstance (Vulkan 1.3)");
+    }
+    return instance;
+}
+
+struct Candidate {
+    VkPhysicalDevice physical;
+    DeviceInfo info;
+    std::uint32_t queue_family;
+};
+
+std::vector<Candidate> usable_devices(VkInstance instance) {
+    std::uint32_t n = 0;
+    vkEnumeratePhysicalDevices(instance, &n, nullptr);
+    std::vector<VkPhysicalDevice> devices(n);
+    vkEnumeratePhysicalDevices(instance, &n, devices.data());
+
+    std::vector<Candidate> out;
+    for (VkPhysicalDevice pd : devices) {
+        VkPhysicalDeviceProperties props;
+        vkGetPhysicalDeviceProperties(pd, &props);
+        if (props.apiVersion < VK_API_VERSION_1_3) {
+            continue;
+        }
+        VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+        VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
+        vkGetPhysicalDeviceFeatures2(pd, &f2);
+        if (!f13.dynamicRendering || !f13.synchronization2) {
+            continue;
+        }
+        std::uint32_t qn = 0;
+        vkGetPhysicalDeviceQueueFamilyProperties(pd, &qn, nullptr);
+        std::vector<VkQueueFamilyProperties> families(qn);
+        vkGetPhysicalDeviceQueueFamilyProperties(pd, &qn, families.data());
+        for (std::uint32_t q = 0; q < qn; ++q) {
+            if (families[q].queueFlags & VK_QUEUE_GRAPHICS_BIT) {
+                DeviceInfo info;
+                info.index = static_cast<std::uint32_t>(out.size());
+                info.name = props.deviceName;
+                info.type = props.deviceType;
+                info.api_version = props.apiVersion;
+                out.push_back({pd, info, q});
+                break;
+            }
+        }
+    }
+    return out;
+}
+
+int type_rank(VkPhysicalDeviceType type) {
+    switch (type) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
+        case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
+        default: return 4;
+    }
+}
+
+std::string lower(std::string_view s) {
+    std::string out(s);
+    std::transform(out.begin(), out.end(), out.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return out;
+}
+
+std::string describe(const std::vector<Candidate>& devices) {
+    std::string s;
+    for (const auto& d : devices) {
+        s += "\n  " + std::to_string(d.info.index) + ": " + d.info.name + " (" + device_type_name(d.info.type) + ")";
+    }
+    return s.empty() ? " none" : s;
+}
+
+Result<Candidate> choose_device(const std::vector<Candidate>& devices, const std::string& selector) {
+    if (devices.empty()) {
+        return make_error(ErrorCode::NotFound,
+                          "no Vulkan 1.3 device with dynamic rendering and synchronization2 was found "
+                          "(for the CPU driver lavapipe: apt-get install mesa-vulkan-drivers)");
+    }
+    if (selector.empty()) {
+        return *std::min_element(devices.begin(), devices.end(), [](const Candidate& a, const Candidate& b) {
+            return type_rank(a.info.type) < type_rank(b.info.type);
+        });
+    }
+    std::uint32_t index = 0;
+    const auto [end, ec] = std::from_chars(selector.data(), selector.data() + selector.size(), index);
+    if (ec == std::errc() && end == selector.data() + selector.size()) {
+        if (index < devices.size()) {
+            return devices[index];
+        }
+        return make_error(ErrorCode::NotFound, "--device " + selector + ": no device with that index; devices:" +
+                                                   describe(devices));
+    }
+    for (const auto& d : devices) {
+        if (lower(d.info.name).find(lower(selector)) != std::string::npos) {
+            return d;
+        }
+    }
+    return make_error(ErrorCode::NotFound,
+                      "--device " + selector + ": no device name contains it; devices:" + describe(devices));
+}
+
+}  // namespace
+
+const char* device_type_name(VkPhysicalDeviceType type) {
+    switch (type) {
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
+        default: return "other";
+    }
+}
+
+Result<std::vector<DeviceInfo>> Context::list_devices() {
+    MessageCounters unused;
+    auto instance = create_instance(false, false, &unused);
+    TEXEL_TRY(instance);
+    std::vector<DeviceInfo> out;
+    for (const auto& c : usable_devices(*instance)) {
+        out.push_back(c.info);
+    }
+    vkDestroyInstance(*instance, nullptr);
+    return out;
+}
+
+Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
+    std::unique_ptr<Context> ctx(new Context());
+    Timer timer;
+    auto instance = create_instance(desc.validation, desc.synchronization_validation, ctx->m_counters.get());
+    TEXEL_TRY(instance);
+    ctx->m_instance = *instance;
+    if (desc.validation) {
+        auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(ctx->m_instance, "vkCreateDebugUtilsMessengerEXT"));
+        const VkDebugUtilsMessengerCreateInfoEXT info = messenger_info(ctx->m_counters.get());
+        VK_CHECK(create_messenger(ctx->m_instance, &info, nullptr, &ctx->m_messenger));
+    }
+    ctx->m_instance_ms = timer.elapsed_ms();
+
+    timer.reset();
+    auto chosen = choose_device(usable_devices(ctx->m_instance), desc.device);
+    TEXEL_TRY(chosen);
+    ctx->m_physical = chosen->physical;
+    ctx->m_info = chosen->info;
+    ctx->m_queue_family = chosen->queue_family;
+    vkGetPhysicalDeviceProperties(ctx->m_physical, &ctx->m_properties);
+
+    VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &have12};
+    vkGetPhysicalDeviceFeatures2(ctx->m_physical, &have);
+
+    VkPhysicalDeviceVulkan13Features want13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    want13.dynamicRendering = VK_TRUE;
+    want13.synchronization2 = VK_TRUE;
+    VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &want13};
+    want12.samplerMirrorClampToEdge = have12.samplerMirrorClampToEdge;
+    VkPhysicalDeviceFeatures2 want{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &want12};
+    want.features.samplerAnisotropy = have.features.samplerAnisotropy;
+
+    ctx->m_features.sampler_anisotropy = have.features.samplerAnisotropy;
+    ctx->m_features.max_anisotropy = have.features.samplerAnisotropy ? ctx->limits().maxSamplerAnisotropy : 1.0f;
+    ctx->m_features.sampler_mirror_clamp_to_edge = have12.samplerMirrorClampToEdge;
+
+    std::uint32_t qn = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx->m_physical, &qn, nullptr);
+    std::vector<VkQueueFamilyProperties> families(qn);
+    vkGetPhysicalDeviceQueueFamilyProperties(ctx->m_physical, &qn, families.data());
+    ctx->m_features.timestamps = families[ctx->m_queue_family].timestampValidBits > 0 &&
+                                 ctx->limits().timestampPeriod > 0.0f;
+
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    queue.queueFamilyIndex = ctx->m_queue_family;
+    queue.queueCount = 1;
+    queue.pQueuePriorities = &priority;
+    VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &want};
+    info.queueCreateInfoCount = 1;
+    info.pQueueCreateInfos = &queue;
+    const VkResult r = vkCreateDevice(ctx->m_physical, &info, nullptr, &ctx->m_device);
+    if (r != VK_SUCCESS) {
+        return vk_error(r, "vkCreateDevice on " + ctx->m_info.name);
+    }
+    vkGetDeviceQueue(ctx->m_device, ctx->m_queue_family, 0, &ctx->m_queue);
+
+    VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT | VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool.queueFamilyIndex = ctx->m_queue_family;
+    VkCommandPool cmd_pool = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateCommandPool(ctx->m_device, &pool, nullptr, &cmd_pool));
+    ctx->m_command_pool = UniqueCommandPool(ctx->m_device, cmd_pool);
+    ctx->m_allocator = std::make_unique<Allocator>(ctx->m_device, ctx->m_physical);
+    ctx->m_device_ms = timer.elapsed_ms();
+
+    log::info("device: " + ctx->m_info.name + " (" + device_type_name(ctx->m_info.type) + ", Vulkan " +
+              std::to_string(VK_API_VERSION_MAJOR(ctx->m_info.api_version)) + "." +
+              std::to_string(VK_API_VERSION_MINOR(ctx->m_info.api_version)) + "." +
+              std::to_string(VK_API_VERSION_PATCH(ctx->m_info.api_version)) + ")" +
+              (desc.validation ? ", validation on" : ""));
+    return ctx;
+}
+
+Context::~Context() {
+    if (m_device != VK_NULL_HANDLE) {
+        vkDeviceWaitIdle(m_device);
+        m_command_pool = UniqueCommandPool();
+        m_allocator.reset();
+        vkDestroyDevice(m_device, nullptr);
+    }
+    if (m_messenger != VK_NULL_HANDLE) {
+        auto destroy = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(m_instance, "vkDestroyDebugUtilsMessengerEXT"));
+        destroy(m_instance, m_messenger, nullptr);
+    }
+    if (m_instance != VK_NULL_HANDLE) {
+        vkDestroyInstance(m_instance, nullptr);
+    }
+}
+
+VkFormatProperties Context::format_properties(VkFormat format) const {
+    VkFormatProperties props;
+    vkGetPhysicalDeviceFormatProperties(m_physical, format, &props);
+    return props;
+}
+
+ValidationCounts Context::validation_counts() const {
+    return {m_counters->errors.load(), m_counters->warnings.load()};
+}
+
+}  // namespace texel::vk

@@ -1,0 +1,51 @@
+#include "vk/sampler.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/hash.hpp"
+#include "vk/check.hpp"
+#include "vk/context.hpp"
+
+namespace texel::vk {
+
+std::size_t SamplerKeyHash::operator()(const SamplerKey& key) const {
+    // Floats are hashed as bytes: -0.0 and 0.0 hash differently, which only costs a
+    // duplicate sampler, never a wrong one (operator== compares values).
+    return static_cast<std::size_t>(hash_bytes(&key, sizeof key));
+}
+
+Result<VkSampler> SamplerCache::get(const SamplerKey& key) {
+    if (auto it = m_samplers.find(key); it != m_samplers.end()) {
+        return it->second.get();
+    }
+    const EnabledFeatures& features = m_ctx->features();
+    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    info.magFilter = key.mag_filter;
+    info.minFilter = key.min_filter;
+    info.mipmapMode = key.mipmap_mode;
+    info.addressModeU = key.address_u;
+    info.addressModeV = key.address_v;
+    info.addressModeW = key.address_w;
+    info.mipLodBias = key.mip_lod_bias;
+    info.anisotropyEnable = features.sampler_anisotropy && key.max_anisotropy > 1.0f;
+    info.maxAnisotropy = info.anisotropyEnable ? std::min(key.max_anisotropy, features.max_anisotropy) : 1.0f;
+    info.minLod = key.min_lod;
+    info.maxLod = key.max_lod;
+    info.borderColor = key.border;
+    for (VkSamplerAddressMode mode : {key.address_u, key.address_v, key.address_w}) {
+        if (mode == VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE && !features.sampler_mirror_clamp_to_edge) {
+            return make_error(ErrorCode::Unsupported,
+                              "sampler: MIRROR_CLAMP_TO_EDGE is not supported on " + m_ctx->device_info().name);
+        }
+    }
+    VkSampler sampler = VK_NULL_HANDLE;
+    const VkResult r = vkCreateSampler(m_ctx->device(), &info, nullptr, &sampler);
+    if (r != VK_SUCCESS) {
+        return vk_error(r, "vkCreateSampler");
+    }
+    m_samplers.emplace(key, UniqueSampler(m_ctx->device(), sampler));
+    return sampler;
+}
+
+}  // namespace texel::vk

@@ -1,0 +1,146 @@
+#include "vk/texture.hpp"
+
+#include <vector>
+
+#include "image/mip.hpp"
+#include "image/pyramid.hpp"
+#include "vk/barrier.hpp"
+#include "vk/buffer.hpp"
+#include "vk/commands.hpp"
+#include "vk/context.hpp"
+
+namespace texel::vk {
+
+const char* mip_path_name(MipPath path) {
+    switch (path) {
+        case MipPath::None: return "none";
+        case MipPath::Blit: return "blit";
+        case MipPath::Cpu: return "cpu";
+    }
+    return "?";
+}
+
+bool can_blit_mips(const Context& ctx, VkFormat format) {
+    const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
+                                      VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+    return (ctx.format_properties(format).optimalTilingFeatures & need) == need;
+}
+
+namespace {
+
+void record_blit_chain(VkCommandBuffer cmd, const Image& img) {
+    const ImageDesc& d = img.desc();
+    for (std::uint32_t level = 1; level < d.mip_levels; ++level) {
+        // Level-1 was written by a copy or the previous blit; make it a blit source.
+        image_barrier(cmd, {img.handle(),
+                            {d.aspect, level - 1, 1, 0, d.layers},
+                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                            VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                            VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                            VK_PIPELINE_STAGE_2_BLIT_BIT,
+                            VK_ACCESS_2_TRANSFER_READ_BIT});
+        VkImageBlit blit{};
+        blit.srcSubresource = {d.aspect, level - 1, 0, d.layers};
+        blit.srcOffsets[1] = {static_cast<std::int32_t>(image::mip_extent(d.width, level - 1)),
+                              static_cast<std::int32_t>(image::mip_extent(d.height, level - 1)), 1};
+        blit.dstSubresource = {d.aspect, level, 0, d.layers};
+        blit.dstOffsets[1] = {static_cast<std::int32_t>(image::mip_extent(d.width, level)),
+                              static_cast<std::int32_t>(image::mip_extent(d.height, level)), 1};
+        vkCmdBlitImage(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, img.handle(),
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+    }
+    // All but the last level are TRANSFER_SRC now; the last is TRANSFER_DST.
+    if (d.mip_levels > 1) {
+        image_barrier(cmd, {img.handle(),
+                            {d.aspect, 0, d.mip_levels - 1, 0, d.layers},
+                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                            VK_PIPELINE_STAGE_2_BLIT_BIT,
+                            VK_ACCESS_2_NONE,
+                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+    }
+    image_barrier(cmd, {img.handle(),
+                        {d.aspect, d.mip_levels - 1, 1, 0, d.layers},
+                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                        VK_PIPELINE_STAGE_2_TRANSFER_BIT,
+                        VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+}
+
+}  // namespace
+
+Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkFormat format, bool mipmapped,
+                               bool srgb, const std::string& name) {
+    if (pixels.empty() || pixels.width() == 0 || pixels.height() == 0) {
+        return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
+    }
+    auto created = Image::create(ctx, ImageDesc::texture_2d(pixels.width(), pixels.height(), format, mipmapped),
+                                 name);
+    TEXEL_TRY(created);
+    Texture tex;
+    tex.image = std::move(*created);
+    const ImageDesc& d = tex.image.desc();
+    tex.mip_path = d.mip_levels == 1 ? MipPath::None : (can_blit_mips(ctx, format) ? MipPath::Blit : MipPath::Cpu);
+
+    // Levels that travel through the staging buffer: just level 0, or the CPU pyramid.
+    std::vector<image::Image> levels;
+    if (tex.mip_path == MipPath::Cpu) {
+        levels = image::build_pyramid(pixels, srgb);
+    } else {
+        levels.push_back(pixels);
+    }
+    VkDeviceSize staging_size = 0;
+    for (const auto& l : levels) {
+        staging_size += l.size_bytes();
+    }
+    tex.base_bytes = pixels.size_bytes();
+    for (std::uint32_t level = 0; level < d.mip_levels; ++level) {
+        tex.total_bytes += static_cast<VkDeviceSize>(image::mip_extent(d.width, level)) *
+                           image::mip_extent(d.height, level) * pixels.pixel_bytes();
+    }
+
+    auto staging = Buffer::create(ctx, BufferDesc::staging(staging_size), name + " (staging)");
+    TEXEL_TRY(staging);
+    std::vector<VkBufferImageCopy> copies;
+    VkDeviceSize offset = 0;
+    for (std::uint32_t level = 0; level < levels.size(); ++level) {
+        staging->write(levels[level].data(), levels[level].size_bytes(), offset);
+        VkBufferImageCopy copy{};
+        copy.bufferOffset = offset;
+        copy.imageSubresource = {d.aspect, level, 0, 1};
+        copy.imageExtent = {levels[level].width(), levels[level].height(), 1};
+        copies.push_back(copy);
+        offset += levels[level].size_bytes();
+    }
+
+    const VkImage handle = tex.image.handle();
+    const MipPath path = tex.mip_path;
+    const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+               image_barrier(cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
+                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                                   VK_ACCESS_2_NONE,
+                                   // Both the copy (level 0) and the blits (levels 1+) write after it.
+                                   VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
+                                   VK_ACCESS_2_TRANSFER_WRITE_BIT});
+               vkCmdCopyBufferToImage(cmd, staging->handle(), handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                      static_cast<std::uint32_t>(copies.size()), copies.data());
+               if (path == MipPath::Blit) {
+                   record_blit_chain(cmd, tex.image);
+               } else {
+                   image_barrier(cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+               }
+           });
+    if (!submitted) {
+        return submitted.error();
+    }
+    return tex;
+}
+
+}  // namespace texel::vk

@@ -1,0 +1,182 @@
+#include "texel/cli_options.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <vector>
+
+namespace texel::cli {
+namespace {
+
+Result<std::vector<float>> parse_floats(const std::string& text, const std::string& what) {
+    std::vector<float> out;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+        const std::size_t comma = text.find(',', pos);
+        const std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        char* end = nullptr;
+        const float v = std::strtof(part.c_str(), &end);
+        if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(v)) {
+            return make_error(ErrorCode::InvalidArgument, what + ": '" + part + "' is not a finite number");
+        }
+        out.push_back(v);
+        if (comma == std::string::npos) {
+            break;
+        }
+        pos = comma + 1;
+    }
+    return out;
+}
+
+}  // namespace
+
+Result<Size> parse_size(const std::string& text) {
+    const auto bad = [&](const std::string& why) {
+        return make_error(ErrorCode::InvalidArgument, "--size " + text + ": " + why);
+    };
+    const std::size_t x = text.find('x');
+    if (x == std::string::npos) {
+        return bad("expected WIDTHxHEIGHT, e.g. 256x256");
+    }
+    Size s;
+    const auto parse_side = [](const std::string& part, std::uint32_t& v) {
+        if (part.empty() || part[0] == '-' || part[0] == '+') {
+            return false;
+        }
+        const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), v);
+        return ec == std::errc() && end == part.data() + part.size();
+    };
+    const std::string w = text.substr(0, x);
+    const std::string h = text.substr(x + 1);
+    if ((!w.empty() && w[0] == '-') || (!h.empty() && h[0] == '-')) {
+        return bad("width and height must be positive");
+    }
+    if (!parse_side(w, s.width) || !parse_side(h, s.height)) {
+        return bad("expected WIDTHxHEIGHT with whole numbers, e.g. 256x256");
+    }
+    if (s.width == 0 || s.height == 0) {
+        return bad("width and height must be at least 1");
+    }
+    return s;
+}
+
+Result<CameraSpec> parse_camera(const std::string& text) {
+    CameraSpec c;
+    if (text == "default") {
+        return c;
+    }
+    const std::size_t colon = text.find(':');
+    const std::string kind = text.substr(0, colon);
+    const std::string args = colon == std::string::npos ? "" : text.substr(colon + 1);
+    if (kind == "orbit") {
+        auto v = parse_floats(args, "--camera " + text);
+        TEXEL_TRY(v);
+        if (v->size() < 2 || v->size() > 3) {
+            return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": orbit takes AZIMUTH,ELEVATION[,DISTANCE]");
+        }
+        c.kind = CameraSpec::Kind::Orbit;
+        c.azimuth_deg = (*v)[0];
+        c.elevation_deg = (*v)[1];
+        if (v->size() == 3) {
+            if ((*v)[2] <= 0.0f) {
+                return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": distance must be positive");
+            }
+            c.distance = (*v)[2];
+        }
+        return c;
+    }
+    if (kind == "lookat") {
+        auto v = parse_floats(args, "--camera " + text);
+        TEXEL_TRY(v);
+        if (v->size() != 6) {
+            return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": lookat takes EX,EY,EZ,TX,TY,TZ");
+        }
+        c.kind = CameraSpec::Kind::LookAt;
+        for (int i = 0; i < 3; ++i) {
+            c.eye[i] = (*v)[i];
+            c.target[i] = (*v)[i + 3];
+        }
+        if (c.eye[0] == c.target[0] && c.eye[1] == c.target[1] && c.eye[2] == c.target[2]) {
+            return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": eye and target coincide");
+        }
+        return c;
+    }
+    return make_error(ErrorCode::InvalidArgument,
+                      "--camera " + text + ": expected default, orbit:AZ,EL[,DIST] or lookat:EX,EY,EZ,TX,TY,TZ");
+}
+
+Result<SceneRef> parse_scene(const std::string& text) {
+    constexpr std::string_view prefix = "builtin:";
+    if (text.rfind(prefix, 0) == 0) {
+        return SceneRef{text.substr(prefix.size())};
+    }
+    return make_error(ErrorCode::Unsupported,
+                      text + ": scene files are not supported yet; use builtin:sphere, builtin:plane or builtin:cube");
+}
+
+Command parse_command_line(int argc, const char* const* argv) {
+    Command cmd;
+    CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
+    app.require_subcommand(1);
+    app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
+
+    RenderOptions& r = cmd.render;
+    CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
+    render->add_option("scene", r.scene, "builtin:sphere (default), builtin:plane or builtin:cube")
+        ->capture_default_str();
+    render->add_option("-o,--output", r.output, "Output file, .png or .exr (written atomically)")->required();
+    render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
+    render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
+        ->check(CLI::IsMember({1u, 4u}))
+        ->capture_default_str();
+    render->add_option("--camera", r.camera, "default | orbit:AZ,EL[,DIST] | lookat:EX,EY,EZ,TX,TY,TZ")
+        ->capture_default_str();
+    render->add_option("--tonemap", r.tonemap, "none (clamp) or aces")->capture_default_str();
+    render->add_option("--exposure", r.exposure, "Exposure in EV (colour x 2^EV before tonemapping)")
+        ->capture_default_str();
+    render->add_flag("--stats", r.stats, "Print per-phase times, shader variants, pipelines and memory");
+    render->add_option("--device", r.device, "Device index or part of its name (default: $TEXEL_DEVICE, else "
+                                             "a discrete GPU, else lavapipe)");
+    render->add_flag("--validate", r.validate, "Enable the Khronos validation layer; any message fails the render");
+    render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
+
+    DiffOptions& d = cmd.diff;
+    CLI::App* diff = app.add_subcommand("diff", "Compare two images; exit 0 when they match within tolerance, 1 when not");
+    diff->add_option("a", d.a, "First image")->required();
+    diff->add_option("b", d.b, "Second image")->required();
+    diff->add_option("--max-abs", d.max_abs, "Largest allowed per-channel difference, 0..1 (1/255 = one 8-bit step)")
+        ->check(CLI::Range(0.0f, 1.0f))
+        ->capture_default_str();
+    diff->add_option("--max-fail-fraction", d.max_fail_fraction, "Allowed fraction of pixels above --max-abs")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
+    diff->add_option("-o,--output", d.output, "Write a difference image (|a-b| x 8)");
+
+    app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int code = app.exit(e);
+        cmd.kind = Command::Kind::Exit;
+        cmd.exit_code = code == 0 ? kExitOk : kExitUsage;
+        return cmd;
+    }
+    if (render->parsed()) {
+        cmd.kind = Command::Kind::Render;
+        if (r.device.empty()) {
+            if (const char* env = std::getenv("TEXEL_DEVICE")) {
+                r.device = env;
+            }
+        }
+    } else if (diff->parsed()) {
+        cmd.kind = Command::Kind::Diff;
+    } else {
+        cmd.kind = Command::Kind::Devices;
+    }
+    return cmd;
+}
+
+}  // namespace texel::cli

@@ -1,0 +1,81 @@
+#pragma once
+// Command-line grammar of the `texel` program, parsed into plain option structs. No GPU
+// work happens here, so unit tests check every rule.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/result.hpp"
+#include "render/tonemap.hpp"
+
+namespace texel::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  // the command ran and failed (render, I/O, validation, diff mismatch)
+inline constexpr int kExitUsage = 2;    // the command line is wrong
+
+struct Size {
+    std::uint32_t width = 0;
+    std::uint32_t height = 0;
+};
+
+// "WxH" with positive decimal integers (e.g. 256x256). The device limit is checked later,
+// when a device is known.
+Result<Size> parse_size(const std::string& text);
+
+struct CameraSpec {
+    enum class Kind { SceneDefault, Orbit, LookAt } kind = Kind::SceneDefault;
+    float azimuth_deg = 0.0f;
+    float elevation_deg = 0.0f;
+    std::optional<float> distance;  // orbit: world units; default frames the scene
+    float eye[3] = {0, 0, 0};
+    float target[3] = {0, 0, 0};
+};
+
+// "default" | "orbit:AZ,EL[,DIST]" (degrees, degrees, world units around the scene's
+// bounding-box centre) | "lookat:EX,EY,EZ,TX,TY,TZ". Numbers must be finite.
+Result<CameraSpec> parse_camera(const std::string& text);
+
+struct SceneRef {
+    std::string builtin;  // name after "builtin:"
+};
+// "builtin:NAME" for a built-in scene (the name itself is checked when the scene is made).
+// Scene files (glTF) are not supported yet and give a clear error.
+Result<SceneRef> parse_scene(const std::string& text);
+
+struct RenderOptions {
+    std::string scene = "builtin:sphere";
+    std::string output;
+    std::string size = "256x256";
+    std::uint32_t msaa = 1;
+    std::string camera = "default";
+    std::string tonemap = "aces";
+    float exposure = 0.0f;
+    bool stats = false;
+    std::string device;  // default: $TEXEL_DEVICE, else automatic
+    bool validate = false;
+    bool no_cache = false;
+};
+
+struct DiffOptions {
+    std::string a;
+    std::string b;
+    float max_abs = 0.0f;
+    double max_fail_fraction = 0.0;
+    std::string output;  // difference image, optional
+};
+
+struct Command {
+    enum class Kind { Render, Diff, Devices, Exit } kind = Kind::Exit;
+    int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
+    bool verbose = false;
+    RenderOptions render;
+    DiffOptions diff;
+};
+
+// Parses argv. Help and usage errors are printed here (help to stdout, errors to stderr)
+// and come back as Kind::Exit with the exit code to use.
+Command parse_command_line(int argc, const char* const* argv);
+
+}  // namespace texel::cli

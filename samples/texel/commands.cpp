@@ -1,0 +1,192 @@
+#include "texel/commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/log.hpp"
+#include "core/paths.hpp"
+#include "core/timer.hpp"
+#include "image/image_diff.hpp"
+#include "image/image_io.hpp"
+#include "math/camera.hpp"
+#include "render/renderer.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "shader/shader_compiler.hpp"
+#include "vk/context.hpp"
+#include "vk/pipeline_cache.hpp"
+
+namespace texel::cli {
+namespace {
+
+int fail(const Error& e) {
+    log::error(e.message);
+    return kExitFailure;
+}
+
+int usage(const Error& e) {
+    log::error(e.message);
+    return kExitUsage;
+}
+
+void apply_camera(const CameraSpec& spec, float aspect, scene::Scene& scene) {
+    switch (spec.kind) {
+        case CameraSpec::Kind::SceneDefault: return;
+        case CameraSpec::Kind::Orbit: {
+            const scene::Bounds b = scene.bounds();
+            const float distance = spec.distance.value_or(
+                1.1f * math::framing_distance(std::max(b.radius(), 1e-3f), scene.camera.fov_y_deg, aspect));
+            scene.camera.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
+            scene.camera.far_plane = std::max(scene.camera.far_plane, distance + 2.0f * b.radius());
+            return;
+        }
+        case CameraSpec::Kind::LookAt:
+            scene.camera.pose.eye = {spec.eye[0], spec.eye[1], spec.eye[2]};
+            scene.camera.pose.target = {spec.target[0], spec.target[1], spec.target[2]};
+            return;
+    }
+}
+
+}  // namespace
+
+int run_render(const RenderOptions& o) {
+    // Everything that can be checked without a device is checked first.
+    auto size = parse_size(o.size);
+    if (!size) {
+        return usage(size.error());
+    }
+    auto camera = parse_camera(o.camera);
+    if (!camera) {
+        return usage(camera.error());
+    }
+    auto tonemap = render::parse_tonemap(o.tonemap);
+    if (!tonemap) {
+        return usage(tonemap.error());
+    }
+    if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
+        return usage(make_error(ErrorCode::InvalidArgument, "--exposure must be a finite EV between -64 and 64"));
+    }
+    auto ref = parse_scene(o.scene);
+    if (!ref) {
+        return fail(ref.error());
+    }
+    if (auto writable = image::check_writable(o.output); !writable) {
+        return fail(writable.error());
+    }
+    auto scene = scene::make_builtin_scene(ref->builtin);
+    if (!scene) {
+        return fail(scene.error());
+    }
+    apply_camera(*camera, static_cast<float>(size->width) / static_cast<float>(size->height), *scene);
+
+    const std::filesystem::path shader_root = paths::shader_dir();
+    if (shader_root.empty()) {
+        return fail(make_error(ErrorCode::NotFound, "shader sources not found next to the program (" +
+                                                        (paths::executable_dir() / "../share/texel/shaders").string() +
+                                                        "); set TEXEL_SHADER_DIR"));
+    }
+    vk::ContextDesc desc;
+    desc.validation = o.validate;
+    desc.device = o.device;
+    auto ctx = vk::Context::create(desc);
+    if (!ctx) {
+        return fail(ctx.error());
+    }
+    const std::filesystem::path cache = o.no_cache ? std::filesystem::path() : paths::cache_dir();
+    shader::ShaderCompiler compiler(shader_root, cache);
+    vk::PipelineCache pipeline_cache(**ctx, cache.empty() ? cache : cache / "pipeline_cache.bin");
+    render::Renderer renderer(**ctx, compiler, &pipeline_cache);
+
+    render::RenderSettings settings;
+    settings.width = size->width;
+    settings.height = size->height;
+    settings.msaa = o.msaa;
+    settings.tonemap = *tonemap;
+    settings.exposure_ev = o.exposure;
+    auto result = renderer.render(*scene, settings);
+    if (!result) {
+        return fail(result.error());
+    }
+    if (const vk::ValidationCounts v = (*ctx)->validation_counts(); v.total() > 0) {
+        return fail(make_error(ErrorCode::ValidationError,
+                               "the validation layer reported " + std::to_string(v.errors) + " errors and " +
+                                   std::to_string(v.warnings) + " warnings; nothing was written"));
+    }
+
+    Timer write_timer;
+    auto kind = image::output_kind(o.output);
+    const Status saved = *kind == image::FileKind::Exr
+                             ? image::save_image(o.output, result->hdr)
+                             : image::save_image(o.output, result->ldr.converted(image::PixelType::U8, 3));
+    if (!saved) {
+        return fail(saved.error());
+    }
+    result->stats.write_ms = write_timer.elapsed_ms();
+    std::printf("wrote %s (%ux%u, %s)\n", o.output.c_str(), size->width, size->height,
+                *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG");
+    if (o.stats) {
+        render::print_stats(stdout, result->stats);
+    }
+    return kExitOk;
+}
+
+int run_diff(const DiffOptions& o) {
+    auto a = image::load_image(o.a);
+    if (!a) {
+        return fail(a.error());
+    }
+    auto b = image::load_image(o.b);
+    if (!b) {
+        return fail(b.error());
+    }
+    if (!o.output.empty()) {
+        if (auto writable = image::check_writable(o.output); !writable) {
+            return fail(writable.error());
+        }
+    }
+    auto r = image::compare_images(*a, *b, {o.max_abs, o.max_fail_fraction});
+    if (!r) {
+        return fail(make_error(r.error().code, o.a + " vs " + o.b + ": " + r.error().message));
+    }
+    std::printf("max abs error: %.6f at (%d, %d)\n", r->max_abs, r->max_x, r->max_y);
+    std::printf("mean abs error: %.6f\n", r->mean_abs);
+    std::printf("RMSE: %.6f\n", r->rmse);
+    if (std::isinf(r->psnr)) {
+        std::printf("PSNR: inf dB (identical)\n");
+    } else {
+        std::printf("PSNR: %.2f dB\n", r->psnr);
+    }
+    std::printf("failing pixels: %llu of %llu (%.6f; allowed %.6f above %.6f)\n",
+                static_cast<unsigned long long>(r->failing_pixels), static_cast<unsigned long long>(r->pixels),
+                r->fail_fraction, o.max_fail_fraction, static_cast<double>(o.max_abs));
+    if (!o.output.empty()) {
+        if (auto saved = image::save_image(o.output, image::difference_image(*a, *b)); !saved) {
+            return fail(saved.error());
+        }
+    }
+    std::printf("%s\n", r->passed ? "PASS" : "FAIL");
+    return r->passed ? kExitOk : kExitFailure;
+}
+
+int run_devices() {
+    auto devices = vk::Context::list_devices();
+    if (!devices) {
+        return fail(devices.error());
+    }
+    for (const auto& d : *devices) {
+        std::printf("%u: %s (%s)\n", d.index, d.name.c_str(), vk::device_type_name(d.type));
+    }
+    return devices->empty() ? kExitFailure : kExitOk;
+}
+
+int run(const Command& command) {
+    log::set_verbose(command.verbose);
+    switch (command.kind) {
+        case Command::Kind::Render: return run_render(command.render);
+        case Command::Kind::Diff: return run_diff(command.diff);
+        case Command::Kind::Devices: return run_devices();
+        case Command::Kind::Exit: return command.exit_code;
+    }
+    return kExitFailure;
+}
+
+}  // namespace texel::cli

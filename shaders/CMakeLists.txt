@@ -1,0 +1,23 @@
+# GLSL is compiled at run time; the sources are copied next to the programs
+# (build/share/texel/shaders, the same relative place as an install) so that texel finds
+# them from any working directory. Never commit or install .spv files.
+set(TEXEL_SHADER_SOURCES
+  include/frame.glsl include/material.glsl include/math.glsl include/tonemap.glsl
+  basic/lit.vert basic/lit.frag
+  post/fullscreen.vert post/tonemap.frag)
+
+set(_outputs)
+foreach(src IN LISTS TEXEL_SHADER_SOURCES)
+  set(out ${PROJECT_BINARY_DIR}/share/texel/shaders/${src})
+  add_custom_command(OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${src} ${out}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${src}
+    COMMENT "shader ${src}" VERBATIM)
+  list(APPEND _outputs ${out})
+endforeach()
+add_custom_target(texel_shaders ALL DEPENDS ${_outputs})
+
+foreach(src IN LISTS TEXEL_SHADER_SOURCES)
+  get_filename_component(dir ${src} DIRECTORY)
+  install(FILES ${src} DESTINATION share/texel/shaders/${dir})
+endforeach()

@@ -1,0 +1,34 @@
+#version 460
+// Ambient + Lambert diffuse + Blinn-Phong specular, diffuse colour times the base-colour
+// texture when the material has one (HAVE_BASE_COLOR_TEXTURE). Output is linear HDR.
+#include <frame.glsl>
+#include <material.glsl>
+#include <math.glsl>
+
+layout(location = 0) in vec3 v_world;
+layout(location = 1) in vec3 v_normal;
+layout(location = 2) in vec2 v_uv;
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
+    if (!gl_FrontFacing) {
+        n = -n;
+    }
+    vec3 v = safe_normalize(frame.camera_position.xyz - v_world, n);
+    vec3 l = frame.light_direction.xyz;
+    vec3 h = safe_normalize(l + v, n);
+
+    vec4 base = material.base_color;
+#ifdef HAVE_BASE_COLOR_TEXTURE
+    base *= texture(base_color_texture, v_uv);
+#endif
+    float n_dot_l = max(dot(n, l), 0.0);
+    // Normalised Blinn-Phong keeps highlight energy roughly constant across exponents.
+    float normalisation = (material.shininess + 8.0) / 8.0;
+    float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), material.shininess) : 0.0;
+    vec3 color = base.rgb * (frame.ambient.rgb + frame.light_color.rgb * n_dot_l)
+               + frame.light_color.rgb * material.specular * spec * n_dot_l;
+    out_color = vec4(color, base.a);
+}

@@ -1,0 +1,15 @@
+// Blinn-Phong material block (std140; mirrors MaterialUniforms in engine/render/gpu_scene.hpp).
+#ifndef TEXEL_MATERIAL_GLSL
+#define TEXEL_MATERIAL_GLSL
+
+layout(set = 1, binding = 0, std140) uniform Material {
+    vec4 base_color;  // linear rgba
+    float specular;   // specular reflectance
+    float shininess;  // Blinn-Phong exponent
+} material;
+
+#ifdef HAVE_BASE_COLOR_TEXTURE
+layout(set = 1, binding = 1) uniform sampler2D base_color_texture;  // sRGB format: reads linear
+#endif
+
+#endif

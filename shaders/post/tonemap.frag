@@ -1,0 +1,23 @@
+#version 460
+// HDR -> display: exposure, then TONEMAP_NONE (clamp) or TONEMAP_ACES. The render
+// target is an _SRGB format, which applies the sRGB encoding on write.
+#include <tonemap.glsl>
+
+layout(set = 0, binding = 0) uniform sampler2D hdr_image;
+layout(push_constant, std430) uniform Post {
+    float exposure_scale;
+} post;
+
+layout(location = 0) out vec4 out_color;
+
+void main() {
+    vec3 hdr = sanitize_hdr(texelFetch(hdr_image, ivec2(gl_FragCoord.xy), 0).rgb) * post.exposure_scale;
+#if defined(TONEMAP_ACES)
+    vec3 ldr = tonemap_aces(hdr);
+#elif defined(TONEMAP_NONE)
+    vec3 ldr = tonemap_none(hdr);
+#else
+#error "define TONEMAP_ACES or TONEMAP_NONE"
+#endif
+    out_color = vec4(ldr, 1.0);
+}
