@@ -1,1 +1,42 @@
+include(GoogleTest)
 
+# Environment every test runs in: lavapipe pinned, caches inside the build folder so
+# runs are self-contained (Mesa's shader cache included).
+set(TEXEL_TEST_ENV
+  "TEXEL_DEVICE=llvmpipe"
+  "TEXEL_CACHE_DIR=${PROJECT_BINARY_DIR}/test_cache/texel"
+  "MESA_SHADER_CACHE_DIR=${PROJECT_BINARY_DIR}/test_cache/mesa")
+
+# CPU-only tests: no Vulkan device needed.
+add_executable(texel_unit_tests
+  unit/core_test.cpp
+  unit/math_test.cpp
+  unit/image_test.cpp
+  unit/scene_test.cpp
+  unit/shader_test.cpp
+  unit/cli_test.cpp)
+target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene
+                      GTest::gtest_main texel::warnings)
+target_compile_definitions(texel_unit_tests PRIVATE
+  TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit")
+add_dependencies(texel_unit_tests texel_shaders)
+gtest_discover_tests(texel_unit_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS unit)
+
+# GPU tests on lavapipe, validation always on.
+add_executable(texel_gpu_tests
+  gpu/gpu_test_main.cpp
+  gpu/gpu_fixture.cpp
+  gpu/golden.cpp
+  gpu/render_test.cpp
+  gpu/context_test.cpp
+  gpu/cli_process_test.cpp)
+target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texel_gpu_tests PRIVATE texel::render texel::image texel::scene GTest::gtest
+                      texel::warnings)
+target_compile_definitions(texel_gpu_tests PRIVATE
+  TEXEL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
+  TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/gpu"
+  TEXEL_CLI_PATH="$<TARGET_FILE:texel>")
+add_dependencies(texel_gpu_tests texel texel_shaders)
+gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
+                     DISCOVERY_TIMEOUT 60)

@@ -47,7 +47,8 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
     r.fail_fraction = r.pixels ? static_cast<double>(r.failing_pixels) / static_cast<double>(r.pixels) : 0.0;
     r.max_x = cr.maxx;
     r.max_y = cr.maxy;
-    r.passed = !cr.error && r.fail_fraction <= tol.max_fail_fraction;
+    // cr.error only says that some pixel exceeded the threshold; the fraction decides.
+    r.passed = r.fail_fraction <= tol.max_fail_fraction;
     return r;
 }
 

@@ -126,7 +126,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
     render->add_option("scene", r.scene, "builtin:sphere (default), builtin:plane or builtin:cube")
         ->capture_default_str();
-    render->add_option("-o,--output", r.output, "Output file, .png or .exr (written atomically)")->required();
+    render->add_option("-o,--output", r.output, "Output file, .png or .exr; written atomically, and an existing file is removed if the render fails")->required();
     render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
     render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
         ->check(CLI::IsMember({1u, 4u}))

@@ -46,9 +46,7 @@ void apply_camera(const CameraSpec& spec, float aspect, scene::Scene& scene) {
     }
 }
 
-}  // namespace
-
-int run_render(const RenderOptions& o) {
+int render_to_file(const RenderOptions& o) {
     // Everything that can be checked without a device is checked first.
     auto size = parse_size(o.size);
     if (!size) {
@@ -127,6 +125,20 @@ int run_render(const RenderOptions& o) {
         render::print_stats(stdout, result->stats);
     }
     return kExitOk;
+}
+
+}  // namespace
+
+int run_render(const RenderOptions& o) {
+    const int code = render_to_file(o);
+    if (code != kExitOk && !o.output.empty()) {
+        // A file left from an earlier run would pass for this run's result.
+        std::error_code ec;
+        if (std::filesystem::is_regular_file(o.output, ec) && std::filesystem::remove(o.output, ec)) {
+            log::warn("removed the earlier " + o.output + " so no stale output remains");
+        }
+    }
+    return code;
 }
 
 int run_diff(const DiffOptions& o) {

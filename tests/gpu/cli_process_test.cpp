@@ -1,0 +1,213 @@
+// The texel program end to end, run as a child process: success paths, --stats, diff,
+// and bad input (clear message, non-zero exit, no output file left behind).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "image/image_io.hpp"
+
+namespace texel::test {
+namespace {
+namespace fs = std::filesystem;
+
+struct ProcessResult {
+    int exit_code = -1;
+    std::string out;
+    std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+class Cli : public ::testing::Test {
+protected:
+    void SetUp() override {
+        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+        m_dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "cli" / info->name();
+        fs::remove_all(m_dir);
+        fs::create_directories(m_dir);
+    }
+
+    // Arguments are passed through the shell in single quotes (none of ours contain one).
+    ProcessResult texel(const std::vector<std::string>& args) {
+        std::string cmd = std::string("'") + TEXEL_CLI_PATH + "'";
+        for (const auto& a : args) {
+            cmd += " '" + a + "'";
+        }
+        cmd += " >'" + (m_dir / "stdout.txt").string() + "' 2>'" + (m_dir / "stderr.txt").string() + "'";
+        const int status = std::system(cmd.c_str());
+        ProcessResult r;
+        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        r.out = slurp(m_dir / "stdout.txt");
+        r.err = slurp(m_dir / "stderr.txt");
+        return r;
+    }
+
+    std::string out(const std::string& name) const { return (m_dir / name).string(); }
+
+    // Only the captured stdout/stderr may be in the folder: no output, no temporaries.
+    void expect_no_outputs() const {
+        for (const auto& e : fs::directory_iterator(m_dir)) {
+            const std::string n = e.path().filename().string();
+            EXPECT_TRUE(n == "stdout.txt" || n == "stderr.txt") << "left behind: " << e.path();
+        }
+    }
+
+    // A failing render: non-zero exit, message on stderr, nothing written.
+    void expect_render_failure(const std::vector<std::string>& extra, const std::string& message,
+                               int exit_code = 1) {
+        std::vector<std::string> args = {"render", "-o", out("x.png"), "--validate"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const ProcessResult r = texel(args);
+        EXPECT_EQ(r.exit_code, exit_code) << r.err;
+        EXPECT_NE(r.err.find(message), std::string::npos) << "stderr was: " << r.err;
+        EXPECT_TRUE(r.out.empty() || r.out.find("wrote") == std::string::npos) << r.out;
+        expect_no_outputs();
+    }
+
+    fs::path m_dir;
+};
+
+TEST_F(Cli, DefaultRenderWritesThePngAndSaysWhere) {
+    const ProcessResult r = texel({"render", "-o", out("sphere.png"), "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("wrote " + out("sphere.png")), std::string::npos) << r.out;
+    auto img = image::load_image(out("sphere.png"));
+    ASSERT_TRUE(img.ok()) << img.error().message;
+    EXPECT_EQ(img->width(), 256u);
+    EXPECT_EQ(img->channels(), 3u);
+    EXPECT_EQ(r.err.find("validation"), std::string::npos) << r.err;
+}
+
+TEST_F(Cli, ExrOutputIsLinearHalf) {
+    const ProcessResult r = texel({"render", "builtin:cube", "-o", out("cube.exr"), "--size", "64x48", "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto img = image::load_image(out("cube.exr"));
+    ASSERT_TRUE(img.ok()) << img.error().message;
+    EXPECT_EQ(img->width(), 64u);
+    EXPECT_EQ(img->height(), 48u);
+    EXPECT_EQ(img->type(), image::PixelType::F32);  // read back as float
+}
+
+TEST_F(Cli, StatsPrintEveryPhase) {
+    const ProcessResult r = texel({"render", "-o", out("s.png"), "--stats", "--msaa", "4", "--validate",
+                         "--camera", "orbit:10,20", "--tonemap", "none"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* line : {"device: ", "instance creation: ", "device creation: ", "shader compilation: ",
+                             "shader variants: 4\n", "pipeline creation: ", "pipelines: 2\n", "upload and mips: ",
+                             "textures: 1 (", "draw: ", " ms GPU", "readback: ", "file write: ", "device memory: "}) {
+        EXPECT_NE(r.out.find(line), std::string::npos) << "missing '" << line << "' in:\n" << r.out;
+    }
+}
+
+TEST_F(Cli, SameInvocationGivesIdenticalFiles) {
+    ASSERT_EQ(texel({"render", "builtin:plane", "-o", out("a.png"), "--size", "96x64"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "builtin:plane", "-o", out("b.png"), "--size", "96x64", "--no-cache"}).exit_code, 0);
+    EXPECT_EQ(*image::load_image(out("a.png")), *image::load_image(out("b.png")));
+}
+
+TEST_F(Cli, HelpForProgramAndSubcommands) {
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"--help"}, {"render", "--help"}, {"diff", "--help"}}) {
+        const ProcessResult r = texel(args);
+        EXPECT_EQ(r.exit_code, 0);
+        EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
+    }
+    EXPECT_NE(texel({"render", "--help"}).out.find("--msaa"), std::string::npos);
+}
+
+TEST_F(Cli, UnknownSceneIsRefused) { expect_render_failure({"builtin:teapot"}, "unknown scene 'builtin:teapot'"); }
+
+TEST_F(Cli, SceneFilesAreNotSupportedYet) { expect_render_failure({"model.gltf"}, "model.gltf"); }
+
+TEST_F(Cli, InvalidSizesAreRefused) {
+    expect_render_failure({"--size", "0x0"}, "at least 1", 2);
+    expect_render_failure({"--size", "-5x10"}, "positive", 2);
+    expect_render_failure({"--size", "banana"}, "--size banana", 2);
+    expect_render_failure({"--size", "100000x16"}, "maxImageDimension2D");
+}
+
+TEST_F(Cli, UnknownOptionAndBadValuesAreUsageErrors) {
+    expect_render_failure({"--frobnicate"}, "--frobnicate", 2);
+    expect_render_failure({"--msaa", "3"}, "--msaa", 2);
+    expect_render_failure({"--tonemap", "reinhard"}, "--tonemap reinhard", 2);
+    expect_render_failure({"--camera", "orbit:1"}, "--camera orbit:1", 2);
+    expect_render_failure({"--device", "no-such-gpu"}, "no-such-gpu");
+    const ProcessResult r = texel({"paint"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_FALSE(r.err.empty());
+}
+
+TEST_F(Cli, UnwritableOutputsAreRefusedBeforeRendering) {
+    ProcessResult r = texel({"render", "-o", (m_dir / "missing" / "x.png").string()});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+    r = texel({"render", "-o", out("x.jpg")});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("unsupported output extension"), std::string::npos) << r.err;
+    fs::create_directories(m_dir / "folder.png");
+    r = texel({"render", "-o", out("folder.png")});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("it is a folder"), std::string::npos) << r.err;
+    EXPECT_TRUE(fs::is_directory(m_dir / "folder.png"));
+    fs::remove(m_dir / "folder.png");
+    expect_no_outputs();
+}
+
+TEST_F(Cli, FailedRenderRemovesAStaleOutput) {
+    // An output from an earlier run must not survive a failed render and pass for its result.
+    ASSERT_EQ(texel({"render", "-o", out("x.png"), "--size", "16x16"}).exit_code, 0);
+    ASSERT_TRUE(fs::exists(out("x.png")));
+    expect_render_failure({"--size", "0x16"}, "--size 0x16", 2);
+}
+
+TEST_F(Cli, DiffReportsMetricsAndExitsByTolerance) {
+    ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "64x64"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "-o", out("b.png"), "--size", "64x64", "--exposure", "1"}).exit_code, 0);
+    ProcessResult same = texel({"diff", out("a.png"), out("a.png")});
+    EXPECT_EQ(same.exit_code, 0) << same.err;
+    EXPECT_NE(same.out.find("PSNR: inf"), std::string::npos) << same.out;
+    EXPECT_NE(same.out.find("PASS"), std::string::npos);
+
+    ProcessResult differ = texel({"diff", out("a.png"), out("b.png"), "--max-abs", "0.01", "-o", out("d.png")});
+    EXPECT_EQ(differ.exit_code, 1);
+    for (const char* key : {"max abs error:", "mean abs error:", "RMSE:", "PSNR:", "failing pixels:", "FAIL"}) {
+        EXPECT_NE(differ.out.find(key), std::string::npos) << key << " in " << differ.out;
+    }
+    EXPECT_TRUE(fs::exists(out("d.png")));
+    EXPECT_EQ(texel({"diff", out("a.png"), out("b.png"), "--max-abs", "1"}).exit_code, 0);
+    EXPECT_EQ(texel({"diff", out("a.png"), out("b.png"), "--max-abs", "0", "--max-fail-fraction", "1"}).exit_code, 0);
+}
+
+TEST_F(Cli, DiffBadInputNamesTheFile) {
+    ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "32x32"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "-o", out("small.png"), "--size", "16x16"}).exit_code, 0);
+    ProcessResult missing = texel({"diff", out("a.png"), out("nope.png")});
+    EXPECT_EQ(missing.exit_code, 1);
+    EXPECT_NE(missing.err.find("nope.png: file not found"), std::string::npos) << missing.err;
+    std::ofstream(out("corrupt.png")) << "definitely not a png";
+    ProcessResult corrupt = texel({"diff", out("a.png"), out("corrupt.png")});
+    EXPECT_EQ(corrupt.exit_code, 1);
+    EXPECT_NE(corrupt.err.find("corrupt.png"), std::string::npos) << corrupt.err;
+    ProcessResult shape = texel({"diff", out("a.png"), out("small.png")});
+    EXPECT_EQ(shape.exit_code, 1);
+    EXPECT_NE(shape.err.find("differ in shape"), std::string::npos) << shape.err;
+}
+
+TEST_F(Cli, WorksFromAnyWorkingDirectory) {
+    const std::string cmd = "cd / && '" + std::string(TEXEL_CLI_PATH) + "' render -o '" + out("cwd.png") +
+                            "' --size 16x16 >/dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+    EXPECT_TRUE(fs::exists(out("cwd.png")));
+}
+
+}  // namespace
+}  // namespace texel::test

@@ -1,0 +1,47 @@
+#include "gpu/gpu_fixture.hpp"
+
+#include <cstdlib>
+
+#include "core/paths.hpp"
+#include "scene/builtin_scenes.hpp"
+
+namespace texel::test {
+
+void GpuTest::SetUp() {
+    vk::ContextDesc desc;
+    desc.validation = true;
+    const char* device = std::getenv("TEXEL_DEVICE");
+    desc.device = device && *device ? device : "llvmpipe";
+    auto ctx = vk::Context::create(desc);
+    ASSERT_TRUE(ctx.ok()) << "cannot create a validated Vulkan context: " << ctx.error().message;
+    m_ctx = std::move(*ctx);
+    const std::filesystem::path shaders = paths::shader_dir();
+    ASSERT_FALSE(shaders.empty()) << "shader sources not found next to the test binary";
+    m_compiler = std::make_unique<shader::ShaderCompiler>(shaders, paths::cache_dir());
+    m_renderer = std::make_unique<render::Renderer>(*m_ctx, *m_compiler, nullptr);
+}
+
+void GpuTest::TearDown() {
+    if (!m_ctx) {
+        return;
+    }
+    m_renderer.reset();
+    const vk::ValidationCounts counts = m_ctx->validation_counts();
+    if (!m_expect_messages) {
+        EXPECT_EQ(counts.errors, 0u) << "validation errors (printed above)";
+        EXPECT_EQ(counts.warnings, 0u) << "validation warnings (printed above)";
+    }
+}
+
+render::RenderResult GpuTest::render_builtin(const std::string& name, const render::RenderSettings& settings) {
+    auto scene = scene::make_builtin_scene(name);
+    EXPECT_TRUE(scene.ok());
+    if (!scene.ok()) {
+        return {};
+    }
+    auto result = m_renderer->render(*scene, settings);
+    EXPECT_TRUE(result.ok()) << (result.ok() ? "" : result.error().message);
+    return result.ok() ? std::move(*result) : render::RenderResult{};
+}
+
+}  // namespace texel::test

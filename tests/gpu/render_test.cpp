@@ -1,0 +1,198 @@
+// Rendering the built-in scenes: goldens, determinism, what gets built, extreme inputs.
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gpu/golden.hpp"
+#include "gpu/gpu_fixture.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/primitives.hpp"
+#include "scene/procedural.hpp"
+
+namespace texel::test {
+namespace {
+
+// lavapipe is deterministic on one machine; the tolerance absorbs LLVM/CPU differences
+// between machines (different SIMD widths round differently): 2/255 per channel with
+// at most 0.5% of pixels beyond it.
+constexpr image::DiffTolerance kSceneTolerance{2.0f / 255.0f, 0.005};
+
+render::RenderSettings settings_256() {
+    render::RenderSettings s;
+    s.width = 256;
+    s.height = 256;
+    return s;
+}
+
+void expect_finite(const image::Image& hdr) {
+    for (std::uint32_t y = 0; y < hdr.height(); ++y) {
+        for (std::uint32_t x = 0; x < hdr.width(); ++x) {
+            for (std::uint32_t c = 0; c < hdr.channels(); ++c) {
+                ASSERT_TRUE(std::isfinite(hdr.get(x, y, c))) << "pixel " << x << "," << y;
+            }
+        }
+    }
+}
+
+// Fraction of pixels that differ from the top-left (background) pixel.
+double covered_fraction(const image::Image& ldr) {
+    std::uint64_t covered = 0;
+    for (std::uint32_t y = 0; y < ldr.height(); ++y) {
+        for (std::uint32_t x = 0; x < ldr.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                if (ldr.get(x, y, c) != ldr.get(0, 0, c)) {
+                    ++covered;
+                    break;
+                }
+            }
+        }
+    }
+    return static_cast<double>(covered) / (ldr.width() * ldr.height());
+}
+
+TEST_F(GpuTest, SphereMatchesGolden) {
+    const auto r = render_builtin("sphere", settings_256());
+    expect_finite(r.hdr);
+    expect_image_matches(r.ldr, "builtin/sphere", kSceneTolerance);
+}
+
+TEST_F(GpuTest, SphereMsaa4MatchesGolden) {
+    auto s = settings_256();
+    s.msaa = 4;
+    const auto r = render_builtin("sphere", s);
+    expect_image_matches(r.ldr, "builtin/sphere_msaa4", kSceneTolerance);
+    // MSAA changes edge pixels only: compared with the 1-sample image most pixels agree.
+    const auto single = render_builtin("sphere", settings_256());
+    auto d = image::compare_images(r.ldr, single.ldr, {2.0f / 255.0f, 0.0});
+    ASSERT_TRUE(d.ok());
+    EXPECT_GT(d->fail_fraction, 0.0) << "MSAA had no effect";
+    EXPECT_LT(d->fail_fraction, 0.15);
+}
+
+TEST_F(GpuTest, PlaneMatchesGolden) {
+    const auto r = render_builtin("plane", settings_256());
+    expect_finite(r.hdr);
+    expect_image_matches(r.ldr, "builtin/plane", kSceneTolerance);
+}
+
+TEST_F(GpuTest, CubeMatchesGolden) {
+    const auto r = render_builtin("cube", settings_256());
+    expect_finite(r.hdr);
+    expect_image_matches(r.ldr, "builtin/cube", kSceneTolerance);
+}
+
+TEST_F(GpuTest, TonemapNoneClampsAndDiffersFromAces) {
+    auto s = settings_256();
+    s.tonemap = render::Tonemap::None;
+    const auto none = render_builtin("sphere", s);
+    expect_image_matches(none.ldr, "builtin/sphere_tonemap_none", kSceneTolerance);
+    const auto aces = render_builtin("sphere", settings_256());
+    EXPECT_NE(none.ldr, aces.ldr);
+    EXPECT_EQ(none.hdr, aces.hdr) << "tonemapping must not touch the HDR image";
+}
+
+TEST_F(GpuTest, RenderingTwiceIsBitIdentical) {
+    const auto a = render_builtin("sphere", settings_256());
+    const auto b = render_builtin("sphere", settings_256());
+    ASSERT_FALSE(a.ldr.empty());
+    EXPECT_EQ(a.ldr, b.ldr);
+    EXPECT_EQ(a.hdr, b.hdr);
+    // A fresh renderer (new pipelines, new uploads) gives the same bits too.
+    m_renderer = std::make_unique<render::Renderer>(*m_ctx, *m_compiler, nullptr);
+    const auto c = render_builtin("sphere", settings_256());
+    EXPECT_EQ(a.ldr, c.ldr);
+    EXPECT_EQ(a.hdr, c.hdr);
+}
+
+TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
+    const auto r = render_builtin("sphere", settings_256());
+    EXPECT_EQ(r.stats.pipelines, 2u);  // one lit pipeline + tonemap
+    ASSERT_EQ(r.stats.variants.size(), 4u);
+    EXPECT_EQ(r.stats.variants[1], "basic/lit.frag[HAVE_BASE_COLOR_TEXTURE]");
+    EXPECT_EQ(r.stats.textures, 1u);
+    // 512x256 RGBA8 with a full chain: level 0 plus at most a third, plus rounding.
+    EXPECT_EQ(r.stats.texture_base_bytes, 512u * 256u * 4u);
+    EXPECT_GT(r.stats.texture_bytes, r.stats.texture_base_bytes);
+    EXPECT_LE(r.stats.texture_bytes, r.stats.texture_base_bytes * 4 / 3 + 64);
+    EXPECT_EQ(r.stats.mip_paths, "blit");
+    EXPECT_TRUE(r.stats.draw_gpu_ms.has_value());
+}
+
+TEST_F(GpuTest, UntexturedSceneCompilesNoTextureVariantAndUploadsNoTexture) {
+    scene::Scene s;
+    s.name = "untextured";
+    s.meshes.push_back(scene::make_uv_sphere(1.0f, 24, 12));
+    // A texture nothing samples: it must not be uploaded.
+    s.textures.push_back({"unused", scene::checker_texture(64, 64, 4, 4, glm::vec3(1.0f), glm::vec3(0.0f))});
+    scene::Material m;
+    m.base_color = {0.8f, 0.3f, 0.2f, 1.0f};
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 0.0f, 3.0f);
+    auto r = m_renderer->render(s, settings_256());
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(r->stats.textures, 0u);
+    EXPECT_EQ(r->stats.texture_bytes, 0u);
+    EXPECT_EQ(r->stats.pipelines, 2u);
+    for (const std::string& v : r->stats.variants) {
+        EXPECT_EQ(v.find("HAVE_BASE_COLOR_TEXTURE"), std::string::npos) << v;
+    }
+    EXPECT_GT(covered_fraction(r->ldr), 0.2);
+}
+
+TEST_F(GpuTest, MirroredInstanceIsNotCulled) {
+    // A one-sided plane seen from above; mirroring it in x reverses its winding, which
+    // the renderer must compensate or back-face culling removes it.
+    auto s = scene::make_builtin_scene("plane");
+    ASSERT_TRUE(s.ok());
+    const double normal = covered_fraction(m_renderer->render(*s, settings_256())->ldr);
+    s->instances[0].transform = glm::scale(glm::mat4(1.0f), glm::vec3(-1.0f, 1.0f, 1.0f));
+    auto mirrored = m_renderer->render(*s, settings_256());
+    ASSERT_TRUE(mirrored.ok());
+    EXPECT_GT(normal, 0.3);
+    EXPECT_NEAR(covered_fraction(mirrored->ldr), normal, 0.02);
+}
+
+TEST_F(GpuTest, ExtremeExposureStaysFinite) {
+    for (float ev : {-64.0f, 64.0f}) {
+        auto s = settings_256();
+        s.exposure_ev = ev;
+        s.width = 32;
+        s.height = 32;
+        const auto r = render_builtin("sphere", s);
+        ASSERT_FALSE(r.ldr.empty());
+        // Very high exposure saturates lit pixels to white instead of producing garbage.
+        if (ev > 0) {
+            EXPECT_EQ(r.ldr.get(16, 16, 0), 1.0f);
+        }
+    }
+}
+
+TEST_F(GpuTest, OnePixelAndNonSquareTargets) {
+    auto s = settings_256();
+    s.width = 1;
+    s.height = 1;
+    EXPECT_EQ(render_builtin("sphere", s).ldr.width(), 1u);
+    s.width = 300;
+    s.height = 20;
+    const auto wide = render_builtin("cube", s);
+    EXPECT_EQ(wide.ldr.width(), 300u);
+    EXPECT_EQ(wide.ldr.height(), 20u);
+}
+
+TEST_F(GpuTest, InvalidTargetsAreRefusedWithTheLimit) {
+    auto scene = scene::make_builtin_scene("sphere");
+    auto s = settings_256();
+    s.width = 0;
+    auto r = m_renderer->render(*scene, s);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("maxImageDimension2D"), std::string::npos) << r.error().message;
+    s.width = m_ctx->limits().maxImageDimension2D + 1;
+    EXPECT_FALSE(m_renderer->render(*scene, s).ok());
+    s.width = 64;
+    s.msaa = 3;
+    EXPECT_FALSE(m_renderer->render(*scene, s).ok());
+}
+
+}  // namespace
+}  // namespace texel::test

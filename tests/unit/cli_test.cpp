@@ -1,0 +1,112 @@
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "texel/cli_options.hpp"
+
+namespace texel::cli {
+namespace {
+
+Command parse(std::vector<const char*> args) {
+    args.insert(args.begin(), "texel");
+    return parse_command_line(static_cast<int>(args.size()), args.data());
+}
+
+TEST(CliSize, AcceptsWidthByHeight) {
+    auto s = parse_size("640x360");
+    ASSERT_TRUE(s.ok());
+    EXPECT_EQ(s->width, 640u);
+    EXPECT_EQ(s->height, 360u);
+}
+
+TEST(CliSize, RejectsZeroNegativeAndGarbage) {
+    for (const char* bad : {"0x0", "0x256", "256x0", "-5x10", "10x-5", "abc", "256", "256x", "x256", "25.5x10",
+                            "99999999999x1", "+5x5", "5x5x5"}) {
+        auto s = parse_size(bad);
+        ASSERT_FALSE(s.ok()) << bad;
+        EXPECT_NE(s.error().message.find(std::string("--size ") + bad), std::string::npos) << s.error().message;
+    }
+    EXPECT_NE(parse_size("-5x10").error().message.find("positive"), std::string::npos);
+    EXPECT_NE(parse_size("0x10").error().message.find("at least 1"), std::string::npos);
+}
+
+TEST(CliCamera, ParsesEveryForm) {
+    EXPECT_EQ(parse_camera("default")->kind, CameraSpec::Kind::SceneDefault);
+    auto orbit = parse_camera("orbit:30,-10");
+    ASSERT_TRUE(orbit.ok());
+    EXPECT_EQ(orbit->kind, CameraSpec::Kind::Orbit);
+    EXPECT_EQ(orbit->azimuth_deg, 30.0f);
+    EXPECT_EQ(orbit->elevation_deg, -10.0f);
+    EXPECT_FALSE(orbit->distance.has_value());
+    EXPECT_EQ(parse_camera("orbit:0,0,2.5")->distance.value(), 2.5f);
+    auto look = parse_camera("lookat:0,1,5,0,0,0");
+    ASSERT_TRUE(look.ok());
+    EXPECT_EQ(look->eye[2], 5.0f);
+}
+
+TEST(CliCamera, RejectsMalformedSpecs) {
+    for (const char* bad : {"orbit", "orbit:1", "orbit:1,2,3,4", "orbit:a,b", "orbit:0,0,-1", "orbit:nan,0",
+                            "orbit:inf,0", "lookat:1,2,3", "lookat:1,1,1,1,1,1", "fly:1,2", ""}) {
+        EXPECT_FALSE(parse_camera(bad).ok()) << bad;
+    }
+}
+
+TEST(CliScene, BuiltinPrefixAndFilesNotYetSupported) {
+    EXPECT_EQ(parse_scene("builtin:cube")->builtin, "cube");
+    auto file = parse_scene("model.gltf");
+    ASSERT_FALSE(file.ok());
+    EXPECT_NE(file.error().message.find("model.gltf"), std::string::npos);
+}
+
+TEST(CliParse, RenderDefaultsAndOptions) {
+    Command c = parse({"render", "-o", "x.png"});
+    ASSERT_EQ(c.kind, Command::Kind::Render);
+    EXPECT_EQ(c.render.scene, "builtin:sphere");
+    EXPECT_EQ(c.render.size, "256x256");
+    EXPECT_EQ(c.render.msaa, 1u);
+    EXPECT_EQ(c.render.tonemap, "aces");
+    c = parse({"-v", "render", "builtin:plane", "-o", "y.exr", "--size", "64x32", "--msaa", "4", "--tonemap", "none",
+               "--stats", "--validate", "--no-cache", "--device", "1", "--exposure", "-1.5"});
+    ASSERT_EQ(c.kind, Command::Kind::Render);
+    EXPECT_TRUE(c.verbose);
+    EXPECT_EQ(c.render.scene, "builtin:plane");
+    EXPECT_EQ(c.render.msaa, 4u);
+    EXPECT_TRUE(c.render.stats && c.render.validate && c.render.no_cache);
+    EXPECT_EQ(c.render.device, "1");
+    EXPECT_EQ(c.render.exposure, -1.5f);
+}
+
+TEST(CliParse, UsageErrorsExitWithTwo) {
+    EXPECT_EQ(parse({"render"}).exit_code, kExitUsage);                                  // no -o
+    EXPECT_EQ(parse({"render", "-o", "x.png", "--frobnicate"}).exit_code, kExitUsage);  // unknown option
+    EXPECT_EQ(parse({"render", "-o", "x.png", "--msaa", "3"}).exit_code, kExitUsage);
+    EXPECT_EQ(parse({"render", "-o", "x.png", "--msaa", "four"}).exit_code, kExitUsage);
+    EXPECT_EQ(parse({"diff", "a.png"}).exit_code, kExitUsage);
+    EXPECT_EQ(parse({"diff", "a.png", "b.png", "--max-abs", "2"}).exit_code, kExitUsage);
+    EXPECT_EQ(parse({"diff", "a.png", "b.png", "--max-fail-fraction", "-0.1"}).exit_code, kExitUsage);
+    EXPECT_EQ(parse({}).exit_code, kExitUsage);  // no subcommand
+    EXPECT_EQ(parse({"paint"}).exit_code, kExitUsage);
+    for (const Command& c : {parse({"render"}), parse({"paint"})}) {
+        EXPECT_EQ(c.kind, Command::Kind::Exit);
+    }
+}
+
+TEST(CliParse, HelpExitsWithZero) {
+    EXPECT_EQ(parse({"--help"}).exit_code, kExitOk);
+    EXPECT_EQ(parse({"render", "--help"}).exit_code, kExitOk);
+    EXPECT_EQ(parse({"diff", "--help"}).exit_code, kExitOk);
+    EXPECT_EQ(parse({"--help"}).kind, Command::Kind::Exit);
+}
+
+TEST(CliParse, DiffOptions) {
+    Command c = parse({"diff", "a.png", "b.png", "--max-abs", "0.02", "--max-fail-fraction", "0.001", "-o", "d.png"});
+    ASSERT_EQ(c.kind, Command::Kind::Diff);
+    EXPECT_EQ(c.diff.a, "a.png");
+    EXPECT_EQ(c.diff.b, "b.png");
+    EXPECT_FLOAT_EQ(c.diff.max_abs, 0.02f);
+    EXPECT_DOUBLE_EQ(c.diff.max_fail_fraction, 0.001);
+    EXPECT_EQ(c.diff.output, "d.png");
+}
+
+}  // namespace
+}  // namespace texel::cli

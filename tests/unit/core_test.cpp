@@ -1,0 +1,73 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/hash.hpp"
+#include "core/result.hpp"
+
+namespace texel {
+namespace {
+
+TEST(Hash, KnownFnv1aVectors) {
+    // FNV-1a 64-bit reference values.
+    EXPECT_EQ(hash_bytes("", 0), 0xcbf29ce484222325ull);
+    EXPECT_EQ(hash_bytes("a", 1), 0xaf63dc4c8601ec8cull);
+    EXPECT_EQ(hash_bytes("foobar", 6), 0x85944171f73967e8ull);
+}
+
+TEST(Hash, StringsAreLengthPrefixed) {
+    Hasher a;
+    a.string("ab");
+    a.string("c");
+    Hasher b;
+    b.string("a");
+    b.string("bc");
+    EXPECT_NE(a.digest(), b.digest());
+}
+
+TEST(Hash, HexIsSixteenDigits) {
+    Hasher h;
+    h.string("texel");
+    EXPECT_EQ(h.hex().size(), 16u);
+    EXPECT_EQ(h.hex().find_first_not_of("0123456789abcdef"), std::string::npos);
+}
+
+TEST(Hash, DistinctSmallKeysDoNotCollide) {
+    struct Key {
+        std::uint32_t a;
+        std::uint32_t b;
+    };
+    std::set<std::uint64_t> seen;
+    for (std::uint32_t a = 0; a < 64; ++a) {
+        for (std::uint32_t b = 0; b < 64; ++b) {
+            seen.insert(hash_value(Key{a, b}));
+        }
+    }
+    EXPECT_EQ(seen.size(), 64u * 64u);
+}
+
+Result<int> half_of(int v) {
+    if (v % 2) {
+        return make_error(ErrorCode::InvalidArgument, std::to_string(v) + " is odd");
+    }
+    return v / 2;
+}
+
+Result<int> quarter_of(int v) {
+    auto h = half_of(v);
+    TEXEL_TRY(h);
+    return half_of(*h);
+}
+
+TEST(Result, ValueAndErrorPropagate) {
+    auto ok = quarter_of(8);
+    ASSERT_TRUE(ok.ok());
+    EXPECT_EQ(*ok, 2);
+    auto bad = quarter_of(6);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_EQ(bad.error().code, ErrorCode::InvalidArgument);
+    EXPECT_EQ(bad.error().message, "3 is odd");
+}
+
+}  // namespace
+}  // namespace texel

@@ -1,0 +1,244 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "image/image.hpp"
+#include "image/image_diff.hpp"
+#include "image/image_io.hpp"
+#include "image/mip.hpp"
+#include "image/pyramid.hpp"
+
+namespace texel::image {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path output_dir() {
+    fs::path d = fs::path(TEXEL_TEST_OUTPUT_DIR) / "image";
+    fs::create_directories(d);
+    return d;
+}
+
+Image gradient(std::uint32_t w, std::uint32_t h, std::uint32_t channels, PixelType type) {
+    Image img(w, h, channels, type);
+    for (std::uint32_t y = 0; y < h; ++y) {
+        for (std::uint32_t x = 0; x < w; ++x) {
+            for (std::uint32_t c = 0; c < channels; ++c) {
+                img.set(x, y, c, static_cast<float>((x * 7 + y * 13 + c * 50) % 256) / 255.0f);
+            }
+        }
+    }
+    return img;
+}
+
+TEST(Image, U8RoundsAndClamps) {
+    Image img(1, 1, 1, PixelType::U8);
+    img.set(0, 0, 0, 0.5f);
+    EXPECT_EQ(std::to_integer<int>(img.data()[0]), 128);
+    img.set(0, 0, 0, 2.0f);
+    EXPECT_EQ(img.get(0, 0, 0), 1.0f);
+    img.set(0, 0, 0, -1.0f);
+    EXPECT_EQ(img.get(0, 0, 0), 0.0f);
+    img.set(0, 0, 0, std::nanf(""));
+    EXPECT_EQ(img.get(0, 0, 0), 0.0f);
+}
+
+TEST(Image, ConvertAddsOpaqueAlpha) {
+    Image rgb = gradient(3, 2, 3, PixelType::U8);
+    Image rgba = rgb.converted(PixelType::F32, 4);
+    EXPECT_EQ(rgba.get(2, 1, 3), 1.0f);
+    EXPECT_NEAR(rgba.get(2, 1, 1), rgb.get(2, 1, 1), 1e-7f);
+}
+
+TEST(ImageIo, PngRoundTripIsExact) {
+    const Image img = gradient(17, 9, 3, PixelType::U8);
+    const fs::path p = output_dir() / "roundtrip.png";
+    ASSERT_TRUE(save_image(p, img).ok());
+    auto back = load_image(p);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(*back, img);
+}
+
+TEST(ImageIo, ExrKeepsValuesBeyondOne) {
+    Image img(2, 1, 4, PixelType::F16);
+    img.set(0, 0, 0, 1000.0f);
+    img.set(1, 0, 2, 0.25f);
+    const fs::path p = output_dir() / "hdr.exr";
+    ASSERT_TRUE(save_image(p, img).ok());
+    auto back = load_image(p);
+    ASSERT_TRUE(back.ok()) << back.error().message;
+    EXPECT_EQ(back->get(0, 0, 0), 1000.0f);
+    EXPECT_EQ(back->get(1, 0, 2), 0.25f);
+}
+
+TEST(ImageIo, FailedWriteLeavesNothingBehind) {
+    const fs::path dir = output_dir() / "atomic";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    // Wrong pixel type for the format: rejected before anything is created.
+    const Status s = save_image(dir / "x.png", Image(4, 4, 4, PixelType::F16));
+    EXPECT_FALSE(s.ok());
+    EXPECT_TRUE(fs::is_empty(dir));
+    // Missing folder.
+    const Status missing = save_image(dir / "no" / "such" / "x.png", gradient(2, 2, 3, PixelType::U8));
+    ASSERT_FALSE(missing.ok());
+    EXPECT_NE(missing.error().message.find("does not exist"), std::string::npos);
+}
+
+TEST(ImageIo, WriteReplacesExistingFileWhole) {
+    const fs::path p = output_dir() / "replace.png";
+    ASSERT_TRUE(save_image(p, gradient(8, 8, 3, PixelType::U8)).ok());
+    const Image second = gradient(4, 4, 3, PixelType::U8);
+    ASSERT_TRUE(save_image(p, second).ok());
+    EXPECT_EQ(*load_image(p), second);
+    for (const auto& entry : fs::directory_iterator(output_dir())) {
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+    }
+}
+
+TEST(ImageIo, UnknownExtensionIsRejectedWithThePath) {
+    auto k = output_kind("picture.jpg");
+    ASSERT_FALSE(k.ok());
+    EXPECT_NE(k.error().message.find("picture.jpg"), std::string::npos);
+    EXPECT_TRUE(output_kind("A.PNG").ok());
+    EXPECT_TRUE(output_kind("b.Exr").ok());
+}
+
+TEST(ImageIo, MissingAndCorruptFilesNameTheFile) {
+    auto missing = load_image(output_dir() / "absent.png");
+    ASSERT_FALSE(missing.ok());
+    EXPECT_EQ(missing.error().code, ErrorCode::NotFound);
+    EXPECT_NE(missing.error().message.find("absent.png"), std::string::npos);
+
+    const fs::path corrupt = output_dir() / "corrupt.png";
+    {
+        std::ofstream out(corrupt, std::ios::binary);
+        out << "\x89PNG\r\n\x1a\n this is not really a png";
+    }
+    auto bad = load_image(corrupt);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find("corrupt.png"), std::string::npos);
+}
+
+TEST(ImageDiff, IdenticalImagesPassWithInfinitePsnr) {
+    const Image a = gradient(16, 16, 3, PixelType::U8);
+    auto r = compare_images(a, a, {0.0f, 0.0});
+    ASSERT_TRUE(r.ok());
+    EXPECT_TRUE(r->passed);
+    EXPECT_EQ(r->max_abs, 0.0);
+    EXPECT_EQ(r->failing_pixels, 0u);
+    EXPECT_TRUE(std::isinf(r->psnr));
+}
+
+TEST(ImageDiff, MetricsOfAKnownDifference) {
+    // 10x10 single-channel: one pixel off by 0.5, all others equal.
+    Image a(10, 10, 1, PixelType::F32);
+    Image b = a;
+    b.set(3, 4, 0, 0.5f);
+    auto r = compare_images(a, b, {0.1f, 0.0});
+    ASSERT_TRUE(r.ok());
+    EXPECT_DOUBLE_EQ(r->max_abs, 0.5);
+    EXPECT_EQ(r->max_x, 3);
+    EXPECT_EQ(r->max_y, 4);
+    EXPECT_NEAR(r->mean_abs, 0.5 / 100.0, 1e-9);
+    EXPECT_NEAR(r->rmse, std::sqrt(0.25 / 100.0), 1e-9);
+    EXPECT_NEAR(r->psnr, 20.0 * std::log10(1.0 / 0.05), 1e-6);
+    EXPECT_EQ(r->failing_pixels, 1u);
+    EXPECT_DOUBLE_EQ(r->fail_fraction, 0.01);
+    EXPECT_FALSE(r->passed);
+    // Allowing 1% of pixels to fail passes; a threshold above the error passes too.
+    EXPECT_TRUE(compare_images(a, b, {0.1f, 0.01})->passed);
+    EXPECT_TRUE(compare_images(a, b, {0.5f, 0.0})->passed);
+}
+
+TEST(ImageDiff, AllChannelsOfAPixelCountOnce) {
+    Image a(4, 1, 3, PixelType::U8);
+    Image b = a;
+    for (std::uint32_t c = 0; c < 3; ++c) {
+        b.set(1, 0, c, 1.0f);
+    }
+    auto r = compare_images(a, b, {0.01f, 0.0});
+    ASSERT_TRUE(r.ok());
+    EXPECT_EQ(r->failing_pixels, 1u);
+}
+
+TEST(ImageDiff, ShapeMismatchIsAnError) {
+    auto r = compare_images(Image(4, 4, 3, PixelType::U8), Image(4, 5, 3, PixelType::U8), {});
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("4x4x3 vs 4x5x3"), std::string::npos);
+}
+
+TEST(Mip, LevelCountsAndExtents) {
+    EXPECT_EQ(mip_level_count(1, 1), 1u);
+    EXPECT_EQ(mip_level_count(256, 256), 9u);
+    EXPECT_EQ(mip_level_count(1000, 600), 10u);
+    EXPECT_EQ(mip_level_count(5, 10), 4u);
+    EXPECT_EQ(mip_level_count(1, 4096), 13u);
+    EXPECT_EQ(mip_extent(1000, 9), 1u);
+    EXPECT_EQ(mip_extent(600, 9), 1u);
+    EXPECT_EQ(mip_extent(5, 2), 1u);
+    EXPECT_EQ(mip_extent(5, 3), 1u);
+    EXPECT_EQ(mip_extent(10, 3), 1u);
+    EXPECT_EQ(mip_extent(1000, 3), 125u);
+}
+
+TEST(Pyramid, SrgbCheckerAveragesInLinearSpace) {
+    Image checker(2, 2, 4, PixelType::U8);
+    for (std::uint32_t y = 0; y < 2; ++y) {
+        for (std::uint32_t x = 0; x < 2; ++x) {
+            const float v = ((x + y) & 1u) ? 1.0f : 0.0f;
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                checker.set(x, y, c, v);
+            }
+            checker.set(x, y, 3, 1.0f);
+        }
+    }
+    const Image level1 = downsample_box(checker, true);
+    ASSERT_EQ(level1.width(), 1u);
+    // Linear 0.5 encodes to sRGB 0.7354 = 187.5/255; naive averaging of codes gives 128.
+    const int code = std::to_integer<int>(level1.data()[0]);
+    EXPECT_GE(code, 187);
+    EXPECT_LE(code, 188);
+    EXPECT_EQ(std::to_integer<int>(downsample_box(checker, false).data()[0]), 128);
+}
+
+TEST(Pyramid, OddAndNonSquareChainsReachOneByOne) {
+    for (auto [w, h] : {std::pair{5u, 10u}, std::pair{7u, 3u}, std::pair{1u, 16u}}) {
+        const auto levels = build_pyramid(gradient(w, h, 4, PixelType::U8), true);
+        ASSERT_EQ(levels.size(), mip_level_count(w, h));
+        for (std::uint32_t i = 0; i < levels.size(); ++i) {
+            EXPECT_EQ(levels[i].width(), mip_extent(w, i));
+            EXPECT_EQ(levels[i].height(), mip_extent(h, i));
+        }
+        EXPECT_EQ(levels.back().width(), 1u);
+        EXPECT_EQ(levels.back().height(), 1u);
+    }
+}
+
+TEST(Pyramid, ConstantImageStaysConstantAtOddSizes) {
+    Image c(7, 5, 1, PixelType::F32);
+    for (std::uint32_t y = 0; y < 5; ++y) {
+        for (std::uint32_t x = 0; x < 7; ++x) {
+            c.set(x, y, 0, 0.3f);
+        }
+    }
+    for (const Image& level : build_pyramid(c, false)) {
+        for (std::uint32_t y = 0; y < level.height(); ++y) {
+            for (std::uint32_t x = 0; x < level.width(); ++x) {
+                EXPECT_NEAR(level.get(x, y, 0), 0.3f, 1e-6f);
+            }
+        }
+    }
+}
+
+TEST(Srgb, TransferFunctionsInvertEachOther) {
+    for (int i = 0; i <= 255; ++i) {
+        const float v = static_cast<float>(i) / 255.0f;
+        EXPECT_NEAR(linear_to_srgb(srgb_to_linear(v)), v, 1e-5f);
+    }
+    EXPECT_NEAR(linear_to_srgb(0.5f), 0.7354f, 1e-4f);
+}
+
+}  // namespace
+}  // namespace texel::image
