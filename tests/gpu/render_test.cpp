@@ -81,7 +81,7 @@ TEST_F(GpuTest, CubeMatchesGolden) {
     expect_image_matches(r.ldr, "builtin/cube", kSceneTolerance);
 }
 
-TEST_F(GpuTest, TonemapNoneClampsAndDiffersFromAces) {
+TEST_F(GpuTest, SphereTonemapNoneMatchesGolden) {
     auto s = settings_256();
     s.tonemap = render::Tonemap::None;
     const auto none = render_builtin("sphere", s);
