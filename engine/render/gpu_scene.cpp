@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 
+#include "core/timer.hpp"
 #include "vk/commands.hpp"
 #include "vk/context.hpp"
 
@@ -67,6 +68,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         }
     }
 
+    Timer timer;
     for (int i : used_meshes) {
         const scene::Mesh& mesh = scene.meshes[i];
         if (mesh.vertices.empty() || mesh.indices.empty()) {
@@ -89,6 +91,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         g.meshes[i] = std::move(gm);
     }
 
+    g.mesh_upload_ms = timer.elapsed_ms();
+    timer.reset();
     std::set<std::string> paths;
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
@@ -105,9 +109,11 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
+        g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         g.textures[i] = GpuTexture{std::move(*tex), *sampler};
         ++g.texture_count;
     }
+    g.texture_upload_ms = timer.elapsed_ms();
     for (const auto& p : paths) {
         g.mip_paths += (g.mip_paths.empty() ? "" : ", ") + p;
     }

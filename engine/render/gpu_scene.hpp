@@ -48,6 +48,9 @@ struct GpuScene {
     std::uint64_t buffer_bytes = 0;
     std::uint32_t texture_count = 0;
     std::string mip_paths;
+    double mesh_upload_ms = 0.0;     // wall time, vertex + index buffers
+    double texture_upload_ms = 0.0;  // wall time, textures including mips
+    double mip_gpu_ms = 0.0;         // GPU time of blit mip chains (sum)
 
     static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene);
 };

@@ -21,7 +21,10 @@ struct RenderStats {
     double pipeline_ms = 0.0;
     std::uint32_t pipelines = 0;
     bool pipeline_cache_loaded = false;
-    double upload_ms = 0.0;
+    double upload_ms = 0.0;          // meshes + textures + uniforms, wall time
+    double mesh_upload_ms = 0.0;
+    double texture_upload_ms = 0.0;  // includes mip generation
+    double mip_gpu_ms = 0.0;         // blit chains, GPU time
     std::uint32_t textures = 0;
     std::uint64_t texture_bytes = 0;       // texel data of all levels
     std::uint64_t texture_base_bytes = 0;  // level 0 only

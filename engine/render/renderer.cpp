@@ -224,6 +224,9 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     stats.texture_base_bytes = gpu.texture_base_bytes;
     stats.buffer_bytes = gpu.buffer_bytes + sizeof(FrameUniforms);
     stats.mip_paths = gpu.mip_paths;
+    stats.mesh_upload_ms = gpu.mesh_upload_ms;
+    stats.texture_upload_ms = gpu.texture_upload_ms;
+    stats.mip_gpu_ms = gpu.mip_gpu_ms;
 
     // Descriptors.
     const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(scene.materials.size(), 1));

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string_view>
 
 #include "core/log.hpp"
@@ -233,6 +235,12 @@ Result<std::vector<DeviceInfo>> Context::list_devices() {
 }
 
 Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
+    // Mesa creates only the last folder of MESA_SHADER_CACHE_DIR and silently runs without
+    // a cache when a parent is missing; make the whole path so the setting takes effect.
+    if (const char* mesa_cache = std::getenv("MESA_SHADER_CACHE_DIR"); mesa_cache && *mesa_cache) {
+        std::error_code ec;
+        std::filesystem::create_directories(mesa_cache, ec);
+    }
     std::unique_ptr<Context> ctx(new Context());
     Timer timer;
     auto instance = create_instance(desc.validation, desc.synchronization_validation, ctx->m_counters.get());

@@ -8,6 +8,7 @@
 #include "vk/buffer.hpp"
 #include "vk/commands.hpp"
 #include "vk/context.hpp"
+#include "vk/gpu_timer.hpp"
 
 namespace texel::vk {
 
@@ -119,6 +120,7 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkForma
 
     const VkImage handle = tex.image.handle();
     const MipPath path = tex.mip_path;
+    GpuTimer mip_timer(ctx);
     const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
                image_barrier(cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
                                    VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
@@ -129,7 +131,9 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkForma
                vkCmdCopyBufferToImage(cmd, staging->handle(), handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                       static_cast<std::uint32_t>(copies.size()), copies.data());
                if (path == MipPath::Blit) {
+                   mip_timer.begin(cmd);
                    record_blit_chain(cmd, tex.image);
+                   mip_timer.end(cmd);
                } else {
                    image_barrier(cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
@@ -139,6 +143,9 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkForma
            });
     if (!submitted) {
         return submitted.error();
+    }
+    if (path == MipPath::Blit) {
+        tex.mip_gpu_ms = mip_timer.elapsed_ms();
     }
     return tex;
 }

@@ -3,6 +3,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <optional>
 #include <string>
 
 #include "core/result.hpp"
@@ -25,6 +26,7 @@ struct Texture {
     MipPath mip_path = MipPath::None;
     VkDeviceSize base_bytes = 0;  // level 0 texel data
     VkDeviceSize total_bytes = 0; // all levels' texel data
+    std::optional<double> mip_gpu_ms;  // GPU time of the blit chain (timestamps), Blit path only
 };
 
 // True when `format` supports BLIT_SRC, BLIT_DST and SAMPLED_IMAGE_FILTER_LINEAR with
