@@ -120,6 +120,8 @@ Command parse_command_line(int argc, const char* const* argv) {
     Command cmd;
     CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
     app.require_subcommand(1);
+    // Options of the program (--verbose) may also follow the subcommand.
+    app.fallthrough();
     app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
 
     RenderOptions& r = cmd.render;

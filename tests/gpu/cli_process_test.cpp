@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -37,8 +38,13 @@ protected:
     }
 
     // Arguments are passed through the shell in single quotes (none of ours contain one).
-    ProcessResult texel(const std::vector<std::string>& args) {
-        std::string cmd = std::string("'") + TEXEL_CLI_PATH + "'";
+    // Every render runs with validation on. `env` is prepended as VAR=value assignments.
+    ProcessResult texel(std::vector<std::string> args, const std::string& env = "") {
+        if (!args.empty() && args[0] == "render" &&
+            std::find(args.begin(), args.end(), "--validate") == args.end()) {
+            args.push_back("--validate");
+        }
+        std::string cmd = env + " '" + TEXEL_CLI_PATH + "'";
         for (const auto& a : args) {
             cmd += " '" + a + "'";
         }
@@ -202,9 +208,30 @@ TEST_F(Cli, DiffBadInputNamesTheFile) {
     EXPECT_NE(shape.err.find("differ in shape"), std::string::npos) << shape.err;
 }
 
+TEST_F(Cli, VerbosePrintsTheChosenDevice) {
+    for (const std::vector<std::string>& args : {std::vector<std::string>{"-v", "render", "-o", out("v.png"),
+                                                                          "--size", "8x8"},
+                                                 {"render", "-o", out("v.png"), "--size", "8x8", "--verbose"}}) {
+        const ProcessResult r = texel(args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        EXPECT_NE(r.err.find("device: llvmpipe"), std::string::npos) << r.err;
+    }
+}
+
+TEST_F(Cli, MissingValidationLayerIsAClearFailure) {
+    // An empty explicit-layer path hides the installed layer from the loader.
+    fs::create_directories(m_dir / "no_layers");
+    const ProcessResult r =
+        texel({"render", "-o", out("x.png"), "--size", "8x8"}, "VK_LAYER_PATH='" + (m_dir / "no_layers").string() + "'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("VK_LAYER_KHRONOS_validation is not installed"), std::string::npos) << r.err;
+    fs::remove(m_dir / "no_layers");
+    expect_no_outputs();
+}
+
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {
     const std::string cmd = "cd / && '" + std::string(TEXEL_CLI_PATH) + "' render -o '" + out("cwd.png") +
-                            "' --size 16x16 >/dev/null 2>&1";
+                            "' --size 16x16 --validate >/dev/null 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     EXPECT_TRUE(fs::exists(out("cwd.png")));
 }
