@@ -4,7 +4,7 @@ texel_add_library(core
   SOURCES core/result.cpp core/assert.cpp core/log.cpp core/hash.cpp core/paths.cpp)
 
 texel_add_library(math
-  SOURCES math/camera.cpp
+  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp
   DEPS texel::core glm::glm)
 
 texel_add_library(image

@@ -11,6 +11,7 @@ set(TEXEL_TEST_ENV
 add_executable(texel_unit_tests
   unit/core_test.cpp
   unit/math_test.cpp
+  unit/quadratic_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp
