@@ -12,6 +12,7 @@ add_executable(texel_unit_tests
   unit/core_test.cpp
   unit/math_test.cpp
   unit/quadratic_test.cpp
+  unit/mapping_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp
