@@ -8,13 +8,14 @@ texel_add_library(math
   DEPS texel::core glm::glm)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp
   DEPS texel::core
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.
 
 texel_add_library(scene
   SOURCES scene/scene.cpp scene/primitives.cpp scene/procedural.cpp scene/builtin_scenes.cpp
+          scene/uv_generation.cpp scene/uv_distortion.cpp
   DEPS texel::core texel::math texel::image glm::glm)
 
 texel_add_library(shader

@@ -1,12 +1,28 @@
+# Shared by the programs: context + compiler + renderer in one call.
+add_library(texel_sample_common STATIC common/render_session.cpp)
+add_library(texel::sample_common ALIAS texel_sample_common)
+target_include_directories(texel_sample_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texel_sample_common PUBLIC texel::render PRIVATE texel::warnings)
+
 # The texel CLI. Argument parsing lives in a library so unit tests can check it without
 # a GPU.
 add_library(texel_cli STATIC texel/cli_options.cpp texel/commands.cpp)
 add_library(texel::cli ALIAS texel_cli)
 target_include_directories(texel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_cli PUBLIC texel::render texel::image texel::scene CLI11::CLI11
+target_link_libraries(texel_cli PUBLIC texel::sample_common texel::render texel::image texel::scene CLI11::CLI11
                       PRIVATE texel::warnings)
 
 add_executable(texel texel/main.cpp)
 target_link_libraries(texel PRIVATE texel::cli texel::warnings)
 add_dependencies(texel texel_shaders)
-install(TARGETS texel RUNTIME DESTINATION bin)
+
+# One program per technique.
+function(texel_add_sample name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE texel::sample_common texel::image texel::scene CLI11::CLI11
+                        texel::warnings)
+  add_dependencies(${name} texel_shaders)
+endfunction()
+texel_add_sample(two-part-mapping two_part_mapping/main.cpp)
+
+install(TARGETS texel two-part-mapping RUNTIME DESTINATION bin)

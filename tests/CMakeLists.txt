@@ -13,6 +13,7 @@ add_executable(texel_unit_tests
   unit/math_test.cpp
   unit/quadratic_test.cpp
   unit/mapping_test.cpp
+  unit/uv_generation_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp
@@ -38,7 +39,8 @@ target_link_libraries(texel_gpu_tests PRIVATE texel::render texel::image texel::
 target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/gpu"
-  TEXEL_CLI_PATH="$<TARGET_FILE:texel>")
-add_dependencies(texel_gpu_tests texel texel_shaders)
+  TEXEL_CLI_PATH="$<TARGET_FILE:texel>"
+  TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>")
+add_dependencies(texel_gpu_tests texel two-part-mapping texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)

@@ -41,9 +41,17 @@ Scene cube_scene() {
     return s;
 }
 
+// Torus and blob: objects whose shapes tell the two-part mapping methods apart.
+Scene checker_object(std::string name, Mesh mesh, float distance) {
+    Texture tex{"checker", checker_texture(256, 256, 8, 8, {0.92f, 0.9f, 0.85f}, {0.15f, 0.3f, 0.5f})};
+    Scene s = single_object(std::move(name), std::move(mesh), std::move(tex));
+    s.camera.pose = math::orbit(glm::vec3(0.0f), 20.0f, 30.0f, distance);
+    return s;
+}
+
 }  // namespace
 
-std::vector<std::string> builtin_scene_names() { return {"sphere", "plane", "cube"}; }
+std::vector<std::string> builtin_scene_names() { return {"sphere", "plane", "cube", "torus", "blob"}; }
 
 Result<Scene> make_builtin_scene(std::string_view name) {
     if (name == "sphere") {
@@ -54,6 +62,12 @@ Result<Scene> make_builtin_scene(std::string_view name) {
     }
     if (name == "cube") {
         return cube_scene();
+    }
+    if (name == "torus") {
+        return checker_object("torus", make_torus(1.0f, 0.4f, 64, 32), 4.0f);
+    }
+    if (name == "blob") {
+        return checker_object("blob", make_blob(96, 48), 4.2f);
     }
     std::string known;
     for (const auto& n : builtin_scene_names()) {

@@ -3,6 +3,8 @@
 //   sphere  textured, lit UV sphere (the default scene)
 //   plane   large textured ground plane seen at a grazing angle (filtering studies)
 //   cube    textured cube seen from above a corner
+//   torus   checker-textured torus (its own ring/tube parameterisation)
+//   blob    checker-textured non-convex blob (sphere parameterisation)
 
 #include <string>
 #include <string_view>

@@ -1,8 +1,13 @@
 #include "scene/primitives.hpp"
 
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <tuple>
 
 #include <glm/gtc/constants.hpp>
+
+#include <algorithm>
 
 #include "core/assert.hpp"
 
@@ -81,6 +86,75 @@ Mesh make_cube(float size) {
         m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
     }
     return m;
+}
+
+Mesh make_torus(float major, float minor, std::uint32_t segments, std::uint32_t sides) {
+    TEXEL_ASSERT(segments >= 3 && sides >= 3, "a torus needs at least 3 segments and 3 sides");
+    Mesh m;
+    m.name = "torus";
+    for (std::uint32_t i = 0; i <= segments; ++i) {
+        const float s = static_cast<float>(i) / static_cast<float>(segments);
+        const float a = s * glm::two_pi<float>();
+        const float ca = (i == 0 || i == segments) ? 1.0f : std::cos(a);
+        const float sa = (i == 0 || i == segments) ? 0.0f : std::sin(a);
+        for (std::uint32_t j = 0; j <= sides; ++j) {
+            const float t = static_cast<float>(j) / static_cast<float>(sides);
+            const float b = t * glm::two_pi<float>();
+            const float cb = (j == 0 || j == sides) ? 1.0f : std::cos(b);
+            const float sb = (j == 0 || j == sides) ? 0.0f : std::sin(b);
+            // Ring in the xz-plane; the tube angle b = 0 is the outer equator, b grows upwards.
+            const glm::vec3 n{ca * cb, sb, sa * cb};
+            const glm::vec3 p{ca * (major + minor * cb), minor * sb, sa * (major + minor * cb)};
+            m.vertices.push_back({p, n, {s, t}});
+        }
+    }
+    const std::uint32_t row = sides + 1;
+    for (std::uint32_t i = 0; i < segments; ++i) {
+        for (std::uint32_t j = 0; j < sides; ++j) {
+            const std::uint32_t a = i * row + j;
+            const std::uint32_t b = a + row;
+            m.indices.insert(m.indices.end(), {a, a + 1, b, b, a + 1, b + 1});
+        }
+    }
+    return m;
+}
+
+Mesh make_blob(std::uint32_t slices, std::uint32_t stacks) {
+    Mesh m = make_uv_sphere(1.0f, slices, stacks);
+    m.name = "blob";
+    for (Vertex& v : m.vertices) {
+        const glm::vec3 d = v.normal;
+        const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
+        const float phi = std::atan2(d.x, d.z);
+        const float st = std::sin(theta);
+        const float r = 1.0f + 0.3f * st * st * std::cos(3.0f * phi) + 0.15f * std::cos(2.0f * theta);
+        v.position = d * r;
+    }
+    compute_smooth_normals(m);
+    return m;
+}
+
+void compute_smooth_normals(Mesh& mesh) {
+    auto key = [](const glm::vec3& p) {
+        std::uint32_t k[3];
+        std::memcpy(k, &p, sizeof k);
+        return std::make_tuple(k[0], k[1], k[2]);
+    };
+    std::map<std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>, glm::dvec3> sums;
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+        const glm::dvec3 a(mesh.vertices[mesh.indices[i]].position);
+        const glm::dvec3 b(mesh.vertices[mesh.indices[i + 1]].position);
+        const glm::dvec3 c(mesh.vertices[mesh.indices[i + 2]].position);
+        const glm::dvec3 n = glm::cross(b - a, c - a);  // length = twice the area
+        for (int k = 0; k < 3; ++k) {
+            sums[key(mesh.vertices[mesh.indices[i + k]].position)] += n;
+        }
+    }
+    for (Vertex& v : mesh.vertices) {
+        const glm::dvec3 n = sums[key(v.position)];
+        const double len = glm::length(n);
+        v.normal = len > 1e-20 ? glm::vec3(n / len) : glm::vec3(0.0f, 1.0f, 0.0f);
+    }
 }
 
 }  // namespace texel::scene

@@ -21,4 +21,17 @@ Mesh make_plane(float size, float uv_repeat);
 // Axis-aligned cube of side `size`; 24 vertices, each face mapped to the full [0,1]^2.
 Mesh make_cube(float size);
 
+// Torus around +y: ring radius `major`, tube radius `minor`. s runs around the ring, t
+// around the tube; both seams duplicated.
+Mesh make_torus(float major, float minor, std::uint32_t segments, std::uint32_t sides);
+
+// A non-convex, star-shaped blob: a UV sphere whose radius varies with direction,
+// r = 1 + 0.3 sin^2(theta) cos(3 phi) + 0.15 cos(2 theta), three lobes with concave valleys
+// between them. Texture coordinates are the sphere's; normals are recomputed.
+Mesh make_blob(std::uint32_t slices, std::uint32_t stacks);
+
+// Smooth vertex normals: area-weighted face normals summed over every vertex at the same
+// position (so seam and pole duplicates agree), normalised; zero sums get +y.
+void compute_smooth_normals(Mesh& mesh);
+
 }  // namespace texel::scene

@@ -107,13 +107,32 @@ Result<CameraSpec> parse_camera(const std::string& text) {
                       "--camera " + text + ": expected default, orbit:AZ,EL[,DIST] or lookat:EX,EY,EZ,TX,TY,TZ");
 }
 
+Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given) {
+    UvMapSpec spec;
+    if (map.empty()) {
+        if (method_given) {
+            return make_error(ErrorCode::InvalidArgument, "--uv-method needs --uv-map sphere|cylinder|box");
+        }
+        return spec;
+    }
+    auto intermediate = math::parse_intermediate(map);
+    TEXEL_TRY(intermediate);
+    auto projection = math::parse_projection_method(method);
+    TEXEL_TRY(projection);
+    spec.enabled = true;
+    spec.intermediate = *intermediate;
+    spec.method = *projection;
+    return spec;
+}
+
 Result<SceneRef> parse_scene(const std::string& text) {
     constexpr std::string_view prefix = "builtin:";
     if (text.rfind(prefix, 0) == 0) {
         return SceneRef{text.substr(prefix.size())};
     }
     return make_error(ErrorCode::Unsupported,
-                      text + ": scene files are not supported yet; use builtin:sphere, builtin:plane or builtin:cube");
+                      text + ": scene files are not supported yet; use builtin:sphere, builtin:plane, builtin:cube, "
+                             "builtin:torus or builtin:blob");
 }
 
 Command parse_command_line(int argc, const char* const* argv) {
@@ -126,7 +145,7 @@ Command parse_command_line(int argc, const char* const* argv) {
 
     RenderOptions& r = cmd.render;
     CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
-    render->add_option("scene", r.scene, "builtin:sphere (default), builtin:plane or builtin:cube")
+    render->add_option("scene", r.scene, "builtin:sphere (default), builtin:plane, builtin:cube, builtin:torus, builtin:blob")
         ->capture_default_str();
     render->add_option("-o,--output", r.output, "Output file, .png or .exr; written atomically, and an existing file is removed if the render fails")->required();
     render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
@@ -143,6 +162,11 @@ Command parse_command_line(int argc, const char* const* argv) {
                                              "a discrete GPU, else lavapipe)");
     render->add_flag("--validate", r.validate, "Enable the Khronos validation layer; any message fails the render");
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    render->add_option("--uv-map", r.uv_map, "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
+    CLI::Option* uv_method = render->add_option("--uv-method", r.uv_method,
+                                                "How object points meet the intermediate: intermediate-normal, "
+                                                "object-normal or centroid")
+                                 ->capture_default_str();
 
     DiffOptions& d = cmd.diff;
     CLI::App* diff = app.add_subcommand("diff", "Compare two images; exit 0 when they match within tolerance, 1 when not");
@@ -168,6 +192,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     }
     if (render->parsed()) {
         cmd.kind = Command::Kind::Render;
+        cmd.uv_method_given = uv_method->count() > 0;
         if (r.device.empty()) {
             if (const char* env = std::getenv("TEXEL_DEVICE")) {
                 r.device = env;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/result.hpp"
+#include "math/two_part_mapping.hpp"
 #include "render/tonemap.hpp"
 
 namespace texel::cli {
@@ -40,6 +41,15 @@ Result<CameraSpec> parse_camera(const std::string& text);
 struct SceneRef {
     std::string builtin;  // name after "builtin:"
 };
+// --uv-map / --uv-method: both parsed, or an error naming the option. An empty map means
+// "keep the mesh's coordinates"; a method given without a map is an error.
+struct UvMapSpec {
+    bool enabled = false;
+    math::Intermediate intermediate = math::Intermediate::Sphere;
+    math::ProjectionMethod method = math::ProjectionMethod::IntermediateNormal;
+};
+Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given);
+
 // "builtin:NAME" for a built-in scene (the name itself is checked when the scene is made).
 // Scene files (glTF) are not supported yet and give a clear error.
 Result<SceneRef> parse_scene(const std::string& text);
@@ -56,6 +66,8 @@ struct RenderOptions {
     std::string device;  // default: $TEXEL_DEVICE, else automatic
     bool validate = false;
     bool no_cache = false;
+    std::string uv_map;     // "" keeps the meshes' own texture coordinates
+    std::string uv_method = "intermediate-normal";
 };
 
 struct DiffOptions {
@@ -71,6 +83,7 @@ struct Command {
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
     bool verbose = false;
     RenderOptions render;
+    bool uv_method_given = false;
     DiffOptions diff;
 };
 

@@ -4,16 +4,15 @@
 #include <cstdio>
 
 #include "core/log.hpp"
-#include "core/paths.hpp"
+#include "common/render_session.hpp"
 #include "core/timer.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "math/camera.hpp"
 #include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
-#include "shader/shader_compiler.hpp"
+#include "scene/uv_generation.hpp"
 #include "vk/context.hpp"
-#include "vk/pipeline_cache.hpp"
 
 namespace texel::cli {
 namespace {
@@ -46,7 +45,7 @@ void apply_camera(const CameraSpec& spec, float aspect, scene::Scene& scene) {
     }
 }
 
-int render_to_file(const RenderOptions& o) {
+int render_to_file(const RenderOptions& o, bool uv_method_given) {
     // Everything that can be checked without a device is checked first.
     auto size = parse_size(o.size);
     if (!size) {
@@ -63,6 +62,10 @@ int render_to_file(const RenderOptions& o) {
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
         return usage(make_error(ErrorCode::InvalidArgument, "--exposure must be a finite EV between -64 and 64"));
     }
+    auto uv_spec = parse_uv_mapping(o.uv_map, o.uv_method, uv_method_given);
+    if (!uv_spec) {
+        return usage(uv_spec.error());
+    }
     auto ref = parse_scene(o.scene);
     if (!ref) {
         return fail(ref.error());
@@ -74,40 +77,29 @@ int render_to_file(const RenderOptions& o) {
     if (!scene) {
         return fail(scene.error());
     }
+    if (uv_spec->enabled) {
+        for (scene::Mesh& mesh : scene->meshes) {
+            mesh = scene::generate_uvs(mesh, uv_spec->intermediate, uv_spec->method);
+        }
+    }
     apply_camera(*camera, static_cast<float>(size->width) / static_cast<float>(size->height), *scene);
 
-    const std::filesystem::path shader_root = paths::shader_dir();
-    if (shader_root.empty()) {
-        return fail(make_error(ErrorCode::NotFound, "shader sources not found next to the program (" +
-                                                        (paths::executable_dir() / "../share/texel/shaders").string() +
-                                                        "); set TEXEL_SHADER_DIR"));
+    auto session = samples::RenderSession::create({o.validate, o.device, o.no_cache});
+    if (!session) {
+        return fail(session.error());
     }
-    vk::ContextDesc desc;
-    desc.validation = o.validate;
-    desc.device = o.device;
-    auto ctx = vk::Context::create(desc);
-    if (!ctx) {
-        return fail(ctx.error());
-    }
-    const std::filesystem::path cache = o.no_cache ? std::filesystem::path() : paths::cache_dir();
-    shader::ShaderCompiler compiler(shader_root, cache);
-    vk::PipelineCache pipeline_cache(**ctx, cache.empty() ? cache : cache / "pipeline_cache.bin");
-    render::Renderer renderer(**ctx, compiler, &pipeline_cache);
-
     render::RenderSettings settings;
     settings.width = size->width;
     settings.height = size->height;
     settings.msaa = o.msaa;
     settings.tonemap = *tonemap;
     settings.exposure_ev = o.exposure;
-    auto result = renderer.render(*scene, settings);
+    auto result = (*session)->renderer->render(*scene, settings);
     if (!result) {
         return fail(result.error());
     }
-    if (const vk::ValidationCounts v = (*ctx)->validation_counts(); v.total() > 0) {
-        return fail(make_error(ErrorCode::ValidationError,
-                               "the validation layer reported " + std::to_string(v.errors) + " errors and " +
-                                   std::to_string(v.warnings) + " warnings; nothing was written"));
+    if (auto v = (*session)->check_validation(); !v) {
+        return fail(v.error());
     }
 
     Timer write_timer;
@@ -129,8 +121,8 @@ int render_to_file(const RenderOptions& o) {
 
 }  // namespace
 
-int run_render(const RenderOptions& o) {
-    const int code = render_to_file(o);
+int run_render(const RenderOptions& o, bool uv_method_given) {
+    const int code = render_to_file(o, uv_method_given);
     if (code != kExitOk && !o.output.empty()) {
         // A file left from an earlier run would pass for this run's result.
         std::error_code ec;
@@ -193,7 +185,7 @@ int run_devices() {
 int run(const Command& command) {
     log::set_verbose(command.verbose);
     switch (command.kind) {
-        case Command::Kind::Render: return run_render(command.render);
+        case Command::Kind::Render: return run_render(command.render, command.uv_method_given);
         case Command::Kind::Diff: return run_diff(command.diff);
         case Command::Kind::Devices: return run_devices();
         case Command::Kind::Exit: return command.exit_code;

@@ -5,7 +5,8 @@
 
 namespace texel::cli {
 
-int run_render(const RenderOptions& options);
+// `uv_method_given`: --uv-method appeared on the command line (it needs --uv-map).
+int run_render(const RenderOptions& options, bool uv_method_given = false);
 int run_diff(const DiffOptions& options);
 int run_devices();
 

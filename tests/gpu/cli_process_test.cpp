@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "gpu/golden.hpp"
 #include "image/image_io.hpp"
 
 namespace texel::test {
@@ -44,7 +45,11 @@ protected:
             std::find(args.begin(), args.end(), "--validate") == args.end()) {
             args.push_back("--validate");
         }
-        std::string cmd = env + " '" + TEXEL_CLI_PATH + "'";
+        return run(TEXEL_CLI_PATH, args, env);
+    }
+
+    ProcessResult run(const std::string& program, const std::vector<std::string>& args, const std::string& env = "") {
+        std::string cmd = env + " '" + program + "'";
         for (const auto& a : args) {
             cmd += " '" + a + "'";
         }
@@ -227,6 +232,33 @@ TEST_F(Cli, MissingValidationLayerIsAClearFailure) {
     EXPECT_NE(r.err.find("VK_LAYER_KHRONOS_validation is not installed"), std::string::npos) << r.err;
     fs::remove(m_dir / "no_layers");
     expect_no_outputs();
+}
+
+TEST_F(Cli, UvMappingOptions) {
+    ProcessResult r = texel({"render", "builtin:torus", "-o", out("t.png"), "--size", "32x32", "--uv-map", "box",
+                             "--uv-method", "centroid"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = texel({"render", "builtin:blob", "-o", out("b.png"), "--size", "32x32", "--uv-map", "cylinder"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    // Generated coordinates change the picture.
+    ASSERT_EQ(texel({"render", "builtin:blob", "-o", out("n.png"), "--size", "32x32"}).exit_code, 0);
+    EXPECT_NE(*image::load_image(out("b.png")), *image::load_image(out("n.png")));
+    fs::remove(out("t.png"));
+    fs::remove(out("b.png"));
+    fs::remove(out("n.png"));
+    expect_render_failure({"--uv-map", "torus"}, "--uv-map torus", 2);
+    expect_render_failure({"--uv-map", "sphere", "--uv-method", "normal"}, "--uv-method normal", 2);
+    expect_render_failure({"--uv-method", "centroid"}, "--uv-method needs --uv-map", 2);
+}
+
+TEST_F(Cli, TwoPartMappingSampleMatchesGolden) {
+    const ProcessResult r = run(std::string(TEXEL_BIN_DIR) + "/two-part-mapping", {"-o", out("tpm.png"), "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto img = image::load_image(out("tpm.png"));
+    ASSERT_TRUE(img.ok()) << img.error().message;
+    // 3x3 views of 128^2 plus headers (444x419): a grid needs more than 256^2. Text is
+    // rasterised by FreeType, which is deterministic for a given font file.
+    expect_image_matches(*img, "samples/two-part-mapping", {2.0f / 255.0f, 0.005});
 }
 
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {

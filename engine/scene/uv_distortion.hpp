@@ -1,0 +1,35 @@
+#pragma once
+// How much a mesh's texture mapping stretches the texture, per triangle.
+//
+// For each triangle, J is the 2x2 Jacobian from the triangle's own plane (an orthonormal
+// 2D frame) to (s, t); its singular values s1 >= s2 say how much a unit step on the
+// surface stretches in texture space along the most- and least-stretched directions.
+//  - area distortion: s1 s2 relative to the whole mesh's UV-area / surface-area ratio,
+//    folded so that shrinking and growing count alike: max(a, 1/a) >= 1 (1 = even texel density);
+//  - angle distortion: s1 / s2 >= 1 (1 = conformal: checker squares stay square).
+// Means are weighted by surface area. Triangles of zero surface area are skipped; triangles
+// whose UVs collapse (s2 ~ 0) are counted as degenerate and left out of means and maxima
+// (their distortion is unbounded), so the figures stay finite.
+
+#include <cstddef>
+
+#include "scene/scene.hpp"
+
+namespace texel::scene {
+
+struct UvDistortion {
+    std::size_t triangles = 0;   // with non-zero surface area
+    std::size_t degenerate = 0;  // UV area (numerically) zero
+    std::size_t flipped = 0;     // UV winding opposite to the majority
+    double area_mean = 1.0;
+    double area_max = 1.0;
+    double angle_mean = 1.0;
+    double angle_max = 1.0;
+};
+
+UvDistortion measure_uv_distortion(const Mesh& mesh);
+
+// Singular values (s1 >= s2 >= 0) of [[a, b], [c, d]], closed form.
+void singular_values_2x2(double a, double b, double c, double d, double& s1, double& s2);
+
+}  // namespace texel::scene

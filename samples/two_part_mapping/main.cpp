@@ -1,0 +1,106 @@
+// Sample `two-part-mapping`: one object textured with a checker through each of the three
+// intermediate surfaces (rows: cylinder, sphere, box) and the three ways of matching
+// object points to them (columns: intermediate normal, object normal, centroid), as a
+// labelled 3x3 contact sheet.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "common/render_session.hpp"
+#include "core/log.hpp"
+#include "image/contact_sheet.hpp"
+#include "image/image_io.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/uv_generation.hpp"
+
+namespace {
+
+using texel::math::Intermediate;
+using texel::math::ProjectionMethod;
+
+int run(const std::string& output, const std::string& object, std::uint32_t cell,
+        const texel::samples::SessionOptions& options) {
+    using namespace texel;
+    if (auto writable = image::check_writable(output); !writable) {
+        log::error(writable.error().message);
+        return 1;
+    }
+    auto base = scene::make_builtin_scene(object);
+    if (!base) {
+        log::error(base.error().message);
+        return 1;
+    }
+    auto session = samples::RenderSession::create(options);
+    if (!session) {
+        log::error(session.error().message);
+        return 1;
+    }
+    render::RenderSettings settings;
+    settings.width = cell;
+    settings.height = cell;
+    settings.msaa = 4;
+    std::vector<image::SheetCell> cells;
+    for (Intermediate im : {Intermediate::Cylinder, Intermediate::Sphere, Intermediate::Box}) {
+        for (ProjectionMethod pm :
+             {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+            scene::Scene s = *base;
+            for (scene::Mesh& mesh : s.meshes) {
+                mesh = scene::generate_uvs(mesh, im, pm);
+            }
+            auto frame = (*session)->renderer->render(s, settings);
+            if (!frame) {
+                log::error(frame.error().message);
+                return 1;
+            }
+            cells.push_back({std::move(frame->ldr), ""});
+        }
+    }
+    if (auto v = (*session)->check_validation(); !v) {
+        log::error(v.error().message);
+        return 1;
+    }
+    image::SheetLayout layout;
+    layout.columns = 3;
+    layout.label_height = 0;
+    layout.title_height = 20;
+    layout.title = "builtin:" + object + ": intermediate (rows) x method (columns)";
+    layout.row_headers = {"cylinder", "sphere", "box"};
+    layout.row_header_width = 60;
+    layout.header_height = 15;
+    layout.column_headers = {"intermediate-normal", "object-normal", "centroid"};
+    auto sheet = image::make_contact_sheet(cells, layout);
+    if (!sheet) {
+        log::error(sheet.error().message);
+        return 1;
+    }
+    if (auto saved = image::save_image(output, *sheet); !saved) {
+        log::error(saved.error().message);
+        return 1;
+    }
+    std::printf("wrote %s (%ux%u)\n", output.c_str(), sheet->width(), sheet->height());
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"two-part-mapping: cylinder, sphere and box intermediates x three projection methods"};
+    std::string output = "two-part-mapping.png";
+    std::string object = "blob";
+    std::uint32_t cell = 128;
+    texel::samples::SessionOptions options;
+    app.add_option("-o,--output", output, "Contact sheet to write (.png)")->capture_default_str();
+    app.add_option("--object", object, "Built-in object: blob, sphere, cube, torus")->capture_default_str();
+    app.add_option("--cell", cell, "Size of each rendered view in pixels")
+        ->check(CLI::Range(16u, 1024u))
+        ->capture_default_str();
+    app.add_flag("--validate", options.validate, "Enable the Khronos validation layer");
+    app.add_option("--device", options.device, "Device index or part of its name");
+    app.add_flag("--no-cache", options.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    return run(output, object, cell, options);
+}
