@@ -1,5 +1,7 @@
 #include "image/image_io.hpp"
 
+#include "core/file_io.hpp"
+
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
@@ -80,11 +82,7 @@ Status save_image(const fs::path& path, const Image& image) {
     TEXEL_TRY(check_writable(path));
 
     // The temporary keeps the extension: OpenImageIO picks the writer from it.
-    std::string tmp_name = ".";  // appended piecewise: GCC 12 warns falsely on "." + string
-    tmp_name += path.stem().string();
-    tmp_name += ".tmp" + std::to_string(::getpid());
-    tmp_name += path.extension().string();
-    const fs::path tmp = parent_or_dot(path) / tmp_name;
+    const fs::path tmp = temporary_path_for(path);
     auto fail = [&](const std::string& why) -> Status {
         std::error_code ec;
         fs::remove(tmp, ec);

@@ -247,10 +247,14 @@ Hit cylinder_hit(double r, double h, const glm::dvec3& p, const glm::dvec3& n, P
                 return *radial(closest, closest.z);  // off the axis: the line misses the cylinder
             }
             const glm::dvec3 q = p + pick_root(roots, status) * *dir;
-            if (auto hit = radial(q, q.z)) {
+            // As with Centroid: a hit beyond the height means the ray left through a cap;
+            // it takes the rim point, so t stays in [0, 1] (a nearly vertical normal would
+            // otherwise send t to millions, where float coordinates lose s entirely).
+            const double z = std::clamp(q.z, 0.0, h);
+            if (auto hit = radial(q, z)) {
                 return *hit;
             }
-            return {{r, 0.0, q.z}, -1, true};
+            return {{r, 0.0, z}, -1, true};
         }
         case ProjectionMethod::Centroid: {
             const glm::dvec3 c{0.0, 0.0, 0.5 * h};

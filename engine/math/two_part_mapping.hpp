@@ -28,6 +28,9 @@
 //  - ObjectNormal: Q = P + d N for the ray along the object normal, solved with the stable
 //    quadratic (sphere, cylinder) or slabs (box).
 //  - Centroid: Q is where the ray from the intermediate's centre through P meets it.
+// The cylinder is finite: a ray (ObjectNormal or Centroid) that would meet its side beyond
+// [0, h] leaves through a cap first and takes the rim point there, so t stays in [0, 1];
+// regions that see only a cap collapse onto the rim (the distortion report counts them).
 //
 // Degenerate cases all give finite results, and say which rule was applied (MapStatus):
 // N of zero length, P at the centre or on the axis, P outside the intermediate, N pointing

@@ -69,12 +69,15 @@ UvDistortion measure_uv_distortion(const Mesh& mesh) {
     out.area_max = 1.0;
     out.angle_max = 1.0;
     for (const Tri& t : tris) {
-        if (!(t.s2 > 1e-9 * t.s1) || !(t.s1 > 0.0)) {
+        // Collapsed: one direction shrinks a million times more than the other, or the
+        // triangle's texel density is a millionth of the mesh's. Float texture coordinates
+        // (24-bit mantissa) cannot resolve finer, so such figures would be rounding noise.
+        const double a = t.s1 * t.s2 / scale;
+        if (!(t.s1 > 0.0) || !(t.s2 > 1e-6 * t.s1) || !(a > 1e-6)) {
             ++out.degenerate;
             continue;
         }
         out.flipped += (t.det > 0.0) != majority_positive;
-        const double a = t.s1 * t.s2 / scale;
         const double area = std::max(a, 1.0 / a);
         const double angle = t.s1 / t.s2;
         area_sum += area * t.area3;

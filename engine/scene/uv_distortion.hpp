@@ -8,8 +8,9 @@
 //    folded so that shrinking and growing count alike: max(a, 1/a) >= 1 (1 = even texel density);
 //  - angle distortion: s1 / s2 >= 1 (1 = conformal: checker squares stay square).
 // Means are weighted by surface area. Triangles of zero surface area are skipped; triangles
-// whose UVs collapse (s2 ~ 0) are counted as degenerate and left out of means and maxima
-// (their distortion is unbounded), so the figures stay finite.
+// whose UVs collapse (s2 < 1e-6 s1, or a density below 1e-6 of the mesh's) are counted as
+// degenerate and left out of means and maxima (their distortion is unbounded, and float
+// texture coordinates cannot resolve it), so the figures stay finite.
 
 #include <cstddef>
 

@@ -4,7 +4,6 @@
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 #include <glslang/build_info.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <fstream>
@@ -14,6 +13,7 @@
 #include <regex>
 #include <sstream>
 
+#include "core/file_io.hpp"
 #include "core/hash.hpp"
 #include "core/timer.hpp"
 #include "shader/include_resolver.hpp"
@@ -140,18 +140,8 @@ bool read_cached(const fs::path& file, std::vector<std::uint32_t>& spirv) {
 }
 
 void write_cached(const fs::path& file, const std::vector<std::uint32_t>& spirv) {
-    std::error_code ec;
-    fs::create_directories(file.parent_path(), ec);
-    const fs::path tmp = file.string() + ".tmp" + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(spirv.data()), static_cast<std::streamsize>(spirv.size() * 4));
-        if (!out) {
-            fs::remove(tmp, ec);
-            return;  // a cache that cannot be written only costs time
-        }
-    }
-    fs::rename(tmp, file, ec);
+    // A cache that cannot be written only costs time: the error is dropped.
+    (void)write_file_atomic(file, std::as_bytes(std::span(spirv)), true);
 }
 
 }  // namespace

@@ -1,12 +1,11 @@
 #include "vk/pipeline_cache.hpp"
 
-#include <unistd.h>
-
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <vector>
 
+#include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "vk/check.hpp"
 #include "vk/context.hpp"
@@ -60,22 +59,8 @@ void PipelineCache::save() const {
     VK_CHECK(vkGetPipelineCacheData(m_ctx->device(), m_cache, &size, nullptr));
     std::vector<char> data(size);
     VK_CHECK(vkGetPipelineCacheData(m_ctx->device(), m_cache, &size, data.data()));
-    std::error_code ec;
-    fs::create_directories(m_file.parent_path(), ec);
-    const fs::path tmp = m_file.string() + ".tmp" + std::to_string(::getpid());
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(data.data(), static_cast<std::streamsize>(size));
-        if (!out) {
-            log::warn("could not write pipeline cache " + tmp.string());
-            fs::remove(tmp, ec);
-            return;
-        }
-    }
-    fs::rename(tmp, m_file, ec);
-    if (ec) {
-        log::warn("could not save pipeline cache " + m_file.string() + ": " + ec.message());
-        fs::remove(tmp, ec);
+    if (auto written = write_file_atomic(m_file, std::as_bytes(std::span(data)), true); !written) {
+        log::warn("could not save pipeline cache: " + written.error().message);
     }
 }
 

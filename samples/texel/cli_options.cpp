@@ -180,6 +180,13 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->capture_default_str();
     diff->add_option("-o,--output", d.output, "Write a difference image (|a-b| x 8)");
 
+    ReportOptions& rep = cmd.report;
+    CLI::App* report = app.add_subcommand("report", "Measure a family of settings and write the figures into a folder");
+    report->add_option("name", rep.name, "uv-distortion: texture stretch of every two-part mapping on each built-in object")
+        ->required()
+        ->check(CLI::IsMember({"uv-distortion"}));
+    report->add_option("-o,--output", rep.output, "Folder for the CSV (created if missing)")->required();
+
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 
     try {
@@ -200,6 +207,8 @@ Command parse_command_line(int argc, const char* const* argv) {
         }
     } else if (diff->parsed()) {
         cmd.kind = Command::Kind::Diff;
+    } else if (report->parsed()) {
+        cmd.kind = Command::Kind::Report;
     } else {
         cmd.kind = Command::Kind::Devices;
     }

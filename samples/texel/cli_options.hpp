@@ -78,13 +78,19 @@ struct DiffOptions {
     std::string output;  // difference image, optional
 };
 
+struct ReportOptions {
+    std::string name;    // which report: uv-distortion
+    std::string output;  // folder
+};
+
 struct Command {
-    enum class Kind { Render, Diff, Devices, Exit } kind = Kind::Exit;
+    enum class Kind { Render, Diff, Report, Devices, Exit } kind = Kind::Exit;
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
     bool verbose = false;
     RenderOptions render;
     bool uv_method_given = false;
     DiffOptions diff;
+    ReportOptions report;
 };
 
 // Parses argv. Help and usage errors are printed here (help to stdout, errors to stderr)

@@ -1,5 +1,7 @@
 #include "texel/commands.hpp"
 
+#include "texel/report_uv_distortion.hpp"
+
 #include <cmath>
 #include <cstdio>
 
@@ -187,6 +189,7 @@ int run(const Command& command) {
     switch (command.kind) {
         case Command::Kind::Render: return run_render(command.render, command.uv_method_given);
         case Command::Kind::Diff: return run_diff(command.diff);
+        case Command::Kind::Report: return report_uv_distortion(command.report.output);
         case Command::Kind::Devices: return run_devices();
         case Command::Kind::Exit: return command.exit_code;
     }

@@ -251,6 +251,31 @@ TEST_F(Cli, UvMappingOptions) {
     expect_render_failure({"--uv-method", "centroid"}, "--uv-method needs --uv-map", 2);
 }
 
+TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
+    const ProcessResult r = texel({"report", "uv-distortion", "-o", out("report")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("[36/36]"), std::string::npos) << "progress line";
+    std::ifstream csv(out("report") + "/uv_distortion.csv");
+    ASSERT_TRUE(csv) << "uv_distortion.csv missing";
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line.rfind("object,intermediate,method,", 0), 0u) << line;
+    int rows = 0;
+    bool cube_box_exact = false;
+    while (std::getline(csv, line)) {
+        ++rows;
+        EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+        EXPECT_EQ(line.find("inf"), std::string::npos) << line;
+        // A cube mapped through a box of its own size is undistorted.
+        if (line.rfind("cube,box,intermediate-normal,", 0) == 0) {
+            cube_box_exact = line.find(",1.0000,1.0000,1.0000,1.0000,") != std::string::npos;
+        }
+    }
+    EXPECT_EQ(rows, 36);
+    EXPECT_TRUE(cube_box_exact);
+    EXPECT_EQ(texel({"report", "nonsense", "-o", out("report")}).exit_code, 2);
+}
+
 TEST_F(Cli, TwoPartMappingSampleMatchesGolden) {
     const ProcessResult r = run(std::string(TEXEL_BIN_DIR) + "/two-part-mapping", {"-o", out("tpm.png"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
