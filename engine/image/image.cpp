@@ -13,6 +13,7 @@ namespace texel::image {
 std::size_t pixel_type_size(PixelType type) {
     switch (type) {
         case PixelType::U8: return 1;
+        case PixelType::U16: return 2;
         case PixelType::F16: return 2;
         case PixelType::F32: return 4;
     }
@@ -22,6 +23,7 @@ std::size_t pixel_type_size(PixelType type) {
 const char* pixel_type_name(PixelType type) {
     switch (type) {
         case PixelType::U8: return "u8";
+        case PixelType::U16: return "u16";
         case PixelType::F16: return "f16";
         case PixelType::F32: return "f32";
     }
@@ -39,6 +41,11 @@ float Image::get(std::uint32_t x, std::uint32_t y, std::uint32_t c) const {
     const std::size_t i = (static_cast<std::size_t>(y) * m_width + x) * m_channels + c;
     switch (m_type) {
         case PixelType::U8: return static_cast<float>(std::to_integer<std::uint8_t>(m_pixels[i])) / 255.0f;
+        case PixelType::U16: {
+            std::uint16_t u;
+            std::memcpy(&u, m_pixels.data() + i * 2, 2);
+            return static_cast<float>(u) / 65535.0f;
+        }
         case PixelType::F16: {
             Imath::half h;
             std::memcpy(&h, m_pixels.data() + i * 2, 2);
@@ -60,6 +67,12 @@ void Image::set(std::uint32_t x, std::uint32_t y, std::uint32_t c, float v) {
         case PixelType::U8: {
             const float clamped = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
             m_pixels[i] = static_cast<std::byte>(std::lround(clamped * 255.0f));
+            break;
+        }
+        case PixelType::U16: {
+            const float clamped = std::isnan(v) ? 0.0f : std::clamp(v, 0.0f, 1.0f);
+            const auto u = static_cast<std::uint16_t>(std::lround(clamped * 65535.0f));
+            std::memcpy(m_pixels.data() + i * 2, &u, 2);
             break;
         }
         case PixelType::F16: {

@@ -11,7 +11,7 @@
 
 namespace texel::image {
 
-enum class PixelType : std::uint8_t { U8, F16, F32 };
+enum class PixelType : std::uint8_t { U8, U16, F16, F32 };
 
 std::size_t pixel_type_size(PixelType type);
 const char* pixel_type_name(PixelType type);
@@ -35,9 +35,9 @@ public:
     const std::byte* data() const { return m_pixels.data(); }
     std::span<const std::byte> bytes() const { return m_pixels; }
 
-    // Channel value as float: U8 is normalised to [0, 1]; F16/F32 are returned as stored.
+    // Channel value as float: U8/U16 are normalised to [0, 1]; F16/F32 are returned as stored.
     float get(std::uint32_t x, std::uint32_t y, std::uint32_t c) const;
-    // Stores v: U8 rounds to nearest after clamping to [0, 1].
+    // Stores v: U8/U16 round to nearest after clamping to [0, 1] (NaN stores 0).
     void set(std::uint32_t x, std::uint32_t y, std::uint32_t c, float v);
 
     // Same pixels converted to another type and/or channel count. Dropped channels are

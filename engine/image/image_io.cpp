@@ -24,6 +24,7 @@ std::string lower_extension(const fs::path& path) {
 OIIO::TypeDesc oiio_type(PixelType type) {
     switch (type) {
         case PixelType::U8: return OIIO::TypeDesc::UINT8;
+        case PixelType::U16: return OIIO::TypeDesc::UINT16;
         case PixelType::F16: return OIIO::TypeDesc::HALF;
         case PixelType::F32: return OIIO::TypeDesc::FLOAT;
     }
@@ -73,10 +74,10 @@ Status save_image(const fs::path& path, const Image& image) {
     if (image.empty()) {
         return make_error(ErrorCode::InvalidArgument, path.string() + ": refusing to write an empty image");
     }
-    if (*kind == FileKind::Png && image.type() != PixelType::U8) {
-        return make_error(ErrorCode::InvalidArgument, path.string() + ": PNG output needs 8-bit pixels");
+    if (*kind == FileKind::Png && image.type() != PixelType::U8 && image.type() != PixelType::U16) {
+        return make_error(ErrorCode::InvalidArgument, path.string() + ": PNG output needs 8- or 16-bit pixels");
     }
-    if (*kind == FileKind::Exr && image.type() == PixelType::U8) {
+    if (*kind == FileKind::Exr && (image.type() == PixelType::U8 || image.type() == PixelType::U16)) {
         return make_error(ErrorCode::InvalidArgument, path.string() + ": EXR output needs half or float pixels");
     }
     TEXEL_TRY(check_writable(path));
@@ -117,7 +118,7 @@ Status save_image(const fs::path& path, const Image& image) {
     return ok_status();
 }
 
-Result<Image> load_image(const fs::path& path) {
+Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         return make_error(ErrorCode::NotFound, path.string() + ": file not found");
@@ -132,11 +133,24 @@ Result<Image> load_image(const fs::path& path) {
                                                      std::to_string(spec.width) + "x" +
                                                      std::to_string(spec.height) + ")");
     }
+    if (static_cast<std::uint64_t>(spec.width) > max_dimension ||
+        static_cast<std::uint64_t>(spec.height) > max_dimension) {
+        return make_error(ErrorCode::InvalidArgument,
+                          path.string() + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                              " exceeds the largest allowed side of " + std::to_string(max_dimension));
+    }
     if (spec.nchannels < 1 || spec.nchannels > 4) {
         return make_error(ErrorCode::Unsupported, path.string() + ": " + std::to_string(spec.nchannels) +
                                                       " channels (texel reads 1 to 4)");
     }
-    const PixelType type = spec.format == OIIO::TypeDesc::UINT8 ? PixelType::U8 : PixelType::F32;
+    PixelType type = PixelType::F32;
+    if (spec.format == OIIO::TypeDesc::UINT8) {
+        type = PixelType::U8;
+    } else if (spec.format == OIIO::TypeDesc::UINT16) {
+        type = PixelType::U16;
+    } else if (spec.format == OIIO::TypeDesc::HALF) {
+        type = PixelType::F16;
+    }
     Image image(static_cast<std::uint32_t>(spec.width), static_cast<std::uint32_t>(spec.height),
                 static_cast<std::uint32_t>(spec.nchannels), type);
     if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.data())) {

@@ -18,8 +18,19 @@ VkSamplerAddressMode to_vk(scene::Wrap w) {
         case scene::Wrap::MirroredRepeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
         case scene::Wrap::ClampToEdge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
         case scene::Wrap::ClampToBorder: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+        case scene::Wrap::MirrorClampToEdge: return VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE;
     }
     return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+}
+
+VkBorderColor to_vk(scene::Border b) {
+    switch (b) {
+        case scene::Border::TransparentBlack: return VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+        case scene::Border::OpaqueBlack: return VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK;
+        case scene::Border::OpaqueWhite: return VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+        case scene::Border::Custom: return VK_BORDER_COLOR_FLOAT_CUSTOM_EXT;
+    }
+    return VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
 }
 
 // Device-local buffer filled through a staging buffer.
@@ -45,11 +56,22 @@ vk::SamplerKey sampler_key(const scene::Sampler& s) {
     vk::SamplerKey key;
     key.mag_filter = to_vk(s.mag);
     key.min_filter = to_vk(s.min);
-    key.mipmap_mode = s.mip == scene::Filter::Nearest ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    key.mipmap_mode = s.mip == scene::MipFilter::Linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
     key.address_u = to_vk(s.wrap_s);
     key.address_v = to_vk(s.wrap_t);
     key.address_w = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    key.border = to_vk(s.border);
+    if (s.border == scene::Border::Custom) {
+        for (int i = 0; i < 4; ++i) {
+            key.custom_border[i] = s.border_color[i];
+        }
+    }
     key.max_anisotropy = s.max_anisotropy;
+    key.mip_lod_bias = s.lod_bias;
+    key.min_lod = s.min_lod;
+    // Vulkan has no "mipmapping off": maxLod = 0 with NEAREST mip mode is the equivalent of
+    // GL's non-mipmapped NEAREST / LINEAR minification.
+    key.max_lod = s.mip == scene::MipFilter::None ? 0.0f : s.max_lod;
     return key;
 }
 
@@ -96,13 +118,12 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     std::set<std::string> paths;
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
-        if (t.pixels.channels() != 4 || t.pixels.type() != image::PixelType::U8) {
-            return make_error(ErrorCode::Unsupported, "texture " + std::to_string(i) + " (\"" + t.name +
-                                                          "\"): texel uploads 4-channel 8-bit images here");
+        if (t.pixels.channels() != 4 || t.pixels.type() != image::texel_pixel_type(t.format)) {
+            return make_error(ErrorCode::InvalidArgument, "texture " + std::to_string(i) + " (\"" + t.name +
+                                                              "\"): pixels do not match format " +
+                                                              image::texel_format_name(t.format));
         }
-        const bool srgb = t.color_space == scene::ColorSpace::Srgb;
-        const VkFormat format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
-        auto tex = vk::upload_texture(ctx, t.pixels, format, t.mipmapped, srgb, "texture \"" + t.name + "\"");
+        auto tex = vk::upload_texture(ctx, t.pixels, t.format, t.mipmapped, "texture \"" + t.name + "\"");
         TEXEL_TRY(tex);
         auto sampler = samplers.get(sampler_key(t.sampler));
         TEXEL_TRY(sampler);

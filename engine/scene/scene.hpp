@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "image/image.hpp"
+#include "image/texture_load.hpp"
 #include "math/camera.hpp"
 
 namespace texel::scene {
@@ -29,23 +30,34 @@ struct Mesh {
 };
 
 enum class Filter : std::uint8_t { Nearest, Linear };
-enum class Wrap : std::uint8_t { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder };
+// Between mip levels: None samples level 0 only (GL's NEAREST / LINEAR minification);
+// Nearest and Linear give GL's *_MIPMAP_NEAREST and *_MIPMAP_LINEAR.
+enum class MipFilter : std::uint8_t { None, Nearest, Linear };
+enum class Wrap : std::uint8_t { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder, MirrorClampToEdge };
+enum class Border : std::uint8_t { TransparentBlack, OpaqueBlack, OpaqueWhite, Custom };
+// Filtering done in the shader on top of the sampler (lavapipe has no VK_EXT_filter_cubic):
+// bicubic from bilinear taps on the level textureQueryLod picks.
+enum class ShaderFilter : std::uint8_t { None, BicubicBSpline, BicubicCatmullRom };
 
 struct Sampler {
     Filter mag = Filter::Linear;
     Filter min = Filter::Linear;
-    Filter mip = Filter::Linear;
+    MipFilter mip = MipFilter::Linear;
     Wrap wrap_s = Wrap::Repeat;
     Wrap wrap_t = Wrap::Repeat;
-    float max_anisotropy = 1.0f;
+    Border border = Border::TransparentBlack;
+    glm::vec4 border_color{0.0f};  // Border::Custom only, linear RGBA
+    float max_anisotropy = 1.0f;   // 1 = off; clamped to the device limit
+    float lod_bias = 0.0f;
+    float min_lod = 0.0f;
+    float max_lod = 1000.0f;       // VK_LOD_CLAMP_NONE
+    ShaderFilter shader_filter = ShaderFilter::None;
 };
-
-enum class ColorSpace : std::uint8_t { Srgb, Linear };
 
 struct Texture {
     std::string name;
-    image::Image pixels;  // 4-channel U8
-    ColorSpace color_space = ColorSpace::Srgb;
+    image::Image pixels;  // 4 channels of image::texel_pixel_type(format)
+    image::TexelFormat format = image::TexelFormat::Rgba8Srgb;
     bool mipmapped = true;
     Sampler sampler;
 };

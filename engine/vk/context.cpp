@@ -262,11 +262,28 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     ctx->m_queue_family = chosen->queue_family;
     vkGetPhysicalDeviceProperties(ctx->m_physical, &ctx->m_properties);
 
-    VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    std::uint32_t ext_count = 0;
+    vkEnumerateDeviceExtensionProperties(ctx->m_physical, nullptr, &ext_count, nullptr);
+    std::vector<VkExtensionProperties> exts(ext_count);
+    vkEnumerateDeviceExtensionProperties(ctx->m_physical, nullptr, &ext_count, exts.data());
+    const bool has_custom_border = std::any_of(exts.begin(), exts.end(), [](const VkExtensionProperties& e) {
+        return std::strcmp(e.extensionName, VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME) == 0;
+    });
+    VkPhysicalDeviceCustomBorderColorFeaturesEXT have_border{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
+    VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
+                                            has_custom_border ? &have_border : nullptr};
     VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &have12};
     vkGetPhysicalDeviceFeatures2(ctx->m_physical, &have);
 
-    VkPhysicalDeviceVulkan13Features want13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    const bool custom_border = has_custom_border && have_border.customBorderColors &&
+                               have_border.customBorderColorWithoutFormat;
+    VkPhysicalDeviceCustomBorderColorFeaturesEXT want_border{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
+    want_border.customBorderColors = VK_TRUE;
+    want_border.customBorderColorWithoutFormat = VK_TRUE;
+    VkPhysicalDeviceVulkan13Features want13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
+                                            custom_border ? &want_border : nullptr};
     want13.dynamicRendering = VK_TRUE;
     want13.synchronization2 = VK_TRUE;
     VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &want13};
@@ -277,6 +294,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     ctx->m_features.sampler_anisotropy = have.features.samplerAnisotropy;
     ctx->m_features.max_anisotropy = have.features.samplerAnisotropy ? ctx->limits().maxSamplerAnisotropy : 1.0f;
     ctx->m_features.sampler_mirror_clamp_to_edge = have12.samplerMirrorClampToEdge;
+    ctx->m_features.custom_border_color = custom_border;
 
     std::uint32_t qn = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(ctx->m_physical, &qn, nullptr);
@@ -290,9 +308,12 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     queue.queueFamilyIndex = ctx->m_queue_family;
     queue.queueCount = 1;
     queue.pQueuePriorities = &priority;
+    const char* device_extensions[] = {VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME};
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &want};
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queue;
+    info.enabledExtensionCount = custom_border ? 1 : 0;
+    info.ppEnabledExtensionNames = device_extensions;
     const VkResult r = vkCreateDevice(ctx->m_physical, &info, nullptr, &ctx->m_device);
     if (r != VK_SUCCESS) {
         return vk_error(r, "vkCreateDevice on " + ctx->m_info.name);

@@ -39,6 +39,18 @@ Result<VkSampler> SamplerCache::get(const SamplerKey& key) {
                               "sampler: MIRROR_CLAMP_TO_EDGE is not supported on " + m_ctx->device_info().name);
         }
     }
+    VkSamplerCustomBorderColorCreateInfoEXT custom{VK_STRUCTURE_TYPE_SAMPLER_CUSTOM_BORDER_COLOR_CREATE_INFO_EXT};
+    if (key.border == VK_BORDER_COLOR_FLOAT_CUSTOM_EXT) {
+        if (!features.custom_border_color) {
+            return make_error(ErrorCode::Unsupported,
+                              "sampler: custom border colours are not supported on " + m_ctx->device_info().name);
+        }
+        for (int i = 0; i < 4; ++i) {
+            custom.customBorderColor.float32[i] = key.custom_border[i];
+        }
+        custom.format = VK_FORMAT_UNDEFINED;  // customBorderColorWithoutFormat is required for this
+        info.pNext = &custom;
+    }
     VkSampler sampler = VK_NULL_HANDLE;
     const VkResult r = vkCreateSampler(m_ctx->device(), &info, nullptr, &sampler);
     if (r != VK_SUCCESS) {

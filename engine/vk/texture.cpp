@@ -74,11 +74,28 @@ void record_blit_chain(VkCommandBuffer cmd, const Image& img) {
 
 }  // namespace
 
-Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkFormat format, bool mipmapped,
-                               bool srgb, const std::string& name) {
+VkFormat vk_format(image::TexelFormat format) {
+    switch (format) {
+        case image::TexelFormat::Rgba8Srgb: return VK_FORMAT_R8G8B8A8_SRGB;
+        case image::TexelFormat::Rgba8Unorm: return VK_FORMAT_R8G8B8A8_UNORM;
+        case image::TexelFormat::Rgba16Unorm: return VK_FORMAT_R16G16B16A16_UNORM;
+        case image::TexelFormat::Rgba16Float: return VK_FORMAT_R16G16B16A16_SFLOAT;
+        case image::TexelFormat::Rgba32Float: return VK_FORMAT_R32G32B32A32_SFLOAT;
+    }
+    return VK_FORMAT_UNDEFINED;
+}
+
+Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat texel_format,
+                               bool mipmapped, const std::string& name) {
     if (pixels.empty() || pixels.width() == 0 || pixels.height() == 0) {
         return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
     }
+    if (pixels.channels() != 4 || pixels.type() != image::texel_pixel_type(texel_format)) {
+        return make_error(ErrorCode::InvalidArgument, name + ": pixels do not match format " +
+                                                          image::texel_format_name(texel_format));
+    }
+    const VkFormat format = vk_format(texel_format);
+    const bool srgb = image::is_srgb(texel_format);
     auto created = Image::create(ctx, ImageDesc::texture_2d(pixels.width(), pixels.height(), format, mipmapped),
                                  name);
     TEXEL_TRY(created);
@@ -148,6 +165,37 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkForma
         tex.mip_gpu_ms = mip_timer.elapsed_ms();
     }
     return tex;
+}
+
+Result<image::Image> download_level(Context& ctx, const Texture& texture, image::TexelFormat format,
+                                    std::uint32_t level) {
+    const ImageDesc& d = texture.image.desc();
+    if (level >= d.mip_levels) {
+        return make_error(ErrorCode::InvalidArgument, "download_level: level " + std::to_string(level) +
+                                                          " of a " + std::to_string(d.mip_levels) + "-level texture");
+    }
+    image::Image out(image::mip_extent(d.width, level), image::mip_extent(d.height, level), 4,
+                     image::texel_pixel_type(format));
+    auto readback = Buffer::create(ctx, BufferDesc::readback(out.size_bytes()), "texture level readback");
+    TEXEL_TRY(readback);
+    const VkImageSubresourceRange range{d.aspect, level, 1, 0, 1};
+    TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        image_barrier(cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        VkBufferImageCopy copy{};
+        copy.imageSubresource = {d.aspect, level, 0, 1};
+        copy.imageExtent = {out.width(), out.height(), 1};
+        vkCmdCopyImageToBuffer(cmd, texture.image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
+                               1, &copy);
+        image_barrier(cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        transfer_to_host_barrier(cmd);
+    }));
+    readback->read(out.data(), out.size_bytes());
+    return out;
 }
 
 }  // namespace texel::vk

@@ -8,6 +8,7 @@
 
 #include "core/result.hpp"
 #include "image/image.hpp"
+#include "image/texture_load.hpp"
 #include "vk/image.hpp"
 
 namespace texel::vk {
@@ -33,10 +34,17 @@ struct Texture {
 // optimal tiling, i.e. a linear blit chain can be generated on the GPU.
 bool can_blit_mips(const Context& ctx, VkFormat format);
 
-// `pixels` must match `format` texel for texel (e.g. 4-channel U8 for R8G8B8A8_*, 4-channel
-// F16 for R16G16B16A16_SFLOAT). On return the texture is in SHADER_READ_ONLY_OPTIMAL,
-// every level filled. `srgb` says the data are sRGB-encoded (CPU pyramid decodes them).
-Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, VkFormat format, bool mipmapped,
-                               bool srgb, const std::string& name);
+VkFormat vk_format(image::TexelFormat format);
+
+// `pixels` must be 4 channels of image::texel_pixel_type(format). On return the texture
+// is in SHADER_READ_ONLY_OPTIMAL with every level filled (blits, or a CPU pyramid filtered
+// on linear values where the format cannot be blitted).
+Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format, bool mipmapped,
+                               const std::string& name);
+
+// Copies one mip level of a sampled 2D texture (layer 0) back to the CPU, as stored
+// (4 channels of the format's pixel type). Leaves it in SHADER_READ_ONLY_OPTIMAL.
+Result<image::Image> download_level(Context& ctx, const Texture& texture, image::TexelFormat format,
+                                    std::uint32_t level);
 
 }  // namespace texel::vk

@@ -105,7 +105,7 @@ TEST_F(Cli, ExrOutputIsLinearHalf) {
     ASSERT_TRUE(img.ok()) << img.error().message;
     EXPECT_EQ(img->width(), 64u);
     EXPECT_EQ(img->height(), 48u);
-    EXPECT_EQ(img->type(), image::PixelType::F32);  // read back as float
+    EXPECT_EQ(img->type(), image::PixelType::F16);
 }
 
 TEST_F(Cli, StatsPrintEveryPhase) {

@@ -86,7 +86,7 @@ TEST_F(GpuTest, AllocatorTracksBytesAndReleasesThem) {
 TEST_F(GpuTest, TextureUploadBuildsFullChainsForOddSizes) {
     for (auto [w, h] : {std::pair{1000u, 600u}, std::pair{5u, 10u}, std::pair{1u, 4096u}, std::pair{1u, 1u}}) {
         image::Image pixels(w, h, 4, image::PixelType::U8);
-        auto t = vk::upload_texture(*m_ctx, pixels, VK_FORMAT_R8G8B8A8_SRGB, true, true, "odd texture");
+        auto t = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Srgb, true, "odd texture");
         ASSERT_TRUE(t.ok()) << t.error().message;
         EXPECT_EQ(t->image.desc().mip_levels, image::mip_level_count(w, h));
         EXPECT_EQ(t->mip_path, w == 1 && h == 1 ? vk::MipPath::None : vk::MipPath::Blit);

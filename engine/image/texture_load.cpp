@@ -1,0 +1,134 @@
+#include "image/texture_load.hpp"
+
+#include <cmath>
+
+#include "image/image_io.hpp"
+#include "image/pyramid.hpp"
+
+namespace texel::image {
+
+const char* texel_format_name(TexelFormat f) {
+    switch (f) {
+        case TexelFormat::Rgba8Srgb: return "R8G8B8A8_SRGB";
+        case TexelFormat::Rgba8Unorm: return "R8G8B8A8_UNORM";
+        case TexelFormat::Rgba16Unorm: return "R16G16B16A16_UNORM";
+        case TexelFormat::Rgba16Float: return "R16G16B16A16_SFLOAT";
+        case TexelFormat::Rgba32Float: return "R32G32B32A32_SFLOAT";
+    }
+    return "?";
+}
+
+PixelType texel_pixel_type(TexelFormat f) {
+    switch (f) {
+        case TexelFormat::Rgba8Srgb:
+        case TexelFormat::Rgba8Unorm: return PixelType::U8;
+        case TexelFormat::Rgba16Unorm: return PixelType::U16;
+        case TexelFormat::Rgba16Float: return PixelType::F16;
+        case TexelFormat::Rgba32Float: return PixelType::F32;
+    }
+    return PixelType::U8;
+}
+
+bool is_srgb(TexelFormat f) { return f == TexelFormat::Rgba8Srgb; }
+
+namespace {
+
+TexelFormat choose_format(PixelType source, TextureUsage usage, float max_value) {
+    const bool fits_half = max_value <= 65504.0f;
+    switch (usage) {
+        case TextureUsage::Color:
+            if (source == PixelType::U8) {
+                return TexelFormat::Rgba8Srgb;
+            }
+            return fits_half ? TexelFormat::Rgba16Float : TexelFormat::Rgba32Float;
+        case TextureUsage::Data:
+            if (source == PixelType::U8) {
+                return TexelFormat::Rgba8Unorm;
+            }
+            if (source == PixelType::U16) {
+                return TexelFormat::Rgba16Unorm;
+            }
+            return source == PixelType::F16 ? TexelFormat::Rgba16Float : TexelFormat::Rgba32Float;
+        case TextureUsage::Hdr: return fits_half ? TexelFormat::Rgba16Float : TexelFormat::Rgba32Float;
+    }
+    return TexelFormat::Rgba8Srgb;
+}
+
+}  // namespace
+
+Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, std::uint32_t max_dimension,
+                                     const std::string& name) {
+    if (source.empty() || source.width() == 0 || source.height() == 0) {
+        return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
+    }
+    if (source.width() > max_dimension || source.height() > max_dimension) {
+        return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(source.width()) + "x" +
+                                                          std::to_string(source.height()) +
+                                                          " exceeds the device's maxImageDimension2D of " +
+                                                          std::to_string(max_dimension));
+    }
+    const std::uint32_t channels = source.channels();
+    float max_value = 0.0f;
+    if (source.type() == PixelType::F16 || source.type() == PixelType::F32) {
+        for (std::uint32_t y = 0; y < source.height(); ++y) {
+            for (std::uint32_t x = 0; x < source.width(); ++x) {
+                for (std::uint32_t c = 0; c < channels; ++c) {
+                    const float v = source.get(x, y, c);
+                    if (!std::isfinite(v)) {
+                        return make_error(ErrorCode::InvalidArgument,
+                                          name + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
+                                              ") channel " + std::to_string(c) + " is not finite");
+                    }
+                    max_value = std::max(max_value, std::fabs(v));
+                }
+            }
+        }
+    }
+    TextureImage out;
+    out.source_channels = channels;
+    out.format = choose_format(source.type(), usage, max_value);
+    const bool colour = usage == TextureUsage::Color;
+    // 16-bit colour is sRGB-encoded in the file but stored linear (no 16-bit sRGB format).
+    const bool decode_srgb = colour && source.type() == PixelType::U16;
+    out.pixels = Image(source.width(), source.height(), 4, texel_pixel_type(out.format));
+    for (std::uint32_t y = 0; y < source.height(); ++y) {
+        for (std::uint32_t x = 0; x < source.width(); ++x) {
+            float rgba[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+            const float v0 = source.get(x, y, 0);
+            switch (channels) {
+                case 1:
+                    rgba[0] = v0;
+                    if (colour) {
+                        rgba[1] = rgba[2] = v0;
+                    }
+                    break;
+                case 2:
+                    rgba[0] = v0;
+                    if (colour) {
+                        rgba[1] = rgba[2] = v0;
+                        rgba[3] = source.get(x, y, 1);
+                    } else {
+                        rgba[1] = source.get(x, y, 1);
+                    }
+                    break;
+                default:
+                    for (std::uint32_t c = 0; c < channels; ++c) {
+                        rgba[c] = source.get(x, y, c);
+                    }
+            }
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                out.pixels.set(x, y, c, decode_srgb && c < 3 ? srgb_to_linear(rgba[c]) : rgba[c]);
+            }
+        }
+    }
+    return out;
+}
+
+Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsage usage,
+                                  std::uint32_t max_dimension) {
+    auto img = load_image(path, max_dimension);
+    TEXEL_TRY(img);
+    return prepare_texture(*img, usage, max_dimension, path.string());
+}
+
+}  // namespace texel::image
