@@ -30,5 +30,5 @@ texel_add_library(vk
 
 texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
-          render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp
+          render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

@@ -2,9 +2,10 @@
 # (build/share/texel/shaders, the same relative place as an install) so that texel finds
 # them from any working directory. Never commit or install .spv files.
 set(TEXEL_SHADER_SOURCES
-  include/frame.glsl include/material.glsl include/math.glsl include/tonemap.glsl
+  include/frame.glsl include/material.glsl include/math.glsl include/tonemap.glsl include/bicubic.glsl
   basic/lit.vert basic/lit.frag
-  post/fullscreen.vert post/tonemap.frag)
+  post/fullscreen.vert post/tonemap.frag
+  tools/probe.comp)
 
 set(_outputs)
 foreach(src IN LISTS TEXEL_SHADER_SOURCES)

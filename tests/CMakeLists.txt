@@ -32,6 +32,7 @@ add_executable(texel_gpu_tests
   gpu/golden.cpp
   gpu/render_test.cpp
   gpu/context_test.cpp
+  gpu/texture_test.cpp
   gpu/cli_process_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_gpu_tests PRIVATE texel::render texel::image texel::scene GTest::gtest

@@ -1,5 +1,6 @@
 #include "image/pyramid.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "image/mip.hpp"
@@ -16,24 +17,30 @@ float linear_to_srgb(float v) {
 
 namespace {
 
-// Source taps (index, weight) covering destination texel `d` along an axis of size n.
+// Source taps covering destination texel `d` along an axis of `n` source texels and `m`
+// destination texels: the destination texel's footprint is [d r, (d + 1) r] with r = n / m,
+// and each source texel weighs by its overlap with it. Even n: two taps of 1/2. Odd n:
+// three taps, e.g. 15 -> 7 gives a footprint 2.14 texels wide.
 struct Taps {
-    std::uint32_t index[3];
-    float weight[3];
+    std::uint32_t index[4];
+    float weight[4];
     int count;
 };
 
-Taps taps_for(std::uint32_t d, std::uint32_t n) {
-    if (n == 1) {
-        return {{0, 0, 0}, {1.0f, 0, 0}, 1};
+Taps taps_for(std::uint32_t d, std::uint32_t n, std::uint32_t m) {
+    Taps t{};
+    const double r = static_cast<double>(n) / static_cast<double>(m);
+    const double lo = d * r;
+    const double hi = (d + 1) * r;
+    for (auto i = static_cast<std::uint32_t>(lo); i < n && i < hi && t.count < 4; ++i) {
+        const double overlap = std::min<double>(hi, i + 1.0) - std::max<double>(lo, i);
+        if (overlap > 1e-12) {
+            t.index[t.count] = i;
+            t.weight[t.count] = static_cast<float>(overlap / r);
+            ++t.count;
+        }
     }
-    if (n % 2 == 0) {
-        return {{2 * d, 2 * d + 1, 0}, {0.5f, 0.5f, 0}, 2};
-    }
-    // Odd n = 2k + 1 gives k destination texels; a (1/4, 1/2, 1/4) kernel centred on source
-    // texel 2d + 1 reaches every source texel, including the last one.
-    const float w = 1.0f / 4.0f;
-    return {{2 * d, 2 * d + 1, 2 * d + 2}, {w, 2 * w, w}, 3};
+    return t;
 }
 
 }  // namespace
@@ -43,9 +50,9 @@ Image downsample_box(const Image& src, bool srgb) {
     const std::uint32_t h = mip_extent(src.height(), 1);
     Image dst(w, h, src.channels(), src.type());
     for (std::uint32_t y = 0; y < h; ++y) {
-        const Taps ty = taps_for(y, src.height());
+        const Taps ty = taps_for(y, src.height(), h);
         for (std::uint32_t x = 0; x < w; ++x) {
-            const Taps tx = taps_for(x, src.width());
+            const Taps tx = taps_for(x, src.width(), w);
             for (std::uint32_t c = 0; c < src.channels(); ++c) {
                 const bool decode = srgb && c < 3;
                 double sum = 0.0;

@@ -13,10 +13,10 @@ namespace texel::image {
 float srgb_to_linear(float v);
 float linear_to_srgb(float v);
 
-// One level down: max(1, w/2) x max(1, h/2). Odd sizes take the weighted footprint of
-// the source (a 3-texel box with weights 1/2, 1, 1/2 along an odd axis), so no source
-// texel is dropped. With `srgb`, channels 0-2 are decoded before filtering and encoded
-// after; alpha is always linear.
+// One level down: max(1, w/2) x max(1, h/2), each destination texel the area average of
+// the source over its footprint (width n/m source texels: exactly 2 for even sizes, a
+// little more for odd ones, e.g. 15 -> 7), so no source texel is dropped or shifted. With
+// `srgb`, channels 0-2 are decoded before filtering and encoded after; alpha is linear.
 Image downsample_box(const Image& src, bool srgb);
 
 // Level 0 (a copy of `base`) down to 1x1.

@@ -28,8 +28,8 @@ vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx, std::span<cons
 }
 
 vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<const VkDescriptorSetLayout> sets,
-                                                std::uint32_t push_constant_bytes) {
-    VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, push_constant_bytes};
+                                                std::uint32_t push_constant_bytes, VkShaderStageFlags push_stages) {
+    VkPushConstantRange range{push_stages, 0, push_constant_bytes};
     VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     info.setLayoutCount = static_cast<std::uint32_t>(sets.size());
     info.pSetLayouts = sets.data();
@@ -38,6 +38,20 @@ vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<cons
     VkPipelineLayout layout = VK_NULL_HANDLE;
     VK_CHECK(vkCreatePipelineLayout(ctx.device(), &info, nullptr, &layout));
     return {ctx.device(), layout};
+}
+
+Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache, VkShaderModule module,
+                                                   VkPipelineLayout layout) {
+    VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module,
+                  "main", nullptr};
+    info.layout = layout;
+    VkPipeline pipeline = VK_NULL_HANDLE;
+    const VkResult r = vkCreateComputePipelines(ctx.device(), cache, 1, &info, nullptr, &pipeline);
+    if (r != VK_SUCCESS) {
+        return vk::vk_error(r, "vkCreateComputePipelines");
+    }
+    return vk::UniquePipeline(ctx.device(), pipeline);
 }
 
 Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,

@@ -25,8 +25,11 @@ struct DescriptorBinding {
 };
 vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx, std::span<const DescriptorBinding> bindings);
 
+// Push constants are visible to `push_stages` (vertex + fragment by default).
 vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<const VkDescriptorSetLayout> sets,
-                                                std::uint32_t push_constant_bytes);
+                                                std::uint32_t push_constant_bytes,
+                                                VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT |
+                                                                                 VK_SHADER_STAGE_FRAGMENT_BIT);
 
 struct GraphicsPipelineDesc {
     VkShaderModule vertex = VK_NULL_HANDLE;
@@ -41,6 +44,9 @@ struct GraphicsPipelineDesc {
     VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     bool depth_test = true;
 };
+
+Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache, VkShaderModule module,
+                                                   VkPipelineLayout layout);
 
 // Viewport, scissor, cull mode and front face are dynamic state: set them before drawing.
 Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,

@@ -35,6 +35,10 @@ struct BufferDesc {
     static BufferDesc readback(VkDeviceSize size) {
         return {size, VK_BUFFER_USAGE_TRANSFER_DST_BIT, MemoryUse::Readback};
     }
+    // Host-visible storage buffer: written by the host (Upload) or read back (Readback).
+    static BufferDesc storage(VkDeviceSize size, MemoryUse memory) {
+        return {size, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, memory};
+    }
     static BufferDesc uniform(VkDeviceSize size) {
         return {size, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, MemoryUse::Upload};
     }

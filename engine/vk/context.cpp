@@ -134,7 +134,9 @@ std::vector<Candidate> usable_devices(VkInstance instance) {
         VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
         VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};
         vkGetPhysicalDeviceFeatures2(pd, &f2);
-        if (!f13.dynamicRendering || !f13.synchronization2) {
+        // maintenance4: glslang's SPIR-V 1.6 compute shaders declare their workgroup size
+        // with LocalSizeId, which needs it.
+        if (!f13.dynamicRendering || !f13.synchronization2 || !f13.maintenance4) {
             continue;
         }
         std::uint32_t qn = 0;
@@ -184,7 +186,7 @@ std::string describe(const std::vector<Candidate>& devices) {
 Result<Candidate> choose_device(const std::vector<Candidate>& devices, const std::string& selector) {
     if (devices.empty()) {
         return make_error(ErrorCode::NotFound,
-                          "no Vulkan 1.3 device with dynamic rendering and synchronization2 was found "
+                          "no Vulkan 1.3 device with dynamic rendering, synchronization2 and maintenance4 was found "
                           "(for the CPU driver lavapipe: apt-get install mesa-vulkan-drivers)");
     }
     if (selector.empty()) {
@@ -286,6 +288,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
                                             custom_border ? &want_border : nullptr};
     want13.dynamicRendering = VK_TRUE;
     want13.synchronization2 = VK_TRUE;
+    want13.maintenance4 = VK_TRUE;
     VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &want13};
     want12.samplerMirrorClampToEdge = have12.samplerMirrorClampToEdge;
     VkPhysicalDeviceFeatures2 want{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &want12};

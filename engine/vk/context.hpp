@@ -1,6 +1,7 @@
 #pragma once
 // The Vulkan 1.3 instance, physical device choice, logical device and graphics queue.
-// Dynamic rendering and synchronization2 are required; texel creates no render passes.
+// Dynamic rendering, synchronization2 and maintenance4 are required; texel creates no
+// render passes.
 //
 // Thread-safety: one Context is used from one thread at a time.
 

@@ -86,7 +86,7 @@ VkFormat vk_format(image::TexelFormat format) {
 }
 
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat texel_format,
-                               bool mipmapped, const std::string& name) {
+                               bool mipmapped, const std::string& name, bool force_cpu_mips) {
     if (pixels.empty() || pixels.width() == 0 || pixels.height() == 0) {
         return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
     }
@@ -102,7 +102,8 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::
     Texture tex;
     tex.image = std::move(*created);
     const ImageDesc& d = tex.image.desc();
-    tex.mip_path = d.mip_levels == 1 ? MipPath::None : (can_blit_mips(ctx, format) ? MipPath::Blit : MipPath::Cpu);
+    tex.mip_path = d.mip_levels == 1 ? MipPath::None
+                                     : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
 
     // Levels that travel through the staging buffer: just level 0, or the CPU pyramid.
     std::vector<image::Image> levels;

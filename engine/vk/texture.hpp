@@ -39,8 +39,9 @@ VkFormat vk_format(image::TexelFormat format);
 // `pixels` must be 4 channels of image::texel_pixel_type(format). On return the texture
 // is in SHADER_READ_ONLY_OPTIMAL with every level filled (blits, or a CPU pyramid filtered
 // on linear values where the format cannot be blitted).
+// `force_cpu_mips` takes the CPU path even where blits work (for tests and comparisons).
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format, bool mipmapped,
-                               const std::string& name);
+                               const std::string& name, bool force_cpu_mips = false);
 
 // Copies one mip level of a sampled 2D texture (layer 0) back to the CPU, as stored
 // (4 channels of the format's pixel type). Leaves it in SHADER_READ_ONLY_OPTIMAL.

@@ -1,0 +1,36 @@
+#pragma once
+// Reads what a sampler returns at chosen texture coordinates: a compute shader samples the
+// texture with textureLod (or the shader-side bicubic filters) and the results come back
+// to the CPU. The ground truth for filtering tests: texel centres, wrap modes, borders,
+// mip selection, bicubic weights.
+
+#include <vulkan/vulkan.h>
+
+#include <span>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "core/result.hpp"
+#include "scene/scene.hpp"
+
+namespace texel::vk {
+class Context;
+}
+namespace texel::shader {
+class ShaderCompiler;
+}
+
+namespace texel::render {
+
+struct ProbePoint {
+    glm::vec2 st;
+    float lod = 0.0f;  // explicit level of detail (bicubic: the level, rounded down)
+};
+
+// `view` must be in SHADER_READ_ONLY_OPTIMAL; `sampler` any sampler valid for it.
+Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler, VkImageView view,
+                                             VkSampler sampler, std::span<const ProbePoint> points,
+                                             scene::ShaderFilter filter = scene::ShaderFilter::None);
+
+}  // namespace texel::render
