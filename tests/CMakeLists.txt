@@ -14,11 +14,12 @@ add_executable(texel_unit_tests
   unit/quadratic_test.cpp
   unit/mapping_test.cpp
   unit/uv_generation_test.cpp
+  unit/texture_load_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp
   unit/cli_test.cpp)
-target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene
+target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene OpenImageIO::OpenImageIO
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit")
