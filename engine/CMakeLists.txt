@@ -15,7 +15,7 @@ texel_add_library(image
 
 texel_add_library(scene
   SOURCES scene/scene.cpp scene/primitives.cpp scene/procedural.cpp scene/builtin_scenes.cpp
-          scene/uv_generation.cpp scene/uv_distortion.cpp
+          scene/uv_generation.cpp scene/uv_distortion.cpp scene/filter_presets.cpp
   DEPS texel::core texel::math texel::image glm::glm)
 
 texel_add_library(shader

@@ -1,8 +1,8 @@
 # Shared by the programs: context + compiler + renderer in one call.
-add_library(texel_sample_common STATIC common/render_session.cpp)
+add_library(texel_sample_common STATIC common/render_session.cpp common/sheet_output.cpp)
 add_library(texel::sample_common ALIAS texel_sample_common)
 target_include_directories(texel_sample_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_sample_common PUBLIC texel::render PRIVATE texel::warnings)
+target_link_libraries(texel_sample_common PUBLIC texel::render texel::image CLI11::CLI11 PRIVATE texel::warnings)
 
 # The texel CLI. Argument parsing lives in a library so unit tests can check it without
 # a GPU.
@@ -24,5 +24,8 @@ function(texel_add_sample name source)
   add_dependencies(${name} texel_shaders)
 endfunction()
 texel_add_sample(two-part-mapping two_part_mapping/main.cpp)
+texel_add_sample(magnification magnification/main.cpp)
+texel_add_sample(wrap-modes wrap_modes/main.cpp)
+texel_add_sample(minification minification/main.cpp)
 
-install(TARGETS texel two-part-mapping RUNTIME DESTINATION bin)
+install(TARGETS texel two-part-mapping magnification wrap-modes minification RUNTIME DESTINATION bin)

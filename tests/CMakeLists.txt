@@ -43,6 +43,6 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/gpu"
   TEXEL_CLI_PATH="$<TARGET_FILE:texel>"
   TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>")
-add_dependencies(texel_gpu_tests texel two-part-mapping texel_shaders)
+add_dependencies(texel_gpu_tests texel two-part-mapping magnification wrap-modes minification texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)

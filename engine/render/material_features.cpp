@@ -8,13 +8,24 @@ struct FeatureName {
 };
 constexpr FeatureName kFeatures[] = {
     {kFeatureBaseColorTexture, "BASE_COLOR_TEXTURE"},
+    {kFeatureBicubicBSpline, "BICUBIC_BSPLINE"},
+    {kFeatureBicubicCatmullRom, "BICUBIC_CATMULL_ROM"},
+    {kFeatureMipLevelView, "MIP_LEVEL_VIEW"},
 };
 }  // namespace
 
-std::uint32_t material_features(const scene::Material& material) {
+std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material, DebugView view) {
     std::uint32_t f = 0;
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;
+        switch (scene.textures[material.base_color_texture].sampler.shader_filter) {
+            case scene::ShaderFilter::None: break;
+            case scene::ShaderFilter::BicubicBSpline: f |= kFeatureBicubicBSpline; break;
+            case scene::ShaderFilter::BicubicCatmullRom: f |= kFeatureBicubicCatmullRom; break;
+        }
+        if (view == DebugView::MipLevel) {
+            f |= kFeatureMipLevelView;
+        }
     }
     return f;
 }
@@ -33,7 +44,10 @@ std::string feature_label(std::uint32_t features) {
     std::string s;
     for (const auto& f : kFeatures) {
         if (features & f.bit) {
-            s += (s.empty() ? "" : "|") + std::string(f.name);
+            if (!s.empty()) {
+                s += '|';
+            }
+            s += f.name;
         }
     }
     return s.empty() ? "none" : s;

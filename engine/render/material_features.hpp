@@ -12,9 +12,16 @@ namespace texel::render {
 
 enum MaterialFeature : std::uint32_t {
     kFeatureBaseColorTexture = 1u << 0,
+    kFeatureBicubicBSpline = 1u << 1,     // base colour sampled with the B-spline filter
+    kFeatureBicubicCatmullRom = 1u << 2,  // ... with the Catmull-Rom filter
+    kFeatureMipLevelView = 1u << 3,       // debug: colour by the mip level sampled
 };
 
-std::uint32_t material_features(const scene::Material& material);
+// Debug views that replace shading (RenderSettings::debug_view).
+enum class DebugView : std::uint8_t { None, MipLevel };
+
+std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material,
+                                DebugView view = DebugView::None);
 shader::Defines feature_defines(std::uint32_t features);
 // "BASE_COLOR_TEXTURE|..." or "none".
 std::string feature_label(std::uint32_t features);

@@ -126,7 +126,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     const shader::CompilerStats before = compiler.stats();
     std::map<std::uint32_t, bool> feature_sets;
     for (const scene::Instance& inst : scene.instances) {
-        feature_sets[material_features(scene.materials[inst.material])] = true;
+        feature_sets[material_features(scene, scene.materials[inst.material], settings.debug_view)] = true;
     }
     auto lit_vs = module(kLitVertex, {}, stats);
     TEXEL_TRY(lit_vs);
@@ -279,7 +279,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             continue;
         }
         const scene::Material& m = scene.materials[inst.material];
-        const std::uint32_t features = material_features(m);
+        const std::uint32_t features = material_features(scene, m, settings.debug_view);
         const VkDescriptorSet set = allocate_set(pipelines.at(features).material_layout);
         write_buffer(set, 0, gpu.material_uniforms.handle(), inst.material * gpu.material_stride,
                      sizeof(MaterialUniforms));
@@ -359,7 +359,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
         for (const scene::Instance& inst : scene.instances) {
-            const ScenePipeline& p = pipelines.at(material_features(scene.materials[inst.material]));
+            const ScenePipeline& p = pipelines.at(material_features(scene, scene.materials[inst.material], settings.debug_view));
             const GpuMesh& mesh = *gpu.meshes[inst.mesh];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
             const VkDescriptorSet sets[] = {frame_set, material_sets.at(inst.material)};

@@ -9,6 +9,7 @@
 
 #include "core/result.hpp"
 #include "image/image.hpp"
+#include "render/material_features.hpp"
 #include "render/render_stats.hpp"
 #include "render/tonemap.hpp"
 #include "scene/scene.hpp"
@@ -29,6 +30,7 @@ struct RenderSettings {
     std::uint32_t msaa = 1;  // 1 or 4
     Tonemap tonemap = Tonemap::Aces;
     float exposure_ev = 0.0f;  // linear colour is scaled by 2^exposure before tonemapping
+    DebugView debug_view = DebugView::None;
 };
 
 struct RenderResult {

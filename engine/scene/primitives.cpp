@@ -62,6 +62,15 @@ Mesh make_plane(float size, float uv_repeat) {
     return m;
 }
 
+Mesh make_quad(float size, glm::vec2 uv_min, glm::vec2 uv_max) {
+    Mesh m = make_plane(size, 1.0f);
+    m.name = "quad";
+    for (Vertex& v : m.vertices) {
+        v.uv = uv_min + v.uv * (uv_max - uv_min);
+    }
+    return m;
+}
+
 Mesh make_cube(float size) {
     const float h = size * 0.5f;
     Mesh m;

@@ -18,6 +18,10 @@ Mesh make_uv_sphere(float radius, std::uint32_t slices, std::uint32_t stacks);
 // Square in the xz-plane facing +y, side `size`, texture repeated `uv_repeat` times.
 Mesh make_plane(float size, float uv_repeat);
 
+// Square in the xz-plane facing +y, side `size`, texture coordinates from `uv_min` at the
+// (-x, -z) corner to `uv_max` at (+x, +z) (for wrap-mode views: e.g. -1 .. 2).
+Mesh make_quad(float size, glm::vec2 uv_min, glm::vec2 uv_max);
+
 // Axis-aligned cube of side `size`; 24 vertices, each face mapped to the full [0,1]^2.
 Mesh make_cube(float size);
 

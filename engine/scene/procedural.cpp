@@ -71,4 +71,63 @@ image::Image marked_checker_texture(std::uint32_t size, std::uint32_t cells) {
     return img;
 }
 
+image::Image magnification_texture() {
+    image::Image img = checker_texture(16, 16, 2, 2, {0.85f, 0.85f, 0.8f}, {0.65f, 0.7f, 0.75f});
+    for (std::uint32_t i = 0; i < 16; ++i) {
+        put(img, i, i, {0.1f, 0.1f, 0.1f});  // diagonal
+    }
+    for (std::uint32_t y = 0; y < 16; ++y) {
+        for (std::uint32_t x = 0; x < 16; ++x) {
+            const float dx = static_cast<float>(x) - 10.5f, dy = static_cast<float>(y) - 5.5f;
+            const float r = std::sqrt(dx * dx + dy * dy);
+            if (r > 2.5f && r < 3.6f) {
+                put(img, x, y, {0.85f, 0.1f, 0.1f});  // ring
+            }
+        }
+    }
+    for (std::uint32_t i = 9; i < 14; ++i) {
+        put(img, i, 12, {0.1f, 0.2f, 0.8f});  // cross, one texel wide
+        put(img, 11, i - 2, {0.1f, 0.2f, 0.8f});
+    }
+    for (std::uint32_t y = 11; y < 15; ++y) {
+        for (std::uint32_t x = 1; x < 5; ++x) {
+            put(img, x, y, {x < 3 ? 0.95f : 0.1f, 0.75f, y < 13 ? 0.1f : 0.9f});  // colour blocks
+        }
+    }
+    return img;
+}
+
+image::Image text_like_texture(std::uint32_t size) {
+    image::Image img(size, size, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < size; ++y) {
+        for (std::uint32_t x = 0; x < size; ++x) {
+            put(img, x, y, {0.92f, 0.9f, 0.84f});
+        }
+    }
+    std::uint32_t state = 12345u;
+    auto next = [&state] {
+        state = state * 1664525u + 1013904223u;  // LCG: deterministic on every platform
+        return state >> 8;
+    };
+    for (std::uint32_t row = 2; row + 8 < size; row += 10) {
+        for (std::uint32_t col = 2; col + 5 < size; col += 6) {
+            if (next() % 7 == 0) {
+                continue;  // a space between words
+            }
+            const std::uint32_t bits = next();
+            for (std::uint32_t gy = 0; gy < 7; ++gy) {
+                for (std::uint32_t gx = 0; gx < 5; ++gx) {
+                    // Strokes: full rows or columns of the glyph cell chosen by the bits.
+                    const bool vertical = (bits >> gx) & 1u;
+                    const bool horizontal = (gy % 3 == 0) && ((bits >> (8 + gy / 3)) & 1u);
+                    if (vertical || horizontal) {
+                        put(img, col + gx, row + gy, {0.08f, 0.08f, 0.1f});
+                    }
+                }
+            }
+        }
+    }
+    return img;
+}
+
 }  // namespace texel::scene

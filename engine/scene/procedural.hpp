@@ -22,4 +22,12 @@ image::Image lat_long_texture(std::uint32_t width);
 // Checker with a marker in the top-left corner of the image (shows orientation per face).
 image::Image marked_checker_texture(std::uint32_t size, std::uint32_t cells);
 
+// 16x16 test card for magnification: a diagonal, a ring, a one-texel cross and colour
+// blocks, so nearest, bilinear and bicubic look plainly different close up.
+image::Image magnification_texture();
+
+// High-frequency "text": rows of 5x7 pseudo-glyphs with one-texel strokes, dark on light,
+// from a fixed seed (the same image every run).
+image::Image text_like_texture(std::uint32_t size);
+
 }  // namespace texel::scene

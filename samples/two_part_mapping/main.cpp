@@ -4,11 +4,7 @@
 // labelled 3x3 contact sheet.
 #include <CLI/CLI.hpp>
 
-#include <cstdio>
-
-#include "common/render_session.hpp"
-#include "core/log.hpp"
-#include "image/contact_sheet.hpp"
+#include "common/sheet_output.hpp"
 #include "image/image_io.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/uv_generation.hpp"
@@ -22,18 +18,15 @@ int run(const std::string& output, const std::string& object, std::uint32_t cell
         const texel::samples::SessionOptions& options) {
     using namespace texel;
     if (auto writable = image::check_writable(output); !writable) {
-        log::error(writable.error().message);
-        return 1;
+        return samples::fail(writable.error());
     }
     auto base = scene::make_builtin_scene(object);
     if (!base) {
-        log::error(base.error().message);
-        return 1;
+        return samples::fail(base.error());
     }
     auto session = samples::RenderSession::create(options);
     if (!session) {
-        log::error(session.error().message);
-        return 1;
+        return samples::fail(session.error());
     }
     render::RenderSettings settings;
     settings.width = cell;
@@ -49,15 +42,10 @@ int run(const std::string& output, const std::string& object, std::uint32_t cell
             }
             auto frame = (*session)->renderer->render(s, settings);
             if (!frame) {
-                log::error(frame.error().message);
-                return 1;
+                return samples::fail(frame.error());
             }
             cells.push_back({std::move(frame->ldr), ""});
         }
-    }
-    if (auto v = (*session)->check_validation(); !v) {
-        log::error(v.error().message);
-        return 1;
     }
     image::SheetLayout layout;
     layout.columns = 3;
@@ -68,17 +56,7 @@ int run(const std::string& output, const std::string& object, std::uint32_t cell
     layout.row_header_width = 60;
     layout.header_height = 15;
     layout.column_headers = {"intermediate-normal", "object-normal", "centroid"};
-    auto sheet = image::make_contact_sheet(cells, layout);
-    if (!sheet) {
-        log::error(sheet.error().message);
-        return 1;
-    }
-    if (auto saved = image::save_image(output, *sheet); !saved) {
-        log::error(saved.error().message);
-        return 1;
-    }
-    std::printf("wrote %s (%ux%u)\n", output.c_str(), sheet->width(), sheet->height());
-    return 0;
+    return samples::write_sheet(**session, cells, layout, output);
 }
 
 }  // namespace
@@ -94,9 +72,7 @@ int main(int argc, char** argv) {
     app.add_option("--cell", cell, "Size of each rendered view in pixels")
         ->check(CLI::Range(16u, 1024u))
         ->capture_default_str();
-    app.add_flag("--validate", options.validate, "Enable the Khronos validation layer");
-    app.add_option("--device", options.device, "Device index or part of its name");
-    app.add_flag("--no-cache", options.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    texel::samples::add_session_options(app, options);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

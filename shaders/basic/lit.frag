@@ -4,6 +4,9 @@
 #include <frame.glsl>
 #include <material.glsl>
 #include <math.glsl>
+#if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
+#include <bicubic.glsl>
+#endif
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
@@ -22,7 +25,29 @@ void main() {
 
     vec4 base = material.base_color;
 #ifdef HAVE_BASE_COLOR_TEXTURE
+#if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
+    // Bicubic on the nearest level to the computed level of detail, within the texture's
+    // levels (the sampler's LOD bias and clamps do not apply to this choice).
+    int level = clamp(int(floor(textureQueryLod(base_color_texture, v_uv).x + 0.5)), 0,
+                      textureQueryLevels(base_color_texture) - 1);
+#if defined(HAVE_BICUBIC_BSPLINE)
+    base *= sample_bicubic_bspline(base_color_texture, v_uv, level);
+#else
+    base *= sample_bicubic_catmull_rom(base_color_texture, v_uv, level);
+#endif
+#else
     base *= texture(base_color_texture, v_uv);
+#endif
+#ifdef HAVE_MIP_LEVEL_VIEW
+    // Debug view: the level of detail the sampler used, 0 = red, then orange, yellow,
+    // green, cyan, blue, violet for levels 1..6 and beyond; fractions blend neighbours.
+    const vec3 ramp[7] = vec3[7](vec3(1, 0, 0), vec3(1, 0.5, 0), vec3(1, 1, 0), vec3(0, 1, 0),
+                                 vec3(0, 1, 1), vec3(0, 0, 1), vec3(0.6, 0, 1));
+    float lod = clamp(textureQueryLod(base_color_texture, v_uv).y, 0.0, 6.0);
+    int lo = int(floor(lod));
+    out_color = vec4(mix(ramp[lo], ramp[min(lo + 1, 6)], lod - float(lo)), 1.0);
+    return;
+#endif
 #endif
     float n_dot_l = max(dot(n, l), 0.0);
     // Normalised Blinn-Phong keeps highlight energy roughly constant across exponents.

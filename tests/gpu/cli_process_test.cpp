@@ -286,6 +286,26 @@ TEST_F(Cli, TwoPartMappingSampleMatchesGolden) {
     expect_image_matches(*img, "samples/two-part-mapping", {2.0f / 255.0f, 0.005});
 }
 
+// The texture samples: each renders its contact sheet with validation on and matches its
+// golden (sizes above 256^2 because each sheet holds 4 to 25 views).
+class SampleGolden : public Cli, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SampleGolden, MatchesGolden) {
+    const std::string name = GetParam();
+    const ProcessResult r = run(std::string(TEXEL_BIN_DIR) + "/" + name, {"-o", out("sheet.png"), "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto img = image::load_image(out("sheet.png"));
+    ASSERT_TRUE(img.ok()) << img.error().message;
+    expect_image_matches(*img, "samples/" + name, {2.0f / 255.0f, 0.005});
+}
+
+INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden, ::testing::Values("magnification", "wrap-modes", "minification"),
+                         [](const auto& param_info) {
+                             std::string n = param_info.param;
+                             std::replace(n.begin(), n.end(), '-', '_');
+                             return n;
+                         });
+
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {
     const std::string cmd = "cd / && '" + std::string(TEXEL_CLI_PATH) + "' render -o '" + out("cwd.png") +
                             "' --size 16x16 --validate >/dev/null 2>&1";

@@ -1,0 +1,49 @@
+#include "scene/filter_presets.hpp"
+
+namespace texel::scene {
+namespace {
+
+Sampler make(Filter mag, Filter min, MipFilter mip, float anisotropy = 1.0f) {
+    Sampler s;
+    s.mag = mag;
+    s.min = min;
+    s.mip = mip;
+    s.max_anisotropy = anisotropy;
+    return s;
+}
+
+}  // namespace
+
+std::vector<FilterPreset> minification_presets() {
+    using F = Filter;
+    using M = MipFilter;
+    std::vector<FilterPreset> p = {
+        {"point", make(F::Nearest, F::Nearest, M::None)},
+        {"bilinear", make(F::Linear, F::Linear, M::None)},
+        {"nearest-mipmap-nearest", make(F::Nearest, F::Nearest, M::Nearest)},
+        {"linear-mipmap-nearest", make(F::Linear, F::Linear, M::Nearest)},
+        {"nearest-mipmap-linear", make(F::Nearest, F::Nearest, M::Linear)},
+        {"linear-mipmap-linear", make(F::Linear, F::Linear, M::Linear)},
+    };
+    for (float a : {2.0f, 4.0f, 8.0f, 16.0f}) {
+        p.push_back({"aniso-" + std::to_string(static_cast<int>(a)), make(F::Linear, F::Linear, M::Linear, a)});
+    }
+    return p;
+}
+
+std::vector<FilterPreset> magnification_presets() {
+    std::vector<FilterPreset> p = {
+        {"nearest", make(Filter::Nearest, Filter::Nearest, MipFilter::None)},
+        {"bilinear", make(Filter::Linear, Filter::Linear, MipFilter::None)},
+        {"bicubic-bspline", make(Filter::Linear, Filter::Linear, MipFilter::None)},
+        {"bicubic-catmull-rom", make(Filter::Linear, Filter::Linear, MipFilter::None)},
+    };
+    p[2].sampler.shader_filter = ShaderFilter::BicubicBSpline;
+    p[3].sampler.shader_filter = ShaderFilter::BicubicCatmullRom;
+    for (FilterPreset& f : p) {
+        f.sampler.wrap_s = f.sampler.wrap_t = Wrap::ClampToEdge;
+    }
+    return p;
+}
+
+}  // namespace texel::scene

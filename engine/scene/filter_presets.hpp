@@ -1,0 +1,24 @@
+#pragma once
+// The texture-filtering settings texel compares: the sampler states of the lecture's
+// minification methods, by name. Shared by the minification sample and the filtering
+// report so both show the same settings.
+
+#include <string>
+#include <vector>
+
+#include "scene/scene.hpp"
+
+namespace texel::scene {
+
+struct FilterPreset {
+    std::string name;  // "point", "bilinear", "nearest-mipmap-nearest", ..., "aniso-16"
+    Sampler sampler;
+};
+
+// point, bilinear (no mips), the four GL mipmap modes, trilinear + anisotropy 2/4/8/16.
+std::vector<FilterPreset> minification_presets();
+
+// nearest, bilinear, bicubic-bspline, bicubic-catmull-rom (level 0 only).
+std::vector<FilterPreset> magnification_presets();
+
+}  // namespace texel::scene

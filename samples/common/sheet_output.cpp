@@ -1,0 +1,37 @@
+#include "common/sheet_output.hpp"
+
+#include <cstdio>
+
+#include "core/log.hpp"
+#include "image/image_io.hpp"
+
+namespace texel::samples {
+
+void add_session_options(CLI::App& app, SessionOptions& options) {
+    app.add_flag("--validate", options.validate, "Enable the Khronos validation layer; any message fails the run");
+    app.add_option("--device", options.device, "Device index or part of its name (default: $TEXEL_DEVICE)");
+    app.add_flag("--no-cache", options.no_cache, "Disable texel's SPIR-V and pipeline caches");
+}
+
+int fail(const Error& error) {
+    log::error(error.message);
+    return 1;
+}
+
+int write_sheet(const RenderSession& session, const std::vector<image::SheetCell>& cells,
+                const image::SheetLayout& layout, const std::string& output) {
+    if (auto v = session.check_validation(); !v) {
+        return fail(v.error());
+    }
+    auto sheet = image::make_contact_sheet(cells, layout);
+    if (!sheet) {
+        return fail(sheet.error());
+    }
+    if (auto saved = image::save_image(output, *sheet); !saved) {
+        return fail(saved.error());
+    }
+    std::printf("wrote %s (%ux%u)\n", output.c_str(), sheet->width(), sheet->height());
+    return 0;
+}
+
+}  // namespace texel::samples

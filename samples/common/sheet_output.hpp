@@ -1,0 +1,25 @@
+#pragma once
+// The last step every contact-sheet sample shares: check validation, lay the cells out,
+// write the PNG atomically, say where it went. Also the options every sample takes.
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "common/render_session.hpp"
+#include "image/contact_sheet.hpp"
+
+namespace texel::samples {
+
+// --validate, --device, --no-cache.
+void add_session_options(CLI::App& app, SessionOptions& options);
+
+// Returns the process exit code (0, or 1 with the reason on stderr).
+int write_sheet(const RenderSession& session, const std::vector<image::SheetCell>& cells,
+                const image::SheetLayout& layout, const std::string& output);
+
+// Prints `error` and returns 1: for the samples' early exits.
+int fail(const Error& error);
+
+}  // namespace texel::samples
