@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     layout.title_height = 18;
     layout.title = "s modes (columns) x t modes (rows), coordinates -1..2";
     layout.header_height = 14;
-    layout.row_header_width = 78;
+    layout.row_header_width = 92;
     std::vector<image::SheetCell> cells;
     for (const Mode& t_mode : kModes) {
         layout.row_headers.push_back(t_mode.label);
