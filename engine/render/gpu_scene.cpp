@@ -123,7 +123,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
                                                               "\"): pixels do not match format " +
                                                               image::texel_format_name(t.format));
         }
-        auto tex = vk::upload_texture(ctx, t.pixels, t.format, t.mipmapped, "texture \"" + t.name + "\"");
+        // A sampler that never leaves level 0 needs no chain: leave it out (memory and time).
+        const bool mips = t.mipmapped && t.sampler.mip != scene::MipFilter::None;
+        auto tex = vk::upload_texture(ctx, t.pixels, t.format, mips, "texture \"" + t.name + "\"");
         TEXEL_TRY(tex);
         auto sampler = samplers.get(sampler_key(t.sampler));
         TEXEL_TRY(sampler);

@@ -21,7 +21,8 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "texture bytes without mips: %llu\n", static_cast<unsigned long long>(s.texture_base_bytes));
     std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
     if (s.draw_gpu_ms) {
-        std::fprintf(out, "draw: %.2f ms GPU (submit and wait %.1f ms)\n", *s.draw_gpu_ms, s.draw_submit_ms);
+        std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n", *s.draw_gpu_ms,
+                     s.scene_gpu_ms.value_or(0.0), s.draw_submit_ms);
     } else {
         std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n", s.draw_submit_ms);
     }

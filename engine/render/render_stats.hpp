@@ -32,6 +32,7 @@ struct RenderStats {
     std::string mip_paths;                 // how mips were made, e.g. "blit"
     double draw_submit_ms = 0.0;           // wall time of the frame's submit + wait
     std::optional<double> draw_gpu_ms;     // timestamp queries (scene + tonemap passes)
+    std::optional<double> scene_gpu_ms;    // timestamp queries, scene pass only
     double readback_ms = 0.0;
     double write_ms = 0.0;
     std::uint64_t memory_peak_bytes = 0;

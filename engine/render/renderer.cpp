@@ -305,6 +305,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
 
     // Record and submit the frame.
     vk::GpuTimer gpu_timer(ctx);
+    vk::GpuTimer scene_timer(ctx);
     timer.reset();
     const VkExtent2D extent{settings.width, settings.height};
     const VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
@@ -355,6 +356,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         rendering.colorAttachmentCount = 1;
         rendering.pColorAttachments = &color;
         rendering.pDepthAttachment = &depth;
+        scene_timer.begin(cmd);
         vkCmdBeginRendering(cmd, &rendering);
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
@@ -378,6 +380,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
         }
         vkCmdEndRendering(cmd);
+        scene_timer.end(cmd);
 
         // Tonemap pass: HDR -> sRGB target (the _SRGB format encodes on store).
         vk::image_barrier(cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
@@ -429,6 +432,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     }));
     stats.draw_submit_ms = timer.elapsed_ms();
     stats.draw_gpu_ms = gpu_timer.elapsed_ms();
+    stats.scene_gpu_ms = scene_timer.elapsed_ms();
 
     timer.reset();
     result.ldr = image::Image(settings.width, settings.height, 4, image::PixelType::U8);

@@ -182,10 +182,21 @@ Command parse_command_line(int argc, const char* const* argv) {
 
     ReportOptions& rep = cmd.report;
     CLI::App* report = app.add_subcommand("report", "Measure a family of settings and write the figures into a folder");
-    report->add_option("name", rep.name, "uv-distortion: texture stretch of every two-part mapping on each built-in object")
+    report->add_option("name", rep.name,
+                       "filtering: error against GPU time of every minification setting (CSV + plot); "
+                       "uv-distortion: texture stretch of every two-part mapping on each built-in object (CSV)")
         ->required()
-        ->check(CLI::IsMember({"uv-distortion"}));
-    report->add_option("-o,--output", rep.output, "Folder for the CSV (created if missing)")->required();
+        ->check(CLI::IsMember({"filtering", "uv-distortion"}));
+    report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")->required();
+    report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")->capture_default_str();
+    report->add_option("--supersample", rep.supersample, "filtering: reference samples per pixel along each axis")
+        ->check(CLI::Range(1u, 32u))
+        ->capture_default_str();
+    report->add_option("--frames", rep.frames, "filtering: timed renders per setting (median reported)")
+        ->check(CLI::Range(1u, 100u))
+        ->capture_default_str();
+    report->add_flag("--validate", rep.validate, "filtering: enable the Khronos validation layer");
+    report->add_option("--device", rep.device, "filtering: device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 
@@ -209,6 +220,11 @@ Command parse_command_line(int argc, const char* const* argv) {
         cmd.kind = Command::Kind::Diff;
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
+        if (rep.device.empty()) {
+            if (const char* env = std::getenv("TEXEL_DEVICE")) {
+                rep.device = env;
+            }
+        }
     } else {
         cmd.kind = Command::Kind::Devices;
     }

@@ -79,8 +79,13 @@ struct DiffOptions {
 };
 
 struct ReportOptions {
-    std::string name;    // which report: uv-distortion
+    std::string name;    // which report: filtering, uv-distortion
     std::string output;  // folder
+    std::string size = "512x320";     // filtering: image size
+    std::uint32_t supersample = 16;   // filtering: reference samples per pixel side
+    std::uint32_t frames = 15;        // filtering: timed renders per setting
+    bool validate = false;
+    std::string device;
 };
 
 struct Command {

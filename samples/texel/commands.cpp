@@ -1,5 +1,6 @@
 #include "texel/commands.hpp"
 
+#include "texel/report_filtering.hpp"
 #include "texel/report_uv_distortion.hpp"
 
 #include <cmath>
@@ -184,12 +185,30 @@ int run_devices() {
     return devices->empty() ? kExitFailure : kExitOk;
 }
 
+int run_report(const ReportOptions& o) {
+    if (o.name == "uv-distortion") {
+        return report_uv_distortion(o.output);
+    }
+    auto size = parse_size(o.size);
+    if (!size) {
+        return usage(size.error());
+    }
+    FilteringReportOptions f;
+    f.width = size->width;
+    f.height = size->height;
+    f.supersample = o.supersample;
+    f.frames = o.frames;
+    f.validate = o.validate;
+    f.device = o.device;
+    return report_filtering(o.output, f);
+}
+
 int run(const Command& command) {
     log::set_verbose(command.verbose);
     switch (command.kind) {
         case Command::Kind::Render: return run_render(command.render, command.uv_method_given);
         case Command::Kind::Diff: return run_diff(command.diff);
-        case Command::Kind::Report: return report_uv_distortion(command.report.output);
+        case Command::Kind::Report: return run_report(command.report);
         case Command::Kind::Devices: return run_devices();
         case Command::Kind::Exit: return command.exit_code;
     }

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "gpu/golden.hpp"
@@ -274,6 +275,41 @@ TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
     EXPECT_EQ(rows, 36);
     EXPECT_TRUE(cube_box_exact);
     EXPECT_EQ(texel({"report", "nonsense", "-o", out("report")}).exit_code, 2);
+}
+
+TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
+    // Small and quick; the real report runs at 512x320 with a 16x16 reference.
+    const ProcessResult r = texel({"report", "filtering", "-o", out("filtering"), "--size", "96x60",
+                                   "--supersample", "8", "--frames", "3", "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("[22/22]"), std::string::npos) << "progress line";
+    EXPECT_TRUE(fs::exists(out("filtering") + "/filtering.png"));
+    std::ifstream csv(out("filtering") + "/filtering.csv");
+    std::string line;
+    std::getline(csv, line);
+    EXPECT_EQ(line, "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto");
+    std::map<std::string, double> rmse;
+    int pareto = 0, rows = 0;
+    while (std::getline(csv, line)) {
+        ++rows;
+        std::stringstream fields(line);
+        std::string texture, setting, value;
+        std::getline(fields, texture, ',');
+        std::getline(fields, setting, ',');
+        std::getline(fields, value, ',');
+        rmse[texture + "/" + setting] = std::stod(value);
+        pareto += line.find(",yes") != std::string::npos;
+        EXPECT_EQ(line.find("nan"), std::string::npos) << line;
+    }
+    EXPECT_EQ(rows, 20);
+    EXPECT_GE(pareto, 2);
+    // The reference is sound if better filters come closer to it.
+    for (const char* t : {"checker", "text"}) {
+        const std::string k = t;
+        EXPECT_GT(rmse[k + "/point"], rmse[k + "/linear-mipmap-linear"]) << t;
+        EXPECT_GT(rmse[k + "/linear-mipmap-linear"], rmse[k + "/aniso-16"]) << t;
+        EXPECT_GT(rmse[k + "/aniso-16"], 0.0) << t;
+    }
 }
 
 TEST_F(Cli, TwoPartMappingSampleMatchesGolden) {

@@ -1,0 +1,127 @@
+#include "image/plot.hpp"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace texel::image {
+namespace {
+
+constexpr const char* kFont = "DejaVuSans";
+
+std::string format_tick(double v) {
+    char buf[32];
+    if (std::fabs(v) >= 100.0 || v == std::floor(v)) {
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+    } else if (std::fabs(v) >= 1.0) {
+        std::snprintf(buf, sizeof buf, "%.1f", v);
+    } else {
+        std::snprintf(buf, sizeof buf, "%.3g", v);
+    }
+    return buf;
+}
+
+}  // namespace
+
+Result<Image> scatter_plot(const PlotSpec& spec) {
+    const int w = static_cast<int>(spec.width);
+    const int h = static_cast<int>(spec.height);
+    const int left = 80, right = 30, top = 64, bottom = 60;
+    OIIO::ImageBuf buf(OIIO::ImageSpec(w, h, 3, OIIO::TypeDesc::FLOAT));
+    const float white[3] = {1.0f, 1.0f, 1.0f};
+    const float black[3] = {0.0f, 0.0f, 0.0f};
+    const float grid[3] = {0.88f, 0.88f, 0.88f};
+    OIIO::ImageBufAlgo::fill(buf, white);
+
+    double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+    auto xt = [&](double x) { return spec.log_x ? std::log10(x) : x; };
+    for (const PlotSeries& s : spec.series) {
+        for (const PlotPoint& p : s.points) {
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || (spec.log_x && p.x <= 0.0)) {
+                continue;
+            }
+            x0 = std::min(x0, xt(p.x));
+            x1 = std::max(x1, xt(p.x));
+            y0 = std::min(y0, p.y);
+            y1 = std::max(y1, p.y);
+        }
+    }
+    if (x0 > x1) {
+        return make_error(ErrorCode::InvalidArgument, "plot '" + spec.title + "': no finite points");
+    }
+    // Margins around the data; y starts at 0 for an error axis.
+    const double xpad = std::max(1e-9, (x1 - x0) * 0.08);
+    x0 -= xpad;
+    x1 += xpad;
+    y0 = std::min(0.0, y0);
+    y1 = y1 + std::max(1e-9, (y1 - y0) * 0.08);
+    auto px = [&](double x) { return left + static_cast<int>((xt(x) - x0) / (x1 - x0) * (w - left - right)); };
+    auto py = [&](double y) { return h - bottom - static_cast<int>((y - y0) / (y1 - y0) * (h - top - bottom)); };
+
+    bool text_ok = true;
+    auto text = [&](int x, int y, const std::string& s, int size, const float* color) {
+        text_ok = OIIO::ImageBufAlgo::render_text(buf, x, y, s, size, kFont, color) && text_ok;
+    };
+    // Grid and ticks: decades on a log axis, five steps otherwise.
+    if (spec.log_x) {
+        for (int e = static_cast<int>(std::floor(x0)); e <= static_cast<int>(std::ceil(x1)); ++e) {
+            for (int m = 1; m < 10; ++m) {
+                const double v = m * std::pow(10.0, e);
+                if (std::log10(v) < x0 || std::log10(v) > x1) {
+                    continue;
+                }
+                const int x = px(v);
+                OIIO::ImageBufAlgo::render_line(buf, x, top, x, h - bottom, grid);
+                if (m == 1 || m == 2 || m == 5) {
+                    text(x - 8, h - bottom + 18, format_tick(v), 13, black);
+                }
+            }
+        }
+    } else {
+        for (int i = 0; i <= 5; ++i) {
+            const double v = x0 + (x1 - x0) * i / 5.0;
+            const int x = left + (w - left - right) * i / 5;
+            OIIO::ImageBufAlgo::render_line(buf, x, top, x, h - bottom, grid);
+            text(x - 8, h - bottom + 18, format_tick(v), 13, black);
+        }
+    }
+    for (int i = 0; i <= 5; ++i) {
+        const double v = y0 + (y1 - y0) * i / 5.0;
+        const int y = py(v);
+        OIIO::ImageBufAlgo::render_line(buf, left, y, w - right, y, grid);
+        text(8, y + 5, format_tick(v), 13, black);
+    }
+    OIIO::ImageBufAlgo::render_box(buf, left, top, w - right, h - bottom, black);
+    text(left, 26, spec.title, 18, black);
+    text(w / 2 - 80, h - 15, spec.x_label, 15, black);
+    text(8, top - 12, spec.y_label, 15, black);
+
+    int legend_y = top + 20;
+    for (const PlotSeries& s : spec.series) {
+        OIIO::ImageBufAlgo::render_box(buf, w - right - 170, legend_y - 10, w - right - 160, legend_y, s.color, true);
+        text(w - right - 152, legend_y, s.name, 14, black);
+        legend_y += 20;
+        for (const PlotPoint& p : s.points) {
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || (spec.log_x && p.x <= 0.0)) {
+                continue;
+            }
+            const int x = px(p.x), y = py(p.y);
+            OIIO::ImageBufAlgo::render_box(buf, x - 4, y - 4, x + 4, y + 4, s.color, p.highlight);
+            OIIO::ImageBufAlgo::render_box(buf, x - 4, y - 4, x + 4, y + 4, s.color, false);
+            text(x + 7, y - 5, p.label, 12, s.color);
+        }
+    }
+    if (!text_ok) {
+        return make_error(ErrorCode::NotFound, "plot: cannot draw text with font " + std::string(kFont) +
+                                                   " (install fonts-dejavu-core): " + buf.geterror());
+    }
+    Image out(spec.width, spec.height, 3, PixelType::F32);
+    buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, out.data());
+    return out.converted(PixelType::U8, 3);
+}
+
+}  // namespace texel::image
