@@ -290,6 +290,39 @@ TEST_F(TextureTest, HdrAnd16BitFormatsUploadWithMips) {
     }
 }
 
+TEST_F(TextureTest, LodBiasAndClampsPickTheExpectedLevel) {
+    // Levels of an 8x8 gradient differ at the probed point, so the returned value says
+    // which level was sampled (nearest filter, nearest mip).
+    const Image img = numbered(8, 8);
+    const vk::Texture t = upload(img, TexelFormat::Rgba8Unorm, true, true);
+    const auto levels = image::build_pyramid(img, false);
+    const glm::vec2 st{0.3f, 0.7f};
+    auto texel_at = [&](std::uint32_t level) {
+        const Image& l = levels[level];
+        const auto x = static_cast<std::uint32_t>(st.x * l.width());
+        const auto y = static_cast<std::uint32_t>(st.y * l.height());
+        return glm::vec4(l.get(x, y, 0), l.get(x, y, 1), l.get(x, y, 2), l.get(x, y, 3));
+    };
+    struct Case {
+        float lod, bias, min_lod, max_lod;
+        std::uint32_t level;
+    };
+    const Case cases[] = {{0, 0, 0, 16, 0}, {1, 0, 0, 16, 1}, {0, 2, 0, 16, 2}, {3, -1, 0, 16, 2},
+                          {0, 0, 1, 16, 1}, {3, 0, 0, 1, 1},  {2, 5, 0, 16, 3}, {0, -4, 0, 16, 0}};
+    for (const Case& c : cases) {
+        vk::SamplerKey key = sampler(VK_FILTER_NEAREST);
+        key.mip_lod_bias = c.bias;
+        key.min_lod = c.min_lod;
+        key.max_lod = c.max_lod;
+        const glm::vec4 got = probe(t, key, {{st, c.lod}})[0];
+        const glm::vec4 want = texel_at(c.level);
+        for (int ch = 0; ch < 4; ++ch) {
+            EXPECT_NEAR(got[ch], want[ch], 1e-6f) << "lod " << c.lod << " bias " << c.bias << " clamp [" << c.min_lod
+                                                  << ", " << c.max_lod << "] should read level " << c.level;
+        }
+    }
+}
+
 // Exact bicubic of a 1D/2D texel grid with clamp-to-edge addressing.
 glm::vec4 cpu_bicubic(const Image& img, glm::vec2 st, bool bspline) {
     auto weights = [&](float f, float w[4]) {
