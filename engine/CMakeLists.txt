@@ -8,7 +8,7 @@ texel_add_library(math
   DEPS texel::core glm::glm)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp
   DEPS texel::core
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.

@@ -15,6 +15,7 @@ add_executable(texel_unit_tests
   unit/mapping_test.cpp
   unit/uv_generation_test.cpp
   unit/texture_load_test.cpp
+  unit/ripmap_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp

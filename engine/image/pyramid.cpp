@@ -45,9 +45,11 @@ Taps taps_for(std::uint32_t d, std::uint32_t n, std::uint32_t m) {
 
 }  // namespace
 
-Image downsample_box(const Image& src, bool srgb) {
-    const std::uint32_t w = mip_extent(src.width(), 1);
-    const std::uint32_t h = mip_extent(src.height(), 1);
+Image downsample_box(const Image& src, bool srgb) { return downsample_box_axes(src, srgb, true, true); }
+
+Image downsample_box_axes(const Image& src, bool srgb, bool halve_x, bool halve_y) {
+    const std::uint32_t w = halve_x ? mip_extent(src.width(), 1) : src.width();
+    const std::uint32_t h = halve_y ? mip_extent(src.height(), 1) : src.height();
     Image dst(w, h, src.channels(), src.type());
     for (std::uint32_t y = 0; y < h; ++y) {
         const Taps ty = taps_for(y, src.height(), h);

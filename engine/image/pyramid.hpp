@@ -19,6 +19,9 @@ float linear_to_srgb(float v);
 // `srgb`, channels 0-2 are decoded before filtering and encoded after; alpha is linear.
 Image downsample_box(const Image& src, bool srgb);
 
+// As downsample_box, halving only the axes asked for (rip-map levels halve one at a time).
+Image downsample_box_axes(const Image& src, bool srgb, bool halve_x, bool halve_y);
+
 // Level 0 (a copy of `base`) down to 1x1.
 std::vector<Image> build_pyramid(const Image& base, bool srgb);
 

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/timer.hpp"
+#include "image/ripmap.hpp"
 #include "vk/commands.hpp"
 #include "vk/context.hpp"
 
@@ -48,6 +49,51 @@ Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSiz
         // after it by the fence wait, and its vertex-input reads see the data.
     }));
     return buffer;
+}
+
+// The atlas of every kept rip-map level (no mip chain: the shader picks levels itself),
+// sampled bilinearly with clamping, and its level table.
+Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Texture& t) {
+    const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2   ? 1
+                                : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2
+                                                                            : 0;
+    const image::RipMap rip = image::build_ripmap(t.pixels, image::is_srgb(t.format), limit);
+    if (rip.levels_x > kMaxRipLevels || rip.levels_y > kMaxRipLevels) {
+        return make_error(ErrorCode::Unsupported, "texture \"" + t.name + "\": rip-maps hold at most " +
+                                                      std::to_string(kMaxRipLevels) + " levels per axis (4096 texels)");
+    }
+    auto tex = vk::upload_texture(ctx, rip.atlas, t.format, false, "rip-map atlas \"" + t.name + "\"");
+    TEXEL_TRY(tex);
+    vk::SamplerKey key;
+    key.mag_filter = key.min_filter = VK_FILTER_LINEAR;
+    key.mipmap_mode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    key.address_u = key.address_v = key.address_w = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    key.max_lod = 0.0f;
+    auto sampler = samplers.get(key);
+    TEXEL_TRY(sampler);
+    RipmapUniforms u{};
+    u.info[0] = static_cast<std::int32_t>(rip.levels_x);
+    u.info[1] = static_cast<std::int32_t>(rip.levels_y);
+    u.info[2] = static_cast<std::int32_t>(limit);
+    u.sizes[0] = static_cast<float>(rip.atlas.width());
+    u.sizes[1] = static_cast<float>(rip.atlas.height());
+    u.sizes[2] = static_cast<float>(t.pixels.width());
+    u.sizes[3] = static_cast<float>(t.pixels.height());
+    for (std::uint32_t j = 0; j < rip.levels_y; ++j) {
+        for (std::uint32_t i = 0; i < rip.levels_x; ++i) {
+            const image::RipLevel& l = rip.level(i, j);
+            float* r = u.rects[j * rip.levels_x + i];
+            r[0] = static_cast<float>(l.x);
+            r[1] = static_cast<float>(l.y);
+            r[2] = static_cast<float>(l.width);
+            r[3] = static_cast<float>(l.height);
+        }
+    }
+    auto table = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof u), "rip-map table");
+    TEXEL_TRY(table);
+    table->write(&u, sizeof u);
+    GpuTexture g{std::move(*tex), *sampler, std::move(*table)};
+    return g;
 }
 
 }  // namespace
@@ -122,6 +168,16 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             return make_error(ErrorCode::InvalidArgument, "texture " + std::to_string(i) + " (\"" + t.name +
                                                               "\"): pixels do not match format " +
                                                               image::texel_format_name(t.format));
+        }
+        if (t.sampler.ripmap != scene::RipMap::None) {
+            auto rip = upload_ripmap(ctx, samplers, t);
+            TEXEL_TRY(rip);
+            g.texture_bytes += rip->texture.total_bytes;
+            g.texture_base_bytes += t.pixels.size_bytes();
+            paths.insert("ripmap (cpu)");
+            g.textures[i] = std::move(*rip);
+            ++g.texture_count;
+            continue;
         }
         // A sampler that never leaves level 0 needs no chain: leave it out (memory and time).
         const bool mips = t.mipmapped && t.sampler.mip != scene::MipFilter::None;

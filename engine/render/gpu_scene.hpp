@@ -27,6 +27,15 @@ struct GpuMesh {
 struct GpuTexture {
     vk::Texture texture;
     VkSampler sampler = VK_NULL_HANDLE;  // owned by the SamplerCache
+    std::optional<vk::Buffer> ripmap_table;  // rip-map textures: the level table (shaders/include/ripmap.glsl)
+};
+
+// std140 layout of the Ripmap block in shaders/include/ripmap.glsl.
+inline constexpr std::uint32_t kMaxRipLevels = 13;
+struct RipmapUniforms {
+    std::int32_t info[4];
+    float sizes[4];
+    float rects[kMaxRipLevels * kMaxRipLevels][4];
 };
 
 // std140 layout of the Material block in shaders/include/material.glsl.

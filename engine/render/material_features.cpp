@@ -11,6 +11,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureBicubicBSpline, "BICUBIC_BSPLINE"},
     {kFeatureBicubicCatmullRom, "BICUBIC_CATMULL_ROM"},
     {kFeatureMipLevelView, "MIP_LEVEL_VIEW"},
+    {kFeatureRipmap, "RIPMAP"},
 };
 }  // namespace
 
@@ -22,6 +23,9 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
             case scene::ShaderFilter::None: break;
             case scene::ShaderFilter::BicubicBSpline: f |= kFeatureBicubicBSpline; break;
             case scene::ShaderFilter::BicubicCatmullRom: f |= kFeatureBicubicCatmullRom; break;
+        }
+        if (scene.textures[material.base_color_texture].sampler.ripmap != scene::RipMap::None) {
+            f |= kFeatureRipmap;
         }
         if (view == DebugView::MipLevel) {
             f |= kFeatureMipLevelView;

@@ -15,6 +15,7 @@ enum MaterialFeature : std::uint32_t {
     kFeatureBicubicBSpline = 1u << 1,     // base colour sampled with the B-spline filter
     kFeatureBicubicCatmullRom = 1u << 2,  // ... with the Catmull-Rom filter
     kFeatureMipLevelView = 1u << 3,       // debug: colour by the mip level sampled
+    kFeatureRipmap = 1u << 4,             // base colour is a rip-map atlas (set 1, binding 2 = table)
 };
 
 // Debug views that replace shading (RenderSettings::debug_view).

@@ -15,7 +15,8 @@ struct FilterPreset {
     Sampler sampler;
 };
 
-// point, bilinear (no mips), the four GL mipmap modes, trilinear + anisotropy 2/4/8/16.
+// point, bilinear (no mips), the four GL mipmap modes, trilinear + anisotropy 2/4/8/16,
+// rip-maps (all levels, 2:1-limited, 4:1-limited).
 std::vector<FilterPreset> minification_presets();
 
 // nearest, bilinear, bicubic-bspline, bicubic-catmull-rom (level 0 only).

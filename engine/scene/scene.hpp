@@ -38,6 +38,9 @@ enum class Border : std::uint8_t { TransparentBlack, OpaqueBlack, OpaqueWhite, C
 // Filtering done in the shader on top of the sampler (lavapipe has no VK_EXT_filter_cubic):
 // bicubic from bilinear taps on the level textureQueryLod picks.
 enum class ShaderFilter : std::uint8_t { None, BicubicBSpline, BicubicCatmullRom };
+// Rip-map minification in the shader (image/ripmap.hpp): every rectangular level, or only
+// those within a 2:1 or 4:1 reduction ratio of each other. Replaces the mip chain.
+enum class RipMap : std::uint8_t { None, Full, Ratio2, Ratio4 };
 
 struct Sampler {
     Filter mag = Filter::Linear;
@@ -52,6 +55,7 @@ struct Sampler {
     float min_lod = 0.0f;
     float max_lod = 1000.0f;       // VK_LOD_CLAMP_NONE
     ShaderFilter shader_filter = ShaderFilter::None;
+    RipMap ripmap = RipMap::None;
 };
 
 struct Texture {

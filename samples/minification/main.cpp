@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     layout.columns = 4;
     layout.label_height = 14;
     layout.title_height = 18;
-    layout.title = "minification: checker (rows 1-3), text (rows 4-6)";
+    layout.title = "minification: checker (rows 1-4), text (rows 5-8)";
     std::vector<image::SheetCell> cells;
     const image::Image textures[] = {plane->textures[0].pixels, scene::text_like_texture(256)};
     for (const image::Image& pixels : textures) {

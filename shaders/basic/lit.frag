@@ -7,6 +7,9 @@
 #if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
 #include <bicubic.glsl>
 #endif
+#ifdef HAVE_RIPMAP
+#include <ripmap.glsl>
+#endif
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
@@ -35,6 +38,8 @@ void main() {
 #else
     base *= sample_bicubic_catmull_rom(base_color_texture, v_uv, level);
 #endif
+#elif defined(HAVE_RIPMAP)
+    base *= sample_ripmap(base_color_texture, v_uv);
 #else
     base *= texture(base_color_texture, v_uv);
 #endif

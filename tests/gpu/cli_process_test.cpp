@@ -282,7 +282,7 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
     const ProcessResult r = texel({"report", "filtering", "-o", out("filtering"), "--size", "96x60",
                                    "--supersample", "8", "--frames", "3", "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("[22/22]"), std::string::npos) << "progress line";
+    EXPECT_NE(r.err.find("[28/28]"), std::string::npos) << "progress line";
     EXPECT_TRUE(fs::exists(out("filtering") + "/filtering.png"));
     std::ifstream csv(out("filtering") + "/filtering.csv");
     std::string line;
@@ -301,7 +301,7 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
         pareto += line.find(",yes") != std::string::npos;
         EXPECT_EQ(line.find("nan"), std::string::npos) << line;
     }
-    EXPECT_EQ(rows, 20);
+    EXPECT_EQ(rows, 26);
     EXPECT_GE(pareto, 2);
     // The reference is sound if better filters come closer to it.
     for (const char* t : {"checker", "text"}) {
@@ -309,6 +309,7 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
         EXPECT_GT(rmse[k + "/point"], rmse[k + "/linear-mipmap-linear"]) << t;
         EXPECT_GT(rmse[k + "/linear-mipmap-linear"], rmse[k + "/aniso-16"]) << t;
         EXPECT_GT(rmse[k + "/aniso-16"], 0.0) << t;
+        EXPECT_GT(rmse[k + "/point"], rmse[k + "/ripmap"]) << t;
     }
 }
 
