@@ -175,6 +175,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             g.texture_bytes += rip->texture.total_bytes;
             g.texture_base_bytes += t.pixels.size_bytes();
             paths.insert("ripmap (cpu)");
+            g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
+                                      rip->texture.total_bytes, t.pixels.size_bytes(), "ripmap (cpu)"});
             g.textures[i] = std::move(*rip);
             ++g.texture_count;
             continue;
@@ -188,6 +190,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
+        g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
+                                  tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path)});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         g.textures[i] = GpuTexture{std::move(*tex), *sampler};
         ++g.texture_count;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "render/render_stats.hpp"
 #include "scene/scene.hpp"
 #include "vk/buffer.hpp"
 #include "vk/sampler.hpp"
@@ -57,6 +58,7 @@ struct GpuScene {
     std::uint64_t buffer_bytes = 0;
     std::uint32_t texture_count = 0;
     std::string mip_paths;
+    std::vector<TextureStats> texture_list;
     double mesh_upload_ms = 0.0;     // wall time, vertex + index buffers
     double texture_upload_ms = 0.0;  // wall time, textures including mips
     double mip_gpu_ms = 0.0;         // GPU time of blit mip chains (sum)

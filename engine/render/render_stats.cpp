@@ -19,6 +19,12 @@ void print_stats(std::FILE* out, const RenderStats& s) {
                  s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
     std::fprintf(out, "textures: %u (%llu)\n", s.textures, static_cast<unsigned long long>(s.texture_bytes));
     std::fprintf(out, "texture bytes without mips: %llu\n", static_cast<unsigned long long>(s.texture_base_bytes));
+    for (const TextureStats& t : s.texture_list) {
+        std::fprintf(out, "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s\n", t.name.c_str(),
+                     t.width, t.height, t.format.c_str(), static_cast<unsigned long long>(t.bytes),
+                     static_cast<unsigned long long>(t.base_bytes),
+                     t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0, t.mips.c_str());
+    }
     std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
     if (s.draw_gpu_ms) {
         std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n", *s.draw_gpu_ms,

@@ -9,6 +9,15 @@
 
 namespace texel::render {
 
+struct TextureStats {
+    std::string name;
+    std::uint32_t width = 0, height = 0;
+    std::string format;
+    std::uint64_t bytes = 0;       // as uploaded (with mips, or the rip-map atlas)
+    std::uint64_t base_bytes = 0;  // level 0 alone
+    std::string mips;              // none, blit, cpu, ripmap (cpu)
+};
+
 struct RenderStats {
     std::string device;
     bool validation = false;
@@ -30,6 +39,7 @@ struct RenderStats {
     std::uint64_t texture_base_bytes = 0;  // level 0 only
     std::uint64_t buffer_bytes = 0;        // vertex, index and uniform data
     std::string mip_paths;                 // how mips were made, e.g. "blit"
+    std::vector<TextureStats> texture_list;
     double draw_submit_ms = 0.0;           // wall time of the frame's submit + wait
     std::optional<double> draw_gpu_ms;     // timestamp queries (scene + tonemap passes)
     std::optional<double> scene_gpu_ms;    // timestamp queries, scene pass only

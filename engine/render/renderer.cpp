@@ -227,6 +227,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     stats.texture_base_bytes = gpu.texture_base_bytes;
     stats.buffer_bytes = gpu.buffer_bytes + sizeof(FrameUniforms);
     stats.mip_paths = gpu.mip_paths;
+    stats.texture_list = gpu.texture_list;
     stats.mesh_upload_ms = gpu.mesh_upload_ms;
     stats.texture_upload_ms = gpu.texture_upload_ms;
     stats.mip_gpu_ms = gpu.mip_gpu_ms;

@@ -162,6 +162,12 @@ Command parse_command_line(int argc, const char* const* argv) {
                                              "a discrete GPU, else lavapipe)");
     render->add_flag("--validate", r.validate, "Enable the Khronos validation layer; any message fails the render");
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    render->add_option("--texture", r.texture,
+                       "Image file to use as the scene's base-colour texture (PNG, JPEG, TGA, BMP, HDR, EXR)");
+    render->add_option("--filter", r.filter,
+                       "Texture filtering: point, bilinear, nearest-mipmap-nearest, linear-mipmap-nearest, "
+                       "nearest-mipmap-linear, linear-mipmap-linear (default), aniso-2/4/8/16, ripmap, "
+                       "ripmap-2:1, ripmap-4:1");
     render->add_option("--uv-map", r.uv_map, "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
     CLI::Option* uv_method = render->add_option("--uv-method", r.uv_method,
                                                 "How object points meet the intermediate: intermediate-normal, "

@@ -66,6 +66,8 @@ struct RenderOptions {
     std::string device;  // default: $TEXEL_DEVICE, else automatic
     bool validate = false;
     bool no_cache = false;
+    std::string texture;    // replaces every base-colour texture (colour use: sRGB)
+    std::string filter;     // a minification preset name (scene::minification_presets)
     std::string uv_map;     // "" keeps the meshes' own texture coordinates
     std::string uv_method = "intermediate-normal";
 };

@@ -3,6 +3,7 @@
 #include "texel/report_filtering.hpp"
 #include "texel/report_uv_distortion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -13,7 +14,9 @@
 #include "image/image_io.hpp"
 #include "math/camera.hpp"
 #include "render/renderer.hpp"
+#include "image/texture_load.hpp"
 #include "scene/builtin_scenes.hpp"
+#include "scene/filter_presets.hpp"
 #include "scene/uv_generation.hpp"
 #include "vk/context.hpp"
 
@@ -79,6 +82,36 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     auto scene = scene::make_builtin_scene(ref->builtin);
     if (!scene) {
         return fail(scene.error());
+    }
+    if (!o.filter.empty()) {
+        const auto presets = scene::minification_presets();
+        auto it = std::find_if(presets.begin(), presets.end(),
+                               [&](const scene::FilterPreset& p) { return p.name == o.filter; });
+        if (it == presets.end()) {
+            std::string names;
+            for (const auto& p : presets) {
+                names += (names.empty() ? "" : ", ") + p.name;
+            }
+            return usage(make_error(ErrorCode::InvalidArgument, "--filter " + o.filter + ": unknown (" + names + ")"));
+        }
+        for (scene::Texture& t : scene->textures) {
+            const scene::Wrap s = t.sampler.wrap_s, w = t.sampler.wrap_t;
+            t.sampler = it->sampler;
+            t.sampler.wrap_s = s;
+            t.sampler.wrap_t = w;
+        }
+    }
+    if (!o.texture.empty()) {
+        // The device limit is checked again at upload; 16384 bounds what is read here.
+        auto tex = image::load_texture(o.texture, image::TextureUsage::Color, 16384);
+        if (!tex) {
+            return fail(tex.error());
+        }
+        for (scene::Texture& t : scene->textures) {
+            t.name = o.texture;
+            t.pixels = tex->pixels;
+            t.format = tex->format;
+        }
     }
     if (uv_spec->enabled) {
         for (scene::Mesh& mesh : scene->meshes) {

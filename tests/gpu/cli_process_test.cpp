@@ -235,6 +235,29 @@ TEST_F(Cli, MissingValidationLayerIsAClearFailure) {
     expect_no_outputs();
 }
 
+TEST_F(Cli, TextureFileAndFilterOptions) {
+    // A texture written by texel itself, then used on the plane with a chosen filter.
+    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("tex.png"), "--size", "64x64"}).exit_code, 0);
+    ProcessResult r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40", "--texture",
+                             out("tex.png"), "--filter", "aniso-4", "--stats"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("textures: 1 (21844)"), std::string::npos) << r.out;  // 64x64 RGBA8 + mips
+    r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40", "--filter", "ripmap", "--stats"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("mips: ripmap (cpu)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("lit.frag[HAVE_BASE_COLOR_TEXTURE,HAVE_RIPMAP]"), std::string::npos) << r.out;
+    for (const char* f : {"tex.png", "p.png"}) {
+        fs::remove(out(f));
+    }
+    expect_render_failure({"--filter", "trilinear"}, "--filter trilinear: unknown", 2);
+    expect_render_failure({"--texture", out("missing.png")}, "missing.png: file not found");
+    std::ofstream(out("corrupt.jpg")) << "\xff\xd8\xff garbage";
+    const ProcessResult bad = texel({"render", "-o", out("x.png"), "--texture", out("corrupt.jpg")});
+    EXPECT_EQ(bad.exit_code, 1);
+    EXPECT_NE(bad.err.find("corrupt.jpg"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(out("x.png")));
+}
+
 TEST_F(Cli, UvMappingOptions) {
     ProcessResult r = texel({"render", "builtin:torus", "-o", out("t.png"), "--size", "32x32", "--uv-map", "box",
                              "--uv-method", "centroid"});
