@@ -19,6 +19,10 @@ struct ImageBarrier {
 
 void image_barrier(VkCommandBuffer cmd, const ImageBarrier& barrier);
 
+// A global memory dependency.
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                    VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access);
+
 // Makes transfer writes visible to host reads (before reading a readback buffer).
 void transfer_to_host_barrier(VkCommandBuffer cmd);
 

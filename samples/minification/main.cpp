@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 
 #include "common/sheet_output.hpp"
-#include "image/image_io.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/procedural.hpp"
@@ -17,20 +16,16 @@ int main(int argc, char** argv) {
     std::uint32_t width = 160;
     std::uint32_t height = 80;
     samples::SessionOptions options;
-    app.add_option("-o,--output", output, "Contact sheet to write (.png)")->capture_default_str();
     app.add_option("--cell-width", width, "Width of each view")->check(CLI::Range(16u, 1024u))->capture_default_str();
     app.add_option("--cell-height", height, "Height of each view")->check(CLI::Range(16u, 1024u))->capture_default_str();
-    samples::add_session_options(app, options);
+    samples::add_sample_options(app, output, options);
     CLI11_PARSE(app, argc, argv);
 
-    if (auto writable = image::check_writable(output); !writable) {
-        return samples::fail(writable.error());
-    }
     auto plane = scene::make_builtin_scene("plane");
     if (!plane) {
         return samples::fail(plane.error());
     }
-    auto session = samples::RenderSession::create(options);
+    auto session = samples::open_session(output, options);
     if (!session) {
         return samples::fail(session.error());
     }

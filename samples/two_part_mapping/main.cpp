@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 
 #include "common/sheet_output.hpp"
-#include "image/image_io.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/uv_generation.hpp"
 
@@ -17,14 +16,11 @@ using texel::math::ProjectionMethod;
 int run(const std::string& output, const std::string& object, std::uint32_t cell,
         const texel::samples::SessionOptions& options) {
     using namespace texel;
-    if (auto writable = image::check_writable(output); !writable) {
-        return samples::fail(writable.error());
-    }
     auto base = scene::make_builtin_scene(object);
     if (!base) {
         return samples::fail(base.error());
     }
-    auto session = samples::RenderSession::create(options);
+    auto session = samples::open_session(output, options);
     if (!session) {
         return samples::fail(session.error());
     }
@@ -67,12 +63,11 @@ int main(int argc, char** argv) {
     std::string object = "blob";
     std::uint32_t cell = 128;
     texel::samples::SessionOptions options;
-    app.add_option("-o,--output", output, "Contact sheet to write (.png)")->capture_default_str();
     app.add_option("--object", object, "Built-in object: blob, sphere, cube, torus")->capture_default_str();
     app.add_option("--cell", cell, "Size of each rendered view in pixels")
         ->check(CLI::Range(16u, 1024u))
         ->capture_default_str();
-    texel::samples::add_session_options(app, options);
+    texel::samples::add_sample_options(app, output, options);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

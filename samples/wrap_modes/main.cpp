@@ -4,7 +4,6 @@
 #include <CLI/CLI.hpp>
 
 #include "common/sheet_output.hpp"
-#include "image/image_io.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 
@@ -30,15 +29,11 @@ int main(int argc, char** argv) {
     std::string output = "wrap-modes.png";
     std::uint32_t cell = 96;
     samples::SessionOptions options;
-    app.add_option("-o,--output", output, "Contact sheet to write (.png)")->capture_default_str();
     app.add_option("--cell", cell, "Size of each view in pixels")->check(CLI::Range(16u, 1024u))->capture_default_str();
-    samples::add_session_options(app, options);
+    samples::add_sample_options(app, output, options);
     CLI11_PARSE(app, argc, argv);
 
-    if (auto writable = image::check_writable(output); !writable) {
-        return samples::fail(writable.error());
-    }
-    auto session = samples::RenderSession::create(options);
+    auto session = samples::open_session(output, options);
     if (!session) {
         return samples::fail(session.error());
     }
