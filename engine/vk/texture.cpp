@@ -1,5 +1,6 @@
 #include "vk/texture.hpp"
 
+#include <span>
 #include <vector>
 
 #include "image/mip.hpp"
@@ -87,17 +88,48 @@ VkFormat vk_format(image::TexelFormat format) {
 
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat texel_format,
                                bool mipmapped, const std::string& name, bool force_cpu_mips) {
-    if (pixels.empty() || pixels.width() == 0 || pixels.height() == 0) {
-        return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
+    return upload_layers(ctx, std::span(&pixels, 1), texel_format, mipmapped, false, name, force_cpu_mips);
+}
+
+Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces, image::TexelFormat format,
+                            bool mipmapped, const std::string& name) {
+    if (faces.size() != 6) {
+        return make_error(ErrorCode::InvalidArgument, name + ": a cube needs 6 faces, got " +
+                                                          std::to_string(faces.size()));
     }
-    if (pixels.channels() != 4 || pixels.type() != image::texel_pixel_type(texel_format)) {
-        return make_error(ErrorCode::InvalidArgument, name + ": pixels do not match format " +
-                                                          image::texel_format_name(texel_format));
+    return upload_layers(ctx, faces, format, mipmapped, true, name, false);
+}
+
+Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers, image::TexelFormat texel_format,
+                              bool mipmapped, bool cube, const std::string& name, bool force_cpu_mips) {
+    if (layers.empty()) {
+        return make_error(ErrorCode::InvalidArgument, name + ": no layers");
+    }
+    const image::Image& first = layers.front();
+    for (const image::Image& pixels : layers) {
+        if (pixels.empty() || pixels.width() == 0 || pixels.height() == 0) {
+            return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
+        }
+        if (pixels.channels() != 4 || pixels.type() != image::texel_pixel_type(texel_format)) {
+            return make_error(ErrorCode::InvalidArgument, name + ": pixels do not match format " +
+                                                              image::texel_format_name(texel_format));
+        }
+        if (pixels.width() != first.width() || pixels.height() != first.height()) {
+            return make_error(ErrorCode::InvalidArgument, name + ": layers differ in size");
+        }
+    }
+    if (cube && first.width() != first.height()) {
+        return make_error(ErrorCode::InvalidArgument, name + ": cube faces must be square");
     }
     const VkFormat format = vk_format(texel_format);
     const bool srgb = image::is_srgb(texel_format);
-    auto created = Image::create(ctx, ImageDesc::texture_2d(pixels.width(), pixels.height(), format, mipmapped),
-                                 name);
+    ImageDesc desc = cube ? ImageDesc::cube(first.width(), format, mipmapped)
+                          : ImageDesc::texture_2d(first.width(), first.height(), format, mipmapped);
+    if (!cube && layers.size() > 1) {
+        desc.layers = static_cast<std::uint32_t>(layers.size());
+        desc.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    }
+    auto created = Image::create(ctx, desc, name);
     TEXEL_TRY(created);
     Texture tex;
     tex.image = std::move(*created);
@@ -105,35 +137,45 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::
     tex.mip_path = d.mip_levels == 1 ? MipPath::None
                                      : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
 
-    // Levels that travel through the staging buffer: just level 0, or the CPU pyramid.
-    std::vector<image::Image> levels;
-    if (tex.mip_path == MipPath::Cpu) {
-        levels = image::build_pyramid(pixels, srgb);
-    } else {
-        levels.push_back(pixels);
+    // What travels through the staging buffer, per layer: level 0, or the CPU pyramid.
+    struct Upload {
+        image::Image pixels;
+        std::uint32_t level;
+        std::uint32_t layer;
+    };
+    std::vector<Upload> uploads;
+    for (std::uint32_t layer = 0; layer < layers.size(); ++layer) {
+        if (tex.mip_path == MipPath::Cpu) {
+            std::vector<image::Image> levels = image::build_pyramid(layers[layer], srgb);
+            for (std::uint32_t level = 0; level < levels.size(); ++level) {
+                uploads.push_back({std::move(levels[level]), level, layer});
+            }
+        } else {
+            uploads.push_back({layers[layer], 0, layer});
+        }
     }
     VkDeviceSize staging_size = 0;
-    for (const auto& l : levels) {
-        staging_size += l.size_bytes();
+    for (const Upload& u : uploads) {
+        staging_size += u.pixels.size_bytes();
     }
-    tex.base_bytes = pixels.size_bytes();
+    tex.base_bytes = first.size_bytes() * layers.size();
     for (std::uint32_t level = 0; level < d.mip_levels; ++level) {
         tex.total_bytes += static_cast<VkDeviceSize>(image::mip_extent(d.width, level)) *
-                           image::mip_extent(d.height, level) * pixels.pixel_bytes();
+                           image::mip_extent(d.height, level) * first.pixel_bytes() * layers.size();
     }
 
     auto staging = Buffer::create(ctx, BufferDesc::staging(staging_size), name + " (staging)");
     TEXEL_TRY(staging);
     std::vector<VkBufferImageCopy> copies;
     VkDeviceSize offset = 0;
-    for (std::uint32_t level = 0; level < levels.size(); ++level) {
-        staging->write(levels[level].data(), levels[level].size_bytes(), offset);
+    for (const Upload& u : uploads) {
+        staging->write(u.pixels.data(), u.pixels.size_bytes(), offset);
         VkBufferImageCopy copy{};
         copy.bufferOffset = offset;
-        copy.imageSubresource = {d.aspect, level, 0, 1};
-        copy.imageExtent = {levels[level].width(), levels[level].height(), 1};
+        copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
+        copy.imageExtent = {u.pixels.width(), u.pixels.height(), 1};
         copies.push_back(copy);
-        offset += levels[level].size_bytes();
+        offset += u.pixels.size_bytes();
     }
 
     const VkImage handle = tex.image.handle();
@@ -169,9 +211,9 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::
 }
 
 Result<image::Image> download_level(Context& ctx, const Texture& texture, image::TexelFormat format,
-                                    std::uint32_t level) {
+                                    std::uint32_t level, std::uint32_t layer) {
     const ImageDesc& d = texture.image.desc();
-    if (level >= d.mip_levels) {
+    if (level >= d.mip_levels || layer >= d.layers) {
         return make_error(ErrorCode::InvalidArgument, "download_level: level " + std::to_string(level) +
                                                           " of a " + std::to_string(d.mip_levels) + "-level texture");
     }
@@ -179,13 +221,13 @@ Result<image::Image> download_level(Context& ctx, const Texture& texture, image:
                      image::texel_pixel_type(format));
     auto readback = Buffer::create(ctx, BufferDesc::readback(out.size_bytes()), "texture level readback");
     TEXEL_TRY(readback);
-    const VkImageSubresourceRange range{d.aspect, level, 1, 0, 1};
+    const VkImageSubresourceRange range{d.aspect, level, 1, layer, 1};
     TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
         image_barrier(cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
                             VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
         VkBufferImageCopy copy{};
-        copy.imageSubresource = {d.aspect, level, 0, 1};
+        copy.imageSubresource = {d.aspect, level, layer, 1};
         copy.imageExtent = {out.width(), out.height(), 1};
         vkCmdCopyImageToBuffer(cmd, texture.image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
                                1, &copy);

@@ -4,6 +4,7 @@
 #include <vulkan/vulkan.h>
 
 #include <optional>
+#include <span>
 #include <string>
 
 #include "core/result.hpp"
@@ -43,9 +44,17 @@ VkFormat vk_format(image::TexelFormat format);
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format, bool mipmapped,
                                const std::string& name, bool force_cpu_mips = false);
 
-// Copies one mip level of a sampled 2D texture (layer 0) back to the CPU, as stored
+// Several same-sized layers: a 2D array (`cube` false, more than one layer) or a cube
+// (`cube` true, six square faces in +x, -x, +y, -y, +z, -z order). Every layer of every
+// level is filled, by blits or the CPU pyramid, like upload_texture.
+Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers, image::TexelFormat format,
+                              bool mipmapped, bool cube, const std::string& name, bool force_cpu_mips = false);
+Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces, image::TexelFormat format,
+                            bool mipmapped, const std::string& name);
+
+// Copies one mip level of one layer of a sampled texture back to the CPU, as stored
 // (4 channels of the format's pixel type). Leaves it in SHADER_READ_ONLY_OPTIMAL.
 Result<image::Image> download_level(Context& ctx, const Texture& texture, image::TexelFormat format,
-                                    std::uint32_t level);
+                                    std::uint32_t level, std::uint32_t layer = 0);
 
 }  // namespace texel::vk

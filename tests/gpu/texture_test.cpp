@@ -260,6 +260,40 @@ TEST_F(TextureTest, BlitLevelsOfOddSizesKeepTheFootprint) {
     }
 }
 
+TEST_F(TextureTest, CubeFacesGetTheirOwnMipChains) {
+    // Six faces of different constant colours: every level of every face keeps its colour,
+    // so no level or layer was skipped or mixed with another.
+    std::vector<Image> faces;
+    for (int f = 0; f < 6; ++f) {
+        Image face(24, 24, 4, PixelType::U8);
+        for (std::uint32_t y = 0; y < 24; ++y) {
+            for (std::uint32_t x = 0; x < 24; ++x) {
+                face.set(x, y, 0, (f + 1) * 40 / 255.0f);
+                face.set(x, y, 1, (6 - f) * 30 / 255.0f);
+                face.set(x, y, 2, f % 2 ? 1.0f : 0.0f);
+                face.set(x, y, 3, 1.0f);
+            }
+        }
+        faces.push_back(face);
+    }
+    auto cube = vk::upload_cube(*m_ctx, faces, TexelFormat::Rgba8Unorm, true, "cube");
+    ASSERT_TRUE(cube.ok()) << cube.error().message;
+    EXPECT_EQ(cube->image.desc().layers, 6u);
+    EXPECT_EQ(cube->image.desc().mip_levels, image::mip_level_count(24, 24));
+    EXPECT_EQ(cube->mip_path, vk::MipPath::Blit);
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        for (std::uint32_t level = 0; level < cube->image.desc().mip_levels; ++level) {
+            auto got = vk::download_level(*m_ctx, *cube, TexelFormat::Rgba8Unorm, level, f);
+            ASSERT_TRUE(got.ok()) << got.error().message;
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                ASSERT_EQ(got->get(0, 0, c), faces[f].get(0, 0, c)) << "face " << f << " level " << level;
+                ASSERT_EQ(got->get(got->width() - 1, got->height() - 1, c), faces[f].get(0, 0, c));
+            }
+        }
+    }
+    EXPECT_FALSE(vk::upload_cube(*m_ctx, std::span(faces).first(5), TexelFormat::Rgba8Unorm, true, "five").ok());
+}
+
 TEST_F(TextureTest, CpuMipPathUploadsThePyramid) {
     const Image img = smooth(48, 20);
     const vk::Texture t = upload(img, TexelFormat::Rgba8Srgb, true, true);
