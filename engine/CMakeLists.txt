@@ -16,7 +16,17 @@ texel_add_library(image
 texel_add_library(scene
   SOURCES scene/scene.cpp scene/primitives.cpp scene/procedural.cpp scene/builtin_scenes.cpp
           scene/uv_generation.cpp scene/uv_distortion.cpp scene/filter_presets.cpp
-  DEPS texel::core texel::math texel::image glm::glm)
+          scene/gltf_loader.cpp scene/tinygltf_impl.cpp
+  DEPS texel::core texel::math texel::image glm::glm
+  PRIVATE_DEPS OpenImageIO::OpenImageIO)
+# tinygltf is compiled header-only in scene/tinygltf_impl.cpp without stb_image (images go
+# through OpenImageIO); Debian's libtinygltf.so is not linked. Its headers come from
+# find_package(TinyGLTF) and nlohmann-json.
+get_target_property(_tinygltf_includes TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
+if(_tinygltf_includes)
+  target_include_directories(texel_scene SYSTEM PRIVATE ${_tinygltf_includes})
+endif()
+target_compile_definitions(texel_scene PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 
 texel_add_library(shader
   SOURCES shader/include_resolver.cpp shader/shader_compiler.cpp

@@ -16,6 +16,7 @@ add_executable(texel_unit_tests
   unit/uv_generation_test.cpp
   unit/texture_load_test.cpp
   unit/ripmap_test.cpp
+  unit/gltf_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp
@@ -43,7 +44,8 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/gpu"
   TEXEL_CLI_PATH="$<TARGET_FILE:texel>"
-  TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>")
+  TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>"
+  TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
 add_dependencies(texel_gpu_tests texel two-part-mapping magnification wrap-modes minification texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)

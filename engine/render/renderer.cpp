@@ -376,7 +376,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             // A mirroring transform reverses the winding of every triangle.
             const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
             vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-            vkCmdSetCullMode(cmd, VK_CULL_MODE_BACK_BIT);
+            vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided ? VK_CULL_MODE_NONE
+                                                                               : VK_CULL_MODE_BACK_BIT);
             const DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
             vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                sizeof push, &push);

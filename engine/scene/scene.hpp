@@ -73,6 +73,7 @@ struct Material {
     int base_color_texture = -1;  // index into Scene::textures, -1 = none
     float specular = 0.15f;       // specular reflectance
     float shininess = 32.0f;      // Blinn-Phong exponent
+    bool double_sided = false;    // no back-face culling (lit from both sides)
 };
 
 struct Instance {

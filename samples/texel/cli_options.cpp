@@ -2,7 +2,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <filesystem>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
@@ -128,11 +131,16 @@ Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& me
 Result<SceneRef> parse_scene(const std::string& text) {
     constexpr std::string_view prefix = "builtin:";
     if (text.rfind(prefix, 0) == 0) {
-        return SceneRef{text.substr(prefix.size())};
+        return SceneRef{text.substr(prefix.size()), ""};
+    }
+    std::string ext = std::filesystem::path(text).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".gltf" || ext == ".glb") {
+        return SceneRef{"", text};
     }
     return make_error(ErrorCode::Unsupported,
-                      text + ": scene files are not supported yet; use builtin:sphere, builtin:plane, builtin:cube, "
-                             "builtin:torus or builtin:blob");
+                      text + ": not a scene texel reads; give a .gltf or .glb file, or builtin:sphere, builtin:plane, "
+                             "builtin:cube, builtin:torus or builtin:blob");
 }
 
 Command parse_command_line(int argc, const char* const* argv) {
@@ -145,7 +153,9 @@ Command parse_command_line(int argc, const char* const* argv) {
 
     RenderOptions& r = cmd.render;
     CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
-    render->add_option("scene", r.scene, "builtin:sphere (default), builtin:plane, builtin:cube, builtin:torus, builtin:blob")
+    render->add_option("scene", r.scene,
+                       "A .gltf/.glb file, or builtin:sphere (default), builtin:plane, builtin:cube, builtin:torus, "
+                       "builtin:blob")
         ->capture_default_str();
     render->add_option("-o,--output", r.output, "Output file, .png or .exr; written atomically, and an existing file is removed if the render fails")->required();
     render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
@@ -162,6 +172,8 @@ Command parse_command_line(int argc, const char* const* argv) {
                                              "a discrete GPU, else lavapipe)");
     render->add_flag("--validate", r.validate, "Enable the Khronos validation layer; any message fails the render");
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    render->add_option("--scene", r.gltf_scene, "glTF: which of the file's scenes (default: its default scene)")
+        ->check(CLI::NonNegativeNumber);
     render->add_option("--texture", r.texture,
                        "Image file to use as the scene's base-colour texture (PNG, JPEG, TGA, BMP, HDR, EXR)");
     render->add_option("--filter", r.filter,

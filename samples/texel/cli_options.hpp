@@ -38,9 +38,14 @@ struct CameraSpec {
 // bounding-box centre) | "lookat:EX,EY,EZ,TX,TY,TZ". Numbers must be finite.
 Result<CameraSpec> parse_camera(const std::string& text);
 
+// "builtin:NAME" for a built-in scene (the name itself is checked when the scene is made),
+// or a path ending in .gltf or .glb.
 struct SceneRef {
-    std::string builtin;  // name after "builtin:"
+    std::string builtin;  // name after "builtin:", or empty for a file
+    std::string file;     // a .gltf or .glb path
 };
+Result<SceneRef> parse_scene(const std::string& text);
+
 // --uv-map / --uv-method: both parsed, or an error naming the option. An empty map means
 // "keep the mesh's coordinates"; a method given without a map is an error.
 struct UvMapSpec {
@@ -49,10 +54,6 @@ struct UvMapSpec {
     math::ProjectionMethod method = math::ProjectionMethod::IntermediateNormal;
 };
 Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given);
-
-// "builtin:NAME" for a built-in scene (the name itself is checked when the scene is made).
-// Scene files (glTF) are not supported yet and give a clear error.
-Result<SceneRef> parse_scene(const std::string& text);
 
 struct RenderOptions {
     std::string scene = "builtin:sphere";
@@ -66,6 +67,7 @@ struct RenderOptions {
     std::string device;  // default: $TEXEL_DEVICE, else automatic
     bool validate = false;
     bool no_cache = false;
+    int gltf_scene = -1;    // --scene N; -1: the file's default scene
     std::string texture;    // replaces every base-colour texture (colour use: sRGB)
     std::string filter;     // a minification preset name (scene::minification_presets)
     std::string uv_map;     // "" keeps the meshes' own texture coordinates

@@ -16,6 +16,7 @@
 #include "render/renderer.hpp"
 #include "image/texture_load.hpp"
 #include "scene/builtin_scenes.hpp"
+#include "scene/gltf_loader.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/uv_generation.hpp"
 #include "vk/context.hpp"
@@ -79,7 +80,11 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (auto writable = image::check_writable(o.output); !writable) {
         return fail(writable.error());
     }
-    auto scene = scene::make_builtin_scene(ref->builtin);
+    scene::GltfOptions gltf_options;
+    if (o.gltf_scene >= 0) {
+        gltf_options.scene = o.gltf_scene;
+    }
+    auto scene = ref->file.empty() ? scene::make_builtin_scene(ref->builtin) : scene::load_gltf(ref->file, gltf_options);
     if (!scene) {
         return fail(scene.error());
     }

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -138,7 +139,57 @@ TEST_F(Cli, HelpForProgramAndSubcommands) {
 
 TEST_F(Cli, UnknownSceneIsRefused) { expect_render_failure({"builtin:teapot"}, "unknown scene 'builtin:teapot'"); }
 
-TEST_F(Cli, SceneFilesAreNotSupportedYet) { expect_render_failure({"model.gltf"}, "model.gltf"); }
+TEST_F(Cli, BadSceneFilesAreRefused) {
+    expect_render_failure({"model.obj"}, "model.obj: not a scene texel reads");
+    expect_render_failure({(m_dir / "missing.gltf").string()}, "missing.gltf: file not found");
+    // Outside the checked folder, which must hold nothing but the captured output.
+    const fs::path broken = m_dir.parent_path() / "broken_scene.gltf";
+    std::ofstream(broken) << R"({"asset": {"version": "2.0"}, "scenes": [)";
+    expect_render_failure({broken.string()}, "broken_scene.gltf: cannot load glTF");
+}
+
+// The shared glTF sample models, each rendered with validation on (skipped, visibly, when
+// ../shared/assets is absent). Pass criteria beyond "renders cleanly" come with the PBR work.
+class SharedModel : public Cli, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(SharedModel, RendersWithValidation) {
+    const fs::path gltf = fs::path(TEXEL_ASSETS_DIR) / "gltf" / GetParam();
+    if (!fs::exists(fs::path(TEXEL_ASSETS_DIR))) {
+        GTEST_SKIP() << "shared assets not found at " << TEXEL_ASSETS_DIR << ": skipped";
+    }
+    ASSERT_TRUE(fs::exists(gltf)) << gltf;
+    const ProcessResult r = texel({"render", gltf.string(), "-o", out("model.png"), "--size", "96x96", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("pipelines: "), std::string::npos);
+    auto img = image::load_image(out("model.png"));
+    ASSERT_TRUE(img.ok());
+    // Something was drawn: the centre region is not all background.
+    bool drawn = false;
+    for (std::uint32_t y = 32; y < 64 && !drawn; ++y) {
+        for (std::uint32_t x = 32; x < 64 && !drawn; ++x) {
+            drawn = img->get(x, y, 0) != img->get(0, 0, 0) || img->get(x, y, 2) != img->get(0, 0, 2);
+        }
+    }
+    EXPECT_TRUE(drawn) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Gltf, SharedModel,
+    ::testing::Values("Box/Box.gltf", "BoxTextured/BoxTextured.gltf",
+                      "BoxTexturedNonPowerOfTwo/BoxTexturedNonPowerOfTwo.gltf",
+                      "TextureSettingsTest/TextureSettingsTest.gltf", "NormalTangentTest/NormalTangentTest.gltf",
+                      "TextureTransformTest/TextureTransformTest.gltf", "OrientationTest/OrientationTest.gltf",
+                      "MultiUVTest/MultiUVTest.gltf", "TextureEncodingTest/TextureEncodingTest.gltf",
+                      "VertexColorTest/VertexColorTest.gltf", "NegativeScaleTest/NegativeScaleTest.gltf",
+                      "BoxWithSpaces/Box With Spaces.gltf",
+                      "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.gltf",
+                      "DamagedHelmet/DamagedHelmet.gltf"),
+    [](const auto& param_info) {
+        std::string n = fs::path(param_info.param).parent_path().string();
+        n.erase(std::remove_if(n.begin(), n.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }),
+                n.end());
+        return n;
+    });
 
 TEST_F(Cli, InvalidSizesAreRefused) {
     expect_render_failure({"--size", "0x0"}, "at least 1", 2);

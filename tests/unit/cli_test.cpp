@@ -51,11 +51,13 @@ TEST(CliCamera, RejectsMalformedSpecs) {
     }
 }
 
-TEST(CliScene, BuiltinPrefixAndFilesNotYetSupported) {
+TEST(CliScene, BuiltinPrefixAndGltfFiles) {
     EXPECT_EQ(parse_scene("builtin:cube")->builtin, "cube");
-    auto file = parse_scene("model.gltf");
-    ASSERT_FALSE(file.ok());
-    EXPECT_NE(file.error().message.find("model.gltf"), std::string::npos);
+    EXPECT_EQ(parse_scene("dir/model.gltf")->file, "dir/model.gltf");
+    EXPECT_EQ(parse_scene("MODEL.GLB")->file, "MODEL.GLB");
+    auto other = parse_scene("model.obj");
+    ASSERT_FALSE(other.ok());
+    EXPECT_NE(other.error().message.find("model.obj"), std::string::npos);
 }
 
 TEST(CliParse, RenderDefaultsAndOptions) {

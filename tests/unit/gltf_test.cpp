@@ -1,0 +1,275 @@
+// glTF loading: geometry, hierarchy, accessors (normalised, sparse), samplers, and bad
+// input naming the element. Files are written by the tests (buffers as data URIs).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "image/image_io.hpp"
+#include "scene/gltf_loader.hpp"
+
+namespace texel::scene {
+namespace {
+namespace fs = std::filesystem;
+
+std::string base64(const std::vector<unsigned char>& in) {
+    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    std::size_t i = 0;
+    for (; i + 2 < in.size(); i += 3) {
+        const unsigned v = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
+        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
+    }
+    if (i + 1 == in.size()) {
+        const unsigned v = in[i] << 16;
+        out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
+    } else if (i + 2 == in.size()) {
+        const unsigned v = (in[i] << 16) | (in[i + 1] << 8);
+        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
+    }
+    return out;
+}
+
+template <typename T>
+void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
+    for (T v : values) {
+        unsigned char b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        buf.insert(buf.end(), b, b + sizeof(T));
+    }
+}
+
+fs::path dir() {
+    fs::path d = fs::path(TEXEL_TEST_OUTPUT_DIR) / "gltf";
+    fs::create_directories(d);
+    return d;
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir() / name;
+    std::ofstream(p, std::ios::binary) << text;
+    return p;
+}
+
+// A quad: 4 float positions (48 bytes) then 6 u16 indices (12 bytes), in one buffer.
+std::vector<unsigned char> quad_buffer(float nan_at = 0.0f) {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, nan_at});
+    append<std::uint16_t>(b, {0, 1, 2, 0, 2, 3});
+    return b;
+}
+
+// The JSON of a one-quad file; pieces can be replaced to break it.
+struct Quad {
+    std::string buffer_uri = "data:application/octet-stream;base64," + base64(quad_buffer());
+    int buffer_length = 60;
+    std::string indices = R"("indices": 1,)";
+    std::string position = "0";
+    std::string extra_top;      // e.g. extensionsRequired
+    std::string material = "";  // e.g. R"(, "material": 0)"
+    std::string materials = "";
+    std::string node = R"({"mesh": 0, "translation": [10, 0, 0]})";
+    std::string primitives;     // replaces the primitives array when set
+    std::string json() const {
+        const std::string prims = primitives.empty()
+                                      ? R"([{"attributes": {"POSITION": )" + position + "}, " + indices +
+                                            R"( "mode": 4)" + material + "}]"
+                                      : primitives;
+        return R"({"asset": {"version": "2.0"},)" + extra_top + R"(
+ "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" + node + R"(],
+ "meshes": [{"primitives": )" + prims + R"(}],)" + materials + R"(
+ "buffers": [{"byteLength": )" + std::to_string(buffer_length) + R"(, "uri": ")" + buffer_uri + R"("}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
+ "accessors": [
+  {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+  {"bufferView": 1, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+    }
+};
+
+void expect_error(const Quad& q, const std::string& name, const std::string& message) {
+    auto s = load_gltf(write(name, q.json()));
+    ASSERT_FALSE(s.ok()) << name;
+    EXPECT_NE(s.error().message.find(message), std::string::npos) << "message was: " << s.error().message;
+    EXPECT_NE(s.error().message.find(name), std::string::npos) << "names the file: " << s.error().message;
+}
+
+TEST(Gltf, QuadWithFlatNormalsAndNodeTranslation) {
+    auto s = load_gltf(write("quad.gltf", Quad().json()));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->meshes.size(), 1u);
+    ASSERT_EQ(s->instances.size(), 1u);
+    // No NORMAL: flat normals, one vertex per corner; the quad faces +z.
+    EXPECT_EQ(s->meshes[0].vertices.size(), 6u);
+    for (const Vertex& v : s->meshes[0].vertices) {
+        EXPECT_NEAR(v.normal.z, 1.0f, 1e-6f);
+    }
+    EXPECT_FLOAT_EQ(s->instances[0].transform[3][0], 10.0f);
+    EXPECT_NEAR(s->bounds().center().x, 10.5f, 1e-5f);
+    ASSERT_EQ(s->materials.size(), 1u);  // the glTF default material
+    EXPECT_EQ(s->materials[0].base_color, glm::vec4(1.0f));
+}
+
+TEST(Gltf, NonIndexedStripsAndMatrices) {
+    // Strip order for a quad: (0,0), (1,0), (0,1), (1,1).
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0});
+    append<std::uint16_t>(b, {0, 1, 2, 0, 2, 3});
+    Quad q;
+    q.buffer_uri = "data:application/octet-stream;base64," + base64(b);
+    q.indices = "";
+    q.primitives = R"([{"attributes": {"POSITION": 0}, "mode": 5}])";  // strip of 4 -> 2 triangles
+    q.node = R"({"mesh": 0, "matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,5,0,1]})";
+    auto s = load_gltf(write("strip.gltf", q.json()));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    EXPECT_EQ(s->meshes[0].indices.size(), 6u);
+    EXPECT_FLOAT_EQ(s->instances[0].transform[3][1], 5.0f);  // column-major translation
+    // Both strip triangles wind the same way.
+    const auto& m = s->meshes[0];
+    for (std::size_t i = 0; i < 6; i += 3) {
+        const glm::vec3 n = glm::cross(m.vertices[m.indices[i + 1]].position - m.vertices[m.indices[i]].position,
+                                       m.vertices[m.indices[i + 2]].position - m.vertices[m.indices[i]].position);
+        EXPECT_GT(n.z, 0.0f);
+    }
+}
+
+TEST(Gltf, SparseAndNormalisedAccessors) {
+    std::vector<unsigned char> b = quad_buffer();
+    append<std::uint8_t>(b, {0, 255, 255, 0, 128, 128, 0, 0});  // 4 normalised u8 UV pairs (offset 60)
+    append<std::uint16_t>(b, {2});                              // sparse index (offset 68)
+    append<float>(b, {7.0f, 7.0f, 7.0f});                       // sparse value (offset 70)
+    Quad q;
+    q.buffer_uri = "data:application/octet-stream;base64," + base64(b);
+    q.buffer_length = static_cast<int>(b.size());
+    q.primitives = R"([{"attributes": {"POSITION": 2, "TEXCOORD_0": 3, "NORMAL": 4}, "indices": 1}])";
+    std::string json = q.json();
+    const std::string extra = R"(,
+  {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+   "sparse": {"count": 1, "indices": {"bufferView": 3, "componentType": 5123}, "values": {"bufferView": 4}}},
+  {"bufferView": 2, "componentType": 5121, "normalized": true, "count": 4, "type": "VEC2"},
+  {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"}]})";
+    json.replace(json.rfind("]}"), 2, extra);
+    json.replace(json.find(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])"),
+                 std::string(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])").size(),
+                 R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}, {"buffer": 0, "byteOffset": 60, "byteLength": 8},
+                    {"buffer": 0, "byteOffset": 68, "byteLength": 2}, {"buffer": 0, "byteOffset": 70, "byteLength": 12}])");
+    auto s = load_gltf(write("sparse.gltf", json));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    const auto& v = s->meshes[0].vertices;
+    ASSERT_EQ(v.size(), 4u);
+    EXPECT_EQ(v[2].position, glm::vec3(7.0f));              // replaced by the sparse value
+    EXPECT_EQ(v[1].position, glm::vec3(1.0f, 0.0f, 0.0f));  // untouched
+    EXPECT_NEAR(v[1].uv.x, 1.0f, 1e-6f);                    // 255 -> 1.0
+    EXPECT_NEAR(v[2].uv.x, 128.0f / 255.0f, 1e-6f);
+}
+
+TEST(Gltf, SamplersMapExactlyAndUndefinedGetsTheDefault) {
+    // A 2x2 PNG as a data URI, used through two samplers.
+    image::Image px(2, 2, 4, image::PixelType::U8);
+    ASSERT_TRUE(image::save_image(dir() / "px.png", px).ok());
+    std::ifstream in(dir() / "px.png", std::ios::binary);
+    std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    Quad q;
+    q.material = R"(, "material": 0)";
+    q.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "baseColorFactor": [0.5, 1, 1, 1]}, "doubleSided": true},
+                                   {"pbrMetallicRoughness": {"baseColorTexture": {"index": 1}}}],
+  "textures": [{"source": 0, "sampler": 0}, {"source": 0, "sampler": 1}],
+  "samplers": [{"magFilter": 9728, "minFilter": 9986, "wrapS": 33648, "wrapT": 33071}, {}],
+  "images": [{"uri": "data:image/png;base64,)" + base64(png) + R"("}],)";
+    q.primitives = R"([{"attributes": {"POSITION": 0}, "indices": 1, "material": 0},
+                       {"attributes": {"POSITION": 0}, "indices": 1, "material": 1}])";
+    auto s = load_gltf(write("samplers.gltf", q.json()));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->textures.size(), 2u);
+    const Sampler& a = s->textures[0].sampler;
+    EXPECT_EQ(a.mag, Filter::Nearest);
+    EXPECT_EQ(a.min, Filter::Nearest);
+    EXPECT_EQ(a.mip, MipFilter::Linear);  // NEAREST_MIPMAP_LINEAR
+    EXPECT_EQ(a.wrap_s, Wrap::MirroredRepeat);
+    EXPECT_EQ(a.wrap_t, Wrap::ClampToEdge);
+    EXPECT_EQ(a.max_anisotropy, 1.0f);
+    const Sampler& b = s->textures[1].sampler;  // undefined: trilinear + anisotropy
+    EXPECT_EQ(b.min, Filter::Linear);
+    EXPECT_EQ(b.mip, MipFilter::Linear);
+    EXPECT_EQ(b.max_anisotropy, 16.0f);
+    EXPECT_EQ(s->textures[0].format, image::TexelFormat::Rgba8Srgb);
+    EXPECT_TRUE(s->materials[0].double_sided);
+    EXPECT_FLOAT_EQ(s->materials[0].base_color.r, 0.5f);
+}
+
+TEST(Gltf, BadInputNamesTheElement) {
+    {
+        auto s = load_gltf(dir() / "absent.gltf");
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("absent.gltf: file not found"), std::string::npos);
+    }
+    {
+        auto s = load_gltf(write("invalid.gltf", R"({"asset": {"version": "2.0"}, "scenes": [ )"));
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("invalid.gltf"), std::string::npos) << s.error().message;
+    }
+    {
+        auto s = load_gltf(write("truncated.glb", std::string("glTF\x02\x00\x00\x00\xff\x00\x00\x00", 12) + "JSON"));
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("truncated.glb"), std::string::npos) << s.error().message;
+    }
+    Quad short_buffer;
+    const std::vector<unsigned char> full = quad_buffer();
+    short_buffer.buffer_uri = "data:application/octet-stream;base64," +
+                              base64(std::vector<unsigned char>(full.begin(), full.begin() + 40));
+    short_buffer.buffer_length = 40;
+    expect_error(short_buffer, "short_buffer.gltf", "bufferViews[0]");
+
+    Quad bad_accessor;
+    bad_accessor.position = "7";
+    expect_error(bad_accessor, "bad_accessor.gltf", "meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist");
+
+    std::vector<unsigned char> big_index = quad_buffer();
+    big_index[48 + 4] = 9;  // indices[2] = 9 with 4 vertices
+    Quad bad_index;
+    bad_index.buffer_uri = "data:application/octet-stream;base64," + base64(big_index);
+    expect_error(bad_index, "bad_index.gltf", "meshes[0].primitives[0].indices: index 9 >= vertex count 4");
+
+    Quad nan;
+    nan.buffer_uri = "data:application/octet-stream;base64," + base64(quad_buffer(std::numeric_limits<float>::quiet_NaN()));
+    expect_error(nan, "nan.gltf", "meshes[0].primitives[0].attributes.POSITION: element 3 is not finite");
+
+    Quad empty;
+    empty.primitives = "[]";
+    expect_error(empty, "no_primitives.gltf", "meshes[0]: has no primitives");
+
+    Quad required;
+    required.extra_top = R"( "extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],)";
+    expect_error(required, "required_ext.gltf", "extensionsRequired lists KHR_draco_mesh_compression");
+
+    Quad missing_image;
+    missing_image.material = R"(, "material": 0)";
+    missing_image.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0}], "images": [{"uri": "no_such_image.png"}],)";
+    {
+        auto s = load_gltf(write("missing_image.gltf", missing_image.json()));
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("no_such_image.png"), std::string::npos) << s.error().message;
+    }
+    std::ofstream(dir() / "corrupt.png") << "\x89PNG\r\n\x1a\nnot really";
+    Quad corrupt_image = missing_image;
+    corrupt_image.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0}], "images": [{"uri": "corrupt.png"}],)";
+    {
+        auto s = load_gltf(write("corrupt_image.gltf", corrupt_image.json()));
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("images[0]"), std::string::npos) << s.error().message;
+    }
+    {
+        auto s = load_gltf(write("scene_index.gltf", Quad().json()), GltfOptions{3});
+        ASSERT_FALSE(s.ok());
+        EXPECT_NE(s.error().message.find("--scene 3"), std::string::npos) << s.error().message;
+    }
+}
+
+}  // namespace
+}  // namespace texel::scene
