@@ -17,6 +17,7 @@ add_executable(texel_unit_tests
   unit/texture_load_test.cpp
   unit/ripmap_test.cpp
   unit/gltf_test.cpp
+  unit/tangents_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp

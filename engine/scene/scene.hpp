@@ -27,6 +27,7 @@ struct Mesh {
     std::string name;
     std::vector<Vertex> vertices;
     std::vector<std::uint32_t> indices;  // triangle list, counter-clockwise front faces
+    std::vector<glm::vec4> tangents;     // optional, one per vertex: xyz tangent, w handedness
 };
 
 enum class Filter : std::uint8_t { Nearest, Linear };
