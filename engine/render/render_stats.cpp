@@ -4,6 +4,7 @@ namespace texel::render {
 
 void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "device: %s%s\n", s.device.c_str(), s.validation ? " (validation on)" : "");
+    std::fprintf(out, "scene load: %.1f ms\n", s.scene_load_ms);
     std::fprintf(out, "instance creation: %.1f ms\n", s.instance_ms);
     std::fprintf(out, "device creation: %.1f ms\n", s.device_ms);
     std::fprintf(out, "shader compilation: %.1f ms (%u compiled, %u cache hits)\n", s.shader_ms,

@@ -21,6 +21,7 @@ struct TextureStats {
 struct RenderStats {
     std::string device;
     bool validation = false;
+    double scene_load_ms = 0.0;  // filled by the caller (file parsing, image decoding)
     double instance_ms = 0.0;
     double device_ms = 0.0;
     double shader_ms = 0.0;

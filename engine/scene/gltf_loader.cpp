@@ -24,47 +24,46 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Images decoded by OpenImageIO from tinygltf's bytes, kept by image index.
+// Encoded image bytes as tinygltf found them (file, data URI or buffer view), kept by
+// image index. They are decoded only when a material uses the image: DamagedHelmet has
+// five 2048^2 JPEGs, and decoding the unused ones cost a second.
 struct ImageStore {
-    std::map<int, image::Image> images;
+    std::map<int, std::vector<unsigned char>> encoded;
 };
 
-bool decode_image(tinygltf::Image* img, const int index, std::string* err, std::string*, int, int,
-                  const unsigned char* bytes, int size, void* user) {
+bool keep_image_bytes(tinygltf::Image* img, const int index, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void* user) {
     auto* store = static_cast<ImageStore*>(user);
-    const std::string where = "images[" + std::to_string(index) + "]" + (img->uri.empty() ? "" : " (" + img->uri + ")");
+    store->encoded[index].assign(bytes, bytes + size);
+    img->as_is = true;
+    return true;
+}
+
+Result<image::Image> decode_image(const std::vector<unsigned char>& bytes, const tinygltf::Image& img,
+                                  const std::string& where) {
     std::string ext = "png";
-    const std::string& mime = img->mimeType;
-    if (mime == "image/jpeg" || (bytes && size > 2 && bytes[0] == 0xff && bytes[1] == 0xd8)) {
+    if (img.mimeType == "image/jpeg" || (bytes.size() > 2 && bytes[0] == 0xff && bytes[1] == 0xd8)) {
         ext = "jpg";
     }
-    OIIO::Filesystem::IOMemReader proxy(bytes, static_cast<std::size_t>(size));
+    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
     auto in = OIIO::ImageInput::open("memory." + ext, nullptr, &proxy);
     if (!in) {
-        *err += where + ": cannot decode image: " + OIIO::geterror() + "\n";
-        return false;
+        return make_error(ErrorCode::ParseError, where + ": cannot decode image: " + OIIO::geterror());
     }
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.nchannels > 4) {
-        *err += where + ": unsupported image (" + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
-                std::to_string(spec.nchannels) + ")\n";
-        return false;
+        return make_error(ErrorCode::Unsupported, where + ": unsupported image (" + std::to_string(spec.width) + "x" +
+                                                      std::to_string(spec.height) + "x" +
+                                                      std::to_string(spec.nchannels) + ")");
     }
     const bool sixteen = spec.format == OIIO::TypeDesc::UINT16;
     image::Image out(static_cast<std::uint32_t>(spec.width), static_cast<std::uint32_t>(spec.height),
                      static_cast<std::uint32_t>(spec.nchannels), sixteen ? image::PixelType::U16 : image::PixelType::U8);
     if (!in->read_image(0, 0, 0, spec.nchannels, sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8,
                         out.data())) {
-        *err += where + ": cannot decode image: " + in->geterror() + "\n";
-        return false;
+        return make_error(ErrorCode::ParseError, where + ": cannot decode image: " + in->geterror());
     }
-    img->width = spec.width;
-    img->height = spec.height;
-    img->component = spec.nchannels;
-    img->bits = sixteen ? 16 : 8;
-    img->pixel_type = sixteen ? TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT : TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE;
-    store->images[index] = std::move(out);
-    return true;
+    return out;
 }
 
 class Loader {
@@ -297,13 +296,15 @@ Result<int> Loader::texture(int index, const std::string& element) {
     if (t.source < 0 || t.source >= static_cast<int>(m_model.images.size())) {
         return error(name, "source image " + std::to_string(t.source) + " does not exist");
     }
-    auto decoded = m_store.images.find(t.source);
     const tinygltf::Image& gi = m_model.images[t.source];
-    if (decoded == m_store.images.end()) {
-        return error("images[" + std::to_string(t.source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")"),
-                     "could not be read");
+    const std::string image_name = "images[" + std::to_string(t.source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")");
+    auto bytes = m_store.encoded.find(t.source);
+    if (bytes == m_store.encoded.end()) {
+        return error(image_name, "could not be read");
     }
-    auto prepared = image::prepare_texture(decoded->second, image::TextureUsage::Color,
+    auto decoded = decode_image(bytes->second, gi, m_file + ": " + image_name);
+    TEXEL_TRY(decoded);
+    auto prepared = image::prepare_texture(*decoded, image::TextureUsage::Color,
                                            m_options.max_texture_dimension,
                                            m_file + ": images[" + std::to_string(t.source) + "]");
     TEXEL_TRY(prepared);
@@ -582,7 +583,7 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     }
     ImageStore store;
     tinygltf::TinyGLTF gltf;
-    gltf.SetImageLoader(decode_image, &store);
+    gltf.SetImageLoader(keep_image_bytes, &store);
     tinygltf::Model model;
     std::string err, warn;
     std::string ext = path.extension().string();

@@ -80,6 +80,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (auto writable = image::check_writable(o.output); !writable) {
         return fail(writable.error());
     }
+    Timer load_timer;
     scene::GltfOptions gltf_options;
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
@@ -88,6 +89,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (!scene) {
         return fail(scene.error());
     }
+    const double scene_load_ms = load_timer.elapsed_ms();
     if (!o.filter.empty()) {
         const auto presets = scene::minification_presets();
         auto it = std::find_if(presets.begin(), presets.end(),
@@ -152,6 +154,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
         return fail(saved.error());
     }
     result->stats.write_ms = write_timer.elapsed_ms();
+    result->stats.scene_load_ms = scene_load_ms;
     std::printf("wrote %s (%ux%u, %s)\n", o.output.c_str(), size->width, size->height,
                 *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG");
     if (o.stats) {
