@@ -153,9 +153,12 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
 class SharedModel : public Cli, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(SharedModel, RendersWithValidation) {
-    const fs::path gltf = fs::path(TEXEL_ASSETS_DIR) / "gltf" / GetParam();
-    if (!fs::exists(fs::path(TEXEL_ASSETS_DIR))) {
-        GTEST_SKIP() << "shared assets not found at " << TEXEL_ASSETS_DIR << ": skipped";
+    // $TEXEL_ASSETS_DIR overrides the default ../shared/assets beside the source tree.
+    const char* env = std::getenv("TEXEL_ASSETS_DIR");
+    const fs::path assets = env && *env ? fs::path(env) : fs::path(TEXEL_ASSETS_DIR);
+    const fs::path gltf = assets / "gltf" / GetParam();
+    if (!fs::exists(assets)) {
+        GTEST_SKIP() << "shared assets not found at " << assets << " (set TEXEL_ASSETS_DIR): skipped";
     }
     ASSERT_TRUE(fs::exists(gltf)) << gltf;
     const ProcessResult r = texel({"render", gltf.string(), "-o", out("model.png"), "--size", "96x96", "--stats"});
