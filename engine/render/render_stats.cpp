@@ -16,6 +16,7 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "pipeline creation: %.1f ms (pipeline cache %s)\n", s.pipeline_ms,
                  s.pipeline_cache_loaded ? "loaded from disk" : "empty");
     std::fprintf(out, "pipelines: %u\n", s.pipelines);
+    std::fprintf(out, "post-process pipelines: %u\n", s.post_pipelines);
     std::fprintf(out, "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms; mips: %s, %.2f ms GPU)\n",
                  s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
     std::fprintf(out, "textures: %u (%llu)\n", s.textures, static_cast<unsigned long long>(s.texture_bytes));

@@ -29,7 +29,8 @@ struct RenderStats {
     std::uint32_t shader_cache_hits = 0;
     std::vector<std::string> variants;  // "file[DEFINES]" for every shader module made
     double pipeline_ms = 0.0;
-    std::uint32_t pipelines = 0;
+    std::uint32_t pipelines = 0;       // scene pipelines (one per material feature set drawn)
+    std::uint32_t post_pipelines = 0;  // full-screen passes (tonemap)
     bool pipeline_cache_loaded = false;
     double upload_ms = 0.0;          // meshes + textures + uniforms, wall time
     double mesh_upload_ms = 0.0;

@@ -196,7 +196,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     post_desc.depth_test = false;
     auto post_pipeline = create_graphics_pipeline(ctx, cache_handle(), post_desc);
     TEXEL_TRY(post_pipeline);
-    stats.pipelines = static_cast<std::uint32_t>(pipelines.size() + 1);
+    stats.pipelines = static_cast<std::uint32_t>(pipelines.size());
+    stats.post_pipelines = 1;  // tonemap
     stats.pipeline_ms = timer.elapsed_ms();
     stats.pipeline_cache_loaded = pipeline_cache && pipeline_cache->loaded_from_disk();
     if (pipeline_cache) {

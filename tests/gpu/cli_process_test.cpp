@@ -115,7 +115,7 @@ TEST_F(Cli, StatsPrintEveryPhase) {
                          "--camera", "orbit:10,20", "--tonemap", "none"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     for (const char* line : {"device: ", "instance creation: ", "device creation: ", "shader compilation: ",
-                             "shader variants: 4\n", "pipeline creation: ", "pipelines: 2\n", "upload and mips: ",
+                             "shader variants: 4\n", "pipeline creation: ", "pipelines: 1\n", "post-process pipelines: 1\n", "upload and mips: ",
                              "textures: 1 (", "draw: ", " ms GPU", "readback: ", "file write: ", "device memory: "}) {
         EXPECT_NE(r.out.find(line), std::string::npos) << "missing '" << line << "' in:\n" << r.out;
     }
@@ -164,6 +164,10 @@ TEST_P(SharedModel, RendersWithValidation) {
     const ProcessResult r = texel({"render", gltf.string(), "-o", out("model.png"), "--size", "96x96", "--stats"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("pipelines: "), std::string::npos);
+    if (std::string(GetParam()) == "BoxTextured/BoxTextured.gltf") {
+        EXPECT_NE(r.out.find("\npipelines: 1\n"), std::string::npos) << "BoxTextured builds exactly one pipeline";
+        EXPECT_NE(r.out.find("textures: 1 ("), std::string::npos);
+    }
     auto img = image::load_image(out("model.png"));
     ASSERT_TRUE(img.ok());
     // Something was drawn: the centre region is not all background.

@@ -106,7 +106,8 @@ TEST_F(GpuTest, RenderingTwiceIsBitIdentical) {
 
 TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
     const auto r = render_builtin("sphere", settings_256());
-    EXPECT_EQ(r.stats.pipelines, 2u);  // one lit pipeline + tonemap
+    EXPECT_EQ(r.stats.pipelines, 1u);  // one lit pipeline
+    EXPECT_EQ(r.stats.post_pipelines, 1u);  // tonemap
     ASSERT_EQ(r.stats.variants.size(), 4u);
     EXPECT_EQ(r.stats.variants[1], "basic/lit.frag[HAVE_BASE_COLOR_TEXTURE]");
     EXPECT_EQ(r.stats.textures, 1u);
@@ -133,7 +134,7 @@ TEST_F(GpuTest, UntexturedSceneCompilesNoTextureVariantAndUploadsNoTexture) {
     ASSERT_TRUE(r.ok()) << r.error().message;
     EXPECT_EQ(r->stats.textures, 0u);
     EXPECT_EQ(r->stats.texture_bytes, 0u);
-    EXPECT_EQ(r->stats.pipelines, 2u);
+    EXPECT_EQ(r->stats.pipelines, 1u);
     for (const std::string& v : r->stats.variants) {
         EXPECT_EQ(v.find("HAVE_BASE_COLOR_TEXTURE"), std::string::npos) << v;
     }
