@@ -11,6 +11,8 @@
 namespace texel::render {
 namespace {
 
+using scene::Material;
+
 VkFilter to_vk(scene::Filter f) { return f == scene::Filter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR; }
 
 VkSamplerAddressMode to_vk(scene::Wrap w) {
@@ -130,9 +132,11 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     std::set<int> used_textures;
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
-        const int tex = scene.materials[inst.material].base_color_texture;
-        if (tex >= 0) {
-            used_textures.insert(tex);
+        const Material& material = scene.materials[inst.material];
+        for (int tex : {material.base_color_texture, material.metallic_roughness_texture}) {
+            if (tex >= 0) {
+                used_textures.insert(tex);
+            }
         }
     }
 
@@ -212,7 +216,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         const scene::Material& m = scene.materials[i];
         MaterialUniforms u{{m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a},
-                           m.specular, m.shininess, {0.0f, 0.0f}};
+                           m.specular, m.shininess, m.metallic, m.roughness};
         ubo->write(&u, sizeof u, i * g.material_stride);
     }
     g.material_uniforms = std::move(*ubo);

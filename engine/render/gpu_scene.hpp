@@ -44,7 +44,8 @@ struct MaterialUniforms {
     float base_color[4];
     float specular;
     float shininess;
-    float pad[2];
+    float metallic;
+    float roughness;
 };
 static_assert(sizeof(MaterialUniforms) == 32);
 

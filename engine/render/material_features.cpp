@@ -12,11 +12,19 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureBicubicCatmullRom, "BICUBIC_CATMULL_ROM"},
     {kFeatureMipLevelView, "MIP_LEVEL_VIEW"},
     {kFeatureRipmap, "RIPMAP"},
+    {kFeaturePbr, "PBR"},
+    {kFeatureMetallicRoughnessTexture, "METALLIC_ROUGHNESS_TEXTURE"},
 };
 }  // namespace
 
 std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material, DebugView view) {
     std::uint32_t f = 0;
+    if (material.shading == scene::Shading::MetallicRoughness) {
+        f |= kFeaturePbr;
+        if (material.metallic_roughness_texture >= 0) {
+            f |= kFeatureMetallicRoughnessTexture;
+        }
+    }
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;
         switch (scene.textures[material.base_color_texture].sampler.shader_filter) {

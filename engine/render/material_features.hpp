@@ -16,6 +16,8 @@ enum MaterialFeature : std::uint32_t {
     kFeatureBicubicCatmullRom = 1u << 2,  // ... with the Catmull-Rom filter
     kFeatureMipLevelView = 1u << 3,       // debug: colour by the mip level sampled
     kFeatureRipmap = 1u << 4,             // base colour is a rip-map atlas (set 1, binding 2 = table)
+    kFeaturePbr = 1u << 5,                // metallic-roughness shading
+    kFeatureMetallicRoughnessTexture = 1u << 6,  // set 1, binding 3
 };
 
 // Debug views that replace shading (RenderSettings::debug_view).

@@ -164,6 +164,9 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         if (features & kFeatureRipmap) {
             bindings.push_back({2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
         }
+        if (features & kFeatureMetallicRoughnessTexture) {
+            bindings.push_back({3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        }
         p.material_layout = create_set_layout(ctx, bindings);
         const VkDescriptorSetLayout sets[] = {frame_layout, p.material_layout};
         p.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
@@ -237,7 +240,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(scene.materials.size(), 1));
     const VkDescriptorPoolSize pool_sizes[] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + 2 * material_count},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + material_count},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + 2 * material_count},
     };
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 2 + material_count;
@@ -294,6 +297,10 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             if (features & kFeatureRipmap) {
                 write_buffer(set, 2, t.ripmap_table->handle(), 0, sizeof(RipmapUniforms));
             }
+        }
+        if (features & kFeatureMetallicRoughnessTexture) {
+            const GpuTexture& t = *gpu.textures[m.metallic_roughness_texture];
+            write_image(set, 3, t.texture.image.view(), t.sampler);
         }
         material_sets[inst.material] = set;
     }

@@ -86,7 +86,7 @@ private:
     Status read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size, int stride_override,
                      const std::string& element, const unsigned char** data, std::size_t* stride) const;
 
-    Result<int> texture(int texture_index, const std::string& element);
+    Result<int> texture(int texture_index, image::TextureUsage usage, const std::string& element);
     Status node(int index, const glm::mat4& parent, int depth);
     Result<std::vector<int>> mesh(int index);
 
@@ -97,7 +97,7 @@ private:
     Scene m_scene;
     std::map<int, std::vector<int>> m_meshes;  // glTF mesh -> scene meshes (one per primitive)
     std::map<int, int> m_materials;            // glTF material -> scene material
-    std::map<int, int> m_textures;             // glTF texture -> scene texture
+    std::map<std::pair<int, image::TextureUsage>, int> m_textures;  // (glTF texture, use) -> scene texture
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
     int m_default_material = -1;
 };
@@ -284,8 +284,8 @@ Sampler map_sampler(const tinygltf::Model& model, int index, float default_aniso
     return s;
 }
 
-Result<int> Loader::texture(int index, const std::string& element) {
-    if (auto it = m_textures.find(index); it != m_textures.end()) {
+Result<int> Loader::texture(int index, image::TextureUsage usage, const std::string& element) {
+    if (auto it = m_textures.find({index, usage}); it != m_textures.end()) {
         return it->second;
     }
     if (index < 0 || index >= static_cast<int>(m_model.textures.size())) {
@@ -304,7 +304,7 @@ Result<int> Loader::texture(int index, const std::string& element) {
     }
     auto decoded = decode_image(bytes->second, gi, m_file + ": " + image_name);
     TEXEL_TRY(decoded);
-    auto prepared = image::prepare_texture(*decoded, image::TextureUsage::Color,
+    auto prepared = image::prepare_texture(*decoded, usage,
                                            m_options.max_texture_dimension,
                                            m_file + ": images[" + std::to_string(t.source) + "]");
     TEXEL_TRY(prepared);
@@ -315,7 +315,7 @@ Result<int> Loader::texture(int index, const std::string& element) {
     tex.sampler = map_sampler(m_model, t.sampler, m_options.default_anisotropy);
     m_scene.textures.push_back(std::move(tex));
     const int id = static_cast<int>(m_scene.textures.size()) - 1;
-    m_textures[index] = id;
+    m_textures[{index, usage}] = id;
     return id;
 }
 
@@ -447,16 +447,26 @@ Result<std::vector<int>> Loader::mesh(int index) {
                 const std::string mat_name = "materials[" + std::to_string(prim.material) + "]";
                 Material mat;
                 mat.name = gmat.name.empty() ? mat_name : gmat.name;
-                const auto& f = gmat.pbrMetallicRoughness.baseColorFactor;
+                mat.shading = Shading::MetallicRoughness;
+                const auto& pbr = gmat.pbrMetallicRoughness;
+                const auto& f = pbr.baseColorFactor;
                 if (f.size() == 4) {
                     mat.base_color = {f[0], f[1], f[2], f[3]};
                 }
+                mat.metallic = static_cast<float>(pbr.metallicFactor);
+                mat.roughness = static_cast<float>(pbr.roughnessFactor);
                 mat.double_sided = gmat.doubleSided;
-                if (gmat.pbrMetallicRoughness.baseColorTexture.index >= 0) {
-                    auto tex = texture(gmat.pbrMetallicRoughness.baseColorTexture.index,
+                if (pbr.baseColorTexture.index >= 0) {
+                    auto tex = texture(pbr.baseColorTexture.index, image::TextureUsage::Color,
                                        mat_name + ".pbrMetallicRoughness.baseColorTexture");
                     TEXEL_TRY(tex);
                     mat.base_color_texture = *tex;
+                }
+                if (pbr.metallicRoughnessTexture.index >= 0) {
+                    auto tex = texture(pbr.metallicRoughnessTexture.index, image::TextureUsage::Data,
+                                       mat_name + ".pbrMetallicRoughness.metallicRoughnessTexture");
+                    TEXEL_TRY(tex);
+                    mat.metallic_roughness_texture = *tex;
                 }
                 m_scene.materials.push_back(mat);
                 material = static_cast<int>(m_scene.materials.size()) - 1;
@@ -464,8 +474,9 @@ Result<std::vector<int>> Loader::mesh(int index) {
             }
         } else {
             if (m_default_material < 0) {
-                Material mat;
+                Material mat;  // glTF's default: white, metallic 1, roughness 1
                 mat.name = "glTF default material";
+                mat.shading = Shading::MetallicRoughness;
                 m_scene.materials.push_back(mat);
                 m_default_material = static_cast<int>(m_scene.materials.size()) - 1;
             }
@@ -564,6 +575,11 @@ Result<Scene> Loader::run() {
         return make_error(ErrorCode::ParseError,
                           m_file + ": scenes[" + std::to_string(scene_index) + "] has no triangles to draw");
     }
+    // No lights are read yet: the default rig, a key directional light and ambient. The
+    // key's intensity is close to pi so a white Lambert surface facing it comes out near 1.
+    m_scene.light.direction = {0.4f, 0.8f, 0.45f};
+    m_scene.light.intensity = 3.0f;
+    m_scene.light.ambient = glm::vec3(0.08f);
     // Camera framing the bounding sphere.
     const Bounds b = m_scene.bounds();
     const float radius = std::max(b.radius(), 1e-4f);

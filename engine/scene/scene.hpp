@@ -67,13 +67,22 @@ struct Texture {
     Sampler sampler;
 };
 
-// Blinn-Phong material: ambient + diffuse + specular, diffuse times the texture.
+// How a material is lit.
+//   BlinnPhong: ambient + Lambert diffuse + Blinn-Phong specular (built-in scenes).
+//   MetallicRoughness: glTF PBR-lite: GGX distribution, Smith height-correlated
+//   visibility, Schlick Fresnel, Lambert diffuse (shaders/include/pbr.glsl).
+enum class Shading : std::uint8_t { BlinnPhong, MetallicRoughness };
+
 struct Material {
     std::string name;
+    Shading shading = Shading::BlinnPhong;
     glm::vec4 base_color{1.0f};
     int base_color_texture = -1;  // index into Scene::textures, -1 = none
-    float specular = 0.15f;       // specular reflectance
-    float shininess = 32.0f;      // Blinn-Phong exponent
+    float specular = 0.15f;       // Blinn-Phong: specular reflectance
+    float shininess = 32.0f;      // Blinn-Phong: exponent
+    float metallic = 1.0f;        // MetallicRoughness (glTF defaults)
+    float roughness = 1.0f;       // perceptual roughness, clamped away from 0 when shading
+    int metallic_roughness_texture = -1;  // data texture: G = roughness, B = metallic
     bool double_sided = false;    // no back-face culling (lit from both sides)
 };
 

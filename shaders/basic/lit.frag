@@ -1,6 +1,8 @@
 #version 460
-// Ambient + Lambert diffuse + Blinn-Phong specular, diffuse colour times the base-colour
-// texture when the material has one (HAVE_BASE_COLOR_TEXTURE). Output is linear HDR.
+// Scene shading, output linear HDR. Blinn-Phong (ambient + Lambert diffuse + specular) by
+// default; metallic-roughness PBR-lite with HAVE_PBR (shaders/include/pbr.glsl). The base
+// colour is multiplied by the base-colour texture when the material has one
+// (HAVE_BASE_COLOR_TEXTURE; bicubic or rip-map sampling with their defines).
 #include <frame.glsl>
 #include <material.glsl>
 #include <math.glsl>
@@ -9,6 +11,9 @@
 #endif
 #ifdef HAVE_RIPMAP
 #include <ripmap.glsl>
+#endif
+#ifdef HAVE_PBR
+#include <pbr.glsl>
 #endif
 
 layout(location = 0) in vec3 v_world;
@@ -54,6 +59,21 @@ void main() {
     return;
 #endif
 #endif
+#ifdef HAVE_PBR
+    float metallic = material.metallic;
+    float roughness = material.roughness;
+#ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
+    vec4 mr = texture(metallic_roughness_texture, v_uv);
+    roughness *= mr.g;
+    metallic *= mr.b;
+#endif
+    // Ambient stands in for image-based lighting (a later issue): the diffuse colour plus
+    // the specular colour f0, so metals are not black where the key light does not reach.
+    float m = clamp(metallic, 0.0, 1.0);
+    vec3 ambient = frame.ambient.rgb * (base.rgb * (1.0 - m) + mix(vec3(0.04), base.rgb, m));
+    vec3 color = ambient + shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, frame.light_color.rgb);
+    out_color = vec4(color, base.a);
+#else
     float n_dot_l = max(dot(n, l), 0.0);
     // Normalised Blinn-Phong keeps highlight energy roughly constant across exponents.
     float normalisation = (material.shininess + 8.0) / 8.0;
@@ -61,4 +81,5 @@ void main() {
     vec3 color = base.rgb * (frame.ambient.rgb + frame.light_color.rgb * n_dot_l)
                + frame.light_color.rgb * material.specular * spec * n_dot_l;
     out_color = vec4(color, base.a);
+#endif
 }

@@ -154,6 +154,35 @@ TEST_F(GpuTest, MirroredInstanceIsNotCulled) {
     EXPECT_NEAR(covered_fraction(mirrored->ldr), normal, 0.02);
 }
 
+// Metallic-roughness extremes: roughness 0, 0.5, 1 (columns) x metallic 0, 1 (rows), on
+// spheres whose silhouettes give grazing N.V. Nothing may come out NaN or infinite, and the
+// picture is kept as a golden.
+TEST_F(GpuTest, PbrExtremesStayFiniteAndMatchGolden) {
+    scene::Scene s;
+    s.name = "pbr extremes";
+    s.meshes.push_back(scene::make_uv_sphere(0.45f, 48, 24));
+    for (float metallic : {0.0f, 1.0f}) {
+        for (float roughness : {0.0f, 0.5f, 1.0f}) {
+            scene::Material m;
+            m.shading = scene::Shading::MetallicRoughness;
+            m.base_color = {0.9f, 0.6f, 0.3f, 1.0f};
+            m.metallic = metallic;
+            m.roughness = roughness;
+            s.materials.push_back(m);
+            const glm::vec3 at{(roughness - 0.5f) * 2.1f, metallic > 0.5f ? -0.55f : 0.55f, 0.0f};
+            s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, glm::translate(glm::mat4(1.0f), at)});
+        }
+    }
+    s.light.intensity = 3.0f;
+    s.light.ambient = glm::vec3(0.08f);
+    s.camera.pose = {{0.0f, 0.0f, 4.2f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    auto r = m_renderer->render(s, settings_256());
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    expect_finite(r->hdr);
+    EXPECT_EQ(r->stats.pipelines, 1u);  // six materials, one feature set
+    expect_image_matches(r->ldr, "builtin/pbr_extremes", kSceneTolerance);
+}
+
 TEST_F(GpuTest, ExtremeExposureStaysFinite) {
     for (float ev : {-64.0f, 64.0f}) {
         auto s = settings_256();
