@@ -130,10 +130,14 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
 
     std::set<int> used_meshes;
     std::set<int> used_textures;
+    std::set<int> tangent_meshes;  // drawn with a normal map: their tangent stream is needed
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
         const Material& material = scene.materials[inst.material];
-        for (int tex : {material.base_color_texture, material.metallic_roughness_texture}) {
+        if (material.normal_texture >= 0) {
+            tangent_meshes.insert(inst.mesh);
+        }
+        for (int tex : {material.base_color_texture, material.metallic_roughness_texture, material.normal_texture}) {
             if (tex >= 0) {
                 used_textures.insert(tex);
             }
@@ -158,6 +162,18 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         TEXEL_TRY(ib);
         gm.vertices = std::move(*vb);
         gm.indices = std::move(*ib);
+        if (tangent_meshes.count(i)) {
+            if (mesh.tangents.size() != mesh.vertices.size()) {
+                return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
+                                                                  "\"): a normal-mapped material needs tangents");
+            }
+            const VkDeviceSize tbytes = mesh.tangents.size() * sizeof(glm::vec4);
+            auto tb = upload_buffer(ctx, mesh.tangents.data(), tbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                    "mesh \"" + mesh.name + "\" tangents");
+            TEXEL_TRY(tb);
+            gm.tangents = std::move(*tb);
+            g.buffer_bytes += tbytes;
+        }
         gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
         g.buffer_bytes += vbytes + ibytes;
         g.meshes[i] = std::move(gm);
@@ -216,7 +232,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         const scene::Material& m = scene.materials[i];
         MaterialUniforms u{{m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a},
-                           m.specular, m.shininess, m.metallic, m.roughness};
+                           m.specular, m.shininess, m.metallic, m.roughness, m.normal_scale, {0.0f, 0.0f, 0.0f}};
         ubo->write(&u, sizeof u, i * g.material_stride);
     }
     g.material_uniforms = std::move(*ubo);

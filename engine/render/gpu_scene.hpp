@@ -22,6 +22,7 @@ namespace texel::render {
 struct GpuMesh {
     vk::Buffer vertices;
     vk::Buffer indices;
+    std::optional<vk::Buffer> tangents;  // only when a normal-mapped material draws the mesh
     std::uint32_t index_count = 0;
 };
 
@@ -46,8 +47,10 @@ struct MaterialUniforms {
     float shininess;
     float metallic;
     float roughness;
+    float normal_scale;
+    float pad[3];
 };
-static_assert(sizeof(MaterialUniforms) == 32);
+static_assert(sizeof(MaterialUniforms) == 48);
 
 struct GpuScene {
     std::vector<std::optional<GpuMesh>> meshes;        // indexed like Scene::meshes

@@ -14,6 +14,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureRipmap, "RIPMAP"},
     {kFeaturePbr, "PBR"},
     {kFeatureMetallicRoughnessTexture, "METALLIC_ROUGHNESS_TEXTURE"},
+    {kFeatureNormalMap, "NORMAL_MAP"},
 };
 }  // namespace
 
@@ -24,6 +25,9 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
         if (material.metallic_roughness_texture >= 0) {
             f |= kFeatureMetallicRoughnessTexture;
         }
+    }
+    if (material.normal_texture >= 0) {
+        f |= kFeatureNormalMap;
     }
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;

@@ -18,6 +18,7 @@ enum MaterialFeature : std::uint32_t {
     kFeatureRipmap = 1u << 4,             // base colour is a rip-map atlas (set 1, binding 2 = table)
     kFeaturePbr = 1u << 5,                // metallic-roughness shading
     kFeatureMetallicRoughnessTexture = 1u << 6,  // set 1, binding 3
+    kFeatureNormalMap = 1u << 7,          // set 1, binding 4; reads the tangent vertex stream
 };
 
 // Debug views that replace shading (RenderSettings::debug_view).

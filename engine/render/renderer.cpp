@@ -128,10 +128,17 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     for (const scene::Instance& inst : scene.instances) {
         feature_sets[material_features(scene, scene.materials[inst.material], settings.debug_view)] = true;
     }
-    auto lit_vs = module(kLitVertex, {}, stats);
-    TEXEL_TRY(lit_vs);
+    // Vertex shader variants: with or without the tangent stream, as the materials need.
+    std::map<bool, vk::UniqueShaderModule> lit_vs;
     std::map<std::uint32_t, vk::UniqueShaderModule> lit_fs;
     for (const auto& [features, unused] : feature_sets) {
+        const bool tangents = features & kFeatureNormalMap;
+        if (!lit_vs.count(tangents)) {
+            auto vs = module(kLitVertex, tangents ? shader::Defines{{"HAVE_NORMAL_MAP", "1"}} : shader::Defines{},
+                             stats);
+            TEXEL_TRY(vs);
+            lit_vs.emplace(tangents, std::move(*vs));
+        }
         auto fs = module(kLitFragment, feature_defines(features), stats);
         TEXEL_TRY(fs);
         lit_fs.emplace(features, std::move(*fs));
@@ -167,11 +174,14 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         if (features & kFeatureMetallicRoughnessTexture) {
             bindings.push_back({3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
         }
+        if (features & kFeatureNormalMap) {
+            bindings.push_back({4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        }
         p.material_layout = create_set_layout(ctx, bindings);
         const VkDescriptorSetLayout sets[] = {frame_layout, p.material_layout};
         p.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
-        desc.vertex = *lit_vs;
+        desc.vertex = lit_vs.at((features & kFeatureNormalMap) != 0);
         desc.fragment = fs;
         desc.layout = p.layout;
         desc.vertex_bindings = {{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
@@ -180,6 +190,10 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, normal)},
             {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
         };
+        if (features & kFeatureNormalMap) {
+            desc.vertex_bindings.push_back({1, sizeof(glm::vec4), VK_VERTEX_INPUT_RATE_VERTEX});
+            desc.vertex_attributes.push_back({3, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0});
+        }
         desc.color_format = kHdrFormat;
         desc.depth_format = kDepthFormat;
         desc.samples = target.samples;
@@ -240,7 +254,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(scene.materials.size(), 1));
     const VkDescriptorPoolSize pool_sizes[] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + 2 * material_count},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + 2 * material_count},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + 3 * material_count},
     };
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 2 + material_count;
@@ -301,6 +315,10 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         if (features & kFeatureMetallicRoughnessTexture) {
             const GpuTexture& t = *gpu.textures[m.metallic_roughness_texture];
             write_image(set, 3, t.texture.image.view(), t.sampler);
+        }
+        if (features & kFeatureNormalMap) {
+            const GpuTexture& t = *gpu.textures[m.normal_texture];
+            write_image(set, 4, t.texture.image.view(), t.sampler);
         }
         material_sets[inst.material] = set;
     }
@@ -386,12 +404,20 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
             vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided ? VK_CULL_MODE_NONE
                                                                                : VK_CULL_MODE_BACK_BIT);
-            const DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+            DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+            // The unused corner of the normal matrix carries the mirroring sign: a mirrored
+            // instance reverses the tangent frame's handedness (shaders/basic/lit.vert).
+            push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
             vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                sizeof push, &push);
             const VkDeviceSize offset = 0;
             const VkBuffer vb = mesh.vertices.handle();
             vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+            if (mesh.tangents && (material_features(scene, scene.materials[inst.material], settings.debug_view) &
+                                  kFeatureNormalMap)) {
+                const VkBuffer tb = mesh.tangents->handle();
+                vkCmdBindVertexBuffers(cmd, 1, 1, &tb, &offset);
+            }
             vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
         }

@@ -18,6 +18,7 @@
 #include "core/log.hpp"
 #include "image/texture_load.hpp"
 #include "math/camera.hpp"
+#include "scene/tangents.hpp"
 
 namespace texel::scene {
 namespace fs = std::filesystem;
@@ -349,7 +350,15 @@ Result<std::vector<int>> Loader::mesh(int index) {
                 return error(where + ".attributes.POSITION", "element " + std::to_string(i / 3) + " is not finite");
             }
         }
-        std::vector<float> normals, uvs;
+        std::vector<float> normals, uvs, tangents;
+        if (auto it = prim.attributes.find("TANGENT"); it != prim.attributes.end()) {
+            auto t = read_floats(it->second, 4, where + ".attributes.TANGENT");
+            TEXEL_TRY(t);
+            tangents = std::move(*t);
+            if (tangents.size() != count * 4) {
+                return error(where + ".attributes.TANGENT", "count differs from POSITION's " + std::to_string(count));
+            }
+        }
         if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
             auto n = read_floats(it->second, 3, where + ".attributes.NORMAL");
             TEXEL_TRY(n);
@@ -427,6 +436,10 @@ Result<std::vector<int>> Loader::mesh(int index) {
         } else {
             for (std::uint32_t i = 0; i < count; ++i) {
                 m.vertices.push_back(vertex(i));
+                if (!tangents.empty()) {
+                    m.tangents.emplace_back(tangents[i * 4], tangents[i * 4 + 1], tangents[i * 4 + 2],
+                                            tangents[i * 4 + 3] < 0.0f ? -1.0f : 1.0f);
+                }
             }
             m.indices = std::move(tris);
         }
@@ -462,6 +475,12 @@ Result<std::vector<int>> Loader::mesh(int index) {
                     TEXEL_TRY(tex);
                     mat.base_color_texture = *tex;
                 }
+                if (gmat.normalTexture.index >= 0) {
+                    auto tex = texture(gmat.normalTexture.index, image::TextureUsage::Data, mat_name + ".normalTexture");
+                    TEXEL_TRY(tex);
+                    mat.normal_texture = *tex;
+                    mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
+                }
                 if (pbr.metallicRoughnessTexture.index >= 0) {
                     auto tex = texture(pbr.metallicRoughnessTexture.index, image::TextureUsage::Data,
                                        mat_name + ".pbrMetallicRoughness.metallicRoughnessTexture");
@@ -481,6 +500,18 @@ Result<std::vector<int>> Loader::mesh(int index) {
                 m_default_material = static_cast<int>(m_scene.materials.size()) - 1;
             }
             material = m_default_material;
+        }
+        // A normal map needs tangents: generated (MikkTSpace-style) when the file has none.
+        if (m_scene.materials[material].normal_texture >= 0 && m.tangents.size() != m.vertices.size()) {
+            if (uvs.empty()) {
+                log::warn(m_file + ": " + where + ": normal map without TEXCOORD_0; the map is ignored");
+                Material plain = m_scene.materials[material];
+                plain.normal_texture = -1;
+                m_scene.materials.push_back(plain);
+                material = static_cast<int>(m_scene.materials.size()) - 1;
+            } else {
+                m = generate_tangents(m);
+            }
         }
         m_scene.meshes.push_back(std::move(m));
         ids.push_back(static_cast<int>(m_scene.meshes.size()) - 1);

@@ -83,6 +83,8 @@ struct Material {
     float metallic = 1.0f;        // MetallicRoughness (glTF defaults)
     float roughness = 1.0f;       // perceptual roughness, clamped away from 0 when shading
     int metallic_roughness_texture = -1;  // data texture: G = roughness, B = metallic
+    int normal_texture = -1;      // tangent-space normal map (glTF: +Y green); needs Mesh::tangents
+    float normal_scale = 1.0f;    // scales the map's x and y
     bool double_sided = false;    // no back-face culling (lit from both sides)
 };
 

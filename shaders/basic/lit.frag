@@ -19,6 +19,9 @@
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
+#ifdef HAVE_NORMAL_MAP
+layout(location = 3) in vec4 v_tangent;
+#endif
 
 layout(location = 0) out vec4 out_color;
 
@@ -27,6 +30,18 @@ void main() {
     if (!gl_FrontFacing) {
         n = -n;
     }
+#ifdef HAVE_NORMAL_MAP
+    // Tangent frame re-orthogonalised against the interpolated normal; a degenerate
+    // tangent falls back to the geometric normal (the map is then ignored).
+    vec3 t_raw = v_tangent.xyz - n * dot(n, v_tangent.xyz);
+    if (dot(t_raw, t_raw) > 1e-12) {
+        vec3 t = normalize(t_raw);
+        vec3 b = cross(n, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
+        vec3 m = texture(normal_texture, v_uv).xyz * 2.0 - 1.0;
+        m.xy *= material.normal_scale;
+        n = safe_normalize(t * m.x + b * m.y + n * m.z, n);
+    }
+#endif
     vec3 v = safe_normalize(frame.camera_position.xyz - v_world, n);
     vec3 l = frame.light_direction.xyz;
     vec3 h = safe_normalize(l + v, n);

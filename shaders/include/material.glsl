@@ -8,10 +8,15 @@ layout(set = 1, binding = 0, std140) uniform Material {
     float shininess;  // Blinn-Phong: exponent
     float metallic;   // PBR
     float roughness;  // PBR, perceptual
+    float normal_scale;
 } material;
 
 #ifdef HAVE_BASE_COLOR_TEXTURE
 layout(set = 1, binding = 1) uniform sampler2D base_color_texture;  // sRGB format: reads linear
+#endif
+
+#ifdef HAVE_NORMAL_MAP
+layout(set = 1, binding = 4) uniform sampler2D normal_texture;  // UNORM, tangent space, +Y green
 #endif
 
 #ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
