@@ -110,6 +110,9 @@ TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
     EXPECT_EQ(r.stats.post_pipelines, 1u);  // tonemap
     ASSERT_EQ(r.stats.variants.size(), 4u);
     EXPECT_EQ(r.stats.variants[1], "basic/lit.frag[HAVE_BASE_COLOR_TEXTURE]");
+    for (const std::string& v : r.stats.variants) {
+        EXPECT_EQ(v.find("NORMAL_MAP"), std::string::npos) << "no normal maps, no normal-mapping variant: " << v;
+    }
     EXPECT_EQ(r.stats.textures, 1u);
     // 512x256 RGBA8 with a full chain: level 0 plus at most a third, plus rounding.
     EXPECT_EQ(r.stats.texture_base_bytes, 512u * 256u * 4u);

@@ -201,6 +201,40 @@ TEST(Gltf, SamplersMapExactlyAndUndefinedGetsTheDefault) {
     EXPECT_FLOAT_EQ(s->materials[0].base_color.r, 0.5f);
 }
 
+TEST(Gltf, NormalMapsGetGeneratedTangents) {
+    image::Image px(2, 2, 4, image::PixelType::U8);
+    ASSERT_TRUE(image::save_image(dir() / "nm.png", px).ok());
+    std::vector<unsigned char> b = quad_buffer();
+    append<float>(b, {0, 1, 1, 1, 1, 0, 0, 0});  // TEXCOORD_0 at offset 60
+    Quad q;
+    q.buffer_uri = "data:application/octet-stream;base64," + base64(b);
+    q.buffer_length = static_cast<int>(b.size());
+    q.primitives = R"([{"attributes": {"POSITION": 0, "TEXCOORD_0": 2}, "indices": 1, "material": 0},
+                       {"attributes": {"POSITION": 0}, "indices": 1, "material": 0}])";
+    q.materials = R"( "materials": [{"normalTexture": {"index": 0, "scale": 0.5}}],
+  "textures": [{"source": 0}], "images": [{"uri": "nm.png"}],)";
+    std::string json = q.json();
+    json.replace(json.rfind("]}"), 2, R"(, {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"}]})");
+    json.replace(json.find(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])"),
+                 std::string(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])").size(),
+                 R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}, {"buffer": 0, "byteOffset": 60, "byteLength": 32}])");
+    auto s = load_gltf(write("normal_map.gltf", json));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->meshes.size(), 2u);
+    // With texture coordinates: tangents generated, one per vertex, unit length.
+    const Mesh& mapped = s->meshes[0];
+    ASSERT_EQ(mapped.tangents.size(), mapped.vertices.size());
+    for (const glm::vec4& t : mapped.tangents) {
+        EXPECT_NEAR(glm::length(glm::vec3(t)), 1.0f, 1e-5f);
+    }
+    EXPECT_EQ(s->materials[s->instances[0].material].normal_texture, 0);
+    EXPECT_FLOAT_EQ(s->materials[s->instances[0].material].normal_scale, 0.5f);
+    EXPECT_EQ(s->textures[0].format, image::TexelFormat::Rgba8Unorm) << "normal maps are data, not sRGB";
+    // Without texture coordinates the map cannot be used: the primitive gets a plain material.
+    EXPECT_EQ(s->materials[s->instances[1].material].normal_texture, -1);
+    EXPECT_TRUE(s->meshes[1].tangents.empty());
+}
+
 TEST(Gltf, BadInputNamesTheElement) {
     {
         auto s = load_gltf(dir() / "absent.gltf");
