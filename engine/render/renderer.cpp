@@ -394,7 +394,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
         for (const scene::Instance& inst : scene.instances) {
-            const ScenePipeline& p = pipelines.at(material_features(scene, scene.materials[inst.material], settings.debug_view));
+            const std::uint32_t features = material_features(scene, scene.materials[inst.material], settings.debug_view);
+            const ScenePipeline& p = pipelines.at(features);
             const GpuMesh& mesh = *gpu.meshes[inst.mesh];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
             const VkDescriptorSet sets[] = {frame_set, material_sets.at(inst.material)};
@@ -413,8 +414,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             const VkDeviceSize offset = 0;
             const VkBuffer vb = mesh.vertices.handle();
             vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-            if (mesh.tangents && (material_features(scene, scene.materials[inst.material], settings.debug_view) &
-                                  kFeatureNormalMap)) {
+            if (mesh.tangents && (features & kFeatureNormalMap)) {
                 const VkBuffer tb = mesh.tangents->handle();
                 vkCmdBindVertexBuffers(cmd, 1, 1, &tb, &offset);
             }

@@ -138,25 +138,30 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
                                      : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
 
     // What travels through the staging buffer, per layer: level 0, or the CPU pyramid.
+    // What travels through the staging buffer, per layer: level 0 (the caller's pixels,
+    // not copied), or the CPU pyramid (built here, kept in `pyramids`).
     struct Upload {
-        image::Image pixels;
+        const image::Image* pixels;
         std::uint32_t level;
         std::uint32_t layer;
     };
+    std::vector<std::vector<image::Image>> pyramids;
     std::vector<Upload> uploads;
     for (std::uint32_t layer = 0; layer < layers.size(); ++layer) {
         if (tex.mip_path == MipPath::Cpu) {
-            std::vector<image::Image> levels = image::build_pyramid(layers[layer], srgb);
-            for (std::uint32_t level = 0; level < levels.size(); ++level) {
-                uploads.push_back({std::move(levels[level]), level, layer});
-            }
+            pyramids.push_back(image::build_pyramid(layers[layer], srgb));
         } else {
-            uploads.push_back({layers[layer], 0, layer});
+            uploads.push_back({&layers[layer], 0, layer});
+        }
+    }
+    for (std::uint32_t layer = 0; layer < pyramids.size(); ++layer) {
+        for (std::uint32_t level = 0; level < pyramids[layer].size(); ++level) {
+            uploads.push_back({&pyramids[layer][level], level, layer});
         }
     }
     VkDeviceSize staging_size = 0;
     for (const Upload& u : uploads) {
-        staging_size += u.pixels.size_bytes();
+        staging_size += u.pixels->size_bytes();
     }
     tex.base_bytes = first.size_bytes() * layers.size();
     for (std::uint32_t level = 0; level < d.mip_levels; ++level) {
@@ -169,13 +174,13 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     std::vector<VkBufferImageCopy> copies;
     VkDeviceSize offset = 0;
     for (const Upload& u : uploads) {
-        staging->write(u.pixels.data(), u.pixels.size_bytes(), offset);
+        staging->write(u.pixels->data(), u.pixels->size_bytes(), offset);
         VkBufferImageCopy copy{};
         copy.bufferOffset = offset;
         copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
-        copy.imageExtent = {u.pixels.width(), u.pixels.height(), 1};
+        copy.imageExtent = {u.pixels->width(), u.pixels->height(), 1};
         copies.push_back(copy);
-        offset += u.pixels.size_bytes();
+        offset += u.pixels->size_bytes();
     }
 
     const VkImage handle = tex.image.handle();
