@@ -22,6 +22,12 @@ glm::mat4 perspective_vk(float fov_y_deg, float aspect, float near_plane, float 
     return p;
 }
 
+glm::mat4 orthographic_vk(float xmag, float ymag, float near_plane, float far_plane) {
+    glm::mat4 p = glm::orthoRH_ZO(-xmag, xmag, -ymag, ymag, near_plane, far_plane);
+    p[1][1] = -p[1][1];
+    return p;
+}
+
 float framing_distance(float radius, float fov_y_deg, float aspect) {
     const float half_y = glm::radians(fov_y_deg) * 0.5f;
     const float half_x = std::atan(std::tan(half_y) * aspect);

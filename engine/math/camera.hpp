@@ -23,6 +23,10 @@ glm::mat4 view_matrix(const CameraPose& pose);
 // world +y is image-up in Vulkan's y-down clip space. Depth maps near -> 0, far -> 1.
 glm::mat4 perspective_vk(float fov_y_deg, float aspect, float near_plane, float far_plane);
 
+// Orthographic projection showing [-xmag, xmag] x [-ymag, ymag] of view space, y flipped
+// like perspective_vk, depth near -> 0, far -> 1.
+glm::mat4 orthographic_vk(float xmag, float ymag, float near_plane, float far_plane);
+
 // The distance at which a sphere of `radius` fills a vertical field of view `fov_y_deg`
 // (and the horizontal one given by `aspect`).
 float framing_distance(float radius, float fov_y_deg, float aspect);

@@ -5,13 +5,13 @@
 
 #include "core/timer.hpp"
 #include "image/ripmap.hpp"
+#include "render/material_features.hpp"
 #include "vk/commands.hpp"
 #include "vk/context.hpp"
 
 namespace texel::render {
 namespace {
 
-using scene::Material;
 
 VkFilter to_vk(scene::Filter f) { return f == scene::Filter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR; }
 
@@ -100,6 +100,48 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, c
 
 }  // namespace
 
+MaterialUniforms material_uniforms(const scene::Material& m) {
+    MaterialUniforms u{};
+    for (int i = 0; i < 4; ++i) {
+        u.base_color[i] = m.base_color[i];
+    }
+    for (int i = 0; i < 3; ++i) {
+        u.emissive[i] = m.emissive[i];
+    }
+    u.specular = m.specular;
+    u.shininess = m.shininess;
+    u.metallic = m.metallic;
+    u.roughness = m.roughness;
+    u.normal_scale = m.normal_scale;
+    u.occlusion_strength = m.occlusion_strength;
+    u.alpha_cutoff = m.alpha_cutoff;
+    for (int slot = 0; slot < scene::kSlotCount; ++slot) {
+        const auto rows = m.texcoords[slot].rows();
+        for (int r = 0; r < 2; ++r) {
+            for (int c = 0; c < 3; ++c) {
+                u.uv_transform[2 * slot + r][c] = rows[r][c];
+            }
+        }
+        u.uv_transform[2 * slot][3] = static_cast<float>(m.texcoords[slot].set);
+    }
+    return u;
+}
+
+std::vector<int> sampled_textures(const scene::Material& m, std::uint32_t f) {
+    std::vector<int> out;
+    auto add = [&](std::uint32_t bit, int texture) {
+        if ((f & bit) && texture >= 0) {
+            out.push_back(texture);
+        }
+    };
+    add(kFeatureBaseColorTexture, m.base_color_texture);
+    add(kFeatureMetallicRoughnessTexture, m.metallic_roughness_texture);
+    add(kFeatureNormalMap, m.normal_texture);
+    add(kFeatureOcclusionTexture, m.occlusion_texture);
+    add(kFeatureEmissiveTexture, m.emissive_texture);
+    return out;
+}
+
 vk::SamplerKey sampler_key(const scene::Sampler& s) {
     vk::SamplerKey key;
     key.mag_filter = to_vk(s.mag);
@@ -130,17 +172,22 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
 
     std::set<int> used_meshes;
     std::set<int> used_textures;
-    std::set<int> tangent_meshes;  // drawn with a normal map: their tangent stream is needed
+    // The optional vertex streams each mesh is drawn with: only those some variant reads.
+    std::set<int> tangent_meshes, color_meshes, uv1_meshes;
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
-        const Material& material = scene.materials[inst.material];
-        if (material.normal_texture >= 0) {
+        const std::uint32_t features = instance_features(scene, inst);
+        if (features & kFeatureNormalMap) {
             tangent_meshes.insert(inst.mesh);
         }
-        for (int tex : {material.base_color_texture, material.metallic_roughness_texture, material.normal_texture}) {
-            if (tex >= 0) {
-                used_textures.insert(tex);
-            }
+        if (features & kFeatureVertexColor) {
+            color_meshes.insert(inst.mesh);
+        }
+        if (features & kFeatureUv1) {
+            uv1_meshes.insert(inst.mesh);
+        }
+        for (int tex : sampled_textures(scene.materials[inst.material], features)) {
+            used_textures.insert(tex);
         }
     }
 
@@ -173,6 +220,26 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             TEXEL_TRY(tb);
             gm.tangents = std::move(*tb);
             g.buffer_bytes += tbytes;
+        }
+        if (color_meshes.count(i)) {
+            if (mesh.colors.size() != mesh.vertices.size()) {
+                return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
+                                                                  "\"): one vertex colour per vertex expected");
+            }
+            const VkDeviceSize cbytes = mesh.colors.size() * sizeof(glm::vec4);
+            auto cb = upload_buffer(ctx, mesh.colors.data(), cbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                    "mesh \"" + mesh.name + "\" colours");
+            TEXEL_TRY(cb);
+            gm.colors = std::move(*cb);
+            g.buffer_bytes += cbytes;
+        }
+        if (uv1_meshes.count(i)) {
+            const VkDeviceSize ubytes = mesh.uv1.size() * sizeof(glm::vec2);
+            auto ub = upload_buffer(ctx, mesh.uv1.data(), ubytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                    "mesh \"" + mesh.name + "\" TEXCOORD_1");
+            TEXEL_TRY(ub);
+            gm.uv1 = std::move(*ub);
+            g.buffer_bytes += ubytes;
         }
         gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
         g.buffer_bytes += vbytes + ibytes;
@@ -230,9 +297,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     auto ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
     TEXEL_TRY(ubo);
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-        const scene::Material& m = scene.materials[i];
-        MaterialUniforms u{{m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a},
-                           m.specular, m.shininess, m.metallic, m.roughness, m.normal_scale, {0.0f, 0.0f, 0.0f}};
+        const MaterialUniforms u = render::material_uniforms(scene.materials[i]);
         ubo->write(&u, sizeof u, i * g.material_stride);
     }
     g.material_uniforms = std::move(*ubo);

@@ -23,6 +23,8 @@ struct GpuMesh {
     vk::Buffer vertices;
     vk::Buffer indices;
     std::optional<vk::Buffer> tangents;  // only when a normal-mapped material draws the mesh
+    std::optional<vk::Buffer> colors;    // only when the mesh has vertex colours and a lit or unlit variant reads them
+    std::optional<vk::Buffer> uv1;       // only when some material draws the mesh with TEXCOORD_1
     std::uint32_t index_count = 0;
 };
 
@@ -43,14 +45,22 @@ struct RipmapUniforms {
 // std140 layout of the Material block in shaders/include/material.glsl.
 struct MaterialUniforms {
     float base_color[4];
+    float emissive[4];
     float specular;
     float shininess;
     float metallic;
     float roughness;
     float normal_scale;
-    float pad[3];
+    float occlusion_strength;
+    float alpha_cutoff;
+    float pad;
+    float uv_transform[2 * scene::kSlotCount][4];  // per slot two rows; row 0's w = coordinate set
 };
-static_assert(sizeof(MaterialUniforms) == 48);
+static_assert(sizeof(MaterialUniforms) == 224);
+MaterialUniforms material_uniforms(const scene::Material& material);
+
+// The scene textures a draw with `features` samples (-1 where a slot is unused).
+std::vector<int> sampled_textures(const scene::Material& material, std::uint32_t features);
 
 struct GpuScene {
     std::vector<std::optional<GpuMesh>> meshes;        // indexed like Scene::meshes

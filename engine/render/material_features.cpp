@@ -15,11 +15,70 @@ constexpr FeatureName kFeatures[] = {
     {kFeaturePbr, "PBR"},
     {kFeatureMetallicRoughnessTexture, "METALLIC_ROUGHNESS_TEXTURE"},
     {kFeatureNormalMap, "NORMAL_MAP"},
+    {kFeatureOcclusionTexture, "OCCLUSION_TEXTURE"},
+    {kFeatureEmissive, "EMISSIVE"},
+    {kFeatureEmissiveTexture, "EMISSIVE_TEXTURE"},
+    {kFeatureVertexColor, "VERTEX_COLOR"},
+    {kFeatureTextureTransform, "TEXTURE_TRANSFORM"},
+    {kFeatureUv1, "UV1"},
+    {kFeatureAlphaMask, "ALPHA_MASK"},
+    {kFeatureAlphaBlend, "ALPHA_BLEND"},
+    {kFeatureUnlit, "UNLIT"},
 };
+
+int slot_texture(const scene::Material& m, int slot) {
+    switch (slot) {
+        case scene::kSlotBaseColor: return m.base_color_texture;
+        case scene::kSlotMetallicRoughness: return m.metallic_roughness_texture;
+        case scene::kSlotNormal: return m.normal_texture;
+        case scene::kSlotOcclusion: return m.occlusion_texture;
+        case scene::kSlotEmissive: return m.emissive_texture;
+        default: return -1;
+    }
+}
 }  // namespace
 
 std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material, DebugView view) {
     std::uint32_t f = 0;
+    switch (material.alpha_mode) {
+        case scene::AlphaMode::Opaque: break;
+        case scene::AlphaMode::Mask: f |= kFeatureAlphaMask; break;
+        case scene::AlphaMode::Blend: f |= kFeatureAlphaBlend; break;
+    }
+    for (int slot = 0; slot < scene::kSlotCount; ++slot) {
+        if (slot_texture(material, slot) >= 0) {
+            const scene::TexCoordMap& map = material.texcoords[slot];
+            if (map.has_transform()) {
+                f |= kFeatureTextureTransform;
+            }
+            if (map.set == 1) {
+                f |= kFeatureUv1;  // kept only when the mesh has the set (instance_features)
+            }
+        }
+    }
+    if (material.unlit) {
+        // Unlit: base colour (texture, factor, vertex colour) and alpha only.
+        f |= kFeatureUnlit;
+        if (material.base_color_texture >= 0) {
+            f |= kFeatureBaseColorTexture;
+        }
+        if (!(f & kFeatureBaseColorTexture) || material.texcoords[scene::kSlotBaseColor].set != 1) {
+            f &= ~kFeatureUv1;
+        }
+        if (!(f & kFeatureBaseColorTexture) || !material.texcoords[scene::kSlotBaseColor].has_transform()) {
+            f &= ~kFeatureTextureTransform;
+        }
+        return f;
+    }
+    if (material.occlusion_texture >= 0) {
+        f |= kFeatureOcclusionTexture;
+    }
+    if (material.emissive != glm::vec3(0.0f)) {
+        f |= kFeatureEmissive;
+        if (material.emissive_texture >= 0) {
+            f |= kFeatureEmissiveTexture;
+        }
+    }
     if (material.shading == scene::Shading::MetallicRoughness) {
         f |= kFeaturePbr;
         if (material.metallic_roughness_texture >= 0) {
@@ -42,6 +101,18 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
         if (view == DebugView::MipLevel) {
             f |= kFeatureMipLevelView;
         }
+    }
+    return f;
+}
+
+std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance, DebugView view) {
+    std::uint32_t f = material_features(scene, scene.materials[instance.material], view);
+    const scene::Mesh& mesh = scene.meshes[instance.mesh];
+    if (!mesh.colors.empty()) {
+        f |= kFeatureVertexColor;
+    }
+    if (mesh.uv1.size() != mesh.vertices.size()) {
+        f &= ~kFeatureUv1;
     }
     return f;
 }

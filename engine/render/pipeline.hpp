@@ -43,6 +43,8 @@ struct GraphicsPipelineDesc {
     VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
     VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     bool depth_test = true;
+    bool depth_write = true;   // with depth_test
+    bool alpha_blend = false;  // "over": colour * alpha + destination * (1 - alpha)
 };
 
 Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache, VkShaderModule module,

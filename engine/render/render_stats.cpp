@@ -16,7 +16,12 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "pipeline creation: %.1f ms (pipeline cache %s)\n", s.pipeline_ms,
                  s.pipeline_cache_loaded ? "loaded from disk" : "empty");
     std::fprintf(out, "pipelines: %u\n", s.pipelines);
+    for (const auto& f : s.pipeline_features) {
+        std::fprintf(out, "  pipeline: %s\n", f.c_str());
+    }
     std::fprintf(out, "post-process pipelines: %u\n", s.post_pipelines);
+    std::fprintf(out, "draws: %u (%u blended)\n", s.draws, s.blended_draws);
+    std::fprintf(out, "lights: %u\n", s.lights);
     std::fprintf(out, "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms; mips: %s, %.2f ms GPU)\n",
                  s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
     std::fprintf(out, "textures: %u (%llu)\n", s.textures, static_cast<unsigned long long>(s.texture_bytes));

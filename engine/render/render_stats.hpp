@@ -31,6 +31,10 @@ struct RenderStats {
     double pipeline_ms = 0.0;
     std::uint32_t pipelines = 0;       // scene pipelines (one per material feature set drawn)
     std::uint32_t post_pipelines = 0;  // full-screen passes (tonemap)
+    std::vector<std::string> pipeline_features;  // each scene pipeline's feature label
+    std::uint32_t draws = 0;
+    std::uint32_t blended_draws = 0;   // alpha-blended, sorted back to front
+    std::uint32_t lights = 0;
     bool pipeline_cache_loaded = false;
     double upload_ms = 0.0;          // meshes + textures + uniforms, wall time
     double mesh_upload_ms = 0.0;

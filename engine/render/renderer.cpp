@@ -1,7 +1,9 @@
 #include "render/renderer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <map>
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -27,13 +29,40 @@ namespace texel::render {
 namespace {
 
 // std140 layout of the Frame block in shaders/include/frame.glsl.
+struct LightUniforms {
+    glm::vec4 position;   // xyz, w = type (0 directional, 1 point, 2 spot)
+    glm::vec4 direction;  // xyz towards the light, normalised; w = range (0 = unlimited)
+    glm::vec4 color;      // rgb * intensity
+    glm::vec4 cone;       // spot: x = 1 / (cos inner - cos outer), y = -cos outer * x
+};
 struct FrameUniforms {
     glm::mat4 view_proj;
     glm::vec4 camera_position;
-    glm::vec4 light_direction;  // towards the light, normalised
-    glm::vec4 light_color;      // rgb * intensity
     glm::vec4 ambient;
+    glm::ivec4 light_count;
+    LightUniforms lights[scene::kMaxLights];
 };
+static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights);
+
+LightUniforms light_uniforms(const scene::Light& light) {
+    LightUniforms u{};
+    const float len = glm::length(light.direction);
+    const glm::vec3 dir = len > 0.0f && std::isfinite(len) ? light.direction / len : glm::vec3(0.0f, 1.0f, 0.0f);
+    u.position = glm::vec4(light.position, static_cast<float>(light.type));
+    u.direction = glm::vec4(dir, std::max(light.range, 0.0f));
+    u.color = glm::vec4(light.color * light.intensity, 0.0f);
+    if (light.type == scene::LightType::Spot) {
+        // Outer within (0, pi/2], inner below it; the window never divides by zero.
+        const float outer = std::clamp(light.outer_cone, 1e-4f, 1.5707963f);
+        const float inner = std::clamp(light.inner_cone, 0.0f, outer);
+        const float cos_outer = std::cos(outer);
+        const float scale = 1.0f / std::max(std::cos(inner) - cos_outer, 1e-4f);
+        u.cone = glm::vec4(scale, -cos_outer * scale, 0.0f, 0.0f);
+    }
+    return u;
+}
+
+shader::Defines vertex_defines(std::uint32_t features) { return feature_defines(features & kVertexFeatures); }
 
 struct DrawPush {
     glm::mat4 model;
@@ -124,20 +153,21 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     // Shaders: only the variants the drawn materials need.
     Timer timer;
     const shader::CompilerStats before = compiler.stats();
+    std::vector<std::uint32_t> instance_feature_list;
     std::map<std::uint32_t, bool> feature_sets;
     for (const scene::Instance& inst : scene.instances) {
-        feature_sets[material_features(scene, scene.materials[inst.material], settings.debug_view)] = true;
+        instance_feature_list.push_back(instance_features(scene, inst, settings.debug_view));
+        feature_sets[instance_feature_list.back()] = true;
     }
-    // Vertex shader variants: with or without the tangent stream, as the materials need.
-    std::map<bool, vk::UniqueShaderModule> lit_vs;
+    // Vertex shader variants: one per combination of optional streams the draws read.
+    std::map<std::uint32_t, vk::UniqueShaderModule> lit_vs;
     std::map<std::uint32_t, vk::UniqueShaderModule> lit_fs;
     for (const auto& [features, unused] : feature_sets) {
-        const bool tangents = features & kFeatureNormalMap;
-        if (!lit_vs.count(tangents)) {
-            auto vs = module(kLitVertex, tangents ? shader::Defines{{"HAVE_NORMAL_MAP", "1"}} : shader::Defines{},
-                             stats);
+        const std::uint32_t vertex_key = features & kVertexFeatures;
+        if (!lit_vs.count(vertex_key)) {
+            auto vs = module(kLitVertex, vertex_defines(features), stats);
             TEXEL_TRY(vs);
-            lit_vs.emplace(tangents, std::move(*vs));
+            lit_vs.emplace(vertex_key, std::move(*vs));
         }
         auto fs = module(kLitFragment, feature_defines(features), stats);
         TEXEL_TRY(fs);
@@ -145,7 +175,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     }
     auto post_vs = module(kFullscreenVertex, {}, stats);
     TEXEL_TRY(post_vs);
-    const shader::Defines tonemap_defines = {{std::string("TONEMAP_") + (settings.tonemap == Tonemap::Aces ? "ACES" : "NONE"), "1"}};
+    const shader::Defines tonemap_defines = {{tonemap_define(settings.tonemap), "1"}};
     auto tonemap_fs = module(kTonemapFragment, tonemap_defines, stats);
     TEXEL_TRY(tonemap_fs);
     stats.shader_ms = timer.elapsed_ms();
@@ -177,11 +207,17 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         if (features & kFeatureNormalMap) {
             bindings.push_back({4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
         }
+        if (features & kFeatureOcclusionTexture) {
+            bindings.push_back({5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        }
+        if (features & kFeatureEmissiveTexture) {
+            bindings.push_back({6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        }
         p.material_layout = create_set_layout(ctx, bindings);
         const VkDescriptorSetLayout sets[] = {frame_layout, p.material_layout};
         p.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
-        desc.vertex = lit_vs.at((features & kFeatureNormalMap) != 0);
+        desc.vertex = lit_vs.at(features & kVertexFeatures);
         desc.fragment = fs;
         desc.layout = p.layout;
         desc.vertex_bindings = {{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
@@ -194,6 +230,18 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             desc.vertex_bindings.push_back({1, sizeof(glm::vec4), VK_VERTEX_INPUT_RATE_VERTEX});
             desc.vertex_attributes.push_back({3, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0});
         }
+        if (features & kFeatureVertexColor) {
+            desc.vertex_bindings.push_back({2, sizeof(glm::vec4), VK_VERTEX_INPUT_RATE_VERTEX});
+            desc.vertex_attributes.push_back({4, 2, VK_FORMAT_R32G32B32A32_SFLOAT, 0});
+        }
+        if (features & kFeatureUv1) {
+            desc.vertex_bindings.push_back({3, sizeof(glm::vec2), VK_VERTEX_INPUT_RATE_VERTEX});
+            desc.vertex_attributes.push_back({5, 3, VK_FORMAT_R32G32_SFLOAT, 0});
+        }
+        if (features & kFeatureAlphaBlend) {
+            desc.alpha_blend = true;
+            desc.depth_write = false;  // blended surfaces are sorted instead
+        }
         desc.color_format = kHdrFormat;
         desc.depth_format = kDepthFormat;
         desc.samples = target.samples;
@@ -201,6 +249,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         TEXEL_TRY(pipeline);
         p.pipeline = std::move(*pipeline);
         pipelines.emplace(features, std::move(p));
+        stats.pipeline_features.push_back(feature_label(features));
     }
     const VkDescriptorSetLayout post_sets[] = {post_layout};
     vk::UniquePipelineLayout post_pipeline_layout = create_pipeline_layout(ctx, post_sets, sizeof(TonemapPush));
@@ -231,13 +280,20 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
     const scene::Camera& cam = scene.camera;
     FrameUniforms frame{};
-    frame.view_proj = math::perspective_vk(cam.fov_y_deg, aspect, cam.near_plane, cam.far_plane) *
-                      math::view_matrix(cam.pose);
+    const glm::mat4 view_matrix = math::view_matrix(cam.pose);
+    const glm::mat4 projection =
+        cam.projection == scene::Projection::Orthographic
+            ? math::orthographic_vk(cam.ortho_ymag * aspect, cam.ortho_ymag, cam.near_plane, cam.far_plane)
+            : math::perspective_vk(cam.fov_y_deg, aspect, cam.near_plane, cam.far_plane);
+    frame.view_proj = projection * view_matrix;
     frame.camera_position = glm::vec4(cam.pose.eye, 1.0f);
-    const float light_len = glm::length(scene.light.direction);
-    frame.light_direction = glm::vec4(light_len > 0.0f ? scene.light.direction / light_len : glm::vec3(0, 1, 0), 0.0f);
-    frame.light_color = glm::vec4(scene.light.color * scene.light.intensity, 0.0f);
-    frame.ambient = glm::vec4(scene.light.ambient, 0.0f);
+    frame.ambient = glm::vec4(scene.ambient, 0.0f);
+    const std::size_t light_count = std::min(scene.lights.size(), scene::kMaxLights);
+    frame.light_count = glm::ivec4(static_cast<int>(light_count), 0, 0, 0);
+    for (std::size_t i = 0; i < light_count; ++i) {
+        frame.lights[i] = light_uniforms(scene.lights[i]);
+    }
+    stats.lights = static_cast<std::uint32_t>(light_count);
     frame_ubo->write(&frame, sizeof frame);
     stats.upload_ms = timer.elapsed_ms();
     stats.textures = gpu.texture_count;
@@ -251,10 +307,15 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     stats.mip_gpu_ms = gpu.mip_gpu_ms;
 
     // Descriptors.
-    const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(scene.materials.size(), 1));
+    // One material set per (material, feature set) pair drawn.
+    std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        material_sets[{scene.instances[i].material, instance_feature_list[i]}] = VK_NULL_HANDLE;
+    }
+    const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(material_sets.size(), 1));
     const VkDescriptorPoolSize pool_sizes[] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + 2 * material_count},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + 3 * material_count},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + 5 * material_count},
     };
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 2 + material_count;
@@ -295,15 +356,11 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     };
     const VkDescriptorSet frame_set = allocate_set(frame_layout);
     write_buffer(frame_set, 0, frame_ubo->handle(), 0, sizeof(FrameUniforms));
-    std::map<int, VkDescriptorSet> material_sets;
-    for (const scene::Instance& inst : scene.instances) {
-        if (material_sets.count(inst.material)) {
-            continue;
-        }
-        const scene::Material& m = scene.materials[inst.material];
-        const std::uint32_t features = material_features(scene, m, settings.debug_view);
-        const VkDescriptorSet set = allocate_set(pipelines.at(features).material_layout);
-        write_buffer(set, 0, gpu.material_uniforms.handle(), inst.material * gpu.material_stride,
+    for (auto& [key, set] : material_sets) {
+        const auto [material, features] = key;
+        const scene::Material& m = scene.materials[material];
+        set = allocate_set(pipelines.at(features).material_layout);
+        write_buffer(set, 0, gpu.material_uniforms.handle(), material * gpu.material_stride,
                      sizeof(MaterialUniforms));
         if (features & kFeatureBaseColorTexture) {
             const GpuTexture& t = *gpu.textures[m.base_color_texture];
@@ -320,8 +377,41 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             const GpuTexture& t = *gpu.textures[m.normal_texture];
             write_image(set, 4, t.texture.image.view(), t.sampler);
         }
-        material_sets[inst.material] = set;
+        if (features & kFeatureOcclusionTexture) {
+            const GpuTexture& t = *gpu.textures[m.occlusion_texture];
+            write_image(set, 5, t.texture.image.view(), t.sampler);
+        }
+        if (features & kFeatureEmissiveTexture) {
+            const GpuTexture& t = *gpu.textures[m.emissive_texture];
+            write_image(set, 6, t.texture.image.view(), t.sampler);
+        }
     }
+
+    // Draw order: opaque and masked instances as the scene lists them, then blended ones
+    // from the farthest to the nearest (view depth of their bounds' centre; ties keep
+    // the scene order, so the order is deterministic).
+    std::vector<std::size_t> draw_order;
+    std::vector<std::pair<float, std::size_t>> blended;
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        if (instance_feature_list[i] & kFeatureAlphaBlend) {
+            const scene::Instance& inst = scene.instances[i];
+            glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+            for (const scene::Vertex& v : scene.meshes[inst.mesh].vertices) {
+                lo = glm::min(lo, v.position);
+                hi = glm::max(hi, v.position);
+            }
+            const glm::vec4 centre = view_matrix * inst.transform * glm::vec4((lo + hi) * 0.5f, 1.0f);
+            blended.emplace_back(centre.z, i);  // view space looks down -z: more negative is farther
+        } else {
+            draw_order.push_back(i);
+        }
+    }
+    std::stable_sort(blended.begin(), blended.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& [depth, i] : blended) {
+        draw_order.push_back(i);
+    }
+    stats.draws = static_cast<std::uint32_t>(draw_order.size());
+    stats.blended_draws = static_cast<std::uint32_t>(blended.size());
     auto hdr_sampler = samplers.get({VK_FILTER_NEAREST, VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST,
                                      VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                                      VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE});
@@ -393,12 +483,13 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         vkCmdBeginRendering(cmd, &rendering);
         vkCmdSetViewport(cmd, 0, 1, &viewport);
         vkCmdSetScissor(cmd, 0, 1, &scissor);
-        for (const scene::Instance& inst : scene.instances) {
-            const std::uint32_t features = material_features(scene, scene.materials[inst.material], settings.debug_view);
+        for (const std::size_t index : draw_order) {
+            const scene::Instance& inst = scene.instances[index];
+            const std::uint32_t features = instance_feature_list[index];
             const ScenePipeline& p = pipelines.at(features);
             const GpuMesh& mesh = *gpu.meshes[inst.mesh];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
-            const VkDescriptorSet sets[] = {frame_set, material_sets.at(inst.material)};
+            const VkDescriptorSet sets[] = {frame_set, material_sets.at({inst.material, features})};
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 2, sets, 0, nullptr);
             // A mirroring transform reverses the winding of every triangle.
             const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
@@ -417,6 +508,14 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             if (mesh.tangents && (features & kFeatureNormalMap)) {
                 const VkBuffer tb = mesh.tangents->handle();
                 vkCmdBindVertexBuffers(cmd, 1, 1, &tb, &offset);
+            }
+            if (mesh.colors && (features & kFeatureVertexColor)) {
+                const VkBuffer cb = mesh.colors->handle();
+                vkCmdBindVertexBuffers(cmd, 2, 1, &cb, &offset);
+            }
+            if (mesh.uv1 && (features & kFeatureUv1)) {
+                const VkBuffer ub = mesh.uv1->handle();
+                vkCmdBindVertexBuffers(cmd, 3, 1, &ub, &offset);
             }
             vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);

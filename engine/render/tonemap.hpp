@@ -12,7 +12,11 @@ namespace texel::render {
 enum class Tonemap : std::uint8_t {
     None,  // clamp to [0, 1]
     Aces,  // ACES filmic, Stephen Hill's fit of the RRT + ODT
+    PbrNeutral,  // Khronos PBR Neutral: colours below 0.76 pass unchanged (hue-preserving)
 };
+
+// The tonemap shader's define, e.g. "TONEMAP_ACES".
+const char* tonemap_define(Tonemap t);
 
 const char* tonemap_name(Tonemap t);
 std::vector<std::string> tonemap_names();

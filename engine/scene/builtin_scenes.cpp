@@ -31,7 +31,7 @@ Scene plane_scene() {
     s.materials[0].specular = 0.1f;
     s.camera.pose = {{0.0f, 1.0f, 4.0f}, {0.0f, 0.0f, -6.0f}, {0.0f, 1.0f, 0.0f}};
     s.camera.fov_y_deg = 60.0f;
-    s.light.direction = {0.2f, 1.0f, 0.3f};
+    s.lights[0].direction = {0.2f, 1.0f, 0.3f};
     return s;
 }
 

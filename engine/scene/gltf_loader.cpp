@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -88,7 +89,13 @@ private:
                      const std::string& element, const unsigned char** data, std::size_t* stride) const;
 
     Result<int> texture(int texture_index, image::TextureUsage usage, const std::string& element);
+    // A textureInfo: the texture, its coordinate set and KHR_texture_transform.
+    Result<int> texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                             image::TextureUsage usage, const std::string& element, TexCoordMap* map);
+    Result<int> material(int index);
     Status node(int index, const glm::mat4& parent, int depth);
+    Status light(int index, const glm::mat4& world, const std::string& element);
+    Status camera(int index, const glm::mat4& world, const std::string& element);
     Result<std::vector<int>> mesh(int index);
 
     std::string m_file;
@@ -97,6 +104,7 @@ private:
     GltfOptions m_options;
     Scene m_scene;
     std::map<int, std::vector<int>> m_meshes;  // glTF mesh -> scene meshes (one per primitive)
+    std::vector<Light> m_file_lights;  // KHR_lights_punctual lights placed by nodes
     std::map<int, int> m_materials;            // glTF material -> scene material
     std::map<std::pair<int, image::TextureUsage>, int> m_textures;  // (glTF texture, use) -> scene texture
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
@@ -320,6 +328,138 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     return id;
 }
 
+double number(const tinygltf::Value& v, double fallback) {
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+
+Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                                 image::TextureUsage usage, const std::string& element, TexCoordMap* map) {
+    auto tex = texture(index, usage, element);
+    TEXEL_TRY(tex);
+    map->set = texcoord;
+    if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
+        const tinygltf::Value& t = it->second;
+        const std::string where = element + ".extensions.KHR_texture_transform";
+        if (t.Has("offset")) {
+            const tinygltf::Value& o = t.Get("offset");
+            if (!o.IsArray() || o.ArrayLen() != 2) {
+                return error(where + ".offset", "must be an array of 2 numbers");
+            }
+            map->offset = {number(o.Get(0), 0.0), number(o.Get(1), 0.0)};
+        }
+        if (t.Has("scale")) {
+            const tinygltf::Value& sc = t.Get("scale");
+            if (!sc.IsArray() || sc.ArrayLen() != 2) {
+                return error(where + ".scale", "must be an array of 2 numbers");
+            }
+            map->scale = {number(sc.Get(0), 1.0), number(sc.Get(1), 1.0)};
+        }
+        map->rotation = static_cast<float>(number(t.Get("rotation"), 0.0));
+        if (t.Has("texCoord")) {
+            map->set = static_cast<int>(number(t.Get("texCoord"), texcoord));
+        }
+        if (!std::isfinite(map->offset.x) || !std::isfinite(map->offset.y) || !std::isfinite(map->scale.x) ||
+            !std::isfinite(map->scale.y) || !std::isfinite(map->rotation)) {
+            return error(where, "values must be finite");
+        }
+    }
+    if (map->set < 0 || map->set > 1) {
+        log::warn(m_file + ": " + element + ": texCoord " + std::to_string(map->set) +
+                  " is not supported (TEXCOORD_0 and _1 are); TEXCOORD_0 is used");
+        map->set = 0;
+    }
+    return tex;
+}
+
+Result<int> Loader::material(int index) {
+    if (auto it = m_materials.find(index); it != m_materials.end()) {
+        return it->second;
+    }
+    const tinygltf::Material& gmat = m_model.materials[index];
+    const std::string mat_name = "materials[" + std::to_string(index) + "]";
+    Material mat;
+    mat.name = gmat.name.empty() ? mat_name : gmat.name;
+    mat.shading = Shading::MetallicRoughness;
+    const auto& pbr = gmat.pbrMetallicRoughness;
+    const auto& f = pbr.baseColorFactor;
+    if (f.size() == 4) {
+        mat.base_color = {f[0], f[1], f[2], f[3]};
+    }
+    mat.metallic = static_cast<float>(pbr.metallicFactor);
+    mat.roughness = static_cast<float>(pbr.roughnessFactor);
+    mat.double_sided = gmat.doubleSided;
+    if (pbr.baseColorTexture.index >= 0) {
+        auto tex = texture_info(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
+                                pbr.baseColorTexture.extensions, image::TextureUsage::Color,
+                                mat_name + ".pbrMetallicRoughness.baseColorTexture", &mat.texcoords[kSlotBaseColor]);
+        TEXEL_TRY(tex);
+        mat.base_color_texture = *tex;
+    }
+    if (pbr.metallicRoughnessTexture.index >= 0) {
+        auto tex = texture_info(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                                pbr.metallicRoughnessTexture.extensions, image::TextureUsage::Data,
+                                mat_name + ".pbrMetallicRoughness.metallicRoughnessTexture",
+                                &mat.texcoords[kSlotMetallicRoughness]);
+        TEXEL_TRY(tex);
+        mat.metallic_roughness_texture = *tex;
+    }
+    if (gmat.normalTexture.index >= 0) {
+        auto tex = texture_info(gmat.normalTexture.index, gmat.normalTexture.texCoord, gmat.normalTexture.extensions,
+                                image::TextureUsage::Data, mat_name + ".normalTexture", &mat.texcoords[kSlotNormal]);
+        TEXEL_TRY(tex);
+        mat.normal_texture = *tex;
+        mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
+    }
+    if (gmat.occlusionTexture.index >= 0) {
+        auto tex = texture_info(gmat.occlusionTexture.index, gmat.occlusionTexture.texCoord,
+                                gmat.occlusionTexture.extensions, image::TextureUsage::Data,
+                                mat_name + ".occlusionTexture", &mat.texcoords[kSlotOcclusion]);
+        TEXEL_TRY(tex);
+        mat.occlusion_texture = *tex;
+        mat.occlusion_strength = std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
+    }
+    if (gmat.emissiveFactor.size() == 3) {
+        mat.emissive = {gmat.emissiveFactor[0], gmat.emissiveFactor[1], gmat.emissiveFactor[2]};
+    }
+    if (auto it = gmat.extensions.find("KHR_materials_emissive_strength"); it != gmat.extensions.end()) {
+        const float strength = static_cast<float>(number(it->second.Get("emissiveStrength"), 1.0));
+        if (!std::isfinite(strength) || strength < 0.0f) {
+            return error(mat_name + ".extensions.KHR_materials_emissive_strength.emissiveStrength",
+                         "must be a finite number >= 0");
+        }
+        mat.emissive *= strength;
+    }
+    if (gmat.emissiveTexture.index >= 0) {
+        auto tex = texture_info(gmat.emissiveTexture.index, gmat.emissiveTexture.texCoord,
+                                gmat.emissiveTexture.extensions, image::TextureUsage::Color,
+                                mat_name + ".emissiveTexture", &mat.texcoords[kSlotEmissive]);
+        TEXEL_TRY(tex);
+        mat.emissive_texture = *tex;
+    }
+    if (gmat.alphaMode == "MASK") {
+        mat.alpha_mode = AlphaMode::Mask;
+    } else if (gmat.alphaMode == "BLEND") {
+        mat.alpha_mode = AlphaMode::Blend;
+    } else if (gmat.alphaMode != "OPAQUE" && !gmat.alphaMode.empty()) {
+        return error(mat_name + ".alphaMode", "\"" + gmat.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+    }
+    mat.alpha_cutoff = static_cast<float>(gmat.alphaCutoff);
+    if (!std::isfinite(mat.alpha_cutoff) || mat.alpha_cutoff < 0.0f) {
+        return error(mat_name + ".alphaCutoff", "must be a finite number >= 0");
+    }
+    mat.unlit = gmat.extensions.count("KHR_materials_unlit") > 0;
+    for (float v : {mat.base_color.r, mat.base_color.g, mat.base_color.b, mat.base_color.a, mat.metallic,
+                    mat.roughness, mat.normal_scale, mat.emissive.r, mat.emissive.g, mat.emissive.b}) {
+        if (!std::isfinite(v)) {
+            return error(mat_name, "a factor is not finite");
+        }
+    }
+    m_scene.materials.push_back(mat);
+    const int id = static_cast<int>(m_scene.materials.size()) - 1;
+    m_materials[index] = id;
+    return id;
+}
+
 Result<std::vector<int>> Loader::mesh(int index) {
     if (auto it = m_meshes.find(index); it != m_meshes.end()) {
         return it->second;
@@ -369,8 +509,26 @@ Result<std::vector<int>> Loader::mesh(int index) {
             TEXEL_TRY(t);
             uvs = std::move(*t);
         }
-        for (const auto& [name, data] : {std::pair{"NORMAL", &normals}, std::pair{"TEXCOORD_0", &uvs}}) {
-            const std::size_t per = std::string(name) == "NORMAL" ? 3 : 2;
+        std::vector<float> uvs1, colors;
+        if (auto it = prim.attributes.find("TEXCOORD_1"); it != prim.attributes.end()) {
+            auto t = read_floats(it->second, 2, where + ".attributes.TEXCOORD_1");
+            TEXEL_TRY(t);
+            uvs1 = std::move(*t);
+        }
+        int color_components = 4;
+        if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+            if (it->second >= 0 && it->second < static_cast<int>(m_model.accessors.size()) &&
+                m_model.accessors[it->second].type == TINYGLTF_TYPE_VEC3) {
+                color_components = 3;
+            }
+            auto c = read_floats(it->second, color_components, where + ".attributes.COLOR_0");
+            TEXEL_TRY(c);
+            colors = std::move(*c);
+        }
+        for (const auto& [name, data, per] :
+             {std::tuple{"NORMAL", &normals, std::size_t{3}}, std::tuple{"TEXCOORD_0", &uvs, std::size_t{2}},
+              std::tuple{"TEXCOORD_1", &uvs1, std::size_t{2}},
+              std::tuple{"COLOR_0", &colors, static_cast<std::size_t>(color_components)}}) {
             if (!data->empty() && data->size() != count * per) {
                 return error(where + ".attributes." + name, "count differs from POSITION's " + std::to_string(count));
             }
@@ -405,8 +563,24 @@ Result<std::vector<int>> Loader::mesh(int index) {
                 }
             }
         }
+        for (float& c : colors) {
+            if (!std::isfinite(c)) {
+                return error(where + ".attributes.COLOR_0", "a value is not finite");
+            }
+            c = std::clamp(c, 0.0f, 1.0f);
+        }
         Mesh m;
         m.name = gm.name.empty() ? where : gm.name;
+        // The optional streams, per vertex like Vertex.
+        auto extras = [&](std::uint32_t i) {
+            if (!uvs1.empty()) {
+                m.uv1.emplace_back(uvs1[i * 2], uvs1[i * 2 + 1]);
+            }
+            if (!colors.empty()) {
+                const float* c = &colors[i * color_components];
+                m.colors.emplace_back(c[0], c[1], c[2], color_components == 4 ? c[3] : 1.0f);
+            }
+        };
         auto vertex = [&](std::uint32_t i) {
             Vertex v{};
             v.position = {(*positions)[i * 3], (*positions)[i * 3 + 1], (*positions)[i * 3 + 2]};
@@ -432,10 +606,14 @@ Result<std::vector<int>> Loader::mesh(int index) {
                     m.indices.push_back(static_cast<std::uint32_t>(m.vertices.size()));
                     m.vertices.push_back(v);
                 }
+                for (std::size_t k = 0; k < 3; ++k) {
+                    extras(tris[t + k]);
+                }
             }
         } else {
             for (std::uint32_t i = 0; i < count; ++i) {
                 m.vertices.push_back(vertex(i));
+                extras(i);
                 if (!tangents.empty()) {
                     m.tangents.emplace_back(tangents[i * 4], tangents[i * 4 + 1], tangents[i * 4 + 2],
                                             tangents[i * 4 + 3] < 0.0f ? -1.0f : 1.0f);
@@ -448,49 +626,14 @@ Result<std::vector<int>> Loader::mesh(int index) {
             continue;
         }
         // Material.
-        int material = -1;
+        int material_id = -1;
         if (prim.material >= 0) {
             if (prim.material >= static_cast<int>(m_model.materials.size())) {
                 return error(where + ".material", "material " + std::to_string(prim.material) + " does not exist");
             }
-            if (auto it = m_materials.find(prim.material); it != m_materials.end()) {
-                material = it->second;
-            } else {
-                const tinygltf::Material& gmat = m_model.materials[prim.material];
-                const std::string mat_name = "materials[" + std::to_string(prim.material) + "]";
-                Material mat;
-                mat.name = gmat.name.empty() ? mat_name : gmat.name;
-                mat.shading = Shading::MetallicRoughness;
-                const auto& pbr = gmat.pbrMetallicRoughness;
-                const auto& f = pbr.baseColorFactor;
-                if (f.size() == 4) {
-                    mat.base_color = {f[0], f[1], f[2], f[3]};
-                }
-                mat.metallic = static_cast<float>(pbr.metallicFactor);
-                mat.roughness = static_cast<float>(pbr.roughnessFactor);
-                mat.double_sided = gmat.doubleSided;
-                if (pbr.baseColorTexture.index >= 0) {
-                    auto tex = texture(pbr.baseColorTexture.index, image::TextureUsage::Color,
-                                       mat_name + ".pbrMetallicRoughness.baseColorTexture");
-                    TEXEL_TRY(tex);
-                    mat.base_color_texture = *tex;
-                }
-                if (gmat.normalTexture.index >= 0) {
-                    auto tex = texture(gmat.normalTexture.index, image::TextureUsage::Data, mat_name + ".normalTexture");
-                    TEXEL_TRY(tex);
-                    mat.normal_texture = *tex;
-                    mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
-                }
-                if (pbr.metallicRoughnessTexture.index >= 0) {
-                    auto tex = texture(pbr.metallicRoughnessTexture.index, image::TextureUsage::Data,
-                                       mat_name + ".pbrMetallicRoughness.metallicRoughnessTexture");
-                    TEXEL_TRY(tex);
-                    mat.metallic_roughness_texture = *tex;
-                }
-                m_scene.materials.push_back(mat);
-                material = static_cast<int>(m_scene.materials.size()) - 1;
-                m_materials[prim.material] = material;
-            }
+            auto id = material(prim.material);
+            TEXEL_TRY(id);
+            material_id = *id;
         } else {
             if (m_default_material < 0) {
                 Material mat;  // glTF's default: white, metallic 1, roughness 1
@@ -499,23 +642,26 @@ Result<std::vector<int>> Loader::mesh(int index) {
                 m_scene.materials.push_back(mat);
                 m_default_material = static_cast<int>(m_scene.materials.size()) - 1;
             }
-            material = m_default_material;
+            material_id = m_default_material;
         }
         // A normal map needs tangents: generated (MikkTSpace-style) when the file has none.
-        if (m_scene.materials[material].normal_texture >= 0 && m.tangents.size() != m.vertices.size()) {
-            if (uvs.empty()) {
-                log::warn(m_file + ": " + where + ": normal map without TEXCOORD_0; the map is ignored");
-                Material plain = m_scene.materials[material];
+        const Material& used = m_scene.materials[material_id];
+        const int normal_set = used.texcoords[kSlotNormal].set;
+        if (used.normal_texture >= 0 && m.tangents.size() != m.vertices.size()) {
+            if ((normal_set == 0 && uvs.empty()) || (normal_set == 1 && uvs1.empty())) {
+                log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" + std::to_string(normal_set) +
+                          "; the map is ignored");
+                Material plain = used;
                 plain.normal_texture = -1;
                 m_scene.materials.push_back(plain);
-                material = static_cast<int>(m_scene.materials.size()) - 1;
+                material_id = static_cast<int>(m_scene.materials.size()) - 1;
             } else {
-                m = generate_tangents(m);
+                m = generate_tangents(m, nullptr, normal_set);
             }
         }
         m_scene.meshes.push_back(std::move(m));
         ids.push_back(static_cast<int>(m_scene.meshes.size()) - 1);
-        m_scene_mesh_material[ids.back()] = material;
+        m_scene_mesh_material[ids.back()] = material_id;
     }
     m_meshes[index] = ids;
     return ids;
@@ -570,14 +716,132 @@ Status Loader::node(int index, const glm::mat4& parent, int depth) {
             m_scene.instances.push_back({id, m_scene_mesh_material.at(id), world});
         }
     }
+    if (n.camera >= 0) {
+        TEXEL_TRY(camera(n.camera, world, name + ".camera"));
+    }
+    if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end()) {
+        const std::string where = name + ".extensions.KHR_lights_punctual.light";
+        if (!it->second.Get("light").IsNumber()) {
+            return error(where, "missing or not a number");
+        }
+        TEXEL_TRY(light(static_cast<int>(it->second.Get("light").GetNumberAsDouble()), world, where));
+    }
     for (int child : n.children) {
         TEXEL_TRY(node(child, world, depth + 1));
     }
     return ok_status();
 }
 
+// A node's frame: position, the -z axis (where cameras look and lights shine) and +y.
+struct NodeFrame {
+    glm::vec3 position;
+    glm::vec3 forward;
+    glm::vec3 up;
+};
+
+bool node_frame(const glm::mat4& world, NodeFrame* f) {
+    f->position = glm::vec3(world[3]);
+    const glm::vec3 fwd = -glm::vec3(world[2]);
+    const glm::vec3 up = glm::vec3(world[1]);
+    if (!(glm::length(fwd) > 1e-12f) || !(glm::length(up) > 1e-12f)) {
+        return false;  // a zero scale leaves no direction
+    }
+    f->forward = glm::normalize(fwd);
+    f->up = glm::normalize(up);
+    return true;
+}
+
+Status Loader::light(int index, const glm::mat4& world, const std::string& element) {
+    if (index < 0 || index >= static_cast<int>(m_model.lights.size())) {
+        return error(element, "light " + std::to_string(index) + " does not exist (the file has " +
+                                  std::to_string(m_model.lights.size()) + ")");
+    }
+    const tinygltf::Light& gl = m_model.lights[index];
+    const std::string name = "extensions.KHR_lights_punctual.lights[" + std::to_string(index) + "]";
+    Light l;
+    if (gl.type == "directional") {
+        l.type = LightType::Directional;
+    } else if (gl.type == "point") {
+        l.type = LightType::Point;
+    } else if (gl.type == "spot") {
+        l.type = LightType::Spot;
+        l.inner_cone = static_cast<float>(gl.spot.innerConeAngle);
+        l.outer_cone = static_cast<float>(gl.spot.outerConeAngle);
+        if (!(l.outer_cone > 0.0f && l.outer_cone <= 1.5707964f) || !(l.inner_cone >= 0.0f && l.inner_cone < l.outer_cone)) {
+            return error(name + ".spot", "needs 0 <= innerConeAngle < outerConeAngle <= pi/2");
+        }
+    } else {
+        return error(name + ".type", "\"" + gl.type + "\" is not directional, point or spot");
+    }
+    if (gl.color.size() == 3) {
+        l.color = {gl.color[0], gl.color[1], gl.color[2]};
+    }
+    l.intensity = static_cast<float>(gl.intensity);
+    l.range = static_cast<float>(gl.range);
+    for (float v : {l.color.r, l.color.g, l.color.b, l.intensity, l.range}) {
+        if (!std::isfinite(v) || v < 0.0f) {
+            return error(name, "color, intensity and range must be finite and >= 0");
+        }
+    }
+    NodeFrame f;
+    if (!node_frame(world, &f)) {
+        return error(element, "the node's transform has no direction (zero scale)");
+    }
+    l.position = f.position;
+    l.direction = -f.forward;  // towards the light
+    if (m_file_lights.size() >= kMaxLights) {
+        log::warn(m_file + ": " + element + ": more than " + std::to_string(kMaxLights) + " lights; this one is dropped");
+        return ok_status();
+    }
+    m_file_lights.push_back(l);
+    return ok_status();
+}
+
+Status Loader::camera(int index, const glm::mat4& world, const std::string& element) {
+    if (index < 0 || index >= static_cast<int>(m_model.cameras.size())) {
+        return error(element, "camera " + std::to_string(index) + " does not exist (the file has " +
+                                  std::to_string(m_model.cameras.size()) + ")");
+    }
+    Camera& c = m_scene.cameras[index];
+    if (c.placed) {
+        return ok_status();  // the first node that uses a camera places it
+    }
+    const tinygltf::Camera& gc = m_model.cameras[index];
+    const std::string name = "cameras[" + std::to_string(index) + "]";
+    c.name = gc.name.empty() ? name : gc.name;
+    if (gc.type == "perspective") {
+        const auto& p = gc.perspective;
+        if (!(p.yfov > 0.0 && p.yfov < 3.14159) || !(p.znear > 0.0) || !(p.zfar == 0.0 || p.zfar > p.znear)) {
+            return error(name + ".perspective", "needs 0 < yfov < pi, znear > 0 and zfar > znear (or no zfar)");
+        }
+        c.projection = Projection::Perspective;
+        c.fov_y_deg = static_cast<float>(glm::degrees(p.yfov));
+        c.near_plane = static_cast<float>(p.znear);
+        c.far_plane = static_cast<float>(p.zfar);  // 0: set from the scene's bounds in run()
+    } else if (gc.type == "orthographic") {
+        const auto& o = gc.orthographic;
+        if (!(o.ymag != 0.0 && std::isfinite(o.ymag)) || !(o.znear >= 0.0) || !(o.zfar > o.znear)) {
+            return error(name + ".orthographic", "needs ymag != 0, znear >= 0 and zfar > znear");
+        }
+        c.projection = Projection::Orthographic;
+        c.ortho_ymag = static_cast<float>(std::fabs(o.ymag));
+        c.near_plane = static_cast<float>(o.znear);
+        c.far_plane = static_cast<float>(o.zfar);
+    } else {
+        return error(name + ".type", "\"" + gc.type + "\" is not perspective or orthographic");
+    }
+    NodeFrame f;
+    if (!node_frame(world, &f)) {
+        return error(element, "the node's transform has no direction (zero scale)");
+    }
+    c.pose = {f.position, f.position + f.forward, f.up};
+    c.placed = true;
+    return ok_status();
+}
+
 Result<Scene> Loader::run() {
-    static const std::set<std::string> kSupported = {};
+    static const std::set<std::string> kSupported = {"KHR_texture_transform", "KHR_materials_emissive_strength",
+                                                     "KHR_materials_unlit", "KHR_lights_punctual"};
     for (const std::string& ext : m_model.extensionsRequired) {
         if (!kSupported.count(ext)) {
             return make_error(ErrorCode::Unsupported,
@@ -599,6 +863,10 @@ Result<Scene> Loader::run() {
                                                    std::to_string(m_model.scenes.size() - 1));
     }
     m_scene.name = m_file;
+    m_scene.cameras.resize(m_model.cameras.size());
+    for (Camera& c : m_scene.cameras) {
+        c.placed = false;
+    }
     for (int root : m_model.scenes[scene_index].nodes) {
         TEXEL_TRY(node(root, glm::mat4(1.0f), 0));
     }
@@ -606,18 +874,27 @@ Result<Scene> Loader::run() {
         return make_error(ErrorCode::ParseError,
                           m_file + ": scenes[" + std::to_string(scene_index) + "] has no triangles to draw");
     }
-    // No lights are read yet: the default rig, a key directional light and ambient. The
-    // key's intensity is close to pi so a white Lambert surface facing it comes out near 1.
-    m_scene.light.direction = {0.4f, 0.8f, 0.45f};
-    m_scene.light.intensity = 3.0f;
-    m_scene.light.ambient = glm::vec3(0.08f);
-    // Camera framing the bounding sphere.
+    // The file's punctual lights, or the default rig when it has none: a key directional
+    // light whose intensity is close to pi, so a white Lambert surface facing it comes
+    // out near 1. Ambient (standing in for image-based lighting) is there in both cases.
+    m_scene.ambient = glm::vec3(0.08f);
+    if (!m_file_lights.empty()) {
+        m_scene.lights = m_file_lights;
+    } else {
+        Light key;
+        key.direction = {0.4f, 0.8f, 0.45f};
+        key.intensity = 3.0f;
+        m_scene.lights = {key};
+    }
+    // The automatic camera (the CLI frames again for the image's aspect); cameras without
+    // a far plane get one just behind the scene.
     const Bounds b = m_scene.bounds();
-    const float radius = std::max(b.radius(), 1e-4f);
-    m_scene.camera.fov_y_deg = 45.0f;
-    m_scene.camera.pose = math::orbit(b.center(), 30.0f, 20.0f, 1.1f * math::framing_distance(radius, 45.0f, 1.0f));
-    m_scene.camera.near_plane = radius * 0.01f;
-    m_scene.camera.far_plane = radius * 20.0f;
+    m_scene.camera = frame_scene(m_scene, AutoCamera{}, 1.0f);
+    for (Camera& c : m_scene.cameras) {
+        if (c.placed && c.far_plane == 0.0f) {
+            c.far_plane = std::max(glm::length(c.pose.eye - b.center()) + 2.0f * b.radius(), c.near_plane * 2.0f);
+        }
+    }
     return std::move(m_scene);
 }
 

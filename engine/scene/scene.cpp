@@ -1,5 +1,7 @@
 #include "scene/scene.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace texel::scene {
@@ -18,6 +20,28 @@ Bounds Scene::bounds() const {
         return {};
     }
     return {lo, hi};
+}
+
+std::array<glm::vec3, 2> TexCoordMap::rows() const {
+    // T * R * S, R's columns (cos, sin) and (-sin, cos) as in the KHR_texture_transform
+    // specification's GLSL (a column-major mat3).
+    const float c = std::cos(rotation), s = std::sin(rotation);
+    return {glm::vec3(c * scale.x, -s * scale.y, offset.x), glm::vec3(s * scale.x, c * scale.y, offset.y)};
+}
+
+Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect) {
+    const Bounds b = scene.bounds();
+    const float radius = std::max(b.radius(), 1e-4f);
+    Camera c;
+    c.name = "automatic";
+    c.fov_y_deg = spec.fov_y_deg;
+    const float distance = spec.distance_scale * math::framing_distance(radius, spec.fov_y_deg, aspect);
+    c.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
+    // Depth range around the sphere: near as far out as the sphere allows (never closer
+    // than 1/1000 of the far plane, to keep depth precision), far just behind it.
+    c.far_plane = distance + 2.0f * radius;
+    c.near_plane = std::max(distance - 1.5f * radius, c.far_plane * 1e-3f);
+    return c;
 }
 
 }  // namespace texel::scene

@@ -4,6 +4,7 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +29,8 @@ struct Mesh {
     std::vector<Vertex> vertices;
     std::vector<std::uint32_t> indices;  // triangle list, counter-clockwise front faces
     std::vector<glm::vec4> tangents;     // optional, one per vertex: xyz tangent, w handedness
+    std::vector<glm::vec2> uv1;          // optional second texture coordinate set (glTF TEXCOORD_1)
+    std::vector<glm::vec4> colors;       // optional vertex colour, linear RGBA (glTF COLOR_0)
 };
 
 enum class Filter : std::uint8_t { Nearest, Linear };
@@ -67,6 +70,32 @@ struct Texture {
     Sampler sampler;
 };
 
+// The texture slots of a material, for per-slot coordinate choice and transform.
+enum TextureSlot : int {
+    kSlotBaseColor,
+    kSlotMetallicRoughness,
+    kSlotNormal,
+    kSlotOcclusion,
+    kSlotEmissive,
+    kSlotCount
+};
+
+// Which coordinate set a texture reads and the affine map applied to it
+// (KHR_texture_transform: uv' = T(offset) * R(rotation) * S(scale) * uv).
+struct TexCoordMap {
+    int set = 0;  // 0 = TEXCOORD_0 (Vertex::uv), 1 = TEXCOORD_1 (Mesh::uv1)
+    glm::vec2 offset{0.0f};
+    float rotation = 0.0f;  // radians; rotates the coordinates counter-clockwise
+    glm::vec2 scale{1.0f};
+    bool has_transform() const { return offset != glm::vec2(0.0f) || rotation != 0.0f || scale != glm::vec2(1.0f); }
+    // Rows of the 2x3 matrix: s' = dot(row0, (s, t, 1)), t' = dot(row1, (s, t, 1)).
+    std::array<glm::vec3, 2> rows() const;
+};
+
+// glTF alpha modes: Opaque ignores alpha; Mask discards below the cutoff; Blend is drawn
+// after the opaque objects, back to front, with "over" blending and no depth writes.
+enum class AlphaMode : std::uint8_t { Opaque, Mask, Blend };
+
 // How a material is lit.
 //   BlinnPhong: ambient + Lambert diffuse + Blinn-Phong specular (built-in scenes).
 //   MetallicRoughness: glTF PBR-lite: GGX distribution, Smith height-correlated
@@ -85,7 +114,15 @@ struct Material {
     int metallic_roughness_texture = -1;  // data texture: G = roughness, B = metallic
     int normal_texture = -1;      // tangent-space normal map (glTF: +Y green); needs Mesh::tangents
     float normal_scale = 1.0f;    // scales the map's x and y
+    int occlusion_texture = -1;   // data texture: R = ambient occlusion
+    float occlusion_strength = 1.0f;
+    glm::vec3 emissive{0.0f};     // linear, already multiplied by KHR_materials_emissive_strength
+    int emissive_texture = -1;    // colour texture, multiplied by `emissive`
+    AlphaMode alpha_mode = AlphaMode::Opaque;
+    float alpha_cutoff = 0.5f;
+    bool unlit = false;           // KHR_materials_unlit: base colour only, no lighting
     bool double_sided = false;    // no back-face culling (lit from both sides)
+    std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 };
 
 struct Instance {
@@ -94,18 +131,35 @@ struct Instance {
     glm::mat4 transform{1.0f};
 };
 
+// Punctual lights (KHR_lights_punctual). Radiance arriving at a point is colour *
+// intensity, divided by the squared distance for point and spot lights, times the range
+// window (1 - (d / range)^4, clamped, when range > 0) and the spot cone's smooth falloff
+// between the inner and outer angles.
+enum class LightType : std::uint8_t { Directional, Point, Spot };
+
 struct Light {
-    glm::vec3 direction{0.4f, 0.8f, 0.45f};  // towards the light, world space
+    LightType type = LightType::Directional;
+    glm::vec3 direction{0.4f, 0.8f, 0.45f};  // directional and spot: towards the light, world space
+    glm::vec3 position{0.0f};                 // point and spot, world space
     glm::vec3 color{1.0f};
     float intensity = 1.0f;
-    glm::vec3 ambient{0.12f};
+    float range = 0.0f;                       // 0 = unlimited
+    float inner_cone = 0.0f;                  // spot, radians from the axis
+    float outer_cone = 0.785398f;             // spot, radians (glTF default pi/4)
 };
+inline constexpr std::size_t kMaxLights = 16;  // drawn per frame; more are dropped with a warning
+
+enum class Projection : std::uint8_t { Perspective, Orthographic };
 
 struct Camera {
+    std::string name;
     math::CameraPose pose;
-    float fov_y_deg = 45.0f;
+    Projection projection = Projection::Perspective;
+    float fov_y_deg = 45.0f;   // perspective
+    float ortho_ymag = 1.0f;   // orthographic: half the view height (the width follows the image aspect)
     float near_plane = 0.05f;
     float far_plane = 100.0f;
+    bool placed = true;        // glTF: false for a camera no node of the scene uses
 };
 
 struct Bounds {
@@ -121,11 +175,23 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Texture> textures;
     std::vector<Instance> instances;
-    Light light;
-    Camera camera;
+    std::vector<Light> lights{Light{}};  // the default: one directional key light
+    glm::vec3 ambient{0.12f};            // stands in for image-based lighting (a later issue)
+    Camera camera;                       // the camera a render uses
+    std::vector<Camera> cameras;         // cameras the file defines (glTF), for --camera N
     glm::vec4 background{0.05f, 0.055f, 0.07f, 1.0f};  // linear
 
     Bounds bounds() const;  // of every instance in world space
 };
+
+// The automatic camera: a perspective camera on an orbit around the scene's bounding
+// sphere, at `distance_scale` times the distance where the sphere just fits the view.
+struct AutoCamera {
+    float azimuth_deg = 30.0f;
+    float elevation_deg = 20.0f;
+    float distance_scale = 1.1f;
+    float fov_y_deg = 45.0f;
+};
+Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect);
 
 }  // namespace texel::scene

@@ -27,7 +27,9 @@ double corner_angle(const glm::dvec3& at, const glm::dvec3& b, const glm::dvec3&
 
 }  // namespace
 
-Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out) {
+Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out, int uv_set) {
+    const bool second_set = uv_set == 1 && mesh.uv1.size() == mesh.vertices.size();
+    auto uv_of = [&](std::uint32_t i) { return glm::dvec2(second_set ? mesh.uv1[i] : mesh.vertices[i].uv); };
     TangentStats stats;
     struct Accum {
         glm::dvec3 t{0.0};
@@ -41,7 +43,7 @@ Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out) {
         const std::uint32_t idx[3] = {mesh.indices[i], mesh.indices[i + 1], mesh.indices[i + 2]};
         const glm::dvec3 p0(mesh.vertices[idx[0]].position), p1(mesh.vertices[idx[1]].position),
             p2(mesh.vertices[idx[2]].position);
-        const glm::dvec2 w0(mesh.vertices[idx[0]].uv), w1(mesh.vertices[idx[1]].uv), w2(mesh.vertices[idx[2]].uv);
+        const glm::dvec2 w0 = uv_of(idx[0]), w1 = uv_of(idx[1]), w2 = uv_of(idx[2]);
         const glm::dvec3 e1 = p1 - p0, e2 = p2 - p0;
         const glm::dvec2 d1 = w1 - w0, d2 = w2 - w0;
         const double det = d1.x * d2.y - d2.x * d1.y;
@@ -79,6 +81,12 @@ Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out) {
     for (auto& [key, a] : accum) {
         a.out_index = static_cast<std::uint32_t>(out.vertices.size());
         out.vertices.push_back(mesh.vertices[key.first]);
+        if (mesh.uv1.size() == mesh.vertices.size()) {
+            out.uv1.push_back(mesh.uv1[key.first]);
+        }
+        if (mesh.colors.size() == mesh.vertices.size()) {
+            out.colors.push_back(mesh.colors[key.first]);
+        }
         const glm::dvec3 n = glm::length(glm::dvec3(mesh.vertices[key.first].normal)) > 0.0
                                  ? glm::normalize(glm::dvec3(mesh.vertices[key.first].normal))
                                  : glm::dvec3(0, 1, 0);

@@ -22,7 +22,9 @@ struct TangentStats {
     std::size_t fallback_vertices = 0;    // no tangent from any triangle
 };
 
-// A copy of `mesh` with `tangents` filled (vertices added where seams split them).
-Mesh generate_tangents(const Mesh& mesh, TangentStats* stats = nullptr);
+// A copy of `mesh` with `tangents` filled (vertices added where seams split them; the
+// optional streams uv1 and colors follow). `uv_set` 1 takes the texture coordinates
+// from Mesh::uv1 (a normal map on TEXCOORD_1).
+Mesh generate_tangents(const Mesh& mesh, TangentStats* stats = nullptr, int uv_set = 0);
 
 }  // namespace texel::scene

@@ -26,8 +26,8 @@ texel::scene::Scene close_up(const texel::scene::Sampler& sampler) {
     // Straight down onto the quad, texture upright (t grows towards +z, the image's bottom).
     s.camera.pose = {{0.0f, 2.3f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}};
     s.camera.fov_y_deg = 45.0f;
-    s.light.direction = {0.0f, 1.0f, 0.0f};
-    s.light.ambient = glm::vec3(0.0f);
+    s.lights[0].direction = {0.0f, 1.0f, 0.0f};
+    s.ambient = glm::vec3(0.0f);
     return s;
 }
 

@@ -66,8 +66,8 @@ int main(int argc, char** argv) {
             s.materials.push_back(m);
             s.instances.push_back({0, 0, glm::mat4(1.0f)});
             s.camera.pose = {{0.0f, 2.45f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}};
-            s.light.direction = {0.0f, 1.0f, 0.0f};
-            s.light.ambient = glm::vec3(0.0f);
+            s.lights[0].direction = {0.0f, 1.0f, 0.0f};
+            s.ambient = glm::vec3(0.0f);
             auto frame = (*session)->renderer->render(s, settings);
             if (!frame) {
                 return samples::fail(frame.error());

@@ -1,11 +1,13 @@
 #version 460
 // Scene shading, output linear HDR. Blinn-Phong (ambient + Lambert diffuse + specular) by
-// default; metallic-roughness PBR-lite with HAVE_PBR (shaders/include/pbr.glsl). The base
-// colour is multiplied by the base-colour texture when the material has one
-// (HAVE_BASE_COLOR_TEXTURE; bicubic or rip-map sampling with their defines).
+// default; metallic-roughness PBR-lite with HAVE_PBR (shaders/include/pbr.glsl), for
+// every punctual light of the frame. Each optional input has its HAVE_* define (see
+// engine/render/material_features.hpp): textures, vertex colour, a second coordinate
+// set, texture transforms, alpha mask or blend, emission, unlit.
 #include <frame.glsl>
 #include <material.glsl>
 #include <math.glsl>
+#include <lights.glsl>
 #if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
 #include <bicubic.glsl>
 #endif
@@ -22,10 +24,80 @@ layout(location = 2) in vec2 v_uv;
 #ifdef HAVE_NORMAL_MAP
 layout(location = 3) in vec4 v_tangent;
 #endif
+#ifdef HAVE_VERTEX_COLOR
+layout(location = 4) in vec4 v_color;
+#endif
+#ifdef HAVE_UV1
+layout(location = 5) in vec2 v_uv1;
+#endif
 
 layout(location = 0) out vec4 out_color;
 
+// The largest finite half: the HDR target never receives Inf.
+const float kMaxHalf = 65504.0;
+
+// The coordinates a texture slot reads: its set, then its transform.
+vec2 slot_uv(int slot) {
+    vec2 uv = v_uv;
+#ifdef HAVE_UV1
+    if (material.uv_transform[2 * slot].w > 0.5) {
+        uv = v_uv1;
+    }
+#endif
+#ifdef HAVE_TEXTURE_TRANSFORM
+    vec3 h = vec3(uv, 1.0);
+    uv = vec2(dot(material.uv_transform[2 * slot].xyz, h), dot(material.uv_transform[2 * slot + 1].xyz, h));
+#endif
+    return uv;
+}
+
 void main() {
+    vec4 base = material.base_color;
+#ifdef HAVE_VERTEX_COLOR
+    base *= v_color;
+#endif
+#ifdef HAVE_BASE_COLOR_TEXTURE
+    vec2 base_uv = slot_uv(kSlotBaseColor);
+#if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
+    // Bicubic on the nearest level to the computed level of detail, within the texture's
+    // levels (the sampler's LOD bias and clamps do not apply to this choice).
+    int level = clamp(int(floor(textureQueryLod(base_color_texture, base_uv).x + 0.5)), 0,
+                      textureQueryLevels(base_color_texture) - 1);
+#if defined(HAVE_BICUBIC_BSPLINE)
+    base *= sample_bicubic_bspline(base_color_texture, base_uv, level);
+#else
+    base *= sample_bicubic_catmull_rom(base_color_texture, base_uv, level);
+#endif
+#elif defined(HAVE_RIPMAP)
+    base *= sample_ripmap(base_color_texture, base_uv);
+#else
+    base *= texture(base_color_texture, base_uv);
+#endif
+#ifdef HAVE_MIP_LEVEL_VIEW
+    // Debug view: the level of detail the sampler used, 0 = red, then orange, yellow,
+    // green, cyan, blue, violet for levels 1..6 and beyond; fractions blend neighbours.
+    const vec3 ramp[7] = vec3[7](vec3(1, 0, 0), vec3(1, 0.5, 0), vec3(1, 1, 0), vec3(0, 1, 0),
+                                 vec3(0, 1, 1), vec3(0, 0, 1), vec3(0.6, 0, 1));
+    float lod = clamp(textureQueryLod(base_color_texture, base_uv).y, 0.0, 6.0);
+    int lo = int(floor(lod));
+    out_color = vec4(mix(ramp[lo], ramp[min(lo + 1, 6)], lod - float(lo)), 1.0);
+    return;
+#endif
+#endif
+#ifdef HAVE_ALPHA_MASK
+    if (base.a < material.alpha_cutoff) {
+        discard;
+    }
+#endif
+#ifdef HAVE_ALPHA_BLEND
+    float alpha = clamp(base.a, 0.0, 1.0);
+#else
+    float alpha = 1.0;  // opaque and masked surfaces cover the pixel
+#endif
+#ifdef HAVE_UNLIT
+    out_color = vec4(clamp(base.rgb, vec3(0.0), vec3(kMaxHalf)), alpha);
+    return;
+#else
     vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
     if (!gl_FrontFacing) {
         n = -n;
@@ -37,64 +109,55 @@ void main() {
     if (dot(t_raw, t_raw) > 1e-12) {
         vec3 t = normalize(t_raw);
         vec3 b = cross(n, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
-        vec3 m = texture(normal_texture, v_uv).xyz * 2.0 - 1.0;
+        vec3 m = texture(normal_texture, slot_uv(kSlotNormal)).xyz * 2.0 - 1.0;
         m.xy *= material.normal_scale;
         n = safe_normalize(t * m.x + b * m.y + n * m.z, n);
     }
 #endif
     vec3 v = safe_normalize(frame.camera_position.xyz - v_world, n);
-    vec3 l = frame.light_direction.xyz;
-    vec3 h = safe_normalize(l + v, n);
-
-    vec4 base = material.base_color;
-#ifdef HAVE_BASE_COLOR_TEXTURE
-#if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
-    // Bicubic on the nearest level to the computed level of detail, within the texture's
-    // levels (the sampler's LOD bias and clamps do not apply to this choice).
-    int level = clamp(int(floor(textureQueryLod(base_color_texture, v_uv).x + 0.5)), 0,
-                      textureQueryLevels(base_color_texture) - 1);
-#if defined(HAVE_BICUBIC_BSPLINE)
-    base *= sample_bicubic_bspline(base_color_texture, v_uv, level);
-#else
-    base *= sample_bicubic_catmull_rom(base_color_texture, v_uv, level);
+    // Ambient occlusion darkens the ambient term only (glTF: indirect light).
+    float occlusion = 1.0;
+#ifdef HAVE_OCCLUSION_TEXTURE
+    occlusion = 1.0 + material.occlusion_strength * (texture(occlusion_texture, slot_uv(kSlotOcclusion)).r - 1.0);
 #endif
-#elif defined(HAVE_RIPMAP)
-    base *= sample_ripmap(base_color_texture, v_uv);
-#else
-    base *= texture(base_color_texture, v_uv);
-#endif
-#ifdef HAVE_MIP_LEVEL_VIEW
-    // Debug view: the level of detail the sampler used, 0 = red, then orange, yellow,
-    // green, cyan, blue, violet for levels 1..6 and beyond; fractions blend neighbours.
-    const vec3 ramp[7] = vec3[7](vec3(1, 0, 0), vec3(1, 0.5, 0), vec3(1, 1, 0), vec3(0, 1, 0),
-                                 vec3(0, 1, 1), vec3(0, 0, 1), vec3(0.6, 0, 1));
-    float lod = clamp(textureQueryLod(base_color_texture, v_uv).y, 0.0, 6.0);
-    int lo = int(floor(lod));
-    out_color = vec4(mix(ramp[lo], ramp[min(lo + 1, 6)], lod - float(lo)), 1.0);
-    return;
-#endif
-#endif
+    int light_count = min(frame.light_count.x, kMaxLights);
 #ifdef HAVE_PBR
     float metallic = material.metallic;
     float roughness = material.roughness;
 #ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
-    vec4 mr = texture(metallic_roughness_texture, v_uv);
+    vec4 mr = texture(metallic_roughness_texture, slot_uv(kSlotMetallicRoughness));
     roughness *= mr.g;
     metallic *= mr.b;
 #endif
     // Ambient stands in for image-based lighting (a later issue): the diffuse colour plus
     // the specular colour f0, so metals are not black where the key light does not reach.
     float m = clamp(metallic, 0.0, 1.0);
-    vec3 ambient = frame.ambient.rgb * (base.rgb * (1.0 - m) + mix(vec3(0.04), base.rgb, m));
-    vec3 color = ambient + shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, frame.light_color.rgb);
-    out_color = vec4(color, base.a);
+    vec3 color = frame.ambient.rgb * occlusion * (base.rgb * (1.0 - m) + mix(vec3(0.04), base.rgb, m));
+    for (int i = 0; i < light_count; ++i) {
+        vec3 l;
+        vec3 radiance = light_radiance(i, v_world, l);
+        color += shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, radiance);
+    }
 #else
-    float n_dot_l = max(dot(n, l), 0.0);
+    vec3 color = base.rgb * frame.ambient.rgb * occlusion;
     // Normalised Blinn-Phong keeps highlight energy roughly constant across exponents.
     float normalisation = (material.shininess + 8.0) / 8.0;
-    float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), material.shininess) : 0.0;
-    vec3 color = base.rgb * (frame.ambient.rgb + frame.light_color.rgb * n_dot_l)
-               + frame.light_color.rgb * material.specular * spec * n_dot_l;
-    out_color = vec4(color, base.a);
+    for (int i = 0; i < light_count; ++i) {
+        vec3 l;
+        vec3 radiance = light_radiance(i, v_world, l);
+        vec3 h = safe_normalize(l + v, n);
+        float n_dot_l = max(dot(n, l), 0.0);
+        float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), material.shininess) : 0.0;
+        color += base.rgb * radiance * n_dot_l + radiance * material.specular * spec * n_dot_l;
+    }
+#endif
+#ifdef HAVE_EMISSIVE
+    vec3 emissive = material.emissive.rgb;
+#ifdef HAVE_EMISSIVE_TEXTURE
+    emissive *= texture(emissive_texture, slot_uv(kSlotEmissive)).rgb;
+#endif
+    color += emissive;
+#endif
+    out_color = vec4(clamp(color, vec3(0.0), vec3(kMaxHalf)), alpha);
 #endif
 }

@@ -1,13 +1,23 @@
 #version 460
-// Scene vertex shader: object -> world -> clip with the frame's view-projection.
+// Scene vertex shader: object -> world -> clip with the frame's view-projection. The
+// optional streams (tangents, vertex colours, a second coordinate set) are read only by
+// the variants whose materials use them.
 #include <frame.glsl>
 
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
 #ifdef HAVE_NORMAL_MAP
-layout(location = 3) in vec4 in_tangent;  // xyz tangent, w handedness (second vertex stream)
+layout(location = 3) in vec4 in_tangent;  // xyz tangent, w handedness (stream 1)
 layout(location = 3) out vec4 v_tangent;
+#endif
+#ifdef HAVE_VERTEX_COLOR
+layout(location = 4) in vec4 in_color;    // linear rgba (stream 2)
+layout(location = 4) out vec4 v_color;
+#endif
+#ifdef HAVE_UV1
+layout(location = 5) in vec2 in_uv1;      // TEXCOORD_1 (stream 3)
+layout(location = 5) out vec2 v_uv1;
 #endif
 
 layout(location = 0) out vec3 v_world;
@@ -23,6 +33,12 @@ void main() {
     // Tangents transform with the model matrix; a mirroring transform (normal_matrix[3][3]
     // = -1, set by the renderer) reverses the frame's handedness.
     v_tangent = vec4(mat3(draw.model) * in_tangent.xyz, in_tangent.w * draw.normal_matrix[3][3]);
+#endif
+#ifdef HAVE_VERTEX_COLOR
+    v_color = in_color;
+#endif
+#ifdef HAVE_UV1
+    v_uv1 = in_uv1;
 #endif
     gl_Position = frame.view_proj * world;
 }

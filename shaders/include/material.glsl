@@ -2,25 +2,45 @@
 #ifndef TEXEL_MATERIAL_GLSL
 #define TEXEL_MATERIAL_GLSL
 
+const int kSlotBaseColor = 0;
+const int kSlotMetallicRoughness = 1;
+const int kSlotNormal = 2;
+const int kSlotOcclusion = 3;
+const int kSlotEmissive = 4;
+
 layout(set = 1, binding = 0, std140) uniform Material {
     vec4 base_color;  // linear rgba
+    vec4 emissive;    // linear rgb (strength included)
     float specular;   // Blinn-Phong: specular reflectance
     float shininess;  // Blinn-Phong: exponent
     float metallic;   // PBR
     float roughness;  // PBR, perceptual
     float normal_scale;
+    float occlusion_strength;
+    float alpha_cutoff;
+    float pad;
+    // Per texture slot, two rows of the 2x3 coordinate transform; row 0's w is the set.
+    vec4 uv_transform[10];
 } material;
 
 #ifdef HAVE_BASE_COLOR_TEXTURE
 layout(set = 1, binding = 1) uniform sampler2D base_color_texture;  // sRGB format: reads linear
 #endif
 
+#ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
+layout(set = 1, binding = 3) uniform sampler2D metallic_roughness_texture;  // UNORM: G roughness, B metal
+#endif
+
 #ifdef HAVE_NORMAL_MAP
 layout(set = 1, binding = 4) uniform sampler2D normal_texture;  // UNORM, tangent space, +Y green
 #endif
 
-#ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
-layout(set = 1, binding = 3) uniform sampler2D metallic_roughness_texture;  // UNORM: G roughness, B metal
+#ifdef HAVE_OCCLUSION_TEXTURE
+layout(set = 1, binding = 5) uniform sampler2D occlusion_texture;  // UNORM: R occlusion
+#endif
+
+#ifdef HAVE_EMISSIVE_TEXTURE
+layout(set = 1, binding = 6) uniform sampler2D emissive_texture;  // sRGB
 #endif
 
 #endif

@@ -20,6 +20,27 @@ vec3 tonemap_aces(vec3 color) {
 
 vec3 tonemap_none(vec3 color) { return clamp(color, 0.0, 1.0); }
 
+// Khronos PBR Neutral (2024): a small toe offset removes the darkest 0.04 (up to 0.04
+// subtracted), everything whose peak channel stays below 0.76 is otherwise unchanged,
+// and brighter colours are compressed towards 1 along a rational curve and
+// desaturated towards white in proportion to the compression.
+vec3 tonemap_pbr_neutral(vec3 color) {
+    const float compression_start = 0.8 - 0.04;
+    const float desaturation = 0.15;
+    float lowest = min(color.r, min(color.g, color.b));
+    float toe = lowest < 0.08 ? lowest - 6.25 * lowest * lowest : 0.04;
+    color -= toe;
+    float peak = max(color.r, max(color.g, color.b));
+    if (peak < compression_start) {
+        return clamp(color, 0.0, 1.0);
+    }
+    float d = 1.0 - compression_start;
+    float new_peak = 1.0 - d * d / (peak + d - compression_start);
+    color *= new_peak / peak;
+    float g = 1.0 - 1.0 / (desaturation * (peak - new_peak) + 1.0);
+    return clamp(mix(color, vec3(new_peak), g), 0.0, 1.0);
+}
+
 // NaN and negative input become 0 and +Inf becomes the largest half value before any
 // curve, so the output is always finite.
 vec3 sanitize_hdr(vec3 c) {

@@ -1,5 +1,5 @@
 #version 460
-// HDR -> display: exposure, then TONEMAP_NONE (clamp) or TONEMAP_ACES. The render
+// HDR -> display: exposure, then TONEMAP_NONE (clamp), TONEMAP_ACES or TONEMAP_PBR_NEUTRAL. The render
 // target is an _SRGB format, which applies the sRGB encoding on write.
 #include <tonemap.glsl>
 
@@ -14,10 +14,12 @@ void main() {
     vec3 hdr = sanitize_hdr(texelFetch(hdr_image, ivec2(gl_FragCoord.xy), 0).rgb) * post.exposure_scale;
 #if defined(TONEMAP_ACES)
     vec3 ldr = tonemap_aces(hdr);
+#elif defined(TONEMAP_PBR_NEUTRAL)
+    vec3 ldr = tonemap_pbr_neutral(hdr);
 #elif defined(TONEMAP_NONE)
     vec3 ldr = tonemap_none(hdr);
 #else
-#error "define TONEMAP_ACES or TONEMAP_NONE"
+#error "define TONEMAP_ACES, TONEMAP_PBR_NEUTRAL or TONEMAP_NONE"
 #endif
     out_color = vec4(ldr, 1.0);
 }

@@ -176,8 +176,8 @@ TEST_F(GpuTest, PbrExtremesStayFiniteAndMatchGolden) {
             s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, glm::translate(glm::mat4(1.0f), at)});
         }
     }
-    s.light.intensity = 3.0f;
-    s.light.ambient = glm::vec3(0.08f);
+    s.lights[0].intensity = 3.0f;
+    s.ambient = glm::vec3(0.08f);
     s.camera.pose = {{0.0f, 0.0f, 4.2f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
     auto r = m_renderer->render(s, settings_256());
     ASSERT_TRUE(r.ok()) << r.error().message;
