@@ -60,7 +60,9 @@ Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out, int uv_set) {
         for (int k = 0; k < 3; ++k) {
             const glm::dvec3 n(mesh.vertices[idx[k]].normal);
             // Handedness against the vertex normal; degenerate triangles join the +1 side.
-            const int sign = degenerate ? 1 : (glm::dot(glm::cross(n, t), b) < 0.0 ? -1 : 1);
+            // glTF's t grows down the image while a normal map's +Y (green) points up it,
+            // so the bitangent the map means is -dP/dt: w = +1 when cross(N, T) is -dP/dt.
+            const int sign = degenerate ? 1 : (glm::dot(glm::cross(n, t), b) > 0.0 ? -1 : 1);
             const auto key = std::make_pair(idx[k], sign);
             corner_keys[i + k] = key;
             const glm::dvec3& at = k == 0 ? p0 : (k == 1 ? p1 : p2);

@@ -2,8 +2,9 @@
 // Per-vertex tangents for tangent-space normal mapping, in the manner of MikkTSpace (the
 // glTF reference): each triangle's tangent and bitangent come from its position and
 // texture-coordinate differences; they are summed per vertex weighted by the corner
-// angle; the tangent is made orthogonal to the vertex normal; w is the handedness
-// (+1 when cross(N, T) points along the bitangent, -1 for mirrored texture coordinates).
+// angle; the tangent is made orthogonal to the vertex normal; w is the handedness: +1 when
+// cross(N, T) points along -dP/dt, the direction of the image's top (glTF's t grows down
+// the image and a normal map's +Y, green, points up it), -1 for mirrored coordinates.
 // Where the triangles around a vertex disagree on handedness (a mirror seam), the vertex
 // is split so each side keeps its own tangent. Triangles whose texture coordinates are
 // degenerate contribute nothing; a vertex left without a tangent gets a stable

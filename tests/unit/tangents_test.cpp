@@ -41,6 +41,22 @@ TEST(Tangents, PlaneFollowsTheSDirection) {
     }
 }
 
+// A quad as glTF lays it out (s right, t down the image, normal +z): T = +x and w = +1,
+// so the shader's bitangent cross(N, T) * w = +y is the image's up, where a normal map's
+// green channel points.
+TEST(Tangents, GltfQuadIsRightHandedWithTheBitangentUpTheImage) {
+    Mesh m;
+    const glm::vec3 n{0, 0, 1};
+    m.vertices = {{{0, 1, 0}, n, {0, 0}}, {{0, 0, 0}, n, {0, 1}}, {{1, 0, 0}, n, {1, 1}}, {{1, 1, 0}, n, {1, 0}}};
+    m.indices = {0, 1, 2, 0, 2, 3};
+    const Mesh out = generate_tangents(m);
+    for (const glm::vec4& t : out.tangents) {
+        EXPECT_NEAR(t.x, 1.0f, 1e-6f);
+        EXPECT_EQ(t.w, 1.0f);
+        EXPECT_NEAR((glm::cross(n, glm::vec3(t)) * t.w).y, 1.0f, 1e-6f);
+    }
+}
+
 TEST(Tangents, MirroredQuadSplitsTheSeamAndFlipsHandedness) {
     TangentStats stats;
     const Mesh m = generate_tangents(mirrored_pair(), &stats);
