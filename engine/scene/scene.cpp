@@ -23,10 +23,12 @@ Bounds Scene::bounds() const {
 }
 
 std::array<glm::vec3, 2> TexCoordMap::rows() const {
-    // T * R * S, R's columns (cos, sin) and (-sin, cos) as in the KHR_texture_transform
-    // specification's GLSL (a column-major mat3).
+    // T * R * S with s' = cos * s + sin * t, t' = -sin * s + cos * t. Reading the
+    // specification's GLSL mat3 as column-major gives the opposite sign; the markers of
+    // its TextureTransformTest model (green = correct, red = rotated the wrong way)
+    // agree with this one, and a test renders that model.
     const float c = std::cos(rotation), s = std::sin(rotation);
-    return {glm::vec3(c * scale.x, -s * scale.y, offset.x), glm::vec3(s * scale.x, c * scale.y, offset.y)};
+    return {glm::vec3(c * scale.x, s * scale.y, offset.x), glm::vec3(-s * scale.x, c * scale.y, offset.y)};
 }
 
 Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect) {
