@@ -70,6 +70,11 @@ Result<CameraSpec> parse_camera(const std::string& text) {
     if (text == "default") {
         return c;
     }
+    if (!text.empty() && text.size() < 8 && std::all_of(text.begin(), text.end(), [](unsigned char ch) { return std::isdigit(ch); })) {
+        c.kind = CameraSpec::Kind::Index;
+        c.index = std::stoi(text);
+        return c;
+    }
     const std::size_t colon = text.find(':');
     const std::string kind = text.substr(0, colon);
     const std::string args = colon == std::string::npos ? "" : text.substr(colon + 1);
@@ -107,7 +112,7 @@ Result<CameraSpec> parse_camera(const std::string& text) {
         return c;
     }
     return make_error(ErrorCode::InvalidArgument,
-                      "--camera " + text + ": expected default, orbit:AZ,EL[,DIST] or lookat:EX,EY,EZ,TX,TY,TZ");
+                      "--camera " + text + ": expected default, N (a glTF camera), orbit:AZ,EL[,DIST] or lookat:EX,EY,EZ,TX,TY,TZ");
 }
 
 Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given) {
@@ -162,9 +167,16 @@ Command parse_command_line(int argc, const char* const* argv) {
     render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
-    render->add_option("--camera", r.camera, "default | orbit:AZ,EL[,DIST] | lookat:EX,EY,EZ,TX,TY,TZ")
+    render->add_option("--camera", r.camera,
+                       "default | N (the glTF file's cameras[N]) | orbit:AZ,EL[,DIST] | lookat:EX,EY,EZ,TX,TY,TZ")
         ->capture_default_str();
-    render->add_option("--tonemap", r.tonemap, "none (clamp) or aces")->capture_default_str();
+    render->add_option("--azimuth", r.azimuth, "Automatic camera: degrees about +y from +z (default 30)");
+    render->add_option("--elevation", r.elevation, "Automatic camera: degrees above the horizon (default 20)");
+    render->add_option("--distance-scale", r.distance_scale,
+                       "Automatic camera: distance as a multiple of the one that just fits the scene (default 1.1)");
+    render->add_option("--fov", r.fov, "Automatic camera: vertical field of view in degrees (default 45)");
+    render->add_option("--tonemap", r.tonemap, "none (clamp), aces or pbr-neutral (Khronos PBR Neutral)")
+        ->capture_default_str();
     render->add_option("--exposure", r.exposure, "Exposure in EV (colour x 2^EV before tonemapping)")
         ->capture_default_str();
     render->add_flag("--stats", r.stats, "Print per-phase times, shader variants, pipelines and memory");

@@ -26,7 +26,8 @@ struct Size {
 Result<Size> parse_size(const std::string& text);
 
 struct CameraSpec {
-    enum class Kind { SceneDefault, Orbit, LookAt } kind = Kind::SceneDefault;
+    enum class Kind { SceneDefault, Orbit, LookAt, Index } kind = Kind::SceneDefault;
+    int index = -1;                 // Index: the glTF file's cameras[index]
     float azimuth_deg = 0.0f;
     float elevation_deg = 0.0f;
     std::optional<float> distance;  // orbit: world units; default frames the scene
@@ -35,7 +36,8 @@ struct CameraSpec {
 };
 
 // "default" | "orbit:AZ,EL[,DIST]" (degrees, degrees, world units around the scene's
-// bounding-box centre) | "lookat:EX,EY,EZ,TX,TY,TZ". Numbers must be finite.
+// bounding-box centre) | "lookat:EX,EY,EZ,TX,TY,TZ" | N (a glTF file's cameras[N]).
+// Numbers must be finite.
 Result<CameraSpec> parse_camera(const std::string& text);
 
 // "builtin:NAME" for a built-in scene (the name itself is checked when the scene is made),
@@ -61,6 +63,11 @@ struct RenderOptions {
     std::string size = "256x256";
     std::uint32_t msaa = 1;
     std::string camera = "default";
+    // The automatic camera (glTF files without --camera N; built-in scenes when one is given).
+    std::optional<float> azimuth;         // degrees about +y, default 30
+    std::optional<float> elevation;       // degrees, default 20
+    std::optional<float> distance_scale;  // times the framing distance, default 1.1
+    std::optional<float> fov;             // vertical, degrees, default 45
     std::string tonemap = "aces";
     float exposure = 0.0f;
     bool stats = false;

@@ -34,22 +34,80 @@ int usage(const Error& e) {
     return kExitUsage;
 }
 
-void apply_camera(const CameraSpec& spec, float aspect, scene::Scene& scene) {
+// The automatic camera's settings from the options, or an error naming the bad one.
+Result<std::optional<scene::AutoCamera>> auto_camera(const RenderOptions& o) {
+    if (!o.azimuth && !o.elevation && !o.distance_scale && !o.fov) {
+        return std::optional<scene::AutoCamera>{};
+    }
+    scene::AutoCamera a;
+    auto bad = [](const std::string& what) { return make_error(ErrorCode::InvalidArgument, what); };
+    if (o.azimuth) {
+        if (!std::isfinite(*o.azimuth)) {
+            return bad("--azimuth must be finite");
+        }
+        a.azimuth_deg = *o.azimuth;
+    }
+    if (o.elevation) {
+        if (!(std::fabs(*o.elevation) <= 90.0f)) {
+            return bad("--elevation must be between -90 and 90 degrees");
+        }
+        a.elevation_deg = *o.elevation;
+    }
+    if (o.distance_scale) {
+        if (!(*o.distance_scale > 0.0f && *o.distance_scale <= 1000.0f)) {
+            return bad("--distance-scale must be above 0 and at most 1000");
+        }
+        a.distance_scale = *o.distance_scale;
+    }
+    if (o.fov) {
+        if (!(*o.fov >= 1.0f && *o.fov <= 170.0f)) {
+            return bad("--fov must be between 1 and 170 degrees");
+        }
+        a.fov_y_deg = *o.fov;
+    }
+    return std::optional<scene::AutoCamera>{a};
+}
+
+// Chooses the render's camera. A glTF file gets the automatic camera unless --camera N
+// picks one of its own; a built-in scene keeps its camera unless an automatic-camera
+// option is given.
+Status apply_camera(const CameraSpec& spec, const std::optional<scene::AutoCamera>& autocam, bool from_file,
+                    float aspect, scene::Scene& scene) {
     switch (spec.kind) {
-        case CameraSpec::Kind::SceneDefault: return;
+        case CameraSpec::Kind::SceneDefault:
+            if (from_file || autocam) {
+                scene.camera = scene::frame_scene(scene, autocam.value_or(scene::AutoCamera{}), aspect);
+            }
+            return ok_status();
+        case CameraSpec::Kind::Index: {
+            if (spec.index >= static_cast<int>(scene.cameras.size())) {
+                return make_error(ErrorCode::NotFound,
+                                  "--camera " + std::to_string(spec.index) + ": " + scene.name + " has " +
+                                      std::to_string(scene.cameras.size()) + " camera(s)");
+            }
+            const scene::Camera& c = scene.cameras[spec.index];
+            if (!c.placed) {
+                return make_error(ErrorCode::NotFound, "--camera " + std::to_string(spec.index) + ": " + scene.name +
+                                                           ": cameras[" + std::to_string(spec.index) +
+                                                           "] is not used by any node of the scene rendered");
+            }
+            scene.camera = c;
+            return ok_status();
+        }
         case CameraSpec::Kind::Orbit: {
             const scene::Bounds b = scene.bounds();
             const float distance = spec.distance.value_or(
                 1.1f * math::framing_distance(std::max(b.radius(), 1e-3f), scene.camera.fov_y_deg, aspect));
             scene.camera.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
             scene.camera.far_plane = std::max(scene.camera.far_plane, distance + 2.0f * b.radius());
-            return;
+            return ok_status();
         }
         case CameraSpec::Kind::LookAt:
             scene.camera.pose.eye = {spec.eye[0], spec.eye[1], spec.eye[2]};
             scene.camera.pose.target = {spec.target[0], spec.target[1], spec.target[2]};
-            return;
+            return ok_status();
     }
+    return ok_status();
 }
 
 int render_to_file(const RenderOptions& o, bool uv_method_given) {
@@ -61,6 +119,15 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     auto camera = parse_camera(o.camera);
     if (!camera) {
         return usage(camera.error());
+    }
+    auto autocam = auto_camera(o);
+    if (!autocam) {
+        return usage(autocam.error());
+    }
+    if (*autocam && camera->kind != CameraSpec::Kind::SceneDefault) {
+        return usage(make_error(ErrorCode::InvalidArgument,
+                                "--azimuth, --elevation, --distance-scale and --fov set the automatic camera; "
+                                "they cannot be combined with --camera " + o.camera));
     }
     auto tonemap = render::parse_tonemap(o.tonemap);
     if (!tonemap) {
@@ -125,7 +192,11 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
             mesh = scene::generate_uvs(mesh, uv_spec->intermediate, uv_spec->method);
         }
     }
-    apply_camera(*camera, static_cast<float>(size->width) / static_cast<float>(size->height), *scene);
+    if (auto placed = apply_camera(*camera, *autocam, !ref->file.empty(),
+                                   static_cast<float>(size->width) / static_cast<float>(size->height), *scene);
+        !placed) {
+        return fail(placed.error());
+    }
 
     auto session = samples::RenderSession::create({o.validate, o.device, o.no_cache});
     if (!session) {
