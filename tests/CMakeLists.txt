@@ -29,6 +29,14 @@ target_compile_definitions(texel_unit_tests PRIVATE
 add_dependencies(texel_unit_tests texel_shaders)
 gtest_discover_tests(texel_unit_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS unit)
 
+# The project's own glTF test scenes (tests/scenes): a library for the GPU tests and a
+# program that writes them all for a look.
+add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp)
+target_include_directories(texel_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings)
+add_executable(texel-test-scenes scenes/main.cpp)
+target_link_libraries(texel-test-scenes PRIVATE texel_test_scenes texel::warnings)
+
 # GPU tests on lavapipe, validation always on.
 add_executable(texel_gpu_tests
   gpu/gpu_test_main.cpp
@@ -37,9 +45,10 @@ add_executable(texel_gpu_tests
   gpu/render_test.cpp
   gpu/context_test.cpp
   gpu/texture_test.cpp
-  gpu/cli_process_test.cpp)
+  gpu/cli_process_test.cpp
+  gpu/gltf_scene_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_gpu_tests PRIVATE texel::render texel::image texel::scene GTest::gtest
+target_link_libraries(texel_gpu_tests PRIVATE texel::render texel::image texel::scene texel_test_scenes GTest::gtest
                       texel::warnings)
 target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"

@@ -1,11 +1,30 @@
 #include "gpu/gpu_fixture.hpp"
 
+#include <cmath>
 #include <cstdlib>
 
 #include "core/paths.hpp"
 #include "scene/builtin_scenes.hpp"
 
 namespace texel::test {
+
+render::RenderSettings settings_256() {
+    render::RenderSettings s;
+    s.width = 256;
+    s.height = 256;
+    return s;
+}
+
+void expect_finite(const image::Image& hdr) {
+    for (std::uint32_t y = 0; y < hdr.height(); ++y) {
+        for (std::uint32_t x = 0; x < hdr.width(); ++x) {
+            for (std::uint32_t c = 0; c < hdr.channels(); ++c) {
+                ASSERT_TRUE(std::isfinite(hdr.get(x, y, c))) << "pixel " << x << "," << y;
+            }
+        }
+    }
+}
+
 
 void GpuTest::SetUp() {
     vk::ContextDesc desc;

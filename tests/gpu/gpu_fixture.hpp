@@ -7,11 +7,21 @@
 
 #include <memory>
 
+#include "image/image_diff.hpp"
 #include "render/renderer.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/context.hpp"
 
 namespace texel::test {
+
+// lavapipe is deterministic on one machine; the tolerance absorbs LLVM/CPU differences
+// between machines (different SIMD widths round differently): 2/255 per channel with
+// at most 0.5% of pixels beyond it.
+inline constexpr image::DiffTolerance kSceneTolerance{2.0f / 255.0f, 0.005};
+
+render::RenderSettings settings_256();
+// Every channel of every pixel is finite (no NaN, no Inf).
+void expect_finite(const image::Image& hdr);
 
 class GpuTest : public ::testing::Test {
 protected:

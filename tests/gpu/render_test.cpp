@@ -12,27 +12,6 @@
 namespace texel::test {
 namespace {
 
-// lavapipe is deterministic on one machine; the tolerance absorbs LLVM/CPU differences
-// between machines (different SIMD widths round differently): 2/255 per channel with
-// at most 0.5% of pixels beyond it.
-constexpr image::DiffTolerance kSceneTolerance{2.0f / 255.0f, 0.005};
-
-render::RenderSettings settings_256() {
-    render::RenderSettings s;
-    s.width = 256;
-    s.height = 256;
-    return s;
-}
-
-void expect_finite(const image::Image& hdr) {
-    for (std::uint32_t y = 0; y < hdr.height(); ++y) {
-        for (std::uint32_t x = 0; x < hdr.width(); ++x) {
-            for (std::uint32_t c = 0; c < hdr.channels(); ++c) {
-                ASSERT_TRUE(std::isfinite(hdr.get(x, y, c))) << "pixel " << x << "," << y;
-            }
-        }
-    }
-}
 
 // Fraction of pixels that differ from the top-left (background) pixel.
 double covered_fraction(const image::Image& ldr) {
