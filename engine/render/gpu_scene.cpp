@@ -1,6 +1,7 @@
 #include "render/gpu_scene.hpp"
 
 #include <algorithm>
+#include <map>
 #include <set>
 
 #include "core/timer.hpp"
@@ -94,7 +95,7 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, c
     auto table = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof u), "rip-map table");
     TEXEL_TRY(table);
     table->write(&u, sizeof u);
-    GpuTexture g{std::move(*tex), *sampler, std::move(*table)};
+    GpuTexture g{std::make_shared<const vk::Texture>(std::move(*tex)), *sampler, std::move(*table)};
     return g;
 }
 
@@ -249,6 +250,15 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     g.mesh_upload_ms = timer.elapsed_ms();
     timer.reset();
     std::set<std::string> paths;
+    std::map<std::string, std::shared_ptr<const vk::Texture>> shared;
+    std::map<std::string, bool> shares_need_mips;  // by Texture::shared_key
+    for (int i : used_textures) {
+        const scene::Texture& t = scene.textures[i];
+        if (!t.shared_key.empty() && t.sampler.ripmap == scene::RipMap::None) {
+            bool& need = shares_need_mips[t.shared_key];
+            need = need || (t.mipmapped && t.sampler.mip != scene::MipFilter::None);
+        }
+    }
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
         if (t.pixels.channels() != 4 || t.pixels.type() != image::texel_pixel_type(t.format)) {
@@ -259,28 +269,41 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         if (t.sampler.ripmap != scene::RipMap::None) {
             auto rip = upload_ripmap(ctx, samplers, t);
             TEXEL_TRY(rip);
-            g.texture_bytes += rip->texture.total_bytes;
+            g.texture_bytes += rip->texture->total_bytes;
             g.texture_base_bytes += t.pixels.size_bytes();
             paths.insert("ripmap (cpu)");
             g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
-                                      rip->texture.total_bytes, t.pixels.size_bytes(), "ripmap (cpu)"});
+                                      rip->texture->total_bytes, t.pixels.size_bytes(), "ripmap (cpu)"});
             g.textures[i] = std::move(*rip);
             ++g.texture_count;
             continue;
         }
         // A sampler that never leaves level 0 needs no chain: leave it out (memory and time).
         const bool mips = t.mipmapped && t.sampler.mip != scene::MipFilter::None;
-        auto tex = vk::upload_texture(ctx, t.pixels, t.format, mips, "texture \"" + t.name + "\"");
-        TEXEL_TRY(tex);
         auto sampler = samplers.get(sampler_key(t.sampler));
         TEXEL_TRY(sampler);
+        // One image under several samplers is uploaded once (with mips if any user needs them).
+        const std::string& key = t.shared_key;
+        const bool need_mips = key.empty() ? mips : shares_need_mips.at(key);
+        if (!key.empty()) {
+            if (auto it = shared.find(key); it != shared.end()) {
+                g.textures[i] = GpuTexture{it->second, *sampler};
+                continue;
+            }
+        }
+        auto tex = vk::upload_texture(ctx, t.pixels, t.format, need_mips, "texture \"" + t.name + "\"");
+        TEXEL_TRY(tex);
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
         g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
                                   tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path)});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
-        g.textures[i] = GpuTexture{std::move(*tex), *sampler};
+        auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
+        if (!key.empty()) {
+            shared[key] = uploaded;
+        }
+        g.textures[i] = GpuTexture{std::move(uploaded), *sampler};
         ++g.texture_count;
     }
     g.texture_upload_ms = timer.elapsed_ms();

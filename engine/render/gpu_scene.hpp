@@ -6,6 +6,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,7 +30,7 @@ struct GpuMesh {
 };
 
 struct GpuTexture {
-    vk::Texture texture;
+    std::shared_ptr<const vk::Texture> texture;  // shared by scene textures with one Texture::shared_key
     VkSampler sampler = VK_NULL_HANDLE;  // owned by the SamplerCache
     std::optional<vk::Buffer> ripmap_table;  // rip-map textures: the level table (shaders/include/ripmap.glsl)
 };

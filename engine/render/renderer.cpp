@@ -364,26 +364,26 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
                      sizeof(MaterialUniforms));
         if (features & kFeatureBaseColorTexture) {
             const GpuTexture& t = *gpu.textures[m.base_color_texture];
-            write_image(set, 1, t.texture.image.view(), t.sampler);
+            write_image(set, 1, t.texture->image.view(), t.sampler);
             if (features & kFeatureRipmap) {
                 write_buffer(set, 2, t.ripmap_table->handle(), 0, sizeof(RipmapUniforms));
             }
         }
         if (features & kFeatureMetallicRoughnessTexture) {
             const GpuTexture& t = *gpu.textures[m.metallic_roughness_texture];
-            write_image(set, 3, t.texture.image.view(), t.sampler);
+            write_image(set, 3, t.texture->image.view(), t.sampler);
         }
         if (features & kFeatureNormalMap) {
             const GpuTexture& t = *gpu.textures[m.normal_texture];
-            write_image(set, 4, t.texture.image.view(), t.sampler);
+            write_image(set, 4, t.texture->image.view(), t.sampler);
         }
         if (features & kFeatureOcclusionTexture) {
             const GpuTexture& t = *gpu.textures[m.occlusion_texture];
-            write_image(set, 5, t.texture.image.view(), t.sampler);
+            write_image(set, 5, t.texture->image.view(), t.sampler);
         }
         if (features & kFeatureEmissiveTexture) {
             const GpuTexture& t = *gpu.textures[m.emissive_texture];
-            write_image(set, 6, t.texture.image.view(), t.sampler);
+            write_image(set, 6, t.texture->image.view(), t.sampler);
         }
     }
 

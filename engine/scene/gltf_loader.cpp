@@ -107,6 +107,7 @@ private:
     std::vector<Light> m_file_lights;  // KHR_lights_punctual lights placed by nodes
     std::map<int, int> m_materials;            // glTF material -> scene material
     std::map<std::pair<int, image::TextureUsage>, int> m_textures;  // (glTF texture, use) -> scene texture
+    std::map<std::string, int> m_prepared;  // (image, use) key -> first scene texture holding its pixels
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
     int m_default_material = -1;
 };
@@ -311,16 +312,25 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     if (bytes == m_store.encoded.end()) {
         return error(image_name, "could not be read");
     }
-    auto decoded = decode_image(bytes->second, gi, m_file + ": " + image_name);
-    TEXEL_TRY(decoded);
-    auto prepared = image::prepare_texture(*decoded, usage,
-                                           m_options.max_texture_dimension,
-                                           m_file + ": images[" + std::to_string(t.source) + "]");
-    TEXEL_TRY(prepared);
+    // Each (image, use) is decoded and prepared once; textures that share it under other
+    // samplers copy the pixels and share the GPU upload (Texture::shared_key).
+    const std::string key = "images[" + std::to_string(t.source) + "]/" + (usage == image::TextureUsage::Color ? "color" : usage == image::TextureUsage::Data ? "data" : "hdr");
     Texture tex;
+    if (auto done = m_prepared.find(key); done != m_prepared.end()) {
+        tex.pixels = m_scene.textures[done->second].pixels;
+        tex.format = m_scene.textures[done->second].format;
+    } else {
+        auto decoded = decode_image(bytes->second, gi, m_file + ": " + image_name);
+        TEXEL_TRY(decoded);
+        auto prepared = image::prepare_texture(*decoded, usage, m_options.max_texture_dimension,
+                                               m_file + ": images[" + std::to_string(t.source) + "]");
+        TEXEL_TRY(prepared);
+        tex.pixels = std::move(prepared->pixels);
+        tex.format = prepared->format;
+        m_prepared[key] = static_cast<int>(m_scene.textures.size());
+    }
+    tex.shared_key = key;
     tex.name = gi.uri.empty() ? (gi.name.empty() ? name : gi.name) : gi.uri;
-    tex.pixels = std::move(prepared->pixels);
-    tex.format = prepared->format;
     tex.sampler = map_sampler(m_model, t.sampler, m_options.default_anisotropy);
     m_scene.textures.push_back(std::move(tex));
     const int id = static_cast<int>(m_scene.textures.size()) - 1;

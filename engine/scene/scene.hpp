@@ -68,6 +68,9 @@ struct Texture {
     image::TexelFormat format = image::TexelFormat::Rgba8Srgb;
     bool mipmapped = true;
     Sampler sampler;
+    // Textures with the same non-empty key hold the same pixels and format and share one
+    // GPU image (glTF: one image used under several samplers).
+    std::string shared_key;
 };
 
 // The texture slots of a material, for per-slot coordinate choice and transform.
