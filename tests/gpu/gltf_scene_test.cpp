@@ -184,7 +184,9 @@ TEST_F(GltfScene, AlphaModes) {
 TEST_F(GltfScene, FourMipmappedMinFilters) {
     const auto r = render("min_filters");
     expect_image_matches(r.ldr, "gltf/min_filters", kSceneTolerance);
-    EXPECT_EQ(r.stats.textures, 4u);
+    EXPECT_EQ(r.stats.textures, 1u) << "one image under four samplers is uploaded once";
+    EXPECT_EQ(r.stats.pipelines, 1u);
+    EXPECT_EQ(m_scene.textures.size(), 4u);
 }
 
 TEST_F(GltfScene, ThreeWrapModes) {
