@@ -7,6 +7,14 @@ set(TEXEL_TEST_ENV
   "TEXEL_CACHE_DIR=${PROJECT_BINARY_DIR}/test_cache/texel"
   "MESA_SHADER_CACHE_DIR=${PROJECT_BINARY_DIR}/test_cache/mesa")
 
+# The project's own glTF test scenes (tests/scenes): a library for the GPU tests and a
+# program that writes them all for a look.
+add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp)
+target_include_directories(texel_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings)
+add_executable(texel-test-scenes scenes/main.cpp)
+target_link_libraries(texel-test-scenes PRIVATE texel_test_scenes texel::warnings)
+
 # CPU-only tests: no Vulkan device needed.
 add_executable(texel_unit_tests
   unit/core_test.cpp
@@ -22,20 +30,12 @@ add_executable(texel_unit_tests
   unit/scene_test.cpp
   unit/shader_test.cpp
   unit/cli_test.cpp)
-target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene OpenImageIO::OpenImageIO
+target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit")
 add_dependencies(texel_unit_tests texel_shaders)
 gtest_discover_tests(texel_unit_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS unit)
-
-# The project's own glTF test scenes (tests/scenes): a library for the GPU tests and a
-# program that writes them all for a look.
-add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp)
-target_include_directories(texel_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings)
-add_executable(texel-test-scenes scenes/main.cpp)
-target_link_libraries(texel-test-scenes PRIVATE texel_test_scenes texel::warnings)
 
 # GPU tests on lavapipe, validation always on.
 add_executable(texel_gpu_tests

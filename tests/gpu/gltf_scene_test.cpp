@@ -25,7 +25,10 @@ protected:
         if (!ts) {
             return {};
         }
-        auto path = test_scenes::write_test_scene(*ts, fs::path(TEXEL_TEST_OUTPUT_DIR) / "gltf_scenes");
+        // One folder per test: ctest runs tests in parallel processes.
+        auto path = test_scenes::write_test_scene(
+            *ts, fs::path(TEXEL_TEST_OUTPUT_DIR) / "gltf_scenes" /
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
         EXPECT_TRUE(path.ok()) << path.error().message;
         auto loaded = scene::load_gltf(*path);
         EXPECT_TRUE(loaded.ok()) << loaded.error().message;

@@ -12,6 +12,7 @@
 
 #include "image/image_io.hpp"
 #include "scene/gltf_loader.hpp"
+#include "scenes/test_scenes.hpp"
 
 namespace texel::scene {
 namespace {
@@ -303,6 +304,135 @@ TEST(Gltf, BadInputNamesTheElement) {
         ASSERT_FALSE(s.ok());
         EXPECT_NE(s.error().message.find("--scene 3"), std::string::npos) << s.error().message;
     }
+}
+
+}  // namespace
+}  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+// The project's own test scenes (tests/scenes) through the loader: every material feature,
+// light and camera parsed as written.
+Scene load_test_scene(const std::string& name) {
+    const test_scenes::TestScene* ts = test_scenes::find_test_scene(name);
+    EXPECT_NE(ts, nullptr);
+    // One folder per test: ctest runs tests in parallel processes.
+    const fs::path folder = dir() / "scenes" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    auto path = test_scenes::write_test_scene(*ts, folder);
+    EXPECT_TRUE(path.ok()) << path.error().message;
+    auto s = load_gltf(*path);
+    EXPECT_TRUE(s.ok()) << s.error().message;
+    return s ? std::move(*s) : Scene{};
+}
+
+TEST(GltfFeatures, TextureTransformsAndSecondCoordinateSet) {
+    const Scene s = load_test_scene("texture_transform");
+    ASSERT_EQ(s.materials.size(), 3u);
+    const auto& a = s.materials[0].texcoords[kSlotBaseColor];
+    EXPECT_EQ(a.offset, glm::vec2(0.5f, 0.0f));
+    EXPECT_EQ(a.set, 0);
+    const auto& b = s.materials[1].texcoords[kSlotBaseColor];
+    EXPECT_NEAR(b.rotation, 1.5707963f, 1e-6f);
+    EXPECT_EQ(b.scale, glm::vec2(2.0f));
+    // The transform's rows: s' = 2 * (cos r * s + sin r * t), t' = 2 * (-sin r * s + cos r * t).
+    const auto rows = b.rows();
+    EXPECT_NEAR(rows[0].y, 2.0f, 1e-6f);
+    EXPECT_NEAR(rows[1].x, -2.0f, 1e-6f);
+    const auto& c = s.materials[2].texcoords[kSlotBaseColor];
+    EXPECT_EQ(c.set, 1) << "KHR_texture_transform's texCoord overrides the textureInfo's";
+    EXPECT_EQ(c.offset, glm::vec2(0.0f, 0.25f));
+    ASSERT_EQ(s.meshes[2].uv1.size(), s.meshes[2].vertices.size());
+    EXPECT_EQ(s.meshes[2].uv1[0], glm::vec2(1.0f, 0.0f));
+}
+
+TEST(GltfFeatures, VertexColorsFloatAndNormalisedVec3) {
+    const Scene s = load_test_scene("vertex_colors");
+    ASSERT_EQ(s.meshes.size(), 2u);
+    EXPECT_EQ(s.meshes[0].colors[0], glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(s.meshes[1].colors[3], glm::vec4(1, 1, 1, 1)) << "vec3 colours get alpha 1";
+    EXPECT_EQ(s.meshes[1].colors[1], glm::vec4(0, 1, 0, 1));
+    EXPECT_FALSE(s.materials[0].unlit);
+    EXPECT_TRUE(s.materials[1].unlit);
+}
+
+TEST(GltfFeatures, EmissionOcclusionAndAlphaModes) {
+    const Scene e = load_test_scene("emissive");
+    EXPECT_EQ(e.materials[0].emissive, glm::vec3(4.0f, 2.0f, 1.0f)) << "emissive_strength 4 folded in";
+    EXPECT_GE(e.materials[0].emissive_texture, 0);
+    EXPECT_EQ(e.textures[e.materials[0].emissive_texture].format, image::TexelFormat::Rgba8Srgb);
+    const Scene o = load_test_scene("occlusion");
+    EXPECT_FLOAT_EQ(o.materials[0].occlusion_strength, 1.0f);
+    EXPECT_FLOAT_EQ(o.materials[1].occlusion_strength, 0.5f);
+    EXPECT_EQ(o.textures[o.materials[0].occlusion_texture].format, image::TexelFormat::Rgba8Unorm) << "data";
+    const Scene a = load_test_scene("alpha_modes");
+    EXPECT_EQ(a.materials[0].alpha_mode, AlphaMode::Opaque);
+    EXPECT_EQ(a.materials[1].alpha_mode, AlphaMode::Mask);
+    EXPECT_FLOAT_EQ(a.materials[1].alpha_cutoff, 0.5f);
+    EXPECT_EQ(a.materials[2].alpha_mode, AlphaMode::Blend);
+}
+
+TEST(GltfFeatures, PunctualLightsReplaceTheDefaultRig) {
+    const Scene s = load_test_scene("lights");
+    ASSERT_EQ(s.lights.size(), 2u);
+    EXPECT_EQ(s.lights[0].type, LightType::Point);
+    EXPECT_FLOAT_EQ(s.lights[0].range, 2.0f);
+    EXPECT_NEAR(glm::length(s.lights[0].position - glm::vec3(-1.0f, 0.5f, 0.5f)), 0.0f, 1e-6f);
+    EXPECT_EQ(s.lights[1].type, LightType::Spot);
+    EXPECT_FLOAT_EQ(s.lights[1].inner_cone, 0.2f);
+    EXPECT_FLOAT_EQ(s.lights[1].outer_cone, 0.45f);
+    // Shining down its node's -z turned to -y: the direction towards the light is +y.
+    EXPECT_NEAR(s.lights[1].direction.y, 1.0f, 1e-5f);
+    EXPECT_NEAR(s.lights[1].intensity, 12.0f, 1e-6f);
+    // Without lights in the file: the default key light.
+    const Scene d = load_test_scene("base_color");
+    ASSERT_EQ(d.lights.size(), 1u);
+    EXPECT_EQ(d.lights[0].type, LightType::Directional);
+}
+
+TEST(GltfFeatures, PerspectiveAndOrthographicCameras) {
+    const Scene s = load_test_scene("cameras");
+    ASSERT_EQ(s.cameras.size(), 2u);
+    EXPECT_TRUE(s.cameras[0].placed);
+    EXPECT_EQ(s.cameras[0].projection, Projection::Perspective);
+    EXPECT_NEAR(s.cameras[0].fov_y_deg, 45.8366f, 1e-3f);
+    EXPECT_EQ(s.cameras[0].pose.eye, glm::vec3(0.0f, 0.0f, 3.0f));
+    EXPECT_NEAR(s.cameras[0].pose.target.z, 2.0f, 1e-6f) << "looks down -z";
+    EXPECT_EQ(s.cameras[1].projection, Projection::Orthographic);
+    EXPECT_FLOAT_EQ(s.cameras[1].ortho_ymag, 1.3f);
+    EXPECT_FLOAT_EQ(s.cameras[1].far_plane, 20.0f);
+    // A perspective camera without zfar gets a far plane behind the scene.
+    const Scene l = load_test_scene("lights");
+    ASSERT_EQ(l.cameras.size(), 1u);
+    EXPECT_GT(l.cameras[0].far_plane, glm::length(l.cameras[0].pose.eye - l.bounds().center()));
+}
+
+TEST(GltfFeatures, BadMaterialLightAndCameraValuesNameTheElement) {
+    Quad q;
+    q.material = R"(, "material": 0)";
+    q.materials = R"( "materials": [{"alphaMode": "SOMETIMES"}],)";
+    expect_error(q, "bad_alpha.gltf", "materials[0].alphaMode: \"SOMETIMES\" is not OPAQUE, MASK or BLEND");
+    q.materials = R"( "materials": [{"emissiveFactor": [1, 1, 1], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": -2}}}],)";
+    expect_error(q, "bad_strength.gltf", "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength");
+    Quad light;
+    light.extra_top = R"( "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "spot": {"innerConeAngle": 0.5, "outerConeAngle": 0.4}}]}},)";
+    light.node = R"({"mesh": 0, "extensions": {"KHR_lights_punctual": {"light": 0}}})";
+    expect_error(light, "bad_spot.gltf", "extensions.KHR_lights_punctual.lights[0].spot");
+    light.node = R"({"mesh": 0, "extensions": {"KHR_lights_punctual": {"light": 3}}})";
+    expect_error(light, "missing_light.gltf", "nodes[0].extensions.KHR_lights_punctual.light: light 3 does not exist");
+    Quad camera;
+    camera.extra_top = R"( "cameras": [{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}],)";
+    camera.node = R"({"mesh": 0, "camera": 0})";
+    expect_error(camera, "bad_camera.gltf", "cameras[0].perspective");
+    camera.node = R"({"mesh": 0, "camera": 2})";
+    expect_error(camera, "missing_camera.gltf", "nodes[0].camera: camera 2 does not exist");
+}
+
+TEST(GltfFeatures, SupportedRequiredExtensionsLoadAndUnknownUsedOnesWarn) {
+    Quad q;
+    q.extra_top = R"( "extensionsUsed": ["KHR_texture_transform", "EXT_unknown_thing"], "extensionsRequired": ["KHR_texture_transform"],)";
+    auto s = load_gltf(write("supported_required.gltf", q.json()));
+    EXPECT_TRUE(s.ok()) << s.error().message;
 }
 
 }  // namespace
