@@ -13,6 +13,7 @@
 
 #include "gpu/golden.hpp"
 #include "image/image_io.hpp"
+#include "scenes/test_scenes.hpp"
 
 namespace texel::test {
 namespace {
@@ -423,6 +424,60 @@ INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden, ::testing::Values("magnif
                              std::replace(n.begin(), n.end(), '-', '_');
                              return n;
                          });
+
+// A project test scene written outside the checked folder.
+fs::path write_scene(const fs::path& m_dir, const std::string& name) {
+    auto path = test_scenes::write_test_scene(*test_scenes::find_test_scene(name), m_dir.parent_path() / ("scenes_" + m_dir.filename().string()));
+    EXPECT_TRUE(path.ok()) << path.error().message;
+    return *path;
+}
+
+TEST_F(Cli, GltfCamerasAndTheAutomaticCamera) {
+    const std::string gltf = write_scene(m_dir, "cameras").string();
+    ProcessResult r = texel({"render", gltf, "-o", out("ortho.png"), "--camera", "1", "--size", "64x64"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = texel({"render", gltf, "-o", out("auto.png"), "--size", "64x64"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = texel({"render", gltf, "-o", out("turned.png"), "--size", "64x64", "--azimuth", "60", "--elevation", "-10",
+               "--distance-scale", "1.5", "--fov", "30"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(image::load_image(out("ortho.png"))->bytes().size(), 0u);
+    EXPECT_FALSE(*image::load_image(out("auto.png")) == *image::load_image(out("turned.png")));
+    EXPECT_FALSE(*image::load_image(out("auto.png")) == *image::load_image(out("ortho.png")));
+    fs::remove(out("ortho.png"));
+    fs::remove(out("auto.png"));
+    fs::remove(out("turned.png"));
+    expect_render_failure({gltf, "--camera", "5"}, "--camera 5: cameras.gltf has 2 camera(s)");
+    expect_render_failure({gltf, "--camera", "1", "--azimuth", "10"}, "cannot be combined with --camera 1", 2);
+    expect_render_failure({gltf, "--fov", "0"}, "--fov must be between 1 and 170 degrees", 2);
+    expect_render_failure({gltf, "--elevation", "95"}, "--elevation must be between -90 and 90", 2);
+    expect_render_failure({gltf, "--distance-scale", "-1"}, "--distance-scale must be above 0", 2);
+    expect_render_failure({"builtin:cube", "--camera", "0"}, "--camera 0: cube has 0 camera(s)");
+}
+
+TEST_F(Cli, PbrNeutralTonemap) {
+    ProcessResult r = texel({"render", "-o", out("neutral.png"), "--tonemap", "pbr-neutral", "--size", "64x64", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("post/tonemap.frag[TONEMAP_PBR_NEUTRAL]"), std::string::npos) << r.out;
+    r = texel({"render", "-o", out("aces.png"), "--size", "64x64"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_FALSE(*image::load_image(out("neutral.png")) == *image::load_image(out("aces.png")));
+    fs::remove(out("neutral.png"));
+    fs::remove(out("aces.png"));
+    expect_render_failure({"--tonemap", "filmic"}, "unknown tonemap (none, aces, pbr-neutral)", 2);
+}
+
+TEST_F(Cli, StatsNameEachPipelineAndTheBlendedDraws) {
+    const std::string gltf = write_scene(m_dir, "alpha_modes").string();
+    const ProcessResult r = texel({"render", gltf, "-o", out("alpha.png"), "--size", "64x64", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\npipelines: 3\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  pipeline: PBR|ALPHA_BLEND\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  pipeline: BASE_COLOR_TEXTURE|PBR|ALPHA_MASK\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("draws: 4 (2 blended)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("lights: 1"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("NORMAL_MAP"), std::string::npos) << "no normal-mapping variant without normal maps";
+}
 
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {
     const std::string cmd = "cd / && '" + std::string(TEXEL_CLI_PATH) + "' render -o '" + out("cwd.png") +

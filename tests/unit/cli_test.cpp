@@ -39,6 +39,10 @@ TEST(CliCamera, ParsesEveryForm) {
     EXPECT_EQ(orbit->elevation_deg, -10.0f);
     EXPECT_FALSE(orbit->distance.has_value());
     EXPECT_EQ(parse_camera("orbit:0,0,2.5")->distance.value(), 2.5f);
+    auto index = parse_camera("1");
+    ASSERT_TRUE(index.ok());
+    EXPECT_EQ(index->kind, CameraSpec::Kind::Index);
+    EXPECT_EQ(index->index, 1);
     auto look = parse_camera("lookat:0,1,5,0,0,0");
     ASSERT_TRUE(look.ok());
     EXPECT_EQ(look->eye[2], 5.0f);
@@ -46,7 +50,8 @@ TEST(CliCamera, ParsesEveryForm) {
 
 TEST(CliCamera, RejectsMalformedSpecs) {
     for (const char* bad : {"orbit", "orbit:1", "orbit:1,2,3,4", "orbit:a,b", "orbit:0,0,-1", "orbit:nan,0",
-                            "orbit:inf,0", "lookat:1,2,3", "lookat:1,1,1,1,1,1", "fly:1,2", ""}) {
+                            "orbit:inf,0", "lookat:1,2,3", "lookat:1,1,1,1,1,1", "fly:1,2", "", "-1", "1.5",
+                            "123456789"}) {
         EXPECT_FALSE(parse_camera(bad).ok()) << bad;
     }
 }
