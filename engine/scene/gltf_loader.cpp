@@ -2,12 +2,14 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <set>
 #include <tuple>
@@ -908,6 +910,71 @@ Result<Scene> Loader::run() {
     return std::move(m_scene);
 }
 
+// tinygltf checks some references itself and then reports them without saying where
+// ("primitive indices accessor out of bounds"). When it fails on a text .gltf, the JSON
+// is read again here to name the element that is wrong, if it is one of these.
+std::string locate_bad_reference(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) {
+        return {};
+    }
+    auto count = [&](const char* key) {
+        return j.contains(key) && j[key].is_array() ? j[key].size() : std::size_t{0};
+    };
+    auto check = [&](const nlohmann::json& ref, const char* kind, const std::string& where) -> std::string {
+        if (!ref.is_number_integer()) {
+            return {};
+        }
+        const auto i = ref.get<long long>();
+        const std::size_t n = count(kind);
+        if (i < 0 || static_cast<std::size_t>(i) >= n) {
+            return where + ": " + std::string(kind).substr(0, std::strlen(kind) - 1) + " " + std::to_string(i) +
+                   " does not exist (the file has " + std::to_string(n) + ")";
+        }
+        return {};
+    };
+    if (j.contains("meshes") && j["meshes"].is_array()) {
+        for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
+            const auto& mesh = j["meshes"][m];
+            if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) {
+                continue;
+            }
+            for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
+                const auto& prim = mesh["primitives"][p];
+                const std::string where = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
+                if (!prim.is_object()) {
+                    continue;
+                }
+                if (prim.contains("indices")) {
+                    if (auto e = check(prim["indices"], "accessors", where + ".indices"); !e.empty()) {
+                        return e;
+                    }
+                }
+                if (prim.contains("attributes") && prim["attributes"].is_object()) {
+                    for (const auto& [name, ref] : prim["attributes"].items()) {
+                        if (auto e = check(ref, "accessors", where + ".attributes." + name); !e.empty()) {
+                            return e;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    if (j.contains("accessors") && j["accessors"].is_array()) {
+        for (std::size_t a = 0; a < j["accessors"].size(); ++a) {
+            const auto& acc = j["accessors"][a];
+            if (acc.is_object() && acc.contains("bufferView")) {
+                if (auto e = check(acc["bufferView"], "bufferViews", "accessors[" + std::to_string(a) + "].bufferView");
+                    !e.empty()) {
+                    return e;
+                }
+            }
+        }
+    }
+    return {};
+}
+
 }  // namespace
 
 Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
@@ -930,6 +997,11 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) {
             err.pop_back();
+        }
+        if (ext != ".glb") {
+            if (const std::string where = locate_bad_reference(path); !where.empty()) {
+                return make_error(ErrorCode::ParseError, path.string() + ": " + where);
+            }
         }
         return make_error(ErrorCode::ParseError, path.string() + ": cannot load glTF: " + err);
     }

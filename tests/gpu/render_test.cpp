@@ -208,3 +208,66 @@ TEST_F(GpuTest, InvalidTargetsAreRefusedWithTheLimit) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// Khronos PBR Neutral written out on the CPU, for the tonemap test below.
+float pbr_neutral_grey(float x) {
+    const float toe = x < 0.08f ? x - 6.25f * x * x : 0.04f;
+    x -= toe;
+    const float start = 0.76f;
+    if (x < start) {
+        return x;
+    }
+    const float d = 1.0f - start;
+    return 1.0f - d * d / (x + d - start);  // grey: no desaturation to apply
+}
+
+float srgb_to_linear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+
+// Unlit grey spheres of known linear value through each tonemap: none clamps, PBR Neutral
+// leaves mid-tones alone (less its 0.04 toe) and compresses highlights below 1, ACES
+// changes mid-tones. Values up to 60000 (near the half-float limit) stay finite.
+TEST_F(GpuTest, TonemapsOnKnownGreys) {
+    const float greys[] = {0.02f, 0.3f, 0.7f, 2.0f, 60000.0f};
+    scene::Scene s;
+    s.name = "greys";
+    s.meshes.push_back(scene::make_uv_sphere(0.18f, 24, 12));
+    for (int i = 0; i < 5; ++i) {
+        scene::Material m;
+        m.shading = scene::Shading::MetallicRoughness;
+        m.unlit = true;
+        m.base_color = glm::vec4(glm::vec3(greys[i]), 1.0f);
+        s.materials.push_back(m);
+        s.instances.push_back({0, i, glm::translate(glm::mat4(1.0f), glm::vec3(-0.8f + 0.4f * i, 0.0f, 0.0f))});
+    }
+    s.camera.pose = {{0.0f, 0.0f, 2.4f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    auto at = [](const render::RenderResult& r, int i) {
+        const auto x = static_cast<std::uint32_t>(128.0f + (-0.8f + 0.4f * i) / (2.4f * std::tan(glm::radians(22.5f))) * 128.0f);
+        return srgb_to_linear(r.ldr.get(x, 128, 1));
+    };
+    for (render::Tonemap t : {render::Tonemap::None, render::Tonemap::PbrNeutral, render::Tonemap::Aces}) {
+        auto settings = settings_256();
+        settings.tonemap = t;
+        auto r = m_renderer->render(s, settings);
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        expect_finite(r->hdr);
+        for (int i = 0; i < 5; ++i) {
+            const float v = at(*r, i);
+            const float step = 1.5f / 255.0f * std::max(v, 0.05f) * 2.4f;  // one 8-bit sRGB step, in linear terms
+            if (t == render::Tonemap::None) {
+                EXPECT_NEAR(v, std::min(greys[i], 1.0f), step) << greys[i];
+            } else if (t == render::Tonemap::PbrNeutral) {
+                EXPECT_NEAR(v, pbr_neutral_grey(greys[i]), step) << greys[i];
+                EXPECT_LE(v, 1.0f);
+            } else if (greys[i] == 0.3f) {
+                EXPECT_GT(std::fabs(v - 0.3f), 0.02f) << "ACES is not the identity on mid-tones";
+            }
+        }
+        EXPECT_GT(at(*r, 4), 0.99f) << "60000 maps to white";
+    }
+}
+
+}  // namespace
+}  // namespace texel::test

@@ -263,6 +263,12 @@ TEST(Gltf, BadInputNamesTheElement) {
     bad_accessor.position = "7";
     expect_error(bad_accessor, "bad_accessor.gltf", "meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist");
 
+    // tinygltf refuses this one itself without naming it; the loader names it.
+    Quad bad_indices_accessor;
+    bad_indices_accessor.indices = R"("indices": 9,)";
+    expect_error(bad_indices_accessor, "bad_indices_accessor.gltf",
+                 "meshes[0].primitives[0].indices: accessor 9 does not exist (the file has 2)");
+
     std::vector<unsigned char> big_index = quad_buffer();
     big_index[48 + 4] = 9;  // indices[2] = 9 with 4 vertices
     Quad bad_index;
