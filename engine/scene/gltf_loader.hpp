@@ -1,16 +1,20 @@
 #pragma once
 // glTF 2.0 scenes (.gltf with external files or data URIs, and .glb) into scene::Scene.
 //
-// Read so far: the node hierarchy (TRS or matrix) of the default scene or a chosen one;
-// every triangle primitive (lists, strips and fans; u8/u16/u32 indices or none) with
-// POSITION, NORMAL (flat normals generated when absent, as the spec asks) and TEXCOORD_0;
-// accessors of any component type, normalised integers and sparse accessors; materials'
-// baseColorFactor, baseColorTexture and doubleSided; samplers mapped exactly (wrap S/T,
-// mag filter, all six min filters; an undefined filter gets the engine default).
-// Not read yet (a later part of the glTF issue): metallic-roughness, normal, occlusion and
-// emissive textures, TEXCOORD_1, COLOR_0, TANGENT, alpha modes, cameras, lights and every
-// extension: an extension listed in extensionsRequired is an error, one only in
-// extensionsUsed a warning.
+// Read: the node hierarchy (TRS or matrix) of the default scene or a chosen one; every
+// triangle primitive (lists, strips and fans; u8/u16/u32 indices or none) with POSITION,
+// NORMAL (flat normals generated when absent, as the spec asks), TANGENT (generated when
+// a normal map needs it, scene/tangents.hpp), TEXCOORD_0, TEXCOORD_1 and COLOR_0 (vec3
+// or vec4, float or normalised integers); accessors of any component type, normalised
+// and sparse; materials (base colour, metallic-roughness, normal with scale, occlusion
+// with strength, emissive; alpha mode and cutoff; doubleSided; each texture's texCoord);
+// samplers mapped exactly (wrap S/T, mag filter, all six min filters; an undefined filter
+// gets the engine default); cameras placed by their nodes; KHR_lights_punctual.
+// Extensions read: KHR_texture_transform, KHR_materials_emissive_strength,
+// KHR_materials_unlit, KHR_lights_punctual. Another extension listed in
+// extensionsRequired is an error, one only in extensionsUsed a warning.
+// Not read: animations, skins, morph targets, points and lines (skipped with a warning),
+// texture coordinate sets beyond 1, COLOR_1 and up.
 //
 // Every error names the file and the element, e.g.
 // "box.gltf: meshes[0].primitives[0].indices: index 31 >= vertex count 24".
