@@ -1,9 +1,11 @@
 // Pass criteria of the shared glTF sample models, checked as pixel comparisons (the
 // CLI tests in cli_process_test.cpp render every model; these look at what is drawn).
 // Skipped, visibly, when ../shared/assets is absent ($TEXEL_ASSETS_DIR overrides).
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
@@ -147,6 +149,92 @@ TEST_F(GpuTest, TextureSettingsTestTilesMatchTheirSamplePassTiles) {
     EXPECT_EQ(mismatches, 5) << "clamp s/t, mirror s/t and single-sided";
     EXPECT_TRUE(image::save_image(out.parent_path() / "TextureSettingsTest_forced_repeat.png",
                                   wrong->ldr.converted(image::PixelType::U8, 3)).ok());
+}
+
+// Fractions of a screen rectangle's pixels that are strongly red, green or blue, leaving
+// out pixels of the colour `ignore`.
+glm::vec3 primary_fractions(const image::Image& img, const Rect& r, glm::vec3 ignore) {
+    glm::vec3 f(0.0f);
+    int n = 0;
+    for (auto y = static_cast<std::uint32_t>(r.min.y); y < static_cast<std::uint32_t>(r.max.y); ++y) {
+        for (auto x = static_cast<std::uint32_t>(r.min.x); x < static_cast<std::uint32_t>(r.max.x); ++x) {
+            const glm::vec3 c(img.get(x, y, 0), img.get(x, y, 1), img.get(x, y, 2));
+            ++n;
+            if (glm::length(c - ignore) < 0.1f) {
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) {
+                f[k] += c[k] > 0.3f && c[k] > 2.0f * c[(k + 1) % 3] + 0.05f && c[k] > 2.0f * c[(k + 2) % 3] + 0.05f;
+            }
+        }
+    }
+    return n ? f / static_cast<float>(n) : f;
+}
+
+// VertexColorTest: the checks mesh holds a "Test" row coloured by COLOR_0 above a
+// "Sample pass" row coloured by texture; each column's two cells must show the same
+// amounts of red, green and blue.
+int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool print) {
+    Rect all;
+    for (const scene::Instance& inst : s.instances) {
+        if (s.meshes[inst.mesh].name != "VertexColorTestMesh") {
+            continue;
+        }
+        for (const scene::Vertex& v : s.meshes[inst.mesh].vertices) {
+            const glm::vec2 q = to_pixel(s.camera, img.width(), glm::vec3(inst.transform * glm::vec4(v.position, 1.0f)));
+            all.min = glm::min(all.min, q);
+            all.max = glm::max(all.max, q);
+        }
+    }
+    int mismatches = 0;
+    const glm::vec2 cell = (all.max - all.min) / glm::vec2(3.0f, 2.0f);
+    // The mesh includes the blue board behind the tiles: its colour, the most common one,
+    // is not counted as a check's.
+    std::map<int, int> histogram;
+    std::map<int, glm::vec3> colour_of;
+    for (auto y = static_cast<std::uint32_t>(all.min.y); y < static_cast<std::uint32_t>(all.max.y); ++y) {
+        for (auto x = static_cast<std::uint32_t>(all.min.x); x < static_cast<std::uint32_t>(all.max.x); ++x) {
+            const glm::vec3 c(img.get(x, y, 0), img.get(x, y, 1), img.get(x, y, 2));
+            const glm::ivec3 q(c * 15.0f + 0.5f);
+            const int key = (q.r * 16 + q.g) * 16 + q.b;
+            ++histogram[key];
+            colour_of[key] = c;
+        }
+    }
+    const int board_key = std::max_element(histogram.begin(), histogram.end(), [](const auto& a, const auto& b) {
+                              return a.second < b.second;
+                          })->first;
+    const glm::vec3 board = colour_of[board_key];
+    for (int c = 0; c < 3; ++c) {
+        Rect top{all.min + cell * glm::vec2(c, 0), all.min + cell * glm::vec2(c + 1, 1)};
+        Rect bottom{all.min + cell * glm::vec2(c, 1), all.min + cell * glm::vec2(c + 1, 2)};
+        const glm::vec3 a = primary_fractions(img, top, board), b = primary_fractions(img, bottom, board);
+        if (print) {
+            std::printf("[VertexColorTest] board %.3f %.3f %.3f column %d: test r/g/b %.3f %.3f %.3f, sample %.3f %.3f %.3f\n", board.r, board.g, board.b, c, a.r, a.g,
+                        a.b, b.r, b.g, b.b);
+        }
+        mismatches += glm::length(a - b) > 0.03f || glm::length(b) < 0.05f;
+    }
+    return mismatches;
+}
+
+TEST_F(GpuTest, VertexColorTestRowMatchesItsSamplePassRow) {
+    TEXEL_REQUIRE_ASSETS();
+    auto loaded = scene::load_gltf(assets_dir() / "gltf/VertexColorTest/VertexColorTest.gltf");
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    scene::Scene s = std::move(*loaded);
+    s.camera = front_orthographic(s);
+    render::RenderSettings settings = settings_256();
+    auto r = m_renderer->render(s, settings);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_EQ(vertex_color_mismatches(s, r->ldr, true), 0);
+    // The check can fail: without the vertex colours the test row's checks are white.
+    for (scene::Mesh& m : s.meshes) {
+        m.colors.clear();
+    }
+    auto wrong = m_renderer->render(s, settings);
+    ASSERT_TRUE(wrong.ok());
+    EXPECT_EQ(vertex_color_mismatches(s, wrong->ldr, false), 3);
 }
 
 }  // namespace
