@@ -210,37 +210,28 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         TEXEL_TRY(ib);
         gm.vertices = std::move(*vb);
         gm.indices = std::move(*ib);
-        if (tangent_meshes.count(i)) {
-            if (mesh.tangents.size() != mesh.vertices.size()) {
+        // An optional per-vertex stream, uploaded only when a drawn variant reads it.
+        auto stream = [&](const auto& values, const char* what, std::optional<vk::Buffer>* out) -> Status {
+            if (values.size() != mesh.vertices.size()) {
                 return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
-                                                                  "\"): a normal-mapped material needs tangents");
+                                                                  "\"): needs one " + what + " per vertex");
             }
-            const VkDeviceSize tbytes = mesh.tangents.size() * sizeof(glm::vec4);
-            auto tb = upload_buffer(ctx, mesh.tangents.data(), tbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                    "mesh \"" + mesh.name + "\" tangents");
-            TEXEL_TRY(tb);
-            gm.tangents = std::move(*tb);
-            g.buffer_bytes += tbytes;
+            const VkDeviceSize bytes = values.size() * sizeof(values[0]);
+            auto b = upload_buffer(ctx, values.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                   "mesh \"" + mesh.name + "\" " + what);
+            TEXEL_TRY(b);
+            *out = std::move(*b);
+            g.buffer_bytes += bytes;
+            return ok_status();
+        };
+        if (tangent_meshes.count(i)) {
+            TEXEL_TRY(stream(mesh.tangents, "tangent (for its normal-mapped material)", &gm.tangents));
         }
         if (color_meshes.count(i)) {
-            if (mesh.colors.size() != mesh.vertices.size()) {
-                return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
-                                                                  "\"): one vertex colour per vertex expected");
-            }
-            const VkDeviceSize cbytes = mesh.colors.size() * sizeof(glm::vec4);
-            auto cb = upload_buffer(ctx, mesh.colors.data(), cbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                    "mesh \"" + mesh.name + "\" colours");
-            TEXEL_TRY(cb);
-            gm.colors = std::move(*cb);
-            g.buffer_bytes += cbytes;
+            TEXEL_TRY(stream(mesh.colors, "vertex colour", &gm.colors));
         }
         if (uv1_meshes.count(i)) {
-            const VkDeviceSize ubytes = mesh.uv1.size() * sizeof(glm::vec2);
-            auto ub = upload_buffer(ctx, mesh.uv1.data(), ubytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                    "mesh \"" + mesh.name + "\" TEXCOORD_1");
-            TEXEL_TRY(ub);
-            gm.uv1 = std::move(*ub);
-            g.buffer_bytes += ubytes;
+            TEXEL_TRY(stream(mesh.uv1, "TEXCOORD_1 coordinate", &gm.uv1));
         }
         gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
         g.buffer_bytes += vbytes + ibytes;

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -61,6 +62,36 @@ LightUniforms light_uniforms(const scene::Light& light) {
     }
     return u;
 }
+
+// Material textures: the feature that samples each, its binding in set 1 and its slot.
+struct MaterialTexture {
+    std::uint32_t feature;
+    std::uint32_t binding;
+    int scene::Material::*texture;
+};
+constexpr MaterialTexture kMaterialTextures[] = {
+    {kFeatureBaseColorTexture, 1, &scene::Material::base_color_texture},
+    {kFeatureMetallicRoughnessTexture, 3, &scene::Material::metallic_roughness_texture},
+    {kFeatureNormalMap, 4, &scene::Material::normal_texture},
+    {kFeatureOcclusionTexture, 5, &scene::Material::occlusion_texture},
+    {kFeatureEmissiveTexture, 6, &scene::Material::emissive_texture},
+};
+
+// Optional vertex streams (shaders/basic/lit.vert): binding, location, format, and the
+// mesh's buffer.
+struct VertexStream {
+    std::uint32_t feature;
+    std::uint32_t binding;
+    std::uint32_t location;
+    std::uint32_t stride;
+    VkFormat format;
+    std::optional<vk::Buffer> GpuMesh::*buffer;
+};
+const VertexStream kVertexStreams[] = {
+    {kFeatureNormalMap, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::tangents},
+    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::colors},
+    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT, &GpuMesh::uv1},
+};
 
 shader::Defines vertex_defines(std::uint32_t features) { return feature_defines(features & kVertexFeatures); }
 
@@ -195,23 +226,13 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     for (auto& [features, fs] : lit_fs) {
         ScenePipeline p;
         std::vector<DescriptorBinding> bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-        if (features & kFeatureBaseColorTexture) {
-            bindings.push_back({1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-        }
         if (features & kFeatureRipmap) {
             bindings.push_back({2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
         }
-        if (features & kFeatureMetallicRoughnessTexture) {
-            bindings.push_back({3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-        }
-        if (features & kFeatureNormalMap) {
-            bindings.push_back({4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-        }
-        if (features & kFeatureOcclusionTexture) {
-            bindings.push_back({5, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
-        }
-        if (features & kFeatureEmissiveTexture) {
-            bindings.push_back({6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        for (const MaterialTexture& t : kMaterialTextures) {
+            if (features & t.feature) {
+                bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+            }
         }
         p.material_layout = create_set_layout(ctx, bindings);
         const VkDescriptorSetLayout sets[] = {frame_layout, p.material_layout};
@@ -226,17 +247,11 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, normal)},
             {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
         };
-        if (features & kFeatureNormalMap) {
-            desc.vertex_bindings.push_back({1, sizeof(glm::vec4), VK_VERTEX_INPUT_RATE_VERTEX});
-            desc.vertex_attributes.push_back({3, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0});
-        }
-        if (features & kFeatureVertexColor) {
-            desc.vertex_bindings.push_back({2, sizeof(glm::vec4), VK_VERTEX_INPUT_RATE_VERTEX});
-            desc.vertex_attributes.push_back({4, 2, VK_FORMAT_R32G32B32A32_SFLOAT, 0});
-        }
-        if (features & kFeatureUv1) {
-            desc.vertex_bindings.push_back({3, sizeof(glm::vec2), VK_VERTEX_INPUT_RATE_VERTEX});
-            desc.vertex_attributes.push_back({5, 3, VK_FORMAT_R32G32_SFLOAT, 0});
+        for (const VertexStream& v : kVertexStreams) {
+            if (features & v.feature) {
+                desc.vertex_bindings.push_back({v.binding, v.stride, VK_VERTEX_INPUT_RATE_VERTEX});
+                desc.vertex_attributes.push_back({v.location, v.binding, v.format, 0});
+            }
         }
         if (features & kFeatureAlphaBlend) {
             desc.alpha_blend = true;
@@ -362,28 +377,14 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         set = allocate_set(pipelines.at(features).material_layout);
         write_buffer(set, 0, gpu.material_uniforms.handle(), material * gpu.material_stride,
                      sizeof(MaterialUniforms));
-        if (features & kFeatureBaseColorTexture) {
-            const GpuTexture& t = *gpu.textures[m.base_color_texture];
-            write_image(set, 1, t.texture->image.view(), t.sampler);
-            if (features & kFeatureRipmap) {
-                write_buffer(set, 2, t.ripmap_table->handle(), 0, sizeof(RipmapUniforms));
+        for (const MaterialTexture& mt : kMaterialTextures) {
+            if (features & mt.feature) {
+                const GpuTexture& t = *gpu.textures[m.*mt.texture];
+                write_image(set, mt.binding, t.texture->image.view(), t.sampler);
             }
         }
-        if (features & kFeatureMetallicRoughnessTexture) {
-            const GpuTexture& t = *gpu.textures[m.metallic_roughness_texture];
-            write_image(set, 3, t.texture->image.view(), t.sampler);
-        }
-        if (features & kFeatureNormalMap) {
-            const GpuTexture& t = *gpu.textures[m.normal_texture];
-            write_image(set, 4, t.texture->image.view(), t.sampler);
-        }
-        if (features & kFeatureOcclusionTexture) {
-            const GpuTexture& t = *gpu.textures[m.occlusion_texture];
-            write_image(set, 5, t.texture->image.view(), t.sampler);
-        }
-        if (features & kFeatureEmissiveTexture) {
-            const GpuTexture& t = *gpu.textures[m.emissive_texture];
-            write_image(set, 6, t.texture->image.view(), t.sampler);
+        if (features & kFeatureRipmap) {
+            write_buffer(set, 2, gpu.textures[m.base_color_texture]->ripmap_table->handle(), 0, sizeof(RipmapUniforms));
         }
     }
 
@@ -505,17 +506,11 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             const VkDeviceSize offset = 0;
             const VkBuffer vb = mesh.vertices.handle();
             vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-            if (mesh.tangents && (features & kFeatureNormalMap)) {
-                const VkBuffer tb = mesh.tangents->handle();
-                vkCmdBindVertexBuffers(cmd, 1, 1, &tb, &offset);
-            }
-            if (mesh.colors && (features & kFeatureVertexColor)) {
-                const VkBuffer cb = mesh.colors->handle();
-                vkCmdBindVertexBuffers(cmd, 2, 1, &cb, &offset);
-            }
-            if (mesh.uv1 && (features & kFeatureUv1)) {
-                const VkBuffer ub = mesh.uv1->handle();
-                vkCmdBindVertexBuffers(cmd, 3, 1, &ub, &offset);
+            for (const VertexStream& v : kVertexStreams) {
+                if ((features & v.feature) && (mesh.*v.buffer)) {
+                    const VkBuffer b = (mesh.*v.buffer)->handle();
+                    vkCmdBindVertexBuffers(cmd, v.binding, 1, &b, &offset);
+                }
             }
             vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
             vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
