@@ -184,6 +184,11 @@ Command parse_command_line(int argc, const char* const* argv) {
                                              "a discrete GPU, else lavapipe)");
     render->add_flag("--validate", r.validate, "Enable the Khronos validation layer; any message fails the render");
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    render->add_option("--default-anisotropy", r.default_anisotropy,
+                       "glTF samplers that name no filter get trilinear filtering with this anisotropy (1 = off; "
+                       "clamped to the device limit)")
+        ->check(CLI::Range(1.0f, 64.0f))
+        ->capture_default_str();
     render->add_option("--scene", r.gltf_scene, "glTF: which of the file's scenes (default: its default scene)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--texture", r.texture,

@@ -75,6 +75,7 @@ struct RenderOptions {
     bool validate = false;
     bool no_cache = false;
     int gltf_scene = -1;    // --scene N; -1: the file's default scene
+    float default_anisotropy = 16.0f;  // glTF samplers without filters: trilinear + this (1 = off)
     std::string texture;    // replaces every base-colour texture (colour use: sRGB)
     std::string filter;     // a minification preset name (scene::minification_presets)
     std::string uv_map;     // "" keeps the meshes' own texture coordinates

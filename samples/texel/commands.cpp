@@ -152,6 +152,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
     }
+    gltf_options.default_anisotropy = o.default_anisotropy;
     auto scene = ref->file.empty() ? scene::make_builtin_scene(ref->builtin) : scene::load_gltf(ref->file, gltf_options);
     if (!scene) {
         return fail(scene.error());

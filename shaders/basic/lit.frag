@@ -99,9 +99,6 @@ void main() {
     return;
 #else
     vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
-    if (!gl_FrontFacing) {
-        n = -n;
-    }
 #ifdef HAVE_NORMAL_MAP
     // Tangent frame re-orthogonalised against the interpolated normal; a degenerate
     // tangent falls back to the geometric normal (the map is then ignored).
@@ -114,6 +111,11 @@ void main() {
         n = safe_normalize(t * m.x + b * m.y + n * m.z, n);
     }
 #endif
+    // The back of a double-sided surface: the whole frame turns over (the perturbed
+    // normal of the same surface, pointing the other way).
+    if (!gl_FrontFacing) {
+        n = -n;
+    }
     vec3 v = safe_normalize(frame.camera_position.xyz - v_world, n);
     // Ambient occlusion darkens the ambient term only (glTF: indirect light).
     float occlusion = 1.0;

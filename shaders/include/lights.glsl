@@ -10,7 +10,7 @@ vec3 light_radiance(int i, vec3 world, out vec3 l) {
     int type = int(light.position.w);
     if (type == kLightDirectional) {
         l = light.direction.xyz;
-        return light.color.rgb;
+        return min(light.color.rgb, vec3(65504.0));
     }
     vec3 to_light = light.position.xyz - world;
     float dist2 = max(dot(to_light, to_light), 1e-8);
@@ -25,7 +25,9 @@ vec3 light_radiance(int i, vec3 world, out vec3 l) {
         float t = clamp(dot(light.direction.xyz, l) * light.cone.x + light.cone.y, 0.0, 1.0);
         attenuation *= t * t;
     }
-    return light.color.rgb * attenuation;
+    // Clamped to the largest half: the shading terms that follow stay finite in float
+    // even next to a light (1 / d^2 at d -> 0) or for absurd intensities.
+    return min(light.color.rgb * attenuation, vec3(65504.0));
 }
 
 #endif

@@ -271,3 +271,51 @@ TEST_F(GpuTest, TonemapsOnKnownGreys) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// Lights at their extremes: a point light lying on the surface (distance 0), a spot whose
+// cones are both 0, a directional light with a zero direction, intensities of 1e30, and
+// an emission of 1e6 beside them. Every pixel stays finite (at most the largest half).
+TEST_F(GpuTest, ExtremeLightsStayFinite) {
+    scene::Scene s;
+    s.name = "extreme lights";
+    s.meshes.push_back(scene::make_plane(4.0f, 1.0f));
+    scene::Material m;
+    m.shading = scene::Shading::MetallicRoughness;
+    m.metallic = 0.0f;
+    m.roughness = 0.0f;
+    s.materials.push_back(m);
+    scene::Material glow = m;
+    glow.emissive = glm::vec3(1e6f);
+    s.materials.push_back(glow);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.instances.push_back({0, 1, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.01f, 1.5f)) *
+                                     glm::scale(glm::mat4(1.0f), glm::vec3(0.2f))});
+    scene::Light point;
+    point.type = scene::LightType::Point;
+    point.position = glm::vec3(0.0f);  // on the plane
+    point.intensity = 1e30f;
+    scene::Light spot;
+    spot.type = scene::LightType::Spot;
+    spot.position = glm::vec3(0.5f, 1.0f, 0.0f);
+    spot.direction = glm::vec3(0.0f, 1.0f, 0.0f);
+    spot.inner_cone = spot.outer_cone = 0.0f;
+    spot.intensity = 1e30f;
+    scene::Light dir;
+    dir.direction = glm::vec3(0.0f);
+    s.lights = {point, spot, dir};
+    s.camera.pose = {{0.0f, 3.0f, 3.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    for (render::Tonemap t : {render::Tonemap::None, render::Tonemap::Aces, render::Tonemap::PbrNeutral}) {
+        auto settings = settings_256();
+        settings.tonemap = t;
+        auto r = m_renderer->render(s, settings);
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        expect_finite(r->hdr);
+        EXPECT_EQ(r->stats.lights, 3u);
+    }
+}
+
+}  // namespace
+}  // namespace texel::test
