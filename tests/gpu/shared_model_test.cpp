@@ -239,3 +239,111 @@ TEST_F(GpuTest, VertexColorTestRowMatchesItsSamplePassRow) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// TextureTransformTest's markers: saturated green (correct), red (rotated the wrong
+// way) and yellow (transform not applied) squares in the arrow row.
+enum class Marker { Green, Red, Yellow };
+
+bool is_marker(const image::Image& img, std::uint32_t x, std::uint32_t y, Marker m) {
+    const float r = img.get(x, y, 0), g = img.get(x, y, 1), b = img.get(x, y, 2);
+    switch (m) {
+        case Marker::Green: return g > 0.3f && g > 1.8f * r && g > 1.8f * b;
+        case Marker::Red: return r > 0.3f && r > 1.8f * g && r > 1.8f * b;
+        case Marker::Yellow: return r > 0.3f && g > 0.3f && std::fabs(r - g) < 0.15f && r > 1.8f * b;
+    }
+    return false;
+}
+
+// Per marker (a 4-connected blob of marker pixels in the lower half of the image), the
+// smallest distance from its pixels to an arrow pixel (1e9 when none lies within 12).
+std::vector<float> marker_distances(const image::Image& img, Marker m) {
+    const int w = static_cast<int>(img.width()), h = static_cast<int>(img.height());
+    std::vector<int> label(static_cast<std::size_t>(w * h), -1);
+    std::vector<float> out;
+    for (int y0 = h / 2; y0 < h; ++y0) {
+        for (int x0 = 0; x0 < w; ++x0) {
+            if (label[y0 * w + x0] >= 0 || !is_marker(img, x0, y0, m)) {
+                continue;
+            }
+            const int id = static_cast<int>(out.size());
+            out.push_back(1e9f);
+            std::vector<std::pair<int, int>> stack = {{x0, y0}};
+            label[y0 * w + x0] = id;
+            while (!stack.empty()) {
+                const auto [x, y] = stack.back();
+                stack.pop_back();
+                for (int dy = -12; dy <= 12; ++dy) {
+                    for (int dx = -12; dx <= 12; ++dx) {
+                        const int px = x + dx, py = y + dy;
+                        if (px >= 0 && py >= 0 && px < w && py < h &&
+                            std::max({img.get(px, py, 0), img.get(px, py, 1), img.get(px, py, 2)}) < 0.12f) {
+                            out[id] = std::min(out[id], std::hypot(static_cast<float>(dx), static_cast<float>(dy)));
+                        }
+                    }
+                }
+                const std::pair<int, int> next[] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+                for (const auto& [nx, ny] : next) {
+                    if (nx >= 0 && ny >= h / 2 && nx < w && ny < h && label[ny * w + nx] < 0 && is_marker(img, nx, ny, m)) {
+                        label[ny * w + nx] = id;
+                        stack.push_back({nx, ny});
+                    }
+                }
+            }
+        }
+    }
+    return out;
+}
+
+// TextureTransformTest: in the rotation, scale and combined quads the arrow must point
+// at the green marker; red marks a rotation the wrong way, yellow a transform not applied.
+bool arrows_hit_green_only(const image::Image& img, bool print) {
+    const auto green = marker_distances(img, Marker::Green);
+    const auto red = marker_distances(img, Marker::Red);
+    const auto yellow = marker_distances(img, Marker::Yellow);
+    int green_hits = 0, wrong_hits = 0;
+    // An arrow tip stops a few pixels short of the marker it points at (8 at 384^2).
+    for (float d : green) {
+        green_hits += d <= 8.0f;
+    }
+    for (const auto* v : {&red, &yellow}) {
+        for (float d : *v) {
+            wrong_hits += d <= 8.0f;
+        }
+    }
+    if (print) {
+        std::printf("[TextureTransformTest] green markers touched by an arrow: %d of %zu; red or yellow touched: %d of %zu\n",
+                    green_hits, green.size(), wrong_hits, red.size() + yellow.size());
+    }
+    return green_hits == 3 && green.size() == 3 && wrong_hits == 0;
+}
+
+TEST_F(GpuTest, TextureTransformTestArrowsPointAtTheGreenMarkers) {
+    TEXEL_REQUIRE_ASSETS();
+    auto loaded = scene::load_gltf(assets_dir() / "gltf/TextureTransformTest/TextureTransformTest.gltf");
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    scene::Scene s = std::move(*loaded);
+    s.camera = front_orthographic(s);
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 384;
+    auto r = m_renderer->render(s, settings);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    const fs::path out = fs::path(TEXEL_TEST_OUTPUT_DIR) / "shared" / "TextureTransformTest.png";
+    fs::create_directories(out.parent_path());
+    EXPECT_TRUE(image::save_image(out, r->ldr.converted(image::PixelType::U8, 3)).ok());
+    EXPECT_TRUE(arrows_hit_green_only(r->ldr, true));
+    // The check can fail: rotating the other way points the arrows elsewhere.
+    for (scene::Material& m : s.materials) {
+        for (scene::TexCoordMap& t : m.texcoords) {
+            t.rotation = -t.rotation;
+        }
+    }
+    auto wrong = m_renderer->render(s, settings);
+    ASSERT_TRUE(wrong.ok());
+    EXPECT_FALSE(arrows_hit_green_only(wrong->ldr, true));
+}
+
+}  // namespace
+}  // namespace texel::test
