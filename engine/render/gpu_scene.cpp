@@ -42,12 +42,12 @@ Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSiz
                                  const std::string& name) {
     auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::device_local(size, usage), name);
     TEXEL_TRY(buffer);
-    auto staging = vk::Buffer::create(ctx, vk::BufferDesc::staging(size), name + " (staging)");
+    auto staging = ctx.staging(size);
     TEXEL_TRY(staging);
-    staging->write(data, size);
+    (*staging)->write(data, size);
     TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
         const VkBufferCopy copy{0, 0, size};
-        vkCmdCopyBuffer(cmd, staging->handle(), buffer->handle(), 1, &copy);
+        vkCmdCopyBuffer(cmd, (*staging)->handle(), buffer->handle(), 1, &copy);
         // The copy completes before the fence; the draw submission that follows is ordered
         // after it by the fence wait, and its vertex-input reads see the data.
     }));
@@ -288,7 +288,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
         g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
-                                  tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path)});
+                                  tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path),
+                                  tex->staging_ms, tex->submit_ms});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
         if (!key.empty()) {

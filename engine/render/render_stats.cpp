@@ -27,10 +27,11 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "textures: %u (%llu)\n", s.textures, static_cast<unsigned long long>(s.texture_bytes));
     std::fprintf(out, "texture bytes without mips: %llu\n", static_cast<unsigned long long>(s.texture_base_bytes));
     for (const TextureStats& t : s.texture_list) {
-        std::fprintf(out, "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s\n", t.name.c_str(),
-                     t.width, t.height, t.format.c_str(), static_cast<unsigned long long>(t.bytes),
+        std::fprintf(out, "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s, staging %.1f ms, copy and mips %.1f ms\n",
+                     t.name.c_str(), t.width, t.height, t.format.c_str(), static_cast<unsigned long long>(t.bytes),
                      static_cast<unsigned long long>(t.base_bytes),
-                     t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0, t.mips.c_str());
+                     t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0, t.mips.c_str(),
+                     t.staging_ms, t.submit_ms);
     }
     std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
     if (s.draw_gpu_ms) {

@@ -16,6 +16,8 @@ struct TextureStats {
     std::uint64_t bytes = 0;       // as uploaded (with mips, or the rip-map atlas)
     std::uint64_t base_bytes = 0;  // level 0 alone
     std::string mips;              // none, blit, cpu, ripmap (cpu)
+    double staging_ms = 0.0;       // wall time: pyramid (cpu), staging buffer and its fill
+    double submit_ms = 0.0;        // wall time: copy and blits, submitted and waited for
 };
 
 struct RenderStats {

@@ -1,5 +1,7 @@
 #include "vk/context.hpp"
 
+#include "vk/buffer.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -340,10 +342,21 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     return ctx;
 }
 
+Result<Buffer*> Context::staging(VkDeviceSize size) {
+    if (!m_staging || m_staging->size() < size) {
+        m_staging.reset();  // the previous upload has completed: nothing uses it
+        auto b = Buffer::create(*this, BufferDesc::staging(size), "staging (shared)");
+        TEXEL_TRY(b);
+        m_staging = std::make_unique<Buffer>(std::move(*b));
+    }
+    return m_staging.get();
+}
+
 Context::~Context() {
     if (m_device != VK_NULL_HANDLE) {
         vkDeviceWaitIdle(m_device);
         m_command_pool = UniqueCommandPool();
+        m_staging.reset();
         m_allocator.reset();
         vkDestroyDevice(m_device, nullptr);
     }

@@ -50,6 +50,8 @@ struct ValidationCounts {
     std::uint32_t total() const { return errors + warnings; }
 };
 
+class Buffer;
+
 class Context {
 public:
     static Result<std::unique_ptr<Context>> create(const ContextDesc& desc);
@@ -74,6 +76,12 @@ public:
     VkFormatProperties format_properties(VkFormat format) const;
 
     Allocator& allocator() { return *m_allocator; }
+
+    // A host-visible staging buffer of at least `size` bytes, kept and reused by every
+    // upload: each one waits for its submission, so one buffer serves them all, and its
+    // pages are touched once instead of once per texture (a fresh 16 MB buffer cost
+    // about 45 ms on lavapipe, mostly page faults). Grows when a larger one is needed.
+    Result<Buffer*> staging(VkDeviceSize size);
 
     bool validation_enabled() const { return m_messenger != VK_NULL_HANDLE; }
     // Warnings and errors the validation layer reported since creation.
@@ -102,6 +110,7 @@ private:
     VkPhysicalDeviceProperties m_properties{};
     EnabledFeatures m_features;
     std::unique_ptr<Allocator> m_allocator;
+    std::unique_ptr<Buffer> m_staging;
     std::unique_ptr<MessageCounters> m_counters = std::make_unique<MessageCounters>();
     double m_instance_ms = 0.0;
     double m_device_ms = 0.0;

@@ -3,6 +3,7 @@
 #include <span>
 #include <vector>
 
+#include "core/timer.hpp"
 #include "image/mip.hpp"
 #include "image/pyramid.hpp"
 #include "vk/barrier.hpp"
@@ -145,6 +146,7 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
         std::uint32_t level;
         std::uint32_t layer;
     };
+    Timer timer;
     std::vector<std::vector<image::Image>> pyramids;
     std::vector<Upload> uploads;
     for (std::uint32_t layer = 0; layer < layers.size(); ++layer) {
@@ -169,12 +171,12 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
                            image::mip_extent(d.height, level) * first.pixel_bytes() * layers.size();
     }
 
-    auto staging = Buffer::create(ctx, BufferDesc::staging(staging_size), name + " (staging)");
+    auto staging = ctx.staging(staging_size);
     TEXEL_TRY(staging);
     std::vector<VkBufferImageCopy> copies;
     VkDeviceSize offset = 0;
     for (const Upload& u : uploads) {
-        staging->write(u.pixels->data(), u.pixels->size_bytes(), offset);
+        (*staging)->write(u.pixels->data(), u.pixels->size_bytes(), offset);
         VkBufferImageCopy copy{};
         copy.bufferOffset = offset;
         copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
@@ -183,6 +185,8 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
         offset += u.pixels->size_bytes();
     }
 
+    tex.staging_ms = timer.elapsed_ms();
+    timer.reset();
     const VkImage handle = tex.image.handle();
     const MipPath path = tex.mip_path;
     GpuTimer mip_timer(ctx);
@@ -193,7 +197,7 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
                                    // Both the copy (level 0) and the blits (levels 1+) write after it.
                                    VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
                                    VK_ACCESS_2_TRANSFER_WRITE_BIT});
-               vkCmdCopyBufferToImage(cmd, staging->handle(), handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+               vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                                       static_cast<std::uint32_t>(copies.size()), copies.data());
                if (path == MipPath::Blit) {
                    mip_timer.begin(cmd);
@@ -209,6 +213,7 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     if (!submitted) {
         return submitted.error();
     }
+    tex.submit_ms = timer.elapsed_ms();
     if (path == MipPath::Blit) {
         tex.mip_gpu_ms = mip_timer.elapsed_ms();
     }

@@ -29,6 +29,8 @@ struct Texture {
     VkDeviceSize base_bytes = 0;  // level 0 texel data
     VkDeviceSize total_bytes = 0; // all levels' texel data
     std::optional<double> mip_gpu_ms;  // GPU time of the blit chain (timestamps), Blit path only
+    double staging_ms = 0.0;           // wall time: CPU pyramid (Cpu path), staging buffer, its fill
+    double submit_ms = 0.0;            // wall time: copy (+ blits) submitted and waited for
 };
 
 // True when `format` supports BLIT_SRC, BLIT_DST and SAMPLED_IMAGE_FILTER_LINEAR with
