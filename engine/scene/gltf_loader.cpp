@@ -6,12 +6,15 @@
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
+#include <thread>
 #include <tuple>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -95,6 +98,8 @@ private:
     Result<int> texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
                              image::TextureUsage usage, const std::string& element, TexCoordMap* map);
     Result<int> material(int index);
+    // Decodes every image the drawn materials use, on all cores.
+    Status decode_images();
     Status node(int index, const glm::mat4& parent, int depth);
     Status light(int index, const glm::mat4& world, const std::string& element);
     Status camera(int index, const glm::mat4& world, const std::string& element);
@@ -110,6 +115,14 @@ private:
     std::map<int, int> m_materials;            // glTF material -> scene material
     std::map<std::pair<int, image::TextureUsage>, int> m_textures;  // (glTF texture, use) -> scene texture
     std::map<std::string, int> m_prepared;  // (image, use) key -> first scene texture holding its pixels
+    struct DecodeJob {
+        int texture;  // scene texture to fill
+        int source;   // glTF image
+        image::TextureUsage usage;
+        std::string image_name;
+    };
+    std::vector<DecodeJob> m_jobs;
+    std::vector<std::pair<int, int>> m_copies;  // (scene texture, scene texture whose pixels it shares)
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
     int m_default_material = -1;
 };
@@ -317,27 +330,66 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     // Each (image, use) is decoded and prepared once; textures that share it under other
     // samplers copy the pixels and share the GPU upload (Texture::shared_key).
     const std::string key = "images[" + std::to_string(t.source) + "]/" + (usage == image::TextureUsage::Color ? "color" : usage == image::TextureUsage::Data ? "data" : "hdr");
+    // The pixels come later, from decode_images() (in parallel).
     Texture tex;
+    const int id = static_cast<int>(m_scene.textures.size());
     if (auto done = m_prepared.find(key); done != m_prepared.end()) {
-        tex.pixels = m_scene.textures[done->second].pixels;
-        tex.format = m_scene.textures[done->second].format;
+        m_copies.emplace_back(id, done->second);
     } else {
-        auto decoded = decode_image(bytes->second, gi, m_file + ": " + image_name);
-        TEXEL_TRY(decoded);
-        auto prepared = image::prepare_texture(*decoded, usage, m_options.max_texture_dimension,
-                                               m_file + ": images[" + std::to_string(t.source) + "]");
-        TEXEL_TRY(prepared);
-        tex.pixels = std::move(prepared->pixels);
-        tex.format = prepared->format;
-        m_prepared[key] = static_cast<int>(m_scene.textures.size());
+        m_jobs.push_back({id, t.source, usage, image_name});
+        m_prepared[key] = id;
     }
     tex.shared_key = key;
     tex.name = gi.uri.empty() ? (gi.name.empty() ? name : gi.name) : gi.uri;
     tex.sampler = map_sampler(m_model, t.sampler, m_options.default_anisotropy);
     m_scene.textures.push_back(std::move(tex));
-    const int id = static_cast<int>(m_scene.textures.size()) - 1;
     m_textures[{index, usage}] = id;
     return id;
+}
+
+Status Loader::decode_images() {
+    // Each job decodes and prepares one (image, use) into its scene texture; the
+    // vector of textures does not change size meanwhile, so the threads write apart.
+    std::vector<std::optional<Error>> errors(m_jobs.size());
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t j = next++; j < m_jobs.size(); j = next++) {
+            const DecodeJob& job = m_jobs[j];
+            auto decoded = decode_image(m_store.encoded.at(job.source), m_model.images[job.source],
+                                        m_file + ": " + job.image_name);
+            if (!decoded) {
+                errors[j] = decoded.error();
+                continue;
+            }
+            auto prepared = image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
+                                                   m_file + ": images[" + std::to_string(job.source) + "]");
+            if (!prepared) {
+                errors[j] = prepared.error();
+                continue;
+            }
+            m_scene.textures[job.texture].pixels = std::move(prepared->pixels);
+            m_scene.textures[job.texture].format = prepared->format;
+        }
+    };
+    const std::size_t threads = std::min<std::size_t>(m_jobs.size(), std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (std::size_t i = 1; i < threads; ++i) {
+        pool.emplace_back(work);
+    }
+    work();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+    for (const auto& e : errors) {
+        if (e) {
+            return *e;  // the first in file order, whichever thread finished first
+        }
+    }
+    for (const auto& [copy, from] : m_copies) {
+        m_scene.textures[copy].pixels = m_scene.textures[from].pixels;
+        m_scene.textures[copy].format = m_scene.textures[from].format;
+    }
+    return ok_status();
 }
 
 double number(const tinygltf::Value& v, double fallback) {
@@ -896,6 +948,7 @@ Result<Scene> Loader::run() {
         return make_error(ErrorCode::ParseError,
                           m_file + ": scenes[" + std::to_string(scene_index) + "] has no triangles to draw");
     }
+    TEXEL_TRY(decode_images());
     // The file's punctual lights, or the default rig when it has none: a key directional
     // light whose intensity is close to pi, so a white Lambert surface facing it comes
     // out near 1. Ambient (standing in for image-based lighting) is there in both cases.
