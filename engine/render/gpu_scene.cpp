@@ -130,16 +130,11 @@ MaterialUniforms material_uniforms(const scene::Material& m) {
 
 std::vector<int> sampled_textures(const scene::Material& m, std::uint32_t f) {
     std::vector<int> out;
-    auto add = [&](std::uint32_t bit, int texture) {
-        if ((f & bit) && texture >= 0) {
-            out.push_back(texture);
+    for (const MaterialTexture& t : kMaterialTextures) {
+        if ((f & t.feature) && m.texture(t.slot) >= 0) {
+            out.push_back(m.texture(t.slot));
         }
-    };
-    add(kFeatureBaseColorTexture, m.base_color_texture);
-    add(kFeatureMetallicRoughnessTexture, m.metallic_roughness_texture);
-    add(kFeatureNormalMap, m.normal_texture);
-    add(kFeatureOcclusionTexture, m.occlusion_texture);
-    add(kFeatureEmissiveTexture, m.emissive_texture);
+    }
     return out;
 }
 

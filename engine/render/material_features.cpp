@@ -25,17 +25,6 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureAlphaBlend, "ALPHA_BLEND"},
     {kFeatureUnlit, "UNLIT"},
 };
-
-int slot_texture(const scene::Material& m, int slot) {
-    switch (slot) {
-        case scene::kSlotBaseColor: return m.base_color_texture;
-        case scene::kSlotMetallicRoughness: return m.metallic_roughness_texture;
-        case scene::kSlotNormal: return m.normal_texture;
-        case scene::kSlotOcclusion: return m.occlusion_texture;
-        case scene::kSlotEmissive: return m.emissive_texture;
-        default: return -1;
-    }
-}
 }  // namespace
 
 std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material, DebugView view) {
@@ -46,7 +35,7 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
         case scene::AlphaMode::Blend: f |= kFeatureAlphaBlend; break;
     }
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
-        if (slot_texture(material, slot) >= 0) {
+        if (material.texture(static_cast<scene::TextureSlot>(slot)) >= 0) {
             const scene::TexCoordMap& map = material.texcoords[slot];
             if (map.has_transform()) {
                 f |= kFeatureTextureTransform;

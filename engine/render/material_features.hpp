@@ -30,6 +30,21 @@ enum MaterialFeature : std::uint32_t {
     kFeatureUnlit = 1u << 16,             // KHR_materials_unlit
 };
 
+// The material textures: the feature that samples each, its binding in set 1
+// (shaders/include/material.glsl) and its slot.
+struct MaterialTexture {
+    std::uint32_t feature;
+    std::uint32_t binding;
+    scene::TextureSlot slot;
+};
+inline constexpr MaterialTexture kMaterialTextures[] = {
+    {kFeatureBaseColorTexture, 1, scene::kSlotBaseColor},
+    {kFeatureMetallicRoughnessTexture, 3, scene::kSlotMetallicRoughness},
+    {kFeatureNormalMap, 4, scene::kSlotNormal},
+    {kFeatureOcclusionTexture, 5, scene::kSlotOcclusion},
+    {kFeatureEmissiveTexture, 6, scene::kSlotEmissive},
+};
+
 // The features that change the vertex shader and the vertex input (the streams read).
 inline constexpr std::uint32_t kVertexFeatures = kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
 

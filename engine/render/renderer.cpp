@@ -63,20 +63,6 @@ LightUniforms light_uniforms(const scene::Light& light) {
     return u;
 }
 
-// Material textures: the feature that samples each, its binding in set 1 and its slot.
-struct MaterialTexture {
-    std::uint32_t feature;
-    std::uint32_t binding;
-    int scene::Material::*texture;
-};
-constexpr MaterialTexture kMaterialTextures[] = {
-    {kFeatureBaseColorTexture, 1, &scene::Material::base_color_texture},
-    {kFeatureMetallicRoughnessTexture, 3, &scene::Material::metallic_roughness_texture},
-    {kFeatureNormalMap, 4, &scene::Material::normal_texture},
-    {kFeatureOcclusionTexture, 5, &scene::Material::occlusion_texture},
-    {kFeatureEmissiveTexture, 6, &scene::Material::emissive_texture},
-};
-
 // Optional vertex streams (shaders/basic/lit.vert): binding, location, format, and the
 // mesh's buffer.
 struct VertexStream {
@@ -296,11 +282,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     const scene::Camera& cam = scene.camera;
     FrameUniforms frame{};
     const glm::mat4 view_matrix = math::view_matrix(cam.pose);
-    const glm::mat4 projection =
-        cam.projection == scene::Projection::Orthographic
-            ? math::orthographic_vk(cam.ortho_ymag * aspect, cam.ortho_ymag, cam.near_plane, cam.far_plane)
-            : math::perspective_vk(cam.fov_y_deg, aspect, cam.near_plane, cam.far_plane);
-    frame.view_proj = projection * view_matrix;
+    frame.view_proj = cam.projection_matrix(aspect) * view_matrix;
     frame.camera_position = glm::vec4(cam.pose.eye, 1.0f);
     frame.ambient = glm::vec4(scene.ambient, 0.0f);
     const std::size_t light_count = std::min(scene.lights.size(), scene::kMaxLights);
@@ -379,7 +361,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
                      sizeof(MaterialUniforms));
         for (const MaterialTexture& mt : kMaterialTextures) {
             if (features & mt.feature) {
-                const GpuTexture& t = *gpu.textures[m.*mt.texture];
+                const GpuTexture& t = *gpu.textures[m.texture(mt.slot)];
                 write_image(set, mt.binding, t.texture->image.view(), t.sampler);
             }
         }

@@ -711,10 +711,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
         // A normal map needs tangents: generated (MikkTSpace-style) when the file has none.
         const Material& used = m_scene.materials[material_id];
         if (uvs1.empty()) {
-            const int slots[] = {used.base_color_texture, used.metallic_roughness_texture, used.normal_texture,
-                                 used.occlusion_texture, used.emissive_texture};
             for (int slot = 0; slot < kSlotCount; ++slot) {
-                if (slots[slot] >= 0 && used.texcoords[slot].set == 1) {
+                if (used.texture(static_cast<TextureSlot>(slot)) >= 0 && used.texcoords[slot].set == 1) {
                     log::warn(m_file + ": " + where + ": its material reads TEXCOORD_1, which it lacks; TEXCOORD_0 is used");
                     break;
                 }

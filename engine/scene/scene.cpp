@@ -22,6 +22,24 @@ Bounds Scene::bounds() const {
     return {lo, hi};
 }
 
+int Material::texture(TextureSlot slot) const {
+    switch (slot) {
+        case kSlotBaseColor: return base_color_texture;
+        case kSlotMetallicRoughness: return metallic_roughness_texture;
+        case kSlotNormal: return normal_texture;
+        case kSlotOcclusion: return occlusion_texture;
+        case kSlotEmissive: return emissive_texture;
+        case kSlotCount: break;
+    }
+    return -1;
+}
+
+glm::mat4 Camera::projection_matrix(float aspect) const {
+    return projection == Projection::Orthographic
+               ? math::orthographic_vk(ortho_ymag * aspect, ortho_ymag, near_plane, far_plane)
+               : math::perspective_vk(fov_y_deg, aspect, near_plane, far_plane);
+}
+
 std::array<glm::vec3, 2> TexCoordMap::rows() const {
     // T * R * S with s' = cos * s + sin * t, t' = -sin * s + cos * t. Reading the
     // specification's GLSL mat3 as column-major gives the opposite sign; the markers of

@@ -126,6 +126,8 @@ struct Material {
     bool unlit = false;           // KHR_materials_unlit: base colour only, no lighting
     bool double_sided = false;    // no back-face culling (lit from both sides)
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
+
+    int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none
 };
 
 struct Instance {
@@ -163,6 +165,11 @@ struct Camera {
     float near_plane = 0.05f;
     float far_plane = 100.0f;
     bool placed = true;        // glTF: false for a camera no node of the scene uses
+
+    // Vulkan clip-space projection for an image of width / height `aspect`
+    // (orthographic: ymag tall, ymag * aspect wide).
+    glm::mat4 projection_matrix(float aspect) const;
+    glm::mat4 view_projection(float aspect) const { return projection_matrix(aspect) * math::view_matrix(pose); }
 };
 
 struct Bounds {

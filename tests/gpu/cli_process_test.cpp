@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "gpu/golden.hpp"
+#include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
 #include "scenes/test_scenes.hpp"
 
@@ -181,9 +182,7 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
 class SharedModel : public Cli, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(SharedModel, RendersWithValidation) {
-    // $TEXEL_ASSETS_DIR overrides the default ../shared/assets beside the source tree.
-    const char* env = std::getenv("TEXEL_ASSETS_DIR");
-    const fs::path assets = env && *env ? fs::path(env) : fs::path(TEXEL_ASSETS_DIR);
+    const fs::path assets = shared_assets_dir();
     const fs::path gltf = assets / "gltf" / GetParam();
     if (!fs::exists(assets)) {
         GTEST_SKIP() << "shared assets not found at " << assets << " (set TEXEL_ASSETS_DIR): skipped";

@@ -7,7 +7,6 @@
 
 #include "gpu/golden.hpp"
 #include "gpu/gpu_fixture.hpp"
-#include "math/camera.hpp"
 #include "render/material_features.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scenes/test_scenes.hpp"
@@ -49,16 +48,8 @@ protected:
         return std::move(*r);
     }
 
-    // Pixel of world point p through the scene's camera (aspect 1).
-    glm::vec2 pixel(glm::vec3 p) const {
-        const scene::Camera& c = m_scene.camera;
-        const glm::mat4 proj = c.projection == scene::Projection::Orthographic
-                                   ? math::orthographic_vk(c.ortho_ymag, c.ortho_ymag, c.near_plane, c.far_plane)
-                                   : math::perspective_vk(c.fov_y_deg, 1.0f, c.near_plane, c.far_plane);
-        const glm::vec4 clip = proj * math::view_matrix(c.pose) * glm::vec4(p, 1.0f);
-        const glm::vec2 ndc = glm::vec2(clip) / clip.w;
-        return (ndc * 0.5f + 0.5f) * 256.0f;
-    }
+    // Pixel of world point p through the scene's camera.
+    glm::vec2 pixel(glm::vec3 p) const { return project_to_pixel(m_scene.camera, 256, 256, p); }
 
     glm::vec3 hdr_at(const render::RenderResult& r, glm::vec3 p) const {
         const glm::vec2 q = glm::clamp(pixel(p), glm::vec2(0.0f), glm::vec2(255.0f));

@@ -15,6 +15,17 @@ render::RenderSettings settings_256() {
     return s;
 }
 
+std::filesystem::path shared_assets_dir() {
+    const char* env = std::getenv("TEXEL_ASSETS_DIR");
+    return env && *env ? std::filesystem::path(env) : std::filesystem::path(TEXEL_ASSETS_DIR);
+}
+
+glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height, glm::vec3 p) {
+    const glm::vec4 clip = camera.view_projection(static_cast<float>(width) / static_cast<float>(height)) *
+                           glm::vec4(p, 1.0f);
+    return (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(width, height);
+}
+
 void expect_finite(const image::Image& hdr) {
     for (std::uint32_t y = 0; y < hdr.height(); ++y) {
         for (std::uint32_t x = 0; x < hdr.width(); ++x) {

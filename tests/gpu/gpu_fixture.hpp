@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <memory>
 
 #include "image/image_diff.hpp"
@@ -22,6 +23,12 @@ inline constexpr image::DiffTolerance kSceneTolerance{2.0f / 255.0f, 0.005};
 render::RenderSettings settings_256();
 // Every channel of every pixel is finite (no NaN, no Inf).
 void expect_finite(const image::Image& hdr);
+
+// The shared sample assets: $TEXEL_ASSETS_DIR, else ../shared/assets beside the sources.
+std::filesystem::path shared_assets_dir();
+
+// Where world point p lands in a width x height image through `camera`, in pixels.
+glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height, glm::vec3 p);
 
 class GpuTest : public ::testing::Test {
 protected:

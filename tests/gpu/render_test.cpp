@@ -206,11 +206,6 @@ TEST_F(GpuTest, InvalidTargetsAreRefusedWithTheLimit) {
     EXPECT_FALSE(m_renderer->render(*scene, s).ok());
 }
 
-}  // namespace
-}  // namespace texel::test
-
-namespace texel::test {
-namespace {
 
 // Khronos PBR Neutral written out on the CPU, for the tonemap test below.
 float pbr_neutral_grey(float x) {
@@ -269,11 +264,6 @@ TEST_F(GpuTest, TonemapsOnKnownGreys) {
     }
 }
 
-}  // namespace
-}  // namespace texel::test
-
-namespace texel::test {
-namespace {
 
 // Lights at their extremes: a point light lying on the surface (distance 0), a spot whose
 // cones are both 0, a directional light with a zero direction, intensities of 1e30, and

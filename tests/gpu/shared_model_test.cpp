@@ -3,27 +3,20 @@
 // Skipped, visibly, when ../shared/assets is absent ($TEXEL_ASSETS_DIR overrides).
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 
 #include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
-#include "math/camera.hpp"
 #include "scene/gltf_loader.hpp"
 
 namespace texel::test {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path assets_dir() {
-    const char* env = std::getenv("TEXEL_ASSETS_DIR");
-    return env && *env ? fs::path(env) : fs::path(TEXEL_ASSETS_DIR);
-}
-
-#define TEXEL_REQUIRE_ASSETS()                                                                                 \
-    if (!fs::exists(assets_dir())) {                                                                           \
-        GTEST_SKIP() << "shared assets not found at " << assets_dir() << " (set TEXEL_ASSETS_DIR): skipped"; \
+#define TEXEL_REQUIRE_ASSETS()                                                                                       \
+    if (!fs::exists(shared_assets_dir())) {                                                                          \
+        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir() << " (set TEXEL_ASSETS_DIR): skipped"; \
     }
 
 struct Rect {
@@ -43,10 +36,35 @@ scene::Camera front_orthographic(const scene::Scene& s) {
 }
 
 glm::vec2 to_pixel(const scene::Camera& c, std::uint32_t size, glm::vec3 p) {
-    const glm::mat4 vp = math::orthographic_vk(c.ortho_ymag, c.ortho_ymag, c.near_plane, c.far_plane) *
-                         math::view_matrix(c.pose);
-    const glm::vec4 clip = vp * glm::vec4(p, 1.0f);
-    return (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * static_cast<float>(size);
+    return project_to_pixel(c, size, size, p);
+}
+
+// A shared model (path under the assets' gltf/) with front_orthographic's camera.
+scene::Scene load_front(const std::string& model) {
+    auto loaded = scene::load_gltf(shared_assets_dir() / "gltf" / model);
+    EXPECT_TRUE(loaded.ok()) << loaded.error().message;
+    if (!loaded) {
+        return {};
+    }
+    loaded->camera = front_orthographic(*loaded);
+    return std::move(*loaded);
+}
+
+// A size x size image of the scene, also written to test_output/gpu/shared/NAME.png to
+// look at.
+image::Image render_saved(render::Renderer& renderer, const scene::Scene& s, std::uint32_t size,
+                          const std::string& name) {
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = size;
+    auto r = renderer.render(s, settings);
+    EXPECT_TRUE(r.ok()) << r.error().message;
+    if (!r) {
+        return image::Image(size, size, 4, image::PixelType::U8);
+    }
+    const fs::path out = fs::path(TEXEL_TEST_OUTPUT_DIR) / "shared" / (name + ".png");
+    fs::create_directories(out.parent_path());
+    EXPECT_TRUE(image::save_image(out, r->ldr.converted(image::PixelType::U8, 3)).ok());
+    return std::move(r->ldr);
 }
 
 // What a tile shows, as fractions of its pixels (inset 10% from each edge): green (the
@@ -115,22 +133,13 @@ std::vector<TilePair> texture_settings_tiles(const scene::Scene& s, std::uint32_
 
 TEST_F(GpuTest, TextureSettingsTestTilesMatchTheirSamplePassTiles) {
     TEXEL_REQUIRE_ASSETS();
-    auto loaded = scene::load_gltf(assets_dir() / "gltf/TextureSettingsTest/TextureSettingsTest.gltf");
-    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
-    scene::Scene s = std::move(*loaded);
-    s.camera = front_orthographic(s);
-    render::RenderSettings settings = settings_256();
-    settings.width = settings.height = 384;
-    auto r = m_renderer->render(s, settings);
-    ASSERT_TRUE(r.ok()) << r.error().message;
+    scene::Scene s = load_front("TextureSettingsTest/TextureSettingsTest.gltf");
+    const image::Image img = render_saved(*m_renderer, s, 384, "TextureSettingsTest");
     const auto pairs = texture_settings_tiles(s, 384);
     ASSERT_EQ(pairs.size(), 8u) << "single- and double-sided, clamp, repeat and mirror on s and t";
     for (const TilePair& p : pairs) {
-        EXPECT_TRUE(tiles_match(r->ldr, p.test, p.sample, true, p.mesh)) << p.mesh;
+        EXPECT_TRUE(tiles_match(img, p.test, p.sample, true, p.mesh)) << p.mesh;
     }
-    const fs::path out = fs::path(TEXEL_TEST_OUTPUT_DIR) / "shared" / "TextureSettingsTest.png";
-    fs::create_directories(out.parent_path());
-    EXPECT_TRUE(image::save_image(out, r->ldr.converted(image::PixelType::U8, 3)).ok());
 
     // The check can fail: with every sampler forced to REPEAT and back faces drawn, the
     // clamp, mirror and single-sided tiles no longer match.
@@ -140,15 +149,12 @@ TEST_F(GpuTest, TextureSettingsTestTilesMatchTheirSamplePassTiles) {
     for (scene::Material& m : s.materials) {
         m.double_sided = true;
     }
-    auto wrong = m_renderer->render(s, settings);
-    ASSERT_TRUE(wrong.ok());
+    const image::Image wrong = render_saved(*m_renderer, s, 384, "TextureSettingsTest_forced_repeat");
     int mismatches = 0;
     for (const TilePair& p : pairs) {
-        mismatches += !tiles_match(wrong->ldr, p.test, p.sample, true, p.mesh + " (forced REPEAT)");
+        mismatches += !tiles_match(wrong, p.test, p.sample, true, p.mesh + " (forced REPEAT)");
     }
     EXPECT_EQ(mismatches, 5) << "clamp s/t, mirror s/t and single-sided";
-    EXPECT_TRUE(image::save_image(out.parent_path() / "TextureSettingsTest_forced_repeat.png",
-                                  wrong->ldr.converted(image::PixelType::U8, 3)).ok());
 }
 
 // Fractions of a screen rectangle's pixels that are strongly red, green or blue, leaving
@@ -210,7 +216,7 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
         Rect bottom{all.min + cell * glm::vec2(c, 1), all.min + cell * glm::vec2(c + 1, 2)};
         const glm::vec3 a = primary_fractions(img, top, board), b = primary_fractions(img, bottom, board);
         if (print) {
-            std::printf("[VertexColorTest] board %.3f %.3f %.3f column %d: test r/g/b %.3f %.3f %.3f, sample %.3f %.3f %.3f\n", board.r, board.g, board.b, c, a.r, a.g,
+            std::printf("[VertexColorTest] column %d: test r/g/b %.3f %.3f %.3f, sample %.3f %.3f %.3f\n", c, a.r, a.g,
                         a.b, b.r, b.g, b.b);
         }
         mismatches += glm::length(a - b) > 0.03f || glm::length(b) < 0.05f;
@@ -220,28 +226,15 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
 
 TEST_F(GpuTest, VertexColorTestRowMatchesItsSamplePassRow) {
     TEXEL_REQUIRE_ASSETS();
-    auto loaded = scene::load_gltf(assets_dir() / "gltf/VertexColorTest/VertexColorTest.gltf");
-    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
-    scene::Scene s = std::move(*loaded);
-    s.camera = front_orthographic(s);
-    render::RenderSettings settings = settings_256();
-    auto r = m_renderer->render(s, settings);
-    ASSERT_TRUE(r.ok()) << r.error().message;
-    EXPECT_EQ(vertex_color_mismatches(s, r->ldr, true), 0);
+    scene::Scene s = load_front("VertexColorTest/VertexColorTest.gltf");
+    EXPECT_EQ(vertex_color_mismatches(s, render_saved(*m_renderer, s, 256, "VertexColorTest"), true), 0);
     // The check can fail: without the vertex colours the test row's checks are white.
     for (scene::Mesh& m : s.meshes) {
         m.colors.clear();
     }
-    auto wrong = m_renderer->render(s, settings);
-    ASSERT_TRUE(wrong.ok());
-    EXPECT_EQ(vertex_color_mismatches(s, wrong->ldr, false), 3);
+    EXPECT_EQ(vertex_color_mismatches(s, render_saved(*m_renderer, s, 256, "VertexColorTest_no_colors"), false), 3);
 }
 
-}  // namespace
-}  // namespace texel::test
-
-namespace texel::test {
-namespace {
 
 // TextureTransformTest's markers: saturated green (correct), red (rotated the wrong
 // way) and yellow (transform not applied) squares in the arrow row.
@@ -322,27 +315,15 @@ bool arrows_hit_green_only(const image::Image& img, bool print) {
 
 TEST_F(GpuTest, TextureTransformTestArrowsPointAtTheGreenMarkers) {
     TEXEL_REQUIRE_ASSETS();
-    auto loaded = scene::load_gltf(assets_dir() / "gltf/TextureTransformTest/TextureTransformTest.gltf");
-    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
-    scene::Scene s = std::move(*loaded);
-    s.camera = front_orthographic(s);
-    render::RenderSettings settings = settings_256();
-    settings.width = settings.height = 384;
-    auto r = m_renderer->render(s, settings);
-    ASSERT_TRUE(r.ok()) << r.error().message;
-    const fs::path out = fs::path(TEXEL_TEST_OUTPUT_DIR) / "shared" / "TextureTransformTest.png";
-    fs::create_directories(out.parent_path());
-    EXPECT_TRUE(image::save_image(out, r->ldr.converted(image::PixelType::U8, 3)).ok());
-    EXPECT_TRUE(arrows_hit_green_only(r->ldr, true));
+    scene::Scene s = load_front("TextureTransformTest/TextureTransformTest.gltf");
+    EXPECT_TRUE(arrows_hit_green_only(render_saved(*m_renderer, s, 384, "TextureTransformTest"), true));
     // The check can fail: rotating the other way points the arrows elsewhere.
     for (scene::Material& m : s.materials) {
         for (scene::TexCoordMap& t : m.texcoords) {
             t.rotation = -t.rotation;
         }
     }
-    auto wrong = m_renderer->render(s, settings);
-    ASSERT_TRUE(wrong.ok());
-    EXPECT_FALSE(arrows_hit_green_only(wrong->ldr, true));
+    EXPECT_FALSE(arrows_hit_green_only(render_saved(*m_renderer, s, 384, "TextureTransformTest_reversed"), true));
 }
 
 }  // namespace

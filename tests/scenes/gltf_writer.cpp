@@ -10,26 +10,6 @@
 namespace texel::test_scenes {
 namespace {
 
-std::string base64(const std::vector<unsigned char>& in) {
-    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((in.size() + 2) / 3 * 4);
-    for (std::size_t i = 0; i < in.size(); i += 3) {
-        const std::size_t left = std::min<std::size_t>(3, in.size() - i);
-        unsigned v = in[i] << 16;
-        if (left > 1) {
-            v |= in[i + 1] << 8;
-        }
-        if (left > 2) {
-            v |= in[i + 2];
-        }
-        out += table[v >> 18];
-        out += table[(v >> 12) & 63];
-        out += left > 1 ? table[(v >> 6) & 63] : '=';
-        out += left > 2 ? table[v & 63] : '=';
-    }
-    return out;
-}
 
 std::string join(const std::vector<std::string>& items) {
     std::string s;
@@ -58,6 +38,27 @@ std::vector<float> flatten(const auto& vectors, int components) {
 }
 
 }  // namespace
+
+std::string base64(const std::vector<unsigned char>& in) {
+    static const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    for (std::size_t i = 0; i < in.size(); i += 3) {
+        const std::size_t left = std::min<std::size_t>(3, in.size() - i);
+        unsigned v = in[i] << 16;
+        if (left > 1) {
+            v |= in[i + 1] << 8;
+        }
+        if (left > 2) {
+            v |= in[i + 2];
+        }
+        out += table[v >> 18];
+        out += table[(v >> 12) & 63];
+        out += left > 1 ? table[(v >> 6) & 63] : '=';
+        out += left > 2 ? table[v & 63] : '=';
+    }
+    return out;
+}
 
 MeshData make_quad(glm::vec2 half, glm::vec2 uv_min, glm::vec2 uv_max, int cells) {
     MeshData m;
@@ -129,12 +130,14 @@ int GltfWriter::add_floats(const std::vector<float>& values, int components, boo
             lo[i % components] = std::min(lo[i % components], values[i]);
             hi[i % components] = std::max(hi[i % components], values[i]);
         }
-        std::string a, b;
-        for (int c = 0; c < components; ++c) {
-            a += (c ? ", " : "") + num(lo[c]);
-            b += (c ? ", " : "") + num(hi[c]);
-        }
-        json += R"(, "min": [)" + a + R"(], "max": [)" + b + "]";
+        auto list = [components](const std::vector<float>& v) {
+            std::string out = "[";
+            for (int c = 0; c < components; ++c) {
+                out.append(c ? ", " : "").append(num(v[c]));
+            }
+            return out.append("]");
+        };
+        json.append(R"(, "min": )").append(list(lo)).append(R"(, "max": )").append(list(hi));
     }
     return push(m_accessors, json + "}");
 }

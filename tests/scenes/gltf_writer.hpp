@@ -15,6 +15,9 @@
 
 namespace texel::test_scenes {
 
+// Standard base64 (with padding), for data URIs.
+std::string base64(const std::vector<unsigned char>& bytes);
+
 // Triangle-list geometry with the optional streams the loader reads.
 struct MeshData {
     std::vector<glm::vec3> positions;

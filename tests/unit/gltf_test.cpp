@@ -17,24 +17,8 @@
 namespace texel::scene {
 namespace {
 namespace fs = std::filesystem;
+using test_scenes::base64;
 
-std::string base64(const std::vector<unsigned char>& in) {
-    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    std::size_t i = 0;
-    for (; i + 2 < in.size(); i += 3) {
-        const unsigned v = (in[i] << 16) | (in[i + 1] << 8) | in[i + 2];
-        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
-    }
-    if (i + 1 == in.size()) {
-        const unsigned v = in[i] << 16;
-        out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-    } else if (i + 2 == in.size()) {
-        const unsigned v = (in[i] << 16) | (in[i + 1] << 8);
-        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-    }
-    return out;
-}
 
 template <typename T>
 void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
@@ -312,11 +296,6 @@ TEST(Gltf, BadInputNamesTheElement) {
     }
 }
 
-}  // namespace
-}  // namespace texel::scene
-
-namespace texel::scene {
-namespace {
 
 // The project's own test scenes (tests/scenes) through the loader: every material feature,
 // light and camera parsed as written.
