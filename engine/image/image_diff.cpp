@@ -32,8 +32,29 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
                               " vs " + std::to_string(b.width()) + "x" + std::to_string(b.height()) +
                               "x" + std::to_string(b.channels()));
     }
-    const OIIO::ImageBuf ba = wrap_as_float(a);
-    const OIIO::ImageBuf bb = wrap_as_float(b);
+    // OIIO's compare skips nothing: a NaN makes every comparison false, so a NaN pixel
+    // would count as a match. Non-finite pixels are counted here and zeroed in both copies
+    // so the figures describe the rest.
+    Image fa = a.converted(PixelType::F32, a.channels());
+    Image fb = b.converted(PixelType::F32, b.channels());
+    std::uint64_t nonfinite = 0;
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            bool bad = false;
+            for (std::uint32_t c = 0; c < a.channels(); ++c) {
+                bad = bad || !std::isfinite(fa.get(x, y, c)) || !std::isfinite(fb.get(x, y, c));
+            }
+            if (bad) {
+                ++nonfinite;
+                for (std::uint32_t c = 0; c < a.channels(); ++c) {
+                    fa.set(x, y, c, 0.0f);
+                    fb.set(x, y, c, 0.0f);
+                }
+            }
+        }
+    }
+    const OIIO::ImageBuf ba = wrap_as_float(fa);
+    const OIIO::ImageBuf bb = wrap_as_float(fb);
     // nthreads = 1: the figures must not depend on thread scheduling.
     const auto cr = OIIO::ImageBufAlgo::compare(ba, bb, tol.max_abs, tol.max_abs, OIIO::ROI(), 1);
     DiffResult r;
@@ -42,13 +63,14 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
     r.rmse = cr.rms_error;
     r.psnr = cr.rms_error > 0.0 ? 20.0 * std::log10(1.0 / cr.rms_error)
                                 : std::numeric_limits<double>::infinity();
-    r.failing_pixels = static_cast<std::uint64_t>(cr.nfail);
+    r.failing_pixels = static_cast<std::uint64_t>(cr.nfail) + nonfinite;
+    r.nonfinite_pixels = nonfinite;
     r.pixels = static_cast<std::uint64_t>(a.width()) * a.height();
     r.fail_fraction = r.pixels ? static_cast<double>(r.failing_pixels) / static_cast<double>(r.pixels) : 0.0;
     r.max_x = cr.maxx;
     r.max_y = cr.maxy;
     // cr.error only says that some pixel exceeded the threshold; the fraction decides.
-    r.passed = r.fail_fraction <= tol.max_fail_fraction;
+    r.passed = nonfinite == 0 && r.fail_fraction <= tol.max_fail_fraction;
     return r;
 }
 
@@ -59,7 +81,8 @@ Image difference_image(const Image& a, const Image& b, float gain) {
     for (std::uint32_t y = 0; y < a.height(); ++y) {
         for (std::uint32_t x = 0; x < a.width(); ++x) {
             for (std::uint32_t c = 0; c < channels; ++c) {
-                out.set(x, y, c, std::fabs(a.get(x, y, c) - b.get(x, y, c)) * gain);
+                const float d = std::fabs(a.get(x, y, c) - b.get(x, y, c));
+                out.set(x, y, c, std::isfinite(d) ? d * gain : 1.0f);  // non-finite: full scale
             }
         }
     }

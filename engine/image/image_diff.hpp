@@ -22,13 +22,18 @@ struct DiffResult {
     double fail_fraction = 0.0;
     int max_x = 0;
     int max_y = 0;
+    // Pixels with a NaN or an infinity in some channel, in either image. Any such pixel
+    // fails the comparison whatever the tolerance: a non-finite value is never "close".
+    std::uint64_t nonfinite_pixels = 0;
     bool passed = false;
 };
 
-// Both images must have the same size and channel count (an error otherwise).
+// Both images must have the same size and channel count (an error otherwise). The
+// error figures (max, mean, RMSE, PSNR) are over the pixels that are finite in both.
 Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTolerance& tol);
 
-// |a - b| per channel scaled by `gain` and clamped, as an 8-bit image, for looking at.
+// |a - b| per channel scaled by `gain` and clamped, as an 8-bit image, for looking at;
+// a channel that is NaN or infinite in either image shows at full scale.
 Image difference_image(const Image& a, const Image& b, float gain = 8.0f);
 
 }  // namespace texel::image

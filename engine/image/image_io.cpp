@@ -97,7 +97,10 @@ Status save_image(const fs::path& path, const Image& image) {
     OIIO::ImageSpec spec(static_cast<int>(image.width()), static_cast<int>(image.height()),
                          static_cast<int>(image.channels()), oiio_type(image.type()));
     if (*kind == FileKind::Exr) {
-        spec.attribute("compression", "zip");
+        spec.attribute("compression", "zip");  // EXR alpha is associated: written as it is
+    } else if (image.channels() == 4 || image.channels() == 2) {
+        // Straight alpha, as texel keeps it: without this OIIO would divide by alpha again.
+        spec.attribute("oiio:UnassociatedAlpha", 1);
     }
     if (!out->open(tmp.string(), spec)) {
         return fail(out->geterror());
@@ -118,12 +121,16 @@ Status save_image(const fs::path& path, const Image& image) {
     return ok_status();
 }
 
-Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension) {
+Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension, bool* associated_alpha) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         return make_error(ErrorCode::NotFound, path.string() + ": file not found");
     }
-    auto in = OIIO::ImageInput::open(path.string());
+    // Without this hint OIIO premultiplies files that store straight alpha (PNG, TGA,
+    // TIFF ...) while reading them.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in) {
         return make_error(ErrorCode::ParseError, path.string() + ": cannot read image: " + OIIO::geterror());
     }
@@ -155,6 +162,11 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension) {
                 static_cast<std::uint32_t>(spec.nchannels), type);
     if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.data())) {
         return make_error(ErrorCode::ParseError, path.string() + ": cannot decode image: " + in->geterror());
+    }
+    if (associated_alpha) {
+        // Readers that honour the hint say so; the rest (EXR: associated by convention)
+        // deliver what the file stores.
+        *associated_alpha = spec.alpha_channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
     }
     return image;
 }

@@ -21,13 +21,18 @@ Status check_writable(const std::filesystem::path& path);
 // Writes atomically: the image goes to a temporary file beside `path` which is renamed over
 // `path` only when the write succeeded, so a failure never leaves a partial or stale file.
 // PNG takes U8 or U16 images (values are written as they are: callers pass sRGB-encoded
-// data); EXR takes F16 or F32 images holding linear values.
+// data, with straight alpha when there is an alpha channel); EXR takes F16 or F32 images
+// holding linear values (with associated alpha, EXR's convention).
 Status save_image(const std::filesystem::path& path, const Image& image);
 
 // Reads any format OpenImageIO knows, keeping the stored type: 8-bit -> U8, 16-bit -> U16,
 // half -> F16, everything else (float, 32-bit integers, ...) -> F32. 1 to 4 channels.
 // Sides above `max_dimension` are refused from the header, before any pixel is read (so an
 // absurd size in a corrupt file cannot exhaust memory).
-Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_dimension = 65536);
+// Alpha: values come back as the file stores them, never premultiplied on the way (PNG,
+// TGA, TIFF, BMP hold straight alpha). `associated_alpha`, when given, is set true for a
+// file whose colour is premultiplied by its alpha (EXR, by that format's convention).
+Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_dimension = 65536,
+                         bool* associated_alpha = nullptr);
 
 }  // namespace texel::image

@@ -56,6 +56,23 @@ TexelFormat choose_format(PixelType source, TextureUsage usage, float max_value)
 
 }  // namespace
 
+void unpremultiply(Image& image) {
+    const std::uint32_t a = image.channels() - 1;  // RGBA or grey + alpha
+    if (image.channels() != 4 && image.channels() != 2) {
+        return;
+    }
+    for (std::uint32_t y = 0; y < image.height(); ++y) {
+        for (std::uint32_t x = 0; x < image.width(); ++x) {
+            const float alpha = image.get(x, y, a);
+            if (alpha > 0.0f && alpha < 1.0f) {
+                for (std::uint32_t c = 0; c < a; ++c) {
+                    image.set(x, y, c, image.get(x, y, c) / alpha);
+                }
+            }
+        }
+    }
+}
+
 Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, std::uint32_t max_dimension,
                                      const std::string& name) {
     if (source.empty() || source.width() == 0 || source.height() == 0) {
@@ -140,8 +157,12 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, st
 
 Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsage usage,
                                   std::uint32_t max_dimension) {
-    auto img = load_image(path, max_dimension);
+    bool associated = false;
+    auto img = load_image(path, max_dimension, &associated);
     TEXEL_TRY(img);
+    if (associated && usage != TextureUsage::Data) {
+        unpremultiply(*img);
+    }
     return prepare_texture(*img, usage, max_dimension, path.string());
 }
 

@@ -8,6 +8,10 @@
 //          colour-converted; 16-bit data stays 16-bit; float data stays float.
 //   Hdr:   linear radiance: half floats, or 32-bit floats when a value exceeds the half
 //          range (65504), so nothing turns into infinity.
+// Alpha is straight (unassociated) in every texture, as glTF specifies: files that store
+// straight alpha (PNG, TGA, TIFF ...) are read as they are, never premultiplied; files whose
+// colour is premultiplied by convention (EXR) are divided by alpha for Color and Hdr use
+// (a texel with alpha 0 keeps the colour it stores). Data textures are never changed.
 // Every texture is expanded to four channels: grey -> (g, g, g, 1) for colour and
 // (v, 0, 0, 1) for data; grey+alpha -> (g, g, g, a) / (v, a, 0, 1); RGB gets alpha 1.
 
@@ -38,6 +42,9 @@ struct TextureImage {
 // sides above `max_dimension`, and more than 4 channels.
 Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, std::uint32_t max_dimension,
                                      const std::string& name);
+
+// Divides colour by alpha where 0 < alpha < 1 (4 or 2 channels; others unchanged).
+void unpremultiply(Image& image);
 
 // Loads PNG, JPEG, TGA, BMP, Radiance HDR, EXR (anything OpenImageIO reads): 8/16-bit,
 // half and float, 1-4 channels, any size up to `max_dimension` (the device's

@@ -1,6 +1,7 @@
 #include "render/gpu_scene.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -54,16 +55,65 @@ Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSiz
     return buffer;
 }
 
-// The atlas of every kept rip-map level (no mip chain: the shader picks levels itself),
-// sampled bilinearly with clamping, and its level table.
-Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Texture& t) {
+image::RipEdge rip_edge(scene::Wrap w) {
+    switch (w) {
+        case scene::Wrap::Repeat: return image::RipEdge::Repeat;
+        case scene::Wrap::ClampToBorder: return image::RipEdge::Border;
+        case scene::Wrap::MirroredRepeat:
+        case scene::Wrap::ClampToEdge:
+        case scene::Wrap::MirrorClampToEdge: return image::RipEdge::Edge;
+    }
+    return image::RipEdge::Repeat;
+}
+
+// The wrap modes of shaders/include/ripmap.glsl (kRip*).
+std::int32_t rip_wrap(scene::Wrap w) {
+    switch (w) {
+        case scene::Wrap::Repeat: return 0;
+        case scene::Wrap::MirroredRepeat: return 1;
+        case scene::Wrap::ClampToEdge: return 2;
+        case scene::Wrap::ClampToBorder: return 3;
+        case scene::Wrap::MirrorClampToEdge: return 4;
+    }
+    return 0;
+}
+
+glm::vec4 border_color(const scene::Sampler& s) {
+    switch (s.border) {
+        case scene::Border::TransparentBlack: return glm::vec4(0.0f);
+        case scene::Border::OpaqueBlack: return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+        case scene::Border::OpaqueWhite: return glm::vec4(1.0f);
+        case scene::Border::Custom: return s.border_color;
+    }
+    return glm::vec4(0.0f);
+}
+
+// The atlas of every kept rip-map level with its wrap gutters (no mip chain: the shader
+// picks levels itself), sampled bilinearly with clamping, and its level table.
+Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Texture& t,
+                                 RipTable* table) {
     const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2   ? 1
                                 : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2
                                                                             : 0;
-    const image::RipMap rip = image::build_ripmap(t.pixels, image::is_srgb(t.format), limit);
+    image::RipEdges edges;
+    edges.s = rip_edge(t.sampler.wrap_s);
+    edges.t = rip_edge(t.sampler.wrap_t);
+    const glm::vec4 border = border_color(t.sampler);
+    for (int c = 0; c < 4; ++c) {
+        edges.border[c] = border[c];
+    }
+    const image::RipAtlasExtent extent = image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
+    const std::uint32_t max_side = ctx.limits().maxImageDimension2D;
+    if (extent.width > max_side || extent.height > max_side) {
+        return make_error(ErrorCode::Unsupported,
+                          "texture \"" + t.name + "\": its rip-map atlas would be " + std::to_string(extent.width) +
+                              "x" + std::to_string(extent.height) + ", above the device's maxImageDimension2D of " +
+                              std::to_string(max_side));
+    }
+    const image::RipMap rip = image::build_ripmap(t.pixels, image::is_srgb(t.format), limit, edges);
     if (rip.levels_x > kMaxRipLevels || rip.levels_y > kMaxRipLevels) {
         return make_error(ErrorCode::Unsupported, "texture \"" + t.name + "\": rip-maps hold at most " +
-                                                      std::to_string(kMaxRipLevels) + " levels per axis (4096 texels)");
+                                                      std::to_string(kMaxRipLevels) + " levels per axis");
     }
     auto tex = vk::upload_texture(ctx, rip.atlas, t.format, false, "rip-map atlas \"" + t.name + "\"");
     TEXEL_TRY(tex);
@@ -74,34 +124,32 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, c
     key.max_lod = 0.0f;
     auto sampler = samplers.get(key);
     TEXEL_TRY(sampler);
-    RipmapUniforms u{};
-    u.info[0] = static_cast<std::int32_t>(rip.levels_x);
-    u.info[1] = static_cast<std::int32_t>(rip.levels_y);
-    u.info[2] = static_cast<std::int32_t>(limit);
-    u.sizes[0] = static_cast<float>(rip.atlas.width());
-    u.sizes[1] = static_cast<float>(rip.atlas.height());
-    u.sizes[2] = static_cast<float>(t.pixels.width());
-    u.sizes[3] = static_cast<float>(t.pixels.height());
+    *table = RipTable{};
+    table->info[0] = static_cast<std::int32_t>(rip.levels_x);
+    table->info[1] = static_cast<std::int32_t>(rip.levels_y);
+    table->info[2] = static_cast<std::int32_t>(limit);
+    table->wrap[0] = rip_wrap(t.sampler.wrap_s);
+    table->wrap[1] = rip_wrap(t.sampler.wrap_t);
+    table->sizes[0] = static_cast<float>(rip.atlas.width());
+    table->sizes[1] = static_cast<float>(rip.atlas.height());
+    table->sizes[2] = static_cast<float>(t.pixels.width());
+    table->sizes[3] = static_cast<float>(t.pixels.height());
     for (std::uint32_t j = 0; j < rip.levels_y; ++j) {
         for (std::uint32_t i = 0; i < rip.levels_x; ++i) {
             const image::RipLevel& l = rip.level(i, j);
-            float* r = u.rects[j * rip.levels_x + i];
+            float* r = table->rects[j * rip.levels_x + i];
             r[0] = static_cast<float>(l.x);
             r[1] = static_cast<float>(l.y);
             r[2] = static_cast<float>(l.width);
             r[3] = static_cast<float>(l.height);
         }
     }
-    auto table = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof u), "rip-map table");
-    TEXEL_TRY(table);
-    table->write(&u, sizeof u);
-    GpuTexture g{std::make_shared<const vk::Texture>(std::move(*tex)), *sampler, std::move(*table)};
-    return g;
+    return GpuTexture{std::make_shared<const vk::Texture>(std::move(*tex)), *sampler};
 }
 
 }  // namespace
 
-MaterialUniforms material_uniforms(const scene::Material& m) {
+MaterialUniforms material_uniforms(const scene::Material& m, const std::function<int(int)>& ripmap_table) {
     MaterialUniforms u{};
     for (int i = 0; i < 4; ++i) {
         u.base_color[i] = m.base_color[i];
@@ -124,6 +172,8 @@ MaterialUniforms material_uniforms(const scene::Material& m) {
             }
         }
         u.uv_transform[2 * slot][3] = static_cast<float>(m.texcoords[slot].set);
+        const int tex = m.texture(static_cast<scene::TextureSlot>(slot));
+        u.uv_transform[2 * slot + 1][3] = static_cast<float>(tex >= 0 ? std::max(ripmap_table(tex), 0) : 0);
     }
     return u;
 }
@@ -138,7 +188,7 @@ std::vector<int> sampled_textures(const scene::Material& m, std::uint32_t f) {
     return out;
 }
 
-vk::SamplerKey sampler_key(const scene::Sampler& s) {
+vk::SamplerKey sampler_key(const scene::Sampler& s, float default_anisotropy) {
     vk::SamplerKey key;
     key.mag_filter = to_vk(s.mag);
     key.min_filter = to_vk(s.min);
@@ -152,16 +202,60 @@ vk::SamplerKey sampler_key(const scene::Sampler& s) {
             key.custom_border[i] = s.border_color[i];
         }
     }
-    key.max_anisotropy = s.max_anisotropy;
+    key.max_anisotropy = s.default_filter ? default_anisotropy : s.max_anisotropy;
     key.mip_lod_bias = s.lod_bias;
     key.min_lod = s.min_lod;
-    // Vulkan has no "mipmapping off": maxLod = 0 with NEAREST mip mode is the equivalent of
-    // GL's non-mipmapped NEAREST / LINEAR minification.
-    key.max_lod = s.mip == scene::MipFilter::None ? 0.0f : s.max_lod;
+    // Vulkan has no "mipmapping off". Vulkan clamps lambda into [minLod, maxLod] before it
+    // chooses between magFilter (lambda <= 0) and minFilter, so maxLod = 0 would magnify
+    // everywhere. 0.25 with NEAREST mip selection rounds to level 0 and keeps minFilter
+    // (the value GL-on-Vulkan layers use for GL's non-mipmapped NEAREST / LINEAR).
+    if (s.mip == scene::MipFilter::None) {
+        key.min_lod = 0.0f;
+        key.max_lod = 0.25f;
+    }
     return key;
 }
 
-Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene) {
+std::string describe_sampler(const scene::Sampler& s, float default_anisotropy, float device_max_anisotropy) {
+    auto filter = [](scene::Filter f) { return f == scene::Filter::Nearest ? "nearest" : "linear"; };
+    auto wrap = [](scene::Wrap w) {
+        switch (w) {
+            case scene::Wrap::Repeat: return "repeat";
+            case scene::Wrap::MirroredRepeat: return "mirrored-repeat";
+            case scene::Wrap::ClampToEdge: return "clamp-to-edge";
+            case scene::Wrap::ClampToBorder: return "clamp-to-border";
+            case scene::Wrap::MirrorClampToEdge: return "mirror-clamp-to-edge";
+        }
+        return "?";
+    };
+    std::string d = std::string("mag ") + filter(s.mag) + ", min " + filter(s.min) + ", mip " +
+                    (s.mip == scene::MipFilter::None      ? "none"
+                     : s.mip == scene::MipFilter::Nearest ? "nearest"
+                                                          : "linear") +
+                    ", " + wrap(s.wrap_s) + "/" + wrap(s.wrap_t);
+    switch (sampler_slot_filter(s)) {
+        case SlotFilter::Hardware: break;
+        case SlotFilter::BicubicBSpline: d += ", bicubic B-spline magnification"; break;
+        case SlotFilter::CatmullRom: d += ", Catmull-Rom magnification"; break;
+        case SlotFilter::Ripmap:
+            d += s.ripmap == scene::RipMap::Ratio2   ? ", rip-map 2:1"
+                 : s.ripmap == scene::RipMap::Ratio4 ? ", rip-map 4:1"
+                                                     : ", rip-map";
+            return d;  // the atlas is read bilinearly: no anisotropy
+    }
+    const float requested = s.default_filter ? default_anisotropy : s.max_anisotropy;
+    const float used = requested > 1.0f ? std::min(requested, device_max_anisotropy) : 1.0f;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, ", anisotropy %g", static_cast<double>(used));
+    d += buf;
+    if (s.default_filter) {
+        d += " (default)";
+    }
+    return d;
+}
+
+Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
+                                  float default_anisotropy) {
     GpuScene g;
     g.meshes.resize(scene.meshes.size());
     g.textures.resize(scene.textures.size());
@@ -238,6 +332,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     std::set<std::string> paths;
     std::map<std::string, std::shared_ptr<const vk::Texture>> shared;
     std::map<std::string, bool> shares_need_mips;  // by Texture::shared_key
+    std::vector<RipTable> rip_tables;
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
         if (!t.shared_key.empty() && t.sampler.ripmap == scene::RipMap::None) {
@@ -245,16 +340,22 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             need = need || (t.mipmapped && t.sampler.mip != scene::MipFilter::None);
         }
     }
+    const float device_anisotropy = ctx.features().sampler_anisotropy ? ctx.features().max_anisotropy : 1.0f;
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
+        g.sampler_list.push_back("\"" + t.name + "\": " +
+                                 describe_sampler(t.sampler, default_anisotropy, device_anisotropy));
         if (t.pixels.channels() != 4 || t.pixels.type() != image::texel_pixel_type(t.format)) {
             return make_error(ErrorCode::InvalidArgument, "texture " + std::to_string(i) + " (\"" + t.name +
                                                               "\"): pixels do not match format " +
                                                               image::texel_format_name(t.format));
         }
         if (t.sampler.ripmap != scene::RipMap::None) {
-            auto rip = upload_ripmap(ctx, samplers, t);
+            RipTable table;
+            auto rip = upload_ripmap(ctx, samplers, t, &table);
             TEXEL_TRY(rip);
+            rip->ripmap_table = static_cast<int>(rip_tables.size());
+            rip_tables.push_back(table);
             g.texture_bytes += rip->texture->total_bytes;
             g.texture_base_bytes += t.pixels.size_bytes();
             paths.insert("ripmap (cpu)");
@@ -266,7 +367,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         }
         // A sampler that never leaves level 0 needs no chain: leave it out (memory and time).
         const bool mips = t.mipmapped && t.sampler.mip != scene::MipFilter::None;
-        auto sampler = samplers.get(sampler_key(t.sampler));
+        auto sampler = samplers.get(sampler_key(t.sampler, default_anisotropy));
         TEXEL_TRY(sampler);
         // One image under several samplers is uploaded once (with mips if any user needs them).
         const std::string& key = t.shared_key;
@@ -293,6 +394,14 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         g.textures[i] = GpuTexture{std::move(uploaded), *sampler};
         ++g.texture_count;
     }
+    if (!rip_tables.empty()) {
+        const VkDeviceSize bytes = rip_tables.size() * sizeof(RipTable);
+        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload), "rip-map tables");
+        TEXEL_TRY(buffer);
+        buffer->write(rip_tables.data(), bytes);
+        g.ripmap_tables = std::move(*buffer);
+        g.buffer_bytes += bytes;
+    }
     g.texture_upload_ms = timer.elapsed_ms();
     for (const auto& p : paths) {
         g.mip_paths += (g.mip_paths.empty() ? "" : ", ") + p;
@@ -307,7 +416,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     auto ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
     TEXEL_TRY(ubo);
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-        const MaterialUniforms u = render::material_uniforms(scene.materials[i]);
+        const MaterialUniforms u = render::material_uniforms(scene.materials[i], [&](int tex) {
+            return g.textures[tex] ? g.textures[tex]->ripmap_table : -1;
+        });
         ubo->write(&u, sizeof u, i * g.material_stride);
     }
     g.material_uniforms = std::move(*ubo);

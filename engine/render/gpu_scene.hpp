@@ -6,6 +6,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,16 +33,19 @@ struct GpuMesh {
 struct GpuTexture {
     std::shared_ptr<const vk::Texture> texture;  // shared by scene textures with one Texture::shared_key
     VkSampler sampler = VK_NULL_HANDLE;  // owned by the SamplerCache
-    std::optional<vk::Buffer> ripmap_table;  // rip-map textures: the level table (shaders/include/ripmap.glsl)
+    int ripmap_table = -1;  // rip-map textures: index of the level table in GpuScene::ripmap_tables
 };
 
-// std140 layout of the Ripmap block in shaders/include/ripmap.glsl.
-inline constexpr std::uint32_t kMaxRipLevels = 13;
-struct RipmapUniforms {
-    std::int32_t info[4];
-    float sizes[4];
+// std430 layout of RipTable in shaders/include/ripmap.glsl: 15 levels per axis cover
+// sides up to 16384 texels.
+inline constexpr std::uint32_t kMaxRipLevels = 15;
+struct RipTable {
+    std::int32_t info[4];  // levels in s, levels in t, ratio limit, unused
+    std::int32_t wrap[4];  // wrap mode along s and t (kRip* in ripmap.glsl)
+    float sizes[4];        // atlas width, height, base width, height
     float rects[kMaxRipLevels * kMaxRipLevels][4];
 };
+static_assert(sizeof(RipTable) == 48 + 16 * kMaxRipLevels * kMaxRipLevels);
 
 // std140 layout of the Material block in shaders/include/material.glsl.
 struct MaterialUniforms {
@@ -55,10 +59,12 @@ struct MaterialUniforms {
     float occlusion_strength;
     float alpha_cutoff;
     float pad;
-    float uv_transform[2 * scene::kSlotCount][4];  // per slot two rows; row 0's w = coordinate set
+    // Per slot two rows; row 0's w = coordinate set, row 1's w = rip-map table index.
+    float uv_transform[2 * scene::kSlotCount][4];
 };
 static_assert(sizeof(MaterialUniforms) == 224);
-MaterialUniforms material_uniforms(const scene::Material& material);
+// `ripmap_table(texture index)` gives a texture's rip-map table index (or -1).
+MaterialUniforms material_uniforms(const scene::Material& material, const std::function<int(int)>& ripmap_table);
 
 // The scene textures a draw with `features` samples (-1 where a slot is unused).
 std::vector<int> sampled_textures(const scene::Material& material, std::uint32_t features);
@@ -67,6 +73,7 @@ struct GpuScene {
     std::vector<std::optional<GpuMesh>> meshes;        // indexed like Scene::meshes
     std::vector<std::optional<GpuTexture>> textures;   // indexed like Scene::textures
     vk::Buffer material_uniforms;                      // one aligned block per material
+    std::optional<vk::Buffer> ripmap_tables;           // storage buffer of RipTable, when any texture is a rip-map
     VkDeviceSize material_stride = 0;
     std::uint64_t texture_bytes = 0;
     std::uint64_t texture_base_bytes = 0;
@@ -74,13 +81,24 @@ struct GpuScene {
     std::uint32_t texture_count = 0;
     std::string mip_paths;
     std::vector<TextureStats> texture_list;
+    std::vector<std::string> sampler_list;  // per texture used: describe_sampler
     double mesh_upload_ms = 0.0;     // wall time, vertex + index buffers
     double texture_upload_ms = 0.0;  // wall time, textures including mips
     double mip_gpu_ms = 0.0;         // GPU time of blit mip chains (sum)
 
-    static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene);
+    // `default_anisotropy` applies to samplers with Sampler::default_filter.
+    static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
+                                   float default_anisotropy);
 };
 
-vk::SamplerKey sampler_key(const scene::Sampler& sampler);
+// The Vulkan sampler state for `sampler`. A sampler without mipmaps (MipFilter::None) gets
+// maxLod 0.25 with NEAREST mip selection: level 0 is always read, and a minified footprint
+// (lambda > 0) still selects the minification filter. (maxLod 0 would clamp lambda to 0,
+// where Vulkan picks the magnification filter everywhere.)
+vk::SamplerKey sampler_key(const scene::Sampler& sampler, float default_anisotropy);
+
+// "linear/linear/linear-mip, repeat/clamp-to-edge, anisotropy 16 (default)": what a
+// sampler got, for --stats.
+std::string describe_sampler(const scene::Sampler& sampler, float default_anisotropy, float device_max_anisotropy);
 
 }  // namespace texel::render

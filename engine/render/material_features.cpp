@@ -8,8 +8,6 @@ struct FeatureName {
 };
 constexpr FeatureName kFeatures[] = {
     {kFeatureBaseColorTexture, "BASE_COLOR_TEXTURE"},
-    {kFeatureBicubicBSpline, "BICUBIC_BSPLINE"},
-    {kFeatureBicubicCatmullRom, "BICUBIC_CATMULL_ROM"},
     {kFeatureMipLevelView, "MIP_LEVEL_VIEW"},
     {kFeatureRipmap, "RIPMAP"},
     {kFeaturePbr, "PBR"},
@@ -24,8 +22,59 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureAlphaMask, "ALPHA_MASK"},
     {kFeatureAlphaBlend, "ALPHA_BLEND"},
     {kFeatureUnlit, "UNLIT"},
+    {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
+    {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
+    {kFeatureViewNormal, "VIEW_NORMAL"},
+    {kFeatureViewOcclusion, "VIEW_OCCLUSION"},
+    {kFeatureViewEmissive, "VIEW_EMISSIVE"},
 };
+
+// The shader's names for SlotFilter values (shaders/include/texture_filter.glsl) and the
+// suffix labels use.
+constexpr const char* kFilterDefines[] = {"FILTER_HARDWARE", "FILTER_BICUBIC_BSPLINE", "FILTER_CATMULL_ROM",
+                                          "FILTER_RIPMAP"};
+constexpr const char* kFilterLabels[] = {"", "BICUBIC_BSPLINE", "CATMULL_ROM", "RIPMAP"};
+
+// Adds a slot view (the slot's texture is then sampled even where shading would not read
+// it) and each sampled slot's filter, from its texture's sampler.
+std::uint32_t with_slot_filters(const scene::Scene& scene, const scene::Material& material, std::uint32_t f,
+                                DebugView view) {
+    const int view_slot = static_cast<int>(view) - static_cast<int>(DebugView::BaseColor);
+    for (const MaterialTexture& t : kMaterialTextures) {
+        if (view_slot == static_cast<int>(t.slot)) {
+            f |= t.view;
+            if (material.texture(t.slot) >= 0) {
+                f |= t.feature;
+            }
+        }
+    }
+    for (const MaterialTexture& t : kMaterialTextures) {
+        const int tex = material.texture(t.slot);
+        if (!(f & t.feature) || tex < 0) {
+            continue;
+        }
+        const SlotFilter filter = sampler_slot_filter(scene.textures[tex].sampler);
+        f |= slot_filter_bits(t.slot, filter);
+        if (filter == SlotFilter::Ripmap) {
+            f |= kFeatureRipmap;
+        }
+    }
+    return f;
+}
+
 }  // namespace
+
+SlotFilter sampler_slot_filter(const scene::Sampler& s) {
+    if (s.ripmap != scene::RipMap::None) {
+        return SlotFilter::Ripmap;
+    }
+    switch (s.shader_filter) {
+        case scene::ShaderFilter::None: break;
+        case scene::ShaderFilter::BicubicBSpline: return SlotFilter::BicubicBSpline;
+        case scene::ShaderFilter::BicubicCatmullRom: return SlotFilter::CatmullRom;
+    }
+    return SlotFilter::Hardware;
+}
 
 std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material, DebugView view) {
     std::uint32_t f = 0;
@@ -57,7 +106,7 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
         if (!(f & kFeatureBaseColorTexture) || !material.texcoords[scene::kSlotBaseColor].has_transform()) {
             f &= ~kFeatureTextureTransform;
         }
-        return f;
+        return with_slot_filters(scene, material, f, view);
     }
     if (material.occlusion_texture >= 0) {
         f |= kFeatureOcclusionTexture;
@@ -79,19 +128,11 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
     }
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;
-        switch (scene.textures[material.base_color_texture].sampler.shader_filter) {
-            case scene::ShaderFilter::None: break;
-            case scene::ShaderFilter::BicubicBSpline: f |= kFeatureBicubicBSpline; break;
-            case scene::ShaderFilter::BicubicCatmullRom: f |= kFeatureBicubicCatmullRom; break;
-        }
-        if (scene.textures[material.base_color_texture].sampler.ripmap != scene::RipMap::None) {
-            f |= kFeatureRipmap;
-        }
         if (view == DebugView::MipLevel) {
             f |= kFeatureMipLevelView;
         }
     }
-    return f;
+    return with_slot_filters(scene, material, f, view);
 }
 
 std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance, DebugView view) {
@@ -113,6 +154,12 @@ shader::Defines feature_defines(std::uint32_t features) {
             d.emplace_back(std::string("HAVE_") + f.name, "1");
         }
     }
+    for (const MaterialTexture& t : kMaterialTextures) {
+        const auto filter = static_cast<std::uint32_t>(slot_filter(features, t.slot));
+        if (filter != 0) {
+            d.emplace_back(std::string(t.name) + "_FILTER", kFilterDefines[filter]);
+        }
+    }
     return d;
 }
 
@@ -124,6 +171,12 @@ std::string feature_label(std::uint32_t features) {
                 s += '|';
             }
             s += f.name;
+        }
+    }
+    for (const MaterialTexture& t : kMaterialTextures) {
+        const auto filter = static_cast<std::uint32_t>(slot_filter(features, t.slot));
+        if (filter != 0) {
+            s += (s.empty() ? "" : "|") + std::string(t.name) + "_" + kFilterLabels[filter];
         }
     }
     return s.empty() ? "none" : s;

@@ -12,10 +12,9 @@ namespace texel::render {
 
 enum MaterialFeature : std::uint32_t {
     kFeatureBaseColorTexture = 1u << 0,
-    kFeatureBicubicBSpline = 1u << 1,     // base colour sampled with the B-spline filter
-    kFeatureBicubicCatmullRom = 1u << 2,  // ... with the Catmull-Rom filter
+    // Bits 1 and 2 are free.
     kFeatureMipLevelView = 1u << 3,       // debug: colour by the mip level sampled
-    kFeatureRipmap = 1u << 4,             // base colour is a rip-map atlas (set 1, binding 2 = table)
+    kFeatureRipmap = 1u << 4,             // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
     kFeaturePbr = 1u << 5,                // metallic-roughness shading
     kFeatureMetallicRoughnessTexture = 1u << 6,  // set 1, binding 3
     kFeatureNormalMap = 1u << 7,          // set 1, binding 4; reads the tangent vertex stream
@@ -28,28 +27,61 @@ enum MaterialFeature : std::uint32_t {
     kFeatureAlphaMask = 1u << 14,         // discard below the cutoff
     kFeatureAlphaBlend = 1u << 15,        // blended pipeline, no depth writes, drawn last
     kFeatureUnlit = 1u << 16,             // KHR_materials_unlit
+    // Bits 17..26: each texture slot's SlotFilter, two bits per slot (slot_filter_bits).
+    kFeatureViewBaseColor = 1u << 27,     // debug: output the base-colour slot's filtered value
+    kFeatureViewMetallicRoughness = 1u << 28,
+    kFeatureViewNormal = 1u << 29,
+    kFeatureViewOcclusion = 1u << 30,
+    kFeatureViewEmissive = 1u << 31,
 };
 
+// How a texture slot is filtered in the shader, on top of its sampler
+// (shaders/include/texture_filter.glsl):
+//   Hardware: the sampler alone (nearest, bilinear, the GL mipmap modes, anisotropy).
+//   BicubicBSpline, CatmullRom: bicubic from bilinear taps of level 0 where the texture is
+//     magnified; where it is minified, the sampler's own filter (trilinear).
+//   Ripmap: the texture is a rip-map atlas with wrap gutters; the level pair comes from
+//     the footprint along s and t.
+enum class SlotFilter : std::uint32_t { Hardware = 0, BicubicBSpline = 1, CatmullRom = 2, Ripmap = 3 };
+inline constexpr std::uint32_t kSlotFilterShift = 17;
+constexpr std::uint32_t slot_filter_bits(scene::TextureSlot slot, SlotFilter filter) {
+    return static_cast<std::uint32_t>(filter) << (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot));
+}
+constexpr SlotFilter slot_filter(std::uint32_t features, scene::TextureSlot slot) {
+    return static_cast<SlotFilter>((features >> (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot))) & 3u);
+}
+// The slot filter a texture's sampler asks for.
+SlotFilter sampler_slot_filter(const scene::Sampler& sampler);
+
 // The material textures: the feature that samples each, its binding in set 1
-// (shaders/include/material.glsl) and its slot.
+// (shaders/include/material.glsl), its slot and the name its defines use.
 struct MaterialTexture {
     std::uint32_t feature;
     std::uint32_t binding;
     scene::TextureSlot slot;
+    const char* name;
+    std::uint32_t view;  // the debug view that outputs this slot
 };
 inline constexpr MaterialTexture kMaterialTextures[] = {
-    {kFeatureBaseColorTexture, 1, scene::kSlotBaseColor},
-    {kFeatureMetallicRoughnessTexture, 3, scene::kSlotMetallicRoughness},
-    {kFeatureNormalMap, 4, scene::kSlotNormal},
-    {kFeatureOcclusionTexture, 5, scene::kSlotOcclusion},
-    {kFeatureEmissiveTexture, 6, scene::kSlotEmissive},
+    {kFeatureBaseColorTexture, 1, scene::kSlotBaseColor, "BASE_COLOR", kFeatureViewBaseColor},
+    {kFeatureMetallicRoughnessTexture, 3, scene::kSlotMetallicRoughness, "METALLIC_ROUGHNESS",
+     kFeatureViewMetallicRoughness},
+    {kFeatureNormalMap, 4, scene::kSlotNormal, "NORMAL", kFeatureViewNormal},
+    {kFeatureOcclusionTexture, 5, scene::kSlotOcclusion, "OCCLUSION", kFeatureViewOcclusion},
+    {kFeatureEmissiveTexture, 6, scene::kSlotEmissive, "EMISSIVE", kFeatureViewEmissive},
 };
+// Set 1, binding 2: the rip-map level tables of the scene (a storage buffer), present when
+// kFeatureRipmap is set; each slot's table index is in its material uniforms.
+inline constexpr std::uint32_t kRipmapTableBinding = 2;
 
 // The features that change the vertex shader and the vertex input (the streams read).
 inline constexpr std::uint32_t kVertexFeatures = kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
 
-// Debug views that replace shading (RenderSettings::debug_view).
-enum class DebugView : std::uint8_t { None, MipLevel };
+// Debug views that replace shading (RenderSettings::debug_view). MipLevel colours the base
+// colour's level of detail; the slot views output one texture slot's filtered value as it
+// is read (colour slots linear, data slots as stored; black where the material has no
+// texture in the slot), before any shading, alpha test or normal decoding.
+enum class DebugView : std::uint8_t { None, MipLevel, BaseColor, MetallicRoughness, Normal, Occlusion, Emissive };
 
 std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material,
                                 DebugView view = DebugView::None);
@@ -57,8 +89,10 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
 // the second coordinate set only when it has TEXCOORD_1 (otherwise set 0 is read).
 std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance,
                                 DebugView view = DebugView::None);
+// HAVE_* = 1 for each bit, and SLOT_FILTER = FILTER_* for each slot filter other than
+// Hardware (e.g. BASE_COLOR_FILTER = FILTER_RIPMAP).
 shader::Defines feature_defines(std::uint32_t features);
-// "BASE_COLOR_TEXTURE|..." or "none".
+// "BASE_COLOR_TEXTURE|...|BASE_COLOR_RIPMAP" or "none".
 std::string feature_label(std::uint32_t features);
 
 }  // namespace texel::render

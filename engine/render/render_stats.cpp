@@ -33,6 +33,11 @@ void print_stats(std::FILE* out, const RenderStats& s) {
                      t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0, t.mips.c_str(),
                      t.staging_ms, t.submit_ms);
     }
+    std::fprintf(out, "default anisotropy: %g (%s)\n", static_cast<double>(s.default_anisotropy),
+                 s.default_anisotropy_source.c_str());
+    for (const std::string& sampler : s.samplers) {
+        std::fprintf(out, "  sampler: %s\n", sampler.c_str());
+    }
     std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
     if (s.draw_gpu_ms) {
         std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n", *s.draw_gpu_ms,

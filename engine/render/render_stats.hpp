@@ -48,6 +48,9 @@ struct RenderStats {
     std::uint64_t buffer_bytes = 0;        // vertex, index and uniform data
     std::string mip_paths;                 // how mips were made, e.g. "blit"
     std::vector<TextureStats> texture_list;
+    std::vector<std::string> samplers;     // per texture: its sampler state as used
+    float default_anisotropy = 1.0f;       // what samplers without a named filter got
+    std::string default_anisotropy_source; // "--default-anisotropy" or the device rule
     double draw_submit_ms = 0.0;           // wall time of the frame's submit + wait
     std::optional<double> draw_gpu_ms;     // timestamp queries (scene + tonemap passes)
     std::optional<double> scene_gpu_ms;    // timestamp queries, scene pass only

@@ -87,9 +87,14 @@ struct DrawPush {
 };
 static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size");
 
+// Push constants of shaders/post/tonemap.frag (std430).
 struct TonemapPush {
     float exposure_scale;
+    float composite;  // 1: the HDR image is premultiplied over nothing; composite over `background`
+    float pad[2];
+    glm::vec4 background;  // linear display colour, straight alpha
 };
+static_assert(sizeof(TonemapPush) == 32);
 
 // One pipeline per material feature set; the key is a plain struct hashed as bytes.
 struct ScenePipeline {
@@ -107,11 +112,35 @@ std::string variant_label(const std::string& file, const shader::Defines& define
     std::string s = file + "[";
     for (std::size_t i = 0; i < defines.size(); ++i) {
         s += (i ? "," : "") + defines[i].first;
+        if (defines[i].second != "1") {
+            s += "=" + defines[i].second;
+        }
     }
     return s + "]";
 }
 
+// The linear image over the background, premultiplied (EXR's associated alpha): the
+// background colour is exact where nothing was drawn.
+void composite_background(image::Image& hdr, const glm::vec4& background) {
+    const glm::vec3 premultiplied = glm::vec3(background) * background.a;
+    for (std::uint32_t y = 0; y < hdr.height(); ++y) {
+        for (std::uint32_t x = 0; x < hdr.width(); ++x) {
+            const float a = std::clamp(hdr.get(x, y, 3), 0.0f, 1.0f);
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                hdr.set(x, y, c, hdr.get(x, y, c) + premultiplied[c] * (1.0f - a));
+            }
+            hdr.set(x, y, 3, a + background.a * (1.0f - a));
+        }
+    }
+}
+
 }  // namespace
+
+float default_anisotropy(VkPhysicalDeviceType type) { return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1.0f : 16.0f; }
+
+const char* default_anisotropy_rule(VkPhysicalDeviceType type) {
+    return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? "the default on CPU devices" : "the default on GPUs";
+}
 
 struct Renderer::Impl {
     vk::Context& ctx;
@@ -192,7 +221,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     }
     auto post_vs = module(kFullscreenVertex, {}, stats);
     TEXEL_TRY(post_vs);
-    const shader::Defines tonemap_defines = {{tonemap_define(settings.tonemap), "1"}};
+    shader::Defines tonemap_defines = {{tonemap_define(settings.tonemap), "1"}};
     auto tonemap_fs = module(kTonemapFragment, tonemap_defines, stats);
     TEXEL_TRY(tonemap_fs);
     stats.shader_ms = timer.elapsed_ms();
@@ -213,7 +242,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         ScenePipeline p;
         std::vector<DescriptorBinding> bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
         if (features & kFeatureRipmap) {
-            bindings.push_back({2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
+            bindings.push_back({kRipmapTableBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
         }
         for (const MaterialTexture& t : kMaterialTextures) {
             if (features & t.feature) {
@@ -273,7 +302,12 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
 
     // Uploads.
     timer.reset();
-    auto gpu_result = GpuScene::upload(ctx, samplers, scene);
+    const VkPhysicalDeviceType device_type = ctx.device_info().type;
+    const float anisotropy = settings.default_anisotropy.value_or(default_anisotropy(device_type));
+    stats.default_anisotropy = anisotropy;
+    stats.default_anisotropy_source =
+        settings.default_anisotropy ? "--default-anisotropy" : default_anisotropy_rule(device_type);
+    auto gpu_result = GpuScene::upload(ctx, samplers, scene, anisotropy);
     TEXEL_TRY(gpu_result);
     GpuScene& gpu = *gpu_result;
     auto frame_ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof(FrameUniforms)), "frame uniforms");
@@ -299,6 +333,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     stats.buffer_bytes = gpu.buffer_bytes + sizeof(FrameUniforms);
     stats.mip_paths = gpu.mip_paths;
     stats.texture_list = gpu.texture_list;
+    stats.samplers = gpu.sampler_list;
     stats.mesh_upload_ms = gpu.mesh_upload_ms;
     stats.texture_upload_ms = gpu.texture_upload_ms;
     stats.mip_gpu_ms = gpu.mip_gpu_ms;
@@ -311,12 +346,13 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     }
     const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(material_sets.size(), 1));
     const VkDescriptorPoolSize pool_sizes[] = {
-        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + 2 * material_count},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + 5 * material_count},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + material_count},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, material_count},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + static_cast<std::uint32_t>(std::size(kMaterialTextures)) * material_count},
     };
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 2 + material_count;
-    pool_info.poolSizeCount = 2;
+    pool_info.poolSizeCount = static_cast<std::uint32_t>(std::size(pool_sizes));
     pool_info.pPoolSizes = pool_sizes;
     VkDescriptorPool pool_handle = VK_NULL_HANDLE;
     VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_handle));
@@ -331,13 +367,13 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         return set;
     };
     auto write_buffer = [&](VkDescriptorSet set, std::uint32_t binding, VkBuffer buffer, VkDeviceSize offset,
-                            VkDeviceSize range) {
+                            VkDeviceSize range, VkDescriptorType type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
         const VkDescriptorBufferInfo info{buffer, offset, range};
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstSet = set;
         w.dstBinding = binding;
         w.descriptorCount = 1;
-        w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        w.descriptorType = type;
         w.pBufferInfo = &info;
         vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
     };
@@ -366,7 +402,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             }
         }
         if (features & kFeatureRipmap) {
-            write_buffer(set, 2, gpu.textures[m.base_color_texture]->ripmap_table->handle(), 0, sizeof(RipmapUniforms));
+            write_buffer(set, kRipmapTableBinding, gpu.ripmap_tables->handle(), 0, VK_WHOLE_SIZE,
+                         VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
         }
     }
 
@@ -444,7 +481,10 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
         color.storeOp = target.color_msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-        std::memcpy(color.clearValue.color.float32, glm::value_ptr(scene.background), sizeof(float) * 4);
+        // With an explicit background the scene is drawn over nothing (premultiplied, alpha =
+        // coverage) and the tonemap pass composites it over the background.
+        const glm::vec4 clear = settings.background ? glm::vec4(0.0f) : scene.background;
+        std::memcpy(color.clearValue.color.float32, glm::value_ptr(clear), sizeof(float) * 4);
         if (target.color_msaa) {
             color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
             color.resolveImageView = target.hdr.view();
@@ -523,7 +563,10 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, *post_pipeline);
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout, 0, 1, &post_set, 0,
                                 nullptr);
-        const TonemapPush tp{exposure_scale};
+        TonemapPush tp{};
+        tp.exposure_scale = exposure_scale;
+        tp.composite = settings.background ? 1.0f : 0.0f;
+        tp.background = settings.background.value_or(glm::vec4(0.0f));
         vkCmdPushConstants(cmd, post_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof tp, &tp);
         vkCmdDraw(cmd, 3, 1, 0, 0);
@@ -557,6 +600,9 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     ldr_readback->read(result.ldr.data(), result.ldr.size_bytes());
     result.hdr = image::Image(settings.width, settings.height, 4, image::PixelType::F16);
     hdr_readback->read(result.hdr.data(), result.hdr.size_bytes());
+    if (settings.background) {
+        composite_background(result.hdr, *settings.background);
+    }
     stats.readback_ms = timer.elapsed_ms();
     stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
     stats.memory_allocations = ctx.allocator().stats().total_allocations;

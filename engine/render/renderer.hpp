@@ -5,7 +5,10 @@
 // Only what the scene needs is built: one fragment-shader variant and one pipeline per
 // distinct material feature set among the drawn instances, and uploads per GpuScene.
 
+#include <vulkan/vulkan.h>
+
 #include <memory>
+#include <optional>
 
 #include "core/result.hpp"
 #include "image/image.hpp"
@@ -31,7 +34,23 @@ struct RenderSettings {
     Tonemap tonemap = Tonemap::Aces;
     float exposure_ev = 0.0f;  // linear colour is scaled by 2^exposure before tonemapping
     DebugView debug_view = DebugView::None;
+    // Anisotropy for samplers whose file named no filter (scene::Sampler::default_filter);
+    // unset: default_anisotropy(device) below.
+    std::optional<float> default_anisotropy;
+    // The colour the image shows where nothing is drawn, exactly (linear display colour,
+    // straight alpha; not exposed or tonemapped), composited under the tonemapped scene so
+    // edges stay anti-aliased. Alpha below 1 leaves a translucent background in the
+    // images' alpha channel. Unset: the scene's background, lit like the scene (exposure and
+    // tonemap applied), with alpha 1.
+    std::optional<glm::vec4> background;
 };
+
+// The anisotropy given to samplers that name no filter when RenderSettings leaves it
+// unset: 16 on GPUs; 1 on CPU devices (lavapipe), where anisotropy costs 4-6x trilinear
+// at MSAA 1 and ~14x at MSAA 4 (README, "lavapipe notes").
+float default_anisotropy(VkPhysicalDeviceType type);
+// Where the default comes from, for --stats.
+const char* default_anisotropy_rule(VkPhysicalDeviceType type);
 
 struct RenderResult {
     image::Image ldr;  // width x height x 4, U8, sRGB-encoded, tonemapped

@@ -52,4 +52,15 @@ std::vector<FilterPreset> magnification_presets() {
     return p;
 }
 
+std::vector<FilterPreset> render_filter_presets() {
+    std::vector<FilterPreset> p = minification_presets();
+    for (auto [name, filter] : {std::pair{"bicubic-bspline", ShaderFilter::BicubicBSpline},
+                                std::pair{"catmull-rom", ShaderFilter::BicubicCatmullRom}}) {
+        Sampler s = make(Filter::Linear, Filter::Linear, MipFilter::Linear);
+        s.shader_filter = filter;
+        p.push_back({name, s});
+    }
+    return p;
+}
+
 }  // namespace texel::scene

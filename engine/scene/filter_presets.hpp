@@ -22,4 +22,9 @@ std::vector<FilterPreset> minification_presets();
 // nearest, bilinear, bicubic-bspline, bicubic-catmull-rom (level 0 only).
 std::vector<FilterPreset> magnification_presets();
 
+// What `texel render --filter` accepts (and the filtering report measures): the
+// minification presets, then bicubic-bspline and catmull-rom (bicubic where magnified,
+// trilinear where minified).
+std::vector<FilterPreset> render_filter_presets();
+
 }  // namespace texel::scene

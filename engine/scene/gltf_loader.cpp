@@ -53,7 +53,14 @@ Result<image::Image> decode_image(const std::vector<unsigned char>& bytes, const
         ext = "jpg";
     }
     OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-    auto in = OIIO::ImageInput::open("memory." + ext, nullptr, &proxy);
+    // glTF colour is straight alpha: without the hint OIIO premultiplies PNGs on read.
+    // With a config, OIIO 2.4 takes the proxy from the config's "oiio:ioproxy", not from
+    // the third argument.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::Filesystem::IOProxy* proxy_ptr = &proxy;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
+    auto in = OIIO::ImageInput::open("memory." + ext, &config, &proxy);
     if (!in) {
         return make_error(ErrorCode::ParseError, where + ": cannot decode image: " + OIIO::geterror());
     }
@@ -274,9 +281,9 @@ Result<std::vector<std::uint32_t>> Loader::read_indices(int index, const std::st
     return out;
 }
 
-Sampler map_sampler(const tinygltf::Model& model, int index, float default_anisotropy) {
+Sampler map_sampler(const tinygltf::Model& model, int index) {
     Sampler s;
-    s.max_anisotropy = default_anisotropy;  // engine default: trilinear + anisotropy
+    s.default_filter = true;  // engine default: trilinear + the renderer's default anisotropy
     if (index < 0 || index >= static_cast<int>(model.samplers.size())) {
         return s;
     }
@@ -304,7 +311,7 @@ Sampler map_sampler(const tinygltf::Model& model, int index, float default_aniso
     }
     // An explicit filter choice is honoured as written: no anisotropy added to it.
     if (g.minFilter != -1 || g.magFilter != -1) {
-        s.max_anisotropy = 1.0f;
+        s.default_filter = false;
     }
     return s;
 }
@@ -341,7 +348,7 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     }
     tex.shared_key = key;
     tex.name = gi.uri.empty() ? (gi.name.empty() ? name : gi.name) : gi.uri;
-    tex.sampler = map_sampler(m_model, t.sampler, m_options.default_anisotropy);
+    tex.sampler = map_sampler(m_model, t.sampler);
     m_scene.textures.push_back(std::move(tex));
     m_textures[{index, usage}] = id;
     return id;

@@ -30,7 +30,6 @@ namespace texel::scene {
 struct GltfOptions {
     std::optional<int> scene;            // glTF scene index; default: the file's default scene
     std::uint32_t max_texture_dimension = 16384;
-    float default_anisotropy = 16.0f;    // for samplers whose filters are undefined (clamped by the device)
 };
 
 Result<Scene> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});

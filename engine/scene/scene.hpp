@@ -55,6 +55,10 @@ struct Sampler {
     Border border = Border::TransparentBlack;
     glm::vec4 border_color{0.0f};  // Border::Custom only, linear RGBA
     float max_anisotropy = 1.0f;   // 1 = off; clamped to the device limit
+    // The file named no filter (glTF: minFilter and magFilter undefined): trilinear, with
+    // the renderer's default anisotropy (RenderSettings::default_anisotropy) instead of
+    // max_anisotropy.
+    bool default_filter = false;
     float lod_bias = 0.0f;
     float min_lod = 0.0f;
     float max_lod = 1000.0f;       // VK_LOD_CLAMP_NONE

@@ -33,6 +33,23 @@ Result<std::vector<float>> parse_floats(const std::string& text, const std::stri
     return out;
 }
 
+// CLI::Range lets NaN through (every comparison with NaN is false): this one does not.
+CLI::Validator finite_range(double lo, double hi) {
+    const std::string range = "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]";
+    return CLI::Validator(
+        [lo, hi, range](std::string& text) -> std::string {
+            double v = 0.0;
+            if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) {
+                return "'" + text + "' is not a finite number";
+            }
+            if (!(v >= lo && v <= hi)) {
+                return "Value " + text + " not in range " + range;
+            }
+            return {};
+        },
+        "FLOAT in " + range);
+}
+
 }  // namespace
 
 Result<Size> parse_size(const std::string& text) {
@@ -187,8 +204,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     render->add_option("--default-anisotropy", r.default_anisotropy,
                        "glTF samplers that name no filter get trilinear filtering with this anisotropy (1 = off; "
                        "clamped to the device limit)")
-        ->check(CLI::Range(1.0f, 64.0f))
-        ->capture_default_str();
+        ->check(finite_range(1.0, 64.0));
     render->add_option("--scene", r.gltf_scene, "glTF: which of the file's scenes (default: its default scene)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--texture", r.texture,
@@ -196,7 +212,8 @@ Command parse_command_line(int argc, const char* const* argv) {
     render->add_option("--filter", r.filter,
                        "Texture filtering: point, bilinear, nearest-mipmap-nearest, linear-mipmap-nearest, "
                        "nearest-mipmap-linear, linear-mipmap-linear (default), aniso-2/4/8/16, ripmap, "
-                       "ripmap-2:1, ripmap-4:1");
+                       "ripmap-2:1, ripmap-4:1, bicubic-bspline, catmull-rom (bicubic magnification, trilinear "
+                       "minification); applies to every texture of the scene, keeping each one's wrap modes");
     render->add_option("--uv-map", r.uv_map, "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
     CLI::Option* uv_method = render->add_option("--uv-method", r.uv_method,
                                                 "How object points meet the intermediate: intermediate-normal, "
@@ -208,10 +225,10 @@ Command parse_command_line(int argc, const char* const* argv) {
     diff->add_option("a", d.a, "First image")->required();
     diff->add_option("b", d.b, "Second image")->required();
     diff->add_option("--max-abs", d.max_abs, "Largest allowed per-channel difference, 0..1 (1/255 = one 8-bit step)")
-        ->check(CLI::Range(0.0f, 1.0f))
+        ->check(finite_range(0.0, 1.0))
         ->capture_default_str();
     diff->add_option("--max-fail-fraction", d.max_fail_fraction, "Allowed fraction of pixels above --max-abs")
-        ->check(CLI::Range(0.0, 1.0))
+        ->check(finite_range(0.0, 1.0))
         ->capture_default_str();
     diff->add_option("-o,--output", d.output, "Write a difference image (|a-b| x 8)");
 
@@ -229,6 +246,9 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->capture_default_str();
     report->add_option("--frames", rep.frames, "filtering: timed renders per setting (median reported)")
         ->check(CLI::Range(1u, 100u))
+        ->capture_default_str();
+    report->add_option("--msaa", rep.msaa, "filtering: samples per pixel of the measured renders, 1 or 4")
+        ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "filtering: enable the Khronos validation layer");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");

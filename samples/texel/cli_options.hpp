@@ -75,7 +75,9 @@ struct RenderOptions {
     bool validate = false;
     bool no_cache = false;
     int gltf_scene = -1;    // --scene N; -1: the file's default scene
-    float default_anisotropy = 16.0f;  // glTF samplers without filters: trilinear + this (1 = off)
+    // glTF samplers that name no filter: trilinear + this anisotropy (1 = off); unset: the
+    // device's default (render::default_anisotropy).
+    std::optional<float> default_anisotropy;
     std::string texture;    // replaces every base-colour texture (colour use: sRGB)
     std::string filter;     // a minification preset name (scene::minification_presets)
     std::string uv_map;     // "" keeps the meshes' own texture coordinates
@@ -96,6 +98,7 @@ struct ReportOptions {
     std::string size = "512x320";     // filtering: image size
     std::uint32_t supersample = 16;   // filtering: reference samples per pixel side
     std::uint32_t frames = 15;        // filtering: timed renders per setting
+    std::uint32_t msaa = 1;           // filtering: samples per pixel
     bool validate = false;
     std::string device;
 };

@@ -152,14 +152,13 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
     }
-    gltf_options.default_anisotropy = o.default_anisotropy;
     auto scene = ref->file.empty() ? scene::make_builtin_scene(ref->builtin) : scene::load_gltf(ref->file, gltf_options);
     if (!scene) {
         return fail(scene.error());
     }
     const double scene_load_ms = load_timer.elapsed_ms();
     if (!o.filter.empty()) {
-        const auto presets = scene::minification_presets();
+        const auto presets = scene::render_filter_presets();
         auto it = std::find_if(presets.begin(), presets.end(),
                                [&](const scene::FilterPreset& p) { return p.name == o.filter; });
         if (it == presets.end()) {
@@ -209,6 +208,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     settings.msaa = o.msaa;
     settings.tonemap = *tonemap;
     settings.exposure_ev = o.exposure;
+    settings.default_anisotropy = o.default_anisotropy;
     auto result = (*session)->renderer->render(*scene, settings);
     if (!result) {
         return fail(result.error());
@@ -270,10 +270,16 @@ int run_diff(const DiffOptions& o) {
     std::printf("max abs error: %.6f at (%d, %d)\n", r->max_abs, r->max_x, r->max_y);
     std::printf("mean abs error: %.6f\n", r->mean_abs);
     std::printf("RMSE: %.6f\n", r->rmse);
-    if (std::isinf(r->psnr)) {
+    if (std::isinf(r->psnr) && r->nonfinite_pixels == 0) {
         std::printf("PSNR: inf dB (identical)\n");
+    } else if (std::isinf(r->psnr)) {
+        std::printf("PSNR: inf dB over the finite pixels\n");
     } else {
         std::printf("PSNR: %.2f dB\n", r->psnr);
+    }
+    if (r->nonfinite_pixels > 0) {
+        std::printf("non-finite pixels: %llu (NaN or Inf in either image; each one fails)\n",
+                    static_cast<unsigned long long>(r->nonfinite_pixels));
     }
     std::printf("failing pixels: %llu of %llu (%.6f; allowed %.6f above %.6f)\n",
                 static_cast<unsigned long long>(r->failing_pixels), static_cast<unsigned long long>(r->pixels),
@@ -311,6 +317,7 @@ int run_report(const ReportOptions& o) {
     f.height = size->height;
     f.supersample = o.supersample;
     f.frames = o.frames;
+    f.msaa = o.msaa;
     f.validate = o.validate;
     f.device = o.device;
     return report_filtering(o.output, f);

@@ -84,7 +84,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     render::Renderer& renderer = *(*session)->renderer;
     const std::pair<std::string, image::Image> textures[] = {{"checker", plane->textures[0].pixels},
                                                              {"text", scene::text_like_texture(256)}};
-    const auto presets = scene::minification_presets();
+    const auto presets = scene::render_filter_presets();
     const std::size_t total = std::size(textures) * (presets.size() + 1);
     std::size_t step = 0;
     auto progress = [&](const std::string& what) {
@@ -117,6 +117,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
             settings.width = o.width;
             settings.height = o.height;
             settings.tonemap = render::Tonemap::None;
+            settings.msaa = o.msaa;
             std::vector<double> times;
             Row row{texture_name, preset.name};
             for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
@@ -149,14 +150,14 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     mark_pareto(rows);
 
     std::ostringstream csv;
-    csv << "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto\n";
+    csv << "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto,msaa\n";
     std::printf("%-8s %-24s %8s %8s %8s %10s %10s %s\n", "texture", "setting", "RMSE", "PSNR", "max", "GPU ms",
                 "tex bytes", "pareto");
     for (const Row& r : rows) {
         char line[256];
-        std::snprintf(line, sizeof line, "%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%llu,%s\n", r.texture.c_str(),
+        std::snprintf(line, sizeof line, "%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%llu,%s,%u\n", r.texture.c_str(),
                       r.setting.c_str(), r.rmse, r.psnr, r.max_abs, r.gpu_ms, r.gpu_min, r.gpu_max,
-                      static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "no");
+                      static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "no", o.msaa);
         csv << line;
         std::printf("%-8s %-24s %8.5f %8.2f %8.4f %10.3f %10llu %s\n", r.texture.c_str(), r.setting.c_str(), r.rmse,
                     r.psnr, r.max_abs, r.gpu_ms, static_cast<unsigned long long>(r.texture_bytes),
@@ -165,7 +166,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
 
     image::PlotSpec plot;
     plot.title = "texture filtering: error against GPU time (" + std::to_string(o.width) + "x" +
-                 std::to_string(o.height) + ", filled = Pareto front)";
+                 std::to_string(o.height) + ", MSAA " + std::to_string(o.msaa) + ", filled = Pareto front)";
     plot.x_label = "scene pass GPU time, ms (median, log scale)";
     plot.y_label = "RMSE vs supersampled reference";
     plot.log_x = true;

@@ -1,5 +1,5 @@
 #pragma once
-// `texel report filtering -o DIR`: error against GPU time for every minification setting
+// `texel report filtering -o DIR`: error against GPU time for every --filter setting
 // on the built-in plane (checkerboard and text-like textures), written as
 // DIR/filtering.csv (one row per texture and setting) and DIR/filtering.png (RMSE against
 // median scene-pass GPU time, Pareto-optimal settings filled).
@@ -23,6 +23,7 @@ struct FilteringReportOptions {
     std::uint32_t height = 320;
     std::uint32_t supersample = 16;
     std::uint32_t frames = 15;  // timed renders per setting; the median is reported
+    std::uint32_t msaa = 1;     // samples per pixel of the measured renders (the reference is supersampled)
     bool validate = false;
     std::string device;
 };

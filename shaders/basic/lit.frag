@@ -8,12 +8,7 @@
 #include <material.glsl>
 #include <math.glsl>
 #include <lights.glsl>
-#if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
-#include <bicubic.glsl>
-#endif
-#ifdef HAVE_RIPMAP
-#include <ripmap.glsl>
-#endif
+#include <texture_filter.glsl>
 #ifdef HAVE_PBR
 #include <pbr.glsl>
 #endif
@@ -51,28 +46,40 @@ vec2 slot_uv(int slot) {
     return uv;
 }
 
+// A slot's texture through the slot's filter (shaders/include/texture_filter.glsl); row 1's
+// w of the slot's transform holds its rip-map table index.
+vec4 sample_slot(sampler2D tex, int slot, int kind) {
+    return sample_filtered(tex, slot_uv(slot), kind, int(material.uv_transform[2 * slot + 1].w));
+}
+
+// Debug slot views: one slot's filtered value, unshaded (black without its texture).
+#if defined(HAVE_VIEW_BASE_COLOR) && defined(HAVE_BASE_COLOR_TEXTURE)
+#define SLOT_VIEW sample_slot(base_color_texture, kSlotBaseColor, BASE_COLOR_FILTER)
+#elif defined(HAVE_VIEW_METALLIC_ROUGHNESS) && defined(HAVE_METALLIC_ROUGHNESS_TEXTURE)
+#define SLOT_VIEW sample_slot(metallic_roughness_texture, kSlotMetallicRoughness, METALLIC_ROUGHNESS_FILTER)
+#elif defined(HAVE_VIEW_NORMAL) && defined(HAVE_NORMAL_MAP)
+#define SLOT_VIEW sample_slot(normal_texture, kSlotNormal, NORMAL_FILTER)
+#elif defined(HAVE_VIEW_OCCLUSION) && defined(HAVE_OCCLUSION_TEXTURE)
+#define SLOT_VIEW sample_slot(occlusion_texture, kSlotOcclusion, OCCLUSION_FILTER)
+#elif defined(HAVE_VIEW_EMISSIVE) && defined(HAVE_EMISSIVE_TEXTURE)
+#define SLOT_VIEW sample_slot(emissive_texture, kSlotEmissive, EMISSIVE_FILTER)
+#elif defined(HAVE_VIEW_BASE_COLOR) || defined(HAVE_VIEW_METALLIC_ROUGHNESS) || defined(HAVE_VIEW_NORMAL) || \
+    defined(HAVE_VIEW_OCCLUSION) || defined(HAVE_VIEW_EMISSIVE)
+#define SLOT_VIEW vec4(0.0, 0.0, 0.0, 1.0)
+#endif
+
 void main() {
+#ifdef SLOT_VIEW
+    out_color = vec4(SLOT_VIEW.rgb, 1.0);
+    return;
+#endif
     vec4 base = material.base_color;
 #ifdef HAVE_VERTEX_COLOR
     base *= v_color;
 #endif
 #ifdef HAVE_BASE_COLOR_TEXTURE
     vec2 base_uv = slot_uv(kSlotBaseColor);
-#if defined(HAVE_BICUBIC_BSPLINE) || defined(HAVE_BICUBIC_CATMULL_ROM)
-    // Bicubic on the nearest level to the computed level of detail, within the texture's
-    // levels (the sampler's LOD bias and clamps do not apply to this choice).
-    int level = clamp(int(floor(textureQueryLod(base_color_texture, base_uv).x + 0.5)), 0,
-                      textureQueryLevels(base_color_texture) - 1);
-#if defined(HAVE_BICUBIC_BSPLINE)
-    base *= sample_bicubic_bspline(base_color_texture, base_uv, level);
-#else
-    base *= sample_bicubic_catmull_rom(base_color_texture, base_uv, level);
-#endif
-#elif defined(HAVE_RIPMAP)
-    base *= sample_ripmap(base_color_texture, base_uv);
-#else
-    base *= texture(base_color_texture, base_uv);
-#endif
+    base *= sample_slot(base_color_texture, kSlotBaseColor, BASE_COLOR_FILTER);
 #ifdef HAVE_MIP_LEVEL_VIEW
     // Debug view: the level of detail the sampler used, 0 = red, then orange, yellow,
     // green, cyan, blue, violet for levels 1..6 and beyond; fractions blend neighbours.
@@ -100,15 +107,16 @@ void main() {
 #else
     vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
 #ifdef HAVE_NORMAL_MAP
+    // Read in uniform control flow: the filters take screen-space derivatives.
+    vec3 mapped = sample_slot(normal_texture, kSlotNormal, NORMAL_FILTER).xyz * 2.0 - 1.0;
     // Tangent frame re-orthogonalised against the interpolated normal; a degenerate
     // tangent falls back to the geometric normal (the map is then ignored).
     vec3 t_raw = v_tangent.xyz - n * dot(n, v_tangent.xyz);
     if (dot(t_raw, t_raw) > 1e-12) {
         vec3 t = normalize(t_raw);
         vec3 b = cross(n, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
-        vec3 m = texture(normal_texture, slot_uv(kSlotNormal)).xyz * 2.0 - 1.0;
-        m.xy *= material.normal_scale;
-        n = safe_normalize(t * m.x + b * m.y + n * m.z, n);
+        mapped.xy *= material.normal_scale;
+        n = safe_normalize(t * mapped.x + b * mapped.y + n * mapped.z, n);
     }
 #endif
     // The back of a double-sided surface: the whole frame turns over (the perturbed
@@ -120,14 +128,14 @@ void main() {
     // Ambient occlusion darkens the ambient term only (glTF: indirect light).
     float occlusion = 1.0;
 #ifdef HAVE_OCCLUSION_TEXTURE
-    occlusion = 1.0 + material.occlusion_strength * (texture(occlusion_texture, slot_uv(kSlotOcclusion)).r - 1.0);
+    occlusion = 1.0 + material.occlusion_strength * (sample_slot(occlusion_texture, kSlotOcclusion, OCCLUSION_FILTER).r - 1.0);
 #endif
     int light_count = min(frame.light_count.x, kMaxLights);
 #ifdef HAVE_PBR
     float metallic = material.metallic;
     float roughness = material.roughness;
 #ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
-    vec4 mr = texture(metallic_roughness_texture, slot_uv(kSlotMetallicRoughness));
+    vec4 mr = sample_slot(metallic_roughness_texture, kSlotMetallicRoughness, METALLIC_ROUGHNESS_FILTER);
     roughness *= mr.g;
     metallic *= mr.b;
 #endif
@@ -156,7 +164,7 @@ void main() {
 #ifdef HAVE_EMISSIVE
     vec3 emissive = material.emissive.rgb;
 #ifdef HAVE_EMISSIVE_TEXTURE
-    emissive *= texture(emissive_texture, slot_uv(kSlotEmissive)).rgb;
+    emissive *= sample_slot(emissive_texture, kSlotEmissive, EMISSIVE_FILTER).rgb;
 #endif
     color += emissive;
 #endif

@@ -330,7 +330,7 @@ TEST_F(Cli, TextureFileAndFilterOptions) {
     r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40", "--filter", "ripmap", "--stats"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("mips: ripmap (cpu)"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("lit.frag[HAVE_BASE_COLOR_TEXTURE,HAVE_RIPMAP]"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("lit.frag[HAVE_BASE_COLOR_TEXTURE,HAVE_RIPMAP,BASE_COLOR_FILTER=FILTER_RIPMAP]"), std::string::npos) << r.out;
     for (const char* f : {"tex.png", "p.png"}) {
         fs::remove(out(f));
     }
@@ -390,12 +390,13 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
     const ProcessResult r = texel({"report", "filtering", "-o", out("filtering"), "--size", "96x60",
                                    "--supersample", "8", "--frames", "3", "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("[28/28]"), std::string::npos) << "progress line";
+    EXPECT_NE(r.err.find("[32/32]"), std::string::npos) << "progress line";
     EXPECT_TRUE(fs::exists(out("filtering") + "/filtering.png"));
     std::ifstream csv(out("filtering") + "/filtering.csv");
     std::string line;
     std::getline(csv, line);
-    EXPECT_EQ(line, "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto");
+    EXPECT_EQ(line,
+              "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto,msaa");
     std::map<std::string, double> rmse;
     int pareto = 0, rows = 0;
     while (std::getline(csv, line)) {
@@ -406,10 +407,10 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
         std::getline(fields, setting, ',');
         std::getline(fields, value, ',');
         rmse[texture + "/" + setting] = std::stod(value);
-        pareto += line.find(",yes") != std::string::npos;
+        pareto += line.find(",yes,") != std::string::npos;
         EXPECT_EQ(line.find("nan"), std::string::npos) << line;
     }
-    EXPECT_EQ(rows, 26);
+    EXPECT_EQ(rows, 30);  // 15 --filter presets x 2 textures
     EXPECT_GE(pareto, 2);
     // The reference is sound if better filters come closer to it.
     for (const char* t : {"checker", "text"}) {

@@ -177,10 +177,11 @@ TEST(Gltf, SamplersMapExactlyAndUndefinedGetsTheDefault) {
     EXPECT_EQ(a.wrap_s, Wrap::MirroredRepeat);
     EXPECT_EQ(a.wrap_t, Wrap::ClampToEdge);
     EXPECT_EQ(a.max_anisotropy, 1.0f);
-    const Sampler& b = s->textures[1].sampler;  // undefined: trilinear + anisotropy
+    EXPECT_FALSE(a.default_filter);
+    const Sampler& b = s->textures[1].sampler;  // undefined: trilinear + the default anisotropy
     EXPECT_EQ(b.min, Filter::Linear);
     EXPECT_EQ(b.mip, MipFilter::Linear);
-    EXPECT_EQ(b.max_anisotropy, 16.0f);
+    EXPECT_TRUE(b.default_filter);
     EXPECT_EQ(s->textures[0].format, image::TexelFormat::Rgba8Srgb);
     EXPECT_TRUE(s->materials[0].double_sided);
     EXPECT_FLOAT_EQ(s->materials[0].base_color.r, 0.5f);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 
@@ -161,6 +162,28 @@ TEST(ImageDiff, AllChannelsOfAPixelCountOnce) {
     auto r = compare_images(a, b, {0.01f, 0.0});
     ASSERT_TRUE(r.ok());
     EXPECT_EQ(r->failing_pixels, 1u);
+}
+
+TEST(ImageDiff, NonFinitePixelsAlwaysFail) {
+    // One NaN pixel against a clean image: before, NaN compared false everywhere and the
+    // pair passed as identical at max-abs 0.
+    Image a(8, 8, 4, PixelType::F16);
+    Image b = a;
+    b.set(2, 3, 1, std::numeric_limits<float>::quiet_NaN());
+    for (const DiffTolerance tol : {DiffTolerance{0.0f, 0.0}, DiffTolerance{1.0f, 0.5}}) {
+        auto r = compare_images(a, b, tol);
+        ASSERT_TRUE(r.ok());
+        EXPECT_FALSE(r->passed);
+        EXPECT_EQ(r->nonfinite_pixels, 1u);
+        EXPECT_EQ(r->failing_pixels, 1u);
+        EXPECT_TRUE(std::isfinite(r->rmse));
+    }
+    // Infinity in the first image, and NaN in both at the same place, fail too.
+    Image c = a;
+    c.set(0, 0, 0, std::numeric_limits<float>::infinity());
+    EXPECT_FALSE(compare_images(c, a, {1.0f, 1.0})->passed);
+    EXPECT_FALSE(compare_images(b, b, {1.0f, 1.0})->passed);
+    EXPECT_EQ(compare_images(b, b, {1.0f, 1.0})->nonfinite_pixels, 1u);
 }
 
 TEST(ImageDiff, ShapeMismatchIsAnError) {

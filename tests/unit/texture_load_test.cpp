@@ -167,3 +167,70 @@ TEST(TextureLoad, OnePixelAndExtremeAspect) {
 
 }  // namespace
 }  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// A PNG that stores (200, 40, 40) with alpha 64 straight, written byte for byte.
+fs::path write_straight_png(const std::string& name) {
+    Image px(4, 4, 4, PixelType::U8);
+    for (std::uint32_t y = 0; y < 4; ++y) {
+        for (std::uint32_t x = 0; x < 4; ++x) {
+            const float v[4] = {200.0f, 40.0f, 40.0f, 64.0f};
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                px.set(x, y, c, v[c] / 255.0f);
+            }
+        }
+    }
+    const fs::path p = dir() / name;
+    EXPECT_TRUE(save_image(p, px).ok());
+    return p;
+}
+
+TEST(TextureLoad, StraightAlphaIsReadAsStored) {
+    // Before: OpenImageIO premultiplied on read, giving (50, 10, 10, 64).
+    const fs::path png = write_straight_png("straight.png");
+    auto raw = load_image(png);
+    ASSERT_TRUE(raw.ok()) << raw.error().message;
+    EXPECT_NEAR(raw->get(1, 1, 0) * 255.0f, 200.0f, 0.01f);
+    EXPECT_NEAR(raw->get(1, 1, 3) * 255.0f, 64.0f, 0.01f);
+    auto tex = load_texture(png, TextureUsage::Color, 1024);
+    ASSERT_TRUE(tex.ok()) << tex.error().message;
+    EXPECT_NEAR(tex->pixels.get(2, 2, 0) * 255.0f, 200.0f, 0.01f);
+    EXPECT_NEAR(tex->pixels.get(2, 2, 1) * 255.0f, 40.0f, 0.01f);
+    EXPECT_NEAR(tex->pixels.get(2, 2, 3) * 255.0f, 64.0f, 0.01f);
+}
+
+TEST(TextureLoad, AssociatedExrIsUnpremultipliedForColour) {
+    // EXR stores premultiplied colour by convention: 0.25 * (0.8, 0.4, 0.2) with alpha 0.25.
+    const fs::path p = dir() / "associated.exr";
+    Image px(2, 2, 4, PixelType::F16);
+    for (std::uint32_t y = 0; y < 2; ++y) {
+        for (std::uint32_t x = 0; x < 2; ++x) {
+            px.set(x, y, 0, 0.2f);
+            px.set(x, y, 1, 0.1f);
+            px.set(x, y, 2, 0.05f);
+            px.set(x, y, 3, 0.25f);
+        }
+    }
+    ASSERT_TRUE(save_image(p, px).ok());
+    bool associated = false;
+    auto raw = load_image(p, 65536, &associated);
+    ASSERT_TRUE(raw.ok());
+    EXPECT_TRUE(associated);
+    EXPECT_NEAR(raw->get(0, 0, 0), 0.2f, 1e-3f) << "load_image keeps what the file stores";
+    auto colour = load_texture(p, TextureUsage::Color, 1024);
+    ASSERT_TRUE(colour.ok());
+    EXPECT_NEAR(colour->pixels.get(0, 0, 0), 0.8f, 2e-3f);
+    EXPECT_NEAR(colour->pixels.get(0, 0, 2), 0.2f, 2e-3f);
+    EXPECT_NEAR(colour->pixels.get(0, 0, 3), 0.25f, 1e-3f);
+    auto data = load_texture(p, TextureUsage::Data, 1024);
+    ASSERT_TRUE(data.ok());
+    EXPECT_NEAR(data->pixels.get(0, 0, 0), 0.2f, 1e-3f) << "data is never changed";
+    bool png_associated = true;
+    ASSERT_TRUE(load_image(write_straight_png("straight2.png"), 65536, &png_associated).ok());
+    EXPECT_FALSE(png_associated);
+}
+
+}  // namespace
+}  // namespace texel::image
