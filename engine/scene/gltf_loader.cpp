@@ -1053,6 +1053,17 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     ImageStore store;
     tinygltf::TinyGLTF gltf;
     gltf.SetImageLoader(keep_image_bytes, &store);
+    // Every file tinygltf reads (buffers, images) is recorded: the scene's inputs, which a
+    // caller must never overwrite.
+    std::vector<fs::path> read_files{path};
+    tinygltf::FsCallbacks fs_callbacks{&tinygltf::FileExists, &tinygltf::ExpandFilePath,
+                                       [](std::vector<unsigned char>* out, std::string* err, const std::string& file,
+                                          void* user) {
+                                           static_cast<std::vector<fs::path>*>(user)->push_back(file);
+                                           return tinygltf::ReadWholeFile(out, err, file, nullptr);
+                                       },
+                                       &tinygltf::WriteWholeFile, &read_files};
+    gltf.SetFsCallbacks(fs_callbacks);
     tinygltf::Model model;
     std::string err, warn;
     std::string ext = path.extension().string();
@@ -1079,6 +1090,7 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
         // Messages name the file by its name; give the whole path once.
         return make_error(scene.error().code, scene.error().message + " (" + path.string() + ")");
     }
+    scene->source_files = std::move(read_files);
     return scene;
 }
 

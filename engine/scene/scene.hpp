@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -194,6 +195,9 @@ struct Scene {
     Camera camera;                       // the camera a render uses
     std::vector<Camera> cameras;         // cameras the file defines (glTF), for --camera N
     glm::vec4 background{0.05f, 0.055f, 0.07f, 1.0f};  // linear
+    // The files the scene was read from (a glTF file, its buffers and images; empty for
+    // built-in scenes), so that callers can refuse to write over an input.
+    std::vector<std::filesystem::path> source_files;
 
     Bounds bounds() const;  // of every instance in world space
 };

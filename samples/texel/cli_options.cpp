@@ -132,6 +132,43 @@ Result<CameraSpec> parse_camera(const std::string& text) {
                       "--camera " + text + ": expected default, N (a glTF camera), orbit:AZ,EL[,DIST] or lookat:EX,EY,EZ,TX,TY,TZ");
 }
 
+Result<std::array<float, 4>> parse_background(const std::string& text) {
+    auto bad = [&](const std::string& why) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--background " + text + ": " + why +
+                              " (expected R,G,B[,A] in 0..1 linear, #rrggbb[aa], or transparent)");
+    };
+    if (text == "transparent") {
+        return std::array<float, 4>{0.0f, 0.0f, 0.0f, 0.0f};
+    }
+    std::array<float, 4> c{0.0f, 0.0f, 0.0f, 1.0f};
+    if (!text.empty() && text[0] == '#') {
+        const std::string hex = text.substr(1);
+        if ((hex.size() != 6 && hex.size() != 8) ||
+            !std::all_of(hex.begin(), hex.end(), [](unsigned char ch) { return std::isxdigit(ch); })) {
+            return bad("not a hex colour");
+        }
+        for (std::size_t i = 0; i < hex.size() / 2; ++i) {
+            const float v = static_cast<float>(std::stoi(hex.substr(2 * i, 2), nullptr, 16)) / 255.0f;
+            // sRGB-encoded like every hex colour; alpha is linear.
+            c[i] = i < 3 ? (v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f)) : v;
+        }
+        return c;
+    }
+    auto v = parse_floats(text, "--background " + text);
+    TEXEL_TRY(v);
+    if (v->size() != 3 && v->size() != 4) {
+        return bad("give 3 or 4 numbers");
+    }
+    for (std::size_t i = 0; i < v->size(); ++i) {
+        if (!((*v)[i] >= 0.0f && (*v)[i] <= 1.0f)) {
+            return bad("each value must lie in 0..1");
+        }
+        c[i] = (*v)[i];
+    }
+    return c;
+}
+
 Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given) {
     UvMapSpec spec;
     if (map.empty()) {
@@ -179,7 +216,14 @@ Command parse_command_line(int argc, const char* const* argv) {
                        "A .gltf/.glb file, or builtin:sphere (default), builtin:plane, builtin:cube, builtin:torus, "
                        "builtin:blob")
         ->capture_default_str();
-    render->add_option("-o,--output", r.output, "Output file, .png or .exr; written atomically, and an existing file is removed if the render fails")->required();
+    render->add_option("-o,--output", r.output,
+                       "Output file, .png or .exr, never one of the render's inputs; written atomically. When the "
+                       "render itself fails, an earlier .png/.exr at that path is removed; a usage error or a "
+                       "failure before rendering leaves every file as it was")
+        ->required();
+    render->add_option("--background", r.background,
+                       "Colour where nothing is drawn, exactly as given (not lit or tonemapped): R,G,B[,A] linear "
+                       "0..1, #rrggbb[aa], or transparent (PNG and EXR then keep an alpha channel)");
     render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
     render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
         ->check(CLI::IsMember({1u, 4u}))

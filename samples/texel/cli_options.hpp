@@ -2,6 +2,7 @@
 // Command-line grammar of the `texel` program, parsed into plain option structs. No GPU
 // work happens here, so unit tests check every rule.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -39,6 +40,11 @@ struct CameraSpec {
 // bounding-box centre) | "lookat:EX,EY,EZ,TX,TY,TZ" | N (a glTF file's cameras[N]).
 // Numbers must be finite.
 Result<CameraSpec> parse_camera(const std::string& text);
+
+// --background: "R,G,B" or "R,G,B,A" (linear, 0..1), "#rrggbb" or "#rrggbbaa" (sRGB-encoded
+// hex colour, as a colour picker shows it; alpha linear), or "transparent" (0,0,0,0).
+// Returns linear RGBA with straight alpha.
+Result<std::array<float, 4>> parse_background(const std::string& text);
 
 // "builtin:NAME" for a built-in scene (the name itself is checked when the scene is made),
 // or a path ending in .gltf or .glb.
@@ -82,6 +88,7 @@ struct RenderOptions {
     std::string filter;     // a minification preset name (scene::minification_presets)
     std::string uv_map;     // "" keeps the meshes' own texture coordinates
     std::string uv_method = "intermediate-normal";
+    std::string background;  // "" keeps the scene's background (lit and tonemapped)
 };
 
 struct DiffOptions {

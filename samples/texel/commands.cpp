@@ -23,6 +23,7 @@
 
 namespace texel::cli {
 namespace {
+namespace fs = std::filesystem;
 
 int fail(const Error& e) {
     log::error(e.message);
@@ -32,6 +33,32 @@ int fail(const Error& e) {
 int usage(const Error& e) {
     log::error(e.message);
     return kExitUsage;
+}
+
+// True when `a` and `b` name the same file: the same inode where both exist, else the
+// same normalised absolute path (so a symlink or "./x/../y" cannot hide an input).
+bool same_file(const fs::path& a, const fs::path& b) {
+    std::error_code ec;
+    if (fs::exists(a, ec) && fs::exists(b, ec)) {
+        const bool eq = fs::equivalent(a, b, ec);
+        return !ec && eq;
+    }
+    const fs::path ca = fs::weakly_canonical(fs::absolute(a, ec), ec);
+    const fs::path cb = fs::weakly_canonical(fs::absolute(b, ec), ec);
+    return ca == cb;
+}
+
+// The output must be a .png or .exr (a usage error otherwise) and must not be one of the
+// command's inputs (`what` names each); nothing on disk is touched either way.
+Status check_output_path(const fs::path& output, const std::vector<std::pair<fs::path, std::string>>& inputs) {
+    TEXEL_TRY(image::output_kind(output));
+    for (const auto& [input, what] : inputs) {
+        if (!input.empty() && same_file(output, input)) {
+            return make_error(ErrorCode::InvalidArgument, "-o " + output.string() + " is " + what + " (" +
+                                                              input.string() + "); refusing to write over an input");
+        }
+    }
+    return ok_status();
 }
 
 // The automatic camera's settings from the options, or an error naming the bad one.
@@ -110,7 +137,9 @@ Status apply_camera(const CameraSpec& spec, const std::optional<scene::AutoCamer
     return ok_status();
 }
 
-int render_to_file(const RenderOptions& o, bool uv_method_given) {
+// `rendering` is set once the render itself starts: failures before it change nothing on
+// disk; failures after it may leave a stale output, which run_render removes.
+int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering) {
     // Everything that can be checked without a device is checked first.
     auto size = parse_size(o.size);
     if (!size) {
@@ -140,9 +169,21 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (!uv_spec) {
         return usage(uv_spec.error());
     }
+    std::optional<glm::vec4> background;
+    if (!o.background.empty()) {
+        auto b = parse_background(o.background);
+        if (!b) {
+            return usage(b.error());
+        }
+        background = glm::vec4((*b)[0], (*b)[1], (*b)[2], (*b)[3]);
+    }
     auto ref = parse_scene(o.scene);
     if (!ref) {
         return fail(ref.error());
+    }
+    if (auto output = check_output_path(o.output, {{ref->file, "the scene file"}, {o.texture, "the --texture file"}});
+        !output) {
+        return usage(output.error());
     }
     if (auto writable = image::check_writable(o.output); !writable) {
         return fail(writable.error());
@@ -157,6 +198,13 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
         return fail(scene.error());
     }
     const double scene_load_ms = load_timer.elapsed_ms();
+    for (const fs::path& input : scene->source_files) {
+        if (same_file(o.output, input)) {
+            return usage(make_error(ErrorCode::InvalidArgument,
+                                    "-o " + o.output + " is a file of the scene " + o.scene + " (" + input.string() +
+                                        "); refusing to write over an input"));
+        }
+    }
     if (!o.filter.empty()) {
         const auto presets = scene::render_filter_presets();
         auto it = std::find_if(presets.begin(), presets.end(),
@@ -202,6 +250,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     if (!session) {
         return fail(session.error());
     }
+    *rendering = true;
     render::RenderSettings settings;
     settings.width = size->width;
     settings.height = size->height;
@@ -209,6 +258,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
     settings.tonemap = *tonemap;
     settings.exposure_ev = o.exposure;
     settings.default_anisotropy = o.default_anisotropy;
+    settings.background = background;
     auto result = (*session)->renderer->render(*scene, settings);
     if (!result) {
         return fail(result.error());
@@ -219,16 +269,19 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
 
     Timer write_timer;
     auto kind = image::output_kind(o.output);
+    // A translucent background keeps the alpha channel (straight in PNG, associated in EXR).
+    const bool alpha = background && (*background)[3] < 1.0f;
     const Status saved = *kind == image::FileKind::Exr
                              ? image::save_image(o.output, result->hdr)
-                             : image::save_image(o.output, result->ldr.converted(image::PixelType::U8, 3));
+                             : image::save_image(o.output, alpha ? result->ldr : result->ldr.converted(image::PixelType::U8, 3));
     if (!saved) {
         return fail(saved.error());
     }
     result->stats.write_ms = write_timer.elapsed_ms();
     result->stats.scene_load_ms = scene_load_ms;
-    std::printf("wrote %s (%ux%u, %s)\n", o.output.c_str(), size->width, size->height,
-                *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG");
+    std::printf("wrote %s (%ux%u, %s%s)\n", o.output.c_str(), size->width, size->height,
+                *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG",
+                alpha ? (*kind == image::FileKind::Exr ? ", associated alpha" : " with straight alpha") : "");
     if (o.stats) {
         render::print_stats(stdout, result->stats);
     }
@@ -238,11 +291,15 @@ int render_to_file(const RenderOptions& o, bool uv_method_given) {
 }  // namespace
 
 int run_render(const RenderOptions& o, bool uv_method_given) {
-    const int code = render_to_file(o, uv_method_given);
-    if (code != kExitOk && !o.output.empty()) {
-        // A file left from an earlier run would pass for this run's result.
+    bool rendering = false;
+    const int code = render_to_file(o, uv_method_given, &rendering);
+    // A failure while rendering: an image left from an earlier run would pass for this
+    // run's result. Only a .png or .exr texel would have written goes (the extension and
+    // the inputs were checked before rendering started); any earlier failure, usage errors
+    // included, leaves every file as it was.
+    if (code != kExitOk && rendering) {
         std::error_code ec;
-        if (std::filesystem::is_regular_file(o.output, ec) && std::filesystem::remove(o.output, ec)) {
+        if (fs::is_regular_file(o.output, ec) && image::output_kind(o.output).ok() && fs::remove(o.output, ec)) {
             log::warn("removed the earlier " + o.output + " so no stale output remains");
         }
     }
@@ -250,6 +307,12 @@ int run_render(const RenderOptions& o, bool uv_method_given) {
 }
 
 int run_diff(const DiffOptions& o) {
+    if (!o.output.empty()) {
+        if (auto output = check_output_path(o.output, {{o.a, "the first image"}, {o.b, "the second image"}});
+            !output) {
+            return usage(output.error());
+        }
+    }
     auto a = image::load_image(o.a);
     if (!a) {
         return fail(a.error());

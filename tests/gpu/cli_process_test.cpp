@@ -9,11 +9,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <iterator>
+#include <limits>
 #include <sstream>
 
 #include "gpu/golden.hpp"
 #include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
+#include "image/pyramid.hpp"
 #include "scenes/test_scenes.hpp"
 
 namespace texel::test {
@@ -32,6 +35,9 @@ std::string slurp(const fs::path& p) {
     s << in.rdbuf();
     return s.str();
 }
+
+// A project test scene written outside the checked folder (defined below).
+fs::path write_scene(const fs::path& m_dir, const std::string& name);
 
 class Cli : public ::testing::Test {
 protected:
@@ -76,16 +82,54 @@ protected:
         }
     }
 
-    // A failing render: non-zero exit, message on stderr, nothing written.
-    void expect_render_failure(const std::vector<std::string>& extra, const std::string& message,
-                               int exit_code = 1) {
-        std::vector<std::string> args = {"render", "-o", out("x.png"), "--validate"};
-        args.insert(args.end(), extra.begin(), extra.end());
+    // The bytes of every file in the test's folder and of every argument that names an
+    // existing file (the command's inputs), captured output excepted.
+    std::map<fs::path, std::string> snapshot(const std::vector<std::string>& args) const {
+        std::map<fs::path, std::string> files;
+        for (const auto& e : fs::directory_iterator(m_dir)) {
+            const std::string n = e.path().filename().string();
+            if (e.is_regular_file() && n != "stdout.txt" && n != "stderr.txt") {
+                files[e.path()] = slurp_binary(e.path());
+            }
+        }
+        for (const std::string& a : args) {
+            std::error_code ec;
+            if (fs::is_regular_file(a, ec)) {
+                files[fs::path(a)] = slurp_binary(a);
+            }
+        }
+        return files;
+    }
+
+    static std::string slurp_binary(const fs::path& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+
+    // A failing command: the exit code, a message on stderr, no "wrote", and every file
+    // that was there before - inputs and anything at the output path - byte for byte as
+    // it was, with nothing added.
+    ProcessResult expect_failure(const std::vector<std::string>& args, const std::string& message, int exit_code) {
+        const auto before = snapshot(args);
         const ProcessResult r = texel(args);
         EXPECT_EQ(r.exit_code, exit_code) << r.err;
         EXPECT_NE(r.err.find(message), std::string::npos) << "stderr was: " << r.err;
         EXPECT_TRUE(r.out.empty() || r.out.find("wrote") == std::string::npos) << r.out;
-        expect_no_outputs();
+        const auto after = snapshot(args);
+        EXPECT_EQ(before.size(), after.size()) << "files were added or removed";
+        for (const auto& [path, bytes] : before) {
+            auto it = after.find(path);
+            EXPECT_TRUE(it != after.end() && it->second == bytes) << path << " was changed or deleted";
+        }
+        return r;
+    }
+
+    // A failing render with -o x.png in the test's folder.
+    void expect_render_failure(const std::vector<std::string>& extra, const std::string& message,
+                               int exit_code = 1) {
+        std::vector<std::string> args = {"render", "-o", out("x.png"), "--validate"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        expect_failure(args, message, exit_code);
     }
 
     fs::path m_dir;
@@ -248,7 +292,7 @@ TEST_F(Cli, UnwritableOutputsAreRefusedBeforeRendering) {
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
     r = texel({"render", "-o", out("x.jpg")});
-    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.exit_code, 2) << "an extension texel cannot write is a usage error";
     EXPECT_NE(r.err.find("unsupported output extension"), std::string::npos) << r.err;
     fs::create_directories(m_dir / "folder.png");
     r = texel({"render", "-o", out("folder.png")});
@@ -260,10 +304,145 @@ TEST_F(Cli, UnwritableOutputsAreRefusedBeforeRendering) {
 }
 
 TEST_F(Cli, FailedRenderRemovesAStaleOutput) {
-    // An output from an earlier run must not survive a failed render and pass for its result.
+    // An output from an earlier run must not survive a render that fails while rendering
+    // and pass for its result (the size exceeds the device limit, found by the renderer).
     ASSERT_EQ(texel({"render", "-o", out("x.png"), "--size", "16x16"}).exit_code, 0);
     ASSERT_TRUE(fs::exists(out("x.png")));
+    const ProcessResult r = texel({"render", "-o", out("x.png"), "--size", "100000x16"});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("removed the earlier"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out("x.png")));
+}
+
+// Defect 7: usage errors - texel's own and CLI11's alike - and failures before rendering
+// starts leave every file as it was, the stale output included; nothing that texel would
+// not have written is ever removed.
+TEST_F(Cli, FailuresBeforeRenderingChangeNothingOnDisk) {
+    ASSERT_EQ(texel({"render", "-o", out("x.png"), "--size", "16x16"}).exit_code, 0);
     expect_render_failure({"--size", "0x16"}, "--size 0x16", 2);
+    expect_render_failure({"--msaa", "3"}, "--msaa", 2);
+    expect_render_failure({"--frobnicate"}, "--frobnicate", 2);
+    expect_render_failure({"builtin:teapot"}, "unknown scene");
+    expect_render_failure({"--texture", out("missing.png")}, "missing.png: file not found");
+    EXPECT_TRUE(fs::exists(out("x.png"))) << "the earlier output survives failures before rendering";
+    // -o naming a file that is not an image texel writes: refused, the file untouched.
+    std::ofstream(out("notes.txt")) << "my notes\n";
+    expect_failure({"render", "-o", out("notes.txt")}, "unsupported output extension", 2);
+    expect_failure({"render", "-o", out("notes.txt"), "--size", "banana"}, "--size banana", 2);
+    expect_failure({"render", "-o", out("notes.txt"), "--msaa", "3"}, "--msaa", 2);
+}
+
+TEST_F(Cli, OutputThatIsAnInputIsRefused) {
+    // The scene file, one of its images, its buffer, --texture, and diff's inputs.
+    const fs::path gltf = write_scene(m_dir, "base_color");
+    const fs::path image = gltf.parent_path() / "quadrants.png";
+    ASSERT_TRUE(fs::exists(image));
+    fs::path buffer;
+    for (const auto& e : fs::directory_iterator(gltf.parent_path())) {
+        if (e.path().extension() == ".bin") {
+            buffer = e.path();
+        }
+    }
+    const fs::path png_named_like_scene = gltf.parent_path() / "scene.png";
+    fs::copy_file(image, png_named_like_scene, fs::copy_options::overwrite_existing);
+    expect_failure({"render", gltf.string(), "-o", image.string(), "--size", "8x8"}, "is a file of the scene", 2);
+    expect_failure({"render", gltf.string(), "-o", (gltf.parent_path() / "." / "quadrants.png").string(), "--size",
+                    "8x8"},
+                   "is a file of the scene", 2);
+    // A typo in another option must not cost the scene itself.
+    expect_failure({"render", gltf.string(), "-o", gltf.string(), "--msaa", "5"}, "--msaa", 2);
+    expect_failure({"render", gltf.string(), "-o", gltf.string()}, "unsupported output extension", 2);
+    if (!buffer.empty()) {
+        expect_failure({"render", gltf.string(), "-o", buffer.string()}, "unsupported output extension", 2);
+    }
+    expect_failure({"render", "builtin:plane", "-o", png_named_like_scene.string(), "--texture",
+                    png_named_like_scene.string()},
+                   "is the --texture file", 2);
+    ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "8x8"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "-o", out("b.png"), "--size", "8x8", "--exposure", "1"}).exit_code, 0);
+    expect_failure({"diff", out("a.png"), out("b.png"), "-o", out("b.png")}, "is the second image", 2);
+    expect_failure({"diff", out("a.png"), out("b.png"), "-o", out("a.png")}, "is the first image", 2);
+}
+
+TEST_F(Cli, NanOptionValuesAreUsageErrors) {
+    ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "8x8"}).exit_code, 0);
+    expect_failure({"diff", out("a.png"), out("a.png"), "--max-abs", "nan"}, "--max-abs", 2);
+    expect_failure({"diff", out("a.png"), out("a.png"), "--max-fail-fraction", "nan"}, "--max-fail-fraction", 2);
+    expect_render_failure({"--default-anisotropy", "nan"}, "--default-anisotropy", 2);
+    expect_render_failure({"--default-anisotropy", "0.5"}, "--default-anisotropy", 2);
+    expect_render_failure({"--background", "1,nan,0"}, "--background", 2);
+    expect_render_failure({"--background", "2,0,0"}, "--background", 2);
+    expect_render_failure({"--background", "#12345"}, "--background", 2);
+}
+
+// Defect 8: an EXR with one NaN pixel against a clean one passed as identical.
+TEST_F(Cli, DiffFailsOnNonFinitePixels) {
+    image::Image clean(8, 8, 4, image::PixelType::F16);
+    image::Image dirty = clean;
+    dirty.set(3, 5, 0, std::numeric_limits<float>::quiet_NaN());
+    ASSERT_TRUE(image::save_image(out("clean.exr"), clean).ok());
+    ASSERT_TRUE(image::save_image(out("dirty.exr"), dirty).ok());
+    ProcessResult r = texel({"diff", out("clean.exr"), out("dirty.exr"), "--max-abs", "0"});
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("non-finite pixels: 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("identical"), std::string::npos) << r.out;
+    r = texel({"diff", out("dirty.exr"), out("dirty.exr"), "--max-abs", "1", "--max-fail-fraction", "1"});
+    EXPECT_EQ(r.exit_code, 1) << "NaN never matches, not even itself";
+    EXPECT_EQ(texel({"diff", out("clean.exr"), out("clean.exr")}).exit_code, 0);
+}
+
+TEST_F(Cli, TransparentAndColouredBackgrounds) {
+    // The sphere fills the centre; the corners show the background.
+    ProcessResult r = texel({"render", "-o", out("t.png"), "--background", "transparent", "--msaa", "4"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto t = image::load_image(out("t.png"));
+    ASSERT_TRUE(t.ok());
+    ASSERT_EQ(t->channels(), 4u) << "a transparent PNG has an alpha channel";
+    for (auto [x, y] : {std::pair{0u, 0u}, {255u, 0u}, {0u, 255u}, {255u, 255u}}) {
+        EXPECT_EQ(t->get(x, y, 3), 0.0f) << x << "," << y;
+    }
+    EXPECT_EQ(t->get(128, 128, 3), 1.0f);
+    // Anti-aliased edges: some pixels are partly covered, and their colour is the surface's
+    // (straight alpha), not darkened towards black.
+    int partial = 0;
+    for (std::uint32_t y = 0; y < 256; ++y) {
+        for (std::uint32_t x = 0; x < 256; ++x) {
+            const float a = t->get(x, y, 3);
+            if (a > 0.1f && a < 0.9f) {
+                ++partial;
+            }
+        }
+    }
+    EXPECT_GT(partial, 50);
+    // Opaque pixels equal the same render over the default background's... over any colour.
+    r = texel({"render", "-o", out("c.png"), "--background", "#ff8000", "--msaa", "4"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto c = image::load_image(out("c.png"));
+    ASSERT_TRUE(c.ok());
+    EXPECT_EQ(c->channels(), 3u);
+    EXPECT_EQ(c->get(0, 0, 0) * 255.0f, 255.0f);
+    EXPECT_EQ(c->get(0, 0, 1) * 255.0f, 128.0f);
+    EXPECT_EQ(c->get(0, 0, 2) * 255.0f, 0.0f);
+    EXPECT_NEAR(c->get(128, 128, 0), t->get(128, 128, 0), 1.0f / 255.0f);
+    r = texel({"render", "-o", out("l.png"), "--background", "0.5,0.25,0,1", "--size", "16x16"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto l = image::load_image(out("l.png"));
+    EXPECT_NEAR(l->get(0, 0, 0), image::linear_to_srgb(0.5f), 1.0f / 255.0f) << "linear 0.5 -> sRGB 187.5";
+    EXPECT_NEAR(l->get(0, 0, 1), image::linear_to_srgb(0.25f), 1.0f / 255.0f) << "linear 0.25 -> sRGB 136.9";
+    EXPECT_EQ(l->get(0, 0, 2), 0.0f);
+    // EXR keeps alpha, associated: the background is 0 with alpha 0, the centre alpha 1.
+    r = texel({"render", "-o", out("t.exr"), "--background", "transparent", "--size", "32x32"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto e = image::load_image(out("t.exr"));
+    ASSERT_TRUE(e.ok());
+    ASSERT_EQ(e->channels(), 4u);
+    EXPECT_EQ(e->get(0, 0, 3), 0.0f);
+    EXPECT_EQ(e->get(0, 0, 0), 0.0f);
+    EXPECT_EQ(e->get(16, 16, 3), 1.0f);
+    // The default is unchanged: no alpha channel, the scene's own background.
+    ASSERT_EQ(texel({"render", "-o", out("d.png"), "--size", "16x16"}).exit_code, 0);
+    EXPECT_EQ(image::load_image(out("d.png"))->channels(), 3u);
 }
 
 TEST_F(Cli, DiffReportsMetricsAndExitsByTolerance) {
@@ -504,6 +683,43 @@ TEST_F(Cli, StatsNameEachPipelineAndTheBlendedDraws) {
     EXPECT_NE(r.out.find("draws: 4 (2 blended)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("lights: 1"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("NORMAL_MAP"), std::string::npos) << "no normal-mapping variant without normal maps";
+}
+
+// Defect 3 through the CLI: --filter applies to every texture of a glTF scene. On the
+// mirrored normal-map scene the rip-map preset once tiled the whole atlas over the quad;
+// on an unlit base colour it rendered black. Each preset must now render close to
+// trilinear (PSNR against it).
+TEST_F(Cli, FilterPresetsOnGltfScenesStayCloseToTrilinear) {
+    const fs::path normal = write_scene(m_dir, "normal_mirrored");
+    std::string unlit_text = slurp(write_scene(m_dir, "base_color"));
+    const std::string from = R"("name": "base colour",)";
+    ASSERT_NE(unlit_text.find(from), std::string::npos);
+    unlit_text.replace(unlit_text.find(from), from.size(),
+                       R"("name": "base colour", "extensions": {"KHR_materials_unlit": {}},)");
+    const fs::path unlit = write_scene(m_dir, "base_color").parent_path() / "unlit.gltf";
+    std::ofstream(unlit) << unlit_text;
+    for (const fs::path& scene : {normal, unlit}) {
+        auto render = [&](const std::string& filter) {
+            const std::string file = out(scene.stem().string() + "_" + filter + ".png");
+            const ProcessResult r = texel({"render", scene.string(), "-o", file, "--camera", "0", "--size", "128x128",
+                                           "--filter", filter});
+            EXPECT_EQ(r.exit_code, 0) << filter << ": " << r.err;
+            auto img = image::load_image(file);
+            fs::remove(file);
+            return img.ok() ? *img : image::Image();
+        };
+        const image::Image reference = render("linear-mipmap-linear");
+        for (const char* filter : {"point", "bilinear", "nearest-mipmap-linear", "aniso-4", "ripmap", "ripmap-2:1",
+                                   "bicubic-bspline", "catmull-rom"}) {
+            auto d = image::compare_images(render(filter), reference, {1.0f, 1.0});
+            ASSERT_TRUE(d.ok()) << d.error().message;
+            // Nearest filters differ at every texel edge where magnified, bicubic by its own
+            // kernel; a wrong path (black, or the atlas tiled) is below 15 dB.
+            const std::string f = filter;
+            const double floor_db = f == "point" || f == "nearest-mipmap-linear" ? 24.0 : 30.0;
+            EXPECT_GT(d->psnr, floor_db) << scene.filename() << " " << filter;
+        }
+    }
 }
 
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {
