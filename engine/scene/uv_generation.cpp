@@ -157,4 +157,20 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
     return out;
 }
 
+void apply_uv_mapping(Scene& scene, math::Intermediate intermediate, math::ProjectionMethod method) {
+    for (Mesh& mesh : scene.meshes) {
+        mesh = generate_uvs(mesh, intermediate, method);
+    }
+    const bool s_periodic = intermediate == math::Intermediate::Cylinder;
+    const bool t_periodic = intermediate == math::Intermediate::Sphere;
+    for (Texture& t : scene.textures) {
+        if (!s_periodic) {
+            t.sampler.wrap_s = Wrap::ClampToEdge;
+        }
+        if (!t_periodic) {
+            t.sampler.wrap_t = Wrap::ClampToEdge;
+        }
+    }
+}
+
 }  // namespace texel::scene

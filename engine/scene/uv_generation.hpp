@@ -34,4 +34,18 @@ math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermedia
 Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::ProjectionMethod method,
                   UvGenerationStats* stats = nullptr);
 
+// Every mesh of `scene` through generate_uvs, and the wrap modes that go with generated
+// coordinates. They are periodic only along the intermediate's wrapping axis (cylinder s,
+// sphere t), which keeps its wrap mode (the seam fix needs repeat there). Along the other
+// axes they span exactly [0, 1] and every texture of the scene gets CLAMP_TO_EDGE there,
+// so the ends read the outermost texel at every mip level instead of a blend of opposite
+// edges:
+//  - cylinder caps: a point whose projection leaves through a cap takes the rim point at
+//    its angle (t = 0 or 1), so a cap shows the texture's first or last row spread
+//    radially, in sectors of s (with repeat along t, bilinear filtering there mixed the
+//    first and last rows and a checker's cap came out flat 50 % grey);
+//  - sphere poles (s = 0 or 1): the first or last column;
+//  - box faces: each face's own edge texels.
+void apply_uv_mapping(Scene& scene, math::Intermediate intermediate, math::ProjectionMethod method);
+
 }  // namespace texel::scene

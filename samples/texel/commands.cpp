@@ -236,9 +236,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         }
     }
     if (uv_spec->enabled) {
-        for (scene::Mesh& mesh : scene->meshes) {
-            mesh = scene::generate_uvs(mesh, uv_spec->intermediate, uv_spec->method);
-        }
+        scene::apply_uv_mapping(*scene, uv_spec->intermediate, uv_spec->method);
     }
     if (auto placed = apply_camera(*camera, *autocam, !ref->file.empty(),
                                    static_cast<float>(size->width) / static_cast<float>(size->height), *scene);

@@ -33,9 +33,7 @@ int run(const std::string& output, const std::string& object, std::uint32_t cell
         for (ProjectionMethod pm :
              {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
             scene::Scene s = *base;
-            for (scene::Mesh& mesh : s.meshes) {
-                mesh = scene::generate_uvs(mesh, im, pm);
-            }
+            scene::apply_uv_mapping(s, im, pm);
             auto frame = (*session)->renderer->render(s, settings);
             if (!frame) {
                 return samples::fail(frame.error());

@@ -11,9 +11,11 @@
 #include "image/image_io.hpp"
 #include "image/pyramid.hpp"
 #include "image/texture_load.hpp"
+#include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/primitives.hpp"
 #include "scene/tangents.hpp"
+#include "scene/uv_generation.hpp"
 
 namespace texel::test {
 namespace {
@@ -306,6 +308,41 @@ TEST_F(Fidelity, BicubicPresetsMagnifyBicubicAndMinifyTrilinear) {
         auto d = image::compare_images(render(s, small(16, 16)).ldr, minified.ldr, {1.0f / 255.0f, 0.0});
         ASSERT_TRUE(d.ok());
         EXPECT_EQ(d->failing_pixels, 0u) << name;
+    }
+}
+
+// Defect 5: with --uv-map cylinder the top of the blob (its cap region) came out flat 50 %
+// grey: t reaches 1 there, and bilinear REPEAT along t mixed the checker's first and last
+// rows. With CLAMP_TO_EDGE along the non-periodic t, the cap shows the last row in
+// sectors of s: both checker colours, and hardly any pixel of their mix.
+TEST_F(Fidelity, CylinderCapsShowTheRimRowNotGrey) {
+    using math::ProjectionMethod;
+    for (const ProjectionMethod method :
+         {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+        auto s = scene::make_builtin_scene("blob");
+        ASSERT_TRUE(s.ok());
+        scene::apply_uv_mapping(*s, math::Intermediate::Cylinder, method);
+        EXPECT_EQ(s->textures[0].sampler.wrap_t, scene::Wrap::ClampToEdge);
+        EXPECT_EQ(s->textures[0].sampler.wrap_s, scene::Wrap::Repeat) << "the periodic axis keeps repeat";
+        const scene::Bounds b = s->bounds();
+        s->camera.pose = math::orbit(b.center(), 0.0f, 89.0f, 4.0f);
+        render::RenderSettings settings = small(64, 64);
+        settings.debug_view = render::DebugView::BaseColor;  // the texture as sampled, unlit
+        const auto r = render(*s, settings);
+        // The checker's colours have linear red ~0.83 and ~0.02; their even mix ~0.43.
+        int light = 0, dark = 0, mixed = 0;
+        for (std::uint32_t y = 24; y < 40; ++y) {
+            for (std::uint32_t x = 24; x < 40; ++x) {
+                const float red = r.hdr.get(x, y, 0);
+                light += red > 0.65f;
+                dark += red < 0.15f;
+                mixed += red > 0.3f && red < 0.55f;
+            }
+        }
+        const char* name = math::projection_method_name(method);
+        EXPECT_GT(light, 30) << name;
+        EXPECT_GT(dark, 30) << name;
+        EXPECT_LT(mixed, 26) << name << ": a tenth of the cap is the grey mix";
     }
 }
 
