@@ -17,6 +17,25 @@ void singular_values_2x2(double a, double b, double c, double d, double& s1, dou
     s2 = std::fabs(q - r);
 }
 
+double weighted_percentile(std::vector<std::pair<double, double>>& values, double q) {
+    if (values.empty()) {
+        return 1.0;
+    }
+    std::sort(values.begin(), values.end());
+    double total = 0.0;
+    for (const auto& v : values) {
+        total += v.second;
+    }
+    double running = 0.0;
+    for (const auto& v : values) {
+        running += v.second;
+        if (running >= q * total) {
+            return v.first;
+        }
+    }
+    return values.back().first;
+}
+
 UvDistortion measure_uv_distortion(const Mesh& mesh) {
     struct Tri {
         double area3;
@@ -66,6 +85,7 @@ UvDistortion measure_uv_distortion(const Mesh& mesh) {
     const bool majority_positive = positive * 2 >= tris.size();
     const double scale = area_uv_total / area3_total;  // texture area per unit surface area
     double weight = 0.0, area_sum = 0.0, angle_sum = 0.0;
+    std::vector<std::pair<double, double>> areas, angles;
     out.area_max = 1.0;
     out.angle_max = 1.0;
     for (const Tri& t : tris) {
@@ -83,6 +103,8 @@ UvDistortion measure_uv_distortion(const Mesh& mesh) {
         area_sum += area * t.area3;
         angle_sum += angle * t.area3;
         weight += t.area3;
+        areas.emplace_back(area, t.area3);
+        angles.emplace_back(angle, t.area3);
         out.area_max = std::max(out.area_max, area);
         out.angle_max = std::max(out.angle_max, angle);
     }
@@ -90,6 +112,10 @@ UvDistortion measure_uv_distortion(const Mesh& mesh) {
         out.area_mean = area_sum / weight;
         out.angle_mean = angle_sum / weight;
     }
+    out.area_median = weighted_percentile(areas, 0.5);
+    out.area_p95 = weighted_percentile(areas, 0.95);
+    out.angle_median = weighted_percentile(angles, 0.5);
+    out.angle_p95 = weighted_percentile(angles, 0.95);
     return out;
 }
 

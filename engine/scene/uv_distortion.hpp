@@ -7,12 +7,17 @@
 //  - area distortion: s1 s2 relative to the whole mesh's UV-area / surface-area ratio,
 //    folded so that shrinking and growing count alike: max(a, 1/a) >= 1 (1 = even texel density);
 //  - angle distortion: s1 / s2 >= 1 (1 = conformal: checker squares stay square).
-// Means are weighted by surface area. Triangles of zero surface area are skipped; triangles
+// Means and percentiles are weighted by surface area (the median is the value below which
+// half the surface lies), so a few near-collapsed triangles with huge figures move the
+// maximum and the mean but not the median or the 95th percentile. Triangles of zero
+// surface area are skipped; triangles
 // whose UVs collapse (s2 < 1e-6 s1, or a density below 1e-6 of the mesh's) are counted as
 // degenerate and left out of means and maxima (their distortion is unbounded, and float
 // texture coordinates cannot resolve it), so the figures stay finite.
 
 #include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "scene/scene.hpp"
 
@@ -26,7 +31,15 @@ struct UvDistortion {
     double area_max = 1.0;
     double angle_mean = 1.0;
     double angle_max = 1.0;
+    double area_median = 1.0;
+    double area_p95 = 1.0;
+    double angle_median = 1.0;
+    double angle_p95 = 1.0;
 };
+
+// The value below which the fraction `q` (0..1) of the total weight lies, over
+// (value, weight) pairs (sorted in place); 1 when empty.
+double weighted_percentile(std::vector<std::pair<double, double>>& values, double q);
 
 UvDistortion measure_uv_distortion(const Mesh& mesh);
 

@@ -548,10 +548,26 @@ TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
     std::string line;
     std::getline(csv, line);
     EXPECT_EQ(line.rfind("object,intermediate,method,", 0), 0u) << line;
+    EXPECT_NE(line.find(",area_median,area_p95,angle_median,angle_p95"), std::string::npos) << line;
+    EXPECT_TRUE(fs::exists(out("report") + "/uv_distortion.png")) << "the plot beside the CSV";
     int rows = 0;
     bool cube_box_exact = false;
     while (std::getline(csv, line)) {
         ++rows;
+        // Near-collapsed triangles move the mean, not the median: torus through the cylinder
+        // by object normals has a mean area distortion in the thousands, a median below 2.
+        if (line.rfind("torus,cylinder,object-normal,", 0) == 0) {
+            std::vector<double> v;
+            std::stringstream fields(line);
+            std::string f;
+            while (std::getline(fields, f, ',')) {
+                v.push_back(std::atof(f.c_str()));
+            }
+            ASSERT_EQ(v.size(), 19u);
+            EXPECT_GT(v[6], 100.0) << "area_mean";
+            EXPECT_LT(v[15], 2.0) << "area_median";
+            EXPECT_GE(v[16], v[15]) << "p95 >= median";
+        }
         EXPECT_EQ(line.find("nan"), std::string::npos) << line;
         EXPECT_EQ(line.find("inf"), std::string::npos) << line;
         // A cube mapped through a box of its own size is undistorted.

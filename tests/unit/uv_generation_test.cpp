@@ -171,3 +171,33 @@ TEST(Primitives, TorusAndBlobAreClosedAndOutward) {
 
 }  // namespace
 }  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+TEST(UvDistortion, WeightedPercentiles) {
+    // Half the weight at 1, a quarter at 2, a quarter at 100.
+    std::vector<std::pair<double, double>> v = {{100.0, 1.0}, {1.0, 2.0}, {2.0, 1.0}};
+    EXPECT_EQ(weighted_percentile(v, 0.5), 1.0);
+    EXPECT_EQ(weighted_percentile(v, 0.6), 2.0);
+    EXPECT_EQ(weighted_percentile(v, 0.95), 100.0);
+    std::vector<std::pair<double, double>> empty;
+    EXPECT_EQ(weighted_percentile(empty, 0.5), 1.0);
+}
+
+TEST(UvDistortion, OneSliverMovesTheMaxNotTheMedian) {
+    // A unit quad of two triangles mapped 1:1, plus a sliver triangle whose UVs stretch
+    // 1000x along one direction.
+    Mesh m;
+    m.vertices = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}},
+                  {{0, 1, 0}, {0, 0, 1}, {0, 1}}, {{2, 0, 0}, {0, 0, 1}, {2, 0}}, {{2.01f, 0, 0}, {0, 0, 1}, {12, 0}},
+                  {{2, 0.01f, 0}, {0, 0, 1}, {2, 0.01f}}};
+    m.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6};
+    const UvDistortion d = measure_uv_distortion(m);
+    EXPECT_GT(d.angle_max, 500.0);
+    EXPECT_NEAR(d.angle_median, 1.0, 1e-6);
+    EXPECT_NEAR(d.angle_p95, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace texel::scene
