@@ -14,6 +14,7 @@
 #include "image/image_io.hpp"
 #include "math/camera.hpp"
 #include "render/renderer.hpp"
+#include "image/ripmap.hpp"
 #include "image/texture_load.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/gltf_loader.hpp"
@@ -24,6 +25,10 @@
 namespace texel::cli {
 namespace {
 namespace fs = std::filesystem;
+
+// The largest rip-map atlas side accepted before any device is known (lavapipe's and most
+// GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
+constexpr std::uint32_t kMaxRipmapAtlasSide = 16384;
 
 int fail(const Error& e) {
     log::error(e.message);
@@ -217,10 +222,13 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
             return usage(make_error(ErrorCode::InvalidArgument, "--filter " + o.filter + ": unknown (" + names + ")"));
         }
         for (scene::Texture& t : scene->textures) {
-            const scene::Wrap s = t.sampler.wrap_s, w = t.sampler.wrap_t;
+            const scene::Sampler kept = t.sampler;
             t.sampler = it->sampler;
-            t.sampler.wrap_s = s;
-            t.sampler.wrap_t = w;
+            // The preset is the filter; where the texture repeats or clamps stays the file's.
+            t.sampler.wrap_s = kept.wrap_s;
+            t.sampler.wrap_t = kept.wrap_t;
+            t.sampler.border = kept.border;
+            t.sampler.border_color = kept.border_color;
         }
     }
     if (!o.texture.empty()) {
@@ -237,6 +245,24 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     }
     if (uv_spec->enabled) {
         scene::apply_uv_mapping(*scene, uv_spec->intermediate, uv_spec->method);
+    }
+    // A rip-map atlas is about twice the texture's size along each axis: a combination
+    // that cannot fit the largest image any Vulkan 1.3 device texel runs on accepts is a
+    // usage error, not a failure halfway through the upload.
+    for (const scene::Texture& t : scene->textures) {
+        if (t.sampler.ripmap == scene::RipMap::None) {
+            continue;
+        }
+        const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2 ? 1 : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2 : 0;
+        const image::RipAtlasExtent e = image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
+        if (e.width > kMaxRipmapAtlasSide || e.height > kMaxRipmapAtlasSide) {
+            return usage(make_error(ErrorCode::Unsupported,
+                                    "--filter " + o.filter + ": texture \"" + t.name + "\" (" +
+                                        std::to_string(t.pixels.width()) + "x" + std::to_string(t.pixels.height()) +
+                                        ") needs a " + std::to_string(e.width) + "x" + std::to_string(e.height) +
+                                        " rip-map atlas, above " + std::to_string(kMaxRipmapAtlasSide) +
+                                        "; use aniso-16 or a smaller texture"));
+        }
     }
     if (auto placed = apply_camera(*camera, *autocam, !ref->file.empty(),
                                    static_cast<float>(size->width) / static_cast<float>(size->height), *scene);

@@ -162,7 +162,8 @@ TEST_F(Cli, StatsPrintEveryPhase) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     for (const char* line : {"device: ", "instance creation: ", "device creation: ", "shader compilation: ",
                              "shader variants: 4\n", "pipeline creation: ", "pipelines: 1\n", "post-process pipelines: 1\n", "upload and mips: ",
-                             "textures: 1 (", "draw: ", " ms GPU", "readback: ", "file write: ", "device memory: "}) {
+                             "textures: 1 (", "default anisotropy: ", "  sampler: \"lat_long\": mag linear, min linear, mip linear",
+                             "draw: ", " ms GPU", "readback: ", "file write: ", "device memory: "}) {
         EXPECT_NE(r.out.find(line), std::string::npos) << "missing '" << line << "' in:\n" << r.out;
     }
 }
@@ -736,6 +737,42 @@ TEST_F(Cli, FilterPresetsOnGltfScenesStayCloseToTrilinear) {
             EXPECT_GT(d->psnr, floor_db) << scene.filename() << " " << filter;
         }
     }
+}
+
+// A combination that cannot work is refused before anything runs: a 9000-texel-wide
+// texture needs an 18023-wide rip-map atlas (the 2:1-limited one fits).
+// Defect 6: glTF samplers that name no filter got anisotropy 16, a ~14x cliff under MSAA on
+// lavapipe. The default is per device (1 on CPU devices), and --stats says what each
+// sampler got.
+TEST_F(Cli, DefaultAnisotropyIsPerDeviceAndShownPerSampler) {
+    const std::string gltf = write_scene(m_dir, "base_color").string();
+    ProcessResult r = texel({"render", gltf, "-o", out("a.png"), "--size", "32x32", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("default anisotropy: 1 (the default on CPU devices)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  sampler: \"quadrants.png\": mag linear, min linear, mip linear, repeat/repeat, "
+                         "anisotropy 1 (default)"),
+              std::string::npos)
+        << r.out;
+    r = texel({"render", gltf, "-o", out("b.png"), "--size", "32x32", "--stats", "--default-anisotropy", "8"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("default anisotropy: 8 (--default-anisotropy)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("anisotropy 8 (default)"), std::string::npos) << r.out;
+    // A sampler that names its filters keeps them: no anisotropy added.
+    const std::string min_filters = write_scene(m_dir, "min_filters").string();
+    r = texel({"render", min_filters, "-o", out("c.png"), "--size", "32x32", "--stats", "--default-anisotropy", "8"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find("(default)"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, RipmapThatCannotFitIsAUsageError) {
+    const fs::path wide = m_dir.parent_path() / "wide_9000x8.png";
+    ASSERT_TRUE(image::save_image(wide, image::Image(9000, 8, 3, image::PixelType::U8)).ok());
+    expect_render_failure({"builtin:plane", "--texture", wide.string(), "--filter", "ripmap"},
+                          "needs a 18023x23 rip-map atlas, above 16384", 2);
+    const ProcessResult r =
+        texel({"render", "builtin:plane", "-o", out("w.png"), "--size", "32x32", "--texture", wide.string(), "--filter",
+               "ripmap-2:1"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {

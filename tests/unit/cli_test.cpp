@@ -117,3 +117,38 @@ TEST(CliParse, DiffOptions) {
 
 }  // namespace
 }  // namespace texel::cli
+
+namespace texel::cli {
+namespace {
+
+TEST(Cli, BackgroundColours) {
+    auto t = parse_background("transparent");
+    ASSERT_TRUE(t.ok());
+    EXPECT_EQ((*t)[3], 0.0f);
+    auto l = parse_background("0.5,0.25,0");
+    ASSERT_TRUE(l.ok());
+    EXPECT_EQ((*l)[0], 0.5f);
+    EXPECT_EQ((*l)[3], 1.0f);
+    auto a = parse_background("0,0,1,0.5");
+    ASSERT_TRUE(a.ok());
+    EXPECT_EQ((*a)[3], 0.5f);
+    // Hex is sRGB-encoded: #808080 is linear 0.2159; alpha is linear.
+    auto h = parse_background("#ff8080");
+    ASSERT_TRUE(h.ok());
+    EXPECT_FLOAT_EQ((*h)[0], 1.0f);
+    EXPECT_NEAR((*h)[1], 0.2159f, 1e-4f);
+    auto ha = parse_background("#00000080");
+    ASSERT_TRUE(ha.ok());
+    EXPECT_NEAR((*ha)[3], 128.0f / 255.0f, 1e-6f);
+    for (const char* bad : {"", "red", "#12345", "#gg0000", "1,2,3", "0.5,0.5", "0,0,0,0,0", "nan,0,0", "-0.1,0,0",
+                            "1,inf,0"}) {
+        auto r = parse_background(bad);
+        EXPECT_FALSE(r.ok()) << bad;
+        if (!r.ok()) {
+            EXPECT_NE(r.error().message.find("--background"), std::string::npos) << r.error().message;
+        }
+    }
+}
+
+}  // namespace
+}  // namespace texel::cli
