@@ -45,7 +45,9 @@ add_executable(texel_gpu_tests
   gpu/render_test.cpp
   gpu/context_test.cpp
   gpu/texture_test.cpp
+  gpu/cli_fixture.cpp
   gpu/cli_process_test.cpp
+  gpu/cli_safety_test.cpp
   gpu/gltf_scene_test.cpp
   gpu/fidelity_test.cpp
   gpu/shared_model_test.cpp)

@@ -34,7 +34,8 @@ scene::Camera top_down(float half_height, glm::vec3 centre = glm::vec3(0.0f)) {
     return c;
 }
 
-scene::Scene quad_scene(scene::Texture texture, glm::vec2 uv_min = {0, 0}, glm::vec2 uv_max = {1, 1}) {
+scene::Scene quad_scene(scene::Texture texture, glm::vec2 uv_min = {0, 0},
+                        glm::vec2 uv_max = {1, 1}) {
     scene::Scene s;
     s.name = "quad";
     s.meshes.push_back(scene::make_quad(2.0f, uv_min, uv_max));
@@ -111,7 +112,8 @@ TEST_F(Fidelity, StraightAlphaThroughOpaqueMaskAndBlend) {
     s.name = "alpha";
     s.textures.push_back({"alpha64", tex->pixels, tex->format});
     s.textures[0].sampler.mag = s.textures[0].sampler.min = scene::Filter::Nearest;
-    const scene::AlphaMode modes[] = {scene::AlphaMode::Opaque, scene::AlphaMode::Mask, scene::AlphaMode::Blend};
+    const scene::AlphaMode modes[] = {scene::AlphaMode::Opaque, scene::AlphaMode::Mask,
+                                      scene::AlphaMode::Blend};
     for (int i = 0; i < 3; ++i) {
         s.meshes.push_back(scene::make_quad(0.8f, {0, 0}, {1, 1}));
         scene::Material m;
@@ -120,7 +122,8 @@ TEST_F(Fidelity, StraightAlphaThroughOpaqueMaskAndBlend) {
         m.alpha_mode = modes[i];
         m.alpha_cutoff = 0.2f;  // alpha 64/255 = 0.251 is kept
         s.materials.push_back(m);
-        s.instances.push_back({i, i, glm::translate(glm::mat4(1.0f), glm::vec3(-1.0f + i, 0.0f, 0.0f))});
+        s.instances.push_back(
+            {i, i, glm::translate(glm::mat4(1.0f), glm::vec3(-1.0f + i, 0.0f, 0.0f))});
     }
     s.camera = top_down(0.5f);
     s.background = {0.2f, 0.5f, 0.8f, 1.0f};
@@ -132,10 +135,12 @@ TEST_F(Fidelity, StraightAlphaThroughOpaqueMaskAndBlend) {
         for (int c = 0; c < 3; ++c) {
             float expected = texel[c];
             if (modes[i] == scene::AlphaMode::Blend) {
-                const float linear = image::srgb_to_linear(texel[c] / 255.0f) * a + s.background[c] * (1.0f - a);
+                const float linear =
+                    image::srgb_to_linear(texel[c] / 255.0f) * a + s.background[c] * (1.0f - a);
                 expected = image::linear_to_srgb(linear) * 255.0f;
             }
-            EXPECT_NEAR(r.ldr.get(x, y, c) * 255.0f, expected, 1.0f) << "mode " << i << " channel " << c;
+            EXPECT_NEAR(r.ldr.get(x, y, c) * 255.0f, expected, 1.0f)
+                << "mode " << i << " channel " << c;
         }
     }
 }
@@ -175,9 +180,12 @@ TEST_F(Fidelity, MinificationFilterWithoutMipsIsHonoured) {
     const auto magnified = render(s, small(40, 40));
     // Pixel (6, 9) lies at texel coordinates (1.625, 2.375): LINEAR blends texels 1..2 by
     // (0.875, 0.125) and rows 1..2 by (0.125, 0.875); NEAREST would give texel (1, 2).
-    auto lin = [&](std::uint32_t x, std::uint32_t y) { return image::srgb_to_linear(pixels.get(x, y, 0)); };
-    const float expected = image::linear_to_srgb(0.125f * (0.875f * lin(1, 1) + 0.125f * lin(2, 1)) +
-                                                 0.875f * (0.875f * lin(1, 2) + 0.125f * lin(2, 2)));
+    auto lin = [&](std::uint32_t x, std::uint32_t y) {
+        return image::srgb_to_linear(pixels.get(x, y, 0));
+    };
+    const float expected =
+        image::linear_to_srgb(0.125f * (0.875f * lin(1, 1) + 0.125f * lin(2, 1)) +
+                              0.875f * (0.875f * lin(1, 2) + 0.125f * lin(2, 2)));
     EXPECT_NEAR(magnified.ldr.get(6, 9, 0), expected, 2.0f / 255.0f);
 }
 
@@ -198,7 +206,8 @@ TEST_F(Fidelity, RipmapHonoursEveryWrapModeLikeTheSampler) {
         return scene::Sampler{};
     };
     using W = scene::Wrap;
-    for (const W wrap : {W::Repeat, W::MirroredRepeat, W::ClampToEdge, W::ClampToBorder, W::MirrorClampToEdge}) {
+    for (const W wrap :
+         {W::Repeat, W::MirroredRepeat, W::ClampToEdge, W::ClampToBorder, W::MirrorClampToEdge}) {
         scene::Texture t{"hashed", hashed(8, 8), image::TexelFormat::Rgba8Srgb};
         scene::Scene s = quad_scene(t, {-1.0f, -1.0f}, {2.0f, 2.0f});
         auto apply = [&](scene::Sampler sampler) {
@@ -214,8 +223,9 @@ TEST_F(Fidelity, RipmapHonoursEveryWrapModeLikeTheSampler) {
         EXPECT_NE(rip.stats.pipeline_features.at(0).find("BASE_COLOR_RIPMAP"), std::string::npos);
         auto d = image::compare_images(rip.ldr, hardware.ldr, {3.0f / 255.0f, 0.0});
         ASSERT_TRUE(d.ok());
-        EXPECT_EQ(d->failing_pixels, 0u) << "wrap " << static_cast<int>(wrap) << ": max " << d->max_abs * 255.0
-                                         << "/255 at " << d->max_x << "," << d->max_y;
+        EXPECT_EQ(d->failing_pixels, 0u)
+            << "wrap " << static_cast<int>(wrap) << ": max " << d->max_abs * 255.0 << "/255 at "
+            << d->max_x << "," << d->max_y;
     }
 }
 
@@ -241,9 +251,9 @@ TEST_F(Fidelity, EveryPresetWorksOnEverySlot) {
     s.instances.push_back({0, 0, glm::mat4(1.0f)});
     s.camera.pose = {{0.0f, 0.6f, 2.2f}, {0.0f, 0.0f, -1.0f}, {0.0f, 1.0f, 0.0f}};
     s.camera.fov_y_deg = 60.0f;
-    const render::DebugView views[] = {render::DebugView::BaseColor, render::DebugView::MetallicRoughness,
-                                       render::DebugView::Normal, render::DebugView::Occlusion,
-                                       render::DebugView::Emissive};
+    const render::DebugView views[] = {
+        render::DebugView::BaseColor, render::DebugView::MetallicRoughness,
+        render::DebugView::Normal, render::DebugView::Occlusion, render::DebugView::Emissive};
     for (const scene::FilterPreset& p : scene::render_filter_presets()) {
         s.textures[0].sampler = p.sampler;
         s.textures[0].sampler.wrap_s = scene::Wrap::ClampToEdge;
@@ -257,12 +267,14 @@ TEST_F(Fidelity, EveryPresetWorksOnEverySlot) {
         for (std::size_t i = 1; i < out.size(); ++i) {
             auto d = image::compare_images(out[i], out[0], {1.0f / 255.0f, 0.0});
             ASSERT_TRUE(d.ok());
-            EXPECT_EQ(d->failing_pixels, 0u) << p.name << ": slot " << i << " differs from base colour by up to "
-                                             << d->max_abs * 255.0 << "/255";
+            EXPECT_EQ(d->failing_pixels, 0u)
+                << p.name << ": slot " << i << " differs from base colour by up to "
+                << d->max_abs * 255.0 << "/255";
         }
         // The filter did something of its own: the presets are not all one picture.
         if (p.name == "ripmap" || p.name == "point" || p.name == "catmull-rom") {
-            s.textures[0].sampler = scene::render_filter_presets()[5].sampler;  // linear-mipmap-linear
+            s.textures[0].sampler =
+                scene::render_filter_presets()[5].sampler;  // linear-mipmap-linear
             s.textures[0].sampler.wrap_s = scene::Wrap::ClampToEdge;
             s.textures[0].sampler.wrap_t = scene::Wrap::MirroredRepeat;
             settings.debug_view = render::DebugView::Normal;
@@ -305,7 +317,8 @@ TEST_F(Fidelity, BicubicPresetsMagnifyBicubicAndMinifyTrilinear) {
     const auto minified = render(s, small(16, 16));
     for (const char* name : {"bicubic-bspline", "catmull-rom"}) {
         s.textures[0].sampler = find(name);
-        auto d = image::compare_images(render(s, small(16, 16)).ldr, minified.ldr, {1.0f / 255.0f, 0.0});
+        auto d =
+            image::compare_images(render(s, small(16, 16)).ldr, minified.ldr, {1.0f / 255.0f, 0.0});
         ASSERT_TRUE(d.ok());
         EXPECT_EQ(d->failing_pixels, 0u) << name;
     }
@@ -318,12 +331,14 @@ TEST_F(Fidelity, BicubicPresetsMagnifyBicubicAndMinifyTrilinear) {
 TEST_F(Fidelity, CylinderCapsShowTheRimRowNotGrey) {
     using math::ProjectionMethod;
     for (const ProjectionMethod method :
-         {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+         {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal,
+          ProjectionMethod::Centroid}) {
         auto s = scene::make_builtin_scene("blob");
         ASSERT_TRUE(s.ok());
         scene::apply_uv_mapping(*s, math::Intermediate::Cylinder, method);
         EXPECT_EQ(s->textures[0].sampler.wrap_t, scene::Wrap::ClampToEdge);
-        EXPECT_EQ(s->textures[0].sampler.wrap_s, scene::Wrap::Repeat) << "the periodic axis keeps repeat";
+        EXPECT_EQ(s->textures[0].sampler.wrap_s, scene::Wrap::Repeat)
+            << "the periodic axis keeps repeat";
         const scene::Bounds b = s->bounds();
         s->camera.pose = math::orbit(b.center(), 0.0f, 89.0f, 4.0f);
         render::RenderSettings settings = small(64, 64);

@@ -1,0 +1,250 @@
+// The texel program's promises about files and values, run as a child process: nothing
+// the user has is lost (usage errors and failures before rendering change nothing, -o may
+// not name an input), non-finite values never pass, --background, the default
+// anisotropy, and --filter on every texture of a glTF scene.
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "gpu/cli_fixture.hpp"
+#include "image/image_diff.hpp"
+#include "image/image_io.hpp"
+#include "image/pyramid.hpp"
+
+namespace texel::test {
+namespace {
+
+TEST_F(Cli, FailedRenderRemovesAStaleOutput) {
+    // An output from an earlier run must not survive a render that fails while rendering
+    // and pass for its result (the size exceeds the device limit, found by the renderer).
+    ASSERT_EQ(texel({"render", "-o", out("x.png"), "--size", "16x16"}).exit_code, 0);
+    ASSERT_TRUE(fs::exists(out("x.png")));
+    const ProcessResult r = texel({"render", "-o", out("x.png"), "--size", "100000x16"});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("removed the earlier"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out("x.png")));
+}
+
+// Defect 7: usage errors - texel's own and CLI11's alike - and failures before rendering
+// starts leave every file as it was, the stale output included; nothing that texel would
+// not have written is ever removed.
+TEST_F(Cli, FailuresBeforeRenderingChangeNothingOnDisk) {
+    ASSERT_EQ(texel({"render", "-o", out("x.png"), "--size", "16x16"}).exit_code, 0);
+    expect_render_failure({"--size", "0x16"}, "--size 0x16", 2);
+    expect_render_failure({"--msaa", "3"}, "--msaa", 2);
+    expect_render_failure({"--frobnicate"}, "--frobnicate", 2);
+    expect_render_failure({"builtin:teapot"}, "unknown scene");
+    expect_render_failure({"--texture", out("missing.png")}, "missing.png: file not found");
+    EXPECT_TRUE(fs::exists(out("x.png")))
+        << "the earlier output survives failures before rendering";
+    // -o naming a file that is not an image texel writes: refused, the file untouched.
+    std::ofstream(out("notes.txt")) << "my notes\n";
+    expect_failure({"render", "-o", out("notes.txt")}, "unsupported output extension", 2);
+    expect_failure({"render", "-o", out("notes.txt"), "--size", "banana"}, "--size banana", 2);
+    expect_failure({"render", "-o", out("notes.txt"), "--msaa", "3"}, "--msaa", 2);
+}
+
+TEST_F(Cli, OutputThatIsAnInputIsRefused) {
+    // The scene file, one of its images, its buffer, --texture, and diff's inputs.
+    const fs::path gltf = write_scene(m_dir, "base_color");
+    const fs::path image = gltf.parent_path() / "quadrants.png";
+    ASSERT_TRUE(fs::exists(image));
+    fs::path buffer;
+    for (const auto& e : fs::directory_iterator(gltf.parent_path())) {
+        if (e.path().extension() == ".bin") {
+            buffer = e.path();
+        }
+    }
+    const fs::path png_named_like_scene = gltf.parent_path() / "scene.png";
+    fs::copy_file(image, png_named_like_scene, fs::copy_options::overwrite_existing);
+    expect_failure({"render", gltf.string(), "-o", image.string(), "--size", "8x8"},
+                   "is a file of the scene", 2);
+    expect_failure({"render", gltf.string(), "-o",
+                    (gltf.parent_path() / "." / "quadrants.png").string(), "--size", "8x8"},
+                   "is a file of the scene", 2);
+    // A typo in another option must not cost the scene itself.
+    expect_failure({"render", gltf.string(), "-o", gltf.string(), "--msaa", "5"}, "--msaa", 2);
+    expect_failure({"render", gltf.string(), "-o", gltf.string()}, "unsupported output extension",
+                   2);
+    if (!buffer.empty()) {
+        expect_failure({"render", gltf.string(), "-o", buffer.string()},
+                       "unsupported output extension", 2);
+    }
+    expect_failure({"render", "builtin:plane", "-o", png_named_like_scene.string(), "--texture",
+                    png_named_like_scene.string()},
+                   "is the --texture file", 2);
+    ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "8x8"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "-o", out("b.png"), "--size", "8x8", "--exposure", "1"}).exit_code,
+              0);
+    expect_failure({"diff", out("a.png"), out("b.png"), "-o", out("b.png")}, "is the second image",
+                   2);
+    expect_failure({"diff", out("a.png"), out("b.png"), "-o", out("a.png")}, "is the first image",
+                   2);
+}
+
+TEST_F(Cli, NanOptionValuesAreUsageErrors) {
+    ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "8x8"}).exit_code, 0);
+    expect_failure({"diff", out("a.png"), out("a.png"), "--max-abs", "nan"}, "--max-abs", 2);
+    expect_failure({"diff", out("a.png"), out("a.png"), "--max-fail-fraction", "nan"},
+                   "--max-fail-fraction", 2);
+    expect_render_failure({"--default-anisotropy", "nan"}, "--default-anisotropy", 2);
+    expect_render_failure({"--default-anisotropy", "0.5"}, "--default-anisotropy", 2);
+    expect_render_failure({"--background", "1,nan,0"}, "--background", 2);
+    expect_render_failure({"--background", "2,0,0"}, "--background", 2);
+    expect_render_failure({"--background", "#12345"}, "--background", 2);
+}
+
+// Defect 8: an EXR with one NaN pixel against a clean one passed as identical.
+TEST_F(Cli, DiffFailsOnNonFinitePixels) {
+    image::Image clean(8, 8, 4, image::PixelType::F16);
+    image::Image dirty = clean;
+    dirty.set(3, 5, 0, std::numeric_limits<float>::quiet_NaN());
+    ASSERT_TRUE(image::save_image(out("clean.exr"), clean).ok());
+    ASSERT_TRUE(image::save_image(out("dirty.exr"), dirty).ok());
+    ProcessResult r = texel({"diff", out("clean.exr"), out("dirty.exr"), "--max-abs", "0"});
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_NE(r.out.find("non-finite pixels: 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("FAIL"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("identical"), std::string::npos) << r.out;
+    r = texel(
+        {"diff", out("dirty.exr"), out("dirty.exr"), "--max-abs", "1", "--max-fail-fraction", "1"});
+    EXPECT_EQ(r.exit_code, 1) << "NaN never matches, not even itself";
+    EXPECT_EQ(texel({"diff", out("clean.exr"), out("clean.exr")}).exit_code, 0);
+}
+
+TEST_F(Cli, TransparentAndColouredBackgrounds) {
+    // The sphere fills the centre; the corners show the background.
+    ProcessResult r =
+        texel({"render", "-o", out("t.png"), "--background", "transparent", "--msaa", "4"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto t = image::load_image(out("t.png"));
+    ASSERT_TRUE(t.ok());
+    ASSERT_EQ(t->channels(), 4u) << "a transparent PNG has an alpha channel";
+    for (auto [x, y] : {std::pair{0u, 0u}, {255u, 0u}, {0u, 255u}, {255u, 255u}}) {
+        EXPECT_EQ(t->get(x, y, 3), 0.0f) << x << "," << y;
+    }
+    EXPECT_EQ(t->get(128, 128, 3), 1.0f);
+    // Anti-aliased edges: some pixels are partly covered, and their colour is the surface's
+    // (straight alpha), not darkened towards black.
+    int partial = 0;
+    for (std::uint32_t y = 0; y < 256; ++y) {
+        for (std::uint32_t x = 0; x < 256; ++x) {
+            const float a = t->get(x, y, 3);
+            if (a > 0.1f && a < 0.9f) {
+                ++partial;
+            }
+        }
+    }
+    EXPECT_GT(partial, 50);
+    // Opaque pixels equal the same render over the default background's... over any colour.
+    r = texel({"render", "-o", out("c.png"), "--background", "#ff8000", "--msaa", "4"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto c = image::load_image(out("c.png"));
+    ASSERT_TRUE(c.ok());
+    EXPECT_EQ(c->channels(), 3u);
+    EXPECT_EQ(c->get(0, 0, 0) * 255.0f, 255.0f);
+    EXPECT_EQ(c->get(0, 0, 1) * 255.0f, 128.0f);
+    EXPECT_EQ(c->get(0, 0, 2) * 255.0f, 0.0f);
+    EXPECT_NEAR(c->get(128, 128, 0), t->get(128, 128, 0), 1.0f / 255.0f);
+    r = texel({"render", "-o", out("l.png"), "--background", "0.5,0.25,0,1", "--size", "16x16"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto l = image::load_image(out("l.png"));
+    EXPECT_NEAR(l->get(0, 0, 0), image::linear_to_srgb(0.5f), 1.0f / 255.0f)
+        << "linear 0.5 -> sRGB 187.5";
+    EXPECT_NEAR(l->get(0, 0, 1), image::linear_to_srgb(0.25f), 1.0f / 255.0f)
+        << "linear 0.25 -> sRGB 136.9";
+    EXPECT_EQ(l->get(0, 0, 2), 0.0f);
+    // EXR keeps alpha, associated: the background is 0 with alpha 0, the centre alpha 1.
+    r = texel({"render", "-o", out("t.exr"), "--background", "transparent", "--size", "32x32"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto e = image::load_image(out("t.exr"));
+    ASSERT_TRUE(e.ok());
+    ASSERT_EQ(e->channels(), 4u);
+    EXPECT_EQ(e->get(0, 0, 3), 0.0f);
+    EXPECT_EQ(e->get(0, 0, 0), 0.0f);
+    EXPECT_EQ(e->get(16, 16, 3), 1.0f);
+    // The default is unchanged: no alpha channel, the scene's own background.
+    ASSERT_EQ(texel({"render", "-o", out("d.png"), "--size", "16x16"}).exit_code, 0);
+    EXPECT_EQ(image::load_image(out("d.png"))->channels(), 3u);
+}
+
+// Defect 3 through the CLI: --filter applies to every texture of a glTF scene. On the
+// mirrored normal-map scene the rip-map preset once tiled the whole atlas over the quad;
+// on an unlit base colour it rendered black. Each preset must now render close to
+// trilinear (PSNR against it).
+TEST_F(Cli, FilterPresetsOnGltfScenesStayCloseToTrilinear) {
+    const fs::path normal = write_scene(m_dir, "normal_mirrored");
+    std::string unlit_text = slurp(write_scene(m_dir, "base_color"));
+    const std::string from = R"("name": "base colour",)";
+    ASSERT_NE(unlit_text.find(from), std::string::npos);
+    unlit_text.replace(unlit_text.find(from), from.size(),
+                       R"("name": "base colour", "extensions": {"KHR_materials_unlit": {}},)");
+    const fs::path unlit = write_scene(m_dir, "base_color").parent_path() / "unlit.gltf";
+    std::ofstream(unlit) << unlit_text;
+    for (const fs::path& scene : {normal, unlit}) {
+        auto render = [&](const std::string& filter) {
+            const std::string file = out(scene.stem().string() + "_" + filter + ".png");
+            const ProcessResult r = texel({"render", scene.string(), "-o", file, "--camera", "0",
+                                           "--size", "128x128", "--filter", filter});
+            EXPECT_EQ(r.exit_code, 0) << filter << ": " << r.err;
+            auto img = image::load_image(file);
+            fs::remove(file);
+            return img.ok() ? *img : image::Image();
+        };
+        const image::Image reference = render("linear-mipmap-linear");
+        for (const char* filter : {"point", "bilinear", "nearest-mipmap-linear", "aniso-4",
+                                   "ripmap", "ripmap-2:1", "bicubic-bspline", "catmull-rom"}) {
+            auto d = image::compare_images(render(filter), reference, {1.0f, 1.0});
+            ASSERT_TRUE(d.ok()) << d.error().message;
+            // Nearest filters differ at every texel edge where magnified, bicubic by its own
+            // kernel; a wrong path (black, or the atlas tiled) is below 15 dB.
+            const std::string f = filter;
+            const double floor_db = f == "point" || f == "nearest-mipmap-linear" ? 24.0 : 30.0;
+            EXPECT_GT(d->psnr, floor_db) << scene.filename() << " " << filter;
+        }
+    }
+}
+
+// A combination that cannot work is refused before anything runs: a 9000-texel-wide
+// texture needs an 18023-wide rip-map atlas (the 2:1-limited one fits).
+// Defect 6: glTF samplers that name no filter got anisotropy 16, a ~14x cliff under MSAA on
+// lavapipe. The default is per device (1 on CPU devices), and --stats says what each
+// sampler got.
+TEST_F(Cli, DefaultAnisotropyIsPerDeviceAndShownPerSampler) {
+    const std::string gltf = write_scene(m_dir, "base_color").string();
+    ProcessResult r = texel({"render", gltf, "-o", out("a.png"), "--size", "32x32", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("default anisotropy: 1 (the default on CPU devices)"), std::string::npos)
+        << r.out;
+    EXPECT_NE(
+        r.out.find(
+            "  sampler: \"quadrants.png\": mag linear, min linear, mip linear, repeat/repeat, "
+            "anisotropy 1 (default)"),
+        std::string::npos)
+        << r.out;
+    r = texel({"render", gltf, "-o", out("b.png"), "--size", "32x32", "--stats",
+               "--default-anisotropy", "8"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("default anisotropy: 8 (--default-anisotropy)"), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("anisotropy 8 (default)"), std::string::npos) << r.out;
+    // A sampler that names its filters keeps them: no anisotropy added.
+    const std::string min_filters = write_scene(m_dir, "min_filters").string();
+    r = texel({"render", min_filters, "-o", out("c.png"), "--size", "32x32", "--stats",
+               "--default-anisotropy", "8"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find("(default)"), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, RipmapThatCannotFitIsAUsageError) {
+    const fs::path wide = m_dir.parent_path() / "wide_9000x8.png";
+    ASSERT_TRUE(image::save_image(wide, image::Image(9000, 8, 3, image::PixelType::U8)).ok());
+    expect_render_failure({"builtin:plane", "--texture", wide.string(), "--filter", "ripmap"},
+                          "needs a 18023x23 rip-map atlas, above 16384", 2);
+    const ProcessResult r = texel({"render", "builtin:plane", "-o", out("w.png"), "--size", "32x32",
+                                   "--texture", wide.string(), "--filter", "ripmap-2:1"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace texel::test
