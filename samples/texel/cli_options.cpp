@@ -252,7 +252,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     render->add_option("--scene", r.gltf_scene, "glTF: which of the file's scenes (default: its default scene)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--texture", r.texture,
-                       "Image file to use as the scene's base-colour texture (PNG, JPEG, TGA, BMP, HDR, EXR)");
+                       "Image file to use as every base-colour texture of the scene (PNG, JPEG, TGA, BMP, HDR, EXR); other slots keep their own");
     render->add_option("--filter", r.filter,
                        "Texture filtering: point, bilinear, nearest-mipmap-nearest, linear-mipmap-nearest, "
                        "nearest-mipmap-linear, linear-mipmap-linear (default), aniso-2/4/8/16, ripmap, "

@@ -237,10 +237,22 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         if (!tex) {
             return fail(tex.error());
         }
-        for (scene::Texture& t : scene->textures) {
-            t.name = o.texture;
-            t.pixels = tex->pixels;
-            t.format = tex->format;
+        // Base colour only: a normal or metallic-roughness map replaced by a colour image
+        // would be a wrong picture, not a texture swap.
+        std::vector<bool> base_colour(scene->textures.size(), false);
+        for (const scene::Material& m : scene->materials) {
+            if (m.base_color_texture >= 0 && static_cast<std::size_t>(m.base_color_texture) < base_colour.size()) {
+                base_colour[m.base_color_texture] = true;
+            }
+        }
+        for (std::size_t i = 0; i < scene->textures.size(); ++i) {
+            if (base_colour[i]) {
+                scene::Texture& t = scene->textures[i];
+                t.name = o.texture;
+                t.pixels = tex->pixels;
+                t.format = tex->format;
+                t.shared_key = "--texture";  // one upload for every base colour
+            }
         }
     }
     if (uv_spec->enabled) {

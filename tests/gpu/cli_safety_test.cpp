@@ -236,6 +236,18 @@ TEST_F(Cli, DefaultAnisotropyIsPerDeviceAndShownPerSampler) {
     EXPECT_EQ(r.out.find("(default)"), std::string::npos) << r.out;
 }
 
+// --texture swaps base-colour textures only: the mirrored scene's normal map (its only
+// texture) once became the colour image.
+TEST_F(Cli, TextureOptionReplacesBaseColourOnly) {
+    const std::string gltf = write_scene(m_dir, "normal_mirrored").string();
+    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("tex.png"), "--size", "32x32"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", gltf, "-o", out("a.png"), "--size", "64x64", "--camera", "0"}).exit_code, 0);
+    const ProcessResult r = texel(
+        {"render", gltf, "-o", out("b.png"), "--size", "64x64", "--camera", "0", "--texture", out("tex.png")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(*image::load_image(out("a.png")), *image::load_image(out("b.png")));
+}
+
 TEST_F(Cli, RipmapThatCannotFitIsAUsageError) {
     const fs::path wide = m_dir.parent_path() / "wide_9000x8.png";
     ASSERT_TRUE(image::save_image(wide, image::Image(9000, 8, 3, image::PixelType::U8)).ok());

@@ -2,6 +2,7 @@
 // input naming the element. Files are written by the tests (buffers as data URIs).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -185,6 +186,46 @@ TEST(Gltf, SamplersMapExactlyAndUndefinedGetsTheDefault) {
     EXPECT_EQ(s->textures[0].format, image::TexelFormat::Rgba8Srgb);
     EXPECT_TRUE(s->materials[0].double_sided);
     EXPECT_FLOAT_EQ(s->materials[0].base_color.r, 0.5f);
+}
+
+// glTF colour is straight alpha: a PNG texel (200, 40, 40, 64), as a file and as a data
+// URI, keeps its colour (OpenImageIO premultiplied it to (50, 10, 10) before). The scene
+// lists the files it read.
+TEST(Gltf, ImagesKeepStraightAlphaAndTheSceneListsItsFiles) {
+    image::Image px(2, 2, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 2; ++y) {
+        for (std::uint32_t x = 0; x < 2; ++x) {
+            px.set(x, y, 0, 200.0f / 255.0f);
+            px.set(x, y, 1, 40.0f / 255.0f);
+            px.set(x, y, 2, 40.0f / 255.0f);
+            px.set(x, y, 3, 64.0f / 255.0f);
+        }
+    }
+    ASSERT_TRUE(image::save_image(dir() / "alpha64.png", px).ok());
+    std::ifstream in(dir() / "alpha64.png", std::ios::binary);
+    std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    Quad q;
+    q.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "alphaMode": "BLEND"},
+                                   {"pbrMetallicRoughness": {"baseColorTexture": {"index": 1}}, "alphaMode": "MASK"}],
+  "textures": [{"source": 0}, {"source": 1}],
+  "images": [{"uri": "alpha64.png"}, {"uri": "data:image/png;base64,)" + base64(png) + R"("}],)";
+    q.primitives = R"([{"attributes": {"POSITION": 0}, "indices": 1, "material": 0},
+                       {"attributes": {"POSITION": 0}, "indices": 1, "material": 1}])";
+    const fs::path file = write("alpha.gltf", q.json());
+    auto s = load_gltf(file);
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->textures.size(), 2u);
+    for (const Texture& t : s->textures) {
+        EXPECT_NEAR(t.pixels.get(1, 1, 0) * 255.0f, 200.0f, 0.01f) << t.name;
+        EXPECT_NEAR(t.pixels.get(1, 1, 1) * 255.0f, 40.0f, 0.01f) << t.name;
+        EXPECT_NEAR(t.pixels.get(1, 1, 3) * 255.0f, 64.0f, 0.01f) << t.name;
+    }
+    auto lists = [&](const std::string& name) {
+        return std::any_of(s->source_files.begin(), s->source_files.end(),
+                           [&](const fs::path& p) { return p.filename() == name; });
+    };
+    EXPECT_TRUE(lists("alpha.gltf"));
+    EXPECT_TRUE(lists("alpha64.png"));
 }
 
 TEST(Gltf, NormalMapsGetGeneratedTangents) {
