@@ -14,6 +14,7 @@ packages=(
   libgtest-dev
   libcli11-dev
   fonts-dejavu-core
+  clang-format  # cmake/check_format.sh, run by .ci/run
 )
 
 missing=()

@@ -6,9 +6,9 @@ namespace texel::detail {
 [[noreturn]] void assert_failed(const char* expr, const char* message, const char* file, int line);
 }
 
-#define TEXEL_ASSERT(expr, message)                                          \
-    do {                                                                     \
-        if (!(expr)) {                                                       \
+#define TEXEL_ASSERT(expr, message)                                             \
+    do {                                                                        \
+        if (!(expr)) {                                                          \
             ::texel::detail::assert_failed(#expr, message, __FILE__, __LINE__); \
-        }                                                                    \
+        }                                                                       \
     } while (false)

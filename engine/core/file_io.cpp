@@ -17,7 +17,8 @@ fs::path temporary_path_for(const fs::path& path) {
     return (path.has_parent_path() ? path.parent_path() : fs::path(".")) / name;
 }
 
-Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes, bool create_parents) {
+Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
+                         bool create_parents) {
     std::error_code ec;
     if (create_parents && path.has_parent_path()) {
         fs::create_directories(path.parent_path(), ec);
@@ -25,7 +26,8 @@ Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
     const fs::path tmp = temporary_path_for(path);
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        out.write(reinterpret_cast<const char*>(bytes.data()),
+                  static_cast<std::streamsize>(bytes.size()));
         out.close();
         if (!out) {
             fs::remove(tmp, ec);
@@ -41,7 +43,8 @@ Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
 }
 
 Status write_file_atomic(const fs::path& path, std::string_view text, bool create_parents) {
-    return write_file_atomic(path, std::as_bytes(std::span(text.data(), text.size())), create_parents);
+    return write_file_atomic(path, std::as_bytes(std::span(text.data(), text.size())),
+                             create_parents);
 }
 
 }  // namespace texel

@@ -13,7 +13,8 @@ namespace texel {
 // Creates missing parent folders when `create_parents` is set.
 Status write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes,
                          bool create_parents = false);
-Status write_file_atomic(const std::filesystem::path& path, std::string_view text, bool create_parents = false);
+Status write_file_atomic(const std::filesystem::path& path, std::string_view text,
+                         bool create_parents = false);
 
 // The temporary name used beside `path`: ".<stem>.tmp<pid><extension>" (the extension is
 // kept so tools that pick a format from it still work).

@@ -11,15 +11,23 @@ void write(const char* prefix, std::string_view message) {
 }
 }  // namespace
 
-void set_verbose(bool verbose) { g_verbose = verbose; }
-bool verbose() { return g_verbose; }
+void set_verbose(bool verbose) {
+    g_verbose = verbose;
+}
+bool verbose() {
+    return g_verbose;
+}
 
 void info(std::string_view message) {
     if (g_verbose) {
         write("texel: ", message);
     }
 }
-void warn(std::string_view message) { write("texel: warning: ", message); }
-void error(std::string_view message) { write("texel: error: ", message); }
+void warn(std::string_view message) {
+    write("texel: warning: ", message);
+}
+void error(std::string_view message) {
+    write("texel: error: ", message);
+}
 
 }  // namespace texel::log

@@ -30,7 +30,7 @@ struct Error {
 template <typename T>
 class [[nodiscard]] Result {
 public:
-    Result(T value) : m_state(std::move(value)) {}  // NOLINT: implicit by design
+    Result(T value) : m_state(std::move(value)) {}      // NOLINT: implicit by design
     Result(Error error) : m_state(std::move(error)) {}  // NOLINT
 
     bool ok() const { return std::holds_alternative<T>(m_state); }
@@ -54,18 +54,22 @@ private:
 // Result<void> equivalent.
 struct Ok {};
 using Status = Result<Ok>;
-inline Status ok_status() { return Ok{}; }
+inline Status ok_status() {
+    return Ok{};
+}
 
-inline Error make_error(ErrorCode code, std::string message) { return Error{code, std::move(message)}; }
+inline Error make_error(ErrorCode code, std::string message) {
+    return Error{code, std::move(message)};
+}
 
 }  // namespace texel
 
 // Propagates an error from an expression returning Result<...>; usable in functions that
 // return any Result type.
-#define TEXEL_TRY(expr)                                   \
-    do {                                                  \
-        auto&& texel_try_result_ = (expr);                \
-        if (!texel_try_result_.ok()) {                    \
-            return texel_try_result_.error();             \
-        }                                                 \
+#define TEXEL_TRY(expr)                       \
+    do {                                      \
+        auto&& texel_try_result_ = (expr);    \
+        if (!texel_try_result_.ok()) {        \
+            return texel_try_result_.error(); \
+        }                                     \
     } while (false)

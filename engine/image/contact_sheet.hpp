@@ -1,7 +1,7 @@
 #pragma once
 // Labelled contact sheets: equally sized images in a grid, each with an optional caption
-// strip above it, optional row and column headers, and an optional title. Text is drawn by OpenImageIO (FreeType) with the
-// DejaVu Sans font from fonts-dejavu-core.
+// strip above it, optional row and column headers, and an optional title. Text is drawn by
+// OpenImageIO (FreeType) with the DejaVu Sans font from fonts-dejavu-core.
 
 #include <string>
 #include <vector>
@@ -12,7 +12,7 @@
 namespace texel::image {
 
 struct SheetCell {
-    Image image;        // 8-bit, 3 or 4 channels; all cells the same size
+    Image image;  // 8-bit, 3 or 4 channels; all cells the same size
     std::string label;
 };
 
@@ -27,7 +27,7 @@ struct SheetLayout {
     std::vector<std::string> row_headers;
     std::uint32_t row_header_width = 0;
     std::uint32_t header_height = 16;  // pixels of the column-header strip
-    float background = 0.08f;  // grey level of the gaps and caption strips (sRGB)
+    float background = 0.08f;          // grey level of the gaps and caption strips (sRGB)
 };
 
 // An RGB 8-bit sheet. Fails when cells differ in size or the font cannot be found.

@@ -12,20 +12,28 @@ namespace texel::image {
 
 std::size_t pixel_type_size(PixelType type) {
     switch (type) {
-        case PixelType::U8: return 1;
-        case PixelType::U16: return 2;
-        case PixelType::F16: return 2;
-        case PixelType::F32: return 4;
+        case PixelType::U8:
+            return 1;
+        case PixelType::U16:
+            return 2;
+        case PixelType::F16:
+            return 2;
+        case PixelType::F32:
+            return 4;
     }
     return 0;
 }
 
 const char* pixel_type_name(PixelType type) {
     switch (type) {
-        case PixelType::U8: return "u8";
-        case PixelType::U16: return "u16";
-        case PixelType::F16: return "f16";
-        case PixelType::F32: return "f32";
+        case PixelType::U8:
+            return "u8";
+        case PixelType::U16:
+            return "u16";
+        case PixelType::F16:
+            return "f16";
+        case PixelType::F32:
+            return "f32";
     }
     return "?";
 }
@@ -40,7 +48,8 @@ float Image::get(std::uint32_t x, std::uint32_t y, std::uint32_t c) const {
     TEXEL_ASSERT(x < m_width && y < m_height && c < m_channels, "pixel index out of range");
     const std::size_t i = (static_cast<std::size_t>(y) * m_width + x) * m_channels + c;
     switch (m_type) {
-        case PixelType::U8: return static_cast<float>(std::to_integer<std::uint8_t>(m_pixels[i])) / 255.0f;
+        case PixelType::U8:
+            return static_cast<float>(std::to_integer<std::uint8_t>(m_pixels[i])) / 255.0f;
         case PixelType::U16: {
             std::uint16_t u;
             std::memcpy(&u, m_pixels.data() + i * 2, 2);
@@ -80,7 +89,9 @@ void Image::set(std::uint32_t x, std::uint32_t y, std::uint32_t c, float v) {
             std::memcpy(m_pixels.data() + i * 2, &h, 2);
             break;
         }
-        case PixelType::F32: std::memcpy(m_pixels.data() + i * 4, &v, 4); break;
+        case PixelType::F32:
+            std::memcpy(m_pixels.data() + i * 4, &v, 4);
+            break;
     }
 }
 

@@ -29,8 +29,8 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
         return make_error(ErrorCode::InvalidArgument,
                           "images differ in shape: " + std::to_string(a.width()) + "x" +
                               std::to_string(a.height()) + "x" + std::to_string(a.channels()) +
-                              " vs " + std::to_string(b.width()) + "x" + std::to_string(b.height()) +
-                              "x" + std::to_string(b.channels()));
+                              " vs " + std::to_string(b.width()) + "x" +
+                              std::to_string(b.height()) + "x" + std::to_string(b.channels()));
     }
     // OIIO's compare skips nothing: a NaN makes every comparison false, so a NaN pixel
     // would count as a match. Non-finite pixels are counted here and zeroed in both copies
@@ -66,7 +66,8 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
     r.failing_pixels = static_cast<std::uint64_t>(cr.nfail) + nonfinite;
     r.nonfinite_pixels = nonfinite;
     r.pixels = static_cast<std::uint64_t>(a.width()) * a.height();
-    r.fail_fraction = r.pixels ? static_cast<double>(r.failing_pixels) / static_cast<double>(r.pixels) : 0.0;
+    r.fail_fraction =
+        r.pixels ? static_cast<double>(r.failing_pixels) / static_cast<double>(r.pixels) : 0.0;
     r.max_x = cr.maxx;
     r.max_y = cr.maxy;
     // cr.error only says that some pixel exceeded the threshold; the fraction decides.

@@ -8,8 +8,8 @@
 namespace texel::image {
 
 struct DiffTolerance {
-    float max_abs = 0.0f;             // a pixel fails when any channel differs by more
-    double max_fail_fraction = 0.0;   // the comparison passes when at most this fraction fails
+    float max_abs = 0.0f;            // a pixel fails when any channel differs by more
+    double max_fail_fraction = 0.0;  // the comparison passes when at most this fraction fails
 };
 
 struct DiffResult {

@@ -23,10 +23,14 @@ std::string lower_extension(const fs::path& path) {
 
 OIIO::TypeDesc oiio_type(PixelType type) {
     switch (type) {
-        case PixelType::U8: return OIIO::TypeDesc::UINT8;
-        case PixelType::U16: return OIIO::TypeDesc::UINT16;
-        case PixelType::F16: return OIIO::TypeDesc::HALF;
-        case PixelType::F32: return OIIO::TypeDesc::FLOAT;
+        case PixelType::U8:
+            return OIIO::TypeDesc::UINT8;
+        case PixelType::U16:
+            return OIIO::TypeDesc::UINT16;
+        case PixelType::F16:
+            return OIIO::TypeDesc::HALF;
+        case PixelType::F32:
+            return OIIO::TypeDesc::FLOAT;
     }
     return OIIO::TypeDesc::UNKNOWN;
 }
@@ -55,12 +59,12 @@ Status check_writable(const fs::path& path) {
     const fs::path dir = parent_or_dot(path);
     std::error_code ec;
     if (!fs::is_directory(dir, ec)) {
-        return make_error(ErrorCode::IoError,
-                          path.string() + ": cannot write: folder '" + dir.string() + "' does not exist");
+        return make_error(ErrorCode::IoError, path.string() + ": cannot write: folder '" +
+                                                  dir.string() + "' does not exist");
     }
     if (::access(dir.c_str(), W_OK) != 0) {
-        return make_error(ErrorCode::IoError,
-                          path.string() + ": cannot write: folder '" + dir.string() + "' is not writable");
+        return make_error(ErrorCode::IoError, path.string() + ": cannot write: folder '" +
+                                                  dir.string() + "' is not writable");
     }
     if (fs::is_directory(path, ec)) {
         return make_error(ErrorCode::IoError, path.string() + ": cannot write: it is a folder");
@@ -72,13 +76,17 @@ Status save_image(const fs::path& path, const Image& image) {
     auto kind = output_kind(path);
     TEXEL_TRY(kind);
     if (image.empty()) {
-        return make_error(ErrorCode::InvalidArgument, path.string() + ": refusing to write an empty image");
+        return make_error(ErrorCode::InvalidArgument,
+                          path.string() + ": refusing to write an empty image");
     }
     if (*kind == FileKind::Png && image.type() != PixelType::U8 && image.type() != PixelType::U16) {
-        return make_error(ErrorCode::InvalidArgument, path.string() + ": PNG output needs 8- or 16-bit pixels");
+        return make_error(ErrorCode::InvalidArgument,
+                          path.string() + ": PNG output needs 8- or 16-bit pixels");
     }
-    if (*kind == FileKind::Exr && (image.type() == PixelType::U8 || image.type() == PixelType::U16)) {
-        return make_error(ErrorCode::InvalidArgument, path.string() + ": EXR output needs half or float pixels");
+    if (*kind == FileKind::Exr &&
+        (image.type() == PixelType::U8 || image.type() == PixelType::U16)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          path.string() + ": EXR output needs half or float pixels");
     }
     TEXEL_TRY(check_writable(path));
 
@@ -121,7 +129,8 @@ Status save_image(const fs::path& path, const Image& image) {
     return ok_status();
 }
 
-Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension, bool* associated_alpha) {
+Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
+                         bool* associated_alpha) {
     std::error_code ec;
     if (!fs::exists(path, ec)) {
         return make_error(ErrorCode::NotFound, path.string() + ": file not found");
@@ -132,7 +141,8 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension, bool
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::open(path.string(), &config);
     if (!in) {
-        return make_error(ErrorCode::ParseError, path.string() + ": cannot read image: " + OIIO::geterror());
+        return make_error(ErrorCode::ParseError,
+                          path.string() + ": cannot read image: " + OIIO::geterror());
     }
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0) {
@@ -142,12 +152,14 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension, bool
     }
     if (static_cast<std::uint64_t>(spec.width) > max_dimension ||
         static_cast<std::uint64_t>(spec.height) > max_dimension) {
-        return make_error(ErrorCode::InvalidArgument,
-                          path.string() + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                              " exceeds the largest allowed side of " + std::to_string(max_dimension));
+        return make_error(
+            ErrorCode::InvalidArgument,
+            path.string() + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                " exceeds the largest allowed side of " + std::to_string(max_dimension));
     }
     if (spec.nchannels < 1 || spec.nchannels > 4) {
-        return make_error(ErrorCode::Unsupported, path.string() + ": " + std::to_string(spec.nchannels) +
+        return make_error(ErrorCode::Unsupported, path.string() + ": " +
+                                                      std::to_string(spec.nchannels) +
                                                       " channels (texel reads 1 to 4)");
     }
     PixelType type = PixelType::F32;
@@ -161,12 +173,14 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension, bool
     Image image(static_cast<std::uint32_t>(spec.width), static_cast<std::uint32_t>(spec.height),
                 static_cast<std::uint32_t>(spec.nchannels), type);
     if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.data())) {
-        return make_error(ErrorCode::ParseError, path.string() + ": cannot decode image: " + in->geterror());
+        return make_error(ErrorCode::ParseError,
+                          path.string() + ": cannot decode image: " + in->geterror());
     }
     if (associated_alpha) {
         // Readers that honour the hint say so; the rest (EXR: associated by convention)
         // deliver what the file stores.
-        *associated_alpha = spec.alpha_channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
+        *associated_alpha =
+            spec.alpha_channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
     }
     return image;
 }

@@ -51,7 +51,8 @@ Result<Image> scatter_plot(const PlotSpec& spec) {
         }
     }
     if (x0 > x1) {
-        return make_error(ErrorCode::InvalidArgument, "plot '" + spec.title + "': no finite points");
+        return make_error(ErrorCode::InvalidArgument,
+                          "plot '" + spec.title + "': no finite points");
     }
     // Margins around the data; y starts at 0 for an error axis.
     const double xpad = std::max(1e-9, (x1 - x0) * 0.08);
@@ -59,8 +60,12 @@ Result<Image> scatter_plot(const PlotSpec& spec) {
     x1 += xpad;
     y0 = std::min(0.0, y0);
     y1 = y1 + std::max(1e-9, (y1 - y0) * 0.08);
-    auto px = [&](double x) { return left + static_cast<int>((xt(x) - x0) / (x1 - x0) * (w - left - right)); };
-    auto py = [&](double y) { return h - bottom - static_cast<int>((y - y0) / (y1 - y0) * (h - top - bottom)); };
+    auto px = [&](double x) {
+        return left + static_cast<int>((xt(x) - x0) / (x1 - x0) * (w - left - right));
+    };
+    auto py = [&](double y) {
+        return h - bottom - static_cast<int>((y - y0) / (y1 - y0) * (h - top - bottom));
+    };
 
     bool text_ok = true;
     auto text = [&](int x, int y, const std::string& s, int size, const float* color) {
@@ -102,7 +107,8 @@ Result<Image> scatter_plot(const PlotSpec& spec) {
 
     int legend_y = top + 20;
     for (const PlotSeries& s : spec.series) {
-        OIIO::ImageBufAlgo::render_box(buf, w - right - 170, legend_y - 10, w - right - 160, legend_y, s.color, true);
+        OIIO::ImageBufAlgo::render_box(buf, w - right - 170, legend_y - 10, w - right - 160,
+                                       legend_y, s.color, true);
         text(w - right - 152, legend_y, s.name, 14, black);
         legend_y += 20;
         for (const PlotPoint& p : s.points) {
@@ -116,8 +122,9 @@ Result<Image> scatter_plot(const PlotSpec& spec) {
         }
     }
     if (!text_ok) {
-        return make_error(ErrorCode::NotFound, "plot: cannot draw text with font " + std::string(kFont) +
-                                                   " (install fonts-dejavu-core): " + buf.geterror());
+        return make_error(ErrorCode::NotFound,
+                          "plot: cannot draw text with font " + std::string(kFont) +
+                              " (install fonts-dejavu-core): " + buf.geterror());
     }
     Image out(spec.width, spec.height, 3, PixelType::F32);
     buf.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, out.data());

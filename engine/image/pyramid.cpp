@@ -45,7 +45,9 @@ Taps taps_for(std::uint32_t d, std::uint32_t n, std::uint32_t m) {
 
 }  // namespace
 
-Image downsample_box(const Image& src, bool srgb) { return downsample_box_axes(src, srgb, true, true); }
+Image downsample_box(const Image& src, bool srgb) {
+    return downsample_box_axes(src, srgb, true, true);
+}
 
 Image downsample_box_axes(const Image& src, bool srgb, bool halve_x, bool halve_y) {
     const std::uint32_t w = halve_x ? mip_extent(src.width(), 1) : src.width();

@@ -11,7 +11,8 @@ namespace texel::image {
 namespace {
 
 bool kept(std::uint32_t i, std::uint32_t j, std::uint32_t limit) {
-    return limit == 0 || static_cast<std::uint32_t>(std::abs(static_cast<int>(i) - static_cast<int>(j))) <= limit;
+    return limit == 0 ||
+           static_cast<std::uint32_t>(std::abs(static_cast<int>(i) - static_cast<int>(j))) <= limit;
 }
 
 }  // namespace
@@ -58,7 +59,8 @@ RipAtlasExtent pack(RipMap& r, std::uint32_t width, std::uint32_t height) {
     return e;
 }
 
-RipMap layout(std::uint32_t width, std::uint32_t height, std::uint32_t ratio_limit, RipAtlasExtent* extent) {
+RipMap layout(std::uint32_t width, std::uint32_t height, std::uint32_t ratio_limit,
+              RipAtlasExtent* extent) {
     RipMap r;
     r.ratio_limit = ratio_limit;
     r.levels_x = mip_level_count(width, 1);
@@ -74,22 +76,27 @@ int edge_source(int i, int n, RipEdge mode) {
         return i;
     }
     switch (mode) {
-        case RipEdge::Repeat: return i < 0 ? n - 1 : 0;
-        case RipEdge::Edge: return i < 0 ? 0 : n - 1;
-        case RipEdge::Border: return -1;
+        case RipEdge::Repeat:
+            return i < 0 ? n - 1 : 0;
+        case RipEdge::Edge:
+            return i < 0 ? 0 : n - 1;
+        case RipEdge::Border:
+            return -1;
     }
     return -1;
 }
 
 }  // namespace
 
-RipAtlasExtent ripmap_atlas_extent(std::uint32_t width, std::uint32_t height, std::uint32_t ratio_limit) {
+RipAtlasExtent ripmap_atlas_extent(std::uint32_t width, std::uint32_t height,
+                                   std::uint32_t ratio_limit) {
     RipAtlasExtent e;
     layout(width, height, ratio_limit, &e);
     return e;
 }
 
-RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit, const RipEdges& edges) {
+RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit,
+                    const RipEdges& edges) {
     RipAtlasExtent extent;
     RipMap r = layout(base.width(), base.height(), ratio_limit, &extent);
 
@@ -98,11 +105,13 @@ RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit, con
     std::vector<Image> images(r.levels.size());
     images[0] = base;
     for (std::uint32_t j = 1; j < r.levels_y; ++j) {
-        images[j * r.levels_x] = downsample_box_axes(images[(j - 1) * r.levels_x], srgb, false, true);
+        images[j * r.levels_x] =
+            downsample_box_axes(images[(j - 1) * r.levels_x], srgb, false, true);
     }
     for (std::uint32_t j = 0; j < r.levels_y; ++j) {
         for (std::uint32_t i = 1; i < r.levels_x; ++i) {
-            images[j * r.levels_x + i] = downsample_box_axes(images[j * r.levels_x + i - 1], srgb, true, false);
+            images[j * r.levels_x + i] =
+                downsample_box_axes(images[j * r.levels_x + i - 1], srgb, true, false);
         }
     }
     r.atlas = Image(extent.width, extent.height, base.channels(), base.type());
@@ -120,8 +129,9 @@ RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit, con
         const Image& src = images[k];
         r.stored_bytes += src.size_bytes();
         for (std::uint32_t y = 0; y < src.height(); ++y) {
-            std::memcpy(r.atlas.data() + (static_cast<std::size_t>(l.y + y) * extent.width + l.x) * px,
-                        src.data() + static_cast<std::size_t>(y) * src.row_bytes(), src.row_bytes());
+            std::memcpy(
+                r.atlas.data() + (static_cast<std::size_t>(l.y + y) * extent.width + l.x) * px,
+                src.data() + static_cast<std::size_t>(y) * src.row_bytes(), src.row_bytes());
         }
         // The gutter: the frame one texel outside the level.
         const int w = static_cast<int>(l.width), h = static_cast<int>(l.height);
@@ -131,7 +141,8 @@ RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit, con
                     continue;
                 }
                 const int sx = edge_source(x, w, edges.s), sy = edge_source(y, h, edges.t);
-                const auto ax = static_cast<std::uint32_t>(l.x + x), ay = static_cast<std::uint32_t>(l.y + y);
+                const auto ax = static_cast<std::uint32_t>(l.x + x),
+                           ay = static_cast<std::uint32_t>(l.y + y);
                 for (std::uint32_t c = 0; c < r.atlas.channels(); ++c) {
                     const float v = sx < 0 || sy < 0 ? border[std::min(c, 3u)]
                                                      : src.get(static_cast<std::uint32_t>(sx),

@@ -21,18 +21,22 @@
 namespace texel::image {
 
 struct RipLevel {
-    std::int32_t x = -1, y = -1;    // top-left texel of the level (inside its gutter) in the atlas; -1: not kept
+    std::int32_t
+        x = -1,
+        y = -1;  // top-left texel of the level (inside its gutter) in the atlas; -1: not kept
     std::uint32_t width = 0, height = 0;
 };
 
 struct RipMap {
-    Image atlas;                       // same pixel type and channels as the base image
-    std::uint32_t levels_x = 0;        // i = 0 .. levels_x - 1
-    std::uint32_t levels_y = 0;        // j = 0 .. levels_y - 1
-    std::uint32_t ratio_limit = 0;     // 0: all levels
-    std::vector<RipLevel> levels;      // index j * levels_x + i
-    std::uint64_t stored_bytes = 0;    // texel data of the kept levels
-    const RipLevel& level(std::uint32_t i, std::uint32_t j) const { return levels[j * levels_x + i]; }
+    Image atlas;                     // same pixel type and channels as the base image
+    std::uint32_t levels_x = 0;      // i = 0 .. levels_x - 1
+    std::uint32_t levels_y = 0;      // j = 0 .. levels_y - 1
+    std::uint32_t ratio_limit = 0;   // 0: all levels
+    std::vector<RipLevel> levels;    // index j * levels_x + i
+    std::uint64_t stored_bytes = 0;  // texel data of the kept levels
+    const RipLevel& level(std::uint32_t i, std::uint32_t j) const {
+        return levels[j * levels_x + i];
+    }
 };
 
 // What a level's gutter holds beyond an edge, per axis.
@@ -48,13 +52,15 @@ struct RipEdges {
 };
 
 // `ratio_limit` 0 keeps every level.
-RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit, const RipEdges& edges = {});
+RipMap build_ripmap(const Image& base, bool srgb, std::uint32_t ratio_limit,
+                    const RipEdges& edges = {});
 
 // The atlas build_ripmap makes for a width x height base, without building it.
 struct RipAtlasExtent {
     std::uint32_t width = 0, height = 0;
 };
-RipAtlasExtent ripmap_atlas_extent(std::uint32_t width, std::uint32_t height, std::uint32_t ratio_limit);
+RipAtlasExtent ripmap_atlas_extent(std::uint32_t width, std::uint32_t height,
+                                   std::uint32_t ratio_limit);
 
 // Texel data of a rip-map relative to its base level, computed from the level sizes
 // (what the notes' claims are about): full, or ratio-limited.

@@ -9,11 +9,16 @@ namespace texel::image {
 
 const char* texel_format_name(TexelFormat f) {
     switch (f) {
-        case TexelFormat::Rgba8Srgb: return "R8G8B8A8_SRGB";
-        case TexelFormat::Rgba8Unorm: return "R8G8B8A8_UNORM";
-        case TexelFormat::Rgba16Unorm: return "R16G16B16A16_UNORM";
-        case TexelFormat::Rgba16Float: return "R16G16B16A16_SFLOAT";
-        case TexelFormat::Rgba32Float: return "R32G32B32A32_SFLOAT";
+        case TexelFormat::Rgba8Srgb:
+            return "R8G8B8A8_SRGB";
+        case TexelFormat::Rgba8Unorm:
+            return "R8G8B8A8_UNORM";
+        case TexelFormat::Rgba16Unorm:
+            return "R16G16B16A16_UNORM";
+        case TexelFormat::Rgba16Float:
+            return "R16G16B16A16_SFLOAT";
+        case TexelFormat::Rgba32Float:
+            return "R32G32B32A32_SFLOAT";
     }
     return "?";
 }
@@ -21,15 +26,21 @@ const char* texel_format_name(TexelFormat f) {
 PixelType texel_pixel_type(TexelFormat f) {
     switch (f) {
         case TexelFormat::Rgba8Srgb:
-        case TexelFormat::Rgba8Unorm: return PixelType::U8;
-        case TexelFormat::Rgba16Unorm: return PixelType::U16;
-        case TexelFormat::Rgba16Float: return PixelType::F16;
-        case TexelFormat::Rgba32Float: return PixelType::F32;
+        case TexelFormat::Rgba8Unorm:
+            return PixelType::U8;
+        case TexelFormat::Rgba16Unorm:
+            return PixelType::U16;
+        case TexelFormat::Rgba16Float:
+            return PixelType::F16;
+        case TexelFormat::Rgba32Float:
+            return PixelType::F32;
     }
     return PixelType::U8;
 }
 
-bool is_srgb(TexelFormat f) { return f == TexelFormat::Rgba8Srgb; }
+bool is_srgb(TexelFormat f) {
+    return f == TexelFormat::Rgba8Srgb;
+}
 
 namespace {
 
@@ -49,7 +60,8 @@ TexelFormat choose_format(PixelType source, TextureUsage usage, float max_value)
                 return TexelFormat::Rgba16Unorm;
             }
             return source == PixelType::F16 ? TexelFormat::Rgba16Float : TexelFormat::Rgba32Float;
-        case TextureUsage::Hdr: return fits_half ? TexelFormat::Rgba16Float : TexelFormat::Rgba32Float;
+        case TextureUsage::Hdr:
+            return fits_half ? TexelFormat::Rgba16Float : TexelFormat::Rgba32Float;
     }
     return TexelFormat::Rgba8Srgb;
 }
@@ -73,16 +85,16 @@ void unpremultiply(Image& image) {
     }
 }
 
-Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, std::uint32_t max_dimension,
-                                     const std::string& name) {
+Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
+                                     std::uint32_t max_dimension, const std::string& name) {
     if (source.empty() || source.width() == 0 || source.height() == 0) {
         return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
     }
     if (source.width() > max_dimension || source.height() > max_dimension) {
-        return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(source.width()) + "x" +
-                                                          std::to_string(source.height()) +
-                                                          " exceeds the device's maxImageDimension2D of " +
-                                                          std::to_string(max_dimension));
+        return make_error(
+            ErrorCode::InvalidArgument,
+            name + ": " + std::to_string(source.width()) + "x" + std::to_string(source.height()) +
+                " exceeds the device's maxImageDimension2D of " + std::to_string(max_dimension));
     }
     const std::uint32_t channels = source.channels();
     float max_value = 0.0f;
@@ -93,8 +105,9 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, st
                     const float v = source.get(x, y, c);
                     if (!std::isfinite(v)) {
                         return make_error(ErrorCode::InvalidArgument,
-                                          name + ": pixel (" + std::to_string(x) + ", " + std::to_string(y) +
-                                              ") channel " + std::to_string(c) + " is not finite");
+                                          name + ": pixel (" + std::to_string(x) + ", " +
+                                              std::to_string(y) + ") channel " + std::to_string(c) +
+                                              " is not finite");
                     }
                     max_value = std::max(max_value, std::fabs(v));
                 }

@@ -26,22 +26,28 @@ namespace texel::image {
 enum class TextureUsage : std::uint8_t { Color, Data, Hdr };
 
 // API-neutral GPU formats; vk maps them to VkFormat.
-enum class TexelFormat : std::uint8_t { Rgba8Srgb, Rgba8Unorm, Rgba16Unorm, Rgba16Float, Rgba32Float };
+enum class TexelFormat : std::uint8_t {
+    Rgba8Srgb,
+    Rgba8Unorm,
+    Rgba16Unorm,
+    Rgba16Float,
+    Rgba32Float
+};
 
 const char* texel_format_name(TexelFormat f);
 PixelType texel_pixel_type(TexelFormat f);
 bool is_srgb(TexelFormat f);
 
 struct TextureImage {
-    Image pixels;               // 4 channels, type texel_pixel_type(format)
+    Image pixels;  // 4 channels, type texel_pixel_type(format)
     TexelFormat format = TexelFormat::Rgba8Srgb;
     std::uint32_t source_channels = 0;
 };
 
 // From pixels already in memory (`name` is used in messages). Fails on empty images,
 // sides above `max_dimension`, and more than 4 channels.
-Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage, std::uint32_t max_dimension,
-                                     const std::string& name);
+Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
+                                     std::uint32_t max_dimension, const std::string& name);
 
 // Divides colour by alpha where 0 < alpha < 1 (4 or 2 channels; others unchanged).
 void unpremultiply(Image& image);

@@ -14,7 +14,9 @@ CameraPose orbit(const glm::vec3& target, float azimuth_deg, float elevation_deg
     return {target + dir * distance, target, {0.0f, 1.0f, 0.0f}};
 }
 
-glm::mat4 view_matrix(const CameraPose& pose) { return glm::lookAtRH(pose.eye, pose.target, pose.up); }
+glm::mat4 view_matrix(const CameraPose& pose) {
+    return glm::lookAtRH(pose.eye, pose.target, pose.up);
+}
 
 glm::mat4 perspective_vk(float fov_y_deg, float aspect, float near_plane, float far_plane) {
     glm::mat4 p = glm::perspectiveRH_ZO(glm::radians(fov_y_deg), aspect, near_plane, far_plane);

@@ -9,8 +9,8 @@ namespace texel::math {
 template <typename T>
 T difference_of_products(T a, T b, T c, T d) {
     const T cd = c * d;
-    const T err = std::fma(-c, d, cd);   // cd - c*d exactly
-    const T dop = std::fma(a, b, -cd);   // a*b - cd, one rounding
+    const T err = std::fma(-c, d, cd);  // cd - c*d exactly
+    const T dop = std::fma(a, b, -cd);  // a*b - cd, one rounding
     return dop + err;
 }
 

@@ -18,7 +18,9 @@ double wrap01(double v) {
     return v >= 1.0 ? 0.0 : v;  // floor can round v - floor(v) up to exactly 1
 }
 
-bool finite(const glm::dvec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::dvec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 // Unit vector along v, or none when v is (numerically) zero or not finite.
 std::optional<glm::dvec3> unit(const glm::dvec3& v) {
@@ -35,8 +37,8 @@ struct FaceAxes {
 };
 // Same orientation as scene::make_cube: s to the right, t downwards seen from outside.
 constexpr FaceAxes kFaces[6] = {
-    {{0, 0, -1}, {0, -1, 0}}, {{0, 0, 1}, {0, -1, 0}},  {{1, 0, 0}, {0, 0, 1}},
-    {{1, 0, 0}, {0, 0, -1}},  {{1, 0, 0}, {0, -1, 0}},  {{-1, 0, 0}, {0, -1, 0}},
+    {{0, 0, -1}, {0, -1, 0}}, {{0, 0, 1}, {0, -1, 0}}, {{1, 0, 0}, {0, 0, 1}},
+    {{1, 0, 0}, {0, 0, -1}},  {{1, 0, 0}, {0, -1, 0}}, {{-1, 0, 0}, {0, -1, 0}},
 };
 
 int dominant_axis(const glm::dvec3& v) {
@@ -63,28 +65,38 @@ struct Hit {
 
 const char* intermediate_name(Intermediate i) {
     switch (i) {
-        case Intermediate::Cylinder: return "cylinder";
-        case Intermediate::Sphere: return "sphere";
-        case Intermediate::Box: return "box";
+        case Intermediate::Cylinder:
+            return "cylinder";
+        case Intermediate::Sphere:
+            return "sphere";
+        case Intermediate::Box:
+            return "box";
     }
     return "?";
 }
 
 const char* projection_method_name(ProjectionMethod m) {
     switch (m) {
-        case ProjectionMethod::IntermediateNormal: return "intermediate-normal";
-        case ProjectionMethod::ObjectNormal: return "object-normal";
-        case ProjectionMethod::Centroid: return "centroid";
+        case ProjectionMethod::IntermediateNormal:
+            return "intermediate-normal";
+        case ProjectionMethod::ObjectNormal:
+            return "object-normal";
+        case ProjectionMethod::Centroid:
+            return "centroid";
     }
     return "?";
 }
 
 const char* map_status_name(MapStatus s) {
     switch (s) {
-        case MapStatus::Ok: return "ok";
-        case MapStatus::Behind: return "behind";
-        case MapStatus::Missed: return "missed";
-        case MapStatus::FallbackMethod: return "fallback";
+        case MapStatus::Ok:
+            return "ok";
+        case MapStatus::Behind:
+            return "behind";
+        case MapStatus::Missed:
+            return "missed";
+        case MapStatus::FallbackMethod:
+            return "fallback";
     }
     return "?";
 }
@@ -95,18 +107,20 @@ Result<Intermediate> parse_intermediate(const std::string& name) {
             return i;
         }
     }
-    return make_error(ErrorCode::InvalidArgument, "--uv-map " + name + ": expected sphere, cylinder or box");
+    return make_error(ErrorCode::InvalidArgument,
+                      "--uv-map " + name + ": expected sphere, cylinder or box");
 }
 
 Result<ProjectionMethod> parse_projection_method(const std::string& name) {
-    for (ProjectionMethod m :
-         {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+    for (ProjectionMethod m : {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal,
+                               ProjectionMethod::Centroid}) {
         if (name == projection_method_name(m)) {
             return m;
         }
     }
-    return make_error(ErrorCode::InvalidArgument,
-                      "--uv-method " + name + ": expected intermediate-normal, object-normal or centroid");
+    return make_error(
+        ErrorCode::InvalidArgument,
+        "--uv-method " + name + ": expected intermediate-normal, object-normal or centroid");
 }
 
 glm::dvec3 cylinder_point(double radius, double height, glm::dvec2 st) {
@@ -141,7 +155,9 @@ glm::dvec2 sphere_uv(double radius, const glm::dvec3& q, bool* at_pole) {
     return {s, t};
 }
 
-double notes_sphere_t(double y, double z) { return (std::atan(z / y) / glm::pi<double>() + 1.0) / 2.0; }
+double notes_sphere_t(double y, double z) {
+    return (std::atan(z / y) / glm::pi<double>() + 1.0) / 2.0;
+}
 
 int box_face(const glm::dvec3& half, const glm::dvec3& p) {
     const int i = dominant_axis(p / half);
@@ -155,24 +171,30 @@ glm::dvec2 box_face_uv(const glm::dvec3& half, int face, const glm::dvec3& q) {
     return {(glm::dot(q, f.right) / hr + 1.0) * 0.5, (glm::dot(q, f.down) / hd + 1.0) * 0.5};
 }
 
-TwoPartMapping::TwoPartMapping(Intermediate intermediate, ProjectionMethod method, const Frame& frame,
-                               const glm::dvec3& size)
-    : m_intermediate(intermediate), m_method(method), m_frame(frame), m_size(glm::max(size, glm::dvec3(kTiny))) {}
+TwoPartMapping::TwoPartMapping(Intermediate intermediate, ProjectionMethod method,
+                               const Frame& frame, const glm::dvec3& size)
+    : m_intermediate(intermediate),
+      m_method(method),
+      m_frame(frame),
+      m_size(glm::max(size, glm::dvec3(kTiny))) {}
 
-TwoPartMapping TwoPartMapping::fitted(Intermediate intermediate, ProjectionMethod method, const glm::dvec3& lo,
-                                      const glm::dvec3& hi, double max_radius, double max_axis_distance) {
+TwoPartMapping TwoPartMapping::fitted(Intermediate intermediate, ProjectionMethod method,
+                                      const glm::dvec3& lo, const glm::dvec3& hi, double max_radius,
+                                      double max_axis_distance) {
     const glm::dvec3 centre = (lo + hi) * 0.5;
     Frame frame;
     switch (intermediate) {
         case Intermediate::Sphere:
             // Pole axis (local x) along world +y; the t seam (local +y) faces world -z.
             frame.origin = centre;
-            frame.axes = glm::dmat3(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0));
+            frame.axes =
+                glm::dmat3(glm::dvec3(0, 1, 0), glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0));
             return {intermediate, method, frame, {max_radius, 0.0, 0.0}};
         case Intermediate::Cylinder:
             // Axis (local z) along world +y from lo.y; the s seam (local +x) faces world -z.
             frame.origin = {centre.x, lo.y, centre.z};
-            frame.axes = glm::dmat3(glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0), glm::dvec3(0, 1, 0));
+            frame.axes =
+                glm::dmat3(glm::dvec3(0, 0, -1), glm::dvec3(-1, 0, 0), glm::dvec3(0, 1, 0));
             return {intermediate, method, frame, {max_axis_distance, hi.y - lo.y, 0.0}};
         case Intermediate::Box:
             frame.origin = centre;
@@ -183,19 +205,24 @@ TwoPartMapping TwoPartMapping::fitted(Intermediate intermediate, ProjectionMetho
 
 std::optional<int> TwoPartMapping::periodic_coordinate() const {
     switch (m_intermediate) {
-        case Intermediate::Cylinder: return 0;
-        case Intermediate::Sphere: return 1;
-        case Intermediate::Box: return std::nullopt;
+        case Intermediate::Cylinder:
+            return 0;
+        case Intermediate::Sphere:
+            return 1;
+        case Intermediate::Box:
+            return std::nullopt;
     }
     return std::nullopt;
 }
 
 namespace {
 
-Hit sphere_hit(double r, const glm::dvec3& p, const glm::dvec3& n, ProjectionMethod method, MapStatus& status) {
+Hit sphere_hit(double r, const glm::dvec3& p, const glm::dvec3& n, ProjectionMethod method,
+               MapStatus& status) {
     if (method == ProjectionMethod::ObjectNormal) {
         if (auto dir = unit(n)) {
-            const auto roots = solve_quadratic(1.0, 2.0 * glm::dot(p, *dir), glm::dot(p, p) - r * r);
+            const auto roots =
+                solve_quadratic(1.0, 2.0 * glm::dot(p, *dir), glm::dot(p, p) - r * r);
             if (roots.count == 0) {
                 // The line misses: use its point closest to the centre (never the centre itself).
                 status = MapStatus::Missed;
@@ -218,8 +245,8 @@ Hit sphere_hit(double r, const glm::dvec3& p, const glm::dvec3& n, ProjectionMet
 }
 
 // Cylinder radius r, height h, axis +z from z = 0.
-Hit cylinder_hit(double r, double h, const glm::dvec3& p, const glm::dvec3& n, ProjectionMethod method,
-                 MapStatus& status) {
+Hit cylinder_hit(double r, double h, const glm::dvec3& p, const glm::dvec3& n,
+                 ProjectionMethod method, MapStatus& status) {
     const auto radial = [&](const glm::dvec3& d, double z) -> std::optional<Hit> {
         const double len = std::hypot(d.x, d.y);
         if (!(len > kTiny)) {
@@ -240,7 +267,8 @@ Hit cylinder_hit(double r, double h, const glm::dvec3& p, const glm::dvec3& n, P
                 status = MapStatus::FallbackMethod;
                 return cylinder_hit(r, h, p, n, ProjectionMethod::IntermediateNormal, status);
             }
-            const auto roots = solve_quadratic(a, 2.0 * (p.x * dir->x + p.y * dir->y), p.x * p.x + p.y * p.y - r * r);
+            const auto roots = solve_quadratic(a, 2.0 * (p.x * dir->x + p.y * dir->y),
+                                               p.x * p.x + p.y * p.y - r * r);
             if (roots.count == 0) {
                 status = MapStatus::Missed;
                 const glm::dvec3 closest = p - ((p.x * dir->x + p.y * dir->y) / a) * *dir;
@@ -265,7 +293,8 @@ Hit cylinder_hit(double r, double h, const glm::dvec3& p, const glm::dvec3& n, P
                     status = MapStatus::FallbackMethod;  // P at the centre
                     return cylinder_hit(r, h, p, n, ProjectionMethod::IntermediateNormal, status);
                 }
-                return {{r, 0.0, d.z > 0.0 ? h : 0.0}, -1, true};  // on the axis: straight out of a cap
+                return {
+                    {r, 0.0, d.z > 0.0 ? h : 0.0}, -1, true};  // on the axis: straight out of a cap
             }
             // The side is met at z = c + d.z r/len; beyond the height the ray leaves through a
             // cap first, and the cap's rim point in that direction is used.
@@ -287,7 +316,8 @@ Hit cylinder_hit(double r, double h, const glm::dvec3& p, const glm::dvec3& n, P
     return {};
 }
 
-Hit box_orthographic(const glm::dvec3& half, const glm::dvec3& p, const glm::dvec3& n, MapStatus& status) {
+Hit box_orthographic(const glm::dvec3& half, const glm::dvec3& p, const glm::dvec3& n,
+                     MapStatus& status) {
     glm::dvec3 dir = p;
     if (!(glm::length(p) > kTiny)) {
         status = MapStatus::FallbackMethod;
@@ -300,10 +330,11 @@ Hit box_orthographic(const glm::dvec3& half, const glm::dvec3& p, const glm::dve
     return {q, face};
 }
 
-Hit box_hit(const glm::dvec3& half, const glm::dvec3& p, const glm::dvec3& n, ProjectionMethod method,
-            MapStatus& status) {
+Hit box_hit(const glm::dvec3& half, const glm::dvec3& p, const glm::dvec3& n,
+            ProjectionMethod method, MapStatus& status) {
     switch (method) {
-        case ProjectionMethod::IntermediateNormal: return box_orthographic(half, p, n, status);
+        case ProjectionMethod::IntermediateNormal:
+            return box_orthographic(half, p, n, status);
         case ProjectionMethod::Centroid: {
             glm::dvec3 d = p;
             if (!(glm::length(d) > kTiny)) {
@@ -414,7 +445,8 @@ MapResult TwoPartMapping::map(const glm::dvec3& p_world, const glm::dvec3& n_wor
     return out;
 }
 
-MapResult TwoPartMapping::map_on_face(const glm::dvec3& p_world, const glm::dvec3& n_world, int face) const {
+MapResult TwoPartMapping::map_on_face(const glm::dvec3& p_world, const glm::dvec3& n_world,
+                                      int face) const {
     MapResult out;
     out.face = face;
     const glm::dvec3 p = m_frame.to_local(p_world);
@@ -423,7 +455,8 @@ MapResult TwoPartMapping::map_on_face(const glm::dvec3& p_world, const glm::dvec
     const double plane = face % 2 ? -m_size[i] : m_size[i];
     glm::dvec3 q = p;
     switch (m_method) {
-        case ProjectionMethod::IntermediateNormal: break;
+        case ProjectionMethod::IntermediateNormal:
+            break;
         case ProjectionMethod::Centroid:
             if (p[i] * plane > kTiny) {
                 q = p * (plane / p[i]);

@@ -49,24 +49,25 @@ namespace texel::math {
 enum class Intermediate : std::uint8_t { Cylinder, Sphere, Box };
 enum class ProjectionMethod : std::uint8_t { IntermediateNormal, ObjectNormal, Centroid };
 
-const char* intermediate_name(Intermediate i);          // "cylinder", "sphere", "box"
-const char* projection_method_name(ProjectionMethod m);  // "intermediate-normal", "object-normal", "centroid"
+const char* intermediate_name(Intermediate i);  // "cylinder", "sphere", "box"
+const char* projection_method_name(
+    ProjectionMethod m);  // "intermediate-normal", "object-normal", "centroid"
 Result<Intermediate> parse_intermediate(const std::string& name);
 Result<ProjectionMethod> parse_projection_method(const std::string& name);
 
 enum class MapStatus : std::uint8_t {
     Ok,
-    Behind,         // ObjectNormal: no intersection ahead along +N; the nearest one behind P was used
-    Missed,         // ObjectNormal: the line misses the surface; the point of the line closest to it
-                    // was projected onto it (continuous with the tangent case)
-    FallbackMethod, // the method's direction was undefined (zero N, P at the centre): another
-                    // method's point was used (ObjectNormal -> Centroid -> IntermediateNormal)
+    Behind,  // ObjectNormal: no intersection ahead along +N; the nearest one behind P was used
+    Missed,  // ObjectNormal: the line misses the surface; the point of the line closest to it
+             // was projected onto it (continuous with the tangent case)
+    FallbackMethod,  // the method's direction was undefined (zero N, P at the centre): another
+                     // method's point was used (ObjectNormal -> Centroid -> IntermediateNormal)
 };
 const char* map_status_name(MapStatus s);
 
 struct MapResult {
     glm::dvec2 uv{0.0};
-    int face = -1;                 // box: 0..5 = +x, -x, +y, -y, +z, -z; -1 otherwise
+    int face = -1;  // box: 0..5 = +x, -x, +y, -y, +z, -z; -1 otherwise
     MapStatus status = MapStatus::Ok;
     bool periodic_undefined = false;  // at a pole or on the axis: the periodic coordinate is
                                       // meaningless there and was set to 0
@@ -94,14 +95,16 @@ glm::dvec2 box_face_uv(const glm::dvec3& half, int face, const glm::dvec3& q);
 class TwoPartMapping {
 public:
     // `size`: cylinder (radius, height, -), sphere (radius, -, -), box (half extents).
-    TwoPartMapping(Intermediate intermediate, ProjectionMethod method, const Frame& frame, const glm::dvec3& size);
+    TwoPartMapping(Intermediate intermediate, ProjectionMethod method, const Frame& frame,
+                   const glm::dvec3& size);
 
     // An intermediate fitted around an axis-aligned box [lo, hi] with y up: sphere about
     // the centre enclosing `max_radius` (the largest vertex distance from the centre), a
     // cylinder along +y from lo.y to hi.y enclosing `max_axis_distance`, or the box itself.
     // The periodic seam faces -z.
-    static TwoPartMapping fitted(Intermediate intermediate, ProjectionMethod method, const glm::dvec3& lo,
-                                 const glm::dvec3& hi, double max_radius, double max_axis_distance);
+    static TwoPartMapping fitted(Intermediate intermediate, ProjectionMethod method,
+                                 const glm::dvec3& lo, const glm::dvec3& hi, double max_radius,
+                                 double max_axis_distance);
 
     // World-space point and normal (the normal need not be unit length).
     MapResult map(const glm::dvec3& p, const glm::dvec3& n) const;
@@ -115,7 +118,6 @@ public:
     std::optional<int> periodic_coordinate() const;
 
 private:
-
     Intermediate m_intermediate;
     ProjectionMethod m_method;
     Frame m_frame;

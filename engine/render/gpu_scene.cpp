@@ -14,33 +14,43 @@
 namespace texel::render {
 namespace {
 
-
-VkFilter to_vk(scene::Filter f) { return f == scene::Filter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR; }
+VkFilter to_vk(scene::Filter f) {
+    return f == scene::Filter::Nearest ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+}
 
 VkSamplerAddressMode to_vk(scene::Wrap w) {
     switch (w) {
-        case scene::Wrap::Repeat: return VK_SAMPLER_ADDRESS_MODE_REPEAT;
-        case scene::Wrap::MirroredRepeat: return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
-        case scene::Wrap::ClampToEdge: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-        case scene::Wrap::ClampToBorder: return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
-        case scene::Wrap::MirrorClampToEdge: return VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE;
+        case scene::Wrap::Repeat:
+            return VK_SAMPLER_ADDRESS_MODE_REPEAT;
+        case scene::Wrap::MirroredRepeat:
+            return VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+        case scene::Wrap::ClampToEdge:
+            return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        case scene::Wrap::ClampToBorder:
+            return VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+        case scene::Wrap::MirrorClampToEdge:
+            return VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE;
     }
     return VK_SAMPLER_ADDRESS_MODE_REPEAT;
 }
 
 VkBorderColor to_vk(scene::Border b) {
     switch (b) {
-        case scene::Border::TransparentBlack: return VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
-        case scene::Border::OpaqueBlack: return VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK;
-        case scene::Border::OpaqueWhite: return VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
-        case scene::Border::Custom: return VK_BORDER_COLOR_FLOAT_CUSTOM_EXT;
+        case scene::Border::TransparentBlack:
+            return VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+        case scene::Border::OpaqueBlack:
+            return VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK;
+        case scene::Border::OpaqueWhite:
+            return VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+        case scene::Border::Custom:
+            return VK_BORDER_COLOR_FLOAT_CUSTOM_EXT;
     }
     return VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
 }
 
 // Device-local buffer filled through a staging buffer.
-Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSize size, VkBufferUsageFlags usage,
-                                 const std::string& name) {
+Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSize size,
+                                 VkBufferUsageFlags usage, const std::string& name) {
     auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::device_local(size, usage), name);
     TEXEL_TRY(buffer);
     auto staging = ctx.staging(size);
@@ -57,11 +67,14 @@ Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSiz
 
 image::RipEdge rip_edge(scene::Wrap w) {
     switch (w) {
-        case scene::Wrap::Repeat: return image::RipEdge::Repeat;
-        case scene::Wrap::ClampToBorder: return image::RipEdge::Border;
+        case scene::Wrap::Repeat:
+            return image::RipEdge::Repeat;
+        case scene::Wrap::ClampToBorder:
+            return image::RipEdge::Border;
         case scene::Wrap::MirroredRepeat:
         case scene::Wrap::ClampToEdge:
-        case scene::Wrap::MirrorClampToEdge: return image::RipEdge::Edge;
+        case scene::Wrap::MirrorClampToEdge:
+            return image::RipEdge::Edge;
     }
     return image::RipEdge::Repeat;
 }
@@ -69,29 +82,38 @@ image::RipEdge rip_edge(scene::Wrap w) {
 // The wrap modes of shaders/include/ripmap.glsl (kRip*).
 std::int32_t rip_wrap(scene::Wrap w) {
     switch (w) {
-        case scene::Wrap::Repeat: return 0;
-        case scene::Wrap::MirroredRepeat: return 1;
-        case scene::Wrap::ClampToEdge: return 2;
-        case scene::Wrap::ClampToBorder: return 3;
-        case scene::Wrap::MirrorClampToEdge: return 4;
+        case scene::Wrap::Repeat:
+            return 0;
+        case scene::Wrap::MirroredRepeat:
+            return 1;
+        case scene::Wrap::ClampToEdge:
+            return 2;
+        case scene::Wrap::ClampToBorder:
+            return 3;
+        case scene::Wrap::MirrorClampToEdge:
+            return 4;
     }
     return 0;
 }
 
 glm::vec4 border_color(const scene::Sampler& s) {
     switch (s.border) {
-        case scene::Border::TransparentBlack: return glm::vec4(0.0f);
-        case scene::Border::OpaqueBlack: return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
-        case scene::Border::OpaqueWhite: return glm::vec4(1.0f);
-        case scene::Border::Custom: return s.border_color;
+        case scene::Border::TransparentBlack:
+            return glm::vec4(0.0f);
+        case scene::Border::OpaqueBlack:
+            return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+        case scene::Border::OpaqueWhite:
+            return glm::vec4(1.0f);
+        case scene::Border::Custom:
+            return s.border_color;
     }
     return glm::vec4(0.0f);
 }
 
 // The atlas of every kept rip-map level with its wrap gutters (no mip chain: the shader
 // picks levels itself), sampled bilinearly with clamping, and its level table.
-Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Texture& t,
-                                 RipTable* table) {
+Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers,
+                                 const scene::Texture& t, RipTable* table) {
     const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2   ? 1
                                 : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2
                                                                             : 0;
@@ -102,20 +124,24 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, c
     for (int c = 0; c < 4; ++c) {
         edges.border[c] = border[c];
     }
-    const image::RipAtlasExtent extent = image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
+    const image::RipAtlasExtent extent =
+        image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
     const std::uint32_t max_side = ctx.limits().maxImageDimension2D;
     if (extent.width > max_side || extent.height > max_side) {
         return make_error(ErrorCode::Unsupported,
-                          "texture \"" + t.name + "\": its rip-map atlas would be " + std::to_string(extent.width) +
-                              "x" + std::to_string(extent.height) + ", above the device's maxImageDimension2D of " +
+                          "texture \"" + t.name + "\": its rip-map atlas would be " +
+                              std::to_string(extent.width) + "x" + std::to_string(extent.height) +
+                              ", above the device's maxImageDimension2D of " +
                               std::to_string(max_side));
     }
     const image::RipMap rip = image::build_ripmap(t.pixels, image::is_srgb(t.format), limit, edges);
     if (rip.levels_x > kMaxRipLevels || rip.levels_y > kMaxRipLevels) {
-        return make_error(ErrorCode::Unsupported, "texture \"" + t.name + "\": rip-maps hold at most " +
-                                                      std::to_string(kMaxRipLevels) + " levels per axis");
+        return make_error(ErrorCode::Unsupported,
+                          "texture \"" + t.name + "\": rip-maps hold at most " +
+                              std::to_string(kMaxRipLevels) + " levels per axis");
     }
-    auto tex = vk::upload_texture(ctx, rip.atlas, t.format, false, "rip-map atlas \"" + t.name + "\"");
+    auto tex =
+        vk::upload_texture(ctx, rip.atlas, t.format, false, "rip-map atlas \"" + t.name + "\"");
     TEXEL_TRY(tex);
     vk::SamplerKey key;
     key.mag_filter = key.min_filter = VK_FILTER_LINEAR;
@@ -149,7 +175,8 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, c
 
 }  // namespace
 
-MaterialUniforms material_uniforms(const scene::Material& m, const std::function<int(int)>& ripmap_table) {
+MaterialUniforms material_uniforms(const scene::Material& m,
+                                   const std::function<int(int)>& ripmap_table) {
     MaterialUniforms u{};
     for (int i = 0; i < 4; ++i) {
         u.base_color[i] = m.base_color[i];
@@ -173,7 +200,8 @@ MaterialUniforms material_uniforms(const scene::Material& m, const std::function
         }
         u.uv_transform[2 * slot][3] = static_cast<float>(m.texcoords[slot].set);
         const int tex = m.texture(static_cast<scene::TextureSlot>(slot));
-        u.uv_transform[2 * slot + 1][3] = static_cast<float>(tex >= 0 ? std::max(ripmap_table(tex), 0) : 0);
+        u.uv_transform[2 * slot + 1][3] =
+            static_cast<float>(tex >= 0 ? std::max(ripmap_table(tex), 0) : 0);
     }
     return u;
 }
@@ -192,7 +220,8 @@ vk::SamplerKey sampler_key(const scene::Sampler& s, float default_anisotropy) {
     vk::SamplerKey key;
     key.mag_filter = to_vk(s.mag);
     key.min_filter = to_vk(s.min);
-    key.mipmap_mode = s.mip == scene::MipFilter::Linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    key.mipmap_mode = s.mip == scene::MipFilter::Linear ? VK_SAMPLER_MIPMAP_MODE_LINEAR
+                                                        : VK_SAMPLER_MIPMAP_MODE_NEAREST;
     key.address_u = to_vk(s.wrap_s);
     key.address_v = to_vk(s.wrap_t);
     key.address_w = VK_SAMPLER_ADDRESS_MODE_REPEAT;
@@ -216,15 +245,23 @@ vk::SamplerKey sampler_key(const scene::Sampler& s, float default_anisotropy) {
     return key;
 }
 
-std::string describe_sampler(const scene::Sampler& s, float default_anisotropy, float device_max_anisotropy) {
-    auto filter = [](scene::Filter f) { return f == scene::Filter::Nearest ? "nearest" : "linear"; };
+std::string describe_sampler(const scene::Sampler& s, float default_anisotropy,
+                             float device_max_anisotropy) {
+    auto filter = [](scene::Filter f) {
+        return f == scene::Filter::Nearest ? "nearest" : "linear";
+    };
     auto wrap = [](scene::Wrap w) {
         switch (w) {
-            case scene::Wrap::Repeat: return "repeat";
-            case scene::Wrap::MirroredRepeat: return "mirrored-repeat";
-            case scene::Wrap::ClampToEdge: return "clamp-to-edge";
-            case scene::Wrap::ClampToBorder: return "clamp-to-border";
-            case scene::Wrap::MirrorClampToEdge: return "mirror-clamp-to-edge";
+            case scene::Wrap::Repeat:
+                return "repeat";
+            case scene::Wrap::MirroredRepeat:
+                return "mirrored-repeat";
+            case scene::Wrap::ClampToEdge:
+                return "clamp-to-edge";
+            case scene::Wrap::ClampToBorder:
+                return "clamp-to-border";
+            case scene::Wrap::MirrorClampToEdge:
+                return "mirror-clamp-to-edge";
         }
         return "?";
     };
@@ -234,9 +271,14 @@ std::string describe_sampler(const scene::Sampler& s, float default_anisotropy, 
                                                           : "linear") +
                     ", " + wrap(s.wrap_s) + "/" + wrap(s.wrap_t);
     switch (sampler_slot_filter(s)) {
-        case SlotFilter::Hardware: break;
-        case SlotFilter::BicubicBSpline: d += ", bicubic B-spline magnification"; break;
-        case SlotFilter::CatmullRom: d += ", Catmull-Rom magnification"; break;
+        case SlotFilter::Hardware:
+            break;
+        case SlotFilter::BicubicBSpline:
+            d += ", bicubic B-spline magnification";
+            break;
+        case SlotFilter::CatmullRom:
+            d += ", Catmull-Rom magnification";
+            break;
         case SlotFilter::Ripmap:
             d += s.ripmap == scene::RipMap::Ratio2   ? ", rip-map 2:1"
                  : s.ripmap == scene::RipMap::Ratio4 ? ", rip-map 4:1"
@@ -254,8 +296,8 @@ std::string describe_sampler(const scene::Sampler& s, float default_anisotropy, 
     return d;
 }
 
-Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
-                                  float default_anisotropy) {
+Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
+                                  const scene::Scene& scene, float default_anisotropy) {
     GpuScene g;
     g.meshes.resize(scene.meshes.size());
     g.textures.resize(scene.textures.size());
@@ -285,14 +327,16 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     for (int i : used_meshes) {
         const scene::Mesh& mesh = scene.meshes[i];
         if (mesh.vertices.empty() || mesh.indices.empty()) {
-            return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
-                                                              "\"): no vertices or indices");
+            return make_error(
+                ErrorCode::InvalidArgument,
+                "mesh " + std::to_string(i) + " (\"" + mesh.name + "\"): no vertices or indices");
         }
         GpuMesh gm;
         const VkDeviceSize vbytes = mesh.vertices.size() * sizeof(scene::Vertex);
         const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
-        auto vb = upload_buffer(ctx, mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                "mesh \"" + mesh.name + "\" vertices");
+        auto vb =
+            upload_buffer(ctx, mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                          "mesh \"" + mesh.name + "\" vertices");
         TEXEL_TRY(vb);
         auto ib = upload_buffer(ctx, mesh.indices.data(), ibytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
                                 "mesh \"" + mesh.name + "\" indices");
@@ -300,10 +344,12 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         gm.vertices = std::move(*vb);
         gm.indices = std::move(*ib);
         // An optional per-vertex stream, uploaded only when a drawn variant reads it.
-        auto stream = [&](const auto& values, const char* what, std::optional<vk::Buffer>* out) -> Status {
+        auto stream = [&](const auto& values, const char* what,
+                          std::optional<vk::Buffer>* out) -> Status {
             if (values.size() != mesh.vertices.size()) {
-                return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" + mesh.name +
-                                                                  "\"): needs one " + what + " per vertex");
+                return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" +
+                                                                  mesh.name + "\"): needs one " +
+                                                                  what + " per vertex");
             }
             const VkDeviceSize bytes = values.size() * sizeof(values[0]);
             auto b = upload_buffer(ctx, values.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
@@ -314,7 +360,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             return ok_status();
         };
         if (tangent_meshes.count(i)) {
-            TEXEL_TRY(stream(mesh.tangents, "tangent (for its normal-mapped material)", &gm.tangents));
+            TEXEL_TRY(
+                stream(mesh.tangents, "tangent (for its normal-mapped material)", &gm.tangents));
         }
         if (color_meshes.count(i)) {
             TEXEL_TRY(stream(mesh.colors, "vertex colour", &gm.colors));
@@ -340,13 +387,16 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             need = need || (t.mipmapped && t.sampler.mip != scene::MipFilter::None);
         }
     }
-    const float device_anisotropy = ctx.features().sampler_anisotropy ? ctx.features().max_anisotropy : 1.0f;
+    const float device_anisotropy =
+        ctx.features().sampler_anisotropy ? ctx.features().max_anisotropy : 1.0f;
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
-        g.sampler_list.push_back("\"" + t.name + "\": " +
-                                 describe_sampler(t.sampler, default_anisotropy, device_anisotropy));
+        g.sampler_list.push_back(
+            "\"" + t.name +
+            "\": " + describe_sampler(t.sampler, default_anisotropy, device_anisotropy));
         if (t.pixels.channels() != 4 || t.pixels.type() != image::texel_pixel_type(t.format)) {
-            return make_error(ErrorCode::InvalidArgument, "texture " + std::to_string(i) + " (\"" + t.name +
+            return make_error(ErrorCode::InvalidArgument, "texture " + std::to_string(i) + " (\"" +
+                                                              t.name +
                                                               "\"): pixels do not match format " +
                                                               image::texel_format_name(t.format));
         }
@@ -359,8 +409,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
             g.texture_bytes += rip->texture->total_bytes;
             g.texture_base_bytes += t.pixels.size_bytes();
             paths.insert("ripmap (cpu)");
-            g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
-                                      rip->texture->total_bytes, t.pixels.size_bytes(), "ripmap (cpu)"});
+            g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(),
+                                      image::texel_format_name(t.format), rip->texture->total_bytes,
+                                      t.pixels.size_bytes(), "ripmap (cpu)"});
             g.textures[i] = std::move(*rip);
             ++g.texture_count;
             continue;
@@ -378,13 +429,15 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
                 continue;
             }
         }
-        auto tex = vk::upload_texture(ctx, t.pixels, t.format, need_mips, "texture \"" + t.name + "\"");
+        auto tex =
+            vk::upload_texture(ctx, t.pixels, t.format, need_mips, "texture \"" + t.name + "\"");
         TEXEL_TRY(tex);
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
-        g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(), image::texel_format_name(t.format),
-                                  tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path),
+        g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(),
+                                  image::texel_format_name(t.format), tex->total_bytes,
+                                  tex->base_bytes, vk::mip_path_name(tex->mip_path),
                                   tex->staging_ms, tex->submit_ms});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
@@ -396,7 +449,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
     }
     if (!rip_tables.empty()) {
         const VkDeviceSize bytes = rip_tables.size() * sizeof(RipTable);
-        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload), "rip-map tables");
+        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload),
+                                         "rip-map tables");
         TEXEL_TRY(buffer);
         buffer->write(rip_tables.data(), bytes);
         g.ripmap_tables = std::move(*buffer);
@@ -410,10 +464,13 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers, 
         g.mip_paths = "none";
     }
 
-    const VkDeviceSize align = std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
+    const VkDeviceSize align =
+        std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
     g.material_stride = (sizeof(MaterialUniforms) + align - 1) / align * align;
-    const VkDeviceSize material_bytes = g.material_stride * std::max<std::size_t>(scene.materials.size(), 1);
-    auto ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
+    const VkDeviceSize material_bytes =
+        g.material_stride * std::max<std::size_t>(scene.materials.size(), 1);
+    auto ubo =
+        vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
     TEXEL_TRY(ubo);
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         const MaterialUniforms u = render::material_uniforms(scene.materials[i], [&](int tex) {

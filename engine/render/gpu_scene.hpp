@@ -25,13 +25,15 @@ struct GpuMesh {
     vk::Buffer vertices;
     vk::Buffer indices;
     std::optional<vk::Buffer> tangents;  // only when a normal-mapped material draws the mesh
-    std::optional<vk::Buffer> colors;    // only when the mesh has vertex colours and a lit or unlit variant reads them
-    std::optional<vk::Buffer> uv1;       // only when some material draws the mesh with TEXCOORD_1
+    std::optional<vk::Buffer>
+        colors;  // only when the mesh has vertex colours and a lit or unlit variant reads them
+    std::optional<vk::Buffer> uv1;  // only when some material draws the mesh with TEXCOORD_1
     std::uint32_t index_count = 0;
 };
 
 struct GpuTexture {
-    std::shared_ptr<const vk::Texture> texture;  // shared by scene textures with one Texture::shared_key
+    std::shared_ptr<const vk::Texture>
+        texture;                         // shared by scene textures with one Texture::shared_key
     VkSampler sampler = VK_NULL_HANDLE;  // owned by the SamplerCache
     int ripmap_table = -1;  // rip-map textures: index of the level table in GpuScene::ripmap_tables
 };
@@ -64,16 +66,18 @@ struct MaterialUniforms {
 };
 static_assert(sizeof(MaterialUniforms) == 224);
 // `ripmap_table(texture index)` gives a texture's rip-map table index (or -1).
-MaterialUniforms material_uniforms(const scene::Material& material, const std::function<int(int)>& ripmap_table);
+MaterialUniforms material_uniforms(const scene::Material& material,
+                                   const std::function<int(int)>& ripmap_table);
 
 // The scene textures a draw with `features` samples (-1 where a slot is unused).
 std::vector<int> sampled_textures(const scene::Material& material, std::uint32_t features);
 
 struct GpuScene {
-    std::vector<std::optional<GpuMesh>> meshes;        // indexed like Scene::meshes
-    std::vector<std::optional<GpuTexture>> textures;   // indexed like Scene::textures
-    vk::Buffer material_uniforms;                      // one aligned block per material
-    std::optional<vk::Buffer> ripmap_tables;           // storage buffer of RipTable, when any texture is a rip-map
+    std::vector<std::optional<GpuMesh>> meshes;       // indexed like Scene::meshes
+    std::vector<std::optional<GpuTexture>> textures;  // indexed like Scene::textures
+    vk::Buffer material_uniforms;                     // one aligned block per material
+    std::optional<vk::Buffer>
+        ripmap_tables;  // storage buffer of RipTable, when any texture is a rip-map
     VkDeviceSize material_stride = 0;
     std::uint64_t texture_bytes = 0;
     std::uint64_t texture_base_bytes = 0;
@@ -82,13 +86,13 @@ struct GpuScene {
     std::string mip_paths;
     std::vector<TextureStats> texture_list;
     std::vector<std::string> sampler_list;  // per texture used: describe_sampler
-    double mesh_upload_ms = 0.0;     // wall time, vertex + index buffers
-    double texture_upload_ms = 0.0;  // wall time, textures including mips
-    double mip_gpu_ms = 0.0;         // GPU time of blit mip chains (sum)
+    double mesh_upload_ms = 0.0;            // wall time, vertex + index buffers
+    double texture_upload_ms = 0.0;         // wall time, textures including mips
+    double mip_gpu_ms = 0.0;                // GPU time of blit mip chains (sum)
 
     // `default_anisotropy` applies to samplers with Sampler::default_filter.
-    static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
-                                   float default_anisotropy);
+    static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers,
+                                   const scene::Scene& scene, float default_anisotropy);
 };
 
 // The Vulkan sampler state for `sampler`. A sampler without mipmaps (MipFilter::None) gets
@@ -99,6 +103,7 @@ vk::SamplerKey sampler_key(const scene::Sampler& sampler, float default_anisotro
 
 // "linear/linear/linear-mip, repeat/clamp-to-edge, anisotropy 16 (default)": what a
 // sampler got, for --stats.
-std::string describe_sampler(const scene::Sampler& sampler, float default_anisotropy, float device_max_anisotropy);
+std::string describe_sampler(const scene::Sampler& sampler, float default_anisotropy,
+                             float device_max_anisotropy);
 
 }  // namespace texel::render

@@ -31,14 +31,14 @@ constexpr FeatureName kFeatures[] = {
 
 // The shader's names for SlotFilter values (shaders/include/texture_filter.glsl) and the
 // suffix labels use.
-constexpr const char* kFilterDefines[] = {"FILTER_HARDWARE", "FILTER_BICUBIC_BSPLINE", "FILTER_CATMULL_ROM",
-                                          "FILTER_RIPMAP"};
+constexpr const char* kFilterDefines[] = {"FILTER_HARDWARE", "FILTER_BICUBIC_BSPLINE",
+                                          "FILTER_CATMULL_ROM", "FILTER_RIPMAP"};
 constexpr const char* kFilterLabels[] = {"", "BICUBIC_BSPLINE", "CATMULL_ROM", "RIPMAP"};
 
 // Adds a slot view (the slot's texture is then sampled even where shading would not read
 // it) and each sampled slot's filter, from its texture's sampler.
-std::uint32_t with_slot_filters(const scene::Scene& scene, const scene::Material& material, std::uint32_t f,
-                                DebugView view) {
+std::uint32_t with_slot_filters(const scene::Scene& scene, const scene::Material& material,
+                                std::uint32_t f, DebugView view) {
     const int view_slot = static_cast<int>(view) - static_cast<int>(DebugView::BaseColor);
     for (const MaterialTexture& t : kMaterialTextures) {
         if (view_slot == static_cast<int>(t.slot)) {
@@ -69,19 +69,28 @@ SlotFilter sampler_slot_filter(const scene::Sampler& s) {
         return SlotFilter::Ripmap;
     }
     switch (s.shader_filter) {
-        case scene::ShaderFilter::None: break;
-        case scene::ShaderFilter::BicubicBSpline: return SlotFilter::BicubicBSpline;
-        case scene::ShaderFilter::BicubicCatmullRom: return SlotFilter::CatmullRom;
+        case scene::ShaderFilter::None:
+            break;
+        case scene::ShaderFilter::BicubicBSpline:
+            return SlotFilter::BicubicBSpline;
+        case scene::ShaderFilter::BicubicCatmullRom:
+            return SlotFilter::CatmullRom;
     }
     return SlotFilter::Hardware;
 }
 
-std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material, DebugView view) {
+std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material,
+                                DebugView view) {
     std::uint32_t f = 0;
     switch (material.alpha_mode) {
-        case scene::AlphaMode::Opaque: break;
-        case scene::AlphaMode::Mask: f |= kFeatureAlphaMask; break;
-        case scene::AlphaMode::Blend: f |= kFeatureAlphaBlend; break;
+        case scene::AlphaMode::Opaque:
+            break;
+        case scene::AlphaMode::Mask:
+            f |= kFeatureAlphaMask;
+            break;
+        case scene::AlphaMode::Blend:
+            f |= kFeatureAlphaBlend;
+            break;
     }
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
         if (material.texture(static_cast<scene::TextureSlot>(slot)) >= 0) {
@@ -103,7 +112,8 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
         if (!(f & kFeatureBaseColorTexture) || material.texcoords[scene::kSlotBaseColor].set != 1) {
             f &= ~kFeatureUv1;
         }
-        if (!(f & kFeatureBaseColorTexture) || !material.texcoords[scene::kSlotBaseColor].has_transform()) {
+        if (!(f & kFeatureBaseColorTexture) ||
+            !material.texcoords[scene::kSlotBaseColor].has_transform()) {
             f &= ~kFeatureTextureTransform;
         }
         return with_slot_filters(scene, material, f, view);
@@ -135,7 +145,8 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
     return with_slot_filters(scene, material, f, view);
 }
 
-std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance, DebugView view) {
+std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance,
+                                DebugView view) {
     std::uint32_t f = material_features(scene, scene.materials[instance.material], view);
     const scene::Mesh& mesh = scene.meshes[instance.mesh];
     if (!mesh.colors.empty()) {

@@ -13,9 +13,9 @@ namespace texel::render {
 enum MaterialFeature : std::uint32_t {
     kFeatureBaseColorTexture = 1u << 0,
     // Bits 1 and 2 are free.
-    kFeatureMipLevelView = 1u << 3,       // debug: colour by the mip level sampled
-    kFeatureRipmap = 1u << 4,             // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
-    kFeaturePbr = 1u << 5,                // metallic-roughness shading
+    kFeatureMipLevelView = 1u << 3,  // debug: colour by the mip level sampled
+    kFeatureRipmap = 1u << 4,  // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
+    kFeaturePbr = 1u << 5,     // metallic-roughness shading
     kFeatureMetallicRoughnessTexture = 1u << 6,  // set 1, binding 3
     kFeatureNormalMap = 1u << 7,          // set 1, binding 4; reads the tangent vertex stream
     kFeatureOcclusionTexture = 1u << 8,   // set 1, binding 5
@@ -28,7 +28,7 @@ enum MaterialFeature : std::uint32_t {
     kFeatureAlphaBlend = 1u << 15,        // blended pipeline, no depth writes, drawn last
     kFeatureUnlit = 1u << 16,             // KHR_materials_unlit
     // Bits 17..26: each texture slot's SlotFilter, two bits per slot (slot_filter_bits).
-    kFeatureViewBaseColor = 1u << 27,     // debug: output the base-colour slot's filtered value
+    kFeatureViewBaseColor = 1u << 27,  // debug: output the base-colour slot's filtered value
     kFeatureViewMetallicRoughness = 1u << 28,
     kFeatureViewNormal = 1u << 29,
     kFeatureViewOcclusion = 1u << 30,
@@ -42,13 +42,20 @@ enum MaterialFeature : std::uint32_t {
 //     magnified; where it is minified, the sampler's own filter (trilinear).
 //   Ripmap: the texture is a rip-map atlas with wrap gutters; the level pair comes from
 //     the footprint along s and t.
-enum class SlotFilter : std::uint32_t { Hardware = 0, BicubicBSpline = 1, CatmullRom = 2, Ripmap = 3 };
+enum class SlotFilter : std::uint32_t {
+    Hardware = 0,
+    BicubicBSpline = 1,
+    CatmullRom = 2,
+    Ripmap = 3
+};
 inline constexpr std::uint32_t kSlotFilterShift = 17;
 constexpr std::uint32_t slot_filter_bits(scene::TextureSlot slot, SlotFilter filter) {
-    return static_cast<std::uint32_t>(filter) << (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot));
+    return static_cast<std::uint32_t>(filter)
+           << (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot));
 }
 constexpr SlotFilter slot_filter(std::uint32_t features, scene::TextureSlot slot) {
-    return static_cast<SlotFilter>((features >> (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot))) & 3u);
+    return static_cast<SlotFilter>(
+        (features >> (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot))) & 3u);
 }
 // The slot filter a texture's sampler asks for.
 SlotFilter sampler_slot_filter(const scene::Sampler& sampler);
@@ -75,13 +82,22 @@ inline constexpr MaterialTexture kMaterialTextures[] = {
 inline constexpr std::uint32_t kRipmapTableBinding = 2;
 
 // The features that change the vertex shader and the vertex input (the streams read).
-inline constexpr std::uint32_t kVertexFeatures = kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
+inline constexpr std::uint32_t kVertexFeatures =
+    kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
 
 // Debug views that replace shading (RenderSettings::debug_view). MipLevel colours the base
 // colour's level of detail; the slot views output one texture slot's filtered value as it
 // is read (colour slots linear, data slots as stored; black where the material has no
 // texture in the slot), before any shading, alpha test or normal decoding.
-enum class DebugView : std::uint8_t { None, MipLevel, BaseColor, MetallicRoughness, Normal, Occlusion, Emissive };
+enum class DebugView : std::uint8_t {
+    None,
+    MipLevel,
+    BaseColor,
+    MetallicRoughness,
+    Normal,
+    Occlusion,
+    Emissive
+};
 
 std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material,
                                 DebugView view = DebugView::None);

@@ -5,7 +5,8 @@
 
 namespace texel::render {
 
-vk::UniqueShaderModule create_shader_module(vk::Context& ctx, std::span<const std::uint32_t> spirv) {
+vk::UniqueShaderModule create_shader_module(vk::Context& ctx,
+                                            std::span<const std::uint32_t> spirv) {
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     info.codeSize = spirv.size_bytes();
     info.pCode = spirv.data();
@@ -14,7 +15,8 @@ vk::UniqueShaderModule create_shader_module(vk::Context& ctx, std::span<const st
     return {ctx.device(), module};
 }
 
-vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx, std::span<const DescriptorBinding> bindings) {
+vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx,
+                                                std::span<const DescriptorBinding> bindings) {
     std::vector<VkDescriptorSetLayoutBinding> vk_bindings;
     for (const auto& b : bindings) {
         vk_bindings.push_back({b.binding, b.type, 1, b.stages, nullptr});
@@ -27,8 +29,10 @@ vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx, std::span<cons
     return {ctx.device(), layout};
 }
 
-vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<const VkDescriptorSetLayout> sets,
-                                                std::uint32_t push_constant_bytes, VkShaderStageFlags push_stages) {
+vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx,
+                                                std::span<const VkDescriptorSetLayout> sets,
+                                                std::uint32_t push_constant_bytes,
+                                                VkShaderStageFlags push_stages) {
     VkPushConstantRange range{push_stages, 0, push_constant_bytes};
     VkPipelineLayoutCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     info.setLayoutCount = static_cast<std::uint32_t>(sets.size());
@@ -40,11 +44,16 @@ vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<cons
     return {ctx.device(), layout};
 }
 
-Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache, VkShaderModule module,
-                                                   VkPipelineLayout layout) {
+Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache,
+                                                   VkShaderModule module, VkPipelineLayout layout) {
     VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_COMPUTE_BIT, module,
-                  "main", nullptr};
+    info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO,
+                  nullptr,
+                  0,
+                  VK_SHADER_STAGE_COMPUTE_BIT,
+                  module,
+                  "main",
+                  nullptr};
     info.layout = layout;
     VkPipeline pipeline = VK_NULL_HANDLE;
     const VkResult r = vkCreateComputePipelines(ctx.device(), cache, 1, &info, nullptr, &pipeline);
@@ -57,30 +66,38 @@ Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineC
 Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,
                                                     const GraphicsPipelineDesc& desc) {
     const VkPipelineShaderStageCreateInfo stages[2] = {
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_VERTEX_BIT, desc.vertex,
-         "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0, VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment,
-         "main", nullptr},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+         VK_SHADER_STAGE_VERTEX_BIT, desc.vertex, "main", nullptr},
+        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+         VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment, "main", nullptr},
     };
-    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertex_input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(desc.vertex_bindings.size());
+    VkPipelineVertexInputStateCreateInfo vertex_input{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    vertex_input.vertexBindingDescriptionCount =
+        static_cast<std::uint32_t>(desc.vertex_bindings.size());
     vertex_input.pVertexBindingDescriptions = desc.vertex_bindings.data();
-    vertex_input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(desc.vertex_attributes.size());
+    vertex_input.vertexAttributeDescriptionCount =
+        static_cast<std::uint32_t>(desc.vertex_attributes.size());
     vertex_input.pVertexAttributeDescriptions = desc.vertex_attributes.data();
 
-    VkPipelineInputAssemblyStateCreateInfo assembly{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo assembly{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
     assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-    VkPipelineViewportStateCreateInfo viewport{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo viewport{
+        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    VkPipelineRasterizationStateCreateInfo raster{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
     raster.polygonMode = VK_POLYGON_MODE_FILL;
     raster.cullMode = desc.cull;
     raster.frontFace = desc.front_face;
     raster.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo multisample{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = desc.samples;
-    VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    VkPipelineDepthStencilStateCreateInfo depth{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     const bool has_depth = desc.depth_format != VK_FORMAT_UNDEFINED;
     depth.depthTestEnable = has_depth && desc.depth_test;
     depth.depthWriteEnable = has_depth && desc.depth_test && desc.depth_write;
@@ -95,15 +112,17 @@ Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipeline
         blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
         blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
     }
-    blend_attachment.colorWriteMask =
-        VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    VkPipelineColorBlendStateCreateInfo blend{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    VkPipelineColorBlendStateCreateInfo blend{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
     blend.attachmentCount = 1;
     blend.pAttachments = &blend_attachment;
     // Cull mode and front face are dynamic (core in 1.3) so one pipeline draws both
     // ordinary and mirrored (negative-determinant) instances.
     const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
-                                             VK_DYNAMIC_STATE_CULL_MODE, VK_DYNAMIC_STATE_FRONT_FACE};
+                                             VK_DYNAMIC_STATE_CULL_MODE,
+                                             VK_DYNAMIC_STATE_FRONT_FACE};
     VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dynamic.dynamicStateCount = 4;
     dynamic.pDynamicStates = dynamic_states;

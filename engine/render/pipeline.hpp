@@ -23,13 +23,14 @@ struct DescriptorBinding {
     VkDescriptorType type;
     VkShaderStageFlags stages;
 };
-vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx, std::span<const DescriptorBinding> bindings);
+vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx,
+                                                std::span<const DescriptorBinding> bindings);
 
 // Push constants are visible to `push_stages` (vertex + fragment by default).
-vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx, std::span<const VkDescriptorSetLayout> sets,
-                                                std::uint32_t push_constant_bytes,
-                                                VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT |
-                                                                                 VK_SHADER_STAGE_FRAGMENT_BIT);
+vk::UniquePipelineLayout create_pipeline_layout(
+    vk::Context& ctx, std::span<const VkDescriptorSetLayout> sets,
+    std::uint32_t push_constant_bytes,
+    VkShaderStageFlags push_stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT);
 
 struct GraphicsPipelineDesc {
     VkShaderModule vertex = VK_NULL_HANDLE;
@@ -47,8 +48,8 @@ struct GraphicsPipelineDesc {
     bool alpha_blend = false;  // "over": colour * alpha + destination * (1 - alpha)
 };
 
-Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache, VkShaderModule module,
-                                                   VkPipelineLayout layout);
+Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineCache cache,
+                                                   VkShaderModule module, VkPipelineLayout layout);
 
 // Viewport, scissor, cull mode and front face are dynamic state: set them before drawing.
 Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,

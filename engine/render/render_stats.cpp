@@ -22,16 +22,22 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "post-process pipelines: %u\n", s.post_pipelines);
     std::fprintf(out, "draws: %u (%u blended)\n", s.draws, s.blended_draws);
     std::fprintf(out, "lights: %u\n", s.lights);
-    std::fprintf(out, "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms; mips: %s, %.2f ms GPU)\n",
-                 s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
-    std::fprintf(out, "textures: %u (%llu)\n", s.textures, static_cast<unsigned long long>(s.texture_bytes));
-    std::fprintf(out, "texture bytes without mips: %llu\n", static_cast<unsigned long long>(s.texture_base_bytes));
+    std::fprintf(
+        out, "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms; mips: %s, %.2f ms GPU)\n",
+        s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
+    std::fprintf(out, "textures: %u (%llu)\n", s.textures,
+                 static_cast<unsigned long long>(s.texture_bytes));
+    std::fprintf(out, "texture bytes without mips: %llu\n",
+                 static_cast<unsigned long long>(s.texture_base_bytes));
     for (const TextureStats& t : s.texture_list) {
-        std::fprintf(out, "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s, staging %.1f ms, copy and mips %.1f ms\n",
-                     t.name.c_str(), t.width, t.height, t.format.c_str(), static_cast<unsigned long long>(t.bytes),
-                     static_cast<unsigned long long>(t.base_bytes),
-                     t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0, t.mips.c_str(),
-                     t.staging_ms, t.submit_ms);
+        std::fprintf(
+            out,
+            "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s, staging "
+            "%.1f ms, copy and mips %.1f ms\n",
+            t.name.c_str(), t.width, t.height, t.format.c_str(),
+            static_cast<unsigned long long>(t.bytes), static_cast<unsigned long long>(t.base_bytes),
+            t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0,
+            t.mips.c_str(), t.staging_ms, t.submit_ms);
     }
     std::fprintf(out, "default anisotropy: %g (%s)\n", static_cast<double>(s.default_anisotropy),
                  s.default_anisotropy_source.c_str());
@@ -40,10 +46,11 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     }
     std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
     if (s.draw_gpu_ms) {
-        std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n", *s.draw_gpu_ms,
-                     s.scene_gpu_ms.value_or(0.0), s.draw_submit_ms);
+        std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n",
+                     *s.draw_gpu_ms, s.scene_gpu_ms.value_or(0.0), s.draw_submit_ms);
     } else {
-        std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n", s.draw_submit_ms);
+        std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n",
+                     s.draw_submit_ms);
     }
     std::fprintf(out, "readback: %.1f ms\n", s.readback_ms);
     std::fprintf(out, "file write: %.1f ms\n", s.write_ms);

@@ -35,10 +35,10 @@ struct RenderStats {
     std::uint32_t post_pipelines = 0;  // full-screen passes (tonemap)
     std::vector<std::string> pipeline_features;  // each scene pipeline's feature label
     std::uint32_t draws = 0;
-    std::uint32_t blended_draws = 0;   // alpha-blended, sorted back to front
+    std::uint32_t blended_draws = 0;  // alpha-blended, sorted back to front
     std::uint32_t lights = 0;
     bool pipeline_cache_loaded = false;
-    double upload_ms = 0.0;          // meshes + textures + uniforms, wall time
+    double upload_ms = 0.0;  // meshes + textures + uniforms, wall time
     double mesh_upload_ms = 0.0;
     double texture_upload_ms = 0.0;  // includes mip generation
     double mip_gpu_ms = 0.0;         // blit chains, GPU time
@@ -48,12 +48,12 @@ struct RenderStats {
     std::uint64_t buffer_bytes = 0;        // vertex, index and uniform data
     std::string mip_paths;                 // how mips were made, e.g. "blit"
     std::vector<TextureStats> texture_list;
-    std::vector<std::string> samplers;     // per texture: its sampler state as used
-    float default_anisotropy = 1.0f;       // what samplers without a named filter got
-    std::string default_anisotropy_source; // "--default-anisotropy" or the device rule
-    double draw_submit_ms = 0.0;           // wall time of the frame's submit + wait
-    std::optional<double> draw_gpu_ms;     // timestamp queries (scene + tonemap passes)
-    std::optional<double> scene_gpu_ms;    // timestamp queries, scene pass only
+    std::vector<std::string> samplers;      // per texture: its sampler state as used
+    float default_anisotropy = 1.0f;        // what samplers without a named filter got
+    std::string default_anisotropy_source;  // "--default-anisotropy" or the device rule
+    double draw_submit_ms = 0.0;            // wall time of the frame's submit + wait
+    std::optional<double> draw_gpu_ms;      // timestamp queries (scene + tonemap passes)
+    std::optional<double> scene_gpu_ms;     // timestamp queries, scene pass only
     double readback_ms = 0.0;
     double write_ms = 0.0;
     std::uint64_t memory_peak_bytes = 0;

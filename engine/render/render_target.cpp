@@ -6,8 +6,8 @@
 
 namespace texel::render {
 
-Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width, std::uint32_t height,
-                                          std::uint32_t samples) {
+Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width,
+                                          std::uint32_t height, std::uint32_t samples) {
     const std::uint32_t max_dim = ctx.limits().maxImageDimension2D;
     if (width == 0 || height == 0 || width > max_dim || height > max_dim) {
         return make_error(ErrorCode::InvalidArgument,
@@ -16,35 +16,40 @@ Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width,
                               " (maxImageDimension2D of " + ctx.device_info().name + ")");
     }
     if (samples != 1 && samples != 4) {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--msaa " + std::to_string(samples) + ": texel supports 1 (off) or 4 samples");
+        return make_error(ErrorCode::InvalidArgument, "--msaa " + std::to_string(samples) +
+                                                          ": texel supports 1 (off) or 4 samples");
     }
     const VkSampleCountFlags supported =
         ctx.limits().framebufferColorSampleCounts & ctx.limits().framebufferDepthSampleCounts;
     const auto bits = static_cast<VkSampleCountFlagBits>(samples);
     if (!(supported & bits)) {
-        return make_error(ErrorCode::Unsupported,
-                          "--msaa " + std::to_string(samples) + ": not supported by " + ctx.device_info().name);
+        return make_error(
+            ErrorCode::Unsupported,
+            "--msaa " + std::to_string(samples) + ": not supported by " + ctx.device_info().name);
     }
     RenderTarget rt;
     rt.width = width;
     rt.height = height;
     rt.samples = bits;
     if (samples > 1) {
-        auto msaa = vk::Image::create(ctx, vk::ImageDesc::render_target(width, height, kHdrFormat, bits),
-                                      "MSAA colour target");
+        auto msaa =
+            vk::Image::create(ctx, vk::ImageDesc::render_target(width, height, kHdrFormat, bits),
+                              "MSAA colour target");
         TEXEL_TRY(msaa);
         rt.color_msaa = std::move(*msaa);
     }
-    auto hdr = vk::Image::create(ctx, vk::ImageDesc::render_target(width, height, kHdrFormat, VK_SAMPLE_COUNT_1_BIT),
-                                 "HDR colour target");
+    auto hdr = vk::Image::create(
+        ctx, vk::ImageDesc::render_target(width, height, kHdrFormat, VK_SAMPLE_COUNT_1_BIT),
+        "HDR colour target");
     TEXEL_TRY(hdr);
     rt.hdr = std::move(*hdr);
-    auto depth = vk::Image::create(ctx, vk::ImageDesc::depth_target(width, height, kDepthFormat, bits), "depth target");
+    auto depth = vk::Image::create(
+        ctx, vk::ImageDesc::depth_target(width, height, kDepthFormat, bits), "depth target");
     TEXEL_TRY(depth);
     rt.depth = std::move(*depth);
-    auto ldr = vk::Image::create(ctx, vk::ImageDesc::render_target(width, height, kLdrFormat, VK_SAMPLE_COUNT_1_BIT),
-                                 "sRGB output target");
+    auto ldr = vk::Image::create(
+        ctx, vk::ImageDesc::render_target(width, height, kLdrFormat, VK_SAMPLE_COUNT_1_BIT),
+        "sRGB output target");
     TEXEL_TRY(ldr);
     rt.ldr = std::move(*ldr);
     return rt;

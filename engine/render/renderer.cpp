@@ -48,7 +48,8 @@ static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights);
 LightUniforms light_uniforms(const scene::Light& light) {
     LightUniforms u{};
     const float len = glm::length(light.direction);
-    const glm::vec3 dir = len > 0.0f && std::isfinite(len) ? light.direction / len : glm::vec3(0.0f, 1.0f, 0.0f);
+    const glm::vec3 dir =
+        len > 0.0f && std::isfinite(len) ? light.direction / len : glm::vec3(0.0f, 1.0f, 0.0f);
     u.position = glm::vec4(light.position, static_cast<float>(light.type));
     u.direction = glm::vec4(dir, std::max(light.range, 0.0f));
     u.color = glm::vec4(light.color * light.intensity, 0.0f);
@@ -79,7 +80,9 @@ const VertexStream kVertexStreams[] = {
     {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT, &GpuMesh::uv1},
 };
 
-shader::Defines vertex_defines(std::uint32_t features) { return feature_defines(features & kVertexFeatures); }
+shader::Defines vertex_defines(std::uint32_t features) {
+    return feature_defines(features & kVertexFeatures);
+}
 
 struct DrawPush {
     glm::mat4 model;
@@ -136,10 +139,13 @@ void composite_background(image::Image& hdr, const glm::vec4& background) {
 
 }  // namespace
 
-float default_anisotropy(VkPhysicalDeviceType type) { return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1.0f : 16.0f; }
+float default_anisotropy(VkPhysicalDeviceType type) {
+    return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1.0f : 16.0f;
+}
 
 const char* default_anisotropy_rule(VkPhysicalDeviceType type) {
-    return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? "the default on CPU devices" : "the default on GPUs";
+    return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? "the default on CPU devices"
+                                               : "the default on GPUs";
 }
 
 struct Renderer::Impl {
@@ -151,7 +157,9 @@ struct Renderer::Impl {
     Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
         : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c) {}
 
-    VkPipelineCache cache_handle() const { return pipeline_cache ? pipeline_cache->handle() : VK_NULL_HANDLE; }
+    VkPipelineCache cache_handle() const {
+        return pipeline_cache ? pipeline_cache->handle() : VK_NULL_HANDLE;
+    }
 
     Result<vk::UniqueShaderModule> module(const std::string& file, const shader::Defines& defines,
                                           RenderStats& stats) {
@@ -164,7 +172,8 @@ struct Renderer::Impl {
     Result<RenderResult> render(const scene::Scene& scene, const RenderSettings& settings);
 };
 
-Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler, vk::PipelineCache* pipeline_cache)
+Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                   vk::PipelineCache* pipeline_cache)
     : m_impl(std::make_unique<Impl>(ctx, compiler, pipeline_cache)) {}
 
 Renderer::~Renderer() = default;
@@ -173,7 +182,8 @@ Result<RenderResult> Renderer::render(const scene::Scene& scene, const RenderSet
     return m_impl->render(scene, settings);
 }
 
-Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const RenderSettings& settings) {
+Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene,
+                                            const RenderSettings& settings) {
     RenderResult result;
     RenderStats& stats = result.stats;
     stats.device = ctx.device_info().name;
@@ -184,10 +194,12 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
 
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
         const scene::Instance& inst = scene.instances[i];
-        if (inst.mesh < 0 || static_cast<std::size_t>(inst.mesh) >= scene.meshes.size() || inst.material < 0 ||
+        if (inst.mesh < 0 || static_cast<std::size_t>(inst.mesh) >= scene.meshes.size() ||
+            inst.material < 0 ||
             static_cast<std::size_t>(inst.material) >= scene.materials.size()) {
-            return make_error(ErrorCode::InvalidArgument, "scene " + scene.name + ": instance " + std::to_string(i) +
-                                                              " refers to a missing mesh or material");
+            return make_error(ErrorCode::InvalidArgument,
+                              "scene " + scene.name + ": instance " + std::to_string(i) +
+                                  " refers to a missing mesh or material");
         }
     }
 
@@ -231,7 +243,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     // Layouts and pipelines.
     timer.reset();
     const DescriptorBinding frame_bindings[] = {
-        {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
+        {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
     vk::UniqueDescriptorSetLayout frame_layout = create_set_layout(ctx, frame_bindings);
     const DescriptorBinding post_bindings[] = {
         {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
@@ -240,13 +253,16 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     std::map<std::uint32_t, ScenePipeline> pipelines;
     for (auto& [features, fs] : lit_fs) {
         ScenePipeline p;
-        std::vector<DescriptorBinding> bindings = {{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+        std::vector<DescriptorBinding> bindings = {
+            {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
         if (features & kFeatureRipmap) {
-            bindings.push_back({kRipmapTableBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT});
+            bindings.push_back({kRipmapTableBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                VK_SHADER_STAGE_FRAGMENT_BIT});
         }
         for (const MaterialTexture& t : kMaterialTextures) {
             if (features & t.feature) {
-                bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+                bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                    VK_SHADER_STAGE_FRAGMENT_BIT});
             }
         }
         p.material_layout = create_set_layout(ctx, bindings);
@@ -282,7 +298,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         stats.pipeline_features.push_back(feature_label(features));
     }
     const VkDescriptorSetLayout post_sets[] = {post_layout};
-    vk::UniquePipelineLayout post_pipeline_layout = create_pipeline_layout(ctx, post_sets, sizeof(TonemapPush));
+    vk::UniquePipelineLayout post_pipeline_layout =
+        create_pipeline_layout(ctx, post_sets, sizeof(TonemapPush));
     GraphicsPipelineDesc post_desc;
     post_desc.vertex = *post_vs;
     post_desc.fragment = *tonemap_fs;
@@ -310,7 +327,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     auto gpu_result = GpuScene::upload(ctx, samplers, scene, anisotropy);
     TEXEL_TRY(gpu_result);
     GpuScene& gpu = *gpu_result;
-    auto frame_ubo = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof(FrameUniforms)), "frame uniforms");
+    auto frame_ubo =
+        vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof(FrameUniforms)), "frame uniforms");
     TEXEL_TRY(frame_ubo);
     const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
     const scene::Camera& cam = scene.camera;
@@ -344,11 +362,13 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
         material_sets[{scene.instances[i].material, instance_feature_list[i]}] = VK_NULL_HANDLE;
     }
-    const auto material_count = static_cast<std::uint32_t>(std::max<std::size_t>(material_sets.size(), 1));
+    const auto material_count =
+        static_cast<std::uint32_t>(std::max<std::size_t>(material_sets.size(), 1));
     const VkDescriptorPoolSize pool_sizes[] = {
         {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + material_count},
         {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, material_count},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1 + static_cast<std::uint32_t>(std::size(kMaterialTextures)) * material_count},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+         1 + static_cast<std::uint32_t>(std::size(kMaterialTextures)) * material_count},
     };
     VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pool_info.maxSets = 2 + material_count;
@@ -366,8 +386,9 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         VK_CHECK(vkAllocateDescriptorSets(device, &info, &set));
         return set;
     };
-    auto write_buffer = [&](VkDescriptorSet set, std::uint32_t binding, VkBuffer buffer, VkDeviceSize offset,
-                            VkDeviceSize range, VkDescriptorType type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
+    auto write_buffer = [&](VkDescriptorSet set, std::uint32_t binding, VkBuffer buffer,
+                            VkDeviceSize offset, VkDeviceSize range,
+                            VkDescriptorType type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
         const VkDescriptorBufferInfo info{buffer, offset, range};
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstSet = set;
@@ -377,7 +398,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         w.pBufferInfo = &info;
         vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
     };
-    auto write_image = [&](VkDescriptorSet set, std::uint32_t binding, VkImageView view, VkSampler sampler) {
+    auto write_image = [&](VkDescriptorSet set, std::uint32_t binding, VkImageView view,
+                           VkSampler sampler) {
         const VkDescriptorImageInfo info{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
         VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
         w.dstSet = set;
@@ -420,30 +442,36 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
                 lo = glm::min(lo, v.position);
                 hi = glm::max(hi, v.position);
             }
-            const glm::vec4 centre = view_matrix * inst.transform * glm::vec4((lo + hi) * 0.5f, 1.0f);
-            blended.emplace_back(centre.z, i);  // view space looks down -z: more negative is farther
+            const glm::vec4 centre =
+                view_matrix * inst.transform * glm::vec4((lo + hi) * 0.5f, 1.0f);
+            blended.emplace_back(centre.z,
+                                 i);  // view space looks down -z: more negative is farther
         } else {
             draw_order.push_back(i);
         }
     }
-    std::stable_sort(blended.begin(), blended.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::stable_sort(blended.begin(), blended.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [depth, i] : blended) {
         draw_order.push_back(i);
     }
     stats.draws = static_cast<std::uint32_t>(draw_order.size());
     stats.blended_draws = static_cast<std::uint32_t>(blended.size());
-    auto hdr_sampler = samplers.get({VK_FILTER_NEAREST, VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST,
-                                     VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                                     VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE});
+    auto hdr_sampler =
+        samplers.get({VK_FILTER_NEAREST, VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST,
+                      VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                      VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE});
     TEXEL_TRY(hdr_sampler);
     const VkDescriptorSet post_set = allocate_set(post_layout);
     write_image(post_set, 0, target.hdr.view(), *hdr_sampler);
 
     // Readback buffers.
     const VkDeviceSize pixels = static_cast<VkDeviceSize>(settings.width) * settings.height;
-    auto ldr_readback = vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 4), "sRGB readback");
+    auto ldr_readback =
+        vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 4), "sRGB readback");
     TEXEL_TRY(ldr_readback);
-    auto hdr_readback = vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 8), "HDR readback");
+    auto hdr_readback =
+        vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 8), "HDR readback");
     TEXEL_TRY(hdr_readback);
 
     // Record and submit the frame.
@@ -451,8 +479,9 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
     vk::GpuTimer scene_timer(ctx);
     timer.reset();
     const VkExtent2D extent{settings.width, settings.height};
-    const VkViewport viewport{0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
-                              0.0f, 1.0f};
+    const VkViewport viewport{
+        0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
+        0.0f, 1.0f};
     const VkRect2D scissor{{0, 0}, extent};
     const float exposure_scale = std::exp2(settings.exposure_ev);
     TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
@@ -460,10 +489,11 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         const VkImageSubresourceRange color_range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
         const VkImageSubresourceRange depth_range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
         const auto to_attachment = [&](VkImage image) {
-            vk::image_barrier(cmd, {image, color_range, VK_IMAGE_LAYOUT_UNDEFINED,
-                                    VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
+            vk::image_barrier(cmd,
+                              {image, color_range, VK_IMAGE_LAYOUT_UNDEFINED,
+                               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                               VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
         };
         if (target.color_msaa) {
             to_attachment(target.color_msaa->handle());
@@ -471,8 +501,10 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         to_attachment(target.hdr.handle());
         to_attachment(target.ldr.handle());
         vk::image_barrier(cmd, {target.depth.handle(), depth_range, VK_IMAGE_LAYOUT_UNDEFINED,
-                                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                                VK_ACCESS_2_NONE,
+                                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+                                    VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                                 VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT});
 
         // Scene pass.
@@ -480,7 +512,8 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         color.imageView = target.scene_color().view();
         color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        color.storeOp = target.color_msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+        color.storeOp =
+            target.color_msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
         // With an explicit background the scene is drawn over nothing (premultiplied, alpha =
         // coverage) and the tonemap pass composites it over the background.
         const glm::vec4 clear = settings.background ? glm::vec4(0.0f) : scene.background;
@@ -513,17 +546,22 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
             const GpuMesh& mesh = *gpu.meshes[inst.mesh];
             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
             const VkDescriptorSet sets[] = {frame_set, material_sets.at({inst.material, features})};
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 2, sets, 0, nullptr);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 2, sets, 0,
+                                    nullptr);
             // A mirroring transform reverses the winding of every triangle.
             const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
-            vkCmdSetFrontFace(cmd, mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-            vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided ? VK_CULL_MODE_NONE
-                                                                               : VK_CULL_MODE_BACK_BIT);
-            DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+            vkCmdSetFrontFace(cmd,
+                              mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+            vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided
+                                      ? VK_CULL_MODE_NONE
+                                      : VK_CULL_MODE_BACK_BIT);
+            DrawPush push{inst.transform,
+                          glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
             // The unused corner of the normal matrix carries the mirroring sign: a mirrored
             // instance reverses the tangent frame's handedness (shaders/basic/lit.vert).
             push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
-            vkCmdPushConstants(cmd, p.layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+            vkCmdPushConstants(cmd, p.layout,
+                               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                                sizeof push, &push);
             const VkDeviceSize offset = 0;
             const VkBuffer vb = mesh.vertices.handle();
@@ -541,10 +579,12 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         scene_timer.end(cmd);
 
         // Tonemap pass: HDR -> sRGB target (the _SRGB format encodes on store).
-        vk::image_barrier(cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        vk::image_barrier(
+            cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
         VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
         out.imageView = target.ldr.view();
         out.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -561,34 +601,38 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene, const Ren
         vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
         vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, *post_pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout, 0, 1, &post_set, 0,
-                                nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout, 0, 1,
+                                &post_set, 0, nullptr);
         TonemapPush tp{};
         tp.exposure_scale = exposure_scale;
         tp.composite = settings.background ? 1.0f : 0.0f;
         tp.background = settings.background.value_or(glm::vec4(0.0f));
-        vkCmdPushConstants(cmd, post_pipeline_layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof tp, &tp);
+        vkCmdPushConstants(cmd, post_pipeline_layout,
+                           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tp,
+                           &tp);
         vkCmdDraw(cmd, 3, 1, 0, 0);
         vkCmdEndRendering(cmd);
         gpu_timer.end(cmd);
 
         // Readback of both images.
-        vk::image_barrier(cmd, {target.ldr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                VK_ACCESS_2_TRANSFER_READ_BIT});
-        vk::image_barrier(cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                                VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                VK_ACCESS_2_TRANSFER_READ_BIT});
+        vk::image_barrier(
+            cmd,
+            {target.ldr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+             VK_ACCESS_2_TRANSFER_READ_BIT});
+        vk::image_barrier(
+            cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_READ_BIT});
         VkBufferImageCopy copy{};
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         copy.imageExtent = {extent.width, extent.height, 1};
-        vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, ldr_readback->handle(),
-                               1, &copy);
-        vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, hdr_readback->handle(),
-                               1, &copy);
+        vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               ldr_readback->handle(), 1, &copy);
+        vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               hdr_readback->handle(), 1, &copy);
         vk::transfer_to_host_barrier(cmd);
     }));
     stats.draw_submit_ms = timer.elapsed_ms();

@@ -53,7 +53,8 @@ float default_anisotropy(VkPhysicalDeviceType type);
 const char* default_anisotropy_rule(VkPhysicalDeviceType type);
 
 struct RenderResult {
-    image::Image ldr;  // width x height x 4, U8, sRGB-encoded, tonemapped; straight alpha (1 without a background)
+    image::Image ldr;  // width x height x 4, U8, sRGB-encoded, tonemapped; straight alpha (1
+                       // without a background)
     // width x height x 4, F16, linear scene colour (before exposure/tonemap); with
     // RenderSettings::background, composited over it with associated alpha.
     image::Image hdr;

@@ -10,8 +10,9 @@
 
 namespace texel::render {
 
-Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler, VkImageView view,
-                                             VkSampler sampler, std::span<const ProbePoint> points,
+Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                             VkImageView view, VkSampler sampler,
+                                             std::span<const ProbePoint> points,
                                              scene::ShaderFilter filter) {
     if (points.empty()) {
         return std::vector<glm::vec4>{};
@@ -43,9 +44,11 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
         coords.emplace_back(p.st, p.lod, 0.0f);
     }
     const VkDeviceSize bytes = coords.size() * sizeof(glm::vec4);
-    auto in = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload), "probe coordinates");
+    auto in = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload),
+                                 "probe coordinates");
     TEXEL_TRY(in);
-    auto out = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Readback), "probe results");
+    auto out = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Readback),
+                                  "probe results");
     TEXEL_TRY(out);
     in->write(coords.data(), bytes);
 
@@ -85,11 +88,13 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
     const auto count = static_cast<std::uint32_t>(points.size());
     TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, *pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0,
+                                nullptr);
         vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof count, &count);
         vkCmdDispatch(cmd, (count + 63) / 64, 1, 1);
-        vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
-                           VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+        vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+                           VK_ACCESS_2_HOST_READ_BIT);
     }));
     std::vector<glm::vec4> results(points.size());
     out->read(results.data(), bytes);

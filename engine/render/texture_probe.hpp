@@ -29,8 +29,8 @@ struct ProbePoint {
 };
 
 // `view` must be in SHADER_READ_ONLY_OPTIMAL; `sampler` any sampler valid for it.
-Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler, VkImageView view,
-                                             VkSampler sampler, std::span<const ProbePoint> points,
-                                             scene::ShaderFilter filter = scene::ShaderFilter::None);
+Result<std::vector<glm::vec4>> probe_texture(
+    vk::Context& ctx, shader::ShaderCompiler& compiler, VkImageView view, VkSampler sampler,
+    std::span<const ProbePoint> points, scene::ShaderFilter filter = scene::ShaderFilter::None);
 
 }  // namespace texel::render

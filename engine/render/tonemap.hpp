@@ -10,8 +10,8 @@
 namespace texel::render {
 
 enum class Tonemap : std::uint8_t {
-    None,  // clamp to [0, 1]
-    Aces,  // ACES filmic, Stephen Hill's fit of the RRT + ODT
+    None,        // clamp to [0, 1]
+    Aces,        // ACES filmic, Stephen Hill's fit of the RRT + ODT
     PbrNeutral,  // Khronos PBR Neutral: colours below 0.76 pass unchanged (hue-preserving)
 };
 

@@ -26,10 +26,12 @@ std::vector<FilterPreset> minification_presets() {
         {"linear-mipmap-linear", make(F::Linear, F::Linear, M::Linear)},
     };
     for (float a : {2.0f, 4.0f, 8.0f, 16.0f}) {
-        p.push_back({"aniso-" + std::to_string(static_cast<int>(a)), make(F::Linear, F::Linear, M::Linear, a)});
+        p.push_back({"aniso-" + std::to_string(static_cast<int>(a)),
+                     make(F::Linear, F::Linear, M::Linear, a)});
     }
-    for (auto [name, mode] : {std::pair{"ripmap", RipMap::Full}, std::pair{"ripmap-2:1", RipMap::Ratio2},
-                              std::pair{"ripmap-4:1", RipMap::Ratio4}}) {
+    for (auto [name, mode] :
+         {std::pair{"ripmap", RipMap::Full}, std::pair{"ripmap-2:1", RipMap::Ratio2},
+          std::pair{"ripmap-4:1", RipMap::Ratio4}}) {
         Sampler s = make(F::Linear, F::Linear, M::None);
         s.ripmap = mode;
         p.push_back({name, s});

@@ -2,8 +2,8 @@
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
-#include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -46,10 +46,11 @@ bool keep_image_bytes(tinygltf::Image* img, const int index, std::string*, std::
     return true;
 }
 
-Result<image::Image> decode_image(const std::vector<unsigned char>& bytes, const tinygltf::Image& img,
-                                  const std::string& where) {
+Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
+                                  const tinygltf::Image& img, const std::string& where) {
     std::string ext = "png";
-    if (img.mimeType == "image/jpeg" || (bytes.size() > 2 && bytes[0] == 0xff && bytes[1] == 0xd8)) {
+    if (img.mimeType == "image/jpeg" ||
+        (bytes.size() > 2 && bytes[0] == 0xff && bytes[1] == 0xd8)) {
         ext = "jpg";
     }
     OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
@@ -62,27 +63,33 @@ Result<image::Image> decode_image(const std::vector<unsigned char>& bytes, const
     config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
     auto in = OIIO::ImageInput::open("memory." + ext, &config, &proxy);
     if (!in) {
-        return make_error(ErrorCode::ParseError, where + ": cannot decode image: " + OIIO::geterror());
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: " + OIIO::geterror());
     }
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.nchannels > 4) {
-        return make_error(ErrorCode::Unsupported, where + ": unsupported image (" + std::to_string(spec.width) + "x" +
+        return make_error(ErrorCode::Unsupported, where + ": unsupported image (" +
+                                                      std::to_string(spec.width) + "x" +
                                                       std::to_string(spec.height) + "x" +
                                                       std::to_string(spec.nchannels) + ")");
     }
     const bool sixteen = spec.format == OIIO::TypeDesc::UINT16;
-    image::Image out(static_cast<std::uint32_t>(spec.width), static_cast<std::uint32_t>(spec.height),
-                     static_cast<std::uint32_t>(spec.nchannels), sixteen ? image::PixelType::U16 : image::PixelType::U8);
-    if (!in->read_image(0, 0, 0, spec.nchannels, sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8,
-                        out.data())) {
-        return make_error(ErrorCode::ParseError, where + ": cannot decode image: " + in->geterror());
+    image::Image out(static_cast<std::uint32_t>(spec.width),
+                     static_cast<std::uint32_t>(spec.height),
+                     static_cast<std::uint32_t>(spec.nchannels),
+                     sixteen ? image::PixelType::U16 : image::PixelType::U8);
+    if (!in->read_image(0, 0, 0, spec.nchannels,
+                        sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8, out.data())) {
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: " + in->geterror());
     }
     return out;
 }
 
 class Loader {
 public:
-    Loader(const fs::path& path, const tinygltf::Model& model, ImageStore& store, const GltfOptions& options)
+    Loader(const fs::path& path, const tinygltf::Model& model, ImageStore& store,
+           const GltfOptions& options)
         : m_file(path.filename().string()), m_model(model), m_store(store), m_options(options) {}
 
     Result<Scene> run();
@@ -95,15 +102,18 @@ private:
     // Values of an accessor as floats, `components` per element (normalised integers are
     // mapped to [0, 1] or [-1, 1]; plain integers keep their value). Sparse accessors are
     // applied. Every index and byte range is checked.
-    Result<std::vector<float>> read_floats(int accessor, int components, const std::string& element) const;
+    Result<std::vector<float>> read_floats(int accessor, int components,
+                                           const std::string& element) const;
     Result<std::vector<std::uint32_t>> read_indices(int accessor, const std::string& element) const;
-    Status read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size, int stride_override,
-                     const std::string& element, const unsigned char** data, std::size_t* stride) const;
+    Status read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size,
+                     int stride_override, const std::string& element, const unsigned char** data,
+                     std::size_t* stride) const;
 
     Result<int> texture(int texture_index, image::TextureUsage usage, const std::string& element);
     // A textureInfo: the texture, its coordinate set and KHR_texture_transform.
     Result<int> texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
-                             image::TextureUsage usage, const std::string& element, TexCoordMap* map);
+                             image::TextureUsage usage, const std::string& element,
+                             TexCoordMap* map);
     Result<int> material(int index);
     // Decodes every image the drawn materials use, on all cores.
     Status decode_images();
@@ -118,10 +128,12 @@ private:
     GltfOptions m_options;
     Scene m_scene;
     std::map<int, std::vector<int>> m_meshes;  // glTF mesh -> scene meshes (one per primitive)
-    std::vector<Light> m_file_lights;  // KHR_lights_punctual lights placed by nodes
+    std::vector<Light> m_file_lights;          // KHR_lights_punctual lights placed by nodes
     std::map<int, int> m_materials;            // glTF material -> scene material
-    std::map<std::pair<int, image::TextureUsage>, int> m_textures;  // (glTF texture, use) -> scene texture
-    std::map<std::string, int> m_prepared;  // (image, use) key -> first scene texture holding its pixels
+    std::map<std::pair<int, image::TextureUsage>, int>
+        m_textures;  // (glTF texture, use) -> scene texture
+    std::map<std::string, int>
+        m_prepared;  // (image, use) key -> first scene texture holding its pixels
     struct DecodeJob {
         int texture;  // scene texture to fill
         int source;   // glTF image
@@ -129,7 +141,8 @@ private:
         std::string image_name;
     };
     std::vector<DecodeJob> m_jobs;
-    std::vector<std::pair<int, int>> m_copies;  // (scene texture, scene texture whose pixels it shares)
+    std::vector<std::pair<int, int>>
+        m_copies;  // (scene texture, scene texture whose pixels it shares)
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
     int m_default_material = -1;
 };
@@ -137,12 +150,16 @@ private:
 std::size_t component_size(int type) {
     switch (type) {
         case TINYGLTF_COMPONENT_TYPE_BYTE:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
         case TINYGLTF_COMPONENT_TYPE_SHORT:
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-        default: return 0;
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;
     }
 }
 
@@ -152,7 +169,8 @@ float component_value(const unsigned char* p, int type, bool normalized) {
             const auto v = static_cast<float>(*reinterpret_cast<const std::int8_t*>(p));
             return normalized ? std::max(v / 127.0f, -1.0f) : v;
         }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? *p / 255.0f : *p;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return normalized ? *p / 255.0f : *p;
         case TINYGLTF_COMPONENT_TYPE_SHORT: {
             std::int16_t v;
             std::memcpy(&v, p, 2);
@@ -173,13 +191,14 @@ float component_value(const unsigned char* p, int type, bool normalized) {
             std::memcpy(&v, p, 4);
             return v;
         }
-        default: return 0.0f;
+        default:
+            return 0.0f;
     }
 }
 
 Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size,
-                         int stride_override, const std::string& element, const unsigned char** data,
-                         std::size_t* stride) const {
+                         int stride_override, const std::string& element,
+                         const unsigned char** data, std::size_t* stride) const {
     if (view < 0 || view >= static_cast<int>(m_model.bufferViews.size())) {
         return error(element, "bufferView " + std::to_string(view) + " does not exist");
     }
@@ -191,23 +210,26 @@ Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::s
     const tinygltf::Buffer& buffer = m_model.buffers[bv.buffer];
     if (bv.byteOffset + bv.byteLength > buffer.data.size()) {
         return error(view_name, "bytes " + std::to_string(bv.byteOffset) + ".." +
-                                    std::to_string(bv.byteOffset + bv.byteLength) + " lie beyond buffers[" +
-                                    std::to_string(bv.buffer) + "] (" + std::to_string(buffer.data.size()) + " bytes)");
+                                    std::to_string(bv.byteOffset + bv.byteLength) +
+                                    " lie beyond buffers[" + std::to_string(bv.buffer) + "] (" +
+                                    std::to_string(buffer.data.size()) + " bytes)");
     }
     *stride = stride_override > 0 ? static_cast<std::size_t>(stride_override)
                                   : (bv.byteStride ? bv.byteStride : element_size);
     const std::size_t needed = count == 0 ? 0 : offset + (count - 1) * *stride + element_size;
     if (needed > bv.byteLength) {
-        return error(element, "needs " + std::to_string(needed) + " bytes of " + view_name + ", which has " +
-                                  std::to_string(bv.byteLength));
+        return error(element, "needs " + std::to_string(needed) + " bytes of " + view_name +
+                                  ", which has " + std::to_string(bv.byteLength));
     }
     *data = buffer.data.data() + bv.byteOffset + offset;
     return ok_status();
 }
 
-Result<std::vector<float>> Loader::read_floats(int index, int components, const std::string& element) const {
+Result<std::vector<float>> Loader::read_floats(int index, int components,
+                                               const std::string& element) const {
     if (index < 0 || index >= static_cast<int>(m_model.accessors.size())) {
-        return error(element, "accessor " + std::to_string(index) + " does not exist (the file has " +
+        return error(element, "accessor " + std::to_string(index) +
+                                  " does not exist (the file has " +
                                   std::to_string(m_model.accessors.size()) + ")");
     }
     const tinygltf::Accessor& a = m_model.accessors[index];
@@ -215,51 +237,60 @@ Result<std::vector<float>> Loader::read_floats(int index, int components, const 
     const std::size_t csize = component_size(a.componentType);
     if (n != components || csize == 0) {
         return error(element, "accessors[" + std::to_string(index) + "] has " + std::to_string(n) +
-                                  " components of type " + std::to_string(a.componentType) + ", expected " +
-                                  std::to_string(components));
+                                  " components of type " + std::to_string(a.componentType) +
+                                  ", expected " + std::to_string(components));
     }
     std::vector<float> out(a.count * static_cast<std::size_t>(n), 0.0f);
     if (a.bufferView >= 0) {
         const unsigned char* data = nullptr;
         std::size_t stride = 0;
         TEXEL_TRY(read_view(a.bufferView, a.byteOffset, a.count, csize * n, 0,
-                            element + " (accessors[" + std::to_string(index) + "])", &data, &stride));
+                            element + " (accessors[" + std::to_string(index) + "])", &data,
+                            &stride));
         for (std::size_t i = 0; i < a.count; ++i) {
             for (int c = 0; c < n; ++c) {
-                out[i * n + c] = component_value(data + i * stride + c * csize, a.componentType, a.normalized);
+                out[i * n + c] =
+                    component_value(data + i * stride + c * csize, a.componentType, a.normalized);
             }
         }
     }
     if (a.sparse.isSparse) {
         const auto& sp = a.sparse;
-        const std::string sparse_name = element + " (accessors[" + std::to_string(index) + "].sparse)";
+        const std::string sparse_name =
+            element + " (accessors[" + std::to_string(index) + "].sparse)";
         const std::size_t isize = component_size(sp.indices.componentType);
         const unsigned char* idx = nullptr;
         const unsigned char* val = nullptr;
         std::size_t istride = 0, vstride = 0;
-        TEXEL_TRY(read_view(sp.indices.bufferView, sp.indices.byteOffset, sp.count, isize, static_cast<int>(isize),
-                            sparse_name + ".indices", &idx, &istride));
+        TEXEL_TRY(read_view(sp.indices.bufferView, sp.indices.byteOffset, sp.count, isize,
+                            static_cast<int>(isize), sparse_name + ".indices", &idx, &istride));
         TEXEL_TRY(read_view(sp.values.bufferView, sp.values.byteOffset, sp.count, csize * n,
                             static_cast<int>(csize * n), sparse_name + ".values", &val, &vstride));
         for (int k = 0; k < sp.count; ++k) {
-            const auto target = static_cast<std::size_t>(component_value(idx + k * istride, sp.indices.componentType, false));
+            const auto target = static_cast<std::size_t>(
+                component_value(idx + k * istride, sp.indices.componentType, false));
             if (target >= a.count) {
-                return error(sparse_name, "index " + std::to_string(target) + " >= count " + std::to_string(a.count));
+                return error(sparse_name, "index " + std::to_string(target) + " >= count " +
+                                              std::to_string(a.count));
             }
             for (int c = 0; c < n; ++c) {
-                out[target * n + c] = component_value(val + k * vstride + c * csize, a.componentType, a.normalized);
+                out[target * n + c] =
+                    component_value(val + k * vstride + c * csize, a.componentType, a.normalized);
             }
         }
     }
     return out;
 }
 
-Result<std::vector<std::uint32_t>> Loader::read_indices(int index, const std::string& element) const {
+Result<std::vector<std::uint32_t>> Loader::read_indices(int index,
+                                                        const std::string& element) const {
     if (index >= 0 && index < static_cast<int>(m_model.accessors.size())) {
         const int type = m_model.accessors[index].componentType;
-        if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
             type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
-            return error(element, "indices must be unsigned integers (component type " + std::to_string(type) + ")");
+            return error(element, "indices must be unsigned integers (component type " +
+                                      std::to_string(type) + ")");
         }
     }
     auto values = read_floats(index, 1, element);
@@ -267,10 +298,12 @@ Result<std::vector<std::uint32_t>> Loader::read_indices(int index, const std::st
     std::vector<std::uint32_t> out;
     out.reserve(values->size());
     for (float v : *values) {
-        out.push_back(static_cast<std::uint32_t>(v));  // u32 indices above 2^24 lose nothing: read exactly below
+        out.push_back(static_cast<std::uint32_t>(
+            v));  // u32 indices above 2^24 lose nothing: read exactly below
     }
     const tinygltf::Accessor& a = m_model.accessors[index];
-    if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && a.bufferView >= 0 && !a.sparse.isSparse) {
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && a.bufferView >= 0 &&
+        !a.sparse.isSparse) {
         const unsigned char* data = nullptr;
         std::size_t stride = 0;
         TEXEL_TRY(read_view(a.bufferView, a.byteOffset, a.count, 4, 0, element, &data, &stride));
@@ -290,9 +323,12 @@ Sampler map_sampler(const tinygltf::Model& model, int index) {
     const tinygltf::Sampler& g = model.samplers[index];
     auto wrap = [](int w) {
         switch (w) {
-            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::ClampToEdge;
-            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::MirroredRepeat;
-            default: return Wrap::Repeat;
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+                return Wrap::ClampToEdge;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+                return Wrap::MirroredRepeat;
+            default:
+                return Wrap::Repeat;
         }
     };
     s.wrap_s = wrap(g.wrapS);
@@ -301,13 +337,32 @@ Sampler map_sampler(const tinygltf::Model& model, int index) {
         s.mag = Filter::Nearest;
     }
     switch (g.minFilter) {
-        case TINYGLTF_TEXTURE_FILTER_NEAREST: s.min = Filter::Nearest; s.mip = MipFilter::None; break;
-        case TINYGLTF_TEXTURE_FILTER_LINEAR: s.min = Filter::Linear; s.mip = MipFilter::None; break;
-        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST: s.min = Filter::Nearest; s.mip = MipFilter::Nearest; break;
-        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST: s.min = Filter::Linear; s.mip = MipFilter::Nearest; break;
-        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR: s.min = Filter::Nearest; s.mip = MipFilter::Linear; break;
-        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR: s.min = Filter::Linear; s.mip = MipFilter::Linear; break;
-        default: break;  // undefined: the engine default (trilinear + anisotropy)
+        case TINYGLTF_TEXTURE_FILTER_NEAREST:
+            s.min = Filter::Nearest;
+            s.mip = MipFilter::None;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR:
+            s.min = Filter::Linear;
+            s.mip = MipFilter::None;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST:
+            s.min = Filter::Nearest;
+            s.mip = MipFilter::Nearest;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST:
+            s.min = Filter::Linear;
+            s.mip = MipFilter::Nearest;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR:
+            s.min = Filter::Nearest;
+            s.mip = MipFilter::Linear;
+            break;
+        case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR:
+            s.min = Filter::Linear;
+            s.mip = MipFilter::Linear;
+            break;
+        default:
+            break;  // undefined: the engine default (trilinear + anisotropy)
     }
     // An explicit filter choice is honoured as written: no anisotropy added to it.
     if (g.minFilter != -1 || g.magFilter != -1) {
@@ -329,14 +384,18 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
         return error(name, "source image " + std::to_string(t.source) + " does not exist");
     }
     const tinygltf::Image& gi = m_model.images[t.source];
-    const std::string image_name = "images[" + std::to_string(t.source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")");
+    const std::string image_name =
+        "images[" + std::to_string(t.source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")");
     auto bytes = m_store.encoded.find(t.source);
     if (bytes == m_store.encoded.end()) {
         return error(image_name, "could not be read");
     }
     // Each (image, use) is decoded and prepared once; textures that share it under other
     // samplers copy the pixels and share the GPU upload (Texture::shared_key).
-    const std::string key = "images[" + std::to_string(t.source) + "]/" + (usage == image::TextureUsage::Color ? "color" : usage == image::TextureUsage::Data ? "data" : "hdr");
+    const std::string key = "images[" + std::to_string(t.source) + "]/" +
+                            (usage == image::TextureUsage::Color  ? "color"
+                             : usage == image::TextureUsage::Data ? "data"
+                                                                  : "hdr");
     // The pixels come later, from decode_images() (in parallel).
     Texture tex;
     const int id = static_cast<int>(m_scene.textures.size());
@@ -368,8 +427,9 @@ Status Loader::decode_images() {
                 errors[j] = decoded.error();
                 continue;
             }
-            auto prepared = image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
-                                                   m_file + ": images[" + std::to_string(job.source) + "]");
+            auto prepared =
+                image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
+                                       m_file + ": images[" + std::to_string(job.source) + "]");
             if (!prepared) {
                 errors[j] = prepared.error();
                 continue;
@@ -378,7 +438,8 @@ Status Loader::decode_images() {
             m_scene.textures[job.texture].format = prepared->format;
         }
     };
-    const std::size_t threads = std::min<std::size_t>(m_jobs.size(), std::max(1u, std::thread::hardware_concurrency()));
+    const std::size_t threads =
+        std::min<std::size_t>(m_jobs.size(), std::max(1u, std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;
     for (std::size_t i = 1; i < threads; ++i) {
         pool.emplace_back(work);
@@ -404,7 +465,8 @@ double number(const tinygltf::Value& v, double fallback) {
 }
 
 Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
-                                 image::TextureUsage usage, const std::string& element, TexCoordMap* map) {
+                                 image::TextureUsage usage, const std::string& element,
+                                 TexCoordMap* map) {
     auto tex = texture(index, usage, element);
     TEXEL_TRY(tex);
     map->set = texcoord;
@@ -429,8 +491,9 @@ Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::Extens
         if (t.Has("texCoord")) {
             map->set = static_cast<int>(number(t.Get("texCoord"), texcoord));
         }
-        if (!std::isfinite(map->offset.x) || !std::isfinite(map->offset.y) || !std::isfinite(map->scale.x) ||
-            !std::isfinite(map->scale.y) || !std::isfinite(map->rotation)) {
+        if (!std::isfinite(map->offset.x) || !std::isfinite(map->offset.y) ||
+            !std::isfinite(map->scale.x) || !std::isfinite(map->scale.y) ||
+            !std::isfinite(map->rotation)) {
             return error(where, "values must be finite");
         }
     }
@@ -462,21 +525,24 @@ Result<int> Loader::material(int index) {
     if (pbr.baseColorTexture.index >= 0) {
         auto tex = texture_info(pbr.baseColorTexture.index, pbr.baseColorTexture.texCoord,
                                 pbr.baseColorTexture.extensions, image::TextureUsage::Color,
-                                mat_name + ".pbrMetallicRoughness.baseColorTexture", &mat.texcoords[kSlotBaseColor]);
+                                mat_name + ".pbrMetallicRoughness.baseColorTexture",
+                                &mat.texcoords[kSlotBaseColor]);
         TEXEL_TRY(tex);
         mat.base_color_texture = *tex;
     }
     if (pbr.metallicRoughnessTexture.index >= 0) {
-        auto tex = texture_info(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
-                                pbr.metallicRoughnessTexture.extensions, image::TextureUsage::Data,
-                                mat_name + ".pbrMetallicRoughness.metallicRoughnessTexture",
-                                &mat.texcoords[kSlotMetallicRoughness]);
+        auto tex =
+            texture_info(pbr.metallicRoughnessTexture.index, pbr.metallicRoughnessTexture.texCoord,
+                         pbr.metallicRoughnessTexture.extensions, image::TextureUsage::Data,
+                         mat_name + ".pbrMetallicRoughness.metallicRoughnessTexture",
+                         &mat.texcoords[kSlotMetallicRoughness]);
         TEXEL_TRY(tex);
         mat.metallic_roughness_texture = *tex;
     }
     if (gmat.normalTexture.index >= 0) {
-        auto tex = texture_info(gmat.normalTexture.index, gmat.normalTexture.texCoord, gmat.normalTexture.extensions,
-                                image::TextureUsage::Data, mat_name + ".normalTexture", &mat.texcoords[kSlotNormal]);
+        auto tex = texture_info(gmat.normalTexture.index, gmat.normalTexture.texCoord,
+                                gmat.normalTexture.extensions, image::TextureUsage::Data,
+                                mat_name + ".normalTexture", &mat.texcoords[kSlotNormal]);
         TEXEL_TRY(tex);
         mat.normal_texture = *tex;
         mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
@@ -487,12 +553,14 @@ Result<int> Loader::material(int index) {
                                 mat_name + ".occlusionTexture", &mat.texcoords[kSlotOcclusion]);
         TEXEL_TRY(tex);
         mat.occlusion_texture = *tex;
-        mat.occlusion_strength = std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
+        mat.occlusion_strength =
+            std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
     }
     if (gmat.emissiveFactor.size() == 3) {
         mat.emissive = {gmat.emissiveFactor[0], gmat.emissiveFactor[1], gmat.emissiveFactor[2]};
     }
-    if (auto it = gmat.extensions.find("KHR_materials_emissive_strength"); it != gmat.extensions.end()) {
+    if (auto it = gmat.extensions.find("KHR_materials_emissive_strength");
+        it != gmat.extensions.end()) {
         const float strength = static_cast<float>(number(it->second.Get("emissiveStrength"), 1.0));
         if (!std::isfinite(strength) || strength < 0.0f) {
             return error(mat_name + ".extensions.KHR_materials_emissive_strength.emissiveStrength",
@@ -512,15 +580,17 @@ Result<int> Loader::material(int index) {
     } else if (gmat.alphaMode == "BLEND") {
         mat.alpha_mode = AlphaMode::Blend;
     } else if (gmat.alphaMode != "OPAQUE" && !gmat.alphaMode.empty()) {
-        return error(mat_name + ".alphaMode", "\"" + gmat.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+        return error(mat_name + ".alphaMode",
+                     "\"" + gmat.alphaMode + "\" is not OPAQUE, MASK or BLEND");
     }
     mat.alpha_cutoff = static_cast<float>(gmat.alphaCutoff);
     if (!std::isfinite(mat.alpha_cutoff) || mat.alpha_cutoff < 0.0f) {
         return error(mat_name + ".alphaCutoff", "must be a finite number >= 0");
     }
     mat.unlit = gmat.extensions.count("KHR_materials_unlit") > 0;
-    for (float v : {mat.base_color.r, mat.base_color.g, mat.base_color.b, mat.base_color.a, mat.metallic,
-                    mat.roughness, mat.normal_scale, mat.emissive.r, mat.emissive.g, mat.emissive.b}) {
+    for (float v :
+         {mat.base_color.r, mat.base_color.g, mat.base_color.b, mat.base_color.a, mat.metallic,
+          mat.roughness, mat.normal_scale, mat.emissive.r, mat.emissive.g, mat.emissive.b}) {
         if (!std::isfinite(v)) {
             return error(mat_name, "a factor is not finite");
         }
@@ -545,8 +615,10 @@ Result<std::vector<int>> Loader::mesh(int index) {
         const tinygltf::Primitive& prim = gm.primitives[p];
         const std::string where = mesh_name + ".primitives[" + std::to_string(p) + "]";
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-            log::warn(m_file + ": " + where + ": mode " + std::to_string(mode) + " (points or lines) is not drawn");
+        if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+            mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+            log::warn(m_file + ": " + where + ": mode " + std::to_string(mode) +
+                      " (points or lines) is not drawn");
             continue;
         }
         auto pos_it = prim.attributes.find("POSITION");
@@ -558,7 +630,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
         const std::size_t count = positions->size() / 3;
         for (std::size_t i = 0; i < positions->size(); ++i) {
             if (!std::isfinite((*positions)[i])) {
-                return error(where + ".attributes.POSITION", "element " + std::to_string(i / 3) + " is not finite");
+                return error(where + ".attributes.POSITION",
+                             "element " + std::to_string(i / 3) + " is not finite");
             }
         }
         std::vector<float> normals, uvs, tangents;
@@ -567,7 +640,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
             TEXEL_TRY(t);
             tangents = std::move(*t);
             if (tangents.size() != count * 4) {
-                return error(where + ".attributes.TANGENT", "count differs from POSITION's " + std::to_string(count));
+                return error(where + ".attributes.TANGENT",
+                             "count differs from POSITION's " + std::to_string(count));
             }
         }
         if (auto it = prim.attributes.find("NORMAL"); it != prim.attributes.end()) {
@@ -597,11 +671,13 @@ Result<std::vector<int>> Loader::mesh(int index) {
             colors = std::move(*c);
         }
         for (const auto& [name, data, per] :
-             {std::tuple{"NORMAL", &normals, std::size_t{3}}, std::tuple{"TEXCOORD_0", &uvs, std::size_t{2}},
+             {std::tuple{"NORMAL", &normals, std::size_t{3}},
+              std::tuple{"TEXCOORD_0", &uvs, std::size_t{2}},
               std::tuple{"TEXCOORD_1", &uvs1, std::size_t{2}},
               std::tuple{"COLOR_0", &colors, static_cast<std::size_t>(color_components)}}) {
             if (!data->empty() && data->size() != count * per) {
-                return error(where + ".attributes." + name, "count differs from POSITION's " + std::to_string(count));
+                return error(where + ".attributes." + name,
+                             "count differs from POSITION's " + std::to_string(count));
             }
         }
         std::vector<std::uint32_t> indices;
@@ -611,8 +687,9 @@ Result<std::vector<int>> Loader::mesh(int index) {
             indices = std::move(*idx);
             for (std::uint32_t i : indices) {
                 if (i >= count) {
-                    return error(where + ".indices",
-                                 "index " + std::to_string(i) + " >= vertex count " + std::to_string(count));
+                    return error(
+                        where + ".indices",
+                        "index " + std::to_string(i) + " >= vertex count " + std::to_string(count));
                 }
             }
         } else {
@@ -623,12 +700,14 @@ Result<std::vector<int>> Loader::mesh(int index) {
         // Strips and fans become lists.
         std::vector<std::uint32_t> tris;
         if (mode == TINYGLTF_MODE_TRIANGLES) {
-            tris.assign(indices.begin(), indices.end() - static_cast<std::ptrdiff_t>(indices.size() % 3));
+            tris.assign(indices.begin(),
+                        indices.end() - static_cast<std::ptrdiff_t>(indices.size() % 3));
         } else {
             for (std::size_t i = 2; i < indices.size(); ++i) {
                 if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
                     const bool odd = i % 2;
-                    tris.insert(tris.end(), {indices[i - 2], indices[odd ? i : i - 1], indices[odd ? i - 1 : i]});
+                    tris.insert(tris.end(), {indices[i - 2], indices[odd ? i : i - 1],
+                                             indices[odd ? i - 1 : i]});
                 } else {
                     tris.insert(tris.end(), {indices[0], indices[i - 1], indices[i]});
                 }
@@ -686,7 +765,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
                 m.vertices.push_back(vertex(i));
                 extras(i);
                 if (!tangents.empty()) {
-                    m.tangents.emplace_back(tangents[i * 4], tangents[i * 4 + 1], tangents[i * 4 + 2],
+                    m.tangents.emplace_back(tangents[i * 4], tangents[i * 4 + 1],
+                                            tangents[i * 4 + 2],
                                             tangents[i * 4 + 3] < 0.0f ? -1.0f : 1.0f);
                 }
             }
@@ -700,7 +780,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
         int material_id = -1;
         if (prim.material >= 0) {
             if (prim.material >= static_cast<int>(m_model.materials.size())) {
-                return error(where + ".material", "material " + std::to_string(prim.material) + " does not exist");
+                return error(where + ".material",
+                             "material " + std::to_string(prim.material) + " does not exist");
             }
             auto id = material(prim.material);
             TEXEL_TRY(id);
@@ -719,8 +800,11 @@ Result<std::vector<int>> Loader::mesh(int index) {
         const Material& used = m_scene.materials[material_id];
         if (uvs1.empty()) {
             for (int slot = 0; slot < kSlotCount; ++slot) {
-                if (used.texture(static_cast<TextureSlot>(slot)) >= 0 && used.texcoords[slot].set == 1) {
-                    log::warn(m_file + ": " + where + ": its material reads TEXCOORD_1, which it lacks; TEXCOORD_0 is used");
+                if (used.texture(static_cast<TextureSlot>(slot)) >= 0 &&
+                    used.texcoords[slot].set == 1) {
+                    log::warn(
+                        m_file + ": " + where +
+                        ": its material reads TEXCOORD_1, which it lacks; TEXCOORD_0 is used");
                     break;
                 }
             }
@@ -728,8 +812,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
         const int normal_set = used.texcoords[kSlotNormal].set;
         if (used.normal_texture >= 0 && m.tangents.size() != m.vertices.size()) {
             if ((normal_set == 0 && uvs.empty()) || (normal_set == 1 && uvs1.empty())) {
-                log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" + std::to_string(normal_set) +
-                          "; the map is ignored");
+                log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" +
+                          std::to_string(normal_set) + "; the map is ignored");
                 Material plain = used;
                 plain.normal_texture = -1;
                 m_scene.materials.push_back(plain);
@@ -803,7 +887,8 @@ Status Loader::node(int index, const glm::mat4& parent, int depth) {
         if (!it->second.Get("light").IsNumber()) {
             return error(where, "missing or not a number");
         }
-        TEXEL_TRY(light(static_cast<int>(it->second.Get("light").GetNumberAsDouble()), world, where));
+        TEXEL_TRY(
+            light(static_cast<int>(it->second.Get("light").GetNumberAsDouble()), world, where));
     }
     for (int child : n.children) {
         TEXEL_TRY(node(child, world, depth + 1));
@@ -846,7 +931,8 @@ Status Loader::light(int index, const glm::mat4& world, const std::string& eleme
         l.type = LightType::Spot;
         l.inner_cone = static_cast<float>(gl.spot.innerConeAngle);
         l.outer_cone = static_cast<float>(gl.spot.outerConeAngle);
-        if (!(l.outer_cone > 0.0f && l.outer_cone <= 1.5707964f) || !(l.inner_cone >= 0.0f && l.inner_cone < l.outer_cone)) {
+        if (!(l.outer_cone > 0.0f && l.outer_cone <= 1.5707964f) ||
+            !(l.inner_cone >= 0.0f && l.inner_cone < l.outer_cone)) {
             return error(name + ".spot", "needs 0 <= innerConeAngle < outerConeAngle <= pi/2");
         }
     } else {
@@ -869,7 +955,8 @@ Status Loader::light(int index, const glm::mat4& world, const std::string& eleme
     l.position = f.position;
     l.direction = -f.forward;  // towards the light
     if (m_file_lights.size() >= kMaxLights) {
-        log::warn(m_file + ": " + element + ": more than " + std::to_string(kMaxLights) + " lights; this one is dropped");
+        log::warn(m_file + ": " + element + ": more than " + std::to_string(kMaxLights) +
+                  " lights; this one is dropped");
         return ok_status();
     }
     m_file_lights.push_back(l);
@@ -890,8 +977,10 @@ Status Loader::camera(int index, const glm::mat4& world, const std::string& elem
     c.name = gc.name.empty() ? name : gc.name;
     if (gc.type == "perspective") {
         const auto& p = gc.perspective;
-        if (!(p.yfov > 0.0 && p.yfov < 3.14159) || !(p.znear > 0.0) || !(p.zfar == 0.0 || p.zfar > p.znear)) {
-            return error(name + ".perspective", "needs 0 < yfov < pi, znear > 0 and zfar > znear (or no zfar)");
+        if (!(p.yfov > 0.0 && p.yfov < 3.14159) || !(p.znear > 0.0) ||
+            !(p.zfar == 0.0 || p.zfar > p.znear)) {
+            return error(name + ".perspective",
+                         "needs 0 < yfov < pi, znear > 0 and zfar > znear (or no zfar)");
         }
         c.projection = Projection::Perspective;
         c.fov_y_deg = static_cast<float>(glm::degrees(p.yfov));
@@ -919,12 +1008,13 @@ Status Loader::camera(int index, const glm::mat4& world, const std::string& elem
 }
 
 Result<Scene> Loader::run() {
-    static const std::set<std::string> kSupported = {"KHR_texture_transform", "KHR_materials_emissive_strength",
+    static const std::set<std::string> kSupported = {"KHR_texture_transform",
+                                                     "KHR_materials_emissive_strength",
                                                      "KHR_materials_unlit", "KHR_lights_punctual"};
     for (const std::string& ext : m_model.extensionsRequired) {
         if (!kSupported.count(ext)) {
-            return make_error(ErrorCode::Unsupported,
-                              m_file + ": extensionsRequired lists " + ext + ", which texel does not support");
+            return make_error(ErrorCode::Unsupported, m_file + ": extensionsRequired lists " + ext +
+                                                          ", which texel does not support");
         }
     }
     for (const std::string& ext : m_model.extensionsUsed) {
@@ -935,7 +1025,8 @@ Result<Scene> Loader::run() {
     if (m_model.scenes.empty()) {
         return make_error(ErrorCode::ParseError, m_file + ": the file has no scenes");
     }
-    const int scene_index = m_options.scene.value_or(m_model.defaultScene >= 0 ? m_model.defaultScene : 0);
+    const int scene_index =
+        m_options.scene.value_or(m_model.defaultScene >= 0 ? m_model.defaultScene : 0);
     if (scene_index < 0 || scene_index >= static_cast<int>(m_model.scenes.size())) {
         return make_error(ErrorCode::NotFound, m_file + ": --scene " + std::to_string(scene_index) +
                                                    ": the file has scenes 0.." +
@@ -950,8 +1041,9 @@ Result<Scene> Loader::run() {
         TEXEL_TRY(node(root, glm::mat4(1.0f), 0));
     }
     if (m_scene.instances.empty()) {
-        return make_error(ErrorCode::ParseError,
-                          m_file + ": scenes[" + std::to_string(scene_index) + "] has no triangles to draw");
+        return make_error(
+            ErrorCode::ParseError,
+            m_file + ": scenes[" + std::to_string(scene_index) + "] has no triangles to draw");
     }
     TEXEL_TRY(decode_images());
     // The file's punctual lights, or the default rig when it has none: a key directional
@@ -972,7 +1064,8 @@ Result<Scene> Loader::run() {
     m_scene.camera = frame_scene(m_scene, AutoCamera{}, 1.0f);
     for (Camera& c : m_scene.cameras) {
         if (c.placed && c.far_plane == 0.0f) {
-            c.far_plane = std::max(glm::length(c.pose.eye - b.center()) + 2.0f * b.radius(), c.near_plane * 2.0f);
+            c.far_plane = std::max(glm::length(c.pose.eye - b.center()) + 2.0f * b.radius(),
+                                   c.near_plane * 2.0f);
         }
     }
     return std::move(m_scene);
@@ -990,38 +1083,43 @@ std::string locate_bad_reference(const fs::path& path) {
     auto count = [&](const char* key) {
         return j.contains(key) && j[key].is_array() ? j[key].size() : std::size_t{0};
     };
-    auto check = [&](const nlohmann::json& ref, const char* kind, const std::string& where) -> std::string {
+    auto check = [&](const nlohmann::json& ref, const char* kind,
+                     const std::string& where) -> std::string {
         if (!ref.is_number_integer()) {
             return {};
         }
         const auto i = ref.get<long long>();
         const std::size_t n = count(kind);
         if (i < 0 || static_cast<std::size_t>(i) >= n) {
-            return where + ": " + std::string(kind).substr(0, std::strlen(kind) - 1) + " " + std::to_string(i) +
-                   " does not exist (the file has " + std::to_string(n) + ")";
+            return where + ": " + std::string(kind).substr(0, std::strlen(kind) - 1) + " " +
+                   std::to_string(i) + " does not exist (the file has " + std::to_string(n) + ")";
         }
         return {};
     };
     if (j.contains("meshes") && j["meshes"].is_array()) {
         for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
             const auto& mesh = j["meshes"][m];
-            if (!mesh.is_object() || !mesh.contains("primitives") || !mesh["primitives"].is_array()) {
+            if (!mesh.is_object() || !mesh.contains("primitives") ||
+                !mesh["primitives"].is_array()) {
                 continue;
             }
             for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
                 const auto& prim = mesh["primitives"][p];
-                const std::string where = "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
+                const std::string where =
+                    "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
                 if (!prim.is_object()) {
                     continue;
                 }
                 if (prim.contains("indices")) {
-                    if (auto e = check(prim["indices"], "accessors", where + ".indices"); !e.empty()) {
+                    if (auto e = check(prim["indices"], "accessors", where + ".indices");
+                        !e.empty()) {
                         return e;
                     }
                 }
                 if (prim.contains("attributes") && prim["attributes"].is_object()) {
                     for (const auto& [name, ref] : prim["attributes"].items()) {
-                        if (auto e = check(ref, "accessors", where + ".attributes." + name); !e.empty()) {
+                        if (auto e = check(ref, "accessors", where + ".attributes." + name);
+                            !e.empty()) {
                             return e;
                         }
                     }
@@ -1033,7 +1131,8 @@ std::string locate_bad_reference(const fs::path& path) {
         for (std::size_t a = 0; a < j["accessors"].size(); ++a) {
             const auto& acc = j["accessors"][a];
             if (acc.is_object() && acc.contains("bufferView")) {
-                if (auto e = check(acc["bufferView"], "bufferViews", "accessors[" + std::to_string(a) + "].bufferView");
+                if (auto e = check(acc["bufferView"], "bufferViews",
+                                   "accessors[" + std::to_string(a) + "].bufferView");
                     !e.empty()) {
                     return e;
                 }
@@ -1056,18 +1155,19 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     // Every file tinygltf reads (buffers, images) is recorded: the scene's inputs, which a
     // caller must never overwrite.
     std::vector<fs::path> read_files{path};
-    tinygltf::FsCallbacks fs_callbacks{&tinygltf::FileExists, &tinygltf::ExpandFilePath,
-                                       [](std::vector<unsigned char>* out, std::string* err, const std::string& file,
-                                          void* user) {
-                                           static_cast<std::vector<fs::path>*>(user)->push_back(file);
-                                           return tinygltf::ReadWholeFile(out, err, file, nullptr);
-                                       },
-                                       &tinygltf::WriteWholeFile, &read_files};
+    tinygltf::FsCallbacks fs_callbacks{
+        &tinygltf::FileExists, &tinygltf::ExpandFilePath,
+        [](std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
+            static_cast<std::vector<fs::path>*>(user)->push_back(file);
+            return tinygltf::ReadWholeFile(out, err, file, nullptr);
+        },
+        &tinygltf::WriteWholeFile, &read_files};
     gltf.SetFsCallbacks(fs_callbacks);
     tinygltf::Model model;
     std::string err, warn;
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     const bool ok = ext == ".glb" ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
                                   : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
     if (!warn.empty()) {

@@ -28,7 +28,7 @@
 namespace texel::scene {
 
 struct GltfOptions {
-    std::optional<int> scene;            // glTF scene index; default: the file's default scene
+    std::optional<int> scene;  // glTF scene index; default: the file's default scene
     std::uint32_t max_texture_dimension = 16384;
 };
 

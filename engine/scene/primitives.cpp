@@ -81,15 +81,16 @@ Mesh make_cube(float size) {
         glm::vec3 n, right, down;
     };
     const Face faces[6] = {
-        {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}},  {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}},
-        {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},    {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}},
-        {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}},   {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}},
+        {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}},
+        {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},   {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}},
+        {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}},
     };
     for (const Face& f : faces) {
         const auto base = static_cast<std::uint32_t>(m.vertices.size());
         const glm::vec2 corners[4] = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};
         for (const glm::vec2& uv : corners) {
-            const glm::vec3 p = (f.n + f.right * (uv.x * 2.0f - 1.0f) + f.down * (uv.y * 2.0f - 1.0f)) * h;
+            const glm::vec3 p =
+                (f.n + f.right * (uv.x * 2.0f - 1.0f) + f.down * (uv.y * 2.0f - 1.0f)) * h;
             m.vertices.push_back({p, f.n, uv});
         }
         m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
@@ -136,7 +137,8 @@ Mesh make_blob(std::uint32_t slices, std::uint32_t stacks) {
         const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
         const float phi = std::atan2(d.x, d.z);
         const float st = std::sin(theta);
-        const float r = 1.0f + 0.3f * st * st * std::cos(3.0f * phi) + 0.15f * std::cos(2.0f * theta);
+        const float r =
+            1.0f + 0.3f * st * st * std::cos(3.0f * phi) + 0.15f * std::cos(2.0f * theta);
         v.position = d * r;
     }
     compute_smooth_normals(m);

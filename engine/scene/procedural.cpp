@@ -13,7 +13,8 @@ void put(image::Image& img, std::uint32_t x, std::uint32_t y, glm::vec3 c) {
 }
 
 glm::vec3 hue(float h) {
-    const glm::vec3 k = glm::abs(glm::fract(glm::vec3(h) + glm::vec3(0.0f, 2.0f / 3.0f, 1.0f / 3.0f)) * 6.0f - 3.0f);
+    const glm::vec3 k = glm::abs(
+        glm::fract(glm::vec3(h) + glm::vec3(0.0f, 2.0f / 3.0f, 1.0f / 3.0f)) * 6.0f - 3.0f);
     return glm::clamp(k - 1.0f, 0.0f, 1.0f);
 }
 
@@ -58,7 +59,8 @@ image::Image lat_long_texture(std::uint32_t width) {
 }
 
 image::Image marked_checker_texture(std::uint32_t size, std::uint32_t cells) {
-    image::Image img = checker_texture(size, size, cells, cells, {0.85f, 0.82f, 0.75f}, {0.25f, 0.35f, 0.55f});
+    image::Image img =
+        checker_texture(size, size, cells, cells, {0.85f, 0.82f, 0.75f}, {0.25f, 0.35f, 0.55f});
     const std::uint32_t m = size / 5;
     for (std::uint32_t y = size / 16; y < size / 16 + m; ++y) {
         for (std::uint32_t x = size / 16; x < size / 16 + m; ++x) {

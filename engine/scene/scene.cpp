@@ -24,12 +24,18 @@ Bounds Scene::bounds() const {
 
 int Material::texture(TextureSlot slot) const {
     switch (slot) {
-        case kSlotBaseColor: return base_color_texture;
-        case kSlotMetallicRoughness: return metallic_roughness_texture;
-        case kSlotNormal: return normal_texture;
-        case kSlotOcclusion: return occlusion_texture;
-        case kSlotEmissive: return emissive_texture;
-        case kSlotCount: break;
+        case kSlotBaseColor:
+            return base_color_texture;
+        case kSlotMetallicRoughness:
+            return metallic_roughness_texture;
+        case kSlotNormal:
+            return normal_texture;
+        case kSlotOcclusion:
+            return occlusion_texture;
+        case kSlotEmissive:
+            return emissive_texture;
+        case kSlotCount:
+            break;
     }
     return -1;
 }
@@ -46,7 +52,8 @@ std::array<glm::vec3, 2> TexCoordMap::rows() const {
     // its TextureTransformTest model (green = correct, red = rotated the wrong way)
     // agree with this one, and a test renders that model.
     const float c = std::cos(rotation), s = std::sin(rotation);
-    return {glm::vec3(c * scale.x, s * scale.y, offset.x), glm::vec3(-s * scale.x, c * scale.y, offset.y)};
+    return {glm::vec3(c * scale.x, s * scale.y, offset.x),
+            glm::vec3(-s * scale.x, c * scale.y, offset.y)};
 }
 
 Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect) {
@@ -55,7 +62,8 @@ Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect) {
     Camera c;
     c.name = "automatic";
     c.fov_y_deg = spec.fov_y_deg;
-    const float distance = spec.distance_scale * math::framing_distance(radius, spec.fov_y_deg, aspect);
+    const float distance =
+        spec.distance_scale * math::framing_distance(radius, spec.fov_y_deg, aspect);
     c.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
     // Depth range around the sphere: near as far out as the sphere allows (never closer
     // than 1/1000 of the far plane, to keep depth precision), far just behind it.

@@ -38,7 +38,13 @@ enum class Filter : std::uint8_t { Nearest, Linear };
 // Between mip levels: None samples level 0 only (GL's NEAREST / LINEAR minification);
 // Nearest and Linear give GL's *_MIPMAP_NEAREST and *_MIPMAP_LINEAR.
 enum class MipFilter : std::uint8_t { None, Nearest, Linear };
-enum class Wrap : std::uint8_t { Repeat, MirroredRepeat, ClampToEdge, ClampToBorder, MirrorClampToEdge };
+enum class Wrap : std::uint8_t {
+    Repeat,
+    MirroredRepeat,
+    ClampToEdge,
+    ClampToBorder,
+    MirrorClampToEdge
+};
 enum class Border : std::uint8_t { TransparentBlack, OpaqueBlack, OpaqueWhite, Custom };
 // Filtering done in the shader on top of the sampler (lavapipe has no VK_EXT_filter_cubic):
 // bicubic from bilinear taps on the level textureQueryLod picks.
@@ -62,7 +68,7 @@ struct Sampler {
     bool default_filter = false;
     float lod_bias = 0.0f;
     float min_lod = 0.0f;
-    float max_lod = 1000.0f;       // VK_LOD_CLAMP_NONE
+    float max_lod = 1000.0f;  // VK_LOD_CLAMP_NONE
     ShaderFilter shader_filter = ShaderFilter::None;
     RipMap ripmap = RipMap::None;
 };
@@ -95,7 +101,9 @@ struct TexCoordMap {
     glm::vec2 offset{0.0f};
     float rotation = 0.0f;  // radians; rotates the coordinates counter-clockwise
     glm::vec2 scale{1.0f};
-    bool has_transform() const { return offset != glm::vec2(0.0f) || rotation != 0.0f || scale != glm::vec2(1.0f); }
+    bool has_transform() const {
+        return offset != glm::vec2(0.0f) || rotation != 0.0f || scale != glm::vec2(1.0f);
+    }
     // Rows of the 2x3 matrix: s' = dot(row0, (s, t, 1)), t' = dot(row1, (s, t, 1)).
     std::array<glm::vec3, 2> rows() const;
 };
@@ -114,22 +122,22 @@ struct Material {
     std::string name;
     Shading shading = Shading::BlinnPhong;
     glm::vec4 base_color{1.0f};
-    int base_color_texture = -1;  // index into Scene::textures, -1 = none
-    float specular = 0.15f;       // Blinn-Phong: specular reflectance
-    float shininess = 32.0f;      // Blinn-Phong: exponent
-    float metallic = 1.0f;        // MetallicRoughness (glTF defaults)
-    float roughness = 1.0f;       // perceptual roughness, clamped away from 0 when shading
+    int base_color_texture = -1;          // index into Scene::textures, -1 = none
+    float specular = 0.15f;               // Blinn-Phong: specular reflectance
+    float shininess = 32.0f;              // Blinn-Phong: exponent
+    float metallic = 1.0f;                // MetallicRoughness (glTF defaults)
+    float roughness = 1.0f;               // perceptual roughness, clamped away from 0 when shading
     int metallic_roughness_texture = -1;  // data texture: G = roughness, B = metallic
-    int normal_texture = -1;      // tangent-space normal map (glTF: +Y green); needs Mesh::tangents
-    float normal_scale = 1.0f;    // scales the map's x and y
-    int occlusion_texture = -1;   // data texture: R = ambient occlusion
+    int normal_texture = -1;     // tangent-space normal map (glTF: +Y green); needs Mesh::tangents
+    float normal_scale = 1.0f;   // scales the map's x and y
+    int occlusion_texture = -1;  // data texture: R = ambient occlusion
     float occlusion_strength = 1.0f;
-    glm::vec3 emissive{0.0f};     // linear, already multiplied by KHR_materials_emissive_strength
-    int emissive_texture = -1;    // colour texture, multiplied by `emissive`
+    glm::vec3 emissive{0.0f};   // linear, already multiplied by KHR_materials_emissive_strength
+    int emissive_texture = -1;  // colour texture, multiplied by `emissive`
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
-    bool unlit = false;           // KHR_materials_unlit: base colour only, no lighting
-    bool double_sided = false;    // no back-face culling (lit from both sides)
+    bool unlit = false;         // KHR_materials_unlit: base colour only, no lighting
+    bool double_sided = false;  // no back-face culling (lit from both sides)
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 
     int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none
@@ -150,12 +158,12 @@ enum class LightType : std::uint8_t { Directional, Point, Spot };
 struct Light {
     LightType type = LightType::Directional;
     glm::vec3 direction{0.4f, 0.8f, 0.45f};  // directional and spot: towards the light, world space
-    glm::vec3 position{0.0f};                 // point and spot, world space
+    glm::vec3 position{0.0f};                // point and spot, world space
     glm::vec3 color{1.0f};
     float intensity = 1.0f;
-    float range = 0.0f;                       // 0 = unlimited
-    float inner_cone = 0.0f;                  // spot, radians from the axis
-    float outer_cone = 0.785398f;             // spot, radians (glTF default pi/4)
+    float range = 0.0f;            // 0 = unlimited
+    float inner_cone = 0.0f;       // spot, radians from the axis
+    float outer_cone = 0.785398f;  // spot, radians (glTF default pi/4)
 };
 inline constexpr std::size_t kMaxLights = 16;  // drawn per frame; more are dropped with a warning
 
@@ -165,16 +173,19 @@ struct Camera {
     std::string name;
     math::CameraPose pose;
     Projection projection = Projection::Perspective;
-    float fov_y_deg = 45.0f;   // perspective
-    float ortho_ymag = 1.0f;   // orthographic: half the view height (the width follows the image aspect)
+    float fov_y_deg = 45.0f;  // perspective
+    float ortho_ymag =
+        1.0f;  // orthographic: half the view height (the width follows the image aspect)
     float near_plane = 0.05f;
     float far_plane = 100.0f;
-    bool placed = true;        // glTF: false for a camera no node of the scene uses
+    bool placed = true;  // glTF: false for a camera no node of the scene uses
 
     // Vulkan clip-space projection for an image of width / height `aspect`
     // (orthographic: ymag tall, ymag * aspect wide).
     glm::mat4 projection_matrix(float aspect) const;
-    glm::mat4 view_projection(float aspect) const { return projection_matrix(aspect) * math::view_matrix(pose); }
+    glm::mat4 view_projection(float aspect) const {
+        return projection_matrix(aspect) * math::view_matrix(pose);
+    }
 };
 
 struct Bounds {

@@ -10,9 +10,10 @@ namespace {
 
 glm::dvec3 perpendicular(const glm::dvec3& n) {
     // Cross with the axis least aligned with n: never (near) parallel, so never zero.
-    const glm::dvec3 a = std::fabs(n.x) <= std::fabs(n.y) && std::fabs(n.x) <= std::fabs(n.z) ? glm::dvec3(1, 0, 0)
-                         : std::fabs(n.y) <= std::fabs(n.z)                                 ? glm::dvec3(0, 1, 0)
-                                                                                             : glm::dvec3(0, 0, 1);
+    const glm::dvec3 a = std::fabs(n.x) <= std::fabs(n.y) && std::fabs(n.x) <= std::fabs(n.z)
+                             ? glm::dvec3(1, 0, 0)
+                         : std::fabs(n.y) <= std::fabs(n.z) ? glm::dvec3(0, 1, 0)
+                                                            : glm::dvec3(0, 0, 1);
     return glm::normalize(glm::cross(n, a));
 }
 
@@ -29,7 +30,9 @@ double corner_angle(const glm::dvec3& at, const glm::dvec3& b, const glm::dvec3&
 
 Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out, int uv_set) {
     const bool second_set = uv_set == 1 && mesh.uv1.size() == mesh.vertices.size();
-    auto uv_of = [&](std::uint32_t i) { return glm::dvec2(second_set ? mesh.uv1[i] : mesh.vertices[i].uv); };
+    auto uv_of = [&](std::uint32_t i) {
+        return glm::dvec2(second_set ? mesh.uv1[i] : mesh.vertices[i].uv);
+    };
     TangentStats stats;
     struct Accum {
         glm::dvec3 t{0.0};

@@ -18,9 +18,9 @@
 namespace texel::scene {
 
 struct TangentStats {
-    std::size_t split_vertices = 0;       // duplicated on mirror seams
-    std::size_t degenerate_triangles = 0; // no usable texture-coordinate area
-    std::size_t fallback_vertices = 0;    // no tangent from any triangle
+    std::size_t split_vertices = 0;        // duplicated on mirror seams
+    std::size_t degenerate_triangles = 0;  // no usable texture-coordinate area
+    std::size_t fallback_vertices = 0;     // no tangent from any triangle
 };
 
 // A copy of `mesh` with `tangents` filled (vertices added where seams split them; the

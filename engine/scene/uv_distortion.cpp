@@ -60,7 +60,8 @@ UvDistortion measure_uv_distortion(const Mesh& mesh) {
         // Triangle in its own plane: e1 along x.
         const glm::dvec3 x = e1 / len1;
         const glm::dvec3 y = glm::cross(n / nlen, x);
-        const double p11 = len1, p12 = glm::dot(e2, x), p22 = glm::dot(e2, y);  // P = [[p11, p12], [0, p22]]
+        const double p11 = len1, p12 = glm::dot(e2, x),
+                     p22 = glm::dot(e2, y);  // P = [[p11, p12], [0, p22]]
         const glm::dvec2 d1 = glm::dvec2(v1.uv) - glm::dvec2(v0.uv);
         const glm::dvec2 d2 = glm::dvec2(v2.uv) - glm::dvec2(v0.uv);
         // J = U P^-1 with U = [d1 d2] (columns), P^-1 = [[1/p11, -p12/(p11 p22)], [0, 1/p22]].

@@ -12,7 +12,9 @@
 namespace texel::scene {
 namespace {
 
-glm::dvec3 to_d(const glm::vec3& v) { return glm::dvec3(v); }
+glm::dvec3 to_d(const glm::vec3& v) {
+    return glm::dvec3(v);
+}
 
 // Circular mean of values on [0, 1) with period 1.
 double circular_mean(const std::vector<double>& values) {
@@ -37,7 +39,8 @@ std::uint64_t bits(float f) {
 
 }  // namespace
 
-math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermediate, math::ProjectionMethod method) {
+math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermediate,
+                                 math::ProjectionMethod method) {
     glm::dvec3 lo(std::numeric_limits<double>::max());
     glm::dvec3 hi(-std::numeric_limits<double>::max());
     for (const Vertex& v : mesh.vertices) {
@@ -93,15 +96,18 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
         if (intermediate == math::Intermediate::Box) {
             const glm::dvec3 centroid =
                 (to_d(mesh.vertices[idx[0]].position) + to_d(mesh.vertices[idx[1]].position) +
-                 to_d(mesh.vertices[idx[2]].position)) / 3.0;
-            const glm::dvec3 normal = to_d(mesh.vertices[idx[0]].normal) + to_d(mesh.vertices[idx[1]].normal) +
+                 to_d(mesh.vertices[idx[2]].position)) /
+                3.0;
+            const glm::dvec3 normal = to_d(mesh.vertices[idx[0]].normal) +
+                                      to_d(mesh.vertices[idx[1]].normal) +
                                       to_d(mesh.vertices[idx[2]].normal);
             const int face = mapping.map(centroid, normal).face;
             bool moved = false;
             for (int k = 0; k < 3; ++k) {
                 if (samples[idx[k]].face != face) {
-                    uv[k] = mapping.map_on_face(to_d(mesh.vertices[idx[k]].position),
-                                                to_d(mesh.vertices[idx[k]].normal), face)
+                    uv[k] = mapping
+                                .map_on_face(to_d(mesh.vertices[idx[k]].position),
+                                             to_d(mesh.vertices[idx[k]].normal), face)
                                 .uv;
                     moved = true;
                 }
@@ -150,14 +156,16 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
             emit(idx[k], uv[k]);
         }
     }
-    stats.added_vertices = out.vertices.size() > mesh.vertices.size() ? out.vertices.size() - mesh.vertices.size() : 0;
+    stats.added_vertices =
+        out.vertices.size() > mesh.vertices.size() ? out.vertices.size() - mesh.vertices.size() : 0;
     if (stats_out) {
         *stats_out = stats;
     }
     return out;
 }
 
-void apply_uv_mapping(Scene& scene, math::Intermediate intermediate, math::ProjectionMethod method) {
+void apply_uv_mapping(Scene& scene, math::Intermediate intermediate,
+                      math::ProjectionMethod method) {
     for (Mesh& mesh : scene.meshes) {
         mesh = generate_uvs(mesh, intermediate, method);
     }

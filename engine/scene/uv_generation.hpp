@@ -20,14 +20,15 @@
 namespace texel::scene {
 
 struct UvGenerationStats {
-    std::size_t seam_triangles = 0;   // unwrapped across the periodic seam
-    std::size_t pole_triangles = 0;   // had a vertex with an undefined periodic coordinate
-    std::size_t face_triangles = 0;   // box: vertices moved onto one face
-    std::size_t added_vertices = 0;   // duplicates created by the three fixes
-    std::size_t fallback_vertices = 0; // vertices whose method fell back (MapStatus != Ok)
+    std::size_t seam_triangles = 0;     // unwrapped across the periodic seam
+    std::size_t pole_triangles = 0;     // had a vertex with an undefined periodic coordinate
+    std::size_t face_triangles = 0;     // box: vertices moved onto one face
+    std::size_t added_vertices = 0;     // duplicates created by the three fixes
+    std::size_t fallback_vertices = 0;  // vertices whose method fell back (MapStatus != Ok)
 };
 
-math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermediate, math::ProjectionMethod method);
+math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermediate,
+                                 math::ProjectionMethod method);
 
 // A copy of `mesh` with new texture coordinates (positions, normals and triangles kept;
 // vertices duplicated where a fix needs it).

@@ -11,15 +11,16 @@ namespace fs = std::filesystem;
 Result<SourceFile> IncludeResolver::read(const std::string& name) const {
     std::ifstream in(m_root / name, std::ios::binary);
     if (!in) {
-        return make_error(ErrorCode::NotFound, (m_root / name).string() + ": shader source not found");
+        return make_error(ErrorCode::NotFound,
+                          (m_root / name).string() + ": shader source not found");
     }
     std::ostringstream s;
     s << in.rdbuf();
     return SourceFile{name, s.str()};
 }
 
-Result<SourceFile> IncludeResolver::resolve(const std::string& requested, const std::string& includer,
-                                            bool system) const {
+Result<SourceFile> IncludeResolver::resolve(const std::string& requested,
+                                            const std::string& includer, bool system) const {
     std::vector<fs::path> candidates;
     if (!system) {
         candidates.push_back(fs::path(includer).parent_path() / requested);
@@ -33,10 +34,12 @@ Result<SourceFile> IncludeResolver::resolve(const std::string& requested, const 
         }
     }
     return make_error(ErrorCode::NotFound, includer + ": #include \"" + requested +
-                                               "\": not found beside it or in " + (m_root / "include").string());
+                                               "\": not found beside it or in " +
+                                               (m_root / "include").string());
 }
 
-Result<std::map<std::string, std::string>> IncludeResolver::closure(const SourceFile& source) const {
+Result<std::map<std::string, std::string>> IncludeResolver::closure(
+    const SourceFile& source) const {
     static const std::regex include_line(R"(^\s*#\s*include\s*([<"])([^>"]+)[>"])");
     std::map<std::string, std::string> found;
     std::vector<SourceFile> pending{source};

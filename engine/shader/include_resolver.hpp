@@ -20,7 +20,8 @@ public:
     explicit IncludeResolver(std::filesystem::path root) : m_root(std::move(root)) {}
 
     // `includer` is the root-relative name of the file holding the directive.
-    Result<SourceFile> resolve(const std::string& requested, const std::string& includer, bool system) const;
+    Result<SourceFile> resolve(const std::string& requested, const std::string& includer,
+                               bool system) const;
 
     // Every file reachable from `source` through include lines, keyed by name. Directives
     // inside inactive #if blocks are followed too: the key may be too wide, never too narrow.

@@ -29,12 +29,18 @@ constexpr std::uint32_t kSpirvMagic = 0x07230203u;
 
 EShLanguage glslang_stage(ShaderStage s) {
     switch (s) {
-        case ShaderStage::Vertex: return EShLangVertex;
-        case ShaderStage::Fragment: return EShLangFragment;
-        case ShaderStage::Compute: return EShLangCompute;
-        case ShaderStage::Geometry: return EShLangGeometry;
-        case ShaderStage::TessControl: return EShLangTessControl;
-        case ShaderStage::TessEvaluation: return EShLangTessEvaluation;
+        case ShaderStage::Vertex:
+            return EShLangVertex;
+        case ShaderStage::Fragment:
+            return EShLangFragment;
+        case ShaderStage::Compute:
+            return EShLangCompute;
+        case ShaderStage::Geometry:
+            return EShLangGeometry;
+        case ShaderStage::TessControl:
+            return EShLangTessControl;
+        case ShaderStage::TessEvaluation:
+            return EShLangTessEvaluation;
     }
     return EShLangVertex;
 }
@@ -75,7 +81,8 @@ private:
     std::map<std::string, std::string>& m_seen;
 };
 
-std::string source_line(const std::map<std::string, std::string>& files, const std::string& name, int line) {
+std::string source_line(const std::map<std::string, std::string>& files, const std::string& name,
+                        int line) {
     auto it = files.find(name);
     if (it == files.end() || line < 1) {
         return {};
@@ -101,8 +108,8 @@ std::string format_log(const std::string& log, const std::map<std::string, std::
         std::smatch m;
         if (std::regex_match(line, m, located)) {
             const int n = std::stoi(m[3].str());
-            out += m[2].str() + ":" + m[3].str() + ": " + (m[1].str() == "ERROR" ? "error" : "warning") + ": " +
-                   m[4].str() + "\n";
+            out += m[2].str() + ":" + m[3].str() + ": " +
+                   (m[1].str() == "ERROR" ? "error" : "warning") + ": " + m[4].str() + "\n";
             const std::string src = source_line(files, m[2].str(), n);
             if (!src.empty()) {
                 out += "  " + std::to_string(n) + " | " + src + "\n";
@@ -148,25 +155,38 @@ void write_cached(const fs::path& file, const std::vector<std::uint32_t>& spirv)
 
 const char* stage_name(ShaderStage stage) {
     switch (stage) {
-        case ShaderStage::Vertex: return "vertex";
-        case ShaderStage::Fragment: return "fragment";
-        case ShaderStage::Compute: return "compute";
-        case ShaderStage::Geometry: return "geometry";
-        case ShaderStage::TessControl: return "tessellation control";
-        case ShaderStage::TessEvaluation: return "tessellation evaluation";
+        case ShaderStage::Vertex:
+            return "vertex";
+        case ShaderStage::Fragment:
+            return "fragment";
+        case ShaderStage::Compute:
+            return "compute";
+        case ShaderStage::Geometry:
+            return "geometry";
+        case ShaderStage::TessControl:
+            return "tessellation control";
+        case ShaderStage::TessEvaluation:
+            return "tessellation evaluation";
     }
     return "?";
 }
 
 Result<ShaderStage> stage_from_path(const fs::path& path) {
     const std::string ext = path.extension().string();
-    if (ext == ".vert") return ShaderStage::Vertex;
-    if (ext == ".frag") return ShaderStage::Fragment;
-    if (ext == ".comp") return ShaderStage::Compute;
-    if (ext == ".geom") return ShaderStage::Geometry;
-    if (ext == ".tesc") return ShaderStage::TessControl;
-    if (ext == ".tese") return ShaderStage::TessEvaluation;
-    return make_error(ErrorCode::InvalidArgument, path.string() + ": unknown shader stage for extension '" + ext + "'");
+    if (ext == ".vert")
+        return ShaderStage::Vertex;
+    if (ext == ".frag")
+        return ShaderStage::Fragment;
+    if (ext == ".comp")
+        return ShaderStage::Compute;
+    if (ext == ".geom")
+        return ShaderStage::Geometry;
+    if (ext == ".tesc")
+        return ShaderStage::TessControl;
+    if (ext == ".tese")
+        return ShaderStage::TessEvaluation;
+    return make_error(ErrorCode::InvalidArgument,
+                      path.string() + ": unknown shader stage for extension '" + ext + "'");
 }
 
 std::string compiler_identity() {
@@ -180,9 +200,12 @@ ShaderCompiler::ShaderCompiler(fs::path shader_root, fs::path cache_dir)
     glslang::InitializeProcess();  // reference-counted inside glslang
 }
 
-ShaderCompiler::~ShaderCompiler() { glslang::FinalizeProcess(); }
+ShaderCompiler::~ShaderCompiler() {
+    glslang::FinalizeProcess();
+}
 
-Result<CompiledShader> ShaderCompiler::compile_file(const std::string& path, const Defines& defines) {
+Result<CompiledShader> ShaderCompiler::compile_file(const std::string& path,
+                                                    const Defines& defines) {
     auto stage = stage_from_path(path);
     TEXEL_TRY(stage);
     auto file = IncludeResolver(m_root).read(path);
@@ -190,8 +213,9 @@ Result<CompiledShader> ShaderCompiler::compile_file(const std::string& path, con
     return compile_source(path, file->text, *stage, defines);
 }
 
-Result<CompiledShader> ShaderCompiler::compile_source(const std::string& name, const std::string& source,
-                                                      ShaderStage stage, const Defines& defines) {
+Result<CompiledShader> ShaderCompiler::compile_source(const std::string& name,
+                                                      const std::string& source, ShaderStage stage,
+                                                      const Defines& defines) {
     Timer timer;
     const IncludeResolver resolver(m_root);
     std::map<std::string, std::string> files;
@@ -244,8 +268,8 @@ Result<CompiledShader> ShaderCompiler::compile_source(const std::string& name, c
     glslang::TProgram program;
     program.addShader(&shader);
     if (!program.link(messages)) {
-        return make_error(ErrorCode::CompileError,
-                          "shader " + name + " failed to link:\n" + format_log(program.getInfoLog(), files));
+        return make_error(ErrorCode::CompileError, "shader " + name + " failed to link:\n" +
+                                                       format_log(program.getInfoLog(), files));
     }
     glslang::SpvOptions options;
     options.generateDebugInfo = false;
@@ -254,8 +278,9 @@ Result<CompiledShader> ShaderCompiler::compile_source(const std::string& name, c
     spv::SpvBuildLogger logger;
     glslang::GlslangToSpv(*program.getIntermediate(lang), out.spirv, &logger, &options);
     if (out.spirv.empty()) {
-        return make_error(ErrorCode::CompileError, "shader " + name + ": SPIR-V generation failed: " +
-                                                       logger.getAllMessages());
+        return make_error(
+            ErrorCode::CompileError,
+            "shader " + name + ": SPIR-V generation failed: " + logger.getAllMessages());
     }
     ++m_stats.compiled;
     if (cacheable) {

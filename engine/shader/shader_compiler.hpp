@@ -22,7 +22,14 @@
 
 namespace texel::shader {
 
-enum class ShaderStage : std::uint8_t { Vertex, Fragment, Compute, Geometry, TessControl, TessEvaluation };
+enum class ShaderStage : std::uint8_t {
+    Vertex,
+    Fragment,
+    Compute,
+    Geometry,
+    TessControl,
+    TessEvaluation
+};
 
 const char* stage_name(ShaderStage stage);
 // From the file extension: .vert .frag .comp .geom .tesc .tese
@@ -57,8 +64,8 @@ public:
 
     // Compiles source text that is not on disk; `name` is used in messages and for
     // resolving includes relative to the root.
-    Result<CompiledShader> compile_source(const std::string& name, const std::string& source, ShaderStage stage,
-                                          const Defines& defines = {});
+    Result<CompiledShader> compile_source(const std::string& name, const std::string& source,
+                                          ShaderStage stage, const Defines& defines = {});
 
     const CompilerStats& stats() const { return m_stats; }
     const std::filesystem::path& root() const { return m_root; }

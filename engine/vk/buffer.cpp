@@ -29,7 +29,9 @@ Result<Buffer> Buffer::create(Context& ctx, const BufferDesc& desc, const std::s
     VkMemoryPropertyFlags required = 0;
     VkMemoryPropertyFlags preferred = 0;
     switch (desc.memory) {
-        case MemoryUse::DeviceLocal: required = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT; break;
+        case MemoryUse::DeviceLocal:
+            required = VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+            break;
         case MemoryUse::Upload:
             required = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT;
             preferred = VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
@@ -42,7 +44,8 @@ Result<Buffer> Buffer::create(Context& ctx, const BufferDesc& desc, const std::s
     auto allocation = ctx.allocator().allocate(req, required, preferred, name);
     TEXEL_TRY(allocation);
     b.m_allocation = std::move(*allocation);
-    VK_CHECK(vkBindBufferMemory(ctx.device(), handle, b.m_allocation.memory(), b.m_allocation.offset()));
+    VK_CHECK(
+        vkBindBufferMemory(ctx.device(), handle, b.m_allocation.memory(), b.m_allocation.offset()));
     return b;
 }
 

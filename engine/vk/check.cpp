@@ -8,7 +8,8 @@ namespace texel::vk {
 const char* result_name(VkResult result) {
     switch (result) {
 #define TEXEL_RESULT_CASE(name) \
-    case name: return #name;
+    case name:                  \
+        return #name;
         TEXEL_RESULT_CASE(VK_SUCCESS)
         TEXEL_RESULT_CASE(VK_NOT_READY)
         TEXEL_RESULT_CASE(VK_TIMEOUT)
@@ -39,7 +40,8 @@ const char* result_name(VkResult result) {
         TEXEL_RESULT_CASE(VK_ERROR_OUT_OF_DATE_KHR)
         TEXEL_RESULT_CASE(VK_ERROR_VALIDATION_FAILED_EXT)
 #undef TEXEL_RESULT_CASE
-        default: return "VK_RESULT_UNKNOWN";
+        default:
+            return "VK_RESULT_UNKNOWN";
     }
 }
 

@@ -26,10 +26,10 @@ inline Error vk_error(VkResult result, const std::string& what) {
 
 }  // namespace texel::vk
 
-#define VK_CHECK(expr)                                                          \
-    do {                                                                        \
-        const VkResult vk_check_result_ = (expr);                               \
-        if (vk_check_result_ != VK_SUCCESS) {                                   \
+#define VK_CHECK(expr)                                                                      \
+    do {                                                                                    \
+        const VkResult vk_check_result_ = (expr);                                           \
+        if (vk_check_result_ != VK_SUCCESS) {                                               \
             ::texel::vk::detail::check_failed(#expr, vk_check_result_, __FILE__, __LINE__); \
-        }                                                                       \
+        }                                                                                   \
     } while (false)

@@ -35,7 +35,8 @@ Status submit_and_wait(Context& ctx, const std::function<void(VkCommandBuffer)>&
     submit.pCommandBufferInfos = &cmd_info;
     VkResult r = vkQueueSubmit2(ctx.queue(), 1, &submit, fence);
     if (r == VK_SUCCESS) {
-        r = vkWaitForFences(ctx.device(), 1, &fence_handle, VK_TRUE, std::numeric_limits<std::uint64_t>::max());
+        r = vkWaitForFences(ctx.device(), 1, &fence_handle, VK_TRUE,
+                            std::numeric_limits<std::uint64_t>::max());
     }
     vkFreeCommandBuffers(ctx.device(), ctx.command_pool(), 1, &cmd);
     if (r != VK_SUCCESS) {

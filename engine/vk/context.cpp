@@ -41,7 +41,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagB
 }
 
 VkDebugUtilsMessengerCreateInfoEXT messenger_info(Context::MessageCounters* counters) {
-    VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    VkDebugUtilsMessengerCreateInfoEXT info{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     info.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT |
                            VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
@@ -57,8 +58,9 @@ bool layer_present(const char* name) {
     vkEnumerateInstanceLayerProperties(&n, nullptr);
     std::vector<VkLayerProperties> layers(n);
     vkEnumerateInstanceLayerProperties(&n, layers.data());
-    return std::any_of(layers.begin(), layers.end(),
-                       [&](const VkLayerProperties& l) { return std::strcmp(l.layerName, name) == 0; });
+    return std::any_of(layers.begin(), layers.end(), [&](const VkLayerProperties& l) {
+        return std::strcmp(l.layerName, name) == 0;
+    });
 }
 
 Result<VkInstance> create_instance(bool validation, bool sync_validation,
@@ -66,10 +68,11 @@ Result<VkInstance> create_instance(bool validation, bool sync_validation,
     std::uint32_t loader_version = 0;
     vkEnumerateInstanceVersion(&loader_version);
     if (loader_version < VK_API_VERSION_1_3) {
-        return make_error(ErrorCode::Unsupported, "the Vulkan loader supports only " +
-                                                      std::to_string(VK_API_VERSION_MAJOR(loader_version)) + "." +
-                                                      std::to_string(VK_API_VERSION_MINOR(loader_version)) +
-                                                      "; texel needs Vulkan 1.3");
+        return make_error(ErrorCode::Unsupported,
+                          "the Vulkan loader supports only " +
+                              std::to_string(VK_API_VERSION_MAJOR(loader_version)) + "." +
+                              std::to_string(VK_API_VERSION_MINOR(loader_version)) +
+                              "; texel needs Vulkan 1.3");
     }
     VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
     app.pApplicationName = "texel";
@@ -82,7 +85,8 @@ Result<VkInstance> create_instance(bool validation, bool sync_validation,
     info.pApplicationInfo = &app;
 
     VkDebugUtilsMessengerCreateInfoEXT debug = messenger_info(counters);
-    const VkValidationFeatureEnableEXT sync_feature = VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
+    const VkValidationFeatureEnableEXT sync_feature =
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT;
     VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
     if (validation) {
         if (!layer_present(kValidationLayer)) {
@@ -162,11 +166,16 @@ std::vector<Candidate> usable_devices(VkInstance instance) {
 
 int type_rank(VkPhysicalDeviceType type) {
     switch (type) {
-        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-        case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-        default: return 4;
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return 0;
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return 1;
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return 2;
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return 3;
+        default:
+            return 4;
     }
 }
 
@@ -180,49 +189,61 @@ std::string lower(std::string_view s) {
 std::string describe(const std::vector<Candidate>& devices) {
     std::string s;
     for (const auto& d : devices) {
-        s += "\n  " + std::to_string(d.info.index) + ": " + d.info.name + " (" + device_type_name(d.info.type) + ")";
+        s += "\n  " + std::to_string(d.info.index) + ": " + d.info.name + " (" +
+             device_type_name(d.info.type) + ")";
     }
     return s.empty() ? " none" : s;
 }
 
-Result<Candidate> choose_device(const std::vector<Candidate>& devices, const std::string& selector) {
+Result<Candidate> choose_device(const std::vector<Candidate>& devices,
+                                const std::string& selector) {
     if (devices.empty()) {
         return make_error(ErrorCode::NotFound,
-                          "no Vulkan 1.3 device with dynamic rendering, synchronization2 and maintenance4 was found "
+                          "no Vulkan 1.3 device with dynamic rendering, synchronization2 and "
+                          "maintenance4 was found "
                           "(for the CPU driver lavapipe: apt-get install mesa-vulkan-drivers)");
     }
     if (selector.empty()) {
-        return *std::min_element(devices.begin(), devices.end(), [](const Candidate& a, const Candidate& b) {
-            return type_rank(a.info.type) < type_rank(b.info.type);
-        });
+        return *std::min_element(devices.begin(), devices.end(),
+                                 [](const Candidate& a, const Candidate& b) {
+                                     return type_rank(a.info.type) < type_rank(b.info.type);
+                                 });
     }
     std::uint32_t index = 0;
-    const auto [end, ec] = std::from_chars(selector.data(), selector.data() + selector.size(), index);
+    const auto [end, ec] =
+        std::from_chars(selector.data(), selector.data() + selector.size(), index);
     if (ec == std::errc() && end == selector.data() + selector.size()) {
         if (index < devices.size()) {
             return devices[index];
         }
-        return make_error(ErrorCode::NotFound, "--device " + selector + ": no device with that index; devices:" +
-                                                   describe(devices));
+        return make_error(
+            ErrorCode::NotFound,
+            "--device " + selector + ": no device with that index; devices:" + describe(devices));
     }
     for (const auto& d : devices) {
         if (lower(d.info.name).find(lower(selector)) != std::string::npos) {
             return d;
         }
     }
-    return make_error(ErrorCode::NotFound,
-                      "--device " + selector + ": no device name contains it; devices:" + describe(devices));
+    return make_error(
+        ErrorCode::NotFound,
+        "--device " + selector + ": no device name contains it; devices:" + describe(devices));
 }
 
 }  // namespace
 
 const char* device_type_name(VkPhysicalDeviceType type) {
     switch (type) {
-        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return "discrete GPU";
-        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return "integrated GPU";
-        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return "virtual GPU";
-        case VK_PHYSICAL_DEVICE_TYPE_CPU: return "CPU";
-        default: return "other";
+        case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+            return "discrete GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+            return "integrated GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+            return "virtual GPU";
+        case VK_PHYSICAL_DEVICE_TYPE_CPU:
+            return "CPU";
+        default:
+            return "other";
     }
 }
 
@@ -247,7 +268,8 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     }
     std::unique_ptr<Context> ctx(new Context());
     Timer timer;
-    auto instance = create_instance(desc.validation, desc.synchronization_validation, ctx->m_counters.get());
+    auto instance =
+        create_instance(desc.validation, desc.synchronization_validation, ctx->m_counters.get());
     TEXEL_TRY(instance);
     ctx->m_instance = *instance;
     if (desc.validation) {
@@ -270,9 +292,10 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     vkEnumerateDeviceExtensionProperties(ctx->m_physical, nullptr, &ext_count, nullptr);
     std::vector<VkExtensionProperties> exts(ext_count);
     vkEnumerateDeviceExtensionProperties(ctx->m_physical, nullptr, &ext_count, exts.data());
-    const bool has_custom_border = std::any_of(exts.begin(), exts.end(), [](const VkExtensionProperties& e) {
-        return std::strcmp(e.extensionName, VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME) == 0;
-    });
+    const bool has_custom_border =
+        std::any_of(exts.begin(), exts.end(), [](const VkExtensionProperties& e) {
+            return std::strcmp(e.extensionName, VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME) == 0;
+        });
     VkPhysicalDeviceCustomBorderColorFeaturesEXT have_border{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
     VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
@@ -291,13 +314,15 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     want13.dynamicRendering = VK_TRUE;
     want13.synchronization2 = VK_TRUE;
     want13.maintenance4 = VK_TRUE;
-    VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES, &want13};
+    VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
+                                            &want13};
     want12.samplerMirrorClampToEdge = have12.samplerMirrorClampToEdge;
     VkPhysicalDeviceFeatures2 want{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &want12};
     want.features.samplerAnisotropy = have.features.samplerAnisotropy;
 
     ctx->m_features.sampler_anisotropy = have.features.samplerAnisotropy;
-    ctx->m_features.max_anisotropy = have.features.samplerAnisotropy ? ctx->limits().maxSamplerAnisotropy : 1.0f;
+    ctx->m_features.max_anisotropy =
+        have.features.samplerAnisotropy ? ctx->limits().maxSamplerAnisotropy : 1.0f;
     ctx->m_features.sampler_mirror_clamp_to_edge = have12.samplerMirrorClampToEdge;
     ctx->m_features.custom_border_color = custom_border;
 
@@ -326,7 +351,8 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     vkGetDeviceQueue(ctx->m_device, ctx->m_queue_family, 0, &ctx->m_queue);
 
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-    pool.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT | VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+    pool.flags =
+        VK_COMMAND_POOL_CREATE_TRANSIENT_BIT | VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
     pool.queueFamilyIndex = ctx->m_queue_family;
     VkCommandPool cmd_pool = VK_NULL_HANDLE;
     VK_CHECK(vkCreateCommandPool(ctx->m_device, &pool, nullptr, &cmd_pool));
@@ -334,8 +360,8 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     ctx->m_allocator = std::make_unique<Allocator>(ctx->m_device, ctx->m_physical);
     ctx->m_device_ms = timer.elapsed_ms();
 
-    log::info("device: " + ctx->m_info.name + " (" + device_type_name(ctx->m_info.type) + ", Vulkan " +
-              std::to_string(VK_API_VERSION_MAJOR(ctx->m_info.api_version)) + "." +
+    log::info("device: " + ctx->m_info.name + " (" + device_type_name(ctx->m_info.type) +
+              ", Vulkan " + std::to_string(VK_API_VERSION_MAJOR(ctx->m_info.api_version)) + "." +
               std::to_string(VK_API_VERSION_MINOR(ctx->m_info.api_version)) + "." +
               std::to_string(VK_API_VERSION_PATCH(ctx->m_info.api_version)) + ")" +
               (desc.validation ? ", validation on" : ""));

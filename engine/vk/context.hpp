@@ -40,7 +40,7 @@ struct EnabledFeatures {
     bool sampler_anisotropy = false;
     float max_anisotropy = 1.0f;
     bool sampler_mirror_clamp_to_edge = false;
-    bool timestamps = false;  // graphics queue writes timestamps
+    bool timestamps = false;           // graphics queue writes timestamps
     bool custom_border_color = false;  // VK_EXT_custom_border_color, without a format
 };
 

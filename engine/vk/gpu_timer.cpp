@@ -38,8 +38,9 @@ std::optional<double> GpuTimer::elapsed_ms() const {
         return std::nullopt;
     }
     std::uint64_t stamps[2] = {};
-    const VkResult r = vkGetQueryPoolResults(m_device, m_pool, 0, 2, sizeof stamps, stamps, sizeof(std::uint64_t),
-                                             VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    const VkResult r =
+        vkGetQueryPoolResults(m_device, m_pool, 0, 2, sizeof stamps, stamps, sizeof(std::uint64_t),
+                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
     if (r != VK_SUCCESS || stamps[1] < stamps[0]) {
         return std::nullopt;
     }

@@ -13,7 +13,8 @@ ImageDesc ImageDesc::texture_2d(std::uint32_t w, std::uint32_t h, VkFormat forma
     d.width = w;
     d.height = h;
     d.mip_levels = mipmapped ? image::mip_level_count(w, h) : 1;
-    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT |
+              VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
     return d;
 }
 
@@ -62,16 +63,19 @@ Result<Image> Image::create(Context& ctx, const ImageDesc& desc, const std::stri
                                       ? ctx.limits().maxImageDimensionCube
                                       : ctx.limits().maxImageDimension2D;
     if (desc.width > max_dim || desc.height > max_dim) {
-        return make_error(ErrorCode::InvalidArgument,
-                          name + ": " + std::to_string(desc.width) + "x" + std::to_string(desc.height) +
-                              " exceeds the device limit of " + std::to_string(max_dim));
+        return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(desc.width) +
+                                                          "x" + std::to_string(desc.height) +
+                                                          " exceeds the device limit of " +
+                                                          std::to_string(max_dim));
     }
     VkImageFormatProperties fmt;
-    VkResult r = vkGetPhysicalDeviceImageFormatProperties(ctx.physical_device(), desc.format, VK_IMAGE_TYPE_2D,
-                                                          VK_IMAGE_TILING_OPTIMAL, desc.usage, desc.flags, &fmt);
-    if (r == VK_ERROR_FORMAT_NOT_SUPPORTED || (r == VK_SUCCESS && !(fmt.sampleCounts & desc.samples))) {
-        return make_error(ErrorCode::Unsupported, name + ": format " + std::to_string(desc.format) + " with " +
-                                                      std::to_string(desc.samples) +
+    VkResult r = vkGetPhysicalDeviceImageFormatProperties(ctx.physical_device(), desc.format,
+                                                          VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL,
+                                                          desc.usage, desc.flags, &fmt);
+    if (r == VK_ERROR_FORMAT_NOT_SUPPORTED ||
+        (r == VK_SUCCESS && !(fmt.sampleCounts & desc.samples))) {
+        return make_error(ErrorCode::Unsupported, name + ": format " + std::to_string(desc.format) +
+                                                      " with " + std::to_string(desc.samples) +
                                                       " samples is not supported for this use on " +
                                                       ctx.device_info().name);
     }
@@ -102,7 +106,8 @@ Result<Image> Image::create(Context& ctx, const ImageDesc& desc, const std::stri
     auto allocation = ctx.allocator().allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0, name);
     TEXEL_TRY(allocation);
     img.m_allocation = std::move(*allocation);
-    VK_CHECK(vkBindImageMemory(ctx.device(), handle, img.m_allocation.memory(), img.m_allocation.offset()));
+    VK_CHECK(vkBindImageMemory(ctx.device(), handle, img.m_allocation.memory(),
+                               img.m_allocation.offset()));
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = handle;

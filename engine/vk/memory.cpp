@@ -26,7 +26,9 @@ Allocation& Allocation::operator=(Allocation&& other) noexcept {
     return *this;
 }
 
-Allocation::~Allocation() { release(); }
+Allocation::~Allocation() {
+    release();
+}
 
 void Allocation::release() {
     if (m_owner) {
@@ -45,7 +47,8 @@ Allocator::Allocator(VkDevice device, VkPhysicalDevice physical) : m_device(devi
     m_atom = std::max<VkDeviceSize>(1, props.limits.nonCoherentAtomSize);
 }
 
-Result<Allocation> Allocator::allocate(const VkMemoryRequirements& requirements, VkMemoryPropertyFlags required,
+Result<Allocation> Allocator::allocate(const VkMemoryRequirements& requirements,
+                                       VkMemoryPropertyFlags required,
                                        VkMemoryPropertyFlags preferred, const std::string& what) {
     int chosen = -1;
     for (std::uint32_t i = 0; i < m_props.memoryTypeCount; ++i) {
@@ -59,7 +62,8 @@ Result<Allocation> Allocator::allocate(const VkMemoryRequirements& requirements,
         }
     }
     if (chosen < 0) {
-        return make_error(ErrorCode::Unsupported, what + ": no memory type with the required properties");
+        return make_error(ErrorCode::Unsupported,
+                          what + ": no memory type with the required properties");
     }
     VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     info.allocationSize = requirements.size;
@@ -67,7 +71,8 @@ Result<Allocation> Allocator::allocate(const VkMemoryRequirements& requirements,
     VkDeviceMemory memory = VK_NULL_HANDLE;
     const VkResult r = vkAllocateMemory(m_device, &info, nullptr, &memory);
     if (r != VK_SUCCESS) {
-        return vk_error(r, what + ": vkAllocateMemory of " + std::to_string(requirements.size) + " bytes");
+        return vk_error(
+            r, what + ": vkAllocateMemory of " + std::to_string(requirements.size) + " bytes");
     }
     Allocation a;
     a.m_memory = UniqueDeviceMemory(m_device, memory);

@@ -45,8 +45,8 @@ private:
 struct MemoryStats {
     std::uint64_t bytes_in_use = 0;
     std::uint64_t peak_bytes = 0;
-    std::uint32_t allocations = 0;       // live
-    std::uint32_t total_allocations = 0; // ever made
+    std::uint32_t allocations = 0;        // live
+    std::uint32_t total_allocations = 0;  // ever made
 };
 
 class Allocator {
@@ -57,8 +57,9 @@ public:
 
     // `required` must all be present; among those, a type with `preferred` as well wins.
     // Host-visible memory comes back persistently mapped. `what` names the resource in errors.
-    Result<Allocation> allocate(const VkMemoryRequirements& requirements, VkMemoryPropertyFlags required,
-                                VkMemoryPropertyFlags preferred, const std::string& what);
+    Result<Allocation> allocate(const VkMemoryRequirements& requirements,
+                                VkMemoryPropertyFlags required, VkMemoryPropertyFlags preferred,
+                                const std::string& what);
 
     const MemoryStats& stats() const { return m_stats; }
     VkDeviceSize non_coherent_atom() const { return m_atom; }

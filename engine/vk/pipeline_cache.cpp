@@ -21,8 +21,8 @@ bool header_matches(const std::vector<char>& data, const VkPhysicalDevicePropert
         return false;
     }
     std::memcpy(&header, data.data(), sizeof header);
-    return header.headerVersion == VK_PIPELINE_CACHE_HEADER_VERSION_ONE && header.vendorID == props.vendorID &&
-           header.deviceID == props.deviceID &&
+    return header.headerVersion == VK_PIPELINE_CACHE_HEADER_VERSION_ONE &&
+           header.vendorID == props.vendorID && header.deviceID == props.deviceID &&
            std::memcmp(header.pipelineCacheUUID, props.pipelineCacheUUID, VK_UUID_SIZE) == 0;
 }
 
@@ -36,7 +36,8 @@ PipelineCache::PipelineCache(Context& ctx, fs::path file) : m_ctx(&ctx), m_file(
             data.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
         }
         if (!data.empty() && !header_matches(data, ctx.properties())) {
-            log::info("pipeline cache " + m_file.string() + " is for another device or driver; starting empty");
+            log::info("pipeline cache " + m_file.string() +
+                      " is for another device or driver; starting empty");
             data.clear();
         }
     }
@@ -49,7 +50,9 @@ PipelineCache::PipelineCache(Context& ctx, fs::path file) : m_ctx(&ctx), m_file(
     m_cache = UniquePipelineCache(ctx.device(), cache);
 }
 
-PipelineCache::~PipelineCache() { save(); }
+PipelineCache::~PipelineCache() {
+    save();
+}
 
 void PipelineCache::save() const {
     if (m_file.empty() || !m_cache) {

@@ -29,21 +29,26 @@ Result<VkSampler> SamplerCache::get(const SamplerKey& key) {
     info.addressModeW = key.address_w;
     info.mipLodBias = key.mip_lod_bias;
     info.anisotropyEnable = features.sampler_anisotropy && key.max_anisotropy > 1.0f;
-    info.maxAnisotropy = info.anisotropyEnable ? std::min(key.max_anisotropy, features.max_anisotropy) : 1.0f;
+    info.maxAnisotropy =
+        info.anisotropyEnable ? std::min(key.max_anisotropy, features.max_anisotropy) : 1.0f;
     info.minLod = key.min_lod;
     info.maxLod = key.max_lod;
     info.borderColor = key.border;
     for (VkSamplerAddressMode mode : {key.address_u, key.address_v, key.address_w}) {
-        if (mode == VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE && !features.sampler_mirror_clamp_to_edge) {
-            return make_error(ErrorCode::Unsupported,
-                              "sampler: MIRROR_CLAMP_TO_EDGE is not supported on " + m_ctx->device_info().name);
+        if (mode == VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE &&
+            !features.sampler_mirror_clamp_to_edge) {
+            return make_error(
+                ErrorCode::Unsupported,
+                "sampler: MIRROR_CLAMP_TO_EDGE is not supported on " + m_ctx->device_info().name);
         }
     }
-    VkSamplerCustomBorderColorCreateInfoEXT custom{VK_STRUCTURE_TYPE_SAMPLER_CUSTOM_BORDER_COLOR_CREATE_INFO_EXT};
+    VkSamplerCustomBorderColorCreateInfoEXT custom{
+        VK_STRUCTURE_TYPE_SAMPLER_CUSTOM_BORDER_COLOR_CREATE_INFO_EXT};
     if (key.border == VK_BORDER_COLOR_FLOAT_CUSTOM_EXT) {
         if (!features.custom_border_color) {
-            return make_error(ErrorCode::Unsupported,
-                              "sampler: custom border colours are not supported on " + m_ctx->device_info().name);
+            return make_error(
+                ErrorCode::Unsupported,
+                "sampler: custom border colours are not supported on " + m_ctx->device_info().name);
         }
         for (int i = 0; i < 4; ++i) {
             custom.customBorderColor.float32[i] = key.custom_border[i];

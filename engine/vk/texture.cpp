@@ -16,15 +16,19 @@ namespace texel::vk {
 
 const char* mip_path_name(MipPath path) {
     switch (path) {
-        case MipPath::None: return "none";
-        case MipPath::Blit: return "blit";
-        case MipPath::Cpu: return "cpu";
+        case MipPath::None:
+            return "none";
+        case MipPath::Blit:
+            return "blit";
+        case MipPath::Cpu:
+            return "cpu";
     }
     return "?";
 }
 
 bool can_blit_mips(const Context& ctx, VkFormat format) {
-    const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
+    const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT |
+                                      VK_FORMAT_FEATURE_BLIT_DST_BIT |
                                       VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
     return (ctx.format_properties(format).optimalTilingFeatures & need) == need;
 }
@@ -78,31 +82,39 @@ void record_blit_chain(VkCommandBuffer cmd, const Image& img) {
 
 VkFormat vk_format(image::TexelFormat format) {
     switch (format) {
-        case image::TexelFormat::Rgba8Srgb: return VK_FORMAT_R8G8B8A8_SRGB;
-        case image::TexelFormat::Rgba8Unorm: return VK_FORMAT_R8G8B8A8_UNORM;
-        case image::TexelFormat::Rgba16Unorm: return VK_FORMAT_R16G16B16A16_UNORM;
-        case image::TexelFormat::Rgba16Float: return VK_FORMAT_R16G16B16A16_SFLOAT;
-        case image::TexelFormat::Rgba32Float: return VK_FORMAT_R32G32B32A32_SFLOAT;
+        case image::TexelFormat::Rgba8Srgb:
+            return VK_FORMAT_R8G8B8A8_SRGB;
+        case image::TexelFormat::Rgba8Unorm:
+            return VK_FORMAT_R8G8B8A8_UNORM;
+        case image::TexelFormat::Rgba16Unorm:
+            return VK_FORMAT_R16G16B16A16_UNORM;
+        case image::TexelFormat::Rgba16Float:
+            return VK_FORMAT_R16G16B16A16_SFLOAT;
+        case image::TexelFormat::Rgba32Float:
+            return VK_FORMAT_R32G32B32A32_SFLOAT;
     }
     return VK_FORMAT_UNDEFINED;
 }
 
-Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat texel_format,
-                               bool mipmapped, const std::string& name, bool force_cpu_mips) {
-    return upload_layers(ctx, std::span(&pixels, 1), texel_format, mipmapped, false, name, force_cpu_mips);
+Result<Texture> upload_texture(Context& ctx, const image::Image& pixels,
+                               image::TexelFormat texel_format, bool mipmapped,
+                               const std::string& name, bool force_cpu_mips) {
+    return upload_layers(ctx, std::span(&pixels, 1), texel_format, mipmapped, false, name,
+                         force_cpu_mips);
 }
 
-Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces, image::TexelFormat format,
-                            bool mipmapped, const std::string& name) {
+Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
+                            image::TexelFormat format, bool mipmapped, const std::string& name) {
     if (faces.size() != 6) {
-        return make_error(ErrorCode::InvalidArgument, name + ": a cube needs 6 faces, got " +
-                                                          std::to_string(faces.size()));
+        return make_error(ErrorCode::InvalidArgument,
+                          name + ": a cube needs 6 faces, got " + std::to_string(faces.size()));
     }
     return upload_layers(ctx, faces, format, mipmapped, true, name, false);
 }
 
-Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers, image::TexelFormat texel_format,
-                              bool mipmapped, bool cube, const std::string& name, bool force_cpu_mips) {
+Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers,
+                              image::TexelFormat texel_format, bool mipmapped, bool cube,
+                              const std::string& name, bool force_cpu_mips) {
     if (layers.empty()) {
         return make_error(ErrorCode::InvalidArgument, name + ": no layers");
     }
@@ -112,8 +124,9 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
             return make_error(ErrorCode::InvalidArgument, name + ": image has no pixels");
         }
         if (pixels.channels() != 4 || pixels.type() != image::texel_pixel_type(texel_format)) {
-            return make_error(ErrorCode::InvalidArgument, name + ": pixels do not match format " +
-                                                              image::texel_format_name(texel_format));
+            return make_error(
+                ErrorCode::InvalidArgument,
+                name + ": pixels do not match format " + image::texel_format_name(texel_format));
         }
         if (pixels.width() != first.width() || pixels.height() != first.height()) {
             return make_error(ErrorCode::InvalidArgument, name + ": layers differ in size");
@@ -135,8 +148,10 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     Texture tex;
     tex.image = std::move(*created);
     const ImageDesc& d = tex.image.desc();
-    tex.mip_path = d.mip_levels == 1 ? MipPath::None
-                                     : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
+    tex.mip_path =
+        d.mip_levels == 1
+            ? MipPath::None
+            : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
 
     // What travels through the staging buffer, per layer: level 0, or the CPU pyramid.
     // What travels through the staging buffer, per layer: level 0 (the caller's pixels,
@@ -191,25 +206,27 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     const MipPath path = tex.mip_path;
     GpuTimer mip_timer(ctx);
     const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-               image_barrier(cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
-                                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                                   VK_ACCESS_2_NONE,
-                                   // Both the copy (level 0) and the blits (levels 1+) write after it.
-                                   VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
-                                   VK_ACCESS_2_TRANSFER_WRITE_BIT});
-               vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                      static_cast<std::uint32_t>(copies.size()), copies.data());
-               if (path == MipPath::Blit) {
-                   mip_timer.begin(cmd);
-                   record_blit_chain(cmd, tex.image);
-                   mip_timer.end(cmd);
-               } else {
-                   image_barrier(cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                                       VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                       VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-               }
-           });
+        image_barrier(
+            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                  // Both the copy (level 0) and the blits (levels 1+) write after it.
+                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT});
+        vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle,
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               static_cast<std::uint32_t>(copies.size()), copies.data());
+        if (path == MipPath::Blit) {
+            mip_timer.begin(cmd);
+            record_blit_chain(cmd, tex.image);
+            mip_timer.end(cmd);
+        } else {
+            image_barrier(cmd,
+                          {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        }
+    });
     if (!submitted) {
         return submitted.error();
     }
@@ -224,27 +241,32 @@ Result<image::Image> download_level(Context& ctx, const Texture& texture, image:
                                     std::uint32_t level, std::uint32_t layer) {
     const ImageDesc& d = texture.image.desc();
     if (level >= d.mip_levels || layer >= d.layers) {
-        return make_error(ErrorCode::InvalidArgument, "download_level: level " + std::to_string(level) +
-                                                          " of a " + std::to_string(d.mip_levels) + "-level texture");
+        return make_error(ErrorCode::InvalidArgument,
+                          "download_level: level " + std::to_string(level) + " of a " +
+                              std::to_string(d.mip_levels) + "-level texture");
     }
     image::Image out(image::mip_extent(d.width, level), image::mip_extent(d.height, level), 4,
                      image::texel_pixel_type(format));
-    auto readback = Buffer::create(ctx, BufferDesc::readback(out.size_bytes()), "texture level readback");
+    auto readback =
+        Buffer::create(ctx, BufferDesc::readback(out.size_bytes()), "texture level readback");
     TEXEL_TRY(readback);
     const VkImageSubresourceRange range{d.aspect, level, 1, layer, 1};
     TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        image_barrier(
+            cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
         VkBufferImageCopy copy{};
         copy.imageSubresource = {d.aspect, level, layer, 1};
         copy.imageExtent = {out.width(), out.height(), 1};
-        vkCmdCopyImageToBuffer(cmd, texture.image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
-                               1, &copy);
-        image_barrier(cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        vkCmdCopyImageToBuffer(cmd, texture.image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               readback->handle(), 1, &copy);
+        image_barrier(
+            cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_NONE,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
         transfer_to_host_barrier(cmd);
     }));
     readback->read(out.data(), out.size_bytes());

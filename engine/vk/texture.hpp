@@ -26,11 +26,11 @@ const char* mip_path_name(MipPath path);
 struct Texture {
     Image image;
     MipPath mip_path = MipPath::None;
-    VkDeviceSize base_bytes = 0;  // level 0 texel data
-    VkDeviceSize total_bytes = 0; // all levels' texel data
+    VkDeviceSize base_bytes = 0;       // level 0 texel data
+    VkDeviceSize total_bytes = 0;      // all levels' texel data
     std::optional<double> mip_gpu_ms;  // GPU time of the blit chain (timestamps), Blit path only
-    double staging_ms = 0.0;           // wall time: CPU pyramid (Cpu path), staging buffer, its fill
-    double submit_ms = 0.0;            // wall time: copy (+ blits) submitted and waited for
+    double staging_ms = 0.0;  // wall time: CPU pyramid (Cpu path), staging buffer, its fill
+    double submit_ms = 0.0;   // wall time: copy (+ blits) submitted and waited for
 };
 
 // True when `format` supports BLIT_SRC, BLIT_DST and SAMPLED_IMAGE_FILTER_LINEAR with
@@ -43,16 +43,18 @@ VkFormat vk_format(image::TexelFormat format);
 // is in SHADER_READ_ONLY_OPTIMAL with every level filled (blits, or a CPU pyramid filtered
 // on linear values where the format cannot be blitted).
 // `force_cpu_mips` takes the CPU path even where blits work (for tests and comparisons).
-Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format, bool mipmapped,
-                               const std::string& name, bool force_cpu_mips = false);
+Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format,
+                               bool mipmapped, const std::string& name,
+                               bool force_cpu_mips = false);
 
 // Several same-sized layers: a 2D array (`cube` false, more than one layer) or a cube
 // (`cube` true, six square faces in +x, -x, +y, -y, +z, -z order). Every layer of every
 // level is filled, by blits or the CPU pyramid, like upload_texture.
-Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers, image::TexelFormat format,
-                              bool mipmapped, bool cube, const std::string& name, bool force_cpu_mips = false);
-Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces, image::TexelFormat format,
-                            bool mipmapped, const std::string& name);
+Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers,
+                              image::TexelFormat format, bool mipmapped, bool cube,
+                              const std::string& name, bool force_cpu_mips = false);
+Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
+                            image::TexelFormat format, bool mipmapped, const std::string& name);
 
 // Copies one mip level of one layer of a sampled texture back to the CPU, as stored
 // (4 channels of the format's pixel type). Leaves it in SHADER_READ_ONLY_OPTIMAL.

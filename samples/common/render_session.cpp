@@ -9,9 +9,10 @@ namespace texel::samples {
 Result<std::unique_ptr<RenderSession>> RenderSession::create(const SessionOptions& options) {
     const std::filesystem::path shader_root = paths::shader_dir();
     if (shader_root.empty()) {
-        return make_error(ErrorCode::NotFound, "shader sources not found next to the program (" +
-                                                   (paths::executable_dir() / "../share/texel/shaders").string() +
-                                                   "); set TEXEL_SHADER_DIR");
+        return make_error(ErrorCode::NotFound,
+                          "shader sources not found next to the program (" +
+                              (paths::executable_dir() / "../share/texel/shaders").string() +
+                              "); set TEXEL_SHADER_DIR");
     }
     vk::ContextDesc desc;
     desc.validation = options.validate;
@@ -25,7 +26,8 @@ Result<std::unique_ptr<RenderSession>> RenderSession::create(const SessionOption
     TEXEL_TRY(ctx);
     auto session = std::make_unique<RenderSession>();
     session->context = std::move(*ctx);
-    const std::filesystem::path cache = options.no_cache ? std::filesystem::path() : paths::cache_dir();
+    const std::filesystem::path cache =
+        options.no_cache ? std::filesystem::path() : paths::cache_dir();
     session->compiler = std::make_unique<shader::ShaderCompiler>(shader_root, cache);
     session->pipeline_cache = std::make_unique<vk::PipelineCache>(
         *session->context, cache.empty() ? cache : cache / "pipeline_cache.bin");
@@ -39,9 +41,9 @@ Status RenderSession::check_validation() const {
     if (v.total() == 0) {
         return ok_status();
     }
-    return make_error(ErrorCode::ValidationError, "the validation layer reported " + std::to_string(v.errors) +
-                                                      " errors and " + std::to_string(v.warnings) +
-                                                      " warnings; nothing was written");
+    return make_error(ErrorCode::ValidationError,
+                      "the validation layer reported " + std::to_string(v.errors) + " errors and " +
+                          std::to_string(v.warnings) + " warnings; nothing was written");
 }
 
 }  // namespace texel::samples

@@ -9,12 +9,15 @@ namespace texel::samples {
 
 void add_sample_options(CLI::App& app, std::string& output, SessionOptions& options) {
     app.add_option("-o,--output", output, "Contact sheet to write (.png)")->capture_default_str();
-    app.add_flag("--validate", options.validate, "Enable the Khronos validation layer; any message fails the run");
-    app.add_option("--device", options.device, "Device index or part of its name (default: $TEXEL_DEVICE)");
+    app.add_flag("--validate", options.validate,
+                 "Enable the Khronos validation layer; any message fails the run");
+    app.add_option("--device", options.device,
+                   "Device index or part of its name (default: $TEXEL_DEVICE)");
     app.add_flag("--no-cache", options.no_cache, "Disable texel's SPIR-V and pipeline caches");
 }
 
-Result<std::unique_ptr<RenderSession>> open_session(const std::string& output, const SessionOptions& options) {
+Result<std::unique_ptr<RenderSession>> open_session(const std::string& output,
+                                                    const SessionOptions& options) {
     TEXEL_TRY(image::check_writable(output));
     return RenderSession::create(options);
 }

@@ -16,7 +16,8 @@ namespace texel::samples {
 void add_sample_options(CLI::App& app, std::string& output, SessionOptions& options);
 
 // Checks that `output` can be written, then creates the session: both before any work.
-Result<std::unique_ptr<RenderSession>> open_session(const std::string& output, const SessionOptions& options);
+Result<std::unique_ptr<RenderSession>> open_session(const std::string& output,
+                                                    const SessionOptions& options);
 
 // Returns the process exit code (0, or 1 with the reason on stderr).
 int write_sheet(const RenderSession& session, const std::vector<image::SheetCell>& cells,

@@ -35,11 +35,14 @@ texel::scene::Scene close_up(const texel::scene::Sampler& sampler) {
 
 int main(int argc, char** argv) {
     using namespace texel;
-    CLI::App app{"magnification: nearest, bilinear and bicubic filtering of a 16x16 texture seen close up"};
+    CLI::App app{
+        "magnification: nearest, bilinear and bicubic filtering of a 16x16 texture seen close up"};
     std::string output = "magnification.png";
     std::uint32_t cell = 128;
     samples::SessionOptions options;
-    app.add_option("--cell", cell, "Size of each view in pixels")->check(CLI::Range(16u, 1024u))->capture_default_str();
+    app.add_option("--cell", cell, "Size of each view in pixels")
+        ->check(CLI::Range(16u, 1024u))
+        ->capture_default_str();
     samples::add_sample_options(app, output, options);
     CLI11_PARSE(app, argc, argv);
 

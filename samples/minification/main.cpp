@@ -16,8 +16,12 @@ int main(int argc, char** argv) {
     std::uint32_t width = 160;
     std::uint32_t height = 80;
     samples::SessionOptions options;
-    app.add_option("--cell-width", width, "Width of each view")->check(CLI::Range(16u, 1024u))->capture_default_str();
-    app.add_option("--cell-height", height, "Height of each view")->check(CLI::Range(16u, 1024u))->capture_default_str();
+    app.add_option("--cell-width", width, "Width of each view")
+        ->check(CLI::Range(16u, 1024u))
+        ->capture_default_str();
+    app.add_option("--cell-height", height, "Height of each view")
+        ->check(CLI::Range(16u, 1024u))
+        ->capture_default_str();
     samples::add_sample_options(app, output, options);
     CLI11_PARSE(app, argc, argv);
 
@@ -47,7 +51,8 @@ int main(int argc, char** argv) {
             settings.width = width;
             settings.height = height;
             settings.tonemap = render::Tonemap::None;
-            settings.debug_view = i + 1 == presets.size() ? render::DebugView::MipLevel : render::DebugView::None;
+            settings.debug_view =
+                i + 1 == presets.size() ? render::DebugView::MipLevel : render::DebugView::None;
             auto frame = (*session)->renderer->render(s, settings);
             if (!frame) {
                 return samples::fail(frame.error());

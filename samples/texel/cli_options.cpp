@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <filesystem>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 namespace texel::cli {
@@ -18,11 +18,13 @@ Result<std::vector<float>> parse_floats(const std::string& text, const std::stri
     std::size_t pos = 0;
     while (pos <= text.size()) {
         const std::size_t comma = text.find(',', pos);
-        const std::string part = text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+        const std::string part =
+            text.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
         char* end = nullptr;
         const float v = std::strtof(part.c_str(), &end);
         if (part.empty() || end != part.c_str() + part.size() || !std::isfinite(v)) {
-            return make_error(ErrorCode::InvalidArgument, what + ": '" + part + "' is not a finite number");
+            return make_error(ErrorCode::InvalidArgument,
+                              what + ": '" + part + "' is not a finite number");
         }
         out.push_back(v);
         if (comma == std::string::npos) {
@@ -35,7 +37,8 @@ Result<std::vector<float>> parse_floats(const std::string& text, const std::stri
 
 // CLI::Range lets NaN through (every comparison with NaN is false): this one does not.
 CLI::Validator finite_range(double lo, double hi) {
-    const std::string range = "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]";
+    const std::string range =
+        "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]";
     return CLI::Validator(
         [lo, hi, range](std::string& text) -> std::string {
             double v = 0.0;
@@ -87,7 +90,8 @@ Result<CameraSpec> parse_camera(const std::string& text) {
     if (text == "default") {
         return c;
     }
-    if (!text.empty() && text.size() < 8 && std::all_of(text.begin(), text.end(), [](unsigned char ch) { return std::isdigit(ch); })) {
+    if (!text.empty() && text.size() < 8 &&
+        std::all_of(text.begin(), text.end(), [](unsigned char ch) { return std::isdigit(ch); })) {
         c.kind = CameraSpec::Kind::Index;
         c.index = std::stoi(text);
         return c;
@@ -99,14 +103,16 @@ Result<CameraSpec> parse_camera(const std::string& text) {
         auto v = parse_floats(args, "--camera " + text);
         TEXEL_TRY(v);
         if (v->size() < 2 || v->size() > 3) {
-            return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": orbit takes AZIMUTH,ELEVATION[,DISTANCE]");
+            return make_error(ErrorCode::InvalidArgument,
+                              "--camera " + text + ": orbit takes AZIMUTH,ELEVATION[,DISTANCE]");
         }
         c.kind = CameraSpec::Kind::Orbit;
         c.azimuth_deg = (*v)[0];
         c.elevation_deg = (*v)[1];
         if (v->size() == 3) {
             if ((*v)[2] <= 0.0f) {
-                return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": distance must be positive");
+                return make_error(ErrorCode::InvalidArgument,
+                                  "--camera " + text + ": distance must be positive");
             }
             c.distance = (*v)[2];
         }
@@ -116,7 +122,8 @@ Result<CameraSpec> parse_camera(const std::string& text) {
         auto v = parse_floats(args, "--camera " + text);
         TEXEL_TRY(v);
         if (v->size() != 6) {
-            return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": lookat takes EX,EY,EZ,TX,TY,TZ");
+            return make_error(ErrorCode::InvalidArgument,
+                              "--camera " + text + ": lookat takes EX,EY,EZ,TX,TY,TZ");
         }
         c.kind = CameraSpec::Kind::LookAt;
         for (int i = 0; i < 3; ++i) {
@@ -124,12 +131,15 @@ Result<CameraSpec> parse_camera(const std::string& text) {
             c.target[i] = (*v)[i + 3];
         }
         if (c.eye[0] == c.target[0] && c.eye[1] == c.target[1] && c.eye[2] == c.target[2]) {
-            return make_error(ErrorCode::InvalidArgument, "--camera " + text + ": eye and target coincide");
+            return make_error(ErrorCode::InvalidArgument,
+                              "--camera " + text + ": eye and target coincide");
         }
         return c;
     }
     return make_error(ErrorCode::InvalidArgument,
-                      "--camera " + text + ": expected default, N (a glTF camera), orbit:AZ,EL[,DIST] or lookat:EX,EY,EZ,TX,TY,TZ");
+                      "--camera " + text +
+                          ": expected default, N (a glTF camera), orbit:AZ,EL[,DIST] or "
+                          "lookat:EX,EY,EZ,TX,TY,TZ");
 }
 
 Result<std::array<float, 4>> parse_background(const std::string& text) {
@@ -145,11 +155,13 @@ Result<std::array<float, 4>> parse_background(const std::string& text) {
     if (!text.empty() && text[0] == '#') {
         const std::string hex = text.substr(1);
         if ((hex.size() != 6 && hex.size() != 8) ||
-            !std::all_of(hex.begin(), hex.end(), [](unsigned char ch) { return std::isxdigit(ch); })) {
+            !std::all_of(hex.begin(), hex.end(),
+                         [](unsigned char ch) { return std::isxdigit(ch); })) {
             return bad("not a hex colour");
         }
         for (std::size_t i = 0; i < hex.size() / 2; ++i) {
-            const float v = static_cast<float>(std::stoi(hex.substr(2 * i, 2), nullptr, 16)) / 255.0f;
+            const float v =
+                static_cast<float>(std::stoi(hex.substr(2 * i, 2), nullptr, 16)) / 255.0f;
             // sRGB-encoded like every hex colour; alpha is linear.
             c[i] = i < 3 ? (v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f)) : v;
         }
@@ -169,11 +181,13 @@ Result<std::array<float, 4>> parse_background(const std::string& text) {
     return c;
 }
 
-Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given) {
+Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method,
+                                   bool method_given) {
     UvMapSpec spec;
     if (map.empty()) {
         if (method_given) {
-            return make_error(ErrorCode::InvalidArgument, "--uv-method needs --uv-map sphere|cylinder|box");
+            return make_error(ErrorCode::InvalidArgument,
+                              "--uv-method needs --uv-map sphere|cylinder|box");
         }
         return spec;
     }
@@ -193,13 +207,15 @@ Result<SceneRef> parse_scene(const std::string& text) {
         return SceneRef{text.substr(prefix.size()), ""};
     }
     std::string ext = std::filesystem::path(text).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".gltf" || ext == ".glb") {
         return SceneRef{"", text};
     }
-    return make_error(ErrorCode::Unsupported,
-                      text + ": not a scene texel reads; give a .gltf or .glb file, or builtin:sphere, builtin:plane, "
-                             "builtin:cube, builtin:torus or builtin:blob");
+    return make_error(ErrorCode::Unsupported, text +
+                                                  ": not a scene texel reads; give a .gltf or .glb "
+                                                  "file, or builtin:sphere, builtin:plane, "
+                                                  "builtin:cube, builtin:torus or builtin:blob");
 }
 
 Command parse_command_line(int argc, const char* const* argv) {
@@ -211,87 +227,130 @@ Command parse_command_line(int argc, const char* const* argv) {
     app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
 
     RenderOptions& r = cmd.render;
-    CLI::App* render = app.add_subcommand("render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
-    render->add_option("scene", r.scene,
-                       "A .gltf/.glb file, or builtin:sphere (default), builtin:plane, builtin:cube, builtin:torus, "
-                       "builtin:blob")
+    CLI::App* render = app.add_subcommand(
+        "render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
+    render
+        ->add_option("scene", r.scene,
+                     "A .gltf/.glb file, or builtin:sphere (default), builtin:plane, builtin:cube, "
+                     "builtin:torus, "
+                     "builtin:blob")
         ->capture_default_str();
-    render->add_option("-o,--output", r.output,
-                       "Output file, .png or .exr, never one of the render's inputs; written atomically. When the "
-                       "render itself fails, an earlier .png/.exr at that path is removed; a usage error or a "
-                       "failure before rendering leaves every file as it was")
+    render
+        ->add_option(
+            "-o,--output", r.output,
+            "Output file, .png or .exr, never one of the render's inputs; written atomically. When "
+            "the "
+            "render itself fails, an earlier .png/.exr at that path is removed; a usage error or a "
+            "failure before rendering leaves every file as it was")
         ->required();
-    render->add_option("--background", r.background,
-                       "Colour where nothing is drawn, exactly as given (not lit or tonemapped): R,G,B[,A] linear "
-                       "0..1, #rrggbb[aa], or transparent (PNG and EXR then keep an alpha channel)");
+    render->add_option(
+        "--background", r.background,
+        "Colour where nothing is drawn, exactly as given (not lit or tonemapped): R,G,B[,A] linear "
+        "0..1, #rrggbb[aa], or transparent (PNG and EXR then keep an alpha channel)");
     render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
     render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
-    render->add_option("--camera", r.camera,
-                       "default | N (the glTF file's cameras[N]) | orbit:AZ,EL[,DIST] | lookat:EX,EY,EZ,TX,TY,TZ")
+    render
+        ->add_option("--camera", r.camera,
+                     "default | N (the glTF file's cameras[N]) | orbit:AZ,EL[,DIST] | "
+                     "lookat:EX,EY,EZ,TX,TY,TZ")
         ->capture_default_str();
-    render->add_option("--azimuth", r.azimuth, "Automatic camera: degrees about +y from +z (default 30)");
-    render->add_option("--elevation", r.elevation, "Automatic camera: degrees above the horizon (default 20)");
+    render->add_option("--azimuth", r.azimuth,
+                       "Automatic camera: degrees about +y from +z (default 30)");
+    render->add_option("--elevation", r.elevation,
+                       "Automatic camera: degrees above the horizon (default 20)");
     render->add_option("--distance-scale", r.distance_scale,
-                       "Automatic camera: distance as a multiple of the one that just fits the scene (default 1.1)");
-    render->add_option("--fov", r.fov, "Automatic camera: vertical field of view in degrees (default 45)");
-    render->add_option("--tonemap", r.tonemap, "none (clamp), aces or pbr-neutral (Khronos PBR Neutral)")
+                       "Automatic camera: distance as a multiple of the one that just fits the "
+                       "scene (default 1.1)");
+    render->add_option("--fov", r.fov,
+                       "Automatic camera: vertical field of view in degrees (default 45)");
+    render
+        ->add_option("--tonemap", r.tonemap,
+                     "none (clamp), aces or pbr-neutral (Khronos PBR Neutral)")
         ->capture_default_str();
-    render->add_option("--exposure", r.exposure, "Exposure in EV (colour x 2^EV before tonemapping)")
+    render
+        ->add_option("--exposure", r.exposure, "Exposure in EV (colour x 2^EV before tonemapping)")
         ->capture_default_str();
-    render->add_flag("--stats", r.stats, "Print per-phase times, shader variants, pipelines and memory");
-    render->add_option("--device", r.device, "Device index or part of its name (default: $TEXEL_DEVICE, else "
-                                             "a discrete GPU, else lavapipe)");
-    render->add_flag("--validate", r.validate, "Enable the Khronos validation layer; any message fails the render");
+    render->add_flag("--stats", r.stats,
+                     "Print per-phase times, shader variants, pipelines and memory");
+    render->add_option("--device", r.device,
+                       "Device index or part of its name (default: $TEXEL_DEVICE, else "
+                       "a discrete GPU, else lavapipe)");
+    render->add_flag("--validate", r.validate,
+                     "Enable the Khronos validation layer; any message fails the render");
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
-    render->add_option("--default-anisotropy", r.default_anisotropy,
-                       "glTF samplers that name no filter get trilinear filtering with this anisotropy (1 = off; "
-                       "clamped to the device limit)")
+    render
+        ->add_option("--default-anisotropy", r.default_anisotropy,
+                     "glTF samplers that name no filter get trilinear filtering with this "
+                     "anisotropy (1 = off; "
+                     "clamped to the device limit)")
         ->check(finite_range(1.0, 64.0));
-    render->add_option("--scene", r.gltf_scene, "glTF: which of the file's scenes (default: its default scene)")
+    render
+        ->add_option("--scene", r.gltf_scene,
+                     "glTF: which of the file's scenes (default: its default scene)")
         ->check(CLI::NonNegativeNumber);
     render->add_option("--texture", r.texture,
-                       "Image file to use as every base-colour texture of the scene (PNG, JPEG, TGA, BMP, HDR, EXR); other slots keep their own");
-    render->add_option("--filter", r.filter,
-                       "Texture filtering: point, bilinear, nearest-mipmap-nearest, linear-mipmap-nearest, "
-                       "nearest-mipmap-linear, linear-mipmap-linear (default), aniso-2/4/8/16, ripmap, "
-                       "ripmap-2:1, ripmap-4:1, bicubic-bspline, catmull-rom (bicubic magnification, trilinear "
-                       "minification); applies to every texture of the scene, keeping each one's wrap modes");
-    render->add_option("--uv-map", r.uv_map, "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
-    CLI::Option* uv_method = render->add_option("--uv-method", r.uv_method,
-                                                "How object points meet the intermediate: intermediate-normal, "
-                                                "object-normal or centroid")
-                                 ->capture_default_str();
+                       "Image file to use as every base-colour texture of the scene (PNG, JPEG, "
+                       "TGA, BMP, HDR, EXR); other slots keep their own");
+    render->add_option(
+        "--filter", r.filter,
+        "Texture filtering: point, bilinear, nearest-mipmap-nearest, linear-mipmap-nearest, "
+        "nearest-mipmap-linear, linear-mipmap-linear (default), aniso-2/4/8/16, ripmap, "
+        "ripmap-2:1, ripmap-4:1, bicubic-bspline, catmull-rom (bicubic magnification, trilinear "
+        "minification); applies to every texture of the scene, keeping each one's wrap modes");
+    render->add_option("--uv-map", r.uv_map,
+                       "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
+    CLI::Option* uv_method =
+        render
+            ->add_option("--uv-method", r.uv_method,
+                         "How object points meet the intermediate: intermediate-normal, "
+                         "object-normal or centroid")
+            ->capture_default_str();
 
     DiffOptions& d = cmd.diff;
-    CLI::App* diff = app.add_subcommand("diff", "Compare two images; exit 0 when they match within tolerance, 1 when not");
+    CLI::App* diff = app.add_subcommand(
+        "diff", "Compare two images; exit 0 when they match within tolerance, 1 when not");
     diff->add_option("a", d.a, "First image")->required();
     diff->add_option("b", d.b, "Second image")->required();
-    diff->add_option("--max-abs", d.max_abs, "Largest allowed per-channel difference, 0..1 (1/255 = one 8-bit step)")
+    diff->add_option("--max-abs", d.max_abs,
+                     "Largest allowed per-channel difference, 0..1 (1/255 = one 8-bit step)")
         ->check(finite_range(0.0, 1.0))
         ->capture_default_str();
-    diff->add_option("--max-fail-fraction", d.max_fail_fraction, "Allowed fraction of pixels above --max-abs")
+    diff->add_option("--max-fail-fraction", d.max_fail_fraction,
+                     "Allowed fraction of pixels above --max-abs")
         ->check(finite_range(0.0, 1.0))
         ->capture_default_str();
     diff->add_option("-o,--output", d.output, "Write a difference image (|a-b| x 8)");
 
     ReportOptions& rep = cmd.report;
-    CLI::App* report = app.add_subcommand("report", "Measure a family of settings and write the figures into a folder");
-    report->add_option("name", rep.name,
-                       "filtering: error against GPU time of every minification setting (CSV + plot); "
-                       "uv-distortion: texture stretch of every two-part mapping on each built-in object (CSV)")
+    CLI::App* report = app.add_subcommand(
+        "report", "Measure a family of settings and write the figures into a folder");
+    report
+        ->add_option(
+            "name", rep.name,
+            "filtering: error against GPU time of every minification setting (CSV + plot); "
+            "uv-distortion: texture stretch of every two-part mapping on each built-in object "
+            "(CSV)")
         ->required()
         ->check(CLI::IsMember({"filtering", "uv-distortion"}));
-    report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")->required();
-    report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")->capture_default_str();
-    report->add_option("--supersample", rep.supersample, "filtering: reference samples per pixel along each axis")
+    report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
+        ->required();
+    report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")
+        ->capture_default_str();
+    report
+        ->add_option("--supersample", rep.supersample,
+                     "filtering: reference samples per pixel along each axis")
         ->check(CLI::Range(1u, 32u))
         ->capture_default_str();
-    report->add_option("--frames", rep.frames, "filtering: timed renders per setting (median reported)")
+    report
+        ->add_option("--frames", rep.frames,
+                     "filtering: timed renders per setting (median reported)")
         ->check(CLI::Range(1u, 100u))
         ->capture_default_str();
-    report->add_option("--msaa", rep.msaa, "filtering: samples per pixel of the measured renders, 1 or 4")
+    report
+        ->add_option("--msaa", rep.msaa,
+                     "filtering: samples per pixel of the measured renders, 1 or 4")
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "filtering: enable the Khronos validation layer");

@@ -14,8 +14,9 @@
 namespace texel::cli {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;  // the command ran and failed (render, I/O, validation, diff mismatch)
-inline constexpr int kExitUsage = 2;    // the command line is wrong
+inline constexpr int kExitFailure =
+    1;  // the command ran and failed (render, I/O, validation, diff mismatch)
+inline constexpr int kExitUsage = 2;  // the command line is wrong
 
 struct Size {
     std::uint32_t width = 0;
@@ -28,7 +29,7 @@ Result<Size> parse_size(const std::string& text);
 
 struct CameraSpec {
     enum class Kind { SceneDefault, Orbit, LookAt, Index } kind = Kind::SceneDefault;
-    int index = -1;                 // Index: the glTF file's cameras[index]
+    int index = -1;  // Index: the glTF file's cameras[index]
     float azimuth_deg = 0.0f;
     float elevation_deg = 0.0f;
     std::optional<float> distance;  // orbit: world units; default frames the scene
@@ -61,7 +62,8 @@ struct UvMapSpec {
     math::Intermediate intermediate = math::Intermediate::Sphere;
     math::ProjectionMethod method = math::ProjectionMethod::IntermediateNormal;
 };
-Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method, bool method_given);
+Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method,
+                                   bool method_given);
 
 struct RenderOptions {
     std::string scene = "builtin:sphere";
@@ -80,13 +82,13 @@ struct RenderOptions {
     std::string device;  // default: $TEXEL_DEVICE, else automatic
     bool validate = false;
     bool no_cache = false;
-    int gltf_scene = -1;    // --scene N; -1: the file's default scene
+    int gltf_scene = -1;  // --scene N; -1: the file's default scene
     // glTF samplers that name no filter: trilinear + this anisotropy (1 = off); unset: the
     // device's default (render::default_anisotropy).
     std::optional<float> default_anisotropy;
-    std::string texture;    // replaces every base-colour texture (colour use: sRGB)
-    std::string filter;     // a minification preset name (scene::minification_presets)
-    std::string uv_map;     // "" keeps the meshes' own texture coordinates
+    std::string texture;  // replaces every base-colour texture (colour use: sRGB)
+    std::string filter;   // a minification preset name (scene::minification_presets)
+    std::string uv_map;   // "" keeps the meshes' own texture coordinates
     std::string uv_method = "intermediate-normal";
     std::string background;  // "" keeps the scene's background (lit and tonemapped)
 };
@@ -100,12 +102,12 @@ struct DiffOptions {
 };
 
 struct ReportOptions {
-    std::string name;    // which report: filtering, uv-distortion
-    std::string output;  // folder
-    std::string size = "512x320";     // filtering: image size
-    std::uint32_t supersample = 16;   // filtering: reference samples per pixel side
-    std::uint32_t frames = 15;        // filtering: timed renders per setting
-    std::uint32_t msaa = 1;           // filtering: samples per pixel
+    std::string name;                // which report: filtering, uv-distortion
+    std::string output;              // folder
+    std::string size = "512x320";    // filtering: image size
+    std::uint32_t supersample = 16;  // filtering: reference samples per pixel side
+    std::uint32_t frames = 15;       // filtering: timed renders per setting
+    std::uint32_t msaa = 1;          // filtering: samples per pixel
     bool validate = false;
     std::string device;
 };

@@ -7,18 +7,18 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/log.hpp"
 #include "common/render_session.hpp"
+#include "core/log.hpp"
 #include "core/timer.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
-#include "math/camera.hpp"
-#include "render/renderer.hpp"
 #include "image/ripmap.hpp"
 #include "image/texture_load.hpp"
+#include "math/camera.hpp"
+#include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
-#include "scene/gltf_loader.hpp"
 #include "scene/filter_presets.hpp"
+#include "scene/gltf_loader.hpp"
 #include "scene/uv_generation.hpp"
 #include "vk/context.hpp"
 
@@ -55,12 +55,14 @@ bool same_file(const fs::path& a, const fs::path& b) {
 
 // The output must be a .png or .exr (a usage error otherwise) and must not be one of the
 // command's inputs (`what` names each); nothing on disk is touched either way.
-Status check_output_path(const fs::path& output, const std::vector<std::pair<fs::path, std::string>>& inputs) {
+Status check_output_path(const fs::path& output,
+                         const std::vector<std::pair<fs::path, std::string>>& inputs) {
     TEXEL_TRY(image::output_kind(output));
     for (const auto& [input, what] : inputs) {
         if (!input.empty() && same_file(output, input)) {
-            return make_error(ErrorCode::InvalidArgument, "-o " + output.string() + " is " + what + " (" +
-                                                              input.string() + "); refusing to write over an input");
+            return make_error(ErrorCode::InvalidArgument, "-o " + output.string() + " is " + what +
+                                                              " (" + input.string() +
+                                                              "); refusing to write over an input");
         }
     }
     return ok_status();
@@ -103,25 +105,28 @@ Result<std::optional<scene::AutoCamera>> auto_camera(const RenderOptions& o) {
 // Chooses the render's camera. A glTF file gets the automatic camera unless --camera N
 // picks one of its own; a built-in scene keeps its camera unless an automatic-camera
 // option is given.
-Status apply_camera(const CameraSpec& spec, const std::optional<scene::AutoCamera>& autocam, bool from_file,
-                    float aspect, scene::Scene& scene) {
+Status apply_camera(const CameraSpec& spec, const std::optional<scene::AutoCamera>& autocam,
+                    bool from_file, float aspect, scene::Scene& scene) {
     switch (spec.kind) {
         case CameraSpec::Kind::SceneDefault:
             if (from_file || autocam) {
-                scene.camera = scene::frame_scene(scene, autocam.value_or(scene::AutoCamera{}), aspect);
+                scene.camera =
+                    scene::frame_scene(scene, autocam.value_or(scene::AutoCamera{}), aspect);
             }
             return ok_status();
         case CameraSpec::Kind::Index: {
             if (spec.index >= static_cast<int>(scene.cameras.size())) {
-                return make_error(ErrorCode::NotFound,
-                                  "--camera " + std::to_string(spec.index) + ": " + scene.name + " has " +
-                                      std::to_string(scene.cameras.size()) + " camera(s)");
+                return make_error(ErrorCode::NotFound, "--camera " + std::to_string(spec.index) +
+                                                           ": " + scene.name + " has " +
+                                                           std::to_string(scene.cameras.size()) +
+                                                           " camera(s)");
             }
             const scene::Camera& c = scene.cameras[spec.index];
             if (!c.placed) {
-                return make_error(ErrorCode::NotFound, "--camera " + std::to_string(spec.index) + ": " + scene.name +
-                                                           ": cameras[" + std::to_string(spec.index) +
-                                                           "] is not used by any node of the scene rendered");
+                return make_error(ErrorCode::NotFound,
+                                  "--camera " + std::to_string(spec.index) + ": " + scene.name +
+                                      ": cameras[" + std::to_string(spec.index) +
+                                      "] is not used by any node of the scene rendered");
             }
             scene.camera = c;
             return ok_status();
@@ -129,8 +134,10 @@ Status apply_camera(const CameraSpec& spec, const std::optional<scene::AutoCamer
         case CameraSpec::Kind::Orbit: {
             const scene::Bounds b = scene.bounds();
             const float distance = spec.distance.value_or(
-                1.1f * math::framing_distance(std::max(b.radius(), 1e-3f), scene.camera.fov_y_deg, aspect));
-            scene.camera.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
+                1.1f * math::framing_distance(std::max(b.radius(), 1e-3f), scene.camera.fov_y_deg,
+                                              aspect));
+            scene.camera.pose =
+                math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
             scene.camera.far_plane = std::max(scene.camera.far_plane, distance + 2.0f * b.radius());
             return ok_status();
         }
@@ -159,16 +166,19 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         return usage(autocam.error());
     }
     if (*autocam && camera->kind != CameraSpec::Kind::SceneDefault) {
-        return usage(make_error(ErrorCode::InvalidArgument,
-                                "--azimuth, --elevation, --distance-scale and --fov set the automatic camera; "
-                                "they cannot be combined with --camera " + o.camera));
+        return usage(make_error(
+            ErrorCode::InvalidArgument,
+            "--azimuth, --elevation, --distance-scale and --fov set the automatic camera; "
+            "they cannot be combined with --camera " +
+                o.camera));
     }
     auto tonemap = render::parse_tonemap(o.tonemap);
     if (!tonemap) {
         return usage(tonemap.error());
     }
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
-        return usage(make_error(ErrorCode::InvalidArgument, "--exposure must be a finite EV between -64 and 64"));
+        return usage(make_error(ErrorCode::InvalidArgument,
+                                "--exposure must be a finite EV between -64 and 64"));
     }
     auto uv_spec = parse_uv_mapping(o.uv_map, o.uv_method, uv_method_given);
     if (!uv_spec) {
@@ -186,7 +196,8 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     if (!ref) {
         return fail(ref.error());
     }
-    if (auto output = check_output_path(o.output, {{ref->file, "the scene file"}, {o.texture, "the --texture file"}});
+    if (auto output = check_output_path(
+            o.output, {{ref->file, "the scene file"}, {o.texture, "the --texture file"}});
         !output) {
         return usage(output.error());
     }
@@ -198,7 +209,8 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
     }
-    auto scene = ref->file.empty() ? scene::make_builtin_scene(ref->builtin) : scene::load_gltf(ref->file, gltf_options);
+    auto scene = ref->file.empty() ? scene::make_builtin_scene(ref->builtin)
+                                   : scene::load_gltf(ref->file, gltf_options);
     if (!scene) {
         return fail(scene.error());
     }
@@ -206,8 +218,8 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     for (const fs::path& input : scene->source_files) {
         if (same_file(o.output, input)) {
             return usage(make_error(ErrorCode::InvalidArgument,
-                                    "-o " + o.output + " is a file of the scene " + o.scene + " (" + input.string() +
-                                        "); refusing to write over an input"));
+                                    "-o " + o.output + " is a file of the scene " + o.scene + " (" +
+                                        input.string() + "); refusing to write over an input"));
         }
     }
     if (!o.filter.empty()) {
@@ -219,7 +231,8 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
             for (const auto& p : presets) {
                 names += (names.empty() ? "" : ", ") + p.name;
             }
-            return usage(make_error(ErrorCode::InvalidArgument, "--filter " + o.filter + ": unknown (" + names + ")"));
+            return usage(make_error(ErrorCode::InvalidArgument,
+                                    "--filter " + o.filter + ": unknown (" + names + ")"));
         }
         for (scene::Texture& t : scene->textures) {
             const scene::Sampler kept = t.sampler;
@@ -241,7 +254,8 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         // would be a wrong picture, not a texture swap.
         std::vector<bool> base_colour(scene->textures.size(), false);
         for (const scene::Material& m : scene->materials) {
-            if (m.base_color_texture >= 0 && static_cast<std::size_t>(m.base_color_texture) < base_colour.size()) {
+            if (m.base_color_texture >= 0 &&
+                static_cast<std::size_t>(m.base_color_texture) < base_colour.size()) {
                 base_colour[m.base_color_texture] = true;
             }
         }
@@ -265,19 +279,24 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         if (t.sampler.ripmap == scene::RipMap::None) {
             continue;
         }
-        const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2 ? 1 : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2 : 0;
-        const image::RipAtlasExtent e = image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
+        const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2   ? 1
+                                    : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2
+                                                                                : 0;
+        const image::RipAtlasExtent e =
+            image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
         if (e.width > kMaxRipmapAtlasSide || e.height > kMaxRipmapAtlasSide) {
-            return usage(make_error(ErrorCode::Unsupported,
-                                    "--filter " + o.filter + ": texture \"" + t.name + "\" (" +
-                                        std::to_string(t.pixels.width()) + "x" + std::to_string(t.pixels.height()) +
-                                        ") needs a " + std::to_string(e.width) + "x" + std::to_string(e.height) +
-                                        " rip-map atlas, above " + std::to_string(kMaxRipmapAtlasSide) +
-                                        "; use aniso-16 or a smaller texture"));
+            return usage(make_error(
+                ErrorCode::Unsupported,
+                "--filter " + o.filter + ": texture \"" + t.name + "\" (" +
+                    std::to_string(t.pixels.width()) + "x" + std::to_string(t.pixels.height()) +
+                    ") needs a " + std::to_string(e.width) + "x" + std::to_string(e.height) +
+                    " rip-map atlas, above " + std::to_string(kMaxRipmapAtlasSide) +
+                    "; use aniso-16 or a smaller texture"));
         }
     }
-    if (auto placed = apply_camera(*camera, *autocam, !ref->file.empty(),
-                                   static_cast<float>(size->width) / static_cast<float>(size->height), *scene);
+    if (auto placed = apply_camera(
+            *camera, *autocam, !ref->file.empty(),
+            static_cast<float>(size->width) / static_cast<float>(size->height), *scene);
         !placed) {
         return fail(placed.error());
     }
@@ -307,17 +326,21 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     auto kind = image::output_kind(o.output);
     // A translucent background keeps the alpha channel (straight in PNG, associated in EXR).
     const bool alpha = background && (*background)[3] < 1.0f;
-    const Status saved = *kind == image::FileKind::Exr
-                             ? image::save_image(o.output, result->hdr)
-                             : image::save_image(o.output, alpha ? result->ldr : result->ldr.converted(image::PixelType::U8, 3));
+    const Status saved =
+        *kind == image::FileKind::Exr
+            ? image::save_image(o.output, result->hdr)
+            : image::save_image(
+                  o.output, alpha ? result->ldr : result->ldr.converted(image::PixelType::U8, 3));
     if (!saved) {
         return fail(saved.error());
     }
     result->stats.write_ms = write_timer.elapsed_ms();
     result->stats.scene_load_ms = scene_load_ms;
-    std::printf("wrote %s (%ux%u, %s%s)\n", o.output.c_str(), size->width, size->height,
-                *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG",
-                alpha ? (*kind == image::FileKind::Exr ? ", associated alpha" : " with straight alpha") : "");
+    std::printf(
+        "wrote %s (%ux%u, %s%s)\n", o.output.c_str(), size->width, size->height,
+        *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG",
+        alpha ? (*kind == image::FileKind::Exr ? ", associated alpha" : " with straight alpha")
+              : "");
     if (o.stats) {
         render::print_stats(stdout, result->stats);
     }
@@ -335,7 +358,8 @@ int run_render(const RenderOptions& o, bool uv_method_given) {
     // included, leaves every file as it was.
     if (code != kExitOk && rendering) {
         std::error_code ec;
-        if (fs::is_regular_file(o.output, ec) && image::output_kind(o.output).ok() && fs::remove(o.output, ec)) {
+        if (fs::is_regular_file(o.output, ec) && image::output_kind(o.output).ok() &&
+            fs::remove(o.output, ec)) {
             log::warn("removed the earlier " + o.output + " so no stale output remains");
         }
     }
@@ -344,7 +368,8 @@ int run_render(const RenderOptions& o, bool uv_method_given) {
 
 int run_diff(const DiffOptions& o) {
     if (!o.output.empty()) {
-        if (auto output = check_output_path(o.output, {{o.a, "the first image"}, {o.b, "the second image"}});
+        if (auto output =
+                check_output_path(o.output, {{o.a, "the first image"}, {o.b, "the second image"}});
             !output) {
             return usage(output.error());
         }
@@ -381,8 +406,9 @@ int run_diff(const DiffOptions& o) {
                     static_cast<unsigned long long>(r->nonfinite_pixels));
     }
     std::printf("failing pixels: %llu of %llu (%.6f; allowed %.6f above %.6f)\n",
-                static_cast<unsigned long long>(r->failing_pixels), static_cast<unsigned long long>(r->pixels),
-                r->fail_fraction, o.max_fail_fraction, static_cast<double>(o.max_abs));
+                static_cast<unsigned long long>(r->failing_pixels),
+                static_cast<unsigned long long>(r->pixels), r->fail_fraction, o.max_fail_fraction,
+                static_cast<double>(o.max_abs));
     if (!o.output.empty()) {
         if (auto saved = image::save_image(o.output, image::difference_image(*a, *b)); !saved) {
             return fail(saved.error());
@@ -425,11 +451,16 @@ int run_report(const ReportOptions& o) {
 int run(const Command& command) {
     log::set_verbose(command.verbose);
     switch (command.kind) {
-        case Command::Kind::Render: return run_render(command.render, command.uv_method_given);
-        case Command::Kind::Diff: return run_diff(command.diff);
-        case Command::Kind::Report: return run_report(command.report);
-        case Command::Kind::Devices: return run_devices();
-        case Command::Kind::Exit: return command.exit_code;
+        case Command::Kind::Render:
+            return run_render(command.render, command.uv_method_given);
+        case Command::Kind::Diff:
+            return run_diff(command.diff);
+        case Command::Kind::Report:
+            return run_report(command.report);
+        case Command::Kind::Devices:
+            return run_devices();
+        case Command::Kind::Exit:
+            return command.exit_code;
     }
     return kExitFailure;
 }

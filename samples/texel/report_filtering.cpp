@@ -54,7 +54,9 @@ image::Image encode_display(const image::Image& linear, std::uint32_t factor) {
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
-    return v.empty() ? 0.0 : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+    return v.empty()
+               ? 0.0
+               : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
 }
 
 void mark_pareto(std::vector<Row>& rows) {
@@ -82,8 +84,8 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         return fail(session.error());
     }
     render::Renderer& renderer = *(*session)->renderer;
-    const std::pair<std::string, image::Image> textures[] = {{"checker", plane->textures[0].pixels},
-                                                             {"text", scene::text_like_texture(256)}};
+    const std::pair<std::string, image::Image> textures[] = {
+        {"checker", plane->textures[0].pixels}, {"text", scene::text_like_texture(256)}};
     const auto presets = scene::render_filter_presets();
     const std::size_t total = std::size(textures) * (presets.size() + 1);
     std::size_t step = 0;
@@ -127,7 +129,8 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
                 }
                 times.push_back(frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
                 if (f == 0) {
-                    auto d = image::compare_images(encode_display(frame->hdr, 1), reference, {1.0f, 1.0});
+                    auto d = image::compare_images(encode_display(frame->hdr, 1), reference,
+                                                   {1.0f, 1.0});
                     if (!d) {
                         return fail(d.error());
                     }
@@ -150,23 +153,26 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     mark_pareto(rows);
 
     std::ostringstream csv;
-    csv << "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto,msaa\n";
-    std::printf("%-8s %-24s %8s %8s %8s %10s %10s %s\n", "texture", "setting", "RMSE", "PSNR", "max", "GPU ms",
-                "tex bytes", "pareto");
+    csv << "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,"
+           "pareto,msaa\n";
+    std::printf("%-8s %-24s %8s %8s %8s %10s %10s %s\n", "texture", "setting", "RMSE", "PSNR",
+                "max", "GPU ms", "tex bytes", "pareto");
     for (const Row& r : rows) {
         char line[256];
-        std::snprintf(line, sizeof line, "%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%llu,%s,%u\n", r.texture.c_str(),
-                      r.setting.c_str(), r.rmse, r.psnr, r.max_abs, r.gpu_ms, r.gpu_min, r.gpu_max,
-                      static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "no", o.msaa);
+        std::snprintf(line, sizeof line, "%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%llu,%s,%u\n",
+                      r.texture.c_str(), r.setting.c_str(), r.rmse, r.psnr, r.max_abs, r.gpu_ms,
+                      r.gpu_min, r.gpu_max, static_cast<unsigned long long>(r.texture_bytes),
+                      r.pareto ? "yes" : "no", o.msaa);
         csv << line;
-        std::printf("%-8s %-24s %8.5f %8.2f %8.4f %10.3f %10llu %s\n", r.texture.c_str(), r.setting.c_str(), r.rmse,
-                    r.psnr, r.max_abs, r.gpu_ms, static_cast<unsigned long long>(r.texture_bytes),
-                    r.pareto ? "yes" : "");
+        std::printf("%-8s %-24s %8.5f %8.2f %8.4f %10.3f %10llu %s\n", r.texture.c_str(),
+                    r.setting.c_str(), r.rmse, r.psnr, r.max_abs, r.gpu_ms,
+                    static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "");
     }
 
     image::PlotSpec plot;
     plot.title = "texture filtering: error against GPU time (" + std::to_string(o.width) + "x" +
-                 std::to_string(o.height) + ", MSAA " + std::to_string(o.msaa) + ", filled = Pareto front)";
+                 std::to_string(o.height) + ", MSAA " + std::to_string(o.msaa) +
+                 ", filled = Pareto front)";
     plot.x_label = "scene pass GPU time, ms (median, log scale)";
     plot.y_label = "RMSE vs supersampled reference";
     plot.log_x = true;
@@ -194,7 +200,8 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     if (auto s2 = image::save_image(dir / "filtering.png", *png); !s2) {
         return fail(s2.error());
     }
-    std::printf("wrote %s and %s\n", (dir / "filtering.csv").c_str(), (dir / "filtering.png").c_str());
+    std::printf("wrote %s and %s\n", (dir / "filtering.csv").c_str(),
+                (dir / "filtering.png").c_str());
     return kExitOk;
 }
 

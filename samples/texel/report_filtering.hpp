@@ -23,7 +23,8 @@ struct FilteringReportOptions {
     std::uint32_t height = 320;
     std::uint32_t supersample = 16;
     std::uint32_t frames = 15;  // timed renders per setting; the median is reported
-    std::uint32_t msaa = 1;     // samples per pixel of the measured renders (the reference is supersampled)
+    std::uint32_t msaa =
+        1;  // samples per pixel of the measured renders (the reference is supersampled)
     bool validate = false;
     std::string device;
 };

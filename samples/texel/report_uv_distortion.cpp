@@ -19,21 +19,25 @@ int report_uv_distortion(const std::filesystem::path& dir) {
     using math::Intermediate;
     using math::ProjectionMethod;
     const char* objects[] = {"sphere", "cube", "torus", "blob"};
-    const Intermediate intermediates[] = {Intermediate::Cylinder, Intermediate::Sphere, Intermediate::Box};
-    const ProjectionMethod methods[] = {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal,
-                                        ProjectionMethod::Centroid};
+    const Intermediate intermediates[] = {Intermediate::Cylinder, Intermediate::Sphere,
+                                          Intermediate::Box};
+    const ProjectionMethod methods[] = {ProjectionMethod::IntermediateNormal,
+                                        ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid};
     std::ostringstream csv;
-    csv << "object,intermediate,method,triangles,degenerate,flipped,area_mean,area_max,angle_mean,angle_max,"
+    csv << "object,intermediate,method,triangles,degenerate,flipped,area_mean,area_max,angle_mean,"
+           "angle_max,"
            "seam_triangles,pole_triangles,face_triangles,added_vertices,fallback_vertices,"
            "area_median,area_p95,angle_median,angle_p95\n";
-    std::printf("%-7s %-9s %-20s %8s %5s %5s %9s %9s %9s %9s %9s %9s\n", "object", "interm.", "method", "tris",
-                "degen", "flip", "area_mean", "area_med", "area_p95", "angle_mean", "angle_med", "angle_p95");
+    std::printf("%-7s %-9s %-20s %8s %5s %5s %9s %9s %9s %9s %9s %9s\n", "object", "interm.",
+                "method", "tris", "degen", "flip", "area_mean", "area_med", "area_p95",
+                "angle_mean", "angle_med", "angle_p95");
     image::PlotSpec plot;
     plot.title = "two-part mapping: texture stretch per object (area-weighted medians)";
     plot.x_label = "area distortion, median (log scale; 1 = even texel density)";
     plot.y_label = "angle distortion, median (1 = conformal)";
     plot.log_x = true;
-    const float colors[4][3] = {{0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f}, {0.6f, 0.2f, 0.6f}};
+    const float colors[4][3] = {
+        {0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f}, {0.6f, 0.2f, 0.6f}};
     const int total = 4 * 3 * 3;
     int done = 0;
     for (const char* object : objects) {
@@ -56,19 +60,22 @@ int report_uv_distortion(const std::filesystem::path& dir) {
                 const scene::UvDistortion d = scene::measure_uv_distortion(mapped);
                 char row[512];
                 std::snprintf(row, sizeof row,
-                              "%s,%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f\n",
-                              object, math::intermediate_name(im), math::projection_method_name(pm), d.triangles,
-                              d.degenerate, d.flipped, d.area_mean, d.area_max, d.angle_mean, d.angle_max,
-                              gen.seam_triangles, gen.pole_triangles, gen.face_triangles, gen.added_vertices,
-                              gen.fallback_vertices, d.area_median, d.area_p95, d.angle_median, d.angle_p95);
+                              "%s,%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%zu,%zu,%zu,%.4f,%."
+                              "4f,%.4f,%.4f\n",
+                              object, math::intermediate_name(im), math::projection_method_name(pm),
+                              d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_max,
+                              d.angle_mean, d.angle_max, gen.seam_triangles, gen.pole_triangles,
+                              gen.face_triangles, gen.added_vertices, gen.fallback_vertices,
+                              d.area_median, d.area_p95, d.angle_median, d.angle_p95);
                 csv << row;
-                std::printf("%-7s %-9s %-20s %8zu %5zu %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n", object,
-                            math::intermediate_name(im), math::projection_method_name(pm), d.triangles, d.degenerate,
-                            d.flipped, d.area_mean, d.area_median, d.area_p95, d.angle_mean, d.angle_median,
-                            d.angle_p95);
+                std::printf("%-7s %-9s %-20s %8zu %5zu %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f\n",
+                            object, math::intermediate_name(im), math::projection_method_name(pm),
+                            d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_median,
+                            d.area_p95, d.angle_mean, d.angle_median, d.angle_p95);
                 // Short labels: the intermediate's and the method's initials (cyl/in, sph/c ...).
                 const std::string method = math::projection_method_name(pm);
-                const std::string label = std::string(math::intermediate_name(im)).substr(0, 3) + "/" +
+                const std::string label = std::string(math::intermediate_name(im)).substr(0, 3) +
+                                          "/" +
                                           (pm == ProjectionMethod::IntermediateNormal ? "in"
                                            : pm == ProjectionMethod::ObjectNormal     ? "on"
                                                                                       : "c");

@@ -30,8 +30,8 @@ int run(const std::string& output, const std::string& object, std::uint32_t cell
     settings.msaa = 4;
     std::vector<image::SheetCell> cells;
     for (Intermediate im : {Intermediate::Cylinder, Intermediate::Sphere, Intermediate::Box}) {
-        for (ProjectionMethod pm :
-             {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+        for (ProjectionMethod pm : {ProjectionMethod::IntermediateNormal,
+                                    ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
             scene::Scene s = *base;
             scene::apply_uv_mapping(s, im, pm);
             auto frame = (*session)->renderer->render(s, settings);
@@ -56,12 +56,14 @@ int run(const std::string& output, const std::string& object, std::uint32_t cell
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"two-part-mapping: cylinder, sphere and box intermediates x three projection methods"};
+    CLI::App app{
+        "two-part-mapping: cylinder, sphere and box intermediates x three projection methods"};
     std::string output = "two-part-mapping.png";
     std::string object = "blob";
     std::uint32_t cell = 128;
     texel::samples::SessionOptions options;
-    app.add_option("--object", object, "Built-in object: blob, sphere, cube, torus")->capture_default_str();
+    app.add_option("--object", object, "Built-in object: blob, sphere, cube, torus")
+        ->capture_default_str();
     app.add_option("--cell", cell, "Size of each rendered view in pixels")
         ->check(CLI::Range(16u, 1024u))
         ->capture_default_str();

@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "gpu/cli_fixture.hpp"
@@ -35,7 +35,8 @@ TEST_F(Cli, DefaultRenderWritesThePngAndSaysWhere) {
 }
 
 TEST_F(Cli, ExrOutputIsLinearHalf) {
-    const ProcessResult r = texel({"render", "builtin:cube", "-o", out("cube.exr"), "--size", "64x48", "--validate"});
+    const ProcessResult r =
+        texel({"render", "builtin:cube", "-o", out("cube.exr"), "--size", "64x48", "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto img = image::load_image(out("cube.exr"));
     ASSERT_TRUE(img.ok()) << img.error().message;
@@ -45,20 +46,26 @@ TEST_F(Cli, ExrOutputIsLinearHalf) {
 }
 
 TEST_F(Cli, StatsPrintEveryPhase) {
-    const ProcessResult r = texel({"render", "-o", out("s.png"), "--stats", "--msaa", "4", "--validate",
-                         "--camera", "orbit:10,20", "--tonemap", "none"});
+    const ProcessResult r = texel({"render", "-o", out("s.png"), "--stats", "--msaa", "4",
+                                   "--validate", "--camera", "orbit:10,20", "--tonemap", "none"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (const char* line : {"device: ", "instance creation: ", "device creation: ", "shader compilation: ",
-                             "shader variants: 4\n", "pipeline creation: ", "pipelines: 1\n", "post-process pipelines: 1\n", "upload and mips: ",
-                             "textures: 1 (", "default anisotropy: ", "  sampler: \"lat_long\": mag linear, min linear, mip linear",
-                             "draw: ", " ms GPU", "readback: ", "file write: ", "device memory: "}) {
+    for (const char* line :
+         {"device: ", "instance creation: ", "device creation: ", "shader compilation: ",
+          "shader variants: 4\n", "pipeline creation: ", "pipelines: 1\n",
+          "post-process pipelines: 1\n", "upload and mips: ", "textures: 1 (",
+          "default anisotropy: ", "  sampler: \"lat_long\": mag linear, min linear, mip linear",
+          "draw: ", " ms GPU", "readback: ", "file write: ", "device memory: "}) {
         EXPECT_NE(r.out.find(line), std::string::npos) << "missing '" << line << "' in:\n" << r.out;
     }
 }
 
 TEST_F(Cli, SameInvocationGivesIdenticalFiles) {
-    ASSERT_EQ(texel({"render", "builtin:plane", "-o", out("a.png"), "--size", "96x64"}).exit_code, 0);
-    ASSERT_EQ(texel({"render", "builtin:plane", "-o", out("b.png"), "--size", "96x64", "--no-cache"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "builtin:plane", "-o", out("a.png"), "--size", "96x64"}).exit_code,
+              0);
+    ASSERT_EQ(
+        texel({"render", "builtin:plane", "-o", out("b.png"), "--size", "96x64", "--no-cache"})
+            .exit_code,
+        0);
     EXPECT_EQ(*image::load_image(out("a.png")), *image::load_image(out("b.png")));
 }
 
@@ -72,7 +79,9 @@ TEST_F(Cli, HelpForProgramAndSubcommands) {
     EXPECT_NE(texel({"render", "--help"}).out.find("--msaa"), std::string::npos);
 }
 
-TEST_F(Cli, UnknownSceneIsRefused) { expect_render_failure({"builtin:teapot"}, "unknown scene 'builtin:teapot'"); }
+TEST_F(Cli, UnknownSceneIsRefused) {
+    expect_render_failure({"builtin:teapot"}, "unknown scene 'builtin:teapot'");
+}
 
 TEST_F(Cli, BadSceneFilesAreRefused) {
     expect_render_failure({"model.obj"}, "model.obj: not a scene texel reads");
@@ -83,7 +92,8 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
     expect_render_failure({broken.string()}, "broken_scene.gltf: cannot load glTF");
     // Each bad glTF names the file and the element, exits 1 and leaves no image.
     const fs::path truncated = m_dir.parent_path() / "truncated_scene.glb";
-    std::ofstream(truncated, std::ios::binary) << std::string("glTF\x02\x00\x00\x00\x40\x00\x00\x00", 12);
+    std::ofstream(truncated, std::ios::binary)
+        << std::string("glTF\x02\x00\x00\x00\x40\x00\x00\x00", 12);
     expect_render_failure({truncated.string()}, "truncated_scene.glb: cannot load glTF");
     // A valid scene (a project test scene) edited to break one element at a time.
     auto path = test_scenes::write_test_scene(*test_scenes::find_test_scene("base_color"),
@@ -99,15 +109,22 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
         std::ofstream(p) << text;
         return p.string();
     };
-    expect_render_failure({variant("missing_image.gltf", R"("uri": "quadrants.png")", R"("uri": "no such image.png")")},
+    expect_render_failure({variant("missing_image.gltf", R"("uri": "quadrants.png")",
+                                   R"("uri": "no such image.png")")},
                           "images[0] (no such image.png)");
     std::ofstream(path->parent_path() / "corrupt.png") << "\x89PNG\r\n\x1a\nnot an image";
-    expect_render_failure({variant("corrupt_image.gltf", R"("uri": "quadrants.png")", R"("uri": "corrupt.png")")},
-                          "corrupt_image.gltf: images[0] (corrupt.png)");
-    expect_render_failure({variant("bad_index.gltf", R"("indices": )", R"("indices": 40, "unused": )")},
-                          "bad_index.gltf: meshes[0].primitives[0].indices: accessor 40 does not exist (the file has 4)");
-    expect_render_failure({variant("required.gltf", R"("scene": 0,)", R"("scene": 0, "extensionsRequired": ["KHR_draco_mesh_compression"], "extensionsUsed": ["KHR_draco_mesh_compression"],)")},
-                          "required.gltf: extensionsRequired lists KHR_draco_mesh_compression");
+    expect_render_failure(
+        {variant("corrupt_image.gltf", R"("uri": "quadrants.png")", R"("uri": "corrupt.png")")},
+        "corrupt_image.gltf: images[0] (corrupt.png)");
+    expect_render_failure(
+        {variant("bad_index.gltf", R"("indices": )", R"("indices": 40, "unused": )")},
+        "bad_index.gltf: meshes[0].primitives[0].indices: accessor 40 does not exist (the file has "
+        "4)");
+    expect_render_failure(
+        {variant(
+            "required.gltf", R"("scene": 0,)",
+            R"("scene": 0, "extensionsRequired": ["KHR_draco_mesh_compression"], "extensionsUsed": ["KHR_draco_mesh_compression"],)")},
+        "required.gltf: extensionsRequired lists KHR_draco_mesh_compression");
 }
 
 // The shared glTF sample models, each rendered with validation on (skipped, visibly, when
@@ -118,14 +135,17 @@ TEST_P(SharedModel, RendersWithValidation) {
     const fs::path assets = shared_assets_dir();
     const fs::path gltf = assets / "gltf" / GetParam();
     if (!fs::exists(assets)) {
-        GTEST_SKIP() << "shared assets not found at " << assets << " (set TEXEL_ASSETS_DIR): skipped";
+        GTEST_SKIP() << "shared assets not found at " << assets
+                     << " (set TEXEL_ASSETS_DIR): skipped";
     }
     ASSERT_TRUE(fs::exists(gltf)) << gltf;
-    const ProcessResult r = texel({"render", gltf.string(), "-o", out("model.png"), "--size", "96x96", "--stats"});
+    const ProcessResult r =
+        texel({"render", gltf.string(), "-o", out("model.png"), "--size", "96x96", "--stats"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("pipelines: "), std::string::npos);
     if (std::string(GetParam()) == "BoxTextured/BoxTextured.gltf") {
-        EXPECT_NE(r.out.find("\npipelines: 1\n"), std::string::npos) << "BoxTextured builds exactly one pipeline";
+        EXPECT_NE(r.out.find("\npipelines: 1\n"), std::string::npos)
+            << "BoxTextured builds exactly one pipeline";
         EXPECT_NE(r.out.find("textures: 1 ("), std::string::npos);
     }
     auto img = image::load_image(out("model.png"));
@@ -134,7 +154,8 @@ TEST_P(SharedModel, RendersWithValidation) {
     bool drawn = false;
     for (std::uint32_t y = 32; y < 64 && !drawn; ++y) {
         for (std::uint32_t x = 32; x < 64 && !drawn; ++x) {
-            drawn = img->get(x, y, 0) != img->get(0, 0, 0) || img->get(x, y, 2) != img->get(0, 0, 2);
+            drawn =
+                img->get(x, y, 0) != img->get(0, 0, 0) || img->get(x, y, 2) != img->get(0, 0, 2);
         }
     }
     EXPECT_TRUE(drawn) << GetParam();
@@ -142,18 +163,20 @@ TEST_P(SharedModel, RendersWithValidation) {
 
 INSTANTIATE_TEST_SUITE_P(
     Gltf, SharedModel,
-    ::testing::Values("Box/Box.gltf", "BoxTextured/BoxTextured.gltf",
-                      "BoxTexturedNonPowerOfTwo/BoxTexturedNonPowerOfTwo.gltf",
-                      "TextureSettingsTest/TextureSettingsTest.gltf", "NormalTangentTest/NormalTangentTest.gltf",
-                      "TextureTransformTest/TextureTransformTest.gltf", "OrientationTest/OrientationTest.gltf",
-                      "MultiUVTest/MultiUVTest.gltf", "TextureEncodingTest/TextureEncodingTest.gltf",
-                      "VertexColorTest/VertexColorTest.gltf", "NegativeScaleTest/NegativeScaleTest.gltf",
-                      "BoxWithSpaces/Box With Spaces.gltf",
-                      "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.gltf",
-                      "DamagedHelmet/DamagedHelmet.gltf"),
+    ::testing::Values(
+        "Box/Box.gltf", "BoxTextured/BoxTextured.gltf",
+        "BoxTexturedNonPowerOfTwo/BoxTexturedNonPowerOfTwo.gltf",
+        "TextureSettingsTest/TextureSettingsTest.gltf", "NormalTangentTest/NormalTangentTest.gltf",
+        "TextureTransformTest/TextureTransformTest.gltf", "OrientationTest/OrientationTest.gltf",
+        "MultiUVTest/MultiUVTest.gltf", "TextureEncodingTest/TextureEncodingTest.gltf",
+        "VertexColorTest/VertexColorTest.gltf", "NegativeScaleTest/NegativeScaleTest.gltf",
+        "BoxWithSpaces/Box With Spaces.gltf",
+        "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.gltf",
+        "DamagedHelmet/DamagedHelmet.gltf"),
     [](const auto& param_info) {
         std::string n = fs::path(param_info.param).parent_path().string();
-        n.erase(std::remove_if(n.begin(), n.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }),
+        n.erase(std::remove_if(n.begin(), n.end(),
+                               [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }),
                 n.end());
         return n;
     });
@@ -192,23 +215,28 @@ TEST_F(Cli, UnwritableOutputsAreRefusedBeforeRendering) {
     expect_no_outputs();
 }
 
-
 TEST_F(Cli, DiffReportsMetricsAndExitsByTolerance) {
     ASSERT_EQ(texel({"render", "-o", out("a.png"), "--size", "64x64"}).exit_code, 0);
-    ASSERT_EQ(texel({"render", "-o", out("b.png"), "--size", "64x64", "--exposure", "1"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "-o", out("b.png"), "--size", "64x64", "--exposure", "1"}).exit_code,
+              0);
     ProcessResult same = texel({"diff", out("a.png"), out("a.png")});
     EXPECT_EQ(same.exit_code, 0) << same.err;
     EXPECT_NE(same.out.find("PSNR: inf"), std::string::npos) << same.out;
     EXPECT_NE(same.out.find("PASS"), std::string::npos);
 
-    ProcessResult differ = texel({"diff", out("a.png"), out("b.png"), "--max-abs", "0.01", "-o", out("d.png")});
+    ProcessResult differ =
+        texel({"diff", out("a.png"), out("b.png"), "--max-abs", "0.01", "-o", out("d.png")});
     EXPECT_EQ(differ.exit_code, 1);
-    for (const char* key : {"max abs error:", "mean abs error:", "RMSE:", "PSNR:", "failing pixels:", "FAIL"}) {
+    for (const char* key :
+         {"max abs error:", "mean abs error:", "RMSE:", "PSNR:", "failing pixels:", "FAIL"}) {
         EXPECT_NE(differ.out.find(key), std::string::npos) << key << " in " << differ.out;
     }
     EXPECT_TRUE(fs::exists(out("d.png")));
     EXPECT_EQ(texel({"diff", out("a.png"), out("b.png"), "--max-abs", "1"}).exit_code, 0);
-    EXPECT_EQ(texel({"diff", out("a.png"), out("b.png"), "--max-abs", "0", "--max-fail-fraction", "1"}).exit_code, 0);
+    EXPECT_EQ(
+        texel({"diff", out("a.png"), out("b.png"), "--max-abs", "0", "--max-fail-fraction", "1"})
+            .exit_code,
+        0);
 }
 
 TEST_F(Cli, DiffBadInputNamesTheFile) {
@@ -227,9 +255,9 @@ TEST_F(Cli, DiffBadInputNamesTheFile) {
 }
 
 TEST_F(Cli, VerbosePrintsTheChosenDevice) {
-    for (const std::vector<std::string>& args : {std::vector<std::string>{"-v", "render", "-o", out("v.png"),
-                                                                          "--size", "8x8"},
-                                                 {"render", "-o", out("v.png"), "--size", "8x8", "--verbose"}}) {
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"-v", "render", "-o", out("v.png"), "--size", "8x8"},
+          {"render", "-o", out("v.png"), "--size", "8x8", "--verbose"}}) {
         const ProcessResult r = texel(args);
         EXPECT_EQ(r.exit_code, 0) << r.err;
         EXPECT_NE(r.err.find("device: llvmpipe"), std::string::npos) << r.err;
@@ -239,45 +267,54 @@ TEST_F(Cli, VerbosePrintsTheChosenDevice) {
 TEST_F(Cli, MissingValidationLayerIsAClearFailure) {
     // An empty explicit-layer path hides the installed layer from the loader.
     fs::create_directories(m_dir / "no_layers");
-    const ProcessResult r =
-        texel({"render", "-o", out("x.png"), "--size", "8x8"}, "VK_LAYER_PATH='" + (m_dir / "no_layers").string() + "'");
+    const ProcessResult r = texel({"render", "-o", out("x.png"), "--size", "8x8"},
+                                  "VK_LAYER_PATH='" + (m_dir / "no_layers").string() + "'");
     EXPECT_EQ(r.exit_code, 1);
-    EXPECT_NE(r.err.find("VK_LAYER_KHRONOS_validation is not installed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("VK_LAYER_KHRONOS_validation is not installed"), std::string::npos)
+        << r.err;
     fs::remove(m_dir / "no_layers");
     expect_no_outputs();
 }
 
 TEST_F(Cli, TextureFileAndFilterOptions) {
     // A texture written by texel itself, then used on the plane with a chosen filter.
-    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("tex.png"), "--size", "64x64"}).exit_code, 0);
-    ProcessResult r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40", "--texture",
-                             out("tex.png"), "--filter", "aniso-4", "--stats"});
+    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("tex.png"), "--size", "64x64"}).exit_code,
+              0);
+    ProcessResult r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40",
+                             "--texture", out("tex.png"), "--filter", "aniso-4", "--stats"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("textures: 1 (21844)"), std::string::npos) << r.out;  // 64x64 RGBA8 + mips
-    r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40", "--filter", "ripmap", "--stats"});
+    r = texel({"render", "builtin:plane", "-o", out("p.png"), "--size", "64x40", "--filter",
+               "ripmap", "--stats"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("mips: ripmap (cpu)"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("lit.frag[HAVE_BASE_COLOR_TEXTURE,HAVE_RIPMAP,BASE_COLOR_FILTER=FILTER_RIPMAP]"), std::string::npos) << r.out;
+    EXPECT_NE(
+        r.out.find("lit.frag[HAVE_BASE_COLOR_TEXTURE,HAVE_RIPMAP,BASE_COLOR_FILTER=FILTER_RIPMAP]"),
+        std::string::npos)
+        << r.out;
     for (const char* f : {"tex.png", "p.png"}) {
         fs::remove(out(f));
     }
     expect_render_failure({"--filter", "trilinear"}, "--filter trilinear: unknown", 2);
     expect_render_failure({"--texture", out("missing.png")}, "missing.png: file not found");
     std::ofstream(out("corrupt.jpg")) << "\xff\xd8\xff garbage";
-    const ProcessResult bad = texel({"render", "-o", out("x.png"), "--texture", out("corrupt.jpg")});
+    const ProcessResult bad =
+        texel({"render", "-o", out("x.png"), "--texture", out("corrupt.jpg")});
     EXPECT_EQ(bad.exit_code, 1);
     EXPECT_NE(bad.err.find("corrupt.jpg"), std::string::npos) << bad.err;
     EXPECT_FALSE(fs::exists(out("x.png")));
 }
 
 TEST_F(Cli, UvMappingOptions) {
-    ProcessResult r = texel({"render", "builtin:torus", "-o", out("t.png"), "--size", "32x32", "--uv-map", "box",
-                             "--uv-method", "centroid"});
+    ProcessResult r = texel({"render", "builtin:torus", "-o", out("t.png"), "--size", "32x32",
+                             "--uv-map", "box", "--uv-method", "centroid"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    r = texel({"render", "builtin:blob", "-o", out("b.png"), "--size", "32x32", "--uv-map", "cylinder"});
+    r = texel(
+        {"render", "builtin:blob", "-o", out("b.png"), "--size", "32x32", "--uv-map", "cylinder"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
     // Generated coordinates change the picture.
-    ASSERT_EQ(texel({"render", "builtin:blob", "-o", out("n.png"), "--size", "32x32"}).exit_code, 0);
+    ASSERT_EQ(texel({"render", "builtin:blob", "-o", out("n.png"), "--size", "32x32"}).exit_code,
+              0);
     EXPECT_NE(*image::load_image(out("b.png")), *image::load_image(out("n.png")));
     fs::remove(out("t.png"));
     fs::remove(out("b.png"));
@@ -339,7 +376,8 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
     std::string line;
     std::getline(csv, line);
     EXPECT_EQ(line,
-              "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,pareto,msaa");
+              "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_"
+              "bytes,pareto,msaa");
     std::map<std::string, double> rmse;
     int pareto = 0, rows = 0;
     while (std::getline(csv, line)) {
@@ -366,7 +404,8 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
 }
 
 TEST_F(Cli, TwoPartMappingSampleMatchesGolden) {
-    const ProcessResult r = run(std::string(TEXEL_BIN_DIR) + "/two-part-mapping", {"-o", out("tpm.png"), "--validate"});
+    const ProcessResult r =
+        run(std::string(TEXEL_BIN_DIR) + "/two-part-mapping", {"-o", out("tpm.png"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto img = image::load_image(out("tpm.png"));
     ASSERT_TRUE(img.ok()) << img.error().message;
@@ -381,29 +420,31 @@ class SampleGolden : public Cli, public ::testing::WithParamInterface<const char
 
 TEST_P(SampleGolden, MatchesGolden) {
     const std::string name = GetParam();
-    const ProcessResult r = run(std::string(TEXEL_BIN_DIR) + "/" + name, {"-o", out("sheet.png"), "--validate"});
+    const ProcessResult r =
+        run(std::string(TEXEL_BIN_DIR) + "/" + name, {"-o", out("sheet.png"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     auto img = image::load_image(out("sheet.png"));
     ASSERT_TRUE(img.ok()) << img.error().message;
     expect_image_matches(*img, "samples/" + name, {2.0f / 255.0f, 0.005});
 }
 
-INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden, ::testing::Values("magnification", "wrap-modes", "minification"),
+INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden,
+                         ::testing::Values("magnification", "wrap-modes", "minification"),
                          [](const auto& param_info) {
                              std::string n = param_info.param;
                              std::replace(n.begin(), n.end(), '-', '_');
                              return n;
                          });
 
-
 TEST_F(Cli, GltfCamerasAndTheAutomaticCamera) {
     const std::string gltf = write_scene(m_dir, "cameras").string();
-    ProcessResult r = texel({"render", gltf, "-o", out("ortho.png"), "--camera", "1", "--size", "64x64"});
+    ProcessResult r =
+        texel({"render", gltf, "-o", out("ortho.png"), "--camera", "1", "--size", "64x64"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     r = texel({"render", gltf, "-o", out("auto.png"), "--size", "64x64"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    r = texel({"render", gltf, "-o", out("turned.png"), "--size", "64x64", "--azimuth", "60", "--elevation", "-10",
-               "--distance-scale", "1.5", "--fov", "30"});
+    r = texel({"render", gltf, "-o", out("turned.png"), "--size", "64x64", "--azimuth", "60",
+               "--elevation", "-10", "--distance-scale", "1.5", "--fov", "30"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(image::load_image(out("ortho.png"))->bytes().size(), 0u);
     EXPECT_FALSE(*image::load_image(out("auto.png")) == *image::load_image(out("turned.png")));
@@ -412,7 +453,8 @@ TEST_F(Cli, GltfCamerasAndTheAutomaticCamera) {
     fs::remove(out("auto.png"));
     fs::remove(out("turned.png"));
     expect_render_failure({gltf, "--camera", "5"}, "--camera 5: cameras.gltf has 2 camera(s)");
-    expect_render_failure({gltf, "--camera", "1", "--azimuth", "10"}, "cannot be combined with --camera 1", 2);
+    expect_render_failure({gltf, "--camera", "1", "--azimuth", "10"},
+                          "cannot be combined with --camera 1", 2);
     expect_render_failure({gltf, "--fov", "0"}, "--fov must be between 1 and 170 degrees", 2);
     expect_render_failure({gltf, "--elevation", "95"}, "--elevation must be between -90 and 90", 2);
     expect_render_failure({gltf, "--distance-scale", "-1"}, "--distance-scale must be above 0", 2);
@@ -420,7 +462,8 @@ TEST_F(Cli, GltfCamerasAndTheAutomaticCamera) {
 }
 
 TEST_F(Cli, PbrNeutralTonemap) {
-    ProcessResult r = texel({"render", "-o", out("neutral.png"), "--tonemap", "pbr-neutral", "--size", "64x64", "--stats"});
+    ProcessResult r = texel({"render", "-o", out("neutral.png"), "--tonemap", "pbr-neutral",
+                             "--size", "64x64", "--stats"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("post/tonemap.frag[TONEMAP_PBR_NEUTRAL]"), std::string::npos) << r.out;
     r = texel({"render", "-o", out("aces.png"), "--size", "64x64"});
@@ -433,20 +476,22 @@ TEST_F(Cli, PbrNeutralTonemap) {
 
 TEST_F(Cli, StatsNameEachPipelineAndTheBlendedDraws) {
     const std::string gltf = write_scene(m_dir, "alpha_modes").string();
-    const ProcessResult r = texel({"render", gltf, "-o", out("alpha.png"), "--size", "64x64", "--stats"});
+    const ProcessResult r =
+        texel({"render", gltf, "-o", out("alpha.png"), "--size", "64x64", "--stats"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("\npipelines: 3\n"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("  pipeline: PBR|ALPHA_BLEND\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("  pipeline: BASE_COLOR_TEXTURE|PBR|ALPHA_MASK\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  pipeline: BASE_COLOR_TEXTURE|PBR|ALPHA_MASK\n"), std::string::npos)
+        << r.out;
     EXPECT_NE(r.out.find("draws: 4 (2 blended)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("lights: 1"), std::string::npos) << r.out;
-    EXPECT_EQ(r.out.find("NORMAL_MAP"), std::string::npos) << "no normal-mapping variant without normal maps";
+    EXPECT_EQ(r.out.find("NORMAL_MAP"), std::string::npos)
+        << "no normal-mapping variant without normal maps";
 }
 
-
 TEST_F(Cli, WorksFromAnyWorkingDirectory) {
-    const std::string cmd = "cd / && '" + std::string(TEXEL_CLI_PATH) + "' render -o '" + out("cwd.png") +
-                            "' --size 16x16 --validate >/dev/null 2>&1";
+    const std::string cmd = "cd / && '" + std::string(TEXEL_CLI_PATH) + "' render -o '" +
+                            out("cwd.png") + "' --size 16x16 --validate >/dev/null 2>&1";
     EXPECT_EQ(std::system(cmd.c_str()), 0);
     EXPECT_TRUE(fs::exists(out("cwd.png")));
 }

@@ -240,10 +240,13 @@ TEST_F(Cli, DefaultAnisotropyIsPerDeviceAndShownPerSampler) {
 // texture) once became the colour image.
 TEST_F(Cli, TextureOptionReplacesBaseColourOnly) {
     const std::string gltf = write_scene(m_dir, "normal_mirrored").string();
-    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("tex.png"), "--size", "32x32"}).exit_code, 0);
-    ASSERT_EQ(texel({"render", gltf, "-o", out("a.png"), "--size", "64x64", "--camera", "0"}).exit_code, 0);
-    const ProcessResult r = texel(
-        {"render", gltf, "-o", out("b.png"), "--size", "64x64", "--camera", "0", "--texture", out("tex.png")});
+    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("tex.png"), "--size", "32x32"}).exit_code,
+              0);
+    ASSERT_EQ(
+        texel({"render", gltf, "-o", out("a.png"), "--size", "64x64", "--camera", "0"}).exit_code,
+        0);
+    const ProcessResult r = texel({"render", gltf, "-o", out("b.png"), "--size", "64x64",
+                                   "--camera", "0", "--texture", out("tex.png")});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(*image::load_image(out("a.png")), *image::load_image(out("b.png")));
 }

@@ -26,7 +26,8 @@ TEST_F(GpuTest, ValidationMessagesAreCounted) {
 }
 
 TEST_F(GpuTest, PinnedDeviceIsLavapipeWithTheFeaturesTexelUses) {
-    EXPECT_NE(m_ctx->device_info().name.find("llvmpipe"), std::string::npos) << m_ctx->device_info().name;
+    EXPECT_NE(m_ctx->device_info().name.find("llvmpipe"), std::string::npos)
+        << m_ctx->device_info().name;
     EXPECT_TRUE(m_ctx->validation_enabled());
     EXPECT_GE(m_ctx->properties().apiVersion, VK_API_VERSION_1_3);
     EXPECT_TRUE(m_ctx->features().timestamps);
@@ -55,15 +56,17 @@ TEST(Context, DeviceSelectionByIndexNameAndBadSelectors) {
         auto r = vk::Context::create(desc);
         ASSERT_FALSE(r.ok()) << bad;
         EXPECT_EQ(r.error().code, ErrorCode::NotFound);
-        EXPECT_NE(r.error().message.find("llvmpipe"), std::string::npos) << "lists the devices: " << r.error().message;
+        EXPECT_NE(r.error().message.find("llvmpipe"), std::string::npos)
+            << "lists the devices: " << r.error().message;
     }
 }
 
 TEST(Context, ResultNamesAreSpelledOut) {
     EXPECT_STREQ(vk::result_name(VK_ERROR_OUT_OF_DEVICE_MEMORY), "VK_ERROR_OUT_OF_DEVICE_MEMORY");
     EXPECT_STREQ(vk::result_name(VK_ERROR_LAYER_NOT_PRESENT), "VK_ERROR_LAYER_NOT_PRESENT");
-    EXPECT_NE(vk::vk_error(VK_ERROR_DEVICE_LOST, "vkQueueSubmit").message.find("VK_ERROR_DEVICE_LOST"),
-              std::string::npos);
+    EXPECT_NE(
+        vk::vk_error(VK_ERROR_DEVICE_LOST, "vkQueueSubmit").message.find("VK_ERROR_DEVICE_LOST"),
+        std::string::npos);
 }
 
 TEST_F(GpuTest, AllocatorTracksBytesAndReleasesThem) {
@@ -84,16 +87,19 @@ TEST_F(GpuTest, AllocatorTracksBytesAndReleasesThem) {
 }
 
 TEST_F(GpuTest, TextureUploadBuildsFullChainsForOddSizes) {
-    for (auto [w, h] : {std::pair{1000u, 600u}, std::pair{5u, 10u}, std::pair{1u, 4096u}, std::pair{1u, 1u}}) {
+    for (auto [w, h] :
+         {std::pair{1000u, 600u}, std::pair{5u, 10u}, std::pair{1u, 4096u}, std::pair{1u, 1u}}) {
         image::Image pixels(w, h, 4, image::PixelType::U8);
-        auto t = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Srgb, true, "odd texture");
+        auto t =
+            vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Srgb, true, "odd texture");
         ASSERT_TRUE(t.ok()) << t.error().message;
         EXPECT_EQ(t->image.desc().mip_levels, image::mip_level_count(w, h));
         EXPECT_EQ(t->mip_path, w == 1 && h == 1 ? vk::MipPath::None : vk::MipPath::Blit);
         EXPECT_EQ(t->base_bytes, static_cast<VkDeviceSize>(w) * h * 4);
         VkDeviceSize expected = 0;
         for (std::uint32_t level = 0; level < image::mip_level_count(w, h); ++level) {
-            expected += static_cast<VkDeviceSize>(image::mip_extent(w, level)) * image::mip_extent(h, level) * 4;
+            expected += static_cast<VkDeviceSize>(image::mip_extent(w, level)) *
+                        image::mip_extent(h, level) * 4;
         }
         EXPECT_EQ(t->total_bytes, expected) << w << "x" << h;
         // The chain adds a third (plus rounding) only when both sides halve; a 1xN
@@ -106,8 +112,9 @@ TEST_F(GpuTest, TextureUploadBuildsFullChainsForOddSizes) {
 
 TEST_F(GpuTest, TooLargeTextureIsRefusedWithTheLimit) {
     const std::uint32_t too_big = m_ctx->limits().maxImageDimension2D + 1;
-    auto img = vk::Image::create(*m_ctx, vk::ImageDesc::texture_2d(too_big, 1, VK_FORMAT_R8G8B8A8_UNORM, false),
-                                 "huge texture");
+    auto img = vk::Image::create(
+        *m_ctx, vk::ImageDesc::texture_2d(too_big, 1, VK_FORMAT_R8G8B8A8_UNORM, false),
+        "huge texture");
     ASSERT_FALSE(img.ok());
     EXPECT_NE(img.error().message.find("huge texture"), std::string::npos);
     EXPECT_NE(img.error().message.find(std::to_string(too_big - 1)), std::string::npos);

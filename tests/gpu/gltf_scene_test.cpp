@@ -61,7 +61,9 @@ protected:
     scene::Scene m_scene;
 };
 
-float luminance(glm::vec3 c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+float luminance(glm::vec3 c) {
+    return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
 
 TEST_F(GltfScene, BaseColorTextureTimesFactor) {
     const auto r = render("base_color");
@@ -143,7 +145,8 @@ TEST_F(GltfScene, VertexColorsLitAndUnlit) {
     EXPECT_GT(br.b, 0.85f);
     bool unlit_variant = false;
     for (const auto& f : r.stats.pipeline_features) {
-        unlit_variant |= f.find("UNLIT") != std::string::npos && f.find("VERTEX_COLOR") != std::string::npos;
+        unlit_variant |=
+            f.find("UNLIT") != std::string::npos && f.find("VERTEX_COLOR") != std::string::npos;
     }
     EXPECT_TRUE(unlit_variant);
 }
@@ -153,7 +156,8 @@ TEST_F(GltfScene, TextureTransformAndSecondCoordinateSet) {
     expect_image_matches(r.ldr, "gltf/texture_transform", kSceneTolerance);
     bool uv1 = false;
     for (const auto& f : r.stats.pipeline_features) {
-        uv1 |= f.find("UV1") != std::string::npos && f.find("TEXTURE_TRANSFORM") != std::string::npos;
+        uv1 |=
+            f.find("UV1") != std::string::npos && f.find("TEXTURE_TRANSFORM") != std::string::npos;
     }
     EXPECT_TRUE(uv1);
 }

@@ -20,9 +20,11 @@ std::filesystem::path shared_assets_dir() {
     return env && *env ? std::filesystem::path(env) : std::filesystem::path(TEXEL_ASSETS_DIR);
 }
 
-glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height, glm::vec3 p) {
-    const glm::vec4 clip = camera.view_projection(static_cast<float>(width) / static_cast<float>(height)) *
-                           glm::vec4(p, 1.0f);
+glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height,
+                           glm::vec3 p) {
+    const glm::vec4 clip =
+        camera.view_projection(static_cast<float>(width) / static_cast<float>(height)) *
+        glm::vec4(p, 1.0f);
     return (glm::vec2(clip) / clip.w * 0.5f + 0.5f) * glm::vec2(width, height);
 }
 
@@ -35,7 +37,6 @@ void expect_finite(const image::Image& hdr) {
         }
     }
 }
-
 
 void GpuTest::SetUp() {
     vk::ContextDesc desc;
@@ -63,7 +64,8 @@ void GpuTest::TearDown() {
     }
 }
 
-render::RenderResult GpuTest::render_builtin(const std::string& name, const render::RenderSettings& settings) {
+render::RenderResult GpuTest::render_builtin(const std::string& name,
+                                             const render::RenderSettings& settings) {
     auto scene = scene::make_builtin_scene(name);
     EXPECT_TRUE(scene.ok());
     if (!scene.ok()) {

@@ -28,7 +28,8 @@ void expect_finite(const image::Image& hdr);
 std::filesystem::path shared_assets_dir();
 
 // Where world point p lands in a width x height image through `camera`, in pixels.
-glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height, glm::vec3 p);
+glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height,
+                           glm::vec3 p);
 
 class GpuTest : public ::testing::Test {
 protected:
@@ -36,7 +37,8 @@ protected:
     void TearDown() override;
 
     // Renders a built-in scene with validation on.
-    render::RenderResult render_builtin(const std::string& name, const render::RenderSettings& settings);
+    render::RenderResult render_builtin(const std::string& name,
+                                        const render::RenderSettings& settings);
 
     // For tests that provoke validation messages on purpose.
     void expect_validation_messages() { m_expect_messages = true; }

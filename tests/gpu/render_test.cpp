@@ -12,7 +12,6 @@
 namespace texel::test {
 namespace {
 
-
 // Fraction of pixels that differ from the top-left (background) pixel.
 double covered_fraction(const image::Image& ldr) {
     std::uint64_t covered = 0;
@@ -85,12 +84,13 @@ TEST_F(GpuTest, RenderingTwiceIsBitIdentical) {
 
 TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
     const auto r = render_builtin("sphere", settings_256());
-    EXPECT_EQ(r.stats.pipelines, 1u);  // one lit pipeline
+    EXPECT_EQ(r.stats.pipelines, 1u);       // one lit pipeline
     EXPECT_EQ(r.stats.post_pipelines, 1u);  // tonemap
     ASSERT_EQ(r.stats.variants.size(), 4u);
     EXPECT_EQ(r.stats.variants[1], "basic/lit.frag[HAVE_BASE_COLOR_TEXTURE]");
     for (const std::string& v : r.stats.variants) {
-        EXPECT_EQ(v.find("NORMAL_MAP"), std::string::npos) << "no normal maps, no normal-mapping variant: " << v;
+        EXPECT_EQ(v.find("NORMAL_MAP"), std::string::npos)
+            << "no normal maps, no normal-mapping variant: " << v;
     }
     EXPECT_EQ(r.stats.textures, 1u);
     // 512x256 RGBA8 with a full chain: level 0 plus at most a third, plus rounding.
@@ -106,7 +106,8 @@ TEST_F(GpuTest, UntexturedSceneCompilesNoTextureVariantAndUploadsNoTexture) {
     s.name = "untextured";
     s.meshes.push_back(scene::make_uv_sphere(1.0f, 24, 12));
     // A texture nothing samples: it must not be uploaded.
-    s.textures.push_back({"unused", scene::checker_texture(64, 64, 4, 4, glm::vec3(1.0f), glm::vec3(0.0f))});
+    s.textures.push_back(
+        {"unused", scene::checker_texture(64, 64, 4, 4, glm::vec3(1.0f), glm::vec3(0.0f))});
     scene::Material m;
     m.base_color = {0.8f, 0.3f, 0.2f, 1.0f};
     s.materials.push_back(m);
@@ -152,7 +153,8 @@ TEST_F(GpuTest, PbrExtremesStayFiniteAndMatchGolden) {
             m.roughness = roughness;
             s.materials.push_back(m);
             const glm::vec3 at{(roughness - 0.5f) * 2.1f, metallic > 0.5f ? -0.55f : 0.55f, 0.0f};
-            s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, glm::translate(glm::mat4(1.0f), at)});
+            s.instances.push_back(
+                {0, static_cast<int>(s.materials.size()) - 1, glm::translate(glm::mat4(1.0f), at)});
         }
     }
     s.lights[0].intensity = 3.0f;
@@ -198,14 +200,14 @@ TEST_F(GpuTest, InvalidTargetsAreRefusedWithTheLimit) {
     s.width = 0;
     auto r = m_renderer->render(*scene, s);
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("maxImageDimension2D"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("maxImageDimension2D"), std::string::npos)
+        << r.error().message;
     s.width = m_ctx->limits().maxImageDimension2D + 1;
     EXPECT_FALSE(m_renderer->render(*scene, s).ok());
     s.width = 64;
     s.msaa = 3;
     EXPECT_FALSE(m_renderer->render(*scene, s).ok());
 }
-
 
 // Khronos PBR Neutral written out on the CPU, for the tonemap test below.
 float pbr_neutral_grey(float x) {
@@ -219,7 +221,9 @@ float pbr_neutral_grey(float x) {
     return 1.0f - d * d / (x + d - start);  // grey: no desaturation to apply
 }
 
-float srgb_to_linear(float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); }
+float srgb_to_linear(float v) {
+    return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
 
 // Unlit grey spheres of known linear value through each tonemap: none clamps, PBR Neutral
 // leaves mid-tones alone (less its 0.04 toe) and compresses highlights below 1, ACES
@@ -235,14 +239,17 @@ TEST_F(GpuTest, TonemapsOnKnownGreys) {
         m.unlit = true;
         m.base_color = glm::vec4(glm::vec3(greys[i]), 1.0f);
         s.materials.push_back(m);
-        s.instances.push_back({0, i, glm::translate(glm::mat4(1.0f), glm::vec3(-0.8f + 0.4f * i, 0.0f, 0.0f))});
+        s.instances.push_back(
+            {0, i, glm::translate(glm::mat4(1.0f), glm::vec3(-0.8f + 0.4f * i, 0.0f, 0.0f))});
     }
     s.camera.pose = {{0.0f, 0.0f, 2.4f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
     auto at = [](const render::RenderResult& r, int i) {
-        const auto x = static_cast<std::uint32_t>(128.0f + (-0.8f + 0.4f * i) / (2.4f * std::tan(glm::radians(22.5f))) * 128.0f);
+        const auto x = static_cast<std::uint32_t>(
+            128.0f + (-0.8f + 0.4f * i) / (2.4f * std::tan(glm::radians(22.5f))) * 128.0f);
         return srgb_to_linear(r.ldr.get(x, 128, 1));
     };
-    for (render::Tonemap t : {render::Tonemap::None, render::Tonemap::PbrNeutral, render::Tonemap::Aces}) {
+    for (render::Tonemap t :
+         {render::Tonemap::None, render::Tonemap::PbrNeutral, render::Tonemap::Aces}) {
         auto settings = settings_256();
         settings.tonemap = t;
         auto r = m_renderer->render(s, settings);
@@ -250,7 +257,8 @@ TEST_F(GpuTest, TonemapsOnKnownGreys) {
         expect_finite(r->hdr);
         for (int i = 0; i < 5; ++i) {
             const float v = at(*r, i);
-            const float step = 1.5f / 255.0f * std::max(v, 0.05f) * 2.4f;  // one 8-bit sRGB step, in linear terms
+            const float step =
+                1.5f / 255.0f * std::max(v, 0.05f) * 2.4f;  // one 8-bit sRGB step, in linear terms
             if (t == render::Tonemap::None) {
                 EXPECT_NEAR(v, std::min(greys[i], 1.0f), step) << greys[i];
             } else if (t == render::Tonemap::PbrNeutral) {
@@ -263,7 +271,6 @@ TEST_F(GpuTest, TonemapsOnKnownGreys) {
         EXPECT_GT(at(*r, 4), 0.99f) << "60000 maps to white";
     }
 }
-
 
 // Lights at their extremes: a point light lying on the surface (distance 0), a spot whose
 // cones are both 0, a directional light with a zero direction, intensities of 1e30, and
@@ -281,8 +288,9 @@ TEST_F(GpuTest, ExtremeLightsStayFinite) {
     glow.emissive = glm::vec3(1e6f);
     s.materials.push_back(glow);
     s.instances.push_back({0, 0, glm::mat4(1.0f)});
-    s.instances.push_back({0, 1, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.01f, 1.5f)) *
-                                     glm::scale(glm::mat4(1.0f), glm::vec3(0.2f))});
+    s.instances.push_back({0, 1,
+                           glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 0.01f, 1.5f)) *
+                               glm::scale(glm::mat4(1.0f), glm::vec3(0.2f))});
     scene::Light point;
     point.type = scene::LightType::Point;
     point.position = glm::vec3(0.0f);  // on the plane
@@ -297,7 +305,8 @@ TEST_F(GpuTest, ExtremeLightsStayFinite) {
     dir.direction = glm::vec3(0.0f);
     s.lights = {point, spot, dir};
     s.camera.pose = {{0.0f, 3.0f, 3.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
-    for (render::Tonemap t : {render::Tonemap::None, render::Tonemap::Aces, render::Tonemap::PbrNeutral}) {
+    for (render::Tonemap t :
+         {render::Tonemap::None, render::Tonemap::Aces, render::Tonemap::PbrNeutral}) {
         auto settings = settings_256();
         settings.tonemap = t;
         auto r = m_renderer->render(s, settings);

@@ -14,9 +14,10 @@ namespace texel::test {
 namespace {
 namespace fs = std::filesystem;
 
-#define TEXEL_REQUIRE_ASSETS()                                                                                       \
-    if (!fs::exists(shared_assets_dir())) {                                                                          \
-        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir() << " (set TEXEL_ASSETS_DIR): skipped"; \
+#define TEXEL_REQUIRE_ASSETS()                                               \
+    if (!fs::exists(shared_assets_dir())) {                                  \
+        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir() \
+                     << " (set TEXEL_ASSETS_DIR): skipped";                  \
     }
 
 struct Rect {
@@ -29,7 +30,9 @@ scene::Camera front_orthographic(const scene::Scene& s) {
     scene::Camera c;
     c.projection = scene::Projection::Orthographic;
     c.ortho_ymag = 0.52f * std::max(b.max.x - b.min.x, b.max.y - b.min.y);
-    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f), b.center(), {0.0f, 1.0f, 0.0f}};
+    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f),
+              b.center(),
+              {0.0f, 1.0f, 0.0f}};
     c.near_plane = 0.5f;
     c.far_plane = 4.0f * b.radius() + 2.0f;
     return c;
@@ -80,8 +83,10 @@ TileContent tile_content(const image::Image& img, const Rect& r) {
     TileContent t;
     int n = 0;
     const glm::vec2 inset = (r.max - r.min) * 0.1f;
-    for (auto y = static_cast<std::uint32_t>(r.min.y + inset.y); y < static_cast<std::uint32_t>(r.max.y - inset.y); ++y) {
-        for (auto x = static_cast<std::uint32_t>(r.min.x + inset.x); x < static_cast<std::uint32_t>(r.max.x - inset.x); ++x) {
+    for (auto y = static_cast<std::uint32_t>(r.min.y + inset.y);
+         y < static_cast<std::uint32_t>(r.max.y - inset.y); ++y) {
+        for (auto x = static_cast<std::uint32_t>(r.min.x + inset.x);
+             x < static_cast<std::uint32_t>(r.max.x - inset.x); ++x) {
             const float red = img.get(x, y, 0), green = img.get(x, y, 1), blue = img.get(x, y, 2);
             t.green += green > red + 0.15f && green > blue + 0.15f;
             t.red += red > green + 0.15f && red > blue + 0.15f;
@@ -95,11 +100,12 @@ TileContent tile_content(const image::Image& img, const Rect& r) {
     return t;
 }
 
-bool tiles_match(const image::Image& img, const Rect& test, const Rect& sample, bool print, const std::string& name) {
+bool tiles_match(const image::Image& img, const Rect& test, const Rect& sample, bool print,
+                 const std::string& name) {
     const TileContent a = tile_content(img, test), b = tile_content(img, sample);
     if (print) {
-        std::printf("[TextureSettingsTest] %-20s green %.3f vs sample %.3f, red %.3f vs %.3f\n", name.c_str(), a.green,
-                    b.green, a.red, b.red);
+        std::printf("[TextureSettingsTest] %-20s green %.3f vs sample %.3f, red %.3f vs %.3f\n",
+                    name.c_str(), a.green, b.green, a.red, b.red);
     }
     return b.green > 0.1f && std::fabs(a.green - b.green) < 0.05f && a.red < 0.01f;
 }
@@ -121,7 +127,8 @@ std::vector<TilePair> texture_settings_tiles(const scene::Scene& s, std::uint32_
         }
         TilePair p{m.name, {}, {}};
         for (const scene::Vertex& v : m.vertices) {
-            const glm::vec2 q = to_pixel(s.camera, size, glm::vec3(inst.transform * glm::vec4(v.position, 1.0f)));
+            const glm::vec2 q =
+                to_pixel(s.camera, size, glm::vec3(inst.transform * glm::vec4(v.position, 1.0f)));
             Rect& r = v.position.x < 1.5f ? p.test : p.sample;
             r.min = glm::min(r.min, q);
             r.max = glm::max(r.max, q);
@@ -149,7 +156,8 @@ TEST_F(GpuTest, TextureSettingsTestTilesMatchTheirSamplePassTiles) {
     for (scene::Material& m : s.materials) {
         m.double_sided = true;
     }
-    const image::Image wrong = render_saved(*m_renderer, s, 384, "TextureSettingsTest_forced_repeat");
+    const image::Image wrong =
+        render_saved(*m_renderer, s, 384, "TextureSettingsTest_forced_repeat");
     int mismatches = 0;
     for (const TilePair& p : pairs) {
         mismatches += !tiles_match(wrong, p.test, p.sample, true, p.mesh + " (forced REPEAT)");
@@ -162,15 +170,18 @@ TEST_F(GpuTest, TextureSettingsTestTilesMatchTheirSamplePassTiles) {
 glm::vec3 primary_fractions(const image::Image& img, const Rect& r, glm::vec3 ignore) {
     glm::vec3 f(0.0f);
     int n = 0;
-    for (auto y = static_cast<std::uint32_t>(r.min.y); y < static_cast<std::uint32_t>(r.max.y); ++y) {
-        for (auto x = static_cast<std::uint32_t>(r.min.x); x < static_cast<std::uint32_t>(r.max.x); ++x) {
+    for (auto y = static_cast<std::uint32_t>(r.min.y); y < static_cast<std::uint32_t>(r.max.y);
+         ++y) {
+        for (auto x = static_cast<std::uint32_t>(r.min.x); x < static_cast<std::uint32_t>(r.max.x);
+             ++x) {
             const glm::vec3 c(img.get(x, y, 0), img.get(x, y, 1), img.get(x, y, 2));
             ++n;
             if (glm::length(c - ignore) < 0.1f) {
                 continue;
             }
             for (int k = 0; k < 3; ++k) {
-                f[k] += c[k] > 0.3f && c[k] > 2.0f * c[(k + 1) % 3] + 0.05f && c[k] > 2.0f * c[(k + 2) % 3] + 0.05f;
+                f[k] += c[k] > 0.3f && c[k] > 2.0f * c[(k + 1) % 3] + 0.05f &&
+                        c[k] > 2.0f * c[(k + 2) % 3] + 0.05f;
             }
         }
     }
@@ -187,7 +198,8 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
             continue;
         }
         for (const scene::Vertex& v : s.meshes[inst.mesh].vertices) {
-            const glm::vec2 q = to_pixel(s.camera, img.width(), glm::vec3(inst.transform * glm::vec4(v.position, 1.0f)));
+            const glm::vec2 q = to_pixel(s.camera, img.width(),
+                                         glm::vec3(inst.transform * glm::vec4(v.position, 1.0f)));
             all.min = glm::min(all.min, q);
             all.max = glm::max(all.max, q);
         }
@@ -198,8 +210,10 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
     // is not counted as a check's.
     std::map<int, int> histogram;
     std::map<int, glm::vec3> colour_of;
-    for (auto y = static_cast<std::uint32_t>(all.min.y); y < static_cast<std::uint32_t>(all.max.y); ++y) {
-        for (auto x = static_cast<std::uint32_t>(all.min.x); x < static_cast<std::uint32_t>(all.max.x); ++x) {
+    for (auto y = static_cast<std::uint32_t>(all.min.y); y < static_cast<std::uint32_t>(all.max.y);
+         ++y) {
+        for (auto x = static_cast<std::uint32_t>(all.min.x);
+             x < static_cast<std::uint32_t>(all.max.x); ++x) {
             const glm::vec3 c(img.get(x, y, 0), img.get(x, y, 1), img.get(x, y, 2));
             const glm::ivec3 q(c * 15.0f + 0.5f);
             const int key = (q.r * 16 + q.g) * 16 + q.b;
@@ -207,17 +221,20 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
             colour_of[key] = c;
         }
     }
-    const int board_key = std::max_element(histogram.begin(), histogram.end(), [](const auto& a, const auto& b) {
-                              return a.second < b.second;
-                          })->first;
+    const int board_key =
+        std::max_element(histogram.begin(), histogram.end(), [](const auto& a, const auto& b) {
+            return a.second < b.second;
+        })->first;
     const glm::vec3 board = colour_of[board_key];
     for (int c = 0; c < 3; ++c) {
         Rect top{all.min + cell * glm::vec2(c, 0), all.min + cell * glm::vec2(c + 1, 1)};
         Rect bottom{all.min + cell * glm::vec2(c, 1), all.min + cell * glm::vec2(c + 1, 2)};
-        const glm::vec3 a = primary_fractions(img, top, board), b = primary_fractions(img, bottom, board);
+        const glm::vec3 a = primary_fractions(img, top, board),
+                        b = primary_fractions(img, bottom, board);
         if (print) {
-            std::printf("[VertexColorTest] column %d: test r/g/b %.3f %.3f %.3f, sample %.3f %.3f %.3f\n", c, a.r, a.g,
-                        a.b, b.r, b.g, b.b);
+            std::printf(
+                "[VertexColorTest] column %d: test r/g/b %.3f %.3f %.3f, sample %.3f %.3f %.3f\n",
+                c, a.r, a.g, a.b, b.r, b.g, b.b);
         }
         mismatches += glm::length(a - b) > 0.03f || glm::length(b) < 0.05f;
     }
@@ -227,14 +244,16 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
 TEST_F(GpuTest, VertexColorTestRowMatchesItsSamplePassRow) {
     TEXEL_REQUIRE_ASSETS();
     scene::Scene s = load_front("VertexColorTest/VertexColorTest.gltf");
-    EXPECT_EQ(vertex_color_mismatches(s, render_saved(*m_renderer, s, 256, "VertexColorTest"), true), 0);
+    EXPECT_EQ(
+        vertex_color_mismatches(s, render_saved(*m_renderer, s, 256, "VertexColorTest"), true), 0);
     // The check can fail: without the vertex colours the test row's checks are white.
     for (scene::Mesh& m : s.meshes) {
         m.colors.clear();
     }
-    EXPECT_EQ(vertex_color_mismatches(s, render_saved(*m_renderer, s, 256, "VertexColorTest_no_colors"), false), 3);
+    EXPECT_EQ(vertex_color_mismatches(
+                  s, render_saved(*m_renderer, s, 256, "VertexColorTest_no_colors"), false),
+              3);
 }
-
 
 // TextureTransformTest's markers: saturated green (correct), red (rotated the wrong
 // way) and yellow (transform not applied) squares in the arrow row.
@@ -243,9 +262,12 @@ enum class Marker { Green, Red, Yellow };
 bool is_marker(const image::Image& img, std::uint32_t x, std::uint32_t y, Marker m) {
     const float r = img.get(x, y, 0), g = img.get(x, y, 1), b = img.get(x, y, 2);
     switch (m) {
-        case Marker::Green: return g > 0.3f && g > 1.8f * r && g > 1.8f * b;
-        case Marker::Red: return r > 0.3f && r > 1.8f * g && r > 1.8f * b;
-        case Marker::Yellow: return r > 0.3f && g > 0.3f && std::fabs(r - g) < 0.15f && r > 1.8f * b;
+        case Marker::Green:
+            return g > 0.3f && g > 1.8f * r && g > 1.8f * b;
+        case Marker::Red:
+            return r > 0.3f && r > 1.8f * g && r > 1.8f * b;
+        case Marker::Yellow:
+            return r > 0.3f && g > 0.3f && std::fabs(r - g) < 0.15f && r > 1.8f * b;
     }
     return false;
 }
@@ -272,14 +294,17 @@ std::vector<float> marker_distances(const image::Image& img, Marker m) {
                     for (int dx = -12; dx <= 12; ++dx) {
                         const int px = x + dx, py = y + dy;
                         if (px >= 0 && py >= 0 && px < w && py < h &&
-                            std::max({img.get(px, py, 0), img.get(px, py, 1), img.get(px, py, 2)}) < 0.12f) {
-                            out[id] = std::min(out[id], std::hypot(static_cast<float>(dx), static_cast<float>(dy)));
+                            std::max({img.get(px, py, 0), img.get(px, py, 1), img.get(px, py, 2)}) <
+                                0.12f) {
+                            out[id] = std::min(out[id], std::hypot(static_cast<float>(dx),
+                                                                   static_cast<float>(dy)));
                         }
                     }
                 }
                 const std::pair<int, int> next[] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
                 for (const auto& [nx, ny] : next) {
-                    if (nx >= 0 && ny >= h / 2 && nx < w && ny < h && label[ny * w + nx] < 0 && is_marker(img, nx, ny, m)) {
+                    if (nx >= 0 && ny >= h / 2 && nx < w && ny < h && label[ny * w + nx] < 0 &&
+                        is_marker(img, nx, ny, m)) {
                         label[ny * w + nx] = id;
                         stack.push_back({nx, ny});
                     }
@@ -307,8 +332,10 @@ bool arrows_hit_green_only(const image::Image& img, bool print) {
         }
     }
     if (print) {
-        std::printf("[TextureTransformTest] green markers touched by an arrow: %d of %zu; red or yellow touched: %d of %zu\n",
-                    green_hits, green.size(), wrong_hits, red.size() + yellow.size());
+        std::printf(
+            "[TextureTransformTest] green markers touched by an arrow: %d of %zu; red or yellow "
+            "touched: %d of %zu\n",
+            green_hits, green.size(), wrong_hits, red.size() + yellow.size());
     }
     return green_hits == 3 && green.size() == 3 && wrong_hits == 0;
 }
@@ -316,14 +343,16 @@ bool arrows_hit_green_only(const image::Image& img, bool print) {
 TEST_F(GpuTest, TextureTransformTestArrowsPointAtTheGreenMarkers) {
     TEXEL_REQUIRE_ASSETS();
     scene::Scene s = load_front("TextureTransformTest/TextureTransformTest.gltf");
-    EXPECT_TRUE(arrows_hit_green_only(render_saved(*m_renderer, s, 384, "TextureTransformTest"), true));
+    EXPECT_TRUE(
+        arrows_hit_green_only(render_saved(*m_renderer, s, 384, "TextureTransformTest"), true));
     // The check can fail: rotating the other way points the arrows elsewhere.
     for (scene::Material& m : s.materials) {
         for (scene::TexCoordMap& t : m.texcoords) {
             t.rotation = -t.rotation;
         }
     }
-    EXPECT_FALSE(arrows_hit_green_only(render_saved(*m_renderer, s, 384, "TextureTransformTest_reversed"), true));
+    EXPECT_FALSE(arrows_hit_green_only(
+        render_saved(*m_renderer, s, 384, "TextureTransformTest_reversed"), true));
 }
 
 }  // namespace

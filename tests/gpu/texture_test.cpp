@@ -60,7 +60,8 @@ protected:
                                  scene::ShaderFilter filter = scene::ShaderFilter::None) {
         auto sampler = m_samplers->get(key);
         EXPECT_TRUE(sampler.ok()) << (sampler.ok() ? "" : sampler.error().message);
-        auto r = render::probe_texture(*m_ctx, *m_compiler, t.image.view(), *sampler, points, filter);
+        auto r =
+            render::probe_texture(*m_ctx, *m_compiler, t.image.view(), *sampler, points, filter);
         EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
         return r.ok() ? *r : std::vector<glm::vec4>(points.size());
     }
@@ -102,7 +103,8 @@ TEST_F(TextureTest, TexelCentresReturnExactTexels) {
             const std::uint32_t i = k % 5, j = static_cast<std::uint32_t>(k / 5);
             for (int c = 0; c < 4; ++c) {
                 // Exact: the 8-bit code comes back (the float conversion may differ by an ulp).
-                ASSERT_NEAR(got[k][c], img.get(i, j, c), 1e-6f) << "texel " << i << "," << j << " filter " << f;
+                ASSERT_NEAR(got[k][c], img.get(i, j, c), 1e-6f)
+                    << "texel " << i << "," << j << " filter " << f;
                 ASSERT_EQ(std::lround(got[k][c] * 255.0f), std::lround(img.get(i, j, c) * 255.0f));
             }
         }
@@ -115,28 +117,32 @@ TEST_F(TextureTest, TexelCentresReturnExactTexels) {
 // CPU reference of the address modes (for texel index i on an axis of n texels).
 int address(int i, int n, VkSamplerAddressMode mode) {
     switch (mode) {
-        case VK_SAMPLER_ADDRESS_MODE_REPEAT: return ((i % n) + n) % n;
+        case VK_SAMPLER_ADDRESS_MODE_REPEAT:
+            return ((i % n) + n) % n;
         case VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT: {
             const int period = ((i % (2 * n)) + 2 * n) % (2 * n);
             return period < n ? period : 2 * n - 1 - period;
         }
-        case VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE: return std::clamp(i, 0, n - 1);
-        case VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER: return (i < 0 || i >= n) ? -1 : i;
+        case VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE:
+            return std::clamp(i, 0, n - 1);
+        case VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER:
+            return (i < 0 || i >= n) ? -1 : i;
         case VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE: {
             const int m = i < 0 ? -i - 1 : i;
             return std::min(m, n - 1);
         }
-        default: return 0;
+        default:
+            return 0;
     }
 }
 
 TEST_F(TextureTest, EveryAddressModePerAxisFromMinusOneToTwo) {
     const Image img = numbered(4, 4);
     const vk::Texture t = upload(img, TexelFormat::Rgba8Unorm, false);
-    const VkSamplerAddressMode modes[] = {VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT,
-                                          VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                                          VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
-                                          VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE};
+    const VkSamplerAddressMode modes[] = {
+        VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT,
+        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER,
+        VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE};
     // Texel centres from s = -1 to s = 2: indices -4 .. 7.
     std::vector<render::ProbePoint> pts;
     for (int j = -4; j < 8; ++j) {
@@ -152,9 +158,10 @@ TEST_F(TextureTest, EveryAddressModePerAxisFromMinusOneToTwo) {
             for (std::size_t k = 0; k < pts.size(); ++k) {
                 const int i = static_cast<int>(k % 12) - 4, j = static_cast<int>(k / 12) - 4;
                 const int x = address(i, 4, mu), y = address(j, 4, mv);
-                const glm::vec4 want = (x < 0 || y < 0) ? glm::vec4(1.0f)
-                                                        : glm::vec4(img.get(x, y, 0), img.get(x, y, 1),
-                                                                    img.get(x, y, 2), img.get(x, y, 3));
+                const glm::vec4 want = (x < 0 || y < 0)
+                                           ? glm::vec4(1.0f)
+                                           : glm::vec4(img.get(x, y, 0), img.get(x, y, 1),
+                                                       img.get(x, y, 2), img.get(x, y, 3));
                 for (int c = 0; c < 4; ++c) {
                     ASSERT_NEAR(got[k][c], want[c], 1e-6f)
                         << "modes " << mu << "/" << mv << " at texel " << i << "," << j;
@@ -207,13 +214,14 @@ TEST_F(TextureTest, SrgbBlitChainFiltersInLinearSpace) {
     for (std::uint32_t y = 0; y < 32; ++y) {
         for (std::uint32_t x = 0; x < 32; ++x) {
             const int code = std::to_integer<int>(level1->data()[(y * 32 + x) * 4]);
-            ASSERT_TRUE(code == 187 || code == 188) << "texel " << x << "," << y << " = " << code << " (naive: 128)";
+            ASSERT_TRUE(code == 187 || code == 188)
+                << "texel " << x << "," << y << " = " << code << " (naive: 128)";
         }
     }
 }
 
-void expect_levels_match(vk::Context& ctx, const vk::Texture& t, const Image& img, TexelFormat format,
-                         float max_abs) {
+void expect_levels_match(vk::Context& ctx, const vk::Texture& t, const Image& img,
+                         TexelFormat format, float max_abs) {
     const auto reference = image::build_pyramid(img, image::is_srgb(format));
     ASSERT_EQ(reference.size(), t.image.desc().mip_levels);
     for (std::uint32_t level = 1; level < reference.size(); ++level) {
@@ -221,9 +229,9 @@ void expect_levels_match(vk::Context& ctx, const vk::Texture& t, const Image& im
         ASSERT_TRUE(gpu.ok()) << gpu.error().message;
         auto d = image::compare_images(*gpu, reference[level], {max_abs, 0.0});
         ASSERT_TRUE(d.ok());
-        std::printf("[mips] %ux%u %s level %u (%ux%u): max diff %.1f/255, mean %.2f/255\n", img.width(), img.height(),
-                    image::texel_format_name(format), level, gpu->width(), gpu->height(), d->max_abs * 255.0,
-                    d->mean_abs * 255.0);
+        std::printf("[mips] %ux%u %s level %u (%ux%u): max diff %.1f/255, mean %.2f/255\n",
+                    img.width(), img.height(), image::texel_format_name(format), level,
+                    gpu->width(), gpu->height(), d->max_abs * 255.0, d->mean_abs * 255.0);
         EXPECT_TRUE(d->passed) << img.width() << "x" << img.height() << " level " << level;
     }
 }
@@ -233,8 +241,8 @@ TEST_F(TextureTest, BlitLevelsMatchTheCpuPyramidForEvenChains) {
     // 8 bits, so differences grow by up to a code value per level (3/255 measured).
     for (auto [w, h] : {std::pair{64u, 64u}, std::pair{256u, 64u}, std::pair{1u, 16u}}) {
         const Image img = smooth(w, h);
-        expect_levels_match(*m_ctx, upload(img, TexelFormat::Rgba8Srgb, true), img, TexelFormat::Rgba8Srgb,
-                            3.5f / 255.0f);
+        expect_levels_match(*m_ctx, upload(img, TexelFormat::Rgba8Srgb, true), img,
+                            TexelFormat::Rgba8Srgb, 3.5f / 255.0f);
     }
 }
 
@@ -245,7 +253,8 @@ TEST_F(TextureTest, BlitLevelsOfOddSizesKeepTheFootprint) {
     // a texel at 4x2 is about 30/255, while rounding of 8-bit levels stays within 4/255.
     // (On detailed content they differ: the 2-tap blit under-samples a 2.5-texel
     // footprint such as 5 -> 2; the report measures that.)
-    for (auto [w, h] : {std::pair{1000u, 600u}, std::pair{37u, 23u}, std::pair{5u, 10u}, std::pair{7u, 3u}}) {
+    for (auto [w, h] :
+         {std::pair{1000u, 600u}, std::pair{37u, 23u}, std::pair{5u, 10u}, std::pair{7u, 3u}}) {
         Image ramp(w, h, 4, PixelType::U8);
         for (std::uint32_t y = 0; y < h; ++y) {
             for (std::uint32_t x = 0; x < w; ++x) {
@@ -255,8 +264,8 @@ TEST_F(TextureTest, BlitLevelsOfOddSizesKeepTheFootprint) {
                 ramp.set(x, y, 3, 1.0f);
             }
         }
-        expect_levels_match(*m_ctx, upload(ramp, TexelFormat::Rgba8Unorm, true), ramp, TexelFormat::Rgba8Unorm,
-                            4.5f / 255.0f);
+        expect_levels_match(*m_ctx, upload(ramp, TexelFormat::Rgba8Unorm, true), ramp,
+                            TexelFormat::Rgba8Unorm, 4.5f / 255.0f);
     }
 }
 
@@ -286,12 +295,15 @@ TEST_F(TextureTest, CubeFacesGetTheirOwnMipChains) {
             auto got = vk::download_level(*m_ctx, *cube, TexelFormat::Rgba8Unorm, level, f);
             ASSERT_TRUE(got.ok()) << got.error().message;
             for (std::uint32_t c = 0; c < 4; ++c) {
-                ASSERT_EQ(got->get(0, 0, c), faces[f].get(0, 0, c)) << "face " << f << " level " << level;
+                ASSERT_EQ(got->get(0, 0, c), faces[f].get(0, 0, c))
+                    << "face " << f << " level " << level;
                 ASSERT_EQ(got->get(got->width() - 1, got->height() - 1, c), faces[f].get(0, 0, c));
             }
         }
     }
-    EXPECT_FALSE(vk::upload_cube(*m_ctx, std::span(faces).first(5), TexelFormat::Rgba8Unorm, true, "five").ok());
+    EXPECT_FALSE(
+        vk::upload_cube(*m_ctx, std::span(faces).first(5), TexelFormat::Rgba8Unorm, true, "five")
+            .ok());
 }
 
 TEST_F(TextureTest, CpuMipPathUploadsThePyramid) {
@@ -307,7 +319,8 @@ TEST_F(TextureTest, CpuMipPathUploadsThePyramid) {
 }
 
 TEST_F(TextureTest, HdrAnd16BitFormatsUploadWithMips) {
-    for (TexelFormat f : {TexelFormat::Rgba16Unorm, TexelFormat::Rgba16Float, TexelFormat::Rgba32Float}) {
+    for (TexelFormat f :
+         {TexelFormat::Rgba16Unorm, TexelFormat::Rgba16Float, TexelFormat::Rgba32Float}) {
         Image img(6, 4, 4, image::texel_pixel_type(f));
         for (std::uint32_t y = 0; y < 4; ++y) {
             for (std::uint32_t x = 0; x < 6; ++x) {
@@ -351,8 +364,9 @@ TEST_F(TextureTest, LodBiasAndClampsPickTheExpectedLevel) {
         const glm::vec4 got = probe(t, key, {{st, c.lod}})[0];
         const glm::vec4 want = texel_at(c.level);
         for (int ch = 0; ch < 4; ++ch) {
-            EXPECT_NEAR(got[ch], want[ch], 1e-6f) << "lod " << c.lod << " bias " << c.bias << " clamp [" << c.min_lod
-                                                  << ", " << c.max_lod << "] should read level " << c.level;
+            EXPECT_NEAR(got[ch], want[ch], 1e-6f)
+                << "lod " << c.lod << " bias " << c.bias << " clamp [" << c.min_lod << ", "
+                << c.max_lod << "] should read level " << c.level;
         }
     }
 }
@@ -418,12 +432,14 @@ TEST_F(TextureTest, BicubicFromBilinearTapsMatchesExactWeights) {
             const glm::vec4 want = cpu_bicubic(img, pts[k].st, bspline);
             worst = std::max(worst, glm::length(got[k] - want) / 2.0f);
         }
-        std::printf("[bicubic] %s: worst error %.5f (texel range 1)\n", bspline ? "B-spline" : "Catmull-Rom", worst);
+        std::printf("[bicubic] %s: worst error %.5f (texel range 1)\n",
+                    bspline ? "B-spline" : "Catmull-Rom", worst);
         // Bound: merged taps are placed with 8-bit sub-texel precision on lavapipe.
         EXPECT_LT(worst, 2.0f / 256.0f);
     }
     // At texel centres Catmull-Rom interpolates (returns the texel), B-spline does not.
-    const auto cr = probe(t, key, {{{3.5f / 8.0f, 4.5f / 8.0f}, 0.0f}}, scene::ShaderFilter::BicubicCatmullRom);
+    const auto cr =
+        probe(t, key, {{{3.5f / 8.0f, 4.5f / 8.0f}, 0.0f}}, scene::ShaderFilter::BicubicCatmullRom);
     EXPECT_NEAR(cr[0].r, img.get(3, 4, 0), 1.0f / 255.0f);
 }
 

@@ -10,7 +10,6 @@
 namespace texel::test_scenes {
 namespace {
 
-
 std::string join(const std::vector<std::string>& items) {
     std::string s;
     for (std::size_t i = 0; i < items.size(); ++i) {
@@ -65,17 +64,20 @@ MeshData make_quad(glm::vec2 half, glm::vec2 uv_min, glm::vec2 uv_max, int cells
     for (int j = 0; j <= cells; ++j) {
         for (int i = 0; i <= cells; ++i) {
             const glm::vec2 f(static_cast<float>(i) / cells, static_cast<float>(j) / cells);
-            m.positions.emplace_back(-half.x + 2.0f * half.x * f.x, half.y - 2.0f * half.y * f.y, 0.0f);
+            m.positions.emplace_back(-half.x + 2.0f * half.x * f.x, half.y - 2.0f * half.y * f.y,
+                                     0.0f);
             m.normals.emplace_back(0.0f, 0.0f, 1.0f);
             m.uv0.push_back(uv_min + (uv_max - uv_min) * f);
         }
     }
-    const auto at = [cells](int i, int j) { return static_cast<std::uint32_t>(j * (cells + 1) + i); };
+    const auto at = [cells](int i, int j) {
+        return static_cast<std::uint32_t>(j * (cells + 1) + i);
+    };
     for (int j = 0; j < cells; ++j) {
         for (int i = 0; i < cells; ++i) {
             // Counter-clockwise seen from +z (image y grows downwards with j).
-            m.indices.insert(m.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1),
-                                               at(i + 1, j)});
+            m.indices.insert(m.indices.end(), {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j),
+                                               at(i + 1, j + 1), at(i + 1, j)});
         }
     }
     return m;
@@ -88,7 +90,8 @@ MeshData make_sphere(float radius, int segments, int rings) {
         const float theta = pi * static_cast<float>(r) / rings;
         for (int s = 0; s <= segments; ++s) {
             const float phi = 2.0f * pi * static_cast<float>(s) / segments;
-            const glm::vec3 n(std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi));
+            const glm::vec3 n(std::sin(theta) * std::sin(phi), std::cos(theta),
+                              std::sin(theta) * std::cos(phi));
             m.positions.push_back(n * radius);
             m.normals.push_back(n);
             m.uv0.emplace_back(static_cast<float>(s) / segments, static_cast<float>(r) / rings);
@@ -111,8 +114,8 @@ int GltfWriter::add_view(const void* data, std::size_t bytes, int target) {
     const std::size_t offset = m_buffer.size();
     const auto* p = static_cast<const unsigned char*>(data);
     m_buffer.insert(m_buffer.end(), p, p + bytes);
-    std::string json = R"({"buffer": 0, "byteOffset": )" + std::to_string(offset) + R"(, "byteLength": )" +
-                       std::to_string(bytes);
+    std::string json = R"({"buffer": 0, "byteOffset": )" + std::to_string(offset) +
+                       R"(, "byteLength": )" + std::to_string(bytes);
     if (target) {
         json += R"(, "target": )" + std::to_string(target);
     }
@@ -122,8 +125,9 @@ int GltfWriter::add_view(const void* data, std::size_t bytes, int target) {
 int GltfWriter::add_floats(const std::vector<float>& values, int components, bool min_max) {
     static const char* types[] = {"", "SCALAR", "VEC2", "VEC3", "VEC4"};
     const int view = add_view(values.data(), values.size() * sizeof(float), 34962);
-    std::string json = R"({"bufferView": )" + std::to_string(view) + R"(, "componentType": 5126, "count": )" +
-                       std::to_string(values.size() / components) + R"(, "type": ")" + types[components] + "\"";
+    std::string json =
+        R"({"bufferView": )" + std::to_string(view) + R"(, "componentType": 5126, "count": )" +
+        std::to_string(values.size() / components) + R"(, "type": ")" + types[components] + "\"";
     if (min_max) {
         std::vector<float> lo(components, INFINITY), hi(components, -INFINITY);
         for (std::size_t i = 0; i < values.size(); ++i) {
@@ -150,20 +154,22 @@ int GltfWriter::add_unorm8(const std::vector<float>& values, int components) {
     std::vector<unsigned char> bytes(count * stride, 0);
     for (std::size_t i = 0; i < count; ++i) {
         for (int c = 0; c < components; ++c) {
-            bytes[i * stride + c] =
-                static_cast<unsigned char>(std::lround(std::clamp(values[i * components + c], 0.0f, 1.0f) * 255.0f));
+            bytes[i * stride + c] = static_cast<unsigned char>(
+                std::lround(std::clamp(values[i * components + c], 0.0f, 1.0f) * 255.0f));
         }
     }
     const int view = add_view(bytes.data(), bytes.size(), 34962);
     m_views[view].pop_back();
     m_views[view] += R"(, "byteStride": 4})";
     return push(m_accessors, R"({"bufferView": )" + std::to_string(view) +
-                                 R"(, "componentType": 5121, "normalized": true, "count": )" + std::to_string(count) +
-                                 R"(, "type": ")" + types[components] + "\"}");
+                                 R"(, "componentType": 5121, "normalized": true, "count": )" +
+                                 std::to_string(count) + R"(, "type": ")" + types[components] +
+                                 "\"}");
 }
 
 int GltfWriter::add_indices(const std::vector<std::uint32_t>& indices) {
-    const std::uint32_t top = indices.empty() ? 0 : *std::max_element(indices.begin(), indices.end());
+    const std::uint32_t top =
+        indices.empty() ? 0 : *std::max_element(indices.begin(), indices.end());
     int view = 0;
     int type = 5125;
     if (top < 65536) {
@@ -173,13 +179,15 @@ int GltfWriter::add_indices(const std::vector<std::uint32_t>& indices) {
     } else {
         view = add_view(indices.data(), indices.size() * 4, 34963);
     }
-    return push(m_accessors, R"({"bufferView": )" + std::to_string(view) + R"(, "componentType": )" +
-                                 std::to_string(type) + R"(, "count": )" + std::to_string(indices.size()) +
+    return push(m_accessors, R"({"bufferView": )" + std::to_string(view) +
+                                 R"(, "componentType": )" + std::to_string(type) +
+                                 R"(, "count": )" + std::to_string(indices.size()) +
                                  R"(, "type": "SCALAR"})");
 }
 
 int GltfWriter::add_mesh(const MeshData& mesh, int material, const std::string& name) {
-    std::string attributes = R"("POSITION": )" + std::to_string(add_floats(flatten(mesh.positions, 3), 3, true));
+    std::string attributes =
+        R"("POSITION": )" + std::to_string(add_floats(flatten(mesh.positions, 3), 3, true));
     if (!mesh.normals.empty()) {
         attributes += R"(, "NORMAL": )" + std::to_string(add_floats(flatten(mesh.normals, 3), 3));
     }
@@ -219,7 +227,8 @@ void GltfWriter::use_extension(const std::string& name, bool required) {
     if (std::find(m_used.begin(), m_used.end(), "\"" + name + "\"") == m_used.end()) {
         m_used.push_back("\"" + name + "\"");
     }
-    if (required && std::find(m_required.begin(), m_required.end(), "\"" + name + "\"") == m_required.end()) {
+    if (required &&
+        std::find(m_required.begin(), m_required.end(), "\"" + name + "\"") == m_required.end()) {
         m_required.push_back("\"" + name + "\"");
     }
 }
@@ -248,7 +257,8 @@ Result<std::filesystem::path> GltfWriter::write(const std::string& name) const {
     field("extensionsUsed", m_used);
     field("extensionsRequired", m_required);
     if (!m_lights.empty()) {
-        json += "\n \"extensions\": {\"KHR_lights_punctual\": {\"lights\": " + join(m_lights) + "}},";
+        json +=
+            "\n \"extensions\": {\"KHR_lights_punctual\": {\"lights\": " + join(m_lights) + "}},";
     }
     json += "\n \"buffers\": [{\"byteLength\": " + std::to_string(m_buffer.size()) +
             ", \"uri\": \"data:application/octet-stream;base64," + base64(m_buffer) + "\"}]\n}\n";

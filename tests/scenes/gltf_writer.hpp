@@ -24,14 +24,15 @@ struct MeshData {
     std::vector<glm::vec3> normals;
     std::vector<glm::vec2> uv0;
     std::vector<glm::vec2> uv1;
-    std::vector<glm::vec4> colors;  // written as COLOR_0
+    std::vector<glm::vec4> colors;       // written as COLOR_0
     bool colors_as_unorm8_vec3 = false;  // else float vec4
     std::vector<std::uint32_t> indices;
 };
 
 // A quad in the xy-plane facing +z, corners at +-half, with texture coordinates from
 // uv_min (top-left) to uv_max (bottom-right) and `cells` x `cells` squares.
-MeshData make_quad(glm::vec2 half, glm::vec2 uv_min = {0, 0}, glm::vec2 uv_max = {1, 1}, int cells = 1);
+MeshData make_quad(glm::vec2 half, glm::vec2 uv_min = {0, 0}, glm::vec2 uv_max = {1, 1},
+                   int cells = 1);
 // A UV sphere (s around +y, t from the north pole).
 MeshData make_sphere(float radius, int segments, int rings);
 
@@ -69,8 +70,8 @@ private:
 
     std::filesystem::path m_folder;
     std::vector<unsigned char> m_buffer;
-    std::vector<std::string> m_views, m_accessors, m_meshes, m_images, m_samplers, m_textures, m_materials,
-        m_nodes, m_cameras, m_lights, m_used, m_required;
+    std::vector<std::string> m_views, m_accessors, m_meshes, m_images, m_samplers, m_textures,
+        m_materials, m_nodes, m_cameras, m_lights, m_used, m_required;
 };
 
 }  // namespace texel::test_scenes

@@ -28,6 +28,7 @@ const std::vector<TestScene>& test_scenes();
 const TestScene* find_test_scene(const std::string& name);
 
 // Writes `scene` into root/NAME/ and returns the .gltf path.
-Result<std::filesystem::path> write_test_scene(const TestScene& scene, const std::filesystem::path& root);
+Result<std::filesystem::path> write_test_scene(const TestScene& scene,
+                                               const std::filesystem::path& root);
 
 }  // namespace texel::test_scenes

@@ -20,11 +20,12 @@ TEST(CliSize, AcceptsWidthByHeight) {
 }
 
 TEST(CliSize, RejectsZeroNegativeAndGarbage) {
-    for (const char* bad : {"0x0", "0x256", "256x0", "-5x10", "10x-5", "abc", "256", "256x", "x256", "25.5x10",
-                            "99999999999x1", "+5x5", "5x5x5"}) {
+    for (const char* bad : {"0x0", "0x256", "256x0", "-5x10", "10x-5", "abc", "256", "256x", "x256",
+                            "25.5x10", "99999999999x1", "+5x5", "5x5x5"}) {
         auto s = parse_size(bad);
         ASSERT_FALSE(s.ok()) << bad;
-        EXPECT_NE(s.error().message.find(std::string("--size ") + bad), std::string::npos) << s.error().message;
+        EXPECT_NE(s.error().message.find(std::string("--size ") + bad), std::string::npos)
+            << s.error().message;
     }
     EXPECT_NE(parse_size("-5x10").error().message.find("positive"), std::string::npos);
     EXPECT_NE(parse_size("0x10").error().message.find("at least 1"), std::string::npos);
@@ -49,9 +50,9 @@ TEST(CliCamera, ParsesEveryForm) {
 }
 
 TEST(CliCamera, RejectsMalformedSpecs) {
-    for (const char* bad : {"orbit", "orbit:1", "orbit:1,2,3,4", "orbit:a,b", "orbit:0,0,-1", "orbit:nan,0",
-                            "orbit:inf,0", "lookat:1,2,3", "lookat:1,1,1,1,1,1", "fly:1,2", "", "-1", "1.5",
-                            "123456789"}) {
+    for (const char* bad : {"orbit", "orbit:1", "orbit:1,2,3,4", "orbit:a,b", "orbit:0,0,-1",
+                            "orbit:nan,0", "orbit:inf,0", "lookat:1,2,3", "lookat:1,1,1,1,1,1",
+                            "fly:1,2", "", "-1", "1.5", "123456789"}) {
         EXPECT_FALSE(parse_camera(bad).ok()) << bad;
     }
 }
@@ -72,8 +73,9 @@ TEST(CliParse, RenderDefaultsAndOptions) {
     EXPECT_EQ(c.render.size, "256x256");
     EXPECT_EQ(c.render.msaa, 1u);
     EXPECT_EQ(c.render.tonemap, "aces");
-    c = parse({"-v", "render", "builtin:plane", "-o", "y.exr", "--size", "64x32", "--msaa", "4", "--tonemap", "none",
-               "--stats", "--validate", "--no-cache", "--device", "1", "--exposure", "-1.5"});
+    c = parse({"-v", "render", "builtin:plane", "-o", "y.exr", "--size", "64x32", "--msaa", "4",
+               "--tonemap", "none", "--stats", "--validate", "--no-cache", "--device", "1",
+               "--exposure", "-1.5"});
     ASSERT_EQ(c.kind, Command::Kind::Render);
     EXPECT_TRUE(c.verbose);
     EXPECT_EQ(c.render.scene, "builtin:plane");
@@ -84,13 +86,15 @@ TEST(CliParse, RenderDefaultsAndOptions) {
 }
 
 TEST(CliParse, UsageErrorsExitWithTwo) {
-    EXPECT_EQ(parse({"render"}).exit_code, kExitUsage);                                  // no -o
-    EXPECT_EQ(parse({"render", "-o", "x.png", "--frobnicate"}).exit_code, kExitUsage);  // unknown option
+    EXPECT_EQ(parse({"render"}).exit_code, kExitUsage);  // no -o
+    EXPECT_EQ(parse({"render", "-o", "x.png", "--frobnicate"}).exit_code,
+              kExitUsage);  // unknown option
     EXPECT_EQ(parse({"render", "-o", "x.png", "--msaa", "3"}).exit_code, kExitUsage);
     EXPECT_EQ(parse({"render", "-o", "x.png", "--msaa", "four"}).exit_code, kExitUsage);
     EXPECT_EQ(parse({"diff", "a.png"}).exit_code, kExitUsage);
     EXPECT_EQ(parse({"diff", "a.png", "b.png", "--max-abs", "2"}).exit_code, kExitUsage);
-    EXPECT_EQ(parse({"diff", "a.png", "b.png", "--max-fail-fraction", "-0.1"}).exit_code, kExitUsage);
+    EXPECT_EQ(parse({"diff", "a.png", "b.png", "--max-fail-fraction", "-0.1"}).exit_code,
+              kExitUsage);
     EXPECT_EQ(parse({}).exit_code, kExitUsage);  // no subcommand
     EXPECT_EQ(parse({"paint"}).exit_code, kExitUsage);
     for (const Command& c : {parse({"render"}), parse({"paint"})}) {
@@ -106,7 +110,8 @@ TEST(CliParse, HelpExitsWithZero) {
 }
 
 TEST(CliParse, DiffOptions) {
-    Command c = parse({"diff", "a.png", "b.png", "--max-abs", "0.02", "--max-fail-fraction", "0.001", "-o", "d.png"});
+    Command c = parse({"diff", "a.png", "b.png", "--max-abs", "0.02", "--max-fail-fraction",
+                       "0.001", "-o", "d.png"});
     ASSERT_EQ(c.kind, Command::Kind::Diff);
     EXPECT_EQ(c.diff.a, "a.png");
     EXPECT_EQ(c.diff.b, "b.png");
@@ -140,12 +145,13 @@ TEST(Cli, BackgroundColours) {
     auto ha = parse_background("#00000080");
     ASSERT_TRUE(ha.ok());
     EXPECT_NEAR((*ha)[3], 128.0f / 255.0f, 1e-6f);
-    for (const char* bad : {"", "red", "#12345", "#gg0000", "1,2,3", "0.5,0.5", "0,0,0,0,0", "nan,0,0", "-0.1,0,0",
-                            "1,inf,0"}) {
+    for (const char* bad : {"", "red", "#12345", "#gg0000", "1,2,3", "0.5,0.5", "0,0,0,0,0",
+                            "nan,0,0", "-0.1,0,0", "1,inf,0"}) {
         auto r = parse_background(bad);
         EXPECT_FALSE(r.ok()) << bad;
         if (!r.ok()) {
-            EXPECT_NE(r.error().message.find("--background"), std::string::npos) << r.error().message;
+            EXPECT_NE(r.error().message.find("--background"), std::string::npos)
+                << r.error().message;
         }
     }
 }

@@ -20,7 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using test_scenes::base64;
 
-
 template <typename T>
 void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
     for (T v : values) {
@@ -60,16 +59,19 @@ struct Quad {
     std::string material = "";  // e.g. R"(, "material": 0)"
     std::string materials = "";
     std::string node = R"({"mesh": 0, "translation": [10, 0, 0]})";
-    std::string primitives;     // replaces the primitives array when set
+    std::string primitives;  // replaces the primitives array when set
     std::string json() const {
         const std::string prims = primitives.empty()
-                                      ? R"([{"attributes": {"POSITION": )" + position + "}, " + indices +
-                                            R"( "mode": 4)" + material + "}]"
+                                      ? R"([{"attributes": {"POSITION": )" + position + "}, " +
+                                            indices + R"( "mode": 4)" + material + "}]"
                                       : primitives;
         return R"({"asset": {"version": "2.0"},)" + extra_top + R"(
- "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" + node + R"(],
- "meshes": [{"primitives": )" + prims + R"(}],)" + materials + R"(
- "buffers": [{"byteLength": )" + std::to_string(buffer_length) + R"(, "uri": ")" + buffer_uri + R"("}],
+ "scene": 0, "scenes": [{"nodes": [0]}], "nodes": [)" +
+               node + R"(],
+ "meshes": [{"primitives": )" +
+               prims + R"(}],)" + materials + R"(
+ "buffers": [{"byteLength": )" +
+               std::to_string(buffer_length) + R"(, "uri": ")" + buffer_uri + R"("}],
  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 12}],
  "accessors": [
   {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
@@ -80,8 +82,10 @@ struct Quad {
 void expect_error(const Quad& q, const std::string& name, const std::string& message) {
     auto s = load_gltf(write(name, q.json()));
     ASSERT_FALSE(s.ok()) << name;
-    EXPECT_NE(s.error().message.find(message), std::string::npos) << "message was: " << s.error().message;
-    EXPECT_NE(s.error().message.find(name), std::string::npos) << "names the file: " << s.error().message;
+    EXPECT_NE(s.error().message.find(message), std::string::npos)
+        << "message was: " << s.error().message;
+    EXPECT_NE(s.error().message.find(name), std::string::npos)
+        << "names the file: " << s.error().message;
 }
 
 TEST(Gltf, QuadWithFlatNormalsAndNodeTranslation) {
@@ -117,21 +121,24 @@ TEST(Gltf, NonIndexedStripsAndMatrices) {
     // Both strip triangles wind the same way.
     const auto& m = s->meshes[0];
     for (std::size_t i = 0; i < 6; i += 3) {
-        const glm::vec3 n = glm::cross(m.vertices[m.indices[i + 1]].position - m.vertices[m.indices[i]].position,
-                                       m.vertices[m.indices[i + 2]].position - m.vertices[m.indices[i]].position);
+        const glm::vec3 n =
+            glm::cross(m.vertices[m.indices[i + 1]].position - m.vertices[m.indices[i]].position,
+                       m.vertices[m.indices[i + 2]].position - m.vertices[m.indices[i]].position);
         EXPECT_GT(n.z, 0.0f);
     }
 }
 
 TEST(Gltf, SparseAndNormalisedAccessors) {
     std::vector<unsigned char> b = quad_buffer();
-    append<std::uint8_t>(b, {0, 255, 255, 0, 128, 128, 0, 0});  // 4 normalised u8 UV pairs (offset 60)
-    append<std::uint16_t>(b, {2});                              // sparse index (offset 68)
-    append<float>(b, {7.0f, 7.0f, 7.0f});                       // sparse value (offset 70)
+    append<std::uint8_t>(b,
+                         {0, 255, 255, 0, 128, 128, 0, 0});  // 4 normalised u8 UV pairs (offset 60)
+    append<std::uint16_t>(b, {2});                           // sparse index (offset 68)
+    append<float>(b, {7.0f, 7.0f, 7.0f});                    // sparse value (offset 70)
     Quad q;
     q.buffer_uri = "data:application/octet-stream;base64," + base64(b);
     q.buffer_length = static_cast<int>(b.size());
-    q.primitives = R"([{"attributes": {"POSITION": 2, "TEXCOORD_0": 3, "NORMAL": 4}, "indices": 1}])";
+    q.primitives =
+        R"([{"attributes": {"POSITION": 2, "TEXCOORD_0": 3, "NORMAL": 4}, "indices": 1}])";
     std::string json = q.json();
     const std::string extra = R"(,
   {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
@@ -139,9 +146,10 @@ TEST(Gltf, SparseAndNormalisedAccessors) {
   {"bufferView": 2, "componentType": 5121, "normalized": true, "count": 4, "type": "VEC2"},
   {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3"}]})";
     json.replace(json.rfind("]}"), 2, extra);
-    json.replace(json.find(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])"),
-                 std::string(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])").size(),
-                 R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}, {"buffer": 0, "byteOffset": 60, "byteLength": 8},
+    json.replace(
+        json.find(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])"),
+        std::string(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])").size(),
+        R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}, {"buffer": 0, "byteOffset": 60, "byteLength": 8},
                     {"buffer": 0, "byteOffset": 68, "byteLength": 2}, {"buffer": 0, "byteOffset": 70, "byteLength": 12}])");
     auto s = load_gltf(write("sparse.gltf", json));
     ASSERT_TRUE(s.ok()) << s.error().message;
@@ -158,14 +166,17 @@ TEST(Gltf, SamplersMapExactlyAndUndefinedGetsTheDefault) {
     image::Image px(2, 2, 4, image::PixelType::U8);
     ASSERT_TRUE(image::save_image(dir() / "px.png", px).ok());
     std::ifstream in(dir() / "px.png", std::ios::binary);
-    std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
     Quad q;
     q.material = R"(, "material": 0)";
-    q.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "baseColorFactor": [0.5, 1, 1, 1]}, "doubleSided": true},
+    q.materials =
+        R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "baseColorFactor": [0.5, 1, 1, 1]}, "doubleSided": true},
                                    {"pbrMetallicRoughness": {"baseColorTexture": {"index": 1}}}],
   "textures": [{"source": 0, "sampler": 0}, {"source": 0, "sampler": 1}],
   "samplers": [{"magFilter": 9728, "minFilter": 9986, "wrapS": 33648, "wrapT": 33071}, {}],
-  "images": [{"uri": "data:image/png;base64,)" + base64(png) + R"("}],)";
+  "images": [{"uri": "data:image/png;base64,)" +
+        base64(png) + R"("}],)";
     q.primitives = R"([{"attributes": {"POSITION": 0}, "indices": 1, "material": 0},
                        {"attributes": {"POSITION": 0}, "indices": 1, "material": 1}])";
     auto s = load_gltf(write("samplers.gltf", q.json()));
@@ -203,12 +214,15 @@ TEST(Gltf, ImagesKeepStraightAlphaAndTheSceneListsItsFiles) {
     }
     ASSERT_TRUE(image::save_image(dir() / "alpha64.png", px).ok());
     std::ifstream in(dir() / "alpha64.png", std::ios::binary);
-    std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<unsigned char> png((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
     Quad q;
-    q.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "alphaMode": "BLEND"},
+    q.materials =
+        R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "alphaMode": "BLEND"},
                                    {"pbrMetallicRoughness": {"baseColorTexture": {"index": 1}}, "alphaMode": "MASK"}],
   "textures": [{"source": 0}, {"source": 1}],
-  "images": [{"uri": "alpha64.png"}, {"uri": "data:image/png;base64,)" + base64(png) + R"("}],)";
+  "images": [{"uri": "alpha64.png"}, {"uri": "data:image/png;base64,)" +
+        base64(png) + R"("}],)";
     q.primitives = R"([{"attributes": {"POSITION": 0}, "indices": 1, "material": 0},
                        {"attributes": {"POSITION": 0}, "indices": 1, "material": 1}])";
     const fs::path file = write("alpha.gltf", q.json());
@@ -236,15 +250,18 @@ TEST(Gltf, NormalMapsGetGeneratedTangents) {
     Quad q;
     q.buffer_uri = "data:application/octet-stream;base64," + base64(b);
     q.buffer_length = static_cast<int>(b.size());
-    q.primitives = R"([{"attributes": {"POSITION": 0, "TEXCOORD_0": 2}, "indices": 1, "material": 0},
+    q.primitives =
+        R"([{"attributes": {"POSITION": 0, "TEXCOORD_0": 2}, "indices": 1, "material": 0},
                        {"attributes": {"POSITION": 0}, "indices": 1, "material": 0}])";
     q.materials = R"( "materials": [{"normalTexture": {"index": 0, "scale": 0.5}}],
   "textures": [{"source": 0}], "images": [{"uri": "nm.png"}],)";
     std::string json = q.json();
-    json.replace(json.rfind("]}"), 2, R"(, {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"}]})");
-    json.replace(json.find(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])"),
-                 std::string(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])").size(),
-                 R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}, {"buffer": 0, "byteOffset": 60, "byteLength": 32}])");
+    json.replace(json.rfind("]}"), 2,
+                 R"(, {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"}]})");
+    json.replace(
+        json.find(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])"),
+        std::string(R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}])").size(),
+        R"({"buffer": 0, "byteOffset": 48, "byteLength": 12}, {"buffer": 0, "byteOffset": 60, "byteLength": 32}])");
     auto s = load_gltf(write("normal_map.gltf", json));
     ASSERT_TRUE(s.ok()) << s.error().message;
     ASSERT_EQ(s->meshes.size(), 2u);
@@ -256,7 +273,8 @@ TEST(Gltf, NormalMapsGetGeneratedTangents) {
     }
     EXPECT_EQ(s->materials[s->instances[0].material].normal_texture, 0);
     EXPECT_FLOAT_EQ(s->materials[s->instances[0].material].normal_scale, 0.5f);
-    EXPECT_EQ(s->textures[0].format, image::TexelFormat::Rgba8Unorm) << "normal maps are data, not sRGB";
+    EXPECT_EQ(s->textures[0].format, image::TexelFormat::Rgba8Unorm)
+        << "normal maps are data, not sRGB";
     // Without texture coordinates the map cannot be used: the primitive gets a plain material.
     EXPECT_EQ(s->materials[s->instances[1].material].normal_texture, -1);
     EXPECT_TRUE(s->meshes[1].tangents.empty());
@@ -274,7 +292,8 @@ TEST(Gltf, BadInputNamesTheElement) {
         EXPECT_NE(s.error().message.find("invalid.gltf"), std::string::npos) << s.error().message;
     }
     {
-        auto s = load_gltf(write("truncated.glb", std::string("glTF\x02\x00\x00\x00\xff\x00\x00\x00", 12) + "JSON"));
+        auto s = load_gltf(write("truncated.glb",
+                                 std::string("glTF\x02\x00\x00\x00\xff\x00\x00\x00", 12) + "JSON"));
         ASSERT_FALSE(s.ok());
         EXPECT_NE(s.error().message.find("truncated.glb"), std::string::npos) << s.error().message;
     }
@@ -287,7 +306,8 @@ TEST(Gltf, BadInputNamesTheElement) {
 
     Quad bad_accessor;
     bad_accessor.position = "7";
-    expect_error(bad_accessor, "bad_accessor.gltf", "meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist");
+    expect_error(bad_accessor, "bad_accessor.gltf",
+                 "meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist");
 
     // tinygltf refuses this one itself without naming it; the loader names it.
     Quad bad_indices_accessor;
@@ -299,32 +319,40 @@ TEST(Gltf, BadInputNamesTheElement) {
     big_index[48 + 4] = 9;  // indices[2] = 9 with 4 vertices
     Quad bad_index;
     bad_index.buffer_uri = "data:application/octet-stream;base64," + base64(big_index);
-    expect_error(bad_index, "bad_index.gltf", "meshes[0].primitives[0].indices: index 9 >= vertex count 4");
+    expect_error(bad_index, "bad_index.gltf",
+                 "meshes[0].primitives[0].indices: index 9 >= vertex count 4");
 
     Quad nan;
-    nan.buffer_uri = "data:application/octet-stream;base64," + base64(quad_buffer(std::numeric_limits<float>::quiet_NaN()));
-    expect_error(nan, "nan.gltf", "meshes[0].primitives[0].attributes.POSITION: element 3 is not finite");
+    nan.buffer_uri = "data:application/octet-stream;base64," +
+                     base64(quad_buffer(std::numeric_limits<float>::quiet_NaN()));
+    expect_error(nan, "nan.gltf",
+                 "meshes[0].primitives[0].attributes.POSITION: element 3 is not finite");
 
     Quad empty;
     empty.primitives = "[]";
     expect_error(empty, "no_primitives.gltf", "meshes[0]: has no primitives");
 
     Quad required;
-    required.extra_top = R"( "extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],)";
-    expect_error(required, "required_ext.gltf", "extensionsRequired lists KHR_draco_mesh_compression");
+    required.extra_top =
+        R"( "extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],)";
+    expect_error(required, "required_ext.gltf",
+                 "extensionsRequired lists KHR_draco_mesh_compression");
 
     Quad missing_image;
     missing_image.material = R"(, "material": 0)";
-    missing_image.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+    missing_image.materials =
+        R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
   "textures": [{"source": 0}], "images": [{"uri": "no_such_image.png"}],)";
     {
         auto s = load_gltf(write("missing_image.gltf", missing_image.json()));
         ASSERT_FALSE(s.ok());
-        EXPECT_NE(s.error().message.find("no_such_image.png"), std::string::npos) << s.error().message;
+        EXPECT_NE(s.error().message.find("no_such_image.png"), std::string::npos)
+            << s.error().message;
     }
     std::ofstream(dir() / "corrupt.png") << "\x89PNG\r\n\x1a\nnot really";
     Quad corrupt_image = missing_image;
-    corrupt_image.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+    corrupt_image.materials =
+        R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
   "textures": [{"source": 0}], "images": [{"uri": "corrupt.png"}],)";
     {
         auto s = load_gltf(write("corrupt_image.gltf", corrupt_image.json()));
@@ -338,14 +366,14 @@ TEST(Gltf, BadInputNamesTheElement) {
     }
 }
 
-
 // The project's own test scenes (tests/scenes) through the loader: every material feature,
 // light and camera parsed as written.
 Scene load_test_scene(const std::string& name) {
     const test_scenes::TestScene* ts = test_scenes::find_test_scene(name);
     EXPECT_NE(ts, nullptr);
     // One folder per test: ctest runs tests in parallel processes.
-    const fs::path folder = dir() / "scenes" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    const fs::path folder =
+        dir() / "scenes" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     auto path = test_scenes::write_test_scene(*ts, folder);
     EXPECT_TRUE(path.ok()) << path.error().message;
     auto s = load_gltf(*path);
@@ -385,13 +413,15 @@ TEST(GltfFeatures, VertexColorsFloatAndNormalisedVec3) {
 
 TEST(GltfFeatures, EmissionOcclusionAndAlphaModes) {
     const Scene e = load_test_scene("emissive");
-    EXPECT_EQ(e.materials[0].emissive, glm::vec3(4.0f, 2.0f, 1.0f)) << "emissive_strength 4 folded in";
+    EXPECT_EQ(e.materials[0].emissive, glm::vec3(4.0f, 2.0f, 1.0f))
+        << "emissive_strength 4 folded in";
     EXPECT_GE(e.materials[0].emissive_texture, 0);
     EXPECT_EQ(e.textures[e.materials[0].emissive_texture].format, image::TexelFormat::Rgba8Srgb);
     const Scene o = load_test_scene("occlusion");
     EXPECT_FLOAT_EQ(o.materials[0].occlusion_strength, 1.0f);
     EXPECT_FLOAT_EQ(o.materials[1].occlusion_strength, 0.5f);
-    EXPECT_EQ(o.textures[o.materials[0].occlusion_texture].format, image::TexelFormat::Rgba8Unorm) << "data";
+    EXPECT_EQ(o.textures[o.materials[0].occlusion_texture].format, image::TexelFormat::Rgba8Unorm)
+        << "data";
     const Scene a = load_test_scene("alpha_modes");
     EXPECT_EQ(a.materials[0].alpha_mode, AlphaMode::Opaque);
     EXPECT_EQ(a.materials[1].alpha_mode, AlphaMode::Mask);
@@ -438,17 +468,23 @@ TEST(GltfFeatures, BadMaterialLightAndCameraValuesNameTheElement) {
     Quad q;
     q.material = R"(, "material": 0)";
     q.materials = R"( "materials": [{"alphaMode": "SOMETIMES"}],)";
-    expect_error(q, "bad_alpha.gltf", "materials[0].alphaMode: \"SOMETIMES\" is not OPAQUE, MASK or BLEND");
-    q.materials = R"( "materials": [{"emissiveFactor": [1, 1, 1], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": -2}}}],)";
-    expect_error(q, "bad_strength.gltf", "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength");
+    expect_error(q, "bad_alpha.gltf",
+                 "materials[0].alphaMode: \"SOMETIMES\" is not OPAQUE, MASK or BLEND");
+    q.materials =
+        R"( "materials": [{"emissiveFactor": [1, 1, 1], "extensions": {"KHR_materials_emissive_strength": {"emissiveStrength": -2}}}],)";
+    expect_error(q, "bad_strength.gltf",
+                 "materials[0].extensions.KHR_materials_emissive_strength.emissiveStrength");
     Quad light;
-    light.extra_top = R"( "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "spot": {"innerConeAngle": 0.5, "outerConeAngle": 0.4}}]}},)";
+    light.extra_top =
+        R"( "extensions": {"KHR_lights_punctual": {"lights": [{"type": "spot", "spot": {"innerConeAngle": 0.5, "outerConeAngle": 0.4}}]}},)";
     light.node = R"({"mesh": 0, "extensions": {"KHR_lights_punctual": {"light": 0}}})";
     expect_error(light, "bad_spot.gltf", "extensions.KHR_lights_punctual.lights[0].spot");
     light.node = R"({"mesh": 0, "extensions": {"KHR_lights_punctual": {"light": 3}}})";
-    expect_error(light, "missing_light.gltf", "nodes[0].extensions.KHR_lights_punctual.light: light 3 does not exist");
+    expect_error(light, "missing_light.gltf",
+                 "nodes[0].extensions.KHR_lights_punctual.light: light 3 does not exist");
     Quad camera;
-    camera.extra_top = R"( "cameras": [{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}],)";
+    camera.extra_top =
+        R"( "cameras": [{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}],)";
     camera.node = R"({"mesh": 0, "camera": 0})";
     expect_error(camera, "bad_camera.gltf", "cameras[0].perspective");
     camera.node = R"({"mesh": 0, "camera": 2})";
@@ -457,7 +493,8 @@ TEST(GltfFeatures, BadMaterialLightAndCameraValuesNameTheElement) {
 
 TEST(GltfFeatures, SupportedRequiredExtensionsLoadAndUnknownUsedOnesWarn) {
     Quad q;
-    q.extra_top = R"( "extensionsUsed": ["KHR_texture_transform", "EXT_unknown_thing"], "extensionsRequired": ["KHR_texture_transform"],)";
+    q.extra_top =
+        R"( "extensionsUsed": ["KHR_texture_transform", "EXT_unknown_thing"], "extensionsRequired": ["KHR_texture_transform"],)";
     auto s = load_gltf(write("supported_required.gltf", q.json()));
     EXPECT_TRUE(s.ok()) << s.error().message;
 }

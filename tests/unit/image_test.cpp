@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <limits>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include "image/image.hpp"
 #include "image/image_diff.hpp"
@@ -82,7 +82,8 @@ TEST(ImageIo, FailedWriteLeavesNothingBehind) {
     EXPECT_FALSE(s.ok());
     EXPECT_TRUE(fs::is_empty(dir));
     // Missing folder.
-    const Status missing = save_image(dir / "no" / "such" / "x.png", gradient(2, 2, 3, PixelType::U8));
+    const Status missing =
+        save_image(dir / "no" / "such" / "x.png", gradient(2, 2, 3, PixelType::U8));
     ASSERT_FALSE(missing.ok());
     EXPECT_NE(missing.error().message.find("does not exist"), std::string::npos);
 }

@@ -14,11 +14,15 @@ namespace {
 
 const Frame kIdentity{};
 
-TwoPartMapping sphere(ProjectionMethod m, double r = 1.0) { return {Intermediate::Sphere, m, kIdentity, {r, 0, 0}}; }
+TwoPartMapping sphere(ProjectionMethod m, double r = 1.0) {
+    return {Intermediate::Sphere, m, kIdentity, {r, 0, 0}};
+}
 TwoPartMapping cylinder(ProjectionMethod m, double r = 1.0, double h = 2.0) {
     return {Intermediate::Cylinder, m, kIdentity, {r, h, 0}};
 }
-TwoPartMapping box(ProjectionMethod m) { return {Intermediate::Box, m, kIdentity, {1, 1, 1}}; }
+TwoPartMapping box(ProjectionMethod m) {
+    return {Intermediate::Box, m, kIdentity, {1, 1, 1}};
+}
 
 void expect_finite(const MapResult& r) {
     EXPECT_TRUE(std::isfinite(r.uv.x) && std::isfinite(r.uv.y)) << r.uv.x << ", " << r.uv.y;
@@ -101,7 +105,7 @@ TEST(Parameterisation, SeamIsContinuousOnTheCircle) {
 
 TEST(Box, FacesAndOrientation) {
     const glm::dvec3 h{1, 2, 3};
-    EXPECT_EQ(box_face(h, {0.9, 1.0, 1.0}), 0);   // 0.9 / 1 dominates 1/2 and 1/3
+    EXPECT_EQ(box_face(h, {0.9, 1.0, 1.0}), 0);  // 0.9 / 1 dominates 1/2 and 1/3
     EXPECT_EQ(box_face(h, {-0.2, 0.1, -2.9}), 5);
     EXPECT_EQ(box_face(h, {0.0, -2.0, 0.0}), 3);
     // Face centres map to the middle of the texture.
@@ -173,7 +177,8 @@ TEST(SphereMethods, CentreAndZeroNormalFallBack) {
 }
 
 TEST(CylinderMethods, AxisAndParallelNormalsAreDefined) {
-    const MapResult on_axis = cylinder(ProjectionMethod::IntermediateNormal).map({0, 0, 1}, {0, 0, 1});
+    const MapResult on_axis =
+        cylinder(ProjectionMethod::IntermediateNormal).map({0, 0, 1}, {0, 0, 1});
     EXPECT_TRUE(on_axis.periodic_undefined);
     EXPECT_NEAR(on_axis.uv.y, 0.5, 1e-12);
     // Normal along the axis never meets the side: radial projection instead.
@@ -183,7 +188,8 @@ TEST(CylinderMethods, AxisAndParallelNormalsAreDefined) {
     // Centroid rays steeper than the cylinder's corner leave through a cap: t stays in [0, 1].
     const MapResult steep = cylinder(ProjectionMethod::Centroid).map({0.01, 0, 1.9}, {0, 0, 1});
     EXPECT_DOUBLE_EQ(steep.uv.y, 1.0);
-    const MapResult centroid_axis = cylinder(ProjectionMethod::Centroid).map({0, 0, 0.2}, {1, 0, 0});
+    const MapResult centroid_axis =
+        cylinder(ProjectionMethod::Centroid).map({0, 0, 0.2}, {1, 0, 0});
     EXPECT_TRUE(centroid_axis.periodic_undefined);
     EXPECT_DOUBLE_EQ(centroid_axis.uv.y, 0.0);
 }
@@ -229,22 +235,23 @@ TEST(AllMappings, NothingProducesNanOrInf) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const double inf = std::numeric_limits<double>::infinity();
     std::vector<std::pair<glm::dvec3, glm::dvec3>> inputs = {
-        {{0, 0, 0}, {0, 0, 0}},       {{nan, 0, 0}, {1, 0, 0}},  {{1, 2, 3}, {nan, nan, nan}},
-        {{inf, 0, 0}, {0, 1, 0}},     {{1e300, 1e300, 0}, {1, 1, 1}}, {{1e-300, 0, 0}, {1e-300, 0, 0}},
-        {{0, 0, 1}, {0, 0, 1e-200}},  {{1, 0, 0}, {-1, 0, 0}},
+        {{0, 0, 0}, {0, 0, 0}},         {{nan, 0, 0}, {1, 0, 0}},
+        {{1, 2, 3}, {nan, nan, nan}},   {{inf, 0, 0}, {0, 1, 0}},
+        {{1e300, 1e300, 0}, {1, 1, 1}}, {{1e-300, 0, 0}, {1e-300, 0, 0}},
+        {{0, 0, 1}, {0, 0, 1e-200}},    {{1, 0, 0}, {-1, 0, 0}},
     };
     for (int i = 0; i < 500; ++i) {
         inputs.push_back({{u(rng), u(rng), u(rng)}, {u(rng), u(rng), u(rng)}});
     }
     for (Intermediate im : {Intermediate::Cylinder, Intermediate::Sphere, Intermediate::Box}) {
-        for (ProjectionMethod pm :
-             {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+        for (ProjectionMethod pm : {ProjectionMethod::IntermediateNormal,
+                                    ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
             const TwoPartMapping m(im, pm, kIdentity, {1.0, 2.0, 1.5});
             for (const auto& [p, n] : inputs) {
                 const MapResult r = m.map(p, n);
                 ASSERT_TRUE(std::isfinite(r.uv.x) && std::isfinite(r.uv.y))
-                    << intermediate_name(im) << " " << projection_method_name(pm) << " p " << p.x << "," << p.y << ","
-                    << p.z << " n " << n.x << "," << n.y << "," << n.z;
+                    << intermediate_name(im) << " " << projection_method_name(pm) << " p " << p.x
+                    << "," << p.y << "," << p.z << " n " << n.x << "," << n.y << "," << n.z;
                 if (im == Intermediate::Box) {
                     for (int f = 0; f < 6; ++f) {
                         const MapResult rf = m.map_on_face(p, n, f);
@@ -257,13 +264,15 @@ TEST(AllMappings, NothingProducesNanOrInf) {
 }
 
 TEST(Fitting, FramesPutTheSeamAtTheBack) {
-    const auto sph = TwoPartMapping::fitted(Intermediate::Sphere, ProjectionMethod::Centroid, {-1, -1, -1}, {1, 1, 1},
-                                            std::sqrt(3.0), std::sqrt(2.0));
+    const auto sph =
+        TwoPartMapping::fitted(Intermediate::Sphere, ProjectionMethod::Centroid, {-1, -1, -1},
+                               {1, 1, 1}, std::sqrt(3.0), std::sqrt(2.0));
     // The top of the object is the pole (s = 0); the front (+z) is half way round (t = 0.5).
     EXPECT_NEAR(sph.map({0, 1, 0}, {0, 1, 0}).uv.x, 0.0, 1e-12);
     EXPECT_NEAR(sph.map({0, 0, 1}, {0, 0, 1}).uv.y, 0.5, 1e-12);
-    const auto cyl = TwoPartMapping::fitted(Intermediate::Cylinder, ProjectionMethod::IntermediateNormal, {-1, 0, -1},
-                                            {1, 4, 1}, 2.0, std::sqrt(2.0));
+    const auto cyl =
+        TwoPartMapping::fitted(Intermediate::Cylinder, ProjectionMethod::IntermediateNormal,
+                               {-1, 0, -1}, {1, 4, 1}, 2.0, std::sqrt(2.0));
     EXPECT_NEAR(cyl.map({0, 4, 1}, {0, 0, 1}).uv.x, 0.5, 1e-12);
     EXPECT_NEAR(cyl.map({0, 4, 1}, {0, 0, 1}).uv.y, 1.0, 1e-12);
     EXPECT_EQ(cyl.periodic_coordinate().value(), 0);
@@ -274,8 +283,8 @@ TEST(Parsing, NamesRoundTrip) {
     for (Intermediate i : {Intermediate::Cylinder, Intermediate::Sphere, Intermediate::Box}) {
         EXPECT_EQ(*parse_intermediate(intermediate_name(i)), i);
     }
-    for (ProjectionMethod m :
-         {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid}) {
+    for (ProjectionMethod m : {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal,
+                               ProjectionMethod::Centroid}) {
         EXPECT_EQ(*parse_projection_method(projection_method_name(m)), m);
     }
     EXPECT_FALSE(parse_intermediate("torus").ok());

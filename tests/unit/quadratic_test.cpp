@@ -21,8 +21,10 @@ double ulps(float x, long double ref) {
         return std::numeric_limits<double>::infinity();
     }
     const float r = static_cast<float>(ref);
-    const float ulp = std::nextafter(std::fabs(r), std::numeric_limits<float>::infinity()) - std::fabs(r);
-    return static_cast<double>(std::fabs(static_cast<long double>(x) - ref) / static_cast<long double>(ulp));
+    const float ulp =
+        std::nextafter(std::fabs(r), std::numeric_limits<float>::infinity()) - std::fabs(r);
+    return static_cast<double>(std::fabs(static_cast<long double>(x) - ref) /
+                               static_cast<long double>(ulp));
 }
 
 struct Coefficients {
@@ -46,7 +48,8 @@ CaseResult measure(const std::vector<Coefficients>& cases) {
         const auto stable = solve_quadratic(k.a, k.b, k.c);
         const auto naive = solve_quadratic_naive(k.a, k.b, k.c);
         EXPECT_EQ(stable.count > 0, true) << k.a << " " << k.b << " " << k.c;
-        out.stable_max = std::max({out.stable_max, ulps(stable.x0, ref.x0), ulps(stable.x1, ref.x1)});
+        out.stable_max =
+            std::max({out.stable_max, ulps(stable.x0, ref.x0), ulps(stable.x1, ref.x1)});
         const double n = naive.count ? std::max(ulps(naive.x0, ref.x0), ulps(naive.x1, ref.x1))
                                      : std::numeric_limits<double>::infinity();
         out.naive_max = std::max(out.naive_max, n);
@@ -56,8 +59,8 @@ CaseResult measure(const std::vector<Coefficients>& cases) {
 }
 
 void report(const char* name, const CaseResult& r) {
-    std::printf("[stiff] %-44s samples %4d  stable max %8.2f ulp  naive max %12.4g ulp\n", name, r.samples,
-                r.stable_max, r.naive_max);
+    std::printf("[stiff] %-44s samples %4d  stable max %8.2f ulp  naive max %12.4g ulp\n", name,
+                r.samples, r.stable_max, r.naive_max);
 }
 
 // Float roots are computed in double and rounded once: within 1 ulp (measured: <= 0.5).
@@ -69,7 +72,8 @@ TEST(StableQuadratic, LargeRadiusVertexJustInside) {
     std::vector<Coefficients> cases;
     for (double r : {1e2, 1e3, 1e4, 1e5}) {
         for (double e : {1e-1, 1e-2, 1e-3, 1e-4}) {
-            cases.push_back({1.0f, static_cast<float>(2.0 * (r - e)), static_cast<float>(-e * (2.0 * r - e))});
+            cases.push_back(
+                {1.0f, static_cast<float>(2.0 * (r - e)), static_cast<float>(-e * (2.0 * r - e))});
         }
     }
     const CaseResult r = measure(cases);
@@ -77,7 +81,8 @@ TEST(StableQuadratic, LargeRadiusVertexJustInside) {
     EXPECT_LE(r.stable_max, kBoundUlps);
     EXPECT_GT(r.naive_max, 1000.0) << "the naive form should visibly lose digits here";
     // The root itself: d = e (2r - e) / ((r - e) + r) ~ e, to float accuracy.
-    const auto roots = solve_quadratic(1.0f, static_cast<float>(2.0 * (1e4 - 1e-3)), static_cast<float>(-1e-3 * (2e4 - 1e-3)));
+    const auto roots = solve_quadratic(1.0f, static_cast<float>(2.0 * (1e4 - 1e-3)),
+                                       static_cast<float>(-1e-3 * (2e4 - 1e-3)));
     EXPECT_NEAR(roots.x1, 1e-3f, 1e-3f * 1e-6f);
 }
 
@@ -87,7 +92,8 @@ TEST(StableQuadratic, RandomCoefficientsWithLargeB) {
     std::vector<Coefficients> cases;
     for (int i = 0; i < 2000; ++i) {
         const float scale = std::pow(10.0f, static_cast<float>(i % 7 + 1));
-        cases.push_back({unit(rng), (i % 2 ? -1.0f : 1.0f) * unit(rng) * scale, (i % 3 ? -1.0f : 1.0f) * unit(rng)});
+        cases.push_back({unit(rng), (i % 2 ? -1.0f : 1.0f) * unit(rng) * scale,
+                         (i % 3 ? -1.0f : 1.0f) * unit(rng)});
     }
     const CaseResult r = measure(cases);
     report("random a,c in [0.5,2], |b| up to 2e7", r);

@@ -25,7 +25,8 @@ TEST(RipMap, SizeRatiosAgainstTheNotes) {
     const double full = ripmap_size_ratio(1024, 1024, 0);
     const double r2 = ripmap_size_ratio(1024, 1024, 1);
     const double r4 = ripmap_size_ratio(1024, 1024, 2);
-    std::printf("[ripmap] extra over the base: full %.4f, 2:1 %.4f, 4:1 %.4f\n", full - 1, r2 - 1, r4 - 1);
+    std::printf("[ripmap] extra over the base: full %.4f, 2:1 %.4f, 4:1 %.4f\n", full - 1, r2 - 1,
+                r4 - 1);
     EXPECT_NEAR(full - 1.0, 3.0, 0.01);
     EXPECT_NEAR(r2 - 1.0, 5.0 / 3.0, 0.01);
     EXPECT_NEAR(r4 - 1.0, 7.0 / 3.0, 0.01);
@@ -56,7 +57,8 @@ TEST(RipMap, LevelsHalveOneAxisAndFitTheAtlas) {
                 // A linear ramp survives box filtering: the level's centre texel keeps the
                 // base value at the same place.
                 const float s = (l.width / 2 + 0.5f) / l.width;
-                EXPECT_NEAR(r.atlas.get(l.x + l.width / 2, l.y + l.height / 2, 0), s, 2.0f / 255.0f);
+                EXPECT_NEAR(r.atlas.get(l.x + l.width / 2, l.y + l.height / 2, 0), s,
+                            2.0f / 255.0f);
             }
         }
         EXPECT_EQ(bytes, r.stored_bytes);

@@ -26,7 +26,8 @@ void expect_outward_ccw(const Mesh& m) {
 
 void expect_finite_unit_normals(const Mesh& m) {
     for (const Vertex& v : m.vertices) {
-        ASSERT_TRUE(std::isfinite(v.position.x) && std::isfinite(v.position.y) && std::isfinite(v.position.z));
+        ASSERT_TRUE(std::isfinite(v.position.x) && std::isfinite(v.position.y) &&
+                    std::isfinite(v.position.z));
         ASSERT_NEAR(glm::length(v.normal), 1.0f, 1e-5f);
         ASSERT_TRUE(v.uv.x >= 0.0f && v.uv.y >= 0.0f);
     }

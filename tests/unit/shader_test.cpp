@@ -57,7 +57,8 @@ TEST_F(ShaderCompilerTest, MissingDefineIsAnErrorWithFileLineAndSource) {
 
 TEST_F(ShaderCompilerTest, SyntaxErrorQuotesTheOffendingLine) {
     ShaderCompiler c(root(), {});
-    auto r = c.compile_source("broken.vert", "#version 460\nvoid main() {\n  gl_Position = vec4(1.0) +;\n}\n",
+    auto r = c.compile_source("broken.vert",
+                              "#version 460\nvoid main() {\n  gl_Position = vec4(1.0) +;\n}\n",
                               ShaderStage::Vertex);
     ASSERT_FALSE(r.ok());
     const std::string& m = r.error().message;

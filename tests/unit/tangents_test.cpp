@@ -24,8 +24,8 @@ void expect_unit_and_orthogonal(const Mesh& m) {
 Mesh mirrored_pair() {
     Mesh m;
     const glm::vec3 n{0, 0, 1};
-    m.vertices = {{{0, 0, 0}, n, {0, 1}}, {{1, 0, 0}, n, {1, 1}}, {{1, 1, 0}, n, {1, 0}}, {{0, 1, 0}, n, {0, 0}},
-                  {{2, 0, 0}, n, {0, 1}}, {{2, 1, 0}, n, {0, 0}}};
+    m.vertices = {{{0, 0, 0}, n, {0, 1}}, {{1, 0, 0}, n, {1, 1}}, {{1, 1, 0}, n, {1, 0}},
+                  {{0, 1, 0}, n, {0, 0}}, {{2, 0, 0}, n, {0, 1}}, {{2, 1, 0}, n, {0, 0}}};
     // Left quad 0-1-2-3, right quad 1-4-5-2 (shares the edge 1-2).
     m.indices = {0, 1, 2, 0, 2, 3, 1, 4, 5, 1, 5, 2};
     return m;
@@ -47,7 +47,10 @@ TEST(Tangents, PlaneFollowsTheSDirection) {
 TEST(Tangents, GltfQuadIsRightHandedWithTheBitangentUpTheImage) {
     Mesh m;
     const glm::vec3 n{0, 0, 1};
-    m.vertices = {{{0, 1, 0}, n, {0, 0}}, {{0, 0, 0}, n, {0, 1}}, {{1, 0, 0}, n, {1, 1}}, {{1, 1, 0}, n, {1, 0}}};
+    m.vertices = {{{0, 1, 0}, n, {0, 0}},
+                  {{0, 0, 0}, n, {0, 1}},
+                  {{1, 0, 0}, n, {1, 1}},
+                  {{1, 1, 0}, n, {1, 0}}};
     m.indices = {0, 1, 2, 0, 2, 3};
     const Mesh out = generate_tangents(m);
     for (const glm::vec4& t : out.tangents) {
@@ -113,8 +116,9 @@ TEST(Tangents, SphereMatchesTheAnalyticTangent) {
         (seam ? worst_seam : worst) = std::max(seam ? worst_seam : worst, d);
         EXPECT_EQ(m.tangents[i].w, m.tangents.front().w);
     }
-    std::printf("[tangents] sphere: worst deviation from the analytic tangent %.5f (seam vertices %.4f)\n", worst,
-                worst_seam);
+    std::printf(
+        "[tangents] sphere: worst deviation from the analytic tangent %.5f (seam vertices %.4f)\n",
+        worst, worst_seam);
     EXPECT_LT(worst, 2e-3);  // measured 0.0012, at the rows next to |y| = 0.95
     EXPECT_LT(worst_seam, 0.05);
 }

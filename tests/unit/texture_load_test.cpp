@@ -93,8 +93,10 @@ TEST(TextureLoad, ChannelExpansionFollowsUse) {
     Image ga(1, 1, 2, PixelType::U8);
     ga.set(0, 0, 0, 0.2f);
     ga.set(0, 0, 1, 0.8f);
-    EXPECT_NEAR(prepare_texture(ga, TextureUsage::Color, kMax, "ga")->pixels.get(0, 0, 3), 0.8f, 1.0f / 255.0f);
-    EXPECT_NEAR(prepare_texture(ga, TextureUsage::Data, kMax, "rg")->pixels.get(0, 0, 1), 0.8f, 1.0f / 255.0f);
+    EXPECT_NEAR(prepare_texture(ga, TextureUsage::Color, kMax, "ga")->pixels.get(0, 0, 3), 0.8f,
+                1.0f / 255.0f);
+    EXPECT_NEAR(prepare_texture(ga, TextureUsage::Data, kMax, "rg")->pixels.get(0, 0, 1), 0.8f,
+                1.0f / 255.0f);
 }
 
 TEST(TextureLoad, SixteenBitColourIsDecodedToLinear) {
@@ -114,7 +116,8 @@ TEST(TextureLoad, ValuesBeyondHalfRangeUseFloat32) {
     EXPECT_EQ(t->format, TexelFormat::Rgba32Float);
     EXPECT_EQ(t->pixels.get(0, 0, 0), 1.0e6f);
     hdr.set(0, 0, 0, 60000.0f);
-    EXPECT_EQ(prepare_texture(hdr, TextureUsage::Hdr, kMax, "sky")->format, TexelFormat::Rgba16Float);
+    EXPECT_EQ(prepare_texture(hdr, TextureUsage::Hdr, kMax, "sky")->format,
+              TexelFormat::Rgba16Float);
 }
 
 TEST(TextureLoad, BadInputNamesTheFileAndTheReason) {
@@ -159,8 +162,11 @@ TEST(TextureLoad, BadInputNamesTheFileAndTheReason) {
 }
 
 TEST(TextureLoad, OnePixelAndExtremeAspect) {
-    EXPECT_TRUE(load_texture(write_file("one.png", 1, 1, 3, OIIO::TypeDesc::UINT8), TextureUsage::Color, kMax).ok());
-    auto tall = load_texture(write_file("tall.png", 1, 4096, 1, OIIO::TypeDesc::UINT8), TextureUsage::Data, kMax);
+    EXPECT_TRUE(load_texture(write_file("one.png", 1, 1, 3, OIIO::TypeDesc::UINT8),
+                             TextureUsage::Color, kMax)
+                    .ok());
+    auto tall = load_texture(write_file("tall.png", 1, 4096, 1, OIIO::TypeDesc::UINT8),
+                             TextureUsage::Data, kMax);
     ASSERT_TRUE(tall.ok());
     EXPECT_EQ(tall->pixels.height(), 4096u);
 }

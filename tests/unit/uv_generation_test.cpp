@@ -12,8 +12,10 @@ namespace {
 using math::Intermediate;
 using math::ProjectionMethod;
 
-constexpr Intermediate kIntermediates[] = {Intermediate::Cylinder, Intermediate::Sphere, Intermediate::Box};
-constexpr ProjectionMethod kMethods[] = {ProjectionMethod::IntermediateNormal, ProjectionMethod::ObjectNormal,
+constexpr Intermediate kIntermediates[] = {Intermediate::Cylinder, Intermediate::Sphere,
+                                           Intermediate::Box};
+constexpr ProjectionMethod kMethods[] = {ProjectionMethod::IntermediateNormal,
+                                         ProjectionMethod::ObjectNormal,
                                          ProjectionMethod::Centroid};
 
 double span(const Mesh& m, std::size_t tri, int c) {
@@ -49,7 +51,8 @@ TEST(UvGeneration, WithoutTheFixesTheSeamWouldSmear) {
     // The same per-vertex values taken as they are: some triangle spans nearly the whole
     // texture. This is what the unwrapping repairs.
     const Mesh sphere = make_uv_sphere(1.0f, 32, 16);
-    const math::TwoPartMapping mapping = fit_mapping(sphere, Intermediate::Cylinder, ProjectionMethod::Centroid);
+    const math::TwoPartMapping mapping =
+        fit_mapping(sphere, Intermediate::Cylinder, ProjectionMethod::Centroid);
     double worst = 0.0;
     for (std::size_t i = 0; i < sphere.indices.size(); i += 3) {
         double lo = 1, hi = 0;
@@ -71,7 +74,8 @@ TEST(UvGeneration, WithoutTheFixesTheSeamWouldSmear) {
 TEST(UvGeneration, BoxKeepsEachTriangleOnOneFace) {
     const Mesh sphere = make_uv_sphere(1.0f, 24, 12);
     UvGenerationStats stats;
-    const Mesh m = generate_uvs(sphere, Intermediate::Box, ProjectionMethod::IntermediateNormal, &stats);
+    const Mesh m =
+        generate_uvs(sphere, Intermediate::Box, ProjectionMethod::IntermediateNormal, &stats);
     EXPECT_GT(stats.face_triangles, 0u);
     for (std::size_t t = 0; t < m.indices.size() / 3; ++t) {
         ASSERT_LT(span(m, t, 0), 0.5) << "triangle " << t;
@@ -80,14 +84,15 @@ TEST(UvGeneration, BoxKeepsEachTriangleOnOneFace) {
 }
 
 TEST(UvGeneration, EveryCombinationOnEveryObjectIsFinite) {
-    for (const Mesh& object : {make_uv_sphere(1.0f, 24, 12), make_cube(1.5f), make_torus(1.0f, 0.4f, 32, 16),
-                               make_blob(48, 24)}) {
+    for (const Mesh& object : {make_uv_sphere(1.0f, 24, 12), make_cube(1.5f),
+                               make_torus(1.0f, 0.4f, 32, 16), make_blob(48, 24)}) {
         for (Intermediate im : kIntermediates) {
             for (ProjectionMethod pm : kMethods) {
                 const Mesh m = generate_uvs(object, im, pm);
                 for (const Vertex& v : m.vertices) {
                     ASSERT_TRUE(std::isfinite(v.uv.x) && std::isfinite(v.uv.y))
-                        << object.name << " " << math::intermediate_name(im) << " " << math::projection_method_name(pm);
+                        << object.name << " " << math::intermediate_name(im) << " "
+                        << math::projection_method_name(pm);
                 }
                 const UvDistortion d = measure_uv_distortion(m);
                 EXPECT_TRUE(std::isfinite(d.area_mean) && std::isfinite(d.angle_max));
@@ -136,7 +141,8 @@ TEST(UvDistortion, SphereOnSphereIsConformalOnlyAtTheEquator) {
     // Latitude/longitude mapping: texel density grows toward the poles; at the equator the
     // map is nearly conformal after aspect correction, so the mean angle distortion stays
     // moderate while the maximum (at the poles) is large.
-    const Mesh m = generate_uvs(make_uv_sphere(1.0f, 48, 24), Intermediate::Sphere, ProjectionMethod::Centroid);
+    const Mesh m = generate_uvs(make_uv_sphere(1.0f, 48, 24), Intermediate::Sphere,
+                                ProjectionMethod::Centroid);
     const UvDistortion d = measure_uv_distortion(m);
     EXPECT_GT(d.angle_max, d.angle_mean);
     EXPECT_GT(d.area_max, 2.0);
@@ -164,7 +170,8 @@ TEST(Primitives, TorusAndBlobAreClosedAndOutward) {
     for (std::size_t i = 0; i < t.indices.size(); i += 3) {
         v += glm::dot(glm::dvec3(t.vertices[t.indices[i]].position),
                       glm::cross(glm::dvec3(t.vertices[t.indices[i + 1]].position),
-                                 glm::dvec3(t.vertices[t.indices[i + 2]].position))) / 6.0;
+                                 glm::dvec3(t.vertices[t.indices[i + 2]].position))) /
+             6.0;
     }
     EXPECT_NEAR(v, 2.0 * M_PI * M_PI * 0.16, 0.01);
 }
@@ -189,8 +196,9 @@ TEST(UvDistortion, OneSliverMovesTheMaxNotTheMedian) {
     // A unit quad of two triangles mapped 1:1, plus a sliver triangle whose UVs stretch
     // 1000x along one direction.
     Mesh m;
-    m.vertices = {{{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{1, 1, 0}, {0, 0, 1}, {1, 1}},
-                  {{0, 1, 0}, {0, 0, 1}, {0, 1}}, {{2, 0, 0}, {0, 0, 1}, {2, 0}}, {{2.01f, 0, 0}, {0, 0, 1}, {12, 0}},
+    m.vertices = {{{0, 0, 0}, {0, 0, 1}, {0, 0}},        {{1, 0, 0}, {0, 0, 1}, {1, 0}},
+                  {{1, 1, 0}, {0, 0, 1}, {1, 1}},        {{0, 1, 0}, {0, 0, 1}, {0, 1}},
+                  {{2, 0, 0}, {0, 0, 1}, {2, 0}},        {{2.01f, 0, 0}, {0, 0, 1}, {12, 0}},
                   {{2, 0.01f, 0}, {0, 0, 1}, {2, 0.01f}}};
     m.indices = {0, 1, 2, 0, 2, 3, 4, 5, 6};
     const UvDistortion d = measure_uv_distortion(m);
