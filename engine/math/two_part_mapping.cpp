@@ -107,8 +107,8 @@ Result<Intermediate> parse_intermediate(const std::string& name) {
             return i;
         }
     }
-    return make_error(ErrorCode::InvalidArgument,
-                      "--uv-map " + name + ": expected sphere, cylinder or box");
+    return make_error(ErrorCode::InvalidArgument, "unknown intermediate surface '" + name +
+                                                      "' (expected sphere, cylinder or box)");
 }
 
 Result<ProjectionMethod> parse_projection_method(const std::string& name) {
@@ -118,9 +118,9 @@ Result<ProjectionMethod> parse_projection_method(const std::string& name) {
             return m;
         }
     }
-    return make_error(
-        ErrorCode::InvalidArgument,
-        "--uv-method " + name + ": expected intermediate-normal, object-normal or centroid");
+    return make_error(ErrorCode::InvalidArgument,
+                      "unknown projection method '" + name +
+                          "' (expected intermediate-normal, object-normal or centroid)");
 }
 
 glm::dvec3 cylinder_point(double radius, double height, glm::dvec2 st) {

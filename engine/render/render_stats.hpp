@@ -50,7 +50,7 @@ struct RenderStats {
     std::vector<TextureStats> texture_list;
     std::vector<std::string> samplers;      // per texture: its sampler state as used
     float default_anisotropy = 1.0f;        // what samplers without a named filter got
-    std::string default_anisotropy_source;  // "--default-anisotropy" or the device rule
+    std::string default_anisotropy_source;  // "set by the caller" or the device rule
     double draw_submit_ms = 0.0;            // wall time of the frame's submit + wait
     std::optional<double> draw_gpu_ms;      // timestamp queries (scene + tonemap passes)
     std::optional<double> scene_gpu_ms;     // timestamp queries, scene pass only

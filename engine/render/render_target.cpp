@@ -6,27 +6,39 @@
 
 namespace texel::render {
 
-Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width,
-                                          std::uint32_t height, std::uint32_t samples) {
+Status RenderTarget::check_extent(const vk::Context& ctx, std::uint32_t width,
+                                  std::uint32_t height) {
     const std::uint32_t max_dim = ctx.limits().maxImageDimension2D;
     if (width == 0 || height == 0 || width > max_dim || height > max_dim) {
         return make_error(ErrorCode::InvalidArgument,
-                          "--size " + std::to_string(width) + "x" + std::to_string(height) +
+                          "image size " + std::to_string(width) + "x" + std::to_string(height) +
                               ": each side must be between 1 and " + std::to_string(max_dim) +
                               " (maxImageDimension2D of " + ctx.device_info().name + ")");
     }
+    return ok_status();
+}
+
+Status RenderTarget::check_samples(const vk::Context& ctx, std::uint32_t samples) {
     if (samples != 1 && samples != 4) {
-        return make_error(ErrorCode::InvalidArgument, "--msaa " + std::to_string(samples) +
-                                                          ": texel supports 1 (off) or 4 samples");
+        return make_error(
+            ErrorCode::InvalidArgument,
+            std::to_string(samples) + " samples per pixel: texel supports 1 (off) or 4");
     }
     const VkSampleCountFlags supported =
         ctx.limits().framebufferColorSampleCounts & ctx.limits().framebufferDepthSampleCounts;
-    const auto bits = static_cast<VkSampleCountFlagBits>(samples);
-    if (!(supported & bits)) {
-        return make_error(
-            ErrorCode::Unsupported,
-            "--msaa " + std::to_string(samples) + ": not supported by " + ctx.device_info().name);
+    if (!(supported & static_cast<VkSampleCountFlagBits>(samples))) {
+        return make_error(ErrorCode::Unsupported, std::to_string(samples) +
+                                                      " samples per pixel: not supported by " +
+                                                      ctx.device_info().name);
     }
+    return ok_status();
+}
+
+Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width,
+                                          std::uint32_t height, std::uint32_t samples) {
+    TEXEL_TRY(check_extent(ctx, width, height));
+    TEXEL_TRY(check_samples(ctx, samples));
+    const auto bits = static_cast<VkSampleCountFlagBits>(samples);
     RenderTarget rt;
     rt.width = width;
     rt.height = height;

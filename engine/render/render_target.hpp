@@ -32,8 +32,11 @@ struct RenderTarget {
     // The image the scene pass draws into.
     const vk::Image& scene_color() const { return color_msaa ? *color_msaa : hdr; }
 
-    // Checks the size against maxImageDimension2D and the sample count against the
-    // device's colour and depth sample counts, with messages naming the option.
+    // Each side within 1..maxImageDimension2D; the message names the size and the limit.
+    static Status check_extent(const vk::Context& ctx, std::uint32_t width, std::uint32_t height);
+    // 1 or 4 samples, and among the device's colour and depth sample counts.
+    static Status check_samples(const vk::Context& ctx, std::uint32_t samples);
+    // Both checks, then the images.
     static Result<RenderTarget> create(vk::Context& ctx, std::uint32_t width, std::uint32_t height,
                                        std::uint32_t samples);
 };

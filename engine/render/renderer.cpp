@@ -323,7 +323,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene,
     const float anisotropy = settings.default_anisotropy.value_or(default_anisotropy(device_type));
     stats.default_anisotropy = anisotropy;
     stats.default_anisotropy_source =
-        settings.default_anisotropy ? "--default-anisotropy" : default_anisotropy_rule(device_type);
+        settings.default_anisotropy ? "set by the caller" : default_anisotropy_rule(device_type);
     auto gpu_result = GpuScene::upload(ctx, samplers, scene, anisotropy);
     TEXEL_TRY(gpu_result);
     GpuScene& gpu = *gpu_result;

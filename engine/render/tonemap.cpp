@@ -40,9 +40,8 @@ Result<Tonemap> parse_tonemap(std::string_view name) {
     if (name == "pbr-neutral" || name == "neutral") {
         return Tonemap::PbrNeutral;
     }
-    return make_error(
-        ErrorCode::InvalidArgument,
-        "--tonemap " + std::string(name) + ": unknown tonemap (none, aces, pbr-neutral)");
+    return make_error(ErrorCode::InvalidArgument,
+                      "unknown tonemap '" + std::string(name) + "' (none, aces, pbr-neutral)");
 }
 
 }  // namespace texel::render

@@ -1028,8 +1028,8 @@ Result<Scene> Loader::run() {
     const int scene_index =
         m_options.scene.value_or(m_model.defaultScene >= 0 ? m_model.defaultScene : 0);
     if (scene_index < 0 || scene_index >= static_cast<int>(m_model.scenes.size())) {
-        return make_error(ErrorCode::NotFound, m_file + ": --scene " + std::to_string(scene_index) +
-                                                   ": the file has scenes 0.." +
+        return make_error(ErrorCode::NotFound, m_file + ": scenes[" + std::to_string(scene_index) +
+                                                   "] does not exist: the file has scenes 0.." +
                                                    std::to_string(m_model.scenes.size() - 1));
     }
     m_scene.name = m_file;

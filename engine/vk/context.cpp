@@ -216,18 +216,18 @@ Result<Candidate> choose_device(const std::vector<Candidate>& devices,
         if (index < devices.size()) {
             return devices[index];
         }
-        return make_error(
-            ErrorCode::NotFound,
-            "--device " + selector + ": no device with that index; devices:" + describe(devices));
+        return make_error(ErrorCode::NotFound,
+                          "device selector '" + selector +
+                              "': no device with that index; devices:" + describe(devices));
     }
     for (const auto& d : devices) {
         if (lower(d.info.name).find(lower(selector)) != std::string::npos) {
             return d;
         }
     }
-    return make_error(
-        ErrorCode::NotFound,
-        "--device " + selector + ": no device name contains it; devices:" + describe(devices));
+    return make_error(ErrorCode::NotFound,
+                      "device selector '" + selector +
+                          "': no device name contains it; devices:" + describe(devices));
 }
 
 }  // namespace

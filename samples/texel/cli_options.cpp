@@ -192,9 +192,13 @@ Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& me
         return spec;
     }
     auto intermediate = math::parse_intermediate(map);
-    TEXEL_TRY(intermediate);
+    if (!intermediate) {
+        return make_error(ErrorCode::InvalidArgument, "--uv-map: " + intermediate.error().message);
+    }
     auto projection = math::parse_projection_method(method);
-    TEXEL_TRY(projection);
+    if (!projection) {
+        return make_error(ErrorCode::InvalidArgument, "--uv-method: " + projection.error().message);
+    }
     spec.enabled = true;
     spec.intermediate = *intermediate;
     spec.method = *projection;

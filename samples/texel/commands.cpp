@@ -15,6 +15,7 @@
 #include "image/ripmap.hpp"
 #include "image/texture_load.hpp"
 #include "math/camera.hpp"
+#include "render/render_target.hpp"
 #include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
@@ -174,7 +175,8 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     }
     auto tonemap = render::parse_tonemap(o.tonemap);
     if (!tonemap) {
-        return usage(tonemap.error());
+        return usage(
+            make_error(ErrorCode::InvalidArgument, "--tonemap: " + tonemap.error().message));
     }
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
         return usage(make_error(ErrorCode::InvalidArgument,
@@ -305,7 +307,17 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     if (!session) {
         return fail(session.error());
     }
+    // From here on the device is up: a failure may leave a stale output to remove.
     *rendering = true;
+    const vk::Context& ctx = *(*session)->context;
+    if (auto extent = render::RenderTarget::check_extent(ctx, size->width, size->height); !extent) {
+        return fail(
+            make_error(extent.error().code, "--size " + o.size + ": " + extent.error().message));
+    }
+    if (auto samples = render::RenderTarget::check_samples(ctx, o.msaa); !samples) {
+        return fail(make_error(samples.error().code, "--msaa " + std::to_string(o.msaa) + ": " +
+                                                         samples.error().message));
+    }
     render::RenderSettings settings;
     settings.width = size->width;
     settings.height = size->height;
@@ -336,6 +348,9 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
     }
     result->stats.write_ms = write_timer.elapsed_ms();
     result->stats.scene_load_ms = scene_load_ms;
+    if (o.default_anisotropy) {
+        result->stats.default_anisotropy_source = "--default-anisotropy";
+    }
     std::printf(
         "wrote %s (%ux%u, %s%s)\n", o.output.c_str(), size->width, size->height,
         *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG",
@@ -352,9 +367,10 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
 int run_render(const RenderOptions& o, bool uv_method_given) {
     bool rendering = false;
     const int code = render_to_file(o, uv_method_given, &rendering);
-    // A failure while rendering: an image left from an earlier run would pass for this
-    // run's result. Only a .png or .exr texel would have written goes (the extension and
-    // the inputs were checked before rendering started); any earlier failure, usage errors
+    // A failure while rendering (from device creation on: a size or sample count the device
+    // cannot do, the render, validation, the write): an image left from an earlier run
+    // would pass for this run's result. Only a .png or .exr texel would have written goes
+    // (the extension and the inputs were checked before); any earlier failure, usage errors
     // included, leaves every file as it was.
     if (code != kExitOk && rendering) {
         std::error_code ec;

@@ -191,7 +191,7 @@ TEST_F(Cli, InvalidSizesAreRefused) {
 TEST_F(Cli, UnknownOptionAndBadValuesAreUsageErrors) {
     expect_render_failure({"--frobnicate"}, "--frobnicate", 2);
     expect_render_failure({"--msaa", "3"}, "--msaa", 2);
-    expect_render_failure({"--tonemap", "reinhard"}, "--tonemap reinhard", 2);
+    expect_render_failure({"--tonemap", "reinhard"}, "--tonemap: unknown tonemap 'reinhard'", 2);
     expect_render_failure({"--camera", "orbit:1"}, "--camera orbit:1", 2);
     expect_render_failure({"--device", "no-such-gpu"}, "no-such-gpu");
     const ProcessResult r = texel({"paint"});
@@ -319,8 +319,10 @@ TEST_F(Cli, UvMappingOptions) {
     fs::remove(out("t.png"));
     fs::remove(out("b.png"));
     fs::remove(out("n.png"));
-    expect_render_failure({"--uv-map", "torus"}, "--uv-map torus", 2);
-    expect_render_failure({"--uv-map", "sphere", "--uv-method", "normal"}, "--uv-method normal", 2);
+    expect_render_failure({"--uv-map", "torus"}, "--uv-map: unknown intermediate surface 'torus'",
+                          2);
+    expect_render_failure({"--uv-map", "sphere", "--uv-method", "normal"},
+                          "--uv-method: unknown projection method 'normal'", 2);
     expect_render_failure({"--uv-method", "centroid"}, "--uv-method needs --uv-map", 2);
 }
 
@@ -471,7 +473,8 @@ TEST_F(Cli, PbrNeutralTonemap) {
     EXPECT_FALSE(*image::load_image(out("neutral.png")) == *image::load_image(out("aces.png")));
     fs::remove(out("neutral.png"));
     fs::remove(out("aces.png"));
-    expect_render_failure({"--tonemap", "filmic"}, "unknown tonemap (none, aces, pbr-neutral)", 2);
+    expect_render_failure({"--tonemap", "filmic"},
+                          "unknown tonemap 'filmic' (none, aces, pbr-neutral)", 2);
 }
 
 TEST_F(Cli, StatsNameEachPipelineAndTheBlendedDraws) {

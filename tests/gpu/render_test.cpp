@@ -202,11 +202,15 @@ TEST_F(GpuTest, InvalidTargetsAreRefusedWithTheLimit) {
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.error().message.find("maxImageDimension2D"), std::string::npos)
         << r.error().message;
+    EXPECT_EQ(r.error().message.find("--"), std::string::npos) << "the engine names no CLI flag";
     s.width = m_ctx->limits().maxImageDimension2D + 1;
     EXPECT_FALSE(m_renderer->render(*scene, s).ok());
     s.width = 64;
     s.msaa = 3;
-    EXPECT_FALSE(m_renderer->render(*scene, s).ok());
+    auto m = m_renderer->render(*scene, s);
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().message.find("3 samples per pixel"), std::string::npos)
+        << m.error().message;
 }
 
 // Khronos PBR Neutral written out on the CPU, for the tonemap test below.

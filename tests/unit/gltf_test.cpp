@@ -362,7 +362,8 @@ TEST(Gltf, BadInputNamesTheElement) {
     {
         auto s = load_gltf(write("scene_index.gltf", Quad().json()), GltfOptions{3});
         ASSERT_FALSE(s.ok());
-        EXPECT_NE(s.error().message.find("--scene 3"), std::string::npos) << s.error().message;
+        EXPECT_NE(s.error().message.find("scenes[3] does not exist"), std::string::npos)
+            << s.error().message;
     }
 }
 
