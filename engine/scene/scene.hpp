@@ -1,6 +1,6 @@
 #pragma once
 // The API-neutral scene: what a renderer draws, with no Vulkan types. Built-in scenes
-// make one of these; the glTF loader (a later issue) will too.
+// make one of these, and so does the glTF loader (scene/gltf_loader.hpp).
 
 #include <glm/glm.hpp>
 

@@ -27,7 +27,7 @@ struct ImageDesc {
 
     // Sampled 2D texture; with `mipmapped`, the full chain, usable as blit source and target.
     static ImageDesc texture_2d(std::uint32_t w, std::uint32_t h, VkFormat format, bool mipmapped);
-    // Six-layer cube texture (a later issue renders into and samples these).
+    // Six-layer cube texture (uploaded by vk::upload_cube; environment mapping samples it).
     static ImageDesc cube(std::uint32_t size, VkFormat format, bool mipmapped);
     // Colour attachment. Single-sample targets can also be sampled and copied from.
     static ImageDesc render_target(std::uint32_t w, std::uint32_t h, VkFormat format,

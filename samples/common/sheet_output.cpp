@@ -16,6 +16,21 @@ void add_sample_options(CLI::App& app, std::string& output, SessionOptions& opti
     app.add_flag("--no-cache", options.no_cache, "Disable texel's SPIR-V and pipeline caches");
 }
 
+void add_cell_option(CLI::App& app, std::uint32_t& cell) {
+    app.add_option("--cell", cell, "Size of each view in pixels")
+        ->check(CLI::Range(16u, 1024u))
+        ->capture_default_str();
+}
+
+std::optional<int> parse_options(CLI::App& app, int argc, char** argv) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    return std::nullopt;
+}
+
 Result<std::unique_ptr<RenderSession>> open_session(const std::string& output,
                                                     const SessionOptions& options) {
     TEXEL_TRY(image::check_writable(output));

@@ -4,6 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,13 @@ namespace texel::samples {
 
 // -o/--output (default `output`), --validate, --device, --no-cache.
 void add_sample_options(CLI::App& app, std::string& output, SessionOptions& options);
+
+// --cell: the side of each view in pixels, 16..1024 (default: the value `cell` holds).
+void add_cell_option(CLI::App& app, std::uint32_t& cell);
+
+// Parses argv. Returns the exit code when the program should stop here: 0 after --help,
+// 2 for a usage error (printed), as the texel CLI does; nothing when it should run.
+std::optional<int> parse_options(CLI::App& app, int argc, char** argv);
 
 // Checks that `output` can be written, then creates the session: both before any work.
 Result<std::unique_ptr<RenderSession>> open_session(const std::string& output,

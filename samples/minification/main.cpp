@@ -23,7 +23,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(16u, 1024u))
         ->capture_default_str();
     samples::add_sample_options(app, output, options);
-    CLI11_PARSE(app, argc, argv);
+    if (auto stop = samples::parse_options(app, argc, argv)) {
+        return *stop;
+    }
 
     auto plane = scene::make_builtin_scene("plane");
     if (!plane) {

@@ -64,14 +64,10 @@ int main(int argc, char** argv) {
     texel::samples::SessionOptions options;
     app.add_option("--object", object, "Built-in object: blob, sphere, cube, torus")
         ->capture_default_str();
-    app.add_option("--cell", cell, "Size of each rendered view in pixels")
-        ->check(CLI::Range(16u, 1024u))
-        ->capture_default_str();
+    texel::samples::add_cell_option(app, cell);
     texel::samples::add_sample_options(app, output, options);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
+    if (auto stop = texel::samples::parse_options(app, argc, argv)) {
+        return *stop;
     }
     return run(output, object, cell, options);
 }

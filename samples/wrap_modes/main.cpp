@@ -29,11 +29,11 @@ int main(int argc, char** argv) {
     std::string output = "wrap-modes.png";
     std::uint32_t cell = 96;
     samples::SessionOptions options;
-    app.add_option("--cell", cell, "Size of each view in pixels")
-        ->check(CLI::Range(16u, 1024u))
-        ->capture_default_str();
+    samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
-    CLI11_PARSE(app, argc, argv);
+    if (auto stop = samples::parse_options(app, argc, argv)) {
+        return *stop;
+    }
 
     auto session = samples::open_session(output, options);
     if (!session) {

@@ -430,6 +430,13 @@ TEST_P(SampleGolden, MatchesGolden) {
     expect_image_matches(*img, "samples/" + name, {2.0f / 255.0f, 0.005});
 }
 
+TEST_P(SampleGolden, UsageErrorsExitTwoAndHelpZero) {
+    const std::string program = std::string(TEXEL_BIN_DIR) + "/" + GetParam();
+    EXPECT_EQ(run(program, {"--frobnicate"}).exit_code, 2);
+    EXPECT_EQ(run(program, {"--cell", "3"}).exit_code, 2);
+    EXPECT_EQ(run(program, {"--help"}).exit_code, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden,
                          ::testing::Values("magnification", "wrap-modes", "minification"),
                          [](const auto& param_info) {
