@@ -1,0 +1,177 @@
+// glTF accessors and buffer views: every offset, count and stride checked against the buffer.
+#include "scene/gltf_loader_internal.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace texel::scene::gltf {
+
+std::size_t component_size(int type) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return 1;
+        case TINYGLTF_COMPONENT_TYPE_SHORT:
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+            return 2;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        case TINYGLTF_COMPONENT_TYPE_FLOAT:
+            return 4;
+        default:
+            return 0;
+    }
+}
+
+float component_value(const unsigned char* p, int type, bool normalized) {
+    switch (type) {
+        case TINYGLTF_COMPONENT_TYPE_BYTE: {
+            const auto v = static_cast<float>(*reinterpret_cast<const std::int8_t*>(p));
+            return normalized ? std::max(v / 127.0f, -1.0f) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return normalized ? *p / 255.0f : *p;
+        case TINYGLTF_COMPONENT_TYPE_SHORT: {
+            std::int16_t v;
+            std::memcpy(&v, p, 2);
+            return normalized ? std::max(v / 32767.0f, -1.0f) : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t v;
+            std::memcpy(&v, p, 2);
+            return normalized ? v / 65535.0f : v;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+            std::uint32_t v;
+            std::memcpy(&v, p, 4);
+            return normalized ? static_cast<float>(v / 4294967295.0) : static_cast<float>(v);
+        }
+        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+            float v;
+            std::memcpy(&v, p, 4);
+            return v;
+        }
+        default:
+            return 0.0f;
+    }
+}
+
+Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size,
+                         int stride_override, const std::string& element,
+                         const unsigned char** data, std::size_t* stride) const {
+    if (view < 0 || view >= static_cast<int>(m_model.bufferViews.size())) {
+        return error(element, "bufferView " + std::to_string(view) + " does not exist");
+    }
+    const tinygltf::BufferView& bv = m_model.bufferViews[view];
+    const std::string view_name = "bufferViews[" + std::to_string(view) + "]";
+    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m_model.buffers.size())) {
+        return error(view_name, "buffer " + std::to_string(bv.buffer) + " does not exist");
+    }
+    const tinygltf::Buffer& buffer = m_model.buffers[bv.buffer];
+    if (bv.byteOffset + bv.byteLength > buffer.data.size()) {
+        return error(view_name, "bytes " + std::to_string(bv.byteOffset) + ".." +
+                                    std::to_string(bv.byteOffset + bv.byteLength) +
+                                    " lie beyond buffers[" + std::to_string(bv.buffer) + "] (" +
+                                    std::to_string(buffer.data.size()) + " bytes)");
+    }
+    *stride = stride_override > 0 ? static_cast<std::size_t>(stride_override)
+                                  : (bv.byteStride ? bv.byteStride : element_size);
+    const std::size_t needed = count == 0 ? 0 : offset + (count - 1) * *stride + element_size;
+    if (needed > bv.byteLength) {
+        return error(element, "needs " + std::to_string(needed) + " bytes of " + view_name +
+                                  ", which has " + std::to_string(bv.byteLength));
+    }
+    *data = buffer.data.data() + bv.byteOffset + offset;
+    return ok_status();
+}
+
+Result<std::vector<float>> Loader::read_floats(int index, int components,
+                                               const std::string& element) const {
+    if (index < 0 || index >= static_cast<int>(m_model.accessors.size())) {
+        return error(element, "accessor " + std::to_string(index) +
+                                  " does not exist (the file has " +
+                                  std::to_string(m_model.accessors.size()) + ")");
+    }
+    const tinygltf::Accessor& a = m_model.accessors[index];
+    const int n = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    const std::size_t csize = component_size(a.componentType);
+    if (n != components || csize == 0) {
+        return error(element, "accessors[" + std::to_string(index) + "] has " + std::to_string(n) +
+                                  " components of type " + std::to_string(a.componentType) +
+                                  ", expected " + std::to_string(components));
+    }
+    std::vector<float> out(a.count * static_cast<std::size_t>(n), 0.0f);
+    if (a.bufferView >= 0) {
+        const unsigned char* data = nullptr;
+        std::size_t stride = 0;
+        TEXEL_TRY(read_view(a.bufferView, a.byteOffset, a.count, csize * n, 0,
+                            element + " (accessors[" + std::to_string(index) + "])", &data,
+                            &stride));
+        for (std::size_t i = 0; i < a.count; ++i) {
+            for (int c = 0; c < n; ++c) {
+                out[i * n + c] =
+                    component_value(data + i * stride + c * csize, a.componentType, a.normalized);
+            }
+        }
+    }
+    if (a.sparse.isSparse) {
+        const auto& sp = a.sparse;
+        const std::string sparse_name =
+            element + " (accessors[" + std::to_string(index) + "].sparse)";
+        const std::size_t isize = component_size(sp.indices.componentType);
+        const unsigned char* idx = nullptr;
+        const unsigned char* val = nullptr;
+        std::size_t istride = 0, vstride = 0;
+        TEXEL_TRY(read_view(sp.indices.bufferView, sp.indices.byteOffset, sp.count, isize,
+                            static_cast<int>(isize), sparse_name + ".indices", &idx, &istride));
+        TEXEL_TRY(read_view(sp.values.bufferView, sp.values.byteOffset, sp.count, csize * n,
+                            static_cast<int>(csize * n), sparse_name + ".values", &val, &vstride));
+        for (int k = 0; k < sp.count; ++k) {
+            const auto target = static_cast<std::size_t>(
+                component_value(idx + k * istride, sp.indices.componentType, false));
+            if (target >= a.count) {
+                return error(sparse_name, "index " + std::to_string(target) + " >= count " +
+                                              std::to_string(a.count));
+            }
+            for (int c = 0; c < n; ++c) {
+                out[target * n + c] =
+                    component_value(val + k * vstride + c * csize, a.componentType, a.normalized);
+            }
+        }
+    }
+    return out;
+}
+
+Result<std::vector<std::uint32_t>> Loader::read_indices(int index,
+                                                        const std::string& element) const {
+    if (index >= 0 && index < static_cast<int>(m_model.accessors.size())) {
+        const int type = m_model.accessors[index].componentType;
+        if (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+            type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+            type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT) {
+            return error(element, "indices must be unsigned integers (component type " +
+                                      std::to_string(type) + ")");
+        }
+    }
+    auto values = read_floats(index, 1, element);
+    TEXEL_TRY(values);
+    std::vector<std::uint32_t> out;
+    out.reserve(values->size());
+    for (float v : *values) {
+        out.push_back(static_cast<std::uint32_t>(
+            v));  // u32 indices above 2^24 lose nothing: read exactly below
+    }
+    const tinygltf::Accessor& a = m_model.accessors[index];
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT && a.bufferView >= 0 &&
+        !a.sparse.isSparse) {
+        const unsigned char* data = nullptr;
+        std::size_t stride = 0;
+        TEXEL_TRY(read_view(a.bufferView, a.byteOffset, a.count, 4, 0, element, &data, &stride));
+        for (std::size_t i = 0; i < a.count; ++i) {
+            std::memcpy(&out[i], data + i * stride, 4);
+        }
+    }
+    return out;
+}
+
+}  // namespace texel::scene::gltf

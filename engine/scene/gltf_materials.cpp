@@ -1,0 +1,329 @@
+// glTF materials, textures and samplers; images decoded with OpenImageIO on all cores.
+#include "scene/gltf_loader_internal.hpp"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "core/log.hpp"
+
+namespace texel::scene::gltf {
+namespace {
+
+Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
+                                  const tinygltf::Image& img, const std::string& where) {
+    std::string ext = "png";
+    if (img.mimeType == "image/jpeg" ||
+        (bytes.size() > 2 && bytes[0] == 0xff && bytes[1] == 0xd8)) {
+        ext = "jpg";
+    }
+    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+    // glTF colour is straight alpha: without the hint OIIO premultiplies PNGs on read.
+    // With a config, OIIO 2.4 takes the proxy from the config's "oiio:ioproxy", not from
+    // the third argument.
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    OIIO::Filesystem::IOProxy* proxy_ptr = &proxy;
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
+    auto in = OIIO::ImageInput::open("memory." + ext, &config, &proxy);
+    if (!in) {
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: " + OIIO::geterror());
+    }
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.nchannels > 4) {
+        return make_error(ErrorCode::Unsupported, where + ": unsupported image (" +
+                                                      std::to_string(spec.width) + "x" +
+                                                      std::to_string(spec.height) + "x" +
+                                                      std::to_string(spec.nchannels) + ")");
+    }
+    const bool sixteen = spec.format == OIIO::TypeDesc::UINT16;
+    image::Image out(static_cast<std::uint32_t>(spec.width),
+                     static_cast<std::uint32_t>(spec.height),
+                     static_cast<std::uint32_t>(spec.nchannels),
+                     sixteen ? image::PixelType::U16 : image::PixelType::U8);
+    if (!in->read_image(0, 0, 0, spec.nchannels,
+                        sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8, out.data())) {
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: " + in->geterror());
+    }
+    return out;
+}
+
+}  // namespace
+
+Sampler map_sampler(const tinygltf::Model& model, int index) {
+    Sampler s;
+    s.default_filter = true;  // engine default: trilinear + the renderer's default anisotropy
+    if (index < 0 || index >= static_cast<int>(model.samplers.size())) {
+        return s;
+    }
+    const tinygltf::Sampler& g = model.samplers[index];
+    auto wrap = [](int w) {
+        switch (w) {
+            case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+                return Wrap::ClampToEdge;
+            case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+                return Wrap::MirroredRepeat;
+            default:
+                return Wrap::Repeat;
+        }
+    };
+    s.wrap_s = wrap(g.wrapS);
+    s.wrap_t = wrap(g.wrapT);
+    if (g.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST) {
+        s.mag = Filter::Nearest;
+    }
+    // glTF's minFilter values; undefined keeps the engine default (trilinear + anisotropy).
+    struct MinFilter {
+        int gl;
+        Filter min;
+        MipFilter mip;
+    };
+    constexpr MinFilter kMinFilters[] = {
+        {TINYGLTF_TEXTURE_FILTER_NEAREST, Filter::Nearest, MipFilter::None},
+        {TINYGLTF_TEXTURE_FILTER_LINEAR, Filter::Linear, MipFilter::None},
+        {TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST, Filter::Nearest, MipFilter::Nearest},
+        {TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST, Filter::Linear, MipFilter::Nearest},
+        {TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR, Filter::Nearest, MipFilter::Linear},
+        {TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR, Filter::Linear, MipFilter::Linear},
+    };
+    for (const MinFilter& m : kMinFilters) {
+        if (g.minFilter == m.gl) {
+            s.min = m.min;
+            s.mip = m.mip;
+        }
+    }
+    // An explicit filter choice is honoured as written: no anisotropy added to it.
+    if (g.minFilter != -1 || g.magFilter != -1) {
+        s.default_filter = false;
+    }
+    return s;
+}
+
+Result<int> Loader::texture(int index, image::TextureUsage usage, const std::string& element) {
+    if (auto it = m_textures.find({index, usage}); it != m_textures.end()) {
+        return it->second;
+    }
+    if (index < 0 || index >= static_cast<int>(m_model.textures.size())) {
+        return error(element, "texture " + std::to_string(index) + " does not exist");
+    }
+    const tinygltf::Texture& t = m_model.textures[index];
+    const std::string name = "textures[" + std::to_string(index) + "]";
+    if (t.source < 0 || t.source >= static_cast<int>(m_model.images.size())) {
+        return error(name, "source image " + std::to_string(t.source) + " does not exist");
+    }
+    const tinygltf::Image& gi = m_model.images[t.source];
+    const std::string image_name =
+        "images[" + std::to_string(t.source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")");
+    auto bytes = m_store.encoded.find(t.source);
+    if (bytes == m_store.encoded.end()) {
+        return error(image_name, "could not be read");
+    }
+    // Each (image, use) is decoded and prepared once; textures that share it under other
+    // samplers copy the pixels and share the GPU upload (Texture::shared_key).
+    const std::string key = "images[" + std::to_string(t.source) + "]/" +
+                            (usage == image::TextureUsage::Color  ? "color"
+                             : usage == image::TextureUsage::Data ? "data"
+                                                                  : "hdr");
+    // The pixels come later, from decode_images() (in parallel).
+    Texture tex;
+    const int id = static_cast<int>(m_scene.textures.size());
+    if (auto done = m_prepared.find(key); done != m_prepared.end()) {
+        m_copies.emplace_back(id, done->second);
+    } else {
+        m_jobs.push_back({id, t.source, usage, image_name});
+        m_prepared[key] = id;
+    }
+    tex.shared_key = key;
+    tex.name = gi.uri.empty() ? (gi.name.empty() ? name : gi.name) : gi.uri;
+    tex.sampler = map_sampler(m_model, t.sampler);
+    m_scene.textures.push_back(std::move(tex));
+    m_textures[{index, usage}] = id;
+    return id;
+}
+
+Status Loader::decode_images() {
+    // Each job decodes and prepares one (image, use) into its scene texture; the
+    // vector of textures does not change size meanwhile, so the threads write apart.
+    std::vector<std::optional<Error>> errors(m_jobs.size());
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t j = next++; j < m_jobs.size(); j = next++) {
+            const DecodeJob& job = m_jobs[j];
+            auto decoded = decode_image(m_store.encoded.at(job.source), m_model.images[job.source],
+                                        m_file + ": " + job.image_name);
+            if (!decoded) {
+                errors[j] = decoded.error();
+                continue;
+            }
+            auto prepared =
+                image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
+                                       m_file + ": images[" + std::to_string(job.source) + "]");
+            if (!prepared) {
+                errors[j] = prepared.error();
+                continue;
+            }
+            m_scene.textures[job.texture].pixels = std::move(prepared->pixels);
+            m_scene.textures[job.texture].format = prepared->format;
+        }
+    };
+    const std::size_t threads =
+        std::min<std::size_t>(m_jobs.size(), std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (std::size_t i = 1; i < threads; ++i) {
+        pool.emplace_back(work);
+    }
+    work();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+    for (const auto& e : errors) {
+        if (e) {
+            return *e;  // the first in file order, whichever thread finished first
+        }
+    }
+    for (const auto& [copy, from] : m_copies) {
+        m_scene.textures[copy].pixels = m_scene.textures[from].pixels;
+        m_scene.textures[copy].format = m_scene.textures[from].format;
+    }
+    return ok_status();
+}
+
+double number(const tinygltf::Value& v, double fallback) {
+    return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
+}
+
+Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
+                                 image::TextureUsage usage, const std::string& element,
+                                 TexCoordMap* map) {
+    auto tex = texture(index, usage, element);
+    TEXEL_TRY(tex);
+    map->set = texcoord;
+    if (auto it = extensions.find("KHR_texture_transform"); it != extensions.end()) {
+        const tinygltf::Value& t = it->second;
+        const std::string where = element + ".extensions.KHR_texture_transform";
+        if (t.Has("offset")) {
+            const tinygltf::Value& o = t.Get("offset");
+            if (!o.IsArray() || o.ArrayLen() != 2) {
+                return error(where + ".offset", "must be an array of 2 numbers");
+            }
+            map->offset = {number(o.Get(0), 0.0), number(o.Get(1), 0.0)};
+        }
+        if (t.Has("scale")) {
+            const tinygltf::Value& sc = t.Get("scale");
+            if (!sc.IsArray() || sc.ArrayLen() != 2) {
+                return error(where + ".scale", "must be an array of 2 numbers");
+            }
+            map->scale = {number(sc.Get(0), 1.0), number(sc.Get(1), 1.0)};
+        }
+        map->rotation = static_cast<float>(number(t.Get("rotation"), 0.0));
+        if (t.Has("texCoord")) {
+            map->set = static_cast<int>(number(t.Get("texCoord"), texcoord));
+        }
+        if (!std::isfinite(map->offset.x) || !std::isfinite(map->offset.y) ||
+            !std::isfinite(map->scale.x) || !std::isfinite(map->scale.y) ||
+            !std::isfinite(map->rotation)) {
+            return error(where, "values must be finite");
+        }
+    }
+    if (map->set < 0 || map->set > 1) {
+        log::warn(m_file + ": " + element + ": texCoord " + std::to_string(map->set) +
+                  " is not supported (TEXCOORD_0 and _1 are); TEXCOORD_0 is used");
+        map->set = 0;
+    }
+    return tex;
+}
+
+Status Loader::material_textures(const tinygltf::Material& gmat, const std::string& mat_name, Material& mat) {
+    // Each slot: its textureInfo (every kind has index, texCoord and extensions), its use
+    // (colour or data), where it is in the file, and where it goes.
+    const auto slot = [&](const auto& info, image::TextureUsage usage, const std::string& element, TextureSlot s,
+                          int Material::*texture) -> Status {
+        if (info.index < 0) {
+            return ok_status();
+        }
+        auto tex = texture_info(info.index, info.texCoord, info.extensions, usage, mat_name + "." + element,
+                                &mat.texcoords[s]);
+        TEXEL_TRY(tex);
+        mat.*texture = *tex;
+        return ok_status();
+    };
+    const auto& pbr = gmat.pbrMetallicRoughness;
+    using U = image::TextureUsage;
+    TEXEL_TRY(slot(pbr.baseColorTexture, U::Color, "pbrMetallicRoughness.baseColorTexture", kSlotBaseColor,
+                   &Material::base_color_texture));
+    TEXEL_TRY(slot(pbr.metallicRoughnessTexture, U::Data, "pbrMetallicRoughness.metallicRoughnessTexture",
+                   kSlotMetallicRoughness, &Material::metallic_roughness_texture));
+    TEXEL_TRY(slot(gmat.normalTexture, U::Data, "normalTexture", kSlotNormal, &Material::normal_texture));
+    if (gmat.normalTexture.index >= 0) {
+        mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
+    }
+    TEXEL_TRY(slot(gmat.occlusionTexture, U::Data, "occlusionTexture", kSlotOcclusion, &Material::occlusion_texture));
+    if (gmat.occlusionTexture.index >= 0) {
+        mat.occlusion_strength = std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
+    }
+    return slot(gmat.emissiveTexture, U::Color, "emissiveTexture", kSlotEmissive, &Material::emissive_texture);
+}
+
+Result<int> Loader::material(int index) {
+    if (auto it = m_materials.find(index); it != m_materials.end()) {
+        return it->second;
+    }
+    const tinygltf::Material& gmat = m_model.materials[index];
+    const std::string mat_name = "materials[" + std::to_string(index) + "]";
+    Material mat;
+    mat.name = gmat.name.empty() ? mat_name : gmat.name;
+    mat.shading = Shading::MetallicRoughness;
+    const auto& pbr = gmat.pbrMetallicRoughness;
+    const auto& f = pbr.baseColorFactor;
+    if (f.size() == 4) {
+        mat.base_color = {f[0], f[1], f[2], f[3]};
+    }
+    mat.metallic = static_cast<float>(pbr.metallicFactor);
+    mat.roughness = static_cast<float>(pbr.roughnessFactor);
+    mat.double_sided = gmat.doubleSided;
+    TEXEL_TRY(material_textures(gmat, mat_name, mat));
+    if (gmat.emissiveFactor.size() == 3) {
+        mat.emissive = {gmat.emissiveFactor[0], gmat.emissiveFactor[1], gmat.emissiveFactor[2]};
+    }
+    if (auto it = gmat.extensions.find("KHR_materials_emissive_strength");
+        it != gmat.extensions.end()) {
+        const float strength = static_cast<float>(number(it->second.Get("emissiveStrength"), 1.0));
+        if (!std::isfinite(strength) || strength < 0.0f) {
+            return error(mat_name + ".extensions.KHR_materials_emissive_strength.emissiveStrength",
+                         "must be a finite number >= 0");
+        }
+        mat.emissive *= strength;
+    }
+    if (gmat.alphaMode == "MASK") {
+        mat.alpha_mode = AlphaMode::Mask;
+    } else if (gmat.alphaMode == "BLEND") {
+        mat.alpha_mode = AlphaMode::Blend;
+    } else if (gmat.alphaMode != "OPAQUE" && !gmat.alphaMode.empty()) {
+        return error(mat_name + ".alphaMode",
+                     "\"" + gmat.alphaMode + "\" is not OPAQUE, MASK or BLEND");
+    }
+    mat.alpha_cutoff = static_cast<float>(gmat.alphaCutoff);
+    if (!std::isfinite(mat.alpha_cutoff) || mat.alpha_cutoff < 0.0f) {
+        return error(mat_name + ".alphaCutoff", "must be a finite number >= 0");
+    }
+    mat.unlit = gmat.extensions.count("KHR_materials_unlit") > 0;
+    for (float v :
+         {mat.base_color.r, mat.base_color.g, mat.base_color.b, mat.base_color.a, mat.metallic,
+          mat.roughness, mat.normal_scale, mat.emissive.r, mat.emissive.g, mat.emissive.b}) {
+        if (!std::isfinite(v)) {
+            return error(mat_name, "a factor is not finite");
+        }
+    }
+    m_scene.materials.push_back(mat);
+    const int id = static_cast<int>(m_scene.materials.size()) - 1;
+    m_materials[index] = id;
+    return id;
+}
+
+}  // namespace texel::scene::gltf
