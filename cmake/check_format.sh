@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Fails (exit 1) when a tracked C++ file differs from what clang-format makes of it with
+# Fails (exit 1) when a C++ file of the tree (tracked or new, not ignored) differs from what clang-format makes of it with
 # the committed .clang-format, and names the files. `bash cmake/check_format.sh --fix`
 # formats them instead. Run by .ci/run before the build.
 set -euo pipefail
@@ -9,7 +9,7 @@ if ! command -v clang-format >/dev/null; then
   echo "check_format: clang-format is not installed (cmake/install_deps.sh installs it)" >&2
   exit 1
 fi
-mapfile -t files < <(git ls-files '*.cpp' '*.hpp')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp')
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0

@@ -68,7 +68,8 @@ private:
                              TexCoordMap* map);
     Result<int> material(int index);
     // The material's five texture slots (called by material()).
-    Status material_textures(const tinygltf::Material& gmat, const std::string& mat_name, Material& mat);
+    Status material_textures(const tinygltf::Material& gmat, const std::string& mat_name,
+                             Material& mat);
     // Decodes every image the drawn materials use, on all cores.
     Status decode_images();
     Status node(int index, const glm::mat4& parent, int depth);
@@ -77,11 +78,13 @@ private:
     Result<std::vector<int>> mesh(int index);
     // The parts of mesh(): attributes, the triangle list (strips and fans unrolled), the
     // scene mesh, and the material (with tangents generated for a normal map).
-    Result<PrimitiveData> read_attributes(const tinygltf::Primitive& prim, const std::string& where) const;
-    Result<std::vector<std::uint32_t>> triangle_list(const tinygltf::Primitive& prim, int mode, std::size_t count,
+    Result<PrimitiveData> read_attributes(const tinygltf::Primitive& prim,
+                                          const std::string& where) const;
+    Result<std::vector<std::uint32_t>> triangle_list(const tinygltf::Primitive& prim, int mode,
+                                                     std::size_t count,
                                                      const std::string& where) const;
-    Result<int> primitive_material(const tinygltf::Primitive& prim, const std::string& where, const PrimitiveData& data,
-                                   Mesh& mesh);
+    Result<int> primitive_material(const tinygltf::Primitive& prim, const std::string& where,
+                                   const PrimitiveData& data, Mesh& mesh);
 
     std::string m_file;
     const tinygltf::Model& m_model;

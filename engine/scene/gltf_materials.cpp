@@ -56,6 +56,8 @@ Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
 
 }  // namespace
 
+namespace {
+
 Sampler map_sampler(const tinygltf::Model& model, int index) {
     Sampler s;
     s.default_filter = true;  // engine default: trilinear + the renderer's default anisotropy
@@ -104,6 +106,8 @@ Sampler map_sampler(const tinygltf::Model& model, int index) {
     }
     return s;
 }
+
+}  // namespace
 
 Result<int> Loader::texture(int index, image::TextureUsage usage, const std::string& element) {
     if (auto it = m_textures.find({index, usage}); it != m_textures.end()) {
@@ -194,9 +198,13 @@ Status Loader::decode_images() {
     return ok_status();
 }
 
+namespace {
+
 double number(const tinygltf::Value& v, double fallback) {
     return v.IsNumber() ? v.GetNumberAsDouble() : fallback;
 }
+
+}  // namespace
 
 Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::ExtensionMap& extensions,
                                  image::TextureUsage usage, const std::string& element,
@@ -239,35 +247,41 @@ Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::Extens
     return tex;
 }
 
-Status Loader::material_textures(const tinygltf::Material& gmat, const std::string& mat_name, Material& mat) {
+Status Loader::material_textures(const tinygltf::Material& gmat, const std::string& mat_name,
+                                 Material& mat) {
     // Each slot: its textureInfo (every kind has index, texCoord and extensions), its use
     // (colour or data), where it is in the file, and where it goes.
-    const auto slot = [&](const auto& info, image::TextureUsage usage, const std::string& element, TextureSlot s,
-                          int Material::*texture) -> Status {
+    const auto slot = [&](const auto& info, image::TextureUsage usage, const std::string& element,
+                          TextureSlot s, int Material::*texture) -> Status {
         if (info.index < 0) {
             return ok_status();
         }
-        auto tex = texture_info(info.index, info.texCoord, info.extensions, usage, mat_name + "." + element,
-                                &mat.texcoords[s]);
+        auto tex = texture_info(info.index, info.texCoord, info.extensions, usage,
+                                mat_name + "." + element, &mat.texcoords[s]);
         TEXEL_TRY(tex);
         mat.*texture = *tex;
         return ok_status();
     };
     const auto& pbr = gmat.pbrMetallicRoughness;
     using U = image::TextureUsage;
-    TEXEL_TRY(slot(pbr.baseColorTexture, U::Color, "pbrMetallicRoughness.baseColorTexture", kSlotBaseColor,
-                   &Material::base_color_texture));
-    TEXEL_TRY(slot(pbr.metallicRoughnessTexture, U::Data, "pbrMetallicRoughness.metallicRoughnessTexture",
-                   kSlotMetallicRoughness, &Material::metallic_roughness_texture));
-    TEXEL_TRY(slot(gmat.normalTexture, U::Data, "normalTexture", kSlotNormal, &Material::normal_texture));
+    TEXEL_TRY(slot(pbr.baseColorTexture, U::Color, "pbrMetallicRoughness.baseColorTexture",
+                   kSlotBaseColor, &Material::base_color_texture));
+    TEXEL_TRY(slot(pbr.metallicRoughnessTexture, U::Data,
+                   "pbrMetallicRoughness.metallicRoughnessTexture", kSlotMetallicRoughness,
+                   &Material::metallic_roughness_texture));
+    TEXEL_TRY(
+        slot(gmat.normalTexture, U::Data, "normalTexture", kSlotNormal, &Material::normal_texture));
     if (gmat.normalTexture.index >= 0) {
         mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
     }
-    TEXEL_TRY(slot(gmat.occlusionTexture, U::Data, "occlusionTexture", kSlotOcclusion, &Material::occlusion_texture));
+    TEXEL_TRY(slot(gmat.occlusionTexture, U::Data, "occlusionTexture", kSlotOcclusion,
+                   &Material::occlusion_texture));
     if (gmat.occlusionTexture.index >= 0) {
-        mat.occlusion_strength = std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
+        mat.occlusion_strength =
+            std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
     }
-    return slot(gmat.emissiveTexture, U::Color, "emissiveTexture", kSlotEmissive, &Material::emissive_texture);
+    return slot(gmat.emissiveTexture, U::Color, "emissiveTexture", kSlotEmissive,
+                &Material::emissive_texture);
 }
 
 Result<int> Loader::material(int index) {

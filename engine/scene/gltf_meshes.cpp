@@ -10,7 +10,8 @@
 
 namespace texel::scene::gltf {
 
-Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim, const std::string& where) const {
+Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim,
+                                              const std::string& where) const {
     PrimitiveData d;
     auto pos_it = prim.attributes.find("POSITION");
     if (pos_it == prim.attributes.end()) {
@@ -22,7 +23,8 @@ Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim, c
     d.count = d.positions.size() / 3;
     for (std::size_t i = 0; i < d.positions.size(); ++i) {
         if (!std::isfinite(d.positions[i])) {
-            return error(where + ".attributes.POSITION", "element " + std::to_string(i / 3) + " is not finite");
+            return error(where + ".attributes.POSITION",
+                         "element " + std::to_string(i / 3) + " is not finite");
         }
     }
     if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
@@ -32,10 +34,11 @@ Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim, c
         }
     }
     const auto per = static_cast<std::size_t>(d.color_components);
-    for (const auto& [name, data, components] :
-         {std::tuple{"TANGENT", &d.tangents, std::size_t{4}}, std::tuple{"NORMAL", &d.normals, std::size_t{3}},
-          std::tuple{"TEXCOORD_0", &d.uvs, std::size_t{2}}, std::tuple{"TEXCOORD_1", &d.uvs1, std::size_t{2}},
-          std::tuple{"COLOR_0", &d.colors, per}}) {
+    for (const auto& [name, data, components] : {std::tuple{"TANGENT", &d.tangents, std::size_t{4}},
+                                                 std::tuple{"NORMAL", &d.normals, std::size_t{3}},
+                                                 std::tuple{"TEXCOORD_0", &d.uvs, std::size_t{2}},
+                                                 std::tuple{"TEXCOORD_1", &d.uvs1, std::size_t{2}},
+                                                 std::tuple{"COLOR_0", &d.colors, per}}) {
         auto it = prim.attributes.find(name);
         if (it == prim.attributes.end()) {
             continue;
@@ -58,7 +61,8 @@ Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim, c
 }
 
 Result<std::vector<std::uint32_t>> Loader::triangle_list(const tinygltf::Primitive& prim, int mode,
-                                                         std::size_t count, const std::string& where) const {
+                                                         std::size_t count,
+                                                         const std::string& where) const {
     std::vector<std::uint32_t> indices;
     if (prim.indices >= 0) {
         auto idx = read_indices(prim.indices, where + ".indices");
@@ -66,8 +70,8 @@ Result<std::vector<std::uint32_t>> Loader::triangle_list(const tinygltf::Primiti
         indices = std::move(*idx);
         for (std::uint32_t i : indices) {
             if (i >= count) {
-                return error(where + ".indices",
-                             "index " + std::to_string(i) + " >= vertex count " + std::to_string(count));
+                return error(where + ".indices", "index " + std::to_string(i) +
+                                                     " >= vertex count " + std::to_string(count));
             }
         }
     } else {
@@ -78,13 +82,15 @@ Result<std::vector<std::uint32_t>> Loader::triangle_list(const tinygltf::Primiti
     // Strips and fans become lists.
     std::vector<std::uint32_t> tris;
     if (mode == TINYGLTF_MODE_TRIANGLES) {
-        tris.assign(indices.begin(), indices.end() - static_cast<std::ptrdiff_t>(indices.size() % 3));
+        tris.assign(indices.begin(),
+                    indices.end() - static_cast<std::ptrdiff_t>(indices.size() % 3));
         return tris;
     }
     for (std::size_t i = 2; i < indices.size(); ++i) {
         if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
             const bool odd = i % 2;
-            tris.insert(tris.end(), {indices[i - 2], indices[odd ? i : i - 1], indices[odd ? i - 1 : i]});
+            tris.insert(tris.end(),
+                        {indices[i - 2], indices[odd ? i : i - 1], indices[odd ? i - 1 : i]});
         } else {
             tris.insert(tris.end(), {indices[0], indices[i - 1], indices[i]});
         }
@@ -158,7 +164,8 @@ Result<int> Loader::primitive_material(const tinygltf::Primitive& prim, const st
     int material_id = -1;
     if (prim.material >= 0) {
         if (prim.material >= static_cast<int>(m_model.materials.size())) {
-            return error(where + ".material", "material " + std::to_string(prim.material) + " does not exist");
+            return error(where + ".material",
+                         "material " + std::to_string(prim.material) + " does not exist");
         }
         auto id = material(prim.material);
         TEXEL_TRY(id);
@@ -176,8 +183,10 @@ Result<int> Loader::primitive_material(const tinygltf::Primitive& prim, const st
     const Material& used = m_scene.materials[material_id];
     if (data.uvs1.empty()) {
         for (int slot = 0; slot < kSlotCount; ++slot) {
-            if (used.texture(static_cast<TextureSlot>(slot)) >= 0 && used.texcoords[slot].set == 1) {
-                log::warn(m_file + ": " + where + ": its material reads TEXCOORD_1, which it lacks; TEXCOORD_0 is used");
+            if (used.texture(static_cast<TextureSlot>(slot)) >= 0 &&
+                used.texcoords[slot].set == 1) {
+                log::warn(m_file + ": " + where +
+                          ": its material reads TEXCOORD_1, which it lacks; TEXCOORD_0 is used");
                 break;
             }
         }
@@ -186,8 +195,8 @@ Result<int> Loader::primitive_material(const tinygltf::Primitive& prim, const st
     const int normal_set = used.texcoords[kSlotNormal].set;
     if (used.normal_texture >= 0 && mesh.tangents.size() != mesh.vertices.size()) {
         if ((normal_set == 0 && data.uvs.empty()) || (normal_set == 1 && data.uvs1.empty())) {
-            log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" + std::to_string(normal_set) +
-                      "; the map is ignored");
+            log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" +
+                      std::to_string(normal_set) + "; the map is ignored");
             Material plain = used;
             plain.normal_texture = -1;
             m_scene.materials.push_back(plain);
@@ -215,7 +224,8 @@ Result<std::vector<int>> Loader::mesh(int index) {
         const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
         if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
             mode != TINYGLTF_MODE_TRIANGLE_FAN) {
-            log::warn(m_file + ": " + where + ": mode " + std::to_string(mode) + " (points or lines) is not drawn");
+            log::warn(m_file + ": " + where + ": mode " + std::to_string(mode) +
+                      " (points or lines) is not drawn");
             continue;
         }
         auto data = read_attributes(prim, where);

@@ -12,6 +12,8 @@
 
 namespace texel::scene::gltf {
 
+namespace {
+
 glm::mat4 local_matrix(const tinygltf::Node& n) {
     if (n.matrix.size() == 16) {
         glm::mat4 m;
@@ -35,6 +37,8 @@ glm::mat4 local_matrix(const tinygltf::Node& n) {
     }
     return m;
 }
+
+}  // namespace
 
 Status Loader::node(int index, const glm::mat4& parent, int depth) {
     const std::string name = "nodes[" + std::to_string(index) + "]";
@@ -78,6 +82,8 @@ Status Loader::node(int index, const glm::mat4& parent, int depth) {
     return ok_status();
 }
 
+namespace {
+
 // A node's frame: position, the -z axis (where cameras look and lights shine) and +y.
 struct NodeFrame {
     glm::vec3 position;
@@ -96,6 +102,8 @@ bool node_frame(const glm::mat4& world, NodeFrame* f) {
     f->up = glm::normalize(up);
     return true;
 }
+
+}  // namespace
 
 Status Loader::light(int index, const glm::mat4& world, const std::string& element) {
     if (index < 0 || index >= static_cast<int>(m_model.lights.size())) {
