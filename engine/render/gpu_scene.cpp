@@ -79,21 +79,14 @@ image::RipEdge rip_edge(scene::Wrap w) {
     return image::RipEdge::Repeat;
 }
 
-// The wrap modes of shaders/include/ripmap.glsl (kRip*).
+// The wrap modes of shaders/include/ripmap.glsl (kRip*) are scene::Wrap's values.
+static_assert(static_cast<int>(scene::Wrap::Repeat) == 0 &&
+              static_cast<int>(scene::Wrap::MirroredRepeat) == 1 &&
+              static_cast<int>(scene::Wrap::ClampToEdge) == 2 &&
+              static_cast<int>(scene::Wrap::ClampToBorder) == 3 &&
+              static_cast<int>(scene::Wrap::MirrorClampToEdge) == 4);
 std::int32_t rip_wrap(scene::Wrap w) {
-    switch (w) {
-        case scene::Wrap::Repeat:
-            return 0;
-        case scene::Wrap::MirroredRepeat:
-            return 1;
-        case scene::Wrap::ClampToEdge:
-            return 2;
-        case scene::Wrap::ClampToBorder:
-            return 3;
-        case scene::Wrap::MirrorClampToEdge:
-            return 4;
-    }
-    return 0;
+    return static_cast<std::int32_t>(w);
 }
 
 glm::vec4 border_color(const scene::Sampler& s) {
@@ -114,9 +107,7 @@ glm::vec4 border_color(const scene::Sampler& s) {
 // picks levels itself), sampled bilinearly with clamping, and its level table.
 Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers,
                                  const scene::Texture& t, RipTable* table) {
-    const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2   ? 1
-                                : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2
-                                                                            : 0;
+    const std::uint32_t limit = scene::ripmap_ratio_limit(t.sampler.ripmap);
     image::RipEdges edges;
     edges.s = rip_edge(t.sampler.wrap_s);
     edges.t = rip_edge(t.sampler.wrap_t);

@@ -41,15 +41,10 @@ std::uint32_t with_slot_filters(const scene::Scene& scene, const scene::Material
                                 std::uint32_t f, DebugView view) {
     const int view_slot = static_cast<int>(view) - static_cast<int>(DebugView::BaseColor);
     for (const MaterialTexture& t : kMaterialTextures) {
-        if (view_slot == static_cast<int>(t.slot)) {
-            f |= t.view;
-            if (material.texture(t.slot) >= 0) {
-                f |= t.feature;
-            }
-        }
-    }
-    for (const MaterialTexture& t : kMaterialTextures) {
         const int tex = material.texture(t.slot);
+        if (view_slot == static_cast<int>(t.slot)) {
+            f |= t.view | (tex >= 0 ? t.feature : 0u);
+        }
         if (!(f & t.feature) || tex < 0) {
             continue;
         }

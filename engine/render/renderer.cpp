@@ -233,7 +233,7 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene,
     }
     auto post_vs = module(kFullscreenVertex, {}, stats);
     TEXEL_TRY(post_vs);
-    shader::Defines tonemap_defines = {{tonemap_define(settings.tonemap), "1"}};
+    const shader::Defines tonemap_defines = {{tonemap_define(settings.tonemap), "1"}};
     auto tonemap_fs = module(kTonemapFragment, tonemap_defines, stats);
     TEXEL_TRY(tonemap_fs);
     stats.shader_ms = timer.elapsed_ms();

@@ -65,4 +65,13 @@ std::vector<FilterPreset> render_filter_presets() {
     return p;
 }
 
+std::optional<Sampler> find_render_filter(const std::string& name) {
+    for (const FilterPreset& p : render_filter_presets()) {
+        if (p.name == name) {
+            return p.sampler;
+        }
+    }
+    return std::nullopt;
+}
+
 }  // namespace texel::scene

@@ -3,6 +3,7 @@
 // minification methods, by name. Shared by the minification sample and the filtering
 // report so both show the same settings.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,8 @@ std::vector<FilterPreset> magnification_presets();
 // minification presets, then bicubic-bspline and catmull-rom (bicubic where magnified,
 // trilinear where minified).
 std::vector<FilterPreset> render_filter_presets();
+
+// The render_filter_presets() entry called `name`, or nothing.
+std::optional<Sampler> find_render_filter(const std::string& name);
 
 }  // namespace texel::scene

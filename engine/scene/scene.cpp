@@ -22,6 +22,10 @@ Bounds Scene::bounds() const {
     return {lo, hi};
 }
 
+std::uint32_t ripmap_ratio_limit(RipMap mode) {
+    return mode == RipMap::Ratio2 ? 1 : mode == RipMap::Ratio4 ? 2 : 0;
+}
+
 int Material::texture(TextureSlot slot) const {
     switch (slot) {
         case kSlotBaseColor:

@@ -52,6 +52,8 @@ enum class ShaderFilter : std::uint8_t { None, BicubicBSpline, BicubicCatmullRom
 // Rip-map minification in the shader (image/ripmap.hpp): every rectangular level, or only
 // those within a 2:1 or 4:1 reduction ratio of each other. Replaces the mip chain.
 enum class RipMap : std::uint8_t { None, Full, Ratio2, Ratio4 };
+// image::build_ripmap's ratio limit for a mode: 0 (every level), 1 for 2:1, 2 for 4:1.
+std::uint32_t ripmap_ratio_limit(RipMap mode);
 
 struct Sampler {
     Filter mag = Filter::Linear;

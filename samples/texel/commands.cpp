@@ -225,12 +225,10 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         }
     }
     if (!o.filter.empty()) {
-        const auto presets = scene::render_filter_presets();
-        auto it = std::find_if(presets.begin(), presets.end(),
-                               [&](const scene::FilterPreset& p) { return p.name == o.filter; });
-        if (it == presets.end()) {
+        const std::optional<scene::Sampler> preset = scene::find_render_filter(o.filter);
+        if (!preset) {
             std::string names;
-            for (const auto& p : presets) {
+            for (const auto& p : scene::render_filter_presets()) {
                 names += (names.empty() ? "" : ", ") + p.name;
             }
             return usage(make_error(ErrorCode::InvalidArgument,
@@ -238,7 +236,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         }
         for (scene::Texture& t : scene->textures) {
             const scene::Sampler kept = t.sampler;
-            t.sampler = it->sampler;
+            t.sampler = *preset;
             // The preset is the filter; where the texture repeats or clamps stays the file's.
             t.sampler.wrap_s = kept.wrap_s;
             t.sampler.wrap_t = kept.wrap_t;
@@ -281,9 +279,7 @@ int render_to_file(const RenderOptions& o, bool uv_method_given, bool* rendering
         if (t.sampler.ripmap == scene::RipMap::None) {
             continue;
         }
-        const std::uint32_t limit = t.sampler.ripmap == scene::RipMap::Ratio2   ? 1
-                                    : t.sampler.ripmap == scene::RipMap::Ratio4 ? 2
-                                                                                : 0;
+        const std::uint32_t limit = scene::ripmap_ratio_limit(t.sampler.ripmap);
         const image::RipAtlasExtent e =
             image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
         if (e.width > kMaxRipmapAtlasSide || e.height > kMaxRipmapAtlasSide) {

@@ -73,7 +73,6 @@ int report_uv_distortion(const std::filesystem::path& dir) {
                             d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_median,
                             d.area_p95, d.angle_mean, d.angle_median, d.angle_p95);
                 // Short labels: the intermediate's and the method's initials (cyl/in, sph/c ...).
-                const std::string method = math::projection_method_name(pm);
                 const std::string label = std::string(math::intermediate_name(im)).substr(0, 3) +
                                           "/" +
                                           (pm == ProjectionMethod::IntermediateNormal ? "in"

@@ -11,7 +11,7 @@
 
 const int kMaxRipLevels = 15;
 
-// Wrap modes (RipTable::wrap), as engine/render/gpu_scene.cpp writes them.
+// Wrap modes (RipTable::wrap): scene::Wrap's values (engine/render/gpu_scene.cpp).
 const int kRipRepeat = 0;
 const int kRipMirroredRepeat = 1;
 const int kRipClampToEdge = 2;

@@ -77,6 +77,13 @@ image::Image hashed(std::uint32_t w, std::uint32_t h) {
     return img;
 }
 
+// A --filter preset's sampler by name (a test failure if there is none).
+scene::Sampler preset_sampler(const std::string& name) {
+    auto s = scene::find_render_filter(name);
+    EXPECT_TRUE(s.has_value()) << name;
+    return s.value_or(scene::Sampler{});
+}
+
 class Fidelity : public GpuTest {
 protected:
     render::RenderResult render(const scene::Scene& s, const render::RenderSettings& settings) {
@@ -195,16 +202,6 @@ TEST_F(Fidelity, MinificationFilterWithoutMipsIsHonoured) {
 // a visible line. Unlit materials: before, an unlit base colour never got the rip-map
 // variant and read the atlas as a plain texture.
 TEST_F(Fidelity, RipmapHonoursEveryWrapModeLikeTheSampler) {
-    const auto presets = scene::render_filter_presets();
-    auto preset = [&](const std::string& name) {
-        for (const auto& p : presets) {
-            if (p.name == name) {
-                return p.sampler;
-            }
-        }
-        ADD_FAILURE() << name;
-        return scene::Sampler{};
-    };
     using W = scene::Wrap;
     for (const W wrap :
          {W::Repeat, W::MirroredRepeat, W::ClampToEdge, W::ClampToBorder, W::MirrorClampToEdge}) {
@@ -216,9 +213,9 @@ TEST_F(Fidelity, RipmapHonoursEveryWrapModeLikeTheSampler) {
             sampler.border = scene::Border::OpaqueWhite;
             s.textures[0].sampler = sampler;
         };
-        apply(preset("bilinear"));
+        apply(preset_sampler("bilinear"));
         const auto hardware = render(s, small(96, 96));
-        apply(preset("ripmap"));
+        apply(preset_sampler("ripmap"));
         const auto rip = render(s, small(96, 96));
         EXPECT_NE(rip.stats.pipeline_features.at(0).find("BASE_COLOR_RIPMAP"), std::string::npos);
         auto d = image::compare_images(rip.ldr, hardware.ldr, {3.0f / 255.0f, 0.0});
@@ -273,8 +270,7 @@ TEST_F(Fidelity, EveryPresetWorksOnEverySlot) {
         }
         // The filter did something of its own: the presets are not all one picture.
         if (p.name == "ripmap" || p.name == "point" || p.name == "catmull-rom") {
-            s.textures[0].sampler =
-                scene::render_filter_presets()[5].sampler;  // linear-mipmap-linear
+            s.textures[0].sampler = preset_sampler("linear-mipmap-linear");
             s.textures[0].sampler.wrap_s = scene::Wrap::ClampToEdge;
             s.textures[0].sampler.wrap_t = scene::Wrap::MirroredRepeat;
             settings.debug_view = render::DebugView::Normal;
@@ -287,24 +283,14 @@ TEST_F(Fidelity, EveryPresetWorksOnEverySlot) {
 // Bicubic presets: where magnified, bicubic (B-spline smooths, Catmull-Rom interpolates);
 // where minified, the trilinear result.
 TEST_F(Fidelity, BicubicPresetsMagnifyBicubicAndMinifyTrilinear) {
-    const auto presets = scene::render_filter_presets();
-    auto find = [&](const std::string& name) {
-        for (const auto& p : presets) {
-            if (p.name == name) {
-                return p.sampler;
-            }
-        }
-        ADD_FAILURE() << name;
-        return scene::Sampler{};
-    };
     scene::Texture t{"hashed", hashed(8, 8), image::TexelFormat::Rgba8Srgb};
     scene::Scene s = quad_scene(t);
     // Magnified 8x: the three filters differ.
-    s.textures[0].sampler = find("linear-mipmap-linear");
+    s.textures[0].sampler = preset_sampler("linear-mipmap-linear");
     const auto trilinear = render(s, small(64, 64));
-    s.textures[0].sampler = find("bicubic-bspline");
+    s.textures[0].sampler = preset_sampler("bicubic-bspline");
     const auto bspline = render(s, small(64, 64));
-    s.textures[0].sampler = find("catmull-rom");
+    s.textures[0].sampler = preset_sampler("catmull-rom");
     const auto catmull = render(s, small(64, 64));
     EXPECT_FALSE(bspline.ldr == trilinear.ldr);
     EXPECT_FALSE(catmull.ldr == trilinear.ldr);
@@ -313,10 +299,10 @@ TEST_F(Fidelity, BicubicPresetsMagnifyBicubicAndMinifyTrilinear) {
     EXPECT_NEAR(catmull.ldr.get(12, 12, 0), t.pixels.get(1, 1, 0), 2.0f / 255.0f);
     // Minified 4x (a 64^2 texture on 16^2 pixels): all three are the trilinear picture.
     s.textures[0].pixels = hashed(64, 64);
-    s.textures[0].sampler = find("linear-mipmap-linear");
+    s.textures[0].sampler = preset_sampler("linear-mipmap-linear");
     const auto minified = render(s, small(16, 16));
     for (const char* name : {"bicubic-bspline", "catmull-rom"}) {
-        s.textures[0].sampler = find(name);
+        s.textures[0].sampler = preset_sampler(name);
         auto d =
             image::compare_images(render(s, small(16, 16)).ldr, minified.ldr, {1.0f / 255.0f, 0.0});
         ASSERT_TRUE(d.ok());
