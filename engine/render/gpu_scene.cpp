@@ -12,6 +12,25 @@
 #include "vk/context.hpp"
 
 namespace texel::render {
+
+const VertexStream kVertexStreams[3] = {
+    {kFeatureNormalMap, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::tangents,
+     "tangent (for its normal-mapped material)",
+     [](const scene::Mesh& m) {
+         return std::pair<const void*, std::size_t>(m.tangents.data(), m.tangents.size());
+     }},
+    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::colors,
+     "vertex colour",
+     [](const scene::Mesh& m) {
+         return std::pair<const void*, std::size_t>(m.colors.data(), m.colors.size());
+     }},
+    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT, &GpuMesh::uv1,
+     "TEXCOORD_1 coordinate",
+     [](const scene::Mesh& m) {
+         return std::pair<const void*, std::size_t>(m.uv1.data(), m.uv1.size());
+     }},
+};
+
 namespace {
 
 VkFilter to_vk(scene::Filter f) {
@@ -296,19 +315,11 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
     std::set<int> used_meshes;
     std::set<int> used_textures;
     // The optional vertex streams each mesh is drawn with: only those some variant reads.
-    std::set<int> tangent_meshes, color_meshes, uv1_meshes;
+    std::map<int, std::uint32_t> stream_features;
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
         const std::uint32_t features = instance_features(scene, inst);
-        if (features & kFeatureNormalMap) {
-            tangent_meshes.insert(inst.mesh);
-        }
-        if (features & kFeatureVertexColor) {
-            color_meshes.insert(inst.mesh);
-        }
-        if (features & kFeatureUv1) {
-            uv1_meshes.insert(inst.mesh);
-        }
+        stream_features[inst.mesh] |= features & kVertexFeatures;
         for (int tex : sampled_textures(scene.materials[inst.material], features)) {
             used_textures.insert(tex);
         }
@@ -334,31 +345,23 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         TEXEL_TRY(ib);
         gm.vertices = std::move(*vb);
         gm.indices = std::move(*ib);
-        // An optional per-vertex stream, uploaded only when a drawn variant reads it.
-        auto stream = [&](const auto& values, const char* what,
-                          std::optional<vk::Buffer>* out) -> Status {
-            if (values.size() != mesh.vertices.size()) {
+        // The optional per-vertex streams, each uploaded only when a drawn variant reads it.
+        for (const VertexStream& stream : kVertexStreams) {
+            if (!(stream_features[i] & stream.feature)) {
+                continue;
+            }
+            const auto [values, count] = stream.values(mesh);
+            if (count != mesh.vertices.size()) {
                 return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" +
                                                                   mesh.name + "\"): needs one " +
-                                                                  what + " per vertex");
+                                                                  stream.what + " per vertex");
             }
-            const VkDeviceSize bytes = values.size() * sizeof(values[0]);
-            auto b = upload_buffer(ctx, values.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                   "mesh \"" + mesh.name + "\" " + what);
+            const VkDeviceSize bytes = count * stream.stride;
+            auto b = upload_buffer(ctx, values, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                   "mesh \"" + mesh.name + "\" " + stream.what);
             TEXEL_TRY(b);
-            *out = std::move(*b);
+            gm.*stream.buffer = std::move(*b);
             g.buffer_bytes += bytes;
-            return ok_status();
-        };
-        if (tangent_meshes.count(i)) {
-            TEXEL_TRY(
-                stream(mesh.tangents, "tangent (for its normal-mapped material)", &gm.tangents));
-        }
-        if (color_meshes.count(i)) {
-            TEXEL_TRY(stream(mesh.colors, "vertex colour", &gm.colors));
-        }
-        if (uv1_meshes.count(i)) {
-            TEXEL_TRY(stream(mesh.uv1, "TEXCOORD_1 coordinate", &gm.uv1));
         }
         gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
         g.buffer_bytes += vbytes + ibytes;

@@ -31,6 +31,21 @@ struct GpuMesh {
     std::uint32_t index_count = 0;
 };
 
+// The optional per-vertex streams of shaders/basic/lit.vert, in one table: the upload, the
+// pipelines' vertex input and the draws all read it. Binding 0 is scene::Vertex.
+struct VertexStream {
+    std::uint32_t feature;  // a draw with this feature reads the stream
+    std::uint32_t binding;
+    std::uint32_t location;
+    std::uint32_t stride;
+    VkFormat format;
+    std::optional<vk::Buffer> GpuMesh::*buffer;
+    const char* what;  // for messages: "tangent (for its normal-mapped material)"
+    // The mesh's values: their address and count (one per vertex when present).
+    std::pair<const void*, std::size_t> (*values)(const scene::Mesh&);
+};
+extern const VertexStream kVertexStreams[3];
+
 struct GpuTexture {
     std::shared_ptr<const vk::Texture>
         texture;                         // shared by scene textures with one Texture::shared_key

@@ -188,4 +188,19 @@ std::string feature_label(std::uint32_t features) {
     return s.empty() ? "none" : s;
 }
 
+std::vector<vk::DescriptorBinding> material_set_bindings(std::uint32_t features) {
+    std::vector<vk::DescriptorBinding> bindings;
+    for (const MaterialBuffer& b : kMaterialBuffers) {
+        if (b.feature == 0 || (features & b.feature)) {
+            bindings.push_back({b.binding, b.type, b.stages});
+        }
+    }
+    for (const MaterialTexture& t : kMaterialTextures) {
+        if (features & t.feature) {
+            bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, t.stages});
+        }
+    }
+    return bindings;
+}
+
 }  // namespace texel::render

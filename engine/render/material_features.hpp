@@ -2,11 +2,15 @@
 // A material's shader features as a bitmask. Each bit becomes a HAVE_* define, so a
 // scene compiles exactly the fragment-shader variants its materials use.
 
+#include <vulkan/vulkan.h>
+
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "scene/scene.hpp"
 #include "shader/shader_compiler.hpp"
+#include "vk/descriptors.hpp"
 
 namespace texel::render {
 
@@ -62,24 +66,48 @@ SlotFilter sampler_slot_filter(const scene::Sampler& sampler);
 
 // The material textures: the feature that samples each, its binding in set 1
 // (shaders/include/material.glsl), its slot and the name its defines use.
+// Every binding of the material set is in these tables (its layout and its writes both come
+// from them, and so do the stages that read each binding).
 struct MaterialTexture {
     std::uint32_t feature;
     std::uint32_t binding;
     scene::TextureSlot slot;
     const char* name;
     std::uint32_t view;  // the debug view that outputs this slot
+    VkShaderStageFlags stages;
 };
 inline constexpr MaterialTexture kMaterialTextures[] = {
-    {kFeatureBaseColorTexture, 1, scene::kSlotBaseColor, "BASE_COLOR", kFeatureViewBaseColor},
+    {kFeatureBaseColorTexture, 1, scene::kSlotBaseColor, "BASE_COLOR", kFeatureViewBaseColor,
+     VK_SHADER_STAGE_FRAGMENT_BIT},
     {kFeatureMetallicRoughnessTexture, 3, scene::kSlotMetallicRoughness, "METALLIC_ROUGHNESS",
-     kFeatureViewMetallicRoughness},
-    {kFeatureNormalMap, 4, scene::kSlotNormal, "NORMAL", kFeatureViewNormal},
-    {kFeatureOcclusionTexture, 5, scene::kSlotOcclusion, "OCCLUSION", kFeatureViewOcclusion},
-    {kFeatureEmissiveTexture, 6, scene::kSlotEmissive, "EMISSIVE", kFeatureViewEmissive},
+     kFeatureViewMetallicRoughness, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {kFeatureNormalMap, 4, scene::kSlotNormal, "NORMAL", kFeatureViewNormal,
+     VK_SHADER_STAGE_FRAGMENT_BIT},
+    {kFeatureOcclusionTexture, 5, scene::kSlotOcclusion, "OCCLUSION", kFeatureViewOcclusion,
+     VK_SHADER_STAGE_FRAGMENT_BIT},
+    {kFeatureEmissiveTexture, 6, scene::kSlotEmissive, "EMISSIVE", kFeatureViewEmissive,
+     VK_SHADER_STAGE_FRAGMENT_BIT},
 };
-// Set 1, binding 2: the rip-map level tables of the scene (a storage buffer), present when
-// kFeatureRipmap is set; each slot's table index is in its material uniforms.
+// Buffers of the material set; feature 0: every material has it.
+struct MaterialBuffer {
+    std::uint32_t feature;
+    std::uint32_t binding;
+    VkDescriptorType type;
+    VkShaderStageFlags stages;
+};
+inline constexpr std::uint32_t kMaterialUniformBinding = 0;
 inline constexpr std::uint32_t kRipmapTableBinding = 2;
+inline constexpr MaterialBuffer kMaterialBuffers[] = {
+    {0, kMaterialUniformBinding, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {kFeatureRipmap, kRipmapTableBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+     VK_SHADER_STAGE_FRAGMENT_BIT},
+};
+// The material set's bindings for a draw with `features`.
+std::vector<vk::DescriptorBinding> material_set_bindings(std::uint32_t features);
+// Set 0 of every scene pipeline: the view's frame block at a dynamic offset.
+inline constexpr vk::DescriptorBinding kFrameBindings[] = {
+    {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
+     VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
 
 // The features that change the vertex shader and the vertex input (the streams read).
 inline constexpr std::uint32_t kVertexFeatures =

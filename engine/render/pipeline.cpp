@@ -15,20 +15,6 @@ vk::UniqueShaderModule create_shader_module(vk::Context& ctx,
     return {ctx.device(), module};
 }
 
-vk::UniqueDescriptorSetLayout create_set_layout(vk::Context& ctx,
-                                                std::span<const DescriptorBinding> bindings) {
-    std::vector<VkDescriptorSetLayoutBinding> vk_bindings;
-    for (const auto& b : bindings) {
-        vk_bindings.push_back({b.binding, b.type, 1, b.stages, nullptr});
-    }
-    VkDescriptorSetLayoutCreateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-    info.bindingCount = static_cast<std::uint32_t>(vk_bindings.size());
-    info.pBindings = vk_bindings.data();
-    VkDescriptorSetLayout layout = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateDescriptorSetLayout(ctx.device(), &info, nullptr, &layout));
-    return {ctx.device(), layout};
-}
-
 vk::UniquePipelineLayout create_pipeline_layout(vk::Context& ctx,
                                                 std::span<const VkDescriptorSetLayout> sets,
                                                 std::uint32_t push_constant_bytes,
@@ -65,12 +51,18 @@ Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineC
 
 Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,
                                                     const GraphicsPipelineDesc& desc) {
-    const VkPipelineShaderStageCreateInfo stages[2] = {
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-         VK_SHADER_STAGE_VERTEX_BIT, desc.vertex, "main", nullptr},
-        {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
-         VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment, "main", nullptr},
+    std::vector<VkPipelineShaderStageCreateInfo> stages;
+    const auto add_stage = [&](VkShaderStageFlagBits stage, VkShaderModule module) {
+        if (module != VK_NULL_HANDLE) {
+            stages.push_back({VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO, nullptr, 0,
+                              stage, module, "main", nullptr});
+        }
     };
+    add_stage(VK_SHADER_STAGE_VERTEX_BIT, desc.vertex);
+    add_stage(VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT, desc.tess_control);
+    add_stage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tess_evaluation);
+    add_stage(VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment);
+    const bool tessellated = desc.tess_control != VK_NULL_HANDLE;
     VkPipelineVertexInputStateCreateInfo vertex_input{
         VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vertex_input.vertexBindingDescriptionCount =
@@ -82,14 +74,17 @@ Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipeline
 
     VkPipelineInputAssemblyStateCreateInfo assembly{
         VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    assembly.topology = desc.topology;
+    VkPipelineTessellationStateCreateInfo tessellation{
+        VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO};
+    tessellation.patchControlPoints = desc.patch_control_points;
     VkPipelineViewportStateCreateInfo viewport{
         VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
     viewport.viewportCount = 1;
     viewport.scissorCount = 1;
     VkPipelineRasterizationStateCreateInfo raster{
         VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    raster.polygonMode = VK_POLYGON_MODE_FILL;
+    raster.polygonMode = desc.polygon_mode;
     raster.cullMode = desc.cull;
     raster.frontFace = desc.front_face;
     raster.lineWidth = 1.0f;
@@ -101,7 +96,7 @@ Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipeline
     const bool has_depth = desc.depth_format != VK_FORMAT_UNDEFINED;
     depth.depthTestEnable = has_depth && desc.depth_test;
     depth.depthWriteEnable = has_depth && desc.depth_test && desc.depth_write;
-    depth.depthCompareOp = VK_COMPARE_OP_LESS;
+    depth.depthCompareOp = desc.depth_compare;
     VkPipelineColorBlendAttachmentState blend_attachment{};
     if (desc.alpha_blend) {
         blend_attachment.blendEnable = VK_TRUE;
@@ -116,7 +111,8 @@ Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipeline
                                       VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
     VkPipelineColorBlendStateCreateInfo blend{
         VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    blend.attachmentCount = 1;
+    const bool has_color = desc.color_format != VK_FORMAT_UNDEFINED;
+    blend.attachmentCount = has_color ? 1 : 0;
     blend.pAttachments = &blend_attachment;
     // Cull mode and front face are dynamic (core in 1.3) so one pipeline draws both
     // ordinary and mirrored (negative-determinant) instances.
@@ -128,13 +124,14 @@ Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipeline
     dynamic.pDynamicStates = dynamic_states;
 
     VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    rendering.colorAttachmentCount = 1;
+    rendering.colorAttachmentCount = has_color ? 1 : 0;
     rendering.pColorAttachmentFormats = &desc.color_format;
     rendering.depthAttachmentFormat = desc.depth_format;
 
     VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
-    info.stageCount = 2;
-    info.pStages = stages;
+    info.stageCount = static_cast<std::uint32_t>(stages.size());
+    info.pStages = stages.data();
+    info.pTessellationState = tessellated ? &tessellation : nullptr;
     info.pVertexInputState = &vertex_input;
     info.pInputAssemblyState = &assembly;
     info.pViewportState = &viewport;

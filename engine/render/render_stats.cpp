@@ -16,12 +16,16 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "pipeline creation: %.1f ms (pipeline cache %s)\n", s.pipeline_ms,
                  s.pipeline_cache_loaded ? "loaded from disk" : "empty");
     std::fprintf(out, "pipelines: %u\n", s.pipelines);
+    std::fprintf(out, "pipelines built: %u (the others came from the pipeline library)\n",
+                 s.pipelines_built);
     for (const auto& f : s.pipeline_features) {
         std::fprintf(out, "  pipeline: %s\n", f.c_str());
     }
     std::fprintf(out, "post-process pipelines: %u\n", s.post_pipelines);
     std::fprintf(out, "draws: %u (%u blended)\n", s.draws, s.blended_draws);
     std::fprintf(out, "lights: %u\n", s.lights);
+    std::fprintf(out, "scene upload: %s\n",
+                 s.scene_uploaded ? "by this render" : "reused (prepared earlier)");
     std::fprintf(
         out, "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms; mips: %s, %.2f ms GPU)\n",
         s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
@@ -52,6 +56,14 @@ void print_stats(std::FILE* out, const RenderStats& s) {
         std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n",
                      s.draw_submit_ms);
     }
+    for (const PassTime& p : s.passes) {
+        if (p.gpu_ms) {
+            std::fprintf(out, "pass: %s %.3f ms\n", p.name.c_str(), *p.gpu_ms);
+        } else {
+            std::fprintf(out, "pass: %s n/a ms\n", p.name.c_str());
+        }
+    }
+    std::fprintf(out, "barriers: %u (derived from the passes' image uses)\n", s.barriers);
     std::fprintf(out, "readback: %.1f ms\n", s.readback_ms);
     std::fprintf(out, "file write: %.1f ms\n", s.write_ms);
     std::fprintf(out, "device memory: %llu bytes peak, %u allocations\n",

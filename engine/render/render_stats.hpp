@@ -20,6 +20,12 @@ struct TextureStats {
     double submit_ms = 0.0;        // wall time: copy and blits, submitted and waited for
 };
 
+// GPU time of one pass of the render's pass list.
+struct PassTime {
+    std::string name;
+    std::optional<double> gpu_ms;  // empty without timestamps
+};
+
 struct RenderStats {
     std::string device;
     bool validation = false;
@@ -31,14 +37,16 @@ struct RenderStats {
     std::uint32_t shader_cache_hits = 0;
     std::vector<std::string> variants;  // "file[DEFINES]" for every shader module made
     double pipeline_ms = 0.0;
-    std::uint32_t pipelines = 0;       // scene pipelines (one per material feature set drawn)
-    std::uint32_t post_pipelines = 0;  // full-screen passes (tonemap)
+    std::uint32_t pipelines = 0;        // scene pipelines used (one per material feature set drawn)
+    std::uint32_t pipelines_built = 0;  // pipelines this render made (0: all from the library)
+    std::uint32_t post_pipelines = 0;   // full-screen passes (tonemap)
     std::vector<std::string> pipeline_features;  // each scene pipeline's feature label
     std::uint32_t draws = 0;
     std::uint32_t blended_draws = 0;  // alpha-blended, sorted back to front
     std::uint32_t lights = 0;
     bool pipeline_cache_loaded = false;
-    double upload_ms = 0.0;  // meshes + textures + uniforms, wall time
+    bool scene_uploaded = false;  // this render uploaded the scene (not one prepared earlier)
+    double upload_ms = 0.0;       // meshes + textures + uniforms, wall time
     double mesh_upload_ms = 0.0;
     double texture_upload_ms = 0.0;  // includes mip generation
     double mip_gpu_ms = 0.0;         // blit chains, GPU time
@@ -54,6 +62,8 @@ struct RenderStats {
     double draw_submit_ms = 0.0;            // wall time of the frame's submit + wait
     std::optional<double> draw_gpu_ms;      // timestamp queries (scene + tonemap passes)
     std::optional<double> scene_gpu_ms;     // timestamp queries, scene pass only
+    std::vector<PassTime> passes;           // in the order they ran, one submit
+    std::uint32_t barriers = 0;             // image barriers derived for the pass list
     double readback_ms = 0.0;
     double write_ms = 0.0;
     std::uint64_t memory_peak_bytes = 0;

@@ -44,23 +44,22 @@ Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width,
     rt.height = height;
     rt.samples = bits;
     if (samples > 1) {
-        auto msaa =
-            vk::Image::create(ctx, vk::ImageDesc::render_target(width, height, kHdrFormat, bits),
-                              "MSAA colour target");
+        auto msaa = vk::Image::create(
+            ctx, vk::ImageDesc::attachment(width, height, kHdrFormat, bits), "MSAA colour target");
         TEXEL_TRY(msaa);
         rt.color_msaa = std::move(*msaa);
     }
     auto hdr = vk::Image::create(
-        ctx, vk::ImageDesc::render_target(width, height, kHdrFormat, VK_SAMPLE_COUNT_1_BIT),
+        ctx, vk::ImageDesc::attachment(width, height, kHdrFormat, VK_SAMPLE_COUNT_1_BIT),
         "HDR colour target");
     TEXEL_TRY(hdr);
     rt.hdr = std::move(*hdr);
     auto depth = vk::Image::create(
-        ctx, vk::ImageDesc::depth_target(width, height, kDepthFormat, bits), "depth target");
+        ctx, vk::ImageDesc::attachment(width, height, kDepthFormat, bits), "depth target");
     TEXEL_TRY(depth);
     rt.depth = std::move(*depth);
     auto ldr = vk::Image::create(
-        ctx, vk::ImageDesc::render_target(width, height, kLdrFormat, VK_SAMPLE_COUNT_1_BIT),
+        ctx, vk::ImageDesc::attachment(width, height, kLdrFormat, VK_SAMPLE_COUNT_1_BIT),
         "sRGB output target");
     TEXEL_TRY(ldr);
     rt.ldr = std::move(*ldr);

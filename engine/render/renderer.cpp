@@ -6,83 +6,29 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "core/assert.hpp"
 #include "core/timer.hpp"
 #include "image/image.hpp"
-#include "math/camera.hpp"
 #include "render/gpu_scene.hpp"
 #include "render/material_features.hpp"
+#include "render/pass.hpp"
 #include "render/pipeline.hpp"
+#include "render/pipeline_library.hpp"
 #include "render/render_target.hpp"
+#include "render/view.hpp"
 #include "shader/shader_compiler.hpp"
-#include "vk/barrier.hpp"
 #include "vk/buffer.hpp"
-#include "vk/check.hpp"
-#include "vk/commands.hpp"
 #include "vk/context.hpp"
-#include "vk/gpu_timer.hpp"
+#include "vk/descriptors.hpp"
 #include "vk/pipeline_cache.hpp"
 
 namespace texel::render {
 namespace {
-
-// std140 layout of the Frame block in shaders/include/frame.glsl.
-struct LightUniforms {
-    glm::vec4 position;   // xyz, w = type (0 directional, 1 point, 2 spot)
-    glm::vec4 direction;  // xyz towards the light, normalised; w = range (0 = unlimited)
-    glm::vec4 color;      // rgb * intensity
-    glm::vec4 cone;       // spot: x = 1 / (cos inner - cos outer), y = -cos outer * x
-};
-struct FrameUniforms {
-    glm::mat4 view_proj;
-    glm::vec4 camera_position;
-    glm::vec4 ambient;
-    glm::ivec4 light_count;
-    LightUniforms lights[scene::kMaxLights];
-};
-static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights);
-
-LightUniforms light_uniforms(const scene::Light& light) {
-    LightUniforms u{};
-    const float len = glm::length(light.direction);
-    const glm::vec3 dir =
-        len > 0.0f && std::isfinite(len) ? light.direction / len : glm::vec3(0.0f, 1.0f, 0.0f);
-    u.position = glm::vec4(light.position, static_cast<float>(light.type));
-    u.direction = glm::vec4(dir, std::max(light.range, 0.0f));
-    u.color = glm::vec4(light.color * light.intensity, 0.0f);
-    if (light.type == scene::LightType::Spot) {
-        // Outer within (0, pi/2], inner below it; the window never divides by zero.
-        const float outer = std::clamp(light.outer_cone, 1e-4f, 1.5707963f);
-        const float inner = std::clamp(light.inner_cone, 0.0f, outer);
-        const float cos_outer = std::cos(outer);
-        const float scale = 1.0f / std::max(std::cos(inner) - cos_outer, 1e-4f);
-        u.cone = glm::vec4(scale, -cos_outer * scale, 0.0f, 0.0f);
-    }
-    return u;
-}
-
-// Optional vertex streams (shaders/basic/lit.vert): binding, location, format, and the
-// mesh's buffer.
-struct VertexStream {
-    std::uint32_t feature;
-    std::uint32_t binding;
-    std::uint32_t location;
-    std::uint32_t stride;
-    VkFormat format;
-    std::optional<vk::Buffer> GpuMesh::*buffer;
-};
-const VertexStream kVertexStreams[] = {
-    {kFeatureNormalMap, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::tangents},
-    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::colors},
-    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT, &GpuMesh::uv1},
-};
-
-shader::Defines vertex_defines(std::uint32_t features) {
-    return feature_defines(features & kVertexFeatures);
-}
 
 struct DrawPush {
     glm::mat4 model;
@@ -99,17 +45,16 @@ struct TonemapPush {
 };
 static_assert(sizeof(TonemapPush) == 32);
 
-// One pipeline per material feature set; the key is a plain struct hashed as bytes.
-struct ScenePipeline {
-    vk::UniqueDescriptorSetLayout material_layout;
-    vk::UniquePipelineLayout layout;
-    vk::UniquePipeline pipeline;
-};
-
 constexpr const char* kLitVertex = "basic/lit.vert";
 constexpr const char* kLitFragment = "basic/lit.frag";
 constexpr const char* kFullscreenVertex = "post/fullscreen.vert";
 constexpr const char* kTonemapFragment = "post/tonemap.frag";
+
+const vk::DescriptorBinding kTonemapBindings[] = {
+    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+
+// Views one render can have: the camera, or the six faces of a cube.
+constexpr std::uint32_t kMaxViews = 6;
 
 std::string variant_label(const std::string& file, const shader::Defines& defines) {
     std::string s = file + "[";
@@ -137,7 +82,42 @@ void composite_background(image::Image& hdr, const glm::vec4& background) {
     }
 }
 
+// One draw of a view's list.
+struct Draw {
+    std::size_t instance;
+    const PipelineEntry* pipeline;
+    VkDescriptorSet material_set;
+    std::uint32_t features;
+};
+
+// The attachments of one scene pass.
+struct SceneTarget {
+    VkImageView color = VK_NULL_HANDLE;
+    VkImageView resolve = VK_NULL_HANDLE;  // with MSAA
+    VkImageView depth = VK_NULL_HANDLE;
+    glm::vec4 clear{0.0f};
+};
+
+VkViewport full_viewport(VkExtent2D extent) {
+    return {0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
+            0.0f, 1.0f};
+}
+
 }  // namespace
+
+class PreparedScene {
+public:
+    explicit PreparedScene(vk::Context& ctx) : descriptors(ctx) {}
+    const scene::Scene* scene = nullptr;
+    GpuScene gpu;
+    std::optional<float> requested_anisotropy;
+    float anisotropy = 1.0f;
+    std::string anisotropy_source;
+    double upload_ms = 0.0;
+    vk::DescriptorAllocator descriptors;
+    // One material set per (material, feature set) drawn.
+    std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
+};
 
 float default_anisotropy(VkPhysicalDeviceType type) {
     return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1.0f : 16.0f;
@@ -153,125 +133,103 @@ struct Renderer::Impl {
     shader::ShaderCompiler& compiler;
     vk::PipelineCache* pipeline_cache;
     vk::SamplerCache samplers;
+    PipelineLibrary library;
+    vk::UniqueDescriptorSetLayout frame_layout;
+    vk::UniqueDescriptorSetLayout tonemap_layout;
+    vk::DescriptorAllocator descriptors;
+    // The frame blocks of up to kMaxViews views, one dynamic-offset set over them.
+    std::optional<vk::Buffer> frame_buffer;
+    VkDeviceSize frame_stride = 0;
+    VkDescriptorSet frame_set = VK_NULL_HANDLE;
+
+    // The camera's target, kept while renders keep its size and sample count.
+    struct Targets {
+        RenderTarget target;
+        vk::Buffer ldr_readback;
+        vk::Buffer hdr_readback;
+        VkDescriptorSet tonemap_set = VK_NULL_HANDLE;
+    };
+    std::optional<Targets> targets;
+    std::optional<vk::DescriptorAllocator> target_descriptors;
 
     Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
-        : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c) {}
+        : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c), descriptors(c) {
+        frame_layout = vk::create_set_layout(ctx, kFrameBindings);
+        tonemap_layout = vk::create_set_layout(ctx, kTonemapBindings);
+    }
 
     VkPipelineCache cache_handle() const {
         return pipeline_cache ? pipeline_cache->handle() : VK_NULL_HANDLE;
     }
 
     Result<vk::UniqueShaderModule> module(const std::string& file, const shader::Defines& defines,
-                                          RenderStats& stats) {
-        auto compiled = compiler.compile_file(file, defines);
-        TEXEL_TRY(compiled);
-        stats.variants.push_back(variant_label(file, defines));
-        return create_shader_module(ctx, compiled->spirv);
-    }
+                                          RenderStats& stats);
+    Result<const PipelineEntry*> scene_pipeline(std::uint32_t features, const View& view,
+                                                RenderStats& stats);
+    Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, RenderStats& stats);
+    Result<VkDescriptorSet> material_set(PreparedScene& p, int material, std::uint32_t features,
+                                         const PipelineEntry& pipeline);
+    Result<std::vector<Draw>> draw_list(PreparedScene& p, const View& view, DebugView debug_view,
+                                        RenderStats& stats);
+    void record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p, const View& view,
+                           std::uint32_t view_index, const SceneTarget& target,
+                           const std::vector<Draw>& draws) const;
+    Status write_frames(std::span<const View> views, const scene::Scene& scene);
+    Result<Targets*> camera_targets(const RenderSettings& settings);
+    void begin_stats(RenderStats& stats, const PreparedScene& p) const;
 
-    Result<RenderResult> render(const scene::Scene& scene, const RenderSettings& settings);
+    Result<std::shared_ptr<PreparedScene>> prepare(const scene::Scene& scene,
+                                                   std::optional<float> default_anisotropy);
+    Result<RenderResult> render(PreparedScene& p, const RenderSettings& settings);
+    Result<CubeRenderResult> render_cube(PreparedScene& p, const CubeSettings& settings);
 };
 
-Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler,
-                   vk::PipelineCache* pipeline_cache)
-    : m_impl(std::make_unique<Impl>(ctx, compiler, pipeline_cache)) {}
-
-Renderer::~Renderer() = default;
-
-Result<RenderResult> Renderer::render(const scene::Scene& scene, const RenderSettings& settings) {
-    return m_impl->render(scene, settings);
-}
-
-Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene,
-                                            const RenderSettings& settings) {
-    RenderResult result;
-    RenderStats& stats = result.stats;
-    stats.device = ctx.device_info().name;
-    stats.validation = ctx.validation_enabled();
-    stats.instance_ms = ctx.instance_ms();
-    stats.device_ms = ctx.device_ms();
-    const VkDevice device = ctx.device();
-
-    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-        const scene::Instance& inst = scene.instances[i];
-        if (inst.mesh < 0 || static_cast<std::size_t>(inst.mesh) >= scene.meshes.size() ||
-            inst.material < 0 ||
-            static_cast<std::size_t>(inst.material) >= scene.materials.size()) {
-            return make_error(ErrorCode::InvalidArgument,
-                              "scene " + scene.name + ": instance " + std::to_string(i) +
-                                  " refers to a missing mesh or material");
-        }
-    }
-
-    // Target first: a bad size or sample count fails before any work.
-    auto target_result = RenderTarget::create(ctx, settings.width, settings.height, settings.msaa);
-    TEXEL_TRY(target_result);
-    RenderTarget& target = *target_result;
-
-    // Shaders: only the variants the drawn materials need.
+Result<vk::UniqueShaderModule> Renderer::Impl::module(const std::string& file,
+                                                      const shader::Defines& defines,
+                                                      RenderStats& stats) {
     Timer timer;
     const shader::CompilerStats before = compiler.stats();
-    std::vector<std::uint32_t> instance_feature_list;
-    std::map<std::uint32_t, bool> feature_sets;
-    for (const scene::Instance& inst : scene.instances) {
-        instance_feature_list.push_back(instance_features(scene, inst, settings.debug_view));
-        feature_sets[instance_feature_list.back()] = true;
+    auto compiled = compiler.compile_file(file, defines);
+    TEXEL_TRY(compiled);
+    const std::string label = variant_label(file, defines);
+    if (std::find(stats.variants.begin(), stats.variants.end(), label) == stats.variants.end()) {
+        stats.variants.push_back(label);
     }
-    // Vertex shader variants: one per combination of optional streams the draws read.
-    std::map<std::uint32_t, vk::UniqueShaderModule> lit_vs;
-    std::map<std::uint32_t, vk::UniqueShaderModule> lit_fs;
-    for (const auto& [features, unused] : feature_sets) {
-        const std::uint32_t vertex_key = features & kVertexFeatures;
-        if (!lit_vs.count(vertex_key)) {
-            auto vs = module(kLitVertex, vertex_defines(features), stats);
-            TEXEL_TRY(vs);
-            lit_vs.emplace(vertex_key, std::move(*vs));
-        }
-        auto fs = module(kLitFragment, feature_defines(features), stats);
+    stats.shaders_compiled += compiler.stats().compiled - before.compiled;
+    stats.shader_cache_hits += compiler.stats().cache_hits - before.cache_hits;
+    stats.shader_ms += timer.elapsed_ms();
+    return create_shader_module(ctx, compiled->spirv);
+}
+
+Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(std::uint32_t features,
+                                                            const View& view, RenderStats& stats) {
+    const shader::Defines vertex_defines = feature_defines(features & kVertexFeatures);
+    const shader::Defines fragment_defines = feature_defines(features);
+    PipelineKey key;
+    key.program = program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
+    key.features = features;
+    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    key.vertex_input = PipelineKey::kSceneVertices;
+    key.color_format = view.color_format;
+    key.depth_format = view.depth_format;
+    key.samples = view.samples;
+    const bool blend = features & kFeatureAlphaBlend;
+    key.blend = blend ? 1 : 0;
+    key.depth_write = blend ? 0 : 1;  // blended surfaces are sorted instead
+    return library.get(key, [&]() -> Result<PipelineEntry> {
+        auto vs = module(kLitVertex, vertex_defines, stats);
+        TEXEL_TRY(vs);
+        auto fs = module(kLitFragment, fragment_defines, stats);
         TEXEL_TRY(fs);
-        lit_fs.emplace(features, std::move(*fs));
-    }
-    auto post_vs = module(kFullscreenVertex, {}, stats);
-    TEXEL_TRY(post_vs);
-    const shader::Defines tonemap_defines = {{tonemap_define(settings.tonemap), "1"}};
-    auto tonemap_fs = module(kTonemapFragment, tonemap_defines, stats);
-    TEXEL_TRY(tonemap_fs);
-    stats.shader_ms = timer.elapsed_ms();
-    stats.shaders_compiled = compiler.stats().compiled - before.compiled;
-    stats.shader_cache_hits = compiler.stats().cache_hits - before.cache_hits;
-
-    // Layouts and pipelines.
-    timer.reset();
-    const DescriptorBinding frame_bindings[] = {
-        {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-         VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
-    vk::UniqueDescriptorSetLayout frame_layout = create_set_layout(ctx, frame_bindings);
-    const DescriptorBinding post_bindings[] = {
-        {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-    vk::UniqueDescriptorSetLayout post_layout = create_set_layout(ctx, post_bindings);
-
-    std::map<std::uint32_t, ScenePipeline> pipelines;
-    for (auto& [features, fs] : lit_fs) {
-        ScenePipeline p;
-        std::vector<DescriptorBinding> bindings = {
-            {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-        if (features & kFeatureRipmap) {
-            bindings.push_back({kRipmapTableBinding, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                VK_SHADER_STAGE_FRAGMENT_BIT});
-        }
-        for (const MaterialTexture& t : kMaterialTextures) {
-            if (features & t.feature) {
-                bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                                    VK_SHADER_STAGE_FRAGMENT_BIT});
-            }
-        }
-        p.material_layout = create_set_layout(ctx, bindings);
-        const VkDescriptorSetLayout sets[] = {frame_layout, p.material_layout};
-        p.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
+        Timer timer;
+        PipelineEntry e;
+        e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
+        const VkDescriptorSetLayout sets[] = {frame_layout, e.set_layouts[0]};
+        e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
-        desc.vertex = lit_vs.at(features & kVertexFeatures);
-        desc.fragment = fs;
-        desc.layout = p.layout;
+        desc.vertex = *vs;
+        desc.fragment = *fs;
+        desc.layout = e.layout;
         desc.vertex_bindings = {{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
         desc.vertex_attributes = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, position)},
@@ -284,366 +242,423 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene,
                 desc.vertex_attributes.push_back({v.location, v.binding, v.format, 0});
             }
         }
-        if (features & kFeatureAlphaBlend) {
-            desc.alpha_blend = true;
-            desc.depth_write = false;  // blended surfaces are sorted instead
-        }
-        desc.color_format = kHdrFormat;
-        desc.depth_format = kDepthFormat;
-        desc.samples = target.samples;
+        desc.alpha_blend = blend;
+        desc.depth_write = !blend;
+        desc.color_format = view.color_format;
+        desc.depth_format = view.depth_format;
+        desc.samples = view.samples;
         auto pipeline = create_graphics_pipeline(ctx, cache_handle(), desc);
         TEXEL_TRY(pipeline);
-        p.pipeline = std::move(*pipeline);
-        pipelines.emplace(features, std::move(p));
-        stats.pipeline_features.push_back(feature_label(features));
-    }
-    const VkDescriptorSetLayout post_sets[] = {post_layout};
-    vk::UniquePipelineLayout post_pipeline_layout =
-        create_pipeline_layout(ctx, post_sets, sizeof(TonemapPush));
-    GraphicsPipelineDesc post_desc;
-    post_desc.vertex = *post_vs;
-    post_desc.fragment = *tonemap_fs;
-    post_desc.layout = post_pipeline_layout;
-    post_desc.color_format = kLdrFormat;
-    post_desc.cull = VK_CULL_MODE_NONE;
-    post_desc.depth_test = false;
-    auto post_pipeline = create_graphics_pipeline(ctx, cache_handle(), post_desc);
-    TEXEL_TRY(post_pipeline);
-    stats.pipelines = static_cast<std::uint32_t>(pipelines.size());
-    stats.post_pipelines = 1;  // tonemap
-    stats.pipeline_ms = timer.elapsed_ms();
-    stats.pipeline_cache_loaded = pipeline_cache && pipeline_cache->loaded_from_disk();
-    if (pipeline_cache) {
-        pipeline_cache->save();
-    }
+        e.pipeline = std::move(*pipeline);
+        ++stats.pipelines_built;
+        stats.pipeline_ms += timer.elapsed_ms();
+        return e;
+    });
+}
 
-    // Uploads.
-    timer.reset();
-    const VkPhysicalDeviceType device_type = ctx.device_info().type;
-    const float anisotropy = settings.default_anisotropy.value_or(default_anisotropy(device_type));
-    stats.default_anisotropy = anisotropy;
-    stats.default_anisotropy_source =
-        settings.default_anisotropy ? "set by the caller" : default_anisotropy_rule(device_type);
-    auto gpu_result = GpuScene::upload(ctx, samplers, scene, anisotropy);
-    TEXEL_TRY(gpu_result);
-    GpuScene& gpu = *gpu_result;
-    auto frame_ubo =
-        vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof(FrameUniforms)), "frame uniforms");
-    TEXEL_TRY(frame_ubo);
-    const float aspect = static_cast<float>(settings.width) / static_cast<float>(settings.height);
-    const scene::Camera& cam = scene.camera;
-    FrameUniforms frame{};
-    const glm::mat4 view_matrix = math::view_matrix(cam.pose);
-    frame.view_proj = cam.projection_matrix(aspect) * view_matrix;
-    frame.camera_position = glm::vec4(cam.pose.eye, 1.0f);
-    frame.ambient = glm::vec4(scene.ambient, 0.0f);
-    const std::size_t light_count = std::min(scene.lights.size(), scene::kMaxLights);
-    frame.light_count = glm::ivec4(static_cast<int>(light_count), 0, 0, 0);
-    for (std::size_t i = 0; i < light_count; ++i) {
-        frame.lights[i] = light_uniforms(scene.lights[i]);
-    }
-    stats.lights = static_cast<std::uint32_t>(light_count);
-    frame_ubo->write(&frame, sizeof frame);
-    stats.upload_ms = timer.elapsed_ms();
-    stats.textures = gpu.texture_count;
-    stats.texture_bytes = gpu.texture_bytes;
-    stats.texture_base_bytes = gpu.texture_base_bytes;
-    stats.buffer_bytes = gpu.buffer_bytes + sizeof(FrameUniforms);
-    stats.mip_paths = gpu.mip_paths;
-    stats.texture_list = gpu.texture_list;
-    stats.samplers = gpu.sampler_list;
-    stats.mesh_upload_ms = gpu.mesh_upload_ms;
-    stats.texture_upload_ms = gpu.texture_upload_ms;
-    stats.mip_gpu_ms = gpu.mip_gpu_ms;
+Result<const PipelineEntry*> Renderer::Impl::tonemap_pipeline(Tonemap tonemap, RenderStats& stats) {
+    const shader::Defines defines = {{tonemap_define(tonemap), "1"}};
+    PipelineKey key;
+    key.program = program_id({{kFullscreenVertex, {}}, {kTonemapFragment, defines}});
+    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    key.vertex_input = PipelineKey::kNoVertices;
+    key.color_format = kLdrFormat;
+    key.depth_test = 0;
+    key.depth_write = 0;
+    key.cull = VK_CULL_MODE_NONE;
+    return library.get(key, [&]() -> Result<PipelineEntry> {
+        auto vs = module(kFullscreenVertex, {}, stats);
+        TEXEL_TRY(vs);
+        auto fs = module(kTonemapFragment, defines, stats);
+        TEXEL_TRY(fs);
+        Timer timer;
+        PipelineEntry e;
+        const VkDescriptorSetLayout sets[] = {tonemap_layout};
+        e.layout = create_pipeline_layout(ctx, sets, sizeof(TonemapPush));
+        GraphicsPipelineDesc desc;
+        desc.vertex = *vs;
+        desc.fragment = *fs;
+        desc.layout = e.layout;
+        desc.color_format = kLdrFormat;
+        desc.cull = VK_CULL_MODE_NONE;
+        desc.depth_test = false;
+        auto pipeline = create_graphics_pipeline(ctx, cache_handle(), desc);
+        TEXEL_TRY(pipeline);
+        e.pipeline = std::move(*pipeline);
+        ++stats.pipelines_built;
+        stats.pipeline_ms += timer.elapsed_ms();
+        return e;
+    });
+}
 
-    // Descriptors.
-    // One material set per (material, feature set) pair drawn.
-    std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
-    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-        material_sets[{scene.instances[i].material, instance_feature_list[i]}] = VK_NULL_HANDLE;
+Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int material,
+                                                     std::uint32_t features,
+                                                     const PipelineEntry& pipeline) {
+    VkDescriptorSet& set = p.material_sets[{material, features}];
+    if (set != VK_NULL_HANDLE) {
+        return set;  // every pipeline with these features has a compatible set 1 layout
     }
-    const auto material_count =
-        static_cast<std::uint32_t>(std::max<std::size_t>(material_sets.size(), 1));
-    const VkDescriptorPoolSize pool_sizes[] = {
-        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1 + material_count},
-        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, material_count},
-        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-         1 + static_cast<std::uint32_t>(std::size(kMaterialTextures)) * material_count},
-    };
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 2 + material_count;
-    pool_info.poolSizeCount = static_cast<std::uint32_t>(std::size(pool_sizes));
-    pool_info.pPoolSizes = pool_sizes;
-    VkDescriptorPool pool_handle = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool_handle));
-    vk::UniqueDescriptorPool pool(device, pool_handle);
-    auto allocate_set = [&](VkDescriptorSetLayout layout) {
-        VkDescriptorSetAllocateInfo info{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-        info.descriptorPool = pool;
-        info.descriptorSetCount = 1;
-        info.pSetLayouts = &layout;
-        VkDescriptorSet set = VK_NULL_HANDLE;
-        VK_CHECK(vkAllocateDescriptorSets(device, &info, &set));
-        return set;
-    };
-    auto write_buffer = [&](VkDescriptorSet set, std::uint32_t binding, VkBuffer buffer,
-                            VkDeviceSize offset, VkDeviceSize range,
-                            VkDescriptorType type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
-        const VkDescriptorBufferInfo info{buffer, offset, range};
-        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstSet = set;
-        w.dstBinding = binding;
-        w.descriptorCount = 1;
-        w.descriptorType = type;
-        w.pBufferInfo = &info;
-        vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
-    };
-    auto write_image = [&](VkDescriptorSet set, std::uint32_t binding, VkImageView view,
-                           VkSampler sampler) {
-        const VkDescriptorImageInfo info{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstSet = set;
-        w.dstBinding = binding;
-        w.descriptorCount = 1;
-        w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        w.pImageInfo = &info;
-        vkUpdateDescriptorSets(device, 1, &w, 0, nullptr);
-    };
-    const VkDescriptorSet frame_set = allocate_set(frame_layout);
-    write_buffer(frame_set, 0, frame_ubo->handle(), 0, sizeof(FrameUniforms));
-    for (auto& [key, set] : material_sets) {
-        const auto [material, features] = key;
-        const scene::Material& m = scene.materials[material];
-        set = allocate_set(pipelines.at(features).material_layout);
-        write_buffer(set, 0, gpu.material_uniforms.handle(), material * gpu.material_stride,
-                     sizeof(MaterialUniforms));
-        for (const MaterialTexture& mt : kMaterialTextures) {
-            if (features & mt.feature) {
-                const GpuTexture& t = *gpu.textures[m.texture(mt.slot)];
-                write_image(set, mt.binding, t.texture->image.view(), t.sampler);
+    const scene::Material& m = p.scene->materials[material];
+    set = p.descriptors.allocate(pipeline.set_layouts[0]);
+    vk::DescriptorWriter w(set);
+    w.uniform(kMaterialUniformBinding, p.gpu.material_uniforms.handle(),
+              material * p.gpu.material_stride, sizeof(MaterialUniforms));
+    if (features & kFeatureRipmap) {
+        w.storage_buffer(kRipmapTableBinding, p.gpu.ripmap_tables->handle());
+    }
+    for (const MaterialTexture& mt : kMaterialTextures) {
+        if (features & mt.feature) {
+            const int index = m.texture(mt.slot);
+            if (index < 0 || !p.gpu.textures[index]) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  "scene " + p.scene->name + ": material " +
+                                      std::to_string(material) + " samples " + mt.name +
+                                      " from a texture that was not uploaded");
             }
-        }
-        if (features & kFeatureRipmap) {
-            write_buffer(set, kRipmapTableBinding, gpu.ripmap_tables->handle(), 0, VK_WHOLE_SIZE,
-                         VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+            const GpuTexture& t = *p.gpu.textures[index];
+            w.sampled(mt.binding, t.texture->image.view(), t.sampler);
         }
     }
+    w.update(ctx.device());
+    return set;
+}
 
-    // Draw order: opaque and masked instances as the scene lists them, then blended ones
-    // from the farthest to the nearest (view depth of their bounds' centre; ties keep
-    // the scene order, so the order is deterministic).
-    std::vector<std::size_t> draw_order;
-    std::vector<std::pair<float, std::size_t>> blended;
+Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View& view,
+                                                    DebugView debug_view, RenderStats& stats) {
+    const scene::Scene& scene = *p.scene;
+    // Opaque and masked instances as the scene lists them, then blended ones from the
+    // farthest to the nearest (view depth of their bounds' centre; ties keep the scene
+    // order, so the order is deterministic).
+    std::vector<Draw> draws;
+    std::vector<std::pair<float, Draw>> blended;
+    std::set<std::uint32_t> used;
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
-        if (instance_feature_list[i] & kFeatureAlphaBlend) {
-            const scene::Instance& inst = scene.instances[i];
-            glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-            for (const scene::Vertex& v : scene.meshes[inst.mesh].vertices) {
-                lo = glm::min(lo, v.position);
-                hi = glm::max(hi, v.position);
-            }
-            const glm::vec4 centre =
-                view_matrix * inst.transform * glm::vec4((lo + hi) * 0.5f, 1.0f);
-            blended.emplace_back(centre.z,
-                                 i);  // view space looks down -z: more negative is farther
-        } else {
-            draw_order.push_back(i);
+        const scene::Instance& inst = scene.instances[i];
+        const std::uint32_t features = instance_features(scene, inst, debug_view);
+        auto pipeline = scene_pipeline(features, view, stats);
+        TEXEL_TRY(pipeline);
+        auto set = material_set(p, inst.material, features, **pipeline);
+        TEXEL_TRY(set);
+        if (used.insert(features).second) {
+            stats.pipeline_features.push_back(feature_label(features));
         }
+        const Draw draw{i, *pipeline, *set, features};
+        if (!(features & kFeatureAlphaBlend)) {
+            draws.push_back(draw);
+            continue;
+        }
+        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+        for (const scene::Vertex& v : scene.meshes[inst.mesh].vertices) {
+            lo = glm::min(lo, v.position);
+            hi = glm::max(hi, v.position);
+        }
+        const glm::vec4 centre = view.view * inst.transform * glm::vec4((lo + hi) * 0.5f, 1.0f);
+        // The camera looks down -z (more negative is farther); a cube face looks down +z.
+        const float depth = view.mirrored() ? -centre.z : centre.z;
+        blended.emplace_back(depth, draw);
     }
     std::stable_sort(blended.begin(), blended.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [depth, i] : blended) {
-        draw_order.push_back(i);
+    for (const auto& [depth, draw] : blended) {
+        draws.push_back(draw);
     }
-    stats.draws = static_cast<std::uint32_t>(draw_order.size());
+    stats.pipelines = static_cast<std::uint32_t>(used.size());
+    stats.draws = static_cast<std::uint32_t>(draws.size());
     stats.blended_draws = static_cast<std::uint32_t>(blended.size());
+    return draws;
+}
+
+void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p,
+                                       const View& view, std::uint32_t view_index,
+                                       const SceneTarget& target,
+                                       const std::vector<Draw>& draws) const {
+    const scene::Scene& scene = *p.scene;
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = target.color;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp =
+        target.resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    std::memcpy(color.clearValue.color.float32, glm::value_ptr(target.clear), sizeof(float) * 4);
+    if (target.resolve) {
+        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        color.resolveImageView = target.resolve;
+        color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = target.depth;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    const VkRect2D scissor{{0, 0}, view.extent};
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = scissor;
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachments = &color;
+    rendering.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &rendering);
+    const VkViewport viewport = full_viewport(view.extent);
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    const auto frame_offset = static_cast<std::uint32_t>(view_index * frame_stride);
+    const bool view_mirrored = view.mirrored();
+    for (const Draw& d : draws) {
+        const scene::Instance& inst = scene.instances[d.instance];
+        const GpuMesh& mesh = *p.gpu.meshes[inst.mesh];
+        const PipelineEntry& pl = *d.pipeline;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.pipeline);
+        const VkDescriptorSet sets[] = {frame_set, d.material_set};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 0, 2, sets, 1,
+                                &frame_offset);
+        // A mirroring transform reverses the winding of every triangle; so does a mirrored
+        // view.
+        const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+        vkCmdSetFrontFace(cmd, mirrored != view_mirrored ? VK_FRONT_FACE_CLOCKWISE
+                                                         : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+        vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided ? VK_CULL_MODE_NONE
+                                                                          : VK_CULL_MODE_BACK_BIT);
+        DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+        // The unused corner of the normal matrix carries the mirroring sign: a mirrored
+        // instance reverses the tangent frame's handedness (shaders/basic/lit.vert).
+        push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
+        vkCmdPushConstants(cmd, pl.layout,
+                           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof push, &push);
+        const VkDeviceSize offset = 0;
+        const VkBuffer vb = mesh.vertices.handle();
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+        for (const VertexStream& v : kVertexStreams) {
+            if ((d.features & v.feature) && (mesh.*v.buffer)) {
+                const VkBuffer b = (mesh.*v.buffer)->handle();
+                vkCmdBindVertexBuffers(cmd, v.binding, 1, &b, &offset);
+            }
+        }
+        vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+}
+
+Status Renderer::Impl::write_frames(std::span<const View> views, const scene::Scene& scene) {
+    if (!frame_buffer) {
+        const VkDeviceSize align =
+            std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
+        frame_stride = (sizeof(FrameUniforms) + align - 1) / align * align;
+        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::uniform(frame_stride * kMaxViews),
+                                         "frame uniforms");
+        TEXEL_TRY(buffer);
+        frame_buffer = std::move(*buffer);
+        frame_set = descriptors.allocate(frame_layout);
+        vk::DescriptorWriter(frame_set)
+            .uniform_dynamic(0, frame_buffer->handle(), sizeof(FrameUniforms))
+            .update(ctx.device());
+    }
+    TEXEL_ASSERT(views.size() <= kMaxViews, "at most kMaxViews views per render");
+    for (std::size_t i = 0; i < views.size(); ++i) {
+        const FrameUniforms frame = frame_uniforms(views[i], scene);
+        frame_buffer->write(&frame, sizeof frame, i * frame_stride);
+    }
+    return ok_status();
+}
+
+Result<Renderer::Impl::Targets*> Renderer::Impl::camera_targets(const RenderSettings& settings) {
+    if (targets && targets->target.width == settings.width &&
+        targets->target.height == settings.height &&
+        targets->target.samples == static_cast<VkSampleCountFlagBits>(settings.msaa)) {
+        return &*targets;
+    }
+    targets.reset();
+    target_descriptors.reset();
+    auto target = RenderTarget::create(ctx, settings.width, settings.height, settings.msaa);
+    TEXEL_TRY(target);
+    const VkDeviceSize pixels = static_cast<VkDeviceSize>(settings.width) * settings.height;
+    auto ldr = vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 4), "sRGB readback");
+    TEXEL_TRY(ldr);
+    auto hdr = vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 8), "HDR readback");
+    TEXEL_TRY(hdr);
     auto hdr_sampler =
         samplers.get({VK_FILTER_NEAREST, VK_FILTER_NEAREST, VK_SAMPLER_MIPMAP_MODE_NEAREST,
                       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE});
     TEXEL_TRY(hdr_sampler);
-    const VkDescriptorSet post_set = allocate_set(post_layout);
-    write_image(post_set, 0, target.hdr.view(), *hdr_sampler);
+    targets.emplace(Targets{std::move(*target), std::move(*ldr), std::move(*hdr)});
+    target_descriptors.emplace(ctx, 1);
+    targets->tonemap_set = target_descriptors->allocate(tonemap_layout);
+    vk::DescriptorWriter(targets->tonemap_set)
+        .sampled(0, targets->target.hdr.view(), *hdr_sampler)
+        .update(ctx.device());
+    return &*targets;
+}
 
-    // Readback buffers.
-    const VkDeviceSize pixels = static_cast<VkDeviceSize>(settings.width) * settings.height;
-    auto ldr_readback =
-        vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 4), "sRGB readback");
-    TEXEL_TRY(ldr_readback);
-    auto hdr_readback =
-        vk::Buffer::create(ctx, vk::BufferDesc::readback(pixels * 8), "HDR readback");
-    TEXEL_TRY(hdr_readback);
+void Renderer::Impl::begin_stats(RenderStats& stats, const PreparedScene& p) const {
+    stats.device = ctx.device_info().name;
+    stats.validation = ctx.validation_enabled();
+    stats.instance_ms = ctx.instance_ms();
+    stats.device_ms = ctx.device_ms();
+    stats.default_anisotropy = p.anisotropy;
+    stats.default_anisotropy_source = p.anisotropy_source;
+    const GpuScene& gpu = p.gpu;
+    stats.textures = gpu.texture_count;
+    stats.texture_bytes = gpu.texture_bytes;
+    stats.texture_base_bytes = gpu.texture_base_bytes;
+    stats.buffer_bytes = gpu.buffer_bytes + frame_stride * kMaxViews;
+    stats.mip_paths = gpu.mip_paths;
+    stats.texture_list = gpu.texture_list;
+    stats.samplers = gpu.sampler_list;
+    stats.upload_ms = p.upload_ms;
+    stats.mesh_upload_ms = gpu.mesh_upload_ms;
+    stats.texture_upload_ms = gpu.texture_upload_ms;
+    stats.mip_gpu_ms = gpu.mip_gpu_ms;
+    stats.lights = static_cast<std::uint32_t>(std::min(p.scene->lights.size(), scene::kMaxLights));
+}
 
-    // Record and submit the frame.
-    vk::GpuTimer gpu_timer(ctx);
-    vk::GpuTimer scene_timer(ctx);
-    timer.reset();
+Result<std::shared_ptr<PreparedScene>> Renderer::Impl::prepare(
+    const scene::Scene& scene, std::optional<float> default_anisotropy) {
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        const scene::Instance& inst = scene.instances[i];
+        if (inst.mesh < 0 || static_cast<std::size_t>(inst.mesh) >= scene.meshes.size() ||
+            inst.material < 0 ||
+            static_cast<std::size_t>(inst.material) >= scene.materials.size()) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "scene " + scene.name + ": instance " + std::to_string(i) +
+                                  " refers to a missing mesh or material");
+        }
+    }
+    Timer timer;
+    auto p = std::make_shared<PreparedScene>(ctx);
+    p->scene = &scene;
+    p->requested_anisotropy = default_anisotropy;
+    const VkPhysicalDeviceType type = ctx.device_info().type;
+    p->anisotropy = default_anisotropy.value_or(render::default_anisotropy(type));
+    p->anisotropy_source = default_anisotropy ? "set by the caller" : default_anisotropy_rule(type);
+    auto gpu = GpuScene::upload(ctx, samplers, scene, p->anisotropy);
+    TEXEL_TRY(gpu);
+    p->gpu = std::move(*gpu);
+    p->upload_ms = timer.elapsed_ms();
+    return p;
+}
+
+Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettings& settings) {
+    if (settings.default_anisotropy != p.requested_anisotropy) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "scene " + p.scene->name +
+                              ": rendered with a default anisotropy other than the one it was "
+                              "prepared with");
+    }
+    RenderResult result;
+    RenderStats& stats = result.stats;
+    begin_stats(stats, p);
+    // Target first: a bad size or sample count fails before any work.
+    auto t = camera_targets(settings);
+    TEXEL_TRY(t);
+    Targets& targets = **t;
+    const RenderTarget& target = targets.target;
+
+    const View view = camera_view(settings.camera.value_or(p.scene->camera), settings.width,
+                                  settings.height, target.samples);
+    auto draws = draw_list(p, view, settings.debug_view, stats);
+    TEXEL_TRY(draws);
+    auto tonemap = tonemap_pipeline(settings.tonemap, stats);
+    TEXEL_TRY(tonemap);
+    stats.post_pipelines = 1;
+    stats.pipeline_cache_loaded = pipeline_cache && pipeline_cache->loaded_from_disk();
+    if (pipeline_cache && stats.pipelines_built > 0) {
+        pipeline_cache->save();
+    }
+    TEXEL_TRY(write_frames(std::span<const View>(&view, 1), *p.scene));
+
+    // With an explicit background the scene is drawn over nothing (premultiplied, alpha =
+    // coverage) and the tonemap pass composites it over the background.
+    SceneTarget scene_target;
+    scene_target.color = target.scene_color().view();
+    scene_target.resolve = target.color_msaa ? target.hdr.view() : VK_NULL_HANDLE;
+    scene_target.depth = target.depth.view();
+    scene_target.clear = settings.background ? glm::vec4(0.0f) : p.scene->background;
+
+    std::vector<Pass> passes;
+    Pass scene_pass{
+        "scene",
+        {{&target.depth, Access::DepthAttachment}, {&target.hdr, Access::ColorAttachment}},
+        [&](VkCommandBuffer cmd) { record_scene_pass(cmd, p, view, 0, scene_target, *draws); }};
+    for (ImageUse& use : scene_pass.images) {
+        use.discard = true;  // cleared (or resolved over) by the pass
+    }
+    if (target.color_msaa) {
+        scene_pass.images.push_back({&*target.color_msaa, Access::ColorAttachment});
+        scene_pass.images.back().discard = true;
+    }
+    passes.push_back(std::move(scene_pass));
+
+    const PipelineEntry& post = **tonemap;
     const VkExtent2D extent{settings.width, settings.height};
-    const VkViewport viewport{
-        0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
-        0.0f, 1.0f};
-    const VkRect2D scissor{{0, 0}, extent};
-    const float exposure_scale = std::exp2(settings.exposure_ev);
-    TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        gpu_timer.begin(cmd);
-        const VkImageSubresourceRange color_range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        const VkImageSubresourceRange depth_range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
-        const auto to_attachment = [&](VkImage image) {
-            vk::image_barrier(cmd,
-                              {image, color_range, VK_IMAGE_LAYOUT_UNDEFINED,
-                               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                               VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                               VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT});
-        };
-        if (target.color_msaa) {
-            to_attachment(target.color_msaa->handle());
-        }
-        to_attachment(target.hdr.handle());
-        to_attachment(target.ldr.handle());
-        vk::image_barrier(cmd, {target.depth.handle(), depth_range, VK_IMAGE_LAYOUT_UNDEFINED,
-                                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                                VK_ACCESS_2_NONE,
-                                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
-                                    VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT});
-
-        // Scene pass.
-        VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        color.imageView = target.scene_color().view();
-        color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        color.storeOp =
-            target.color_msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-        // With an explicit background the scene is drawn over nothing (premultiplied, alpha =
-        // coverage) and the tonemap pass composites it over the background.
-        const glm::vec4 clear = settings.background ? glm::vec4(0.0f) : scene.background;
-        std::memcpy(color.clearValue.color.float32, glm::value_ptr(clear), sizeof(float) * 4);
-        if (target.color_msaa) {
-            color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
-            color.resolveImageView = target.hdr.view();
-            color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        }
-        VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        depth.imageView = target.depth.view();
-        depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-        depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-        depth.clearValue.depthStencil = {1.0f, 0};
-        VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        rendering.renderArea = scissor;
-        rendering.layerCount = 1;
-        rendering.colorAttachmentCount = 1;
-        rendering.pColorAttachments = &color;
-        rendering.pDepthAttachment = &depth;
-        scene_timer.begin(cmd);
-        vkCmdBeginRendering(cmd, &rendering);
-        vkCmdSetViewport(cmd, 0, 1, &viewport);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
-        for (const std::size_t index : draw_order) {
-            const scene::Instance& inst = scene.instances[index];
-            const std::uint32_t features = instance_feature_list[index];
-            const ScenePipeline& p = pipelines.at(features);
-            const GpuMesh& mesh = *gpu.meshes[inst.mesh];
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.pipeline);
-            const VkDescriptorSet sets[] = {frame_set, material_sets.at({inst.material, features})};
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p.layout, 0, 2, sets, 0,
-                                    nullptr);
-            // A mirroring transform reverses the winding of every triangle.
-            const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
-            vkCmdSetFrontFace(cmd,
-                              mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-            vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided
-                                      ? VK_CULL_MODE_NONE
-                                      : VK_CULL_MODE_BACK_BIT);
-            DrawPush push{inst.transform,
-                          glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
-            // The unused corner of the normal matrix carries the mirroring sign: a mirrored
-            // instance reverses the tangent frame's handedness (shaders/basic/lit.vert).
-            push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
-            vkCmdPushConstants(cmd, p.layout,
+    TonemapPush tp{};
+    tp.exposure_scale = std::exp2(settings.exposure_ev);
+    tp.composite = settings.background ? 1.0f : 0.0f;
+    tp.background = settings.background.value_or(glm::vec4(0.0f));
+    Pass tonemap_pass{
+        "tonemap",
+        {{&target.hdr, Access::Sampled}, {&target.ldr, Access::ColorAttachment}},
+        [&](VkCommandBuffer cmd) {
+            VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+            out.imageView = target.ldr.view();
+            out.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+            out.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+            out.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+            const VkRect2D scissor{{0, 0}, extent};
+            VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+            info.renderArea = scissor;
+            info.layerCount = 1;
+            info.colorAttachmentCount = 1;
+            info.pColorAttachments = &out;
+            vkCmdBeginRendering(cmd, &info);
+            const VkViewport viewport = full_viewport(extent);
+            vkCmdSetViewport(cmd, 0, 1, &viewport);
+            vkCmdSetScissor(cmd, 0, 1, &scissor);
+            vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post.pipeline);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post.layout, 0, 1,
+                                    &targets.tonemap_set, 0, nullptr);
+            vkCmdPushConstants(cmd, post.layout,
                                VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                               sizeof push, &push);
-            const VkDeviceSize offset = 0;
-            const VkBuffer vb = mesh.vertices.handle();
-            vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-            for (const VertexStream& v : kVertexStreams) {
-                if ((features & v.feature) && (mesh.*v.buffer)) {
-                    const VkBuffer b = (mesh.*v.buffer)->handle();
-                    vkCmdBindVertexBuffers(cmd, v.binding, 1, &b, &offset);
-                }
-            }
-            vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-            vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
-        }
-        vkCmdEndRendering(cmd);
-        scene_timer.end(cmd);
+                               sizeof tp, &tp);
+            vkCmdDraw(cmd, 3, 1, 0, 0);
+            vkCmdEndRendering(cmd);
+        }};
+    tonemap_pass.images[1].discard = true;
+    passes.push_back(std::move(tonemap_pass));
 
-        // Tonemap pass: HDR -> sRGB target (the _SRGB format encodes on store).
-        vk::image_barrier(
-            cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                  VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-        VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        out.imageView = target.ldr.view();
-        out.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        out.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-        out.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        VkRenderingInfo post{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        post.renderArea = scissor;
-        post.layerCount = 1;
-        post.colorAttachmentCount = 1;
-        post.pColorAttachments = &out;
-        vkCmdBeginRendering(cmd, &post);
-        vkCmdSetViewport(cmd, 0, 1, &viewport);
-        vkCmdSetScissor(cmd, 0, 1, &scissor);
-        vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-        vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, *post_pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post_pipeline_layout, 0, 1,
-                                &post_set, 0, nullptr);
-        TonemapPush tp{};
-        tp.exposure_scale = exposure_scale;
-        tp.composite = settings.background ? 1.0f : 0.0f;
-        tp.background = settings.background.value_or(glm::vec4(0.0f));
-        vkCmdPushConstants(cmd, post_pipeline_layout,
-                           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof tp,
-                           &tp);
-        vkCmdDraw(cmd, 3, 1, 0, 0);
-        vkCmdEndRendering(cmd);
-        gpu_timer.end(cmd);
+    passes.push_back(
+        {"readback",
+         {{&target.ldr, Access::TransferSrc}, {&target.hdr, Access::TransferSrc}},
+         [&](VkCommandBuffer cmd) {
+             VkBufferImageCopy copy{};
+             copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+             copy.imageExtent = {extent.width, extent.height, 1};
+             vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                    targets.ldr_readback.handle(), 1, &copy);
+             vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                    targets.hdr_readback.handle(), 1, &copy);
+         }});
 
-        // Readback of both images.
-        vk::image_barrier(
-            cmd,
-            {target.ldr.handle(), color_range, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-             VK_ACCESS_2_TRANSFER_READ_BIT});
-        vk::image_barrier(
-            cmd, {target.hdr.handle(), color_range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_TRANSFER_READ_BIT});
-        VkBufferImageCopy copy{};
-        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-        copy.imageExtent = {extent.width, extent.height, 1};
-        vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               ldr_readback->handle(), 1, &copy);
-        vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               hdr_readback->handle(), 1, &copy);
-        vk::transfer_to_host_barrier(cmd);
-    }));
-    stats.draw_submit_ms = timer.elapsed_ms();
-    stats.draw_gpu_ms = gpu_timer.elapsed_ms();
-    stats.scene_gpu_ms = scene_timer.elapsed_ms();
+    ImageStates states;
+    auto run = run_passes(ctx, passes, states);
+    TEXEL_TRY(run);
+    stats.passes = run->timings;
+    stats.barriers = run->barriers;
+    stats.draw_submit_ms = run->submit_ms;
+    if (run->timings[0].gpu_ms && run->timings[1].gpu_ms) {
+        stats.scene_gpu_ms = run->timings[0].gpu_ms;
+        stats.draw_gpu_ms = *run->timings[0].gpu_ms + *run->timings[1].gpu_ms;
+    }
 
-    timer.reset();
+    Timer timer;
     result.ldr = image::Image(settings.width, settings.height, 4, image::PixelType::U8);
-    ldr_readback->read(result.ldr.data(), result.ldr.size_bytes());
+    targets.ldr_readback.read(result.ldr.data(), result.ldr.size_bytes());
     result.hdr = image::Image(settings.width, settings.height, 4, image::PixelType::F16);
-    hdr_readback->read(result.hdr.data(), result.hdr.size_bytes());
+    targets.hdr_readback.read(result.hdr.data(), result.hdr.size_bytes());
     if (settings.background) {
         composite_background(result.hdr, *settings.background);
     }
@@ -651,6 +666,115 @@ Result<RenderResult> Renderer::Impl::render(const scene::Scene& scene,
     stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
     stats.memory_allocations = ctx.allocator().stats().total_allocations;
     return result;
+}
+
+Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
+                                                     const CubeSettings& settings) {
+    CubeRenderResult result;
+    RenderStats& stats = result.stats;
+    begin_stats(stats, p);
+    if (!(settings.near_plane > 0.0f && settings.far_plane > settings.near_plane)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "cube render: near plane must be above 0 and below the far plane");
+    }
+    const std::uint32_t size = settings.size;
+    TEXEL_TRY(RenderTarget::check_extent(ctx, size, size));
+    auto color = vk::Image::create(
+        ctx, vk::ImageDesc::attachment(size, size, kHdrFormat, VK_SAMPLE_COUNT_1_BIT, 6, true),
+        "cube colour target");
+    TEXEL_TRY(color);
+    auto depth = vk::Image::create(
+        ctx, vk::ImageDesc::attachment(size, size, kDepthFormat, VK_SAMPLE_COUNT_1_BIT, 6),
+        "cube depth target");
+    TEXEL_TRY(depth);
+    const VkDeviceSize face_bytes = static_cast<VkDeviceSize>(size) * size * 8;
+    auto readback =
+        vk::Buffer::create(ctx, vk::BufferDesc::readback(face_bytes * 6), "cube readback");
+    TEXEL_TRY(readback);
+
+    const std::array<View, 6> views =
+        cube_face_views(settings.centre, size, settings.near_plane, settings.far_plane);
+    std::array<std::vector<Draw>, 6> draws;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        auto list = draw_list(p, views[f], settings.debug_view, stats);
+        TEXEL_TRY(list);
+        draws[f] = std::move(*list);
+    }
+    TEXEL_TRY(write_frames(views, *p.scene));
+    if (pipeline_cache && stats.pipelines_built > 0) {
+        pipeline_cache->save();
+    }
+
+    std::vector<Pass> passes;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        SceneTarget t;
+        t.color = color->level_view(0, f);
+        t.depth = depth->level_view(0, f);
+        t.clear = p.scene->background;
+        Pass pass{std::string("cube ") + cube_face_name(f),
+                  {{&*color, Access::ColorAttachment, 0, 1, f, 1},
+                   {&*depth, Access::DepthAttachment, 0, 1, f, 1}},
+                  [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
+                      record_scene_pass(cmd, p, views[f], f, t, draws[f]);
+                  }};
+        for (ImageUse& use : pass.images) {
+            use.discard = true;
+        }
+        passes.push_back(std::move(pass));
+    }
+    passes.push_back({"readback", {{&*color, Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
+                          VkBufferImageCopy copy{};
+                          copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+                          copy.imageExtent = {size, size, 1};
+                          vkCmdCopyImageToBuffer(cmd, color->handle(),
+                                                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                                 readback->handle(), 1, &copy);
+                      }});
+    ImageStates states;
+    auto run = run_passes(ctx, passes, states);
+    TEXEL_TRY(run);
+    stats.passes = run->timings;
+    stats.barriers = run->barriers;
+    stats.draw_submit_ms = run->submit_ms;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        result.faces[f] = image::Image(size, size, 4, image::PixelType::F16);
+        readback->read(result.faces[f].data(), face_bytes, f * face_bytes);
+    }
+    stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
+    stats.memory_allocations = ctx.allocator().stats().total_allocations;
+    return result;
+}
+
+Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                   vk::PipelineCache* pipeline_cache)
+    : m_impl(std::make_unique<Impl>(ctx, compiler, pipeline_cache)) {}
+
+Renderer::~Renderer() = default;
+
+Result<std::shared_ptr<PreparedScene>> Renderer::prepare(const scene::Scene& scene,
+                                                         std::optional<float> default_anisotropy) {
+    return m_impl->prepare(scene, default_anisotropy);
+}
+
+Result<RenderResult> Renderer::render(const scene::Scene& scene, const RenderSettings& settings) {
+    auto prepared = m_impl->prepare(scene, settings.default_anisotropy);
+    TEXEL_TRY(prepared);
+    auto result = m_impl->render(**prepared, settings);
+    TEXEL_TRY(result);
+    result->stats.scene_uploaded = true;
+    return result;
+}
+
+Result<RenderResult> Renderer::render(PreparedScene& scene, const RenderSettings& settings) {
+    return m_impl->render(scene, settings);
+}
+
+Result<CubeRenderResult> Renderer::render_cube(PreparedScene& scene, const CubeSettings& settings) {
+    return m_impl->render_cube(scene, settings);
+}
+
+const PipelineLibrary& Renderer::pipelines() const {
+    return m_impl->library;
 }
 
 }  // namespace texel::render

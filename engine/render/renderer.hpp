@@ -1,12 +1,16 @@
 #pragma once
-// Renders a scene offscreen: scene pass into linear RGBA16F (+ D32, optional 4x MSAA with
-// resolve), tonemap pass into RGBA8 sRGB, both read back to the CPU.
+// Renders a scene offscreen as a list of passes over views (render/pass.hpp, view.hpp):
+// `scene -> tonemap -> readback` for the camera, six scene passes into the layers of a cube
+// target for a probe. The scene pass draws into linear RGBA16F (+ D32, optional 4x MSAA
+// with resolve); tonemap writes RGBA8 sRGB; both are read back to the CPU.
 //
-// Only what the scene needs is built: one fragment-shader variant and one pipeline per
-// distinct material feature set among the drawn instances, and uploads per GpuScene.
+// Only what the scene needs is built: one pipeline per distinct material feature set among
+// the drawn instances (kept in the renderer's PipelineLibrary for every later render), and
+// uploads per PreparedScene, which any number of renders and views reuse.
 
 #include <vulkan/vulkan.h>
 
+#include <array>
 #include <memory>
 #include <optional>
 
@@ -27,6 +31,8 @@ class ShaderCompiler;
 
 namespace texel::render {
 
+class PipelineLibrary;
+
 struct RenderSettings {
     std::uint32_t width = 256;
     std::uint32_t height = 256;
@@ -35,7 +41,7 @@ struct RenderSettings {
     float exposure_ev = 0.0f;  // linear colour is scaled by 2^exposure before tonemapping
     DebugView debug_view = DebugView::None;
     // Anisotropy for samplers whose file named no filter (scene::Sampler::default_filter);
-    // unset: default_anisotropy(device) below.
+    // unset: default_anisotropy(device) below. Applied when the scene is prepared.
     std::optional<float> default_anisotropy;
     // The colour the image shows where nothing is drawn, exactly (linear display colour,
     // straight alpha; not exposed or tonemapped), composited under the tonemapped scene so
@@ -43,6 +49,8 @@ struct RenderSettings {
     // images' alpha channel. Unset: the scene's background, lit like the scene (exposure and
     // tonemap applied), with alpha 1.
     std::optional<glm::vec4> background;
+    // The camera to render from; unset: the scene's camera.
+    std::optional<scene::Camera> camera;
 };
 
 // The anisotropy given to samplers that name no filter when RenderSettings leaves it
@@ -61,6 +69,26 @@ struct RenderResult {
     RenderStats stats;
 };
 
+// Six faces rendered from a probe into one cube target in one submit.
+struct CubeSettings {
+    glm::vec3 centre{0.0f};
+    std::uint32_t size = 64;  // face side in texels
+    float near_plane = 0.05f;
+    float far_plane = 100.0f;
+    DebugView debug_view = DebugView::None;
+};
+struct CubeRenderResult {
+    // Linear RGBA16F faces in Vulkan's layer order (+X, -X, +Y, -Y, +Z, -Z), each as
+    // Vulkan's cube sampling lays it out (render/view.hpp, cube_face_views).
+    std::array<image::Image, 6> faces;
+    RenderStats stats;
+};
+
+// A scene uploaded once (GpuScene, material descriptor sets), for any number of renders.
+// It refers to the scene it was made from, which must outlive it and stay unchanged in
+// what was uploaded (meshes, materials, textures; the camera and lights may change).
+class PreparedScene;
+
 class Renderer {
 public:
     // `pipeline_cache` may be null (no VkPipelineCache).
@@ -69,7 +97,17 @@ public:
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
 
+    // Uploads what the scene's instances draw. `default_anisotropy` as in RenderSettings.
+    Result<std::shared_ptr<PreparedScene>> prepare(const scene::Scene& scene,
+                                                   std::optional<float> default_anisotropy = {});
+    // prepare() and one render of it.
     Result<RenderResult> render(const scene::Scene& scene, const RenderSettings& settings);
+    // A render of a prepared scene (settings.default_anisotropy must be what it was
+    // prepared with).
+    Result<RenderResult> render(PreparedScene& scene, const RenderSettings& settings);
+    Result<CubeRenderResult> render_cube(PreparedScene& scene, const CubeSettings& settings);
+
+    const PipelineLibrary& pipelines() const;
 
 private:
     struct Impl;

@@ -4,9 +4,9 @@
 #include "shader/shader_compiler.hpp"
 #include "vk/barrier.hpp"
 #include "vk/buffer.hpp"
-#include "vk/check.hpp"
 #include "vk/commands.hpp"
 #include "vk/context.hpp"
+#include "vk/descriptors.hpp"
 
 namespace texel::render {
 
@@ -26,12 +26,12 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
     auto compiled = compiler.compile_file("tools/probe.comp", defines);
     TEXEL_TRY(compiled);
     const vk::UniqueShaderModule module = create_shader_module(ctx, compiled->spirv);
-    const DescriptorBinding bindings[] = {
+    const vk::DescriptorBinding bindings[] = {
         {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT},
         {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
         {2, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_COMPUTE_BIT},
     };
-    const vk::UniqueDescriptorSetLayout set_layout = create_set_layout(ctx, bindings);
+    const vk::UniqueDescriptorSetLayout set_layout = vk::create_set_layout(ctx, bindings);
     const VkDescriptorSetLayout sets[] = {set_layout};
     const vk::UniquePipelineLayout layout =
         create_pipeline_layout(ctx, sets, sizeof(std::uint32_t), VK_SHADER_STAGE_COMPUTE_BIT);
@@ -52,38 +52,13 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
     TEXEL_TRY(out);
     in->write(coords.data(), bytes);
 
-    const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1},
-                                          {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 2}};
-    VkDescriptorPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-    pool_info.maxSets = 1;
-    pool_info.poolSizeCount = 2;
-    pool_info.pPoolSizes = sizes;
-    VkDescriptorPool pool_handle = VK_NULL_HANDLE;
-    VK_CHECK(vkCreateDescriptorPool(ctx.device(), &pool_info, nullptr, &pool_handle));
-    const vk::UniqueDescriptorPool pool(ctx.device(), pool_handle);
-    VkDescriptorSetAllocateInfo alloc{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    alloc.descriptorPool = pool;
-    alloc.descriptorSetCount = 1;
-    alloc.pSetLayouts = sets;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-    VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &alloc, &set));
-    const VkDescriptorImageInfo image_info{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    const VkDescriptorBufferInfo in_info{in->handle(), 0, bytes};
-    const VkDescriptorBufferInfo out_info{out->handle(), 0, bytes};
-    VkWriteDescriptorSet writes[3] = {};
-    for (int i = 0; i < 3; ++i) {
-        writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        writes[i].dstSet = set;
-        writes[i].dstBinding = static_cast<std::uint32_t>(i);
-        writes[i].descriptorCount = 1;
-    }
-    writes[0].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-    writes[0].pImageInfo = &image_info;
-    writes[1].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[1].pBufferInfo = &in_info;
-    writes[2].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    writes[2].pBufferInfo = &out_info;
-    vkUpdateDescriptorSets(ctx.device(), 3, writes, 0, nullptr);
+    vk::DescriptorAllocator descriptors(ctx, 1);
+    const VkDescriptorSet set = descriptors.allocate(set_layout);
+    vk::DescriptorWriter(set)
+        .sampled(0, view, sampler)
+        .storage_buffer(1, in->handle(), 0, bytes)
+        .storage_buffer(2, out->handle(), 0, bytes)
+        .update(ctx.device());
 
     const auto count = static_cast<std::uint32_t>(points.size());
     TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {

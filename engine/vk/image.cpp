@@ -26,34 +26,94 @@ ImageDesc ImageDesc::cube(std::uint32_t size, VkFormat format, bool mipmapped) {
     return d;
 }
 
-ImageDesc ImageDesc::render_target(std::uint32_t w, std::uint32_t h, VkFormat format,
-                                   VkSampleCountFlagBits samples) {
+bool is_depth_format(VkFormat format) {
+    switch (format) {
+        case VK_FORMAT_D16_UNORM:
+        case VK_FORMAT_D32_SFLOAT:
+        case VK_FORMAT_X8_D24_UNORM_PACK32:
+        case VK_FORMAT_D16_UNORM_S8_UINT:
+        case VK_FORMAT_D24_UNORM_S8_UINT:
+        case VK_FORMAT_D32_SFLOAT_S8_UINT:
+            return true;
+        default:
+            return false;
+    }
+}
+
+ImageDesc ImageDesc::attachment(std::uint32_t w, std::uint32_t h, VkFormat format,
+                                VkSampleCountFlagBits samples, std::uint32_t layers, bool cube) {
     ImageDesc d;
     d.format = format;
     d.width = w;
     d.height = h;
     d.samples = samples;
-    d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
-    if (samples == VK_SAMPLE_COUNT_1_BIT) {
-        d.usage |= VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    d.layers = layers;
+    if (is_depth_format(format)) {
+        d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+        d.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+    } else {
+        d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+        if (samples == VK_SAMPLE_COUNT_1_BIT) {
+            d.usage |= VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        }
+    }
+    if (cube) {
+        TEXEL_ASSERT(layers == 6 && w == h, "a cube target has six square layers");
+        d.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
+        d.view_type = VK_IMAGE_VIEW_TYPE_CUBE;
+    } else if (layers > 1) {
+        d.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
     }
     return d;
 }
 
-ImageDesc ImageDesc::depth_target(std::uint32_t w, std::uint32_t h, VkFormat format,
-                                  VkSampleCountFlagBits samples) {
+ImageDesc ImageDesc::storage(std::uint32_t w, std::uint32_t h, VkFormat format,
+                             std::uint32_t mip_levels) {
     ImageDesc d;
     d.format = format;
     d.width = w;
     d.height = h;
-    d.samples = samples;
-    d.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-    d.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
+    d.mip_levels = mip_levels;
+    d.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT |
+              VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     return d;
 }
 
 VkImageSubresourceRange Image::full_range() const {
     return {m_desc.aspect, 0, m_desc.mip_levels, 0, m_desc.layers};
+}
+
+VkImageView Image::make_view(VkImageViewType type, VkImageSubresourceRange range) const {
+    const ViewKey key{static_cast<int>(type), range.baseMipLevel, range.levelCount,
+                      range.baseArrayLayer, range.layerCount};
+    auto it = m_views.find(key);
+    if (it != m_views.end()) {
+        return it->second;
+    }
+    VkImageViewCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    info.image = m_image;
+    info.viewType = type;
+    info.format = m_desc.format;
+    info.subresourceRange = range;
+    VkImageView handle = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateImageView(m_image.device(), &info, nullptr, &handle));
+    return m_views.emplace(key, UniqueImageView(m_image.device(), handle)).first->second;
+}
+
+VkImageView Image::level_view(std::uint32_t level, std::uint32_t layer) const {
+    TEXEL_ASSERT(level < m_desc.mip_levels, "level within the image");
+    if (layer == kAllLayers) {
+        const VkImageViewType type =
+            m_desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
+        return make_view(type, {m_desc.aspect, level, 1, 0, m_desc.layers});
+    }
+    TEXEL_ASSERT(layer < m_desc.layers, "layer within the image");
+    return make_view(VK_IMAGE_VIEW_TYPE_2D, {m_desc.aspect, level, 1, layer, 1});
+}
+
+VkImageView Image::cube_view() const {
+    TEXEL_ASSERT(m_desc.flags & VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT, "a cube-compatible image");
+    return make_view(VK_IMAGE_VIEW_TYPE_CUBE, {m_desc.aspect, 0, m_desc.mip_levels, 0, 6});
 }
 
 Result<Image> Image::create(Context& ctx, const ImageDesc& desc, const std::string& name) {

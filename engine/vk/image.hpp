@@ -1,9 +1,12 @@
 #pragma once
-// Images with their memory and a default view covering every level and layer.
+// Images with their memory, a default view covering every level and layer, and views of
+// single levels, single layers or the six layers as a cube, made on first use.
 
 #include <vulkan/vulkan.h>
 
+#include <map>
 #include <string>
+#include <tuple>
 
 #include "core/result.hpp"
 #include "vk/handle.hpp"
@@ -29,12 +32,18 @@ struct ImageDesc {
     static ImageDesc texture_2d(std::uint32_t w, std::uint32_t h, VkFormat format, bool mipmapped);
     // Six-layer cube texture (uploaded by vk::upload_cube; environment mapping samples it).
     static ImageDesc cube(std::uint32_t size, VkFormat format, bool mipmapped);
-    // Colour attachment. Single-sample targets can also be sampled and copied from.
-    static ImageDesc render_target(std::uint32_t w, std::uint32_t h, VkFormat format,
-                                   VkSampleCountFlagBits samples);
-    static ImageDesc depth_target(std::uint32_t w, std::uint32_t h, VkFormat format,
-                                  VkSampleCountFlagBits samples);
+    // Colour or depth attachment (the aspect follows the format). Single-sample colour
+    // targets can also be sampled and copied from; `layers` 6 with `cube` makes a cube
+    // render target whose faces are rendered one layer at a time and sampled as a cube.
+    static ImageDesc attachment(std::uint32_t w, std::uint32_t h, VkFormat format,
+                                VkSampleCountFlagBits samples, std::uint32_t layers = 1,
+                                bool cube = false);
+    // Written by compute shaders level by level (storage), sampled, and copied from.
+    static ImageDesc storage(std::uint32_t w, std::uint32_t h, VkFormat format,
+                             std::uint32_t mip_levels);
 };
+
+bool is_depth_format(VkFormat format);
 
 class Image {
 public:
@@ -46,6 +55,12 @@ public:
 
     VkImage handle() const { return m_image; }
     VkImageView view() const { return m_view; }
+    // A 2D view of one level of one layer; a 2D view of one level over every layer is
+    // `layer` = kAllLayers (a 2D array view when the image has several).
+    static constexpr std::uint32_t kAllLayers = ~0u;
+    VkImageView level_view(std::uint32_t level, std::uint32_t layer = 0) const;
+    // All levels of a cube-compatible image as a cube.
+    VkImageView cube_view() const;
     const ImageDesc& desc() const { return m_desc; }
     VkDeviceSize memory_bytes() const { return m_allocation.size(); }
     VkImageSubresourceRange full_range() const;
@@ -56,6 +71,10 @@ private:
     Allocation m_allocation;
     UniqueImage m_image;
     UniqueImageView m_view;
+    // Views made on first use, keyed by (type, base level, level count, base layer, layers).
+    using ViewKey = std::tuple<int, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t>;
+    mutable std::map<ViewKey, UniqueImageView> m_views;
+    VkImageView make_view(VkImageViewType type, VkImageSubresourceRange range) const;
 };
 
 }  // namespace texel::vk

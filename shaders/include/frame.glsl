@@ -1,5 +1,5 @@
-// Per-frame data shared by every scene shader (std140; mirrors FrameUniforms in
-// engine/render/renderer.cpp).
+// Per-view data shared by every scene shader (std140; mirrors FrameUniforms in
+// engine/render/view.hpp). One block per view, bound at a dynamic offset.
 #ifndef TEXEL_FRAME_GLSL
 #define TEXEL_FRAME_GLSL
 
