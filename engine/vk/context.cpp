@@ -124,6 +124,54 @@ struct Candidate {
     std::uint32_t queue_family;
 };
 
+bool has_extension(VkPhysicalDevice pd, const char* name) {
+    std::uint32_t n = 0;
+    vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr);
+    std::vector<VkExtensionProperties> exts(n);
+    vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, exts.data());
+    return std::any_of(exts.begin(), exts.end(), [&](const VkExtensionProperties& e) {
+        return std::strcmp(e.extensionName, name) == 0;
+    });
+}
+
+// The optional features texel turns on where `pd` has them (queue family `family`).
+EnabledFeatures query_features(VkPhysicalDevice pd, std::uint32_t family) {
+    const bool has_border = has_extension(pd, VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME);
+    const bool has_non_seamless = has_extension(pd, VK_EXT_NON_SEAMLESS_CUBE_MAP_EXTENSION_NAME);
+    VkPhysicalDeviceCustomBorderColorFeaturesEXT border{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
+    VkPhysicalDeviceNonSeamlessCubeMapFeaturesEXT non_seamless{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_NON_SEAMLESS_CUBE_MAP_FEATURES_EXT,
+        has_border ? &border : nullptr};
+    VkPhysicalDeviceVulkan12Features f12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    f12.pNext = has_non_seamless ? static_cast<void*>(&non_seamless)
+                                 : (has_border ? static_cast<void*>(&border) : nullptr);
+    VkPhysicalDeviceFeatures2 f2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f12};
+    vkGetPhysicalDeviceFeatures2(pd, &f2);
+    VkPhysicalDeviceProperties props;
+    vkGetPhysicalDeviceProperties(pd, &props);
+    std::uint32_t qn = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &qn, nullptr);
+    std::vector<VkQueueFamilyProperties> families(qn);
+    vkGetPhysicalDeviceQueueFamilyProperties(pd, &qn, families.data());
+
+    EnabledFeatures f;
+    f.sampler_anisotropy = f2.features.samplerAnisotropy;
+    f.max_anisotropy = f.sampler_anisotropy ? props.limits.maxSamplerAnisotropy : 1.0f;
+    f.sampler_mirror_clamp_to_edge = f12.samplerMirrorClampToEdge;
+    f.custom_border_color =
+        has_border && border.customBorderColors && border.customBorderColorWithoutFormat;
+    f.timestamps = family < qn && families[family].timestampValidBits > 0 &&
+                   props.limits.timestampPeriod > 0.0f;
+    f.tessellation_shader = f2.features.tessellationShader;
+    f.max_tessellation_level =
+        f.tessellation_shader ? props.limits.maxTessellationGenerationLevel : 0;
+    f.non_seamless_cube_map = has_non_seamless && non_seamless.nonSeamlessCubeMap;
+    f.fill_mode_non_solid = f2.features.fillModeNonSolid;
+    f.pipeline_statistics_query = f2.features.pipelineStatisticsQuery;
+    return f;
+}
+
 std::vector<Candidate> usable_devices(VkInstance instance) {
     std::uint32_t n = 0;
     vkEnumeratePhysicalDevices(instance, &n, nullptr);
@@ -156,6 +204,7 @@ std::vector<Candidate> usable_devices(VkInstance instance) {
                 info.name = props.deviceName;
                 info.type = props.deviceType;
                 info.api_version = props.apiVersion;
+                info.features = query_features(pd, q);
                 out.push_back({pd, info, q});
                 break;
             }
@@ -247,6 +296,28 @@ const char* device_type_name(VkPhysicalDeviceType type) {
     }
 }
 
+std::string describe_features(const EnabledFeatures& f) {
+    std::string s;
+    auto add = [&](bool on, const std::string& name) {
+        s += (s.empty() ? "" : ", ") + name + (on ? "" : " (absent)");
+    };
+    add(f.sampler_anisotropy,
+        "anisotropy" + (f.sampler_anisotropy
+                            ? " " + std::to_string(static_cast<int>(f.max_anisotropy)) + "x"
+                            : std::string()));
+    add(f.tessellation_shader,
+        "tessellation" + (f.tessellation_shader
+                              ? " (level " + std::to_string(f.max_tessellation_level) + ")"
+                              : std::string()));
+    add(f.non_seamless_cube_map, "non-seamless cube maps");
+    add(f.fill_mode_non_solid, "wireframe");
+    add(f.pipeline_statistics_query, "pipeline statistics");
+    add(f.timestamps, "timestamps");
+    add(f.custom_border_color, "custom border colours");
+    add(f.sampler_mirror_clamp_to_edge, "mirror-clamp-to-edge");
+    return s;
+}
+
 Result<std::vector<DeviceInfo>> Context::list_devices() {
     MessageCounters unused;
     auto instance = create_instance(false, false, &unused);
@@ -288,62 +359,52 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     ctx->m_queue_family = chosen->queue_family;
     vkGetPhysicalDeviceProperties(ctx->m_physical, &ctx->m_properties);
 
-    std::uint32_t ext_count = 0;
-    vkEnumerateDeviceExtensionProperties(ctx->m_physical, nullptr, &ext_count, nullptr);
-    std::vector<VkExtensionProperties> exts(ext_count);
-    vkEnumerateDeviceExtensionProperties(ctx->m_physical, nullptr, &ext_count, exts.data());
-    const bool has_custom_border =
-        std::any_of(exts.begin(), exts.end(), [](const VkExtensionProperties& e) {
-            return std::strcmp(e.extensionName, VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME) == 0;
-        });
-    VkPhysicalDeviceCustomBorderColorFeaturesEXT have_border{
-        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
-    VkPhysicalDeviceVulkan12Features have12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
-                                            has_custom_border ? &have_border : nullptr};
-    VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &have12};
-    vkGetPhysicalDeviceFeatures2(ctx->m_physical, &have);
-
-    const bool custom_border = has_custom_border && have_border.customBorderColors &&
-                               have_border.customBorderColorWithoutFormat;
+    const EnabledFeatures have = chosen->info.features;
     VkPhysicalDeviceCustomBorderColorFeaturesEXT want_border{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
     want_border.customBorderColors = VK_TRUE;
     want_border.customBorderColorWithoutFormat = VK_TRUE;
-    VkPhysicalDeviceVulkan13Features want13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES,
-                                            custom_border ? &want_border : nullptr};
+    VkPhysicalDeviceNonSeamlessCubeMapFeaturesEXT want_non_seamless{
+        VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_NON_SEAMLESS_CUBE_MAP_FEATURES_EXT};
+    want_non_seamless.nonSeamlessCubeMap = VK_TRUE;
+    VkPhysicalDeviceVulkan13Features want13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
     want13.dynamicRendering = VK_TRUE;
     want13.synchronization2 = VK_TRUE;
     want13.maintenance4 = VK_TRUE;
+    std::vector<const char*> device_extensions;
+    // Chain the optional extension structures in front of the 1.3 features.
+    void* chain = nullptr;
+    if (have.custom_border_color) {
+        want_border.pNext = chain;
+        chain = &want_border;
+        device_extensions.push_back(VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME);
+    }
+    if (have.non_seamless_cube_map) {
+        want_non_seamless.pNext = chain;
+        chain = &want_non_seamless;
+        device_extensions.push_back(VK_EXT_NON_SEAMLESS_CUBE_MAP_EXTENSION_NAME);
+    }
+    want13.pNext = chain;
     VkPhysicalDeviceVulkan12Features want12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES,
                                             &want13};
-    want12.samplerMirrorClampToEdge = have12.samplerMirrorClampToEdge;
+    want12.samplerMirrorClampToEdge = have.sampler_mirror_clamp_to_edge;
     VkPhysicalDeviceFeatures2 want{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &want12};
-    want.features.samplerAnisotropy = have.features.samplerAnisotropy;
-
-    ctx->m_features.sampler_anisotropy = have.features.samplerAnisotropy;
-    ctx->m_features.max_anisotropy =
-        have.features.samplerAnisotropy ? ctx->limits().maxSamplerAnisotropy : 1.0f;
-    ctx->m_features.sampler_mirror_clamp_to_edge = have12.samplerMirrorClampToEdge;
-    ctx->m_features.custom_border_color = custom_border;
-
-    std::uint32_t qn = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(ctx->m_physical, &qn, nullptr);
-    std::vector<VkQueueFamilyProperties> families(qn);
-    vkGetPhysicalDeviceQueueFamilyProperties(ctx->m_physical, &qn, families.data());
-    ctx->m_features.timestamps = families[ctx->m_queue_family].timestampValidBits > 0 &&
-                                 ctx->limits().timestampPeriod > 0.0f;
+    want.features.samplerAnisotropy = have.sampler_anisotropy;
+    want.features.tessellationShader = have.tessellation_shader;
+    want.features.fillModeNonSolid = have.fill_mode_non_solid;
+    want.features.pipelineStatisticsQuery = have.pipeline_statistics_query;
+    ctx->m_features = have;
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
     queue.queueFamilyIndex = ctx->m_queue_family;
     queue.queueCount = 1;
     queue.pQueuePriorities = &priority;
-    const char* device_extensions[] = {VK_EXT_CUSTOM_BORDER_COLOR_EXTENSION_NAME};
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &want};
     info.queueCreateInfoCount = 1;
     info.pQueueCreateInfos = &queue;
-    info.enabledExtensionCount = custom_border ? 1 : 0;
-    info.ppEnabledExtensionNames = device_extensions;
+    info.enabledExtensionCount = static_cast<std::uint32_t>(device_extensions.size());
+    info.ppEnabledExtensionNames = device_extensions.data();
     const VkResult r = vkCreateDevice(ctx->m_physical, &info, nullptr, &ctx->m_device);
     if (r != VK_SUCCESS) {
         return vk_error(r, "vkCreateDevice on " + ctx->m_info.name);

@@ -26,15 +26,6 @@ struct ContextDesc {
     std::string device;
 };
 
-struct DeviceInfo {
-    std::uint32_t index = 0;  // among usable (Vulkan 1.3) devices
-    std::string name;
-    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
-    std::uint32_t api_version = 0;
-};
-
-const char* device_type_name(VkPhysicalDeviceType type);
-
 // Optional device features texel turns on when the device has them.
 struct EnabledFeatures {
     bool sampler_anisotropy = false;
@@ -42,7 +33,24 @@ struct EnabledFeatures {
     bool sampler_mirror_clamp_to_edge = false;
     bool timestamps = false;           // graphics queue writes timestamps
     bool custom_border_color = false;  // VK_EXT_custom_border_color, without a format
+    bool tessellation_shader = false;
+    std::uint32_t max_tessellation_level = 0;
+    bool non_seamless_cube_map = false;  // VK_EXT_non_seamless_cube_map
+    bool fill_mode_non_solid = false;    // wireframe (debug views, tessellation pictures)
+    bool pipeline_statistics_query = false;
 };
+
+struct DeviceInfo {
+    std::uint32_t index = 0;  // among usable (Vulkan 1.3) devices
+    std::string name;
+    VkPhysicalDeviceType type = VK_PHYSICAL_DEVICE_TYPE_OTHER;
+    std::uint32_t api_version = 0;
+    EnabledFeatures features;  // what texel would turn on for this device
+};
+
+const char* device_type_name(VkPhysicalDeviceType type);
+// "anisotropy 16x, tessellation (level 64), ...": the optional features, for `texel devices`.
+std::string describe_features(const EnabledFeatures& features);
 
 struct ValidationCounts {
     std::uint32_t errors = 0;

@@ -437,6 +437,7 @@ int run_devices() {
     }
     for (const auto& d : *devices) {
         std::printf("%u: %s (%s)\n", d.index, d.name.c_str(), vk::device_type_name(d.type));
+        std::printf("   optional features: %s\n", vk::describe_features(d.features).c_str());
     }
     return devices->empty() ? kExitFailure : kExitOk;
 }
