@@ -43,5 +43,5 @@ texel_add_library(vk
 texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
           render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
-          render/pass.cpp render/view.cpp render/pipeline_library.cpp
+          render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

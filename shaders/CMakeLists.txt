@@ -6,7 +6,9 @@ set(TEXEL_SHADER_SOURCES
   include/ripmap.glsl include/texture_filter.glsl include/pbr.glsl include/lights.glsl
   basic/lit.vert basic/lit.frag
   post/fullscreen.vert post/tonemap.frag
-  tools/probe.comp)
+  tools/probe.comp
+  compute/downsample.comp
+  tess/flat_patch.vert tess/flat_patch.tesc tess/flat_patch.tese tess/flat_patch.frag)
 
 set(_outputs)
 foreach(src IN LISTS TEXEL_SHADER_SOURCES)
