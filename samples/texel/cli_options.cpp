@@ -222,31 +222,15 @@ Result<SceneRef> parse_scene(const std::string& text) {
                                                   "builtin:cube, builtin:torus or builtin:blob");
 }
 
-Command parse_command_line(int argc, const char* const* argv) {
-    Command cmd;
-    CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
-    app.require_subcommand(1);
-    // Options of the program (--verbose) may also follow the subcommand.
-    app.fallthrough();
-    app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
-
-    RenderOptions& r = cmd.render;
-    CLI::App* render = app.add_subcommand(
-        "render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
+// The scene and image options `texel render` and `texel bench` share. Returns --uv-method.
+static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render
         ->add_option("scene", r.scene,
                      "A .gltf/.glb file, or builtin:sphere (default), builtin:plane, builtin:cube, "
                      "builtin:torus, "
                      "builtin:blob")
         ->capture_default_str();
-    render
-        ->add_option(
-            "-o,--output", r.output,
-            "Output file, .png or .exr, never one of the render's inputs; written atomically. When "
-            "the "
-            "render itself fails, an earlier .png/.exr at that path is removed; a usage error or a "
-            "failure before rendering leaves every file as it was")
-        ->required();
+
     render->add_option(
         "--background", r.background,
         "Colour where nothing is drawn, exactly as given (not lit or tonemapped): R,G,B[,A] linear "
@@ -305,12 +289,64 @@ Command parse_command_line(int argc, const char* const* argv) {
         "minification); applies to every texture of the scene, keeping each one's wrap modes");
     render->add_option("--uv-map", r.uv_map,
                        "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
-    CLI::Option* uv_method =
-        render
-            ->add_option("--uv-method", r.uv_method,
-                         "How object points meet the intermediate: intermediate-normal, "
-                         "object-normal or centroid")
-            ->capture_default_str();
+    return render
+        ->add_option("--uv-method", r.uv_method,
+                     "How object points meet the intermediate: intermediate-normal, "
+                     "object-normal or centroid")
+        ->capture_default_str();
+}
+
+Command parse_command_line(int argc, const char* const* argv) {
+    Command cmd;
+    CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
+    app.require_subcommand(1);
+    // Options of the program (--verbose) may also follow the subcommand.
+    app.fallthrough();
+    app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
+
+    RenderOptions& r = cmd.render;
+    CLI::App* render = app.add_subcommand(
+        "render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
+    render
+        ->add_option(
+            "-o,--output", r.output,
+            "Output file, .png or .exr, never one of the render's inputs; written atomically. When "
+            "the "
+            "render itself fails, an earlier .png/.exr at that path is removed; a usage error or a "
+            "failure before rendering leaves every file as it was")
+        ->required();
+    CLI::Option* uv_method = add_scene_options(render, r);
+    render
+        ->add_option("--turntable", r.turntable,
+                     "Render N views evenly spaced in azimuth (from --azimuth, default 30) in one "
+                     "process; -o is then a pattern with one integer conversion, e.g. "
+                     "out_%03d.png")
+        ->check(CLI::Range(1u, 3600u));
+
+    BatchOptions& b = cmd.batch;
+    CLI::App* batch = app.add_subcommand(
+        "batch",
+        "Render many jobs in one process: JOBS.json is a list of objects whose keys are the "
+        "render options without their dashes (scene and output required)");
+    batch->add_option("jobs", b.jobs, "The JSON job list")->required();
+    batch->add_flag("--stats", b.stats, "Print per-job times and totals");
+    batch->add_option("--device", b.device, "Device index or part of its name");
+    batch->add_flag("--validate", b.validate,
+                    "Enable the Khronos validation layer; any message fails the job");
+    batch->add_flag("--no-cache", b.no_cache, "Disable texel's SPIR-V and pipeline caches");
+
+    BenchOptions& bn = cmd.bench;
+    CLI::App* bench = app.add_subcommand(
+        "bench",
+        "Steady-frame cost: render the scene --warmup times, then --frames times, and print "
+        "JSON with the median, min and inter-quartile range of the GPU and wall time per frame");
+    CLI::Option* bench_uv_method = add_scene_options(bench, bn.render);
+    bench->add_option("--frames", bn.frames, "Timed frames")
+        ->check(CLI::Range(1u, 100000u))
+        ->capture_default_str();
+    bench->add_option("--warmup", bn.warmup, "Untimed frames after the first")
+        ->check(CLI::Range(0u, 100000u))
+        ->capture_default_str();
 
     DiffOptions& d = cmd.diff;
     CLI::App* diff = app.add_subcommand(
@@ -370,23 +406,29 @@ Command parse_command_line(int argc, const char* const* argv) {
         cmd.exit_code = code == 0 ? kExitOk : kExitUsage;
         return cmd;
     }
-    if (render->parsed()) {
-        cmd.kind = Command::Kind::Render;
-        cmd.uv_method_given = uv_method->count() > 0;
-        if (r.device.empty()) {
+    const auto device_from_env = [](std::string& device) {
+        if (device.empty()) {
             if (const char* env = std::getenv("TEXEL_DEVICE")) {
-                r.device = env;
+                device = env;
             }
         }
+    };
+    if (render->parsed()) {
+        cmd.kind = Command::Kind::Render;
+        r.uv_method_given = uv_method->count() > 0;
+        device_from_env(r.device);
+    } else if (batch->parsed()) {
+        cmd.kind = Command::Kind::Batch;
+        device_from_env(b.device);
+    } else if (bench->parsed()) {
+        cmd.kind = Command::Kind::Bench;
+        bn.render.uv_method_given = bench_uv_method->count() > 0;
+        device_from_env(bn.render.device);
     } else if (diff->parsed()) {
         cmd.kind = Command::Kind::Diff;
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
-        if (rep.device.empty()) {
-            if (const char* env = std::getenv("TEXEL_DEVICE")) {
-                rep.device = env;
-            }
-        }
+        device_from_env(rep.device);
     } else {
         cmd.kind = Command::Kind::Devices;
     }

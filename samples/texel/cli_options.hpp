@@ -90,7 +90,27 @@ struct RenderOptions {
     std::string filter;   // a minification preset name (scene::minification_presets)
     std::string uv_map;   // "" keeps the meshes' own texture coordinates
     std::string uv_method = "intermediate-normal";
-    std::string background;  // "" keeps the scene's background (lit and tonemapped)
+    std::string background;        // "" keeps the scene's background (lit and tonemapped)
+    bool uv_method_given = false;  // --uv-method appeared (it needs --uv-map)
+    // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one
+    // integer conversion (out_%03d.png); 0 = one render.
+    std::uint32_t turntable = 0;
+};
+
+// `texel batch JOBS.json`: process-wide options; each job's options come from the file.
+struct BatchOptions {
+    std::string jobs;  // the JSON file
+    bool stats = false;
+    std::string device;
+    bool validate = false;
+    bool no_cache = false;
+};
+
+// `texel bench SCENE`: the scene options of `texel render` (no output) and the frame counts.
+struct BenchOptions {
+    RenderOptions render;
+    std::uint32_t frames = 30;
+    std::uint32_t warmup = 3;
 };
 
 struct DiffOptions {
@@ -113,11 +133,12 @@ struct ReportOptions {
 };
 
 struct Command {
-    enum class Kind { Render, Diff, Report, Devices, Exit } kind = Kind::Exit;
+    enum class Kind { Render, Batch, Bench, Diff, Report, Devices, Exit } kind = Kind::Exit;
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
     bool verbose = false;
     RenderOptions render;
-    bool uv_method_given = false;
+    BatchOptions batch;
+    BenchOptions bench;
     DiffOptions diff;
     ReportOptions report;
 };

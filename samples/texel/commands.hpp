@@ -1,12 +1,28 @@
 #pragma once
 // The subcommands of `texel`, run from parsed options. Each returns the exit code.
 
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "texel/cli_options.hpp"
+#include "texel/jobs.hpp"
 
 namespace texel::cli {
 
-// `uv_method_given`: --uv-method appeared on the command line (it needs --uv-map).
-int run_render(const RenderOptions& options, bool uv_method_given = false);
+// Logs the error and returns kExitFailure / kExitUsage.
+int exit_failure(const Error& e);
+int exit_usage(const Error& e);
+
+// True when `a` and `b` name the same file: the same inode where both exist, else the
+// same normalised absolute path (so a symlink or "./x/../y" cannot hide an input).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+// The output must be a .png or .exr (a usage error otherwise) and must not be one of the
+// command's inputs (`what` names each); nothing on disk is touched either way.
+Status check_output_path(const std::filesystem::path& output,
+                         const std::vector<std::pair<std::filesystem::path, std::string>>& inputs);
+
 int run_diff(const DiffOptions& options);
 int run_report(const ReportOptions& options);
 int run_devices();

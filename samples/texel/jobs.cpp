@@ -1,0 +1,936 @@
+#include "texel/jobs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "common/render_session.hpp"
+#include "core/log.hpp"
+#include "core/timer.hpp"
+#include "image/image_io.hpp"
+#include "image/ripmap.hpp"
+#include "image/texture_load.hpp"
+#include "math/camera.hpp"
+#include "render/pipeline_library.hpp"
+#include "render/render_target.hpp"
+#include "render/renderer.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/filter_presets.hpp"
+#include "scene/gltf_loader.hpp"
+#include "scene/uv_generation.hpp"
+#include "texel/commands.hpp"
+#include "vk/context.hpp"
+
+namespace texel::cli {
+namespace {
+namespace fs = std::filesystem;
+
+// The largest rip-map atlas side accepted before any device is known (lavapipe's and most
+// GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
+constexpr std::uint32_t kMaxRipmapAtlasSide = 16384;
+constexpr float kDefaultAzimuth = 30.0f;  // scene::AutoCamera's
+
+// Why a job stopped, and the exit code a lone `texel render` gives for it.
+struct Failure {
+    int code = kExitFailure;
+    std::string message;
+};
+Failure usage_failure(const Error& e) {
+    return {kExitUsage, e.message};
+}
+Failure run_failure(const Error& e) {
+    return {kExitFailure, e.message};
+}
+
+// The automatic camera's settings from the options, or an error naming the bad one.
+Result<std::optional<scene::AutoCamera>> auto_camera(const RenderOptions& o) {
+    if (!o.azimuth && !o.elevation && !o.distance_scale && !o.fov) {
+        return std::optional<scene::AutoCamera>{};
+    }
+    scene::AutoCamera a;
+    auto bad = [](const std::string& what) { return make_error(ErrorCode::InvalidArgument, what); };
+    if (o.azimuth) {
+        if (!std::isfinite(*o.azimuth)) {
+            return bad("--azimuth must be finite");
+        }
+        a.azimuth_deg = *o.azimuth;
+    }
+    if (o.elevation) {
+        if (!(std::fabs(*o.elevation) <= 90.0f)) {
+            return bad("--elevation must be between -90 and 90 degrees");
+        }
+        a.elevation_deg = *o.elevation;
+    }
+    if (o.distance_scale) {
+        if (!(*o.distance_scale > 0.0f && *o.distance_scale <= 1000.0f)) {
+            return bad("--distance-scale must be above 0 and at most 1000");
+        }
+        a.distance_scale = *o.distance_scale;
+    }
+    if (o.fov) {
+        if (!(*o.fov >= 1.0f && *o.fov <= 170.0f)) {
+            return bad("--fov must be between 1 and 170 degrees");
+        }
+        a.fov_y_deg = *o.fov;
+    }
+    return std::optional<scene::AutoCamera>{a};
+}
+
+// A job whose options passed every check that needs neither a file nor a device.
+struct Job {
+    RenderOptions o;
+    Size size;
+    CameraSpec camera;
+    std::optional<scene::AutoCamera> autocam;
+    render::Tonemap tonemap = render::Tonemap::Aces;
+    UvMapSpec uv;
+    std::optional<glm::vec4> background;
+    SceneRef ref;
+    std::optional<scene::Sampler> filter;
+    bool has_output = true;  // texel bench renders without writing
+};
+
+// Errors are usage errors (exit 2) except a scene texel cannot read (exit 1): `code`
+// receives which.
+Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
+    *code = kExitUsage;
+    Job job;
+    job.o = o;
+    job.has_output = has_output;
+    auto size = parse_size(o.size);
+    TEXEL_TRY(size);
+    job.size = *size;
+    auto camera = parse_camera(o.camera);
+    TEXEL_TRY(camera);
+    job.camera = *camera;
+    auto autocam = auto_camera(o);
+    TEXEL_TRY(autocam);
+    job.autocam = *autocam;
+    if (job.autocam && job.camera.kind != CameraSpec::Kind::SceneDefault) {
+        return make_error(
+            ErrorCode::InvalidArgument,
+            "--azimuth, --elevation, --distance-scale and --fov set the automatic camera; "
+            "they cannot be combined with --camera " +
+                o.camera);
+    }
+    auto tonemap = render::parse_tonemap(o.tonemap);
+    if (!tonemap) {
+        return make_error(ErrorCode::InvalidArgument, "--tonemap: " + tonemap.error().message);
+    }
+    job.tonemap = *tonemap;
+    if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--exposure must be a finite EV between -64 and 64");
+    }
+    if (o.msaa != 1 && o.msaa != 4) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--msaa " + std::to_string(o.msaa) + ": 1 or 4 samples per pixel");
+    }
+    if (o.default_anisotropy &&
+        !(std::isfinite(*o.default_anisotropy) && *o.default_anisotropy >= 1.0f &&
+          *o.default_anisotropy <= 64.0f)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--default-anisotropy must be between 1 and 64");
+    }
+    auto uv = parse_uv_mapping(o.uv_map, o.uv_method, o.uv_method_given);
+    TEXEL_TRY(uv);
+    job.uv = *uv;
+    if (!o.background.empty()) {
+        auto b = parse_background(o.background);
+        TEXEL_TRY(b);
+        job.background = glm::vec4((*b)[0], (*b)[1], (*b)[2], (*b)[3]);
+    }
+    if (!o.filter.empty()) {
+        job.filter = scene::find_render_filter(o.filter);
+        if (!job.filter) {
+            std::string names;
+            for (const auto& p : scene::render_filter_presets()) {
+                names += (names.empty() ? "" : ", ") + p.name;
+            }
+            return make_error(ErrorCode::InvalidArgument,
+                              "--filter " + o.filter + ": unknown (" + names + ")");
+        }
+    }
+    auto ref = parse_scene(o.scene);
+    if (!ref) {
+        *code = kExitFailure;
+        return ref.error();
+    }
+    job.ref = *ref;
+    *code = kExitUsage;
+    if (has_output) {
+        TEXEL_TRY(check_output_path(
+            o.output, {{job.ref.file, "the scene file"}, {o.texture, "the --texture file"}}));
+    }
+    return job;
+}
+
+// The render's camera. A glTF file gets the automatic camera unless --camera N picks one
+// of its own; a built-in scene keeps its camera unless an automatic-camera option is given.
+Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene) {
+    const CameraSpec& spec = job.camera;
+    const float aspect = static_cast<float>(job.size.width) / static_cast<float>(job.size.height);
+    scene::Camera camera = scene.camera;
+    switch (spec.kind) {
+        case CameraSpec::Kind::SceneDefault:
+            if (!job.ref.file.empty() || job.autocam) {
+                camera =
+                    scene::frame_scene(scene, job.autocam.value_or(scene::AutoCamera{}), aspect);
+            }
+            return camera;
+        case CameraSpec::Kind::Index: {
+            if (spec.index >= static_cast<int>(scene.cameras.size())) {
+                return make_error(ErrorCode::NotFound, "--camera " + std::to_string(spec.index) +
+                                                           ": " + scene.name + " has " +
+                                                           std::to_string(scene.cameras.size()) +
+                                                           " camera(s)");
+            }
+            const scene::Camera& c = scene.cameras[spec.index];
+            if (!c.placed) {
+                return make_error(ErrorCode::NotFound,
+                                  "--camera " + std::to_string(spec.index) + ": " + scene.name +
+                                      ": cameras[" + std::to_string(spec.index) +
+                                      "] is not used by any node of the scene rendered");
+            }
+            return c;
+        }
+        case CameraSpec::Kind::Orbit: {
+            const scene::Bounds b = scene.bounds();
+            const float distance =
+                spec.distance.value_or(1.1f * math::framing_distance(std::max(b.radius(), 1e-3f),
+                                                                     camera.fov_y_deg, aspect));
+            camera.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
+            camera.far_plane = std::max(camera.far_plane, distance + 2.0f * b.radius());
+            return camera;
+        }
+        case CameraSpec::Kind::LookAt:
+            camera.pose.eye = {spec.eye[0], spec.eye[1], spec.eye[2]};
+            camera.pose.target = {spec.target[0], spec.target[1], spec.target[2]};
+            return camera;
+    }
+    return camera;
+}
+
+// --filter and --texture applied to a loaded scene, then --uv-map.
+Status adjust_scene(const Job& job, scene::Scene& scene) {
+    if (job.filter) {
+        for (scene::Texture& t : scene.textures) {
+            const scene::Sampler kept = t.sampler;
+            t.sampler = *job.filter;
+            // The preset is the filter; where the texture repeats or clamps stays the file's.
+            t.sampler.wrap_s = kept.wrap_s;
+            t.sampler.wrap_t = kept.wrap_t;
+            t.sampler.border = kept.border;
+            t.sampler.border_color = kept.border_color;
+        }
+    }
+    if (!job.o.texture.empty()) {
+        // The device limit is checked again at upload; 16384 bounds what is read here.
+        auto tex = image::load_texture(job.o.texture, image::TextureUsage::Color, 16384);
+        TEXEL_TRY(tex);
+        // Base colour only: a normal or metallic-roughness map replaced by a colour image
+        // would be a wrong picture, not a texture swap.
+        std::vector<bool> base_colour(scene.textures.size(), false);
+        for (const scene::Material& m : scene.materials) {
+            if (m.base_color_texture >= 0 &&
+                static_cast<std::size_t>(m.base_color_texture) < base_colour.size()) {
+                base_colour[m.base_color_texture] = true;
+            }
+        }
+        for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+            if (base_colour[i]) {
+                scene::Texture& t = scene.textures[i];
+                t.name = job.o.texture;
+                t.pixels = tex->pixels;
+                t.format = tex->format;
+                t.shared_key = "--texture";  // one upload for every base colour
+            }
+        }
+    }
+    if (job.uv.enabled) {
+        scene::apply_uv_mapping(scene, job.uv.intermediate, job.uv.method);
+    }
+    return ok_status();
+}
+
+// A rip-map atlas is about twice the texture's size along each axis: a combination that
+// cannot fit the largest image any Vulkan 1.3 device texel runs on accepts is a usage
+// error, not a failure halfway through the upload.
+Status check_ripmaps(const Job& job, const scene::Scene& scene) {
+    for (const scene::Texture& t : scene.textures) {
+        if (t.sampler.ripmap == scene::RipMap::None) {
+            continue;
+        }
+        const std::uint32_t limit = scene::ripmap_ratio_limit(t.sampler.ripmap);
+        const image::RipAtlasExtent e =
+            image::ripmap_atlas_extent(t.pixels.width(), t.pixels.height(), limit);
+        if (e.width > kMaxRipmapAtlasSide || e.height > kMaxRipmapAtlasSide) {
+            return make_error(ErrorCode::Unsupported,
+                              "--filter " + job.o.filter + ": texture \"" + t.name + "\" (" +
+                                  std::to_string(t.pixels.width()) + "x" +
+                                  std::to_string(t.pixels.height()) + ") needs a " +
+                                  std::to_string(e.width) + "x" + std::to_string(e.height) +
+                                  " rip-map atlas, above " + std::to_string(kMaxRipmapAtlasSide) +
+                                  "; use aniso-16 or a smaller texture");
+        }
+    }
+    return ok_status();
+}
+
+struct JobTimes {
+    double load_ms = 0.0;     // 0 when the scene was loaded by an earlier job
+    double prepare_ms = 0.0;  // upload; 0 when an earlier job's upload was reused
+    double render_ms = 0.0;   // the render call (pipelines, passes, readback)
+    std::optional<double> gpu_ms;
+    double write_ms = 0.0;
+    double total_ms = 0.0;
+};
+
+// Jobs over one session. The session is made when the first job needs it (after its scene
+// loaded, so a missing file fails before any device work).
+class JobRunner {
+public:
+    explicit JobRunner(samples::SessionOptions session) : m_session_options(std::move(session)) {}
+
+    // Renders one job and writes its output atomically. On a failure once rendering has
+    // begun, an earlier .png/.exr at the output is removed so no stale result remains.
+    std::optional<Failure> run(const Job& job, JobTimes* times, bool print_stats);
+
+    // One loaded, adjusted and (per anisotropy) prepared scene.
+    struct Loaded {
+        scene::Scene scene;
+        double load_ms = 0.0;
+        std::map<float, std::shared_ptr<render::PreparedScene>> prepared;  // -1: device default
+    };
+    Result<Loaded*> load(const Job& job, double* load_ms);
+    Result<samples::RenderSession*> session();
+    Result<std::shared_ptr<render::PreparedScene>> prepare(Loaded& loaded, const Job& job,
+                                                           double* prepare_ms);
+
+    std::size_t scenes_loaded() const { return m_scenes.size(); }
+    std::uint32_t uploads() const { return m_uploads; }
+    samples::RenderSession* current_session() const { return m_session.get(); }
+
+private:
+    std::optional<Failure> render_and_write(const Job& job, JobTimes* times, bool print_stats,
+                                            bool* rendering);
+
+    samples::SessionOptions m_session_options;
+    std::unique_ptr<samples::RenderSession> m_session;
+    std::map<std::string, std::unique_ptr<Loaded>> m_scenes;
+    std::uint32_t m_uploads = 0;
+};
+
+Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
+    const RenderOptions& o = job.o;
+    const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.filter + "\n" +
+                            o.texture + "\n" + o.uv_map + "\n" +
+                            (job.uv.enabled ? o.uv_method : "");
+    if (auto it = m_scenes.find(key); it != m_scenes.end()) {
+        *load_ms = 0.0;
+        return it->second.get();
+    }
+    Timer timer;
+    scene::GltfOptions gltf_options;
+    if (o.gltf_scene >= 0) {
+        gltf_options.scene = o.gltf_scene;
+    }
+    auto scene = job.ref.file.empty() ? scene::make_builtin_scene(job.ref.builtin)
+                                      : scene::load_gltf(job.ref.file, gltf_options);
+    TEXEL_TRY(scene);
+    auto loaded = std::make_unique<Loaded>();
+    loaded->scene = std::move(*scene);
+    TEXEL_TRY(adjust_scene(job, loaded->scene));
+    loaded->load_ms = timer.elapsed_ms();
+    *load_ms = loaded->load_ms;
+    Loaded* p = loaded.get();
+    m_scenes.emplace(key, std::move(loaded));
+    return p;
+}
+
+Result<samples::RenderSession*> JobRunner::session() {
+    if (!m_session) {
+        auto s = samples::RenderSession::create(m_session_options);
+        TEXEL_TRY(s);
+        m_session = std::move(*s);
+    }
+    return m_session.get();
+}
+
+Result<std::shared_ptr<render::PreparedScene>> JobRunner::prepare(Loaded& loaded, const Job& job,
+                                                                  double* prepare_ms) {
+    const float key = job.o.default_anisotropy.value_or(-1.0f);
+    if (auto it = loaded.prepared.find(key); it != loaded.prepared.end()) {
+        *prepare_ms = 0.0;
+        return it->second;
+    }
+    Timer timer;
+    auto prepared = m_session->renderer->prepare(loaded.scene, job.o.default_anisotropy);
+    TEXEL_TRY(prepared);
+    *prepare_ms = timer.elapsed_ms();
+    ++m_uploads;
+    loaded.prepared.emplace(key, *prepared);
+    return *prepared;
+}
+
+std::optional<Failure> JobRunner::run(const Job& job, JobTimes* times, bool print_stats) {
+    bool rendering = false;
+    std::optional<Failure> failure = render_and_write(job, times, print_stats, &rendering);
+    // A failure while rendering (from device creation on: a size or sample count the device
+    // cannot do, the render, validation, the write): an image left from an earlier run
+    // would pass for this run's result. Only a .png or .exr texel would have written goes
+    // (the extension and the inputs were checked before); any earlier failure, usage errors
+    // included, leaves every file as it was.
+    if (failure && rendering && job.has_output) {
+        std::error_code ec;
+        const std::string& out = job.o.output;
+        if (fs::is_regular_file(out, ec) && image::output_kind(out).ok() && fs::remove(out, ec)) {
+            log::warn("removed the earlier " + out + " so no stale output remains");
+        }
+    }
+    return failure;
+}
+
+std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* times,
+                                                   bool print_stats, bool* rendering) {
+    Timer total;
+    const RenderOptions& o = job.o;
+    if (job.has_output) {
+        if (auto writable = image::check_writable(o.output); !writable) {
+            return run_failure(writable.error());
+        }
+    }
+    auto loaded = load(job, &times->load_ms);
+    if (!loaded) {
+        return run_failure(loaded.error());
+    }
+    const scene::Scene& scene = (*loaded)->scene;
+    if (job.has_output) {
+        for (const fs::path& input : scene.source_files) {
+            if (same_file(o.output, input)) {
+                return usage_failure(make_error(ErrorCode::InvalidArgument,
+                                                "-o " + o.output + " is a file of the scene " +
+                                                    o.scene + " (" + input.string() +
+                                                    "); refusing to write over an input"));
+            }
+        }
+    }
+    if (auto rip = check_ripmaps(job, scene); !rip) {
+        return usage_failure(rip.error());
+    }
+    auto camera = choose_camera(job, scene);
+    if (!camera) {
+        return run_failure(camera.error());
+    }
+    auto s = session();
+    if (!s) {
+        return run_failure(s.error());
+    }
+    // From here on the device is up: a failure may leave a stale output to remove.
+    *rendering = true;
+    samples::RenderSession& session = **s;
+    const vk::Context& ctx = *session.context;
+    if (auto extent = render::RenderTarget::check_extent(ctx, job.size.width, job.size.height);
+        !extent) {
+        return run_failure(
+            make_error(extent.error().code, "--size " + o.size + ": " + extent.error().message));
+    }
+    if (auto samples = render::RenderTarget::check_samples(ctx, o.msaa); !samples) {
+        return run_failure(make_error(samples.error().code, "--msaa " + std::to_string(o.msaa) +
+                                                                ": " + samples.error().message));
+    }
+    const vk::ValidationCounts before = ctx.validation_counts();
+    auto prepared = prepare(**loaded, job, &times->prepare_ms);
+    if (!prepared) {
+        return run_failure(prepared.error());
+    }
+    render::RenderSettings settings;
+    settings.width = job.size.width;
+    settings.height = job.size.height;
+    settings.msaa = o.msaa;
+    settings.tonemap = job.tonemap;
+    settings.exposure_ev = o.exposure;
+    settings.default_anisotropy = o.default_anisotropy;
+    settings.background = job.background;
+    settings.camera = *camera;
+    Timer render_timer;
+    auto result = session.renderer->render(**prepared, settings);
+    if (!result) {
+        return run_failure(result.error());
+    }
+    times->render_ms = render_timer.elapsed_ms();
+    times->gpu_ms = result->stats.draw_gpu_ms;
+    const vk::ValidationCounts after = ctx.validation_counts();
+    if (after.total() != before.total()) {
+        return run_failure(make_error(
+            ErrorCode::ValidationError,
+            "the validation layer reported " + std::to_string(after.errors - before.errors) +
+                " errors and " + std::to_string(after.warnings - before.warnings) +
+                " warnings; nothing was written"));
+    }
+    if (!job.has_output) {
+        times->total_ms = total.elapsed_ms();
+        return std::nullopt;
+    }
+    Timer write_timer;
+    auto kind = image::output_kind(o.output);
+    // A translucent background keeps the alpha channel (straight in PNG, associated in EXR).
+    const bool alpha = job.background && (*job.background)[3] < 1.0f;
+    const Status saved =
+        *kind == image::FileKind::Exr
+            ? image::save_image(o.output, result->hdr)
+            : image::save_image(
+                  o.output, alpha ? result->ldr : result->ldr.converted(image::PixelType::U8, 3));
+    if (!saved) {
+        return run_failure(saved.error());
+    }
+    times->write_ms = write_timer.elapsed_ms();
+    result->stats.write_ms = times->write_ms;
+    result->stats.scene_load_ms = (*loaded)->load_ms;
+    result->stats.scene_uploaded = times->prepare_ms > 0.0;
+    if (times->prepare_ms > 0.0) {
+        result->stats.upload_ms = times->prepare_ms;
+    }
+    if (o.default_anisotropy) {
+        result->stats.default_anisotropy_source = "--default-anisotropy";
+    }
+    std::printf(
+        "wrote %s (%ux%u, %s%s)\n", o.output.c_str(), job.size.width, job.size.height,
+        *kind == image::FileKind::Exr ? "linear half-float EXR" : "8-bit sRGB PNG",
+        alpha ? (*kind == image::FileKind::Exr ? ", associated alpha" : " with straight alpha")
+              : "");
+    if (print_stats) {
+        render::print_stats(stdout, result->stats);
+    }
+    times->total_ms = total.elapsed_ms();
+    return std::nullopt;
+}
+
+samples::SessionOptions session_options(const RenderOptions& o) {
+    return {o.validate, o.device, o.no_cache};
+}
+
+// --turntable N: N jobs around the scene, outputs from the -o pattern.
+Result<std::vector<Job>> turntable_jobs(const RenderOptions& o, int* code) {
+    *code = kExitUsage;
+    if (o.camera != "default") {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--turntable moves the automatic camera; it cannot be combined with "
+                          "--camera " +
+                              o.camera);
+    }
+    std::vector<Job> jobs;
+    const float start = o.azimuth.value_or(kDefaultAzimuth);
+    for (std::uint32_t i = 0; i < o.turntable; ++i) {
+        RenderOptions view = o;
+        view.turntable = 0;
+        auto output = format_output_pattern(o.output, i);
+        TEXEL_TRY(output);
+        view.output = *output;
+        view.azimuth = start + 360.0f * static_cast<float>(i) / static_cast<float>(o.turntable);
+        auto job = plan_job(view, true, code);
+        TEXEL_TRY(job);
+        jobs.push_back(std::move(*job));
+    }
+    return jobs;
+}
+
+double percentile(std::vector<double> v, double q) {
+    std::sort(v.begin(), v.end());
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
+}
+
+nlohmann::json summary(const std::vector<double>& v) {
+    if (v.empty()) {
+        return nullptr;
+    }
+    return {{"median", percentile(v, 0.5)},
+            {"min", *std::min_element(v.begin(), v.end())},
+            {"iqr", percentile(v, 0.75) - percentile(v, 0.25)},
+            {"samples", v.size()}};
+}
+
+// A batch job's options from its JSON object.
+Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) {
+    const std::string where = "job " + std::to_string(index);
+    if (!j.is_object()) {
+        return make_error(ErrorCode::InvalidArgument, where + ": not an object");
+    }
+    RenderOptions o;
+    auto bad = [&](const std::string& key, const char* want) {
+        return make_error(ErrorCode::InvalidArgument, where + ": \"" + key + "\" must be " + want);
+    };
+    for (const auto& [key, value] : j.items()) {
+        auto text = [&](std::string& out) -> Status {
+            if (!value.is_string()) {
+                return bad(key, "a string");
+            }
+            out = value.get<std::string>();
+            return ok_status();
+        };
+        auto number = [&](std::optional<float>& out) -> Status {
+            if (!value.is_number()) {
+                return bad(key, "a number");
+            }
+            out = value.get<float>();
+            return ok_status();
+        };
+        Status s = ok_status();
+        if (key == "scene") {
+            s = text(o.scene);
+        } else if (key == "output") {
+            s = text(o.output);
+        } else if (key == "size") {
+            s = text(o.size);
+        } else if (key == "msaa") {
+            if (!value.is_number_unsigned()) {
+                return bad(key, "1 or 4");
+            }
+            o.msaa = value.get<std::uint32_t>();
+        } else if (key == "camera") {
+            s = value.is_number_unsigned()
+                    ? (o.camera = std::to_string(value.get<unsigned>()), ok_status())
+                    : text(o.camera);
+        } else if (key == "azimuth") {
+            s = number(o.azimuth);
+        } else if (key == "elevation") {
+            s = number(o.elevation);
+        } else if (key == "distance-scale") {
+            s = number(o.distance_scale);
+        } else if (key == "fov") {
+            s = number(o.fov);
+        } else if (key == "tonemap") {
+            s = text(o.tonemap);
+        } else if (key == "exposure") {
+            std::optional<float> e;
+            s = number(e);
+            o.exposure = e.value_or(0.0f);
+        } else if (key == "default-anisotropy") {
+            s = number(o.default_anisotropy);
+        } else if (key == "gltf-scene") {
+            // `--scene N` on the command line; "scene" here is the file, as it is there.
+            if (!value.is_number_unsigned()) {
+                return bad(key, "a scene index (0, 1, ...)");
+            }
+            o.gltf_scene = value.get<int>();
+        } else if (key == "texture") {
+            s = text(o.texture);
+        } else if (key == "filter") {
+            s = text(o.filter);
+        } else if (key == "uv-map") {
+            s = text(o.uv_map);
+        } else if (key == "uv-method") {
+            s = text(o.uv_method);
+            o.uv_method_given = true;
+        } else if (key == "background") {
+            s = text(o.background);
+        } else if (key == "device" || key == "validate" || key == "no-cache" || key == "stats" ||
+                   key == "turntable") {
+            return make_error(
+                ErrorCode::InvalidArgument,
+                where + ": \"" + key + "\" applies to the whole batch; give it to texel batch");
+        } else {
+            return make_error(ErrorCode::InvalidArgument, where + ": unknown key \"" + key + "\"");
+        }
+        TEXEL_TRY(s);
+    }
+    if (!j.contains("scene") || !j.contains("output")) {
+        return make_error(ErrorCode::InvalidArgument,
+                          where + ": \"scene\" and \"output\" are required");
+    }
+    return o;
+}
+
+// The job file, at most 64 MiB.
+Result<std::string> read_jobs_file(const std::string& path) {
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (ec) {
+        return make_error(ErrorCode::NotFound,
+                          path + ": cannot read the job list (" + ec.message() + ")");
+    }
+    if (size > (64u << 20)) {
+        return make_error(ErrorCode::InvalidArgument, path + ": " + std::to_string(size) +
+                                                          " bytes; a job list is at most 64 MiB");
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::string text(static_cast<std::size_t>(size), '\0');
+    if (!in.read(text.data(), static_cast<std::streamsize>(size))) {
+        return make_error(ErrorCode::IoError, path + ": cannot read the job list");
+    }
+    return text;
+}
+
+}  // namespace
+
+Result<std::string> format_output_pattern(const std::string& pattern, std::uint32_t index) {
+    std::string out;
+    int conversions = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') {
+            out += pattern[i];
+            continue;
+        }
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            out += '%';
+            ++i;
+            continue;
+        }
+        // %[0][width]d
+        std::size_t j = i + 1;
+        const bool zero = j < pattern.size() && pattern[j] == '0';
+        if (zero) {
+            ++j;
+        }
+        int width = 0;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) &&
+               width < 100) {
+            width = width * 10 + (pattern[j] - '0');
+            ++j;
+        }
+        if (j >= pattern.size() || pattern[j] != 'd' || width > 16) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "-o " + pattern +
+                                  ": --turntable needs one integer conversion such as %03d (and "
+                                  "%% for a literal %)");
+        }
+        std::string digits = std::to_string(index);
+        if (digits.size() < static_cast<std::size_t>(width)) {
+            digits.insert(0, static_cast<std::size_t>(width) - digits.size(), zero ? '0' : ' ');
+        }
+        out += digits;
+        ++conversions;
+        i = j;
+    }
+    if (conversions != 1) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "-o " + pattern +
+                              ": --turntable needs exactly one integer conversion "
+                              "such as %03d, so each view gets its own file");
+    }
+    return out;
+}
+
+Result<std::vector<BatchJob>> parse_jobs(const std::string& json_text) {
+    const nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
+    if (j.is_discarded()) {
+        return make_error(ErrorCode::ParseError, "not valid JSON");
+    }
+    if (!j.is_array()) {
+        return make_error(ErrorCode::ParseError, "the top level must be a list of job objects");
+    }
+    std::vector<BatchJob> jobs;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        const bool named = j[i].is_object() && j[i].contains("scene") && j[i]["scene"].is_string();
+        jobs.push_back({named ? j[i]["scene"].get<std::string>() : "?", job_from_json(j[i], i)});
+    }
+    return jobs;
+}
+
+int run_render(const RenderOptions& o) {
+    if (o.turntable == 0) {
+        int code = kExitUsage;
+        auto job = plan_job(o, true, &code);
+        if (!job) {
+            log::error(job.error().message);
+            return code;
+        }
+        JobRunner runner(session_options(o));
+        JobTimes times;
+        if (auto failure = runner.run(*job, &times, o.stats)) {
+            log::error(failure->message);
+            return failure->code;
+        }
+        return kExitOk;
+    }
+    int code = kExitUsage;
+    auto jobs = turntable_jobs(o, &code);
+    if (!jobs) {
+        log::error(jobs.error().message);
+        return code;
+    }
+    JobRunner runner(session_options(o));
+    code = kExitOk;
+    for (std::size_t i = 0; i < jobs->size(); ++i) {
+        JobTimes times;
+        if (auto failure = runner.run((*jobs)[i], &times, o.stats)) {
+            log::error("view " + std::to_string(i) + ": " + failure->message);
+            code = kExitFailure;
+        }
+    }
+    return code;
+}
+
+int run_batch(const BatchOptions& b) {
+    auto text = read_jobs_file(b.jobs);
+    if (!text) {
+        return exit_failure(text.error());
+    }
+    auto parsed = parse_jobs(*text);
+    if (!parsed) {
+        return exit_usage(make_error(parsed.error().code, b.jobs + ": " + parsed.error().message));
+    }
+    Timer wall;
+    JobRunner runner({b.validate, b.device, b.no_cache});
+    const std::size_t n = parsed->size();
+    std::size_t failed = 0;
+    std::vector<std::pair<std::size_t, JobTimes>> done;
+    for (std::size_t i = 0; i < n; ++i) {
+        const Result<RenderOptions>& options = (*parsed)[i].options;
+        const std::string& scene = (*parsed)[i].scene;
+        std::optional<Failure> failure;
+        JobTimes times;
+        if (!options) {
+            failure = usage_failure(options.error());
+        } else {
+            int code = kExitUsage;
+            auto job = plan_job(*options, true, &code);
+            failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
+        }
+        if (failure) {
+            ++failed;
+            std::fprintf(stderr, "[%zu/%zu] job %zu (%s) failed: %s\n", i + 1, n, i, scene.c_str(),
+                         failure->message.c_str());
+        } else {
+            std::fprintf(stderr, "[%zu/%zu] job %zu (%s) -> %s, %.0f ms\n", i + 1, n, i,
+                         scene.c_str(), options->output.c_str(), times.total_ms);
+            done.emplace_back(i, times);
+        }
+    }
+    if (b.stats) {
+        for (const auto& [i, t] : done) {
+            char gpu[32] = "n/a";
+            if (t.gpu_ms) {
+                std::snprintf(gpu, sizeof gpu, "%.2f ms", *t.gpu_ms);
+            }
+            std::printf(
+                "job %zu: %.1f ms (scene load %.1f ms, upload %.1f ms, render %.1f ms, GPU %s, "
+                "write %.1f ms)\n",
+                i, t.total_ms, t.load_ms, t.prepare_ms, t.render_ms, gpu, t.write_ms);
+        }
+        std::printf("jobs: %zu (%zu failed)\n", n, failed);
+        std::printf("scenes loaded: %zu, uploads: %u\n", runner.scenes_loaded(), runner.uploads());
+        if (samples::RenderSession* s = runner.current_session()) {
+            std::printf("pipelines built: %u\n", s->renderer->pipelines().built());
+            std::printf("instance creation: %.1f ms, device creation: %.1f ms\n",
+                        s->context->instance_ms(), s->context->device_ms());
+        }
+        std::printf("total: %.1f ms\n", wall.elapsed_ms());
+    }
+    return failed ? kExitFailure : kExitOk;
+}
+
+int run_bench(const BenchOptions& b) {
+    int code = kExitUsage;
+    auto job = plan_job(b.render, false, &code);
+    if (!job) {
+        log::error(job.error().message);
+        return code;
+    }
+    JobRunner runner(session_options(b.render));
+    double load_ms = 0.0;
+    auto loaded = runner.load(*job, &load_ms);
+    if (!loaded) {
+        return exit_failure(loaded.error());
+    }
+    if (auto rip = check_ripmaps(*job, (*loaded)->scene); !rip) {
+        return exit_usage(rip.error());
+    }
+    auto camera = choose_camera(*job, (*loaded)->scene);
+    if (!camera) {
+        return exit_failure(camera.error());
+    }
+    auto session = runner.session();
+    if (!session) {
+        return exit_failure(session.error());
+    }
+    const vk::Context& ctx = *(*session)->context;
+    if (auto extent = render::RenderTarget::check_extent(ctx, job->size.width, job->size.height);
+        !extent) {
+        return exit_failure(make_error(extent.error().code,
+                                       "--size " + b.render.size + ": " + extent.error().message));
+    }
+    if (auto samples = render::RenderTarget::check_samples(ctx, b.render.msaa); !samples) {
+        return exit_failure(
+            make_error(samples.error().code,
+                       "--msaa " + std::to_string(b.render.msaa) + ": " + samples.error().message));
+    }
+    double prepare_ms = 0.0;
+    auto prepared = runner.prepare(**loaded, *job, &prepare_ms);
+    if (!prepared) {
+        return exit_failure(prepared.error());
+    }
+    render::RenderSettings settings;
+    settings.width = job->size.width;
+    settings.height = job->size.height;
+    settings.msaa = b.render.msaa;
+    settings.tonemap = job->tonemap;
+    settings.exposure_ev = b.render.exposure;
+    settings.default_anisotropy = b.render.default_anisotropy;
+    settings.background = job->background;
+    settings.camera = *camera;
+
+    nlohmann::json first;
+    std::vector<double> gpu, wall;
+    std::map<std::string, std::vector<double>> passes;
+    const std::uint32_t total = 1 + b.warmup + b.frames;
+    for (std::uint32_t i = 0; i < total; ++i) {
+        Timer call;
+        auto r = (*session)->renderer->render(**prepared, settings);
+        if (!r) {
+            return exit_failure(r.error());
+        }
+        const double call_ms = call.elapsed_ms();
+        std::optional<double> frame_gpu;
+        for (const render::PassTime& p : r->stats.passes) {
+            if (p.gpu_ms) {
+                frame_gpu = frame_gpu.value_or(0.0) + *p.gpu_ms;
+            }
+        }
+        if (i == 0) {
+            // The first frame builds the pipelines; lavapipe compiles shaders at the first draw.
+            first = {{"render_ms", call_ms},
+                     {"wall_ms", r->stats.draw_submit_ms},
+                     {"gpu_ms", frame_gpu ? nlohmann::json(*frame_gpu) : nlohmann::json()},
+                     {"pipelines_built", r->stats.pipelines_built}};
+        } else if (i > b.warmup) {
+            wall.push_back(r->stats.draw_submit_ms);
+            if (frame_gpu) {
+                gpu.push_back(*frame_gpu);
+            }
+            for (const render::PassTime& p : r->stats.passes) {
+                if (p.gpu_ms) {
+                    passes[p.name].push_back(*p.gpu_ms);
+                }
+            }
+        }
+    }
+    if (auto v = (*session)->check_validation(); !v) {
+        return exit_failure(v.error());
+    }
+    nlohmann::json pass_json = nlohmann::json::object();
+    for (const auto& [name, times] : passes) {
+        pass_json[name] = summary(times);
+    }
+    const nlohmann::json out = {
+        {"scene", b.render.scene},  {"device", ctx.device_info().name},
+        {"size", b.render.size},    {"msaa", b.render.msaa},
+        {"frames", b.frames},       {"warmup", b.warmup},
+        {"scene_load_ms", load_ms}, {"upload_ms", prepare_ms},
+        {"first_frame", first},     {"gpu_ms", summary(gpu)},
+        {"wall_ms", summary(wall)}, {"passes", pass_json},
+    };
+    std::printf("%s\n", out.dump(2).c_str());
+    return kExitOk;
+}
+
+}  // namespace texel::cli
