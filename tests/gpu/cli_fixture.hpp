@@ -42,7 +42,7 @@ protected:
     // Arguments are passed through the shell in single quotes (none of ours contain one).
     // Every render runs with validation on. `env` is prepended as VAR=value assignments.
     ProcessResult texel(std::vector<std::string> args, const std::string& env = "") {
-        if (!args.empty() && args[0] == "render" &&
+        if (!args.empty() && (args[0] == "render" || args[0] == "batch" || args[0] == "bench") &&
             std::find(args.begin(), args.end(), "--validate") == args.end()) {
             args.push_back("--validate");
         }

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "texel/cli_options.hpp"
+#include "texel/jobs.hpp"
 
 namespace texel::cli {
 namespace {
@@ -154,6 +155,64 @@ TEST(Cli, BackgroundColours) {
                 << r.error().message;
         }
     }
+}
+
+}  // namespace
+}  // namespace texel::cli
+
+namespace texel::cli {
+namespace {
+
+TEST(CliJobs, OutputPatternsTakeOneIntegerConversion) {
+    EXPECT_EQ(*format_output_pattern("out_%03d.png", 7), "out_007.png");
+    EXPECT_EQ(*format_output_pattern("%d.exr", 12), "12.exr");
+    EXPECT_EQ(*format_output_pattern("a%%b_%2d.png", 3), "a%b_ 3.png");
+    EXPECT_EQ(*format_output_pattern("v%05d.png", 123456), "v123456.png");
+    EXPECT_FALSE(format_output_pattern("out.png", 0).ok());
+    EXPECT_FALSE(format_output_pattern("%d_%d.png", 0).ok());
+    EXPECT_FALSE(format_output_pattern("%s.png", 0).ok());
+    EXPECT_FALSE(format_output_pattern("%x.png", 0).ok());
+    EXPECT_FALSE(format_output_pattern("out_%", 0).ok());
+    EXPECT_FALSE(format_output_pattern("%099d.png", 0).ok()) << "absurd widths are refused";
+}
+
+TEST(CliJobs, JobListsMapKeysToRenderOptions) {
+    auto jobs = parse_jobs(R"([
+        {"scene": "a.gltf", "output": "a.png", "size": "64x32", "msaa": 4, "camera": 1,
+         "azimuth": 45.5, "distance-scale": 2, "tonemap": "none", "exposure": -1,
+         "default-anisotropy": 4, "filter": "ripmap", "uv-map": "box", "uv-method": "centroid",
+         "background": "transparent", "texture": "t.png", "gltf-scene": 2},
+        {"scene": "b.gltf", "output": "b.png", "device": "0"},
+        {"scene": "c.gltf", "output": "c.png", "fov": "wide"},
+        3
+    ])");
+    ASSERT_TRUE(jobs.ok()) << jobs.error().message;
+    ASSERT_EQ(jobs->size(), 4u);
+    const auto& a = (*jobs)[0].options;
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    EXPECT_EQ(a->scene, "a.gltf");
+    EXPECT_EQ(a->size, "64x32");
+    EXPECT_EQ(a->msaa, 4u);
+    EXPECT_EQ(a->camera, "1");
+    EXPECT_FLOAT_EQ(*a->azimuth, 45.5f);
+    EXPECT_FLOAT_EQ(*a->distance_scale, 2.0f);
+    EXPECT_EQ(a->tonemap, "none");
+    EXPECT_FLOAT_EQ(a->exposure, -1.0f);
+    EXPECT_FLOAT_EQ(*a->default_anisotropy, 4.0f);
+    EXPECT_EQ(a->filter, "ripmap");
+    EXPECT_EQ(a->uv_map, "box");
+    EXPECT_TRUE(a->uv_method_given);
+    EXPECT_EQ(a->background, "transparent");
+    EXPECT_EQ(a->texture, "t.png");
+    EXPECT_EQ(a->gltf_scene, 2);
+    EXPECT_NE((*jobs)[1].options.error().message.find("job 1: \"device\" applies to the whole"),
+              std::string::npos);
+    EXPECT_NE((*jobs)[2].options.error().message.find("job 2: \"fov\" must be a number"),
+              std::string::npos);
+    EXPECT_NE((*jobs)[3].options.error().message.find("job 3: not an object"), std::string::npos);
+    EXPECT_EQ((*jobs)[3].scene, "?");
+    EXPECT_FALSE(parse_jobs("[").ok());
+    EXPECT_FALSE(parse_jobs("{}").ok());
 }
 
 }  // namespace

@@ -1,0 +1,153 @@
+// texel batch, texel render --turntable and texel bench, run as a user runs them.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "gpu/cli_fixture.hpp"
+#include "image/image_io.hpp"
+
+namespace texel::test {
+namespace {
+
+void write_text(const fs::path& path, const std::string& text) {
+    std::ofstream(path) << text;
+}
+
+TEST_F(Cli, BatchRunsEveryJobAndReportsTheOneThatFails) {
+    write_text(out("jobs.json"), R"([
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("a.png") + R"(", "size": "64x64"},
+        {"scene": ")" + out("missing.gltf") +
+                                     R"(", "output": ")" + out("b.png") + R"("},
+        {"scene": "builtin:cube", "output": ")" +
+                                     out("c.png") + R"(", "size": "64x48", "msaa": 4}
+    ])");
+    const auto r = texel({"batch", out("jobs.json")});
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    // The failing job: its index, its scene and why.
+    EXPECT_NE(r.err.find("job 1 (" + out("missing.gltf") + ") failed"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("not found"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out("b.png")));
+    // Progress for every job, and the others' outputs exactly as texel render writes them.
+    EXPECT_NE(r.err.find("[1/3]"), std::string::npos);
+    EXPECT_NE(r.err.find("[3/3]"), std::string::npos);
+    ASSERT_TRUE(fs::exists(out("a.png")));
+    ASSERT_TRUE(fs::exists(out("c.png")));
+    ASSERT_EQ(texel({"render", "builtin:cube", "-o", out("c_alone.png"), "--size", "64x48",
+                     "--msaa", "4"})
+                  .exit_code,
+              0);
+    EXPECT_EQ(*image::load_image(out("c.png")), *image::load_image(out("c_alone.png")));
+}
+
+TEST_F(Cli, BatchSharesOneSceneUploadAcrossItsJobs) {
+    write_text(out("jobs.json"), R"([
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("a.png") + R"(", "size": "64x64",
+         "azimuth": 10},
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("b.png") + R"(", "size": "64x64",
+         "azimuth": 100, "tonemap": "none"},
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("c.exr") + R"(", "size": "32x32"}
+    ])");
+    const auto r = texel({"batch", out("jobs.json"), "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("scenes loaded: 1, uploads: 1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("jobs: 3 (0 failed)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("job 2: "), std::string::npos) << r.out;
+    ASSERT_EQ(texel({"render", "builtin:sphere", "-o", out("b_alone.png"), "--size", "64x64",
+                     "--azimuth", "100", "--tonemap", "none"})
+                  .exit_code,
+              0);
+    EXPECT_EQ(*image::load_image(out("b.png")), *image::load_image(out("b_alone.png")));
+    EXPECT_NE(*image::load_image(out("a.png")), *image::load_image(out("b.png")));
+}
+
+TEST_F(Cli, BatchJobsWithBadKeysFailAloneAndNameTheJob) {
+    write_text(out("jobs.json"), R"([
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("a.png") + R"(", "colour": 3},
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("b.png") + R"(", "msaa": "four"},
+        {"scene": "builtin:sphere"},
+        {"scene": "builtin:sphere", "output": ")" +
+                                     out("d.png") + R"(", "size": "32x32"}
+    ])");
+    const auto r = texel({"batch", out("jobs.json")});
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("job 0: unknown key \"colour\""), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("job 1: \"msaa\" must be 1 or 4"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("job 2: \"scene\" and \"output\" are required"), std::string::npos);
+    EXPECT_FALSE(fs::exists(out("a.png")));
+    EXPECT_FALSE(fs::exists(out("b.png")));
+    EXPECT_TRUE(fs::exists(out("d.png")));
+}
+
+TEST_F(Cli, MalformedJobListsAreUsageErrorsThatWriteNothing) {
+    write_text(out("jobs.json"), R"([{"scene": "builtin:sphere", "output": "x.png"},)");
+    const std::vector<std::string> args = {"batch", out("jobs.json")};
+    expect_failure(args, "jobs.json: not valid JSON", 2);
+    write_text(out("jobs.json"), R"({"scene": "builtin:sphere"})");
+    expect_failure(args, "the top level must be a list", 2);
+    expect_failure({"batch", out("none.json")}, "none.json: cannot read the job list", 1);
+}
+
+TEST_F(Cli, TurntableWritesEvenlySpacedViews) {
+    const auto r = texel(
+        {"render", "builtin:cube", "--turntable", "3", "-o", out("t_%02d.png"), "--size", "48x48"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* name : {"t_00.png", "t_01.png", "t_02.png"}) {
+        EXPECT_TRUE(fs::exists(out(name))) << name;
+    }
+    // View 1 is 120 degrees on from the default azimuth of 30.
+    ASSERT_EQ(texel({"render", "builtin:cube", "--azimuth", "150", "-o", out("one.png"), "--size",
+                     "48x48"})
+                  .exit_code,
+              0);
+    EXPECT_EQ(*image::load_image(out("t_01.png")), *image::load_image(out("one.png")));
+    EXPECT_NE(*image::load_image(out("t_00.png")), *image::load_image(out("t_01.png")));
+}
+
+TEST_F(Cli, TurntableNeedsAPatternAndTheAutomaticCamera) {
+    expect_failure({"render", "builtin:cube", "--turntable", "3", "-o", out("t.png")},
+                   "exactly one integer conversion", 2);
+    expect_failure({"render", "builtin:cube", "--turntable", "3", "-o", out("t_%s.png")},
+                   "one integer conversion", 2);
+    expect_failure({"render", "builtin:cube", "--turntable", "3", "--camera", "orbit:0,0", "-o",
+                    out("t_%d.png")},
+                   "cannot be combined with --camera", 2);
+}
+
+TEST_F(Cli, BenchPrintsJsonWithPositiveMedians) {
+    const auto r =
+        texel({"bench", "builtin:sphere", "--size", "64x64", "--frames", "4", "--warmup", "1"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << r.out;
+    EXPECT_EQ(j["frames"], 4);
+    EXPECT_EQ(j["wall_ms"]["samples"], 4);
+    EXPECT_GT(j["wall_ms"]["median"].get<double>(), 0.0);
+    EXPECT_GE(j["wall_ms"]["median"].get<double>(), j["wall_ms"]["min"].get<double>());
+    EXPECT_GE(j["wall_ms"]["iqr"].get<double>(), 0.0);
+    EXPECT_GT(j["gpu_ms"]["median"].get<double>(), 0.0);
+    EXPECT_TRUE(j["passes"].contains("scene"));
+    EXPECT_GT(j["first_frame"]["render_ms"].get<double>(), 0.0);
+    EXPECT_EQ(j["first_frame"]["pipelines_built"], 2);
+}
+
+TEST_F(Cli, StatsPrintOnePassLineEach) {
+    const auto r =
+        texel({"render", "builtin:sphere", "-o", out("s.png"), "--size", "32x32", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* pass : {"\npass: scene ", "\npass: tonemap ", "\npass: readback "}) {
+        EXPECT_NE(r.out.find(pass), std::string::npos) << pass << " in\n" << r.out;
+    }
+    EXPECT_NE(r.out.find(" ms\n", r.out.find("\npass: scene ")), std::string::npos);
+}
+
+}  // namespace
+}  // namespace texel::test
