@@ -13,18 +13,18 @@
 
 namespace texel::render {
 
-const VertexStream kVertexStreams[3] = {
-    {kFeatureNormalMap, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::tangents,
+const VertexStream kVertexStreams[kVertexStreamCount] = {
+    {kFeatureNormalMap, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT,
      "tangent (for its normal-mapped material)",
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.tangents.data(), m.tangents.size());
      }},
-    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, &GpuMesh::colors,
+    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT,
      "vertex colour",
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.colors.data(), m.colors.size());
      }},
-    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT, &GpuMesh::uv1,
+    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT,
      "TEXCOORD_1 coordinate",
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.uv1.data(), m.uv1.size());
@@ -346,7 +346,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         gm.vertices = std::move(*vb);
         gm.indices = std::move(*ib);
         // The optional per-vertex streams, each uploaded only when a drawn variant reads it.
-        for (const VertexStream& stream : kVertexStreams) {
+        for (std::size_t k = 0; k < kVertexStreamCount; ++k) {
+            const VertexStream& stream = kVertexStreams[k];
             if (!(stream_features[i] & stream.feature)) {
                 continue;
             }
@@ -360,7 +361,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
             auto b = upload_buffer(ctx, values, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                                    "mesh \"" + mesh.name + "\" " + stream.what);
             TEXEL_TRY(b);
-            gm.*stream.buffer = std::move(*b);
+            gm.streams[k] = std::move(*b);
             g.buffer_bytes += bytes;
         }
         gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());

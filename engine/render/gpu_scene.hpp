@@ -6,6 +6,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -21,13 +22,14 @@
 
 namespace texel::render {
 
+inline constexpr std::size_t kVertexStreamCount = 3;  // kVertexStreams below
+
 struct GpuMesh {
     vk::Buffer vertices;
     vk::Buffer indices;
-    std::optional<vk::Buffer> tangents;  // only when a normal-mapped material draws the mesh
-    std::optional<vk::Buffer>
-        colors;  // only when the mesh has vertex colours and a lit or unlit variant reads them
-    std::optional<vk::Buffer> uv1;  // only when some material draws the mesh with TEXCOORD_1
+    // The optional streams, indexed like kVertexStreams; each only when a drawn variant
+    // reads it (tangents for normal maps, vertex colours, TEXCOORD_1).
+    std::array<std::optional<vk::Buffer>, kVertexStreamCount> streams;
     std::uint32_t index_count = 0;
 };
 
@@ -39,12 +41,11 @@ struct VertexStream {
     std::uint32_t location;
     std::uint32_t stride;
     VkFormat format;
-    std::optional<vk::Buffer> GpuMesh::*buffer;
     const char* what;  // for messages: "tangent (for its normal-mapped material)"
     // The mesh's values: their address and count (one per vertex when present).
     std::pair<const void*, std::size_t> (*values)(const scene::Mesh&);
 };
-extern const VertexStream kVertexStreams[3];
+extern const VertexStream kVertexStreams[kVertexStreamCount];
 
 struct GpuTexture {
     std::shared_ptr<const vk::Texture>

@@ -429,9 +429,10 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
         const VkDeviceSize offset = 0;
         const VkBuffer vb = mesh.vertices.handle();
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-        for (const VertexStream& v : kVertexStreams) {
-            if ((d.features & v.feature) && (mesh.*v.buffer)) {
-                const VkBuffer b = (mesh.*v.buffer)->handle();
+        for (std::size_t k = 0; k < kVertexStreamCount; ++k) {
+            const VertexStream& v = kVertexStreams[k];
+            if ((d.features & v.feature) && mesh.streams[k]) {
+                const VkBuffer b = mesh.streams[k]->handle();
                 vkCmdBindVertexBuffers(cmd, v.binding, 1, &b, &offset);
             }
         }
