@@ -122,8 +122,13 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
             settings.msaa = o.msaa;
             std::vector<double> times;
             Row row{texture_name, preset.name};
+            // One upload per preset; every timed frame renders it again.
+            auto prepared = renderer.prepare(s);
+            if (!prepared) {
+                return fail(prepared.error());
+            }
             for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
-                auto frame = renderer.render(s, settings);
+                auto frame = renderer.render(**prepared, settings);
                 if (!frame) {
                     return fail(frame.error());
                 }
