@@ -19,13 +19,11 @@ const VertexStream kVertexStreams[kVertexStreamCount] = {
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.tangents.data(), m.tangents.size());
      }},
-    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT,
-     "vertex colour",
+    {kFeatureVertexColor, 2, 4, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT, "vertex colour",
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.colors.data(), m.colors.size());
      }},
-    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT,
-     "TEXCOORD_1 coordinate",
+    {kFeatureUv1, 3, 5, sizeof(glm::vec2), VK_FORMAT_R32G32_SFLOAT, "TEXCOORD_1 coordinate",
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.uv1.data(), m.uv1.size());
      }},

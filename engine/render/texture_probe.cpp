@@ -1,10 +1,9 @@
 #include "render/texture_probe.hpp"
 
+#include "render/pass.hpp"
 #include "render/pipeline.hpp"
 #include "shader/shader_compiler.hpp"
-#include "vk/barrier.hpp"
 #include "vk/buffer.hpp"
-#include "vk/commands.hpp"
 #include "vk/context.hpp"
 #include "vk/descriptors.hpp"
 
@@ -61,16 +60,17 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
         .update(ctx.device());
 
     const auto count = static_cast<std::uint32_t>(points.size());
-    TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, *pipeline);
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0,
-                                nullptr);
-        vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof count, &count);
-        vkCmdDispatch(cmd, (count + 63) / 64, 1, 1);
-        vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
-                           VK_ACCESS_2_HOST_READ_BIT);
-    }));
+    // One pass; the pass list makes its buffer writes visible to the host read below.
+    const Pass probe{"probe", {}, [&](VkCommandBuffer cmd) {
+                         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, *pipeline);
+                         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1,
+                                                 &set, 0, nullptr);
+                         vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                                            sizeof count, &count);
+                         vkCmdDispatch(cmd, (count + 63) / 64, 1, 1);
+                     }};
+    ImageStates states;
+    TEXEL_TRY(run_passes(ctx, std::span<const Pass>(&probe, 1), states));
     std::vector<glm::vec4> results(points.size());
     out->read(results.data(), bytes);
     return results;

@@ -151,3 +151,20 @@ TEST_F(Cli, StatsPrintOnePassLineEach) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+TEST_F(Cli, DevicesListTheOptionalFeatures) {
+    const auto r = texel({"devices"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("optional features: "), std::string::npos) << r.out;
+    // lavapipe has tessellation (level 64) and non-seamless cube maps (LAVAPIPE.md).
+    if (r.out.find("llvmpipe") != std::string::npos) {
+        EXPECT_NE(r.out.find("tessellation (level 64)"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("non-seamless cube maps,"), std::string::npos) << r.out;
+    }
+}
+
+}  // namespace
+}  // namespace texel::test
