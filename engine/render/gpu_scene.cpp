@@ -184,6 +184,7 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers,
 }  // namespace
 
 MaterialUniforms material_uniforms(const scene::Material& m,
+                                   const std::vector<scene::Texture>& textures,
                                    const std::function<int(int)>& ripmap_table) {
     MaterialUniforms u{};
     for (int i = 0; i < 4; ++i) {
@@ -210,6 +211,12 @@ MaterialUniforms material_uniforms(const scene::Material& m,
         const int tex = m.texture(static_cast<scene::TextureSlot>(slot));
         u.uv_transform[2 * slot + 1][3] =
             static_cast<float>(tex >= 0 ? std::max(ripmap_table(tex), 0) : 0);
+        if (tex >= 0 && static_cast<std::size_t>(tex) < textures.size()) {
+            const scene::Sampler& s = textures[tex].sampler;
+            if (s.shader_filter == scene::ShaderFilter::Footprint) {
+                u.footprint_taps[slot] = static_cast<float>(std::clamp(s.footprint_taps, 1u, 16u));
+            }
+        }
     }
     return u;
 }
@@ -466,9 +473,9 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
     TEXEL_TRY(ubo);
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-        const MaterialUniforms u = render::material_uniforms(scene.materials[i], [&](int tex) {
-            return g.textures[tex] ? g.textures[tex]->ripmap_table : -1;
-        });
+        const MaterialUniforms u = render::material_uniforms(
+            scene.materials[i], scene.textures,
+            [&](int tex) { return g.textures[tex] ? g.textures[tex]->ripmap_table : -1; });
         ubo->write(&u, sizeof u, i * g.material_stride);
     }
     g.material_uniforms = std::move(*ubo);

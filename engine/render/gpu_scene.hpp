@@ -79,10 +79,14 @@ struct MaterialUniforms {
     float pad;
     // Per slot two rows; row 0's w = coordinate set, row 1's w = rip-map table index.
     float uv_transform[2 * scene::kSlotCount][4];
+    // Per slot: the footprint filter's most taps (0: the slot's sampler alone).
+    float footprint_taps[8];
 };
-static_assert(sizeof(MaterialUniforms) == 224);
-// `ripmap_table(texture index)` gives a texture's rip-map table index (or -1).
+static_assert(sizeof(MaterialUniforms) == 256);
+// `ripmap_table(texture index)` gives a texture's rip-map table index (or -1); `textures`
+// are the scene's (for each slot's footprint tap count).
 MaterialUniforms material_uniforms(const scene::Material& material,
+                                   const std::vector<scene::Texture>& textures,
                                    const std::function<int(int)>& ripmap_table);
 
 // The scene textures a draw with `features` samples (-1 where a slot is unused).

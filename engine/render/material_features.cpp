@@ -10,6 +10,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureBaseColorTexture, "BASE_COLOR_TEXTURE"},
     {kFeatureMipLevelView, "MIP_LEVEL_VIEW"},
     {kFeatureRipmap, "RIPMAP"},
+    {kFeatureFootprint, "FOOTPRINT"},
     {kFeaturePbr, "PBR"},
     {kFeatureMetallicRoughnessTexture, "METALLIC_ROUGHNESS_TEXTURE"},
     {kFeatureNormalMap, "NORMAL_MAP"},
@@ -53,6 +54,10 @@ std::uint32_t with_slot_filters(const scene::Scene& scene, const scene::Material
         if (filter == SlotFilter::Ripmap) {
             f |= kFeatureRipmap;
         }
+        if (scene.textures[tex].sampler.shader_filter == scene::ShaderFilter::Footprint &&
+            filter == SlotFilter::Hardware) {
+            f |= kFeatureFootprint;
+        }
     }
     return f;
 }
@@ -70,6 +75,8 @@ SlotFilter sampler_slot_filter(const scene::Sampler& s) {
             return SlotFilter::BicubicBSpline;
         case scene::ShaderFilter::BicubicCatmullRom:
             return SlotFilter::CatmullRom;
+        case scene::ShaderFilter::Footprint:
+            break;  // a Hardware slot with a tap count (kFeatureFootprint)
     }
     return SlotFilter::Hardware;
 }

@@ -16,7 +16,10 @@ namespace texel::render {
 
 enum MaterialFeature : std::uint32_t {
     kFeatureBaseColorTexture = 1u << 0,
-    // Bits 1 and 2 are free.
+    // Some slot reads with the footprint filter (its Hardware slots with a tap count in the
+    // material block, Material::footprint_taps; the others keep the sampler).
+    kFeatureFootprint = 1u << 1,
+    // Bit 2 is free.
     kFeatureMipLevelView = 1u << 3,  // debug: colour by the mip level sampled
     kFeatureRipmap = 1u << 4,  // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
     kFeaturePbr = 1u << 5,     // metallic-roughness shading

@@ -62,6 +62,12 @@ std::vector<FilterPreset> render_filter_presets() {
         s.shader_filter = filter;
         p.push_back({name, s});
     }
+    for (std::uint32_t taps : {2u, 4u, 8u}) {
+        Sampler s = make(Filter::Linear, Filter::Linear, MipFilter::Linear);
+        s.shader_filter = ShaderFilter::Footprint;
+        s.footprint_taps = taps;
+        p.push_back({"footprint-" + std::to_string(taps), s});
+    }
     return p;
 }
 

@@ -25,7 +25,8 @@ std::vector<FilterPreset> magnification_presets();
 
 // What `texel render --filter` accepts (and the filtering report measures): the
 // minification presets, then bicubic-bspline and catmull-rom (bicubic where magnified,
-// trilinear where minified).
+// trilinear where minified), then footprint-2, -4 and -8 (shader anisotropic filtering with
+// at most that many trilinear taps per pixel).
 std::vector<FilterPreset> render_filter_presets();
 
 // The render_filter_presets() entry called `name`, or nothing.

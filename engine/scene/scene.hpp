@@ -48,7 +48,10 @@ enum class Wrap : std::uint8_t {
 enum class Border : std::uint8_t { TransparentBlack, OpaqueBlack, OpaqueWhite, Custom };
 // Filtering done in the shader on top of the sampler (lavapipe has no VK_EXT_filter_cubic):
 // bicubic from bilinear taps on the level textureQueryLod picks.
-enum class ShaderFilter : std::uint8_t { None, BicubicBSpline, BicubicCatmullRom };
+// Footprint: anisotropic minification in the shader (shaders/include/footprint.glsl): up
+// to Sampler::footprint_taps trilinear taps along the major axis of the pixel's footprint
+// ellipse, at the level of detail of its minor axis.
+enum class ShaderFilter : std::uint8_t { None, BicubicBSpline, BicubicCatmullRom, Footprint };
 // Rip-map minification in the shader (image/ripmap.hpp): every rectangular level, or only
 // those within a 2:1 or 4:1 reduction ratio of each other. Replaces the mip chain.
 enum class RipMap : std::uint8_t { None, Full, Ratio2, Ratio4 };
@@ -72,6 +75,7 @@ struct Sampler {
     float min_lod = 0.0f;
     float max_lod = 1000.0f;  // VK_LOD_CLAMP_NONE
     ShaderFilter shader_filter = ShaderFilter::None;
+    std::uint32_t footprint_taps = 4;  // ShaderFilter::Footprint: most taps per pixel (1..16)
     RipMap ripmap = RipMap::None;
 };
 

@@ -12,6 +12,7 @@
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
 #include "image/pyramid.hpp"
+#include "image/ripmap.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/procedural.hpp"
@@ -23,8 +24,11 @@ namespace {
 struct Row {
     std::string texture;
     std::string setting;
+    std::string same_image_as;  // the other settings whose images are bit-identical
     double rmse = 0, psnr = 0, max_abs = 0;
-    double gpu_ms = 0, gpu_min = 0, gpu_max = 0;
+    std::vector<double> gpu, wall;  // per timed frame (pooled over a group)
+    double gpu_median = 0, gpu_min = 0, gpu_iqr = 0, wall_median = 0;
+    bool noisy = false;  // IQR above 25 % of the median
     std::uint64_t texture_bytes = 0;
     bool pareto = false;
 };
@@ -52,18 +56,39 @@ image::Image encode_display(const image::Image& linear, std::uint32_t factor) {
     return out;
 }
 
-double median(std::vector<double> v) {
+double percentile(std::vector<double> v, double q) {
+    if (v.empty()) {
+        return 0.0;
+    }
     std::sort(v.begin(), v.end());
-    return v.empty()
-               ? 0.0
-               : (v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]));
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const auto lo = static_cast<std::size_t>(pos);
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
 }
 
+void summarise(Row& r) {
+    r.gpu_median = percentile(r.gpu, 0.5);
+    r.gpu_min = r.gpu.empty() ? 0.0 : *std::min_element(r.gpu.begin(), r.gpu.end());
+    r.gpu_iqr = percentile(r.gpu, 0.75) - percentile(r.gpu, 0.25);
+    r.wall_median = percentile(r.wall, 0.5);
+    r.noisy = r.gpu_iqr > 0.25 * r.gpu_median;
+}
+
+// A row is on the front when no other row of its texture is at least as good in both
+// error and median time and better in one. A noisy row's time cannot be trusted: it is on
+// the front only when no other row has an error as low as its own.
 void mark_pareto(std::vector<Row>& rows) {
     for (Row& p : rows) {
         p.pareto = std::none_of(rows.begin(), rows.end(), [&](const Row& q) {
-            return &q != &p && q.texture == p.texture && q.gpu_ms <= p.gpu_ms && q.rmse <= p.rmse &&
-                   (q.gpu_ms < p.gpu_ms || q.rmse < p.rmse);
+            if (&q == &p || q.texture != p.texture) {
+                return false;
+            }
+            if (p.noisy) {
+                return q.rmse <= p.rmse;
+            }
+            return q.gpu_median <= p.gpu_median && q.rmse <= p.rmse &&
+                   (q.gpu_median < p.gpu_median || q.rmse < p.rmse);
         });
     }
 }
@@ -87,7 +112,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     const std::pair<std::string, image::Image> textures[] = {
         {"checker", plane->textures[0].pixels}, {"text", scene::text_like_texture(256)}};
     const auto presets = scene::render_filter_presets();
-    const std::size_t total = std::size(textures) * (presets.size() + 1);
+    const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames));
     std::size_t step = 0;
     auto progress = [&](const std::string& what) {
         std::fprintf(stderr, "\r[%zu/%zu] %-40s", ++step, total, what.c_str());
@@ -96,44 +121,48 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
 
     std::vector<Row> rows;
     for (const auto& [texture_name, pixels] : textures) {
-        scene::Scene s = *plane;
-        s.textures[0].pixels = pixels;
+        scene::Scene base = *plane;
+        base.textures[0].pixels = pixels;
         // Reference: supersampled, level 0 bilinear, box-filtered per output pixel.
         progress(texture_name + " reference (" + std::to_string(o.supersample) + "x" +
                  std::to_string(o.supersample) + " supersampled)");
-        s.textures[0].sampler = scene::minification_presets()[1].sampler;  // bilinear, level 0
+        base.textures[0].sampler = scene::minification_presets()[1].sampler;  // bilinear
         render::RenderSettings ref_settings;
         ref_settings.width = o.width * o.supersample;
         ref_settings.height = o.height * o.supersample;
         ref_settings.tonemap = render::Tonemap::None;
-        auto ref = renderer.render(s, ref_settings);
+        auto ref = renderer.render(base, ref_settings);
         if (!ref) {
             return fail(ref.error());
         }
         const image::Image reference = encode_display(ref->hdr, o.supersample);
 
-        for (const scene::FilterPreset& preset : presets) {
-            progress(texture_name + " " + preset.name);
-            s.textures[0].sampler = preset.sampler;
-            render::RenderSettings settings;
-            settings.width = o.width;
-            settings.height = o.height;
-            settings.tonemap = render::Tonemap::None;
-            settings.msaa = o.msaa;
-            std::vector<double> times;
-            Row row{texture_name, preset.name};
-            // One upload per preset; every timed frame renders it again.
-            auto prepared = renderer.prepare(s);
-            if (!prepared) {
-                return fail(prepared.error());
+        render::RenderSettings settings;
+        settings.width = o.width;
+        settings.height = o.height;
+        settings.tonemap = render::Tonemap::None;
+        settings.msaa = o.msaa;
+        // Every setting uploaded once, rendered twice untimed (pipelines, caches), its
+        // error measured on the first image.
+        std::vector<scene::Scene> scenes(presets.size(), base);
+        std::vector<std::shared_ptr<render::PreparedScene>> prepared;
+        std::vector<Row> measured;
+        std::vector<image::Image> images;
+        for (std::size_t k = 0; k < presets.size(); ++k) {
+            progress(texture_name + " " + presets[k].name);
+            scenes[k].textures[0].sampler = presets[k].sampler;
+            auto p = renderer.prepare(scenes[k]);
+            if (!p) {
+                return fail(p.error());
             }
-            for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
-                auto frame = renderer.render(**prepared, settings);
+            prepared.push_back(*p);
+            Row row{texture_name, presets[k].name};
+            for (int warm = 0; warm < 2; ++warm) {
+                auto frame = renderer.render(**p, settings);
                 if (!frame) {
                     return fail(frame.error());
                 }
-                times.push_back(frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
-                if (f == 0) {
+                if (warm == 0) {
                     auto d = image::compare_images(encode_display(frame->hdr, 1), reference,
                                                    {1.0f, 1.0});
                     if (!d) {
@@ -143,12 +172,46 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
                     row.psnr = d->psnr;
                     row.max_abs = d->max_abs;
                     row.texture_bytes = frame->stats.texture_bytes;
+                    images.push_back(std::move(frame->hdr));
                 }
             }
-            row.gpu_ms = median(times);
-            row.gpu_min = *std::min_element(times.begin(), times.end());
-            row.gpu_max = *std::max_element(times.begin(), times.end());
-            rows.push_back(row);
+            measured.push_back(row);
+        }
+        // Timed frames interleaved across the settings (A B C ... A B C ...), so a burst of
+        // background load reaches all of them alike.
+        for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
+            progress(texture_name + " timing round " + std::to_string(f + 1) + "/" +
+                     std::to_string(o.frames));
+            for (std::size_t k = 0; k < presets.size(); ++k) {
+                auto frame = renderer.render(*prepared[k], settings);
+                if (!frame) {
+                    return fail(frame.error());
+                }
+                measured[k].gpu.push_back(
+                    frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
+                measured[k].wall.push_back(frame->stats.draw_submit_ms);
+            }
+        }
+        // Settings with bit-identical images are one group (one row, timings pooled).
+        std::vector<bool> merged(presets.size(), false);
+        for (std::size_t k = 0; k < presets.size(); ++k) {
+            if (merged[k]) {
+                continue;
+            }
+            Row group = measured[k];
+            for (std::size_t m = k + 1; m < presets.size(); ++m) {
+                if (!merged[m] && images[m] == images[k]) {
+                    merged[m] = true;
+                    group.same_image_as +=
+                        (group.same_image_as.empty() ? "" : " ") + measured[m].setting;
+                    group.gpu.insert(group.gpu.end(), measured[m].gpu.begin(),
+                                     measured[m].gpu.end());
+                    group.wall.insert(group.wall.end(), measured[m].wall.begin(),
+                                      measured[m].wall.end());
+                }
+            }
+            summarise(group);
+            rows.push_back(std::move(group));
         }
     }
     std::fprintf(stderr, "\n");
@@ -158,27 +221,67 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     mark_pareto(rows);
 
     std::ostringstream csv;
-    csv << "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_bytes,"
-           "pareto,msaa\n";
-    std::printf("%-8s %-24s %8s %8s %8s %10s %10s %s\n", "texture", "setting", "RMSE", "PSNR",
-                "max", "GPU ms", "tex bytes", "pareto");
+    csv << "texture,setting,same_image_as,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,"
+           "gpu_ms_iqr,wall_ms_median,noisy,texture_bytes,pareto,msaa\n";
+    std::printf("%-8s %-24s %8s %8s %9s %8s %9s %10s %s\n", "texture", "setting", "RMSE", "PSNR",
+                "GPU ms", "IQR", "wall ms", "tex bytes", "pareto");
     for (const Row& r : rows) {
-        char line[256];
-        std::snprintf(line, sizeof line, "%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%llu,%s,%u\n",
-                      r.texture.c_str(), r.setting.c_str(), r.rmse, r.psnr, r.max_abs, r.gpu_ms,
-                      r.gpu_min, r.gpu_max, static_cast<unsigned long long>(r.texture_bytes),
-                      r.pareto ? "yes" : "no", o.msaa);
+        char line[512];
+        std::snprintf(
+            line, sizeof line, "%s,%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%.3f,%s,%llu,%s,%u\n",
+            r.texture.c_str(), r.setting.c_str(), r.same_image_as.c_str(), r.rmse, r.psnr,
+            r.max_abs, r.gpu_median, r.gpu_min, r.gpu_iqr, r.wall_median, r.noisy ? "yes" : "no",
+            static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "no", o.msaa);
         csv << line;
-        std::printf("%-8s %-24s %8.5f %8.2f %8.4f %10.3f %10llu %s\n", r.texture.c_str(),
-                    r.setting.c_str(), r.rmse, r.psnr, r.max_abs, r.gpu_ms,
-                    static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "");
+        std::printf("%-8s %-24s %8.5f %8.2f %9.3f %8.3f %9.3f %10llu %s%s%s\n", r.texture.c_str(),
+                    r.setting.c_str(), r.rmse, r.psnr, r.gpu_median, r.gpu_iqr, r.wall_median,
+                    static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "",
+                    r.noisy ? " (noisy)" : "",
+                    r.same_image_as.empty() ? "" : (" = " + r.same_image_as).c_str());
+    }
+
+    // Memory: each claim of the lecture notes against the measured extra bytes over the base
+    // level (level data), and the rip-map atlas as allocated (its packing waste).
+    std::ostringstream mem;
+    mem << "what,claimed_extra,measured_extra,atlas_extra,atlas_waste,verdict\n";
+    std::printf("\n%-28s %8s %9s %9s %8s %s\n", "memory (256x256 RGBA8)", "claimed", "measured",
+                "atlas", "waste", "verdict");
+    const std::uint32_t side = 256;
+    const double base_bytes = static_cast<double>(side) * side * 4;
+    struct Claim {
+        const char* what;
+        const char* setting;
+        double claimed;
+        std::uint32_t ratio_limit;  // rip-maps; ~0u for the mip chain
+    };
+    const Claim claims[] = {{"mip chain (square)", "linear-mipmap-linear", 1.0 / 3.0, ~0u},
+                            {"rip-map, all levels", "ripmap", 3.0, 0},
+                            {"rip-map 2:1", "ripmap-2:1", 2.0 / 3.0, 1},
+                            {"rip-map 4:1", "ripmap-4:1", 5.0 / 6.0, 2}};
+    for (const Claim& c : claims) {
+        const auto row = std::find_if(rows.begin(), rows.end(), [&](const Row& r) {
+            return r.setting == c.setting || r.same_image_as.find(c.setting) != std::string::npos;
+        });
+        const double allocated = row == rows.end() ? 0.0 : static_cast<double>(row->texture_bytes);
+        const double measured = c.ratio_limit == ~0u
+                                    ? allocated / base_bytes - 1.0
+                                    : image::ripmap_size_ratio(side, side, c.ratio_limit) - 1.0;
+        const double atlas = allocated / base_bytes - 1.0;
+        const double waste = c.ratio_limit == ~0u ? 0.0 : (atlas - measured) / (1.0 + atlas);
+        const bool confirmed = std::fabs(measured - c.claimed) <= 0.02 * (1.0 + c.claimed);
+        char line[256];
+        std::snprintf(line, sizeof line, "%s,%.4f,%.4f,%.4f,%.4f,%s\n", c.what, c.claimed, measured,
+                      atlas, waste, confirmed ? "confirmed" : "wrong");
+        mem << line;
+        std::printf("%-28s %8.4f %9.4f %9.4f %7.1f%% %s\n", c.what, c.claimed, measured, atlas,
+                    100.0 * waste, confirmed ? "confirmed" : "wrong");
     }
 
     image::PlotSpec plot;
     plot.title = "texture filtering: error against GPU time (" + std::to_string(o.width) + "x" +
                  std::to_string(o.height) + ", MSAA " + std::to_string(o.msaa) +
                  ", filled = Pareto front)";
-    plot.x_label = "scene pass GPU time, ms (median, log scale)";
+    plot.x_label = "scene pass GPU time, ms (timestamps; median, log scale)";
     plot.y_label = "RMSE vs supersampled reference";
     plot.log_x = true;
     const float colors[2][3] = {{0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}};
@@ -188,7 +291,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         std::copy(colors[t], colors[t] + 3, series.color);
         for (const Row& r : rows) {
             if (r.texture == textures[t].first) {
-                series.points.push_back({r.gpu_ms, r.rmse, r.setting, r.pareto});
+                series.points.push_back({r.gpu_median, r.rmse, r.setting, r.pareto});
             }
         }
         plot.series.push_back(series);
@@ -204,6 +307,9 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     }
     if (auto s2 = image::save_image(dir / "filtering.png", *png); !s2) {
         return fail(s2.error());
+    }
+    if (auto s3 = write_file_atomic(dir / "filtering_memory.csv", mem.str()); !s3) {
+        return fail(s3.error());
     }
     std::printf("wrote %s and %s\n", (dir / "filtering.csv").c_str(),
                 (dir / "filtering.png").c_str());

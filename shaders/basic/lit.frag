@@ -49,7 +49,8 @@ vec2 slot_uv(int slot) {
 // A slot's texture through the slot's filter (shaders/include/texture_filter.glsl); row 1's
 // w of the slot's transform holds its rip-map table index.
 vec4 sample_slot(sampler2D tex, int slot, int kind) {
-    return sample_filtered(tex, slot_uv(slot), kind, int(material.uv_transform[2 * slot + 1].w));
+    return sample_filtered(tex, slot_uv(slot), kind, int(material.uv_transform[2 * slot + 1].w),
+                           material.footprint_taps[slot / 4][slot % 4]);
 }
 
 // Debug slot views: one slot's filtered value, unshaded (black without its texture).

@@ -21,6 +21,9 @@ layout(set = 1, binding = 0, std140) uniform Material {
     float pad;
     // Per texture slot, two rows of the 2x3 coordinate transform; row 0's w is the set.
     vec4 uv_transform[10];
+    // Per slot (x, y, z, w of [0], then x of [1]): the footprint filter's most taps, 0 for
+    // the slot's sampler alone.
+    vec4 footprint_taps[2];
 } material;
 
 #ifdef HAVE_BASE_COLOR_TEXTURE

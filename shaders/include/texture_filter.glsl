@@ -9,6 +9,9 @@
 #ifdef HAVE_RIPMAP
 #include <ripmap.glsl>
 #endif
+#ifdef HAVE_FOOTPRINT
+#include <footprint.glsl>
+#endif
 
 #define FILTER_HARDWARE 0
 #define FILTER_BICUBIC_BSPLINE 1
@@ -32,9 +35,15 @@
 #endif
 
 // Reads `tex` at `uv` with filter `kind`. Must be called in uniform control flow (it takes
-// screen-space derivatives). `rip_table` is the slot's table in the rip-map buffer.
-vec4 sample_filtered(sampler2D tex, vec2 uv, int kind, int rip_table) {
+// screen-space derivatives). `rip_table` is the slot's table in the rip-map buffer;
+// `footprint_taps` the slot's most footprint taps (0: the hardware sampler).
+vec4 sample_filtered(sampler2D tex, vec2 uv, int kind, int rip_table, float footprint_taps) {
     if (kind == FILTER_HARDWARE) {
+#ifdef HAVE_FOOTPRINT
+        if (footprint_taps > 0.0) {
+            return sample_footprint(tex, uv, dFdx(uv), dFdy(uv), footprint_taps);
+        }
+#endif
         return texture(tex, uv);
     }
     vec2 dx = dFdx(uv);

@@ -372,28 +372,34 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
     const ProcessResult r = texel({"report", "filtering", "-o", out("filtering"), "--size", "96x60",
                                    "--supersample", "8", "--frames", "3", "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("[32/32]"), std::string::npos) << "progress line";
+    // 2 textures x (18 presets + the reference + 3 interleaved timing rounds).
+    EXPECT_NE(r.err.find("[44/44]"), std::string::npos) << "progress line";
     EXPECT_TRUE(fs::exists(out("filtering") + "/filtering.png"));
     std::ifstream csv(out("filtering") + "/filtering.csv");
     std::string line;
     std::getline(csv, line);
     EXPECT_EQ(line,
-              "texture,setting,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,gpu_ms_max,texture_"
-              "bytes,pareto,msaa");
+              "texture,setting,same_image_as,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,"
+              "gpu_ms_iqr,wall_ms_median,noisy,texture_bytes,pareto,msaa");
     std::map<std::string, double> rmse;
-    int pareto = 0, rows = 0;
+    int pareto = 0, settings = 0;
     while (std::getline(csv, line)) {
-        ++rows;
         std::stringstream fields(line);
-        std::string texture, setting, value;
+        std::string texture, setting, same, value;
         std::getline(fields, texture, ',');
         std::getline(fields, setting, ',');
+        std::getline(fields, same, ',');
         std::getline(fields, value, ',');
-        rmse[texture + "/" + setting] = std::stod(value);
+        // A group of bit-identical settings is one row naming the others.
+        std::stringstream members(setting + " " + same);
+        for (std::string m; members >> m;) {
+            rmse[texture + "/" + m] = std::stod(value);
+            ++settings;
+        }
         pareto += line.find(",yes,") != std::string::npos;
         EXPECT_EQ(line.find("nan"), std::string::npos) << line;
     }
-    EXPECT_EQ(rows, 30);  // 15 --filter presets x 2 textures
+    EXPECT_EQ(settings, 36);  // 18 --filter presets x 2 textures, grouped or not
     EXPECT_GE(pareto, 2);
     // The reference is sound if better filters come closer to it.
     for (const char* t : {"checker", "text"}) {
@@ -402,7 +408,21 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
         EXPECT_GT(rmse[k + "/linear-mipmap-linear"], rmse[k + "/aniso-16"]) << t;
         EXPECT_GT(rmse[k + "/aniso-16"], 0.0) << t;
         EXPECT_GT(rmse[k + "/point"], rmse[k + "/ripmap"]) << t;
+        EXPECT_GT(rmse[k + "/linear-mipmap-linear"], rmse[k + "/footprint-8"]) << t;
+        EXPECT_GE(rmse[k + "/footprint-2"], rmse[k + "/footprint-8"]) << t;
     }
+    // The memory claims, each with a verdict.
+    std::ifstream mem(out("filtering") + "/filtering_memory.csv");
+    std::getline(mem, line);
+    EXPECT_EQ(line, "what,claimed_extra,measured_extra,atlas_extra,atlas_waste,verdict");
+    int claims = 0;
+    while (std::getline(mem, line)) {
+        ++claims;
+        EXPECT_TRUE(line.find(",confirmed") != std::string::npos ||
+                    line.find(",wrong") != std::string::npos)
+            << line;
+    }
+    EXPECT_EQ(claims, 4);
 }
 
 TEST_F(Cli, TwoPartMappingSampleMatchesGolden) {

@@ -269,7 +269,8 @@ TEST_F(Fidelity, EveryPresetWorksOnEverySlot) {
                 << d->max_abs * 255.0 << "/255";
         }
         // The filter did something of its own: the presets are not all one picture.
-        if (p.name == "ripmap" || p.name == "point" || p.name == "catmull-rom") {
+        if (p.name == "ripmap" || p.name == "point" || p.name == "catmull-rom" ||
+            p.name == "footprint-4") {
             s.textures[0].sampler = preset_sampler("linear-mipmap-linear");
             s.textures[0].sampler.wrap_s = scene::Wrap::ClampToEdge;
             s.textures[0].sampler.wrap_t = scene::Wrap::MirroredRepeat;
@@ -277,6 +278,36 @@ TEST_F(Fidelity, EveryPresetWorksOnEverySlot) {
             const auto trilinear = render(s, settings);
             EXPECT_FALSE(trilinear.ldr == out[2]) << p.name << " renders like trilinear";
         }
+    }
+}
+
+// The footprint filter: finite at a grazing angle (89.9 degrees) and where the coordinates
+// do not change across the pixel (zero derivatives: one tap at level 0, the texel itself),
+// and sharper than trilinear along the footprint's major axis.
+TEST_F(Fidelity, FootprintFilterStaysFiniteAtGrazingAnglesAndZeroDerivatives) {
+    scene::Texture t{"hashed", hashed(64, 64), image::TexelFormat::Rgba8Unorm};
+    // Zero derivatives: every vertex has the same coordinate, the centre of texel (5, 9).
+    const glm::vec2 texel_centre((5.0f + 0.5f) / 64.0f, (9.0f + 0.5f) / 64.0f);
+    scene::Scene flat = quad_scene(t, texel_centre, texel_centre);
+    flat.textures[0].sampler = preset_sampler("footprint-8");
+    const auto one = render(flat, small(16, 16));
+    expect_finite(one.hdr);
+    for (std::uint32_t c = 0; c < 3; ++c) {
+        EXPECT_NEAR(one.hdr.get(8, 8, c), t.pixels.get(5, 9, c), 1.0f / 255.0f) << c;
+    }
+    // 89.9 degrees: the plane seen almost edge on, far along it.
+    scene::Scene graze = quad_scene(t, {0.0f, 0.0f}, {200.0f, 200.0f});
+    graze.camera = scene::Camera{};
+    const float angle = glm::radians(89.9f);
+    graze.camera.pose = {
+        {0.0f, 0.5f * std::cos(angle), 0.5f}, {0.0f, 0.0f, -1.0f}, {0.0f, 1.0f, 0.0f}};
+    graze.camera.pose.target =
+        graze.camera.pose.eye + glm::vec3(0.0f, -std::cos(angle), -std::sin(angle));
+    graze.camera.fov_y_deg = 30.0f;
+    for (const char* name : {"footprint-2", "footprint-8"}) {
+        graze.textures[0].sampler = preset_sampler(name);
+        const auto r = render(graze, small(64, 48));
+        expect_finite(r.hdr);
     }
 }
 
