@@ -62,7 +62,11 @@ std::array<glm::vec3, 2> TexCoordMap::rows() const {
 
 Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect) {
     const Bounds b = scene.bounds();
-    const float radius = std::max(b.radius(), 1e-4f);
+    // A point-like scene still gets a view: at least the float spacing of its position
+    // (so a scene at 1e6 units is not framed tighter than its coordinates resolve), and
+    // never 0. A fixed floor (it was 1e-4) framed a 1e-6-unit scene as a speck.
+    const float radius = std::max(
+        b.radius(), std::max(glm::length(b.center()) * 1e-6f, std::numeric_limits<float>::min()));
     Camera c;
     c.name = "automatic";
     c.fov_y_deg = spec.fov_y_deg;

@@ -373,7 +373,7 @@ Command parse_command_line(int argc, const char* const* argv) {
             "uv-distortion: texture stretch of every two-part mapping on each built-in object "
             "(CSV)")
         ->required()
-        ->check(CLI::IsMember({"filtering", "uv-distortion"}));
+        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")

@@ -1,6 +1,7 @@
 #include "texel/commands.hpp"
 
 #include "texel/report_filtering.hpp"
+#include "texel/report_stability.hpp"
 #include "texel/report_uv_distortion.hpp"
 
 #include <algorithm>
@@ -117,6 +118,9 @@ int run_devices() {
 int run_report(const ReportOptions& o) {
     if (o.name == "uv-distortion") {
         return report_uv_distortion(o.output);
+    }
+    if (o.name == "stability") {
+        return report_stability(o.output, {o.validate, o.device});
     }
     auto size = parse_size(o.size);
     if (!size) {

@@ -1,0 +1,635 @@
+#include "texel/report_stability.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "common/render_session.hpp"
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "image/image_io.hpp"
+#include "image/mip.hpp"
+#include "image/texture_load.hpp"
+#include "math/camera.hpp"
+#include "math/quadratic.hpp"
+#include "math/two_part_mapping.hpp"
+#include "render/renderer.hpp"
+#include "scene/filter_presets.hpp"
+#include "scene/primitives.hpp"
+#include "scene/tangents.hpp"
+#include "texel/cli_options.hpp"
+#include "vk/texture.hpp"
+
+namespace texel::cli {
+namespace {
+namespace fs = std::filesystem;
+
+using Measure = Result<StabilityMeasure>;
+
+// |x - ref| in units of float's spacing at ref.
+double ulps(float x, long double ref) {
+    const auto r = static_cast<float>(ref);
+    const float ulp =
+        std::nextafter(std::fabs(r), std::numeric_limits<float>::infinity()) - std::fabs(r);
+    return static_cast<double>(std::fabs(static_cast<long double>(x) - ref) /
+                               static_cast<long double>(ulp));
+}
+
+// The exact roots of a x^2 + b x + c with the float coefficients, in long double.
+std::pair<long double, long double> exact_roots(float a, float b, float c) {
+    const long double la = a, lb = b, lc = c;
+    if (la == 0.0L) {
+        return {-lc / lb, -lc / lb};
+    }
+    const long double d = std::sqrt(lb * lb - 4.0L * la * lc);
+    const long double q = -0.5L * (lb + (lb >= 0.0L ? d : -d));
+    long double r0 = q / la, r1 = lc / q;
+    if (r0 > r1) {
+        std::swap(r0, r1);
+    }
+    return {r0, r1};
+}
+
+std::uint64_t count_nonfinite(std::initializer_list<double> values) {
+    std::uint64_t n = 0;
+    for (double v : values) {
+        n += !std::isfinite(v);
+    }
+    return n;
+}
+
+// Worst ulp error of the stable float solver's roots; the naive formula's beside it.
+Measure quadratic_case(float a, float b, float c) {
+    const auto roots = math::solve_quadratic(a, b, c);
+    const auto naive = math::solve_quadratic_naive(a, b, c);
+    const auto [e0, e1] = exact_roots(a, b, c);
+    StabilityMeasure m;
+    if (roots.count == 0) {
+        return make_error(ErrorCode::InvalidArgument, "no roots where two exist");
+    }
+    m.value = std::max(ulps(roots.x0, e0), roots.count == 2 ? ulps(roots.x1, e1) : 0.0);
+    m.nonfinite = count_nonfinite({roots.x0, roots.x1});
+    const double naive_err =
+        naive.count ? std::max(ulps(naive.x0, e0), naive.count == 2 ? ulps(naive.x1, e1) : 0.0)
+                    : std::numeric_limits<double>::infinity();
+    char d[128];
+    std::snprintf(d, sizeof d, "naive formula: %.3g ulps", naive_err);
+    m.detail = d;
+    return m;
+}
+
+// Distance of a texture coordinate outside [0, 1] (0 inside), NaN counted apart.
+double outside_unit(glm::dvec2 uv) {
+    double d = 0.0;
+    for (int i = 0; i < 2; ++i) {
+        d = std::max(d, std::max(-uv[i], uv[i] - 1.0));
+    }
+    return d;
+}
+
+StabilityMeasure uv_measure(const math::MapResult& r) {
+    StabilityMeasure m;
+    m.nonfinite = count_nonfinite({r.uv.x, r.uv.y});
+    m.value = m.nonfinite ? 0.0 : outside_unit(r.uv);
+    m.detail = std::string("status ") + math::map_status_name(r.status);
+    return m;
+}
+
+Measure sphere_mapping(const glm::dvec3& p, const glm::dvec3& n, math::ProjectionMethod method) {
+    const math::TwoPartMapping map(math::Intermediate::Sphere, method, math::Frame{},
+                                   glm::dvec3(1.0));
+    return uv_measure(map.map(p, n));
+}
+
+// Tangents of a one-triangle mesh: worst |length - 1| and |dot(T, N)|.
+Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::vec2, 3>& uv,
+                     glm::vec3 normal) {
+    scene::Mesh mesh;
+    for (int i = 0; i < 3; ++i) {
+        mesh.vertices.push_back({p[i], normal, uv[i]});
+        mesh.indices.push_back(static_cast<std::uint32_t>(i));
+    }
+    scene::TangentStats stats;
+    const scene::Mesh out = scene::generate_tangents(mesh, &stats);
+    StabilityMeasure m;
+    for (std::size_t i = 0; i < out.tangents.size(); ++i) {
+        const glm::vec4 t = out.tangents[i];
+        m.nonfinite += count_nonfinite({t.x, t.y, t.z, t.w});
+        const glm::vec3 n = out.vertices[i].normal;
+        const float nl = glm::length(n);
+        const double orth = nl > 0.0f ? std::fabs(glm::dot(glm::vec3(t), n / nl)) : 0.0;
+        m.value = std::max({m.value, std::fabs(glm::length(glm::vec3(t)) - 1.0), orth});
+    }
+    m.detail = std::to_string(stats.degenerate_triangles) + " degenerate, " +
+               std::to_string(stats.fallback_vertices) + " fallback";
+    return m;
+}
+
+// NaN/Inf count and largest value of an image.
+void scan(const image::Image& img, StabilityMeasure& m, double* max_value = nullptr) {
+    double hi = 0.0;
+    for (std::uint32_t y = 0; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            for (std::uint32_t c = 0; c < img.channels(); ++c) {
+                const double v = img.get(x, y, c);
+                if (!std::isfinite(v)) {
+                    ++m.nonfinite;
+                } else {
+                    hi = std::max(hi, v);
+                }
+            }
+        }
+    }
+    if (max_value) {
+        *max_value = hi;
+    }
+}
+
+scene::Scene sphere_scene(const scene::Material& material, const scene::Light& light) {
+    scene::Scene s;
+    s.name = "stability sphere";
+    s.meshes.push_back(scene::make_uv_sphere(1.0f, 48, 24));
+    s.materials.push_back(material);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.lights = {light};
+    s.camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 0.0f, 3.0f);
+    return s;
+}
+
+render::RenderSettings small_settings(std::uint32_t size = 48) {
+    render::RenderSettings r;
+    r.width = r.height = size;
+    return r;
+}
+
+// Renders and scans both images: value = the largest linear value (the HDR target's
+// format, RGBA16F, holds at most 65504).
+Measure render_scan(StabilityEnv& env, const scene::Scene& s, render::RenderSettings settings) {
+    auto session = env.session();
+    TEXEL_TRY(session);
+    auto r = (*session)->renderer->render(s, settings);
+    TEXEL_TRY(r);
+    StabilityMeasure m;
+    double hi = 0.0;
+    scan(r->hdr, m, &hi);
+    scan(r->ldr, m);
+    m.value = hi;
+    return m;
+}
+
+Measure shading_case(StabilityEnv& env, float roughness, float metallic, scene::Light light,
+                     glm::vec3 emissive = glm::vec3(0.0f)) {
+    scene::Material m;
+    m.shading = scene::Shading::MetallicRoughness;
+    m.roughness = roughness;
+    m.metallic = metallic;
+    m.emissive = emissive;
+    return render_scan(env, sphere_scene(m, light), small_settings());
+}
+
+// A unlit quad filling the view: its one colour after each tonemap, against `expected`
+// (display value 0..1), in 1/255 steps.
+Measure tonemap_case(StabilityEnv& env, float linear, float expected) {
+    scene::Scene s;
+    s.name = "stability tonemap";
+    s.meshes.push_back(scene::make_quad(4.0f, {0, 0}, {1, 1}));
+    scene::Material m;
+    m.unlit = true;
+    m.base_color = glm::vec4(linear, linear, linear, 1.0f);
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.camera.pose = {{0.0f, 3.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}};
+    StabilityMeasure out;
+    for (render::Tonemap t :
+         {render::Tonemap::None, render::Tonemap::Aces, render::Tonemap::PbrNeutral}) {
+        render::RenderSettings settings = small_settings(16);
+        settings.tonemap = t;
+        auto session = env.session();
+        TEXEL_TRY(session);
+        auto r = (*session)->renderer->render(s, settings);
+        TEXEL_TRY(r);
+        scan(r->hdr, out);
+        const double shown = r->ldr.get(8, 8, 0);
+        // ACES's fit saturates at 2.51 / 2.43 before the clamp: 1.0 either way.
+        out.value = std::max(out.value, std::fabs(shown - expected) * 255.0);
+        out.detail += std::string(out.detail.empty() ? "" : ", ") + render::tonemap_name(t) + " " +
+                      std::to_string(static_cast<int>(std::lround(shown * 255.0)));
+    }
+    return out;
+}
+
+// A texture of w x h through upload and the mip chain: |levels - expected| (0 when every
+// level is there), NaN/Inf in the last level counted.
+Measure texture_case(StabilityEnv& env, std::uint32_t w, std::uint32_t h, float value,
+                     image::TexelFormat format) {
+    auto session = env.session();
+    TEXEL_TRY(session);
+    vk::Context& ctx = *(*session)->context;
+    image::Image pixels(w, h, 4, image::texel_pixel_type(format));
+    for (std::uint32_t y = 0; y < h; ++y) {
+        for (std::uint32_t x = 0; x < w; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                pixels.set(x, y, c, c == 3 ? 1.0f : value * static_cast<float>((x + y) % 2));
+            }
+        }
+    }
+    auto tex = vk::upload_texture(ctx, pixels, format, true, "stability texture");
+    TEXEL_TRY(tex);
+    const std::uint32_t levels = tex->image.desc().mip_levels;
+    auto last = vk::download_level(ctx, *tex, format, levels - 1);
+    TEXEL_TRY(last);
+    StabilityMeasure m;
+    double hi = 0.0;
+    scan(*last, m, &hi);
+    m.value =
+        std::fabs(static_cast<double>(levels) - static_cast<double>(image::mip_level_count(w, h)));
+    char d[160];
+    std::snprintf(d, sizeof d, "%u levels, %s mips, last level max %.6g", levels,
+                  vk::mip_path_name(tex->mip_path), hi);
+    m.detail = d;
+    return m;
+}
+
+// An EXR with one bad texel: value 0 when load_texture refuses it naming the pixel.
+Measure bad_texel_case(StabilityEnv& env, float bad) {
+    image::Image img(4, 4, 4, image::PixelType::F32);
+    for (std::uint32_t i = 0; i < 16; ++i) {
+        for (std::uint32_t c = 0; c < 4; ++c) {
+            img.set(i % 4, i / 4, c, 0.5f);
+        }
+    }
+    img.set(2, 1, 0, bad);
+    std::error_code ec;
+    fs::create_directories(env.scratch(), ec);
+    const fs::path file = env.scratch() / (std::isnan(bad) ? "nan_texel.exr" : "inf_texel.exr");
+    TEXEL_TRY(image::save_image(file, img));
+    auto loaded = image::load_texture(file, image::TextureUsage::Hdr, 16384);
+    StabilityMeasure m;
+    if (loaded) {
+        m.value = 1.0;
+        m.detail = "accepted";
+        return m;
+    }
+    const bool named = loaded.error().message.find("pixel (2, 1)") != std::string::npos;
+    m.value = named ? 0.0 : 1.0;
+    m.detail = "refused: " + loaded.error().message.substr(loaded.error().message.rfind(':') + 1);
+    return m;
+}
+
+// The built-in plane's texture seen at `grazing` degrees from the normal.
+Measure grazing_case(StabilityEnv& env, const char* filter) {
+    scene::Scene s;
+    s.name = "stability grazing";
+    s.meshes.push_back(scene::make_plane(100.0f, 200.0f));
+    scene::Texture t{"checker", image::Image(64, 64, 4, image::PixelType::U8),
+                     image::TexelFormat::Rgba8Srgb};
+    for (std::uint32_t y = 0; y < 64; ++y) {
+        for (std::uint32_t x = 0; x < 64; ++x) {
+            const float v = ((x / 8 + y / 8) % 2) ? 1.0f : 0.0f;
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                t.pixels.set(x, y, c, v);
+            }
+            t.pixels.set(x, y, 3, 1.0f);
+        }
+    }
+    t.sampler = *scene::find_render_filter(filter);
+    s.textures.push_back(t);
+    scene::Material m;
+    m.base_color_texture = 0;
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    const float angle = glm::radians(89.9f);
+    s.camera.pose.eye = {0.0f, 1.0f, 0.0f};
+    s.camera.pose.target = s.camera.pose.eye + glm::vec3(0.0f, -std::cos(angle), -std::sin(angle));
+    return render_scan(env, s, small_settings(64));
+}
+
+// A sphere of radius `scale` framed by the automatic camera against the unit sphere:
+// mean absolute difference in 1/255 steps (depth and coordinate precision at that scale).
+Measure scale_case(StabilityEnv& env, float scale) {
+    auto session = env.session();
+    TEXEL_TRY(session);
+    auto picture = [&](float k) -> Result<image::Image> {
+        scene::Material m;
+        scene::Light light;
+        scene::Scene s = sphere_scene(m, light);
+        s.instances[0].transform = glm::scale(glm::mat4(1.0f), glm::vec3(k));
+        s.camera = scene::frame_scene(s, scene::AutoCamera{}, 1.0f);
+        auto r = (*session)->renderer->render(s, small_settings(64));
+        TEXEL_TRY(r);
+        return r->ldr;
+    };
+    auto unit = picture(1.0f);
+    TEXEL_TRY(unit);
+    auto scaled = picture(scale);
+    TEXEL_TRY(scaled);
+    StabilityMeasure m;
+    scan(*scaled, m);
+    double sum = 0.0, worst = 0.0;
+    for (std::uint32_t y = 0; y < unit->height(); ++y) {
+        for (std::uint32_t x = 0; x < unit->width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const double d = std::fabs(unit->get(x, y, c) - scaled->get(x, y, c)) * 255.0;
+                sum += d;
+                worst = std::max(worst, d);
+            }
+        }
+    }
+    m.value = sum / (3.0 * unit->width() * unit->height());
+    m.detail = "largest difference " + std::to_string(static_cast<int>(worst)) + "/255";
+    return m;
+}
+
+scene::Light directional(glm::vec3 towards, float intensity = 3.0f) {
+    scene::Light l;
+    l.direction = towards;
+    l.intensity = intensity;
+    return l;
+}
+
+std::vector<StabilityCase> make_cases() {
+    using math::ProjectionMethod;
+    const char* kUlp = "float ulps";
+    const std::string kUlpWhy = "the stable form is correctly rounded (<= 0.5 ulp measured); 1 ulp";
+    const char* kHalf = "linear value (HDR target)";
+    const std::string kHalfWhy = "RGBA16F holds at most 65504: the shader clamps to it";
+    std::vector<StabilityCase> c = {
+        {"quadratic/large-b", "b = 1e8 >> a = c = 1: the small root by cancellation", kUlp, 1.0,
+         kUlpWhy, [](StabilityEnv&) { return quadratic_case(1.0f, 1e8f, 1.0f); }},
+        {"quadratic/near-tangent", "discriminant ~ 0 (b^2 and 4ac cancel): a near-tangent ray",
+         kUlp, 1.0, kUlpWhy,
+         [](StabilityEnv&) { return quadratic_case(1.0f, 2.0f, 1.0f - 0x1p-20f); }},
+        {"quadratic/tiny-a", "a = 1e-30: almost linear", kUlp, 1.0, kUlpWhy,
+         [](StabilityEnv&) { return quadratic_case(1e-30f, 1.0f, -1.0f); }},
+        {"quadratic/b-zero", "b = 0: symmetric roots", kUlp, 1.0, kUlpWhy,
+         [](StabilityEnv&) { return quadratic_case(1.0f, 0.0f, -2.0f); }},
+        {"quadratic/a-zero", "a = 0: the linear root", kUlp, 1.0, kUlpWhy,
+         [](StabilityEnv&) { return quadratic_case(0.0f, 3.0f, -1.0f); }},
+        {"quadratic/huge-coefficients", "a = 1e30, b = 1e38, c = 1e30: products overflow float",
+         kUlp, 1.0, kUlpWhy, [](StabilityEnv&) { return quadratic_case(1e30f, 1e38f, 1e30f); }},
+        {"mapping/sphere-pole", "a vertex on the sphere's pole (the periodic coordinate undefined)",
+         "outside [0,1]", 0.0, "coordinates stay in the texture",
+         [](StabilityEnv&) {
+             return sphere_mapping({0.0, 1.0, 0.0}, {0.0, 1.0, 0.0},
+                                   ProjectionMethod::IntermediateNormal);
+         }},
+        {"mapping/sphere-seam", "1e-12 either side of the seam (local +y, where t wraps)",
+         "distance to an edge", 1e-9,
+         "the seam maps to t = 0 or 1 within the angle (1e-12 rad) times 1/(2 pi), plus rounding",
+         [](StabilityEnv&) -> Measure {
+             StabilityMeasure m;
+             for (double e : {1e-12, -1e-12}) {
+                 bool pole = false;
+                 const glm::dvec2 uv = math::sphere_uv(1.0, {0.0, std::cos(e), std::sin(e)}, &pole);
+                 m.nonfinite += count_nonfinite({uv.x, uv.y});
+                 m.value = std::max(m.value, std::min(uv.y, 1.0 - uv.y));
+             }
+             return m;
+         }},
+        {"mapping/notes-atan-at-y0", "the notes' t = (atan(z/y)/pi + 1)/2 at y = 0 (z/y infinite)",
+         "|t - 0.75|", 1e-12, "atan(+inf) = pi/2 exactly: t = 0.75",
+         [](StabilityEnv&) -> Measure {
+             StabilityMeasure m;
+             const double t = math::notes_sphere_t(0.0, 1.0);
+             m.nonfinite = count_nonfinite({t});
+             m.value = std::fabs(t - 0.75);
+             return m;
+         }},
+        {"mapping/cylinder-axis", "a point on the cylinder's axis (s undefined)", "|t - 0.5|",
+         1e-12, "the axis point at mid-height has t = 0.5 exactly",
+         [](StabilityEnv&) -> Measure {
+             StabilityMeasure m;
+             bool axis = false;
+             const glm::dvec2 uv = math::cylinder_uv(2.0, {0.0, 0.0, 1.0}, &axis);
+             m.nonfinite = count_nonfinite({uv.x, uv.y});
+             m.value = std::fabs(uv.y - 0.5);
+             m.detail = axis ? "on axis: s set to 0" : "not reported on the axis";
+             return m;
+         }},
+        {"mapping/centre-vertex", "a vertex at the intermediate's centre (centroid method)",
+         "outside [0,1]", 0.0, "falls back to another method, stays in the texture",
+         [](StabilityEnv&) {
+             return sphere_mapping({0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, ProjectionMethod::Centroid);
+         }},
+        {"mapping/inward-normal", "object normal pointing inward (object-normal method)",
+         "outside [0,1]", 0.0, "the intersection behind is used, inside the texture",
+         [](StabilityEnv&) {
+             return sphere_mapping({0.5, 0.0, 0.0}, {-1.0, 0.0, 0.0},
+                                   ProjectionMethod::ObjectNormal);
+         }},
+        {"mapping/outside-vertex", "a vertex ten radii outside the sphere", "outside [0,1]", 0.0,
+         "projected back onto the sphere",
+         [](StabilityEnv&) {
+             return sphere_mapping({10.0, 3.0, 0.0}, {1.0, 0.0, 0.0},
+                                   ProjectionMethod::ObjectNormal);
+         }},
+        {"mapping/zero-normal", "a zero-length normal (object-normal method)", "outside [0,1]", 0.0,
+         "falls back to the centroid method",
+         [](StabilityEnv&) {
+             return sphere_mapping({0.3, 0.2, 0.1}, {0.0, 0.0, 0.0},
+                                   ProjectionMethod::ObjectNormal);
+         }},
+        {"tangents/zero-area", "a triangle with three equal positions", "|len-1|, |T.N|", 1e-5,
+         "unit and orthogonal to float precision (about 10 ulps)",
+         [](StabilityEnv&) {
+             return tangent_case({glm::vec3(1), glm::vec3(1), glm::vec3(1)},
+                                 {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1)}, {0, 0, 1});
+         }},
+        {"tangents/degenerate-uv", "three equal texture coordinates", "|len-1|, |T.N|", 1e-5,
+         "unit and orthogonal to float precision",
+         [](StabilityEnv&) {
+             return tangent_case({glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
+                                 {glm::vec2(0.5f), glm::vec2(0.5f), glm::vec2(0.5f)}, {0, 0, 1});
+         }},
+        {"tangents/mirrored-uv", "texture coordinates mirrored in s", "|len-1|, |T.N|", 1e-5,
+         "unit and orthogonal; handedness checked by the unit tests",
+         [](StabilityEnv&) {
+             return tangent_case({glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
+                                 {glm::vec2(1, 0), glm::vec2(0, 0), glm::vec2(1, 1)}, {0, 0, 1});
+         }},
+        {"tangents/zero-normal", "a zero-length vertex normal", "|len-1|", 1e-5,
+         "unit tangent to float precision",
+         [](StabilityEnv&) {
+             return tangent_case({glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
+                                 {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1)}, {0, 0, 0});
+         }},
+        {"ggx/roughness-0",
+         "GGX at roughness 0, light at 90 degrees to the view (N.V, N.L -> 0 "
+         "at the silhouette)",
+         kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) {
+             return shading_case(e, 0.0f, 1.0f, directional({1, 0, 0}));
+         }},
+        {"ggx/roughness-1", "GGX at roughness 1, grazing light", kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) {
+             return shading_case(e, 1.0f, 0.0f, directional({1, 0, 0.01f}));
+         }},
+        {"light/on-surface", "a point light on the surface (distance 0)", kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) {
+             scene::Light l;
+             l.type = scene::LightType::Point;
+             l.position = {0.0f, 0.0f, 1.0f};
+             l.intensity = 10.0f;
+             return shading_case(e, 0.5f, 0.0f, l);
+         }},
+        {"light/1e30-intensity", "a directional light of intensity 1e30", kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) {
+             return shading_case(e, 0.5f, 0.0f, directional({0, 0, 1}, 1e30f));
+         }},
+        {"emission/1e6", "emission 1e6 (above the fp16 maximum)", kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) {
+             return shading_case(e, 0.5f, 0.0f, directional({0, 0, 1}), glm::vec3(1e6f));
+         }},
+        {"texture/1x1", "a 1x1 texture: one level", "missing levels", 0.0, "the chain is complete",
+         [](StabilityEnv& e) {
+             return texture_case(e, 1, 1, 1.0f, image::TexelFormat::Rgba8Srgb);
+         }},
+        {"texture/1xN", "a 1x256 texture", "missing levels", 0.0, "the chain is complete",
+         [](StabilityEnv& e) {
+             return texture_case(e, 1, 256, 1.0f, image::TexelFormat::Rgba8Srgb);
+         }},
+        {"texture/Nx1", "a 256x1 texture", "missing levels", 0.0, "the chain is complete",
+         [](StabilityEnv& e) {
+             return texture_case(e, 256, 1, 1.0f, image::TexelFormat::Rgba8Srgb);
+         }},
+        {"texture/max-dimension",
+         "16384x4 (lavapipe's maxImageDimension2D wide; 16384^2 would "
+         "need 1 GiB)",
+         "missing levels", 0.0, "the chain is complete",
+         [](StabilityEnv& e) {
+             return texture_case(e, 16384, 4, 1.0f, image::TexelFormat::Rgba8Unorm);
+         }},
+        {"texture/above-fp16", "HDR texels of 1e6 (above fp16's 65504) through the mip chain",
+         "missing levels", 0.0,
+         "load_texture stores such images as RGBA32F (never clamped); mips stay finite",
+         [](StabilityEnv& e) {
+             return texture_case(e, 64, 64, 1e6f, image::TexelFormat::Rgba32Float);
+         }},
+        {"texture/nan-input", "a NaN texel in an EXR", "accepted (1) / refused (0)", 0.0,
+         "refused, naming the file and the pixel",
+         [](StabilityEnv& e) {
+             return bad_texel_case(e, std::numeric_limits<float>::quiet_NaN());
+         }},
+        {"texture/inf-input", "an infinite texel in an EXR", "accepted (1) / refused (0)", 0.0,
+         "refused, naming the file and the pixel",
+         [](StabilityEnv& e) { return bad_texel_case(e, std::numeric_limits<float>::infinity()); }},
+        {"plane/grazing-trilinear", "a plane at 89.9 degrees, trilinear", kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) { return grazing_case(e, "linear-mipmap-linear"); }},
+        {"plane/grazing-aniso-16", "a plane at 89.9 degrees, anisotropy 16", kHalf, 65504.0,
+         kHalfWhy, [](StabilityEnv& e) { return grazing_case(e, "aniso-16"); }},
+        {"plane/grazing-footprint-8", "a plane at 89.9 degrees, the shader's footprint filter",
+         kHalf, 65504.0, kHalfWhy, [](StabilityEnv& e) { return grazing_case(e, "footprint-8"); }},
+        {"plane/grazing-ripmap", "a plane at 89.9 degrees, rip-map", kHalf, 65504.0, kHalfWhy,
+         [](StabilityEnv& e) { return grazing_case(e, "ripmap"); }},
+        {"scale/1e6-units", "a sphere of radius 1e6 framed by the automatic camera",
+         "mean |diff| in 1/255", 0.5,
+         "the camera's near/far follow the scene: the picture matches the unit sphere's",
+         [](StabilityEnv& e) { return scale_case(e, 1e6f); }},
+        {"scale/1e-6-units", "a sphere of radius 1e-6 framed by the automatic camera",
+         "mean |diff| in 1/255", 0.5, "as above, at the small end",
+         [](StabilityEnv& e) { return scale_case(e, 1e-6f); }},
+        {"tonemap/zero", "tonemapping 0", "1/255 steps", 0.5, "black is 0 in every tonemap",
+         [](StabilityEnv& e) { return tonemap_case(e, 0.0f, 0.0f); }},
+        {"tonemap/denormal", "tonemapping a float denormal (1e-40)", "1/255 steps", 0.5,
+         "below one code value: 0", [](StabilityEnv& e) { return tonemap_case(e, 1e-40f, 0.0f); }},
+        {"tonemap/65504", "tonemapping fp16's maximum", "1/255 steps", 0.5, "saturates to white",
+         [](StabilityEnv& e) { return tonemap_case(e, 65504.0f, 1.0f); }},
+        {"tonemap/inf", "tonemapping +Inf (a material colour of infinity)", "1/255 steps", 0.5,
+         "clamped to 65504 before the target: white, never NaN",
+         [](StabilityEnv& e) {
+             return tonemap_case(e, std::numeric_limits<float>::infinity(), 1.0f);
+         }},
+    };
+    return c;
+}
+
+}  // namespace
+
+StabilityEnv::StabilityEnv(bool validate, std::string device, fs::path scratch)
+    : m_validate(validate), m_device(std::move(device)), m_scratch(std::move(scratch)) {}
+
+StabilityEnv::~StabilityEnv() = default;
+
+Result<samples::RenderSession*> StabilityEnv::session() {
+    if (!m_session) {
+        auto s = samples::RenderSession::create({m_validate, m_device, false});
+        TEXEL_TRY(s);
+        m_session = std::move(*s);
+    }
+    return m_session.get();
+}
+
+const std::vector<StabilityCase>& stability_cases() {
+    static const std::vector<StabilityCase> cases = make_cases();
+    return cases;
+}
+
+bool StabilityOutcome::passed() const {
+    return error.empty() && m.nonfinite == 0 && m.value <= c->bound;
+}
+
+StabilityOutcome run_stability_case(const StabilityCase& c, StabilityEnv& env) {
+    StabilityOutcome o;
+    o.c = &c;
+    auto m = c.run(env);
+    if (!m) {
+        o.error = m.error().message;
+    } else {
+        o.m = *m;
+    }
+    return o;
+}
+
+int report_stability(const fs::path& dir, const StabilityReportOptions& options) {
+    StabilityEnv env(options.validate, options.device, dir / "scratch");
+    std::ostringstream csv;
+    csv << "case,stresses,value,bound,unit,nonfinite,passed,why,detail\n";
+    const auto& cases = stability_cases();
+    std::size_t failed = 0;
+    std::printf("%-30s %12s %10s %6s %s\n", "case", "value", "bound", "NaN", "result");
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+        std::fprintf(stderr, "\r[%zu/%zu] %-40s", i + 1, cases.size(), cases[i].name.c_str());
+        std::fflush(stderr);
+        const StabilityOutcome o = run_stability_case(cases[i], env);
+        const bool ok = o.passed();
+        failed += !ok;
+        auto quoted = [](std::string s) {
+            for (char& ch : s) {
+                ch = ch == '"' ? '\'' : ch;
+            }
+            return "\"" + s + "\"";
+        };
+        char value[64], bound[64];
+        std::snprintf(value, sizeof value, "%.6g", o.m.value);
+        std::snprintf(bound, sizeof bound, "%.6g", cases[i].bound);
+        csv << cases[i].name << "," << quoted(cases[i].stresses) << "," << value << "," << bound
+            << "," << quoted(cases[i].unit) << "," << o.m.nonfinite << "," << (ok ? "yes" : "no")
+            << "," << quoted(cases[i].why) << ","
+            << quoted(o.error.empty() ? o.m.detail : "error: " + o.error) << "\n";
+        std::printf("%-30s %12s %10s %6llu %s %s\n", cases[i].name.c_str(), value, bound,
+                    static_cast<unsigned long long>(o.m.nonfinite), ok ? "pass" : "FAIL",
+                    o.error.empty() ? o.m.detail.c_str() : o.error.c_str());
+    }
+    std::fprintf(stderr, "\n");
+    if (auto* s = env.session().ok() ? *env.session() : nullptr) {
+        if (auto v = s->check_validation(); !v) {
+            log::error(v.error().message);
+            return kExitFailure;
+        }
+    }
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (auto w = write_file_atomic(dir / "stability.csv", csv.str()); !w) {
+        log::error(w.error().message);
+        return kExitFailure;
+    }
+    std::printf("%zu cases, %zu failed; wrote %s\n", cases.size(), failed,
+                (dir / "stability.csv").c_str());
+    return failed ? kExitFailure : kExitOk;
+}
+
+}  // namespace texel::cli

@@ -1,0 +1,69 @@
+#pragma once
+// `texel report stability -o DIR`: the stiff and extreme cases, each a named entry with
+// what it stresses, the value measured, the bound it must meet (and why that bound), and
+// the NaN/Inf values it produced (which must be none). Writes DIR/stability.csv and prints
+// the table; exits 1 when any case fails. The test suite runs every case and asserts it.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+
+namespace texel::samples {
+struct RenderSession;
+}
+
+namespace texel::cli {
+
+struct StabilityMeasure {
+    double value = 0.0;
+    std::uint64_t nonfinite = 0;  // NaN or Inf values the case produced
+    std::string detail;           // what else was seen (the naive formula's error, ...)
+};
+
+// What a case may use: a GPU session, made on first use.
+class StabilityEnv {
+public:
+    StabilityEnv(bool validate, std::string device, std::filesystem::path scratch);
+    ~StabilityEnv();
+    Result<samples::RenderSession*> session();
+    const std::filesystem::path& scratch() const { return m_scratch; }  // for files a case writes
+
+private:
+    bool m_validate;
+    std::string m_device;
+    std::filesystem::path m_scratch;
+    std::unique_ptr<samples::RenderSession> m_session;
+};
+
+struct StabilityCase {
+    std::string name;      // "quadratic/large-b"
+    std::string stresses;  // what is stressed
+    std::string unit;      // of value and bound
+    double bound = 0.0;    // value <= bound passes
+    std::string why;       // the bound's justification
+    std::function<Result<StabilityMeasure>(StabilityEnv&)> run;
+};
+
+const std::vector<StabilityCase>& stability_cases();
+
+struct StabilityOutcome {
+    const StabilityCase* c = nullptr;
+    StabilityMeasure m;
+    std::string error;  // the case could not run
+    bool passed() const;
+};
+
+StabilityOutcome run_stability_case(const StabilityCase& c, StabilityEnv& env);
+
+struct StabilityReportOptions {
+    bool validate = false;
+    std::string device;
+};
+int report_stability(const std::filesystem::path& dir, const StabilityReportOptions& options);
+
+}  // namespace texel::cli

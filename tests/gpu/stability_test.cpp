@@ -1,0 +1,66 @@
+// Every case of `texel report stability` meets its bound and produces no NaN or Inf, with
+// validation on.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+
+#include "common/render_session.hpp"
+#include "texel/report_stability.hpp"
+
+namespace texel::test {
+namespace {
+
+class Stability : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Stability, MeetsItsBound) {
+    const auto& cases = cli::stability_cases();
+    const auto it = std::find_if(cases.begin(), cases.end(),
+                                 [&](const cli::StabilityCase& c) { return c.name == GetParam(); });
+    ASSERT_NE(it, cases.end());
+    cli::StabilityEnv env(true, "llvmpipe",
+                          std::filesystem::path(TEXEL_TEST_OUTPUT_DIR) / "stability");
+    const cli::StabilityOutcome o = cli::run_stability_case(*it, env);
+    ASSERT_TRUE(o.error.empty()) << o.error;
+    EXPECT_EQ(o.m.nonfinite, 0u) << it->name << ": NaN or Inf produced";
+    EXPECT_LE(o.m.value, it->bound)
+        << it->name << " (" << it->unit << "): " << it->stresses << "; " << o.m.detail;
+    if (auto s = env.session(); s.ok() && *s) {
+        EXPECT_TRUE((*s)->check_validation().ok()) << "validation messages";
+    }
+}
+
+std::vector<std::string> case_names() {
+    std::vector<std::string> names;
+    for (const cli::StabilityCase& c : cli::stability_cases()) {
+        names.push_back(c.name);
+    }
+    return names;
+}
+
+std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
+    std::string n = info.param;
+    for (char& ch : n) {
+        ch = std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+    }
+    return n;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, Stability, ::testing::ValuesIn(case_names()), test_name);
+
+TEST(StabilityRegistry, HasAtLeastThirtyNamedCasesWithJustifiedBounds) {
+    const auto& cases = cli::stability_cases();
+    EXPECT_GE(cases.size(), 30u);
+    std::set<std::string> names;
+    for (const cli::StabilityCase& c : cases) {
+        EXPECT_TRUE(names.insert(c.name).second) << "duplicate " << c.name;
+        EXPECT_FALSE(c.stresses.empty()) << c.name;
+        EXPECT_FALSE(c.why.empty()) << c.name;
+        EXPECT_FALSE(c.unit.empty()) << c.name;
+    }
+}
+
+}  // namespace
+}  // namespace texel::test
