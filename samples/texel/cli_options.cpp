@@ -371,9 +371,10 @@ Command parse_command_line(int argc, const char* const* argv) {
             "name", rep.name,
             "filtering: error against GPU time of every minification setting (CSV + plot); "
             "uv-distortion: texture stretch of every two-part mapping on each built-in object "
-            "(CSV)")
+            "(CSV); stability: the stiff and extreme cases with their bounds (CSV); all: every "
+            "report and DIR/index.html")
         ->required()
-        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability"}));
+        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "all"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")
@@ -393,7 +394,8 @@ Command parse_command_line(int argc, const char* const* argv) {
                      "filtering: samples per pixel of the measured renders, 1 or 4")
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
-    report->add_flag("--validate", rep.validate, "filtering: enable the Khronos validation layer");
+    report->add_flag("--validate", rep.validate, "enable the Khronos validation layer");
+    report->add_flag("--quick", rep.quick, "all: a reduced sweep (small images, few frames)");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");

@@ -122,7 +122,8 @@ struct DiffOptions {
 };
 
 struct ReportOptions {
-    std::string name;                // which report: filtering, uv-distortion
+    std::string name;                // which report: filtering, uv-distortion, stability, all
+    bool quick = false;              // all: the reduced sweep
     std::string output;              // folder
     std::string size = "512x320";    // filtering: image size
     std::uint32_t supersample = 16;  // filtering: reference samples per pixel side

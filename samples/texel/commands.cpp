@@ -1,5 +1,6 @@
 #include "texel/commands.hpp"
 
+#include "texel/report_all.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
 #include "texel/report_uv_distortion.hpp"
@@ -118,6 +119,9 @@ int run_devices() {
 int run_report(const ReportOptions& o) {
     if (o.name == "uv-distortion") {
         return report_uv_distortion(o.output);
+    }
+    if (o.name == "all") {
+        return report_all(o.output, {o.quick, o.validate, o.device});
     }
     if (o.name == "stability") {
         return report_stability(o.output, {o.validate, o.device});

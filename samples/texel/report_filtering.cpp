@@ -8,6 +8,7 @@
 #include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/timer.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
@@ -55,6 +56,18 @@ image::Image encode_display(const image::Image& linear, std::uint32_t factor) {
     }
     return out;
 }
+
+}  // namespace
+
+std::string strip_file_name(const std::string& texture, const std::string& setting) {
+    std::string name = texture + "_" + setting;
+    for (char& c : name) {
+        c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+    }
+    return name + ".png";
+}
+
+namespace {
 
 double percentile(std::vector<double> v, double q) {
     if (v.empty()) {
@@ -114,8 +127,15 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     const auto presets = scene::render_filter_presets();
     const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames));
     std::size_t step = 0;
+    Timer clock;
     auto progress = [&](const std::string& what) {
-        std::fprintf(stderr, "\r[%zu/%zu] %-40s", ++step, total, what.c_str());
+        ++step;
+        const double elapsed = clock.elapsed_ms() / 1000.0;
+        const double estimate = step > 1 ? elapsed / static_cast<double>(step - 1) *
+                                               static_cast<double>(total - step + 1)
+                                         : 0.0;
+        std::fprintf(stderr, "\r[%zu/%zu] %-36s %5.0f s elapsed, ~%.0f s left   ", step, total,
+                     what.c_str(), elapsed, estimate);
         std::fflush(stderr);
     };
 
@@ -136,6 +156,26 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
             return fail(ref.error());
         }
         const image::Image reference = encode_display(ref->hdr, o.supersample);
+        // Image strips for the HTML page: the band just below the horizon, where the
+        // settings differ most, of the reference and of every setting.
+        std::error_code strip_ec;
+        std::filesystem::create_directories(dir / "strips", strip_ec);
+        const auto save_strip = [&](const image::Image& display, const std::string& name) {
+            const std::uint32_t h = std::max(display.height() / 4, 1u);
+            const std::uint32_t y0 = std::min(display.height() * 9 / 20, display.height() - h);
+            image::Image strip(display.width(), h, 3, image::PixelType::U8);
+            for (std::uint32_t y = 0; y < h; ++y) {
+                for (std::uint32_t x = 0; x < display.width(); ++x) {
+                    for (std::uint32_t c = 0; c < 3; ++c) {
+                        strip.set(x, y, c, display.get(x, y0 + y, c));
+                    }
+                }
+            }
+            return image::save_image(dir / "strips" / strip_file_name(texture_name, name), strip);
+        };
+        if (auto st = save_strip(reference, "reference"); !st) {
+            return fail(st.error());
+        }
 
         render::RenderSettings settings;
         settings.width = o.width;
@@ -163,10 +203,13 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
                     return fail(frame.error());
                 }
                 if (warm == 0) {
-                    auto d = image::compare_images(encode_display(frame->hdr, 1), reference,
-                                                   {1.0f, 1.0});
+                    const image::Image display = encode_display(frame->hdr, 1);
+                    auto d = image::compare_images(display, reference, {1.0f, 1.0});
                     if (!d) {
                         return fail(d.error());
+                    }
+                    if (auto st = save_strip(display, presets[k].name); !st) {
+                        return fail(st.error());
                     }
                     row.rmse = d->rmse;
                     row.psnr = d->psnr;
@@ -255,7 +298,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         std::uint32_t ratio_limit;  // rip-maps; ~0u for the mip chain
     };
     const Claim claims[] = {{"mip chain (square)", "linear-mipmap-linear", 1.0 / 3.0, ~0u},
-                            {"rip-map, all levels", "ripmap", 3.0, 0},
+                            {"rip-map (all levels)", "ripmap", 3.0, 0},
                             {"rip-map 2:1", "ripmap-2:1", 2.0 / 3.0, 1},
                             {"rip-map 4:1", "ripmap-4:1", 5.0 / 6.0, 2}};
     for (const Claim& c : claims) {

@@ -31,4 +31,8 @@ struct FilteringReportOptions {
 
 int report_filtering(const std::filesystem::path& dir, const FilteringReportOptions& options);
 
+// DIR/strips/<this>: the band below the horizon of one setting's image ("reference" for the
+// reference), for the HTML page of `texel report all`.
+std::string strip_file_name(const std::string& texture, const std::string& setting);
+
 }  // namespace texel::cli

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <fstream>
 
 #include <nlohmann/json.hpp>
@@ -163,6 +164,86 @@ TEST_F(Cli, DevicesListTheOptionalFeatures) {
     if (r.out.find("llvmpipe") != std::string::npos) {
         EXPECT_NE(r.out.find("tessellation (level 64)"), std::string::npos) << r.out;
         EXPECT_NE(r.out.find("non-seamless cube maps,"), std::string::npos) << r.out;
+    }
+}
+
+}  // namespace
+}  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// The rows of a CSV file (quoted fields may hold commas).
+std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
+    std::vector<std::vector<std::string>> rows;
+    std::ifstream in(path);
+    for (std::string line; std::getline(in, line);) {
+        std::vector<std::string> f(1);
+        bool quoted = false;
+        for (char c : line) {
+            if (c == '"') {
+                quoted = !quoted;
+            } else if (c == ',' && !quoted) {
+                f.emplace_back();
+            } else {
+                f.back() += c;
+            }
+        }
+        rows.push_back(f);
+    }
+    return rows;
+}
+
+TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
+    const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("report 3 of 3: stability"), std::string::npos) << "progress";
+    const std::string html = slurp(out("all") + "/index.html");
+    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"stability\""}) {
+        EXPECT_NE(html.find(id), std::string::npos) << id;
+    }
+    // Every image and table the page links to is in the folder.
+    std::size_t images = 0;
+    for (const char* attr : {"src=\"", "href=\""}) {
+        for (std::size_t at = html.find(attr); at != std::string::npos;
+             at = html.find(attr, at + 1)) {
+            const std::size_t start = at + std::strlen(attr);
+            const std::string link = html.substr(start, html.find('"', start) - start);
+            if (link.empty() || link[0] == '#') {
+                continue;
+            }
+            images += attr[0] == 's';
+            EXPECT_TRUE(fs::exists(out("all") + "/" + link)) << link;
+        }
+    }
+    EXPECT_GE(images, 2u + 2u * 12u);  // two plots, each texture's reference and settings
+    // Every CSV parses into rows as wide as its header.
+    for (const char* csv : {"filtering/filtering.csv", "filtering/filtering_memory.csv",
+                            "uv-distortion/uv_distortion.csv", "stability/stability.csv"}) {
+        const auto rows = csv_rows(out("all") + "/" + csv);
+        ASSERT_GT(rows.size(), 1u) << csv;
+        for (const auto& row : rows) {
+            EXPECT_EQ(row.size(), rows[0].size()) << csv;
+        }
+    }
+    // The reference beats every setting; every stiff case passes.
+    const auto filtering = csv_rows(out("all") + "/filtering/filtering.csv");
+    for (std::size_t i = 1; i < filtering.size(); ++i) {
+        EXPECT_GT(std::stod(filtering[i][3]), 0.0) << filtering[i][1];
+    }
+    const auto stability = csv_rows(out("all") + "/stability/stability.csv");
+    EXPECT_GE(stability.size(), 31u);
+    for (std::size_t i = 1; i < stability.size(); ++i) {
+        EXPECT_EQ(stability[i][6], "yes") << stability[i][0];
+    }
+    // Deterministic: the same errors again (times differ).
+    const auto again = texel({"report", "filtering", "-o", out("again"), "--size", "128x80",
+                              "--supersample", "4", "--frames", "3"});
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    const auto second = csv_rows(out("again") + "/filtering.csv");
+    ASSERT_EQ(second.size(), filtering.size());
+    for (std::size_t i = 1; i < filtering.size(); ++i) {
+        EXPECT_EQ(second[i][3], filtering[i][3]) << filtering[i][1];
     }
 }
 

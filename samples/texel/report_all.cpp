@@ -1,0 +1,253 @@
+#include "texel/report_all.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "core/timer.hpp"
+#include "texel/cli_options.hpp"
+#include "texel/report_filtering.hpp"
+#include "texel/report_stability.hpp"
+#include "texel/report_uv_distortion.hpp"
+
+namespace texel::cli {
+namespace {
+namespace fs = std::filesystem;
+
+using Table = std::vector<std::vector<std::string>>;
+
+// RFC 4180 CSV: fields may be quoted ("" inside a quoted field is one quote).
+Table read_csv(const fs::path& path) {
+    Table rows;
+    std::ifstream in(path);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::vector<std::string> fields(1);
+        bool quoted = false;
+        for (std::size_t i = 0; i < line.size(); ++i) {
+            const char c = line[i];
+            if (quoted) {
+                if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+                    fields.back() += '"';
+                    ++i;
+                } else if (c == '"') {
+                    quoted = false;
+                } else {
+                    fields.back() += c;
+                }
+            } else if (c == '"') {
+                quoted = true;
+            } else if (c == ',') {
+                fields.emplace_back();
+            } else {
+                fields.back() += c;
+            }
+        }
+        rows.push_back(std::move(fields));
+    }
+    return rows;
+}
+
+std::string escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        switch (c) {
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '&':
+                out += "&amp;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
+        }
+    }
+    return out;
+}
+
+// An HTML table of `rows` (the first is the header); rows whose `mark_column` is "yes"
+// are emphasised (the Pareto front, passing cases).
+std::string html_table(const Table& rows, int mark_column = -1, const char* mark_class = "") {
+    std::ostringstream h;
+    h << "<table>\n";
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+        const bool marked = r > 0 && mark_column >= 0 &&
+                            static_cast<std::size_t>(mark_column) < rows[r].size() &&
+                            rows[r][mark_column] == "yes";
+        h << (marked ? std::string("<tr class=\"") + mark_class + "\">" : std::string("<tr>"));
+        for (const std::string& cell : rows[r]) {
+            h << (r == 0 ? "<th>" : "<td>") << escape(cell) << (r == 0 ? "</th>" : "</td>");
+        }
+        h << "</tr>\n";
+    }
+    h << "</table>\n";
+    return h.str();
+}
+
+int column(const Table& t, const std::string& name) {
+    if (t.empty()) {
+        return -1;
+    }
+    for (std::size_t i = 0; i < t[0].size(); ++i) {
+        if (t[0][i] == name) {
+            return static_cast<int>(i);
+        }
+    }
+    return -1;
+}
+
+std::string filtering_section(const fs::path& dir) {
+    const Table t = read_csv(dir / "filtering" / "filtering.csv");
+    const int pareto = column(t, "pareto");
+    std::ostringstream h;
+    h << "<p><img src=\"filtering/filtering.png\" alt=\"error against GPU time\"></p>\n";
+    h << "<h3>Pareto front</h3>\n";
+    Table front;
+    if (!t.empty()) {
+        front.push_back(t[0]);
+        for (std::size_t r = 1; r < t.size(); ++r) {
+            if (pareto >= 0 && t[r][pareto] == "yes") {
+                front.push_back(t[r]);
+            }
+        }
+    }
+    h << html_table(front);
+    h << "<h3>Every setting</h3>\n" << html_table(t, pareto, "front");
+    h << "<p>Tables as CSV: <a href=\"filtering/filtering.csv\">filtering.csv</a>, "
+         "<a href=\"filtering/filtering_memory.csv\">filtering_memory.csv</a>.</p>\n";
+    h << "<h3>Memory: the notes' claims</h3>\n"
+      << html_table(read_csv(dir / "filtering" / "filtering_memory.csv"));
+    h << "<h3>Image strips (below the horizon; the reference first)</h3>\n<div class=\"strips\">\n";
+    const int texture = column(t, "texture"), setting = column(t, "setting");
+    std::string last_texture;
+    for (std::size_t r = 1; r < t.size(); ++r) {
+        if (texture < 0 || setting < 0) {
+            break;
+        }
+        if (t[r][texture] != last_texture) {
+            last_texture = t[r][texture];
+            h << "<figure><img src=\"filtering/strips/"
+              << strip_file_name(last_texture, "reference") << "\"><figcaption>"
+              << escape(last_texture) << ": reference</figcaption></figure>\n";
+        }
+        h << "<figure><img src=\"filtering/strips/" << strip_file_name(t[r][texture], t[r][setting])
+          << "\"><figcaption>" << escape(t[r][texture] + ": " + t[r][setting])
+          << "</figcaption></figure>\n";
+    }
+    h << "</div>\n";
+    return h.str();
+}
+
+std::string uv_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p><img src=\"uv-distortion/uv_distortion.png\" alt=\"texture stretch\"></p>\n";
+    h << html_table(read_csv(dir / "uv-distortion" / "uv_distortion.csv"));
+    h << "<p>CSV: <a href=\"uv-distortion/uv_distortion.csv\">uv_distortion.csv</a>.</p>\n";
+    return h.str();
+}
+
+std::string stability_section(const fs::path& dir) {
+    const Table t = read_csv(dir / "stability" / "stability.csv");
+    std::ostringstream h;
+    h << "<p>Each case: what it stresses, the value measured, the bound it must meet and "
+         "why, and the NaN/Inf values it produced (which must be 0).</p>\n";
+    h << html_table(t, column(t, "passed"), "pass");
+    h << "<p>CSV: <a href=\"stability/stability.csv\">stability.csv</a>.</p>\n";
+    return h.str();
+}
+
+struct Report {
+    const char* name;
+    const char* title;
+    std::function<int(const fs::path&, const ReportAllOptions&)> run;
+    std::function<std::string(const fs::path&)> section;
+};
+
+std::vector<Report> reports() {
+    return {
+        {"filtering", "Texture filtering: error against GPU time",
+         [](const fs::path& dir, const ReportAllOptions& o) {
+             FilteringReportOptions f;
+             if (o.quick) {
+                 f.width = 128;
+                 f.height = 80;
+                 f.supersample = 4;
+                 f.frames = 3;
+             }
+             f.validate = o.validate;
+             f.device = o.device;
+             return report_filtering(dir, f);
+         },
+         filtering_section},
+        {"uv-distortion", "Two-part mapping: texture stretch",
+         [](const fs::path& dir, const ReportAllOptions&) { return report_uv_distortion(dir); },
+         uv_section},
+        {"stability", "Stiff and extreme cases",
+         [](const fs::path& dir, const ReportAllOptions& o) {
+             return report_stability(dir, {o.validate, o.device});
+         },
+         stability_section},
+    };
+}
+
+}  // namespace
+
+int report_all(const fs::path& dir, const ReportAllOptions& options) {
+    const std::vector<Report> all = reports();
+    Timer clock;
+    std::ostringstream body;
+    int code = kExitOk;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+        const double elapsed = clock.elapsed_ms() / 1000.0;
+        std::fprintf(stderr, "report %zu of %zu: %s (%.0f s elapsed%s)\n", i + 1, all.size(),
+                     all[i].name, elapsed,
+                     i > 0
+                         ? (", ~" +
+                            std::to_string(static_cast<int>(elapsed / static_cast<double>(i) *
+                                                            static_cast<double>(all.size() - i))) +
+                            " s left")
+                               .c_str()
+                         : "");
+        const fs::path sub = dir / all[i].name;
+        const int r = all[i].run(sub, options);
+        body << "<section id=\"" << all[i].name << "\">\n<h2>" << escape(all[i].title) << "</h2>\n";
+        if (r != kExitOk) {
+            code = kExitFailure;
+            body << "<p class=\"failed\">This report failed (exit " << r
+                 << "); what it wrote is shown.</p>\n";
+        }
+        body << all[i].section(dir) << "</section>\n";
+    }
+    std::ostringstream html;
+    html << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+            "<title>texel reports</title>\n<style>\n"
+            "body{font-family:sans-serif;margin:2em;max-width:1400px}"
+            "table{border-collapse:collapse;font-size:13px;margin:1em 0}"
+            "td,th{border:1px solid #bbb;padding:2px 6px;text-align:left}"
+            "tr.front td,tr.pass td{background:#e6f4e6}"
+            ".strips{display:flex;flex-wrap:wrap;gap:8px}"
+            "figure{margin:0}figcaption{font-size:12px}.failed{color:#b00}\n"
+            "</style>\n</head>\n<body>\n<h1>texel reports</h1>\n<ul>\n";
+    for (const Report& r : all) {
+        html << "<li><a href=\"#" << r.name << "\">" << escape(r.title) << "</a></li>\n";
+    }
+    html << "</ul>\n"
+         << (options.quick ? "<p>--quick: a reduced sweep.</p>\n" : "") << body.str()
+         << "</body>\n</html>\n";
+    if (auto w = write_file_atomic(dir / "index.html", html.str()); !w) {
+        log::error(w.error().message);
+        return kExitFailure;
+    }
+    std::printf("wrote %s (%.0f s)\n", (dir / "index.html").c_str(), clock.elapsed_ms() / 1000.0);
+    return code;
+}
+
+}  // namespace texel::cli
