@@ -68,6 +68,13 @@ std::vector<FilterPreset> render_filter_presets() {
         s.footprint_taps = taps;
         p.push_back({"footprint-" + std::to_string(taps), s});
     }
+    // Bilinear taps on the nearest level instead of trilinear ones: half the texel reads.
+    for (std::uint32_t taps : {2u, 4u}) {
+        Sampler s = make(Filter::Linear, Filter::Linear, MipFilter::Nearest);
+        s.shader_filter = ShaderFilter::Footprint;
+        s.footprint_taps = taps;
+        p.push_back({"footprint-fast-" + std::to_string(taps), s});
+    }
     return p;
 }
 

@@ -286,7 +286,9 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         "Texture filtering: point, bilinear, nearest-mipmap-nearest, linear-mipmap-nearest, "
         "nearest-mipmap-linear, linear-mipmap-linear (default), aniso-2/4/8/16, ripmap, "
         "ripmap-2:1, ripmap-4:1, bicubic-bspline, catmull-rom (bicubic magnification, trilinear "
-        "minification); applies to every texture of the scene, keeping each one's wrap modes");
+        "minification), footprint-2/4/8 (anisotropic filtering in the shader: up to N trilinear "
+        "taps along the footprint's major axis), footprint-fast-2/4 (bilinear taps on the "
+        "nearest level); applies to every texture of the scene, keeping each one's wrap modes");
     render->add_option("--uv-map", r.uv_map,
                        "Generate texture coordinates by two-part mapping: sphere, cylinder or box");
     return render

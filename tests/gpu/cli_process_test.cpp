@@ -372,8 +372,8 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
     const ProcessResult r = texel({"report", "filtering", "-o", out("filtering"), "--size", "96x60",
                                    "--supersample", "8", "--frames", "3", "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    // 2 textures x (18 presets + the reference + 3 interleaved timing rounds).
-    EXPECT_NE(r.err.find("[44/44]"), std::string::npos) << "progress line";
+    // 2 textures x (20 presets + the reference + 3 interleaved timing rounds).
+    EXPECT_NE(r.err.find("[48/48]"), std::string::npos) << "progress line";
     EXPECT_TRUE(fs::exists(out("filtering") + "/filtering.png"));
     std::ifstream csv(out("filtering") + "/filtering.csv");
     std::string line;
@@ -399,7 +399,7 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
         pareto += line.find(",yes,") != std::string::npos;
         EXPECT_EQ(line.find("nan"), std::string::npos) << line;
     }
-    EXPECT_EQ(settings, 36);  // 18 --filter presets x 2 textures, grouped or not
+    EXPECT_EQ(settings, 40);  // 20 --filter presets x 2 textures, grouped or not
     EXPECT_GE(pareto, 2);
     // The reference is sound if better filters come closer to it.
     for (const char* t : {"checker", "text"}) {
