@@ -309,6 +309,24 @@ TEST_F(Fidelity, FootprintFilterStaysFiniteAtGrazingAnglesAndZeroDerivatives) {
         const auto r = render(graze, small(64, 48));
         expect_finite(r.hdr);
     }
+    // The sampler's LOD clamp and bias still hold: clamped to the 1x1 level, every pixel is
+    // the texture's average, as with the hardware filter under the same clamp.
+    for (const bool bias : {false, true}) {
+        scene::Scene s = quad_scene(t, {0.0f, 0.0f}, {3.0f, 3.0f});
+        scene::Sampler footprint = preset_sampler("footprint-4");
+        scene::Sampler trilinear = preset_sampler("linear-mipmap-linear");
+        for (scene::Sampler* sampler : {&footprint, &trilinear}) {
+            (bias ? sampler->lod_bias : sampler->min_lod) = 16.0f;
+        }
+        s.textures[0].sampler = footprint;
+        const auto a = render(s, small(32, 32));
+        s.textures[0].sampler = trilinear;
+        const auto b = render(s, small(32, 32));
+        auto d = image::compare_images(a.ldr, b.ldr, {1.0f / 255.0f, 0.0});
+        ASSERT_TRUE(d.ok());
+        EXPECT_EQ(d->failing_pixels, 0u)
+            << (bias ? "LOD bias" : "min LOD") << ": up to " << d->max_abs * 255.0 << "/255";
+    }
 }
 
 // Bicubic presets: where magnified, bicubic (B-spline smooths, Catmull-Rom interpolates);
