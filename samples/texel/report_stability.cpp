@@ -105,9 +105,10 @@ Measure sphere_mapping(const glm::dvec3& p, const glm::dvec3& n, math::Projectio
     return uv_measure(map.map(p, n));
 }
 
-// Tangents of a one-triangle mesh: worst |length - 1| and |dot(T, N)|.
+// Tangents of a one-triangle mesh: worst |length - 1| and |dot(T, N)|, and 1 where a
+// handedness differs from `handedness` (0: not checked).
 Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::vec2, 3>& uv,
-                     glm::vec3 normal) {
+                     glm::vec3 normal, float handedness = 0.0f) {
     scene::Mesh mesh;
     for (int i = 0; i < 3; ++i) {
         mesh.vertices.push_back({p[i], normal, uv[i]});
@@ -123,6 +124,9 @@ Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::ve
         const float nl = glm::length(n);
         const double orth = nl > 0.0f ? std::fabs(glm::dot(glm::vec3(t), n / nl)) : 0.0;
         m.value = std::max({m.value, std::fabs(glm::length(glm::vec3(t)) - 1.0), orth});
+        if (handedness != 0.0f && t.w != handedness) {
+            m.value = std::max(m.value, 1.0);
+        }
     }
     m.detail = std::to_string(stats.degenerate_triangles) + " degenerate, " +
                std::to_string(stats.fallback_vertices) + " fallback";
@@ -251,6 +255,38 @@ Measure texture_case(StabilityEnv& env, std::uint32_t w, std::uint32_t h, float 
     std::snprintf(d, sizeof d, "%u levels, %s mips, last level max %.6g", levels,
                   vk::mip_path_name(tex->mip_path), hi);
     m.detail = d;
+    return m;
+}
+
+// An EXR of 1e6 / 0 texels through load_texture (its format choice) and the mip chain.
+Measure above_fp16_case(StabilityEnv& env) {
+    image::Image img(64, 64, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < 64; ++y) {
+        for (std::uint32_t x = 0; x < 64; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                img.set(x, y, c, c == 3 ? 1.0f : ((x + y) % 2 ? 1e6f : 0.0f));
+            }
+        }
+    }
+    std::error_code ec;
+    fs::create_directories(env.scratch(), ec);
+    const fs::path file = env.scratch() / "above_fp16.exr";
+    TEXEL_TRY(image::save_image(file, img));
+    auto loaded = image::load_texture(file, image::TextureUsage::Hdr, 16384);
+    TEXEL_TRY(loaded);
+    auto session = env.session();
+    TEXEL_TRY(session);
+    vk::Context& ctx = *(*session)->context;
+    auto tex = vk::upload_texture(ctx, loaded->pixels, loaded->format, true, "above fp16");
+    TEXEL_TRY(tex);
+    auto last = vk::download_level(ctx, *tex, loaded->format, tex->image.desc().mip_levels - 1);
+    TEXEL_TRY(last);
+    StabilityMeasure m;
+    double hi = 0.0;
+    scan(*last, m, &hi);
+    m.value = std::fabs(hi - 5e5) / 5e5;
+    m.detail = std::string("stored as ") + image::texel_format_name(loaded->format) + ", " +
+               vk::mip_path_name(tex->mip_path) + " mips";
     return m;
 }
 
@@ -445,11 +481,21 @@ std::vector<StabilityCase> make_cases() {
              return tangent_case({glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
                                  {glm::vec2(0.5f), glm::vec2(0.5f), glm::vec2(0.5f)}, {0, 0, 1});
          }},
-        {"tangents/mirrored-uv", "texture coordinates mirrored in s", "|len-1|, |T.N|", 1e-5,
-         "unit and orthogonal; handedness checked by the unit tests",
+        {"tangents/mirrored-uv", "texture coordinates mirrored in s",
+         "|len-1|, |T.N|; 1 if w is not the unmirrored one's negation", 1e-5,
+         "unit and orthogonal to float precision; mirroring flips the handedness (the "
+         "unmirrored layout has w = -1 here: glTF's t grows down the image)",
          [](StabilityEnv&) {
              return tangent_case({glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
-                                 {glm::vec2(1, 0), glm::vec2(0, 0), glm::vec2(1, 1)}, {0, 0, 1});
+                                 {glm::vec2(1, 0), glm::vec2(0, 0), glm::vec2(1, 1)}, {0, 0, 1},
+                                 1.0f);
+         }},
+        {"tangents/unmirrored-uv", "the same triangle with s not mirrored",
+         "|len-1|, |T.N|; 1 if w != -1", 1e-5, "the reference handedness for the mirrored case",
+         [](StabilityEnv&) {
+             return tangent_case({glm::vec3(0), glm::vec3(1, 0, 0), glm::vec3(0, 1, 0)},
+                                 {glm::vec2(0, 0), glm::vec2(1, 0), glm::vec2(0, 1)}, {0, 0, 1},
+                                 -1.0f);
          }},
         {"tangents/zero-normal", "a zero-length vertex normal", "|len-1|", 1e-5,
          "unit tangent to float precision",
@@ -503,12 +549,13 @@ std::vector<StabilityCase> make_cases() {
          [](StabilityEnv& e) {
              return texture_case(e, 16384, 4, 1.0f, image::TexelFormat::Rgba8Unorm);
          }},
-        {"texture/above-fp16", "HDR texels of 1e6 (above fp16's 65504) through the mip chain",
-         "missing levels", 0.0,
-         "load_texture stores such images as RGBA32F (never clamped); mips stay finite",
-         [](StabilityEnv& e) {
-             return texture_case(e, 64, 64, 1e6f, image::TexelFormat::Rgba32Float);
-         }},
+        {"texture/above-fp16",
+         "HDR texels of 1e6 (above fp16's 65504) read from an EXR and "
+         "through the mip chain",
+         "relative error of the 1x1 level", 1e-6,
+         "load_texture keeps such images in RGBA32F (never clamped to fp16): the average of "
+         "1e6 and 0 is 5e5 to float rounding",
+         [](StabilityEnv& e) { return above_fp16_case(e); }},
         {"texture/nan-input", "a NaN texel in an EXR", "accepted (1) / refused (0)", 0.0,
          "refused, naming the file and the pixel",
          [](StabilityEnv& e) {
