@@ -133,7 +133,7 @@ Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::ve
     return m;
 }
 
-// NaN/Inf count and largest value of an image.
+// NaN/Inf count of an image and the largest colour value (alpha is only checked).
 void scan(const image::Image& img, StabilityMeasure& m, double* max_value = nullptr) {
     double hi = 0.0;
     for (std::uint32_t y = 0; y < img.height(); ++y) {
@@ -142,7 +142,7 @@ void scan(const image::Image& img, StabilityMeasure& m, double* max_value = null
                 const double v = img.get(x, y, c);
                 if (!std::isfinite(v)) {
                     ++m.nonfinite;
-                } else {
+                } else if (c < 3) {
                     hi = std::max(hi, v);
                 }
             }
