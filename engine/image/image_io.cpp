@@ -131,10 +131,9 @@ Status save_image(const fs::path& path, const Image& image) {
 
 Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
                          bool* associated_alpha) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) {
-        return make_error(ErrorCode::NotFound, path.string() + ": file not found");
-    }
+    // Only a regular file of a bounded size: a device (/dev/zero) or FIFO would keep a
+    // reader waiting for ever, a directory is no image.
+    TEXEL_TRY(check_input_file(path));
     // Without this hint OIIO premultiplies files that store straight alpha (PNG, TGA,
     // TIFF ...) while reading them.
     OIIO::ImageSpec config;

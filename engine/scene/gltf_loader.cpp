@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <fstream>
 #include <set>
 
+#include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "scene/gltf_loader_internal.hpp"
 
@@ -157,12 +159,37 @@ std::string locate_bad_reference(const fs::path& path) {
     return {};
 }
 
+// The JSON of a .gltf file, or of a .glb's first chunk (when its header is sound; the
+// loader reports unsound ones).
+std::string_view json_text(const std::vector<unsigned char>& bytes, bool glb) {
+    const auto* data = reinterpret_cast<const char*>(bytes.data());
+    if (!glb) {
+        return {data, bytes.size()};
+    }
+    if (bytes.size() < 20 || std::memcmp(data, "glTF", 4) != 0) {
+        return {};
+    }
+    std::uint32_t length = 0;
+    std::memcpy(&length, data + 12, 4);
+    return {data + 20, std::min<std::size_t>(length, bytes.size() - 20)};
+}
+
 }  // namespace gltf
 
 Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) {
-        return make_error(ErrorCode::NotFound, path.string() + ": file not found");
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    // Only a regular file, and JSON no deeper than the parser's recursion can take (nested
+    // "extras" 100,000 deep overflowed the stack in tinygltf's value parser).
+    auto bytes = read_input_file(path);
+    TEXEL_TRY(bytes);
+    if (const std::size_t depth = json_nesting_depth(gltf::json_text(*bytes, ext == ".glb"));
+        depth > gltf::kMaxJsonDepth) {
+        return make_error(ErrorCode::ParseError, path.string() + ": JSON nested " +
+                                                     std::to_string(depth) +
+                                                     " levels deep; texel reads at most " +
+                                                     std::to_string(gltf::kMaxJsonDepth));
     }
     gltf::ImageStore store;
     tinygltf::TinyGLTF gltf;
@@ -171,18 +198,28 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     // caller must never overwrite.
     std::vector<fs::path> read_files{path};
     tinygltf::FsCallbacks fs_callbacks{
-        &tinygltf::FileExists, &tinygltf::ExpandFilePath,
+        // tinygltf's FileExists opens the file, which blocks on a FIFO: ask the filesystem.
+        [](const std::string& file, void*) {
+            std::error_code ec;
+            return fs::exists(file, ec);
+        },
+        &tinygltf::ExpandFilePath,
         [](std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
             static_cast<std::vector<fs::path>*>(user)->push_back(file);
-            return tinygltf::ReadWholeFile(out, err, file, nullptr);
+            // Buffers and images too: only regular files (a directory made tinygltf throw
+            // std::bad_alloc, a FIFO hung it).
+            auto read = read_input_file(file);
+            if (!read) {
+                *err += read.error().message + "\n";
+                return false;
+            }
+            *out = std::move(*read);
+            return true;
         },
         &tinygltf::WriteWholeFile, &read_files};
     gltf.SetFsCallbacks(fs_callbacks);
     tinygltf::Model model;
     std::string err, warn;
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     const bool ok = ext == ".glb" ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
                                   : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
     if (!warn.empty()) {

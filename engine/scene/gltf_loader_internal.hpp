@@ -22,6 +22,10 @@
 #include "scene/gltf_loader.hpp"
 
 namespace texel::scene::gltf {
+
+// The deepest JSON nesting texel hands to tinygltf (real files nest about 10 deep; extras
+// may go further).
+inline constexpr std::size_t kMaxJsonDepth = 256;
 namespace fs = std::filesystem;
 
 // Encoded image bytes as tinygltf found them (file, data URI or buffer view), kept by

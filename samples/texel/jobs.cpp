@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/render_session.hpp"
+#include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
@@ -652,22 +653,11 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
 
 // The job file, at most 64 MiB.
 Result<std::string> read_jobs_file(const std::string& path) {
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    if (ec) {
-        return make_error(ErrorCode::NotFound,
-                          path + ": cannot read the job list (" + ec.message() + ")");
+    auto bytes = read_input_file(path, 64u << 20);
+    if (!bytes) {
+        return make_error(bytes.error().code, "cannot read the job list: " + bytes.error().message);
     }
-    if (size > (64u << 20)) {
-        return make_error(ErrorCode::InvalidArgument, path + ": " + std::to_string(size) +
-                                                          " bytes; a job list is at most 64 MiB");
-    }
-    std::ifstream in(path, std::ios::binary);
-    std::string text(static_cast<std::size_t>(size), '\0');
-    if (!in.read(text.data(), static_cast<std::streamsize>(size))) {
-        return make_error(ErrorCode::IoError, path + ": cannot read the job list");
-    }
-    return text;
+    return std::string(bytes->begin(), bytes->end());
 }
 
 }  // namespace

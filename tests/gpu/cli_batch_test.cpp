@@ -94,7 +94,8 @@ TEST_F(Cli, MalformedJobListsAreUsageErrorsThatWriteNothing) {
     expect_failure(args, "jobs.json: not valid JSON", 2);
     write_text(out("jobs.json"), R"({"scene": "builtin:sphere"})");
     expect_failure(args, "the top level must be a list", 2);
-    expect_failure({"batch", out("none.json")}, "none.json: cannot read the job list", 1);
+    expect_failure({"batch", out("none.json")}, "cannot read the job list", 1);
+    expect_failure({"batch", out("none.json")}, "none.json: file not found", 1);
 }
 
 TEST_F(Cli, TurntableWritesEvenlySpacedViews) {

@@ -2,7 +2,10 @@
 // the user has is lost (usage errors and failures before rendering change nothing, -o may
 // not name an input), non-finite values never pass, --background, the default
 // anisotropy, and --filter on every texture of a glTF scene.
+#include <sys/stat.h>
+
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -259,6 +262,60 @@ TEST_F(Cli, RipmapThatCannotFitIsAUsageError) {
     const ProcessResult r = texel({"render", "builtin:plane", "-o", out("w.png"), "--size", "32x32",
                                    "--texture", wide.string(), "--filter", "ripmap-2:1"});
     EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+}  // namespace
+}  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// Special files and untrusted depth (issue 16's first classes): a directory, a FIFO or a
+// device named as an input is refused by name, without reading (a FIFO hung the loader, a
+// directory made it throw, /dev/zero kept an image reader going for ever), and JSON nested
+// deeper than the parser's recursion takes is refused before parsing (it overflowed the
+// stack).
+TEST_F(Cli, SpecialFilesAreRefusedWithoutReadingThem) {
+    fs::create_directories(out("folder"));
+    ASSERT_EQ(::mkfifo(out("pipe").c_str(), 0600), 0);
+    const auto gltf_with_buffer = [&](const std::string& name, const std::string& uri) {
+        std::ofstream(out(name)) << R"({"asset":{"version":"2.0"},"buffers":[{"uri":")" << uri
+                                 << R"(","byteLength":4}],"bufferViews":[{"buffer":0,)"
+                                 << R"("byteLength":4}],"accessors":[{"bufferView":0,)"
+                                 << R"("componentType":5126,"count":1,"type":"SCALAR"}],)"
+                                 << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+                                 << R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]})";
+        return out(name);
+    };
+    expect_failure({"render", gltf_with_buffer("dir.gltf", "folder"), "-o", out("x.png")},
+                   "folder: a directory, not a regular file", 1);
+    expect_failure({"render", gltf_with_buffer("fifo.gltf", "pipe"), "-o", out("x.png")},
+                   "pipe: a FIFO, not a regular file", 1);
+    // An absolute URI is resolved under the file's folder by tinygltf: not found, not read.
+    expect_failure({"render", gltf_with_buffer("zero.gltf", "/dev/zero"), "-o", out("x.png")},
+                   "/dev/zero", 1);
+    expect_failure({"render", "builtin:plane", "--texture", "/dev/zero", "-o", out("x.png")},
+                   "/dev/zero: a character device, not a regular file", 1);
+    expect_failure({"render", "builtin:plane", "--texture", out("folder"), "-o", out("x.png")},
+                   "folder: a directory", 1);
+    expect_failure({"render", "builtin:plane", "--texture", out("pipe"), "-o", out("x.png")},
+                   "pipe: a FIFO", 1);
+    expect_failure({"render", out("pipe.gltf"), "-o", out("x.png")}, "file not found", 1);
+    expect_failure({"diff", out("pipe"), out("pipe")}, "pipe: a FIFO", 1);
+    expect_failure({"batch", out("pipe")}, "pipe: a FIFO", 1);
+}
+
+TEST_F(Cli, JsonNestedDeeperThanTheParserTakesIsRefused) {
+    const std::string deep(100000, '[');
+    std::ofstream(out("deep.gltf"))
+        << R"({"asset":{"version":"2.0","extras":)" << deep << std::string(100000, ']') << "}}";
+    expect_failure({"render", out("deep.gltf"), "-o", out("x.png")},
+                   "deep.gltf: JSON nested 100002 levels deep; texel reads at most 256", 1);
+    // Nesting a real file uses is read as before.
+    std::ofstream(out("ok.gltf")) << R"({"asset":{"version":"2.0","extras":)"
+                                  << std::string(50, '[') << std::string(50, ']') << "}}";
+    const auto r = texel({"render", out("ok.gltf"), "-o", out("ok.png")});
+    EXPECT_EQ(r.err.find("nested"), std::string::npos) << r.err;
 }
 
 }  // namespace
