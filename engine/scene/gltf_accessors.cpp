@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 namespace texel::scene::gltf {
 
@@ -56,6 +57,24 @@ float component_value(const unsigned char* p, int type, bool normalized) {
     }
 }
 
+namespace {
+
+// a + b and a * b, or nothing where they wrap.
+std::optional<std::size_t> add(std::size_t a, std::size_t b) {
+    std::size_t r = 0;
+    return __builtin_add_overflow(a, b, &r) ? std::nullopt : std::optional<std::size_t>(r);
+}
+std::optional<std::size_t> mul(std::size_t a, std::size_t b) {
+    std::size_t r = 0;
+    return __builtin_mul_overflow(a, b, &r) ? std::nullopt : std::optional<std::size_t>(r);
+}
+
+// The most elements an accessor without a buffer view (all zeros, or sparse) may claim:
+// nothing backs the count, so it is bounded (2^26 VEC4s of floats are 1 GiB).
+constexpr std::size_t kMaxUnbackedElements = std::size_t{1} << 26;
+
+}  // namespace
+
 Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size,
                          int stride_override, const std::string& element,
                          const unsigned char** data, std::size_t* stride) const {
@@ -68,18 +87,33 @@ Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::s
         return error(view_name, "buffer " + std::to_string(bv.buffer) + " does not exist");
     }
     const tinygltf::Buffer& buffer = m_model.buffers[bv.buffer];
-    if (bv.byteOffset + bv.byteLength > buffer.data.size()) {
-        return error(view_name, "bytes " + std::to_string(bv.byteOffset) + ".." +
-                                    std::to_string(bv.byteOffset + bv.byteLength) +
-                                    " lie beyond buffers[" + std::to_string(bv.buffer) + "] (" +
+    // Every sum and product is checked for wrap-around before it is compared or used.
+    const std::optional<std::size_t> view_end = add(bv.byteOffset, bv.byteLength);
+    if (!view_end || *view_end > buffer.data.size()) {
+        return error(view_name, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " +
+                                    std::to_string(bv.byteLength) + " lies beyond buffers[" +
+                                    std::to_string(bv.buffer) + "] (" +
                                     std::to_string(buffer.data.size()) + " bytes)");
+    }
+    if (stride_override <= 0 && bv.byteStride != 0 && bv.byteStride < element_size) {
+        return error(view_name, "byteStride " + std::to_string(bv.byteStride) +
+                                    " is smaller than the " + std::to_string(element_size) +
+                                    "-byte elements " + element + " reads (they would overlap)");
     }
     *stride = stride_override > 0 ? static_cast<std::size_t>(stride_override)
                                   : (bv.byteStride ? bv.byteStride : element_size);
-    const std::size_t needed = count == 0 ? 0 : offset + (count - 1) * *stride + element_size;
-    if (needed > bv.byteLength) {
-        return error(element, "needs " + std::to_string(needed) + " bytes of " + view_name +
-                                  ", which has " + std::to_string(bv.byteLength));
+    std::optional<std::size_t> needed = 0;
+    if (count > 0) {
+        const auto span = mul(count - 1, *stride);
+        needed = span ? add(offset, *span) : std::nullopt;
+        needed = needed ? add(*needed, element_size) : std::nullopt;
+    }
+    if (!needed || *needed > bv.byteLength) {
+        return error(element, "byteOffset " + std::to_string(offset) + " and " +
+                                  std::to_string(count) + " elements of " +
+                                  std::to_string(element_size) + " bytes (stride " +
+                                  std::to_string(*stride) + ") do not fit " + view_name + "'s " +
+                                  std::to_string(bv.byteLength) + " bytes");
     }
     *data = buffer.data.data() + bv.byteOffset + offset;
     return ok_status();
@@ -100,13 +134,22 @@ Result<std::vector<float>> Loader::read_floats(int index, int components,
                                   " components of type " + std::to_string(a.componentType) +
                                   ", expected " + std::to_string(components));
     }
-    std::vector<float> out(a.count * static_cast<std::size_t>(n), 0.0f);
+    // The count is checked against the bytes present (or bounded, without a buffer view)
+    // before anything is allocated for it.
+    const unsigned char* data = nullptr;
+    std::size_t stride = 0;
     if (a.bufferView >= 0) {
-        const unsigned char* data = nullptr;
-        std::size_t stride = 0;
         TEXEL_TRY(read_view(a.bufferView, a.byteOffset, a.count, csize * n, 0,
                             element + " (accessors[" + std::to_string(index) + "])", &data,
                             &stride));
+    } else if (a.count > kMaxUnbackedElements) {
+        return error(element, "accessors[" + std::to_string(index) + "] claims " +
+                                  std::to_string(a.count) +
+                                  " elements without a bufferView; at most " +
+                                  std::to_string(kMaxUnbackedElements));
+    }
+    std::vector<float> out(a.count * static_cast<std::size_t>(n), 0.0f);
+    if (a.bufferView >= 0) {
         for (std::size_t i = 0; i < a.count; ++i) {
             for (int c = 0; c < n; ++c) {
                 out[i * n + c] =

@@ -382,6 +382,67 @@ Scene load_test_scene(const std::string& name) {
     return s ? std::move(*s) : Scene{};
 }
 
+// Accessor and buffer-view arithmetic at its limits: counts near 2^62, count x stride
+// wrapping size_t, byteOffset + byteLength wrapping, strides below the element size. Each
+// is refused, naming the element, before anything is allocated or read (they crashed with
+// SIGSEGV, std::length_error or std::bad_alloc, or read outside the buffer).
+TEST(Gltf, AccessorArithmeticIsCheckedBeforeAllocation) {
+    const auto with_accessor = [](const std::string& fields) {
+        Quad q;
+        q.indices = "";
+        q.position = "2";
+        std::string json = q.json();
+        json.replace(
+            json.rfind("]}"), 2,
+            R"(, {"bufferView": 0, "componentType": 5126, "type": "VEC3", )" + fields + "}]}");
+        return json;
+    };
+    const std::pair<const char*, std::string> cases[] = {
+        {"count_2e62.gltf", R"("count": 4611686018427387904)"},
+        {"count_200m.gltf", R"("count": 200000000)"},
+        {"offset_wrap.gltf", R"("count": 3, "byteOffset": 18446744073709551612)"},
+    };
+    for (const auto& [name, fields] : cases) {
+        auto r = load_gltf(write(name, with_accessor(fields)));
+        ASSERT_FALSE(r.ok()) << name;
+        EXPECT_NE(r.error().message.find("do not fit bufferViews[0]"), std::string::npos)
+            << r.error().message;
+        EXPECT_NE(r.error().message.find("accessors[2]"), std::string::npos) << r.error().message;
+    }
+    // Without a buffer view nothing backs the count: it is bounded.
+    Quad unbacked;
+    unbacked.indices = "";
+    unbacked.position = "2";
+    std::string json = unbacked.json();
+    json.replace(json.rfind("]}"), 2,
+                 R"(, {"componentType": 5126, "type": "VEC3", "count": 4611686018427387904}]})");
+    auto r = load_gltf(write("unbacked.gltf", json));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("without a bufferView"), std::string::npos)
+        << r.error().message;
+    // A buffer view whose offset + length wraps, and a stride below the element size.
+    Quad wrap;
+    std::string w = wrap.json();
+    const std::string view0 = R"({"buffer": 0, "byteOffset": 0, "byteLength": 48})";
+    w.replace(
+        w.find(view0), view0.size(),
+        R"({"buffer": 0, "byteOffset": 9223372036854775808, "byteLength": 9223372036854775808})");
+    r = load_gltf(write("view_wrap.gltf", w));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("bufferViews[0]: byteOffset 9223372036854775808"),
+              std::string::npos)
+        << r.error().message;
+    Quad narrow;
+    std::string n = narrow.json();
+    n.replace(n.find(view0), view0.size(),
+              R"({"buffer": 0, "byteOffset": 0, "byteLength": 48, "byteStride": 4})");
+    r = load_gltf(write("narrow_stride.gltf", n));
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("byteStride 4 is smaller than the 12-byte elements"),
+              std::string::npos)
+        << r.error().message;
+}
+
 TEST(GltfFeatures, TextureTransformsAndSecondCoordinateSet) {
     const Scene s = load_test_scene("texture_transform");
     ASSERT_EQ(s.materials.size(), 3u);
