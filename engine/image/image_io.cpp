@@ -129,7 +129,29 @@ Status save_image(const fs::path& path, const Image& image) {
     return ok_status();
 }
 
+namespace {
+Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension, bool* associated_alpha);
+}  // namespace
+
 Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
+                         bool* associated_alpha) {
+    // Nothing a reader throws escapes: a file that starts like a GIF and goes on with
+    // garbage made OpenImageIO throw std::length_error.
+    try {
+        return read_image(path, max_dimension, associated_alpha);
+    } catch (const std::bad_alloc&) {
+        return make_error(
+            ErrorCode::InvalidArgument,
+            path.string() + ": cannot read image: it needs more memory than there is");
+    } catch (const std::exception& e) {
+        return make_error(
+            ErrorCode::ParseError,
+            path.string() + ": cannot read image: its decoder failed (" + e.what() + ")");
+    }
+}
+
+namespace {
+Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
                          bool* associated_alpha) {
     // Only a regular file of a bounded size: a device (/dev/zero) or FIFO would keep a
     // reader waiting for ever, a directory is no image.
@@ -183,5 +205,6 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
     }
     return image;
 }
+}  // namespace
 
 }  // namespace texel::image

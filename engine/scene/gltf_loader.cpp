@@ -220,8 +220,13 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     gltf.SetFsCallbacks(fs_callbacks);
     tinygltf::Model model;
     std::string err, warn;
-    const bool ok = ext == ".glb" ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                                  : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    bool ok = false;
+    try {  // nothing tinygltf throws (std::bad_alloc, std::length_error, json errors) escapes
+        ok = ext == ".glb" ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
+                           : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
+    } catch (const std::exception& e) {
+        return make_error(ErrorCode::ParseError, path.string() + ": cannot load glTF: " + e.what());
+    }
     if (!warn.empty()) {
         log::warn(path.string() + ": " + warn);
     }

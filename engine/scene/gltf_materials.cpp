@@ -156,24 +156,33 @@ Status Loader::decode_images() {
     // vector of textures does not change size meanwhile, so the threads write apart.
     std::vector<std::optional<Error>> errors(m_jobs.size());
     std::atomic<std::size_t> next{0};
+    auto one = [&](std::size_t j) {
+        const DecodeJob& job = m_jobs[j];
+        auto decoded = decode_image(m_store.encoded.at(job.source), m_model.images[job.source],
+                                    m_file + ": " + job.image_name);
+        if (!decoded) {
+            errors[j] = decoded.error();
+            return;
+        }
+        auto prepared =
+            image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
+                                   m_file + ": images[" + std::to_string(job.source) + "]");
+        if (!prepared) {
+            errors[j] = prepared.error();
+            return;
+        }
+        m_scene.textures[job.texture].pixels = std::move(prepared->pixels);
+        m_scene.textures[job.texture].format = prepared->format;
+    };
     auto work = [&] {
         for (std::size_t j = next++; j < m_jobs.size(); j = next++) {
-            const DecodeJob& job = m_jobs[j];
-            auto decoded = decode_image(m_store.encoded.at(job.source), m_model.images[job.source],
-                                        m_file + ": " + job.image_name);
-            if (!decoded) {
-                errors[j] = decoded.error();
-                continue;
+            try {  // nothing a decoder throws escapes a worker thread
+                one(j);
+            } catch (const std::exception& e) {
+                errors[j] =
+                    make_error(ErrorCode::ParseError, m_file + ": " + m_jobs[j].image_name +
+                                                          ": cannot decode image: " + e.what());
             }
-            auto prepared =
-                image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
-                                       m_file + ": images[" + std::to_string(job.source) + "]");
-            if (!prepared) {
-                errors[j] = prepared.error();
-                continue;
-            }
-            m_scene.textures[job.texture].pixels = std::move(prepared->pixels);
-            m_scene.textures[job.texture].format = prepared->format;
         }
     };
     const std::size_t threads =

@@ -305,6 +305,18 @@ TEST_F(Cli, SpecialFilesAreRefusedWithoutReadingThem) {
     expect_failure({"batch", out("pipe")}, "pipe: a FIFO", 1);
 }
 
+// A file with the GIF magic and garbage after it made OpenImageIO throw std::length_error
+// out of texel; now the decoder's failure is an error naming the file.
+TEST_F(Cli, ADecoderThatThrowsIsAnErrorNotACrash) {
+    std::string gif = "GIF89a";
+    gif.append(200, '\x7f');
+    std::ofstream(out("garbage.gif"), std::ios::binary) << gif;
+    expect_failure({"render", "builtin:plane", "--texture", out("garbage.gif"), "-o", out("x.png")},
+                   "garbage.gif: cannot read image", 1);
+    expect_failure({"diff", out("garbage.gif"), out("garbage.gif")},
+                   "garbage.gif: cannot read image", 1);
+}
+
 TEST_F(Cli, JsonNestedDeeperThanTheParserTakesIsRefused) {
     const std::string deep(100000, '[');
     std::ofstream(out("deep.gltf"))
