@@ -4,7 +4,9 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -198,7 +200,12 @@ struct Bounds {
     glm::vec3 min{0.0f};
     glm::vec3 max{0.0f};
     glm::vec3 center() const { return (min + max) * 0.5f; }
-    float radius() const { return glm::length(max - min) * 0.5f; }
+    // Half the diagonal, computed at unit scale (squaring a 1e19-unit extent overflows).
+    float radius() const {
+        const glm::vec3 d = max - min;
+        const float m = std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)});
+        return m > 0.0f && std::isfinite(m) ? m * glm::length(d / m) * 0.5f : 0.0f;
+    }
 };
 
 struct Scene {

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <glm/glm.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "math/camera.hpp"
 
@@ -55,6 +56,54 @@ TEST(Camera, FramingDistanceFitsTheSphere) {
     EXPECT_NEAR(d, std::sqrt(2.0f), 1e-5f);  // sin(45 deg) = 1/sqrt(2)
     // A narrow image is limited by its horizontal field of view.
     EXPECT_GT(framing_distance(1.0f, 90.0f, 0.5f), d);
+}
+
+}  // namespace
+}  // namespace texel::math
+
+namespace texel::math {
+namespace {
+
+bool finite(const glm::mat4& m) {
+    for (int c = 0; c < 4; ++c) {
+        for (int r = 0; r < 4; ++r) {
+            if (!std::isfinite(m[c][r])) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+// Looking straight down with +y up made lookAt's frame degenerate (a blank image): another
+// up is chosen, and the target still lies ahead on the view axis.
+TEST(Camera, UpAlongTheViewDirectionStillGivesAView) {
+    const CameraPose down{{0.0f, 5.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    const glm::mat4 v = view_matrix(down);
+    ASSERT_TRUE(finite(v));
+    const glm::vec4 target = v * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    EXPECT_NEAR(target.x, 0.0f, 1e-5f);
+    EXPECT_NEAR(target.y, 0.0f, 1e-5f);
+    EXPECT_NEAR(target.z, -5.0f, 1e-5f);
+    // An ordinary pose is exactly glm's.
+    const CameraPose side{{0.0f, 1.0f, 5.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    EXPECT_EQ(view_matrix(side), glm::lookAtRH(side.eye, side.target, side.up));
+}
+
+// Scenes around 1e19 units: squaring their distances (normalize, far * near) overflowed
+// float and the picture came out blank.
+TEST(Camera, ViewAndProjectionStayFiniteAt1e19Units) {
+    const CameraPose far_away{{0.0f, 0.0f, 3e19f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    const glm::mat4 v = view_matrix(far_away);
+    ASSERT_TRUE(finite(v));
+    EXPECT_NEAR((v * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f)).z / 3e19f, -1.0f, 1e-6f);
+    const glm::mat4 p = perspective_vk(45.0f, 1.0f, 1e19f, 7e19f);
+    ASSERT_TRUE(finite(p));
+    // The near plane maps to depth 0 and the far plane to 1.
+    const glm::vec4 n = p * glm::vec4(0.0f, 0.0f, -1e19f, 1.0f);
+    const glm::vec4 f = p * glm::vec4(0.0f, 0.0f, -7e19f, 1.0f);
+    EXPECT_NEAR(n.z / n.w, 0.0f, 1e-5f);
+    EXPECT_NEAR(f.z / f.w, 1.0f, 1e-5f);
 }
 
 }  // namespace

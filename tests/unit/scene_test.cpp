@@ -92,3 +92,19 @@ TEST(BuiltinScenes, AllNamesBuildAndUnknownNamesListTheKnownOnes) {
 
 }  // namespace
 }  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+// Half the diagonal of a 1e19-unit box: squaring its extent overflowed float to infinity
+// and the automatic camera framed nothing.
+TEST(Bounds, RadiusStaysFiniteAt1e19Units) {
+    const Bounds b{glm::vec3(-1e19f), glm::vec3(1e19f)};
+    EXPECT_NEAR(b.radius() / 1e19f, std::sqrt(3.0f), 1e-5f);
+    EXPECT_EQ(Bounds{}.radius(), 0.0f);
+    const Bounds unit{glm::vec3(-1.0f), glm::vec3(1.0f)};
+    EXPECT_NEAR(unit.radius(), std::sqrt(3.0f), 1e-6f);
+}
+
+}  // namespace
+}  // namespace texel::scene
