@@ -1,7 +1,8 @@
 # One library target per layer (see ../shared DESIGN). Only vk and render include Vulkan.
 
 texel_add_library(core
-  SOURCES core/result.cpp core/assert.cpp core/log.cpp core/hash.cpp core/paths.cpp core/file_io.cpp)
+  SOURCES core/result.cpp core/assert.cpp core/log.cpp core/hash.cpp core/paths.cpp core/file_io.cpp
+          core/stats.cpp)
 
 texel_add_library(math
   SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp

@@ -70,13 +70,6 @@ std::vector<ImageStates::State>& ImageStates::states_of(const vk::Image& image) 
     return states;
 }
 
-void ImageStates::assume(const vk::Image& image, VkImageLayout layout) {
-    for (State& s : states_of(image)) {
-        s = State{};
-        s.layout = layout;
-    }
-}
-
 void ImageStates::transition(const ImageUse& use, std::vector<VkImageMemoryBarrier2>& out) {
     TEXEL_ASSERT(use.image, "an image use names its image");
     const vk::ImageDesc& desc = use.image->desc();

@@ -63,11 +63,10 @@ struct Pass {
 };
 
 // The state of each subresource of the images a pass list touches. An image not yet seen
-// starts in UNDEFINED layout with nothing to wait for; textures uploaded earlier are
-// declared with `assume`.
+// starts in UNDEFINED layout with nothing to wait for. (Scene textures, uploaded earlier
+// and only ever sampled, are not declared in passes.)
 class ImageStates {
 public:
-    void assume(const vk::Image& image, VkImageLayout layout);
     // Appends the barriers `use` needs to `out` and records the use.
     void transition(const ImageUse& use, std::vector<VkImageMemoryBarrier2>& out);
     std::uint32_t barriers() const { return m_barriers; }

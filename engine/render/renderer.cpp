@@ -117,6 +117,8 @@ public:
     vk::DescriptorAllocator descriptors;
     // One material set per (material, feature set) drawn.
     std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
+    // Each mesh's bounding-box centre (blended draws are sorted by its view depth).
+    std::vector<glm::vec3> mesh_centres;
 };
 
 float default_anisotropy(VkPhysicalDeviceType type) {
@@ -164,6 +166,9 @@ struct Renderer::Impl {
 
     Result<vk::UniqueShaderModule> module(const std::string& file, const shader::Defines& defines,
                                           RenderStats& stats);
+    // Creates the pipeline of `desc` into `e` and counts it (`timer` started with the build).
+    Result<PipelineEntry> finish_pipeline(PipelineEntry e, const GraphicsPipelineDesc& desc,
+                                          const Timer& timer, RenderStats& stats);
     Result<const PipelineEntry*> scene_pipeline(std::uint32_t features, const View& view,
                                                 RenderStats& stats);
     Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, RenderStats& stats);
@@ -199,6 +204,17 @@ Result<vk::UniqueShaderModule> Renderer::Impl::module(const std::string& file,
     stats.shader_cache_hits += compiler.stats().cache_hits - before.cache_hits;
     stats.shader_ms += timer.elapsed_ms();
     return create_shader_module(ctx, compiled->spirv);
+}
+
+Result<PipelineEntry> Renderer::Impl::finish_pipeline(PipelineEntry e,
+                                                      const GraphicsPipelineDesc& desc,
+                                                      const Timer& timer, RenderStats& stats) {
+    auto pipeline = create_graphics_pipeline(ctx, cache_handle(), desc);
+    TEXEL_TRY(pipeline);
+    e.pipeline = std::move(*pipeline);
+    ++stats.pipelines_built;
+    stats.pipeline_ms += timer.elapsed_ms();
+    return e;
 }
 
 Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(std::uint32_t features,
@@ -247,12 +263,7 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(std::uint32_t featur
         desc.color_format = view.color_format;
         desc.depth_format = view.depth_format;
         desc.samples = view.samples;
-        auto pipeline = create_graphics_pipeline(ctx, cache_handle(), desc);
-        TEXEL_TRY(pipeline);
-        e.pipeline = std::move(*pipeline);
-        ++stats.pipelines_built;
-        stats.pipeline_ms += timer.elapsed_ms();
-        return e;
+        return finish_pipeline(std::move(e), desc, timer, stats);
     });
 }
 
@@ -282,12 +293,7 @@ Result<const PipelineEntry*> Renderer::Impl::tonemap_pipeline(Tonemap tonemap, R
         desc.color_format = kLdrFormat;
         desc.cull = VK_CULL_MODE_NONE;
         desc.depth_test = false;
-        auto pipeline = create_graphics_pipeline(ctx, cache_handle(), desc);
-        TEXEL_TRY(pipeline);
-        e.pipeline = std::move(*pipeline);
-        ++stats.pipelines_built;
-        stats.pipeline_ms += timer.elapsed_ms();
-        return e;
+        return finish_pipeline(std::move(e), desc, timer, stats);
     });
 }
 
@@ -347,12 +353,8 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
             draws.push_back(draw);
             continue;
         }
-        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
-        for (const scene::Vertex& v : scene.meshes[inst.mesh].vertices) {
-            lo = glm::min(lo, v.position);
-            hi = glm::max(hi, v.position);
-        }
-        const glm::vec4 centre = view.view * inst.transform * glm::vec4((lo + hi) * 0.5f, 1.0f);
+        const glm::vec4 centre =
+            view.view * inst.transform * glm::vec4(p.mesh_centres[inst.mesh], 1.0f);
         // The camera looks down -z (more negative is farther); a cube face looks down +z.
         const float depth = view.mirrored() ? -centre.z : centre.z;
         blended.emplace_back(depth, draw);
@@ -537,6 +539,14 @@ Result<std::shared_ptr<PreparedScene>> Renderer::Impl::prepare(
     auto gpu = GpuScene::upload(ctx, samplers, scene, p->anisotropy);
     TEXEL_TRY(gpu);
     p->gpu = std::move(*gpu);
+    for (const scene::Mesh& mesh : scene.meshes) {
+        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+        for (const scene::Vertex& v : mesh.vertices) {
+            lo = glm::min(lo, v.position);
+            hi = glm::max(hi, v.position);
+        }
+        p->mesh_centres.push_back((lo + hi) * 0.5f);
+    }
     p->upload_ms = timer.elapsed_ms();
     return p;
 }

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
-#include <fstream>
 #include <set>
 
 #include "core/file_io.hpp"
@@ -89,11 +88,10 @@ Result<Scene> Loader::run() {
 }
 
 // tinygltf checks some references itself and then reports them without saying where
-// ("primitive indices accessor out of bounds"). When it fails on a text .gltf, the JSON
-// is read again here to name the element that is wrong, if it is one of these.
-std::string locate_bad_reference(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+// ("primitive indices accessor out of bounds"). When it fails on a text .gltf, its JSON
+// is parsed again here to name the element that is wrong, if it is one of these.
+std::string locate_bad_reference(std::string_view text) {
+    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
     if (j.is_discarded() || !j.is_object()) {
         return {};
     }
@@ -182,7 +180,8 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     // Only a regular file, and JSON no deeper than the parser's recursion can take (nested
     // "extras" 100,000 deep overflowed the stack in tinygltf's value parser).
-    auto bytes = read_input_file(path);
+    // tinygltf takes lengths as unsigned int: at most 4 GiB - 1.
+    auto bytes = read_input_file(path, 0xffffffffull);
     TEXEL_TRY(bytes);
     if (const std::size_t depth = json_nesting_depth(gltf::json_text(*bytes, ext == ".glb"));
         depth > gltf::kMaxJsonDepth) {
@@ -222,8 +221,14 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     std::string err, warn;
     bool ok = false;
     try {  // nothing tinygltf throws (std::bad_alloc, std::length_error, json errors) escapes
-        ok = ext == ".glb" ? gltf.LoadBinaryFromFile(&model, &err, &warn, path.string())
-                           : gltf.LoadASCIIFromFile(&model, &err, &warn, path.string());
+        // From the bytes already read: the file is read once.
+        const std::string base_dir = path.parent_path().string();
+        const auto size = static_cast<unsigned int>(bytes->size());
+        ok = ext == ".glb"
+                 ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes->data(), size, base_dir)
+                 : gltf.LoadASCIIFromString(&model, &err, &warn,
+                                            reinterpret_cast<const char*>(bytes->data()), size,
+                                            base_dir);
     } catch (const std::exception& e) {
         return make_error(ErrorCode::ParseError, path.string() + ": cannot load glTF: " + e.what());
     }
@@ -235,7 +240,9 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
             err.pop_back();
         }
         if (ext != ".glb") {
-            if (const std::string where = gltf::locate_bad_reference(path); !where.empty()) {
+            if (const std::string where =
+                    gltf::locate_bad_reference(gltf::json_text(*bytes, false));
+                !where.empty()) {
                 return make_error(ErrorCode::ParseError, path.string() + ": " + where);
             }
         }

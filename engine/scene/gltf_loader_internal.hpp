@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -123,7 +124,8 @@ float component_value(const unsigned char* p, int type, bool normalized);
 bool keep_image_bytes(tinygltf::Image* img, int index, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void* user);
 
-// Where tinygltf's own reference checks failed, read again from the JSON ("" if unknown).
-std::string locate_bad_reference(const fs::path& path);
+// Where tinygltf's own reference checks failed, found again in the JSON text ("" if
+// unknown).
+std::string locate_bad_reference(std::string_view text);
 
 }  // namespace texel::scene::gltf

@@ -32,7 +32,6 @@ public:
     explicit DescriptorAllocator(Context& ctx, std::uint32_t sets_per_pool = 16);
     VkDescriptorSet allocate(VkDescriptorSetLayout layout);
     void reset();
-    std::uint32_t pool_count() const { return static_cast<std::uint32_t>(m_pools.size()); }
 
 private:
     bool try_allocate(VkDescriptorPool pool, VkDescriptorSetLayout layout, VkDescriptorSet* set);

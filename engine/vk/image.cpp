@@ -102,11 +102,6 @@ VkImageView Image::make_view(VkImageViewType type, VkImageSubresourceRange range
 
 VkImageView Image::level_view(std::uint32_t level, std::uint32_t layer) const {
     TEXEL_ASSERT(level < m_desc.mip_levels, "level within the image");
-    if (layer == kAllLayers) {
-        const VkImageViewType type =
-            m_desc.layers > 1 ? VK_IMAGE_VIEW_TYPE_2D_ARRAY : VK_IMAGE_VIEW_TYPE_2D;
-        return make_view(type, {m_desc.aspect, level, 1, 0, m_desc.layers});
-    }
     TEXEL_ASSERT(layer < m_desc.layers, "layer within the image");
     return make_view(VK_IMAGE_VIEW_TYPE_2D, {m_desc.aspect, level, 1, layer, 1});
 }

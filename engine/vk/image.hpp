@@ -55,9 +55,7 @@ public:
 
     VkImage handle() const { return m_image; }
     VkImageView view() const { return m_view; }
-    // A 2D view of one level of one layer; a 2D view of one level over every layer is
-    // `layer` = kAllLayers (a 2D array view when the image has several).
-    static constexpr std::uint32_t kAllLayers = ~0u;
+    // A 2D view of one level of one layer.
     VkImageView level_view(std::uint32_t level, std::uint32_t layer = 0) const;
     // All levels of a cube-compatible image as a cube.
     VkImageView cube_view() const;

@@ -13,6 +13,7 @@
 #include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
 #include "image/ripmap.hpp"
@@ -284,6 +285,33 @@ Status check_ripmaps(const Job& job, const scene::Scene& scene) {
     return ok_status();
 }
 
+// The job's size and sample count against the device, the error naming the option.
+Status check_device_limits(const vk::Context& ctx, const Job& job) {
+    if (auto extent = render::RenderTarget::check_extent(ctx, job.size.width, job.size.height);
+        !extent) {
+        return make_error(extent.error().code,
+                          "--size " + job.o.size + ": " + extent.error().message);
+    }
+    if (auto samples = render::RenderTarget::check_samples(ctx, job.o.msaa); !samples) {
+        return make_error(samples.error().code,
+                          "--msaa " + std::to_string(job.o.msaa) + ": " + samples.error().message);
+    }
+    return ok_status();
+}
+
+render::RenderSettings render_settings(const Job& job, const scene::Camera& camera) {
+    render::RenderSettings settings;
+    settings.width = job.size.width;
+    settings.height = job.size.height;
+    settings.msaa = job.o.msaa;
+    settings.tonemap = job.tonemap;
+    settings.exposure_ev = job.o.exposure;
+    settings.default_anisotropy = job.o.default_anisotropy;
+    settings.background = job.background;
+    settings.camera = camera;
+    return settings;
+}
+
 struct JobTimes {
     double load_ms = 0.0;     // 0 when the scene was loaded by an earlier job
     double prepare_ms = 0.0;  // upload; 0 when an earlier job's upload was reused
@@ -437,31 +465,16 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
     *rendering = true;
     samples::RenderSession& session = **s;
     const vk::Context& ctx = *session.context;
-    if (auto extent = render::RenderTarget::check_extent(ctx, job.size.width, job.size.height);
-        !extent) {
-        return run_failure(
-            make_error(extent.error().code, "--size " + o.size + ": " + extent.error().message));
-    }
-    if (auto samples = render::RenderTarget::check_samples(ctx, o.msaa); !samples) {
-        return run_failure(make_error(samples.error().code, "--msaa " + std::to_string(o.msaa) +
-                                                                ": " + samples.error().message));
+    if (auto limits = check_device_limits(ctx, job); !limits) {
+        return run_failure(limits.error());
     }
     const vk::ValidationCounts before = ctx.validation_counts();
     auto prepared = prepare(**loaded, job, &times->prepare_ms);
     if (!prepared) {
         return run_failure(prepared.error());
     }
-    render::RenderSettings settings;
-    settings.width = job.size.width;
-    settings.height = job.size.height;
-    settings.msaa = o.msaa;
-    settings.tonemap = job.tonemap;
-    settings.exposure_ev = o.exposure;
-    settings.default_anisotropy = o.default_anisotropy;
-    settings.background = job.background;
-    settings.camera = *camera;
     Timer render_timer;
-    auto result = session.renderer->render(**prepared, settings);
+    auto result = session.renderer->render(**prepared, render_settings(job, *camera));
     if (!result) {
         return run_failure(result.error());
     }
@@ -542,22 +555,12 @@ Result<std::vector<Job>> turntable_jobs(const RenderOptions& o, int* code) {
     return jobs;
 }
 
-double percentile(std::vector<double> v, double q) {
-    std::sort(v.begin(), v.end());
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
-}
-
 nlohmann::json summary(const std::vector<double>& v) {
     if (v.empty()) {
         return nullptr;
     }
-    return {{"median", percentile(v, 0.5)},
-            {"min", *std::min_element(v.begin(), v.end())},
-            {"iqr", percentile(v, 0.75) - percentile(v, 0.25)},
-            {"samples", v.size()}};
+    const Spread s = spread(v);
+    return {{"median", s.median}, {"min", s.min}, {"iqr", s.iqr}, {"samples", v.size()}};
 }
 
 // A batch job's options from its JSON object.
@@ -844,30 +847,15 @@ int run_bench(const BenchOptions& b) {
         return exit_failure(session.error());
     }
     const vk::Context& ctx = *(*session)->context;
-    if (auto extent = render::RenderTarget::check_extent(ctx, job->size.width, job->size.height);
-        !extent) {
-        return exit_failure(make_error(extent.error().code,
-                                       "--size " + b.render.size + ": " + extent.error().message));
-    }
-    if (auto samples = render::RenderTarget::check_samples(ctx, b.render.msaa); !samples) {
-        return exit_failure(
-            make_error(samples.error().code,
-                       "--msaa " + std::to_string(b.render.msaa) + ": " + samples.error().message));
+    if (auto limits = check_device_limits(ctx, *job); !limits) {
+        return exit_failure(limits.error());
     }
     double prepare_ms = 0.0;
     auto prepared = runner.prepare(**loaded, *job, &prepare_ms);
     if (!prepared) {
         return exit_failure(prepared.error());
     }
-    render::RenderSettings settings;
-    settings.width = job->size.width;
-    settings.height = job->size.height;
-    settings.msaa = b.render.msaa;
-    settings.tonemap = job->tonemap;
-    settings.exposure_ev = b.render.exposure;
-    settings.default_anisotropy = b.render.default_anisotropy;
-    settings.background = job->background;
-    settings.camera = *camera;
+    const render::RenderSettings settings = render_settings(*job, *camera);
 
     nlohmann::json first;
     std::vector<double> gpu, wall;

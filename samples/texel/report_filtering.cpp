@@ -8,6 +8,7 @@
 #include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
@@ -69,21 +70,11 @@ std::string strip_file_name(const std::string& texture, const std::string& setti
 
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-    if (v.empty()) {
-        return 0.0;
-    }
-    std::sort(v.begin(), v.end());
-    const double pos = q * static_cast<double>(v.size() - 1);
-    const auto lo = static_cast<std::size_t>(pos);
-    const std::size_t hi = std::min(lo + 1, v.size() - 1);
-    return v[lo] + (v[hi] - v[lo]) * (pos - static_cast<double>(lo));
-}
-
 void summarise(Row& r) {
-    r.gpu_median = percentile(r.gpu, 0.5);
-    r.gpu_min = r.gpu.empty() ? 0.0 : *std::min_element(r.gpu.begin(), r.gpu.end());
-    r.gpu_iqr = percentile(r.gpu, 0.75) - percentile(r.gpu, 0.25);
+    const Spread gpu = spread(r.gpu);
+    r.gpu_median = gpu.median;
+    r.gpu_min = gpu.min;
+    r.gpu_iqr = gpu.iqr;
     r.wall_median = percentile(r.wall, 0.5);
     r.noisy = r.gpu_iqr > 0.25 * r.gpu_median;
 }
