@@ -5,12 +5,12 @@ texel_add_library(core
           core/stats.cpp)
 
 texel_add_library(math
-  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp
+  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp
   DEPS texel::core glm::glm)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp
-  DEPS texel::core
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp
+  DEPS texel::core texel::math glm::glm
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.
 
@@ -45,4 +45,5 @@ texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
           render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
           render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
+          render/environment_maps.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

@@ -200,6 +200,7 @@ MaterialUniforms material_uniforms(const scene::Material& m,
     u.normal_scale = m.normal_scale;
     u.occlusion_strength = m.occlusion_strength;
     u.alpha_cutoff = m.alpha_cutoff;
+    u.chrome = std::clamp(m.chrome, 0.0f, 1.0f);
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
         const auto rows = m.texcoords[slot].rows();
         for (int r = 0; r < 2; ++r) {

@@ -76,7 +76,7 @@ struct MaterialUniforms {
     float normal_scale;
     float occlusion_strength;
     float alpha_cutoff;
-    float pad;
+    float chrome;  // environment mirror factor
     // Per slot two rows; row 0's w = coordinate set, row 1's w = rip-map table index.
     float uv_transform[2 * scene::kSlotCount][4];
     // Per slot: the footprint filter's most taps (0: the slot's sampler alone).

@@ -23,6 +23,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureAlphaMask, "ALPHA_MASK"},
     {kFeatureAlphaBlend, "ALPHA_BLEND"},
     {kFeatureUnlit, "UNLIT"},
+    {kFeatureEnvironment, "ENVIRONMENT"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -137,6 +138,9 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
     }
     if (material.normal_texture >= 0) {
         f |= kFeatureNormalMap;
+    }
+    if (material.chrome > 0.0f && view == DebugView::None) {
+        f |= kFeatureEnvironment;
     }
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;

@@ -19,7 +19,9 @@ enum MaterialFeature : std::uint32_t {
     // Some slot reads with the footprint filter (its Hardware slots with a tap count in the
     // material block, Material::footprint_taps; the others keep the sampler).
     kFeatureFootprint = 1u << 1,
-    // Bit 2 is free.
+    // The material mirrors the environment (Material::chrome > 0); the lookup method is a
+    // define of its own (ENV_CUBE, ENV_PROXY, ENV_SPHERE, ENV_PARABOLOID; set 2, binding 0).
+    kFeatureEnvironment = 1u << 2,
     kFeatureMipLevelView = 1u << 3,  // debug: colour by the mip level sampled
     kFeatureRipmap = 1u << 4,  // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
     kFeaturePbr = 1u << 5,     // metallic-roughness shading

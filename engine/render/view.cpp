@@ -109,6 +109,15 @@ FrameUniforms frame_uniforms(const View& view, const scene::Scene& scene) {
     for (std::size_t i = 0; i < light_count; ++i) {
         frame.lights[i] = light_uniforms(scene.lights[i]);
     }
+    frame.inv_view_proj = glm::inverse(frame.view_proj);
+    frame.world_to_eye = view.view;
+    if (scene.environment_proxy) {
+        frame.proxy_min = glm::vec4(scene.environment_proxy->min, 1.0f);
+        frame.proxy_max = glm::vec4(scene.environment_proxy->max, 1.0f);
+    }
+    frame.capture = glm::vec4(scene.capture_point(), 1.0f);
+    frame.extent = glm::vec4(static_cast<float>(view.extent.width),
+                             static_cast<float>(view.extent.height), 0.0f, 0.0f);
     return frame;
 }
 

@@ -58,11 +58,18 @@ struct FrameUniforms {
     glm::vec4 ambient;
     glm::ivec4 light_count;
     LightUniforms lights[scene::kMaxLights];
+    glm::mat4 inv_view_proj;
+    glm::mat4 world_to_eye;
+    glm::vec4 proxy_min;  // w = 1: the scene has a box proxy
+    glm::vec4 proxy_max;
+    glm::vec4 capture;
+    glm::vec4 extent;
 };
-static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights);
+static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights + 128 + 64);
 
 LightUniforms light_uniforms(const scene::Light& light);
-// The view's matrices and eye with the scene's ambient light and first kMaxLights lights.
+// The view's matrices and eye with the scene's ambient light and first kMaxLights lights,
+// and the scene's environment proxy and capture point.
 FrameUniforms frame_uniforms(const View& view, const scene::Scene& scene);
 
 }  // namespace texel::render

@@ -6,11 +6,16 @@
 
 namespace texel::scene {
 
-Bounds Scene::bounds() const {
+namespace {
+
+Bounds instance_bounds(const Scene& scene, bool skip_mirrors) {
     glm::vec3 lo(std::numeric_limits<float>::max());
     glm::vec3 hi(-std::numeric_limits<float>::max());
-    for (const Instance& inst : instances) {
-        for (const Vertex& v : meshes[inst.mesh].vertices) {
+    for (const Instance& inst : scene.instances) {
+        if (skip_mirrors && scene.materials[inst.material].chrome > 0.0f) {
+            continue;
+        }
+        for (const Vertex& v : scene.meshes[inst.mesh].vertices) {
             const glm::vec3 p = glm::vec3(inst.transform * glm::vec4(v.position, 1.0f));
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
@@ -20,6 +25,41 @@ Bounds Scene::bounds() const {
         return {};
     }
     return {lo, hi};
+}
+
+}  // namespace
+
+Bounds Scene::bounds() const {
+    return instance_bounds(*this, false);
+}
+
+Bounds Scene::surroundings_bounds() const {
+    for (const Instance& inst : instances) {
+        if (materials[inst.material].chrome <= 0.0f) {
+            return instance_bounds(*this, true);
+        }
+    }
+    return bounds();
+}
+
+glm::vec3 Scene::capture_point() const {
+    return capture ? *capture : surroundings_bounds().center();
+}
+
+bool Scene::has_reflections() const {
+    for (const Instance& inst : instances) {
+        if (materials[inst.material].chrome > 0.0f) {
+            return true;
+        }
+    }
+    return false;
+}
+
+std::uint32_t Environment::resolved_face_size() const {
+    if (face_size > 0) {
+        return face_size;
+    }
+    return image ? std::min(image->natural_face_size(), kMaxDefaultFaceSize) : 0;
 }
 
 std::uint32_t ripmap_ratio_limit(RipMap mode) {

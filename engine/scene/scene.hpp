@@ -9,9 +9,12 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "image/environment_image.hpp"
 #include "image/image.hpp"
 #include "image/texture_load.hpp"
 #include "math/camera.hpp"
@@ -145,6 +148,9 @@ struct Material {
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool unlit = false;         // KHR_materials_unlit: base colour only, no lighting
+    // Environment mapping: the shaded colour mixed with the environment seen in the
+    // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.
+    float chrome = 0.0f;
     bool double_sided = false;  // no back-face culling (lit from both sides)
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 
@@ -208,6 +214,21 @@ struct Bounds {
     }
 };
 
+// The distant light around a scene (environment mapping): an environment image turned
+// about +Y and scaled. The GPU keeps it as a cube of face_size^2 RGBA16F texels with mips.
+struct Environment {
+    std::shared_ptr<const image::EnvironmentImage> image;  // null: none
+    // Turns the environment by this angle about +Y (counter-clockwise seen from above):
+    // world direction d sees the image's direction R_y(-rotation) d.
+    float rotation_deg = 0.0f;
+    float intensity = 1.0f;  // radiance scale (still clamped to 65504)
+    // Cube face side; 0: the image's natural size (EnvironmentImage::natural_face_size),
+    // at most kMaxDefaultFaceSize.
+    std::uint32_t face_size = 0;
+    static constexpr std::uint32_t kMaxDefaultFaceSize = 1024;
+    std::uint32_t resolved_face_size() const;
+};
+
 struct Scene {
     std::string name;
     std::vector<Mesh> meshes;
@@ -222,8 +243,22 @@ struct Scene {
     // The files the scene was read from (a glTF file, its buffers and images; empty for
     // built-in scenes), so that callers can refuse to write over an input.
     std::vector<std::filesystem::path> source_files;
+    Environment environment;
+    // The static cube map's geometry proxy for parallax correction (an axis-aligned box
+    // in world space, e.g. the walls of a room); unset: reflections are looked up as if
+    // the environment were infinitely far.
+    std::optional<Bounds> environment_proxy;
+    // Where the static cube map is captured; unset: capture_point() picks.
+    std::optional<glm::vec3> capture;
 
     Bounds bounds() const;  // of every instance in world space
+    // The bounds of the instances whose materials are not mirrors (chrome 0), or of every
+    // instance when all are.
+    Bounds surroundings_bounds() const;
+    // `capture`, or the centre of surroundings_bounds().
+    glm::vec3 capture_point() const;
+    // True when some instance's material has chrome > 0.
+    bool has_reflections() const;
 };
 
 // The automatic camera: a perspective camera on an orbit around the scene's bounding

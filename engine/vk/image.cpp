@@ -79,6 +79,27 @@ ImageDesc ImageDesc::storage(std::uint32_t w, std::uint32_t h, VkFormat format,
     return d;
 }
 
+ImageDesc ImageDesc::environment(std::uint32_t size, VkFormat format, std::uint32_t mip_levels,
+                                 std::uint32_t layers, bool cube, bool attachment) {
+    ImageDesc d = storage(size, size, format, mip_levels);
+    d.layers = layers;
+    if (cube) {
+        d.flags |= VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
+        d.view_type = VK_IMAGE_VIEW_TYPE_CUBE;
+    } else {
+        d.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    }
+    if (attachment) {
+        d.usage |= VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    }
+    return d;
+}
+
+VkImageView Image::view_of(VkImageViewType type, std::uint32_t base_level, std::uint32_t levels,
+                           std::uint32_t base_layer, std::uint32_t layers) const {
+    return make_view(type, {m_desc.aspect, base_level, levels, base_layer, layers});
+}
+
 VkImageSubresourceRange Image::full_range() const {
     return {m_desc.aspect, 0, m_desc.mip_levels, 0, m_desc.layers};
 }

@@ -41,6 +41,11 @@ struct ImageDesc {
     // Written by compute shaders level by level (storage), sampled, and copied from.
     static ImageDesc storage(std::uint32_t w, std::uint32_t h, VkFormat format,
                              std::uint32_t mip_levels);
+    // An environment map written by compute shaders level by level (storage), sampled, and
+    // copied from: `layers` 6 with `cube` for a cube, else a 2D array. With `attachment`,
+    // level 0's layers can also be rendered into (probe captures).
+    static ImageDesc environment(std::uint32_t size, VkFormat format, std::uint32_t mip_levels,
+                                 std::uint32_t layers, bool cube, bool attachment = false);
 };
 
 bool is_depth_format(VkFormat format);
@@ -59,6 +64,9 @@ public:
     VkImageView level_view(std::uint32_t level, std::uint32_t layer = 0) const;
     // All levels of a cube-compatible image as a cube.
     VkImageView cube_view() const;
+    // Any view of the image, made on first use and kept.
+    VkImageView view_of(VkImageViewType type, std::uint32_t base_level, std::uint32_t levels,
+                        std::uint32_t base_layer, std::uint32_t layers) const;
     const ImageDesc& desc() const { return m_desc; }
     VkDeviceSize memory_bytes() const { return m_allocation.size(); }
     VkImageSubresourceRange full_range() const;

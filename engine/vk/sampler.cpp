@@ -42,6 +42,15 @@ Result<VkSampler> SamplerCache::get(const SamplerKey& key) {
                 "sampler: MIRROR_CLAMP_TO_EDGE is not supported on " + m_ctx->device_info().name);
         }
     }
+    if (key.non_seamless_cube) {
+        if (!features.non_seamless_cube_map) {
+            return make_error(ErrorCode::Unsupported,
+                              "sampler: non-seamless cube filtering (VK_EXT_non_seamless_cube_map) "
+                              "is not supported on " +
+                                  m_ctx->device_info().name);
+        }
+        info.flags |= VK_SAMPLER_CREATE_NON_SEAMLESS_CUBE_MAP_BIT_EXT;
+    }
     VkSamplerCustomBorderColorCreateInfoEXT custom{
         VK_STRUCTURE_TYPE_SAMPLER_CUSTOM_BORDER_COLOR_CREATE_INFO_EXT};
     if (key.border == VK_BORDER_COLOR_FLOAT_CUSTOM_EXT) {

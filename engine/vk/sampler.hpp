@@ -28,11 +28,14 @@ struct SamplerKey {
     float min_lod = 0.0f;
     float max_lod = VK_LOD_CLAMP_NONE;
     float custom_border[4] = {0, 0, 0, 0};  // border == VK_BORDER_COLOR_FLOAT_CUSTOM_EXT only
+    // Cube maps filtered face by face, each face clamped at its edges
+    // (VK_EXT_non_seamless_cube_map), instead of across the seams.
+    VkBool32 non_seamless_cube = VK_FALSE;
 
     bool operator==(const SamplerKey&) const = default;
 };
 static_assert(std::has_unique_object_representations_v<VkFilter>);
-static_assert(sizeof(SamplerKey) == 15 * 4, "SamplerKey must have no padding");
+static_assert(sizeof(SamplerKey) == 16 * 4, "SamplerKey must have no padding");
 
 struct SamplerKeyHash {
     std::size_t operator()(const SamplerKey& key) const;
@@ -43,7 +46,8 @@ public:
     explicit SamplerCache(Context& ctx) : m_ctx(&ctx) {}
     // The sampler for `key`, created on first use. Anisotropy above 1 is used only when
     // the device feature is on, and clamped to maxSamplerAnisotropy. A custom border colour
-    // or MIRROR_CLAMP_TO_EDGE on a device without them is an Unsupported error.
+    // MIRROR_CLAMP_TO_EDGE or non-seamless cube filtering on a device without them is an
+    // Unsupported error.
     Result<VkSampler> get(const SamplerKey& key);
     std::size_t size() const { return m_samplers.size(); }
 

@@ -12,6 +12,19 @@
 #ifdef HAVE_PBR
 #include <pbr.glsl>
 #endif
+#ifdef HAVE_ENVIRONMENT
+#include <environment.glsl>
+// The map the mirror direction is looked up in (set 2): a cube (ENV_CUBE, ENV_PROXY: with
+// box-proxy parallax correction), the view's sphere map (ENV_SPHERE) or the two
+// paraboloid layers (ENV_PARABOLOID).
+#if defined(ENV_SPHERE)
+layout(set = 2, binding = 0) uniform sampler2D env_map;
+#elif defined(ENV_PARABOLOID)
+layout(set = 2, binding = 0) uniform sampler2DArray env_map;
+#else
+layout(set = 2, binding = 0) uniform samplerCube env_map;
+#endif
+#endif
 
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
@@ -67,6 +80,51 @@ vec4 sample_slot(sampler2D tex, int slot, int kind) {
 #elif defined(HAVE_VIEW_BASE_COLOR) || defined(HAVE_VIEW_METALLIC_ROUGHNESS) || defined(HAVE_VIEW_NORMAL) || \
     defined(HAVE_VIEW_OCCLUSION) || defined(HAVE_VIEW_EMISSIVE)
 #define SLOT_VIEW vec4(0.0, 0.0, 0.0, 1.0)
+#endif
+
+#ifdef HAVE_ENVIRONMENT
+// Gradients longer than an eighth of the map are cut to that: next to the sphere map's
+// rim the map's derivative is unbounded (the whole rim is one direction), and a level of
+// detail from it would blur the reflection to the map's average colour.
+const float kMaxMapGradient = 0.125;
+vec2 clamp_gradient(vec2 g) {
+    float len = length(g);
+    return len > kMaxMapGradient ? g * (kMaxMapGradient / len) : g;
+}
+
+// Radiance seen in the mirror direction about `n`, for any projection (the view ray is
+// the one through this fragment, parallel for orthographic cameras).
+vec3 environment_reflection(vec3 n) {
+    vec3 r = reflect(view_ray(gl_FragCoord.xy), n);
+#if defined(ENV_SPHERE)
+    // The lecture's formula in eye space, with its analytic gradients: d(st) = J dr, J the
+    // derivative of r.xy / m, m = 2 |r + (0, 0, 1)|.
+    vec3 re = normalize(mat3(frame.world_to_eye) * r);
+    vec2 st = sphere_map_st(re);
+    vec3 q = re + vec3(0.0, 0.0, 1.0);
+    float m = max(2.0 * length(q), 1e-6);
+    vec3 dx = dFdx(re);
+    vec3 dy = dFdy(re);
+    vec2 gx = dx.xy / m - re.xy * (4.0 * dot(q, dx) / (m * m * m));
+    vec2 gy = dy.xy / m - re.xy * (4.0 * dot(q, dy) / (m * m * m));
+    // The image's rows run down, sphere-map t up.
+    gx = clamp_gradient(vec2(gx.x, -gx.y));
+    gy = clamp_gradient(vec2(gy.x, -gy.y));
+    return textureGrad(env_map, vec2(st.x, 1.0 - st.y), gx, gy).rgb;
+#elif defined(ENV_PARABOLOID)
+    // (s, t) is continuous across the rim where the layer changes, so its screen-space
+    // differences are the footprint on either layer.
+    vec3 p = paraboloid_st(r);
+    return textureGrad(env_map, p, clamp_gradient(dFdx(p.xy)), clamp_gradient(dFdy(p.xy))).rgb;
+#elif defined(ENV_PROXY)
+    if (frame.proxy_min.w > 0.5) {
+        r = box_parallax(v_world, r, frame.proxy_min.xyz, frame.proxy_max.xyz, frame.capture.xyz);
+    }
+    return texture(env_map, r).rgb;
+#else
+    return texture(env_map, r).rgb;
+#endif
+}
 #endif
 
 void main() {
@@ -161,6 +219,9 @@ void main() {
         float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), material.shininess) : 0.0;
         color += base.rgb * radiance * n_dot_l + radiance * material.specular * spec * n_dot_l;
     }
+#endif
+#ifdef HAVE_ENVIRONMENT
+    color = mix(color, environment_reflection(n), material.chrome);
 #endif
 #ifdef HAVE_EMISSIVE
     vec3 emissive = material.emissive.rgb;

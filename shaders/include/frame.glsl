@@ -21,7 +21,22 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 ambient;          // linear rgb
     ivec4 light_count;     // x = lights in use
     PunctualLight lights[kMaxLights];
+    mat4 inv_view_proj;   // clip -> world (view rays for the skybox and reflections)
+    mat4 world_to_eye;    // the view matrix (sphere maps are looked up in eye space)
+    vec4 proxy_min;       // the static cube's box proxy, world space; w = 1 when there is one
+    vec4 proxy_max;
+    vec4 capture;         // xyz: where the static cube was captured
+    vec4 extent;          // xy: the view's size in pixels
 } frame;
+
+// The unit direction of the view ray through a fragment (any projection: from the points
+// where the ray crosses the near and far planes).
+vec3 view_ray(vec2 frag_coord) {
+    vec2 ndc = frag_coord / frame.extent.xy * 2.0 - 1.0;
+    vec4 a = frame.inv_view_proj * vec4(ndc, 0.0, 1.0);
+    vec4 b = frame.inv_view_proj * vec4(ndc, 1.0, 1.0);
+    return normalize(b.xyz / b.w - a.xyz / a.w);
+}
 
 layout(push_constant, std430) uniform Draw {
     mat4 model;

@@ -18,7 +18,7 @@ layout(set = 1, binding = 0, std140) uniform Material {
     float normal_scale;
     float occlusion_strength;
     float alpha_cutoff;
-    float pad;
+    float chrome;  // environment mirror factor (HAVE_ENVIRONMENT)
     // Per texture slot, two rows of the 2x3 coordinate transform; row 0's w is the set.
     vec4 uv_transform[10];
     // Per slot (x, y, z, w of [0], then x of [1]): the footprint filter's most taps, 0 for

@@ -1,0 +1,289 @@
+#include "render/environment_maps.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+
+#include "core/timer.hpp"
+#include "render/pipeline.hpp"
+#include "shader/shader_compiler.hpp"
+#include "vk/context.hpp"
+#include "vk/sampler.hpp"
+#include "vk/texture.hpp"
+
+namespace texel::render {
+namespace {
+
+constexpr const char* kShader = "compute/environment.comp";
+constexpr std::uint32_t kGroup = 8;  // local_size_x and _y of the shader
+
+const vk::DescriptorBinding kBindings[] = {
+    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_COMPUTE_BIT},
+    {1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, VK_SHADER_STAGE_COMPUTE_BIT},
+};
+
+// Push constants of shaders/compute/environment.comp (std430).
+struct Params {
+    glm::mat4 target_to_source;
+    glm::ivec4 size;         // side, side, layers, samples per axis
+    glm::vec4 source_info;   // texel angle at level 0, levels, scale, unused
+};
+static_assert(sizeof(Params) == 96);
+
+constexpr double kQuarterTurn = std::numbers::pi / 2.0;
+
+std::uint32_t samples_for(double ratio) {
+    return static_cast<std::uint32_t>(std::clamp(std::ceil(ratio), 2.0, 4.0));
+}
+
+// A map side within 1..the device's limit for cubes or 2D images.
+Status check_side(const vk::Context& ctx, std::uint32_t size, const std::string& what, bool cube) {
+    const std::uint32_t limit =
+        cube ? ctx.limits().maxImageDimensionCube : ctx.limits().maxImageDimension2D;
+    if (size < 1 || size > limit) {
+        return make_error(ErrorCode::InvalidArgument,
+                          what + ": " + std::to_string(size) + " is outside 1.." +
+                              std::to_string(limit) + " (the device's " +
+                              (cube ? "cube" : "2D image") + " size limit)");
+    }
+    return ok_status();
+}
+
+}  // namespace
+
+std::uint32_t mip_count(std::uint32_t size) {
+    return static_cast<std::uint32_t>(std::bit_width(std::max(size, 1u)));
+}
+
+struct EnvironmentMaps::Program {
+    vk::UniquePipeline pipeline;
+};
+
+EnvironmentMaps::EnvironmentMaps(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                 vk::SamplerCache& samplers)
+    : m_ctx(ctx), m_compiler(compiler), m_samplers(samplers), m_descriptors(ctx) {
+    m_set_layout = vk::create_set_layout(ctx, kBindings);
+    const VkDescriptorSetLayout sets[] = {m_set_layout};
+    m_layout = create_pipeline_layout(ctx, sets, sizeof(Params), VK_SHADER_STAGE_COMPUTE_BIT);
+}
+
+EnvironmentMaps::~EnvironmentMaps() = default;
+
+Result<VkSampler> EnvironmentMaps::sampler(bool seams) {
+    vk::SamplerKey key;
+    key.address_u = key.address_v = key.address_w = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    key.non_seamless_cube = seams ? VK_TRUE : VK_FALSE;
+    return m_samplers.get(key);
+}
+
+Result<EnvironmentMaps::Program*> EnvironmentMaps::program(Source source, Target target) {
+    const int id = static_cast<int>(source) * 4 + static_cast<int>(target);
+    if (auto it = m_programs.find(id); it != m_programs.end()) {
+        return it->second.get();
+    }
+    const char* source_define = source == Source::Equirect ? "SOURCE_EQUIRECT" : "SOURCE_CUBE";
+    const char* target_define = target == Target::Cube     ? "TARGET_CUBE"
+                                : target == Target::Sphere ? "TARGET_SPHERE"
+                                                           : "TARGET_PARABOLOID";
+    auto compiled = m_compiler.compile_file(kShader, {{source_define, "1"}, {target_define, "1"}});
+    TEXEL_TRY(compiled);
+    m_variants.push_back(std::string(kShader) + "[" + source_define + "," + target_define + "]");
+    const vk::UniqueShaderModule module = create_shader_module(m_ctx, compiled->spirv);
+    auto pipeline = create_compute_pipeline(m_ctx, VK_NULL_HANDLE, module, m_layout);
+    TEXEL_TRY(pipeline);
+    auto p = std::make_unique<Program>();
+    p->pipeline = std::move(*pipeline);
+    return m_programs.emplace(id, std::move(p)).first->second.get();
+}
+
+Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageView source_view,
+                                        const vk::Image* tracked_source,
+                                        std::uint32_t source_level, const vk::Image& image,
+                                        std::uint32_t level, const glm::mat3& turn,
+                                        float source_texel_angle, float source_levels,
+                                        float scale, std::uint32_t samples) {
+    auto prog = program(source, target);
+    TEXEL_TRY(prog);
+    auto smp = sampler(false);
+    TEXEL_TRY(smp);
+    const vk::ImageDesc& desc = image.desc();
+    const VkDescriptorSet set = m_descriptors.allocate(m_set_layout);
+    vk::DescriptorWriter(set)
+        .sampled(0, source_view, *smp)
+        .storage_image(1, image.view_of(VK_IMAGE_VIEW_TYPE_2D_ARRAY, level, 1, 0, desc.layers))
+        .update(m_ctx.device());
+    Params params{};
+    params.target_to_source = glm::mat4(turn);
+    const auto side = static_cast<std::int32_t>(std::max(desc.width >> level, 1u));
+    params.size = glm::ivec4(side, side, static_cast<std::int32_t>(desc.layers),
+                             static_cast<std::int32_t>(samples));
+    params.source_info = glm::vec4(source_texel_angle, source_levels, scale, 0.0f);
+    Pass pass;
+    pass.name = std::string("environment ") +
+                (target == Target::Cube ? "cube" : target == Target::Sphere ? "sphere" : "paraboloid") +
+                " level " + std::to_string(level);
+    if (tracked_source) {
+        pass.images.push_back({tracked_source, Access::Sampled, source_level, 1, 0, kAllLayers,
+                               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT});
+    }
+    pass.images.push_back({&image, Access::StorageWrite, level, 1, 0, kAllLayers, 0, true});
+    const VkPipeline pipeline = (*prog)->pipeline;
+    const VkPipelineLayout layout = m_layout;
+    pass.record = [pipeline, layout, set, params](VkCommandBuffer cmd) {
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0,
+                                nullptr);
+        vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof params, &params);
+        const auto groups = (static_cast<std::uint32_t>(params.size.x) + kGroup - 1) / kGroup;
+        vkCmdDispatch(cmd, groups, groups, static_cast<std::uint32_t>(params.size.z));
+    };
+    return pass;
+}
+
+Status EnvironmentMaps::run(std::vector<Pass>& passes, const vk::Image& result,
+                            const std::string& what) {
+    // Every level ends sampled by fragment (and compute) shaders.
+    passes.push_back({"environment ready",
+                      {{&result, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
+                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
+                      [](VkCommandBuffer) {}});
+    Timer timer;
+    ImageStates states;
+    auto ran = run_passes(m_ctx, passes, states);
+    m_descriptors.reset();
+    TEXEL_TRY(ran);
+    EnvironmentTiming t{what, timer.elapsed_ms(), std::nullopt};
+    for (const PassTime& p : ran->timings) {
+        if (p.gpu_ms) {
+            t.gpu_ms = t.gpu_ms.value_or(0.0) + *p.gpu_ms;
+        }
+    }
+    m_timings.push_back(t);
+    return ok_status();
+}
+
+Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
+    if (!env.image) {
+        return make_error(ErrorCode::InvalidArgument, "environment: no image");
+    }
+    const image::EnvironmentImage& src = *env.image;
+    const std::uint32_t size = env.resolved_face_size();
+    TEXEL_TRY(check_side(m_ctx, size, src.name + ": environment face size", true));
+    // The rotation turns the environment; a world direction reads the source turned back.
+    const float a = glm::radians(-env.rotation_deg);
+    const glm::mat3 turn(glm::vec3(std::cos(a), 0.0f, -std::sin(a)), glm::vec3(0.0f, 1.0f, 0.0f),
+                         glm::vec3(std::sin(a), 0.0f, std::cos(a)));
+    const bool turned = env.rotation_deg != 0.0f;
+    std::optional<vk::Texture> upload;
+    Source source;
+    double texel_angle;
+    std::uint32_t source_side;
+    if (src.layout == image::EnvironmentLayout::Equirect) {
+        auto t = vk::upload_texture(m_ctx, src.equirect.converted(image::PixelType::F16, 4),
+                                    image::TexelFormat::Rgba16Float, true, src.name);
+        TEXEL_TRY(t);
+        upload = std::move(*t);
+        source = Source::Equirect;
+        texel_angle = 2.0 * std::numbers::pi / src.equirect.width();
+        source_side = src.equirect.width() / 4;
+    } else {
+        std::array<image::Image, 6> faces;
+        for (std::uint32_t f = 0; f < 6; ++f) {
+            faces[f] = src.faces[f].converted(image::PixelType::F16, 4);
+        }
+        auto t = vk::upload_cube(m_ctx, faces, image::TexelFormat::Rgba16Float, true, src.name);
+        TEXEL_TRY(t);
+        upload = std::move(*t);
+        source = Source::Cube;
+        texel_angle = kQuarterTurn / src.faces[0].width();
+        source_side = src.faces[0].width();
+    }
+    const VkImageView source_view =
+        source == Source::Equirect ? upload->image.view() : upload->image.cube_view();
+    const auto source_levels = static_cast<float>(upload->image.desc().mip_levels);
+
+    auto cube = vk::Image::create(
+        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 6, true),
+        "environment cube");
+    TEXEL_TRY(cube);
+    std::vector<Pass> passes;
+    for (std::uint32_t level = 0; level < cube->desc().mip_levels; ++level) {
+        const std::uint32_t side = std::max(size >> level, 1u);
+        // Faces copied at their own size and orientation need one tap per texel (an exact
+        // copy); everything else several, at the level of each sample's footprint.
+        const bool copy = source == Source::Cube && side == source_side && !turned;
+        const std::uint32_t samples =
+            copy ? 1 : samples_for(static_cast<double>(source_side) / side);
+        auto pass = fill_pass(source, Target::Cube, source_view, nullptr, 0, *cube, level, turn,
+                              static_cast<float>(texel_angle), source_levels, env.intensity,
+                              samples);
+        TEXEL_TRY(pass);
+        passes.push_back(std::move(*pass));
+    }
+    TEXEL_TRY(run(passes, *cube, "environment cube " + std::to_string(size) + "^2 from " +
+                                     src.describe()));
+    return std::move(*cube);
+}
+
+Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<Pass>& passes) {
+    const std::uint32_t size = cube.desc().width;
+    for (std::uint32_t level = 1; level < cube.desc().mip_levels; ++level) {
+        const std::uint32_t above = std::max(size >> (level - 1), 1u);
+        auto pass = fill_pass(Source::Cube, Target::Cube,
+                              cube.view_of(VK_IMAGE_VIEW_TYPE_CUBE, level - 1, 1, 0, 6), &cube,
+                              level - 1, cube, level, glm::mat3(1.0f),
+                              static_cast<float>(kQuarterTurn / above), 1.0f, 1.0f, 1);
+        TEXEL_TRY(pass);
+        passes.push_back(std::move(*pass));
+    }
+    passes.push_back({"probe ready",
+                      {{&cube, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
+                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
+                      [](VkCommandBuffer) {}});
+    return ok_status();
+}
+
+Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
+                                                   const glm::mat3& world_to_eye,
+                                                   std::uint32_t size) {
+    TEXEL_TRY(check_side(m_ctx, size, "sphere map size", false));
+    auto map = vk::Image::create(
+        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 1, false),
+        "sphere map");
+    TEXEL_TRY(map);
+    std::vector<Pass> passes;
+    const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
+    for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
+        auto pass = fill_pass(Source::Cube, Target::Sphere, cube.cube_view(), nullptr, 0, *map,
+                              level, glm::transpose(world_to_eye), angle,
+                              static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
+        TEXEL_TRY(pass);
+        passes.push_back(std::move(*pass));
+    }
+    TEXEL_TRY(run(passes, *map, "sphere map " + std::to_string(size) + "^2"));
+    return std::move(*map);
+}
+
+Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::uint32_t size) {
+    TEXEL_TRY(check_side(m_ctx, size, "paraboloid map size", false));
+    auto map = vk::Image::create(
+        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 2, false),
+        "paraboloid maps");
+    TEXEL_TRY(map);
+    std::vector<Pass> passes;
+    const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
+    for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
+        auto pass = fill_pass(Source::Cube, Target::Paraboloid, cube.cube_view(), nullptr, 0,
+                              *map, level, glm::mat3(1.0f), angle,
+                              static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
+        TEXEL_TRY(pass);
+        passes.push_back(std::move(*pass));
+    }
+    TEXEL_TRY(run(passes, *map, "paraboloid maps 2x" + std::to_string(size) + "^2"));
+    return std::move(*map);
+}
+
+}  // namespace texel::render

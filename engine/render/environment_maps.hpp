@@ -1,0 +1,95 @@
+#pragma once
+// Environment maps on the GPU, all made by one compute shader (shaders/compute/
+// environment.comp) whose every target texel averages stratified samples of the source
+// over its own footprint, each sample read at the source level of its footprint:
+//   - the environment cube: RGBA16F, face_size^2, every mip level made from the source
+//     image directly (equirectangular: u wraps, v clamps; faces: seamless), with the
+//     environment's rotation and intensity applied, in world space;
+//   - mips of a cube whose level 0 was rendered (probe captures), each level from the one
+//     above;
+//   - a sphere map of a cube for one view (view-dependent: remade when the view turns);
+//   - dual-paraboloid maps of a cube (two layers, view-independent).
+// Every call records its passes and runs them in one submit; images come back in
+// SHADER_READ_ONLY_OPTIMAL with every level filled.
+
+#include <glm/glm.hpp>
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "render/pass.hpp"
+#include "render/render_stats.hpp"
+#include "scene/scene.hpp"
+#include "vk/descriptors.hpp"
+#include "vk/handle.hpp"
+#include "vk/image.hpp"
+
+namespace texel::vk {
+class Context;
+class SamplerCache;
+}  // namespace texel::vk
+namespace texel::shader {
+class ShaderCompiler;
+}
+
+namespace texel::render {
+
+std::uint32_t mip_count(std::uint32_t size);
+
+// What making a map cost (printed by --stats).
+struct EnvironmentTiming {
+    std::string what;
+    double wall_ms = 0.0;
+    std::optional<double> gpu_ms;
+};
+
+class EnvironmentMaps {
+public:
+    EnvironmentMaps(vk::Context& ctx, shader::ShaderCompiler& compiler, vk::SamplerCache& samplers);
+    ~EnvironmentMaps();
+
+    // The scene's environment as a world-space cube (scene::Environment::resolved_face_size).
+    Result<vk::Image> make_cube(const scene::Environment& env);
+    // Levels 1.. of `cube` from its level 0, which the caller has written (its level 0 is
+    // expected in the state `states` tracks; the passes go after `passes`).
+    Status append_cube_mips(const vk::Image& cube, std::vector<Pass>& passes);
+    // A sphere map of `cube` for a view whose world -> eye rotation is `world_to_eye`.
+    Result<vk::Image> make_sphere_map(const vk::Image& cube, const glm::mat3& world_to_eye,
+                                      std::uint32_t size);
+    // Dual-paraboloid maps of `cube` (layer 0 front +Z, 1 back), `size`^2 each.
+    Result<vk::Image> make_paraboloid(const vk::Image& cube, std::uint32_t size);
+
+    // Trilinear, clamped (cubes: seamless unless `seams`, which needs the device feature).
+    Result<VkSampler> sampler(bool seams = false);
+
+    const std::vector<EnvironmentTiming>& timings() const { return m_timings; }
+    const std::vector<std::string>& variants() const { return m_variants; }
+
+private:
+    struct Program;
+    enum class Source { Equirect, Cube };
+    enum class Target { Cube, Sphere, Paraboloid };
+    Result<Program*> program(Source source, Target target);
+    // One pass writing `level` of `target` from `source` (a view over the levels it reads).
+    Result<Pass> fill_pass(Source source, Target target, VkImageView source_view,
+                           const vk::Image* tracked_source, std::uint32_t source_level,
+                           const vk::Image& image, std::uint32_t level, const glm::mat3& turn,
+                           float source_texel_angle, float source_levels, float scale,
+                           std::uint32_t samples);
+    Status run(std::vector<Pass>& passes, const vk::Image& result, const std::string& what);
+
+    vk::Context& m_ctx;
+    shader::ShaderCompiler& m_compiler;
+    vk::SamplerCache& m_samplers;
+    vk::UniqueDescriptorSetLayout m_set_layout;
+    vk::UniquePipelineLayout m_layout;
+    std::map<int, std::unique_ptr<Program>> m_programs;
+    vk::DescriptorAllocator m_descriptors;
+    std::vector<EnvironmentTiming> m_timings;
+    std::vector<std::string> m_variants;
+};
+
+}  // namespace texel::render
