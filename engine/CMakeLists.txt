@@ -19,6 +19,7 @@ texel_add_library(scene
           scene/uv_generation.cpp scene/uv_distortion.cpp scene/filter_presets.cpp
           scene/gltf_loader.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
+          scene/ray_trace.cpp
   DEPS texel::core texel::math texel::image glm::glm Threads::Threads
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # tinygltf is compiled header-only in scene/tinygltf_impl.cpp without stb_image (images go
@@ -45,5 +46,5 @@ texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
           render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
           render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
-          render/environment_maps.cpp
+          render/environment_maps.cpp render/renderer_environment.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

@@ -64,6 +64,12 @@ void print_stats(std::FILE* out, const RenderStats& s) {
         }
     }
     std::fprintf(out, "barriers: %u (derived from the passes' image uses)\n", s.barriers);
+    for (const std::string& e : s.environment) {
+        std::fprintf(out, "environment: %s\n", e.c_str());
+    }
+    if (!s.environment.empty()) {
+        std::fprintf(out, "probe renders: %u\n", s.probe_renders);
+    }
     std::fprintf(out, "readback: %.1f ms\n", s.readback_ms);
     std::fprintf(out, "file write: %.1f ms\n", s.write_ms);
     std::fprintf(out, "device memory: %llu bytes peak, %u allocations\n",

@@ -66,6 +66,10 @@ struct RenderStats {
     std::uint32_t barriers = 0;             // image barriers derived for the pass list
     double readback_ms = 0.0;
     double write_ms = 0.0;
+    // Environment maps made or reused for this render ("environment cube 64^2 from ...:
+    // 3.1 ms"), and the probe captures it rendered.
+    std::vector<std::string> environment;
+    std::uint32_t probe_renders = 0;
     std::uint64_t memory_peak_bytes = 0;
     std::uint32_t memory_allocations = 0;
 };

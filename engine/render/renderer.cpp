@@ -20,6 +20,7 @@
 #include "render/pipeline.hpp"
 #include "render/pipeline_library.hpp"
 #include "render/render_target.hpp"
+#include "render/renderer_impl.hpp"
 #include "render/view.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/buffer.hpp"
@@ -29,12 +30,6 @@
 
 namespace texel::render {
 namespace {
-
-struct DrawPush {
-    glm::mat4 model;
-    glm::mat4 normal_matrix;
-};
-static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size");
 
 // Push constants of shaders/post/tonemap.frag (std430).
 struct TonemapPush {
@@ -52,9 +47,6 @@ constexpr const char* kTonemapFragment = "post/tonemap.frag";
 
 const vk::DescriptorBinding kTonemapBindings[] = {
     {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-
-// Views one render can have: the camera, or the six faces of a cube.
-constexpr std::uint32_t kMaxViews = 6;
 
 std::string variant_label(const std::string& file, const shader::Defines& defines) {
     std::string s = file + "[";
@@ -82,44 +74,8 @@ void composite_background(image::Image& hdr, const glm::vec4& background) {
     }
 }
 
-// One draw of a view's list.
-struct Draw {
-    std::size_t instance;
-    const PipelineEntry* pipeline;
-    VkDescriptorSet material_set;
-    std::uint32_t features;
-};
-
-// The attachments of one scene pass.
-struct SceneTarget {
-    VkImageView color = VK_NULL_HANDLE;
-    VkImageView resolve = VK_NULL_HANDLE;  // with MSAA
-    VkImageView depth = VK_NULL_HANDLE;
-    glm::vec4 clear{0.0f};
-};
-
-VkViewport full_viewport(VkExtent2D extent) {
-    return {0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
-            0.0f, 1.0f};
-}
-
 }  // namespace
 
-class PreparedScene {
-public:
-    explicit PreparedScene(vk::Context& ctx) : descriptors(ctx) {}
-    const scene::Scene* scene = nullptr;
-    GpuScene gpu;
-    std::optional<float> requested_anisotropy;
-    float anisotropy = 1.0f;
-    std::string anisotropy_source;
-    double upload_ms = 0.0;
-    vk::DescriptorAllocator descriptors;
-    // One material set per (material, feature set) drawn.
-    std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
-    // Each mesh's bounding-box centre (blended draws are sorted by its view depth).
-    std::vector<glm::vec3> mesh_centres;
-};
 
 float default_anisotropy(VkPhysicalDeviceType type) {
     return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1.0f : 16.0f;
@@ -130,64 +86,25 @@ const char* default_anisotropy_rule(VkPhysicalDeviceType type) {
                                                : "the default on GPUs";
 }
 
-struct Renderer::Impl {
-    vk::Context& ctx;
-    shader::ShaderCompiler& compiler;
-    vk::PipelineCache* pipeline_cache;
-    vk::SamplerCache samplers;
-    PipelineLibrary library;
-    vk::UniqueDescriptorSetLayout frame_layout;
-    vk::UniqueDescriptorSetLayout tonemap_layout;
-    vk::DescriptorAllocator descriptors;
-    // The frame blocks of up to kMaxViews views, one dynamic-offset set over them.
-    std::optional<vk::Buffer> frame_buffer;
-    VkDeviceSize frame_stride = 0;
-    VkDescriptorSet frame_set = VK_NULL_HANDLE;
 
-    // The camera's target, kept while renders keep its size and sample count.
-    struct Targets {
-        RenderTarget target;
-        vk::Buffer ldr_readback;
-        vk::Buffer hdr_readback;
-        VkDescriptorSet tonemap_set = VK_NULL_HANDLE;
-    };
-    std::optional<Targets> targets;
-    std::optional<vk::DescriptorAllocator> target_descriptors;
+Renderer::Impl::Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
+    : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c), descriptors(c) {
+    frame_layout = vk::create_set_layout(ctx, kFrameBindings);
+    tonemap_layout = vk::create_set_layout(ctx, kTonemapBindings);
+    environment_layout = vk::create_set_layout(ctx, kEnvironmentBindings);
+}
 
-    Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
-        : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c), descriptors(c) {
-        frame_layout = vk::create_set_layout(ctx, kFrameBindings);
-        tonemap_layout = vk::create_set_layout(ctx, kTonemapBindings);
+Renderer::Impl::~Impl() = default;
+
+const char* env_method_name(EnvMethod m) {
+    switch (m) {
+        case EnvMethod::Cube: return "cube";
+        case EnvMethod::Sphere: return "sphere";
+        case EnvMethod::Paraboloid: return "paraboloid";
+        case EnvMethod::Dynamic: return "dynamic";
     }
-
-    VkPipelineCache cache_handle() const {
-        return pipeline_cache ? pipeline_cache->handle() : VK_NULL_HANDLE;
-    }
-
-    Result<vk::UniqueShaderModule> module(const std::string& file, const shader::Defines& defines,
-                                          RenderStats& stats);
-    // Creates the pipeline of `desc` into `e` and counts it (`timer` started with the build).
-    Result<PipelineEntry> finish_pipeline(PipelineEntry e, const GraphicsPipelineDesc& desc,
-                                          const Timer& timer, RenderStats& stats);
-    Result<const PipelineEntry*> scene_pipeline(std::uint32_t features, const View& view,
-                                                RenderStats& stats);
-    Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, RenderStats& stats);
-    Result<VkDescriptorSet> material_set(PreparedScene& p, int material, std::uint32_t features,
-                                         const PipelineEntry& pipeline);
-    Result<std::vector<Draw>> draw_list(PreparedScene& p, const View& view, DebugView debug_view,
-                                        RenderStats& stats);
-    void record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p, const View& view,
-                           std::uint32_t view_index, const SceneTarget& target,
-                           const std::vector<Draw>& draws) const;
-    Status write_frames(std::span<const View> views, const scene::Scene& scene);
-    Result<Targets*> camera_targets(const RenderSettings& settings);
-    void begin_stats(RenderStats& stats, const PreparedScene& p) const;
-
-    Result<std::shared_ptr<PreparedScene>> prepare(const scene::Scene& scene,
-                                                   std::optional<float> default_anisotropy);
-    Result<RenderResult> render(PreparedScene& p, const RenderSettings& settings);
-    Result<CubeRenderResult> render_cube(PreparedScene& p, const CubeSettings& settings);
-};
+    return "?";
+}
 
 Result<vk::UniqueShaderModule> Renderer::Impl::module(const std::string& file,
                                                       const shader::Defines& defines,
@@ -218,9 +135,13 @@ Result<PipelineEntry> Renderer::Impl::finish_pipeline(PipelineEntry e,
 }
 
 Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(std::uint32_t features,
+                                                            const char* env_define,
                                                             const View& view, RenderStats& stats) {
     const shader::Defines vertex_defines = feature_defines(features & kVertexFeatures);
-    const shader::Defines fragment_defines = feature_defines(features);
+    shader::Defines fragment_defines = feature_defines(features);
+    if (features & kFeatureEnvironment) {
+        fragment_defines.emplace_back(env_define, "1");
+    }
     PipelineKey key;
     key.program = program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
     key.features = features;
@@ -240,7 +161,10 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(std::uint32_t featur
         Timer timer;
         PipelineEntry e;
         e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
-        const VkDescriptorSetLayout sets[] = {frame_layout, e.set_layouts[0]};
+        std::vector<VkDescriptorSetLayout> sets = {frame_layout, e.set_layouts[0]};
+        if (features & kFeatureEnvironment) {
+            sets.push_back(environment_layout);
+        }
         e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
         desc.vertex = *vs;
@@ -330,25 +254,57 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
 }
 
 Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View& view,
-                                                    DebugView debug_view, RenderStats& stats) {
+                                                    DebugView debug_view,
+                                                    const EnvironmentBinding* env,
+                                                    RenderStats& stats) {
     const scene::Scene& scene = *p.scene;
     // Opaque and masked instances as the scene lists them, then blended ones from the
     // farthest to the nearest (view depth of their bounds' centre; ties keep the scene
     // order, so the order is deterministic).
     std::vector<Draw> draws;
     std::vector<std::pair<float, Draw>> blended;
-    std::set<std::uint32_t> used;
+    std::set<std::string> used;
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        if (env && i < env->skip.size() && env->skip[i]) {
+            continue;
+        }
         const scene::Instance& inst = scene.instances[i];
         const std::uint32_t features = instance_features(scene, inst, debug_view);
-        auto pipeline = scene_pipeline(features, view, stats);
+        // A mirror reads its dynamic probe, the view's map, or the static cube.
+        const char* env_define = "";
+        VkDescriptorSet env_set = VK_NULL_HANDLE;
+        if (features & kFeatureEnvironment) {
+            if (!env) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  "scene " + scene.name + ": material " +
+                                      scene.materials[inst.material].name +
+                                      " mirrors an environment the render has none of");
+            }
+            const auto dynamic = env->dynamic_sets.find(i);
+            if (env->method == EnvMethod::Dynamic && dynamic != env->dynamic_sets.end()) {
+                env_define = "ENV_CUBE";
+                env_set = dynamic->second;
+            } else if (env->method == EnvMethod::Sphere && env->map_set) {
+                env_define = "ENV_SPHERE";
+                env_set = env->map_set;
+            } else if (env->method == EnvMethod::Paraboloid && env->map_set) {
+                env_define = "ENV_PARABOLOID";
+                env_set = env->map_set;
+            } else {
+                env_define = env->proxy ? "ENV_PROXY" : "ENV_CUBE";
+                env_set = env->static_set;
+            }
+        }
+        auto pipeline = scene_pipeline(features, env_define, view, stats);
         TEXEL_TRY(pipeline);
         auto set = material_set(p, inst.material, features, **pipeline);
         TEXEL_TRY(set);
-        if (used.insert(features).second) {
-            stats.pipeline_features.push_back(feature_label(features));
+        const std::string label =
+            feature_label(features) + (*env_define ? std::string("+") + env_define : "");
+        if (used.insert(label).second) {
+            stats.pipeline_features.push_back(label);
         }
-        const Draw draw{i, *pipeline, *set, features};
+        const Draw draw{i, *pipeline, *set, features, env_set};
         if (!(features & kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;
@@ -361,11 +317,18 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
     }
     std::stable_sort(blended.begin(), blended.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });
+    // The skybox fills what the opaque draws left at the far plane; blended surfaces go
+    // over it.
+    if (env && env->skybox_set) {
+        auto sky = skybox_pipeline(view, stats);
+        TEXEL_TRY(sky);
+        draws.push_back(Draw{kSkyboxDraw, *sky, env->skybox_set, 0});
+    }
     for (const auto& [depth, draw] : blended) {
         draws.push_back(draw);
     }
     stats.pipelines = static_cast<std::uint32_t>(used.size());
-    stats.draws = static_cast<std::uint32_t>(draws.size());
+    stats.draws = static_cast<std::uint32_t>(draws.size()) - (env && env->skybox_set ? 1 : 0);
     stats.blended_draws = static_cast<std::uint32_t>(blended.size());
     return draws;
 }
@@ -407,13 +370,18 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
     const auto frame_offset = static_cast<std::uint32_t>(view_index * frame_stride);
     const bool view_mirrored = view.mirrored();
     for (const Draw& d : draws) {
-        const scene::Instance& inst = scene.instances[d.instance];
-        const GpuMesh& mesh = *p.gpu.meshes[inst.mesh];
         const PipelineEntry& pl = *d.pipeline;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.pipeline);
-        const VkDescriptorSet sets[] = {frame_set, d.material_set};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 0, 2, sets, 1,
-                                &frame_offset);
+        const VkDescriptorSet sets[] = {frame_set, d.material_set, d.environment_set};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 0,
+                                d.environment_set ? 3 : 2, sets, 1, &frame_offset);
+        if (d.instance == kSkyboxDraw) {
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdDraw(cmd, 3, 1, 0, 0);
+            continue;
+        }
+        const scene::Instance& inst = scene.instances[d.instance];
+        const GpuMesh& mesh = *p.gpu.meshes[inst.mesh];
         // A mirroring transform reverses the winding of every triangle; so does a mirrored
         // view.
         const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
@@ -569,8 +537,19 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
 
     const View view = camera_view(settings.camera.value_or(p.scene->camera), settings.width,
                                   settings.height, target.samples);
-    auto draws = draw_list(p, view, settings.debug_view, stats);
-    TEXEL_TRY(draws);
+    std::optional<EnvironmentBinding> env;
+    std::vector<Draw> draws;
+    if (!settings.hdr_image) {
+        // Environment maps first: probe captures and derived maps are submits of their own.
+        if (p.scene->has_reflections() || settings.background_environment) {
+            auto bound = bind_environment(p, settings, view, stats);
+            TEXEL_TRY(bound);
+            env = std::move(*bound);
+        }
+        auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);
+        TEXEL_TRY(list);
+        draws = std::move(*list);
+    }
     auto tonemap = tonemap_pipeline(settings.tonemap, stats);
     TEXEL_TRY(tonemap);
     stats.post_pipelines = 1;
@@ -592,11 +571,37 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     Pass scene_pass{
         "scene",
         {{&target.depth, Access::DepthAttachment}, {&target.hdr, Access::ColorAttachment}},
-        [&](VkCommandBuffer cmd) { record_scene_pass(cmd, p, view, 0, scene_target, *draws); }};
+        [&](VkCommandBuffer cmd) { record_scene_pass(cmd, p, view, 0, scene_target, draws); }};
     for (ImageUse& use : scene_pass.images) {
         use.discard = true;  // cleared (or resolved over) by the pass
     }
-    if (target.color_msaa) {
+    // An image made elsewhere (the ray-traced reference) replaces the scene pass.
+    std::optional<vk::Buffer> staging;
+    if (settings.hdr_image) {
+        const image::Image& given = *settings.hdr_image;
+        if (given.width() != settings.width || given.height() != settings.height ||
+            target.color_msaa) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "render: the given HDR image must have the render's size, with "
+                              "MSAA 1");
+        }
+        const image::Image half = given.converted(image::PixelType::F16, 4);
+        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::staging(half.size_bytes()),
+                                         "HDR image upload");
+        TEXEL_TRY(buffer);
+        buffer->write(half.data(), half.size_bytes());
+        staging = std::move(*buffer);
+        scene_pass = Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
+                              VkBufferImageCopy copy{};
+                              copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+                              copy.imageExtent = {settings.width, settings.height, 1};
+                              vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
+                                                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                                                     &copy);
+                          }};
+        scene_pass.images[0].discard = true;
+    }
+    if (target.color_msaa && !settings.hdr_image) {
         scene_pass.images.push_back({&*target.color_msaa, Access::ColorAttachment});
         scene_pass.images.back().discard = true;
     }
@@ -705,9 +710,17 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
 
     const std::array<View, 6> views =
         cube_face_views(settings.centre, size, settings.near_plane, settings.far_plane);
+    std::optional<EnvironmentBinding> env;
+    if (p.scene->has_reflections() || p.scene->environment.image) {
+        RenderSettings s;
+        s.background_environment = p.scene->environment.image != nullptr;
+        auto bound = bind_environment(p, s, views[0], stats);
+        TEXEL_TRY(bound);
+        env = std::move(*bound);
+    }
     std::array<std::vector<Draw>, 6> draws;
     for (std::uint32_t f = 0; f < 6; ++f) {
-        auto list = draw_list(p, views[f], settings.debug_view, stats);
+        auto list = draw_list(p, views[f], settings.debug_view, env ? &*env : nullptr, stats);
         TEXEL_TRY(list);
         draws[f] = std::move(*list);
     }

@@ -33,6 +33,20 @@ namespace texel::render {
 
 class PipelineLibrary;
 
+// How mirror materials (scene::Material::chrome) look the environment up:
+//   Cube: the static cube map: the scene's environment, or, where the scene has
+//     surroundings (instances that are not mirrors), those captured once from the capture
+//     point (scene::Scene::capture_point) with the environment behind them; parallax-
+//     corrected when the scene has a box proxy (scene::Scene::environment_proxy).
+//   Sphere: a sphere map of the static cube made for the current view (the lecture's
+//     formula; remade whenever the view turns).
+//   Paraboloid: dual-paraboloid maps of the static cube (view-independent).
+//   Dynamic: per mirror instance, a cube rendered from its centre of everything else
+//     (other mirrors shaded from the static cube), rendered again only when something it
+//     sees changed.
+enum class EnvMethod : std::uint8_t { Cube, Sphere, Paraboloid, Dynamic };
+const char* env_method_name(EnvMethod m);
+
 struct RenderSettings {
     std::uint32_t width = 256;
     std::uint32_t height = 256;
@@ -51,6 +65,18 @@ struct RenderSettings {
     std::optional<glm::vec4> background;
     // The camera to render from; unset: the scene's camera.
     std::optional<scene::Camera> camera;
+    // Environment mapping (scene::Scene::environment).
+    EnvMethod env_method = EnvMethod::Cube;
+    bool background_environment = false;  // draw the environment behind the scene (skybox)
+    // Cube maps filtered across face edges (the default); false: face by face, each face
+    // clamped at its edges (VK_EXT_non_seamless_cube_map), which shows the seams.
+    bool seamless_cube = true;
+    std::uint32_t probe_size = 0;    // captured cubes' face side; 0: the environment's, or 128
+    std::uint32_t env_map_size = 0;  // sphere and paraboloid maps; 0: twice the cube's face
+    // Set: this linear image (width x height, any pixel type) is the scene colour; nothing
+    // is drawn, and it is tonemapped and read back as a render would be (the ray-traced
+    // reference goes through the same display transform). MSAA 1 only.
+    const image::Image* hdr_image = nullptr;
 };
 
 // The anisotropy given to samplers that name no filter when RenderSettings leaves it

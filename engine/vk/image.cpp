@@ -54,7 +54,8 @@ ImageDesc ImageDesc::attachment(std::uint32_t w, std::uint32_t h, VkFormat forma
     } else {
         d.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
         if (samples == VK_SAMPLE_COUNT_1_BIT) {
-            d.usage |= VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+            d.usage |= VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                       VK_IMAGE_USAGE_TRANSFER_DST_BIT;
         }
     }
     if (cube) {

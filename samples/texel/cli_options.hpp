@@ -92,6 +92,16 @@ struct RenderOptions {
     std::string uv_method = "intermediate-normal";
     std::string background;        // "" keeps the scene's background (lit and tonemapped)
     bool uv_method_given = false;  // --uv-method appeared (it needs --uv-map)
+    // Environment mapping (texel/environment_options.hpp).
+    std::string environment;  // a file, folder, %s pattern or builtin:sky / builtin:faces
+    std::uint32_t environment_size = 0;  // cube face side; 0: from the source's resolution
+    float environment_rotation = 0.0f;   // degrees about +Y
+    float environment_intensity = 1.0f;
+    std::string cube_seams = "on";  // on: seamless cube filtering; off: face by face
+    std::string material;           // "" keeps the scene's; "mirror"
+    std::optional<float> chrome;    // the mirror factor --material mirror gives (default 1)
+    std::string env_method = "cube";  // cube, sphere, paraboloid, dynamic, traced
+    std::string env_proxy;            // box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ
     // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one
     // integer conversion (out_%03d.png); 0 = one render.
     std::uint32_t turntable = 0;

@@ -24,9 +24,11 @@
 #include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
+#include "scene/ray_trace.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/uv_generation.hpp"
 #include "texel/commands.hpp"
+#include "texel/environment_options.hpp"
 #include "vk/context.hpp"
 
 namespace texel::cli {
@@ -95,6 +97,7 @@ struct Job {
     std::optional<glm::vec4> background;
     SceneRef ref;
     std::optional<scene::Sampler> filter;
+    EnvironmentPlan env;
     bool has_output = true;  // texel bench renders without writing
 };
 
@@ -143,7 +146,10 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto uv = parse_uv_mapping(o.uv_map, o.uv_method, o.uv_method_given);
     TEXEL_TRY(uv);
     job.uv = *uv;
-    if (!o.background.empty()) {
+    auto env = plan_environment(o);
+    TEXEL_TRY(env);
+    job.env = *env;
+    if (!o.background.empty() && o.background != "environment") {
         auto b = parse_background(o.background);
         TEXEL_TRY(b);
         job.background = glm::vec4((*b)[0], (*b)[1], (*b)[2], (*b)[3]);
@@ -309,6 +315,7 @@ render::RenderSettings render_settings(const Job& job, const scene::Camera& came
     settings.default_anisotropy = job.o.default_anisotropy;
     settings.background = job.background;
     settings.camera = camera;
+    apply_environment_settings(job.env, settings);
     return settings;
 }
 
@@ -360,7 +367,8 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     const RenderOptions& o = job.o;
     const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.filter + "\n" +
                             o.texture + "\n" + o.uv_map + "\n" +
-                            (job.uv.enabled ? o.uv_method : "");
+                            (job.uv.enabled ? o.uv_method : "") + "\n" +
+                            environment_scene_key(o);
     if (auto it = m_scenes.find(key); it != m_scenes.end()) {
         *load_ms = 0.0;
         return it->second.get();
@@ -376,6 +384,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     auto loaded = std::make_unique<Loaded>();
     loaded->scene = std::move(*scene);
     TEXEL_TRY(adjust_scene(job, loaded->scene));
+    TEXEL_TRY(apply_environment(job.env, loaded->scene));
     loaded->load_ms = timer.elapsed_ms();
     *load_ms = loaded->load_ms;
     Loaded* p = loaded.get();
@@ -474,7 +483,22 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         return run_failure(prepared.error());
     }
     Timer render_timer;
-    auto result = session.renderer->render(**prepared, render_settings(job, *camera));
+    render::RenderSettings settings = render_settings(job, *camera);
+    // The ray-traced reference is made on the CPU and shown through the same tonemap.
+    image::Image traced;
+    if (job.env.traced) {
+        scene::TraceOptions trace;
+        trace.width = job.size.width;
+        trace.height = job.size.height;
+        trace.background_environment = job.env.background;
+        auto image = scene::trace_reference(scene, *camera, trace);
+        if (!image) {
+            return run_failure(image.error());
+        }
+        traced = std::move(*image);
+        settings.hdr_image = &traced;
+    }
+    auto result = session.renderer->render(**prepared, settings);
     if (!result) {
         return run_failure(result.error());
     }
@@ -637,6 +661,31 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             o.uv_method_given = true;
         } else if (key == "background") {
             s = text(o.background);
+        } else if (key == "environment") {
+            s = text(o.environment);
+        } else if (key == "environment-size") {
+            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 16384) {
+                return bad(key, "a face size 1..16384");
+            }
+            o.environment_size = value.get<std::uint32_t>();
+        } else if (key == "environment-rotation" || key == "environment-intensity" ||
+                   key == "chrome") {
+            std::optional<float> v;
+            s = number(v);
+            if (key == "chrome") {
+                o.chrome = v;
+            } else {
+                (key == "environment-rotation" ? o.environment_rotation
+                                               : o.environment_intensity) = v.value_or(0.0f);
+            }
+        } else if (key == "cube-seams") {
+            s = text(o.cube_seams);
+        } else if (key == "material") {
+            s = text(o.material);
+        } else if (key == "env-method") {
+            s = text(o.env_method);
+        } else if (key == "env-proxy") {
+            s = text(o.env_proxy);
         } else if (key == "device" || key == "validate" || key == "no-cache" || key == "stats" ||
                    key == "turntable") {
             return make_error(

@@ -1,0 +1,340 @@
+// Environment mapping inside the renderer: the scene's environment cube, the static and
+// dynamic probes (cubes rendered from a point of the scene, with mips), the sphere and
+// paraboloid maps derived from the static cube, and the skybox.
+#include <algorithm>
+#include <cstdio>
+
+#include "core/hash.hpp"
+#include "core/timer.hpp"
+#include "render/renderer_impl.hpp"
+#include "shader/shader_compiler.hpp"
+#include "vk/context.hpp"
+
+namespace texel::render {
+namespace {
+
+constexpr const char* kSkyboxVertex = "env/skybox.vert";
+constexpr const char* kSkyboxFragment = "env/skybox.frag";
+constexpr std::uint32_t kDefaultProbeSize = 128;
+
+std::string point_text(glm::vec3 p) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "(%.3g, %.3g, %.3g)", p.x, p.y, p.z);
+    return buf;
+}
+
+std::string timing_text(const EnvironmentTiming& t) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, ": %.1f ms", t.wall_ms);
+    std::string s = t.what + buf;
+    if (t.gpu_ms) {
+        std::snprintf(buf, sizeof buf, " (GPU %.2f ms)", *t.gpu_ms);
+        s += buf;
+    }
+    return s;
+}
+
+// Hash of a mirror-instance's world bounds centre.
+glm::vec3 instance_centre(const PreparedScene& p, std::size_t i) {
+    const scene::Instance& inst = p.scene->instances[i];
+    return glm::vec3(inst.transform * glm::vec4(p.mesh_centres[inst.mesh], 1.0f));
+}
+
+}  // namespace
+
+EnvironmentMaps& Renderer::Impl::maps() {
+    if (!environment_maps) {
+        environment_maps = std::make_unique<EnvironmentMaps>(ctx, compiler, samplers);
+    }
+    return *environment_maps;
+}
+
+Result<const PipelineEntry*> Renderer::Impl::skybox_pipeline(const View& view,
+                                                             RenderStats& stats) {
+    PipelineKey key;
+    key.program = program_id({{kSkyboxVertex, {}}, {kSkyboxFragment, {}}});
+    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    key.vertex_input = PipelineKey::kNoVertices;
+    key.color_format = view.color_format;
+    key.depth_format = view.depth_format;
+    key.samples = view.samples;
+    key.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    key.depth_write = 0;
+    key.cull = VK_CULL_MODE_NONE;
+    return library.get(key, [&]() -> Result<PipelineEntry> {
+        auto vs = module(kSkyboxVertex, {}, stats);
+        TEXEL_TRY(vs);
+        auto fs = module(kSkyboxFragment, {}, stats);
+        TEXEL_TRY(fs);
+        Timer timer;
+        PipelineEntry e;
+        const VkDescriptorSetLayout sets[] = {frame_layout, environment_layout};
+        e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
+        GraphicsPipelineDesc desc;
+        desc.vertex = *vs;
+        desc.fragment = *fs;
+        desc.layout = e.layout;
+        desc.color_format = view.color_format;
+        desc.depth_format = view.depth_format;
+        desc.samples = view.samples;
+        desc.cull = VK_CULL_MODE_NONE;
+        desc.depth_write = false;
+        desc.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+        return finish_pipeline(std::move(e), desc, timer, stats);
+    });
+}
+
+Result<VkDescriptorSet> Renderer::Impl::environment_set(PreparedScene& p, VkImageView view,
+                                                        bool seamless) {
+    auto sampler = maps().sampler(!seamless);
+    TEXEL_TRY(sampler);
+    VkDescriptorSet& set = p.environment_sets[{view, *sampler}];
+    if (set == VK_NULL_HANDLE) {
+        set = p.descriptors.allocate(environment_layout);
+        vk::DescriptorWriter(set).sampled(0, view, *sampler).update(ctx.device());
+    }
+    return set;
+}
+
+Status Renderer::Impl::ensure_environment(PreparedScene& p, RenderStats& stats) {
+    const scene::Environment& env = p.scene->environment;
+    if (!env.image) {
+        return ok_status();
+    }
+    if (p.environment) {
+        stats.environment.push_back("environment cube " +
+                                    std::to_string(p.environment->desc().width) +
+                                    "^2 reused (made when the scene was first rendered)");
+        return ok_status();
+    }
+    auto cube = maps().make_cube(env);
+    TEXEL_TRY(cube);
+    p.environment = std::move(*cube);
+    stats.environment.push_back(timing_text(maps().timings().back()));
+    for (const std::string& v : maps().variants()) {
+        if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
+            stats.variants.push_back(v);
+        }
+    }
+    return ok_status();
+}
+
+Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
+                               std::uint32_t size, const EnvironmentBinding& others,
+                               RenderStats& stats) {
+    const scene::Scene& scene = *p.scene;
+    // What the capture would draw: its point and size, every instance it draws (mesh,
+    // material, transform), the maps it reads. Only a change of these renders it again.
+    std::uint64_t seen = hash_bytes(&centre, sizeof centre);
+    auto mix = [&seen](const void* data, std::size_t n) {
+        seen = hash_bytes(data, n) ^ (seen * 0x100000001b3ull);
+    };
+    mix(&size, sizeof size);
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        if (i < others.skip.size() && others.skip[i]) {
+            continue;
+        }
+        const scene::Instance& inst = scene.instances[i];
+        mix(&i, sizeof i);
+        mix(&inst.mesh, sizeof inst.mesh);
+        mix(&inst.material, sizeof inst.material);
+        mix(&inst.transform, sizeof inst.transform);
+    }
+    const VkDescriptorSet maps_read[] = {others.static_set, others.skybox_set};
+    mix(maps_read, sizeof maps_read);
+    mix(&p.static_probe.seen, sizeof p.static_probe.seen);
+    if (probe.cube && probe.seen == seen) {
+        stats.environment.push_back("probe at " + point_text(centre) + " reused (nothing it sees changed)");
+        return ok_status();
+    }
+    TEXEL_TRY(RenderTarget::check_extent(ctx, size, size));
+    if (!probe.cube || probe.cube->desc().width != size) {
+        auto cube = vk::Image::create(
+            ctx, vk::ImageDesc::environment(size, kHdrFormat, mip_count(size), 6, true, true),
+            "probe cube");
+        TEXEL_TRY(cube);
+        auto depth = vk::Image::create(
+            ctx, vk::ImageDesc::attachment(size, size, kDepthFormat, VK_SAMPLE_COUNT_1_BIT, 6),
+            "probe depth");
+        TEXEL_TRY(depth);
+        probe.cube = std::move(*cube);
+        probe.depth = std::move(*depth);
+    }
+    // Near and far planes from the scene's extent around the probe.
+    const scene::Bounds b = scene.bounds();
+    const float reach = glm::length(glm::max(glm::abs(b.max - centre), glm::abs(b.min - centre)));
+    const float far_plane = std::max(reach * 2.0f, 1.0f);
+    const float near_plane = std::max(far_plane * 1e-4f, 1e-4f);
+    const std::array<View, 6> views = cube_face_views(centre, size, near_plane, far_plane);
+    std::array<std::vector<Draw>, 6> draws;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        auto list = draw_list(p, views[f], DebugView::None, &others, stats);
+        TEXEL_TRY(list);
+        draws[f] = std::move(*list);
+    }
+    TEXEL_TRY(write_frames(views, scene));
+    Timer timer;
+    std::vector<Pass> passes;
+    vk::Image& cube = *probe.cube;
+    vk::Image& depth = *probe.depth;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        SceneTarget t;
+        t.color = cube.level_view(0, f);
+        t.depth = depth.level_view(0, f);
+        t.clear = scene.background;
+        Pass pass{std::string("probe ") + cube_face_name(f),
+                  {{&cube, Access::ColorAttachment, 0, 1, f, 1},
+                   {&depth, Access::DepthAttachment, 0, 1, f, 1}},
+                  [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
+                      record_scene_pass(cmd, p, views[f], f, t, draws[f]);
+                  }};
+        for (ImageUse& use : pass.images) {
+            use.discard = true;
+        }
+        passes.push_back(std::move(pass));
+    }
+    TEXEL_TRY(maps().append_cube_mips(cube, passes));
+    ImageStates states;
+    auto ran = run_passes(ctx, passes, states);
+    TEXEL_TRY(ran);
+    probe.seen = seen;
+    ++p.probe_renders;
+    ++stats.probe_renders;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, ": %.1f ms", timer.elapsed_ms());
+    stats.environment.push_back("probe at " + point_text(centre) + " rendered, " +
+                                std::to_string(size) + "^2 faces" + buf);
+    return ok_status();
+}
+
+Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
+                                                            const RenderSettings& settings,
+                                                            const View& camera,
+                                                            RenderStats& stats) {
+    const scene::Scene& scene = *p.scene;
+    EnvironmentBinding b;
+    b.method = settings.env_method;
+    TEXEL_TRY(ensure_environment(p, stats));
+    if (settings.background_environment) {
+        if (!p.environment) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "scene " + scene.name +
+                                  ": a background environment needs an environment image");
+        }
+        auto set = environment_set(p, p.environment->cube_view(), settings.seamless_cube);
+        TEXEL_TRY(set);
+        b.skybox_set = *set;
+    }
+    if (!scene.has_reflections()) {
+        return b;
+    }
+    // The static cube: the surroundings captured once (with the environment behind them),
+    // or the environment itself when the mirrors are all there is.
+    std::vector<bool> mirrors(scene.instances.size(), false);
+    bool surroundings = false;
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        mirrors[i] = scene.materials[scene.instances[i].material].chrome > 0.0f;
+        surroundings = surroundings || !mirrors[i];
+    }
+    const std::uint32_t probe_size =
+        settings.probe_size ? settings.probe_size
+                            : (p.environment ? p.environment->desc().width : kDefaultProbeSize);
+    VkDescriptorSet sky = VK_NULL_HANDLE;
+    if (p.environment) {
+        auto set = environment_set(p, p.environment->cube_view(), true);
+        TEXEL_TRY(set);
+        sky = *set;
+    }
+    const vk::Image* static_cube = nullptr;
+    if (surroundings) {
+        EnvironmentBinding inner;
+        inner.skip = mirrors;
+        inner.skybox_set = sky;
+        TEXEL_TRY(capture(p, p.static_probe, scene.capture_point(), probe_size, inner, stats));
+        static_cube = &*p.static_probe.cube;
+    } else if (p.environment) {
+        static_cube = &*p.environment;
+    } else {
+        return make_error(ErrorCode::InvalidArgument,
+                          "scene " + scene.name +
+                              ": its mirror materials reflect nothing (no environment image and "
+                              "no other surfaces)");
+    }
+    auto static_set = environment_set(p, static_cube->cube_view(), settings.seamless_cube);
+    TEXEL_TRY(static_set);
+    b.static_set = *static_set;
+    b.proxy = scene.environment_proxy.has_value();
+    const std::uint32_t map_size =
+        settings.env_map_size ? settings.env_map_size : 2 * static_cube->desc().width;
+    const std::uint64_t source = hash_value(p.static_probe.seen) ^
+                                 reinterpret_cast<std::uintptr_t>(static_cube->handle()) ^
+                                 (static_cast<std::uint64_t>(map_size) << 48);
+    switch (settings.env_method) {
+        case EnvMethod::Cube:
+            break;
+        case EnvMethod::Sphere: {
+            // Made for this view's orientation: a turned camera needs a new map.
+            const glm::mat3 world_to_eye(camera.view);
+            const std::uint64_t key = hash_bytes(&world_to_eye, sizeof world_to_eye) ^ source;
+            if (!p.sphere_map.image || p.sphere_map.made_from != key) {
+                auto map = maps().make_sphere_map(*static_cube, world_to_eye, map_size);
+                TEXEL_TRY(map);
+                p.sphere_map.image = std::move(*map);
+                p.sphere_map.made_from = key;
+                stats.environment.push_back(timing_text(maps().timings().back()) +
+                                            " (for this view)");
+            } else {
+                stats.environment.push_back("sphere map reused (the view did not turn)");
+            }
+            const vk::Image& img = *p.sphere_map.image;
+            auto set = environment_set(
+                p, img.view_of(VK_IMAGE_VIEW_TYPE_2D, 0, img.desc().mip_levels, 0, 1), true);
+            TEXEL_TRY(set);
+            b.map_set = *set;
+            break;
+        }
+        case EnvMethod::Paraboloid: {
+            if (!p.paraboloid.image || p.paraboloid.made_from != source) {
+                auto map = maps().make_paraboloid(*static_cube, map_size);
+                TEXEL_TRY(map);
+                p.paraboloid.image = std::move(*map);
+                p.paraboloid.made_from = source;
+                stats.environment.push_back(timing_text(maps().timings().back()));
+            } else {
+                stats.environment.push_back("paraboloid maps reused");
+            }
+            auto set = environment_set(p, p.paraboloid.image->view(), true);
+            TEXEL_TRY(set);
+            b.map_set = *set;
+            break;
+        }
+        case EnvMethod::Dynamic: {
+            for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+                if (!mirrors[i]) {
+                    continue;
+                }
+                EnvironmentBinding others;
+                others.method = EnvMethod::Cube;
+                others.static_set = b.static_set;
+                others.proxy = b.proxy;
+                others.skip.assign(scene.instances.size(), false);
+                others.skip[i] = true;
+                others.skybox_set = sky;
+                Probe& probe = p.dynamic_probes[i];
+                TEXEL_TRY(capture(p, probe, instance_centre(p, i), probe_size, others, stats));
+                auto set = environment_set(p, probe.cube->cube_view(), settings.seamless_cube);
+                TEXEL_TRY(set);
+                b.dynamic_sets[i] = *set;
+            }
+            break;
+        }
+    }
+    for (const std::string& v : maps().variants()) {
+        if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
+            stats.variants.push_back(v);
+        }
+    }
+    return b;
+}
+
+}  // namespace texel::render

@@ -1,0 +1,193 @@
+#pragma once
+// The renderer's internals, shared by renderer.cpp (scene, tonemap, readback, cube
+// renders) and renderer_environment.cpp (environment cubes, probes, sphere and paraboloid
+// maps, the skybox). Not part of the engine's interface.
+
+#include <vulkan/vulkan.h>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/environment_maps.hpp"
+#include "render/gpu_scene.hpp"
+#include "render/material_features.hpp"
+#include "render/pass.hpp"
+#include "render/pipeline.hpp"
+#include "render/pipeline_library.hpp"
+#include "render/render_target.hpp"
+#include "render/renderer.hpp"
+#include "render/view.hpp"
+#include "vk/buffer.hpp"
+#include "vk/descriptors.hpp"
+#include "vk/image.hpp"
+#include "vk/pipeline_cache.hpp"
+#include "vk/sampler.hpp"
+
+namespace texel::render {
+
+struct DrawPush {
+    glm::mat4 model;
+    glm::mat4 normal_matrix;
+};
+static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size");
+
+// Views one render can have: the camera, or the six faces of a cube.
+constexpr std::uint32_t kMaxViews = 6;
+
+// One draw of a view's list.
+struct Draw {
+    std::size_t instance;  // kSkyboxDraw: the skybox, between the opaque and blended draws
+    const PipelineEntry* pipeline;
+    VkDescriptorSet material_set;  // the skybox: its environment set
+    std::uint32_t features;
+    VkDescriptorSet environment_set = VK_NULL_HANDLE;  // set 2 of mirror materials
+};
+inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
+
+// Set 2 of mirror materials and set 1 of the skybox: the environment map they read.
+inline constexpr vk::DescriptorBinding kEnvironmentBindings[] = {
+    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+
+// The attachments of one scene pass.
+struct SceneTarget {
+    VkImageView color = VK_NULL_HANDLE;
+    VkImageView resolve = VK_NULL_HANDLE;  // with MSAA
+    VkImageView depth = VK_NULL_HANDLE;
+    glm::vec4 clear{0.0f};
+};
+
+inline VkViewport full_viewport(VkExtent2D extent) {
+    return {0.0f, 0.0f, static_cast<float>(extent.width), static_cast<float>(extent.height),
+            0.0f, 1.0f};
+}
+
+
+// A cube rendered from a point of the scene (static or dynamic environment map), kept
+// with what it saw so that it is rendered again only when that changes.
+struct Probe {
+    std::optional<vk::Image> cube;   // RGBA16F with mips (ImageDesc::environment)
+    std::optional<vk::Image> depth;  // six layers
+    std::uint64_t seen = 0;          // hash of everything the capture drew
+};
+
+// A view-dependent or derived map (sphere map, paraboloid maps) and what it was made from.
+struct DerivedMap {
+    std::optional<vk::Image> image;
+    std::uint64_t made_from = 0;
+};
+
+// How the draws of one view look the environment up.
+struct EnvironmentBinding {
+    EnvMethod method = EnvMethod::Cube;
+    VkDescriptorSet static_set = VK_NULL_HANDLE;  // the static cube
+    bool proxy = false;                           // parallax-correct the static cube
+    VkDescriptorSet map_set = VK_NULL_HANDLE;     // sphere or paraboloid map
+    std::map<std::size_t, VkDescriptorSet> dynamic_sets;  // per mirror instance
+    std::vector<bool> skip;                        // instances not drawn (probe captures)
+    VkDescriptorSet skybox_set = VK_NULL_HANDLE;   // set: draw the skybox
+};
+
+class PreparedScene {
+public:
+    explicit PreparedScene(vk::Context& ctx) : descriptors(ctx) {}
+    const scene::Scene* scene = nullptr;
+    GpuScene gpu;
+    std::optional<float> requested_anisotropy;
+    float anisotropy = 1.0f;
+    std::string anisotropy_source;
+    double upload_ms = 0.0;
+    vk::DescriptorAllocator descriptors;
+    // One material set per (material, feature set) drawn.
+    std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
+    // Each mesh's bounding-box centre (blended draws are sorted by its view depth).
+    std::vector<glm::vec3> mesh_centres;
+    // Environment mapping: the scene's environment cube (made when first needed), the
+    // static probe, one dynamic probe per mirror instance, the derived maps.
+    std::optional<vk::Image> environment;
+    Probe static_probe;
+    std::map<std::size_t, Probe> dynamic_probes;
+    DerivedMap sphere_map;
+    DerivedMap paraboloid;
+    std::map<std::pair<VkImageView, VkSampler>, VkDescriptorSet> environment_sets;
+    std::uint32_t probe_renders = 0;  // captures rendered, over the life of the scene
+};
+
+struct Renderer::Impl {
+    vk::Context& ctx;
+    shader::ShaderCompiler& compiler;
+    vk::PipelineCache* pipeline_cache;
+    vk::SamplerCache samplers;
+    PipelineLibrary library;
+    vk::UniqueDescriptorSetLayout frame_layout;
+    vk::UniqueDescriptorSetLayout tonemap_layout;
+    vk::DescriptorAllocator descriptors;
+    // The frame blocks of up to kMaxViews views, one dynamic-offset set over them.
+    std::optional<vk::Buffer> frame_buffer;
+    VkDeviceSize frame_stride = 0;
+    VkDescriptorSet frame_set = VK_NULL_HANDLE;
+
+    // The camera's target, kept while renders keep its size and sample count.
+    struct Targets {
+        RenderTarget target;
+        vk::Buffer ldr_readback;
+        vk::Buffer hdr_readback;
+        VkDescriptorSet tonemap_set = VK_NULL_HANDLE;
+    };
+    std::optional<Targets> targets;
+    std::optional<vk::DescriptorAllocator> target_descriptors;
+
+    Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc);
+    ~Impl();
+
+    VkPipelineCache cache_handle() const {
+        return pipeline_cache ? pipeline_cache->handle() : VK_NULL_HANDLE;
+    }
+
+    Result<vk::UniqueShaderModule> module(const std::string& file, const shader::Defines& defines,
+                                          RenderStats& stats);
+    // Creates the pipeline of `desc` into `e` and counts it (`timer` started with the build).
+    Result<PipelineEntry> finish_pipeline(PipelineEntry e, const GraphicsPipelineDesc& desc,
+                                          const Timer& timer, RenderStats& stats);
+    Result<const PipelineEntry*> scene_pipeline(std::uint32_t features, const char* env_define,
+                                                const View& view, RenderStats& stats);
+    Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, RenderStats& stats);
+    Result<VkDescriptorSet> material_set(PreparedScene& p, int material, std::uint32_t features,
+                                         const PipelineEntry& pipeline);
+    Result<std::vector<Draw>> draw_list(PreparedScene& p, const View& view, DebugView debug_view,
+                                        const EnvironmentBinding* env, RenderStats& stats);
+    void record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p, const View& view,
+                           std::uint32_t view_index, const SceneTarget& target,
+                           const std::vector<Draw>& draws) const;
+    Status write_frames(std::span<const View> views, const scene::Scene& scene);
+    Result<Targets*> camera_targets(const RenderSettings& settings);
+    void begin_stats(RenderStats& stats, const PreparedScene& p) const;
+
+    Result<std::shared_ptr<PreparedScene>> prepare(const scene::Scene& scene,
+                                                   std::optional<float> default_anisotropy);
+    Result<RenderResult> render(PreparedScene& p, const RenderSettings& settings);
+    Result<CubeRenderResult> render_cube(PreparedScene& p, const CubeSettings& settings);
+
+    // Environment mapping (renderer_environment.cpp).
+    std::unique_ptr<EnvironmentMaps> environment_maps;
+    vk::UniqueDescriptorSetLayout environment_layout;  // binding 0: the map, fragment stage
+    EnvironmentMaps& maps();
+    Result<const PipelineEntry*> skybox_pipeline(const View& view, RenderStats& stats);
+    Result<VkDescriptorSet> environment_set(PreparedScene& p, VkImageView view, bool seams);
+    Status ensure_environment(PreparedScene& p, RenderStats& stats);
+    // The binding for the camera's view: the static cube (the environment, or a capture of
+    // the surroundings), dynamic probes, the sphere or paraboloid map, the skybox.
+    Result<EnvironmentBinding> bind_environment(PreparedScene& p, const RenderSettings& settings,
+                                                const View& camera, RenderStats& stats);
+    // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
+    // them shaded by `others`) unless what it would see is what it saw.
+    Status capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,
+                   const EnvironmentBinding& others, RenderStats& stats);
+};
+
+}  // namespace texel::render

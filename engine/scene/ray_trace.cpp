@@ -1,0 +1,388 @@
+#include "scene/ray_trace.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <thread>
+#include <vector>
+
+#include "core/timer.hpp"
+#include "image/pyramid.hpp"
+#include "math/environment_math.hpp"
+
+namespace texel::scene {
+namespace {
+
+using glm::dvec2;
+using glm::dvec3;
+
+struct Triangle {
+    dvec3 p[3];
+    dvec3 n[3];
+    dvec2 uv[3];
+    int material;
+    bool mirrored;  // the instance's transform mirrors (winding reversed)
+};
+
+struct Node {
+    dvec3 lo, hi;
+    std::uint32_t first, count;  // leaf: triangles [first, first + count); inner: count 0
+    std::uint32_t left, right;
+};
+
+struct Hit {
+    double t = std::numeric_limits<double>::infinity();
+    std::uint32_t tri = 0;
+    double b1 = 0.0, b2 = 0.0;
+};
+
+class Bvh {
+public:
+    explicit Bvh(std::vector<Triangle> tris) : m_tris(std::move(tris)) {
+        m_order.resize(m_tris.size());
+        std::iota(m_order.begin(), m_order.end(), 0u);
+        if (!m_tris.empty()) {
+            build(0, static_cast<std::uint32_t>(m_tris.size()));
+        }
+    }
+    const Triangle& triangle(std::uint32_t i) const { return m_tris[i]; }
+    std::size_t size() const { return m_tris.size(); }
+
+    bool intersect(const dvec3& o, const dvec3& d, Hit& hit) const {
+        if (m_nodes.empty()) {
+            return false;
+        }
+        const dvec3 inv(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+        std::uint32_t stack[64];
+        int top = 0;
+        stack[top++] = 0;
+        bool found = false;
+        while (top > 0) {
+            const Node& node = m_nodes[stack[--top]];
+            if (!box_hit(node, o, inv, hit.t)) {
+                continue;
+            }
+            if (node.count > 0) {
+                for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
+                    found = triangle_hit(m_order[k], o, d, hit) || found;
+                }
+            } else if (top + 2 <= 64) {
+                stack[top++] = node.left;
+                stack[top++] = node.right;
+            }
+        }
+        return found;
+    }
+
+private:
+    static bool box_hit(const Node& n, const dvec3& o, const dvec3& inv, double t_max) {
+        double t0 = 0.0, t1 = t_max;
+        for (int a = 0; a < 3; ++a) {
+            double ta = (n.lo[a] - o[a]) * inv[a];
+            double tb = (n.hi[a] - o[a]) * inv[a];
+            if (ta > tb) {
+                std::swap(ta, tb);
+            }
+            // NaN (0 * inf on a slab's plane) keeps the box: the comparisons below fail.
+            t0 = ta > t0 ? ta : t0;
+            t1 = tb < t1 ? tb : t1;
+            if (t0 > t1) {
+                return false;
+            }
+        }
+        return true;
+    }
+
+    // Moller-Trumbore in double; hits closer than a relative epsilon are the surface the
+    // ray leaves.
+    bool triangle_hit(std::uint32_t i, const dvec3& o, const dvec3& d, Hit& hit) const {
+        const Triangle& t = m_tris[i];
+        const dvec3 e1 = t.p[1] - t.p[0], e2 = t.p[2] - t.p[0];
+        const dvec3 pv = glm::cross(d, e2);
+        const double det = glm::dot(e1, pv);
+        if (std::fabs(det) < 1e-300) {
+            return false;
+        }
+        const double inv_det = 1.0 / det;
+        const dvec3 tv = o - t.p[0];
+        const double b1 = glm::dot(tv, pv) * inv_det;
+        if (b1 < 0.0 || b1 > 1.0) {
+            return false;
+        }
+        const dvec3 qv = glm::cross(tv, e1);
+        const double b2 = glm::dot(d, qv) * inv_det;
+        if (b2 < 0.0 || b1 + b2 > 1.0) {
+            return false;
+        }
+        const double dist = glm::dot(e2, qv) * inv_det;
+        const double eps = 1e-9 * (1.0 + glm::length(o));
+        if (dist <= eps || dist >= hit.t) {
+            return false;
+        }
+        hit.t = dist;
+        hit.tri = i;
+        hit.b1 = b1;
+        hit.b2 = b2;
+        return true;
+    }
+
+    std::uint32_t build(std::uint32_t first, std::uint32_t count) {
+        const auto index = static_cast<std::uint32_t>(m_nodes.size());
+        m_nodes.push_back({});
+        dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+        dvec3 clo = lo, chi = hi;
+        for (std::uint32_t k = first; k < first + count; ++k) {
+            const Triangle& t = m_tris[m_order[k]];
+            for (const dvec3& p : t.p) {
+                lo = glm::min(lo, p);
+                hi = glm::max(hi, p);
+            }
+            const dvec3 c = (t.p[0] + t.p[1] + t.p[2]) / 3.0;
+            clo = glm::min(clo, c);
+            chi = glm::max(chi, c);
+        }
+        m_nodes[index].lo = lo;
+        m_nodes[index].hi = hi;
+        if (count <= 4) {
+            m_nodes[index].first = first;
+            m_nodes[index].count = count;
+            return index;
+        }
+        const dvec3 extent = chi - clo;
+        const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+        const std::uint32_t mid = first + count / 2;
+        std::nth_element(m_order.begin() + first, m_order.begin() + mid, m_order.begin() + first + count,
+                         [&](std::uint32_t a, std::uint32_t b) {
+                             const Triangle& ta = m_tris[a];
+                             const Triangle& tb = m_tris[b];
+                             return ta.p[0][axis] + ta.p[1][axis] + ta.p[2][axis] <
+                                    tb.p[0][axis] + tb.p[1][axis] + tb.p[2][axis];
+                         });
+        const std::uint32_t left = build(first, mid - first);
+        const std::uint32_t right = build(mid, first + count - mid);
+        m_nodes[index].count = 0;
+        m_nodes[index].left = left;
+        m_nodes[index].right = right;
+        return index;
+    }
+
+    std::vector<Triangle> m_tris;
+    std::vector<std::uint32_t> m_order;
+    std::vector<Node> m_nodes;
+};
+
+double wrap(double x, Wrap mode) {
+    switch (mode) {
+        case Wrap::Repeat: return x - std::floor(x);
+        case Wrap::MirroredRepeat: {
+            const double m = x - 2.0 * std::floor(x * 0.5);
+            return m > 1.0 ? 2.0 - m : m;
+        }
+        default: return std::clamp(x, 0.0, 1.0);
+    }
+}
+
+// Bilinear at level 0, linear values (sRGB formats decoded per texel).
+dvec3 sample_texture(const Texture& tex, dvec2 uv, double* alpha) {
+    const image::Image& img = tex.pixels;
+    const bool srgb = image::is_srgb(tex.format);
+    const double u = wrap(uv.x, tex.sampler.wrap_s) * img.width() - 0.5;
+    const double v = wrap(uv.y, tex.sampler.wrap_t) * img.height() - 0.5;
+    const double fx = std::floor(u), fy = std::floor(v);
+    const double ax = u - fx, ay = v - fy;
+    const auto w = static_cast<long long>(img.width()), h = static_cast<long long>(img.height());
+    auto col = [&](long long x) {
+        return tex.sampler.wrap_s == Wrap::Repeat ? ((x % w) + w) % w : std::clamp(x, 0ll, w - 1);
+    };
+    auto row = [&](long long y) {
+        return tex.sampler.wrap_t == Wrap::Repeat ? ((y % h) + h) % h : std::clamp(y, 0ll, h - 1);
+    };
+    dvec3 out(0.0);
+    double a = 0.0;
+    for (int j = 0; j < 2; ++j) {
+        for (int i = 0; i < 2; ++i) {
+            const double weight = (i ? ax : 1.0 - ax) * (j ? ay : 1.0 - ay);
+            const auto x = static_cast<std::uint32_t>(col(static_cast<long long>(fx) + i));
+            const auto y = static_cast<std::uint32_t>(row(static_cast<long long>(fy) + j));
+            for (int c = 0; c < 3; ++c) {
+                const float s = img.get(x, y, c);
+                out[c] += weight * (srgb ? image::srgb_to_linear(s) : s);
+            }
+            a += weight * img.get(x, y, 3);
+        }
+    }
+    if (alpha) {
+        *alpha = a;
+    }
+    return out;
+}
+
+class Tracer {
+public:
+    Tracer(const Scene& scene, const TraceOptions& options, Bvh& bvh)
+        : m_scene(scene), m_options(options), m_bvh(bvh) {
+        const double a = glm::radians(-static_cast<double>(scene.environment.rotation_deg));
+        m_turn = glm::dmat3(dvec3(std::cos(a), 0.0, -std::sin(a)), dvec3(0.0, 1.0, 0.0),
+                            dvec3(std::sin(a), 0.0, std::cos(a)));
+    }
+
+    dvec3 environment(const dvec3& d) const {
+        const Environment& env = m_scene.environment;
+        if (!env.image) {
+            return dvec3(m_scene.background);
+        }
+        const dvec3 v = env.image->lookup(glm::normalize(m_turn * d)) * static_cast<double>(env.intensity);
+        return glm::min(v, dvec3(image::kMaxHalfRadiance));
+    }
+
+    dvec3 radiance(const dvec3& o, const dvec3& d, std::uint32_t depth, bool primary,
+                   std::atomic<std::uint64_t>& rays) const {
+        rays.fetch_add(1, std::memory_order_relaxed);
+        Hit hit;
+        if (!m_bvh.intersect(o, d, hit)) {
+            return primary && !m_options.background_environment ? dvec3(m_scene.background)
+                                                                : environment(d);
+        }
+        const Triangle& t = m_bvh.triangle(hit.tri);
+        const double b0 = 1.0 - hit.b1 - hit.b2;
+        const dvec3 p = o + hit.t * d;
+        dvec3 n = b0 * t.n[0] + hit.b1 * t.n[1] + hit.b2 * t.n[2];
+        const double len = glm::length(n);
+        const dvec3 face = glm::cross(t.p[1] - t.p[0], t.p[2] - t.p[0]) * (t.mirrored ? -1.0 : 1.0);
+        n = len > 0.0 ? n / len : glm::normalize(face);
+        // The back of a surface turns the frame over, as gl_FrontFacing does.
+        if (glm::dot(face, d) > 0.0) {
+            n = -n;
+        }
+        const dvec2 uv = b0 * t.uv[0] + hit.b1 * t.uv[1] + hit.b2 * t.uv[2];
+        const Material& m = m_scene.materials[t.material];
+        dvec3 base(m.base_color);
+        if (m.base_color_texture >= 0) {
+            base *= sample_texture(m_scene.textures[m.base_color_texture], uv, nullptr);
+        }
+        if (m.unlit) {
+            return glm::min(base, dvec3(image::kMaxHalfRadiance));
+        }
+        const dvec3 v = -d;
+        dvec3 color = base * dvec3(m_scene.ambient);
+        const double normalisation = (m.shininess + 8.0) / 8.0;
+        for (std::size_t i = 0; i < std::min(m_scene.lights.size(), kMaxLights); ++i) {
+            const Light& light = m_scene.lights[i];
+            dvec3 l;
+            dvec3 rad = dvec3(light.color) * static_cast<double>(light.intensity);
+            if (light.type == LightType::Directional) {
+                l = glm::normalize(dvec3(light.direction));
+            } else {
+                const dvec3 to = dvec3(light.position) - p;
+                const double d2 = std::max(glm::dot(to, to), 1e-8);
+                l = to / std::sqrt(d2);
+                rad /= d2;
+            }
+            const double ndl = std::max(glm::dot(n, l), 0.0);
+            const dvec3 h = glm::normalize(l + v);
+            const double spec = ndl > 0.0 ? normalisation * std::pow(std::max(glm::dot(n, h), 0.0), m.shininess) : 0.0;
+            color += base * rad * ndl + rad * static_cast<double>(m.specular) * spec * ndl;
+        }
+        if (m.chrome > 0.0f) {
+            const dvec3 r = math::reflect_about(d, n);
+            const dvec3 mirrored = depth + 1 < m_options.max_depth
+                                       ? radiance(p, r, depth + 1, false, rays)
+                                       : environment(r);
+            color = glm::mix(color, mirrored, std::clamp(static_cast<double>(m.chrome), 0.0, 1.0));
+        }
+        color += dvec3(m.emissive);
+        return glm::clamp(color, 0.0, static_cast<double>(image::kMaxHalfRadiance));
+    }
+
+private:
+    const Scene& m_scene;
+    const TraceOptions& m_options;
+    Bvh& m_bvh;
+    glm::dmat3 m_turn{1.0};
+};
+
+}  // namespace
+
+Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
+                                     const TraceOptions& options, TraceStats* stats) {
+    if (options.width == 0 || options.height == 0 || options.width > 16384 || options.height > 16384) {
+        return make_error(ErrorCode::InvalidArgument, "traced reference: size out of range");
+    }
+    Timer build_timer;
+    std::vector<Triangle> tris;
+    for (const Instance& inst : scene.instances) {
+        const Material& m = scene.materials[inst.material];
+        if (m.shading == Shading::MetallicRoughness && !m.unlit) {
+            return make_error(ErrorCode::Unsupported,
+                              "scene " + scene.name + ": material \"" + m.name +
+                                  "\" is metallic-roughness; the traced reference shades "
+                                  "unlit, Blinn-Phong and mirror materials only");
+        }
+        const Mesh& mesh = scene.meshes[inst.mesh];
+        const glm::dmat4 model(inst.transform);
+        const glm::dmat3 normal = glm::transpose(glm::inverse(glm::dmat3(model)));
+        const bool mirrored = glm::determinant(glm::dmat3(model)) < 0.0;
+        for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
+            Triangle t;
+            for (int j = 0; j < 3; ++j) {
+                const Vertex& v = mesh.vertices[mesh.indices[k + j]];
+                t.p[j] = dvec3(model * glm::dvec4(dvec3(v.position), 1.0));
+                t.n[j] = normal * dvec3(v.normal);
+                t.uv[j] = dvec2(v.uv);
+            }
+            t.material = inst.material;
+            t.mirrored = mirrored;
+            tris.push_back(t);
+        }
+    }
+    Bvh bvh(std::move(tris));
+    const double build_ms = build_timer.elapsed_ms();
+
+    Timer trace_timer;
+    const double aspect = static_cast<double>(options.width) / options.height;
+    const glm::dmat4 inv =
+        glm::inverse(glm::dmat4(camera.projection_matrix(static_cast<float>(aspect))) *
+                     glm::dmat4(math::view_matrix(camera.pose)));
+    image::Image out(options.width, options.height, 4, image::PixelType::F32);
+    Tracer tracer(scene, options, bvh);
+    std::atomic<std::uint64_t> rays{0};
+    std::atomic<std::uint32_t> next_row{0};
+    auto work = [&]() {
+        for (std::uint32_t y; (y = next_row.fetch_add(1)) < options.height;) {
+            for (std::uint32_t x = 0; x < options.width; ++x) {
+                const dvec2 ndc((x + 0.5) / options.width * 2.0 - 1.0,
+                                (y + 0.5) / options.height * 2.0 - 1.0);
+                const glm::dvec4 a = inv * glm::dvec4(ndc, 0.0, 1.0);
+                const glm::dvec4 b = inv * glm::dvec4(ndc, 1.0, 1.0);
+                const dvec3 o = dvec3(a) / a.w;
+                const dvec3 d = glm::normalize(dvec3(b) / b.w - o);
+                const dvec3 c = tracer.radiance(o, d, 0, true, rays);
+                for (int ch = 0; ch < 3; ++ch) {
+                    out.set(x, y, ch, static_cast<float>(c[ch]));
+                }
+                out.set(x, y, 3, 1.0f);
+            }
+        }
+    };
+    const std::uint32_t n =
+        options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    for (std::uint32_t i = 1; i < n; ++i) {
+        pool.emplace_back(work);
+    }
+    work();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+    if (stats) {
+        stats->rays = rays.load();
+        stats->triangles = bvh.size();
+        stats->build_ms = build_ms;
+        stats->trace_ms = trace_timer.elapsed_ms();
+    }
+    return out;
+}
+
+}  // namespace texel::scene

@@ -1,0 +1,42 @@
+#pragma once
+// The environment-mapping options of `texel render` (--environment, --environment-size,
+// --environment-rotation, --environment-intensity, --background environment,
+// --cube-seams, --material mirror, --chrome, --env-method, --env-proxy): checked without a
+// file or device, applied to a loaded scene, and turned into render settings.
+
+#include <optional>
+#include <string>
+
+#include "core/result.hpp"
+#include "render/renderer.hpp"
+#include "scene/scene.hpp"
+#include "texel/cli_options.hpp"
+
+namespace texel::cli {
+
+struct EnvironmentPlan {
+    std::string environment;  // "" none given
+    std::uint32_t face_size = 0;
+    float rotation_deg = 0.0f;
+    float intensity = 1.0f;
+    bool background = false;  // --background environment
+    bool seamless = true;
+    std::optional<float> chrome;  // --material mirror
+    render::EnvMethod method = render::EnvMethod::Cube;
+    bool traced = false;
+    std::optional<scene::Bounds> proxy;
+};
+
+// Usage errors name the option.
+Result<EnvironmentPlan> plan_environment(const RenderOptions& o);
+// "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ" with min < max on every axis.
+Result<scene::Bounds> parse_env_proxy(const std::string& text);
+// The key of everything the plan changes in a loaded scene (scene cache).
+std::string environment_scene_key(const RenderOptions& o);
+
+// Mirror materials, the proxy, and the environment image (loaded here: errors name the
+// file). A scene with mirrors and no --environment gets builtin:sky.
+Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene);
+void apply_environment_settings(const EnvironmentPlan& plan, render::RenderSettings& settings);
+
+}  // namespace texel::cli
