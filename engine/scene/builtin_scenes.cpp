@@ -1,5 +1,7 @@
 #include "scene/builtin_scenes.hpp"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 
@@ -53,10 +55,68 @@ Scene checker_object(std::string name, Mesh mesh, float distance) {
     return s;
 }
 
+// Environment mapping: a mirror sphere and a mirror torus (non-convex: it reflects
+// itself) in a closed room of unlit, textured walls, each wall tinted its own colour so
+// that reflections show which wall they see. The room is the box kRoomMin..kRoomMax.
+Scene room_scene() {
+    Scene s;
+    s.name = "room";
+    s.meshes.push_back(make_plane(1.0f, 1.0f));  // a wall, facing +y
+    s.meshes.push_back(make_uv_sphere(0.5f, 64, 32));
+    s.meshes.push_back(make_torus(0.42f, 0.15f, 64, 32));
+    s.textures.push_back(
+        {"wall", checker_texture(256, 256, 6, 6, {0.95f, 0.95f, 0.95f}, {0.3f, 0.3f, 0.3f})});
+    const glm::vec3 lo = kRoomMin, hi = kRoomMax;
+    const glm::vec3 size = hi - lo, mid = (lo + hi) * 0.5f;
+    // Each wall: the rotation taking +y to its inward normal, its centre, its extent.
+    struct Wall {
+        const char* name;
+        glm::vec3 tint;
+        glm::mat4 rotate;
+        glm::vec3 centre;
+        glm::vec2 extent;  // along the plane's x and z after rotation
+    };
+    const glm::mat4 I(1.0f);
+    const float q = glm::radians(90.0f);
+    const Wall walls[6] = {
+        {"floor", {0.9f, 0.85f, 0.75f}, I, {mid.x, lo.y, mid.z}, {size.x, size.z}},
+        {"ceiling", {0.75f, 0.8f, 0.9f}, glm::rotate(I, 2.0f * q, {1, 0, 0}), {mid.x, hi.y, mid.z}, {size.x, size.z}},
+        {"wall -x", {0.95f, 0.45f, 0.4f}, glm::rotate(I, -q, {0, 0, 1}), {lo.x, mid.y, mid.z}, {size.y, size.z}},
+        {"wall +x", {0.4f, 0.75f, 0.45f}, glm::rotate(I, q, {0, 0, 1}), {hi.x, mid.y, mid.z}, {size.y, size.z}},
+        {"wall -z", {0.45f, 0.55f, 0.95f}, glm::rotate(I, q, {1, 0, 0}), {mid.x, mid.y, lo.z}, {size.x, size.y}},
+        {"wall +z", {0.9f, 0.8f, 0.35f}, glm::rotate(I, -q, {1, 0, 0}), {mid.x, mid.y, hi.z}, {size.x, size.y}},
+    };
+    for (const Wall& w : walls) {
+        Material m;
+        m.name = w.name;
+        m.unlit = true;
+        m.base_color = glm::vec4(w.tint, 1.0f);
+        m.base_color_texture = 0;
+        s.materials.push_back(m);
+        const glm::mat4 t = glm::translate(I, w.centre) * w.rotate *
+                            glm::scale(I, {w.extent.x, 1.0f, w.extent.y});
+        s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, t});
+    }
+    Material mirror;
+    mirror.name = "mirror";
+    mirror.chrome = 1.0f;
+    s.materials.push_back(mirror);
+    const int m = static_cast<int>(s.materials.size()) - 1;
+    s.instances.push_back({1, m, glm::translate(I, {-0.7f, -0.45f, 0.0f})});
+    s.instances.push_back({2, m, glm::translate(I, {0.75f, -0.45f, 0.1f}) *
+                                     glm::rotate(I, glm::radians(65.0f), {1, 0, 0})});
+    s.camera.pose = {{0.0f, 0.35f, 1.85f}, {0.0f, -0.45f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = 60.0f;
+    s.camera.near_plane = 0.02f;
+    s.camera.far_plane = 20.0f;
+    s.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    return s;
+}
+
 }  // namespace
 
 std::vector<std::string> builtin_scene_names() {
-    return {"sphere", "plane", "cube", "torus", "blob"};
+    return {"sphere", "plane", "cube", "torus", "blob", "room"};
 }
 
 Result<Scene> make_builtin_scene(std::string_view name) {
@@ -74,6 +134,9 @@ Result<Scene> make_builtin_scene(std::string_view name) {
     }
     if (name == "blob") {
         return checker_object("blob", make_blob(96, 48), 4.2f);
+    }
+    if (name == "room") {
+        return room_scene();
     }
     std::string known;
     for (const auto& n : builtin_scene_names()) {

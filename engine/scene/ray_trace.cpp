@@ -349,16 +349,23 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
     Tracer tracer(scene, options, bvh);
     std::atomic<std::uint64_t> rays{0};
     std::atomic<std::uint32_t> next_row{0};
+    const std::uint32_t n_samples = std::clamp(options.samples, 1u, 16u);
     auto work = [&]() {
         for (std::uint32_t y; (y = next_row.fetch_add(1)) < options.height;) {
             for (std::uint32_t x = 0; x < options.width; ++x) {
-                const dvec2 ndc((x + 0.5) / options.width * 2.0 - 1.0,
-                                (y + 0.5) / options.height * 2.0 - 1.0);
-                const glm::dvec4 a = inv * glm::dvec4(ndc, 0.0, 1.0);
-                const glm::dvec4 b = inv * glm::dvec4(ndc, 1.0, 1.0);
-                const dvec3 o = dvec3(a) / a.w;
-                const dvec3 d = glm::normalize(dvec3(b) / b.w - o);
-                const dvec3 c = tracer.radiance(o, d, 0, true, rays);
+                dvec3 c(0.0);
+                for (std::uint32_t j = 0; j < n_samples; ++j) {
+                    for (std::uint32_t i = 0; i < n_samples; ++i) {
+                        const dvec2 ndc((x + (i + 0.5) / n_samples) / options.width * 2.0 - 1.0,
+                                        (y + (j + 0.5) / n_samples) / options.height * 2.0 - 1.0);
+                        const glm::dvec4 a = inv * glm::dvec4(ndc, 0.0, 1.0);
+                        const glm::dvec4 b = inv * glm::dvec4(ndc, 1.0, 1.0);
+                        const dvec3 o = dvec3(a) / a.w;
+                        const dvec3 d = glm::normalize(dvec3(b) / b.w - o);
+                        c += tracer.radiance(o, d, 0, true, rays);
+                    }
+                }
+                c /= static_cast<double>(n_samples * n_samples);
                 for (int ch = 0; ch < 3; ++ch) {
                     out.set(x, y, ch, static_cast<float>(c[ch]));
                 }

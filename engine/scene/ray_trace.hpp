@@ -23,7 +23,10 @@ namespace texel::scene {
 struct TraceOptions {
     std::uint32_t width = 256;
     std::uint32_t height = 256;
-    std::uint32_t max_depth = 8;          // reflections followed; deeper ones read the environment
+    std::uint32_t max_depth = 8;  // reflections followed; deeper ones read the environment
+    // samples x samples stratified rays per pixel, averaged (the pixel's box filter: 1 is
+    // one ray through the centre, what the rasteriser does at MSAA 1).
+    std::uint32_t samples = 1;
     bool background_environment = false;  // primary rays that miss show the environment
     std::uint32_t threads = 0;            // 0: the hardware's
 };

@@ -268,6 +268,10 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                        "reference)")
         ->check(CLI::IsMember({"cube", "sphere", "paraboloid", "dynamic", "traced"}))
         ->capture_default_str();
+    render->add_option("--trace-samples", r.trace_samples,
+                       "--env-method traced: N x N stratified rays per pixel (1: one through the "
+                       "centre, as the rasteriser samples at --msaa 1)")
+        ->check(CLI::Range(1u, 16u));
     render->add_option("--env-proxy", r.env_proxy,
                        "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ: the static cube's geometry proxy, for "
                        "parallax-corrected reflections");

@@ -102,6 +102,7 @@ struct RenderOptions {
     std::optional<float> chrome;    // the mirror factor --material mirror gives (default 1)
     std::string env_method = "cube";  // cube, sphere, paraboloid, dynamic, traced
     std::string env_proxy;            // box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ
+    std::uint32_t trace_samples = 1;  // --env-method traced: samples^2 rays per pixel
     // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one
     // integer conversion (out_%03d.png); 0 = one render.
     std::uint32_t turntable = 0;

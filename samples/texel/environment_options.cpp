@@ -66,6 +66,10 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
                           "--env-method " + o.env_method +
                               ": cube, sphere, paraboloid, dynamic or traced");
     }
+    plan.trace_samples = o.trace_samples;
+    if (o.trace_samples != 1 && !plan.traced) {
+        return make_error(ErrorCode::InvalidArgument, "--trace-samples needs --env-method traced");
+    }
     if (!o.env_proxy.empty()) {
         auto proxy = parse_env_proxy(o.env_proxy);
         TEXEL_TRY(proxy);

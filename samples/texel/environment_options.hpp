@@ -24,6 +24,7 @@ struct EnvironmentPlan {
     std::optional<float> chrome;  // --material mirror
     render::EnvMethod method = render::EnvMethod::Cube;
     bool traced = false;
+    std::uint32_t trace_samples = 1;
     std::optional<scene::Bounds> proxy;
 };
 

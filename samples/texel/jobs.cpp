@@ -491,6 +491,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         trace.width = job.size.width;
         trace.height = job.size.height;
         trace.background_environment = job.env.background;
+        trace.samples = job.env.trace_samples;
         auto image = scene::trace_reference(scene, *camera, trace);
         if (!image) {
             return run_failure(image.error());
@@ -686,6 +687,11 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.env_method);
         } else if (key == "env-proxy") {
             s = text(o.env_proxy);
+        } else if (key == "trace-samples") {
+            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 16) {
+                return bad(key, "1..16");
+            }
+            o.trace_samples = value.get<std::uint32_t>();
         } else if (key == "device" || key == "validate" || key == "no-cache" || key == "stats" ||
                    key == "turntable") {
             return make_error(
