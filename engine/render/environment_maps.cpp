@@ -7,6 +7,7 @@
 
 #include "core/timer.hpp"
 #include "render/pipeline.hpp"
+#include "render/texture_probe.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/context.hpp"
 #include "vk/sampler.hpp"
@@ -284,6 +285,53 @@ Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::u
     }
     TEXEL_TRY(run(passes, *map, "paraboloid maps 2x" + std::to_string(size) + "^2"));
     return std::move(*map);
+}
+
+Result<std::vector<double>> seam_jumps(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                       const vk::Image& cube, VkSampler sampler) {
+    constexpr int kPoints = 32;
+    // Half a texel of the finest level inside each face: both sides of the edge are read
+    // where a face-by-face filter clamps and a seamless one blends.
+    const float inside = 1.0f - 0.5f / static_cast<float>(cube.desc().width);
+    std::vector<CubeProbePoint> points;
+    const std::uint32_t levels = cube.desc().mip_levels;
+    for (std::uint32_t level = 0; level < levels; ++level) {
+        for (int a = 0; a < 3; ++a) {
+            const int b = (a + 1) % 3, c = (a + 2) % 3;  // the edge runs along axis c
+            for (int sa = -1; sa <= 1; sa += 2) {
+                for (int sb = -1; sb <= 1; sb += 2) {
+                    for (int k = 0; k < kPoints; ++k) {
+                        glm::vec3 on_a(0.0f), on_b(0.0f);
+                        const float along = -1.0f + (k + 0.5f) * 2.0f / kPoints;
+                        on_a[a] = static_cast<float>(sa);
+                        on_a[b] = sb * inside;
+                        on_a[c] = along;
+                        on_b[a] = sa * inside;
+                        on_b[b] = static_cast<float>(sb);
+                        on_b[c] = along;
+                        points.push_back({on_a, static_cast<float>(level)});
+                        points.push_back({on_b, static_cast<float>(level)});
+                    }
+                }
+            }
+        }
+    }
+    auto values = probe_cube(ctx, compiler, cube.cube_view(), sampler, points);
+    TEXEL_TRY(values);
+    auto luminance = [](const glm::vec4& v) {
+        return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
+    };
+    std::vector<double> jumps(levels, 0.0);
+    const std::size_t per_level = 12 * kPoints;
+    for (std::uint32_t level = 0; level < levels; ++level) {
+        double sum = 0.0;
+        for (std::size_t i = 0; i < per_level; ++i) {
+            const std::size_t at = (level * per_level + i) * 2;
+            sum += std::fabs(luminance((*values)[at]) - luminance((*values)[at + 1]));
+        }
+        jumps[level] = sum / per_level;
+    }
+    return jumps;
 }
 
 }  // namespace texel::render

@@ -92,4 +92,10 @@ private:
     std::vector<std::string> m_variants;
 };
 
+// The radiance jump across the cube's face edges at each mip level: the mean over the 12
+// edges (32 points each) of |luminance just inside one face - just inside the other|, read
+// through `sampler` (seamless or not) with textureLod at each level.
+Result<std::vector<double>> seam_jumps(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                       const vk::Image& cube, VkSampler sampler);
+
 }  // namespace texel::render

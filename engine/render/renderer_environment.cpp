@@ -142,7 +142,9 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     }
     const VkDescriptorSet maps_read[] = {others.static_set, others.skybox_set};
     mix(maps_read, sizeof maps_read);
-    mix(&p.static_probe.seen, sizeof p.static_probe.seen);
+    if (&probe != &p.static_probe) {
+        mix(&p.static_probe.seen, sizeof p.static_probe.seen);  // the mirrors it sees read it
+    }
     if (probe.cube && probe.seen == seen) {
         stats.environment.push_back("probe at " + point_text(centre) + " reused (nothing it sees changed)");
         return ok_status();

@@ -9,18 +9,15 @@
 
 namespace texel::render {
 
-Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler,
-                                             VkImageView view, VkSampler sampler,
-                                             std::span<const ProbePoint> points,
-                                             scene::ShaderFilter filter) {
-    if (points.empty()) {
+namespace {
+
+// The probe shader with `defines` over coordinates already packed as vec4s.
+Result<std::vector<glm::vec4>> run_probe(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                         VkImageView view, VkSampler sampler,
+                                         const std::vector<glm::vec4>& coords,
+                                         const shader::Defines& defines) {
+    if (coords.empty()) {
         return std::vector<glm::vec4>{};
-    }
-    shader::Defines defines;
-    if (filter == scene::ShaderFilter::BicubicBSpline) {
-        defines.emplace_back("PROBE_BICUBIC_BSPLINE", "1");
-    } else if (filter == scene::ShaderFilter::BicubicCatmullRom) {
-        defines.emplace_back("PROBE_BICUBIC_CATMULL_ROM", "1");
     }
     auto compiled = compiler.compile_file("tools/probe.comp", defines);
     TEXEL_TRY(compiled);
@@ -37,11 +34,6 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
     auto pipeline = create_compute_pipeline(ctx, VK_NULL_HANDLE, module, layout);
     TEXEL_TRY(pipeline);
 
-    std::vector<glm::vec4> coords;
-    coords.reserve(points.size());
-    for (const ProbePoint& p : points) {
-        coords.emplace_back(p.st, p.lod, 0.0f);
-    }
     const VkDeviceSize bytes = coords.size() * sizeof(glm::vec4);
     auto in = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload),
                                  "probe coordinates");
@@ -59,7 +51,7 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
         .storage_buffer(2, out->handle(), 0, bytes)
         .update(ctx.device());
 
-    const auto count = static_cast<std::uint32_t>(points.size());
+    const auto count = static_cast<std::uint32_t>(coords.size());
     // One pass; the pass list makes its buffer writes visible to the host read below.
     const Pass probe{"probe", {}, [&](VkCommandBuffer cmd) {
                          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, *pipeline);
@@ -71,9 +63,40 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
                      }};
     ImageStates states;
     TEXEL_TRY(run_passes(ctx, std::span<const Pass>(&probe, 1), states));
-    std::vector<glm::vec4> results(points.size());
+    std::vector<glm::vec4> results(coords.size());
     out->read(results.data(), bytes);
     return results;
+}
+
+}  // namespace
+
+Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                             VkImageView view, VkSampler sampler,
+                                             std::span<const ProbePoint> points,
+                                             scene::ShaderFilter filter) {
+    shader::Defines defines;
+    if (filter == scene::ShaderFilter::BicubicBSpline) {
+        defines.emplace_back("PROBE_BICUBIC_BSPLINE", "1");
+    } else if (filter == scene::ShaderFilter::BicubicCatmullRom) {
+        defines.emplace_back("PROBE_BICUBIC_CATMULL_ROM", "1");
+    }
+    std::vector<glm::vec4> coords;
+    coords.reserve(points.size());
+    for (const ProbePoint& p : points) {
+        coords.emplace_back(p.st, p.lod, 0.0f);
+    }
+    return run_probe(ctx, compiler, view, sampler, coords, defines);
+}
+
+Result<std::vector<glm::vec4>> probe_cube(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                          VkImageView view, VkSampler sampler,
+                                          std::span<const CubeProbePoint> points) {
+    std::vector<glm::vec4> coords;
+    coords.reserve(points.size());
+    for (const CubeProbePoint& p : points) {
+        coords.emplace_back(p.direction, p.lod);
+    }
+    return run_probe(ctx, compiler, view, sampler, coords, {{"PROBE_CUBE", "1"}});
 }
 
 }  // namespace texel::render

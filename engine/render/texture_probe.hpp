@@ -33,4 +33,13 @@ Result<std::vector<glm::vec4>> probe_texture(
     vk::Context& ctx, shader::ShaderCompiler& compiler, VkImageView view, VkSampler sampler,
     std::span<const ProbePoint> points, scene::ShaderFilter filter = scene::ShaderFilter::None);
 
+struct CubeProbePoint {
+    glm::vec3 direction;
+    float lod = 0.0f;
+};
+// The same for a cube view: textureLod(cube, direction, lod).
+Result<std::vector<glm::vec4>> probe_cube(vk::Context& ctx, shader::ShaderCompiler& compiler,
+                                          VkImageView view, VkSampler sampler,
+                                          std::span<const CubeProbePoint> points);
+
 }  // namespace texel::render

@@ -6,7 +6,11 @@
 
 layout(local_size_x = 64) in;
 
+#ifdef PROBE_CUBE
+layout(set = 0, binding = 0) uniform samplerCube probe_texture;  // coordinates: xyz direction, w lod
+#else
 layout(set = 0, binding = 0) uniform sampler2D probe_texture;
+#endif
 layout(set = 0, binding = 1, std430) readonly buffer Coordinates {
     vec4 coordinates[];  // xy = (s, t), z = lod
 };
@@ -23,7 +27,9 @@ void main() {
         return;
     }
     vec4 c = coordinates[i];
-#if defined(PROBE_BICUBIC_BSPLINE)
+#if defined(PROBE_CUBE)
+    results[i] = textureLod(probe_texture, c.xyz, c.w);
+#elif defined(PROBE_BICUBIC_BSPLINE)
     results[i] = sample_bicubic_bspline(probe_texture, c.xy, int(c.z));
 #elif defined(PROBE_BICUBIC_CATMULL_ROM)
     results[i] = sample_bicubic_catmull_rom(probe_texture, c.xy, int(c.z));
