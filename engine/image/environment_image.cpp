@@ -139,13 +139,13 @@ bool glyph_pixel(char c, int col, int row) {
     return false;
 }
 
-void sky_radiance(glm::dvec3 d, float* rgb) {
+void sky_radiance(glm::dvec3 d, bool sun_disc, float* rgb) {
     const glm::dvec3 sun = glm::normalize(glm::dvec3(0.5, 0.7, -0.5));
     glm::dvec3 c;
     if (d.y >= 0.0) {
         const double t = std::pow(1.0 - d.y, 3.0);
         c = glm::mix(glm::dvec3(0.12, 0.3, 0.85), glm::dvec3(0.75, 0.85, 1.0), t);
-        if (glm::dot(d, sun) > std::cos(0.08)) {
+        if (sun_disc && glm::dot(d, sun) > std::cos(0.08)) {
             c = glm::dvec3(40.0, 36.0, 30.0);
         }
     } else {
@@ -330,7 +330,7 @@ Image environment_to_equirect(const EnvironmentImage& env, std::uint32_t width,
 }
 
 std::vector<std::string> builtin_environment_names() {
-    return {"sky", "faces"};
+    return {"sky", "overcast", "faces"};
 }
 
 glm::vec3 faces_environment_color(std::uint32_t face) {
@@ -364,8 +364,8 @@ Result<EnvironmentImage> builtin_environment(const std::string& name, std::uint3
             for (std::uint32_t x = 0; x < n; ++x) {
                 const glm::dvec2 st((x + 0.5) / n, (y + 0.5) / n);
                 float rgb[3];
-                if (name == "sky") {
-                    sky_radiance(glm::normalize(math::cube_direction(f, st)), rgb);
+                if (name == "sky" || name == "overcast") {
+                    sky_radiance(glm::normalize(math::cube_direction(f, st)), name == "sky", rgb);
                 } else if (name == "faces") {
                     const glm::vec3 c = faces_environment_label(f, st)
                                             ? glm::vec3(1.0f)

@@ -81,9 +81,11 @@ Result<EnvironmentImage> load_environment(const std::string& spec,
                                           std::uint32_t max_dimension = 16384);
 
 // Procedural environments:
-//   sky    a blue sky over a brown checkered ground, a sun-like disc at (0.5, 0.7, -0.5);
-//   faces  each cube face one flat colour with its label (+X ...) in the face's top-left
-//          quadrant: orientation checks and debugging.
+//   sky       a blue sky over a brown checkered ground, a sun-like disc of radiance 40 at
+//             (0.5, 0.7, -0.5) (0.08 rad across: far beyond display white);
+//   overcast  the same without the sun (all values below 1.1);
+//   faces     each cube face one flat colour with its label (+X ...) in the face's top-left
+//             quadrant: orientation checks and debugging.
 std::vector<std::string> builtin_environment_names();
 Result<EnvironmentImage> builtin_environment(const std::string& name, std::uint32_t face_size = 64);
 // The flat colour of each face of builtin:faces (linear), and where its label sits.

@@ -413,10 +413,11 @@ Command parse_command_line(int argc, const char* const* argv) {
             "name", rep.name,
             "filtering: error against GPU time of every minification setting (CSV + plot); "
             "uv-distortion: texture stretch of every two-part mapping on each built-in object "
-            "(CSV); stability: the stiff and extreme cases with their bounds (CSV); all: every "
-            "report and DIR/index.html")
+            "(CSV); stability: the stiff and extreme cases with their bounds (CSV); environment: "
+            "error against time of every environment-mapping method, parallax and seams (CSV + "
+            "plots); all: every report and DIR/index.html")
         ->required()
-        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "all"}));
+        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "environment", "all"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")
@@ -437,7 +438,7 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "enable the Khronos validation layer");
-    report->add_flag("--quick", rep.quick, "all: a reduced sweep (small images, few frames)");
+    report->add_flag("--quick", rep.quick, "all, environment: a reduced sweep (small images, few frames)");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");

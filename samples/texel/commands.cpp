@@ -1,6 +1,7 @@
 #include "texel/commands.hpp"
 
 #include "texel/report_all.hpp"
+#include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
 #include "texel/report_uv_distortion.hpp"
@@ -125,6 +126,15 @@ int run_report(const ReportOptions& o) {
     }
     if (o.name == "stability") {
         return report_stability(o.output, {o.validate, o.device});
+    }
+    if (o.name == "environment") {
+        EnvironmentReportOptions e;
+        if (o.quick) {
+            e = quick_environment_report();
+        }
+        e.validate = o.validate;
+        e.device = o.device;
+        return report_environment(o.output, e);
     }
     auto size = parse_size(o.size);
     if (!size) {

@@ -1,0 +1,112 @@
+// `texel render` with environment maps: every method from the command line, --stats
+// showing what was made, and bad environments and options refused with a message naming
+// the file or option, the right exit code, and no file changed.
+
+#include <gtest/gtest.h>
+
+#include "gpu/cli_fixture.hpp"
+#include "image/environment_image.hpp"
+#include "image/image_io.hpp"
+
+namespace texel::test {
+namespace {
+
+// builtin:faces written as a horizontal cross EXR, faces 16^2.
+std::string write_cross(const fs::path& path) {
+    auto env = image::builtin_environment("faces", 16);
+    EXPECT_TRUE(env.ok());
+    EXPECT_TRUE(image::save_image(path, image::environment_cross(env->faces,
+                                                                 image::EnvironmentLayout::HorizontalCross))
+                    .ok());
+    return path.string();
+}
+
+TEST_F(Cli, EveryEnvironmentMethodRendersFromTheCommandLine) {
+    const std::string cross = write_cross(m_dir / ".." / "env_cross.exr");
+    for (const char* method : {"cube", "sphere", "paraboloid", "dynamic", "traced"}) {
+        const std::string output = out(std::string("mirror_") + method + ".png");
+        const ProcessResult r =
+            texel({"render", "builtin:sphere", "--size", "64x64", "--material", "mirror",
+                   "--environment", cross, "--background", "environment", "--env-method", method,
+                   "-o", output});
+        EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;
+        EXPECT_TRUE(fs::exists(output)) << method;
+    }
+    // The room, parallax-corrected, with --stats naming the probe it rendered.
+    const ProcessResult room = texel({"render", "builtin:room", "--size", "64x64",
+                                      "--env-proxy", "box:-2,-1,-2,2,1.5,2", "--stats", "-o",
+                                      out("room.png")});
+    EXPECT_EQ(room.exit_code, 0) << room.err;
+    EXPECT_NE(room.out.find("environment: probe at"), std::string::npos) << room.out;
+    EXPECT_NE(room.out.find("ENV_PROXY"), std::string::npos) << room.out;
+}
+
+TEST_F(Cli, BadEnvironmentsAreRefusedByName) {
+    const fs::path inputs = m_dir / ".." / "bad_environments";
+    fs::create_directories(inputs);
+    // 300x200: no layout has that aspect.
+    image::Image odd(300, 200, 3, image::PixelType::U8);
+    ASSERT_TRUE(image::save_image(inputs / "odd.png", odd).ok());
+    expect_render_failure({"builtin:sphere", "--environment", (inputs / "odd.png").string()},
+                          "300x200 is not an environment layout");
+    // A corrupt file.
+    {
+        std::ofstream f(inputs / "corrupt.hdr", std::ios::binary);
+        f << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 9999999 +X 9999999\ngarbage";
+    }
+    expect_render_failure({"builtin:sphere", "--environment", (inputs / "corrupt.hdr").string()},
+                          "corrupt.hdr");
+    expect_render_failure({"builtin:sphere", "--environment", (inputs / "missing.exr").string()},
+                          "missing.exr");
+    // Six faces: one missing, one of another size, one not square.
+    auto env = image::builtin_environment("faces", 8);
+    ASSERT_TRUE(env.ok());
+    const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+    for (const char* set : {"missing", "unequal", "oblong"}) {
+        const fs::path dir = inputs / set;
+        fs::create_directories(dir);
+        for (int f = 0; f < 6; ++f) {
+            image::Image face = env->faces[f];
+            if (f == 3 && std::string(set) == "missing") {
+                continue;
+            }
+            if (f == 3 && std::string(set) == "unequal") {
+                face = image::Image(16, 16, 4, image::PixelType::F32);
+            }
+            if (f == 3 && std::string(set) == "oblong") {
+                face = image::Image(8, 4, 4, image::PixelType::F32);
+            }
+            ASSERT_TRUE(image::save_image(dir / (std::string(names[f]) + ".exr"), face.converted(image::PixelType::F32, 4)).ok());
+        }
+    }
+    expect_render_failure({"builtin:sphere", "--environment", (inputs / "missing").string()},
+                          "face ny is missing");
+    expect_render_failure({"builtin:sphere", "--environment", (inputs / "unequal").string()},
+                          "face ny (16x16) differs in size");
+    expect_render_failure({"builtin:sphere", "--environment", (inputs / "oblong").string()},
+                          "face ny (8x4) is not square");
+    expect_render_failure(
+        {"builtin:sphere", "--environment", (inputs / "missing" / "%s.exr").string()}, "ny");
+    expect_render_failure({"builtin:sphere", "--environment", "builtin:nope"}, "builtin:nope");
+}
+
+TEST_F(Cli, EnvironmentOptionMistakesAreUsageErrors) {
+    expect_render_failure({"builtin:sphere", "--background", "environment"},
+                          "--background environment needs --environment", 2);
+    expect_render_failure({"builtin:sphere", "--env-proxy", "box:1,2,3"}, "--env-proxy", 2);
+    expect_render_failure({"builtin:sphere", "--env-proxy", "box:1,1,1,0,2,2"},
+                          "each minimum below its maximum", 2);
+    expect_render_failure({"builtin:sphere", "--chrome", "0.5"}, "--chrome needs --material mirror", 2);
+    expect_render_failure({"builtin:sphere", "--trace-samples", "4"},
+                          "--trace-samples needs --env-method traced", 2);
+    expect_render_failure({"builtin:sphere", "--env-method", "traced", "--msaa", "4"},
+                          "--msaa 1", 2);
+    expect_render_failure({"builtin:sphere", "--environment-rotation", "30"},
+                          "need --environment", 2);
+    expect_render_failure({"builtin:sphere", "--env-method", "magic"}, "--env-method", 2);
+    expect_render_failure({"builtin:sphere", "--environment-intensity", "nan"},
+                          "--environment-intensity", 2);
+}
+
+}  // namespace
+}  // namespace texel::test
