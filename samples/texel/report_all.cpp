@@ -8,6 +8,7 @@
 #include "core/log.hpp"
 #include "core/timer.hpp"
 #include "texel/cli_options.hpp"
+#include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
 #include "texel/report_uv_distortion.hpp"
@@ -164,6 +165,24 @@ std::string stability_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string environment_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>Every environment-mapping method against the CPU ray-traced reference, in linear "
+         "HDR before tonemapping, over the mirror's pixels. Map size is the environment "
+         "cube's face (sphere and paraboloid maps are twice that).</p>\n";
+    h << "<p><img src=\"environment/environment.png\" alt=\"error against frame time\"></p>\n";
+    h << html_table(read_csv(dir / "environment" / "environment_methods.csv"));
+    h << "<h3>Parallax: a mirror away from the capture point</h3>\n";
+    h << "<p><img src=\"environment/environment_parallax.png\" alt=\"error against d/D\"></p>\n";
+    h << html_table(read_csv(dir / "environment" / "environment_parallax.csv"));
+    h << "<h3>Seams: radiance jump across cube face edges per mip level</h3>\n";
+    h << html_table(read_csv(dir / "environment" / "environment_seams.csv"));
+    h << "<p>CSV: <a href=\"environment/environment_methods.csv\">environment_methods.csv</a>, "
+         "<a href=\"environment/environment_parallax.csv\">environment_parallax.csv</a>, "
+         "<a href=\"environment/environment_seams.csv\">environment_seams.csv</a>.</p>\n";
+    return h.str();
+}
+
 struct Report {
     const char* name;
     const char* title;
@@ -190,6 +209,15 @@ std::vector<Report> reports() {
         {"uv-distortion", "Two-part mapping: texture stretch",
          [](const fs::path& dir, const ReportAllOptions&) { return report_uv_distortion(dir); },
          uv_section},
+        {"environment", "Environment mapping: error against time, parallax, seams",
+         [](const fs::path& dir, const ReportAllOptions& o) {
+             EnvironmentReportOptions e = o.quick ? quick_environment_report()
+                                                  : EnvironmentReportOptions{};
+             e.validate = o.validate;
+             e.device = o.device;
+             return report_environment(dir, e);
+         },
+         environment_section},
         {"stability", "Stiff and extreme cases",
          [](const fs::path& dir, const ReportAllOptions& o) {
              return report_stability(dir, {o.validate, o.device});

@@ -591,6 +591,9 @@ std::vector<StabilityCase> make_cases() {
              return tonemap_case(e, std::numeric_limits<float>::infinity(), 1.0f);
          }},
     };
+    for (StabilityCase& e : environment_stability_cases()) {
+        c.push_back(std::move(e));
+    }
     return c;
 }
 

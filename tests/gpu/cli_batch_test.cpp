@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstring>
 #include <fstream>
 
@@ -198,9 +200,10 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 3 of 3: stability"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 4 of 4: stability"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
-    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"stability\""}) {
+    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
+                           "id=\"stability\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     // Every image and table the page links to is in the folder.
@@ -217,10 +220,13 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
             EXPECT_TRUE(fs::exists(out("all") + "/" + link)) << link;
         }
     }
-    EXPECT_GE(images, 2u + 2u * 12u);  // two plots, each texture's reference and settings
+    EXPECT_GE(images, 4u + 2u * 12u);  // four plots, each texture's reference and settings
     // Every CSV parses into rows as wide as its header.
     for (const char* csv : {"filtering/filtering.csv", "filtering/filtering_memory.csv",
-                            "uv-distortion/uv_distortion.csv", "stability/stability.csv"}) {
+                            "uv-distortion/uv_distortion.csv", "stability/stability.csv",
+                            "environment/environment_methods.csv",
+                            "environment/environment_parallax.csv",
+                            "environment/environment_seams.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {
@@ -232,6 +238,17 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     for (std::size_t i = 1; i < filtering.size(); ++i) {
         EXPECT_GT(std::stod(filtering[i][3]), 0.0) << filtering[i][1];
     }
+    // Every environment method has a finite, positive error against the traced reference,
+    // and the box proxy beats the plain static cube away from the capture point.
+    const auto env = csv_rows(out("all") + "/environment/environment_methods.csv");
+    ASSERT_GE(env.size(), 1u + 4u * 2u + 1u);
+    for (std::size_t i = 1; i + 1 < env.size(); ++i) {
+        const double e = std::stod(env[i][2]);
+        EXPECT_TRUE(std::isfinite(e) && e > 0.0) << env[i][0] << " " << env[i][1];
+    }
+    const auto parallax = csv_rows(out("all") + "/environment/environment_parallax.csv");
+    ASSERT_EQ(parallax.size(), 1u + 3u * 2u);
+    EXPECT_LT(std::stod(parallax[5][2]), std::stod(parallax[4][2])) << "proxy vs cube at d/D 0.5";
     const auto stability = csv_rows(out("all") + "/stability/stability.csv");
     EXPECT_GE(stability.size(), 31u);
     for (std::size_t i = 1; i < stability.size(); ++i) {
