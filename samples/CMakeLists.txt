@@ -28,5 +28,7 @@ texel_add_sample(two-part-mapping two_part_mapping/main.cpp)
 texel_add_sample(magnification magnification/main.cpp)
 texel_add_sample(wrap-modes wrap_modes/main.cpp)
 texel_add_sample(minification minification/main.cpp)
+texel_add_sample(environment-mapping environment_mapping/main.cpp)
 
-install(TARGETS texel two-part-mapping magnification wrap-modes minification RUNTIME DESTINATION bin)
+install(TARGETS texel two-part-mapping magnification wrap-modes minification environment-mapping
+        RUNTIME DESTINATION bin)

@@ -105,8 +105,8 @@ Scene room_scene() {
     s.instances.push_back({1, m, glm::translate(I, {-0.7f, -0.45f, 0.0f})});
     s.instances.push_back({2, m, glm::translate(I, {0.75f, -0.45f, 0.1f}) *
                                      glm::rotate(I, glm::radians(65.0f), {1, 0, 0})});
-    s.camera.pose = {{0.0f, 0.35f, 1.85f}, {0.0f, -0.45f, 0.0f}, {0.0f, 1.0f, 0.0f}};
-    s.camera.fov_y_deg = 60.0f;
+    s.camera.pose = {{0.0f, 0.3f, 1.9f}, {0.0f, -0.45f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = 68.0f;
     s.camera.near_plane = 0.02f;
     s.camera.far_plane = 20.0f;
     s.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);

@@ -458,7 +458,8 @@ TEST_P(SampleGolden, UsageErrorsExitTwoAndHelpZero) {
 }
 
 INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden,
-                         ::testing::Values("magnification", "wrap-modes", "minification"),
+                         ::testing::Values("magnification", "wrap-modes", "minification",
+                                           "environment-mapping"),
                          [](const auto& param_info) {
                              std::string n = param_info.param;
                              std::replace(n.begin(), n.end(), '-', '_');

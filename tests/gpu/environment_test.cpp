@@ -291,7 +291,7 @@ TEST_F(EnvironmentTest, BoxProxyGivesTheTracedRoomUpToTexelFiltering) {
     const double e_plain = rmse(plain->hdr, *reference);
     const double e_proxy = rmse(corrected->hdr, *reference);
     std::printf("  room: RMSE %.4f without the proxy, %.4f with it\n", e_plain, e_proxy);
-    // Measured: 0.152 without, 0.032 with (the rest is texel filtering: the probe's
+    // Measured: 0.128 without, 0.033 with (the rest is texel filtering: the probe's
     // trilinear texels against the reference's bilinear level 0, and the walls' mips).
     EXPECT_LT(e_proxy, 0.045);
     EXPECT_LT(e_proxy, 0.4 * e_plain);
