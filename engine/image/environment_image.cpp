@@ -64,8 +64,7 @@ Image linear_rgba(const Image& src, EnvironmentImage& env) {
 }
 
 // The cell (cx, cy) of a cross, `n` texels square, rotated 180 degrees when asked.
-Image cut_cell(const Image& src, std::uint32_t cx, std::uint32_t cy, std::uint32_t n,
-               bool rotate) {
+Image cut_cell(const Image& src, std::uint32_t cx, std::uint32_t cy, std::uint32_t n, bool rotate) {
     Image out(n, n, src.channels(), src.type());
     const std::size_t px = src.pixel_bytes();
     for (std::uint32_t y = 0; y < n; ++y) {
@@ -151,8 +150,8 @@ void sky_radiance(glm::dvec3 d, bool sun_disc, float* rgb) {
     } else {
         // Checkers on the ground plane y = -1, fading into haze at the horizon.
         const glm::dvec2 p = glm::dvec2(d.x, d.z) / -d.y;
-        const bool odd = (static_cast<long long>(std::floor(p.x)) +
-                          static_cast<long long>(std::floor(p.y))) & 1;
+        const bool odd =
+            (static_cast<long long>(std::floor(p.x)) + static_cast<long long>(std::floor(p.y))) & 1;
         const glm::dvec3 ground = odd ? glm::dvec3(0.35, 0.22, 0.1) : glm::dvec3(0.12, 0.08, 0.05);
         c = glm::mix(glm::dvec3(0.5, 0.5, 0.5), ground, std::min(1.0, -d.y * 6.0));
     }
@@ -165,10 +164,14 @@ void sky_radiance(glm::dvec3 d, bool sun_disc, float* rgb) {
 
 const char* environment_layout_name(EnvironmentLayout layout) {
     switch (layout) {
-        case EnvironmentLayout::Equirect: return "equirectangular";
-        case EnvironmentLayout::HorizontalCross: return "horizontal cross";
-        case EnvironmentLayout::VerticalCross: return "vertical cross";
-        case EnvironmentLayout::Faces: return "six faces";
+        case EnvironmentLayout::Equirect:
+            return "equirectangular";
+        case EnvironmentLayout::HorizontalCross:
+            return "horizontal cross";
+        case EnvironmentLayout::VerticalCross:
+            return "vertical cross";
+        case EnvironmentLayout::Faces:
+            return "six faces";
     }
     return "?";
 }
@@ -226,9 +229,8 @@ glm::dvec3 EnvironmentImage::lookup(glm::dvec3 d) const {
 
 Result<EnvironmentImage> environment_from_equirect(const Image& image, const std::string& name) {
     if (image.empty() || image.width() != 2 * image.height()) {
-        return make_error(ErrorCode::InvalidArgument,
-                          name + ": " + size_text(image) +
-                              " is not an equirectangular image (2:1)");
+        return make_error(ErrorCode::InvalidArgument, name + ": " + size_text(image) +
+                                                          " is not an equirectangular image (2:1)");
     }
     EnvironmentImage env;
     env.name = name;
@@ -238,8 +240,7 @@ Result<EnvironmentImage> environment_from_equirect(const Image& image, const std
 }
 
 Result<EnvironmentImage> environment_from_faces(const std::array<Image, 6>& faces,
-                                                EnvironmentLayout layout,
-                                                const std::string& name) {
+                                                EnvironmentLayout layout, const std::string& name) {
     for (std::uint32_t f = 0; f < 6; ++f) {
         const Image& img = faces[f];
         const std::string which = name + ": face " + kFaceNames[f] + " (" + size_text(img) + ")";
@@ -276,10 +277,9 @@ Result<EnvironmentImage> environment_from_cross(const Image& image, const std::s
     for (std::uint32_t f = 0; f < 6; ++f) {
         faces[f] = cut_cell(image, cells[f].x, cells[f].y, n, cells[f].rotated);
     }
-    return environment_from_faces(faces,
-                                  horizontal ? EnvironmentLayout::HorizontalCross
-                                             : EnvironmentLayout::VerticalCross,
-                                  name);
+    return environment_from_faces(
+        faces, horizontal ? EnvironmentLayout::HorizontalCross : EnvironmentLayout::VerticalCross,
+        name);
 }
 
 Image environment_cross(const std::array<Image, 6>& faces, EnvironmentLayout layout) {
@@ -294,11 +294,11 @@ Image environment_cross(const std::array<Image, 6>& faces, EnvironmentLayout lay
             for (std::uint32_t x = 0; x < n; ++x) {
                 const std::uint32_t sx = cells[f].rotated ? n - 1 - x : x;
                 const std::uint32_t sy = cells[f].rotated ? n - 1 - y : y;
-                std::copy_n(faces[f].data() + (static_cast<std::size_t>(sy) * n + sx) * px, px,
-                            out.data() + ((static_cast<std::size_t>(cells[f].y) * n + y) *
-                                              out.width() +
-                                          cells[f].x * n + x) *
-                                             px);
+                std::copy_n(
+                    faces[f].data() + (static_cast<std::size_t>(sy) * n + sx) * px, px,
+                    out.data() + ((static_cast<std::size_t>(cells[f].y) * n + y) * out.width() +
+                                  cells[f].x * n + x) *
+                                     px);
             }
         }
     }
@@ -334,9 +334,8 @@ std::vector<std::string> builtin_environment_names() {
 }
 
 glm::vec3 faces_environment_color(std::uint32_t face) {
-    constexpr glm::vec3 kColors[6] = {{0.8f, 0.1f, 0.1f}, {0.1f, 0.6f, 0.6f},
-                                      {0.1f, 0.7f, 0.1f}, {0.6f, 0.1f, 0.6f},
-                                      {0.1f, 0.2f, 0.9f}, {0.7f, 0.6f, 0.05f}};
+    constexpr glm::vec3 kColors[6] = {{0.8f, 0.1f, 0.1f}, {0.1f, 0.6f, 0.6f}, {0.1f, 0.7f, 0.1f},
+                                      {0.6f, 0.1f, 0.6f}, {0.1f, 0.2f, 0.9f}, {0.7f, 0.6f, 0.05f}};
     return kColors[face % 6];
 }
 
@@ -367,9 +366,8 @@ Result<EnvironmentImage> builtin_environment(const std::string& name, std::uint3
                 if (name == "sky" || name == "overcast") {
                     sky_radiance(glm::normalize(math::cube_direction(f, st)), name == "sky", rgb);
                 } else if (name == "faces") {
-                    const glm::vec3 c = faces_environment_label(f, st)
-                                            ? glm::vec3(1.0f)
-                                            : faces_environment_color(f);
+                    const glm::vec3 c = faces_environment_label(f, st) ? glm::vec3(1.0f)
+                                                                       : faces_environment_color(f);
                     rgb[0] = c.r, rgb[1] = c.g, rgb[2] = c.b;
                 } else {
                     std::string names;
@@ -411,7 +409,8 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
                 if (file.empty()) {
                     return make_error(ErrorCode::NotFound,
                                       spec + ": face " + kFaceNames[f] + " is missing (no " +
-                                          kFaceNames[f] + ".hdr, .exr, .png or .jpg in the folder)");
+                                          kFaceNames[f] +
+                                          ".hdr, .exr, .png or .jpg in the folder)");
                 }
             } else {
                 std::string path = spec;
@@ -420,8 +419,8 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
             }
             auto img = load_image(file, max_dimension);
             if (!img.ok()) {
-                return make_error(img.error().code, spec + ": face " + kFaceNames[f] + ": " +
-                                                        img.error().message);
+                return make_error(img.error().code,
+                                  spec + ": face " + kFaceNames[f] + ": " + img.error().message);
             }
             faces[f] = std::move(*img);
         }
@@ -437,8 +436,8 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
         return environment_from_cross(*img, spec);
     }
     return make_error(ErrorCode::InvalidArgument,
-                      spec + ": " + size_text(*img) + " is not an environment layout; accepted: " +
-                          kLayoutsAccepted);
+                      spec + ": " + size_text(*img) +
+                          " is not an environment layout; accepted: " + kLayoutsAccepted);
 }
 
 }  // namespace texel::image

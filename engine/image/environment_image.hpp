@@ -30,12 +30,7 @@
 
 namespace texel::image {
 
-enum class EnvironmentLayout : std::uint8_t {
-    Equirect,
-    HorizontalCross,
-    VerticalCross,
-    Faces
-};
+enum class EnvironmentLayout : std::uint8_t { Equirect, HorizontalCross, VerticalCross, Faces };
 const char* environment_layout_name(EnvironmentLayout layout);
 
 // The largest finite half float: environment radiance is clamped to it.
@@ -70,8 +65,7 @@ struct EnvironmentImage {
 // type; U8/U16 decoded from sRGB) and sanitises the values. `name` is used in messages.
 Result<EnvironmentImage> environment_from_equirect(const Image& image, const std::string& name);
 Result<EnvironmentImage> environment_from_faces(const std::array<Image, 6>& faces,
-                                                EnvironmentLayout layout,
-                                                const std::string& name);
+                                                EnvironmentLayout layout, const std::string& name);
 // A cross (4:3 or 3:4) cut into faces.
 Result<EnvironmentImage> environment_from_cross(const Image& image, const std::string& name);
 

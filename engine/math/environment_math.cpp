@@ -38,19 +38,25 @@ glm::dvec3 cube_direction(std::uint32_t face, glm::dvec2 st) {
     const double sc = 2.0 * st.x - 1.0;
     const double tc = 2.0 * st.y - 1.0;
     switch (face) {
-        case 0: return {1.0, -tc, -sc};
-        case 1: return {-1.0, -tc, sc};
-        case 2: return {sc, 1.0, tc};
-        case 3: return {sc, -1.0, -tc};
-        case 4: return {sc, -tc, 1.0};
-        default: return {-sc, -tc, -1.0};
+        case 0:
+            return {1.0, -tc, -sc};
+        case 1:
+            return {-1.0, -tc, sc};
+        case 2:
+            return {sc, 1.0, tc};
+        case 3:
+            return {sc, -1.0, -tc};
+        case 4:
+            return {sc, -tc, 1.0};
+        default:
+            return {-sc, -tc, -1.0};
     }
 }
 
 glm::dvec2 equirect_uv(glm::dvec3 d) {
     const double horizontal = std::hypot(d.x, d.z);
-    const double u = horizontal > 0.0 ? 0.5 + std::atan2(d.x, -d.z) / (2.0 * std::numbers::pi)
-                                      : 0.5;
+    const double u =
+        horizontal > 0.0 ? 0.5 + std::atan2(-d.x, d.z) / (2.0 * std::numbers::pi) : 0.5;
     // atan2 of the horizontal and vertical parts keeps full precision near the poles,
     // where acos(y) loses half the digits.
     const double v = std::atan2(horizontal, d.y) / std::numbers::pi;
@@ -61,7 +67,7 @@ glm::dvec3 equirect_direction(glm::dvec2 uv) {
     const double phi = (uv.x - 0.5) * 2.0 * std::numbers::pi;
     const double theta = uv.y * std::numbers::pi;
     const double s = std::sin(theta);
-    return {s * std::sin(phi), std::cos(theta), -s * std::cos(phi)};
+    return {-s * std::sin(phi), std::cos(theta), s * std::cos(phi)};
 }
 
 glm::dvec2 sphere_map_st(glm::dvec3 r) {

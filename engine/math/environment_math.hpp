@@ -5,8 +5,10 @@
 //  - Cube faces: Vulkan's table (spec, "Cube Map Face Selection"): the major axis picks
 //    the face, layer order +X -X +Y -Y +Z -Z; (s, t) in [0, 1], s left to right, t top to
 //    bottom of the face image.
-//  - Equirectangular (latitude-longitude): u = 1/2 + atan2(x, -z) / 2 pi (so -Z is the
-//    centre column, +X at u = 3/4), v = acos(y) / pi (+Y the top row).
+//  - Equirectangular (latitude-longitude), oriented as the Khronos glTF Sample Renderer
+//    orients a panorama (its default environment rotation): u = 1/2 + atan2(-x, z) / 2 pi,
+//    so +Z is the centre column, +X at u = 1/4, -X at 3/4, the u = 0/1 seam along -Z;
+//    v = acos(y) / pi (+Y the top row).
 //  - Sphere map (the lecture's formula, OpenGL's GL_SPHERE_MAP): the eye-space reflection
 //    vector r, m = 2 sqrt(rx^2 + ry^2 + (rz + 1)^2), s = rx / m + 1/2, t = ry / m + 1/2
 //    (t upwards). r = (0, 0, 1) (back at the viewer) is the centre; r = (0, 0, -1) is the
@@ -37,7 +39,7 @@ CubeCoord cube_coord(glm::dvec3 d);
 // The direction (not normalised, major component +-1) through (s, t) of a face.
 glm::dvec3 cube_direction(std::uint32_t face, glm::dvec2 st);
 
-// (u, v) in [0, 1]: u wraps (0 and 1 are the same meridian, the one through +Z: the
+// (u, v) in [0, 1]: u wraps (0 and 1 are the same meridian, the one through -Z: the
 // seam), v = 0 at +Y. Unit `d`; at the poles u is 0.5.
 glm::dvec2 equirect_uv(glm::dvec3 d);
 glm::dvec3 equirect_direction(glm::dvec2 uv);

@@ -27,8 +27,8 @@ const vk::DescriptorBinding kBindings[] = {
 // Push constants of shaders/compute/environment.comp (std430).
 struct Params {
     glm::mat4 target_to_source;
-    glm::ivec4 size;         // side, side, layers, samples per axis
-    glm::vec4 source_info;   // texel angle at level 0, levels, scale, unused
+    glm::ivec4 size;        // side, side, layers, samples per axis
+    glm::vec4 source_info;  // texel angle at level 0, levels, scale, unused
 };
 static_assert(sizeof(Params) == 96);
 
@@ -99,11 +99,10 @@ Result<EnvironmentMaps::Program*> EnvironmentMaps::program(Source source, Target
 }
 
 Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageView source_view,
-                                        const vk::Image* tracked_source,
-                                        std::uint32_t source_level, const vk::Image& image,
-                                        std::uint32_t level, const glm::mat3& turn,
-                                        float source_texel_angle, float source_levels,
-                                        float scale, std::uint32_t samples) {
+                                        const vk::Image* tracked_source, std::uint32_t source_level,
+                                        const vk::Image& image, std::uint32_t level,
+                                        const glm::mat3& turn, float source_texel_angle,
+                                        float source_levels, float scale, std::uint32_t samples) {
     auto prog = program(source, target);
     TEXEL_TRY(prog);
     auto smp = sampler(false);
@@ -122,7 +121,9 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
     params.source_info = glm::vec4(source_texel_angle, source_levels, scale, 0.0f);
     Pass pass;
     pass.name = std::string("environment ") +
-                (target == Target::Cube ? "cube" : target == Target::Sphere ? "sphere" : "paraboloid") +
+                (target == Target::Cube     ? "cube"
+                 : target == Target::Sphere ? "sphere"
+                                            : "paraboloid") +
                 " level " + std::to_string(level);
     if (tracked_source) {
         pass.images.push_back({tracked_source, Access::Sampled, source_level, 1, 0, kAllLayers,
@@ -145,11 +146,11 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
 Status EnvironmentMaps::run(std::vector<Pass>& passes, const vk::Image& result,
                             const std::string& what) {
     // Every level ends sampled by fragment (and compute) shaders.
-    passes.push_back({"environment ready",
-                      {{&result, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
-                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
-                      [](VkCommandBuffer) {}});
+    passes.push_back(
+        {"environment ready",
+         {{&result, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
+           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
+         [](VkCommandBuffer) {}});
     Timer timer;
     ImageStates states;
     auto ran = run_passes(m_ctx, passes, states);
@@ -206,7 +207,8 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
     const auto source_levels = static_cast<float>(upload->image.desc().mip_levels);
 
     auto cube = vk::Image::create(
-        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 6, true),
+        m_ctx,
+        vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 6, true),
         "environment cube");
     TEXEL_TRY(cube);
     std::vector<Pass> passes;
@@ -217,14 +219,14 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
         const bool copy = source == Source::Cube && side == source_side && !turned;
         const std::uint32_t samples =
             copy ? 1 : samples_for(static_cast<double>(source_side) / side);
-        auto pass = fill_pass(source, Target::Cube, source_view, nullptr, 0, *cube, level, turn,
-                              static_cast<float>(texel_angle), source_levels, env.intensity,
-                              samples);
+        auto pass =
+            fill_pass(source, Target::Cube, source_view, nullptr, 0, *cube, level, turn,
+                      static_cast<float>(texel_angle), source_levels, env.intensity, samples);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(run(passes, *cube, "environment cube " + std::to_string(size) + "^2 from " +
-                                     src.describe()));
+    TEXEL_TRY(run(passes, *cube,
+                  "environment cube " + std::to_string(size) + "^2 from " + src.describe()));
     return std::move(*cube);
 }
 
@@ -239,11 +241,11 @@ Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<Pass
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    passes.push_back({"probe ready",
-                      {{&cube, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
-                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                            VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
-                      [](VkCommandBuffer) {}});
+    passes.push_back(
+        {"probe ready",
+         {{&cube, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
+           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
+         [](VkCommandBuffer) {}});
     return ok_status();
 }
 
@@ -252,7 +254,8 @@ Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
                                                    std::uint32_t size) {
     TEXEL_TRY(check_side(m_ctx, size, "sphere map size", false));
     auto map = vk::Image::create(
-        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 1, false),
+        m_ctx,
+        vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 1, false),
         "sphere map");
     TEXEL_TRY(map);
     std::vector<Pass> passes;
@@ -271,15 +274,16 @@ Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
 Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::uint32_t size) {
     TEXEL_TRY(check_side(m_ctx, size, "paraboloid map size", false));
     auto map = vk::Image::create(
-        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 2, false),
+        m_ctx,
+        vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 2, false),
         "paraboloid maps");
     TEXEL_TRY(map);
     std::vector<Pass> passes;
     const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
     for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
-        auto pass = fill_pass(Source::Cube, Target::Paraboloid, cube.cube_view(), nullptr, 0,
-                              *map, level, glm::mat3(1.0f), angle,
-                              static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
+        auto pass =
+            fill_pass(Source::Cube, Target::Paraboloid, cube.cube_view(), nullptr, 0, *map, level,
+                      glm::mat3(1.0f), angle, static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
@@ -318,9 +322,7 @@ Result<std::vector<double>> seam_jumps(vk::Context& ctx, shader::ShaderCompiler&
     }
     auto values = probe_cube(ctx, compiler, cube.cube_view(), sampler, points);
     TEXEL_TRY(values);
-    auto luminance = [](const glm::vec4& v) {
-        return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b;
-    };
+    auto luminance = [](const glm::vec4& v) { return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b; };
     std::vector<double> jumps(levels, 0.0);
     const std::size_t per_level = 12 * kPoints;
     for (std::uint32_t level = 0; level < levels; ++level) {

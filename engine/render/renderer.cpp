@@ -76,7 +76,6 @@ void composite_background(image::Image& hdr, const glm::vec4& background) {
 
 }  // namespace
 
-
 float default_anisotropy(VkPhysicalDeviceType type) {
     return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? 1.0f : 16.0f;
 }
@@ -85,7 +84,6 @@ const char* default_anisotropy_rule(VkPhysicalDeviceType type) {
     return type == VK_PHYSICAL_DEVICE_TYPE_CPU ? "the default on CPU devices"
                                                : "the default on GPUs";
 }
-
 
 Renderer::Impl::Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
     : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c), descriptors(c) {
@@ -98,10 +96,14 @@ Renderer::Impl::~Impl() = default;
 
 const char* env_method_name(EnvMethod m) {
     switch (m) {
-        case EnvMethod::Cube: return "cube";
-        case EnvMethod::Sphere: return "sphere";
-        case EnvMethod::Paraboloid: return "paraboloid";
-        case EnvMethod::Dynamic: return "dynamic";
+        case EnvMethod::Cube:
+            return "cube";
+        case EnvMethod::Sphere:
+            return "sphere";
+        case EnvMethod::Paraboloid:
+            return "paraboloid";
+        case EnvMethod::Dynamic:
+            return "dynamic";
     }
     return "?";
 }
@@ -586,19 +588,19 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
                               "MSAA 1");
         }
         const image::Image half = given.converted(image::PixelType::F16, 4);
-        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::staging(half.size_bytes()),
-                                         "HDR image upload");
+        auto buffer =
+            vk::Buffer::create(ctx, vk::BufferDesc::staging(half.size_bytes()), "HDR image upload");
         TEXEL_TRY(buffer);
         buffer->write(half.data(), half.size_bytes());
         staging = std::move(*buffer);
-        scene_pass = Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
-                              VkBufferImageCopy copy{};
-                              copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-                              copy.imageExtent = {settings.width, settings.height, 1};
-                              vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
-                                                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                                                     &copy);
-                          }};
+        scene_pass =
+            Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
+                     VkBufferImageCopy copy{};
+                     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+                     copy.imageExtent = {settings.width, settings.height, 1};
+                     vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
+                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+                 }};
         scene_pass.images[0].discard = true;
     }
     if (target.color_msaa && !settings.hdr_image) {

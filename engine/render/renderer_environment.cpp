@@ -49,8 +49,7 @@ EnvironmentMaps& Renderer::Impl::maps() {
     return *environment_maps;
 }
 
-Result<const PipelineEntry*> Renderer::Impl::skybox_pipeline(const View& view,
-                                                             RenderStats& stats) {
+Result<const PipelineEntry*> Renderer::Impl::skybox_pipeline(const View& view, RenderStats& stats) {
     PipelineKey key;
     key.program = program_id({{kSkyboxVertex, {}}, {kSkyboxFragment, {}}});
     key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -119,9 +118,8 @@ Status Renderer::Impl::ensure_environment(PreparedScene& p, RenderStats& stats) 
     return ok_status();
 }
 
-Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
-                               std::uint32_t size, const EnvironmentBinding& others,
-                               RenderStats& stats) {
+Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,
+                               const EnvironmentBinding& others, RenderStats& stats) {
     const scene::Scene& scene = *p.scene;
     // What the capture would draw: its point and size, every instance it draws (mesh,
     // material, transform), the maps it reads. Only a change of these renders it again.
@@ -146,7 +144,8 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
         mix(&p.static_probe.seen, sizeof p.static_probe.seen);  // the mirrors it sees read it
     }
     if (probe.cube && probe.seen == seen) {
-        stats.environment.push_back("probe at " + point_text(centre) + " reused (nothing it sees changed)");
+        stats.environment.push_back("probe at " + point_text(centre) +
+                                    " reused (nothing it sees changed)");
         return ok_status();
     }
     TEXEL_TRY(RenderTarget::check_extent(ctx, size, size));
@@ -219,9 +218,9 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     TEXEL_TRY(ensure_environment(p, stats));
     if (settings.background_environment) {
         if (!p.environment) {
-            return make_error(ErrorCode::InvalidArgument,
-                              "scene " + scene.name +
-                                  ": a background environment needs an environment image");
+            return make_error(
+                ErrorCode::InvalidArgument,
+                "scene " + scene.name + ": a background environment needs an environment image");
         }
         auto set = environment_set(p, p.environment->cube_view(), settings.seamless_cube);
         TEXEL_TRY(set);

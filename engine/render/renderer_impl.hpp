@@ -67,7 +67,6 @@ inline VkViewport full_viewport(VkExtent2D extent) {
             0.0f, 1.0f};
 }
 
-
 // A cube rendered from a point of the scene (static or dynamic environment map), kept
 // with what it saw so that it is rendered again only when that changes.
 struct Probe {
@@ -85,12 +84,12 @@ struct DerivedMap {
 // How the draws of one view look the environment up.
 struct EnvironmentBinding {
     EnvMethod method = EnvMethod::Cube;
-    VkDescriptorSet static_set = VK_NULL_HANDLE;  // the static cube
-    bool proxy = false;                           // parallax-correct the static cube
-    VkDescriptorSet map_set = VK_NULL_HANDLE;     // sphere or paraboloid map
+    VkDescriptorSet static_set = VK_NULL_HANDLE;          // the static cube
+    bool proxy = false;                                   // parallax-correct the static cube
+    VkDescriptorSet map_set = VK_NULL_HANDLE;             // sphere or paraboloid map
     std::map<std::size_t, VkDescriptorSet> dynamic_sets;  // per mirror instance
-    std::vector<bool> skip;                        // instances not drawn (probe captures)
-    VkDescriptorSet skybox_set = VK_NULL_HANDLE;   // set: draw the skybox
+    std::vector<bool> skip;                               // instances not drawn (probe captures)
+    VkDescriptorSet skybox_set = VK_NULL_HANDLE;          // set: draw the skybox
 };
 
 class PreparedScene {

@@ -80,11 +80,31 @@ Scene room_scene() {
     const float q = glm::radians(90.0f);
     const Wall walls[6] = {
         {"floor", {0.9f, 0.85f, 0.75f}, I, {mid.x, lo.y, mid.z}, {size.x, size.z}},
-        {"ceiling", {0.75f, 0.8f, 0.9f}, glm::rotate(I, 2.0f * q, {1, 0, 0}), {mid.x, hi.y, mid.z}, {size.x, size.z}},
-        {"wall -x", {0.95f, 0.45f, 0.4f}, glm::rotate(I, -q, {0, 0, 1}), {lo.x, mid.y, mid.z}, {size.y, size.z}},
-        {"wall +x", {0.4f, 0.75f, 0.45f}, glm::rotate(I, q, {0, 0, 1}), {hi.x, mid.y, mid.z}, {size.y, size.z}},
-        {"wall -z", {0.45f, 0.55f, 0.95f}, glm::rotate(I, q, {1, 0, 0}), {mid.x, mid.y, lo.z}, {size.x, size.y}},
-        {"wall +z", {0.9f, 0.8f, 0.35f}, glm::rotate(I, -q, {1, 0, 0}), {mid.x, mid.y, hi.z}, {size.x, size.y}},
+        {"ceiling",
+         {0.75f, 0.8f, 0.9f},
+         glm::rotate(I, 2.0f * q, {1, 0, 0}),
+         {mid.x, hi.y, mid.z},
+         {size.x, size.z}},
+        {"wall -x",
+         {0.95f, 0.45f, 0.4f},
+         glm::rotate(I, -q, {0, 0, 1}),
+         {lo.x, mid.y, mid.z},
+         {size.y, size.z}},
+        {"wall +x",
+         {0.4f, 0.75f, 0.45f},
+         glm::rotate(I, q, {0, 0, 1}),
+         {hi.x, mid.y, mid.z},
+         {size.y, size.z}},
+        {"wall -z",
+         {0.45f, 0.55f, 0.95f},
+         glm::rotate(I, q, {1, 0, 0}),
+         {mid.x, mid.y, lo.z},
+         {size.x, size.y}},
+        {"wall +z",
+         {0.9f, 0.8f, 0.35f},
+         glm::rotate(I, -q, {1, 0, 0}),
+         {mid.x, mid.y, hi.z},
+         {size.x, size.y}},
     };
     for (const Wall& w : walls) {
         Material m;
@@ -93,8 +113,8 @@ Scene room_scene() {
         m.base_color = glm::vec4(w.tint, 1.0f);
         m.base_color_texture = 0;
         s.materials.push_back(m);
-        const glm::mat4 t = glm::translate(I, w.centre) * w.rotate *
-                            glm::scale(I, {w.extent.x, 1.0f, w.extent.y});
+        const glm::mat4 t =
+            glm::translate(I, w.centre) * w.rotate * glm::scale(I, {w.extent.x, 1.0f, w.extent.y});
         s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, t});
     }
     Material mirror;
@@ -103,8 +123,9 @@ Scene room_scene() {
     s.materials.push_back(mirror);
     const int m = static_cast<int>(s.materials.size()) - 1;
     s.instances.push_back({1, m, glm::translate(I, {-0.7f, -0.45f, 0.0f})});
-    s.instances.push_back({2, m, glm::translate(I, {0.75f, -0.45f, 0.1f}) *
-                                     glm::rotate(I, glm::radians(65.0f), {1, 0, 0})});
+    s.instances.push_back({2, m,
+                           glm::translate(I, {0.75f, -0.45f, 0.1f}) *
+                               glm::rotate(I, glm::radians(65.0f), {1, 0, 0})});
     s.camera.pose = {{0.0f, 0.3f, 1.9f}, {0.0f, -0.45f, 0.0f}, {0.0f, 1.0f, 0.0f}};
     s.camera.fov_y_deg = 68.0f;
     s.camera.near_plane = 0.02f;

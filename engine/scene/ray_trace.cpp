@@ -151,10 +151,12 @@ private:
             return index;
         }
         const dvec3 extent = chi - clo;
-        const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : extent.y >= extent.z ? 1 : 2;
+        const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
+                         : extent.y >= extent.z                       ? 1
+                                                                      : 2;
         const std::uint32_t mid = first + count / 2;
-        std::nth_element(m_order.begin() + first, m_order.begin() + mid, m_order.begin() + first + count,
-                         [&](std::uint32_t a, std::uint32_t b) {
+        std::nth_element(m_order.begin() + first, m_order.begin() + mid,
+                         m_order.begin() + first + count, [&](std::uint32_t a, std::uint32_t b) {
                              const Triangle& ta = m_tris[a];
                              const Triangle& tb = m_tris[b];
                              return ta.p[0][axis] + ta.p[1][axis] + ta.p[2][axis] <
@@ -175,12 +177,14 @@ private:
 
 double wrap(double x, Wrap mode) {
     switch (mode) {
-        case Wrap::Repeat: return x - std::floor(x);
+        case Wrap::Repeat:
+            return x - std::floor(x);
         case Wrap::MirroredRepeat: {
             const double m = x - 2.0 * std::floor(x * 0.5);
             return m > 1.0 ? 2.0 - m : m;
         }
-        default: return std::clamp(x, 0.0, 1.0);
+        default:
+            return std::clamp(x, 0.0, 1.0);
     }
 }
 
@@ -233,7 +237,8 @@ public:
         if (!env.image) {
             return dvec3(m_scene.background);
         }
-        const dvec3 v = env.image->lookup(glm::normalize(m_turn * d)) * static_cast<double>(env.intensity);
+        const dvec3 v =
+            env.image->lookup(glm::normalize(m_turn * d)) * static_cast<double>(env.intensity);
         return glm::min(v, dvec3(image::kMaxHalfRadiance));
     }
 
@@ -282,7 +287,9 @@ public:
             }
             const double ndl = std::max(glm::dot(n, l), 0.0);
             const dvec3 h = glm::normalize(l + v);
-            const double spec = ndl > 0.0 ? normalisation * std::pow(std::max(glm::dot(n, h), 0.0), m.shininess) : 0.0;
+            const double spec =
+                ndl > 0.0 ? normalisation * std::pow(std::max(glm::dot(n, h), 0.0), m.shininess)
+                          : 0.0;
             color += base * rad * ndl + rad * static_cast<double>(m.specular) * spec * ndl;
         }
         if (m.chrome > 0.0f) {
@@ -307,7 +314,8 @@ private:
 
 Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
                                      const TraceOptions& options, TraceStats* stats) {
-    if (options.width == 0 || options.height == 0 || options.width > 16384 || options.height > 16384) {
+    if (options.width == 0 || options.height == 0 || options.width > 16384 ||
+        options.height > 16384) {
         return make_error(ErrorCode::InvalidArgument, "traced reference: size out of range");
     }
     Timer build_timer;

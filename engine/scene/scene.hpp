@@ -147,11 +147,11 @@ struct Material {
     int emissive_texture = -1;  // colour texture, multiplied by `emissive`
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
-    bool unlit = false;         // KHR_materials_unlit: base colour only, no lighting
+    bool unlit = false;  // KHR_materials_unlit: base colour only, no lighting
     // Environment mapping: the shaded colour mixed with the environment seen in the
     // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.
     float chrome = 0.0f;
-    bool double_sided = false;  // no back-face culling (lit from both sides)
+    bool double_sided = false;                        // no back-face culling (lit from both sides)
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 
     int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none

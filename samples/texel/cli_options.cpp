@@ -240,37 +240,45 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                        "Environment image: equirectangular 2:1 (HDR, EXR, PNG ...), a cross "
                        "(4:3 or 3:4), a folder of px nx py ny pz nz faces, a path with %s, or "
                        "builtin:sky / builtin:faces");
-    render->add_option("--environment-size", r.environment_size,
-                       "Cube face side of the environment (default: from the source's resolution)")
+    render
+        ->add_option("--environment-size", r.environment_size,
+                     "Cube face side of the environment (default: from the source's resolution)")
         ->check(CLI::Range(1u, 16384u));
-    render->add_option("--environment-rotation", r.environment_rotation,
-                       "Turn the environment DEG degrees about +Y")
+    render
+        ->add_option("--environment-rotation", r.environment_rotation,
+                     "Turn the environment DEG degrees about +Y")
         ->check(finite_range(-36000.0, 36000.0));
-    render->add_option("--environment-intensity", r.environment_intensity,
-                       "Scale the environment's radiance")
+    render
+        ->add_option("--environment-intensity", r.environment_intensity,
+                     "Scale the environment's radiance")
         ->check(finite_range(0.0, 65504.0));
-    render->add_option("--cube-seams", r.cube_seams,
-                       "on: cube maps filtered across face edges (default); off: face by face "
-                       "(VK_EXT_non_seamless_cube_map), which shows the seams")
+    render
+        ->add_option("--cube-seams", r.cube_seams,
+                     "on: cube maps filtered across face edges (default); off: face by face "
+                     "(VK_EXT_non_seamless_cube_map), which shows the seams")
         ->check(CLI::IsMember({"on", "off"}));
-    render->add_option("--material", r.material,
-                       "mirror: every lit material reflects the environment (unlit ones keep "
-                       "their colour)")
+    render
+        ->add_option("--material", r.material,
+                     "mirror: every lit material reflects the environment (unlit ones keep "
+                     "their colour)")
         ->check(CLI::IsMember({"mirror"}));
-    render->add_option("--chrome", r.chrome,
-                       "Mirror factor of --material mirror: 0 the material's own shading, 1 a "
-                       "perfect mirror (default 1)")
+    render
+        ->add_option("--chrome", r.chrome,
+                     "Mirror factor of --material mirror: 0 the material's own shading, 1 a "
+                     "perfect mirror (default 1)")
         ->check(finite_range(0.0, 1.0));
-    render->add_option("--env-method", r.env_method,
-                       "How mirrors look the environment up: cube (static cube map), sphere "
-                       "(sphere map for the view), paraboloid (dual paraboloid), dynamic (a cube "
-                       "rendered from each mirror's centre), traced (the CPU ray-traced "
-                       "reference)")
+    render
+        ->add_option("--env-method", r.env_method,
+                     "How mirrors look the environment up: cube (static cube map), sphere "
+                     "(sphere map for the view), paraboloid (dual paraboloid), dynamic (a cube "
+                     "rendered from each mirror's centre), traced (the CPU ray-traced "
+                     "reference)")
         ->check(CLI::IsMember({"cube", "sphere", "paraboloid", "dynamic", "traced"}))
         ->capture_default_str();
-    render->add_option("--trace-samples", r.trace_samples,
-                       "--env-method traced: N x N stratified rays per pixel (1: one through the "
-                       "centre, as the rasteriser samples at --msaa 1)")
+    render
+        ->add_option("--trace-samples", r.trace_samples,
+                     "--env-method traced: N x N stratified rays per pixel (1: one through the "
+                     "centre, as the rasteriser samples at --msaa 1)")
         ->check(CLI::Range(1u, 16u));
     render->add_option("--env-proxy", r.env_proxy,
                        "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ: the static cube's geometry proxy, for "
@@ -438,7 +446,8 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "enable the Khronos validation layer");
-    report->add_flag("--quick", rep.quick, "all, environment: a reduced sweep (small images, few frames)");
+    report->add_flag("--quick", rep.quick,
+                     "all, environment: a reduced sweep (small images, few frames)");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");

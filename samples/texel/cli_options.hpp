@@ -97,9 +97,9 @@ struct RenderOptions {
     std::uint32_t environment_size = 0;  // cube face side; 0: from the source's resolution
     float environment_rotation = 0.0f;   // degrees about +Y
     float environment_intensity = 1.0f;
-    std::string cube_seams = "on";  // on: seamless cube filtering; off: face by face
-    std::string material;           // "" keeps the scene's; "mirror"
-    std::optional<float> chrome;    // the mirror factor --material mirror gives (default 1)
+    std::string cube_seams = "on";    // on: seamless cube filtering; off: face by face
+    std::string material;             // "" keeps the scene's; "mirror"
+    std::optional<float> chrome;      // the mirror factor --material mirror gives (default 1)
     std::string env_method = "cube";  // cube, sphere, paraboloid, dynamic, traced
     std::string env_proxy;            // box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ
     std::uint32_t trace_samples = 1;  // --env-method traced: samples^2 rays per pixel

@@ -24,7 +24,8 @@ Result<scene::Bounds> parse_env_proxy(const std::string& text) {
         char* end = nullptr;
         v[i] = std::strtof(item.c_str(), &end);
         if (item.empty() || *end != '\0' || !std::isfinite(v[i])) {
-            return make_error(ErrorCode::InvalidArgument, bad + " (\"" + item + "\" is not a finite number)");
+            return make_error(ErrorCode::InvalidArgument,
+                              bad + " (\"" + item + "\" is not a finite number)");
         }
     }
     std::string rest;
@@ -62,9 +63,9 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     } else if (o.env_method == "traced") {
         plan.traced = true;
     } else {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--env-method " + o.env_method +
-                              ": cube, sphere, paraboloid, dynamic or traced");
+        return make_error(
+            ErrorCode::InvalidArgument,
+            "--env-method " + o.env_method + ": cube, sphere, paraboloid, dynamic or traced");
     }
     plan.trace_samples = o.trace_samples;
     if (o.trace_samples != 1 && !plan.traced) {
@@ -83,8 +84,8 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
         return make_error(ErrorCode::InvalidArgument,
                           "--env-method traced traces one ray per pixel centre: use --msaa 1");
     }
-    const bool env_options = o.environment_size || o.environment_rotation != 0.0f ||
-                             o.environment_intensity != 1.0f;
+    const bool env_options =
+        o.environment_size || o.environment_rotation != 0.0f || o.environment_intensity != 1.0f;
     if (env_options && o.environment.empty()) {
         return make_error(ErrorCode::InvalidArgument,
                           "--environment-size, --environment-rotation and "
@@ -116,9 +117,17 @@ Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
     if (plan.proxy) {
         scene.environment_proxy = plan.proxy;
     }
+    // Mirrors with nothing else to reflect get a sky; a scene with its own surroundings
+    // (builtin:room's walls) is captured as it is, without an environment it would not show.
     std::string spec = plan.environment;
     if (spec.empty() && scene.has_reflections() && !scene.environment.image) {
-        spec = "builtin:sky";
+        bool surroundings = false;
+        for (const scene::Instance& inst : scene.instances) {
+            surroundings = surroundings || scene.materials[inst.material].chrome <= 0.0f;
+        }
+        if (!surroundings) {
+            spec = "builtin:sky";
+        }
     }
     if (!spec.empty()) {
         auto env = image::load_environment(spec);

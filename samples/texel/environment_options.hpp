@@ -36,7 +36,8 @@ Result<scene::Bounds> parse_env_proxy(const std::string& text);
 std::string environment_scene_key(const RenderOptions& o);
 
 // Mirror materials, the proxy, and the environment image (loaded here: errors name the
-// file). A scene with mirrors and no --environment gets builtin:sky.
+// file). A scene whose every instance is a mirror and that has no --environment gets
+// builtin:sky (with other surfaces, those are what the mirrors show).
 Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene);
 void apply_environment_settings(const EnvironmentPlan& plan, render::RenderSettings& settings);
 

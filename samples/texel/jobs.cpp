@@ -24,8 +24,8 @@
 #include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
-#include "scene/ray_trace.hpp"
 #include "scene/gltf_loader.hpp"
+#include "scene/ray_trace.hpp"
 #include "scene/uv_generation.hpp"
 #include "texel/commands.hpp"
 #include "texel/environment_options.hpp"
@@ -367,8 +367,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     const RenderOptions& o = job.o;
     const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.filter + "\n" +
                             o.texture + "\n" + o.uv_map + "\n" +
-                            (job.uv.enabled ? o.uv_method : "") + "\n" +
-                            environment_scene_key(o);
+                            (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o);
     if (auto it = m_scenes.find(key); it != m_scenes.end()) {
         *load_ms = 0.0;
         return it->second.get();
@@ -676,8 +675,8 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             if (key == "chrome") {
                 o.chrome = v;
             } else {
-                (key == "environment-rotation" ? o.environment_rotation
-                                               : o.environment_intensity) = v.value_or(0.0f);
+                (key == "environment-rotation" ? o.environment_rotation : o.environment_intensity) =
+                    v.value_or(0.0f);
             }
         } else if (key == "cube-seams") {
             s = text(o.cube_seams);

@@ -211,8 +211,8 @@ std::vector<Report> reports() {
          uv_section},
         {"environment", "Environment mapping: error against time, parallax, seams",
          [](const fs::path& dir, const ReportAllOptions& o) {
-             EnvironmentReportOptions e = o.quick ? quick_environment_report()
-                                                  : EnvironmentReportOptions{};
+             EnvironmentReportOptions e =
+                 o.quick ? quick_environment_report() : EnvironmentReportOptions{};
              e.validate = o.validate;
              e.device = o.device;
              return report_environment(dir, e);

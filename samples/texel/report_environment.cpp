@@ -235,8 +235,8 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         std::snprintf(row, sizeof row, "traced,%u,0,99,%.2f,%.2f,0\n", n, trace_stats.trace_ms,
                       trace_stats.trace_ms);
         csv << row;
-        std::printf("%-10s %5s %8s %8s %9.2f (%llu rays, %llu triangles)\n", "traced", "-", "0", "-",
-                    trace_stats.trace_ms, static_cast<unsigned long long>(trace_stats.rays),
+        std::printf("%-10s %5s %8s %8s %9.2f (%llu rays, %llu triangles)\n", "traced", "-", "0",
+                    "-", trace_stats.trace_ms, static_cast<unsigned long long>(trace_stats.rays),
                     static_cast<unsigned long long>(trace_stats.triangles));
     }
 
@@ -268,11 +268,10 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         s.capture = capture;
         // A small mirror (radius 0.15 m against walls 1.25-2 m away): its own size adds
         // little parallax, so the error measures how far it is from the capture point.
-        s.instances.back().transform =
-            glm::scale(glm::translate(glm::mat4(1.0f),
-                                      capture + glm::vec3(static_cast<float>(f) * half_width,
-                                                          0.0f, 0.0f)),
-                       glm::vec3(0.3f));
+        s.instances.back().transform = glm::scale(
+            glm::translate(glm::mat4(1.0f),
+                           capture + glm::vec3(static_cast<float>(f) * half_width, 0.0f, 0.0f)),
+            glm::vec3(0.3f));
         scene::TraceOptions rt;
         rt.width = rt.height = n;
         rt.samples = o.trace_samples;
@@ -334,8 +333,9 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
             std::snprintf(row, sizeof row, "%zu,%.3f,%.5f,%.5f\n", level, texel_deg, (*a)[level],
                           (*b)[level]);
             scsv << row;
-            std::printf("seams level %zu (%.2f deg texels): jump %.5f seamless, %.5f face by face\n",
-                        level, texel_deg, (*a)[level], (*b)[level]);
+            std::printf(
+                "seams level %zu (%.2f deg texels): jump %.5f seamless, %.5f face by face\n", level,
+                texel_deg, (*a)[level], (*b)[level]);
         }
     }
 

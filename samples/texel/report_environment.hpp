@@ -28,8 +28,8 @@ struct EnvironmentReportOptions {
     std::uint32_t image = 256;  // renders are image x image
     std::vector<std::uint32_t> sizes = {64, 128, 256, 512, 1024};
     std::vector<double> offsets = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5};  // d/D
-    std::uint32_t trace_samples = 4;  // reference rays per pixel side
-    std::uint32_t frames = 5;         // steady renders timed per cell
+    std::uint32_t trace_samples = 4;                               // reference rays per pixel side
+    std::uint32_t frames = 5;                                      // steady renders timed per cell
     bool validate = false;
     std::string device;
 };

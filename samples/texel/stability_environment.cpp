@@ -105,7 +105,8 @@ Measure axis_reflections(StabilityEnv& env) {
 
 // A mirror sphere under `environment`, rendered by every method: the largest linear value
 // and the NaN/Inf count over all of them (and the traced reference).
-Measure mirror_methods(StabilityEnv& env, std::shared_ptr<const image::EnvironmentImage> environment,
+Measure mirror_methods(StabilityEnv& env,
+                       std::shared_ptr<const image::EnvironmentImage> environment,
                        std::string* detail = nullptr) {
     auto session = env.session();
     TEXEL_TRY(session);
@@ -190,8 +191,8 @@ Measure grazing_reflection(StabilityEnv& env) {
     render::Renderer& renderer = *(*session)->renderer;
     auto prepared = renderer.prepare(s);
     TEXEL_TRY(prepared);
-    for (auto method : {render::EnvMethod::Cube, render::EnvMethod::Sphere,
-                        render::EnvMethod::Paraboloid}) {
+    for (auto method :
+         {render::EnvMethod::Cube, render::EnvMethod::Sphere, render::EnvMethod::Paraboloid}) {
         settings.env_method = method;
         auto r = renderer.render(**prepared, settings);
         TEXEL_TRY(r);

@@ -18,10 +18,11 @@ vec3 cube_direction(int face, vec2 st) {
     return vec3(-sc, -tc, -1.0);
 }
 
-// u = 1/2 + atan2(x, -z) / 2 pi, v = atan2(|xz|, y) / pi.
+// u = 1/2 + atan2(-x, z) / 2 pi (+Z the centre, +X at 1/4: the Khronos glTF Sample
+// Renderer's orientation), v = atan2(|xz|, y) / pi.
 vec2 equirect_uv(vec3 d) {
     float horizontal = length(d.xz);
-    float u = horizontal > 0.0 ? 0.5 + atan(d.x, -d.z) / (2.0 * kPi) : 0.5;
+    float u = horizontal > 0.0 ? 0.5 + atan(-d.x, d.z) / (2.0 * kPi) : 0.5;
     return vec2(u, atan(horizontal, d.y) / kPi);
 }
 

@@ -202,8 +202,8 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("report 4 of 4: stability"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
-    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
-                           "id=\"stability\""}) {
+    for (const char* id :
+         {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"stability\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     // Every image and table the page links to is in the folder.
@@ -222,11 +222,11 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     }
     EXPECT_GE(images, 4u + 2u * 12u);  // four plots, each texture's reference and settings
     // Every CSV parses into rows as wide as its header.
-    for (const char* csv : {"filtering/filtering.csv", "filtering/filtering_memory.csv",
-                            "uv-distortion/uv_distortion.csv", "stability/stability.csv",
-                            "environment/environment_methods.csv",
-                            "environment/environment_parallax.csv",
-                            "environment/environment_seams.csv"}) {
+    for (const char* csv :
+         {"filtering/filtering.csv", "filtering/filtering_memory.csv",
+          "uv-distortion/uv_distortion.csv", "stability/stability.csv",
+          "environment/environment_methods.csv", "environment/environment_parallax.csv",
+          "environment/environment_seams.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {

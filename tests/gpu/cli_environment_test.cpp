@@ -15,8 +15,8 @@ namespace {
 std::string write_cross(const fs::path& path) {
     auto env = image::builtin_environment("faces", 16);
     EXPECT_TRUE(env.ok());
-    EXPECT_TRUE(image::save_image(path, image::environment_cross(env->faces,
-                                                                 image::EnvironmentLayout::HorizontalCross))
+    EXPECT_TRUE(image::save_image(path, image::environment_cross(
+                                            env->faces, image::EnvironmentLayout::HorizontalCross))
                     .ok());
     return path.string();
 }
@@ -25,17 +25,15 @@ TEST_F(Cli, EveryEnvironmentMethodRendersFromTheCommandLine) {
     const std::string cross = write_cross(m_dir / ".." / "env_cross.exr");
     for (const char* method : {"cube", "sphere", "paraboloid", "dynamic", "traced"}) {
         const std::string output = out(std::string("mirror_") + method + ".png");
-        const ProcessResult r =
-            texel({"render", "builtin:sphere", "--size", "64x64", "--material", "mirror",
-                   "--environment", cross, "--background", "environment", "--env-method", method,
-                   "-o", output});
+        const ProcessResult r = texel({"render", "builtin:sphere", "--size", "64x64", "--material",
+                                       "mirror", "--environment", cross, "--background",
+                                       "environment", "--env-method", method, "-o", output});
         EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;
         EXPECT_TRUE(fs::exists(output)) << method;
     }
     // The room, parallax-corrected, with --stats naming the probe it rendered.
-    const ProcessResult room = texel({"render", "builtin:room", "--size", "64x64",
-                                      "--env-proxy", "box:-2,-1,-2,2,1.5,2", "--stats", "-o",
-                                      out("room.png")});
+    const ProcessResult room = texel({"render", "builtin:room", "--size", "64x64", "--env-proxy",
+                                      "box:-2,-1,-2,2,1.5,2", "--stats", "-o", out("room.png")});
     EXPECT_EQ(room.exit_code, 0) << room.err;
     EXPECT_NE(room.out.find("environment: probe at"), std::string::npos) << room.out;
     EXPECT_NE(room.out.find("ENV_PROXY"), std::string::npos) << room.out;
@@ -76,7 +74,9 @@ TEST_F(Cli, BadEnvironmentsAreRefusedByName) {
             if (f == 3 && std::string(set) == "oblong") {
                 face = image::Image(8, 4, 4, image::PixelType::F32);
             }
-            ASSERT_TRUE(image::save_image(dir / (std::string(names[f]) + ".exr"), face.converted(image::PixelType::F32, 4)).ok());
+            ASSERT_TRUE(image::save_image(dir / (std::string(names[f]) + ".exr"),
+                                          face.converted(image::PixelType::F32, 4))
+                            .ok());
         }
     }
     expect_render_failure({"builtin:sphere", "--environment", (inputs / "missing").string()},
@@ -96,13 +96,14 @@ TEST_F(Cli, EnvironmentOptionMistakesAreUsageErrors) {
     expect_render_failure({"builtin:sphere", "--env-proxy", "box:1,2,3"}, "--env-proxy", 2);
     expect_render_failure({"builtin:sphere", "--env-proxy", "box:1,1,1,0,2,2"},
                           "each minimum below its maximum", 2);
-    expect_render_failure({"builtin:sphere", "--chrome", "0.5"}, "--chrome needs --material mirror", 2);
+    expect_render_failure({"builtin:sphere", "--chrome", "0.5"}, "--chrome needs --material mirror",
+                          2);
     expect_render_failure({"builtin:sphere", "--trace-samples", "4"},
                           "--trace-samples needs --env-method traced", 2);
-    expect_render_failure({"builtin:sphere", "--env-method", "traced", "--msaa", "4"},
-                          "--msaa 1", 2);
-    expect_render_failure({"builtin:sphere", "--environment-rotation", "30"},
-                          "need --environment", 2);
+    expect_render_failure({"builtin:sphere", "--env-method", "traced", "--msaa", "4"}, "--msaa 1",
+                          2);
+    expect_render_failure({"builtin:sphere", "--environment-rotation", "30"}, "need --environment",
+                          2);
     expect_render_failure({"builtin:sphere", "--env-method", "magic"}, "--env-method", 2);
     expect_render_failure({"builtin:sphere", "--environment-intensity", "nan"},
                           "--environment-intensity", 2);

@@ -106,10 +106,10 @@ TEST_F(EnvironmentTest, CrossFacesLandInVulkansOrderAndOrientation) {
     ASSERT_TRUE(faces.ok());
     for (auto layout :
          {image::EnvironmentLayout::HorizontalCross, image::EnvironmentLayout::VerticalCross}) {
-        const fs::path file = output_dir() / (std::string("cross_") +
-                                              (layout == image::EnvironmentLayout::HorizontalCross
-                                                   ? "h.exr"
-                                                   : "v.exr"));
+        const fs::path file =
+            output_dir() /
+            (std::string("cross_") +
+             (layout == image::EnvironmentLayout::HorizontalCross ? "h.exr" : "v.exr"));
         ASSERT_TRUE(image::save_image(file, image::environment_cross(faces->faces, layout)).ok());
         auto env = image::load_environment(file.string());
         ASSERT_TRUE(env.ok()) << env.error().message;
@@ -132,7 +132,7 @@ TEST_F(EnvironmentTest, EquirectangularSourceConvertsToTheSameFaces) {
 
 TEST_F(EnvironmentTest, EquirectSeamAndPolesConvertWithoutAPinchOrALine) {
     // A lat-long image whose value is a smooth function of direction (y and x): every cube
-    // texel must follow it, at the u = 0/1 seam (+Z) and at both poles too.
+    // texel must follow it, at the u = 0/1 seam (-Z) and at both poles too.
     image::Image eq(512, 256, 4, image::PixelType::F32);
     for (std::uint32_t y = 0; y < eq.height(); ++y) {
         for (std::uint32_t x = 0; x < eq.width(); ++x) {
@@ -146,8 +146,8 @@ TEST_F(EnvironmentTest, EquirectSeamAndPolesConvertWithoutAPinchOrALine) {
     auto env = image::environment_from_equirect(eq, "smooth.exr");
     ASSERT_TRUE(env.ok());
     std::vector<render::CubeProbePoint> points;
-    const glm::vec3 dirs[] = {{0, 0, 1},       {0.01f, 0, 1},  {-0.01f, 0, 1}, {0, 1, 0},
-                              {0.01f, 1, 0.01f}, {0, -1, 0},  {0.3f, -1, -0.2f}, {1, 0.2f, 0}};
+    const glm::vec3 dirs[] = {{0, 0, 1},         {0.01f, 0, 1}, {-0.01f, 0, 1},    {0, 1, 0},
+                              {0.01f, 1, 0.01f}, {0, -1, 0},    {0.3f, -1, -0.2f}, {1, 0.2f, 0}};
     for (const glm::vec3& d : dirs) {
         points.push_back({glm::normalize(d), 0.0f});
     }
@@ -172,7 +172,8 @@ TEST_F(EnvironmentTest, SkyboxShowsTheFaceTheCameraLooksAtUnderEveryProjection) 
     auto faces = image::builtin_environment("faces", 64);
     ASSERT_TRUE(faces.ok());
     scene::Scene s = empty_scene_with(shared(*faces));
-    const glm::vec3 looks[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0.001f}, {0, -1, 0.001f}, {0, 0, 1}, {0, 0, -1}};
+    const glm::vec3 looks[6] = {{1, 0, 0},       {-1, 0, 0}, {0, 1, 0.001f},
+                                {0, -1, 0.001f}, {0, 0, 1},  {0, 0, -1}};
     for (auto projection : {scene::Projection::Perspective, scene::Projection::Orthographic}) {
         for (std::uint32_t f = 0; f < 6; ++f) {
             render::RenderSettings settings = settings_256();
@@ -223,11 +224,10 @@ TEST_F(EnvironmentTest, MirrorMethodsMatchTheTracedReference) {
     // Measured on lavapipe (linear HDR RMSE, 256^2, 64^2 sky faces, the sun at 40): cube
     // 0.050, sphere 0.174 (the map's rim, where the lower half of the ball reads, holds
     // few texels), paraboloid 0.120, dynamic 0.050; bounds leave ~20-40 % headroom.
-    const std::pair<render::EnvMethod, double> methods[] = {
-        {render::EnvMethod::Cube, 0.07},
-        {render::EnvMethod::Sphere, 0.21},
-        {render::EnvMethod::Paraboloid, 0.15},
-        {render::EnvMethod::Dynamic, 0.07}};
+    const std::pair<render::EnvMethod, double> methods[] = {{render::EnvMethod::Cube, 0.07},
+                                                            {render::EnvMethod::Sphere, 0.21},
+                                                            {render::EnvMethod::Paraboloid, 0.15},
+                                                            {render::EnvMethod::Dynamic, 0.07}};
     for (const auto& [method, bound] : methods) {
         settings.env_method = method;
         auto result = m_renderer->render(**prepared, settings);
@@ -341,7 +341,8 @@ TEST_F(EnvironmentTest, ExtremeEnvironmentsStayFinite) {
     image::EnvironmentImage hot = *sky;
     hot.faces[4].set(16, 16, 0, 60000.0f);
     hot.faces[4].set(17, 16, 1, std::numeric_limits<float>::infinity());
-    auto sanitised = image::environment_from_faces(hot.faces, image::EnvironmentLayout::Faces, "hot");
+    auto sanitised =
+        image::environment_from_faces(hot.faces, image::EnvironmentLayout::Faces, "hot");
     ASSERT_TRUE(sanitised.ok());
     EXPECT_EQ(sanitised->clamped_high, 1u);
     for (const image::EnvironmentImage* env : {&*tiny, &*sanitised}) {

@@ -29,9 +29,10 @@ TEST(EnvironmentMath, FaceSelectionFollowsVulkansTable) {
     struct Case {
         glm::dvec3 d, s_axis, t_axis;
     };
-    const Case cases[6] = {{{1, 0, 0}, {0, 0, -1}, {0, -1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}},
-                           {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},   {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}},
-                           {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}}};
+    const Case cases[6] = {
+        {{1, 0, 0}, {0, 0, -1}, {0, -1, 0}}, {{-1, 0, 0}, {0, 0, 1}, {0, -1, 0}},
+        {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}},   {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}},
+        {{0, 0, 1}, {1, 0, 0}, {0, -1, 0}},  {{0, 0, -1}, {-1, 0, 0}, {0, -1, 0}}};
     for (std::uint32_t f = 0; f < 6; ++f) {
         const CubeCoord c = math::cube_coord(cases[f].d);
         EXPECT_EQ(c.face, f);
@@ -84,15 +85,17 @@ TEST(EnvironmentMath, EdgesAndCornersPickAFaceAndStayOnIt) {
     EXPECT_EQ(math::cube_coord(glm::dvec3(0.0)).face, 0u);
 }
 
-TEST(EnvironmentMath, EquirectMapsTheAxesWhereTheHeaderSays) {
-    EXPECT_NEAR(math::equirect_uv({0, 0, -1}).x, 0.5, 1e-15);
-    EXPECT_NEAR(math::equirect_uv({0, 0, -1}).y, 0.5, 1e-15);
-    EXPECT_NEAR(math::equirect_uv({1, 0, 0}).x, 0.75, 1e-15);
-    EXPECT_NEAR(math::equirect_uv({-1, 0, 0}).x, 0.25, 1e-15);
+TEST(EnvironmentMath, EquirectMapsTheAxesAsTheKhronosSampleRendererDoes) {
+    // Its default environment rotation: the image centre towards +Z, u = 1/4 towards +X,
+    // the top row straight up (../shared/peers/README.md, "Orientation").
+    EXPECT_NEAR(math::equirect_uv({0, 0, 1}).x, 0.5, 1e-15);
+    EXPECT_NEAR(math::equirect_uv({0, 0, 1}).y, 0.5, 1e-15);
+    EXPECT_NEAR(math::equirect_uv({1, 0, 0}).x, 0.25, 1e-15);
+    EXPECT_NEAR(math::equirect_uv({-1, 0, 0}).x, 0.75, 1e-15);
     EXPECT_NEAR(math::equirect_uv({0, 1, 0}).y, 0.0, 1e-15);
     EXPECT_NEAR(math::equirect_uv({0, -1, 0}).y, 1.0, 1e-15);
-    // The seam: +Z is u = 0 or 1 (the same meridian).
-    const double seam = math::equirect_uv({1e-300, 0, 1}).x;
+    // The seam: -Z is u = 0 or 1 (the same meridian).
+    const double seam = math::equirect_uv({1e-300, 0, -1}).x;
     EXPECT_TRUE(std::fabs(seam) < 1e-12 || std::fabs(seam - 1.0) < 1e-12) << seam;
 }
 
@@ -123,7 +126,8 @@ TEST(EnvironmentMath, SphereMapFormulaAndInverse) {
         if (r.z < -0.999) {
             continue;  // within 2.6 degrees of the singular direction: see the next test
         }
-        worst = std::max(worst, glm::length(math::sphere_map_direction(math::sphere_map_st(r)) - r));
+        worst =
+            std::max(worst, glm::length(math::sphere_map_direction(math::sphere_map_st(r)) - r));
     }
     EXPECT_LT(worst, 1e-12);
 }
@@ -135,7 +139,8 @@ TEST(EnvironmentMath, SphereMapRimIsTheSingularDirection) {
     EXPECT_TRUE(std::isfinite(st.x) && std::isfinite(st.y));
     EXPECT_NEAR(glm::length(st - 0.5), 0.5, 1e-15);
     for (double a = 0.0; a < 6.28; a += 0.5) {
-        const glm::dvec3 r = math::sphere_map_direction(glm::dvec2(0.5) + 0.5 * glm::dvec2(std::cos(a), std::sin(a)));
+        const glm::dvec3 r = math::sphere_map_direction(glm::dvec2(0.5) +
+                                                        0.5 * glm::dvec2(std::cos(a), std::sin(a)));
         EXPECT_NEAR(r.z, -1.0, 1e-12);
     }
     // Next to the rim a tiny change of r moves (s, t) across the disc: the map's
@@ -177,12 +182,15 @@ TEST(EnvironmentMath, BoxParallaxFromTheCaptureCentreIsTheIdentity) {
 TEST(EnvironmentMath, BoxParallaxAimsAtTheWallPointTheRayHits) {
     const glm::dvec3 lo(-1, -1, -1), hi(1, 1, 1), c(0, 0, 0);
     // From (0.5, 0, 0) along +x the wall is hit at (1, 0, 0): seen from c, along +x too.
-    EXPECT_LT(glm::length(math::box_parallax({0.5, 0, 0}, {1, 0, 0}, lo, hi, c) - glm::dvec3(1, 0, 0)), 1e-15);
+    EXPECT_LT(
+        glm::length(math::box_parallax({0.5, 0, 0}, {1, 0, 0}, lo, hi, c) - glm::dvec3(1, 0, 0)),
+        1e-15);
     // From (0.5, 0, 0) along +z: hits (0.5, 0, 1); from c that is (0.5, 0, 1) normalised.
     const glm::dvec3 got = math::box_parallax({0.5, 0, 0}, {0, 0, 1}, lo, hi, c);
     EXPECT_LT(glm::length(got - glm::normalize(glm::dvec3(0.5, 0, 1))), 1e-15);
     // Corners and axis-aligned rays stay finite.
-    const glm::dvec3 corner = math::box_parallax({0.999, 0.999, 0.999}, glm::normalize(glm::dvec3(1, 1, 1)), lo, hi, c);
+    const glm::dvec3 corner =
+        math::box_parallax({0.999, 0.999, 0.999}, glm::normalize(glm::dvec3(1, 1, 1)), lo, hi, c);
     EXPECT_TRUE(std::isfinite(corner.x) && std::isfinite(corner.y) && std::isfinite(corner.z));
     // An empty box leaves the direction alone.
     EXPECT_EQ(math::box_parallax({0, 0, 0}, {0, 1, 0}, hi, lo, c), glm::dvec3(0, 1, 0));
@@ -191,7 +199,8 @@ TEST(EnvironmentMath, BoxParallaxAimsAtTheWallPointTheRayHits) {
 TEST(EnvironmentImage, FacesEnvironmentLooksUpEachFacesColour) {
     auto env = image::builtin_environment("faces", 32);
     ASSERT_TRUE(env.ok()) << env.error().message;
-    const glm::dvec3 axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    const glm::dvec3 axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
     for (std::uint32_t f = 0; f < 6; ++f) {
         // Below the centre (t > 0.5): away from the label.
         const glm::dvec3 d = glm::normalize(math::cube_direction(f, {0.5, 0.8}));
@@ -206,18 +215,21 @@ TEST(EnvironmentImage, FacesEnvironmentLooksUpEachFacesColour) {
 TEST(EnvironmentImage, CrossesCutIntoTheSameFaces) {
     auto env = image::builtin_environment("faces", 8);
     ASSERT_TRUE(env.ok());
-    for (auto layout : {image::EnvironmentLayout::HorizontalCross, image::EnvironmentLayout::VerticalCross}) {
+    for (auto layout :
+         {image::EnvironmentLayout::HorizontalCross, image::EnvironmentLayout::VerticalCross}) {
         const image::Image cross = image::environment_cross(env->faces, layout);
         auto back = image::environment_from_cross(cross, "cross");
         ASSERT_TRUE(back.ok()) << back.error().message;
         EXPECT_EQ(back->layout, layout);
         for (std::uint32_t f = 0; f < 6; ++f) {
-            EXPECT_EQ(back->faces[f], env->faces[f]) << image::environment_layout_name(layout) << " face " << f;
+            EXPECT_EQ(back->faces[f], env->faces[f])
+                << image::environment_layout_name(layout) << " face " << f;
         }
     }
     // The vertical cross's -Z cell is the face turned 180 degrees: its label is at the
     // bottom right of the cell.
-    const image::Image v = image::environment_cross(env->faces, image::EnvironmentLayout::VerticalCross);
+    const image::Image v =
+        image::environment_cross(env->faces, image::EnvironmentLayout::VerticalCross);
     EXPECT_EQ(v.width(), 24u);
     EXPECT_EQ(v.height(), 32u);
 }
@@ -275,14 +287,16 @@ TEST(EnvironmentImage, BadShapesAreRefusedByName) {
 
 TEST(EnvironmentImage, FilesFoldersAndPatterns) {
     namespace fs = std::filesystem;
-    const fs::path dir = fs::temp_directory_path() / ("texel_env_test_" + std::to_string(::getpid()));
+    const fs::path dir =
+        fs::temp_directory_path() / ("texel_env_test_" + std::to_string(::getpid()));
     fs::create_directories(dir / "faces");
     auto env = image::builtin_environment("faces", 4);
     ASSERT_TRUE(env.ok());
     const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
     for (int f = 0; f < 6; ++f) {
         ASSERT_TRUE(image::save_image(dir / "faces" / (std::string(names[f]) + ".exr"),
-                                      env->faces[f].converted(image::PixelType::F32, 4)).ok());
+                                      env->faces[f].converted(image::PixelType::F32, 4))
+                        .ok());
     }
     auto folder = image::load_environment((dir / "faces").string());
     ASSERT_TRUE(folder.ok()) << folder.error().message;
