@@ -11,7 +11,7 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 declare -A allowed=(
   [core]="core"
   [math]="core math"
-  [image]="core image"
+  [image]="core math image"
   [scene]="core math image scene"
   [shader]="core shader"
   [vk]="core image vk"

@@ -47,4 +47,5 @@ texel_add_library(render
           render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
           render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
           render/environment_maps.cpp render/renderer_environment.cpp
+          render/renderer_draws.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

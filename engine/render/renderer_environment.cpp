@@ -1,6 +1,7 @@
-// Environment mapping inside the renderer: the scene's environment cube, the static and
-// dynamic probes (cubes rendered from a point of the scene, with mips), the sphere and
-// paraboloid maps derived from the static cube, and the skybox.
+// Cubes and environment mapping inside the renderer: the scene's environment cube, the
+// static and dynamic probes (cubes rendered from a point of the scene, with mips), the
+// sphere and paraboloid maps derived from the static cube, the skybox, and
+// Renderer::render_cube (six faces read back).
 #include <algorithm>
 #include <cstdio>
 
@@ -336,6 +337,91 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
         }
     }
     return b;
+}
+
+Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
+                                                     const CubeSettings& settings) {
+    CubeRenderResult result;
+    RenderStats& stats = result.stats;
+    begin_stats(stats, p);
+    if (!(settings.near_plane > 0.0f && settings.far_plane > settings.near_plane)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "cube render: near plane must be above 0 and below the far plane");
+    }
+    const std::uint32_t size = settings.size;
+    TEXEL_TRY(RenderTarget::check_extent(ctx, size, size));
+    auto color = vk::Image::create(
+        ctx, vk::ImageDesc::attachment(size, size, kHdrFormat, VK_SAMPLE_COUNT_1_BIT, 6, true),
+        "cube colour target");
+    TEXEL_TRY(color);
+    auto depth = vk::Image::create(
+        ctx, vk::ImageDesc::attachment(size, size, kDepthFormat, VK_SAMPLE_COUNT_1_BIT, 6),
+        "cube depth target");
+    TEXEL_TRY(depth);
+    const VkDeviceSize face_bytes = static_cast<VkDeviceSize>(size) * size * 8;
+    auto readback =
+        vk::Buffer::create(ctx, vk::BufferDesc::readback(face_bytes * 6), "cube readback");
+    TEXEL_TRY(readback);
+
+    const std::array<View, 6> views =
+        cube_face_views(settings.centre, size, settings.near_plane, settings.far_plane);
+    std::optional<EnvironmentBinding> env;
+    if (p.scene->has_reflections() || p.scene->environment.image) {
+        RenderSettings s;
+        s.background_environment = p.scene->environment.image != nullptr;
+        auto bound = bind_environment(p, s, views[0], stats);
+        TEXEL_TRY(bound);
+        env = std::move(*bound);
+    }
+    std::array<std::vector<Draw>, 6> draws;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        auto list = draw_list(p, views[f], settings.debug_view, env ? &*env : nullptr, stats);
+        TEXEL_TRY(list);
+        draws[f] = std::move(*list);
+    }
+    TEXEL_TRY(write_frames(views, *p.scene));
+    if (pipeline_cache && stats.pipelines_built > 0) {
+        pipeline_cache->save();
+    }
+
+    std::vector<Pass> passes;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        SceneTarget t;
+        t.color = color->level_view(0, f);
+        t.depth = depth->level_view(0, f);
+        t.clear = p.scene->background;
+        Pass pass{std::string("cube ") + cube_face_name(f),
+                  {{&*color, Access::ColorAttachment, 0, 1, f, 1},
+                   {&*depth, Access::DepthAttachment, 0, 1, f, 1}},
+                  [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
+                      record_scene_pass(cmd, p, views[f], f, t, draws[f]);
+                  }};
+        for (ImageUse& use : pass.images) {
+            use.discard = true;
+        }
+        passes.push_back(std::move(pass));
+    }
+    passes.push_back({"readback", {{&*color, Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
+                          VkBufferImageCopy copy{};
+                          copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+                          copy.imageExtent = {size, size, 1};
+                          vkCmdCopyImageToBuffer(cmd, color->handle(),
+                                                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                                 readback->handle(), 1, &copy);
+                      }});
+    ImageStates states;
+    auto run = run_passes(ctx, passes, states);
+    TEXEL_TRY(run);
+    stats.passes = run->timings;
+    stats.barriers = run->barriers;
+    stats.draw_submit_ms = run->submit_ms;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        result.faces[f] = image::Image(size, size, 4, image::PixelType::F16);
+        readback->read(result.faces[f].data(), face_bytes, f * face_bytes);
+    }
+    stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
+    stats.memory_allocations = ctx.allocator().stats().total_allocations;
+    return result;
 }
 
 }  // namespace texel::render

@@ -14,6 +14,7 @@
 
 #include <glm/glm.hpp>
 
+#include "core/timer.hpp"
 #include "render/environment_maps.hpp"
 #include "render/gpu_scene.hpp"
 #include "render/material_features.hpp"

@@ -1,0 +1,206 @@
+// The draws of a view: material descriptor sets, the draw list (opaque, skybox, blended
+// back to front) and the recording of a scene pass.
+#include <algorithm>
+#include <cstring>
+#include <set>
+
+#include <glm/gtc/matrix_inverse.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "render/renderer_impl.hpp"
+#include "vk/context.hpp"
+
+namespace texel::render {
+
+Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int material,
+                                                     std::uint32_t features,
+                                                     const PipelineEntry& pipeline) {
+    VkDescriptorSet& set = p.material_sets[{material, features}];
+    if (set != VK_NULL_HANDLE) {
+        return set;  // every pipeline with these features has a compatible set 1 layout
+    }
+    const scene::Material& m = p.scene->materials[material];
+    set = p.descriptors.allocate(pipeline.set_layouts[0]);
+    vk::DescriptorWriter w(set);
+    w.uniform(kMaterialUniformBinding, p.gpu.material_uniforms.handle(),
+              material * p.gpu.material_stride, sizeof(MaterialUniforms));
+    if (features & kFeatureRipmap) {
+        w.storage_buffer(kRipmapTableBinding, p.gpu.ripmap_tables->handle());
+    }
+    for (const MaterialTexture& mt : kMaterialTextures) {
+        if (features & mt.feature) {
+            const int index = m.texture(mt.slot);
+            if (index < 0 || !p.gpu.textures[index]) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  "scene " + p.scene->name + ": material " +
+                                      std::to_string(material) + " samples " + mt.name +
+                                      " from a texture that was not uploaded");
+            }
+            const GpuTexture& t = *p.gpu.textures[index];
+            w.sampled(mt.binding, t.texture->image.view(), t.sampler);
+        }
+    }
+    w.update(ctx.device());
+    return set;
+}
+
+Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View& view,
+                                                    DebugView debug_view,
+                                                    const EnvironmentBinding* env,
+                                                    RenderStats& stats) {
+    const scene::Scene& scene = *p.scene;
+    // Opaque and masked instances as the scene lists them, then blended ones from the
+    // farthest to the nearest (view depth of their bounds' centre; ties keep the scene
+    // order, so the order is deterministic).
+    std::vector<Draw> draws;
+    std::vector<std::pair<float, Draw>> blended;
+    std::set<std::string> used;
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+        if (env && i < env->skip.size() && env->skip[i]) {
+            continue;
+        }
+        const scene::Instance& inst = scene.instances[i];
+        const std::uint32_t features = instance_features(scene, inst, debug_view);
+        // A mirror reads its dynamic probe, the view's map, or the static cube.
+        const char* env_define = "";
+        VkDescriptorSet env_set = VK_NULL_HANDLE;
+        if (features & kFeatureEnvironment) {
+            if (!env) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  "scene " + scene.name + ": material " +
+                                      scene.materials[inst.material].name +
+                                      " mirrors an environment the render has none of");
+            }
+            const auto dynamic = env->dynamic_sets.find(i);
+            if (env->method == EnvMethod::Dynamic && dynamic != env->dynamic_sets.end()) {
+                env_define = "ENV_CUBE";
+                env_set = dynamic->second;
+            } else if (env->method == EnvMethod::Sphere && env->map_set) {
+                env_define = "ENV_SPHERE";
+                env_set = env->map_set;
+            } else if (env->method == EnvMethod::Paraboloid && env->map_set) {
+                env_define = "ENV_PARABOLOID";
+                env_set = env->map_set;
+            } else {
+                env_define = env->proxy ? "ENV_PROXY" : "ENV_CUBE";
+                env_set = env->static_set;
+            }
+        }
+        auto pipeline = scene_pipeline(features, env_define, view, stats);
+        TEXEL_TRY(pipeline);
+        auto set = material_set(p, inst.material, features, **pipeline);
+        TEXEL_TRY(set);
+        const std::string label =
+            feature_label(features) + (*env_define ? std::string("+") + env_define : "");
+        if (used.insert(label).second) {
+            stats.pipeline_features.push_back(label);
+        }
+        const Draw draw{i, *pipeline, *set, features, env_set};
+        if (!(features & kFeatureAlphaBlend)) {
+            draws.push_back(draw);
+            continue;
+        }
+        const glm::vec4 centre =
+            view.view * inst.transform * glm::vec4(p.mesh_centres[inst.mesh], 1.0f);
+        // The camera looks down -z (more negative is farther); a cube face looks down +z.
+        const float depth = view.mirrored() ? -centre.z : centre.z;
+        blended.emplace_back(depth, draw);
+    }
+    std::stable_sort(blended.begin(), blended.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    // The skybox fills what the opaque draws left at the far plane; blended surfaces go
+    // over it.
+    if (env && env->skybox_set) {
+        auto sky = skybox_pipeline(view, stats);
+        TEXEL_TRY(sky);
+        draws.push_back(Draw{kSkyboxDraw, *sky, env->skybox_set, 0});
+    }
+    for (const auto& [depth, draw] : blended) {
+        draws.push_back(draw);
+    }
+    stats.pipelines = static_cast<std::uint32_t>(used.size());
+    stats.draws = static_cast<std::uint32_t>(draws.size()) - (env && env->skybox_set ? 1 : 0);
+    stats.blended_draws = static_cast<std::uint32_t>(blended.size());
+    return draws;
+}
+
+void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p,
+                                       const View& view, std::uint32_t view_index,
+                                       const SceneTarget& target,
+                                       const std::vector<Draw>& draws) const {
+    const scene::Scene& scene = *p.scene;
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = target.color;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp =
+        target.resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    std::memcpy(color.clearValue.color.float32, glm::value_ptr(target.clear), sizeof(float) * 4);
+    if (target.resolve) {
+        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        color.resolveImageView = target.resolve;
+        color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    }
+    VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    depth.imageView = target.depth;
+    depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    depth.clearValue.depthStencil = {1.0f, 0};
+    const VkRect2D scissor{{0, 0}, view.extent};
+    VkRenderingInfo rendering{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    rendering.renderArea = scissor;
+    rendering.layerCount = 1;
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachments = &color;
+    rendering.pDepthAttachment = &depth;
+    vkCmdBeginRendering(cmd, &rendering);
+    const VkViewport viewport = full_viewport(view.extent);
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    const auto frame_offset = static_cast<std::uint32_t>(view_index * frame_stride);
+    const bool view_mirrored = view.mirrored();
+    for (const Draw& d : draws) {
+        const PipelineEntry& pl = *d.pipeline;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.pipeline);
+        const VkDescriptorSet sets[] = {frame_set, d.material_set, d.environment_set};
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 0,
+                                d.environment_set ? 3 : 2, sets, 1, &frame_offset);
+        if (d.instance == kSkyboxDraw) {
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdDraw(cmd, 3, 1, 0, 0);
+            continue;
+        }
+        const scene::Instance& inst = scene.instances[d.instance];
+        const GpuMesh& mesh = *p.gpu.meshes[inst.mesh];
+        // A mirroring transform reverses the winding of every triangle; so does a mirrored
+        // view.
+        const bool mirrored = glm::determinant(glm::mat3(inst.transform)) < 0.0f;
+        vkCmdSetFrontFace(cmd, mirrored != view_mirrored ? VK_FRONT_FACE_CLOCKWISE
+                                                         : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+        vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided ? VK_CULL_MODE_NONE
+                                                                          : VK_CULL_MODE_BACK_BIT);
+        DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+        // The unused corner of the normal matrix carries the mirroring sign: a mirrored
+        // instance reverses the tangent frame's handedness (shaders/basic/lit.vert).
+        push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
+        vkCmdPushConstants(cmd, pl.layout,
+                           VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof push, &push);
+        const VkDeviceSize offset = 0;
+        const VkBuffer vb = mesh.vertices.handle();
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+        for (std::size_t k = 0; k < kVertexStreamCount; ++k) {
+            const VertexStream& v = kVertexStreams[k];
+            if ((d.features & v.feature) && mesh.streams[k]) {
+                const VkBuffer b = mesh.streams[k]->handle();
+                vkCmdBindVertexBuffers(cmd, v.binding, 1, &b, &offset);
+            }
+        }
+        vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+}
+
+}  // namespace texel::render
