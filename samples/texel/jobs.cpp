@@ -179,6 +179,18 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     return job;
 }
 
+// A camera moved to a new eye keeps the whole scene between its planes: the planes it had
+// were fitted to where the automatic camera stood (a lookat eye nearer than that clipped
+// the model to a ring), so they widen to the scene's bounding sphere seen from the eye.
+scene::Camera fit_depth_range(scene::Camera camera, const scene::Bounds& b) {
+    const float radius = std::max(b.radius(), 1e-6f);
+    const float d = glm::length(camera.pose.eye - b.center());
+    camera.far_plane = std::max(camera.far_plane, d + 2.0f * radius);
+    camera.near_plane =
+        std::min(camera.near_plane, std::max(d - 1.5f * radius, camera.far_plane * 1e-4f));
+    return camera;
+}
+
 // The render's camera. A glTF file gets the automatic camera unless --camera N picks one
 // of its own; a built-in scene keeps its camera unless an automatic-camera option is given.
 Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene) {
@@ -214,13 +226,12 @@ Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene) {
                 spec.distance.value_or(1.1f * math::framing_distance(std::max(b.radius(), 1e-3f),
                                                                      camera.fov_y_deg, aspect));
             camera.pose = math::orbit(b.center(), spec.azimuth_deg, spec.elevation_deg, distance);
-            camera.far_plane = std::max(camera.far_plane, distance + 2.0f * b.radius());
-            return camera;
+            return fit_depth_range(camera, b);
         }
         case CameraSpec::Kind::LookAt:
             camera.pose.eye = {spec.eye[0], spec.eye[1], spec.eye[2]};
             camera.pose.target = {spec.target[0], spec.target[1], spec.target[2]};
-            return camera;
+            return fit_depth_range(camera, scene.bounds());
     }
     return camera;
 }

@@ -42,7 +42,7 @@ vec3 target_direction(int layer, vec2 st, out float texel_angle) {
     float nz = sqrt(max(1.0 - dot(p, p), 0.0));
     // The reflection turns twice as fast as the ball's normal, and faster still towards the
     // rim (the map's singularity), where the angle is capped at a quarter turn.
-    texel_angle = min(2.0 * texel / max(nz, 1e-3), 0.5 * kPi);
+    texel_angle = min(2.0 * texel / max(nz, 1e-3), 0.5 * kEnvPi);
     return sphere_map_direction(map_st);
 #else
     vec2 p = (st - 0.5) * 2.0;

@@ -4,7 +4,7 @@
 #ifndef TEXEL_ENVIRONMENT_GLSL
 #define TEXEL_ENVIRONMENT_GLSL
 
-const float kPi = 3.14159265358979;
+const float kEnvPi = 3.14159265358979;
 
 // The direction through (s, t) of cube face `face` (layer order +X -X +Y -Y +Z -Z).
 vec3 cube_direction(int face, vec2 st) {
@@ -22,8 +22,8 @@ vec3 cube_direction(int face, vec2 st) {
 // Renderer's orientation), v = atan2(|xz|, y) / pi.
 vec2 equirect_uv(vec3 d) {
     float horizontal = length(d.xz);
-    float u = horizontal > 0.0 ? 0.5 + atan(-d.x, d.z) / (2.0 * kPi) : 0.5;
-    return vec2(u, atan(horizontal, d.y) / kPi);
+    float u = horizontal > 0.0 ? 0.5 + atan(-d.x, d.z) / (2.0 * kEnvPi) : 0.5;
+    return vec2(u, atan(horizontal, d.y) / kEnvPi);
 }
 
 // The lecture's sphere map: eye-space reflection r, m = 2 sqrt(rx^2 + ry^2 + (rz + 1)^2),

@@ -31,6 +31,14 @@ TEST_F(Cli, EveryEnvironmentMethodRendersFromTheCommandLine) {
         EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;
         EXPECT_TRUE(fs::exists(output)) << method;
     }
+    // Metallic-roughness materials as mirrors (PBR and the environment in one shader).
+    const std::string gltf = write_scene(m_dir / "..", "metallic_roughness").string();
+    for (const char* method : {"cube", "sphere", "paraboloid"}) {
+        const ProcessResult r = texel({"render", gltf, "--size", "64x64", "--material", "mirror",
+                                       "--chrome", "0.5", "--env-method", method, "-o",
+                                       out(std::string("pbr_") + method + ".png")});
+        EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;
+    }
     // The room, parallax-corrected, with --stats naming the probe it rendered.
     const ProcessResult room = texel({"render", "builtin:room", "--size", "64x64", "--env-proxy",
                                       "box:-2,-1,-2,2,1.5,2", "--stats", "-o", out("room.png")});
@@ -107,6 +115,21 @@ TEST_F(Cli, EnvironmentOptionMistakesAreUsageErrors) {
     expect_render_failure({"builtin:sphere", "--env-method", "magic"}, "--env-method", 2);
     expect_render_failure({"builtin:sphere", "--environment-intensity", "nan"},
                           "--environment-intensity", 2);
+}
+
+TEST_F(Cli, LookAtNearerThanTheAutomaticCameraDoesNotClipTheModel) {
+    // A glTF file's planes were fitted to the automatic camera's distance; a lookat eye
+    // nearer than the near plane it implied used to cut the model away (a mirror sphere
+    // rendered as a ring). The quad at the origin, seen from 0.6 away, fills the centre.
+    const std::string gltf = write_scene(m_dir / "..", "base_color").string();
+    const ProcessResult r = texel({"render", gltf, "--camera", "lookat:0,0,0.6,0,0,0", "--size",
+                                   "32x32", "--background", "1,0,1", "-o", out("near.png")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto img = image::load_image(out("near.png"));
+    ASSERT_TRUE(img.ok());
+    EXPECT_FALSE(img->get(16, 16, 0) > 0.99f && img->get(16, 16, 1) < 0.01f &&
+                 img->get(16, 16, 2) > 0.99f)
+        << "the centre shows the background: the quad was clipped";
 }
 
 }  // namespace
