@@ -34,9 +34,9 @@ TEST_F(Cli, EveryEnvironmentMethodRendersFromTheCommandLine) {
     // Metallic-roughness materials as mirrors (PBR and the environment in one shader).
     const std::string gltf = write_scene(m_dir / "..", "metallic_roughness").string();
     for (const char* method : {"cube", "sphere", "paraboloid"}) {
-        const ProcessResult r = texel({"render", gltf, "--size", "64x64", "--material", "mirror",
-                                       "--chrome", "0.5", "--env-method", method, "-o",
-                                       out(std::string("pbr_") + method + ".png")});
+        const ProcessResult r =
+            texel({"render", gltf, "--size", "64x64", "--material", "mirror", "--chrome", "0.5",
+                   "--env-method", method, "-o", out(std::string("pbr_") + method + ".png")});
         EXPECT_EQ(r.exit_code, 0) << method << ": " << r.err;
     }
     // The room, parallax-corrected, with --stats naming the probe it rendered.

@@ -12,6 +12,7 @@
 #include "gpu/gpu_fixture.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_io.hpp"
+#include "math/camera.hpp"
 #include "math/environment_math.hpp"
 #include "render/environment_maps.hpp"
 #include "render/texture_probe.hpp"
@@ -271,6 +272,49 @@ TEST_F(EnvironmentTest, DynamicProbeRendersOnlyWhenWhatItSeesChanges) {
     auto fourth = m_renderer->render(**prepared, settings);
     ASSERT_TRUE(fourth.ok());
     EXPECT_EQ(fourth->stats.probe_renders, 2u);
+}
+
+bool mentions(const render::RenderStats& stats, const std::string& text) {
+    for (const std::string& line : stats.environment) {
+        if (line.find(text) != std::string::npos) {
+            return true;
+        }
+    }
+    return false;
+}
+
+TEST_F(EnvironmentTest, SphereMapIsRemadeWhenTheViewTurnsAndOnlyThen) {
+    auto scene = scene::make_builtin_scene("sphere");
+    ASSERT_TRUE(scene.ok());
+    scene->materials[0].chrome = 1.0f;
+    auto sky = image::builtin_environment("sky", 32);
+    ASSERT_TRUE(sky.ok());
+    scene->environment.image = shared(*sky);
+    auto prepared = m_renderer->prepare(*scene);
+    ASSERT_TRUE(prepared.ok());
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 48;
+    settings.env_method = render::EnvMethod::Sphere;
+    scene::Camera cam = scene->camera;
+    settings.camera = cam;
+    auto first = m_renderer->render(**prepared, settings);
+    ASSERT_TRUE(first.ok());
+    EXPECT_TRUE(mentions(first->stats, "sphere map 64^2"));
+    // Moved without turning: the same eye-space map serves.
+    cam.pose.eye += glm::vec3(0.0f, 0.0f, 0.5f);
+    cam.pose.target += glm::vec3(0.0f, 0.0f, 0.5f);
+    settings.camera = cam;
+    auto moved = m_renderer->render(**prepared, settings);
+    ASSERT_TRUE(moved.ok());
+    EXPECT_TRUE(mentions(moved->stats, "sphere map reused"));
+    // Turned: the sphere map is view-dependent and is made again; the picture of the
+    // mirror changes with it.
+    settings.camera = scene->camera;
+    settings.camera->pose = math::orbit(glm::vec3(0.0f), 80.0f, 10.0f, 3.2f);
+    auto turned = m_renderer->render(**prepared, settings);
+    ASSERT_TRUE(turned.ok());
+    EXPECT_TRUE(mentions(turned->stats, "sphere map 64^2"));
+    EXPECT_FALSE(turned->ldr == first->ldr);
 }
 
 TEST_F(EnvironmentTest, BoxProxyGivesTheTracedRoomUpToTexelFiltering) {

@@ -215,5 +215,31 @@ TEST(CliJobs, JobListsMapKeysToRenderOptions) {
     EXPECT_FALSE(parse_jobs("{}").ok());
 }
 
+TEST(CliJobs, EnvironmentKeysMapToTheirOptions) {
+    auto jobs = parse_jobs(R"([
+        {"scene": "builtin:room", "output": "a.png", "environment": "sky.hdr",
+         "environment-size": 128, "environment-rotation": 90, "environment-intensity": 2.5,
+         "cube-seams": "off", "material": "mirror", "chrome": 0.75, "env-method": "traced",
+         "env-proxy": "box:-1,-1,-1,1,1,1", "trace-samples": 3},
+        {"scene": "builtin:room", "output": "b.png", "environment-size": 99999},
+        {"scene": "builtin:room", "output": "c.png", "chrome": "shiny"}
+    ])");
+    ASSERT_TRUE(jobs.ok()) << jobs.error().message;
+    const auto& a = (*jobs)[0].options;
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    EXPECT_EQ(a->environment, "sky.hdr");
+    EXPECT_EQ(a->environment_size, 128u);
+    EXPECT_FLOAT_EQ(a->environment_rotation, 90.0f);
+    EXPECT_FLOAT_EQ(a->environment_intensity, 2.5f);
+    EXPECT_EQ(a->cube_seams, "off");
+    EXPECT_EQ(a->material, "mirror");
+    EXPECT_FLOAT_EQ(*a->chrome, 0.75f);
+    EXPECT_EQ(a->env_method, "traced");
+    EXPECT_EQ(a->env_proxy, "box:-1,-1,-1,1,1,1");
+    EXPECT_EQ(a->trace_samples, 3u);
+    EXPECT_FALSE((*jobs)[1].options.ok());
+    EXPECT_FALSE((*jobs)[2].options.ok());
+}
+
 }  // namespace
 }  // namespace texel::cli
