@@ -78,6 +78,13 @@ Result<VkSampler> EnvironmentMaps::sampler(bool seams) {
     return m_samplers.get(key);
 }
 
+Result<VkSampler> EnvironmentMaps::equirect_sampler() {
+    vk::SamplerKey key;
+    key.address_u = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    key.address_v = key.address_w = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    return m_samplers.get(key);
+}
+
 Result<EnvironmentMaps::Program*> EnvironmentMaps::program(Source source, Target target) {
     const int id = static_cast<int>(source) * 4 + static_cast<int>(target);
     if (auto it = m_programs.find(id); it != m_programs.end()) {
@@ -105,7 +112,7 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
                                         float source_levels, float scale, std::uint32_t samples) {
     auto prog = program(source, target);
     TEXEL_TRY(prog);
-    auto smp = sampler(false);
+    auto smp = source == Source::Equirect ? equirect_sampler() : sampler(false);
     TEXEL_TRY(smp);
     const vk::ImageDesc& desc = image.desc();
     const VkDescriptorSet set = m_descriptors.allocate(m_set_layout);

@@ -64,6 +64,9 @@ public:
 
     // Trilinear, clamped (cubes: seamless unless `seams`, which needs the device feature).
     Result<VkSampler> sampler(bool seams = false);
+    // Trilinear for a lat-long source: u repeats (the seam joins the first and last
+    // columns), v clamps (the poles).
+    Result<VkSampler> equirect_sampler();
 
     const std::vector<EnvironmentTiming>& timings() const { return m_timings; }
     const std::vector<std::string>& variants() const { return m_variants; }

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "gpu/cli_fixture.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_io.hpp"
@@ -45,6 +47,36 @@ TEST_F(Cli, EveryEnvironmentMethodRendersFromTheCommandLine) {
     EXPECT_EQ(room.exit_code, 0) << room.err;
     EXPECT_NE(room.out.find("environment: probe at"), std::string::npos) << room.out;
     EXPECT_NE(room.out.find("ENV_PROXY"), std::string::npos) << room.out;
+}
+
+TEST_F(Cli, NonFiniteAndHugeEnvironmentValuesAreReplacedAndSaidSo) {
+    image::Image eq(16, 8, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < 8; ++y) {
+        for (std::uint32_t x = 0; x < 16; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                eq.set(x, y, c, 0.5f);
+            }
+        }
+    }
+    eq.set(3, 3, 0, std::nanf(""));
+    eq.set(4, 4, 1, 1e6f);
+    const fs::path file = m_dir / ".." / "hot_env.exr";
+    ASSERT_TRUE(image::save_image(file, eq).ok());
+    const ProcessResult r = texel({"render", "builtin:sphere", "--size", "32x32", "--material",
+                                   "mirror", "--environment", file.string(), "--background",
+                                   "environment", "-o", out("hot.exr")});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("1 NaN values replaced by 0"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("clamped to 65504"), std::string::npos) << r.err;
+    auto img = image::load_image(out("hot.exr"));
+    ASSERT_TRUE(img.ok());
+    for (std::uint32_t y = 0; y < img->height(); ++y) {
+        for (std::uint32_t x = 0; x < img->width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                EXPECT_TRUE(std::isfinite(img->get(x, y, c)));
+            }
+        }
+    }
 }
 
 TEST_F(Cli, BadEnvironmentsAreRefusedByName) {

@@ -161,6 +161,30 @@ TEST_F(EnvironmentTest, EquirectSeamAndPolesConvertWithoutAPinchOrALine) {
     }
 }
 
+TEST_F(EnvironmentTest, EquirectSeamIsReadWithRepeat) {
+    // Columns 0 and W-1 hold 1 and 0, the rest 0.5. Just inside the first column's half
+    // texel (u = 0.25 / W) bilinear filtering with REPEAT blends in the last column
+    // (0.75); clamping to the edge would read column 0 alone (1.0).
+    const std::uint32_t w = 256;
+    image::Image eq(w, w / 2, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < eq.height(); ++y) {
+        for (std::uint32_t x = 0; x < w; ++x) {
+            const float v = x == 0 ? 1.0f : x == w - 1 ? 0.0f : 0.5f;
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                eq.set(x, y, c, v);
+            }
+            eq.set(x, y, 3, 1.0f);
+        }
+    }
+    auto env = image::environment_from_equirect(eq, "seam.exr");
+    ASSERT_TRUE(env.ok());
+    const glm::dvec3 d = math::equirect_direction({0.25 / w, 0.5});
+    EXPECT_NEAR(env->lookup(d).r, 0.75, 1e-9) << "the CPU reference wraps";
+    const std::vector<glm::vec4> v = probe(*env, 1024, {{glm::vec3(d), 0.0f}});
+    ASSERT_EQ(v.size(), 1u);
+    EXPECT_NEAR(v[0].r, 0.75f, 0.06f);
+}
+
 scene::Scene empty_scene_with(std::shared_ptr<const image::EnvironmentImage> env) {
     scene::Scene s;
     s.name = "sky only";
@@ -202,6 +226,29 @@ TEST_F(EnvironmentTest, SkyboxShowsTheFaceTheCameraLooksAtUnderEveryProjection) 
                 }
             }
         }
+    }
+}
+
+TEST_F(EnvironmentTest, RotationAndIntensityApplyToTheSkybox) {
+    auto faces = image::builtin_environment("faces", 32);
+    ASSERT_TRUE(faces.ok());
+    scene::Scene s = empty_scene_with(shared(*faces));
+    // Turned 90 degrees about +Y (counter-clockwise from above): looking along +X shows
+    // what the image holds along +Z; twice as bright.
+    s.environment.rotation_deg = 90.0f;
+    s.environment.intensity = 2.0f;
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 32;
+    settings.background_environment = true;
+    scene::Camera cam;
+    cam.pose = {glm::vec3(0.0f), {1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    cam.fov_y_deg = 20.0f;
+    settings.camera = cam;
+    auto result = m_renderer->render(s, settings);
+    ASSERT_TRUE(result.ok()) << result.error().message;
+    const glm::vec3 want = 2.0f * image::faces_environment_color(4);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_NEAR(result->hdr.get(16, 20, c), want[c], 4e-3f) << c;
     }
 }
 
