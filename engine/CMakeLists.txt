@@ -5,7 +5,7 @@ texel_add_library(core
           core/stats.cpp)
 
 texel_add_library(math
-  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp
+  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp math/surface_detail.cpp
   DEPS texel::core glm::glm)
 
 texel_add_library(image

@@ -30,7 +30,8 @@ add_executable(texel_unit_tests
   unit/scene_test.cpp
   unit/shader_test.cpp
   unit/cli_test.cpp
-  unit/environment_test.cpp)
+  unit/environment_test.cpp
+  unit/surface_detail_test.cpp)
 target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE

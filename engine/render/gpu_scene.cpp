@@ -1,6 +1,7 @@
 #include "render/gpu_scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -201,6 +202,10 @@ MaterialUniforms material_uniforms(const scene::Material& m,
     u.occlusion_strength = m.occlusion_strength;
     u.alpha_cutoff = m.alpha_cutoff;
     u.chrome = std::clamp(m.chrome, 0.0f, 1.0f);
+    u.surface[0] = std::isfinite(m.height_scale) ? m.height_scale : 0.0f;
+    u.surface[1] = static_cast<float>(std::clamp(m.parallax_min_steps, 1u, 256u));
+    u.surface[2] = static_cast<float>(std::clamp(m.parallax_max_steps, 1u, 256u));
+    u.surface[3] = static_cast<float>(std::min(m.parallax_refine, 32u));
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
         const auto rows = m.texcoords[slot].rows();
         for (int r = 0; r < 2; ++r) {
@@ -222,8 +227,11 @@ MaterialUniforms material_uniforms(const scene::Material& m,
     return u;
 }
 
-std::vector<int> sampled_textures(const scene::Material& m, std::uint32_t f) {
+std::vector<int> sampled_textures(const scene::Material& m, FeatureMask f) {
     std::vector<int> out;
+    if ((f & kFeatureHeight) && m.height_texture >= 0) {
+        out.push_back(m.height_texture);
+    }
     for (const MaterialTexture& t : kMaterialTextures) {
         if ((f & t.feature) && m.texture(t.slot) >= 0) {
             out.push_back(m.texture(t.slot));
@@ -324,7 +332,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
     std::map<int, std::uint32_t> stream_features;
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
-        const std::uint32_t features = instance_features(scene, inst);
+        const FeatureMask features = instance_features(scene, inst);
         stream_features[inst.mesh] |= features & kVertexFeatures;
         for (int tex : sampled_textures(scene.materials[inst.material], features)) {
             used_textures.insert(tex);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "render/material_features.hpp"
 #include "render/render_stats.hpp"
 #include "scene/scene.hpp"
 #include "vk/buffer.hpp"
@@ -81,8 +82,11 @@ struct MaterialUniforms {
     float uv_transform[2 * scene::kSlotCount][4];
     // Per slot: the footprint filter's most taps (0: the slot's sampler alone).
     float footprint_taps[8];
+    // Surface detail: height scale (world units), parallax min and max steps, relief
+    // refinement steps.
+    float surface[4];
 };
-static_assert(sizeof(MaterialUniforms) == 256);
+static_assert(sizeof(MaterialUniforms) == 272);
 // `ripmap_table(texture index)` gives a texture's rip-map table index (or -1); `textures`
 // are the scene's (for each slot's footprint tap count).
 MaterialUniforms material_uniforms(const scene::Material& material,
@@ -90,7 +94,7 @@ MaterialUniforms material_uniforms(const scene::Material& material,
                                    const std::function<int(int)>& ripmap_table);
 
 // The scene textures a draw with `features` samples (-1 where a slot is unused).
-std::vector<int> sampled_textures(const scene::Material& material, std::uint32_t features);
+std::vector<int> sampled_textures(const scene::Material& material, FeatureMask features);
 
 struct GpuScene {
     std::vector<std::optional<GpuMesh>> meshes;       // indexed like Scene::meshes

@@ -3,7 +3,7 @@
 namespace texel::render {
 namespace {
 struct FeatureName {
-    std::uint32_t bit;
+    FeatureMask bit;
     const char* name;
 };
 constexpr FeatureName kFeatures[] = {
@@ -24,6 +24,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureAlphaBlend, "ALPHA_BLEND"},
     {kFeatureUnlit, "UNLIT"},
     {kFeatureEnvironment, "ENVIRONMENT"},
+    {kFeatureHeight, "HEIGHT"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -39,8 +40,8 @@ constexpr const char* kFilterLabels[] = {"", "BICUBIC_BSPLINE", "CATMULL_ROM", "
 
 // Adds a slot view (the slot's texture is then sampled even where shading would not read
 // it) and each sampled slot's filter, from its texture's sampler.
-std::uint32_t with_slot_filters(const scene::Scene& scene, const scene::Material& material,
-                                std::uint32_t f, DebugView view) {
+FeatureMask with_slot_filters(const scene::Scene& scene, const scene::Material& material,
+                              FeatureMask f, DebugView view) {
     const int view_slot = static_cast<int>(view) - static_cast<int>(DebugView::BaseColor);
     for (const MaterialTexture& t : kMaterialTextures) {
         const int tex = material.texture(t.slot);
@@ -82,9 +83,9 @@ SlotFilter sampler_slot_filter(const scene::Sampler& s) {
     return SlotFilter::Hardware;
 }
 
-std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material,
-                                DebugView view) {
-    std::uint32_t f = 0;
+FeatureMask material_features(const scene::Scene& scene, const scene::Material& material,
+                              DebugView view) {
+    FeatureMask f = 0;
     switch (material.alpha_mode) {
         case scene::AlphaMode::Opaque:
             break;
@@ -142,6 +143,10 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
     if (material.chrome > 0.0f && view == DebugView::None) {
         f |= kFeatureEnvironment;
     }
+    if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
+        view == DebugView::None) {
+        f |= kFeatureHeight | surface_bits(material.surface);
+    }
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;
         if (view == DebugView::MipLevel) {
@@ -151,9 +156,9 @@ std::uint32_t material_features(const scene::Scene& scene, const scene::Material
     return with_slot_filters(scene, material, f, view);
 }
 
-std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance,
-                                DebugView view) {
-    std::uint32_t f = material_features(scene, scene.materials[instance.material], view);
+FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& instance,
+                              DebugView view) {
+    FeatureMask f = material_features(scene, scene.materials[instance.material], view);
     const scene::Mesh& mesh = scene.meshes[instance.mesh];
     if (!mesh.colors.empty()) {
         f |= kFeatureVertexColor;
@@ -164,7 +169,7 @@ std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance
     return f;
 }
 
-shader::Defines feature_defines(std::uint32_t features) {
+shader::Defines feature_defines(FeatureMask features) {
     shader::Defines d;
     for (const auto& f : kFeatures) {
         if (features & f.bit) {
@@ -177,10 +182,16 @@ shader::Defines feature_defines(std::uint32_t features) {
             d.emplace_back(std::string(t.name) + "_FILTER", kFilterDefines[filter]);
         }
     }
+    if (features & kFeatureHeight) {
+        static constexpr const char* kSurfaceDefines[] = {
+            "SURFACE_FLAT",  "SURFACE_BUMP",      "SURFACE_PARALLAX_OFFSET", "SURFACE_PARALLAX_LIMITED",
+            "SURFACE_STEEP", "SURFACE_OCCLUSION", "SURFACE_RELIEF"};
+        d.emplace_back("SURFACE", kSurfaceDefines[static_cast<int>(surface_of(features)) % 7]);
+    }
     return d;
 }
 
-std::string feature_label(std::uint32_t features) {
+std::string feature_label(FeatureMask features) {
     std::string s;
     for (const auto& f : kFeatures) {
         if (features & f.bit) {
@@ -196,10 +207,13 @@ std::string feature_label(std::uint32_t features) {
             s += (s.empty() ? "" : "|") + std::string(t.name) + "_" + kFilterLabels[filter];
         }
     }
+    if (features & kFeatureHeight) {
+        s += std::string("|SURFACE_") + scene::surface_name(surface_of(features));
+    }
     return s.empty() ? "none" : s;
 }
 
-std::vector<vk::DescriptorBinding> material_set_bindings(std::uint32_t features) {
+std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features) {
     std::vector<vk::DescriptorBinding> bindings;
     for (const MaterialBuffer& b : kMaterialBuffers) {
         if (b.feature == 0 || (features & b.feature)) {
@@ -210,6 +224,10 @@ std::vector<vk::DescriptorBinding> material_set_bindings(std::uint32_t features)
         if (features & t.feature) {
             bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, t.stages});
         }
+    }
+    if (features & kFeatureHeight) {
+        bindings.push_back(
+            {kHeightBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
     }
     return bindings;
 }

@@ -14,35 +14,50 @@
 
 namespace texel::render {
 
-enum MaterialFeature : std::uint32_t {
-    kFeatureBaseColorTexture = 1u << 0,
+// A draw's feature set: every bit below, and the slot-filter fields.
+using FeatureMask = std::uint64_t;
+
+enum MaterialFeature : std::uint64_t {
+    kFeatureBaseColorTexture = 1ull << 0,
     // Some slot reads with the footprint filter (its Hardware slots with a tap count in the
     // material block, Material::footprint_taps; the others keep the sampler).
-    kFeatureFootprint = 1u << 1,
+    kFeatureFootprint = 1ull << 1,
     // The material mirrors the environment (Material::chrome > 0); the lookup method is a
     // define of its own (ENV_CUBE, ENV_PROXY, ENV_SPHERE, ENV_PARABOLOID; set 2, binding 0).
-    kFeatureEnvironment = 1u << 2,
-    kFeatureMipLevelView = 1u << 3,  // debug: colour by the mip level sampled
-    kFeatureRipmap = 1u << 4,  // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
-    kFeaturePbr = 1u << 5,     // metallic-roughness shading
-    kFeatureMetallicRoughnessTexture = 1u << 6,  // set 1, binding 3
-    kFeatureNormalMap = 1u << 7,          // set 1, binding 4; reads the tangent vertex stream
-    kFeatureOcclusionTexture = 1u << 8,   // set 1, binding 5
-    kFeatureEmissive = 1u << 9,           // a non-zero emissive factor
-    kFeatureEmissiveTexture = 1u << 10,   // set 1, binding 6
-    kFeatureVertexColor = 1u << 11,       // the mesh has COLOR_0: vertex stream 2
-    kFeatureTextureTransform = 1u << 12,  // some slot has a KHR_texture_transform
-    kFeatureUv1 = 1u << 13,               // some slot reads TEXCOORD_1: vertex stream 3
-    kFeatureAlphaMask = 1u << 14,         // discard below the cutoff
-    kFeatureAlphaBlend = 1u << 15,        // blended pipeline, no depth writes, drawn last
-    kFeatureUnlit = 1u << 16,             // KHR_materials_unlit
+    kFeatureEnvironment = 1ull << 2,
+    kFeatureMipLevelView = 1ull << 3,  // debug: colour by the mip level sampled
+    kFeatureRipmap = 1ull << 4,  // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
+    kFeaturePbr = 1ull << 5,     // metallic-roughness shading
+    kFeatureMetallicRoughnessTexture = 1ull << 6,  // set 1, binding 3
+    kFeatureNormalMap = 1ull << 7,          // set 1, binding 4; reads the tangent vertex stream
+    kFeatureOcclusionTexture = 1ull << 8,   // set 1, binding 5
+    kFeatureEmissive = 1ull << 9,           // a non-zero emissive factor
+    kFeatureEmissiveTexture = 1ull << 10,   // set 1, binding 6
+    kFeatureVertexColor = 1ull << 11,       // the mesh has COLOR_0: vertex stream 2
+    kFeatureTextureTransform = 1ull << 12,  // some slot has a KHR_texture_transform
+    kFeatureUv1 = 1ull << 13,               // some slot reads TEXCOORD_1: vertex stream 3
+    kFeatureAlphaMask = 1ull << 14,         // discard below the cutoff
+    kFeatureAlphaBlend = 1ull << 15,        // blended pipeline, no depth writes, drawn last
+    kFeatureUnlit = 1ull << 16,             // KHR_materials_unlit
     // Bits 17..26: each texture slot's SlotFilter, two bits per slot (slot_filter_bits).
-    kFeatureViewBaseColor = 1u << 27,  // debug: output the base-colour slot's filtered value
-    kFeatureViewMetallicRoughness = 1u << 28,
-    kFeatureViewNormal = 1u << 29,
-    kFeatureViewOcclusion = 1u << 30,
-    kFeatureViewEmissive = 1u << 31,
+    kFeatureViewBaseColor = 1ull << 27,  // debug: output the base-colour slot's filtered value
+    kFeatureViewMetallicRoughness = 1ull << 28,
+    kFeatureViewNormal = 1ull << 29,
+    kFeatureViewOcclusion = 1ull << 30,
+    kFeatureViewEmissive = 1ull << 31,
+    // A height texture (scene::Material::height_texture, set 1 binding 7) shapes the surface
+    // as Material::surface says (the SURFACE define; shaders/include/surface.glsl).
+    kFeatureHeight = 1ull << 32,
+    // Bits 33..35: the scene::Surface (surface_bits).
 };
+inline constexpr std::uint32_t kSurfaceShift = 33;
+constexpr FeatureMask surface_bits(scene::Surface s) {
+    return static_cast<FeatureMask>(s) << kSurfaceShift;
+}
+constexpr scene::Surface surface_of(FeatureMask features) {
+    return static_cast<scene::Surface>((features >> kSurfaceShift) & 7u);
+}
+inline constexpr std::uint32_t kHeightBinding = 7;
 
 // How a texture slot is filtered in the shader, on top of its sampler
 // (shaders/include/texture_filter.glsl):
@@ -58,11 +73,11 @@ enum class SlotFilter : std::uint32_t {
     Ripmap = 3
 };
 inline constexpr std::uint32_t kSlotFilterShift = 17;
-constexpr std::uint32_t slot_filter_bits(scene::TextureSlot slot, SlotFilter filter) {
-    return static_cast<std::uint32_t>(filter)
+constexpr FeatureMask slot_filter_bits(scene::TextureSlot slot, SlotFilter filter) {
+    return static_cast<FeatureMask>(filter)
            << (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot));
 }
-constexpr SlotFilter slot_filter(std::uint32_t features, scene::TextureSlot slot) {
+constexpr SlotFilter slot_filter(FeatureMask features, scene::TextureSlot slot) {
     return static_cast<SlotFilter>(
         (features >> (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot))) & 3u);
 }
@@ -74,7 +89,7 @@ SlotFilter sampler_slot_filter(const scene::Sampler& sampler);
 // Every binding of the material set is in these tables (its layout and its writes both come
 // from them, and so do the stages that read each binding).
 struct MaterialTexture {
-    std::uint32_t feature;
+    FeatureMask feature;
     std::uint32_t binding;
     scene::TextureSlot slot;
     const char* name;
@@ -95,7 +110,7 @@ inline constexpr MaterialTexture kMaterialTextures[] = {
 };
 // Buffers of the material set; feature 0: every material has it.
 struct MaterialBuffer {
-    std::uint32_t feature;
+    FeatureMask feature;
     std::uint32_t binding;
     VkDescriptorType type;
     VkShaderStageFlags stages;
@@ -108,14 +123,14 @@ inline constexpr MaterialBuffer kMaterialBuffers[] = {
      VK_SHADER_STAGE_FRAGMENT_BIT},
 };
 // The material set's bindings for a draw with `features`.
-std::vector<vk::DescriptorBinding> material_set_bindings(std::uint32_t features);
+std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features);
 // Set 0 of every scene pipeline: the view's frame block at a dynamic offset.
 inline constexpr vk::DescriptorBinding kFrameBindings[] = {
     {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
      VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
 
 // The features that change the vertex shader and the vertex input (the streams read).
-inline constexpr std::uint32_t kVertexFeatures =
+inline constexpr FeatureMask kVertexFeatures =
     kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
 
 // Debug views that replace shading (RenderSettings::debug_view). MipLevel colours the base
@@ -132,16 +147,16 @@ enum class DebugView : std::uint8_t {
     Emissive
 };
 
-std::uint32_t material_features(const scene::Scene& scene, const scene::Material& material,
+FeatureMask material_features(const scene::Scene& scene, const scene::Material& material,
                                 DebugView view = DebugView::None);
 // The material's features with those the mesh decides: vertex colour when it has COLOR_0,
 // the second coordinate set only when it has TEXCOORD_1 (otherwise set 0 is read).
-std::uint32_t instance_features(const scene::Scene& scene, const scene::Instance& instance,
+FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& instance,
                                 DebugView view = DebugView::None);
 // HAVE_* = 1 for each bit, and SLOT_FILTER = FILTER_* for each slot filter other than
 // Hardware (e.g. BASE_COLOR_FILTER = FILTER_RIPMAP).
-shader::Defines feature_defines(std::uint32_t features);
+shader::Defines feature_defines(FeatureMask features);
 // "BASE_COLOR_TEXTURE|...|BASE_COLOR_RIPMAP" or "none".
-std::string feature_label(std::uint32_t features);
+std::string feature_label(FeatureMask features);
 
 }  // namespace texel::render

@@ -21,7 +21,7 @@ namespace texel::render {
 // modules (program_id of their files and defines); the rest is fixed-function state.
 struct PipelineKey {
     std::uint64_t program = 0;
-    std::uint32_t features = 0;      // material feature bits (scene pipelines)
+    std::uint64_t features = 0;      // material feature bits (scene pipelines)
     std::uint32_t stages = 0;        // VkShaderStageFlags, tessellation included
     std::uint32_t vertex_input = 0;  // PipelineKey::kNoVertices or kSceneVertices
     std::uint32_t topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
@@ -35,6 +35,7 @@ struct PipelineKey {
     std::uint32_t cull = VK_CULL_MODE_BACK_BIT;  // the default; scene draws set it per draw
     std::uint32_t blend = 0;                     // 0 none, 1 "over"
     std::uint32_t polygon_mode = VK_POLYGON_MODE_FILL;
+    std::uint32_t reserved = 0;  // keeps the size a multiple of 8 (no tail padding)
 
     static constexpr std::uint32_t kNoVertices = 0;
     static constexpr std::uint32_t kSceneVertices = 1;  // scene::Vertex + optional streams

@@ -136,7 +136,7 @@ Result<PipelineEntry> Renderer::Impl::finish_pipeline(PipelineEntry e,
     return e;
 }
 
-Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(std::uint32_t features,
+Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features,
                                                             const char* env_define,
                                                             const View& view, RenderStats& stats) {
     const shader::Defines vertex_defines = feature_defines(features & kVertexFeatures);

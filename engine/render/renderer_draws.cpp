@@ -13,7 +13,7 @@
 namespace texel::render {
 
 Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int material,
-                                                     std::uint32_t features,
+                                                     FeatureMask features,
                                                      const PipelineEntry& pipeline) {
     VkDescriptorSet& set = p.material_sets[{material, features}];
     if (set != VK_NULL_HANDLE) {
@@ -40,6 +40,16 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
             w.sampled(mt.binding, t.texture->image.view(), t.sampler);
         }
     }
+    if (features & kFeatureHeight) {
+        const int index = m.height_texture;
+        if (index < 0 || !p.gpu.textures[index]) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "scene " + p.scene->name + ": material " + std::to_string(material) +
+                                  " reads a height texture that was not uploaded");
+        }
+        const GpuTexture& t = *p.gpu.textures[index];
+        w.sampled(kHeightBinding, t.texture->image.view(), t.sampler);
+    }
     w.update(ctx.device());
     return set;
 }
@@ -60,7 +70,7 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
             continue;
         }
         const scene::Instance& inst = scene.instances[i];
-        const std::uint32_t features = instance_features(scene, inst, debug_view);
+        const FeatureMask features = instance_features(scene, inst, debug_view);
         // A mirror reads its dynamic probe, the view's map, or the static cube.
         const char* env_define = "";
         VkDescriptorSet env_set = VK_NULL_HANDLE;

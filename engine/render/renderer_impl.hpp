@@ -46,7 +46,7 @@ struct Draw {
     std::size_t instance;  // kSkyboxDraw: the skybox, between the opaque and blended draws
     const PipelineEntry* pipeline;
     VkDescriptorSet material_set;  // the skybox: its environment set
-    std::uint32_t features;
+    FeatureMask features;
     VkDescriptorSet environment_set = VK_NULL_HANDLE;  // set 2 of mirror materials
 };
 inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
@@ -104,7 +104,7 @@ public:
     double upload_ms = 0.0;
     vk::DescriptorAllocator descriptors;
     // One material set per (material, feature set) drawn.
-    std::map<std::pair<int, std::uint32_t>, VkDescriptorSet> material_sets;
+    std::map<std::pair<int, FeatureMask>, VkDescriptorSet> material_sets;
     // Each mesh's bounding-box centre (blended draws are sorted by its view depth).
     std::vector<glm::vec3> mesh_centres;
     // Environment mapping: the scene's environment cube (made when first needed), the
@@ -154,10 +154,10 @@ struct Renderer::Impl {
     // Creates the pipeline of `desc` into `e` and counts it (`timer` started with the build).
     Result<PipelineEntry> finish_pipeline(PipelineEntry e, const GraphicsPipelineDesc& desc,
                                           const Timer& timer, RenderStats& stats);
-    Result<const PipelineEntry*> scene_pipeline(std::uint32_t features, const char* env_define,
+    Result<const PipelineEntry*> scene_pipeline(FeatureMask features, const char* env_define,
                                                 const View& view, RenderStats& stats);
     Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, RenderStats& stats);
-    Result<VkDescriptorSet> material_set(PreparedScene& p, int material, std::uint32_t features,
+    Result<VkDescriptorSet> material_set(PreparedScene& p, int material, FeatureMask features,
                                          const PipelineEntry& pipeline);
     Result<std::vector<Draw>> draw_list(PreparedScene& p, const View& view, DebugView debug_view,
                                         const EnvironmentBinding* env, RenderStats& stats);

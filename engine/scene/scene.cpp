@@ -55,6 +55,19 @@ bool Scene::has_reflections() const {
     return false;
 }
 
+const char* surface_name(Surface s) {
+    switch (s) {
+        case Surface::Flat: return "flat";
+        case Surface::Bump: return "bump";
+        case Surface::ParallaxOffset: return "parallax-offset";
+        case Surface::ParallaxLimited: return "parallax-limited";
+        case Surface::Steep: return "steep";
+        case Surface::Occlusion: return "occlusion";
+        case Surface::Relief: return "relief";
+    }
+    return "?";
+}
+
 std::uint32_t Environment::resolved_face_size() const {
     if (face_size > 0) {
         return face_size;

@@ -129,6 +129,25 @@ enum class AlphaMode : std::uint8_t { Opaque, Mask, Blend };
 //   visibility, Schlick Fresnel, Lambert diffuse (shaders/include/pbr.glsl).
 enum class Shading : std::uint8_t { BlinnPhong, MetallicRoughness };
 
+// How a material's height texture (Material::height_texture: R, 0..1 times height_scale
+// world units above the surface) shapes it (shaders/include/surface.glsl):
+//   Flat: not read. Bump: the shading normal from the height's derivatives (the lecture's
+//   perturbed normal, in its surface-gradient form: no stored tangents, mirrored UVs fine).
+//   ParallaxOffset: coordinates shifted by h V.xy / V.z; ParallaxLimited: by h V.xy
+//   (offset limiting); Steep: a linear search along the view ray; Occlusion: the same,
+//   interpolated between the last two steps; Relief: the same, then binary refinement.
+//   The parallax modes also bump-shade at the coordinates they find.
+enum class Surface : std::uint8_t {
+    Flat,
+    Bump,
+    ParallaxOffset,
+    ParallaxLimited,
+    Steep,
+    Occlusion,
+    Relief
+};
+const char* surface_name(Surface s);
+
 struct Material {
     std::string name;
     Shading shading = Shading::BlinnPhong;
@@ -148,6 +167,15 @@ struct Material {
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool unlit = false;  // KHR_materials_unlit: base colour only, no lighting
+    // Surface detail (Surface): the height texture (-1 none), read with the base colour's
+    // coordinates; its scale in world units; the parallax search's step counts (from
+    // min_steps seen head-on to max_steps at grazing angles) and relief's binary steps.
+    int height_texture = -1;
+    float height_scale = 0.05f;
+    Surface surface = Surface::Flat;
+    std::uint32_t parallax_min_steps = 8;
+    std::uint32_t parallax_max_steps = 32;
+    std::uint32_t parallax_refine = 5;
     // Environment mapping: the shaded colour mixed with the environment seen in the
     // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.
     float chrome = 0.0f;

@@ -24,6 +24,9 @@ layout(set = 1, binding = 0, std140) uniform Material {
     // Per slot (x, y, z, w of [0], then x of [1]): the footprint filter's most taps, 0 for
     // the slot's sampler alone.
     vec4 footprint_taps[2];
+    // Surface detail: x = height scale (world units), y, z = parallax min and max steps,
+    // w = relief refinement steps.
+    vec4 surface;
 } material;
 
 #ifdef HAVE_BASE_COLOR_TEXTURE
@@ -40,6 +43,10 @@ layout(set = 1, binding = 4) uniform sampler2D normal_texture;  // UNORM, tangen
 
 #ifdef HAVE_OCCLUSION_TEXTURE
 layout(set = 1, binding = 5) uniform sampler2D occlusion_texture;  // UNORM: R occlusion
+#endif
+
+#ifdef HAVE_HEIGHT
+layout(set = 1, binding = 7) uniform sampler2D height_texture;  // UNORM: R height 0..1
 #endif
 
 #ifdef HAVE_EMISSIVE_TEXTURE
