@@ -183,9 +183,13 @@ shader::Defines feature_defines(FeatureMask features) {
         }
     }
     if (features & kFeatureHeight) {
-        static constexpr const char* kSurfaceDefines[] = {
-            "SURFACE_FLAT",  "SURFACE_BUMP",      "SURFACE_PARALLAX_OFFSET", "SURFACE_PARALLAX_LIMITED",
-            "SURFACE_STEEP", "SURFACE_OCCLUSION", "SURFACE_RELIEF"};
+        static constexpr const char* kSurfaceDefines[] = {"SURFACE_FLAT",
+                                                          "SURFACE_BUMP",
+                                                          "SURFACE_PARALLAX_OFFSET",
+                                                          "SURFACE_PARALLAX_LIMITED",
+                                                          "SURFACE_STEEP",
+                                                          "SURFACE_OCCLUSION",
+                                                          "SURFACE_RELIEF"};
         d.emplace_back("SURFACE", kSurfaceDefines[static_cast<int>(surface_of(features)) % 7]);
     }
     return d;
@@ -226,8 +230,8 @@ std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features) {
         }
     }
     if (features & kFeatureHeight) {
-        bindings.push_back(
-            {kHeightBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT});
+        bindings.push_back({kHeightBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                            VK_SHADER_STAGE_FRAGMENT_BIT});
     }
     return bindings;
 }

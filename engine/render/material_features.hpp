@@ -26,8 +26,9 @@ enum MaterialFeature : std::uint64_t {
     // define of its own (ENV_CUBE, ENV_PROXY, ENV_SPHERE, ENV_PARABOLOID; set 2, binding 0).
     kFeatureEnvironment = 1ull << 2,
     kFeatureMipLevelView = 1ull << 3,  // debug: colour by the mip level sampled
-    kFeatureRipmap = 1ull << 4,  // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
-    kFeaturePbr = 1ull << 5,     // metallic-roughness shading
+    kFeatureRipmap =
+        1ull << 4,            // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
+    kFeaturePbr = 1ull << 5,  // metallic-roughness shading
     kFeatureMetallicRoughnessTexture = 1ull << 6,  // set 1, binding 3
     kFeatureNormalMap = 1ull << 7,          // set 1, binding 4; reads the tangent vertex stream
     kFeatureOcclusionTexture = 1ull << 8,   // set 1, binding 5
@@ -148,11 +149,11 @@ enum class DebugView : std::uint8_t {
 };
 
 FeatureMask material_features(const scene::Scene& scene, const scene::Material& material,
-                                DebugView view = DebugView::None);
+                              DebugView view = DebugView::None);
 // The material's features with those the mesh decides: vertex colour when it has COLOR_0,
 // the second coordinate set only when it has TEXCOORD_1 (otherwise set 0 is read).
 FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& instance,
-                                DebugView view = DebugView::None);
+                              DebugView view = DebugView::None);
 // HAVE_* = 1 for each bit, and SLOT_FILTER = FILTER_* for each slot filter other than
 // Hardware (e.g. BASE_COLOR_FILTER = FILTER_RIPMAP).
 shader::Defines feature_defines(FeatureMask features);

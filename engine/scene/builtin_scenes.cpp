@@ -21,9 +21,23 @@ Scene single_object(std::string name, Mesh mesh, Texture texture) {
     return s;
 }
 
+// Every built-in object carries a height texture for the surface modes (--surface); it is
+// uploaded only when a mode reads it.
+void add_height(Scene& s, std::string name, image::Image pixels, float scale) {
+    Texture t{std::move(name), std::move(pixels), image::TexelFormat::Rgba8Unorm};
+    s.textures.push_back(std::move(t));
+    for (Material& m : s.materials) {
+        if (!m.unlit) {
+            m.height_texture = static_cast<int>(s.textures.size()) - 1;
+            m.height_scale = scale;
+        }
+    }
+}
+
 Scene sphere_scene() {
     Scene s =
         single_object("sphere", make_uv_sphere(1.0f, 64, 32), {"lat_long", lat_long_texture(512)});
+    add_height(s, "dimples", dimple_height_texture(512, 256, 96, 48), 0.01f);
     s.camera.pose = math::orbit(glm::vec3(0.0f), 25.0f, 20.0f, 3.2f);
     return s;
 }
@@ -32,6 +46,7 @@ Scene plane_scene() {
     Texture tex{"checker",
                 checker_texture(256, 256, 8, 8, {0.9f, 0.9f, 0.88f}, {0.1f, 0.1f, 0.12f})};
     Scene s = single_object("plane", make_plane(40.0f, 20.0f), std::move(tex));
+    add_height(s, "tiles", tile_height_texture(256, 8), 0.08f);
     s.materials[0].specular = 0.1f;
     s.camera.pose = {{0.0f, 1.0f, 4.0f}, {0.0f, 0.0f, -6.0f}, {0.0f, 1.0f, 0.0f}};
     s.camera.fov_y_deg = 60.0f;
@@ -42,6 +57,7 @@ Scene plane_scene() {
 Scene cube_scene() {
     Scene s =
         single_object("cube", make_cube(1.2f), {"marked_checker", marked_checker_texture(256, 4)});
+    add_height(s, "tiles", tile_height_texture(256, 4), 0.06f);
     s.camera.pose = math::orbit(glm::vec3(0.0f), 35.0f, 28.0f, 3.4f);
     return s;
 }
@@ -51,6 +67,7 @@ Scene checker_object(std::string name, Mesh mesh, float distance) {
     Texture tex{"checker",
                 checker_texture(256, 256, 8, 8, {0.92f, 0.9f, 0.85f}, {0.15f, 0.3f, 0.5f})};
     Scene s = single_object(std::move(name), std::move(mesh), std::move(tex));
+    add_height(s, "tiles", tile_height_texture(256, 8), 0.03f);
     s.camera.pose = math::orbit(glm::vec3(0.0f), 20.0f, 30.0f, distance);
     return s;
 }

@@ -1,5 +1,6 @@
 #include "scene/procedural.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace texel::scene {
@@ -127,6 +128,71 @@ image::Image text_like_texture(std::uint32_t size) {
                     }
                 }
             }
+        }
+    }
+    return img;
+}
+
+namespace {
+
+// A hash of a cell to a point in [0.2, 0.8]^2 of it (the same every run).
+glm::vec2 cell_point(std::int64_t cx, std::int64_t cy) {
+    std::uint64_t h = static_cast<std::uint64_t>(cx) * 0x9E3779B97F4A7C15ull ^
+                      static_cast<std::uint64_t>(cy) * 0xC2B2AE3D27D4EB4Full;
+    h ^= h >> 29;
+    h *= 0xBF58476D1CE4E5B9ull;
+    h ^= h >> 32;
+    const float a = static_cast<float>(h & 0xFFFF) / 65535.0f;
+    const float b = static_cast<float>((h >> 16) & 0xFFFF) / 65535.0f;
+    return glm::vec2(0.2f + 0.6f * a, 0.2f + 0.6f * b);
+}
+
+void set_grey(image::Image& img, std::uint32_t x, std::uint32_t y, float v) {
+    for (std::uint32_t c = 0; c < 3; ++c) {
+        img.set(x, y, c, v);
+    }
+    img.set(x, y, 3, 1.0f);
+}
+
+}  // namespace
+
+image::Image dimple_height_texture(std::uint32_t width, std::uint32_t height, std::uint32_t cells_x,
+                                   std::uint32_t cells_y) {
+    image::Image img(width, height, 4, image::PixelType::U8);
+    const auto nx = static_cast<std::int64_t>(cells_x), ny = static_cast<std::int64_t>(cells_y);
+    for (std::uint32_t y = 0; y < height; ++y) {
+        for (std::uint32_t x = 0; x < width; ++x) {
+            const glm::vec2 p((x + 0.5f) / width * cells_x, (y + 0.5f) / height * cells_y);
+            const auto cx = static_cast<std::int64_t>(std::floor(p.x));
+            const auto cy = static_cast<std::int64_t>(std::floor(p.y));
+            float nearest = 10.0f;
+            for (std::int64_t j = -1; j <= 1; ++j) {
+                for (std::int64_t i = -1; i <= 1; ++i) {
+                    // Wrapped cell indices: the pattern repeats across the image's edges.
+                    const std::int64_t wx = ((cx + i) % nx + nx) % nx;
+                    const std::int64_t wy = ((cy + j) % ny + ny) % ny;
+                    const glm::vec2 q = glm::vec2(cx + i, cy + j) + cell_point(wx, wy);
+                    nearest = std::min(nearest, glm::length(p - q));
+                }
+            }
+            // A cup of radius 0.35 cells: depth 1 at its centre, 0 on the rim.
+            const float t = std::clamp(nearest / 0.35f, 0.0f, 1.0f);
+            set_grey(img, x, y, 1.0f - 0.8f * (1.0f - t * t) * (1.0f - t * t));
+        }
+    }
+    return img;
+}
+
+image::Image tile_height_texture(std::uint32_t size, std::uint32_t cells) {
+    image::Image img(size, size, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < size; ++y) {
+        for (std::uint32_t x = 0; x < size; ++x) {
+            const glm::vec2 p((x + 0.5f) / size * cells, (y + 0.5f) / size * cells);
+            const glm::vec2 f = p - glm::floor(p);
+            // Distance to the tile's edge, in cells: grooves 0.06 wide, bevels 0.1.
+            const float edge = std::min(std::min(f.x, 1.0f - f.x), std::min(f.y, 1.0f - f.y));
+            const float v = std::clamp((edge - 0.03f) / 0.1f, 0.0f, 1.0f);
+            set_grey(img, x, y, v * v * (3.0f - 2.0f * v));
         }
     }
     return img;

@@ -30,4 +30,13 @@ image::Image magnification_texture();
 // from a fixed seed (the same image every run).
 image::Image text_like_texture(std::uint32_t size);
 
+// Height maps (4-channel U8, the height in every colour channel, linear 0..1, 1 high),
+// seamless when repeated:
+// Dimples: the peel of an orange; jittered pits, `cells_x` x `cells_y` of them, each a
+// smooth cup between flat rims (from a fixed seed).
+image::Image dimple_height_texture(std::uint32_t width, std::uint32_t height, std::uint32_t cells_x,
+                                   std::uint32_t cells_y);
+// Tiles: `cells` x `cells` raised squares with rounded edges and grooves between them.
+image::Image tile_height_texture(std::uint32_t size, std::uint32_t cells);
+
 }  // namespace texel::scene

@@ -57,13 +57,20 @@ bool Scene::has_reflections() const {
 
 const char* surface_name(Surface s) {
     switch (s) {
-        case Surface::Flat: return "flat";
-        case Surface::Bump: return "bump";
-        case Surface::ParallaxOffset: return "parallax-offset";
-        case Surface::ParallaxLimited: return "parallax-limited";
-        case Surface::Steep: return "steep";
-        case Surface::Occlusion: return "occlusion";
-        case Surface::Relief: return "relief";
+        case Surface::Flat:
+            return "flat";
+        case Surface::Bump:
+            return "bump";
+        case Surface::ParallaxOffset:
+            return "parallax-offset";
+        case Surface::ParallaxLimited:
+            return "parallax-limited";
+        case Surface::Steep:
+            return "steep";
+        case Surface::Occlusion:
+            return "occlusion";
+        case Surface::Relief:
+            return "relief";
     }
     return "?";
 }

@@ -276,6 +276,27 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->check(CLI::IsMember({"cube", "sphere", "paraboloid", "dynamic", "traced"}))
         ->capture_default_str();
     render
+        ->add_option("--surface", r.surface,
+                     "Surface detail from the height map: flat, bump (normal from the height's "
+                     "derivatives), parallax-offset, parallax-limited (offset limiting), steep, "
+                     "occlusion (parallax occlusion mapping), relief")
+        ->check(CLI::IsMember({"flat", "bump", "parallax-offset", "parallax-limited", "steep",
+                               "occlusion", "relief"}));
+    render->add_option("--height", r.height,
+                       "Height map (single channel used: R; 8 or 16 bit) replacing every "
+                       "material's; white is high");
+    render->add_option("--height-scale", r.height_scale, "Height of white above black, world units")
+        ->check(finite_range(0.0, 1e6));
+    render
+        ->add_option("--parallax-steps", r.parallax_steps,
+                     "steep, occlusion, relief: steps at grazing angles (a quarter of them "
+                     "head-on; default 32)")
+        ->check(CLI::Range(1u, 256u));
+    render
+        ->add_option("--parallax-refine", r.parallax_refine,
+                     "relief: binary refinement steps after the search (default 5)")
+        ->check(CLI::Range(0u, 32u));
+    render
         ->add_option("--trace-samples", r.trace_samples,
                      "--env-method traced: N x N stratified rays per pixel (1: one through the "
                      "centre, as the rasteriser samples at --msaa 1)")

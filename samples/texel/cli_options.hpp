@@ -103,6 +103,12 @@ struct RenderOptions {
     std::string env_method = "cube";  // cube, sphere, paraboloid, dynamic, traced
     std::string env_proxy;            // box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ
     std::uint32_t trace_samples = 1;  // --env-method traced: samples^2 rays per pixel
+    // Surface detail (texel/surface_options.hpp).
+    std::string surface;                           // "" keeps the scene's; flat, bump, parallax-...
+    std::string height;                            // a height map replacing every material's
+    std::optional<float> height_scale;             // world units
+    std::optional<std::uint32_t> parallax_steps;   // the most steps (grazing); a quarter head-on
+    std::optional<std::uint32_t> parallax_refine;  // relief's binary steps
     // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one
     // integer conversion (out_%03d.png); 0 = one render.
     std::uint32_t turntable = 0;

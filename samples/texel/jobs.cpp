@@ -29,6 +29,7 @@
 #include "scene/uv_generation.hpp"
 #include "texel/commands.hpp"
 #include "texel/environment_options.hpp"
+#include "texel/surface_options.hpp"
 #include "vk/context.hpp"
 
 namespace texel::cli {
@@ -98,6 +99,7 @@ struct Job {
     SceneRef ref;
     std::optional<scene::Sampler> filter;
     EnvironmentPlan env;
+    SurfacePlan surface;
     bool has_output = true;  // texel bench renders without writing
 };
 
@@ -149,6 +151,9 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto env = plan_environment(o);
     TEXEL_TRY(env);
     job.env = *env;
+    auto surface = plan_surface(o);
+    TEXEL_TRY(surface);
+    job.surface = *surface;
     if (!o.background.empty() && o.background != "environment") {
         auto b = parse_background(o.background);
         TEXEL_TRY(b);
@@ -394,6 +399,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     auto loaded = std::make_unique<Loaded>();
     loaded->scene = std::move(*scene);
     TEXEL_TRY(adjust_scene(job, loaded->scene));
+    TEXEL_TRY(apply_surface(job.surface, loaded->scene));
     TEXEL_TRY(apply_environment(job.env, loaded->scene));
     loaded->load_ms = timer.elapsed_ms();
     *load_ms = loaded->load_ms;
@@ -697,6 +703,18 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.env_method);
         } else if (key == "env-proxy") {
             s = text(o.env_proxy);
+        } else if (key == "surface") {
+            s = text(o.surface);
+        } else if (key == "height") {
+            s = text(o.height);
+        } else if (key == "height-scale") {
+            s = number(o.height_scale);
+        } else if (key == "parallax-steps" || key == "parallax-refine") {
+            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 256) {
+                return bad(key, "a step count");
+            }
+            (key == "parallax-steps" ? o.parallax_steps : o.parallax_refine) =
+                value.get<std::uint32_t>();
         } else if (key == "trace-samples") {
             if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 16) {
                 return bad(key, "1..16");

@@ -41,12 +41,20 @@ layout(location = 5) in vec2 v_uv1;
 
 layout(location = 0) out vec4 out_color;
 
+#ifdef HAVE_HEIGHT
+#include <surface.glsl>
+#endif
+
+// Texture coordinate set 0 as every slot reads it: the vertex's, or where the parallax
+// modes moved it.
+vec2 g_uv;
+
 // The largest finite half: the HDR target never receives Inf.
 const float kMaxHalf = 65504.0;
 
 // The coordinates a texture slot reads: its set, then its transform.
 vec2 slot_uv(int slot) {
-    vec2 uv = v_uv;
+    vec2 uv = g_uv;
 #ifdef HAVE_UV1
     if (material.uv_transform[2 * slot].w > 0.5) {
         uv = v_uv1;
@@ -128,6 +136,24 @@ vec3 environment_reflection(vec3 n) {
 #endif
 
 void main() {
+    g_uv = v_uv;
+#ifdef HAVE_HEIGHT
+    // Derivatives first, in uniform control flow; the height slot reads the base colour's
+    // coordinates.
+    vec3 geometric_n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
+    if (!gl_FrontFacing) {
+        geometric_n = -geometric_n;
+    }
+    SurfaceFrame surface = surface_frame(v_world, slot_uv(kSlotBaseColor), geometric_n);
+#if SURFACE != SURFACE_BUMP
+    {
+        vec2 uv0 = slot_uv(kSlotBaseColor);
+        vec2 moved = parallax_uv(uv0, -view_ray(gl_FragCoord.xy), surface);
+        g_uv = v_uv + (moved - uv0);  // the same shift for every slot's coordinates
+    }
+#endif
+    vec3 bumped_n = bump_normal(slot_uv(kSlotBaseColor), surface);
+#endif
 #ifdef SLOT_VIEW
     out_color = vec4(SLOT_VIEW.rgb, 1.0);
     return;
@@ -165,6 +191,10 @@ void main() {
     return;
 #else
     vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
+#ifdef HAVE_HEIGHT
+    // Already facing the viewer's side (the turn below must not apply twice).
+    n = gl_FrontFacing ? bumped_n : -bumped_n;
+#endif
 #ifdef HAVE_NORMAL_MAP
     // Read in uniform control flow: the filters take screen-space derivatives.
     vec3 mapped = sample_slot(normal_texture, kSlotNormal, NORMAL_FILTER).xyz * 2.0 - 1.0;

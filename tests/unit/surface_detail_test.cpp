@@ -42,11 +42,13 @@ TEST(SurfaceDetail, BumpNormalMatchesTheDisplacedSurface) {
             worst = std::max(worst, std::acos(std::min(1.0, glm::dot(n, truth))));
             // The notes' version, + d_v (n x P_u):
             const glm::dvec3 nn = glm::normalize(glm::cross(p_u, p_v));
-            const glm::dvec3 wrong = glm::normalize(glm::cross(p_u, p_v) + d_u * glm::cross(nn, p_v) +
-                                                    d_v * glm::cross(nn, p_u));
-            worst_wrong_sign = std::max(worst_wrong_sign, std::acos(std::min(1.0, glm::dot(wrong, truth))));
+            const glm::dvec3 wrong = glm::normalize(
+                glm::cross(p_u, p_v) + d_u * glm::cross(nn, p_v) + d_v * glm::cross(nn, p_u));
+            worst_wrong_sign =
+                std::max(worst_wrong_sign, std::acos(std::min(1.0, glm::dot(wrong, truth))));
             // The surface-gradient form is the same normal.
-            const glm::dvec3 g = glm::normalize(math::bump_normal_surface_gradient(p_u, p_v, d_u, d_v));
+            const glm::dvec3 g =
+                glm::normalize(math::bump_normal_surface_gradient(p_u, p_v, d_u, d_v));
             EXPECT_LT(glm::length(g - n), 1e-12);
         }
     }
@@ -70,7 +72,8 @@ TEST(SurfaceDetail, MirroredParameterisationGivesTheSameNormal) {
 TEST(SurfaceDetail, ViewInTextureUsesTheDualBasis) {
     // A sheared chart: P_u = (1, 0, 0), P_v = (1, 1, 0): a view along +x moves u by 1 per
     // unit and v by 0.
-    const glm::dvec3 v = math::view_in_texture({1, 0, 0}, {1, 1, 0}, glm::normalize(glm::dvec3(1, 0, 1)));
+    const glm::dvec3 v =
+        math::view_in_texture({1, 0, 0}, {1, 1, 0}, glm::normalize(glm::dvec3(1, 0, 1)));
     EXPECT_NEAR(v.x, std::sqrt(0.5), 1e-15);
     EXPECT_NEAR(v.y, 0.0, 1e-15);
     EXPECT_NEAR(v.z, std::sqrt(0.5), 1e-15);
@@ -80,8 +83,8 @@ TEST(SurfaceDetail, ParallaxHitOfALinearRampIsClosedForm) {
     // h(u, v) = u on [0, 1]: depth below the top is s (1 - u). Entering at u0 with the view
     // tilted along +u by (a, 0, c): u(t) = u0 - a/c t; the hit solves t = s (1 - u(t)).
     const double s = 0.1, a = 0.6, c = 0.8, u0 = 0.5;
-    const glm::dvec2 hit = math::parallax_hit([](glm::dvec2 uv) { return uv.x; }, {u0, 0.5},
-                                              {a, 0.0, c}, s);
+    const glm::dvec2 hit =
+        math::parallax_hit([](glm::dvec2 uv) { return uv.x; }, {u0, 0.5}, {a, 0.0, c}, s);
     const double t = s * (1.0 - u0) / (1.0 - s * a / c);
     EXPECT_NEAR(hit.x, u0 - a / c * t, 1e-10);
     EXPECT_NEAR(hit.y, 0.5, 1e-15);

@@ -1,0 +1,103 @@
+#include "texel/surface_options.hpp"
+
+#include <sstream>
+
+#include "image/texture_load.hpp"
+
+namespace texel::cli {
+
+Result<scene::Surface> parse_surface(const std::string& name) {
+    for (auto s : {scene::Surface::Flat, scene::Surface::Bump, scene::Surface::ParallaxOffset,
+                   scene::Surface::ParallaxLimited, scene::Surface::Steep,
+                   scene::Surface::Occlusion, scene::Surface::Relief}) {
+        if (name == scene::surface_name(s)) {
+            return s;
+        }
+    }
+    return make_error(ErrorCode::InvalidArgument,
+                      "--surface " + name +
+                          ": flat, bump, parallax-offset, parallax-limited, steep, occlusion "
+                          "or relief");
+}
+
+Result<SurfacePlan> plan_surface(const RenderOptions& o) {
+    SurfacePlan plan;
+    if (!o.surface.empty()) {
+        auto s = parse_surface(o.surface);
+        TEXEL_TRY(s);
+        plan.surface = *s;
+    }
+    plan.height = o.height;
+    plan.height_scale = o.height_scale;
+    plan.steps = o.parallax_steps;
+    plan.refine = o.parallax_refine;
+    if ((o.height_scale || o.parallax_steps || o.parallax_refine || !o.height.empty()) &&
+        (!plan.surface || *plan.surface == scene::Surface::Flat)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--height, --height-scale, --parallax-steps and --parallax-refine "
+                          "need --surface bump, parallax-offset, parallax-limited, steep, "
+                          "occlusion or relief");
+    }
+    if (o.height_scale && !(*o.height_scale >= 0.0f && *o.height_scale < 1e6f)) {
+        return make_error(ErrorCode::InvalidArgument, "--height-scale must be finite and >= 0");
+    }
+    return plan;
+}
+
+std::string surface_scene_key(const RenderOptions& o) {
+    std::ostringstream key;
+    key << o.surface << '\n'
+        << o.height << '\n'
+        << o.height_scale.value_or(-1.0f) << '\n'
+        << o.parallax_steps.value_or(0) << '\n'
+        << o.parallax_refine.value_or(99);
+    return key.str();
+}
+
+Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
+    if (!plan.surface) {
+        return ok_status();
+    }
+    int height = -1;
+    if (!plan.height.empty()) {
+        auto tex = image::load_texture(plan.height, image::TextureUsage::Data, 16384);
+        if (!tex.ok()) {
+            return make_error(tex.error().code, "--height " + tex.error().message);
+        }
+        scene::Texture t;
+        t.name = plan.height;
+        t.pixels = std::move(tex->pixels);
+        t.format = tex->format;
+        scene.textures.push_back(std::move(t));
+        height = static_cast<int>(scene.textures.size()) - 1;
+    }
+    bool any = false;
+    for (scene::Material& m : scene.materials) {
+        if (m.unlit) {
+            continue;
+        }
+        if (height >= 0) {
+            m.height_texture = height;
+        }
+        m.surface = *plan.surface;
+        if (plan.height_scale) {
+            m.height_scale = *plan.height_scale;
+        }
+        if (plan.steps) {
+            m.parallax_max_steps = *plan.steps;
+            m.parallax_min_steps = std::max(1u, *plan.steps / 4);
+        }
+        if (plan.refine) {
+            m.parallax_refine = *plan.refine;
+        }
+        any = any || m.height_texture >= 0;
+    }
+    if (*plan.surface != scene::Surface::Flat && !any) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--surface " + std::string(scene::surface_name(*plan.surface)) + ": " +
+                              scene.name + " has no height map; give one with --height FILE");
+    }
+    return ok_status();
+}
+
+}  // namespace texel::cli
