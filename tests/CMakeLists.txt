@@ -57,7 +57,8 @@ add_executable(texel_gpu_tests
   gpu/cli_batch_test.cpp
   gpu/stability_test.cpp
   gpu/environment_test.cpp
-  gpu/cli_environment_test.cpp)
+  gpu/cli_environment_test.cpp
+  gpu/surface_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_gpu_tests PRIVATE texel::cli texel::render texel::image texel::scene texel_test_scenes GTest::gtest
                       texel::warnings)

@@ -52,6 +52,8 @@ struct StabilityCase {
 const std::vector<StabilityCase>& stability_cases();
 // The environment-mapping cases (stability_environment.cpp), part of stability_cases().
 std::vector<StabilityCase> environment_stability_cases();
+// The surface-detail cases (stability_surface.cpp), part of stability_cases().
+std::vector<StabilityCase> surface_stability_cases();
 
 struct StabilityOutcome {
     const StabilityCase* c = nullptr;

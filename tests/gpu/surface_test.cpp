@@ -1,0 +1,165 @@
+// Surface detail on lavapipe with validation: a flat height field changes nothing, and
+// bump mapping against the true geometry: a dense mesh displaced by the same height field
+// on the CPU (one vertex per height texel, normals from the field) rendered by the same
+// engine.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gpu/gpu_fixture.hpp"
+#include "scene/primitives.hpp"
+#include "scene/procedural.hpp"
+
+namespace texel::test {
+namespace {
+
+double rmse(const image::Image& a, const image::Image& b) {
+    double sum = 0.0;
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const double d = a.get(x, y, c) - b.get(x, y, c);
+                sum += d * d;
+            }
+        }
+    }
+    return std::sqrt(sum / (3.0 * a.width() * a.height()));
+}
+
+// Bilinear, repeating, at level 0: the height as the GPU's sampler reads it.
+double height_at(const image::Image& h, double u, double v) {
+    const double x = u * h.width() - 0.5, y = v * h.height() - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    auto at = [&](long long i, long long j) {
+        const long long w = h.width(), hh = h.height();
+        return static_cast<double>(h.get(static_cast<std::uint32_t>((i % w + w) % w),
+                                         static_cast<std::uint32_t>((j % hh + hh) % hh), 0));
+    };
+    const auto i = static_cast<long long>(fx), j = static_cast<long long>(fy);
+    const double ax = x - fx, ay = y - fy;
+    return (1 - ax) * (1 - ay) * at(i, j) + ax * (1 - ay) * at(i + 1, j) +
+           (1 - ax) * ay * at(i, j + 1) + ax * ay * at(i + 1, j + 1);
+}
+
+// A 2x2 quad in the xz plane facing +y (uv 0..1 from (-x, -z) to (+x, +z)), its height map
+// and a camera 45 degrees above it.
+scene::Scene quad_scene(const image::Image& height, float scale) {
+    scene::Scene s;
+    s.name = "surface quad";
+    s.meshes.push_back(scene::make_quad(2.0f, {0, 0}, {1, 1}));
+    s.textures.push_back({"height", height, image::TexelFormat::Rgba8Unorm});
+    scene::Material m;
+    m.height_texture = 0;
+    m.height_scale = scale;
+    m.specular = 0.3f;
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.camera.pose = {{0.0f, 1.6f, 1.6f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = 50.0f;
+    s.lights[0].direction = glm::normalize(glm::vec3(-0.6f, 0.5f, 0.3f));
+    return s;
+}
+
+// The same quad as true geometry: n x n vertices displaced by scale * (h - 1) (the field
+// below the geometric surface, as the parallax modes place it; or, `displace` false, left
+// flat), normals from the field's central differences either way.
+scene::Mesh displaced_quad(const image::Image& height, float scale, std::uint32_t n,
+                           bool displace = true) {
+    scene::Mesh m;
+    auto field = [&](double u, double v) {
+        return glm::dvec3(-1.0 + 2.0 * u, scale * (height_at(height, u, v) - 1.0), -1.0 + 2.0 * v);
+    };
+    auto pos = [&](double u, double v) {
+        return displace ? field(u, v) : glm::dvec3(-1.0 + 2.0 * u, 0.0, -1.0 + 2.0 * v);
+    };
+    const double e = 0.25 / height.width();
+    for (std::uint32_t j = 0; j < n; ++j) {
+        for (std::uint32_t i = 0; i < n; ++i) {
+            const double u = static_cast<double>(i) / (n - 1), v = static_cast<double>(j) / (n - 1);
+            const glm::dvec3 du = field(u + e, v) - field(u - e, v);
+            const glm::dvec3 dv = field(u, v + e) - field(u, v - e);
+            const glm::dvec3 normal = glm::normalize(glm::cross(dv, du));
+            m.vertices.push_back({glm::vec3(pos(u, v)), glm::vec3(normal),
+                                  glm::vec2(static_cast<float>(u), static_cast<float>(v))});
+        }
+    }
+    for (std::uint32_t j = 0; j + 1 < n; ++j) {
+        for (std::uint32_t i = 0; i + 1 < n; ++i) {
+            const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+            m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
+        }
+    }
+    return m;
+}
+
+TEST_F(GpuTest, FlatHeightFieldChangesNothing) {
+    // A height field at its top everywhere: no gradient, no depth below the surface.
+    image::Image flat(8, 8, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 8; ++y) {
+        for (std::uint32_t x = 0; x < 8; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                flat.set(x, y, c, 1.0f);
+            }
+        }
+    }
+    scene::Scene s = quad_scene(flat, 0.1f);
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 64;
+    auto plain = m_renderer->render(s, settings);
+    ASSERT_TRUE(plain.ok()) << plain.error().message;
+    for (auto mode : {scene::Surface::Bump, scene::Surface::ParallaxOffset,
+                      scene::Surface::ParallaxLimited, scene::Surface::Steep,
+                      scene::Surface::Occlusion, scene::Surface::Relief}) {
+        s.materials[0].surface = mode;
+        auto r = m_renderer->render(s, settings);
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        EXPECT_LT(rmse(r->hdr, plain->hdr), 1e-3) << scene::surface_name(mode);
+    }
+}
+
+TEST_F(GpuTest, BumpMappingMatchesTheFieldsNormalsAndParallaxItsDisplacement) {
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    const float scale = 0.04f;
+    auto with = [&](scene::Surface mode) {
+        scene::Scene s = quad_scene(tiles, scale);
+        s.materials[0].surface = mode;
+        return s;
+    };
+    auto mesh_scene = [&](bool displace) {
+        scene::Scene s = quad_scene(tiles, scale);
+        s.meshes[0] = displaced_quad(tiles, scale, 257, displace);
+        s.materials[0].height_texture = -1;
+        return s;
+    };
+    render::RenderSettings settings = settings_256();
+    auto render = [&](const scene::Scene& s) {
+        auto r = m_renderer->render(s, settings);
+        EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+        return r.ok() ? std::move(r->hdr) : image::Image(256, 256, 4, image::PixelType::F16);
+    };
+    const image::Image normals_only = render(mesh_scene(false));
+    const image::Image displaced = render(mesh_scene(true));
+    const image::Image flat = render(with(scene::Surface::Flat));
+    const image::Image bump = render(with(scene::Surface::Bump));
+    const image::Image occlusion = render(with(scene::Surface::Occlusion));
+    expect_finite(bump);
+    expect_finite(occlusion);
+    // Against the flat mesh with the field's normals (what bump mapping models): bump
+    // mapping recovers the shading.
+    const double bump_vs_normals = rmse(bump, normals_only);
+    const double flat_vs_normals = rmse(flat, normals_only);
+    // Against the displaced mesh: parallax occlusion also moves what is seen.
+    const double bump_vs_mesh = rmse(bump, displaced);
+    const double occlusion_vs_mesh = rmse(occlusion, displaced);
+    std::printf("  linear RMSE: bump %.4f / flat %.4f against the field's normals; bump %.4f / "
+                "occlusion %.4f against the displaced mesh\n",
+                bump_vs_normals, flat_vs_normals, bump_vs_mesh, occlusion_vs_mesh);
+    // Measured 0.068 against 0.177: the rest is the height gradient taken over the pixel's
+    // footprint (at least a texel each side), which rounds the tiles' 1.6-texel bevels.
+    EXPECT_LT(bump_vs_normals, 0.5 * flat_vs_normals);
+    EXPECT_LT(occlusion_vs_mesh, bump_vs_mesh);
+}
+
+}  // namespace
+}  // namespace texel::test
