@@ -9,7 +9,7 @@ texel_add_library(math
   DEPS texel::core glm::glm)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp
   DEPS texel::core texel::math glm::glm
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.

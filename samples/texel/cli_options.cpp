@@ -434,6 +434,18 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->capture_default_str();
     diff->add_option("-o,--output", d.output, "Write a difference image (|a-b| x 8)");
 
+    HeightToNormalOptions& hn = cmd.height_to_normal;
+    CLI::App* h2n = app.add_subcommand(
+        "height-to-normal",
+        "Convert a height map (R channel) into a tangent-space normal map (glTF: +Y green up)");
+    h2n->add_option("input", hn.input, "Height map")->required();
+    h2n->add_option("output", hn.output, "Normal map, .png")->required();
+    h2n->add_option("--scale", hn.scale,
+                    "Height of white above black in texture-coordinate units (the texture is 1 "
+                    "wide)")
+        ->check(finite_range(0.0, 1e6))
+        ->capture_default_str();
+
     ReportOptions& rep = cmd.report;
     CLI::App* report = app.add_subcommand(
         "report", "Measure a family of settings and write the figures into a folder");
@@ -501,6 +513,8 @@ Command parse_command_line(int argc, const char* const* argv) {
         device_from_env(bn.render.device);
     } else if (diff->parsed()) {
         cmd.kind = Command::Kind::Diff;
+    } else if (h2n->parsed()) {
+        cmd.kind = Command::Kind::HeightToNormal;
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
         device_from_env(rep.device);

@@ -138,6 +138,13 @@ struct DiffOptions {
     std::string output;  // difference image, optional
 };
 
+// `texel height-to-normal IN OUT --scale S`.
+struct HeightToNormalOptions {
+    std::string input;
+    std::string output;
+    float scale = 1.0f;  // height of white in texture-coordinate units
+};
+
 struct ReportOptions {
     std::string name;                // which report: filtering, uv-distortion, stability, all
     bool quick = false;              // all: the reduced sweep
@@ -151,13 +158,23 @@ struct ReportOptions {
 };
 
 struct Command {
-    enum class Kind { Render, Batch, Bench, Diff, Report, Devices, Exit } kind = Kind::Exit;
+    enum class Kind {
+        Render,
+        Batch,
+        Bench,
+        Diff,
+        Report,
+        Devices,
+        HeightToNormal,
+        Exit
+    } kind = Kind::Exit;
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
     bool verbose = false;
     RenderOptions render;
     BatchOptions batch;
     BenchOptions bench;
     DiffOptions diff;
+    HeightToNormalOptions height_to_normal;
     ReportOptions report;
 };
 

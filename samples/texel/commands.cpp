@@ -1,5 +1,6 @@
 #include "texel/commands.hpp"
 
+#include "image/height_to_normal.hpp"
 #include "texel/report_all.hpp"
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
@@ -105,6 +106,29 @@ int run_diff(const DiffOptions& o) {
     return r->passed ? kExitOk : kExitFailure;
 }
 
+int run_height_to_normal(const HeightToNormalOptions& o) {
+    if (auto output = check_output_path(o.output, {{o.input, "the height map"}}); !output) {
+        return exit_usage(output.error());
+    }
+    if (image::output_kind(o.output).ok() &&
+        *image::output_kind(o.output) != image::FileKind::Png) {
+        return exit_usage(make_error(ErrorCode::InvalidArgument,
+                                     o.output + ": a normal map is written as 8-bit .png"));
+    }
+    auto height = image::load_image(o.input, 16384);
+    if (!height) {
+        return exit_failure(height.error());
+    }
+    const image::Image normals = image::height_to_normal(*height, o.scale);
+    if (auto saved = image::save_image(o.output, normals.converted(image::PixelType::U8, 3));
+        !saved) {
+        return exit_failure(saved.error());
+    }
+    std::printf("wrote %s (%ux%u normal map, scale %g)\n", o.output.c_str(), normals.width(),
+                normals.height(), o.scale);
+    return kExitOk;
+}
+
 int run_devices() {
     auto devices = vk::Context::list_devices();
     if (!devices) {
@@ -166,6 +190,8 @@ int run(const Command& command) {
             return run_report(command.report);
         case Command::Kind::Devices:
             return run_devices();
+        case Command::Kind::HeightToNormal:
+            return run_height_to_normal(command.height_to_normal);
         case Command::Kind::Exit:
             return command.exit_code;
     }

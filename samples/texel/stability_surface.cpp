@@ -15,9 +15,9 @@ namespace {
 
 using Measure = Result<StabilityMeasure>;
 
-constexpr scene::Surface kModes[] = {scene::Surface::Bump,          scene::Surface::ParallaxOffset,
-                                     scene::Surface::ParallaxLimited, scene::Surface::Steep,
-                                     scene::Surface::Occlusion,     scene::Surface::Relief};
+constexpr scene::Surface kModes[] = {
+    scene::Surface::Bump,  scene::Surface::ParallaxOffset, scene::Surface::ParallaxLimited,
+    scene::Surface::Steep, scene::Surface::Occlusion,      scene::Surface::Relief};
 
 // builtin:plane with every surface mode applied by `adjust`, rendered 48^2: the largest
 // linear value over all modes (the HDR target holds at most 65504) and the NaN/Inf count.
@@ -66,7 +66,8 @@ std::vector<StabilityCase> surface_stability_cases() {
          [](StabilityEnv& e) {
              return every_mode(e, [](scene::Scene& s) {
                  const float a = glm::radians(89.9f);
-                 s.camera.pose = {{0.0f, 0.05f, 0.0f}, {std::tan(a) * 0.05f, 0.0f, 0.0f}, {0, 1, 0}};
+                 s.camera.pose = {
+                     {0.0f, 0.05f, 0.0f}, {std::tan(a) * 0.05f, 0.0f, 0.0f}, {0, 1, 0}};
                  s.camera.fov_y_deg = 10.0f;
              });
          }},
@@ -79,8 +80,8 @@ std::vector<StabilityCase> surface_stability_cases() {
                  }
              });
          }},
-        {"surface/height-scale-1e4", "a height scale of 1e4 world units over a 40-unit plane",
-         unit, 65504.0, why,
+        {"surface/height-scale-1e4", "a height scale of 1e4 world units over a 40-unit plane", unit,
+         65504.0, why,
          [](StabilityEnv& e) {
              return every_mode(e, [](scene::Scene& s) {
                  for (scene::Material& m : s.materials) {

@@ -149,6 +149,30 @@ TEST_F(Cli, EnvironmentOptionMistakesAreUsageErrors) {
                           "--environment-intensity", 2);
 }
 
+TEST_F(Cli, HeightToNormalWritesANormalMapAndRefusesBadInput) {
+    image::Image h(16, 16, 1, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 16; ++y) {
+        for (std::uint32_t x = 0; x < 16; ++x) {
+            h.set(x, y, 0, ((x / 4 + y / 4) % 2) ? 1.0f : 0.0f);
+        }
+    }
+    const fs::path in = m_dir / ".." / "h2n_height.png";
+    ASSERT_TRUE(image::save_image(in, h).ok());
+    const ProcessResult r =
+        texel({"height-to-normal", in.string(), out("normals.png"), "--scale", "0.05"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    auto n = image::load_image(out("normals.png"));
+    ASSERT_TRUE(n.ok());
+    EXPECT_EQ(n->width(), 16u);
+    EXPECT_EQ(n->channels(), 3u);
+    fs::remove(out("normals.png"));
+    expect_failure({"height-to-normal", (m_dir / "missing.png").string(), out("n.png")},
+                   "missing.png", 1);
+    expect_failure({"height-to-normal", in.string(), in.string()}, "refusing", 2);
+    expect_failure({"height-to-normal", in.string(), out("n.exr")}, ".png", 2);
+    expect_failure({"height-to-normal", in.string(), out("n.png"), "--scale", "nan"}, "--scale", 2);
+}
+
 TEST_F(Cli, LookAtNearerThanTheAutomaticCameraDoesNotClipTheModel) {
     // A glTF file's planes were fitted to the automatic camera's distance; a lookat eye
     // nearer than the near plane it implied used to cut the model away (a mirror sphere

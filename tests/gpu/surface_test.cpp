@@ -8,8 +8,10 @@
 #include <cmath>
 
 #include "gpu/gpu_fixture.hpp"
+#include "image/height_to_normal.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
+#include "scene/tangents.hpp"
 
 namespace texel::test {
 namespace {
@@ -108,9 +110,9 @@ TEST_F(GpuTest, FlatHeightFieldChangesNothing) {
     settings.width = settings.height = 64;
     auto plain = m_renderer->render(s, settings);
     ASSERT_TRUE(plain.ok()) << plain.error().message;
-    for (auto mode : {scene::Surface::Bump, scene::Surface::ParallaxOffset,
-                      scene::Surface::ParallaxLimited, scene::Surface::Steep,
-                      scene::Surface::Occlusion, scene::Surface::Relief}) {
+    for (auto mode :
+         {scene::Surface::Bump, scene::Surface::ParallaxOffset, scene::Surface::ParallaxLimited,
+          scene::Surface::Steep, scene::Surface::Occlusion, scene::Surface::Relief}) {
         s.materials[0].surface = mode;
         auto r = m_renderer->render(s, settings);
         ASSERT_TRUE(r.ok()) << r.error().message;
@@ -152,13 +154,42 @@ TEST_F(GpuTest, BumpMappingMatchesTheFieldsNormalsAndParallaxItsDisplacement) {
     // Against the displaced mesh: parallax occlusion also moves what is seen.
     const double bump_vs_mesh = rmse(bump, displaced);
     const double occlusion_vs_mesh = rmse(occlusion, displaced);
-    std::printf("  linear RMSE: bump %.4f / flat %.4f against the field's normals; bump %.4f / "
-                "occlusion %.4f against the displaced mesh\n",
-                bump_vs_normals, flat_vs_normals, bump_vs_mesh, occlusion_vs_mesh);
+    std::printf(
+        "  linear RMSE: bump %.4f / flat %.4f against the field's normals; bump %.4f / "
+        "occlusion %.4f against the displaced mesh\n",
+        bump_vs_normals, flat_vs_normals, bump_vs_mesh, occlusion_vs_mesh);
     // Measured 0.068 against 0.177: the rest is the height gradient taken over the pixel's
     // footprint (at least a texel each side), which rounds the tiles' 1.6-texel bevels.
     EXPECT_LT(bump_vs_normals, 0.5 * flat_vs_normals);
     EXPECT_LT(occlusion_vs_mesh, bump_vs_mesh);
+}
+
+TEST_F(GpuTest, ConvertedNormalMapShadesLikeBumpMapping) {
+    // texel height-to-normal's conversion: the map of the height field, at its scale in
+    // texture units (world height over the quad's width of 2), normal-mapped with generated
+    // tangents, against bump mapping from the height itself.
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    const float scale = 0.04f;
+    scene::Scene bumped = quad_scene(tiles, scale);
+    bumped.materials[0].surface = scene::Surface::Bump;
+    scene::Scene mapped = quad_scene(tiles, scale);
+    mapped.meshes[0] = scene::generate_tangents(mapped.meshes[0]);
+    mapped.textures[0] = {"normals", image::height_to_normal(tiles, scale / 2.0f),
+                          image::TexelFormat::Rgba8Unorm};
+    mapped.materials[0].height_texture = -1;
+    mapped.materials[0].normal_texture = 0;
+    scene::Scene flat = quad_scene(tiles, scale);
+    render::RenderSettings settings = settings_256();
+    auto a = m_renderer->render(bumped, settings);
+    auto b = m_renderer->render(mapped, settings);
+    auto c = m_renderer->render(flat, settings);
+    ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << (b.ok() ? "" : b.error().message);
+    const double e = rmse(a->hdr, b->hdr);
+    std::printf("  linear RMSE bump vs converted normal map %.4f (flat vs bump %.4f)\n", e,
+                rmse(a->hdr, c->hdr));
+    // Measured 0.0055 against 0.163: what differs is the slope's baseline (one texel in the
+    // converter, the pixel's footprint in the shader) and 8-bit normals.
+    EXPECT_LT(e, 0.015);
 }
 
 }  // namespace

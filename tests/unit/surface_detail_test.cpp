@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "image/height_to_normal.hpp"
 #include "math/surface_detail.hpp"
 
 namespace texel {
@@ -93,6 +94,33 @@ TEST(SurfaceDetail, ParallaxHitOfALinearRampIsClosedForm) {
               glm::dvec2(0.2, 0.7));
     EXPECT_EQ(math::parallax_hit([](glm::dvec2) { return 0.3; }, {0.2, 0.7}, {0, 0, 1}, 0.1),
               glm::dvec2(0.2, 0.7));
+}
+
+TEST(SurfaceDetail, HeightToNormalOfARampIsItsSlope) {
+    // h = x / 8 across 8 texels (wrapping aside): dh/du = 1 per texture width. With scale
+    // 0.5 the surface rises 0.5 over the width: n = (-0.5, 0, 1) normalised; +Y is 0 (no v
+    // slope), encoded n * 0.5 + 0.5.
+    image::Image ramp(8, 4, 1, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < 4; ++y) {
+        for (std::uint32_t x = 0; x < 8; ++x) {
+            ramp.set(x, y, 0, x / 8.0f);
+        }
+    }
+    const image::Image n = image::height_to_normal(ramp, 0.5f);
+    const double len = std::sqrt(1.25);
+    EXPECT_NEAR(n.get(3, 1, 0), -0.5 / len * 0.5 + 0.5, 1.0 / 255.0);
+    EXPECT_NEAR(n.get(3, 1, 1), 0.5, 1.0 / 255.0);
+    EXPECT_NEAR(n.get(3, 1, 2), 1.0 / len * 0.5 + 0.5, 1.0 / 255.0);
+    // A v ramp (h growing down the image) tilts the normal towards +Y (up the image).
+    image::Image down(4, 8, 1, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < 8; ++y) {
+        for (std::uint32_t x = 0; x < 4; ++x) {
+            down.set(x, y, 0, y / 8.0f);
+        }
+    }
+    EXPECT_GT(image::height_to_normal(down, 0.5f).get(1, 3, 1), 0.6f);
+    // Scale 0: flat.
+    EXPECT_NEAR(image::height_to_normal(ramp, 0.0f).get(3, 1, 2), 1.0, 1.0 / 255.0);
 }
 
 }  // namespace
