@@ -29,6 +29,7 @@ texel_add_sample(magnification magnification/main.cpp)
 texel_add_sample(wrap-modes wrap_modes/main.cpp)
 texel_add_sample(minification minification/main.cpp)
 texel_add_sample(environment-mapping environment_mapping/main.cpp)
+texel_add_sample(orange orange/main.cpp)
 
-install(TARGETS texel two-part-mapping magnification wrap-modes minification environment-mapping
+install(TARGETS texel two-part-mapping magnification wrap-modes minification environment-mapping orange
         RUNTIME DESTINATION bin)

@@ -183,6 +183,23 @@ image::Image dimple_height_texture(std::uint32_t width, std::uint32_t height, st
     return img;
 }
 
+image::Image orange_peel_texture(std::uint32_t width, std::uint32_t height, std::uint32_t cells_x,
+                                 std::uint32_t cells_y) {
+    const image::Image pits = dimple_height_texture(width, height, cells_x, cells_y);
+    image::Image img(width, height, 4, image::PixelType::U8);
+    const glm::vec3 rim(0.98f, 0.55f, 0.08f), pit(0.85f, 0.38f, 0.04f);
+    for (std::uint32_t y = 0; y < height; ++y) {
+        for (std::uint32_t x = 0; x < width; ++x) {
+            const glm::vec3 c = glm::mix(pit, rim, pits.get(x, y, 0));
+            for (std::uint32_t k = 0; k < 3; ++k) {
+                img.set(x, y, k, c[k]);
+            }
+            img.set(x, y, 3, 1.0f);
+        }
+    }
+    return img;
+}
+
 image::Image tile_height_texture(std::uint32_t size, std::uint32_t cells) {
     image::Image img(size, size, 4, image::PixelType::U8);
     for (std::uint32_t y = 0; y < size; ++y) {

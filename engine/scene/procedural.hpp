@@ -36,6 +36,10 @@ image::Image text_like_texture(std::uint32_t size);
 // smooth cup between flat rims (from a fixed seed).
 image::Image dimple_height_texture(std::uint32_t width, std::uint32_t height, std::uint32_t cells_x,
                                    std::uint32_t cells_y);
+// Orange peel colour (sRGB): a deep orange, darker and redder in the pits of
+// dimple_height_texture(width, height, cells_x, cells_y), which it matches texel for texel.
+image::Image orange_peel_texture(std::uint32_t width, std::uint32_t height, std::uint32_t cells_x,
+                                 std::uint32_t cells_y);
 // Tiles: `cells` x `cells` raised squares with rounded edges and grooves between them.
 image::Image tile_height_texture(std::uint32_t size, std::uint32_t cells);
 
