@@ -25,6 +25,8 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureUnlit, "UNLIT"},
     {kFeatureEnvironment, "ENVIRONMENT"},
     {kFeatureHeight, "HEIGHT"},
+    {kFeatureViewSurfaceUv, "VIEW_SURFACE_UV"},
+    {kFeatureViewShadingNormal, "VIEW_SHADING_NORMAL"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -143,9 +145,15 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
     if (material.chrome > 0.0f && view == DebugView::None) {
         f |= kFeatureEnvironment;
     }
+    const bool surface_view = view == DebugView::SurfaceUv || view == DebugView::ShadingNormal;
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
-        view == DebugView::None) {
+        (view == DebugView::None || surface_view)) {
         f |= kFeatureHeight | surface_bits(material.surface);
+    }
+    if (view == DebugView::SurfaceUv) {
+        f |= kFeatureViewSurfaceUv;
+    } else if (view == DebugView::ShadingNormal) {
+        f |= kFeatureViewShadingNormal;
     }
     if (material.base_color_texture >= 0) {
         f |= kFeatureBaseColorTexture;

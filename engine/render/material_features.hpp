@@ -50,6 +50,10 @@ enum MaterialFeature : std::uint64_t {
     // as Material::surface says (the SURFACE define; shaders/include/surface.glsl).
     kFeatureHeight = 1ull << 32,
     // Bits 33..35: the scene::Surface (surface_bits).
+    // Debug: output the coordinates the surface mode settled on (rg) / the shading normal
+    // (world space, signed; in the linear HDR image), unshaded.
+    kFeatureViewSurfaceUv = 1ull << 36,
+    kFeatureViewShadingNormal = 1ull << 37,
 };
 inline constexpr std::uint32_t kSurfaceShift = 33;
 constexpr FeatureMask surface_bits(scene::Surface s) {
@@ -134,7 +138,9 @@ inline constexpr vk::DescriptorBinding kFrameBindings[] = {
 inline constexpr FeatureMask kVertexFeatures =
     kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
 
-// Debug views that replace shading (RenderSettings::debug_view). MipLevel colours the base
+// Debug views that replace shading (RenderSettings::debug_view). SurfaceUv and
+// ShadingNormal write the values themselves into the HDR image (texel report surface
+// measures parallax hits and bump normals with them). MipLevel colours the base
 // colour's level of detail; the slot views output one texture slot's filtered value as it
 // is read (colour slots linear, data slots as stored; black where the material has no
 // texture in the slot), before any shading, alpha test or normal decoding.
@@ -145,7 +151,9 @@ enum class DebugView : std::uint8_t {
     MetallicRoughness,
     Normal,
     Occlusion,
-    Emissive
+    Emissive,
+    SurfaceUv,      // the coordinates after the surface mode (parallax), r = s, g = t
+    ShadingNormal,  // the world-space shading normal, signed (read the HDR image)
 };
 
 FeatureMask material_features(const scene::Scene& scene, const scene::Material& material,

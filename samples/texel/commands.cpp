@@ -5,6 +5,7 @@
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
+#include "texel/report_surface.hpp"
 #include "texel/report_uv_distortion.hpp"
 
 #include <algorithm>
@@ -150,6 +151,14 @@ int run_report(const ReportOptions& o) {
     }
     if (o.name == "stability") {
         return report_stability(o.output, {o.validate, o.device});
+    }
+    if (o.name == "surface") {
+        SurfaceReportOptions sr;
+        sr.quick = o.quick;
+        sr.frames = o.quick ? 1 : 5;
+        sr.validate = o.validate;
+        sr.device = o.device;
+        return report_surface(o.output, sr);
     }
     if (o.name == "environment") {
         EnvironmentReportOptions e;

@@ -11,6 +11,7 @@
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
+#include "texel/report_surface.hpp"
 #include "texel/report_uv_distortion.hpp"
 
 namespace texel::cli {
@@ -183,6 +184,18 @@ std::string environment_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string surface_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>Every surface-detail mode and knob on a tiled height field against true "
+         "geometry: image RMSE against a dense displaced mesh, parallax hit coordinates "
+         "against the exact ray-height-field intersection (texels), shading normals against "
+         "the field's (degrees), and the scene pass's GPU time.</p>\n";
+    h << "<p><img src=\"surface/surface.png\" alt=\"error against GPU time\"></p>\n";
+    h << html_table(read_csv(dir / "surface" / "surface.csv"));
+    h << "<p>CSV: <a href=\"surface/surface.csv\">surface.csv</a>.</p>\n";
+    return h.str();
+}
+
 struct Report {
     const char* name;
     const char* title;
@@ -218,6 +231,16 @@ std::vector<Report> reports() {
              return report_environment(dir, e);
          },
          environment_section},
+        {"surface", "Surface detail: bump and parallax against true geometry",
+         [](const fs::path& dir, const ReportAllOptions& o) {
+             SurfaceReportOptions sr;
+             sr.quick = o.quick;
+             sr.frames = o.quick ? 1 : 5;
+             sr.validate = o.validate;
+             sr.device = o.device;
+             return report_surface(dir, sr);
+         },
+         surface_section},
         {"stability", "Stiff and extreme cases",
          [](const fs::path& dir, const ReportAllOptions& o) {
              return report_stability(dir, {o.validate, o.device});

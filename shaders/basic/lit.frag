@@ -154,6 +154,10 @@ void main() {
 #endif
     vec3 bumped_n = bump_normal(slot_uv(kSlotBaseColor), surface);
 #endif
+#ifdef HAVE_VIEW_SURFACE_UV
+    out_color = vec4(g_uv, 0.0, 1.0);
+    return;
+#endif
 #ifdef SLOT_VIEW
     out_color = vec4(SLOT_VIEW.rgb, 1.0);
     return;
@@ -213,6 +217,10 @@ void main() {
     if (!gl_FrontFacing) {
         n = -n;
     }
+#ifdef HAVE_VIEW_SHADING_NORMAL
+    out_color = vec4(n, 1.0);
+    return;
+#endif
     vec3 v = safe_normalize(frame.camera_position.xyz - v_world, n);
     // Ambient occlusion darkens the ambient term only (glTF: indirect light).
     float occlusion = 1.0;

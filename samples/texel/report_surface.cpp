@@ -1,0 +1,364 @@
+#include "texel/report_surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "common/render_session.hpp"
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "core/stats.hpp"
+#include "image/image_io.hpp"
+#include "image/plot.hpp"
+#include "math/surface_detail.hpp"
+#include "scene/primitives.hpp"
+#include "scene/procedural.hpp"
+#include "texel/cli_options.hpp"
+
+namespace texel::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr float kQuadHalf = 1.0f;  // the quad spans -1..1 in x and z, uv 0..1
+
+// Bilinear, repeating, at level 0, as the GPU reads it.
+double field(const image::Image& h, glm::dvec2 uv) {
+    const double x = uv.x * h.width() - 0.5, y = uv.y * h.height() - 0.5;
+    const double fx = std::floor(x), fy = std::floor(y);
+    auto at = [&](long long i, long long j) {
+        const long long w = h.width(), hh = h.height();
+        return static_cast<double>(h.get(static_cast<std::uint32_t>((i % w + w) % w),
+                                         static_cast<std::uint32_t>((j % hh + hh) % hh), 0));
+    };
+    const auto i = static_cast<long long>(fx), j = static_cast<long long>(fy);
+    const double ax = x - fx, ay = y - fy;
+    return (1 - ax) * (1 - ay) * at(i, j) + ax * (1 - ay) * at(i + 1, j) +
+           (1 - ax) * ay * at(i, j + 1) + ax * ay * at(i + 1, j + 1);
+}
+
+scene::Scene quad(const image::Image& height, float scale, float view_deg) {
+    scene::Scene s;
+    s.name = "surface report quad";
+    s.meshes.push_back(scene::make_quad(2.0f * kQuadHalf, {0, 0}, {1, 1}));
+    s.textures.push_back({"tiles", height, image::TexelFormat::Rgba8Unorm});
+    scene::Material m;
+    m.height_texture = 0;
+    m.height_scale = scale;
+    m.specular = 0.3f;
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    const float a = glm::radians(view_deg);
+    s.camera.pose = {{0.0f, 2.2f * std::cos(a), 2.2f * std::sin(a)},
+                     {0.0f, 0.0f, 0.0f},
+                     {0.0f, 0.0f, view_deg < 1.0f ? -1.0f : 0.0f}};
+    if (view_deg >= 1.0f) {
+        s.camera.pose.up = {0.0f, 1.0f, 0.0f};
+    }
+    s.camera.fov_y_deg = 45.0f;
+    s.camera.near_plane = 0.01f;
+    s.lights[0].direction = glm::normalize(glm::vec3(-0.6f, 0.5f, 0.3f));
+    return s;
+}
+
+// The field as true geometry: scale * (h - 1) below the quad, normals from the field.
+scene::Mesh displaced(const image::Image& h, float scale, std::uint32_t n) {
+    scene::Mesh m;
+    auto p = [&](double u, double v) {
+        return glm::dvec3(-kQuadHalf + 2.0 * kQuadHalf * u, scale * (field(h, {u, v}) - 1.0),
+                          -kQuadHalf + 2.0 * kQuadHalf * v);
+    };
+    const double e = 0.25 / h.width();
+    for (std::uint32_t j = 0; j < n; ++j) {
+        for (std::uint32_t i = 0; i < n; ++i) {
+            const double u = static_cast<double>(i) / (n - 1), v = static_cast<double>(j) / (n - 1);
+            const glm::dvec3 nn =
+                glm::normalize(glm::cross(p(u, v + e) - p(u, v - e), p(u + e, v) - p(u - e, v)));
+            m.vertices.push_back({glm::vec3(p(u, v)), glm::vec3(nn),
+                                  glm::vec2(static_cast<float>(u), static_cast<float>(v))});
+        }
+    }
+    for (std::uint32_t j = 0; j + 1 < n; ++j) {
+        for (std::uint32_t i = 0; i + 1 < n; ++i) {
+            const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+            m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
+        }
+    }
+    return m;
+}
+
+double rmse(const image::Image& a, const image::Image& b) {
+    double sum = 0.0;
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const double d = a.get(x, y, c) - b.get(x, y, c);
+                sum += d * d;
+            }
+        }
+    }
+    return std::sqrt(sum / (3.0 * a.width() * a.height()));
+}
+
+struct Row {
+    std::string mode, knob;
+    double value = 0.0;
+    double rmse = 0.0;
+    double uv_mean = -1.0, uv_p95 = -1.0;  // texels; -1: not a parallax mode
+    double angle_mean = 0.0, angle_p95 = 0.0, angle_max = 0.0;
+    double gpu_ms = 0.0;
+};
+
+int fail(const Error& e) {
+    log::error(e.message);
+    return kExitFailure;
+}
+
+}  // namespace
+
+int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    if (!session) {
+        return fail(session.error());
+    }
+    render::Renderer& renderer = *(*session)->renderer;
+    const std::uint32_t n = o.quick ? 96 : o.image;
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    const double texels = tiles.width();
+
+    struct Setting {
+        scene::Surface mode;
+        std::string knob;
+        double value;
+        float scale = 0.04f;
+        float view = 45.0f;
+        std::uint32_t steps = 32;
+        std::uint32_t refine = 5;
+    };
+    std::vector<Setting> settings;
+    for (auto mode : {scene::Surface::Flat, scene::Surface::Bump, scene::Surface::ParallaxOffset,
+                      scene::Surface::ParallaxLimited}) {
+        settings.push_back({mode, "-", 0.0});
+    }
+    const std::vector<std::uint32_t> steps =
+        o.quick ? std::vector<std::uint32_t>{4, 32}
+                : std::vector<std::uint32_t>{4, 8, 16, 32, 64, 128};
+    for (auto mode : {scene::Surface::Steep, scene::Surface::Occlusion, scene::Surface::Relief}) {
+        for (std::uint32_t k : steps) {
+            Setting st{mode, "steps", static_cast<double>(k)};
+            st.steps = k;
+            settings.push_back(st);
+        }
+    }
+    for (std::uint32_t r :
+         o.quick ? std::vector<std::uint32_t>{0, 5} : std::vector<std::uint32_t>{0, 2, 5, 8}) {
+        Setting st{scene::Surface::Relief, "refine (16 steps)", static_cast<double>(r)};
+        st.steps = 16;
+        st.refine = r;
+        settings.push_back(st);
+    }
+    for (float sc : o.quick ? std::vector<float>{0.01f, 0.08f}
+                            : std::vector<float>{0.01f, 0.02f, 0.04f, 0.08f}) {
+        for (auto mode : {scene::Surface::Bump, scene::Surface::Occlusion}) {
+            Setting st{mode, "height scale", sc};
+            st.scale = sc;
+            settings.push_back(st);
+        }
+    }
+    for (float v : o.quick ? std::vector<float>{0.0f, 85.0f}
+                           : std::vector<float>{0.0f, 30.0f, 60.0f, 85.0f}) {
+        for (auto mode : {scene::Surface::Bump, scene::Surface::Occlusion}) {
+            Setting st{mode, "view angle", v};
+            st.view = v;
+            settings.push_back(st);
+        }
+    }
+
+    std::vector<Row> rows;
+    std::map<std::pair<float, float>, image::Image> references;
+    for (std::size_t si = 0; si < settings.size(); ++si) {
+        const Setting& st = settings[si];
+        std::fprintf(stderr, "\r[%zu/%zu] %-18s %s %g        ", si + 1, settings.size(),
+                     scene::surface_name(st.mode), st.knob.c_str(), st.value);
+        std::fflush(stderr);
+        scene::Scene s = quad(tiles, st.scale, st.view);
+        render::RenderSettings rs;
+        rs.width = rs.height = n;
+        auto& reference = references[{st.scale, st.view}];
+        if (reference.empty()) {
+            scene::Scene truth = s;
+            truth.meshes[0] = displaced(tiles, st.scale, 257);
+            truth.materials[0].height_texture = -1;
+            auto r = renderer.render(truth, rs);
+            if (!r) {
+                return fail(r.error());
+            }
+            reference = std::move(r->hdr);
+        }
+        scene::Material& m = s.materials[0];
+        m.surface = st.mode;
+        m.parallax_max_steps = st.steps;
+        m.parallax_min_steps = std::max(1u, st.steps / 4);
+        m.parallax_refine = st.refine;
+        auto prepared = renderer.prepare(s);
+        if (!prepared) {
+            return fail(prepared.error());
+        }
+        auto image = renderer.render(**prepared, rs);
+        if (!image) {
+            return fail(image.error());
+        }
+        Row row{scene::surface_name(st.mode), st.knob, st.value};
+        row.rmse = rmse(image->hdr, reference);
+        std::vector<double> gpu;
+        for (std::uint32_t f = 0; f < o.frames; ++f) {
+            auto again = renderer.render(**prepared, rs);
+            if (!again) {
+                return fail(again.error());
+            }
+            gpu.push_back(again->stats.scene_gpu_ms.value_or(0.0));
+        }
+        row.gpu_ms = percentile(gpu, 0.5);
+        // Hit coordinates and normals, per pixel on the quad.
+        render::RenderSettings dv = rs;
+        dv.background = glm::vec4(0.0f);
+        dv.debug_view = render::DebugView::SurfaceUv;
+        auto uv_image = renderer.render(**prepared, dv);
+        dv.debug_view = render::DebugView::ShadingNormal;
+        auto normal_image = renderer.render(**prepared, dv);
+        if (!uv_image || !normal_image) {
+            return fail(uv_image ? normal_image.error() : uv_image.error());
+        }
+        const scene::Camera& cam = s.camera;
+        const glm::dmat4 inv = glm::inverse(glm::dmat4(cam.projection_matrix(1.0f)) *
+                                            glm::dmat4(math::view_matrix(cam.pose)));
+        std::vector<double> uv_err, angle;
+        const bool parallax = st.mode != scene::Surface::Flat && st.mode != scene::Surface::Bump;
+        for (std::uint32_t y = 0; y < n; ++y) {
+            for (std::uint32_t x = 0; x < n; ++x) {
+                if (uv_image->hdr.get(x, y, 3) < 0.999f) {
+                    continue;  // not covered by the quad
+                }
+                const glm::dvec2 ndc((x + 0.5) / n * 2.0 - 1.0, (y + 0.5) / n * 2.0 - 1.0);
+                const glm::dvec4 a = inv * glm::dvec4(ndc, 0.0, 1.0);
+                const glm::dvec4 b = inv * glm::dvec4(ndc, 1.0, 1.0);
+                const glm::dvec3 eye = glm::dvec3(a) / a.w;
+                const glm::dvec3 ray = glm::normalize(glm::dvec3(b) / b.w - eye);
+                if (!(ray.y < -1e-6)) {
+                    continue;
+                }
+                const glm::dvec3 hit = eye + ray * (-eye.y / ray.y);  // the quad's plane y = 0
+                const glm::dvec2 uv0((hit.x + kQuadHalf) / (2 * kQuadHalf),
+                                     (hit.z + kQuadHalf) / (2 * kQuadHalf));
+                if (uv0.x < 0.02 || uv0.x > 0.98 || uv0.y < 0.02 || uv0.y > 0.98) {
+                    continue;  // tile edges of the quad itself
+                }
+                const glm::dvec2 got(uv_image->hdr.get(x, y, 0), uv_image->hdr.get(x, y, 1));
+                glm::dvec2 want = uv0;
+                if (parallax) {
+                    const glm::dvec3 v =
+                        math::view_in_texture({2 * kQuadHalf, 0, 0}, {0, 0, 2 * kQuadHalf}, -ray);
+                    // P_u x P_v points down for this chart: the field lies along +n = -y.
+                    const glm::dvec3 vt(v.x, v.y, std::fabs(v.z));
+                    want = math::parallax_hit([&](glm::dvec2 q) { return field(tiles, q); }, uv0,
+                                              vt, st.scale / (2.0 * kQuadHalf), 2048);
+                    uv_err.push_back(glm::length(got - want) * texels);
+                }
+                // The field's normal at the coordinates the pixel shows.
+                const double e = 0.5 / texels;
+                const double hu = (field(tiles, want + glm::dvec2(e, 0)) -
+                                   field(tiles, want - glm::dvec2(e, 0))) /
+                                  (2 * e);
+                const double hv = (field(tiles, want + glm::dvec2(0, e)) -
+                                   field(tiles, want - glm::dvec2(0, e))) /
+                                  (2 * e);
+                const double k = st.scale / (2.0 * kQuadHalf);
+                const glm::dvec3 truth = glm::normalize(glm::dvec3(-k * hu, 1.0, -k * hv));
+                const glm::dvec3 shown(normal_image->hdr.get(x, y, 0),
+                                       normal_image->hdr.get(x, y, 1),
+                                       normal_image->hdr.get(x, y, 2));
+                const double len = glm::length(shown);
+                if (len > 0.0) {
+                    angle.push_back(glm::degrees(
+                        std::acos(std::clamp(glm::dot(shown / len, truth), -1.0, 1.0))));
+                }
+            }
+        }
+        if (!uv_err.empty()) {
+            double sum = 0.0;
+            for (double d : uv_err) {
+                sum += d;
+            }
+            row.uv_mean = sum / uv_err.size();
+            row.uv_p95 = percentile(uv_err, 0.95);
+        }
+        if (!angle.empty()) {
+            double sum = 0.0;
+            for (double d : angle) {
+                sum += d;
+            }
+            row.angle_mean = sum / angle.size();
+            row.angle_p95 = percentile(angle, 0.95);
+            row.angle_max = *std::max_element(angle.begin(), angle.end());
+        }
+        rows.push_back(row);
+    }
+    std::fprintf(stderr, "\n");
+
+    std::ostringstream csv;
+    csv << "mode,knob,value,rmse,hit_uv_mean_texels,hit_uv_p95_texels,normal_deg_mean,"
+           "normal_deg_p95,normal_deg_max,gpu_ms\n";
+    std::printf("%-17s %-18s %7s %8s %8s %8s %7s %7s %7s %7s\n", "mode", "knob", "value", "rmse",
+                "uv_mean", "uv_p95", "n_mean", "n_p95", "n_max", "gpu_ms");
+    image::PlotSpec plot;
+    plot.title = "surface detail: error against the displaced mesh vs GPU time";
+    plot.x_label = "scene pass, median GPU ms (log scale)";
+    plot.y_label = "RMSE, linear HDR";
+    plot.log_x = true;
+    std::map<std::string, image::PlotSeries> series;
+    const float colors[7][3] = {{0.4f, 0.4f, 0.4f}, {0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f},
+                                {0.9f, 0.7f, 0.1f}, {0.2f, 0.6f, 0.2f},   {0.6f, 0.2f, 0.6f},
+                                {0.1f, 0.6f, 0.7f}};
+    for (const Row& r : rows) {
+        char line[512];
+        std::snprintf(line, sizeof line, "%s,%s,%g,%.5f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f\n",
+                      r.mode.c_str(), r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95,
+                      r.angle_mean, r.angle_p95, r.angle_max, r.gpu_ms);
+        csv << line;
+        std::printf("%-17s %-18s %7g %8.5f %8.3f %8.3f %7.2f %7.2f %7.2f %7.2f\n", r.mode.c_str(),
+                    r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95, r.angle_mean, r.angle_p95,
+                    r.angle_max, r.gpu_ms);
+        if (r.knob == "-" || r.knob == "steps") {
+            image::PlotSeries& ps = series[r.mode];
+            if (ps.name.empty()) {
+                ps.name = r.mode;
+                const std::size_t ci = series.size() - 1;
+                std::copy(colors[ci % 7], colors[ci % 7] + 3, ps.color);
+            }
+            ps.points.push_back({r.gpu_ms, r.rmse,
+                                 r.knob == "steps" ? std::to_string(static_cast<int>(r.value)) : "",
+                                 false});
+        }
+    }
+    for (auto& [name, ps] : series) {
+        plot.series.push_back(ps);
+    }
+    auto png = image::scatter_plot(plot);
+    if (!png) {
+        return fail(png.error());
+    }
+    if (auto w = write_file_atomic(dir / "surface.csv", csv.str()); !w) {
+        return fail(w.error());
+    }
+    if (auto w = image::save_image(dir / "surface.png", *png); !w) {
+        return fail(w.error());
+    }
+    std::printf("wrote %s\n", (dir / "surface.csv").c_str());
+    return kExitOk;
+}
+
+}  // namespace texel::cli

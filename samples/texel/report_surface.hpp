@@ -1,0 +1,32 @@
+#pragma once
+// `texel report surface -o DIR`: every surface mode and knob against true geometry, on a
+// 2x2 quad with the tile height map (4 x 4 tiles, 64^2 texels) seen from 45 degrees
+// unless the sweep says otherwise:
+//   image   RMSE (linear HDR) against a dense mesh displaced by the same field on the CPU
+//           (257^2 vertices, normals from the field), rendered by the same engine;
+//   hit uv  for the parallax modes, the coordinates each pixel settled on (the SurfaceUv
+//           debug view) against the exact ray-height-field intersection
+//           (math::parallax_hit on the bilinear field): mean and p95 in texels;
+//   normal  for every mode, the shading normal (the ShadingNormal view) against the
+//           field's analytic normal at the same coordinates: mean, p95 and max degrees;
+//   time    the median GPU time of the scene pass.
+// Sweeps: steps 4..128 (steep, occlusion, relief), relief refinement 0..8, height scale,
+// view angle 0..85 degrees. DIR/surface.csv and DIR/surface.png (RMSE against GPU time).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace texel::cli {
+
+struct SurfaceReportOptions {
+    std::uint32_t image = 256;
+    std::uint32_t frames = 5;
+    bool quick = false;  // fewer settings, 96^2 images
+    bool validate = false;
+    std::string device;
+};
+
+int report_surface(const std::filesystem::path& dir, const SurfaceReportOptions& options);
+
+}  // namespace texel::cli
