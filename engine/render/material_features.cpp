@@ -27,6 +27,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureHeight, "HEIGHT"},
     {kFeatureViewSurfaceUv, "VIEW_SURFACE_UV"},
     {kFeatureViewShadingNormal, "VIEW_SHADING_NORMAL"},
+    {kFeatureToksvig, "TOKSVIG"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -141,6 +142,9 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
     }
     if (material.normal_texture >= 0) {
         f |= kFeatureNormalMap;
+        if (material.normal_toksvig) {
+            f |= kFeatureToksvig;
+        }
     }
     if (material.chrome > 0.0f && view == DebugView::None) {
         f |= kFeatureEnvironment;

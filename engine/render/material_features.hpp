@@ -54,6 +54,8 @@ enum MaterialFeature : std::uint64_t {
     // (world space, signed; in the linear HDR image), unshaded.
     kFeatureViewSurfaceUv = 1ull << 36,
     kFeatureViewShadingNormal = 1ull << 37,
+    // The normal map's averaged length widens the specular lobe (Material::normal_toksvig).
+    kFeatureToksvig = 1ull << 38,
 };
 inline constexpr std::uint32_t kSurfaceShift = 33;
 constexpr FeatureMask surface_bits(scene::Surface s) {

@@ -158,8 +158,14 @@ struct Material {
     float metallic = 1.0f;                // MetallicRoughness (glTF defaults)
     float roughness = 1.0f;               // perceptual roughness, clamped away from 0 when shading
     int metallic_roughness_texture = -1;  // data texture: G = roughness, B = metallic
-    int normal_texture = -1;     // tangent-space normal map (glTF: +Y green); needs Mesh::tangents
-    float normal_scale = 1.0f;   // scales the map's x and y
+    int normal_texture = -1;    // tangent-space normal map (glTF: +Y green); needs Mesh::tangents
+    float normal_scale = 1.0f;  // scales the map's x and y
+    // Toksvig: a normal map's mips average its normals without renormalising them, so a
+    // level's length |n| < 1 tells how much they spread inside the footprint; with this on,
+    // the specular lobe widens by that much (Blinn-Phong: exponent s |n| / (|n| + s (1 - |n|));
+    // GGX: alpha^2 + 2 (1 - |n|) / |n|) instead of the highlight aliasing and brightening
+    // at a distance.
+    bool normal_toksvig = false;
     int occlusion_texture = -1;  // data texture: R = ambient occlusion
     float occlusion_strength = 1.0f;
     glm::vec3 emissive{0.0f};   // linear, already multiplied by KHR_materials_emissive_strength

@@ -297,6 +297,12 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "relief: binary refinement steps after the search (default 5)")
         ->check(CLI::Range(0u, 32u));
     render
+        ->add_option("--normal-filter", r.normal_filter,
+                     "toksvig: a normal map's averaged (shortened) mip normals widen the "
+                     "specular lobe, so minified normal maps keep their highlight; none (default)")
+        ->check(CLI::IsMember({"none", "toksvig"}))
+        ->capture_default_str();
+    render
         ->add_option("--trace-samples", r.trace_samples,
                      "--env-method traced: N x N stratified rays per pixel (1: one through the "
                      "centre, as the rasteriser samples at --msaa 1)")

@@ -109,6 +109,7 @@ struct RenderOptions {
     std::optional<float> height_scale;             // world units
     std::optional<std::uint32_t> parallax_steps;   // the most steps (grazing); a quarter head-on
     std::optional<std::uint32_t> parallax_refine;  // relief's binary steps
+    std::string normal_filter = "none";            // none | toksvig
     // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one
     // integer conversion (out_%03d.png); 0 = one render.
     std::uint32_t turntable = 0;

@@ -703,6 +703,8 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.env_method);
         } else if (key == "env-proxy") {
             s = text(o.env_proxy);
+        } else if (key == "normal-filter") {
+            s = text(o.normal_filter);
         } else if (key == "surface") {
             s = text(o.surface);
         } else if (key == "height") {

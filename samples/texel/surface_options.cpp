@@ -31,6 +31,7 @@ Result<SurfacePlan> plan_surface(const RenderOptions& o) {
     plan.height_scale = o.height_scale;
     plan.steps = o.parallax_steps;
     plan.refine = o.parallax_refine;
+    plan.toksvig = o.normal_filter == "toksvig";
     if ((o.height_scale || o.parallax_steps || o.parallax_refine || !o.height.empty()) &&
         (!plan.surface || *plan.surface == scene::Surface::Flat)) {
         return make_error(ErrorCode::InvalidArgument,
@@ -50,11 +51,17 @@ std::string surface_scene_key(const RenderOptions& o) {
         << o.height << '\n'
         << o.height_scale.value_or(-1.0f) << '\n'
         << o.parallax_steps.value_or(0) << '\n'
-        << o.parallax_refine.value_or(99);
+        << o.parallax_refine.value_or(99) << '\n'
+        << o.normal_filter;
     return key.str();
 }
 
 Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
+    if (plan.toksvig) {
+        for (scene::Material& m : scene.materials) {
+            m.normal_toksvig = true;
+        }
+    }
     if (!plan.surface) {
         return ok_status();
     }

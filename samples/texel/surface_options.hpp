@@ -18,6 +18,7 @@ struct SurfacePlan {
     std::optional<float> height_scale;
     std::optional<std::uint32_t> steps;
     std::optional<std::uint32_t> refine;
+    bool toksvig = false;  // --normal-filter toksvig
 };
 
 Result<scene::Surface> parse_surface(const std::string& name);

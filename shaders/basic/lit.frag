@@ -195,6 +195,7 @@ void main() {
     return;
 #else
     vec3 n = safe_normalize(v_normal, vec3(0.0, 0.0, 1.0));
+    float toksvig_length = 1.0;
 #ifdef HAVE_HEIGHT
     // Already facing the viewer's side (the turn below must not apply twice).
     n = gl_FrontFacing ? bumped_n : -bumped_n;
@@ -202,6 +203,10 @@ void main() {
 #ifdef HAVE_NORMAL_MAP
     // Read in uniform control flow: the filters take screen-space derivatives.
     vec3 mapped = sample_slot(normal_texture, kSlotNormal, NORMAL_FILTER).xyz * 2.0 - 1.0;
+#ifdef HAVE_TOKSVIG
+    // The mips averaged unit normals: the shorter the average, the wider they spread.
+    toksvig_length = clamp(length(mapped), 1e-3, 1.0);
+#endif
     // Tangent frame re-orthogonalised against the interpolated normal; a degenerate
     // tangent falls back to the geometric normal (the map is then ignored).
     vec3 t_raw = v_tangent.xyz - n * dot(n, v_tangent.xyz);
@@ -236,6 +241,13 @@ void main() {
     roughness *= mr.g;
     metallic *= mr.b;
 #endif
+#ifdef HAVE_TOKSVIG
+    // alpha^2 grows by twice the normals' variance (1 - |n|) / |n|; perceptual roughness is
+    // alpha's square root.
+    float toksvig_alpha2 = roughness * roughness * roughness * roughness +
+                           2.0 * (1.0 - toksvig_length) / toksvig_length;
+    roughness = sqrt(sqrt(min(toksvig_alpha2, 1.0)));
+#endif
     // Ambient stands in for image-based lighting (a later issue): the diffuse colour plus
     // the specular colour f0, so metals are not black where the key light does not reach.
     float m = clamp(metallic, 0.0, 1.0);
@@ -247,14 +259,18 @@ void main() {
     }
 #else
     vec3 color = base.rgb * frame.ambient.rgb * occlusion;
+    float shininess = material.shininess;
+#ifdef HAVE_TOKSVIG
+    shininess = toksvig_length * shininess / (toksvig_length + shininess * (1.0 - toksvig_length));
+#endif
     // Normalised Blinn-Phong keeps highlight energy roughly constant across exponents.
-    float normalisation = (material.shininess + 8.0) / 8.0;
+    float normalisation = (shininess + 8.0) / 8.0;
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
         vec3 h = safe_normalize(l + v, n);
         float n_dot_l = max(dot(n, l), 0.0);
-        float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), material.shininess) : 0.0;
+        float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), shininess) : 0.0;
         color += base.rgb * radiance * n_dot_l + radiance * material.specular * spec * n_dot_l;
     }
 #endif

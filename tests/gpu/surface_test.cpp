@@ -9,6 +9,7 @@
 
 #include "gpu/gpu_fixture.hpp"
 #include "image/height_to_normal.hpp"
+#include "image/pyramid.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 #include "scene/tangents.hpp"
@@ -190,6 +191,54 @@ TEST_F(GpuTest, ConvertedNormalMapShadesLikeBumpMapping) {
     // Measured 0.0055 against 0.163: what differs is the slope's baseline (one texel in the
     // converter, the pixel's footprint in the shader) and 8-bit normals.
     EXPECT_LT(e, 0.015);
+}
+
+// A plane of dimple normals repeated 20 times, seen at a grazing distance with a tight
+// highlight, rendered at `scale` times 128x80 with the normal map's `sampler`.
+image::Image bumpy_plane(render::Renderer& renderer, bool toksvig, std::uint32_t scale,
+                         scene::MipFilter mip) {
+    scene::Scene s;
+    s.name = "toksvig plane";
+    scene::Mesh mesh = scene::make_plane(20.0f, 20.0f);
+    s.meshes.push_back(scene::generate_tangents(mesh));
+    scene::Texture normals{
+        "dimple normals",
+        image::height_to_normal(scene::dimple_height_texture(128, 128, 8, 8), 0.02f),
+        image::TexelFormat::Rgba8Unorm};
+    normals.sampler.mip = mip;
+    s.textures.push_back(std::move(normals));
+    scene::Material m;
+    m.base_color = {0.2f, 0.2f, 0.2f, 1.0f};
+    m.specular = 1.0f;
+    m.shininess = 200.0f;
+    m.normal_texture = 0;
+    m.normal_toksvig = toksvig;
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.camera.pose = {{0.0f, 1.2f, 6.0f}, {0.0f, 0.0f, -4.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = 40.0f;
+    s.lights[0].direction = glm::normalize(glm::vec3(0.0f, 0.35f, -1.0f));  // the highlight ahead
+    render::RenderSettings settings;
+    settings.width = 128 * scale;
+    settings.height = 80 * scale;
+    auto r = renderer.render(s, settings);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return r.ok() ? r->hdr.converted(image::PixelType::F32, 4) : image::Image();
+}
+
+TEST_F(GpuTest, ToksvigKeepsTheHighlightOfAMinifiedNormalMap) {
+    // Reference: 8x8 samples per pixel reading level 0 only, box-filtered in linear.
+    image::Image reference = bumpy_plane(*m_renderer, false, 8, scene::MipFilter::None);
+    for (int i = 0; i < 3; ++i) {
+        reference = image::downsample_box(reference, false);
+    }
+    const image::Image plain = bumpy_plane(*m_renderer, false, 1, scene::MipFilter::Linear);
+    const image::Image toksvig = bumpy_plane(*m_renderer, true, 1, scene::MipFilter::Linear);
+    const double e_plain = rmse(plain, reference);
+    const double e_toksvig = rmse(toksvig, reference);
+    std::printf("  highlight RMSE against 8x8 supersampling: trilinear %.4f, Toksvig %.4f\n",
+                e_plain, e_toksvig);
+    EXPECT_LT(e_toksvig, e_plain);
 }
 
 }  // namespace
