@@ -19,7 +19,7 @@ texel_add_library(scene
           scene/uv_generation.cpp scene/uv_distortion.cpp scene/filter_presets.cpp
           scene/gltf_loader.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
-          scene/ray_trace.cpp
+          scene/ray_trace.cpp scene/displacement.cpp
   DEPS texel::core texel::math texel::image glm::glm Threads::Threads
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # tinygltf is compiled header-only in scene/tinygltf_impl.cpp without stb_image (images go

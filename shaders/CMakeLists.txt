@@ -9,7 +9,8 @@ set(TEXEL_SHADER_SOURCES
   post/fullscreen.vert post/tonemap.frag
   tools/probe.comp
   compute/downsample.comp
-  tess/flat_patch.vert tess/flat_patch.tesc tess/flat_patch.tese tess/flat_patch.frag)
+  tess/flat_patch.vert tess/flat_patch.tesc tess/flat_patch.tese tess/flat_patch.frag
+  tess/displace.vert tess/displace.tesc tess/displace.tese)
 
 set(_outputs)
 foreach(src IN LISTS TEXEL_SHADER_SOURCES)

@@ -63,4 +63,9 @@ glm::dvec2 parallax_hit(const std::function<double(glm::dvec2)>& height, glm::dv
     return uv + per_depth * scale;
 }
 
+float tess_edge_factor(glm::vec2 a_px, glm::vec2 b_px, float pixels_per_segment, float max_level) {
+    const float len = glm::distance(a_px, b_px);
+    return std::clamp(len / std::max(pixels_per_segment, 0.25f), 1.0f, std::max(max_level, 1.0f));
+}
+
 }  // namespace texel::math

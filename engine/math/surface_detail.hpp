@@ -40,4 +40,10 @@ glm::dvec3 view_in_texture(glm::dvec3 p_u, glm::dvec3 p_v, glm::dvec3 v);
 glm::dvec2 parallax_hit(const std::function<double(glm::dvec2)>& height, glm::dvec2 uv,
                         glm::dvec3 view, double scale, int steps = 4096);
 
+// The tessellation factor of an edge (shaders/tess/displace.tesc): its projected length in
+// pixels over `pixels_per_segment`, clamped to 1..max_level. A function of the two end
+// points' pixel positions through their distance only, so both triangles sharing an edge,
+// whichever way round they list it, get the same factor, bit for bit.
+float tess_edge_factor(glm::vec2 a_px, glm::vec2 b_px, float pixels_per_segment, float max_level);
+
 }  // namespace texel::math

@@ -1,5 +1,7 @@
 #include "render/gpu_scene.hpp"
 
+#include "scene/displacement.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -206,6 +208,10 @@ MaterialUniforms material_uniforms(const scene::Material& m,
     u.surface[1] = static_cast<float>(std::clamp(m.parallax_min_steps, 1u, 256u));
     u.surface[2] = static_cast<float>(std::clamp(m.parallax_max_steps, 1u, 256u));
     u.surface[3] = static_cast<float>(std::min(m.parallax_refine, 32u));
+    if (m.surface == scene::Surface::Displacement) {
+        u.surface[1] = std::isfinite(m.tess_pixels) ? std::max(m.tess_pixels, 0.25f) : 8.0f;
+        u.surface[2] = static_cast<float>(std::clamp(m.tess_max_level, 1u, 64u));
+    }
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
         const auto rows = m.texcoords[slot].rows();
         for (int r = 0; r < 2; ++r) {
@@ -329,11 +335,11 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
     std::set<int> used_meshes;
     std::set<int> used_textures;
     // The optional vertex streams each mesh is drawn with: only those some variant reads.
-    std::map<int, std::uint32_t> stream_features;
+    std::map<int, FeatureMask> stream_features;
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
         const FeatureMask features = instance_features(scene, inst);
-        stream_features[inst.mesh] |= features & kVertexFeatures;
+        stream_features[inst.mesh] |= features & (kVertexFeatures | kFeatureDisplacement);
         for (int tex : sampled_textures(scene.materials[inst.material], features)) {
             used_textures.insert(tex);
         }
@@ -376,6 +382,15 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
                                    "mesh \"" + mesh.name + "\" " + stream.what);
             TEXEL_TRY(b);
             gm.streams[k] = std::move(*b);
+            g.buffer_bytes += bytes;
+        }
+        if (stream_features[i] & kFeatureDisplacement) {
+            const std::vector<float> weights = scene::displacement_weights(mesh);
+            const VkDeviceSize bytes = weights.size() * sizeof(float);
+            auto b = upload_buffer(ctx, weights.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                                   "mesh \"" + mesh.name + "\" displacement weights");
+            TEXEL_TRY(b);
+            gm.displacement_weights = std::move(*b);
             g.buffer_bytes += bytes;
         }
         gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());

@@ -31,6 +31,8 @@ struct GpuMesh {
     // The optional streams, indexed like kVertexStreams; each only when a drawn variant
     // reads it (tangents for normal maps, vertex colours, TEXCOORD_1).
     std::array<std::optional<vk::Buffer>, kVertexStreamCount> streams;
+    // One float per vertex for displaced draws (scene::displacement_weights).
+    std::optional<vk::Buffer> displacement_weights;
     std::uint32_t index_count = 0;
 };
 

@@ -28,6 +28,8 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureViewSurfaceUv, "VIEW_SURFACE_UV"},
     {kFeatureViewShadingNormal, "VIEW_SHADING_NORMAL"},
     {kFeatureToksvig, "TOKSVIG"},
+    {kFeatureDisplacement, "DISPLACEMENT"},
+    {kFeatureTessFractional, "TESS_FRACTIONAL"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -153,6 +155,11 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
         (view == DebugView::None || surface_view)) {
         f |= kFeatureHeight | surface_bits(material.surface);
+        if (material.surface == scene::Surface::Displacement) {
+            f |= kFeatureDisplacement | (material.tess_fractional ? kFeatureTessFractional : 0);
+            // The tessellation stages carry position, normal and set 0 only.
+            f &= ~(kFeatureNormalMap | kFeatureToksvig | kFeatureUv1);
+        }
     }
     if (view == DebugView::SurfaceUv) {
         f |= kFeatureViewSurfaceUv;
@@ -172,7 +179,7 @@ FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& 
                               DebugView view) {
     FeatureMask f = material_features(scene, scene.materials[instance.material], view);
     const scene::Mesh& mesh = scene.meshes[instance.mesh];
-    if (!mesh.colors.empty()) {
+    if (!mesh.colors.empty() && !(f & kFeatureDisplacement)) {
         f |= kFeatureVertexColor;
     }
     if (mesh.uv1.size() != mesh.vertices.size()) {
@@ -201,8 +208,9 @@ shader::Defines feature_defines(FeatureMask features) {
                                                           "SURFACE_PARALLAX_LIMITED",
                                                           "SURFACE_STEEP",
                                                           "SURFACE_OCCLUSION",
-                                                          "SURFACE_RELIEF"};
-        d.emplace_back("SURFACE", kSurfaceDefines[static_cast<int>(surface_of(features)) % 7]);
+                                                          "SURFACE_RELIEF",
+                                                          "SURFACE_DISPLACEMENT"};
+        d.emplace_back("SURFACE", kSurfaceDefines[static_cast<int>(surface_of(features)) % 8]);
     }
     return d;
 }
@@ -231,9 +239,15 @@ std::string feature_label(FeatureMask features) {
 
 std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features) {
     std::vector<vk::DescriptorBinding> bindings;
+    // Displacement reads the material block and the height in the tessellation stages.
+    const VkShaderStageFlags tess =
+        (features & kFeatureDisplacement)
+            ? VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT
+            : 0;
     for (const MaterialBuffer& b : kMaterialBuffers) {
         if (b.feature == 0 || (features & b.feature)) {
-            bindings.push_back({b.binding, b.type, b.stages});
+            bindings.push_back({b.binding, b.type,
+                                b.binding == kMaterialUniformBinding ? b.stages | tess : b.stages});
         }
     }
     for (const MaterialTexture& t : kMaterialTextures) {
@@ -243,7 +257,7 @@ std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features) {
     }
     if (features & kFeatureHeight) {
         bindings.push_back({kHeightBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-                            VK_SHADER_STAGE_FRAGMENT_BIT});
+                            VK_SHADER_STAGE_FRAGMENT_BIT | tess});
     }
     return bindings;
 }

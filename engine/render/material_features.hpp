@@ -56,7 +56,12 @@ enum MaterialFeature : std::uint64_t {
     kFeatureViewShadingNormal = 1ull << 37,
     // The normal map's averaged length widens the specular lobe (Material::normal_toksvig).
     kFeatureToksvig = 1ull << 38,
+    // Tessellated displacement (scene::Surface::Displacement): tess/displace.* stages, the
+    // displacement-weight vertex stream (binding 4, location 6); fractional odd spacing.
+    kFeatureDisplacement = 1ull << 39,
+    kFeatureTessFractional = 1ull << 40,
 };
+inline constexpr std::uint32_t kDisplacementWeightBinding = 4;
 inline constexpr std::uint32_t kSurfaceShift = 33;
 constexpr FeatureMask surface_bits(scene::Surface s) {
     return static_cast<FeatureMask>(s) << kSurfaceShift;

@@ -42,6 +42,9 @@ static_assert(sizeof(TonemapPush) == 32);
 
 constexpr const char* kLitVertex = "basic/lit.vert";
 constexpr const char* kLitFragment = "basic/lit.frag";
+constexpr const char* kDisplaceVertex = "tess/displace.vert";
+constexpr const char* kDisplaceControl = "tess/displace.tesc";
+constexpr const char* kDisplaceEvaluation = "tess/displace.tese";
 constexpr const char* kFullscreenVertex = "post/fullscreen.vert";
 constexpr const char* kTonemapFragment = "post/tonemap.frag";
 
@@ -87,7 +90,14 @@ const char* default_anisotropy_rule(VkPhysicalDeviceType type) {
 
 Renderer::Impl::Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCache* pc)
     : ctx(c), compiler(sc), pipeline_cache(pc), samplers(c), descriptors(c) {
-    frame_layout = vk::create_set_layout(ctx, kFrameBindings);
+    // Displaced draws read the frame block in their tessellation stages too.
+    vk::DescriptorBinding frame_binding = kFrameBindings[0];
+    if (ctx.features().tessellation_shader) {
+        frame_binding.stages |=
+            VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+    }
+    frame_layout =
+        vk::create_set_layout(ctx, std::span<const vk::DescriptorBinding>(&frame_binding, 1));
     tonemap_layout = vk::create_set_layout(ctx, kTonemapBindings);
     environment_layout = vk::create_set_layout(ctx, kEnvironmentBindings);
 }
@@ -144,10 +154,32 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
     if (features & kFeatureEnvironment) {
         fragment_defines.emplace_back(env_define, "1");
     }
+    // Displacement: its own vertex stage and the tessellation stages, with the fragment
+    // defines (they read the material block and the height texture).
+    const bool displace = features & kFeatureDisplacement;
+    if (displace && !ctx.features().tessellation_shader) {
+        return make_error(ErrorCode::Unsupported,
+                          "--surface displacement needs tessellation shaders, which " +
+                              ctx.device_info().name + " does not have");
+    }
+    const char* vertex_file = displace ? kDisplaceVertex : kLitVertex;
+    const shader::Defines& stage_defines = displace ? fragment_defines : vertex_defines;
     PipelineKey key;
-    key.program = program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
+    key.program =
+        displace ? program_id({{vertex_file, stage_defines},
+                               {kDisplaceControl, stage_defines},
+                               {kDisplaceEvaluation, stage_defines},
+                               {kLitFragment, fragment_defines}})
+                 : program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
     key.features = features;
-    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
+                 (displace ? VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
+                                 VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT
+                           : 0u);
+    if (displace) {
+        key.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
+        key.patch_control_points = 3;
+    }
     key.vertex_input = PipelineKey::kSceneVertices;
     key.color_format = view.color_format;
     key.depth_format = view.depth_format;
@@ -156,10 +188,19 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
     key.blend = blend ? 1 : 0;
     key.depth_write = blend ? 0 : 1;  // blended surfaces are sorted instead
     return library.get(key, [&]() -> Result<PipelineEntry> {
-        auto vs = module(kLitVertex, vertex_defines, stats);
+        auto vs = module(vertex_file, stage_defines, stats);
         TEXEL_TRY(vs);
         auto fs = module(kLitFragment, fragment_defines, stats);
         TEXEL_TRY(fs);
+        std::optional<vk::UniqueShaderModule> tcs, tes;
+        if (displace) {
+            auto c = module(kDisplaceControl, stage_defines, stats);
+            TEXEL_TRY(c);
+            auto t = module(kDisplaceEvaluation, stage_defines, stats);
+            TEXEL_TRY(t);
+            tcs = std::move(*c);
+            tes = std::move(*t);
+        }
         Timer timer;
         PipelineEntry e;
         e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
@@ -183,6 +224,16 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
                 desc.vertex_bindings.push_back({v.binding, v.stride, VK_VERTEX_INPUT_RATE_VERTEX});
                 desc.vertex_attributes.push_back({v.location, v.binding, v.format, 0});
             }
+        }
+        if (displace) {
+            desc.tess_control = *tcs;
+            desc.tess_evaluation = *tes;
+            desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
+            desc.patch_control_points = 3;
+            desc.vertex_bindings.push_back(
+                {kDisplacementWeightBinding, sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX});
+            desc.vertex_attributes.push_back(
+                {6, kDisplacementWeightBinding, VK_FORMAT_R32_SFLOAT, 0});
         }
         desc.alpha_blend = blend;
         desc.depth_write = !blend;

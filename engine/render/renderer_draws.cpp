@@ -208,6 +208,19 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
             }
         }
         vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
+        if ((d.features & kFeatureDisplacement) && mesh.displacement_weights) {
+            const VkBuffer w = mesh.displacement_weights->handle();
+            vkCmdBindVertexBuffers(cmd, kDisplacementWeightBinding, 1, &w, &offset);
+            // lavapipe garbles a draw that tessellates into more than 65,536 vertices
+            // (../shared/LAVAPIPE.md): draws of at most that many at the highest level.
+            const std::uint32_t triangles =
+                displacement_triangles_per_draw(scene.materials[inst.material].tess_max_level);
+            for (std::uint32_t first = 0; first < mesh.index_count; first += 3 * triangles) {
+                const std::uint32_t count = std::min(3 * triangles, mesh.index_count - first);
+                vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
+            }
+            continue;
+        }
         vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
     }
     vkCmdEndRendering(cmd);

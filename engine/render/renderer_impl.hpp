@@ -51,6 +51,16 @@ struct Draw {
 };
 inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
 
+// Triangles per displaced draw: a triangle at tessellation level L makes at most
+// (L + 1)(L + 2) / 2 vertices (plus 3 L for odd fractional rings), and one draw must stay
+// within 65,536 of them (lavapipe's limit).
+constexpr std::uint32_t displacement_triangles_per_draw(std::uint32_t max_level) {
+    const std::uint32_t l = max_level < 1 ? 1 : (max_level > 64 ? 64 : max_level);
+    const std::uint32_t per_triangle = (l + 1) * (l + 2) / 2 + 3 * l;
+    const std::uint32_t n = 65536 / per_triangle;
+    return n < 1 ? 1 : n;
+}
+
 // Set 2 of mirror materials and set 1 of the skybox: the environment map they read.
 inline constexpr vk::DescriptorBinding kEnvironmentBindings[] = {
     {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};

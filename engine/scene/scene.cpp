@@ -71,6 +71,8 @@ const char* surface_name(Surface s) {
             return "occlusion";
         case Surface::Relief:
             return "relief";
+        case Surface::Displacement:
+            return "displacement";
     }
     return "?";
 }

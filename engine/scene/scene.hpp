@@ -144,7 +144,11 @@ enum class Surface : std::uint8_t {
     ParallaxLimited,
     Steep,
     Occlusion,
-    Relief
+    Relief,
+    // True geometry: the mesh tessellated (per-edge factors from projected length) and
+    // moved along its interpolated normal by height_scale * (h - 1), faded to 0 on UV
+    // seams and hard edges so charts stay joined (scene/displacement.hpp); bump-shaded.
+    Displacement
 };
 const char* surface_name(Surface s);
 
@@ -182,6 +186,11 @@ struct Material {
     std::uint32_t parallax_min_steps = 8;
     std::uint32_t parallax_max_steps = 32;
     std::uint32_t parallax_refine = 5;
+    // Displacement: pixels per tessellated edge segment, the most segments per edge, and
+    // fractional odd spacing instead of equal spacing.
+    float tess_pixels = 8.0f;
+    std::uint32_t tess_max_level = 16;
+    bool tess_fractional = false;
     // Environment mapping: the shaded colour mixed with the environment seen in the
     // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.
     float chrome = 0.0f;

@@ -279,9 +279,22 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--surface", r.surface,
                      "Surface detail from the height map: flat, bump (normal from the height's "
                      "derivatives), parallax-offset, parallax-limited (offset limiting), steep, "
-                     "occlusion (parallax occlusion mapping), relief")
+                     "occlusion (parallax occlusion mapping), relief, displacement (tessellated "
+                     "true geometry)")
         ->check(CLI::IsMember({"flat", "bump", "parallax-offset", "parallax-limited", "steep",
-                               "occlusion", "relief"}));
+                               "occlusion", "relief", "displacement"}));
+    render
+        ->add_option("--tess-pixels", r.tess_pixels,
+                     "displacement: projected pixels per tessellated edge segment (default 8)")
+        ->check(finite_range(0.25, 4096.0));
+    render
+        ->add_option("--tess-max-level", r.tess_max_level,
+                     "displacement: most segments per edge (1..64, default 16)")
+        ->check(CLI::Range(1u, 64u));
+    render
+        ->add_option("--tess-spacing", r.tess_spacing,
+                     "displacement: equal (integer levels, default) or fractional (odd)")
+        ->check(CLI::IsMember({"equal", "fractional"}));
     render->add_option("--height", r.height,
                        "Height map (single channel used: R; 8 or 16 bit) replacing every "
                        "material's; white is high");

@@ -703,6 +703,15 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.env_method);
         } else if (key == "env-proxy") {
             s = text(o.env_proxy);
+        } else if (key == "tess-pixels") {
+            s = number(o.tess_pixels);
+        } else if (key == "tess-max-level") {
+            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 64) {
+                return bad(key, "1..64");
+            }
+            o.tess_max_level = value.get<std::uint32_t>();
+        } else if (key == "tess-spacing") {
+            s = text(o.tess_spacing);
         } else if (key == "normal-filter") {
             s = text(o.normal_filter);
         } else if (key == "surface") {

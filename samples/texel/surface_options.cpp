@@ -7,17 +7,18 @@
 namespace texel::cli {
 
 Result<scene::Surface> parse_surface(const std::string& name) {
-    for (auto s : {scene::Surface::Flat, scene::Surface::Bump, scene::Surface::ParallaxOffset,
-                   scene::Surface::ParallaxLimited, scene::Surface::Steep,
-                   scene::Surface::Occlusion, scene::Surface::Relief}) {
+    for (auto s :
+         {scene::Surface::Flat, scene::Surface::Bump, scene::Surface::ParallaxOffset,
+          scene::Surface::ParallaxLimited, scene::Surface::Steep, scene::Surface::Occlusion,
+          scene::Surface::Relief, scene::Surface::Displacement}) {
         if (name == scene::surface_name(s)) {
             return s;
         }
     }
     return make_error(ErrorCode::InvalidArgument,
                       "--surface " + name +
-                          ": flat, bump, parallax-offset, parallax-limited, steep, occlusion "
-                          "or relief");
+                          ": flat, bump, parallax-offset, parallax-limited, steep, occlusion, "
+                          "relief or displacement");
 }
 
 Result<SurfacePlan> plan_surface(const RenderOptions& o) {
@@ -32,6 +33,15 @@ Result<SurfacePlan> plan_surface(const RenderOptions& o) {
     plan.steps = o.parallax_steps;
     plan.refine = o.parallax_refine;
     plan.toksvig = o.normal_filter == "toksvig";
+    plan.tess_pixels = o.tess_pixels;
+    plan.tess_max_level = o.tess_max_level;
+    plan.fractional = o.tess_spacing == "fractional";
+    if ((o.tess_pixels || o.tess_max_level || !o.tess_spacing.empty()) &&
+        (!plan.surface || *plan.surface != scene::Surface::Displacement)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--tess-pixels, --tess-max-level and --tess-spacing need --surface "
+                          "displacement");
+    }
     if ((o.height_scale || o.parallax_steps || o.parallax_refine || !o.height.empty()) &&
         (!plan.surface || *plan.surface == scene::Surface::Flat)) {
         return make_error(ErrorCode::InvalidArgument,
@@ -52,7 +62,10 @@ std::string surface_scene_key(const RenderOptions& o) {
         << o.height_scale.value_or(-1.0f) << '\n'
         << o.parallax_steps.value_or(0) << '\n'
         << o.parallax_refine.value_or(99) << '\n'
-        << o.normal_filter;
+        << o.normal_filter << '\n'
+        << o.tess_pixels.value_or(0.0f) << '\n'
+        << o.tess_max_level.value_or(0) << '\n'
+        << o.tess_spacing;
     return key.str();
 }
 
@@ -97,6 +110,13 @@ Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
         if (plan.refine) {
             m.parallax_refine = *plan.refine;
         }
+        if (plan.tess_pixels) {
+            m.tess_pixels = *plan.tess_pixels;
+        }
+        if (plan.tess_max_level) {
+            m.tess_max_level = *plan.tess_max_level;
+        }
+        m.tess_fractional = plan.fractional;
         any = any || m.height_texture >= 0;
     }
     if (*plan.surface != scene::Surface::Flat && !any) {

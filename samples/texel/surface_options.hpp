@@ -19,6 +19,9 @@ struct SurfacePlan {
     std::optional<std::uint32_t> steps;
     std::optional<std::uint32_t> refine;
     bool toksvig = false;  // --normal-filter toksvig
+    std::optional<float> tess_pixels;
+    std::optional<std::uint32_t> tess_max_level;
+    bool fractional = false;
 };
 
 Result<scene::Surface> parse_surface(const std::string& name);

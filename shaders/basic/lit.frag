@@ -145,7 +145,7 @@ void main() {
         geometric_n = -geometric_n;
     }
     SurfaceFrame surface = surface_frame(v_world, slot_uv(kSlotBaseColor), geometric_n);
-#if SURFACE != SURFACE_BUMP
+#if SURFACE != SURFACE_BUMP && SURFACE != SURFACE_DISPLACEMENT
     {
         vec2 uv0 = slot_uv(kSlotBaseColor);
         vec2 moved = parallax_uv(uv0, -view_ray(gl_FragCoord.xy), surface);

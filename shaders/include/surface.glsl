@@ -19,6 +19,7 @@
 #define SURFACE_STEEP 4
 #define SURFACE_OCCLUSION 5
 #define SURFACE_RELIEF 6
+#define SURFACE_DISPLACEMENT 7  // geometry moved by tess/displace.tese; shaded like bump
 
 // The screen-space derivatives every step uses, taken once, outside any loop.
 struct SurfaceFrame {
@@ -68,7 +69,7 @@ vec3 bump_normal(vec2 uv, SurfaceFrame f) {
     return safe_normalize(f.n - grad, f.n);
 }
 
-#if SURFACE != SURFACE_BUMP
+#if SURFACE != SURFACE_BUMP && SURFACE != SURFACE_DISPLACEMENT
 // The view vector (surface to eye) in texture terms: its coordinates along the dual basis
 // of (P_u, P_v) and along n. P_u, P_v solve [dp/dx dp/dy] = [P_u P_v] [du/dx du/dy].
 vec3 view_in_texture(vec3 v, SurfaceFrame f) {

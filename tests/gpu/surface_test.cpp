@@ -10,6 +10,7 @@
 #include "gpu/gpu_fixture.hpp"
 #include "image/height_to_normal.hpp"
 #include "image/pyramid.hpp"
+#include "scene/builtin_scenes.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 #include "scene/tangents.hpp"
@@ -239,6 +240,84 @@ TEST_F(GpuTest, ToksvigKeepsTheHighlightOfAMinifiedNormalMap) {
     std::printf("  highlight RMSE against 8x8 supersampling: trilinear %.4f, Toksvig %.4f\n",
                 e_plain, e_toksvig);
     EXPECT_LT(e_toksvig, e_plain);
+}
+
+// Magenta pixels of `img` inside `shape`'s silhouette, eroded by a pixel: the outline's own
+// pixels may flip coverage when its edge is cut into many (its centre sits on the edge).
+std::uint64_t magenta_inside(const image::Image& shape, const image::Image& img) {
+    auto magenta = [](const image::Image& i, std::int64_t x, std::int64_t y) {
+        if (x < 0 || y < 0 || x >= i.width() || y >= i.height()) {
+            return true;
+        }
+        const auto ux = static_cast<std::uint32_t>(x), uy = static_cast<std::uint32_t>(y);
+        return i.get(ux, uy, 0) > 0.99f && i.get(ux, uy, 1) < 0.01f && i.get(ux, uy, 2) > 0.99f;
+    };
+    std::uint64_t n = 0;
+    for (std::int64_t y = 0; y < img.height(); ++y) {
+        for (std::int64_t x = 0; x < img.width(); ++x) {
+            bool inside = true;
+            for (int dy = -1; dy <= 1 && inside; ++dy) {
+                for (int dx = -1; dx <= 1 && inside; ++dx) {
+                    inside = !magenta(shape, x + dx, y + dy);
+                }
+            }
+            n += inside && magenta(img, x, y);
+        }
+    }
+    return n;
+}
+
+TEST_F(GpuTest, DisplacedCubeHasNoCracksAtItsSeams) {
+    if (!m_ctx->features().tessellation_shader) {
+        GTEST_SKIP() << "the device has no tessellation shaders";
+    }
+    // builtin:cube: 24 vertices, every edge a UV seam and a hard edge. Displaced inwards,
+    // seen against magenta: inside the undisplaced cube's silhouette no magenta may show.
+    auto cube = scene::make_builtin_scene("cube");
+    ASSERT_TRUE(cube.ok());
+    render::RenderSettings settings = settings_256();
+    settings.background = glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);
+    auto shape = m_renderer->render(*cube, settings);
+    ASSERT_TRUE(shape.ok());
+    for (bool fractional : {false, true}) {
+        for (float pixels : {2.0f, 8.0f}) {
+            cube->materials[0].surface = scene::Surface::Displacement;
+            cube->materials[0].height_scale = 0.1f;
+            cube->materials[0].tess_pixels = pixels;
+            cube->materials[0].tess_fractional = fractional;
+            auto displaced = m_renderer->render(*cube, settings);
+            ASSERT_TRUE(displaced.ok()) << displaced.error().message;
+            EXPECT_EQ(magenta_inside(shape->ldr, displaced->ldr), 0u)
+                << (fractional ? "fractional" : "equal") << " spacing, " << pixels << " px";
+            EXPECT_FALSE(displaced->ldr == shape->ldr) << "the surface moved";
+        }
+    }
+}
+
+TEST_F(GpuTest, DisplacedDrawsAreSplitBelowLavapipesTessellationLimit) {
+    if (!m_ctx->features().tessellation_shader) {
+        GTEST_SKIP() << "the device has no tessellation shaders";
+    }
+    // A 2304-triangle sphere at level 64 everywhere makes ~5 million tessellated vertices;
+    // in one draw lavapipe garbles it. Split into draws of 28 triangles, with height 0 it
+    // is the sphere itself.
+    auto sphere = scene::make_builtin_scene("sphere");
+    ASSERT_TRUE(sphere.ok());
+    sphere->meshes[0] = scene::make_uv_sphere(1.0f, 48, 24);
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 96;
+    auto plain = m_renderer->render(*sphere, settings);
+    ASSERT_TRUE(plain.ok());
+    scene::Material& m = sphere->materials[0];
+    m.surface = scene::Surface::Displacement;
+    m.height_scale = 0.0f;
+    m.tess_pixels = 0.25f;
+    m.tess_max_level = 64;
+    auto tessellated = m_renderer->render(*sphere, settings);
+    ASSERT_TRUE(tessellated.ok()) << tessellated.error().message;
+    // Bump shading of a zero height is the plain shading; what differs is the finer
+    // interpolation of the normals.
+    EXPECT_LT(rmse(tessellated->hdr, plain->hdr), 0.01);
 }
 
 }  // namespace

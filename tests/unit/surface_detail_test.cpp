@@ -8,6 +8,8 @@
 
 #include "image/height_to_normal.hpp"
 #include "math/surface_detail.hpp"
+#include "scene/displacement.hpp"
+#include "scene/primitives.hpp"
 
 namespace texel {
 namespace {
@@ -94,6 +96,42 @@ TEST(SurfaceDetail, ParallaxHitOfALinearRampIsClosedForm) {
               glm::dvec2(0.2, 0.7));
     EXPECT_EQ(math::parallax_hit([](glm::dvec2) { return 0.3; }, {0.2, 0.7}, {0, 0, 1}, 0.1),
               glm::dvec2(0.2, 0.7));
+}
+
+TEST(SurfaceDetail, EdgeFactorsAgreeOnBothSidesOfAnEdge) {
+    // The same edge listed either way round gives the same factor, bit for bit, for
+    // awkward coordinates too.
+    const glm::vec2 pts[] = {
+        {0.1f, 0.7f}, {255.9f, 3.3f}, {1e-3f, 1e4f}, {-17.25f, 0.001f}, {123.456f, 78.9f}};
+    for (const glm::vec2& a : pts) {
+        for (const glm::vec2& b : pts) {
+            for (float px : {0.25f, 1.0f, 7.3f}) {
+                EXPECT_EQ(math::tess_edge_factor(a, b, px, 64.0f),
+                          math::tess_edge_factor(b, a, px, 64.0f));
+            }
+        }
+    }
+    EXPECT_EQ(math::tess_edge_factor({0, 0}, {0, 0}, 8.0f, 16.0f), 1.0f);
+    EXPECT_EQ(math::tess_edge_factor({0, 0}, {1e6f, 0}, 8.0f, 16.0f), 16.0f);
+    EXPECT_FLOAT_EQ(math::tess_edge_factor({0, 0}, {40, 0}, 8.0f, 16.0f), 5.0f);
+}
+
+TEST(SurfaceDetail, DisplacementWeightsVanishOnSeamsAndHardEdges) {
+    // Every vertex of the cube is on a hard edge; the sphere's seam column and poles are
+    // UV seams, its other vertices are not.
+    for (float w : scene::displacement_weights(scene::make_cube(1.0f))) {
+        EXPECT_EQ(w, 0.0f);
+    }
+    const scene::Mesh sphere = scene::make_uv_sphere(1.0f, 16, 8);
+    const std::vector<float> w = scene::displacement_weights(sphere);
+    std::size_t zero = 0;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        const glm::vec2 uv = sphere.vertices[i].uv;
+        const bool seam = uv.x == 0.0f || uv.x == 1.0f || uv.y == 0.0f || uv.y == 1.0f;
+        EXPECT_EQ(w[i], seam ? 0.0f : 1.0f) << "vertex " << i << " uv " << uv.x << "," << uv.y;
+        zero += w[i] == 0.0f;
+    }
+    EXPECT_GT(zero, 0u);
 }
 
 TEST(SurfaceDetail, HeightToNormalOfARampIsItsSlope) {
