@@ -154,6 +154,10 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
             settings.push_back(st);
         }
     }
+    for (float px :
+         o.quick ? std::vector<float>{8.0f} : std::vector<float>{32.0f, 16.0f, 8.0f, 4.0f, 2.0f}) {
+        settings.push_back({scene::Surface::Displacement, "tess pixels", px});
+    }
     for (std::uint32_t r :
          o.quick ? std::vector<std::uint32_t>{0, 5} : std::vector<std::uint32_t>{0, 2, 5, 8}) {
         Setting st{scene::Surface::Relief, "refine (16 steps)", static_cast<double>(r)};
@@ -204,6 +208,10 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         m.parallax_max_steps = st.steps;
         m.parallax_min_steps = std::max(1u, st.steps / 4);
         m.parallax_refine = st.refine;
+        if (st.mode == scene::Surface::Displacement) {
+            m.tess_pixels = static_cast<float>(st.value);
+            m.tess_max_level = 64;
+        }
         auto prepared = renderer.prepare(s);
         if (!prepared) {
             return fail(prepared.error());
@@ -237,7 +245,8 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         const glm::dmat4 inv = glm::inverse(glm::dmat4(cam.projection_matrix(1.0f)) *
                                             glm::dmat4(math::view_matrix(cam.pose)));
         std::vector<double> uv_err, angle;
-        const bool parallax = st.mode != scene::Surface::Flat && st.mode != scene::Surface::Bump;
+        const bool parallax = st.mode != scene::Surface::Flat && st.mode != scene::Surface::Bump &&
+                              st.mode != scene::Surface::Displacement;
         for (std::uint32_t y = 0; y < n; ++y) {
             for (std::uint32_t x = 0; x < n; ++x) {
                 if (uv_image->hdr.get(x, y, 3) < 0.999f) {
@@ -332,7 +341,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         std::printf("%-17s %-18s %7g %8.5f %8.3f %8.3f %7.2f %7.2f %7.2f %7.2f\n", r.mode.c_str(),
                     r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95, r.angle_mean, r.angle_p95,
                     r.angle_max, r.gpu_ms);
-        if (r.knob == "-" || r.knob == "steps") {
+        if (r.knob == "-" || r.knob == "steps" || r.knob == "tess pixels") {
             image::PlotSeries& ps = series[r.mode];
             if (ps.name.empty()) {
                 ps.name = r.mode;
@@ -340,7 +349,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
                 std::copy(colors[ci % 7], colors[ci % 7] + 3, ps.color);
             }
             ps.points.push_back({r.gpu_ms, r.rmse,
-                                 r.knob == "steps" ? std::to_string(static_cast<int>(r.value)) : "",
+                                 r.knob == "-" ? "" : std::to_string(static_cast<int>(r.value)),
                                  false});
         }
     }

@@ -10,8 +10,11 @@
 //   normal  for every mode, the shading normal (the ShadingNormal view) against the
 //           field's analytic normal at the same coordinates: mean, p95 and max degrees;
 //   time    the median GPU time of the scene pass.
-// Sweeps: steps 4..128 (steep, occlusion, relief), relief refinement 0..8, height scale,
-// view angle 0..85 degrees. DIR/surface.csv and DIR/surface.png (RMSE against GPU time).
+// Sweeps: steps 4..128 (steep, occlusion, relief), relief refinement 0..8, displacement's
+// pixels per tessellated segment 32..2, height scale, view angle 0..85 degrees. (The
+// quad's edges are its only seams and it is seen from above: displacement's crack count is
+// measured by the GPU tests on a cube instead.) DIR/surface.csv and DIR/surface.png (RMSE against
+// GPU time).
 
 #include <cstdint>
 #include <filesystem>

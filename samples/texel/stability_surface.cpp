@@ -16,8 +16,9 @@ namespace {
 using Measure = Result<StabilityMeasure>;
 
 constexpr scene::Surface kModes[] = {
-    scene::Surface::Bump,  scene::Surface::ParallaxOffset, scene::Surface::ParallaxLimited,
-    scene::Surface::Steep, scene::Surface::Occlusion,      scene::Surface::Relief};
+    scene::Surface::Bump,        scene::Surface::ParallaxOffset, scene::Surface::ParallaxLimited,
+    scene::Surface::Steep,       scene::Surface::Occlusion,      scene::Surface::Relief,
+    scene::Surface::Displacement};
 
 // builtin:plane with every surface mode applied by `adjust`, rendered 48^2: the largest
 // linear value over all modes (the HDR target holds at most 65504) and the NaN/Inf count.
@@ -51,7 +52,7 @@ Measure every_mode(StabilityEnv& env, const std::function<void(scene::Scene&)>& 
         }
     }
     m.value = hi;
-    m.detail = "6 modes: bump, parallax-offset, -limited, steep, occlusion, relief";
+    m.detail = "7 modes: bump, parallax-offset, -limited, steep, occlusion, relief, displacement";
     return m;
 }
 
@@ -107,6 +108,37 @@ std::vector<StabilityCase> surface_stability_cases() {
                  }
                  s.textures[s.materials[0].height_texture].pixels = one;
              });
+         }},
+        {"surface/tess-level-64",
+         "displacement at tessellation level 64 (the device limit) everywhere", unit, 65504.0, why,
+         [](StabilityEnv& e) -> Measure {
+             auto session = e.session();
+             TEXEL_TRY(session);
+             if (!(*session)->context->features().tessellation_shader) {
+                 return make_error(ErrorCode::Unsupported, "no tessellation shaders");
+             }
+             auto s = scene::make_builtin_scene("cube");
+             TEXEL_TRY(s);
+             scene::Material& m = s->materials[0];
+             m.surface = scene::Surface::Displacement;
+             m.tess_pixels = 0.25f;
+             m.tess_max_level = 64;
+             render::RenderSettings settings;
+             settings.width = settings.height = 48;
+             auto r = (*session)->renderer->render(*s, settings);
+             TEXEL_TRY(r);
+             StabilityMeasure out;
+             for (std::uint32_t y = 0; y < r->hdr.height(); ++y) {
+                 for (std::uint32_t x = 0; x < r->hdr.width(); ++x) {
+                     for (std::uint32_t c = 0; c < 3; ++c) {
+                         const double v = r->hdr.get(x, y, c);
+                         out.nonfinite += !std::isfinite(v);
+                         out.value = std::isfinite(v) ? std::max(out.value, v) : out.value;
+                     }
+                 }
+             }
+             out.detail = "12 triangles, each tessellated at level 64";
+             return out;
          }},
         {"surface/degenerate-uv", "every vertex at the same texture coordinate (no frame)", unit,
          65504.0, why,
