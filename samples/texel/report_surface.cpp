@@ -276,6 +276,8 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
                     want = math::parallax_hit([&](glm::dvec2 q) { return field(tiles, q); }, uv0,
                                               vt, st.scale / (2.0 * kQuadHalf), 2048);
                     uv_err.push_back(glm::length(got - want) * texels);
+                } else if (st.mode == scene::Surface::Displacement) {
+                    want = got;  // true geometry: the pixel shows the surface at its own uv
                 }
                 // The field's normal at the coordinates the pixel shows.
                 const double e = 0.5 / texels;
