@@ -64,6 +64,11 @@ void print_stats(std::FILE* out, const RenderStats& s) {
         }
     }
     std::fprintf(out, "barriers: %u (derived from the passes' image uses)\n", s.barriers);
+    if (s.tessellated_vertices) {
+        std::fprintf(out, "tessellation: %llu evaluated vertices, %llu primitives\n",
+                     static_cast<unsigned long long>(*s.tessellated_vertices),
+                     static_cast<unsigned long long>(s.tessellated_primitives.value_or(0)));
+    }
     for (const std::string& e : s.environment) {
         std::fprintf(out, "environment: %s\n", e.c_str());
     }

@@ -70,6 +70,10 @@ struct RenderStats {
     // 3.1 ms"), and the probe captures it rendered.
     std::vector<std::string> environment;
     std::uint32_t probe_renders = 0;
+    // Displaced draws of the camera's scene pass (a pipeline-statistics query, when the
+    // device has one): tessellated vertices and the primitives they made.
+    std::optional<std::uint64_t> tessellated_vertices;
+    std::optional<std::uint64_t> tessellated_primitives;
     std::uint64_t memory_peak_bytes = 0;
     std::uint32_t memory_allocations = 0;
 };

@@ -26,6 +26,7 @@
 #include "vk/buffer.hpp"
 #include "vk/context.hpp"
 #include "vk/descriptors.hpp"
+#include "vk/gpu_timer.hpp"
 #include "vk/pipeline_cache.hpp"
 
 namespace texel::render {
@@ -429,11 +430,27 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     scene_target.depth = target.depth.view();
     scene_target.clear = settings.background ? glm::vec4(0.0f) : p.scene->background;
 
+    // Only a frame with displaced draws counts its tessellation.
+    std::optional<vk::TessellationStatistics> tess_stats;
+    for (const Draw& d : draws) {
+        if (d.features & kFeatureDisplacement) {
+            tess_stats.emplace(ctx);
+            break;
+        }
+    }
     std::vector<Pass> passes;
     Pass scene_pass{
         "scene",
         {{&target.depth, Access::DepthAttachment}, {&target.hdr, Access::ColorAttachment}},
-        [&](VkCommandBuffer cmd) { record_scene_pass(cmd, p, view, 0, scene_target, draws); }};
+        [&](VkCommandBuffer cmd) {
+            if (tess_stats) {
+                tess_stats->begin(cmd);
+            }
+            record_scene_pass(cmd, p, view, 0, scene_target, draws);
+            if (tess_stats) {
+                tess_stats->end(cmd);
+            }
+        }};
     for (ImageUse& use : scene_pass.images) {
         use.discard = true;  // cleared (or resolved over) by the pass
     }
@@ -527,6 +544,12 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     stats.passes = run->timings;
     stats.barriers = run->barriers;
     stats.draw_submit_ms = run->submit_ms;
+    if (tess_stats) {
+        if (auto counts = tess_stats->counts()) {
+            stats.tessellated_vertices = counts->evaluation_invocations;
+            stats.tessellated_primitives = counts->primitives;
+        }
+    }
     if (run->timings[0].gpu_ms && run->timings[1].gpu_ms) {
         stats.scene_gpu_ms = run->timings[0].gpu_ms;
         stats.draw_gpu_ms = *run->timings[0].gpu_ms + *run->timings[1].gpu_ms;

@@ -47,4 +47,48 @@ std::optional<double> GpuTimer::elapsed_ms(std::uint32_t span) const {
     return static_cast<double>(stamps[1] - stamps[0]) * m_period_ns * 1e-6;
 }
 
+TessellationStatistics::TessellationStatistics(Context& ctx) : m_device(ctx.device()) {
+    if (!ctx.features().pipeline_statistics_query || !ctx.features().tessellation_shader) {
+        return;
+    }
+    VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    info.queryType = VK_QUERY_TYPE_PIPELINE_STATISTICS;
+    info.queryCount = 1;
+    // Results come back in bit order: evaluation invocations (bit 10) after clipping
+    // invocations (bit 5).
+    info.pipelineStatistics =
+        VK_QUERY_PIPELINE_STATISTIC_CLIPPING_INVOCATIONS_BIT |
+        VK_QUERY_PIPELINE_STATISTIC_TESSELLATION_EVALUATION_SHADER_INVOCATIONS_BIT;
+    VkQueryPool pool = VK_NULL_HANDLE;
+    VK_CHECK(vkCreateQueryPool(ctx.device(), &info, nullptr, &pool));
+    m_pool = UniqueQueryPool(ctx.device(), pool);
+}
+
+void TessellationStatistics::begin(VkCommandBuffer cmd) {
+    if (m_pool) {
+        vkCmdResetQueryPool(cmd, m_pool, 0, 1);
+        vkCmdBeginQuery(cmd, m_pool, 0, 0);
+    }
+}
+
+void TessellationStatistics::end(VkCommandBuffer cmd) {
+    if (m_pool) {
+        vkCmdEndQuery(cmd, m_pool, 0);
+    }
+}
+
+std::optional<TessellationStatistics::Counts> TessellationStatistics::counts() const {
+    if (!m_pool) {
+        return std::nullopt;
+    }
+    std::uint64_t values[2] = {};
+    const VkResult r =
+        vkGetQueryPoolResults(m_device, m_pool, 0, 1, sizeof values, values, sizeof values,
+                              VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    if (r != VK_SUCCESS) {
+        return std::nullopt;
+    }
+    return Counts{values[1], values[0]};
+}
+
 }  // namespace texel::vk

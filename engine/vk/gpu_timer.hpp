@@ -30,4 +30,25 @@ private:
     UniqueQueryPool m_pool;
 };
 
+// Tessellation counts of a span of draws from one pipeline-statistics query: evaluation
+// shader invocations (tessellated vertices) and primitives reaching the clipper.
+// Inert without the pipelineStatisticsQuery feature.
+class TessellationStatistics {
+public:
+    explicit TessellationStatistics(Context& ctx);
+    // Outside any rendering: reset, then begin.
+    void begin(VkCommandBuffer cmd);
+    void end(VkCommandBuffer cmd);
+    struct Counts {
+        std::uint64_t evaluation_invocations = 0;
+        std::uint64_t primitives = 0;
+    };
+    // After the submission completed; empty when unsupported.
+    std::optional<Counts> counts() const;
+
+private:
+    VkDevice m_device = VK_NULL_HANDLE;
+    UniqueQueryPool m_pool;
+};
+
 }  // namespace texel::vk

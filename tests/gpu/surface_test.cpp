@@ -279,8 +279,10 @@ TEST_F(GpuTest, DisplacedCubeHasNoCracksAtItsSeams) {
     settings.background = glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);
     auto shape = m_renderer->render(*cube, settings);
     ASSERT_TRUE(shape.ok());
+    EXPECT_FALSE(shape->stats.tessellated_primitives.has_value()) << "no displaced draws";
     for (bool fractional : {false, true}) {
-        for (float pixels : {2.0f, 8.0f}) {
+        std::uint64_t coarse_primitives = 0;
+        for (float pixels : {8.0f, 2.0f}) {
             cube->materials[0].surface = scene::Surface::Displacement;
             cube->materials[0].height_scale = 0.1f;
             cube->materials[0].tess_pixels = pixels;
@@ -290,6 +292,16 @@ TEST_F(GpuTest, DisplacedCubeHasNoCracksAtItsSeams) {
             EXPECT_EQ(magenta_inside(shape->ldr, displaced->ldr), 0u)
                 << (fractional ? "fractional" : "equal") << " spacing, " << pixels << " px";
             EXPECT_FALSE(displaced->ldr == shape->ldr) << "the surface moved";
+            if (m_ctx->features().pipeline_statistics_query) {
+                ASSERT_TRUE(displaced->stats.tessellated_primitives.has_value());
+                // Finer segments, more triangles; never fewer than the cube's 12.
+                EXPECT_GT(*displaced->stats.tessellated_primitives, 12u);
+                if (pixels == 2.0f) {
+                    EXPECT_GT(*displaced->stats.tessellated_primitives, coarse_primitives);
+                } else {
+                    coarse_primitives = *displaced->stats.tessellated_primitives;
+                }
+            }
         }
     }
 }
