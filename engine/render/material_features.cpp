@@ -30,6 +30,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureToksvig, "TOKSVIG"},
     {kFeatureDisplacement, "DISPLACEMENT"},
     {kFeatureTessFractional, "TESS_FRACTIONAL"},
+    {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -155,6 +156,10 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
         (view == DebugView::None || surface_view)) {
         f |= kFeatureHeight | surface_bits(material.surface);
+        if (material.parallax_shadows && material.surface >= scene::Surface::ParallaxOffset &&
+            material.surface <= scene::Surface::Relief) {
+            f |= kFeatureParallaxShadows;
+        }
         if (material.surface == scene::Surface::Displacement) {
             f |= kFeatureDisplacement | (material.tess_fractional ? kFeatureTessFractional : 0);
             // The tessellation stages carry position, normal and set 0 only.

@@ -60,6 +60,8 @@ enum MaterialFeature : std::uint64_t {
     // displacement-weight vertex stream (binding 4, location 6); fractional odd spacing.
     kFeatureDisplacement = 1ull << 39,
     kFeatureTessFractional = 1ull << 40,
+    // Parallax modes: the height field shadows itself (Material::parallax_shadows).
+    kFeatureParallaxShadows = 1ull << 41,
 };
 inline constexpr std::uint32_t kDisplacementWeightBinding = 4;
 inline constexpr std::uint32_t kSurfaceShift = 33;

@@ -186,6 +186,9 @@ struct Material {
     std::uint32_t parallax_min_steps = 8;
     std::uint32_t parallax_max_steps = 32;
     std::uint32_t parallax_refine = 5;
+    // The parallax modes' height field shadows itself from every light (16 steps towards
+    // the light from the point the view ray found).
+    bool parallax_shadows = false;
     // Displacement: pixels per tessellated edge segment, the most segments per edge, and
     // fractional odd spacing instead of equal spacing.
     float tess_pixels = 8.0f;

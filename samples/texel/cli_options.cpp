@@ -309,6 +309,8 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--parallax-refine", r.parallax_refine,
                      "relief: binary refinement steps after the search (default 5)")
         ->check(CLI::Range(0u, 32u));
+    render->add_flag("--parallax-shadows", r.parallax_shadows,
+                     "parallax modes: the height field shadows itself from each light");
     render
         ->add_option("--normal-filter", r.normal_filter,
                      "toksvig: a normal map's averaged (shortened) mip normals widen the "

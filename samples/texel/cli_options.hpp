@@ -110,7 +110,8 @@ struct RenderOptions {
     std::optional<std::uint32_t> parallax_steps;   // the most steps (grazing); a quarter head-on
     std::optional<std::uint32_t> parallax_refine;  // relief's binary steps
     std::string normal_filter = "none";            // none | toksvig
-    std::optional<float> tess_pixels;              // displacement
+    bool parallax_shadows = false;
+    std::optional<float> tess_pixels;  // displacement
     std::optional<std::uint32_t> tess_max_level;
     std::string tess_spacing;  // "" | equal | fractional
     // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one

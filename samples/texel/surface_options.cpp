@@ -36,6 +36,13 @@ Result<SurfacePlan> plan_surface(const RenderOptions& o) {
     plan.tess_pixels = o.tess_pixels;
     plan.tess_max_level = o.tess_max_level;
     plan.fractional = o.tess_spacing == "fractional";
+    plan.shadows = o.parallax_shadows;
+    if (plan.shadows && (!plan.surface || *plan.surface < scene::Surface::ParallaxOffset ||
+                         *plan.surface > scene::Surface::Relief)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--parallax-shadows needs --surface parallax-offset, parallax-limited, "
+                          "steep, occlusion or relief");
+    }
     if ((o.tess_pixels || o.tess_max_level || !o.tess_spacing.empty()) &&
         (!plan.surface || *plan.surface != scene::Surface::Displacement)) {
         return make_error(ErrorCode::InvalidArgument,
@@ -65,7 +72,8 @@ std::string surface_scene_key(const RenderOptions& o) {
         << o.normal_filter << '\n'
         << o.tess_pixels.value_or(0.0f) << '\n'
         << o.tess_max_level.value_or(0) << '\n'
-        << o.tess_spacing;
+        << o.tess_spacing << '\n'
+        << o.parallax_shadows;
     return key.str();
 }
 
@@ -117,6 +125,7 @@ Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
             m.tess_max_level = *plan.tess_max_level;
         }
         m.tess_fractional = plan.fractional;
+        m.parallax_shadows = plan.shadows;
         any = any || m.height_texture >= 0;
     }
     if (*plan.surface != scene::Surface::Flat && !any) {

@@ -22,6 +22,7 @@ struct SurfacePlan {
     std::optional<float> tess_pixels;
     std::optional<std::uint32_t> tess_max_level;
     bool fractional = false;
+    bool shadows = false;  // --parallax-shadows
 };
 
 Result<scene::Surface> parse_surface(const std::string& name);

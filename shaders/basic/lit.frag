@@ -90,6 +90,17 @@ vec4 sample_slot(sampler2D tex, int slot, int kind) {
 #define SLOT_VIEW vec4(0.0, 0.0, 0.0, 1.0)
 #endif
 
+#if defined(HAVE_HEIGHT) && defined(HAVE_PARALLAX_SHADOWS) && SURFACE != SURFACE_BUMP && \
+    SURFACE != SURFACE_DISPLACEMENT
+float parallax_light(vec2 uv, vec3 l, SurfaceFrame f) {
+    return parallax_shadow(uv, l, f);
+}
+#elif defined(HAVE_HEIGHT)
+float parallax_light(vec2 uv, vec3 l, SurfaceFrame f) {
+    return 1.0;
+}
+#endif
+
 #ifdef HAVE_ENVIRONMENT
 // Gradients longer than an eighth of the map are cut to that: next to the sphere map's
 // rim the map's derivative is unbounded (the whole rim is one direction), and a level of
@@ -151,6 +162,7 @@ void main() {
         vec2 moved = parallax_uv(uv0, -view_ray(gl_FragCoord.xy), surface);
         g_uv = v_uv + (moved - uv0);  // the same shift for every slot's coordinates
     }
+#define LIGHT_SHADOW(l) parallax_light(slot_uv(kSlotBaseColor), l, surface)
 #endif
     vec3 bumped_n = bump_normal(slot_uv(kSlotBaseColor), surface);
 #endif
@@ -255,6 +267,9 @@ void main() {
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
+#ifdef LIGHT_SHADOW
+        radiance *= LIGHT_SHADOW(l);
+#endif
         color += shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, radiance);
     }
 #else
@@ -268,6 +283,9 @@ void main() {
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
+#ifdef LIGHT_SHADOW
+        radiance *= LIGHT_SHADOW(l);
+#endif
         vec3 h = safe_normalize(l + v, n);
         float n_dot_l = max(dot(n, l), 0.0);
         float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), shininess) : 0.0;

@@ -148,6 +148,32 @@ vec2 parallax_uv(vec2 uv, vec3 v, SurfaceFrame f) {
 #endif
 #endif
 }
+
+#ifdef HAVE_PARALLAX_SHADOWS
+// Self-shadowing of the height field: from the point the view ray found (uv, at its depth
+// below the top), march towards the light (l, world space, unit) until the top; any
+// sample where the field stands above the ray shadows it. The result fades over the last
+// tenth of the field's height, so the shadow's edge is not a step.
+float parallax_shadow(vec2 uv, vec3 l, SurfaceFrame f) {
+    float scale = material.surface.x;
+    vec3 t = view_in_texture(l, f);
+    if (scale <= 0.0 || t.z <= 1e-3) {
+        return t.z <= 1e-3 ? 0.0 : 1.0;  // a light below the surface lights nothing
+    }
+    vec2 per_rise = t.xy / t.z;
+    float depth = scale * (1.0 - height_at(uv, f));
+    const int steps = 16;
+    float lit = 1.0;
+    for (int i = 1; i <= steps; ++i) {
+        float rise = depth * float(i) / float(steps);
+        float ray_depth = depth - rise;
+        float field_depth = scale * (1.0 - height_at(uv + per_rise * rise, f));
+        // How far the field stands above the ray, in tenths of the field's height.
+        lit = min(lit, clamp(1.0 - (ray_depth - field_depth) / (0.1 * scale), 0.0, 1.0));
+    }
+    return lit;
+}
+#endif
 #endif
 
 #endif

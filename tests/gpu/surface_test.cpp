@@ -244,6 +244,40 @@ TEST_F(GpuTest, ToksvigKeepsTheHighlightOfAMinifiedNormalMap) {
 
 // Magenta pixels of `img` inside `shape`'s silhouette, eroded by a pixel: the outline's own
 // pixels may flip coverage when its edge is cut into many (its centre sits on the edge).
+double mean_luminance(const image::Image& img) {
+    double sum = 0.0;
+    for (std::uint32_t y = 0; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            sum +=
+                0.2126 * img.get(x, y, 0) + 0.7152 * img.get(x, y, 1) + 0.0722 * img.get(x, y, 2);
+        }
+    }
+    return sum / (static_cast<double>(img.width()) * img.height());
+}
+
+TEST_F(GpuTest, ParallaxShadowsDarkenOnlyWhereTheFieldStandsInTheLight) {
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    scene::Scene s = quad_scene(tiles, 0.04f);
+    s.materials[0].surface = scene::Surface::Occlusion;
+    s.lights[0].direction = glm::normalize(glm::vec3(-1.0f, 0.35f, 0.0f));  // low, from -x
+    render::RenderSettings settings = settings_256();
+    auto lit = m_renderer->render(s, settings);
+    s.materials[0].parallax_shadows = true;
+    auto shadowed = m_renderer->render(s, settings);
+    ASSERT_TRUE(lit.ok() && shadowed.ok()) << (shadowed.ok() ? "" : shadowed.error().message);
+    expect_finite(shadowed->hdr);
+    const double a = mean_luminance(lit->hdr), b = mean_luminance(shadowed->hdr);
+    std::printf("  mean luminance %.4f lit, %.4f with self-shadowing\n", a, b);
+    EXPECT_LT(b, a * 0.98) << "grazing light: the tiles shadow the grooves";
+    // A flat field casts nothing.
+    s.materials[0].height_scale = 0.0f;
+    auto flat_shadowed = m_renderer->render(s, settings);
+    s.materials[0].parallax_shadows = false;
+    auto flat = m_renderer->render(s, settings);
+    ASSERT_TRUE(flat_shadowed.ok() && flat.ok());
+    EXPECT_LT(rmse(flat_shadowed->hdr, flat->hdr), 1e-4);
+}
+
 std::uint64_t magenta_inside(const image::Image& shape, const image::Image& img) {
     auto magenta = [](const image::Image& i, std::int64_t x, std::int64_t y) {
         if (x < 0 || y < 0 || x >= i.width() || y >= i.height()) {
