@@ -112,7 +112,8 @@ struct CubeRenderResult {
 
 // A scene uploaded once (GpuScene, material descriptor sets), for any number of renders.
 // It refers to the scene it was made from, which must outlive it and stay unchanged in
-// what was uploaded (meshes, materials, textures; the camera and lights may change).
+// what was uploaded (meshes, materials, textures, the environment image); the camera, the
+// lights and instance transforms may change (probes see moved instances and render again).
 class PreparedScene;
 
 class Renderer {

@@ -4,6 +4,7 @@
 // Renderer::render_cube (six faces read back).
 #include <algorithm>
 #include <cstdio>
+#include <iterator>
 
 #include "core/hash.hpp"
 #include "core/timer.hpp"
@@ -39,6 +40,15 @@ std::string timing_text(const EnvironmentTiming& t) {
 glm::vec3 instance_centre(const PreparedScene& p, std::size_t i) {
     const scene::Instance& inst = p.scene->instances[i];
     return glm::vec3(inst.transform * glm::vec4(p.mesh_centres[inst.mesh], 1.0f));
+}
+
+// Drops the environment sets that read `view`, before the image it belongs to is replaced:
+// a later image may get the same view handle, and a set written for the old one must not
+// be handed out for it.
+void forget_sets(PreparedScene& p, VkImageView view) {
+    for (auto it = p.environment_sets.begin(); it != p.environment_sets.end();) {
+        it = it->first.first == view ? p.environment_sets.erase(it) : std::next(it);
+    }
 }
 
 }  // namespace
@@ -159,6 +169,9 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
             ctx, vk::ImageDesc::attachment(size, size, kDepthFormat, VK_SAMPLE_COUNT_1_BIT, 6),
             "probe depth");
         TEXEL_TRY(depth);
+        if (probe.cube) {
+            forget_sets(p, probe.cube->cube_view());
+        }
         probe.cube = std::move(*cube);
         probe.depth = std::move(*depth);
     }
@@ -281,6 +294,11 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
             if (!p.sphere_map.image || p.sphere_map.made_from != key) {
                 auto map = maps().make_sphere_map(*static_cube, world_to_eye, map_size);
                 TEXEL_TRY(map);
+                if (p.sphere_map.image) {
+                    const vk::Image& old = *p.sphere_map.image;
+                    forget_sets(p,
+                                old.view_of(VK_IMAGE_VIEW_TYPE_2D, 0, old.desc().mip_levels, 0, 1));
+                }
                 p.sphere_map.image = std::move(*map);
                 p.sphere_map.made_from = key;
                 stats.environment.push_back(timing_text(maps().timings().back()) +
@@ -299,6 +317,9 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
             if (!p.paraboloid.image || p.paraboloid.made_from != source) {
                 auto map = maps().make_paraboloid(*static_cube, map_size);
                 TEXEL_TRY(map);
+                if (p.paraboloid.image) {
+                    forget_sets(p, p.paraboloid.image->view());
+                }
                 p.paraboloid.image = std::move(*map);
                 p.paraboloid.made_from = source;
                 stats.environment.push_back(timing_text(maps().timings().back()));

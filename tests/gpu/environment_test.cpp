@@ -362,6 +362,14 @@ TEST_F(EnvironmentTest, SphereMapIsRemadeWhenTheViewTurnsAndOnlyThen) {
     ASSERT_TRUE(turned.ok());
     EXPECT_TRUE(mentions(turned->stats, "sphere map 64^2"));
     EXPECT_FALSE(turned->ldr == first->ldr);
+    // Turning again and again replaces the map each time (its descriptor sets with it: a
+    // new image may reuse the old one's view handle); validation stays silent.
+    for (float az : {120.0f, 160.0f, 200.0f, 240.0f}) {
+        settings.camera->pose = math::orbit(glm::vec3(0.0f), az, 10.0f, 3.2f);
+        auto again = m_renderer->render(**prepared, settings);
+        ASSERT_TRUE(again.ok()) << again.error().message;
+        EXPECT_TRUE(mentions(again->stats, "sphere map 64^2"));
+    }
 }
 
 TEST_F(EnvironmentTest, BoxProxyGivesTheTracedRoomUpToTexelFiltering) {
