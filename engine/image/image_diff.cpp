@@ -90,4 +90,17 @@ Image difference_image(const Image& a, const Image& b, float gain) {
     return out;
 }
 
+double rmse_rgb(const Image& a, const Image& b) {
+    double sum = 0.0;
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const double d = a.get(x, y, c) - b.get(x, y, c);
+                sum += d * d;
+            }
+        }
+    }
+    return std::sqrt(sum / (3.0 * a.width() * a.height()));
+}
+
 }  // namespace texel::image

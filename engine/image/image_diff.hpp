@@ -32,6 +32,11 @@ struct DiffResult {
 // error figures (max, mean, RMSE, PSNR) are over the pixels that are finite in both.
 Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTolerance& tol);
 
+// RMSE over the colour channels (R, G, B) of two images of one size, in the values get()
+// returns (linear for float images): the error measure of the environment and surface
+// comparisons against their references.
+double rmse_rgb(const Image& a, const Image& b);
+
 // |a - b| per channel scaled by `gain` and clamped, as an 8-bit image, for looking at;
 // a channel that is NaN or infinite in either image shows at full scale.
 Image difference_image(const Image& a, const Image& b, float gain = 8.0f);

@@ -169,7 +169,7 @@ Status EnvironmentMaps::run(std::vector<Pass>& passes, const vk::Image& result,
             t.gpu_ms = t.gpu_ms.value_or(0.0) + *p.gpu_ms;
         }
     }
-    m_timings.push_back(t);
+    m_last_timing = t;
     return ok_status();
 }
 
@@ -256,46 +256,38 @@ Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<Pass
     return ok_status();
 }
 
-Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
-                                                   const glm::mat3& world_to_eye,
-                                                   std::uint32_t size) {
-    TEXEL_TRY(check_side(m_ctx, size, "sphere map size", false));
-    auto map = vk::Image::create(
-        m_ctx,
-        vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 1, false),
-        "sphere map");
+Result<vk::Image> EnvironmentMaps::make_from_cube(const vk::Image& cube, Target target,
+                                                  std::uint32_t layers, const glm::mat3& turn,
+                                                  std::uint32_t size, const std::string& what) {
+    TEXEL_TRY(check_side(m_ctx, size, what + " size", false));
+    auto map = vk::Image::create(m_ctx,
+                                 vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                                            mip_count(size), layers, false),
+                                 what);
     TEXEL_TRY(map);
+    // Every level from the cube directly, each texel over its own footprint.
     std::vector<Pass> passes;
     const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
     for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
-        auto pass = fill_pass(Source::Cube, Target::Sphere, cube.cube_view(), nullptr, 0, *map,
-                              level, glm::transpose(world_to_eye), angle,
-                              static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
+        auto pass = fill_pass(Source::Cube, target, cube.cube_view(), nullptr, 0, *map, level, turn,
+                              angle, static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(run(passes, *map, "sphere map " + std::to_string(size) + "^2"));
+    TEXEL_TRY(
+        run(passes, *map, what + " " + (layers > 1 ? "2x" : "") + std::to_string(size) + "^2"));
     return std::move(*map);
 }
 
+Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
+                                                   const glm::mat3& world_to_eye,
+                                                   std::uint32_t size) {
+    return make_from_cube(cube, Target::Sphere, 1, glm::transpose(world_to_eye), size,
+                          "sphere map");
+}
+
 Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::uint32_t size) {
-    TEXEL_TRY(check_side(m_ctx, size, "paraboloid map size", false));
-    auto map = vk::Image::create(
-        m_ctx,
-        vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 2, false),
-        "paraboloid maps");
-    TEXEL_TRY(map);
-    std::vector<Pass> passes;
-    const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
-    for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
-        auto pass =
-            fill_pass(Source::Cube, Target::Paraboloid, cube.cube_view(), nullptr, 0, *map, level,
-                      glm::mat3(1.0f), angle, static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
-        TEXEL_TRY(pass);
-        passes.push_back(std::move(*pass));
-    }
-    TEXEL_TRY(run(passes, *map, "paraboloid maps 2x" + std::to_string(size) + "^2"));
-    return std::move(*map);
+    return make_from_cube(cube, Target::Paraboloid, 2, glm::mat3(1.0f), size, "paraboloid maps");
 }
 
 Result<std::vector<double>> seam_jumps(vk::Context& ctx, shader::ShaderCompiler& compiler,

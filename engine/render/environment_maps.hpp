@@ -68,7 +68,8 @@ public:
     // columns), v clamps (the poles).
     Result<VkSampler> equirect_sampler();
 
-    const std::vector<EnvironmentTiming>& timings() const { return m_timings; }
+    // What the last make_* call cost.
+    const EnvironmentTiming& last_timing() const { return m_last_timing; }
     const std::vector<std::string>& variants() const { return m_variants; }
 
 private:
@@ -83,6 +84,11 @@ private:
                            float source_texel_angle, float source_levels, float scale,
                            std::uint32_t samples);
     Status run(std::vector<Pass>& passes, const vk::Image& result, const std::string& what);
+    // A sphere map or paraboloid pair (`layers` of `size`^2) of `cube`, every level read
+    // from it with target directions turned by `turn`.
+    Result<vk::Image> make_from_cube(const vk::Image& cube, Target target, std::uint32_t layers,
+                                     const glm::mat3& turn, std::uint32_t size,
+                                     const std::string& what);
 
     vk::Context& m_ctx;
     shader::ShaderCompiler& m_compiler;
@@ -91,7 +97,7 @@ private:
     vk::UniquePipelineLayout m_layout;
     std::map<int, std::unique_ptr<Program>> m_programs;
     vk::DescriptorAllocator m_descriptors;
-    std::vector<EnvironmentTiming> m_timings;
+    EnvironmentTiming m_last_timing;
     std::vector<std::string> m_variants;
 };
 

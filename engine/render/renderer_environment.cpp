@@ -51,6 +51,15 @@ void forget_sets(PreparedScene& p, VkImageView view) {
     }
 }
 
+// The compute variants the maps were made with, in the render's variant list once each.
+void note_variants(const EnvironmentMaps& maps, RenderStats& stats) {
+    for (const std::string& v : maps.variants()) {
+        if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
+            stats.variants.push_back(v);
+        }
+    }
+}
+
 }  // namespace
 
 EnvironmentMaps& Renderer::Impl::maps() {
@@ -120,12 +129,7 @@ Status Renderer::Impl::ensure_environment(PreparedScene& p, RenderStats& stats) 
     auto cube = maps().make_cube(env);
     TEXEL_TRY(cube);
     p.environment = std::move(*cube);
-    stats.environment.push_back(timing_text(maps().timings().back()));
-    for (const std::string& v : maps().variants()) {
-        if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
-            stats.variants.push_back(v);
-        }
-    }
+    stats.environment.push_back(timing_text(maps().last_timing()));
     return ok_status();
 }
 
@@ -213,7 +217,6 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     auto ran = run_passes(ctx, passes, states);
     TEXEL_TRY(ran);
     probe.seen = seen;
-    ++p.probe_renders;
     ++stats.probe_renders;
     char buf[64];
     std::snprintf(buf, sizeof buf, ": %.1f ms", timer.elapsed_ms());
@@ -241,6 +244,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
         b.skybox_set = *set;
     }
     if (!scene.has_reflections()) {
+        note_variants(maps(), stats);
         return b;
     }
     // The static cube: the surroundings captured once (with the environment behind them),
@@ -301,8 +305,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                 }
                 p.sphere_map.image = std::move(*map);
                 p.sphere_map.made_from = key;
-                stats.environment.push_back(timing_text(maps().timings().back()) +
-                                            " (for this view)");
+                stats.environment.push_back(timing_text(maps().last_timing()) + " (for this view)");
             } else {
                 stats.environment.push_back("sphere map reused (the view did not turn)");
             }
@@ -322,7 +325,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                 }
                 p.paraboloid.image = std::move(*map);
                 p.paraboloid.made_from = source;
-                stats.environment.push_back(timing_text(maps().timings().back()));
+                stats.environment.push_back(timing_text(maps().last_timing()));
             } else {
                 stats.environment.push_back("paraboloid maps reused");
             }
@@ -352,11 +355,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
             break;
         }
     }
-    for (const std::string& v : maps().variants()) {
-        if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
-            stats.variants.push_back(v);
-        }
-    }
+    note_variants(maps(), stats);
     return b;
 }
 

@@ -125,7 +125,6 @@ public:
     DerivedMap sphere_map;
     DerivedMap paraboloid;
     std::map<std::pair<VkImageView, VkSampler>, VkDescriptorSet> environment_sets;
-    std::uint32_t probe_renders = 0;  // captures rendered, over the life of the scene
 };
 
 struct Renderer::Impl {

@@ -14,4 +14,14 @@ namespace texel::scene {
 
 std::vector<float> displacement_weights(const Mesh& mesh);
 
+// The references surface detail is measured against (texel report surface, the GPU tests):
+// A height map's R channel at uv, bilinear at level 0 with the texture repeating, as the
+// GPU's default sampler reads it.
+double height_bilinear(const image::Image& height, glm::dvec2 uv);
+// A 2x2 quad in the xz plane facing +y (uv 0..1 from (-x, -z) to (+x, +z), like
+// make_quad(2, ...)) as n x n vertices displaced by scale * (h - 1) along +y (the field
+// below the surface, as the parallax modes and displacement place it), or left flat with
+// `displace` false; normals from the field's central differences either way.
+Mesh displaced_quad(const image::Image& height, float scale, std::uint32_t n, bool displace = true);
+
 }  // namespace texel::scene

@@ -13,25 +13,9 @@
 
 #include "common/sheet_output.hpp"
 #include "image/environment_image.hpp"
+#include "image/image_diff.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/ray_trace.hpp"
-
-namespace {
-
-double rmse(const texel::image::Image& a, const texel::image::Image& b) {
-    double sum = 0.0;
-    for (std::uint32_t y = 0; y < a.height(); ++y) {
-        for (std::uint32_t x = 0; x < a.width(); ++x) {
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double d = a.get(x, y, c) - b.get(x, y, c);
-                sum += d * d;
-            }
-        }
-    }
-    return std::sqrt(sum / (3.0 * a.width() * a.height()));
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     using namespace texel;
@@ -104,7 +88,8 @@ int main(int argc, char** argv) {
             return samples::fail(frame.error());
         }
         char label[96];
-        std::snprintf(label, sizeof label, "%s %.3f", m.name, rmse(frame->hdr, *reference));
+        std::snprintf(label, sizeof label, "%s %.3f", m.name,
+                      image::rmse_rgb(frame->hdr, *reference));
         cells.push_back({std::move(frame->ldr), label});
     }
 

@@ -133,8 +133,9 @@ Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::ve
     return m;
 }
 
-// NaN/Inf count of an image and the largest colour value (alpha is only checked).
-void scan(const image::Image& img, StabilityMeasure& m, double* max_value = nullptr) {
+}  // namespace
+
+void scan_image(const image::Image& img, StabilityMeasure& m, double* max_value) {
     double hi = 0.0;
     for (std::uint32_t y = 0; y < img.height(); ++y) {
         for (std::uint32_t x = 0; x < img.width(); ++x) {
@@ -152,6 +153,8 @@ void scan(const image::Image& img, StabilityMeasure& m, double* max_value = null
         *max_value = hi;
     }
 }
+
+namespace {
 
 scene::Scene sphere_scene(const scene::Material& material, const scene::Light& light) {
     scene::Scene s;
@@ -179,8 +182,8 @@ Measure render_scan(StabilityEnv& env, const scene::Scene& s, render::RenderSett
     TEXEL_TRY(r);
     StabilityMeasure m;
     double hi = 0.0;
-    scan(r->hdr, m, &hi);
-    scan(r->ldr, m);
+    scan_image(r->hdr, m, &hi);
+    scan_image(r->ldr, m);
     m.value = hi;
     return m;
 }
@@ -216,7 +219,7 @@ Measure tonemap_case(StabilityEnv& env, float linear, float expected) {
         TEXEL_TRY(session);
         auto r = (*session)->renderer->render(s, settings);
         TEXEL_TRY(r);
-        scan(r->hdr, out);
+        scan_image(r->hdr, out);
         const double shown = r->ldr.get(8, 8, 0);
         // ACES's fit saturates at 2.51 / 2.43 before the clamp: 1.0 either way.
         out.value = std::max(out.value, std::fabs(shown - expected) * 255.0);
@@ -248,7 +251,7 @@ Measure texture_case(StabilityEnv& env, std::uint32_t w, std::uint32_t h, float 
     TEXEL_TRY(last);
     StabilityMeasure m;
     double hi = 0.0;
-    scan(*last, m, &hi);
+    scan_image(*last, m, &hi);
     m.value =
         std::fabs(static_cast<double>(levels) - static_cast<double>(image::mip_level_count(w, h)));
     char d[160];
@@ -283,7 +286,7 @@ Measure above_fp16_case(StabilityEnv& env) {
     TEXEL_TRY(last);
     StabilityMeasure m;
     double hi = 0.0;
-    scan(*last, m, &hi);
+    scan_image(*last, m, &hi);
     m.value = std::fabs(hi - 5e5) / 5e5;
     m.detail = std::string("stored as ") + image::texel_format_name(loaded->format) + ", " +
                vk::mip_path_name(tex->mip_path) + " mips";
@@ -364,7 +367,7 @@ Measure scale_case(StabilityEnv& env, float scale) {
     auto scaled = picture(scale);
     TEXEL_TRY(scaled);
     StabilityMeasure m;
-    scan(*scaled, m);
+    scan_image(*scaled, m);
     double sum = 0.0, worst = 0.0;
     for (std::uint32_t y = 0; y < unit->height(); ++y) {
         for (std::uint32_t x = 0; x < unit->width(); ++x) {

@@ -16,6 +16,9 @@
 namespace texel::samples {
 struct RenderSession;
 }
+namespace texel::image {
+class Image;
+}
 
 namespace texel::cli {
 
@@ -50,6 +53,10 @@ struct StabilityCase {
 };
 
 const std::vector<StabilityCase>& stability_cases();
+// Adds the image's NaN/Inf values (any channel) to m.nonfinite; `max_value`, when given,
+// receives its largest finite colour value (R, G, B).
+void scan_image(const image::Image& img, StabilityMeasure& m, double* max_value = nullptr);
+
 // The environment-mapping cases (stability_environment.cpp), part of stability_cases().
 std::vector<StabilityCase> environment_stability_cases();
 // The surface-detail cases (stability_surface.cpp), part of stability_cases().

@@ -1,4 +1,5 @@
 #include "texel/report_surface.hpp"
+#include "image/image_diff.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
 #include "math/surface_detail.hpp"
+#include "scene/displacement.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 #include "texel/cli_options.hpp"
@@ -23,21 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr float kQuadHalf = 1.0f;  // the quad spans -1..1 in x and z, uv 0..1
-
-// Bilinear, repeating, at level 0, as the GPU reads it.
-double field(const image::Image& h, glm::dvec2 uv) {
-    const double x = uv.x * h.width() - 0.5, y = uv.y * h.height() - 0.5;
-    const double fx = std::floor(x), fy = std::floor(y);
-    auto at = [&](long long i, long long j) {
-        const long long w = h.width(), hh = h.height();
-        return static_cast<double>(h.get(static_cast<std::uint32_t>((i % w + w) % w),
-                                         static_cast<std::uint32_t>((j % hh + hh) % hh), 0));
-    };
-    const auto i = static_cast<long long>(fx), j = static_cast<long long>(fy);
-    const double ax = x - fx, ay = y - fy;
-    return (1 - ax) * (1 - ay) * at(i, j) + ax * (1 - ay) * at(i + 1, j) +
-           (1 - ax) * ay * at(i, j + 1) + ax * ay * at(i + 1, j + 1);
-}
 
 scene::Scene quad(const image::Image& height, float scale, float view_deg) {
     scene::Scene s;
@@ -61,45 +48,6 @@ scene::Scene quad(const image::Image& height, float scale, float view_deg) {
     s.camera.near_plane = 0.01f;
     s.lights[0].direction = glm::normalize(glm::vec3(-0.6f, 0.5f, 0.3f));
     return s;
-}
-
-// The field as true geometry: scale * (h - 1) below the quad, normals from the field.
-scene::Mesh displaced(const image::Image& h, float scale, std::uint32_t n) {
-    scene::Mesh m;
-    auto p = [&](double u, double v) {
-        return glm::dvec3(-kQuadHalf + 2.0 * kQuadHalf * u, scale * (field(h, {u, v}) - 1.0),
-                          -kQuadHalf + 2.0 * kQuadHalf * v);
-    };
-    const double e = 0.25 / h.width();
-    for (std::uint32_t j = 0; j < n; ++j) {
-        for (std::uint32_t i = 0; i < n; ++i) {
-            const double u = static_cast<double>(i) / (n - 1), v = static_cast<double>(j) / (n - 1);
-            const glm::dvec3 nn =
-                glm::normalize(glm::cross(p(u, v + e) - p(u, v - e), p(u + e, v) - p(u - e, v)));
-            m.vertices.push_back({glm::vec3(p(u, v)), glm::vec3(nn),
-                                  glm::vec2(static_cast<float>(u), static_cast<float>(v))});
-        }
-    }
-    for (std::uint32_t j = 0; j + 1 < n; ++j) {
-        for (std::uint32_t i = 0; i + 1 < n; ++i) {
-            const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-            m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
-        }
-    }
-    return m;
-}
-
-double rmse(const image::Image& a, const image::Image& b) {
-    double sum = 0.0;
-    for (std::uint32_t y = 0; y < a.height(); ++y) {
-        for (std::uint32_t x = 0; x < a.width(); ++x) {
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double d = a.get(x, y, c) - b.get(x, y, c);
-                sum += d * d;
-            }
-        }
-    }
-    return std::sqrt(sum / (3.0 * a.width() * a.height()));
 }
 
 struct Row {
@@ -195,7 +143,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         auto& reference = references[{st.scale, st.view}];
         if (reference.empty()) {
             scene::Scene truth = s;
-            truth.meshes[0] = displaced(tiles, st.scale, 257);
+            truth.meshes[0] = scene::displaced_quad(tiles, st.scale, 257);
             truth.materials[0].height_texture = -1;
             auto r = renderer.render(truth, rs);
             if (!r) {
@@ -221,7 +169,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
             return fail(image.error());
         }
         Row row{scene::surface_name(st.mode), st.knob, st.value};
-        row.rmse = rmse(image->hdr, reference);
+        row.rmse = image::rmse_rgb(image->hdr, reference);
         std::vector<double> gpu;
         for (std::uint32_t f = 0; f < o.frames; ++f) {
             auto again = renderer.render(**prepared, rs);
@@ -273,19 +221,20 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
                         math::view_in_texture({2 * kQuadHalf, 0, 0}, {0, 0, 2 * kQuadHalf}, -ray);
                     // P_u x P_v points down for this chart: the field lies along +n = -y.
                     const glm::dvec3 vt(v.x, v.y, std::fabs(v.z));
-                    want = math::parallax_hit([&](glm::dvec2 q) { return field(tiles, q); }, uv0,
-                                              vt, st.scale / (2.0 * kQuadHalf), 2048);
+                    want = math::parallax_hit(
+                        [&](glm::dvec2 q) { return scene::height_bilinear(tiles, q); }, uv0, vt,
+                        st.scale / (2.0 * kQuadHalf), 2048);
                     uv_err.push_back(glm::length(got - want) * texels);
                 } else if (st.mode == scene::Surface::Displacement) {
                     want = got;  // true geometry: the pixel shows the surface at its own uv
                 }
                 // The field's normal at the coordinates the pixel shows.
                 const double e = 0.5 / texels;
-                const double hu = (field(tiles, want + glm::dvec2(e, 0)) -
-                                   field(tiles, want - glm::dvec2(e, 0))) /
+                const double hu = (scene::height_bilinear(tiles, want + glm::dvec2(e, 0)) -
+                                   scene::height_bilinear(tiles, want - glm::dvec2(e, 0))) /
                                   (2 * e);
-                const double hv = (field(tiles, want + glm::dvec2(0, e)) -
-                                   field(tiles, want - glm::dvec2(0, e))) /
+                const double hv = (scene::height_bilinear(tiles, want + glm::dvec2(0, e)) -
+                                   scene::height_bilinear(tiles, want - glm::dvec2(0, e))) /
                                   (2 * e);
                 const double k = st.scale / (2.0 * kQuadHalf);
                 const glm::dvec3 truth = glm::normalize(glm::dvec3(-k * hu, 1.0, -k * hv));

@@ -42,19 +42,11 @@ image::EnvironmentImage smooth_environment(std::uint32_t n) {
     return *image::environment_from_faces(faces, image::EnvironmentLayout::Faces, "smooth");
 }
 
-void scan_image(const image::Image& img, StabilityMeasure& m, double& hi) {
-    for (std::uint32_t y = 0; y < img.height(); ++y) {
-        for (std::uint32_t x = 0; x < img.width(); ++x) {
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double v = img.get(x, y, c);
-                if (!std::isfinite(v)) {
-                    ++m.nonfinite;
-                } else {
-                    hi = std::max(hi, v);
-                }
-            }
-        }
-    }
+// The largest colour value over several images (scan_image gives each one's).
+void scan_max(const image::Image& img, StabilityMeasure& m, double& hi) {
+    double v = 0.0;
+    scan_image(img, m, &v);
+    hi = std::max(hi, v);
 }
 
 // Reflections off a mirror along each of the 26 axis, edge and corner directions, read
@@ -132,14 +124,14 @@ Measure mirror_methods(StabilityEnv& env,
         settings.env_method = method;
         auto r = renderer.render(**prepared, settings);
         TEXEL_TRY(r);
-        scan_image(r->hdr, m, hi);
+        scan_max(r->hdr, m, hi);
     }
     scene::TraceOptions trace;
     trace.width = trace.height = 48;
     trace.background_environment = true;
     auto traced = scene::trace_reference(s, s.camera, trace);
     TEXEL_TRY(traced);
-    scan_image(*traced, m, hi);
+    scan_max(*traced, m, hi);
     m.value = hi;
     if (detail) {
         m.detail = *detail;
@@ -196,7 +188,7 @@ Measure grazing_reflection(StabilityEnv& env) {
         settings.env_method = method;
         auto r = renderer.render(**prepared, settings);
         TEXEL_TRY(r);
-        scan_image(r->hdr, m, hi);
+        scan_max(r->hdr, m, hi);
     }
     // N.V of the centre ray, and its reflection's length on the CPU.
     const glm::dvec3 v = glm::normalize(glm::dvec3(std::tan(angle), -1.0, 0.0));

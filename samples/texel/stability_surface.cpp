@@ -38,18 +38,9 @@ Measure every_mode(StabilityEnv& env, const std::function<void(scene::Scene&)>& 
         settings.width = settings.height = 48;
         auto r = (*session)->renderer->render(*s, settings);
         TEXEL_TRY(r);
-        for (std::uint32_t y = 0; y < r->hdr.height(); ++y) {
-            for (std::uint32_t x = 0; x < r->hdr.width(); ++x) {
-                for (std::uint32_t c = 0; c < 3; ++c) {
-                    const double v = r->hdr.get(x, y, c);
-                    if (!std::isfinite(v)) {
-                        ++m.nonfinite;
-                    } else {
-                        hi = std::max(hi, v);
-                    }
-                }
-            }
-        }
+        double v = 0.0;
+        scan_image(r->hdr, m, &v);
+        hi = std::max(hi, v);
     }
     m.value = hi;
     m.detail = "7 modes: bump, parallax-offset, -limited, steep, occlusion, relief, displacement";
@@ -128,15 +119,7 @@ std::vector<StabilityCase> surface_stability_cases() {
              auto r = (*session)->renderer->render(*s, settings);
              TEXEL_TRY(r);
              StabilityMeasure out;
-             for (std::uint32_t y = 0; y < r->hdr.height(); ++y) {
-                 for (std::uint32_t x = 0; x < r->hdr.width(); ++x) {
-                     for (std::uint32_t c = 0; c < 3; ++c) {
-                         const double v = r->hdr.get(x, y, c);
-                         out.nonfinite += !std::isfinite(v);
-                         out.value = std::isfinite(v) ? std::max(out.value, v) : out.value;
-                     }
-                 }
-             }
+             scan_image(r->hdr, out, &out.value);
              out.detail = "12 triangles, each tessellated at level 64";
              return out;
          }},

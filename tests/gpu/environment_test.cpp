@@ -11,6 +11,7 @@
 
 #include "gpu/gpu_fixture.hpp"
 #include "image/environment_image.hpp"
+#include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "math/camera.hpp"
 #include "math/environment_math.hpp"
@@ -33,20 +34,6 @@ fs::path output_dir() {
 
 std::shared_ptr<const image::EnvironmentImage> shared(image::EnvironmentImage env) {
     return std::make_shared<const image::EnvironmentImage>(std::move(env));
-}
-
-// RMSE over RGB of two linear images of one size.
-double rmse(const image::Image& a, const image::Image& b) {
-    double sum = 0.0;
-    for (std::uint32_t y = 0; y < a.height(); ++y) {
-        for (std::uint32_t x = 0; x < a.width(); ++x) {
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double d = a.get(x, y, c) - b.get(x, y, c);
-                sum += d * d;
-            }
-        }
-    }
-    return std::sqrt(sum / (3.0 * a.width() * a.height()));
 }
 
 class EnvironmentTest : public GpuTest {
@@ -281,7 +268,7 @@ TEST_F(EnvironmentTest, MirrorMethodsMatchTheTracedReference) {
         auto result = m_renderer->render(**prepared, settings);
         ASSERT_TRUE(result.ok()) << result.error().message;
         expect_finite(result->hdr);
-        const double e = rmse(result->hdr, *reference);
+        const double e = image::rmse_rgb(result->hdr, *reference);
         EXPECT_LT(e, bound) << render::env_method_name(method);
         std::printf("  %s: RMSE %.4f against the traced reference\n",
                     render::env_method_name(method), e);
@@ -387,8 +374,8 @@ TEST_F(EnvironmentTest, BoxProxyGivesTheTracedRoomUpToTexelFiltering) {
     room->environment_proxy = scene::Bounds{scene::kRoomMin, scene::kRoomMax};
     auto corrected = m_renderer->render(*room, settings);
     ASSERT_TRUE(corrected.ok()) << corrected.error().message;
-    const double e_plain = rmse(plain->hdr, *reference);
-    const double e_proxy = rmse(corrected->hdr, *reference);
+    const double e_plain = image::rmse_rgb(plain->hdr, *reference);
+    const double e_proxy = image::rmse_rgb(corrected->hdr, *reference);
     std::printf("  room: RMSE %.4f without the proxy, %.4f with it\n", e_plain, e_proxy);
     // Measured: 0.128 without, 0.033 with (the rest is texel filtering: the probe's
     // trilinear texels against the reference's bilinear level 0, and the walls' mips).

@@ -9,42 +9,16 @@
 
 #include "gpu/gpu_fixture.hpp"
 #include "image/height_to_normal.hpp"
+#include "image/image_diff.hpp"
 #include "image/pyramid.hpp"
 #include "scene/builtin_scenes.hpp"
+#include "scene/displacement.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 #include "scene/tangents.hpp"
 
 namespace texel::test {
 namespace {
-
-double rmse(const image::Image& a, const image::Image& b) {
-    double sum = 0.0;
-    for (std::uint32_t y = 0; y < a.height(); ++y) {
-        for (std::uint32_t x = 0; x < a.width(); ++x) {
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double d = a.get(x, y, c) - b.get(x, y, c);
-                sum += d * d;
-            }
-        }
-    }
-    return std::sqrt(sum / (3.0 * a.width() * a.height()));
-}
-
-// Bilinear, repeating, at level 0: the height as the GPU's sampler reads it.
-double height_at(const image::Image& h, double u, double v) {
-    const double x = u * h.width() - 0.5, y = v * h.height() - 0.5;
-    const double fx = std::floor(x), fy = std::floor(y);
-    auto at = [&](long long i, long long j) {
-        const long long w = h.width(), hh = h.height();
-        return static_cast<double>(h.get(static_cast<std::uint32_t>((i % w + w) % w),
-                                         static_cast<std::uint32_t>((j % hh + hh) % hh), 0));
-    };
-    const auto i = static_cast<long long>(fx), j = static_cast<long long>(fy);
-    const double ax = x - fx, ay = y - fy;
-    return (1 - ax) * (1 - ay) * at(i, j) + ax * (1 - ay) * at(i + 1, j) +
-           (1 - ax) * ay * at(i, j + 1) + ax * ay * at(i + 1, j + 1);
-}
 
 // A 2x2 quad in the xz plane facing +y (uv 0..1 from (-x, -z) to (+x, +z)), its height map
 // and a camera 45 degrees above it.
@@ -63,38 +37,6 @@ scene::Scene quad_scene(const image::Image& height, float scale) {
     s.camera.fov_y_deg = 50.0f;
     s.lights[0].direction = glm::normalize(glm::vec3(-0.6f, 0.5f, 0.3f));
     return s;
-}
-
-// The same quad as true geometry: n x n vertices displaced by scale * (h - 1) (the field
-// below the geometric surface, as the parallax modes place it; or, `displace` false, left
-// flat), normals from the field's central differences either way.
-scene::Mesh displaced_quad(const image::Image& height, float scale, std::uint32_t n,
-                           bool displace = true) {
-    scene::Mesh m;
-    auto field = [&](double u, double v) {
-        return glm::dvec3(-1.0 + 2.0 * u, scale * (height_at(height, u, v) - 1.0), -1.0 + 2.0 * v);
-    };
-    auto pos = [&](double u, double v) {
-        return displace ? field(u, v) : glm::dvec3(-1.0 + 2.0 * u, 0.0, -1.0 + 2.0 * v);
-    };
-    const double e = 0.25 / height.width();
-    for (std::uint32_t j = 0; j < n; ++j) {
-        for (std::uint32_t i = 0; i < n; ++i) {
-            const double u = static_cast<double>(i) / (n - 1), v = static_cast<double>(j) / (n - 1);
-            const glm::dvec3 du = field(u + e, v) - field(u - e, v);
-            const glm::dvec3 dv = field(u, v + e) - field(u, v - e);
-            const glm::dvec3 normal = glm::normalize(glm::cross(dv, du));
-            m.vertices.push_back({glm::vec3(pos(u, v)), glm::vec3(normal),
-                                  glm::vec2(static_cast<float>(u), static_cast<float>(v))});
-        }
-    }
-    for (std::uint32_t j = 0; j + 1 < n; ++j) {
-        for (std::uint32_t i = 0; i + 1 < n; ++i) {
-            const std::uint32_t a = j * n + i, b = a + 1, c = a + n, d = c + 1;
-            m.indices.insert(m.indices.end(), {a, c, b, b, c, d});
-        }
-    }
-    return m;
 }
 
 TEST_F(GpuTest, FlatHeightFieldChangesNothing) {
@@ -118,7 +60,7 @@ TEST_F(GpuTest, FlatHeightFieldChangesNothing) {
         s.materials[0].surface = mode;
         auto r = m_renderer->render(s, settings);
         ASSERT_TRUE(r.ok()) << r.error().message;
-        EXPECT_LT(rmse(r->hdr, plain->hdr), 1e-3) << scene::surface_name(mode);
+        EXPECT_LT(image::rmse_rgb(r->hdr, plain->hdr), 1e-3) << scene::surface_name(mode);
     }
 }
 
@@ -132,7 +74,7 @@ TEST_F(GpuTest, BumpMappingMatchesTheFieldsNormalsAndParallaxItsDisplacement) {
     };
     auto mesh_scene = [&](bool displace) {
         scene::Scene s = quad_scene(tiles, scale);
-        s.meshes[0] = displaced_quad(tiles, scale, 257, displace);
+        s.meshes[0] = scene::displaced_quad(tiles, scale, 257, displace);
         s.materials[0].height_texture = -1;
         return s;
     };
@@ -151,11 +93,11 @@ TEST_F(GpuTest, BumpMappingMatchesTheFieldsNormalsAndParallaxItsDisplacement) {
     expect_finite(occlusion);
     // Against the flat mesh with the field's normals (what bump mapping models): bump
     // mapping recovers the shading.
-    const double bump_vs_normals = rmse(bump, normals_only);
-    const double flat_vs_normals = rmse(flat, normals_only);
+    const double bump_vs_normals = image::rmse_rgb(bump, normals_only);
+    const double flat_vs_normals = image::rmse_rgb(flat, normals_only);
     // Against the displaced mesh: parallax occlusion also moves what is seen.
-    const double bump_vs_mesh = rmse(bump, displaced);
-    const double occlusion_vs_mesh = rmse(occlusion, displaced);
+    const double bump_vs_mesh = image::rmse_rgb(bump, displaced);
+    const double occlusion_vs_mesh = image::rmse_rgb(occlusion, displaced);
     std::printf(
         "  linear RMSE: bump %.4f / flat %.4f against the field's normals; bump %.4f / "
         "occlusion %.4f against the displaced mesh\n",
@@ -186,9 +128,9 @@ TEST_F(GpuTest, ConvertedNormalMapShadesLikeBumpMapping) {
     auto b = m_renderer->render(mapped, settings);
     auto c = m_renderer->render(flat, settings);
     ASSERT_TRUE(a.ok() && b.ok() && c.ok()) << (b.ok() ? "" : b.error().message);
-    const double e = rmse(a->hdr, b->hdr);
+    const double e = image::rmse_rgb(a->hdr, b->hdr);
     std::printf("  linear RMSE bump vs converted normal map %.4f (flat vs bump %.4f)\n", e,
-                rmse(a->hdr, c->hdr));
+                image::rmse_rgb(a->hdr, c->hdr));
     // Measured 0.0055 against 0.163: what differs is the slope's baseline (one texel in the
     // converter, the pixel's footprint in the shader) and 8-bit normals.
     EXPECT_LT(e, 0.015);
@@ -235,8 +177,8 @@ TEST_F(GpuTest, ToksvigKeepsTheHighlightOfAMinifiedNormalMap) {
     }
     const image::Image plain = bumpy_plane(*m_renderer, false, 1, scene::MipFilter::Linear);
     const image::Image toksvig = bumpy_plane(*m_renderer, true, 1, scene::MipFilter::Linear);
-    const double e_plain = rmse(plain, reference);
-    const double e_toksvig = rmse(toksvig, reference);
+    const double e_plain = image::rmse_rgb(plain, reference);
+    const double e_toksvig = image::rmse_rgb(toksvig, reference);
     std::printf("  highlight RMSE against 8x8 supersampling: trilinear %.4f, Toksvig %.4f\n",
                 e_plain, e_toksvig);
     EXPECT_LT(e_toksvig, e_plain);
@@ -275,7 +217,7 @@ TEST_F(GpuTest, ParallaxShadowsDarkenOnlyWhereTheFieldStandsInTheLight) {
     s.materials[0].parallax_shadows = false;
     auto flat = m_renderer->render(s, settings);
     ASSERT_TRUE(flat_shadowed.ok() && flat.ok());
-    EXPECT_LT(rmse(flat_shadowed->hdr, flat->hdr), 1e-4);
+    EXPECT_LT(image::rmse_rgb(flat_shadowed->hdr, flat->hdr), 1e-4);
 }
 
 std::uint64_t magenta_inside(const image::Image& shape, const image::Image& img) {
@@ -363,7 +305,7 @@ TEST_F(GpuTest, DisplacedDrawsAreSplitBelowLavapipesTessellationLimit) {
     ASSERT_TRUE(tessellated.ok()) << tessellated.error().message;
     // Bump shading of a zero height is the plain shading; what differs is the finer
     // interpolation of the normals.
-    EXPECT_LT(rmse(tessellated->hdr, plain->hdr), 0.01);
+    EXPECT_LT(image::rmse_rgb(tessellated->hdr, plain->hdr), 0.01);
 }
 
 }  // namespace
