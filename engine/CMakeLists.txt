@@ -5,11 +5,11 @@ texel_add_library(core
           core/stats.cpp)
 
 texel_add_library(math
-  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp math/surface_detail.cpp
+  SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp math/surface_detail.cpp math/ibl_math.cpp
   DEPS texel::core glm::glm)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp
   DEPS texel::core texel::math glm::glm
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.
@@ -47,5 +47,5 @@ texel_add_library(render
           render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
           render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
           render/environment_maps.cpp render/renderer_environment.cpp
-          render/renderer_draws.cpp
+          render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

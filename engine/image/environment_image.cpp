@@ -160,6 +160,45 @@ void sky_radiance(glm::dvec3 d, bool sun_disc, float* rgb) {
     }
 }
 
+// A rectangular softbox seen in direction `centre` (unit), `half_w` x `half_h` on the
+// plane at distance 1, with edges that fall off over `edge`; its coverage 0..1 of d.
+double softbox(glm::dvec3 d, glm::dvec3 centre, double half_w, double half_h) {
+    const double c = glm::dot(d, centre);
+    if (c <= 0.0) {
+        return 0.0;
+    }
+    const glm::dvec3 right = glm::normalize(glm::cross(glm::dvec3(0.0, 1.0, 0.0), centre));
+    const glm::dvec3 up = glm::cross(centre, right);
+    const glm::dvec3 p = d / c - centre;
+    constexpr double edge = 0.04;
+    auto inside = [](double x, double half) {
+        const double t = std::clamp((half + edge - std::abs(x)) / (2.0 * edge), 0.0, 1.0);
+        return t * t * (3.0 - 2.0 * t);
+    };
+    return inside(glm::dot(p, right), half_w) * inside(glm::dot(p, up), half_h);
+}
+
+void studio_radiance(glm::dvec3 d, float* rgb) {
+    // A grey room, darker below, brighter towards the ceiling, with a key softbox to the
+    // front right, a fill to the left, a strip overhead and a rim light behind.
+    double v = d.y >= 0.0 ? 0.3 + 0.35 * std::pow(d.y, 0.7) : 0.3 - 0.18 * std::min(1.0, -d.y * 4.0);
+    struct Box {
+        glm::dvec3 dir;
+        double w, h, radiance;
+    };
+    static const Box kBoxes[] = {
+        {{0.6, 0.5, 0.62}, 0.35, 0.28, 8.0},
+        {{-0.85, 0.25, 0.45}, 0.3, 0.4, 2.5},
+        {{0.0, 1.0, -0.15}, 0.6, 0.12, 5.0},
+        {{0.25, 0.35, -0.9}, 0.22, 0.35, 4.0},
+    };
+    for (const Box& b : kBoxes) {
+        const double k = softbox(d, glm::normalize(b.dir), b.w, b.h);
+        v = v * (1.0 - k) + b.radiance * k;
+    }
+    rgb[0] = rgb[1] = rgb[2] = static_cast<float>(v);
+}
+
 }  // namespace
 
 const char* environment_layout_name(EnvironmentLayout layout) {
@@ -330,7 +369,7 @@ Image environment_to_equirect(const EnvironmentImage& env, std::uint32_t width,
 }
 
 std::vector<std::string> builtin_environment_names() {
-    return {"sky", "overcast", "faces"};
+    return {"sky", "overcast", "faces", "studio"};
 }
 
 glm::vec3 faces_environment_color(std::uint32_t face) {
@@ -365,6 +404,8 @@ Result<EnvironmentImage> builtin_environment(const std::string& name, std::uint3
                 float rgb[3];
                 if (name == "sky" || name == "overcast") {
                     sky_radiance(glm::normalize(math::cube_direction(f, st)), name == "sky", rgb);
+                } else if (name == "studio") {
+                    studio_radiance(glm::normalize(math::cube_direction(f, st)), rgb);
                 } else if (name == "faces") {
                     const glm::vec3 c = faces_environment_label(f, st) ? glm::vec3(1.0f)
                                                                        : faces_environment_color(f);

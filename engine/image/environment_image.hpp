@@ -78,6 +78,10 @@ Result<EnvironmentImage> load_environment(const std::string& spec,
 //   sky       a blue sky over a brown checkered ground, a sun-like disc of radiance 40 at
 //             (0.5, 0.7, -0.5) (0.08 rad across: far beyond display white);
 //   overcast  the same without the sun (all values below 1.1);
+//   studio    a neutral grey room (0.12 below to 0.65 overhead) lit by four white
+//             softboxes: a key of radiance 8 to the front right (+X +Y +Z), a fill of 2.5 to
+//             the left, a strip of 5 overhead and a rim of 4 behind (-Z); the default
+//             image-based lighting of glTF scenes (render::IblSettings);
 //   faces     each cube face one flat colour with its label (+X ...) in the face's top-left
 //             quadrant: orientation checks and debugging.
 std::vector<std::string> builtin_environment_names();

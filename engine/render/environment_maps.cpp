@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/timer.hpp"
+#include "render/ibl.hpp"
 #include "render/pipeline.hpp"
 #include "render/texture_probe.hpp"
 #include "shader/shader_compiler.hpp"
@@ -17,6 +18,7 @@ namespace texel::render {
 namespace {
 
 constexpr const char* kShader = "compute/environment.comp";
+constexpr const char* kPrefilterShader = "compute/prefilter.comp";
 constexpr std::uint32_t kGroup = 8;  // local_size_x and _y of the shader
 
 const vk::DescriptorBinding kBindings[] = {
@@ -94,9 +96,14 @@ Result<EnvironmentMaps::Program*> EnvironmentMaps::program(Source source, Target
     const char* target_define = target == Target::Cube     ? "TARGET_CUBE"
                                 : target == Target::Sphere ? "TARGET_SPHERE"
                                                            : "TARGET_PARABOLOID";
-    auto compiled = m_compiler.compile_file(kShader, {{source_define, "1"}, {target_define, "1"}});
+    const bool prefilter = target == Target::Prefilter;
+    auto compiled =
+        prefilter ? m_compiler.compile_file(kPrefilterShader, {})
+                  : m_compiler.compile_file(kShader, {{source_define, "1"}, {target_define, "1"}});
     TEXEL_TRY(compiled);
-    m_variants.push_back(std::string(kShader) + "[" + source_define + "," + target_define + "]");
+    m_variants.push_back(prefilter ? std::string(kPrefilterShader)
+                                   : std::string(kShader) + "[" + source_define + "," +
+                                         target_define + "]");
     const vk::UniqueShaderModule module = create_shader_module(m_ctx, compiled->spirv);
     auto pipeline = create_compute_pipeline(m_ctx, VK_NULL_HANDLE, module, m_layout);
     TEXEL_TRY(pipeline);
@@ -109,7 +116,8 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
                                         const vk::Image* tracked_source, std::uint32_t source_level,
                                         const vk::Image& image, std::uint32_t level,
                                         const glm::mat3& turn, float source_texel_angle,
-                                        float source_levels, float scale, std::uint32_t samples) {
+                                        float source_levels, float scale, std::uint32_t samples,
+                                        float extra) {
     auto prog = program(source, target);
     TEXEL_TRY(prog);
     auto smp = source == Source::Equirect ? equirect_sampler() : sampler(false);
@@ -125,12 +133,13 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
     const auto side = static_cast<std::int32_t>(std::max(desc.width >> level, 1u));
     params.size = glm::ivec4(side, side, static_cast<std::int32_t>(desc.layers),
                              static_cast<std::int32_t>(samples));
-    params.source_info = glm::vec4(source_texel_angle, source_levels, scale, 0.0f);
+    params.source_info = glm::vec4(source_texel_angle, source_levels, scale, extra);
     Pass pass;
     pass.name = std::string("environment ") +
-                (target == Target::Cube     ? "cube"
-                 : target == Target::Sphere ? "sphere"
-                                            : "paraboloid") +
+                (target == Target::Cube         ? "cube"
+                 : target == Target::Sphere     ? "sphere"
+                 : target == Target::Prefilter ? "prefilter"
+                                                : "paraboloid") +
                 " level " + std::to_string(level);
     if (tracked_source) {
         pass.images.push_back({tracked_source, Access::Sampled, source_level, 1, 0, kAllLayers,
@@ -288,6 +297,36 @@ Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
 
 Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::uint32_t size) {
     return make_from_cube(cube, Target::Paraboloid, 2, glm::mat3(1.0f), size, "paraboloid maps");
+}
+
+Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::uint32_t size,
+                                                    std::uint32_t levels, std::uint32_t samples,
+                                                    float clamp_luminance) {
+    TEXEL_TRY(check_side(m_ctx, size, "prefiltered cube size", true));
+    auto map = vk::Image::create(
+        m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, levels, 6, true),
+        "prefiltered cube");
+    TEXEL_TRY(map);
+    // Push constants as the prefilter reads them: x = one source texel's solid angle at
+    // level 0 (at a face centre), y = source levels, z = roughness, w = clamp.
+    const double side = cube.desc().width;
+    const auto texel_omega = static_cast<float>(4.0 / (side * side));
+    const float clamp = clamp_luminance > 0.0f ? clamp_luminance : 3.4e38f;
+    std::vector<Pass> passes;
+    for (std::uint32_t level = 0; level < levels; ++level) {
+        const float roughness = prefilter_level_roughness(level, levels);
+        // The mirror level is one tap per texel at the texel's own footprint.
+        auto pass = fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), nullptr, 0, *map,
+                              level, glm::mat3(1.0f), texel_omega,
+                              static_cast<float>(cube.desc().mip_levels), roughness,
+                              roughness == 0.0f ? 1u : samples, clamp);
+        TEXEL_TRY(pass);
+        passes.push_back(std::move(*pass));
+    }
+    TEXEL_TRY(run(passes, *map,
+                  "prefilter " + std::to_string(size) + "^2, " + std::to_string(levels) +
+                      " levels, " + std::to_string(samples) + " samples"));
+    return std::move(*map);
 }
 
 Result<std::vector<double>> seam_jumps(vk::Context& ctx, shader::ShaderCompiler& compiler,

@@ -62,6 +62,14 @@ public:
     // Dual-paraboloid maps of `cube` (layer 0 front +Z, 1 back), `size`^2 each.
     Result<vk::Image> make_paraboloid(const vk::Image& cube, std::uint32_t size);
 
+    // The prefiltered specular cube of image-based lighting (render/ibl.hpp) from the
+    // environment cube `cube` (every level filled): `size`^2 at level 0, `levels` levels,
+    // level k for roughness prefilter_level_roughness(k), `samples` GGX samples per texel,
+    // sample luminance clamped to `clamp_luminance` (0: none).
+    Result<vk::Image> make_prefiltered(const vk::Image& cube, std::uint32_t size,
+                                       std::uint32_t levels, std::uint32_t samples,
+                                       float clamp_luminance);
+
     // Trilinear, clamped (cubes: seamless unless `seams`, which needs the device feature).
     Result<VkSampler> sampler(bool seams = false);
     // Trilinear for a lat-long source: u repeats (the seam joins the first and last
@@ -75,14 +83,14 @@ public:
 private:
     struct Program;
     enum class Source { Equirect, Cube };
-    enum class Target { Cube, Sphere, Paraboloid };
+    enum class Target { Cube, Sphere, Paraboloid, Prefilter };
     Result<Program*> program(Source source, Target target);
     // One pass writing `level` of `target` from `source` (a view over the levels it reads).
     Result<Pass> fill_pass(Source source, Target target, VkImageView source_view,
                            const vk::Image* tracked_source, std::uint32_t source_level,
                            const vk::Image& image, std::uint32_t level, const glm::mat3& turn,
                            float source_texel_angle, float source_levels, float scale,
-                           std::uint32_t samples);
+                           std::uint32_t samples, float extra = 0.0f);
     Status run(std::vector<Pass>& passes, const vk::Image& result, const std::string& what);
     // A sphere map or paraboloid pair (`layers` of `size`^2) of `cube`, every level read
     // from it with target directions turned by `turn`.

@@ -31,6 +31,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureDisplacement, "DISPLACEMENT"},
     {kFeatureTessFractional, "TESS_FRACTIONAL"},
     {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
+    {kFeatureIbl, "IBL"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},

@@ -62,7 +62,20 @@ enum MaterialFeature : std::uint64_t {
     kFeatureTessFractional = 1ull << 40,
     // Parallax modes: the height field shadows itself (Material::parallax_shadows).
     kFeatureParallaxShadows = 1ull << 41,
+    // Image-based lighting replaces the ambient term of a lit metallic-roughness material
+    // (RenderSettings::ibl; set 3, shaders/include/ibl.glsl). Added per render, not by the
+    // material.
+    kFeatureIbl = 1ull << 42,
 };
+// Debug views replace shading: they take no image-based light.
+inline constexpr FeatureMask kViewFeatures = kFeatureMipLevelView | kFeatureViewBaseColor |
+                                             kFeatureViewMetallicRoughness | kFeatureViewNormal |
+                                             kFeatureViewOcclusion | kFeatureViewEmissive |
+                                             kFeatureViewSurfaceUv | kFeatureViewShadingNormal;
+// A draw that image-based lighting would light: lit metallic-roughness, shaded.
+constexpr bool takes_ibl(FeatureMask f) {
+    return (f & kFeaturePbr) && !(f & kFeatureUnlit) && !(f & kViewFeatures);
+}
 inline constexpr std::uint32_t kDisplacementWeightBinding = 4;
 inline constexpr std::uint32_t kSurfaceShift = 33;
 constexpr FeatureMask surface_bits(scene::Surface s) {

@@ -75,6 +75,12 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     if (!s.environment.empty()) {
         std::fprintf(out, "probe renders: %u\n", s.probe_renders);
     }
+    if (!s.prefilter.empty()) {
+        std::fprintf(out, "prefilter: %s\n", s.prefilter.c_str());
+    }
+    for (const std::string& line : s.ibl) {
+        std::fprintf(out, "ibl: %s\n", line.c_str());
+    }
     std::fprintf(out, "readback: %.1f ms\n", s.readback_ms);
     std::fprintf(out, "file write: %.1f ms\n", s.write_ms);
     std::fprintf(out, "device memory: %llu bytes peak, %u allocations\n",

@@ -70,6 +70,11 @@ struct RenderStats {
     // 3.1 ms"), and the probe captures it rendered.
     std::vector<std::string> environment;
     std::uint32_t probe_renders = 0;
+    // Image-based lighting: "N ms" when this render prefiltered the environment, "cached"
+    // when the maps came from the disk cache, "reused" when an earlier render of the scene
+    // made them; empty when nothing was lit by it. `ibl` says what lit it.
+    std::string prefilter;
+    std::vector<std::string> ibl;
     // Displaced draws of the camera's scene pass (a pipeline-statistics query, when the
     // device has one): tessellated vertices and the primitives they made.
     std::optional<std::uint64_t> tessellated_vertices;

@@ -101,6 +101,8 @@ Renderer::Impl::Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCac
         vk::create_set_layout(ctx, std::span<const vk::DescriptorBinding>(&frame_binding, 1));
     tonemap_layout = vk::create_set_layout(ctx, kTonemapBindings);
     environment_layout = vk::create_set_layout(ctx, kEnvironmentBindings);
+    ibl_layout = vk::create_set_layout(ctx, kIblBindings);
+    empty_layout = vk::create_set_layout(ctx, std::span<const vk::DescriptorBinding>());
 }
 
 Renderer::Impl::~Impl() = default;
@@ -208,6 +210,12 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
         std::vector<VkDescriptorSetLayout> sets = {frame_layout, e.set_layouts[0]};
         if (features & kFeatureEnvironment) {
             sets.push_back(environment_layout);
+        }
+        if (features & kFeatureIbl) {
+            if (!(features & kFeatureEnvironment)) {
+                sets.push_back(empty_layout);  // set 2 unused: no mirror map
+            }
+            sets.push_back(ibl_layout);
         }
         e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
@@ -403,11 +411,21 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     std::optional<EnvironmentBinding> env;
     std::vector<Draw> draws;
     if (!settings.hdr_image) {
-        // Environment maps first: probe captures and derived maps are submits of their own.
+        // Image-based lighting, then the environment maps: probe captures and derived maps
+        // are submits of their own, and probes see image-based lit surroundings.
+        VkDescriptorSet ibl_set = VK_NULL_HANDLE;
+        if (wants_ibl(p, settings.ibl, settings.debug_view)) {
+            auto set = ensure_ibl(p, settings.ibl, stats);
+            TEXEL_TRY(set);
+            ibl_set = *set;
+        }
         if (p.scene->has_reflections() || settings.background_environment) {
-            auto bound = bind_environment(p, settings, view, stats);
+            auto bound = bind_environment(p, settings, view, ibl_set, stats);
             TEXEL_TRY(bound);
             env = std::move(*bound);
+        } else if (ibl_set) {
+            env.emplace();
+            env->ibl_set = ibl_set;
         }
         auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);
         TEXEL_TRY(list);

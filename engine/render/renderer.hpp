@@ -16,6 +16,7 @@
 
 #include "core/result.hpp"
 #include "image/image.hpp"
+#include "render/ibl.hpp"
 #include "render/material_features.hpp"
 #include "render/render_stats.hpp"
 #include "render/tonemap.hpp"
@@ -77,6 +78,8 @@ struct RenderSettings {
     // is drawn, and it is tonemapped and read back as a render would be (the ray-traced
     // reference goes through the same display transform). MSAA 1 only.
     const image::Image* hdr_image = nullptr;
+    // Image-based lighting of lit metallic-roughness materials (render/ibl.hpp).
+    IblSettings ibl;
 };
 
 // The anisotropy given to samplers that name no filter when RenderSettings leaves it
@@ -102,6 +105,7 @@ struct CubeSettings {
     float near_plane = 0.05f;
     float far_plane = 100.0f;
     DebugView debug_view = DebugView::None;
+    IblSettings ibl;
 };
 struct CubeRenderResult {
     // Linear RGBA16F faces in Vulkan's layer order (+X, -X, +Y, -Y, +Z, -Z), each as

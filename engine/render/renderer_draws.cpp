@@ -70,7 +70,10 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
             continue;
         }
         const scene::Instance& inst = scene.instances[i];
-        const FeatureMask features = instance_features(scene, inst, debug_view);
+        FeatureMask features = instance_features(scene, inst, debug_view);
+        if (env && env->ibl_set && takes_ibl(features)) {
+            features |= kFeatureIbl;
+        }
         // A mirror reads its dynamic probe, the view's map, or the static cube.
         const char* env_define = "";
         VkDescriptorSet env_set = VK_NULL_HANDLE;
@@ -105,7 +108,8 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         if (used.insert(label).second) {
             stats.pipeline_features.push_back(label);
         }
-        const Draw draw{i, *pipeline, *set, features, env_set};
+        const Draw draw{i, *pipeline, *set, features, env_set,
+                        (features & kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE};
         if (!(features & kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;
@@ -176,6 +180,10 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
         const VkDescriptorSet sets[] = {frame_set, d.material_set, d.environment_set};
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 0,
                                 d.environment_set ? 3 : 2, sets, 1, &frame_offset);
+        if (d.ibl_set) {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 3, 1,
+                                    &d.ibl_set, 0, nullptr);
+        }
         if (d.instance == kSkyboxDraw) {
             vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
             vkCmdDraw(cmd, 3, 1, 0, 0);

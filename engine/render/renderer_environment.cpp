@@ -51,7 +51,8 @@ void forget_sets(PreparedScene& p, VkImageView view) {
     }
 }
 
-// The compute variants the maps were made with, in the render's variant list once each.
+}  // namespace
+
 void note_variants(const EnvironmentMaps& maps, RenderStats& stats) {
     for (const std::string& v : maps.variants()) {
         if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
@@ -59,8 +60,6 @@ void note_variants(const EnvironmentMaps& maps, RenderStats& stats) {
         }
     }
 }
-
-}  // namespace
 
 EnvironmentMaps& Renderer::Impl::maps() {
     if (!environment_maps) {
@@ -153,7 +152,7 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
         mix(&inst.material, sizeof inst.material);
         mix(&inst.transform, sizeof inst.transform);
     }
-    const VkDescriptorSet maps_read[] = {others.static_set, others.skybox_set};
+    const VkDescriptorSet maps_read[] = {others.static_set, others.skybox_set, others.ibl_set};
     mix(maps_read, sizeof maps_read);
     if (&probe != &p.static_probe) {
         mix(&p.static_probe.seen, sizeof p.static_probe.seen);  // the mirrors it sees read it
@@ -228,10 +227,12 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
 Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                                                             const RenderSettings& settings,
                                                             const View& camera,
+                                                            VkDescriptorSet ibl_set,
                                                             RenderStats& stats) {
     const scene::Scene& scene = *p.scene;
     EnvironmentBinding b;
     b.method = settings.env_method;
+    b.ibl_set = ibl_set;
     TEXEL_TRY(ensure_environment(p, stats));
     if (settings.background_environment) {
         if (!p.environment) {
@@ -267,6 +268,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     const vk::Image* static_cube = nullptr;
     if (surroundings) {
         EnvironmentBinding inner;
+        inner.ibl_set = ibl_set;
         inner.skip = mirrors;
         inner.skybox_set = sky;
         TEXEL_TRY(capture(p, p.static_probe, scene.capture_point(), probe_size, inner, stats));
@@ -346,6 +348,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                 others.skip.assign(scene.instances.size(), false);
                 others.skip[i] = true;
                 others.skybox_set = sky;
+                others.ibl_set = ibl_set;
                 Probe& probe = p.dynamic_probes[i];
                 TEXEL_TRY(capture(p, probe, instance_centre(p, i), probe_size, others, stats));
                 auto set = environment_set(p, probe.cube->cube_view(), settings.seamless_cube);
@@ -386,12 +389,21 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
     const std::array<View, 6> views =
         cube_face_views(settings.centre, size, settings.near_plane, settings.far_plane);
     std::optional<EnvironmentBinding> env;
+    VkDescriptorSet ibl_set = VK_NULL_HANDLE;
+    if (wants_ibl(p, settings.ibl, settings.debug_view)) {
+        auto set = ensure_ibl(p, settings.ibl, stats);
+        TEXEL_TRY(set);
+        ibl_set = *set;
+    }
     if (p.scene->has_reflections() || p.scene->environment.image) {
         RenderSettings s;
         s.background_environment = p.scene->environment.image != nullptr;
-        auto bound = bind_environment(p, s, views[0], stats);
+        auto bound = bind_environment(p, s, views[0], ibl_set, stats);
         TEXEL_TRY(bound);
         env = std::move(*bound);
+    } else if (ibl_set) {
+        env.emplace();
+        env->ibl_set = ibl_set;
     }
     std::array<std::vector<Draw>, 6> draws;
     for (std::uint32_t f = 0; f < 6; ++f) {

@@ -29,6 +29,7 @@
 #include "vk/image.hpp"
 #include "vk/pipeline_cache.hpp"
 #include "vk/sampler.hpp"
+#include "vk/texture.hpp"
 
 namespace texel::render {
 
@@ -48,6 +49,7 @@ struct Draw {
     VkDescriptorSet material_set;  // the skybox: its environment set
     FeatureMask features;
     VkDescriptorSet environment_set = VK_NULL_HANDLE;  // set 2 of mirror materials
+    VkDescriptorSet ibl_set = VK_NULL_HANDLE;          // set 3 of image-based lit materials
 };
 inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
 
@@ -101,6 +103,29 @@ struct EnvironmentBinding {
     std::map<std::size_t, VkDescriptorSet> dynamic_sets;  // per mirror instance
     std::vector<bool> skip;                               // instances not drawn (probe captures)
     VkDescriptorSet skybox_set = VK_NULL_HANDLE;          // set: draw the skybox
+    VkDescriptorSet ibl_set = VK_NULL_HANDLE;             // set: image-based lighting
+};
+
+// Set 3 of image-based lit materials (shaders/include/ibl.glsl).
+inline constexpr vk::DescriptorBinding kIblBindings[] = {
+    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+
+// The uniform block of set 3 (std140).
+struct IblUniforms {
+    glm::vec4 sh[9];
+    glm::vec4 info;  // x = prefiltered levels - 1, y = BRDF table size
+};
+
+// The prefiltered maps of one environment and parameter set, and their set.
+struct IblState {
+    std::uint64_t key = 0;
+    std::optional<vk::Image> prefiltered;
+    std::optional<vk::Buffer> uniforms;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    std::vector<double> lost_fraction;
+    double clamp_luminance = 0.0;
 };
 
 class PreparedScene {
@@ -125,7 +150,12 @@ public:
     DerivedMap sphere_map;
     DerivedMap paraboloid;
     std::map<std::pair<VkImageView, VkSampler>, VkDescriptorSet> environment_sets;
+    // Image-based lighting: made when a render first lights a material with it.
+    std::optional<IblState> ibl;
 };
+
+// The compute variants the maps were made with, in the render's variant list once each.
+void note_variants(const EnvironmentMaps& maps, RenderStats& stats);
 
 struct Renderer::Impl {
     vk::Context& ctx;
@@ -192,7 +222,21 @@ struct Renderer::Impl {
     // The binding for the camera's view: the static cube (the environment, or a capture of
     // the surroundings), dynamic probes, the sphere or paraboloid map, the skybox.
     Result<EnvironmentBinding> bind_environment(PreparedScene& p, const RenderSettings& settings,
-                                                const View& camera, RenderStats& stats);
+                                                const View& camera, VkDescriptorSet ibl_set,
+                                                RenderStats& stats);
+
+    // Image-based lighting (renderer_ibl.cpp): the BRDF table (made once), builtin:studio
+    // (made when a scene without an environment first needs it), the empty set 2 of
+    // pipelines that read set 3 but no mirror map.
+    vk::UniqueDescriptorSetLayout ibl_layout;
+    vk::UniqueDescriptorSetLayout empty_layout;
+    std::optional<vk::Texture> brdf_table;
+    std::shared_ptr<const image::EnvironmentImage> studio;
+    // The draws of `p` that image-based lighting lights (with `settings`), if any.
+    bool wants_ibl(const PreparedScene& p, const IblSettings& settings, DebugView view) const;
+    // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.
+    Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
+                                       RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
     // them shaded by `others`) unless what it would see is what it saw.
     Status capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,

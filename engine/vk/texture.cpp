@@ -96,6 +96,75 @@ VkFormat vk_format(image::TexelFormat format) {
     return VK_FORMAT_UNDEFINED;
 }
 
+namespace {
+
+// Copies `uploads` into `tex`'s image through one staging buffer and, on the Blit path,
+// generates the levels the uploads left out; the image ends in SHADER_READ_ONLY_OPTIMAL.
+struct LevelUpload {
+    const image::Image* pixels;
+    std::uint32_t level;
+    std::uint32_t layer;
+};
+Status stage_and_submit(Context& ctx, Texture& tex, std::span<const LevelUpload> uploads,
+                        Timer& timer) {
+    const ImageDesc& d = tex.image.desc();
+    VkDeviceSize staging_size = 0;
+    for (const LevelUpload& u : uploads) {
+        staging_size += u.pixels->size_bytes();
+    }
+    auto staging = ctx.staging(staging_size);
+    TEXEL_TRY(staging);
+    std::vector<VkBufferImageCopy> copies;
+    VkDeviceSize offset = 0;
+    for (const LevelUpload& u : uploads) {
+        (*staging)->write(u.pixels->data(), u.pixels->size_bytes(), offset);
+        VkBufferImageCopy copy{};
+        copy.bufferOffset = offset;
+        copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
+        copy.imageExtent = {u.pixels->width(), u.pixels->height(), 1};
+        copies.push_back(copy);
+        offset += u.pixels->size_bytes();
+    }
+
+    tex.staging_ms = timer.elapsed_ms();
+    timer.reset();
+    const VkImage handle = tex.image.handle();
+    const MipPath path = tex.mip_path;
+    GpuTimer mip_timer(ctx);
+    const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        image_barrier(
+            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                  // Both the copy (level 0) and the blits (levels 1+) write after it.
+                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT});
+        vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle,
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               static_cast<std::uint32_t>(copies.size()), copies.data());
+        if (path == MipPath::Blit) {
+            mip_timer.begin(cmd);
+            record_blit_chain(cmd, tex.image);
+            mip_timer.end(cmd);
+        } else {
+            image_barrier(cmd,
+                          {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        }
+    });
+    if (!submitted) {
+        return submitted;
+    }
+    tex.submit_ms = timer.elapsed_ms();
+    if (path == MipPath::Blit) {
+        tex.mip_gpu_ms = mip_timer.elapsed_ms();
+    }
+    return ok_status();
+}
+
+}  // namespace
+
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels,
                                image::TexelFormat texel_format, bool mipmapped,
                                const std::string& name, bool force_cpu_mips) {
@@ -153,17 +222,11 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
             ? MipPath::None
             : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
 
-    // What travels through the staging buffer, per layer: level 0, or the CPU pyramid.
     // What travels through the staging buffer, per layer: level 0 (the caller's pixels,
     // not copied), or the CPU pyramid (built here, kept in `pyramids`).
-    struct Upload {
-        const image::Image* pixels;
-        std::uint32_t level;
-        std::uint32_t layer;
-    };
     Timer timer;
     std::vector<std::vector<image::Image>> pyramids;
-    std::vector<Upload> uploads;
+    std::vector<LevelUpload> uploads;
     for (std::uint32_t layer = 0; layer < layers.size(); ++layer) {
         if (tex.mip_path == MipPath::Cpu) {
             pyramids.push_back(image::build_pyramid(layers[layer], srgb));
@@ -176,65 +239,109 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
             uploads.push_back({&pyramids[layer][level], level, layer});
         }
     }
-    VkDeviceSize staging_size = 0;
-    for (const Upload& u : uploads) {
-        staging_size += u.pixels->size_bytes();
-    }
     tex.base_bytes = first.size_bytes() * layers.size();
     for (std::uint32_t level = 0; level < d.mip_levels; ++level) {
         tex.total_bytes += static_cast<VkDeviceSize>(image::mip_extent(d.width, level)) *
                            image::mip_extent(d.height, level) * first.pixel_bytes() * layers.size();
     }
 
-    auto staging = ctx.staging(staging_size);
-    TEXEL_TRY(staging);
-    std::vector<VkBufferImageCopy> copies;
-    VkDeviceSize offset = 0;
-    for (const Upload& u : uploads) {
-        (*staging)->write(u.pixels->data(), u.pixels->size_bytes(), offset);
-        VkBufferImageCopy copy{};
-        copy.bufferOffset = offset;
-        copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
-        copy.imageExtent = {u.pixels->width(), u.pixels->height(), 1};
-        copies.push_back(copy);
-        offset += u.pixels->size_bytes();
-    }
-
-    tex.staging_ms = timer.elapsed_ms();
-    timer.reset();
-    const VkImage handle = tex.image.handle();
-    const MipPath path = tex.mip_path;
-    GpuTimer mip_timer(ctx);
-    const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(
-            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                  // Both the copy (level 0) and the blits (levels 1+) write after it.
-                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT});
-        vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle,
-                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                               static_cast<std::uint32_t>(copies.size()), copies.data());
-        if (path == MipPath::Blit) {
-            mip_timer.begin(cmd);
-            record_blit_chain(cmd, tex.image);
-            mip_timer.end(cmd);
-        } else {
-            image_barrier(cmd,
-                          {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-        }
-    });
-    if (!submitted) {
-        return submitted.error();
-    }
-    tex.submit_ms = timer.elapsed_ms();
-    if (path == MipPath::Blit) {
-        tex.mip_gpu_ms = mip_timer.elapsed_ms();
-    }
+    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
     return tex;
+}
+
+Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images,
+                              std::uint32_t levels, std::uint32_t layers,
+                              image::TexelFormat texel_format, bool cube, const std::string& name) {
+    if (levels == 0 || layers == 0 || images.size() != static_cast<std::size_t>(levels) * layers ||
+        (cube && layers != 6)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          name + ": " + std::to_string(images.size()) + " images for " +
+                              std::to_string(levels) + " levels of " + std::to_string(layers) +
+                              " layers");
+    }
+    const image::Image& first = images.front();
+    const VkFormat format = vk_format(texel_format);
+    ImageDesc desc = cube ? ImageDesc::cube(first.width(), format, levels > 1)
+                          : ImageDesc::texture_2d(first.width(), first.height(), format, levels > 1);
+    if (levels > desc.mip_levels) {
+        return make_error(ErrorCode::InvalidArgument,
+                          name + ": " + std::to_string(levels) + " levels for a " +
+                              std::to_string(first.width()) + " side");
+    }
+    desc.mip_levels = levels;
+    if (!cube && layers > 1) {
+        desc.layers = layers;
+        desc.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    }
+    std::vector<LevelUpload> uploads;
+    for (std::uint32_t level = 0; level < levels; ++level) {
+        for (std::uint32_t layer = 0; layer < layers; ++layer) {
+            const image::Image& img = images[static_cast<std::size_t>(level) * layers + layer];
+            if (img.channels() != 4 || img.type() != image::texel_pixel_type(texel_format) ||
+                img.width() != image::mip_extent(first.width(), level) ||
+                img.height() != image::mip_extent(first.height(), level)) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  name + ": level " + std::to_string(level) + " layer " +
+                                      std::to_string(layer) + " has the wrong size or format");
+            }
+            uploads.push_back({&img, level, layer});
+        }
+    }
+    auto created = Image::create(ctx, desc, name);
+    TEXEL_TRY(created);
+    Texture tex;
+    tex.image = std::move(*created);
+    tex.mip_path = levels > 1 ? MipPath::Cpu : MipPath::None;
+    for (const image::Image& img : images) {
+        tex.total_bytes += img.size_bytes();
+    }
+    tex.base_bytes = first.size_bytes() * layers;
+    Timer timer;
+    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
+    return tex;
+}
+
+Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img,
+                                                  image::TexelFormat format) {
+    const ImageDesc& d = img.desc();
+    std::vector<image::Image> out;
+    std::vector<VkBufferImageCopy> copies;
+    VkDeviceSize bytes = 0;
+    for (std::uint32_t level = 0; level < d.mip_levels; ++level) {
+        for (std::uint32_t layer = 0; layer < d.layers; ++layer) {
+            out.emplace_back(image::mip_extent(d.width, level), image::mip_extent(d.height, level),
+                             4, image::texel_pixel_type(format));
+            VkBufferImageCopy copy{};
+            copy.bufferOffset = bytes;
+            copy.imageSubresource = {d.aspect, level, layer, 1};
+            copy.imageExtent = {out.back().width(), out.back().height(), 1};
+            copies.push_back(copy);
+            bytes += out.back().size_bytes();
+        }
+    }
+    auto readback = Buffer::create(ctx, BufferDesc::readback(bytes), "image levels readback");
+    TEXEL_TRY(readback);
+    const VkImageSubresourceRange range = img.full_range();
+    TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        image_barrier(cmd, {img.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
+                            VK_ACCESS_2_TRANSFER_READ_BIT});
+        vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               readback->handle(), static_cast<std::uint32_t>(copies.size()),
+                               copies.data());
+        image_barrier(
+            cmd, {img.handle(), range, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_NONE,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+        transfer_to_host_barrier(cmd);
+    }));
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        readback->read(out[i].data(), out[i].size_bytes(), copies[i].bufferOffset);
+    }
+    return out;
 }
 
 Result<image::Image> download_level(Context& ctx, const Texture& texture, image::TexelFormat format,

@@ -6,6 +6,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/result.hpp"
 #include "image/image.hpp"
@@ -55,6 +56,16 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
                               const std::string& name, bool force_cpu_mips = false);
 Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
                             image::TexelFormat format, bool mipmapped, const std::string& name);
+
+// Given levels: `images` level-major (level L, layer k at L * layers + k), each level half
+// the one above (image::mip_extent). Ends in SHADER_READ_ONLY_OPTIMAL.
+Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images,
+                              std::uint32_t levels, std::uint32_t layers,
+                              image::TexelFormat format, bool cube, const std::string& name);
+// Every level and layer of an image in SHADER_READ_ONLY_OPTIMAL (4 channels of the
+// format's pixel type), level-major, in one submit; it stays in that layout.
+Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& image,
+                                                  image::TexelFormat format);
 
 // Copies one mip level of one layer of a sampled texture back to the CPU, as stored
 // (4 channels of the format's pixel type). Leaves it in SHADER_READ_ONLY_OPTIMAL.

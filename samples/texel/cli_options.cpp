@@ -239,7 +239,8 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render->add_option("--environment", r.environment,
                        "Environment image: equirectangular 2:1 (HDR, EXR, PNG ...), a cross "
                        "(4:3 or 3:4), a folder of px nx py ny pz nz faces, a path with %s, or "
-                       "builtin:sky / builtin:faces");
+                       "builtin:sky / builtin:overcast / builtin:studio / builtin:faces; it also lights "
+                       "metallic-roughness materials (--ibl)");
     render
         ->add_option("--environment-size", r.environment_size,
                      "Cube face side of the environment (default: from the source's resolution)")
@@ -322,6 +323,31 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "--env-method traced: N x N stratified rays per pixel (1: one through the "
                      "centre, as the rasteriser samples at --msaa 1)")
         ->check(CLI::Range(1u, 16u));
+    render
+        ->add_option("--ibl", r.ibl,
+                     "on (default): lit metallic-roughness materials are lit by the "
+                     "--environment (builtin:studio without one), prefiltered; off: a constant "
+                     "ambient term instead")
+        ->check(CLI::IsMember({"on", "off"}))
+        ->capture_default_str();
+    render
+        ->add_option("--ibl-samples", r.ibl_samples,
+                     "GGX samples per texel of the prefiltered specular cube")
+        ->check(CLI::Range(1u, 65536u))
+        ->capture_default_str();
+    render
+        ->add_option("--ibl-size", r.ibl_size,
+                     "Face side of the prefiltered specular cube at roughness 0 (levels down "
+                     "to 4^2, the last roughness 1)")
+        ->check(CLI::Range(4u, 2048u))
+        ->capture_default_str();
+    render
+        ->add_option("--ibl-clamp", r.ibl_clamp,
+                     "Firefly clamp: prefilter samples brighter than this many times the "
+                     "environment's mean luminance are scaled down to it (what it removes is "
+                     "printed by --stats); 0: none")
+        ->check(finite_range(0.0, 1e9))
+        ->capture_default_str();
     render->add_option("--env-proxy", r.env_proxy,
                        "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ: the static cube's geometry proxy, for "
                        "parallax-corrected reflections");

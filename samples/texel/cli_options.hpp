@@ -9,6 +9,7 @@
 
 #include "core/result.hpp"
 #include "math/two_part_mapping.hpp"
+#include "render/ibl.hpp"
 #include "render/tonemap.hpp"
 
 namespace texel::cli {
@@ -103,6 +104,11 @@ struct RenderOptions {
     std::string env_method = "cube";  // cube, sphere, paraboloid, dynamic, traced
     std::string env_proxy;            // box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ
     std::uint32_t trace_samples = 1;  // --env-method traced: samples^2 rays per pixel
+    // Image-based lighting (render::IblSettings).
+    std::string ibl = "on";  // on, off
+    std::uint32_t ibl_samples = render::IblSettings{}.samples;
+    std::uint32_t ibl_size = render::IblSettings{}.size;
+    float ibl_clamp = render::IblSettings{}.clamp;
     // Surface detail (texel/surface_options.hpp).
     std::string surface;                           // "" keeps the scene's; flat, bump, parallax-...
     std::string height;                            // a height map replacing every material's

@@ -47,6 +47,16 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     plan.intensity = o.environment_intensity;
     plan.background = o.background == "environment";
     plan.seamless = o.cube_seams != "off";
+    if (o.ibl != "on" && o.ibl != "off") {
+        return make_error(ErrorCode::InvalidArgument, "--ibl " + o.ibl + ": expected on or off");
+    }
+    if (!(o.ibl_clamp >= 0.0f) || !std::isfinite(o.ibl_clamp)) {
+        return make_error(ErrorCode::InvalidArgument, "--ibl-clamp: expected a finite value >= 0");
+    }
+    plan.ibl.enabled = o.ibl == "on";
+    plan.ibl.samples = o.ibl_samples;
+    plan.ibl.size = o.ibl_size;
+    plan.ibl.clamp = o.ibl_clamp;
     if (o.material == "mirror") {
         plan.chrome = o.chrome.value_or(1.0f);
     } else if (o.chrome) {
@@ -149,6 +159,9 @@ void apply_environment_settings(const EnvironmentPlan& plan, render::RenderSetti
     settings.env_method = plan.method;
     settings.background_environment = plan.background;
     settings.seamless_cube = plan.seamless;
+    const std::filesystem::path cache_dir = settings.ibl.cache_dir;
+    settings.ibl = plan.ibl;
+    settings.ibl.cache_dir = cache_dir;
 }
 
 }  // namespace texel::cli

@@ -26,6 +26,7 @@ struct EnvironmentPlan {
     bool traced = false;
     std::uint32_t trace_samples = 1;
     std::optional<scene::Bounds> proxy;
+    render::IblSettings ibl;  // cache_dir set by the job runner
 };
 
 // Usage errors name the option.

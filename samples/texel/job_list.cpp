@@ -138,6 +138,19 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             }
             (key == "parallax-steps" ? o.parallax_steps : o.parallax_refine) =
                 value.get<std::uint32_t>();
+        } else if (key == "ibl") {
+            s = text(o.ibl);
+        } else if (key == "ibl-samples" || key == "ibl-size") {
+            const std::uint64_t limit = key == "ibl-samples" ? 65536 : 2048;
+            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > limit ||
+                value.get<std::uint64_t>() < (key == "ibl-size" ? 4u : 1u)) {
+                return bad(key, key == "ibl-samples" ? "1..65536" : "4..2048");
+            }
+            (key == "ibl-samples" ? o.ibl_samples : o.ibl_size) = value.get<std::uint32_t>();
+        } else if (key == "ibl-clamp") {
+            std::optional<float> v;
+            s = number(v);
+            o.ibl_clamp = v.value_or(0.0f);
         } else if (key == "trace-samples") {
             if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 16) {
                 return bad(key, "1..16");

@@ -13,6 +13,7 @@
 #include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/paths.hpp"
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
@@ -331,6 +332,9 @@ render::RenderSettings render_settings(const Job& job, const scene::Camera& came
     settings.default_anisotropy = job.o.default_anisotropy;
     settings.background = job.background;
     settings.camera = camera;
+    if (!job.o.no_cache) {
+        settings.ibl.cache_dir = paths::cache_dir();
+    }
     apply_environment_settings(job.env, settings);
     return settings;
 }

@@ -1,7 +1,8 @@
 #version 460
 // Scene shading, output linear HDR. Blinn-Phong (ambient + Lambert diffuse + specular) by
 // default; metallic-roughness PBR-lite with HAVE_PBR (shaders/include/pbr.glsl), for
-// every punctual light of the frame. Each optional input has its HAVE_* define (see
+// every punctual light of the frame, plus the environment's light with HAVE_IBL
+// (shaders/include/ibl.glsl) or else a constant ambient term. Each optional input has its HAVE_* define (see
 // engine/render/material_features.hpp): textures, vertex colour, a second coordinate
 // set, texture transforms, alpha mask or blend, emission, unlit.
 #include <frame.glsl>
@@ -11,6 +12,9 @@
 #include <texture_filter.glsl>
 #ifdef HAVE_PBR
 #include <pbr.glsl>
+#endif
+#ifdef HAVE_IBL
+#include <ibl.glsl>
 #endif
 #ifdef HAVE_ENVIRONMENT
 #include <environment.glsl>
@@ -260,10 +264,18 @@ void main() {
                            2.0 * (1.0 - toksvig_length) / toksvig_length;
     roughness = sqrt(sqrt(min(toksvig_alpha2, 1.0)));
 #endif
-    // Ambient stands in for image-based lighting (a later issue): the diffuse colour plus
-    // the specular colour f0, so metals are not black where the key light does not reach.
     float m = clamp(metallic, 0.0, 1.0);
+#ifdef HAVE_IBL
+    // The environment's light (shaders/include/ibl.glsl), darkened by ambient occlusion as
+    // glTF specifies for indirect light; the view direction is the true view ray (parallel
+    // for orthographic cameras).
+    vec3 color = occlusion * ibl_radiance(base.rgb, m, roughness, n, -view_ray(gl_FragCoord.xy));
+#else
+    // Without image-based lighting (--ibl off) a constant ambient term: the diffuse colour
+    // plus the specular colour f0, so metals are not black where the key light does not
+    // reach.
     vec3 color = frame.ambient.rgb * occlusion * (base.rgb * (1.0 - m) + mix(vec3(0.04), base.rgb, m));
+#endif
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);

@@ -1,0 +1,81 @@
+#pragma once
+// Image-based lighting for metallic-roughness materials (engine/math/ibl_math.hpp has the
+// mathematics; shaders/include/ibl.glsl the lookups):
+//   - specular: a prefiltered cube, RGBA16F, IblSettings::size at level 0, one level per
+//     prefilter_levels (down to 4^2); level k holds the GGX lobe of perceptual roughness
+//     k / (levels - 1), so level 0 is the mirror (roughness 0) and the last roughness 1.
+//     Made on the GPU by shaders/compute/prefilter.comp from the environment cube;
+//   - diffuse: irradiance from 9 spherical-harmonic coefficients projected on the CPU
+//     from every source texel with its exact solid angle, windowed (math::kShWindow) so a
+//     bright sun does not ring below zero;
+//   - the split sum's BRDF table (n.v, roughness): math::make_brdf_table, computed once.
+// Fireflies: every prefilter sample reads the environment at the level of its own solid
+// angle (filtered importance sampling), and samples brighter than IblSettings::clamp
+// times the environment's mean luminance are scaled down to that; the luminance removed
+// is measured per level (IblData::lost_fraction) and printed by --stats.
+// The prefiltered maps, the coefficients and the table are cached on disk, keyed by a hash
+// of the environment's pixels and every parameter (ibl_key).
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "image/image.hpp"
+#include "math/ibl_math.hpp"
+#include "scene/scene.hpp"
+
+namespace texel::render {
+
+struct IblSettings {
+    // Lit metallic-roughness materials are lit by the environment (or builtin:studio when
+    // the scene has none) instead of the constant ambient term.
+    bool enabled = true;
+    std::uint32_t samples = 64;  // GGX samples per prefiltered texel (levels above 0)
+    std::uint32_t size = 128;    // the prefiltered cube's face side at level 0
+    // Sample luminance clamp as a multiple of the environment's mean luminance; 0: none.
+    float clamp = 64.0f;
+    std::filesystem::path cache_dir;  // <dir>/ibl/<key>.ibl; empty: no disk cache
+};
+
+inline constexpr std::uint32_t kBrdfTableSize = 64;
+inline constexpr std::uint32_t kBrdfTableSamples = 1024;
+// The face side of builtin:studio when it stands in for a missing environment.
+inline constexpr std::uint32_t kStudioFaceSize = 128;
+
+std::uint32_t prefilter_levels(std::uint32_t size);
+float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels);
+
+// What one prefilter made, as the cache stores it.
+struct IblData {
+    std::uint32_t size = 0;
+    std::uint32_t levels = 0;
+    // Level-major, six faces per level, RGBA F16; alpha: the luminance the clamp removed.
+    std::vector<image::Image> prefiltered;
+    math::ShCoefficients sh{};
+    double mean_luminance = 0.0;
+    double clamp_luminance = 0.0;  // 0: no clamp
+    std::vector<double> lost_fraction;  // per level: removed / (kept + removed), over the sphere
+};
+// The per-level lost fractions from the prefiltered levels' alpha (solid-angle weighted).
+std::vector<double> clamp_losses(const IblData& data);
+
+// Hash of the environment's pixels, rotation, intensity and face size, and every IBL
+// parameter (and the format version).
+std::uint64_t ibl_key(const scene::Environment& env, const IblSettings& settings);
+std::filesystem::path ibl_cache_file(const std::filesystem::path& cache_dir, std::uint64_t key);
+// Writes atomically. Reading fails (with the reason) on a missing, truncated or corrupt
+// file, or one made for another key: the caller prefilters again.
+Status write_ibl_cache(const std::filesystem::path& file, std::uint64_t key, const IblData& data);
+Result<IblData> read_ibl_cache(const std::filesystem::path& file, std::uint64_t key);
+
+// The BRDF table, from <cache_dir>/ibl/brdf-SIZE-SAMPLES.tbl or computed (and written there).
+struct BrdfTableLoad {
+    math::BrdfTable table;
+    bool cached = false;
+    double ms = 0.0;
+};
+BrdfTableLoad load_brdf_table(const std::filesystem::path& cache_dir);
+
+}  // namespace texel::render

@@ -1,0 +1,217 @@
+// Image-based lighting inside the renderer: which draws it lights, the BRDF table, the
+// prefiltered cube and irradiance coefficients of the scene's environment (or of
+// builtin:studio), from the disk cache or made here, and their descriptor set.
+#include <cstdio>
+
+#include "core/timer.hpp"
+#include "image/environment_integrals.hpp"
+#include "render/renderer_impl.hpp"
+#include "vk/context.hpp"
+
+namespace texel::render {
+namespace {
+
+std::string ms_text(double ms) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f ms", ms);
+    return buf;
+}
+
+double luminance(glm::dvec3 c) {
+    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+}
+
+}  // namespace
+
+bool Renderer::Impl::wants_ibl(const PreparedScene& p, const IblSettings& settings,
+                               DebugView view) const {
+    if (!settings.enabled) {
+        return false;
+    }
+    for (const scene::Instance& inst : p.scene->instances) {
+        if (takes_ibl(instance_features(*p.scene, inst, view))) {
+            return true;
+        }
+    }
+    return false;
+}
+
+Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSettings& settings,
+                                                   RenderStats& stats) {
+    if (settings.samples < 1 || settings.samples > 65536) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "image-based lighting: " + std::to_string(settings.samples) +
+                              " samples per texel is outside 1..65536");
+    }
+    if (!(settings.clamp >= 0.0f) || !std::isfinite(settings.clamp)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "image-based lighting: the clamp must be a finite value >= 0");
+    }
+    // The environment: the scene's, or builtin:studio (made once, only when needed).
+    scene::Environment env = p.scene->environment;
+    const bool studio_stands_in = !env.image;
+    if (studio_stands_in) {
+        if (!studio) {
+            auto made = image::builtin_environment("studio", kStudioFaceSize);
+            TEXEL_TRY(made);
+            studio = std::make_shared<const image::EnvironmentImage>(std::move(*made));
+        }
+        env = scene::Environment{};
+        env.image = studio;
+    }
+    const std::string source = env.image->name + " (" + env.image->describe() + ")";
+    const std::uint64_t key = ibl_key(env, settings);
+    stats.ibl.push_back("environment " + source);
+    if (p.ibl && p.ibl->key == key) {
+        stats.prefilter = "reused";
+        stats.ibl.push_back("prefiltered cube reused (made for an earlier render)");
+        return p.ibl->set;
+    }
+
+    // The BRDF table, once per renderer.
+    if (!brdf_table) {
+        const BrdfTableLoad load = load_brdf_table(settings.cache_dir);
+        image::Image table(load.table.size, load.table.size, 4, image::PixelType::F32);
+        for (std::uint32_t y = 0; y < load.table.size; ++y) {
+            for (std::uint32_t x = 0; x < load.table.size; ++x) {
+                const glm::vec2 ab = load.table.values[y * load.table.size + x];
+                table.set(x, y, 0, ab.x);
+                table.set(x, y, 1, ab.y);
+                table.set(x, y, 2, 0.0f);
+                table.set(x, y, 3, 1.0f);
+            }
+        }
+        auto t = vk::upload_texture(ctx, table.converted(image::PixelType::F16, 4),
+                                    image::TexelFormat::Rgba16Float, false, "BRDF table");
+        TEXEL_TRY(t);
+        brdf_table = std::move(*t);
+        stats.ibl.push_back("BRDF table " + std::to_string(kBrdfTableSize) + "^2, " +
+                            std::to_string(kBrdfTableSamples) + " samples: " +
+                            (load.cached ? "cached, " : "computed, ") + ms_text(load.ms));
+    }
+
+    Timer timer;
+    IblState state;
+    state.key = key;
+    const std::uint32_t levels = prefilter_levels(settings.size);
+    const std::filesystem::path file =
+        settings.cache_dir.empty() ? std::filesystem::path() : ibl_cache_file(settings.cache_dir, key);
+    std::optional<IblData> data;
+    if (!file.empty()) {
+        std::error_code ec;
+        if (std::filesystem::exists(file, ec)) {
+            auto read = read_ibl_cache(file, key);
+            if (read.ok()) {
+                data = std::move(*read);
+            } else {
+                stats.ibl.push_back("cache file ignored: " + read.error().message);
+            }
+        }
+    }
+    if (data) {
+        auto t = vk::upload_levels(ctx, data->prefiltered, data->levels, 6,
+                                   image::TexelFormat::Rgba16Float, true, "prefiltered cube");
+        TEXEL_TRY(t);
+        state.prefiltered = std::move(t->image);
+        stats.prefilter = "cached";
+        stats.ibl.push_back("prefiltered cube from " + file.string() + ": " +
+                            ms_text(timer.elapsed_ms()));
+    } else {
+        // The environment cube the prefilter reads: the scene's (kept for mirrors and the
+        // skybox), or one made for the stand-in and dropped after.
+        std::optional<vk::Image> own_cube;
+        const vk::Image* cube = nullptr;
+        if (studio_stands_in) {
+            auto made = maps().make_cube(env);
+            TEXEL_TRY(made);
+            own_cube = std::move(*made);
+            cube = &*own_cube;
+        } else {
+            TEXEL_TRY(ensure_environment(p, stats));
+            cube = &*p.environment;
+        }
+        IblData made;
+        made.size = settings.size;
+        made.levels = levels;
+        const std::vector<image::EnvironmentTexel> texels =
+            image::environment_texels(*env.image, env.rotation_deg, env.intensity);
+        made.sh = image::project_sh(texels);
+        made.mean_luminance = luminance(image::mean_radiance(texels));
+        made.clamp_luminance = settings.clamp > 0.0f ? settings.clamp * made.mean_luminance : 0.0;
+        // An all-black environment has nothing to clamp (0: no clamp).
+        auto map = maps().make_prefiltered(*cube, settings.size, levels, settings.samples,
+                                           static_cast<float>(made.clamp_luminance));
+        TEXEL_TRY(map);
+        auto pixels = vk::download_levels(ctx, *map, image::TexelFormat::Rgba16Float);
+        TEXEL_TRY(pixels);
+        made.prefiltered = std::move(*pixels);
+        made.lost_fraction = clamp_losses(made);
+        state.prefiltered = std::move(*map);
+        if (!file.empty()) {
+            const Status written = write_ibl_cache(file, key, made);
+            if (!written) {
+                stats.ibl.push_back("cache not written: " + written.error().message);
+            }
+        }
+        data = std::move(made);
+        stats.prefilter = ms_text(timer.elapsed_ms());
+        note_variants(maps(), stats);
+    }
+    state.lost_fraction = data->lost_fraction;
+    state.clamp_luminance = data->clamp_luminance;
+    {
+        char buf[160];
+        double worst = 0.0;
+        for (double l : data->lost_fraction) {
+            worst = std::max(worst, l);
+        }
+        std::snprintf(buf, sizeof buf,
+                      "prefiltered cube %u^2, %u levels (roughness 0..1 in steps of %.3g), %u "
+                      "samples per texel",
+                      data->size, data->levels,
+                      data->levels > 1 ? 1.0 / (data->levels - 1) : 1.0, settings.samples);
+        stats.ibl.push_back(buf);
+        if (data->clamp_luminance > 0.0) {
+            std::snprintf(buf, sizeof buf,
+                          "firefly clamp at luminance %.4g (%g x the mean %.4g): removed up to "
+                          "%.3g%% of a level's light",
+                          data->clamp_luminance, static_cast<double>(settings.clamp),
+                          data->mean_luminance, 100.0 * worst);
+        } else {
+            std::snprintf(buf, sizeof buf, "no firefly clamp (mean luminance %.4g)",
+                          data->mean_luminance);
+        }
+        stats.ibl.push_back(buf);
+        stats.ibl.push_back("irradiance: 9 spherical-harmonic coefficients, windowed (1, 0.86, 0.89)");
+    }
+
+    IblUniforms u{};
+    const std::array<glm::vec4, 9> terms = math::sh_irradiance_terms(data->sh);
+    for (int i = 0; i < 9; ++i) {
+        u.sh[i] = terms[i];
+    }
+    u.info = glm::vec4(static_cast<float>(data->levels - 1), static_cast<float>(kBrdfTableSize),
+                       0.0f, 0.0f);
+    auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::uniform(sizeof u), "IBL uniforms");
+    TEXEL_TRY(buffer);
+    buffer->write(&u, sizeof u);
+    state.uniforms = std::move(*buffer);
+    auto cube_sampler = maps().sampler(false);
+    TEXEL_TRY(cube_sampler);
+    vk::SamplerKey table_key;
+    table_key.address_u = table_key.address_v = table_key.address_w =
+        VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    table_key.mipmap_mode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    auto table_sampler = samplers.get(table_key);
+    TEXEL_TRY(table_sampler);
+    state.set = p.descriptors.allocate(ibl_layout);
+    vk::DescriptorWriter(state.set)
+        .sampled(0, state.prefiltered->cube_view(), *cube_sampler)
+        .sampled(1, brdf_table->image.view(), *table_sampler)
+        .uniform(2, state.uniforms->handle(), 0, sizeof u)
+        .update(ctx.device());
+    p.ibl = std::move(state);
+    return p.ibl->set;
+}
+
+}  // namespace texel::render
