@@ -7,6 +7,8 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
+#include <functional>
 #include <vector>
 
 #include "image/environment_image.hpp"
@@ -18,9 +20,18 @@ struct EnvironmentTexel {
     glm::dvec3 direction;  // unit, world space (turned by the environment's rotation)
     double solid_angle;
     glm::dvec3 radiance;   // scaled by the environment's intensity
+    // The texel's corners (unit, world space; (s0 t0), (s1 t0), (s0 t1), (s1 t1)): a lobe
+    // narrower than the texel is integrated over sub-patches between them.
+    std::array<glm::vec3, 4> corners;
 };
 
-// Every texel of `env` as world-space patches: world direction d sees the image's
+// Calls `fn` for every texel without keeping them (the renderer's projection of a large
+// environment).
+void for_each_texel(const EnvironmentImage& env, double rotation_deg, double intensity,
+                    const std::function<void(const EnvironmentTexel&)>& fn);
+
+// Every texel of `env` as world-space patches (equirectangular rows at their solid-angle
+// centroid's height, cube texels at their centre's direction): world direction d sees the image's
 // direction R_y(-rotation) d (scene::Environment's convention). The solid angles sum to 4 pi.
 std::vector<EnvironmentTexel> environment_texels(const EnvironmentImage& env,
                                                  double rotation_deg = 0.0,
@@ -28,6 +39,12 @@ std::vector<EnvironmentTexel> environment_texels(const EnvironmentImage& env,
 
 // The projection onto bands 0..2: L_lm = sum L(d) Y_lm(d) dOmega.
 math::ShCoefficients project_sh(const std::vector<EnvironmentTexel>& texels);
+// The same streamed over the image, with the mean radiance.
+struct ShProjection {
+    math::ShCoefficients sh{};
+    glm::dvec3 mean{0.0};
+};
+ShProjection project_sh(const EnvironmentImage& env, double rotation_deg, double intensity);
 // Mean radiance over the sphere.
 glm::dvec3 mean_radiance(const std::vector<EnvironmentTexel>& texels);
 
@@ -35,9 +52,21 @@ glm::dvec3 mean_radiance(const std::vector<EnvironmentTexel>& texels);
 glm::dvec3 exact_irradiance(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n);
 // Specular radiance towards v from a surface with normal n: sum L f(v, l) n.l dOmega, f the
 // GGX specular BRDF of shaders/include/pbr.glsl (Schlick Fresnel with f0, Smith
-// height-correlated visibility), roughness clamped like the shading.
+// height-correlated visibility), roughness clamped like the shading. Texels near the lobe
+// are split into up to 64 x 64 sub-patches, finer than the lobe, so a mirror-like lobe
+// narrower than a texel is still integrated over the texel it falls in.
 glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n,
                           glm::dvec3 v, double roughness, glm::dvec3 f0);
+// True when exact_specular's sub-patches cannot resolve the lobe (a near-mirror seen at a
+// grazing angle: the lobe's width across the plane of incidence shrinks with n.v), so
+// sampled_specular is the reference there.
+bool specular_lobe_unresolved(double texel_angle, double n_dot_v, double roughness);
+// The same integral by importance sampling: `samples` GGX half vectors (Hammersley), each
+// reflected direction reading the texel it falls in (nearest: the environment as constant
+// patches, exactly the function exact_specular sums).
+glm::dvec3 sampled_specular(const EnvironmentImage& env, glm::dvec3 n, glm::dvec3 v,
+                            double roughness, glm::dvec3 f0, std::uint32_t samples);
+
 // The split sum's first factor computed exactly: the radiance weighted by D(h) n.l about
 // r with n = v = r (the prefiltered map's ideal value at direction r).
 glm::dvec3 exact_prefiltered(const std::vector<EnvironmentTexel>& texels, glm::dvec3 r,

@@ -73,7 +73,11 @@ glm::dvec2 brdf_integral(double n_dot_v, double roughness, std::uint32_t samples
         const double fc = std::pow(1.0 - v_dot_h, 5.0);
         sum += glm::dvec2((1.0 - fc) * weight, fc * weight);
     }
-    return sum / static_cast<double>(samples);
+    sum /= static_cast<double>(samples);
+    // Single scattering never returns more than arrives; at grazing n.v the estimate can
+    // (few samples reflect above the horizon, with large weights): scaled back to 1.
+    const double total = sum.x + sum.y;
+    return total > 1.0 ? sum / total : sum;
 }
 
 BrdfTable make_brdf_table(std::uint32_t size, std::uint32_t samples) {
@@ -124,6 +128,41 @@ glm::dvec3 sh_irradiance(const ShCoefficients& c, glm::dvec3 n, const std::array
         e += c[i] * (kBandKernel[band] * window[band] * y[i]);
     }
     return e;
+}
+
+std::array<double, 3> sh_window(double strength) {
+    const double t = std::clamp(strength, 0.0, 1.0);
+    return {1.0, 1.0 - t * (1.0 - kShWindow[1]), 1.0 - t * (1.0 - kShWindow[2])};
+}
+
+double sh_window_strength(const ShCoefficients& c) {
+    constexpr int kDirections = 2562;
+    std::vector<glm::dvec3> dirs;
+    for (int i = 0; i < kDirections; ++i) {
+        const double z = 1.0 - (i + 0.5) * 2.0 / kDirections;
+        const double phi = i * 2.399963229728653;
+        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+        dirs.emplace_back(s * std::cos(phi), z, s * std::sin(phi));
+    }
+    auto rings = [&](double t) {
+        const std::array<double, 3> w = sh_window(t);
+        for (const glm::dvec3& d : dirs) {
+            const glm::dvec3 e = sh_irradiance(c, d, w);
+            if (0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b < 0.0) {
+                return true;
+            }
+        }
+        return false;
+    };
+    if (!rings(0.0)) {
+        return 0.0;
+    }
+    double lo = 0.0, hi = 1.0;
+    while (hi - lo > 1.0 / 64.0) {
+        const double mid = 0.5 * (lo + hi);
+        (rings(mid) ? lo : hi) = mid;
+    }
+    return hi;
 }
 
 std::array<glm::vec4, 9> sh_irradiance_terms(const ShCoefficients& c,

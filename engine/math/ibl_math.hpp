@@ -63,8 +63,15 @@ using ShCoefficients = std::array<glm::dvec3, 9>;  // radiance L_lm per colour c
 // w1^2 <= (15 w2 / 8)(1 - 5 w2 / 8). Of the windows that keep it >= 0, (1, 0.86, 0.89) is
 // the closest to the true clamped cosine (least squares over the sphere). Every
 // environment is a positive sum of point lights, so its windowed irradiance is >= 0 too.
+// The window is applied only as strongly as an environment needs (sh_window_strength): a
+// smooth environment keeps its unwindowed (more accurate) irradiance.
 inline constexpr std::array<double, 3> kShWindow = {1.0, 0.86, 0.89};
 inline constexpr std::array<double, 3> kShNoWindow = {1.0, 1.0, 1.0};
+// The window of strength t in [0, 1]: 1 - t (1 - kShWindow) per band.
+std::array<double, 3> sh_window(double strength);
+// The least strength (to 1/64) at which the irradiance's luminance is >= 0 in 2562
+// directions spread over the sphere; 0 when the unwindowed irradiance already is.
+double sh_window_strength(const ShCoefficients& c);
 // The irradiance at normal n from the coefficients (with `window`).
 glm::dvec3 sh_irradiance(const ShCoefficients& c, glm::dvec3 n,
                          const std::array<double, 3>& window = kShWindow);

@@ -15,7 +15,7 @@ namespace texel::render {
 namespace {
 
 constexpr char kMagic[8] = {'t', 'e', 'x', 'e', 'l', 'I', 'B', 'L'};
-constexpr std::uint32_t kVersion = 1;  // bump when the prefilter, the table or the format change
+constexpr std::uint32_t kVersion = 2;  // bump when the prefilter, the table or the format change
 enum : std::uint32_t { kKindPrefilter = 1, kKindBrdf = 2 };
 
 class Writer {
@@ -182,6 +182,7 @@ Status write_ibl_cache(const std::filesystem::path& file, std::uint64_t key, con
     for (const glm::dvec3& c : data.sh) {
         w.put(c);
     }
+    w.put(data.window_strength);
     w.put(data.mean_luminance);
     w.put(data.clamp_luminance);
     for (std::uint32_t level = 0; level < data.levels; ++level) {
@@ -211,7 +212,7 @@ Result<IblData> read_ibl_cache(const std::filesystem::path& file, std::uint64_t 
         }
     }
     d.lost_fraction.resize(d.levels);
-    if (!r.get(d.mean_luminance) || !r.get(d.clamp_luminance)) {
+    if (!r.get(d.window_strength) || !r.get(d.mean_luminance) || !r.get(d.clamp_luminance)) {
         return corrupt();
     }
     for (double& l : d.lost_fraction) {

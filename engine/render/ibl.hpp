@@ -6,8 +6,9 @@
 //     k / (levels - 1), so level 0 is the mirror (roughness 0) and the last roughness 1.
 //     Made on the GPU by shaders/compute/prefilter.comp from the environment cube;
 //   - diffuse: irradiance from 9 spherical-harmonic coefficients projected on the CPU
-//     from every source texel with its exact solid angle, windowed (math::kShWindow) so a
-//     bright sun does not ring below zero;
+//     from every source texel with its exact solid angle, windowed only as strongly as the
+//     environment needs for its irradiance not to ring below zero (math::sh_window_strength:
+//     a bright sun gets the full window, a smooth sky none);
 //   - the split sum's BRDF table (n.v, roughness): math::make_brdf_table, computed once.
 // Fireflies: every prefilter sample reads the environment at the level of its own solid
 // angle (filtered importance sampling), and samples brighter than IblSettings::clamp
@@ -34,8 +35,10 @@ struct IblSettings {
     bool enabled = true;
     std::uint32_t samples = 64;  // GGX samples per prefiltered texel (levels above 0)
     std::uint32_t size = 128;    // the prefiltered cube's face side at level 0
-    // Sample luminance clamp as a multiple of the environment's mean luminance; 0: none.
-    float clamp = 64.0f;
+    // Sample luminance clamp as a multiple of the environment's mean luminance; 0: none
+    // (the default: filtered importance sampling alone handles fireflies, and a clamp takes
+    // most of a small sun's light away; texel report ibl measures it).
+    float clamp = 0.0f;
     std::filesystem::path cache_dir;  // <dir>/ibl/<key>.ibl; empty: no disk cache
 };
 
@@ -54,6 +57,7 @@ struct IblData {
     // Level-major, six faces per level, RGBA F16; alpha: the luminance the clamp removed.
     std::vector<image::Image> prefiltered;
     math::ShCoefficients sh{};
+    double window_strength = 0.0;  // math::sh_window_strength of sh
     double mean_luminance = 0.0;
     double clamp_luminance = 0.0;  // 0: no clamp
     std::vector<double> lost_fraction;  // per level: removed / (kept + removed), over the sphere

@@ -133,10 +133,11 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         IblData made;
         made.size = settings.size;
         made.levels = levels;
-        const std::vector<image::EnvironmentTexel> texels =
-            image::environment_texels(*env.image, env.rotation_deg, env.intensity);
-        made.sh = image::project_sh(texels);
-        made.mean_luminance = luminance(image::mean_radiance(texels));
+        const image::ShProjection projection =
+            image::project_sh(*env.image, env.rotation_deg, env.intensity);
+        made.sh = projection.sh;
+        made.window_strength = math::sh_window_strength(made.sh);
+        made.mean_luminance = luminance(projection.mean);
         made.clamp_luminance = settings.clamp > 0.0f ? settings.clamp * made.mean_luminance : 0.0;
         // An all-black environment has nothing to clamp (0: no clamp).
         auto map = maps().make_prefiltered(*cube, settings.size, levels, settings.samples,
@@ -182,11 +183,17 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
                           data->mean_luminance);
         }
         stats.ibl.push_back(buf);
-        stats.ibl.push_back("irradiance: 9 spherical-harmonic coefficients, windowed (1, 0.86, 0.89)");
+        const std::array<double, 3> w = math::sh_window(data->window_strength);
+        std::snprintf(buf, sizeof buf,
+                      "irradiance: 9 spherical-harmonic coefficients, window strength %.3g (bands "
+                      "1, %.3g, %.3g)",
+                      data->window_strength, w[1], w[2]);
+        stats.ibl.push_back(buf);
     }
 
     IblUniforms u{};
-    const std::array<glm::vec4, 9> terms = math::sh_irradiance_terms(data->sh);
+    const std::array<glm::vec4, 9> terms =
+        math::sh_irradiance_terms(data->sh, math::sh_window(data->window_strength));
     for (int i = 0; i < 9; ++i) {
         u.sh[i] = terms[i];
     }

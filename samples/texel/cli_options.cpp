@@ -504,10 +504,12 @@ Command parse_command_line(int argc, const char* const* argv) {
             "(CSV); stability: the stiff and extreme cases with their bounds (CSV); environment: "
             "error against time of every environment-mapping method, parallax and seams (CSV + "
             "plots); surface: every surface-detail mode and knob against true geometry (CSV + "
-            "plot); all: every report and DIR/index.html")
+            "plot); ibl: image-based lighting's split sum, sample counts, map sizes, firefly clamp "
+            "and irradiance against the brute-force integral (CSV + plot); all: every report and "
+            "DIR/index.html")
         ->required()
         ->check(CLI::IsMember(
-            {"filtering", "uv-distortion", "stability", "environment", "surface", "all"}));
+            {"filtering", "uv-distortion", "stability", "environment", "surface", "ibl", "all"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")
@@ -529,7 +531,7 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "enable the Khronos validation layer");
     report->add_flag("--quick", rep.quick,
-                     "all, environment, surface: a reduced sweep (small images, few frames)");
+                     "all, environment, surface, ibl: a reduced sweep (small images, few frames)");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");

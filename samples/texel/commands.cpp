@@ -5,6 +5,7 @@
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
+#include "texel/report_ibl.hpp"
 #include "texel/report_surface.hpp"
 #include "texel/report_uv_distortion.hpp"
 
@@ -151,6 +152,9 @@ int run_report(const ReportOptions& o) {
     }
     if (o.name == "stability") {
         return report_stability(o.output, {o.validate, o.device});
+    }
+    if (o.name == "ibl") {
+        return report_ibl(o.output, {o.quick, o.validate, o.device});
     }
     if (o.name == "surface") {
         SurfaceReportOptions sr;

@@ -11,6 +11,7 @@
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_stability.hpp"
+#include "texel/report_ibl.hpp"
 #include "texel/report_surface.hpp"
 #include "texel/report_uv_distortion.hpp"
 
@@ -196,6 +197,26 @@ std::string surface_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string ibl_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>Image-based lighting on builtin:sky against the brute-force integral over every "
+         "source texel. Per roughness and n.v: the split sum as the shaders compute it "
+         "(texel_error), the ideal split sum (its own error: the lobe of n = v = r) and the "
+         "difference between them (sampling and the map). Then the prefiltered map against "
+         "the exact lobe for sample counts and sizes with the prefilter's time, the firefly "
+         "clamp on a single-texel sun, and irradiance from SH against small convolved "
+         "cubes.</p>\n";
+    h << "<p><img src=\"ibl/ibl.png\" alt=\"error against prefilter time\"></p>\n";
+    for (const char* name : {"ibl_roughness", "ibl_samples", "ibl_clamp", "ibl_diffuse"}) {
+        h << "<h3>" << name << "</h3>\n" << html_table(read_csv(dir / "ibl" / (std::string(name) + ".csv")));
+    }
+    h << "<p>CSV: <a href=\"ibl/ibl_roughness.csv\">ibl_roughness.csv</a>, "
+         "<a href=\"ibl/ibl_samples.csv\">ibl_samples.csv</a>, "
+         "<a href=\"ibl/ibl_clamp.csv\">ibl_clamp.csv</a>, "
+         "<a href=\"ibl/ibl_diffuse.csv\">ibl_diffuse.csv</a>.</p>\n";
+    return h.str();
+}
+
 struct Report {
     const char* name;
     const char* title;
@@ -241,6 +262,11 @@ std::vector<Report> reports() {
              return report_surface(dir, sr);
          },
          surface_section},
+        {"ibl", "Image-based lighting: split sum against the brute-force integral",
+         [](const fs::path& dir, const ReportAllOptions& o) {
+             return report_ibl(dir, {o.quick, o.validate, o.device});
+         },
+         ibl_section},
         {"stability", "Stiff and extreme cases",
          [](const fs::path& dir, const ReportAllOptions& o) {
              return report_stability(dir, {o.validate, o.device});

@@ -4,9 +4,10 @@
 // params.size.w GGX samples of the environment cube about n = v = r, weighted by n.l:
 //   l = 2 (v.h) h - v for Hammersley half vectors h (the same set for every texel, so the
 //   result is deterministic); each sample is read at the level of its own solid angle
-//   (filtered importance sampling, Krivanek and Colbert 2008): lod = 1/2 log2(Os / Op) with
-//   Os = 1 / (N p(l)), p(l) = D(h) / 4 here, and Op the solid angle of one source texel
-//   at level 0; never finer than the target texel's own footprint (roughness 0 is then
+//   (filtered importance sampling, Krivanek and Colbert 2008): lod = 1/2 log2(Os / Op) + 1
+//   with Os = 1 / (N p(l)), p(l) = D(h) / 4 here, Op the solid angle of one source texel
+//   at level 0, and their recommended bias of one level (texel report ibl: at 64 samples
+//   it cuts the map's error against the exact lobe from 9.2 % to 6.7 %); never finer than the target texel's own footprint (roughness 0 is then
 //   an average over the texel, not one tap).
 // Fireflies: a sample whose luminance exceeds params.info.w is scaled down to it, and the
 // luminance removed (times its weight) is stored in alpha, so what the clamp lost is
@@ -76,7 +77,7 @@ void main() {
         float d = cos2 * (a2 - 1.0) + 1.0;
         float pdf = a2 / (kEnvPi * d * d) * 0.25;
         float omega_s = 1.0 / (float(samples) * pdf);
-        float lod = clamp(max(0.5 * log2(omega_s / params.info.x), footprint_lod), 0.0, max_lod);
+        float lod = clamp(max(0.5 * log2(omega_s / params.info.x) + 1.0, footprint_lod), 0.0, max_lod);
         vec3 radiance = textureLod(source, l, lod).rgb;
         float y = luminance(radiance);
         if (y > params.info.w) {

@@ -1,0 +1,416 @@
+#include "texel/report_ibl.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "common/render_session.hpp"
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "core/timer.hpp"
+#include "image/environment_image.hpp"
+#include "image/environment_integrals.hpp"
+#include "image/image_io.hpp"
+#include "image/plot.hpp"
+#include "math/environment_math.hpp"
+#include "math/ibl_math.hpp"
+#include "render/environment_maps.hpp"
+#include "render/ibl.hpp"
+#include "render/texture_probe.hpp"
+#include "texel/cli_options.hpp"
+#include "vk/sampler.hpp"
+#include "vk/texture.hpp"
+
+namespace texel::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Texels = std::vector<image::EnvironmentTexel>;
+
+int fail(const Error& e) {
+    log::error(e.message);
+    return kExitFailure;
+}
+
+double luminance(glm::dvec3 c) {
+    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+}
+
+// n points spread evenly over the sphere (a Fibonacci lattice).
+std::vector<glm::dvec3> sphere_points(std::uint32_t n) {
+    std::vector<glm::dvec3> p;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const double z = 1.0 - (i + 0.5) * 2.0 / n;
+        const double phi = i * 2.399963229728653;
+        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+        p.push_back({s * std::cos(phi), z, s * std::sin(phi)});
+    }
+    return p;
+}
+
+// Relative RMS of `got` against `want` (luminance): sqrt(mean (g - w)^2) / mean w.
+struct ErrorSum {
+    double sq = 0.0, ref = 0.0;
+    std::size_t n = 0;
+    void add(double got, double want) {
+        sq += (got - want) * (got - want);
+        ref += want;
+        ++n;
+    }
+    double relative() const {
+        return n && ref > 0.0 ? std::sqrt(sq / n) / (ref / n) : 0.0;
+    }
+};
+
+std::string num(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.5g", v);
+    return buf;
+}
+
+struct Gpu {
+    vk::Context& ctx;
+    shader::ShaderCompiler& compiler;
+    render::EnvironmentMaps& maps;
+};
+
+// textureLod(prefiltered, direction, lod) for each point, as the shader reads it.
+Result<std::vector<glm::dvec3>> probe(Gpu& g, const vk::Image& map,
+                                      const std::vector<render::CubeProbePoint>& points) {
+    auto sampler = g.maps.sampler(false);
+    TEXEL_TRY(sampler);
+    auto v = render::probe_cube(g.ctx, g.compiler, map.cube_view(), *sampler, points);
+    TEXEL_TRY(v);
+    std::vector<glm::dvec3> out;
+    for (const glm::vec4& x : *v) {
+        out.emplace_back(x.r, x.g, x.b);
+    }
+    return out;
+}
+
+// The error of a prefiltered map against the exact lobe, at every level's roughness over
+// `dirs` (levels above 0: level 0 is the mirror copy).
+Result<double> map_error(Gpu& g, const vk::Image& map, const Texels& texels,
+                         const std::vector<glm::dvec3>& dirs) {
+    const std::uint32_t levels = map.desc().mip_levels;
+    std::vector<render::CubeProbePoint> points;
+    for (std::uint32_t level = 1; level < levels; ++level) {
+        for (const glm::dvec3& d : dirs) {
+            points.push_back({glm::vec3(d), static_cast<float>(level)});
+        }
+    }
+    auto got = probe(g, map, points);
+    TEXEL_TRY(got);
+    ErrorSum e;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        const double r = render::prefilter_level_roughness(
+            static_cast<std::uint32_t>(points[i].lod), levels);
+        e.add(luminance((*got)[i]),
+              luminance(image::exact_prefiltered(texels, glm::dvec3(points[i].direction), r)));
+    }
+    return e.relative();
+}
+
+image::EnvironmentImage single_sun(std::uint32_t w) {
+    image::Image img(w, w / 2, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            img.set(x, y, 3, 1.0f);
+        }
+    }
+    for (std::uint32_t c = 0; c < 3; ++c) {
+        img.set(w * 3 / 8, w / 8, c, 60000.0f);
+    }
+    return *image::environment_from_equirect(img, "single-texel sun of 60000");
+}
+
+// An exactly convolved irradiance cube of side n (each texel centre's exact irradiance),
+// read back bilinearly inside each face like a small GPU cube would be.
+image::EnvironmentImage irradiance_cube(const Texels& texels, std::uint32_t n) {
+    std::array<image::Image, 6> faces;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        faces[f] = image::Image(n, n, 4, image::PixelType::F32);
+        for (std::uint32_t y = 0; y < n; ++y) {
+            for (std::uint32_t x = 0; x < n; ++x) {
+                const glm::dvec3 d =
+                    glm::normalize(math::cube_direction(f, {(x + 0.5) / n, (y + 0.5) / n}));
+                const glm::dvec3 e = image::exact_irradiance(texels, d);
+                for (std::uint32_t c = 0; c < 3; ++c) {
+                    faces[f].set(x, y, c, static_cast<float>(e[c]));
+                }
+                faces[f].set(x, y, 3, 1.0f);
+            }
+        }
+    }
+    return *image::environment_from_faces(faces, image::EnvironmentLayout::Faces, "irradiance");
+}
+
+}  // namespace
+
+int report_ibl(const fs::path& dir, const IblReportOptions& o) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    if (!session) {
+        return fail(session.error());
+    }
+    vk::Context& ctx = *(*session)->context;
+    vk::SamplerCache samplers(ctx);
+    render::EnvironmentMaps maps(ctx, *(*session)->compiler, samplers);
+    Gpu gpu{ctx, *(*session)->compiler, maps};
+
+    const std::uint32_t face = o.quick ? 16 : 64;
+    auto sky_env = image::builtin_environment("sky", face);
+    if (!sky_env) {
+        return fail(sky_env.error());
+    }
+    const Texels sky = image::environment_texels(*sky_env);
+    scene::Environment env;
+    env.image = std::make_shared<const image::EnvironmentImage>(*sky_env);
+    auto cube = maps.make_cube(env);
+    if (!cube) {
+        return fail(cube.error());
+    }
+    const std::vector<glm::dvec3> normals = sphere_points(o.quick ? 8 : 24);
+    const math::BrdfTable table =
+        math::make_brdf_table(render::kBrdfTableSize, render::kBrdfTableSamples);
+
+    // 1. The split sum per roughness and n.v, at the defaults.
+    const render::IblSettings defaults;
+    const std::uint32_t levels = render::prefilter_levels(defaults.size);
+    auto map = maps.make_prefiltered(*cube, defaults.size, levels, defaults.samples, 0.0f);
+    if (!map) {
+        return fail(map.error());
+    }
+    std::ostringstream rough_csv;
+    rough_csv << "roughness,n_dot_v,reference,reference_mean,split_sum_own_error,texel_error,"
+                 "level_interpolation_error,sampling_and_map_error,dominant\n";
+    // The texel angle at a face centre; a lobe the texel sum cannot resolve is integrated by
+    // importance sampling the same piecewise-constant environment instead.
+    const double texel_angle = 2.0 / face;
+    const std::vector<double> nvs = o.quick ? std::vector<double>{1.0, 0.3, 0.02}
+                                            : std::vector<double>{1.0, 0.7, 0.4, 0.1, 0.02};
+    for (int ri = 0; ri <= 10; ri += o.quick ? 5 : 1) {
+        const double r = ri / 10.0;
+        for (double nv : nvs) {
+            std::vector<render::CubeProbePoint> points;
+            std::vector<glm::dvec3> views;
+            for (const glm::dvec3& n : normals) {
+                const glm::dvec3 t = math::from_tangent_space({1.0, 0.0, 0.0}, n);
+                const glm::dvec3 v = nv * n + std::sqrt(1.0 - nv * nv) * t;
+                views.push_back(v);
+                points.push_back({glm::vec3(2.0 * glm::dot(n, v) * n - v),
+                                  static_cast<float>(r * (levels - 1))});
+            }
+            auto got = probe(gpu, *map, points);
+            if (!got) {
+                return fail(got.error());
+            }
+            const glm::dvec2 ab_table = table.lookup(nv, r);
+            const glm::dvec2 ab_exact = math::brdf_integral(nv, r, 4096);
+            // Between the two levels whose roughness brackets r, the map blends two lobes.
+            const double at = r * (levels - 1);
+            const auto below = static_cast<std::uint32_t>(std::min(std::floor(at), levels - 2.0));
+            const double frac = at - below;
+            const double r0 = render::prefilter_level_roughness(below, levels);
+            const double r1 = render::prefilter_level_roughness(below + 1, levels);
+            ErrorSum own, texel, sampling, blend;
+            const bool sampled = image::specular_lobe_unresolved(texel_angle, nv, r);
+            for (std::size_t i = 0; i < normals.size(); ++i) {
+                const double ref = luminance(
+                    sampled
+                        ? image::sampled_specular(*sky_env, normals[i], views[i], r, glm::dvec3(1.0),
+                                                  1u << 16)
+                        : image::exact_specular(sky, normals[i], views[i], r, glm::dvec3(1.0)));
+                const double ideal =
+                    luminance(image::exact_prefiltered(sky, glm::dvec3(points[i].direction), r)) *
+                    (ab_exact.x + ab_exact.y);
+                const double ours = luminance((*got)[i]) * (ab_table.x + ab_table.y);
+                const glm::dvec3 rr(points[i].direction);
+                const double blended =
+                    luminance(glm::mix(image::exact_prefiltered(sky, rr, r0),
+                                       image::exact_prefiltered(sky, rr, r1), frac)) *
+                    (ab_exact.x + ab_exact.y);
+                blend.add(blended, ideal);
+                own.add(ideal, ref);
+                texel.add(ours, ref);
+                sampling.add(ours, ideal);
+            }
+            rough_csv << num(r) << ',' << num(nv) << ','
+                      << (sampled ? "importance-sampled (65536)" : "texel sum") << ','
+                      << num(own.ref / own.n) << ',' << num(own.relative()) << ',' << num(texel.relative()) << ','
+                      << num(blend.relative()) << ',' << num(sampling.relative()) << ','
+                      << (own.relative() > sampling.relative() ? "split sum" : "sampling") << '\n';
+        }
+    }
+
+    // 2. Sample counts and map sizes.
+    std::ostringstream samples_csv;
+    samples_csv << "size,samples,levels,prefilter_ms,prefilter_gpu_ms,error\n";
+    image::PlotSpec plot;
+    plot.title = "Prefiltered specular cube against the exact GGX lobe (builtin:sky)";
+    plot.x_label = "prefilter time (ms, wall)";
+    plot.y_label = "relative RMS error";
+    plot.log_x = true;
+    image::PlotSeries by_samples{"samples (128^2)", {0.2f, 0.4f, 0.9f}, {}};
+    image::PlotSeries by_size{"size (256 samples)", {0.9f, 0.4f, 0.2f}, {}};
+    const std::vector<std::uint32_t> counts =
+        o.quick ? std::vector<std::uint32_t>{16, 256} : std::vector<std::uint32_t>{16, 64, 256, 1024, 4096};
+    const std::vector<std::uint32_t> sizes =
+        o.quick ? std::vector<std::uint32_t>{32, 64} : std::vector<std::uint32_t>{32, 64, 128, 256};
+    auto sweep = [&](std::uint32_t size, std::uint32_t samples, image::PlotSeries& series,
+                     const std::string& label) -> Status {
+        const std::uint32_t lv = render::prefilter_levels(size);
+        auto m = maps.make_prefiltered(*cube, size, lv, samples, 0.0f);
+        TEXEL_TRY(m);
+        const render::EnvironmentTiming t = maps.last_timing();
+        auto err = map_error(gpu, *m, sky, normals);
+        TEXEL_TRY(err);
+        samples_csv << size << ',' << samples << ',' << lv << ',' << num(t.wall_ms) << ','
+                    << (t.gpu_ms ? num(*t.gpu_ms) : "") << ',' << num(*err) << '\n';
+        series.points.push_back({t.wall_ms, *err, label, false});
+        return ok_status();
+    };
+    for (std::uint32_t n : counts) {
+        if (auto s = sweep(o.quick ? 32 : 128, n, by_samples, std::to_string(n)); !s) {
+            return fail(s.error());
+        }
+    }
+    for (std::uint32_t size : sizes) {
+        if (auto s = sweep(size, o.quick ? 64 : 256, by_size, std::to_string(size)); !s) {
+            return fail(s.error());
+        }
+    }
+    plot.series = {by_samples, by_size};
+
+    // 3. The firefly clamp on a single-texel sun.
+    std::ostringstream clamp_csv;
+    clamp_csv << "clamp_x_mean,clamp_luminance,level,roughness,removed_fraction,error\n";
+    {
+        const image::EnvironmentImage sun = single_sun(o.quick ? 64 : 256);
+        const Texels sun_texels = image::environment_texels(sun);
+        scene::Environment sun_env;
+        sun_env.image = std::make_shared<const image::EnvironmentImage>(sun);
+        auto sun_cube = maps.make_cube(sun_env);
+        if (!sun_cube) {
+            return fail(sun_cube.error());
+        }
+        const double mean = luminance(image::mean_radiance(sun_texels));
+        const std::uint32_t size = o.quick ? 16 : 64;
+        const std::uint32_t lv = render::prefilter_levels(size);
+        for (double k : {0.0, 1024.0, 64.0, 16.0}) {
+            auto m = maps.make_prefiltered(*sun_cube, size, lv, defaults.samples,
+                                           static_cast<float>(k * mean));
+            if (!m) {
+                return fail(m.error());
+            }
+            auto pixels = vk::download_levels(ctx, *m, image::TexelFormat::Rgba16Float);
+            if (!pixels) {
+                return fail(pixels.error());
+            }
+            render::IblData data;
+            data.size = size;
+            data.levels = lv;
+            data.prefiltered = std::move(*pixels);
+            const std::vector<double> lost = render::clamp_losses(data);
+            for (std::uint32_t level = 1; level < lv; ++level) {
+                std::vector<render::CubeProbePoint> points;
+                for (const glm::dvec3& d : normals) {
+                    points.push_back({glm::vec3(d), static_cast<float>(level)});
+                }
+                auto got = probe(gpu, *m, points);
+                if (!got) {
+                    return fail(got.error());
+                }
+                ErrorSum e;
+                const double r = render::prefilter_level_roughness(level, lv);
+                for (std::size_t i = 0; i < normals.size(); ++i) {
+                    e.add(luminance((*got)[i]),
+                          luminance(image::exact_prefiltered(sun_texels, normals[i], r)));
+                }
+                clamp_csv << (k > 0.0 ? num(k) : "none") << ',' << num(k * mean) << ',' << level
+                          << ',' << num(r) << ',' << num(lost[level]) << ',' << num(e.relative())
+                          << '\n';
+            }
+        }
+    }
+
+    // 4. Irradiance: SH against small convolved cubes.
+    std::ostringstream diffuse_csv;
+    diffuse_csv << "environment,method,error,most_negative_relative,cpu_ms\n";
+    {
+        auto studio = image::builtin_environment("studio", face);
+        if (!studio) {
+            return fail(studio.error());
+        }
+        const std::vector<std::pair<std::string, image::EnvironmentImage>> envs = {
+            {"sky", *sky_env}, {"studio", *studio}, {"single sun", single_sun(o.quick ? 64 : 128)}};
+        const std::vector<glm::dvec3> dirs = sphere_points(o.quick ? 32 : 256);
+        for (const auto& [name, e] : envs) {
+            const Texels texels = image::environment_texels(e);
+            std::vector<double> ref;
+            double peak = 0.0;
+            for (const glm::dvec3& d : dirs) {
+                ref.push_back(luminance(image::exact_irradiance(texels, d)));
+                peak = std::max(peak, ref.back());
+            }
+            Timer timer;
+            const math::ShCoefficients sh = image::project_sh(texels);
+            const double sh_ms = timer.elapsed_ms();
+            auto row = [&](const std::string& method, auto eval, double ms) {
+                ErrorSum err;
+                double lowest = 0.0;
+                for (std::size_t i = 0; i < dirs.size(); ++i) {
+                    const double v = eval(dirs[i]);
+                    err.add(v, ref[i]);
+                    lowest = std::min(lowest, v);
+                }
+                diffuse_csv << name << ',' << method << ',' << num(err.relative()) << ','
+                            << num(peak > 0.0 ? lowest / peak : 0.0) << ',' << num(ms) << '\n';
+            };
+            const double strength = math::sh_window_strength(sh);
+            const std::array<double, 3> adaptive = math::sh_window(strength);
+            row("sh9 adaptive window (strength " + num(strength) + ")",
+                [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d, adaptive)); },
+                sh_ms);
+            row("sh9 full window", [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d)); },
+                sh_ms);
+            row("sh9 unwindowed",
+                [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d, math::kShNoWindow)); },
+                sh_ms);
+            for (std::uint32_t n : {8u, 16u}) {
+                timer.reset();
+                const image::EnvironmentImage c = irradiance_cube(texels, n);
+                const double ms = timer.elapsed_ms();
+                row("cube " + std::to_string(n) + "^2", [&](glm::dvec3 d) { return luminance(c.lookup(d)); },
+                    ms);
+            }
+        }
+    }
+
+    auto png = image::scatter_plot(plot);
+    if (!png) {
+        return fail(png.error());
+    }
+    const std::pair<const char*, std::string> files[] = {{"ibl_roughness.csv", rough_csv.str()},
+                                                         {"ibl_samples.csv", samples_csv.str()},
+                                                         {"ibl_clamp.csv", clamp_csv.str()},
+                                                         {"ibl_diffuse.csv", diffuse_csv.str()}};
+    for (const auto& [name, text] : files) {
+        if (auto w = write_file_atomic(dir / name, text); !w) {
+            return fail(w.error());
+        }
+        std::printf("wrote %s\n", (dir / name).c_str());
+    }
+    if (auto w = image::save_image(dir / "ibl.png", *png); !w) {
+        return fail(w.error());
+    }
+    if (auto v = (*session)->check_validation(); !v) {
+        return fail(v.error());
+    }
+    return kExitOk;
+}
+
+}  // namespace texel::cli
