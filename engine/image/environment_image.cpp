@@ -181,7 +181,8 @@ double softbox(glm::dvec3 d, glm::dvec3 centre, double half_w, double half_h) {
 void studio_radiance(glm::dvec3 d, float* rgb) {
     // A grey room, darker below, brighter towards the ceiling, with a key softbox to the
     // front right, a fill to the left, a strip overhead and a rim light behind.
-    double v = d.y >= 0.0 ? 0.3 + 0.35 * std::pow(d.y, 0.7) : 0.3 - 0.18 * std::min(1.0, -d.y * 4.0);
+    double v =
+        d.y >= 0.0 ? 0.3 + 0.35 * std::pow(d.y, 0.7) : 0.3 - 0.18 * std::min(1.0, -d.y * 4.0);
     struct Box {
         glm::dvec3 dir;
         double w, h, radiance;

@@ -81,9 +81,9 @@ void for_each_texel(const EnvironmentImage& env, double rotation_deg, double int
                 const double u0 = static_cast<double>(x) / w, u1 = static_cast<double>(x + 1) / w;
                 const glm::dvec3 c = math::equirect_direction({0.5 * (u0 + u1), 0.5 * (v0 + v1)});
                 const double horizontal = std::sqrt(c.x * c.x + c.z * c.z);
-                const glm::dvec3 d = horizontal > 0.0
-                                         ? glm::dvec3(c.x / horizontal * ring, z, c.z / horizontal * ring)
-                                         : glm::dvec3(0.0, z > 0.0 ? 1.0 : -1.0, 0.0);
+                const glm::dvec3 d = horizontal > 0.0 ? glm::dvec3(c.x / horizontal * ring, z,
+                                                                   c.z / horizontal * ring)
+                                                      : glm::dvec3(0.0, z > 0.0 ? 1.0 : -1.0, 0.0);
                 t.direction = turn(d);
                 t.radiance = pixel(img, x, y) * intensity;
                 t.corners = {glm::vec3(turn(math::equirect_direction({u0, v0}))),
@@ -169,8 +169,8 @@ glm::dvec3 exact_irradiance(const std::vector<EnvironmentTexel>& texels, glm::dv
     return sum;
 }
 
-glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n,
-                          glm::dvec3 v, double roughness, glm::dvec3 f0) {
+glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
+                          double roughness, glm::dvec3 f0) {
     const double alpha = math::ggx_alpha(roughness);
     const double n_dot_v = std::max(glm::dot(n, v), 1e-4);
     glm::dvec3 sum(0.0);
@@ -211,14 +211,17 @@ glm::dvec3 sampled_specular(const EnvironmentImage& env, glm::dvec3 n, glm::dvec
         if (env.layout == EnvironmentLayout::Equirect) {
             const glm::dvec2 uv = math::equirect_uv(d);
             const Image& img = env.equirect;
-            const auto x = std::min(static_cast<std::uint32_t>(uv.x * img.width()), img.width() - 1);
-            const auto y = std::min(static_cast<std::uint32_t>(uv.y * img.height()), img.height() - 1);
+            const auto x =
+                std::min(static_cast<std::uint32_t>(uv.x * img.width()), img.width() - 1);
+            const auto y =
+                std::min(static_cast<std::uint32_t>(uv.y * img.height()), img.height() - 1);
             return pixel(img, x, y);
         }
         const math::CubeCoord c = math::cube_coord(d);
         const Image& img = env.faces[c.face];
         const auto x = std::min(static_cast<std::uint32_t>(c.st.x * img.width()), img.width() - 1);
-        const auto y = std::min(static_cast<std::uint32_t>(c.st.y * img.height()), img.height() - 1);
+        const auto y =
+            std::min(static_cast<std::uint32_t>(c.st.y * img.height()), img.height() - 1);
         return pixel(img, x, y);
     };
     glm::dvec3 sum(0.0);
@@ -234,8 +237,8 @@ glm::dvec3 sampled_specular(const EnvironmentImage& env, glm::dvec3 n, glm::dvec
         }
         const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - v_dot_h, 5.0);
         // f n.l / p(l), p = D n.h / (4 v.h).
-        const double w = math::smith_visibility(n_dot_v, n_dot_l, alpha) * 4.0 * n_dot_l *
-                         v_dot_h / n_dot_h;
+        const double w =
+            math::smith_visibility(n_dot_v, n_dot_l, alpha) * 4.0 * n_dot_l * v_dot_h / n_dot_h;
         sum += nearest(l) * f * w;
     }
     return sum / static_cast<double>(samples);

@@ -19,7 +19,7 @@ namespace texel::image {
 struct EnvironmentTexel {
     glm::dvec3 direction;  // unit, world space (turned by the environment's rotation)
     double solid_angle;
-    glm::dvec3 radiance;   // scaled by the environment's intensity
+    glm::dvec3 radiance;  // scaled by the environment's intensity
     // The texel's corners (unit, world space; (s0 t0), (s1 t0), (s0 t1), (s1 t1)): a lobe
     // narrower than the texel is integrated over sub-patches between them.
     std::array<glm::vec3, 4> corners;
@@ -34,8 +34,7 @@ void for_each_texel(const EnvironmentImage& env, double rotation_deg, double int
 // centroid's height, cube texels at their centre's direction): world direction d sees the image's
 // direction R_y(-rotation) d (scene::Environment's convention). The solid angles sum to 4 pi.
 std::vector<EnvironmentTexel> environment_texels(const EnvironmentImage& env,
-                                                 double rotation_deg = 0.0,
-                                                 double intensity = 1.0);
+                                                 double rotation_deg = 0.0, double intensity = 1.0);
 
 // The projection onto bands 0..2: L_lm = sum L(d) Y_lm(d) dOmega.
 math::ShCoefficients project_sh(const std::vector<EnvironmentTexel>& texels);
@@ -55,8 +54,8 @@ glm::dvec3 exact_irradiance(const std::vector<EnvironmentTexel>& texels, glm::dv
 // height-correlated visibility), roughness clamped like the shading. Texels near the lobe
 // are split into up to 64 x 64 sub-patches, finer than the lobe, so a mirror-like lobe
 // narrower than a texel is still integrated over the texel it falls in.
-glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n,
-                          glm::dvec3 v, double roughness, glm::dvec3 f0);
+glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
+                          double roughness, glm::dvec3 f0);
 // True when exact_specular's sub-patches cannot resolve the lobe (a near-mirror seen at a
 // grazing angle: the lobe's width across the plane of incidence shrinks with n.v), so
 // sampled_specular is the reference there.

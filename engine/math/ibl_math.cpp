@@ -50,7 +50,8 @@ double smith_visibility(double n_dot_v, double n_dot_l, double alpha) {
 }
 
 glm::dvec3 from_tangent_space(glm::dvec3 t, glm::dvec3 n) {
-    const glm::dvec3 up = std::abs(n.z) < 0.999 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);
+    const glm::dvec3 up =
+        std::abs(n.z) < 0.999 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);
     const glm::dvec3 tx = glm::normalize(glm::cross(up, n));
     const glm::dvec3 ty = glm::cross(n, tx);
     return tx * t.x + ty * t.y + n * t.z;
@@ -103,8 +104,8 @@ glm::dvec2 BrdfTable::lookup(double n_dot_v, double roughness) const {
     auto at = [&](std::uint32_t a, std::uint32_t b) {
         return glm::dvec2(values[static_cast<std::size_t>(b) * size + a]);
     };
-    return glm::mix(glm::mix(at(i, j), at(i + 1, j), fx), glm::mix(at(i, j + 1), at(i + 1, j + 1), fx),
-                    fy);
+    return glm::mix(glm::mix(at(i, j), at(i + 1, j), fx),
+                    glm::mix(at(i, j + 1), at(i + 1, j + 1), fx), fy);
 }
 
 std::array<double, 9> sh_basis(glm::dvec3 d) {
@@ -120,7 +121,8 @@ std::array<double, 9> sh_basis(glm::dvec3 d) {
             0.546274215296040 * (x * x - y * y)};
 }
 
-glm::dvec3 sh_irradiance(const ShCoefficients& c, glm::dvec3 n, const std::array<double, 3>& window) {
+glm::dvec3 sh_irradiance(const ShCoefficients& c, glm::dvec3 n,
+                         const std::array<double, 3>& window) {
     const std::array<double, 9> y = sh_basis(n);
     glm::dvec3 e(0.0);
     for (int i = 0; i < 9; ++i) {

@@ -136,10 +136,10 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
     params.source_info = glm::vec4(source_texel_angle, source_levels, scale, extra);
     Pass pass;
     pass.name = std::string("environment ") +
-                (target == Target::Cube         ? "cube"
-                 : target == Target::Sphere     ? "sphere"
+                (target == Target::Cube        ? "cube"
+                 : target == Target::Sphere    ? "sphere"
                  : target == Target::Prefilter ? "prefilter"
-                                                : "paraboloid") +
+                                               : "paraboloid") +
                 " level " + std::to_string(level);
     if (tracked_source) {
         pass.images.push_back({tracked_source, Access::Sampled, source_level, 1, 0, kAllLayers,
@@ -316,10 +316,10 @@ Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::
     for (std::uint32_t level = 0; level < levels; ++level) {
         const float roughness = prefilter_level_roughness(level, levels);
         // The mirror level is one tap per texel at the texel's own footprint.
-        auto pass = fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), nullptr, 0, *map,
-                              level, glm::mat3(1.0f), texel_omega,
-                              static_cast<float>(cube.desc().mip_levels), roughness,
-                              roughness == 0.0f ? 1u : samples, clamp);
+        auto pass =
+            fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), nullptr, 0, *map, level,
+                      glm::mat3(1.0f), texel_omega, static_cast<float>(cube.desc().mip_levels),
+                      roughness, roughness == 0.0f ? 1u : samples, clamp);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }

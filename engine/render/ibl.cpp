@@ -241,10 +241,9 @@ BrdfTableLoad load_brdf_table(const std::filesystem::path& cache_dir) {
     BrdfTableLoad out;
     const std::uint64_t key =
         (static_cast<std::uint64_t>(kBrdfTableSize) << 32) | kBrdfTableSamples;
-    const std::filesystem::path file =
-        cache_dir / "ibl" /
-        ("brdf-" + std::to_string(kBrdfTableSize) + "-" + std::to_string(kBrdfTableSamples) +
-         ".tbl");
+    const std::filesystem::path file = cache_dir / "ibl" /
+                                       ("brdf-" + std::to_string(kBrdfTableSize) + "-" +
+                                        std::to_string(kBrdfTableSamples) + ".tbl");
     if (!cache_dir.empty()) {
         auto payload = read_container(file, kKindBrdf, key);
         const std::size_t n = static_cast<std::size_t>(kBrdfTableSize) * kBrdfTableSize;
@@ -261,7 +260,8 @@ BrdfTableLoad load_brdf_table(const std::filesystem::path& cache_dir) {
     if (!cache_dir.empty()) {
         const auto* p = reinterpret_cast<const std::byte*>(out.table.values.data());
         const std::vector<std::byte> bytes(p, p + out.table.values.size() * sizeof(glm::vec2));
-        (void)write_container(file, kKindBrdf, key, bytes);  // a cache: failing to write is not an error
+        (void)write_container(file, kKindBrdf, key,
+                              bytes);  // a cache: failing to write is not an error
     }
     out.ms = timer.elapsed_ms();
     return out;

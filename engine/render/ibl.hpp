@@ -59,7 +59,7 @@ struct IblData {
     math::ShCoefficients sh{};
     double window_strength = 0.0;  // math::sh_window_strength of sh
     double mean_luminance = 0.0;
-    double clamp_luminance = 0.0;  // 0: no clamp
+    double clamp_luminance = 0.0;       // 0: no clamp
     std::vector<double> lost_fraction;  // per level: removed / (kept + removed), over the sphere
 };
 // The per-level lost fractions from the prefiltered levels' alpha (solid-angle weighted).

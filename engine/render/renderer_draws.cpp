@@ -108,8 +108,9 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         if (used.insert(label).second) {
             stats.pipeline_features.push_back(label);
         }
-        const Draw draw{i, *pipeline, *set, features, env_set,
-                        (features & kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE};
+        const Draw draw{i,       *pipeline,
+                        *set,    features,
+                        env_set, (features & kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE};
         if (!(features & kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;

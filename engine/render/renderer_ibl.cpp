@@ -94,8 +94,9 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
     IblState state;
     state.key = key;
     const std::uint32_t levels = prefilter_levels(settings.size);
-    const std::filesystem::path file =
-        settings.cache_dir.empty() ? std::filesystem::path() : ibl_cache_file(settings.cache_dir, key);
+    const std::filesystem::path file = settings.cache_dir.empty()
+                                           ? std::filesystem::path()
+                                           : ibl_cache_file(settings.cache_dir, key);
     std::optional<IblData> data;
     if (!file.empty()) {
         std::error_code ec;
@@ -169,8 +170,8 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         std::snprintf(buf, sizeof buf,
                       "prefiltered cube %u^2, %u levels (roughness 0..1 in steps of %.3g), %u "
                       "samples per texel",
-                      data->size, data->levels,
-                      data->levels > 1 ? 1.0 / (data->levels - 1) : 1.0, settings.samples);
+                      data->size, data->levels, data->levels > 1 ? 1.0 / (data->levels - 1) : 1.0,
+                      settings.samples);
         stats.ibl.push_back(buf);
         if (data->clamp_luminance > 0.0) {
             std::snprintf(buf, sizeof buf,

@@ -254,19 +254,20 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
                               image::TexelFormat texel_format, bool cube, const std::string& name) {
     if (levels == 0 || layers == 0 || images.size() != static_cast<std::size_t>(levels) * layers ||
         (cube && layers != 6)) {
-        return make_error(ErrorCode::InvalidArgument,
-                          name + ": " + std::to_string(images.size()) + " images for " +
-                              std::to_string(levels) + " levels of " + std::to_string(layers) +
-                              " layers");
+        return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(images.size()) +
+                                                          " images for " + std::to_string(levels) +
+                                                          " levels of " + std::to_string(layers) +
+                                                          " layers");
     }
     const image::Image& first = images.front();
     const VkFormat format = vk_format(texel_format);
-    ImageDesc desc = cube ? ImageDesc::cube(first.width(), format, levels > 1)
-                          : ImageDesc::texture_2d(first.width(), first.height(), format, levels > 1);
+    ImageDesc desc = cube
+                         ? ImageDesc::cube(first.width(), format, levels > 1)
+                         : ImageDesc::texture_2d(first.width(), first.height(), format, levels > 1);
     if (levels > desc.mip_levels) {
-        return make_error(ErrorCode::InvalidArgument,
-                          name + ": " + std::to_string(levels) + " levels for a " +
-                              std::to_string(first.width()) + " side");
+        return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(levels) +
+                                                          " levels for a " +
+                                                          std::to_string(first.width()) + " side");
     }
     desc.mip_levels = levels;
     if (!cube && layers > 1) {
@@ -323,10 +324,10 @@ Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img
     TEXEL_TRY(readback);
     const VkImageSubresourceRange range = img.full_range();
     TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(cmd, {img.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                            VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT,
-                            VK_ACCESS_2_TRANSFER_READ_BIT});
+        image_barrier(
+            cmd, {img.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
+                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
         vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                readback->handle(), static_cast<std::uint32_t>(copies.size()),
                                copies.data());

@@ -60,8 +60,8 @@ Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
 // Given levels: `images` level-major (level L, layer k at L * layers + k), each level half
 // the one above (image::mip_extent). Ends in SHADER_READ_ONLY_OPTIMAL.
 Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images,
-                              std::uint32_t levels, std::uint32_t layers,
-                              image::TexelFormat format, bool cube, const std::string& name);
+                              std::uint32_t levels, std::uint32_t layers, image::TexelFormat format,
+                              bool cube, const std::string& name);
 // Every level and layer of an image in SHADER_READ_ONLY_OPTIMAL (4 channels of the
 // format's pixel type), level-major, in one submit; it stays in that layout.
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& image,

@@ -236,11 +236,12 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         "Colour where nothing is drawn, exactly as given (not lit or tonemapped): R,G,B[,A] linear "
         "0..1, #rrggbb[aa], or transparent (PNG and EXR then keep an alpha channel); or "
         "environment: the --environment behind the scene (skybox)");
-    render->add_option("--environment", r.environment,
-                       "Environment image: equirectangular 2:1 (HDR, EXR, PNG ...), a cross "
-                       "(4:3 or 3:4), a folder of px nx py ny pz nz faces, a path with %s, or "
-                       "builtin:sky / builtin:overcast / builtin:studio / builtin:faces; it also lights "
-                       "metallic-roughness materials (--ibl)");
+    render->add_option(
+        "--environment", r.environment,
+        "Environment image: equirectangular 2:1 (HDR, EXR, PNG ...), a cross "
+        "(4:3 or 3:4), a folder of px nx py ny pz nz faces, a path with %s, or "
+        "builtin:sky / builtin:overcast / builtin:studio / builtin:faces; it also lights "
+        "metallic-roughness materials (--ibl)");
     render
         ->add_option("--environment-size", r.environment_size,
                      "Cube face side of the environment (default: from the source's resolution)")

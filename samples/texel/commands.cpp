@@ -4,8 +4,8 @@
 #include "texel/report_all.hpp"
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
-#include "texel/report_stability.hpp"
 #include "texel/report_ibl.hpp"
+#include "texel/report_stability.hpp"
 #include "texel/report_surface.hpp"
 #include "texel/report_uv_distortion.hpp"
 

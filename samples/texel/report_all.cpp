@@ -10,8 +10,8 @@
 #include "texel/cli_options.hpp"
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
-#include "texel/report_stability.hpp"
 #include "texel/report_ibl.hpp"
+#include "texel/report_stability.hpp"
 #include "texel/report_surface.hpp"
 #include "texel/report_uv_distortion.hpp"
 
@@ -208,7 +208,8 @@ std::string ibl_section(const fs::path& dir) {
          "cubes.</p>\n";
     h << "<p><img src=\"ibl/ibl.png\" alt=\"error against prefilter time\"></p>\n";
     for (const char* name : {"ibl_roughness", "ibl_samples", "ibl_clamp", "ibl_diffuse"}) {
-        h << "<h3>" << name << "</h3>\n" << html_table(read_csv(dir / "ibl" / (std::string(name) + ".csv")));
+        h << "<h3>" << name << "</h3>\n"
+          << html_table(read_csv(dir / "ibl" / (std::string(name) + ".csv")));
     }
     h << "<p>CSV: <a href=\"ibl/ibl_roughness.csv\">ibl_roughness.csv</a>, "
          "<a href=\"ibl/ibl_samples.csv\">ibl_samples.csv</a>, "

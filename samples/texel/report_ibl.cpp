@@ -59,9 +59,7 @@ struct ErrorSum {
         ref += want;
         ++n;
     }
-    double relative() const {
-        return n && ref > 0.0 ? std::sqrt(sq / n) / (ref / n) : 0.0;
-    }
+    double relative() const { return n && ref > 0.0 ? std::sqrt(sq / n) / (ref / n) : 0.0; }
 };
 
 std::string num(double v) {
@@ -105,8 +103,8 @@ Result<double> map_error(Gpu& g, const vk::Image& map, const Texels& texels,
     TEXEL_TRY(got);
     ErrorSum e;
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const double r = render::prefilter_level_roughness(
-            static_cast<std::uint32_t>(points[i].lod), levels);
+        const double r =
+            render::prefilter_level_roughness(static_cast<std::uint32_t>(points[i].lod), levels);
         e.add(luminance((*got)[i]),
               luminance(image::exact_prefiltered(texels, glm::dvec3(points[i].direction), r)));
     }
@@ -220,10 +218,9 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             const bool sampled = image::specular_lobe_unresolved(texel_angle, nv, r);
             for (std::size_t i = 0; i < normals.size(); ++i) {
                 const double ref = luminance(
-                    sampled
-                        ? image::sampled_specular(*sky_env, normals[i], views[i], r, glm::dvec3(1.0),
-                                                  1u << 16)
-                        : image::exact_specular(sky, normals[i], views[i], r, glm::dvec3(1.0)));
+                    sampled ? image::sampled_specular(*sky_env, normals[i], views[i], r,
+                                                      glm::dvec3(1.0), 1u << 16)
+                            : image::exact_specular(sky, normals[i], views[i], r, glm::dvec3(1.0)));
                 const double ideal =
                     luminance(image::exact_prefiltered(sky, glm::dvec3(points[i].direction), r)) *
                     (ab_exact.x + ab_exact.y);
@@ -240,8 +237,9 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             }
             rough_csv << num(r) << ',' << num(nv) << ','
                       << (sampled ? "importance-sampled (65536)" : "texel sum") << ','
-                      << num(own.ref / own.n) << ',' << num(own.relative()) << ',' << num(texel.relative()) << ','
-                      << num(blend.relative()) << ',' << num(sampling.relative()) << ','
+                      << num(own.ref / own.n) << ',' << num(own.relative()) << ','
+                      << num(texel.relative()) << ',' << num(blend.relative()) << ','
+                      << num(sampling.relative()) << ','
                       << (own.relative() > sampling.relative() ? "split sum" : "sampling") << '\n';
         }
     }
@@ -257,7 +255,8 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     image::PlotSeries by_samples{"samples (128^2)", {0.2f, 0.4f, 0.9f}, {}};
     image::PlotSeries by_size{"size (256 samples)", {0.9f, 0.4f, 0.2f}, {}};
     const std::vector<std::uint32_t> counts =
-        o.quick ? std::vector<std::uint32_t>{16, 256} : std::vector<std::uint32_t>{16, 64, 256, 1024, 4096};
+        o.quick ? std::vector<std::uint32_t>{16, 256}
+                : std::vector<std::uint32_t>{16, 64, 256, 1024, 4096};
     const std::vector<std::uint32_t> sizes =
         o.quick ? std::vector<std::uint32_t>{32, 64} : std::vector<std::uint32_t>{32, 64, 128, 256};
     auto sweep = [&](std::uint32_t size, std::uint32_t samples, image::PlotSeries& series,
@@ -372,20 +371,26 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             };
             const double strength = math::sh_window_strength(sh);
             const std::array<double, 3> adaptive = math::sh_window(strength);
-            row("sh9 adaptive window (strength " + num(strength) + ")",
+            row(
+                "sh9 adaptive window (strength " + num(strength) + ")",
                 [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d, adaptive)); },
                 sh_ms);
-            row("sh9 full window", [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d)); },
-                sh_ms);
-            row("sh9 unwindowed",
-                [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d, math::kShNoWindow)); },
+            row(
+                "sh9 full window",
+                [&](glm::dvec3 d) { return luminance(math::sh_irradiance(sh, d)); }, sh_ms);
+            row(
+                "sh9 unwindowed",
+                [&](glm::dvec3 d) {
+                    return luminance(math::sh_irradiance(sh, d, math::kShNoWindow));
+                },
                 sh_ms);
             for (std::uint32_t n : {8u, 16u}) {
                 timer.reset();
                 const image::EnvironmentImage c = irradiance_cube(texels, n);
                 const double ms = timer.elapsed_ms();
-                row("cube " + std::to_string(n) + "^2", [&](glm::dvec3 d) { return luminance(c.lookup(d)); },
-                    ms);
+                row(
+                    "cube " + std::to_string(n) + "^2",
+                    [&](glm::dvec3 d) { return luminance(c.lookup(d)); }, ms);
             }
         }
     }

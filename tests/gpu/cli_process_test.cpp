@@ -511,8 +511,8 @@ TEST_F(Cli, StatsNameEachPipelineAndTheBlendedDraws) {
         texel({"render", gltf, "-o", out("alpha.png"), "--size", "64x64", "--stats"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("\npipelines: 3\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("  pipeline: PBR|ALPHA_BLEND\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("  pipeline: BASE_COLOR_TEXTURE|PBR|ALPHA_MASK\n"), std::string::npos)
+    EXPECT_NE(r.out.find("  pipeline: PBR|ALPHA_BLEND|IBL\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("  pipeline: BASE_COLOR_TEXTURE|PBR|ALPHA_MASK|IBL\n"), std::string::npos)
         << r.out;
     EXPECT_NE(r.out.find("draws: 4 (2 blended)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("lights: 1"), std::string::npos) << r.out;

@@ -2,7 +2,9 @@
 // glTF loader and rendered with validation on at 256x256 with its camera 0, compared
 // with its golden (tests/golden/gltf/NAME.png, 2/255 per channel, at most 0.5% of
 // pixels beyond), and where the feature has a number to check, checked on the linear
-// HDR image.
+// HDR image. They render with the constant ambient term (--ibl off), so that each shows
+// its texture feature or the punctual lights alone; image-based lighting has its own tests
+// and goldens (ibl_test.cpp), and the occlusion test checks it too.
 #include <cmath>
 
 #include "gpu/golden.hpp"
@@ -18,7 +20,7 @@ namespace fs = std::filesystem;
 class GltfScene : public GpuTest {
 protected:
     // Writes, loads and renders a test scene with camera `camera`.
-    render::RenderResult render(const std::string& name, int camera = 0) {
+    render::RenderResult render(const std::string& name, int camera = 0, bool ibl = false) {
         const test_scenes::TestScene* ts = test_scenes::find_test_scene(name);
         EXPECT_NE(ts, nullptr) << name;
         if (!ts) {
@@ -39,6 +41,7 @@ protected:
         m_scene.camera = m_scene.cameras.at(camera);
         render::RenderSettings settings = settings_256();
         settings.exposure_ev = ts->exposure_ev;
+        settings.ibl.enabled = ibl;
         auto r = m_renderer->render(m_scene, settings);
         EXPECT_TRUE(r.ok()) << r.error().message;
         if (!r) {
@@ -113,6 +116,19 @@ TEST_F(GltfScene, OcclusionScalesTheAmbientTermByStrength) {
             EXPECT_NEAR(v / full, expected[row][k], 0.01f) << "row " << row << " stripe " << k;
         }
     }
+    // Image-based light is indirect light too: occlusion scales all of it. Each stripe of
+    // the strength-1 row against the same stripe of the strength-0.5 row (the same normal,
+    // nearly the same view): 1 / 1, 0.5 / 0.75, 0 / 0.5, relative to the first stripe.
+    const auto lit = render("occlusion", 0, true);
+    EXPECT_FALSE(lit.stats.prefilter.empty());
+    float ratio[3];
+    for (int k = 0; k < 3; ++k) {
+        ratio[k] = luminance(hdr_at(lit, {xs[k], 0.5f, 0.0f})) /
+                   luminance(hdr_at(lit, {xs[k], -0.5f, 0.0f}));
+    }
+    EXPECT_GT(luminance(hdr_at(lit, {xs[0], 0.5f, 0.0f})), 0.05f);
+    EXPECT_NEAR(ratio[1] / ratio[0], 0.5f / 0.75f, 0.02f);
+    EXPECT_NEAR(ratio[2] / ratio[0], 0.0f, 0.01f);
 }
 
 TEST_F(GltfScene, EmissionIsTextureTimesFactorTimesStrength) {

@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "gpu/golden.hpp"
 #include "gpu/gpu_fixture.hpp"
 #include "image/environment_image.hpp"
 #include "image/environment_integrals.hpp"
@@ -17,6 +20,7 @@
 #include "render/ibl.hpp"
 #include "render/texture_probe.hpp"
 #include "scene/builtin_scenes.hpp"
+#include "scene/primitives.hpp"
 #include "vk/sampler.hpp"
 #include "vk/texture.hpp"
 
@@ -74,6 +78,48 @@ bool has_variant(const render::RenderStats& s, const std::string& what) {
 }
 
 using IblTest = GpuTest;
+
+// Materials like DamagedHelmet's (worn steel, gold trim, painted shell, rubber, the glossy
+// visor, copper) on spheres under builtin:studio, the default when a scene has no
+// environment: every one reflects the studio's softboxes, none is black.
+TEST_F(IblTest, MaterialSpheresUnderTheStudioMatchGolden) {
+    struct Look {
+        glm::vec3 base;
+        float metallic, roughness;
+    };
+    const Look looks[] = {
+        {{0.55f, 0.56f, 0.58f}, 1.0f, 0.55f},  {{1.0f, 0.78f, 0.34f}, 1.0f, 0.15f},
+        {{0.6f, 0.08f, 0.05f}, 0.0f, 0.35f},   {{0.05f, 0.05f, 0.05f}, 0.0f, 0.9f},
+        {{0.02f, 0.02f, 0.025f}, 0.0f, 0.03f}, {{0.95f, 0.64f, 0.54f}, 1.0f, 0.35f}};
+    scene::Scene s;
+    s.name = "material spheres";
+    s.meshes.push_back(scene::make_uv_sphere(0.45f, 48, 24));
+    for (int i = 0; i < 6; ++i) {
+        scene::Material m;
+        m.shading = scene::Shading::MetallicRoughness;
+        m.base_color = glm::vec4(looks[i].base, 1.0f);
+        m.metallic = looks[i].metallic;
+        m.roughness = looks[i].roughness;
+        s.materials.push_back(m);
+        const glm::vec3 at{(i % 3 - 1) * 1.05f, i < 3 ? 0.55f : -0.55f, 0.0f};
+        s.instances.push_back({0, i, glm::translate(glm::mat4(1.0f), at)});
+    }
+    s.lights.clear();
+    s.camera.pose = {{0.0f, 0.0f, 4.2f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    auto r = m_renderer->render(s, settings_256());
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    expect_finite(r->hdr);
+    EXPECT_EQ(r->stats.pipelines, 1u);
+    // Each sphere's centre pixel is lit (no black metal away from a light).
+    for (const scene::Instance& inst : s.instances) {
+        const glm::vec2 q = project_to_pixel(s.camera, 256, 256, glm::vec3(inst.transform[3]));
+        const auto x = static_cast<std::uint32_t>(q.x), y = static_cast<std::uint32_t>(q.y);
+        const float lum = 0.2126f * r->hdr.get(x, y, 0) + 0.7152f * r->hdr.get(x, y, 1) +
+                          0.0722f * r->hdr.get(x, y, 2);
+        EXPECT_GT(lum, 0.01f) << "material " << inst.material;
+    }
+    expect_image_matches(r->ldr, "ibl/material_spheres", kSceneTolerance);
+}
 
 // Every texel of every level of the prefiltered furnace is the furnace's radiance.
 TEST_F(IblTest, PrefilteredFurnaceIsTheFurnaceAtEveryRoughness) {
@@ -157,9 +203,10 @@ TEST_F(IblTest, PrefilterMatchesTheBruteForceLobe) {
     auto got = render::probe_cube(*m_ctx, *m_compiler, map->cube_view(), *sampler, points);
     ASSERT_TRUE(got.ok());
     for (std::size_t i = 0; i < points.size(); ++i) {
-        const double r = render::prefilter_level_roughness(
-            static_cast<std::uint32_t>(points[i].lod), levels);
-        const glm::dvec3 want = image::exact_prefiltered(texels, glm::dvec3(points[i].direction), r);
+        const double r =
+            render::prefilter_level_roughness(static_cast<std::uint32_t>(points[i].lod), levels);
+        const glm::dvec3 want =
+            image::exact_prefiltered(texels, glm::dvec3(points[i].direction), r);
         for (int c = 0; c < 3; ++c) {
             EXPECT_NEAR((*got)[i][c], want[c], 0.02 + 0.03 * want[c])
                 << "roughness " << r << " direction " << i % 4;
@@ -216,7 +263,8 @@ TEST_F(IblTest, DiskCacheHitRendersTheSameImage) {
 TEST_F(IblTest, ScenesThatNeedNoIblLeaveItOut) {
     render::RenderSettings settings = settings_256();
     settings.width = settings.height = 32;
-    auto check_none = [&](const scene::Scene& s, const render::RenderSettings& rs, const char* what) {
+    auto check_none = [&](const scene::Scene& s, const render::RenderSettings& rs,
+                          const char* what) {
         auto r = m_renderer->render(s, rs);
         ASSERT_TRUE(r.ok()) << r.error().message;
         EXPECT_TRUE(r->stats.prefilter.empty()) << what;

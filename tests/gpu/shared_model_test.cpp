@@ -56,8 +56,9 @@ scene::Scene load_front(const std::string& model) {
 // A size x size image of the scene, also written to test_output/gpu/shared/NAME.png to
 // look at.
 image::Image render_saved(render::Renderer& renderer, const scene::Scene& s, std::uint32_t size,
-                          const std::string& name) {
+                          const std::string& name, bool ibl = true) {
     render::RenderSettings settings = settings_256();
+    settings.ibl.enabled = ibl;
     settings.width = settings.height = size;
     auto r = renderer.render(s, settings);
     EXPECT_TRUE(r.ok()) << r.error().message;
@@ -244,14 +245,17 @@ int vertex_color_mismatches(const scene::Scene& s, const image::Image& img, bool
 TEST_F(GpuTest, VertexColorTestRowMatchesItsSamplePassRow) {
     TEXEL_REQUIRE_ASSETS();
     scene::Scene s = load_front("VertexColorTest/VertexColorTest.gltf");
-    EXPECT_EQ(
-        vertex_color_mismatches(s, render_saved(*m_renderer, s, 256, "VertexColorTest"), true), 0);
+    // Under the key light and the constant ambient term: the studio's image-based light
+    // differs between the test row and the sample row, which the colour fractions would see.
+    EXPECT_EQ(vertex_color_mismatches(
+                  s, render_saved(*m_renderer, s, 256, "VertexColorTest", false), true),
+              0);
     // The check can fail: without the vertex colours the test row's checks are white.
     for (scene::Mesh& m : s.meshes) {
         m.colors.clear();
     }
     EXPECT_EQ(vertex_color_mismatches(
-                  s, render_saved(*m_renderer, s, 256, "VertexColorTest_no_colors"), false),
+                  s, render_saved(*m_renderer, s, 256, "VertexColorTest_no_colors", false), false),
               3);
 }
 

@@ -100,7 +100,8 @@ TEST(IblMath, BrdfTableHoldsTheIntegralAtItsGridPoints) {
 
 TEST(IblMath, SolidAnglesCoverTheSphere) {
     double total = 0.0;
-    for (const image::EnvironmentTexel& t : image::environment_texels(constant_equirect(64, 1.0f))) {
+    for (const image::EnvironmentTexel& t :
+         image::environment_texels(constant_equirect(64, 1.0f))) {
         total += t.solid_angle;
     }
     EXPECT_NEAR(total, 4.0 * kPi, 1e-9);
@@ -119,8 +120,8 @@ TEST(IblMath, WhiteFurnaceClosedForms) {
     const float L = 0.75f;
     const auto texels = image::environment_texels(constant_equirect(512, L), 33.0, 1.0);
     const math::ShCoefficients sh = image::project_sh(texels);
-    for (const glm::dvec3 n : {glm::dvec3(0, 1, 0), glm::dvec3(0.6, -0.48, 0.64),
-                               glm::dvec3(-1, 0, 0)}) {
+    for (const glm::dvec3 n :
+         {glm::dvec3(0, 1, 0), glm::dvec3(0.6, -0.48, 0.64), glm::dvec3(-1, 0, 0)}) {
         EXPECT_NEAR(image::exact_irradiance(texels, n).g, kPi * L, 2e-3);
         EXPECT_NEAR(math::sh_irradiance(sh, n).g, kPi * L, 1e-4);
         for (double r : {0.0, 0.3, 1.0}) {
@@ -255,7 +256,8 @@ TEST(IblMath, TexelSumAndImportanceSamplingAgree) {
             const glm::dvec3 v = nv * n + std::sqrt(1.0 - nv * nv) * t;
             for (double r : {0.05, 0.3, 0.7}) {
                 const double a = image::exact_specular(texels, n, v, r, glm::dvec3(1.0)).g;
-                const double b = image::sampled_specular(*sky, n, v, r, glm::dvec3(1.0), 1u << 16).g;
+                const double b =
+                    image::sampled_specular(*sky, n, v, r, glm::dvec3(1.0), 1u << 16).g;
                 EXPECT_NEAR(a, b, 0.03 * std::max(a, 0.1)) << nv << " " << r;
             }
         }
