@@ -71,6 +71,6 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>"
   TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
 add_dependencies(texel_gpu_tests texel two-part-mapping magnification wrap-modes minification
-                 environment-mapping orange texel_shaders)
+                 environment-mapping orange image-based-lighting texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)

@@ -169,10 +169,15 @@ glm::dvec3 exact_irradiance(const std::vector<EnvironmentTexel>& texels, glm::dv
     return sum;
 }
 
-glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
-                          double roughness, glm::dvec3 f0) {
+namespace {
+
+// Sums `texels` weighted by the metallic-roughness BRDF: specular F D V with Fresnel
+// from `f0`, plus the diffuse lobe (1 - F) `diffuse` / pi when `diffuse` is not zero.
+glm::dvec3 brdf_sum(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
+                    double roughness, glm::dvec3 f0, glm::dvec3 diffuse) {
     const double alpha = math::ggx_alpha(roughness);
     const double n_dot_v = std::max(glm::dot(n, v), 1e-4);
+    const bool lambert = diffuse != glm::dvec3(0.0);
     glm::dvec3 sum(0.0);
     for (const EnvironmentTexel& t : texels) {
         if (glm::dot(n, t.direction) < -2.0 * texel_angle(t)) {
@@ -191,10 +196,27 @@ glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec
             const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - v_dot_h, 5.0);
             const double dv = math::ggx_distribution(n_dot_h, alpha) *
                               math::smith_visibility(n_dot_v, std::max(n_dot_l, 1e-4), alpha);
-            sum += t.radiance * f * (dv * n_dot_l * omega);
+            glm::dvec3 brdf = f * dv;
+            if (lambert) {
+                brdf += (1.0 - f) * diffuse / kPi;
+            }
+            sum += t.radiance * brdf * (n_dot_l * omega);
         });
     }
     return sum;
+}
+
+}  // namespace
+
+glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
+                          double roughness, glm::dvec3 f0) {
+    return brdf_sum(texels, n, v, roughness, f0, glm::dvec3(0.0));
+}
+
+glm::dvec3 exact_radiance(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
+                          glm::dvec3 base, double metallic, double roughness) {
+    const double m = std::clamp(metallic, 0.0, 1.0);
+    return brdf_sum(texels, n, v, roughness, glm::mix(glm::dvec3(0.04), base, m), base * (1.0 - m));
 }
 
 bool specular_lobe_unresolved(double texel_angle, double n_dot_v, double roughness) {

@@ -56,6 +56,12 @@ glm::dvec3 exact_irradiance(const std::vector<EnvironmentTexel>& texels, glm::dv
 // narrower than a texel is still integrated over the texel it falls in.
 glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
                           double roughness, glm::dvec3 f0);
+// The whole metallic-roughness BRDF of shaders/include/pbr.glsl (f0 = mix(0.04, base,
+// metallic); diffuse (1 - F)(1 - metallic) base / pi; specular F D V) times the radiance
+// and n.l, summed like exact_specular: the reference a split-sum shading approximates.
+glm::dvec3 exact_radiance(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
+                          glm::dvec3 base, double metallic, double roughness);
+
 // True when exact_specular's sub-patches cannot resolve the lobe (a near-mirror seen at a
 // grazing angle: the lobe's width across the plane of incidence shrinks with n.v), so
 // sampled_specular is the reference there.

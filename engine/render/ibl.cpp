@@ -119,7 +119,16 @@ std::uint32_t prefilter_levels(std::uint32_t size) {
 }
 
 float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels) {
-    return levels > 1 ? static_cast<float>(level) / static_cast<float>(levels - 1) : 1.0f;
+    if (levels <= 1) {
+        return 1.0f;
+    }
+    const double t = static_cast<double>(level) / (levels - 1);
+    return static_cast<float>(1.0 - std::sqrt(std::max(0.0, 1.0 - t)));
+}
+
+float prefilter_lod(float roughness, std::uint32_t levels) {
+    const float r = std::clamp(roughness, 0.0f, 1.0f);
+    return levels > 1 ? static_cast<float>(levels - 1) * r * (2.0f - r) : 0.0f;
 }
 
 std::vector<double> clamp_losses(const IblData& data) {

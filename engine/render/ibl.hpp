@@ -2,8 +2,11 @@
 // Image-based lighting for metallic-roughness materials (engine/math/ibl_math.hpp has the
 // mathematics; shaders/include/ibl.glsl the lookups):
 //   - specular: a prefiltered cube, RGBA16F, IblSettings::size at level 0, one level per
-//     prefilter_levels (down to 4^2); level k holds the GGX lobe of perceptual roughness
-//     k / (levels - 1), so level 0 is the mirror (roughness 0) and the last roughness 1.
+//     prefilter_levels (down to 4^2); level k of L holds the GGX lobe of perceptual
+//     roughness 1 - sqrt(1 - k / (L - 1)), read at lod (L - 1) r (2 - r): level 0 is the
+//     mirror (roughness 0), the last roughness 1, and the levels are denser where the lobe
+//     changes fastest (its width goes with alpha = r^2); at 128^2 (6 levels) they hold
+//     0, 0.106, 0.225, 0.368, 0.553, 1.
 //     Made on the GPU by shaders/compute/prefilter.comp from the environment cube;
 //   - diffuse: irradiance from 9 spherical-harmonic coefficients projected on the CPU
 //     from every source texel with its exact solid angle, windowed only as strongly as the
@@ -33,8 +36,8 @@ struct IblSettings {
     // Lit metallic-roughness materials are lit by the environment (or builtin:studio when
     // the scene has none) instead of the constant ambient term.
     bool enabled = true;
-    std::uint32_t samples = 64;  // GGX samples per prefiltered texel (levels above 0)
-    std::uint32_t size = 128;    // the prefiltered cube's face side at level 0
+    std::uint32_t samples = 256;  // GGX samples per prefiltered texel (levels above 0)
+    std::uint32_t size = 128;     // the prefiltered cube's face side at level 0
     // Sample luminance clamp as a multiple of the environment's mean luminance; 0: none
     // (the default: filtered importance sampling alone handles fireflies, and a clamp takes
     // most of a small sun's light away; texel report ibl measures it).
@@ -49,6 +52,8 @@ inline constexpr std::uint32_t kStudioFaceSize = 128;
 
 std::uint32_t prefilter_levels(std::uint32_t size);
 float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels);
+// The (fractional) level the shaders read for `roughness`: the inverse of the above.
+float prefilter_lod(float roughness, std::uint32_t levels);
 
 // What one prefilter made, as the cache stores it.
 struct IblData {

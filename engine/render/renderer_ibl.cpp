@@ -167,12 +167,17 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         for (double l : data->lost_fraction) {
             worst = std::max(worst, l);
         }
-        std::snprintf(buf, sizeof buf,
-                      "prefiltered cube %u^2, %u levels (roughness 0..1 in steps of %.3g), %u "
-                      "samples per texel",
-                      data->size, data->levels, data->levels > 1 ? 1.0 / (data->levels - 1) : 1.0,
-                      settings.samples);
-        stats.ibl.push_back(buf);
+        std::string roughness;
+        for (std::uint32_t level = 0; level < data->levels; ++level) {
+            char r[16];
+            std::snprintf(r, sizeof r, "%s%.3g", level ? ", " : "",
+                          static_cast<double>(prefilter_level_roughness(level, data->levels)));
+            roughness += r;
+        }
+        std::snprintf(buf, sizeof buf, "prefiltered cube %u^2, %u levels of roughness ", data->size,
+                      data->levels);
+        stats.ibl.push_back(buf + roughness + "; " + std::to_string(settings.samples) +
+                            " samples per texel");
         if (data->clamp_luminance > 0.0) {
             std::snprintf(buf, sizeof buf,
                           "firefly clamp at luminance %.4g (%g x the mean %.4g): removed up to "

@@ -200,7 +200,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
                 const glm::dvec3 v = nv * n + std::sqrt(1.0 - nv * nv) * t;
                 views.push_back(v);
                 points.push_back({glm::vec3(2.0 * glm::dot(n, v) * n - v),
-                                  static_cast<float>(r * (levels - 1))});
+                                  render::prefilter_lod(static_cast<float>(r), levels)});
             }
             auto got = probe(gpu, *map, points);
             if (!got) {
@@ -209,7 +209,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             const glm::dvec2 ab_table = table.lookup(nv, r);
             const glm::dvec2 ab_exact = math::brdf_integral(nv, r, 4096);
             // Between the two levels whose roughness brackets r, the map blends two lobes.
-            const double at = r * (levels - 1);
+            const double at = render::prefilter_lod(static_cast<float>(r), levels);
             const auto below = static_cast<std::uint32_t>(std::min(std::floor(at), levels - 2.0));
             const double frac = at - below;
             const double r0 = render::prefilter_level_roughness(below, levels);

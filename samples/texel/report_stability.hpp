@@ -61,6 +61,8 @@ void scan_image(const image::Image& img, StabilityMeasure& m, double* max_value 
 std::vector<StabilityCase> environment_stability_cases();
 // The surface-detail cases (stability_surface.cpp), part of stability_cases().
 std::vector<StabilityCase> surface_stability_cases();
+// The image-based-lighting cases (stability_ibl.cpp), part of stability_cases().
+std::vector<StabilityCase> ibl_stability_cases();
 
 struct StabilityOutcome {
     const StabilityCase* c = nullptr;

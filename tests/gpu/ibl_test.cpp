@@ -176,8 +176,9 @@ TEST_F(IblTest, WhiteDielectricInAFurnaceRendersTheFurnace) {
     }
 }
 
-// The GPU prefilter against the brute-force split-sum factor (every texel of the source,
-// exact solid angles) on builtin:sky, at the level centres' roughness.
+// The GPU prefilter at the default size and sample count against the brute-force
+// split-sum factor (every texel of the source, exact solid angles) on builtin:overcast, at
+// each level's roughness, in four directions (one on the horizon's sharp edge).
 TEST_F(IblTest, PrefilterMatchesTheBruteForceLobe) {
     auto sky = image::builtin_environment("overcast", 32);
     ASSERT_TRUE(sky.ok());
@@ -188,8 +189,9 @@ TEST_F(IblTest, PrefilterMatchesTheBruteForceLobe) {
     env.image = std::make_shared<const image::EnvironmentImage>(*sky);
     auto cube = maps.make_cube(env);
     ASSERT_TRUE(cube.ok());
-    const std::uint32_t levels = render::prefilter_levels(32);
-    auto map = maps.make_prefiltered(*cube, 32, levels, 256, 0.0f);
+    const render::IblSettings defaults;
+    const std::uint32_t levels = render::prefilter_levels(defaults.size);
+    auto map = maps.make_prefiltered(*cube, defaults.size, levels, defaults.samples, 0.0f);
     ASSERT_TRUE(map.ok());
     auto sampler = maps.sampler(false);
     ASSERT_TRUE(sampler.ok());

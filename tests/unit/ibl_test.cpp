@@ -235,6 +235,11 @@ TEST(IblSettings, LevelsEndAtRoughnessOne) {
     EXPECT_FLOAT_EQ(render::prefilter_level_roughness(0, 6), 0.0f);
     EXPECT_FLOAT_EQ(render::prefilter_level_roughness(5, 6), 1.0f);
     EXPECT_FLOAT_EQ(render::prefilter_level_roughness(0, 1), 1.0f);
+    // The shaders' lod inverts the level's roughness.
+    for (std::uint32_t level = 0; level < 6; ++level) {
+        EXPECT_NEAR(render::prefilter_lod(render::prefilter_level_roughness(level, 6), 6),
+                    static_cast<float>(level), 1e-5f);
+    }
 }
 
 }  // namespace

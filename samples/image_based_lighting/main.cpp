@@ -1,0 +1,194 @@
+// Sample `image-based-lighting`: spheres of roughness 0, 0.25, 0.5, 0.75, 1 (columns),
+// dielectric and metal (rows), lit only by builtin:sky through the prefiltered maps, and
+// beside them the brute-force reference for three of them: every pixel's full
+// metallic-roughness BRDF summed over every texel of the environment (exact solid angles,
+// image/environment_integrals.hpp), shown through the same display transform. Each of
+// those three cells is labelled with its RMSE (linear, over the sphere's inner pixels)
+// against its reference; the sun's highlight (radiance 40) dominates it.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "common/sheet_output.hpp"
+#include "image/environment_image.hpp"
+#include "image/environment_integrals.hpp"
+#include "math/camera.hpp"
+#include "scene/primitives.hpp"
+
+namespace {
+
+using namespace texel;
+
+constexpr float kFov = 40.0f;
+constexpr float kDistance = 3.2f;
+
+// The reference image: each pixel whose centre's ray meets the unit sphere gets the exact
+// integral there; the others the background. `inside` marks pixels whose 3x3 neighbourhood
+// all meets it (the comparison leaves silhouette pixels out).
+image::Image reference(const std::vector<image::EnvironmentTexel>& texels, std::uint32_t size,
+                       glm::dvec3 base, double metallic, double roughness, glm::vec4 background,
+                       std::vector<bool>& inside) {
+    const glm::dvec3 eye(0.0, 0.0, kDistance);
+    const double t = std::tan(glm::radians(kFov) * 0.5);
+    image::Image img(size, size, 4, image::PixelType::F32);
+    std::vector<bool> hit(static_cast<std::size_t>(size) * size, false);
+    for (std::uint32_t y = 0; y < size; ++y) {
+        for (std::uint32_t x = 0; x < size; ++x) {
+            const glm::dvec3 d = glm::normalize(glm::dvec3(
+                (2.0 * (x + 0.5) / size - 1.0) * t, (1.0 - 2.0 * (y + 0.5) / size) * t, -1.0));
+            // |eye + s d| = 1: s^2 + 2 b s + c = 0 with b = eye.d, c = |eye|^2 - 1.
+            const double b = glm::dot(eye, d), c = glm::dot(eye, eye) - 1.0;
+            const double disc = b * b - c;
+            glm::dvec3 colour(background);
+            if (disc > 0.0) {
+                const double s = -b - std::sqrt(disc);
+                const glm::dvec3 n = glm::normalize(eye + s * d);
+                colour = image::exact_radiance(texels, n, -d, base, metallic, roughness);
+                hit[static_cast<std::size_t>(y) * size + x] = true;
+            }
+            for (std::uint32_t ch = 0; ch < 3; ++ch) {
+                img.set(x, y, ch, static_cast<float>(colour[ch]));
+            }
+            img.set(x, y, 3, 1.0f);
+        }
+    }
+    inside.assign(hit.size(), false);
+    for (std::uint32_t y = 1; y + 1 < size; ++y) {
+        for (std::uint32_t x = 1; x + 1 < size; ++x) {
+            bool all = true;
+            for (int dy = -1; dy <= 1; ++dy) {
+                for (int dx = -1; dx <= 1; ++dx) {
+                    all = all && hit[(y + dy) * size + (x + dx)];
+                }
+            }
+            inside[static_cast<std::size_t>(y) * size + x] = all;
+        }
+    }
+    return img;
+}
+
+double masked_rmse(const image::Image& a, const image::Image& b, const std::vector<bool>& mask) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            if (!mask[static_cast<std::size_t>(y) * a.width() + x]) {
+                continue;
+            }
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const double d = a.get(x, y, c) - b.get(x, y, c);
+                sum += d * d;
+            }
+            ++n;
+        }
+    }
+    return n ? std::sqrt(sum / (3.0 * n)) : 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "image-based-lighting: roughness x metallic spheres under an environment, "
+        "three beside their brute-force reference"};
+    std::string output = "image-based-lighting.png";
+    std::uint32_t cell = 112;
+    samples::SessionOptions options;
+    samples::add_cell_option(app, cell);
+    samples::add_sample_options(app, output, options);
+    if (auto stop = samples::parse_options(app, argc, argv)) {
+        return *stop;
+    }
+    auto session = samples::open_session(output, options);
+    if (!session) {
+        return samples::fail(session.error());
+    }
+    auto sky = image::builtin_environment("sky", 32);
+    if (!sky) {
+        return samples::fail(sky.error());
+    }
+    const auto env = std::make_shared<const image::EnvironmentImage>(*sky);
+    const std::vector<image::EnvironmentTexel> texels = image::environment_texels(*sky);
+    const glm::dvec3 base(0.95, 0.64, 0.54);
+    scene::Scene s;
+    s.name = "image-based lighting";
+    s.meshes.push_back(scene::make_uv_sphere(1.0f, 96, 48));
+    scene::Material m;
+    m.shading = scene::Shading::MetallicRoughness;
+    m.base_color = glm::vec4(glm::vec3(base), 1.0f);
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.lights.clear();
+    s.environment.image = env;
+    s.camera.pose = {{0.0f, 0.0f, kDistance}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = kFov;
+
+    struct Reference {
+        float metallic, roughness;
+    };
+    const Reference refs[] = {{0.0f, 0.5f}, {1.0f, 0.25f}, {1.0f, 1.0f}};
+    const float roughnesses[] = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
+    std::vector<image::SheetCell> cells;
+    // The last row: each reference under its own sphere's column, blank elsewhere.
+    std::vector<image::SheetCell> reference_row(5);
+    for (image::SheetCell& c : reference_row) {
+        c.image = image::Image(cell, cell, 4, image::PixelType::U8);
+        for (std::uint32_t y = 0; y < cell; ++y) {
+            for (std::uint32_t x = 0; x < cell; ++x) {
+                for (std::uint32_t ch = 0; ch < 4; ++ch) {
+                    c.image.set(x, y, ch, ch < 3 ? 0.08f : 1.0f);  // the sheet's gap colour
+                }
+            }
+        }
+    }
+    for (float metallic : {0.0f, 1.0f}) {
+        for (int column = 0; column < 5; ++column) {
+            const float roughness = roughnesses[column];
+            s.materials[0].metallic = metallic;
+            s.materials[0].roughness = roughness;
+            render::RenderSettings settings;
+            settings.width = settings.height = cell;
+            auto frame = (*session)->renderer->render(s, settings);
+            if (!frame) {
+                return samples::fail(frame.error());
+            }
+            std::string text;
+            for (const Reference& r : refs) {
+                if (r.metallic != metallic || r.roughness != roughness) {
+                    continue;
+                }
+                std::vector<bool> inside;
+                const image::Image exact =
+                    reference(texels, cell, base, metallic, roughness, s.background, inside);
+                const double err =
+                    masked_rmse(frame->hdr.converted(image::PixelType::F32, 4), exact, inside);
+                char label[32];
+                std::snprintf(label, sizeof label, "RMSE %.4f", err);
+                text = label;
+                render::RenderSettings shown = settings;
+                shown.hdr_image = &exact;
+                auto ref_frame = (*session)->renderer->render(s, shown);
+                if (!ref_frame) {
+                    return samples::fail(ref_frame.error());
+                }
+                reference_row[column] = {std::move(ref_frame->ldr),
+                                         metallic > 0.5f ? "of the metal" : "of the dielectric"};
+            }
+            cells.push_back({std::move(frame->ldr), text});
+        }
+    }
+    for (image::SheetCell& c : reference_row) {
+        cells.push_back(std::move(c));
+    }
+    image::SheetLayout layout;
+    layout.columns = 5;
+    layout.label_height = 14;
+    layout.title_height = 18;
+    layout.title = "image-based lighting under builtin:sky; last row: brute force";
+    layout.column_headers = {"roughness 0", "0.25", "0.5", "0.75", "1"};
+    layout.row_headers = {"dielectric", "metal", "exact"};
+    layout.row_header_width = 64;
+    return samples::write_sheet(**session, cells, layout, output);
+}
