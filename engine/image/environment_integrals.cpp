@@ -58,7 +58,7 @@ void patches(const EnvironmentTexel& t, glm::dvec3 n, glm::dvec3 v, double alpha
 }  // namespace
 
 void for_each_texel(const EnvironmentImage& env, double rotation_deg, double intensity,
-                    const std::function<void(const EnvironmentTexel&)>& fn) {
+                    const std::function<void(const EnvironmentTexel&)>& fn, bool corners) {
     const double a = rotation_deg * kPi / 180.0;
     const double ca = std::cos(a), sa = std::sin(a);
     auto turn = [&](glm::dvec3 d) {
@@ -86,10 +86,12 @@ void for_each_texel(const EnvironmentImage& env, double rotation_deg, double int
                                                       : glm::dvec3(0.0, z > 0.0 ? 1.0 : -1.0, 0.0);
                 t.direction = turn(d);
                 t.radiance = pixel(img, x, y) * intensity;
-                t.corners = {glm::vec3(turn(math::equirect_direction({u0, v0}))),
-                             glm::vec3(turn(math::equirect_direction({u1, v0}))),
-                             glm::vec3(turn(math::equirect_direction({u0, v1}))),
-                             glm::vec3(turn(math::equirect_direction({u1, v1})))};
+                if (corners) {
+                    t.corners = {glm::vec3(turn(math::equirect_direction({u0, v0}))),
+                                 glm::vec3(turn(math::equirect_direction({u1, v0}))),
+                                 glm::vec3(turn(math::equirect_direction({u0, v1}))),
+                                 glm::vec3(turn(math::equirect_direction({u1, v1})))};
+                }
                 fn(t);
             }
         }
@@ -107,10 +109,12 @@ void for_each_texel(const EnvironmentImage& env, double rotation_deg, double int
                                 corner_area(x1, y1);
                 t.direction = turn(math::cube_direction(f, {0.5 * (s0 + s1), 0.5 * (t0 + t1)}));
                 t.radiance = pixel(env.faces[f], x, y) * intensity;
-                t.corners = {glm::vec3(turn(math::cube_direction(f, {s0, t0}))),
-                             glm::vec3(turn(math::cube_direction(f, {s1, t0}))),
-                             glm::vec3(turn(math::cube_direction(f, {s0, t1}))),
-                             glm::vec3(turn(math::cube_direction(f, {s1, t1})))};
+                if (corners) {
+                    t.corners = {glm::vec3(turn(math::cube_direction(f, {s0, t0}))),
+                                 glm::vec3(turn(math::cube_direction(f, {s1, t0}))),
+                                 glm::vec3(turn(math::cube_direction(f, {s0, t1}))),
+                                 glm::vec3(turn(math::cube_direction(f, {s1, t1})))};
+                }
                 fn(t);
             }
         }
@@ -128,13 +132,16 @@ std::vector<EnvironmentTexel> environment_texels(const EnvironmentImage& env, do
 
 ShProjection project_sh(const EnvironmentImage& env, double rotation_deg, double intensity) {
     ShProjection p;
-    for_each_texel(env, rotation_deg, intensity, [&](const EnvironmentTexel& t) {
-        const std::array<double, 9> y = math::sh_basis(t.direction);
-        for (int i = 0; i < 9; ++i) {
-            p.sh[i] += t.radiance * (y[i] * t.solid_angle);
-        }
-        p.mean += t.radiance * t.solid_angle;
-    });
+    for_each_texel(
+        env, rotation_deg, intensity,
+        [&](const EnvironmentTexel& t) {
+            const std::array<double, 9> y = math::sh_basis(t.direction);
+            for (int i = 0; i < 9; ++i) {
+                p.sh[i] += t.radiance * (y[i] * t.solid_angle);
+            }
+            p.mean += t.radiance * t.solid_angle;
+        },
+        false);
     p.mean /= 4.0 * kPi;
     return p;
 }

@@ -26,9 +26,9 @@ struct EnvironmentTexel {
 };
 
 // Calls `fn` for every texel without keeping them (the renderer's projection of a large
-// environment).
+// environment); `corners` false leaves EnvironmentTexel::corners unset (faster).
 void for_each_texel(const EnvironmentImage& env, double rotation_deg, double intensity,
-                    const std::function<void(const EnvironmentTexel&)>& fn);
+                    const std::function<void(const EnvironmentTexel&)>& fn, bool corners = true);
 
 // Every texel of `env` as world-space patches (equirectangular rows at their solid-angle
 // centroid's height, cube texels at their centre's direction): world direction d sees the image's

@@ -299,7 +299,10 @@ Status Renderer::Impl::write_frames(std::span<const View> views, const scene::Sc
     }
     TEXEL_ASSERT(views.size() <= kMaxViews, "at most kMaxViews views per render");
     for (std::size_t i = 0; i < views.size(); ++i) {
-        const FrameUniforms frame = frame_uniforms(views[i], scene);
+        FrameUniforms frame = frame_uniforms(views[i], scene);
+        if (stand_in_lights_off) {
+            frame.light_count = glm::ivec4(0);
+        }
         frame_buffer->write(&frame, sizeof frame, i * frame_stride);
     }
     return ok_status();
@@ -418,6 +421,11 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
             auto set = ensure_ibl(p, settings.ibl, stats);
             TEXEL_TRY(set);
             ibl_set = *set;
+        }
+        stand_in_lights_off = ibl_set && p.scene->stand_in_lights;
+        if (stand_in_lights_off) {
+            stats.lights = 0;
+            stats.ibl.push_back("the loader's stand-in key light is off (the file has no lights)");
         }
         if (p.scene->has_reflections() || settings.background_environment) {
             auto bound = bind_environment(p, settings, view, ibl_set, stats);

@@ -395,6 +395,7 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
         TEXEL_TRY(set);
         ibl_set = *set;
     }
+    stand_in_lights_off = ibl_set && p.scene->stand_in_lights;
     if (p.scene->has_reflections() || p.scene->environment.image) {
         RenderSettings s;
         s.background_environment = p.scene->environment.image != nullptr;

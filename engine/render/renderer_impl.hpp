@@ -232,6 +232,9 @@ struct Renderer::Impl {
     vk::UniqueDescriptorSetLayout empty_layout;
     std::optional<vk::Texture> brdf_table;
     std::shared_ptr<const image::EnvironmentImage> studio;
+    // This render lights by the environment a scene whose lights are the loader's stand-in:
+    // the frames carry no lights.
+    bool stand_in_lights_off = false;
     // The draws of `p` that image-based lighting lights (with `settings`), if any.
     bool wants_ibl(const PreparedScene& p, const IblSettings& settings, DebugView view) const;
     // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.

@@ -64,7 +64,8 @@ Result<Scene> Loader::run() {
     TEXEL_TRY(decode_images());
     // The file's punctual lights, or the default rig when it has none: a key directional
     // light whose intensity is close to pi, so a white Lambert surface facing it comes
-    // out near 1. Ambient (standing in for image-based lighting) is there in both cases.
+    // out near 1; it is only used without image-based lighting (Scene::stand_in_lights).
+    // Ambient (the constant term of --ibl off) is there in both cases.
     m_scene.ambient = glm::vec3(0.08f);
     if (!m_file_lights.empty()) {
         m_scene.lights = m_file_lights;
@@ -73,6 +74,7 @@ Result<Scene> Loader::run() {
         key.direction = {0.4f, 0.8f, 0.45f};
         key.intensity = 3.0f;
         m_scene.lights = {key};
+        m_scene.stand_in_lights = true;
     }
     // The automatic camera (the CLI frames again for the image's aspect); cameras without
     // a far plane get one just behind the scene.

@@ -282,9 +282,12 @@ struct Scene {
     std::vector<Texture> textures;
     std::vector<Instance> instances;
     std::vector<Light> lights{Light{}};  // the default: one directional key light
-    glm::vec3 ambient{0.12f};            // stands in for image-based lighting (a later issue)
-    Camera camera;                       // the camera a render uses
-    std::vector<Camera> cameras;         // cameras the file defines (glTF), for --camera N
+    // `lights` is a stand-in the loader added because the file has none (glTF): image-based
+    // lighting replaces it, as glTF viewers light such a file by their environment alone.
+    bool stand_in_lights = false;
+    glm::vec3 ambient{0.12f};     // stands in for image-based lighting (a later issue)
+    Camera camera;                // the camera a render uses
+    std::vector<Camera> cameras;  // cameras the file defines (glTF), for --camera N
     glm::vec4 background{0.05f, 0.055f, 0.07f, 1.0f};  // linear
     // The files the scene was read from (a glTF file, its buffers and images; empty for
     // built-in scenes), so that callers can refuse to write over an input.

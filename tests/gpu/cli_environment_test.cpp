@@ -190,3 +190,50 @@ TEST_F(Cli, LookAtNearerThanTheAutomaticCameraDoesNotClipTheModel) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// Image-based lighting from the command line: on by default for a glTF, prefiltered once
+// and then read from the cache ($TEXEL_CACHE_DIR), --ibl off leaving it all out, and bad
+// values refused as usage errors.
+TEST_F(Cli, IblIsPrefilteredOnceThenCachedAndCanBeTurnedOff) {
+    const std::string gltf = write_scene(m_dir, "base_color").string();
+    const fs::path cache = m_dir / "cache";
+    fs::remove_all(cache);
+    const std::string env = "TEXEL_CACHE_DIR='" + cache.string() + "'";
+    ProcessResult r =
+        texel({"render", gltf, "-o", out("ibl.png"), "--size", "64x64", "--stats"}, env);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\nprefilter: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" ms\n", r.out.find("\nprefilter: ")), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("ibl: environment builtin:studio"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("HAVE_IBL"), std::string::npos);
+    r = texel({"render", gltf, "-o", out("ibl2.png"), "--size", "64x64", "--stats"}, env);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\nprefilter: cached\n"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("prefilter.comp"), std::string::npos) << "no prefilter pass on a hit";
+    EXPECT_TRUE(*image::load_image(out("ibl.png")) == *image::load_image(out("ibl2.png")));
+
+    r = texel({"render", gltf, "-o", out("off.png"), "--size", "64x64", "--stats", "--ibl", "off"},
+              env);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.find("prefilter"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("HAVE_IBL"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("environment.comp"), std::string::npos) << "no cube made";
+
+    // A different sample count is another cache entry.
+    r = texel(
+        {"render", gltf, "-o", out("s16.png"), "--size", "64x64", "--stats", "--ibl-samples", "16"},
+        env);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find(" ms\n", r.out.find("\nprefilter: ")), std::string::npos) << r.out;
+
+    expect_render_failure({gltf, "--ibl", "maybe"}, "--ibl", 2);
+    expect_render_failure({gltf, "--ibl-samples", "0"}, "--ibl-samples", 2);
+    expect_render_failure({gltf, "--ibl-size", "3"}, "--ibl-size", 2);
+    expect_render_failure({gltf, "--ibl-clamp", "-1"}, "--ibl-clamp", 2);
+}
+
+}  // namespace
+}  // namespace texel::test

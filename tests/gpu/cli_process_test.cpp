@@ -515,7 +515,9 @@ TEST_F(Cli, StatsNameEachPipelineAndTheBlendedDraws) {
     EXPECT_NE(r.out.find("  pipeline: BASE_COLOR_TEXTURE|PBR|ALPHA_MASK|IBL\n"), std::string::npos)
         << r.out;
     EXPECT_NE(r.out.find("draws: 4 (2 blended)"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("lights: 1"), std::string::npos) << r.out;
+    // The file has no lights: the loader's stand-in key light is off under image-based light.
+    EXPECT_NE(r.out.find("lights: 0"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("stand-in key light is off"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("NORMAL_MAP"), std::string::npos)
         << "no normal-mapping variant without normal maps";
 }

@@ -220,7 +220,8 @@ TEST(CliJobs, EnvironmentKeysMapToTheirOptions) {
         {"scene": "builtin:room", "output": "a.png", "environment": "sky.hdr",
          "environment-size": 128, "environment-rotation": 90, "environment-intensity": 2.5,
          "cube-seams": "off", "material": "mirror", "chrome": 0.75, "env-method": "traced",
-         "env-proxy": "box:-1,-1,-1,1,1,1", "trace-samples": 3},
+         "env-proxy": "box:-1,-1,-1,1,1,1", "trace-samples": 3, "ibl": "off",
+         "ibl-samples": 64, "ibl-size": 32, "ibl-clamp": 16},
         {"scene": "builtin:room", "output": "b.png", "environment-size": 99999},
         {"scene": "builtin:room", "output": "c.png", "chrome": "shiny"}
     ])");
@@ -237,6 +238,10 @@ TEST(CliJobs, EnvironmentKeysMapToTheirOptions) {
     EXPECT_EQ(a->env_method, "traced");
     EXPECT_EQ(a->env_proxy, "box:-1,-1,-1,1,1,1");
     EXPECT_EQ(a->trace_samples, 3u);
+    EXPECT_EQ(a->ibl, "off");
+    EXPECT_EQ(a->ibl_samples, 64u);
+    EXPECT_EQ(a->ibl_size, 32u);
+    EXPECT_FLOAT_EQ(a->ibl_clamp, 16.0f);
     EXPECT_FALSE((*jobs)[1].options.ok());
     EXPECT_FALSE((*jobs)[2].options.ok());
 }
