@@ -32,6 +32,8 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureTessFractional, "TESS_FRACTIONAL"},
     {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
     {kFeatureIbl, "IBL"},
+    {kFeatureParallaxDepth, "PARALLAX_DEPTH"},
+    {kFeatureParallaxClip, "PARALLAX_CLIP"},
     {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
     {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
     {kFeatureViewNormal, "VIEW_NORMAL"},
@@ -157,9 +159,20 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
         (view == DebugView::None || surface_view)) {
         f |= kFeatureHeight | surface_bits(material.surface);
-        if (material.parallax_shadows && material.surface >= scene::Surface::ParallaxOffset &&
-            material.surface <= scene::Surface::Relief) {
+        const bool parallax = material.surface >= scene::Surface::ParallaxOffset &&
+                              material.surface <= scene::Surface::Relief;
+        if (material.parallax_shadows && parallax) {
             f |= kFeatureParallaxShadows;
+        }
+        if (material.parallax_depth && parallax) {
+            f |= kFeatureParallaxDepth;
+            const scene::Sampler& hs = scene.textures[material.height_texture].sampler;
+            auto clamped = [](scene::Wrap w) {
+                return w == scene::Wrap::ClampToEdge || w == scene::Wrap::ClampToBorder;
+            };
+            if (clamped(hs.wrap_s) && clamped(hs.wrap_t)) {
+                f |= kFeatureParallaxClip;
+            }
         }
         if (material.surface == scene::Surface::Displacement) {
             f |= kFeatureDisplacement | (material.tess_fractional ? kFeatureTessFractional : 0);

@@ -66,6 +66,10 @@ enum MaterialFeature : std::uint64_t {
     // (RenderSettings::ibl; set 3, shaders/include/ibl.glsl). Added per render, not by the
     // material.
     kFeatureIbl = 1ull << 42,
+    // Per-pixel displacement (Material::parallax_depth): gl_FragDepth from the parallax hit;
+    // PARALLAX_CLIP: discard rays that leave the clamped height texture's square.
+    kFeatureParallaxDepth = 1ull << 43,
+    kFeatureParallaxClip = 1ull << 44,
 };
 // Debug views replace shading: they take no image-based light.
 inline constexpr FeatureMask kViewFeatures = kFeatureMipLevelView | kFeatureViewBaseColor |

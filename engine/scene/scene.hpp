@@ -189,6 +189,11 @@ struct Material {
     // The parallax modes' height field shadows itself from every light (16 steps towards
     // the light from the point the view ray found).
     bool parallax_shadows = false;
+    // Per-pixel displacement (the parallax modes): the fragment's depth is that of the point
+    // the view ray found below the surface (gl_FragDepth), so the height field meets other
+    // geometry where true geometry would; with a clamped height texture, rays that leave its
+    // [0, 1] square are discarded, so the outline follows the field at the edges.
+    bool parallax_depth = false;
     // Displacement: pixels per tessellated edge segment, the most segments per edge, and
     // fractional odd spacing instead of equal spacing.
     float tess_pixels = 8.0f;

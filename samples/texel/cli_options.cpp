@@ -311,6 +311,10 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--parallax-refine", r.parallax_refine,
                      "relief: binary refinement steps after the search (default 5)")
         ->check(CLI::Range(0u, 32u));
+    render->add_flag("--parallax-depth", r.parallax_depth,
+                     "parallax modes: per-pixel displacement: each pixel's depth is that of the "
+                     "point its ray found below the surface, so the relief meets other geometry "
+                     "correctly; with a clamped height texture, rays leaving it are discarded");
     render->add_flag("--parallax-shadows", r.parallax_shadows,
                      "parallax modes: the height field shadows itself from each light");
     render

@@ -117,6 +117,7 @@ struct RenderOptions {
     std::optional<std::uint32_t> parallax_refine;  // relief's binary steps
     std::string normal_filter = "none";            // none | toksvig
     bool parallax_shadows = false;
+    bool parallax_depth = false;
     std::optional<float> tess_pixels;  // displacement
     std::optional<std::uint32_t> tess_max_level;
     std::string tess_spacing;  // "" | equal | fractional

@@ -119,11 +119,11 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             o.tess_max_level = value.get<std::uint32_t>();
         } else if (key == "tess-spacing") {
             s = text(o.tess_spacing);
-        } else if (key == "parallax-shadows") {
+        } else if (key == "parallax-shadows" || key == "parallax-depth") {
             if (!value.is_boolean()) {
                 return bad(key, "true or false");
             }
-            o.parallax_shadows = value.get<bool>();
+            (key == "parallax-shadows" ? o.parallax_shadows : o.parallax_depth) = value.get<bool>();
         } else if (key == "normal-filter") {
             s = text(o.normal_filter);
         } else if (key == "surface") {

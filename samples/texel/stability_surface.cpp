@@ -63,6 +63,23 @@ std::vector<StabilityCase> surface_stability_cases() {
                  s.camera.fov_y_deg = 10.0f;
              });
          }},
+        {"surface/parallax-depth-grazing-89.9",
+         "per-pixel displacement (the hit's depth written, clamped field clipped) at 89.9 degrees",
+         unit, 65504.0, why,
+         [](StabilityEnv& e) {
+             return every_mode(e, [](scene::Scene& s) {
+                 const float a = glm::radians(89.9f);
+                 s.camera.pose = {
+                     {0.0f, 0.05f, 0.0f}, {std::tan(a) * 0.05f, 0.0f, 0.0f}, {0, 1, 0}};
+                 s.camera.fov_y_deg = 10.0f;
+                 for (scene::Material& m : s.materials) {
+                     m.parallax_depth = true;
+                 }
+                 for (scene::Texture& t : s.textures) {
+                     t.sampler.wrap_s = t.sampler.wrap_t = scene::Wrap::ClampToEdge;
+                 }
+             });
+         }},
         {"surface/height-scale-0", "height scale 0 (the parallax offset's numerator vanishes)",
          unit, 65504.0, why,
          [](StabilityEnv& e) {

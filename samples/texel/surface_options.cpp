@@ -37,11 +37,14 @@ Result<SurfacePlan> plan_surface(const RenderOptions& o) {
     plan.tess_max_level = o.tess_max_level;
     plan.fractional = o.tess_spacing == "fractional";
     plan.shadows = o.parallax_shadows;
-    if (plan.shadows && (!plan.surface || *plan.surface < scene::Surface::ParallaxOffset ||
-                         *plan.surface > scene::Surface::Relief)) {
+    plan.depth = o.parallax_depth;
+    const bool parallax = plan.surface && *plan.surface >= scene::Surface::ParallaxOffset &&
+                          *plan.surface <= scene::Surface::Relief;
+    if ((plan.shadows || plan.depth) && !parallax) {
         return make_error(ErrorCode::InvalidArgument,
-                          "--parallax-shadows needs --surface parallax-offset, parallax-limited, "
-                          "steep, occlusion or relief");
+                          std::string(plan.shadows ? "--parallax-shadows" : "--parallax-depth") +
+                              " needs --surface parallax-offset, parallax-limited, steep, "
+                              "occlusion or relief");
     }
     if ((o.tess_pixels || o.tess_max_level || !o.tess_spacing.empty()) &&
         (!plan.surface || *plan.surface != scene::Surface::Displacement)) {
@@ -73,7 +76,8 @@ std::string surface_scene_key(const RenderOptions& o) {
         << o.tess_pixels.value_or(0.0f) << '\n'
         << o.tess_max_level.value_or(0) << '\n'
         << o.tess_spacing << '\n'
-        << o.parallax_shadows;
+        << o.parallax_shadows << '\n'
+        << o.parallax_depth;
     return key.str();
 }
 
@@ -126,6 +130,7 @@ Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
         }
         m.tess_fractional = plan.fractional;
         m.parallax_shadows = plan.shadows;
+        m.parallax_depth = plan.depth;
         any = any || m.height_texture >= 0;
     }
     if (*plan.surface != scene::Surface::Flat && !any) {

@@ -23,6 +23,7 @@ struct SurfacePlan {
     std::optional<std::uint32_t> tess_max_level;
     bool fractional = false;
     bool shadows = false;  // --parallax-shadows
+    bool depth = false;    // --parallax-depth
 };
 
 Result<scene::Surface> parse_surface(const std::string& name);

@@ -163,8 +163,22 @@ void main() {
 #if SURFACE != SURFACE_BUMP && SURFACE != SURFACE_DISPLACEMENT
     {
         vec2 uv0 = slot_uv(kSlotBaseColor);
-        vec2 moved = parallax_uv(uv0, -view_ray(gl_FragCoord.xy), surface);
+        vec3 to_eye = -view_ray(gl_FragCoord.xy);
+        vec2 moved = parallax_uv(uv0, to_eye, surface);
         g_uv = v_uv + (moved - uv0);  // the same shift for every slot's coordinates
+#ifdef HAVE_PARALLAX_DEPTH
+        // Per-pixel displacement: the view ray continues below the surface to the depth
+        // the search found (along the geometric normal), and that point's depth is the
+        // fragment's, so the field meets other geometry where true geometry would.
+        float along = g_parallax_depth / max(dot(to_eye, surface.n), 1e-3);
+        vec4 clip = frame.view_proj * vec4(v_world - to_eye * along, 1.0);
+        gl_FragDepth = clamp(clip.z / clip.w, 0.0, 1.0);
+#ifdef HAVE_PARALLAX_CLIP
+        if (any(lessThan(moved, vec2(0.0))) || any(greaterThan(moved, vec2(1.0)))) {
+            discard;  // the ray left the field's square through its side: the outline
+        }
+#endif
+#endif
     }
 #define LIGHT_SHADOW(l) parallax_light(slot_uv(kSlotBaseColor), l, surface)
 #endif

@@ -8,7 +8,9 @@
 //   taken there.
 // Height h (R channel, 0..1) lies material.surface.x * (1 - h) below the geometric
 // surface. Moved coordinates follow the texture's wrap mode at tile edges; silhouettes
-// keep the geometry's outline (nothing is discarded).
+// keep the geometry's outline (nothing is discarded) unless per-pixel displacement
+// (HAVE_PARALLAX_DEPTH) writes the hit's depth and, for a clamped height texture
+// (HAVE_PARALLAX_CLIP), discards rays that leave its [0, 1] square.
 #ifndef TEXEL_SURFACE_GLSL
 #define TEXEL_SURFACE_GLSL
 
@@ -90,6 +92,10 @@ vec3 view_in_texture(vec3 v, SurfaceFrame f) {
                 side * dot(v, big_n) * inversesqrt(len2));
 }
 
+// The depth below the top (world units, along the geometric normal) at which parallax_uv's
+// ray met the field: per-pixel displacement writes the depth of that point.
+float g_parallax_depth = 0.0;
+
 // The coordinates the view ray through this pixel meets the height field at.
 vec2 parallax_uv(vec2 uv, vec3 v, SurfaceFrame f) {
     float scale = material.surface.x;
@@ -98,10 +104,12 @@ vec2 parallax_uv(vec2 uv, vec3 v, SurfaceFrame f) {
     float vz = max(t.z, 1e-3);
     vec2 per_depth = -t.xy / vz;
 #if SURFACE == SURFACE_PARALLAX_OFFSET
-    return uv + per_depth * scale * (1.0 - height_at(uv, f));
+    g_parallax_depth = scale * (1.0 - height_at(uv, f));
+    return uv + per_depth * g_parallax_depth;
 #elif SURFACE == SURFACE_PARALLAX_LIMITED
     // Offset limiting: the shift is h V.xy, not h V.xy / V.z.
-    return uv - t.xy * scale * (1.0 - height_at(uv, f));
+    g_parallax_depth = scale * (1.0 - height_at(uv, f));
+    return uv - t.xy * g_parallax_depth;
 #else
     // Steps adapted to the view angle: the minimum head-on, the maximum at grazing.
     float steps = floor(mix(material.surface.z, material.surface.y, clamp(vz, 0.0, 1.0)) + 0.5);
@@ -124,14 +132,17 @@ vec2 parallax_uv(vec2 uv, vec3 v, SurfaceFrame f) {
         gap_prev = gap;
     }
     if (!hit || scale <= 0.0) {
-        return uv + per_depth * (hit ? t_hit : scale);
+        g_parallax_depth = hit ? t_hit : scale;
+        return uv + per_depth * g_parallax_depth;
     }
 #if SURFACE == SURFACE_STEEP
+    g_parallax_depth = t_hit;
     return uv + per_depth * t_hit;
 #elif SURFACE == SURFACE_OCCLUSION
     // The crossing of the ray and the field, linear between the last two steps.
     float w = gap_hit / max(gap_hit - gap_prev, 1e-12);
-    return uv + per_depth * mix(t_hit, t_prev, w);
+    g_parallax_depth = mix(t_hit, t_prev, w);
+    return uv + per_depth * g_parallax_depth;
 #else
     // Relief: binary refinement between the last step above and the first below.
     float lo = t_prev;
@@ -144,6 +155,7 @@ vec2 parallax_uv(vec2 uv, vec3 v, SurfaceFrame f) {
             lo = mid;
         }
     }
+    g_parallax_depth = hi;
     return uv + per_depth * hi;
 #endif
 #endif

@@ -7,6 +7,8 @@
 
 #include <cmath>
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "gpu/gpu_fixture.hpp"
 #include "image/height_to_normal.hpp"
 #include "image/image_diff.hpp"
@@ -218,6 +220,88 @@ TEST_F(GpuTest, ParallaxShadowsDarkenOnlyWhereTheFieldStandsInTheLight) {
     auto flat = m_renderer->render(s, settings);
     ASSERT_TRUE(flat_shadowed.ok() && flat.ok());
     EXPECT_LT(image::rmse_rgb(flat_shadowed->hdr, flat->hdr), 1e-4);
+}
+
+// Per-pixel displacement: a red quad halfway down the tiles' grooves shows through them
+// where the true (CPU-displaced) field lets it, because relief mapping now writes the depth
+// of the point its ray found; without it the relief is drawn at the polygon's depth and
+// hides the red quad everywhere.
+TEST_F(GpuTest, ParallaxDepthLetsGeometryShowThroughTheGroovesLikeTrueGeometry) {
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    const float scale = 0.12f;
+    auto with_red_quad = [&](scene::Scene s) {
+        s.meshes.push_back(scene::make_quad(1.8f, {0, 0}, {1, 1}));  // inside the outline
+        scene::Material red;
+        red.unlit = true;
+        red.base_color = {1.0f, 0.0f, 0.0f, 1.0f};
+        s.materials.push_back(red);
+        s.instances.push_back({static_cast<int>(s.meshes.size()) - 1,
+                               static_cast<int>(s.materials.size()) - 1,
+                               glm::translate(glm::mat4(1.0f), {0.0f, -0.5f * scale, 0.0f})});
+        return s;
+    };
+    auto red_fraction = [](const image::Image& hdr) {
+        std::uint64_t red = 0;
+        for (std::uint32_t y = 0; y < hdr.height(); ++y) {
+            for (std::uint32_t x = 0; x < hdr.width(); ++x) {
+                red +=
+                    hdr.get(x, y, 0) > 0.9f && hdr.get(x, y, 1) < 0.05f && hdr.get(x, y, 2) < 0.05f;
+            }
+        }
+        return static_cast<double>(red) / (hdr.width() * hdr.height());
+    };
+    render::RenderSettings settings = settings_256();
+    scene::Scene relief = with_red_quad(quad_scene(tiles, scale));
+    relief.materials[0].surface = scene::Surface::Relief;
+    auto flat = m_renderer->render(relief, settings);
+    relief.materials[0].parallax_depth = true;
+    auto deep = m_renderer->render(relief, settings);
+    scene::Scene truth = quad_scene(tiles, scale);
+    truth.meshes[0] = scene::displaced_quad(tiles, scale, 257);
+    truth.materials[0].height_texture = -1;
+    auto reference = m_renderer->render(with_red_quad(truth), settings);
+    ASSERT_TRUE(flat.ok() && deep.ok() && reference.ok())
+        << (deep.ok() ? "" : deep.error().message);
+    expect_finite(deep->hdr);
+    const double f_flat = red_fraction(flat->hdr), f_deep = red_fraction(deep->hdr),
+                 f_true = red_fraction(reference->hdr);
+    std::printf("  red pixels: %.4f without depth, %.4f with, %.4f true geometry\n", f_flat, f_deep,
+                f_true);
+    EXPECT_LT(f_flat, 0.1 * f_true);
+    EXPECT_GT(f_true, 0.02);
+    EXPECT_NEAR(f_deep, f_true, 0.25 * f_true);
+}
+
+// With a clamped height texture, rays that leave the field's square through its side are
+// discarded: the relief's outline recedes from the polygon's where the field is low at the
+// border (the tiles' grooves), as true geometry's does. A repeating texture keeps the
+// polygon's outline (the ray reads the next tile).
+TEST_F(GpuTest, ParallaxDepthClipsTheOutlineOfAClampedField) {
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    scene::Scene s = quad_scene(tiles, 0.12f);
+    s.materials[0].surface = scene::Surface::Relief;
+    s.materials[0].parallax_depth = true;
+    s.background = {0.0f, 0.0f, 0.0f, 1.0f};
+    render::RenderSettings settings = settings_256();
+    auto count_background = [](const image::Image& hdr) {
+        std::uint64_t n = 0;
+        for (std::uint32_t y = 0; y < hdr.height(); ++y) {
+            for (std::uint32_t x = 0; x < hdr.width(); ++x) {
+                n += hdr.get(x, y, 0) == 0.0f && hdr.get(x, y, 1) == 0.0f &&
+                     hdr.get(x, y, 2) == 0.0f;
+            }
+        }
+        return n;
+    };
+    auto repeat = m_renderer->render(s, settings);
+    s.textures[0].sampler.wrap_s = s.textures[0].sampler.wrap_t = scene::Wrap::ClampToEdge;
+    auto clamped = m_renderer->render(s, settings);
+    ASSERT_TRUE(repeat.ok() && clamped.ok()) << (clamped.ok() ? "" : clamped.error().message);
+    expect_finite(clamped->hdr);
+    const std::uint64_t a = count_background(repeat->hdr), b = count_background(clamped->hdr);
+    std::printf("  background pixels: %llu repeating, %llu clamped\n",
+                static_cast<unsigned long long>(a), static_cast<unsigned long long>(b));
+    EXPECT_GT(b, a + 100) << "rays leaving the clamped field are discarded";
 }
 
 std::uint64_t magenta_inside(const image::Image& shape, const image::Image& img) {
