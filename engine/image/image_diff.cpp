@@ -90,6 +90,34 @@ Image difference_image(const Image& a, const Image& b, float gain) {
     return out;
 }
 
+std::uint64_t background_inside(const Image& shape, const Image& img, const float rgb[3]) {
+    auto is_background = [&](const Image& i, std::int64_t x, std::int64_t y) {
+        if (x < 0 || y < 0 || x >= i.width() || y >= i.height()) {
+            return true;
+        }
+        const auto ux = static_cast<std::uint32_t>(x), uy = static_cast<std::uint32_t>(y);
+        for (std::uint32_t c = 0; c < 3; ++c) {
+            if (std::fabs(i.get(ux, uy, c) - rgb[c]) > 0.01f) {
+                return false;
+            }
+        }
+        return true;
+    };
+    std::uint64_t n = 0;
+    for (std::int64_t y = 0; y < img.height(); ++y) {
+        for (std::int64_t x = 0; x < img.width(); ++x) {
+            bool inside = true;
+            for (int dy = -1; dy <= 1 && inside; ++dy) {
+                for (int dx = -1; dx <= 1 && inside; ++dx) {
+                    inside = !is_background(shape, x + dx, y + dy);
+                }
+            }
+            n += inside && is_background(img, x, y);
+        }
+    }
+    return n;
+}
+
 double rmse_rgb(const Image& a, const Image& b) {
     double sum = 0.0;
     for (std::uint32_t y = 0; y < a.height(); ++y) {

@@ -2,6 +2,8 @@
 // Image comparison in the manner of OpenImageIO's idiff (ImageBufAlgo::compare).
 // Values are compared as stored floats: U8 images as [0, 1], so 1/255 is one code value.
 
+#include <cstdint>
+
 #include "core/result.hpp"
 #include "image/image.hpp"
 
@@ -36,6 +38,11 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
 // returns (linear for float images): the error measure of the environment and surface
 // comparisons against their references.
 double rmse_rgb(const Image& a, const Image& b);
+
+// Cracks: the pixels of `img` showing the background colour `rgb` (within 1/100) inside an
+// object's outline, which `shape` (the same view of the object undisplaced, against the
+// same background) gives: pixels whose whole 3x3 neighbourhood in `shape` is not background.
+std::uint64_t background_inside(const Image& shape, const Image& img, const float rgb[3]);
 
 // |a - b| per channel scaled by `gain` and clamped, as an 8-bit image, for looking at;
 // a channel that is NaN or infinite in either image shows at full scale.

@@ -14,6 +14,7 @@
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
 #include "math/surface_detail.hpp"
+#include "scene/builtin_scenes.hpp"
 #include "scene/displacement.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
@@ -57,6 +58,9 @@ struct Row {
     double uv_mean = -1.0, uv_p95 = -1.0;  // texels; -1: not a parallax mode
     double angle_mean = 0.0, angle_p95 = 0.0, angle_max = 0.0;
     double gpu_ms = 0.0;
+    // Displacement: background pixels inside a displaced builtin:cube's outline (its 12
+    // edges are UV seams and hard edges); -1 for the other modes.
+    std::int64_t cracks = -1;
 };
 
 int fail(const Error& e) {
@@ -130,6 +134,20 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         }
     }
 
+    // The cube the crack counts use, undisplaced, against magenta.
+    const float magenta[3] = {1.0f, 0.0f, 1.0f};
+    auto cube = scene::make_builtin_scene("cube");
+    if (!cube) {
+        return fail(cube.error());
+    }
+    render::RenderSettings crack_settings;
+    crack_settings.width = crack_settings.height = n;
+    crack_settings.background = glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);
+    auto cube_shape = renderer.render(*cube, crack_settings);
+    if (!cube_shape) {
+        return fail(cube_shape.error());
+    }
+
     std::vector<Row> rows;
     std::map<std::pair<float, float>, image::Image> references;
     for (std::size_t si = 0; si < settings.size(); ++si) {
@@ -179,6 +197,19 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
             gpu.push_back(again->stats.scene_gpu_ms.value_or(0.0));
         }
         row.gpu_ms = percentile(gpu, 0.5);
+        if (st.mode == scene::Surface::Displacement) {
+            scene::Scene c = *cube;
+            c.materials[0].surface = scene::Surface::Displacement;
+            c.materials[0].height_scale = 0.1f;
+            c.materials[0].tess_pixels = static_cast<float>(st.value);
+            c.materials[0].tess_max_level = 64;
+            auto displaced = renderer.render(c, crack_settings);
+            if (!displaced) {
+                return fail(displaced.error());
+            }
+            row.cracks = static_cast<std::int64_t>(
+                image::background_inside(cube_shape->ldr, displaced->ldr, magenta));
+        }
         // Hit coordinates and normals, per pixel on the quad.
         render::RenderSettings dv = rs;
         dv.background = glm::vec4(0.0f);
@@ -271,9 +302,9 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
 
     std::ostringstream csv;
     csv << "mode,knob,value,rmse,hit_uv_mean_texels,hit_uv_p95_texels,normal_deg_mean,"
-           "normal_deg_p95,normal_deg_max,gpu_ms\n";
-    std::printf("%-17s %-18s %7s %8s %8s %8s %7s %7s %7s %7s\n", "mode", "knob", "value", "rmse",
-                "uv_mean", "uv_p95", "n_mean", "n_p95", "n_max", "gpu_ms");
+           "normal_deg_p95,normal_deg_max,gpu_ms,cracks\n";
+    std::printf("%-17s %-18s %7s %8s %8s %8s %7s %7s %7s %7s %6s\n", "mode", "knob", "value",
+                "rmse", "uv_mean", "uv_p95", "n_mean", "n_p95", "n_max", "gpu_ms", "cracks");
     image::PlotSpec plot;
     plot.title = "surface detail: error against the displaced mesh vs GPU time";
     plot.x_label = "scene pass, median GPU ms (log scale)";
@@ -285,13 +316,15 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
                                 {0.1f, 0.6f, 0.7f}};
     for (const Row& r : rows) {
         char line[512];
-        std::snprintf(line, sizeof line, "%s,%s,%g,%.5f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f\n",
+        std::snprintf(line, sizeof line, "%s,%s,%g,%.5f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%lld\n",
                       r.mode.c_str(), r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95,
-                      r.angle_mean, r.angle_p95, r.angle_max, r.gpu_ms);
+                      r.angle_mean, r.angle_p95, r.angle_max, r.gpu_ms,
+                      static_cast<long long>(r.cracks));
         csv << line;
-        std::printf("%-17s %-18s %7g %8.5f %8.3f %8.3f %7.2f %7.2f %7.2f %7.2f\n", r.mode.c_str(),
-                    r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95, r.angle_mean, r.angle_p95,
-                    r.angle_max, r.gpu_ms);
+        std::printf("%-17s %-18s %7g %8.5f %8.3f %8.3f %7.2f %7.2f %7.2f %7.2f %6lld\n",
+                    r.mode.c_str(), r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95,
+                    r.angle_mean, r.angle_p95, r.angle_max, r.gpu_ms,
+                    static_cast<long long>(r.cracks));
         if (r.knob == "-" || r.knob == "steps" || r.knob == "tess pixels") {
             image::PlotSeries& ps = series[r.mode];
             if (ps.name.empty()) {

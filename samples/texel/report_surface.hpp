@@ -9,12 +9,13 @@
 //           (math::parallax_hit on the bilinear field): mean and p95 in texels;
 //   normal  for every mode, the shading normal (the ShadingNormal view) against the
 //           field's analytic normal at the same coordinates: mean, p95 and max degrees;
-//   time    the median GPU time of the scene pass.
+//   time    the median GPU time of the scene pass;
+//   cracks  for displacement, the background pixels inside a displaced builtin:cube's
+//           outline against magenta at the same pixels per segment (the cube's 12 edges
+//           are UV seams and hard edges; the quad's only seams are its border).
 // Sweeps: steps 4..128 (steep, occlusion, relief), relief refinement 0..8, displacement's
-// pixels per tessellated segment 32..2, height scale, view angle 0..85 degrees. (The
-// quad's edges are its only seams and it is seen from above: displacement's crack count is
-// measured by the GPU tests on a cube instead.) DIR/surface.csv and DIR/surface.png (RMSE against
-// GPU time).
+// pixels per tessellated segment 32..2, height scale, view angle 0..85 degrees.
+// DIR/surface.csv and DIR/surface.png (RMSE against GPU time).
 
 #include <cstdint>
 #include <filesystem>

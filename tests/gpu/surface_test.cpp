@@ -305,26 +305,8 @@ TEST_F(GpuTest, ParallaxDepthClipsTheOutlineOfAClampedField) {
 }
 
 std::uint64_t magenta_inside(const image::Image& shape, const image::Image& img) {
-    auto magenta = [](const image::Image& i, std::int64_t x, std::int64_t y) {
-        if (x < 0 || y < 0 || x >= i.width() || y >= i.height()) {
-            return true;
-        }
-        const auto ux = static_cast<std::uint32_t>(x), uy = static_cast<std::uint32_t>(y);
-        return i.get(ux, uy, 0) > 0.99f && i.get(ux, uy, 1) < 0.01f && i.get(ux, uy, 2) > 0.99f;
-    };
-    std::uint64_t n = 0;
-    for (std::int64_t y = 0; y < img.height(); ++y) {
-        for (std::int64_t x = 0; x < img.width(); ++x) {
-            bool inside = true;
-            for (int dy = -1; dy <= 1 && inside; ++dy) {
-                for (int dx = -1; dx <= 1 && inside; ++dx) {
-                    inside = !magenta(shape, x + dx, y + dy);
-                }
-            }
-            n += inside && magenta(img, x, y);
-        }
-    }
-    return n;
+    const float magenta[3] = {1.0f, 0.0f, 1.0f};
+    return image::background_inside(shape, img, magenta);
 }
 
 TEST_F(GpuTest, DisplacedCubeHasNoCracksAtItsSeams) {
