@@ -6,7 +6,7 @@ texel_add_library(core
 
 texel_add_library(math
   SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp math/surface_detail.cpp math/ibl_math.cpp
-  DEPS texel::core glm::glm)
+  DEPS texel::core glm::glm Threads::Threads)
 
 texel_add_library(image
   SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp
