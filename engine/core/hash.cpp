@@ -1,6 +1,7 @@
 #include "core/hash.hpp"
 
 #include <cstdio>
+#include <cstring>
 
 namespace texel {
 
@@ -10,6 +11,21 @@ void Hasher::bytes(const void* data, std::size_t size) {
         m_state ^= p[i];
         m_state *= 0x100000001b3ull;
     }
+}
+
+void Hasher::words(const void* data, std::size_t size) {
+    const std::uint64_t n = size;
+    bytes(&n, sizeof n);
+    const auto* p = static_cast<const unsigned char*>(data);
+    std::size_t i = 0;
+    for (; i + 8 <= size; i += 8) {
+        std::uint64_t w;
+        std::memcpy(&w, p + i, 8);
+        m_state ^= w;
+        m_state *= 0x100000001b3ull;
+        m_state ^= m_state >> 29;  // fold the high bits down, which the multiply never reaches
+    }
+    bytes(p + i, size - i);
 }
 
 void Hasher::string(std::string_view s) {

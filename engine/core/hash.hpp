@@ -15,6 +15,9 @@ class Hasher {
 public:
     void bytes(const void* data, std::size_t size);
     void string(std::string_view s);  // length-prefixed, so ("ab","c") != ("a","bc")
+    // Bulk data (pixels): eight bytes per step, about 8x faster than bytes() and a different
+    // digest for the same bytes (length-prefixed; a tail shorter than eight goes bytewise).
+    void words(const void* data, std::size_t size);
     template <typename T>
     void value(const T& v) {
         static_assert(std::has_unique_object_representations_v<T>,

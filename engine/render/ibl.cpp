@@ -15,7 +15,7 @@ namespace texel::render {
 namespace {
 
 constexpr char kMagic[8] = {'t', 'e', 'x', 'e', 'l', 'I', 'B', 'L'};
-constexpr std::uint32_t kVersion = 2;  // bump when the prefilter, the table or the format change
+constexpr std::uint32_t kVersion = 3;  // bump when the prefilter, the table or the format change
 enum : std::uint32_t { kKindPrefilter = 1, kKindBrdf = 2 };
 
 class Writer {
@@ -108,7 +108,7 @@ void hash_image(Hasher& h, const image::Image& img) {
     h.value(img.height());
     h.value(img.channels());
     h.value(static_cast<std::uint32_t>(img.type()));
-    h.bytes(img.data(), img.size_bytes());
+    h.words(img.data(), img.size_bytes());
 }
 
 }  // namespace

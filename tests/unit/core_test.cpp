@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <set>
 
 #include "core/hash.hpp"
@@ -23,6 +25,30 @@ TEST(Hash, StringsAreLengthPrefixed) {
     b.string("a");
     b.string("bc");
     EXPECT_NE(a.digest(), b.digest());
+}
+
+// Pixel hashing eight bytes at a time: equal data, equal digests; any one bit changed
+// anywhere (the high bits of a word, the tail) or another length, another digest.
+TEST(Hash, WordsSeeEveryBitAndTheLength) {
+    std::vector<unsigned char> data(37);
+    for (std::size_t i = 0; i < data.size(); ++i) {
+        data[i] = static_cast<unsigned char>(i * 7 + 3);
+    }
+    auto digest = [](const std::vector<unsigned char>& d, std::size_t n) {
+        Hasher h;
+        h.words(d.data(), n);
+        return h.digest();
+    };
+    const std::uint64_t base = digest(data, data.size());
+    EXPECT_EQ(base, digest(data, data.size()));
+    EXPECT_NE(base, digest(data, data.size() - 1));
+    for (std::size_t i = 0; i < data.size(); ++i) {
+        for (int bit : {0, 7}) {
+            std::vector<unsigned char> changed = data;
+            changed[i] ^= static_cast<unsigned char>(1u << bit);
+            EXPECT_NE(digest(changed, changed.size()), base) << "byte " << i << " bit " << bit;
+        }
+    }
 }
 
 TEST(Hash, HexIsSixteenDigits) {
