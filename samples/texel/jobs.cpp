@@ -5,8 +5,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -379,6 +381,7 @@ private:
 
     samples::SessionOptions m_session_options;
     std::unique_ptr<samples::RenderSession> m_session;
+    std::optional<Error> m_session_error;  // creation failed: every job reports it
     std::map<std::string, std::unique_ptr<Loaded>> m_scenes;
     std::uint32_t m_uploads = 0;
 };
@@ -413,9 +416,15 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
 }
 
 Result<samples::RenderSession*> JobRunner::session() {
+    if (m_session_error) {
+        return *m_session_error;
+    }
     if (!m_session) {
         auto s = samples::RenderSession::create(m_session_options);
-        TEXEL_TRY(s);
+        if (!s) {
+            m_session_error = s.error();
+            return s.error();
+        }
         m_session = std::move(*s);
     }
     return m_session.get();
@@ -464,7 +473,16 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
             return run_failure(writable.error());
         }
     }
+    // The first job brings the device up while its scene loads (file parsing, image
+    // decoding): the two are independent. session() below then finds it made, or its error.
+    std::future<void> device_up;
+    if (!m_session && !m_session_error) {
+        device_up = std::async(std::launch::async, [this] { (void)session(); });
+    }
     auto loaded = load(job, &times->load_ms);
+    if (device_up.valid()) {
+        device_up.wait();
+    }
     if (!loaded) {
         return run_failure(loaded.error());
     }
