@@ -21,7 +21,70 @@ double luminance(glm::dvec3 c) {
     return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
 }
 
+// What lit the render, for --stats: the levels and their roughness, the clamp and what
+// it removed, the SH window.
+void describe(const IblData& data, const IblSettings& settings, std::vector<std::string>& lines) {
+    char buf[160];
+    double worst = 0.0;
+    for (double l : data.lost_fraction) {
+        worst = std::max(worst, l);
+    }
+    std::string roughness;
+    for (std::uint32_t level = 0; level < data.levels; ++level) {
+        char r[16];
+        std::snprintf(r, sizeof r, "%s%.3g", level ? ", " : "",
+                      static_cast<double>(prefilter_level_roughness(level, data.levels)));
+        roughness += r;
+    }
+    std::snprintf(buf, sizeof buf, "prefiltered cube %u^2, %u levels of roughness ", data.size,
+                  data.levels);
+    lines.push_back(buf + roughness + "; " + std::to_string(settings.samples) +
+                    " samples per texel");
+    if (data.clamp_luminance > 0.0) {
+        std::snprintf(buf, sizeof buf,
+                      "firefly clamp at luminance %.4g (%g x the mean %.4g): removed up to "
+                      "%.3g%% of a level's light",
+                      data.clamp_luminance, static_cast<double>(settings.clamp),
+                      data.mean_luminance, 100.0 * worst);
+    } else {
+        std::snprintf(buf, sizeof buf, "no firefly clamp (mean luminance %.4g)",
+                      data.mean_luminance);
+    }
+    lines.push_back(buf);
+    const std::array<double, 3> w = math::sh_window(data.window_strength);
+    std::snprintf(buf, sizeof buf,
+                  "irradiance: 9 spherical-harmonic coefficients, window strength %.3g (bands 1, "
+                  "%.3g, %.3g)",
+                  data.window_strength, w[1], w[2]);
+    lines.push_back(buf);
+}
+
 }  // namespace
+
+Status Renderer::Impl::ensure_brdf_table(const IblSettings& settings, RenderStats& stats) {
+    if (brdf_table) {
+        return ok_status();
+    }
+    const BrdfTableLoad load = load_brdf_table(settings.cache_dir);
+    image::Image table(load.table.size, load.table.size, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < load.table.size; ++y) {
+        for (std::uint32_t x = 0; x < load.table.size; ++x) {
+            const glm::vec2 ab = load.table.values[y * load.table.size + x];
+            table.set(x, y, 0, ab.x);
+            table.set(x, y, 1, ab.y);
+            table.set(x, y, 2, 0.0f);
+            table.set(x, y, 3, 1.0f);
+        }
+    }
+    auto t = vk::upload_texture(ctx, table.converted(image::PixelType::F16, 4),
+                                image::TexelFormat::Rgba16Float, false, "BRDF table");
+    TEXEL_TRY(t);
+    brdf_table = std::move(*t);
+    stats.ibl.push_back("BRDF table " + std::to_string(kBrdfTableSize) + "^2, " +
+                        std::to_string(kBrdfTableSamples) + " samples: " +
+                        (load.cached ? "cached, " : "computed, ") + ms_text(load.ms));
+    return ok_status();
+}
 
 bool Renderer::Impl::wants_ibl(const PreparedScene& p, const IblSettings& settings,
                                DebugView view) const {
@@ -68,27 +131,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         return p.ibl->set;
     }
 
-    // The BRDF table, once per renderer.
-    if (!brdf_table) {
-        const BrdfTableLoad load = load_brdf_table(settings.cache_dir);
-        image::Image table(load.table.size, load.table.size, 4, image::PixelType::F32);
-        for (std::uint32_t y = 0; y < load.table.size; ++y) {
-            for (std::uint32_t x = 0; x < load.table.size; ++x) {
-                const glm::vec2 ab = load.table.values[y * load.table.size + x];
-                table.set(x, y, 0, ab.x);
-                table.set(x, y, 1, ab.y);
-                table.set(x, y, 2, 0.0f);
-                table.set(x, y, 3, 1.0f);
-            }
-        }
-        auto t = vk::upload_texture(ctx, table.converted(image::PixelType::F16, 4),
-                                    image::TexelFormat::Rgba16Float, false, "BRDF table");
-        TEXEL_TRY(t);
-        brdf_table = std::move(*t);
-        stats.ibl.push_back("BRDF table " + std::to_string(kBrdfTableSize) + "^2, " +
-                            std::to_string(kBrdfTableSamples) + " samples: " +
-                            (load.cached ? "cached, " : "computed, ") + ms_text(load.ms));
-    }
+    TEXEL_TRY(ensure_brdf_table(settings, stats));
 
     Timer timer;
     IblState state;
@@ -159,43 +202,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         stats.prefilter = ms_text(timer.elapsed_ms());
         note_variants(maps(), stats);
     }
-    state.lost_fraction = data->lost_fraction;
-    state.clamp_luminance = data->clamp_luminance;
-    {
-        char buf[160];
-        double worst = 0.0;
-        for (double l : data->lost_fraction) {
-            worst = std::max(worst, l);
-        }
-        std::string roughness;
-        for (std::uint32_t level = 0; level < data->levels; ++level) {
-            char r[16];
-            std::snprintf(r, sizeof r, "%s%.3g", level ? ", " : "",
-                          static_cast<double>(prefilter_level_roughness(level, data->levels)));
-            roughness += r;
-        }
-        std::snprintf(buf, sizeof buf, "prefiltered cube %u^2, %u levels of roughness ", data->size,
-                      data->levels);
-        stats.ibl.push_back(buf + roughness + "; " + std::to_string(settings.samples) +
-                            " samples per texel");
-        if (data->clamp_luminance > 0.0) {
-            std::snprintf(buf, sizeof buf,
-                          "firefly clamp at luminance %.4g (%g x the mean %.4g): removed up to "
-                          "%.3g%% of a level's light",
-                          data->clamp_luminance, static_cast<double>(settings.clamp),
-                          data->mean_luminance, 100.0 * worst);
-        } else {
-            std::snprintf(buf, sizeof buf, "no firefly clamp (mean luminance %.4g)",
-                          data->mean_luminance);
-        }
-        stats.ibl.push_back(buf);
-        const std::array<double, 3> w = math::sh_window(data->window_strength);
-        std::snprintf(buf, sizeof buf,
-                      "irradiance: 9 spherical-harmonic coefficients, window strength %.3g (bands "
-                      "1, %.3g, %.3g)",
-                      data->window_strength, w[1], w[2]);
-        stats.ibl.push_back(buf);
-    }
+    describe(*data, settings, stats.ibl);
 
     IblUniforms u{};
     const std::array<glm::vec4, 9> terms =

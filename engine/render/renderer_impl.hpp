@@ -124,8 +124,6 @@ struct IblState {
     std::optional<vk::Image> prefiltered;
     std::optional<vk::Buffer> uniforms;
     VkDescriptorSet set = VK_NULL_HANDLE;
-    std::vector<double> lost_fraction;
-    double clamp_luminance = 0.0;
 };
 
 class PreparedScene {
@@ -237,6 +235,8 @@ struct Renderer::Impl {
     bool stand_in_lights_off = false;
     // The draws of `p` that image-based lighting lights (with `settings`), if any.
     bool wants_ibl(const PreparedScene& p, const IblSettings& settings, DebugView view) const;
+    // The BRDF table, from the disk cache or computed, uploaded once per renderer.
+    Status ensure_brdf_table(const IblSettings& settings, RenderStats& stats);
     // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.
     Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                        RenderStats& stats);
