@@ -123,8 +123,13 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         env.image = studio;
     }
     const std::string source = env.image->name + " (" + env.image->describe() + ")";
-    const std::uint64_t key = ibl_key(env, settings);
     stats.ibl.push_back("environment " + source);
+    // The image cannot change while the scene is prepared: the same image with the same
+    // parameters is the same key, without hashing its pixels again (every frame of a bench).
+    const IblState::Inputs inputs{env.image.get(),  env.rotation_deg, env.intensity, env.face_size,
+                                  settings.samples, settings.size,    settings.clamp};
+    const std::uint64_t key =
+        p.ibl && p.ibl->inputs == inputs ? p.ibl->key : ibl_key(env, settings);
     if (p.ibl && p.ibl->key == key) {
         stats.prefilter = "reused";
         stats.ibl.push_back("prefiltered cube reused (made for an earlier render)");
@@ -136,6 +141,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
     Timer timer;
     IblState state;
     state.key = key;
+    state.inputs = inputs;
     const std::uint32_t levels = prefilter_levels(settings.size);
     const std::filesystem::path file = settings.cache_dir.empty()
                                            ? std::filesystem::path()

@@ -120,6 +120,15 @@ struct IblUniforms {
 
 // The prefiltered maps of one environment and parameter set, and their set.
 struct IblState {
+    // What the key was made from (the image by identity).
+    struct Inputs {
+        const image::EnvironmentImage* image = nullptr;
+        float rotation_deg = 0.0f, intensity = 0.0f;
+        std::uint32_t face_size = 0, samples = 0, size = 0;
+        float clamp = 0.0f;
+        bool operator==(const Inputs&) const = default;
+    };
+    Inputs inputs;
     std::uint64_t key = 0;
     std::optional<vk::Image> prefiltered;
     std::optional<vk::Buffer> uniforms;
