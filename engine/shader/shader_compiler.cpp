@@ -132,23 +132,53 @@ std::string make_preamble(const Defines& defines) {
     return p;
 }
 
+// A cache entry is the SPIR-V words, then a trailer: the word count and a 64-bit hash of
+// the words. A truncated, corrupted or foreign file fails the check and is compiled again
+// (and overwritten), so a damaged cache never reaches vkCreateShaderModule.
+struct SpirvTrailer {
+    std::uint64_t words;
+    std::uint64_t hash;
+};
+constexpr std::uint64_t kMaxCachedSpirvBytes = 64ull << 20;
+
+std::uint64_t spirv_hash(const std::uint32_t* words, std::size_t count) {
+    Hasher h;
+    h.string("texel spirv cache");
+    h.words(words, count * sizeof(std::uint32_t));
+    return h.digest();
+}
+
 bool read_cached(const fs::path& file, std::vector<std::uint32_t>& spirv) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) {
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
         return false;
     }
-    std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (bytes.size() < 20 || bytes.size() % 4 != 0) {
-        return false;  // truncated or foreign: recompile and overwrite
+    auto bytes = read_input_file(file, kMaxCachedSpirvBytes);
+    if (!bytes || bytes->size() < 20 + sizeof(SpirvTrailer) || bytes->size() % 4 != 0) {
+        return false;  // unreadable, truncated or foreign: recompile and overwrite
     }
-    spirv.resize(bytes.size() / 4);
-    std::memcpy(spirv.data(), bytes.data(), bytes.size());
-    return spirv[0] == kSpirvMagic;
+    SpirvTrailer trailer;
+    const std::size_t body = bytes->size() - sizeof trailer;
+    std::memcpy(&trailer, bytes->data() + body, sizeof trailer);
+    if (trailer.words * 4 != body) {
+        return false;
+    }
+    std::vector<std::uint32_t> words(body / 4);
+    std::memcpy(words.data(), bytes->data(), body);
+    if (words[0] != kSpirvMagic || trailer.hash != spirv_hash(words.data(), words.size())) {
+        return false;  // `spirv` is left as it was for the compiler to fill
+    }
+    spirv = std::move(words);
+    return true;
 }
 
 void write_cached(const fs::path& file, const std::vector<std::uint32_t>& spirv) {
+    const SpirvTrailer trailer{spirv.size(), spirv_hash(spirv.data(), spirv.size())};
+    std::vector<std::byte> bytes(spirv.size() * 4 + sizeof trailer);
+    std::memcpy(bytes.data(), spirv.data(), spirv.size() * 4);
+    std::memcpy(bytes.data() + spirv.size() * 4, &trailer, sizeof trailer);
     // A cache that cannot be written only costs time: the error is dropped.
-    (void)write_file_atomic(file, std::as_bytes(std::span(spirv)), true);
+    (void)write_file_atomic(file, bytes, true);
 }
 
 }  // namespace

@@ -117,6 +117,35 @@ TEST_F(ShaderCompilerTest, CorruptCacheEntryIsRecompiled) {
     EXPECT_EQ(again->spirv, first->spirv);
 }
 
+// A cache entry cut at a word boundary (its magic intact) or with one byte flipped inside
+// is detected by its trailer and compiled again, never handed on.
+TEST_F(ShaderCompilerTest, TruncatedOrFlippedCacheEntryIsRecompiled) {
+    ShaderCompiler c(root(), cache());
+    auto first = c.compile_file("test.frag", {{"COLOR_VALUE", "1.0"}});
+    ASSERT_TRUE(first.ok());
+    const fs::path file = cache() / "spirv" / (first->key + ".spv");
+    const auto size = fs::file_size(file);
+    for (int damage = 0; damage < 2; ++damage) {
+        if (damage == 0) {
+            fs::resize_file(file, (size / 2) & ~std::uintmax_t{3});
+        } else {
+            std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+            f.seekp(static_cast<std::streamoff>(size / 2));
+            f.put('\x5a');
+        }
+        ShaderCompiler fresh(root(), cache());
+        auto again = fresh.compile_file("test.frag", {{"COLOR_VALUE", "1.0"}});
+        ASSERT_TRUE(again.ok());
+        EXPECT_FALSE(again->cache_hit) << (damage == 0 ? "truncated" : "flipped");
+        EXPECT_EQ(again->spirv, first->spirv);
+        // It was written back whole: the next compile hits.
+        ShaderCompiler next(root(), cache());
+        auto hit = next.compile_file("test.frag", {{"COLOR_VALUE", "1.0"}});
+        ASSERT_TRUE(hit.ok());
+        EXPECT_TRUE(hit->cache_hit);
+    }
+}
+
 TEST_F(ShaderCompilerTest, DisabledCacheWritesNothing) {
     ShaderCompiler c(root(), {});
     ASSERT_TRUE(c.compile_file("test.frag", {{"COLOR_VALUE", "1.0"}}).ok());
