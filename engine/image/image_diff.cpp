@@ -119,16 +119,47 @@ std::uint64_t background_inside(const Image& shape, const Image& img, const floa
 }
 
 double rmse_rgb(const Image& a, const Image& b) {
+    return rmse_rgb(a, b,
+                    std::vector<bool>(static_cast<std::size_t>(a.width()) * a.height(), true));
+}
+
+double rmse_rgb(const Image& a, const Image& b, const std::vector<bool>& mask) {
     double sum = 0.0;
+    std::size_t n = 0;
     for (std::uint32_t y = 0; y < a.height(); ++y) {
         for (std::uint32_t x = 0; x < a.width(); ++x) {
+            if (!mask[static_cast<std::size_t>(y) * a.width() + x]) {
+                continue;
+            }
             for (std::uint32_t c = 0; c < 3; ++c) {
                 const double d = a.get(x, y, c) - b.get(x, y, c);
                 sum += d * d;
             }
+            n += 3;
         }
     }
-    return std::sqrt(sum / (3.0 * a.width() * a.height()));
+    return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;
+}
+
+std::vector<bool> erode_mask(const std::vector<bool>& mask, std::uint32_t width,
+                             std::uint32_t height) {
+    auto on = [&](std::int64_t x, std::int64_t y) {
+        return x >= 0 && y >= 0 && x < width && y < height &&
+               mask[static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x)];
+    };
+    std::vector<bool> out(mask.size(), false);
+    for (std::int64_t y = 0; y < height; ++y) {
+        for (std::int64_t x = 0; x < width; ++x) {
+            bool all = true;
+            for (int dy = -1; dy <= 1 && all; ++dy) {
+                for (int dx = -1; dx <= 1 && all; ++dx) {
+                    all = on(x + dx, y + dy);
+                }
+            }
+            out[static_cast<std::size_t>(y) * width + static_cast<std::size_t>(x)] = all;
+        }
+    }
+    return out;
 }
 
 }  // namespace texel::image

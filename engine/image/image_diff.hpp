@@ -3,6 +3,7 @@
 // Values are compared as stored floats: U8 images as [0, 1], so 1/255 is one code value.
 
 #include <cstdint>
+#include <vector>
 
 #include "core/result.hpp"
 #include "image/image.hpp"
@@ -38,6 +39,14 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
 // returns (linear for float images): the error measure of the environment and surface
 // comparisons against their references.
 double rmse_rgb(const Image& a, const Image& b);
+// The same over the pixels `mask` marks (row-major, width x height); 0 when it marks none.
+double rmse_rgb(const Image& a, const Image& b, const std::vector<bool>& mask);
+
+// `mask` (row-major, width x height) eroded by one pixel: a pixel stays only where its
+// whole 3x3 neighbourhood is marked (outside the image counts as unmarked). Comparisons
+// leave an object's silhouette pixels out with it.
+std::vector<bool> erode_mask(const std::vector<bool>& mask, std::uint32_t width,
+                             std::uint32_t height);
 
 // Cracks: the pixels of `img` showing the background colour `rgb` (within 1/100) inside an
 // object's outline, which `shape` (the same view of the object undisplaced, against the

@@ -14,6 +14,18 @@ constexpr int kBandOf[9] = {0, 1, 1, 1, 2, 2, 2, 2, 2};
 
 }  // namespace
 
+std::vector<glm::dvec3> sphere_points(std::uint32_t n) {
+    std::vector<glm::dvec3> p;
+    p.reserve(n);
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const double z = 1.0 - (i + 0.5) * 2.0 / n;
+        const double phi = i * 2.399963229728653;  // the golden angle
+        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
+        p.emplace_back(s * std::cos(phi), z, s * std::sin(phi));
+    }
+    return p;
+}
+
 double ggx_alpha(double roughness) {
     const double r = std::clamp(roughness, kMinRoughness, 1.0);
     return r * r;
@@ -152,19 +164,11 @@ std::array<double, 3> sh_window(double strength) {
 }
 
 double sh_window_strength(const ShCoefficients& c) {
-    constexpr int kDirections = 2562;
-    std::vector<glm::dvec3> dirs;
-    for (int i = 0; i < kDirections; ++i) {
-        const double z = 1.0 - (i + 0.5) * 2.0 / kDirections;
-        const double phi = i * 2.399963229728653;
-        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-        dirs.emplace_back(s * std::cos(phi), z, s * std::sin(phi));
-    }
+    const std::vector<glm::dvec3> dirs = sphere_points(2562);
     auto rings = [&](double t) {
         const std::array<double, 3> w = sh_window(t);
         for (const glm::dvec3& d : dirs) {
-            const glm::dvec3 e = sh_irradiance(c, d, w);
-            if (0.2126 * e.r + 0.7152 * e.g + 0.0722 * e.b < 0.0) {
+            if (luminance(sh_irradiance(c, d, w)) < 0.0) {
                 return true;
             }
         }

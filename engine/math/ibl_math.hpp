@@ -27,6 +27,13 @@ namespace texel::math {
 inline constexpr double kMinRoughness = 0.045;
 double ggx_alpha(double roughness);
 
+// n unit directions spread evenly over the sphere (a Fibonacci lattice), from +Y down.
+std::vector<glm::dvec3> sphere_points(std::uint32_t n);
+// Rec. 709 luminance of linear rgb.
+inline double luminance(glm::dvec3 c) {
+    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+}
+
 // Point i of n of the Hammersley set in [0, 1)^2 (radical inverse in base 2).
 glm::dvec2 hammersley(std::uint32_t i, std::uint32_t n);
 // A GGX half vector about +Z for `xi` (tangent space).

@@ -414,27 +414,11 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     std::optional<EnvironmentBinding> env;
     std::vector<Draw> draws;
     if (!settings.hdr_image) {
-        // Image-based lighting, then the environment maps: probe captures and derived maps
-        // are submits of their own, and probes see image-based lit surroundings.
-        VkDescriptorSet ibl_set = VK_NULL_HANDLE;
-        if (wants_ibl(p, settings.ibl, settings.debug_view)) {
-            auto set = ensure_ibl(p, settings.ibl, stats);
-            TEXEL_TRY(set);
-            ibl_set = *set;
-        }
-        stand_in_lights_off = ibl_set && p.scene->stand_in_lights;
-        if (stand_in_lights_off) {
-            stats.lights = 0;
-            stats.ibl.push_back("the loader's stand-in key light is off (the file has no lights)");
-        }
-        if (p.scene->has_reflections() || settings.background_environment) {
-            auto bound = bind_environment(p, settings, view, ibl_set, stats);
-            TEXEL_TRY(bound);
-            env = std::move(*bound);
-        } else if (ibl_set) {
-            env.emplace();
-            env->ibl_set = ibl_set;
-        }
+        auto bound = bind_lighting(p, settings,
+                                   p.scene->has_reflections() || settings.background_environment,
+                                   view, stats);
+        TEXEL_TRY(bound);
+        env = std::move(*bound);
         auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);
         TEXEL_TRY(list);
         draws = std::move(*list);

@@ -362,6 +362,33 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     return b;
 }
 
+Result<std::optional<EnvironmentBinding>> Renderer::Impl::bind_lighting(
+    PreparedScene& p, const RenderSettings& settings, bool environment_maps, const View& camera,
+    RenderStats& stats) {
+    // Image-based lighting first: probes see image-based lit surroundings.
+    VkDescriptorSet ibl_set = VK_NULL_HANDLE;
+    if (wants_ibl(p, settings.ibl, settings.debug_view)) {
+        auto set = ensure_ibl(p, settings.ibl, stats);
+        TEXEL_TRY(set);
+        ibl_set = *set;
+    }
+    stand_in_lights_off = ibl_set && p.scene->stand_in_lights;
+    if (stand_in_lights_off) {
+        stats.lights = 0;
+        stats.ibl.push_back("the loader's stand-in key light is off (the file has no lights)");
+    }
+    std::optional<EnvironmentBinding> env;
+    if (environment_maps) {
+        auto bound = bind_environment(p, settings, camera, ibl_set, stats);
+        TEXEL_TRY(bound);
+        env = std::move(*bound);
+    } else if (ibl_set) {
+        env.emplace();
+        env->ibl_set = ibl_set;
+    }
+    return env;
+}
+
 Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
                                                      const CubeSettings& settings) {
     CubeRenderResult result;
@@ -388,24 +415,14 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
 
     const std::array<View, 6> views =
         cube_face_views(settings.centre, size, settings.near_plane, settings.far_plane);
-    std::optional<EnvironmentBinding> env;
-    VkDescriptorSet ibl_set = VK_NULL_HANDLE;
-    if (wants_ibl(p, settings.ibl, settings.debug_view)) {
-        auto set = ensure_ibl(p, settings.ibl, stats);
-        TEXEL_TRY(set);
-        ibl_set = *set;
-    }
-    stand_in_lights_off = ibl_set && p.scene->stand_in_lights;
-    if (p.scene->has_reflections() || p.scene->environment.image) {
-        RenderSettings s;
-        s.background_environment = p.scene->environment.image != nullptr;
-        auto bound = bind_environment(p, s, views[0], ibl_set, stats);
-        TEXEL_TRY(bound);
-        env = std::move(*bound);
-    } else if (ibl_set) {
-        env.emplace();
-        env->ibl_set = ibl_set;
-    }
+    RenderSettings s;
+    s.background_environment = p.scene->environment.image != nullptr;
+    s.debug_view = settings.debug_view;
+    s.ibl = settings.ibl;
+    auto bound = bind_lighting(p, s, p.scene->has_reflections() || p.scene->environment.image,
+                               views[0], stats);
+    TEXEL_TRY(bound);
+    const std::optional<EnvironmentBinding> env = std::move(*bound);
     std::array<std::vector<Draw>, 6> draws;
     for (std::uint32_t f = 0; f < 6; ++f) {
         auto list = draw_list(p, views[f], settings.debug_view, env ? &*env : nullptr, stats);

@@ -17,10 +17,6 @@ std::string ms_text(double ms) {
     return buf;
 }
 
-double luminance(glm::dvec3 c) {
-    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
-}
-
 // What lit the render, for --stats: the levels and their roughness, the clamp and what
 // it removed, the SH window.
 void describe(const IblData& data, const IblSettings& settings, std::vector<std::string>& lines) {
@@ -187,7 +183,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
             image::project_sh(*env.image, env.rotation_deg, env.intensity);
         made.sh = projection.sh;
         made.window_strength = math::sh_window_strength(made.sh);
-        made.mean_luminance = luminance(projection.mean);
+        made.mean_luminance = math::luminance(projection.mean);
         made.clamp_luminance = settings.clamp > 0.0f ? settings.clamp * made.mean_luminance : 0.0;
         // An all-black environment has nothing to clamp (0: no clamp).
         auto map = maps().make_prefiltered(*cube, settings.size, levels, settings.samples,

@@ -249,6 +249,13 @@ struct Renderer::Impl {
     // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.
     Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                        RenderStats& stats);
+    // Image-based lighting (when a draw takes it), then, with `environment_maps`, the maps of
+    // bind_environment; the binding the draws read, or none. Probe captures and derived maps
+    // are submits of their own.
+    Result<std::optional<EnvironmentBinding>> bind_lighting(PreparedScene& p,
+                                                            const RenderSettings& settings,
+                                                            bool environment_maps,
+                                                            const View& camera, RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
     // them shaded by `others`) unless what it would see is what it saw.
     Status capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,

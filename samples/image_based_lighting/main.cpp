@@ -14,6 +14,7 @@
 #include "common/sheet_output.hpp"
 #include "image/environment_image.hpp"
 #include "image/environment_integrals.hpp"
+#include "image/image_diff.hpp"
 #include "math/camera.hpp"
 #include "scene/primitives.hpp"
 
@@ -54,37 +55,8 @@ image::Image reference(const std::vector<image::EnvironmentTexel>& texels, std::
             img.set(x, y, 3, 1.0f);
         }
     }
-    inside.assign(hit.size(), false);
-    for (std::uint32_t y = 1; y + 1 < size; ++y) {
-        for (std::uint32_t x = 1; x + 1 < size; ++x) {
-            bool all = true;
-            for (int dy = -1; dy <= 1; ++dy) {
-                for (int dx = -1; dx <= 1; ++dx) {
-                    all = all && hit[(y + dy) * size + (x + dx)];
-                }
-            }
-            inside[static_cast<std::size_t>(y) * size + x] = all;
-        }
-    }
+    inside = image::erode_mask(hit, size, size);
     return img;
-}
-
-double masked_rmse(const image::Image& a, const image::Image& b, const std::vector<bool>& mask) {
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (std::uint32_t y = 0; y < a.height(); ++y) {
-        for (std::uint32_t x = 0; x < a.width(); ++x) {
-            if (!mask[static_cast<std::size_t>(y) * a.width() + x]) {
-                continue;
-            }
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double d = a.get(x, y, c) - b.get(x, y, c);
-                sum += d * d;
-            }
-            ++n;
-        }
-    }
-    return n ? std::sqrt(sum / (3.0 * n)) : 0.0;
 }
 
 }  // namespace
@@ -163,7 +135,7 @@ int main(int argc, char** argv) {
                 const image::Image exact =
                     reference(texels, cell, base, metallic, roughness, s.background, inside);
                 const double err =
-                    masked_rmse(frame->hdr.converted(image::PixelType::F32, 4), exact, inside);
+                    image::rmse_rgb(frame->hdr.converted(image::PixelType::F32, 4), exact, inside);
                 char label[32];
                 std::snprintf(label, sizeof label, "RMSE %.4f", err);
                 text = label;

@@ -13,6 +13,7 @@
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/environment_image.hpp"
+#include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
 #include "render/environment_maps.hpp"
@@ -52,49 +53,23 @@ std::vector<bool> mirror_mask(const scene::Scene& scene, const scene::Camera& ca
     if (!img.ok()) {
         return mask;
     }
-    auto on = [&](std::int64_t x, std::int64_t y) {
-        if (x < 0 || y < 0 || x >= size || y >= size) {
-            return false;
+    for (std::uint32_t y = 0; y < size; ++y) {
+        for (std::uint32_t x = 0; x < size; ++x) {
+            mask[static_cast<std::size_t>(y) * size + x] =
+                img->get(x, y, 0) > 0.99f && img->get(x, y, 1) < 0.01f && img->get(x, y, 2) > 0.99f;
         }
-        const auto ux = static_cast<std::uint32_t>(x), uy = static_cast<std::uint32_t>(y);
-        return img->get(ux, uy, 0) > 0.99f && img->get(ux, uy, 1) < 0.01f &&
-               img->get(ux, uy, 2) > 0.99f;
-    };
+    }
     // Eroded by a pixel: silhouette pixels are part mirror, part background, and their
     // error is the pixel filter's (one sample against the reference's average), not the
     // environment map's.
-    for (std::int64_t y = 0; y < size; ++y) {
-        for (std::int64_t x = 0; x < size; ++x) {
-            bool all = true;
-            for (int dy = -1; dy <= 1 && all; ++dy) {
-                for (int dx = -1; dx <= 1 && all; ++dx) {
-                    all = on(x + dx, y + dy);
-                }
-            }
-            mask[static_cast<std::size_t>(y) * size + static_cast<std::size_t>(x)] = all;
-        }
-    }
+    mask = image::erode_mask(mask, size, size);
     return mask;
 }
 
 Error2 masked_error(const image::Image& a, const image::Image& ref, const std::vector<bool>& mask) {
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (std::uint32_t y = 0; y < a.height(); ++y) {
-        for (std::uint32_t x = 0; x < a.width(); ++x) {
-            if (!mask[static_cast<std::size_t>(y) * a.width() + x]) {
-                continue;
-            }
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                const double d = a.get(x, y, c) - ref.get(x, y, c);
-                sum += d * d;
-            }
-            n += 3;
-        }
-    }
     Error2 e;
-    const double mse = n ? sum / static_cast<double>(n) : 0.0;
-    e.rmse = std::sqrt(mse);
+    e.rmse = image::rmse_rgb(a, ref, mask);
+    const double mse = e.rmse * e.rmse;
     e.psnr = mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
     return e;
 }

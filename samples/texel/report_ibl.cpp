@@ -34,21 +34,8 @@ int fail(const Error& e) {
     return kExitFailure;
 }
 
-double luminance(glm::dvec3 c) {
-    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
-}
-
-// n points spread evenly over the sphere (a Fibonacci lattice).
-std::vector<glm::dvec3> sphere_points(std::uint32_t n) {
-    std::vector<glm::dvec3> p;
-    for (std::uint32_t i = 0; i < n; ++i) {
-        const double z = 1.0 - (i + 0.5) * 2.0 / n;
-        const double phi = i * 2.399963229728653;
-        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-        p.push_back({s * std::cos(phi), z, s * std::sin(phi)});
-    }
-    return p;
-}
+using math::luminance;
+using math::sphere_points;
 
 // Relative RMS of `got` against `want` (luminance): sqrt(mean (g - w)^2) / mean w.
 struct ErrorSum {
@@ -111,19 +98,6 @@ Result<double> map_error(Gpu& g, const vk::Image& map, const Texels& texels,
     return e.relative();
 }
 
-image::EnvironmentImage single_sun(std::uint32_t w) {
-    image::Image img(w, w / 2, 4, image::PixelType::F32);
-    for (std::uint32_t y = 0; y < img.height(); ++y) {
-        for (std::uint32_t x = 0; x < img.width(); ++x) {
-            img.set(x, y, 3, 1.0f);
-        }
-    }
-    for (std::uint32_t c = 0; c < 3; ++c) {
-        img.set(w * 3 / 8, w / 8, c, 60000.0f);
-    }
-    return *image::environment_from_equirect(img, "single-texel sun of 60000");
-}
-
 // An exactly convolved irradiance cube of side n (each texel centre's exact irradiance),
 // read back bilinearly inside each face like a small GPU cube would be.
 image::EnvironmentImage irradiance_cube(const Texels& texels, std::uint32_t n) {
@@ -146,6 +120,19 @@ image::EnvironmentImage irradiance_cube(const Texels& texels, std::uint32_t n) {
 }
 
 }  // namespace
+
+image::EnvironmentImage single_texel_sun(std::uint32_t width, float radiance) {
+    image::Image img(width, width / 2, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            img.set(x, y, 3, 1.0f);
+        }
+    }
+    for (std::uint32_t c = 0; c < 3 && radiance > 0.0f; ++c) {
+        img.set(width * 3 / 8, width / 8, c, radiance);
+    }
+    return *image::environment_from_equirect(img, radiance > 0.0f ? "single-texel sun" : "black");
+}
 
 int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::error_code ec;
@@ -288,7 +275,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::ostringstream clamp_csv;
     clamp_csv << "clamp_x_mean,clamp_luminance,level,roughness,removed_fraction,error\n";
     {
-        const image::EnvironmentImage sun = single_sun(o.quick ? 64 : 256);
+        const image::EnvironmentImage sun = single_texel_sun(o.quick ? 64 : 256, 60000.0f);
         const Texels sun_texels = image::environment_texels(sun);
         scene::Environment sun_env;
         sun_env.image = std::make_shared<const image::EnvironmentImage>(sun);
@@ -345,7 +332,9 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             return fail(studio.error());
         }
         const std::vector<std::pair<std::string, image::EnvironmentImage>> envs = {
-            {"sky", *sky_env}, {"studio", *studio}, {"single sun", single_sun(o.quick ? 64 : 128)}};
+            {"sky", *sky_env},
+            {"studio", *studio},
+            {"single sun", single_texel_sun(o.quick ? 64 : 128, 60000.0f)}};
         const std::vector<glm::dvec3> dirs = sphere_points(o.quick ? 32 : 256);
         for (const auto& [name, e] : envs) {
             const Texels texels = image::environment_texels(e);

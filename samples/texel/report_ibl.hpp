@@ -19,8 +19,11 @@
 //       relative RMS, the most negative value (ringing) and the CPU time to make each.
 //   ibl.png            error against prefilter time (samples and sizes).
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
+
+#include "image/environment_image.hpp"
 
 namespace texel::cli {
 
@@ -31,5 +34,9 @@ struct IblReportOptions {
 };
 
 int report_ibl(const std::filesystem::path& dir, const IblReportOptions& options);
+
+// A black equirectangular image width x width/2 with one texel of `radiance` at
+// (3 width / 8, width / 8) (all black for 0): the report's and the stability cases' sun.
+image::EnvironmentImage single_texel_sun(std::uint32_t width, float radiance);
 
 }  // namespace texel::cli

@@ -16,6 +16,7 @@
 #include "render/renderer.hpp"
 #include "render/texture_probe.hpp"
 #include "scene/primitives.hpp"
+#include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
 #include "vk/sampler.hpp"
 
@@ -24,34 +25,7 @@ namespace {
 
 using Measure = Result<StabilityMeasure>;
 
-double luminance(glm::dvec3 c) {
-    return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
-}
-
-std::vector<glm::dvec3> directions(std::uint32_t n) {
-    std::vector<glm::dvec3> d;
-    for (std::uint32_t i = 0; i < n; ++i) {
-        const double z = 1.0 - (i + 0.5) * 2.0 / n;
-        const double phi = i * 2.399963229728653;
-        const double s = std::sqrt(std::max(0.0, 1.0 - z * z));
-        d.emplace_back(s * std::cos(phi), z, s * std::sin(phi));
-    }
-    return d;
-}
-
-// A black equirectangular image, with `sun` at one texel.
-image::EnvironmentImage black_with_sun(std::uint32_t w, float sun) {
-    image::Image img(w, w / 2, 4, image::PixelType::F32);
-    for (std::uint32_t y = 0; y < img.height(); ++y) {
-        for (std::uint32_t x = 0; x < img.width(); ++x) {
-            img.set(x, y, 3, 1.0f);
-        }
-    }
-    for (std::uint32_t c = 0; c < 3 && sun > 0.0f; ++c) {
-        img.set(w * 3 / 8, w / 8, c, sun);
-    }
-    return *image::environment_from_equirect(img, sun > 0.0f ? "single-texel sun" : "black");
-}
+using math::luminance;
 
 // The default prefilter of `env` read at `roughness` against the exact lobe over 64
 // directions: relative RMS (luminance).
@@ -72,7 +46,7 @@ Measure prefilter_error(StabilityEnv& env, const image::EnvironmentImage& source
     TEXEL_TRY(map);
     auto sampler = maps.sampler(false);
     TEXEL_TRY(sampler);
-    const std::vector<glm::dvec3> dirs = directions(64);
+    const std::vector<glm::dvec3> dirs = math::sphere_points(64);
     std::vector<render::CubeProbePoint> points;
     for (const glm::dvec3& d : dirs) {
         points.push_back(
@@ -191,7 +165,7 @@ std::vector<StabilityCase> ibl_stability_cases() {
          "so it is spread, not a firefly; measured 0.21 against the exact lobe (no clamp; 0.49 "
          "with 64 samples)",
          [](StabilityEnv& e) -> Measure {
-             const image::EnvironmentImage sun = black_with_sun(256, 60000.0f);
+             const image::EnvironmentImage sun = single_texel_sun(256, 60000.0f);
              auto m = prefilter_error(e, sun, 0.5);
              TEXEL_TRY(m);
              double hi = 0.0;
@@ -206,7 +180,7 @@ std::vector<StabilityCase> ibl_stability_cases() {
          [](StabilityEnv& e) -> Measure {
              StabilityMeasure m;
              double hi = 0.0;
-             TEXEL_TRY(spheres_under(e, black_with_sun(64, 0.0f), m, hi));
+             TEXEL_TRY(spheres_under(e, single_texel_sun(64, 0.0f), m, hi));
              m.value = hi;
              return m;
          }},

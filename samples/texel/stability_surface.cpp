@@ -47,6 +47,13 @@ Measure every_mode(StabilityEnv& env, const std::function<void(scene::Scene&)>& 
     return m;
 }
 
+// The camera 0.05 above builtin:plane looking at it 89.9 degrees from its normal.
+void grazing_camera(scene::Scene& s) {
+    const float a = glm::radians(89.9f);
+    s.camera.pose = {{0.0f, 0.05f, 0.0f}, {std::tan(a) * 0.05f, 0.0f, 0.0f}, {0, 1, 0}};
+    s.camera.fov_y_deg = 10.0f;
+}
+
 }  // namespace
 
 std::vector<StabilityCase> surface_stability_cases() {
@@ -54,24 +61,13 @@ std::vector<StabilityCase> surface_stability_cases() {
     const std::string why = "finite and within half range in every mode";
     return {
         {"surface/grazing-89.9", "every surface mode seen at 89.9 degrees from the normal", unit,
-         65504.0, why,
-         [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
-                 const float a = glm::radians(89.9f);
-                 s.camera.pose = {
-                     {0.0f, 0.05f, 0.0f}, {std::tan(a) * 0.05f, 0.0f, 0.0f}, {0, 1, 0}};
-                 s.camera.fov_y_deg = 10.0f;
-             });
-         }},
+         65504.0, why, [](StabilityEnv& e) { return every_mode(e, grazing_camera); }},
         {"surface/parallax-depth-grazing-89.9",
          "per-pixel displacement (the hit's depth written, clamped field clipped) at 89.9 degrees",
          unit, 65504.0, why,
          [](StabilityEnv& e) {
              return every_mode(e, [](scene::Scene& s) {
-                 const float a = glm::radians(89.9f);
-                 s.camera.pose = {
-                     {0.0f, 0.05f, 0.0f}, {std::tan(a) * 0.05f, 0.0f, 0.0f}, {0, 1, 0}};
-                 s.camera.fov_y_deg = 10.0f;
+                 grazing_camera(s);
                  for (scene::Material& m : s.materials) {
                      m.parallax_depth = true;
                  }

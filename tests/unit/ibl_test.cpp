@@ -164,10 +164,7 @@ TEST(IblMath, ShWindowKeepsAPointLightFromRinging) {
     env.equirect.set(17, 9, 2, 60000.0f);
     const math::ShCoefficients sh = image::project_sh(image::environment_texels(env));
     double windowed_min = 1e30, raw_min = 1e30;
-    for (int i = 0; i < 400; ++i) {
-        const double z = 1.0 - (i + 0.5) / 200.0, phi = i * 2.399963;
-        const double s = std::sqrt(1.0 - z * z);
-        const glm::dvec3 n(s * std::cos(phi), z, s * std::sin(phi));
+    for (const glm::dvec3& n : math::sphere_points(400)) {
         windowed_min = std::min(windowed_min, math::sh_irradiance(sh, n).r);
         raw_min = std::min(raw_min, math::sh_irradiance(sh, n, math::kShNoWindow).r);
     }
