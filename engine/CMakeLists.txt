@@ -9,7 +9,7 @@ texel_add_library(math
   DEPS texel::core glm::glm Threads::Threads)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/texture_cache.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp
   DEPS texel::core texel::math glm::glm
   PRIVATE_DEPS OpenImageIO::OpenImageIO)
 # Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.
@@ -44,7 +44,7 @@ texel_add_library(vk
 
 texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
-          render/render_stats.cpp render/gpu_scene.cpp render/renderer.cpp render/texture_probe.cpp
+          render/render_stats.cpp render/gpu_scene.cpp render/texture_levels.cpp render/renderer.cpp render/texture_probe.cpp
           render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
           render/environment_maps.cpp render/renderer_environment.cpp
           render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp

@@ -23,6 +23,7 @@ add_executable(texel_unit_tests
   unit/mapping_test.cpp
   unit/uv_generation_test.cpp
   unit/texture_load_test.cpp
+  unit/texture_cache_test.cpp
   unit/ripmap_test.cpp
   unit/gltf_test.cpp
   unit/tangents_test.cpp
@@ -59,6 +60,7 @@ add_executable(texel_gpu_tests
   gpu/stability_test.cpp
   gpu/environment_test.cpp
   gpu/cli_environment_test.cpp
+  gpu/cli_texture_levels_test.cpp
   gpu/surface_test.cpp
   gpu/ibl_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -24,5 +24,7 @@ Image downsample_box_axes(const Image& src, bool srgb, bool halve_x, bool halve_
 
 // Level 0 (a copy of `base`) down to 1x1.
 std::vector<Image> build_pyramid(const Image& base, bool srgb);
+// Levels 1 down to 1x1 (build_pyramid without the copy of the base).
+std::vector<Image> build_mips(const Image& base, bool srgb);
 
 }  // namespace texel::image

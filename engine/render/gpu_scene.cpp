@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/timer.hpp"
+#include "image/pyramid.hpp"
 #include "image/ripmap.hpp"
 #include "render/material_features.hpp"
 #include "vk/commands.hpp"
@@ -326,6 +327,38 @@ std::string describe_sampler(const scene::Sampler& s, float default_anisotropy,
     return d;
 }
 
+namespace {
+
+// A scene texture's upload: the chain the loader made on the CPU (Texture::mips) or, left
+// to the device, blits; from `first_level` on, the levels above it left out (made on the
+// CPU here when the loader made none).
+Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture& t, bool mipmapped,
+                                         std::uint32_t first_level) {
+    const std::string name = "texture \"" + t.name + "\"";
+    if (!mipmapped) {
+        return vk::upload_texture(ctx, t.pixels, t.format, false, name);
+    }
+    std::vector<image::Image> made;
+    const std::vector<image::Image>* mips = &t.mips;
+    if (mips->empty() && first_level > t.level) {
+        made = image::build_mips(t.pixels, image::is_srgb(t.format));
+        mips = &made;
+    }
+    if (mips->empty()) {
+        return vk::upload_texture(ctx, t.pixels, t.format, true, name);
+    }
+    std::vector<const image::Image*> chain{&t.pixels};
+    for (const image::Image& level : *mips) {
+        chain.push_back(&level);
+    }
+    const std::size_t first =
+        std::min<std::size_t>(first_level > t.level ? first_level - t.level : 0, chain.size() - 1);
+    chain.erase(chain.begin(), chain.begin() + static_cast<std::ptrdiff_t>(first));
+    return vk::upload_chain(ctx, chain, t.format, name);
+}
+
+}  // namespace
+
 Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
                                   const scene::Scene& scene, float default_anisotropy) {
     GpuScene g;
@@ -403,12 +436,15 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
     std::set<std::string> paths;
     std::map<std::string, std::shared_ptr<const vk::Texture>> shared;
     std::map<std::string, bool> shares_need_mips;  // by Texture::shared_key
+    std::map<std::string, std::uint32_t> share_first_level;
     std::vector<RipTable> rip_tables;
     for (int i : used_textures) {
         const scene::Texture& t = scene.textures[i];
         if (!t.shared_key.empty() && t.sampler.ripmap == scene::RipMap::None) {
             bool& need = shares_need_mips[t.shared_key];
             need = need || (t.mipmapped && t.sampler.mip != scene::MipFilter::None);
+            auto [first, added] = share_first_level.emplace(t.shared_key, t.first_level);
+            first->second = std::min(first->second, t.first_level);
         }
     }
     const float device_anisotropy =
@@ -453,16 +489,18 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
                 continue;
             }
         }
-        auto tex =
-            vk::upload_texture(ctx, t.pixels, t.format, need_mips, "texture \"" + t.name + "\"");
+        auto tex = upload_scene_texture(ctx, t, need_mips,
+                                        key.empty() ? t.first_level : share_first_level.at(key));
         TEXEL_TRY(tex);
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
-        g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(),
-                                  image::texel_format_name(t.format), tex->total_bytes,
-                                  tex->base_bytes, vk::mip_path_name(tex->mip_path),
-                                  tex->staging_ms, tex->submit_ms});
+        g.texture_list.push_back(
+            {t.name, t.full_width ? t.full_width : t.pixels.width(),
+             t.full_height ? t.full_height : t.pixels.height(), image::texel_format_name(t.format),
+             tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path), tex->staging_ms,
+             tex->submit_ms, t.origin, tex->image.desc().width, tex->image.desc().height,
+             t.levels_note});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
         if (!key.empty()) {

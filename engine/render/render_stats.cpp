@@ -42,6 +42,15 @@ void print_stats(std::FILE* out, const RenderStats& s) {
             static_cast<unsigned long long>(t.bytes), static_cast<unsigned long long>(t.base_bytes),
             t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0,
             t.mips.c_str(), t.staging_ms, t.submit_ms);
+        if (!t.origin.empty()) {
+            std::fprintf(out, "    pixels: %s\n", t.origin.c_str());
+        }
+        if (t.uploaded_width && (t.uploaded_width != t.width || t.uploaded_height != t.height)) {
+            std::fprintf(out, "    levels: from %ux%u (%s)\n", t.uploaded_width, t.uploaded_height,
+                         t.levels_note.c_str());
+        } else if (!t.levels_note.empty()) {
+            std::fprintf(out, "    levels: all (%s)\n", t.levels_note.c_str());
+        }
     }
     std::fprintf(out, "default anisotropy: %g (%s)\n", static_cast<double>(s.default_anisotropy),
                  s.default_anisotropy_source.c_str());

@@ -20,6 +20,7 @@
 // "box.gltf: meshes[0].primitives[0].indices: index 31 >= vertex count 24".
 
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "core/result.hpp"
@@ -30,6 +31,20 @@ namespace texel::scene {
 struct GltfOptions {
     std::optional<int> scene;  // glTF scene index; default: the file's default scene
     std::uint32_t max_texture_dimension = 16384;
+    // Each texture's mip chain made on the CPU as it is decoded (Texture::mips), on the
+    // decoding threads, so the renderer only copies it.
+    bool cpu_mips = false;
+    // Decoded textures (with their CPU mips) are read from and written to this cache.
+    std::optional<std::filesystem::path> texture_cache_dir;
+    std::uint64_t texture_cache_limit = 2ull << 30;
+    // With cpu_mips: the first level of texture `index` (of the scene being loaded, whose
+    // geometry, materials and samplers are there, pixels not yet) worth loading, given its
+    // full size; the finer ones are neither kept nor cached (Texture::level). Called from
+    // the decoding threads, once per texture, with the size read from the cache entry or
+    // the image header. Unset: every level.
+    std::function<std::uint32_t(const Scene& scene, int index, std::uint32_t width,
+                                std::uint32_t height)>
+        pick_level;
 };
 
 Result<Scene> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});

@@ -10,6 +10,8 @@
 #include <thread>
 
 #include "core/log.hpp"
+#include "image/pyramid.hpp"
+#include "image/texture_cache.hpp"
 
 namespace texel::scene::gltf {
 namespace {
@@ -156,10 +158,40 @@ Status Loader::decode_images() {
     // vector of textures does not change size meanwhile, so the threads write apart.
     std::vector<std::optional<Error>> errors(m_jobs.size());
     std::atomic<std::size_t> next{0};
+    std::optional<image::TextureCache> cache;
+    if (m_options.texture_cache_dir) {
+        cache.emplace(*m_options.texture_cache_dir, m_options.texture_cache_limit);
+    }
     auto one = [&](std::size_t j) {
         const DecodeJob& job = m_jobs[j];
-        auto decoded = decode_image(m_store.encoded.at(job.source), m_model.images[job.source],
-                                    m_file + ": " + job.image_name);
+        Texture& tex = m_scene.textures[job.texture];
+        const std::vector<unsigned char>& bytes = m_store.encoded.at(job.source);
+        const std::uint64_t key = image::texture_cache_key(bytes, job.usage, m_options.cpu_mips);
+        auto pick = [&](std::uint32_t w, std::uint32_t h) -> std::uint32_t {
+            return m_options.cpu_mips && m_options.pick_level
+                       ? m_options.pick_level(m_scene, job.texture, w, h)
+                       : 0u;
+        };
+        auto keep = [&](image::TextureLevels&& levels, const char* origin) {
+            tex.format = levels.format;
+            tex.level = levels.first_level;
+            tex.full_width = levels.full_width;
+            tex.full_height = levels.full_height;
+            tex.pixels = std::move(levels.levels[0]);
+            tex.mips.assign(std::make_move_iterator(levels.levels.begin() + 1),
+                            std::make_move_iterator(levels.levels.end()));
+            tex.origin = origin;
+        };
+        if (cache) {
+            if (auto hit = cache->load(key, pick);
+                hit && hit->full_width <= m_options.max_texture_dimension &&
+                hit->full_height <= m_options.max_texture_dimension) {
+                keep(std::move(*hit), "texture cache");
+                return;
+            }
+        }
+        auto decoded =
+            decode_image(bytes, m_model.images[job.source], m_file + ": " + job.image_name);
         if (!decoded) {
             errors[j] = decoded.error();
             return;
@@ -171,8 +203,35 @@ Status Loader::decode_images() {
             errors[j] = prepared.error();
             return;
         }
-        m_scene.textures[job.texture].pixels = std::move(prepared->pixels);
-        m_scene.textures[job.texture].format = prepared->format;
+        *decoded = image::Image();  // the source pixels are not needed past this point
+        image::TextureLevels levels;
+        levels.format = prepared->format;
+        levels.source_channels = prepared->source_channels;
+        levels.full_width = prepared->pixels.width();
+        levels.full_height = prepared->pixels.height();
+        if (m_options.cpu_mips) {
+            std::vector<image::Image> mips =
+                image::build_mips(prepared->pixels, image::is_srgb(prepared->format));
+            const std::uint32_t first =
+                std::min<std::uint32_t>(pick(levels.full_width, levels.full_height),
+                                        static_cast<std::uint32_t>(mips.size()));
+            levels.first_level = first;
+            if (first == 0) {
+                levels.levels.push_back(std::move(prepared->pixels));
+            }
+            for (std::uint32_t i = std::max(first, 1u); i <= mips.size(); ++i) {
+                levels.levels.push_back(std::move(mips[i - 1]));
+            }
+        } else {
+            levels.levels.push_back(std::move(prepared->pixels));
+        }
+        if (cache) {
+            if (auto stored = cache->store(key, levels); !stored) {
+                log::warn(m_file + ": " + job.image_name +
+                          ": not kept in the texture cache: " + stored.error().message);
+            }
+        }
+        keep(std::move(levels), "decoded");
     };
     auto work = [&] {
         for (std::size_t j = next++; j < m_jobs.size(); j = next++) {
@@ -202,7 +261,12 @@ Status Loader::decode_images() {
     }
     for (const auto& [copy, from] : m_copies) {
         m_scene.textures[copy].pixels = m_scene.textures[from].pixels;
+        m_scene.textures[copy].mips = m_scene.textures[from].mips;
         m_scene.textures[copy].format = m_scene.textures[from].format;
+        m_scene.textures[copy].origin = m_scene.textures[from].origin;
+        m_scene.textures[copy].level = m_scene.textures[from].level;
+        m_scene.textures[copy].full_width = m_scene.textures[from].full_width;
+        m_scene.textures[copy].full_height = m_scene.textures[from].full_height;
     }
     return ok_status();
 }

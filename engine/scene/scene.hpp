@@ -89,6 +89,19 @@ struct Texture {
     image::Image pixels;  // 4 channels of image::texel_pixel_type(format)
     image::TexelFormat format = image::TexelFormat::Rgba8Srgb;
     bool mipmapped = true;
+    // Levels 1.. of `pixels`, made on the CPU when the texture was loaded (or read from the
+    // texture cache); empty: the renderer makes the chain.
+    std::vector<image::Image> mips;
+    // The level of the texture's full chain that `pixels` holds: the finer ones were never
+    // loaded (GltfOptions::pick_level), and the full size is full_width x full_height.
+    std::uint32_t level = 0;
+    std::uint32_t full_width = 0, full_height = 0;  // 0: the size of `pixels`
+    // The upload starts at this level of the full chain (>= level): no pixel of the views the
+    // scene is prepared for samples the finer ones (render::sampled_levels). `levels_note`
+    // says why.
+    std::uint32_t first_level = 0;
+    std::string levels_note;
+    std::string origin;  // where the pixels came from, for --stats ("decoded", "texture cache")
     Sampler sampler;
     // Textures with the same non-empty key hold the same pixels and format and share one
     // GPU image (glTF: one image used under several samplers).

@@ -302,6 +302,44 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
     return tex;
 }
 
+Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> levels,
+                             image::TexelFormat texel_format, const std::string& name) {
+    if (levels.empty()) {
+        return make_error(ErrorCode::InvalidArgument, name + ": no levels");
+    }
+    const image::Image& first = *levels.front();
+    ImageDesc desc = ImageDesc::texture_2d(first.width(), first.height(), vk_format(texel_format),
+                                           levels.size() > 1);
+    if (levels.size() > desc.mip_levels) {
+        return make_error(ErrorCode::InvalidArgument,
+                          name + ": " + std::to_string(levels.size()) + " levels for " +
+                              std::to_string(first.width()) + "x" + std::to_string(first.height()));
+    }
+    desc.mip_levels = static_cast<std::uint32_t>(levels.size());
+    std::vector<LevelUpload> uploads;
+    Texture tex;
+    for (std::uint32_t level = 0; level < desc.mip_levels; ++level) {
+        const image::Image& img = *levels[level];
+        if (img.channels() != 4 || img.type() != image::texel_pixel_type(texel_format) ||
+            img.width() != image::mip_extent(first.width(), level) ||
+            img.height() != image::mip_extent(first.height(), level)) {
+            return make_error(
+                ErrorCode::InvalidArgument,
+                name + ": level " + std::to_string(level) + " has the wrong size or format");
+        }
+        uploads.push_back({&img, level, 0});
+        tex.total_bytes += img.size_bytes();
+    }
+    auto created = Image::create(ctx, desc, name);
+    TEXEL_TRY(created);
+    tex.image = std::move(*created);
+    tex.mip_path = levels.size() > 1 ? MipPath::Cpu : MipPath::None;
+    tex.base_bytes = first.size_bytes();
+    Timer timer;
+    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
+    return tex;
+}
+
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img,
                                                   image::TexelFormat format) {
     const ImageDesc& d = img.desc();

@@ -62,6 +62,11 @@ Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
 Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images,
                               std::uint32_t levels, std::uint32_t layers, image::TexelFormat format,
                               bool cube, const std::string& name);
+// One 2D texture from a mip chain held apart (base, then each level half the last, as
+// image::mip_extent gives): no level is copied on the CPU. MipPath::Cpu (the chain was
+// made on the CPU) when there is more than one level.
+Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> levels,
+                             image::TexelFormat format, const std::string& name);
 // Every level and layer of an image in SHADER_READ_ONLY_OPTIMAL (4 channels of the
 // format's pixel type), level-major, in one submit; it stays in that layout.
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& image,

@@ -396,6 +396,16 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "clamped to the device limit)")
         ->check(finite_range(1.0, 64.0));
     render
+        ->add_option("--texture-levels", r.texture_levels,
+                     "view: upload only the mip levels the camera can sample (the rest are "
+                     "left out, said in --stats); all: every level")
+        ->check(CLI::IsMember({"view", "all"}));
+    render
+        ->add_option("--mips", r.mips,
+                     "Mip chains of file textures: cpu (made while decoding, kept in the texture "
+                     "cache) or blit (on the device)")
+        ->check(CLI::IsMember({"cpu", "blit"}));
+    render
         ->add_option("--scene", r.gltf_scene,
                      "glTF: which of the file's scenes (default: its default scene)")
         ->check(CLI::NonNegativeNumber);

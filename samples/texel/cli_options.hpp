@@ -87,6 +87,12 @@ struct RenderOptions {
     // glTF samplers that name no filter: trilinear + this anisotropy (1 = off); unset: the
     // device's default (render::default_anisotropy).
     std::optional<float> default_anisotropy;
+    // Texture levels: "view" uploads only the mip levels the camera can sample
+    // (render::sampled_levels), "all" the whole chain.
+    std::string texture_levels = "view";
+    // Mip chains of file textures: "cpu" (made while decoding, kept in the texture cache),
+    // "blit" (vkCmdBlitImage on the device).
+    std::string mips = "cpu";
     std::string texture;  // replaces every base-colour texture (colour use: sRGB)
     std::string filter;   // a minification preset name (scene::minification_presets)
     std::string uv_map;   // "" keeps the meshes' own texture coordinates

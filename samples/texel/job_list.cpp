@@ -68,6 +68,10 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             o.exposure = e.value_or(0.0f);
         } else if (key == "default-anisotropy") {
             s = number(o.default_anisotropy);
+        } else if (key == "texture-levels") {
+            s = text(o.texture_levels);
+        } else if (key == "mips") {
+            s = text(o.mips);
         } else if (key == "gltf-scene") {
             // `--scene N` on the command line; "scene" here is the file, as it is there.
             if (!value.is_number_unsigned()) {

@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <future>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -20,11 +24,13 @@
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
 #include "image/ripmap.hpp"
+#include "image/texture_cache.hpp"
 #include "image/texture_load.hpp"
 #include "math/camera.hpp"
 #include "render/pipeline_library.hpp"
 #include "render/render_target.hpp"
 #include "render/renderer.hpp"
+#include "render/texture_levels.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/gltf_loader.hpp"
@@ -134,6 +140,14 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
         return make_error(ErrorCode::InvalidArgument, "--tonemap: " + tonemap.error().message);
     }
     job.tonemap = *tonemap;
+    if (o.texture_levels != "view" && o.texture_levels != "all") {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--texture-levels " + o.texture_levels + ": expected view or all");
+    }
+    if (o.mips != "cpu" && o.mips != "blit") {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--mips " + o.mips + ": expected cpu or blit");
+    }
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
         return make_error(ErrorCode::InvalidArgument,
                           "--exposure must be a finite EV between -64 and 64");
@@ -364,11 +378,18 @@ public:
     struct Loaded {
         scene::Scene scene;
         double load_ms = 0.0;
-        std::map<float, std::shared_ptr<render::PreparedScene>> prepared;  // -1: device default
+        struct Prepared {
+            std::shared_ptr<render::PreparedScene> scene;
+            std::vector<std::uint32_t> first_levels;  // per texture, as uploaded
+        };
+        std::map<float, Prepared> prepared;  // by --default-anisotropy, -1: device default
     };
     Result<Loaded*> load(const Job& job, double* load_ms);
     Result<samples::RenderSession*> session();
+    // Uploads the scene for the job's camera (only the texture levels it samples with
+    // --texture-levels view); a later job reuses the upload when it needs no finer level.
     Result<std::shared_ptr<render::PreparedScene>> prepare(Loaded& loaded, const Job& job,
+                                                           const scene::Camera& camera,
                                                            double* prepare_ms);
 
     std::size_t scenes_loaded() const { return m_scenes.size(); }
@@ -376,6 +397,16 @@ public:
     samples::RenderSession* current_session() const { return m_session.get(); }
 
 private:
+    // The first job brings the device up while its scene loads (file parsing, image
+    // decoding): the two are independent. session() then finds it made, or its error.
+    void start_device();
+    void wait_for_device();
+    Result<samples::RenderSession*> make_session();
+    bool needs_finer_levels(const Loaded& loaded, const Job& job);
+    // What the loader keeps of each texture (GltfOptions::pick_level) for the job's view.
+    std::function<std::uint32_t(const scene::Scene&, int, std::uint32_t, std::uint32_t)>
+    level_picker(const Job& job);
+
     std::optional<Failure> render_and_write(const Job& job, JobTimes* times, bool print_stats,
                                             bool* rendering);
 
@@ -384,21 +415,117 @@ private:
     std::optional<Error> m_session_error;  // creation failed: every job reports it
     std::map<std::string, std::unique_ptr<Loaded>> m_scenes;
     std::uint32_t m_uploads = 0;
+    std::shared_future<void> m_device_up;
+    std::set<std::string> m_reloaded;  // scenes loaded again with every level
 };
+
+void JobRunner::start_device() {
+    if (!m_session && !m_session_error && !m_device_up.valid()) {
+        m_device_up = std::async(std::launch::async, [this] { (void)make_session(); }).share();
+    }
+}
+
+void JobRunner::wait_for_device() {
+    if (m_device_up.valid()) {
+        m_device_up.wait();
+        m_device_up = {};
+    }
+}
+
+std::function<std::uint32_t(const scene::Scene&, int, std::uint32_t, std::uint32_t)>
+JobRunner::level_picker(const Job& job) {
+    const RenderOptions& o = job.o;
+    // What changes samplers, coordinates or surfaces after loading keeps every level
+    // there; the upload still leaves out what the view does not sample.
+    if (o.texture_levels != "view" || o.mips != "cpu" || job.filter || !o.texture.empty() ||
+        job.uv.enabled || !o.surface.empty() || !o.height.empty()) {
+        return {};
+    }
+    struct Plan {
+        std::once_flag once;
+        std::optional<render::SampledFootprints> footprints;
+    };
+    auto plan = std::make_shared<Plan>();
+    std::shared_future<void> device_up = m_device_up;
+    return [this, job, plan, device_up](const scene::Scene& scene, int index, std::uint32_t w,
+                                        std::uint32_t h) -> std::uint32_t {
+        std::call_once(plan->once, [&] {
+            auto camera = choose_camera(job, scene);
+            if (!camera) {
+                return;  // reported when the job renders
+            }
+            float anisotropy = 0.0f;
+            if (job.o.default_anisotropy) {
+                anisotropy = *job.o.default_anisotropy;
+            } else {
+                if (device_up.valid()) {
+                    device_up.wait();
+                }
+                if (!m_session) {
+                    return;
+                }
+                anisotropy = render::default_anisotropy(m_session->context->device_info().type);
+            }
+            plan->footprints = render::SampledFootprints::measure(scene, *camera, job.size.width,
+                                                                  job.size.height, anisotropy);
+        });
+        if (!plan->footprints) {
+            return 0;
+        }
+        // Every texture made from the same image shares the pixels (Texture::shared_key).
+        const std::string& key = scene.textures[index].shared_key;
+        std::uint32_t first = plan->footprints->levels(index, w, h).first_level;
+        for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+            if (static_cast<int>(i) != index && !key.empty() &&
+                scene.textures[i].shared_key == key) {
+                first = std::min(first, plan->footprints->levels(i, w, h).first_level);
+            }
+        }
+        return first;
+    };
+}
+
+// $TEXEL_TEXTURE_CACHE_MB bounds the decoded-texture cache (default 2048 MiB).
+static std::uint64_t texture_cache_limit() {
+    const char* env = std::getenv("TEXEL_TEXTURE_CACHE_MB");
+    if (env && *env) {
+        char* end = nullptr;
+        const unsigned long long mb = std::strtoull(env, &end, 10);
+        if (end && *end == '\0' && mb < (1ull << 40)) {
+            return static_cast<std::uint64_t>(mb) << 20;
+        }
+        log::warn("TEXEL_TEXTURE_CACHE_MB=" + std::string(env) +
+                  " is not a size in MiB; using the default");
+    }
+    return image::TextureCache::kDefaultLimitBytes;
+}
 
 Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     const RenderOptions& o = job.o;
-    const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.filter + "\n" +
-                            o.texture + "\n" + o.uv_map + "\n" +
+    const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.mips + "\n" +
+                            o.filter + "\n" + o.texture + "\n" + o.uv_map + "\n" +
                             (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o);
+    start_device();
     if (auto it = m_scenes.find(key); it != m_scenes.end()) {
-        *load_ms = 0.0;
-        return it->second.get();
+        if (!needs_finer_levels(*it->second, job)) {
+            *load_ms = 0.0;
+            return it->second.get();
+        }
+        m_scenes.erase(it);  // loaded for a view that sampled coarser levels: load it all
+        m_reloaded.insert(key);
     }
     Timer timer;
     scene::GltfOptions gltf_options;
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
+    }
+    gltf_options.cpu_mips = o.mips == "cpu";
+    if (m_scenes.count(key) == 0 && !m_reloaded.count(key)) {
+        gltf_options.pick_level = level_picker(job);
+    }
+    if (!o.no_cache) {
+        gltf_options.texture_cache_dir = paths::cache_dir() / "textures";
+        gltf_options.texture_cache_limit = texture_cache_limit();
     }
     auto scene = job.ref.file.empty() ? scene::make_builtin_scene(job.ref.builtin)
                                       : scene::load_gltf(job.ref.file, gltf_options);
@@ -415,7 +542,37 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     return p;
 }
 
+// A later job of a scene loaded without its finer levels (Texture::level) may sample them.
+bool JobRunner::needs_finer_levels(const Loaded& loaded, const Job& job) {
+    const scene::Scene& scene = loaded.scene;
+    const bool partial = std::any_of(scene.textures.begin(), scene.textures.end(),
+                                     [](const scene::Texture& t) { return t.level > 0; });
+    if (!partial) {
+        return false;
+    }
+    wait_for_device();
+    auto camera = choose_camera(job, scene);
+    if (!camera || !m_session || job.o.texture_levels != "view") {
+        return true;
+    }
+    const float anisotropy = job.o.default_anisotropy.value_or(
+        render::default_anisotropy(m_session->context->device_info().type));
+    const std::vector<render::SampledLevels> levels =
+        render::sampled_levels(scene, *camera, job.size.width, job.size.height, anisotropy);
+    for (std::size_t i = 0; i < levels.size(); ++i) {
+        if (levels[i].first_level < scene.textures[i].level) {
+            return true;
+        }
+    }
+    return false;
+}
+
 Result<samples::RenderSession*> JobRunner::session() {
+    wait_for_device();
+    return make_session();
+}
+
+Result<samples::RenderSession*> JobRunner::make_session() {
     if (m_session_error) {
         return *m_session_error;
     }
@@ -431,18 +588,47 @@ Result<samples::RenderSession*> JobRunner::session() {
 }
 
 Result<std::shared_ptr<render::PreparedScene>> JobRunner::prepare(Loaded& loaded, const Job& job,
+                                                                  const scene::Camera& camera,
                                                                   double* prepare_ms) {
-    const float key = job.o.default_anisotropy.value_or(-1.0f);
-    if (auto it = loaded.prepared.find(key); it != loaded.prepared.end()) {
-        *prepare_ms = 0.0;
-        return it->second;
-    }
     Timer timer;
-    auto prepared = m_session->renderer->prepare(loaded.scene, job.o.default_anisotropy);
+    scene::Scene& scene = loaded.scene;
+    const float key = job.o.default_anisotropy.value_or(-1.0f);
+    std::vector<std::uint32_t> wanted(scene.textures.size(), 0);
+    std::vector<std::string> notes(scene.textures.size(), "all levels: --texture-levels all");
+    if (job.o.texture_levels == "view") {
+        const float anisotropy = job.o.default_anisotropy.value_or(
+            render::default_anisotropy(m_session->context->device_info().type));
+        const std::vector<render::SampledLevels> levels =
+            render::sampled_levels(scene, camera, job.size.width, job.size.height, anisotropy);
+        for (std::size_t i = 0; i < levels.size(); ++i) {
+            wanted[i] = std::max(levels[i].first_level, scene.textures[i].level);
+            notes[i] = levels[i].note;
+        }
+    }
+    if (auto it = loaded.prepared.find(key); it != loaded.prepared.end()) {
+        bool covered = true;
+        for (std::size_t i = 0; i < wanted.size(); ++i) {
+            covered = covered && it->second.first_levels[i] <= wanted[i];
+        }
+        if (covered) {
+            *prepare_ms = 0.0;
+            return it->second.scene;
+        }
+        // This view samples finer levels than were uploaded: upload again with both's.
+        for (std::size_t i = 0; i < wanted.size(); ++i) {
+            wanted[i] = std::min(wanted[i], it->second.first_levels[i]);
+        }
+        loaded.prepared.erase(it);
+    }
+    for (std::size_t i = 0; i < wanted.size(); ++i) {
+        scene.textures[i].first_level = wanted[i];
+        scene.textures[i].levels_note = notes[i];
+    }
+    auto prepared = m_session->renderer->prepare(scene, job.o.default_anisotropy);
     TEXEL_TRY(prepared);
     *prepare_ms = timer.elapsed_ms();
     ++m_uploads;
-    loaded.prepared.emplace(key, *prepared);
+    loaded.prepared[key] = {*prepared, wanted};
     return *prepared;
 }
 
@@ -473,16 +659,8 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
             return run_failure(writable.error());
         }
     }
-    // The first job brings the device up while its scene loads (file parsing, image
-    // decoding): the two are independent. session() below then finds it made, or its error.
-    std::future<void> device_up;
-    if (!m_session && !m_session_error) {
-        device_up = std::async(std::launch::async, [this] { (void)session(); });
-    }
     auto loaded = load(job, &times->load_ms);
-    if (device_up.valid()) {
-        device_up.wait();
-    }
+    wait_for_device();
     if (!loaded) {
         return run_failure(loaded.error());
     }
@@ -516,7 +694,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         return run_failure(limits.error());
     }
     const vk::ValidationCounts before = ctx.validation_counts();
-    auto prepared = prepare(**loaded, job, &times->prepare_ms);
+    auto prepared = prepare(**loaded, job, *camera, &times->prepare_ms);
     if (!prepared) {
         return run_failure(prepared.error());
     }
@@ -759,7 +937,7 @@ int run_bench(const BenchOptions& b) {
         return exit_failure(limits.error());
     }
     double prepare_ms = 0.0;
-    auto prepared = runner.prepare(**loaded, *job, &prepare_ms);
+    auto prepared = runner.prepare(**loaded, *job, *camera, &prepare_ms);
     if (!prepared) {
         return exit_failure(prepared.error());
     }
