@@ -11,6 +11,7 @@ packages=(
   libglm-dev
   libtinygltf-dev nlohmann-json3-dev
   libopenimageio-dev openimageio-tools  # the CMake package references /usr/bin/iconvert etc.
+  libpng-dev libjpeg62-turbo-dev libimath-dev  # PNG and JPEG read directly; half floats
   libgtest-dev
   libcli11-dev
   fonts-dejavu-core

@@ -9,10 +9,20 @@ texel_add_library(math
   DEPS texel::core glm::glm Threads::Threads)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/image_diff.cpp image/pyramid.cpp image/contact_sheet.cpp image/texture_load.cpp image/texture_cache.cpp image/plot.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/codecs.cpp image/oiio_loader.cpp image/image_diff.cpp image/pyramid.cpp image/texture_load.cpp image/texture_cache.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp
   DEPS texel::core texel::math glm::glm
-  PRIVATE_DEPS OpenImageIO::OpenImageIO)
-# Image uses Imath's half in its .cpp only; OpenImageIO brings Imath.
+  PRIVATE_DEPS Imath::Imath PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS})
+# Image uses Imath's half in its .cpp only.
+
+# OpenImageIO, loaded by texel_image on first use (image/oiio_api.hpp): every format but
+# PNG and JPEG, EXR output, and text in plots and contact sheets. Beside the programs,
+# in lib/texel, in the build tree as in an install.
+add_library(texel_oiio MODULE image/oiio_plugin.cpp image/plot.cpp image/contact_sheet.cpp)
+target_link_libraries(texel_oiio PRIVATE texel::image texel::warnings OpenImageIO::OpenImageIO)
+set_target_properties(texel_oiio PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/texel
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+install(TARGETS texel_oiio LIBRARY DESTINATION lib/texel)
 
 texel_add_library(scene
   SOURCES scene/scene.cpp scene/primitives.cpp scene/procedural.cpp scene/builtin_scenes.cpp
@@ -20,10 +30,9 @@ texel_add_library(scene
           scene/gltf_loader.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
           scene/ray_trace.cpp scene/displacement.cpp
-  DEPS texel::core texel::math texel::image glm::glm Threads::Threads
-  PRIVATE_DEPS OpenImageIO::OpenImageIO)
+  DEPS texel::core texel::math texel::image glm::glm Threads::Threads)
 # tinygltf is compiled header-only in scene/tinygltf_impl.cpp without stb_image (images go
-# through OpenImageIO); Debian's libtinygltf.so is not linked. Its headers come from
+# through image::decode_image); Debian's libtinygltf.so is not linked. Its headers come from
 # find_package(TinyGLTF) and nlohmann-json.
 get_target_property(_tinygltf_includes TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
 if(_tinygltf_includes)

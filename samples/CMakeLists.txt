@@ -15,14 +15,14 @@ target_link_libraries(texel_cli PUBLIC texel::sample_common texel::render texel:
 
 add_executable(texel texel/main.cpp)
 target_link_libraries(texel PRIVATE texel::cli texel::warnings)
-add_dependencies(texel texel_shaders)
+add_dependencies(texel texel_shaders texel_oiio)
 
 # One program per technique.
 function(texel_add_sample name source)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE texel::sample_common texel::image texel::scene CLI11::CLI11
                         texel::warnings)
-  add_dependencies(${name} texel_shaders)
+  add_dependencies(${name} texel_shaders texel_oiio)
 endfunction()
 texel_add_sample(two-part-mapping two_part_mapping/main.cpp)
 texel_add_sample(magnification magnification/main.cpp)

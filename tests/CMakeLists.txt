@@ -14,6 +14,7 @@ target_include_directories(texel_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings)
 add_executable(texel-test-scenes scenes/main.cpp)
 target_link_libraries(texel-test-scenes PRIVATE texel_test_scenes texel::warnings)
+add_dependencies(texel-test-scenes texel_oiio)
 
 # CPU-only tests: no Vulkan device needed.
 add_executable(texel_unit_tests
@@ -38,7 +39,7 @@ target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::i
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit")
-add_dependencies(texel_unit_tests texel_shaders)
+add_dependencies(texel_unit_tests texel_shaders texel_oiio)
 gtest_discover_tests(texel_unit_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS unit)
 
 # GPU tests on lavapipe, validation always on.
@@ -72,7 +73,7 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_CLI_PATH="$<TARGET_FILE:texel>"
   TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>"
   TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
-add_dependencies(texel_gpu_tests texel two-part-mapping magnification wrap-modes minification
+add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification wrap-modes minification
                  environment-mapping orange image-based-lighting texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)

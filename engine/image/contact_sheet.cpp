@@ -1,4 +1,5 @@
 #include "image/contact_sheet.hpp"
+#include "image/oiio_api.hpp"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -20,7 +21,8 @@ OIIO::ImageBuf to_buf(const Image& img) {
 
 }  // namespace
 
-Result<Image> make_contact_sheet(const std::vector<SheetCell>& cells, const SheetLayout& layout) {
+Result<Image> oiio::draw_contact_sheet(const std::vector<SheetCell>& cells,
+                                       const SheetLayout& layout) {
     if (cells.empty()) {
         return make_error(ErrorCode::InvalidArgument, "contact sheet: no images");
     }

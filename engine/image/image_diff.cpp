@@ -1,28 +1,13 @@
 #include "image/image_diff.hpp"
 
-#include <OpenImageIO/imagebuf.h>
-#include <OpenImageIO/imagebufalgo.h>
-
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/assert.hpp"
 
 namespace texel::image {
-namespace {
-
-OIIO::ImageBuf wrap_as_float(const Image& image) {
-    // Convert to F32 so the comparison sees the same value scale whatever the storage.
-    Image f = image.converted(PixelType::F32, image.channels());
-    OIIO::ImageSpec spec(static_cast<int>(f.width()), static_cast<int>(f.height()),
-                         static_cast<int>(f.channels()), OIIO::TypeDesc::FLOAT);
-    OIIO::ImageBuf buf(spec);
-    buf.set_pixels(OIIO::ROI::All(), OIIO::TypeDesc::FLOAT, f.data());
-    return buf;
-}
-
-}  // namespace
 
 Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTolerance& tol) {
     if (a.width() != b.width() || a.height() != b.height() || a.channels() != b.channels()) {
@@ -32,9 +17,9 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
                               " vs " + std::to_string(b.width()) + "x" +
                               std::to_string(b.height()) + "x" + std::to_string(b.channels()));
     }
-    // OIIO's compare skips nothing: a NaN makes every comparison false, so a NaN pixel
-    // would count as a match. Non-finite pixels are counted here and zeroed in both copies
-    // so the figures describe the rest.
+    // A NaN makes every comparison false, so a NaN pixel would count as a match:
+    // non-finite pixels are counted here and zeroed in both copies so the figures describe
+    // the rest.
     Image fa = a.converted(PixelType::F32, a.channels());
     Image fb = b.converted(PixelType::F32, b.channels());
     std::uint64_t nonfinite = 0;
@@ -53,24 +38,43 @@ Result<DiffResult> compare_images(const Image& a, const Image& b, const DiffTole
             }
         }
     }
-    const OIIO::ImageBuf ba = wrap_as_float(fa);
-    const OIIO::ImageBuf bb = wrap_as_float(fb);
-    // nthreads = 1: the figures must not depend on thread scheduling.
-    const auto cr = OIIO::ImageBufAlgo::compare(ba, bb, tol.max_abs, tol.max_abs, OIIO::ROI(), 1);
+    // Per channel value: the error's sum, square sum and maximum (the first in scan order);
+    // a pixel fails when any of its channels differs by more than the tolerance.
+    double sum = 0.0, sum_sq = 0.0, max_error = 0.0;
+    int max_x = 0, max_y = 0;
+    std::uint64_t failing = 0;
+    for (std::uint32_t y = 0; y < a.height(); ++y) {
+        for (std::uint32_t x = 0; x < a.width(); ++x) {
+            bool fails = false;
+            for (std::uint32_t c = 0; c < a.channels(); ++c) {
+                const double e = std::fabs(static_cast<double>(fa.get(x, y, c)) -
+                                           static_cast<double>(fb.get(x, y, c)));
+                sum += e;
+                sum_sq += e * e;
+                if (e > max_error) {
+                    max_error = e;
+                    max_x = static_cast<int>(x);
+                    max_y = static_cast<int>(y);
+                }
+                fails = fails || e > tol.max_abs;
+            }
+            failing += fails ? 1 : 0;
+        }
+    }
+    const double values = static_cast<double>(a.width()) * a.height() * a.channels();
     DiffResult r;
-    r.max_abs = cr.maxerror;
-    r.mean_abs = cr.meanerror;
-    r.rmse = cr.rms_error;
-    r.psnr = cr.rms_error > 0.0 ? 20.0 * std::log10(1.0 / cr.rms_error)
-                                : std::numeric_limits<double>::infinity();
-    r.failing_pixels = static_cast<std::uint64_t>(cr.nfail) + nonfinite;
+    r.max_abs = max_error;
+    r.mean_abs = values > 0.0 ? sum / values : 0.0;
+    r.rmse = values > 0.0 ? std::sqrt(sum_sq / values) : 0.0;
+    r.psnr =
+        r.rmse > 0.0 ? 20.0 * std::log10(1.0 / r.rmse) : std::numeric_limits<double>::infinity();
+    r.failing_pixels = failing + nonfinite;
     r.nonfinite_pixels = nonfinite;
     r.pixels = static_cast<std::uint64_t>(a.width()) * a.height();
     r.fail_fraction =
         r.pixels ? static_cast<double>(r.failing_pixels) / static_cast<double>(r.pixels) : 0.0;
-    r.max_x = cr.maxx;
-    r.max_y = cr.maxy;
-    // cr.error only says that some pixel exceeded the threshold; the fraction decides.
+    r.max_x = max_x;
+    r.max_y = max_y;
     r.passed = nonfinite == 0 && r.fail_fraction <= tol.max_fail_fraction;
     return r;
 }

@@ -1,12 +1,14 @@
 #include "image/image_io.hpp"
 
 #include "core/file_io.hpp"
+#include "image/codecs.hpp"
+#include "image/oiio_api.hpp"
 
-#include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <fstream>
 #include <system_error>
 
 namespace texel::image {
@@ -19,20 +21,6 @@ std::string lower_extension(const fs::path& path) {
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     return ext;
-}
-
-OIIO::TypeDesc oiio_type(PixelType type) {
-    switch (type) {
-        case PixelType::U8:
-            return OIIO::TypeDesc::UINT8;
-        case PixelType::U16:
-            return OIIO::TypeDesc::UINT16;
-        case PixelType::F16:
-            return OIIO::TypeDesc::HALF;
-        case PixelType::F32:
-            return OIIO::TypeDesc::FLOAT;
-    }
-    return OIIO::TypeDesc::UNKNOWN;
 }
 
 fs::path parent_or_dot(const fs::path& path) {
@@ -90,41 +78,26 @@ Status save_image(const fs::path& path, const Image& image) {
     }
     TEXEL_TRY(check_writable(path));
 
+    if (*kind == FileKind::Png) {
+        auto bytes = codecs::encode_png(image, path.string());
+        TEXEL_TRY(bytes);
+        return write_file_atomic(path, std::as_bytes(std::span(*bytes)));
+    }
     // The temporary keeps the extension: OpenImageIO picks the writer from it.
     const fs::path tmp = temporary_path_for(path);
-    auto fail = [&](const std::string& why) -> Status {
+    auto plugin = oiio::api();
+    TEXEL_TRY(plugin);
+    if (auto written = (*plugin)->write_file(tmp, image); !written) {
         std::error_code ec;
         fs::remove(tmp, ec);
-        return make_error(ErrorCode::IoError, path.string() + ": write failed: " + why);
-    };
-
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) {
-        return fail(OIIO::geterror());
-    }
-    OIIO::ImageSpec spec(static_cast<int>(image.width()), static_cast<int>(image.height()),
-                         static_cast<int>(image.channels()), oiio_type(image.type()));
-    if (*kind == FileKind::Exr) {
-        spec.attribute("compression", "zip");  // EXR alpha is associated: written as it is
-    } else if (image.channels() == 4 || image.channels() == 2) {
-        // Straight alpha, as texel keeps it: without this OIIO would divide by alpha again.
-        spec.attribute("oiio:UnassociatedAlpha", 1);
-    }
-    if (!out->open(tmp.string(), spec)) {
-        return fail(out->geterror());
-    }
-    if (!out->write_image(oiio_type(image.type()), image.data())) {
-        const std::string why = out->geterror();
-        out->close();
-        return fail(why);
-    }
-    if (!out->close()) {
-        return fail(out->geterror());
+        return written;
     }
     std::error_code ec;
     fs::rename(tmp, path, ec);
     if (ec) {
-        return fail("rename: " + ec.message());
+        fs::remove(tmp, ec);
+        return make_error(ErrorCode::IoError,
+                          path.string() + ": write failed: rename: " + ec.message());
     }
     return ok_status();
 }
@@ -151,60 +124,61 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
 }
 
 namespace {
+
+// The first bytes of a file, enough to tell PNG and JPEG from the rest.
+std::vector<unsigned char> file_head(const fs::path& path) {
+    std::vector<unsigned char> head(8);
+    std::ifstream in(path, std::ios::binary);
+    in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+    return head;
+}
+
 Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
                          bool* associated_alpha) {
     // Only a regular file of a bounded size: a device (/dev/zero) or FIFO would keep a
     // reader waiting for ever, a directory is no image.
     TEXEL_TRY(check_input_file(path));
-    // Without this hint OIIO premultiplies files that store straight alpha (PNG, TGA,
-    // TIFF ...) while reading them.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in) {
-        return make_error(ErrorCode::ParseError,
-                          path.string() + ": cannot read image: " + OIIO::geterror());
+    const std::vector<unsigned char> head = file_head(path);
+    if (codecs::is_png(head) || codecs::is_jpeg(head)) {
+        auto bytes = read_input_file(path);
+        TEXEL_TRY(bytes);
+        auto decoded = decode_image(*bytes, lower_extension(path), max_dimension, path.string());
+        if (decoded && associated_alpha) {
+            *associated_alpha = false;  // PNG alpha is straight; JPEG has none
+        }
+        return decoded;
     }
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0) {
-        return make_error(ErrorCode::ParseError, path.string() + ": image has no pixels (" +
-                                                     std::to_string(spec.width) + "x" +
-                                                     std::to_string(spec.height) + ")");
-    }
-    if (static_cast<std::uint64_t>(spec.width) > max_dimension ||
-        static_cast<std::uint64_t>(spec.height) > max_dimension) {
-        return make_error(
-            ErrorCode::InvalidArgument,
-            path.string() + ": " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                " exceeds the largest allowed side of " + std::to_string(max_dimension));
-    }
-    if (spec.nchannels < 1 || spec.nchannels > 4) {
-        return make_error(ErrorCode::Unsupported, path.string() + ": " +
-                                                      std::to_string(spec.nchannels) +
-                                                      " channels (texel reads 1 to 4)");
-    }
-    PixelType type = PixelType::F32;
-    if (spec.format == OIIO::TypeDesc::UINT8) {
-        type = PixelType::U8;
-    } else if (spec.format == OIIO::TypeDesc::UINT16) {
-        type = PixelType::U16;
-    } else if (spec.format == OIIO::TypeDesc::HALF) {
-        type = PixelType::F16;
-    }
-    Image image(static_cast<std::uint32_t>(spec.width), static_cast<std::uint32_t>(spec.height),
-                static_cast<std::uint32_t>(spec.nchannels), type);
-    if (!in->read_image(0, 0, 0, spec.nchannels, oiio_type(type), image.data())) {
-        return make_error(ErrorCode::ParseError,
-                          path.string() + ": cannot decode image: " + in->geterror());
-    }
-    if (associated_alpha) {
-        // Readers that honour the hint say so; the rest (EXR: associated by convention)
-        // deliver what the file stores.
-        *associated_alpha =
-            spec.alpha_channel >= 0 && spec.get_int_attribute("oiio:UnassociatedAlpha", 0) == 0;
-    }
-    return image;
+    auto plugin = oiio::api();
+    TEXEL_TRY(plugin);
+    return (*plugin)->read_file(path, max_dimension, associated_alpha);
 }
+
 }  // namespace
+
+Result<Image> decode_image(std::span<const unsigned char> bytes, const std::string& extension,
+                           std::uint32_t max_dimension, const std::string& where) {
+    try {
+        if (codecs::is_png(bytes)) {
+            return codecs::read_png(bytes, max_dimension, where);
+        }
+        if (codecs::is_jpeg(bytes)) {
+            auto jpeg = codecs::read_jpeg(bytes, max_dimension, where);
+            if (jpeg || jpeg.error().code != ErrorCode::Unsupported) {
+                return jpeg;
+            }
+        }
+        auto plugin = oiio::api();
+        TEXEL_TRY(plugin);
+        return (*plugin)->read_memory(bytes, extension.empty() ? ".png" : extension, max_dimension,
+                                      where);
+    } catch (const std::bad_alloc&) {
+        return make_error(ErrorCode::InvalidArgument,
+                          where + ": cannot read image: it needs more memory than there is");
+    } catch (const std::exception& e) {
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot read image: its decoder failed (" + e.what() + ")");
+    }
+}
 
 }  // namespace texel::image

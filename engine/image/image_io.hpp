@@ -1,7 +1,10 @@
 #pragma once
-// Reading and writing image files through OpenImageIO.
+// Reading and writing image files: PNG and JPEG with libpng and libjpeg, every other
+// format through OpenImageIO (loaded on first use, image/oiio_api.hpp).
 
 #include <filesystem>
+#include <span>
+#include <string>
 
 #include "core/result.hpp"
 #include "image/image.hpp"
@@ -34,5 +37,11 @@ Status save_image(const std::filesystem::path& path, const Image& image);
 // file whose colour is premultiplied by its alpha (EXR, by that format's convention).
 Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_dimension = 65536,
                          bool* associated_alpha = nullptr);
+
+// An image file held in memory (a glTF buffer view or data URI), as load_image reads files,
+// with straight alpha. `extension` (".png", ".ktx" ...) picks the reader for formats
+// without a signature texel knows; `where` names it in messages.
+Result<Image> decode_image(std::span<const unsigned char> bytes, const std::string& extension,
+                           std::uint32_t max_dimension, const std::string& where);
 
 }  // namespace texel::image

@@ -1,4 +1,5 @@
 #include "image/plot.hpp"
+#include "image/oiio_api.hpp"
 
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
@@ -27,7 +28,7 @@ std::string format_tick(double v) {
 
 }  // namespace
 
-Result<Image> scatter_plot(const PlotSpec& spec) {
+Result<Image> oiio::draw_scatter_plot(const PlotSpec& spec) {
     const int w = static_cast<int>(spec.width);
     const int h = static_cast<int>(spec.height);
     const int left = 80, right = 30, top = 64, bottom = 60;

@@ -1,8 +1,5 @@
-// glTF materials, textures and samplers; images decoded with OpenImageIO on all cores.
+// glTF materials, textures and samplers; images decoded on all cores.
 #include "scene/gltf_loader_internal.hpp"
-
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <atomic>
@@ -10,6 +7,7 @@
 #include <thread>
 
 #include "core/log.hpp"
+#include "image/image_io.hpp"
 #include "image/pyramid.hpp"
 #include "image/texture_cache.hpp"
 
@@ -17,43 +15,13 @@ namespace texel::scene::gltf {
 namespace {
 
 Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
-                                  const tinygltf::Image& img, const std::string& where) {
-    std::string ext = "png";
-    if (img.mimeType == "image/jpeg" ||
-        (bytes.size() > 2 && bytes[0] == 0xff && bytes[1] == 0xd8)) {
-        ext = "jpg";
+                                  const tinygltf::Image& img, std::uint32_t max_dimension,
+                                  const std::string& where) {
+    std::string ext = ".png";
+    if (img.mimeType == "image/jpeg") {
+        ext = ".jpg";
     }
-    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-    // glTF colour is straight alpha: without the hint OIIO premultiplies PNGs on read.
-    // With a config, OIIO 2.4 takes the proxy from the config's "oiio:ioproxy", not from
-    // the third argument.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    OIIO::Filesystem::IOProxy* proxy_ptr = &proxy;
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
-    auto in = OIIO::ImageInput::open("memory." + ext, &config, &proxy);
-    if (!in) {
-        return make_error(ErrorCode::ParseError,
-                          where + ": cannot decode image: " + OIIO::geterror());
-    }
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels < 1 || spec.nchannels > 4) {
-        return make_error(ErrorCode::Unsupported, where + ": unsupported image (" +
-                                                      std::to_string(spec.width) + "x" +
-                                                      std::to_string(spec.height) + "x" +
-                                                      std::to_string(spec.nchannels) + ")");
-    }
-    const bool sixteen = spec.format == OIIO::TypeDesc::UINT16;
-    image::Image out(static_cast<std::uint32_t>(spec.width),
-                     static_cast<std::uint32_t>(spec.height),
-                     static_cast<std::uint32_t>(spec.nchannels),
-                     sixteen ? image::PixelType::U16 : image::PixelType::U8);
-    if (!in->read_image(0, 0, 0, spec.nchannels,
-                        sixteen ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8, out.data())) {
-        return make_error(ErrorCode::ParseError,
-                          where + ": cannot decode image: " + in->geterror());
-    }
-    return out;
+    return image::decode_image(bytes, ext, max_dimension, where);
 }
 
 }  // namespace
@@ -191,7 +159,8 @@ Status Loader::decode_images() {
             }
         }
         auto decoded =
-            decode_image(bytes, m_model.images[job.source], m_file + ": " + job.image_name);
+            decode_image(bytes, m_model.images[job.source], m_options.max_texture_dimension,
+                         m_file + ": " + job.image_name);
         if (!decoded) {
             errors[j] = decoded.error();
             return;

@@ -1,0 +1,245 @@
+#include "image/codecs.hpp"
+
+#include <png.h>
+// jpeglib.h needs size_t and FILE declared first.
+#include <csetjmp>
+#include <cstddef>
+#include <cstdio>
+#include <cstring>
+
+#include <jerror.h>
+#include <jpeglib.h>
+
+namespace texel::image::codecs {
+
+bool is_png(std::span<const unsigned char> bytes) {
+    static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    return bytes.size() >= 8 && std::memcmp(bytes.data(), kSignature, 8) == 0;
+}
+
+bool is_jpeg(std::span<const unsigned char> bytes) {
+    return bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff;
+}
+
+namespace {
+
+Error too_large(const std::string& where, std::uint64_t w, std::uint64_t h,
+                std::uint32_t max_dimension) {
+    return Error{ErrorCode::InvalidArgument,
+                 where + ": " + std::to_string(w) + "x" + std::to_string(h) +
+                     " exceeds the largest allowed side of " + std::to_string(max_dimension)};
+}
+
+// libpng reports errors through a callback that must not return: it longjmps back to
+// the setjmp in the reading function, after the message is kept here.
+struct PngState {
+    std::span<const unsigned char> in;
+    std::size_t at = 0;
+    std::vector<unsigned char>* out = nullptr;
+    char message[256] = {};
+};
+
+void png_on_error(png_structp png, png_const_charp msg) {
+    auto* s = static_cast<PngState*>(png_get_error_ptr(png));
+    std::snprintf(s->message, sizeof s->message, "%s", msg);
+    png_longjmp(png, 1);
+}
+
+void png_on_warning(png_structp, png_const_charp) {}
+
+void png_read_bytes(png_structp png, png_bytep data, png_size_t length) {
+    auto* s = static_cast<PngState*>(png_get_io_ptr(png));
+    if (s->in.size() - s->at < length) {
+        png_error(png, "the file ends before its image data does");
+    }
+    std::memcpy(data, s->in.data() + s->at, length);
+    s->at += length;
+}
+
+void png_write_bytes(png_structp png, png_bytep data, png_size_t length) {
+    auto* s = static_cast<PngState*>(png_get_io_ptr(png));
+    s->out->insert(s->out->end(), data, data + length);
+}
+
+void png_flush(png_structp) {}
+
+}  // namespace
+
+Result<Image> read_png(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
+                       const std::string& where) {
+    PngState state;
+    state.in = bytes;
+    Image image;
+    std::vector<png_bytep> rows;
+    png_structp png =
+        png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, png_on_error, png_on_warning);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return make_error(ErrorCode::IoError, where + ": cannot start the PNG decoder");
+    }
+    // Nothing below declares an object with a destructor: a longjmp lands here.
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: " + std::string(state.message));
+    }
+    png_set_read_fn(png, &state, png_read_bytes);
+    png_set_user_limits(png, 0x7fffffff, 0x7fffffff);
+    png_read_info(png, info);
+    const png_uint_32 w = png_get_image_width(png, info);
+    const png_uint_32 h = png_get_image_height(png, info);
+    if (w > max_dimension || h > max_dimension) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return too_large(where, w, h, max_dimension);
+    }
+    const int depth = png_get_bit_depth(png, info);
+    const int colour = png_get_color_type(png, info);
+    if (colour == PNG_COLOR_TYPE_PALETTE) {
+        png_set_palette_to_rgb(png);
+    }
+    if (colour == PNG_COLOR_TYPE_GRAY && depth < 8) {
+        png_set_expand_gray_1_2_4_to_8(png);
+    }
+    if (png_get_valid(png, info, PNG_INFO_tRNS)) {
+        png_set_tRNS_to_alpha(png);
+    }
+    if (depth == 16) {
+        png_set_swap(png);  // PNG stores 16-bit samples big-endian
+    }
+    png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    const int channels = png_get_channels(png, info);
+    const bool sixteen = png_get_bit_depth(png, info) == 16;
+    image =
+        Image(w, h, static_cast<std::uint32_t>(channels), sixteen ? PixelType::U16 : PixelType::U8);
+    rows.resize(h);
+    for (png_uint_32 y = 0; y < h; ++y) {
+        rows[y] = reinterpret_cast<png_bytep>(image.data()) + y * image.row_bytes();
+    }
+    png_read_image(png, rows.data());
+    png_read_end(png, nullptr);
+    png_destroy_read_struct(&png, &info, nullptr);
+    return image;
+}
+
+Result<std::vector<unsigned char>> encode_png(const Image& image, const std::string& where) {
+    if ((image.type() != PixelType::U8 && image.type() != PixelType::U16) || image.channels() < 1 ||
+        image.channels() > 4 || image.empty()) {
+        return make_error(ErrorCode::InvalidArgument,
+                          where + ": PNG output needs 8- or 16-bit pixels, 1 to 4 channels");
+    }
+    std::vector<unsigned char> out;
+    PngState state;
+    state.out = &out;
+    std::vector<png_bytep> rows(image.height());
+    for (std::uint32_t y = 0; y < image.height(); ++y) {
+        rows[y] = const_cast<png_bytep>(reinterpret_cast<const unsigned char*>(image.data())) +
+                  y * image.row_bytes();
+    }
+    png_structp png =
+        png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, png_on_error, png_on_warning);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
+        png_destroy_write_struct(&png, &info);
+        return make_error(ErrorCode::IoError, where + ": cannot start the PNG encoder");
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return make_error(ErrorCode::IoError,
+                          where + ": write failed: " + std::string(state.message));
+    }
+    static constexpr int kColourTypes[] = {PNG_COLOR_TYPE_GRAY, PNG_COLOR_TYPE_GRAY_ALPHA,
+                                           PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
+    png_set_write_fn(png, &state, png_write_bytes, png_flush);
+    // zlib level 3: within a few per cent of level 6's size on renders, at half its time.
+    png_set_compression_level(png, 3);
+    png_set_IHDR(png, info, image.width(), image.height(), image.type() == PixelType::U16 ? 16 : 8,
+                 kColourTypes[image.channels() - 1], PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_write_info(png, info);
+    if (image.type() == PixelType::U16) {
+        png_set_swap(png);
+    }
+    png_write_image(png, rows.data());
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return out;
+}
+
+namespace {
+
+struct JpegError {
+    jpeg_error_mgr mgr;
+    std::jmp_buf jump;
+    char message[JMSG_LENGTH_MAX] = {};
+    bool truncated = false;
+};
+
+void jpeg_on_error(j_common_ptr cinfo) {
+    auto* e = reinterpret_cast<JpegError*>(cinfo->err);
+    cinfo->err->format_message(cinfo, e->message);
+    std::longjmp(e->jump, 1);
+}
+
+void jpeg_on_message(j_common_ptr cinfo, int level) {
+    auto* e = reinterpret_cast<JpegError*>(cinfo->err);
+    // Warnings (level -1): only the end of the data before the image's end matters; the
+    // decoder would fill the rest with grey.
+    if (level < 0 && cinfo->err->msg_code == JWRN_JPEG_EOF) {
+        e->truncated = true;
+    }
+}
+
+}  // namespace
+
+Result<Image> read_jpeg(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
+                        const std::string& where) {
+    jpeg_decompress_struct cinfo{};
+    JpegError err;
+    Image image;
+    cinfo.err = jpeg_std_error(&err.mgr);
+    err.mgr.error_exit = jpeg_on_error;
+    err.mgr.emit_message = jpeg_on_message;
+    // Nothing below declares an object with a destructor: a longjmp lands here.
+    if (setjmp(err.jump)) {
+        jpeg_destroy_decompress(&cinfo);
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: " + std::string(err.message));
+    }
+    jpeg_create_decompress(&cinfo);
+    jpeg_mem_src(&cinfo, bytes.data(), static_cast<unsigned long>(bytes.size()));
+    jpeg_read_header(&cinfo, TRUE);
+    if (cinfo.image_width > max_dimension || cinfo.image_height > max_dimension) {
+        const std::uint64_t w = cinfo.image_width, h = cinfo.image_height;
+        jpeg_destroy_decompress(&cinfo);
+        return too_large(where, w, h, max_dimension);
+    }
+    if (cinfo.num_components != 1 && cinfo.num_components != 3) {
+        jpeg_destroy_decompress(&cinfo);
+        return make_error(ErrorCode::Unsupported, where + ": a " +
+                                                      std::to_string(cinfo.num_components) +
+                                                      "-component JPEG (CMYK or YCCK)");
+    }
+    cinfo.out_color_space = cinfo.num_components == 1 ? JCS_GRAYSCALE : JCS_RGB;
+    jpeg_start_decompress(&cinfo);
+    image = Image(cinfo.output_width, cinfo.output_height,
+                  static_cast<std::uint32_t>(cinfo.output_components), PixelType::U8);
+    while (cinfo.output_scanline < cinfo.output_height && !err.truncated) {
+        JSAMPROW row = reinterpret_cast<JSAMPROW>(image.data()) +
+                       static_cast<std::size_t>(cinfo.output_scanline) * image.row_bytes();
+        jpeg_read_scanlines(&cinfo, &row, 1);
+    }
+    if (err.truncated) {
+        jpeg_destroy_decompress(&cinfo);
+        return make_error(ErrorCode::ParseError,
+                          where +
+                              ": cannot decode image: the JPEG data ends before the image "
+                              "does (a truncated file)");
+    }
+    jpeg_finish_decompress(&cinfo);
+    jpeg_destroy_decompress(&cinfo);
+    return image;
+}
+
+}  // namespace texel::image::codecs

@@ -1,0 +1,35 @@
+#pragma once
+// PNG and JPEG, the formats glTF files and texel's outputs use, read and written with
+// libpng and libjpeg directly: every other format goes through OpenImageIO, which is
+// loaded only when one is met (image/oiio_api.hpp), because linking it costs each process
+// some 0.4 s of start-up (it brings about 260 shared libraries).
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "image/image.hpp"
+
+namespace texel::image::codecs {
+
+bool is_png(std::span<const unsigned char> bytes);
+bool is_jpeg(std::span<const unsigned char> bytes);
+
+// 1 to 4 channels as stored (palette expanded to RGB, or RGBA with a tRNS chunk; grey
+// below 8 bits expanded), 8-bit -> U8, 16-bit -> U16; alpha straight, as PNG keeps it.
+// `where` names the source in messages; sides above `max_dimension` are refused from the
+// header, before any pixel is decoded.
+Result<Image> read_png(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
+                       const std::string& where);
+
+// U8 or U16, 1 to 4 channels, values as they are (no colour conversion).
+Result<std::vector<unsigned char>> encode_png(const Image& image, const std::string& where);
+
+// Grey (1 channel) or RGB (3); CMYK and YCCK files are Unsupported (OpenImageIO reads
+// them). Data that ends before the image does is an error, not grey rows.
+Result<Image> read_jpeg(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
+                        const std::string& where);
+
+}  // namespace texel::image::codecs
