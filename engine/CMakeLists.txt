@@ -58,3 +58,15 @@ texel_add_library(render
           render/environment_maps.cpp render/renderer_environment.cpp
           render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)
+# The split-sum BRDF table, computed when texel is built (render/brdf_table_gen.cpp).
+add_executable(texel-brdf-table render/brdf_table_gen.cpp)
+target_link_libraries(texel-brdf-table PRIVATE texel::math texel::warnings)
+set_target_properties(texel-brdf-table PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+set(_brdf_inc ${PROJECT_BINARY_DIR}/generated/render/brdf_table.inc)
+add_custom_command(OUTPUT ${_brdf_inc}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/generated/render
+  COMMAND texel-brdf-table 64 1024 ${_brdf_inc}
+  DEPENDS texel-brdf-table
+  COMMENT "Computing the BRDF table")
+target_sources(texel_render PRIVATE ${_brdf_inc})
+target_include_directories(texel_render PRIVATE ${PROJECT_BINARY_DIR}/generated)

@@ -1,5 +1,9 @@
 #include "render/ibl.hpp"
 
+#include <iterator>
+
+#include "render/brdf_table.inc"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -245,32 +249,16 @@ Result<IblData> read_ibl_cache(const std::filesystem::path& file, std::uint64_t 
     return d;
 }
 
-BrdfTableLoad load_brdf_table(const std::filesystem::path& cache_dir) {
+BrdfTableLoad load_brdf_table() {
     Timer timer;
+    static_assert(kBakedBrdfSize == kBrdfTableSize && kBakedBrdfSamples == kBrdfTableSamples,
+                  "the build computes the table with the sizes ibl.hpp names");
+    static_assert(std::size(kBakedBrdf) == 2u * kBrdfTableSize * kBrdfTableSize);
     BrdfTableLoad out;
-    const std::uint64_t key =
-        (static_cast<std::uint64_t>(kBrdfTableSize) << 32) | kBrdfTableSamples;
-    const std::filesystem::path file = cache_dir / "ibl" /
-                                       ("brdf-" + std::to_string(kBrdfTableSize) + "-" +
-                                        std::to_string(kBrdfTableSamples) + ".tbl");
-    if (!cache_dir.empty()) {
-        auto payload = read_container(file, kKindBrdf, key);
-        const std::size_t n = static_cast<std::size_t>(kBrdfTableSize) * kBrdfTableSize;
-        if (payload.ok() && payload->size() == n * sizeof(glm::vec2)) {
-            out.table.size = kBrdfTableSize;
-            out.table.values.resize(n);
-            std::memcpy(out.table.values.data(), payload->data(), payload->size());
-            out.cached = true;
-            out.ms = timer.elapsed_ms();
-            return out;
-        }
-    }
-    out.table = math::make_brdf_table(kBrdfTableSize, kBrdfTableSamples);
-    if (!cache_dir.empty()) {
-        const auto* p = reinterpret_cast<const std::byte*>(out.table.values.data());
-        const std::vector<std::byte> bytes(p, p + out.table.values.size() * sizeof(glm::vec2));
-        (void)write_container(file, kKindBrdf, key,
-                              bytes);  // a cache: failing to write is not an error
+    out.table.size = kBrdfTableSize;
+    out.table.values.resize(static_cast<std::size_t>(kBrdfTableSize) * kBrdfTableSize);
+    for (std::size_t i = 0; i < out.table.values.size(); ++i) {
+        out.table.values[i] = {kBakedBrdf[2 * i], kBakedBrdf[2 * i + 1]};
     }
     out.ms = timer.elapsed_ms();
     return out;

@@ -12,7 +12,8 @@
 //     from every source texel with its exact solid angle, windowed only as strongly as the
 //     environment needs for its irradiance not to ring below zero (math::sh_window_strength:
 //     a bright sun gets the full window, a smooth sky none);
-//   - the split sum's BRDF table (n.v, roughness): math::make_brdf_table, computed once.
+//   - the split sum's BRDF table (n.v, roughness): math::make_brdf_table, computed when
+//     texel is built.
 // Fireflies: every prefilter sample reads the environment at the level of its own solid
 // angle (filtered importance sampling), and samples brighter than IblSettings::clamp
 // times the environment's mean luminance are scaled down to that; the luminance removed
@@ -79,12 +80,12 @@ std::filesystem::path ibl_cache_file(const std::filesystem::path& cache_dir, std
 Status write_ibl_cache(const std::filesystem::path& file, std::uint64_t key, const IblData& data);
 Result<IblData> read_ibl_cache(const std::filesystem::path& file, std::uint64_t key);
 
-// The BRDF table, from <cache_dir>/ibl/brdf-SIZE-SAMPLES.tbl or computed (and written there).
+// The BRDF table, computed when texel was built (texel-brdf-table, the same
+// math::make_brdf_table) and compiled in.
 struct BrdfTableLoad {
     math::BrdfTable table;
-    bool cached = false;
     double ms = 0.0;
 };
-BrdfTableLoad load_brdf_table(const std::filesystem::path& cache_dir);
+BrdfTableLoad load_brdf_table();
 
 }  // namespace texel::render

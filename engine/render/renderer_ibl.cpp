@@ -57,11 +57,11 @@ void describe(const IblData& data, const IblSettings& settings, std::vector<std:
 
 }  // namespace
 
-Status Renderer::Impl::ensure_brdf_table(const IblSettings& settings, RenderStats& stats) {
+Status Renderer::Impl::ensure_brdf_table(RenderStats& stats) {
     if (brdf_table) {
         return ok_status();
     }
-    const BrdfTableLoad load = load_brdf_table(settings.cache_dir);
+    const BrdfTableLoad load = load_brdf_table();
     image::Image table(load.table.size, load.table.size, 4, image::PixelType::F32);
     for (std::uint32_t y = 0; y < load.table.size; ++y) {
         for (std::uint32_t x = 0; x < load.table.size; ++x) {
@@ -77,8 +77,8 @@ Status Renderer::Impl::ensure_brdf_table(const IblSettings& settings, RenderStat
     TEXEL_TRY(t);
     brdf_table = std::move(*t);
     stats.ibl.push_back("BRDF table " + std::to_string(kBrdfTableSize) + "^2, " +
-                        std::to_string(kBrdfTableSamples) + " samples: " +
-                        (load.cached ? "cached, " : "computed, ") + ms_text(load.ms));
+                        std::to_string(kBrdfTableSamples) + " samples: " + "built in, " +
+                        ms_text(load.ms));
     return ok_status();
 }
 
@@ -132,7 +132,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         return p.ibl->set;
     }
 
-    TEXEL_TRY(ensure_brdf_table(settings, stats));
+    TEXEL_TRY(ensure_brdf_table(stats));
 
     Timer timer;
     IblState state;

@@ -245,7 +245,7 @@ struct Renderer::Impl {
     // The draws of `p` that image-based lighting lights (with `settings`), if any.
     bool wants_ibl(const PreparedScene& p, const IblSettings& settings, DebugView view) const;
     // The BRDF table, from the disk cache or computed, uploaded once per renderer.
-    Status ensure_brdf_table(const IblSettings& settings, RenderStats& stats);
+    Status ensure_brdf_table(RenderStats& stats);
     // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.
     Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                        RenderStats& stats);

@@ -268,3 +268,21 @@ TEST(IblMath, TexelSumAndImportanceSamplingAgree) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::render {
+namespace {
+
+TEST(BrdfTable, TheBuiltInTableIsTheOneMakeBrdfTableComputes) {
+    // Computed by texel-brdf-table when texel was built, written as hexadecimal floats:
+    // bit for bit what the same function gives now.
+    const BrdfTableLoad built_in = load_brdf_table();
+    const math::BrdfTable now = math::make_brdf_table(kBrdfTableSize, kBrdfTableSamples);
+    ASSERT_EQ(built_in.table.size, now.size);
+    ASSERT_EQ(built_in.table.values.size(), now.values.size());
+    for (std::size_t i = 0; i < now.values.size(); ++i) {
+        ASSERT_EQ(built_in.table.values[i], now.values[i]) << "entry " << i;
+    }
+}
+
+}  // namespace
+}  // namespace texel::render
