@@ -111,8 +111,8 @@ Result<Image> read_png(std::span<const unsigned char> bytes, std::uint32_t max_d
     png_read_update_info(png, info);
     const int channels = png_get_channels(png, info);
     const bool sixteen = png_get_bit_depth(png, info) == 16;
-    image =
-        Image(w, h, static_cast<std::uint32_t>(channels), sixteen ? PixelType::U16 : PixelType::U8);
+    image = Image::uninitialized(w, h, static_cast<std::uint32_t>(channels),
+                                 sixteen ? PixelType::U16 : PixelType::U8);
     rows.resize(h);
     for (png_uint_32 y = 0; y < h; ++y) {
         rows[y] = reinterpret_cast<png_bytep>(image.data()) + y * image.row_bytes();
@@ -223,8 +223,9 @@ Result<Image> read_jpeg(std::span<const unsigned char> bytes, std::uint32_t max_
     }
     cinfo.out_color_space = cinfo.num_components == 1 ? JCS_GRAYSCALE : JCS_RGB;
     jpeg_start_decompress(&cinfo);
-    image = Image(cinfo.output_width, cinfo.output_height,
-                  static_cast<std::uint32_t>(cinfo.output_components), PixelType::U8);
+    image =
+        Image::uninitialized(cinfo.output_width, cinfo.output_height,
+                             static_cast<std::uint32_t>(cinfo.output_components), PixelType::U8);
     while (cinfo.output_scanline < cinfo.output_height && !err.truncated) {
         JSAMPROW row = reinterpret_cast<JSAMPROW>(image.data()) +
                        static_cast<std::size_t>(cinfo.output_scanline) * image.row_bytes();

@@ -41,7 +41,21 @@ const char* pixel_type_name(PixelType type) {
 Image::Image(std::uint32_t width, std::uint32_t height, std::uint32_t channels, PixelType type)
     : m_width(width), m_height(height), m_channels(channels), m_type(type) {
     TEXEL_ASSERT(channels >= 1 && channels <= 4, "images have 1 to 4 channels");
-    m_pixels.resize(static_cast<std::size_t>(width) * height * channels * pixel_type_size(type));
+    m_pixels.assign(static_cast<std::size_t>(width) * height * channels * pixel_type_size(type),
+                    std::byte{0});
+}
+
+Image Image::uninitialized(std::uint32_t width, std::uint32_t height, std::uint32_t channels,
+                           PixelType type) {
+    TEXEL_ASSERT(channels >= 1 && channels <= 4, "images have 1 to 4 channels");
+    Image img;
+    img.m_width = width;
+    img.m_height = height;
+    img.m_channels = channels;
+    img.m_type = type;
+    img.m_pixels.resize(static_cast<std::size_t>(width) * height * channels *
+                        pixel_type_size(type));
+    return img;
 }
 
 float Image::get(std::uint32_t x, std::uint32_t y, std::uint32_t c) const {

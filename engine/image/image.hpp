@@ -6,7 +6,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace texel::image {
@@ -20,6 +22,10 @@ class Image {
 public:
     Image() = default;
     Image(std::uint32_t width, std::uint32_t height, std::uint32_t channels, PixelType type);
+    // The same shape with its pixels left unset, for code that writes every byte (decoders,
+    // filters, file reads): skips zeroing what is overwritten anyway.
+    static Image uninitialized(std::uint32_t width, std::uint32_t height, std::uint32_t channels,
+                               PixelType type);
 
     std::uint32_t width() const { return m_width; }
     std::uint32_t height() const { return m_height; }
@@ -51,7 +57,25 @@ private:
     std::uint32_t m_height = 0;
     std::uint32_t m_channels = 0;
     PixelType m_type = PixelType::U8;
-    std::vector<std::byte> m_pixels;
+    // Allocates without value-initialising: resize() leaves bytes unset (uninitialized);
+    // the constructor zeroes them explicitly.
+    template <typename T>
+    struct DefaultInit : std::allocator<T> {
+        template <typename U>
+        struct rebind {
+            using other = DefaultInit<U>;
+        };
+        using std::allocator<T>::allocator;
+        template <typename U>
+        void construct(U* p) noexcept {
+            ::new (static_cast<void*>(p)) U;
+        }
+        template <typename U, typename... Args>
+        void construct(U* p, Args&&... args) {
+            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+        }
+    };
+    std::vector<std::byte, DefaultInit<std::byte>> m_pixels;
 };
 
 }  // namespace texel::image

@@ -64,9 +64,25 @@ struct Srgb8Tables {
         for (int c = 0; c < 255; ++c) {
             rise[c] = srgb_to_linear((static_cast<float>(c) + 0.5f) / 255.0f);
         }
+        for (int i = 0; i <= 4096; ++i) {
+            const float v = static_cast<float>(i) / 4096.0f;
+            guess[i] = static_cast<std::uint8_t>(std::upper_bound(rise, rise + 255, v) - rise);
+        }
     }
+    // A guess from a table over [0, 1] in 4096 steps, put right by the decision levels
+    // on either side (the guess is never more than one code away): exact, and a few
+    // times faster than a search.
+    std::uint8_t guess[4097];
     std::uint8_t encode(float v) const {
-        return static_cast<std::uint8_t>(std::upper_bound(rise, rise + 255, v) - rise);
+        const float clamped = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+        int c = guess[static_cast<int>(clamped * 4096.0f)];
+        while (c < 255 && v >= rise[c]) {
+            ++c;
+        }
+        while (c > 0 && v < rise[c - 1]) {
+            --c;
+        }
+        return static_cast<std::uint8_t>(c);
     }
 };
 
@@ -75,7 +91,37 @@ const Srgb8Tables& srgb8_tables() {
     return tables;
 }
 
+// Even sides halved: each texel the mean of a 2x2 block, four channels at a time.
+void halve_u8_rgba(const Image& src, Image& dst, bool srgb) {
+    const Srgb8Tables& t = srgb8_tables();
+    const auto* in = reinterpret_cast<const std::uint8_t*>(src.data());
+    auto* out = reinterpret_cast<std::uint8_t*>(dst.data());
+    const std::size_t row = static_cast<std::size_t>(src.width()) * 4;
+    for (std::uint32_t y = 0; y < dst.height(); ++y) {
+        const std::uint8_t* a = in + 2 * y * row;
+        const std::uint8_t* b = a + row;
+        std::uint8_t* o = out + static_cast<std::size_t>(y) * dst.width() * 4;
+        for (std::uint32_t x = 0; x < dst.width(); ++x, a += 8, b += 8, o += 4) {
+            for (int c = 0; c < 3; ++c) {
+                if (srgb) {
+                    const float sum =
+                        t.decode[a[c]] + t.decode[a[c + 4]] + t.decode[b[c]] + t.decode[b[c + 4]];
+                    o[c] = t.encode(0.25f * sum);
+                } else {
+                    // Round to nearest, halves away from zero, as lround of the mean does.
+                    o[c] = static_cast<std::uint8_t>((a[c] + a[c + 4] + b[c] + b[c + 4] + 2) >> 2);
+                }
+            }
+            o[3] = static_cast<std::uint8_t>((a[3] + a[7] + b[3] + b[7] + 2) >> 2);
+        }
+    }
+}
+
 void downsample_u8(const Image& src, Image& dst, bool srgb) {
+    if (src.channels() == 4 && src.width() == 2 * dst.width() && src.height() == 2 * dst.height()) {
+        halve_u8_rgba(src, dst, srgb);
+        return;
+    }
     const Srgb8Tables& t = srgb8_tables();
     const std::uint32_t channels = src.channels();
     std::vector<Taps> xtaps(dst.width());
@@ -114,7 +160,7 @@ void downsample_u8(const Image& src, Image& dst, bool srgb) {
 Image downsample_box_axes(const Image& src, bool srgb, bool halve_x, bool halve_y) {
     const std::uint32_t w = halve_x ? mip_extent(src.width(), 1) : src.width();
     const std::uint32_t h = halve_y ? mip_extent(src.height(), 1) : src.height();
-    Image dst(w, h, src.channels(), src.type());
+    Image dst = Image::uninitialized(w, h, src.channels(), src.type());  // every texel is written
     if (src.type() == PixelType::U8) {
         downsample_u8(src, dst, srgb);
         return dst;

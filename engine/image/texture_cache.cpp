@@ -157,7 +157,7 @@ std::optional<TextureLevels> TextureCache::load(
     out.full_height = h.full_height;
     out.first_level = h.first_level + skip;
     for (std::uint32_t i = skip; i < h.level_count; ++i) {
-        Image img(table[i].width, table[i].height, 4, type);
+        Image img = Image::uninitialized(table[i].width, table[i].height, 4, type);
         if (!in.read(reinterpret_cast<char*>(img.data()),
                      static_cast<std::streamsize>(img.size_bytes()))) {
             return miss("level " + std::to_string(h.first_level + i) + " truncated", true);
@@ -173,6 +173,16 @@ std::optional<TextureLevels> TextureCache::load(
 }
 
 Status TextureCache::store(std::uint64_t key, const TextureLevels& levels) const {
+    std::vector<const Image*> chain;
+    for (const Image& img : levels.levels) {
+        chain.push_back(&img);
+    }
+    TextureLevelsView view{levels.format,      levels.source_channels, levels.full_width,
+                           levels.full_height, levels.first_level,     chain};
+    return store(key, view);
+}
+
+Status TextureCache::store(std::uint64_t key, const TextureLevelsView& levels) const {
     if (levels.levels.empty() || levels.levels.size() > kMaxLevels) {
         return make_error(ErrorCode::InvalidArgument, "texture cache: no levels to store");
     }
@@ -186,29 +196,39 @@ Status TextureCache::store(std::uint64_t key, const TextureLevels& levels) const
                    levels.first_level,
                    static_cast<std::uint32_t>(levels.levels.size())};
     std::vector<LevelHeader> table;
-    std::size_t total = sizeof h + sizeof(std::uint64_t);
-    for (const Image& img : levels.levels) {
-        table.push_back({img.width(), img.height(), checksum(img.data(), img.size_bytes())});
-        total += sizeof(LevelHeader) + img.size_bytes();
+    for (const Image* img : levels.levels) {
+        table.push_back({img->width(), img->height(), checksum(img->data(), img->size_bytes())});
     }
     Hasher hs;
     hs.bytes(&h, sizeof h);
     hs.bytes(table.data(), table.size() * sizeof(LevelHeader));
     const std::uint64_t table_sum = hs.digest();
-    std::vector<std::byte> out(total);
-    std::size_t at = 0;
-    auto put = [&](const void* p, std::size_t n) {
-        std::memcpy(out.data() + at, p, n);
-        at += n;
-    };
-    put(&h, sizeof h);
-    put(table.data(), table.size() * sizeof(LevelHeader));
-    put(&table_sum, sizeof table_sum);
-    for (const Image& img : levels.levels) {
-        put(img.data(), img.size_bytes());
-    }
+    // Straight from the levels to a temporary beside the entry, renamed over it when whole.
+    std::error_code ec;
+    fs::create_directories(m_dir, ec);
     const fs::path path = entry_path(key);
-    TEXEL_TRY(write_file_atomic(path, out, true));
+    const fs::path tmp = temporary_path_for(path);
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        out.write(reinterpret_cast<const char*>(&h), sizeof h);
+        out.write(reinterpret_cast<const char*>(table.data()),
+                  static_cast<std::streamsize>(table.size() * sizeof(LevelHeader)));
+        out.write(reinterpret_cast<const char*>(&table_sum), sizeof table_sum);
+        for (const Image* img : levels.levels) {
+            out.write(reinterpret_cast<const char*>(img->data()),
+                      static_cast<std::streamsize>(img->size_bytes()));
+        }
+        out.close();
+        if (!out) {
+            fs::remove(tmp, ec);
+            return make_error(ErrorCode::IoError, tmp.string() + ": cannot write the entry");
+        }
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        return make_error(ErrorCode::IoError, path.string() + ": cannot write: " + ec.message());
+    }
     evict(path);
     return ok_status();
 }

@@ -37,6 +37,16 @@ struct TextureLevels {
     std::vector<Image> levels;
 };
 
+// The same, its levels held elsewhere (a scene's texture and its mips).
+struct TextureLevelsView {
+    TexelFormat format = TexelFormat::Rgba8Srgb;
+    std::uint32_t source_channels = 0;
+    std::uint32_t full_width = 0;
+    std::uint32_t full_height = 0;
+    std::uint32_t first_level = 0;
+    std::vector<const Image*> levels;
+};
+
 // The key of a file's texture: its bytes, its use and whether it carries a mip chain.
 std::uint64_t texture_cache_key(std::span<const unsigned char> file_bytes, TextureUsage usage,
                                 bool mipmapped);
@@ -57,6 +67,7 @@ public:
     // Writes the entry (replacing any), then evicts the least recently used entries beyond
     // the limit. A failure to write is reported and changes nothing else.
     Status store(std::uint64_t key, const TextureLevels& levels) const;
+    Status store(std::uint64_t key, const TextureLevelsView& levels) const;
 
     const std::filesystem::path& dir() const { return m_dir; }
     std::uint64_t limit_bytes() const { return m_limit; }

@@ -120,7 +120,8 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
     const bool colour = usage == TextureUsage::Color;
     // 16-bit colour is sRGB-encoded in the file but stored linear (no 16-bit sRGB format).
     const bool decode_srgb = colour && source.type() == PixelType::U16;
-    out.pixels = Image(source.width(), source.height(), 4, texel_pixel_type(out.format));
+    out.pixels = Image::uninitialized(source.width(), source.height(), 4,
+                                      texel_pixel_type(out.format));  // every texel is written
     if (source.type() == PixelType::U8 && channels >= 3) {
         // Fast path for the common 8-bit RGB(A) case (JPEG, PNG): bytes are copied as they
         // are; the generic per-channel path below costs ~10x more on 2048^2 images.

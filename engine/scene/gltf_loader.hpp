@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <vector>
 
 #include "core/result.hpp"
 #include "scene/scene.hpp"
@@ -45,7 +46,22 @@ struct GltfOptions {
     std::function<std::uint32_t(const Scene& scene, int index, std::uint32_t width,
                                 std::uint32_t height)>
         pick_level;
+    // With texture_cache_dir: the entries of textures decoded now are not written while
+    // loading but listed here, for the caller to write (write_texture_cache) while the CPU
+    // has time, e.g. while the device compiles shaders.
+    std::vector<struct TextureCacheWrite>* defer_cache_writes = nullptr;
 };
+
+// A texture-cache entry the loader left to its caller: scene texture `texture` as loaded.
+struct TextureCacheWrite {
+    int texture = -1;
+    std::uint64_t key = 0;
+    std::uint32_t source_channels = 0;
+};
+// Writes the entries from the scene's textures (their pixels and mips, unchanged since
+// loading). Failures are warnings: a cache that cannot be written is no error.
+void write_texture_cache(const Scene& scene, const std::vector<TextureCacheWrite>& writes,
+                         const std::filesystem::path& dir, std::uint64_t limit);
 
 Result<Scene> load_gltf(const std::filesystem::path& path, const GltfOptions& options = {});
 

@@ -130,6 +130,7 @@ Status Loader::decode_images() {
     if (m_options.texture_cache_dir) {
         cache.emplace(*m_options.texture_cache_dir, m_options.texture_cache_limit);
     }
+    std::vector<std::optional<TextureCacheWrite>> deferred(m_jobs.size());
     auto one = [&](std::size_t j) {
         const DecodeJob& job = m_jobs[j];
         Texture& tex = m_scene.textures[job.texture];
@@ -194,12 +195,13 @@ Status Loader::decode_images() {
         } else {
             levels.levels.push_back(std::move(prepared->pixels));
         }
-        if (cache) {
+        if (cache && !m_options.defer_cache_writes) {
             if (auto stored = cache->store(key, levels); !stored) {
                 log::warn(m_file + ": " + job.image_name +
                           ": not kept in the texture cache: " + stored.error().message);
             }
         }
+        deferred[j] = TextureCacheWrite{job.texture, key, levels.source_channels};
         keep(std::move(levels), "decoded");
     };
     auto work = [&] {
@@ -226,6 +228,13 @@ Status Loader::decode_images() {
     for (const auto& e : errors) {
         if (e) {
             return *e;  // the first in file order, whichever thread finished first
+        }
+    }
+    if (cache && m_options.defer_cache_writes) {
+        for (const auto& w : deferred) {
+            if (w) {
+                m_options.defer_cache_writes->push_back(*w);
+            }
         }
     }
     for (const auto& [copy, from] : m_copies) {
@@ -383,3 +392,31 @@ Result<int> Loader::material(int index) {
 }
 
 }  // namespace texel::scene::gltf
+
+namespace texel::scene {
+
+void write_texture_cache(const Scene& scene, const std::vector<TextureCacheWrite>& writes,
+                         const std::filesystem::path& dir, std::uint64_t limit) {
+    const image::TextureCache cache(dir, limit);
+    for (const TextureCacheWrite& w : writes) {
+        if (w.texture < 0 || static_cast<std::size_t>(w.texture) >= scene.textures.size()) {
+            continue;
+        }
+        const Texture& t = scene.textures[w.texture];
+        image::TextureLevelsView view;
+        view.format = t.format;
+        view.source_channels = w.source_channels;
+        view.full_width = t.full_width ? t.full_width : t.pixels.width();
+        view.full_height = t.full_height ? t.full_height : t.pixels.height();
+        view.first_level = t.level;
+        view.levels.push_back(&t.pixels);
+        for (const image::Image& m : t.mips) {
+            view.levels.push_back(&m);
+        }
+        if (auto stored = cache.store(w.key, view); !stored) {
+            log::warn(t.name + ": not kept in the texture cache: " + stored.error().message);
+        }
+    }
+}
+
+}  // namespace texel::scene

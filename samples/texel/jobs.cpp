@@ -364,11 +364,29 @@ struct JobTimes {
     double total_ms = 0.0;
 };
 
+// $TEXEL_TEXTURE_CACHE_MB bounds the decoded-texture cache (default 2048 MiB).
+static std::uint64_t texture_cache_limit() {
+    const char* env = std::getenv("TEXEL_TEXTURE_CACHE_MB");
+    if (env && *env) {
+        char* end = nullptr;
+        const unsigned long long mb = std::strtoull(env, &end, 10);
+        if (end && *end == '\0' && mb < (1ull << 40)) {
+            return static_cast<std::uint64_t>(mb) << 20;
+        }
+        log::warn("TEXEL_TEXTURE_CACHE_MB=" + std::string(env) +
+                  " is not a size in MiB; using the default");
+    }
+    return image::TextureCache::kDefaultLimitBytes;
+}
+
 // Jobs over one session. The session is made when the first job needs it (after its scene
 // loaded, so a missing file fails before any device work).
 class JobRunner {
 public:
     explicit JobRunner(samples::SessionOptions session) : m_session_options(std::move(session)) {}
+    ~JobRunner() { join_cache_writes(); }
+    JobRunner(const JobRunner&) = delete;
+    JobRunner& operator=(const JobRunner&) = delete;
 
     // Renders one job and writes its output atomically. On a failure once rendering has
     // begun, an earlier .png/.exr at the output is removed so no stale result remains.
@@ -391,6 +409,11 @@ public:
     Result<std::shared_ptr<render::PreparedScene>> prepare(Loaded& loaded, const Job& job,
                                                            const scene::Camera& camera,
                                                            double* prepare_ms);
+
+    // The texture-cache entries the last load left (GltfOptions::defer_cache_writes),
+    // written on a thread of their own while the device compiles shaders and renders.
+    void write_cache_in_background(const Loaded& loaded);
+    void join_cache_writes();
 
     std::size_t scenes_loaded() const { return m_scenes.size(); }
     std::uint32_t uploads() const { return m_uploads; }
@@ -417,7 +440,28 @@ private:
     std::uint32_t m_uploads = 0;
     std::shared_future<void> m_device_up;
     std::set<std::string> m_reloaded;  // scenes loaded again with every level
+    std::vector<scene::TextureCacheWrite> m_cache_writes;
+    std::future<void> m_cache_writer;
 };
+
+void JobRunner::write_cache_in_background(const Loaded& loaded) {
+    if (m_cache_writes.empty()) {
+        return;
+    }
+    join_cache_writes();
+    m_cache_writer =
+        std::async(std::launch::async, [scene = &loaded.scene, writes = std::move(m_cache_writes)] {
+            scene::write_texture_cache(*scene, writes, paths::cache_dir() / "textures",
+                                       texture_cache_limit());
+        });
+    m_cache_writes.clear();
+}
+
+void JobRunner::join_cache_writes() {
+    if (m_cache_writer.valid()) {
+        m_cache_writer.wait();
+    }
+}
 
 void JobRunner::start_device() {
     if (!m_session && !m_session_error && !m_device_up.valid()) {
@@ -485,21 +529,6 @@ JobRunner::level_picker(const Job& job) {
     };
 }
 
-// $TEXEL_TEXTURE_CACHE_MB bounds the decoded-texture cache (default 2048 MiB).
-static std::uint64_t texture_cache_limit() {
-    const char* env = std::getenv("TEXEL_TEXTURE_CACHE_MB");
-    if (env && *env) {
-        char* end = nullptr;
-        const unsigned long long mb = std::strtoull(env, &end, 10);
-        if (end && *end == '\0' && mb < (1ull << 40)) {
-            return static_cast<std::uint64_t>(mb) << 20;
-        }
-        log::warn("TEXEL_TEXTURE_CACHE_MB=" + std::string(env) +
-                  " is not a size in MiB; using the default");
-    }
-    return image::TextureCache::kDefaultLimitBytes;
-}
-
 Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     const RenderOptions& o = job.o;
     const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.mips + "\n" +
@@ -511,11 +540,13 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
             *load_ms = 0.0;
             return it->second.get();
         }
-        m_scenes.erase(it);  // loaded for a view that sampled coarser levels: load it all
+        join_cache_writes();  // the writer reads the scene's pixels
+        m_scenes.erase(it);   // loaded for a view that sampled coarser levels: load it all
         m_reloaded.insert(key);
     }
     Timer timer;
     scene::GltfOptions gltf_options;
+    std::vector<scene::TextureCacheWrite> cache_writes;  // kept only if the load succeeds
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
     }
@@ -526,6 +557,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     if (!o.no_cache) {
         gltf_options.texture_cache_dir = paths::cache_dir() / "textures";
         gltf_options.texture_cache_limit = texture_cache_limit();
+        gltf_options.defer_cache_writes = &cache_writes;
     }
     auto scene = job.ref.file.empty() ? scene::make_builtin_scene(job.ref.builtin)
                                       : scene::load_gltf(job.ref.file, gltf_options);
@@ -537,6 +569,8 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     TEXEL_TRY(apply_environment(job.env, loaded->scene));
     loaded->load_ms = timer.elapsed_ms();
     *load_ms = loaded->load_ms;
+    join_cache_writes();
+    m_cache_writes = std::move(cache_writes);
     Loaded* p = loaded.get();
     m_scenes.emplace(key, std::move(loaded));
     return p;
@@ -698,6 +732,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
     if (!prepared) {
         return run_failure(prepared.error());
     }
+    write_cache_in_background(**loaded);
     Timer render_timer;
     render::RenderSettings settings = render_settings(job, *camera);
     // The ray-traced reference is made on the CPU and shown through the same tonemap.
@@ -941,6 +976,7 @@ int run_bench(const BenchOptions& b) {
     if (!prepared) {
         return exit_failure(prepared.error());
     }
+    runner.write_cache_in_background(**loaded);
     const render::RenderSettings settings = render_settings(*job, *camera);
 
     nlohmann::json first;
