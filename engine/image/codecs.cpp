@@ -194,7 +194,7 @@ void jpeg_on_message(j_common_ptr cinfo, int level) {
 }  // namespace
 
 Result<Image> read_jpeg(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
-                        const std::string& where) {
+                        const std::string& where, bool rgba) {
     jpeg_decompress_struct cinfo{};
     JpegError err;
     Image image;
@@ -221,7 +221,9 @@ Result<Image> read_jpeg(std::span<const unsigned char> bytes, std::uint32_t max_
                                                       std::to_string(cinfo.num_components) +
                                                       "-component JPEG (CMYK or YCCK)");
     }
-    cinfo.out_color_space = cinfo.num_components == 1 ? JCS_GRAYSCALE : JCS_RGB;
+    cinfo.out_color_space = cinfo.num_components == 1 ? JCS_GRAYSCALE
+                            : rgba                    ? JCS_EXT_RGBA
+                                                      : JCS_RGB;
     jpeg_start_decompress(&cinfo);
     image =
         Image::uninitialized(cinfo.output_width, cinfo.output_height,

@@ -29,7 +29,9 @@ Result<std::vector<unsigned char>> encode_png(const Image& image, const std::str
 
 // Grey (1 channel) or RGB (3); CMYK and YCCK files are Unsupported (OpenImageIO reads
 // them). Data that ends before the image does is an error, not grey rows.
+// With `rgba`, colour files come back as RGBA with alpha 1 (libjpeg-turbo writes the
+// fourth channel itself: no RGB copy to expand later).
 Result<Image> read_jpeg(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
-                        const std::string& where);
+                        const std::string& where, bool rgba = false);
 
 }  // namespace texel::image::codecs

@@ -157,13 +157,13 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
 }  // namespace
 
 Result<Image> decode_image(std::span<const unsigned char> bytes, const std::string& extension,
-                           std::uint32_t max_dimension, const std::string& where) {
+                           std::uint32_t max_dimension, const std::string& where, bool rgba) {
     try {
         if (codecs::is_png(bytes)) {
             return codecs::read_png(bytes, max_dimension, where);
         }
         if (codecs::is_jpeg(bytes)) {
-            auto jpeg = codecs::read_jpeg(bytes, max_dimension, where);
+            auto jpeg = codecs::read_jpeg(bytes, max_dimension, where, rgba);
             if (jpeg || jpeg.error().code != ErrorCode::Unsupported) {
                 return jpeg;
             }

@@ -41,7 +41,9 @@ Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_di
 // An image file held in memory (a glTF buffer view or data URI), as load_image reads files,
 // with straight alpha. `extension` (".png", ".ktx" ...) picks the reader for formats
 // without a signature texel knows; `where` names it in messages.
+// `rgba`: JPEG colour comes back as 4 channels, alpha 1 (texture loads expand to RGBA).
 Result<Image> decode_image(std::span<const unsigned char> bytes, const std::string& extension,
-                           std::uint32_t max_dimension, const std::string& where);
+                           std::uint32_t max_dimension, const std::string& where,
+                           bool rgba = false);
 
 }  // namespace texel::image

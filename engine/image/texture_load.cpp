@@ -169,6 +169,23 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
     return out;
 }
 
+Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
+                                     std::uint32_t max_dimension, const std::string& name) {
+    if (source.type() != PixelType::U8 || source.channels() != 4 || usage == TextureUsage::Hdr) {
+        return prepare_texture(static_cast<const Image&>(source), usage, max_dimension, name);
+    }
+    // Checks first (sizes), on a view of the shape alone.
+    if (source.width() == 0 || source.height() == 0 || source.width() > max_dimension ||
+        source.height() > max_dimension) {
+        return prepare_texture(static_cast<const Image&>(source), usage, max_dimension, name);
+    }
+    TextureImage out;
+    out.source_channels = 4;
+    out.format = choose_format(PixelType::U8, usage, 0.0f);
+    out.pixels = std::move(source);
+    return out;
+}
+
 Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsage usage,
                                   std::uint32_t max_dimension) {
     bool associated = false;

@@ -48,6 +48,9 @@ struct TextureImage {
 // sides above `max_dimension`, and more than 4 channels.
 Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
                                      std::uint32_t max_dimension, const std::string& name);
+// The same, taking the pixels over where they already are what the GPU takes (8-bit RGBA).
+Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
+                                     std::uint32_t max_dimension, const std::string& name);
 
 // Divides colour by alpha where 0 < alpha < 1 (4 or 2 channels; others unchanged).
 void unpremultiply(Image& image);

@@ -21,7 +21,7 @@ Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
     if (img.mimeType == "image/jpeg") {
         ext = ".jpg";
     }
-    return image::decode_image(bytes, ext, max_dimension, where);
+    return image::decode_image(bytes, ext, max_dimension, where, true);
 }
 
 }  // namespace
@@ -167,7 +167,7 @@ Status Loader::decode_images() {
             return;
         }
         auto prepared =
-            image::prepare_texture(*decoded, job.usage, m_options.max_texture_dimension,
+            image::prepare_texture(std::move(*decoded), job.usage, m_options.max_texture_dimension,
                                    m_file + ": images[" + std::to_string(job.source) + "]");
         if (!prepared) {
             errors[j] = prepared.error();

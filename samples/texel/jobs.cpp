@@ -412,8 +412,13 @@ public:
 
     // The texture-cache entries the last load left (GltfOptions::defer_cache_writes),
     // written on a thread of their own while the device compiles shaders and renders.
-    void write_cache_in_background(const Loaded& loaded);
+    // With release_pixels_after_upload, the CPU copies of the textures go once uploaded:
+    // those the cache still needs go to the writer, which frees each after writing it.
+    void write_cache_in_background(Loaded& loaded, const Job& job);
     void join_cache_writes();
+    // For a runner of one job: after the upload nothing reads a texture's CPU pixels (the
+    // render reads samplers only; the traced reference is the exception, and keeps them).
+    void release_pixels_after_upload() { m_release_pixels = true; }
 
     std::size_t scenes_loaded() const { return m_scenes.size(); }
     std::uint32_t uploads() const { return m_uploads; }
@@ -442,19 +447,49 @@ private:
     std::set<std::string> m_reloaded;  // scenes loaded again with every level
     std::vector<scene::TextureCacheWrite> m_cache_writes;
     std::future<void> m_cache_writer;
+    bool m_release_pixels = false;
 };
 
-void JobRunner::write_cache_in_background(const Loaded& loaded) {
-    if (m_cache_writes.empty()) {
+void JobRunner::write_cache_in_background(Loaded& loaded, const Job& job) {
+    join_cache_writes();
+    std::vector<scene::TextureCacheWrite> writes = std::move(m_cache_writes);
+    m_cache_writes.clear();
+    if (!m_release_pixels || job.env.traced) {
+        if (!writes.empty()) {
+            m_cache_writer = std::async(std::launch::async, [scene = &loaded.scene, writes] {
+                scene::write_texture_cache(*scene, writes, paths::cache_dir() / "textures",
+                                           texture_cache_limit());
+            });
+        }
         return;
     }
-    join_cache_writes();
-    m_cache_writer =
-        std::async(std::launch::async, [scene = &loaded.scene, writes = std::move(m_cache_writes)] {
-            scene::write_texture_cache(*scene, writes, paths::cache_dir() / "textures",
+    // The writer takes the textures it writes over (a scene of its own); the rest go now.
+    auto own = std::make_shared<scene::Scene>();
+    own->textures.resize(loaded.scene.textures.size());
+    for (const scene::TextureCacheWrite& w : writes) {
+        if (w.texture >= 0 && static_cast<std::size_t>(w.texture) < own->textures.size()) {
+            scene::Texture& from = loaded.scene.textures[w.texture];
+            scene::Texture& to = own->textures[w.texture];
+            to.name = from.name;
+            to.format = from.format;
+            to.level = from.level;
+            to.full_width = from.full_width ? from.full_width : from.pixels.width();
+            to.full_height = from.full_height ? from.full_height : from.pixels.height();
+            to.pixels = std::move(from.pixels);
+            to.mips = std::move(from.mips);
+        }
+    }
+    for (scene::Texture& t : loaded.scene.textures) {
+        t.pixels = image::Image();
+        t.mips = {};
+    }
+    if (!writes.empty()) {
+        m_cache_writer = std::async(std::launch::async, [own, writes]() mutable {
+            scene::write_texture_cache(*own, writes, paths::cache_dir() / "textures",
                                        texture_cache_limit());
+            own.reset();
         });
-    m_cache_writes.clear();
+    }
 }
 
 void JobRunner::join_cache_writes() {
@@ -732,7 +767,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
     if (!prepared) {
         return run_failure(prepared.error());
     }
-    write_cache_in_background(**loaded);
+    write_cache_in_background(**loaded, job);
     Timer render_timer;
     render::RenderSettings settings = render_settings(job, *camera);
     // The ray-traced reference is made on the CPU and shown through the same tonemap.
@@ -859,6 +894,7 @@ int run_render(const RenderOptions& o) {
             return code;
         }
         JobRunner runner(session_options(o));
+        runner.release_pixels_after_upload();  // one job: nothing reads them again
         JobTimes times;
         if (auto failure = runner.run(*job, &times, o.stats)) {
             log::error(failure->message);
@@ -976,7 +1012,7 @@ int run_bench(const BenchOptions& b) {
     if (!prepared) {
         return exit_failure(prepared.error());
     }
-    runner.write_cache_in_background(**loaded);
+    runner.write_cache_in_background(**loaded, *job);
     const render::RenderSettings settings = render_settings(*job, *camera);
 
     nlohmann::json first;

@@ -1,0 +1,103 @@
+#!/usr/bin/env bash
+# Issue 15's performance goals, measured side by side in one run (interleaved, RUNS times):
+#   1. cold single shot  (empty texel cache, MESA_SHADER_CACHE_DISABLE=true)
+#   2. warm single shot  (caches filled by the run before)
+#   3. steady frame      (texel bench against three.js's frame_ms_median)
+#   4. a small scene     (one-texture unlit glTF, cold, and its pipeline count)
+#   5. memory            (peak RSS from /usr/bin/time, device memory from --stats)
+# DamagedHelmet at 512^2, --msaa 4, camera lookat:0,0,3,0,0,0; three.js r187 through the peer
+# harness (../shared/peers, installed into build/peers) on the same lavapipe when it is there.
+#
+#   bash cmake/bench_perf.sh [RUNS] [OUT_DIR]      (default 3, build/bench_perf)
+# Writes OUT_DIR/bench_perf.csv (one row per measurement) and prints a summary table.
+set -euo pipefail
+here="$(cd "$(dirname "$0")/.." && pwd)"
+runs="${1:-3}"
+out="${2:-$here/build/bench_perf}"
+texel="$here/build/bin/texel"
+assets="$here/../shared/assets"
+helmet="$assets/gltf/DamagedHelmet/DamagedHelmet.gltf"
+peers="$here/build/peers"
+[ -x "$texel" ] || { echo "bench_perf: build texel first (bash cmake/bootstrap.sh)" >&2; exit 1; }
+[ -f "$helmet" ] || { echo "bench_perf: $helmet is missing" >&2; exit 1; }
+command -v /usr/bin/time >/dev/null || { echo "bench_perf: needs /usr/bin/time (apt-get install time)" >&2; exit 1; }
+mkdir -p "$out"
+csv="$out/bench_perf.csv"
+echo "run,what,wall_s,peak_rss_kb,extra" > "$csv"
+
+view=(--size 512x512 --msaa 4 --camera lookat:0,0,3,0,0,0)
+# The small scene: the project's base-colour test quad, made unlit.
+"$here/build/bin/texel-test-scenes" "$out/scenes" >/dev/null
+small="$out/scenes/base_color/unlit.gltf"
+sed 's/"name": "base colour",/"name": "base colour", "extensions": {"KHR_materials_unlit": {}},/' \
+    "$out/scenes/base_color/base_color.gltf" > "$small"
+
+# One texel render: wall seconds and peak RSS (KB), --stats kept in $out/last_stats.txt.
+timed() {  # timed LABEL RUN ENV... -- ARGS...
+    local label="$1" run="$2"; shift 2
+    local envs=()
+    while [ "$1" != "--" ]; do envs+=("$1"); shift; done
+    shift
+    /usr/bin/time -f "%e %M" -o "$out/time.txt" env "${envs[@]}" "$texel" "$@" --stats \
+        > "$out/last_stats.txt" 2>&1
+    read -r wall rss < "$out/time.txt"
+    local extra=""
+    extra="device_memory=$(sed -n 's/^device memory: \([0-9]*\) bytes.*/\1/p' "$out/last_stats.txt")"
+    extra="$extra pipelines=$(sed -n 's/^pipelines: \([0-9]*\).*/\1/p' "$out/last_stats.txt")"
+    echo "$run,$label,$wall,$rss,$extra" >> "$csv"
+}
+
+for run in $(seq 1 "$runs"); do
+    cold="$out/cache_cold_$run"
+    rm -rf "$cold" "$out/mesa_cold"
+    timed texel_cold "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DISABLE=true -- \
+        render "$helmet" -o "$out/helmet.png" "${view[@]}"
+    timed texel_warm "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" -- \
+        render "$helmet" -o "$out/helmet.png" "${view[@]}"
+    timed texel_warm "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" -- \
+        render "$helmet" -o "$out/helmet.png" "${view[@]}"
+    rm -rf "$out/cache_small"
+    timed small_cold "$run" TEXEL_CACHE_DIR="$out/cache_small" MESA_SHADER_CACHE_DISABLE=true -- \
+        render "$small" -o "$out/small.png" --size 512x512 --msaa 4
+    if [ -x "$peers/render.sh" ]; then
+        line=$("$peers/render.sh" three "$helmet" "$out/three.png" --width 512 --height 512 \
+               --eye 0,0,3 --target 0,0,0 --up 0,1,0 --yfov 45 --angle vulkan --frames 30 2>/dev/null | tail -1)
+        wall=$(echo "$line" | sed -n 's/.*"wall_ms":\([0-9.]*\).*/\1/p')
+        frame=$(echo "$line" | sed -n 's/.*"frame_ms_median":\([0-9.]*\).*/\1/p')
+        echo "$run,three_single_shot,$(awk -v w="$wall" 'BEGIN{print w/1000}'),,frame_ms_median=$frame" >> "$csv"
+    fi
+    frame=$(TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" "$texel" bench "$helmet" \
+            "${view[@]}" --frames 30 | tr -d '\n ' | sed -n 's/.*"wall_ms":{"iqr":[0-9.e-]*,"median":\([0-9.e-]*\).*/\1/p')
+    echo "$run,texel_bench_frame,,,frame_ms_median=$frame" >> "$csv"
+done
+
+# Summary: medians over the runs (the warm row: the second render of each run).
+python3 - "$csv" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+def values(what, key="wall_s"):
+    return [float(r[key]) for r in rows if r["what"] == what and r[key]]
+def extra(what, name):
+    out = []
+    for r in rows:
+        if r["what"] == what:
+            for kv in r["extra"].split():
+                k, _, v = kv.partition("=")
+                if k == name and v:
+                    out.append(float(v))
+    return out
+med = lambda v: statistics.median(v) if v else float("nan")
+cold, warm = med(values("texel_cold")), med(values("texel_warm"))
+small = med(values("small_cold"))
+three = med(values("three_single_shot"))
+three_frame = med(extra("three_single_shot", "frame_ms_median"))
+frame = med(extra("texel_bench_frame", "frame_ms_median"))
+print("| goal | texel | reference | ratio | target |")
+print("|---|---|---|---|---|")
+print(f"| 1 cold single shot | {cold:.2f} s | three.js {three:.2f} s | {cold/three:.3f} | <= 1/7 = 0.143 |")
+print(f"| 2 warm single shot | {warm:.2f} s | three.js {three:.2f} s | {warm/three:.3f} | <= 1/14 = 0.071 |")
+print(f"| 3 steady frame | {frame:.1f} ms | three.js {three_frame:.1f} ms | {frame/three_frame:.2f} | <= 0.5 |")
+print(f"| 4 small scene cold | {small:.2f} s ({med(extra('small_cold','pipelines')):.0f} pipelines) | DamagedHelmet cold {cold:.2f} s | {small/cold:.2f} | <= 0.40, <= 2 pipelines |")
+print(f"| 5 peak RSS | {med(values('texel_warm','peak_rss_kb'))/1024:.0f} MiB warm, {med(values('texel_cold','peak_rss_kb'))/1024:.0f} MiB cold; device memory {med(extra('texel_warm','device_memory'))/2**20:.0f} MiB | | | <= 400 MB |")
+PY
+echo "rows: $csv"
