@@ -52,7 +52,8 @@ for run in $(seq 1 "$runs"); do
     rm -rf "$cold" "$out/mesa_cold"
     timed texel_cold "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DISABLE=true -- \
         render "$helmet" -o "$out/helmet.png" "${view[@]}"
-    timed texel_warm "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" -- \
+    # The first run after the cold one fills Mesa's shader cache; the next is warm.
+    timed texel_fill "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" -- \
         render "$helmet" -o "$out/helmet.png" "${view[@]}"
     timed texel_warm "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" -- \
         render "$helmet" -o "$out/helmet.png" "${view[@]}"
@@ -71,7 +72,7 @@ for run in $(seq 1 "$runs"); do
     echo "$run,texel_bench_frame,,,frame_ms_median=$frame" >> "$csv"
 done
 
-# Summary: medians over the runs (the warm row: the second render of each run).
+# Summary: medians over the runs.
 python3 - "$csv" <<'PY'
 import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
@@ -98,6 +99,7 @@ print(f"| 1 cold single shot | {cold:.2f} s | three.js {three:.2f} s | {cold/thr
 print(f"| 2 warm single shot | {warm:.2f} s | three.js {three:.2f} s | {warm/three:.3f} | <= 1/14 = 0.071 |")
 print(f"| 3 steady frame | {frame:.1f} ms | three.js {three_frame:.1f} ms | {frame/three_frame:.2f} | <= 0.5 |")
 print(f"| 4 small scene cold | {small:.2f} s ({med(extra('small_cold','pipelines')):.0f} pipelines) | DamagedHelmet cold {cold:.2f} s | {small/cold:.2f} | <= 0.40, <= 2 pipelines |")
-print(f"| 5 peak RSS | {med(values('texel_warm','peak_rss_kb'))/1024:.0f} MiB warm, {med(values('texel_cold','peak_rss_kb'))/1024:.0f} MiB cold; device memory {med(extra('texel_warm','device_memory'))/2**20:.0f} MiB | | | <= 400 MB |")
+mb = lambda kib: kib * 1024 / 1e6
+print(f"| 5 peak RSS | {mb(med(values('texel_cold','peak_rss_kb'))):.0f} MB cold, {mb(med(values('texel_warm','peak_rss_kb'))):.0f} MB warm; device memory {med(extra('texel_warm','device_memory'))/1e6:.0f} MB | | | <= 400 MB |")
 PY
 echo "rows: $csv"

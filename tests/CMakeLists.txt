@@ -25,6 +25,7 @@ add_executable(texel_unit_tests
   unit/uv_generation_test.cpp
   unit/texture_load_test.cpp
   unit/texture_cache_test.cpp
+  unit/codecs_test.cpp
   unit/ripmap_test.cpp
   unit/gltf_test.cpp
   unit/tangents_test.cpp
@@ -35,7 +36,7 @@ add_executable(texel_unit_tests
   unit/environment_test.cpp
   unit/surface_detail_test.cpp
   unit/ibl_test.cpp)
-target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO
+target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO PNG::PNG
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit")

@@ -163,6 +163,23 @@ TEST_F(Cli, DecodedTexturesComeFromTheCacheAndADamagedEntryIsRebuilt) {
     EXPECT_FALSE(fs::exists(cache / "textures"));
 }
 
+// PNG textures and a PNG output never load OpenImageIO (it costs a process about 0.4 s to
+// load): with the plugin pointed at nothing such a render still works, and an EXR output,
+// which needs it, fails with a message naming the plugin and writes nothing.
+TEST_F(Cli, PngAndJpegRendersDoNotLoadOpenImageIo) {
+    const std::string gltf = write_scene(m_dir / "..", "base_color").string();
+    const std::string env = "TEXEL_OIIO_PLUGIN=/nonexistent/libtexel_oiio.so";
+    ProcessResult r = texel({"render", gltf, "-o", out("a.png"), "--size", "32x32"}, env);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out("a.png")));
+    r = texel({"render", gltf, "-o", out("a.exr"), "--size", "32x32"}, env);
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("/nonexistent/libtexel_oiio.so"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out("a.exr")));
+    r = texel({"render", gltf, "-o", out("b.exr"), "--size", "32x32"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST_F(Cli, TextureLevelAndMipOptionsRefuseUnknownValues) {
     const std::string gltf = write_scene(m_dir / "..", "base_color").string();
     for (const auto& [flag, value] :
