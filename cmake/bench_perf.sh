@@ -61,11 +61,20 @@ for run in $(seq 1 "$runs"); do
     timed small_cold "$run" TEXEL_CACHE_DIR="$out/cache_small" MESA_SHADER_CACHE_DISABLE=true -- \
         render "$small" -o "$out/small.png" --size 512x512 --msaa 4
     if [ -x "$peers/render.sh" ]; then
-        line=$("$peers/render.sh" three "$helmet" "$out/three.png" --width 512 --height 512 \
-               --eye 0,0,3 --target 0,0,0 --up 0,1,0 --yfov 45 --angle vulkan --frames 30 2>/dev/null | tail -1)
-        wall=$(echo "$line" | sed -n 's/.*"wall_ms":\([0-9.]*\).*/\1/p')
+        three=("$peers/render.sh" three "$helmet" "$out/three.png" --width 512 --height 512
+               --eye 0,0,3 --target 0,0,0 --up 0,1,0 --yfov 45 --angle vulkan)
+        # The harness's own single shot (as issue 15 measured it: it renders its default
+        # 20 frames), one frame alone, and the median of 30 frames.
+        for frames in default 1; do
+            args=()
+            [ "$frames" = default ] || args=(--frames "$frames")
+            line=$("${three[@]}" "${args[@]}" 2>/dev/null | tail -1)
+            wall=$(echo "$line" | sed -n 's/.*"wall_ms":\([0-9.]*\).*/\1/p')
+            echo "$run,three_single_shot_$frames,$(awk -v w="$wall" 'BEGIN{print w/1000}'),," >> "$csv"
+        done
+        line=$("${three[@]}" --frames 30 2>/dev/null | tail -1)
         frame=$(echo "$line" | sed -n 's/.*"frame_ms_median":\([0-9.]*\).*/\1/p')
-        echo "$run,three_single_shot,$(awk -v w="$wall" 'BEGIN{print w/1000}'),,frame_ms_median=$frame" >> "$csv"
+        echo "$run,three_frames,,,frame_ms_median=$frame" >> "$csv"
     fi
     frame=$(TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" "$texel" bench "$helmet" \
             "${view[@]}" --frames 30 | tr -d '\n ' | sed -n 's/.*"wall_ms":{"iqr":[0-9.e-]*,"median":\([0-9.e-]*\).*/\1/p')
@@ -90,13 +99,14 @@ def extra(what, name):
 med = lambda v: statistics.median(v) if v else float("nan")
 cold, warm = med(values("texel_cold")), med(values("texel_warm"))
 small = med(values("small_cold"))
-three = med(values("three_single_shot"))
-three_frame = med(extra("three_single_shot", "frame_ms_median"))
+three = med(values("three_single_shot_default"))
+three_one = med(values("three_single_shot_1"))
+three_frame = med(extra("three_frames", "frame_ms_median"))
 frame = med(extra("texel_bench_frame", "frame_ms_median"))
 print("| goal | texel | reference | ratio | target |")
 print("|---|---|---|---|---|")
-print(f"| 1 cold single shot | {cold:.2f} s | three.js {three:.2f} s | {cold/three:.3f} | <= 1/7 = 0.143 |")
-print(f"| 2 warm single shot | {warm:.2f} s | three.js {three:.2f} s | {warm/three:.3f} | <= 1/14 = 0.071 |")
+print(f"| 1 cold single shot | {cold:.2f} s | three.js {three:.2f} s (1 frame: {three_one:.2f} s) | {cold/three:.3f} ({cold/three_one:.3f}) | <= 1/7 = 0.143 |")
+print(f"| 2 warm single shot | {warm:.2f} s | three.js {three:.2f} s (1 frame: {three_one:.2f} s) | {warm/three:.3f} ({warm/three_one:.3f}) | <= 1/14 = 0.071 |")
 print(f"| 3 steady frame | {frame:.1f} ms | three.js {three_frame:.1f} ms | {frame/three_frame:.2f} | <= 0.5 |")
 print(f"| 4 small scene cold | {small:.2f} s ({med(extra('small_cold','pipelines')):.0f} pipelines) | DamagedHelmet cold {cold:.2f} s | {small/cold:.2f} | <= 0.40, <= 2 pipelines |")
 mb = lambda kib: kib * 1024 / 1e6
