@@ -420,7 +420,7 @@ public:
     // render reads samplers only; the traced reference is the exception, and keeps them).
     void release_pixels_after_upload() { m_release_pixels = true; }
 
-    std::size_t scenes_loaded() const { return m_scenes.size(); }
+    std::size_t scenes_loaded() const { return m_loads; }  // loads done, reloads included
     std::uint32_t uploads() const { return m_uploads; }
     samples::RenderSession* current_session() const { return m_session.get(); }
 
@@ -443,6 +443,7 @@ private:
     std::optional<Error> m_session_error;  // creation failed: every job reports it
     std::map<std::string, std::unique_ptr<Loaded>> m_scenes;
     std::uint32_t m_uploads = 0;
+    std::size_t m_loads = 0;
     std::shared_future<void> m_device_up;
     std::set<std::string> m_reloaded;  // scenes loaded again with every level
     std::vector<scene::TextureCacheWrite> m_cache_writes;
@@ -608,6 +609,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     m_cache_writes = std::move(cache_writes);
     Loaded* p = loaded.get();
     m_scenes.emplace(key, std::move(loaded));
+    ++m_loads;
     return p;
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "gpu/cli_fixture.hpp"
 #include "image/image_diff.hpp"
@@ -86,6 +87,41 @@ TEST_F(Cli, LeavingOutLevelsNoViewSamplesKeepsThePicture) {
         EXPECT_LE(d, 1.0f) << v.scene << " view " << i;
     }
     EXPECT_GE(left_out, 5);
+}
+
+// A batch whose first job is a far view loads and uploads only coarse levels; a nearer
+// job after it samples finer ones, so the scene is loaded again with every level. Each
+// image must be the one a render of its own gives, and the middle job (farther still)
+// reuses the first upload.
+TEST_F(Cli, BatchJobsThatNeedFinerLevelsReloadTheScene) {
+    const std::string gltf = write_scene(m_dir / "..", "base_color").string();
+    std::ofstream(out("jobs.json"))
+        << R"([
+        {"scene": ")" +
+               gltf + R"(", "output": ")" + out("far.png") +
+               R"(", "size": "32x32", "camera": "lookat:0,0,9,0,0,0"},
+        {"scene": ")" +
+               gltf + R"(", "output": ")" + out("farther.png") +
+               R"(", "size": "32x32", "camera": "lookat:0,0,12,0,0,0"},
+        {"scene": ")" +
+               gltf + R"(", "output": ")" + out("near.png") +
+               R"(", "size": "256x256", "camera": "lookat:0,0,1.2,0,0,0"}
+    ])";
+    const ProcessResult r = texel({"batch", out("jobs.json"), "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("scenes loaded: 2, uploads: 2"), std::string::npos) << r.out;
+    const std::vector<std::pair<std::string, std::vector<std::string>>> alone = {
+        {"far", {"--size", "32x32", "--camera", "lookat:0,0,9,0,0,0"}},
+        {"farther", {"--size", "32x32", "--camera", "lookat:0,0,12,0,0,0"}},
+        {"near", {"--size", "256x256", "--camera", "lookat:0,0,1.2,0,0,0"}},
+    };
+    for (const auto& [name, args] : alone) {
+        std::vector<std::string> cmd = {"render",           gltf, "-o", out(name + "_alone.png"),
+                                        "--texture-levels", "all"};
+        cmd.insert(cmd.end(), args.begin(), args.end());
+        ASSERT_EQ(texel(cmd).exit_code, 0) << name;
+        EXPECT_LE(max_difference(out(name + ".png"), out(name + "_alone.png")), 1.0f) << name;
+    }
 }
 
 // A back-facing quad makes no pixels: nothing but its 1x1 level is uploaded. A sampler
