@@ -18,7 +18,7 @@ fs::path temporary_path_for(const fs::path& path) {
     return (path.has_parent_path() ? path.parent_path() : fs::path(".")) / name;
 }
 
-Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
+Status write_file_atomic(const fs::path& path, const std::function<void(std::ostream&)>& write,
                          bool create_parents) {
     std::error_code ec;
     if (create_parents && path.has_parent_path()) {
@@ -27,8 +27,7 @@ Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
     const fs::path tmp = temporary_path_for(path);
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(bytes.data()),
-                  static_cast<std::streamsize>(bytes.size()));
+        write(out);
         out.close();
         if (!out) {
             fs::remove(tmp, ec);
@@ -41,6 +40,17 @@ Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
         return make_error(ErrorCode::IoError, path.string() + ": cannot write: " + ec.message());
     }
     return ok_status();
+}
+
+Status write_file_atomic(const fs::path& path, std::span<const std::byte> bytes,
+                         bool create_parents) {
+    return write_file_atomic(
+        path,
+        [&](std::ostream& out) {
+            out.write(reinterpret_cast<const char*>(bytes.data()),
+                      static_cast<std::streamsize>(bytes.size()));
+        },
+        create_parents);
 }
 
 Status write_file_atomic(const fs::path& path, std::string_view text, bool create_parents) {

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <ostream>
 #include <span>
 #include <string_view>
 #include <vector>
@@ -18,6 +20,10 @@ namespace texel {
 Status write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes,
                          bool create_parents = false);
 Status write_file_atomic(const std::filesystem::path& path, std::string_view text,
+                         bool create_parents = false);
+// The bytes `write` puts into the stream (large payloads written piece by piece).
+Status write_file_atomic(const std::filesystem::path& path,
+                         const std::function<void(std::ostream&)>& write,
                          bool create_parents = false);
 
 // The most bytes texel reads from one input file.

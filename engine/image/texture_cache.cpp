@@ -173,12 +173,11 @@ std::optional<TextureLevels> TextureCache::load(
 }
 
 Status TextureCache::store(std::uint64_t key, const TextureLevels& levels) const {
-    std::vector<const Image*> chain;
+    TextureLevelsView view;
+    static_cast<TextureLevelsInfo&>(view) = levels;
     for (const Image& img : levels.levels) {
-        chain.push_back(&img);
+        view.levels.push_back(&img);
     }
-    TextureLevelsView view{levels.format,      levels.source_channels, levels.full_width,
-                           levels.full_height, levels.first_level,     chain};
     return store(key, view);
 }
 
@@ -204,31 +203,20 @@ Status TextureCache::store(std::uint64_t key, const TextureLevelsView& levels) c
     hs.bytes(table.data(), table.size() * sizeof(LevelHeader));
     const std::uint64_t table_sum = hs.digest();
     // Straight from the levels to a temporary beside the entry, renamed over it when whole.
-    std::error_code ec;
-    fs::create_directories(m_dir, ec);
     const fs::path path = entry_path(key);
-    const fs::path tmp = temporary_path_for(path);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        out.write(reinterpret_cast<const char*>(&h), sizeof h);
-        out.write(reinterpret_cast<const char*>(table.data()),
-                  static_cast<std::streamsize>(table.size() * sizeof(LevelHeader)));
-        out.write(reinterpret_cast<const char*>(&table_sum), sizeof table_sum);
-        for (const Image* img : levels.levels) {
-            out.write(reinterpret_cast<const char*>(img->data()),
-                      static_cast<std::streamsize>(img->size_bytes()));
-        }
-        out.close();
-        if (!out) {
-            fs::remove(tmp, ec);
-            return make_error(ErrorCode::IoError, tmp.string() + ": cannot write the entry");
-        }
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        return make_error(ErrorCode::IoError, path.string() + ": cannot write: " + ec.message());
-    }
+    TEXEL_TRY(write_file_atomic(
+        path,
+        [&](std::ostream& out) {
+            out.write(reinterpret_cast<const char*>(&h), sizeof h);
+            out.write(reinterpret_cast<const char*>(table.data()),
+                      static_cast<std::streamsize>(table.size() * sizeof(LevelHeader)));
+            out.write(reinterpret_cast<const char*>(&table_sum), sizeof table_sum);
+            for (const Image* img : levels.levels) {
+                out.write(reinterpret_cast<const char*>(img->data()),
+                          static_cast<std::streamsize>(img->size_bytes()));
+            }
+        },
+        true));
     evict(path);
     return ok_status();
 }

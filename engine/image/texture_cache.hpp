@@ -26,24 +26,24 @@
 
 namespace texel::image {
 
-// A texture's pixels from level `first_level` of its full chain on: levels[0] is that
-// level (mip_extent(full_width, first_level) wide), each next one half the last.
-struct TextureLevels {
+// What a texture's stored levels are: their format, the full chain's size and which level
+// of it comes first.
+struct TextureLevelsInfo {
     TexelFormat format = TexelFormat::Rgba8Srgb;
     std::uint32_t source_channels = 0;
     std::uint32_t full_width = 0;
     std::uint32_t full_height = 0;
     std::uint32_t first_level = 0;
+};
+
+// A texture's pixels from level `first_level` of its full chain on: levels[0] is that
+// level (mip_extent(full_width, first_level) wide), each next one half the last.
+struct TextureLevels : TextureLevelsInfo {
     std::vector<Image> levels;
 };
 
 // The same, its levels held elsewhere (a scene's texture and its mips).
-struct TextureLevelsView {
-    TexelFormat format = TexelFormat::Rgba8Srgb;
-    std::uint32_t source_channels = 0;
-    std::uint32_t full_width = 0;
-    std::uint32_t full_height = 0;
-    std::uint32_t first_level = 0;
+struct TextureLevelsView : TextureLevelsInfo {
     std::vector<const Image*> levels;
 };
 
