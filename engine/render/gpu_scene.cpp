@@ -345,7 +345,8 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
         mips = &made;
     }
     if (mips->empty()) {
-        return vk::upload_texture(ctx, t.pixels, t.format, true, name);
+        return vk::upload_texture(ctx, t.pixels, t.format, true, name,
+                                  t.device_mips ? vk::MipSource::Blit : vk::MipSource::Auto);
     }
     std::vector<const image::Image*> chain{&t.pixels};
     for (const image::Image& level : *mips) {

@@ -102,6 +102,9 @@ struct Texture {
     std::uint32_t first_level = 0;
     std::string levels_note;
     std::string origin;  // where the pixels came from, for --stats ("decoded", "texture cache")
+    // Without CPU mips: the chain is blitted on the device even where the CPU pyramid is the
+    // faster path (vk::MipSource::Auto picks it on CPU devices).
+    bool device_mips = false;
     Sampler sampler;
     // Textures with the same non-empty key hold the same pixels and format and share one
     // GPU image (glTF: one image used under several samplers).

@@ -167,23 +167,23 @@ Status stage_and_submit(Context& ctx, Texture& tex, std::span<const LevelUpload>
 
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels,
                                image::TexelFormat texel_format, bool mipmapped,
-                               const std::string& name, bool force_cpu_mips) {
-    return upload_layers(ctx, std::span(&pixels, 1), texel_format, mipmapped, false, name,
-                         force_cpu_mips);
+                               const std::string& name, MipSource mips) {
+    return upload_layers(ctx, std::span(&pixels, 1), texel_format, mipmapped, false, name, mips);
 }
 
 Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
-                            image::TexelFormat format, bool mipmapped, const std::string& name) {
+                            image::TexelFormat format, bool mipmapped, const std::string& name,
+                            MipSource mips) {
     if (faces.size() != 6) {
         return make_error(ErrorCode::InvalidArgument,
                           name + ": a cube needs 6 faces, got " + std::to_string(faces.size()));
     }
-    return upload_layers(ctx, faces, format, mipmapped, true, name, false);
+    return upload_layers(ctx, faces, format, mipmapped, true, name, mips);
 }
 
 Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers,
                               image::TexelFormat texel_format, bool mipmapped, bool cube,
-                              const std::string& name, bool force_cpu_mips) {
+                              const std::string& name, MipSource mips) {
     if (layers.empty()) {
         return make_error(ErrorCode::InvalidArgument, name + ": no layers");
     }
@@ -217,10 +217,14 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     Texture tex;
     tex.image = std::move(*created);
     const ImageDesc& d = tex.image.desc();
-    tex.mip_path =
-        d.mip_levels == 1
-            ? MipPath::None
-            : (can_blit_mips(ctx, format) && !force_cpu_mips ? MipPath::Blit : MipPath::Cpu);
+    tex.mip_path = d.mip_levels == 1
+                       ? MipPath::None
+                       : (can_blit_mips(ctx, format) &&
+                                  (mips == MipSource::Blit ||
+                                   (mips == MipSource::Auto &&
+                                    ctx.device_info().type != VK_PHYSICAL_DEVICE_TYPE_CPU))
+                              ? MipPath::Blit
+                              : MipPath::Cpu);
 
     // What travels through the staging buffer, per layer: level 0 (the caller's pixels,
     // not copied), or the CPU pyramid (built here, kept in `pyramids`).

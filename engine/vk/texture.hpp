@@ -20,9 +20,16 @@ class Context;
 enum class MipPath : std::uint8_t {
     None,  // single level
     Blit,  // vkCmdBlitImage level by level, linear filter (sRGB formats filter on linear values)
-    Cpu,   // the format lacks blit or linear-filter support: CPU box pyramid, uploaded per level
+    Cpu,   // CPU box pyramid, uploaded per level (MipSource; or the format cannot be blitted)
 };
 const char* mip_path_name(MipPath path);
+
+// Who makes a chain: Auto is the faster correct path for the device, measured on lavapipe:
+// the CPU pyramid on CPU devices (there a blit runs on the same cores, and its shader is
+// compiled again by every process: 112-127 ms for the default scene's textures against 5 ms
+// for the pyramid), blits on GPUs. Cpu and Blit ask for one (Blit falls back to Cpu for a
+// format that cannot be blitted).
+enum class MipSource : std::uint8_t { Auto, Cpu, Blit };
 
 struct Texture {
     Image image;
@@ -43,19 +50,19 @@ VkFormat vk_format(image::TexelFormat format);
 // `pixels` must be 4 channels of image::texel_pixel_type(format). On return the texture
 // is in SHADER_READ_ONLY_OPTIMAL with every level filled (blits, or a CPU pyramid filtered
 // on linear values where the format cannot be blitted).
-// `force_cpu_mips` takes the CPU path even where blits work (for tests and comparisons).
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format,
                                bool mipmapped, const std::string& name,
-                               bool force_cpu_mips = false);
+                               MipSource mips = MipSource::Auto);
 
 // Several same-sized layers: a 2D array (`cube` false, more than one layer) or a cube
 // (`cube` true, six square faces in +x, -x, +y, -y, +z, -z order). Every layer of every
 // level is filled, by blits or the CPU pyramid, like upload_texture.
 Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers,
                               image::TexelFormat format, bool mipmapped, bool cube,
-                              const std::string& name, bool force_cpu_mips = false);
+                              const std::string& name, MipSource mips = MipSource::Auto);
 Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
-                            image::TexelFormat format, bool mipmapped, const std::string& name);
+                            image::TexelFormat format, bool mipmapped, const std::string& name,
+                            MipSource mips = MipSource::Auto);
 
 // Given levels: `images` level-major (level L, layer k at L * layers + k), each level half
 // the one above (image::mip_extent). Ends in SHADER_READ_ONLY_OPTIMAL.

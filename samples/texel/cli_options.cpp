@@ -402,8 +402,9 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->check(CLI::IsMember({"view", "all"}));
     render
         ->add_option("--mips", r.mips,
-                     "Mip chains of file textures: cpu (made while decoding, kept in the texture "
-                     "cache) or blit (on the device)")
+                     "Mip chains: cpu (file textures' made while decoding and kept in the "
+                     "texture cache, the others by the faster path for the device) or blit "
+                     "(every chain blitted on the device)")
         ->check(CLI::IsMember({"cpu", "blit"}));
     render
         ->add_option("--scene", r.gltf_scene,

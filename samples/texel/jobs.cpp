@@ -601,6 +601,9 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     auto loaded = std::make_unique<Loaded>();
     loaded->scene = std::move(*scene);
     TEXEL_TRY(adjust_scene(job, loaded->scene));
+    for (scene::Texture& t : loaded->scene.textures) {
+        t.device_mips = o.mips == "blit";
+    }
     TEXEL_TRY(apply_surface(job.surface, loaded->scene));
     TEXEL_TRY(apply_environment(job.env, loaded->scene));
     loaded->load_ms = timer.elapsed_ms();

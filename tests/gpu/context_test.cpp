@@ -90,11 +90,19 @@ TEST_F(GpuTest, TextureUploadBuildsFullChainsForOddSizes) {
     for (auto [w, h] :
          {std::pair{1000u, 600u}, std::pair{5u, 10u}, std::pair{1u, 4096u}, std::pair{1u, 1u}}) {
         image::Image pixels(w, h, 4, image::PixelType::U8);
-        auto t =
-            vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Srgb, true, "odd texture");
+        auto t = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Srgb, true,
+                                    "odd texture", vk::MipSource::Blit);
         ASSERT_TRUE(t.ok()) << t.error().message;
         EXPECT_EQ(t->image.desc().mip_levels, image::mip_level_count(w, h));
         EXPECT_EQ(t->mip_path, w == 1 && h == 1 ? vk::MipPath::None : vk::MipPath::Blit);
+        // Left to the device: the CPU pyramid on a CPU device, blits on a GPU.
+        auto a = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Srgb, true, "auto");
+        ASSERT_TRUE(a.ok()) << a.error().message;
+        const bool cpu = m_ctx->device_info().type == VK_PHYSICAL_DEVICE_TYPE_CPU;
+        EXPECT_EQ(a->mip_path, w == 1 && h == 1 ? vk::MipPath::None
+                               : cpu            ? vk::MipPath::Cpu
+                                                : vk::MipPath::Blit);
+        EXPECT_EQ(a->image.desc().mip_levels, image::mip_level_count(w, h));
         EXPECT_EQ(t->base_bytes, static_cast<VkDeviceSize>(w) * h * 4);
         VkDeviceSize expected = 0;
         for (std::uint32_t level = 0; level < image::mip_level_count(w, h); ++level) {

@@ -198,7 +198,8 @@ TEST_F(GpuTest, ComputeMipChainEqualsTheBlitChain) {
             pixels.set(x, y, 3, 1.0f);
         }
     }
-    auto blit = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba16Float, true, "blit");
+    auto blit = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba16Float, true, "blit",
+                                   vk::MipSource::Blit);
     ASSERT_TRUE(blit.ok()) << blit.error().message;
     ASSERT_EQ(blit->mip_path, vk::MipPath::Blit);
     const std::uint32_t levels = blit->image.desc().mip_levels;

@@ -97,7 +97,9 @@ TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
     EXPECT_EQ(r.stats.texture_base_bytes, 512u * 256u * 4u);
     EXPECT_GT(r.stats.texture_bytes, r.stats.texture_base_bytes);
     EXPECT_LE(r.stats.texture_bytes, r.stats.texture_base_bytes * 4 / 3 + 64);
-    EXPECT_EQ(r.stats.mip_paths, "blit");
+    // The faster path for the device (vk::MipSource::Auto).
+    EXPECT_EQ(r.stats.mip_paths,
+              m_ctx->device_info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? "cpu" : "blit");
     EXPECT_TRUE(r.stats.draw_gpu_ms.has_value());
 }
 

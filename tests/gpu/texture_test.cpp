@@ -50,8 +50,10 @@ Image smooth(std::uint32_t w, std::uint32_t h) {
 
 class TextureTest : public GpuTest {
 protected:
+    // Blits unless asked for the CPU pyramid: the tests compare the two paths.
     vk::Texture upload(const Image& img, TexelFormat format, bool mips, bool force_cpu = false) {
-        auto t = vk::upload_texture(*m_ctx, img, format, mips, "test texture", force_cpu);
+        auto t = vk::upload_texture(*m_ctx, img, format, mips, "test texture",
+                                    force_cpu ? vk::MipSource::Cpu : vk::MipSource::Blit);
         EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
         return t.ok() ? std::move(*t) : vk::Texture{};
     }
@@ -285,7 +287,8 @@ TEST_F(TextureTest, CubeFacesGetTheirOwnMipChains) {
         }
         faces.push_back(face);
     }
-    auto cube = vk::upload_cube(*m_ctx, faces, TexelFormat::Rgba8Unorm, true, "cube");
+    auto cube =
+        vk::upload_cube(*m_ctx, faces, TexelFormat::Rgba8Unorm, true, "cube", vk::MipSource::Blit);
     ASSERT_TRUE(cube.ok()) << cube.error().message;
     EXPECT_EQ(cube->image.desc().layers, 6u);
     EXPECT_EQ(cube->image.desc().mip_levels, image::mip_level_count(24, 24));
