@@ -173,7 +173,6 @@ Status Loader::decode_images() {
             errors[j] = prepared.error();
             return;
         }
-        *decoded = image::Image();  // the source pixels are not needed past this point
         image::TextureLevels levels;
         levels.format = prepared->format;
         levels.source_channels = prepared->source_channels;
