@@ -252,10 +252,19 @@ SampledLevels SampledFootprints::levels(std::size_t index, std::uint32_t width,
     const float margin = kSampledLevelMargin + (per.anisotropic ? 1.0f : 0.0f);
     const float bound = std::floor(finest - margin);
     s.first_level = bound > 0.0f ? std::min(static_cast<std::uint32_t>(bound), levels - 1) : 0;
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "finest level of detail in view %.2f, margin %g%s",
+    // A base that is not the full size halved exactly (211 -> 105) would shift the sampler's
+    // level of detail by log2(105 / 105.5) and move some pixels by a code or two: only
+    // exact halvings are left out.
+    const std::uint32_t wanted = s.first_level;
+    while (s.first_level > 0 &&
+           (width % (1u << s.first_level) != 0 || height % (1u << s.first_level) != 0)) {
+        --s.first_level;
+    }
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "finest level of detail in view %.2f, margin %g%s%s",
                   static_cast<double>(finest), static_cast<double>(margin),
-                  per.anisotropic ? " (anisotropic: the minor axis)" : "");
+                  per.anisotropic ? " (anisotropic: the minor axis)" : "",
+                  s.first_level < wanted ? "; only exact halvings of its size left out" : "");
     s.note = buf;
     return s;
 }

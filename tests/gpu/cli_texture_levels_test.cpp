@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "gpu/cli_fixture.hpp"
+#include "gpu/gpu_fixture.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 
@@ -122,6 +123,39 @@ TEST_F(Cli, BatchJobsThatNeedFinerLevelsReloadTheScene) {
         ASSERT_EQ(texel(cmd).exit_code, 0) << name;
         EXPECT_LE(max_difference(out(name + ".png"), out(name + "_alone.png")), 1.0f) << name;
     }
+}
+
+// The public sample models (../shared/assets): texture transforms, a second coordinate
+// set, sampler settings, generated tangents, mirrored instances and a 211x211 texture
+// (whose halvings are not exact: it keeps every level). Small views, where levels are left
+// out, against every level.
+TEST_F(Cli, SampleModelsKeepTheirPicturesWithLevelsLeftOut) {
+    if (!fs::exists(shared_assets_dir())) {
+        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir()
+                     << ": the sample-model views are not checked";
+    }
+    int left_out = 0;
+    for (const char* model :
+         {"TextureTransformTest/TextureTransformTest.gltf", "MultiUVTest/MultiUVTest.gltf",
+          "TextureSettingsTest/TextureSettingsTest.gltf",
+          "NegativeScaleTest/NegativeScaleTest.gltf",
+          "BoxTexturedNonPowerOfTwo/BoxTexturedNonPowerOfTwo.gltf"}) {
+        const std::string gltf = (shared_assets_dir() / "gltf" / model).string();
+        for (const char* size : {"64x64", "128x96"}) {
+            ProcessResult r = texel(
+                {"render", gltf, "-o", out("view.png"), "--size", size, "--stats", "--no-cache"});
+            ASSERT_EQ(r.exit_code, 0) << model << ": " << r.err;
+            left_out += r.out.find("    levels: from ") != std::string::npos ? 1 : 0;
+            r = texel({"render", gltf, "-o", out("all.png"), "--size", size, "--texture-levels",
+                       "all", "--no-cache"});
+            ASSERT_EQ(r.exit_code, 0) << model << ": " << r.err;
+            const float d = max_difference(out("view.png"), out("all.png"));
+            std::printf("[levels] %s %s: max difference %.1f/255\n", model, size,
+                        static_cast<double>(d));
+            EXPECT_LE(d, 1.0f) << model << " " << size;
+        }
+    }
+    EXPECT_GE(left_out, 6);
 }
 
 // A back-facing quad makes no pixels: nothing but its 1x1 level is uploaded. A sampler

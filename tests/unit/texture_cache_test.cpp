@@ -242,6 +242,26 @@ TEST(SampledLevels, AHeadOnQuadSamplesTheLevelItsPixelDensityGives) {
     EXPECT_EQ(far[0].first_level, image::mip_level_count(1024, 1024) - 1);
 }
 
+TEST(SampledLevels, OnlyExactHalvingsOfASideAreLeftOut) {
+    // Far enough for level 4 of a power of two: 211 (odd) keeps level 0, 212 = 4 * 53 at
+    // most level 2; a texture no triangle samples still keeps only its last level.
+    const scene::Camera far = camera_at({0, 0, 6});
+    for (auto [side, most] : {std::pair{256u, 99u}, std::pair{211u, 0u}, std::pair{212u, 2u}}) {
+        const auto levels = sampled_levels(quad_scene(side), far, 64, 64, 1.0f);
+        EXPECT_LE(levels[0].first_level, most) << side;
+        EXPECT_EQ(side % (1u << levels[0].first_level), 0u) << side;
+        if (side == 256u) {
+            EXPECT_GE(levels[0].first_level, 3u);
+        }
+        if (side == 212u) {
+            EXPECT_EQ(levels[0].first_level, 2u);
+            EXPECT_NE(levels[0].note.find("exact halvings"), std::string::npos) << levels[0].note;
+        }
+    }
+    EXPECT_EQ(sampled_levels(quad_scene(211), camera_at({0, 0, -1}), 64, 64, 1.0f)[0].first_level,
+              image::mip_level_count(211, 211) - 1);
+}
+
 TEST(SampledLevels, AnisotropyTakesTheMinorAxisAndAGrazingViewTheNearEdge) {
     scene::Scene s = quad_scene(1024);
     s.textures[0].sampler.default_filter = true;  // gets the default anisotropy
