@@ -269,19 +269,22 @@ SampledLevels SampledFootprints::levels(std::size_t index, std::uint32_t width,
     return s;
 }
 
-std::vector<SampledLevels> sampled_levels(const scene::Scene& scene, const scene::Camera& camera,
-                                          std::uint32_t width, std::uint32_t height,
-                                          float default_anisotropy) {
-    const SampledFootprints f =
-        SampledFootprints::measure(scene, camera, width, height, default_anisotropy);
+std::vector<SampledLevels> SampledFootprints::levels(const scene::Scene& scene) const {
     std::vector<SampledLevels> out;
     for (std::size_t i = 0; i < scene.textures.size(); ++i) {
         const scene::Texture& t = scene.textures[i];
         const std::uint32_t w = t.full_width ? t.full_width : t.pixels.width();
         const std::uint32_t h = t.full_height ? t.full_height : t.pixels.height();
-        out.push_back(f.levels(i, w, h));
+        out.push_back(levels(i, w, h));
     }
     return out;
+}
+
+std::vector<SampledLevels> sampled_levels(const scene::Scene& scene, const scene::Camera& camera,
+                                          std::uint32_t width, std::uint32_t height,
+                                          float default_anisotropy) {
+    return SampledFootprints::measure(scene, camera, width, height, default_anisotropy)
+        .levels(scene);
 }
 
 }  // namespace texel::render

@@ -47,6 +47,9 @@ public:
 
     // Texture `index` of the scene measured, `width` x `height` at level 0.
     SampledLevels levels(std::size_t index, std::uint32_t width, std::uint32_t height) const;
+    // Every texture of the scene measured, each at its full size (Texture::full_width, or
+    // the size of its pixels).
+    std::vector<SampledLevels> levels(const scene::Scene& scene) const;
 
 private:
     struct PerTexture {

@@ -253,9 +253,13 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     return tex;
 }
 
-Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images,
-                              std::uint32_t levels, std::uint32_t layers,
-                              image::TexelFormat texel_format, bool cube, const std::string& name) {
+namespace {
+
+// Given levels, held anywhere: `images` level-major (level L, layer k at L * layers + k).
+Result<Texture> upload_given_levels(Context& ctx, std::span<const image::Image* const> images,
+                                    std::uint32_t levels, std::uint32_t layers,
+                                    image::TexelFormat texel_format, bool cube,
+                                    const std::string& name) {
     if (levels == 0 || layers == 0 || images.size() != static_cast<std::size_t>(levels) * layers ||
         (cube && layers != 6)) {
         return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(images.size()) +
@@ -263,7 +267,7 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
                                                           " levels of " + std::to_string(layers) +
                                                           " layers");
     }
-    const image::Image& first = images.front();
+    const image::Image& first = *images.front();
     const VkFormat format = vk_format(texel_format);
     ImageDesc desc = cube
                          ? ImageDesc::cube(first.width(), format, levels > 1)
@@ -279,9 +283,10 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
         desc.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
     }
     std::vector<LevelUpload> uploads;
+    Texture tex;
     for (std::uint32_t level = 0; level < levels; ++level) {
         for (std::uint32_t layer = 0; layer < layers; ++layer) {
-            const image::Image& img = images[static_cast<std::size_t>(level) * layers + layer];
+            const image::Image& img = *images[static_cast<std::size_t>(level) * layers + layer];
             if (img.channels() != 4 || img.type() != image::texel_pixel_type(texel_format) ||
                 img.width() != image::mip_extent(first.width(), level) ||
                 img.height() != image::mip_extent(first.height(), level)) {
@@ -290,58 +295,35 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
                                       std::to_string(layer) + " has the wrong size or format");
             }
             uploads.push_back({&img, level, layer});
+            tex.total_bytes += img.size_bytes();
         }
     }
     auto created = Image::create(ctx, desc, name);
     TEXEL_TRY(created);
-    Texture tex;
     tex.image = std::move(*created);
     tex.mip_path = levels > 1 ? MipPath::Cpu : MipPath::None;
-    for (const image::Image& img : images) {
-        tex.total_bytes += img.size_bytes();
-    }
     tex.base_bytes = first.size_bytes() * layers;
     Timer timer;
     TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
     return tex;
 }
 
+}  // namespace
+
+Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images,
+                              std::uint32_t levels, std::uint32_t layers,
+                              image::TexelFormat texel_format, bool cube, const std::string& name) {
+    std::vector<const image::Image*> pointers;
+    for (const image::Image& img : images) {
+        pointers.push_back(&img);
+    }
+    return upload_given_levels(ctx, pointers, levels, layers, texel_format, cube, name);
+}
+
 Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> levels,
                              image::TexelFormat texel_format, const std::string& name) {
-    if (levels.empty()) {
-        return make_error(ErrorCode::InvalidArgument, name + ": no levels");
-    }
-    const image::Image& first = *levels.front();
-    ImageDesc desc = ImageDesc::texture_2d(first.width(), first.height(), vk_format(texel_format),
-                                           levels.size() > 1);
-    if (levels.size() > desc.mip_levels) {
-        return make_error(ErrorCode::InvalidArgument,
-                          name + ": " + std::to_string(levels.size()) + " levels for " +
-                              std::to_string(first.width()) + "x" + std::to_string(first.height()));
-    }
-    desc.mip_levels = static_cast<std::uint32_t>(levels.size());
-    std::vector<LevelUpload> uploads;
-    Texture tex;
-    for (std::uint32_t level = 0; level < desc.mip_levels; ++level) {
-        const image::Image& img = *levels[level];
-        if (img.channels() != 4 || img.type() != image::texel_pixel_type(texel_format) ||
-            img.width() != image::mip_extent(first.width(), level) ||
-            img.height() != image::mip_extent(first.height(), level)) {
-            return make_error(
-                ErrorCode::InvalidArgument,
-                name + ": level " + std::to_string(level) + " has the wrong size or format");
-        }
-        uploads.push_back({&img, level, 0});
-        tex.total_bytes += img.size_bytes();
-    }
-    auto created = Image::create(ctx, desc, name);
-    TEXEL_TRY(created);
-    tex.image = std::move(*created);
-    tex.mip_path = levels.size() > 1 ? MipPath::Cpu : MipPath::None;
-    tex.base_bytes = first.size_bytes();
-    Timer timer;
-    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
-    return tex;
+    return upload_given_levels(ctx, levels, static_cast<std::uint32_t>(levels.size()), 1,
+                               texel_format, false, name);
 }
 
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img,

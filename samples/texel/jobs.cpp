@@ -365,7 +365,7 @@ struct JobTimes {
 };
 
 // $TEXEL_TEXTURE_CACHE_MB bounds the decoded-texture cache (default 2048 MiB).
-static std::uint64_t texture_cache_limit() {
+std::uint64_t texture_cache_limit() {
     const char* env = std::getenv("TEXEL_TEXTURE_CACHE_MB");
     if (env && *env) {
         char* end = nullptr;
@@ -377,6 +377,14 @@ static std::uint64_t texture_cache_limit() {
                   " is not a size in MiB; using the default");
     }
     return image::TextureCache::kDefaultLimitBytes;
+}
+
+// What a loaded scene is made from: jobs with the same key share it.
+std::string loaded_key(const Job& job) {
+    const RenderOptions& o = job.o;
+    return o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.mips + "\n" + o.filter + "\n" +
+           o.texture + "\n" + o.uv_map + "\n" + (job.uv.enabled ? o.uv_method : "") + "\n" +
+           environment_scene_key(o);
 }
 
 // Jobs over one session. The session is made when the first job needs it (after its scene
@@ -407,7 +415,6 @@ public:
     // Uploads the scene for the job's camera (only the texture levels it samples with
     // --texture-levels view); a later job reuses the upload when it needs no finer level.
     Result<std::shared_ptr<render::PreparedScene>> prepare(Loaded& loaded, const Job& job,
-                                                           const scene::Camera& camera,
                                                            double* prepare_ms);
 
     // The texture-cache entries the last load left (GltfOptions::defer_cache_writes),
@@ -431,6 +438,12 @@ private:
     void wait_for_device();
     Result<samples::RenderSession*> make_session();
     bool needs_finer_levels(const Loaded& loaded, const Job& job);
+    // The texture levels the job's view samples (--texture-levels view), measured once per
+    // job: by the loader's level picker while it loads, else here. Null without a device or
+    // a camera.
+    const render::SampledFootprints* view_footprints(const Job& job, const scene::Scene& scene);
+    // The default anisotropy samplers without a named filter get on this device.
+    float job_anisotropy(const Job& job) const;
     // What the loader keeps of each texture (GltfOptions::pick_level) for the job's view.
     std::function<std::uint32_t(const scene::Scene&, int, std::uint32_t, std::uint32_t)>
     level_picker(const Job& job);
@@ -446,6 +459,22 @@ private:
     std::size_t m_loads = 0;
     std::shared_future<void> m_device_up;
     std::set<std::string> m_reloaded;  // scenes loaded again with every level
+    // The footprints last measured (by the loader's level picker or on first need), with
+    // what they were measured for, so each view is measured once.
+    struct ViewKey {
+        std::string scene;  // loaded_key
+        glm::mat4 view_projection{1.0f};
+        std::uint32_t width = 0, height = 0;
+        float anisotropy = 0.0f;
+        bool operator==(const ViewKey&) const = default;
+    };
+    struct ViewFootprints {
+        std::once_flag once;  // the level picker measures on the first decoding thread
+        ViewKey key;
+        std::optional<render::SampledFootprints> footprints;
+    };
+    ViewKey view_key(const Job& job, const scene::Camera& camera) const;
+    std::shared_ptr<ViewFootprints> m_view;
     std::vector<scene::TextureCacheWrite> m_cache_writes;
     std::future<void> m_cache_writer;
     bool m_release_pixels = false;
@@ -455,40 +484,39 @@ void JobRunner::write_cache_in_background(Loaded& loaded, const Job& job) {
     join_cache_writes();
     std::vector<scene::TextureCacheWrite> writes = std::move(m_cache_writes);
     m_cache_writes.clear();
-    if (!m_release_pixels || job.env.traced) {
-        if (!writes.empty()) {
-            m_cache_writer = std::async(std::launch::async, [scene = &loaded.scene, writes] {
-                scene::write_texture_cache(*scene, writes, paths::cache_dir() / "textures",
-                                           texture_cache_limit());
-            });
-        }
+    if (writes.empty() && (!m_release_pixels || job.env.traced)) {
         return;
     }
-    // The writer takes the textures it writes over (a scene of its own); the rest go now.
-    auto own = std::make_shared<scene::Scene>();
-    own->textures.resize(loaded.scene.textures.size());
-    for (const scene::TextureCacheWrite& w : writes) {
-        if (w.texture >= 0 && static_cast<std::size_t>(w.texture) < own->textures.size()) {
-            scene::Texture& from = loaded.scene.textures[w.texture];
-            scene::Texture& to = own->textures[w.texture];
-            to.name = from.name;
-            to.format = from.format;
-            to.level = from.level;
-            to.full_width = from.full_width ? from.full_width : from.pixels.width();
-            to.full_height = from.full_height ? from.full_height : from.pixels.height();
-            to.pixels = std::move(from.pixels);
-            to.mips = std::move(from.mips);
+    // The writer reads the loaded scene's textures, or (with release_pixels_after_upload)
+    // takes those it writes over into a scene of its own, and the rest go now.
+    std::shared_ptr<const scene::Scene> source(std::shared_ptr<void>(), &loaded.scene);
+    if (m_release_pixels && !job.env.traced) {
+        auto own = std::make_shared<scene::Scene>();
+        own->textures.resize(loaded.scene.textures.size());
+        for (const scene::TextureCacheWrite& w : writes) {
+            if (w.texture >= 0 && static_cast<std::size_t>(w.texture) < own->textures.size()) {
+                scene::Texture& from = loaded.scene.textures[w.texture];
+                scene::Texture& to = own->textures[w.texture];
+                to.name = from.name;
+                to.format = from.format;
+                to.level = from.level;
+                to.full_width = from.full_width ? from.full_width : from.pixels.width();
+                to.full_height = from.full_height ? from.full_height : from.pixels.height();
+                to.pixels = std::move(from.pixels);
+                to.mips = std::move(from.mips);
+            }
         }
-    }
-    for (scene::Texture& t : loaded.scene.textures) {
-        t.pixels = image::Image();
-        t.mips = {};
+        for (scene::Texture& t : loaded.scene.textures) {
+            t.pixels = image::Image();
+            t.mips = {};
+        }
+        source = std::move(own);
     }
     if (!writes.empty()) {
-        m_cache_writer = std::async(std::launch::async, [own, writes]() mutable {
-            scene::write_texture_cache(*own, writes, paths::cache_dir() / "textures",
+        m_cache_writer = std::async(std::launch::async, [source, writes]() mutable {
+            scene::write_texture_cache(*source, writes, paths::cache_dir() / "textures",
                                        texture_cache_limit());
-            own.reset();
+            source.reset();  // the pixels go as soon as they are written
         });
     }
 }
@@ -521,44 +549,36 @@ JobRunner::level_picker(const Job& job) {
         job.uv.enabled || !o.surface.empty() || !o.height.empty()) {
         return {};
     }
-    struct Plan {
-        std::once_flag once;
-        std::optional<render::SampledFootprints> footprints;
-    };
-    auto plan = std::make_shared<Plan>();
+    auto view = std::make_shared<ViewFootprints>();
+    m_view = view;  // view_footprints takes it over when the key matches
     std::shared_future<void> device_up = m_device_up;
-    return [this, job, plan, device_up](const scene::Scene& scene, int index, std::uint32_t w,
+    return [this, job, view, device_up](const scene::Scene& scene, int index, std::uint32_t w,
                                         std::uint32_t h) -> std::uint32_t {
-        std::call_once(plan->once, [&] {
+        std::call_once(view->once, [&] {
             auto camera = choose_camera(job, scene);
             if (!camera) {
                 return;  // reported when the job renders
             }
-            float anisotropy = 0.0f;
-            if (job.o.default_anisotropy) {
-                anisotropy = *job.o.default_anisotropy;
-            } else {
-                if (device_up.valid()) {
-                    device_up.wait();
-                }
-                if (!m_session) {
-                    return;
-                }
-                anisotropy = render::default_anisotropy(m_session->context->device_info().type);
+            if (!job.o.default_anisotropy && device_up.valid()) {
+                device_up.wait();  // the device's default anisotropy decides the footprint
             }
-            plan->footprints = render::SampledFootprints::measure(scene, *camera, job.size.width,
-                                                                  job.size.height, anisotropy);
+            if (job.o.default_anisotropy || m_session) {
+                view->key = view_key(job, *camera);
+                view->footprints = render::SampledFootprints::measure(
+                    scene, *camera, job.size.width, job.size.height, view->key.anisotropy);
+            }
         });
-        if (!plan->footprints) {
+        const std::optional<render::SampledFootprints>& plan = view->footprints;
+        if (!plan) {
             return 0;
         }
         // Every texture made from the same image shares the pixels (Texture::shared_key).
         const std::string& key = scene.textures[index].shared_key;
-        std::uint32_t first = plan->footprints->levels(index, w, h).first_level;
+        std::uint32_t first = plan->levels(index, w, h).first_level;
         for (std::size_t i = 0; i < scene.textures.size(); ++i) {
             if (static_cast<int>(i) != index && !key.empty() &&
                 scene.textures[i].shared_key == key) {
-                first = std::min(first, plan->footprints->levels(i, w, h).first_level);
+                first = std::min(first, plan->levels(i, w, h).first_level);
             }
         }
         return first;
@@ -567,9 +587,7 @@ JobRunner::level_picker(const Job& job) {
 
 Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     const RenderOptions& o = job.o;
-    const std::string key = o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.mips + "\n" +
-                            o.filter + "\n" + o.texture + "\n" + o.uv_map + "\n" +
-                            (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o);
+    const std::string key = loaded_key(job);
     start_device();
     if (auto it = m_scenes.find(key); it != m_scenes.end()) {
         if (!needs_finer_levels(*it->second, job)) {
@@ -587,7 +605,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
         gltf_options.scene = o.gltf_scene;
     }
     gltf_options.cpu_mips = o.mips == "cpu";
-    if (m_scenes.count(key) == 0 && !m_reloaded.count(key)) {
+    if (!m_reloaded.count(key)) {
         gltf_options.pick_level = level_picker(job);
     }
     if (!o.no_cache) {
@@ -625,20 +643,44 @@ bool JobRunner::needs_finer_levels(const Loaded& loaded, const Job& job) {
         return false;
     }
     wait_for_device();
-    auto camera = choose_camera(job, scene);
-    if (!camera || !m_session || job.o.texture_levels != "view") {
+    const render::SampledFootprints* view = view_footprints(job, scene);
+    if (!view || job.o.texture_levels != "view") {
         return true;
     }
-    const float anisotropy = job.o.default_anisotropy.value_or(
-        render::default_anisotropy(m_session->context->device_info().type));
-    const std::vector<render::SampledLevels> levels =
-        render::sampled_levels(scene, *camera, job.size.width, job.size.height, anisotropy);
+    const std::vector<render::SampledLevels> levels = view->levels(scene);
     for (std::size_t i = 0; i < levels.size(); ++i) {
         if (levels[i].first_level < scene.textures[i].level) {
             return true;
         }
     }
     return false;
+}
+
+float JobRunner::job_anisotropy(const Job& job) const {
+    return job.o.default_anisotropy.value_or(
+        m_session ? render::default_anisotropy(m_session->context->device_info().type) : 1.0f);
+}
+
+JobRunner::ViewKey JobRunner::view_key(const Job& job, const scene::Camera& camera) const {
+    const float aspect = static_cast<float>(job.size.width) / static_cast<float>(job.size.height);
+    return {loaded_key(job), camera.view_projection(aspect), job.size.width, job.size.height,
+            job_anisotropy(job)};
+}
+
+const render::SampledFootprints* JobRunner::view_footprints(const Job& job,
+                                                            const scene::Scene& scene) {
+    auto camera = choose_camera(job, scene);
+    if (!camera || !m_session) {
+        return nullptr;
+    }
+    const ViewKey key = view_key(job, *camera);
+    if (!m_view || !m_view->footprints || !(m_view->key == key)) {
+        m_view = std::make_shared<ViewFootprints>();
+        m_view->key = key;
+        m_view->footprints = render::SampledFootprints::measure(scene, *camera, job.size.width,
+                                                                job.size.height, key.anisotropy);
+    }
+    return &*m_view->footprints;
 }
 
 Result<samples::RenderSession*> JobRunner::session() {
@@ -662,18 +704,16 @@ Result<samples::RenderSession*> JobRunner::make_session() {
 }
 
 Result<std::shared_ptr<render::PreparedScene>> JobRunner::prepare(Loaded& loaded, const Job& job,
-                                                                  const scene::Camera& camera,
                                                                   double* prepare_ms) {
     Timer timer;
     scene::Scene& scene = loaded.scene;
     const float key = job.o.default_anisotropy.value_or(-1.0f);
     std::vector<std::uint32_t> wanted(scene.textures.size(), 0);
     std::vector<std::string> notes(scene.textures.size(), "all levels: --texture-levels all");
-    if (job.o.texture_levels == "view") {
-        const float anisotropy = job.o.default_anisotropy.value_or(
-            render::default_anisotropy(m_session->context->device_info().type));
-        const std::vector<render::SampledLevels> levels =
-            render::sampled_levels(scene, camera, job.size.width, job.size.height, anisotropy);
+    const render::SampledFootprints* view =
+        job.o.texture_levels == "view" ? view_footprints(job, scene) : nullptr;
+    if (view) {
+        const std::vector<render::SampledLevels> levels = view->levels(scene);
         for (std::size_t i = 0; i < levels.size(); ++i) {
             wanted[i] = std::max(levels[i].first_level, scene.textures[i].level);
             notes[i] = levels[i].note;
@@ -768,7 +808,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         return run_failure(limits.error());
     }
     const vk::ValidationCounts before = ctx.validation_counts();
-    auto prepared = prepare(**loaded, job, *camera, &times->prepare_ms);
+    auto prepared = prepare(**loaded, job, &times->prepare_ms);
     if (!prepared) {
         return run_failure(prepared.error());
     }
@@ -1013,7 +1053,7 @@ int run_bench(const BenchOptions& b) {
         return exit_failure(limits.error());
     }
     double prepare_ms = 0.0;
-    auto prepared = runner.prepare(**loaded, *job, *camera, &prepare_ms);
+    auto prepared = runner.prepare(**loaded, *job, &prepare_ms);
     if (!prepared) {
         return exit_failure(prepared.error());
     }
