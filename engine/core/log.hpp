@@ -3,12 +3,15 @@
 // (`--verbose`); warnings and errors always show. Not thread-safe by design: texel
 // logs from the main thread only.
 
+#include <string>
 #include <string_view>
 
 namespace texel::log {
 
 void set_verbose(bool verbose);
 bool verbose();
+// While `sink` is set, messages are appended to it instead of stderr (tests read them).
+void capture(std::string* sink);
 
 void info(std::string_view message);
 void warn(std::string_view message);

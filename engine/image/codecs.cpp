@@ -63,6 +63,31 @@ void png_write_bytes(png_structp png, png_bytep data, png_size_t length) {
 
 void png_flush(png_structp) {}
 
+// The bytes of compressed image data (every IDAT chunk) in a PNG file, from its chunk
+// headers; a chunk that runs past the end counts what is there.
+std::uint64_t png_idat_bytes(std::span<const unsigned char> bytes) {
+    std::uint64_t total = 0;
+    for (std::size_t at = 8; bytes.size() - at >= 12 && at < bytes.size();) {
+        const std::uint32_t length = std::uint32_t{bytes[at]} << 24 |
+                                     std::uint32_t{bytes[at + 1]} << 16 |
+                                     std::uint32_t{bytes[at + 2]} << 8 | bytes[at + 3];
+        const std::uint64_t present = std::min<std::uint64_t>(length, bytes.size() - at - 8);
+        if (std::memcmp(bytes.data() + at + 4, "IDAT", 4) == 0) {
+            total += present;
+        }
+        if (present < length) {
+            break;
+        }
+        at += 12 + static_cast<std::size_t>(length);
+    }
+    return total;
+}
+
+// Deflate expands at most 1032 times (258-byte matches in about 2 bits each): a header
+// that claims more decoded bytes than the compressed data could hold is refused before
+// the image is allocated.
+constexpr std::uint64_t kDeflateMaxRatio = 1032;
+
 }  // namespace
 
 Result<Image> read_png(std::span<const unsigned char> bytes, std::uint32_t max_dimension,
@@ -95,6 +120,19 @@ Result<Image> read_png(std::span<const unsigned char> bytes, std::uint32_t max_d
     }
     const int depth = png_get_bit_depth(png, info);
     const int colour = png_get_color_type(png, info);
+    const std::uint64_t file_row_bytes =
+        (std::uint64_t{w} * png_get_channels(png, info) * static_cast<std::uint64_t>(depth) + 7) /
+            8 +
+        1;  // + the filter byte
+    const std::uint64_t idat = png_idat_bytes(bytes);
+    if (file_row_bytes * h > kDeflateMaxRatio * idat + 4096) {
+        png_destroy_read_struct(&png, &info, nullptr);
+        return make_error(ErrorCode::ParseError,
+                          where + ": cannot decode image: its header claims " + std::to_string(w) +
+                              "x" + std::to_string(h) + " (" + std::to_string(file_row_bytes * h) +
+                              " bytes), more than its " + std::to_string(idat) +
+                              " bytes of compressed data can hold");
+    }
     if (colour == PNG_COLOR_TYPE_PALETTE) {
         png_set_palette_to_rgb(png);
     }

@@ -10,6 +10,7 @@
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "scene/gltf_loader_internal.hpp"
+#include "scene/gltf_validate.hpp"
 
 namespace texel::scene {
 namespace fs = std::filesystem;
@@ -23,18 +24,18 @@ bool keep_image_bytes(tinygltf::Image* img, int index, std::string*, std::string
     return true;
 }
 
+const std::vector<std::string>& supported_extensions() {
+    static const std::vector<std::string> kSupported = {
+        "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
+        "KHR_lights_punctual"};
+    return kSupported;
+}
+
 Result<Scene> Loader::run() {
-    static const std::set<std::string> kSupported = {"KHR_texture_transform",
-                                                     "KHR_materials_emissive_strength",
-                                                     "KHR_materials_unlit", "KHR_lights_punctual"};
-    for (const std::string& ext : m_model.extensionsRequired) {
-        if (!kSupported.count(ext)) {
-            return make_error(ErrorCode::Unsupported, m_file + ": extensionsRequired lists " + ext +
-                                                          ", which texel does not support");
-        }
-    }
+    // extensionsRequired was checked before tinygltf parsed the file (check_json).
+    const auto& supported = supported_extensions();
     for (const std::string& ext : m_model.extensionsUsed) {
-        if (!kSupported.count(ext)) {
+        if (std::find(supported.begin(), supported.end(), ext) == supported.end()) {
             log::warn(m_file + ": extension " + ext + " is used but not supported; it is ignored");
         }
     }
@@ -159,21 +160,6 @@ std::string locate_bad_reference(std::string_view text) {
     return {};
 }
 
-// The JSON of a .gltf file, or of a .glb's first chunk (when its header is sound; the
-// loader reports unsound ones).
-std::string_view json_text(const std::vector<unsigned char>& bytes, bool glb) {
-    const auto* data = reinterpret_cast<const char*>(bytes.data());
-    if (!glb) {
-        return {data, bytes.size()};
-    }
-    if (bytes.size() < 20 || std::memcmp(data, "glTF", 4) != 0) {
-        return {};
-    }
-    std::uint32_t length = 0;
-    std::memcpy(&length, data + 12, 4);
-    return {data + 20, std::min<std::size_t>(length, bytes.size() - 20)};
-}
-
 }  // namespace gltf
 
 Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
@@ -185,12 +171,34 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     // tinygltf takes lengths as unsigned int: at most 4 GiB - 1.
     auto bytes = read_input_file(path, 0xffffffffull);
     TEXEL_TRY(bytes);
-    if (const std::size_t depth = json_nesting_depth(gltf::json_text(*bytes, ext == ".glb"));
-        depth > gltf::kMaxJsonDepth) {
+    // The container and the JSON's structure are checked before tinygltf sees them
+    // (gltf_validate.hpp): every fault is named by its element.
+    const bool glb = ext == ".glb";
+    std::vector<std::string> warnings;
+    std::string_view json{reinterpret_cast<const char*>(bytes->data()), bytes->size()};
+    std::optional<gltf::GlbChunks> chunks;
+    if (glb) {
+        auto checked = gltf::check_glb(*bytes, path.string(), &warnings);
+        TEXEL_TRY(checked);
+        chunks = *checked;
+        json = chunks->json;
+    }
+    if (const std::size_t depth = json_nesting_depth(json); depth > gltf::kMaxJsonDepth) {
         return make_error(ErrorCode::ParseError, path.string() + ": JSON nested " +
                                                      std::to_string(depth) +
                                                      " levels deep; texel reads at most " +
                                                      std::to_string(gltf::kMaxJsonDepth));
+    }
+    try {
+        TEXEL_TRY(gltf::check_json(json, path.string(), path.parent_path(),
+                                   chunks ? &*chunks : nullptr, gltf::supported_extensions(),
+                                   &warnings));
+    } catch (const std::exception& e) {
+        return make_error(ErrorCode::ParseError,
+                          path.string() + ": cannot check glTF: " + e.what());
+    }
+    for (const std::string& w : warnings) {
+        log::warn(w);
     }
     gltf::ImageStore store;
     tinygltf::TinyGLTF gltf;
@@ -226,8 +234,7 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
         // From the bytes already read: the file is read once.
         const std::string base_dir = path.parent_path().string();
         const auto size = static_cast<unsigned int>(bytes->size());
-        ok = ext == ".glb"
-                 ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes->data(), size, base_dir)
+        ok = glb ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes->data(), size, base_dir)
                  : gltf.LoadASCIIFromString(&model, &err, &warn,
                                             reinterpret_cast<const char*>(bytes->data()), size,
                                             base_dir);
@@ -241,10 +248,8 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) {
             err.pop_back();
         }
-        if (ext != ".glb") {
-            if (const std::string where =
-                    gltf::locate_bad_reference(gltf::json_text(*bytes, false));
-                !where.empty()) {
+        if (!glb) {
+            if (const std::string where = gltf::locate_bad_reference(json); !where.empty()) {
                 return make_error(ErrorCode::ParseError, path.string() + ": " + where);
             }
         }

@@ -116,6 +116,9 @@ private:
     int m_default_material = -1;
 };
 
+// The extensions texel implements (gltf_loader.cpp).
+const std::vector<std::string>& supported_extensions();
+
 // Component helpers (gltf_accessors.cpp).
 std::size_t component_size(int type);
 float component_value(const unsigned char* p, int type, bool normalized);

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "core/log.hpp"
+#include "image/codecs.hpp"
 #include "image/image_io.hpp"
 #include "image/pyramid.hpp"
 #include "image/texture_cache.hpp"
@@ -17,11 +18,24 @@ namespace {
 Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
                                   const tinygltf::Image& img, std::uint32_t max_dimension,
                                   const std::string& where) {
-    std::string ext = ".png";
-    if (img.mimeType == "image/jpeg") {
-        ext = ".jpg";
+    // PNG and JPEG are found by their signatures; anything else (glTF 2.0 allows only
+    // those two, but files in the wild carry others) is handed to OpenImageIO by the
+    // file's extension, else by the mime type.
+    std::string ext = img.mimeType == "image/jpeg" ? ".jpg" : ".png";
+    if (const std::string u = img.uri; !u.empty() && u.rfind("data:", 0) != 0) {
+        const std::string e = std::filesystem::path(u).extension().string();
+        if (!e.empty()) {
+            ext = e;
+        }
     }
-    return image::decode_image(bytes, ext, max_dimension, where, true);
+    auto decoded = image::decode_image(bytes, ext, max_dimension, where, true);
+    if (!decoded && decoded.error().code != ErrorCode::InvalidArgument &&
+        !image::codecs::is_png(bytes) && !image::codecs::is_jpeg(bytes)) {
+        return make_error(
+            decoded.error().code,
+            decoded.error().message + " (it is neither PNG nor JPEG, the formats glTF 2.0 allows)");
+    }
+    return decoded;
 }
 
 }  // namespace

@@ -46,7 +46,9 @@ Status Loader::node(int index, const glm::mat4& parent, int depth) {
         return error(name, "does not exist");
     }
     if (depth > 256) {
-        return error(name, "the node hierarchy is deeper than 256 levels (a cycle?)");
+        // Cycles and shared children were refused before (gltf_validate.cpp); this bounds
+        // the recursion.
+        return error(name, "the node hierarchy is deeper than 256 levels; texel reads at most 256");
     }
     const tinygltf::Node& n = m_model.nodes[index];
     const glm::mat4 world = parent * local_matrix(n);

@@ -53,6 +53,20 @@ CLI::Validator finite_range(double lo, double hi) {
         "FLOAT in " + range);
 }
 
+// An index into a file's list (0, 1, 2 ...): a plain decimal integer that fits an int.
+CLI::Validator index_value() {
+    return CLI::Validator(
+        [](std::string& text) -> std::string {
+            const bool digits = !text.empty() && text.size() <= 10 &&
+                                text.find_first_not_of("0123456789") == std::string::npos;
+            if (!digits || std::stoll(text) > 0x7fffffffll) {
+                return "'" + text.substr(0, 40) + "' is not an index (0, 1, 2, ...)";
+            }
+            return {};
+        },
+        "INDEX");
+}
+
 }  // namespace
 
 Result<Size> parse_size(const std::string& text) {
@@ -409,7 +423,7 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render
         ->add_option("--scene", r.gltf_scene,
                      "glTF: which of the file's scenes (default: its default scene)")
-        ->check(CLI::NonNegativeNumber);
+        ->check(index_value());
     render->add_option("--texture", r.texture,
                        "Image file to use as every base-colour texture of the scene (PNG, JPEG, "
                        "TGA, BMP, HDR, EXR); other slots keep their own");

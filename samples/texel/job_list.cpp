@@ -74,7 +74,7 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.mips);
         } else if (key == "gltf-scene") {
             // `--scene N` on the command line; "scene" here is the file, as it is there.
-            if (!value.is_number_unsigned()) {
+            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0x7fffffffu) {
                 return bad(key, "a scene index (0, 1, ...)");
             }
             o.gltf_scene = value.get<int>();

@@ -89,12 +89,14 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
     // Outside the checked folder, which must hold nothing but the captured output.
     const fs::path broken = m_dir.parent_path() / "broken_scene.gltf";
     std::ofstream(broken) << R"({"asset": {"version": "2.0"}, "scenes": [)";
-    expect_render_failure({broken.string()}, "broken_scene.gltf: cannot load glTF");
+    expect_render_failure({broken.string()}, "broken_scene.gltf: not valid JSON");
     // Each bad glTF names the file and the element, exits 1 and leaves no image.
     const fs::path truncated = m_dir.parent_path() / "truncated_scene.glb";
     std::ofstream(truncated, std::ios::binary)
         << std::string("glTF\x02\x00\x00\x00\x40\x00\x00\x00", 12);
-    expect_render_failure({truncated.string()}, "truncated_scene.glb: cannot load glTF");
+    expect_render_failure(
+        {truncated.string()},
+        "truncated_scene.glb: GLB header: length 64 does not match the file's 12 bytes");
     // A valid scene (a project test scene) edited to break one element at a time.
     auto path = test_scenes::write_test_scene(*test_scenes::find_test_scene("base_color"),
                                               m_dir.parent_path() / "bad_scenes");
@@ -111,15 +113,15 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
     };
     expect_render_failure({variant("missing_image.gltf", R"("uri": "quadrants.png")",
                                    R"("uri": "no such image.png")")},
-                          "images[0] (no such image.png)");
+                          "images[0].uri: \"no such image.png\": file not found");
     std::ofstream(path->parent_path() / "corrupt.png") << "\x89PNG\r\n\x1a\nnot an image";
     expect_render_failure(
         {variant("corrupt_image.gltf", R"("uri": "quadrants.png")", R"("uri": "corrupt.png")")},
         "corrupt_image.gltf: images[0] (corrupt.png)");
     expect_render_failure(
         {variant("bad_index.gltf", R"("indices": )", R"("indices": 40, "unused": )")},
-        "bad_index.gltf: meshes[0].primitives[0].indices: accessor 40 does not exist (the file has "
-        "4)");
+        "bad_index.gltf: meshes[0].primitives[0].indices: accessors[40] does not exist (the file "
+        "has 4)");
     expect_render_failure(
         {variant(
             "required.gltf", R"("scene": 0,)",

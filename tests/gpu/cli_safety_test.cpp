@@ -13,6 +13,7 @@
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "image/pyramid.hpp"
+#include "scenes/hostile_inputs.hpp"
 
 namespace texel::test {
 namespace {
@@ -315,6 +316,35 @@ TEST_F(Cli, ADecoderThatThrowsIsAnErrorNotACrash) {
                    "garbage.gif: cannot read image", 1);
     expect_failure({"diff", out("garbage.gif"), out("garbage.gif")},
                    "garbage.gif: cannot read image", 1);
+}
+
+// Every hostile glTF case (tests/scenes/hostile_inputs.cpp) through the program: exit code
+// 1, exactly one error line, naming the file and the fault, and nothing written.
+TEST_F(Cli, HostileGltfFilesFailCleanly) {
+    const auto cases = test_scenes::write_hostile_gltf_cases(m_dir.parent_path() / "hostile");
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.name);
+        if (c.warning_only) {
+            continue;  // loads: the unit test checks its warning
+        }
+        const auto r = expect_failure(
+            {"render", c.file.string(), "-o", out("x.png"), "--size", "16x16"}, c.message, 1);
+        std::size_t lines = 0;
+        for (std::size_t at = r.err.find("texel: error:"); at != std::string::npos;
+             at = r.err.find("texel: error:", at + 1)) {
+            ++lines;
+        }
+        EXPECT_EQ(lines, 1u) << r.err;
+        EXPECT_NE(r.err.find(c.file.filename().string()), std::string::npos) << r.err;
+        expect_no_outputs();
+    }
+    // Indices on the command line: said in words, not as a 310-digit range.
+    for (const char* bad : {"-1", "1e308", "99999999999"}) {
+        const auto r =
+            expect_failure({"render", "builtin:sphere", "--scene", bad, "-o", out("x.png")},
+                           "--scene: '" + std::string(bad) + "' is not an index (0, 1, 2, ...)", 2);
+        EXPECT_LT(r.err.size(), 200u) << r.err;
+    }
 }
 
 TEST_F(Cli, JsonNestedDeeperThanTheParserTakesIsRefused) {

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "image/image_io.hpp"
@@ -307,13 +308,13 @@ TEST(Gltf, BadInputNamesTheElement) {
     Quad bad_accessor;
     bad_accessor.position = "7";
     expect_error(bad_accessor, "bad_accessor.gltf",
-                 "meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist");
+                 "meshes[0].primitives[0].attributes.POSITION: accessors[7] does not exist");
 
     // tinygltf refuses this one itself without naming it; the loader names it.
     Quad bad_indices_accessor;
     bad_indices_accessor.indices = R"("indices": 9,)";
     expect_error(bad_indices_accessor, "bad_indices_accessor.gltf",
-                 "meshes[0].primitives[0].indices: accessor 9 does not exist (the file has 2)");
+                 "meshes[0].primitives[0].indices: accessors[9] does not exist (the file has 2)");
 
     std::vector<unsigned char> big_index = quad_buffer();
     big_index[48 + 4] = 9;  // indices[2] = 9 with 4 vertices
@@ -330,7 +331,7 @@ TEST(Gltf, BadInputNamesTheElement) {
 
     Quad empty;
     empty.primitives = "[]";
-    expect_error(empty, "no_primitives.gltf", "meshes[0]: has no primitives");
+    expect_error(empty, "no_primitives.gltf", "meshes[0]: 'primitives' is missing or empty");
 
     Quad required;
     required.extra_top =
@@ -397,16 +398,16 @@ TEST(Gltf, AccessorArithmeticIsCheckedBeforeAllocation) {
             R"(, {"bufferView": 0, "componentType": 5126, "type": "VEC3", )" + fields + "}]}");
         return json;
     };
-    const std::pair<const char*, std::string> cases[] = {
-        {"count_2e62.gltf", R"("count": 4611686018427387904)"},
-        {"count_200m.gltf", R"("count": 200000000)"},
-        {"offset_wrap.gltf", R"("count": 3, "byteOffset": 18446744073709551612)"},
+    const std::tuple<const char*, std::string, const char*> cases[] = {
+        {"count_2e62.gltf", R"("count": 4611686018427387904)", "do not fit bufferViews[0]"},
+        {"count_200m.gltf", R"("count": 200000000)", "do not fit bufferViews[0]"},
+        {"offset_wrap.gltf", R"("count": 3, "byteOffset": 18446744073709551612)",
+         ".byteOffset: 18446744073709551612 is out of range"},
     };
-    for (const auto& [name, fields] : cases) {
+    for (const auto& [name, fields, message] : cases) {
         auto r = load_gltf(write(name, with_accessor(fields)));
         ASSERT_FALSE(r.ok()) << name;
-        EXPECT_NE(r.error().message.find("do not fit bufferViews[0]"), std::string::npos)
-            << r.error().message;
+        EXPECT_NE(r.error().message.find(message), std::string::npos) << r.error().message;
         EXPECT_NE(r.error().message.find("accessors[2]"), std::string::npos) << r.error().message;
     }
     // Without a buffer view nothing backs the count: it is bounded.
@@ -429,8 +430,9 @@ TEST(Gltf, AccessorArithmeticIsCheckedBeforeAllocation) {
         R"({"buffer": 0, "byteOffset": 9223372036854775808, "byteLength": 9223372036854775808})");
     r = load_gltf(write("view_wrap.gltf", w));
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("bufferViews[0]: byteOffset 9223372036854775808"),
-              std::string::npos)
+    EXPECT_NE(
+        r.error().message.find("bufferViews[0].byteOffset: 9223372036854775808 is out of range"),
+        std::string::npos)
         << r.error().message;
     Quad narrow;
     std::string n = narrow.json();
@@ -438,8 +440,9 @@ TEST(Gltf, AccessorArithmeticIsCheckedBeforeAllocation) {
               R"({"buffer": 0, "byteOffset": 0, "byteLength": 48, "byteStride": 4})");
     r = load_gltf(write("narrow_stride.gltf", n));
     ASSERT_FALSE(r.ok());
-    EXPECT_NE(r.error().message.find("byteStride 4 is smaller than the 12-byte elements"),
-              std::string::npos)
+    EXPECT_NE(
+        r.error().message.find("bufferViews[0].byteStride 4 is smaller than its 12-byte elements"),
+        std::string::npos)
         << r.error().message;
 }
 
@@ -543,14 +546,14 @@ TEST(GltfFeatures, BadMaterialLightAndCameraValuesNameTheElement) {
     expect_error(light, "bad_spot.gltf", "extensions.KHR_lights_punctual.lights[0].spot");
     light.node = R"({"mesh": 0, "extensions": {"KHR_lights_punctual": {"light": 3}}})";
     expect_error(light, "missing_light.gltf",
-                 "nodes[0].extensions.KHR_lights_punctual.light: light 3 does not exist");
+                 "nodes[0].extensions.KHR_lights_punctual.light: lights[3] does not exist");
     Quad camera;
     camera.extra_top =
         R"( "cameras": [{"type": "perspective", "perspective": {"yfov": 0, "znear": 0.1}}],)";
     camera.node = R"({"mesh": 0, "camera": 0})";
     expect_error(camera, "bad_camera.gltf", "cameras[0].perspective");
     camera.node = R"({"mesh": 0, "camera": 2})";
-    expect_error(camera, "missing_camera.gltf", "nodes[0].camera: camera 2 does not exist");
+    expect_error(camera, "missing_camera.gltf", "nodes[0].camera: cameras[2] does not exist");
 }
 
 TEST(GltfFeatures, SupportedRequiredExtensionsLoadAndUnknownUsedOnesWarn) {

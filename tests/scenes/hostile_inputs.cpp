@@ -1,0 +1,461 @@
+#include "scenes/hostile_inputs.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <functional>
+
+#include "image/codecs.hpp"
+#include "image/image.hpp"
+#include "scenes/gltf_writer.hpp"
+
+namespace texel::test_scenes {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+template <typename T>
+void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
+    for (T v : values) {
+        unsigned char b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        buf.insert(buf.end(), b, b + sizeof(T));
+    }
+}
+
+// One textured triangle: positions (36 bytes), texture coordinates (24), u16 indices (6 + 2
+// padding).
+std::vector<unsigned char> triangle_buffer() {
+    std::vector<unsigned char> b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});
+    append<float>(b, {0, 0, 1, 0, 0, 1});
+    append<std::uint16_t>(b, {0, 1, 2, 0});
+    return b;
+}
+
+json base_json(const std::string& buffer_uri) {
+    json j = json::parse(R"({
+      "asset": {"version": "2.0"},
+      "buffers": [{"byteLength": 68}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 60},
+                      {"buffer": 0, "byteOffset": 60, "byteLength": 6}],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+         "min": [0, 0, 0], "max": [1, 1, 0]},
+        {"bufferView": 0, "byteOffset": 36, "componentType": 5126, "count": 3, "type": "VEC2"},
+        {"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}],
+      "images": [{"uri": "tex.png"}],
+      "samplers": [{"magFilter": 9729, "minFilter": 9987, "wrapS": 10497, "wrapT": 10497}],
+      "textures": [{"source": 0, "sampler": 0}],
+      "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+      "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1},
+                                  "indices": 2, "material": 0}]}],
+      "nodes": [{"mesh": 0}],
+      "scenes": [{"nodes": [0]}],
+      "scene": 0})");
+    if (!buffer_uri.empty()) {
+        j["buffers"][0]["uri"] = buffer_uri;
+    }
+    return j;
+}
+
+void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
+    std::ofstream(p, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()),
+               static_cast<std::streamsize>(bytes.size()));
+}
+
+void write_text(const fs::path& p, const std::string& text) {
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+std::uint32_t crc32(const unsigned char* p, std::size_t n) {
+    std::uint32_t c = 0xffffffffu;
+    for (std::size_t i = 0; i < n; ++i) {
+        c ^= p[i];
+        for (int k = 0; k < 8; ++k) {
+            c = (c >> 1) ^ (0xedb88320u & (0u - (c & 1u)));
+        }
+    }
+    return ~c;
+}
+
+void png_chunk(std::vector<unsigned char>& out, const char* type,
+               const std::vector<unsigned char>& data) {
+    const auto be = [&](std::uint32_t v) {
+        for (int s = 24; s >= 0; s -= 8) {
+            out.push_back(static_cast<unsigned char>(v >> s));
+        }
+    };
+    be(static_cast<std::uint32_t>(data.size()));
+    const std::size_t start = out.size();
+    out.insert(out.end(), type, type + 4);
+    out.insert(out.end(), data.begin(), data.end());
+    be(crc32(out.data() + start, out.size() - start));
+}
+
+// A PNG whose header claims w x h RGBA8 and whose image data is `idat` garbage bytes.
+std::vector<unsigned char> lying_png(std::uint32_t w, std::uint32_t h, std::size_t idat) {
+    std::vector<unsigned char> out = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    std::vector<unsigned char> ihdr;
+    for (std::uint32_t v : {w, h}) {
+        for (int s = 24; s >= 0; s -= 8) {
+            ihdr.push_back(static_cast<unsigned char>(v >> s));
+        }
+    }
+    ihdr.insert(ihdr.end(), {8, 6, 0, 0, 0});
+    png_chunk(out, "IHDR", ihdr);
+    png_chunk(out, "IDAT", std::vector<unsigned char>(idat, 0x78));
+    png_chunk(out, "IEND", {});
+    return out;
+}
+
+// A GLB of `j` with `bin` as its BIN chunk; fields can be broken afterwards.
+std::vector<unsigned char> glb(const json& j, const std::vector<unsigned char>& bin) {
+    std::string text = j.dump();
+    while (text.size() % 4) {
+        text += ' ';
+    }
+    std::vector<unsigned char> out;
+    append<std::uint32_t>(out, {0x46546C67u, 2u, 0u});
+    append<std::uint32_t>(out, {static_cast<std::uint32_t>(text.size()), 0x4E4F534Au});
+    out.insert(out.end(), text.begin(), text.end());
+    if (!bin.empty()) {
+        append<std::uint32_t>(out, {static_cast<std::uint32_t>(bin.size()), 0x004E4942u});
+        out.insert(out.end(), bin.begin(), bin.end());
+    }
+    const auto total = static_cast<std::uint32_t>(out.size());
+    std::memcpy(out.data() + 8, &total, 4);
+    return out;
+}
+
+void set_u32(std::vector<unsigned char>& b, std::size_t at, std::uint32_t v) {
+    std::memcpy(b.data() + at, &v, 4);
+}
+
+}  // namespace
+
+std::vector<HostileCase> write_hostile_gltf_cases(const fs::path& folder) {
+    fs::create_directories(folder);
+    fs::create_directories(folder / "a_folder");
+    image::Image tex(4, 4, 4, image::PixelType::U8);
+    if (auto png = image::codecs::encode_png(tex, "tex.png")) {
+        write_bytes(folder / "tex.png", *png);
+    }
+    write_bytes(folder / "lying.png", lying_png(16384, 16384, 64));
+    write_bytes(folder / "wide.png", lying_png(25000, 25000, 64));
+    std::vector<unsigned char> gif = {'G', 'I', 'F', '8', '9', 'a'};
+    gif.insert(gif.end(), 200, 0x7f);
+    write_bytes(folder / "garbage.gif", gif);
+    const std::vector<unsigned char> bin = triangle_buffer();
+    const std::string data_uri = "data:application/octet-stream;base64," + base64(bin);
+
+    std::vector<HostileCase> cases;
+    const auto text_case = [&](const std::string& name, const std::function<void(json&)>& edit,
+                               const std::string& message, bool warning_only = false) {
+        json j = base_json(data_uri);
+        edit(j);
+        const fs::path p = folder / (name + ".gltf");
+        write_text(p, j.dump());
+        cases.push_back({name, p, message, warning_only});
+    };
+    const auto raw_case = [&](const std::string& name, const std::string& ext,
+                              const std::vector<unsigned char>& bytes, const std::string& message,
+                              bool warning_only = false) {
+        const fs::path p = folder / (name + ext);
+        write_bytes(p, bytes);
+        cases.push_back({name, p, message, warning_only});
+    };
+    const auto glb_case = [&](const std::string& name,
+                              const std::function<void(std::vector<unsigned char>&)>& edit,
+                              const std::string& message, bool warning_only = false) {
+        std::vector<unsigned char> b = glb(base_json(""), bin);
+        edit(b);
+        raw_case(name, ".glb", b, message, warning_only);
+    };
+    const auto acc = [](json& j) -> json& { return j["accessors"][0]; };
+
+    // The sound file itself, to show the cases fail for their fault alone.
+    text_case(
+        "sound", [](json&) {}, "", true);
+    glb_case(
+        "sound_glb", [](auto&) {}, "", true);
+
+    // Accessor and buffer-view arithmetic at its limits.
+    text_case(
+        "count_2_62", [&](json& j) { acc(j)["count"] = std::uint64_t{1} << 62; },
+        "accessors[0]: byteOffset 0 and 4611686018427387904 elements of 12 bytes");
+    text_case(
+        "count_times_stride_wraps",
+        [&](json& j) { acc(j)["count"] = (~std::uint64_t{0}) / 12 + 2; },
+        "accessors[0]: byteOffset 0 and 1537228672809129303 elements of 12 bytes");
+    text_case(
+        "count_200_million", [&](json& j) { acc(j)["count"] = 200000000; },
+        "accessors[0]: byteOffset 0 and 200000000 elements of 12 bytes (stride 12) do not "
+        "fit bufferViews[0]'s 60 bytes");
+    text_case(
+        "offset_plus_length_wraps",
+        [](json& j) {
+            j["bufferViews"][0]["byteOffset"] = 9223372036854775800ull;
+            j["bufferViews"][0]["byteLength"] = 16;
+        },
+        "bufferViews[0]: byteOffset 9223372036854775800 + byteLength 16 lies beyond "
+        "buffers[0]");
+    text_case(
+        "offset_beyond_int64",
+        [](json& j) { j["bufferViews"][0]["byteOffset"] = ~std::uint64_t{0} - 7; },
+        "bufferViews[0].byteOffset: 18446744073709551608 is out of range");
+    text_case(
+        "accessor_offset_huge", [&](json& j) { acc(j)["byteOffset"] = 1ull << 62; },
+        "accessors[0]: byteOffset 4611686018427387904 and 3 elements");
+    text_case(
+        "stride_smaller_than_element", [](json& j) { j["bufferViews"][0]["byteStride"] = 4; },
+        "accessors[0]: bufferViews[0].byteStride 4 is smaller than its 12-byte elements");
+    text_case(
+        "stride_not_multiple_of_4", [](json& j) { j["bufferViews"][0]["byteStride"] = 14; },
+        "bufferViews[0].byteStride: 14 is not a multiple of 4");
+    text_case(
+        "stride_too_large", [](json& j) { j["bufferViews"][0]["byteStride"] = 1ll << 40; },
+        "bufferViews[0].byteStride: 1099511627776 is out of range: expected 4..252");
+    text_case(
+        "count_negative", [&](json& j) { acc(j)["count"] = -1; },
+        "accessors[0].count: -1 is out of range: expected at least 1");
+    text_case(
+        "count_not_a_number", [&](json& j) { acc(j)["count"] = "three"; },
+        "accessors[0].count: \"three\" is not an integer");
+    text_case(
+        "count_fraction", [&](json& j) { acc(j)["count"] = 2.5; },
+        "accessors[0].count: 2.5 is not an integer");
+    text_case(
+        "buffer_length_lies", [](json& j) { j["buffers"][0]["byteLength"] = 1e12; },
+        "buffers[0]: byteLength 1000000000000, but its uri holds 68 bytes");
+
+    // Indices and enums.
+    text_case(
+        "negative_buffer_view", [&](json& j) { acc(j)["bufferView"] = -5; },
+        "accessors[0].bufferView: -5 is not an index into bufferViews");
+    text_case(
+        "buffer_view_missing", [&](json& j) { acc(j)["bufferView"] = 7; },
+        "accessors[0].bufferView: bufferViews[7] does not exist (the file has 2)");
+    text_case(
+        "negative_texture",
+        [](json& j) {
+            j["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["index"] = -3;
+        },
+        "materials[0].pbrMetallicRoughness.baseColorTexture.index: -3 is not an index "
+        "into textures");
+    text_case(
+        "sampler_out_of_range", [](json& j) { j["textures"][0]["sampler"] = 7; },
+        "textures[0].sampler: samplers[7] does not exist (the file has 1)");
+    text_case(
+        "unknown_mag_filter", [](json& j) { j["samplers"][0]["magFilter"] = 1234; },
+        "samplers[0].magFilter: 1234 is not a magnification filter (one of 9728, 9729)");
+    text_case(
+        "unknown_wrap", [](json& j) { j["samplers"][0]["wrapS"] = 5; },
+        "samplers[0].wrapS: 5 is not a wrap mode");
+    text_case(
+        "mode_99", [](json& j) { j["meshes"][0]["primitives"][0]["mode"] = 99; },
+        "meshes[0].primitives[0].mode: 99 is not a primitive mode (one of 0, 1, 2, 3, 4, "
+        "5, 6)");
+    text_case(
+        "light_index_1e10",
+        [](json& j) {
+            j["extensionsUsed"] = {"KHR_lights_punctual"};
+            j["extensions"]["KHR_lights_punctual"]["lights"] = {{{"type", "point"}}};
+            j["nodes"][0]["extensions"]["KHR_lights_punctual"]["light"] = 1e10;
+        },
+        "nodes[0].extensions.KHR_lights_punctual.light: lights[10000000000] does not exist "
+        "(the file has 1)");
+    text_case(
+        "default_scene_missing", [](json& j) { j["scene"] = 5; },
+        "scene: the default scene 5 is not one of the file's scenes (it has 1)");
+    text_case(
+        "alpha_mode_unknown", [](json& j) { j["materials"][0]["alphaMode"] = "GLASS"; },
+        "materials[0].alphaMode: \"GLASS\" is not OPAQUE, MASK or BLEND");
+
+    // Transforms and formats.
+    text_case(
+        "matrix_of_3",
+        [](json& j) {
+            j["nodes"][0]["matrix"] = {1, 2, 3};
+        },
+        "nodes[0].matrix: has 3 numbers, expected 16");
+    text_case(
+        "zero_quaternion",
+        [](json& j) {
+            j["nodes"][0]["rotation"] = {0, 0, 0, 0};
+        },
+        "nodes[0].rotation: is the zero quaternion");
+    text_case(
+        "non_unit_quaternion",
+        [](json& j) {
+            j["nodes"][0]["rotation"] = {0, 0, 0, 2};
+        },
+        "nodes[0].rotation: is not a unit quaternion (length 2.000000); it is normalised", true);
+    text_case(
+        "unsigned_byte_positions", [&](json& j) { acc(j)["componentType"] = 5121; },
+        "POSITION: accessors[0] is VEC3 of component type 5121; POSITION must be VEC3 of "
+        "floats (5126) without KHR_mesh_quantization");
+    text_case(
+        "unnormalised_byte_uvs", [](json& j) { j["accessors"][1]["componentType"] = 5121; },
+        "TEXCOORD_0: accessors[1] is VEC2 of component type 5121");
+    text_case(
+        "float_indices",
+        [](json& j) {
+            j["accessors"][2]["componentType"] = 5126;
+            j["accessors"][2]["count"] = 1;  // fits the view: the format is the fault
+        },
+        "meshes[0].primitives[0].indices: accessors[2] is SCALAR of component type 5126; "
+        "indices are SCALAR unsigned bytes, shorts or ints");
+    text_case(
+        "version_3", [](json& j) { j["asset"]["version"] = "3.0"; },
+        "asset.version: \"3.0\": texel reads glTF 2.x");
+    text_case(
+        "version_garbage", [](json& j) { j["asset"]["version"] = "two"; },
+        "asset.version: \"two\" is not a version \"MAJOR.MINOR\"");
+    text_case(
+        "no_asset", [](json& j) { j.erase("asset"); }, "asset: is missing");
+    text_case(
+        "required_unsupported",
+        [](json& j) {
+            j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+            j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+            j["accessors"][0].erase("bufferView");  // as Draco files leave it
+        },
+        "extensionsRequired lists KHR_draco_mesh_compression, which texel does not support");
+
+    // The node graph.
+    text_case(
+        "self_parent", [](json& j) { j["nodes"][0]["children"] = {0}; },
+        "nodes[0].children[0]: the node is its own child");
+    text_case(
+        "cycle",
+        [](json& j) {
+            j["nodes"][0]["children"] = {1};
+            j["nodes"][1] = {{"children", {0}}};
+        },
+        "scenes[0].nodes[0]: nodes[0] is not a root: nodes[1] is its parent");
+    text_case(
+        "shared_child",
+        [](json& j) {
+            j["nodes"][0]["children"] = {2};
+            j["nodes"][1] = {{"children", {2}}};
+            j["nodes"][2] = {{"mesh", 0}};
+            j["scenes"][0]["nodes"] = {0, 1};
+        },
+        "nodes[1].children[0]: nodes[2] already has a parent, nodes[0]");
+    text_case(
+        "deep_chain",
+        [](json& j) {
+            for (int i = 1; i <= 300; ++i) {
+                j["nodes"][i - 1]["children"] = {i};
+                j["nodes"][i] = json::object();
+            }
+            j["nodes"][300]["mesh"] = 0;
+            j["nodes"][0].erase("mesh");
+        },
+        "the node hierarchy is deeper than 256 levels");
+
+    // Files the buffers and images name.
+    text_case(
+        "buffer_is_a_folder", [](json& j) { j["buffers"][0]["uri"] = "a_folder"; },
+        "a_folder: a directory, not a regular file");
+    text_case(
+        "buffer_absolute", [](json& j) { j["buffers"][0]["uri"] = "/etc/passwd"; },
+        "buffers[0].uri: \"/etc/passwd\" is an absolute path");
+    text_case(
+        "buffer_http", [](json& j) { j["buffers"][0]["uri"] = "https://example.com/b.bin"; },
+        "texel reads relative paths and data: URIs, not https: URIs");
+    text_case(
+        "buffer_missing", [](json& j) { j["buffers"][0]["uri"] = "missing.bin"; },
+        "buffers[0].uri: \"missing.bin\": file not found");
+    text_case(
+        "image_missing", [](json& j) { j["images"][0]["uri"] = "missing.png"; },
+        "images[0].uri: \"missing.png\": file not found");
+    text_case(
+        "image_header_lies", [](json& j) { j["images"][0]["uri"] = "lying.png"; },
+        "its header claims 16384x16384 (1073758208 bytes), more than its 64 bytes of "
+        "compressed data can hold");
+    text_case(
+        "image_too_wide", [](json& j) { j["images"][0]["uri"] = "wide.png"; },
+        "25000x25000 exceeds the largest allowed side of 16384");
+    text_case(
+        "image_gif_garbage", [](json& j) { j["images"][0]["uri"] = "garbage.gif"; },
+        "images[0] (garbage.gif): cannot read image");
+    text_case(
+        "image_both_sources", [](json& j) { j["images"][0]["bufferView"] = 0; },
+        "images[0]: has both a uri and a bufferView");
+
+    // Not JSON, or not a glTF object.
+    raw_case("empty", ".gltf", {}, "the file holds no JSON (it is empty or blank)");
+    raw_case("not_json", ".gltf", {'{', '{', '{'}, "not valid JSON: parse error at line 1");
+    raw_case("json_array", ".gltf", {'[', ']'}, "the JSON is an array; a glTF file is one object");
+    raw_case(
+        "deep_json", ".gltf",
+        [] {
+            std::string t = R"({"asset":{"version":"2.0","extras":)";
+            t += std::string(100000, '[') + std::string(100000, ']') + "}}";
+            return std::vector<unsigned char>(t.begin(), t.end());
+        }(),
+        "JSON nested 100002 levels deep; texel reads at most 256");
+
+    // The GLB container, one fault each (tinygltf said "Invalid glTF binary." for all).
+    glb_case(
+        "glb_version_1", [](auto& b) { set_u32(b, 4, 1); },
+        "GLB header: version 1; texel reads GLB version 2");
+    glb_case(
+        "glb_version_99", [](auto& b) { set_u32(b, 4, 99); }, "GLB header: version 99");
+    glb_case(
+        "glb_bad_magic", [](auto& b) { b[3] = 'X'; },
+        "GLB header: magic is 'glTX' (0x58546C67), expected 'glTF'");
+    glb_case(
+        "glb_cut_in_header", [](auto& b) { b.resize(7); },
+        "GLB header: the file is 7 bytes; a GLB header alone is 12");
+    glb_case(
+        "glb_cut_in_json", [](auto& b) { b.resize(40); },
+        "GLB header: length ");  // "... does not match the file's 40 bytes"
+    glb_case(
+        "glb_length_too_large", [](auto& b) { set_u32(b, 8, 1000000000); },
+        "GLB header: length 1000000000 does not match the file's");
+    glb_case(
+        "glb_json_length_lies", [](auto& b) { set_u32(b, 12, 100000000); },
+        "GLB chunk 0 (at byte 12): chunkLength 100000000 runs past the end of the file");
+    glb_case(
+        "glb_first_chunk_not_json", [](auto& b) { set_u32(b, 16, 0x58585858u); },
+        "GLB chunk 0 (at byte 12): type 'XXXX' (0x58585858), expected 'JSON'");
+    glb_case(
+        "glb_chunk_header_cut",
+        [&](auto& b) {
+            b.resize(b.size() - bin.size() - 4);  // 4 bytes of the BIN chunk's header
+            set_u32(b, 8, static_cast<std::uint32_t>(b.size()));
+        },
+        "its 8-byte header is cut off after 4 bytes");
+    glb_case(
+        "glb_bin_missing",
+        [&](auto& b) {
+            b.resize(b.size() - bin.size() - 8);
+            set_u32(b, 8, static_cast<std::uint32_t>(b.size()));
+        },
+        "buffers[0]: has no uri, and the GLB has no BIN chunk");
+    glb_case(
+        "glb_bin_too_short",
+        [&](auto& b) {
+            b.resize(b.size() - 8);  // the BIN chunk's header now starts 68 bytes from the end
+            set_u32(b, 8, static_cast<std::uint32_t>(b.size()));
+            set_u32(b, b.size() - bin.size(), static_cast<std::uint32_t>(bin.size() - 8));
+        },
+        "buffers[0]: byteLength 68, but the GLB BIN chunk holds 60 bytes");
+    glb_case(
+        "glb_unknown_chunk",
+        [](auto& b) {
+            append<std::uint32_t>(b, {4u, 0x4B4E554Au, 0u});
+            set_u32(b, 8, static_cast<std::uint32_t>(b.size()));
+        },
+        "unknown chunk type 'JUNK' (0x4B4E554A) skipped", true);
+    return cases;
+}
+
+}  // namespace texel::test_scenes
