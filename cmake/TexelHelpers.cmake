@@ -9,11 +9,23 @@ target_compile_options(texel_warnings INTERFACE
 
 # texel_add_library(NAME SOURCES ... DEPS ...): one library target per engine layer,
 # with an alias texel::NAME and engine/ as the include root ("core/result.hpp").
+# Each is installed (lib/, headers under include/texel/) and exported as texel::NAME in
+# the CMake package (cmake/texelConfig.cmake.in).
 function(texel_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(texel_${name} STATIC ${ARG_SOURCES})
   add_library(texel::${name} ALIAS texel_${name})
-  target_include_directories(texel_${name} PUBLIC ${PROJECT_SOURCE_DIR}/engine)
+  target_include_directories(texel_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/engine> $<INSTALL_INTERFACE:include/texel>)
+  target_compile_features(texel_${name} PUBLIC cxx_std_20)
   target_link_libraries(texel_${name} PUBLIC ${ARG_DEPS} PRIVATE texel::warnings ${ARG_PRIVATE_DEPS})
-  set_target_properties(texel_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(texel_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  install(TARGETS texel_${name} EXPORT texelTargets ARCHIVE DESTINATION lib)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/${name}/ DESTINATION include/texel/${name}
+          FILES_MATCHING PATTERN "*.hpp")
 endfunction()
+
+# The warnings target travels with the static libraries (a private link dependency of
+# each), so it is exported too; it carries no usage requirements a user sees.
+set_target_properties(texel_warnings PROPERTIES EXPORT_NAME warnings)
+install(TARGETS texel_warnings EXPORT texelTargets)

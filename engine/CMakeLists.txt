@@ -3,6 +3,8 @@
 texel_add_library(core
   SOURCES core/result.cpp core/assert.cpp core/log.cpp core/hash.cpp core/paths.cpp core/file_io.cpp
           core/stats.cpp)
+# Where an installed texel finds its shaders and plugin when a program is not beside them.
+target_compile_definitions(texel_core PRIVATE TEXEL_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 
 texel_add_library(math
   SOURCES math/camera.cpp math/quadratic.cpp math/two_part_mapping.cpp math/environment_math.cpp math/surface_detail.cpp math/ibl_math.cpp
@@ -70,3 +72,13 @@ add_custom_command(OUTPUT ${_brdf_inc}
   COMMENT "Computing the BRDF table")
 target_sources(texel_render PRIVATE ${_brdf_inc})
 target_include_directories(texel_render PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
+# The CMake package: find_package(texel) gives texel::core ... texel::render.
+include(CMakePackageConfigHelpers)
+install(EXPORT texelTargets NAMESPACE texel:: DESTINATION lib/cmake/texel)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/texelConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/texelConfig.cmake INSTALL_DESTINATION lib/cmake/texel)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/texelConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/texelConfig.cmake ${PROJECT_BINARY_DIR}/texelConfigVersion.cmake
+        DESTINATION lib/cmake/texel)

@@ -79,3 +79,5 @@ add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification
                  environment-mapping orange image-based-lighting texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(fuzz)

@@ -19,16 +19,40 @@ fs::path executable_dir() {
     return ec ? fs::current_path() : exe.parent_path();
 }
 
+namespace {
+// The configured install prefix (CMAKE_INSTALL_PREFIX), unless a program said otherwise.
+fs::path& prefix() {
+#ifdef TEXEL_INSTALL_PREFIX
+    static fs::path p = TEXEL_INSTALL_PREFIX;
+#else
+    static fs::path p;
+#endif
+    return p;
+}
+}  // namespace
+
+void set_install_prefix(const fs::path& path) {
+    prefix() = path;
+}
+
+fs::path installed(const fs::path& relative) {
+    std::error_code ec;
+    for (const fs::path& root : {executable_dir() / "..", prefix()}) {
+        if (root.empty()) {
+            continue;
+        }
+        if (const fs::path candidate = root / relative; fs::exists(candidate, ec)) {
+            return fs::weakly_canonical(candidate, ec);
+        }
+    }
+    return {};
+}
+
 fs::path shader_dir() {
     if (fs::path p = env_path("TEXEL_SHADER_DIR"); !p.empty()) {
         return p;
     }
-    std::error_code ec;
-    const fs::path candidate = executable_dir() / ".." / "share" / "texel" / "shaders";
-    if (fs::is_directory(candidate, ec)) {
-        return fs::weakly_canonical(candidate, ec);
-    }
-    return {};
+    return installed(fs::path("share") / "texel" / "shaders");
 }
 
 fs::path cache_dir() {

@@ -17,9 +17,12 @@ Result<const Api*> api() {
     static std::string failure;
     std::call_once(once, [] {
         const char* env = std::getenv("TEXEL_OIIO_PLUGIN");
-        const std::filesystem::path path =
-            env && *env ? std::filesystem::path(env)
-                        : paths::executable_dir() / ".." / "lib" / "texel" / "libtexel_oiio.so";
+        const std::filesystem::path relative = "lib/texel/libtexel_oiio.so";
+        std::filesystem::path path =
+            env && *env ? std::filesystem::path(env) : paths::installed(relative);
+        if (path.empty()) {
+            path = paths::executable_dir() / ".." / relative;  // named in the error below
+        }
         void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
         if (!handle) {
             const char* why = ::dlerror();

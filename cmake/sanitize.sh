@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# The sanitizer and fuzzing build (issue 16), in build-sanitize with clang:
+#   bash cmake/sanitize.sh [FUZZ_SECONDS]      (default 60 per fuzzer; 0 skips fuzzing)
+# 1. builds everything with AddressSanitizer + LeakSanitizer + UndefinedBehaviorSanitizer
+#    (TEXEL_SANITIZE) and libFuzzer coverage (TEXEL_FUZZ);
+# 2. runs the unit tests, then the loader and CLI tests (texel_gpu_tests' Cli* and
+#    GltfScene* suites: the texel program as a child process, sanitized too) under them;
+# 3. runs each fuzz target (fuzz-gltf, fuzz-image, fuzz-cli) for FUZZ_SECONDS from a
+#    generated seed corpus (tests/fuzz/make_corpus.sh); findings land in
+#    build-sanitize/fuzz/<target>/ as crash-* files.
+# Any sanitizer report or fuzzer finding fails the script.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+fuzz_seconds="${1:-60}"
+
+bash cmake/install_deps.sh
+cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="-gline-tables-only" \
+  -DTEXEL_SANITIZE=ON -DTEXEL_FUZZ=ON >/dev/null
+cmake --build build-sanitize --parallel "$(nproc)"
+
+# Mesa's lavapipe, the Vulkan loader and the validation layer are not instrumented; their
+# allocations that live until exit are not texel's leaks (cmake/lsan.supp).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export LSAN_OPTIONS="suppressions=$PWD/cmake/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export TEXEL_DEVICE=llvmpipe
+export TEXEL_CACHE_DIR="$PWD/build-sanitize/test_cache/texel"
+export MESA_SHADER_CACHE_DIR="$PWD/build-sanitize/test_cache/mesa"
+
+echo "sanitize: unit tests"
+build-sanitize/bin/texel_unit_tests --gtest_brief=1
+echo "sanitize: loader and CLI tests"
+build-sanitize/bin/texel_gpu_tests --gtest_brief=1 --gtest_filter='Cli*:GltfScene*'
+
+if [ "$fuzz_seconds" -gt 0 ]; then
+  corpus=build-sanitize/fuzz/seeds
+  bash tests/fuzz/make_corpus.sh build-sanitize "$corpus" >/dev/null
+  for target in gltf image cli; do
+    work="build-sanitize/fuzz/$target"
+    mkdir -p "$work/corpus"
+    echo "sanitize: fuzz-$target for ${fuzz_seconds} s"
+    # The corpus grows in $work/corpus; the seeds are read, never changed.
+    (cd "$work" && "../../bin/fuzz-$target" -max_total_time="$fuzz_seconds" -timeout=10 \
+      -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 corpus "../seeds/$target" \
+      2>fuzz.log) || { tail -50 "$work/fuzz.log"; exit 1; }
+    grep -E "stat::number_of_executed_units|cov:" "$work/fuzz.log" | tail -2
+  done
+fi
+echo "sanitize: clean"
