@@ -64,6 +64,7 @@ add_executable(texel_gpu_tests
   gpu/environment_test.cpp
   gpu/cli_environment_test.cpp
   gpu/cli_texture_levels_test.cpp
+  gpu/cli_limits_test.cpp
   gpu/surface_test.cpp
   gpu/ibl_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -21,6 +21,49 @@ bool is_jpeg(std::span<const unsigned char> bytes) {
     return bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff;
 }
 
+std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
+    const auto be16 = [&](std::size_t at) {
+        return static_cast<std::uint32_t>(bytes[at]) << 8 | bytes[at + 1];
+    };
+    if (is_png(bytes)) {
+        if (bytes.size() < 33 || std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) {
+            return std::nullopt;
+        }
+        return ImageSize{be16(16) << 16 | be16(18), be16(20) << 16 | be16(22),
+                         bytes[24] == 16 ? 2u : 1u};
+    }
+    if (!is_jpeg(bytes)) {
+        return std::nullopt;
+    }
+    // Markers after SOI until a start-of-frame (SOF0-SOF15 but DHT, JPG and DAC) or SOS.
+    for (std::size_t at = 2; at + 4 <= bytes.size();) {
+        if (bytes[at] != 0xff) {
+            return std::nullopt;
+        }
+        const unsigned char m = bytes[at + 1];
+        if (m == 0xff) {
+            ++at;  // fill byte
+            continue;
+        }
+        if (m == 0xd8 || m == 0x01 || (m >= 0xd0 && m <= 0xd7)) {
+            at += 2;  // no length
+            continue;
+        }
+        if (m == 0xda || m == 0xd9) {
+            return std::nullopt;
+        }
+        const std::uint32_t length = be16(at + 2);
+        if (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc) {
+            if (at + 9 > bytes.size()) {
+                return std::nullopt;
+            }
+            return ImageSize{be16(at + 7), be16(at + 5), 1u};
+        }
+        at += 2 + length;
+    }
+    return std::nullopt;
+}
+
 namespace {
 
 Error too_large(const std::string& where, std::uint64_t w, std::uint64_t h,

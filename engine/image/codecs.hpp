@@ -5,6 +5,7 @@
 // some 0.4 s of start-up (it brings about 260 shared libraries).
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -16,6 +17,14 @@ namespace texel::image::codecs {
 
 bool is_png(std::span<const unsigned char> bytes);
 bool is_jpeg(std::span<const unsigned char> bytes);
+// Width and height from a PNG or JPEG header without decoding (none for other formats or a
+// header that is not there).
+struct ImageSize {
+    std::uint32_t width = 0;
+    std::uint32_t height = 0;
+    std::uint32_t bytes_per_channel = 1;  // 2 for 16-bit PNG
+};
+std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes);
 
 // 1 to 4 channels as stored (palette expanded to RGB, or RGBA with a tRNS chunk; grey
 // below 8 bits expanded), 8-bit -> U8, 16-bit -> U16; alpha straight, as PNG keeps it.

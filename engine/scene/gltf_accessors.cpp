@@ -1,6 +1,8 @@
 // glTF accessors and buffer views: every offset, count and stride checked against the buffer.
 #include "scene/gltf_loader_internal.hpp"
 
+#include "core/memory_budget.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -75,6 +77,24 @@ constexpr std::size_t kMaxUnbackedElements = std::size_t{1} << 26;
 
 }  // namespace
 
+Status Loader::claim(std::uint64_t bytes, const std::string& element,
+                     const std::string& what) const {
+    if (m_options.max_memory == 0) {
+        return ok_status();
+    }
+    if (bytes > m_options.max_memory || m_claimed > m_options.max_memory - bytes) {
+        return make_error(ErrorCode::InvalidArgument,
+                          m_file + ": " + element + ": " + what + " need " + format_bytes(bytes) +
+                              (m_claimed ? ", which with the " + format_bytes(m_claimed) +
+                                               " the scene already holds"
+                                         : std::string()) +
+                              " exceeds the memory budget of " +
+                              format_bytes(m_options.max_memory) + " (--max-memory)");
+    }
+    m_claimed += bytes;
+    return ok_status();
+}
+
 Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::size_t element_size,
                          int stride_override, const std::string& element,
                          const unsigned char** data, std::size_t* stride) const {
@@ -148,6 +168,9 @@ Result<std::vector<float>> Loader::read_floats(int index, int components,
                                   " elements without a bufferView; at most " +
                                   std::to_string(kMaxUnbackedElements));
     }
+    TEXEL_TRY(claim(a.count * static_cast<std::uint64_t>(n) * sizeof(float),
+                    element + " (accessors[" + std::to_string(index) + "])",
+                    std::to_string(a.count) + " elements"));
     std::vector<float> out(a.count * static_cast<std::size_t>(n), 0.0f);
     if (a.bufferView >= 0) {
         for (std::size_t i = 0; i < a.count; ++i) {

@@ -50,6 +50,10 @@ struct GltfOptions {
     // loading but listed here, for the caller to write (write_texture_cache) while the CPU
     // has time, e.g. while the device compiles shaders.
     std::vector<struct TextureCacheWrite>* defer_cache_writes = nullptr;
+    // The most bytes the decoded scene may claim (vertex data as read, textures as RGBA with
+    // their mips, from the image headers), checked before each is allocated (--max-memory).
+    // 0: no limit.
+    std::uint64_t max_memory = 0;
 };
 
 // A texture-cache entry the loader left to its caller: scene texture `texture` as loaded.

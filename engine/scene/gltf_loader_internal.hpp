@@ -55,6 +55,9 @@ private:
     Error error(const std::string& element, const std::string& what) const {
         return make_error(ErrorCode::ParseError, m_file + ": " + element + ": " + what);
     }
+    // Counts `bytes` against GltfOptions::max_memory before they are allocated for
+    // `element` (`what` says what they hold).
+    Status claim(std::uint64_t bytes, const std::string& element, const std::string& what) const;
 
     // Values of an accessor as floats, `components` per element (normalised integers are
     // mapped to [0, 1] or [-1, 1]; plain integers keep their value). Sparse accessors are
@@ -113,6 +116,7 @@ private:
     std::vector<std::pair<int, int>>
         m_copies;  // (scene texture, scene texture whose pixels it shares)
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
+    mutable std::uint64_t m_claimed = 0;       // bytes counted by claim()
     int m_default_material = -1;
 };
 

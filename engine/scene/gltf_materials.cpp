@@ -136,6 +136,19 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
 }
 
 Status Loader::decode_images() {
+    // What the images will take decoded (RGBA, with mips), from their headers, counted
+    // against the budget before any is decoded.
+    for (const DecodeJob& job : m_jobs) {
+        const auto size = image::codecs::peek_size(m_store.encoded.at(job.source));
+        if (!size) {
+            continue;  // neither PNG nor JPEG: the decoder checks its sides
+        }
+        const std::uint64_t level0 =
+            std::uint64_t{size->width} * size->height * 4 * size->bytes_per_channel;
+        TEXEL_TRY(claim(m_options.cpu_mips ? level0 + level0 / 3 : level0, job.image_name,
+                        "its " + std::to_string(size->width) + "x" + std::to_string(size->height) +
+                            " texels decoded"));
+    }
     // Each job decodes and prepares one (image, use) into its scene texture; the
     // vector of textures does not change size meanwhile, so the threads write apart.
     std::vector<std::optional<Error>> errors(m_jobs.size());

@@ -424,6 +424,10 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--scene", r.gltf_scene,
                      "glTF: which of the file's scenes (default: its default scene)")
         ->check(index_value());
+    render->add_option("--max-memory", r.max_memory,
+                       "Memory budget of the job, e.g. 4G or 512M (default: half this machine's "
+                       "memory): a scene whose decoded geometry and textures, or render targets "
+                       "whose size, would take more is refused before anything is allocated");
     render->add_option("--texture", r.texture,
                        "Image file to use as every base-colour texture of the scene (PNG, JPEG, "
                        "TGA, BMP, HDR, EXR); other slots keep their own");

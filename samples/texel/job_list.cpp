@@ -21,7 +21,11 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
     auto bad = [&](const std::string& key, const char* want) {
         return make_error(ErrorCode::InvalidArgument, where + ": \"" + key + "\" must be " + want);
     };
-    for (const auto& [key, value] : j.items()) {
+    for (const auto& item : j.items()) {
+        // Named, not structured bindings: lambdas below use them (clang 14 cannot capture
+        // a structured binding).
+        const std::string& key = item.key();
+        const nlohmann::json& value = item.value();
         auto text = [&](std::string& out) -> Status {
             if (!value.is_string()) {
                 return bad(key, "a string");
@@ -72,6 +76,8 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.texture_levels);
         } else if (key == "mips") {
             s = text(o.mips);
+        } else if (key == "max-memory") {
+            s = text(o.max_memory);
         } else if (key == "gltf-scene") {
             // `--scene N` on the command line; "scene" here is the file, as it is there.
             if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0x7fffffffu) {

@@ -19,6 +19,7 @@
 #include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/memory_budget.hpp"
 #include "core/paths.hpp"
 #include "core/stats.hpp"
 #include "core/timer.hpp"
@@ -109,7 +110,8 @@ struct Job {
     std::optional<scene::Sampler> filter;
     EnvironmentPlan env;
     SurfacePlan surface;
-    bool has_output = true;  // texel bench renders without writing
+    bool has_output = true;        // texel bench renders without writing
+    std::uint64_t max_memory = 0;  // --max-memory in bytes
 };
 
 // Errors are usage errors (exit 2) except a scene texel cannot read (exit 1): `code`
@@ -122,6 +124,27 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto size = parse_size(o.size);
     TEXEL_TRY(size);
     job.size = *size;
+    job.max_memory = default_memory_budget();
+    if (!o.max_memory.empty()) {
+        auto budget = parse_byte_size(o.max_memory, "--max-memory");
+        TEXEL_TRY(budget);
+        job.max_memory = *budget;
+    }
+    // The render targets: per sample RGBA16F colour and 32-bit depth, per pixel the
+    // resolved and tonemapped images, their read-back copies and the CPU images (peak RSS
+    // on lavapipe at 4096^2: 43 bytes a pixel with 1 sample, 86 with 4).
+    const std::uint64_t target_bytes =
+        std::uint64_t{job.size.width} * job.size.height * (o.msaa * 14ull + 32ull);
+    if (target_bytes > job.max_memory) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--size " + o.size +
+                              (o.msaa > 1 ? " --msaa " + std::to_string(o.msaa) : "") +
+                              ": the render targets need " + format_bytes(target_bytes) +
+                              ", more than the memory budget of " + format_bytes(job.max_memory) +
+                              (o.max_memory.empty() ? " (half this machine's memory; --max-memory "
+                                                      "sets it)"
+                                                    : " (--max-memory)"));
+    }
     auto camera = parse_camera(o.camera);
     TEXEL_TRY(camera);
     job.camera = *camera;
@@ -384,7 +407,7 @@ std::string loaded_key(const Job& job) {
     const RenderOptions& o = job.o;
     return o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.mips + "\n" + o.filter + "\n" +
            o.texture + "\n" + o.uv_map + "\n" + (job.uv.enabled ? o.uv_method : "") + "\n" +
-           environment_scene_key(o);
+           environment_scene_key(o) + "\n" + std::to_string(job.max_memory);
 }
 
 // Jobs over one session. The session is made when the first job needs it (after its scene
@@ -605,6 +628,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
         gltf_options.scene = o.gltf_scene;
     }
     gltf_options.cpu_mips = o.mips == "cpu";
+    gltf_options.max_memory = job.max_memory;
     if (!m_reloaded.count(key)) {
         gltf_options.pick_level = level_picker(job);
     }

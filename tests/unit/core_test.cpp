@@ -5,6 +5,7 @@
 #include <set>
 
 #include "core/hash.hpp"
+#include "core/memory_budget.hpp"
 #include "core/result.hpp"
 
 namespace texel {
@@ -93,6 +94,30 @@ TEST(Result, ValueAndErrorPropagate) {
     ASSERT_FALSE(bad.ok());
     EXPECT_EQ(bad.error().code, ErrorCode::InvalidArgument);
     EXPECT_EQ(bad.error().message, "3 is odd");
+}
+
+}  // namespace
+}  // namespace texel
+
+namespace texel {
+namespace {
+
+TEST(MemoryBudget, SizesParseAndPrint) {
+    EXPECT_EQ(*parse_byte_size("512M", "--max-memory"), 512ull << 20);
+    EXPECT_EQ(*parse_byte_size("4G", "--max-memory"), 4ull << 30);
+    EXPECT_EQ(*parse_byte_size("1.5GiB", "--max-memory"), 3ull << 29);
+    EXPECT_EQ(*parse_byte_size("64KB", "--max-memory"), 64ull << 10);
+    EXPECT_EQ(*parse_byte_size("300000000", "--max-memory"), 300000000ull);
+    for (const char* bad : {"", "-1G", "0", "G", "4X", "nan", "inf", "1e30", "4 G", "4GiBx"}) {
+        auto r = parse_byte_size(bad, "--max-memory");
+        ASSERT_FALSE(r) << bad;
+        EXPECT_NE(r.error().message.find("--max-memory"), std::string::npos);
+    }
+    EXPECT_EQ(format_bytes(512), "512 bytes");
+    EXPECT_EQ(format_bytes(3ull << 29), "1.5 GiB");
+    EXPECT_EQ(format_bytes(300ull << 20), "300 MiB");
+    EXPECT_GT(default_memory_budget(), 0u);
+    EXPECT_LE(default_memory_budget(), physical_memory_bytes());
 }
 
 }  // namespace
