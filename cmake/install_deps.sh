@@ -16,6 +16,7 @@ packages=(
   libcli11-dev
   fonts-dejavu-core
   clang-format  # cmake/check_format.sh, run by .ci/run
+  clang libclang-rt-14-dev  # cmake/sanitize.sh: ASan/UBSan/LSan and libFuzzer, run by .ci/run
 )
 
 missing=()

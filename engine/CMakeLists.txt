@@ -46,6 +46,10 @@ texel_add_library(shader
   SOURCES shader/include_resolver.cpp shader/shader_compiler.cpp
   DEPS texel::core
   PRIVATE_DEPS glslang::SPIRV glslang::glslang glslang::glslang-default-resource-limits)
+# Debian's glslang is built without RTTI: UBSan's vptr check would need its typeinfo.
+if(TEXEL_SANITIZE)
+  target_compile_options(texel_shader PRIVATE -fno-sanitize=vptr)
+endif()
 
 texel_add_library(vk
   SOURCES vk/check.cpp vk/context.cpp vk/memory.cpp vk/buffer.cpp vk/image.cpp vk/commands.cpp

@@ -131,7 +131,9 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     };
 
     std::vector<Row> rows;
-    for (const auto& [texture_name, pixels] : textures) {
+    for (const auto& texture : textures) {
+        const std::string& texture_name = texture.first;  // captured below
+        const auto& pixels = texture.second;
         scene::Scene base = *plane;
         base.textures[0].pixels = pixels;
         // Reference: supersampled, level 0 bilinear, box-filtered per output pixel.
