@@ -19,6 +19,7 @@
 
 #include "image/codecs.hpp"
 #include "image/image.hpp"
+#include "scenes/gltf_writer.hpp"
 #include "scenes/hostile_inputs.hpp"
 
 namespace fs = std::filesystem;
@@ -26,15 +27,7 @@ using namespace texel;
 
 namespace {
 
-void write(const fs::path& p, const std::vector<unsigned char>& bytes) {
-    std::ofstream(p, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()),
-               static_cast<std::streamsize>(bytes.size()));
-}
-
-void write(const fs::path& p, const std::string& text) {
-    std::ofstream(p, std::ios::binary) << text;
-}
+using test_scenes::write_file;
 
 image::Image gradient(std::uint32_t w, std::uint32_t h, std::uint32_t channels,
                       image::PixelType type) {
@@ -84,24 +77,24 @@ void images(const fs::path& dir) {
     for (std::uint32_t ch = 1; ch <= 4; ++ch) {
         for (auto type : {image::PixelType::U8, image::PixelType::U16}) {
             if (auto png = image::codecs::encode_png(gradient(5, 3, ch, type), "seed")) {
-                write(dir / ("png_" + std::to_string(n++) + ".png"), *png);
+                write_file(dir / ("png_" + std::to_string(n++) + ".png"), *png);
             }
         }
     }
-    write(dir / "jpeg_rgb.jpg", jpeg(17, 9, 3, false));
-    write(dir / "jpeg_grey.jpg", jpeg(8, 8, 1, false));
-    write(dir / "jpeg_progressive.jpg", jpeg(16, 16, 3, true));
+    write_file(dir / "jpeg_rgb.jpg", jpeg(17, 9, 3, false));
+    write_file(dir / "jpeg_grey.jpg", jpeg(8, 8, 1, false));
+    write_file(dir / "jpeg_progressive.jpg", jpeg(16, 16, 3, true));
     // GIF89a, 1x1, a two-colour global table, one image, LZW minimum code size 2.
-    write(dir / "gif.gif",
-          std::vector<unsigned char>{'G', 'I', 'F', '8', '9', 'a', 1,   0,    1,    0, 0x80, 0,
-                                     0,   255, 0,   0,   0,   0,   255, ',',  0,    0, 0,    0,
-                                     1,   0,   1,   0,   0,   2,   2,   0x44, 0x01, 0, ';'});
+    write_file(dir / "gif.gif",
+               std::vector<unsigned char>{'G', 'I', 'F', '8', '9', 'a', 1,   0,    1,    0, 0x80, 0,
+                                          0,   255, 0,   0,   0,   0,   255, ',',  0,    0, 0,    0,
+                                          1,   0,   1,   0,   0,   2,   2,   0x44, 0x01, 0, ';'});
     // TGA: uncompressed true-colour 2x2, 24 bits, bottom-up.
     std::vector<unsigned char> tga = {0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 2, 0, 2, 0, 24, 0};
     for (int i = 0; i < 12; ++i) {
         tga.push_back(static_cast<unsigned char>(i * 20));
     }
-    write(dir / "tga.tga", tga);
+    write_file(dir / "tga.tga", tga);
     // BMP: 2x2, 24 bits, rows padded to 4 bytes.
     std::vector<unsigned char> bmp = {'B', 'M', 70, 0, 0, 0, 0, 0, 0, 0, 54, 0, 0, 0, 40, 0, 0,  0,
                                       2,   0,   0,  0, 2, 0, 0, 0, 1, 0, 24, 0, 0, 0, 0,  0, 16, 0,
@@ -109,13 +102,13 @@ void images(const fs::path& dir) {
     for (int i = 0; i < 16; ++i) {
         bmp.push_back(static_cast<unsigned char>(i * 15));
     }
-    write(dir / "bmp.bmp", bmp);
+    write_file(dir / "bmp.bmp", bmp);
     std::string hdr = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 2\n";
     for (int i = 0; i < 4; ++i) {
         hdr +=
             std::string{static_cast<char>(128), static_cast<char>(64), 32, static_cast<char>(129)};
     }
-    write(dir / "hdr.hdr", hdr);
+    write_file(dir / "hdr.hdr", hdr);
 }
 
 void cli(const fs::path& dir) {
@@ -142,13 +135,14 @@ void cli(const fs::path& dir) {
         for (std::size_t i = 0; i < line.size(); ++i) {
             joined += (i ? std::string(1, '\0') : std::string()) + line[i];
         }
-        write(dir / ("args_" + std::to_string(n++)), joined);
+        write_file(dir / ("args_" + std::to_string(n++)), joined);
     }
-    write(dir / "jobs_0.json", R"({"jobs": [{"scene": "builtin:plane", "output": "a.png"}]})");
-    write(dir / "jobs_1.json",
-          R"({"defaults": {"size": "64x64", "msaa": 4}, "jobs": [{"scene": "m.gltf", "output": )"
-          R"("m_%02d.png", "turntable": 4, "gltf-scene": 0, "camera": "orbit:10,20"}]})");
-    write(dir / "jobs_2.json", R"([{"scene": "builtin:cube", "output": "c.png"}])");
+    write_file(dir / "jobs_0.json", R"({"jobs": [{"scene": "builtin:plane", "output": "a.png"}]})");
+    write_file(
+        dir / "jobs_1.json",
+        R"({"defaults": {"size": "64x64", "msaa": 4}, "jobs": [{"scene": "m.gltf", "output": )"
+        R"("m_%02d.png", "turntable": 4, "gltf-scene": 0, "camera": "orbit:10,20"}]})");
+    write_file(dir / "jobs_2.json", R"([{"scene": "builtin:cube", "output": "c.png"}])");
 }
 
 }  // namespace

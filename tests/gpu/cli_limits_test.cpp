@@ -19,9 +19,7 @@ void write_png(const fs::path& p, std::uint32_t w, std::uint32_t h, std::uint8_t
     std::memset(img.data(), grey, img.row_bytes() * h);
     auto png = image::codecs::encode_png(img, p.string());
     ASSERT_TRUE(png) << png.error().message;
-    std::ofstream(p, std::ios::binary)
-        .write(reinterpret_cast<const char*>(png->data()),
-               static_cast<std::streamsize>(png->size()));
+    test_scenes::write_file(p, *png);
 }
 
 // A textured quad whose one image is side x side.

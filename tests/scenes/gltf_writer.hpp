@@ -6,7 +6,9 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
+#include <initializer_list>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,20 @@ namespace texel::test_scenes {
 
 // Standard base64 (with padding), for data URIs.
 std::string base64(const std::vector<unsigned char>& bytes);
+
+// Values appended to a byte buffer in memory order (little-endian here, as glTF stores them).
+template <typename T>
+void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
+    for (T v : values) {
+        unsigned char b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        buf.insert(buf.end(), b, b + sizeof(T));
+    }
+}
+
+// A test input written whole (bytes or text).
+void write_file(const std::filesystem::path& path, const std::vector<unsigned char>& bytes);
+void write_file(const std::filesystem::path& path, const std::string& text);
 
 // Triangle-list geometry with the optional streams the loader reads.
 struct MeshData {

@@ -17,15 +17,6 @@ using nlohmann::json;
 
 namespace {
 
-template <typename T>
-void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
-    for (T v : values) {
-        unsigned char b[sizeof(T)];
-        std::memcpy(b, &v, sizeof(T));
-        buf.insert(buf.end(), b, b + sizeof(T));
-    }
-}
-
 // One textured triangle: positions (36 bytes), texture coordinates (24), u16 indices (6 + 2
 // padding).
 std::vector<unsigned char> triangle_buffer() {
@@ -60,16 +51,6 @@ json base_json(const std::string& buffer_uri) {
         j["buffers"][0]["uri"] = buffer_uri;
     }
     return j;
-}
-
-void write_bytes(const fs::path& p, const std::vector<unsigned char>& bytes) {
-    std::ofstream(p, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()),
-               static_cast<std::streamsize>(bytes.size()));
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-    std::ofstream(p, std::ios::binary) << text;
 }
 
 std::uint32_t crc32(const unsigned char* p, std::size_t n) {
@@ -143,13 +124,13 @@ std::vector<HostileCase> write_hostile_gltf_cases(const fs::path& folder) {
     fs::create_directories(folder / "a_folder");
     image::Image tex(4, 4, 4, image::PixelType::U8);
     if (auto png = image::codecs::encode_png(tex, "tex.png")) {
-        write_bytes(folder / "tex.png", *png);
+        write_file(folder / "tex.png", *png);
     }
-    write_bytes(folder / "lying.png", lying_png(16384, 16384, 64));
-    write_bytes(folder / "wide.png", lying_png(25000, 25000, 64));
+    write_file(folder / "lying.png", lying_png(16384, 16384, 64));
+    write_file(folder / "wide.png", lying_png(25000, 25000, 64));
     std::vector<unsigned char> gif = {'G', 'I', 'F', '8', '9', 'a'};
     gif.insert(gif.end(), 200, 0x7f);
-    write_bytes(folder / "garbage.gif", gif);
+    write_file(folder / "garbage.gif", gif);
     const std::vector<unsigned char> bin = triangle_buffer();
     const std::string data_uri = "data:application/octet-stream;base64," + base64(bin);
 
@@ -159,14 +140,14 @@ std::vector<HostileCase> write_hostile_gltf_cases(const fs::path& folder) {
         json j = base_json(data_uri);
         edit(j);
         const fs::path p = folder / (name + ".gltf");
-        write_text(p, j.dump());
+        write_file(p, j.dump());
         cases.push_back({name, p, message, warning_only});
     };
     const auto raw_case = [&](const std::string& name, const std::string& ext,
                               const std::vector<unsigned char>& bytes, const std::string& message,
                               bool warning_only = false) {
         const fs::path p = folder / (name + ext);
-        write_bytes(p, bytes);
+        write_file(p, bytes);
         cases.push_back({name, p, message, warning_only});
     };
     const auto glb_case = [&](const std::string& name,

@@ -21,14 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using test_scenes::base64;
 
-template <typename T>
-void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
-    for (T v : values) {
-        unsigned char b[sizeof(T)];
-        std::memcpy(b, &v, sizeof(T));
-        buf.insert(buf.end(), b, b + sizeof(T));
-    }
-}
+using test_scenes::append;
 
 fs::path dir() {
     fs::path d = fs::path(TEXEL_TEST_OUTPUT_DIR) / "gltf";
