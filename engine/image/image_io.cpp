@@ -102,6 +102,62 @@ Status save_image(const fs::path& path, const Image& image) {
     return ok_status();
 }
 
+Result<std::string> image_format(std::span<const unsigned char> head, const std::string& extension,
+                                 const std::string& where) {
+    const auto starts = [&](std::string_view magic) {
+        return head.size() >= magic.size() &&
+               std::equal(magic.begin(), magic.end(), head.begin(), [](char m, unsigned char b) {
+                   return static_cast<unsigned char>(m) == b;
+               });
+    };
+    if (codecs::is_png(head)) {
+        return std::string("png");
+    }
+    if (codecs::is_jpeg(head)) {
+        return std::string("jpeg");
+    }
+    if (starts("BM")) {
+        return std::string("bmp");
+    }
+    if (starts("#?RADIANCE") || starts("#?RGBE")) {
+        return std::string("hdr");
+    }
+    if (starts("\x76\x2f\x31\x01")) {
+        return std::string("openexr");
+    }
+    // Formats texel recognises but does not read, named in the error.
+    using namespace std::string_view_literals;  // signatures with NUL bytes
+    struct Known {
+        std::string_view magic;
+        const char* name;
+    };
+    static const Known kKnown[] = {{"GIF8", "a GIF image"},
+                                   {"II*\0"sv, "a TIFF image"},
+                                   {"MM\0*"sv, "a TIFF image"},
+                                   {"\xabKTX 20\xbb", "a KTX2 texture"},
+                                   {"\xabKTX 11\xbb", "a KTX texture"},
+                                   {"DDS ", "a DDS texture"},
+                                   {"8BPS", "a Photoshop file"},
+                                   {"RIFF", "a RIFF (WebP?) file"},
+                                   {"\0\0\0\x0cjP  "sv, "a JPEG 2000 image"},
+                                   {"qoif", "a QOI image"}};
+    for (const Known& k : kKnown) {
+        if (starts(k.magic)) {
+            return make_error(ErrorCode::Unsupported,
+                              where + ": " + k.name +
+                                  ": not a format texel reads (PNG, JPEG, TGA, BMP, Radiance "
+                                  "HDR, OpenEXR)");
+        }
+    }
+    if (extension == ".tga" || extension == ".tpic") {
+        return std::string("targa");  // no signature: trusted from the name
+    }
+    return make_error(ErrorCode::Unsupported,
+                      where +
+                          ": not an image texel reads (PNG, JPEG, TGA, BMP, Radiance HDR, "
+                          "OpenEXR by their signatures; TGA by its .tga extension)");
+}
+
 namespace {
 Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension, bool* associated_alpha);
 }  // namespace
@@ -125,9 +181,9 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
 
 namespace {
 
-// The first bytes of a file, enough to tell PNG and JPEG from the rest.
+// The first bytes of a file, enough to tell its format (image_format).
 std::vector<unsigned char> file_head(const fs::path& path) {
-    std::vector<unsigned char> head(8);
+    std::vector<unsigned char> head(16);
     std::ifstream in(path, std::ios::binary);
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
@@ -140,7 +196,9 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
     // reader waiting for ever, a directory is no image.
     TEXEL_TRY(check_input_file(path));
     const std::vector<unsigned char> head = file_head(path);
-    if (codecs::is_png(head) || codecs::is_jpeg(head)) {
+    auto format = image_format(head, lower_extension(path), path.string());
+    TEXEL_TRY(format);
+    if (*format == "png" || *format == "jpeg") {
         auto bytes = read_input_file(path);
         TEXEL_TRY(bytes);
         auto decoded = decode_image(*bytes, lower_extension(path), max_dimension, path.string());
@@ -151,7 +209,7 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
     }
     auto plugin = oiio::api();
     TEXEL_TRY(plugin);
-    return (*plugin)->read_file(path, max_dimension, associated_alpha);
+    return (*plugin)->read_file(path, *format, max_dimension, associated_alpha);
 }
 
 }  // namespace
@@ -168,10 +226,12 @@ Result<Image> decode_image(std::span<const unsigned char> bytes, const std::stri
                 return jpeg;
             }
         }
+        auto format =
+            image_format(bytes.first(std::min<std::size_t>(bytes.size(), 16)), extension, where);
+        TEXEL_TRY(format);
         auto plugin = oiio::api();
         TEXEL_TRY(plugin);
-        return (*plugin)->read_memory(bytes, extension.empty() ? ".png" : extension, max_dimension,
-                                      where);
+        return (*plugin)->read_memory(bytes, *format, max_dimension, where);
     } catch (const std::bad_alloc&) {
         return make_error(ErrorCode::InvalidArgument,
                           where + ": cannot read image: it needs more memory than there is");

@@ -38,6 +38,14 @@ Status save_image(const std::filesystem::path& path, const Image& image);
 Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_dimension = 65536,
                          bool* associated_alpha = nullptr);
 
+// The reader for an image from its first bytes (16 are enough) and, for TGA, which has no
+// signature, its extension: "png", "jpeg", or OpenImageIO's "bmp", "targa", "hdr",
+// "openexr". Any other format is an error naming it where it can ("a GIF image: not a
+// format texel reads (PNG, JPEG, TGA, BMP, Radiance HDR, OpenEXR)"): OpenImageIO's other
+// readers are never handed untrusted bytes.
+Result<std::string> image_format(std::span<const unsigned char> head, const std::string& extension,
+                                 const std::string& where);
+
 // An image file held in memory (a glTF buffer view or data URI), as load_image reads files,
 // with straight alpha. `extension` (".png", ".ktx" ...) picks the reader for formats
 // without a signature texel knows; `where` names it in messages.

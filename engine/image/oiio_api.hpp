@@ -23,16 +23,18 @@
 
 namespace texel::image::oiio {
 
-inline constexpr std::uint32_t kApiVersion = 1;
+inline constexpr std::uint32_t kApiVersion = 2;
 
 struct Api {
     std::uint32_t version = kApiVersion;
-    // load_image's contract (image_io.hpp), the file already checked as an input.
-    Result<Image> (*read_file)(const std::filesystem::path& path, std::uint32_t max_dimension,
-                               bool* associated_alpha);
-    // An image held in memory; `extension` (".png", ".tga" ...) picks the reader. Alpha is
-    // read straight (never premultiplied on the way).
-    Result<Image> (*read_memory)(std::span<const unsigned char> bytes, const std::string& extension,
+    // load_image's contract (image_io.hpp), the file already checked as an input and its
+    // format found from its first bytes (image_format): `format` names OpenImageIO's
+    // reader ("bmp", "targa", "hdr", "openexr"), and no other reader is tried.
+    Result<Image> (*read_file)(const std::filesystem::path& path, const std::string& format,
+                               std::uint32_t max_dimension, bool* associated_alpha);
+    // An image held in memory, read by the reader `format` names. Alpha is read straight
+    // (never premultiplied on the way).
+    Result<Image> (*read_memory)(std::span<const unsigned char> bytes, const std::string& format,
                                  std::uint32_t max_dimension, const std::string& where);
     // Writes `image` to `path` (the writer chosen by its extension): EXR with zip
     // compression, other formats with straight alpha.

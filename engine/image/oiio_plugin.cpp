@@ -64,33 +64,34 @@ Result<Image> read_opened(OIIO::ImageInput& in, std::uint32_t max_dimension,
     return image;
 }
 
-Result<Image> read_file(const std::filesystem::path& path, std::uint32_t max_dimension,
-                        bool* associated_alpha) {
+// Only the reader `format` names: OpenImageIO's open() tries every reader it has when the
+// one for the extension refuses a file, and some (GIF) allocate what a header claims
+// before checking anything (a 24390x19778 canvas, 1.9 GB, for 90 bytes of input).
+Result<Image> read_file(const std::filesystem::path& path, const std::string& format,
+                        std::uint32_t max_dimension, bool* associated_alpha) {
     // Without this hint OIIO premultiplies files that store straight alpha (PNG, TGA,
     // TIFF ...) while reading them.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in) {
-        return make_error(ErrorCode::ParseError,
-                          path.string() + ": cannot read image: " + OIIO::geterror());
+    auto in = OIIO::ImageInput::create(format, false, &config);
+    OIIO::ImageSpec spec;
+    if (!in || !in->open(path.string(), spec, config)) {
+        return make_error(ErrorCode::ParseError, path.string() + ": cannot read image: " +
+                                                     (in ? in->geterror() : OIIO::geterror()));
     }
     return read_opened(*in, max_dimension, path.string(), associated_alpha);
 }
 
-Result<Image> read_memory(std::span<const unsigned char> bytes, const std::string& extension,
+Result<Image> read_memory(std::span<const unsigned char> bytes, const std::string& format,
                           std::uint32_t max_dimension, const std::string& where) {
     OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-    // With a config, OIIO 2.4 takes the proxy from the config's "oiio:ioproxy", not from
-    // the third argument.
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
-    OIIO::Filesystem::IOProxy* proxy_ptr = &proxy;
-    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy_ptr);
-    auto in = OIIO::ImageInput::open("memory" + extension, &config, &proxy);
-    if (!in) {
-        return make_error(ErrorCode::ParseError,
-                          where + ": cannot decode image: " + OIIO::geterror());
+    auto in = OIIO::ImageInput::create(format, false, &config, &proxy);
+    OIIO::ImageSpec spec;
+    if (!in || !in->set_ioproxy(&proxy) || !in->open("memory." + format, spec, config)) {
+        return make_error(ErrorCode::ParseError, where + ": cannot decode image: " +
+                                                     (in ? in->geterror() : OIIO::geterror()));
     }
     return read_opened(*in, max_dimension, where, nullptr);
 }

@@ -306,16 +306,36 @@ TEST_F(Cli, SpecialFilesAreRefusedWithoutReadingThem) {
     expect_failure({"batch", out("pipe")}, "pipe: a FIFO", 1);
 }
 
-// A file with the GIF magic and garbage after it made OpenImageIO throw std::length_error
-// out of texel; now the decoder's failure is an error naming the file.
-TEST_F(Cli, ADecoderThatThrowsIsAnErrorNotACrash) {
+// OpenImageIO reads only the formats texel documents, each by its own reader: a file
+// with the GIF magic and garbage after it made OpenImageIO throw std::length_error out
+// of texel, and fuzz-image found a 90-byte GIF whose claimed canvas (24390x19778) its
+// GIF reader allocated, 1.9 GB. Other formats are refused by name before any reader runs
+// (what a reader of the accepted ones throws is still caught at the loader boundary).
+TEST_F(Cli, FormatsTexelDoesNotReadAreRefusedByName) {
     std::string gif = "GIF89a";
     gif.append(200, '\x7f');
     std::ofstream(out("garbage.gif"), std::ios::binary) << gif;
-    expect_failure({"render", "builtin:plane", "--texture", out("garbage.gif"), "-o", out("x.png")},
-                   "garbage.gif: cannot read image", 1);
+    std::string canvas = std::string("GIF89IF_BMF") + '\0' + std::string(78, '\x80');
+    std::ofstream(out("huge_canvas.png"), std::ios::binary) << canvas;  // named as a PNG
+    std::ofstream(out("tiff.tif"), std::ios::binary) << std::string("II*\0", 4) << "garbage";
+    std::ofstream(out("texture.ktx2"), std::ios::binary) << "\xabKTX 20\xbb\r\n\x1a\n";
+    std::ofstream(out("unknown.xyz"), std::ios::binary) << "no image here";
+    for (const char* name : {"garbage.gif", "huge_canvas.png"}) {
+        expect_failure({"render", "builtin:plane", "--texture", out(name), "-o", out("x.png")},
+                       std::string(name) +
+                           ": a GIF image: not a format texel reads (PNG, JPEG, TGA, "
+                           "BMP, Radiance HDR, OpenEXR)",
+                       1);
+    }
+    expect_failure({"render", "builtin:plane", "--texture", out("tiff.tif"), "-o", out("x.png")},
+                   "tiff.tif: a TIFF image: not a format texel reads", 1);
+    expect_failure(
+        {"render", "builtin:plane", "--texture", out("texture.ktx2"), "-o", out("x.png")},
+        "texture.ktx2: a KTX2 texture: not a format texel reads", 1);
+    expect_failure({"render", "builtin:plane", "--texture", out("unknown.xyz"), "-o", out("x.png")},
+                   "unknown.xyz: not an image texel reads", 1);
     expect_failure({"diff", out("garbage.gif"), out("garbage.gif")},
-                   "garbage.gif: cannot read image", 1);
+                   "garbage.gif: a GIF image: not a format texel reads", 1);
 }
 
 // Every hostile glTF case (tests/scenes/hostile_inputs.cpp) through the program: exit code

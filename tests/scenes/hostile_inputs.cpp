@@ -131,6 +131,11 @@ std::vector<HostileCase> write_hostile_gltf_cases(const fs::path& folder) {
     std::vector<unsigned char> gif = {'G', 'I', 'F', '8', '9', 'a'};
     gif.insert(gif.end(), 200, 0x7f);
     write_file(folder / "garbage.gif", gif);
+    // fuzz-image's first finding: a GIF header claiming a 24390x19778 canvas made
+    // OpenImageIO's GIF reader allocate 1.9 GB for 90 bytes (GIF is no longer read).
+    std::vector<unsigned char> canvas = {'G', 'I', 'F', '8', '9', 'I', 'F', '_', 'B', 'M', 'F', 0};
+    canvas.insert(canvas.end(), 78, 0x80);
+    write_file(folder / "huge_canvas.gif", canvas);
     const std::vector<unsigned char> bin = triangle_buffer();
     const std::string data_uri = "data:application/octet-stream;base64," + base64(bin);
 
@@ -365,7 +370,10 @@ std::vector<HostileCase> write_hostile_gltf_cases(const fs::path& folder) {
         "25000x25000 exceeds the largest allowed side of 16384");
     text_case(
         "image_gif_garbage", [](json& j) { j["images"][0]["uri"] = "garbage.gif"; },
-        "images[0] (garbage.gif): cannot read image");
+        "images[0] (garbage.gif): a GIF image: not a format texel reads");
+    text_case(
+        "image_gif_huge_canvas", [](json& j) { j["images"][0]["uri"] = "huge_canvas.gif"; },
+        "images[0] (huge_canvas.gif): a GIF image: not a format texel reads");
     text_case(
         "image_both_sources", [](json& j) { j["images"][0]["bufferView"] = 0; },
         "images[0]: has both a uri and a bufferView");
