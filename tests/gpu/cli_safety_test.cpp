@@ -304,6 +304,10 @@ TEST_F(Cli, SpecialFilesAreRefusedWithoutReadingThem) {
     expect_failure({"render", out("pipe.gltf"), "-o", out("x.png")}, "file not found", 1);
     expect_failure({"diff", out("pipe"), out("pipe")}, "pipe: a FIFO", 1);
     expect_failure({"batch", out("pipe")}, "pipe: a FIFO", 1);
+    expect_failure({"render", "builtin:sphere", "--environment", out("pipe"), "-o", out("x.png")},
+                   "pipe: a FIFO, not a regular file", 1);
+    expect_failure({"render", "builtin:sphere", "--environment", "/dev/zero", "-o", out("x.png")},
+                   "/dev/zero: a character device, not a regular file", 1);
 }
 
 // OpenImageIO reads only the formats texel documents, each by its own reader: a file
@@ -336,6 +340,9 @@ TEST_F(Cli, FormatsTexelDoesNotReadAreRefusedByName) {
                    "unknown.xyz: not an image texel reads", 1);
     expect_failure({"diff", out("garbage.gif"), out("garbage.gif")},
                    "garbage.gif: a GIF image: not a format texel reads", 1);
+    expect_failure(
+        {"render", "builtin:sphere", "--environment", out("garbage.gif"), "-o", out("x.png")},
+        "garbage.gif: a GIF image: not a format texel reads", 1);
 }
 
 // Every hostile glTF case (tests/scenes/hostile_inputs.cpp) through the program: exit code
