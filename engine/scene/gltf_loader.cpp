@@ -1,11 +1,8 @@
 #include "scene/gltf_loader.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cctype>
 #include <cstring>
-#include <set>
 
 #include "core/file_io.hpp"
 #include "core/log.hpp"
@@ -88,76 +85,6 @@ Result<Scene> Loader::run() {
         }
     }
     return std::move(m_scene);
-}
-
-// tinygltf checks some references itself and then reports them without saying where
-// ("primitive indices accessor out of bounds"). When it fails on a text .gltf, its JSON
-// is parsed again here to name the element that is wrong, if it is one of these.
-std::string locate_bad_reference(std::string_view text) {
-    const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-    if (j.is_discarded() || !j.is_object()) {
-        return {};
-    }
-    auto count = [&](const char* key) {
-        return j.contains(key) && j[key].is_array() ? j[key].size() : std::size_t{0};
-    };
-    auto check = [&](const nlohmann::json& ref, const char* kind,
-                     const std::string& where) -> std::string {
-        if (!ref.is_number_integer()) {
-            return {};
-        }
-        const auto i = ref.get<long long>();
-        const std::size_t n = count(kind);
-        if (i < 0 || static_cast<std::size_t>(i) >= n) {
-            return where + ": " + std::string(kind).substr(0, std::strlen(kind) - 1) + " " +
-                   std::to_string(i) + " does not exist (the file has " + std::to_string(n) + ")";
-        }
-        return {};
-    };
-    if (j.contains("meshes") && j["meshes"].is_array()) {
-        for (std::size_t m = 0; m < j["meshes"].size(); ++m) {
-            const auto& mesh = j["meshes"][m];
-            if (!mesh.is_object() || !mesh.contains("primitives") ||
-                !mesh["primitives"].is_array()) {
-                continue;
-            }
-            for (std::size_t p = 0; p < mesh["primitives"].size(); ++p) {
-                const auto& prim = mesh["primitives"][p];
-                const std::string where =
-                    "meshes[" + std::to_string(m) + "].primitives[" + std::to_string(p) + "]";
-                if (!prim.is_object()) {
-                    continue;
-                }
-                if (prim.contains("indices")) {
-                    if (auto e = check(prim["indices"], "accessors", where + ".indices");
-                        !e.empty()) {
-                        return e;
-                    }
-                }
-                if (prim.contains("attributes") && prim["attributes"].is_object()) {
-                    for (const auto& [name, ref] : prim["attributes"].items()) {
-                        if (auto e = check(ref, "accessors", where + ".attributes." + name);
-                            !e.empty()) {
-                            return e;
-                        }
-                    }
-                }
-            }
-        }
-    }
-    if (j.contains("accessors") && j["accessors"].is_array()) {
-        for (std::size_t a = 0; a < j["accessors"].size(); ++a) {
-            const auto& acc = j["accessors"][a];
-            if (acc.is_object() && acc.contains("bufferView")) {
-                if (auto e = check(acc["bufferView"], "bufferViews",
-                                   "accessors[" + std::to_string(a) + "].bufferView");
-                    !e.empty()) {
-                    return e;
-                }
-            }
-        }
-    }
-    return {};
 }
 
 }  // namespace gltf
@@ -247,11 +174,6 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) {
             err.pop_back();
-        }
-        if (!glb) {
-            if (const std::string where = gltf::locate_bad_reference(json); !where.empty()) {
-                return make_error(ErrorCode::ParseError, path.string() + ": " + where);
-            }
         }
         return make_error(ErrorCode::ParseError, path.string() + ": cannot load glTF: " + err);
     }

@@ -12,7 +12,10 @@
 // gets the engine default); cameras placed by their nodes; KHR_lights_punctual.
 // Extensions read: KHR_texture_transform, KHR_materials_emissive_strength,
 // KHR_materials_unlit, KHR_lights_punctual. Another extension listed in
-// extensionsRequired is an error, one only in extensionsUsed a warning.
+// extensionsRequired is an error, reported before any other check; one only in
+// extensionsUsed a warning. The container and the JSON's structure are checked before
+// tinygltf parses them (scene/gltf_validate.hpp), and what a scene claims (vertex data,
+// decoded textures) is counted against GltfOptions::max_memory before it is allocated.
 // Not read: animations, skins, morph targets, points and lines (skipped with a warning),
 // texture coordinate sets beyond 1, COLOR_1 and up.
 //

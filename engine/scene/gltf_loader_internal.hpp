@@ -1,6 +1,7 @@
 #pragma once
 // Internals of the glTF loader (scene/gltf_loader.hpp), shared by its source files:
-//   gltf_loader.cpp     load_gltf, Loader::run, tinygltf's error locations
+//   gltf_loader.cpp     load_gltf, Loader::run
+//   gltf_validate.cpp   the checks before tinygltf (gltf_validate.hpp)
 //   gltf_accessors.cpp  accessors and buffer views, every range checked
 //   gltf_materials.cpp  materials, textures, samplers, image decoding (in parallel)
 //   gltf_meshes.cpp     primitives -> meshes (attributes, triangle lists, tangents)
@@ -130,9 +131,5 @@ float component_value(const unsigned char* p, int type, bool normalized);
 // tinygltf's image callback: keeps the encoded bytes in the ImageStore (`user`).
 bool keep_image_bytes(tinygltf::Image* img, int index, std::string*, std::string*, int, int,
                       const unsigned char* bytes, int size, void* user);
-
-// Where tinygltf's own reference checks failed, found again in the JSON text ("" if
-// unknown).
-std::string locate_bad_reference(std::string_view text);
 
 }  // namespace texel::scene::gltf
