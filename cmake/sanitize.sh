@@ -3,8 +3,9 @@
 #   bash cmake/sanitize.sh [FUZZ_SECONDS]      (default 60 per fuzzer; 0 skips fuzzing)
 # 1. builds everything with AddressSanitizer + LeakSanitizer + UndefinedBehaviorSanitizer
 #    (TEXEL_SANITIZE) and libFuzzer coverage (TEXEL_FUZZ);
-# 2. runs the unit tests, then the loader and CLI tests (texel_gpu_tests' Cli* and
-#    GltfScene* suites: the texel program as a child process, sanitized too) under them;
+# 2. runs the unit tests, the loader and CLI tests (texel_gpu_tests' Cli* and GltfScene*
+#    suites: the texel program as a child process, sanitized too) and the in-process
+#    texture, upload and IBL tests (GpuTest, TextureTest, IblTest) under them;
 # 3. runs each fuzz target (fuzz-gltf, fuzz-image, fuzz-cli) for FUZZ_SECONDS from a
 #    generated seed corpus (tests/fuzz/make_corpus.sh); findings land in
 #    build-sanitize/fuzz/<target>/ as crash-* files.
@@ -38,6 +39,9 @@ echo "sanitize: loader and CLI tests"
 # (the loaders in process) keep it on.
 ASAN_OPTIONS="detect_leaks=0:$asan" \
   build-sanitize/bin/texel_gpu_tests --gtest_brief=1 --gtest_filter='Cli*:GltfScene*'
+echo "sanitize: texture, upload and IBL tests in process on lavapipe"
+ASAN_OPTIONS="detect_leaks=0:$asan" \
+  build-sanitize/bin/texel_gpu_tests --gtest_brief=1 --gtest_filter='GpuTest.*:TextureTest.*:IblTest.*'
 
 if [ "$fuzz_seconds" -gt 0 ]; then
   corpus=build-sanitize/fuzz/seeds
