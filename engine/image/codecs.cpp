@@ -110,7 +110,7 @@ void png_flush(png_structp) {}
 // headers; a chunk that runs past the end counts what is there.
 std::uint64_t png_idat_bytes(std::span<const unsigned char> bytes) {
     std::uint64_t total = 0;
-    for (std::size_t at = 8; bytes.size() - at >= 12 && at < bytes.size();) {
+    for (std::size_t at = 8; at < bytes.size() && bytes.size() - at >= 12;) {
         const std::uint32_t length = std::uint32_t{bytes[at]} << 24 |
                                      std::uint32_t{bytes[at + 1]} << 16 |
                                      std::uint32_t{bytes[at + 2]} << 8 | bytes[at + 3];

@@ -22,6 +22,14 @@ inline std::filesystem::path work_folder(const std::string& name) {
                      ("texel-fuzz-" + name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
+    // Removed when the fuzzer exits (libFuzzer ends with exit(), which runs this).
+    static const struct Cleanup {
+        std::filesystem::path path;
+        ~Cleanup() {
+            std::error_code ec;
+            std::filesystem::remove_all(path, ec);
+        }
+    } cleanup{dir};
     // 4x4 RGBA8, orange.
     image::Image tex(4, 4, 4, image::PixelType::U8);
     for (std::size_t i = 0; i < 16; ++i) {

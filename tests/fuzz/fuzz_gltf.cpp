@@ -2,12 +2,9 @@
 // (scene::load_gltf: container and structure checks, tinygltf, accessors, images, nodes).
 // The input is written to a file, as texel reads it; "glTF" at the start makes it a .glb.
 // Beside it lies tex.png, so that image references in the seeds decode.
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "core/log.hpp"
