@@ -29,8 +29,11 @@ Result<image::Image> decode_image(const std::vector<unsigned char>& bytes,
         }
     }
     auto decoded = image::decode_image(bytes, ext, max_dimension, where, true);
+    // A format texel does not read is already said so (Unsupported); a reader's failure on
+    // a format glTF does not allow is told why the file may be at fault.
     if (!decoded && decoded.error().code != ErrorCode::InvalidArgument &&
-        !image::codecs::is_png(bytes) && !image::codecs::is_jpeg(bytes)) {
+        decoded.error().code != ErrorCode::Unsupported && !image::codecs::is_png(bytes) &&
+        !image::codecs::is_jpeg(bytes)) {
         return make_error(
             decoded.error().code,
             decoded.error().message + " (it is neither PNG nor JPEG, the formats glTF 2.0 allows)");

@@ -30,11 +30,9 @@ std::string chunk_type_name(std::uint32_t type) {
         const auto c = static_cast<char>((type >> (8 * i)) & 0xff);
         s += (c >= 0x20 && c < 0x7f) ? c : '?';
     }
-    return "'" + s + "' (0x" + [&] {
-        char hex[9];
-        std::snprintf(hex, sizeof hex, "%08X", type);
-        return std::string(hex);
-    }() + ")";
+    char hex[9];
+    std::snprintf(hex, sizeof hex, "%08X", type);
+    return "'" + s + "' (0x" + hex + ")";
 }
 
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
@@ -174,14 +172,12 @@ struct AttributeRule {
 
 class Checker {
 public:
-    Checker(const json& root, std::string file, fs::path base_dir, bool glb,
-            std::optional<std::uint64_t> bin_bytes, const std::vector<std::string>& supported,
-            std::vector<std::string>* warnings)
+    Checker(const json& root, std::string file, fs::path base_dir, const GlbChunks* glb,
+            const std::vector<std::string>& supported, std::vector<std::string>* warnings)
         : m_root(root),
           m_glb(glb),
           m_file(std::move(file)),
           m_base_dir(std::move(base_dir)),
-          m_bin_bytes(bin_bytes),
           m_supported(supported),
           m_warnings(warnings) {}
 
@@ -495,14 +491,14 @@ private:
             TEXEL_TRY(present);
             std::string source;
             if (!*present) {
-                if (i != 0 || !m_bin_bytes) {
+                if (i != 0 || !m_glb || !m_glb->bin) {
                     return fail(where, !m_glb   ? "has no uri (only a .glb's buffers[0] may "
                                                   "leave it out)"
                                        : i != 0 ? "has no uri; only buffers[0] may use the "
                                                   "GLB BIN chunk"
                                                 : "has no uri, and the GLB has no BIN chunk");
                 }
-                present = std::optional<std::uint64_t>(*m_bin_bytes);
+                present = std::optional<std::uint64_t>(m_glb->bin->size());
                 source = "the GLB BIN chunk";
             } else {
                 source = "its uri";
@@ -626,8 +622,8 @@ private:
                                                        "size " +
                                                        std::to_string(csize));
             }
-            m_accessors.push_back({**component, type->get<std::string>(),
-                                   a.value("normalized", false), a.contains("sparse")});
+            m_accessors.push_back(
+                {**component, type->get<std::string>(), a.value("normalized", false)});
             if (*view) {
                 TEXEL_TRY(fits_view(**view, static_cast<std::uint64_t>(offset->value_or(0)),
                                     static_cast<std::uint64_t>(**n), csize * components, 0, where));
@@ -872,6 +868,31 @@ private:
         return ok_status();
     }
 
+    // obj[key] as an array of node indices (none when absent), each checked in range.
+    Result<std::vector<std::size_t>> node_list(const json& obj, const char* key,
+                                               const std::string& where) const {
+        std::vector<std::size_t> out;
+        const auto it = obj.find(key);
+        if (it == obj.end()) {
+            return out;
+        }
+        if (!it->is_array()) {
+            return fail(where + "." + key,
+                        "is " + article_type(*it) + ", expected an array of node indices");
+        }
+        const std::size_t nodes = count("nodes");
+        for (std::size_t k = 0; k < it->size(); ++k) {
+            const auto v = as_integer((*it)[k]);
+            if (!v || *v < 0 || static_cast<std::uint64_t>(*v) >= nodes) {
+                return fail(
+                    where + "." + key + "[" + std::to_string(k) + "]",
+                    show((*it)[k]) + " is not a node (the file has " + std::to_string(nodes) + ")");
+            }
+            out.push_back(static_cast<std::size_t>(*v));
+        }
+        return out;
+    }
+
     Status nodes() {
         const json& list = items("nodes");
         m_parents.assign(list.size(), -1);
@@ -881,26 +902,20 @@ private:
             TEXEL_TRY(reference(n, "mesh", where, "meshes"));
             TEXEL_TRY(reference(n, "camera", where, "cameras"));
             TEXEL_TRY(reference(n, "skin", where, "skins"));
-            if (const auto children = n.find("children"); children != n.end()) {
-                if (!children->is_array()) {
-                    return fail(where + ".children", "is " + article_type(*children) +
-                                                         ", expected an array of node indices");
-                }
+            {
+                auto children = node_list(n, "children", where);
+                TEXEL_TRY(children);
                 for (std::size_t c = 0; c < children->size(); ++c) {
                     const std::string cw = where + ".children[" + std::to_string(c) + "]";
-                    const auto v = as_integer((*children)[c]);
-                    if (!v || *v < 0 || static_cast<std::uint64_t>(*v) >= list.size()) {
-                        return fail(cw, show((*children)[c]) + " is not a node (the file has " +
-                                            std::to_string(list.size()) + ")");
-                    }
-                    if (static_cast<std::size_t>(*v) == i) {
+                    const auto v = (*children)[c];
+                    if (v == i) {
                         return fail(cw, "the node is its own child");
                     }
                     // Nodes form strict trees: a second parent would draw a subtree once per
                     // path to it (2^depth times for a chain of shared children).
-                    auto& parent = m_parents[static_cast<std::size_t>(*v)];
+                    auto& parent = m_parents[v];
                     if (parent >= 0) {
-                        return fail(cw, "nodes[" + std::to_string(*v) +
+                        return fail(cw, "nodes[" + std::to_string(v) +
                                             "] already has a parent, nodes[" +
                                             std::to_string(parent) + "] (a node has at most one)");
                     }
@@ -945,26 +960,15 @@ private:
         const json& list = items("scenes");
         for (std::size_t i = 0; i < list.size(); ++i) {
             const std::string where = at("scenes", i);
-            const auto roots = list[i].find("nodes");
-            if (roots == list[i].end()) {
-                continue;
-            }
-            if (!roots->is_array()) {
-                return fail(where + ".nodes",
-                            "is " + article_type(*roots) + ", expected an array of node indices");
-            }
+            auto roots = node_list(list[i], "nodes", where);
+            TEXEL_TRY(roots);
             for (std::size_t r = 0; r < roots->size(); ++r) {
-                const auto v = as_integer((*roots)[r]);
-                if (!v || *v < 0 || static_cast<std::uint64_t>(*v) >= count("nodes")) {
-                    return fail(where + ".nodes[" + std::to_string(r) + "]",
-                                show((*roots)[r]) + " is not a node (the file has " +
-                                    std::to_string(count("nodes")) + ")");
-                }
                 // With one parent each, nodes on a cycle have no root: a scene's roots
                 // must be roots, so no walk from them meets a cycle.
-                if (const std::int64_t p = m_parents[static_cast<std::size_t>(*v)]; p >= 0) {
+                const std::size_t v = (*roots)[r];
+                if (const std::int64_t p = m_parents[v]; p >= 0) {
                     return fail(where + ".nodes[" + std::to_string(r) + "]",
-                                "nodes[" + std::to_string(*v) + "] is not a root: nodes[" +
+                                "nodes[" + std::to_string(v) + "] is not a root: nodes[" +
                                     std::to_string(p) + "] is its parent");
                 }
             }
@@ -988,14 +992,12 @@ private:
         std::int64_t component;
         std::string type;
         bool normalized;
-        bool sparse;
     };
 
     const json& m_root;
-    bool m_glb;
+    const GlbChunks* m_glb;  // nullptr for a .gltf
     std::string m_file;
     fs::path m_base_dir;
-    std::optional<std::uint64_t> m_bin_bytes;
     const std::vector<std::string>& m_supported;
     std::vector<std::string>* m_warnings;
     std::vector<std::uint64_t> m_buffer_lengths;
@@ -1030,11 +1032,7 @@ Status check_json(std::string_view text, const std::string& file, const fs::path
     if (!root.is_object()) {
         return fail("the JSON is " + article_type(root) + "; a glTF file is one object");
     }
-    std::optional<std::uint64_t> bin_bytes;
-    if (glb && glb->bin) {
-        bin_bytes = glb->bin->size();
-    }
-    return Checker(root, file, base_dir, glb != nullptr, bin_bytes, supported, warnings).run();
+    return Checker(root, file, base_dir, glb, supported, warnings).run();
 }
 
 }  // namespace texel::scene::gltf
