@@ -31,7 +31,7 @@ texel_add_library(scene
           scene/uv_generation.cpp scene/uv_distortion.cpp scene/filter_presets.cpp
           scene/gltf_loader.cpp scene/gltf_validate.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
-          scene/ray_trace.cpp scene/displacement.cpp
+          scene/ray_trace.cpp scene/displacement.cpp scene/highlight_cube.cpp
   DEPS texel::core texel::math texel::image glm::glm Threads::Threads)
 # tinygltf is compiled header-only in scene/tinygltf_impl.cpp without stb_image (images go
 # through image::decode_image); Debian's libtinygltf.so is not linked. Its headers come from
@@ -62,7 +62,7 @@ texel_add_library(render
           render/render_stats.cpp render/gpu_scene.cpp render/texture_levels.cpp render/renderer.cpp render/texture_probe.cpp
           render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
           render/environment_maps.cpp render/renderer_environment.cpp
-          render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp
+          render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp render/renderer_lights.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)
 # The split-sum BRDF table, computed when texel is built (render/brdf_table_gen.cpp).
 add_executable(texel-brdf-table render/brdf_table_gen.cpp)

@@ -36,7 +36,8 @@ add_executable(texel_unit_tests
   unit/cli_test.cpp
   unit/environment_test.cpp
   unit/surface_detail_test.cpp
-  unit/ibl_test.cpp)
+  unit/ibl_test.cpp
+  unit/highlight_cube_test.cpp)
 target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO PNG::PNG
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
@@ -66,7 +67,8 @@ add_executable(texel_gpu_tests
   gpu/cli_texture_levels_test.cpp
   gpu/cli_limits_test.cpp
   gpu/surface_test.cpp
-  gpu/ibl_test.cpp)
+  gpu/ibl_test.cpp
+  gpu/projector_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_gpu_tests PRIVATE texel::cli texel::render texel::image texel::scene texel_test_scenes GTest::gtest
                       texel::warnings)

@@ -70,12 +70,24 @@ enum MaterialFeature : std::uint64_t {
     // PARALLAX_CLIP: discard rays that leave the clamped height texture's square.
     kFeatureParallaxDepth = 1ull << 43,
     kFeatureParallaxClip = 1ull << 44,
+    // Lights from set 4 (shaders/include/projectors.glsl), added per render to lit draws:
+    // the light cube maps replace the loop over the frame's lights (RenderSettings::
+    // highlights); the slide and omni projectors (scene::Scene::projectors) add a light each.
+    kFeatureHighlightCube = 1ull << 45,
+    kFeatureSpotProjector = 1ull << 46,
+    kFeatureOmniProjector = 1ull << 47,
 };
+inline constexpr FeatureMask kLightSetFeatures =
+    kFeatureHighlightCube | kFeatureSpotProjector | kFeatureOmniProjector;
 // Debug views replace shading: they take no image-based light.
 inline constexpr FeatureMask kViewFeatures = kFeatureMipLevelView | kFeatureViewBaseColor |
                                              kFeatureViewMetallicRoughness | kFeatureViewNormal |
                                              kFeatureViewOcclusion | kFeatureViewEmissive |
                                              kFeatureViewSurfaceUv | kFeatureViewShadingNormal;
+// A draw that the frame's lights light: shaded, not unlit.
+constexpr bool takes_lights(FeatureMask f) {
+    return !(f & kFeatureUnlit) && !(f & kViewFeatures);
+}
 // A draw that image-based lighting would light: lit metallic-roughness, shaded.
 constexpr bool takes_ibl(FeatureMask f) {
     return (f & kFeaturePbr) && !(f & kFeatureUnlit) && !(f & kViewFeatures);

@@ -87,6 +87,9 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     if (!s.prefilter.empty()) {
         std::fprintf(out, "prefilter: %s\n", s.prefilter.c_str());
     }
+    for (const std::string& line : s.light_maps) {
+        std::fprintf(out, "lights: %s\n", line.c_str());
+    }
     for (const std::string& line : s.ibl) {
         std::fprintf(out, "ibl: %s\n", line.c_str());
     }

@@ -72,6 +72,7 @@ struct RenderStats {
     // Environment maps made or reused for this render ("environment cube 64^2 from ...:
     // 3.1 ms"), and the probe captures it rendered.
     std::vector<std::string> environment;
+    std::vector<std::string> light_maps;  // highlight cubes baked, projector textures made
     std::uint32_t probe_renders = 0;
     // Image-based lighting: "N ms" when this render prefiltered the environment, "cached"
     // when the maps came from the disk cache, "reused" when an earlier render of the scene

@@ -217,6 +217,12 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
             }
             sets.push_back(ibl_layout);
         }
+        if (features & kLightSetFeatures) {
+            while (sets.size() < 4) {
+                sets.push_back(empty_layout);  // sets 2 and 3 unused
+            }
+            sets.push_back(lights_layout(features));
+        }
         e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
         desc.vertex = *vs;
@@ -414,6 +420,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     std::optional<EnvironmentBinding> env;
     std::vector<Draw> draws;
     if (!settings.hdr_image) {
+        TEXEL_TRY(bind_lights(p, settings, stats));
         auto bound = bind_lighting(p, settings,
                                    p.scene->has_reflections() || settings.background_environment,
                                    view, stats);

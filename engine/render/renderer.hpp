@@ -48,6 +48,8 @@ class PipelineLibrary;
 enum class EnvMethod : std::uint8_t { Cube, Sphere, Paraboloid, Dynamic };
 const char* env_method_name(EnvMethod m);
 
+enum class Highlights : std::uint8_t { Direct, Cube };
+
 struct RenderSettings {
     std::uint32_t width = 256;
     std::uint32_t height = 256;
@@ -80,6 +82,12 @@ struct RenderSettings {
     const image::Image* hdr_image = nullptr;
     // Image-based lighting of lit metallic-roughness materials (render/ibl.hpp).
     IblSettings ibl;
+    // The frame's lights: Direct evaluates each per pixel; Cube bakes them into light cube
+    // maps (scene/highlight_cube.hpp: highlight_size^2 for the specular lobe of each
+    // material's exponent or roughness, min(highlight_size, 32)^2 Lambert irradiance) and
+    // shades lit materials by two lookups instead of the loop. Projectors are always direct.
+    Highlights highlights = Highlights::Direct;
+    std::uint32_t highlight_size = 128;
 };
 
 // The anisotropy given to samplers that name no filter when RenderSettings leaves it

@@ -99,6 +99,9 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
                 env_set = env->static_set;
             }
         }
+        auto lights = lights_for(p, features, scene.materials[inst.material], stats);
+        TEXEL_TRY(lights);
+        features |= lights->first;
         auto pipeline = scene_pipeline(features, env_define, view, stats);
         TEXEL_TRY(pipeline);
         auto set = material_set(p, inst.material, features, **pipeline);
@@ -108,9 +111,13 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         if (used.insert(label).second) {
             stats.pipeline_features.push_back(label);
         }
-        const Draw draw{i,       *pipeline,
-                        *set,    features,
-                        env_set, (features & kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE};
+        const Draw draw{i,
+                        *pipeline,
+                        *set,
+                        features,
+                        env_set,
+                        (features & kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE,
+                        lights->second};
         if (!(features & kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;
@@ -184,6 +191,10 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
         if (d.ibl_set) {
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 3, 1,
                                     &d.ibl_set, 0, nullptr);
+        }
+        if (d.lights_set) {
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 4, 1,
+                                    &d.lights_set, 0, nullptr);
         }
         if (d.instance == kSkyboxDraw) {
             vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);

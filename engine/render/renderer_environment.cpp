@@ -154,6 +154,17 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     }
     const VkDescriptorSet maps_read[] = {others.static_set, others.skybox_set, others.ibl_set};
     mix(maps_read, sizeof maps_read);
+    // The lights it is lit by, and how.
+    mix(scene.lights.data(), scene.lights.size() * sizeof(scene::Light));
+    mix(&light_state.highlights, sizeof light_state.highlights);
+    mix(&light_state.size, sizeof light_state.size);
+    mix(&light_state.projectors, sizeof light_state.projectors);
+    for (const scene::Projector& pr : scene.projectors) {
+        mix(&pr.position, sizeof pr.position);
+        mix(&pr.target, sizeof pr.target);
+        mix(&pr.fov_deg, sizeof pr.fov_deg);
+        mix(&pr.intensity, sizeof pr.intensity);
+    }
     if (&probe != &p.static_probe) {
         mix(&p.static_probe.seen, sizeof p.static_probe.seen);  // the mirrors it sees read it
     }
@@ -419,6 +430,7 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
     s.background_environment = p.scene->environment.image != nullptr;
     s.debug_view = settings.debug_view;
     s.ibl = settings.ibl;
+    TEXEL_TRY(bind_lights(p, s, stats));
     auto bound = bind_lighting(p, s, p.scene->has_reflections() || p.scene->environment.image,
                                views[0], stats);
     TEXEL_TRY(bound);

@@ -50,6 +50,7 @@ struct Draw {
     FeatureMask features;
     VkDescriptorSet environment_set = VK_NULL_HANDLE;  // set 2 of mirror materials
     VkDescriptorSet ibl_set = VK_NULL_HANDLE;          // set 3 of image-based lit materials
+    VkDescriptorSet lights_set = VK_NULL_HANDLE;       // set 4: light cubes and projectors
 };
 inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
 
@@ -112,6 +113,22 @@ inline constexpr vk::DescriptorBinding kIblBindings[] = {
     {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
     {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
 
+// Set 4 of lit draws (shaders/include/projectors.glsl): the highlight cube's specular and
+// diffuse maps, the slide projector's image, the omni projector's cube.
+inline constexpr vk::DescriptorBinding kLightBindings[] = {
+    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+
+// One baked pair of light cubes (scene/highlight_cube.hpp) on the GPU, with the set that
+// reads it and the projectors.
+struct HighlightMaps {
+    std::optional<vk::Texture> specular;
+    std::optional<vk::Texture> diffuse;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+};
+
 // The uniform block of set 3 (std140).
 struct IblUniforms {
     glm::vec4 sh[9];
@@ -159,6 +176,14 @@ public:
     std::map<std::pair<VkImageView, VkSampler>, VkDescriptorSet> environment_sets;
     // Image-based lighting: made when a render first lights a material with it.
     std::optional<IblState> ibl;
+    // Set 4 (renderer_lights.cpp): the projectors' textures (uploaded when first drawn),
+    // the set of draws without a highlight cube, baked highlight cubes by what they were
+    // baked from (lights, lobe, size).
+    std::optional<vk::Texture> spot_image;
+    VkSampler spot_sampler = VK_NULL_HANDLE;
+    std::optional<vk::Image> omni_cube;
+    VkDescriptorSet projector_set = VK_NULL_HANDLE;
+    std::map<std::uint64_t, HighlightMaps> highlight_maps;
 };
 
 // The compute variants the maps were made with, in the render's variant list once each.
@@ -256,6 +281,25 @@ struct Renderer::Impl {
                                                             const RenderSettings& settings,
                                                             bool environment_maps,
                                                             const View& camera, RenderStats& stats);
+    // Lights of set 4 (renderer_lights.cpp), for the render in progress: how it shades the
+    // frame's lights and which projectors the scene has; bind_lights() sets it.
+    // One layout per combination of set-4 features, with only the bindings they read
+    // (lavapipe dereferences every combined image sampler of a bound set, written or not).
+    std::map<FeatureMask, vk::UniqueDescriptorSetLayout> lights_layouts;
+    VkDescriptorSetLayout lights_layout(FeatureMask features);
+    struct LightState {
+        Highlights highlights = Highlights::Direct;
+        std::uint32_t size = 128;
+        FeatureMask projectors = 0;  // kFeatureSpotProjector, kFeatureOmniProjector
+    };
+    LightState light_state;
+    // Uploads the scene's projector textures (once) and notes the render's highlight mode.
+    Status bind_lights(PreparedScene& p, const RenderSettings& settings, RenderStats& stats);
+    // The set-4 features of a draw with `features` of `material`, and its set (baking the
+    // highlight cube of the material's lobe for the current lights when not yet baked).
+    Result<std::pair<FeatureMask, VkDescriptorSet>> lights_for(PreparedScene& p, FeatureMask features,
+                                                               const scene::Material& material,
+                                                               RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
     // them shaded by `others`) unless what it would see is what it saw.
     Status capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,

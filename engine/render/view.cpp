@@ -118,6 +118,13 @@ FrameUniforms frame_uniforms(const View& view, const scene::Scene& scene) {
     frame.capture = glm::vec4(scene.capture_point(), 1.0f);
     frame.extent = glm::vec4(static_cast<float>(view.extent.width),
                              static_cast<float>(view.extent.height), 0.0f, 0.0f);
+    if (const scene::Projector* spot = scene.projector(scene::ProjectorKind::Spot)) {
+        frame.projector_view_proj = spot->view_projection();
+        frame.projector_position = glm::vec4(spot->position, spot->resolved_intensity());
+    }
+    if (const scene::Projector* omni = scene.projector(scene::ProjectorKind::Omni)) {
+        frame.omni_position = glm::vec4(omni->position, omni->resolved_intensity());
+    }
     return frame;
 }
 

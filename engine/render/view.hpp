@@ -64,8 +64,11 @@ struct FrameUniforms {
     glm::vec4 proxy_max;
     glm::vec4 capture;
     glm::vec4 extent;
+    glm::mat4 projector_view_proj;  // the slide projector's world -> clip
+    glm::vec4 projector_position;   // xyz, w = intensity
+    glm::vec4 omni_position;        // xyz, w = intensity
 };
-static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights + 128 + 64);
+static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights + 128 + 64 + 96);
 
 LightUniforms light_uniforms(const scene::Light& light);
 // The view's matrices and eye with the scene's ambient light and first kMaxLights lights,

@@ -72,17 +72,10 @@ Scene checker_object(std::string name, Mesh mesh, float distance) {
     return s;
 }
 
-// Environment mapping: a mirror sphere and a mirror torus (non-convex: it reflects
-// itself) in a closed room of unlit, textured walls, each wall tinted its own colour so
-// that reflections show which wall they see. The room is the box kRoomMin..kRoomMax.
-Scene room_scene() {
-    Scene s;
-    s.name = "room";
-    s.meshes.push_back(make_plane(1.0f, 1.0f));  // a wall, facing +y
-    s.meshes.push_back(make_uv_sphere(0.5f, 64, 32));
-    s.meshes.push_back(make_torus(0.42f, 0.15f, 64, 32));
-    s.textures.push_back(
-        {"wall", checker_texture(256, 256, 6, 6, {0.95f, 0.95f, 0.95f}, {0.3f, 0.3f, 0.3f})});
+// The six walls of the box kRoomMin..kRoomMax, facing inwards (mesh 0 of the scene must
+// be make_plane(1, 1)): unlit, tinted and textured with texture 0 (`lit` false), or plain
+// light grey Lambert surfaces (`lit` true).
+void add_room_walls(Scene& s, bool lit) {
     const glm::vec3 lo = kRoomMin, hi = kRoomMax;
     const glm::vec3 size = hi - lo, mid = (lo + hi) * 0.5f;
     // Each wall: the rotation taking +y to its inward normal, its centre, its extent.
@@ -126,14 +119,34 @@ Scene room_scene() {
     for (const Wall& w : walls) {
         Material m;
         m.name = w.name;
-        m.unlit = true;
-        m.base_color = glm::vec4(w.tint, 1.0f);
-        m.base_color_texture = 0;
+        if (lit) {
+            m.base_color = glm::vec4(0.8f, 0.8f, 0.8f, 1.0f);
+            m.specular = 0.0f;
+        } else {
+            m.unlit = true;
+            m.base_color = glm::vec4(w.tint, 1.0f);
+            m.base_color_texture = 0;
+        }
         s.materials.push_back(m);
         const glm::mat4 t =
             glm::translate(I, w.centre) * w.rotate * glm::scale(I, {w.extent.x, 1.0f, w.extent.y});
         s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, t});
     }
+}
+
+// Environment mapping: a mirror sphere and a mirror torus (non-convex: it reflects
+// itself) in a closed room of unlit, textured walls, each wall tinted its own colour so
+// that reflections show which wall they see. The room is the box kRoomMin..kRoomMax.
+Scene room_scene() {
+    Scene s;
+    s.name = "room";
+    s.meshes.push_back(make_plane(1.0f, 1.0f));  // a wall, facing +y
+    s.meshes.push_back(make_uv_sphere(0.5f, 64, 32));
+    s.meshes.push_back(make_torus(0.42f, 0.15f, 64, 32));
+    s.textures.push_back(
+        {"wall", checker_texture(256, 256, 6, 6, {0.95f, 0.95f, 0.95f}, {0.3f, 0.3f, 0.3f})});
+    add_room_walls(s, false);
+    const glm::mat4 I(1.0f);
     Material mirror;
     mirror.name = "mirror";
     mirror.chrome = 1.0f;
@@ -151,10 +164,27 @@ Scene room_scene() {
     return s;
 }
 
+// Projection textures: the same box with plain lit walls, no lights and almost no ambient
+// light, seen from the front (+z) wall: whatever --projector adds is all that shows.
+Scene stage_scene() {
+    Scene s;
+    s.name = "stage";
+    s.meshes.push_back(make_plane(1.0f, 1.0f));
+    add_room_walls(s, true);
+    s.lights.clear();
+    s.ambient = glm::vec3(0.02f);
+    s.camera.pose = {{0.0f, 0.25f, 1.9f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = 75.0f;
+    s.camera.near_plane = 0.02f;
+    s.camera.far_plane = 20.0f;
+    s.background = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+    return s;
+}
+
 }  // namespace
 
 std::vector<std::string> builtin_scene_names() {
-    return {"sphere", "plane", "cube", "torus", "blob", "room"};
+    return {"sphere", "plane", "cube", "torus", "blob", "room", "stage"};
 }
 
 Result<Scene> make_builtin_scene(std::string_view name) {
@@ -175,6 +205,9 @@ Result<Scene> make_builtin_scene(std::string_view name) {
     }
     if (name == "room") {
         return room_scene();
+    }
+    if (name == "stage") {
+        return stage_scene();
     }
     std::string known;
     for (const auto& n : builtin_scene_names()) {

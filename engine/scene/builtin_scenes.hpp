@@ -7,6 +7,8 @@
 //   blob    checker-textured non-convex blob (sphere parameterisation)
 //   room    a mirror sphere and a mirror torus in a closed room of unlit textured walls,
 //           each wall tinted (environment mapping; the walls are the box kRoomMin..kRoomMax)
+//   stage   the same box with plain light-grey lit walls, no lights and almost no ambient
+//           light, for projection textures (--projector)
 
 #include <string>
 #include <string_view>

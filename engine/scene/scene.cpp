@@ -55,6 +55,41 @@ bool Scene::has_reflections() const {
     return false;
 }
 
+const Projector* Scene::projector(ProjectorKind kind) const {
+    for (const Projector& p : projectors) {
+        if (p.kind == kind) {
+            return &p;
+        }
+    }
+    return nullptr;
+}
+
+float Projector::resolved_intensity() const {
+    if (intensity > 0.0f) {
+        return intensity;
+    }
+    if (kind == ProjectorKind::Omni) {
+        return 1.0f;
+    }
+    const glm::vec3 d = target - position;
+    return std::max(glm::dot(d, d), 1e-8f);
+}
+
+float Projector::aspect() const {
+    return image.height() > 0 ? static_cast<float>(image.width()) / static_cast<float>(image.height())
+                              : 1.0f;
+}
+
+glm::mat4 Projector::view_projection() const {
+    math::CameraPose pose;
+    pose.eye = position;
+    pose.target = target;
+    // An up vector off the axis: +Y, or -Z for a projector aimed straight up or down.
+    const glm::vec3 f = glm::normalize(target - position);
+    pose.up = std::fabs(f.y) > 0.999f ? glm::vec3(0.0f, 0.0f, -1.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+    return math::perspective_vk(fov_deg, aspect(), 0.01f, 1000.0f) * math::view_matrix(pose);
+}
+
 const char* surface_name(Surface s) {
     switch (s) {
         case Surface::Flat:

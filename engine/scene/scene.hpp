@@ -246,7 +246,42 @@ struct Light {
     float inner_cone = 0.0f;       // spot, radians from the axis
     float outer_cone = 0.785398f;  // spot, radians (glTF default pi/4)
 };
-inline constexpr std::size_t kMaxLights = 16;  // drawn per frame; more are dropped with a warning
+inline constexpr std::size_t kMaxLights = 64;  // drawn per frame; more are dropped with a warning
+
+// Projection textures: lights whose colour comes from an image (the lecture's projective
+// texturing). Both multiply the light's radiance and follow the lighting model like any
+// point light (inverse-square falloff, N.L, the material's BRDF).
+//   Spot (a slide projector): at `position`, aimed at `target`, a perspective frustum of
+//     vertical field of view fov_deg and the image's aspect; the shading point's colour is
+//     the image at its projective coordinates (the divide per fragment), filtered and
+//     mipmapped like a material texture, outside [0, 1]^2 as `wrap` says (border: black).
+//     Nothing is lit behind the projector's plane: the back projection (clip w <= 0, which
+//     the divide would turn into a mirrored copy) is cut to zero.
+//   Omni (a point light through a patterned shade): at `position`, colour from `cube` in
+//     the direction from the light to the shading point, looked up as an environment is
+//     (the face a direction selects, Vulkan's cube convention).
+// Radiance at distance d is colour * intensity / d^2; intensity 0 (the default) means
+// |target - position|^2 for spot (a surface facing the projector at the target receives
+// the image's colour as irradiance) and 1 for omni.
+enum class ProjectorKind : std::uint8_t { Spot, Omni };
+struct Projector {
+    ProjectorKind kind = ProjectorKind::Spot;
+    std::string file;  // where the image came from (messages, --stats)
+    // Spot: the image (4 channels of image::texel_pixel_type(format)), its mip chain made
+    // when uploaded.
+    image::Image image;
+    image::TexelFormat format = image::TexelFormat::Rgba8Srgb;
+    std::shared_ptr<const image::EnvironmentImage> cube;  // omni
+    glm::vec3 position{0.0f};
+    glm::vec3 target{0.0f, 0.0f, -1.0f};  // spot
+    float fov_deg = 45.0f;                // spot, vertical
+    float intensity = 0.0f;               // 0: the default above
+    Wrap wrap = Wrap::ClampToBorder;      // spot
+    float resolved_intensity() const;
+    // Spot: world -> Vulkan clip space of the projector (x right, y down, depth 0..1).
+    glm::mat4 view_projection() const;
+    float aspect() const;  // spot: the image's width / height
+};
 
 enum class Projection : std::uint8_t { Perspective, Orthographic };
 
@@ -320,6 +355,9 @@ struct Scene {
     std::optional<Bounds> environment_proxy;
     // Where the static cube map is captured; unset: capture_point() picks.
     std::optional<glm::vec3> capture;
+    // Projection textures (at most one of each kind), lit like the other lights.
+    std::vector<Projector> projectors;
+    const Projector* projector(ProjectorKind kind) const;
 
     Bounds bounds() const;  // of every instance in world space
     // The bounds of the instances whose materials are not mirrors (chrome 0), or of every

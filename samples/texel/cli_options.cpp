@@ -367,6 +367,26 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "printed by --stats); 0: none")
         ->check(finite_range(0.0, 1e9))
         ->capture_default_str();
+    render
+        ->add_option("--highlights", r.highlights,
+                     "direct (default): every light evaluated per pixel; cube[:SIZE]: the "
+                     "lights' specular lobes baked into a light cube map of SIZE^2 texels per "
+                     "face (default 128) looked up by the reflected view vector, and their "
+                     "diffuse light into a small irradiance cube (distant lights, one lobe per "
+                     "material)")
+        ->capture_default_str();
+    render->add_option("--projector", r.projectors,
+                       "A light projecting an image: spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG (a slide "
+                       "projector at E aimed at T, vertical field of view in degrees, the "
+                       "image's aspect) or omni:FILE,X,Y,Z (a point light coloured by the cube "
+                       "map FILE, any environment layout, in the direction from the light); "
+                       "optional ,INTENSITY at the end. Repeatable, one of each kind");
+    render
+        ->add_option("--projector-wrap", r.projector_wrap,
+                     "The slide projector's image outside [0, 1]^2: border (black, default), "
+                     "edge, repeat or mirror")
+        ->check(CLI::IsMember({"border", "edge", "repeat", "mirror"}))
+        ->capture_default_str();
     render->add_option("--env-proxy", r.env_proxy,
                        "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ: the static cube's geometry proxy, for "
                        "parallax-corrected reflections");
@@ -539,11 +559,12 @@ Command parse_command_line(int argc, const char* const* argv) {
             "error against time of every environment-mapping method, parallax and seams (CSV + "
             "plots); surface: every surface-detail mode and knob against true geometry (CSV + "
             "plot); ibl: image-based lighting's split sum, sample counts, map sizes, firefly clamp "
-            "and irradiance against the brute-force integral (CSV + plot); all: every report and "
-            "DIR/index.html")
+            "and irradiance against the brute-force integral (CSV + plot); highlights: highlights "
+            "from a light cube map against direct evaluation per lobe and cube size, and time "
+            "against the number of lights (CSV + plots); all: every report and DIR/index.html")
         ->required()
-        ->check(CLI::IsMember(
-            {"filtering", "uv-distortion", "stability", "environment", "surface", "ibl", "all"}));
+        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "environment", "surface",
+                               "ibl", "highlights", "all"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/result.hpp"
 #include "math/two_part_mapping.hpp"
@@ -112,6 +113,13 @@ struct RenderOptions {
     std::string env_method = "cube";  // cube, sphere, paraboloid, dynamic, traced
     std::string env_proxy;            // box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ
     std::uint32_t trace_samples = 1;  // --env-method traced: samples^2 rays per pixel
+    // The other cube-map uses (texel/environment_options.hpp): highlights from a light cube
+    // map ("cube[:SIZE]") or per light ("direct"); projection-texture lights
+    // ("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG" or "omni:FILE,X,Y,Z", at most one of each) and
+    // the slide projector's wrap mode.
+    std::string highlights = "direct";
+    std::vector<std::string> projectors;
+    std::string projector_wrap = "border";
     // Image-based lighting (render::IblSettings).
     std::string ibl = "on";  // on, off
     std::uint32_t ibl_samples = render::IblSettings{}.samples;

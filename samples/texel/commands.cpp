@@ -3,6 +3,7 @@
 #include "image/height_to_normal.hpp"
 #include "texel/report_all.hpp"
 #include "texel/report_environment.hpp"
+#include "texel/report_highlights.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
@@ -163,6 +164,12 @@ int run_report(const ReportOptions& o) {
         sr.validate = o.validate;
         sr.device = o.device;
         return report_surface(o.output, sr);
+    }
+    if (o.name == "highlights") {
+        HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};
+        h.validate = o.validate;
+        h.device = o.device;
+        return report_highlights(o.output, h);
     }
     if (o.name == "environment") {
         EnvironmentReportOptions e;

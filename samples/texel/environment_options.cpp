@@ -6,6 +6,7 @@
 
 #include "core/log.hpp"
 #include "image/environment_image.hpp"
+#include "image/texture_load.hpp"
 
 namespace texel::cli {
 
@@ -37,6 +38,104 @@ Result<scene::Bounds> parse_env_proxy(const std::string& text) {
         return make_error(ErrorCode::InvalidArgument, bad + " (each minimum below its maximum)");
     }
     return b;
+}
+
+Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std::string& text) {
+    const std::string bad = "--highlights " + text + ": expected direct, cube or cube:SIZE (1..4096)";
+    if (text == "direct") {
+        return std::pair{render::Highlights::Direct, 128u};
+    }
+    if (text == "cube") {
+        return std::pair{render::Highlights::Cube, 128u};
+    }
+    if (text.rfind("cube:", 0) != 0) {
+        return make_error(ErrorCode::InvalidArgument, bad);
+    }
+    const std::string digits = text.substr(5);
+    if (digits.empty() || digits.size() > 4 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+        return make_error(ErrorCode::InvalidArgument, bad);
+    }
+    const unsigned long size = std::stoul(digits);
+    if (size < 1 || size > 4096) {
+        return make_error(ErrorCode::InvalidArgument, bad);
+    }
+    return std::pair{render::Highlights::Cube, static_cast<std::uint32_t>(size)};
+}
+
+Result<scene::Projector> parse_projector(const std::string& text) {
+    const bool spot = text.rfind("spot:", 0) == 0;
+    const bool omni = text.rfind("omni:", 0) == 0;
+    const std::string bad = "--projector " + text + ": expected " +
+                            (omni ? std::string("omni:FILE,X,Y,Z[,INTENSITY]")
+                                  : spot ? std::string("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY]")
+                                         : std::string("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY] "
+                                                       "or omni:FILE,X,Y,Z[,INTENSITY]"));
+    if (!spot && !omni) {
+        return make_error(ErrorCode::InvalidArgument, bad);
+    }
+    // Items after the file, taken from the end: a file name may hold commas.
+    std::vector<std::string> items;
+    std::stringstream in(text.substr(5));
+    for (std::string item; std::getline(in, item, ',');) {
+        items.push_back(item);
+    }
+    if (!text.empty() && text.back() == ',') {
+        items.emplace_back();
+    }
+    auto is_number = [](const std::string& item) {
+        char* end = nullptr;
+        const float v = std::strtof(item.c_str(), &end);
+        return !item.empty() && *end == '\0' && std::isfinite(v);
+    };
+    const std::size_t numbers = spot ? 7 : 3;
+    // With one more number than needed at the end, the last is the intensity.
+    std::size_t count = numbers;
+    if (items.size() >= numbers + 2 && is_number(items[items.size() - numbers - 1])) {
+        bool all = true;
+        for (std::size_t i = items.size() - numbers - 1; i < items.size(); ++i) {
+            all = all && is_number(items[i]);
+        }
+        count = all ? numbers + 1 : numbers;
+    }
+    if (items.size() < count + 1) {
+        return make_error(ErrorCode::InvalidArgument, bad);
+    }
+    std::vector<float> v;
+    for (std::size_t i = items.size() - count; i < items.size(); ++i) {
+        if (!is_number(items[i])) {
+            return make_error(ErrorCode::InvalidArgument,
+                              bad + " (\"" + items[i] + "\" is not a finite number)");
+        }
+        v.push_back(std::strtof(items[i].c_str(), nullptr));
+    }
+    scene::Projector p;
+    p.kind = spot ? scene::ProjectorKind::Spot : scene::ProjectorKind::Omni;
+    for (std::size_t i = 0; i + count < items.size(); ++i) {
+        p.file += (i ? "," : "") + items[i];
+    }
+    if (p.file.empty()) {
+        return make_error(ErrorCode::InvalidArgument, bad + " (no FILE)");
+    }
+    p.position = {v[0], v[1], v[2]};
+    if (spot) {
+        p.target = {v[3], v[4], v[5]};
+        p.fov_deg = v[6];
+        if (glm::length(p.target - p.position) < 1e-6f) {
+            return make_error(ErrorCode::InvalidArgument, bad + " (the target is the eye)");
+        }
+        if (!(p.fov_deg > 0.0f && p.fov_deg < 179.0f)) {
+            return make_error(ErrorCode::InvalidArgument,
+                              bad + " (FOV_DEG must be between 0 and 179 degrees)");
+        }
+    }
+    if (count > numbers) {
+        p.intensity = v.back();
+        if (!(p.intensity > 0.0f)) {
+            return make_error(ErrorCode::InvalidArgument, bad + " (INTENSITY must be above 0)");
+        }
+    }
+    return p;
 }
 
 Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
@@ -78,6 +177,35 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
             "--env-method " + o.env_method + ": cube, sphere, paraboloid, dynamic or traced");
     }
     plan.trace_samples = o.trace_samples;
+    auto highlights = parse_highlights(o.highlights);
+    TEXEL_TRY(highlights);
+    plan.highlights = highlights->first;
+    plan.highlight_size = highlights->second;
+    scene::Wrap wrap = scene::Wrap::ClampToBorder;
+    if (o.projector_wrap == "edge") {
+        wrap = scene::Wrap::ClampToEdge;
+    } else if (o.projector_wrap == "repeat") {
+        wrap = scene::Wrap::Repeat;
+    } else if (o.projector_wrap == "mirror") {
+        wrap = scene::Wrap::MirroredRepeat;
+    } else if (o.projector_wrap != "border") {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--projector-wrap " + o.projector_wrap + ": border, edge, repeat or mirror");
+    }
+    for (const std::string& text : o.projectors) {
+        auto p = parse_projector(text);
+        TEXEL_TRY(p);
+        for (const scene::Projector& other : plan.projectors) {
+            if (other.kind == p->kind) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  "--projector " + text + ": a second " +
+                                      (p->kind == scene::ProjectorKind::Spot ? "spot" : "omni") +
+                                      " projector (one of each kind)");
+            }
+        }
+        p->wrap = wrap;
+        plan.projectors.push_back(*p);
+    }
     if (o.trace_samples != 1 && !plan.traced) {
         return make_error(ErrorCode::InvalidArgument, "--trace-samples needs --env-method traced");
     }
@@ -112,7 +240,11 @@ std::string environment_scene_key(const RenderOptions& o) {
         << o.environment_intensity << '\n'
         << o.material << '\n'
         << o.chrome.value_or(-1.0f) << '\n'
-        << o.env_proxy;
+        << o.env_proxy << '\n'
+        << o.projector_wrap;
+    for (const std::string& p : o.projectors) {
+        key << '\n' << p;
+    }
     return key.str();
 }
 
@@ -149,6 +281,30 @@ Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
         }
         scene.environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*env));
     }
+    for (const scene::Projector& spec : plan.projectors) {
+        scene::Projector p = spec;
+        if (p.kind == scene::ProjectorKind::Spot) {
+            auto tex = image::load_texture(p.file, image::TextureUsage::Color, 16384);
+            if (!tex.ok()) {
+                return make_error(tex.error().code, "--projector " + tex.error().message);
+            }
+            p.image = std::move(tex->pixels);
+            p.format = tex->format;
+        } else {
+            auto env = image::load_environment(p.file);
+            if (!env.ok()) {
+                return make_error(env.error().code, "--projector " + env.error().message);
+            }
+            if (const std::string report = env->sanitise_report(); !report.empty()) {
+                log::warn(report);
+            }
+            p.cube = std::make_shared<const image::EnvironmentImage>(std::move(*env));
+        }
+        if (p.file.rfind("builtin:", 0) != 0) {
+            scene.source_files.emplace_back(p.file);
+        }
+        scene.projectors.push_back(std::move(p));
+    }
     scene.environment.face_size = plan.face_size;
     scene.environment.rotation_deg = plan.rotation_deg;
     scene.environment.intensity = plan.intensity;
@@ -159,6 +315,8 @@ void apply_environment_settings(const EnvironmentPlan& plan, render::RenderSetti
     settings.env_method = plan.method;
     settings.background_environment = plan.background;
     settings.seamless_cube = plan.seamless;
+    settings.highlights = plan.highlights;
+    settings.highlight_size = plan.highlight_size;
     const std::filesystem::path cache_dir = settings.ibl.cache_dir;
     settings.ibl = plan.ibl;
     settings.ibl.cache_dir = cache_dir;

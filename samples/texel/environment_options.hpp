@@ -6,6 +6,8 @@
 
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/result.hpp"
 #include "render/renderer.hpp"
@@ -27,12 +29,20 @@ struct EnvironmentPlan {
     std::uint32_t trace_samples = 1;
     std::optional<scene::Bounds> proxy;
     render::IblSettings ibl;  // cache_dir set by the job runner
+    render::Highlights highlights = render::Highlights::Direct;
+    std::uint32_t highlight_size = 128;
+    std::vector<scene::Projector> projectors;  // images not loaded yet
 };
 
 // Usage errors name the option.
 Result<EnvironmentPlan> plan_environment(const RenderOptions& o);
 // "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ" with min < max on every axis.
 Result<scene::Bounds> parse_env_proxy(const std::string& text);
+// "direct" | "cube" | "cube:SIZE" (SIZE 1..4096).
+Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std::string& text);
+// "spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY]" | "omni:FILE,X,Y,Z[,INTENSITY]": the
+// projector without its image (FILE may hold commas: the numbers are taken from the end).
+Result<scene::Projector> parse_projector(const std::string& text);
 // The key of everything the plan changes in a loaded scene (scene cache).
 std::string environment_scene_key(const RenderOptions& o);
 

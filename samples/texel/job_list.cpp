@@ -120,6 +120,21 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.env_method);
         } else if (key == "env-proxy") {
             s = text(o.env_proxy);
+        } else if (key == "highlights") {
+            s = text(o.highlights);
+        } else if (key == "projector-wrap") {
+            s = text(o.projector_wrap);
+        } else if (key == "projector") {
+            // One projector, or a list of them.
+            const std::vector<nlohmann::json> items =
+                value.is_array() ? value.get<std::vector<nlohmann::json>>()
+                                 : std::vector<nlohmann::json>{value};
+            for (const nlohmann::json& item : items) {
+                if (!item.is_string()) {
+                    return bad(key, "a projector string or a list of them");
+                }
+                o.projectors.push_back(item.get<std::string>());
+            }
         } else if (key == "tess-pixels") {
             s = number(o.tess_pixels);
         } else if (key == "tess-max-level") {

@@ -218,8 +218,12 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     job.ref = *ref;
     *code = kExitUsage;
     if (has_output) {
-        TEXEL_TRY(check_output_path(
-            o.output, {{job.ref.file, "the scene file"}, {o.texture, "the --texture file"}}));
+        std::vector<std::pair<std::filesystem::path, std::string>> inputs = {
+            {job.ref.file, "the scene file"}, {o.texture, "the --texture file"}};
+        for (const scene::Projector& p : job.env.projectors) {
+            inputs.emplace_back(p.file, "the --projector file");
+        }
+        TEXEL_TRY(check_output_path(o.output, inputs));
     }
     return job;
 }

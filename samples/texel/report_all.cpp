@@ -9,6 +9,7 @@
 #include "core/timer.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_environment.hpp"
+#include "texel/report_highlights.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
@@ -218,6 +219,24 @@ std::string ibl_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string highlights_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>Highlights from a light cube map (<code>--highlights cube:SIZE</code>) against the "
+         "per-light evaluation they replace (<code>--highlights direct</code>), linear HDR, over "
+         "the sphere's pixels, four coloured directional lights. The map's lobe is exact only "
+         "for lights in the plane of the normal and the view and for one exponent or roughness "
+         "per map; sharp lobes need big maps. Then the time of both as the number of lights "
+         "grows: the loop's cost grows with it, the lookups' does not, and the bake "
+         "(bake_ms, once per light set) grows with lights times texels.</p>\n";
+    h << "<p><img src=\"highlights/highlights.png\" alt=\"error against cube size\"> "
+         "<img src=\"highlights/highlights_time.png\" alt=\"time against lights\"></p>\n";
+    h << html_table(read_csv(dir / "highlights" / "highlights_error.csv"));
+    h << html_table(read_csv(dir / "highlights" / "highlights_time.csv"));
+    h << "<p>CSV: <a href=\"highlights/highlights_error.csv\">highlights_error.csv</a>, "
+         "<a href=\"highlights/highlights_time.csv\">highlights_time.csv</a>.</p>\n";
+    return h.str();
+}
+
 struct Report {
     const char* name;
     const char* title;
@@ -268,6 +287,14 @@ std::vector<Report> reports() {
              return report_ibl(dir, {o.quick, o.validate, o.device});
          },
          ibl_section},
+        {"highlights", "Highlights from a light cube map against direct evaluation",
+         [](const fs::path& dir, const ReportAllOptions& o) {
+             HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};
+             h.validate = o.validate;
+             h.device = o.device;
+             return report_highlights(dir, h);
+         },
+         highlights_section},
         {"stability", "Stiff and extreme cases",
          [](const fs::path& dir, const ReportAllOptions& o) {
              return report_stability(dir, {o.validate, o.device});

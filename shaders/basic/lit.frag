@@ -16,6 +16,9 @@
 #ifdef HAVE_IBL
 #include <ibl.glsl>
 #endif
+#if defined(HAVE_HIGHLIGHT_CUBE) || defined(HAVE_SPOT_PROJECTOR) || defined(HAVE_OMNI_PROJECTOR)
+#include <projectors.glsl>
+#endif
 #ifdef HAVE_ENVIRONMENT
 #include <environment.glsl>
 // The map the mirror direction is looked up in (set 2): a cube (ENV_CUBE, ENV_PROXY: with
@@ -150,6 +153,45 @@ vec3 environment_reflection(vec3 n) {
 }
 #endif
 
+#ifndef HAVE_PBR
+// Lambert diffuse and normalised Blinn-Phong specular for one light (the normalisation
+// keeps the highlight's energy roughly constant across exponents).
+vec3 shade_blinn_phong(vec3 base, vec3 n, vec3 v, vec3 l, vec3 radiance, float shininess) {
+    vec3 h = safe_normalize(l + v, n);
+    float n_dot_l = max(dot(n, l), 0.0);
+    float spec = n_dot_l > 0.0 ? (shininess + 8.0) / 8.0 * pow(max(dot(n, h), 0.0), shininess) : 0.0;
+    return base * radiance * n_dot_l + radiance * material.specular * spec * n_dot_l;
+}
+#endif
+
+// The lights that are not in the frame's list, each shaded by `SHADE(l, radiance)`.
+#if defined(HAVE_SPOT_PROJECTOR) && defined(HAVE_OMNI_PROJECTOR)
+#define PROJECTOR_LIGHTS(SHADE)                                               \
+    {                                                                         \
+        vec3 pl;                                                              \
+        vec3 pr = spot_projector_radiance(v_world, pl);                       \
+        color += SHADE(pl, pr);                                               \
+        pr = omni_projector_radiance(v_world, pl);                            \
+        color += SHADE(pl, pr);                                               \
+    }
+#elif defined(HAVE_SPOT_PROJECTOR)
+#define PROJECTOR_LIGHTS(SHADE)                                               \
+    {                                                                         \
+        vec3 pl;                                                              \
+        vec3 pr = spot_projector_radiance(v_world, pl);                       \
+        color += SHADE(pl, pr);                                               \
+    }
+#elif defined(HAVE_OMNI_PROJECTOR)
+#define PROJECTOR_LIGHTS(SHADE)                                               \
+    {                                                                         \
+        vec3 pl;                                                              \
+        vec3 pr = omni_projector_radiance(v_world, pl);                       \
+        color += SHADE(pl, pr);                                               \
+    }
+#else
+#define PROJECTOR_LIGHTS(SHADE)
+#endif
+
 void main() {
     g_uv = v_uv;
 #ifdef HAVE_HEIGHT
@@ -263,6 +305,11 @@ void main() {
     occlusion = 1.0 + material.occlusion_strength * (sample_slot(occlusion_texture, kSlotOcclusion, OCCLUSION_FILTER).r - 1.0);
 #endif
     int light_count = min(frame.light_count.x, kMaxLights);
+#ifdef LIGHT_SHADOW
+#define SHADOWED(l, radiance) ((radiance) * LIGHT_SHADOW(l))
+#else
+#define SHADOWED(l, radiance) (radiance)
+#endif
 #ifdef HAVE_PBR
     float metallic = material.metallic;
     float roughness = material.roughness;
@@ -290,33 +337,50 @@ void main() {
     // reach.
     vec3 color = frame.ambient.rgb * occlusion * (base.rgb * (1.0 - m) + mix(vec3(0.04), base.rgb, m));
 #endif
+#define SHADE_LIGHT(l, radiance) shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, SHADOWED(l, radiance))
+#ifdef HAVE_HIGHLIGHT_CUBE
+    // The light cube maps instead of the loop (scene/highlight_cube.hpp): the lobe's map by
+    // the reflected view vector, N.L, Fresnel and visibility at the lobe's peak, where
+    // N.L = N.R = N.V and H = N; Lambert irradiance by the normal. The map's lobe has the
+    // material's roughness factor (a texture's roughness does not change it).
+    {
+        float n_dot_v = max(dot(n, v), 1e-4);
+        float alpha = clamp(roughness, 0.045, 1.0);
+        alpha *= alpha;
+        vec3 f = schlick_fresnel(mix(vec3(0.04), base.rgb, m), n_dot_v);
+        vec3 lobes = texture(highlight_specular, reflect(-v, n)).rgb;
+        vec3 irradiance = texture(highlight_diffuse, n).rgb;
+        color += lobes * f * smith_visibility(n_dot_v, n_dot_v, alpha) * n_dot_v +
+                 irradiance * (1.0 - f) * (1.0 - m) * base.rgb / kPi;
+    }
+#else
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
-#ifdef LIGHT_SHADOW
-        radiance *= LIGHT_SHADOW(l);
-#endif
-        color += shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, radiance);
+        color += SHADE_LIGHT(l, radiance);
     }
+#endif
+    PROJECTOR_LIGHTS(SHADE_LIGHT)
 #else
     vec3 color = base.rgb * frame.ambient.rgb * occlusion;
     float shininess = material.shininess;
 #ifdef HAVE_TOKSVIG
     shininess = toksvig_length * shininess / (toksvig_length + shininess * (1.0 - toksvig_length));
 #endif
-    // Normalised Blinn-Phong keeps highlight energy roughly constant across exponents.
-    float normalisation = (shininess + 8.0) / 8.0;
+#define SHADE_LIGHT(l, radiance) shade_blinn_phong(base.rgb, n, v, l, SHADOWED(l, radiance), shininess)
+#ifdef HAVE_HIGHLIGHT_CUBE
+    // The light cube maps instead of the loop: N.L of the lobe's peak is N.R = N.V. The
+    // map's lobe has the material's exponent (Toksvig's widening does not change it).
+    color += base.rgb * texture(highlight_diffuse, n).rgb +
+             material.specular * texture(highlight_specular, reflect(-v, n)).rgb * max(dot(n, v), 0.0);
+#else
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
-#ifdef LIGHT_SHADOW
-        radiance *= LIGHT_SHADOW(l);
-#endif
-        vec3 h = safe_normalize(l + v, n);
-        float n_dot_l = max(dot(n, l), 0.0);
-        float spec = n_dot_l > 0.0 ? normalisation * pow(max(dot(n, h), 0.0), shininess) : 0.0;
-        color += base.rgb * radiance * n_dot_l + radiance * material.specular * spec * n_dot_l;
+        color += SHADE_LIGHT(l, radiance);
     }
+#endif
+    PROJECTOR_LIGHTS(SHADE_LIGHT)
 #endif
 #ifdef HAVE_ENVIRONMENT
     color = mix(color, environment_reflection(n), material.chrome);

@@ -3,7 +3,7 @@
 #ifndef TEXEL_FRAME_GLSL
 #define TEXEL_FRAME_GLSL
 
-const int kMaxLights = 16;
+const int kMaxLights = 64;
 const int kLightDirectional = 0;
 const int kLightPoint = 1;
 const int kLightSpot = 2;
@@ -27,6 +27,9 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     vec4 proxy_max;
     vec4 capture;         // xyz: where the static cube was captured
     vec4 extent;          // xy: the view's size in pixels
+    mat4 projector_view_proj;  // the slide projector: world -> its clip space
+    vec4 projector_position;   // xyz, w = intensity
+    vec4 omni_position;        // the omni projector: xyz, w = intensity
 } frame;
 
 // The unit direction of the view ray through a fragment (any projection: from the points

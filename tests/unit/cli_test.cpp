@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "texel/cli_options.hpp"
+#include "texel/environment_options.hpp"
 #include "texel/jobs.hpp"
 
 namespace texel::cli {
@@ -248,3 +249,63 @@ TEST(CliJobs, EnvironmentKeysMapToTheirOptions) {
 
 }  // namespace
 }  // namespace texel::cli
+
+TEST(CliOptions, HighlightsParseTheirModeAndSize) {
+    using texel::render::Highlights;
+    auto d = texel::cli::parse_highlights("direct");
+    ASSERT_TRUE(d.ok());
+    EXPECT_EQ(d->first, Highlights::Direct);
+    auto c = texel::cli::parse_highlights("cube");
+    ASSERT_TRUE(c.ok());
+    EXPECT_EQ(c->first, Highlights::Cube);
+    EXPECT_EQ(c->second, 128u);
+    auto s = texel::cli::parse_highlights("cube:512");
+    ASSERT_TRUE(s.ok());
+    EXPECT_EQ(s->second, 512u);
+    for (const char* bad : {"cube:0", "cube:", "cube:4097", "cube:-3", "cube:1e3", "cubes", ""}) {
+        auto r = texel::cli::parse_highlights(bad);
+        ASSERT_FALSE(r.ok()) << bad;
+        EXPECT_NE(r.error().message.find("--highlights"), std::string::npos);
+    }
+}
+
+TEST(CliOptions, ProjectorsParseFromTheEndSoFileNamesMayHoldCommas) {
+    auto spot = texel::cli::parse_projector("spot:slides/a,b.png,0,1,2,0,0,-2,40");
+    ASSERT_TRUE(spot.ok()) << spot.error().message;
+    EXPECT_EQ(spot->kind, texel::scene::ProjectorKind::Spot);
+    EXPECT_EQ(spot->file, "slides/a,b.png");
+    EXPECT_EQ(spot->position, glm::vec3(0, 1, 2));
+    EXPECT_EQ(spot->target, glm::vec3(0, 0, -2));
+    EXPECT_EQ(spot->fov_deg, 40.0f);
+    EXPECT_EQ(spot->intensity, 0.0f);
+    auto bright = texel::cli::parse_projector("spot:s.png,0,1,2,0,0,-2,40,9");
+    ASSERT_TRUE(bright.ok());
+    EXPECT_EQ(bright->intensity, 9.0f);
+    auto omni = texel::cli::parse_projector("omni:builtin:faces,0,0.5,0");
+    ASSERT_TRUE(omni.ok());
+    EXPECT_EQ(omni->kind, texel::scene::ProjectorKind::Omni);
+    EXPECT_EQ(omni->file, "builtin:faces");
+    EXPECT_EQ(omni->position, glm::vec3(0, 0.5, 0));
+    for (const char* bad :
+         {"spot:s.png,0,0,0,0,0,-1", "spot:s.png,0,0,0,0,0,0,40", "spot:s.png,0,0,0,0,0,-1,0",
+          "spot:s.png,0,0,0,0,0,-1,180", "omni:,1,2,3", "omni:c.hdr,1,2,nan", "omni:c.hdr,1,2,3,-1",
+          "disco:c.hdr,1,2,3", "spot:1,2,3,4,5,6,7"}) {
+        auto r = texel::cli::parse_projector(bad);
+        ASSERT_FALSE(r.ok()) << bad;
+        EXPECT_NE(r.error().message.find("--projector"), std::string::npos);
+    }
+}
+
+TEST(CliOptions, OneProjectorOfEachKind) {
+    texel::cli::RenderOptions o;
+    o.projectors = {"omni:a.hdr,0,0,0", "omni:b.hdr,1,1,1"};
+    auto plan = texel::cli::plan_environment(o);
+    ASSERT_FALSE(plan.ok());
+    EXPECT_NE(plan.error().message.find("one of each kind"), std::string::npos);
+    o.projectors = {"omni:a.hdr,0,0,0", "spot:b.png,0,0,1,0,0,0,30"};
+    o.projector_wrap = "repeat";
+    auto two = texel::cli::plan_environment(o);
+    ASSERT_TRUE(two.ok()) << two.error().message;
+    ASSERT_EQ(two->projectors.size(), 2u);
+    EXPECT_EQ(two->projectors[1].wrap, texel::scene::Wrap::Repeat);
+}
