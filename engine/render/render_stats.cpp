@@ -88,7 +88,7 @@ void print_stats(std::FILE* out, const RenderStats& s) {
         std::fprintf(out, "prefilter: %s\n", s.prefilter.c_str());
     }
     for (const std::string& line : s.light_maps) {
-        std::fprintf(out, "lights: %s\n", line.c_str());
+        std::fprintf(out, "light maps: %s\n", line.c_str());
     }
     for (const std::string& line : s.ibl) {
         std::fprintf(out, "ibl: %s\n", line.c_str());

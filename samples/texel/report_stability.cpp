@@ -603,6 +603,9 @@ std::vector<StabilityCase> make_cases() {
     for (StabilityCase& e : ibl_stability_cases()) {
         c.push_back(std::move(e));
     }
+    for (StabilityCase& e : highlight_stability_cases()) {
+        c.push_back(std::move(e));
+    }
     return c;
 }
 

@@ -63,6 +63,8 @@ std::vector<StabilityCase> environment_stability_cases();
 std::vector<StabilityCase> surface_stability_cases();
 // The image-based-lighting cases (stability_ibl.cpp), part of stability_cases().
 std::vector<StabilityCase> ibl_stability_cases();
+// The light-cube-map and projector cases (stability_highlights.cpp), part of stability_cases().
+std::vector<StabilityCase> highlight_stability_cases();
 
 struct StabilityOutcome {
     const StabilityCase* c = nullptr;

@@ -237,3 +237,71 @@ TEST_F(Cli, IblIsPrefilteredOnceThenCachedAndCanBeTurnedOff) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// A 32x24 PNG slide (a gradient), written beside the test's folder.
+std::string write_slide(const fs::path& path) {
+    image::Image img(32, 24, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 24; ++y) {
+        for (std::uint32_t x = 0; x < 32; ++x) {
+            img.set(x, y, 0, x / 31.0f);
+            img.set(x, y, 1, y / 23.0f);
+            img.set(x, y, 2, 0.5f);
+            img.set(x, y, 3, 1.0f);
+        }
+    }
+    EXPECT_TRUE(image::save_image(path, img).ok());
+    return path.string();
+}
+
+TEST_F(Cli, ProjectorsAndLightCubesRenderFromTheCommandLine) {
+    const std::string slide = write_slide(m_dir / ".." / "slide.png");
+    const std::string cross = write_cross(m_dir / ".." / "omni_cross.exr");
+    const ProcessResult r = texel({"render", "builtin:stage", "--size", "64x64", "--projector",
+                                   "spot:" + slide + ",0,0.2,1.5,0,0.2,-2,40", "--projector",
+                                   "omni:" + cross + ",0,0.25,0,2", "--highlights", "cube:32",
+                                   "--stats", "-o", out("stage.png")});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out("stage.png")));
+    EXPECT_NE(r.out.find("light maps: spot projector"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("light maps: omni projector"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("HIGHLIGHT_CUBE"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("SPOT_PROJECTOR"), std::string::npos) << r.out;
+    // On a glTF scene with metallic-roughness materials and image-based lighting.
+    const std::string gltf = write_scene(m_dir / "..", "metallic_roughness").string();
+    const ProcessResult g = texel({"render", gltf, "--size", "64x64", "--highlights", "cube",
+                                   "--projector", "omni:builtin:faces,0,1,1", "-o", out("gltf.png")});
+    EXPECT_EQ(g.exit_code, 0) << g.err;
+    // Left out where nothing needs it: no set-4 variant without the options.
+    const ProcessResult plain = texel({"render", "builtin:stage", "--size", "32x32", "--stats", "-o", out("plain.png")});
+    EXPECT_EQ(plain.exit_code, 0) << plain.err;
+    EXPECT_EQ(plain.out.find("PROJECTOR"), std::string::npos) << plain.out;
+    EXPECT_EQ(plain.out.find("HIGHLIGHT_CUBE"), std::string::npos) << plain.out;
+    EXPECT_EQ(plain.out.find("light maps: "), std::string::npos) << plain.out;
+}
+
+TEST_F(Cli, BadProjectorsAndHighlightsAreRefusedNamingTheOption) {
+    const std::string slide = write_slide(m_dir / ".." / "slide_bad.png");
+    expect_failure({"render", "builtin:stage", "--projector", "spot:" + out("missing.png") + ",0,0,1,0,0,0,40",
+                    "-o", out("a.png")},
+                   "missing.png", 1);
+    expect_failure({"render", "builtin:stage", "--projector", "omni:" + out("missing.hdr") + ",0,0,0",
+                    "-o", out("a.png")},
+                   "missing.hdr", 1);
+    expect_failure({"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1", "-o", out("a.png")},
+                   "--projector", 2);
+    expect_failure({"render", "builtin:stage", "--projector", "omni:builtin:faces,0,0,0", "--projector",
+                    "omni:builtin:sky,0,1,0", "-o", out("a.png")},
+                   "one of each kind", 2);
+    expect_failure({"render", "builtin:stage", "--highlights", "cube:0", "-o", out("a.png")}, "--highlights", 2);
+    expect_failure({"render", "builtin:stage", "--projector-wrap", "wrap", "-o", out("a.png")},
+                   "--projector-wrap", 2);
+    // The slide is an input: -o naming it is refused and it is left as it was.
+    expect_failure({"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1,0,0,0,40", "-o", slide},
+                   "--projector", 2);
+}
+
+}  // namespace
+}  // namespace texel::test
