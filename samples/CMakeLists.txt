@@ -31,6 +31,7 @@ texel_add_sample(minification minification/main.cpp)
 texel_add_sample(environment-mapping environment_mapping/main.cpp)
 texel_add_sample(orange orange/main.cpp)
 texel_add_sample(image-based-lighting image_based_lighting/main.cpp)
+texel_add_sample(cube-map-uses cube_map_uses/main.cpp)
 
 install(TARGETS texel two-part-mapping magnification wrap-modes minification environment-mapping orange image-based-lighting
-        RUNTIME DESTINATION bin)
+        cube-map-uses RUNTIME DESTINATION bin)

@@ -79,7 +79,7 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>"
   TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
 add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification wrap-modes minification
-                 environment-mapping orange image-based-lighting texel_shaders)
+                 environment-mapping orange image-based-lighting cube-map-uses texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)
 

@@ -461,7 +461,8 @@ TEST_P(SampleGolden, UsageErrorsExitTwoAndHelpZero) {
 
 INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden,
                          ::testing::Values("magnification", "wrap-modes", "minification",
-                                           "environment-mapping", "orange", "image-based-lighting"),
+                                           "environment-mapping", "orange", "image-based-lighting",
+                                           "cube-map-uses"),
                          [](const auto& param_info) {
                              std::string n = param_info.param;
                              std::replace(n.begin(), n.end(), '-', '_');
