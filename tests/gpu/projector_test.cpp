@@ -4,6 +4,7 @@
 // cube map against the per-light evaluation they replace.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -221,6 +222,63 @@ TEST_F(ProjectorTest, OmniFacesLandOnTheirWallsTheRightWayRound) {
             << ": " << agree << " of " << checked << " pixels as the cube says";
         EXPECT_GT(on_face, 200u) << "face " << f;
     }
+}
+
+TEST_F(ProjectorTest, ProjectorsFollowTheLightingModel) {
+    // A white cube of 1x1 faces: the omni projector is then a plain point light of
+    // intensity 1, and the back wall's centre (Lambert, albedo 0.8, no ambient) shows
+    // 0.8 / d^2 at N.L = 1, and 0.8 cos(theta) / d^2 off-axis.
+    std::array<image::Image, 6> faces;
+    for (image::Image& f : faces) {
+        f = image::Image(1, 1, 4, image::PixelType::F32);
+        for (std::uint32_t c = 0; c < 4; ++c) {
+            f.set(0, 0, c, 1.0f);
+        }
+    }
+    auto white = image::environment_from_faces(faces, image::EnvironmentLayout::Faces, "white");
+    ASSERT_TRUE(white.ok());
+    const auto cube = std::make_shared<const image::EnvironmentImage>(std::move(*white));
+    scene::Camera cam = stage().camera;
+    cam.pose = {{0.0f, 0.25f, 1.5f}, {0.0f, 0.25f, -2.0f}, {0.0f, 1.0f, 0.0f}};
+    cam.fov_y_deg = 30.0f;
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 33;
+    settings.camera = cam;
+    for (float d : {1.0f, 2.0f, 3.0f}) {
+        for (const bool off_axis : {false, true}) {
+            scene::Scene s = stage();
+            s.ambient = glm::vec3(0.0f);
+            scene::Projector omni;
+            omni.kind = scene::ProjectorKind::Omni;
+            omni.file = "white";
+            omni.cube = cube;
+            // Off-axis: moved sideways by d, so the light arrives at 45 degrees from sqrt(2) d.
+            omni.position = {off_axis ? d : 0.0f, 0.25f, scene::kRoomMin.z + d};
+            s.projectors.push_back(omni);
+            auto r = m_renderer->render(s, settings);
+            ASSERT_TRUE(r.ok()) << r.error().message;
+            const double got = r->hdr.get(16, 16, 1);
+            const double dist2 = off_axis ? 2.0 * d * d : d * d;
+            const double expected = 0.8 * (off_axis ? std::sqrt(0.5) : 1.0) / dist2;
+            EXPECT_NEAR(got, expected, 0.01 * expected) << "d " << d << (off_axis ? " off-axis" : "");
+        }
+    }
+    // The slide projector's default intensity: a surface facing it at the target receives
+    // the slide's colour as irradiance (white here: 0.8 after the albedo).
+    scene::Scene s = stage();
+    s.ambient = glm::vec3(0.0f);
+    image::Image white_slide(8, 8, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 8; ++y) {
+        for (std::uint32_t x = 0; x < 8; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                white_slide.set(x, y, c, 1.0f);
+            }
+        }
+    }
+    s.projectors.push_back(spot({white_slide, {}}, {0.0f, 0.25f, 0.5f}, {0.0f, 0.25f, -2.0f}, 30.0f));
+    auto r = m_renderer->render(s, settings);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_NEAR(r->hdr.get(16, 16, 1), 0.8, 0.008);
 }
 
 // The HDR error of a render against another over the pixels where either is lit above
