@@ -217,10 +217,11 @@ TEST_F(ProjectorTest, OmniFacesLandOnTheirWallsTheRightWayRound) {
             }
         }
         ASSERT_GT(checked, 500u) << "face " << f;
-        EXPECT_GE(static_cast<double>(agree) / checked, 0.97)
+        EXPECT_GE(static_cast<double>(agree) / checked, 0.995)
             << "face " << image::environment_layout_name(image::EnvironmentLayout::Faces) << " " << f
             << ": " << agree << " of " << checked << " pixels as the cube says";
         EXPECT_GT(on_face, 200u) << "face " << f;
+        std::printf("omni face %u: %u of %u pixels as the cube says\n", f, agree, checked);
     }
 }
 
