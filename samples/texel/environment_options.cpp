@@ -41,7 +41,7 @@ Result<scene::Bounds> parse_env_proxy(const std::string& text) {
 }
 
 Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std::string& text) {
-    const std::string bad = "--highlights " + text + ": expected direct, cube or cube:SIZE (1..4096)";
+    const std::string bad = "--highlights " + text + ": expected direct, cube or cube:SIZE (1..1024)";
     if (text == "direct") {
         return std::pair{render::Highlights::Direct, 128u};
     }
@@ -57,7 +57,7 @@ Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std:
         return make_error(ErrorCode::InvalidArgument, bad);
     }
     const unsigned long size = std::stoul(digits);
-    if (size < 1 || size > 4096) {
+    if (size < 1 || size > 1024) {
         return make_error(ErrorCode::InvalidArgument, bad);
     }
     return std::pair{render::Highlights::Cube, static_cast<std::uint32_t>(size)};

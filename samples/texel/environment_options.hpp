@@ -38,7 +38,8 @@ struct EnvironmentPlan {
 Result<EnvironmentPlan> plan_environment(const RenderOptions& o);
 // "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ" with min < max on every axis.
 Result<scene::Bounds> parse_env_proxy(const std::string& text);
-// "direct" | "cube" | "cube:SIZE" (SIZE 1..4096).
+// "direct" | "cube" | "cube:SIZE" (SIZE 1..1024: a 1024^2 RGBA32F map is 96 MiB, and its
+// bake costs lights x 6 x SIZE^2 lobe evaluations, twice).
 Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std::string& text);
 // "spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY]" | "omni:FILE,X,Y,Z[,INTENSITY]": the
 // projector without its image (FILE may hold commas: the numbers are taken from the end).

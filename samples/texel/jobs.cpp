@@ -191,6 +191,19 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto env = plan_environment(o);
     TEXEL_TRY(env);
     job.env = *env;
+    if (job.env.highlights == render::Highlights::Cube) {
+        // The specular map's RGBA32F faces on the CPU, in the staging buffer and on the
+        // device (the irradiance map is at most 32^2).
+        const std::uint64_t side = job.env.highlight_size;
+        const std::uint64_t cube_bytes = 3ull * 6ull * side * side * 16ull;
+        if (target_bytes + cube_bytes > job.max_memory) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "--highlights " + o.highlights + ": the light cube map needs " +
+                                  format_bytes(cube_bytes) + ", which with the render targets' " +
+                                  format_bytes(target_bytes) + " exceeds the memory budget of " +
+                                  format_bytes(job.max_memory));
+        }
+    }
     auto surface = plan_surface(o);
     TEXEL_TRY(surface);
     job.surface = *surface;

@@ -200,10 +200,11 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 6 of 6: stability"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 7 of 7: stability"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
     for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
-                           "id=\"surface\"", "id=\"ibl\"", "id=\"stability\""}) {
+                           "id=\"surface\"", "id=\"ibl\"", "id=\"highlights\"",
+                           "id=\"stability\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     // Every image and table the page links to is in the folder.
@@ -220,14 +221,15 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
             EXPECT_TRUE(fs::exists(out("all") + "/" + link)) << link;
         }
     }
-    EXPECT_GE(images, 6u + 2u * 12u);  // six plots, each texture's reference and settings
+    EXPECT_GE(images, 8u + 2u * 12u);  // eight plots, each texture's reference and settings
     // Every CSV parses into rows as wide as its header.
     for (const char* csv :
          {"filtering/filtering.csv", "filtering/filtering_memory.csv",
           "uv-distortion/uv_distortion.csv", "stability/stability.csv",
           "environment/environment_methods.csv", "environment/environment_parallax.csv",
           "environment/environment_seams.csv", "surface/surface.csv", "ibl/ibl_roughness.csv",
-          "ibl/ibl_samples.csv", "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv"}) {
+          "ibl/ibl_samples.csv", "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv",
+          "highlights/highlights_error.csv", "highlights/highlights_time.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {

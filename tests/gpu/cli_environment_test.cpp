@@ -296,6 +296,9 @@ TEST_F(Cli, BadProjectorsAndHighlightsAreRefusedNamingTheOption) {
                     "omni:builtin:sky,0,1,0", "-o", out("a.png")},
                    "one of each kind", 2);
     expect_failure({"render", "builtin:stage", "--highlights", "cube:0", "-o", out("a.png")}, "--highlights", 2);
+    expect_failure({"render", "builtin:stage", "--highlights", "cube:1024", "--max-memory", "64M", "-o",
+                    out("a.png")},
+                   "exceeds the memory budget", 2);
     expect_failure({"render", "builtin:stage", "--projector-wrap", "wrap", "-o", out("a.png")},
                    "--projector-wrap", 2);
     // The slide is an input: -o naming it is refused and it is left as it was.
