@@ -125,6 +125,41 @@ TEST_F(ProjectorTest, SlideFeaturesLandWhereTheProjectionMatrixSendsThem) {
     std::printf("slide projector: worst dot centre %.3f px from the projection matrix's prediction\n",
                 worst);
     expect_finite(hdr);
+
+    // Outside the slide: black with the default border wrap, the slide again with repeat.
+    // (A white slide, so repeat lights every point in front of the projector.)
+    Slide white = slide;
+    for (std::uint32_t y = 0; y < white.pixels.height(); ++y) {
+        for (std::uint32_t x = 0; x < white.pixels.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                white.pixels.set(x, y, c, 1.0f);
+            }
+        }
+    }
+    // The first corner region of the back wall well outside the frustum.
+    glm::vec3 outside(0.0f);
+    for (const glm::vec2 c : {glm::vec2(1.8f, 1.3f), glm::vec2(1.8f, -0.8f), glm::vec2(-1.8f, 1.3f)}) {
+        const glm::vec4 t = vp * glm::vec4(c, scene::kRoomMin.z, 1.0f);
+        if (std::max(std::fabs(t.x / t.w), std::fabs(t.y / t.w)) > 1.2f) {
+            outside = glm::vec3(c, scene::kRoomMin.z);
+            break;
+        }
+    }
+    const glm::vec4 q = vp * glm::vec4(outside, 1.0f);
+    ASSERT_GT(q.w, 0.0f);
+    ASSERT_GT(std::max(std::fabs(q.x / q.w), std::fabs(q.y / q.w)), 1.2f) << "inside the frustum";
+    const glm::vec2 px = project_to_pixel(s.camera, 256, 256, outside);
+    scene::Scene border = stage();
+    border.projectors.push_back(spot(white, {0.6f, 0.4f, 1.0f}, {-0.2f, 0.1f, -2.0f}, 40.0f));
+    scene::Scene repeat = border;
+    repeat.projectors[0].wrap = scene::Wrap::Repeat;
+    auto b = m_renderer->render(border, settings);
+    auto rr = m_renderer->render(repeat, settings);
+    auto dark = m_renderer->render(stage(), settings);
+    ASSERT_TRUE(b.ok() && rr.ok() && dark.ok());
+    const auto x = static_cast<std::uint32_t>(px.x), y = static_cast<std::uint32_t>(px.y);
+    EXPECT_EQ(b->hdr.get(x, y, 1), dark->hdr.get(x, y, 1)) << "border wrap lit outside the slide";
+    EXPECT_GT(rr->hdr.get(x, y, 1), dark->hdr.get(x, y, 1) + 0.05f) << "repeat wrap left it dark";
 }
 
 TEST_F(ProjectorTest, NothingIsLitBehindTheProjector) {
