@@ -297,7 +297,8 @@ struct Renderer::Impl {
     Status bind_lights(PreparedScene& p, const RenderSettings& settings, RenderStats& stats);
     // The set-4 features of a draw with `features` of `material`, and its set (baking the
     // highlight cube of the material's lobe for the current lights when not yet baked).
-    Result<std::pair<FeatureMask, VkDescriptorSet>> lights_for(PreparedScene& p, FeatureMask features,
+    Result<std::pair<FeatureMask, VkDescriptorSet>> lights_for(PreparedScene& p,
+                                                               FeatureMask features,
                                                                const scene::Material& material,
                                                                RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among

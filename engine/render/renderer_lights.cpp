@@ -15,8 +15,10 @@ namespace {
 
 std::string lobe_text(const scene::HighlightLobe& lobe) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, lobe.kind == scene::LobeKind::Ggx ? "GGX roughness %g" : "Blinn-Phong exponent %g",
-                  static_cast<double>(lobe.parameter));
+    std::snprintf(
+        buf, sizeof buf,
+        lobe.kind == scene::LobeKind::Ggx ? "GGX roughness %g" : "Blinn-Phong exponent %g",
+        static_cast<double>(lobe.parameter));
     return buf;
 }
 
@@ -28,7 +30,7 @@ VkDescriptorSetLayout Renderer::Impl::lights_layout(FeatureMask features) {
     if (!layout) {
         std::vector<vk::DescriptorBinding> bindings;
         for (const vk::DescriptorBinding& b : kLightBindings) {
-            const bool used = b.binding < 2 ? (features & kFeatureHighlightCube) != 0
+            const bool used = b.binding < 2    ? (features & kFeatureHighlightCube) != 0
                               : b.binding == 2 ? (features & kFeatureSpotProjector) != 0
                                                : (features & kFeatureOmniProjector) != 0;
             if (used) {
@@ -80,8 +82,7 @@ Status Renderer::Impl::bind_lights(PreparedScene& p, const RenderSettings& setti
         p.omni_cube = std::move(*cube);
         char buf[160];
         std::snprintf(buf, sizeof buf, "omni projector %s: %u^2 cube made in %.1f ms",
-                      omni->file.c_str(), p.omni_cube->desc().width,
-                      maps().last_timing().wall_ms);
+                      omni->file.c_str(), p.omni_cube->desc().width, maps().last_timing().wall_ms);
         stats.light_maps.push_back(buf);
         note_variants(maps(), stats);
     }

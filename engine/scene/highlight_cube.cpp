@@ -129,7 +129,9 @@ double cube_texel_solid_angle(std::uint32_t x, std::uint32_t y, std::uint32_t si
     // The solid angle of the face rectangle [-1, u] x [-1, v] at distance 1 differs from
     // that of a corner patch by atan2(u v, sqrt(u^2 + v^2 + 1)); a texel is the signed
     // sum over its four corners.
-    auto area = [](double u, double v) { return std::atan2(u * v, std::sqrt(u * u + v * v + 1.0)); };
+    auto area = [](double u, double v) {
+        return std::atan2(u * v, std::sqrt(u * u + v * v + 1.0));
+    };
     const double inv = 2.0 / size;
     const double u0 = x * inv - 1.0, u1 = (x + 1) * inv - 1.0;
     const double v0 = y * inv - 1.0, v1 = (y + 1) * inv - 1.0;
@@ -157,11 +159,13 @@ std::vector<DistantLight> distant_lights(const std::vector<Light>& lights, glm::
             if (light.type == LightType::Spot) {
                 const double cos_outer = std::cos(static_cast<double>(light.outer_cone));
                 const double scale =
-                    1.0 / std::max(std::cos(static_cast<double>(light.inner_cone)) - cos_outer, 1e-4);
-                const double t = std::clamp(
-                    (glm::dot(glm::normalize(glm::dvec3(light.direction)), d.direction) - cos_outer) *
-                        scale,
-                    0.0, 1.0);
+                    1.0 /
+                    std::max(std::cos(static_cast<double>(light.inner_cone)) - cos_outer, 1e-4);
+                const double t =
+                    std::clamp((glm::dot(glm::normalize(glm::dvec3(light.direction)), d.direction) -
+                                cos_outer) *
+                                   scale,
+                               0.0, 1.0);
                 attenuation *= t * t;
             }
             radiance *= attenuation;
@@ -176,8 +180,9 @@ std::vector<DistantLight> distant_lights(const std::vector<Light>& lights, glm::
     return out;
 }
 
-HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights, const HighlightLobe& lobe,
-                                  std::uint32_t size, std::uint32_t diffuse_size) {
+HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights,
+                                  const HighlightLobe& lobe, std::uint32_t size,
+                                  std::uint32_t diffuse_size) {
     Timer timer;
     size = std::max(size, 1u);
     diffuse_size = std::max(diffuse_size, 1u);
@@ -251,7 +256,8 @@ HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights, const
                 std::clamp(static_cast<long long>(fv) + dy, 0ll, static_cast<long long>(size) - 1));
             if (w > 0.0) {
                 add_rgb(cube.specular[cc.face], x, y,
-                        lights[i].radiance * (energy * w / omega[static_cast<std::size_t>(y) * size + x]));
+                        lights[i].radiance *
+                            (energy * w / omega[static_cast<std::size_t>(y) * size + x]));
             }
         }
     }

@@ -68,8 +68,9 @@ struct HighlightCube {
     double bake_ms = 0.0;
 };
 // size and diffuse_size at least 1.
-HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights, const HighlightLobe& lobe,
-                                  std::uint32_t size, std::uint32_t diffuse_size);
+HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights,
+                                  const HighlightLobe& lobe, std::uint32_t size,
+                                  std::uint32_t diffuse_size);
 
 // The solid angle of texel (x, y) of a size^2 cube face.
 double cube_texel_solid_angle(std::uint32_t x, std::uint32_t y, std::uint32_t size);

@@ -76,8 +76,9 @@ float Projector::resolved_intensity() const {
 }
 
 float Projector::aspect() const {
-    return image.height() > 0 ? static_cast<float>(image.width()) / static_cast<float>(image.height())
-                              : 1.0f;
+    return image.height() > 0
+               ? static_cast<float>(image.width()) / static_cast<float>(image.height())
+               : 1.0f;
 }
 
 glm::mat4 Projector::view_projection() const {

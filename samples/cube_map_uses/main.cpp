@@ -51,8 +51,10 @@ scene::Scene highlight_sphere() {
     m.shininess = 256.0f;
     s.materials.push_back(m);
     s.instances.push_back({0, 0, glm::mat4(1.0f)});
-    const glm::vec3 dirs[4] = {{0.3f, 0.5f, 1.0f}, {-0.6f, 0.2f, 0.8f}, {0.1f, -0.5f, 0.9f}, {0.7f, -0.1f, 0.6f}};
-    const glm::vec3 colours[4] = {{1.0f, 1.0f, 1.0f}, {0.3f, 0.5f, 1.0f}, {1.0f, 0.5f, 0.2f}, {0.3f, 1.0f, 0.4f}};
+    const glm::vec3 dirs[4] = {
+        {0.3f, 0.5f, 1.0f}, {-0.6f, 0.2f, 0.8f}, {0.1f, -0.5f, 0.9f}, {0.7f, -0.1f, 0.6f}};
+    const glm::vec3 colours[4] = {
+        {1.0f, 1.0f, 1.0f}, {0.3f, 0.5f, 1.0f}, {1.0f, 0.5f, 0.2f}, {0.3f, 1.0f, 0.4f}};
     s.lights.clear();
     for (int i = 0; i < 4; ++i) {
         scene::Light l;
@@ -69,7 +71,8 @@ scene::Scene highlight_sphere() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    CLI::App app{"cube-map-uses: reflection, skybox, highlights from a light cube map, projection textures"};
+    CLI::App app{
+        "cube-map-uses: reflection, skybox, highlights from a light cube map, projection textures"};
     std::string output = "cube-map-uses.png";
     std::uint32_t cell = 160;
     samples::SessionOptions options;
@@ -83,7 +86,10 @@ int main(int argc, char** argv) {
     auto sky = image::builtin_environment("sky", 64);
     auto faces = image::builtin_environment("faces", 64);
     if (!sphere || !stage || !sky || !faces) {
-        return samples::fail(!sphere ? sphere.error() : !stage ? stage.error() : !sky ? sky.error() : faces.error());
+        return samples::fail(!sphere  ? sphere.error()
+                             : !stage ? stage.error()
+                             : !sky   ? sky.error()
+                                      : faces.error());
     }
     auto session = samples::open_session(output, options);
     if (!session) {
@@ -93,8 +99,8 @@ int main(int argc, char** argv) {
     render::RenderSettings settings;
     settings.width = settings.height = cell;
     std::vector<image::SheetCell> cells;
-    auto add = [&](const scene::Scene& s, const render::RenderSettings& rs, const std::string& label)
-        -> Result<render::RenderResult> {
+    auto add = [&](const scene::Scene& s, const render::RenderSettings& rs,
+                   const std::string& label) -> Result<render::RenderResult> {
         auto r = renderer.render(s, rs);
         TEXEL_TRY(r);
         cells.push_back({r->ldr, label});
@@ -133,7 +139,8 @@ int main(int argc, char** argv) {
             return samples::fail(r.error());
         }
         char label[64];
-        std::snprintf(label, sizeof label, "cube %u^2, RMSE %.3f", size, image::rmse_rgb(r->hdr, direct->hdr));
+        std::snprintf(label, sizeof label, "cube %u^2, RMSE %.3f", size,
+                      image::rmse_rgb(r->hdr, direct->hdr));
         cells.push_back({r->ldr, label});
         if (size == 16) {
             cube16_hdr = r->hdr;

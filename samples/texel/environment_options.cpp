@@ -41,7 +41,8 @@ Result<scene::Bounds> parse_env_proxy(const std::string& text) {
 }
 
 Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std::string& text) {
-    const std::string bad = "--highlights " + text + ": expected direct, cube or cube:SIZE (1..1024)";
+    const std::string bad =
+        "--highlights " + text + ": expected direct, cube or cube:SIZE (1..1024)";
     if (text == "direct") {
         return std::pair{render::Highlights::Direct, 128u};
     }
@@ -67,10 +68,10 @@ Result<scene::Projector> parse_projector(const std::string& text) {
     const bool spot = text.rfind("spot:", 0) == 0;
     const bool omni = text.rfind("omni:", 0) == 0;
     const std::string bad = "--projector " + text + ": expected " +
-                            (omni ? std::string("omni:FILE,X,Y,Z[,INTENSITY]")
-                                  : spot ? std::string("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY]")
-                                         : std::string("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY] "
-                                                       "or omni:FILE,X,Y,Z[,INTENSITY]"));
+                            (omni   ? std::string("omni:FILE,X,Y,Z[,INTENSITY]")
+                             : spot ? std::string("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY]")
+                                    : std::string("spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY] "
+                                                  "or omni:FILE,X,Y,Z[,INTENSITY]"));
     if (!spot && !omni) {
         return make_error(ErrorCode::InvalidArgument, bad);
     }
@@ -189,8 +190,8 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     } else if (o.projector_wrap == "mirror") {
         wrap = scene::Wrap::MirroredRepeat;
     } else if (o.projector_wrap != "border") {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--projector-wrap " + o.projector_wrap + ": border, edge, repeat or mirror");
+        return make_error(ErrorCode::InvalidArgument, "--projector-wrap " + o.projector_wrap +
+                                                          ": border, edge, repeat or mirror");
     }
     for (const std::string& text : o.projectors) {
         auto p = parse_projector(text);

@@ -126,9 +126,9 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.projector_wrap);
         } else if (key == "projector") {
             // One projector, or a list of them.
-            const std::vector<nlohmann::json> items =
-                value.is_array() ? value.get<std::vector<nlohmann::json>>()
-                                 : std::vector<nlohmann::json>{value};
+            const std::vector<nlohmann::json> items = value.is_array()
+                                                          ? value.get<std::vector<nlohmann::json>>()
+                                                          : std::vector<nlohmann::json>{value};
             for (const nlohmann::json& item : items) {
                 if (!item.is_string()) {
                     return bad(key, "a projector string or a list of them");

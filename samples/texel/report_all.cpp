@@ -9,8 +9,8 @@
 #include "core/timer.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_environment.hpp"
-#include "texel/report_highlights.hpp"
 #include "texel/report_filtering.hpp"
+#include "texel/report_highlights.hpp"
 #include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
 #include "texel/report_surface.hpp"
@@ -289,7 +289,8 @@ std::vector<Report> reports() {
          ibl_section},
         {"highlights", "Highlights from a light cube map against direct evaluation",
          [](const fs::path& dir, const ReportAllOptions& o) {
-             HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};
+             HighlightsReportOptions h =
+                 o.quick ? quick_highlights_report() : HighlightsReportOptions{};
              h.validate = o.validate;
              h.device = o.device;
              return report_highlights(dir, h);

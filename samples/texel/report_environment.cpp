@@ -8,18 +8,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "common/render_session.hpp"
-#include "core/file_io.hpp"
-#include "core/log.hpp"
-#include "core/stats.hpp"
-#include "core/timer.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_diff.hpp"
-#include "image/image_io.hpp"
 #include "image/plot.hpp"
 #include "render/environment_maps.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/ray_trace.hpp"
 #include "texel/cli_options.hpp"
+#include "texel/report_output.hpp"
 #include "vk/sampler.hpp"
 
 namespace texel::cli {
@@ -74,46 +70,6 @@ Error2 masked_error(const image::Image& a, const image::Image& ref, const std::v
     return e;
 }
 
-struct Timed {
-    image::Image hdr;
-    double first_ms = 0.0;
-    double frame_ms = 0.0;
-    double frame_gpu_ms = 0.0;
-};
-
-// The first render (it builds the maps), then `frames` steady ones (medians).
-Result<Timed> timed_render(render::Renderer& renderer, render::PreparedScene& prepared,
-                           const render::RenderSettings& settings, std::uint32_t frames) {
-    Timed t;
-    Timer first;
-    auto r = renderer.render(prepared, settings);
-    TEXEL_TRY(r);
-    t.first_ms = first.elapsed_ms();
-    t.hdr = std::move(r->hdr);
-    std::vector<double> wall, gpu;
-    for (std::uint32_t i = 0; i < frames; ++i) {
-        Timer timer;
-        auto again = renderer.render(prepared, settings);
-        TEXEL_TRY(again);
-        wall.push_back(timer.elapsed_ms());
-        gpu.push_back(again->stats.draw_gpu_ms.value_or(0.0));
-    }
-    t.frame_ms = percentile(wall, 0.5);
-    t.frame_gpu_ms = percentile(gpu, 0.5);
-    return t;
-}
-
-constexpr float kColors[5][3] = {{0.15f, 0.35f, 0.8f},
-                                 {0.85f, 0.4f, 0.1f},
-                                 {0.2f, 0.6f, 0.2f},
-                                 {0.6f, 0.2f, 0.6f},
-                                 {0.4f, 0.4f, 0.4f}};
-
-int fail(const Error& e) {
-    log::error(e.message);
-    return kExitFailure;
-}
-
 }  // namespace
 
 EnvironmentReportOptions quick_environment_report() {
@@ -131,7 +87,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     fs::create_directories(dir, ec);
     auto session = samples::RenderSession::create({o.validate, o.device, false});
     if (!session) {
-        return fail(session.error());
+        return report_fail(session.error());
     }
     render::Renderer& renderer = *(*session)->renderer;
     const std::uint32_t n = o.image;
@@ -139,7 +95,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     // 1. Methods x sizes: the mirror sphere under the sky.
     auto sphere = scene::make_builtin_scene("sphere");
     if (!sphere) {
-        return fail(sphere.error());
+        return report_fail(sphere.error());
     }
     sphere->materials[0].chrome = 1.0f;
     std::uint32_t largest = 1;
@@ -151,7 +107,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     // one disc (the sun is a case of the stability report).
     auto sky = image::builtin_environment("overcast", std::max(256u, largest));
     if (!sky) {
-        return fail(sky.error());
+        return report_fail(sky.error());
     }
     sphere->environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*sky));
     scene::TraceOptions trace;
@@ -161,7 +117,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     scene::TraceStats trace_stats;
     auto reference = scene::trace_reference(*sphere, sphere->camera, trace, &trace_stats);
     if (!reference) {
-        return fail(reference.error());
+        return report_fail(reference.error());
     }
     const std::vector<bool> mask = mirror_mask(*sphere, sphere->camera, n);
     std::ostringstream csv;
@@ -178,12 +134,12 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     for (std::size_t mi = 0; mi < std::size(methods); ++mi) {
         image::PlotSeries series;
         series.name = render::env_method_name(methods[mi]);
-        std::copy(kColors[mi], kColors[mi] + 3, series.color);
+        set_series_color(series, mi);
         for (std::uint32_t size : o.sizes) {
             sphere->environment.face_size = size;
             auto prepared = renderer.prepare(*sphere);
             if (!prepared) {
-                return fail(prepared.error());
+                return report_fail(prepared.error());
             }
             render::RenderSettings settings;
             settings.width = settings.height = n;
@@ -192,7 +148,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
             settings.probe_size = size;
             auto t = timed_render(renderer, **prepared, settings, o.frames);
             if (!t) {
-                return fail(t.error());
+                return report_fail(t.error());
             }
             const Error2 e = masked_error(t->hdr, *reference, mask);
             char row[256];
@@ -218,7 +174,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     // 2. Parallax: the mirror sphere in the room, away from the capture point.
     auto room = scene::make_builtin_scene("room");
     if (!room) {
-        return fail(room.error());
+        return report_fail(room.error());
     }
     room->instances.pop_back();  // the torus
     const glm::vec3 capture = room->capture_point();
@@ -236,7 +192,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     std::vector<image::PlotSeries> pseries(3);
     for (int k = 0; k < 3; ++k) {
         pseries[k].name = pnames[k];
-        std::copy(kColors[k], kColors[k] + 3, pseries[k].color);
+        set_series_color(pseries[k], k);
     }
     for (double f : o.offsets) {
         scene::Scene s = *room;
@@ -252,7 +208,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         rt.samples = o.trace_samples;
         auto ref = scene::trace_reference(s, cam, rt);
         if (!ref) {
-            return fail(ref.error());
+            return report_fail(ref.error());
         }
         const std::vector<bool> m = mirror_mask(s, cam, n);
         for (int k = 0; k < 3; ++k) {
@@ -267,7 +223,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
             settings.env_method = k == 2 ? render::EnvMethod::Dynamic : render::EnvMethod::Cube;
             auto r = renderer.render(variant, settings);
             if (!r) {
-                return fail(r.error());
+                return report_fail(r.error());
             }
             const Error2 e = masked_error(r->hdr, *ref, m);
             char row[128];
@@ -290,17 +246,17 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         e.face_size = std::min(256u, largest);
         auto cube = maps.make_cube(e);
         if (!cube) {
-            return fail(cube.error());
+            return report_fail(cube.error());
         }
         auto seamless = maps.sampler(false);
         auto faceted = maps.sampler(true);
         if (!seamless || !faceted) {
-            return fail(seamless ? faceted.error() : seamless.error());
+            return report_fail(seamless ? faceted.error() : seamless.error());
         }
         auto a = render::seam_jumps(*(*session)->context, *(*session)->compiler, *cube, *seamless);
         auto b = render::seam_jumps(*(*session)->context, *(*session)->compiler, *cube, *faceted);
         if (!a || !b) {
-            return fail(a ? b.error() : a.error());
+            return report_fail(a ? b.error() : a.error());
         }
         for (std::size_t level = 0; level < a->size(); ++level) {
             const double texel_deg = 90.0 / std::max(1u, e.face_size >> level);
@@ -314,24 +270,13 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         }
     }
 
-    auto png = image::scatter_plot(plot);
-    auto ppng = image::scatter_plot(pplot);
-    if (!png || !ppng) {
-        return fail(png ? ppng.error() : png.error());
-    }
-    for (const auto& [name, text] :
-         {std::pair<const char*, std::string>{"environment_methods.csv", csv.str()},
-          {"environment_parallax.csv", pcsv.str()},
-          {"environment_seams.csv", scsv.str()}}) {
-        if (auto w = write_file_atomic(dir / name, text); !w) {
-            return fail(w.error());
-        }
-    }
-    if (auto w = image::save_image(dir / "environment.png", *png); !w) {
-        return fail(w.error());
-    }
-    if (auto w = image::save_image(dir / "environment_parallax.png", *ppng); !w) {
-        return fail(w.error());
+    if (auto w = write_report(dir,
+                              {{"environment_methods.csv", csv.str()},
+                               {"environment_parallax.csv", pcsv.str()},
+                               {"environment_seams.csv", scsv.str()}},
+                              {{"environment.png", &plot}, {"environment_parallax.png", &pplot}});
+        !w) {
+        return report_fail(w.error());
     }
     std::printf("wrote %s\n", (dir / "environment_methods.csv").c_str());
     return kExitOk;

@@ -5,25 +5,16 @@
 #include <sstream>
 
 #include "common/render_session.hpp"
-#include "core/file_io.hpp"
-#include "core/log.hpp"
-#include "core/stats.hpp"
-#include "core/timer.hpp"
-#include "image/image_io.hpp"
 #include "image/plot.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/highlight_cube.hpp"
 #include "texel/cli_options.hpp"
+#include "texel/report_output.hpp"
 
 namespace texel::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-int fail(const Error& e) {
-    log::error(e.message);
-    return kExitFailure;
-}
 
 // `count` directional lights spread over the upper hemisphere (a Fibonacci spiral), white,
 // their total radiance 3.
@@ -45,8 +36,10 @@ std::vector<scene::Light> spread_lights(std::uint32_t count) {
 
 // The four coloured lights of the error sweep, highlights spread over the sphere's front.
 std::vector<scene::Light> error_lights() {
-    const glm::vec3 dirs[4] = {{0.4f, 0.8f, 0.45f}, {-0.7f, 0.3f, 0.6f}, {0.2f, -0.3f, 0.9f}, {0.9f, 0.1f, 0.1f}};
-    const glm::vec3 colours[4] = {{1.0f, 0.95f, 0.9f}, {0.4f, 0.5f, 0.9f}, {0.9f, 0.5f, 0.3f}, {0.3f, 0.8f, 0.4f}};
+    const glm::vec3 dirs[4] = {
+        {0.4f, 0.8f, 0.45f}, {-0.7f, 0.3f, 0.6f}, {0.2f, -0.3f, 0.9f}, {0.9f, 0.1f, 0.1f}};
+    const glm::vec3 colours[4] = {
+        {1.0f, 0.95f, 0.9f}, {0.4f, 0.5f, 0.9f}, {0.9f, 0.5f, 0.3f}, {0.3f, 0.8f, 0.4f}};
     std::vector<scene::Light> lights;
     for (int i = 0; i < 4; ++i) {
         scene::Light l;
@@ -88,37 +81,6 @@ Errors errors_over_object(const image::Image& a, const image::Image& direct) {
     return e;
 }
 
-struct Timed {
-    image::Image hdr;
-    double first_ms = 0.0, frame_ms = 0.0, frame_gpu_ms = 0.0;
-};
-
-Result<Timed> timed(render::Renderer& renderer, const scene::Scene& scene,
-                    const render::RenderSettings& settings, std::uint32_t frames) {
-    auto prepared = renderer.prepare(scene);
-    TEXEL_TRY(prepared);
-    Timed t;
-    Timer first;
-    auto r = renderer.render(**prepared, settings);
-    TEXEL_TRY(r);
-    t.first_ms = first.elapsed_ms();
-    t.hdr = std::move(r->hdr);
-    std::vector<double> wall, gpu;
-    for (std::uint32_t i = 0; i < frames; ++i) {
-        Timer timer;
-        auto again = renderer.render(**prepared, settings);
-        TEXEL_TRY(again);
-        wall.push_back(timer.elapsed_ms());
-        gpu.push_back(again->stats.scene_gpu_ms.value_or(0.0));
-    }
-    t.frame_ms = frames ? percentile(wall, 0.5) : t.first_ms;
-    t.frame_gpu_ms = frames ? percentile(gpu, 0.5) : 0.0;
-    return t;
-}
-
-constexpr float kColors[6][3] = {{0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f},
-                                 {0.6f, 0.2f, 0.6f},   {0.4f, 0.4f, 0.4f},  {0.8f, 0.2f, 0.3f}};
-
 std::string number(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", v);
@@ -143,12 +105,12 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
     fs::create_directories(dir, ec);
     auto session = samples::RenderSession::create({o.validate, o.device, false});
     if (!session) {
-        return fail(session.error());
+        return report_fail(session.error());
     }
     render::Renderer& renderer = *(*session)->renderer;
     auto base = scene::make_builtin_scene("sphere");
     if (!base) {
-        return fail(base.error());
+        return report_fail(base.error());
     }
     base->background = {0.0f, 0.0f, 0.0f, 1.0f};
     render::RenderSettings settings;
@@ -193,29 +155,30 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
         render::RenderSettings direct_settings = settings;
         auto direct = renderer.render(s, direct_settings);
         if (!direct) {
-            return fail(direct.error());
+            return report_fail(direct.error());
         }
         image::PlotSeries series;
         series.name = std::string(ggx ? "GGX r " : "Blinn-Phong s ") + number(lobe.parameter);
-        std::copy(kColors[li % 6], kColors[li % 6] + 3, series.color);
+        set_series_color(series, li);
         for (std::uint32_t size : o.sizes) {
             render::RenderSettings cube_settings = settings;
             cube_settings.highlights = render::Highlights::Cube;
             cube_settings.highlight_size = size;
             auto cube = renderer.render(s, cube_settings);
             if (!cube) {
-                return fail(cube.error());
+                return report_fail(cube.error());
             }
             const Errors e = errors_over_object(cube->hdr, direct->hdr);
-            const scene::HighlightCube baked = scene::bake_highlight_cube(
-                scene::distant_lights(s.lights, s.bounds().center()), scene::material_lobe(m), size,
-                std::min(size, 32u));
-            csv << name << ',' << number(lobe.parameter) << ',' << size << ',' << number(e.rmse) << ','
-                << number(e.max_abs) << ',' << number(e.relative) << ',' << number(baked.bake_ms) << ','
-                << baked.splatted << '\n';
-            std::printf("%s %g, cube %u^2: RMSE %.5f (%.2f%% of the mean), max %.4f, bake %.1f ms\n",
-                        name, static_cast<double>(lobe.parameter), size, e.rmse, 100.0 * e.relative,
-                        e.max_abs, baked.bake_ms);
+            const scene::HighlightCube baked =
+                scene::bake_highlight_cube(scene::distant_lights(s.lights, s.bounds().center()),
+                                           scene::material_lobe(m), size, std::min(size, 32u));
+            csv << name << ',' << number(lobe.parameter) << ',' << size << ',' << number(e.rmse)
+                << ',' << number(e.max_abs) << ',' << number(e.relative) << ','
+                << number(baked.bake_ms) << ',' << baked.splatted << '\n';
+            std::printf(
+                "%s %g, cube %u^2: RMSE %.5f (%.2f%% of the mean), max %.4f, bake %.1f ms\n", name,
+                static_cast<double>(lobe.parameter), size, e.rmse, 100.0 * e.relative, e.max_abs,
+                baked.bake_ms);
             series.points.push_back({static_cast<double>(size), e.relative, std::to_string(size)});
         }
         plot.series.push_back(std::move(series));
@@ -240,7 +203,7 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
     std::vector<image::PlotSeries> tseries(3);
     for (std::size_t k = 0; k < 3; ++k) {
         tseries[k].name = modes[k].name;
-        std::copy(kColors[k], kColors[k] + 3, tseries[k].color);
+        set_series_color(tseries[k], k);
     }
     for (std::uint32_t count : o.light_counts) {
         scene::Scene s = *base;
@@ -252,48 +215,43 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
             render::RenderSettings ms = settings;
             ms.highlights = modes[k].highlights;
             ms.highlight_size = std::max(modes[k].size, 1u);
-            auto t = timed(renderer, s, ms, o.frames);
+            auto prepared = renderer.prepare(s);
+            if (!prepared) {
+                return report_fail(prepared.error());
+            }
+            auto t = timed_render(renderer, **prepared, ms, o.frames);
             if (!t) {
-                return fail(t.error());
+                return report_fail(t.error());
             }
             double bake = 0.0, rmse = 0.0;
             if (k == 0) {
                 direct_hdr = t->hdr;
             } else {
-                bake = scene::bake_highlight_cube(scene::distant_lights(s.lights, s.bounds().center()),
-                                                  scene::material_lobe(s.materials[0]), modes[k].size,
-                                                  std::min(modes[k].size, 32u))
-                           .bake_ms;
+                bake =
+                    scene::bake_highlight_cube(scene::distant_lights(s.lights, s.bounds().center()),
+                                               scene::material_lobe(s.materials[0]), modes[k].size,
+                                               std::min(modes[k].size, 32u))
+                        .bake_ms;
                 rmse = errors_over_object(t->hdr, direct_hdr).rmse;
             }
-            tcsv << count << ',' << modes[k].name << ',' << number(bake) << ',' << number(t->first_ms)
-                 << ',' << number(t->frame_ms) << ',' << number(t->frame_gpu_ms) << ','
-                 << number(rmse) << '\n';
-            std::printf("%u lights, %s: bake %.1f ms, first %.1f ms, frame %.2f ms (GPU %.2f)\n", count,
-                        modes[k].name, bake, t->first_ms, t->frame_ms, t->frame_gpu_ms);
-            tseries[k].points.push_back({static_cast<double>(count), t->frame_gpu_ms, std::to_string(count)});
+            tcsv << count << ',' << modes[k].name << ',' << number(bake) << ','
+                 << number(t->first_ms) << ',' << number(t->frame_ms) << ','
+                 << number(t->scene_gpu_ms) << ',' << number(rmse) << '\n';
+            std::printf("%u lights, %s: bake %.1f ms, first %.1f ms, frame %.2f ms (GPU %.2f)\n",
+                        count, modes[k].name, bake, t->first_ms, t->frame_ms, t->scene_gpu_ms);
+            tseries[k].points.push_back(
+                {static_cast<double>(count), t->scene_gpu_ms, std::to_string(count)});
         }
     }
     tplot.series = std::move(tseries);
     if (auto v = (*session)->check_validation(); !v) {
-        return fail(v.error());
+        return report_fail(v.error());
     }
-    auto png = image::scatter_plot(plot);
-    auto tpng = image::scatter_plot(tplot);
-    if (!png || !tpng) {
-        return fail(png ? tpng.error() : png.error());
-    }
-    for (const auto& [name, text] : {std::pair<const char*, std::string>{"highlights_error.csv", csv.str()},
-                                     {"highlights_time.csv", tcsv.str()}}) {
-        if (auto w = write_file_atomic(dir / name, text); !w) {
-            return fail(w.error());
-        }
-    }
-    if (auto w = image::save_image(dir / "highlights.png", *png); !w) {
-        return fail(w.error());
-    }
-    if (auto w = image::save_image(dir / "highlights_time.png", *tpng); !w) {
-        return fail(w.error());
+    if (auto w = write_report(
+            dir, {{"highlights_error.csv", csv.str()}, {"highlights_time.csv", tcsv.str()}},
+            {{"highlights.png", &plot}, {"highlights_time.png", &tplot}});
+        !w) {
+        return report_fail(w.error());
     }
     std::printf("wrote %s\n", (dir / "highlights_error.csv").c_str());
     return kExitOk;

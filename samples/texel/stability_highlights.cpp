@@ -34,7 +34,9 @@ scene::Scene lit_sphere(const scene::Material& material, glm::vec3 l) {
     // Slightly off the light, so the view is not exactly the light's (a perfect mirror
     // configuration would make every term's peak the same pixel).
     const glm::vec3 eye = glm::normalize(l) * 6.0f + glm::vec3(0.0f, 0.0f, 1e-3f);
-    s.camera.pose = {eye, glm::vec3(0.0f), std::fabs(glm::normalize(l).y) > 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0)};
+    s.camera.pose = {
+        eye, glm::vec3(0.0f),
+        std::fabs(glm::normalize(l).y) > 0.9f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0)};
     s.camera.fov_y_deg = 22.0f;
     return s;
 }
@@ -43,7 +45,8 @@ double peak_luminance(const image::Image& hdr) {
     double hi = 0.0;
     for (std::uint32_t y = 0; y < hdr.height(); ++y) {
         for (std::uint32_t x = 0; x < hdr.width(); ++x) {
-            const double l = 0.2126 * hdr.get(x, y, 0) + 0.7152 * hdr.get(x, y, 1) + 0.0722 * hdr.get(x, y, 2);
+            const double l =
+                0.2126 * hdr.get(x, y, 0) + 0.7152 * hdr.get(x, y, 1) + 0.0722 * hdr.get(x, y, 2);
             hi = std::isfinite(l) ? std::max(hi, l) : hi;
         }
     }
@@ -51,7 +54,8 @@ double peak_luminance(const image::Image& hdr) {
 }
 
 // Direct and cube renders of `s` (cube:size): both scanned; the cube's peak over direct's.
-Result<double> peak_ratio(StabilityEnv& env, const scene::Scene& s, std::uint32_t size, StabilityMeasure& m) {
+Result<double> peak_ratio(StabilityEnv& env, const scene::Scene& s, std::uint32_t size,
+                          StabilityMeasure& m) {
     auto session = env.session();
     TEXEL_TRY(session);
     render::RenderSettings settings;
@@ -71,8 +75,10 @@ Result<double> peak_ratio(StabilityEnv& env, const scene::Scene& s, std::uint32_
 
 // The bake's energy against the lobe's, |sum value * solid angle / energy - 1|, for one
 // light of radiance 1 along `l`.
-double energy_error(const scene::HighlightLobe& lobe, glm::dvec3 l, std::uint32_t size, std::uint32_t* splatted) {
-    const scene::HighlightCube c = scene::bake_highlight_cube({{glm::normalize(l), glm::dvec3(1.0)}}, lobe, size, 8);
+double energy_error(const scene::HighlightLobe& lobe, glm::dvec3 l, std::uint32_t size,
+                    std::uint32_t* splatted) {
+    const scene::HighlightCube c =
+        scene::bake_highlight_cube({{glm::normalize(l), glm::dvec3(1.0)}}, lobe, size, 8);
     double sum = 0.0;
     for (const image::Image& f : c.specular) {
         for (std::uint32_t y = 0; y < size; ++y) {
@@ -93,8 +99,8 @@ Measure sharp_lobe(StabilityEnv& env, const scene::Material& material) {
     auto ratio = peak_ratio(env, lit_sphere(material, l), 128, m);
     TEXEL_TRY(ratio);
     char buf[160];
-    std::snprintf(buf, sizeof buf, "128^2 map, %s; rendered peak cube / direct %.3g", splatted ? "splatted" : "sampled",
-                  *ratio);
+    std::snprintf(buf, sizeof buf, "128^2 map, %s; rendered peak cube / direct %.3g",
+                  splatted ? "splatted" : "sampled", *ratio);
     m.detail = buf;
     return m;
 }
@@ -164,7 +170,8 @@ std::vector<StabilityCase> highlight_stability_cases() {
              mat.shininess = 1e7f;
              return sharp_lobe(e, mat);
          }},
-        {"highlights/roughness-0", "GGX roughness exactly 0 (clamped to 0.045, as direct shading does) in a 128^2 map",
+        {"highlights/roughness-0",
+         "GGX roughness exactly 0 (clamped to 0.045, as direct shading does) in a 128^2 map",
          "relative energy error of the map", 1e-5,
          "the sampled lobe is scaled to its exact energy 4; both renders finite",
          [](StabilityEnv& e) -> Measure {
@@ -175,17 +182,23 @@ std::vector<StabilityCase> highlight_stability_cases() {
              return sharp_lobe(e, mat);
          }},
         {"highlights/light-on-cube-edge",
-         "a light exactly along the edge between faces +X and +Y, exponent 256, seen along the light",
+         "a light exactly along the edge between faces +X and +Y, exponent 256, seen along the "
+         "light",
          "|peak cube / peak direct - 1|", 0.01,
-         "measured 0.00095: the lobe straddles two faces and is read across the seam (seamless filtering); at the "
+         "measured 0.00095: the lobe straddles two faces and is read across the seam (seamless "
+         "filtering); at the "
          "peak the map's lobe is exact, so what is left is the 128^2 map's bilinear "
          "reconstruction of a lobe a few texels wide",
-         [](StabilityEnv& e) -> Measure { return on_cube_feature(e, glm::vec3(1.0f, 1.0f, 0.0f)); }},
+         [](StabilityEnv& e) -> Measure {
+             return on_cube_feature(e, glm::vec3(1.0f, 1.0f, 0.0f));
+         }},
         {"highlights/light-on-cube-corner",
          "a light exactly through the corner of faces +X, +Y and +Z, exponent 256",
          "|peak cube / peak direct - 1|", 0.01,
          "as the edge, with three faces meeting (measured 0.00095)",
-         [](StabilityEnv& e) -> Measure { return on_cube_feature(e, glm::vec3(1.0f, 1.0f, 1.0f)); }},
+         [](StabilityEnv& e) -> Measure {
+             return on_cube_feature(e, glm::vec3(1.0f, 1.0f, 1.0f));
+         }},
         {"highlights/zero-lights", "--highlights cube on a scene with no lights (builtin:stage)",
          "largest |cube - direct|", 0.0,
          "the maps are black: the ambient term alone, bit for bit as direct shading gives it",
@@ -228,7 +241,8 @@ std::vector<StabilityCase> highlight_stability_cases() {
              cam.pose = {{0.0f, 0.2f, 1.5f}, {0.0f, -0.9f, -1.0f}, {0.0f, 1.0f, 0.0f}};
              return projector_render(e, std::move(s), cam);
          }},
-        {"projector/omni-on-wall", "an omni projector exactly on the back wall (distance 0 at the nearest point)",
+        {"projector/omni-on-wall",
+         "an omni projector exactly on the back wall (distance 0 at the nearest point)",
          "largest linear value", 65504.0,
          "1 / d^2 is kept finite (d^2 >= 1e-8) and the radiance clamped to the largest half; the "
          "direction at d = 0 falls back to +X instead of normalising a zero vector",

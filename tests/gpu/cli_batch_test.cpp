@@ -202,9 +202,9 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.err.find("report 7 of 7: stability"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
-    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
-                           "id=\"surface\"", "id=\"ibl\"", "id=\"highlights\"",
-                           "id=\"stability\""}) {
+    for (const char* id :
+         {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
+          "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     // Every image and table the page links to is in the folder.

@@ -271,11 +271,13 @@ TEST_F(Cli, ProjectorsAndLightCubesRenderFromTheCommandLine) {
     EXPECT_NE(r.out.find("SPOT_PROJECTOR"), std::string::npos) << r.out;
     // On a glTF scene with metallic-roughness materials and image-based lighting.
     const std::string gltf = write_scene(m_dir / "..", "metallic_roughness").string();
-    const ProcessResult g = texel({"render", gltf, "--size", "64x64", "--highlights", "cube",
-                                   "--projector", "omni:builtin:faces,0,1,1", "-o", out("gltf.png")});
+    const ProcessResult g =
+        texel({"render", gltf, "--size", "64x64", "--highlights", "cube", "--projector",
+               "omni:builtin:faces,0,1,1", "-o", out("gltf.png")});
     EXPECT_EQ(g.exit_code, 0) << g.err;
     // Left out where nothing needs it: no set-4 variant without the options.
-    const ProcessResult plain = texel({"render", "builtin:stage", "--size", "32x32", "--stats", "-o", out("plain.png")});
+    const ProcessResult plain =
+        texel({"render", "builtin:stage", "--size", "32x32", "--stats", "-o", out("plain.png")});
     EXPECT_EQ(plain.exit_code, 0) << plain.err;
     EXPECT_EQ(plain.out.find("PROJECTOR"), std::string::npos) << plain.out;
     EXPECT_EQ(plain.out.find("HIGHLIGHT_CUBE"), std::string::npos) << plain.out;
@@ -284,25 +286,28 @@ TEST_F(Cli, ProjectorsAndLightCubesRenderFromTheCommandLine) {
 
 TEST_F(Cli, BadProjectorsAndHighlightsAreRefusedNamingTheOption) {
     const std::string slide = write_slide(m_dir / ".." / "slide_bad.png");
-    expect_failure({"render", "builtin:stage", "--projector", "spot:" + out("missing.png") + ",0,0,1,0,0,0,40",
-                    "-o", out("a.png")},
+    expect_failure({"render", "builtin:stage", "--projector",
+                    "spot:" + out("missing.png") + ",0,0,1,0,0,0,40", "-o", out("a.png")},
                    "missing.png", 1);
-    expect_failure({"render", "builtin:stage", "--projector", "omni:" + out("missing.hdr") + ",0,0,0",
-                    "-o", out("a.png")},
+    expect_failure({"render", "builtin:stage", "--projector",
+                    "omni:" + out("missing.hdr") + ",0,0,0", "-o", out("a.png")},
                    "missing.hdr", 1);
-    expect_failure({"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1", "-o", out("a.png")},
-                   "--projector", 2);
-    expect_failure({"render", "builtin:stage", "--projector", "omni:builtin:faces,0,0,0", "--projector",
-                    "omni:builtin:sky,0,1,0", "-o", out("a.png")},
+    expect_failure(
+        {"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1", "-o", out("a.png")},
+        "--projector", 2);
+    expect_failure({"render", "builtin:stage", "--projector", "omni:builtin:faces,0,0,0",
+                    "--projector", "omni:builtin:sky,0,1,0", "-o", out("a.png")},
                    "one of each kind", 2);
-    expect_failure({"render", "builtin:stage", "--highlights", "cube:0", "-o", out("a.png")}, "--highlights", 2);
-    expect_failure({"render", "builtin:stage", "--highlights", "cube:1024", "--max-memory", "64M", "-o",
-                    out("a.png")},
+    expect_failure({"render", "builtin:stage", "--highlights", "cube:0", "-o", out("a.png")},
+                   "--highlights", 2);
+    expect_failure({"render", "builtin:stage", "--highlights", "cube:1024", "--max-memory", "64M",
+                    "-o", out("a.png")},
                    "exceeds the memory budget", 2);
     expect_failure({"render", "builtin:stage", "--projector-wrap", "wrap", "-o", out("a.png")},
                    "--projector-wrap", 2);
     // The slide is an input: -o naming it is refused and it is left as it was.
-    expect_failure({"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1,0,0,0,40", "-o", slide},
+    expect_failure({"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1,0,0,0,40",
+                    "-o", slide},
                    "--projector", 2);
 }
 

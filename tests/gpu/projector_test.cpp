@@ -40,7 +40,8 @@ Slide dotted_slide(std::uint32_t w, std::uint32_t h) {
                 }
             }
         }
-        s.dots.push_back({(c[0] + 0.5f) / static_cast<float>(w), (c[1] + 0.5f) / static_cast<float>(h)});
+        s.dots.push_back(
+            {(c[0] + 0.5f) / static_cast<float>(w), (c[1] + 0.5f) / static_cast<float>(h)});
     }
     return s;
 }
@@ -122,8 +123,9 @@ TEST_F(ProjectorTest, SlideFeaturesLandWhereTheProjectionMatrixSendsThem) {
         EXPECT_LE(err, 1.0) << "dot at " << dot.x << "," << dot.y << ": found " << sx / sw << ","
                             << sy / sw << ", predicted " << expected.x << "," << expected.y;
     }
-    std::printf("slide projector: worst dot centre %.3f px from the projection matrix's prediction\n",
-                worst);
+    std::printf(
+        "slide projector: worst dot centre %.3f px from the projection matrix's prediction\n",
+        worst);
     expect_finite(hdr);
 
     // Outside the slide: black with the default border wrap, the slide again with repeat.
@@ -138,7 +140,8 @@ TEST_F(ProjectorTest, SlideFeaturesLandWhereTheProjectionMatrixSendsThem) {
     }
     // The first corner region of the back wall well outside the frustum.
     glm::vec3 outside(0.0f);
-    for (const glm::vec2 c : {glm::vec2(1.8f, 1.3f), glm::vec2(1.8f, -0.8f), glm::vec2(-1.8f, 1.3f)}) {
+    for (const glm::vec2 c :
+         {glm::vec2(1.8f, 1.3f), glm::vec2(1.8f, -0.8f), glm::vec2(-1.8f, 1.3f)}) {
         const glm::vec4 t = vp * glm::vec4(c, scene::kRoomMin.z, 1.0f);
         if (std::max(std::fabs(t.x / t.w), std::fabs(t.y / t.w)) > 1.2f) {
             outside = glm::vec3(c, scene::kRoomMin.z);
@@ -208,7 +211,9 @@ TEST_F(ProjectorTest, OmniFacesLandOnTheirWallsTheRightWayRound) {
         scene::Camera cam = s.camera;
         cam.pose.eye = omni.position;
         cam.pose.target = omni.position + axes[f];
-        cam.pose.up = f == 2 ? glm::vec3(0, 0, -1) : f == 3 ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+        cam.pose.up = f == 2   ? glm::vec3(0, 0, -1)
+                      : f == 3 ? glm::vec3(0, 0, 1)
+                               : glm::vec3(0, 1, 0);
         cam.fov_y_deg = 80.0f;
         render::RenderSettings settings = settings_256();
         settings.width = settings.height = size;
@@ -220,7 +225,8 @@ TEST_F(ProjectorTest, OmniFacesLandOnTheirWallsTheRightWayRound) {
         std::uint32_t checked = 0, agree = 0, on_face = 0;
         for (std::uint32_t y = 0; y < size; y += 2) {
             for (std::uint32_t x = 0; x < size; x += 2) {
-                const glm::vec2 ndc((x + 0.5f) / size * 2.0f - 1.0f, (y + 0.5f) / size * 2.0f - 1.0f);
+                const glm::vec2 ndc((x + 0.5f) / size * 2.0f - 1.0f,
+                                    (y + 0.5f) / size * 2.0f - 1.0f);
                 const glm::vec4 a = inv * glm::vec4(ndc, 0.0f, 1.0f);
                 const glm::vec4 b = inv * glm::vec4(ndc, 1.0f, 1.0f);
                 const glm::dvec3 dir =
@@ -229,15 +235,16 @@ TEST_F(ProjectorTest, OmniFacesLandOnTheirWallsTheRightWayRound) {
                 // Away from label edges, where the cube's filtering blends the two.
                 bool edge = false;
                 const bool label = image::faces_environment_label(cc.face, cc.st);
-                for (const glm::dvec2 o : {glm::dvec2(0.02, 0), glm::dvec2(-0.02, 0), glm::dvec2(0, 0.02),
-                                           glm::dvec2(0, -0.02)}) {
+                for (const glm::dvec2 o : {glm::dvec2(0.02, 0), glm::dvec2(-0.02, 0),
+                                           glm::dvec2(0, 0.02), glm::dvec2(0, -0.02)}) {
                     edge = edge || image::faces_environment_label(cc.face, cc.st + o) != label;
                 }
                 if (edge || cc.face != f) {
                     continue;
                 }
                 const glm::vec3 rgb(r->hdr.get(x, y, 0), r->hdr.get(x, y, 1), r->hdr.get(x, y, 2));
-                const float hi = std::max({rgb.r, rgb.g, rgb.b}), lo = std::min({rgb.r, rgb.g, rgb.b});
+                const float hi = std::max({rgb.r, rgb.g, rgb.b}),
+                            lo = std::min({rgb.r, rgb.g, rgb.b});
                 ++checked;
                 if (label) {
                     agree += lo > 0.8f * hi ? 1 : 0;  // white
@@ -253,8 +260,8 @@ TEST_F(ProjectorTest, OmniFacesLandOnTheirWallsTheRightWayRound) {
         }
         ASSERT_GT(checked, 500u) << "face " << f;
         EXPECT_GE(static_cast<double>(agree) / checked, 0.995)
-            << "face " << image::environment_layout_name(image::EnvironmentLayout::Faces) << " " << f
-            << ": " << agree << " of " << checked << " pixels as the cube says";
+            << "face " << image::environment_layout_name(image::EnvironmentLayout::Faces) << " "
+            << f << ": " << agree << " of " << checked << " pixels as the cube says";
         EXPECT_GT(on_face, 200u) << "face " << f;
         std::printf("omni face %u: %u of %u pixels as the cube says\n", f, agree, checked);
     }
@@ -296,7 +303,8 @@ TEST_F(ProjectorTest, ProjectorsFollowTheLightingModel) {
             const double got = r->hdr.get(16, 16, 1);
             const double dist2 = off_axis ? 2.0 * d * d : d * d;
             const double expected = 0.8 * (off_axis ? std::sqrt(0.5) : 1.0) / dist2;
-            EXPECT_NEAR(got, expected, 0.01 * expected) << "d " << d << (off_axis ? " off-axis" : "");
+            EXPECT_NEAR(got, expected, 0.01 * expected)
+                << "d " << d << (off_axis ? " off-axis" : "");
         }
     }
     // The slide projector's default intensity: a surface facing it at the target receives
@@ -311,7 +319,8 @@ TEST_F(ProjectorTest, ProjectorsFollowTheLightingModel) {
             }
         }
     }
-    s.projectors.push_back(spot({white_slide, {}}, {0.0f, 0.25f, 0.5f}, {0.0f, 0.25f, -2.0f}, 30.0f));
+    s.projectors.push_back(
+        spot({white_slide, {}}, {0.0f, 0.25f, 0.5f}, {0.0f, 0.25f, -2.0f}, 30.0f));
     auto r = m_renderer->render(s, settings);
     ASSERT_TRUE(r.ok()) << r.error().message;
     EXPECT_NEAR(r->hdr.get(16, 16, 1), 0.8, 0.008);

@@ -262,7 +262,8 @@ TEST(CliOptions, HighlightsParseTheirModeAndSize) {
     auto s = texel::cli::parse_highlights("cube:512");
     ASSERT_TRUE(s.ok());
     EXPECT_EQ(s->second, 512u);
-    for (const char* bad : {"cube:0", "cube:", "cube:1025", "cube:4096", "cube:-3", "cube:1e3", "cubes", ""}) {
+    for (const char* bad :
+         {"cube:0", "cube:", "cube:1025", "cube:4096", "cube:-3", "cube:1e3", "cubes", ""}) {
         auto r = texel::cli::parse_highlights(bad);
         ASSERT_FALSE(r.ok()) << bad;
         EXPECT_NE(r.error().message.find("--highlights"), std::string::npos);

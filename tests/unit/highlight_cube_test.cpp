@@ -42,7 +42,7 @@ TEST(HighlightCube, TexelSolidAnglesCoverTheSphere) {
 }
 
 TEST(HighlightCube, LobeEnergiesAreTheIntegralsOfTheLobes) {
-    const HighlightLobe lobes[] = {{LobeKind::BlinnPhong, 1.0f},  {LobeKind::BlinnPhong, 32.0f},
+    const HighlightLobe lobes[] = {{LobeKind::BlinnPhong, 1.0f},   {LobeKind::BlinnPhong, 32.0f},
                                    {LobeKind::BlinnPhong, 500.0f}, {LobeKind::Ggx, 0.2f},
                                    {LobeKind::Ggx, 0.5f},          {LobeKind::Ggx, 1.0f}};
     for (const HighlightLobe& lobe : lobes) {
@@ -63,8 +63,10 @@ TEST(HighlightCube, LobeEnergiesAreTheIntegralsOfTheLobes) {
 
 TEST(HighlightCube, EveryLightKeepsItsEnergyAtEverySizeAndSharpness) {
     // Face centre, a face edge, a cube corner, and a direction in general position.
-    const glm::dvec3 dirs[] = {{0, 0, 1}, glm::normalize(glm::dvec3(1, 1, 0)),
-                               glm::normalize(glm::dvec3(1, 1, 1)), glm::normalize(glm::dvec3(-0.3, 0.5, 0.8))};
+    const glm::dvec3 dirs[] = {{0, 0, 1},
+                               glm::normalize(glm::dvec3(1, 1, 0)),
+                               glm::normalize(glm::dvec3(1, 1, 1)),
+                               glm::normalize(glm::dvec3(-0.3, 0.5, 0.8))};
     const HighlightLobe lobes[] = {{LobeKind::BlinnPhong, 8.0f},
                                    {LobeKind::BlinnPhong, 256.0f},
                                    {LobeKind::BlinnPhong, 1e7f},  // exponent -> infinity
@@ -76,8 +78,8 @@ TEST(HighlightCube, EveryLightKeepsItsEnergyAtEverySizeAndSharpness) {
                 const HighlightCube c = bake_highlight_cube({{d, glm::dvec3(1.0)}}, lobe, size, 8);
                 const double e = cube_energy(c.specular);
                 EXPECT_NEAR(e, lobe_energy(lobe), 1e-4 * lobe_energy(lobe))
-                    << "size " << size << " lobe " << lobe.parameter << " dir " << d.x << ","
-                    << d.y << "," << d.z;
+                    << "size " << size << " lobe " << lobe.parameter << " dir " << d.x << "," << d.y
+                    << "," << d.z;
                 // The brightest texel is on the face the light's direction selects.
                 const math::CubeCoord cc = math::cube_coord(d);
                 float best = -1.0f;
@@ -105,9 +107,11 @@ TEST(HighlightCube, EveryLightKeepsItsEnergyAtEverySizeAndSharpness) {
 
 TEST(HighlightCube, SharpLobesAreSplattedInsteadOfLost) {
     const glm::dvec3 d = glm::normalize(glm::dvec3(0.2, 0.1, 1.0));
-    const HighlightCube sharp = bake_highlight_cube({{d, glm::dvec3(1.0)}}, {LobeKind::BlinnPhong, 1e6f}, 16, 4);
+    const HighlightCube sharp =
+        bake_highlight_cube({{d, glm::dvec3(1.0)}}, {LobeKind::BlinnPhong, 1e6f}, 16, 4);
     EXPECT_EQ(sharp.splatted, 1u);
-    const HighlightCube wide = bake_highlight_cube({{d, glm::dvec3(1.0)}}, {LobeKind::BlinnPhong, 16.0f}, 16, 4);
+    const HighlightCube wide =
+        bake_highlight_cube({{d, glm::dvec3(1.0)}}, {LobeKind::BlinnPhong, 16.0f}, 16, 4);
     EXPECT_EQ(wide.splatted, 0u);
 }
 
@@ -124,12 +128,13 @@ TEST(HighlightCube, NoLightsBakeBlackMaps) {
 }
 
 TEST(HighlightCube, IrradianceIsLambertOfEveryLight) {
-    const std::vector<DistantLight> lights = {{{0, 0, 1}, glm::dvec3(2.0)},
-                                              {glm::normalize(glm::dvec3(1, 0, 1)), glm::dvec3(1.0)}};
+    const std::vector<DistantLight> lights = {
+        {{0, 0, 1}, glm::dvec3(2.0)}, {glm::normalize(glm::dvec3(1, 0, 1)), glm::dvec3(1.0)}};
     const HighlightCube c = bake_highlight_cube(lights, {LobeKind::BlinnPhong, 8.0f}, 4, 16);
     for (std::uint32_t y = 0; y < 16; ++y) {
         for (std::uint32_t x = 0; x < 16; ++x) {
-            const glm::dvec3 n = glm::normalize(math::cube_direction(4, {(x + 0.5) / 16, (y + 0.5) / 16}));
+            const glm::dvec3 n =
+                glm::normalize(math::cube_direction(4, {(x + 0.5) / 16, (y + 0.5) / 16}));
             double expected = 0.0;
             for (const DistantLight& l : lights) {
                 expected += l.radiance.x * std::max(glm::dot(n, l.direction), 0.0);
@@ -142,13 +147,15 @@ TEST(HighlightCube, IrradianceIsLambertOfEveryLight) {
 TEST(HighlightCube, BakesAreBitIdentical) {
     std::vector<DistantLight> lights;
     for (int i = 0; i < 16; ++i) {
-        lights.push_back({glm::normalize(glm::dvec3(std::sin(i * 1.7), std::cos(i * 0.9), std::sin(i * 0.4 + 1))),
+        lights.push_back({glm::normalize(glm::dvec3(std::sin(i * 1.7), std::cos(i * 0.9),
+                                                    std::sin(i * 0.4 + 1))),
                           glm::dvec3(0.1 * i, 0.2, 0.3)});
     }
     const HighlightCube a = bake_highlight_cube(lights, {LobeKind::BlinnPhong, 40.0f}, 32, 8);
     const HighlightCube b = bake_highlight_cube(lights, {LobeKind::BlinnPhong, 40.0f}, 32, 8);
     for (std::uint32_t f = 0; f < 6; ++f) {
-        EXPECT_EQ(std::memcmp(a.specular[f].data(), b.specular[f].data(), a.specular[f].size_bytes()), 0);
+        EXPECT_EQ(
+            std::memcmp(a.specular[f].data(), b.specular[f].data(), a.specular[f].size_bytes()), 0);
     }
 }
 
@@ -164,7 +171,8 @@ TEST(HighlightCube, PointAndSpotLightsBecomeTheirLightAtTheCentre) {
     aside.direction = {1.0f, 0.0f, 0.0f};  // aimed away: the centre is outside its cone
     Light directional;
     directional.direction = {0.0f, 0.0f, 2.0f};
-    const std::vector<DistantLight> d = distant_lights({point, spot, aside, directional}, glm::vec3(0.0f));
+    const std::vector<DistantLight> d =
+        distant_lights({point, spot, aside, directional}, glm::vec3(0.0f));
     ASSERT_EQ(d.size(), 3u);
     EXPECT_NEAR(d[0].radiance.x, 2.0, 1e-9);  // 8 / 2^2
     EXPECT_NEAR(d[0].direction.y, 1.0, 1e-9);

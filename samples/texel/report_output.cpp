@@ -1,0 +1,71 @@
+#include "texel/report_output.hpp"
+
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "core/stats.hpp"
+#include "core/timer.hpp"
+#include "image/image_io.hpp"
+#include "texel/cli_options.hpp"
+
+namespace texel::cli {
+
+int report_fail(const Error& e) {
+    log::error(e.message);
+    return kExitFailure;
+}
+
+void set_series_color(image::PlotSeries& series, std::size_t i) {
+    constexpr float kColors[6][3] = {{0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f},
+                                     {0.6f, 0.2f, 0.6f},   {0.4f, 0.4f, 0.4f},  {0.8f, 0.2f, 0.3f}};
+    for (int c = 0; c < 3; ++c) {
+        series.color[c] = kColors[i % 6][c];
+    }
+}
+
+Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedScene& prepared,
+                                 const render::RenderSettings& settings, std::uint32_t frames) {
+    TimedRender t;
+    Timer first;
+    auto r = renderer.render(prepared, settings);
+    TEXEL_TRY(r);
+    t.first_ms = first.elapsed_ms();
+    t.hdr = std::move(r->hdr);
+    t.frame_ms = t.first_ms;
+    t.frame_gpu_ms = r->stats.draw_gpu_ms.value_or(0.0);
+    t.scene_gpu_ms = r->stats.scene_gpu_ms.value_or(0.0);
+    std::vector<double> wall, gpu, scene_gpu;
+    for (std::uint32_t i = 0; i < frames; ++i) {
+        Timer timer;
+        auto again = renderer.render(prepared, settings);
+        TEXEL_TRY(again);
+        wall.push_back(timer.elapsed_ms());
+        gpu.push_back(again->stats.draw_gpu_ms.value_or(0.0));
+        scene_gpu.push_back(again->stats.scene_gpu_ms.value_or(0.0));
+    }
+    if (frames) {
+        t.frame_ms = percentile(wall, 0.5);
+        t.frame_gpu_ms = percentile(gpu, 0.5);
+        t.scene_gpu_ms = percentile(scene_gpu, 0.5);
+    }
+    return t;
+}
+
+Status write_report(const std::filesystem::path& dir,
+                    const std::vector<std::pair<std::string, std::string>>& csvs,
+                    const std::vector<std::pair<std::string, const image::PlotSpec*>>& plots) {
+    std::vector<image::Image> images;
+    for (const auto& plot : plots) {
+        auto png = image::scatter_plot(*plot.second);
+        TEXEL_TRY(png);
+        images.push_back(std::move(*png));
+    }
+    for (const auto& csv : csvs) {
+        TEXEL_TRY(write_file_atomic(dir / csv.first, csv.second));
+    }
+    for (std::size_t i = 0; i < plots.size(); ++i) {
+        TEXEL_TRY(image::save_image(dir / plots[i].first, images[i]));
+    }
+    return ok_status();
+}
+
+}  // namespace texel::cli

@@ -1,0 +1,41 @@
+#pragma once
+// What the measuring reports share: the failure exit, the plot series colours, a timed
+// render (the first, which builds what the settings need, then steady frames), and writing
+// a report's CSV tables and plots into its folder.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/result.hpp"
+#include "image/image.hpp"
+#include "image/plot.hpp"
+#include "render/renderer.hpp"
+
+namespace texel::cli {
+
+// Prints the error and returns kExitFailure.
+int report_fail(const Error& e);
+
+// The colour of series `i` (cycles through six).
+void set_series_color(image::PlotSeries& series, std::size_t i);
+
+struct TimedRender {
+    image::Image hdr;           // of the first render
+    double first_ms = 0.0;      // wall time of the first render
+    double frame_ms = 0.0;      // steady frames: median wall time
+    double frame_gpu_ms = 0.0;  // median GPU time of the scene and tonemap passes
+    double scene_gpu_ms = 0.0;  // median GPU time of the scene pass
+};
+// The first render, then `frames` steady ones (medians; with 0 frames, the first's).
+Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedScene& prepared,
+                                 const render::RenderSettings& settings, std::uint32_t frames);
+
+// Writes each CSV (name, text) and each plot (name, spec) as a PNG into `dir`, atomically.
+Status write_report(const std::filesystem::path& dir,
+                    const std::vector<std::pair<std::string, std::string>>& csvs,
+                    const std::vector<std::pair<std::string, const image::PlotSpec*>>& plots);
+
+}  // namespace texel::cli
