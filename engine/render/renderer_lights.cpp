@@ -163,6 +163,11 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
                       light_state.size, lobe_text(lobe).c_str(), diffuse_size, lights.size(),
                       baked.bake_ms, baked.splatted, timer.elapsed_ms());
         stats.light_maps.push_back(buf);
+        if (lobe.kind == scene::LobeKind::Ggx && material.metallic_roughness_texture >= 0) {
+            stats.light_maps.push_back("material " + material.name +
+                                       ": its roughness texture varies the lobe per pixel; the "
+                                       "map holds the roughness factor's lobe only");
+        }
     }
     return std::pair<FeatureMask, VkDescriptorSet>{f, maps_entry.set};
 }
