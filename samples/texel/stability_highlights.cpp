@@ -185,7 +185,8 @@ std::vector<StabilityCase> highlight_stability_cases() {
          "a light exactly along the edge between faces +X and +Y, exponent 256, seen along the "
          "light",
          "|peak cube / peak direct - 1|", 0.01,
-         "measured 0.00095: the lobe straddles two faces and is read across the seam (seamless "
+         "measured 0.00095, one half-float step of the peak: the lobe straddles two faces and is "
+         "read across the seam (seamless "
          "filtering); at the "
          "peak the map's lobe is exact, so what is left is the 128^2 map's bilinear "
          "reconstruction of a lobe a few texels wide",
@@ -195,7 +196,7 @@ std::vector<StabilityCase> highlight_stability_cases() {
         {"highlights/light-on-cube-corner",
          "a light exactly through the corner of faces +X, +Y and +Z, exponent 256",
          "|peak cube / peak direct - 1|", 0.01,
-         "as the edge, with three faces meeting (measured 0.00095)",
+         "as the edge, with three faces meeting (measured 0.00095 too: one half-float step)",
          [](StabilityEnv& e) -> Measure {
              return on_cube_feature(e, glm::vec3(1.0f, 1.0f, 1.0f));
          }},
