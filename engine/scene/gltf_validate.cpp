@@ -755,8 +755,24 @@ private:
         return ok_status();
     }
 
-    // An attribute's accessor against the formats glTF 2.0 allows for it (quantized
-    // formats come with KHR_mesh_quantization, which texel does not implement).
+    // True when the file lists `ext` in extensionsUsed (checked to be an array of names).
+    bool uses(const char* ext) const {
+        const auto it = m_root.find("extensionsUsed");
+        if (it == m_root.end() || !it->is_array()) {
+            return false;
+        }
+        for (const json& e : *it) {
+            if (e.is_string() && e.get<std::string>() == ext) {
+                return true;
+            }
+        }
+        return false;
+    }
+
+    // An attribute's accessor against the formats glTF 2.0 allows for it, and with
+    // KHR_mesh_quantization the quantized ones: positions and texture coordinates as
+    // (normalized or not) signed and unsigned bytes and shorts, normals and tangents as
+    // normalized signed bytes and shorts.
     Status attribute_format(const std::string& name, std::int64_t accessor,
                             const std::string& where) const {
         static const std::vector<AttributeRule> kRules = {
@@ -769,6 +785,17 @@ private:
             {"WEIGHTS_", {"VEC4"}, {5126, 5121, 5123}},
         };
         const AccessorInfo& a = m_accessors[static_cast<std::size_t>(accessor)];
+        if (uses("KHR_mesh_quantization")) {
+            const bool integer = a.component == 5120 || a.component == 5121 ||
+                                 a.component == 5122 || a.component == 5123;
+            const bool signed_normalized = (a.component == 5120 || a.component == 5122) && a.normalized;
+            if ((name == "POSITION" && a.type == "VEC3" && integer) ||
+                (name.rfind("TEXCOORD_", 0) == 0 && a.type == "VEC2" && integer) ||
+                (name == "NORMAL" && a.type == "VEC3" && signed_normalized) ||
+                (name == "TANGENT" && a.type == "VEC4" && signed_normalized)) {
+                return ok_status();
+            }
+        }
         for (const AttributeRule& r : kRules) {
             const std::string prefix = r.prefix;
             const bool set = prefix.back() == '_';
@@ -791,8 +818,11 @@ private:
                                        (r.components.size() == 1
                                             ? " of floats (5126)"
                                             : " of floats or normalized unsigned bytes/shorts") +
-                                       " without KHR_mesh_quantization, which texel does not "
-                                       "support");
+                                       (uses("KHR_mesh_quantization")
+                                            ? " (KHR_mesh_quantization adds signed and unsigned "
+                                              "bytes and shorts for POSITION and TEXCOORD, "
+                                              "normalized signed ones for NORMAL and TANGENT)"
+                                            : " without KHR_mesh_quantization"));
             }
             return ok_status();
         }

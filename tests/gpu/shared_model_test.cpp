@@ -361,3 +361,36 @@ TEST_F(GpuTest, TextureTransformTestArrowsPointAtTheGreenMarkers) {
 
 }  // namespace
 }  // namespace texel::test
+
+namespace texel::test {
+namespace {
+
+// KHR_mesh_quantization (gltfpack's 14-bit positions, 8-bit normals, 16-bit texture
+// coordinates undone by the node transform and KHR_texture_transform): the quantized Duck
+// renders as the float one does, from the same camera.
+TEST_F(GpuTest, QuantizedDuckMatchesTheFloatDuck) {
+    TEXEL_REQUIRE_ASSETS();
+    const fs::path dir = shared_assets_dir() / "gltf-compressed";
+    auto duck = scene::load_gltf(dir / "Duck" / "Duck.gltf");
+    auto quantized = scene::load_gltf(dir / "Duck-Quantized" / "Duck.gltf");
+    ASSERT_TRUE(duck.ok()) << duck.error().message;
+    ASSERT_TRUE(quantized.ok()) << quantized.error().message;
+    // The bounds agree within the quantization step (14 bits over the model's extent).
+    const scene::Bounds a = duck->bounds(), b = quantized->bounds();
+    const float step = glm::length(a.max - a.min) / 16383.0f;
+    EXPECT_LE(glm::length(a.min - b.min), 2.0f * step);
+    EXPECT_LE(glm::length(a.max - b.max), 2.0f * step);
+    duck->camera = front_orthographic(*duck);
+    quantized->camera = duck->camera;
+    const image::Image x = render_saved(*m_renderer, *duck, 256, "duck_float");
+    const image::Image y = render_saved(*m_renderer, *quantized, 256, "duck_quantized");
+    auto d = image::compare_images(x, y, {0.1f, 0.002});
+    ASSERT_TRUE(d.ok());
+    std::printf("quantized Duck against the float Duck: RMSE %.4f, %.4f%% of pixels above 0.1\n", d->rmse,
+                100.0 * d->fail_fraction);
+    EXPECT_LT(d->rmse, 0.01);
+    EXPECT_TRUE(d->passed) << d->failing_pixels << " pixels differ by more than 0.1";
+}
+
+}  // namespace
+}  // namespace texel::test

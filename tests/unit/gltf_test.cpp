@@ -559,3 +559,66 @@ TEST(GltfFeatures, SupportedRequiredExtensionsLoadAndUnknownUsedOnesWarn) {
 
 }  // namespace
 }  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+// KHR_mesh_quantization: positions as normalized shorts (stride 8), normals as normalized
+// bytes (stride 4), texture coordinates as normalized unsigned shorts, undone by the node's
+// scale and translation as gltfpack writes them.
+TEST(Gltf, QuantizedAttributesDequantizeUnderTheNodeTransform) {
+    std::vector<unsigned char> b;
+    const std::int16_t p[4][3] = {{-32767, -32767, 0}, {32767, -32767, 0}, {32767, 32767, 0}, {-32767, 32767, 0}};
+    for (const auto& v : p) {
+        append<std::int16_t>(b, {v[0], v[1], v[2], 0});
+    }
+    for (int i = 0; i < 4; ++i) {
+        append<std::int8_t>(b, {0, 0, 127, 0});  // +z, normalized
+    }
+    append<std::uint16_t>(b, {0, 65535, 65535, 65535, 65535, 0, 0, 0});
+    append<std::uint16_t>(b, {0, 1, 2, 0, 2, 3});
+    const std::string uri = "data:application/octet-stream;base64," + test_scenes::base64(b);
+    const std::string json = R"({"asset": {"version": "2.0"},
+ "extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],
+ "scene": 0, "scenes": [{"nodes": [0]}],
+ "nodes": [{"mesh": 0, "translation": [1, 2, 3], "scale": [0.5, 0.5, 0.5]}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3}]}],
+ "buffers": [{"byteLength": )" + std::to_string(b.size()) + R"(, "uri": ")" + uri + R"("}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 32, "byteStride": 8},
+                 {"buffer": 0, "byteOffset": 32, "byteLength": 16, "byteStride": 4},
+                 {"buffer": 0, "byteOffset": 48, "byteLength": 16},
+                 {"buffer": 0, "byteOffset": 64, "byteLength": 12}],
+ "accessors": [
+  {"bufferView": 0, "componentType": 5122, "normalized": true, "count": 4, "type": "VEC3", "min": [-32767,-32767,0], "max": [32767,32767,0]},
+  {"bufferView": 1, "componentType": 5120, "normalized": true, "count": 4, "type": "VEC3"},
+  {"bufferView": 2, "componentType": 5123, "normalized": true, "count": 4, "type": "VEC2"},
+  {"bufferView": 3, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+    auto s = load_gltf(write("quantized.gltf", json));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->meshes.size(), 1u);
+    const Mesh& m = s->meshes[0];
+    ASSERT_EQ(m.vertices.size(), 4u);
+    EXPECT_EQ(m.vertices[2].position, glm::vec3(1.0f, 1.0f, 0.0f));
+    EXPECT_EQ(m.vertices[0].normal, glm::vec3(0.0f, 0.0f, 1.0f));
+    EXPECT_EQ(m.vertices[1].uv, glm::vec2(1.0f, 1.0f));
+    const Bounds w = s->bounds();
+    EXPECT_EQ(w.min, glm::vec3(0.5f, 1.5f, 3.0f));
+    EXPECT_EQ(w.max, glm::vec3(1.5f, 2.5f, 3.0f));
+    // Normals must be normalized signed integers; without the extension none of it loads.
+    std::string unnormalized = json;
+    unnormalized.replace(unnormalized.find(R"("componentType": 5120, "normalized": true)"),
+                         std::string(R"("componentType": 5120, "normalized": true)").size(),
+                         R"("componentType": 5120)");
+    auto bad = load_gltf(write("quantized_bad_normals.gltf", unnormalized));
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find("NORMAL"), std::string::npos) << bad.error().message;
+    std::string without = json;
+    without.replace(without.find(R"("extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],)"),
+                    std::string(R"("extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],)").size(), "");
+    auto plain = load_gltf(write("quantized_without_extension.gltf", without));
+    ASSERT_FALSE(plain.ok());
+    EXPECT_NE(plain.error().message.find("without KHR_mesh_quantization"), std::string::npos) << plain.error().message;
+}
+
+}  // namespace
+}  // namespace texel::scene
