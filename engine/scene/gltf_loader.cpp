@@ -24,7 +24,7 @@ bool keep_image_bytes(tinygltf::Image* img, int index, std::string*, std::string
 const std::vector<std::string>& supported_extensions() {
     static const std::vector<std::string> kSupported = {
         "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
-        "KHR_lights_punctual", "KHR_mesh_quantization"};
+        "KHR_lights_punctual",   "KHR_mesh_quantization",           "KHR_materials_variants"};
     return kSupported;
 }
 
@@ -45,6 +45,30 @@ Result<Scene> Loader::run() {
         return make_error(ErrorCode::NotFound, m_file + ": scenes[" + std::to_string(scene_index) +
                                                    "] does not exist: the file has scenes 0.." +
                                                    std::to_string(m_model.scenes.size() - 1));
+    }
+    if (!m_options.variant.empty()) {
+        // The file's variant names (the checker has made sure they are well formed).
+        std::vector<std::string> names;
+        if (auto it = m_model.extensions.find("KHR_materials_variants");
+            it != m_model.extensions.end()) {
+            const tinygltf::Value& list = it->second.Get("variants");
+            for (std::size_t i = 0; list.IsArray() && i < list.ArrayLen(); ++i) {
+                names.push_back(list.Get(static_cast<int>(i)).Get("name").Get<std::string>());
+            }
+        }
+        const auto found = std::find(names.begin(), names.end(), m_options.variant);
+        if (found == names.end()) {
+            std::string known;
+            for (const std::string& n : names) {
+                known += (known.empty() ? "" : ", ") + ("\"" + n + "\"");
+            }
+            return make_error(
+                ErrorCode::NotFound,
+                m_file + ": --variant " + m_options.variant + ": " +
+                    (names.empty() ? "the file has no KHR_materials_variants"
+                                   : "not one of the file's variants (" + known + ")"));
+        }
+        m_variant = static_cast<int>(found - names.begin());
     }
     m_scene.name = m_file;
     m_scene.cameras.resize(m_model.cameras.size());

@@ -34,6 +34,10 @@ namespace texel::scene {
 
 struct GltfOptions {
     std::optional<int> scene;  // glTF scene index; default: the file's default scene
+    // KHR_materials_variants: the variant (by name) whose mappings replace primitives'
+    // materials; "": every primitive keeps its default material, as the extension says. An
+    // unknown name is an error listing the file's variants.
+    std::string variant;
     std::uint32_t max_texture_dimension = 16384;
     // Each texture's mip chain made on the CPU as it is decoded (Texture::mips), on the
     // decoding threads, so the renderer only copies it.

@@ -119,6 +119,7 @@ private:
     std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
     mutable std::uint64_t m_claimed = 0;       // bytes counted by claim()
     int m_default_material = -1;
+    int m_variant = -1;  // KHR_materials_variants index of GltfOptions::variant, -1 none
 };
 
 // The extensions texel implements (gltf_loader.cpp).

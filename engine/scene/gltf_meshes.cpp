@@ -162,12 +162,27 @@ Mesh build_mesh(const PrimitiveData& d, std::vector<std::uint32_t> tris, std::st
 Result<int> Loader::primitive_material(const tinygltf::Primitive& prim, const std::string& where,
                                        const PrimitiveData& data, Mesh& mesh) {
     int material_id = -1;
-    if (prim.material >= 0) {
-        if (prim.material >= static_cast<int>(m_model.materials.size())) {
-            return error(where + ".material",
-                         "material " + std::to_string(prim.material) + " does not exist");
+    int gltf_material = prim.material;
+    // The selected variant's mapping replaces the default material.
+    if (auto it = prim.extensions.find("KHR_materials_variants");
+        m_variant >= 0 && it != prim.extensions.end()) {
+        const tinygltf::Value& mappings = it->second.Get("mappings");
+        for (std::size_t i = 0; mappings.IsArray() && i < mappings.ArrayLen(); ++i) {
+            const tinygltf::Value& m = mappings.Get(static_cast<int>(i));
+            const tinygltf::Value& variants = m.Get("variants");
+            for (std::size_t k = 0; variants.IsArray() && k < variants.ArrayLen(); ++k) {
+                if (variants.Get(static_cast<int>(k)).GetNumberAsInt() == m_variant) {
+                    gltf_material = m.Get("material").GetNumberAsInt();
+                }
+            }
         }
-        auto id = material(prim.material);
+    }
+    if (gltf_material >= 0) {
+        if (gltf_material >= static_cast<int>(m_model.materials.size())) {
+            return error(where + ".material",
+                         "material " + std::to_string(gltf_material) + " does not exist");
+        }
+        auto id = material(gltf_material);
         TEXEL_TRY(id);
         material_id = *id;
     } else {

@@ -195,6 +195,7 @@ public:
         TEXEL_TRY(images());
         TEXEL_TRY(samplers_and_textures());
         TEXEL_TRY(materials());
+        TEXEL_TRY(variants());
         TEXEL_TRY(meshes());
         TEXEL_TRY(lights());
         TEXEL_TRY(nodes());
@@ -788,7 +789,8 @@ private:
         if (uses("KHR_mesh_quantization")) {
             const bool integer = a.component == 5120 || a.component == 5121 ||
                                  a.component == 5122 || a.component == 5123;
-            const bool signed_normalized = (a.component == 5120 || a.component == 5122) && a.normalized;
+            const bool signed_normalized =
+                (a.component == 5120 || a.component == 5122) && a.normalized;
             if ((name == "POSITION" && a.type == "VEC3" && integer) ||
                 (name.rfind("TEXCOORD_", 0) == 0 && a.type == "VEC2" && integer) ||
                 (name == "NORMAL" && a.type == "VEC3" && signed_normalized) ||
@@ -851,6 +853,7 @@ private:
                     TEXEL_TRY(a);
                     TEXEL_TRY(attribute_format(name, **a, where + ".attributes." + name));
                 }
+                TEXEL_TRY(primitive_variants(prim, where));
                 auto indices = reference(prim, "indices", where, "accessors");
                 TEXEL_TRY(indices);
                 if (*indices) {
@@ -866,6 +869,72 @@ private:
                 }
                 TEXEL_TRY(reference(prim, "material", where, "materials"));
                 TEXEL_TRY(member_in(prim, "mode", where, {0, 1, 2, 3, 4, 5, 6}, "primitive mode"));
+            }
+        }
+        return ok_status();
+    }
+
+    // KHR_materials_variants: a list of named variants.
+    Status variants() {
+        const auto ext = m_root.find("extensions");
+        if (ext == m_root.end() || !ext->is_object()) {
+            return ok_status();
+        }
+        const auto mv = ext->find("KHR_materials_variants");
+        if (mv == ext->end()) {
+            return ok_status();
+        }
+        const std::string where = "extensions.KHR_materials_variants";
+        if (!mv->is_object()) {
+            return fail(where, "is " + article_type(*mv) + ", expected an object");
+        }
+        const auto list = mv->find("variants");
+        if (list == mv->end() || !list->is_array()) {
+            return fail(where + ".variants", "is missing or not an array");
+        }
+        TEXEL_TRY(array_of_objects(*mv, "variants", where + ".variants"));
+        for (std::size_t i = 0; i < list->size(); ++i) {
+            const auto name = (*list)[i].find("name");
+            if (name == (*list)[i].end() || !name->is_string()) {
+                return fail(where + ".variants[" + std::to_string(i) + "].name",
+                            "is missing or not a string");
+            }
+        }
+        m_variant_count = list->size();
+        return ok_status();
+    }
+
+    // A primitive's KHR_materials_variants mappings: each a material and the variants it
+    // is used in.
+    Status primitive_variants(const json& prim, const std::string& where) const {
+        const auto ext = prim.find("extensions");
+        if (ext == prim.end() || !ext->is_object()) {
+            return ok_status();
+        }
+        const auto mv = ext->find("KHR_materials_variants");
+        if (mv == ext->end()) {
+            return ok_status();
+        }
+        const std::string w = where + ".extensions.KHR_materials_variants";
+        if (!mv->is_object() || mv->find("mappings") == mv->end()) {
+            return fail(w, "expected an object with 'mappings'");
+        }
+        TEXEL_TRY(array_of_objects(*mv, "mappings", w + ".mappings"));
+        const json& mappings = (*mv)["mappings"];
+        for (std::size_t i = 0; i < mappings.size(); ++i) {
+            const std::string mw = w + ".mappings[" + std::to_string(i) + "]";
+            TEXEL_TRY(reference(mappings[i], "material", mw, "materials", true));
+            const auto vs = mappings[i].find("variants");
+            if (vs == mappings[i].end() || !vs->is_array()) {
+                return fail(mw + ".variants", "is missing or not an array of variant indices");
+            }
+            for (std::size_t k = 0; k < vs->size(); ++k) {
+                const auto v = as_integer((*vs)[k]);
+                if (!v || *v < 0 || static_cast<std::uint64_t>(*v) >= m_variant_count) {
+                    return fail(mw + ".variants[" + std::to_string(k) + "]",
+                                show((*vs)[k]) + " is not one of the file's variants (it has " +
+                                    std::to_string(m_variant_count) + ")");
+                }
             }
         }
         return ok_status();
@@ -1034,6 +1103,7 @@ private:
     std::vector<View> m_views;
     std::vector<AccessorInfo> m_accessors;
     std::size_t m_light_count = 0;
+    std::size_t m_variant_count = 0;      // KHR_materials_variants
     std::vector<std::int64_t> m_parents;  // per node, -1 for roots
 };
 

@@ -444,6 +444,9 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--scene", r.gltf_scene,
                      "glTF: which of the file's scenes (default: its default scene)")
         ->check(index_value());
+    render->add_option("--variant", r.variant,
+                       "glTF: the KHR_materials_variants variant to show, by name (default: "
+                       "each primitive's own material)");
     render->add_option("--max-memory", r.max_memory,
                        "Memory budget of the job, e.g. 4G or 512M (default: half this machine's "
                        "memory): a scene whose decoded geometry and textures, or render targets "

@@ -84,6 +84,8 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
                 return bad(key, "a scene index (0, 1, ...)");
             }
             o.gltf_scene = value.get<int>();
+        } else if (key == "variant") {
+            s = text(o.variant);
         } else if (key == "texture") {
             s = text(o.texture);
         } else if (key == "filter") {

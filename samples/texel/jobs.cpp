@@ -230,6 +230,10 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     }
     job.ref = *ref;
     *code = kExitUsage;
+    if (!o.variant.empty() && job.ref.file.empty()) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--variant " + o.variant + ": built-in scenes have no material variants");
+    }
     if (has_output) {
         std::vector<std::pair<std::filesystem::path, std::string>> inputs = {
             {job.ref.file, "the scene file"}, {o.texture, "the --texture file"}};
@@ -422,9 +426,10 @@ std::uint64_t texture_cache_limit() {
 // What a loaded scene is made from: jobs with the same key share it.
 std::string loaded_key(const Job& job) {
     const RenderOptions& o = job.o;
-    return o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.mips + "\n" + o.filter + "\n" +
-           o.texture + "\n" + o.uv_map + "\n" + (job.uv.enabled ? o.uv_method : "") + "\n" +
-           environment_scene_key(o) + "\n" + std::to_string(job.max_memory);
+    return o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.variant + "\n" + o.mips + "\n" +
+           o.filter + "\n" + o.texture + "\n" + o.uv_map + "\n" +
+           (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o) + "\n" +
+           std::to_string(job.max_memory);
 }
 
 // Jobs over one session. The session is made when the first job needs it (after its scene
@@ -644,6 +649,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     if (o.gltf_scene >= 0) {
         gltf_options.scene = o.gltf_scene;
     }
+    gltf_options.variant = o.variant;
     gltf_options.cpu_mips = o.mips == "cpu";
     gltf_options.max_memory = job.max_memory;
     if (!m_reloaded.count(key)) {

@@ -305,6 +305,12 @@ TEST_F(Cli, BadProjectorsAndHighlightsAreRefusedNamingTheOption) {
                    "exceeds the memory budget", 2);
     expect_failure({"render", "builtin:stage", "--projector-wrap", "wrap", "-o", out("a.png")},
                    "--projector-wrap", 2);
+    // --variant: built-in scenes have none; a file without KHR_materials_variants says so.
+    expect_failure({"render", "builtin:stage", "--variant", "blue", "-o", out("a.png")},
+                   "built-in scenes have no material variants", 2);
+    const std::string gltf = write_scene(m_dir / "..", "metallic_roughness").string();
+    expect_failure({"render", gltf, "--variant", "blue", "-o", out("a.png")},
+                   "--variant blue: the file has no KHR_materials_variants", 1);
     // The slide is an input: -o naming it is refused and it is left as it was.
     expect_failure({"render", "builtin:stage", "--projector", "spot:" + slide + ",0,0,1,0,0,0,40",
                     "-o", slide},

@@ -386,8 +386,8 @@ TEST_F(GpuTest, QuantizedDuckMatchesTheFloatDuck) {
     const image::Image y = render_saved(*m_renderer, *quantized, 256, "duck_quantized");
     auto d = image::compare_images(x, y, {0.1f, 0.002});
     ASSERT_TRUE(d.ok());
-    std::printf("quantized Duck against the float Duck: RMSE %.4f, %.4f%% of pixels above 0.1\n", d->rmse,
-                100.0 * d->fail_fraction);
+    std::printf("quantized Duck against the float Duck: RMSE %.4f, %.4f%% of pixels above 0.1\n",
+                d->rmse, 100.0 * d->fail_fraction);
     EXPECT_LT(d->rmse, 0.01);
     EXPECT_TRUE(d->passed) << d->failing_pixels << " pixels differ by more than 0.1";
 }

@@ -568,7 +568,8 @@ namespace {
 // scale and translation as gltfpack writes them.
 TEST(Gltf, QuantizedAttributesDequantizeUnderTheNodeTransform) {
     std::vector<unsigned char> b;
-    const std::int16_t p[4][3] = {{-32767, -32767, 0}, {32767, -32767, 0}, {32767, 32767, 0}, {-32767, 32767, 0}};
+    const std::int16_t p[4][3] = {
+        {-32767, -32767, 0}, {32767, -32767, 0}, {32767, 32767, 0}, {-32767, 32767, 0}};
     for (const auto& v : p) {
         append<std::int16_t>(b, {v[0], v[1], v[2], 0});
     }
@@ -583,7 +584,8 @@ TEST(Gltf, QuantizedAttributesDequantizeUnderTheNodeTransform) {
  "scene": 0, "scenes": [{"nodes": [0]}],
  "nodes": [{"mesh": 0, "translation": [1, 2, 3], "scale": [0.5, 0.5, 0.5]}],
  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "NORMAL": 1, "TEXCOORD_0": 2}, "indices": 3}]}],
- "buffers": [{"byteLength": )" + std::to_string(b.size()) + R"(, "uri": ")" + uri + R"("}],
+ "buffers": [{"byteLength": )" +
+                             std::to_string(b.size()) + R"(, "uri": ")" + uri + R"("}],
  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 32, "byteStride": 8},
                  {"buffer": 0, "byteOffset": 32, "byteLength": 16, "byteStride": 4},
                  {"buffer": 0, "byteOffset": 48, "byteLength": 16},
@@ -613,11 +615,82 @@ TEST(Gltf, QuantizedAttributesDequantizeUnderTheNodeTransform) {
     ASSERT_FALSE(bad.ok());
     EXPECT_NE(bad.error().message.find("NORMAL"), std::string::npos) << bad.error().message;
     std::string without = json;
-    without.replace(without.find(R"("extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],)"),
-                    std::string(R"("extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],)").size(), "");
+    without.replace(
+        without.find(
+            R"("extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],)"),
+        std::string(
+            R"("extensionsUsed": ["KHR_mesh_quantization"], "extensionsRequired": ["KHR_mesh_quantization"],)")
+            .size(),
+        "");
     auto plain = load_gltf(write("quantized_without_extension.gltf", without));
     ASSERT_FALSE(plain.ok());
-    EXPECT_NE(plain.error().message.find("without KHR_mesh_quantization"), std::string::npos) << plain.error().message;
+    EXPECT_NE(plain.error().message.find("without KHR_mesh_quantization"), std::string::npos)
+        << plain.error().message;
+}
+
+}  // namespace
+}  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+// KHR_materials_variants: a quad whose default material is red, "blue" and "night" map to
+// other materials, "plain" maps nothing (the default stays).
+Quad variants_quad() {
+    Quad q;
+    q.extra_top = R"( "extensionsUsed": ["KHR_materials_variants"],
+ "extensions": {"KHR_materials_variants": {"variants": [{"name": "blue"}, {"name": "night"}, {"name": "plain"}]}},)";
+    q.materials = R"( "materials": [
+  {"name": "red", "pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1]}},
+  {"name": "blue", "pbrMetallicRoughness": {"baseColorFactor": [0, 0, 1, 1]}},
+  {"name": "dark", "pbrMetallicRoughness": {"baseColorFactor": [0.1, 0.1, 0.1, 1]}}],)";
+    q.primitives = R"([{"attributes": {"POSITION": 0}, "indices": 1, "material": 0,
+  "extensions": {"KHR_materials_variants": {"mappings": [
+    {"material": 1, "variants": [0]}, {"material": 2, "variants": [1]}]}}}])";
+    return q;
+}
+
+glm::vec4 base_color(const Scene& s) {
+    return s.materials[s.instances.at(0).material].base_color;
+}
+
+TEST(Gltf, MaterialVariantsSelectByNameAndDefaultToThePrimitivesMaterial) {
+    const fs::path file = write("variants.gltf", variants_quad().json());
+    auto plain = load_gltf(file);
+    ASSERT_TRUE(plain.ok()) << plain.error().message;
+    EXPECT_EQ(base_color(*plain), glm::vec4(1, 0, 0, 1));
+    for (const auto& [name, colour] : {std::pair{"blue", glm::vec4(0, 0, 1, 1)},
+                                       std::pair{"night", glm::vec4(0.1f, 0.1f, 0.1f, 1)},
+                                       std::pair{"plain", glm::vec4(1, 0, 0, 1)}}) {
+        GltfOptions o;
+        o.variant = name;
+        auto s = load_gltf(file, o);
+        ASSERT_TRUE(s.ok()) << s.error().message;
+        EXPECT_EQ(base_color(*s), colour) << name;
+    }
+    GltfOptions unknown;
+    unknown.variant = "summer";
+    auto bad = load_gltf(file, unknown);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find(
+                  R"(--variant summer: not one of the file's variants ("blue", "night", "plain"))"),
+              std::string::npos)
+        << bad.error().message;
+    auto none = load_gltf(write("no_variants.gltf", Quad().json()), unknown);
+    ASSERT_FALSE(none.ok());
+    EXPECT_NE(none.error().message.find("the file has no KHR_materials_variants"),
+              std::string::npos);
+    // Mappings are checked like every reference.
+    Quad broken = variants_quad();
+    broken.primitives.replace(broken.primitives.find(R"("variants": [1])"), 15,
+                              R"("variants": [7])");
+    expect_error(
+        broken, "variants_bad_index.gltf",
+        "meshes[0].primitives[0].extensions.KHR_materials_variants.mappings[1].variants[0]: 7 "
+        "is not one of the file's variants (it has 3)");
+    Quad missing = variants_quad();
+    missing.primitives.replace(missing.primitives.find(R"("material": 2)"), 13, R"("material": 9)");
+    expect_error(missing, "variants_bad_material.gltf", "materials[9] does not exist");
 }
 
 }  // namespace
