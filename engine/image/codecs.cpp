@@ -32,6 +32,29 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
         return ImageSize{be16(16) << 16 | be16(18), be16(20) << 16 | be16(22),
                          bytes[24] == 16 ? 2u : 1u};
     }
+    // WebP: the first chunk after "RIFF size WEBP" gives the canvas (VP8X), or the
+    // lossless (VP8L) or lossy (VP8) bitstream's own size.
+    if (bytes.size() >= 30 && std::memcmp(bytes.data(), "RIFF", 4) == 0 &&
+        std::memcmp(bytes.data() + 8, "WEBP", 4) == 0) {
+        const unsigned char* c = bytes.data() + 12;
+        const auto le24 = [&](std::size_t at) {
+            return static_cast<std::uint32_t>(bytes[at]) |
+                   static_cast<std::uint32_t>(bytes[at + 1]) << 8 |
+                   static_cast<std::uint32_t>(bytes[at + 2]) << 16;
+        };
+        if (std::memcmp(c, "VP8X", 4) == 0) {
+            return ImageSize{le24(24) + 1, le24(27) + 1, 1};
+        }
+        if (std::memcmp(c, "VP8L", 4) == 0 && bytes[20] == 0x2f) {
+            const std::uint32_t bits = le24(21) | static_cast<std::uint32_t>(bytes[24]) << 24;
+            return ImageSize{(bits & 0x3fff) + 1, ((bits >> 14) & 0x3fff) + 1, 1};
+        }
+        if (std::memcmp(c, "VP8 ", 4) == 0 && bytes[23] == 0x9d && bytes[24] == 0x01 &&
+            bytes[25] == 0x2a) {
+            return ImageSize{le24(26) & 0x3fff, le24(28) & 0x3fff, 1};
+        }
+        return std::nullopt;
+    }
     if (!is_jpeg(bytes)) {
         return std::nullopt;
     }

@@ -17,8 +17,9 @@ namespace texel::image::codecs {
 
 bool is_png(std::span<const unsigned char> bytes);
 bool is_jpeg(std::span<const unsigned char> bytes);
-// Width and height from a PNG or JPEG header without decoding (none for other formats or a
-// header that is not there).
+// Width and height from a PNG (IHDR), JPEG (the first start-of-frame) or WebP (VP8X
+// canvas, VP8L or VP8 frame) header without decoding (none for other formats or a header
+// that is not there).
 struct ImageSize {
     std::uint32_t width = 0;
     std::uint32_t height = 0;

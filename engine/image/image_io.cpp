@@ -125,6 +125,11 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
     if (starts("\x76\x2f\x31\x01")) {
         return std::string("openexr");
     }
+    // A RIFF container whose form type is WEBP (other RIFF files are refused below).
+    if (starts("RIFF") && head.size() >= 12 &&
+        std::equal(head.begin() + 8, head.begin() + 12, "WEBP")) {
+        return std::string("webp");
+    }
     // Formats texel recognises but does not read, named in the error.
     using namespace std::string_view_literals;  // signatures with NUL bytes
     struct Known {
@@ -138,7 +143,7 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
                                    {"\xabKTX 11\xbb", "a KTX texture"},
                                    {"DDS ", "a DDS texture"},
                                    {"8BPS", "a Photoshop file"},
-                                   {"RIFF", "a RIFF (WebP?) file"},
+                                   {"RIFF", "a RIFF file that is not WebP"},
                                    {"\0\0\0\x0cjP  "sv, "a JPEG 2000 image"},
                                    {"qoif", "a QOI image"}};
     for (const Known& k : kKnown) {
@@ -146,7 +151,7 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
             return make_error(ErrorCode::Unsupported,
                               where + ": " + k.name +
                                   ": not a format texel reads (PNG, JPEG, TGA, BMP, Radiance "
-                                  "HDR, OpenEXR)");
+                                  "HDR, OpenEXR, WebP)");
         }
     }
     if (extension == ".tga" || extension == ".tpic") {
@@ -155,7 +160,7 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
     return make_error(ErrorCode::Unsupported,
                       where +
                           ": not an image texel reads (PNG, JPEG, TGA, BMP, Radiance HDR, "
-                          "OpenEXR by their signatures; TGA by its .tga extension)");
+                          "OpenEXR, WebP by their signatures; TGA by its .tga extension)");
 }
 
 namespace {

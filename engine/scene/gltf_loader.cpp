@@ -24,7 +24,8 @@ bool keep_image_bytes(tinygltf::Image* img, int index, std::string*, std::string
 const std::vector<std::string>& supported_extensions() {
     static const std::vector<std::string> kSupported = {
         "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
-        "KHR_lights_punctual",   "KHR_mesh_quantization",           "KHR_materials_variants"};
+        "KHR_lights_punctual",   "KHR_mesh_quantization",           "KHR_materials_variants",
+        "EXT_texture_webp"};
     return kSupported;
 }
 

@@ -105,19 +105,26 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     }
     const tinygltf::Texture& t = m_model.textures[index];
     const std::string name = "textures[" + std::to_string(index) + "]";
-    if (t.source < 0 || t.source >= static_cast<int>(m_model.images.size())) {
-        return error(name, "source image " + std::to_string(t.source) + " does not exist");
+    // EXT_texture_webp's image when the texture has one (texel reads WebP); `source` is
+    // then only the fallback of viewers that do not.
+    int source = t.source;
+    if (auto webp = t.extensions.find("EXT_texture_webp");
+        webp != t.extensions.end() && webp->second.Get("source").IsNumber()) {
+        source = webp->second.Get("source").GetNumberAsInt();
     }
-    const tinygltf::Image& gi = m_model.images[t.source];
+    if (source < 0 || source >= static_cast<int>(m_model.images.size())) {
+        return error(name, "source image " + std::to_string(source) + " does not exist");
+    }
+    const tinygltf::Image& gi = m_model.images[source];
     const std::string image_name =
-        "images[" + std::to_string(t.source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")");
-    auto bytes = m_store.encoded.find(t.source);
+        "images[" + std::to_string(source) + "]" + (gi.uri.empty() ? "" : " (" + gi.uri + ")");
+    auto bytes = m_store.encoded.find(source);
     if (bytes == m_store.encoded.end()) {
         return error(image_name, "could not be read");
     }
     // Each (image, use) is decoded and prepared once; textures that share it under other
     // samplers copy the pixels and share the GPU upload (Texture::shared_key).
-    const std::string key = "images[" + std::to_string(t.source) + "]/" +
+    const std::string key = "images[" + std::to_string(source) + "]/" +
                             (usage == image::TextureUsage::Color  ? "color"
                              : usage == image::TextureUsage::Data ? "data"
                                                                   : "hdr");
@@ -127,7 +134,7 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     if (auto done = m_prepared.find(key); done != m_prepared.end()) {
         m_copies.emplace_back(id, done->second);
     } else {
-        m_jobs.push_back({id, t.source, usage, image_name});
+        m_jobs.push_back({id, source, usage, image_name});
         m_prepared[key] = id;
     }
     tex.shared_key = key;
@@ -144,7 +151,7 @@ Status Loader::decode_images() {
     for (const DecodeJob& job : m_jobs) {
         const auto size = image::codecs::peek_size(m_store.encoded.at(job.source));
         if (!size) {
-            continue;  // neither PNG nor JPEG: the decoder checks its sides
+            continue;  // not PNG, JPEG or WebP: the decoder checks its sides
         }
         const std::uint64_t level0 =
             std::uint64_t{size->width} * size->height * 4 * size->bytes_per_channel;

@@ -682,10 +682,11 @@ private:
                 return fail(where, "'mimeType' is missing (required with a bufferView)");
             }
             if (mime != list[i].end() &&
-                (!mime->is_string() || (*mime != "image/png" && *mime != "image/jpeg"))) {
+                (!mime->is_string() ||
+                 (*mime != "image/png" && *mime != "image/jpeg" && *mime != "image/webp"))) {
                 warn(where + ".mimeType", show(*mime) +
-                                              " is not image/png or image/jpeg; the image is "
-                                              "decoded by its contents");
+                                              " is not image/png, image/jpeg or image/webp; the "
+                                              "image is decoded by its contents");
             }
             TEXEL_TRY(uri(list[i], where));
         }
@@ -709,6 +710,19 @@ private:
             const std::string where = at("textures", i);
             TEXEL_TRY(reference(textures[i], "sampler", where, "samplers"));
             TEXEL_TRY(reference(textures[i], "source", where, "images"));
+            // EXT_texture_webp: its source is the image texel reads (the plain source, if
+            // any, is the fallback for viewers without WebP).
+            if (const auto ext = textures[i].find("extensions");
+                ext != textures[i].end() && ext->is_object()) {
+                if (const auto webp = ext->find("EXT_texture_webp"); webp != ext->end()) {
+                    if (!webp->is_object()) {
+                        return fail(where + ".extensions.EXT_texture_webp",
+                                    "is " + article_type(*webp) + ", expected an object");
+                    }
+                    TEXEL_TRY(reference(*webp, "source", where + ".extensions.EXT_texture_webp",
+                                        "images", true));
+                }
+            }
         }
         return ok_status();
     }

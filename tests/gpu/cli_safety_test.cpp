@@ -328,7 +328,7 @@ TEST_F(Cli, FormatsTexelDoesNotReadAreRefusedByName) {
         expect_failure({"render", "builtin:plane", "--texture", out(name), "-o", out("x.png")},
                        std::string(name) +
                            ": a GIF image: not a format texel reads (PNG, JPEG, TGA, "
-                           "BMP, Radiance HDR, OpenEXR)",
+                           "BMP, Radiance HDR, OpenEXR, WebP)",
                        1);
     }
     expect_failure({"render", "builtin:plane", "--texture", out("tiff.tif"), "-o", out("x.png")},

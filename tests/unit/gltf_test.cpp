@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "image/image_io.hpp"
+#include "image/oiio_api.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scenes/test_scenes.hpp"
 
@@ -691,6 +692,48 @@ TEST(Gltf, MaterialVariantsSelectByNameAndDefaultToThePrimitivesMaterial) {
     Quad missing = variants_quad();
     missing.primitives.replace(missing.primitives.find(R"("material": 2)"), 13, R"("material": 9)");
     expect_error(missing, "variants_bad_material.gltf", "materials[9] does not exist");
+}
+
+}  // namespace
+}  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+// EXT_texture_webp: the extension's WebP image is the one read; the texture's plain source
+// (a PNG here) is the fallback for viewers without WebP.
+TEST(Gltf, WebpTexturesReadTheExtensionsImage) {
+    image::Image png(2, 2, 4, image::PixelType::U8);
+    ASSERT_TRUE(image::save_image(dir() / "fallback.png", png).ok());
+    image::Image webp(24, 16, 3, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 16; ++y) {
+        for (std::uint32_t x = 0; x < 24; ++x) {
+            webp.set(x, y, 0, 0.8f);
+            webp.set(x, y, 1, 0.4f);
+            webp.set(x, y, 2, 0.2f);
+        }
+    }
+    auto api = image::oiio::api();
+    ASSERT_TRUE(api.ok()) << api.error().message;
+    ASSERT_TRUE((*api)->write_file(dir() / "colour.webp", webp).ok());
+    Quad q;
+    q.extra_top =
+        R"( "extensionsUsed": ["EXT_texture_webp"], "extensionsRequired": ["EXT_texture_webp"],)";
+    q.materials = R"( "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+  "textures": [{"source": 0, "extensions": {"EXT_texture_webp": {"source": 1}}}],
+  "images": [{"uri": "fallback.png"}, {"uri": "colour.webp", "mimeType": "image/webp"}],)";
+    q.material = R"(, "material": 0)";
+    auto s = load_gltf(write("webp.gltf", q.json()));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->textures.size(), 1u);
+    EXPECT_EQ(s->textures[0].pixels.width(), 24u);
+    EXPECT_NEAR(s->textures[0].pixels.get(5, 5, 0), 0.8f, 0.02f);
+    EXPECT_NEAR(s->textures[0].pixels.get(5, 5, 2), 0.2f, 0.02f);
+    // The extension's source is checked like every reference.
+    Quad bad = q;
+    bad.materials.replace(bad.materials.find(R"({"source": 1})"), 13, R"({"source": 5})");
+    expect_error(bad, "webp_bad_source.gltf",
+                 "textures[0].extensions.EXT_texture_webp.source: images[5] does not exist");
 }
 
 }  // namespace

@@ -4,11 +4,15 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <span>
+#include <vector>
 
+#include "image/codecs.hpp"
 #include "image/image.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "image/mip.hpp"
+#include "image/oiio_api.hpp"
 #include "image/pyramid.hpp"
 
 namespace texel::image {
@@ -262,6 +266,96 @@ TEST(Srgb, TransferFunctionsInvertEachOther) {
         EXPECT_NEAR(linear_to_srgb(srgb_to_linear(v)), v, 1e-5f);
     }
     EXPECT_NEAR(linear_to_srgb(0.5f), 0.7354f, 1e-4f);
+}
+
+}  // namespace
+}  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// WebP (RIFF....WEBP) is read through OpenImageIO's WebP reader, from a file and from
+// memory (glTF's EXT_texture_webp); other RIFF files are still refused by name.
+TEST(ImageIo, WebpIsReadFromFilesAndMemory) {
+    const auto dir = std::filesystem::path(TEXEL_TEST_OUTPUT_DIR) / "webp";
+    std::filesystem::create_directories(dir);
+    // A smooth gradient: OpenImageIO's WebP writer is lossy (asked for lossless it still
+    // moved values by up to 0.3 on a one-texel checker), so values are checked to 0.04.
+    Image img(24, 16, 3, PixelType::U8);
+    for (std::uint32_t y = 0; y < 16; ++y) {
+        for (std::uint32_t x = 0; x < 24; ++x) {
+            img.set(x, y, 0, x / 23.0f);
+            img.set(x, y, 1, y / 15.0f);
+            img.set(x, y, 2, 0.5f);
+        }
+    }
+    const auto p = dir / "gradient.webp";
+    auto api = oiio::api();
+    ASSERT_TRUE(api.ok()) << api.error().message;
+    ASSERT_TRUE((*api)->write_file(p, img).ok());
+    auto read = load_image(p);
+    ASSERT_TRUE(read.ok()) << read.error().message;
+    ASSERT_EQ(read->width(), 24u);
+    ASSERT_EQ(read->height(), 16u);
+    const Image rgb = read->converted(PixelType::U8, 3);
+    double worst = 0.0;
+    for (std::uint32_t y = 0; y < 16; ++y) {
+        for (std::uint32_t x = 0; x < 24; ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                worst = std::max(
+                    worst, static_cast<double>(std::fabs(rgb.get(x, y, c) - img.get(x, y, c))));
+            }
+        }
+    }
+    EXPECT_LT(worst, 0.04);
+    std::ifstream in(p, std::ios::binary);
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                           std::istreambuf_iterator<char>());
+    auto decoded = decode_image(bytes, ".webp", 16384, "test.gltf: images[0]", true);
+    ASSERT_TRUE(decoded.ok()) << decoded.error().message;
+    EXPECT_TRUE(decoded->converted(PixelType::U8, 3) == rgb);  // the same decoder
+    // A RIFF file of another form (a WAVE header) is refused by name.
+    const unsigned char wave[16] = {'R', 'I', 'F', 'F', 8,   0,   0,   0,
+                                    'W', 'A', 'V', 'E', 'f', 'm', 't', ' '};
+    auto refused =
+        decode_image(std::span<const unsigned char>(wave, 16), ".webp", 16384, "sound.wav", true);
+    ASSERT_FALSE(refused.ok());
+    EXPECT_NE(refused.error().message.find("a RIFF file that is not WebP"), std::string::npos)
+        << refused.error().message;
+}
+
+}  // namespace
+}  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// The memory budget counts a glTF's WebP images from their headers, as PNG and JPEG.
+TEST(ImageIo, WebpHeadersGiveTheirSize) {
+    const auto dir = std::filesystem::path(TEXEL_TEST_OUTPUT_DIR) / "webp";
+    std::filesystem::create_directories(dir);
+    auto api = oiio::api();
+    ASSERT_TRUE(api.ok());
+    ASSERT_TRUE((*api)->write_file(dir / "size.webp", Image(37, 21, 3, PixelType::U8)).ok());
+    std::ifstream in(dir / "size.webp", std::ios::binary);
+    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                           std::istreambuf_iterator<char>());
+    const auto size = codecs::peek_size(bytes);
+    ASSERT_TRUE(size.has_value());
+    EXPECT_EQ(size->width, 37u);
+    EXPECT_EQ(size->height, 21u);
+    // A lossless (VP8L) header: signature 0x2f, then 14-bit width - 1 and height - 1.
+    std::vector<unsigned char> vp8l = {'R', 'I', 'F', 'F', 0,   0, 0, 0, 'W', 'E', 'B',
+                                       'P', 'V', 'P', '8', 'L', 0, 0, 0, 0,   0x2f};
+    const std::uint32_t bits = (16383u - 1) | (9u - 1) << 14;
+    for (int i = 0; i < 4; ++i) {
+        vp8l.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+    }
+    vp8l.resize(40, 0);
+    const auto lossless = codecs::peek_size(vp8l);
+    ASSERT_TRUE(lossless.has_value());
+    EXPECT_EQ(lossless->width, 16383u);
+    EXPECT_EQ(lossless->height, 9u);
 }
 
 }  // namespace
