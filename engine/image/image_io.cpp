@@ -165,6 +165,76 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
 
 namespace {
 Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension, bool* associated_alpha);
+
+// A BMP's header against what OpenImageIO's BMP reader handles safely: fuzz-image found it
+// crashing (a read at address -2) on an RLE4 file of 24 bits a pixel. The header size is
+// one of the known ones; bits per pixel 1, 4, 8, 16, 24 or 32; compression none, RLE8 with
+// 8 bits, RLE4 with 4 bits (bottom-up only) or bit fields with 16 or 32; the pixel data
+// starts inside the file, and uncompressed rows fit in it.
+Status check_bmp(std::span<const unsigned char> head, std::uint64_t file_size,
+                 const std::string& where) {
+    const auto le16 = [&](std::size_t at) {
+        return static_cast<std::uint32_t>(head[at] | head[at + 1] << 8);
+    };
+    const auto le32 = [&](std::size_t at) { return le16(at) | le16(at + 2) << 16; };
+    const auto bad = [&](const std::string& why) {
+        return make_error(ErrorCode::ParseError, where + ": BMP header: " + why);
+    };
+    if (head.size() < 26) {
+        return bad("truncated");
+    }
+    const std::uint32_t offset = le32(10);
+    const std::uint32_t header = le32(14);
+    std::int64_t width = 0, height = 0;
+    std::uint32_t planes = 0, bpp = 0, compression = 0;
+    if (header == 12) {
+        width = le16(18);
+        height = le16(20);
+        planes = le16(22);
+        bpp = le16(24);
+    } else if (header == 40 || header == 52 || header == 56 || header == 108 || header == 124) {
+        if (head.size() < 34) {
+            return bad("truncated");
+        }
+        width = static_cast<std::int32_t>(le32(18));
+        height = static_cast<std::int32_t>(le32(22));
+        planes = le16(26);
+        bpp = le16(28);
+        compression = le32(30);
+    } else {
+        return bad("header size " + std::to_string(header) +
+                   " is not one of 12, 40, 52, 56, 108, 124");
+    }
+    if (width <= 0 || height == 0 || planes != 1) {
+        return bad("width " + std::to_string(width) + ", height " + std::to_string(height) +
+                   ", planes " + std::to_string(planes));
+    }
+    if (bpp != 1 && bpp != 4 && bpp != 8 && bpp != 16 && bpp != 24 && bpp != 32) {
+        return bad(std::to_string(bpp) + " bits per pixel");
+    }
+    const bool ok = compression == 0 || (compression == 1 && bpp == 8 && height > 0) ||
+                    (compression == 2 && bpp == 4 && height > 0) ||
+                    (compression == 3 && (bpp == 16 || bpp == 32));
+    if (!ok) {
+        return bad(
+            "compression " + std::to_string(compression) + " with " + std::to_string(bpp) +
+            " bits per pixel (texel reads none, RLE8 at 8, RLE4 at 4, bit fields at 16 or 32)");
+    }
+    if (offset >= file_size) {
+        return bad("pixel data offset " + std::to_string(offset) + " is beyond the file (" +
+                   std::to_string(file_size) + " bytes)");
+    }
+    if (compression == 0 || compression == 3) {
+        const std::uint64_t row = (static_cast<std::uint64_t>(width) * bpp + 31) / 32 * 4;
+        const std::uint64_t rows = static_cast<std::uint64_t>(height < 0 ? -height : height);
+        if (row * rows > file_size - offset) {
+            return bad(std::to_string(rows) + " rows of " + std::to_string(row) +
+                       " bytes do not fit in the file (" + std::to_string(file_size - offset) +
+                       " bytes after the header)");
+        }
+    }
+    return ok_status();
+}
 }  // namespace
 
 Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
@@ -212,6 +282,16 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
         }
         return decoded;
     }
+    if (*format == "bmp") {
+        std::vector<unsigned char> bmp_head(64);
+        std::ifstream in(path, std::ios::binary);
+        in.read(reinterpret_cast<char*>(bmp_head.data()),
+                static_cast<std::streamsize>(bmp_head.size()));
+        bmp_head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+        std::error_code ec;
+        const std::uint64_t size = fs::file_size(path, ec);
+        TEXEL_TRY(check_bmp(bmp_head, ec ? 0 : size, path.string()));
+    }
     auto plugin = oiio::api();
     TEXEL_TRY(plugin);
     return (*plugin)->read_file(path, *format, max_dimension, associated_alpha);
@@ -234,6 +314,10 @@ Result<Image> decode_image(std::span<const unsigned char> bytes, const std::stri
         auto format =
             image_format(bytes.first(std::min<std::size_t>(bytes.size(), 16)), extension, where);
         TEXEL_TRY(format);
+        if (*format == "bmp") {
+            TEXEL_TRY(check_bmp(bytes.first(std::min<std::size_t>(bytes.size(), 64)), bytes.size(),
+                                where));
+        }
         auto plugin = oiio::api();
         TEXEL_TRY(plugin);
         return (*plugin)->read_memory(bytes, *format, max_dimension, where);

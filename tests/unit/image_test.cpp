@@ -360,3 +360,47 @@ TEST(ImageIo, WebpHeadersGiveTheirSize) {
 
 }  // namespace
 }  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// BMP headers are checked before OpenImageIO's reader sees them: fuzz-image found it
+// crashing on an RLE4 file of 24 bits a pixel (this input).
+TEST(ImageIo, BmpHeadersOutsideWhatTheReaderHandlesAreRefused) {
+    const unsigned char crash[] = {
+        0x42, 0x4d, 0x46, 0x0,  0x0,  0x0,  0x0,  0x0,  0x0,  0x0, 0x36, 0x0,  0x0,  0x0,  0x28,
+        0x0,  0x0,  0x0,  0x2,  0x0,  0x0,  0x0,  0x2,  0x1,  0x0, 0x0,  0x1,  0x0,  0x18, 0x0,
+        0x2,  0x0,  0x0,  0x0,  0x1,  0x0,  0x18, 0x0,  0x0,  0x0, 0x0,  0x0,  0x10, 0x0,  0x0,
+        0x0,  0x0,  0x0,  0x0,  0x4d, 0x65, 0x6d, 0x46, 0x0,  0x0, 0x0,  0x0,  0x10, 0x0,  0x0,
+        0x0,  0x0,  0x0,  0x0,  0x0,  0x0,  0x60, 0x70, 0x0,  0x1, 0x8e, 0x12, 0x0,  0x0,  0x0,
+        0x0,  0x0,  0x0,  0x0,  0x0,  0x2e, 0x70, 0x6e, 0x67, 0x0, 0xf,  0x1e, 0x4,  0x3c, 0x4b,
+        0x5a, 0x69, 0x78, 0x87, 0x96, 0xa5, 0x76, 0x73, 0x6d, 0xe1};
+    auto r = decode_image(std::span<const unsigned char>(crash, sizeof crash), ".png", 2048,
+                          "crash.bmp", true);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("crash.bmp: BMP header: compression 2 with 24 bits per pixel"),
+              std::string::npos)
+        << r.error().message;
+    // A sound BMP still reads, from memory and from a file; cut short, it is refused.
+    const auto dir = std::filesystem::path(TEXEL_TEST_OUTPUT_DIR) / "bmp";
+    std::filesystem::create_directories(dir);
+    auto api = oiio::api();
+    ASSERT_TRUE(api.ok());
+    Image img(5, 3, 3, PixelType::U8);
+    img.set(4, 2, 0, 1.0f);
+    ASSERT_TRUE((*api)->write_file(dir / "sound.bmp", img).ok());
+    auto read = load_image(dir / "sound.bmp");
+    ASSERT_TRUE(read.ok()) << read.error().message;
+    EXPECT_TRUE(read->converted(PixelType::U8, 3) == img);
+    std::ifstream in(dir / "sound.bmp", std::ios::binary);
+    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                     std::istreambuf_iterator<char>());
+    bytes.resize(bytes.size() - 8);
+    auto cut = decode_image(bytes, ".bmp", 2048, "cut.bmp", true);
+    ASSERT_FALSE(cut.ok());
+    EXPECT_NE(cut.error().message.find("do not fit in the file"), std::string::npos)
+        << cut.error().message;
+}
+
+}  // namespace
+}  // namespace texel::image
