@@ -2,7 +2,7 @@
 // of each kind and the hostile glTF cases, all generated here, none downloaded.
 //   OUT/gltf   every case of tests/scenes/hostile_inputs.cpp, the sound ones included
 //   OUT/image  PNG (1-4 channels, 8/16-bit, interlaced), JPEG (colour, grey, progressive),
-//              GIF, TGA, BMP, Radiance HDR
+//              GIF, TGA, BMP, Radiance HDR, WebP
 //   OUT/cli    argument lists (NUL-separated) and texel batch job lists
 #include <cstddef>
 #include <cstdint>
@@ -109,6 +109,12 @@ void images(const fs::path& dir) {
             std::string{static_cast<char>(128), static_cast<char>(64), 32, static_cast<char>(129)};
     }
     write_file(dir / "hdr.hdr", hdr);
+    // WebP: a 1x1 lossless (VP8L) image.
+    write_file(dir / "webp.webp",
+               std::vector<unsigned char>{0x52, 0x49, 0x46, 0x46, 0x1a, 0x00, 0x00, 0x00, 0x57,
+                                          0x45, 0x42, 0x50, 0x56, 0x50, 0x38, 0x4c, 0x0d, 0x00,
+                                          0x00, 0x00, 0x2f, 0x00, 0x00, 0x00, 0x10, 0x07, 0x10,
+                                          0x11, 0x11, 0x88, 0x88, 0xfe, 0x07, 0x00});
 }
 
 void cli(const fs::path& dir) {
