@@ -256,9 +256,9 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
 
 namespace {
 
-// The first bytes of a file, enough to tell its format (image_format).
-std::vector<unsigned char> file_head(const fs::path& path) {
-    std::vector<unsigned char> head(16);
+// The first `n` bytes of a file (16 tell its format: image_format).
+std::vector<unsigned char> file_head(const fs::path& path, std::size_t n = 16) {
+    std::vector<unsigned char> head(n);
     std::ifstream in(path, std::ios::binary);
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
@@ -283,14 +283,9 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
         return decoded;
     }
     if (*format == "bmp") {
-        std::vector<unsigned char> bmp_head(64);
-        std::ifstream in(path, std::ios::binary);
-        in.read(reinterpret_cast<char*>(bmp_head.data()),
-                static_cast<std::streamsize>(bmp_head.size()));
-        bmp_head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
         std::error_code ec;
         const std::uint64_t size = fs::file_size(path, ec);
-        TEXEL_TRY(check_bmp(bmp_head, ec ? 0 : size, path.string()));
+        TEXEL_TRY(check_bmp(file_head(path, 64), ec ? 0 : size, path.string()));
     }
     auto plugin = oiio::api();
     TEXEL_TRY(plugin);

@@ -73,6 +73,8 @@ struct RenderStats {
     // 3.1 ms"), and the probe captures it rendered.
     std::vector<std::string> environment;
     std::vector<std::string> light_maps;  // highlight cubes baked, projector textures made
+    double light_bake_ms = 0.0;           // CPU time of the highlight cubes this render baked
+    std::uint32_t lights_splatted = 0;    // their lights too sharp for the map (splatted)
     std::uint32_t probe_renders = 0;
     // Image-based lighting: "N ms" when this render prefiltered the environment, "cached"
     // when the maps came from the disk cache, "reused" when an earlier render of the scene

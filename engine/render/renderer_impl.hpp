@@ -24,6 +24,7 @@
 #include "render/render_target.hpp"
 #include "render/renderer.hpp"
 #include "render/view.hpp"
+#include "scene/highlight_cube.hpp"
 #include "vk/buffer.hpp"
 #include "vk/descriptors.hpp"
 #include "vk/image.hpp"
@@ -291,6 +292,10 @@ struct Renderer::Impl {
         Highlights highlights = Highlights::Direct;
         std::uint32_t size = 128;
         FeatureMask projectors = 0;  // kFeatureSpotProjector, kFeatureOmniProjector
+        // The frame's lights distant from the scene's centre and their hash, found by the
+        // render's first draw with a highlight cube (once per render, not per draw).
+        std::optional<std::vector<scene::DistantLight>> distant;
+        std::uint64_t distant_hash = 0;
     };
     LightState light_state;
     // Uploads the scene's projector textures (once) and notes the render's highlight mode.

@@ -125,20 +125,28 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
         }
         return std::pair<FeatureMask, VkDescriptorSet>{f, p.projector_set};
     }
-    // The lights as the frames carry them, distant from the scene's centre.
-    const scene::Scene& scene = *p.scene;
-    const std::vector<scene::Light> none;
-    const std::vector<scene::DistantLight> lights =
-        scene::distant_lights(stand_in_lights_off ? none : scene.lights, scene.bounds().center());
+    // The lights as the frames carry them, distant from the scene's centre (known once the
+    // render has decided about the loader's stand-in light).
+    if (!light_state.distant) {
+        const scene::Scene& scene = *p.scene;
+        const std::vector<scene::Light> none;
+        light_state.distant = scene::distant_lights(stand_in_lights_off ? none : scene.lights,
+                                                    scene.bounds().center());
+        light_state.distant_hash = hash_bytes(
+            light_state.distant->data(), light_state.distant->size() * sizeof(scene::DistantLight));
+    }
+    const std::vector<scene::DistantLight>& lights = *light_state.distant;
     const scene::HighlightLobe lobe = scene::material_lobe(material);
-    std::uint64_t key = hash_bytes(lights.data(), lights.size() * sizeof(scene::DistantLight));
-    key = hash_bytes(&lobe, sizeof lobe) ^ (key * 0x100000001b3ull);
+    std::uint64_t key = hash_value(lobe.kind) ^ (light_state.distant_hash * 0x100000001b3ull);
+    key = hash_bytes(&lobe.parameter, sizeof lobe.parameter) ^ (key * 0x100000001b3ull);
     key = hash_value(light_state.size) ^ (key * 0x100000001b3ull);
     HighlightMaps& maps_entry = p.highlight_maps[key];
     if (!maps_entry.set) {
         const std::uint32_t diffuse_size = std::min(light_state.size, 32u);
         const scene::HighlightCube baked =
             scene::bake_highlight_cube(lights, lobe, light_state.size, diffuse_size);
+        stats.light_bake_ms += baked.bake_ms;
+        stats.lights_splatted += baked.splatted;
         Timer timer;
         auto specular = vk::upload_cube(ctx, baked.specular, image::TexelFormat::Rgba32Float, false,
                                         "highlight cube");

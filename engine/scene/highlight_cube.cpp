@@ -157,10 +157,13 @@ std::vector<DistantLight> distant_lights(const std::vector<Light>& lights, glm::
                 attenuation *= std::clamp(1.0 - r * r, 0.0, 1.0);
             }
             if (light.type == LightType::Spot) {
-                const double cos_outer = std::cos(static_cast<double>(light.outer_cone));
-                const double scale =
-                    1.0 /
-                    std::max(std::cos(static_cast<double>(light.inner_cone)) - cos_outer, 1e-4);
+                // The cone as the frames carry it (render/view.cpp): outer within
+                // (0, pi/2], inner below it.
+                const double outer =
+                    std::clamp(static_cast<double>(light.outer_cone), 1e-4, 1.5707963);
+                const double inner = std::clamp(static_cast<double>(light.inner_cone), 0.0, outer);
+                const double cos_outer = std::cos(outer);
+                const double scale = 1.0 / std::max(std::cos(inner) - cos_outer, 1e-4);
                 const double t =
                     std::clamp((glm::dot(glm::normalize(glm::dvec3(light.direction)), d.direction) -
                                 cos_outer) *

@@ -83,9 +83,7 @@ EnvironmentReportOptions quick_environment_report() {
 }
 
 int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    auto session = open_report(dir, o.validate, o.device);
     if (!session) {
         return report_fail(session.error());
     }

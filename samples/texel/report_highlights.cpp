@@ -101,9 +101,7 @@ HighlightsReportOptions quick_highlights_report() {
 }
 
 int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    auto session = open_report(dir, o.validate, o.device);
     if (!session) {
         return report_fail(session.error());
     }
@@ -169,16 +167,13 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
                 return report_fail(cube.error());
             }
             const Errors e = errors_over_object(cube->hdr, direct->hdr);
-            const scene::HighlightCube baked =
-                scene::bake_highlight_cube(scene::distant_lights(s.lights, s.bounds().center()),
-                                           scene::material_lobe(m), size, std::min(size, 32u));
             csv << name << ',' << number(lobe.parameter) << ',' << size << ',' << number(e.rmse)
                 << ',' << number(e.max_abs) << ',' << number(e.relative) << ','
-                << number(baked.bake_ms) << ',' << baked.splatted << '\n';
+                << number(cube->stats.light_bake_ms) << ',' << cube->stats.lights_splatted << '\n';
             std::printf(
                 "%s %g, cube %u^2: RMSE %.5f (%.2f%% of the mean), max %.4f, bake %.1f ms\n", name,
                 static_cast<double>(lobe.parameter), size, e.rmse, 100.0 * e.relative, e.max_abs,
-                baked.bake_ms);
+                cube->stats.light_bake_ms);
             series.points.push_back({static_cast<double>(size), e.relative, std::to_string(size)});
         }
         plot.series.push_back(std::move(series));
@@ -223,15 +218,11 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
             if (!t) {
                 return report_fail(t.error());
             }
-            double bake = 0.0, rmse = 0.0;
+            const double bake = t->light_bake_ms;
+            double rmse = 0.0;
             if (k == 0) {
                 direct_hdr = t->hdr;
             } else {
-                bake =
-                    scene::bake_highlight_cube(scene::distant_lights(s.lights, s.bounds().center()),
-                                               scene::material_lobe(s.materials[0]), modes[k].size,
-                                               std::min(modes[k].size, 32u))
-                        .bake_ms;
                 rmse = errors_over_object(t->hdr, direct_hdr).rmse;
             }
             tcsv << count << ',' << modes[k].name << ',' << number(bake) << ','

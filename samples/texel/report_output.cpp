@@ -9,6 +9,14 @@
 
 namespace texel::cli {
 
+Result<std::unique_ptr<samples::RenderSession>> open_report(const std::filesystem::path& dir,
+                                                            bool validate,
+                                                            const std::string& device) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    return samples::RenderSession::create({validate, device, false});
+}
+
 int report_fail(const Error& e) {
     log::error(e.message);
     return kExitFailure;
@@ -33,6 +41,7 @@ Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedSce
     t.frame_ms = t.first_ms;
     t.frame_gpu_ms = r->stats.draw_gpu_ms.value_or(0.0);
     t.scene_gpu_ms = r->stats.scene_gpu_ms.value_or(0.0);
+    t.light_bake_ms = r->stats.light_bake_ms;
     std::vector<double> wall, gpu, scene_gpu;
     for (std::uint32_t i = 0; i < frames; ++i) {
         Timer timer;

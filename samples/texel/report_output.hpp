@@ -5,16 +5,23 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "common/render_session.hpp"
 #include "core/result.hpp"
 #include "image/image.hpp"
 #include "image/plot.hpp"
 #include "render/renderer.hpp"
 
 namespace texel::cli {
+
+// Creates the report's folder and a session for it (validation and device as asked).
+Result<std::unique_ptr<samples::RenderSession>> open_report(const std::filesystem::path& dir,
+                                                            bool validate,
+                                                            const std::string& device);
 
 // Prints the error and returns kExitFailure.
 int report_fail(const Error& e);
@@ -23,11 +30,12 @@ int report_fail(const Error& e);
 void set_series_color(image::PlotSeries& series, std::size_t i);
 
 struct TimedRender {
-    image::Image hdr;           // of the first render
-    double first_ms = 0.0;      // wall time of the first render
-    double frame_ms = 0.0;      // steady frames: median wall time
-    double frame_gpu_ms = 0.0;  // median GPU time of the scene and tonemap passes
-    double scene_gpu_ms = 0.0;  // median GPU time of the scene pass
+    image::Image hdr;            // of the first render
+    double first_ms = 0.0;       // wall time of the first render
+    double frame_ms = 0.0;       // steady frames: median wall time
+    double frame_gpu_ms = 0.0;   // median GPU time of the scene and tonemap passes
+    double scene_gpu_ms = 0.0;   // median GPU time of the scene pass
+    double light_bake_ms = 0.0;  // the first render's highlight-cube bake (RenderStats)
 };
 // The first render, then `frames` steady ones (medians; with 0 frames, the first's).
 Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedScene& prepared,

@@ -165,32 +165,27 @@ vec3 shade_blinn_phong(vec3 base, vec3 n, vec3 v, vec3 l, vec3 radiance, float s
 #endif
 
 // The lights that are not in the frame's list, each shaded by `SHADE(l, radiance)`.
-#if defined(HAVE_SPOT_PROJECTOR) && defined(HAVE_OMNI_PROJECTOR)
-#define PROJECTOR_LIGHTS(SHADE)                                               \
-    {                                                                         \
-        vec3 pl;                                                              \
-        vec3 pr = spot_projector_radiance(v_world, pl);                       \
-        color += SHADE(pl, pr);                                               \
-        pr = omni_projector_radiance(v_world, pl);                            \
-        color += SHADE(pl, pr);                                               \
-    }
-#elif defined(HAVE_SPOT_PROJECTOR)
-#define PROJECTOR_LIGHTS(SHADE)                                               \
-    {                                                                         \
-        vec3 pl;                                                              \
-        vec3 pr = spot_projector_radiance(v_world, pl);                       \
-        color += SHADE(pl, pr);                                               \
-    }
-#elif defined(HAVE_OMNI_PROJECTOR)
-#define PROJECTOR_LIGHTS(SHADE)                                               \
-    {                                                                         \
-        vec3 pl;                                                              \
-        vec3 pr = omni_projector_radiance(v_world, pl);                       \
-        color += SHADE(pl, pr);                                               \
+#ifdef HAVE_SPOT_PROJECTOR
+#define SPOT_PROJECTOR_LIGHT(SHADE)                     \
+    {                                                   \
+        vec3 pl;                                        \
+        vec3 pr = spot_projector_radiance(v_world, pl); \
+        color += SHADE(pl, pr);                         \
     }
 #else
-#define PROJECTOR_LIGHTS(SHADE)
+#define SPOT_PROJECTOR_LIGHT(SHADE)
 #endif
+#ifdef HAVE_OMNI_PROJECTOR
+#define OMNI_PROJECTOR_LIGHT(SHADE)                     \
+    {                                                   \
+        vec3 pl;                                        \
+        vec3 pr = omni_projector_radiance(v_world, pl); \
+        color += SHADE(pl, pr);                         \
+    }
+#else
+#define OMNI_PROJECTOR_LIGHT(SHADE)
+#endif
+#define PROJECTOR_LIGHTS(SHADE) SPOT_PROJECTOR_LIGHT(SHADE) OMNI_PROJECTOR_LIGHT(SHADE)
 
 void main() {
     g_uv = v_uv;

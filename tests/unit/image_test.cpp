@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "core/file_io.hpp"
 #include "image/codecs.hpp"
 #include "image/image.hpp"
 #include "image/image_diff.hpp"
@@ -308,9 +309,9 @@ TEST(ImageIo, WebpIsReadFromFilesAndMemory) {
         }
     }
     EXPECT_LT(worst, 0.04);
-    std::ifstream in(p, std::ios::binary);
-    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                           std::istreambuf_iterator<char>());
+    auto read_back = read_input_file(p);
+    ASSERT_TRUE(read_back.ok()) << read_back.error().message;
+    const std::vector<unsigned char> bytes = std::move(*read_back);
     auto decoded = decode_image(bytes, ".webp", 16384, "test.gltf: images[0]", true);
     ASSERT_TRUE(decoded.ok()) << decoded.error().message;
     EXPECT_TRUE(decoded->converted(PixelType::U8, 3) == rgb);  // the same decoder
@@ -337,9 +338,9 @@ TEST(ImageIo, WebpHeadersGiveTheirSize) {
     auto api = oiio::api();
     ASSERT_TRUE(api.ok());
     ASSERT_TRUE((*api)->write_file(dir / "size.webp", Image(37, 21, 3, PixelType::U8)).ok());
-    std::ifstream in(dir / "size.webp", std::ios::binary);
-    const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                           std::istreambuf_iterator<char>());
+    auto read_back = read_input_file(dir / "size.webp");
+    ASSERT_TRUE(read_back.ok()) << read_back.error().message;
+    const std::vector<unsigned char> bytes = std::move(*read_back);
     const auto size = codecs::peek_size(bytes);
     ASSERT_TRUE(size.has_value());
     EXPECT_EQ(size->width, 37u);
@@ -392,9 +393,9 @@ TEST(ImageIo, BmpHeadersOutsideWhatTheReaderHandlesAreRefused) {
     auto read = load_image(dir / "sound.bmp");
     ASSERT_TRUE(read.ok()) << read.error().message;
     EXPECT_TRUE(read->converted(PixelType::U8, 3) == img);
-    std::ifstream in(dir / "sound.bmp", std::ios::binary);
-    std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
-                                     std::istreambuf_iterator<char>());
+    auto read_back = read_input_file(dir / "sound.bmp");
+    ASSERT_TRUE(read_back.ok()) << read_back.error().message;
+    std::vector<unsigned char> bytes = std::move(*read_back);
     bytes.resize(bytes.size() - 8);
     auto cut = decode_image(bytes, ".bmp", 2048, "cut.bmp", true);
     ASSERT_FALSE(cut.ok());
