@@ -12,6 +12,7 @@ packages=(
   libtinygltf-dev nlohmann-json3-dev
   libopenimageio-dev openimageio-tools  # the CMake package references /usr/bin/iconvert etc.
   libpng-dev libjpeg62-turbo-dev libimath-dev  # PNG and JPEG read directly; half floats
+  libdraco-dev libmeshoptimizer-dev libzstd-dev  # compressed glTF: Draco, meshopt, KTX2 zstd
   libgtest-dev
   libcli11-dev
   fonts-dejavu-core

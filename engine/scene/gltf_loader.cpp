@@ -25,7 +25,7 @@ const std::vector<std::string>& supported_extensions() {
     static const std::vector<std::string> kSupported = {
         "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
         "KHR_lights_punctual",   "KHR_mesh_quantization",           "KHR_materials_variants",
-        "EXT_texture_webp"};
+        "EXT_texture_webp",      "KHR_draco_mesh_compression"};
     return kSupported;
 }
 
@@ -141,10 +141,11 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
                                                      " levels deep; texel reads at most " +
                                                      std::to_string(gltf::kMaxJsonDepth));
     }
+    std::string rewritten;
     try {
         TEXEL_TRY(gltf::check_json(json, path.string(), path.parent_path(),
                                    chunks ? &*chunks : nullptr, gltf::supported_extensions(),
-                                   &warnings));
+                                   &warnings, &rewritten));
     } catch (const std::exception& e) {
         return make_error(ErrorCode::ParseError,
                           path.string() + ": cannot check glTF: " + e.what());
@@ -185,6 +186,10 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     try {  // nothing tinygltf throws (std::bad_alloc, std::length_error, json errors) escapes
         // From the bytes already read: the file is read once.
         const std::string base_dir = path.parent_path().string();
+        if (!rewritten.empty()) {
+            *bytes = glb ? gltf::rebuild_glb(rewritten, chunks->bin)
+                         : std::vector<unsigned char>(rewritten.begin(), rewritten.end());
+        }
         const auto size = static_cast<unsigned int>(bytes->size());
         ok = glb ? gltf.LoadBinaryFromMemory(&model, &err, &warn, bytes->data(), size, base_dir)
                  : gltf.LoadASCIIFromString(&model, &err, &warn,

@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -89,9 +91,16 @@ private:
     // scene mesh, and the material (with tangents generated for a normal map).
     Result<PrimitiveData> read_attributes(const tinygltf::Primitive& prim,
                                           const std::string& where) const;
-    Result<std::vector<std::uint32_t>> triangle_list(const tinygltf::Primitive& prim, int mode,
-                                                     std::size_t count,
-                                                     const std::string& where) const;
+    // `given`: indices already read (a Draco primitive's), else the primitive's accessor.
+    Result<std::vector<std::uint32_t>> triangle_list(
+        const tinygltf::Primitive& prim, int mode, std::size_t count, const std::string& where,
+        std::optional<std::vector<std::uint32_t>> given = std::nullopt) const;
+    // Positions finite, colours finite and clamped to [0, 1].
+    Status check_values(PrimitiveData& d, const std::string& where) const;
+    // KHR_draco_mesh_compression: the attributes the Draco data holds (the others from
+    // their accessors) and its triangles (gltf_compression.cpp).
+    Result<PrimitiveData> read_draco(const tinygltf::Primitive& prim, const std::string& where,
+                                     std::vector<std::uint32_t>* indices) const;
     Result<int> primitive_material(const tinygltf::Primitive& prim, const std::string& where,
                                    const PrimitiveData& data, Mesh& mesh);
 
@@ -121,6 +130,12 @@ private:
     int m_default_material = -1;
     int m_variant = -1;  // KHR_materials_variants index of GltfOptions::variant, -1 none
 };
+
+// True when the primitive is KHR_draco_mesh_compression'ed (gltf_compression.cpp).
+bool is_draco(const tinygltf::Primitive& prim);
+// A .glb around `json` and the BIN chunk of the original (check_json rewrote the JSON).
+std::vector<unsigned char> rebuild_glb(const std::string& json,
+                                       std::optional<std::span<const unsigned char>> bin);
 
 // The extensions texel implements (gltf_loader.cpp).
 const std::vector<std::string>& supported_extensions();

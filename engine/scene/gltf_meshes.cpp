@@ -21,12 +21,6 @@ Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim,
     TEXEL_TRY(positions);
     d.positions = std::move(*positions);
     d.count = d.positions.size() / 3;
-    for (std::size_t i = 0; i < d.positions.size(); ++i) {
-        if (!std::isfinite(d.positions[i])) {
-            return error(where + ".attributes.POSITION",
-                         "element " + std::to_string(i / 3) + " is not finite");
-        }
-    }
     if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
         if (it->second >= 0 && it->second < static_cast<int>(m_model.accessors.size()) &&
             m_model.accessors[it->second].type == TINYGLTF_TYPE_VEC3) {
@@ -51,20 +45,33 @@ Result<PrimitiveData> Loader::read_attributes(const tinygltf::Primitive& prim,
             return error(element, "count differs from POSITION's " + std::to_string(d.count));
         }
     }
+    TEXEL_TRY(check_values(d, where));
+    return d;
+}
+
+Status Loader::check_values(PrimitiveData& d, const std::string& where) const {
+    for (std::size_t i = 0; i < d.positions.size(); ++i) {
+        if (!std::isfinite(d.positions[i])) {
+            return error(where + ".attributes.POSITION",
+                         "element " + std::to_string(i / 3) + " is not finite");
+        }
+    }
     for (float& c : d.colors) {
         if (!std::isfinite(c)) {
             return error(where + ".attributes.COLOR_0", "a value is not finite");
         }
         c = std::clamp(c, 0.0f, 1.0f);
     }
-    return d;
+    return ok_status();
 }
 
-Result<std::vector<std::uint32_t>> Loader::triangle_list(const tinygltf::Primitive& prim, int mode,
-                                                         std::size_t count,
-                                                         const std::string& where) const {
+Result<std::vector<std::uint32_t>> Loader::triangle_list(
+    const tinygltf::Primitive& prim, int mode, std::size_t count, const std::string& where,
+    std::optional<std::vector<std::uint32_t>> given) const {
     std::vector<std::uint32_t> indices;
-    if (prim.indices >= 0) {
+    if (given) {
+        indices = std::move(*given);
+    } else if (prim.indices >= 0) {
         auto idx = read_indices(prim.indices, where + ".indices");
         TEXEL_TRY(idx);
         indices = std::move(*idx);
@@ -243,9 +250,15 @@ Result<std::vector<int>> Loader::mesh(int index) {
                       " (points or lines) is not drawn");
             continue;
         }
-        auto data = read_attributes(prim, where);
+        // A Draco primitive's attributes and indices come out of its Draco data together.
+        std::optional<std::vector<std::uint32_t>> draco_indices;
+        if (is_draco(prim)) {
+            draco_indices.emplace();
+        }
+        auto data =
+            draco_indices ? read_draco(prim, where, &*draco_indices) : read_attributes(prim, where);
         TEXEL_TRY(data);
-        auto tris = triangle_list(prim, mode, data->count, where);
+        auto tris = triangle_list(prim, mode, data->count, where, std::move(draco_indices));
         TEXEL_TRY(tris);
         Mesh m = build_mesh(*data, std::move(*tris), gm.name.empty() ? where : gm.name);
         if (m.indices.empty()) {

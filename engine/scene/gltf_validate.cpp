@@ -868,6 +868,7 @@ private:
                     TEXEL_TRY(attribute_format(name, **a, where + ".attributes." + name));
                 }
                 TEXEL_TRY(primitive_variants(prim, where));
+                TEXEL_TRY(primitive_draco(prim, *attributes, where));
                 auto indices = reference(prim, "indices", where, "accessors");
                 TEXEL_TRY(indices);
                 if (*indices) {
@@ -883,6 +884,38 @@ private:
                 }
                 TEXEL_TRY(reference(prim, "material", where, "materials"));
                 TEXEL_TRY(member_in(prim, "mode", where, {0, 1, 2, 3, 4, 5, 6}, "primitive mode"));
+            }
+        }
+        return ok_status();
+    }
+
+    // KHR_draco_mesh_compression on a primitive: a buffer view holding the Draco mesh and
+    // the Draco attribute id of each glTF attribute it holds (each one the primitive has).
+    Status primitive_draco(const json& prim, const json& attributes,
+                           const std::string& where) const {
+        const auto ext = prim.find("extensions");
+        if (ext == prim.end() || !ext->is_object()) {
+            return ok_status();
+        }
+        const auto draco = ext->find("KHR_draco_mesh_compression");
+        if (draco == ext->end()) {
+            return ok_status();
+        }
+        const std::string dw = where + ".extensions.KHR_draco_mesh_compression";
+        if (!draco->is_object()) {
+            return fail(dw, "is " + article_type(*draco) + ", expected an object");
+        }
+        TEXEL_TRY(reference(*draco, "bufferView", dw, "bufferViews", true));
+        const auto ids = draco->find("attributes");
+        if (ids == draco->end() || !ids->is_object() || ids->empty()) {
+            return fail(dw, "'attributes' is missing, empty or not an object");
+        }
+        for (const auto& [name, id] : ids->items()) {
+            TEXEL_TRY(integer(*ids, name.c_str(), dw + ".attributes", 0,
+                              std::numeric_limits<std::int32_t>::max(), true));
+            if (!attributes.contains(name)) {
+                return fail(dw + ".attributes." + name,
+                            "the primitive has no attribute " + name + " for it to fill");
             }
         }
         return ok_status();
@@ -1123,9 +1156,41 @@ private:
 
 }  // namespace
 
+namespace {
+
+// What tinygltf cannot take as it is, changed where it does not change the meaning for
+// texel's loader; true when something was changed. Draco primitives: tinygltf insists
+// that an indices accessor has a buffer view, and a Draco one has none, so the primitive's
+// `indices` moves into its KHR_draco_mesh_compression object (read there by read_draco).
+bool rewrite_for_tinygltf(json& root) {
+    bool changed = false;
+    const auto meshes = root.find("meshes");
+    if (meshes == root.end()) {
+        return false;
+    }
+    for (json& mesh : *meshes) {
+        for (json& prim : mesh["primitives"]) {
+            const auto ext = prim.find("extensions");
+            if (ext == prim.end() || !ext->contains("KHR_draco_mesh_compression")) {
+                continue;
+            }
+            json& draco = (*ext)["KHR_draco_mesh_compression"];
+            draco.erase("indices");
+            if (const auto it = prim.find("indices"); it != prim.end()) {
+                draco["indices"] = *it;
+                prim.erase(it);
+            }
+            changed = true;
+        }
+    }
+    return changed;
+}
+
+}  // namespace
+
 Status check_json(std::string_view text, const std::string& file, const fs::path& base_dir,
                   const GlbChunks* glb, const std::vector<std::string>& supported,
-                  std::vector<std::string>* warnings) {
+                  std::vector<std::string>* warnings, std::string* rewritten) {
     const auto fail = [&](const std::string& what) {
         return make_error(ErrorCode::ParseError, file + ": " + what);
     };
@@ -1146,7 +1211,11 @@ Status check_json(std::string_view text, const std::string& file, const fs::path
     if (!root.is_object()) {
         return fail("the JSON is " + article_type(root) + "; a glTF file is one object");
     }
-    return Checker(root, file, base_dir, glb, supported, warnings).run();
+    TEXEL_TRY(Checker(root, file, base_dir, glb, supported, warnings).run());
+    if (rewritten && rewrite_for_tinygltf(root)) {
+        *rewritten = root.dump();
+    }
+    return ok_status();
 }
 
 }  // namespace texel::scene::gltf

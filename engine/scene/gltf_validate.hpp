@@ -36,8 +36,11 @@ Result<GlbChunks> check_glb(std::span<const unsigned char> bytes, const std::str
 // lengths, accessor and buffer-view ranges in overflow-safe arithmetic, attribute formats,
 // buffer and image URIs (relative paths and data: URIs; files regular and large enough).
 // `base_dir` is the file's folder; `glb` the container's chunks (nullptr for .gltf).
+// Where tinygltf could not take the JSON as it is (Draco primitives' indices), the JSON to
+// hand it instead goes to `rewritten`; it is left empty otherwise.
 Status check_json(std::string_view text, const std::string& file,
                   const std::filesystem::path& base_dir, const GlbChunks* glb,
-                  const std::vector<std::string>& supported, std::vector<std::string>* warnings);
+                  const std::vector<std::string>& supported, std::vector<std::string>* warnings,
+                  std::string* rewritten = nullptr);
 
 }  // namespace texel::scene::gltf

@@ -365,31 +365,52 @@ TEST_F(GpuTest, TextureTransformTestArrowsPointAtTheGreenMarkers) {
 namespace texel::test {
 namespace {
 
+// A compressed model rendered beside its uncompressed original from the same orthographic
+// camera: bounds within two quantization steps of `bits` bits over the extent, and the
+// pictures within `rmse` (8-bit sRGB, 0..1) with at most 0.2 % of pixels off by over 0.1.
+void expect_matches_original(render::Renderer& renderer, const fs::path& original,
+                             const fs::path& compressed, const std::string& label, int bits,
+                             double rmse) {
+    auto a_scene = scene::load_gltf(original);
+    auto b_scene = scene::load_gltf(compressed);
+    ASSERT_TRUE(a_scene.ok()) << a_scene.error().message;
+    ASSERT_TRUE(b_scene.ok()) << b_scene.error().message;
+    const scene::Bounds a = a_scene->bounds(), b = b_scene->bounds();
+    const float step = glm::length(a.max - a.min) / static_cast<float>((1 << bits) - 1);
+    EXPECT_LE(glm::length(a.min - b.min), 2.0f * step) << label;
+    EXPECT_LE(glm::length(a.max - b.max), 2.0f * step) << label;
+    a_scene->camera = front_orthographic(*a_scene);
+    b_scene->camera = a_scene->camera;
+    const image::Image x = render_saved(renderer, *a_scene, 256, label + "_original");
+    const image::Image y = render_saved(renderer, *b_scene, 256, label);
+    auto d = image::compare_images(x, y, {0.1f, 0.002});
+    ASSERT_TRUE(d.ok());
+    std::printf("%s against the original: RMSE %.4f, %.4f%% of pixels above 0.1\n", label.c_str(),
+                d->rmse, 100.0 * d->fail_fraction);
+    EXPECT_LT(d->rmse, rmse) << label;
+    EXPECT_TRUE(d->passed) << label << ": " << d->failing_pixels
+                           << " pixels differ by more than 0.1";
+}
+
 // KHR_mesh_quantization (gltfpack's 14-bit positions, 8-bit normals, 16-bit texture
 // coordinates undone by the node transform and KHR_texture_transform): the quantized Duck
 // renders as the float one does, from the same camera.
 TEST_F(GpuTest, QuantizedDuckMatchesTheFloatDuck) {
     TEXEL_REQUIRE_ASSETS();
     const fs::path dir = shared_assets_dir() / "gltf-compressed";
-    auto duck = scene::load_gltf(dir / "Duck" / "Duck.gltf");
-    auto quantized = scene::load_gltf(dir / "Duck-Quantized" / "Duck.gltf");
-    ASSERT_TRUE(duck.ok()) << duck.error().message;
-    ASSERT_TRUE(quantized.ok()) << quantized.error().message;
-    // The bounds agree within the quantization step (14 bits over the model's extent).
-    const scene::Bounds a = duck->bounds(), b = quantized->bounds();
-    const float step = glm::length(a.max - a.min) / 16383.0f;
-    EXPECT_LE(glm::length(a.min - b.min), 2.0f * step);
-    EXPECT_LE(glm::length(a.max - b.max), 2.0f * step);
-    duck->camera = front_orthographic(*duck);
-    quantized->camera = duck->camera;
-    const image::Image x = render_saved(*m_renderer, *duck, 256, "duck_float");
-    const image::Image y = render_saved(*m_renderer, *quantized, 256, "duck_quantized");
-    auto d = image::compare_images(x, y, {0.1f, 0.002});
-    ASSERT_TRUE(d.ok());
-    std::printf("quantized Duck against the float Duck: RMSE %.4f, %.4f%% of pixels above 0.1\n",
-                d->rmse, 100.0 * d->fail_fraction);
-    EXPECT_LT(d->rmse, 0.01);
-    EXPECT_TRUE(d->passed) << d->failing_pixels << " pixels differ by more than 0.1";
+    expect_matches_original(*m_renderer, dir / "Duck" / "Duck.gltf",
+                            dir / "Duck-Quantized" / "Duck.gltf", "duck_quantized", 14, 0.01);
+}
+
+// KHR_draco_mesh_compression: the Draco Duck (positions quantized to 11 bits, normals and
+// texture coordinates too) and the Draco Box against their originals.
+TEST_F(GpuTest, DracoModelsMatchTheirOriginals) {
+    TEXEL_REQUIRE_ASSETS();
+    const fs::path dir = shared_assets_dir() / "gltf-compressed";
+    expect_matches_original(*m_renderer, dir / "Duck" / "Duck.gltf",
+                            dir / "Duck-Draco" / "Duck.gltf", "duck_draco", 11, 0.02);
+    expect_matches_original(*m_renderer, shared_assets_dir() / "gltf" / "Box" / "Box.gltf",
+                            dir / "Box-Draco" / "Box.gltf", "box_draco", 11, 0.01);
 }
 
 }  // namespace

@@ -1,0 +1,155 @@
+// Compressed glTF geometry: KHR_draco_mesh_compression primitives (decoded by libdraco)
+// and the .glb container rebuilt around JSON that check_json rewrote for tinygltf.
+#include "scene/gltf_loader_internal.hpp"
+
+#include <draco/compression/decode.h>
+#include <draco/core/decoder_buffer.h>
+
+#include <cstring>
+#include <tuple>
+
+namespace texel::scene::gltf {
+
+std::vector<unsigned char> rebuild_glb(const std::string& json,
+                                       std::optional<std::span<const unsigned char>> bin) {
+    auto u32 = [](std::vector<unsigned char>& out, std::uint32_t v) {
+        for (int i = 0; i < 4; ++i) {
+            out.push_back(static_cast<unsigned char>(v >> (8 * i)));
+        }
+    };
+    // Chunks are 4-byte aligned: JSON padded with spaces, BIN with zeros.
+    const std::size_t json_len = (json.size() + 3) & ~std::size_t{3};
+    const std::size_t bin_len = bin ? (bin->size() + 3) & ~std::size_t{3} : 0;
+    std::vector<unsigned char> out;
+    out.reserve(12 + 8 + json_len + (bin ? 8 + bin_len : 0));
+    u32(out, 0x46546C67u);  // "glTF"
+    u32(out, 2);
+    u32(out, static_cast<std::uint32_t>(12 + 8 + json_len + (bin ? 8 + bin_len : 0)));
+    u32(out, static_cast<std::uint32_t>(json_len));
+    u32(out, 0x4E4F534Au);  // "JSON"
+    out.insert(out.end(), json.begin(), json.end());
+    out.resize(out.size() + (json_len - json.size()), ' ');
+    if (bin) {
+        u32(out, static_cast<std::uint32_t>(bin_len));
+        u32(out, 0x004E4942u);  // "BIN\0"
+        out.insert(out.end(), bin->begin(), bin->end());
+        out.resize(out.size() + (bin_len - bin->size()), 0);
+    }
+    return out;
+}
+
+bool is_draco(const tinygltf::Primitive& prim) {
+    return prim.extensions.count("KHR_draco_mesh_compression") != 0;
+}
+
+Result<PrimitiveData> Loader::read_draco(const tinygltf::Primitive& prim, const std::string& where,
+                                         std::vector<std::uint32_t>* indices) const {
+    const std::string dw = where + ".extensions.KHR_draco_mesh_compression";
+    const tinygltf::Value& ext = prim.extensions.at("KHR_draco_mesh_compression");
+    const int view = ext.Get("bufferView").GetNumberAsInt();
+    if (view < 0 || view >= static_cast<int>(m_model.bufferViews.size())) {
+        return error(dw + ".bufferView", "bufferView " + std::to_string(view) + " does not exist");
+    }
+    const unsigned char* bytes = nullptr;
+    std::size_t stride = 0;
+    const std::size_t length = m_model.bufferViews[view].byteLength;
+    TEXEL_TRY(read_view(view, 0, length, 1, 1, dw, &bytes, &stride));
+
+    draco::DecoderBuffer buffer;
+    buffer.Init(reinterpret_cast<const char*>(bytes), length);
+    auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
+    if (!type.ok() || type.value() != draco::TRIANGULAR_MESH) {
+        return error(dw, "bufferViews[" + std::to_string(view) + "] (" + std::to_string(length) +
+                             " bytes) is not a Draco triangle mesh" +
+                             (type.ok() ? " (it holds a point cloud)"
+                                        : ": " + type.status().error_msg_string()));
+    }
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+    if (!decoded.ok()) {
+        return error(dw, "the Draco data in bufferViews[" + std::to_string(view) +
+                             "] does not decode: " + decoded.status().error_msg_string());
+    }
+    const draco::Mesh& mesh = *decoded.value();
+    const std::size_t points = mesh.num_points();
+    const std::size_t faces = mesh.num_faces();
+    TEXEL_TRY(claim(faces * 3 * sizeof(std::uint32_t), dw, std::to_string(faces) + " triangles"));
+
+    PrimitiveData d;
+    d.count = points;
+    if (auto it = prim.attributes.find("COLOR_0"); it != prim.attributes.end()) {
+        if (it->second >= 0 && it->second < static_cast<int>(m_model.accessors.size()) &&
+            m_model.accessors[it->second].type == TINYGLTF_TYPE_VEC3) {
+            d.color_components = 3;
+        }
+    }
+    const auto per = static_cast<std::size_t>(d.color_components);
+    const tinygltf::Value& ids = ext.Get("attributes");
+    for (const auto& [name, data, components] :
+         {std::tuple{"POSITION", &d.positions, std::size_t{3}},
+          std::tuple{"TANGENT", &d.tangents, std::size_t{4}},
+          std::tuple{"NORMAL", &d.normals, std::size_t{3}},
+          std::tuple{"TEXCOORD_0", &d.uvs, std::size_t{2}},
+          std::tuple{"TEXCOORD_1", &d.uvs1, std::size_t{2}},
+          std::tuple{"COLOR_0", &d.colors, per}}) {
+        const auto attribute = prim.attributes.find(name);
+        if (attribute == prim.attributes.end()) {
+            continue;
+        }
+        const std::string element = where + ".attributes." + name;
+        if (!ids.Has(name)) {
+            // Not in the Draco data: read from its own accessor.
+            auto values = read_floats(attribute->second, static_cast<int>(components), element);
+            TEXEL_TRY(values);
+            *data = std::move(*values);
+        } else {
+            const int id = ids.Get(name).GetNumberAsInt();
+            const draco::PointAttribute* a = mesh.GetAttributeByUniqueId(id);
+            if (a == nullptr) {
+                return error(dw + ".attributes." + name,
+                             "the Draco mesh has no attribute with id " + std::to_string(id));
+            }
+            if (static_cast<std::size_t>(a->num_components()) < components) {
+                return error(dw + ".attributes." + name,
+                             "Draco attribute " + std::to_string(id) + " has " +
+                                 std::to_string(a->num_components()) + " components, " + name +
+                                 " needs " + std::to_string(components));
+            }
+            TEXEL_TRY(claim(points * components * sizeof(float), element,
+                            std::to_string(points) + " decoded values"));
+            data->resize(points * components);
+            for (std::size_t p = 0; p < points; ++p) {
+                const auto value =
+                    a->mapped_index(draco::PointIndex(static_cast<std::uint32_t>(p)));
+                if (value.value() >= a->size() ||
+                    !a->ConvertValue<float>(value, static_cast<std::int8_t>(components),
+                                            &(*data)[p * components])) {
+                    return error(dw + ".attributes." + name,
+                                 "point " + std::to_string(p) + " has no value");
+                }
+            }
+        }
+        if (data->size() != d.count * components) {
+            return error(element, "count differs from the Draco mesh's " + std::to_string(d.count) +
+                                      " points");
+        }
+    }
+    if (d.positions.empty()) {
+        return error(where, "has no POSITION");
+    }
+    TEXEL_TRY(check_values(d, where));
+    indices->clear();
+    indices->reserve(faces * 3);
+    for (std::uint32_t f = 0; f < faces; ++f) {
+        for (const draco::PointIndex& p : mesh.face(draco::FaceIndex(f))) {
+            if (p.value() >= points) {
+                return error(dw, "face " + std::to_string(f) + " names point " +
+                                     std::to_string(p.value()) + " of " + std::to_string(points));
+            }
+            indices->push_back(p.value());
+        }
+    }
+    return d;
+}
+
+}  // namespace texel::scene::gltf
