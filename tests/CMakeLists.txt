@@ -9,9 +9,9 @@ set(TEXEL_TEST_ENV
 
 # The project's own glTF test scenes (tests/scenes): a library for the GPU tests and a
 # program that writes them all for a look.
-add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp scenes/hostile_inputs.cpp)
+add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp scenes/hostile_inputs.cpp scenes/ktx2_writer.cpp)
 target_include_directories(texel_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings)
+target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings zstd::libzstd_shared)
 add_executable(texel-test-scenes scenes/main.cpp)
 target_link_libraries(texel-test-scenes PRIVATE texel_test_scenes texel::warnings)
 add_dependencies(texel-test-scenes texel_oiio)
@@ -30,6 +30,7 @@ add_executable(texel_unit_tests
   unit/gltf_test.cpp
   unit/gltf_hostile_test.cpp
   unit/gltf_compression_test.cpp
+  unit/ktx2_test.cpp
   unit/tangents_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp

@@ -1,5 +1,7 @@
 #include "image/codecs.hpp"
 
+#include "image/ktx2.hpp"
+
 #include <png.h>
 // jpeglib.h needs size_t and FILE declared first.
 #include <csetjmp>
@@ -31,6 +33,14 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
         }
         return ImageSize{be16(16) << 16 | be16(18), be16(20) << 16 | be16(22),
                          bytes[24] == 16 ? 2u : 1u};
+    }
+    if (is_ktx2(bytes)) {
+        auto info = peek_ktx2(bytes, "");
+        if (!info) {
+            return std::nullopt;
+        }
+        return ImageSize{info->width, info->height,
+                         static_cast<std::uint32_t>(pixel_type_size(info->type))};
     }
     // WebP: the first chunk after "RIFF size WEBP" gives the canvas (VP8X), or the
     // lossless (VP8L) or lossy (VP8) bitstream's own size.

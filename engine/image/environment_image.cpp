@@ -9,6 +9,7 @@
 
 #include "core/file_io.hpp"
 #include "image/image_io.hpp"
+#include "image/ktx2.hpp"
 #include "image/pyramid.hpp"
 #include "math/environment_math.hpp"
 
@@ -467,6 +468,22 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
             faces[f] = std::move(*img);
         }
         return environment_from_faces(faces, EnvironmentLayout::Faces, spec);
+    }
+    if (is_ktx2(file_head(spec, 12))) {
+        // A KTX2 cube map: its six faces (+x, -x, +y, -y, +z, -z) of level 0, layer 0.
+        auto bytes = read_input_file(spec);
+        TEXEL_TRY(bytes);
+        auto ktx = read_ktx2(*bytes, spec, max_dimension);
+        TEXEL_TRY(ktx);
+        if (ktx->info.faces == 6) {
+            std::array<Image, 6> faces;
+            for (std::uint32_t f = 0; f < 6; ++f) {
+                auto face = ktx2_image(*ktx, 0, 0, f, spec);
+                TEXEL_TRY(face);
+                faces[f] = std::move(*face);
+            }
+            return environment_from_faces(faces, EnvironmentLayout::Faces, spec);
+        }
     }
     auto img = load_image(spec, max_dimension);
     TEXEL_TRY(img);

@@ -2,6 +2,7 @@
 
 #include "core/file_io.hpp"
 #include "image/codecs.hpp"
+#include "image/ktx2.hpp"
 #include "image/oiio_api.hpp"
 
 #include <unistd.h>
@@ -139,7 +140,6 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
     static const Known kKnown[] = {{"GIF8", "a GIF image"},
                                    {"II*\0"sv, "a TIFF image"},
                                    {"MM\0*"sv, "a TIFF image"},
-                                   {"\xabKTX 20\xbb", "a KTX2 texture"},
                                    {"\xabKTX 11\xbb", "a KTX texture"},
                                    {"DDS ", "a DDS texture"},
                                    {"8BPS", "a Photoshop file"},
@@ -151,7 +151,7 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
             return make_error(ErrorCode::Unsupported,
                               where + ": " + k.name +
                                   ": not a format texel reads (PNG, JPEG, TGA, BMP, Radiance "
-                                  "HDR, OpenEXR, WebP)");
+                                  "HDR, OpenEXR, WebP, KTX2)");
         }
     }
     if (extension == ".tga" || extension == ".tpic") {
@@ -254,10 +254,7 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
     }
 }
 
-namespace {
-
-// The first `n` bytes of a file (16 tell its format: image_format).
-std::vector<unsigned char> file_head(const fs::path& path, std::size_t n = 16) {
+std::vector<unsigned char> file_head(const fs::path& path, std::size_t n) {
     std::vector<unsigned char> head(n);
     std::ifstream in(path, std::ios::binary);
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
@@ -265,12 +262,19 @@ std::vector<unsigned char> file_head(const fs::path& path, std::size_t n = 16) {
     return head;
 }
 
+namespace {
+
 Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
                          bool* associated_alpha) {
     // Only a regular file of a bounded size: a device (/dev/zero) or FIFO would keep a
     // reader waiting for ever, a directory is no image.
     TEXEL_TRY(check_input_file(path));
     const std::vector<unsigned char> head = file_head(path);
+    if (is_ktx2(head)) {
+        auto bytes = read_input_file(path);
+        TEXEL_TRY(bytes);
+        return decode_image(*bytes, lower_extension(path), max_dimension, path.string());
+    }
     auto format = image_format(head, lower_extension(path), path.string());
     TEXEL_TRY(format);
     if (*format == "png" || *format == "jpeg") {
@@ -305,6 +309,11 @@ Result<Image> decode_image(std::span<const unsigned char> bytes, const std::stri
             if (jpeg || jpeg.error().code != ErrorCode::Unsupported) {
                 return jpeg;
             }
+        }
+        if (is_ktx2(bytes)) {  // the base level's first image, as stored
+            auto ktx = read_ktx2(bytes, where, max_dimension);
+            TEXEL_TRY(ktx);
+            return ktx2_image(*ktx, 0, 0, 0, where);
         }
         auto format =
             image_format(bytes.first(std::min<std::size_t>(bytes.size(), 16)), extension, where);

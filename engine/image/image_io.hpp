@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/result.hpp"
 #include "image/image.hpp"
@@ -45,6 +46,9 @@ Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_di
 // readers are never handed untrusted bytes.
 Result<std::string> image_format(std::span<const unsigned char> head, const std::string& extension,
                                  const std::string& where);
+
+// The first `n` bytes of a file (fewer when it is shorter; none when it cannot be read).
+std::vector<unsigned char> file_head(const std::filesystem::path& path, std::size_t n = 16);
 
 // An image file held in memory (a glTF buffer view or data URI), as load_image reads files,
 // with straight alpha. `extension` (".png", ".ktx" ...) picks the reader for formats

@@ -2,7 +2,10 @@
 
 #include <cmath>
 
+#include "core/file_io.hpp"
+#include "core/log.hpp"
 #include "image/image_io.hpp"
+#include "image/ktx2.hpp"
 #include "image/pyramid.hpp"
 
 namespace texel::image {
@@ -186,8 +189,65 @@ Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
     return out;
 }
 
+Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
+                                    std::uint32_t max_dimension, const std::string& name,
+                                    std::uint32_t layer, std::uint32_t face) {
+    auto file = read_ktx2(bytes, name, max_dimension);
+    TEXEL_TRY(file);
+    const Ktx2Info& info = file->info;
+    const bool colour = usage == TextureUsage::Color;
+    if (usage == TextureUsage::Data && info.srgb) {
+        log::warn(name + ": KTX2 " + info.format_name +
+                  " is sRGB-encoded but holds data (normals, roughness ...): read as stored");
+    }
+    // Linear colour keeps its values: prepared as data (no sRGB decode, no sRGB format),
+    // with grey replicated as colour is.
+    const TextureUsage as = colour && !info.srgb ? TextureUsage::Data : usage;
+    PreparedLevels out;
+    for (std::uint32_t level = 0; level < info.levels; ++level) {
+        auto img = ktx2_image(*file, level, layer, face, name);
+        TEXEL_TRY(img);
+        if (info.premultiplied && usage != TextureUsage::Data) {
+            unpremultiply(*img);
+        }
+        if (as != usage && img->channels() < 3) {
+            Image grey = Image::uninitialized(img->width(), img->height(), 4, img->type());
+            for (std::uint32_t y = 0; y < img->height(); ++y) {
+                for (std::uint32_t x = 0; x < img->width(); ++x) {
+                    const float g = img->get(x, y, 0);
+                    for (std::uint32_t c = 0; c < 3; ++c) {
+                        grey.set(x, y, c, g);
+                    }
+                    grey.set(x, y, 3, img->channels() == 2 ? img->get(x, y, 1) : 1.0f);
+                }
+            }
+            *img = std::move(grey);
+        }
+        auto prepared = prepare_texture(std::move(*img), as, max_dimension, name);
+        TEXEL_TRY(prepared);
+        if (level == 0) {
+            out.format = prepared->format;
+            out.source_channels = info.channels;
+        }
+        out.levels.push_back(std::move(prepared->pixels));
+    }
+    return out;
+}
+
 Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsage usage,
                                   std::uint32_t max_dimension) {
+    TEXEL_TRY(check_input_file(path));
+    if (is_ktx2(file_head(path, 12))) {
+        auto bytes = read_input_file(path);
+        TEXEL_TRY(bytes);
+        auto levels = prepare_ktx2(*bytes, usage, max_dimension, path.string());
+        TEXEL_TRY(levels);
+        TextureImage t;
+        t.format = levels->format;
+        t.source_channels = levels->source_channels;
+        t.pixels = std::move(levels->levels[0]);
+        return t;
+    }
     bool associated = false;
     auto img = load_image(path, max_dimension, &associated);
     TEXEL_TRY(img);

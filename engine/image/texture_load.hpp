@@ -17,6 +17,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "core/result.hpp"
 #include "image/image.hpp"
@@ -52,12 +55,28 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
 Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
                                      std::uint32_t max_dimension, const std::string& name);
 
+// A KTX2 file's levels (image/ktx2.hpp) prepared for `usage`: `levels[0]` the base, then
+// the file's mip levels when it has more than one (none are generated here). The file's
+// transfer function decides the colour space: sRGB 8-bit colour stays sRGB-encoded,
+// linear colour keeps its values (8-bit UNORM, 16-bit UNORM, floats); data textures are
+// never converted (an sRGB data file is read as stored, with a warning). Premultiplied
+// files are divided by alpha for Color and Hdr use. `layer` and `face` pick one image of
+// an array or cube.
+struct PreparedLevels {
+    TexelFormat format = TexelFormat::Rgba8Srgb;
+    std::uint32_t source_channels = 0;
+    std::vector<Image> levels;
+};
+Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
+                                    std::uint32_t max_dimension, const std::string& name,
+                                    std::uint32_t layer = 0, std::uint32_t face = 0);
+
 // Divides colour by alpha where 0 < alpha < 1 (4 or 2 channels; others unchanged).
 void unpremultiply(Image& image);
 
-// Loads PNG, JPEG, TGA, BMP, Radiance HDR, EXR (anything OpenImageIO reads): 8/16-bit,
-// half and float, 1-4 channels, any size up to `max_dimension` (the device's
-// maxImageDimension2D). Errors name the file and the reason.
+// Loads KTX2 (its base level, as prepare_ktx2 reads it), PNG, JPEG, TGA, BMP, Radiance HDR, EXR
+// (anything OpenImageIO reads): 8/16-bit, half and float, 1-4 channels, any size up to
+// `max_dimension` (the device's maxImageDimension2D). Errors name the file and the reason.
 Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsage usage,
                                   std::uint32_t max_dimension);
 

@@ -9,6 +9,7 @@
 #include "core/log.hpp"
 #include "image/codecs.hpp"
 #include "image/image_io.hpp"
+#include "image/ktx2.hpp"
 #include "image/pyramid.hpp"
 #include "image/texture_cache.hpp"
 
@@ -196,20 +197,50 @@ Status Loader::decode_images() {
                 return;
             }
         }
-        auto decoded =
-            decode_image(bytes, m_model.images[job.source], m_options.max_texture_dimension,
-                         m_file + ": " + job.image_name);
-        if (!decoded) {
-            errors[j] = decoded.error();
-            return;
+        std::optional<image::TextureImage> prepared_base;
+        if (image::is_ktx2(bytes)) {
+            // KTX2: the file's colour space and its own mip levels, when it has them.
+            auto ktx = image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension,
+                                           m_file + ": " + job.image_name);
+            if (!ktx) {
+                errors[j] = ktx.error();
+                return;
+            }
+            if (ktx->levels.size() > 1) {
+                image::TextureLevels levels;
+                levels.format = ktx->format;
+                levels.source_channels = ktx->source_channels;
+                levels.full_width = ktx->levels[0].width();
+                levels.full_height = ktx->levels[0].height();
+                const std::uint32_t first =
+                    std::min<std::uint32_t>(pick(levels.full_width, levels.full_height),
+                                            static_cast<std::uint32_t>(ktx->levels.size() - 1));
+                levels.first_level = first;
+                levels.levels.assign(std::make_move_iterator(ktx->levels.begin() + first),
+                                     std::make_move_iterator(ktx->levels.end()));
+                keep(std::move(levels), "KTX2 levels");
+                return;
+            }
+            prepared_base =
+                image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels};
+        } else {
+            auto decoded =
+                decode_image(bytes, m_model.images[job.source], m_options.max_texture_dimension,
+                             m_file + ": " + job.image_name);
+            if (!decoded) {
+                errors[j] = decoded.error();
+                return;
+            }
+            auto prepared = image::prepare_texture(
+                std::move(*decoded), job.usage, m_options.max_texture_dimension,
+                m_file + ": images[" + std::to_string(job.source) + "]");
+            if (!prepared) {
+                errors[j] = prepared.error();
+                return;
+            }
+            prepared_base = std::move(*prepared);
         }
-        auto prepared =
-            image::prepare_texture(std::move(*decoded), job.usage, m_options.max_texture_dimension,
-                                   m_file + ": images[" + std::to_string(job.source) + "]");
-        if (!prepared) {
-            errors[j] = prepared.error();
-            return;
-        }
+        image::TextureImage* prepared = &*prepared_base;
         image::TextureLevels levels;
         levels.format = prepared->format;
         levels.source_channels = prepared->source_channels;

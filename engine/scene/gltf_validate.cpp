@@ -682,11 +682,11 @@ private:
                 return fail(where, "'mimeType' is missing (required with a bufferView)");
             }
             if (mime != list[i].end() &&
-                (!mime->is_string() ||
-                 (*mime != "image/png" && *mime != "image/jpeg" && *mime != "image/webp"))) {
+                (!mime->is_string() || (*mime != "image/png" && *mime != "image/jpeg" &&
+                                        *mime != "image/webp" && *mime != "image/ktx2"))) {
                 warn(where + ".mimeType", show(*mime) +
-                                              " is not image/png, image/jpeg or image/webp; the "
-                                              "image is decoded by its contents");
+                                              " is not image/png, image/jpeg, image/webp or "
+                                              "image/ktx2; the image is decoded by its contents");
             }
             TEXEL_TRY(uri(list[i], where));
         }

@@ -125,8 +125,8 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
     expect_render_failure(
         {variant(
             "required.gltf", R"("scene": 0,)",
-            R"("scene": 0, "extensionsRequired": ["KHR_draco_mesh_compression"], "extensionsUsed": ["KHR_draco_mesh_compression"],)")},
-        "required.gltf: extensionsRequired lists KHR_draco_mesh_compression");
+            R"("scene": 0, "extensionsRequired": ["EXT_mesh_gpu_instancing"], "extensionsUsed": ["EXT_mesh_gpu_instancing"],)")},
+        "required.gltf: extensionsRequired lists EXT_mesh_gpu_instancing");
 }
 
 // The shared glTF sample models, each rendered with validation on (skipped, visibly, when

@@ -14,6 +14,7 @@
 #include "image/image_io.hpp"
 #include "image/pyramid.hpp"
 #include "scenes/hostile_inputs.hpp"
+#include "scenes/ktx2_writer.hpp"
 
 namespace texel::test {
 namespace {
@@ -96,6 +97,55 @@ TEST_F(Cli, NanOptionValuesAreUsageErrors) {
     expect_render_failure({"--background", "1,nan,0"}, "--background", 2);
     expect_render_failure({"--background", "2,0,0"}, "--background", 2);
     expect_render_failure({"--background", "#12345"}, "--background", 2);
+}
+
+// KTX2 textures from the command line: a 3-level sRGB RGBA8 file and the same base level
+// as a PNG render the same picture (the PNG's chain is generated, the KTX2's read, and
+// its levels are those of a box filter, so both agree); the file's other formats too.
+TEST_F(Cli, Ktx2TexturesRenderLikeTheirPng) {
+    image::Image base(64, 64, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 64; ++y) {
+        for (std::uint32_t x = 0; x < 64; ++x) {
+            const bool on = ((x / 8) + (y / 8)) % 2 == 0;
+            base.set(x, y, 0, on ? 0.9f : 0.1f);
+            base.set(x, y, 1, static_cast<float>(x) / 63.0f);
+            base.set(x, y, 2, static_cast<float>(y) / 63.0f);
+            base.set(x, y, 3, 1.0f);
+        }
+    }
+    ASSERT_TRUE(image::save_image(out("tex.png"), base).ok());
+    const std::vector<image::Image> mips = image::build_mips(base, true);
+    for (const std::uint32_t sc : {0u, 2u}) {
+        test_scenes::Spec spec = test_scenes::rgbsda(43, 4, 8, true);
+        spec.width = spec.height = 64;
+        spec.level_count = static_cast<std::uint32_t>(mips.size() + 1);
+        spec.supercompression = sc;
+        std::vector<test_scenes::Bytes> levels;
+        auto add = [&levels](const image::Image& level) {
+            const auto* p = reinterpret_cast<const unsigned char*>(level.data());
+            levels.emplace_back(p, p + level.size_bytes());
+        };
+        add(base);
+        for (const image::Image& m : mips) {
+            add(m);
+        }
+        const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
+        const std::string name = "tex" + std::to_string(sc) + ".ktx2";
+        std::ofstream(out(name), std::ios::binary)
+            .write(reinterpret_cast<const char*>(file.data()),
+                   static_cast<std::streamsize>(file.size()));
+        for (const char* scene : {"builtin:plane", "builtin:sphere"}) {
+            ProcessResult a = texel({"render", scene, "--texture", out("tex.png"), "--size",
+                                     "96x96", "-o", out("png.png")});
+            ASSERT_EQ(a.exit_code, 0) << a.err;
+            ProcessResult b = texel({"render", scene, "--texture", out(name), "--size", "96x96",
+                                     "-o", out("ktx2.png")});
+            ASSERT_EQ(b.exit_code, 0) << b.err;
+            ProcessResult d =
+                texel({"diff", out("png.png"), out("ktx2.png"), "--max-abs", "0.004"});
+            EXPECT_EQ(d.exit_code, 0) << scene << " " << name << ": " << d.out;
+        }
+    }
 }
 
 // Defect 8: an EXR with one NaN pixel against a clean one passed as identical.
@@ -328,14 +378,14 @@ TEST_F(Cli, FormatsTexelDoesNotReadAreRefusedByName) {
         expect_failure({"render", "builtin:plane", "--texture", out(name), "-o", out("x.png")},
                        std::string(name) +
                            ": a GIF image: not a format texel reads (PNG, JPEG, TGA, "
-                           "BMP, Radiance HDR, OpenEXR, WebP)",
+                           "BMP, Radiance HDR, OpenEXR, WebP, KTX2)",
                        1);
     }
     expect_failure({"render", "builtin:plane", "--texture", out("tiff.tif"), "-o", out("x.png")},
                    "tiff.tif: a TIFF image: not a format texel reads", 1);
     expect_failure(
         {"render", "builtin:plane", "--texture", out("texture.ktx2"), "-o", out("x.png")},
-        "texture.ktx2: a KTX2 texture: not a format texel reads", 1);
+        "texture.ktx2: KTX2 header: the file is 12 bytes long, shorter than the 80-byte header", 1);
     expect_failure({"render", "builtin:plane", "--texture", out("unknown.xyz"), "-o", out("x.png")},
                    "unknown.xyz: not an image texel reads", 1);
     expect_failure({"diff", out("garbage.gif"), out("garbage.gif")},

@@ -307,11 +307,11 @@ std::vector<HostileCase> write_hostile_gltf_cases(const fs::path& folder) {
     text_case(
         "required_unsupported",
         [](json& j) {
-            j["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-            j["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-            j["accessors"][0].erase("bufferView");  // as Draco files leave it
+            j["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+            j["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+            j["accessors"][0].erase("bufferView");  // as compressed files leave it
         },
-        "extensionsRequired lists KHR_draco_mesh_compression, which texel does not support");
+        "extensionsRequired lists EXT_mesh_gpu_instancing, which texel does not support");
 
     // The node graph.
     text_case(

@@ -329,9 +329,8 @@ TEST(Gltf, BadInputNamesTheElement) {
 
     Quad required;
     required.extra_top =
-        R"( "extensionsUsed": ["KHR_draco_mesh_compression"], "extensionsRequired": ["KHR_draco_mesh_compression"],)";
-    expect_error(required, "required_ext.gltf",
-                 "extensionsRequired lists KHR_draco_mesh_compression");
+        R"( "extensionsUsed": ["EXT_mesh_gpu_instancing"], "extensionsRequired": ["EXT_mesh_gpu_instancing"],)";
+    expect_error(required, "required_ext.gltf", "extensionsRequired lists EXT_mesh_gpu_instancing");
 
     Quad missing_image;
     missing_image.material = R"(, "material": 0)";

@@ -1,0 +1,652 @@
+#include "image/ktx2.hpp"
+
+#include <zstd.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <numeric>
+#include <optional>
+
+namespace texel::image {
+namespace {
+
+constexpr unsigned char kIdentifier[12] = {0xAB, 'K',  'T',  'X',  ' ',  '2',
+                                           '0',  0xBB, '\r', '\n', 0x1A, '\n'};
+constexpr std::size_t kHeaderBytes = 80;  // identifier, nine fields, the index
+constexpr std::size_t kLevelEntryBytes = 24;
+
+// Descriptor colour models (Khronos Data Format Specification).
+constexpr std::uint32_t kModelRgbsda = 1;
+constexpr std::uint32_t kModelBc1 = 128;  // BC2 129 ... BC5 132
+constexpr std::uint32_t kModelEtc1s = 163;
+constexpr std::uint32_t kModelUastc = 166;
+constexpr std::uint32_t kTransferSrgb = 2;
+
+// The VkFormats texel reads, with what each holds.
+struct FormatInfo {
+    std::uint32_t vk;
+    const char* name;
+    std::uint32_t channels;  // stored channels (BC: the decoded RGBA's 4)
+    PixelType type;
+    std::uint32_t type_size;    // KTX2 typeSize
+    std::uint32_t block_bytes;  // bytes per texel, or per 4x4 block for BC
+    bool srgb;
+    bool bgr;    // B8G8R8(A8): blue first
+    bool block;  // BC
+};
+
+constexpr FormatInfo kFormats[] = {
+    {9, "R8_UNORM", 1, PixelType::U8, 1, 1, false, false, false},
+    {15, "R8_SRGB", 1, PixelType::U8, 1, 1, true, false, false},
+    {16, "R8G8_UNORM", 2, PixelType::U8, 1, 2, false, false, false},
+    {22, "R8G8_SRGB", 2, PixelType::U8, 1, 2, true, false, false},
+    {23, "R8G8B8_UNORM", 3, PixelType::U8, 1, 3, false, false, false},
+    {29, "R8G8B8_SRGB", 3, PixelType::U8, 1, 3, true, false, false},
+    {30, "B8G8R8_UNORM", 3, PixelType::U8, 1, 3, false, true, false},
+    {36, "B8G8R8_SRGB", 3, PixelType::U8, 1, 3, true, true, false},
+    {37, "R8G8B8A8_UNORM", 4, PixelType::U8, 1, 4, false, false, false},
+    {43, "R8G8B8A8_SRGB", 4, PixelType::U8, 1, 4, true, false, false},
+    {44, "B8G8R8A8_UNORM", 4, PixelType::U8, 1, 4, false, true, false},
+    {50, "B8G8R8A8_SRGB", 4, PixelType::U8, 1, 4, true, true, false},
+    {70, "R16_UNORM", 1, PixelType::U16, 2, 2, false, false, false},
+    {76, "R16_SFLOAT", 1, PixelType::F16, 2, 2, false, false, false},
+    {77, "R16G16_UNORM", 2, PixelType::U16, 2, 4, false, false, false},
+    {83, "R16G16_SFLOAT", 2, PixelType::F16, 2, 4, false, false, false},
+    {84, "R16G16B16_UNORM", 3, PixelType::U16, 2, 6, false, false, false},
+    {90, "R16G16B16_SFLOAT", 3, PixelType::F16, 2, 6, false, false, false},
+    {91, "R16G16B16A16_UNORM", 4, PixelType::U16, 2, 8, false, false, false},
+    {97, "R16G16B16A16_SFLOAT", 4, PixelType::F16, 2, 8, false, false, false},
+    {100, "R32_SFLOAT", 1, PixelType::F32, 4, 4, false, false, false},
+    {103, "R32G32_SFLOAT", 2, PixelType::F32, 4, 8, false, false, false},
+    {106, "R32G32B32_SFLOAT", 3, PixelType::F32, 4, 12, false, false, false},
+    {109, "R32G32B32A32_SFLOAT", 4, PixelType::F32, 4, 16, false, false, false},
+    {131, "BC1_RGB_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
+    {132, "BC1_RGB_SRGB_BLOCK", 4, PixelType::U8, 1, 8, true, false, true},
+    {133, "BC1_RGBA_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
+    {134, "BC1_RGBA_SRGB_BLOCK", 4, PixelType::U8, 1, 8, true, false, true},
+    {135, "BC2_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
+    {136, "BC2_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
+    {137, "BC3_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
+    {138, "BC3_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
+    {139, "BC4_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
+    {141, "BC5_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
+};
+
+// Formats that are known but not read, named in the refusal.
+std::string unsupported_format_name(std::uint32_t vk) {
+    if (vk == 140 || vk == 142) {
+        return vk == 140 ? "BC4_SNORM_BLOCK" : "BC5_SNORM_BLOCK";
+    }
+    if (vk == 143 || vk == 144) {
+        return vk == 143 ? "BC6H_UFLOAT_BLOCK" : "BC6H_SFLOAT_BLOCK";
+    }
+    if (vk == 145 || vk == 146) {
+        return vk == 145 ? "BC7_UNORM_BLOCK" : "BC7_SRGB_BLOCK";
+    }
+    if (vk >= 147 && vk <= 184) {
+        return "an ETC2, EAC or ASTC format";
+    }
+    return "VkFormat " + std::to_string(vk);
+}
+
+const FormatInfo* find_format(std::uint32_t vk) {
+    for (const FormatInfo& f : kFormats) {
+        if (f.vk == vk) {
+            return &f;
+        }
+    }
+    return nullptr;
+}
+
+std::uint32_t u32(std::span<const unsigned char> b, std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, b.data() + at, 4);
+    return v;  // little-endian files on little-endian hosts
+}
+std::uint64_t u64(std::span<const unsigned char> b, std::size_t at) {
+    std::uint64_t v = 0;
+    std::memcpy(&v, b.data() + at, 8);
+    return v;
+}
+
+Error fail(const std::string& where, const std::string& field, const std::string& what) {
+    return make_error(ErrorCode::ParseError, where + ": KTX2 " + field + ": " + what);
+}
+
+std::uint32_t level_extent(std::uint32_t size, std::uint32_t level) {
+    return std::max(1u, size >> level);
+}
+
+// Bytes of one image (one layer, one face) of `level`.
+std::uint64_t image_bytes(const Ktx2Info& info, std::uint32_t block_bytes, bool block,
+                          std::uint32_t level) {
+    const std::uint64_t w = level_extent(info.width, level);
+    const std::uint64_t h = level_extent(info.height, level);
+    return block ? ((w + 3) / 4) * ((h + 3) / 4) * block_bytes : w * h * block_bytes;
+}
+
+struct Layout {
+    std::uint32_t block_bytes = 0;
+    bool block = false;
+};
+
+Layout layout_of(const Ktx2Info& info) {
+    if (info.payload == Ktx2Payload::Uastc) {
+        return {16, true};
+    }
+    if (const FormatInfo* f = find_format(info.vk_format)) {
+        return {f->block_bytes, f->block};
+    }
+    return {};  // ETC1S: sizes come from BasisLZ, not the format
+}
+
+// The header and the descriptor (everything but the levels' contents).
+Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& where) {
+    if (b.size() < sizeof kIdentifier || std::memcmp(b.data(), kIdentifier, 12) != 0) {
+        return fail(where, "identifier", "the file does not start with «KTX 20»");
+    }
+    if (b.size() < kHeaderBytes) {
+        return fail(where, "header",
+                    "the file is " + std::to_string(b.size()) +
+                        " bytes long, shorter than the 80-byte header and index");
+    }
+    Ktx2Info info;
+    info.file_bytes = b.size();
+    info.vk_format = u32(b, 12);
+    const std::uint32_t type_size = u32(b, 16);
+    info.width = u32(b, 20);
+    info.height = u32(b, 24);
+    const std::uint32_t depth = u32(b, 28);
+    const std::uint32_t layers = u32(b, 32);
+    info.faces = u32(b, 36);
+    const std::uint32_t levels = u32(b, 40);
+    info.supercompression = u32(b, 44);
+    const std::uint32_t dfd_offset = u32(b, 48), dfd_length = u32(b, 52);
+    const std::uint32_t kvd_offset = u32(b, 56), kvd_length = u32(b, 60);
+    const std::uint64_t sgd_offset = u64(b, 64), sgd_length = u64(b, 72);
+
+    if (info.width == 0) {
+        return fail(where, "pixelWidth", "is 0");
+    }
+    if (info.height == 0) {
+        info.height = 1;  // a 1D texture, read as one row
+    }
+    if (depth != 0) {
+        return fail(where, "pixelDepth",
+                    std::to_string(depth) +
+                        ": 3D textures are not supported (only 2D, arrays "
+                        "and cube maps)");
+    }
+    if (info.faces != 1 && info.faces != 6) {
+        return fail(where, "faceCount", std::to_string(info.faces) + " is not 1 or 6");
+    }
+    if (info.faces == 6 && info.width != info.height) {
+        return fail(where, "faceCount",
+                    "a cube map's faces must be square, not " + std::to_string(info.width) + "x" +
+                        std::to_string(info.height));
+    }
+    info.layers = std::max(1u, layers);
+    if (info.layers > 2048) {
+        return fail(where, "layerCount", std::to_string(layers) + " is more than 2048");
+    }
+    std::uint32_t full = 1;
+    for (std::uint32_t m = std::max(info.width, info.height); m > 1; m >>= 1) {
+        ++full;
+    }
+    if (levels > full) {
+        return fail(where, "levelCount",
+                    std::to_string(levels) + " is more than the " + std::to_string(full) +
+                        " levels a " + std::to_string(info.width) + "x" +
+                        std::to_string(info.height) + " chain has");
+    }
+    info.levels = std::max(1u, levels);
+    info.generate_mips = levels == 0;
+    if (info.supercompression == 3) {
+        return fail(where, "supercompressionScheme",
+                    "ZLIB (3) is not supported (none or Zstandard)");
+    }
+    if (info.supercompression > 3) {
+        return fail(where, "supercompressionScheme",
+                    std::to_string(info.supercompression) +
+                        " is not a scheme the specification "
+                        "defines (0-3)");
+    }
+    const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
+    if (index_end > b.size()) {
+        return fail(where, "level index",
+                    "the file ends inside the level index (" + std::to_string(info.levels) +
+                        " levels of 24 bytes after the header)");
+    }
+    // The descriptor, key/value data and supercompression data: inside the file, after
+    // the level index.
+    auto region = [&](const char* field, std::uint64_t offset, std::uint64_t length) -> Status {
+        if (length == 0) {
+            return ok_status();
+        }
+        if (offset < index_end || offset > b.size() || length > b.size() - offset) {
+            return fail(where, field,
+                        "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
+                            " are not inside the file's " + std::to_string(b.size()) +
+                            " bytes after the level index");
+        }
+        return ok_status();
+    };
+    TEXEL_TRY(region("dfdByteOffset", dfd_offset, dfd_length));
+    TEXEL_TRY(region("kvdByteOffset", kvd_offset, kvd_length));
+    TEXEL_TRY(region("sgdByteOffset", sgd_offset, sgd_length));
+    if (sgd_length != 0 && info.supercompression != 1) {
+        return fail(where, "sgdByteLength",
+                    "is " + std::to_string(sgd_length) +
+                        " but only BasisLZ has supercompression global data");
+    }
+
+    // Key/value data: entries of a length, a NUL-terminated key and a value, 4-aligned.
+    for (std::uint64_t at = kvd_offset, end = std::uint64_t{kvd_offset} + kvd_length; at < end;) {
+        if (end - at < 4) {
+            return fail(where, "keyAndValueByteLength",
+                        "the key/value data ends inside an entry's length");
+        }
+        const std::uint32_t n = u32(b, static_cast<std::size_t>(at));
+        if (n == 0 || n > end - at - 4) {
+            return fail(where, "keyAndValueByteLength",
+                        std::to_string(n) + " at byte " + std::to_string(at) +
+                            " runs past the key/value data");
+        }
+        const auto* key = b.data() + at + 4;
+        if (std::memchr(key, 0, n) == nullptr) {
+            return fail(where, "keyAndValue",
+                        "the key at byte " + std::to_string(at + 4) + " has no terminating NUL");
+        }
+        at += 4 + ((std::uint64_t{n} + 3) & ~std::uint64_t{3});
+    }
+
+    // The basic descriptor block.
+    if (dfd_length < 4 + 24) {
+        return fail(where, "dfdByteLength",
+                    std::to_string(dfd_length) + " is too short for a basic descriptor block");
+    }
+    const std::size_t d = dfd_offset;
+    if (u32(b, d) != dfd_length) {
+        return fail(
+            where, "dfdTotalSize",
+            std::to_string(u32(b, d)) + " is not dfdByteLength " + std::to_string(dfd_length));
+    }
+    const std::uint32_t w0 = u32(b, d + 4), w1 = u32(b, d + 8), w2 = u32(b, d + 12);
+    const std::uint32_t w3 = u32(b, d + 16);
+    if ((w0 & 0x1FFFFu) != 0 || (w0 >> 17) != 0) {
+        return fail(where, "DFD vendorId/descriptorType",
+                    "the first block is not the Khronos basic descriptor block");
+    }
+    if ((w1 & 0xFFFFu) != 2) {
+        return fail(where, "DFD versionNumber",
+                    std::to_string(w1 & 0xFFFFu) + " is not 2 (Data Format 1.3)");
+    }
+    const std::uint32_t block_size = w1 >> 16;
+    if (block_size < 24 || (block_size - 24) % 16 != 0 || block_size > dfd_length - 4) {
+        return fail(where, "DFD descriptorBlockSize",
+                    std::to_string(block_size) +
+                        " is not 24 + 16 per sample inside the "
+                        "descriptor");
+    }
+    const std::uint32_t samples = (block_size - 24) / 16;
+    const std::uint32_t model = w2 & 0xFFu;
+    info.srgb = ((w2 >> 16) & 0xFFu) == kTransferSrgb;
+    info.premultiplied = ((w2 >> 24) & 1u) != 0;
+    const std::uint32_t block_dims = w3;  // each dimension minus one, 8 bits each
+
+    if (info.vk_format == 0) {
+        // Basis Universal: the descriptor says which.
+        if (model == kModelUastc) {
+            info.payload = Ktx2Payload::Uastc;
+            info.format_name = "UASTC";
+            if (info.supercompression == 1) {
+                return fail(where, "supercompressionScheme",
+                            "BasisLZ (1) with a UASTC descriptor: BasisLZ is for ETC1S");
+            }
+        } else if (model == kModelEtc1s) {
+            info.payload = Ktx2Payload::Etc1s;
+            info.format_name = "ETC1S";
+            if (info.supercompression != 1) {
+                return fail(where, "supercompressionScheme",
+                            "an ETC1S descriptor needs BasisLZ (1), not " +
+                                std::to_string(info.supercompression));
+            }
+        } else {
+            return fail(where, "vkFormat",
+                        "is VK_FORMAT_UNDEFINED with DFD colorModel " + std::to_string(model) +
+                            ": only Basis Universal (UASTC 166, ETC1S 163) may leave it out");
+        }
+        if (block_dims != 0x0303u) {
+            return fail(where, "DFD texelBlockDimension",
+                        "Basis Universal blocks are 4x4, the descriptor says otherwise");
+        }
+        info.channels = 4;
+        info.type = PixelType::U8;
+        if (info.payload == Ktx2Payload::Uastc) {
+            info.decoded_bytes = 0;
+            for (std::uint32_t l = 0; l < info.levels; ++l) {
+                info.decoded_bytes += std::uint64_t{level_extent(info.width, l)} *
+                                      level_extent(info.height, l) * 4 * info.layers * info.faces;
+            }
+        }
+        return info;
+    }
+    if (info.supercompression == 1) {
+        return fail(where, "supercompressionScheme",
+                    "BasisLZ (1) needs vkFormat VK_FORMAT_UNDEFINED, not " +
+                        std::to_string(info.vk_format));
+    }
+    const FormatInfo* f = find_format(info.vk_format);
+    if (f == nullptr) {
+        return make_error(ErrorCode::Unsupported,
+                          where + ": KTX2 vkFormat: " + unsupported_format_name(info.vk_format) +
+                              " (" + std::to_string(info.vk_format) +
+                              ") is not a format texel reads (8-bit UNORM/sRGB, 16-bit UNORM "
+                              "and half float, 32-bit float, BC1-BC5 UNORM)");
+    }
+    info.format_name = f->name;
+    info.payload = f->block ? Ktx2Payload::Bc : Ktx2Payload::Texels;
+    info.channels = f->channels;
+    info.type = f->type;
+    if (type_size != f->type_size) {
+        return fail(where, "typeSize",
+                    std::to_string(type_size) + " is not " + std::to_string(f->type_size) +
+                        " for " + f->name);
+    }
+    if (f->block) {
+        if (model != kModelBc1 + (info.vk_format <= 134 ? 0 : (info.vk_format - 133) / 2)) {
+            return fail(where, "DFD colorModel",
+                        std::to_string(model) + " does not describe " + f->name);
+        }
+        if (block_dims != 0x0303u) {
+            return fail(where, "DFD texelBlockDimension",
+                        std::string(f->name) + " has 4x4 blocks, the descriptor says otherwise");
+        }
+    } else {
+        if (model != kModelRgbsda) {
+            return fail(where, "DFD colorModel",
+                        std::to_string(model) + " is not RGBSDA (1) for " + f->name);
+        }
+        if (block_dims != 0) {
+            return fail(where, "DFD texelBlockDimension",
+                        std::string(f->name) +
+                            " has 1x1 texel blocks, the descriptor says "
+                            "otherwise");
+        }
+        if (samples != f->channels) {
+            return fail(where, "DFD samples",
+                        std::to_string(samples) + " samples, " + f->name + " has " +
+                            std::to_string(f->channels) + " channels");
+        }
+        // Each sample a whole channel at its place, with the format's bit width.
+        const std::uint32_t bits = f->block_bytes / f->channels * 8;
+        for (std::uint32_t s = 0; s < samples; ++s) {
+            const std::uint32_t sw = u32(b, d + 4 + 24 + 16 * s);
+            const std::uint32_t offset = sw & 0xFFFFu, length = ((sw >> 16) & 0xFFu) + 1;
+            if (length != bits || offset != bits * s) {
+                return fail(where, "DFD sample " + std::to_string(s),
+                            "bits " + std::to_string(offset) + "+" + std::to_string(length) +
+                                " are not the format's channel " + std::to_string(s) + " (" +
+                                std::to_string(bits * s) + "+" + std::to_string(bits) + ")");
+            }
+        }
+    }
+    const std::uint32_t plane0 = u32(b, d + 20) & 0xFFu;
+    if (info.supercompression == 0 && plane0 != f->block_bytes) {
+        return fail(where, "DFD bytesPlane0",
+                    std::to_string(plane0) + " is not the " + std::to_string(f->block_bytes) +
+                        " bytes of a " + f->name + (f->block ? " block" : " texel"));
+    }
+    if (info.srgb != f->srgb) {
+        return fail(where, "DFD transferFunction",
+                    std::string(info.srgb ? "sRGB" : "linear") + " does not match " + f->name);
+    }
+    for (std::uint32_t l = 0; l < info.levels; ++l) {
+        info.decoded_bytes += std::uint64_t{level_extent(info.width, l)} *
+                              level_extent(info.height, l) * info.channels *
+                              pixel_type_size(info.type) * info.layers * info.faces;
+    }
+    return info;
+}
+
+}  // namespace
+
+bool is_ktx2(std::span<const unsigned char> bytes) {
+    return bytes.size() >= sizeof kIdentifier && std::memcmp(bytes.data(), kIdentifier, 12) == 0;
+}
+
+Result<Ktx2Info> peek_ktx2(std::span<const unsigned char> bytes, const std::string& where) {
+    return parse(bytes, where);
+}
+
+Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::string& where,
+                              std::uint32_t max_dimension) {
+    auto parsed = parse(b, where);
+    TEXEL_TRY(parsed);
+    Ktx2Texture t;
+    t.info = std::move(*parsed);
+    const Ktx2Info& info = t.info;
+    if (info.width > max_dimension || info.height > max_dimension) {
+        return fail(where, "pixelWidth/pixelHeight",
+                    std::to_string(info.width) + "x" + std::to_string(info.height) +
+                        " is larger than the device's " + std::to_string(max_dimension));
+    }
+    if (info.payload == Ktx2Payload::Etc1s) {
+        return make_error(ErrorCode::Unsupported,
+                          where +
+                              ": KTX2 with Basis Universal ETC1S (BasisLZ) data: its "
+                              "transcoder is not written yet");
+    }
+    const Layout lay = layout_of(info);
+    // Level data begins after the metadata; each level lies inside the file.
+    const std::uint32_t dfd_end = u32(b, 48) + u32(b, 52);
+    const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
+    t.levels.resize(info.levels);
+    for (std::uint32_t l = 0; l < info.levels; ++l) {
+        const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
+        const std::uint64_t offset = u64(b, e), length = u64(b, e + 8),
+                            uncompressed = u64(b, e + 16);
+        const std::string field = "levels[" + std::to_string(l) + "]";
+        const std::uint64_t expected =
+            image_bytes(info, lay.block_bytes, lay.block, l) * info.layers * info.faces;
+        if (offset < std::max<std::uint64_t>(index_end, dfd_end) || offset > b.size() ||
+            length > b.size() - offset) {
+            return fail(where, field + ".byteOffset",
+                        "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
+                            " are not inside the file's " + std::to_string(b.size()) +
+                            " bytes after its metadata (the file is truncated, or the level "
+                            "index lies)");
+        }
+        if (uncompressed != expected) {
+            return fail(where, field + ".uncompressedByteLength",
+                        std::to_string(uncompressed) + " is not the " + std::to_string(expected) +
+                            " bytes a " + std::to_string(level_extent(info.width, l)) + "x" +
+                            std::to_string(level_extent(info.height, l)) + " " + info.format_name +
+                            " level of " + std::to_string(info.layers) + " layer(s) and " +
+                            std::to_string(info.faces) + " face(s) holds");
+        }
+        const auto* src = b.data() + offset;
+        if (info.supercompression == 0) {
+            if (length != uncompressed) {
+                return fail(where, field + ".byteLength",
+                            std::to_string(length) + " differs from uncompressedByteLength " +
+                                std::to_string(uncompressed) + " without supercompression");
+            }
+            // Mip padding: levels start on multiples of lcm(texel block size, 4).
+            const std::uint64_t align = std::lcm<std::uint64_t>(lay.block_bytes, 4);
+            if (offset % align != 0) {
+                return fail(where, field + ".byteOffset",
+                            std::to_string(offset) + " is not a multiple of " +
+                                std::to_string(align) + " (the specification's mip padding)");
+            }
+            t.levels[l].assign(src, src + length);
+            continue;
+        }
+        // Zstandard: the frame's stated size first, then the data itself.
+        const unsigned long long stated = ZSTD_getFrameContentSize(src, length);
+        if (stated == ZSTD_CONTENTSIZE_ERROR) {
+            return fail(where, field, "is not a Zstandard frame");
+        }
+        if (stated != ZSTD_CONTENTSIZE_UNKNOWN && stated != uncompressed) {
+            return fail(where, field,
+                        "its Zstandard frame holds " + std::to_string(stated) +
+                            " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
+        }
+        t.levels[l].resize(uncompressed);
+        const std::size_t got = ZSTD_decompress(t.levels[l].data(), uncompressed, src, length);
+        if (ZSTD_isError(got)) {
+            return fail(where, field,
+                        std::string("does not decompress: ") + ZSTD_getErrorName(got));
+        }
+        if (got != uncompressed) {
+            return fail(where, field,
+                        "decompresses to " + std::to_string(got) +
+                            " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
+        }
+    }
+    return t;
+}
+
+Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_t layer,
+                         std::uint32_t face, const std::string& where) {
+    const Ktx2Info& info = t.info;
+    if (info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s) {
+        return make_error(ErrorCode::Unsupported, where + ": KTX2 with Basis Universal " +
+                                                      info.format_name +
+                                                      " data: its transcoder is not written yet");
+    }
+    if (level >= info.levels || layer >= info.layers || face >= info.faces) {
+        return make_error(ErrorCode::InvalidArgument, where + ": KTX2 level " +
+                                                          std::to_string(level) + " layer " +
+                                                          std::to_string(layer) + " face " +
+                                                          std::to_string(face) + " does not exist");
+    }
+    const FormatInfo& f = *find_format(info.vk_format);
+    const std::uint64_t one = image_bytes(info, f.block_bytes, f.block, level);
+    const std::uint64_t at = (std::uint64_t{layer} * info.faces + face) * one;
+    const std::span<const unsigned char> src(t.levels[level].data() + at, one);
+    const std::uint32_t w = level_extent(info.width, level), h = level_extent(info.height, level);
+    if (f.block) {
+        return decode_bc(src, w, h, info.vk_format);
+    }
+    Image img = Image::uninitialized(w, h, f.channels, f.type);
+    std::memcpy(img.data(), src.data(), src.size());
+    if (f.bgr) {
+        auto* p = reinterpret_cast<unsigned char*>(img.data());
+        for (std::size_t i = 0; i + 2 < img.size_bytes(); i += f.channels) {
+            std::swap(p[i], p[i + 2]);
+        }
+    }
+    return img;
+}
+
+namespace {
+
+// BC1's colour block: two RGB565 end points and 2-bit indices. `four` forces the
+// four-colour mode (BC2 and BC3 colour); otherwise c0 <= c1 selects three colours and
+// index 3 is black, transparent where `alpha` is set (BC1 RGBA).
+void bc1_block(const unsigned char* b, bool four, bool alpha, std::array<std::uint8_t, 64>& out) {
+    const std::uint32_t c0 = b[0] | (b[1] << 8), c1 = b[2] | (b[3] << 8);
+    auto rgb = [](std::uint32_t c) {
+        const std::uint32_t r = (c >> 11) & 31, g = (c >> 5) & 63, bl = c & 31;
+        return std::array<int, 3>{static_cast<int>((r << 3) | (r >> 2)),
+                                  static_cast<int>((g << 2) | (g >> 4)),
+                                  static_cast<int>((bl << 3) | (bl >> 2))};
+    };
+    const std::array<int, 3> e0 = rgb(c0), e1 = rgb(c1);
+    std::array<std::array<int, 4>, 4> palette{};
+    palette[0] = {e0[0], e0[1], e0[2], 255};
+    palette[1] = {e1[0], e1[1], e1[2], 255};
+    if (four || c0 > c1) {
+        for (int k = 0; k < 3; ++k) {
+            palette[2][k] = (2 * e0[k] + e1[k]) / 3;
+            palette[3][k] = (e0[k] + 2 * e1[k]) / 3;
+        }
+        palette[2][3] = palette[3][3] = 255;
+    } else {
+        for (int k = 0; k < 3; ++k) {
+            palette[2][k] = (e0[k] + e1[k]) / 2;
+        }
+        palette[2][3] = 255;
+        palette[3] = {0, 0, 0, alpha ? 0 : 255};
+    }
+    const std::uint32_t bits = b[4] | (b[5] << 8) | (b[6] << 16) | (std::uint32_t{b[7]} << 24);
+    for (int i = 0; i < 16; ++i) {
+        const auto& c = palette[(bits >> (2 * i)) & 3];
+        for (int k = 0; k < 4; ++k) {
+            out[i * 4 + k] = static_cast<std::uint8_t>(c[k]);
+        }
+    }
+}
+
+// BC4's block: two 8-bit end points and 3-bit indices, into channel `channel` of `out`.
+void bc4_block(const unsigned char* b, int channel, std::array<std::uint8_t, 64>& out) {
+    const int r0 = b[0], r1 = b[1];
+    std::array<int, 8> v{r0, r1};
+    if (r0 > r1) {
+        for (int k = 1; k < 7; ++k) {
+            v[k + 1] = ((7 - k) * r0 + k * r1) / 7;
+        }
+    } else {
+        for (int k = 1; k < 5; ++k) {
+            v[k + 1] = ((5 - k) * r0 + k * r1) / 5;
+        }
+        v[6] = 0;
+        v[7] = 255;
+    }
+    std::uint64_t bits = 0;
+    for (int k = 0; k < 6; ++k) {
+        bits |= std::uint64_t{b[2 + k]} << (8 * k);
+    }
+    for (int i = 0; i < 16; ++i) {
+        out[i * 4 + channel] = static_cast<std::uint8_t>(v[(bits >> (3 * i)) & 7]);
+    }
+}
+
+}  // namespace
+
+Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
+                std::uint32_t format) {
+    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
+    const bool bc1 = format >= 131 && format <= 134;
+    const std::size_t block_bytes = bc1 || format == 139 ? 8 : 16;
+    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
+    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
+    std::array<std::uint8_t, 64> texels{};
+    for (std::uint32_t by = 0; by < bh; ++by) {
+        for (std::uint32_t bx = 0; bx < bw; ++bx) {
+            const unsigned char* b = blocks.data() + (std::size_t{by} * bw + bx) * block_bytes;
+            if (bc1) {
+                bc1_block(b, false, format == 133 || format == 134, texels);
+            } else if (format == 135 || format == 136) {  // BC2: explicit 4-bit alpha
+                bc1_block(b + 8, true, false, texels);
+                for (int i = 0; i < 16; ++i) {
+                    const int a = (b[i / 2] >> (4 * (i % 2))) & 15;
+                    texels[i * 4 + 3] = static_cast<std::uint8_t>(a * 17);
+                }
+            } else if (format == 137 || format == 138) {  // BC3: BC4 alpha + colour
+                bc1_block(b + 8, true, false, texels);
+                bc4_block(b, 3, texels);
+            } else {  // BC4 (r), BC5 (r, g)
+                for (int i = 0; i < 16; ++i) {
+                    texels[i * 4 + 0] = texels[i * 4 + 1] = texels[i * 4 + 2] = 0;
+                    texels[i * 4 + 3] = 255;
+                }
+                bc4_block(b, 0, texels);
+                if (format == 141) {
+                    bc4_block(b + 8, 1, texels);
+                }
+            }
+            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
+                for (std::uint32_t x = 0; x < 4 && bx * 4 + x < width; ++x) {
+                    std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4 + x) * 4,
+                                &texels[(y * 4 + x) * 4], 4);
+                }
+            }
+        }
+    }
+    return img;
+}
+
+}  // namespace texel::image

@@ -1,0 +1,77 @@
+#pragma once
+// KTX 2.0 textures (the Khronos KTX File Format Specification, version 2.0), read from the
+// specification: the header, the level index, the Data Format Descriptor, the key/value
+// data and the levels, every field checked before it is used and named when it is wrong.
+// Supercompression: none and Zstandard; BasisLZ and ZLIB are named and refused.
+// Formats: 8-bit UNORM/sRGB, 16-bit UNORM and half float, 32-bit float with 1 to 4
+// channels (BGR(A) orders too), and BC1-BC5, which are decoded on the CPU to 8-bit RGBA.
+// Basis Universal payloads (UASTC, ETC1S) are recognised from the descriptor and refused
+// by name: their transcoders are not written yet.
+// Levels, array layers and cube faces are all read; 3D textures are refused.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/result.hpp"
+#include "image/image.hpp"
+
+namespace texel::image {
+
+// The 12-byte file identifier «KTX 20»\r\n\x1A\n at the start of `bytes`.
+bool is_ktx2(std::span<const unsigned char> bytes);
+
+enum class Ktx2Payload : std::uint8_t {
+    Texels,  // uncompressed texels of a VkFormat
+    Bc,      // BC1-BC5 blocks
+    Uastc,   // Basis Universal UASTC (vkFormat undefined)
+    Etc1s,   // Basis Universal ETC1S with BasisLZ (vkFormat undefined)
+};
+
+struct Ktx2Info {
+    std::uint32_t vk_format = 0;
+    std::string format_name;  // "R8G8B8A8_SRGB", "BC3_UNORM_BLOCK", "UASTC" ...
+    Ktx2Payload payload = Ktx2Payload::Texels;
+    std::uint32_t width = 0, height = 0;
+    std::uint32_t layers = 1;            // layerCount, 0 read as 1
+    std::uint32_t faces = 1;             // 1, or 6 for a cube
+    std::uint32_t levels = 1;            // levelCount, 0 read as 1
+    bool generate_mips = false;          // levelCount 0: the reader should make the chain
+    std::uint32_t supercompression = 0;  // 0 none, 1 BasisLZ, 2 Zstandard, 3 ZLIB
+    bool srgb = false;                   // the descriptor's transfer function is sRGB
+    bool premultiplied = false;          // the descriptor's alpha-premultiplied flag
+    std::uint32_t channels = 4;          // of the decoded images
+    PixelType type = PixelType::U8;
+    std::uint64_t file_bytes = 0;     // the whole file
+    std::uint64_t decoded_bytes = 0;  // every level's images as decoded Images
+};
+
+struct Ktx2Texture {
+    Ktx2Info info;
+    // Per level (0 the largest), the level's data as stored, supercompression undone:
+    // layers of faces of images, each image's rows top to bottom.
+    std::vector<std::vector<unsigned char>> levels;
+};
+
+// The header fields alone (sizes and format, for memory budgets), or an error.
+Result<Ktx2Info> peek_ktx2(std::span<const unsigned char> bytes, const std::string& where);
+
+// The whole file checked and its levels decompressed. Sides above `max_dimension` are
+// refused from the header; nothing is allocated beyond what the header's sizes imply,
+// and those are checked against the file's real size first (Zstandard levels against
+// their stated uncompressed size).
+Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> bytes, const std::string& where,
+                              std::uint32_t max_dimension);
+
+// One image of a level: `channels` channels of `type` as stored (BGR orders swapped to
+// RGB), or 8-bit RGBA decoded from BC blocks. Basis Universal payloads are an error.
+Result<Image> ktx2_image(const Ktx2Texture& texture, std::uint32_t level, std::uint32_t layer,
+                         std::uint32_t face, const std::string& where);
+
+// BC1-BC5 blocks of a w x h image to 8-bit RGBA (BC4 and BC5 give (r, 0, 0, 1) and
+// (r, g, 0, 1)); `format` is the VkFormat (131-142).
+Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
+                std::uint32_t format);
+
+}  // namespace texel::image
