@@ -31,6 +31,7 @@ add_executable(texel_unit_tests
   unit/gltf_hostile_test.cpp
   unit/gltf_compression_test.cpp
   unit/ktx2_test.cpp
+  unit/uastc_test.cpp
   unit/tangents_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
@@ -43,7 +44,9 @@ add_executable(texel_unit_tests
 target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO PNG::PNG draco::draco
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
-  TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit")
+  TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit"
+  TEXEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
 add_dependencies(texel_unit_tests texel_shaders texel_oiio)
 gtest_discover_tests(texel_unit_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS unit)
 

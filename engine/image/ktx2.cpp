@@ -2,6 +2,8 @@
 
 #include <zstd.h>
 
+#include "image/uastc.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -511,16 +513,24 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
 Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_t layer,
                          std::uint32_t face, const std::string& where) {
     const Ktx2Info& info = t.info;
-    if (info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s) {
-        return make_error(ErrorCode::Unsupported, where + ": KTX2 with Basis Universal " +
-                                                      info.format_name +
-                                                      " data: its transcoder is not written yet");
-    }
     if (level >= info.levels || layer >= info.layers || face >= info.faces) {
         return make_error(ErrorCode::InvalidArgument, where + ": KTX2 level " +
                                                           std::to_string(level) + " layer " +
                                                           std::to_string(layer) + " face " +
                                                           std::to_string(face) + " does not exist");
+    }
+    if (info.payload == Ktx2Payload::Uastc) {
+        const std::uint32_t w = level_extent(info.width, level);
+        const std::uint32_t h = level_extent(info.height, level);
+        const std::uint64_t one = image_bytes(info, 16, true, level);
+        const std::uint64_t at = (std::uint64_t{layer} * info.faces + face) * one;
+        auto img = decode_uastc(std::span(t.levels[level].data() + at, one), w, h);
+        if (!img) {
+            return make_error(
+                ErrorCode::ParseError,
+                where + ": KTX2 UASTC level " + std::to_string(level) + ": " + img.error().message);
+        }
+        return img;
     }
     const FormatInfo& f = *find_format(info.vk_format);
     const std::uint64_t one = image_bytes(info, f.block_bytes, f.block, level);
@@ -605,6 +615,38 @@ void bc4_block(const unsigned char* b, int channel, std::array<std::uint8_t, 64>
 }
 
 }  // namespace
+
+Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t width,
+                           std::uint32_t height) {
+    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
+    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
+    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
+    std::array<std::uint8_t, 64> texels{};
+    std::uint64_t bad = 0;
+    std::uint64_t first_bad = 0;
+    for (std::uint32_t by = 0; by < bh; ++by) {
+        for (std::uint32_t bx = 0; bx < bw; ++bx) {
+            const std::size_t b = std::size_t{by} * bw + bx;
+            if (!decode_uastc_block(std::span<const unsigned char, 16>(blocks.data() + b * 16, 16),
+                                    texels.data())) {
+                first_bad = bad++ == 0 ? b : first_bad;
+            }
+            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
+                const std::uint32_t n = std::min(4u, width - bx * 4);
+                std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4) * 4, &texels[y * 16],
+                            n * 4);
+            }
+        }
+    }
+    if (bad != 0) {
+        return make_error(ErrorCode::ParseError,
+                          std::to_string(bad) + " of " + std::to_string(std::uint64_t{bw} * bh) +
+                              " blocks are not valid UASTC (the first is block " +
+                              std::to_string(first_bad % bw) + ", " +
+                              std::to_string(first_bad / bw) + ")");
+    }
+    return img;
+}
 
 Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
                 std::uint32_t format) {

@@ -69,6 +69,11 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> bytes, const std::s
 Result<Image> ktx2_image(const Ktx2Texture& texture, std::uint32_t level, std::uint32_t layer,
                          std::uint32_t face, const std::string& where);
 
+// UASTC blocks of a w x h image to 8-bit RGBA (image/uastc.hpp); an error counts the
+// blocks that are not valid UASTC and names the first.
+Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t width,
+                           std::uint32_t height);
+
 // BC1-BC5 blocks of a w x h image to 8-bit RGBA (BC4 and BC5 give (r, 0, 0, 1) and
 // (r, g, 0, 1)); `format` is the VkFormat (131-142).
 Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,

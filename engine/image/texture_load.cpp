@@ -1,6 +1,8 @@
 #include "image/texture_load.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "core/file_io.hpp"
 #include "core/log.hpp"
@@ -192,6 +194,7 @@ Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,
                                     std::uint32_t layer, std::uint32_t face) {
+    const auto start = std::chrono::steady_clock::now();
     auto file = read_ktx2(bytes, name, max_dimension);
     TEXEL_TRY(file);
     const Ktx2Info& info = file->info;
@@ -231,6 +234,17 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         }
         out.levels.push_back(std::move(prepared->pixels));
     }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const char* how = info.payload == Ktx2Payload::Uastc ? "transcoded to RGBA8 on the CPU"
+                      : info.payload == Ktx2Payload::Bc  ? "decoded to RGBA8 on the CPU"
+                                                         : "read as stored";
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.1f ms", ms);
+    out.origin = "KTX2 " + info.format_name + (info.supercompression == 2 ? " (Zstandard)" : "") +
+                 ", " + std::to_string(info.levels) +
+                 (info.levels == 1 ? " level, " : " levels, ") + std::to_string(info.file_bytes) +
+                 " bytes: " + how + ", " + buf;
     return out;
 }
 

@@ -66,6 +66,9 @@ struct PreparedLevels {
     TexelFormat format = TexelFormat::Rgba8Srgb;
     std::uint32_t source_channels = 0;
     std::vector<Image> levels;
+    // For --stats: the file's payload and how it became these levels, with the time, e.g.
+    // "KTX2 UASTC (Zstandard), 1 level, 2409079 bytes: decoded to RGBA8 on the CPU, 61.2 ms".
+    std::string origin;
 };
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,

@@ -179,7 +179,7 @@ Status Loader::decode_images() {
                        ? m_options.pick_level(m_scene, job.texture, w, h)
                        : 0u;
         };
-        auto keep = [&](image::TextureLevels&& levels, const char* origin) {
+        auto keep = [&](image::TextureLevels&& levels, const std::string& origin) {
             tex.format = levels.format;
             tex.level = levels.first_level;
             tex.full_width = levels.full_width;
@@ -198,6 +198,7 @@ Status Loader::decode_images() {
             }
         }
         std::optional<image::TextureImage> prepared_base;
+        std::string origin = "decoded";
         if (image::is_ktx2(bytes)) {
             // KTX2: the file's colour space and its own mip levels, when it has them.
             auto ktx = image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension,
@@ -218,9 +219,10 @@ Status Loader::decode_images() {
                 levels.first_level = first;
                 levels.levels.assign(std::make_move_iterator(ktx->levels.begin() + first),
                                      std::make_move_iterator(ktx->levels.end()));
-                keep(std::move(levels), "KTX2 levels");
+                keep(std::move(levels), ktx->origin + " (the file's levels)");
                 return;
             }
+            origin = ktx->origin;
             prepared_base =
                 image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels};
         } else {
@@ -269,7 +271,7 @@ Status Loader::decode_images() {
             }
         }
         deferred[j] = TextureCacheWrite{job.texture, key, levels.source_channels};
-        keep(std::move(levels), "decoded");
+        keep(std::move(levels), origin);
     };
     auto work = [&] {
         for (std::size_t j = next++; j < m_jobs.size(); j = next++) {
