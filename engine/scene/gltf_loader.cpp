@@ -25,7 +25,7 @@ const std::vector<std::string>& supported_extensions() {
     static const std::vector<std::string> kSupported = {
         "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
         "KHR_lights_punctual",   "KHR_mesh_quantization",           "KHR_materials_variants",
-        "EXT_texture_webp",      "KHR_draco_mesh_compression"};
+        "EXT_texture_webp",      "KHR_draco_mesh_compression",      "KHR_texture_basisu"};
     return kSupported;
 }
 

@@ -710,17 +710,20 @@ private:
             const std::string where = at("textures", i);
             TEXEL_TRY(reference(textures[i], "sampler", where, "samplers"));
             TEXEL_TRY(reference(textures[i], "source", where, "images"));
-            // EXT_texture_webp: its source is the image texel reads (the plain source, if
-            // any, is the fallback for viewers without WebP).
+            // EXT_texture_webp and KHR_texture_basisu: their source is the image texel
+            // reads (the plain source, if any, is the fallback for viewers without them).
             if (const auto ext = textures[i].find("extensions");
                 ext != textures[i].end() && ext->is_object()) {
-                if (const auto webp = ext->find("EXT_texture_webp"); webp != ext->end()) {
-                    if (!webp->is_object()) {
-                        return fail(where + ".extensions.EXT_texture_webp",
-                                    "is " + article_type(*webp) + ", expected an object");
+                for (const char* name : {"EXT_texture_webp", "KHR_texture_basisu"}) {
+                    const auto e = ext->find(name);
+                    if (e == ext->end()) {
+                        continue;
                     }
-                    TEXEL_TRY(reference(*webp, "source", where + ".extensions.EXT_texture_webp",
-                                        "images", true));
+                    const std::string ew = where + ".extensions." + name;
+                    if (!e->is_object()) {
+                        return fail(ew, "is " + article_type(*e) + ", expected an object");
+                    }
+                    TEXEL_TRY(reference(*e, "source", ew, "images", true));
                 }
             }
         }

@@ -413,5 +413,43 @@ TEST_F(GpuTest, DracoModelsMatchTheirOriginals) {
                             dir / "Box-Draco" / "Box.gltf", "box_draco", 11, 0.01);
 }
 
+// KTX2 + Basis Universal (KHR_texture_basisu, UASTC in Zstandard): AnisotropyBarnLamp's
+// textures are transcoded on the CPU and the lamp renders under validation, copper where
+// the textures say copper (red above green above blue over the lamp's pixels) and never
+// the magenta of an undecodable block.
+TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
+    TEXEL_REQUIRE_ASSETS();
+    auto lamp = scene::load_gltf(shared_assets_dir() / "gltf-compressed" /
+                                 "AnisotropyBarnLamp-KTX2-BasisU" / "AnisotropyBarnLamp.gltf");
+    ASSERT_TRUE(lamp.ok()) << lamp.error().message;
+    int uastc = 0;
+    for (const scene::Texture& t : lamp->textures) {
+        uastc += t.origin.find("KTX2 UASTC") != std::string::npos;
+    }
+    EXPECT_EQ(uastc, 3) << "base colour, normal and occlusion-roughness-metal";
+    lamp->camera = front_orthographic(*lamp);
+    const image::Image img = render_saved(*m_renderer, *lamp, 256, "barn_lamp_basisu");
+    const glm::vec3 bg = glm::vec3(img.get(0, 0, 0), img.get(0, 0, 1), img.get(0, 0, 2));
+    glm::dvec3 sum(0.0);
+    int lit = 0, magenta = 0;
+    for (std::uint32_t y = 0; y < 256; ++y) {
+        for (std::uint32_t x = 0; x < 256; ++x) {
+            const glm::vec3 c(img.get(x, y, 0), img.get(x, y, 1), img.get(x, y, 2));
+            if (glm::length(c - bg) < 0.02f) {
+                continue;
+            }
+            ++lit;
+            sum += glm::dvec3(c);
+            magenta += c.r > 0.9f && c.b > 0.9f && c.g < 0.1f;
+        }
+    }
+    std::printf("barn lamp: %d lamp pixels, mean colour %.3f %.3f %.3f\n", lit, sum.x / lit,
+                sum.y / lit, sum.z / lit);
+    EXPECT_GT(lit, 256 * 256 / 10);
+    EXPECT_EQ(magenta, 0);
+    EXPECT_GT(sum.x, sum.y);
+    EXPECT_GT(sum.y, sum.z);
+}
+
 }  // namespace
 }  // namespace texel::test

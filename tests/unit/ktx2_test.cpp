@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "core/log.hpp"
 #include "image/environment_image.hpp"
+#include "image/image_io.hpp"
 #include "image/ktx2.hpp"
 #include "image/texture_load.hpp"
 #include "scene/gltf_loader.hpp"
@@ -345,15 +347,22 @@ TEST(Ktx2, BadFilesAreNamedByField) {
     const std::string e = error_of(short_frame);
     EXPECT_NE(e.find("levels[0]"), std::string::npos) << e;
     EXPECT_NE(e.find("64"), std::string::npos) << e;
-    // Basis Universal is recognised and named.
+    // Basis Universal is recognised from the descriptor. UASTC blocks with the reserved
+    // mode code are counted and the first named; ETC1S is refused by name.
     Spec u = bc(0, 166, 16);
     u.width = u.height = 8;
-    auto uastc = read_ktx2(write_ktx2(u, {Bytes(64, 0)}), "u.ktx2", 16384);
+    Bytes blocks(64, 0);
+    blocks[32] = 0x45;  // block (0, 1)
+    blocks[48] = 0x45;
+    auto uastc = read_ktx2(write_ktx2(u, {blocks}), "u.ktx2", 16384);
     ASSERT_TRUE(uastc.ok()) << uastc.error().message;
     EXPECT_EQ(uastc->info.format_name, "UASTC");
     auto decoded = ktx2_image(*uastc, 0, 0, 0, "u.ktx2");
     ASSERT_FALSE(decoded.ok());
-    EXPECT_NE(decoded.error().message.find("UASTC"), std::string::npos);
+    EXPECT_NE(decoded.error().message.find("u.ktx2: KTX2 UASTC level 0: 2 of 4 blocks are not "
+                                           "valid UASTC (the first is block 0, 1)"),
+              std::string::npos)
+        << decoded.error().message;
     Spec e1 = bc(0, 163, 8);
     e1.supercompression = 1;
     EXPECT_NE(error_of(write_ktx2(e1, {Bytes(8, 0)})).find("ETC1S"), std::string::npos);
@@ -406,6 +415,68 @@ TEST(Ktx2, TexturesTakeTheFilesColourSpaceAndLevels) {
     ASSERT_EQ(t.mips.size(), 2u);  // the file's, not a generated chain
     EXPECT_FLOAT_EQ(t.mips[0].get(0, 0, 0), 80.0f / 255.0f);
     EXPECT_FLOAT_EQ(t.mips[1].get(0, 0, 0), 160.0f / 255.0f);
+}
+
+// KHR_texture_basisu: the extension's KTX2 image is read in preference to the texture's
+// plain source; an ETC1S one (no transcoder yet) falls back to that source with a warning.
+TEST(Ktx2, BasisuTexturesPreferTheKtx2ImageAndFallBackFromEtc1s) {
+    const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2";
+    fs::create_directories(dir);
+    Image png(4, 4, 4, PixelType::U8);
+    for (std::uint32_t i = 0; i < 16; ++i) {
+        png.set(i % 4, i / 4, 1, 1.0f);  // green
+        png.set(i % 4, i / 4, 3, 1.0f);
+    }
+    ASSERT_TRUE(save_image(dir / "fallback.png", png).ok());
+    // A 4x4 UASTC texture of one solid block (mode 8: code 0x17 in 5 bits, then RGBA).
+    Bytes solid(16, 0);
+    const std::uint32_t rgba[4] = {200, 10, 20, 255};
+    std::uint64_t bits = 0x17;
+    for (int c = 0; c < 4; ++c) {
+        bits |= std::uint64_t{rgba[c]} << (5 + 8 * c);
+    }
+    for (int i = 0; i < 8; ++i) {
+        solid[static_cast<std::size_t>(i)] = static_cast<unsigned char>(bits >> (8 * i));
+    }
+    Spec u = bc(0, 166, 16);
+    u.width = u.height = 4;
+    u.transfer = 2;
+    Spec e = bc(0, 163, 8);
+    e.width = e.height = 4;
+    e.supercompression = 1;
+    for (const auto& [name, file] : {std::pair{"uastc.ktx2", write_ktx2(u, {solid})},
+                                     std::pair{"etc1s.ktx2", write_ktx2(e, {Bytes(8, 0)})}}) {
+        std::ofstream(dir / name, std::ios::binary)
+            .write(reinterpret_cast<const char*>(file.data()),
+                   static_cast<std::streamsize>(file.size()));
+    }
+    auto gltf = [&](const std::string& ktx) {
+        return R"({"asset": {"version": "2.0"}, "extensionsUsed": ["KHR_texture_basisu"],
+ "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "material": 0}]}],
+ "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+ "textures": [{"source": 0, "extensions": {"KHR_texture_basisu": {"source": 1}}}],
+ "images": [{"uri": "fallback.png"}, {"uri": ")" +
+               ktx + R"(", "mimeType": "image/ktx2"}],
+ "buffers": [{"byteLength": 60, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAAAAAAAAAAAAIA/AAAAAAAAAAAAAIA/"}],
+ "bufferViews": [{"buffer": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 24}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+               {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}]})";
+    };
+    std::ofstream(dir / "basisu_uastc.gltf") << gltf("uastc.ktx2");
+    std::ofstream(dir / "basisu_etc1s.gltf") << gltf("etc1s.ktx2");
+    auto a = scene::load_gltf(dir / "basisu_uastc.gltf");
+    ASSERT_TRUE(a.ok()) << a.error().message;
+    ASSERT_EQ(a->textures.size(), 1u);
+    EXPECT_FLOAT_EQ(a->textures[0].pixels.get(0, 0, 0), 200.0f / 255.0f);
+    EXPECT_EQ(a->textures[0].format, TexelFormat::Rgba8Srgb);
+    std::string warnings;
+    log::capture(&warnings);
+    auto b = scene::load_gltf(dir / "basisu_etc1s.gltf");
+    log::capture(nullptr);
+    ASSERT_TRUE(b.ok()) << b.error().message;
+    EXPECT_FLOAT_EQ(b->textures[0].pixels.get(0, 0, 1), 1.0f);  // the green fallback
+    EXPECT_NE(warnings.find("holds ETC1S"), std::string::npos) << warnings;
 }
 
 // A KTX2 cube map is an environment: its six faces in the file's order (+x, -x, +y, -y,
