@@ -41,7 +41,7 @@ add_executable(texel_unit_tests
   unit/surface_detail_test.cpp
   unit/ibl_test.cpp
   unit/highlight_cube_test.cpp)
-target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO PNG::PNG draco::draco
+target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::image texel::scene texel_test_scenes OpenImageIO::OpenImageIO PNG::PNG draco::draco meshoptimizer::meshoptimizer
                       GTest::gtest_main texel::warnings)
 target_compile_definitions(texel_unit_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit"

@@ -103,17 +103,22 @@ Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::s
     }
     const tinygltf::BufferView& bv = m_model.bufferViews[view];
     const std::string view_name = "bufferViews[" + std::to_string(view) + "]";
-    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m_model.buffers.size())) {
+    // EXT_meshopt_compression views hold what decode_meshopt() decoded.
+    const auto decoded = m_decoded_views.find(view);
+    if (decoded == m_decoded_views.end() &&
+        (bv.buffer < 0 || bv.buffer >= static_cast<int>(m_model.buffers.size()))) {
         return error(view_name, "buffer " + std::to_string(bv.buffer) + " does not exist");
     }
-    const tinygltf::Buffer& buffer = m_model.buffers[bv.buffer];
+    const std::vector<unsigned char>& bytes =
+        decoded != m_decoded_views.end() ? decoded->second : m_model.buffers[bv.buffer].data;
+    const std::size_t first = decoded != m_decoded_views.end() ? 0 : bv.byteOffset;
     // Every sum and product is checked for wrap-around before it is compared or used.
-    const std::optional<std::size_t> view_end = add(bv.byteOffset, bv.byteLength);
-    if (!view_end || *view_end > buffer.data.size()) {
+    const std::optional<std::size_t> view_end = add(first, bv.byteLength);
+    if (!view_end || *view_end > bytes.size()) {
         return error(view_name, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " +
                                     std::to_string(bv.byteLength) + " lies beyond buffers[" +
                                     std::to_string(bv.buffer) + "] (" +
-                                    std::to_string(buffer.data.size()) + " bytes)");
+                                    std::to_string(bytes.size()) + " bytes)");
     }
     if (stride_override <= 0 && bv.byteStride != 0 && bv.byteStride < element_size) {
         return error(view_name, "byteStride " + std::to_string(bv.byteStride) +
@@ -135,7 +140,7 @@ Status Loader::read_view(int view, std::size_t offset, std::size_t count, std::s
                                   std::to_string(*stride) + ") do not fit " + view_name + "'s " +
                                   std::to_string(bv.byteLength) + " bytes");
     }
-    *data = buffer.data.data() + bv.byteOffset + offset;
+    *data = bytes.data() + first + offset;
     return ok_status();
 }
 

@@ -1,9 +1,11 @@
-// Compressed glTF geometry: KHR_draco_mesh_compression primitives (decoded by libdraco)
-// and the .glb container rebuilt around JSON that check_json rewrote for tinygltf.
+// Compressed glTF geometry: KHR_draco_mesh_compression primitives (decoded by libdraco),
+// EXT_meshopt_compression buffer views (decoded by libmeshoptimizer), and the .glb
+// container rebuilt around JSON that check_json rewrote for tinygltf.
 #include "scene/gltf_loader_internal.hpp"
 
 #include <draco/compression/decode.h>
 #include <draco/core/decoder_buffer.h>
+#include <meshoptimizer.h>
 
 #include <cstring>
 #include <tuple>
@@ -36,6 +38,60 @@ std::vector<unsigned char> rebuild_glb(const std::string& json,
         out.resize(out.size() + (bin_len - bin->size()), 0);
     }
     return out;
+}
+
+Status Loader::decode_meshopt() {
+    for (std::size_t v = 0; v < m_model.bufferViews.size(); ++v) {
+        const tinygltf::BufferView& bv = m_model.bufferViews[v];
+        const auto ext = bv.extensions.find("EXT_meshopt_compression");
+        if (ext == bv.extensions.end()) {
+            continue;
+        }
+        // The checker validated every field, its range and its combination with the mode.
+        const tinygltf::Value& e = ext->second;
+        const std::string where =
+            "bufferViews[" + std::to_string(v) + "].extensions.EXT_meshopt_compression";
+        const int buffer = e.Get("buffer").GetNumberAsInt();
+        const auto offset = static_cast<std::size_t>(
+            e.Has("byteOffset") ? e.Get("byteOffset").GetNumberAsDouble() : 0.0);
+        const auto length = static_cast<std::size_t>(e.Get("byteLength").GetNumberAsDouble());
+        const auto stride = static_cast<std::size_t>(e.Get("byteStride").GetNumberAsInt());
+        const auto count = static_cast<std::size_t>(e.Get("count").GetNumberAsDouble());
+        const std::string mode = e.Get("mode").Get<std::string>();
+        const std::string filter =
+            e.Has("filter") ? e.Get("filter").Get<std::string>() : std::string("NONE");
+        if (buffer < 0 || buffer >= static_cast<int>(m_model.buffers.size()) ||
+            offset > m_model.buffers[buffer].data.size() ||
+            length > m_model.buffers[buffer].data.size() - offset) {
+            return error(where, "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
+                                    " lie outside buffers[" + std::to_string(buffer) + "]");
+        }
+        TEXEL_TRY(claim(std::uint64_t{count} * stride, where,
+                        std::to_string(count) + " decoded elements"));
+        std::vector<unsigned char> out(count * stride);
+        const unsigned char* src = m_model.buffers[buffer].data.data() + offset;
+        const int rc = mode == "ATTRIBUTES"
+                           ? meshopt_decodeVertexBuffer(out.data(), count, stride, src, length)
+                       : mode == "TRIANGLES"
+                           ? meshopt_decodeIndexBuffer(out.data(), count, stride, src, length)
+                           : meshopt_decodeIndexSequence(out.data(), count, stride, src, length);
+        if (rc != 0) {
+            return error(where, "the " + std::to_string(length) + " bytes at buffers[" +
+                                    std::to_string(buffer) + "] + " + std::to_string(offset) +
+                                    " do not decode as " + std::to_string(count) + " " + mode +
+                                    " elements of " + std::to_string(stride) +
+                                    " bytes (meshoptimizer error " + std::to_string(rc) + ")");
+        }
+        if (filter == "OCTAHEDRAL") {
+            meshopt_decodeFilterOct(out.data(), count, stride);
+        } else if (filter == "QUATERNION") {
+            meshopt_decodeFilterQuat(out.data(), count, stride);
+        } else if (filter == "EXPONENTIAL") {
+            meshopt_decodeFilterExp(out.data(), count, stride);
+        }
+        m_decoded_views[static_cast<int>(v)] = std::move(out);
+    }
+    return ok_status();
 }
 
 bool is_draco(const tinygltf::Primitive& prim) {

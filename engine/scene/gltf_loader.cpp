@@ -23,9 +23,10 @@ bool keep_image_bytes(tinygltf::Image* img, int index, std::string*, std::string
 
 const std::vector<std::string>& supported_extensions() {
     static const std::vector<std::string> kSupported = {
-        "KHR_texture_transform", "KHR_materials_emissive_strength", "KHR_materials_unlit",
-        "KHR_lights_punctual",   "KHR_mesh_quantization",           "KHR_materials_variants",
-        "EXT_texture_webp",      "KHR_draco_mesh_compression",      "KHR_texture_basisu"};
+        "KHR_texture_transform",  "KHR_materials_emissive_strength", "KHR_materials_unlit",
+        "KHR_lights_punctual",    "KHR_mesh_quantization",           "KHR_materials_variants",
+        "EXT_texture_webp",       "KHR_draco_mesh_compression",      "KHR_texture_basisu",
+        "EXT_meshopt_compression"};
     return kSupported;
 }
 
@@ -40,6 +41,7 @@ Result<Scene> Loader::run() {
     if (m_model.scenes.empty()) {
         return make_error(ErrorCode::ParseError, m_file + ": the file has no scenes");
     }
+    TEXEL_TRY(decode_meshopt());
     const int scene_index =
         m_options.scene.value_or(m_model.defaultScene >= 0 ? m_model.defaultScene : 0);
     if (scene_index < 0 || scene_index >= static_cast<int>(m_model.scenes.size())) {

@@ -97,6 +97,9 @@ private:
         std::optional<std::vector<std::uint32_t>> given = std::nullopt) const;
     // Positions finite, colours finite and clamped to [0, 1].
     Status check_values(PrimitiveData& d, const std::string& where) const;
+    // EXT_meshopt_compression: every compressed buffer view decoded (and filtered) into
+    // m_decoded_views, which read_view then reads instead of the (fallback) buffer.
+    Status decode_meshopt();
     // KHR_draco_mesh_compression: the attributes the Draco data holds (the others from
     // their accessors) and its triangles (gltf_compression.cpp).
     Result<PrimitiveData> read_draco(const tinygltf::Primitive& prim, const std::string& where,
@@ -125,8 +128,9 @@ private:
     std::vector<DecodeJob> m_jobs;
     std::vector<std::pair<int, int>>
         m_copies;  // (scene texture, scene texture whose pixels it shares)
-    std::map<int, int> m_scene_mesh_material;  // scene mesh -> scene material
-    mutable std::uint64_t m_claimed = 0;       // bytes counted by claim()
+    std::map<int, int> m_scene_mesh_material;                   // scene mesh -> scene material
+    std::map<int, std::vector<unsigned char>> m_decoded_views;  // EXT_meshopt_compression
+    mutable std::uint64_t m_claimed = 0;                        // bytes counted by claim()
     int m_default_material = -1;
     int m_variant = -1;  // KHR_materials_variants index of GltfOptions::variant, -1 none
 };

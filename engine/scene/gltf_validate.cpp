@@ -491,6 +491,10 @@ private:
             auto present = uri(list[i], where);
             TEXEL_TRY(present);
             std::string source;
+            m_fallback_buffers.push_back(!*present && is_meshopt_fallback(list[i]));
+            if (m_fallback_buffers.back()) {
+                continue;  // no data: only EXT_meshopt_compression views point into it
+            }
             if (!*present) {
                 if (i != 0 || !m_glb || !m_glb->bin) {
                     return fail(where, !m_glb   ? "has no uri (only a .glb's buffers[0] may "
@@ -533,6 +537,14 @@ private:
             TEXEL_TRY(member_in(list[i], "target", where, {34962, 34963}, "buffer-view target"));
             const auto begin = static_cast<std::uint64_t>(offset->value_or(0));
             const auto bytes = static_cast<std::uint64_t>(**length);
+            const bool compressed = has_extension(list[i], "EXT_meshopt_compression");
+            if (compressed) {
+                TEXEL_TRY(meshopt_view(list[i], where, bytes));
+            } else if (m_fallback_buffers[static_cast<std::size_t>(**buffer)]) {
+                return fail(where, "points into buffers[" + std::to_string(**buffer) +
+                                       "], an EXT_meshopt_compression fallback buffer with no "
+                                       "data, without EXT_meshopt_compression of its own");
+            }
             const std::uint64_t size = m_buffer_lengths[static_cast<std::size_t>(**buffer)];
             if (begin > size || bytes > size - begin) {
                 return fail(where, "byteOffset " + std::to_string(begin) + " + byteLength " +
@@ -541,6 +553,93 @@ private:
                                        std::to_string(size) + ")");
             }
             m_views.push_back({bytes, static_cast<std::uint64_t>(stride->value_or(0))});
+        }
+        return ok_status();
+    }
+
+    static bool has_extension(const json& obj, const char* name) {
+        const auto ext = obj.find("extensions");
+        return ext != obj.end() && ext->is_object() && ext->contains(name);
+    }
+    // A buffer that EXT_meshopt_compression marks as a fallback (no uri needed).
+    static bool is_meshopt_fallback(const json& buffer) {
+        if (!has_extension(buffer, "EXT_meshopt_compression")) {
+            return false;
+        }
+        const json& e = buffer["extensions"]["EXT_meshopt_compression"];
+        return e.is_object() && e.value("fallback", false) == true;
+    }
+
+    // EXT_meshopt_compression on a buffer view: the compressed bytes inside a buffer with
+    // data, and count x byteStride equal to the view's byteLength (the decoded size), with
+    // a mode, stride and filter that go together (the extension's specification).
+    Status meshopt_view(const json& view, const std::string& where, std::uint64_t decoded) const {
+        const std::string ew = where + ".extensions.EXT_meshopt_compression";
+        const json& e = view["extensions"]["EXT_meshopt_compression"];
+        if (!e.is_object()) {
+            return fail(ew, "is " + article_type(e) + ", expected an object");
+        }
+        constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+        auto buffer = reference(e, "buffer", ew, "buffers", true);
+        TEXEL_TRY(buffer);
+        auto offset = integer(e, "byteOffset", ew, 0, kMax);
+        TEXEL_TRY(offset);
+        auto length = integer(e, "byteLength", ew, 1, kMax, true);
+        TEXEL_TRY(length);
+        auto stride = integer(e, "byteStride", ew, 1, 256, true);
+        TEXEL_TRY(stride);
+        auto count = integer(e, "count", ew, 1, kMax, true);
+        TEXEL_TRY(count);
+        const auto b = static_cast<std::size_t>(**buffer);
+        if (m_fallback_buffers[b]) {
+            return fail(ew + ".buffer", "buffers[" + std::to_string(b) +
+                                            "] is a fallback buffer with no data to decode");
+        }
+        const auto begin = static_cast<std::uint64_t>(offset->value_or(0));
+        const auto bytes = static_cast<std::uint64_t>(**length);
+        if (begin > m_buffer_lengths[b] || bytes > m_buffer_lengths[b] - begin) {
+            return fail(ew, "byteOffset " + std::to_string(begin) + " + byteLength " +
+                                std::to_string(bytes) + " lies beyond buffers[" +
+                                std::to_string(b) + "] (byteLength " +
+                                std::to_string(m_buffer_lengths[b]) + ")");
+        }
+        const auto n = static_cast<std::uint64_t>(**count),
+                   s = static_cast<std::uint64_t>(**stride);
+        std::uint64_t total = 0;
+        if (__builtin_mul_overflow(n, s, &total) || total != decoded) {
+            return fail(ew, "count " + std::to_string(n) + " x byteStride " + std::to_string(s) +
+                                " is not the view's byteLength " + std::to_string(decoded));
+        }
+        const auto mode = e.find("mode");
+        const std::string m = mode != e.end() && mode->is_string() ? mode->get<std::string>() : "";
+        if (m != "ATTRIBUTES" && m != "TRIANGLES" && m != "INDICES") {
+            return fail(ew + ".mode", (mode == e.end() ? std::string("is missing") : show(*mode)) +
+                                          ": expected \"ATTRIBUTES\", \"TRIANGLES\" or "
+                                          "\"INDICES\"");
+        }
+        const auto filter = e.find("filter");
+        const std::string f = filter == e.end()     ? "NONE"
+                              : filter->is_string() ? filter->get<std::string>()
+                                                    : "?";
+        if (f != "NONE" && f != "OCTAHEDRAL" && f != "QUATERNION" && f != "EXPONENTIAL") {
+            return fail(ew + ".filter", show(*filter) +
+                                            ": expected \"NONE\", \"OCTAHEDRAL\", "
+                                            "\"QUATERNION\" or \"EXPONENTIAL\"");
+        }
+        if (m == "ATTRIBUTES" && s % 4 != 0) {
+            return fail(ew + ".byteStride",
+                        std::to_string(s) + " is not a multiple of 4 (ATTRIBUTES)");
+        }
+        if (m != "ATTRIBUTES" && s != 2 && s != 4) {
+            return fail(ew + ".byteStride", std::to_string(s) + " is not 2 or 4 (" + m + ")");
+        }
+        if (m == "TRIANGLES" && n % 3 != 0) {
+            return fail(ew + ".count", std::to_string(n) + " is not a multiple of 3 (TRIANGLES)");
+        }
+        if (f != "NONE" && (m != "ATTRIBUTES" || (f == "OCTAHEDRAL" && s != 4 && s != 8) ||
+                            (f == "QUATERNION" && s != 8))) {
+            return fail(ew + ".filter",
+                        f + " does not go with " + m + " of byteStride " + std::to_string(s));
         }
         return ok_status();
     }
@@ -1150,6 +1249,7 @@ private:
     const std::vector<std::string>& m_supported;
     std::vector<std::string>* m_warnings;
     std::vector<std::uint64_t> m_buffer_lengths;
+    std::vector<bool> m_fallback_buffers;  // EXT_meshopt_compression fallbacks, without data
     std::vector<View> m_views;
     std::vector<AccessorInfo> m_accessors;
     std::size_t m_light_count = 0;
@@ -1162,14 +1262,29 @@ private:
 namespace {
 
 // What tinygltf cannot take as it is, changed where it does not change the meaning for
-// texel's loader; true when something was changed. Draco primitives: tinygltf insists
+// texel's loader; true when something was changed. Meshopt fallback buffers (below), and
+// Draco primitives: tinygltf insists
 // that an indices accessor has a buffer view, and a Draco one has none, so the primitive's
 // `indices` moves into its KHR_draco_mesh_compression object (read there by read_draco).
 bool rewrite_for_tinygltf(json& root) {
     bool changed = false;
+    // EXT_meshopt_compression fallback buffers have no data, which tinygltf refuses: they
+    // get one byte (the views into them are read from their decoded data).
+    if (const auto buffers = root.find("buffers"); buffers != root.end()) {
+        for (json& b : *buffers) {
+            const auto ext = b.find("extensions");
+            if (!b.contains("uri") && ext != b.end() && ext->is_object() &&
+                ext->contains("EXT_meshopt_compression") &&
+                (*ext)["EXT_meshopt_compression"].value("fallback", false) == true) {
+                b["uri"] = "data:application/octet-stream;base64,AA==";
+                b["byteLength"] = 1;
+                changed = true;
+            }
+        }
+    }
     const auto meshes = root.find("meshes");
     if (meshes == root.end()) {
-        return false;
+        return changed;
     }
     for (json& mesh : *meshes) {
         for (json& prim : mesh["primitives"]) {

@@ -1,11 +1,15 @@
 // Compressed glTF geometry from procedural meshes the tests encode themselves:
-// KHR_draco_mesh_compression (libdraco's encoder) and its bad inputs.
+// KHR_draco_mesh_compression (libdraco's encoder), EXT_meshopt_compression
+// (libmeshoptimizer's encoders) and their bad inputs.
 #include <draco/compression/encode.h>
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 #include <gtest/gtest.h>
+#include <meshoptimizer.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -256,6 +260,164 @@ TEST(GltfCompression, BadDracoDataIsNamed) {
         write("draco_used_only.gltf",
               replaced(good, R"("extensionsRequired": ["KHR_draco_mesh_compression"],)", "")));
     EXPECT_TRUE(used.ok()) << used.error().message;
+}
+
+// EXT_meshopt_compression: a grid's positions (EXPONENTIAL filter), texture coordinates
+// (plain ATTRIBUTES) and triangles (TRIANGLES, 32-bit) encoded with libmeshoptimizer into
+// buffer 0, decoding into views of buffer 1, a fallback buffer with no data.
+struct MeshoptGrid {
+    std::vector<float> positions, uvs;
+    std::vector<std::uint32_t> indices;
+    std::vector<unsigned char> pos, uv, idx;  // compressed
+};
+
+MeshoptGrid meshopt_grid(int n) {
+    MeshoptGrid g;
+    for (int j = 0; j <= n; ++j) {
+        for (int i = 0; i <= n; ++i) {
+            const glm::vec3 p = grid_point(static_cast<float>(i) / n, static_cast<float>(j) / n);
+            g.positions.insert(g.positions.end(), {p.x, p.y, p.z});
+            g.uvs.insert(g.uvs.end(), {p.x, p.y});
+        }
+    }
+    for (int j = 0; j < n; ++j) {
+        for (int i = 0; i < n; ++i) {
+            const auto a = static_cast<std::uint32_t>(j * (n + 1) + i);
+            const auto b = a + 1, c = a + static_cast<std::uint32_t>(n) + 2,
+                       d = a + static_cast<std::uint32_t>(n) + 1;
+            g.indices.insert(g.indices.end(), {a, b, c, a, c, d});
+        }
+    }
+    const std::size_t verts = g.positions.size() / 3;
+    std::vector<std::uint32_t> exp(verts * 3);
+    meshopt_encodeFilterExp(exp.data(), verts, 12, 15, g.positions.data());
+    auto vertex = [verts](const void* data, std::size_t size) {
+        std::vector<unsigned char> out(meshopt_encodeVertexBufferBound(verts, size));
+        out.resize(meshopt_encodeVertexBuffer(out.data(), out.size(), data, verts, size));
+        return out;
+    };
+    g.pos = vertex(exp.data(), 12);
+    g.uv = vertex(g.uvs.data(), 8);
+    g.idx.resize(meshopt_encodeIndexBufferBound(g.indices.size(), verts));
+    g.idx.resize(
+        meshopt_encodeIndexBuffer(g.idx.data(), g.idx.size(), g.indices.data(), g.indices.size()));
+    return g;
+}
+
+std::string meshopt_gltf(const MeshoptGrid& g, std::size_t pos_length_cut = 0) {
+    std::vector<unsigned char> packed = g.pos;
+    packed.insert(packed.end(), g.uv.begin(), g.uv.end());
+    packed.insert(packed.end(), g.idx.begin(), g.idx.end());
+    const std::size_t verts = g.positions.size() / 3;
+    const std::string n = std::to_string(verts);
+    const std::size_t pos_bytes = verts * 12, uv_bytes = verts * 8,
+                      idx_bytes = g.indices.size() * 4;
+    auto view = [](std::size_t fallback_offset, std::size_t fallback_length, std::size_t offset,
+                   std::size_t length, int stride, std::size_t count, const char* mode,
+                   const char* filter) {
+        return "{\"buffer\": 1, \"byteOffset\": " + std::to_string(fallback_offset) +
+               ", \"byteLength\": " + std::to_string(fallback_length) +
+               (std::string(mode) == "ATTRIBUTES" ? ", \"byteStride\": " + std::to_string(stride)
+                                                  : std::string()) +
+               ", \"extensions\": {\"EXT_meshopt_compression\": {\"buffer\": 0, \"byteOffset\": " +
+               std::to_string(offset) + ", \"byteLength\": " + std::to_string(length) +
+               ", \"byteStride\": " + std::to_string(stride) +
+               ", \"count\": " + std::to_string(count) + ", \"mode\": \"" + mode + "\"" +
+               (filter ? std::string(", \"filter\": \"") + filter + "\"" : std::string()) + "}}}";
+    };
+    return R"({"asset": {"version": "2.0"},
+ "extensionsUsed": ["EXT_meshopt_compression"], "extensionsRequired": ["EXT_meshopt_compression"],
+ "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2}]}],
+ "buffers": [{"byteLength": )" +
+           std::to_string(packed.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
+           test_scenes::base64(packed) + R"("},
+   {"byteLength": )" +
+           std::to_string(pos_bytes + uv_bytes + idx_bytes) +
+           R"(, "extensions": {"EXT_meshopt_compression": {"fallback": true}}}],
+ "bufferViews": [)" +
+           view(0, pos_bytes, 0, g.pos.size() - pos_length_cut, 12, verts, "ATTRIBUTES",
+                "EXPONENTIAL") +
+           ",\n  " +
+           view(pos_bytes, uv_bytes, g.pos.size(), g.uv.size(), 8, verts, "ATTRIBUTES", nullptr) +
+           ",\n  " +
+           view(pos_bytes + uv_bytes, idx_bytes, g.pos.size() + g.uv.size(), g.idx.size(), 4,
+                g.indices.size(), "TRIANGLES", nullptr) +
+           R"(],
+ "accessors": [
+  {"bufferView": 0, "componentType": 5126, "count": )" +
+           n + R"(, "type": "VEC3", "min": [0, 0, -1], "max": [1, 1, 1]},
+  {"bufferView": 1, "componentType": 5126, "count": )" +
+           n + R"(, "type": "VEC2"},
+  {"bufferView": 2, "componentType": 5125, "count": )" +
+           std::to_string(g.indices.size()) + R"(, "type": "SCALAR"}]})";
+}
+
+TEST(GltfCompression, MeshoptViewsDecodeToTheirGrid) {
+    const MeshoptGrid g = meshopt_grid(10);
+    auto s = load_gltf(write("meshopt_grid.gltf", meshopt_gltf(g)));
+    ASSERT_TRUE(s.ok()) << s.error().message;
+    ASSERT_EQ(s->meshes.size(), 1u);
+    // Without normals every triangle corner is a vertex of its own (flat normals). The
+    // index codec keeps each triangle but may rotate its corners: triangle t must be a
+    // rotation of the grid's, found by its lossless texture coordinates.
+    const Mesh& m = s->meshes[0];
+    ASSERT_EQ(m.indices.size(), g.indices.size());
+    float worst = 0.0f;
+    for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+        int rotation = -1;
+        for (int r = 0; r < 3 && rotation < 0; ++r) {
+            bool same = true;
+            for (std::size_t c = 0; c < 3; ++c) {
+                const std::size_t i = g.indices[t + c];
+                same = same && m.vertices[m.indices[t + (c + r) % 3]].uv ==
+                                   glm::vec2(g.uvs[2 * i], g.uvs[2 * i + 1]);
+            }
+            rotation = same ? r : -1;
+        }
+        ASSERT_GE(rotation, 0) << "triangle " << t / 3 << " is not the grid's";
+        for (std::size_t c = 0; c < 3; ++c) {
+            const std::size_t i = g.indices[t + c];
+            const glm::vec3 p = m.vertices[m.indices[t + (c + rotation) % 3]].position;
+            for (int k = 0; k < 3; ++k) {
+                worst = std::max(worst, std::abs(p[k] - g.positions[3 * i + k]));
+            }
+        }
+    }
+    std::printf("meshopt grid: worst position error %.3g (15-bit exponential filter)\n",
+                static_cast<double>(worst));
+    EXPECT_LE(worst, 1.0f / 16384.0f);
+}
+
+TEST(GltfCompression, BadMeshoptDataIsNamed) {
+    const MeshoptGrid g = meshopt_grid(4);
+    const std::string good = meshopt_gltf(g);
+    auto expect_error = [](const std::string& name, const std::string& json,
+                           const std::string& needle) {
+        auto s = load_gltf(write(name, json));
+        ASSERT_FALSE(s.ok()) << name;
+        EXPECT_NE(s.error().message.find(needle), std::string::npos) << s.error().message;
+        EXPECT_NE(s.error().message.find(name), std::string::npos) << s.error().message;
+    };
+    expect_error("meshopt_truncated.gltf", meshopt_gltf(g, g.pos.size() / 2),
+                 "bufferViews[0].extensions.EXT_meshopt_compression: the ");
+    expect_error("meshopt_mode.gltf",
+                 replaced(good, R"("mode": "TRIANGLES")", R"("mode": "STRIPS")"),
+                 "bufferViews[2].extensions.EXT_meshopt_compression.mode");
+    expect_error("meshopt_count.gltf",
+                 replaced(good, R"("count": 25, "mode": "ATTRIBUTES", "filter")",
+                          R"("count": 24, "mode": "ATTRIBUTES", "filter")"),
+                 "is not the view's byteLength");
+    expect_error("meshopt_filter.gltf",
+                 replaced(good, R"("filter": "EXPONENTIAL")", R"("filter": "QUATERNION")"),
+                 "QUATERNION does not go with ATTRIBUTES of byteStride 12");
+    // A plain view into the fallback buffer has no data to read.
+    const std::size_t at =
+        good.find(R"(, "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 0,)");
+    ASSERT_NE(at, std::string::npos);
+    std::string plain = good;
+    plain.erase(at, plain.find("}}}", at) + 2 - at);
+    expect_error("meshopt_plain_view.gltf", plain, "fallback buffer with no data");
 }
 
 }  // namespace
