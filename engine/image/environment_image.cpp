@@ -469,6 +469,8 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
         }
         return environment_from_faces(faces, EnvironmentLayout::Faces, spec);
     }
+    // Only a regular file is opened to look at its head (a FIFO would block the open).
+    TEXEL_TRY(check_input_file(spec));
     if (is_ktx2(file_head(spec, 12))) {
         // A KTX2 cube map: its six faces (+x, -x, +y, -y, +z, -z) of level 0, layer 0.
         auto bytes = read_input_file(spec);

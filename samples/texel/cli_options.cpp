@@ -564,10 +564,13 @@ Command parse_command_line(int argc, const char* const* argv) {
             "plot); ibl: image-based lighting's split sum, sample counts, map sizes, firefly clamp "
             "and irradiance against the brute-force integral (CSV + plot); highlights: highlights "
             "from a light cube map against direct evaluation per lobe and cube size, and time "
-            "against the number of lights (CSV + plots); all: every report and DIR/index.html")
+            "against the number of lights (CSV + plots); compressed: the compressed glTF sample "
+            "models (KTX2 Basis Universal textures, Draco and quantized geometry) against their "
+            "uncompressed forms: bytes, load time, GPU memory, error (CSV + plot); all: every "
+            "report and DIR/index.html")
         ->required()
         ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "environment", "surface",
-                               "ibl", "highlights", "all"}));
+                               "ibl", "highlights", "compressed", "all"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")

@@ -2,6 +2,7 @@
 
 #include "image/height_to_normal.hpp"
 #include "texel/report_all.hpp"
+#include "texel/report_compressed.hpp"
 #include "texel/report_environment.hpp"
 #include "texel/report_filtering.hpp"
 #include "texel/report_highlights.hpp"
@@ -164,6 +165,13 @@ int run_report(const ReportOptions& o) {
         sr.validate = o.validate;
         sr.device = o.device;
         return report_surface(o.output, sr);
+    }
+    if (o.name == "compressed") {
+        CompressedReportOptions c;
+        c.runs = o.quick ? 1 : 5;
+        c.validate = o.validate;
+        c.device = o.device;
+        return report_compressed(o.output, c);
     }
     if (o.name == "highlights") {
         HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};

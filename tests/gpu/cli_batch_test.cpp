@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <cstring>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "gpu/cli_fixture.hpp"
+#include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
 
 namespace texel::test {
@@ -195,6 +197,31 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
         rows.push_back(f);
     }
     return rows;
+}
+
+// `texel report compressed`: the compressed sample models against their originals, one
+// row per texture path and per model; the Draco and quantized Ducks render within their
+// tests' bounds of the Duck.
+TEST_F(Cli, ReportCompressedMeasuresTheSampleModels) {
+    if (!fs::exists(shared_assets_dir() / "gltf-compressed")) {
+        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir()
+                     << " (set TEXEL_ASSETS_DIR): skipped";
+    }
+    const auto r = texel({"report", "compressed", "--quick", "-o", out("compressed"), "--validate"},
+                         "TEXEL_ASSETS_DIR='" + shared_assets_dir().string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string textures = slurp(out("compressed") + "/compressed_textures.csv");
+    const std::string geometry = slurp(out("compressed") + "/compressed_geometry.csv");
+    EXPECT_EQ(std::count(textures.begin(), textures.end(), '\n'), 9) << textures;
+    EXPECT_EQ(std::count(geometry.begin(), geometry.end(), '\n'), 6) << geometry;
+    EXPECT_TRUE(fs::exists(out("compressed") + "/compressed.png"));
+    for (const char* model : {"Duck-Draco,", "Duck-Quantized,"}) {
+        const std::size_t at = geometry.find(model);
+        ASSERT_NE(at, std::string::npos) << geometry;
+        const std::string line = geometry.substr(at, geometry.find('\n', at) - at);
+        const double rmse = std::stod(line.substr(line.rfind(',') + 1));
+        EXPECT_LT(rmse, 0.02) << line;
+    }
 }
 
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
