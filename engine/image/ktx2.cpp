@@ -17,6 +17,8 @@ constexpr unsigned char kIdentifier[12] = {0xAB, 'K',  'T',  'X',  ' ',  '2',
                                            '0',  0xBB, '\r', '\n', 0x1A, '\n'};
 constexpr std::size_t kHeaderBytes = 80;  // identifier, nine fields, the index
 constexpr std::size_t kLevelEntryBytes = 24;
+// The most texel data one file may decompress to (every level, layer and face).
+constexpr std::uint64_t kMaxDecodedBytes = std::uint64_t{2} << 30;
 
 // Descriptor colour models (Khronos Data Format Specification).
 constexpr std::uint32_t kModelRgbsda = 1;
@@ -445,6 +447,7 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
     const std::uint32_t dfd_end = u32(b, 48) + u32(b, 52);
     const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
     t.levels.resize(info.levels);
+    std::uint64_t total = 0;  // decompressed bytes so far
     for (std::uint32_t l = 0; l < info.levels; ++l) {
         const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
         const std::uint64_t offset = u64(b, e), length = u64(b, e + 8),
@@ -485,7 +488,19 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
             t.levels[l].assign(src, src + length);
             continue;
         }
-        // Zstandard: the frame's stated size first, then the data itself.
+        // Zstandard: no more than it can expand to (a block of at most 128 KiB takes at
+        // least 4 bytes: 32768:1), then the frame's stated size, then the data itself.
+        if (uncompressed > length * 32768 + 1024) {
+            return fail(where, field + ".uncompressedByteLength",
+                        std::to_string(uncompressed) + " bytes from " + std::to_string(length) +
+                            " is more than Zstandard can expand to (32768:1)");
+        }
+        total += uncompressed;
+        if (total > kMaxDecodedBytes) {
+            return fail(where, field,
+                        "the levels decompress to more than texel reads from one file (" +
+                            std::to_string(kMaxDecodedBytes >> 20) + " MiB)");
+        }
         const unsigned long long stated = ZSTD_getFrameContentSize(src, length);
         if (stated == ZSTD_CONTENTSIZE_ERROR) {
             return fail(where, field, "is not a Zstandard frame");

@@ -158,6 +158,18 @@ std::array<glm::vec3, 2> TexCoordMap::rows() const {
             glm::vec3(-s * scale.x, c * scale.y, offset.y)};
 }
 
+Camera front_orthographic(const Scene& scene) {
+    const Bounds b = scene.bounds();
+    Camera c;
+    c.projection = Projection::Orthographic;
+    c.ortho_ymag = 0.52f * std::max(b.max.x - b.min.x, b.max.y - b.min.y);
+    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f), b.center(),
+              {0.0f, 1.0f, 0.0f}};
+    c.near_plane = 0.5f;
+    c.far_plane = 4.0f * b.radius() + 2.0f;
+    return c;
+}
+
 Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect) {
     const Bounds b = scene.bounds();
     // A point-like scene still gets a view: at least the float spacing of its position

@@ -378,5 +378,8 @@ struct AutoCamera {
     float fov_y_deg = 45.0f;
 };
 Camera frame_scene(const Scene& scene, const AutoCamera& spec, float aspect);
+// An orthographic camera looking down -z at the scene's bounds, framing their larger
+// side in x and y: the view from which compressed models are compared with their originals.
+Camera front_orthographic(const Scene& scene);
 
 }  // namespace texel::scene

@@ -67,20 +67,6 @@ std::string fixed(double v, int digits) {
     return buf;
 }
 
-// A front orthographic camera framing the scene's bounds (both renders use the same).
-scene::Camera front_camera(const scene::Scene& s) {
-    const scene::Bounds b = s.bounds();
-    scene::Camera c;
-    c.projection = scene::Projection::Orthographic;
-    c.ortho_ymag = 0.52f * std::max(b.max.x - b.min.x, b.max.y - b.min.y);
-    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f),
-              b.center(),
-              {0.0f, 1.0f, 0.0f}};
-    c.near_plane = 0.5f;
-    c.far_plane = 4.0f * b.radius() + 2.0f;
-    return c;
-}
-
 }  // namespace
 
 int report_compressed(const fs::path& dir, const CompressedReportOptions& options) {
@@ -214,7 +200,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         }
         const scene::Bounds a = original->bounds(), b = s.bounds();
         const double bounds = std::max(glm::length(a.min - b.min), glm::length(a.max - b.max));
-        original->camera = front_camera(*original);
+        original->camera = scene::front_orthographic(*original);
         s.camera = original->camera;
         render::RenderSettings settings;
         settings.width = settings.height = 256;

@@ -25,18 +25,7 @@ struct Rect {
 };
 
 // An orthographic camera looking down -z at the scene's bounds, which it fits.
-scene::Camera front_orthographic(const scene::Scene& s) {
-    const scene::Bounds b = s.bounds();
-    scene::Camera c;
-    c.projection = scene::Projection::Orthographic;
-    c.ortho_ymag = 0.52f * std::max(b.max.x - b.min.x, b.max.y - b.min.y);
-    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f),
-              b.center(),
-              {0.0f, 1.0f, 0.0f}};
-    c.near_plane = 0.5f;
-    c.far_plane = 4.0f * b.radius() + 2.0f;
-    return c;
-}
+using scene::front_orthographic;
 
 glm::vec2 to_pixel(const scene::Camera& c, std::uint32_t size, glm::vec3 p) {
     return project_to_pixel(c, size, size, p);

@@ -140,6 +140,14 @@ std::string draco_gltf(const DracoGrid& g, const std::vector<unsigned char>& byt
            std::to_string(3 * g.faces) + R"(, "type": "SCALAR"}]})";
 }
 
+// `json` written as `name` fails to load with a message holding `needle` and the name.
+void expect_error(const std::string& name, const std::string& json, const std::string& needle) {
+    auto s = load_gltf(write(name, json));
+    ASSERT_FALSE(s.ok()) << name;
+    EXPECT_NE(s.error().message.find(needle), std::string::npos) << s.error().message;
+    EXPECT_NE(s.error().message.find(name), std::string::npos) << s.error().message;
+}
+
 double area(const Mesh& m) {
     double sum = 0.0;
     for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
@@ -219,13 +227,6 @@ TEST(GltfCompression, DracoInAGlbBinChunk) {
 TEST(GltfCompression, BadDracoDataIsNamed) {
     const DracoGrid g = draco_grid(4, 14);
     const std::string good = draco_gltf(g, g.bytes);
-    auto expect_error = [](const std::string& name, const std::string& json,
-                           const std::string& needle) {
-        auto s = load_gltf(write(name, json));
-        ASSERT_FALSE(s.ok()) << name;
-        EXPECT_NE(s.error().message.find(needle), std::string::npos) << s.error().message;
-        EXPECT_NE(s.error().message.find(name), std::string::npos) << s.error().message;
-    };
     // Truncated at half, and bytes that are not Draco at all.
     std::vector<unsigned char> half(g.bytes.begin(), g.bytes.begin() + g.bytes.size() / 2);
     expect_error("draco_truncated.gltf", draco_gltf(g, half),
@@ -392,13 +393,6 @@ TEST(GltfCompression, MeshoptViewsDecodeToTheirGrid) {
 TEST(GltfCompression, BadMeshoptDataIsNamed) {
     const MeshoptGrid g = meshopt_grid(4);
     const std::string good = meshopt_gltf(g);
-    auto expect_error = [](const std::string& name, const std::string& json,
-                           const std::string& needle) {
-        auto s = load_gltf(write(name, json));
-        ASSERT_FALSE(s.ok()) << name;
-        EXPECT_NE(s.error().message.find(needle), std::string::npos) << s.error().message;
-        EXPECT_NE(s.error().message.find(name), std::string::npos) << s.error().message;
-    };
     expect_error("meshopt_truncated.gltf", meshopt_gltf(g, g.pos.size() / 2),
                  "bufferViews[0].extensions.EXT_meshopt_compression: the ");
     expect_error("meshopt_mode.gltf",

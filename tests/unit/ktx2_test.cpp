@@ -347,6 +347,13 @@ TEST(Ktx2, BadFilesAreNamedByField) {
     const std::string e = error_of(short_frame);
     EXPECT_NE(e.find("levels[0]"), std::string::npos) << e;
     EXPECT_NE(e.find("64"), std::string::npos) << e;
+    // A frame that claims more than Zstandard can expand to is refused before allocating.
+    Bytes huge = small_rgba(2, 1);
+    put32(huge, 20, 16384);  // 16384^2 texels: 1 GiB from a few bytes
+    put32(huge, 24, 16384);
+    put64(huge, 80 + 16, 16384ull * 16384 * 4);
+    const std::string h = error_of(huge);
+    EXPECT_NE(h.find("more than Zstandard can expand to"), std::string::npos) << h;
     // Basis Universal is recognised from the descriptor. UASTC blocks with the reserved
     // mode code are counted and the first named; ETC1S is refused by name.
     Spec u = bc(0, 166, 16);
