@@ -163,7 +163,8 @@ Camera front_orthographic(const Scene& scene) {
     Camera c;
     c.projection = Projection::Orthographic;
     c.ortho_ymag = 0.52f * std::max(b.max.x - b.min.x, b.max.y - b.min.y);
-    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f), b.center(),
+    c.pose = {b.center() + glm::vec3(0.0f, 0.0f, 2.0f * b.radius() + 1.0f),
+              b.center(),
               {0.0f, 1.0f, 0.0f}};
     c.near_plane = 0.5f;
     c.far_plane = 4.0f * b.radius() + 2.0f;

@@ -21,6 +21,7 @@
 #include "image/image.hpp"
 #include "scenes/gltf_writer.hpp"
 #include "scenes/hostile_inputs.hpp"
+#include "scenes/ktx2_writer.hpp"
 
 namespace fs = std::filesystem;
 using namespace texel;
@@ -115,6 +116,23 @@ void images(const fs::path& dir) {
                                           0x45, 0x42, 0x50, 0x56, 0x50, 0x38, 0x4c, 0x0d, 0x00,
                                           0x00, 0x00, 0x2f, 0x00, 0x00, 0x00, 0x10, 0x07, 0x10,
                                           0x11, 0x11, 0x88, 0x88, 0xfe, 0x07, 0x00});
+    // KTX2: an 8x8 RGBA8 sRGB file with its 4x4 level, a Zstandard 8x8 UASTC one (four
+    // blocks of modes 8, 0, 11 and 10), and a 4x4 BC3 block.
+    test_scenes::Spec rgba = test_scenes::rgbsda(43, 4, 8, true);
+    rgba.level_count = 2;
+    write_file(dir / "rgba8.ktx2", test_scenes::write_ktx2(rgba, {test_scenes::Bytes(256, 0x40),
+                                                                  test_scenes::Bytes(64, 0x80)}));
+    test_scenes::Spec uastc = test_scenes::bc(0, 166, 16);
+    uastc.supercompression = 2;
+    test_scenes::Bytes blocks(64, 0x5a);
+    blocks[0] = 0x17;  // solid
+    blocks[16] = 0x01;
+    blocks[32] = 0x00;
+    blocks[48] = 0x02;
+    write_file(dir / "uastc.ktx2", test_scenes::write_ktx2(uastc, {blocks}));
+    test_scenes::Spec bc3 = test_scenes::bc(137, 130, 16);
+    bc3.width = bc3.height = 4;
+    write_file(dir / "bc3.ktx2", test_scenes::write_ktx2(bc3, {test_scenes::Bytes(16, 0x33)}));
 }
 
 void cli(const fs::path& dir) {
