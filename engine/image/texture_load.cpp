@@ -234,6 +234,16 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         }
         out.levels.push_back(std::move(prepared->pixels));
     }
+    if (info.payload == Ktx2Payload::Bc) {
+        out.block_format = info.vk_format;
+        out.block_format_name = info.format_name;
+        for (std::uint32_t level = 0; level < info.levels; ++level) {
+            const std::size_t one = file->levels[level].size() / (info.layers * info.faces);
+            const auto* at =
+                file->levels[level].data() + (std::size_t{layer} * info.faces + face) * one;
+            out.blocks.emplace_back(at, at + one);
+        }
+    }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const char* how = info.payload == Ktx2Payload::Uastc ? "transcoded to RGBA8 on the CPU"

@@ -69,6 +69,10 @@ struct PreparedLevels {
     // For --stats: the file's payload and how it became these levels, with the time, e.g.
     // "KTX2 UASTC (Zstandard), 1 level, 2409079 bytes: decoded to RGBA8 on the CPU, 61.2 ms".
     std::string origin;
+    // BC files: each level's blocks as stored (layer and face picked), with the VkFormat.
+    std::vector<std::vector<unsigned char>> blocks;
+    std::uint32_t block_format = 0;
+    std::string block_format_name;
 };
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,

@@ -161,6 +161,9 @@ struct Tables {
         fill(patterns7, kSeeds7, 2);
         for (int range = 0; range < 21; ++range) {
             const int bits = kRange[range][0], trits = kRange[range][1];
+            if ((trits || kRange[range][2]) && kUnquant[range].c == 0) {
+                continue;  // ranges 1 and 3 (3 and 5 levels): never endpoint ranges in ASTC
+            }
             const int levels = (1 + 2 * trits + 4 * kRange[range][2]) << bits;
             for (int v = 0; v < levels && v < 256; ++v) {
                 unquant[static_cast<std::size_t>(range)][static_cast<std::size_t>(v)] =

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/timer.hpp"
+#include "image/mip.hpp"
 #include "image/pyramid.hpp"
 #include "image/ripmap.hpp"
 #include "render/material_features.hpp"
@@ -335,6 +336,16 @@ namespace {
 Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture& t, bool mipmapped,
                                          std::uint32_t first_level) {
     const std::string name = "texture \"" + t.name + "\"";
+    // A KTX2 file's BC blocks as they are: when the device samples the format, the upload
+    // starts at level 0 and the file has every level the sampler may read.
+    const auto block_format = static_cast<VkFormat>(t.block_format);
+    const std::size_t needed =
+        mipmapped ? image::mip_level_count(t.pixels.width(), t.pixels.height()) : 1;
+    if (!t.blocks.empty() && t.level == 0 && first_level == 0 && t.blocks.size() >= needed &&
+        vk::can_sample(ctx, block_format)) {
+        return vk::upload_blocks(ctx, block_format, t.pixels.width(), t.pixels.height(),
+                                 std::span(t.blocks.data(), needed), name);
+    }
     if (!mipmapped) {
         return vk::upload_texture(ctx, t.pixels, t.format, false, name);
     }
@@ -496,12 +507,16 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
-        g.texture_list.push_back(
-            {t.name, t.full_width ? t.full_width : t.pixels.width(),
-             t.full_height ? t.full_height : t.pixels.height(), image::texel_format_name(t.format),
-             tex->total_bytes, tex->base_bytes, vk::mip_path_name(tex->mip_path), tex->staging_ms,
-             tex->submit_ms, t.origin, tex->image.desc().width, tex->image.desc().height,
-             t.levels_note});
+        const bool as_blocks = t.block_format != 0 &&
+                               tex->image.desc().format == static_cast<VkFormat>(t.block_format);
+        g.texture_list.push_back({t.name, t.full_width ? t.full_width : t.pixels.width(),
+                                  t.full_height ? t.full_height : t.pixels.height(),
+                                  as_blocks ? t.block_format_name + " (as stored)"
+                                            : std::string(image::texel_format_name(t.format)),
+                                  tex->total_bytes, tex->base_bytes,
+                                  vk::mip_path_name(tex->mip_path), tex->staging_ms, tex->submit_ms,
+                                  t.origin, tex->image.desc().width, tex->image.desc().height,
+                                  t.levels_note});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
         if (!key.empty()) {

@@ -207,7 +207,10 @@ Status Loader::decode_images() {
                             std::make_move_iterator(levels.levels.end()));
             tex.origin = origin;
         };
-        if (cache) {
+        // KTX2 files are not cached: they load about as fast as the cache would, and a BC
+        // file's blocks (sampled as they are) must come with every load, not only the first.
+        const bool ktx2 = image::is_ktx2(bytes);
+        if (cache && !ktx2) {
             if (auto hit = cache->load(key, pick);
                 hit && hit->full_width <= m_options.max_texture_dimension &&
                 hit->full_height <= m_options.max_texture_dimension) {
@@ -217,7 +220,7 @@ Status Loader::decode_images() {
         }
         std::optional<image::TextureImage> prepared_base;
         std::string origin = "decoded";
-        if (image::is_ktx2(bytes)) {
+        if (ktx2) {
             // KTX2: the file's colour space and its own mip levels, when it has them.
             auto ktx = image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension,
                                            m_file + ": " + job.image_name);
@@ -238,9 +241,17 @@ Status Loader::decode_images() {
                 levels.levels.assign(std::make_move_iterator(ktx->levels.begin() + first),
                                      std::make_move_iterator(ktx->levels.end()));
                 keep(std::move(levels), ktx->origin + " (the file's levels)");
+                if (first == 0) {
+                    tex.blocks = std::move(ktx->blocks);
+                    tex.block_format = ktx->block_format;
+                    tex.block_format_name = ktx->block_format_name;
+                }
                 return;
             }
             origin = ktx->origin;
+            tex.blocks = std::move(ktx->blocks);
+            tex.block_format = ktx->block_format;
+            tex.block_format_name = ktx->block_format_name;
             prepared_base =
                 image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels};
         } else {
@@ -282,13 +293,15 @@ Status Loader::decode_images() {
         } else {
             levels.levels.push_back(std::move(prepared->pixels));
         }
-        if (cache && !m_options.defer_cache_writes) {
+        if (cache && !ktx2 && !m_options.defer_cache_writes) {
             if (auto stored = cache->store(key, levels); !stored) {
                 log::warn(m_file + ": " + job.image_name +
                           ": not kept in the texture cache: " + stored.error().message);
             }
         }
-        deferred[j] = TextureCacheWrite{job.texture, key, levels.source_channels};
+        if (!ktx2) {
+            deferred[j] = TextureCacheWrite{job.texture, key, levels.source_channels};
+        }
         keep(std::move(levels), origin);
     };
     auto work = [&] {
@@ -327,6 +340,9 @@ Status Loader::decode_images() {
     for (const auto& [copy, from] : m_copies) {
         m_scene.textures[copy].pixels = m_scene.textures[from].pixels;
         m_scene.textures[copy].mips = m_scene.textures[from].mips;
+        m_scene.textures[copy].blocks = m_scene.textures[from].blocks;
+        m_scene.textures[copy].block_format = m_scene.textures[from].block_format;
+        m_scene.textures[copy].block_format_name = m_scene.textures[from].block_format_name;
         m_scene.textures[copy].format = m_scene.textures[from].format;
         m_scene.textures[copy].origin = m_scene.textures[from].origin;
         m_scene.textures[copy].level = m_scene.textures[from].level;

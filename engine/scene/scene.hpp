@@ -102,6 +102,13 @@ struct Texture {
     std::uint32_t first_level = 0;
     std::string levels_note;
     std::string origin;  // where the pixels came from, for --stats ("decoded", "texture cache")
+    // Block-compressed levels (BC1-BC5) as a KTX2 file stored them, level 0 first: the GPU
+    // samples them as they are where it can and the sampler reads no level they lack;
+    // `pixels` and `mips` hold their CPU decode for everything else. `block_format` is the
+    // VkFormat, `block_format_name` its name ("BC1_RGBA_SRGB_BLOCK").
+    std::vector<std::vector<unsigned char>> blocks;
+    std::uint32_t block_format = 0;
+    std::string block_format_name;
     // Without CPU mips: the chain is blitted on the device even where the CPU pyramid is the
     // faster path (vk::MipSource::Auto picks it on CPU devices).
     bool device_mips = false;

@@ -326,6 +326,73 @@ Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> 
                                texel_format, false, name);
 }
 
+bool can_sample(const Context& ctx, VkFormat format) {
+    const VkFormatFeatureFlags need = VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT |
+                                      VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT |
+                                      VK_FORMAT_FEATURE_TRANSFER_DST_BIT;
+    return (ctx.format_properties(format).optimalTilingFeatures & need) == need;
+}
+
+Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width,
+                              std::uint32_t height,
+                              std::span<const std::vector<unsigned char>> levels,
+                              const std::string& name) {
+    const auto count = static_cast<std::uint32_t>(levels.size());
+    if (count == 0 || count > image::mip_level_count(width, height)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          name + ": " + std::to_string(count) + " block levels for " +
+                              std::to_string(width) + "x" + std::to_string(height));
+    }
+    ImageDesc desc = ImageDesc::texture_2d(width, height, format, false);
+    desc.mip_levels = count;
+    desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    Texture tex;
+    Timer timer;
+    VkDeviceSize total = 0;
+    for (const auto& level : levels) {
+        total += level.size();
+    }
+    auto created = Image::create(ctx, desc, name);
+    TEXEL_TRY(created);
+    tex.image = std::move(*created);
+    tex.mip_path = MipPath::None;
+    tex.base_bytes = levels[0].size();
+    tex.total_bytes = total;
+    auto staging = ctx.staging(total);
+    TEXEL_TRY(staging);
+    std::vector<VkBufferImageCopy> copies;
+    VkDeviceSize offset = 0;
+    for (std::uint32_t l = 0; l < count; ++l) {
+        (*staging)->write(levels[l].data(), levels[l].size(), offset);
+        VkBufferImageCopy copy{};
+        copy.bufferOffset = offset;
+        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, 1};
+        copy.imageExtent = {image::mip_extent(width, l), image::mip_extent(height, l), 1};
+        copies.push_back(copy);
+        offset += levels[l].size();
+    }
+    tex.staging_ms = timer.elapsed_ms();
+    timer.reset();
+    const VkImage handle = tex.image.handle();
+    TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+        image_barrier(
+            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
+                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT});
+        vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle,
+                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                               static_cast<std::uint32_t>(copies.size()), copies.data());
+        image_barrier(
+            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                  VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
+    }));
+    tex.submit_ms = timer.elapsed_ms();
+    return tex;
+}
+
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img,
                                                   image::TexelFormat format) {
     const ImageDesc& d = img.desc();

@@ -74,6 +74,18 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
 // made on the CPU) when there is more than one level.
 Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> levels,
                              image::TexelFormat format, const std::string& name);
+// True when `format` can be sampled with linear filtering in optimal tiling and copied
+// into (block-compressed formats are uploaded as they are where this holds).
+bool can_sample(const Context& ctx, VkFormat format);
+
+// A 2D texture of a block-compressed `format` (BC1-BC7) from its levels as stored: level L
+// holds the 4x4 blocks of a mip_extent(width, L) x mip_extent(height, L) image, rows of
+// blocks top to bottom, and is copied as it is (no CPU work, no blits).
+Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width,
+                              std::uint32_t height,
+                              std::span<const std::vector<unsigned char>> levels,
+                              const std::string& name);
+
 // Every level and layer of an image in SHADER_READ_ONLY_OPTIMAL (4 channels of the
 // format's pixel type), level-major, in one submit; it stays in that layout.
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& image,

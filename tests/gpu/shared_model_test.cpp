@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
 #include "scene/gltf_loader.hpp"
+#include "scenes/ktx2_writer.hpp"
 
 namespace texel::test {
 namespace {
@@ -438,6 +440,75 @@ TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
     EXPECT_EQ(magenta, 0);
     EXPECT_GT(sum.x, sum.y);
     EXPECT_GT(sum.y, sum.z);
+}
+
+// A KTX2 file's BC1 blocks reach the GPU as they are (lavapipe samples BC formats): an
+// eighth of RGBA8's memory, and the picture of the same texture decoded on the CPU.
+TEST_F(GpuTest, Ktx2BcBlocksAreSampledAsStored) {
+    constexpr std::uint32_t kSide = 64;
+    test_scenes::Spec spec = test_scenes::bc(134, 128, 8);  // BC1_RGBA_SRGB
+    spec.width = spec.height = kSide;
+    spec.transfer = 2;
+    std::vector<test_scenes::Bytes> levels;
+    std::uint32_t seed = 12345;
+    for (std::uint32_t side = kSide; side >= 1; side /= 2) {
+        const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
+        test_scenes::Bytes level;
+        for (std::uint32_t b = 0; b < blocks * 8; ++b) {
+            seed = seed * 1664525u + 1013904223u;
+            level.push_back(static_cast<unsigned char>(seed >> 24));
+        }
+        levels.push_back(level);
+        spec.level_count = static_cast<std::uint32_t>(levels.size());
+    }
+    const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc";
+    fs::create_directories(dir);
+    const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
+    std::ofstream(dir / "bc1.ktx2", std::ios::binary)
+        .write(reinterpret_cast<const char*>(file.data()),
+               static_cast<std::streamsize>(file.size()));
+    std::ofstream(dir / "bc1.gltf") << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+ "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+ "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "extensions": {"KHR_materials_unlit": {}}}],
+ "extensionsUsed": ["KHR_materials_unlit"],
+ "textures": [{"source": 0}], "images": [{"uri": "bc1.ktx2", "mimeType": "image/ktx2"}],
+ "buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA="}],
+ "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                 {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+               {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+               {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+    auto scene = scene::load_gltf(dir / "bc1.gltf");
+    ASSERT_TRUE(scene.ok()) << scene.error().message;
+    ASSERT_EQ(scene->textures.size(), 1u);
+    EXPECT_EQ(scene->textures[0].blocks.size(), 7u);
+    scene->camera = front_orthographic(*scene);
+    render::RenderSettings settings = settings_256();
+    settings.ibl.enabled = false;
+    auto blocks = m_renderer->render(*scene, settings);
+    ASSERT_TRUE(blocks.ok()) << blocks.error().message;
+    ASSERT_EQ(blocks->stats.texture_list.size(), 1u);
+    const render::TextureStats& t = blocks->stats.texture_list[0];
+    EXPECT_EQ(t.format, "BC1_RGBA_SRGB_BLOCK (as stored)");
+    std::uint64_t bytes = 0;
+    for (const auto& l : levels) {
+        bytes += l.size();
+    }
+    EXPECT_EQ(t.bytes, bytes);  // RGBA8 with mips would take 8x as much
+    scene::Scene decoded = *scene;
+    decoded.textures[0].blocks.clear();  // the CPU decode, uploaded as RGBA8
+    auto cpu = m_renderer->render(decoded, settings);
+    ASSERT_TRUE(cpu.ok()) << cpu.error().message;
+    EXPECT_EQ(cpu->stats.texture_list[0].format, "R8G8B8A8_SRGB");
+    // BC1's thirds are not bit-exact across decoders (Direct3D allows a few per cent):
+    // llvmpipe and texel's integer division differ by up to 4/255 here.
+    auto d = image::compare_images(blocks->ldr, cpu->ldr, {5.0f / 255.0f, 0.0});
+    ASSERT_TRUE(d.ok());
+    std::printf("BC1 as stored against its CPU decode: RMSE %.5f, largest %.4f\n", d->rmse,
+                d->max_abs);
+    EXPECT_TRUE(d->passed) << d->failing_pixels << " pixels differ by more than 5/255";
+    EXPECT_LT(d->rmse, 0.003);
 }
 
 }  // namespace
