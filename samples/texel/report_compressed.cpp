@@ -92,7 +92,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
 
     // Textures: each KTX2 against a PNG of the texels it decodes to.
     std::ostringstream tex;
-    tex << "texture,path,file_bytes,load_ms,gpu_bytes,upload_ms,max_difference\n";
+    tex << "texture,path,file_bytes,load_ms,gpu_bytes,mips_and_upload_ms,max_difference\n";
     const fs::path lamp = root / "AnisotropyBarnLamp-KTX2-BasisU";
     for (const char* name : {"basecolor", "normalbump", "occlusionroughnessmetal", "anisotropy"}) {
         const fs::path ktx = lamp / ("AnisotropyBarnLamp_" + std::string(name) + ".ktx2");
@@ -133,9 +133,12 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         if (from_png.format != levels.format && usage == image::TextureUsage::Data) {
             from_png.format = levels.format;  // both hold the same stored values
         }
-        // GPU bytes and upload: the KTX2's levels as the CPU chain, the PNG with blits.
+        // GPU bytes, mips and upload: the file has one level, so the renderer makes the
+        // KTX2's chain on the CPU (timed with its upload); the PNG's is blitted.
+        const auto mips_start = Clock::now();
         const std::vector<image::Image> chain =
             image::build_mips(base, image::is_srgb(levels.format));
+        const double mips_ms = ms_since(mips_start);
         std::vector<const image::Image*> chain_ptrs{&base};
         for (const image::Image& m : chain) {
             chain_ptrs.push_back(&m);
@@ -155,7 +158,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         const std::uint64_t png_bytes = file_bytes(png);
         tex << name << ",KTX2 UASTC zstd -> RGBA8 (CPU) + CPU mips," << bytes->size() << ","
             << fixed(*ktx_ms, 1) << "," << up_ktx->total_bytes << ","
-            << fixed(up_ktx->staging_ms + up_ktx->submit_ms, 1) << ",0\n";
+            << fixed(mips_ms + up_ktx->staging_ms + up_ktx->submit_ms, 1) << ",0\n";
         tex << name << ",PNG RGBA8 + blitted mips," << png_bytes << "," << fixed(*png_ms, 1) << ","
             << up_png->total_bytes << "," << fixed(up_png->staging_ms + up_png->submit_ms, 1) << ","
             << worst << "\n";

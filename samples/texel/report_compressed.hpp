@@ -5,8 +5,9 @@
 //   DIR/compressed_textures.csv  per AnisotropyBarnLamp texture: the KTX2 file (Basis
 //       Universal UASTC, Zstandard) and a PNG of the same decoded texels: file bytes, CPU
 //       load time (read, decompress, transcode or decode; median of `runs`), GPU bytes
-//       with the mip chain, upload time (KTX2: the CPU chain; PNG: blitted mips), and the
-//       largest difference between the two textures' base levels (0: the PNG is lossless);
+//       with the mip chain, mips and upload time (KTX2: the CPU chain the renderer makes for a
+//       one-level file; PNG: blitted mips), and the largest difference between the two textures'
+//       base levels (0: the PNG is lossless);
 //   DIR/compressed_geometry.csv  Duck, Duck-Draco, Duck-Quantized, Box and Box-Draco: file
 //       bytes (the .gltf and its buffers), load time (median of `runs`), vertices,
 //       triangles, the bounds' distance from the original's and the render's RMSE against
