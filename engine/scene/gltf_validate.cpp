@@ -567,7 +567,11 @@ private:
             return false;
         }
         const json& e = buffer["extensions"]["EXT_meshopt_compression"];
-        return e.is_object() && e.value("fallback", false) == true;
+        if (!e.is_object()) {
+            return false;
+        }
+        const auto f = e.find("fallback");
+        return f != e.end() && f->is_boolean() && f->get<bool>();
     }
 
     // EXT_meshopt_compression on a buffer view: the compressed bytes inside a buffer with
@@ -1275,7 +1279,8 @@ bool rewrite_for_tinygltf(json& root) {
             const auto ext = b.find("extensions");
             if (!b.contains("uri") && ext != b.end() && ext->is_object() &&
                 ext->contains("EXT_meshopt_compression") &&
-                (*ext)["EXT_meshopt_compression"].value("fallback", false) == true) {
+                (*ext)["EXT_meshopt_compression"].is_object() &&
+                (*ext)["EXT_meshopt_compression"].value("fallback", json(false)) == json(true)) {
                 b["uri"] = "data:application/octet-stream;base64,AA==";
                 b["byteLength"] = 1;
                 changed = true;
