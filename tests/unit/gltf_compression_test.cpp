@@ -405,6 +405,9 @@ TEST(GltfCompression, BadMeshoptDataIsNamed) {
     expect_error("meshopt_filter.gltf",
                  replaced(good, R"("filter": "EXPONENTIAL")", R"("filter": "QUATERNION")"),
                  "QUATERNION does not go with ATTRIBUTES of byteStride 12");
+    // A fallback flag that is not true leaves a buffer without data or uri.
+    expect_error("meshopt_fallback_string.gltf",
+                 replaced(good, R"("fallback": true)", R"("fallback": "yes")"), "has no uri");
     // A plain view into the fallback buffer has no data to read.
     const std::size_t at =
         good.find(R"(, "extensions": {"EXT_meshopt_compression": {"buffer": 0, "byteOffset": 0,)");
