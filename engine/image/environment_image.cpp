@@ -471,8 +471,10 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
     }
     // Only a regular file is opened to look at its head (a FIFO would block the open).
     TEXEL_TRY(check_input_file(spec));
+    Result<Image> img = make_error(ErrorCode::NotFound, spec);
     if (is_ktx2(file_head(spec, 12))) {
-        // A KTX2 cube map: its six faces (+x, -x, +y, -y, +z, -z) of level 0, layer 0.
+        // A KTX2 file is read once: a cube map's six faces (+x, -x, +y, -y, +z, -z) of
+        // level 0, layer 0, or a 2D image's base level for the layouts below.
         auto bytes = read_input_file(spec);
         TEXEL_TRY(bytes);
         auto ktx = read_ktx2(*bytes, spec, max_dimension);
@@ -486,8 +488,10 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
             }
             return environment_from_faces(faces, EnvironmentLayout::Faces, spec);
         }
+        img = ktx2_image(*ktx, 0, 0, 0, spec);
+    } else {
+        img = load_image(spec, max_dimension);
     }
-    auto img = load_image(spec, max_dimension);
     TEXEL_TRY(img);
     const std::uint32_t w = img->width(), h = img->height();
     if (w == 2 * h) {

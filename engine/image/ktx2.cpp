@@ -327,13 +327,6 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
         }
         info.channels = 4;
         info.type = PixelType::U8;
-        if (info.payload == Ktx2Payload::Uastc) {
-            info.decoded_bytes = 0;
-            for (std::uint32_t l = 0; l < info.levels; ++l) {
-                info.decoded_bytes += std::uint64_t{level_extent(info.width, l)} *
-                                      level_extent(info.height, l) * 4 * info.layers * info.faces;
-            }
-        }
         return info;
     }
     if (info.supercompression == 1) {
@@ -405,11 +398,6 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
     if (info.srgb != f->srgb) {
         return fail(where, "DFD transferFunction",
                     std::string(info.srgb ? "sRGB" : "linear") + " does not match " + f->name);
-    }
-    for (std::uint32_t l = 0; l < info.levels; ++l) {
-        info.decoded_bytes += std::uint64_t{level_extent(info.width, l)} *
-                              level_extent(info.height, l) * info.channels *
-                              pixel_type_size(info.type) * info.layers * info.faces;
     }
     return info;
 }

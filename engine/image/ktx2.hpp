@@ -43,8 +43,7 @@ struct Ktx2Info {
     bool premultiplied = false;          // the descriptor's alpha-premultiplied flag
     std::uint32_t channels = 4;          // of the decoded images
     PixelType type = PixelType::U8;
-    std::uint64_t file_bytes = 0;     // the whole file
-    std::uint64_t decoded_bytes = 0;  // every level's images as decoded Images
+    std::uint64_t file_bytes = 0;  // the whole file
 };
 
 struct Ktx2Texture {

@@ -537,7 +537,7 @@ private:
             TEXEL_TRY(member_in(list[i], "target", where, {34962, 34963}, "buffer-view target"));
             const auto begin = static_cast<std::uint64_t>(offset->value_or(0));
             const auto bytes = static_cast<std::uint64_t>(**length);
-            const bool compressed = has_extension(list[i], "EXT_meshopt_compression");
+            const bool compressed = extension(list[i], "EXT_meshopt_compression") != nullptr;
             if (compressed) {
                 TEXEL_TRY(meshopt_view(list[i], where, bytes));
             } else if (m_fallback_buffers[static_cast<std::size_t>(**buffer)]) {
@@ -557,21 +557,23 @@ private:
         return ok_status();
     }
 
-    static bool has_extension(const json& obj, const char* name) {
+    // obj.extensions[name], or nullptr when obj has no such extension.
+    static const json* extension(const json& obj, const char* name) {
         const auto ext = obj.find("extensions");
-        return ext != obj.end() && ext->is_object() && ext->contains(name);
+        if (ext == obj.end() || !ext->is_object()) {
+            return nullptr;
+        }
+        const auto e = ext->find(name);
+        return e == ext->end() ? nullptr : &*e;
     }
     // A buffer that EXT_meshopt_compression marks as a fallback (no uri needed).
     static bool is_meshopt_fallback(const json& buffer) {
-        if (!has_extension(buffer, "EXT_meshopt_compression")) {
+        const json* e = extension(buffer, "EXT_meshopt_compression");
+        if (e == nullptr || !e->is_object()) {
             return false;
         }
-        const json& e = buffer["extensions"]["EXT_meshopt_compression"];
-        if (!e.is_object()) {
-            return false;
-        }
-        const auto f = e.find("fallback");
-        return f != e.end() && f->is_boolean() && f->get<bool>();
+        const auto f = e->find("fallback");
+        return f != e->end() && f->is_boolean() && f->get<bool>();
     }
 
     // EXT_meshopt_compression on a buffer view: the compressed bytes inside a buffer with
@@ -579,7 +581,7 @@ private:
     // a mode, stride and filter that go together (the extension's specification).
     Status meshopt_view(const json& view, const std::string& where, std::uint64_t decoded) const {
         const std::string ew = where + ".extensions.EXT_meshopt_compression";
-        const json& e = view["extensions"]["EXT_meshopt_compression"];
+        const json& e = *extension(view, "EXT_meshopt_compression");
         if (!e.is_object()) {
             return fail(ew, "is " + article_type(e) + ", expected an object");
         }
@@ -999,12 +1001,8 @@ private:
     // the Draco attribute id of each glTF attribute it holds (each one the primitive has).
     Status primitive_draco(const json& prim, const json& attributes,
                            const std::string& where) const {
-        const auto ext = prim.find("extensions");
-        if (ext == prim.end() || !ext->is_object()) {
-            return ok_status();
-        }
-        const auto draco = ext->find("KHR_draco_mesh_compression");
-        if (draco == ext->end()) {
+        const json* draco = extension(prim, "KHR_draco_mesh_compression");
+        if (draco == nullptr) {
             return ok_status();
         }
         const std::string dw = where + ".extensions.KHR_draco_mesh_compression";
@@ -1060,12 +1058,8 @@ private:
     // A primitive's KHR_materials_variants mappings: each a material and the variants it
     // is used in.
     Status primitive_variants(const json& prim, const std::string& where) const {
-        const auto ext = prim.find("extensions");
-        if (ext == prim.end() || !ext->is_object()) {
-            return ok_status();
-        }
-        const auto mv = ext->find("KHR_materials_variants");
-        if (mv == ext->end()) {
+        const json* mv = extension(prim, "KHR_materials_variants");
+        if (mv == nullptr) {
             return ok_status();
         }
         const std::string w = where + ".extensions.KHR_materials_variants";

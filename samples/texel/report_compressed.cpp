@@ -99,10 +99,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         const image::TextureUsage usage = std::string(name) == "basecolor"
                                               ? image::TextureUsage::Color
                                               : image::TextureUsage::Data;
-        auto bytes = read_input_file(ktx);
-        if (!bytes) {
-            return report_fail(bytes.error());
-        }
+        const std::uint64_t ktx_bytes = file_bytes(ktx);
         image::PreparedLevels levels;
         auto ktx_ms = median_ms(options.runs, [&]() -> Status {
             auto read = read_input_file(ktx);
@@ -156,13 +153,13 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
             worst = std::max(worst, std::abs(int{a[i]} - int{b[i]}));
         }
         const std::uint64_t png_bytes = file_bytes(png);
-        tex << name << ",KTX2 UASTC zstd -> RGBA8 (CPU) + CPU mips," << bytes->size() << ","
+        tex << name << ",KTX2 UASTC zstd -> RGBA8 (CPU) + CPU mips," << ktx_bytes << ","
             << fixed(*ktx_ms, 1) << "," << up_ktx->total_bytes << ","
             << fixed(mips_ms + up_ktx->staging_ms + up_ktx->submit_ms, 1) << ",0\n";
         tex << name << ",PNG RGBA8 + blitted mips," << png_bytes << "," << fixed(*png_ms, 1) << ","
             << up_png->total_bytes << "," << fixed(up_png->staging_ms + up_png->submit_ms, 1) << ","
             << worst << "\n";
-        ktx_series.points.push_back({static_cast<double>(bytes->size()), *ktx_ms, name});
+        ktx_series.points.push_back({static_cast<double>(ktx_bytes), *ktx_ms, name});
         png_series.points.push_back({static_cast<double>(png_bytes), *png_ms, name});
     }
 
