@@ -32,6 +32,7 @@ add_executable(texel_unit_tests
   unit/gltf_compression_test.cpp
   unit/ktx2_test.cpp
   unit/uastc_test.cpp
+  unit/etc1s_test.cpp
   unit/tangents_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp

@@ -2,6 +2,8 @@
 
 #include <zstd.h>
 
+#include "image/bc7.hpp"
+#include "image/etc1s.hpp"
 #include "image/uastc.hpp"
 
 #include <algorithm>
@@ -75,6 +77,8 @@ constexpr FormatInfo kFormats[] = {
     {138, "BC3_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
     {139, "BC4_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
     {141, "BC5_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
+    {145, "BC7_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
+    {146, "BC7_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
 };
 
 // Formats that are known but not read, named in the refusal.
@@ -84,9 +88,6 @@ std::string unsupported_format_name(std::uint32_t vk) {
     }
     if (vk == 143 || vk == 144) {
         return vk == 143 ? "BC6H_UFLOAT_BLOCK" : "BC6H_SFLOAT_BLOCK";
-    }
-    if (vk == 145 || vk == 146) {
-        return vk == 145 ? "BC7_UNORM_BLOCK" : "BC7_SRGB_BLOCK";
     }
     if (vk >= 147 && vk <= 184) {
         return "an ETC2, EAC or ASTC format";
@@ -117,6 +118,10 @@ std::uint64_t u64(std::span<const unsigned char> b, std::size_t at) {
 Error fail(const std::string& where, const std::string& field, const std::string& what) {
     return make_error(ErrorCode::ParseError, where + ": KTX2 " + field + ": " + what);
 }
+// A valid file in a form texel does not read (a glTF texture with a fallback uses it).
+Error refuse(const std::string& where, const std::string& field, const std::string& what) {
+    return make_error(ErrorCode::Unsupported, where + ": KTX2 " + field + ": " + what);
+}
 
 std::uint32_t level_extent(std::uint32_t size, std::uint32_t level) {
     return std::max(1u, size >> level);
@@ -139,10 +144,13 @@ Layout layout_of(const Ktx2Info& info) {
     if (info.payload == Ktx2Payload::Uastc) {
         return {16, true};
     }
+    if (info.payload == Ktx2Payload::Etc1s) {  // decoded blocks, RGB then alpha
+        return {static_cast<std::uint32_t>(kEtc1sBlockBytes * (info.basis_alpha ? 2 : 1)), true};
+    }
     if (const FormatInfo* f = find_format(info.vk_format)) {
         return {f->block_bytes, f->block};
     }
-    return {};  // ETC1S: sizes come from BasisLZ, not the format
+    return {};
 }
 
 // The header and the descriptor (everything but the levels' contents).
@@ -177,10 +185,10 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
         info.height = 1;  // a 1D texture, read as one row
     }
     if (depth != 0) {
-        return fail(where, "pixelDepth",
-                    std::to_string(depth) +
-                        ": 3D textures are not supported (only 2D, arrays "
-                        "and cube maps)");
+        return refuse(where, "pixelDepth",
+                      std::to_string(depth) +
+                          ": 3D textures are not supported (only 2D, arrays "
+                          "and cube maps)");
     }
     if (info.faces != 1 && info.faces != 6) {
         return fail(where, "faceCount", std::to_string(info.faces) + " is not 1 or 6");
@@ -207,8 +215,8 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
     info.levels = std::max(1u, levels);
     info.generate_mips = levels == 0;
     if (info.supercompression == 3) {
-        return fail(where, "supercompressionScheme",
-                    "ZLIB (3) is not supported (none or Zstandard)");
+        return refuse(where, "supercompressionScheme",
+                      "ZLIB (3) is not supported (none, BasisLZ or Zstandard)");
     }
     if (info.supercompression > 3) {
         return fail(where, "supercompressionScheme",
@@ -311,6 +319,14 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
         } else if (model == kModelEtc1s) {
             info.payload = Ktx2Payload::Etc1s;
             info.format_name = "ETC1S";
+            // The second sample (AAA) says each image has an alpha slice.
+            info.basis_alpha = samples == 2;
+            if (samples != 1 && samples != 2) {
+                return fail(where, "DFD samples",
+                            std::to_string(samples) +
+                                " samples: ETC1S has 1 (RGB) or 2 (RGB, "
+                                "alpha)");
+            }
             if (info.supercompression != 1) {
                 return fail(where, "supercompressionScheme",
                             "an ETC1S descriptor needs BasisLZ (1), not " +
@@ -340,7 +356,7 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
                           where + ": KTX2 vkFormat: " + unsupported_format_name(info.vk_format) +
                               " (" + std::to_string(info.vk_format) +
                               ") is not a format texel reads (8-bit UNORM/sRGB, 16-bit UNORM "
-                              "and half float, 32-bit float, BC1-BC5 UNORM)");
+                              "and half float, 32-bit float, BC1-BC5 UNORM, BC7)");
     }
     info.format_name = f->name;
     info.payload = f->block ? Ktx2Payload::Bc : Ktx2Payload::Texels;
@@ -402,6 +418,53 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
     return info;
 }
 
+// BasisLZ: each level's bytes hold its images' slices, which the global data's codebooks
+// and tables decode (image/etc1s.hpp) into ETC1S blocks.
+Result<Ktx2Texture> read_basislz(std::span<const unsigned char> b, std::uint64_t data_start,
+                                 const std::string& where, Ktx2Texture t) {
+    const Ktx2Info& info = t.info;
+    const std::uint64_t sgd_offset = u64(b, 64), sgd_length = u64(b, 72);
+    if (sgd_length == 0) {
+        return fail(where, "sgdByteLength", "is 0: BasisLZ needs its global data");
+    }
+    std::vector<std::span<const unsigned char>> levels;
+    std::vector<std::uint32_t> bx, by;
+    std::uint64_t total = 0;
+    const std::uint64_t stride = layout_of(info).block_bytes;
+    for (std::uint32_t l = 0; l < info.levels; ++l) {
+        const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
+        const std::uint64_t offset = u64(b, e), length = u64(b, e + 8);
+        const std::string field = "levels[" + std::to_string(l) + "]";
+        if (offset < data_start || offset > b.size() || length > b.size() - offset) {
+            return fail(where, field + ".byteOffset",
+                        "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
+                            " are not inside the file's " + std::to_string(b.size()) +
+                            " bytes after its metadata (the file is truncated, or the level "
+                            "index lies)");
+        }
+        if (u64(b, e + 16) != 0) {
+            return fail(where, field + ".uncompressedByteLength",
+                        std::to_string(u64(b, e + 16)) + " is not 0, as BasisLZ levels have");
+        }
+        levels.emplace_back(b.data() + offset, length);
+        bx.push_back((level_extent(info.width, l) + 3) / 4);
+        by.push_back((level_extent(info.height, l) + 3) / 4);
+        total += std::uint64_t{bx.back()} * by.back() * stride * info.layers * info.faces;
+    }
+    if (total > kMaxDecodedBytes) {
+        return fail(where, "pixelWidth/pixelHeight/layerCount",
+                    "the ETC1S blocks take more than texel reads from one file (" +
+                        std::to_string(kMaxDecodedBytes >> 20) + " MiB)");
+    }
+    auto blocks = decode_basislz(b.subspan(sgd_offset, sgd_length), levels,
+                                 info.layers * info.faces, bx, by, info.basis_alpha);
+    if (!blocks) {
+        return make_error(blocks.error().code, where + ": KTX2 " + blocks.error().message);
+    }
+    t.levels = std::move(*blocks);
+    return t;
+}
+
 }  // namespace
 
 bool is_ktx2(std::span<const unsigned char> bytes) {
@@ -424,17 +487,14 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
                     std::to_string(info.width) + "x" + std::to_string(info.height) +
                         " is larger than the device's " + std::to_string(max_dimension));
     }
-    if (info.payload == Ktx2Payload::Etc1s) {
-        return make_error(ErrorCode::Unsupported,
-                          where +
-                              ": KTX2 with Basis Universal ETC1S (BasisLZ) data: its "
-                              "transcoder is not written yet");
-    }
     const Layout lay = layout_of(info);
     // Level data begins after the metadata; each level lies inside the file.
     const std::uint32_t dfd_end = u32(b, 48) + u32(b, 52);
     const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
     t.levels.resize(info.levels);
+    if (info.payload == Ktx2Payload::Etc1s) {
+        return read_basislz(b, std::max<std::uint64_t>(index_end, dfd_end), where, std::move(t));
+    }
     std::uint64_t total = 0;  // decompressed bytes so far
     for (std::uint32_t l = 0; l < info.levels; ++l) {
         const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
@@ -534,6 +594,16 @@ Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_
                 where + ": KTX2 UASTC level " + std::to_string(level) + ": " + img.error().message);
         }
         return img;
+    }
+    if (info.payload == Ktx2Payload::Etc1s) {
+        const std::uint32_t w = level_extent(info.width, level);
+        const std::uint32_t h = level_extent(info.height, level);
+        const std::uint32_t stride = layout_of(info).block_bytes;
+        const std::uint64_t one = image_bytes(info, stride, true, level);
+        return decode_etc1s(
+            std::span(t.levels[level].data() + (std::uint64_t{layer} * info.faces + face) * one,
+                      one),
+            w, h, info.basis_alpha);
     }
     const FormatInfo& f = *find_format(info.vk_format);
     const std::uint64_t one = image_bytes(info, f.block_bytes, f.block, level);
@@ -651,6 +721,27 @@ Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t 
     return img;
 }
 
+Image decode_etc1s(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
+                   bool alpha) {
+    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
+    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
+    const std::size_t stride = kEtc1sBlockBytes * (alpha ? 2 : 1);
+    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
+    std::array<std::uint8_t, 64> texels{};
+    for (std::uint32_t by = 0; by < bh; ++by) {
+        for (std::uint32_t bx = 0; bx < bw; ++bx) {
+            const unsigned char* b = blocks.data() + (std::size_t{by} * bw + bx) * stride;
+            decode_etc1s_block(b, alpha ? b + kEtc1sBlockBytes : nullptr, texels.data());
+            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
+                const std::uint32_t n = std::min(4u, width - bx * 4);
+                std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4) * 4, &texels[y * 16],
+                            n * 4);
+            }
+        }
+    }
+    return img;
+}
+
 Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
                 std::uint32_t format) {
     Image img = Image::uninitialized(width, height, 4, PixelType::U8);
@@ -670,6 +761,8 @@ Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std:
                     const int a = (b[i / 2] >> (4 * (i % 2))) & 15;
                     texels[i * 4 + 3] = static_cast<std::uint8_t>(a * 17);
                 }
+            } else if (format == 145 || format == 146) {
+                decode_bc7_block(b, texels.data());
             } else if (format == 137 || format == 138) {  // BC3: BC4 alpha + colour
                 bc1_block(b + 8, true, false, texels);
                 bc4_block(b, 3, texels);

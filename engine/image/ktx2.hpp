@@ -2,11 +2,12 @@
 // KTX 2.0 textures (the Khronos KTX File Format Specification, version 2.0), read from the
 // specification: the header, the level index, the Data Format Descriptor, the key/value
 // data and the levels, every field checked before it is used and named when it is wrong.
-// Supercompression: none and Zstandard; BasisLZ and ZLIB are named and refused.
+// Supercompression: none, Zstandard and BasisLZ (ETC1S); ZLIB is named and refused.
 // Formats: 8-bit UNORM/sRGB, 16-bit UNORM and half float, 32-bit float with 1 to 4
-// channels (BGR(A) orders too), and BC1-BC5, which are decoded on the CPU to 8-bit RGBA.
-// Basis Universal payloads (UASTC, ETC1S) are recognised from the descriptor and refused
-// by name: their transcoders are not written yet.
+// channels (BGR(A) orders too), and BC1-BC5 and BC7, which are decoded on the CPU to
+// 8-bit RGBA.
+// Basis Universal payloads: UASTC (image/uastc.hpp) and ETC1S with BasisLZ
+// (image/etc1s.hpp), recognised from the descriptor and decoded to 8-bit RGBA.
 // Levels, array layers and cube faces are all read; 3D textures are refused.
 
 #include <cstdint>
@@ -24,7 +25,7 @@ bool is_ktx2(std::span<const unsigned char> bytes);
 
 enum class Ktx2Payload : std::uint8_t {
     Texels,  // uncompressed texels of a VkFormat
-    Bc,      // BC1-BC5 blocks
+    Bc,      // BC1-BC5 and BC7 blocks
     Uastc,   // Basis Universal UASTC (vkFormat undefined)
     Etc1s,   // Basis Universal ETC1S with BasisLZ (vkFormat undefined)
 };
@@ -41,6 +42,7 @@ struct Ktx2Info {
     std::uint32_t supercompression = 0;  // 0 none, 1 BasisLZ, 2 Zstandard, 3 ZLIB
     bool srgb = false;                   // the descriptor's transfer function is sRGB
     bool premultiplied = false;          // the descriptor's alpha-premultiplied flag
+    bool basis_alpha = false;            // ETC1S: each image has an alpha slice
     std::uint32_t channels = 4;          // of the decoded images
     PixelType type = PixelType::U8;
     std::uint64_t file_bytes = 0;  // the whole file
@@ -49,7 +51,8 @@ struct Ktx2Info {
 struct Ktx2Texture {
     Ktx2Info info;
     // Per level (0 the largest), the level's data as stored, supercompression undone:
-    // layers of faces of images, each image's rows top to bottom.
+    // layers of faces of images, each image's rows top to bottom. ETC1S levels hold the
+    // BasisLZ slices decoded to blocks (image/etc1s.hpp).
     std::vector<std::vector<unsigned char>> levels;
 };
 
@@ -64,7 +67,7 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> bytes, const std::s
                               std::uint32_t max_dimension);
 
 // One image of a level: `channels` channels of `type` as stored (BGR orders swapped to
-// RGB), or 8-bit RGBA decoded from BC blocks. Basis Universal payloads are an error.
+// RGB), or 8-bit RGBA decoded from BC, UASTC or ETC1S blocks.
 Result<Image> ktx2_image(const Ktx2Texture& texture, std::uint32_t level, std::uint32_t layer,
                          std::uint32_t face, const std::string& where);
 
@@ -73,8 +76,13 @@ Result<Image> ktx2_image(const Ktx2Texture& texture, std::uint32_t level, std::u
 Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t width,
                            std::uint32_t height);
 
-// BC1-BC5 blocks of a w x h image to 8-bit RGBA (BC4 and BC5 give (r, 0, 0, 1) and
-// (r, g, 0, 1)); `format` is the VkFormat (131-142).
+// Decoded ETC1S blocks (image/etc1s.hpp; 16 bytes each with `alpha`) of a w x h image
+// to 8-bit RGBA.
+Image decode_etc1s(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
+                   bool alpha);
+
+// BC1-BC5 and BC7 blocks of a w x h image to 8-bit RGBA (BC4 and BC5 give (r, 0, 0, 1)
+// and (r, g, 0, 1)); `format` is the VkFormat (131-141, 145, 146).
 Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
                 std::uint32_t format);
 

@@ -246,12 +246,16 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const char* how = info.payload == Ktx2Payload::Uastc ? "transcoded to RGBA8 on the CPU"
-                      : info.payload == Ktx2Payload::Bc  ? "decoded to RGBA8 on the CPU"
-                                                         : "read as stored";
+    const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;
+    const char* how = basis                             ? "transcoded to RGBA8 on the CPU"
+                      : info.payload == Ktx2Payload::Bc ? "decoded to RGBA8 on the CPU"
+                                                        : "read as stored";
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.1f ms", ms);
-    out.origin = "KTX2 " + info.format_name + (info.supercompression == 2 ? " (Zstandard)" : "") +
+    out.origin = "KTX2 " + info.format_name +
+                 (info.supercompression == 2   ? " (Zstandard)"
+                  : info.supercompression == 1 ? " (BasisLZ)"
+                                               : "") +
                  ", " + std::to_string(info.levels) +
                  (info.levels == 1 ? " level, " : " levels, ") + std::to_string(info.file_bytes) +
                  " bytes: " + how + ", " + buf;

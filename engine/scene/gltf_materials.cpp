@@ -113,20 +113,21 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
         webp != t.extensions.end() && webp->second.Get("source").IsNumber()) {
         source = webp->second.Get("source").GetNumberAsInt();
     }
-    // KHR_texture_basisu's KTX2 image likewise, unless it holds ETC1S, whose transcoder
-    // texel lacks: then the plain source, when there is one, with a warning.
+    // KHR_texture_basisu's KTX2 image likewise, unless texel cannot read it (a format or
+    // scheme it refuses): then the plain source, when there is one, with a warning.
     if (auto basisu = t.extensions.find("KHR_texture_basisu");
         basisu != t.extensions.end() && basisu->second.Get("source").IsNumber()) {
         const int ktx = basisu->second.Get("source").GetNumberAsInt();
         const auto bytes = m_store.encoded.find(ktx);
+        const std::string ktx_name = "images[" + std::to_string(ktx) + "]";
         const auto info = bytes == m_store.encoded.end()
                               ? Result<image::Ktx2Info>(make_error(ErrorCode::NotFound, ""))
-                              : image::peek_ktx2(bytes->second, "");
-        if (info && info->payload == image::Ktx2Payload::Etc1s && t.source >= 0) {
-            log::warn(m_file + ": " + name + ": its KHR_texture_basisu image (images[" +
-                      std::to_string(ktx) +
-                      "]) holds ETC1S, which texel does not transcode; the fallback images[" +
-                      std::to_string(t.source) + "] is used");
+                              : image::peek_ktx2(bytes->second, ktx_name);
+        if (!info && info.error().code == ErrorCode::Unsupported && t.source >= 0) {
+            log::warn(m_file + ": " + name +
+                      ": its KHR_texture_basisu image is one texel does not read (" +
+                      info.error().message + "); the fallback images[" + std::to_string(t.source) +
+                      "] is used");
         } else {
             source = ktx;
         }

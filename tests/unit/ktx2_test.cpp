@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_io.hpp"
@@ -309,7 +310,10 @@ TEST(Ktx2, BadFilesAreNamedByField) {
     EXPECT_NE(error_of(with(40, 9)).find("levelCount"), std::string::npos);
     EXPECT_NE(error_of(with(44, 3)).find("ZLIB"), std::string::npos);
     EXPECT_NE(error_of(with(16, 2)).find("typeSize"), std::string::npos);
-    EXPECT_NE(error_of(with(12, 146)).find("BC7_SRGB_BLOCK"), std::string::npos);
+    EXPECT_NE(error_of(with(12, 143)).find("BC6H_UFLOAT_BLOCK (143) is not a format"),
+              std::string::npos);
+    EXPECT_NE(error_of(with(12, 146)).find("DFD colorModel: 1 does not describe BC7_SRGB_BLOCK"),
+              std::string::npos);
     EXPECT_NE(error_of(with(12, 1000)).find("VkFormat 1000"), std::string::npos);
     EXPECT_NE(error_of(with(48, 1u << 30)).find("dfdByteOffset"), std::string::npos);
     EXPECT_NE(error_of(with(60, 1u << 30)).find("kvdByteOffset"), std::string::npos);
@@ -355,7 +359,7 @@ TEST(Ktx2, BadFilesAreNamedByField) {
     const std::string h = error_of(huge);
     EXPECT_NE(h.find("more than Zstandard can expand to"), std::string::npos) << h;
     // Basis Universal is recognised from the descriptor. UASTC blocks with the reserved
-    // mode code are counted and the first named; ETC1S is refused by name.
+    // mode code are counted and the first named; ETC1S needs its BasisLZ global data.
     Spec u = bc(0, 166, 16);
     u.width = u.height = 8;
     Bytes blocks(64, 0);
@@ -372,7 +376,7 @@ TEST(Ktx2, BadFilesAreNamedByField) {
         << decoded.error().message;
     Spec e1 = bc(0, 163, 8);
     e1.supercompression = 1;
-    EXPECT_NE(error_of(write_ktx2(e1, {Bytes(8, 0)})).find("ETC1S"), std::string::npos);
+    EXPECT_NE(error_of(write_ktx2(e1, {Bytes(8, 0)})).find("sgdByteLength"), std::string::npos);
     // Sides above the device's limit are refused from the header.
     auto big = read_ktx2(good, "bad.ktx2", 2);
     ASSERT_FALSE(big.ok());
@@ -424,9 +428,10 @@ TEST(Ktx2, TexturesTakeTheFilesColourSpaceAndLevels) {
     EXPECT_FLOAT_EQ(t.mips[1].get(0, 0, 0), 160.0f / 255.0f);
 }
 
-// KHR_texture_basisu: the extension's KTX2 image is read in preference to the texture's
-// plain source; an ETC1S one (no transcoder yet) falls back to that source with a warning.
-TEST(Ktx2, BasisuTexturesPreferTheKtx2ImageAndFallBackFromEtc1s) {
+// KHR_texture_basisu: the extension's KTX2 image (UASTC or ETC1S) is read in preference
+// to the texture's plain source; one in a format texel does not read (ASTC) falls back to
+// that source with a warning.
+TEST(Ktx2, BasisuTexturesPreferTheKtx2ImageAndFallBackFromAstc) {
     const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2";
     fs::create_directories(dir);
     Image png(4, 4, 4, PixelType::U8);
@@ -448,11 +453,13 @@ TEST(Ktx2, BasisuTexturesPreferTheKtx2ImageAndFallBackFromEtc1s) {
     Spec u = bc(0, 166, 16);
     u.width = u.height = 4;
     u.transfer = 2;
-    Spec e = bc(0, 163, 8);
-    e.width = e.height = 4;
-    e.supercompression = 1;
-    for (const auto& [name, file] : {std::pair{"uastc.ktx2", write_ktx2(u, {solid})},
-                                     std::pair{"etc1s.ktx2", write_ktx2(e, {Bytes(8, 0)})}}) {
+    Spec astc = bc(157, 162, 16);  // ASTC 4x4 UNORM
+    astc.width = astc.height = 4;
+    auto etc1s = read_input_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_rgb.ktx2");
+    ASSERT_TRUE(etc1s.ok()) << etc1s.error().message;
+    for (const auto& [name, file] :
+         {std::pair{"uastc.ktx2", write_ktx2(u, {solid})}, std::pair{"etc1s.ktx2", *etc1s},
+          std::pair{"astc.ktx2", write_ktx2(astc, {Bytes(16, 0)})}}) {
         std::ofstream(dir / name, std::ios::binary)
             .write(reinterpret_cast<const char*>(file.data()),
                    static_cast<std::streamsize>(file.size()));
@@ -472,18 +479,31 @@ TEST(Ktx2, BasisuTexturesPreferTheKtx2ImageAndFallBackFromEtc1s) {
     };
     std::ofstream(dir / "basisu_uastc.gltf") << gltf("uastc.ktx2");
     std::ofstream(dir / "basisu_etc1s.gltf") << gltf("etc1s.ktx2");
+    std::ofstream(dir / "basisu_astc.gltf") << gltf("astc.ktx2");
     auto a = scene::load_gltf(dir / "basisu_uastc.gltf");
     ASSERT_TRUE(a.ok()) << a.error().message;
     ASSERT_EQ(a->textures.size(), 1u);
     EXPECT_FLOAT_EQ(a->textures[0].pixels.get(0, 0, 0), 200.0f / 255.0f);
     EXPECT_EQ(a->textures[0].format, TexelFormat::Rgba8Srgb);
+    // ETC1S: the file's 6 levels, the first as the reference transcoder decodes it.
     std::string warnings;
     log::capture(&warnings);
-    auto b = scene::load_gltf(dir / "basisu_etc1s.gltf");
+    auto e = scene::load_gltf(dir / "basisu_etc1s.gltf");
+    auto b = scene::load_gltf(dir / "basisu_astc.gltf");
     log::capture(nullptr);
+    ASSERT_TRUE(e.ok()) << e.error().message;
+    ASSERT_EQ(e->textures.size(), 1u);
+    EXPECT_EQ(e->textures[0].pixels.width(), 42u);
+    EXPECT_EQ(e->textures[0].format, TexelFormat::Rgba8Srgb);
+    auto ref =
+        read_input_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_rgb.level0.rgba");
+    ASSERT_TRUE(ref.ok());
+    EXPECT_FLOAT_EQ(e->textures[0].pixels.get(5, 3, 2), (*ref)[(3 * 42 + 5) * 4 + 2] / 255.0f);
     ASSERT_TRUE(b.ok()) << b.error().message;
     EXPECT_FLOAT_EQ(b->textures[0].pixels.get(0, 0, 1), 1.0f);  // the green fallback
-    EXPECT_NE(warnings.find("holds ETC1S"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("ASTC"), std::string::npos) << warnings;
+    EXPECT_NE(warnings.find("the fallback images[0] is used"), std::string::npos) << warnings;
+    EXPECT_EQ(warnings.find("etc1s"), std::string::npos) << warnings;
 }
 
 // A KTX2 cube map is an environment: its six faces in the file's order (+x, -x, +y, -y,

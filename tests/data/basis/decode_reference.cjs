@@ -8,7 +8,8 @@
 //
 // Each job writes OUT_DIR/<file stem>.level<L>.x<X>y<Y>s<S>.rgba for every level: the
 // S x S texels from (X, Y) (both halved per level, clipped to the level); without
-// @X,Y,SIZE the whole level. regenerate.sh lists the jobs of the crops kept here.
+// @X,Y,SIZE the whole level, as OUT_DIR/<file stem>.level<L>.rgba. regenerate.sh lists
+// the jobs of the files kept here.
 'use strict';
 const fs = require('fs');
 const path = require('path');
@@ -28,7 +29,7 @@ BASIS({ wasmBinary }).then((m) => {
   fs.mkdirSync(outDir, { recursive: true });
   for (const job of jobs) {
     const [file, where] = job.split('@');
-    const [x0, y0, size] = where ? where.split(',').map(Number) : [0, 0, 1 << 30];
+    const [x0, y0, size] = where ? where.split(',').map(Number) : [0, 0, 0];
     const ktx = new m.KTX2File(new Uint8Array(fs.readFileSync(file)));
     if (!ktx.isValid() || !ktx.startTranscoding()) {
       throw new Error(file + ': not a KTX2 file the transcoder reads');
@@ -41,14 +42,19 @@ BASIS({ wasmBinary }).then((m) => {
       if (!ktx.transcodeImage(dst, level, 0, 0, 13, 0, -1, -1)) {
         throw new Error(file + ': level ' + level + ' does not transcode');
       }
-      const cx = Math.min(x0 >> level, w - 1), cy = Math.min(y0 >> level, h - 1);
-      const cs = Math.min(size, w - cx, h - cy);
-      const crop = Buffer.alloc(cs * cs * 4);
-      for (let y = 0; y < cs; y++) {
-        Buffer.from(dst.buffer, dst.byteOffset + ((cy + y) * w + cx) * 4, cs * 4).copy(crop, y * cs * 4);
+      let name = `${stem}.level${level}.rgba`;
+      if (where) {
+        const cx = Math.min(x0 >> level, w - 1), cy = Math.min(y0 >> level, h - 1);
+        const cs = Math.min(size, w - cx, h - cy);
+        const crop = Buffer.alloc(cs * cs * 4);
+        for (let y = 0; y < cs; y++) {
+          Buffer.from(dst.buffer, dst.byteOffset + ((cy + y) * w + cx) * 4, cs * 4).copy(crop, y * cs * 4);
+        }
+        name = `${stem}.level${level}.x${cx}y${cy}s${cs}.rgba`;
+        fs.writeFileSync(path.join(outDir, name), crop);
+      } else {
+        fs.writeFileSync(path.join(outDir, name), dst);
       }
-      const name = `${stem}.level${level}.x${cx}y${cy}s${cs}.rgba`;
-      fs.writeFileSync(path.join(outDir, name), crop);
       console.log(name, w + 'x' + h, ktx.isUASTC() ? 'UASTC' : 'ETC1S');
     }
     ktx.close();

@@ -1,0 +1,29 @@
+#pragma once
+// BC7 (BPTC UNORM) blocks, decoded and encoded, written from the format's definition (the
+// Khronos Data Format Specification, BPTC chapter): eight modes of 128-bit blocks with one
+// to three subsets from fixed partition patterns, endpoints with unique or shared
+// p-bits, 2- to 4-bit indices (anchor texels one bit shorter), and in modes 4 and 5 a
+// separate alpha index and a channel rotation.
+// The encoder is a fast one for transcoding (Basis Universal to BC7): mode 6 only (one
+// subset, RGBA endpoints of 7 bits and a p-bit, 4-bit indices), endpoints from the
+// texels' principal axis refined by least squares.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace texel::image {
+
+// One 16-byte block to 16 RGBA texels (row-major, 64 bytes). A block with no mode bit set
+// (reserved) decodes to transparent black, as the format defines.
+void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba);
+
+// 16 RGBA texels (row-major, 64 bytes) to one mode-6 block.
+void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block);
+
+// A w x h 8-bit RGBA image's blocks (rows of blocks, partial blocks padded by repeating
+// the last row and column), 16 bytes each.
+std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t width,
+                                      std::uint32_t height);
+
+}  // namespace texel::image
