@@ -33,6 +33,7 @@ add_executable(texel_unit_tests
   unit/ktx2_test.cpp
   unit/uastc_test.cpp
   unit/etc1s_test.cpp
+  unit/bc7_test.cpp
   unit/tangents_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
@@ -79,6 +80,7 @@ target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_gpu_tests PRIVATE texel::cli texel::render texel::image texel::scene texel_test_scenes GTest::gtest
                       texel::warnings)
 target_compile_definitions(texel_gpu_tests PRIVATE
+  TEXEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TEXEL_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden"
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/gpu"
   TEXEL_CLI_PATH="$<TARGET_FILE:texel>"

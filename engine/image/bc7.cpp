@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <thread>
 
 namespace texel::image {
 namespace {
@@ -376,19 +377,32 @@ std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t wi
                                       std::uint32_t height) {
     const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
     std::vector<unsigned char> out(std::size_t{bw} * bh * 16);
-    std::array<std::uint8_t, 64> texels{};
-    for (std::uint32_t by = 0; by < bh; ++by) {
-        for (std::uint32_t bx = 0; bx < bw; ++bx) {
-            for (std::uint32_t y = 0; y < 4; ++y) {
-                for (std::uint32_t x = 0; x < 4; ++x) {
-                    const std::uint32_t sx = std::min(bx * 4 + x, width - 1);
-                    const std::uint32_t sy = std::min(by * 4 + y, height - 1);
-                    std::memcpy(&texels[(y * 4 + x) * 4], rgba + (std::size_t{sy} * width + sx) * 4,
-                                4);
+    // Rows of blocks, shared among the cores (each block alone: the same bytes however split).
+    auto rows = [&](std::uint32_t from, std::uint32_t to) {
+        std::array<std::uint8_t, 64> texels{};
+        for (std::uint32_t by = from; by < to; ++by) {
+            for (std::uint32_t bx = 0; bx < bw; ++bx) {
+                for (std::uint32_t y = 0; y < 4; ++y) {
+                    for (std::uint32_t x = 0; x < 4; ++x) {
+                        const std::uint32_t sx = std::min(bx * 4 + x, width - 1);
+                        const std::uint32_t sy = std::min(by * 4 + y, height - 1);
+                        std::memcpy(&texels[(y * 4 + x) * 4],
+                                    rgba + (std::size_t{sy} * width + sx) * 4, 4);
+                    }
                 }
+                encode_bc7_block(texels.data(), out.data() + (std::size_t{by} * bw + bx) * 16);
             }
-            encode_bc7_block(texels.data(), out.data() + (std::size_t{by} * bw + bx) * 16);
         }
+    };
+    const std::uint32_t threads =
+        std::clamp(std::thread::hardware_concurrency(), 1u, std::max(1u, bh / 16));
+    std::vector<std::thread> pool;
+    for (std::uint32_t i = 1; i < threads; ++i) {
+        pool.emplace_back(rows, bh * i / threads, bh * (i + 1) / threads);
+    }
+    rows(0, bh / threads);
+    for (std::thread& t : pool) {
+        t.join();
     }
     return out;
 }

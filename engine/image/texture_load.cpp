@@ -244,6 +244,8 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
             out.blocks.emplace_back(at, at + one);
         }
     }
+    out.basis = (info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s) &&
+                (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;

@@ -73,6 +73,9 @@ struct PreparedLevels {
     std::vector<std::vector<unsigned char>> blocks;
     std::uint32_t block_format = 0;
     std::string block_format_name;
+    // Basis Universal (UASTC, ETC1S) as 8-bit RGBA: the renderer may transcode the levels
+    // to BC7 where the device samples it (scene::Texture::transcode_bc7).
+    bool basis = false;
 };
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,

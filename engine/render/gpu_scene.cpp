@@ -9,6 +9,7 @@
 #include <set>
 
 #include "core/timer.hpp"
+#include "image/bc7.hpp"
 #include "image/mip.hpp"
 #include "image/pyramid.hpp"
 #include "image/ripmap.hpp"
@@ -334,7 +335,7 @@ namespace {
 // to the device, blits; from `first_level` on, the levels above it left out (made on the
 // CPU here when the loader made none).
 Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture& t, bool mipmapped,
-                                         std::uint32_t first_level) {
+                                         std::uint32_t first_level, double* transcode_ms) {
     const std::string name = "texture \"" + t.name + "\"";
     // A KTX2 file's BC blocks as they are: when the device samples the format, the upload
     // starts at level 0 and the file has every level the sampler may read.
@@ -345,6 +346,26 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
         vk::can_sample(ctx, block_format)) {
         return vk::upload_blocks(ctx, block_format, t.pixels.width(), t.pixels.height(),
                                  std::span(t.blocks.data(), needed), name);
+    }
+    // Basis Universal: every level the sampler may read encoded as BC7, where the device
+    // samples it.
+    const VkFormat bc7 =
+        image::is_srgb(t.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
+    if (t.transcode_bc7 && t.level == 0 && first_level == 0 && vk::can_sample(ctx, bc7)) {
+        const Timer timer;
+        std::vector<image::Image> chain;
+        if (mipmapped && t.mips.size() + 1 < needed) {
+            chain = image::build_mips(t.pixels, image::is_srgb(t.format));
+        }
+        const std::vector<image::Image>& mips = chain.empty() ? t.mips : chain;
+        std::vector<std::vector<unsigned char>> levels;
+        for (std::size_t l = 0; l < needed; ++l) {
+            const image::Image& level = l == 0 ? t.pixels : mips[l - 1];
+            levels.push_back(image::encode_bc7(reinterpret_cast<const std::uint8_t*>(level.data()),
+                                               level.width(), level.height()));
+        }
+        *transcode_ms = timer.elapsed_ms();
+        return vk::upload_blocks(ctx, bc7, t.pixels.width(), t.pixels.height(), levels, name);
     }
     if (!mipmapped) {
         return vk::upload_texture(ctx, t.pixels, t.format, false, name);
@@ -501,22 +522,33 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
                 continue;
             }
         }
+        double transcode_ms = 0.0;
         auto tex = upload_scene_texture(ctx, t, need_mips,
-                                        key.empty() ? t.first_level : share_first_level.at(key));
+                                        key.empty() ? t.first_level : share_first_level.at(key),
+                                        &transcode_ms);
         TEXEL_TRY(tex);
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
         const bool as_blocks = t.block_format != 0 &&
                                tex->image.desc().format == static_cast<VkFormat>(t.block_format);
-        g.texture_list.push_back({t.name, t.full_width ? t.full_width : t.pixels.width(),
-                                  t.full_height ? t.full_height : t.pixels.height(),
-                                  as_blocks ? t.block_format_name + " (as stored)"
-                                            : std::string(image::texel_format_name(t.format)),
-                                  tex->total_bytes, tex->base_bytes,
-                                  vk::mip_path_name(tex->mip_path), tex->staging_ms, tex->submit_ms,
-                                  t.origin, tex->image.desc().width, tex->image.desc().height,
-                                  t.levels_note});
+        const VkFormat vk_format = tex->image.desc().format;
+        std::string format = as_blocks ? t.block_format_name + " (as stored)"
+                                       : std::string(image::texel_format_name(t.format));
+        if (t.transcode_bc7 &&
+            (vk_format == VK_FORMAT_BC7_SRGB_BLOCK || vk_format == VK_FORMAT_BC7_UNORM_BLOCK)) {
+            char buf[96];
+            std::snprintf(buf, sizeof buf, " (transcoded from Basis Universal, %.1f ms)",
+                          transcode_ms);
+            format = std::string(vk_format == VK_FORMAT_BC7_SRGB_BLOCK ? "BC7_SRGB_BLOCK"
+                                                                       : "BC7_UNORM_BLOCK") +
+                     buf;
+        }
+        g.texture_list.push_back(
+            {t.name, t.full_width ? t.full_width : t.pixels.width(),
+             t.full_height ? t.full_height : t.pixels.height(), format, tex->total_bytes,
+             tex->base_bytes, vk::mip_path_name(tex->mip_path), tex->staging_ms, tex->submit_ms,
+             t.origin, tex->image.desc().width, tex->image.desc().height, t.levels_note});
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
         if (!key.empty()) {

@@ -247,12 +247,14 @@ Status Loader::decode_images() {
                     tex.block_format = ktx->block_format;
                     tex.block_format_name = ktx->block_format_name;
                 }
+                tex.transcode_bc7 = ktx->basis;
                 return;
             }
             origin = ktx->origin;
             tex.blocks = std::move(ktx->blocks);
             tex.block_format = ktx->block_format;
             tex.block_format_name = ktx->block_format_name;
+            tex.transcode_bc7 = ktx->basis;
             prepared_base =
                 image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels};
         } else {
@@ -344,6 +346,7 @@ Status Loader::decode_images() {
         m_scene.textures[copy].blocks = m_scene.textures[from].blocks;
         m_scene.textures[copy].block_format = m_scene.textures[from].block_format;
         m_scene.textures[copy].block_format_name = m_scene.textures[from].block_format_name;
+        m_scene.textures[copy].transcode_bc7 = m_scene.textures[from].transcode_bc7;
         m_scene.textures[copy].format = m_scene.textures[from].format;
         m_scene.textures[copy].origin = m_scene.textures[from].origin;
         m_scene.textures[copy].level = m_scene.textures[from].level;

@@ -109,6 +109,10 @@ struct Texture {
     std::vector<std::vector<unsigned char>> blocks;
     std::uint32_t block_format = 0;
     std::string block_format_name;
+    // A Basis Universal texture (8-bit RGBA decoded from UASTC or ETC1S): where the device
+    // samples BC7, the upload encodes `pixels` and its chain as BC7 blocks (a quarter of
+    // RGBA8's memory; image/bc7.hpp) instead of uploading RGBA8.
+    bool transcode_bc7 = false;
     // Without CPU mips: the chain is blitted on the device even where the CPU pyramid is the
     // faster path (vk::MipSource::Auto picks it on CPU devices).
     bool device_mips = false;

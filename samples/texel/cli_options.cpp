@@ -444,6 +444,12 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--scene", r.gltf_scene,
                      "glTF: which of the file's scenes (default: its default scene)")
         ->check(index_value());
+    render
+        ->add_option("--basis-target", r.basis_target,
+                     "Basis Universal (KTX2 UASTC and ETC1S) textures on the GPU: bc7 "
+                     "(transcoded to BC7 where the device samples it, a quarter of RGBA8's "
+                     "memory; the default) or rgba8 (the decoded texels as they are)")
+        ->check(CLI::IsMember({"bc7", "rgba8"}));
     render->add_option("--variant", r.variant,
                        "glTF: the KHR_materials_variants variant to show, by name (default: "
                        "each primitive's own material)");

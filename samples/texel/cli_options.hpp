@@ -84,8 +84,9 @@ struct RenderOptions {
     std::string device;  // default: $TEXEL_DEVICE, else automatic
     bool validate = false;
     bool no_cache = false;
-    int gltf_scene = -1;  // --scene N; -1: the file's default scene
-    std::string variant;  // --variant NAME (KHR_materials_variants); "": the defaults
+    int gltf_scene = -1;               // --scene N; -1: the file's default scene
+    std::string variant;               // --variant NAME (KHR_materials_variants); "": the defaults
+    std::string basis_target = "bc7";  // --basis-target: Basis Universal textures' GPU format
     // --max-memory: the job's memory budget ("4G", "512M"); "": half the physical memory.
     std::string max_memory;
     // glTF samplers that name no filter: trilinear + this anisotropy (1 = off); unset: the

@@ -76,6 +76,8 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             s = text(o.texture_levels);
         } else if (key == "mips") {
             s = text(o.mips);
+        } else if (key == "basis-target") {
+            s = text(o.basis_target);
         } else if (key == "max-memory") {
             s = text(o.max_memory);
         } else if (key == "gltf-scene") {

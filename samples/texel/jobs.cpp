@@ -171,6 +171,10 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
         return make_error(ErrorCode::InvalidArgument,
                           "--mips " + o.mips + ": expected cpu or blit");
     }
+    if (o.basis_target != "bc7" && o.basis_target != "rgba8") {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--basis-target " + o.basis_target + ": expected bc7 or rgba8");
+    }
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
         return make_error(ErrorCode::InvalidArgument,
                           "--exposure must be a finite EV between -64 and 64");
@@ -427,7 +431,7 @@ std::uint64_t texture_cache_limit() {
 std::string loaded_key(const Job& job) {
     const RenderOptions& o = job.o;
     return o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.variant + "\n" + o.mips + "\n" +
-           o.filter + "\n" + o.texture + "\n" + o.uv_map + "\n" +
+           o.basis_target + "\n" + o.filter + "\n" + o.texture + "\n" + o.uv_map + "\n" +
            (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o) + "\n" +
            std::to_string(job.max_memory);
 }
@@ -668,6 +672,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     TEXEL_TRY(adjust_scene(job, loaded->scene));
     for (scene::Texture& t : loaded->scene.textures) {
         t.device_mips = o.mips == "blit";
+        t.transcode_bc7 = t.transcode_bc7 && o.basis_target == "bc7";
     }
     TEXEL_TRY(apply_surface(job.surface, loaded->scene));
     TEXEL_TRY(apply_environment(job.env, loaded->scene));

@@ -404,6 +404,92 @@ TEST_F(GpuTest, DracoModelsMatchTheirOriginals) {
                             dir / "Box-Draco" / "Box.gltf", "box_draco", 11, 0.01);
 }
 
+// A unit quad with one unlit base-colour texture, the image `uri` (KTX2), as glTF.
+void write_unlit_quad(const fs::path& gltf, const std::string& uri) {
+    std::ofstream(gltf) << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+ "nodes": [{"mesh": 0}],
+ "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+ "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "extensions": {"KHR_materials_unlit": {}}}],
+ "extensionsUsed": ["KHR_materials_unlit"],
+ "textures": [{"source": 0}], "images": [{"uri": ")" +
+                               uri + R"(", "mimeType": "image/ktx2"}],
+ "buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA="}],
+ "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                 {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+ "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
+               {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+               {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+}
+
+// Basis Universal textures go to the GPU as BC7 where it samples BC7 (lavapipe does): a
+// quarter of RGBA8's memory, and the picture of the RGBA8 upload within the encoder's
+// error. The ETC1S test file (64x64, 7 levels, texel-level noise) on a quad, and the
+// barn lamp's three UASTC textures when the shared assets are there.
+TEST_F(GpuTest, BasisTexturesAreTranscodedToBc7) {
+    const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "basis_bc7";
+    fs::create_directories(dir);
+    fs::copy_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_detail.ktx2",
+                  dir / "etc1s_detail.ktx2", fs::copy_options::overwrite_existing);
+    write_unlit_quad(dir / "etc1s.gltf", "etc1s_detail.ktx2");
+    auto quad = scene::load_gltf(dir / "etc1s.gltf");
+    ASSERT_TRUE(quad.ok()) << quad.error().message;
+    quad->camera = front_orthographic(*quad);
+    std::vector<std::pair<std::string, scene::Scene>> cases;
+    cases.emplace_back("etc1s quad", std::move(*quad));
+    if (fs::exists(shared_assets_dir())) {
+        auto lamp = scene::load_gltf(shared_assets_dir() / "gltf-compressed" /
+                                     "AnisotropyBarnLamp-KTX2-BasisU" / "AnisotropyBarnLamp.gltf");
+        ASSERT_TRUE(lamp.ok()) << lamp.error().message;
+        lamp->camera = front_orthographic(*lamp);
+        cases.emplace_back("barn lamp", std::move(*lamp));
+    } else {
+        std::printf("shared assets not found at %s: the barn lamp case is skipped\n",
+                    shared_assets_dir().string().c_str());
+    }
+    render::RenderSettings settings = settings_256();
+    for (auto& [name, scene] : cases) {
+        SCOPED_TRACE(name);
+        auto bc7 = m_renderer->render(scene, settings);
+        ASSERT_TRUE(bc7.ok()) << bc7.error().message;
+        scene::Scene plain = scene;
+        for (scene::Texture& t : plain.textures) {
+            t.transcode_bc7 = false;  // --basis-target rgba8
+        }
+        auto rgba8 = m_renderer->render(plain, settings);
+        ASSERT_TRUE(rgba8.ok()) << rgba8.error().message;
+        std::uint64_t bc7_bytes = 0, rgba8_bytes = 0, chain_blocks = 0;
+        int transcoded = 0;
+        for (std::size_t i = 0; i < bc7->stats.texture_list.size(); ++i) {
+            const render::TextureStats& t = bc7->stats.texture_list[i];
+            for (std::uint32_t w = t.width, h = t.height;;
+                 w = std::max(1u, w / 2), h = std::max(1u, h / 2)) {
+                chain_blocks += std::uint64_t{(w + 3) / 4} * ((h + 3) / 4);
+                if (w == 1 && h == 1) {
+                    break;
+                }
+            }
+            transcoded += t.format.find("(transcoded from Basis Universal") != std::string::npos;
+            bc7_bytes += t.bytes;
+            rgba8_bytes += rgba8->stats.texture_list[i].bytes;
+            EXPECT_EQ(rgba8->stats.texture_list[i].format.rfind("R8G8B8A8_", 0), 0u);
+        }
+        EXPECT_GT(transcoded, 0);
+        EXPECT_EQ(transcoded, static_cast<int>(bc7->stats.texture_list.size()));
+        EXPECT_EQ(bc7_bytes, chain_blocks * 16);  // a quarter of RGBA8 but for levels under 4x4
+        EXPECT_LT(bc7_bytes * 3, rgba8_bytes);
+        auto d = image::compare_images(bc7->ldr, rgba8->ldr, {0.1f, 0.0});
+        ASSERT_TRUE(d.ok());
+        std::printf(
+            "%s: BC7 %llu bytes, RGBA8 %llu; render RMSE %.5f, largest %.4f, %.3f %% of "
+            "pixels above 0.1\n",
+            name.c_str(), static_cast<unsigned long long>(bc7_bytes),
+            static_cast<unsigned long long>(rgba8_bytes), d->rmse, d->max_abs,
+            100.0 * d->failing_pixels / (256.0 * 256.0));
+        EXPECT_LT(d->rmse, 0.01);
+        EXPECT_LT(d->failing_pixels, 256 * 256 / 200);
+    }
+}
+
 // KTX2 + Basis Universal (KHR_texture_basisu, UASTC in Zstandard): AnisotropyBarnLamp's
 // textures are transcoded on the CPU and the lamp renders under validation, copper where
 // the textures say copper (red above green above blue over the lamp's pixels) and never
@@ -442,73 +528,85 @@ TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
     EXPECT_GT(sum.y, sum.z);
 }
 
-// A KTX2 file's BC1 blocks reach the GPU as they are (lavapipe samples BC formats): an
-// eighth of RGBA8's memory, and the picture of the same texture decoded on the CPU.
+// A KTX2 file's BC1 and BC7 blocks reach the GPU as they are (lavapipe samples BC
+// formats): an eighth (BC1) or a quarter (BC7) of RGBA8's memory, and the picture of the
+// same texture decoded on the CPU. The BC7 blocks are random bits under each of the eight
+// mode codes in turn (partitions, p-bits, rotations and index selections all occur), so
+// llvmpipe's decoder checks texel's.
 TEST_F(GpuTest, Ktx2BcBlocksAreSampledAsStored) {
-    constexpr std::uint32_t kSide = 64;
-    test_scenes::Spec spec = test_scenes::bc(134, 128, 8);  // BC1_RGBA_SRGB
-    spec.width = spec.height = kSide;
-    spec.transfer = 2;
-    std::vector<test_scenes::Bytes> levels;
-    std::uint32_t seed = 12345;
-    for (std::uint32_t side = kSide; side >= 1; side /= 2) {
-        const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
-        test_scenes::Bytes level;
-        for (std::uint32_t b = 0; b < blocks * 8; ++b) {
-            seed = seed * 1664525u + 1013904223u;
-            level.push_back(static_cast<unsigned char>(seed >> 24));
-        }
-        levels.push_back(level);
-        spec.level_count = static_cast<std::uint32_t>(levels.size());
-    }
-    const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc";
-    fs::create_directories(dir);
-    const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
-    std::ofstream(dir / "bc1.ktx2", std::ios::binary)
-        .write(reinterpret_cast<const char*>(file.data()),
-               static_cast<std::streamsize>(file.size()));
-    std::ofstream(dir / "bc1.gltf") << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
- "nodes": [{"mesh": 0}],
- "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
- "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "extensions": {"KHR_materials_unlit": {}}}],
- "extensionsUsed": ["KHR_materials_unlit"],
- "textures": [{"source": 0}], "images": [{"uri": "bc1.ktx2", "mimeType": "image/ktx2"}],
- "buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA="}],
- "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
-                 {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
- "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
-               {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
-               {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
-    auto scene = scene::load_gltf(dir / "bc1.gltf");
-    ASSERT_TRUE(scene.ok()) << scene.error().message;
-    ASSERT_EQ(scene->textures.size(), 1u);
-    EXPECT_EQ(scene->textures[0].blocks.size(), 7u);
-    scene->camera = front_orthographic(*scene);
-    render::RenderSettings settings = settings_256();
-    settings.ibl.enabled = false;
-    auto blocks = m_renderer->render(*scene, settings);
-    ASSERT_TRUE(blocks.ok()) << blocks.error().message;
-    ASSERT_EQ(blocks->stats.texture_list.size(), 1u);
-    const render::TextureStats& t = blocks->stats.texture_list[0];
-    EXPECT_EQ(t.format, "BC1_RGBA_SRGB_BLOCK (as stored)");
-    std::uint64_t bytes = 0;
-    for (const auto& l : levels) {
-        bytes += l.size();
-    }
-    EXPECT_EQ(t.bytes, bytes);  // RGBA8 with mips would take 8x as much
-    scene::Scene decoded = *scene;
-    decoded.textures[0].blocks.clear();  // the CPU decode, uploaded as RGBA8
-    auto cpu = m_renderer->render(decoded, settings);
-    ASSERT_TRUE(cpu.ok()) << cpu.error().message;
-    EXPECT_EQ(cpu->stats.texture_list[0].format, "R8G8B8A8_SRGB");
+    struct Case {
+        std::uint32_t vk, model, block_bytes;
+        const char* name;
+        float tolerance;  // per channel, against the CPU decode
+        double rmse;
+    };
     // BC1's thirds are not bit-exact across decoders (Direct3D allows a few per cent):
-    // llvmpipe and texel's integer division differ by up to 4/255 here.
-    auto d = image::compare_images(blocks->ldr, cpu->ldr, {5.0f / 255.0f, 0.0});
-    ASSERT_TRUE(d.ok());
-    std::printf("BC1 as stored against its CPU decode: RMSE %.5f, largest %.4f\n", d->rmse,
-                d->max_abs);
-    EXPECT_TRUE(d->passed) << d->failing_pixels << " pixels differ by more than 5/255";
-    EXPECT_LT(d->rmse, 0.003);
+    // llvmpipe and texel's integer division differ by up to 4/255. BC7's are exact: what
+    // differs (up to 1/255 in under 1 % of pixels) is the rounding of filtered sRGB.
+    for (const Case& c : {Case{134, 128, 8, "bc1", 5.0f / 255.0f, 0.003},
+                          Case{146, 134, 16, "bc7", 1.5f / 255.0f, 0.002}}) {
+        SCOPED_TRACE(c.name);
+        constexpr std::uint32_t kSide = 64;
+        test_scenes::Spec spec = test_scenes::bc(c.vk, c.model, c.block_bytes);
+        spec.width = spec.height = kSide;
+        spec.transfer = 2;
+        std::vector<test_scenes::Bytes> levels;
+        std::uint32_t seed = 12345;
+        for (std::uint32_t side = kSide; side >= 1; side /= 2) {
+            const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
+            test_scenes::Bytes level;
+            for (std::uint32_t b = 0; b < blocks * c.block_bytes; ++b) {
+                seed = seed * 1664525u + 1013904223u;
+                level.push_back(static_cast<unsigned char>(seed >> 24));
+            }
+            if (c.vk == 146) {  // BC7: mode m is the lowest set bit of the first byte
+                for (std::uint32_t b = 0; b < blocks; ++b) {
+                    const std::uint32_t m = b % 8;
+                    unsigned char& first = level[b * 16];
+                    first = static_cast<unsigned char>((first & ~((2u << m) - 1)) | (1u << m));
+                }
+            }
+            levels.push_back(level);
+            spec.level_count = static_cast<std::uint32_t>(levels.size());
+        }
+        const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc";
+        fs::create_directories(dir);
+        const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
+        const std::string stem = c.name;
+        std::ofstream(dir / (stem + ".ktx2"), std::ios::binary)
+            .write(reinterpret_cast<const char*>(file.data()),
+                   static_cast<std::streamsize>(file.size()));
+        write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
+        auto scene = scene::load_gltf(dir / (stem + ".gltf"));
+        ASSERT_TRUE(scene.ok()) << scene.error().message;
+        ASSERT_EQ(scene->textures.size(), 1u);
+        EXPECT_EQ(scene->textures[0].blocks.size(), 7u);
+        scene->camera = front_orthographic(*scene);
+        render::RenderSettings settings = settings_256();
+        settings.ibl.enabled = false;
+        auto blocks = m_renderer->render(*scene, settings);
+        ASSERT_TRUE(blocks.ok()) << blocks.error().message;
+        ASSERT_EQ(blocks->stats.texture_list.size(), 1u);
+        const render::TextureStats& t = blocks->stats.texture_list[0];
+        EXPECT_EQ(t.format, std::string(c.vk == 134 ? "BC1_RGBA_SRGB_BLOCK" : "BC7_SRGB_BLOCK") +
+                                " (as stored)");
+        std::uint64_t bytes = 0;
+        for (const auto& l : levels) {
+            bytes += l.size();
+        }
+        EXPECT_EQ(t.bytes, bytes);  // RGBA8 with mips would take 64 / block_bytes as much
+        scene::Scene decoded = *scene;
+        decoded.textures[0].blocks.clear();  // the CPU decode, uploaded as RGBA8
+        auto cpu = m_renderer->render(decoded, settings);
+        ASSERT_TRUE(cpu.ok()) << cpu.error().message;
+        EXPECT_EQ(cpu->stats.texture_list[0].format, "R8G8B8A8_SRGB");
+        auto d = image::compare_images(blocks->ldr, cpu->ldr, {c.tolerance, 0.0});
+        ASSERT_TRUE(d.ok());
+        std::printf("%s as stored against its CPU decode: RMSE %.5f, largest %.4f\n", c.name,
+                    d->rmse, d->max_abs);
+        EXPECT_TRUE(d->passed) << d->failing_pixels << " pixels differ by more than the tolerance";
+        EXPECT_LT(d->rmse, c.rmse);
+    }
 }
 
 }  // namespace

@@ -1,0 +1,140 @@
+// The BC7 encoder (image/bc7.hpp, mode 6) through texel's BC7 decoder, whose own check is
+// llvmpipe's decoder (GpuTest.Ktx2BcBlocksAreSampledAsStored): error bounds on solid,
+// smooth and noisy blocks, the anchor rule, the reserved mode, and the same bytes however
+// many threads encode an image.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "image/bc7.hpp"
+
+namespace texel::image {
+namespace {
+
+// Largest per-channel error and PSNR (dB) of an image's BC7 round trip.
+struct RoundTrip {
+    int worst = 0;
+    double psnr = 0.0;
+};
+
+RoundTrip round_trip(const std::vector<std::uint8_t>& rgba, std::uint32_t w, std::uint32_t h) {
+    const std::vector<unsigned char> blocks = encode_bc7(rgba.data(), w, h);
+    EXPECT_EQ(blocks.size(), std::size_t{(w + 3) / 4} * ((h + 3) / 4) * 16);
+    RoundTrip r;
+    double sq = 0.0;
+    std::array<std::uint8_t, 64> texels{};
+    for (std::uint32_t by = 0; by < (h + 3) / 4; ++by) {
+        for (std::uint32_t bx = 0; bx < (w + 3) / 4; ++bx) {
+            const unsigned char* b = blocks.data() + (std::size_t{by} * ((w + 3) / 4) + bx) * 16;
+            EXPECT_EQ(b[0] & 0x7F, 0x40) << "mode 6";
+            decode_bc7_block(b, texels.data());
+            for (std::uint32_t y = 0; y < 4 && by * 4 + y < h; ++y) {
+                for (std::uint32_t x = 0; x < 4 && bx * 4 + x < w; ++x) {
+                    for (int c = 0; c < 4; ++c) {
+                        const int d = int{texels[(y * 4 + x) * 4 + c]} -
+                                      rgba[((std::size_t{by} * 4 + y) * w + bx * 4 + x) * 4 + c];
+                        r.worst = std::max(r.worst, std::abs(d));
+                        sq += double(d) * d;
+                    }
+                }
+            }
+        }
+    }
+    const double mse = sq / (double(w) * h * 4);
+    r.psnr = mse == 0.0 ? 99.0 : 10.0 * std::log10(255.0 * 255.0 / mse);
+    return r;
+}
+
+std::uint32_t hash(std::uint32_t x, std::uint32_t y) {
+    std::uint32_t v = x * 73856093u ^ y * 19349663u;
+    v ^= v >> 13;
+    v *= 0x5bd1e995u;
+    return v ^ (v >> 15);
+}
+
+TEST(Bc7, SolidSmoothAndNoisyImagesStayWithinTheirBounds) {
+    // Solid blocks: each channel within 1 (the p-bit all four channels share).
+    for (const std::array<int, 4> c : {std::array<int, 4>{0, 0, 0, 255},
+                                       {255, 255, 255, 255},
+                                       {1, 2, 3, 4},
+                                       {200, 17, 90, 128}}) {
+        std::vector<std::uint8_t> solid(16 * 4);
+        for (int i = 0; i < 16; ++i) {
+            for (int k = 0; k < 4; ++k) {
+                solid[i * 4 + k] = static_cast<std::uint8_t>(c[k]);
+            }
+        }
+        EXPECT_LE(round_trip(solid, 4, 4).worst, 1);
+    }
+    // 37x21 (partial blocks): a ramp between two colours (a line in RGBA, which one subset
+    // holds), a ramp over the plane (R with x, G with y: a line per block only
+    // approximates it), and noise.
+    constexpr std::uint32_t kW = 37, kH = 21;
+    std::vector<std::uint8_t> line(kW * kH * 4), ramp(kW * kH * 4), noisy(kW * kH * 4);
+    for (std::uint32_t y = 0; y < kH; ++y) {
+        for (std::uint32_t x = 0; x < kW; ++x) {
+            const std::size_t i = (std::size_t{y} * kW + x) * 4;
+            ramp[i] = static_cast<std::uint8_t>(x * 255 / (kW - 1));
+            ramp[i + 1] = static_cast<std::uint8_t>(y * 255 / (kH - 1));
+            ramp[i + 2] = static_cast<std::uint8_t>((x + y) * 255 / (kW + kH - 2));
+            ramp[i + 3] = static_cast<std::uint8_t>(255 - x * 3);
+            const float t = (x + 0.5f * y) / (kW - 1 + 0.5f * (kH - 1));
+            const int from[4] = {20, 200, 90, 255}, to[4] = {230, 40, 160, 60};
+            for (int c = 0; c < 4; ++c) {
+                noisy[i + c] = static_cast<std::uint8_t>(hash(x * 4 + c, y) >> 24);
+                line[i + c] =
+                    static_cast<std::uint8_t>(std::lround(from[c] + t * (to[c] - from[c])));
+            }
+        }
+    }
+    const RoundTrip straight = round_trip(line, kW, kH);
+    const RoundTrip plane = round_trip(ramp, kW, kH);
+    const RoundTrip noise = round_trip(noisy, kW, kH);
+    std::printf(
+        "BC7 mode 6: two-colour ramp max %d, PSNR %.1f dB; planar ramp max %d, PSNR "
+        "%.1f dB; white noise max %d, PSNR %.1f dB\n",
+        straight.worst, straight.psnr, plane.worst, plane.psnr, noise.worst, noise.psnr);
+    EXPECT_LE(straight.worst, 3);
+    EXPECT_GT(straight.psnr, 45.0);
+    EXPECT_LE(plane.worst, 14);
+    EXPECT_GT(plane.psnr, 33.0);
+    // Independent noise in four channels is BC7's worst case (one line through 16 random
+    // points in RGBA), and beyond mode 6 alone; still above a flat block's 11 dB.
+    EXPECT_GT(noise.psnr, 12.5);
+}
+
+TEST(Bc7, ThreadsDoNotChangeTheBytesAndReservedBlocksAreBlack) {
+    constexpr std::uint32_t kSide = 256;  // 64 rows of blocks: split among the cores
+    std::vector<std::uint8_t> img(kSide * kSide * 4);
+    for (std::uint32_t i = 0; i < kSide * kSide * 4; ++i) {
+        img[i] = static_cast<std::uint8_t>((hash(i % (kSide * 4), i / (kSide * 4)) >> 28) * 16 +
+                                           (i % 4) * 40);
+    }
+    const std::vector<unsigned char> all = encode_bc7(img.data(), kSide, kSide);
+    std::array<std::uint8_t, 64> texels{};
+    for (std::uint32_t by = 0; by < kSide / 4; by += 9) {  // rows encoded alone
+        for (std::uint32_t bx = 0; bx < kSide / 4; ++bx) {
+            for (std::uint32_t y = 0; y < 4; ++y) {
+                std::memcpy(&texels[y * 16], &img[((by * 4 + y) * kSide + bx * 4) * 4], 16);
+            }
+            unsigned char one[16];
+            encode_bc7_block(texels.data(), one);
+            ASSERT_EQ(std::memcmp(one, &all[(by * (kSide / 4) + bx) * 16], 16), 0);
+        }
+    }
+    EXPECT_EQ(encode_bc7(img.data(), kSide, kSide), all);
+    unsigned char reserved[16] = {};
+    reserved[5] = 0xFF;
+    std::fill(texels.begin(), texels.end(), std::uint8_t{7});
+    decode_bc7_block(reserved, texels.data());
+    for (std::uint8_t v : texels) {
+        EXPECT_EQ(v, 0);
+    }
+}
+
+}  // namespace
+}  // namespace texel::image
