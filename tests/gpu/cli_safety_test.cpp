@@ -148,6 +148,33 @@ TEST_F(Cli, Ktx2TexturesRenderLikeTheirPng) {
     }
 }
 
+// --basis-target: a Basis Universal (ETC1S) texture goes to the GPU as BC7 by default and
+// as RGBA8 on request, each named by --stats, the pictures within the encoder's error; an
+// unknown target is a usage error that writes nothing.
+TEST_F(Cli, BasisTargetPicksTheGpuFormat) {
+    fs::copy_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_detail.ktx2",
+                  out("etc1s.ktx2"));
+    test_scenes::write_unlit_quad(out("quad.gltf"), "etc1s.ktx2");
+    ProcessResult bc7 =
+        texel({"render", out("quad.gltf"), "--size", "96x96", "--stats", "-o", out("bc7.png")});
+    ASSERT_EQ(bc7.exit_code, 0) << bc7.err;
+    EXPECT_NE(bc7.out.find("BC7_SRGB_BLOCK (transcoded from Basis Universal"), std::string::npos)
+        << bc7.out;
+    EXPECT_NE(bc7.out.find("KTX2 ETC1S (BasisLZ), 7 levels"), std::string::npos) << bc7.out;
+    ProcessResult rgba8 = texel({"render", out("quad.gltf"), "--size", "96x96", "--stats",
+                                 "--basis-target", "rgba8", "-o", out("rgba8.png")});
+    ASSERT_EQ(rgba8.exit_code, 0) << rgba8.err;
+    EXPECT_NE(rgba8.out.find("R8G8B8A8_SRGB"), std::string::npos) << rgba8.out;
+    EXPECT_EQ(rgba8.out.find("BC7"), std::string::npos) << rgba8.out;
+    ProcessResult d = texel({"diff", out("bc7.png"), out("rgba8.png"), "--max-abs", "0.1"});
+    EXPECT_EQ(d.exit_code, 0) << d.out;
+    ProcessResult bad =
+        texel({"render", out("quad.gltf"), "--basis-target", "astc", "-o", out("bad.png")});
+    EXPECT_EQ(bad.exit_code, 2) << bad.err;
+    EXPECT_NE(bad.err.find("--basis-target"), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(out("bad.png")));
+}
+
 // Defect 8: an EXR with one NaN pixel against a clean one passed as identical.
 TEST_F(Cli, DiffFailsOnNonFinitePixels) {
     image::Image clean(8, 8, 4, image::PixelType::F16);

@@ -404,23 +404,6 @@ TEST_F(GpuTest, DracoModelsMatchTheirOriginals) {
                             dir / "Box-Draco" / "Box.gltf", "box_draco", 11, 0.01);
 }
 
-// A unit quad with one unlit base-colour texture, the image `uri` (KTX2), as glTF.
-void write_unlit_quad(const fs::path& gltf, const std::string& uri) {
-    std::ofstream(gltf) << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
- "nodes": [{"mesh": 0}],
- "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
- "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "extensions": {"KHR_materials_unlit": {}}}],
- "extensionsUsed": ["KHR_materials_unlit"],
- "textures": [{"source": 0}], "images": [{"uri": ")" +
-                               uri + R"(", "mimeType": "image/ktx2"}],
- "buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA="}],
- "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
-                 {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
- "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
-               {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
-               {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
-}
-
 // Basis Universal textures go to the GPU as BC7 where it samples BC7 (lavapipe does): a
 // quarter of RGBA8's memory, and the picture of the RGBA8 upload within the encoder's
 // error. The ETC1S test file (64x64, 7 levels, texel-level noise) on a quad, and the
@@ -430,7 +413,7 @@ TEST_F(GpuTest, BasisTexturesAreTranscodedToBc7) {
     fs::create_directories(dir);
     fs::copy_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_detail.ktx2",
                   dir / "etc1s_detail.ktx2", fs::copy_options::overwrite_existing);
-    write_unlit_quad(dir / "etc1s.gltf", "etc1s_detail.ktx2");
+    test_scenes::write_unlit_quad(dir / "etc1s.gltf", "etc1s_detail.ktx2");
     auto quad = scene::load_gltf(dir / "etc1s.gltf");
     ASSERT_TRUE(quad.ok()) << quad.error().message;
     quad->camera = front_orthographic(*quad);
@@ -576,7 +559,7 @@ TEST_F(GpuTest, Ktx2BcBlocksAreSampledAsStored) {
         std::ofstream(dir / (stem + ".ktx2"), std::ios::binary)
             .write(reinterpret_cast<const char*>(file.data()),
                    static_cast<std::streamsize>(file.size()));
-        write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
+        test_scenes::write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
         auto scene = scene::load_gltf(dir / (stem + ".gltf"));
         ASSERT_TRUE(scene.ok()) << scene.error().message;
         ASSERT_EQ(scene->textures.size(), 1u);

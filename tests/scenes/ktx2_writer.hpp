@@ -3,6 +3,7 @@
 // reader): header, level index, a basic Data Format Descriptor, key/value data, and the
 // levels, optionally Zstandard-supercompressed.
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -36,5 +37,9 @@ Spec bc(std::uint32_t vk, std::uint32_t model, std::uint32_t block_bytes);
 // A KTX2 file: `levels[l]` holds level l's images (layers of faces) as stored; the levels
 // are laid out smallest first, each on a multiple of 16 bytes and of the texel size.
 Bytes write_ktx2(const Spec& s, const std::vector<Bytes>& levels);
+
+// A unit quad (z = 0, texture coordinates 0-1) with one unlit base-colour texture, the
+// image `uri` (a KTX2 file), written as glTF to `gltf`.
+void write_unlit_quad(const std::filesystem::path& gltf, const std::string& uri);
 
 }  // namespace texel::test_scenes
