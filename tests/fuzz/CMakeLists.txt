@@ -2,6 +2,7 @@
 # TEXEL_FUZZ (clang), the libFuzzer targets. cmake/sanitize.sh builds and runs them.
 add_executable(texel-fuzz-seeds make_seeds.cpp)
 target_link_libraries(texel-fuzz-seeds PRIVATE texel_test_scenes texel::image JPEG::JPEG texel::warnings)
+target_compile_definitions(texel-fuzz-seeds PRIVATE TEXEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(TEXEL_FUZZ)
   function(texel_add_fuzzer name source)

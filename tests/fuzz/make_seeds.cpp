@@ -117,7 +117,7 @@ void images(const fs::path& dir) {
                                           0x00, 0x00, 0x2f, 0x00, 0x00, 0x00, 0x10, 0x07, 0x10,
                                           0x11, 0x11, 0x88, 0x88, 0xfe, 0x07, 0x00});
     // KTX2: an 8x8 RGBA8 sRGB file with its 4x4 level, a Zstandard 8x8 UASTC one (four
-    // blocks of modes 8, 0, 11 and 10), and a 4x4 BC3 block.
+    // blocks of modes 8, 0, 11 and 10), a 4x4 BC3 block and an ETC1S file.
     test_scenes::Spec rgba = test_scenes::rgbsda(43, 4, 8, true);
     rgba.level_count = 2;
     write_file(dir / "rgba8.ktx2", test_scenes::write_ktx2(rgba, {test_scenes::Bytes(256, 0x40),
@@ -133,6 +133,9 @@ void images(const fs::path& dir) {
     test_scenes::Spec bc3 = test_scenes::bc(137, 130, 16);
     bc3.width = bc3.height = 4;
     write_file(dir / "bc3.ktx2", test_scenes::write_ktx2(bc3, {test_scenes::Bytes(16, 0x33)}));
+    // ETC1S with BasisLZ and alpha, as the Basis Universal encoder made it (tests/data/basis).
+    fs::copy_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_rgba.ktx2",
+                  dir / "etc1s.ktx2", fs::copy_options::overwrite_existing);
 }
 
 void cli(const fs::path& dir) {
