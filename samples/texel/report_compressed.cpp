@@ -5,11 +5,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 
 #include "core/file_io.hpp"
+#include "image/bc7.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
+#include "image/ktx2.hpp"
 #include "image/plot.hpp"
 #include "image/pyramid.hpp"
 #include "image/texture_load.hpp"
@@ -92,7 +95,8 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
 
     // Textures: each KTX2 against a PNG of the texels it decodes to.
     std::ostringstream tex;
-    tex << "texture,path,file_bytes,load_ms,gpu_bytes,mips_and_upload_ms,max_difference\n";
+    // max_difference and rmse: level 0 against the KTX2's RGBA8 decode, in 8-bit steps.
+    tex << "texture,path,file_bytes,load_ms,gpu_bytes,mips_and_upload_ms,max_difference,rmse\n";
     const fs::path lamp = root / "AnisotropyBarnLamp-KTX2-BasisU";
     for (const char* name : {"basecolor", "normalbump", "occlusionroughnessmetal", "anisotropy"}) {
         const fs::path ktx = lamp / ("AnisotropyBarnLamp_" + std::string(name) + ".ktx2");
@@ -152,13 +156,48 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         for (std::size_t i = 0; i < base.size_bytes() && i < from_png.pixels.size_bytes(); ++i) {
             worst = std::max(worst, std::abs(int{a[i]} - int{b[i]}));
         }
+        // The renderer's default where the device samples BC7: the same chain encoded as BC7.
+        const auto bc7_start = Clock::now();
+        std::vector<std::vector<unsigned char>> bc7;
+        for (const image::Image* level : chain_ptrs) {
+            bc7.push_back(image::encode_bc7(reinterpret_cast<const std::uint8_t*>(level->data()),
+                                            level->width(), level->height()));
+        }
+        const double bc7_ms = ms_since(bc7_start);
+        const VkFormat bc7_format =
+            image::is_srgb(levels.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
+        std::optional<vk::Texture> up_bc7;
+        if (vk::can_sample(ctx, bc7_format)) {
+            auto up = vk::upload_blocks(ctx, bc7_format, base.width(), base.height(), bc7,
+                                        std::string(name) + " BC7");
+            if (!up) {
+                return report_fail(up.error());
+            }
+            up_bc7 = std::move(*up);
+        }
+        const image::Image decoded = image::decode_bc(bc7[0], base.width(), base.height(), 146);
+        int bc7_worst = 0;
+        double bc7_sq = 0.0;
+        const auto* c = reinterpret_cast<const std::uint8_t*>(decoded.data());
+        for (std::size_t i = 0; i < base.size_bytes(); ++i) {
+            const int d = std::abs(int{a[i]} - int{c[i]});
+            bc7_worst = std::max(bc7_worst, d);
+            bc7_sq += double(d) * d;
+        }
+        const double bc7_rmse = std::sqrt(bc7_sq / static_cast<double>(base.size_bytes()));
         const std::uint64_t png_bytes = file_bytes(png);
         tex << name << ",KTX2 UASTC zstd -> RGBA8 (CPU) + CPU mips," << ktx_bytes << ","
             << fixed(*ktx_ms, 1) << "," << up_ktx->total_bytes << ","
-            << fixed(mips_ms + up_ktx->staging_ms + up_ktx->submit_ms, 1) << ",0\n";
+            << fixed(mips_ms + up_ktx->staging_ms + up_ktx->submit_ms, 1) << ",0,0\n";
+        if (up_bc7) {
+            tex << name << ",KTX2 UASTC zstd -> RGBA8 -> BC7 (CPU) + CPU mips," << ktx_bytes << ","
+                << fixed(*ktx_ms, 1) << "," << up_bc7->total_bytes << ","
+                << fixed(mips_ms + bc7_ms + up_bc7->staging_ms + up_bc7->submit_ms, 1) << ","
+                << bc7_worst << "," << fixed(bc7_rmse, 3) << "\n";
+        }
         tex << name << ",PNG RGBA8 + blitted mips," << png_bytes << "," << fixed(*png_ms, 1) << ","
             << up_png->total_bytes << "," << fixed(up_png->staging_ms + up_png->submit_ms, 1) << ","
-            << worst << "\n";
+            << worst << ",0\n";
         ktx_series.points.push_back({static_cast<double>(ktx_bytes), *ktx_ms, name});
         png_series.points.push_back({static_cast<double>(png_bytes), *png_ms, name});
     }

@@ -212,7 +212,15 @@ TEST_F(Cli, ReportCompressedMeasuresTheSampleModels) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string textures = slurp(out("compressed") + "/compressed_textures.csv");
     const std::string geometry = slurp(out("compressed") + "/compressed_geometry.csv");
-    EXPECT_EQ(std::count(textures.begin(), textures.end(), '\n'), 9) << textures;
+    EXPECT_EQ(std::count(textures.begin(), textures.end(), '\n'), 13) << textures;
+    // The BC7 rows: a quarter of the RGBA8 rows' GPU bytes, within the encoder's error.
+    for (std::size_t at = textures.find("BC7"); at != std::string::npos;
+         at = textures.find("BC7", at + 1)) {
+        const std::size_t begin = textures.rfind('\n', at) + 1;
+        const std::string line = textures.substr(begin, textures.find('\n', at) - begin);
+        EXPECT_LT(std::stod(line.substr(line.rfind(',') + 1)), 3.0) << line;
+        EXPECT_NE(line.find(",5592432,"), std::string::npos) << line;
+    }
     EXPECT_EQ(std::count(geometry.begin(), geometry.end(), '\n'), 6) << geometry;
     EXPECT_TRUE(fs::exists(out("compressed") + "/compressed.png"));
     for (const char* model : {"Duck-Draco,", "Duck-Quantized,"}) {
