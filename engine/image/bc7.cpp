@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <thread>
@@ -105,6 +106,13 @@ int interpolate(int e0, int e1, std::uint32_t w) {
 }
 
 }  // namespace
+
+std::uint32_t bc7_partition2(std::uint32_t index) {
+    return kPartitions2[index & 63];
+}
+std::uint32_t bc7_anchor2(std::uint32_t index) {
+    return kAnchor2[index & 63];
+}
 
 void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
     std::uint32_t mode = 0;
@@ -214,163 +222,483 @@ void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
 
 namespace {
 
-// Mode 6 endpoints: 8-bit values whose lowest bit (the p-bit) all four channels share.
-using Endpoint = std::array<int, 4>;
+// An end point as stored (a code per channel and its p-bit) and as it decodes (8 bits).
+struct Endpoint {
+    std::array<int, 4> code{}, value{255, 255, 255, 255};
+    int p = 0;
+};
 
-Endpoint quantize(const std::array<float, 4>& v) {
-    Endpoint best{};
+enum class PBits { None, Unique, Shared };  // none, one per end point, one per subset
+
+// How a mode stores one subset's end points: bits of colour and alpha (0: opaque) and
+// p-bits.
+struct Storage {
+    int colour_bits, alpha_bits;
+    PBits pbits;
+};
+
+int expand(int code, int bits, int p, bool has_p) {
+    int v = code, n = bits;
+    if (has_p) {
+        v = (v << 1) | p;
+        ++n;
+    }
+    v <<= 8 - n;
+    return v | (v >> n);
+}
+
+// The code of `bits` (with p-bit p) that decodes nearest to x.
+int nearest_code(float x, int bits, int p, bool has_p) {
+    const int total = bits + (has_p ? 1 : 0);
+    const float scaled = x * static_cast<float>((1 << total) - 1) / 255.0f;
+    const int guess = static_cast<int>(std::lround(has_p ? (scaled - p) / 2.0f : scaled));
+    int best = 0;
     float best_err = 1e30f;
-    for (int p = 0; p < 2; ++p) {
-        Endpoint q{};
-        float err = 0.0f;
-        for (int c = 0; c < 4; ++c) {
-            const int k = std::clamp(static_cast<int>(std::lround((v[c] - p) / 2.0f)), 0, 127);
-            q[c] = 2 * k + p;
-            err += (q[c] - v[c]) * (q[c] - v[c]);
-        }
-        if (err < best_err) {
-            best_err = err;
-            best = q;
+    for (int c = guess - 1; c <= guess + 1; ++c) {
+        const int k = std::clamp(c, 0, (1 << bits) - 1);
+        const float d = std::fabs(static_cast<float>(expand(k, bits, p, has_p)) - x);
+        if (d < best_err) {
+            best_err = d;
+            best = k;
         }
     }
     return best;
 }
 
-// Each texel's nearest of the 16 colours between a and b; the total squared error.
-std::uint32_t assign(const std::uint8_t* rgba, const Endpoint& a, const Endpoint& b,
-                     std::array<std::uint8_t, 16>& index) {
-    std::array<std::array<int, 4>, 16> palette{};
-    for (int k = 0; k < 16; ++k) {
-        for (int c = 0; c < 4; ++c) {
-            palette[k][c] = interpolate(a[c], b[c], kWeights4[k]);
+// One end point with p-bit p: codes, values and its squared error.
+float quantize_with(const std::array<float, 4>& v, const Storage& s, int p, Endpoint& e) {
+    const bool has_p = s.pbits != PBits::None;
+    float err = 0.0f;
+    for (int c = 0; c < 4; ++c) {
+        const int bits = c < 3 ? s.colour_bits : s.alpha_bits;
+        if (bits == 0) {
+            e.value[c] = 255;
+            continue;
         }
+        e.code[c] = nearest_code(v[c], bits, p, has_p);
+        e.value[c] = expand(e.code[c], bits, p, has_p);
+        err += (e.value[c] - v[c]) * (e.value[c] - v[c]);
     }
-    std::uint32_t total = 0;
-    for (int t = 0; t < 16; ++t) {
-        std::uint32_t best = ~0u;
-        for (int k = 0; k < 16; ++k) {
-            std::uint32_t d = 0;
-            for (int c = 0; c < 4; ++c) {
-                const int x = palette[k][c] - rgba[t * 4 + c];
-                d += static_cast<std::uint32_t>(x * x);
-            }
-            if (d < best) {
-                best = d;
-                index[t] = static_cast<std::uint8_t>(k);
-            }
-        }
-        total += best;
-    }
-    return total;
+    e.p = p;
+    return err;
 }
 
-}  // namespace
-
-void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block) {
-    // The principal axis through the mean (power iteration on the covariance).
-    std::array<float, 4> mean{};
-    for (int t = 0; t < 16; ++t) {
-        for (int c = 0; c < 4; ++c) {
-            mean[c] += rgba[t * 4 + c] / 16.0f;
+// A subset's pair of end points, p-bits chosen as the storage allows.
+std::array<Endpoint, 2> quantize(const std::array<float, 4>& a, const std::array<float, 4>& b,
+                                 const Storage& s) {
+    std::array<Endpoint, 2> out;
+    if (s.pbits == PBits::None) {
+        quantize_with(a, s, 0, out[0]);
+        quantize_with(b, s, 0, out[1]);
+        return out;
+    }
+    if (s.pbits == PBits::Unique) {  // each end point its own best p-bit
+        for (int k = 0; k < 2; ++k) {
+            Endpoint zero, one;
+            const float e0 = quantize_with(k == 0 ? a : b, s, 0, zero);
+            const float e1 = quantize_with(k == 0 ? a : b, s, 1, one);
+            out[k] = e0 <= e1 ? zero : one;
         }
+        return out;
+    }
+    float best = 1e30f;
+    for (int p = 0; p < 2; ++p) {  // shared: one p-bit for both
+        std::array<Endpoint, 2> e;
+        const float err = quantize_with(a, s, p, e[0]) + quantize_with(b, s, p, e[1]);
+        if (err < best) {
+            best = err;
+            out = e;
+        }
+    }
+    return out;
+}
+
+// The texels of one subset (`channels` of them counted: 3, or 4 with alpha) fitted with a
+// line between two end points and `levels` weights: each texel's index and the error.
+struct LineFit {
+    std::array<Endpoint, 2> e;
+    std::array<std::uint8_t, 16> index{};
+    float err = 0.0f;
+};
+
+LineFit fit_line(const std::array<std::array<float, 4>, 16>& px, std::uint32_t mask, int channels,
+                 const std::uint8_t* weights, int levels, const Storage& s) {
+    std::array<float, 4> mean{};
+    int n = 0;
+    for (int t = 0; t < 16; ++t) {
+        if ((mask >> t) & 1u) {
+            for (int c = 0; c < channels; ++c) {
+                mean[c] += px[t][c];
+            }
+            ++n;
+        }
+    }
+    for (int c = 0; c < channels; ++c) {
+        mean[c] /= static_cast<float>(std::max(n, 1));
     }
     float cov[4][4] = {};
     for (int t = 0; t < 16; ++t) {
-        float d[4];
-        for (int c = 0; c < 4; ++c) {
-            d[c] = rgba[t * 4 + c] - mean[c];
-        }
-        for (int i = 0; i < 4; ++i) {
-            for (int j = 0; j < 4; ++j) {
-                cov[i][j] += d[i] * d[j];
+        if ((mask >> t) & 1u) {
+            for (int i = 0; i < channels; ++i) {
+                for (int j = 0; j < channels; ++j) {
+                    cov[i][j] += (px[t][i] - mean[i]) * (px[t][j] - mean[j]);
+                }
             }
         }
     }
-    std::array<float, 4> axis{1.0f, 1.0f, 1.0f, 1.0f};
+    std::array<float, 4> axis{1.0f, 1.0f, 1.0f, channels == 4 ? 1.0f : 0.0f};
     for (int it = 0; it < 8; ++it) {
         std::array<float, 4> next{};
-        for (int i = 0; i < 4; ++i) {
-            for (int j = 0; j < 4; ++j) {
+        float len = 0.0f;
+        for (int i = 0; i < channels; ++i) {
+            for (int j = 0; j < channels; ++j) {
                 next[i] += cov[i][j] * axis[j];
             }
+            len += next[i] * next[i];
         }
-        const float len = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2] +
-                                    next[3] * next[3]);
+        len = std::sqrt(len);
         if (len < 1e-6f) {
             break;
         }
-        for (int i = 0; i < 4; ++i) {
+        for (int i = 0; i < channels; ++i) {
             axis[i] = next[i] / len;
         }
     }
     float lo = 0.0f, hi = 0.0f;
     for (int t = 0; t < 16; ++t) {
-        float s = 0.0f;
-        for (int c = 0; c < 4; ++c) {
-            s += (rgba[t * 4 + c] - mean[c]) * axis[c];
+        if ((mask >> t) & 1u) {
+            float d = 0.0f;
+            for (int c = 0; c < channels; ++c) {
+                d += (px[t][c] - mean[c]) * axis[c];
+            }
+            lo = std::min(lo, d);
+            hi = std::max(hi, d);
         }
-        lo = std::min(lo, s);
-        hi = std::max(hi, s);
     }
-    std::array<float, 4> fa{}, fb{};
-    for (int c = 0; c < 4; ++c) {
+    std::array<float, 4> fa{255, 255, 255, 255}, fb{255, 255, 255, 255};
+    for (int c = 0; c < channels; ++c) {
         fa[c] = std::clamp(mean[c] + lo * axis[c], 0.0f, 255.0f);
         fb[c] = std::clamp(mean[c] + hi * axis[c], 0.0f, 255.0f);
     }
-    Endpoint a = quantize(fa), b = quantize(fb);
-    std::array<std::uint8_t, 16> index{};
-    std::uint32_t err = assign(rgba, a, b, index);
+    auto assign = [&](const std::array<Endpoint, 2>& e, std::array<std::uint8_t, 16>& index) {
+        std::array<std::array<float, 4>, 16> palette{};
+        for (int k = 0; k < levels; ++k) {
+            for (int c = 0; c < channels; ++c) {
+                palette[k][c] =
+                    static_cast<float>(interpolate(e[0].value[c], e[1].value[c], weights[k]));
+            }
+        }
+        float total = 0.0f;
+        for (int t = 0; t < 16; ++t) {
+            if (((mask >> t) & 1u) == 0) {
+                continue;
+            }
+            float best = 1e30f;
+            for (int k = 0; k < levels; ++k) {
+                float d = 0.0f;
+                for (int c = 0; c < channels; ++c) {
+                    const float x = palette[k][c] - px[t][c];
+                    d += x * x;
+                }
+                if (d < best) {
+                    best = d;
+                    index[t] = static_cast<std::uint8_t>(k);
+                }
+            }
+            total += best;
+        }
+        return total;
+    };
+    LineFit fit;
+    fit.e = quantize(fa, fb, s);
+    fit.err = assign(fit.e, fit.index);
     // Least squares for the end points given the indices, kept while it helps.
-    for (int it = 0; it < 2 && err != 0; ++it) {
+    for (int it = 0; it < 2 && fit.err > 0.0f; ++it) {
         float aa = 0, ab = 0, bb = 0;
         std::array<float, 4> ax{}, bx{};
         for (int t = 0; t < 16; ++t) {
-            const float w = kWeights4[index[t]] / 64.0f;
+            if (((mask >> t) & 1u) == 0) {
+                continue;
+            }
+            const float w = weights[fit.index[t]] / 64.0f;
             aa += (1 - w) * (1 - w);
             ab += (1 - w) * w;
             bb += w * w;
-            for (int c = 0; c < 4; ++c) {
-                ax[c] += (1 - w) * rgba[t * 4 + c];
-                bx[c] += w * rgba[t * 4 + c];
+            for (int c = 0; c < channels; ++c) {
+                ax[c] += (1 - w) * px[t][c];
+                bx[c] += w * px[t][c];
             }
         }
         const float det = aa * bb - ab * ab;
         if (std::fabs(det) < 1e-6f) {
             break;
         }
-        for (int c = 0; c < 4; ++c) {
+        for (int c = 0; c < channels; ++c) {
             fa[c] = std::clamp((bb * ax[c] - ab * bx[c]) / det, 0.0f, 255.0f);
             fb[c] = std::clamp((aa * bx[c] - ab * ax[c]) / det, 0.0f, 255.0f);
         }
-        const Endpoint na = quantize(fa), nb = quantize(fb);
-        std::array<std::uint8_t, 16> ni{};
-        const std::uint32_t ne = assign(rgba, na, nb, ni);
-        if (ne >= err) {
+        LineFit next;
+        next.e = quantize(fa, fb, s);
+        next.err = assign(next.e, next.index);
+        if (next.err >= fit.err) {
             break;
         }
-        a = na;
-        b = nb;
-        index = ni;
-        err = ne;
+        fit = next;
     }
-    // The anchor texel's index has no top bit: swap the end points when it would need one.
-    if (index[0] >= 8) {
-        std::swap(a, b);
-        for (auto& i : index) {
-            i = static_cast<std::uint8_t>(15 - i);
+    return fit;
+}
+
+// An anchor texel's index has no top bit: swap the subset's end points when it would
+// need one.
+void fix_anchor(LineFit& f, std::uint32_t mask, int anchor, int levels) {
+    if (f.index[anchor] < levels / 2) {
+        return;
+    }
+    std::swap(f.e[0], f.e[1]);
+    for (int t = 0; t < 16; ++t) {
+        if ((mask >> t) & 1u) {
+            f.index[t] = static_cast<std::uint8_t>(levels - 1 - f.index[t]);
         }
     }
+}
+
+// The block's squared error against the texels, and per channel where asked.
+std::uint32_t squared_error(const unsigned char* block, const std::uint8_t* rgba,
+                            std::array<std::uint32_t, 4>* per_channel) {
+    std::array<std::uint8_t, 64> decoded{};
+    decode_bc7_block(block, decoded.data());
+    std::uint32_t err = 0;
+    for (int i = 0; i < 64; ++i) {
+        const int d = int{decoded[i]} - rgba[i];
+        err += static_cast<std::uint32_t>(d * d);
+        if (per_channel != nullptr) {
+            (*per_channel)[i % 4] += static_cast<std::uint32_t>(d * d);
+        }
+    }
+    return err;
+}
+
+constexpr Storage kMode6{7, 7, PBits::Unique};
+constexpr Storage kMode1{6, 0, PBits::Shared};
+constexpr Storage kMode5Colour{7, 0, PBits::None};
+
+// Mode 6: RGBA, one subset, 16 levels.
+void pack_mode6(const std::array<std::array<float, 4>, 16>& px, unsigned char* block) {
+    LineFit f = fit_line(px, 0xFFFF, 4, kWeights4, 16, kMode6);
+    fix_anchor(f, 0xFFFF, 0, 16);
     BitWriter out(block);
     out.put(1u << 6, 7);
     for (int c = 0; c < 4; ++c) {
-        out.put(static_cast<std::uint32_t>(a[c] >> 1), 7);
-        out.put(static_cast<std::uint32_t>(b[c] >> 1), 7);
+        out.put(static_cast<std::uint32_t>(f.e[0].code[c]), 7);
+        out.put(static_cast<std::uint32_t>(f.e[1].code[c]), 7);
     }
-    out.put(static_cast<std::uint32_t>(a[0] & 1), 1);
-    out.put(static_cast<std::uint32_t>(b[0] & 1), 1);
+    out.put(static_cast<std::uint32_t>(f.e[0].p), 1);
+    out.put(static_cast<std::uint32_t>(f.e[1].p), 1);
     for (int t = 0; t < 16; ++t) {
-        out.put(index[t], t == 0 ? 3 : 4);
+        out.put(f.index[t], t == 0 ? 3 : 4);
     }
+}
+
+// Mode 5: RGB with 4 levels and a separate scalar (alpha, or the channel `rotation`
+// swaps into alpha's place) with 4 levels of its own.
+void pack_mode5(std::array<std::array<float, 4>, 16> px, int rotation, unsigned char* block) {
+    if (rotation != 0) {
+        for (auto& t : px) {
+            std::swap(t[3], t[rotation - 1]);
+        }
+    }
+    LineFit colour = fit_line(px, 0xFFFF, 3, kWeights2, 4, kMode5Colour);
+    fix_anchor(colour, 0xFFFF, 0, 4);
+    std::array<std::array<float, 4>, 16> alone{};
+    for (int t = 0; t < 16; ++t) {
+        alone[t][0] = px[t][3];
+    }
+    LineFit alpha = fit_line(alone, 0xFFFF, 1, kWeights2, 4, Storage{8, 0, PBits::None});
+    fix_anchor(alpha, 0xFFFF, 0, 4);
+    BitWriter out(block);
+    out.put(1u << 5, 6);
+    out.put(static_cast<std::uint32_t>(rotation), 2);
+    for (int c = 0; c < 3; ++c) {
+        out.put(static_cast<std::uint32_t>(colour.e[0].code[c]), 7);
+        out.put(static_cast<std::uint32_t>(colour.e[1].code[c]), 7);
+    }
+    out.put(static_cast<std::uint32_t>(alpha.e[0].code[0]), 8);
+    out.put(static_cast<std::uint32_t>(alpha.e[1].code[0]), 8);
+    for (int t = 0; t < 16; ++t) {
+        out.put(colour.index[t], t == 0 ? 1 : 2);
+    }
+    for (int t = 0; t < 16; ++t) {
+        out.put(alpha.index[t], t == 0 ? 1 : 2);
+    }
+}
+
+// A 2-subset pattern for the block: texels on either side of the mean along the colours'
+// principal axis are its own split, matched against each pattern's second subset by the
+// number of texels that differ (either way round).
+std::uint32_t best_partition(const std::array<std::array<float, 4>, 16>& px) {
+    std::array<float, 3> mean{};
+    for (const auto& t : px) {
+        for (int c = 0; c < 3; ++c) {
+            mean[c] += t[c] / 16.0f;
+        }
+    }
+    float cov[3][3] = {};
+    for (const auto& t : px) {
+        for (int i = 0; i < 3; ++i) {
+            for (int j = 0; j < 3; ++j) {
+                cov[i][j] += (t[i] - mean[i]) * (t[j] - mean[j]);
+            }
+        }
+    }
+    std::array<float, 3> axis{1.0f, 1.0f, 1.0f};
+    for (int it = 0; it < 6; ++it) {
+        std::array<float, 3> next{};
+        for (int i = 0; i < 3; ++i) {
+            next[i] = cov[i][0] * axis[0] + cov[i][1] * axis[1] + cov[i][2] * axis[2];
+        }
+        const float len = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2]);
+        if (len < 1e-6f) {
+            break;
+        }
+        for (int i = 0; i < 3; ++i) {
+            axis[i] = next[i] / len;
+        }
+    }
+    std::uint32_t split = 0;
+    for (int t = 0; t < 16; ++t) {
+        const float d = (px[t][0] - mean[0]) * axis[0] + (px[t][1] - mean[1]) * axis[1] +
+                        (px[t][2] - mean[2]) * axis[2];
+        split |= (d > 0.0f ? 1u : 0u) << t;
+    }
+    // The eight nearest patterns, then the one whose two lines leave the least residual
+    // (each subset's variance off its principal axis).
+    std::array<std::pair<int, std::uint32_t>, 64> near{};
+    for (std::uint32_t p = 0; p < 64; ++p) {
+        std::uint32_t second = 0;
+        for (int t = 0; t < 16; ++t) {
+            second |= ((kPartitions2[p] >> (2 * t)) & 1u) << t;
+        }
+        const int d = std::popcount(second ^ split);
+        near[p] = {std::min(d, 16 - d), p};
+    }
+    std::partial_sort(near.begin(), near.begin() + 8, near.end());
+    std::uint32_t best = near[0].second;
+    float best_residual = 1e30f;
+    for (int k = 0; k < 8; ++k) {
+        const std::uint32_t p = near[static_cast<std::size_t>(k)].second;
+        float residual = 0.0f;
+        for (std::uint32_t sub = 0; sub < 2; ++sub) {
+            float sum[3] = {}, sq[3][3] = {};
+            float n = 0.0f;
+            for (int t = 0; t < 16; ++t) {
+                if (((kPartitions2[p] >> (2 * t)) & 3u) != sub) {
+                    continue;
+                }
+                n += 1.0f;
+                for (int a = 0; a < 3; ++a) {
+                    sum[a] += px[t][a];
+                    for (int b = a; b < 3; ++b) {
+                        sq[a][b] += px[t][a] * px[t][b];
+                    }
+                }
+            }
+            float c3[3][3];
+            for (int a = 0; a < 3; ++a) {
+                for (int b = a; b < 3; ++b) {
+                    c3[a][b] = c3[b][a] = sq[a][b] - sum[a] * sum[b] / n;
+                }
+            }
+            std::array<float, 3> v{1.0f, 1.0f, 1.0f};
+            float lambda = 0.0f;
+            for (int it = 0; it < 4; ++it) {
+                std::array<float, 3> next{};
+                for (int a = 0; a < 3; ++a) {
+                    next[a] = c3[a][0] * v[0] + c3[a][1] * v[1] + c3[a][2] * v[2];
+                }
+                lambda = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2]);
+                if (lambda < 1e-6f) {
+                    break;
+                }
+                for (int a = 0; a < 3; ++a) {
+                    v[a] = next[a] / lambda;
+                }
+            }
+            residual += c3[0][0] + c3[1][1] + c3[2][2] - lambda;
+        }
+        if (residual < best_residual) {
+            best_residual = residual;
+            best = p;
+        }
+    }
+    return best;
+}
+
+// Mode 1: RGB, two subsets of pattern `partition`, 8 levels.
+void pack_mode1(const std::array<std::array<float, 4>, 16>& px, std::uint32_t partition,
+                unsigned char* block) {
+    std::array<LineFit, 2> f;
+    std::array<std::uint32_t, 2> mask{};
+    for (int t = 0; t < 16; ++t) {
+        mask[(kPartitions2[partition] >> (2 * t)) & 1u] |= 1u << t;
+    }
+    for (int s = 0; s < 2; ++s) {
+        f[s] = fit_line(px, mask[s], 3, kWeights3, 8, kMode1);
+        fix_anchor(f[s], mask[s], s == 0 ? 0 : kAnchor2[partition], 8);
+    }
+    BitWriter out(block);
+    out.put(1u << 1, 2);
+    out.put(partition, 6);
+    for (int c = 0; c < 3; ++c) {
+        for (int s = 0; s < 2; ++s) {
+            out.put(static_cast<std::uint32_t>(f[s].e[0].code[c]), 6);
+            out.put(static_cast<std::uint32_t>(f[s].e[1].code[c]), 6);
+        }
+    }
+    out.put(static_cast<std::uint32_t>(f[0].e[0].p), 1);
+    out.put(static_cast<std::uint32_t>(f[1].e[0].p), 1);
+    for (int t = 0; t < 16; ++t) {
+        const int s = static_cast<int>((kPartitions2[partition] >> (2 * t)) & 1u);
+        const bool anchor = t == 0 || t == kAnchor2[partition];
+        out.put(f[s].index[t], anchor ? 2 : 3);
+    }
+}
+
+}  // namespace
+
+void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block) {
+    std::array<std::array<float, 4>, 16> px{};
+    bool opaque = true;
+    for (int t = 0; t < 16; ++t) {
+        for (int c = 0; c < 4; ++c) {
+            px[t][c] = rgba[t * 4 + c];
+        }
+        opaque = opaque && rgba[t * 4 + 3] == 255;
+    }
+    pack_mode6(px, block);
+    std::array<std::uint32_t, 4> channel_err{};
+    std::uint32_t err = squared_error(block, rgba, &channel_err);
+    // Blocks mode 6 fits badly (above 2 steps per channel, RMS) also try two subsets
+    // (opaque blocks) and mode 5 with the channel mode 6 fitted worst indexed apart; the
+    // least error is kept.
+    if (err <= 16 * 4 * 4) {
+        return;
+    }
+    unsigned char candidate[16];
+    auto consider = [&]() {
+        const std::uint32_t e = squared_error(candidate, rgba, nullptr);
+        if (e < err) {
+            err = e;
+            std::memcpy(block, candidate, 16);
+        }
+    };
+    if (opaque) {
+        pack_mode1(px, best_partition(px), candidate);
+        consider();
+    }
+    const auto worst =
+        std::max_element(channel_err.begin(), channel_err.end()) - channel_err.begin();
+    pack_mode5(px, worst == 3 ? 0 : static_cast<int>(worst) + 1, candidate);
+    consider();
 }
 
 std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t width,

@@ -2,6 +2,7 @@
 
 #include <zstd.h>
 
+#include "image/bc6h.hpp"
 #include "image/bc7.hpp"
 #include "image/etc1s.hpp"
 #include "image/uastc.hpp"
@@ -77,6 +78,8 @@ constexpr FormatInfo kFormats[] = {
     {138, "BC3_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
     {139, "BC4_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
     {141, "BC5_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
+    {143, "BC6H_UFLOAT_BLOCK", 4, PixelType::F16, 1, 16, false, false, true},
+    {144, "BC6H_SFLOAT_BLOCK", 4, PixelType::F16, 1, 16, false, false, true},
     {145, "BC7_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
     {146, "BC7_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
 };
@@ -85,9 +88,6 @@ constexpr FormatInfo kFormats[] = {
 std::string unsupported_format_name(std::uint32_t vk) {
     if (vk == 140 || vk == 142) {
         return vk == 140 ? "BC4_SNORM_BLOCK" : "BC5_SNORM_BLOCK";
-    }
-    if (vk == 143 || vk == 144) {
-        return vk == 143 ? "BC6H_UFLOAT_BLOCK" : "BC6H_SFLOAT_BLOCK";
     }
     if (vk >= 147 && vk <= 184) {
         return "an ETC2, EAC or ASTC format";
@@ -356,7 +356,7 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
                           where + ": KTX2 vkFormat: " + unsupported_format_name(info.vk_format) +
                               " (" + std::to_string(info.vk_format) +
                               ") is not a format texel reads (8-bit UNORM/sRGB, 16-bit UNORM "
-                              "and half float, 32-bit float, BC1-BC5 UNORM, BC7)");
+                              "and half float, 32-bit float, BC1-BC5 UNORM, BC6H, BC7)");
     }
     info.format_name = f->name;
     info.payload = f->block ? Ktx2Payload::Bc : Ktx2Payload::Texels;
@@ -611,7 +611,9 @@ Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_
     const std::span<const unsigned char> src(t.levels[level].data() + at, one);
     const std::uint32_t w = level_extent(info.width, level), h = level_extent(info.height, level);
     if (f.block) {
-        return decode_bc(src, w, h, info.vk_format);
+        return info.vk_format == 143 || info.vk_format == 144
+                   ? decode_bc6h(src, w, h, info.vk_format == 144)
+                   : decode_bc(src, w, h, info.vk_format);
     }
     Image img = Image::uninitialized(w, h, f.channels, f.type);
     std::memcpy(img.data(), src.data(), src.size());
@@ -736,6 +738,28 @@ Image decode_etc1s(std::span<const unsigned char> blocks, std::uint32_t width, s
                 const std::uint32_t n = std::min(4u, width - bx * 4);
                 std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4) * 4, &texels[y * 16],
                             n * 4);
+            }
+        }
+    }
+    return img;
+}
+
+Image decode_bc6h(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
+                  bool is_signed) {
+    Image img = Image::uninitialized(width, height, 4, PixelType::F16);
+    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
+    auto* dst = reinterpret_cast<std::uint16_t*>(img.data());
+    std::array<std::uint16_t, 48> texels{};
+    for (std::uint32_t by = 0; by < bh; ++by) {
+        for (std::uint32_t bx = 0; bx < bw; ++bx) {
+            decode_bc6h_block(blocks.data() + (std::size_t{by} * bw + bx) * 16, is_signed,
+                              texels.data());
+            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
+                for (std::uint32_t x = 0; x < 4 && bx * 4 + x < width; ++x) {
+                    std::uint16_t* t = dst + ((std::size_t{by} * 4 + y) * width + bx * 4 + x) * 4;
+                    std::memcpy(t, &texels[(y * 4 + x) * 3], 6);
+                    t[3] = 0x3C00;  // 1.0
+                }
             }
         }
     }

@@ -5,7 +5,7 @@
 // Supercompression: none, Zstandard and BasisLZ (ETC1S); ZLIB is named and refused.
 // Formats: 8-bit UNORM/sRGB, 16-bit UNORM and half float, 32-bit float with 1 to 4
 // channels (BGR(A) orders too), and BC1-BC5 and BC7, which are decoded on the CPU to
-// 8-bit RGBA.
+// 8-bit RGBA, and BC6H (unsigned and signed), decoded to half-float RGBA.
 // Basis Universal payloads: UASTC (image/uastc.hpp) and ETC1S with BasisLZ
 // (image/etc1s.hpp), recognised from the descriptor and decoded to 8-bit RGBA.
 // Levels, array layers and cube faces are all read; 3D textures are refused.
@@ -25,7 +25,7 @@ bool is_ktx2(std::span<const unsigned char> bytes);
 
 enum class Ktx2Payload : std::uint8_t {
     Texels,  // uncompressed texels of a VkFormat
-    Bc,      // BC1-BC5 and BC7 blocks
+    Bc,      // BC1-BC7 blocks
     Uastc,   // Basis Universal UASTC (vkFormat undefined)
     Etc1s,   // Basis Universal ETC1S with BasisLZ (vkFormat undefined)
 };
@@ -75,6 +75,10 @@ Result<Image> ktx2_image(const Ktx2Texture& texture, std::uint32_t level, std::u
 // blocks that are not valid UASTC and names the first.
 Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t width,
                            std::uint32_t height);
+
+// BC6H blocks of a w x h image to half-float RGBA (alpha 1); `is_signed` for SFLOAT.
+Image decode_bc6h(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
+                  bool is_signed);
 
 // Decoded ETC1S blocks (image/etc1s.hpp; 16 bytes each with `alpha`) of a w x h image
 // to 8-bit RGBA.

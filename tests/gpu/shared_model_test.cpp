@@ -592,5 +592,85 @@ TEST_F(GpuTest, Ktx2BcBlocksAreSampledAsStored) {
     }
 }
 
+// BC6H blocks reach the GPU as they are too: a KTX2 file of random bits under each of the
+// fourteen mode codes in turn (one and two subsets, deltas and whole endpoints), unsigned
+// and signed, rendered unlit into the linear target beside the same texture decoded on
+// the CPU (half floats): llvmpipe's decoder checks texel's, to the filter's rounding. (The
+// renderer clamps negative colour, so signed blocks are compared where they are positive;
+// Bc6h.WholeEndpointsAndReservedModes decodes negative ones.)
+TEST_F(GpuTest, Ktx2Bc6hBlocksAreSampledAsStored) {
+    constexpr std::uint8_t kCodes[14] = {0x00, 0x01, 0x02, 0x06, 0x0A, 0x0E, 0x12,
+                                         0x16, 0x1A, 0x1E, 0x03, 0x07, 0x0B, 0x0F};
+    for (const std::uint32_t vk : {143u, 144u}) {
+        SCOPED_TRACE(vk == 143 ? "BC6H_UFLOAT" : "BC6H_SFLOAT");
+        constexpr std::uint32_t kSide = 32;
+        test_scenes::Spec spec = test_scenes::bc(vk, 133, 16);
+        spec.width = spec.height = kSide;
+        std::vector<test_scenes::Bytes> levels;
+        std::uint32_t seed = 777;
+        for (std::uint32_t side = kSide; side >= 1; side /= 2) {
+            const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
+            test_scenes::Bytes level;
+            for (std::uint32_t b = 0; b < blocks * 16; ++b) {
+                seed = seed * 1664525u + 1013904223u;
+                level.push_back(static_cast<unsigned char>(seed >> 24));
+            }
+            for (std::uint32_t b = 0; b < blocks; ++b) {
+                const std::uint8_t code = kCodes[b % 14];
+                unsigned char& first = level[b * 16];
+                const unsigned mask = code < 2 ? 0x03u : 0x1Fu;  // modes 0 and 1: two bits
+                first = static_cast<unsigned char>((first & ~mask) | code);
+            }
+            levels.push_back(level);
+            spec.level_count = static_cast<std::uint32_t>(levels.size());
+        }
+        const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc6h";
+        fs::create_directories(dir);
+        const std::string stem = vk == 143 ? "ufloat" : "sfloat";
+        const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
+        std::ofstream(dir / (stem + ".ktx2"), std::ios::binary)
+            .write(reinterpret_cast<const char*>(file.data()),
+                   static_cast<std::streamsize>(file.size()));
+        test_scenes::write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
+        auto scene = scene::load_gltf(dir / (stem + ".gltf"));
+        ASSERT_TRUE(scene.ok()) << scene.error().message;
+        ASSERT_EQ(scene->textures.size(), 1u);
+        EXPECT_EQ(scene->textures[0].format, image::TexelFormat::Rgba16Float);
+        scene->camera = front_orthographic(*scene);
+        render::RenderSettings settings = settings_256();
+        settings.ibl.enabled = false;
+        settings.tonemap = render::Tonemap::None;
+        auto blocks = m_renderer->render(*scene, settings);
+        ASSERT_TRUE(blocks.ok()) << blocks.error().message;
+        EXPECT_EQ(
+            blocks->stats.texture_list[0].format,
+            std::string(vk == 143 ? "BC6H_UFLOAT_BLOCK" : "BC6H_SFLOAT_BLOCK") + " (as stored)");
+        scene::Scene decoded = *scene;
+        decoded.textures[0].blocks.clear();
+        auto cpu = m_renderer->render(decoded, settings);
+        ASSERT_TRUE(cpu.ok()) << cpu.error().message;
+        EXPECT_EQ(cpu->stats.texture_list[0].format, "R16G16B16A16_SFLOAT");
+        double worst = 0.0, largest = 0.0;
+        int negative = 0;
+        for (std::uint32_t y = 0; y < 256; ++y) {
+            for (std::uint32_t x = 0; x < 256; ++x) {
+                for (std::uint32_t c = 0; c < 3; ++c) {
+                    const double a = blocks->hdr.get(x, y, c), b = cpu->hdr.get(x, y, c);
+                    ASSERT_TRUE(std::isfinite(a) && std::isfinite(b));
+                    worst = std::max(worst, std::abs(a - b) / std::max(1.0, std::abs(b)));
+                    largest = std::max(largest, std::abs(b));
+                    negative += b < 0.0;
+                }
+            }
+        }
+        std::printf(
+            "%s as stored against its CPU decode: largest relative difference %.5f; "
+            "values up to %.0f, %d negative\n",
+            stem.c_str(), worst, largest, negative);
+        EXPECT_GT(largest, 1000.0);
+        EXPECT_LT(worst, 0.002);
+    }
+}
+
 }  // namespace
 }  // namespace texel::test

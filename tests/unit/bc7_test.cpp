@@ -1,4 +1,4 @@
-// The BC7 encoder (image/bc7.hpp, mode 6) through texel's BC7 decoder, whose own check is
+// The BC7 encoder (image/bc7.hpp, modes 6, 5 and 1) through texel's BC7 decoder, whose own check is
 // llvmpipe's decoder (GpuTest.Ktx2BcBlocksAreSampledAsStored): error bounds on solid,
 // smooth and noisy blocks, the anchor rule, the reserved mode, and the same bytes however
 // many threads encode an image.
@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 
+#include "image/bc6h.hpp"
 #include "image/bc7.hpp"
 
 namespace texel::image {
@@ -19,6 +20,7 @@ namespace {
 struct RoundTrip {
     int worst = 0;
     double psnr = 0.0;
+    std::array<int, 8> modes{};  // blocks per mode
 };
 
 RoundTrip round_trip(const std::vector<std::uint8_t>& rgba, std::uint32_t w, std::uint32_t h) {
@@ -30,7 +32,12 @@ RoundTrip round_trip(const std::vector<std::uint8_t>& rgba, std::uint32_t w, std
     for (std::uint32_t by = 0; by < (h + 3) / 4; ++by) {
         for (std::uint32_t bx = 0; bx < (w + 3) / 4; ++bx) {
             const unsigned char* b = blocks.data() + (std::size_t{by} * ((w + 3) / 4) + bx) * 16;
-            EXPECT_EQ(b[0] & 0x7F, 0x40) << "mode 6";
+            int mode = 0;
+            while (mode < 8 && ((b[0] >> mode) & 1) == 0) {
+                ++mode;
+            }
+            EXPECT_LT(mode, 8);
+            ++r.modes[static_cast<std::size_t>(mode & 7)];
             decode_bc7_block(b, texels.data());
             for (std::uint32_t y = 0; y < 4 && by * 4 + y < h; ++y) {
                 for (std::uint32_t x = 0; x < 4 && bx * 4 + x < w; ++x) {
@@ -74,7 +81,8 @@ TEST(Bc7, SolidSmoothAndNoisyImagesStayWithinTheirBounds) {
     // holds), a ramp over the plane (R with x, G with y: a line per block only
     // approximates it), and noise.
     constexpr std::uint32_t kW = 37, kH = 21;
-    std::vector<std::uint8_t> line(kW * kH * 4), ramp(kW * kH * 4), noisy(kW * kH * 4);
+    std::vector<std::uint8_t> line(kW * kH * 4), ramp(kW * kH * 4), noisy(kW * kH * 4),
+        edges(kW * kH * 4);
     for (std::uint32_t y = 0; y < kH; ++y) {
         for (std::uint32_t x = 0; x < kW; ++x) {
             const std::size_t i = (std::size_t{y} * kW + x) * 4;
@@ -89,22 +97,36 @@ TEST(Bc7, SolidSmoothAndNoisyImagesStayWithinTheirBounds) {
                 line[i + c] =
                     static_cast<std::uint8_t>(std::lround(from[c] + t * (to[c] - from[c])));
             }
+            // Opaque, two regions split by a diagonal edge, each a ramp of its own colour.
+            const bool left = 2 * x + y < 40;
+            edges[i] = static_cast<std::uint8_t>(left ? 40 + 5 * (x % 8) : 200);
+            edges[i + 1] = static_cast<std::uint8_t>(left ? 30 : 60 + 20 * (y % 8));
+            edges[i + 2] = static_cast<std::uint8_t>(left ? 90 : 10);
+            edges[i + 3] = 255;
         }
     }
     const RoundTrip straight = round_trip(line, kW, kH);
     const RoundTrip plane = round_trip(ramp, kW, kH);
     const RoundTrip noise = round_trip(noisy, kW, kH);
+    const RoundTrip edge = round_trip(edges, kW, kH);
     std::printf(
-        "BC7 mode 6: two-colour ramp max %d, PSNR %.1f dB; planar ramp max %d, PSNR "
-        "%.1f dB; white noise max %d, PSNR %.1f dB\n",
-        straight.worst, straight.psnr, plane.worst, plane.psnr, noise.worst, noise.psnr);
+        "BC7: two-colour ramp max %d, PSNR %.1f dB; planar ramp max %d, PSNR %.1f dB; "
+        "white noise max %d, PSNR %.1f dB; opaque edges max %d, PSNR %.1f dB\n",
+        straight.worst, straight.psnr, plane.worst, plane.psnr, noise.worst, noise.psnr, edge.worst,
+        edge.psnr);
+    for (const RoundTrip* r : {&straight, &plane, &noise, &edge}) {
+        std::printf("  blocks by mode 1/5/6: %d %d %d\n", r->modes[1], r->modes[5], r->modes[6]);
+    }
     EXPECT_LE(straight.worst, 3);
     EXPECT_GT(straight.psnr, 45.0);
-    EXPECT_LE(plane.worst, 14);
-    EXPECT_GT(plane.psnr, 33.0);
+    EXPECT_LE(plane.worst, 10);
+    EXPECT_GT(plane.psnr, 38.0);
+    EXPECT_GT(plane.modes[5], 0) << "a channel of its own";
+    EXPECT_GT(edge.psnr, 45.0);
+    EXPECT_GT(edge.modes[1], 0) << "two subsets";
     // Independent noise in four channels is BC7's worst case (one line through 16 random
-    // points in RGBA), and beyond mode 6 alone; still above a flat block's 11 dB.
-    EXPECT_GT(noise.psnr, 12.5);
+    // points in RGBA); still above a flat block's 11 dB.
+    EXPECT_GT(noise.psnr, 14.5);
 }
 
 TEST(Bc7, ThreadsDoNotChangeTheBytesAndReservedBlocksAreBlack) {
@@ -133,6 +155,45 @@ TEST(Bc7, ThreadsDoNotChangeTheBytesAndReservedBlocksAreBlack) {
     decode_bc7_block(reserved, texels.data());
     for (std::uint8_t v : texels) {
         EXPECT_EQ(v, 0);
+    }
+}
+
+}  // namespace
+}  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// BC6H's own cases (the decoder's check against llvmpipe is
+// GpuTest.Ktx2Bc6hBlocksAreSampledAsStored): a mode-10 block of whole 10-bit endpoints,
+// every index 0, gives the first endpoint unquantized (1023 to 65504, 0 to 0, 512 to
+// 32800 * 31 / 64 = half 0x3E0F) and as signed values; reserved codes give zeros.
+TEST(Bc6h, WholeEndpointsAndReservedModes) {
+    unsigned char block[16] = {};
+    std::uint64_t lo = 0x03;  // mode 10
+    lo |= std::uint64_t{1023} << 5;
+    lo |= std::uint64_t{512} << 25;
+    std::memcpy(block, &lo, 8);
+    std::array<std::uint16_t, 48> rgb{};
+    decode_bc6h_block(block, false, rgb.data());
+    for (int t = 0; t < 16; ++t) {
+        EXPECT_EQ(rgb[t * 3 + 0], 0x7BFF);
+        EXPECT_EQ(rgb[t * 3 + 1], 0);
+        EXPECT_EQ(rgb[t * 3 + 2], 0x3E0F);
+    }
+    // Signed, the same bits: 1023 is -1, unquantized to -((1 << 15) + 0x4000 >> 9) = -96 and
+    // scaled by 31/32 to -93; 512 is -512, the most negative, to -0x7FFF and -65504.
+    decode_bc6h_block(block, true, rgb.data());
+    EXPECT_EQ(rgb[0], 0x8000 | 93);
+    EXPECT_EQ(rgb[1], 0);
+    EXPECT_EQ(rgb[2], 0xFBFF);
+    for (const unsigned char code : {0x13, 0x17, 0x1B, 0x1F}) {
+        block[0] = static_cast<unsigned char>((block[0] & ~0x1F) | code);
+        rgb.fill(7);
+        decode_bc6h_block(block, false, rgb.data());
+        for (std::uint16_t v : rgb) {
+            EXPECT_EQ(v, 0);
+        }
     }
 }
 

@@ -310,7 +310,7 @@ TEST(Ktx2, BadFilesAreNamedByField) {
     EXPECT_NE(error_of(with(40, 9)).find("levelCount"), std::string::npos);
     EXPECT_NE(error_of(with(44, 3)).find("ZLIB"), std::string::npos);
     EXPECT_NE(error_of(with(16, 2)).find("typeSize"), std::string::npos);
-    EXPECT_NE(error_of(with(12, 143)).find("BC6H_UFLOAT_BLOCK (143) is not a format"),
+    EXPECT_NE(error_of(with(12, 140)).find("BC4_SNORM_BLOCK (140) is not a format"),
               std::string::npos);
     EXPECT_NE(error_of(with(12, 146)).find("DFD colorModel: 1 does not describe BC7_SRGB_BLOCK"),
               std::string::npos);
