@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -541,6 +542,56 @@ TEST(Ktx2, CubeMapsAreEnvironments) {
     for (std::uint32_t f = 0; f < 6; ++f) {
         EXPECT_EQ(env->faces[f], want->faces[f]) << "face " << f;
     }
+}
+
+}  // namespace
+}  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// A BC6H cube map (the usual compressed HDR environment) is an environment too: its six
+// faces decoded to half floats, the values beyond 1 kept. Each face is one mode-10 block
+// of whole end points, red only: texel 0 the first end point, 100 (f + 1) of 10 bits
+// (unquantized to ((v << 16) + 0x8000) >> 10, scaled by 31/64 to a half float's bits), the
+// others the second, 1023 (65504).
+TEST(Ktx2, Bc6hCubeMapsAreEnvironments) {
+    Spec s = bc(143, 133, 16);
+    s.width = s.height = 4;
+    s.faces = 6;
+    Bytes level;
+    for (std::uint64_t f = 0; f < 6; ++f) {
+        std::uint64_t lo = 0x03;                    // mode 10
+        lo |= (std::uint64_t{100} * (f + 1)) << 5;  // R of the first end point
+        lo |= std::uint64_t{1023} << 35;            // R of the second
+        const std::uint64_t hi =
+            ~std::uint64_t{0xE};  // indices: texel 0's (bits 1-3) 0, the rest 15
+        const auto* l = reinterpret_cast<const unsigned char*>(&lo);
+        const auto* h = reinterpret_cast<const unsigned char*>(&hi);
+        level.insert(level.end(), l, l + 8);
+        level.insert(level.end(), h, h + 8);
+    }
+    const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2";
+    fs::create_directories(dir);
+    const Bytes file = write_ktx2(s, {level});
+    std::ofstream(dir / "bc6h_cube.ktx2", std::ios::binary)
+        .write(reinterpret_cast<const char*>(file.data()),
+               static_cast<std::streamsize>(file.size()));
+    auto env = load_environment((dir / "bc6h_cube.ktx2").string(), 16384);
+    ASSERT_TRUE(env.ok()) << env.error().message;
+    EXPECT_EQ(env->layout, EnvironmentLayout::Faces);
+    float brightest = 0.0f;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        const std::uint32_t bits = ((((100 * (f + 1)) << 16) + 0x8000) >> 10) * 31 >> 6;
+        const float want = std::ldexp(1.0f + static_cast<float>(bits & 1023) / 1024.0f,
+                                      static_cast<int>(bits >> 10) - 15);
+        EXPECT_FLOAT_EQ(env->faces[f].get(0, 0, 0), want) << "face " << f;
+        EXPECT_EQ(env->faces[f].get(0, 0, 1), 0.0f);
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            brightest = std::max(brightest, env->faces[f].get(i % 4, i / 4, 0));
+        }
+    }
+    EXPECT_GT(brightest, 1000.0f);  // HDR kept
 }
 
 }  // namespace
