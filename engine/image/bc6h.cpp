@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "image/bc7.hpp"
+#include "image/block_bits.hpp"
 
 namespace texel::image {
 namespace {
@@ -157,22 +158,6 @@ constexpr std::uint8_t kWeights3[8] = {0, 9, 18, 27, 37, 46, 55, 64};
 constexpr std::uint8_t kWeights4[16] = {0,  4,  9,  13, 17, 21, 26, 30,
                                         34, 38, 43, 47, 51, 55, 60, 64};
 
-class Bits {
-public:
-    explicit Bits(const unsigned char* b) { std::memcpy(m_b, b, 16); }
-    std::uint32_t get(std::uint32_t n) {
-        std::uint32_t v = 0;
-        for (std::uint32_t i = 0; i < n; ++i, ++m_at) {
-            v |= ((m_b[m_at / 8] >> (m_at % 8)) & 1u) << i;
-        }
-        return v;
-    }
-
-private:
-    unsigned char m_b[16];
-    std::uint32_t m_at = 0;
-};
-
 int sign_extend(int v, int bits) {
     const int sign = 1 << (bits - 1);
     v &= (1 << bits) - 1;
@@ -218,7 +203,7 @@ void decode_bc6h_block(const unsigned char* block, bool is_signed, std::uint16_t
         return;
     }
     const Mode& m = kModes[mode];
-    Bits in(block);
+    BlockBitReader in(block);
     in.get(mode < 2 ? 2 : 5);
     std::array<std::array<int, 4>, 3> e{};  // [channel][endpoint]
     std::uint32_t partition = 0;

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <thread>
 
+#include "image/block_bits.hpp"
+
 namespace texel::image {
 namespace {
 
@@ -69,38 +71,6 @@ constexpr Mode kModes[8] = {
     {1, 0, 0, 0, 7, 7, 1, 0, 4, 0}, {2, 6, 0, 0, 5, 5, 1, 0, 2, 0},
 };
 
-// The block's bits, least significant first.
-class Bits {
-public:
-    explicit Bits(const unsigned char* b) { std::memcpy(m_b, b, 16); }
-    std::uint32_t get(std::uint32_t n) {
-        std::uint32_t v = 0;
-        for (std::uint32_t i = 0; i < n; ++i, ++m_at) {
-            v |= ((m_b[m_at / 8] >> (m_at % 8)) & 1u) << i;
-        }
-        return v;
-    }
-
-private:
-    unsigned char m_b[16];
-    std::uint32_t m_at = 0;
-};
-
-class BitWriter {
-public:
-    explicit BitWriter(unsigned char* b) : m_b(b) { std::memset(b, 0, 16); }
-    void put(std::uint32_t v, std::uint32_t n) {
-        for (std::uint32_t i = 0; i < n; ++i, ++m_at) {
-            m_b[m_at / 8] =
-                static_cast<unsigned char>(m_b[m_at / 8] | (((v >> i) & 1u) << (m_at % 8)));
-        }
-    }
-
-private:
-    unsigned char* m_b;
-    std::uint32_t m_at = 0;
-};
-
 int interpolate(int e0, int e1, std::uint32_t w) {
     return ((64 - static_cast<int>(w)) * e0 + static_cast<int>(w) * e1 + 32) >> 6;
 }
@@ -124,7 +94,7 @@ void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
         return;
     }
     const Mode& m = kModes[mode];
-    Bits in(block);
+    BlockBitReader in(block);
     in.get(mode + 1);
     const std::uint32_t partition = in.get(m.partition_bits);
     const std::uint32_t rotation = in.get(m.rotation_bits);
@@ -486,7 +456,7 @@ constexpr Storage kMode5Colour{7, 0, PBits::None};
 void pack_mode6(const std::array<std::array<float, 4>, 16>& px, unsigned char* block) {
     LineFit f = fit_line(px, 0xFFFF, 4, kWeights4, 16, kMode6);
     fix_anchor(f, 0xFFFF, 0, 16);
-    BitWriter out(block);
+    BlockBitWriter out(block);
     out.put(1u << 6, 7);
     for (int c = 0; c < 4; ++c) {
         out.put(static_cast<std::uint32_t>(f.e[0].code[c]), 7);
@@ -515,7 +485,7 @@ void pack_mode5(std::array<std::array<float, 4>, 16> px, int rotation, unsigned 
     }
     LineFit alpha = fit_line(alone, 0xFFFF, 1, kWeights2, 4, Storage{8, 0, PBits::None});
     fix_anchor(alpha, 0xFFFF, 0, 4);
-    BitWriter out(block);
+    BlockBitWriter out(block);
     out.put(1u << 5, 6);
     out.put(static_cast<std::uint32_t>(rotation), 2);
     for (int c = 0; c < 3; ++c) {
@@ -645,7 +615,7 @@ void pack_mode1(const std::array<std::array<float, 4>, 16>& px, std::uint32_t pa
         f[s] = fit_line(px, mask[s], 3, kWeights3, 8, kMode1);
         fix_anchor(f[s], mask[s], s == 0 ? 0 : kAnchor2[partition], 8);
     }
-    BitWriter out(block);
+    BlockBitWriter out(block);
     out.put(1u << 1, 2);
     out.put(partition, 6);
     for (int c = 0; c < 3; ++c) {

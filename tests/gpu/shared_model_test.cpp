@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 
 #include "gpu/gpu_fixture.hpp"
@@ -511,6 +512,41 @@ TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
     EXPECT_GT(sum.y, sum.z);
 }
 
+// `levels` (a KTX2 file of `spec`) on an unlit quad, written under `dir` as
+// `stem`.ktx2 and `stem`.gltf, and loaded.
+Result<scene::Scene> load_ktx2_quad(const fs::path& dir, const std::string& stem,
+                                    const test_scenes::Spec& spec,
+                                    const std::vector<test_scenes::Bytes>& levels) {
+    fs::create_directories(dir);
+    const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
+    std::ofstream(dir / (stem + ".ktx2"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(file.data()),
+               static_cast<std::streamsize>(file.size()));
+    test_scenes::write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
+    return scene::load_gltf(dir / (stem + ".gltf"));
+}
+
+// Every level of a `side` x `side` chain of random `block_bytes`-byte blocks, each block's
+// first byte passed through `mode` (block index, byte) to pick its mode code.
+std::vector<test_scenes::Bytes> random_block_levels(
+    std::uint32_t side, std::uint32_t block_bytes, std::uint32_t seed,
+    const std::function<unsigned char(std::uint32_t, unsigned char)>& mode) {
+    std::vector<test_scenes::Bytes> levels;
+    for (; side >= 1; side /= 2) {
+        const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
+        test_scenes::Bytes level;
+        for (std::uint32_t b = 0; b < blocks * block_bytes; ++b) {
+            seed = seed * 1664525u + 1013904223u;
+            level.push_back(static_cast<unsigned char>(seed >> 24));
+        }
+        for (std::uint32_t b = 0; b < blocks; ++b) {
+            level[b * block_bytes] = mode(b, level[b * block_bytes]);
+        }
+        levels.push_back(level);
+    }
+    return levels;
+}
+
 // A KTX2 file's BC1 and BC7 blocks reach the GPU as they are (lavapipe samples BC
 // formats): an eighth (BC1) or a quarter (BC7) of RGBA8's memory, and the picture of the
 // same texture decoded on the CPU. The BC7 blocks are random bits under each of the eight
@@ -533,34 +569,17 @@ TEST_F(GpuTest, Ktx2BcBlocksAreSampledAsStored) {
         test_scenes::Spec spec = test_scenes::bc(c.vk, c.model, c.block_bytes);
         spec.width = spec.height = kSide;
         spec.transfer = 2;
-        std::vector<test_scenes::Bytes> levels;
-        std::uint32_t seed = 12345;
-        for (std::uint32_t side = kSide; side >= 1; side /= 2) {
-            const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
-            test_scenes::Bytes level;
-            for (std::uint32_t b = 0; b < blocks * c.block_bytes; ++b) {
-                seed = seed * 1664525u + 1013904223u;
-                level.push_back(static_cast<unsigned char>(seed >> 24));
-            }
-            if (c.vk == 146) {  // BC7: mode m is the lowest set bit of the first byte
-                for (std::uint32_t b = 0; b < blocks; ++b) {
-                    const std::uint32_t m = b % 8;
-                    unsigned char& first = level[b * 16];
-                    first = static_cast<unsigned char>((first & ~((2u << m) - 1)) | (1u << m));
-                }
-            }
-            levels.push_back(level);
-            spec.level_count = static_cast<std::uint32_t>(levels.size());
-        }
-        const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc";
-        fs::create_directories(dir);
-        const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
-        const std::string stem = c.name;
-        std::ofstream(dir / (stem + ".ktx2"), std::ios::binary)
-            .write(reinterpret_cast<const char*>(file.data()),
-                   static_cast<std::streamsize>(file.size()));
-        test_scenes::write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
-        auto scene = scene::load_gltf(dir / (stem + ".gltf"));
+        // BC7: mode m is the lowest set bit of the first byte.
+        const std::vector<test_scenes::Bytes> levels = random_block_levels(
+            kSide, c.block_bytes, 12345, [&](std::uint32_t b, unsigned char first) {
+                const std::uint32_t m = b % 8;
+                return c.vk == 146
+                           ? static_cast<unsigned char>((first & ~((2u << m) - 1)) | (1u << m))
+                           : first;
+            });
+        spec.level_count = static_cast<std::uint32_t>(levels.size());
+        auto scene =
+            load_ktx2_quad(fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc", c.name, spec, levels);
         ASSERT_TRUE(scene.ok()) << scene.error().message;
         ASSERT_EQ(scene->textures.size(), 1u);
         EXPECT_EQ(scene->textures[0].blocks.size(), 7u);
@@ -606,33 +625,16 @@ TEST_F(GpuTest, Ktx2Bc6hBlocksAreSampledAsStored) {
         constexpr std::uint32_t kSide = 32;
         test_scenes::Spec spec = test_scenes::bc(vk, 133, 16);
         spec.width = spec.height = kSide;
-        std::vector<test_scenes::Bytes> levels;
-        std::uint32_t seed = 777;
-        for (std::uint32_t side = kSide; side >= 1; side /= 2) {
-            const std::uint32_t blocks = ((side + 3) / 4) * ((side + 3) / 4);
-            test_scenes::Bytes level;
-            for (std::uint32_t b = 0; b < blocks * 16; ++b) {
-                seed = seed * 1664525u + 1013904223u;
-                level.push_back(static_cast<unsigned char>(seed >> 24));
-            }
-            for (std::uint32_t b = 0; b < blocks; ++b) {
+        const std::vector<test_scenes::Bytes> levels =
+            random_block_levels(kSide, 16, 777, [&](std::uint32_t b, unsigned char first) {
                 const std::uint8_t code = kCodes[b % 14];
-                unsigned char& first = level[b * 16];
                 const unsigned mask = code < 2 ? 0x03u : 0x1Fu;  // modes 0 and 1: two bits
-                first = static_cast<unsigned char>((first & ~mask) | code);
-            }
-            levels.push_back(level);
-            spec.level_count = static_cast<std::uint32_t>(levels.size());
-        }
-        const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc6h";
-        fs::create_directories(dir);
+                return static_cast<unsigned char>((first & ~mask) | code);
+            });
+        spec.level_count = static_cast<std::uint32_t>(levels.size());
+        auto scene = load_ktx2_quad(fs::path(TEXEL_TEST_OUTPUT_DIR) / "ktx2_bc6h",
+                                    vk == 143 ? "ufloat" : "sfloat", spec, levels);
         const std::string stem = vk == 143 ? "ufloat" : "sfloat";
-        const test_scenes::Bytes file = test_scenes::write_ktx2(spec, levels);
-        std::ofstream(dir / (stem + ".ktx2"), std::ios::binary)
-            .write(reinterpret_cast<const char*>(file.data()),
-                   static_cast<std::streamsize>(file.size()));
-        test_scenes::write_unlit_quad(dir / (stem + ".gltf"), stem + ".ktx2");
-        auto scene = scene::load_gltf(dir / (stem + ".gltf"));
         ASSERT_TRUE(scene.ok()) << scene.error().message;
         ASSERT_EQ(scene->textures.size(), 1u);
         EXPECT_EQ(scene->textures[0].format, image::TexelFormat::Rgba16Float);
