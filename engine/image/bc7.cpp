@@ -83,6 +83,9 @@ std::uint32_t bc7_partition2(std::uint32_t index) {
 std::uint32_t bc7_anchor2(std::uint32_t index) {
     return kAnchor2[index & 63];
 }
+std::uint32_t bc7_partition3(std::uint32_t index) {
+    return kPartitions3[index & 63];
+}
 
 void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
     std::uint32_t mode = 0;
@@ -448,24 +451,72 @@ std::uint32_t squared_error(const unsigned char* block, const std::uint8_t* rgba
     return err;
 }
 
-constexpr Storage kMode6{7, 7, PBits::Unique};
-constexpr Storage kMode1{6, 0, PBits::Shared};
 constexpr Storage kMode5Colour{7, 0, PBits::None};
 
-// Mode 6: RGBA, one subset, 16 levels.
-void pack_mode6(const std::array<std::array<float, 4>, 16>& px, unsigned char* block) {
-    LineFit f = fit_line(px, 0xFFFF, 4, kWeights4, 16, kMode6);
-    fix_anchor(f, 0xFFFF, 0, 16);
-    BlockBitWriter out(block);
-    out.put(1u << 6, 7);
-    for (int c = 0; c < 4; ++c) {
-        out.put(static_cast<std::uint32_t>(f.e[0].code[c]), 7);
-        out.put(static_cast<std::uint32_t>(f.e[1].code[c]), 7);
+// The texels of subset `s` of a mode's pattern `partition`, as a mask.
+std::uint32_t subset_mask(std::uint32_t subsets, std::uint32_t partition, std::uint32_t s) {
+    std::uint32_t mask = 0;
+    for (std::uint32_t t = 0; t < 16; ++t) {
+        const std::uint32_t pattern = subsets == 2   ? kPartitions2[partition]
+                                      : subsets == 3 ? kPartitions3[partition]
+                                                     : 0u;
+        mask |= (((pattern >> (2 * t)) & 3u) == s ? 1u : 0u) << t;
     }
-    out.put(static_cast<std::uint32_t>(f.e[0].p), 1);
-    out.put(static_cast<std::uint32_t>(f.e[1].p), 1);
+    return mask;
+}
+
+// Modes 0-3, 6 and 7 (one line per subset, one set of indices): each subset fitted, the
+// block written as the mode lays it out.
+void pack_subsets(const std::array<std::array<float, 4>, 16>& px, int mode, std::uint32_t partition,
+                  unsigned char* block) {
+    const Mode& m = kModes[mode];
+    const Storage storage{m.colour_bits, m.alpha_bits,
+                          m.endpoint_pbits ? PBits::Unique
+                          : m.shared_pbits ? PBits::Shared
+                                           : PBits::None};
+    const int channels = m.alpha_bits ? 4 : 3;
+    const int levels = 1 << m.index_bits;
+    std::array<LineFit, 3> fit;
+    std::array<std::uint32_t, 3> mask{};
+    std::array<int, 3> anchor{0, 0, 0};
+    if (m.subsets == 2) {
+        anchor[1] = kAnchor2[partition];
+    } else if (m.subsets == 3) {
+        anchor[1] = kAnchor3a[partition];
+        anchor[2] = kAnchor3b[partition];
+    }
+    for (std::uint32_t s = 0; s < m.subsets; ++s) {
+        mask[s] = subset_mask(m.subsets, partition, s);
+        fit[s] = fit_line(px, mask[s], channels, weights(m.index_bits), levels, storage);
+        fix_anchor(fit[s], mask[s], anchor[s], levels);
+    }
+    BlockBitWriter out(block);
+    out.put(1u << mode, static_cast<std::uint32_t>(mode) + 1);
+    out.put(partition, m.partition_bits);
+    for (int c = 0; c < channels; ++c) {
+        for (std::uint32_t s = 0; s < m.subsets; ++s) {
+            for (const Endpoint& e : fit[s].e) {
+                out.put(static_cast<std::uint32_t>(e.code[c]),
+                        c < 3 ? m.colour_bits : m.alpha_bits);
+            }
+        }
+    }
+    for (std::uint32_t s = 0; s < m.subsets; ++s) {
+        if (m.endpoint_pbits) {
+            out.put(static_cast<std::uint32_t>(fit[s].e[0].p), 1);
+            out.put(static_cast<std::uint32_t>(fit[s].e[1].p), 1);
+        } else if (m.shared_pbits) {
+            out.put(static_cast<std::uint32_t>(fit[s].e[0].p), 1);
+        }
+    }
     for (int t = 0; t < 16; ++t) {
-        out.put(f.index[t], t == 0 ? 3 : 4);
+        std::uint32_t s = 0;
+        while (((mask[s] >> t) & 1u) == 0) {
+            ++s;
+        }
+        const bool is_anchor = t == anchor[0] || (m.subsets > 1 && t == anchor[1]) ||
+                               (m.subsets > 2 && t == anchor[2]);
+        out.put(fit[s].index[t], m.index_bits - (is_anchor ? 1u : 0u));
     }
 }
 
@@ -603,39 +654,33 @@ std::uint32_t best_partition(const std::array<std::array<float, 4>, 16>& px) {
     return best;
 }
 
-// Mode 1: RGB, two subsets of pattern `partition`, 8 levels.
-void pack_mode1(const std::array<std::array<float, 4>, 16>& px, std::uint32_t partition,
-                unsigned char* block) {
-    std::array<LineFit, 2> f;
-    std::array<std::uint32_t, 2> mask{};
-    for (int t = 0; t < 16; ++t) {
-        mask[(kPartitions2[partition] >> (2 * t)) & 1u] |= 1u << t;
-    }
-    for (int s = 0; s < 2; ++s) {
-        f[s] = fit_line(px, mask[s], 3, kWeights3, 8, kMode1);
-        fix_anchor(f[s], mask[s], s == 0 ? 0 : kAnchor2[partition], 8);
-    }
-    BlockBitWriter out(block);
-    out.put(1u << 1, 2);
-    out.put(partition, 6);
-    for (int c = 0; c < 3; ++c) {
-        for (int s = 0; s < 2; ++s) {
-            out.put(static_cast<std::uint32_t>(f[s].e[0].code[c]), 6);
-            out.put(static_cast<std::uint32_t>(f[s].e[1].code[c]), 6);
+// The pattern of `subsets` (2 or 3) that groups the texels as `subset` does (its labels
+// in any order), or -1.
+int matching_partition(std::uint32_t subsets, std::uint32_t subset, std::uint32_t patterns) {
+    for (std::uint32_t p = 0; p < patterns; ++p) {
+        std::array<int, 4> label{-1, -1, -1, -1};  // theirs to ours
+        std::array<int, 4> used{-1, -1, -1, -1};
+        bool same = true;
+        for (int t = 0; t < 16 && same; ++t) {
+            const std::uint32_t pattern = subsets == 2 ? kPartitions2[p] : kPartitions3[p];
+            const int ours = static_cast<int>((pattern >> (2 * t)) & 3u);
+            const int theirs = static_cast<int>((subset >> (2 * t)) & 3u);
+            if (label[theirs] < 0 && used[ours] < 0) {
+                label[theirs] = ours;
+                used[ours] = theirs;
+            }
+            same = label[theirs] == ours;
+        }
+        if (same) {
+            return static_cast<int>(p);
         }
     }
-    out.put(static_cast<std::uint32_t>(f[0].e[0].p), 1);
-    out.put(static_cast<std::uint32_t>(f[1].e[0].p), 1);
-    for (int t = 0; t < 16; ++t) {
-        const int s = static_cast<int>((kPartitions2[partition] >> (2 * t)) & 1u);
-        const bool anchor = t == 0 || t == kAnchor2[partition];
-        out.put(f[s].index[t], anchor ? 2 : 3);
-    }
+    return -1;
 }
 
 }  // namespace
 
-void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block) {
+void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block, const Bc7Hint* hint) {
     std::array<std::array<float, 4>, 16> px{};
     bool opaque = true;
     for (int t = 0; t < 16; ++t) {
@@ -644,15 +689,9 @@ void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block) {
         }
         opaque = opaque && rgba[t * 4 + 3] == 255;
     }
-    pack_mode6(px, block);
+    pack_subsets(px, 6, 0, block);
     std::array<std::uint32_t, 4> channel_err{};
     std::uint32_t err = squared_error(block, rgba, &channel_err);
-    // Blocks mode 6 fits badly (above 2 steps per channel, RMS) also try two subsets
-    // (opaque blocks) and mode 5 with the channel mode 6 fitted worst indexed apart; the
-    // least error is kept.
-    if (err <= 16 * 4 * 4) {
-        return;
-    }
     unsigned char candidate[16];
     auto consider = [&]() {
         const std::uint32_t e = squared_error(candidate, rgba, nullptr);
@@ -661,8 +700,36 @@ void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block) {
             std::memcpy(block, candidate, 16);
         }
     };
+    // The source's own structure first: its subsets as a BC7 pattern (modes 1 and 7 for
+    // two, 2 and 0 for three, opaque), its separate channel as mode 5's rotation.
+    if (hint != nullptr && err != 0) {
+        if (hint->subsets == 2) {
+            if (const int p = matching_partition(2, hint->pattern, 64); p >= 0) {
+                pack_subsets(px, opaque ? 1 : 7, static_cast<std::uint32_t>(p), candidate);
+                consider();
+            }
+        } else if (hint->subsets == 3 && opaque) {
+            if (const int p = matching_partition(3, hint->pattern, 64); p >= 0) {
+                pack_subsets(px, 2, static_cast<std::uint32_t>(p), candidate);
+                consider();
+                if (p < 16) {
+                    pack_subsets(px, 0, static_cast<std::uint32_t>(p), candidate);
+                    consider();
+                }
+            }
+        }
+        if (hint->separate >= 0) {
+            pack_mode5(px, hint->separate == 3 ? 0 : hint->separate + 1, candidate);
+            consider();
+        }
+    }
+    // Blocks fitted worse than 2 steps per channel (RMS) also try two subsets (opaque
+    // blocks) and mode 5 with the channel mode 6 fitted worst indexed apart.
+    if (err <= 16 * 4 * 4) {
+        return;
+    }
     if (opaque) {
-        pack_mode1(px, best_partition(px), candidate);
+        pack_subsets(px, 1, best_partition(px), candidate);
         consider();
     }
     const auto worst =
@@ -672,7 +739,7 @@ void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block) {
 }
 
 std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t width,
-                                      std::uint32_t height) {
+                                      std::uint32_t height, std::span<const Bc7Hint> hints) {
     const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
     std::vector<unsigned char> out(std::size_t{bw} * bh * 16);
     // Rows of blocks, shared among the cores (each block alone: the same bytes however split).
@@ -688,7 +755,9 @@ std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t wi
                                     rgba + (std::size_t{sy} * width + sx) * 4, 4);
                     }
                 }
-                encode_bc7_block(texels.data(), out.data() + (std::size_t{by} * bw + bx) * 16);
+                const std::size_t b = std::size_t{by} * bw + bx;
+                encode_bc7_block(texels.data(), out.data() + b * 16,
+                                 hints.empty() ? nullptr : &hints[b]);
             }
         }
     };

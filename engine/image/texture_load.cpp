@@ -9,6 +9,7 @@
 #include "image/image_io.hpp"
 #include "image/ktx2.hpp"
 #include "image/pyramid.hpp"
+#include "image/uastc.hpp"
 
 namespace texel::image {
 
@@ -246,6 +247,25 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
     }
     out.basis = (info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s) &&
                 (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
+    if (out.basis && info.payload == Ktx2Payload::Uastc) {
+        for (std::uint32_t level = 0; level < info.levels; ++level) {
+            const std::size_t one = file->levels[level].size() / (info.layers * info.faces);
+            const auto* at =
+                file->levels[level].data() + (std::size_t{layer} * info.faces + face) * one;
+            std::vector<Bc7Hint>& hints = out.bc7_hints.emplace_back(one / 16);
+            for (std::size_t b = 0; b < one / 16; ++b) {
+                UastcLayout layout;
+                if (uastc_block_layout(std::span<const unsigned char, 16>(at + b * 16, 16),
+                                       layout)) {
+                    hints[b].subsets = static_cast<std::uint8_t>(layout.subsets);
+                    hints[b].separate = static_cast<std::int8_t>(layout.second_plane);
+                    for (std::uint32_t t = 0; t < 16; ++t) {
+                        hints[b].pattern |= std::uint32_t{layout.subset[t]} << (2 * t);
+                    }
+                }
+            }
+        }
+    }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "image/bc7.hpp"
 #include "image/image.hpp"
 
 namespace texel::image {
@@ -74,8 +75,10 @@ struct PreparedLevels {
     std::uint32_t block_format = 0;
     std::string block_format_name;
     // Basis Universal (UASTC, ETC1S) as 8-bit RGBA: the renderer may transcode the levels
-    // to BC7 where the device samples it (scene::Texture::transcode_bc7).
+    // to BC7 where the device samples it (scene::Texture::transcode_bc7), UASTC levels
+    // with each block's structure as a hint (one per block, level 0 first).
     bool basis = false;
+    std::vector<std::vector<Bc7Hint>> bc7_hints;
 };
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,

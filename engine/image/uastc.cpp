@@ -223,8 +223,69 @@ int uastc_block_mode(std::span<const unsigned char, 16> block) {
     return mode < kModes ? mode : -1;
 }
 
-bool decode_uastc_block(std::span<const unsigned char, 16> block, std::uint8_t* rgba) {
+namespace {
+
+// The block's mode, subsets, pattern and second-plane component, read up to the end
+// points; false for a mode or pattern that does not exist.
+bool read_layout(std::span<const unsigned char, 16> block, BitReader& bits, UastcLayout& out,
+                 const std::uint8_t*& pattern) {
     const Tables& t = tables();
+    const int mode = uastc_block_mode(block);
+    if (mode < 0) {
+        return false;
+    }
+    out.mode = mode;
+    bits.at = kModeCodes[static_cast<std::size_t>(mode)][1];
+    if (mode == kSolidMode) {
+        out.subsets = 1;
+        out.subset.fill(0);
+        out.second_plane = -1;
+        return true;
+    }
+    bits.at += kHintBits[mode];
+    const int subsets = kSubsets[mode];
+    pattern = nullptr;
+    if (subsets > 1) {
+        const int index = static_cast<int>(bits.read(mode == 3 ? 4 : 5));
+        if (mode == 3) {
+            if (index >= 11) {
+                return false;
+            }
+            pattern = t.patterns3[static_cast<std::size_t>(index)].data();
+        } else if (mode == 7) {
+            if (index >= 19) {
+                return false;
+            }
+            pattern = t.patterns7[static_cast<std::size_t>(index)].data();
+        } else {
+            if (index >= 30) {
+                return false;
+            }
+            pattern = t.patterns2[static_cast<std::size_t>(index)].data();
+        }
+    }
+    out.second_plane = -1;  // the component read by the second plane
+    if (mode == 6 || mode == 11 || mode == 13) {
+        out.second_plane = static_cast<int>(bits.read(2));
+    } else if (mode == 17) {
+        out.second_plane = 3;
+    }
+    out.subsets = subsets;
+    for (int i = 0; i < 16; ++i) {
+        out.subset[static_cast<std::size_t>(i)] = pattern ? pattern[i] : 0;
+    }
+    return true;
+}
+
+}  // namespace
+
+bool uastc_block_layout(std::span<const unsigned char, 16> block, UastcLayout& layout) {
+    BitReader bits{block.data()};
+    const std::uint8_t* pattern = nullptr;
+    return read_layout(block, bits, layout, pattern);
+}
+
+bool decode_uastc_block(std::span<const unsigned char, 16> block, std::uint8_t* rgba) {
     auto fail = [rgba] {
         for (int i = 0; i < 16; ++i) {
             const std::uint8_t magenta[4] = {255, 0, 255, 255};
@@ -232,11 +293,13 @@ bool decode_uastc_block(std::span<const unsigned char, 16> block, std::uint8_t* 
         }
         return false;
     };
-    const int mode = uastc_block_mode(block);
-    if (mode < 0) {
+    BitReader bits{block.data()};
+    UastcLayout layout;
+    const std::uint8_t* pattern = nullptr;
+    if (!read_layout(block, bits, layout, pattern)) {
         return fail();
     }
-    BitReader bits{block.data(), kModeCodes[static_cast<std::size_t>(mode)][1]};
+    const int mode = layout.mode;
     if (mode == kSolidMode) {
         std::uint8_t c[4];
         for (std::uint8_t& v : c) {
@@ -247,35 +310,10 @@ bool decode_uastc_block(std::span<const unsigned char, 16> block, std::uint8_t* 
         }
         return true;
     }
-    bits.at += kHintBits[mode];
-    const int subsets = kSubsets[mode];
-    const std::uint8_t* pattern = nullptr;
-    if (subsets > 1) {
-        const int index = static_cast<int>(bits.read(mode == 3 ? 4 : 5));
-        if (mode == 3) {
-            if (index >= 11) {
-                return fail();
-            }
-            pattern = t.patterns3[static_cast<std::size_t>(index)].data();
-        } else if (mode == 7) {
-            if (index >= 19) {
-                return fail();
-            }
-            pattern = t.patterns7[static_cast<std::size_t>(index)].data();
-        } else {
-            if (index >= 30) {
-                return fail();
-            }
-            pattern = t.patterns2[static_cast<std::size_t>(index)].data();
-        }
-    }
+    const Tables& t = tables();
+    const int subsets = layout.subsets;
     const int planes = kPlanes[mode];
-    int ccs = -1;  // the component read by the second plane
-    if (mode == 6 || mode == 11 || mode == 13) {
-        ccs = static_cast<int>(bits.read(2));
-    } else if (mode == 17) {
-        ccs = 3;
-    }
+    const int ccs = layout.second_plane;
 
     // Endpoints: the trit or quint groups first (a group's digits as one base-3 or base-5
     // number, 8 or 7 bits, fewer for a short last group), then each value's low bits.

@@ -348,7 +348,7 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
                                  std::span(t.blocks.data(), needed), name);
     }
     // Basis Universal: every level the sampler may read encoded as BC7, where the device
-    // samples it.
+    // samples it; UASTC levels from the file with each block's structure as the hint.
     const VkFormat bc7 =
         image::is_srgb(t.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
     if (t.transcode_bc7 && t.level == 0 && first_level == 0 && vk::can_sample(ctx, bc7)) {
@@ -361,8 +361,11 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
         std::vector<std::vector<unsigned char>> levels;
         for (std::size_t l = 0; l < needed; ++l) {
             const image::Image& level = l == 0 ? t.pixels : mips[l - 1];
-            levels.push_back(image::encode_bc7(reinterpret_cast<const std::uint8_t*>(level.data()),
-                                               level.width(), level.height()));
+            levels.push_back(image::encode_bc7(
+                reinterpret_cast<const std::uint8_t*>(level.data()), level.width(), level.height(),
+                (l == 0 || chain.empty()) && l < t.bc7_hints.size()  // the file's own levels
+                    ? std::span<const image::Bc7Hint>(t.bc7_hints[l])
+                    : std::span<const image::Bc7Hint>()));
         }
         *transcode_ms = timer.elapsed_ms();
         return vk::upload_blocks(ctx, bc7, t.pixels.width(), t.pixels.height(), levels, name);

@@ -248,6 +248,9 @@ Status Loader::decode_images() {
                     tex.block_format_name = ktx->block_format_name;
                 }
                 tex.transcode_bc7 = ktx->basis;
+                if (first == 0) {
+                    tex.bc7_hints = std::move(ktx->bc7_hints);
+                }
                 return;
             }
             origin = ktx->origin;
@@ -255,6 +258,7 @@ Status Loader::decode_images() {
             tex.block_format = ktx->block_format;
             tex.block_format_name = ktx->block_format_name;
             tex.transcode_bc7 = ktx->basis;
+            tex.bc7_hints = std::move(ktx->bc7_hints);
             prepared_base =
                 image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels};
         } else {
@@ -347,6 +351,7 @@ Status Loader::decode_images() {
         m_scene.textures[copy].block_format = m_scene.textures[from].block_format;
         m_scene.textures[copy].block_format_name = m_scene.textures[from].block_format_name;
         m_scene.textures[copy].transcode_bc7 = m_scene.textures[from].transcode_bc7;
+        m_scene.textures[copy].bc7_hints = m_scene.textures[from].bc7_hints;
         m_scene.textures[copy].format = m_scene.textures[from].format;
         m_scene.textures[copy].origin = m_scene.textures[from].origin;
         m_scene.textures[copy].level = m_scene.textures[from].level;

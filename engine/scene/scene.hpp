@@ -113,6 +113,8 @@ struct Texture {
     // samples BC7, the upload encodes `pixels` and its chain as BC7 blocks (a quarter of
     // RGBA8's memory; image/bc7.hpp) instead of uploading RGBA8.
     bool transcode_bc7 = false;
+    // UASTC levels' block structure (level 0 first), which the BC7 encoder tries first.
+    std::vector<std::vector<image::Bc7Hint>> bc7_hints;
     // Without CPU mips: the chain is blitted on the device even where the CPU pyramid is the
     // faster path (vk::MipSource::Auto picks it on CPU devices).
     bool device_mips = false;

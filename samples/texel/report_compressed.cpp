@@ -160,8 +160,13 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         const auto bc7_start = Clock::now();
         std::vector<std::vector<unsigned char>> bc7;
         for (const image::Image* level : chain_ptrs) {
-            bc7.push_back(image::encode_bc7(reinterpret_cast<const std::uint8_t*>(level->data()),
-                                            level->width(), level->height()));
+            // The file's level 0 with its UASTC blocks' structure, as the renderer does.
+            const bool file_level = level == &base && !levels.bc7_hints.empty();
+            bc7.push_back(
+                image::encode_bc7(reinterpret_cast<const std::uint8_t*>(level->data()),
+                                  level->width(), level->height(),
+                                  file_level ? std::span<const image::Bc7Hint>(levels.bc7_hints[0])
+                                             : std::span<const image::Bc7Hint>()));
         }
         const double bc7_ms = ms_since(bc7_start);
         const VkFormat bc7_format =

@@ -199,3 +199,56 @@ TEST(Bc6h, WholeEndpointsAndReservedModes) {
 
 }  // namespace
 }  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+// A hint (a UASTC block's structure) is taken as given: texels in groups laid out as
+// BC7's pattern 5 of two or three subsets, each group two colours apart along its own
+// channel (no line through two groups fits), with the groups' labels permuted in the
+// hint, encode to a block of that many subsets (modes 1, 3, 7; 0, 2) that fits within the
+// end points' quantization, and no worse than without the hint.
+TEST(Bc7, HintsGiveTheSourcesSubsets) {
+    for (const std::uint32_t subsets : {2u, 3u}) {
+        SCOPED_TRACE(subsets);
+        const std::uint32_t pattern = subsets == 2 ? bc7_partition2(5) : bc7_partition3(5);
+        const int colours[3][3] = {{160, 70, 70}, {70, 160, 90}, {80, 90, 160}};
+        std::array<std::uint8_t, 64> rgba{};
+        Bc7Hint hint;
+        hint.subsets = static_cast<std::uint8_t>(subsets);
+        for (int t = 0; t < 16; ++t) {
+            const int s = static_cast<int>((pattern >> (2 * t)) & 3u);
+            for (int c = 0; c < 3; ++c) {
+                rgba[t * 4 + c] =
+                    static_cast<std::uint8_t>(colours[s][c] + (c == s ? (t % 2 ? 60 : -60) : 0));
+            }
+            rgba[t * 4 + 3] = 255;
+            hint.pattern |= static_cast<std::uint32_t>((s + 1) % subsets) << (2 * t);  // relabelled
+        }
+        unsigned char plain[16], hinted[16];
+        encode_bc7_block(rgba.data(), plain, nullptr);
+        encode_bc7_block(rgba.data(), hinted, &hint);
+        auto error = [&](const unsigned char* b) {
+            std::array<std::uint8_t, 64> out{};
+            decode_bc7_block(b, out.data());
+            int worst = 0;
+            for (int i = 0; i < 64; ++i) {
+                worst = std::max(worst, std::abs(int{out[i]} - rgba[i]));
+            }
+            return worst;
+        };
+        int mode = 0;
+        while (((hinted[0] >> mode) & 1) == 0) {
+            ++mode;
+        }
+        std::printf("%u subsets: largest error %d without the hint, %d with it (mode %d)\n",
+                    subsets, error(plain), error(hinted), mode);
+        EXPECT_TRUE(subsets == 2 ? (mode == 1 || mode == 3 || mode == 7) : (mode == 0 || mode == 2))
+            << mode;
+        EXPECT_LE(error(hinted), 6);
+        EXPECT_LE(error(hinted), error(plain));
+    }
+}
+
+}  // namespace
+}  // namespace texel::image
