@@ -351,7 +351,9 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
     // samples it; UASTC levels from the file with each block's structure as the hint.
     const VkFormat bc7 =
         image::is_srgb(t.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
-    if (t.transcode_bc7 && t.level == 0 && first_level == 0 && vk::can_sample(ctx, bc7)) {
+    if (t.transcode_bc7 && t.level == 0 && first_level == 0 &&
+        t.pixels.type() == image::PixelType::U8 && t.pixels.channels() == 4 &&
+        vk::can_sample(ctx, bc7)) {
         const Timer timer;
         std::vector<image::Image> chain;
         if (mipmapped && t.mips.size() + 1 < needed) {

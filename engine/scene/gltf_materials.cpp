@@ -125,7 +125,7 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
                               : image::peek_ktx2(bytes->second, ktx_name);
         if (!info && info.error().code == ErrorCode::Unsupported && t.source >= 0) {
             log::warn(m_file + ": " + name +
-                      ": its KHR_texture_basisu image is one texel does not read (" +
+                      ": texel does not read its KHR_texture_basisu image (" +
                       info.error().message + "); the fallback images[" + std::to_string(t.source) +
                       "] is used");
         } else {
