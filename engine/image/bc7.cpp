@@ -71,6 +71,42 @@ constexpr Mode kModes[8] = {
     {1, 0, 0, 0, 7, 7, 1, 0, 4, 0}, {2, 6, 0, 0, 5, 5, 1, 0, 2, 0},
 };
 
+// A stored end point value of `bits` to 8 bits: the p-bit below it (where the mode has
+// one), then the top bits repeated.
+int expand(int code, int bits, int p, bool has_p) {
+    int v = code, n = bits;
+    if (has_p) {
+        v = (v << 1) | p;
+        ++n;
+    }
+    v <<= 8 - n;
+    return v | (v >> n);
+}
+
+// The largest eigenvector of an n x n covariance (n <= 4) by `iterations` steps of power
+// iteration from `axis`, which it updates; the last step's length (the eigenvalue).
+float principal_axis(const float (&cov)[4][4], int n, std::array<float, 4>& axis, int iterations) {
+    float len = 0.0f;
+    for (int it = 0; it < iterations; ++it) {
+        std::array<float, 4> next{};
+        len = 0.0f;
+        for (int i = 0; i < n; ++i) {
+            for (int j = 0; j < n; ++j) {
+                next[i] += cov[i][j] * axis[j];
+            }
+            len += next[i] * next[i];
+        }
+        len = std::sqrt(len);
+        if (len < 1e-6f) {
+            break;
+        }
+        for (int i = 0; i < n; ++i) {
+            axis[i] = next[i] / len;
+        }
+    }
+    return len;
+}
+
 int interpolate(int e0, int e1, std::uint32_t w) {
     return ((64 - static_cast<int>(w)) * e0 + static_cast<int>(w) * e1 + 32) >> 6;
 }
@@ -123,20 +159,13 @@ void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
             p[2 * s] = p[2 * s + 1] = in.get(1);
         }
     }
-    // Endpoints to 8 bits: the p-bit below the stored bits, then the top bits repeated.
     for (std::uint32_t i = 0; i < n; ++i) {
         for (int c = 0; c < 4; ++c) {
             if (c == 3 && m.alpha_bits == 0) {
                 continue;
             }
-            std::uint32_t bits = c == 3 ? m.alpha_bits : m.colour_bits;
-            std::uint32_t v = static_cast<std::uint32_t>(e[i][c]);
-            if (has_p) {
-                v = (v << 1) | p[i];
-                ++bits;
-            }
-            v <<= 8 - bits;
-            e[i][c] = static_cast<int>(v | (v >> bits));
+            e[i][c] = expand(e[i][c], c == 3 ? m.alpha_bits : m.colour_bits, static_cast<int>(p[i]),
+                             has_p);
         }
     }
     auto subset_of = [&](std::uint32_t t) -> std::uint32_t {
@@ -209,16 +238,6 @@ struct Storage {
     int colour_bits, alpha_bits;
     PBits pbits;
 };
-
-int expand(int code, int bits, int p, bool has_p) {
-    int v = code, n = bits;
-    if (has_p) {
-        v = (v << 1) | p;
-        ++n;
-    }
-    v <<= 8 - n;
-    return v | (v >> n);
-}
 
 // The code of `bits` (with p-bit p) that decodes nearest to x.
 int nearest_code(float x, int bits, int p, bool has_p) {
@@ -320,23 +339,7 @@ LineFit fit_line(const std::array<std::array<float, 4>, 16>& px, std::uint32_t m
         }
     }
     std::array<float, 4> axis{1.0f, 1.0f, 1.0f, channels == 4 ? 1.0f : 0.0f};
-    for (int it = 0; it < 8; ++it) {
-        std::array<float, 4> next{};
-        float len = 0.0f;
-        for (int i = 0; i < channels; ++i) {
-            for (int j = 0; j < channels; ++j) {
-                next[i] += cov[i][j] * axis[j];
-            }
-            len += next[i] * next[i];
-        }
-        len = std::sqrt(len);
-        if (len < 1e-6f) {
-            break;
-        }
-        for (int i = 0; i < channels; ++i) {
-            axis[i] = next[i] / len;
-        }
-    }
+    principal_axis(cov, channels, axis, 8);
     float lo = 0.0f, hi = 0.0f;
     for (int t = 0; t < 16; ++t) {
         if ((mask >> t) & 1u) {
@@ -563,7 +566,7 @@ std::uint32_t best_partition(const std::array<std::array<float, 4>, 16>& px) {
             mean[c] += t[c] / 16.0f;
         }
     }
-    float cov[3][3] = {};
+    float cov[4][4] = {};
     for (const auto& t : px) {
         for (int i = 0; i < 3; ++i) {
             for (int j = 0; j < 3; ++j) {
@@ -571,20 +574,8 @@ std::uint32_t best_partition(const std::array<std::array<float, 4>, 16>& px) {
             }
         }
     }
-    std::array<float, 3> axis{1.0f, 1.0f, 1.0f};
-    for (int it = 0; it < 6; ++it) {
-        std::array<float, 3> next{};
-        for (int i = 0; i < 3; ++i) {
-            next[i] = cov[i][0] * axis[0] + cov[i][1] * axis[1] + cov[i][2] * axis[2];
-        }
-        const float len = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2]);
-        if (len < 1e-6f) {
-            break;
-        }
-        for (int i = 0; i < 3; ++i) {
-            axis[i] = next[i] / len;
-        }
-    }
+    std::array<float, 4> axis{1.0f, 1.0f, 1.0f, 0.0f};
+    principal_axis(cov, 3, axis, 6);
     std::uint32_t split = 0;
     for (int t = 0; t < 16; ++t) {
         const float d = (px[t][0] - mean[0]) * axis[0] + (px[t][1] - mean[1]) * axis[1] +
@@ -623,27 +614,14 @@ std::uint32_t best_partition(const std::array<std::array<float, 4>, 16>& px) {
                     }
                 }
             }
-            float c3[3][3];
+            float c3[4][4] = {};
             for (int a = 0; a < 3; ++a) {
                 for (int b = a; b < 3; ++b) {
                     c3[a][b] = c3[b][a] = sq[a][b] - sum[a] * sum[b] / n;
                 }
             }
-            std::array<float, 3> v{1.0f, 1.0f, 1.0f};
-            float lambda = 0.0f;
-            for (int it = 0; it < 4; ++it) {
-                std::array<float, 3> next{};
-                for (int a = 0; a < 3; ++a) {
-                    next[a] = c3[a][0] * v[0] + c3[a][1] * v[1] + c3[a][2] * v[2];
-                }
-                lambda = std::sqrt(next[0] * next[0] + next[1] * next[1] + next[2] * next[2]);
-                if (lambda < 1e-6f) {
-                    break;
-                }
-                for (int a = 0; a < 3; ++a) {
-                    v[a] = next[a] / lambda;
-                }
-            }
+            std::array<float, 4> v{1.0f, 1.0f, 1.0f, 0.0f};
+            const float lambda = principal_axis(c3, 3, v, 4);
             residual += c3[0][0] + c3[1][1] + c3[2][2] - lambda;
         }
         if (residual < best_residual) {

@@ -153,6 +153,23 @@ Layout layout_of(const Ktx2Info& info) {
     return {};
 }
 
+// Level `l`'s bytes as the level index places them: inside the file, after its metadata
+// (from `data_start`), or an error naming the entry.
+Result<std::span<const unsigned char>> level_bytes(std::span<const unsigned char> b,
+                                                   std::uint32_t l, std::uint64_t data_start,
+                                                   const std::string& where) {
+    const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
+    const std::uint64_t offset = u64(b, e), length = u64(b, e + 8);
+    if (offset < data_start || offset > b.size() || length > b.size() - offset) {
+        return fail(where, "levels[" + std::to_string(l) + "].byteOffset",
+                    "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
+                        " are not inside the file's " + std::to_string(b.size()) +
+                        " bytes after its metadata (the file is truncated, or the level "
+                        "index lies)");
+    }
+    return b.subspan(offset, length);
+}
+
 // The header and the descriptor (everything but the levels' contents).
 Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& where) {
     if (b.size() < sizeof kIdentifier || std::memcmp(b.data(), kIdentifier, 12) != 0) {
@@ -432,21 +449,14 @@ Result<Ktx2Texture> read_basislz(std::span<const unsigned char> b, std::uint64_t
     std::uint64_t total = 0;
     const std::uint64_t stride = layout_of(info).block_bytes;
     for (std::uint32_t l = 0; l < info.levels; ++l) {
-        const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
-        const std::uint64_t offset = u64(b, e), length = u64(b, e + 8);
-        const std::string field = "levels[" + std::to_string(l) + "]";
-        if (offset < data_start || offset > b.size() || length > b.size() - offset) {
-            return fail(where, field + ".byteOffset",
-                        "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
-                            " are not inside the file's " + std::to_string(b.size()) +
-                            " bytes after its metadata (the file is truncated, or the level "
-                            "index lies)");
+        auto level = level_bytes(b, l, data_start, where);
+        TEXEL_TRY(level);
+        const std::uint64_t uncompressed = u64(b, kHeaderBytes + l * kLevelEntryBytes + 16);
+        if (uncompressed != 0) {
+            return fail(where, "levels[" + std::to_string(l) + "].uncompressedByteLength",
+                        std::to_string(uncompressed) + " is not 0, as BasisLZ levels have");
         }
-        if (u64(b, e + 16) != 0) {
-            return fail(where, field + ".uncompressedByteLength",
-                        std::to_string(u64(b, e + 16)) + " is not 0, as BasisLZ levels have");
-        }
-        levels.emplace_back(b.data() + offset, length);
+        levels.push_back(*level);
         bx.push_back((level_extent(info.width, l) + 3) / 4);
         by.push_back((level_extent(info.height, l) + 3) / 4);
         total += std::uint64_t{bx.back()} * by.back() * stride * info.layers * info.faces;
@@ -491,26 +501,21 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
     // Level data begins after the metadata; each level lies inside the file.
     const std::uint32_t dfd_end = u32(b, 48) + u32(b, 52);
     const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
+    const std::uint64_t data_start = std::max<std::uint64_t>(index_end, dfd_end);
     t.levels.resize(info.levels);
     if (info.payload == Ktx2Payload::Etc1s) {
-        return read_basislz(b, std::max<std::uint64_t>(index_end, dfd_end), where, std::move(t));
+        return read_basislz(b, data_start, where, std::move(t));
     }
     std::uint64_t total = 0;  // decompressed bytes so far
     for (std::uint32_t l = 0; l < info.levels; ++l) {
+        auto level = level_bytes(b, l, data_start, where);
+        TEXEL_TRY(level);
         const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
-        const std::uint64_t offset = u64(b, e), length = u64(b, e + 8),
+        const std::uint64_t offset = u64(b, e), length = level->size(),
                             uncompressed = u64(b, e + 16);
         const std::string field = "levels[" + std::to_string(l) + "]";
         const std::uint64_t expected =
             image_bytes(info, lay.block_bytes, lay.block, l) * info.layers * info.faces;
-        if (offset < std::max<std::uint64_t>(index_end, dfd_end) || offset > b.size() ||
-            length > b.size() - offset) {
-            return fail(where, field + ".byteOffset",
-                        "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
-                            " are not inside the file's " + std::to_string(b.size()) +
-                            " bytes after its metadata (the file is truncated, or the level "
-                            "index lies)");
-        }
         if (uncompressed != expected) {
             return fail(where, field + ".uncompressedByteLength",
                         std::to_string(uncompressed) + " is not the " + std::to_string(expected) +
@@ -573,6 +578,13 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
     return t;
 }
 
+std::span<const unsigned char> ktx2_image_bytes(const Ktx2Texture& t, std::uint32_t level,
+                                                std::uint32_t layer, std::uint32_t face) {
+    const std::size_t one = t.levels[level].size() / (std::size_t{t.info.layers} * t.info.faces);
+    return std::span(t.levels[level])
+        .subspan((std::size_t{layer} * t.info.faces + face) * one, one);
+}
+
 Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_t layer,
                          std::uint32_t face, const std::string& where) {
     const Ktx2Info& info = t.info;
@@ -582,12 +594,10 @@ Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_
                                                           std::to_string(layer) + " face " +
                                                           std::to_string(face) + " does not exist");
     }
+    const std::span<const unsigned char> src = ktx2_image_bytes(t, level, layer, face);
+    const std::uint32_t w = level_extent(info.width, level), h = level_extent(info.height, level);
     if (info.payload == Ktx2Payload::Uastc) {
-        const std::uint32_t w = level_extent(info.width, level);
-        const std::uint32_t h = level_extent(info.height, level);
-        const std::uint64_t one = image_bytes(info, 16, true, level);
-        const std::uint64_t at = (std::uint64_t{layer} * info.faces + face) * one;
-        auto img = decode_uastc(std::span(t.levels[level].data() + at, one), w, h);
+        auto img = decode_uastc(src, w, h);
         if (!img) {
             return make_error(
                 ErrorCode::ParseError,
@@ -596,20 +606,9 @@ Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_
         return img;
     }
     if (info.payload == Ktx2Payload::Etc1s) {
-        const std::uint32_t w = level_extent(info.width, level);
-        const std::uint32_t h = level_extent(info.height, level);
-        const std::uint32_t stride = layout_of(info).block_bytes;
-        const std::uint64_t one = image_bytes(info, stride, true, level);
-        return decode_etc1s(
-            std::span(t.levels[level].data() + (std::uint64_t{layer} * info.faces + face) * one,
-                      one),
-            w, h, info.basis_alpha);
+        return decode_etc1s(src, w, h, info.basis_alpha);
     }
     const FormatInfo& f = *find_format(info.vk_format);
-    const std::uint64_t one = image_bytes(info, f.block_bytes, f.block, level);
-    const std::uint64_t at = (std::uint64_t{layer} * info.faces + face) * one;
-    const std::span<const unsigned char> src(t.levels[level].data() + at, one);
-    const std::uint32_t w = level_extent(info.width, level), h = level_extent(info.height, level);
     if (f.block) {
         return info.vk_format == 143 || info.vk_format == 144
                    ? decode_bc6h(src, w, h, info.vk_format == 144)
@@ -627,6 +626,27 @@ Result<Image> ktx2_image(const Ktx2Texture& t, std::uint32_t level, std::uint32_
 }
 
 namespace {
+
+// A w x h 8-bit RGBA image from its 4x4 blocks in rows: `block(index, texels)` fills the
+// 16 RGBA texels (64 bytes) of block `index`; partial blocks are clipped.
+template <class Block>
+Image rgba8_from_blocks(std::uint32_t width, std::uint32_t height, Block&& block) {
+    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
+    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
+    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
+    std::array<std::uint8_t, 64> texels{};
+    for (std::uint32_t by = 0; by < bh; ++by) {
+        for (std::uint32_t bx = 0; bx < bw; ++bx) {
+            block(std::size_t{by} * bw + bx, texels);
+            const std::uint32_t n = std::min(4u, width - bx * 4);
+            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
+                std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4) * 4, &texels[y * 16],
+                            n * 4);
+            }
+        }
+    }
+    return img;
+}
 
 // BC1's colour block: two RGB565 end points and 2-bit indices. `four` forces the
 // four-colour mode (BC2 and BC3 colour); otherwise c0 <= c1 selects three colours and
@@ -693,55 +713,32 @@ void bc4_block(const unsigned char* b, int channel, std::array<std::uint8_t, 64>
 
 Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t width,
                            std::uint32_t height) {
-    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
-    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
-    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
-    std::array<std::uint8_t, 64> texels{};
     std::uint64_t bad = 0;
     std::uint64_t first_bad = 0;
-    for (std::uint32_t by = 0; by < bh; ++by) {
-        for (std::uint32_t bx = 0; bx < bw; ++bx) {
-            const std::size_t b = std::size_t{by} * bw + bx;
-            if (!decode_uastc_block(std::span<const unsigned char, 16>(blocks.data() + b * 16, 16),
-                                    texels.data())) {
-                first_bad = bad++ == 0 ? b : first_bad;
-            }
-            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
-                const std::uint32_t n = std::min(4u, width - bx * 4);
-                std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4) * 4, &texels[y * 16],
-                            n * 4);
-            }
+    Image img = rgba8_from_blocks(width, height, [&](std::size_t b, auto& texels) {
+        if (!decode_uastc_block(std::span<const unsigned char, 16>(blocks.data() + b * 16, 16),
+                                texels.data())) {
+            first_bad = bad++ == 0 ? b : first_bad;
         }
-    }
+    });
     if (bad != 0) {
-        return make_error(ErrorCode::ParseError,
-                          std::to_string(bad) + " of " + std::to_string(std::uint64_t{bw} * bh) +
-                              " blocks are not valid UASTC (the first is block " +
-                              std::to_string(first_bad % bw) + ", " +
-                              std::to_string(first_bad / bw) + ")");
+        const std::uint32_t bw = (width + 3) / 4;
+        return make_error(
+            ErrorCode::ParseError,
+            std::to_string(bad) + " of " + std::to_string(std::uint64_t{bw} * ((height + 3) / 4)) +
+                " blocks are not valid UASTC (the first is block " +
+                std::to_string(first_bad % bw) + ", " + std::to_string(first_bad / bw) + ")");
     }
     return img;
 }
 
 Image decode_etc1s(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
                    bool alpha) {
-    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
-    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
     const std::size_t stride = kEtc1sBlockBytes * (alpha ? 2 : 1);
-    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
-    std::array<std::uint8_t, 64> texels{};
-    for (std::uint32_t by = 0; by < bh; ++by) {
-        for (std::uint32_t bx = 0; bx < bw; ++bx) {
-            const unsigned char* b = blocks.data() + (std::size_t{by} * bw + bx) * stride;
-            decode_etc1s_block(b, alpha ? b + kEtc1sBlockBytes : nullptr, texels.data());
-            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
-                const std::uint32_t n = std::min(4u, width - bx * 4);
-                std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4) * 4, &texels[y * 16],
-                            n * 4);
-            }
-        }
-    }
-    return img;
+    return rgba8_from_blocks(width, height, [&](std::size_t b, auto& texels) {
+        const unsigned char* at = blocks.data() + b * stride;
+        decode_etc1s_block(at, alpha ? at + kEtc1sBlockBytes : nullptr, texels.data());
+    });
 }
 
 Image decode_bc6h(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
@@ -768,47 +765,34 @@ Image decode_bc6h(std::span<const unsigned char> blocks, std::uint32_t width, st
 
 Image decode_bc(std::span<const unsigned char> blocks, std::uint32_t width, std::uint32_t height,
                 std::uint32_t format) {
-    Image img = Image::uninitialized(width, height, 4, PixelType::U8);
     const bool bc1 = format >= 131 && format <= 134;
     const std::size_t block_bytes = bc1 || format == 139 ? 8 : 16;
-    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
-    auto* dst = reinterpret_cast<std::uint8_t*>(img.data());
-    std::array<std::uint8_t, 64> texels{};
-    for (std::uint32_t by = 0; by < bh; ++by) {
-        for (std::uint32_t bx = 0; bx < bw; ++bx) {
-            const unsigned char* b = blocks.data() + (std::size_t{by} * bw + bx) * block_bytes;
-            if (bc1) {
-                bc1_block(b, false, format == 133 || format == 134, texels);
-            } else if (format == 135 || format == 136) {  // BC2: explicit 4-bit alpha
-                bc1_block(b + 8, true, false, texels);
-                for (int i = 0; i < 16; ++i) {
-                    const int a = (b[i / 2] >> (4 * (i % 2))) & 15;
-                    texels[i * 4 + 3] = static_cast<std::uint8_t>(a * 17);
-                }
-            } else if (format == 145 || format == 146) {
-                decode_bc7_block(b, texels.data());
-            } else if (format == 137 || format == 138) {  // BC3: BC4 alpha + colour
-                bc1_block(b + 8, true, false, texels);
-                bc4_block(b, 3, texels);
-            } else {  // BC4 (r), BC5 (r, g)
-                for (int i = 0; i < 16; ++i) {
-                    texels[i * 4 + 0] = texels[i * 4 + 1] = texels[i * 4 + 2] = 0;
-                    texels[i * 4 + 3] = 255;
-                }
-                bc4_block(b, 0, texels);
-                if (format == 141) {
-                    bc4_block(b + 8, 1, texels);
-                }
+    return rgba8_from_blocks(width, height, [&](std::size_t index, auto& texels) {
+        const unsigned char* b = blocks.data() + index * block_bytes;
+        if (bc1) {
+            bc1_block(b, false, format == 133 || format == 134, texels);
+        } else if (format == 135 || format == 136) {  // BC2: explicit 4-bit alpha
+            bc1_block(b + 8, true, false, texels);
+            for (int i = 0; i < 16; ++i) {
+                const int a = (b[i / 2] >> (4 * (i % 2))) & 15;
+                texels[i * 4 + 3] = static_cast<std::uint8_t>(a * 17);
             }
-            for (std::uint32_t y = 0; y < 4 && by * 4 + y < height; ++y) {
-                for (std::uint32_t x = 0; x < 4 && bx * 4 + x < width; ++x) {
-                    std::memcpy(dst + ((std::size_t{by} * 4 + y) * width + bx * 4 + x) * 4,
-                                &texels[(y * 4 + x) * 4], 4);
-                }
+        } else if (format == 145 || format == 146) {
+            decode_bc7_block(b, texels.data());
+        } else if (format == 137 || format == 138) {  // BC3: BC4 alpha + colour
+            bc1_block(b + 8, true, false, texels);
+            bc4_block(b, 3, texels);
+        } else {  // BC4 (r), BC5 (r, g)
+            for (int i = 0; i < 16; ++i) {
+                texels[i * 4 + 0] = texels[i * 4 + 1] = texels[i * 4 + 2] = 0;
+                texels[i * 4 + 3] = 255;
+            }
+            bc4_block(b, 0, texels);
+            if (format == 141) {
+                bc4_block(b + 8, 1, texels);
             }
         }
-    }
-    return img;
+    });
 }
 
 }  // namespace texel::image

@@ -71,6 +71,10 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> bytes, const std::s
 Result<Image> ktx2_image(const Ktx2Texture& texture, std::uint32_t level, std::uint32_t layer,
                          std::uint32_t face, const std::string& where);
 
+// One image of a level as stored (the level's bytes of `layer` and `face`).
+std::span<const unsigned char> ktx2_image_bytes(const Ktx2Texture& texture, std::uint32_t level,
+                                                std::uint32_t layer, std::uint32_t face);
+
 // UASTC blocks of a w x h image to 8-bit RGBA (image/uastc.hpp); an error counts the
 // blocks that are not valid UASTC and names the first.
 Result<Image> decode_uastc(std::span<const unsigned char> blocks, std::uint32_t width,

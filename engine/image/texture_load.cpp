@@ -239,24 +239,20 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         out.block_format = info.vk_format;
         out.block_format_name = info.format_name;
         for (std::uint32_t level = 0; level < info.levels; ++level) {
-            const std::size_t one = file->levels[level].size() / (info.layers * info.faces);
-            const auto* at =
-                file->levels[level].data() + (std::size_t{layer} * info.faces + face) * one;
-            out.blocks.emplace_back(at, at + one);
+            const auto bytes = ktx2_image_bytes(*file, level, layer, face);
+            out.blocks.emplace_back(bytes.begin(), bytes.end());
         }
     }
-    out.basis = (info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s) &&
-                (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
+    const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;
+    out.basis =
+        basis && (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
     if (out.basis && info.payload == Ktx2Payload::Uastc) {
         for (std::uint32_t level = 0; level < info.levels; ++level) {
-            const std::size_t one = file->levels[level].size() / (info.layers * info.faces);
-            const auto* at =
-                file->levels[level].data() + (std::size_t{layer} * info.faces + face) * one;
-            std::vector<Bc7Hint>& hints = out.bc7_hints.emplace_back(one / 16);
-            for (std::size_t b = 0; b < one / 16; ++b) {
+            const auto bytes = ktx2_image_bytes(*file, level, layer, face);
+            std::vector<Bc7Hint>& hints = out.bc7_hints.emplace_back(bytes.size() / 16);
+            for (std::size_t b = 0; b < hints.size(); ++b) {
                 UastcLayout layout;
-                if (uastc_block_layout(std::span<const unsigned char, 16>(at + b * 16, 16),
-                                       layout)) {
+                if (uastc_block_layout(bytes.subspan(b * 16).first<16>(), layout)) {
                     hints[b].subsets = static_cast<std::uint8_t>(layout.subsets);
                     hints[b].separate = static_cast<std::int8_t>(layout.second_plane);
                     for (std::uint32_t t = 0; t < 16; ++t) {
@@ -268,7 +264,6 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-    const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;
     const char* how = basis                             ? "transcoded to RGBA8 on the CPU"
                       : info.payload == Ktx2Payload::Bc ? "decoded to RGBA8 on the CPU"
                                                         : "read as stored";

@@ -64,6 +64,27 @@ std::uint64_t scene_bytes(const scene::Scene& s) {
     return n;
 }
 
+// The largest and the RMS difference of two 8-bit images' values, in 8-bit steps (over
+// the shorter of the two).
+struct Difference {
+    int largest = 0;
+    double rmse = 0.0;
+};
+Difference difference(const image::Image& x, const image::Image& y) {
+    Difference d;
+    double sq = 0.0;
+    const auto* a = reinterpret_cast<const std::uint8_t*>(x.data());
+    const auto* b = reinterpret_cast<const std::uint8_t*>(y.data());
+    const std::size_t n = std::min(x.size_bytes(), y.size_bytes());
+    for (std::size_t i = 0; i < n; ++i) {
+        const int e = std::abs(int{a[i]} - int{b[i]});
+        d.largest = std::max(d.largest, e);
+        sq += double(e) * e;
+    }
+    d.rmse = n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n));
+    return d;
+}
+
 std::string fixed(double v, int digits) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.*f", digits, v);
@@ -150,46 +171,35 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         if (!up_ktx || !up_png) {
             return report_fail(up_ktx ? up_png.error() : up_ktx.error());
         }
-        int worst = 0;
-        const auto* a = reinterpret_cast<const std::uint8_t*>(base.data());
-        const auto* b = reinterpret_cast<const std::uint8_t*>(from_png.pixels.data());
-        for (std::size_t i = 0; i < base.size_bytes() && i < from_png.pixels.size_bytes(); ++i) {
-            worst = std::max(worst, std::abs(int{a[i]} - int{b[i]}));
-        }
+        const int worst = difference(base, from_png.pixels).largest;
         // The renderer's default where the device samples BC7: the same chain encoded as BC7.
-        const auto bc7_start = Clock::now();
-        std::vector<std::vector<unsigned char>> bc7;
-        for (const image::Image* level : chain_ptrs) {
-            // The file's level 0 with its UASTC blocks' structure, as the renderer does.
-            const bool file_level = level == &base && !levels.bc7_hints.empty();
-            bc7.push_back(
-                image::encode_bc7(reinterpret_cast<const std::uint8_t*>(level->data()),
-                                  level->width(), level->height(),
-                                  file_level ? std::span<const image::Bc7Hint>(levels.bc7_hints[0])
-                                             : std::span<const image::Bc7Hint>()));
-        }
-        const double bc7_ms = ms_since(bc7_start);
         const VkFormat bc7_format =
             image::is_srgb(levels.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
         std::optional<vk::Texture> up_bc7;
+        double bc7_ms = 0.0;
+        Difference bc7_error;
         if (vk::can_sample(ctx, bc7_format)) {
+            const auto bc7_start = Clock::now();
+            std::vector<std::vector<unsigned char>> bc7;
+            for (const image::Image* level : chain_ptrs) {
+                // The file's level 0 with its UASTC blocks' structure, as the renderer does.
+                const bool file_level = level == &base && !levels.bc7_hints.empty();
+                bc7.push_back(image::encode_bc7(
+                    reinterpret_cast<const std::uint8_t*>(level->data()), level->width(),
+                    level->height(),
+                    file_level ? std::span<const image::Bc7Hint>(levels.bc7_hints[0])
+                               : std::span<const image::Bc7Hint>()));
+            }
+            bc7_ms = ms_since(bc7_start);
             auto up = vk::upload_blocks(ctx, bc7_format, base.width(), base.height(), bc7,
                                         std::string(name) + " BC7");
             if (!up) {
                 return report_fail(up.error());
             }
             up_bc7 = std::move(*up);
+            bc7_error =
+                difference(base, image::decode_bc(bc7[0], base.width(), base.height(), 146));
         }
-        const image::Image decoded = image::decode_bc(bc7[0], base.width(), base.height(), 146);
-        int bc7_worst = 0;
-        double bc7_sq = 0.0;
-        const auto* c = reinterpret_cast<const std::uint8_t*>(decoded.data());
-        for (std::size_t i = 0; i < base.size_bytes(); ++i) {
-            const int d = std::abs(int{a[i]} - int{c[i]});
-            bc7_worst = std::max(bc7_worst, d);
-            bc7_sq += double(d) * d;
-        }
-        const double bc7_rmse = std::sqrt(bc7_sq / static_cast<double>(base.size_bytes()));
         const std::uint64_t png_bytes = file_bytes(png);
         tex << name << ",KTX2 UASTC zstd -> RGBA8 (CPU) + CPU mips," << ktx_bytes << ","
             << fixed(*ktx_ms, 1) << "," << up_ktx->total_bytes << ","
@@ -198,7 +208,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
             tex << name << ",KTX2 UASTC zstd -> RGBA8 -> BC7 (CPU) + CPU mips," << ktx_bytes << ","
                 << fixed(*ktx_ms, 1) << "," << up_bc7->total_bytes << ","
                 << fixed(mips_ms + bc7_ms + up_bc7->staging_ms + up_bc7->submit_ms, 1) << ","
-                << bc7_worst << "," << fixed(bc7_rmse, 3) << "\n";
+                << bc7_error.largest << "," << fixed(bc7_error.rmse, 3) << "\n";
         }
         tex << name << ",PNG RGBA8 + blitted mips," << png_bytes << "," << fixed(*png_ms, 1) << ","
             << up_png->total_bytes << "," << fixed(up_png->staging_ms + up_png->submit_ms, 1) << ","
