@@ -75,7 +75,9 @@ add_executable(texel_gpu_tests
   gpu/cli_limits_test.cpp
   gpu/surface_test.cpp
   gpu/ibl_test.cpp
-  gpu/projector_test.cpp)
+  gpu/projector_test.cpp
+  gpu/combination_test.cpp
+  gpu/pairwise_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_gpu_tests PRIVATE texel::cli texel::render texel::image texel::scene texel_test_scenes GTest::gtest
                       texel::warnings)

@@ -221,7 +221,10 @@ std::uint32_t EnvironmentImage::natural_face_size() const {
     if (layout != EnvironmentLayout::Equirect) {
         return faces[0].width();
     }
-    return std::bit_ceil(std::max(1u, equirect.width() / 4));
+    // A face's centre has face_size / 2 texels per radian, the equator of the source
+    // width / (2 pi): at face_size >= width / pi the cube is nowhere coarser than the source.
+    const double texels = std::ceil(static_cast<double>(equirect.width()) / std::numbers::pi);
+    return std::bit_ceil(std::max(1u, static_cast<std::uint32_t>(texels)));
 }
 
 std::uint64_t EnvironmentImage::source_texels() const {
@@ -303,6 +306,44 @@ Result<EnvironmentImage> environment_from_faces(const std::array<Image, 6>& face
     return env;
 }
 
+namespace {
+Image mirrored_in_x(const Image& img) {
+    Image out(img.width(), img.height(), img.channels(), img.type());
+    const std::size_t px = img.pixel_bytes();
+    for (std::uint32_t y = 0; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            std::copy_n(img.data() + (static_cast<std::size_t>(y) * img.width() + x) * px, px,
+                        out.data() +
+                            (static_cast<std::size_t>(y) * img.width() + img.width() - 1 - x) * px);
+        }
+    }
+    return out;
+}
+}  // namespace
+
+std::array<Image, 6> cube_face_images(const std::array<Image, 6>& faces) {
+    // three.js reads a direction d from its image cube at (-d.x, d.y, d.z): the +X face of
+    // the world is image nx and the -X face image px, and every image is mirrored in s.
+    constexpr std::uint32_t kOther[6] = {1, 0, 2, 3, 4, 5};
+    std::array<Image, 6> out;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        out[f] = mirrored_in_x(faces[kOther[f]]);
+    }
+    return out;
+}
+
+Result<EnvironmentImage> environment_from_face_images(const std::array<Image, 6>& images,
+                                                      EnvironmentLayout layout,
+                                                      const std::string& name) {
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        if (images[f].empty() || images[f].width() != images[f].height() ||
+            images[f].width() != images[0].width()) {
+            return environment_from_faces(images, layout, name);  // the error, by face name
+        }
+    }
+    return environment_from_faces(cube_face_images(images), layout, name);
+}
+
 Result<EnvironmentImage> environment_from_cross(const Image& image, const std::string& name) {
     const std::uint32_t w = image.width(), h = image.height();
     const bool horizontal = w * 3 == h * 4 && w % 4 == 0;
@@ -318,12 +359,13 @@ Result<EnvironmentImage> environment_from_cross(const Image& image, const std::s
     for (std::uint32_t f = 0; f < 6; ++f) {
         faces[f] = cut_cell(image, cells[f].x, cells[f].y, n, cells[f].rotated);
     }
-    return environment_from_faces(
+    return environment_from_face_images(
         faces, horizontal ? EnvironmentLayout::HorizontalCross : EnvironmentLayout::VerticalCross,
         name);
 }
 
-Image environment_cross(const std::array<Image, 6>& faces, EnvironmentLayout layout) {
+Image environment_cross(const std::array<Image, 6>& cube_faces, EnvironmentLayout layout) {
+    const std::array<Image, 6> faces = cube_face_images(cube_faces);
     const bool horizontal = layout == EnvironmentLayout::HorizontalCross;
     const CrossCell* cells = horizontal ? kHorizontal : kVertical;
     const std::uint32_t n = faces[0].width();
@@ -381,9 +423,11 @@ glm::vec3 faces_environment_color(std::uint32_t face) {
 }
 
 bool faces_environment_label(std::uint32_t face, glm::dvec2 st) {
-    // Two glyphs of 3x5 cells with a one-cell gap, in s [0.1, 0.45], t [0.1, 0.35].
+    // Two glyphs of 3x5 cells with a one-cell gap, in the top-left of the face as seen from
+    // inside the cube: s [0.55, 0.9] (a cube face's s runs right to left seen from inside),
+    // t [0.1, 0.35], each glyph mirrored in s so that it reads forwards.
     const double cs = 0.35 / 7.0, ct = 0.25 / 5.0;
-    const double gx = (st.x - 0.1) / cs, gy = (st.y - 0.1) / ct;
+    const double gx = (0.9 - st.x) / cs, gy = (st.y - 0.1) / ct;
     if (gx < 0.0 || gy < 0.0 || gx >= 7.0 || gy >= 5.0) {
         return false;
     }
@@ -467,7 +511,7 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
             }
             faces[f] = std::move(*img);
         }
-        return environment_from_faces(faces, EnvironmentLayout::Faces, spec);
+        return environment_from_face_images(faces, EnvironmentLayout::Faces, spec);
     }
     // Only a regular file is opened to look at its head (a FIFO would block the open).
     TEXEL_TRY(check_input_file(spec));

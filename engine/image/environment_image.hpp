@@ -46,8 +46,9 @@ struct EnvironmentImage {
     std::uint64_t clamped_high = 0;  // above 65504, or +Inf
 
     // The cube face size the source's resolution supports: the face size, or for an
-    // equirectangular image a quarter of its width (its texel density at the equator)
-    // rounded up to a power of two, at least 1.
+    // equirectangular image width / pi rounded up to a power of two (at least 1): a face's
+    // centre then has at least the source's texel density at the equator, so the cube
+    // loses no detail (width / 4, the density at a face's corner, blurred the centre).
     std::uint32_t natural_face_size() const;
     std::uint64_t source_texels() const;
     // "equirectangular 2048x1024" / "horizontal cross, 256^2 faces".
@@ -66,7 +67,20 @@ struct EnvironmentImage {
 Result<EnvironmentImage> environment_from_equirect(const Image& image, const std::string& name);
 Result<EnvironmentImage> environment_from_faces(const std::array<Image, 6>& faces,
                                                 EnvironmentLayout layout, const std::string& name);
-// A cross (4:3 or 3:4) cut into faces.
+// Six face images px, nx, py, ny, pz, nz as people author them for three.js's
+// CubeTextureLoader (most skyboxes): each read as seen from inside the cube, so that a
+// marker in an image's top-left corner is seen top-left. three.js samples such a cube at
+// (-x, y, z): world +X shows image nx, world -X image px, and each image is the cube face
+// mirrored in s (Vulkan's face orientation is the one seen from outside). KTX2 cube maps
+// keep Vulkan's orientation (the KTX2 specification's) and go to environment_from_faces.
+Result<EnvironmentImage> environment_from_face_images(const std::array<Image, 6>& images,
+                                                      EnvironmentLayout layout,
+                                                      const std::string& name);
+// Cube faces (Vulkan's order and orientation, EnvironmentImage::faces) as those six
+// images, and back: the mapping is its own inverse.
+std::array<Image, 6> cube_face_images(const std::array<Image, 6>& faces);
+// A cross (4:3 or 3:4) cut into face images (environment_from_face_images): the cross
+// reads as seen from inside, +Z in the middle with +X to its right.
 Result<EnvironmentImage> environment_from_cross(const Image& image, const std::string& name);
 
 // A file (2:1, 4:3, 3:4), a folder of six faces, a pattern with %s, or builtin:NAME
@@ -83,7 +97,7 @@ Result<EnvironmentImage> load_environment(const std::string& spec,
 //             the left, a strip of 5 overhead and a rim of 4 behind (-Z); the default
 //             image-based lighting of glTF scenes (render::IblSettings);
 //   faces     each cube face one flat colour with its label (+X ...) in the face's top-left
-//             quadrant: orientation checks and debugging.
+//             quadrant as seen from inside, reading forwards: orientation checks.
 std::vector<std::string> builtin_environment_names();
 Result<EnvironmentImage> builtin_environment(const std::string& name, std::uint32_t face_size = 64);
 // The flat colour of each face of builtin:faces (linear), and where its label sits.
@@ -91,8 +105,9 @@ glm::vec3 faces_environment_color(std::uint32_t face);
 // The label's pixels are white; true when (s, t) is on one of them (face-relative [0, 1]).
 bool faces_environment_label(std::uint32_t face, glm::dvec2 st);
 
-// The six faces laid out as a cross (for tests and for writing an environment out).
-Image environment_cross(const std::array<Image, 6>& faces, EnvironmentLayout layout);
+// The cube's six faces (EnvironmentImage::faces) laid out as a cross of face images, the
+// layout environment_from_cross reads (for tests and for writing an environment out).
+Image environment_cross(const std::array<Image, 6>& cube_faces, EnvironmentLayout layout);
 // The environment resampled to an equirectangular image of width x width/2 (bilinear,
 // `samples`^2 stratified samples per texel).
 Image environment_to_equirect(const EnvironmentImage& env, std::uint32_t width,

@@ -241,8 +241,10 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(run(passes, *cube,
-                  "environment cube " + std::to_string(size) + "^2 from " + src.describe()));
+    TEXEL_TRY(run(
+        passes, *cube,
+        "environment cube " + std::to_string(size) + "^2 from " + src.describe() +
+            (env.face_size ? " (face size given)" : " (face size from the source's resolution)")));
     return std::move(*cube);
 }
 

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <iterator>
+#include <set>
+#include <string>
 
 #include "core/hash.hpp"
 #include "core/timer.hpp"
@@ -348,6 +350,18 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
             break;
         }
         case EnvMethod::Dynamic: {
+            // What the probes apply to, by material (each mirror instance gets its own).
+            std::set<std::string> named;
+            std::string applies;
+            for (std::size_t i = 0; i < scene.instances.size(); ++i) {
+                const std::string& name = scene.materials[scene.instances[i].material].name;
+                if (mirrors[i] && named.insert(name).second) {
+                    applies += (applies.empty() ? "" : ", ") + ("\"" + name + "\"");
+                }
+            }
+            stats.environment.push_back(
+                applies.empty() ? "dynamic probes: none (no material of the scene is a mirror)"
+                                : "dynamic probes for the mirror materials " + applies);
             for (std::size_t i = 0; i < scene.instances.size(); ++i) {
                 if (!mirrors[i]) {
                     continue;

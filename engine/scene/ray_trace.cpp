@@ -243,10 +243,16 @@ public:
     }
 
     dvec3 radiance(const dvec3& o, const dvec3& d, std::uint32_t depth, bool primary,
-                   std::atomic<std::uint64_t>& rays) const {
+                   std::atomic<std::uint64_t>& rays, bool* missed = nullptr) const {
         rays.fetch_add(1, std::memory_order_relaxed);
         Hit hit;
         if (!m_bvh.intersect(o, d, hit)) {
+            if (missed) {
+                *missed = true;
+            }
+            if (primary && m_options.transparent_misses) {
+                return dvec3(0.0);
+            }
             return primary && !m_options.background_environment ? dvec3(m_scene.background)
                                                                 : environment(d);
         }
@@ -362,6 +368,7 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
         for (std::uint32_t y; (y = next_row.fetch_add(1)) < options.height;) {
             for (std::uint32_t x = 0; x < options.width; ++x) {
                 dvec3 c(0.0);
+                std::uint32_t hits = 0;
                 for (std::uint32_t j = 0; j < n_samples; ++j) {
                     for (std::uint32_t i = 0; i < n_samples; ++i) {
                         const dvec2 ndc((x + (i + 0.5) / n_samples) / options.width * 2.0 - 1.0,
@@ -370,14 +377,18 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
                         const glm::dvec4 b = inv * glm::dvec4(ndc, 1.0, 1.0);
                         const dvec3 o = dvec3(a) / a.w;
                         const dvec3 d = glm::normalize(dvec3(b) / b.w - o);
-                        c += tracer.radiance(o, d, 0, true, rays);
+                        bool missed = false;
+                        c += tracer.radiance(o, d, 0, true, rays, &missed);
+                        hits += missed ? 0 : 1;
                     }
                 }
-                c /= static_cast<double>(n_samples * n_samples);
+                const auto count = static_cast<double>(n_samples * n_samples);
+                c /= count;
                 for (int ch = 0; ch < 3; ++ch) {
                     out.set(x, y, ch, static_cast<float>(c[ch]));
                 }
-                out.set(x, y, 3, 1.0f);
+                out.set(x, y, 3,
+                        options.transparent_misses ? static_cast<float>(hits / count) : 1.0f);
             }
         }
     };

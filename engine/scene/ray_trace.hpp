@@ -28,7 +28,11 @@ struct TraceOptions {
     // one ray through the centre, what the rasteriser does at MSAA 1).
     std::uint32_t samples = 1;
     bool background_environment = false;  // primary rays that miss show the environment
-    std::uint32_t threads = 0;            // 0: the hardware's
+    // Primary rays that miss add nothing, and alpha is the pixel's coverage (the colour
+    // premultiplied by it): the render composites the picture over an explicit background,
+    // as the rasteriser's scene pass draws over nothing. Wins over background_environment.
+    bool transparent_misses = false;
+    std::uint32_t threads = 0;  // 0: the hardware's
 };
 
 struct TraceStats {

@@ -29,6 +29,26 @@ Bounds instance_bounds(const Scene& scene, bool skip_mirrors) {
 
 }  // namespace
 
+void replace_texture_image(Texture& t, const std::string& name, image::Image pixels,
+                           image::TexelFormat format, std::vector<image::Image> mips) {
+    t.name = name;
+    t.pixels = std::move(pixels);
+    t.format = format;
+    t.mips = std::move(mips);
+    t.level = 0;
+    t.full_width = 0;
+    t.full_height = 0;
+    t.first_level = 0;
+    t.levels_note.clear();
+    t.origin = "replaced by " + name;
+    t.blocks.clear();
+    t.block_format = 0;
+    t.block_format_name.clear();
+    t.transcode_bc7 = false;
+    t.bc7_hints.clear();
+    t.shared_key.clear();
+}
+
 Bounds Scene::bounds() const {
     return instance_bounds(*this, false);
 }

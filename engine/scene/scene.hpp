@@ -124,6 +124,13 @@ struct Texture {
     std::string shared_key;
 };
 
+// Makes `t` the given image and nothing else: its size, format and colour space, the CPU
+// chain `mips` (levels 1.., empty: the renderer makes it), and none of what the loader
+// kept of the old source (coarser-level start, KTX2 blocks, Basis transcoding, cache
+// origin). The sampler and whether it is mipmapped stay the texture's.
+void replace_texture_image(Texture& t, const std::string& name, image::Image pixels,
+                           image::TexelFormat format, std::vector<image::Image> mips);
+
 // The texture slots of a material, for per-slot coordinate choice and transform.
 enum TextureSlot : int {
     kSlotBaseColor,
@@ -340,7 +347,7 @@ struct Environment {
     // Cube face side; 0: the image's natural size (EnvironmentImage::natural_face_size),
     // at most kMaxDefaultFaceSize.
     std::uint32_t face_size = 0;
-    static constexpr std::uint32_t kMaxDefaultFaceSize = 1024;
+    static constexpr std::uint32_t kMaxDefaultFaceSize = 2048;
     std::uint32_t resolved_face_size() const;
 };
 

@@ -406,8 +406,10 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render->add_option("--distance-scale", r.distance_scale,
                        "Automatic camera: distance as a multiple of the one that just fits the "
                        "scene (default 1.1)");
-    render->add_option("--fov", r.fov,
-                       "Automatic camera: vertical field of view in degrees (default 45)");
+    render->add_option(
+        "--fov", r.fov,
+        "Vertical field of view in degrees (default 45) of the automatic, orbit: and "
+        "lookat: cameras");
     render
         ->add_option("--tonemap", r.tonemap,
                      "none (clamp), aces or pbr-neutral (Khronos PBR Neutral)")

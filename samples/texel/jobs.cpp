@@ -24,6 +24,7 @@
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
+#include "image/pyramid.hpp"
 #include "image/ripmap.hpp"
 #include "image/texture_cache.hpp"
 #include "image/texture_load.hpp"
@@ -151,12 +152,21 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto autocam = auto_camera(o);
     TEXEL_TRY(autocam);
     job.autocam = *autocam;
-    if (job.autocam && job.camera.kind != CameraSpec::Kind::SceneDefault) {
-        return make_error(
-            ErrorCode::InvalidArgument,
-            "--azimuth, --elevation, --distance-scale and --fov set the automatic camera; "
-            "they cannot be combined with --camera " +
-                o.camera);
+    // --fov is part of every perspective camera texel places (automatic, orbit, lookat);
+    // the placement options belong to the automatic camera alone, and a glTF camera has
+    // its own field of view.
+    if (job.camera.kind == CameraSpec::Kind::Index && job.autocam) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--azimuth, --elevation, --distance-scale and --fov set the automatic "
+                          "camera; they cannot be combined with --camera " +
+                              o.camera + " (the file's own camera, with its own field of view)");
+    }
+    if (job.camera.kind != CameraSpec::Kind::SceneDefault &&
+        (o.azimuth || o.elevation || o.distance_scale)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--azimuth, --elevation and --distance-scale place the automatic camera; "
+                          "they cannot be combined with --camera " +
+                              o.camera);
     }
     auto tonemap = render::parse_tonemap(o.tonemap);
     if (!tonemap) {
@@ -211,6 +221,17 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto surface = plan_surface(o);
     TEXEL_TRY(surface);
     job.surface = *surface;
+    // The ray-traced reference traces the base surfaces, lit by the scene's lights: what it
+    // would leave out is refused rather than drawn without.
+    if (job.env.traced && job.surface.surface && *job.surface.surface != scene::Surface::Flat) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--env-method traced does not trace --surface " + o.surface +
+                              " (the reference traces the base surface only)");
+    }
+    if (job.env.traced && !job.env.projectors.empty()) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--env-method traced does not trace --projector lights");
+    }
     if (!o.background.empty() && o.background != "environment") {
         auto b = parse_background(o.background);
         TEXEL_TRY(b);
@@ -291,6 +312,10 @@ Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene) {
             return c;
         }
         case CameraSpec::Kind::Orbit: {
+            if (job.autocam) {  // --fov alone (plan_job refuses the placement options here)
+                camera.projection = scene::Projection::Perspective;
+                camera.fov_y_deg = job.autocam->fov_y_deg;
+            }
             const scene::Bounds b = scene.bounds();
             const float distance =
                 spec.distance.value_or(1.1f * math::framing_distance(std::max(b.radius(), 1e-3f),
@@ -299,6 +324,10 @@ Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene) {
             return fit_depth_range(camera, b);
         }
         case CameraSpec::Kind::LookAt:
+            if (job.autocam) {
+                camera.projection = scene::Projection::Perspective;
+                camera.fov_y_deg = job.autocam->fov_y_deg;
+            }
             camera.pose.eye = {spec.eye[0], spec.eye[1], spec.eye[2]};
             camera.pose.target = {spec.target[0], spec.target[1], spec.target[2]};
             return fit_depth_range(camera, scene.bounds());
@@ -306,8 +335,11 @@ Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene) {
     return camera;
 }
 
-// --filter and --texture applied to a loaded scene, then --uv-map.
-Status adjust_scene(const Job& job, scene::Scene& scene) {
+// --filter and --texture applied to a loaded scene, then --uv-map. The texture-cache
+// entries the load left to write (`cache_writes`) lose those of replaced textures: they
+// would store the --texture image under the file's key.
+Status adjust_scene(const Job& job, scene::Scene& scene,
+                    std::vector<scene::TextureCacheWrite>* cache_writes) {
     if (job.filter) {
         for (scene::Texture& t : scene.textures) {
             const scene::Sampler kept = t.sampler;
@@ -332,13 +364,28 @@ Status adjust_scene(const Job& job, scene::Scene& scene) {
                 base_colour[m.base_color_texture] = true;
             }
         }
+        // The loader's CPU chain (--mips cpu) is made again from the new image; without one
+        // the renderer makes it, as for any texture.
+        std::vector<image::Image> mips;
+        bool mips_made = false;
         for (std::size_t i = 0; i < scene.textures.size(); ++i) {
-            if (base_colour[i]) {
-                scene::Texture& t = scene.textures[i];
-                t.name = job.o.texture;
-                t.pixels = tex->pixels;
-                t.format = tex->format;
-                t.shared_key = "--texture";  // one upload for every base colour
+            if (!base_colour[i]) {
+                continue;
+            }
+            scene::Texture& t = scene.textures[i];
+            const bool cpu_chain = !t.mips.empty() || !t.blocks.empty() || t.level > 0;
+            if (cpu_chain && job.o.mips == "cpu" && !mips_made) {
+                mips = image::build_mips(tex->pixels, image::is_srgb(tex->format));
+                mips_made = true;
+            }
+            scene::replace_texture_image(
+                t, job.o.texture, tex->pixels, tex->format,
+                cpu_chain && job.o.mips == "cpu" ? mips : std::vector<image::Image>{});
+            t.shared_key = "--texture";  // one upload for every base colour
+            if (cache_writes) {
+                std::erase_if(*cache_writes, [&](const scene::TextureCacheWrite& w) {
+                    return w.texture == static_cast<int>(i);
+                });
             }
         }
     }
@@ -346,6 +393,49 @@ Status adjust_scene(const Job& job, scene::Scene& scene) {
         scene::apply_uv_mapping(scene, job.uv.intermediate, job.uv.method);
     }
     return ok_status();
+}
+
+// The environment cube's default face size follows the source (no detail lost); a quarter
+// of the memory budget bounds it (RGBA16F faces with their mips), halving it until it fits.
+void fit_environment_to_budget(const Job& job, scene::Scene& scene) {
+    scene::Environment& env = scene.environment;
+    if (!env.image || env.face_size != 0) {
+        return;
+    }
+    const std::uint32_t natural = env.resolved_face_size();
+    std::uint32_t side = natural;
+    auto cube_bytes = [](std::uint64_t n) { return 6ull * n * n * 8ull * 4ull / 3ull; };
+    while (side > 16 && cube_bytes(side) > job.max_memory / 4) {
+        side /= 2;
+    }
+    if (side != natural) {
+        log::warn("--environment " + job.o.environment + ": a " + std::to_string(natural) +
+                  "^2 cube would hold the source's detail; " + std::to_string(side) +
+                  "^2 fits a quarter of the memory budget (" + format_bytes(job.max_memory) + ")");
+        env.face_size = side;
+    }
+}
+
+// --highlights cube bakes one lobe per material, from its roughness factor: where a
+// roughness texture varies the roughness across the surface, the highlights are those of
+// the factor alone (DamagedHelmet: RMSE 0.159 against --highlights direct). Said on stderr
+// once per material, never silently.
+void warn_approximate_highlights(const Job& job, const scene::Scene& scene) {
+    if (job.env.highlights != render::Highlights::Cube) {
+        return;
+    }
+    std::set<int> warned;
+    for (const scene::Instance& inst : scene.instances) {
+        const scene::Material& m = scene.materials[inst.material];
+        if (m.shading == scene::Shading::MetallicRoughness && !m.unlit &&
+            m.metallic_roughness_texture >= 0 && warned.insert(inst.material).second) {
+            log::warn("--highlights " + job.o.highlights + ": material \"" + m.name + "\" of " +
+                      scene.name +
+                      " has a roughness texture; the light cube holds the lobe of its roughness "
+                      "factor only, so its highlights are approximate (--highlights direct "
+                      "evaluates each light per pixel)");
+        }
+    }
 }
 
 // A rip-map atlas is about twice the texture's size along each axis: a combination that
@@ -669,13 +759,21 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     TEXEL_TRY(scene);
     auto loaded = std::make_unique<Loaded>();
     loaded->scene = std::move(*scene);
-    TEXEL_TRY(adjust_scene(job, loaded->scene));
+    TEXEL_TRY(adjust_scene(job, loaded->scene, &cache_writes));
     for (scene::Texture& t : loaded->scene.textures) {
         t.device_mips = o.mips == "blit";
         t.transcode_bc7 = t.transcode_bc7 && o.basis_target == "bc7";
     }
     TEXEL_TRY(apply_surface(job.surface, loaded->scene));
     TEXEL_TRY(apply_environment(job.env, loaded->scene));
+    if (job.env.method == render::EnvMethod::Dynamic && !job.env.traced &&
+        !loaded->scene.has_reflections()) {
+        log::warn("--env-method dynamic: " + loaded->scene.name +
+                  " has no mirror material (--material mirror, or chrome above 0), so the "
+                  "probe has nothing to reflect into; the picture is as without it");
+    }
+    warn_approximate_highlights(job, loaded->scene);
+    fit_environment_to_budget(job, loaded->scene);
     loaded->load_ms = timer.elapsed_ms();
     *load_ms = loaded->load_ms;
     join_cache_writes();
@@ -874,10 +972,13 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         trace.width = job.size.width;
         trace.height = job.size.height;
         trace.background_environment = job.env.background;
+        trace.transparent_misses = job.background.has_value();  // composited by the tonemap
         trace.samples = job.env.trace_samples;
         auto image = scene::trace_reference(scene, *camera, trace);
         if (!image) {
-            return run_failure(image.error());
+            // A material the reference does not shade: the combination never succeeds.
+            return image.error().code == ErrorCode::Unsupported ? usage_failure(image.error())
+                                                                : run_failure(image.error());
         }
         traced = std::move(*image);
         settings.hdr_image = &traced;

@@ -1,5 +1,7 @@
 #include "texel/surface_options.hpp"
 
+#include <algorithm>
+
 #include <sstream>
 
 #include "image/texture_load.hpp"
@@ -132,6 +134,14 @@ Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
         m.parallax_shadows = plan.shadows;
         m.parallax_depth = plan.depth;
         any = any || m.height_texture >= 0;
+    }
+    const bool lit = std::any_of(scene.materials.begin(), scene.materials.end(),
+                                 [](const scene::Material& m) { return !m.unlit; });
+    if (*plan.surface != scene::Surface::Flat && !lit) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--surface " + std::string(scene::surface_name(*plan.surface)) + ": " +
+                              scene.name +
+                              " has only unlit materials, which have no surface detail");
     }
     if (*plan.surface != scene::Surface::Flat && !any) {
         return make_error(ErrorCode::InvalidArgument,

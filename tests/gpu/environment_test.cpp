@@ -60,11 +60,12 @@ protected:
     }
 
     // Every face of builtin:faces, as converted from `env`: its colour below the centre,
-    // its label's first glyph at the top left, and nothing of the label mirrored in s or t.
+    // its label's first glyph at the top left seen from inside (s near 1: a face's s runs
+    // right to left from inside), and nothing of the label mirrored in s or t.
     void expect_faces_in_vulkan_order(const image::EnvironmentImage& env, std::uint32_t size,
                                       float tolerance, const char* what) {
         std::vector<render::CubeProbePoint> points;
-        const glm::dvec2 probes[4] = {{0.5, 0.8}, {0.175, 0.225}, {0.825, 0.225}, {0.175, 0.775}};
+        const glm::dvec2 probes[4] = {{0.5, 0.8}, {0.825, 0.225}, {0.175, 0.225}, {0.825, 0.775}};
         for (std::uint32_t f = 0; f < 6; ++f) {
             for (const glm::dvec2& st : probes) {
                 points.push_back({glm::vec3(glm::normalize(math::cube_direction(f, st))), 0.0f});

@@ -293,14 +293,18 @@ TEST(EnvironmentImage, FilesFoldersAndPatterns) {
     auto env = image::builtin_environment("faces", 4);
     ASSERT_TRUE(env.ok());
     const char* names[6] = {"px", "nx", "py", "ny", "pz", "nz"};
+    const std::array<image::Image, 6> images = image::cube_face_images(env->faces);
     for (int f = 0; f < 6; ++f) {
         ASSERT_TRUE(image::save_image(dir / "faces" / (std::string(names[f]) + ".exr"),
-                                      env->faces[f].converted(image::PixelType::F32, 4))
+                                      images[f].converted(image::PixelType::F32, 4))
                         .ok());
     }
     auto folder = image::load_environment((dir / "faces").string());
     ASSERT_TRUE(folder.ok()) << folder.error().message;
     EXPECT_EQ(folder->layout, image::EnvironmentLayout::Faces);
+    for (int f = 0; f < 6; ++f) {
+        EXPECT_EQ(folder->faces[f], env->faces[f]) << names[f];  // the images' inverse
+    }
     auto pattern = image::load_environment((dir / "faces" / "%s.exr").string());
     ASSERT_TRUE(pattern.ok()) << pattern.error().message;
     for (int f = 0; f < 6; ++f) {
@@ -337,6 +341,75 @@ TEST(EnvironmentImage, EquirectResamplingOfAConstantIsExact) {
     EXPECT_EQ(eq.height(), 8u);
     EXPECT_NEAR(eq.get(3, 4, 0), 0.25f, 1e-6);
     EXPECT_EQ(env->natural_face_size(), 2u);
+}
+
+}  // namespace
+}  // namespace texel
+
+namespace texel {
+namespace {
+
+// Six face images read as three.js's CubeTextureLoader reads them (issue 29, defect 3;
+// measured with ../shared/peers/render.sh three --env-cube: from the cube's centre, the
+// view towards +X shows image nx and towards +Z image pz, each with the marker in its
+// top-left corner seen top-left). Each image here: a flat colour, white in its top-left
+// quarter.
+TEST(EnvironmentImage, FaceImagesReadAsSeenFromInsideLikeThreeJs) {
+    std::array<image::Image, 6> images;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        images[f] = image::Image(8, 8, 4, image::PixelType::F32);
+        for (std::uint32_t y = 0; y < 8; ++y) {
+            for (std::uint32_t x = 0; x < 8; ++x) {
+                const bool marker = x < 4 && y < 4;
+                for (int c = 0; c < 3; ++c) {
+                    images[f].set(x, y, c, marker ? 1.0f : 0.1f * static_cast<float>(f + 1));
+                }
+                images[f].set(x, y, 3, 1.0f);
+            }
+        }
+    }
+    auto env = image::environment_from_face_images(images, image::EnvironmentLayout::Faces, "t");
+    ASSERT_TRUE(env.ok());
+    // A view from the centre: forward, up, and right = forward x up (looking up, the top of
+    // the view is towards -Z; looking down, towards +Z: a cross's py above its pz, its ny
+    // below, folded); the view's top-left
+    // is forward + 0.6 (up - right), its bottom-right forward - 0.6 (up - right).
+    struct View {
+        glm::dvec3 forward, up;
+        int image;  // the image three.js shows there
+    };
+    const View views[] = {{{1, 0, 0}, {0, 1, 0}, 1},  {{-1, 0, 0}, {0, 1, 0}, 0},
+                          {{0, 0, 1}, {0, 1, 0}, 4},  {{0, 0, -1}, {0, 1, 0}, 5},
+                          {{0, 1, 0}, {0, 0, -1}, 2}, {{0, -1, 0}, {0, 0, 1}, 3}};
+    for (const View& v : views) {
+        const glm::dvec3 right = glm::cross(v.forward, v.up);
+        const glm::dvec3 top_left = env->lookup(glm::normalize(v.forward + 0.6 * (v.up - right)));
+        const glm::dvec3 bottom_right =
+            env->lookup(glm::normalize(v.forward - 0.6 * (v.up - right)));
+        const glm::dvec3 top_right = env->lookup(glm::normalize(v.forward + 0.6 * (v.up + right)));
+        EXPECT_NEAR(top_left.r, 1.0, 1e-6) << v.image;
+        EXPECT_NEAR(bottom_right.r, 0.1 * (v.image + 1), 1e-6) << v.image;
+        EXPECT_NEAR(top_right.r, 0.1 * (v.image + 1), 1e-6) << v.image;
+    }
+    // The cross reads the same way, and the cube's own faces go back to the images.
+    const std::array<image::Image, 6> back = image::cube_face_images(env->faces);
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        EXPECT_EQ(back[f], images[f].converted(back[f].type(), 4)) << f;
+    }
+}
+
+// builtin:faces: each label is at its face's world direction, in the top-left quarter of
+// the view from inside, and reads forwards (the first glyph left of the second).
+TEST(EnvironmentImage, BuiltinFaceLabelsReadForwardsFromInside) {
+    // +X face seen from inside: right is +Z, so the view's left is s > 0.5.
+    EXPECT_FALSE(image::faces_environment_label(0, {0.2, 0.2}));
+    bool any_left = false;
+    for (double s = 0.55; s < 0.9; s += 0.01) {
+        for (double t = 0.1; t < 0.35; t += 0.01) {
+            any_left = any_left || image::faces_environment_label(0, {s, t});
+        }
+    }
+    EXPECT_TRUE(any_left);
 }
 
 }  // namespace
