@@ -231,9 +231,12 @@ struct Material {
     // [0, 1] square are discarded, so the outline follows the field at the edges.
     bool parallax_depth = false;
     // Displacement: pixels per tessellated edge segment, the most segments per edge, and
-    // fractional odd spacing instead of equal spacing.
-    float tess_pixels = 8.0f;
-    std::uint32_t tess_max_level = 16;
+    // fractional odd spacing instead of equal spacing. Defaults from `texel report
+    // surface`'s error against time: 4 pixels is the knee (beyond it each ms buys a
+    // quarter of the error it bought before); the level cap only bounds close-ups, the
+    // pixel spacing bounds the vertex count.
+    float tess_pixels = 4.0f;
+    std::uint32_t tess_max_level = 64;
     bool tess_fractional = false;
     // Environment mapping: the shaded colour mixed with the environment seen in the
     // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.

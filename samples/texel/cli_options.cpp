@@ -301,11 +301,11 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                                "occlusion", "relief", "displacement"}));
     render
         ->add_option("--tess-pixels", r.tess_pixels,
-                     "displacement: projected pixels per tessellated edge segment (default 8)")
+                     "displacement: projected pixels per tessellated edge segment (default 4)")
         ->check(finite_range(0.25, 4096.0));
     render
         ->add_option("--tess-max-level", r.tess_max_level,
-                     "displacement: most segments per edge (1..64, default 16)")
+                     "displacement: most segments per edge (1..64, default 64)")
         ->check(CLI::Range(1u, 64u));
     render
         ->add_option("--tess-spacing", r.tess_spacing,

@@ -8,6 +8,7 @@
 #include <glm/glm.hpp>
 
 #include "gpu/cli_fixture.hpp"
+#include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "scenes/ktx2_writer.hpp"
 
@@ -252,6 +253,28 @@ TEST_F(Cli, LightCubeHighlightsWarnWhereARoughnessTextureVaries) {
     const ProcessResult direct = texel({"render", gltf, "--size", "32x32", "-o", out("d.png")});
     ASSERT_EQ(direct.exit_code, 0) << direct.err;
     EXPECT_EQ(direct.err.find("roughness texture"), std::string::npos) << direct.err;
+}
+
+// Defect 5: displacement aliased at its defaults (8 pixels a segment, level 0 read at
+// every vertex): sawtooth grooves, RMSE 0.068 against the dense surface. The height is
+// read prefiltered for the vertex spacing and the default spacing is 4 pixels (the surface
+// report's knee): 0.058.
+TEST_F(Cli, DisplacementAtItsDefaultsIsCloseToTheDenseSurface) {
+    const std::vector<std::string> torus = {"render",       "builtin:torus",  "--surface",
+                                            "displacement", "--height-scale", "0.1",
+                                            "--size",       "256x256"};
+    auto with = [&](std::vector<std::string> extra, const std::string& file) {
+        std::vector<std::string> args = torus;
+        args.insert(args.end(), extra.begin(), extra.end());
+        args.insert(args.end(), {"-o", out(file)});
+        return texel(args);
+    };
+    ASSERT_EQ(with({}, "default.png").exit_code, 0);
+    ASSERT_EQ(with({"--tess-pixels", "0.5", "--msaa", "4"}, "dense.png").exit_code, 0);
+    auto a = image::load_image(out("default.png"));
+    auto b = image::load_image(out("dense.png"));
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_LT(image::rmse_rgb(*a, *b), 0.062);
 }
 
 }  // namespace
