@@ -1,5 +1,9 @@
 #include "image/environment_integrals.hpp"
 
+#include <thread>
+
+#include <atomic>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -163,6 +167,103 @@ glm::dvec3 mean_radiance(const std::vector<EnvironmentTexel>& texels) {
         sum += t.radiance * t.solid_angle;
     }
     return sum / (4.0 * kPi);
+}
+
+std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotation_deg,
+                                     double intensity, std::uint32_t size, std::uint32_t threads) {
+    constexpr std::uint32_t kBinsU = 128, kBinsV = 64;
+    struct Bin {
+        glm::dvec3 power{0.0};      // sum L dOmega
+        glm::dvec3 direction{0.0};  // sum d dOmega (lum L + tiny): the power's mean direction
+    };
+    std::vector<Bin> bins(kBinsU * kBinsV);
+    auto add = [&](glm::dvec3 d, double omega, glm::dvec3 radiance) {
+        const glm::dvec2 uv = math::equirect_uv(d);
+        const auto bu = std::min(kBinsU - 1, static_cast<std::uint32_t>(uv.x * kBinsU));
+        const auto bv = std::min(kBinsV - 1, static_cast<std::uint32_t>(uv.y * kBinsV));
+        Bin& b = bins[bv * kBinsU + bu];
+        b.power += radiance * omega;
+        // A dark patch still places the bin (1e-30: an all-black bin's direction).
+        b.direction += d * (omega * (math::luminance(radiance) + 1e-30));
+    };
+    // A texel larger than a bin (a 1x1 cube's 90-degree faces) is cut into k x k patches
+    // between its corners, each with the area it spans on the sphere, scaled so that they
+    // add up to the texel's exact solid angle: its power is kept, and spread as it lies.
+    const double bin_omega = 4.0 * kPi / static_cast<double>(bins.size());
+    for_each_texel(env, rotation_deg, intensity, [&](const EnvironmentTexel& t) {
+        if (t.solid_angle <= 2.0 * bin_omega) {
+            add(t.direction, t.solid_angle, t.radiance);
+            return;
+        }
+        const auto k = static_cast<std::uint32_t>(std::ceil(std::sqrt(t.solid_angle / bin_omega)));
+        const glm::dvec3 c00(t.corners[0]), c10(t.corners[1]), c01(t.corners[2]), c11(t.corners[3]);
+        auto at = [&](double s, double u) {
+            return glm::normalize((1.0 - u) * ((1.0 - s) * c00 + s * c10) +
+                                  u * ((1.0 - s) * c01 + s * c11));
+        };
+        std::vector<std::pair<glm::dvec3, double>> patches;
+        double total = 0.0;
+        for (std::uint32_t j = 0; j < k; ++j) {
+            for (std::uint32_t i = 0; i < k; ++i) {
+                const double s0 = static_cast<double>(i) / k, s1 = static_cast<double>(i + 1) / k;
+                const double u0 = static_cast<double>(j) / k, u1 = static_cast<double>(j + 1) / k;
+                const glm::dvec3 a = at(s0, u0), b = at(s1, u0), c = at(s0, u1), d = at(s1, u1);
+                const double area = 0.5 * (glm::length(glm::cross(b - a, c - a)) +
+                                           glm::length(glm::cross(b - d, c - d)));
+                patches.emplace_back(at(0.5 * (s0 + s1), 0.5 * (u0 + u1)), area);
+                total += area;
+            }
+        }
+        for (const auto& [d, area] : patches) {
+            add(d, total > 0.0 ? area / total * t.solid_angle : t.solid_angle / (k * k),
+                t.radiance);
+        }
+    });
+    struct Source {
+        glm::dvec3 direction, power;
+    };
+    std::vector<Source> sources;
+    for (const Bin& b : bins) {
+        const double len = glm::length(b.direction);
+        if (len > 0.0 && b.power != glm::dvec3(0.0)) {
+            sources.push_back({b.direction / len, b.power});
+        }
+    }
+    std::array<Image, 6> faces;
+    for (Image& f : faces) {
+        f = Image(size, size, 4, PixelType::F32);
+    }
+    std::atomic<std::uint32_t> next{0};
+    auto work = [&]() {
+        for (std::uint32_t row; (row = next.fetch_add(1)) < 6 * size;) {
+            const std::uint32_t face = row / size, y = row % size;
+            for (std::uint32_t x = 0; x < size; ++x) {
+                const glm::dvec3 n = glm::normalize(
+                    math::cube_direction(face, {(x + 0.5) / size, (y + 0.5) / size}));
+                glm::dvec3 e(0.0);
+                for (const Source& src : sources) {
+                    const double c = glm::dot(n, src.direction);
+                    if (c > 0.0) {
+                        e += src.power * c;
+                    }
+                }
+                for (int ch = 0; ch < 3; ++ch) {
+                    faces[face].set(x, y, ch, static_cast<float>(e[ch]));
+                }
+                faces[face].set(x, y, 3, 1.0f);
+            }
+        }
+    };
+    const std::uint32_t n = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    for (std::uint32_t i = 1; i < n; ++i) {
+        pool.emplace_back(work);
+    }
+    work();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+    return faces;
 }
 
 glm::dvec3 exact_irradiance(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n) {

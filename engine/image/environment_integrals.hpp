@@ -44,6 +44,17 @@ struct ShProjection {
     glm::dvec3 mean{0.0};
 };
 ShProjection project_sh(const EnvironmentImage& env, double rotation_deg, double intensity);
+// Irradiance E(n) = sum L max(n.l, 0) dOmega at the centre direction of every texel of a
+// size^2 cube (RGBA F32 faces, Vulkan's order and orientation, alpha 1): the diffuse light
+// of image-based lighting, exact where 9 spherical-harmonic coefficients ring (a studio's
+// key light: SH9 puts 22% too much on the side facing away from it and 29% too little
+// below). The source texels are gathered first into 128 x 64 latitude-longitude bins, each
+// its power and its power-weighted mean direction (a sun keeps its direction), so the cost
+// is the bins, not the source's size; rows are shared among `threads` (0: the hardware's).
+std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotation_deg,
+                                     double intensity, std::uint32_t size,
+                                     std::uint32_t threads = 0);
+
 // Mean radiance over the sphere.
 glm::dvec3 mean_radiance(const std::vector<EnvironmentTexel>& texels);
 

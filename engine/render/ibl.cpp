@@ -19,7 +19,7 @@ namespace texel::render {
 namespace {
 
 constexpr char kMagic[8] = {'t', 'e', 'x', 'e', 'l', 'I', 'B', 'L'};
-constexpr std::uint32_t kVersion = 3;  // bump when the prefilter, the table or the format change
+constexpr std::uint32_t kVersion = 4;  // bump when the prefilter, the table or the format change
 enum : std::uint32_t { kKindPrefilter = 1, kKindBrdf = 2 };
 
 class Writer {
@@ -204,6 +204,9 @@ Status write_ibl_cache(const std::filesystem::path& file, std::uint64_t key, con
     for (const image::Image& img : data.prefiltered) {
         w.put_bytes(img.bytes());
     }
+    for (const image::Image& img : data.irradiance) {
+        w.put_bytes(img.bytes());
+    }
     return write_container(file, kKindPrefilter, key, w.bytes);
 }
 
@@ -242,6 +245,13 @@ Result<IblData> read_ibl_cache(const std::filesystem::path& file, std::uint64_t 
             }
             d.prefiltered.push_back(std::move(img));
         }
+    }
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        image::Image img(kIrradianceSize, kIrradianceSize, 4, image::PixelType::F16);
+        if (!r.get_bytes(img.data(), img.size_bytes())) {
+            return corrupt();
+        }
+        d.irradiance.push_back(std::move(img));
     }
     if (r.left() != 0) {
         return corrupt();

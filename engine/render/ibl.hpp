@@ -8,10 +8,13 @@
 //     changes fastest (its width goes with alpha = r^2); at 128^2 (6 levels) they hold
 //     0, 0.106, 0.225, 0.368, 0.553, 1.
 //     Made on the GPU by shaders/compute/prefilter.comp from the environment cube;
-//   - diffuse: irradiance from 9 spherical-harmonic coefficients projected on the CPU
-//     from every source texel with its exact solid angle, windowed only as strongly as the
-//     environment needs for its irradiance not to ring below zero (math::sh_window_strength:
-//     a bright sun gets the full window, a smooth sky none);
+//   - diffuse: an irradiance cube of kIrradianceSize^2 faces, the exact cosine-weighted
+//     sum over the source's texels (image::irradiance_cube) at each texel's direction, as
+//     the Khronos glTF Sample Renderer's Lambertian-filtered cube holds it. The 9
+//     spherical-harmonic coefficients projected from every source texel (windowed only as
+//     strongly as the environment needs for its irradiance not to ring below zero:
+//     math::sh_window_strength) are kept for --stats and the reports: SH9 rings under a
+//     studio's key light (22% too bright facing away from it, 29% too dark below);
 //   - the split sum's BRDF table (n.v, roughness): math::make_brdf_table, computed when
 //     texel is built.
 // Fireflies: every prefilter sample reads the environment at the level of its own solid
@@ -47,6 +50,9 @@ struct IblSettings {
 };
 
 inline constexpr std::uint32_t kBrdfTableSize = 64;
+// The irradiance cube's face side: irradiance is a cosine convolution, smooth at any
+// source, and bilinear between 32^2 texels (2.8 degrees) is within 0.1% of it.
+inline constexpr std::uint32_t kIrradianceSize = 32;
 inline constexpr std::uint32_t kBrdfTableSamples = 1024;
 // The face side of builtin:studio when it stands in for a missing environment.
 inline constexpr std::uint32_t kStudioFaceSize = 128;
@@ -62,6 +68,8 @@ struct IblData {
     std::uint32_t levels = 0;
     // Level-major, six faces per level, RGBA F16; alpha: the luminance the clamp removed.
     std::vector<image::Image> prefiltered;
+    // The irradiance cube's six faces (kIrradianceSize^2, RGBA F16, Vulkan's order).
+    std::vector<image::Image> irradiance;
     math::ShCoefficients sh{};
     double window_strength = 0.0;  // math::sh_window_strength of sh
     double mean_luminance = 0.0;

@@ -1,6 +1,7 @@
 // Image-based lighting inside the renderer: which draws it lights, the BRDF table, the
 // prefiltered cube and irradiance coefficients of the scene's environment (or of
 // builtin:studio), from the disk cache or made here, and their descriptor set.
+#include <algorithm>
 #include <cstdio>
 
 #include "core/timer.hpp"
@@ -49,10 +50,16 @@ void describe(const IblData& data, const IblSettings& settings, std::vector<std:
     lines.push_back(buf);
     const std::array<double, 3> w = math::sh_window(data.window_strength);
     std::snprintf(buf, sizeof buf,
-                  "irradiance: 9 spherical-harmonic coefficients, window strength %.3g (bands 1, "
-                  "%.3g, %.3g)",
-                  data.window_strength, w[1], w[2]);
+                  "irradiance: a %u^2 cube of exact cosine sums (9 spherical-harmonic "
+                  "coefficients kept for the reports, window strength %.3g, bands 1, %.3g, %.3g)",
+                  kIrradianceSize, data.window_strength, w[1], w[2]);
     lines.push_back(buf);
+}
+
+Result<vk::Image> upload_irradiance(vk::Context& ctx, const std::vector<image::Image>& faces) {
+    auto t = vk::upload_cube(ctx, faces, image::TexelFormat::Rgba16Float, false, "irradiance cube");
+    TEXEL_TRY(t);
+    return std::move(t->image);
 }
 
 }  // namespace
@@ -159,6 +166,9 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
                                    image::TexelFormat::Rgba16Float, true, "prefiltered cube");
         TEXEL_TRY(t);
         state.prefiltered = std::move(t->image);
+        auto irradiance = upload_irradiance(ctx, data->irradiance);
+        TEXEL_TRY(irradiance);
+        state.irradiance = std::move(*irradiance);
         stats.prefilter = "cached";
         stats.ibl.push_back("prefiltered cube from " + file.string() + ": " +
                             ms_text(timer.elapsed_ms()));
@@ -194,6 +204,24 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         made.prefiltered = std::move(*pixels);
         made.lost_fraction = clamp_losses(made);
         state.prefiltered = std::move(*map);
+        const Timer irradiance_timer;
+        for (image::Image& face :
+             image::irradiance_cube(*env.image, env.rotation_deg, env.intensity, kIrradianceSize)) {
+            // Half floats, clamped to their range (an irradiance above 65504 is a sun's).
+            for (std::uint32_t y = 0; y < face.height(); ++y) {
+                for (std::uint32_t x = 0; x < face.width(); ++x) {
+                    for (int c = 0; c < 3; ++c) {
+                        face.set(x, y, c, std::min(face.get(x, y, c), 65504.0f));
+                    }
+                }
+            }
+            made.irradiance.push_back(face.converted(image::PixelType::F16, 4));
+        }
+        stats.ibl.push_back("irradiance cube " + std::to_string(kIrradianceSize) +
+                            "^2, exact cosine sums: " + ms_text(irradiance_timer.elapsed_ms()));
+        auto irradiance = upload_irradiance(ctx, made.irradiance);
+        TEXEL_TRY(irradiance);
+        state.irradiance = std::move(*irradiance);
         if (!file.empty()) {
             const Status written = write_ibl_cache(file, key, made);
             if (!written) {
@@ -231,6 +259,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
         .sampled(0, state.prefiltered->cube_view(), *cube_sampler)
         .sampled(1, brdf_table->image.view(), *table_sampler)
         .uniform(2, state.uniforms->handle(), 0, sizeof u)
+        .sampled(3, state.irradiance->cube_view(), *cube_sampler)
         .update(ctx.device());
     p.ibl = std::move(state);
     return p.ibl->set;

@@ -112,7 +112,8 @@ struct EnvironmentBinding {
 inline constexpr vk::DescriptorBinding kIblBindings[] = {
     {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
     {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT}};
+    {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
 
 // Set 4 of lit draws (shaders/include/projectors.glsl): the highlight cube's specular and
 // diffuse maps, the slide projector's image, the omni projector's cube.
@@ -149,6 +150,7 @@ struct IblState {
     Inputs inputs;
     std::uint64_t key = 0;
     std::optional<vk::Image> prefiltered;
+    std::optional<vk::Image> irradiance;
     std::optional<vk::Buffer> uniforms;
     VkDescriptorSet set = VK_NULL_HANDLE;
 };

@@ -323,7 +323,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         }
     }
 
-    // 4. Irradiance: SH against small convolved cubes.
+    // 4. Irradiance: SH and the rendered irradiance cube against exact sums.
     std::ostringstream diffuse_csv;
     diffuse_csv << "environment,method,error,most_negative_relative,cpu_ms\n";
     {
@@ -375,6 +375,23 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
                     return luminance(math::sh_irradiance(sh, d, math::kShNoWindow));
                 },
                 sh_ms);
+            {
+                // What the renderer uses (render::kIrradianceSize): the Khronos sample
+                // renderer's kind of term, a Lambertian-convolved cube; SH9 above is what
+                // texel used before, and rings under a key light.
+                timer.reset();
+                auto rendered = image::environment_from_faces(
+                    image::irradiance_cube(e, 0.0, 1.0, render::kIrradianceSize, 1),
+                    image::EnvironmentLayout::Faces, "irradiance");
+                const double ms = timer.elapsed_ms();
+                if (!rendered) {
+                    return fail(rendered.error());
+                }
+                row(
+                    "rendered cube " + std::to_string(render::kIrradianceSize) +
+                        "^2 (128x64 bins: exact cosine sums)",
+                    [&](glm::dvec3 d) { return luminance(rendered->lookup(d)); }, ms);
+            }
             for (std::uint32_t n : {8u, 16u}) {
                 timer.reset();
                 const image::EnvironmentImage c = irradiance_cube(texels, n);

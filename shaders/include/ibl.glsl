@@ -1,6 +1,7 @@
 // Image-based lighting (engine/render/ibl.hpp): set 3 holds the prefiltered specular cube
-// (level k of L: GGX roughness 1 - sqrt(1 - k / (L - 1))), the split sum's BRDF table and the irradiance
-// coefficients (bands 0..2, the kernel and the window folded in).
+// (level k of L: GGX roughness 1 - sqrt(1 - k / (L - 1))), the split sum's BRDF table, the
+// irradiance coefficients (bands 0..2, the kernel and the window folded in) and the
+// irradiance cube.
 #ifndef TEXEL_IBL_GLSL
 #define TEXEL_IBL_GLSL
 
@@ -11,7 +12,15 @@ layout(set = 3, binding = 2, std140) uniform Ibl {
     vec4 info;   // x = prefiltered levels - 1, y = BRDF table size
 } ibl;
 
+// Irradiance E(n) (not divided by pi): the exact cosine-weighted sum, kIrradianceSize^2.
+layout(set = 3, binding = 3) uniform samplerCube ibl_irradiance_cube;
+
 vec3 ibl_irradiance(vec3 n) {
+    return textureLod(ibl_irradiance_cube, n, 0.0).rgb;
+}
+
+// The same from the 9 coefficients (kept for comparison; they ring under a key light).
+vec3 ibl_irradiance_sh(vec3 n) {
     vec3 e = ibl.sh[0].rgb * 0.282094791773878;
     e += ibl.sh[1].rgb * (0.488602511902920 * n.y);
     e += ibl.sh[2].rgb * (0.488602511902920 * n.z);

@@ -130,19 +130,19 @@ TEST_F(Cli, TextureReplacesTheWholeGltfTextureOnEveryPath) {
 TEST_F(Cli, TracedReferenceHonoursEveryBackground) {
     for (const char* method : {"cube", "traced"}) {
         const std::string m = method;
-        const ProcessResult colour =
-            texel({"render", "builtin:sphere", "--material", "mirror", "--env-method", method,
-                   "--background", "#ff8000", "--size", "48x48", "-o", out(m + "_colour.png")});
-        ASSERT_EQ(colour.exit_code, 0) << colour.err;
+        auto render = [&](const std::string& background, const std::string& file) {
+            const ProcessResult r =
+                texel({"render", "builtin:sphere", "--material", "mirror", "--env-method", m,
+                       "--background", background, "--size", "48x48", "-o", out(file)});
+            EXPECT_EQ(r.exit_code, 0) << r.err;
+        };
+        render("#ff8000", m + "_colour.png");
         auto c = image::load_image(out(m + "_colour.png"));
         ASSERT_TRUE(c.ok());
         EXPECT_EQ(c->get(0, 0, 0), 1.0f) << method;
         EXPECT_NEAR(c->get(0, 0, 1), 128.0f / 255.0f, 0.5f / 255.0f) << method;
         EXPECT_EQ(c->get(0, 0, 2), 0.0f) << method;
-        const ProcessResult clear =
-            texel({"render", "builtin:sphere", "--material", "mirror", "--env-method", method,
-                   "--background", "transparent", "--size", "48x48", "-o", out(m + "_clear.png")});
-        ASSERT_EQ(clear.exit_code, 0) << clear.err;
+        render("transparent", m + "_clear.png");
         auto t = image::load_image(out(m + "_clear.png"));
         ASSERT_TRUE(t.ok());
         ASSERT_EQ(t->channels(), 4u) << method;

@@ -173,6 +173,41 @@ TEST(IblMath, ShWindowKeepsAPointLightFromRinging) {
     EXPECT_GE(windowed_min, -1e-6 * peak);
 }
 
+// The irradiance cube the renderer reads (image::irradiance_cube, binned sources) against
+// the exact cosine sum over every texel, at texel centres: within 1 % of the largest
+// irradiance for a cap, a single-texel sun and the studio (whose key light makes 9 SH
+// coefficients miss by 22 % facing away from it). The bound: a bin is 2.8 degrees, and
+// the cube spreads a texel larger than that (the 5.6-degree sun) over its area where the
+// reference puts it at its centre: cos moves by at most sin(2.8 deg) = 4.9 % of that one
+// texel's power (measured: 0.9 % of the peak for the sun, under 0.3 % for the others).
+TEST(IblMath, IrradianceCubeMatchesTheExactSums) {
+    image::EnvironmentImage sun = cap_equirect(64, 0, 0.0f);
+    sun.equirect.set(17, 9, 0, 60000.0f);
+    auto studio = image::builtin_environment("studio", 32);
+    ASSERT_TRUE(studio.ok());
+    const image::EnvironmentImage cap = cap_equirect(256, 12, 1000.0f);
+    const image::EnvironmentImage* envs[] = {&sun, &*studio, &cap};
+    for (const image::EnvironmentImage* env : envs) {
+        const image::EnvironmentImage& e = *env;
+        const auto texels = image::environment_texels(e);
+        const std::array<image::Image, 6> cube = image::irradiance_cube(e, 0.0, 1.0, 8, 1);
+        double peak = 0.0, worst = 0.0;
+        for (std::uint32_t f = 0; f < 6; ++f) {
+            for (std::uint32_t y = 0; y < 8; ++y) {
+                for (std::uint32_t x = 0; x < 8; ++x) {
+                    const glm::dvec3 n =
+                        glm::normalize(math::cube_direction(f, {(x + 0.5) / 8, (y + 0.5) / 8}));
+                    const double want = image::exact_irradiance(texels, n).r;
+                    peak = std::max(peak, want);
+                    worst = std::max(worst, std::fabs(cube[f].get(x, y, 0) - want));
+                }
+            }
+        }
+        EXPECT_GT(peak, 0.0);
+        EXPECT_LT(worst, 0.01 * peak) << e.name;
+    }
+}
+
 class IblCacheTest : public ::testing::Test {
 protected:
     void SetUp() override {
@@ -186,6 +221,12 @@ protected:
                 img.set(0, 0, 0, static_cast<float>(level + f));
                 m_data.prefiltered.push_back(std::move(img));
             }
+        }
+        for (int f = 0; f < 6; ++f) {
+            image::Image img(render::kIrradianceSize, render::kIrradianceSize, 4,
+                             image::PixelType::F16);
+            img.set(1, 2, 1, static_cast<float>(f) + 0.5f);
+            m_data.irradiance.push_back(std::move(img));
         }
         m_data.sh[3] = glm::dvec3(1.0, 2.0, 3.0);
         m_data.lost_fraction.assign(m_data.levels, 0.25);
@@ -204,6 +245,10 @@ TEST_F(IblCacheTest, RoundTrips) {
     ASSERT_EQ(read->prefiltered.size(), m_data.prefiltered.size());
     for (std::size_t i = 0; i < m_data.prefiltered.size(); ++i) {
         EXPECT_TRUE(read->prefiltered[i] == m_data.prefiltered[i]);
+    }
+    ASSERT_EQ(read->irradiance.size(), 6u);
+    for (std::size_t f = 0; f < 6; ++f) {
+        EXPECT_TRUE(read->irradiance[f] == m_data.irradiance[f]);
     }
 }
 
