@@ -255,6 +255,37 @@ TEST_F(Cli, LightCubeHighlightsWarnWhereARoughnessTextureVaries) {
     EXPECT_EQ(direct.err.find("roughness texture"), std::string::npos) << direct.err;
 }
 
+// Defect 8: a 1024x512 lat-long map became a 256^2 cube (a quarter of its width), coarser
+// than the source at every face's centre. The default follows the source (width / pi,
+// rounded up to a power of two: 512^2), says so in --stats, and halves with a warning
+// where a quarter of the memory budget cannot hold it.
+TEST_F(Cli, EnvironmentCubeKeepsTheSourcesDetail) {
+    image::Image eq(1024, 512, 3, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < 512; ++y) {
+        for (std::uint32_t x = 0; x < 1024; ++x) {
+            eq.set(x, y, 0, static_cast<float>(x % 2));
+            eq.set(x, y, 1, static_cast<float>(y) / 512.0f);
+            eq.set(x, y, 2, 0.5f);
+        }
+    }
+    ASSERT_TRUE(image::save_image(out("sky.exr"), eq).ok());
+    const std::vector<std::string> args = {
+        "render", "builtin:sphere", "--material", "mirror", "--environment", out("sky.exr"),
+        "--size", "32x32",          "--stats",    "-o",     out("m.png")};
+    const ProcessResult r = texel(args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("environment cube 512^2 from equirectangular 1024x512 (face size from "
+                         "the source's resolution)"),
+              std::string::npos)
+        << r.out;
+    std::vector<std::string> small = args;
+    small.insert(small.end(), {"--max-memory", "40M"});
+    const ProcessResult s = texel(small);
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    EXPECT_NE(s.err.find("256^2 fits a quarter of the memory budget"), std::string::npos) << s.err;
+    EXPECT_NE(s.out.find("environment cube 256^2"), std::string::npos) << s.out;
+}
+
 // Defect 5: displacement aliased at its defaults (8 pixels a segment, level 0 read at
 // every vertex): sawtooth grooves, RMSE 0.068 against the dense surface. The height is
 // read prefiltered for the vertex spacing and the default spacing is 4 pixels (the surface
