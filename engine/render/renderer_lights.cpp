@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include "core/hash.hpp"
+#include "image/mip.hpp"
+#include "render/ibl.hpp"
 #include "render/renderer_impl.hpp"
 #include "scene/highlight_cube.hpp"
 #include "vk/context.hpp"
@@ -137,19 +139,49 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
     }
     const std::vector<scene::DistantLight>& lights = *light_state.distant;
     const scene::HighlightLobe lobe = scene::material_lobe(material);
+    // A roughness texture varies the lobe per pixel: the map is then a chain of lobes, level
+    // k of L holding roughness prefilter_level_roughness(k, L) at side size >> k (a wide lobe
+    // needs fewer texels), read at the pixel's roughness as the IBL's prefiltered cube is.
+    const bool chain =
+        lobe.kind == scene::LobeKind::Ggx && material.metallic_roughness_texture >= 0;
     std::uint64_t key = hash_value(lobe.kind) ^ (light_state.distant_hash * 0x100000001b3ull);
     key = hash_bytes(&lobe.parameter, sizeof lobe.parameter) ^ (key * 0x100000001b3ull);
     key = hash_value(light_state.size) ^ (key * 0x100000001b3ull);
+    key = hash_value(chain) ^ (key * 0x100000001b3ull);
     HighlightMaps& maps_entry = p.highlight_maps[key];
     if (!maps_entry.set) {
         const std::uint32_t diffuse_size = std::min(light_state.size, 32u);
-        const scene::HighlightCube baked =
-            scene::bake_highlight_cube(lights, lobe, light_state.size, diffuse_size);
-        stats.light_bake_ms += baked.bake_ms;
-        stats.lights_splatted += baked.splatted;
+        const std::uint32_t levels = chain ? prefilter_levels(light_state.size) : 1;
+        std::vector<image::Image> chain_faces;  // level-major, six faces a level
+        scene::HighlightCube baked;
+        for (std::uint32_t level = 0; level < levels; ++level) {
+            scene::HighlightLobe at = lobe;
+            if (chain) {
+                at.parameter = prefilter_level_roughness(level, levels);
+            }
+            scene::HighlightCube made =
+                scene::bake_highlight_cube(lights, at, image::mip_extent(light_state.size, level),
+                                           level == 0 ? diffuse_size : 1);
+            stats.light_bake_ms += made.bake_ms;
+            stats.lights_splatted += made.splatted;
+            if (level == 0) {
+                baked.diffuse = std::move(made.diffuse);
+                baked.specular = made.specular;
+                baked.bake_ms = made.bake_ms;
+                baked.splatted = made.splatted;
+            } else {
+                baked.bake_ms += made.bake_ms;
+            }
+            for (image::Image& f : made.specular) {
+                chain_faces.push_back(std::move(f));
+            }
+        }
         Timer timer;
-        auto specular = vk::upload_cube(ctx, baked.specular, image::TexelFormat::Rgba32Float, false,
-                                        "highlight cube");
+        auto specular =
+            chain ? vk::upload_levels(ctx, chain_faces, levels, 6, image::TexelFormat::Rgba32Float,
+                                      true, "highlight cube chain")
+                  : vk::upload_cube(ctx, baked.specular, image::TexelFormat::Rgba32Float, false,
+                                    "highlight cube");
         TEXEL_TRY(specular);
         auto diffuse = vk::upload_cube(ctx, baked.diffuse, image::TexelFormat::Rgba32Float, false,
                                        "irradiance cube");
@@ -164,18 +196,18 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
         w.sampled(1, maps_entry.diffuse->image.cube_view(), *sampler);
         TEXEL_TRY(write_projectors(w));
         w.update(ctx.device());
-        char buf[256];
+        char buf[320];
         std::snprintf(buf, sizeof buf,
                       "highlight cube %u^2 (%s) and irradiance cube %u^2: %zu lights baked in "
                       "%.1f ms (%u too sharp for the map, splatted), uploaded in %.1f ms",
-                      light_state.size, lobe_text(lobe).c_str(), diffuse_size, lights.size(),
-                      baked.bake_ms, baked.splatted, timer.elapsed_ms());
+                      light_state.size,
+                      chain ? ("GGX roughness 0 ... 1 in " + std::to_string(levels) +
+                               " levels, for material " + material.name + "'s roughness texture")
+                                  .c_str()
+                            : lobe_text(lobe).c_str(),
+                      diffuse_size, lights.size(), baked.bake_ms, baked.splatted,
+                      timer.elapsed_ms());
         stats.light_maps.push_back(buf);
-        if (lobe.kind == scene::LobeKind::Ggx && material.metallic_roughness_texture >= 0) {
-            stats.light_maps.push_back("material " + material.name +
-                                       ": its roughness texture varies the lobe per pixel; the "
-                                       "map holds the roughness factor's lobe only");
-        }
     }
     return std::pair<FeatureMask, VkDescriptorSet>{f, maps_entry.set};
 }

@@ -416,28 +416,6 @@ void fit_environment_to_budget(const Job& job, scene::Scene& scene) {
     }
 }
 
-// --highlights cube bakes one lobe per material, from its roughness factor: where a
-// roughness texture varies the roughness across the surface, the highlights are those of
-// the factor alone (DamagedHelmet: RMSE 0.159 against --highlights direct). Said on stderr
-// once per material, never silently.
-void warn_approximate_highlights(const Job& job, const scene::Scene& scene) {
-    if (job.env.highlights != render::Highlights::Cube) {
-        return;
-    }
-    std::set<int> warned;
-    for (const scene::Instance& inst : scene.instances) {
-        const scene::Material& m = scene.materials[inst.material];
-        if (m.shading == scene::Shading::MetallicRoughness && !m.unlit &&
-            m.metallic_roughness_texture >= 0 && warned.insert(inst.material).second) {
-            log::warn("--highlights " + job.o.highlights + ": material \"" + m.name + "\" of " +
-                      scene.name +
-                      " has a roughness texture; the light cube holds the lobe of its roughness "
-                      "factor only, so its highlights are approximate (--highlights direct "
-                      "evaluates each light per pixel)");
-        }
-    }
-}
-
 // A rip-map atlas is about twice the texture's size along each axis: a combination that
 // cannot fit the largest image any Vulkan 1.3 device texel runs on accepts is a usage
 // error, not a failure halfway through the upload.
@@ -772,7 +750,6 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
                   " has no mirror material (--material mirror, or chrome above 0), so the "
                   "probe has nothing to reflect into; the picture is as without it");
     }
-    warn_approximate_highlights(job, loaded->scene);
     fit_environment_to_budget(job, loaded->scene);
     loaded->load_ms = timer.elapsed_ms();
     *load_ms = loaded->load_ms;

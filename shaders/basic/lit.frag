@@ -336,14 +336,18 @@ void main() {
 #ifdef HAVE_HIGHLIGHT_CUBE
     // The light cube maps instead of the loop (scene/highlight_cube.hpp): the lobe's map by
     // the reflected view vector, N.L, Fresnel and visibility at the lobe's peak, where
-    // N.L = N.R = N.V and H = N; Lambert irradiance by the normal. The map's lobe has the
-    // material's roughness factor (a texture's roughness does not change it).
+    // N.L = N.R = N.V and H = N; Lambert irradiance by the normal. A one-level map holds
+    // the material's roughness factor's lobe; a material with a roughness texture gets a
+    // chain of lobes (level k of L: roughness 1 - sqrt(1 - k / (L - 1)), as the IBL's
+    // prefiltered cube), read at the pixel's roughness.
     {
         float n_dot_v = max(dot(n, v), 1e-4);
         float alpha = clamp(roughness, 0.045, 1.0);
         alpha *= alpha;
         vec3 f = schlick_fresnel(mix(vec3(0.04), base.rgb, m), n_dot_v);
-        vec3 lobes = texture(highlight_specular, reflect(-v, n)).rgb;
+        float r = clamp(roughness, 0.0, 1.0);
+        float lobe_lod = float(textureQueryLevels(highlight_specular) - 1) * r * (2.0 - r);
+        vec3 lobes = textureLod(highlight_specular, reflect(-v, n), lobe_lod).rgb;
         vec3 irradiance = texture(highlight_diffuse, n).rgb;
         color += lobes * f * smith_visibility(n_dot_v, n_dot_v, alpha) * n_dot_v +
                  irradiance * (1.0 - f) * (1.0 - m) * base.rgb / kPi;

@@ -242,17 +242,29 @@ TEST_F(Cli, CubeFaceImagesReadAsThreeJsShowsThem) {
     }
 }
 
-// Defect 4: --highlights cube on a material with a roughness texture was silently far off;
-// it is said on stderr, naming the material.
-TEST_F(Cli, LightCubeHighlightsWarnWhereARoughnessTextureVaries) {
+// Defect 4: --highlights cube on a material with a roughness texture was silently far off
+// (one lobe, the roughness factor's; RMSE 0.035 against --highlights direct on this scene,
+// 0.161 on DamagedHelmet). Such a material gets a chain of lobes read at the pixel's
+// roughness: 0.017 (0.110 on DamagedHelmet), and --stats says so.
+TEST_F(Cli, LightCubeHighlightsFollowARoughnessTexture) {
     const std::string gltf = write_scene(m_dir, "metallic_roughness").string();
-    const ProcessResult cube = texel(
-        {"render", gltf, "--highlights", "cube:32", "--size", "32x32", "-o", out("cube.png")});
-    ASSERT_EQ(cube.exit_code, 0) << cube.err;
-    EXPECT_NE(cube.err.find("has a roughness texture"), std::string::npos) << cube.err;
-    const ProcessResult direct = texel({"render", gltf, "--size", "32x32", "-o", out("d.png")});
-    ASSERT_EQ(direct.exit_code, 0) << direct.err;
-    EXPECT_EQ(direct.err.find("roughness texture"), std::string::npos) << direct.err;
+    auto render = [&](const std::string& highlights, const std::string& file) {
+        const ProcessResult r =
+            texel({"render", gltf, "--highlights", highlights, "--ibl", "off", "--tonemap", "none",
+                   "--size", "128x128", "--stats", "-o", out(file)});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r;
+    };
+    const ProcessResult cube = render("cube:128", "cube.exr");
+    EXPECT_NE(cube.out.find("GGX roughness 0 ... 1 in 6 levels, for material textured's "
+                            "roughness texture"),
+              std::string::npos)
+        << cube.out;
+    render("direct", "direct.exr");
+    auto a = image::load_image(out("cube.exr"));
+    auto b = image::load_image(out("direct.exr"));
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_LT(image::rmse_rgb(*a, *b), 0.022);
 }
 
 // Defect 8: a 1024x512 lat-long map became a 256^2 cube (a quarter of its width), coarser
