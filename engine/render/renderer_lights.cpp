@@ -172,8 +172,8 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
             } else {
                 baked.bake_ms += made.bake_ms;
             }
-            for (image::Image& f : made.specular) {
-                chain_faces.push_back(std::move(f));
+            for (image::Image& face : made.specular) {
+                chain_faces.push_back(std::move(face));
             }
         }
         Timer timer;
