@@ -1,13 +1,11 @@
 #include "image/environment_integrals.hpp"
 
-#include <thread>
-
-#include <atomic>
-
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
+#include "core/parallel.hpp"
 #include "math/environment_math.hpp"
 
 namespace texel::image {
@@ -254,15 +252,7 @@ std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotatio
             }
         }
     };
-    const std::uint32_t n = threads ? threads : std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> pool;
-    for (std::uint32_t i = 1; i < n; ++i) {
-        pool.emplace_back(work);
-    }
-    work();
-    for (std::thread& t : pool) {
-        t.join();
-    }
+    run_on_threads(work, threads);
     return faces;
 }
 

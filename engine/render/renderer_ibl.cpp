@@ -211,7 +211,7 @@ Result<VkDescriptorSet> Renderer::Impl::ensure_ibl(PreparedScene& p, const IblSe
             for (std::uint32_t y = 0; y < face.height(); ++y) {
                 for (std::uint32_t x = 0; x < face.width(); ++x) {
                     for (int c = 0; c < 3; ++c) {
-                        face.set(x, y, c, std::min(face.get(x, y, c), 65504.0f));
+                        face.set(x, y, c, std::min(face.get(x, y, c), image::kMaxHalfRadiance));
                     }
                 }
             }

@@ -2,6 +2,7 @@
 // (RenderSettings::highlights, scene/highlight_cube.hpp) and the projection-texture lights
 // (scene::Projector). Everything here is made only when a render draws something lit
 // with it: a scene without projectors and with direct highlights binds no set 4.
+#include <array>
 #include <cstdio>
 
 #include "core/hash.hpp"
@@ -152,8 +153,10 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
     if (!maps_entry.set) {
         const std::uint32_t diffuse_size = std::min(light_state.size, 32u);
         const std::uint32_t levels = chain ? prefilter_levels(light_state.size) : 1;
-        std::vector<image::Image> chain_faces;  // level-major, six faces a level
-        scene::HighlightCube baked;
+        std::vector<image::Image> specular_faces;  // level-major, six faces a level
+        std::array<image::Image, 6> diffuse_faces;
+        double bake_ms = 0.0;
+        std::uint32_t splatted = 0;
         for (std::uint32_t level = 0; level < levels; ++level) {
             scene::HighlightLobe at = lobe;
             if (chain) {
@@ -162,28 +165,22 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
             scene::HighlightCube made =
                 scene::bake_highlight_cube(lights, at, image::mip_extent(light_state.size, level),
                                            level == 0 ? diffuse_size : 1);
-            stats.light_bake_ms += made.bake_ms;
-            stats.lights_splatted += made.splatted;
+            bake_ms += made.bake_ms;
+            splatted += made.splatted;
             if (level == 0) {
-                baked.diffuse = std::move(made.diffuse);
-                baked.specular = made.specular;
-                baked.bake_ms = made.bake_ms;
-                baked.splatted = made.splatted;
-            } else {
-                baked.bake_ms += made.bake_ms;
+                diffuse_faces = std::move(made.diffuse);
             }
             for (image::Image& face : made.specular) {
-                chain_faces.push_back(std::move(face));
+                specular_faces.push_back(std::move(face));
             }
         }
+        stats.light_bake_ms += bake_ms;
+        stats.lights_splatted += splatted;
         Timer timer;
-        auto specular =
-            chain ? vk::upload_levels(ctx, chain_faces, levels, 6, image::TexelFormat::Rgba32Float,
-                                      true, "highlight cube chain")
-                  : vk::upload_cube(ctx, baked.specular, image::TexelFormat::Rgba32Float, false,
-                                    "highlight cube");
+        auto specular = vk::upload_levels(ctx, specular_faces, levels, 6,
+                                          image::TexelFormat::Rgba32Float, true, "highlight cube");
         TEXEL_TRY(specular);
-        auto diffuse = vk::upload_cube(ctx, baked.diffuse, image::TexelFormat::Rgba32Float, false,
+        auto diffuse = vk::upload_cube(ctx, diffuse_faces, image::TexelFormat::Rgba32Float, false,
                                        "irradiance cube");
         TEXEL_TRY(diffuse);
         maps_entry.specular = std::move(*specular);
@@ -196,17 +193,16 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
         w.sampled(1, maps_entry.diffuse->image.cube_view(), *sampler);
         TEXEL_TRY(write_projectors(w));
         w.update(ctx.device());
+        const std::string lobes = chain ? "GGX roughness 0 ... 1 in " + std::to_string(levels) +
+                                              " levels, for material " + material.name +
+                                              "'s roughness texture"
+                                        : lobe_text(lobe);
         char buf[320];
         std::snprintf(buf, sizeof buf,
                       "highlight cube %u^2 (%s) and irradiance cube %u^2: %zu lights baked in "
                       "%.1f ms (%u too sharp for the map, splatted), uploaded in %.1f ms",
-                      light_state.size,
-                      chain ? ("GGX roughness 0 ... 1 in " + std::to_string(levels) +
-                               " levels, for material " + material.name + "'s roughness texture")
-                                  .c_str()
-                            : lobe_text(lobe).c_str(),
-                      diffuse_size, lights.size(), baked.bake_ms, baked.splatted,
-                      timer.elapsed_ms());
+                      light_state.size, lobes.c_str(), diffuse_size, lights.size(), bake_ms,
+                      splatted, timer.elapsed_ms());
         stats.light_maps.push_back(buf);
     }
     return std::pair<FeatureMask, VkDescriptorSet>{f, maps_entry.set};

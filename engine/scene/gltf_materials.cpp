@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "core/log.hpp"
+#include "core/parallel.hpp"
 #include "image/codecs.hpp"
 #include "image/image_io.hpp"
 #include "image/ktx2.hpp"
@@ -322,16 +322,7 @@ Status Loader::decode_images() {
             }
         }
     };
-    const std::size_t threads =
-        std::min<std::size_t>(m_jobs.size(), std::max(1u, std::thread::hardware_concurrency()));
-    std::vector<std::thread> pool;
-    for (std::size_t i = 1; i < threads; ++i) {
-        pool.emplace_back(work);
-    }
-    work();
-    for (std::thread& t : pool) {
-        t.join();
-    }
+    run_on_threads(work, 0, m_jobs.size());
     for (const auto& e : errors) {
         if (e) {
             return *e;  // the first in file order, whichever thread finished first

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <thread>
 #include <vector>
 
+#include "core/parallel.hpp"
 #include "core/timer.hpp"
 #include "image/pyramid.hpp"
 #include "math/environment_math.hpp"
@@ -392,16 +392,7 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
             }
         }
     };
-    const std::uint32_t n =
-        options.threads ? options.threads : std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> pool;
-    for (std::uint32_t i = 1; i < n; ++i) {
-        pool.emplace_back(work);
-    }
-    work();
-    for (std::thread& t : pool) {
-        t.join();
-    }
+    run_on_threads(work, options.threads);
     if (stats) {
         stats->rays = rays.load();
         stats->triangles = bvh.size();
