@@ -303,7 +303,8 @@ Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::u
 
 Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::uint32_t size,
                                                     std::uint32_t levels, std::uint32_t samples,
-                                                    float clamp_luminance) {
+                                                    float clamp_luminance,
+                                                    RoughnessLevels spacing) {
     TEXEL_TRY(check_side(m_ctx, size, "prefiltered cube size", true));
     auto map = vk::Image::create(
         m_ctx, vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, levels, 6, true),
@@ -316,7 +317,7 @@ Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::
     const float clamp = clamp_luminance > 0.0f ? clamp_luminance : 3.4e38f;
     std::vector<Pass> passes;
     for (std::uint32_t level = 0; level < levels; ++level) {
-        const float roughness = prefilter_level_roughness(level, levels);
+        const float roughness = prefilter_level_roughness(level, levels, spacing);
         // The mirror level is one tap per texel at the texel's own footprint.
         auto pass =
             fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), nullptr, 0, *map, level,

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "render/ibl.hpp"
 #include "render/pass.hpp"
 #include "render/render_stats.hpp"
 #include "scene/scene.hpp"
@@ -64,11 +65,12 @@ public:
 
     // The prefiltered specular cube of image-based lighting (render/ibl.hpp) from the
     // environment cube `cube` (every level filled): `size`^2 at level 0, `levels` levels,
-    // level k for roughness prefilter_level_roughness(k), `samples` GGX samples per texel,
-    // sample luminance clamped to `clamp_luminance` (0: none).
+    // level k for roughness prefilter_level_roughness(k, levels, spacing), `samples` GGX
+    // samples per texel, sample luminance clamped to `clamp_luminance` (0: none).
     Result<vk::Image> make_prefiltered(const vk::Image& cube, std::uint32_t size,
                                        std::uint32_t levels, std::uint32_t samples,
-                                       float clamp_luminance);
+                                       float clamp_luminance,
+                                       RoughnessLevels spacing = RoughnessLevels::Resolved);
 
     // Trilinear, clamped (cubes: seamless unless `seams`, which needs the device feature).
     Result<VkSampler> sampler(bool seams = false);

@@ -19,7 +19,7 @@ namespace texel::render {
 namespace {
 
 constexpr char kMagic[8] = {'t', 'e', 'x', 'e', 'l', 'I', 'B', 'L'};
-constexpr std::uint32_t kVersion = 4;  // bump when the prefilter, the table or the format change
+constexpr std::uint32_t kVersion = 5;  // bump when the prefilter, the table or the format change
 enum : std::uint32_t { kKindPrefilter = 1, kKindBrdf = 2 };
 
 class Writer {
@@ -122,17 +122,56 @@ std::uint32_t prefilter_levels(std::uint32_t size) {
     return std::max(full, 3u) - 2u;  // down to 4^2
 }
 
-float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels) {
+float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels,
+                                RoughnessLevels spacing) {
     if (levels <= 1) {
         return 1.0f;
     }
     const double t = static_cast<double>(level) / (levels - 1);
-    return static_cast<float>(1.0 - std::sqrt(std::max(0.0, 1.0 - t)));
+    switch (spacing) {
+        case RoughnessLevels::Quadratic:
+            return static_cast<float>(1.0 - std::sqrt(std::max(0.0, 1.0 - t)));
+        case RoughnessLevels::Linear:
+            return static_cast<float>(t);
+        case RoughnessLevels::Resolved:
+            break;
+    }
+    if (level == 0 || level + 1 >= levels) {
+        return level == 0 ? 0.0f : 1.0f;
+    }
+    // alpha_k = kLobeTexels * (2 / side_k), side_k = 4 * 2^(L - 1 - k); roughness = sqrt(alpha).
+    const double side = std::ldexp(4.0, static_cast<int>(levels - 1 - level));
+    return static_cast<float>(std::min(1.0, std::sqrt(kLobeTexels * 2.0 / side)));
 }
 
-float prefilter_lod(float roughness, std::uint32_t levels) {
-    const float r = std::clamp(roughness, 0.0f, 1.0f);
-    return levels > 1 ? static_cast<float>(levels - 1) * r * (2.0f - r) : 0.0f;
+float prefilter_lod(float roughness, std::uint32_t levels, RoughnessLevels spacing) {
+    const double r = std::clamp(static_cast<double>(roughness), 0.0, 1.0);
+    if (levels <= 1) {
+        return 0.0f;
+    }
+    const double last = levels - 1.0;
+    switch (spacing) {
+        case RoughnessLevels::Quadratic:
+            return static_cast<float>(last * r * (2.0 - r));
+        case RoughnessLevels::Linear:
+            return static_cast<float>(last * r);
+        case RoughnessLevels::Resolved:
+            break;
+    }
+    if (levels == 2) {
+        return static_cast<float>(r);
+    }
+    // Linear up to level 1, then two levels per doubling of roughness (one per doubling of
+    // alpha, as the face side halves), then linear to roughness 1 at the last level.
+    const double r1 = prefilter_level_roughness(1, levels, spacing);
+    const double rl = prefilter_level_roughness(levels - 2, levels, spacing);
+    if (r <= r1) {
+        return static_cast<float>(r / r1);
+    }
+    if (r <= rl) {
+        return static_cast<float>(1.0 + 2.0 * std::log2(r / r1));
+    }
+    return static_cast<float>(last - 1.0 + (r - rl) / (1.0 - rl));
 }
 
 std::vector<double> clamp_losses(const IblData& data) {

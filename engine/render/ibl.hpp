@@ -2,11 +2,9 @@
 // Image-based lighting for metallic-roughness materials (engine/math/ibl_math.hpp has the
 // mathematics; shaders/include/ibl.glsl the lookups):
 //   - specular: a prefiltered cube, RGBA16F, IblSettings::size at level 0, one level per
-//     prefilter_levels (down to 4^2); level k of L holds the GGX lobe of perceptual
-//     roughness 1 - sqrt(1 - k / (L - 1)), read at lod (L - 1) r (2 - r): level 0 is the
-//     mirror (roughness 0), the last roughness 1, and the levels are denser where the lobe
-//     changes fastest (its width goes with alpha = r^2); at 128^2 (6 levels) they hold
-//     0, 0.106, 0.225, 0.368, 0.553, 1.
+//     prefilter_levels (down to 4^2); level 0 is the mirror (roughness 0), the last
+//     roughness 1, and each level between the narrowest GGX lobe its face resolves
+//     (RoughnessLevels::Resolved: at 128^2, 6 levels of 0, 0.306, 0.433, 0.612, 0.866, 1);
 //     Made on the GPU by shaders/compute/prefilter.comp from the environment cube;
 //   - diffuse: an irradiance cube of kIrradianceSize^2 faces, the exact cosine-weighted
 //     sum over the source's texels (image::irradiance_cube) at each texel's direction, as
@@ -58,9 +56,28 @@ inline constexpr std::uint32_t kBrdfTableSamples = 1024;
 inline constexpr std::uint32_t kStudioFaceSize = 128;
 
 std::uint32_t prefilter_levels(std::uint32_t size);
-float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels);
-// The (fractional) level the shaders read for `roughness`: the inverse of the above.
-float prefilter_lod(float roughness, std::uint32_t levels);
+
+// How the prefiltered cube's levels spread over roughness (level k of L has side
+// size >> k; level 0 is always the mirror, the last level roughness 1).
+enum class RoughnessLevels {
+    // texel's: each level between holds the narrowest lobe its own face resolves, GGX
+    // alpha = kLobeTexels face-centre texels (2 / side each): at 128^2 (6 levels) 0, 0.306,
+    // 0.433, 0.612, 0.866, 1. A narrower lobe on a small face is blurred by the face's
+    // bilinear reconstruction (texel report ibl, "levels" rows).
+    Resolved,
+    // Filament's: 1 - sqrt(1 - k / (L - 1)), read at (L - 1) r (2 - r); dense at low
+    // roughness, where lobes then sit on faces too coarse for them.
+    Quadratic,
+    // The Khronos glTF Sample Renderer's: k / (L - 1).
+    Linear,
+};
+inline constexpr double kLobeTexels = 3.0;
+float prefilter_level_roughness(std::uint32_t level, std::uint32_t levels,
+                                RoughnessLevels spacing = RoughnessLevels::Resolved);
+// The (fractional) level the shaders read for `roughness`: the inverse of the above
+// (shaders/include/math.glsl, prefilter_lod, for the default spacing).
+float prefilter_lod(float roughness, std::uint32_t levels,
+                    RoughnessLevels spacing = RoughnessLevels::Resolved);
 
 // What one prefilter made, as the cache stores it.
 struct IblData {

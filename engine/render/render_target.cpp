@@ -44,8 +44,10 @@ Result<RenderTarget> RenderTarget::create(vk::Context& ctx, std::uint32_t width,
     rt.height = height;
     rt.samples = bits;
     if (samples > 1) {
-        auto msaa = vk::Image::create(
-            ctx, vk::ImageDesc::attachment(width, height, kHdrFormat, bits), "MSAA colour target");
+        // Sampled too: the tonemap pass resolves its samples in display space.
+        vk::ImageDesc desc = vk::ImageDesc::attachment(width, height, kHdrFormat, bits);
+        desc.usage |= VK_IMAGE_USAGE_SAMPLED_BIT;
+        auto msaa = vk::Image::create(ctx, desc, "MSAA colour target");
         TEXEL_TRY(msaa);
         rt.color_msaa = std::move(*msaa);
     }

@@ -259,8 +259,13 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
     });
 }
 
-Result<const PipelineEntry*> Renderer::Impl::tonemap_pipeline(Tonemap tonemap, RenderStats& stats) {
-    const shader::Defines defines = {{tonemap_define(tonemap), "1"}};
+Result<const PipelineEntry*> Renderer::Impl::tonemap_pipeline(Tonemap tonemap,
+                                                              std::uint32_t samples,
+                                                              RenderStats& stats) {
+    shader::Defines defines = {{tonemap_define(tonemap), "1"}};
+    if (samples > 1) {
+        defines.emplace_back("HDR_SAMPLES", std::to_string(samples));
+    }
     PipelineKey key;
     key.program = program_id({{kFullscreenVertex, {}}, {kTonemapFragment, defines}});
     key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
@@ -336,9 +341,12 @@ Result<Renderer::Impl::Targets*> Renderer::Impl::camera_targets(const RenderSett
     TEXEL_TRY(hdr_sampler);
     targets.emplace(Targets{std::move(*target), std::move(*ldr), std::move(*hdr)});
     target_descriptors.emplace(ctx, 1);
+    // With MSAA the tonemap pass reads the samples themselves (a display-space resolve);
+    // the linear resolve into `hdr` is what the HDR output reads back.
+    const RenderTarget& rt = targets->target;
     targets->tonemap_set = target_descriptors->allocate(tonemap_layout);
     vk::DescriptorWriter(targets->tonemap_set)
-        .sampled(0, targets->target.hdr.view(), *hdr_sampler)
+        .sampled(0, rt.color_msaa ? rt.color_msaa->view() : rt.hdr.view(), *hdr_sampler)
         .update(ctx.device());
     return &*targets;
 }
@@ -430,7 +438,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         TEXEL_TRY(list);
         draws = std::move(*list);
     }
-    auto tonemap = tonemap_pipeline(settings.tonemap, stats);
+    auto tonemap = tonemap_pipeline(settings.tonemap, target.samples, stats);
     TEXEL_TRY(tonemap);
     stats.post_pipelines = 1;
     stats.pipeline_cache_loaded = pipeline_cache && pipeline_cache->loaded_from_disk();
@@ -509,9 +517,11 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     tp.exposure_scale = std::exp2(settings.exposure_ev);
     tp.composite = settings.background ? 1.0f : 0.0f;
     tp.background = settings.background.value_or(glm::vec4(0.0f));
+    const vk::Image& tonemap_source =
+        target.color_msaa && !settings.hdr_image ? *target.color_msaa : target.hdr;
     Pass tonemap_pass{
         "tonemap",
-        {{&target.hdr, Access::Sampled}, {&target.ldr, Access::ColorAttachment}},
+        {{&tonemap_source, Access::Sampled}, {&target.ldr, Access::ColorAttachment}},
         [&](VkCommandBuffer cmd) {
             VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
             out.imageView = target.ldr.view();

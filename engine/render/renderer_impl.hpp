@@ -230,7 +230,8 @@ struct Renderer::Impl {
                                           const Timer& timer, RenderStats& stats);
     Result<const PipelineEntry*> scene_pipeline(FeatureMask features, const char* env_define,
                                                 const View& view, RenderStats& stats);
-    Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, RenderStats& stats);
+    Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, std::uint32_t samples,
+                                                  RenderStats& stats);
     Result<VkDescriptorSet> material_set(PreparedScene& p, int material, FeatureMask features,
                                          const PipelineEntry& pipeline);
     Result<std::vector<Draw>> draw_list(PreparedScene& p, const View& view, DebugView debug_view,

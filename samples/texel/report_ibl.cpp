@@ -271,6 +271,84 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     }
     plot.series = {by_samples, by_size};
 
+    // 2b. How the levels spread over roughness: texel's (each level the narrowest lobe its
+    // face resolves), Filament's quadratic and the Khronos renderer's linear spacing, each
+    // read at its own lod for roughness r, against the exact lobe; on the sky and on a
+    // one-texel lamp (a real HDR's small bright lights), there about the lamp.
+    std::ostringstream levels_csv;
+    levels_csv << "environment,spacing,roughness,lod,error\n";
+    {
+        const image::EnvironmentImage lamp = single_texel_sun(o.quick ? 128 : 512, 60000.0f);
+        const Texels lamp_texels = image::environment_texels(lamp);
+        scene::Environment lamp_env;
+        lamp_env.image = std::make_shared<const image::EnvironmentImage>(lamp);
+        auto lamp_cube = maps.make_cube(lamp_env);
+        if (!lamp_cube) {
+            return fail(lamp_cube.error());
+        }
+        glm::dvec3 lamp_dir(0.0, 1.0, 0.0);
+        double brightest = 0.0;
+        for (const image::EnvironmentTexel& t : lamp_texels) {
+            if (luminance(t.radiance) > brightest) {
+                brightest = luminance(t.radiance);
+                lamp_dir = t.direction;
+            }
+        }
+        const struct {
+            const char* name;
+            render::RoughnessLevels spacing;
+        } spacings[] = {{"texel (resolved)", render::RoughnessLevels::Resolved},
+                        {"Filament (quadratic)", render::RoughnessLevels::Quadratic},
+                        {"Khronos (linear)", render::RoughnessLevels::Linear}};
+        const std::uint32_t lv = render::prefilter_levels(defaults.size);
+        for (int which = 0; which < 2; ++which) {
+            const bool on_lamp = which == 1;
+            for (const auto& sp : spacings) {
+                auto m = maps.make_prefiltered(on_lamp ? *lamp_cube : *cube, defaults.size, lv,
+                                               defaults.samples, 0.0f, sp.spacing);
+                if (!m) {
+                    return fail(m.error());
+                }
+                for (int ri = 1; ri <= 20; ri += o.quick ? 5 : 1) {
+                    const double r = ri / 20.0;
+                    const float lod = render::prefilter_lod(static_cast<float>(r), lv, sp.spacing);
+                    std::vector<glm::dvec3> dirs;
+                    if (on_lamp) {
+                        // A grid about the lamp three lobe widths across (2 alpha in the
+                        // reflected direction, at least a few source texels).
+                        const double width = 3.0 * std::max(2.0 * math::ggx_alpha(r), 0.02);
+                        const int n = o.quick ? 5 : 11;
+                        for (int i = 0; i < n; ++i) {
+                            for (int j = 0; j < n; ++j) {
+                                const glm::dvec3 t(width * (2.0 * i / (n - 1) - 1.0),
+                                                   width * (2.0 * j / (n - 1) - 1.0), 1.0);
+                                dirs.push_back(
+                                    math::from_tangent_space(glm::normalize(t), lamp_dir));
+                            }
+                        }
+                    } else {
+                        dirs = normals;
+                    }
+                    std::vector<render::CubeProbePoint> points;
+                    for (const glm::dvec3& d : dirs) {
+                        points.push_back({glm::vec3(d), lod});
+                    }
+                    auto got = probe(gpu, *m, points);
+                    if (!got) {
+                        return fail(got.error());
+                    }
+                    ErrorSum e;
+                    for (std::size_t i = 0; i < dirs.size(); ++i) {
+                        e.add(luminance((*got)[i]), luminance(image::exact_prefiltered(
+                                                        on_lamp ? lamp_texels : sky, dirs[i], r)));
+                    }
+                    levels_csv << (on_lamp ? "one-texel lamp" : "sky") << ',' << sp.name << ','
+                               << num(r) << ',' << num(lod) << ',' << num(e.relative()) << '\n';
+                }
+            }
+        }
+    }
+
     // 3. The firefly clamp on a single-texel sun.
     std::ostringstream clamp_csv;
     clamp_csv << "clamp_x_mean,clamp_luminance,level,roughness,removed_fraction,error\n";
@@ -410,7 +488,8 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     const std::pair<const char*, std::string> files[] = {{"ibl_roughness.csv", rough_csv.str()},
                                                          {"ibl_samples.csv", samples_csv.str()},
                                                          {"ibl_clamp.csv", clamp_csv.str()},
-                                                         {"ibl_diffuse.csv", diffuse_csv.str()}};
+                                                         {"ibl_diffuse.csv", diffuse_csv.str()},
+                                                         {"ibl_levels.csv", levels_csv.str()}};
     for (const auto& [name, text] : files) {
         if (auto w = write_file_atomic(dir / name, text); !w) {
             return fail(w.error());

@@ -338,15 +338,15 @@ void main() {
     // the reflected view vector, N.L, Fresnel and visibility at the lobe's peak, where
     // N.L = N.R = N.V and H = N; Lambert irradiance by the normal. A one-level map holds
     // the material's roughness factor's lobe; a material with a roughness texture gets a
-    // chain of lobes (level k of L: roughness 1 - sqrt(1 - k / (L - 1)), as the IBL's
-    // prefiltered cube), read at the pixel's roughness.
+    // chain of lobes (spread over roughness as the IBL's prefiltered cube,
+    // render::RoughnessLevels::Resolved), read at the pixel's roughness.
     {
         float n_dot_v = max(dot(n, v), 1e-4);
         float alpha = clamp(roughness, 0.045, 1.0);
         alpha *= alpha;
         vec3 f = schlick_fresnel(mix(vec3(0.04), base.rgb, m), n_dot_v);
         float r = clamp(roughness, 0.0, 1.0);
-        float lobe_lod = float(textureQueryLevels(highlight_specular) - 1) * r * (2.0 - r);
+        float lobe_lod = prefilter_lod(r, float(textureQueryLevels(highlight_specular)));
         vec3 lobes = textureLod(highlight_specular, reflect(-v, n), lobe_lod).rgb;
         vec3 irradiance = texture(highlight_diffuse, n).rgb;
         color += lobes * f * smith_visibility(n_dot_v, n_dot_v, alpha) * n_dot_v +

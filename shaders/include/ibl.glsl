@@ -1,7 +1,7 @@
 // Image-based lighting (engine/render/ibl.hpp): set 3 holds the prefiltered specular cube
-// (level k of L: GGX roughness 1 - sqrt(1 - k / (L - 1))), the split sum's BRDF table, the
-// irradiance coefficients (bands 0..2, the kernel and the window folded in) and the
-// irradiance cube.
+// (levels spread by render::RoughnessLevels::Resolved, read at prefilter_lod), the split
+// sum's BRDF table, the irradiance coefficients (bands 0..2, the kernel and the window
+// folded in) and the irradiance cube.
 #ifndef TEXEL_IBL_GLSL
 #define TEXEL_IBL_GLSL
 
@@ -51,8 +51,7 @@ vec3 ibl_radiance(vec3 base, float metallic, float roughness, vec3 n, vec3 v) {
     vec2 ab = ibl_brdf_scale_bias(n_dot_v, r);
     vec3 specular_weight = f0 * ab.x + ab.y;
     vec3 reflected = reflect(-v, n);
-    // Level k of L holds roughness 1 - sqrt(1 - k / (L - 1)) (render::prefilter_lod).
-    vec3 prefiltered = textureLod(ibl_specular, reflected, ibl.info.x * r * (2.0 - r)).rgb;
+    vec3 prefiltered = textureLod(ibl_specular, reflected, prefilter_lod(r, ibl.info.x + 1.0)).rgb;
     vec3 diffuse = ibl_irradiance(n) * (1.0 / 3.14159265358979) * base * (1.0 - metallic);
     return prefiltered * specular_weight + diffuse * (vec3(1.0) - specular_weight);
 }

@@ -49,4 +49,15 @@ vec3 sanitize_hdr(vec3 c) {
     return clamp(c, vec3(0.0), vec3(65504.0));
 }
 
+// The sRGB transfer function (IEC 61966-2-1) and its inverse, for linear [0, 1].
+vec3 srgb_encode(vec3 c) {
+    c = clamp(c, 0.0, 1.0);
+    return mix(c * 12.92, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(vec3(0.0031308), c));
+}
+
+vec3 srgb_decode(vec3 e) {
+    e = clamp(e, 0.0, 1.0);
+    return mix(e / 12.92, pow((e + 0.055) / 1.055, vec3(2.4)), step(vec3(0.04045), e));
+}
+
 #endif

@@ -4,7 +4,15 @@
 // applies the sRGB encoding on write.
 #include <tonemap.glsl>
 
+#ifdef HDR_SAMPLES
+// The multisampled HDR image itself: each sample is tonemapped and encoded, and the
+// encoded values averaged (the display-space resolve of a WebGL canvas, and what an 8-bit
+// swapchain's resolve does), so an edge between a bright and a dark surface blends as the
+// reference viewers blend it rather than as linear light.
+layout(set = 0, binding = 0) uniform sampler2DMS hdr_image;
+#else
 layout(set = 0, binding = 0) uniform sampler2D hdr_image;
+#endif
 layout(push_constant, std430) uniform Post {
     float exposure_scale;
     // 1: the HDR image holds the scene drawn over nothing (colour premultiplied by
@@ -28,18 +36,38 @@ vec3 display(vec3 hdr) {
 #endif
 }
 
+// One sample over the background, in encoded values: (encoded colour times alpha, alpha).
+vec4 over_encoded(vec4 texel) {
+    float a = clamp(isnan(texel.a) ? 0.0 : texel.a, 0.0, 1.0);
+    vec3 surface = a > 0.0 ? display(sanitize_hdr(texel.rgb / a) * post.exposure_scale) : vec3(0.0);
+    float bg_a = clamp(post.background.a, 0.0, 1.0);
+    return vec4(srgb_encode(surface) * a + srgb_encode(post.background.rgb) * (bg_a * (1.0 - a)),
+                a + bg_a * (1.0 - a));
+}
+
 void main() {
-    vec4 texel = texelFetch(hdr_image, ivec2(gl_FragCoord.xy), 0);
+    ivec2 xy = ivec2(gl_FragCoord.xy);
+#ifdef HDR_SAMPLES
+    vec4 sum = vec4(0.0);
+    for (int i = 0; i < HDR_SAMPLES; ++i) {
+        vec4 texel = texelFetch(hdr_image, xy, i);
+        sum += post.composite < 0.5
+                   ? vec4(srgb_encode(display(sanitize_hdr(texel.rgb) * post.exposure_scale)), 1.0)
+                   : over_encoded(texel);
+    }
+    vec4 mean = sum / float(HDR_SAMPLES);
+    out_color = vec4(mean.a > 0.0 ? srgb_decode(mean.rgb / mean.a) : vec3(0.0), mean.a);
+#else
+    vec4 texel = texelFetch(hdr_image, xy, 0);
     if (post.composite < 0.5) {
         out_color = vec4(display(sanitize_hdr(texel.rgb) * post.exposure_scale), 1.0);
         return;
     }
-    // Un-premultiply, tonemap the surface colour, then "over" in display space; the
-    // output is straight alpha (the sRGB target encodes the colour, alpha stays linear).
-    float a = clamp(isnan(texel.a) ? 0.0 : texel.a, 0.0, 1.0);
-    vec3 surface = a > 0.0 ? display(sanitize_hdr(texel.rgb / a) * post.exposure_scale) : vec3(0.0);
-    float bg_a = clamp(post.background.a, 0.0, 1.0);
-    float out_a = a + bg_a * (1.0 - a);
-    vec3 premultiplied = surface * a + post.background.rgb * bg_a * (1.0 - a);
-    out_color = vec4(out_a > 0.0 ? premultiplied / out_a : vec3(0.0), out_a);
+    // Un-premultiply, tonemap the surface colour, then "over" in the encoded (sRGB) values,
+    // as every viewer composites a PNG's straight alpha: a colour background gives the same
+    // picture as the transparent one laid over it. The output is straight alpha, decoded
+    // again for the sRGB target (which re-encodes it exactly); alpha stays linear.
+    vec4 over = over_encoded(texel);
+    out_color = vec4(over.a > 0.0 ? srgb_decode(over.rgb / over.a) : vec3(0.0), over.a);
+#endif
 }

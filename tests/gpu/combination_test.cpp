@@ -151,6 +151,45 @@ TEST_F(Cli, TracedReferenceHonoursEveryBackground) {
     }
 }
 
+// IBL against the reference: a colour background blended its silhouette's edge pixels in
+// linear light, while the same render over transparent, laid over that colour by any
+// viewer, blends in the encoded values (and the WebGL viewers resolve MSAA so). Now the
+// two agree pixel by pixel, with and without MSAA; at MSAA 4 an edge pixel is the mean
+// of its samples' encoded values.
+TEST_F(Cli, ColourBackgroundIsTheTransparentRenderLaidOverIt) {
+    const glm::vec3 bg(0.9f, 0.5f, 0.1f);  // #e6801a, encoded
+    for (const char* msaa : {"1", "4"}) {
+        const std::string m = msaa;
+        auto render = [&](const std::string& background, const std::string& file) {
+            const ProcessResult r = texel({"render", "builtin:sphere", "--background", background,
+                                           "--msaa", m, "--size", "64x64", "-o", out(file)});
+            EXPECT_EQ(r.exit_code, 0) << r.err;
+            auto img = image::load_image(out(file));
+            EXPECT_TRUE(img.ok()) << file;
+            return img.ok() ? *img : image::Image();
+        };
+        const image::Image colour = render("#e6801a", "over_" + m + ".png");
+        const image::Image clear = render("transparent", "clear_" + m + ".png");
+        ASSERT_EQ(clear.channels(), 4u);
+        std::size_t edges = 0;
+        float worst = 0.0f;
+        for (std::uint32_t y = 0; y < 64; ++y) {
+            for (std::uint32_t x = 0; x < 64; ++x) {
+                const float a = clear.get(x, y, 3);
+                edges += a > 0.05f && a < 0.95f;
+                for (int c = 0; c < 3; ++c) {
+                    const float want = clear.get(x, y, c) * a + bg[c] * (1.0f - a);
+                    worst = std::max(worst, std::fabs(colour.get(x, y, c) - want));
+                }
+            }
+        }
+        EXPECT_LE(worst, 1.5f / 255.0f) << "--msaa " << m;
+        if (m == "4") {
+            EXPECT_GT(edges, 20u) << "the sphere's silhouette has partly covered pixels";
+        }
+    }
+}
+
 // Defect 6: --fov was refused with orbit: and lookat: cameras. It sets their field of
 // view; a glTF camera keeps its own.
 TEST_F(Cli, FovSetsTheFieldOfViewOfOrbitAndLookatCameras) {

@@ -471,7 +471,8 @@ TEST_F(GpuTest, APreparedSceneRendersAgainWithoutUploadsOrNewPipelines) {
         << "no buffer or image made: target, readback and uploads are reused";
     EXPECT_EQ(first->ldr, second->ldr);
     EXPECT_EQ(first->hdr, second->hdr);
-    // Another camera is another view of the same upload; MSAA 4 needs its own pipeline.
+    // Another camera is another view of the same upload; MSAA 4 needs its own scene
+    // pipeline and the tonemap variant that resolves the samples in display space.
     render::RenderSettings other = settings_256();
     other.msaa = 4;
     scene::Camera cam = s->camera;
@@ -479,7 +480,7 @@ TEST_F(GpuTest, APreparedSceneRendersAgainWithoutUploadsOrNewPipelines) {
     other.camera = cam;
     const auto third = m_renderer->render(**prepared, other);
     ASSERT_TRUE(third.ok()) << third.error().message;
-    EXPECT_EQ(third->stats.pipelines_built, 1u);
+    EXPECT_EQ(third->stats.pipelines_built, 2u);
     EXPECT_NE(third->ldr, first->ldr);
     // Pass timings name each pass of the list.
     ASSERT_EQ(third->stats.passes.size(), 3u);

@@ -277,10 +277,44 @@ TEST(IblSettings, LevelsEndAtRoughnessOne) {
     EXPECT_FLOAT_EQ(render::prefilter_level_roughness(0, 6), 0.0f);
     EXPECT_FLOAT_EQ(render::prefilter_level_roughness(5, 6), 1.0f);
     EXPECT_FLOAT_EQ(render::prefilter_level_roughness(0, 1), 1.0f);
-    // The shaders' lod inverts the level's roughness.
+    // The shaders' lod inverts the level's roughness, for every spacing and chain length.
+    for (render::RoughnessLevels spacing :
+         {render::RoughnessLevels::Resolved, render::RoughnessLevels::Quadratic,
+          render::RoughnessLevels::Linear}) {
+        for (std::uint32_t levels = 2; levels <= 10; ++levels) {
+            for (std::uint32_t level = 0; level < levels; ++level) {
+                EXPECT_NEAR(
+                    render::prefilter_lod(render::prefilter_level_roughness(level, levels, spacing),
+                                          levels, spacing),
+                    static_cast<float>(level), 1e-4f)
+                    << levels << " levels, level " << level;
+            }
+            // Monotone in roughness, from level 0 to the last.
+            float last = -1.0f;
+            for (int i = 0; i <= 100; ++i) {
+                const float lod = render::prefilter_lod(i / 100.0f, levels, spacing);
+                EXPECT_GE(lod, last);
+                last = lod;
+            }
+            EXPECT_FLOAT_EQ(last, static_cast<float>(levels - 1));
+        }
+    }
+}
+
+// The default spacing: each level between the mirror and roughness 1 holds a lobe at least
+// kLobeTexels of its own face's texels wide (GGX alpha against the face-centre texel angle
+// 2 / side), the smallest such roughness; at 128^2 the values the header documents.
+TEST(IblSettings, ResolvedLevelsFitTheirFaces) {
+    const float at128[] = {0.0f, 0.306f, 0.433f, 0.612f, 0.866f, 1.0f};
     for (std::uint32_t level = 0; level < 6; ++level) {
-        EXPECT_NEAR(render::prefilter_lod(render::prefilter_level_roughness(level, 6), 6),
-                    static_cast<float>(level), 1e-5f);
+        EXPECT_NEAR(render::prefilter_level_roughness(level, 6), at128[level], 1e-3f);
+    }
+    for (std::uint32_t levels = 3; levels <= 10; ++levels) {
+        for (std::uint32_t level = 1; level + 1 < levels; ++level) {
+            const double side = 4.0 * std::exp2(levels - 1.0 - level);
+            const double r = render::prefilter_level_roughness(level, levels);
+            EXPECT_NEAR(r * r * side / 2.0, render::kLobeTexels, 1e-4) << levels << ", " << level;
+        }
     }
 }
 
