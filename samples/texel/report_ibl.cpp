@@ -134,6 +134,20 @@ image::EnvironmentImage single_texel_sun(std::uint32_t width, float radiance) {
     return *image::environment_from_equirect(img, radiance > 0.0f ? "single-texel sun" : "black");
 }
 
+// A one-texel sun (single_texel_sun) as the reports read it: its texels and its cube.
+struct SunEnvironment {
+    Texels texels;
+    vk::Image cube;
+};
+Result<SunEnvironment> sun_environment(render::EnvironmentMaps& maps, std::uint32_t width) {
+    const image::EnvironmentImage sun = single_texel_sun(width, 60000.0f);
+    scene::Environment env;
+    env.image = std::make_shared<const image::EnvironmentImage>(sun);
+    auto cube = maps.make_cube(env);
+    TEXEL_TRY(cube);
+    return SunEnvironment{image::environment_texels(sun), std::move(*cube)};
+}
+
 int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::error_code ec;
     fs::create_directories(dir, ec);
@@ -278,14 +292,11 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::ostringstream levels_csv;
     levels_csv << "environment,spacing,roughness,lod,error\n";
     {
-        const image::EnvironmentImage lamp = single_texel_sun(o.quick ? 128 : 512, 60000.0f);
-        const Texels lamp_texels = image::environment_texels(lamp);
-        scene::Environment lamp_env;
-        lamp_env.image = std::make_shared<const image::EnvironmentImage>(lamp);
-        auto lamp_cube = maps.make_cube(lamp_env);
-        if (!lamp_cube) {
-            return fail(lamp_cube.error());
+        auto lamp = sun_environment(maps, o.quick ? 128 : 512);
+        if (!lamp) {
+            return fail(lamp.error());
         }
+        const Texels& lamp_texels = lamp->texels;
         glm::dvec3 lamp_dir(0.0, 1.0, 0.0);
         double brightest = 0.0;
         for (const image::EnvironmentTexel& t : lamp_texels) {
@@ -304,7 +315,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         for (int which = 0; which < 2; ++which) {
             const bool on_lamp = which == 1;
             for (const auto& sp : spacings) {
-                auto m = maps.make_prefiltered(on_lamp ? *lamp_cube : *cube, defaults.size, lv,
+                auto m = maps.make_prefiltered(on_lamp ? lamp->cube : *cube, defaults.size, lv,
                                                defaults.samples, 0.0f, sp.spacing);
                 if (!m) {
                     return fail(m.error());
@@ -353,19 +364,16 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::ostringstream clamp_csv;
     clamp_csv << "clamp_x_mean,clamp_luminance,level,roughness,removed_fraction,error\n";
     {
-        const image::EnvironmentImage sun = single_texel_sun(o.quick ? 64 : 256, 60000.0f);
-        const Texels sun_texels = image::environment_texels(sun);
-        scene::Environment sun_env;
-        sun_env.image = std::make_shared<const image::EnvironmentImage>(sun);
-        auto sun_cube = maps.make_cube(sun_env);
-        if (!sun_cube) {
-            return fail(sun_cube.error());
+        auto sun = sun_environment(maps, o.quick ? 64 : 256);
+        if (!sun) {
+            return fail(sun.error());
         }
+        const Texels& sun_texels = sun->texels;
         const double mean = luminance(image::mean_radiance(sun_texels));
         const std::uint32_t size = o.quick ? 16 : 64;
         const std::uint32_t lv = render::prefilter_levels(size);
         for (double k : {0.0, 1024.0, 64.0, 16.0}) {
-            auto m = maps.make_prefiltered(*sun_cube, size, lv, defaults.samples,
+            auto m = maps.make_prefiltered(sun->cube, size, lv, defaults.samples,
                                            static_cast<float>(k * mean));
             if (!m) {
                 return fail(m.error());
