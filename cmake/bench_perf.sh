@@ -15,7 +15,7 @@ here="$(cd "$(dirname "$0")/.." && pwd)"
 runs="${1:-3}"
 out="${2:-$here/build/bench_perf}"
 texel="$here/build/bin/texel"
-assets="$here/../shared/assets"
+assets="$here/tests/assets"
 helmet="$assets/gltf/DamagedHelmet/DamagedHelmet.gltf"
 peers="$here/build/peers"
 [ -x "$texel" ] || { echo "bench_perf: build texel first (bash cmake/bootstrap.sh)" >&2; exit 1; }

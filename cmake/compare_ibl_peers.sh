@@ -3,7 +3,7 @@
 # model rendered by the three from the same camera (its bounding sphere framed from +Z,
 # 45 degrees), 512^2, no tone mapping, black background, and the PSNR of texel and of
 # three.js against Khronos (its gamma-2.2 output re-encoded as sRGB first).
-#   bash cmake/compare_ibl_peers.sh HDR [MSAA] [MODEL ...]   (models in ../shared/assets/gltf)
+#   bash cmake/compare_ibl_peers.sh HDR [MSAA] [MODEL ...]   (models in tests/assets/gltf)
 # Needs the peers in build/peers (../shared/peers/README.md) and a built texel. Prints a
 # Markdown table; the pictures stay in build/ibl_peers/.
 set -euo pipefail
@@ -19,7 +19,7 @@ aa=$([ "$msaa" = 1 ] && echo 0 || echo 1)
 echo "| model | texel vs Khronos (dB) | three.js vs Khronos (dB) |"
 echo "|---|---|---|"
 for m in "${models[@]}"; do
-  gltf=../shared/assets/gltf/$m/$m.gltf
+  gltf=tests/assets/gltf/$m/$m.gltf
   # The camera: the scene's bounds (node transforms applied to each POSITION min/max).
   read -r eye target < <(python3 - "$gltf" <<'PY'
 import json, math, sys

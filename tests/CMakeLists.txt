@@ -48,7 +48,7 @@ target_link_libraries(texel_unit_tests PRIVATE texel::cli texel::shader texel::i
 target_compile_definitions(texel_unit_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/unit"
   TEXEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
+  TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/assets")
 add_dependencies(texel_unit_tests texel_shaders texel_oiio)
 gtest_discover_tests(texel_unit_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS unit)
 
@@ -87,7 +87,7 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_TEST_OUTPUT_DIR="${PROJECT_BINARY_DIR}/test_output/gpu"
   TEXEL_CLI_PATH="$<TARGET_FILE:texel>"
   TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>"
-  TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/../shared/assets")
+  TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/assets")
 add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification wrap-modes minification
                  environment-mapping orange image-based-lighting cube-map-uses texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu

@@ -46,7 +46,13 @@ Result<double> median_ms(std::uint32_t runs, F&& f) {
 
 fs::path assets_dir() {
     const char* env = std::getenv("TEXEL_ASSETS_DIR");
-    return env && *env ? fs::path(env) : fs::path("../shared/assets");
+    // Run from a clone's root, its test models; else the shared assets beside it.
+    if (env && *env) {
+        return fs::path(env);
+    }
+    std::error_code ec;
+    return fs::exists("tests/assets/gltf-compressed", ec) ? fs::path("tests/assets")
+                                                          : fs::path("../shared/assets");
 }
 
 std::uint64_t file_bytes(const fs::path& p) {
@@ -96,10 +102,11 @@ std::string fixed(double v, int digits) {
 int report_compressed(const fs::path& dir, const CompressedReportOptions& options) {
     const fs::path root = assets_dir() / "gltf-compressed";
     if (!fs::is_directory(root)) {
-        std::fprintf(stderr,
-                     "texel: report compressed: %s is absent (set TEXEL_ASSETS_DIR to the shared "
-                     "assets); nothing to measure\n",
-                     root.string().c_str());
+        std::fprintf(
+            stderr,
+            "texel: report compressed: %s is absent (run it from a clone's root, or set "
+            "TEXEL_ASSETS_DIR to a folder with gltf/ and gltf-compressed/); nothing to measure\n",
+            root.string().c_str());
         return kExitFailure;
     }
     auto session = open_report(dir, options.validate, options.device);

@@ -1,6 +1,7 @@
 #pragma once
 // `texel report compressed -o DIR`: compressed glTF assets against their uncompressed
-// forms, from ../shared/assets/gltf-compressed (the report says so and writes nothing
+// forms, from tests/assets/gltf-compressed run from a clone's root ($TEXEL_ASSETS_DIR
+// overrides; the report says so and writes nothing
 // else when the folder is absent):
 //   DIR/compressed_textures.csv  per AnisotropyBarnLamp texture: the KTX2 file (Basis
 //       Universal UASTC, Zstandard) and a PNG of the same decoded texels: file bytes, CPU

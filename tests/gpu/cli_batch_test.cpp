@@ -203,12 +203,9 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path) {
 // row per texture path and per model; the Draco and quantized Ducks render within their
 // tests' bounds of the Duck.
 TEST_F(Cli, ReportCompressedMeasuresTheSampleModels) {
-    if (!fs::exists(shared_assets_dir() / "gltf-compressed")) {
-        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir()
-                     << " (set TEXEL_ASSETS_DIR): skipped";
-    }
+    ASSERT_TRUE(fs::exists(test_assets_dir() / "gltf-compressed")) << test_assets_dir();
     const auto r = texel({"report", "compressed", "--quick", "-o", out("compressed"), "--validate"},
-                         "TEXEL_ASSETS_DIR='" + shared_assets_dir().string() + "'");
+                         "TEXEL_ASSETS_DIR='" + test_assets_dir().string() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string textures = slurp(out("compressed") + "/compressed_textures.csv");
     const std::string geometry = slurp(out("compressed") + "/compressed_geometry.csv");

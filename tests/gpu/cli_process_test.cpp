@@ -16,6 +16,7 @@
 #include "gpu/cli_fixture.hpp"
 #include "gpu/golden.hpp"
 #include "gpu/gpu_fixture.hpp"
+#include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "image/pyramid.hpp"
 #include "scenes/test_scenes.hpp"
@@ -129,17 +130,13 @@ TEST_F(Cli, BadSceneFilesAreRefused) {
         "required.gltf: extensionsRequired lists EXT_mesh_gpu_instancing");
 }
 
-// The shared glTF sample models, each rendered with validation on (skipped, visibly, when
-// ../shared/assets is absent). Pass criteria beyond "renders cleanly" come with the PBR work.
+// The glTF sample models (tests/assets), each rendered with validation on. Pass criteria beyond
+// "renders cleanly" come with the PBR work.
 class SharedModel : public Cli, public ::testing::WithParamInterface<const char*> {};
 
 TEST_P(SharedModel, RendersWithValidation) {
-    const fs::path assets = shared_assets_dir();
+    const fs::path assets = test_assets_dir();
     const fs::path gltf = assets / "gltf" / GetParam();
-    if (!fs::exists(assets)) {
-        GTEST_SKIP() << "shared assets not found at " << assets
-                     << " (set TEXEL_ASSETS_DIR): skipped";
-    }
     ASSERT_TRUE(fs::exists(gltf)) << gltf;
     const ProcessResult r =
         texel({"render", gltf.string(), "-o", out("model.png"), "--size", "96x96", "--stats"});
@@ -174,7 +171,9 @@ INSTANTIATE_TEST_SUITE_P(
         "VertexColorTest/VertexColorTest.gltf", "NegativeScaleTest/NegativeScaleTest.gltf",
         "BoxWithSpaces/Box With Spaces.gltf",
         "MetalRoughSpheresNoTextures/MetalRoughSpheresNoTextures.gltf",
-        "DamagedHelmet/DamagedHelmet.gltf"),
+        "DamagedHelmet/DamagedHelmet.gltf", "Avocado/Avocado.gltf", "WaterBottle/WaterBottle.gltf",
+        "Suzanne/Suzanne.gltf", "BoxVertexColors/BoxVertexColors.gltf",
+        "TextureLinearInterpolationTest/TextureLinearInterpolationTest.gltf", "Cube/Cube.gltf"),
     [](const auto& param_info) {
         std::string n = fs::path(param_info.param).parent_path().string();
         n.erase(std::remove_if(n.begin(), n.end(),
@@ -182,6 +181,24 @@ INSTANTIATE_TEST_SUITE_P(
                 n.end());
         return n;
     });
+
+// The HDR environments in tests/assets (the IBL comparisons' lighting) light a model:
+// each gives a finite picture of its own.
+TEST_F(Cli, AssetEnvironmentsLightAModel) {
+    const std::string box =
+        (test_assets_dir() / "gltf" / "BoxTextured" / "BoxTextured.gltf").string();
+    std::vector<image::Image> pictures;
+    for (const char* hdr : {"studio_small_03_1k.hdr", "venice_sunset_1k.hdr"}) {
+        const std::string env = (test_assets_dir() / "env" / hdr).string();
+        const ProcessResult r = texel({"render", box, "--environment", env, "--size", "48x48",
+                                       "--background", "environment", "-o", out("env.png")});
+        ASSERT_EQ(r.exit_code, 0) << hdr << ": " << r.err;
+        auto img = image::load_image(out("env.png"));
+        ASSERT_TRUE(img.ok()) << hdr;
+        pictures.push_back(*img);
+    }
+    EXPECT_GT(image::rmse_rgb(pictures[0], pictures[1]), 0.02) << "the two environments differ";
+}
 
 TEST_F(Cli, InvalidSizesAreRefused) {
     expect_render_failure({"--size", "0x0"}, "at least 1", 2);

@@ -125,22 +125,19 @@ TEST_F(Cli, BatchJobsThatNeedFinerLevelsReloadTheScene) {
     }
 }
 
-// The public sample models (../shared/assets): texture transforms, a second coordinate
+// The public sample models (tests/assets): texture transforms, a second coordinate
 // set, sampler settings, generated tangents, mirrored instances and a 211x211 texture
 // (whose halvings are not exact: it keeps every level). Small views, where levels are left
 // out, against every level.
 TEST_F(Cli, SampleModelsKeepTheirPicturesWithLevelsLeftOut) {
-    if (!fs::exists(shared_assets_dir())) {
-        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir()
-                     << ": the sample-model views are not checked";
-    }
+    ASSERT_TRUE(fs::exists(test_assets_dir())) << test_assets_dir();
     int left_out = 0;
     for (const char* model :
          {"TextureTransformTest/TextureTransformTest.gltf", "MultiUVTest/MultiUVTest.gltf",
           "TextureSettingsTest/TextureSettingsTest.gltf",
           "NegativeScaleTest/NegativeScaleTest.gltf",
           "BoxTexturedNonPowerOfTwo/BoxTexturedNonPowerOfTwo.gltf"}) {
-        const std::string gltf = (shared_assets_dir() / "gltf" / model).string();
+        const std::string gltf = (test_assets_dir() / "gltf" / model).string();
         for (const char* size : {"64x64", "128x96"}) {
             ProcessResult r = texel(
                 {"render", gltf, "-o", out("view.png"), "--size", size, "--stats", "--no-cache"});

@@ -74,7 +74,7 @@ void expect_magenta(const std::string& file, const std::string& what) {
 // levels, size and format (the Cesium logo at a distance; other sizes and 16-bit files
 // failed), and its cache entry stored the swapped image under the file's key.
 TEST_F(Cli, TextureReplacesTheWholeGltfTextureOnEveryPath) {
-    const std::string box = (kAssets / "BoxTextured" / "BoxTextured.gltf").string();
+    const std::string box = (kAssets / "gltf" / "BoxTextured" / "BoxTextured.gltf").string();
     const std::vector<std::string> textures = {
         write_solid(m_dir / ".." / "magenta_300x200.png", 300, 200, {1, 0, 1}),
         write_solid(m_dir / ".." / "magenta_256.png", 256, 256, {1, 0, 1}),

@@ -15,7 +15,7 @@ render::RenderSettings settings_256() {
     return s;
 }
 
-std::filesystem::path shared_assets_dir() {
+std::filesystem::path test_assets_dir() {
     const char* env = std::getenv("TEXEL_ASSETS_DIR");
     return env && *env ? std::filesystem::path(env) : std::filesystem::path(TEXEL_ASSETS_DIR);
 }

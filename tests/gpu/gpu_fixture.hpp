@@ -24,8 +24,8 @@ render::RenderSettings settings_256();
 // Every channel of every pixel is finite (no NaN, no Inf).
 void expect_finite(const image::Image& hdr);
 
-// The shared sample assets: $TEXEL_ASSETS_DIR, else ../shared/assets beside the sources.
-std::filesystem::path shared_assets_dir();
+// The sample models and environments: $TEXEL_ASSETS_DIR, else tests/assets in the sources.
+std::filesystem::path test_assets_dir();
 
 // Where world point p lands in a width x height image through `camera`, in pixels.
 glm::vec2 project_to_pixel(const scene::Camera& camera, std::uint32_t width, std::uint32_t height,

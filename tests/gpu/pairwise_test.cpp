@@ -299,9 +299,9 @@ protected:
             return (m_inputs / "quad.gltf").string();
         }
         if (s == "gltf-draco") {
-            return (kSource / "tests/assets/Duck-Draco/Duck.gltf").string();
+            return (kSource / "tests/assets/gltf-compressed/Duck-Draco/Duck.gltf").string();
         }
-        return (kSource / "tests/assets/BoxTextured/BoxTextured.gltf").string();
+        return (kSource / "tests/assets/gltf/BoxTextured/BoxTextured.gltf").string();
     }
 
     // The row's options after the scene, as `texel render` takes them (no -o, no cache).

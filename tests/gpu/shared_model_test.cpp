@@ -1,6 +1,6 @@
 // Pass criteria of the shared glTF sample models, checked as pixel comparisons (the
 // CLI tests in cli_process_test.cpp render every model; these look at what is drawn).
-// Skipped, visibly, when ../shared/assets is absent ($TEXEL_ASSETS_DIR overrides).
+// From tests/assets ($TEXEL_ASSETS_DIR overrides).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -17,11 +17,9 @@ namespace texel::test {
 namespace {
 namespace fs = std::filesystem;
 
-#define TEXEL_REQUIRE_ASSETS()                                               \
-    if (!fs::exists(shared_assets_dir())) {                                  \
-        GTEST_SKIP() << "shared assets not found at " << shared_assets_dir() \
-                     << " (set TEXEL_ASSETS_DIR): skipped";                  \
-    }
+// The sample models are part of the clone (tests/assets); their absence is a failure.
+#define TEXEL_REQUIRE_ASSETS() \
+    ASSERT_TRUE(fs::exists(test_assets_dir())) << "test assets not found at " << test_assets_dir()
 
 struct Rect {
     glm::vec2 min{1e30f}, max{-1e30f};
@@ -36,7 +34,7 @@ glm::vec2 to_pixel(const scene::Camera& c, std::uint32_t size, glm::vec3 p) {
 
 // A shared model (path under the assets' gltf/) with front_orthographic's camera.
 scene::Scene load_front(const std::string& model) {
-    auto loaded = scene::load_gltf(shared_assets_dir() / "gltf" / model);
+    auto loaded = scene::load_gltf(test_assets_dir() / "gltf" / model);
     EXPECT_TRUE(loaded.ok()) << loaded.error().message;
     if (!loaded) {
         return {};
@@ -389,7 +387,7 @@ void expect_matches_original(render::Renderer& renderer, const fs::path& origina
 // renders as the float one does, from the same camera.
 TEST_F(GpuTest, QuantizedDuckMatchesTheFloatDuck) {
     TEXEL_REQUIRE_ASSETS();
-    const fs::path dir = shared_assets_dir() / "gltf-compressed";
+    const fs::path dir = test_assets_dir() / "gltf-compressed";
     expect_matches_original(*m_renderer, dir / "Duck" / "Duck.gltf",
                             dir / "Duck-Quantized" / "Duck.gltf", "duck_quantized", 14, 0.01);
 }
@@ -398,17 +396,17 @@ TEST_F(GpuTest, QuantizedDuckMatchesTheFloatDuck) {
 // texture coordinates too) and the Draco Box against their originals.
 TEST_F(GpuTest, DracoModelsMatchTheirOriginals) {
     TEXEL_REQUIRE_ASSETS();
-    const fs::path dir = shared_assets_dir() / "gltf-compressed";
+    const fs::path dir = test_assets_dir() / "gltf-compressed";
     expect_matches_original(*m_renderer, dir / "Duck" / "Duck.gltf",
                             dir / "Duck-Draco" / "Duck.gltf", "duck_draco", 11, 0.02);
-    expect_matches_original(*m_renderer, shared_assets_dir() / "gltf" / "Box" / "Box.gltf",
+    expect_matches_original(*m_renderer, test_assets_dir() / "gltf" / "Box" / "Box.gltf",
                             dir / "Box-Draco" / "Box.gltf", "box_draco", 11, 0.01);
 }
 
 // Basis Universal textures go to the GPU as BC7 where it samples BC7 (lavapipe does): a
 // quarter of RGBA8's memory, and the picture of the RGBA8 upload within the encoder's
 // error. The ETC1S test file (64x64, 7 levels, texel-level noise) on a quad, and the
-// barn lamp's three UASTC textures when the shared assets are there.
+// barn lamp's three UASTC textures.
 TEST_F(GpuTest, BasisTexturesAreTranscodedToBc7) {
     const fs::path dir = fs::path(TEXEL_TEST_OUTPUT_DIR) / "basis_bc7";
     fs::create_directories(dir);
@@ -420,16 +418,11 @@ TEST_F(GpuTest, BasisTexturesAreTranscodedToBc7) {
     quad->camera = front_orthographic(*quad);
     std::vector<std::pair<std::string, scene::Scene>> cases;
     cases.emplace_back("etc1s quad", std::move(*quad));
-    if (fs::exists(shared_assets_dir())) {
-        auto lamp = scene::load_gltf(shared_assets_dir() / "gltf-compressed" /
-                                     "AnisotropyBarnLamp-KTX2-BasisU" / "AnisotropyBarnLamp.gltf");
-        ASSERT_TRUE(lamp.ok()) << lamp.error().message;
-        lamp->camera = front_orthographic(*lamp);
-        cases.emplace_back("barn lamp", std::move(*lamp));
-    } else {
-        std::printf("shared assets not found at %s: the barn lamp case is skipped\n",
-                    shared_assets_dir().string().c_str());
-    }
+    auto lamp = scene::load_gltf(test_assets_dir() / "gltf-compressed" /
+                                 "AnisotropyBarnLamp-KTX2-BasisU" / "AnisotropyBarnLamp.gltf");
+    ASSERT_TRUE(lamp.ok()) << lamp.error().message;
+    lamp->camera = front_orthographic(*lamp);
+    cases.emplace_back("barn lamp", std::move(*lamp));
     render::RenderSettings settings = settings_256();
     for (auto& [name, scene] : cases) {
         SCOPED_TRACE(name);
@@ -480,7 +473,7 @@ TEST_F(GpuTest, BasisTexturesAreTranscodedToBc7) {
 // the magenta of an undecodable block.
 TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
     TEXEL_REQUIRE_ASSETS();
-    auto lamp = scene::load_gltf(shared_assets_dir() / "gltf-compressed" /
+    auto lamp = scene::load_gltf(test_assets_dir() / "gltf-compressed" /
                                  "AnisotropyBarnLamp-KTX2-BasisU" / "AnisotropyBarnLamp.gltf");
     ASSERT_TRUE(lamp.ok()) << lamp.error().message;
     int uastc = 0;

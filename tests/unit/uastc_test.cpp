@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 
 const fs::path kData = fs::path(TEXEL_SOURCE_DIR) / "tests" / "data" / "basis";
 
-fs::path shared_assets_dir() {
+fs::path test_assets_dir() {
     const char* env = std::getenv("TEXEL_ASSETS_DIR");
     return env && *env ? fs::path(env) : fs::path(TEXEL_ASSETS_DIR);
 }
@@ -64,7 +64,7 @@ std::vector<Crop> crops(const fs::path& dir) {
 // per channel (printed), and the number of differing channel values (returned).
 std::size_t compare_with(const fs::path& dir) {
     const fs::path models =
-        shared_assets_dir() / "gltf-compressed" / "AnisotropyBarnLamp-KTX2-BasisU";
+        test_assets_dir() / "gltf-compressed" / "AnisotropyBarnLamp-KTX2-BasisU";
     std::map<std::string, Ktx2Texture> files;
     std::map<std::pair<std::string, std::uint32_t>, Image> decoded;  // (stem, level)
     std::size_t differing = 0;
@@ -143,10 +143,8 @@ std::size_t compare_with(const fs::path& dir) {
 }
 
 TEST(Uastc, MatchesTheReferenceTranscoderOnTheSampleModel) {
-    if (!fs::exists(shared_assets_dir() / "gltf-compressed")) {
-        GTEST_SKIP() << "the shared assets are absent (" << shared_assets_dir()
-                     << "): the reference crops need their KTX2 files";
-    }
+    ASSERT_TRUE(fs::exists(test_assets_dir() / "gltf-compressed"))
+        << test_assets_dir() << ": the reference crops need their KTX2 files";
     EXPECT_EQ(compare_with(kData), 0u);
     // The whole textures, when a full reference decode is at hand
     // (node decode_reference.cjs THREE_DIR DIR 0 0 2048 ...).

@@ -7,7 +7,7 @@
 # and every level of each decoded whole by the same transcoder.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-assets="${TEXEL_ASSETS_DIR:-$here/../../../../shared/assets}/gltf-compressed/AnisotropyBarnLamp-KTX2-BasisU"
+assets="${TEXEL_ASSETS_DIR:-$here/../../assets}/gltf-compressed/AnisotropyBarnLamp-KTX2-BasisU"
 three="${THREE_DIR:-/tmp/texel-three}"
 [ -d "$three/node_modules/three" ] || npm install --prefix "$three" three@0.187.0
 [ -d "$three/node_modules/ktx2-encoder" ] || npm install --prefix "$three" ktx2-encoder@0.6.0
