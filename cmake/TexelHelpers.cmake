@@ -6,6 +6,13 @@ target_compile_features(texel_warnings INTERFACE cxx_std_20)
 # which value-initialises every other member; -Wextra would flag each of them.
 target_compile_options(texel_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wshadow -Wnon-virtual-dtor -Wpedantic -Wno-missing-field-initializers>)
+# CI builds with TEXEL_WERROR=ON (cmake/bootstrap.sh reads it from the environment), so a
+# new warning in texel's own code fails it; a user's build with another compiler only
+# warns. Never part of the installed package's usage requirements.
+option(TEXEL_WERROR "Treat warnings in texel's own code as errors" OFF)
+if(TEXEL_WERROR)
+  target_compile_options(texel_warnings INTERFACE $<BUILD_INTERFACE:-Werror>)
+endif()
 
 # texel_add_library(NAME SOURCES ... DEPS ...): one library target per engine layer,
 # with an alias texel::NAME and engine/ as the include root ("core/result.hpp").

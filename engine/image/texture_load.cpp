@@ -239,8 +239,8 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         out.block_format = info.vk_format;
         out.block_format_name = info.format_name;
         for (std::uint32_t level = 0; level < info.levels; ++level) {
-            const auto bytes = ktx2_image_bytes(*file, level, layer, face);
-            out.blocks.emplace_back(bytes.begin(), bytes.end());
+            const auto level_bytes = ktx2_image_bytes(*file, level, layer, face);
+            out.blocks.emplace_back(level_bytes.begin(), level_bytes.end());
         }
     }
     const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;
@@ -248,11 +248,11 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         basis && (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
     if (out.basis && info.payload == Ktx2Payload::Uastc) {
         for (std::uint32_t level = 0; level < info.levels; ++level) {
-            const auto bytes = ktx2_image_bytes(*file, level, layer, face);
-            std::vector<Bc7Hint>& hints = out.bc7_hints.emplace_back(bytes.size() / 16);
+            const auto level_bytes = ktx2_image_bytes(*file, level, layer, face);
+            std::vector<Bc7Hint>& hints = out.bc7_hints.emplace_back(level_bytes.size() / 16);
             for (std::size_t b = 0; b < hints.size(); ++b) {
                 UastcLayout layout;
-                if (uastc_block_layout(bytes.subspan(b * 16).first<16>(), layout)) {
+                if (uastc_block_layout(level_bytes.subspan(b * 16).first<16>(), layout)) {
                     hints[b].subsets = static_cast<std::uint8_t>(layout.subsets);
                     hints[b].separate = static_cast<std::int8_t>(layout.second_plane);
                     for (std::uint32_t t = 0; t < 16; ++t) {

@@ -24,12 +24,20 @@ enum : std::uint32_t { kKindPrefilter = 1, kKindBrdf = 2 };
 
 class Writer {
 public:
+    // Grown, then copied into: GCC 12 reports a false -Wstringop-overflow for a range
+    // insert into a vector that may be empty.
     template <typename T>
     void put(const T& v) {
-        const auto* p = reinterpret_cast<const std::byte*>(&v);
-        bytes.insert(bytes.end(), p, p + sizeof(T));
+        put_bytes(std::span<const std::byte>(reinterpret_cast<const std::byte*>(&v), sizeof(T)));
     }
-    void put_bytes(std::span<const std::byte> b) { bytes.insert(bytes.end(), b.begin(), b.end()); }
+    void put_bytes(std::span<const std::byte> b) {
+        if (b.empty()) {
+            return;
+        }
+        const std::size_t at = bytes.size();
+        bytes.resize(at + b.size());
+        std::memcpy(bytes.data() + at, b.data(), b.size());
+    }
     std::vector<std::byte> bytes;
 };
 

@@ -178,7 +178,8 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
             }
         }
         if (material.surface == scene::Surface::Displacement) {
-            f |= kFeatureDisplacement | (material.tess_fractional ? kFeatureTessFractional : 0);
+            f |= kFeatureDisplacement |
+                 (material.tess_fractional ? FeatureMask{kFeatureTessFractional} : FeatureMask{0});
             // The tessellation stages carry position, normal and set 0 only.
             f &= ~(kFeatureNormalMap | kFeatureToksvig | kFeatureUv1);
         }
@@ -250,7 +251,12 @@ std::string feature_label(FeatureMask features) {
     for (const MaterialTexture& t : kMaterialTextures) {
         const auto filter = static_cast<std::uint32_t>(slot_filter(features, t.slot));
         if (filter != 0) {
-            s += (s.empty() ? "" : "|") + std::string(t.name) + "_" + kFilterLabels[filter];
+            if (!s.empty()) {
+                s += '|';
+            }
+            s += t.name;
+            s += '_';
+            s += kFilterLabels[filter];
         }
     }
     if (features & kFeatureHeight) {

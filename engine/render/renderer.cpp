@@ -161,19 +161,23 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
     // defines (they read the material block and the height texture).
     const bool displace = features & kFeatureDisplacement;
     if (displace && !ctx.features().tessellation_shader) {
-        return make_error(ErrorCode::Unsupported,
-                          "--surface displacement needs tessellation shaders, which " +
-                              ctx.device_info().name + " does not have");
+        std::string message = "--surface displacement needs tessellation shaders, which ";
+        message.append(ctx.device_info().name).append(" does not have");
+        return make_error(ErrorCode::Unsupported, message);
     }
     const char* vertex_file = displace ? kDisplaceVertex : kLitVertex;
     const shader::Defines& stage_defines = displace ? fragment_defines : vertex_defines;
     PipelineKey key;
-    key.program =
-        displace ? program_id({{vertex_file, stage_defines},
-                               {kDisplaceControl, stage_defines},
-                               {kDisplaceEvaluation, stage_defines},
-                               {kLitFragment, fragment_defines}})
-                 : program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
+    // An if, not a conditional: GCC 12 reports the conditional's initializer-list
+    // temporaries as maybe uninitialized (-Wmaybe-uninitialized, a false positive).
+    if (displace) {
+        key.program = program_id({{vertex_file, stage_defines},
+                                  {kDisplaceControl, stage_defines},
+                                  {kDisplaceEvaluation, stage_defines},
+                                  {kLitFragment, fragment_defines}});
+    } else {
+        key.program = program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
+    }
     key.features = features;
     key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
                  (displace ? VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |

@@ -388,7 +388,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
 }
 
 Result<std::optional<EnvironmentBinding>> Renderer::Impl::bind_lighting(
-    PreparedScene& p, const RenderSettings& settings, bool environment_maps, const View& camera,
+    PreparedScene& p, const RenderSettings& settings, bool wants_maps, const View& camera,
     RenderStats& stats) {
     // Image-based lighting first: probes see image-based lit surroundings.
     VkDescriptorSet ibl_set = VK_NULL_HANDLE;
@@ -403,7 +403,7 @@ Result<std::optional<EnvironmentBinding>> Renderer::Impl::bind_lighting(
         stats.ibl.push_back("the loader's stand-in key light is off (the file has no lights)");
     }
     std::optional<EnvironmentBinding> env;
-    if (environment_maps) {
+    if (wants_maps) {
         auto bound = bind_environment(p, settings, camera, ibl_set, stats);
         TEXEL_TRY(bound);
         env = std::move(*bound);

@@ -278,13 +278,13 @@ struct Renderer::Impl {
     // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.
     Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                        RenderStats& stats);
-    // Image-based lighting (when a draw takes it), then, with `environment_maps`, the maps of
+    // Image-based lighting (when a draw takes it), then, with `wants_maps`, the maps of
     // bind_environment; the binding the draws read, or none. Probe captures and derived maps
     // are submits of their own.
     Result<std::optional<EnvironmentBinding>> bind_lighting(PreparedScene& p,
                                                             const RenderSettings& settings,
-                                                            bool environment_maps,
-                                                            const View& camera, RenderStats& stats);
+                                                            bool wants_maps, const View& camera,
+                                                            RenderStats& stats);
     // Lights of set 4 (renderer_lights.cpp), for the render in progress: how it shades the
     // frame's lights and which projectors the scene has; bind_lights() sets it.
     // One layout per combination of set-4 features, with only the bindings they read

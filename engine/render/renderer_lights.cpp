@@ -104,7 +104,8 @@ Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
         return std::pair<FeatureMask, VkDescriptorSet>{0, VK_NULL_HANDLE};
     }
     const bool cube = light_state.highlights == Highlights::Cube;
-    const FeatureMask f = light_state.projectors | (cube ? kFeatureHighlightCube : 0);
+    const FeatureMask f =
+        light_state.projectors | (cube ? FeatureMask{kFeatureHighlightCube} : FeatureMask{0});
     if (!f) {
         return std::pair<FeatureMask, VkDescriptorSet>{0, VK_NULL_HANDLE};
     }

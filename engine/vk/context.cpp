@@ -298,17 +298,28 @@ const char* device_type_name(VkPhysicalDeviceType type) {
 
 std::string describe_features(const EnabledFeatures& f) {
     std::string s;
-    auto add = [&](bool on, const std::string& name) {
-        s += (s.empty() ? "" : ", ") + name + (on ? "" : " (absent)");
+    // Appends only: GCC 12 reports a false -Wrestrict for `"literal" + std::string&&`.
+    auto add = [&](bool on, std::string_view name, const std::string& detail = {}) {
+        if (!s.empty()) {
+            s += ", ";
+        }
+        s += name;
+        s += detail;
+        if (!on) {
+            s += " (absent)";
+        }
     };
-    add(f.sampler_anisotropy,
-        "anisotropy" + (f.sampler_anisotropy
-                            ? " " + std::to_string(static_cast<int>(f.max_anisotropy)) + "x"
-                            : std::string()));
-    add(f.tessellation_shader,
-        "tessellation" + (f.tessellation_shader
-                              ? " (level " + std::to_string(f.max_tessellation_level) + ")"
-                              : std::string()));
+    std::string anisotropy, tessellation;
+    if (f.sampler_anisotropy) {
+        anisotropy.append(" ").append(std::to_string(static_cast<int>(f.max_anisotropy)));
+        anisotropy += 'x';
+    }
+    if (f.tessellation_shader) {
+        tessellation.append(" (level ").append(std::to_string(f.max_tessellation_level));
+        tessellation += ')';
+    }
+    add(f.sampler_anisotropy, "anisotropy", anisotropy);
+    add(f.tessellation_shader, "tessellation", tessellation);
     add(f.non_seamless_cube_map, "non-seamless cube maps");
     add(f.fill_mode_non_solid, "wireframe");
     add(f.pipeline_statistics_query, "pipeline statistics");

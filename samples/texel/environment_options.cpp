@@ -282,8 +282,8 @@ Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
         }
         scene.environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*env));
     }
-    for (const scene::Projector& spec : plan.projectors) {
-        scene::Projector p = spec;
+    for (const scene::Projector& planned : plan.projectors) {
+        scene::Projector p = planned;
         if (p.kind == scene::ProjectorKind::Spot) {
             auto tex = image::load_texture(p.file, image::TextureUsage::Color, 16384);
             if (!tex.ok()) {

@@ -133,11 +133,11 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             const std::vector<nlohmann::json> items = value.is_array()
                                                           ? value.get<std::vector<nlohmann::json>>()
                                                           : std::vector<nlohmann::json>{value};
-            for (const nlohmann::json& item : items) {
-                if (!item.is_string()) {
+            for (const nlohmann::json& one : items) {
+                if (!one.is_string()) {
                     return bad(key, "a projector string or a list of them");
                 }
-                o.projectors.push_back(item.get<std::string>());
+                o.projectors.push_back(one.get<std::string>());
             }
         } else if (key == "tess-pixels") {
             s = number(o.tess_pixels);

@@ -27,7 +27,10 @@ void start_with_huge_pages(char** argv) {
     if (value.find("glibc.malloc.hugetlb") != std::string::npos) {
         return;
     }
-    value += (value.empty() ? "" : ":") + std::string("glibc.malloc.hugetlb=1");
+    if (!value.empty()) {
+        value += ':';
+    }
+    value += "glibc.malloc.hugetlb=1";
     if (::setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) {
         return;
     }

@@ -422,9 +422,9 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             {"studio", *studio},
             {"single sun", single_texel_sun(o.quick ? 64 : 128, 60000.0f)}};
         const std::vector<glm::dvec3> dirs = sphere_points(o.quick ? 32 : 256);
-        for (const auto& env : envs) {
-            const std::string& name = env.first;  // captured below: no structured binding
-            const auto& e = env.second;
+        for (const auto& entry : envs) {
+            const std::string& name = entry.first;  // captured below: no structured binding
+            const auto& e = entry.second;
             const Texels texels = image::environment_texels(e);
             std::vector<double> ref;
             double peak = 0.0;

@@ -124,7 +124,8 @@ TEST_F(Cli, LimitsRenderOrFailClearly) {
         for (int i = 0; i < 1000; ++i) {
             image::Image img(4, 4, 4, image::PixelType::U8);
             std::memset(img.data(), (i * 37) % 256, img.row_bytes() * 4);
-            auto index = w.add_image("t" + std::to_string(i) + ".png", img);
+            auto index =
+                w.add_image(std::string("t").append(std::to_string(i)).append(".png"), img);
             ASSERT_TRUE(index);
             const int mat =
                 w.add_material(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": )" +

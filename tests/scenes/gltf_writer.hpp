@@ -23,10 +23,12 @@ std::string base64(const std::vector<unsigned char>& bytes);
 // Values appended to a byte buffer in memory order (little-endian here, as glTF stores them).
 template <typename T>
 void append(std::vector<unsigned char>& buf, std::initializer_list<T> values) {
+    // Grown, then copied into (GCC 12 reports a false -Wstringop-overflow for a range
+    // insert into a vector that may be empty).
     for (T v : values) {
-        unsigned char b[sizeof(T)];
-        std::memcpy(b, &v, sizeof(T));
-        buf.insert(buf.end(), b, b + sizeof(T));
+        const std::size_t at = buf.size();
+        buf.resize(at + sizeof(T));
+        std::memcpy(buf.data() + at, &v, sizeof(T));
     }
 }
 

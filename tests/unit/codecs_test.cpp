@@ -147,7 +147,7 @@ TEST(Codecs, JpegPixelsAreWhatOpenImageIoDecodes) {
         for (std::size_t i = 0; i < img.size_bytes(); ++i) {
             img.data()[i] = static_cast<std::byte>((i * 13) ^ (i >> 3));
         }
-        const fs::path p = dir() / ("c" + std::to_string(channels) + ".jpg");
+        const fs::path p = dir() / std::string("c").append(std::to_string(channels)).append(".jpg");
         auto out = OIIO::ImageOutput::create(p.string());
         ASSERT_TRUE(out);
         ASSERT_TRUE(

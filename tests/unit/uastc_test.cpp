@@ -126,10 +126,10 @@ std::size_t compare_with(const fs::path& dir) {
         }
         std::string used;
         for (int m = 0; m < 19; ++m) {
-            used += modes[static_cast<std::size_t>(m)]
-                        ? " " + std::to_string(m) + ":" +
-                              std::to_string(modes[static_cast<std::size_t>(m)])
-                        : "";
+            if (modes[static_cast<std::size_t>(m)]) {
+                used.append(" ").append(std::to_string(m)).append(":");
+                used.append(std::to_string(modes[static_cast<std::size_t>(m)]));
+            }
         }
         std::printf("%s level %u: blocks by mode%s\n", c.stem.c_str(), c.level, used.c_str());
         const double n = double(c.size) * c.size;
