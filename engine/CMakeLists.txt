@@ -2,7 +2,7 @@
 
 texel_add_library(core
   SOURCES core/result.cpp core/assert.cpp core/log.cpp core/hash.cpp core/paths.cpp core/file_io.cpp
-          core/stats.cpp core/memory_budget.cpp)
+          core/stats.cpp core/memory_budget.cpp core/progress.cpp)
 # Where an installed texel finds its shaders and plugin when a program is not beside them.
 target_compile_definitions(texel_core PRIVATE TEXEL_INSTALL_PREFIX="${CMAKE_INSTALL_PREFIX}")
 

@@ -19,6 +19,7 @@ add_dependencies(texel-test-scenes texel_oiio)
 # CPU-only tests: no Vulkan device needed.
 add_executable(texel_unit_tests
   unit/core_test.cpp
+  unit/progress_test.cpp
   unit/math_test.cpp
   unit/quadratic_test.cpp
   unit/mapping_test.cpp
@@ -92,5 +93,16 @@ add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification
                  environment-mapping orange image-based-lighting cube-map-uses texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)
+
+# The README's job-engine recipes, run as written (tests/scale).
+add_test(NAME Scale.GnuParallel
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale/gnu_parallel.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Scale.GnuParallel PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS scale)
+add_test(NAME Scale.Slurm
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale/slurm.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Scale.Slurm PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS scale
+                     SKIP_RETURN_CODE 77)
 
 add_subdirectory(fuzz)

@@ -425,6 +425,9 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render->add_flag("--validate", r.validate,
                      "Enable the Khronos validation layer; any message fails the render");
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    render->add_flag("--quiet", r.quiet,
+                     "--turntable: no progress line (a terminal) or per-view lines (a pipe); "
+                     "failures still print");
     render
         ->add_option("--default-anisotropy", r.default_anisotropy,
                      "glTF samplers that name no filter get trilinear filtering with this "
@@ -517,6 +520,9 @@ Command parse_command_line(int argc, const char* const* argv) {
     batch->add_flag("--validate", b.validate,
                     "Enable the Khronos validation layer; any message fails the job");
     batch->add_flag("--no-cache", b.no_cache, "Disable texel's SPIR-V and pipeline caches");
+    batch->add_flag(
+        "--quiet", b.quiet,
+        "No progress line (a terminal) or per-job lines (a pipe); failures still print");
 
     BenchOptions& bn = cmd.bench;
     CLI::App* bench = app.add_subcommand(
@@ -599,6 +605,8 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->check(CLI::IsMember({1u, 4u}))
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "enable the Khronos validation layer");
+    report->add_flag("--quiet", rep.quiet,
+                     "all: no progress line (a terminal) or per-report lines (a pipe)");
     report->add_flag("--quick", rep.quick,
                      "all, environment, surface, ibl: a reduced sweep (small images, few frames)");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");

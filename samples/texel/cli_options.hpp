@@ -83,6 +83,7 @@ struct RenderOptions {
     bool stats = false;
     std::string device;  // default: $TEXEL_DEVICE, else automatic
     bool validate = false;
+    bool quiet = false;  // --turntable: no progress line or per-view lines
     bool no_cache = false;
     int gltf_scene = -1;               // --scene N; -1: the file's default scene
     std::string variant;               // --variant NAME (KHR_materials_variants); "": the defaults
@@ -150,6 +151,7 @@ struct BatchOptions {
     bool stats = false;
     std::string device;
     bool validate = false;
+    bool quiet = false;  // no progress line or per-job lines (failures still print)
     bool no_cache = false;
 };
 
@@ -185,6 +187,7 @@ struct ReportOptions {
     std::uint32_t msaa = 1;          // filtering: samples per pixel
     bool validate = false;
     std::string device;
+    bool quiet = false;  // all: no progress line or per-report lines
 };
 
 struct Command {

@@ -150,7 +150,7 @@ int run_report(const ReportOptions& o) {
         return report_uv_distortion(o.output);
     }
     if (o.name == "all") {
-        return report_all(o.output, {o.quick, o.validate, o.device});
+        return report_all(o.output, {o.quick, o.validate, o.device, o.quiet});
     }
     if (o.name == "stability") {
         return report_stability(o.output, {o.validate, o.device});

@@ -21,6 +21,7 @@
 #include "core/log.hpp"
 #include "core/memory_budget.hpp"
 #include "core/paths.hpp"
+#include "core/progress.hpp"
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
@@ -1085,11 +1086,21 @@ int run_render(const RenderOptions& o) {
     }
     JobRunner runner(session_options(o));
     code = kExitOk;
+    Progress progress(jobs->size(), Progress::style_for(stderr, o.quiet));
     for (std::size_t i = 0; i < jobs->size(); ++i) {
         JobTimes times;
+        const std::string& out = (*jobs)[i].o.output;
+        progress.begin(i, out);
+        const std::string view = std::string("view ").append(std::to_string(i));
         if (auto failure = runner.run((*jobs)[i], &times, o.stats)) {
-            log::error("view " + std::to_string(i) + ": " + failure->message);
+            progress.outcome("texel: error: " + view + ": " + failure->message, true);
             code = kExitFailure;
+        } else {
+            char ms[32];
+            std::snprintf(ms, sizeof ms, ", %.0f ms", times.total_ms);
+            std::string line = "[";
+            line.append(std::to_string(i + 1)).append("/").append(std::to_string(jobs->size()));
+            progress.outcome(line.append("] ").append(view).append(" -> ").append(out).append(ms));
         }
     }
     return code;
@@ -1109,11 +1120,13 @@ int run_batch(const BatchOptions& b) {
     const std::size_t n = parsed->size();
     std::size_t failed = 0;
     std::vector<std::pair<std::size_t, JobTimes>> done;
+    std::optional<Progress> progress(std::in_place, n, Progress::style_for(stderr, b.quiet));
     for (std::size_t i = 0; i < n; ++i) {
         const Result<RenderOptions>& options = (*parsed)[i].options;
         const std::string& scene = (*parsed)[i].scene;
         std::optional<Failure> failure;
         JobTimes times;
+        progress->begin(i, scene);
         if (!options) {
             failure = usage_failure(options.error());
         } else {
@@ -1121,16 +1134,22 @@ int run_batch(const BatchOptions& b) {
             auto job = plan_job(*options, true, &code);
             failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
         }
+        char line[160];
         if (failure) {
             ++failed;
-            std::fprintf(stderr, "[%zu/%zu] job %zu (%s) failed: %s\n", i + 1, n, i, scene.c_str(),
-                         failure->message.c_str());
+            std::snprintf(line, sizeof line, "[%zu/%zu] job %zu (%s) failed: ", i + 1, n, i,
+                          scene.c_str());
+            progress->outcome(line + failure->message, true);
         } else {
-            std::fprintf(stderr, "[%zu/%zu] job %zu (%s) -> %s, %.0f ms\n", i + 1, n, i,
-                         scene.c_str(), options->output.c_str(), times.total_ms);
+            std::snprintf(line, sizeof line, "[%zu/%zu] job %zu (%s) -> ", i + 1, n, i,
+                          scene.c_str());
+            char ms[32];
+            std::snprintf(ms, sizeof ms, ", %.0f ms", times.total_ms);
+            progress->outcome(std::string(line).append(options->output).append(ms));
             done.emplace_back(i, times);
         }
     }
+    progress.reset();  // the status line goes before the totals
     if (b.stats) {
         for (const auto& [i, t] : done) {
             char gpu[32] = "n/a";

@@ -6,6 +6,7 @@
 
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/progress.hpp"
 #include "core/timer.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_environment.hpp"
@@ -311,17 +312,22 @@ int report_all(const fs::path& dir, const ReportAllOptions& options) {
     Timer clock;
     std::ostringstream body;
     int code = kExitOk;
+    Progress progress(all.size(), Progress::style_for(stderr, options.quiet));
     for (std::size_t i = 0; i < all.size(); ++i) {
-        const double elapsed = clock.elapsed_ms() / 1000.0;
-        std::fprintf(stderr, "report %zu of %zu: %s (%.0f s elapsed%s)\n", i + 1, all.size(),
-                     all[i].name, elapsed,
-                     i > 0
-                         ? (", ~" +
-                            std::to_string(static_cast<int>(elapsed / static_cast<double>(i) *
-                                                            static_cast<double>(all.size() - i))) +
-                            " s left")
-                               .c_str()
-                         : "");
+        // On a pipe, a line as each report starts; on a terminal, the redrawn status line.
+        progress.begin(i, all[i].name);
+        if (Progress::style_for(stderr, options.quiet) == Progress::Style::Lines) {
+            const double elapsed = clock.elapsed_ms() / 1000.0;
+            std::string left;
+            if (i > 0) {
+                left = ", ~";
+                left += std::to_string(static_cast<int>(elapsed / static_cast<double>(i) *
+                                                        static_cast<double>(all.size() - i)));
+                left += " s left";
+            }
+            std::fprintf(stderr, "report %zu of %zu: %s (%.0f s elapsed%s)\n", i + 1, all.size(),
+                         all[i].name, elapsed, left.c_str());
+        }
         const fs::path sub = dir / all[i].name;
         const int r = all[i].run(sub, options);
         body << "<section id=\"" << all[i].name << "\">\n<h2>" << escape(all[i].title) << "</h2>\n";

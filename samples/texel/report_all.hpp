@@ -15,6 +15,7 @@ struct ReportAllOptions {
     bool quick = false;
     bool validate = false;
     std::string device;
+    bool quiet = false;
 };
 
 int report_all(const std::filesystem::path& dir, const ReportAllOptions& options);

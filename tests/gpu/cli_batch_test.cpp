@@ -118,6 +118,33 @@ TEST_F(Cli, TurntableWritesEvenlySpacedViews) {
     EXPECT_NE(*image::load_image(out("t_00.png")), *image::load_image(out("t_01.png")));
 }
 
+// Long work on a pipe (the tests read stderr through one): a plain line per finished job
+// or view; --quiet keeps only the failures.
+TEST_F(Cli, QuietSilencesProgressButNotFailures) {
+    write_text(out("jobs_q.json"), R"([
+        {"scene": "builtin:sphere", "output": ")" +
+                                       out("qa.png") + R"(", "size": "32x32"},
+        {"scene": ")" + out("missing.gltf") +
+                                       R"(", "output": ")" + out("qb.png") + R"("}
+    ])");
+    const auto loud = texel({"batch", out("jobs_q.json")});
+    EXPECT_NE(loud.err.find("[1/2] job 0 (builtin:sphere) -> "), std::string::npos) << loud.err;
+    EXPECT_EQ(loud.err.find('\r'), std::string::npos) << "no redrawn line on a pipe";
+    const auto quiet = texel({"batch", out("jobs_q.json"), "--quiet"});
+    EXPECT_EQ(quiet.exit_code, 1);
+    EXPECT_EQ(quiet.err.find("job 0 (builtin:sphere) ->"), std::string::npos) << quiet.err;
+    EXPECT_NE(quiet.err.find("job 1 (" + out("missing.gltf") + ") failed"), std::string::npos)
+        << quiet.err;
+    const auto views = texel(
+        {"render", "builtin:cube", "--turntable", "2", "-o", out("q_%02d.png"), "--size", "32x32"});
+    ASSERT_EQ(views.exit_code, 0) << views.err;
+    EXPECT_NE(views.err.find("[2/2] view 1 -> " + out("q_01.png")), std::string::npos) << views.err;
+    const auto hushed = texel({"render", "builtin:cube", "--turntable", "2", "-o",
+                               out("q_%02d.png"), "--size", "32x32", "--quiet"});
+    ASSERT_EQ(hushed.exit_code, 0) << hushed.err;
+    EXPECT_EQ(hushed.err.find("view 1 ->"), std::string::npos) << hushed.err;
+}
+
 TEST_F(Cli, TurntableNeedsAPatternAndTheAutomaticCamera) {
     expect_failure({"render", "builtin:cube", "--turntable", "3", "-o", out("t.png")},
                    "exactly one integer conversion", 2);
