@@ -14,12 +14,9 @@ mkdir -p "$work/models" "$work/out" "$work/plain"
 cd "$work"
 command -v parallel > /dev/null || { echo "GNU parallel is not installed (cmake/install_deps.sh installs it)"; exit 1; }
 export PATH="$build/bin:$PATH"
-# Small models, each a .glb or .gltf with its files beside it.
-for m in BoxTextured Box MultiUVTest TextureSettingsTest; do
-  cp "$source/tests/assets/gltf/$m/"* models/
-done
-printf '{"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 7}}]}]}' \
-  > models/broken.gltf
+# shellcheck source=tests/scale/models.sh
+source "$source/tests/scale/models.sh"
+scale_models "$source"
 
 # The recipe, verbatim from the README.
 find models \( -name '*.glb' -o -name '*.gltf' \) | parallel -j2 --joblog render.log \

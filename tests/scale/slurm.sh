@@ -87,11 +87,9 @@ for _ in $(seq 100); do
 done
 [ -n "$ready" ] || skip "the node did not come up: $(tail -3 slurmctld.log slurmd.log 2> /dev/null | tr '\n' ' ')"
 
-for m in BoxTextured Box MultiUVTest TextureSettingsTest; do
-  cp "$source/tests/assets/gltf/$m/"* models/
-done
-printf '{"asset": {"version": "2.0"}, "meshes": [{"primitives": [{"attributes": {"POSITION": 7}}]}]}' \
-  > models/broken.gltf
+# shellcheck source=tests/scale/models.sh
+source "$source/tests/scale/models.sh"
+scale_models "$source"
 
 # The recipe, verbatim from the README (between the markers there), with .gltf models.
 sed -n '/^#!\/bin\/bash$/,/^```$/p' "$source/README.md" | sed '/^```$/d' | sed 's/\*\.glb/*.gltf/' > render.sbatch
