@@ -22,6 +22,12 @@ packages=(
   slurm-wlm munge  # tests/scale/slurm.sh: the README's Slurm array job on a one-node cluster
 )
 
+# tests/validator: Node.js and npm run the Khronos glTF-Validator (its npm package goes into
+# build/validator); the machine's own are used when present, else Debian's.
+if ! command -v node > /dev/null || ! command -v npm > /dev/null; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -105,4 +105,11 @@ add_test(NAME Scale.Slurm
 set_tests_properties(Scale.Slurm PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS scale
                      SKIP_RETURN_CODE 77)
 
+# texel's glTF checker against the Khronos glTF-Validator (tests/validator).
+add_test(NAME GltfValidator.AgreesOrSaysWhy
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/validator/compare.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(GltfValidator.AgreesOrSaysWhy PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
+                     LABELS validator SKIP_RETURN_CODE 77)
+
 add_subdirectory(fuzz)
