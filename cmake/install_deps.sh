@@ -18,8 +18,8 @@ packages=(
   fonts-dejavu-core
   clang-format  # cmake/check_format.sh, run by .ci/run
   clang libclang-rt-14-dev  # cmake/sanitize.sh: ASan/UBSan/LSan and libFuzzer, run by .ci/run
-  parallel  # tests/scale/gnu_parallel.sh: the README's GNU parallel recipe
-  slurm-wlm munge  # tests/scale/slurm.sh: the README's Slurm array job on a one-node cluster
+  parallel  # tests/scale/gnu_parallel.sh: the GNU parallel recipe of docs/at-scale.md
+  slurm-wlm munge  # tests/scale/slurm.sh: the Slurm array job of docs/at-scale.md, one-node cluster
 )
 
 # tests/validator: Node.js and npm run the Khronos glTF-Validator (its npm package goes into

@@ -94,7 +94,7 @@ add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)
 
-# The README's job-engine recipes, run as written (tests/scale).
+# The job-engine recipes of docs/at-scale.md, run as written (tests/scale).
 add_test(NAME Scale.GnuParallel
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scale/gnu_parallel.sh ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
@@ -104,6 +104,13 @@ add_test(NAME Scale.Slurm
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(Scale.Slurm PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS scale
                      SKIP_RETURN_CODE 77)
+
+# Every texel command in README.md and docs/ runs as written (tests/docs).
+add_test(NAME Docs.EveryTexelCommandRuns
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/doctest.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.EveryTexelCommandRuns PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
+                     LABELS docs)
 
 # texel's glTF checker against the Khronos glTF-Validator (tests/validator).
 add_test(NAME GltfValidator.AgreesOrSaysWhy

@@ -92,7 +92,7 @@ struct RenderSettings {
 
 // The anisotropy given to samplers that name no filter when RenderSettings leaves it
 // unset: 16 on GPUs; 1 on CPU devices (lavapipe), where anisotropy costs 4-6x trilinear
-// at MSAA 1 and ~14x at MSAA 4 (README, "lavapipe notes").
+// at MSAA 1 and ~14x at MSAA 4 (docs/performance.md, "Notes on lavapipe").
 float default_anisotropy(VkPhysicalDeviceType type);
 // Where the default comes from, for --stats.
 const char* default_anisotropy_rule(VkPhysicalDeviceType type);

@@ -2,7 +2,7 @@
 // glTF input checked before tinygltf reads it, so that a hostile or broken file is refused
 // with a message naming the element and what was expected, instead of tinygltf's generic
 // "Invalid glTF binary." or a silent wrong picture. The rules follow the glTF 2.0
-// specification and what the Khronos glTF-Validator reports; README's "Input checks"
+// specification and what the Khronos glTF-Validator reports; docs/hostile-input.md
 // lists them, with the cases that are only warnings (files in the wild do them and
 // viewers accept them).
 

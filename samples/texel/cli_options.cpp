@@ -485,6 +485,10 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
 Command parse_command_line(int argc, const char* const* argv) {
     Command cmd;
     CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
+    app.footer(
+        "Subcommands: render, batch, bench, diff, report, height-to-normal, devices "
+        "(texel SUBCOMMAND --help for each).\nDocumentation: docs/ in texel's source tree, "
+        "one page per topic (docs/cli.md: every option), linked from its README.md.");
     app.require_subcommand(1);
     // Options of the program (--verbose) may also follow the subcommand.
     app.fallthrough();

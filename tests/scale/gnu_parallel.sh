@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# GnuParallel (ctest): the README's GNU parallel recipe ("Running texel at scale"), run as
+# GnuParallel (ctest): the GNU parallel recipe of docs/at-scale.md, run as
 # written over a folder of the project's test models plus one deliberately corrupt model.
 # Checks: the joblog records exit 0 for every good model and 1 for the bad one; every
 # good output is bit-identical to a plain `texel render` with the same options (under the
@@ -18,7 +18,7 @@ export PATH="$build/bin:$PATH"
 source "$source/tests/scale/models.sh"
 scale_models "$source"
 
-# The recipe, verbatim from the README.
+# The recipe, verbatim from docs/at-scale.md.
 find models \( -name '*.glb' -o -name '*.gltf' \) | parallel -j2 --joblog render.log \
   'LP_NUM_THREADS=1 texel render {} -o out/{/.}.png --size 512x512 --max-memory 4G' || true
 

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Slurm (ctest): the README's Slurm array-job recipe ("Running texel at scale") on a
+# Slurm (ctest): the Slurm array-job recipe of docs/at-scale.md on a
 # one-node cluster this script starts on localhost (munged, slurmctld and slurmd with a
 # minimal slurm.conf in the build folder) and stops again. Submitted with `sbatch --wait`
 # over the GNU parallel test's models (four good, one corrupt); each task's state and exit
@@ -91,9 +91,9 @@ done
 source "$source/tests/scale/models.sh"
 scale_models "$source"
 
-# The recipe, verbatim from the README (between the markers there), with .gltf models.
-sed -n '/^#!\/bin\/bash$/,/^```$/p' "$source/README.md" | sed '/^```$/d' | sed 's/\*\.glb/*.gltf/' > render.sbatch
-grep -q 'SLURM_ARRAY_TASK_ID' render.sbatch || { echo "FAIL: the README's Slurm recipe was not found"; exit 1; }
+# The recipe, verbatim from docs/at-scale.md (between the markers there), with .gltf models.
+sed -n '/^#!\/bin\/bash$/,/^```$/p' "$source/docs/at-scale.md" | sed '/^```$/d' | sed 's/\*\.glb/*.gltf/' > render.sbatch
+grep -q 'SLURM_ARRAY_TASK_ID' render.sbatch || { echo "FAIL: the Slurm recipe in docs/at-scale.md was not found"; exit 1; }
 files=(models/*.gltf)
 job=$(sbatch --parsable --wait --array=0-$((${#files[@]} - 1)) -o "slurm-%A_%a.out" render.sbatch) || true
 job=${job%%;*}
