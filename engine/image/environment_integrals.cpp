@@ -7,6 +7,7 @@
 
 #include "core/parallel.hpp"
 #include "math/environment_math.hpp"
+#include "math/ibl_math.hpp"
 
 namespace texel::image {
 namespace {
@@ -272,7 +273,8 @@ namespace {
 // Sums `texels` weighted by the metallic-roughness BRDF: specular F D V with Fresnel
 // from `f0`, plus the diffuse lobe (1 - F) `diffuse` / pi when `diffuse` is not zero.
 glm::dvec3 brdf_sum(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
-                    double roughness, glm::dvec3 f0, glm::dvec3 diffuse) {
+                    double roughness, glm::dvec3 f0, glm::dvec3 diffuse,
+                    glm::dvec3 specular_scale = glm::dvec3(1.0)) {
     const double alpha = math::ggx_alpha(roughness);
     const double n_dot_v = std::max(glm::dot(n, v), 1e-4);
     const bool lambert = diffuse != glm::dvec3(0.0);
@@ -294,7 +296,7 @@ glm::dvec3 brdf_sum(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, g
             const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - v_dot_h, 5.0);
             const double dv = math::ggx_distribution(n_dot_h, alpha) *
                               math::smith_visibility(n_dot_v, std::max(n_dot_l, 1e-4), alpha);
-            glm::dvec3 brdf = f * dv;
+            glm::dvec3 brdf = f * dv * specular_scale;
             if (lambert) {
                 brdf += (1.0 - f) * diffuse / kPi;
             }
@@ -314,7 +316,14 @@ glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec
 glm::dvec3 exact_radiance(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
                           glm::dvec3 base, double metallic, double roughness) {
     const double m = std::clamp(metallic, 0.0, 1.0);
-    return brdf_sum(texels, n, v, roughness, glm::mix(glm::dvec3(0.04), base, m), base * (1.0 - m));
+    const glm::dvec3 f0 = glm::mix(glm::dvec3(0.04), base, m);
+    // The energy single scattering loses, E_ms = 1 - (A + B), returned as the shader does.
+    const glm::dvec2 ab =
+        math::brdf_integral(std::clamp(glm::dot(n, v), 0.0, 1.0), roughness, 1024);
+    const double e_ms = std::clamp(1.0 - (ab.x + ab.y), 0.0, 1.0);
+    const glm::dvec3 f_avg = f0 + (1.0 - f0) / 21.0;
+    const glm::dvec3 scale = 1.0 + e_ms * f_avg / (1.0 - f_avg * e_ms);
+    return brdf_sum(texels, n, v, roughness, f0, base * (1.0 - m), scale);
 }
 
 bool specular_lobe_unresolved(double texel_angle, double n_dot_v, double roughness) {

@@ -70,6 +70,10 @@ glm::dvec3 exact_specular(const std::vector<EnvironmentTexel>& texels, glm::dvec
 // The whole metallic-roughness BRDF of shaders/include/pbr.glsl (f0 = mix(0.04, base,
 // metallic); diffuse (1 - F)(1 - metallic) base / pi; specular F D V) times the radiance
 // and n.l, summed like exact_specular: the reference a split-sum shading approximates.
+// The specular part is scaled by the multiple-scattering energy the shading adds
+// (shaders/include/ibl.glsl): 1 + F_avg E_ms / (1 - F_avg E_ms), E_ms = 1 - (A + B) of
+// math::brdf_integral at this n.v and roughness, F_avg = f0 + (1 - f0) / 21. The single
+// scattering is summed; the multiple scattering is that model's, not a random walk.
 glm::dvec3 exact_radiance(const std::vector<EnvironmentTexel>& texels, glm::dvec3 n, glm::dvec3 v,
                           glm::dvec3 base, double metallic, double roughness);
 

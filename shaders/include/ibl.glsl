@@ -50,6 +50,12 @@ vec3 ibl_radiance(vec3 base, float metallic, float roughness, vec3 n, vec3 v) {
     vec3 f0 = mix(vec3(0.04), base, metallic);
     vec2 ab = ibl_brdf_scale_bias(n_dot_v, r);
     vec3 specular_weight = f0 * ab.x + ab.y;
+    // Multiple scattering (Fdez-Aguera 2019, as the Khronos Sample Renderer and three.js
+    // add it): single-scattering GGX loses the energy 1 - (A + B), up to half of a rough
+    // metal's light; a geometric series with the mean Fresnel f0 + (1 - f0) / 21 returns it.
+    float e_ms = 1.0 - (ab.x + ab.y);
+    vec3 f_avg = f0 + (1.0 - f0) / 21.0;
+    specular_weight *= 1.0 + e_ms * f_avg / (1.0 - f_avg * e_ms);
     vec3 reflected = reflect(-v, n);
     vec3 prefiltered = textureLod(ibl_specular, reflected, prefilter_lod(r, ibl.info.x + 1.0)).rgb;
     vec3 diffuse = ibl_irradiance(n) * (1.0 / 3.14159265358979) * base * (1.0 - metallic);
