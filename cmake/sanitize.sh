@@ -17,7 +17,7 @@ fuzz_seconds="${1:-60}"
 bash cmake/install_deps.sh
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_CXX_FLAGS="-gline-tables-only" \
-  -DTEXEL_SANITIZE=ON -DTEXEL_FUZZ=ON >/dev/null
+  -DTEXEL_SANITIZE=ON -DTEXEL_FUZZ=ON -DTEXEL_WERROR=ON >/dev/null
 cmake --build build-sanitize --parallel "$(nproc)"
 
 # Mesa's lavapipe, the Vulkan loader and the validation layer are not instrumented; their
