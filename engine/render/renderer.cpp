@@ -345,12 +345,11 @@ Result<Renderer::Impl::Targets*> Renderer::Impl::camera_targets(const RenderSett
     TEXEL_TRY(hdr_sampler);
     targets.emplace(Targets{std::move(*target), std::move(*ldr), std::move(*hdr)});
     target_descriptors.emplace(ctx, 1);
-    // With MSAA the tonemap pass reads the samples themselves (a display-space resolve);
-    // the linear resolve into `hdr` is what the HDR output reads back.
-    const RenderTarget& rt = targets->target;
+    // The tonemap pass reads what the scene pass drew: with MSAA the samples themselves (a
+    // display-space resolve); the linear resolve into `hdr` is what the HDR output reads.
     targets->tonemap_set = target_descriptors->allocate(tonemap_layout);
     vk::DescriptorWriter(targets->tonemap_set)
-        .sampled(0, rt.color_msaa ? rt.color_msaa->view() : rt.hdr.view(), *hdr_sampler)
+        .sampled(0, targets->target.scene_color().view(), *hdr_sampler)
         .update(ctx.device());
     return &*targets;
 }
@@ -521,11 +520,9 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     tp.exposure_scale = std::exp2(settings.exposure_ev);
     tp.composite = settings.background ? 1.0f : 0.0f;
     tp.background = settings.background.value_or(glm::vec4(0.0f));
-    const vk::Image& tonemap_source =
-        target.color_msaa && !settings.hdr_image ? *target.color_msaa : target.hdr;
     Pass tonemap_pass{
         "tonemap",
-        {{&tonemap_source, Access::Sampled}, {&target.ldr, Access::ColorAttachment}},
+        {{&target.scene_color(), Access::Sampled}, {&target.ldr, Access::ColorAttachment}},
         [&](VkCommandBuffer cmd) {
             VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
             out.imageView = target.ldr.view();

@@ -1091,16 +1091,16 @@ int run_render(const RenderOptions& o) {
         JobTimes times;
         const std::string& out = (*jobs)[i].o.output;
         progress.begin(i, out);
-        const std::string view = std::string("view ").append(std::to_string(i));
+        char line[64];
         if (auto failure = runner.run((*jobs)[i], &times, o.stats)) {
-            progress.outcome("texel: error: " + view + ": " + failure->message, true);
+            std::snprintf(line, sizeof line, "texel: error: view %zu: ", i);
+            progress.outcome(line + failure->message, true);
             code = kExitFailure;
         } else {
+            std::snprintf(line, sizeof line, "[%zu/%zu] view %zu -> ", i + 1, jobs->size(), i);
             char ms[32];
             std::snprintf(ms, sizeof ms, ", %.0f ms", times.total_ms);
-            std::string line = "[";
-            line.append(std::to_string(i + 1)).append("/").append(std::to_string(jobs->size()));
-            progress.outcome(line.append("] ").append(view).append(" -> ").append(out).append(ms));
+            progress.outcome(std::string(line).append(out).append(ms));
         }
     }
     return code;

@@ -312,11 +312,12 @@ int report_all(const fs::path& dir, const ReportAllOptions& options) {
     Timer clock;
     std::ostringstream body;
     int code = kExitOk;
-    Progress progress(all.size(), Progress::style_for(stderr, options.quiet));
+    const Progress::Style style = Progress::style_for(stderr, options.quiet);
+    Progress progress(all.size(), style);
     for (std::size_t i = 0; i < all.size(); ++i) {
         // On a pipe, a line as each report starts; on a terminal, the redrawn status line.
         progress.begin(i, all[i].name);
-        if (Progress::style_for(stderr, options.quiet) == Progress::Style::Lines) {
+        if (style == Progress::Style::Lines) {
             const double elapsed = clock.elapsed_ms() / 1000.0;
             std::string left;
             if (i > 0) {

@@ -48,26 +48,26 @@ vec4 over_encoded(vec4 texel) {
 void main() {
     ivec2 xy = ivec2(gl_FragCoord.xy);
 #ifdef HDR_SAMPLES
+    const int samples = HDR_SAMPLES;
+#else
+    const int samples = 1;
+    if (post.composite < 0.5) {
+        // One sample, nothing under it: the sRGB target encodes the display colour.
+        out_color = vec4(display(sanitize_hdr(texelFetch(hdr_image, xy, 0).rgb) * post.exposure_scale), 1.0);
+        return;
+    }
+#endif
+    // Each sample tonemapped and encoded, "over" the background in the encoded (sRGB)
+    // values as every viewer composites a PNG's straight alpha (a colour background gives
+    // the same picture as the transparent one laid over it), then averaged. The output is
+    // straight alpha, decoded again for the sRGB target (which re-encodes it exactly).
     vec4 sum = vec4(0.0);
-    for (int i = 0; i < HDR_SAMPLES; ++i) {
+    for (int i = 0; i < samples; ++i) {
         vec4 texel = texelFetch(hdr_image, xy, i);
         sum += post.composite < 0.5
                    ? vec4(srgb_encode(display(sanitize_hdr(texel.rgb) * post.exposure_scale)), 1.0)
                    : over_encoded(texel);
     }
-    vec4 mean = sum / float(HDR_SAMPLES);
+    vec4 mean = sum / float(samples);
     out_color = vec4(mean.a > 0.0 ? srgb_decode(mean.rgb / mean.a) : vec3(0.0), mean.a);
-#else
-    vec4 texel = texelFetch(hdr_image, xy, 0);
-    if (post.composite < 0.5) {
-        out_color = vec4(display(sanitize_hdr(texel.rgb) * post.exposure_scale), 1.0);
-        return;
-    }
-    // Un-premultiply, tonemap the surface colour, then "over" in the encoded (sRGB) values,
-    // as every viewer composites a PNG's straight alpha: a colour background gives the same
-    // picture as the transparent one laid over it. The output is straight alpha, decoded
-    // again for the sRGB target (which re-encodes it exactly); alpha stays linear.
-    vec4 over = over_encoded(texel);
-    out_color = vec4(over.a > 0.0 ? srgb_decode(over.rgb / over.a) : vec3(0.0), over.a);
-#endif
 }
