@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 namespace texel {
 
@@ -19,6 +20,9 @@ Progress::Style Progress::style_for(std::FILE* out, bool quiet) {
 
 Progress::Progress(std::size_t total, Style style, std::FILE* out)
     : m_total(total), m_style(style), m_out(out) {}
+
+Progress::Progress(std::size_t total, Settings settings, std::FILE* out)
+    : m_total(total), m_style(settings.style), m_label(std::move(settings.label)), m_out(out) {}
 
 Progress::~Progress() {
     clear();
@@ -58,6 +62,7 @@ void Progress::draw() {
         return;
     }
     clear();
+    std::fputs(m_label.c_str(), m_out);
     std::fputs(status(m_done, m_total, m_clock.elapsed_ms() / 1000.0, m_item).c_str(), m_out);
     std::fflush(m_out);
     m_drawn = true;
@@ -66,11 +71,13 @@ void Progress::draw() {
 void Progress::begin(std::size_t index, std::string_view item) {
     m_done = index;
     m_item = item;
+    m_open = true;
     draw();
 }
 
 void Progress::outcome(std::string_view line, bool failure) {
     m_done = m_done < m_total ? m_done + 1 : m_total;
+    m_open = false;
     if (m_style == Style::Quiet && !failure) {
         return;
     }
@@ -79,6 +86,27 @@ void Progress::outcome(std::string_view line, bool failure) {
     std::fputc('\n', m_out);
     std::fflush(m_out);
     draw();
+}
+
+void Progress::end() {
+    if (!m_open) {
+        return;
+    }
+    m_open = false;
+    m_done = m_done < m_total ? m_done + 1 : m_total;
+    if (m_style == Style::Lines) {
+        const std::string line =
+            m_label + status(m_done, m_total, m_clock.elapsed_ms() / 1000.0, m_item);
+        std::fputs(line.c_str(), m_out);
+        std::fputc('\n', m_out);
+        std::fflush(m_out);
+    }
+    draw();
+}
+
+void Progress::next(std::string_view item) {
+    end();
+    begin(m_done, item);
 }
 
 }  // namespace texel

@@ -610,7 +610,7 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->capture_default_str();
     report->add_flag("--validate", rep.validate, "enable the Khronos validation layer");
     report->add_flag("--quiet", rep.quiet,
-                     "all: no progress line (a terminal) or per-report lines (a pipe)");
+                     "no progress line (a terminal) or per-measurement lines (a pipe)");
     report->add_flag("--quick", rep.quick,
                      "all, environment, surface, ibl: a reduced sweep (small images, few frames)");
     report->add_option("--device", rep.device, "filtering: device index or part of its name");

@@ -187,7 +187,7 @@ struct ReportOptions {
     std::uint32_t msaa = 1;          // filtering: samples per pixel
     bool validate = false;
     std::string device;
-    bool quiet = false;  // all: no progress line or per-report lines
+    bool quiet = false;  // no progress line or per-measurement lines
 };
 
 struct Command {

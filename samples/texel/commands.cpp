@@ -146,17 +146,18 @@ int run_devices() {
 }
 
 int run_report(const ReportOptions& o) {
+    const Progress::Settings progress{Progress::style_for(stderr, o.quiet), {}};
     if (o.name == "uv-distortion") {
-        return report_uv_distortion(o.output);
+        return report_uv_distortion(o.output, progress);
     }
     if (o.name == "all") {
         return report_all(o.output, {o.quick, o.validate, o.device, o.quiet});
     }
     if (o.name == "stability") {
-        return report_stability(o.output, {o.validate, o.device});
+        return report_stability(o.output, {o.validate, o.device, progress});
     }
     if (o.name == "ibl") {
-        return report_ibl(o.output, {o.quick, o.validate, o.device});
+        return report_ibl(o.output, {o.quick, o.validate, o.device, progress});
     }
     if (o.name == "surface") {
         SurfaceReportOptions sr;
@@ -164,6 +165,7 @@ int run_report(const ReportOptions& o) {
         sr.frames = o.quick ? 1 : 5;
         sr.validate = o.validate;
         sr.device = o.device;
+        sr.progress = progress;
         return report_surface(o.output, sr);
     }
     if (o.name == "compressed") {
@@ -171,12 +173,14 @@ int run_report(const ReportOptions& o) {
         c.runs = o.quick ? 1 : 5;
         c.validate = o.validate;
         c.device = o.device;
+        c.progress = progress;
         return report_compressed(o.output, c);
     }
     if (o.name == "highlights") {
         HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};
         h.validate = o.validate;
         h.device = o.device;
+        h.progress = progress;
         return report_highlights(o.output, h);
     }
     if (o.name == "environment") {
@@ -186,6 +190,7 @@ int run_report(const ReportOptions& o) {
         }
         e.validate = o.validate;
         e.device = o.device;
+        e.progress = progress;
         return report_environment(o.output, e);
     }
     auto size = parse_size(o.size);
@@ -200,6 +205,7 @@ int run_report(const ReportOptions& o) {
     f.msaa = o.msaa;
     f.validate = o.validate;
     f.device = o.device;
+    f.progress = progress;
     return report_filtering(o.output, f);
 }
 

@@ -241,14 +241,14 @@ std::string highlights_section(const fs::path& dir) {
 struct Report {
     const char* name;
     const char* title;
-    std::function<int(const fs::path&, const ReportAllOptions&)> run;
+    std::function<int(const fs::path&, const ReportAllOptions&, const Progress::Settings&)> run;
     std::function<std::string(const fs::path&)> section;
 };
 
 std::vector<Report> reports() {
     return {
         {"filtering", "Texture filtering: error against GPU time",
-         [](const fs::path& dir, const ReportAllOptions& o) {
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
              FilteringReportOptions f;
              if (o.quick) {
                  f.width = 128;
@@ -258,48 +258,54 @@ std::vector<Report> reports() {
              }
              f.validate = o.validate;
              f.device = o.device;
+             f.progress = p;
              return report_filtering(dir, f);
          },
          filtering_section},
         {"uv-distortion", "Two-part mapping: texture stretch",
-         [](const fs::path& dir, const ReportAllOptions&) { return report_uv_distortion(dir); },
+         [](const fs::path& dir, const ReportAllOptions&, const Progress::Settings& p) {
+             return report_uv_distortion(dir, p);
+         },
          uv_section},
         {"environment", "Environment mapping: error against time, parallax, seams",
-         [](const fs::path& dir, const ReportAllOptions& o) {
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
              EnvironmentReportOptions e =
                  o.quick ? quick_environment_report() : EnvironmentReportOptions{};
              e.validate = o.validate;
              e.device = o.device;
+             e.progress = p;
              return report_environment(dir, e);
          },
          environment_section},
         {"surface", "Surface detail: bump and parallax against true geometry",
-         [](const fs::path& dir, const ReportAllOptions& o) {
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
              SurfaceReportOptions sr;
              sr.quick = o.quick;
              sr.frames = o.quick ? 1 : 5;
              sr.validate = o.validate;
              sr.device = o.device;
+             sr.progress = p;
              return report_surface(dir, sr);
          },
          surface_section},
         {"ibl", "Image-based lighting: split sum against the brute-force integral",
-         [](const fs::path& dir, const ReportAllOptions& o) {
-             return report_ibl(dir, {o.quick, o.validate, o.device});
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
+             return report_ibl(dir, {o.quick, o.validate, o.device, p});
          },
          ibl_section},
         {"highlights", "Highlights from a light cube map against direct evaluation",
-         [](const fs::path& dir, const ReportAllOptions& o) {
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
              HighlightsReportOptions h =
                  o.quick ? quick_highlights_report() : HighlightsReportOptions{};
              h.validate = o.validate;
              h.device = o.device;
+             h.progress = p;
              return report_highlights(dir, h);
          },
          highlights_section},
         {"stability", "Stiff and extreme cases",
-         [](const fs::path& dir, const ReportAllOptions& o) {
-             return report_stability(dir, {o.validate, o.device});
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
+             return report_stability(dir, {o.validate, o.device, p});
          },
          stability_section},
     };
@@ -312,11 +318,17 @@ int report_all(const fs::path& dir, const ReportAllOptions& options) {
     Timer clock;
     std::ostringstream body;
     int code = kExitOk;
+    // Each report shows its own measurements' progress, its label naming its place here: on
+    // a terminal, that one redrawn line; on a pipe, a line as each report starts, then the
+    // report's own lines.
     const Progress::Style style = Progress::style_for(stderr, options.quiet);
-    Progress progress(all.size(), style);
     for (std::size_t i = 0; i < all.size(); ++i) {
-        // On a pipe, a line as each report starts; on a terminal, the redrawn status line.
-        progress.begin(i, all[i].name);
+        std::string label;  // appends only: see Progress::status
+        if (style == Progress::Style::Terminal) {
+            label.append("report ").append(std::to_string(i + 1)).append("/");
+            label.append(std::to_string(all.size())).append(", ");
+        }
+        label.append(all[i].name).append(" ");
         if (style == Progress::Style::Lines) {
             const double elapsed = clock.elapsed_ms() / 1000.0;
             std::string left;
@@ -330,7 +342,7 @@ int report_all(const fs::path& dir, const ReportAllOptions& options) {
                          all[i].name, elapsed, left.c_str());
         }
         const fs::path sub = dir / all[i].name;
-        const int r = all[i].run(sub, options);
+        const int r = all[i].run(sub, options, {style, label});
         body << "<section id=\"" << all[i].name << "\">\n<h2>" << escape(all[i].title) << "</h2>\n";
         if (r != kExitOk) {
             code = kExitFailure;

@@ -126,7 +126,12 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
     // max_difference and rmse: level 0 against the KTX2's RGBA8 decode, in 8-bit steps.
     tex << "texture,path,file_bytes,load_ms,gpu_bytes,mips_and_upload_ms,max_difference,rmse\n";
     const fs::path lamp = root / "AnisotropyBarnLamp-KTX2-BasisU";
-    for (const char* name : {"basecolor", "normalbump", "occlusionroughnessmetal", "anisotropy"}) {
+    const char* const textures[] = {"basecolor", "normalbump", "occlusionroughnessmetal",
+                                    "anisotropy"};
+    constexpr std::size_t kModels = 5;  // the geometry pairs below
+    Progress progress(std::size(textures) + kModels, options.progress);
+    for (const char* name : textures) {
+        progress.next(std::string("texture ") + name);
         const fs::path ktx = lamp / ("AnisotropyBarnLamp_" + std::string(name) + ".ktx2");
         const image::TextureUsage usage = std::string(name) == "basecolor"
                                               ? image::TextureUsage::Color
@@ -239,7 +244,9 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
          assets_dir() / "gltf" / "Box" / "Box.gltf"},
         {"Box-Draco", root / "Box-Draco" / "Box.gltf", assets_dir() / "gltf" / "Box" / "Box.gltf"},
     };
+    static_assert(std::extent_v<decltype(pairs)> == kModels);
     for (const Pair& p : pairs) {
+        progress.next(std::string("model ") + p.name);
         scene::Scene s;
         auto load_ms = median_ms(options.runs, [&]() -> Status {
             auto loaded = scene::load_gltf(p.file);
@@ -280,6 +287,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
             << "," << fixed(d->rmse, 4) << "\n";
         geo_series.points.push_back({static_cast<double>(n), *load_ms, p.name});
     }
+    progress.end();
     set_series_color(ktx_series, 0);
     set_series_color(png_series, 1);
     set_series_color(geo_series, 2);

@@ -18,12 +18,15 @@
 #include <filesystem>
 #include <string>
 
+#include "core/progress.hpp"
+
 namespace texel::cli {
 
 struct CompressedReportOptions {
     std::uint32_t runs = 5;
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 
 int report_compressed(const std::filesystem::path& dir, const CompressedReportOptions& options);

@@ -108,6 +108,11 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         return report_fail(sky.error());
     }
     sphere->environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*sky));
+    const render::EnvMethod methods[] = {render::EnvMethod::Cube, render::EnvMethod::Sphere,
+                                         render::EnvMethod::Paraboloid, render::EnvMethod::Dynamic};
+    // The traced reference, each method at each size, each parallax offset, the seams.
+    Progress progress(1 + std::size(methods) * o.sizes.size() + o.offsets.size() + 1, o.progress);
+    progress.begin(0, "traced reference");
     scene::TraceOptions trace;
     trace.width = trace.height = n;
     trace.samples = o.trace_samples;
@@ -125,8 +130,6 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     plot.x_label = "steady frame, median wall ms (log scale)";
     plot.y_label = "RMSE, linear HDR, mirror pixels";
     plot.log_x = true;
-    const render::EnvMethod methods[] = {render::EnvMethod::Cube, render::EnvMethod::Sphere,
-                                         render::EnvMethod::Paraboloid, render::EnvMethod::Dynamic};
     std::printf("%-10s %5s %8s %8s %9s %9s %9s\n", "method", "size", "rmse", "psnr", "first_ms",
                 "frame_ms", "gpu_ms");
     for (std::size_t mi = 0; mi < std::size(methods); ++mi) {
@@ -134,6 +137,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         series.name = render::env_method_name(methods[mi]);
         set_series_color(series, mi);
         for (std::uint32_t size : o.sizes) {
+            progress.next(series.name + " " + std::to_string(size));
             sphere->environment.face_size = size;
             auto prepared = renderer.prepare(*sphere);
             if (!prepared) {
@@ -193,6 +197,9 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         set_series_color(pseries[k], k);
     }
     for (double f : o.offsets) {
+        char item[48];
+        std::snprintf(item, sizeof item, "parallax d/D %.2f", f);
+        progress.next(item);
         scene::Scene s = *room;
         s.capture = capture;
         // A small mirror (radius 0.15 m against walls 1.25-2 m away): its own size adds
@@ -237,6 +244,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     // 3. Seams per mip level.
     std::ostringstream scsv;
     scsv << "level,texel_deg,seamless_jump,face_by_face_jump\n";
+    progress.next("seams");
     {
         vk::SamplerCache samplers(*(*session)->context);
         render::EnvironmentMaps maps(*(*session)->context, *(*session)->compiler, samplers);
@@ -267,6 +275,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
                 texel_deg, (*a)[level], (*b)[level]);
         }
     }
+    progress.end();
 
     if (auto w = write_report(dir,
                               {{"environment_methods.csv", csv.str()},

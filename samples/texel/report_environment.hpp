@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "core/progress.hpp"
+
 namespace texel::cli {
 
 struct EnvironmentReportOptions {
@@ -32,6 +34,7 @@ struct EnvironmentReportOptions {
     std::uint32_t frames = 5;                                      // steady renders timed per cell
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 
 // The reduced sweep of --quick (and of `texel report all --quick`).

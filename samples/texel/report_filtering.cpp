@@ -9,7 +9,6 @@
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
-#include "core/timer.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
@@ -117,18 +116,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         {"checker", plane->textures[0].pixels}, {"text", scene::text_like_texture(256)}};
     const auto presets = scene::render_filter_presets();
     const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames));
-    std::size_t step = 0;
-    Timer clock;
-    auto progress = [&](const std::string& what) {
-        ++step;
-        const double elapsed = clock.elapsed_ms() / 1000.0;
-        const double estimate = step > 1 ? elapsed / static_cast<double>(step - 1) *
-                                               static_cast<double>(total - step + 1)
-                                         : 0.0;
-        std::fprintf(stderr, "\r[%zu/%zu] %-36s %5.0f s elapsed, ~%.0f s left   ", step, total,
-                     what.c_str(), elapsed, estimate);
-        std::fflush(stderr);
-    };
+    Progress progress(total, o.progress);
 
     std::vector<Row> rows;
     for (const auto& texture : textures) {
@@ -137,8 +125,8 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         scene::Scene base = *plane;
         base.textures[0].pixels = pixels;
         // Reference: supersampled, level 0 bilinear, box-filtered per output pixel.
-        progress(texture_name + " reference (" + std::to_string(o.supersample) + "x" +
-                 std::to_string(o.supersample) + " supersampled)");
+        progress.next(texture_name + " reference (" + std::to_string(o.supersample) + "x" +
+                      std::to_string(o.supersample) + " supersampled)");
         base.textures[0].sampler = scene::minification_presets()[1].sampler;  // bilinear
         render::RenderSettings ref_settings;
         ref_settings.width = o.width * o.supersample;
@@ -182,7 +170,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         std::vector<Row> measured;
         std::vector<image::Image> images;
         for (std::size_t k = 0; k < presets.size(); ++k) {
-            progress(texture_name + " " + presets[k].name);
+            progress.next(texture_name + " " + presets[k].name);
             scenes[k].textures[0].sampler = presets[k].sampler;
             auto p = renderer.prepare(scenes[k]);
             if (!p) {
@@ -216,8 +204,8 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         // Timed frames interleaved across the settings (A B C ... A B C ...), so a burst of
         // background load reaches all of them alike.
         for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
-            progress(texture_name + " timing round " + std::to_string(f + 1) + "/" +
-                     std::to_string(o.frames));
+            progress.next(texture_name + " timing round " + std::to_string(f + 1) + "/" +
+                          std::to_string(o.frames));
             for (std::size_t k = 0; k < presets.size(); ++k) {
                 auto frame = renderer.render(*prepared[k], settings);
                 if (!frame) {
@@ -250,7 +238,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
             rows.push_back(std::move(group));
         }
     }
-    std::fprintf(stderr, "\n");
+    progress.end();
     if (auto v = (*session)->check_validation(); !v) {
         return fail(v.error());
     }

@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <string>
 
+#include "core/progress.hpp"
+
 namespace texel::cli {
 
 struct FilteringReportOptions {
@@ -27,6 +29,7 @@ struct FilteringReportOptions {
         1;  // samples per pixel of the measured renders (the reference is supersampled)
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 
 int report_filtering(const std::filesystem::path& dir, const FilteringReportOptions& options);

@@ -135,12 +135,17 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
         lobes.push_back({scene::LobeKind::Ggx, r});
     }
     const std::vector<scene::Light> lights4 = error_lights();
+    // Each lobe (its direct render and its cube sizes), then each light count.
+    Progress progress(lobes.size() + o.light_counts.size(), o.progress);
     for (std::size_t li = 0; li < lobes.size(); ++li) {
         const Lobe& lobe = lobes[li];
         scene::Scene s = *base;
         s.lights = lights4;
         scene::Material& m = s.materials[0];
         const bool ggx = lobe.kind == scene::LobeKind::Ggx;
+        const std::string label =
+            std::string(ggx ? "GGX r " : "Blinn-Phong s ") + number(lobe.parameter);
+        progress.next(label);
         if (ggx) {
             m.shading = scene::Shading::MetallicRoughness;
             m.metallic = 1.0f;
@@ -156,7 +161,7 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
             return report_fail(direct.error());
         }
         image::PlotSeries series;
-        series.name = std::string(ggx ? "GGX r " : "Blinn-Phong s ") + number(lobe.parameter);
+        series.name = label;
         set_series_color(series, li);
         for (std::uint32_t size : o.sizes) {
             render::RenderSettings cube_settings = settings;
@@ -201,6 +206,7 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
         set_series_color(tseries[k], k);
     }
     for (std::uint32_t count : o.light_counts) {
+        progress.next(std::to_string(count) + (count == 1 ? " light" : " lights"));
         scene::Scene s = *base;
         s.lights = spread_lights(count);
         s.materials[0].specular = 0.5f;
@@ -234,6 +240,7 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
                 {static_cast<double>(count), t->scene_gpu_ms, std::to_string(count)});
         }
     }
+    progress.end();
     tplot.series = std::move(tseries);
     if (auto v = (*session)->check_validation(); !v) {
         return report_fail(v.error());

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "core/progress.hpp"
+
 namespace texel::cli {
 
 struct HighlightsReportOptions {
@@ -27,6 +29,7 @@ struct HighlightsReportOptions {
     std::uint32_t frames = 5;  // steady renders timed per cell
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 
 // The reduced sweep of --quick (and of `texel report all --quick`).

@@ -176,6 +176,18 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     const math::BrdfTable table =
         math::make_brdf_table(render::kBrdfTableSize, render::kBrdfTableSamples);
 
+    const int roughness_step = o.quick ? 5 : 1;  // roughness in tenths, 0 to 10
+    const std::vector<std::uint32_t> counts =
+        o.quick ? std::vector<std::uint32_t>{16, 256}
+                : std::vector<std::uint32_t>{16, 64, 256, 1024, 4096};
+    const std::vector<std::uint32_t> sizes =
+        o.quick ? std::vector<std::uint32_t>{32, 64} : std::vector<std::uint32_t>{32, 64, 128, 256};
+    // The roughness rows, each sample count and size, the spacings on the sky and on a
+    // lamp, the clamp, the irradiance.
+    Progress progress(static_cast<std::size_t>(10 / roughness_step + 1) + counts.size() +
+                          sizes.size() + 2 + 1 + 1,
+                      o.progress);
+
     // 1. The split sum per roughness and n.v, at the defaults.
     const render::IblSettings defaults;
     const std::uint32_t levels = render::prefilter_levels(defaults.size);
@@ -191,8 +203,9 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     const double texel_angle = 2.0 / face;
     const std::vector<double> nvs = o.quick ? std::vector<double>{1.0, 0.3, 0.02}
                                             : std::vector<double>{1.0, 0.7, 0.4, 0.1, 0.02};
-    for (int ri = 0; ri <= 10; ri += o.quick ? 5 : 1) {
+    for (int ri = 0; ri <= 10; ri += roughness_step) {
         const double r = ri / 10.0;
+        progress.next("split sum, roughness " + num(r));
         for (double nv : nvs) {
             std::vector<render::CubeProbePoint> points;
             std::vector<glm::dvec3> views;
@@ -255,11 +268,6 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     plot.log_x = true;
     image::PlotSeries by_samples{"samples (128^2)", {0.2f, 0.4f, 0.9f}, {}};
     image::PlotSeries by_size{"size (256 samples)", {0.9f, 0.4f, 0.2f}, {}};
-    const std::vector<std::uint32_t> counts =
-        o.quick ? std::vector<std::uint32_t>{16, 256}
-                : std::vector<std::uint32_t>{16, 64, 256, 1024, 4096};
-    const std::vector<std::uint32_t> sizes =
-        o.quick ? std::vector<std::uint32_t>{32, 64} : std::vector<std::uint32_t>{32, 64, 128, 256};
     auto sweep = [&](std::uint32_t size, std::uint32_t samples, image::PlotSeries& series,
                      const std::string& label) -> Status {
         const std::uint32_t lv = render::prefilter_levels(size);
@@ -274,11 +282,13 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         return ok_status();
     };
     for (std::uint32_t n : counts) {
+        progress.next(std::to_string(n) + " samples");
         if (auto s = sweep(o.quick ? 32 : 128, n, by_samples, std::to_string(n)); !s) {
             return fail(s.error());
         }
     }
     for (std::uint32_t size : sizes) {
+        progress.next(std::to_string(size) + "^2 map");
         if (auto s = sweep(size, o.quick ? 64 : 256, by_size, std::to_string(size)); !s) {
             return fail(s.error());
         }
@@ -314,6 +324,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         const std::uint32_t lv = render::prefilter_levels(defaults.size);
         for (int which = 0; which < 2; ++which) {
             const bool on_lamp = which == 1;
+            progress.next(on_lamp ? "level spacing, lamp" : "level spacing, sky");
             for (const auto& sp : spacings) {
                 auto m = maps.make_prefiltered(on_lamp ? lamp->cube : *cube, defaults.size, lv,
                                                defaults.samples, 0.0f, sp.spacing);
@@ -363,6 +374,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     // 3. The firefly clamp on a single-texel sun.
     std::ostringstream clamp_csv;
     clamp_csv << "clamp_x_mean,clamp_luminance,level,roughness,removed_fraction,error\n";
+    progress.next("firefly clamp");
     {
         auto sun = sun_environment(maps, o.quick ? 64 : 256);
         if (!sun) {
@@ -412,6 +424,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     // 4. Irradiance: SH and the rendered irradiance cube against exact sums.
     std::ostringstream diffuse_csv;
     diffuse_csv << "environment,method,error,most_negative_relative,cpu_ms\n";
+    progress.next("irradiance");
     {
         auto studio = image::builtin_environment("studio", face);
         if (!studio) {
@@ -489,6 +502,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         }
     }
 
+    progress.end();
     auto png = image::scatter_plot(plot);
     if (!png) {
         return fail(png.error());

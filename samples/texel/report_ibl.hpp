@@ -23,6 +23,7 @@
 #include <filesystem>
 #include <string>
 
+#include "core/progress.hpp"
 #include "image/environment_image.hpp"
 
 namespace texel::cli {
@@ -31,6 +32,7 @@ struct IblReportOptions {
     bool quick = false;  // fewer sample counts, sizes and normals
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 
 int report_ibl(const std::filesystem::path& dir, const IblReportOptions& options);

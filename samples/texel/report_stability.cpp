@@ -653,9 +653,9 @@ int report_stability(const fs::path& dir, const StabilityReportOptions& options)
     const auto& cases = stability_cases();
     std::size_t failed = 0;
     std::printf("%-30s %12s %10s %6s %s\n", "case", "value", "bound", "NaN", "result");
+    Progress progress(cases.size(), options.progress);
     for (std::size_t i = 0; i < cases.size(); ++i) {
-        std::fprintf(stderr, "\r[%zu/%zu] %-40s", i + 1, cases.size(), cases[i].name.c_str());
-        std::fflush(stderr);
+        progress.begin(i, cases[i].name);
         const StabilityOutcome o = run_stability_case(cases[i], env);
         const bool ok = o.passed();
         failed += !ok;
@@ -675,8 +675,8 @@ int report_stability(const fs::path& dir, const StabilityReportOptions& options)
         std::printf("%-30s %12s %10s %6llu %s %s\n", cases[i].name.c_str(), value, bound,
                     static_cast<unsigned long long>(o.m.nonfinite), ok ? "pass" : "FAIL",
                     o.error.empty() ? o.m.detail.c_str() : o.error.c_str());
+        progress.end();
     }
-    std::fprintf(stderr, "\n");
     if (auto* s = env.session().ok() ? *env.session() : nullptr) {
         if (auto v = s->check_validation(); !v) {
             log::error(v.error().message);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/progress.hpp"
 #include "core/result.hpp"
 
 namespace texel::samples {
@@ -78,6 +79,7 @@ StabilityOutcome run_stability_case(const StabilityCase& c, StabilityEnv& env);
 struct StabilityReportOptions {
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 int report_stability(const std::filesystem::path& dir, const StabilityReportOptions& options);
 

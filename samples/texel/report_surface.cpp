@@ -150,11 +150,13 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
 
     std::vector<Row> rows;
     std::map<std::pair<float, float>, image::Image> references;
+    Progress progress(settings.size(), o.progress);
     for (std::size_t si = 0; si < settings.size(); ++si) {
         const Setting& st = settings[si];
-        std::fprintf(stderr, "\r[%zu/%zu] %-18s %s %g        ", si + 1, settings.size(),
-                     scene::surface_name(st.mode), st.knob.c_str(), st.value);
-        std::fflush(stderr);
+        char item[96];
+        std::snprintf(item, sizeof item, "%s %s %g", scene::surface_name(st.mode), st.knob.c_str(),
+                      st.value);
+        progress.begin(si, item);
         scene::Scene s = quad(tiles, st.scale, st.view);
         render::RenderSettings rs;
         rs.width = rs.height = n;
@@ -297,8 +299,8 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
             row.angle_max = *std::max_element(angle.begin(), angle.end());
         }
         rows.push_back(row);
+        progress.end();
     }
-    std::fprintf(stderr, "\n");
 
     std::ostringstream csv;
     csv << "mode,knob,value,rmse,hit_uv_mean_texels,hit_uv_p95_texels,normal_deg_mean,"

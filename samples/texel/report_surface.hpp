@@ -21,6 +21,8 @@
 #include <filesystem>
 #include <string>
 
+#include "core/progress.hpp"
+
 namespace texel::cli {
 
 struct SurfaceReportOptions {
@@ -29,6 +31,7 @@ struct SurfaceReportOptions {
     bool quick = false;  // fewer settings, 96^2 images
     bool validate = false;
     std::string device;
+    Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal
 };
 
 int report_surface(const std::filesystem::path& dir, const SurfaceReportOptions& options);

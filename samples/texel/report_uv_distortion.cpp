@@ -15,7 +15,7 @@
 
 namespace texel::cli {
 
-int report_uv_distortion(const std::filesystem::path& dir) {
+int report_uv_distortion(const std::filesystem::path& dir, const Progress::Settings& settings) {
     using math::Intermediate;
     using math::ProjectionMethod;
     const char* objects[] = {"sphere", "cube", "torus", "blob"};
@@ -38,8 +38,7 @@ int report_uv_distortion(const std::filesystem::path& dir) {
     plot.log_x = true;
     const float colors[4][3] = {
         {0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f}, {0.6f, 0.2f, 0.6f}};
-    const int total = 4 * 3 * 3;
-    int done = 0;
+    Progress progress(std::size(objects) * std::size(intermediates) * std::size(methods), settings);
     for (const char* object : objects) {
         auto scene = scene::make_builtin_scene(object);
         if (!scene) {
@@ -52,9 +51,8 @@ int report_uv_distortion(const std::filesystem::path& dir) {
         std::copy(colors[plot.series.size()], colors[plot.series.size()] + 3, series.color);
         for (Intermediate im : intermediates) {
             for (ProjectionMethod pm : methods) {
-                std::fprintf(stderr, "\r[%2d/%d] %s %s %s          ", ++done, total, object,
-                             math::intermediate_name(im), math::projection_method_name(pm));
-                std::fflush(stderr);
+                progress.next(std::string(object) + " " + math::intermediate_name(im) + " " +
+                              math::projection_method_name(pm));
                 scene::UvGenerationStats gen;
                 const scene::Mesh mapped = scene::generate_uvs(mesh, im, pm, &gen);
                 const scene::UvDistortion d = scene::measure_uv_distortion(mapped);
@@ -83,7 +81,7 @@ int report_uv_distortion(const std::filesystem::path& dir) {
         }
         plot.series.push_back(std::move(series));
     }
-    std::fprintf(stderr, "\n");
+    progress.end();
     const std::filesystem::path file = dir / "uv_distortion.csv";
     if (auto written = write_file_atomic(file, csv.str(), true); !written) {
         log::error(written.error().message);

@@ -4,8 +4,10 @@
 
 #include <filesystem>
 
+#include "core/progress.hpp"
+
 namespace texel::cli {
 
-int report_uv_distortion(const std::filesystem::path& dir);
+int report_uv_distortion(const std::filesystem::path& dir, const Progress::Settings& progress);
 
 }  // namespace texel::cli

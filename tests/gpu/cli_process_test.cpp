@@ -348,7 +348,16 @@ TEST_F(Cli, UvMappingOptions) {
 TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
     const ProcessResult r = texel({"report", "uv-distortion", "-o", out("report")});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("[36/36]"), std::string::npos) << "progress line";
+    // On a pipe, one plain line per measurement (no carriage return redrawing it), each
+    // with the count done, the time and the item.
+    EXPECT_NE(r.err.find("[1/36] 0 s, ~"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("[36/36] "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(": torus box centroid\n"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+    // --quiet: none of them.
+    const ProcessResult quiet = texel({"report", "uv-distortion", "-o", out("quiet"), "--quiet"});
+    ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+    EXPECT_EQ(quiet.err, "");
     std::ifstream csv(out("report") + "/uv_distortion.csv");
     ASSERT_TRUE(csv) << "uv_distortion.csv missing";
     std::string line;

@@ -5,19 +5,21 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 namespace texel {
 namespace {
 
-// Everything a Progress of `style` wrote into a temporary file.
+// Everything a Progress with `settings` wrote into a temporary file.
 template <typename F>
-std::string written(Progress::Style style, std::size_t total, F&& work) {
+std::string written(Progress::Settings settings, std::size_t total, F&& work) {
     std::FILE* f = std::tmpfile();
     EXPECT_NE(f, nullptr);
     {
-        Progress p(total, style, f);
+        Progress p(total, std::move(settings), f);
         work(p);
     }
     std::string s;
@@ -27,6 +29,11 @@ std::string written(Progress::Style style, std::size_t total, F&& work) {
     }
     std::fclose(f);
     return s;
+}
+
+template <typename F>
+std::string written(Progress::Style style, std::size_t total, F&& work) {
+    return written(Progress::Settings{style, {}}, total, std::forward<F>(work));
 }
 
 TEST(Progress, StatusNamesDoneTotalTimeEstimateAndItem) {
@@ -69,6 +76,41 @@ TEST(Progress, ATerminalRedrawsOneLineAndClearsItAtTheEnd) {
     // Left clean: the last thing written erases the status line.
     ASSERT_GE(s.size(), 4u);
     EXPECT_EQ(s.substr(s.size() - 4), "\r\x1b[K");
+}
+
+// A report's measurements have no outcome lines: on a pipe, each item's end prints the
+// status, after the label that names the report's place in `texel report all`.
+TEST(Progress, ItemsWithoutOutcomesPrintTheirStatusOnAPipe) {
+    const std::string s = written({Progress::Style::Lines, "surface "}, 3, [](Progress& p) {
+        p.next("bump");
+        p.next("relief 8");
+        p.end();
+        p.begin(2, "relief 16");
+        p.end();
+        p.end();  // nothing open: nothing printed
+    });
+    // Three lines, counts 1 to 3, each naming its item (times vary: compare the shape).
+    ASSERT_EQ(std::count(s.begin(), s.end(), '\n'), 3) << s;
+    EXPECT_EQ(s.rfind("surface [1/3] 0 s, ~0 s left: bump\n", 0), 0u) << s;
+    EXPECT_NE(s.find("surface [2/3] "), std::string::npos) << s;
+    EXPECT_NE(s.find(": relief 8\n"), std::string::npos) << s;
+    EXPECT_NE(s.find("surface [3/3] 0 s: relief 16\n"), std::string::npos) << s;
+}
+
+TEST(Progress, QuietItemsPrintNothing) {
+    const std::string s = written(Progress::Style::Quiet, 2, [](Progress& p) {
+        p.next("one");
+        p.next("two");
+        p.end();
+    });
+    EXPECT_EQ(s, "");
+}
+
+TEST(Progress, ATerminalLabelsItsStatusLine) {
+    const std::string s = written({Progress::Style::Terminal, "report 4/7, surface "}, 2,
+                                  [](Progress& p) { p.next("bump"); });
+    EXPECT_EQ(s.rfind("report 4/7, surface [0/2] 0 s: bump", 0), 0u) << s;
+    EXPECT_EQ(s.find('\n'), std::string::npos) << s;
 }
 
 TEST(Progress, AFileIsNoTerminal) {
