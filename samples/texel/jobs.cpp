@@ -25,6 +25,7 @@
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
+#include "image/mip.hpp"
 #include "image/pyramid.hpp"
 #include "image/ripmap.hpp"
 #include "image/texture_cache.hpp"
@@ -843,7 +844,19 @@ Result<std::shared_ptr<render::PreparedScene>> JobRunner::prepare(Loaded& loaded
     if (view) {
         const std::vector<render::SampledLevels> levels = view->levels(scene);
         for (std::size_t i = 0; i < levels.size(); ++i) {
-            wanted[i] = std::max(levels[i].first_level, scene.textures[i].level);
+            const scene::Texture& t = scene.textures[i];
+            if ((t.device_mips || t.mips.empty()) &&
+                image::mip_level_count(t.pixels.width(), t.pixels.height()) > 1) {
+                // The renderer makes this chain on upload (blits, or the CPU pyramid where
+                // that is the device's faster path) from `pixels`: made from a coarser level
+                // it would be another chain, not the one the whole upload samples.
+                wanted[i] = t.level;
+                notes[i] =
+                    "all levels: its chain is made on upload (--mips blit, or no chain "
+                    "from the loader)";
+                continue;
+            }
+            wanted[i] = std::max(levels[i].first_level, t.level);
             notes[i] = levels[i].note;
         }
     }

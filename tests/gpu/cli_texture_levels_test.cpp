@@ -90,6 +90,41 @@ TEST_F(Cli, LeavingOutLevelsNoViewSamplesKeepsThePicture) {
     EXPECT_GE(left_out, 5);
 }
 
+// A chain the renderer makes on upload (--mips blit; a built-in scene's textures, which
+// come with no chain) is made from level 0: one blitted from a coarser level is another
+// chain, so such textures keep every level and the picture is the whole upload's, bit for
+// bit. (Before, builtin:sphere at 48x48 under --mips blit differed by up to 0.014.)
+TEST_F(Cli, ChainsMadeOnUploadKeepEveryLevel) {
+    const std::string gltf = write_scene(m_dir / "..", "base_color").string();
+    for (const std::string& scene : {std::string("builtin:sphere"), gltf}) {
+        for (const char* mips : {"blit", "cpu"}) {
+            std::string files[2];
+            for (int all = 0; all < 2; ++all) {
+                files[all] = out(std::string(all ? "all_" : "view_") + mips + ".exr");
+                const ProcessResult r =
+                    texel({"render", scene, "-o", files[all], "--size", "48x48", "--camera",
+                           "lookat:0,0,6,0,0,0", "--mips", mips, "--texture-levels",
+                           all ? "all" : "view", "--stats", "--no-cache"});
+                ASSERT_EQ(r.exit_code, 0) << r.err;
+                const bool builtin = scene.rfind("builtin:", 0) == 0;
+                if (!all && (builtin || std::string(mips) == "blit")) {
+                    EXPECT_NE(r.out.find("its chain is made on upload"), std::string::npos)
+                        << scene << " " << mips << "\n"
+                        << r.out;
+                }
+                if (!all && !builtin && std::string(mips) == "cpu") {
+                    // The loader's chain: levels are left out (or this test proves nothing).
+                    EXPECT_NE(r.out.find("    levels: from "), std::string::npos) << r.out;
+                }
+            }
+            auto a = image::load_image(files[0]);
+            auto b = image::load_image(files[1]);
+            ASSERT_TRUE(a.ok() && b.ok());
+            EXPECT_TRUE(*a == *b) << scene << " --mips " << mips << ": view and all differ";
+        }
+    }
+}
+
 // A batch whose first job is a far view loads and uploads only coarse levels; a nearer
 // job after it samples finer ones, so the scene is loaded again with every level. Each
 // image must be the one a render of its own gives, and the middle job (farther still)
