@@ -63,6 +63,20 @@ std::string variant_label(const std::string& file, const shader::Defines& define
     return s + "]";
 }
 
+// Copies between a packed buffer holding a picture top row first and a camera target,
+// which holds it bottom row first (render::camera_view): one region per row.
+std::vector<VkBufferImageCopy> reversed_rows(VkExtent2D extent, VkDeviceSize texel_bytes) {
+    std::vector<VkBufferImageCopy> rows(extent.height);
+    for (std::uint32_t y = 0; y < extent.height; ++y) {
+        VkBufferImageCopy& r = rows[y];
+        r.bufferOffset = VkDeviceSize{extent.height - 1 - y} * extent.width * texel_bytes;
+        r.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        r.imageOffset = {0, static_cast<std::int32_t>(y), 0};
+        r.imageExtent = {extent.width, 1, 1};
+    }
+    return rows;
+}
+
 // The linear image over the background, premultiplied (EXR's associated alpha): the
 // background colour is exact where nothing was drawn.
 void composite_background(image::Image& hdr, const glm::vec4& background) {
@@ -500,11 +514,11 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         staging = std::move(*buffer);
         scene_pass =
             Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
-                     VkBufferImageCopy copy{};
-                     copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-                     copy.imageExtent = {settings.width, settings.height, 1};
+                     const auto rows =
+                         reversed_rows({settings.width, settings.height}, half.pixel_bytes());
                      vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
-                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                            static_cast<std::uint32_t>(rows.size()), rows.data());
                  }};
         scene_pass.images[0].discard = true;
     }
@@ -562,8 +576,10 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
              copy.imageExtent = {extent.width, extent.height, 1};
              vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                     camera.ldr_readback.handle(), 1, &copy);
+             const auto rows = reversed_rows(extent, 8);  // RGBA16F
              vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                    camera.hdr_readback.handle(), 1, &copy);
+                                    camera.hdr_readback.handle(),
+                                    static_cast<std::uint32_t>(rows.size()), rows.data());
          }});
 
     ImageStates states;

@@ -122,11 +122,8 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
             draws.push_back(draw);
             continue;
         }
-        const glm::vec4 centre =
-            view.view * inst.transform * glm::vec4(p.mesh_centres[inst.mesh], 1.0f);
-        // The camera looks down -z (more negative is farther); a cube face looks down +z.
-        const float depth = view.mirrored() ? -centre.z : centre.z;
-        blended.emplace_back(depth, draw);
+        const glm::vec3 centre = inst.transform * glm::vec4(p.mesh_centres[inst.mesh], 1.0f);
+        blended.emplace_back(-view.depth_of(centre), draw);  // farther first
     }
     std::stable_sort(blended.begin(), blended.end(),
                      [](const auto& a, const auto& b) { return a.first < b.first; });

@@ -31,12 +31,23 @@ bool View::mirrored() const {
     return glm::determinant(axes) < 0.0f;
 }
 
+float View::depth_of(glm::vec3 world) const {
+    const glm::vec4 v = view * glm::vec4(world, 1.0f);
+    // Depth grows with distance: a camera looks down -z (its projection's depth row
+    // falls with z); a cube face looks down +z.
+    return projection[2][2] > 0.0f ? v.z : -v.z;
+}
+
 View camera_view(const scene::Camera& camera, std::uint32_t width, std::uint32_t height,
                  VkSampleCountFlagBits samples) {
     View v;
     v.name = "camera";
     v.view = math::view_matrix(camera.pose);
     v.projection = camera.projection_matrix(static_cast<float>(width) / static_cast<float>(height));
+    for (int column = 0; column < 4; ++column) {
+        // Clip y negated: the picture's top row is the framebuffer's last (see view.hpp).
+        v.projection[column][1] = -v.projection[column][1];
+    }
     v.eye = camera.pose.eye;
     v.extent = {width, height};
     v.samples = samples;

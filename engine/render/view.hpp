@@ -29,9 +29,17 @@ struct View {
     // True when the view maps the world mirrored: its clip-space x, y and z axes form a
     // left-handed frame (cube faces do), so front faces wind the other way on screen.
     bool mirrored() const;
+    // How far in front of the view a world point is, along its direction of sight.
+    float depth_of(glm::vec3 world) const;
 };
 
-// The scene camera as a view of a width x height target.
+// The scene camera as a view of a width x height target, drawn bottom row first (GL's
+// window convention: clip y up is framebuffer y up) so that its multisampled edges
+// cover the samples OpenGL and WebGL renderers cover. Vulkan's standard 4x pattern,
+// mirrored top to bottom, is the pattern those renderers show in their upright images;
+// the Khronos glTF Sample Renderer and three.js draw through it. Whoever reads the target
+// reads its rows in reverse (the tonemap pass, the HDR readback). The view is mirrored()
+// in clip space.
 View camera_view(const scene::Camera& camera, std::uint32_t width, std::uint32_t height,
                  VkSampleCountFlagBits samples);
 

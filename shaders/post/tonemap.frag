@@ -46,7 +46,13 @@ vec4 over_encoded(vec4 texel) {
 }
 
 void main() {
-    ivec2 xy = ivec2(gl_FragCoord.xy);
+    // The camera's target holds the picture bottom row first (render::camera_view).
+#ifdef HDR_SAMPLES
+    ivec2 size = textureSize(hdr_image);
+#else
+    ivec2 size = textureSize(hdr_image, 0);
+#endif
+    ivec2 xy = ivec2(int(gl_FragCoord.x), size.y - 1 - int(gl_FragCoord.y));
 #ifdef HDR_SAMPLES
     const int samples = HDR_SAMPLES;
 #else

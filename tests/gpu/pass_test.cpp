@@ -162,14 +162,27 @@ TEST_F(GpuTest, CubePassRendersEveryFaceInVulkanOrderAndOrientation) {
     }
 }
 
-TEST_F(GpuTest, CubeFaceViewsAreMirroredAndTheCameraIsNot) {
+// Cube faces are mirrored in clip space; so is the camera, which draws bottom row first
+// (GL's window convention, render::camera_view). Depth along the view grows with distance
+// for both.
+TEST_F(GpuTest, CubeFacesAndTheCameraAreMirroredAndMeasureDepthAlike) {
     for (const render::View& v : render::cube_face_views(glm::vec3(1, 2, 3), 16, 0.1f, 10.0f)) {
         EXPECT_TRUE(v.mirrored()) << v.name;
     }
+    const auto faces = render::cube_face_views(glm::vec3(0.0f), 16, 0.1f, 10.0f);
+    EXPECT_FLOAT_EQ(faces[0].depth_of(glm::vec3(2.0f, 0.5f, 0.0f)), 2.0f);   // +X, 2 ahead
+    EXPECT_FLOAT_EQ(faces[5].depth_of(glm::vec3(0.0f, 0.5f, -3.0f)), 3.0f);  // -Z, 3 ahead
     scene::Camera cam;
-    EXPECT_FALSE(render::camera_view(cam, 64, 32, VK_SAMPLE_COUNT_1_BIT).mirrored());
-    cam.projection = scene::Projection::Orthographic;
-    EXPECT_FALSE(render::camera_view(cam, 64, 32, VK_SAMPLE_COUNT_1_BIT).mirrored());
+    cam.pose = {{0.0f, 0.0f, 5.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    for (auto projection : {scene::Projection::Perspective, scene::Projection::Orthographic}) {
+        cam.projection = projection;
+        const render::View v = render::camera_view(cam, 64, 32, VK_SAMPLE_COUNT_1_BIT);
+        EXPECT_TRUE(v.mirrored());
+        EXPECT_FLOAT_EQ(v.depth_of(glm::vec3(0.0f, 1.0f, 1.0f)), 4.0f);
+        // The top of the picture is +y in clip space: the framebuffer's last rows.
+        const glm::vec4 top = v.view_projection() * glm::vec4(0.0f, 1.0f, 0.0f, 1.0f);
+        EXPECT_GT(top.y / top.w, 0.0f);
+    }
 }
 
 // Fills level 0 of `image` from `pixels` (a pass: the copy's barrier is derived too).
