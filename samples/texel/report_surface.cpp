@@ -254,9 +254,11 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
                         math::view_in_texture({2 * kQuadHalf, 0, 0}, {0, 0, 2 * kQuadHalf}, -ray);
                     // P_u x P_v points down for this chart: the field lies along +n = -y.
                     const glm::dvec3 vt(v.x, v.y, std::fabs(v.z));
+                    // The depth in world units, as the shader's: view_in_texture's xy are
+                    // texture units per world unit along the view, its z world units.
                     want = math::parallax_hit(
                         [&](glm::dvec2 q) { return scene::height_bilinear(tiles, q); }, uv0, vt,
-                        st.scale / (2.0 * kQuadHalf), 2048);
+                        st.scale, 2048);
                     uv_err.push_back(glm::length(got - want) * texels);
                 } else if (st.mode == scene::Surface::Displacement) {
                     want = got;  // true geometry: the pixel shows the surface at its own uv

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -13,6 +14,8 @@
 #include "image/height_to_normal.hpp"
 #include "image/image_diff.hpp"
 #include "image/pyramid.hpp"
+#include "math/camera.hpp"
+#include "math/surface_detail.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/displacement.hpp"
 #include "scene/primitives.hpp"
@@ -39,6 +42,99 @@ scene::Scene quad_scene(const image::Image& height, float scale) {
     s.camera.fov_y_deg = 50.0f;
     s.lights[0].direction = glm::normalize(glm::vec3(-0.6f, 0.5f, 0.3f));
     return s;
+}
+
+// Issue 31: the searches against a height field whose hit is known in closed form. On the
+// ramp h(u, v) = v the ray from the top at uv0 along p = -V.xy / V.z (texture units per
+// world unit of depth) meets the field at depth t = s (1 - v0) / (1 + s p.y). Occlusion
+// interpolates linearly between two steps, which is exact on a plane at any step count;
+// steep parallax stops at the first step below, so its error falls with the steps;
+// relief's bisection converges. Bounds: the SurfaceUv view is RGBA16F, so uv in [0.1, 0.9]
+// is rounded by at most 2^-12 (0.016 of this map's 64 texels), and the shader's texture
+// frame comes from screen derivatives; 0.03 texels holds both. (The surface report's
+// reference used half the height scale, and every search levelled off at 0.18 texels.)
+TEST_F(GpuTest, ParallaxSearchesConvergeToTheClosedFormHitOnARamp) {
+    constexpr std::uint32_t kTexels = 64;
+    image::Image ramp(8, kTexels, 4, image::PixelType::F32);
+    for (std::uint32_t y = 0; y < kTexels; ++y) {
+        for (std::uint32_t x = 0; x < 8; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                ramp.set(x, y, c, (static_cast<float>(y) + 0.5f) / kTexels);  // h = v
+            }
+        }
+    }
+    constexpr float kScale = 0.2f;
+    scene::Scene s = quad_scene(ramp, kScale);
+    s.textures[0].format = image::TexelFormat::Rgba32Float;
+    render::RenderSettings settings = settings_256();
+    settings.width = settings.height = 128;
+    settings.tonemap = render::Tonemap::None;
+    settings.background = glm::vec4(0.0f);
+    settings.debug_view = render::DebugView::SurfaceUv;
+    const glm::dmat4 inv = glm::inverse(glm::dmat4(s.camera.projection_matrix(1.0f)) *
+                                        glm::dmat4(math::view_matrix(s.camera.pose)));
+    // Mean distance, in texels, from the closed-form hit over the pixels whose ray enters
+    // and meets the ramp well inside the quad.
+    auto mean_error = [&](scene::Surface mode, std::uint32_t steps, std::uint32_t refine) {
+        scene::Scene m = s;
+        m.materials[0].surface = mode;
+        m.materials[0].parallax_min_steps = steps;
+        m.materials[0].parallax_max_steps = steps;
+        m.materials[0].parallax_refine = refine;
+        auto r = m_renderer->render(m, settings);
+        EXPECT_TRUE(r.ok()) << r.error().message;
+        if (!r.ok()) {
+            return 1e9;
+        }
+        double sum = 0.0;
+        std::size_t n = 0;
+        for (std::uint32_t y = 0; y < settings.height; ++y) {
+            for (std::uint32_t x = 0; x < settings.width; ++x) {
+                if (r->hdr.get(x, y, 3) < 0.999f) {
+                    continue;
+                }
+                const glm::dvec2 ndc((x + 0.5) / settings.width * 2.0 - 1.0,
+                                     (y + 0.5) / settings.height * 2.0 - 1.0);
+                const glm::dvec4 a = inv * glm::dvec4(ndc, 0.0, 1.0);
+                const glm::dvec4 b = inv * glm::dvec4(ndc, 1.0, 1.0);
+                const glm::dvec3 eye = glm::dvec3(a) / a.w;
+                const glm::dvec3 ray = glm::normalize(glm::dvec3(b) / b.w - eye);
+                const glm::dvec3 top = eye + ray * (-eye.y / ray.y);  // the quad's plane
+                const glm::dvec2 uv0((top.x + 1.0) / 2.0, (top.z + 1.0) / 2.0);
+                const glm::dvec3 v = math::view_in_texture({2, 0, 0}, {0, 0, 2}, -ray);
+                const glm::dvec2 p = -glm::dvec2(v) / std::fabs(v.z);
+                const double t = kScale * (1.0 - uv0.y) / (1.0 + kScale * p.y);
+                const glm::dvec2 want = uv0 + p * t;
+                if (!(t >= 0.0 && t <= kScale) || uv0.x < 0.1 || uv0.x > 0.9 || uv0.y < 0.1 ||
+                    uv0.y > 0.9 || want.y < 0.1 || want.y > 0.9) {
+                    continue;
+                }
+                const glm::dvec2 got(r->hdr.get(x, y, 0), r->hdr.get(x, y, 1));
+                sum += glm::length(got - want) * kTexels;
+                ++n;
+            }
+        }
+        EXPECT_GT(n, 2000u) << "pixels measured";
+        return n ? sum / static_cast<double>(n) : 1e9;
+    };
+    const double steep4 = mean_error(scene::Surface::Steep, 4, 0);
+    const double steep16 = mean_error(scene::Surface::Steep, 16, 0);
+    const double steep64 = mean_error(scene::Surface::Steep, 64, 0);
+    std::printf("ramp hit error, texels: steep 4/16/64 steps %.3f %.3f %.3f\n", steep4, steep16,
+                steep64);
+    EXPECT_GT(steep4, 1.5 * steep16);
+    EXPECT_GT(steep16, 1.5 * steep64);
+    EXPECT_LT(steep64, 0.15);
+    for (std::uint32_t steps : {4u, 64u}) {
+        const double occlusion = mean_error(scene::Surface::Occlusion, steps, 0);
+        const double relief = mean_error(scene::Surface::Relief, steps, 5);
+        std::printf("ramp hit error, texels, %u steps: occlusion %.4f, relief %.4f\n", steps,
+                    occlusion, relief);
+        EXPECT_LT(occlusion, 0.03) << steps << " steps";
+        if (steps == 64) {
+            EXPECT_LT(relief, 0.03);
+        }
+    }
 }
 
 TEST_F(GpuTest, FlatHeightFieldChangesNothing) {
