@@ -20,6 +20,7 @@ add_dependencies(texel-test-scenes texel_oiio)
 add_executable(texel_unit_tests
   unit/core_test.cpp
   unit/progress_test.cpp
+  unit/stats_test.cpp
   unit/math_test.cpp
   unit/quadratic_test.cpp
   unit/mapping_test.cpp

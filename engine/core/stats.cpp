@@ -23,6 +23,7 @@ Spread spread(const std::vector<double>& values) {
     s.median = percentile(values, 0.5);
     s.min = *std::min_element(values.begin(), values.end());
     s.iqr = percentile(values, 0.75) - percentile(values, 0.25);
+    s.samples = values.size();
     return s;
 }
 

@@ -107,6 +107,8 @@ Result<Image> oiio::draw_scatter_plot(const PlotSpec& spec) {
     text(8, top - 12, spec.y_label, 15, black);
 
     int legend_y = top + 20;
+    const float noisy_grey[3] = {0.62f, 0.62f, 0.62f};
+    bool any_noisy = false;
     for (const PlotSeries& s : spec.series) {
         OIIO::ImageBufAlgo::render_box(buf, w - right - 170, legend_y - 10, w - right - 160,
                                        legend_y, s.color, true);
@@ -117,10 +119,24 @@ Result<Image> oiio::draw_scatter_plot(const PlotSpec& spec) {
                 continue;
             }
             const int x = px(p.x), y = py(p.y);
+            if (p.noisy) {
+                // A cross in the series' colour, its label grey: a time not to trust.
+                any_noisy = true;
+                OIIO::ImageBufAlgo::render_line(buf, x - 4, y - 4, x + 4, y + 4, s.color);
+                OIIO::ImageBufAlgo::render_line(buf, x - 4, y + 4, x + 4, y - 4, s.color);
+                text(x + 7, y - 5, p.label, 12, noisy_grey);
+                continue;
+            }
             OIIO::ImageBufAlgo::render_box(buf, x - 4, y - 4, x + 4, y + 4, s.color, p.highlight);
             OIIO::ImageBufAlgo::render_box(buf, x - 4, y - 4, x + 4, y + 4, s.color, false);
             text(x + 7, y - 5, p.label, 12, s.color);
         }
+    }
+    if (any_noisy) {
+        const int lx = w - right - 165;
+        OIIO::ImageBufAlgo::render_line(buf, lx - 5, legend_y - 10, lx + 5, legend_y, black);
+        OIIO::ImageBufAlgo::render_line(buf, lx - 5, legend_y, lx + 5, legend_y - 10, black);
+        text(w - right - 152, legend_y, "x: time too noisy to trust", 14, black);
     }
     if (!text_ok) {
         return make_error(ErrorCode::NotFound,

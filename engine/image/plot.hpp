@@ -15,6 +15,7 @@ struct PlotPoint {
     double y = 0.0;
     std::string label;
     bool highlight = false;  // drawn filled (e.g. on the Pareto front)
+    bool noisy = false;      // its time (x or y) is not to trust (Spread::noisy): drawn grey
 };
 
 struct PlotSeries {

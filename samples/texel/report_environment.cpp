@@ -124,7 +124,9 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     }
     const std::vector<bool> mask = mirror_mask(*sphere, sphere->camera, n);
     std::ostringstream csv;
-    csv << "method,size,rmse,psnr_db,first_ms,frame_ms,frame_gpu_ms\n";
+    // time_noisy: the steady frames' wall times spread too much to trust (or were too few);
+    // an empty frame_gpu_ms was not measured (no timestamps, or the traced row's CPU).
+    csv << "method,size,rmse,psnr_db,first_ms,frame_ms,frame_gpu_ms,time_noisy\n";
     image::PlotSpec plot;
     plot.title = "environment mapping: error against the traced reference vs frame time";
     plot.x_label = "steady frame, median wall ms (log scale)";
@@ -154,18 +156,21 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
             }
             const Error2 e = masked_error(t->hdr, *reference, mask);
             char row[256];
-            std::snprintf(row, sizeof row, "%s,%u,%.5f,%.2f,%.2f,%.2f,%.2f\n", series.name.c_str(),
-                          size, e.rmse, e.psnr, t->first_ms, t->frame_ms, t->frame_gpu_ms);
+            std::snprintf(row, sizeof row, "%s,%u,%.5f,%.2f,%.2f,%.2f,%s,%s\n", series.name.c_str(),
+                          size, e.rmse, e.psnr, t->first_ms, t->frame_ms,
+                          csv_number(t->frame_gpu_ms).c_str(), t->noisy ? "yes" : "no");
             csv << row;
-            std::printf("%-10s %5u %8.5f %8.2f %9.2f %9.2f %9.2f\n", series.name.c_str(), size,
-                        e.rmse, e.psnr, t->first_ms, t->frame_ms, t->frame_gpu_ms);
-            series.points.push_back({t->frame_ms, e.rmse, std::to_string(size), false});
+            std::printf("%-10s %5u %8.5f %8.2f %9.2f %9.2f %9s%s\n", series.name.c_str(), size,
+                        e.rmse, e.psnr, t->first_ms, t->frame_ms,
+                        csv_number(t->frame_gpu_ms).c_str(), t->noisy ? " (noisy)" : "");
+            series.points.push_back({t->frame_ms, e.rmse, std::to_string(size), false, t->noisy});
         }
         plot.series.push_back(std::move(series));
     }
     {
         char row[256];
-        std::snprintf(row, sizeof row, "traced,%u,0,99,%.2f,%.2f,0\n", n, trace_stats.trace_ms,
+        // One trace, on the CPU: no GPU time, and no spread to judge its time by.
+        std::snprintf(row, sizeof row, "traced,%u,0,99,%.2f,%.2f,,yes\n", n, trace_stats.trace_ms,
                       trace_stats.trace_ms);
         csv << row;
         std::printf("%-10s %5s %8s %8s %9.2f (%llu rays, %llu triangles)\n", "traced", "-", "0",

@@ -29,7 +29,7 @@ struct Row {
     double rmse = 0, psnr = 0, max_abs = 0;
     std::vector<double> gpu, wall;  // per timed frame (pooled over a group)
     double gpu_median = 0, gpu_min = 0, gpu_iqr = 0, wall_median = 0;
-    bool noisy = false;  // IQR above 25 % of the median
+    bool noisy = false;  // its GPU time: Spread::noisy
     std::uint64_t texture_bytes = 0;
     bool pareto = false;
 };
@@ -75,7 +75,7 @@ void summarise(Row& r) {
     r.gpu_min = gpu.min;
     r.gpu_iqr = gpu.iqr;
     r.wall_median = percentile(r.wall, 0.5);
-    r.noisy = r.gpu_iqr > 0.25 * r.gpu_median;
+    r.noisy = gpu.noisy();
 }
 
 // A row is on the front when no other row of its texture is at least as good in both
@@ -315,7 +315,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         std::copy(colors[t], colors[t] + 3, series.color);
         for (const Row& r : rows) {
             if (r.texture == textures[t].first) {
-                series.points.push_back({r.gpu_median, r.rmse, r.setting, r.pareto});
+                series.points.push_back({r.gpu_median, r.rmse, r.setting, r.pareto, r.noisy});
             }
         }
         plot.series.push_back(series);

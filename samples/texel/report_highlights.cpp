@@ -186,7 +186,9 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
 
     // 2. Time against the number of lights.
     std::ostringstream tcsv;
-    tcsv << "lights,mode,bake_ms,first_ms,frame_ms,frame_gpu_ms,rmse_vs_direct\n";
+    // frame_gpu_ms: the scene pass (empty without timestamps); time_noisy: Spread::noisy of
+    // the steady wall times.
+    tcsv << "lights,mode,bake_ms,first_ms,frame_ms,frame_gpu_ms,rmse_vs_direct,time_noisy\n";
     image::PlotSpec tplot;
     tplot.title = "highlights: steady scene-pass GPU time against the number of lights";
     tplot.x_label = "lights (log scale)";
@@ -233,11 +235,15 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
             }
             tcsv << count << ',' << modes[k].name << ',' << number(bake) << ','
                  << number(t->first_ms) << ',' << number(t->frame_ms) << ','
-                 << number(t->scene_gpu_ms) << ',' << number(rmse) << '\n';
-            std::printf("%u lights, %s: bake %.1f ms, first %.1f ms, frame %.2f ms (GPU %.2f)\n",
-                        count, modes[k].name, bake, t->first_ms, t->frame_ms, t->scene_gpu_ms);
-            tseries[k].points.push_back(
-                {static_cast<double>(count), t->scene_gpu_ms, std::to_string(count)});
+                 << (t->scene_gpu_ms ? number(*t->scene_gpu_ms) : "") << ',' << number(rmse) << ','
+                 << (t->noisy ? "yes" : "no") << '\n';
+            std::printf("%u lights, %s: bake %.1f ms, first %.1f ms, frame %.2f ms (GPU %s)%s\n",
+                        count, modes[k].name, bake, t->first_ms, t->frame_ms,
+                        csv_number(t->scene_gpu_ms).c_str(), t->noisy ? " (noisy)" : "");
+            if (t->scene_gpu_ms) {
+                tseries[k].points.push_back({static_cast<double>(count), *t->scene_gpu_ms,
+                                             std::to_string(count), false, t->noisy});
+            }
         }
     }
     progress.end();

@@ -266,8 +266,13 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     plot.x_label = "prefilter time (ms, wall)";
     plot.y_label = "relative RMS error";
     plot.log_x = true;
-    image::PlotSeries by_samples{"samples (128^2)", {0.2f, 0.4f, 0.9f}, {}};
-    image::PlotSeries by_size{"size (256 samples)", {0.9f, 0.4f, 0.2f}, {}};
+    // The legend names the sweep that ran (--quick: smaller maps, fewer samples).
+    const std::uint32_t sweep_size = o.quick ? 32 : 128;
+    const std::uint32_t sweep_samples = o.quick ? 64 : 256;
+    image::PlotSeries by_samples{
+        "samples (" + std::to_string(sweep_size) + "^2)", {0.2f, 0.4f, 0.9f}, {}};
+    image::PlotSeries by_size{
+        "size (" + std::to_string(sweep_samples) + " samples)", {0.9f, 0.4f, 0.2f}, {}};
     auto sweep = [&](std::uint32_t size, std::uint32_t samples, image::PlotSeries& series,
                      const std::string& label) -> Status {
         const std::uint32_t lv = render::prefilter_levels(size);
@@ -283,13 +288,13 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     };
     for (std::uint32_t n : counts) {
         progress.next(std::to_string(n) + " samples");
-        if (auto s = sweep(o.quick ? 32 : 128, n, by_samples, std::to_string(n)); !s) {
+        if (auto s = sweep(sweep_size, n, by_samples, std::to_string(n)); !s) {
             return fail(s.error());
         }
     }
     for (std::uint32_t size : sizes) {
         progress.next(std::to_string(size) + "^2 map");
-        if (auto s = sweep(size, o.quick ? 64 : 256, by_size, std::to_string(size)); !s) {
+        if (auto s = sweep(size, sweep_samples, by_size, std::to_string(size)); !s) {
             return fail(s.error());
         }
     }

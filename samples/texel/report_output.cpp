@@ -1,5 +1,8 @@
 #include "texel/report_output.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -39,8 +42,8 @@ Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedSce
     t.first_ms = first.elapsed_ms();
     t.hdr = std::move(r->hdr);
     t.frame_ms = t.first_ms;
-    t.frame_gpu_ms = r->stats.draw_gpu_ms.value_or(0.0);
-    t.scene_gpu_ms = r->stats.scene_gpu_ms.value_or(0.0);
+    t.frame_gpu_ms = r->stats.draw_gpu_ms;
+    t.scene_gpu_ms = r->stats.scene_gpu_ms;
     t.light_bake_ms = r->stats.light_bake_ms;
     std::vector<double> wall, gpu, scene_gpu;
     for (std::uint32_t i = 0; i < frames; ++i) {
@@ -48,15 +51,32 @@ Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedSce
         auto again = renderer.render(prepared, settings);
         TEXEL_TRY(again);
         wall.push_back(timer.elapsed_ms());
-        gpu.push_back(again->stats.draw_gpu_ms.value_or(0.0));
-        scene_gpu.push_back(again->stats.scene_gpu_ms.value_or(0.0));
+        if (again->stats.draw_gpu_ms && again->stats.scene_gpu_ms) {
+            gpu.push_back(*again->stats.draw_gpu_ms);
+            scene_gpu.push_back(*again->stats.scene_gpu_ms);
+        }
     }
     if (frames) {
-        t.frame_ms = percentile(wall, 0.5);
-        t.frame_gpu_ms = percentile(gpu, 0.5);
-        t.scene_gpu_ms = percentile(scene_gpu, 0.5);
+        const Spread steady = spread(wall);
+        t.frame_ms = steady.median;
+        t.noisy = steady.noisy();
+        t.frame_gpu_ms.reset();
+        t.scene_gpu_ms.reset();
+        if (gpu.size() == frames) {
+            t.frame_gpu_ms = percentile(gpu, 0.5);
+            t.scene_gpu_ms = percentile(scene_gpu, 0.5);
+        }
     }
     return t;
+}
+
+std::string csv_number(std::optional<double> v, int digits) {
+    if (!v || !std::isfinite(*v)) {
+        return {};
+    }
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, *v);
+    return buf;
 }
 
 Status write_report(const std::filesystem::path& dir,

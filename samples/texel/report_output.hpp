@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,13 +31,18 @@ int report_fail(const Error& e);
 void set_series_color(image::PlotSeries& series, std::size_t i);
 
 struct TimedRender {
-    image::Image hdr;            // of the first render
-    double first_ms = 0.0;       // wall time of the first render
-    double frame_ms = 0.0;       // steady frames: median wall time
-    double frame_gpu_ms = 0.0;   // median GPU time of the scene and tonemap passes
-    double scene_gpu_ms = 0.0;   // median GPU time of the scene pass
+    image::Image hdr;       // of the first render
+    double first_ms = 0.0;  // wall time of the first render
+    double frame_ms = 0.0;  // steady frames: median wall time
+    bool noisy = true;      // the steady wall times' Spread::noisy (true with under 3 frames)
+    // Median GPU times of the scene and tonemap passes, and of the scene pass; empty where
+    // the device has no timestamps.
+    std::optional<double> frame_gpu_ms, scene_gpu_ms;
     double light_bake_ms = 0.0;  // the first render's highlight-cube bake (RenderStats)
 };
+
+// A figure for a CSV: empty when it was not measured, never 0.
+std::string csv_number(std::optional<double> v, int digits = 2);
 // The first render, then `frames` steady ones (medians; with 0 frames, the first's).
 Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedScene& prepared,
                                  const render::RenderSettings& settings, std::uint32_t frames);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "common/render_session.hpp"
@@ -19,6 +20,7 @@
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
 #include "texel/cli_options.hpp"
+#include "texel/report_output.hpp"
 
 namespace texel::cli {
 namespace {
@@ -57,7 +59,8 @@ struct Row {
     double rmse = 0.0;
     double uv_mean = -1.0, uv_p95 = -1.0;  // texels; -1: not a parallax mode
     double angle_mean = 0.0, angle_p95 = 0.0, angle_max = 0.0;
-    double gpu_ms = 0.0;
+    std::optional<double> gpu_ms;  // empty: no timestamps
+    bool gpu_noisy = true;         // Spread::noisy of the timed frames
     // Displacement: background pixels inside a displaced builtin:cube's outline (its 12
     // edges are UV seams and hard edges); -1 for the other modes.
     std::int64_t cracks = -1;
@@ -196,9 +199,15 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
             if (!again) {
                 return fail(again.error());
             }
-            gpu.push_back(again->stats.scene_gpu_ms.value_or(0.0));
+            if (again->stats.scene_gpu_ms) {
+                gpu.push_back(*again->stats.scene_gpu_ms);
+            }
         }
-        row.gpu_ms = percentile(gpu, 0.5);
+        if (!gpu.empty()) {
+            const Spread timed = spread(gpu);
+            row.gpu_ms = timed.median;
+            row.gpu_noisy = timed.noisy();
+        }
         if (st.mode == scene::Surface::Displacement) {
             scene::Scene c = *cube;
             c.materials[0].surface = scene::Surface::Displacement;
@@ -306,7 +315,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
 
     std::ostringstream csv;
     csv << "mode,knob,value,rmse,hit_uv_mean_texels,hit_uv_p95_texels,normal_deg_mean,"
-           "normal_deg_p95,normal_deg_max,gpu_ms,cracks\n";
+           "normal_deg_p95,normal_deg_max,gpu_ms,cracks,gpu_noisy\n";
     std::printf("%-17s %-18s %7s %8s %8s %8s %7s %7s %7s %7s %6s\n", "mode", "knob", "value",
                 "rmse", "uv_mean", "uv_p95", "n_mean", "n_p95", "n_max", "gpu_ms", "cracks");
     image::PlotSpec plot;
@@ -320,25 +329,26 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
                                 {0.1f, 0.6f, 0.7f}};
     for (const Row& r : rows) {
         char line[512];
-        std::snprintf(line, sizeof line, "%s,%s,%g,%.5f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%lld\n",
+        const std::string gpu = csv_number(r.gpu_ms, 3);
+        std::snprintf(line, sizeof line, "%s,%s,%g,%.5f,%.4f,%.4f,%.3f,%.3f,%.3f,%s,%lld,%s\n",
                       r.mode.c_str(), r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95,
-                      r.angle_mean, r.angle_p95, r.angle_max, r.gpu_ms,
-                      static_cast<long long>(r.cracks));
+                      r.angle_mean, r.angle_p95, r.angle_max, gpu.c_str(),
+                      static_cast<long long>(r.cracks), r.gpu_noisy ? "yes" : "no");
         csv << line;
-        std::printf("%-17s %-18s %7g %8.5f %8.3f %8.3f %7.2f %7.2f %7.2f %7.2f %6lld\n",
+        std::printf("%-17s %-18s %7g %8.5f %8.3f %8.3f %7.2f %7.2f %7.2f %7s %6lld%s\n",
                     r.mode.c_str(), r.knob.c_str(), r.value, r.rmse, r.uv_mean, r.uv_p95,
-                    r.angle_mean, r.angle_p95, r.angle_max, r.gpu_ms,
-                    static_cast<long long>(r.cracks));
-        if (r.knob == "-" || r.knob == "steps" || r.knob == "tess pixels") {
+                    r.angle_mean, r.angle_p95, r.angle_max, gpu.c_str(),
+                    static_cast<long long>(r.cracks), r.gpu_noisy ? " noisy" : "");
+        if (r.gpu_ms && (r.knob == "-" || r.knob == "steps" || r.knob == "tess pixels")) {
             image::PlotSeries& ps = series[r.mode];
             if (ps.name.empty()) {
                 ps.name = r.mode;
                 const std::size_t ci = series.size() - 1;
                 std::copy(colors[ci % 7], colors[ci % 7] + 3, ps.color);
             }
-            ps.points.push_back({r.gpu_ms, r.rmse,
+            ps.points.push_back({*r.gpu_ms, r.rmse,
                                  r.knob == "-" ? "" : std::to_string(static_cast<int>(r.value)),
-                                 false});
+                                 false, r.gpu_noisy});
         }
     }
     for (auto& [name, ps] : series) {

@@ -309,6 +309,17 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
         const double e = std::stod(env[i][2]);
         EXPECT_TRUE(std::isfinite(e) && e > 0.0) << env[i][0] << " " << env[i][1];
     }
+    // Times: --quick's are marked noisy (one or two frames), the traced row's GPU time is
+    // empty (not measured), never 0.
+    for (std::size_t i = 1; i < env.size(); ++i) {
+        ASSERT_EQ(env[i].size(), 8u) << env[i][0];
+        EXPECT_EQ(env[i][7], "yes") << env[i][0] << " " << env[i][1];
+        if (env[i][0] == "traced") {
+            EXPECT_EQ(env[i][6], "") << "traced frame_gpu_ms";
+        } else {
+            EXPECT_GT(std::stod(env[i][6]), 0.0) << env[i][0] << " " << env[i][1];
+        }
+    }
     const auto parallax = csv_rows(out("all") + "/environment/environment_parallax.csv");
     ASSERT_EQ(parallax.size(), 1u + 3u * 2u);
     EXPECT_LT(std::stod(parallax[5][2]), std::stod(parallax[4][2])) << "proxy vs cube at d/D 0.5";
