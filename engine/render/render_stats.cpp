@@ -82,7 +82,11 @@ void print_stats(std::FILE* out, const RenderStats& s) {
         std::fprintf(out, "environment: %s\n", e.c_str());
     }
     if (!s.environment.empty()) {
-        std::fprintf(out, "probe renders: %u\n", s.probe_renders);
+        std::fprintf(out, "probe renders: %u", s.probe_renders);
+        if (s.probe_gpu_ms) {
+            std::fprintf(out, " (GPU %.2f ms)", *s.probe_gpu_ms);
+        }
+        std::fprintf(out, "\n");
     }
     if (!s.prefilter.empty()) {
         std::fprintf(out, "prefilter: %s\n", s.prefilter.c_str());

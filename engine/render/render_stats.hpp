@@ -76,6 +76,9 @@ struct RenderStats {
     double light_bake_ms = 0.0;           // CPU time of the highlight cubes this render baked
     std::uint32_t lights_splatted = 0;    // their lights too sharp for the map (splatted)
     std::uint32_t probe_renders = 0;
+    // GPU time of the probe captures this render made (faces and their mips; a submit of
+    // their own before the frame's); empty when it made none or without timestamps.
+    std::optional<double> probe_gpu_ms;
     // Image-based lighting: "N ms" when this render prefiltered the environment, "cached"
     // when the maps came from the disk cache, "reused" when an earlier render of the scene
     // made them; empty when nothing was lit by it. `ibl` says what lit it.

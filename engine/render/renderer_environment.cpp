@@ -230,6 +230,15 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     TEXEL_TRY(ran);
     probe.seen = seen;
     ++stats.probe_renders;
+    double gpu = 0.0;
+    bool timed = true;
+    for (const PassTime& pass : ran->timings) {
+        timed = timed && pass.gpu_ms.has_value();
+        gpu += pass.gpu_ms.value_or(0.0);
+    }
+    if (timed) {
+        stats.probe_gpu_ms = stats.probe_gpu_ms.value_or(0.0) + gpu;
+    }
     char buf[64];
     std::snprintf(buf, sizeof buf, ": %.1f ms", timer.elapsed_ms());
     stats.environment.push_back("probe at " + point_text(centre) + " rendered, " +

@@ -33,6 +33,18 @@ void set_series_color(image::PlotSeries& series, std::size_t i) {
     }
 }
 
+namespace {
+
+// Every pass a frame ran on the device: the probe captures it made, then scene and tonemap.
+std::optional<double> frame_gpu(const render::RenderStats& s) {
+    if (!s.draw_gpu_ms || (s.probe_renders > 0 && !s.probe_gpu_ms)) {
+        return std::nullopt;
+    }
+    return *s.draw_gpu_ms + s.probe_gpu_ms.value_or(0.0);
+}
+
+}  // namespace
+
 Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedScene& prepared,
                                  const render::RenderSettings& settings, std::uint32_t frames) {
     TimedRender t;
@@ -42,7 +54,7 @@ Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedSce
     t.first_ms = first.elapsed_ms();
     t.hdr = std::move(r->hdr);
     t.frame_ms = t.first_ms;
-    t.frame_gpu_ms = r->stats.draw_gpu_ms;
+    t.frame_gpu_ms = frame_gpu(r->stats);
     t.scene_gpu_ms = r->stats.scene_gpu_ms;
     t.light_bake_ms = r->stats.light_bake_ms;
     std::vector<double> wall, gpu, scene_gpu;
@@ -51,8 +63,8 @@ Result<TimedRender> timed_render(render::Renderer& renderer, render::PreparedSce
         auto again = renderer.render(prepared, settings);
         TEXEL_TRY(again);
         wall.push_back(timer.elapsed_ms());
-        if (again->stats.draw_gpu_ms && again->stats.scene_gpu_ms) {
-            gpu.push_back(*again->stats.draw_gpu_ms);
+        if (const auto frame = frame_gpu(again->stats); frame && again->stats.scene_gpu_ms) {
+            gpu.push_back(*frame);
             scene_gpu.push_back(*again->stats.scene_gpu_ms);
         }
     }

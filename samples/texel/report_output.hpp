@@ -35,8 +35,8 @@ struct TimedRender {
     double first_ms = 0.0;  // wall time of the first render
     double frame_ms = 0.0;  // steady frames: median wall time
     bool noisy = true;      // the steady wall times' Spread::noisy (true with under 3 frames)
-    // Median GPU times of the scene and tonemap passes, and of the scene pass; empty where
-    // the device has no timestamps.
+    // Median GPU times of the frame (the probe captures it made, scene and tonemap) and of
+    // the scene pass; empty where the device has no timestamps.
     std::optional<double> frame_gpu_ms, scene_gpu_ms;
     double light_bake_ms = 0.0;  // the first render's highlight-cube bake (RenderStats)
 };

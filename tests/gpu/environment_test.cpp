@@ -289,6 +289,9 @@ TEST_F(EnvironmentTest, DynamicProbeRendersOnlyWhenWhatItSeesChanges) {
     auto first = m_renderer->render(**prepared, settings);
     ASSERT_TRUE(first.ok()) << first.error().message;
     EXPECT_EQ(first->stats.probe_renders, 2u) << "the static probe and the sphere's";
+    // Their GPU time is the frame's too (a submit of its own, reported apart).
+    ASSERT_TRUE(first->stats.probe_gpu_ms.has_value());
+    EXPECT_GT(*first->stats.probe_gpu_ms, 0.0);
     // Only the camera moves: nothing re-rendered.
     scene::Camera moved = room->camera;
     moved.pose.eye += glm::vec3(0.3f, 0.1f, -0.2f);
@@ -296,6 +299,7 @@ TEST_F(EnvironmentTest, DynamicProbeRendersOnlyWhenWhatItSeesChanges) {
     auto second = m_renderer->render(**prepared, settings);
     ASSERT_TRUE(second.ok());
     EXPECT_EQ(second->stats.probe_renders, 0u);
+    EXPECT_FALSE(second->stats.probe_gpu_ms.has_value());
     // The mirror moves: its probe (and only its) is rendered again; the static probe
     // leaves mirrors out.
     room->instances.back().transform[3] += glm::vec4(0.2f, 0.0f, 0.0f, 0.0f);
