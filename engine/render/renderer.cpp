@@ -498,6 +498,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     }
     // An image made elsewhere (the ray-traced reference) replaces the scene pass.
     std::optional<vk::Buffer> staging;
+    std::vector<VkBufferImageCopy> upload_rows;  // outlive the block: the pass runs later
     if (settings.hdr_image) {
         const image::Image& given = *settings.hdr_image;
         if (given.width() != settings.width || given.height() != settings.height ||
@@ -512,14 +513,13 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         TEXEL_TRY(buffer);
         buffer->write(half.data(), half.size_bytes());
         staging = std::move(*buffer);
-        scene_pass =
-            Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
-                     const auto rows =
-                         reversed_rows({settings.width, settings.height}, half.pixel_bytes());
-                     vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
-                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                            static_cast<std::uint32_t>(rows.size()), rows.data());
-                 }};
+        upload_rows = reversed_rows({settings.width, settings.height}, half.pixel_bytes());
+        scene_pass = Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
+                              vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
+                                                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                                     static_cast<std::uint32_t>(upload_rows.size()),
+                                                     upload_rows.data());
+                          }};
         scene_pass.images[0].discard = true;
     }
     if (target.color_msaa && !settings.hdr_image) {
