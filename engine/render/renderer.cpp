@@ -357,7 +357,8 @@ Result<Renderer::Impl::Targets*> Renderer::Impl::camera_targets(const RenderSett
                       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
                       VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE});
     TEXEL_TRY(hdr_sampler);
-    targets.emplace(Targets{std::move(*target), std::move(*ldr), std::move(*hdr)});
+    targets.emplace(Targets{std::move(*target), std::move(*ldr), std::move(*hdr),
+                            reversed_rows({settings.width, settings.height}, 8)});  // RGBA16F
     target_descriptors.emplace(ctx, 1);
     // The tonemap pass reads what the scene pass drew: with MSAA the samples themselves (a
     // display-space resolve); the linear resolve into `hdr` is what the HDR output reads.
@@ -498,7 +499,6 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     }
     // An image made elsewhere (the ray-traced reference) replaces the scene pass.
     std::optional<vk::Buffer> staging;
-    std::vector<VkBufferImageCopy> upload_rows;  // outlive the block: the pass runs later
     if (settings.hdr_image) {
         const image::Image& given = *settings.hdr_image;
         if (given.width() != settings.width || given.height() != settings.height ||
@@ -513,13 +513,13 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         TEXEL_TRY(buffer);
         buffer->write(half.data(), half.size_bytes());
         staging = std::move(*buffer);
-        upload_rows = reversed_rows({settings.width, settings.height}, half.pixel_bytes());
-        scene_pass = Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
-                              vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
-                                                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                                     static_cast<std::uint32_t>(upload_rows.size()),
-                                                     upload_rows.data());
-                          }};
+        scene_pass =
+            Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
+                     vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
+                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                            static_cast<std::uint32_t>(camera.hdr_rows.size()),
+                                            camera.hdr_rows.data());
+                 }};
         scene_pass.images[0].discard = true;
     }
     if (target.color_msaa && !settings.hdr_image) {
@@ -576,10 +576,10 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
              copy.imageExtent = {extent.width, extent.height, 1};
              vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                     camera.ldr_readback.handle(), 1, &copy);
-             const auto rows = reversed_rows(extent, 8);  // RGBA16F
              vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                     camera.hdr_readback.handle(),
-                                    static_cast<std::uint32_t>(rows.size()), rows.data());
+                                    static_cast<std::uint32_t>(camera.hdr_rows.size()),
+                                    camera.hdr_rows.data());
          }});
 
     ImageStates states;

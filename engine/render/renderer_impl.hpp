@@ -211,6 +211,9 @@ struct Renderer::Impl {
         RenderTarget target;
         vk::Buffer ldr_readback;
         vk::Buffer hdr_readback;
+        // The HDR image's copy regions, one per row reversed (render::camera_view's row
+        // order): the readback's, and an uploaded HDR image's.
+        std::vector<VkBufferImageCopy> hdr_rows;
         VkDescriptorSet tonemap_set = VK_NULL_HANDLE;
     };
     std::optional<Targets> targets;
