@@ -20,6 +20,7 @@ packages=(
   clang libclang-rt-14-dev  # cmake/sanitize.sh: ASan/UBSan/LSan and libFuzzer, run by .ci/run
   parallel  # tests/scale/gnu_parallel.sh: the GNU parallel recipe of docs/at-scale.md
   slurm-wlm munge  # tests/scale/slurm.sh: the Slurm array job of docs/at-scale.md, one-node cluster
+  chromium  # tests/browser: texel report all's index.html checked in a real browser
 )
 
 # tests/validator: Node.js and npm run the Khronos glTF-Validator (its npm package goes into

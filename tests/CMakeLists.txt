@@ -120,4 +120,11 @@ add_test(NAME GltfValidator.AgreesOrSaysWhy
 set_tests_properties(GltfValidator.AgreesOrSaysWhy PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
                      LABELS validator SKIP_RETURN_CODE 77)
 
+# texel report all --quick's index.html in headless Chromium (tests/browser).
+add_test(NAME Browser.ReportPageLoadsInChromium
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_page.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Browser.ReportPageLoadsInChromium PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
+                     LABELS browser SKIP_RETURN_CODE 77)
+
 add_subdirectory(fuzz)

@@ -130,6 +130,12 @@ std::string filtering_section(const fs::path& dir) {
          "<a href=\"filtering/filtering_memory.csv\">filtering_memory.csv</a>.</p>\n";
     h << "<h3>Memory: the notes' claims</h3>\n"
       << html_table(read_csv(dir / "filtering" / "filtering_memory.csv"));
+    h << "<h3>Magnification: smooth functions against their exact values</h3>\n"
+         "<p><img src=\"filtering/filtering_magnification.png\" alt=\"magnification error "
+         "against GPU time\"></p>\n"
+      << html_table(read_csv(dir / "filtering" / "filtering_magnification.csv"))
+      << "<p>CSV: <a href=\"filtering/filtering_magnification.csv\">"
+         "filtering_magnification.csv</a>.</p>\n";
     h << "<h3>Image strips (below the horizon; the reference first)</h3>\n<div class=\"strips\">\n";
     const int texture = column(t, "texture"), setting = column(t, "setting");
     std::string last_texture;
@@ -164,6 +170,7 @@ std::string stability_section(const fs::path& dir) {
     std::ostringstream h;
     h << "<p>Each case: what it stresses, the value measured, the bound it must meet and "
          "why, and the NaN/Inf values it produced (which must be 0).</p>\n";
+    h << "<p><img src=\"stability/stability.png\" alt=\"value against bound per case\"></p>\n";
     h << html_table(t, column(t, "passed"), "pass");
     h << "<p>CSV: <a href=\"stability/stability.csv\">stability.csv</a>.</p>\n";
     return h.str();

@@ -1,6 +1,7 @@
 #include "texel/report_filtering.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -18,6 +19,7 @@
 #include "scene/filter_presets.hpp"
 #include "scene/procedural.hpp"
 #include "texel/cli_options.hpp"
+#include "texel/report_magnification.hpp"
 
 namespace texel::cli {
 namespace {
@@ -115,7 +117,13 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     const std::pair<std::string, image::Image> textures[] = {
         {"checker", plane->textures[0].pixels}, {"text", scene::text_like_texture(256)}};
     const auto presets = scene::render_filter_presets();
-    const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames));
+    // Magnification: a square view as large as the plane's shorter side allows (a power of
+    // two, at least 64).
+    MagnificationOptions magnification;
+    magnification.side = std::max(64u, std::bit_floor(std::min(o.width, o.height)));
+    magnification.frames = o.frames;
+    const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames)) +
+                              magnification_items(magnification);
     Progress progress(total, o.progress);
 
     std::vector<Row> rows;
@@ -237,6 +245,11 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
             summarise(group);
             rows.push_back(std::move(group));
         }
+    }
+    std::error_code dir_ec;
+    std::filesystem::create_directories(dir, dir_ec);
+    if (auto mag = report_magnification(renderer, dir, magnification, progress); !mag) {
+        return fail(mag.error());
     }
     progress.end();
     if (auto v = (*session)->check_validation(); !v) {

@@ -22,6 +22,7 @@
 #include "scene/primitives.hpp"
 #include "scene/tangents.hpp"
 #include "texel/cli_options.hpp"
+#include "texel/report_output.hpp"
 #include "vk/texture.hpp"
 
 namespace texel::cli {
@@ -653,6 +654,24 @@ int report_stability(const fs::path& dir, const StabilityReportOptions& options)
     const auto& cases = stability_cases();
     std::size_t failed = 0;
     std::printf("%-30s %12s %10s %6s %s\n", "case", "value", "bound", "NaN", "result");
+    // The plot: each case's value as a fraction of its bound (1 is the bound; a case that
+    // failed or could not run sits above it), one series per family ("quadratic/...").
+    image::PlotSpec plot;
+    plot.title = "Stiff and extreme cases: value / bound (a failure is drawn above 1)";
+    plot.x_label = "case number (stability.csv's order)";
+    plot.y_label = "value / bound";
+    auto family_series = [&](const std::string& name) -> image::PlotSeries& {
+        const std::string family = name.substr(0, name.find('/'));
+        for (image::PlotSeries& s : plot.series) {
+            if (s.name == family) {
+                return s;
+            }
+        }
+        plot.series.emplace_back();
+        plot.series.back().name = family;
+        set_series_color(plot.series.back(), plot.series.size() - 1);
+        return plot.series.back();
+    };
     Progress progress(cases.size(), options.progress);
     for (std::size_t i = 0; i < cases.size(); ++i) {
         progress.begin(i, cases[i].name);
@@ -675,6 +694,14 @@ int report_stability(const fs::path& dir, const StabilityReportOptions& options)
         std::printf("%-30s %12s %10s %6llu %s %s\n", cases[i].name.c_str(), value, bound,
                     static_cast<unsigned long long>(o.m.nonfinite), ok ? "pass" : "FAIL",
                     o.error.empty() ? o.m.detail.c_str() : o.error.c_str());
+        // Used fraction of the bound; a bound of 0 is met only by 0. Labels for the cases
+        // closest to their bound (and the failures).
+        const double limit = cases[i].bound;
+        double used = limit > 0.0 ? o.m.value / limit : (o.m.value > 0.0 ? 2.0 : 0.0);
+        used = ok ? std::min(used, 1.0) : std::max(std::min(used, 2.0), 1.2);
+        image::PlotPoint point{static_cast<double>(i + 1), used,
+                               used > 0.5 ? cases[i].name : std::string(), !ok, false};
+        family_series(cases[i].name).points.push_back(point);
         progress.end();
     }
     if (auto* s = env.session().ok() ? *env.session() : nullptr) {
@@ -685,7 +712,8 @@ int report_stability(const fs::path& dir, const StabilityReportOptions& options)
     }
     std::error_code ec;
     fs::create_directories(dir, ec);
-    if (auto w = write_file_atomic(dir / "stability.csv", csv.str()); !w) {
+    if (auto w = write_report(dir, {{"stability.csv", csv.str()}}, {{"stability.png", &plot}});
+        !w) {
         log::error(w.error().message);
         return kExitFailure;
     }

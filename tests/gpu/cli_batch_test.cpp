@@ -281,15 +281,16 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
             EXPECT_TRUE(fs::exists(out("all") + "/" + link)) << link;
         }
     }
-    EXPECT_GE(images, 8u + 2u * 12u);  // eight plots, each texture's reference and settings
+    EXPECT_GE(images, 10u + 2u * 12u);  // ten plots, each texture's reference and settings
     // Every CSV parses into rows as wide as its header.
     for (const char* csv :
          {"filtering/filtering.csv", "filtering/filtering_memory.csv",
-          "uv-distortion/uv_distortion.csv", "stability/stability.csv",
-          "environment/environment_methods.csv", "environment/environment_parallax.csv",
-          "environment/environment_seams.csv", "surface/surface.csv", "ibl/ibl_roughness.csv",
-          "ibl/ibl_samples.csv", "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv",
-          "highlights/highlights_error.csv", "highlights/highlights_time.csv"}) {
+          "filtering/filtering_magnification.csv", "uv-distortion/uv_distortion.csv",
+          "stability/stability.csv", "environment/environment_methods.csv",
+          "environment/environment_parallax.csv", "environment/environment_seams.csv",
+          "surface/surface.csv", "ibl/ibl_roughness.csv", "ibl/ibl_samples.csv",
+          "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv", "highlights/highlights_error.csv",
+          "highlights/highlights_time.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {
@@ -300,6 +301,22 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto filtering = csv_rows(out("all") + "/filtering/filtering.csv");
     for (std::size_t i = 1; i < filtering.size(); ++i) {
         EXPECT_GT(std::stod(filtering[i][3]), 0.0) << filtering[i][1];
+    }
+    // Magnification against the exact band-limited functions (issue 31): at every
+    // magnification, Catmull-Rom (interpolating, cubic) beats bilinear, which beats nearest;
+    // the B-spline (approximating: it blurs the samples) is worse than Catmull-Rom.
+    const auto magnified = csv_rows(out("all") + "/filtering/filtering_magnification.csv");
+    ASSERT_EQ(magnified.size(), 1u + 2u * 4u * 4u);
+    for (std::size_t i = 1; i + 3 < magnified.size(); i += 4) {
+        const std::string what = magnified[i][0] + " " + magnified[i][1] + "x";
+        ASSERT_EQ(magnified[i][2], "point") << what;
+        const double point = std::stod(magnified[i][3]), bilinear = std::stod(magnified[i + 1][3]),
+                     bspline = std::stod(magnified[i + 2][3]),
+                     catmull = std::stod(magnified[i + 3][3]);
+        EXPECT_LT(catmull, bilinear) << what;
+        EXPECT_LT(bilinear, point) << what;
+        EXPECT_LT(catmull, bspline) << what;
+        EXPECT_GT(catmull, 0.0) << what;
     }
     // Every environment method has a finite, positive error against the traced reference,
     // and the box proxy beats the plain static cube away from the capture point.

@@ -14,6 +14,7 @@
 #include "image/image_io.hpp"
 #include "image/mip.hpp"
 #include "image/oiio_api.hpp"
+#include "image/plot.hpp"
 #include "image/pyramid.hpp"
 
 namespace texel::image {
@@ -405,3 +406,45 @@ TEST(ImageIo, BmpHeadersOutsideWhatTheReaderHandlesAreRefused) {
 
 }  // namespace
 }  // namespace texel::image
+
+// Plot labels never overlap one another, a marker or the legend, stay inside the plot, and
+// are left out (thinned) where a cluster has no room for them.
+TEST(PlotLabels, NeverOverlapAndThinWhereCrowded) {
+    using texel::image::LabelAnchor;
+    using texel::image::PlotRect;
+    const PlotRect area{80, 64, 870, 540};
+    const PlotRect legend{700, 64, 870, 140};
+    std::vector<LabelAnchor> anchors;
+    std::vector<PlotRect> blocked = {legend};
+    // 150 points in a 60 x 60 pixel cluster, then one alone in a free corner.
+    for (int i = 0; i < 150; ++i) {
+        anchors.push_back({300 + (i * 37) % 60, 300 + (i * 53) % 60, 70, 12});
+    }
+    anchors.push_back({150, 480, 70, 12});
+    for (const LabelAnchor& a : anchors) {
+        blocked.push_back({a.x - 5, a.y - 5, a.x + 6, a.y + 6});
+    }
+    const auto placed = texel::image::place_labels(anchors, area, blocked);
+    ASSERT_EQ(placed.size(), anchors.size());
+    std::size_t shown = 0;
+    for (std::size_t i = 0; i < placed.size(); ++i) {
+        if (!placed[i]) {
+            continue;
+        }
+        ++shown;
+        EXPECT_TRUE(placed[i]->inside(area));
+        EXPECT_EQ(placed[i]->x1 - placed[i]->x0, anchors[i].width);
+        for (const PlotRect& b : blocked) {
+            EXPECT_FALSE(placed[i]->overlaps(b)) << "label " << i;
+        }
+        for (std::size_t j = 0; j < i; ++j) {
+            EXPECT_FALSE(placed[j] && placed[i]->overlaps(*placed[j])) << i << " and " << j;
+        }
+    }
+    EXPECT_GT(shown, 10u);
+    EXPECT_LT(shown, anchors.size());  // the cluster is thinned
+    // The lone point keeps the first place: right of its marker, centred on it.
+    ASSERT_TRUE(placed.back());
+    EXPECT_EQ(placed.back()->x0, 157);
+    EXPECT_EQ(placed.back()->y0, 474);
+}
