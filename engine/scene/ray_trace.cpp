@@ -188,33 +188,70 @@ double wrap(double x, Wrap mode) {
     }
 }
 
-// Bilinear at level 0, linear values (sRGB formats decoded per texel).
+glm::dvec4 border_color(const Sampler& s) {
+    switch (s.border) {
+        case Border::OpaqueBlack:
+            return {0.0, 0.0, 0.0, 1.0};
+        case Border::OpaqueWhite:
+            return {1.0, 1.0, 1.0, 1.0};
+        case Border::Custom:
+            return glm::dvec4(s.border_color);
+        default:
+            return glm::dvec4(0.0);
+    }
+}
+
+// Bilinear at level 0, linear values (sRGB formats decoded per texel). Clamp to border
+// reads the border colour for texels outside the image, as the GPU's sampler does.
 dvec3 sample_texture(const Texture& tex, dvec2 uv, double* alpha) {
     const image::Image& img = tex.pixels;
     const bool srgb = image::is_srgb(tex.format);
-    const double u = wrap(uv.x, tex.sampler.wrap_s) * img.width() - 0.5;
-    const double v = wrap(uv.y, tex.sampler.wrap_t) * img.height() - 0.5;
+    const Sampler& sm = tex.sampler;
+    const bool border_s = sm.wrap_s == Wrap::ClampToBorder;
+    const bool border_t = sm.wrap_t == Wrap::ClampToBorder;
+    // Far outside under clamp to border: every tap is the border (and the index stays in
+    // range of a long long).
+    if ((border_s && !(uv.x > -1.0 && uv.x < 2.0)) || (border_t && !(uv.y > -1.0 && uv.y < 2.0))) {
+        const glm::dvec4 b = border_color(sm);
+        if (alpha) {
+            *alpha = b.a;
+        }
+        return dvec3(b);
+    }
+    const double u = (border_s ? uv.x : wrap(uv.x, sm.wrap_s)) * img.width() - 0.5;
+    const double v = (border_t ? uv.y : wrap(uv.y, sm.wrap_t)) * img.height() - 0.5;
     const double fx = std::floor(u), fy = std::floor(v);
     const double ax = u - fx, ay = v - fy;
     const auto w = static_cast<long long>(img.width()), h = static_cast<long long>(img.height());
-    auto col = [&](long long x) {
-        return tex.sampler.wrap_s == Wrap::Repeat ? ((x % w) + w) % w : std::clamp(x, 0ll, w - 1);
+    // A texel index, or -1 for the border.
+    auto address = [](long long i, long long n, Wrap mode) {
+        if (mode == Wrap::Repeat) {
+            return ((i % n) + n) % n;
+        }
+        if (mode == Wrap::ClampToBorder) {
+            return i < 0 || i >= n ? -1ll : i;
+        }
+        return std::clamp(i, 0ll, n - 1);
     };
-    auto row = [&](long long y) {
-        return tex.sampler.wrap_t == Wrap::Repeat ? ((y % h) + h) % h : std::clamp(y, 0ll, h - 1);
-    };
+    const glm::dvec4 border = border_color(sm);
     dvec3 out(0.0);
     double a = 0.0;
     for (int j = 0; j < 2; ++j) {
         for (int i = 0; i < 2; ++i) {
             const double weight = (i ? ax : 1.0 - ax) * (j ? ay : 1.0 - ay);
-            const auto x = static_cast<std::uint32_t>(col(static_cast<long long>(fx) + i));
-            const auto y = static_cast<std::uint32_t>(row(static_cast<long long>(fy) + j));
-            for (int c = 0; c < 3; ++c) {
-                const float s = img.get(x, y, c);
-                out[c] += weight * (srgb ? image::srgb_to_linear(s) : s);
+            const long long x = address(static_cast<long long>(fx) + i, w, sm.wrap_s);
+            const long long y = address(static_cast<long long>(fy) + j, h, sm.wrap_t);
+            if (x < 0 || y < 0) {
+                out += weight * dvec3(border);
+                a += weight * border.a;
+                continue;
             }
-            a += weight * img.get(x, y, 3);
+            const auto xi = static_cast<std::uint32_t>(x), yi = static_cast<std::uint32_t>(y);
+            for (int c = 0; c < 3; ++c) {
+                const float t = img.get(xi, yi, c);
+                out[c] += weight * (srgb ? image::srgb_to_linear(t) : t);
+            }
+            a += weight * img.get(xi, yi, 3);
         }
     }
     if (alpha) {
@@ -230,6 +267,48 @@ public:
         const double a = glm::radians(-static_cast<double>(scene.environment.rotation_deg));
         m_turn = glm::dmat3(dvec3(std::cos(a), 0.0, -std::sin(a)), dvec3(0.0, 1.0, 0.0),
                             dvec3(std::sin(a), 0.0, std::cos(a)));
+        // The slide projector's image as a texture with its sampler (the renderer's: its
+        // wrap mode, an opaque black border).
+        m_spot = scene.projector(ProjectorKind::Spot);
+        m_omni = scene.projector(ProjectorKind::Omni);
+        if (m_spot) {
+            m_slide.pixels = m_spot->image;
+            m_slide.format = m_spot->format;
+            m_slide.sampler.wrap_s = m_slide.sampler.wrap_t = m_spot->wrap;
+            m_slide.sampler.border = Border::OpaqueBlack;
+            m_slide_view_proj = glm::dmat4(m_spot->view_projection());
+        }
+    }
+
+    // The projection lights at p (scene::Projector; shaders/include/projectors.glsl): the
+    // slide's image at the point's projective coordinates (nothing behind its plane), and
+    // the omni cube in the direction from the light; each over the squared distance. `shade`
+    // takes (l, radiance).
+    template <typename Shade>
+    void projector_lights(const dvec3& p, Shade&& shade) const {
+        if (m_spot) {
+            const glm::dvec4 q = m_slide_view_proj * glm::dvec4(p, 1.0);
+            if (q.w > 0.0) {
+                const dvec3 to = dvec3(m_spot->position) - p;
+                const double d2 = std::max(glm::dot(to, to), 1e-8);
+                const dvec2 uv(0.5 * (q.x / q.w + 1.0), 0.5 * (q.y / q.w + 1.0));
+                const dvec3 image = sample_texture(m_slide, uv, nullptr);
+                const dvec3 rad =
+                    glm::min(image * (static_cast<double>(m_spot->resolved_intensity()) / d2),
+                             dvec3(image::kMaxHalfRadiance));
+                shade(to / std::sqrt(d2), rad);
+            }
+        }
+        if (m_omni && m_omni->cube) {
+            const dvec3 from = p - dvec3(m_omni->position);
+            const double len2 = glm::dot(from, from);
+            const dvec3 d = len2 > 1e-16 ? from / std::sqrt(len2) : dvec3(1.0, 0.0, 0.0);
+            const dvec3 color = m_omni->cube->lookup(d);
+            const dvec3 rad = glm::min(
+                color * (static_cast<double>(m_omni->resolved_intensity()) / std::max(len2, 1e-8)),
+                dvec3(image::kMaxHalfRadiance));
+            shade(-d, rad);
+        }
     }
 
     dvec3 environment(const dvec3& d) const {
@@ -279,6 +358,14 @@ public:
         const dvec3 v = -d;
         dvec3 color = base * dvec3(m_scene.ambient);
         const double normalisation = (m.shininess + 8.0) / 8.0;
+        auto shade = [&](const dvec3& l, const dvec3& rad) {
+            const double ndl = std::max(glm::dot(n, l), 0.0);
+            const dvec3 h = glm::normalize(l + v);
+            const double spec =
+                ndl > 0.0 ? normalisation * std::pow(std::max(glm::dot(n, h), 0.0), m.shininess)
+                          : 0.0;
+            color += base * rad * ndl + rad * static_cast<double>(m.specular) * spec * ndl;
+        };
         for (std::size_t i = 0; i < std::min(m_scene.lights.size(), kMaxLights); ++i) {
             const Light& light = m_scene.lights[i];
             dvec3 l;
@@ -291,13 +378,9 @@ public:
                 l = to / std::sqrt(d2);
                 rad /= d2;
             }
-            const double ndl = std::max(glm::dot(n, l), 0.0);
-            const dvec3 h = glm::normalize(l + v);
-            const double spec =
-                ndl > 0.0 ? normalisation * std::pow(std::max(glm::dot(n, h), 0.0), m.shininess)
-                          : 0.0;
-            color += base * rad * ndl + rad * static_cast<double>(m.specular) * spec * ndl;
+            shade(l, rad);
         }
+        projector_lights(p, shade);
         if (m.chrome > 0.0f) {
             const dvec3 r = math::reflect_about(d, n);
             const dvec3 mirrored = depth + 1 < m_options.max_depth
@@ -314,6 +397,10 @@ private:
     const TraceOptions& m_options;
     Bvh& m_bvh;
     glm::dmat3 m_turn{1.0};
+    const Projector* m_spot = nullptr;
+    const Projector* m_omni = nullptr;
+    Texture m_slide;
+    glm::dmat4 m_slide_view_proj{1.0};
 };
 
 }  // namespace

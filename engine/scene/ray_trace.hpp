@@ -6,8 +6,10 @@
 // reads the environment exactly: bilinear on the source image, no mips
 // (image::EnvironmentImage::lookup), turned and scaled as scene::Environment says.
 // Surfaces are shaded as the rasteriser shades them: unlit (base colour x texture) or
-// Blinn-Phong (ambient + Lambert + normalised Blinn-Phong for every punctual light, no
-// shadows), textures read bilinearly at level 0. Metallic-roughness materials are refused.
+// Blinn-Phong (ambient + Lambert + normalised Blinn-Phong for every punctual light and
+// both projection lights, no shadows), textures and the slide read bilinearly at level 0
+// (clamp to border reads the border), the omni projector's cube exactly
+// (EnvironmentImage::lookup). Metallic-roughness materials are refused.
 //
 // The result is linear RGBA F32 (alpha 1), the same quantity the rasteriser's HDR target
 // holds, so errors are measured before tonemapping.

@@ -223,16 +223,12 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto surface = plan_surface(o);
     TEXEL_TRY(surface);
     job.surface = *surface;
-    // The ray-traced reference traces the base surfaces, lit by the scene's lights: what it
-    // would leave out is refused rather than drawn without.
+    // The ray-traced reference traces the base surfaces, lit by the scene's lights and
+    // projectors: what it would leave out is refused rather than drawn without.
     if (job.env.traced && job.surface.surface && *job.surface.surface != scene::Surface::Flat) {
         return make_error(ErrorCode::InvalidArgument,
                           "--env-method traced does not trace --surface " + o.surface +
                               " (the reference traces the base surface only)");
-    }
-    if (job.env.traced && !job.env.projectors.empty()) {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--env-method traced does not trace --projector lights");
     }
     if (!o.background.empty() && o.background != "environment") {
         auto b = parse_background(o.background);

@@ -159,7 +159,9 @@ std::string filtering_section(const fs::path& dir) {
 
 std::string uv_section(const fs::path& dir) {
     std::ostringstream h;
-    h << "<p><img src=\"uv-distortion/uv_distortion.png\" alt=\"texture stretch\"></p>\n";
+    h << "<p><img src=\"uv-distortion/uv_distortion.png\" alt=\"texture stretch\"> "
+         "<img src=\"uv-distortion/uv_distortion_time.png\" alt=\"angle distortion against CPU "
+         "time\"></p>\n";
     h << html_table(read_csv(dir / "uv-distortion" / "uv_distortion.csv"));
     h << "<p>CSV: <a href=\"uv-distortion/uv_distortion.csv\">uv_distortion.csv</a>.</p>\n";
     return h.str();
@@ -240,8 +242,13 @@ std::string highlights_section(const fs::path& dir) {
          "<img src=\"highlights/highlights_time.png\" alt=\"time against lights\"></p>\n";
     h << html_table(read_csv(dir / "highlights" / "highlights_error.csv"));
     h << html_table(read_csv(dir / "highlights" / "highlights_time.csv"));
+    h << "<h3>Projectors against the ray-traced projection</h3>\n"
+         "<p><img src=\"highlights/projector.png\" alt=\"projector error against GPU "
+         "time\"></p>\n"
+      << html_table(read_csv(dir / "highlights" / "projector.csv"));
     h << "<p>CSV: <a href=\"highlights/highlights_error.csv\">highlights_error.csv</a>, "
-         "<a href=\"highlights/highlights_time.csv\">highlights_time.csv</a>.</p>\n";
+         "<a href=\"highlights/highlights_time.csv\">highlights_time.csv</a>, "
+         "<a href=\"highlights/projector.csv\">projector.csv</a>.</p>\n";
     return h.str();
 }
 

@@ -97,6 +97,7 @@ HighlightsReportOptions quick_highlights_report() {
     o.roughness = {0.3f};
     o.light_counts = {1, 16};
     o.frames = 1;
+    o.projector = {96, 64, 16, 1};
     return o;
 }
 
@@ -136,7 +137,7 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
     }
     const std::vector<scene::Light> lights4 = error_lights();
     // Each lobe (its direct render and its cube sizes), then each light count.
-    Progress progress(lobes.size() + o.light_counts.size(), o.progress);
+    Progress progress(lobes.size() + o.light_counts.size() + projector_items(), o.progress);
     for (std::size_t li = 0; li < lobes.size(); ++li) {
         const Lobe& lobe = lobes[li];
         scene::Scene s = *base;
@@ -246,8 +247,12 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
             }
         }
     }
-    progress.end();
     tplot.series = std::move(tseries);
+    // 3. The projection lights against the ray-traced projection.
+    if (auto pr = report_projector(renderer, dir, o.projector, progress); !pr) {
+        return report_fail(pr.error());
+    }
+    progress.end();
     if (auto v = (*session)->check_validation(); !v) {
         return report_fail(v.error());
     }

@@ -9,7 +9,9 @@
 //   DIR/highlights_time.csv  lights 1, 4, 16, 64 x direct, cube:128, cube:512: the first
 //     render (it bakes the maps) and the steady frame's median wall and GPU time;
 //   DIR/highlights.png  error against cube size, one series per lobe;
-//   DIR/highlights_time.png  steady GPU time against the number of lights.
+//   DIR/highlights_time.png  steady GPU time against the number of lights;
+//   DIR/projector.csv, DIR/projector.png  the projection lights against the ray-traced
+//     projection, and their time (report_projector.hpp).
 
 #include <cstdint>
 #include <filesystem>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "core/progress.hpp"
+#include "texel/report_projector.hpp"
 
 namespace texel::cli {
 
@@ -26,7 +29,8 @@ struct HighlightsReportOptions {
     std::vector<float> exponents = {8, 32, 128, 512, 2048};
     std::vector<float> roughness = {0.05f, 0.1f, 0.2f, 0.4f, 0.7f};
     std::vector<std::uint32_t> light_counts = {1, 4, 16, 64};
-    std::uint32_t frames = 5;  // steady renders timed per cell
+    std::uint32_t frames = 5;          // steady renders timed per cell
+    ProjectorReportOptions projector;  // the projector section (report_projector.hpp)
     bool validate = false;
     std::string device;
     Progress::Settings progress;  // a line per measurement on a pipe; redrawn on a terminal

@@ -284,6 +284,71 @@ TEST_F(Cli, ProjectorsAndLightCubesRenderFromTheCommandLine) {
     EXPECT_EQ(plain.out.find("light maps: "), std::string::npos) << plain.out;
 }
 
+// The ray-traced reference lights a scene with the projectors as the rasteriser does (it
+// refused them before, issue 31): the slide with its border, 1/d^2 and N.L, the omni cube
+// by direction. One ray per pixel centre against MSAA 1, linear HDR.
+TEST_F(Cli, TracedReferenceLightsProjectorsAsTheRasteriserDoes) {
+    const std::string slide = write_slide(m_dir / ".." / "slide_traced.png");
+    const std::vector<std::string> scene = {
+        "render",      "builtin:stage",
+        "--size",      "96x64",
+        "--tonemap",   "none",
+        "--projector", "spot:" + slide + ",0,0.2,1.5,0,0.2,-2,40",
+        "--projector", "omni:builtin:faces,0,0.25,0"};
+    auto with = [&](std::vector<std::string> extra) {
+        std::vector<std::string> args = scene;
+        args.insert(args.end(), extra.begin(), extra.end());
+        return args;
+    };
+    const ProcessResult raster = texel(with({"-o", out("raster.exr")}));
+    ASSERT_EQ(raster.exit_code, 0) << raster.err;
+    const ProcessResult traced = texel(with({"--env-method", "traced", "-o", out("traced.exr")}));
+    ASSERT_EQ(traced.exit_code, 0) << traced.err;
+    const ProcessResult dark = texel({"render", "builtin:stage", "--size", "96x64", "--tonemap",
+                                      "none", "--env-method", "traced", "-o", out("dark.exr")});
+    ASSERT_EQ(dark.exit_code, 0) << dark.err;
+    auto a = texel::image::load_image(out("raster.exr"));
+    auto b = texel::image::load_image(out("traced.exr"));
+    auto c = texel::image::load_image(out("dark.exr"));
+    ASSERT_TRUE(a && b && c);
+    double err = 0.0, lit = 0.0;
+    for (std::uint32_t y = 0; y < a->height(); ++y) {
+        for (std::uint32_t x = 0; x < a->width(); ++x) {
+            for (std::uint32_t ch = 0; ch < 3; ++ch) {
+                const double d = a->get(x, y, ch) - b->get(x, y, ch);
+                err += d * d;
+                lit += b->get(x, y, ch) - c->get(x, y, ch);
+            }
+        }
+    }
+    const double n = 3.0 * a->width() * a->height();
+    // The projectors light the stage (the traced picture is far brighter than without), and
+    // the two agree to an RMSE of 0.02 (measured 0.0073: edges of the slide's dots and of the
+    // labels, where one ray and one sample fall on different sides).
+    EXPECT_GT(lit / n, 0.05);
+    EXPECT_LT(std::sqrt(err / n), 0.02);
+}
+
+// The slide is filtered with the renderer's default anisotropy, as its documentation says
+// (its sampler kept anisotropy 1 whatever --default-anisotropy said: the two renders were
+// bit-identical). Raked across the floor, its footprint is stretched.
+TEST_F(Cli, ProjectorSlideTakesTheDefaultAnisotropy) {
+    const std::string slide = write_slide(m_dir / ".." / "slide_aniso.png");
+    auto render = [&](const char* aniso, const std::string& file) {
+        return texel({"render", "builtin:stage", "--size", "96x64", "--projector",
+                      "spot:" + slide + ",0,0.9,1.6,0,-1,-1.6,40", "--default-anisotropy", aniso,
+                      "-o", out(file)});
+    };
+    const ProcessResult one = render("1", "aniso1.png");
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const ProcessResult sixteen = render("16", "aniso16.png");
+    ASSERT_EQ(sixteen.exit_code, 0) << sixteen.err;
+    auto a = texel::image::load_image(out("aniso1.png"));
+    auto b = texel::image::load_image(out("aniso16.png"));
+    ASSERT_TRUE(a && b);
+    EXPECT_FALSE(*a == *b) << "--default-anisotropy does not reach the projector's sampler";
+}
+
 TEST_F(Cli, BadProjectorsAndHighlightsAreRefusedNamingTheOption) {
     const std::string slide = write_slide(m_dir / ".." / "slide_bad.png");
     expect_failure({"render", "builtin:stage", "--projector",

@@ -94,8 +94,6 @@ const std::vector<Refusal> kRefusals = {
      "the reference does not evaluate metallic-roughness materials"},
     {kEnv, "traced", kSurface, "bump", 2, "--env-method traced does not trace --surface",
      "the reference traces the base surface only"},
-    {kEnv, "traced", kProjector, "spot", 2, "--env-method traced does not trace --projector",
-     "the reference has no projection lights"},
     {kSurface, "bump", kScene, "gltf-basis", 1, "has only unlit materials",
      "unlit materials (the Basis quad's) have no surface detail"},
 };
