@@ -574,21 +574,25 @@ Command parse_command_line(int argc, const char* const* argv) {
     report
         ->add_option(
             "name", rep.name,
-            "filtering: error against GPU time of every minification setting (CSV + plot); "
-            "uv-distortion: texture stretch of every two-part mapping on each built-in object "
-            "(CSV); stability: the stiff and extreme cases with their bounds (CSV); environment: "
+            "filtering: error against GPU time of every minification setting, and of the "
+            "magnification filters against exact functions (CSV + plots); uv-distortion: texture "
+            "stretch and CPU time of every two-part mapping on each built-in object (CSV + "
+            "plots); stability: the stiff and extreme cases with their bounds (CSV + plot); "
+            "temporal: frame-to-frame flicker of every filter and surface-detail mode along a "
+            "camera move, against a supersampled reference (CSV + plot); environment: "
             "error against time of every environment-mapping method, parallax and seams (CSV + "
             "plots); surface: every surface-detail mode and knob against true geometry (CSV + "
             "plot); ibl: image-based lighting's split sum, sample counts, map sizes, firefly clamp "
             "and irradiance against the brute-force integral (CSV + plot); highlights: highlights "
             "from a light cube map against direct evaluation per lobe and cube size, and time "
-            "against the number of lights (CSV + plots); compressed: the compressed glTF sample "
+            "against the number of lights, and the projectors against the ray-traced "
+            "projection (CSV + plots); compressed: the compressed glTF sample "
             "models (KTX2 Basis Universal textures, Draco and quantized geometry) against their "
             "uncompressed forms: bytes, load time, GPU memory, error (CSV + plot); all: every "
             "report and DIR/index.html")
         ->required()
-        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "environment", "surface",
-                               "ibl", "highlights", "compressed", "all"}));
+        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "temporal", "environment",
+                               "surface", "ibl", "highlights", "compressed", "all"}));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")
@@ -612,8 +616,9 @@ Command parse_command_line(int argc, const char* const* argv) {
     report->add_flag("--quiet", rep.quiet,
                      "no progress line (a terminal) or per-measurement lines (a pipe)");
     report->add_flag("--quick", rep.quick,
-                     "all, environment, surface, ibl: a reduced sweep (small images, few frames)");
-    report->add_option("--device", rep.device, "filtering: device index or part of its name");
+                     "all, environment, surface, ibl, highlights, temporal: a reduced sweep (small "
+                     "images, few frames)");
+    report->add_option("--device", rep.device, "Device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 

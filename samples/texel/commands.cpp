@@ -9,6 +9,7 @@
 #include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
 #include "texel/report_surface.hpp"
+#include "texel/report_temporal.hpp"
 #include "texel/report_uv_distortion.hpp"
 
 #include <algorithm>
@@ -175,6 +176,13 @@ int run_report(const ReportOptions& o) {
         c.device = o.device;
         c.progress = progress;
         return report_compressed(o.output, c);
+    }
+    if (o.name == "temporal") {
+        TemporalReportOptions t = o.quick ? quick_temporal_report() : TemporalReportOptions{};
+        t.validate = o.validate;
+        t.device = o.device;
+        t.progress = progress;
+        return report_temporal(o.output, t);
     }
     if (o.name == "highlights") {
         HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};

@@ -15,6 +15,7 @@
 #include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
 #include "texel/report_surface.hpp"
+#include "texel/report_temporal.hpp"
 #include "texel/report_uv_distortion.hpp"
 
 namespace texel::cli {
@@ -208,6 +209,17 @@ std::string surface_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string temporal_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>Frame-to-frame change along a camera move that the supersampled reference does "
+         "not have (shimmering): every filter on the grazing plane (a dolly), every surface "
+         "mode on the tile quad (a slow turn).</p>\n";
+    h << "<p><img src=\"temporal/temporal.png\" alt=\"flicker against GPU time\"></p>\n";
+    h << html_table(read_csv(dir / "temporal" / "temporal.csv"));
+    h << "<p>CSV: <a href=\"temporal/temporal.csv\">temporal.csv</a>.</p>\n";
+    return h.str();
+}
+
 std::string ibl_section(const fs::path& dir) {
     std::ostringstream h;
     h << "<p>Image-based lighting on builtin:sky against the brute-force integral over every "
@@ -302,6 +314,15 @@ std::vector<Report> reports() {
              return report_surface(dir, sr);
          },
          surface_section},
+        {"temporal", "Temporal flicker: every filter and surface mode along a camera move",
+         [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
+             TemporalReportOptions t = o.quick ? quick_temporal_report() : TemporalReportOptions{};
+             t.validate = o.validate;
+             t.device = o.device;
+             t.progress = p;
+             return report_temporal(dir, t);
+         },
+         temporal_section},
         {"ibl", "Image-based lighting: split sum against the brute-force integral",
          [](const fs::path& dir, const ReportAllOptions& o, const Progress::Settings& p) {
              return report_ibl(dir, {o.quick, o.validate, o.device, p});

@@ -20,6 +20,7 @@
 #include "scene/procedural.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_magnification.hpp"
+#include "texel/report_output.hpp"
 
 namespace texel::cli {
 namespace {
@@ -35,29 +36,6 @@ struct Row {
     std::uint64_t texture_bytes = 0;
     bool pareto = false;
 };
-
-// Linear RGBA (any float type) -> clamped, sRGB-encoded RGB floats, optionally averaging
-// `factor` x `factor` blocks in linear space first.
-image::Image encode_display(const image::Image& linear, std::uint32_t factor) {
-    const std::uint32_t w = linear.width() / factor, h = linear.height() / factor;
-    image::Image out(w, h, 3, image::PixelType::F32);
-    const double n = static_cast<double>(factor) * factor;
-    for (std::uint32_t y = 0; y < h; ++y) {
-        for (std::uint32_t x = 0; x < w; ++x) {
-            for (std::uint32_t c = 0; c < 3; ++c) {
-                double sum = 0.0;
-                for (std::uint32_t j = 0; j < factor; ++j) {
-                    for (std::uint32_t i = 0; i < factor; ++i) {
-                        sum += linear.get(x * factor + i, y * factor + j, c);
-                    }
-                }
-                const float v = static_cast<float>(std::clamp(sum / n, 0.0, 1.0));
-                out.set(x, y, c, image::linear_to_srgb(v));
-            }
-        }
-    }
-    return out;
-}
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include "texel/report_output.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -8,6 +9,7 @@
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/image_io.hpp"
+#include "image/pyramid.hpp"
 #include "texel/cli_options.hpp"
 
 namespace texel::cli {
@@ -23,6 +25,27 @@ Result<std::unique_ptr<samples::RenderSession>> open_report(const std::filesyste
 int report_fail(const Error& e) {
     log::error(e.message);
     return kExitFailure;
+}
+
+image::Image encode_display(const image::Image& linear, std::uint32_t factor) {
+    const std::uint32_t w = linear.width() / factor, h = linear.height() / factor;
+    image::Image out(w, h, 3, image::PixelType::F32);
+    const double n = static_cast<double>(factor) * factor;
+    for (std::uint32_t y = 0; y < h; ++y) {
+        for (std::uint32_t x = 0; x < w; ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                double sum = 0.0;
+                for (std::uint32_t j = 0; j < factor; ++j) {
+                    for (std::uint32_t i = 0; i < factor; ++i) {
+                        sum += linear.get(x * factor + i, y * factor + j, c);
+                    }
+                }
+                const float v = static_cast<float>(std::clamp(sum / n, 0.0, 1.0));
+                out.set(x, y, c, image::linear_to_srgb(v));
+            }
+        }
+    }
+    return out;
 }
 
 void set_series_color(image::PlotSeries& series, std::size_t i) {

@@ -27,6 +27,10 @@ Result<std::unique_ptr<samples::RenderSession>> open_report(const std::filesyste
 // Prints the error and returns kExitFailure.
 int report_fail(const Error& e);
 
+// Linear RGBA (any float type) -> clamped, sRGB-encoded RGB floats, optionally averaging
+// `factor` x `factor` blocks in linear space first (a supersampled reference's box filter).
+image::Image encode_display(const image::Image& linear, std::uint32_t factor);
+
 // The colour of series `i` (cycles through six).
 void set_series_color(image::PlotSeries& series, std::size_t i);
 

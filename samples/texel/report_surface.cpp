@@ -29,7 +29,9 @@ namespace fs = std::filesystem;
 
 constexpr float kQuadHalf = 1.0f;  // the quad spans -1..1 in x and z, uv 0..1
 
-scene::Scene quad(const image::Image& height, float scale, float view_deg) {
+}  // namespace
+
+scene::Scene surface_report_quad(const image::Image& height, float scale, float view_deg) {
     scene::Scene s;
     s.name = "surface report quad";
     s.meshes.push_back(scene::make_quad(2.0f * kQuadHalf, {0, 0}, {1, 1}));
@@ -52,6 +54,8 @@ scene::Scene quad(const image::Image& height, float scale, float view_deg) {
     s.lights[0].direction = glm::normalize(glm::vec3(-0.6f, 0.5f, 0.3f));
     return s;
 }
+
+namespace {
 
 struct Row {
     std::string mode, knob;
@@ -160,7 +164,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         std::snprintf(item, sizeof item, "%s %s %g", scene::surface_name(st.mode), st.knob.c_str(),
                       st.value);
         progress.begin(si, item);
-        scene::Scene s = quad(tiles, st.scale, st.view);
+        scene::Scene s = surface_report_quad(tiles, st.scale, st.view);
         render::RenderSettings rs;
         rs.width = rs.height = n;
         auto& reference = references[{st.scale, st.view}];

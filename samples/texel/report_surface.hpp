@@ -22,6 +22,7 @@
 #include <string>
 
 #include "core/progress.hpp"
+#include "scene/scene.hpp"
 
 namespace texel::cli {
 
@@ -35,5 +36,9 @@ struct SurfaceReportOptions {
 };
 
 int report_surface(const std::filesystem::path& dir, const SurfaceReportOptions& options);
+
+// The report's scene: the 2x2 quad (uv 0..1) with `height` as its height map at `scale`,
+// seen from `view_deg` off its normal, one directional light (also texel report temporal's).
+scene::Scene surface_report_quad(const image::Image& height, float scale, float view_deg);
 
 }  // namespace texel::cli

@@ -54,8 +54,9 @@ def main():
     html = (report / "index.html").read_text()
     broken = html.replace('src="filtering/filtering.png"', 'src="filtering/missing.png"', 1)
     broken = broken.replace('href="ibl/ibl_samples.csv"', 'href="ibl/missing.csv"', 1)
-    broken = re.sub(r'(<section id="uv-distortion">.*?)<img [^>]*>', r"\1", broken, count=1,
-                    flags=re.S)
+    start = broken.index('<section id="uv-distortion">')
+    end = broken.index("</section>", start)
+    broken = broken[:start] + re.sub(r"<img [^>]*>", "", broken[start:end]) + broken[end:]
     broken = broken.replace("</body>", "<script>console.error('planted');</script></body>")
     (report / "broken.html").write_text(broken)
     code, verdict = check(checker, pdir, report / "broken.html")

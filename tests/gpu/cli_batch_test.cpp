@@ -260,11 +260,11 @@ TEST_F(Cli, ReportCompressedMeasuresTheSampleModels) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 7 of 7: stability"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 8 of 8: stability"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
     for (const char* id :
          {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
-          "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\""}) {
+          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     // Every image and table the page links to is in the folder.
@@ -281,7 +281,7 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
             EXPECT_TRUE(fs::exists(out("all") + "/" + link)) << link;
         }
     }
-    EXPECT_GE(images, 10u + 2u * 12u);  // ten plots, each texture's reference and settings
+    EXPECT_GE(images, 14u + 2u * 12u);  // fourteen plots, each texture's reference and settings
     // Every CSV parses into rows as wide as its header.
     for (const char* csv :
          {"filtering/filtering.csv", "filtering/filtering_memory.csv",
@@ -317,6 +317,31 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
         EXPECT_LT(bilinear, point) << what;
         EXPECT_LT(catmull, bspline) << what;
         EXPECT_GT(catmull, 0.0) << what;
+    }
+    // Temporal flicker (issue 31): point sampling shimmers along the dolly where trilinear
+    // does not (measured 0.17 against 0.043); every parallax search holds still better than
+    // the flat surface does against true geometry (0.072 against 0.107).
+    const auto temporal = csv_rows(out("all") + "/temporal/temporal.csv");
+    auto temporal_row = [&](const std::string& part, const std::string& setting) {
+        for (const auto& row : temporal) {
+            if (row.size() > 4 && row[0] == part && row[1] == setting) {
+                return std::pair{std::stod(row[3]), std::stod(row[4])};
+            }
+        }
+        ADD_FAILURE() << "no temporal row " << part << " " << setting;
+        return std::pair{0.0, 0.0};
+    };
+    EXPECT_GT(temporal_row("filters", "point").first,
+              2.0 * temporal_row("filters", "linear-mipmap-linear").first);
+    for (const char* m : {"steep 32", "occlusion 32", "relief 16"}) {
+        EXPECT_LT(temporal_row("parallax", m).second, 0.8 * temporal_row("parallax", "flat").second)
+            << m;
+    }
+    // The projectors against the traced projection: every setting within RMSE 0.05.
+    const auto projector = csv_rows(out("all") + "/highlights/projector.csv");
+    ASSERT_EQ(projector.size(), 1u + 4u + 4u + 2u);
+    for (std::size_t i = 1; i < projector.size(); ++i) {
+        EXPECT_LT(std::stod(projector[i][3]), 0.05) << projector[i][0];
     }
     // Every environment method has a finite, positive error against the traced reference,
     // and the box proxy beats the plain static cube away from the capture point.
