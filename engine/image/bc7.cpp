@@ -678,6 +678,14 @@ void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block, const Bc7H
             std::memcpy(block, candidate, 16);
         }
     };
+    // Mode 6 shares one p-bit between an end point's colour and alpha: an opaque block whose
+    // colours want even end points gets alpha 254 (opaque black does). Mode 5 stores alpha
+    // in 8 bits apart from 7-bit colour: opaque stays opaque, and solid colours at the ends
+    // of the range are exact (texel report stability: bc7/solid-extremes).
+    if (opaque && channel_err[3] != 0) {
+        pack_mode5(px, 0, candidate);
+        consider();
+    }
     // The source's own structure first: its subsets as a BC7 pattern (modes 1 and 7 for
     // two, 2 and 0 for three, opaque), its separate channel as mode 5's rotation.
     if (hint != nullptr && err != 0) {

@@ -106,6 +106,12 @@ Measure sphere_mapping(const glm::dvec3& p, const glm::dvec3& n, math::Projectio
     return uv_measure(map.map(p, n));
 }
 
+Measure box_mapping(const glm::dvec3& p, const glm::dvec3& n) {
+    const math::TwoPartMapping map(math::Intermediate::Box, math::ProjectionMethod::ObjectNormal,
+                                   math::Frame{}, glm::dvec3(1.0));
+    return uv_measure(map.map(p, n));
+}
+
 // Tangents of a one-triangle mesh: worst |length - 1| and |dot(T, N)|, and 1 where a
 // handedness differs from `handedness` (0: not checked).
 Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::vec2, 3>& uv,
@@ -174,29 +180,111 @@ render::RenderSettings small_settings(std::uint32_t size = 48) {
     return r;
 }
 
-// Renders and scans both images: value = the largest linear value (the HDR target's
-// format, RGBA16F, holds at most 65504).
-Measure render_scan(StabilityEnv& env, const scene::Scene& s, render::RenderSettings settings) {
-    auto session = env.session();
-    TEXEL_TRY(session);
-    auto r = (*session)->renderer->render(s, settings);
-    TEXEL_TRY(r);
-    StabilityMeasure m;
-    double hi = 0.0;
-    scan_image(r->hdr, m, &hi);
-    scan_image(r->ldr, m);
-    m.value = hi;
-    return m;
+// The shader's direct metallic-roughness term (shaders/include/pbr.glsl) in double: the
+// expected value the shading cases hold the GPU to.
+glm::dvec3 cpu_metallic_roughness(glm::dvec3 base, double metallic, double roughness, glm::dvec3 n,
+                                  glm::dvec3 v, glm::dvec3 l, glm::dvec3 light) {
+    const double perceptual = std::clamp(roughness, 0.045, 1.0);
+    const double alpha = perceptual * perceptual, a2 = alpha * alpha;
+    metallic = std::clamp(metallic, 0.0, 1.0);
+    glm::dvec3 h = l + v;
+    h = glm::length(h) > 0.0 ? glm::normalize(h) : n;
+    const double ndl = std::clamp(glm::dot(n, l), 0.0, 1.0);
+    const double ndv = std::max(glm::dot(n, v), 1e-4);
+    const double ndh = std::clamp(glm::dot(n, h), 0.0, 1.0);
+    const double vdh = std::clamp(glm::dot(v, h), 0.0, 1.0);
+    const glm::dvec3 f0 = glm::mix(glm::dvec3(0.04), base, metallic);
+    const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - vdh, 5.0);
+    const double d = ndh * ndh * (a2 - 1.0) + 1.0;
+    const double dist = a2 / (3.14159265358979 * d * d);
+    const double nl = std::max(ndl, 1e-4);
+    const double gv = nl * std::sqrt(ndv * ndv * (1.0 - a2) + a2);
+    const double gl = ndv * std::sqrt(nl * nl * (1.0 - a2) + a2);
+    const double vis = 0.5 / std::max(gv + gl, 1e-8);
+    const glm::dvec3 diffuse = (1.0 - f) * (1.0 - metallic) * base / 3.14159265358979;
+    return (diffuse + f * dist * vis) * light * ndl;
 }
 
-Measure shading_case(StabilityEnv& env, float roughness, float metallic, scene::Light light,
-                     glm::vec3 emissive = glm::vec3(0.0f)) {
+struct QuadShading {
+    float roughness = 0.5f, metallic = 0.0f;
+    glm::vec3 base{0.8f, 0.6f, 0.4f};
+    glm::vec3 emissive{0.0f};
+    scene::Light light;
+};
+
+// A metallic-roughness quad (y = 0, normal +y) filling an orthographic view from 3 above,
+// one light, image-based lighting off (the constant ambient term): every pixel against
+// the shader's model evaluated in double at the pixel centre's world point (V = eye -
+// point, as the shader has it), the light's radiance and the result clamped to 65504 as
+// the shader clamps them. Value: the largest relative error; the detail gives the expected
+// and measured value at the centre.
+Measure shaded_quad_case(StabilityEnv& env, const QuadShading& q) {
+    auto session = env.session();
+    TEXEL_TRY(session);
+    constexpr std::uint32_t kSize = 32;
+    scene::Scene s;
+    s.name = "stability shaded quad";
+    s.meshes.push_back(scene::make_quad(4.0f, {0, 0}, {1, 1}));
     scene::Material m;
     m.shading = scene::Shading::MetallicRoughness;
-    m.roughness = roughness;
-    m.metallic = metallic;
-    m.emissive = emissive;
-    return render_scan(env, sphere_scene(m, light), small_settings());
+    m.roughness = q.roughness;
+    m.metallic = q.metallic;
+    m.base_color = glm::vec4(q.base, 1.0f);
+    m.emissive = q.emissive;
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.lights = {q.light};
+    s.ambient = glm::vec3(0.03f);
+    s.camera.pose = {{0.0f, 3.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}};
+    s.camera.projection = scene::Projection::Orthographic;
+    s.camera.ortho_ymag = 1.0f;
+    render::RenderSettings settings = small_settings(kSize);
+    settings.ibl.enabled = false;
+    settings.tonemap = render::Tonemap::None;
+    auto r = (*session)->renderer->render(s, settings);
+    TEXEL_TRY(r);
+    StabilityMeasure out;
+    scan_image(r->hdr, out);
+    const glm::dvec3 base(q.base), n(0.0, 1.0, 0.0), eye(s.camera.pose.eye);
+    const double metallic = q.metallic;
+    const glm::dvec3 ambient = glm::dvec3(s.ambient) * (base * (1.0 - metallic) +
+                                                        glm::mix(glm::dvec3(0.04), base, metallic));
+    double centre_expected = 0.0, centre_measured = 0.0;
+    for (std::uint32_t y = 0; y < kSize; ++y) {
+        for (std::uint32_t x = 0; x < kSize; ++x) {
+            // Image right is +x, image up is -z.
+            const glm::dvec3 p(-1.0 + 2.0 * (x + 0.5) / kSize, 0.0, -1.0 + 2.0 * (y + 0.5) / kSize);
+            const glm::dvec3 v = glm::normalize(eye - p);
+            glm::dvec3 l, radiance;
+            if (q.light.type == scene::LightType::Directional) {
+                l = glm::normalize(glm::dvec3(q.light.direction));
+                radiance = glm::dvec3(q.light.color) * static_cast<double>(q.light.intensity);
+            } else {
+                const glm::dvec3 to = glm::dvec3(q.light.position) - p;
+                const double d2 = std::max(glm::dot(to, to), 1e-8);
+                l = to / std::sqrt(d2);
+                radiance = glm::dvec3(q.light.color) * static_cast<double>(q.light.intensity) / d2;
+            }
+            radiance = glm::min(radiance, glm::dvec3(65504.0));
+            glm::dvec3 want =
+                ambient + cpu_metallic_roughness(base, metallic, q.roughness, n, v, l, radiance) +
+                glm::dvec3(q.emissive);
+            want = glm::min(want, glm::dvec3(65504.0));
+            for (int c = 0; c < 3; ++c) {
+                const double got = r->hdr.get(x, y, static_cast<std::uint32_t>(c));
+                out.value = std::max(out.value, std::fabs(got - want[c]) / std::max(want[c], 1e-3));
+                if (x == kSize / 2 && y == kSize / 2 && c == 0) {
+                    centre_expected = want[c];
+                    centre_measured = got;
+                }
+            }
+        }
+    }
+    char d[160];
+    std::snprintf(d, sizeof d, "at the centre, red: expected %.6g, measured %.6g", centre_expected,
+                  centre_measured);
+    out.detail = d;
+    return out;
 }
 
 // A unlit quad filling the view: its one colour after each tonemap, against `expected`
@@ -320,7 +408,11 @@ Measure bad_texel_case(StabilityEnv& env, float bad) {
     return m;
 }
 
-// The built-in plane's texture seen at `grazing` degrees from the normal.
+// An unlit plane with a 0/1 checker (8-texel squares) seen from 1 above, 89.9 degrees
+// from its normal. Expected: every value within [0, 1] (filtering is a convex
+// combination), and in the upper half of the plane's rows, where a pixel's footprint
+// spans dozens of squares along the view, the texture's mean 0.5. Value: the larger of
+// the mean |v - 0.5| there and the largest step outside [0, 1].
 Measure grazing_case(StabilityEnv& env, const char* filter) {
     scene::Scene s;
     s.name = "stability grazing";
@@ -339,13 +431,51 @@ Measure grazing_case(StabilityEnv& env, const char* filter) {
     t.sampler = *scene::find_render_filter(filter);
     s.textures.push_back(t);
     scene::Material m;
+    m.unlit = true;
     m.base_color_texture = 0;
     s.materials.push_back(m);
     s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.background = glm::vec4(0.25f, 0.25f, 0.25f, 0.0f);  // alpha 0 tells the sky apart
     const float angle = glm::radians(89.9f);
     s.camera.pose.eye = {0.0f, 1.0f, 0.0f};
     s.camera.pose.target = s.camera.pose.eye + glm::vec3(0.0f, -std::cos(angle), -std::sin(angle));
-    return render_scan(env, s, small_settings(64));
+    auto session = env.session();
+    TEXEL_TRY(session);
+    render::RenderSettings settings = small_settings(64);
+    settings.tonemap = render::Tonemap::None;
+    auto r = (*session)->renderer->render(s, settings);
+    TEXEL_TRY(r);
+    StabilityMeasure out;
+    scan_image(r->hdr, out);
+    const image::Image& img = r->hdr;
+    // The plane's rows: from the first covered one (just below the horizon) down.
+    std::uint32_t first = img.height();
+    for (std::uint32_t y = 0; y < img.height() && first == img.height(); ++y) {
+        if (img.get(img.width() / 2, y, 3) > 0.5f) {
+            first = y;
+        }
+    }
+    const std::uint32_t far_end = first + (img.height() - first) / 2;
+    double far_sum = 0.0, far_n = 0.0, outside = 0.0;
+    for (std::uint32_t y = first; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                const double v = img.get(x, y, c);
+                outside = std::max({outside, -v, v - 1.0});
+                if (y < far_end) {
+                    far_sum += std::fabs(v - 0.5);
+                    far_n += 1.0;
+                }
+            }
+        }
+    }
+    const double far_dev = far_n > 0.0 ? far_sum / far_n : 1.0;
+    out.value = std::max(far_dev, outside);
+    char d[160];
+    std::snprintf(d, sizeof d, "rows %u-%u: mean |v - 0.5| %.4f; largest step outside [0, 1] %.3g",
+                  first, far_end, far_dev, outside);
+    out.detail = d;
+    return out;
 }
 
 // A sphere of radius `scale` framed by the automatic camera against the unit sphere:
@@ -395,8 +525,12 @@ std::vector<StabilityCase> make_cases() {
     using math::ProjectionMethod;
     const char* kUlp = "float ulps";
     const std::string kUlpWhy = "the stable form is correctly rounded (<= 0.5 ulp measured); 1 ulp";
-    const char* kHalf = "linear value (HDR target)";
-    const std::string kHalfWhy = "RGBA16F holds at most 65504: the shader clamps to it";
+    const char* kRel = "largest relative error against the expected value";
+    const char* kGrazing = "far rows' mean |v - 0.5|, or a step outside [0, 1]";
+    const std::string kGrazingWhy =
+        "expected 0.5 (the checker's mean) where footprints span many squares, and no value "
+        "outside the texels' [0, 1]; a box average of k squares is within 1 / (2k) of the "
+        "mean, and k > 10 in those rows";
     std::vector<StabilityCase> c = {
         {"quadratic/large-b", "b = 1e8 >> a = c = 1: the small root by cancellation", kUlp, 1.0,
          kUlpWhy, [](StabilityEnv&) { return quadratic_case(1.0f, 1e8f, 1.0f); }},
@@ -411,6 +545,20 @@ std::vector<StabilityCase> make_cases() {
          [](StabilityEnv&) { return quadratic_case(0.0f, 3.0f, -1.0f); }},
         {"quadratic/huge-coefficients", "a = 1e30, b = 1e38, c = 1e30: products overflow float",
          kUlp, 1.0, kUlpWhy, [](StabilityEnv&) { return quadratic_case(1e30f, 1e38f, 1e30f); }},
+        {"quadratic/c-zero", "c = 0: a root exactly at 0 (a ray starting on the surface)", kUlp,
+         1.0, kUlpWhy, [](StabilityEnv&) { return quadratic_case(1.0f, -3.0f, 0.0f); }},
+        {"quadratic/tiny-c", "c = 1e-30: a root of 1e-30 beside one of 1 (no cancellation to 0)",
+         kUlp, 1.0, kUlpWhy, [](StabilityEnv&) { return quadratic_case(1.0f, 1.0f, 1e-30f); }},
+        {"mapping/box-edge", "a point exactly on the box intermediate's edge (two faces tie)",
+         "outside [0,1]", 0.0, "either face's coordinates are inside the texture",
+         [](StabilityEnv&) {
+             return box_mapping({1.0, 1.0, 0.3}, {1.0, 1.0, 0.0});
+         }},
+        {"mapping/box-corner", "a point exactly on the box's corner (three faces tie)",
+         "outside [0,1]", 0.0, "any of the three faces' coordinates are inside the texture",
+         [](StabilityEnv&) {
+             return box_mapping({1.0, 1.0, 1.0}, {1.0, 1.0, 1.0});
+         }},
         {"mapping/sphere-pole", "a vertex on the sphere's pole (the periodic coordinate undefined)",
          "outside [0,1]", 0.0, "coordinates stay in the texture",
          [](StabilityEnv&) {
@@ -508,31 +656,57 @@ std::vector<StabilityCase> make_cases() {
                                  {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1)}, {0, 0, 0});
          }},
         {"ggx/roughness-0",
-         "GGX at roughness 0, light at 90 degrees to the view (N.V, N.L -> 0 "
-         "at the silhouette)",
-         kHalf, 65504.0, kHalfWhy,
+         "GGX at roughness 0 (clamped to 0.045, alpha 0.002), light along the normal: the "
+         "highlight at N = H is D = 1 / (pi alpha^2) ~ 78000 times the rest",
+         kRel, 0.02,
+         "expected: the shader's BRDF in double at each pixel; fp16 rounds to 2^-11, and float "
+         "cancels in (N.H)^2 (alpha^2 - 1) + 1 with N.H within 4e-5 of 1 (up to about 1 % of D "
+         "there; measured 0.4 %)",
          [](StabilityEnv& e) {
-             return shading_case(e, 0.0f, 1.0f, directional({1, 0, 0}));
+             QuadShading q;
+             q.roughness = 0.0f;
+             q.metallic = 1.0f;
+             q.light = directional({0, 1, 0}, 1.0f);
+             return shaded_quad_case(e, q);
          }},
-        {"ggx/roughness-1", "GGX at roughness 1, grazing light", kHalf, 65504.0, kHalfWhy,
+        {"ggx/roughness-1", "GGX at roughness 1, light 89.4 degrees from the normal (N.L = 0.01)",
+         kRel, 0.002,
+         "expected: the BRDF in double; a smooth lobe, so only fp16's 2^-11 rounding and float "
+         "arithmetic remain",
          [](StabilityEnv& e) {
-             return shading_case(e, 1.0f, 0.0f, directional({1, 0, 0.01f}));
+             QuadShading q;
+             q.roughness = 1.0f;
+             q.light = directional({1, 0.01f, 0}, 3.0f);
+             return shaded_quad_case(e, q);
          }},
-        {"light/on-surface", "a point light on the surface (distance 0)", kHalf, 65504.0, kHalfWhy,
+        {"light/on-surface",
+         "a point light lying in the lit plane (N.L = 0 at every other point, distance 0 at "
+         "its own)",
+         kRel, 0.002,
+         "expected: the ambient term alone (the light is edge-on to every point; its own "
+         "point sits between pixel centres, and 1 / d^2 is kept finite)",
          [](StabilityEnv& e) {
-             scene::Light l;
-             l.type = scene::LightType::Point;
-             l.position = {0.0f, 0.0f, 1.0f};
-             l.intensity = 10.0f;
-             return shading_case(e, 0.5f, 0.0f, l);
+             QuadShading q;
+             q.light.type = scene::LightType::Point;
+             q.light.position = {0.0f, 0.0f, 0.0f};
+             q.light.intensity = 10.0f;
+             return shaded_quad_case(e, q);
          }},
-        {"light/1e30-intensity", "a directional light of intensity 1e30", kHalf, 65504.0, kHalfWhy,
+        {"light/1e30-intensity", "a directional light of intensity 1e30, along the normal", kRel,
+         0.002,
+         "expected: the light's radiance clamped to 65504 (lights.glsl) times the BRDF: about "
+         "10000, not 65504 and never Inf; fp16 rounding",
          [](StabilityEnv& e) {
-             return shading_case(e, 0.5f, 0.0f, directional({0, 0, 1}, 1e30f));
+             QuadShading q;
+             q.light = directional({0, 1, 0}, 1e30f);
+             return shaded_quad_case(e, q);
          }},
-        {"emission/1e6", "emission 1e6 (above the fp16 maximum)", kHalf, 65504.0, kHalfWhy,
+        {"emission/1e6", "emission 1e6 (above the fp16 maximum)", kRel, 0.0,
+         "expected: 65504 exactly, the clamp before the RGBA16F target (min is exact)",
          [](StabilityEnv& e) {
-             return shading_case(e, 0.5f, 0.0f, directional({0, 0, 1}), glm::vec3(1e6f));
+             QuadShading q;
+             q.emissive = glm::vec3(1e6f);
+             return shaded_quad_case(e, q);
          }},
         {"texture/1x1", "a 1x1 texture: one level", "missing levels", 0.0, "the chain is complete",
          [](StabilityEnv& e) {
@@ -545,6 +719,11 @@ std::vector<StabilityCase> make_cases() {
         {"texture/Nx1", "a 256x1 texture", "missing levels", 0.0, "the chain is complete",
          [](StabilityEnv& e) {
              return texture_case(e, 256, 1, 1.0f, image::TexelFormat::Rgba8Srgb);
+         }},
+        {"texture/2x1", "a 2x1 texture (two levels, the last 1x1)", "missing levels", 0.0,
+         "the chain is complete",
+         [](StabilityEnv& e) {
+             return texture_case(e, 2, 1, 1.0f, image::TexelFormat::Rgba8Srgb);
          }},
         {"texture/max-dimension",
          "16384x4 (lavapipe's maxImageDimension2D wide; 16384^2 would "
@@ -568,13 +747,14 @@ std::vector<StabilityCase> make_cases() {
         {"texture/inf-input", "an infinite texel in an EXR", "accepted (1) / refused (0)", 0.0,
          "refused, naming the file and the pixel",
          [](StabilityEnv& e) { return bad_texel_case(e, std::numeric_limits<float>::infinity()); }},
-        {"plane/grazing-trilinear", "a plane at 89.9 degrees, trilinear", kHalf, 65504.0, kHalfWhy,
-         [](StabilityEnv& e) { return grazing_case(e, "linear-mipmap-linear"); }},
-        {"plane/grazing-aniso-16", "a plane at 89.9 degrees, anisotropy 16", kHalf, 65504.0,
-         kHalfWhy, [](StabilityEnv& e) { return grazing_case(e, "aniso-16"); }},
+        {"plane/grazing-trilinear", "a plane at 89.9 degrees, trilinear", kGrazing, 0.05,
+         kGrazingWhy, [](StabilityEnv& e) { return grazing_case(e, "linear-mipmap-linear"); }},
+        {"plane/grazing-aniso-16", "a plane at 89.9 degrees, anisotropy 16", kGrazing, 0.05,
+         kGrazingWhy, [](StabilityEnv& e) { return grazing_case(e, "aniso-16"); }},
         {"plane/grazing-footprint-8", "a plane at 89.9 degrees, the shader's footprint filter",
-         kHalf, 65504.0, kHalfWhy, [](StabilityEnv& e) { return grazing_case(e, "footprint-8"); }},
-        {"plane/grazing-ripmap", "a plane at 89.9 degrees, rip-map", kHalf, 65504.0, kHalfWhy,
+         kGrazing, 0.05, kGrazingWhy,
+         [](StabilityEnv& e) { return grazing_case(e, "footprint-8"); }},
+        {"plane/grazing-ripmap", "a plane at 89.9 degrees, rip-map", kGrazing, 0.05, kGrazingWhy,
          [](StabilityEnv& e) { return grazing_case(e, "ripmap"); }},
         {"scale/1e6-units", "a sphere of radius 1e6 framed by the automatic camera",
          "mean |diff| in 1/255", 0.5,
@@ -587,6 +767,9 @@ std::vector<StabilityCase> make_cases() {
          [](StabilityEnv& e) { return tonemap_case(e, 0.0f, 0.0f); }},
         {"tonemap/denormal", "tonemapping a float denormal (1e-40)", "1/255 steps", 0.5,
          "below one code value: 0", [](StabilityEnv& e) { return tonemap_case(e, 1e-40f, 0.0f); }},
+        {"tonemap/negative", "tonemapping -1 (an unlit colour below zero)", "1/255 steps", 0.5,
+         "expected 0: negative light is clamped to black, never wrapped or NaN",
+         [](StabilityEnv& e) { return tonemap_case(e, -1.0f, 0.0f); }},
         {"tonemap/65504", "tonemapping fp16's maximum", "1/255 steps", 0.5, "saturates to white",
          [](StabilityEnv& e) { return tonemap_case(e, 65504.0f, 1.0f); }},
         {"tonemap/inf", "tonemapping +Inf (a material colour of infinity)", "1/255 steps", 0.5,
@@ -605,6 +788,9 @@ std::vector<StabilityCase> make_cases() {
         c.push_back(std::move(e));
     }
     for (StabilityCase& e : highlight_stability_cases()) {
+        c.push_back(std::move(e));
+    }
+    for (StabilityCase& e : extreme_stability_cases()) {
         c.push_back(std::move(e));
     }
     return c;

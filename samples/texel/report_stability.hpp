@@ -66,6 +66,9 @@ std::vector<StabilityCase> surface_stability_cases();
 std::vector<StabilityCase> ibl_stability_cases();
 // The light-cube-map and projector cases (stability_highlights.cpp), part of stability_cases().
 std::vector<StabilityCase> highlight_stability_cases();
+// The decoder, level-picking and camera cases (stability_extremes.cpp), part of
+// stability_cases().
+std::vector<StabilityCase> extreme_stability_cases();
 
 struct StabilityOutcome {
     const StabilityCase* c = nullptr;

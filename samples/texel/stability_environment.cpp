@@ -233,7 +233,9 @@ std::vector<StabilityCase> environment_stability_cases() {
              return mirror_methods(e, std::make_shared<const image::EnvironmentImage>(*tiny));
          }},
         {"environment/60000-texel", "one texel of 60000 (near fp16's maximum) in the sky",
-         "linear value", 65504.0, "RGBA16F holds at most 65504: maps and shaders clamp to it",
+         "largest linear value", 60000.0,
+         "expected: no value above the brightest texel (60000): every map and lookup filters "
+         "convexly, so a mirror cannot be brighter than what it reflects",
          [](StabilityEnv& e) -> Measure {
              auto sky = image::builtin_environment("sky", 16);
              TEXEL_TRY(sky);

@@ -13,6 +13,7 @@
 #include "scene/builtin_scenes.hpp"
 #include "scene/highlight_cube.hpp"
 #include "scene/primitives.hpp"
+#include "scene/ray_trace.hpp"
 #include "texel/report_stability.hpp"
 
 namespace texel::cli {
@@ -126,18 +127,30 @@ scene::Scene stage() {
     return s.ok() ? std::move(*s) : scene::Scene{};
 }
 
+// The stage with its projector rendered (linear HDR, 64^2) against the ray-traced
+// reference of the same view (one ray per pixel centre, as MSAA 1 samples; the reference
+// lights with the projectors exactly): value = RMSE, detail = the largest value.
 Measure projector_render(StabilityEnv& env, scene::Scene s, const scene::Camera& camera) {
     auto session = env.session();
     TEXEL_TRY(session);
     render::RenderSettings settings;
     settings.width = settings.height = 64;
     settings.camera = camera;
+    settings.tonemap = render::Tonemap::None;
     auto r = (*session)->renderer->render(s, settings);
     TEXEL_TRY(r);
+    scene::TraceOptions trace;
+    trace.width = trace.height = 64;
+    auto reference = scene::trace_reference(s, camera, trace);
+    TEXEL_TRY(reference);
     StabilityMeasure m;
-    double hi = 0.0;
+    double hi = 0.0, ref_hi = 0.0;
     scan_image(r->hdr, m, &hi);
-    m.value = hi;
+    scan_image(*reference, m, &ref_hi);
+    m.value = image::rmse_rgb(r->hdr, *reference);
+    char d[128];
+    std::snprintf(d, sizeof d, "largest value %.4g (traced %.4g)", hi, ref_hi);
+    m.detail = d;
     return m;
 }
 
@@ -224,9 +237,10 @@ std::vector<StabilityCase> highlight_stability_cases() {
         {"projector/surface-in-projector-plane",
          "a slide projector standing on the floor, aimed along it (the floor is at N.L = 0 and "
          "crosses the projector's plane w = 0), repeat wrap",
-         "largest linear value", 65504.0,
-         "the divide by w is kept finite and everything at w <= 0 is cut, so no NaN or Inf "
-         "reaches the half-float target",
+         "RMSE against the traced projection", 0.02,
+         "expected: the ray-traced reference (the floor unlit: N.L = 0 and w <= 0 cut; the "
+         "walls lit through the divide by w, which is kept finite); 0.02 as the projector "
+         "test's bound, edges of the lit walls differing by a sample",
          [](StabilityEnv& e) -> Measure {
              scene::Scene s = stage();
              scene::Projector p;
@@ -244,9 +258,11 @@ std::vector<StabilityCase> highlight_stability_cases() {
          }},
         {"projector/omni-on-wall",
          "an omni projector exactly on the back wall (distance 0 at the nearest point)",
-         "largest linear value", 65504.0,
-         "1 / d^2 is kept finite (d^2 >= 1e-8) and the radiance clamped to the largest half; the "
-         "direction at d = 0 falls back to +X instead of normalising a zero vector",
+         "RMSE against the traced projection", 0.05,
+         "expected: the ray-traced reference; 1 / d^2 is kept finite (d^2 >= 1e-8) and the "
+         "radiance clamped to the largest half in both, so the pixels next to the light agree "
+         "at 65504; the cube is read at its own resolution in the render, exactly in the "
+         "reference",
          [](StabilityEnv& e) -> Measure {
              scene::Scene s = stage();
              auto faces = image::builtin_environment("faces", 16);

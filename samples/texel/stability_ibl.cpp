@@ -173,6 +173,21 @@ std::vector<StabilityCase> ibl_stability_cases() {
              m->detail += "; render's largest value " + std::to_string(hi);
              return m;
          }},
+        {"ibl/prefilter-above-fp16",
+         "one texel of 1e6 (above fp16's 65504) on black, prefiltered at roughness 0.5",
+         "relative RMS error", 0.35,
+         "expected: the exact lobe of the unclamped source, as the 60000 sun (the error is "
+         "relative, so scaling the sun changes nothing) - unless the environment cube or a "
+         "prefilter sample clamps the texel to fp16 on the way, which would lose 94 % of it",
+         [](StabilityEnv& e) -> Measure {
+             const image::EnvironmentImage sun = single_texel_sun(256, 1e6f);
+             auto m = prefilter_error(e, sun, 0.5);
+             TEXEL_TRY(m);
+             double hi = 0.0;
+             TEXEL_TRY(spheres_under(e, sun, *m, hi));
+             m->detail += "; render's largest value " + std::to_string(hi);
+             return m;
+         }},
         {"ibl/black-environment", "an all-black environment and no lights", "largest linear value",
          0.0,
          "nothing lights the spheres: exactly black, with no NaN from 0 / 0 (mean luminance "

@@ -1,10 +1,15 @@
 // The surface-detail cases of `texel report stability` (report_stability.hpp): every
 // surface mode at an 89.9-degree view, with height scale 0 and a huge one, one parallax
-// step, a 1x1 height map, and degenerate texture coordinates (no tangent frame).
+// step, a 1x1 height map, and degenerate texture coordinates (no tangent frame); each
+// against the flat surface's picture or mean, or the shading model's limit.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "common/render_session.hpp"
+#include "image/image_diff.hpp"
+#include "image/pyramid.hpp"
 #include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/primitives.hpp"
@@ -20,30 +25,150 @@ constexpr scene::Surface kModes[] = {
     scene::Surface::Steep,       scene::Surface::Occlusion,      scene::Surface::Relief,
     scene::Surface::Displacement};
 
-// builtin:plane with every surface mode applied by `adjust`, rendered 48^2: the largest
-// linear value over all modes (the HDR target holds at most 65504) and the NaN/Inf count.
-Measure every_mode(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
+// The brightest any Blinn-Phong point of `s` can be, whatever its normal: the ambient term
+// plus, per light, Lambert at N.L = 1 and the normalised specular peak, for the brightest
+// base colour texel (linear) the material can show: a limit the shading model gives.
+double blinn_phong_limit(const scene::Scene& s) {
+    const scene::Material& m = s.materials[0];
+    double base = std::max({m.base_color.r, m.base_color.g, m.base_color.b});
+    if (m.base_color_texture >= 0) {
+        const image::Image& t = s.textures[m.base_color_texture].pixels;
+        double hi = 0.0;
+        for (std::uint32_t y = 0; y < t.height(); ++y) {
+            for (std::uint32_t x = 0; x < t.width(); ++x) {
+                for (std::uint32_t c = 0; c < 3; ++c) {
+                    hi = std::max(hi, static_cast<double>(image::srgb_to_linear(t.get(x, y, c))));
+                }
+            }
+        }
+        base *= hi;
+    }
+    double limit = base * std::max({s.ambient.r, s.ambient.g, s.ambient.b});
+    for (const scene::Light& l : s.lights) {
+        const double i = l.intensity * std::max({l.color.r, l.color.g, l.color.b});
+        limit += i * (base + m.specular * (m.shininess + 8.0) / 8.0);
+    }
+    return limit;
+}
+
+struct ModeImage {
+    scene::Surface mode;
+    double mean = 0.0, max = 0.0;
+    image::Image hdr;
+};
+
+// builtin:plane with `adjust` applied, rendered 48^2 flat (the reference) and in every
+// surface mode: each image's mean and largest linear value (NaN/Inf counted into m).
+Result<std::vector<ModeImage>> every_mode(StabilityEnv& env, StabilityMeasure& m,
+                                          const std::function<void(scene::Scene&)>& adjust,
+                                          double* limit = nullptr) {
     auto session = env.session();
     TEXEL_TRY(session);
-    StabilityMeasure m;
-    double hi = 0.0;
-    for (scene::Surface mode : kModes) {
+    std::vector<ModeImage> out;
+    std::vector<scene::Surface> modes = {scene::Surface::Flat};
+    modes.insert(modes.end(), std::begin(kModes), std::end(kModes));
+    for (scene::Surface mode : modes) {
         auto s = scene::make_builtin_scene("plane");
         TEXEL_TRY(s);
         for (scene::Material& mat : s->materials) {
             mat.surface = mode;
         }
         adjust(*s);
+        if (limit) {
+            *limit = blinn_phong_limit(*s);
+        }
         render::RenderSettings settings;
         settings.width = settings.height = 48;
+        settings.tonemap = render::Tonemap::None;
         auto r = (*session)->renderer->render(*s, settings);
         TEXEL_TRY(r);
-        double v = 0.0;
-        scan_image(r->hdr, m, &v);
-        hi = std::max(hi, v);
+        ModeImage mi{mode};
+        scan_image(r->hdr, m, &mi.max);
+        double sum = 0.0;
+        for (std::uint32_t y = 0; y < r->hdr.height(); ++y) {
+            for (std::uint32_t x = 0; x < r->hdr.width(); ++x) {
+                for (std::uint32_t c = 0; c < 3; ++c) {
+                    sum += r->hdr.get(x, y, c);
+                }
+            }
+        }
+        mi.mean = sum / (3.0 * r->hdr.width() * r->hdr.height());
+        mi.hdr = std::move(r->hdr);
+        out.push_back(std::move(mi));
     }
-    m.value = hi;
-    m.detail = "7 modes: bump, parallax-offset, -limited, steep, occlusion, relief, displacement";
+    return out;
+}
+
+// Expected: no value above the shading model's limit, in any mode. Value: the largest value
+// over the limit.
+Measure within_limit(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
+    StabilityMeasure m;
+    double limit = 0.0;
+    auto modes = every_mode(env, m, adjust, &limit);
+    TEXEL_TRY(modes);
+    double hi = 0.0;
+    for (const ModeImage& mi : *modes) {
+        hi = std::max(hi, mi.max);
+    }
+    m.value = hi / limit;
+    char d[96];
+    std::snprintf(d, sizeof d, "largest value %.4g, the limit %.4g", hi, limit);
+    m.detail = d;
+    return m;
+}
+
+// Expected: every mode's mean within `tolerance` (relative) of the flat surface's, and no
+// value above the shading model's limit. Value: the worst relative mean difference, or
+// (where a value passes the limit) 1 + its excess.
+Measure means_like_flat(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
+    StabilityMeasure m;
+    double limit = 0.0;
+    auto modes = every_mode(env, m, adjust, &limit);
+    TEXEL_TRY(modes);
+    const double flat = (*modes)[0].mean;
+    double worst = 0.0, hi = 0.0;
+    std::string worst_mode = "-";
+    for (std::size_t i = 1; i < modes->size(); ++i) {
+        const double rel = std::fabs((*modes)[i].mean - flat) / std::max(flat, 1e-6);
+        if (rel > worst) {
+            worst = rel;
+            worst_mode = scene::surface_name((*modes)[i].mode);
+        }
+        hi = std::max(hi, (*modes)[i].max);
+    }
+    m.value = hi > limit ? 1.0 + (hi - limit) / limit : worst;
+    char d[200];
+    std::snprintf(d, sizeof d,
+                  "flat's mean %.4g; worst mode %s (%.1f %%); largest value %.4g against the "
+                  "limit %.4g",
+                  flat, worst_mode.c_str(), 100.0 * worst, hi, limit);
+    m.detail = d;
+    return m;
+}
+
+// Expected: every mode's picture equals the flat surface's (the height has no effect).
+// Value: the largest |mode - flat| over every pixel and mode, relative to flat's largest.
+Measure same_as_flat(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust,
+                     bool bump_only = false) {
+    StabilityMeasure m;
+    auto modes = every_mode(env, m, adjust);
+    TEXEL_TRY(modes);
+    const ModeImage& flat = (*modes)[0];
+    double worst = 0.0;
+    std::string worst_mode = "-";
+    for (std::size_t i = 1; i < modes->size(); ++i) {
+        if (bump_only && (*modes)[i].mode != scene::Surface::Bump) {
+            continue;
+        }
+        auto d = image::compare_images((*modes)[i].hdr, flat.hdr, {});
+        TEXEL_TRY(d);
+        if (d->max_abs > worst) {
+            worst = d->max_abs;
+            worst_mode = scene::surface_name((*modes)[i].mode);
+        }
+    }
+    m.value = worst / std::max(flat.max, 1e-6);
+    m.detail = "worst mode " + worst_mode;
     return m;
 }
 
@@ -54,19 +179,32 @@ void grazing_camera(scene::Scene& s) {
     s.camera.fov_y_deg = 10.0f;
 }
 
+constexpr double kGrazingBound = 0.25;
+const char* const kGrazingWhy =
+    "expected: the flat surface's mean within 25 %: the modes move where the texture is read "
+    "and tilt the normals, but the field's mean albedo and mean normal are the same wherever "
+    "it is read; and nothing past the shading model's limit";
+
 }  // namespace
 
 std::vector<StabilityCase> surface_stability_cases() {
-    const char* unit = "linear value (HDR target)";
-    const std::string why = "finite and within half range in every mode";
+    const char* kMean = "worst |mode mean / flat mean - 1| (above 1: past the shading limit)";
+    const char* kSame = "largest |mode - flat|, relative to flat's largest value";
+    const char* kLimit = "largest value / the shading model's limit";
+    const std::string kLimitWhy =
+        "expected: no value past the limit Blinn-Phong gives for any normal (ambient, plus "
+        "Lambert at N.L = 1 and the normalised specular peak per light, for the brightest "
+        "texel); where the search clips, clamps or lifts the surface out of view the picture "
+        "may differ wholly from flat's, so its mean is not held";
     return {
-        {"surface/grazing-89.9", "every surface mode seen at 89.9 degrees from the normal", unit,
-         65504.0, why, [](StabilityEnv& e) { return every_mode(e, grazing_camera); }},
+        {"surface/grazing-89.9", "every surface mode seen at 89.9 degrees from the normal", kMean,
+         kGrazingBound, kGrazingWhy,
+         [](StabilityEnv& e) { return means_like_flat(e, grazing_camera); }},
         {"surface/parallax-depth-grazing-89.9",
          "per-pixel displacement (the hit's depth written, clamped field clipped) at 89.9 degrees",
-         unit, 65504.0, why,
+         kLimit, 1.0, kLimitWhy,
          [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
+             return within_limit(e, [](scene::Scene& s) {
                  grazing_camera(s);
                  for (scene::Material& m : s.materials) {
                      m.parallax_depth = true;
@@ -77,69 +215,102 @@ std::vector<StabilityCase> surface_stability_cases() {
              });
          }},
         {"surface/height-scale-0", "height scale 0 (the parallax offset's numerator vanishes)",
-         unit, 65504.0, why,
+         kSame, 2e-3,
+         "expected: the flat picture (no offset, no tilt, no displacement); fp16's 2^-11 and "
+         "the tessellated mesh's interpolation",
          [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
+             return same_as_flat(e, [](scene::Scene& s) {
                  for (scene::Material& m : s.materials) {
                      m.height_scale = 0.0f;
                  }
              });
          }},
-        {"surface/height-scale-1e4", "a height scale of 1e4 world units over a 40-unit plane", unit,
-         65504.0, why,
+        {"surface/height-scale-1e4", "a height scale of 1e4 world units over a 40-unit plane",
+         kLimit, 1.0, kLimitWhy,
          [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
+             return within_limit(e, [](scene::Scene& s) {
                  for (scene::Material& m : s.materials) {
                      m.height_scale = 1e4f;
                  }
              });
          }},
-        {"surface/one-step", "one parallax step (and no relief refinement)", unit, 65504.0, why,
+        {"surface/one-step", "one parallax step (and no relief refinement)", kMean, 0.1,
+         "expected: the flat surface's mean within 10 %: one step offsets the texture by at "
+         "most the height scale's parallax and tilts nothing more than the field does "
+         "(measured in the CSV's detail)",
          [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
+             return means_like_flat(e, [](scene::Scene& s) {
                  for (scene::Material& m : s.materials) {
                      m.parallax_min_steps = m.parallax_max_steps = 1;
                      m.parallax_refine = 0;
                  }
              });
          }},
-        {"surface/1x1-height", "a 1x1 height map (its gradient is zero)", unit, 65504.0, why,
+        {"surface/1x1-height", "a 1x1 height map (its gradient is zero)", kSame, 2e-3,
+         "expected: bump mapping gives the flat picture (a constant field tilts no normal); "
+         "fp16's rounding",
          [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
-                 image::Image one(1, 1, 4, image::PixelType::U8);
-                 for (std::uint32_t c = 0; c < 4; ++c) {
-                     one.set(0, 0, c, 0.5f);
-                 }
-                 s.textures[s.materials[0].height_texture].pixels = one;
-             });
+             return same_as_flat(
+                 e,
+                 [](scene::Scene& s) {
+                     image::Image one(1, 1, 4, image::PixelType::U8);
+                     for (std::uint32_t c = 0; c < 4; ++c) {
+                         one.set(0, 0, c, 0.5f);
+                     }
+                     s.textures[s.materials[0].height_texture].pixels = one;
+                 },
+                 true);
          }},
         {"surface/tess-level-64",
-         "displacement at tessellation level 64 (the device limit) everywhere", unit, 65504.0, why,
+         "displacement at tessellation level 64 (the device limit) everywhere",
+         "|mean / level-16 mean - 1|", 0.02,
+         "expected: the same displaced cube as at level 16 (both resolve the 256^2 field's "
+         "tiles), so the means agree within 2 %",
          [](StabilityEnv& e) -> Measure {
              auto session = e.session();
              TEXEL_TRY(session);
              if (!(*session)->context->features().tessellation_shader) {
                  return make_error(ErrorCode::Unsupported, "no tessellation shaders");
              }
-             auto s = scene::make_builtin_scene("cube");
-             TEXEL_TRY(s);
-             scene::Material& m = s->materials[0];
-             m.surface = scene::Surface::Displacement;
-             m.tess_pixels = 0.25f;
-             m.tess_max_level = 64;
-             render::RenderSettings settings;
-             settings.width = settings.height = 48;
-             auto r = (*session)->renderer->render(*s, settings);
-             TEXEL_TRY(r);
+             auto mean_at = [&](float pixels, std::uint32_t level,
+                                StabilityMeasure& out) -> Result<double> {
+                 auto s = scene::make_builtin_scene("cube");
+                 TEXEL_TRY(s);
+                 scene::Material& m = s->materials[0];
+                 m.surface = scene::Surface::Displacement;
+                 m.tess_pixels = pixels;
+                 m.tess_max_level = level;
+                 render::RenderSettings settings;
+                 settings.width = settings.height = 48;
+                 settings.tonemap = render::Tonemap::None;
+                 auto r = (*session)->renderer->render(*s, settings);
+                 TEXEL_TRY(r);
+                 scan_image(r->hdr, out);
+                 double sum = 0.0;
+                 for (std::uint32_t y = 0; y < 48; ++y) {
+                     for (std::uint32_t x = 0; x < 48; ++x) {
+                         sum += r->hdr.get(x, y, 1);
+                     }
+                 }
+                 return sum / (48.0 * 48.0);
+             };
              StabilityMeasure out;
-             scan_image(r->hdr, out, &out.value);
-             out.detail = "12 triangles, each tessellated at level 64";
+             auto at64 = mean_at(0.25f, 64, out);
+             TEXEL_TRY(at64);
+             auto at16 = mean_at(0.25f, 16, out);
+             TEXEL_TRY(at16);
+             out.value = std::fabs(*at64 / *at16 - 1.0);
+             char d[96];
+             std::snprintf(d, sizeof d, "mean green %.5g at level 64, %.5g at 16", *at64, *at16);
+             out.detail = d;
              return out;
          }},
-        {"surface/degenerate-uv", "every vertex at the same texture coordinate (no frame)", unit,
-         65504.0, why,
+        {"surface/degenerate-uv", "every vertex at the same texture coordinate (no frame)", kSame,
+         2e-3,
+         "expected: the flat picture: one texel everywhere, and no tangent frame to tilt or "
+         "offset along (the modes fall back to the flat normal)",
          [](StabilityEnv& e) {
-             return every_mode(e, [](scene::Scene& s) {
+             return same_as_flat(e, [](scene::Scene& s) {
                  for (scene::Vertex& v : s.meshes[0].vertices) {
                      v.uv = glm::vec2(0.3f, 0.6f);
                  }

@@ -50,9 +50,14 @@ std::string test_name(const ::testing::TestParamInfo<std::string>& info) {
 
 INSTANTIATE_TEST_SUITE_P(Cases, Stability, ::testing::ValuesIn(case_names()), test_name);
 
-TEST(StabilityRegistry, HasAtLeastThirtyNamedCasesWithJustifiedBounds) {
+// At least 90 cases (issue 31), and none passes by merely being finite and at most fp16's
+// 65504: each is held to an expected value (20 were not).
+TEST(StabilityRegistry, HasNinetyNamedCasesEachHeldToAnExpectedValue) {
     const auto& cases = cli::stability_cases();
-    EXPECT_GE(cases.size(), 30u);
+    EXPECT_GE(cases.size(), 90u);
+    for (const cli::StabilityCase& c : cases) {
+        EXPECT_NE(c.bound, 65504.0) << c.name << " is bounded by the half-float maximum only";
+    }
     std::set<std::string> names;
     for (const cli::StabilityCase& c : cases) {
         EXPECT_TRUE(names.insert(c.name).second) << "duplicate " << c.name;
