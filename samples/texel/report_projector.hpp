@@ -27,8 +27,8 @@ namespace texel::cli {
 
 struct ProjectorReportOptions {
     std::uint32_t width = 192, height = 128;
-    std::uint32_t samples = 8;  // reference rays per pixel along each axis
-    std::uint32_t frames = 5;   // steady renders timed per setting
+    std::uint32_t samples = 16;  // reference rays per pixel along each axis
+    std::uint32_t frames = 5;    // steady renders timed per setting
 };
 
 Status report_projector(render::Renderer& renderer, const std::filesystem::path& dir,
