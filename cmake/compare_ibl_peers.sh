@@ -10,6 +10,10 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 hdr=$(realpath "$1")
 msaa=${2:-4}
+# The Khronos renderer's own prefilter settings (full: 256^2 cube, 1024 GGX and 2048 Lambertian
+# samples, LUT 1024^2), as the peers' README advises for reference images; its reduced
+# default blurs rough lobes (a coarser mip per sample). KHRONOS_IBL=default for that.
+khronos_ibl=${KHRONOS_IBL:-full}
 shift $(( $# >= 2 ? 2 : 1 ))
 models=("$@")
 [ ${#models[@]} -gt 0 ] || models=(DamagedHelmet WaterBottle Avocado BoxTextured NormalTangentTest Suzanne)
@@ -52,7 +56,7 @@ PY
   near=$(python3 -c "print(max(1e-4, 0.01 * float('${eye##*,}') - 0.01 * float('${target##*,}')))")
   peer=(--width 512 --height 512 --eye "$eye" --target "$target" --up 0,1,0 --yfov 45
         --near "$near" --far 1000 --angle vulkan --env "$hdr" --frames 1 --aa "$aa")
-  build/peers/render.sh khronos "$gltf" "$out/$m.khronos.png" "${peer[@]}" > /dev/null
+  build/peers/render.sh khronos "$gltf" "$out/$m.khronos.png" "${peer[@]}" $([ "$khronos_ibl" = default ] || echo --ibl "$khronos_ibl") > /dev/null
   build/peers/render.sh three "$gltf" "$out/$m.three.png" "${peer[@]}" > /dev/null
   build/bin/texel render "$gltf" --environment "$hdr" --camera "lookat:$eye,$target" --fov 45 \
     --size 512x512 --msaa "$msaa" --tonemap none --background 0,0,0 -o "$out/$m.texel.png" > /dev/null
