@@ -378,8 +378,9 @@ TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
             while (std::getline(fields, f, ',')) {
                 v.push_back(std::atof(f.c_str()));
             }
-            ASSERT_EQ(v.size(), 19u);
+            ASSERT_EQ(v.size(), 22u);
             EXPECT_GT(v[6], 100.0) << "area_mean";
+            EXPECT_GT(v[19], 0.0) << "cpu_ms_median";  // its CPU time (issue 31)
             EXPECT_LT(v[15], 2.0) << "area_median";
             EXPECT_GE(v[16], v[15]) << "p95 >= median";
         }
@@ -400,9 +401,12 @@ TEST_F(Cli, FilteringReportWritesCsvAndPlot) {
     const ProcessResult r = texel({"report", "filtering", "-o", out("filtering"), "--size", "96x60",
                                    "--supersample", "8", "--frames", "3", "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    // 2 textures x (20 presets + the reference + 3 interleaved timing rounds).
-    EXPECT_NE(r.err.find("[48/48]"), std::string::npos) << "progress line";
+    // 2 textures x (20 presets + the reference + 3 interleaved timing rounds), then the
+    // magnification section: 2 functions x 4 magnifications x 4 filters + 3 timing rounds.
+    EXPECT_NE(r.err.find("[83/83]"), std::string::npos) << "progress line";
     EXPECT_TRUE(fs::exists(out("filtering") + "/filtering.png"));
+    EXPECT_TRUE(fs::exists(out("filtering") + "/filtering_magnification.png"));
+    EXPECT_TRUE(fs::exists(out("filtering") + "/filtering_magnification.csv"));
     std::ifstream csv(out("filtering") + "/filtering.csv");
     std::string line;
     std::getline(csv, line);
