@@ -1,5 +1,6 @@
 #include "texel/report_all.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -110,6 +111,34 @@ int column(const Table& t, const std::string& name) {
     return -1;
 }
 
+// The pictures a report left in DIR/REPORT/strips, in name order (the reference's name
+// starts with 0_), each captioned with its name.
+std::string strips(const fs::path& dir, const std::string& report, const std::string& title) {
+    std::vector<std::string> names;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir / report / "strips", ec)) {
+        if (e.path().extension() == ".png") {
+            names.push_back(e.path().filename().string());
+        }
+    }
+    if (names.empty()) {
+        return {};
+    }
+    std::sort(names.begin(), names.end());
+    std::ostringstream h;
+    h << "<h3>" << escape(title) << "</h3>\n<div class=\"strips\">\n";
+    for (const std::string& n : names) {
+        std::string caption = n.substr(0, n.size() - 4);
+        if (caption.rfind("0_", 0) == 0) {
+            caption = caption.substr(2);
+        }
+        h << "<figure><img src=\"" << report << "/strips/" << n << "\" alt=\"" << escape(caption)
+          << "\"><figcaption>" << escape(caption) << "</figcaption></figure>\n";
+    }
+    h << "</div>\n";
+    return h.str();
+}
+
 std::string filtering_section(const fs::path& dir) {
     const Table t = read_csv(dir / "filtering" / "filtering.csv");
     const int pareto = column(t, "pareto");
@@ -189,6 +218,8 @@ std::string environment_section(const fs::path& dir) {
     h << "<h3>Parallax: a mirror away from the capture point</h3>\n";
     h << "<p><img src=\"environment/environment_parallax.png\" alt=\"error against d/D\"></p>\n";
     h << html_table(read_csv(dir / "environment" / "environment_parallax.csv"));
+    h << strips(dir, "environment",
+                "Image strips: the traced reference, then each method at its largest map");
     h << "<h3>Seams: radiance jump across cube face edges per mip level</h3>\n";
     h << html_table(read_csv(dir / "environment" / "environment_seams.csv"));
     h << "<p>CSV: <a href=\"environment/environment_methods.csv\">environment_methods.csv</a>, "
@@ -205,6 +236,7 @@ std::string surface_section(const fs::path& dir) {
          "the field's (degrees), and the scene pass's GPU time.</p>\n";
     h << "<p><img src=\"surface/surface.png\" alt=\"error against GPU time\"></p>\n";
     h << html_table(read_csv(dir / "surface" / "surface.csv"));
+    h << strips(dir, "surface", "Image strips: the displaced mesh, then each mode at its defaults");
     h << "<p>CSV: <a href=\"surface/surface.csv\">surface.csv</a>.</p>\n";
     return h.str();
 }

@@ -122,6 +122,9 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     if (!reference) {
         return report_fail(reference.error());
     }
+    if (auto st = save_strip(dir, "0_reference_traced", *reference); !st) {
+        return report_fail(st.error());
+    }
     const std::vector<bool> mask = mirror_mask(*sphere, sphere->camera, n);
     std::ostringstream csv;
     // time_noisy: the steady frames' wall times spread too much to trust (or were too few);
@@ -155,6 +158,12 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
                 return report_fail(t.error());
             }
             const Error2 e = masked_error(t->hdr, *reference, mask);
+            if (size == o.sizes.back()) {  // each method's largest map, for the page
+                if (auto st = save_strip(dir, series.name + "_" + std::to_string(size), t->hdr);
+                    !st) {
+                    return report_fail(st.error());
+                }
+            }
             char row[256];
             std::snprintf(row, sizeof row, "%s,%u,%.5f,%.2f,%.2f,%.2f,%s,%s\n", series.name.c_str(),
                           size, e.rmse, e.psnr, t->first_ms, t->frame_ms,

@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
+#include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/environment_image.hpp"
 #include "image/environment_integrals.hpp"
@@ -260,7 +262,8 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
 
     // 2. Sample counts and map sizes.
     std::ostringstream samples_csv;
-    samples_csv << "size,samples,levels,prefilter_ms,prefilter_gpu_ms,error\n";
+    samples_csv << "size,samples,levels,prefilter_ms,prefilter_gpu_ms,error,runs,prefilter_ms_iqr,"
+                   "noisy\n";
     image::PlotSpec plot;
     plot.title = "Prefiltered specular cube against the exact GGX lobe (builtin:sky)";
     plot.x_label = "prefilter time (ms, wall)";
@@ -276,14 +279,29 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     auto sweep = [&](std::uint32_t size, std::uint32_t samples, image::PlotSeries& series,
                      const std::string& label) -> Status {
         const std::uint32_t lv = render::prefilter_levels(size);
-        auto m = maps.make_prefiltered(*cube, size, lv, samples, 0.0f);
-        TEXEL_TRY(m);
-        const render::EnvironmentTiming t = maps.last_timing();
+        // The prefilter timed over several runs (one under --quick: then marked noisy, as
+        // every figure of under three runs is).
+        const std::uint32_t runs = o.quick ? 1 : 3;
+        std::vector<double> wall, gpu_ms;
+        std::optional<vk::Image> m;
+        for (std::uint32_t run = 0; run < runs; ++run) {
+            auto made = maps.make_prefiltered(*cube, size, lv, samples, 0.0f);
+            TEXEL_TRY(made);
+            const render::EnvironmentTiming t = maps.last_timing();
+            wall.push_back(t.wall_ms);
+            if (t.gpu_ms) {
+                gpu_ms.push_back(*t.gpu_ms);
+            }
+            m = std::move(*made);
+        }
+        const Spread w = spread(wall);
         auto err = map_error(gpu, *m, sky, normals);
         TEXEL_TRY(err);
-        samples_csv << size << ',' << samples << ',' << lv << ',' << num(t.wall_ms) << ','
-                    << (t.gpu_ms ? num(*t.gpu_ms) : "") << ',' << num(*err) << '\n';
-        series.points.push_back({t.wall_ms, *err, label, false});
+        samples_csv << size << ',' << samples << ',' << lv << ',' << num(w.median) << ','
+                    << (gpu_ms.size() == runs ? num(percentile(gpu_ms, 0.5)) : "") << ','
+                    << num(*err) << ',' << runs << ',' << num(w.iqr) << ','
+                    << (w.noisy() ? "yes" : "no") << '\n';
+        series.points.push_back({w.median, *err, label, false, w.noisy()});
         return ok_status();
     };
     for (std::uint32_t n : counts) {

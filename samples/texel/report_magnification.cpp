@@ -194,8 +194,8 @@ Status report_magnification(render::Renderer& renderer, const std::filesystem::p
     std::printf("\n%-6s %5s %-16s %10s %10s %9s %s\n", "magnification", "", "filter", "RMSE", "max",
                 "GPU ms", "");
     image::PlotSpec plot;
-    plot.title = "magnification: error against the exact function vs GPU time (" +
-                 std::to_string(o.side) + "^2; labels: function, pixels per texel)";
+    plot.title = "magnification against the exact function (" + std::to_string(o.side) +
+                 "^2; label: function, pixels per texel)";
     plot.x_label = "scene pass GPU time, ms (median, log scale)";
     plot.y_label = "RMSE, linear (log scale)";
     plot.log_x = true;

@@ -1,6 +1,7 @@
 #include "texel/report_output.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 
@@ -46,6 +47,18 @@ image::Image encode_display(const image::Image& linear, std::uint32_t factor) {
         }
     }
     return out;
+}
+
+Status save_strip(const std::filesystem::path& dir, const std::string& name,
+                  const image::Image& linear) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "strips", ec);
+    std::string file = name;
+    for (char& c : file) {
+        c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' ? c : '_';
+    }
+    return image::save_image(dir / "strips" / (file + ".png"),
+                             encode_display(linear, 1).converted(image::PixelType::U8, 3));
 }
 
 void set_series_color(image::PlotSeries& series, std::size_t i) {

@@ -31,6 +31,11 @@ int report_fail(const Error& e);
 // `factor` x `factor` blocks in linear space first (a supersampled reference's box filter).
 image::Image encode_display(const image::Image& linear, std::uint32_t factor);
 
+// DIR/strips/NAME.png: a linear HDR picture as the page shows it (clamped, sRGB), for the
+// image strips of `texel report all`'s page (which lists each report's strips folder).
+Status save_strip(const std::filesystem::path& dir, const std::string& name,
+                  const image::Image& linear);
+
 // The colour of series `i` (cycles through six).
 void set_series_color(image::PlotSeries& series, std::size_t i);
 

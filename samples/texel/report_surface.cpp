@@ -195,6 +195,18 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         if (!image) {
             return fail(image.error());
         }
+        // Strips for the page: each mode at its default knobs, beside the true geometry.
+        if (st.knob == "-" || (st.knob == "steps" && st.steps == 32) ||
+            (st.mode == scene::Surface::Displacement && st.value == 8.0)) {
+            if (rows.empty()) {
+                if (auto sr = save_strip(dir, "0_reference_displaced_mesh", reference); !sr) {
+                    return fail(sr.error());
+                }
+            }
+            if (auto sr = save_strip(dir, scene::surface_name(st.mode), image->hdr); !sr) {
+                return fail(sr.error());
+            }
+        }
         Row row{scene::surface_name(st.mode), st.knob, st.value};
         row.rmse = image::rmse_rgb(image->hdr, reference);
         std::vector<double> gpu;
