@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -812,8 +813,112 @@ Result<samples::RenderSession*> StabilityEnv::session() {
     return m_session.get();
 }
 
+// Each case's expected value, in words (stability.csv's `expected` column), in one table.
+const std::map<std::string, std::string>& expected_values() {
+    static const std::map<std::string, std::string> table = {
+        {"quadratic/large-b", "the roots in long double (-1e-8, -1e8)"},
+        {"quadratic/near-tangent", "the roots in long double (about -1 -+ 2^-10)"},
+        {"quadratic/tiny-a", "the roots in long double (1, -1e30)"},
+        {"quadratic/b-zero", "the roots in long double (-+sqrt 2)"},
+        {"quadratic/a-zero", "the linear root 1/3 in long double"},
+        {"quadratic/huge-coefficients", "the roots in long double (-1e-8, -1e8)"},
+        {"quadratic/c-zero", "0 and 3 exactly"},
+        {"quadratic/tiny-c", "-1e-30 and -1 in long double"},
+        {"mapping/box-edge", "texture coordinates inside [0, 1]"},
+        {"mapping/box-corner", "texture coordinates inside [0, 1]"},
+        {"mapping/sphere-pole", "texture coordinates inside [0, 1]"},
+        {"mapping/sphere-seam", "t = 0 or 1 (the seam)"},
+        {"mapping/notes-atan-at-y0", "t = 0.75 exactly"},
+        {"mapping/cylinder-axis", "t = 0.5 exactly"},
+        {"mapping/centre-vertex", "texture coordinates inside [0, 1] (another method's)"},
+        {"mapping/inward-normal", "texture coordinates inside [0, 1]"},
+        {"mapping/outside-vertex", "texture coordinates inside [0, 1]"},
+        {"mapping/zero-normal", "texture coordinates inside [0, 1] (the centroid method's)"},
+        {"tangents/zero-area", "a unit tangent orthogonal to N"},
+        {"tangents/degenerate-uv", "a unit tangent orthogonal to N"},
+        {"tangents/mirrored-uv", "a unit tangent orthogonal to N, w = +1"},
+        {"tangents/unmirrored-uv", "a unit tangent orthogonal to N, w = -1"},
+        {"tangents/zero-normal", "a unit tangent"},
+        {"ggx/roughness-0", "the BRDF in double per pixel (red 76.72 at the centre)"},
+        {"ggx/roughness-1", "the BRDF in double per pixel (red 0.0327 at the centre)"},
+        {"light/on-surface", "the ambient term alone (red 0.0252)"},
+        {"light/1e30-intensity", "65504-clamped radiance times the BRDF (red 19344)"},
+        {"emission/1e6", "65504 exactly"},
+        {"texture/1x1", "1 level"},
+        {"texture/1xN", "9 levels"},
+        {"texture/Nx1", "9 levels"},
+        {"texture/2x1", "2 levels"},
+        {"texture/max-dimension", "15 levels"},
+        {"texture/above-fp16", "5e5 in the 1x1 level"},
+        {"texture/nan-input", "refused, naming pixel (2, 1)"},
+        {"texture/inf-input", "refused, naming pixel (2, 1)"},
+        {"plane/grazing-trilinear", "0.5 in the far rows; all values in [0, 1]"},
+        {"plane/grazing-aniso-16", "0.5 in the far rows; all values in [0, 1]"},
+        {"plane/grazing-footprint-8", "0.5 in the far rows; all values in [0, 1]"},
+        {"plane/grazing-ripmap", "0.5 in the far rows; all values in [0, 1]"},
+        {"scale/1e6-units", "the unit sphere's picture"},
+        {"scale/1e-6-units", "the unit sphere's picture"},
+        {"tonemap/zero", "0 in every tonemap"},
+        {"tonemap/denormal", "0 in every tonemap"},
+        {"tonemap/negative", "0 in every tonemap"},
+        {"tonemap/65504", "255 in every tonemap"},
+        {"tonemap/inf", "255 in every tonemap"},
+        {"environment/axis-reflections", "the environment's value at the axis, edge or corner"},
+        {"environment/sphere-map-rim", "the direction (0, 0, -1)"},
+        {"environment/grazing-reflection", "|r| = 1"},
+        {"environment/one-texel-face", "at most 0.2 (the brightest face)"},
+        {"environment/60000-texel", "at most 60000 (the brightest texel)"},
+        {"surface/grazing-89.9", "flat's mean; at most the shading limit"},
+        {"surface/parallax-depth-grazing-89.9", "at most the shading limit"},
+        {"surface/height-scale-0", "flat's picture"},
+        {"surface/height-scale-1e4", "at most the shading limit"},
+        {"surface/one-step", "flat's mean; at most the shading limit"},
+        {"surface/1x1-height", "flat's picture (bump)"},
+        {"surface/tess-level-64", "level 16's mean"},
+        {"surface/degenerate-uv", "flat's picture"},
+        {"ibl/roughness-0", "the exact lobe (a delta) over 64 directions"},
+        {"ibl/roughness-1", "the exact lobe over 64 directions"},
+        {"ibl/n-dot-v-0", "A + B at most 1"},
+        {"ibl/single-texel-sun-60000", "the exact lobe over 64 directions"},
+        {"ibl/prefilter-above-fp16", "the exact lobe of the unclamped source"},
+        {"ibl/black-environment", "0 exactly"},
+        {"ibl/1x1-environment", "0.5 (the furnace)"},
+        {"highlights/exponent-infinite", "the light's energy (a delta lobe)"},
+        {"highlights/roughness-0", "the light's energy (a delta lobe)"},
+        {"highlights/light-on-cube-edge", "the direct peak"},
+        {"highlights/light-on-cube-corner", "the direct peak"},
+        {"highlights/zero-lights", "the direct render, bit for bit"},
+        {"projector/surface-in-projector-plane", "the ray-traced projection"},
+        {"projector/omni-on-wall", "the ray-traced projection"},
+        {"bc6h/unsigned-max", "65504 (half 0x7BFF)"},
+        {"bc6h/signed-max", "65504 (half 0x7BFF)"},
+        {"bc6h/signed-min", "-65504 (half 0xFBFF)"},
+        {"bc6h/unsigned-zero", "0"},
+        {"bc6h/reserved-mode", "0"},
+        {"bc1/white-and-transparent", "(255, 255, 255, 255) and (0, 0, 0, 0)"},
+        {"bc4/extremes", "(255, 0, 0, 255) and (0, 0, 0, 255)"},
+        {"bc5/extremes", "(255, 255, 0, 255) and (0, 255, 0, 255)"},
+        {"bc7/solid-extremes", "the input colours exactly"},
+        {"levels/zero-area-triangle", "the quad's level alone (2)"},
+        {"levels/zero-uv-area", "level 0"},
+        {"levels/edge-on-triangle", "the quad's level alone (2)"},
+        {"levels/behind-the-eye", "the quad's level alone (2)"},
+        {"camera/inside-cube", "the background exactly"},
+        {"camera/inside-sphere", "the background exactly"},
+        {"camera/eye-on-surface", "the background exactly"},
+    };
+    return table;
+}
+
 const std::vector<StabilityCase>& stability_cases() {
-    static const std::vector<StabilityCase> cases = make_cases();
+    static const std::vector<StabilityCase> cases = [] {
+        std::vector<StabilityCase> c = make_cases();
+        for (StabilityCase& one : c) {
+            const auto it = expected_values().find(one.name);
+            one.expected = it == expected_values().end() ? std::string() : it->second;
+        }
+        return c;
+    }();
     return cases;
 }
 
@@ -836,7 +941,7 @@ StabilityOutcome run_stability_case(const StabilityCase& c, StabilityEnv& env) {
 int report_stability(const fs::path& dir, const StabilityReportOptions& options) {
     StabilityEnv env(options.validate, options.device, dir / "scratch");
     std::ostringstream csv;
-    csv << "case,stresses,value,bound,unit,nonfinite,passed,why,detail\n";
+    csv << "case,stresses,expected,value,bound,unit,nonfinite,passed,why,detail\n";
     const auto& cases = stability_cases();
     std::size_t failed = 0;
     std::printf("%-30s %12s %10s %6s %s\n", "case", "value", "bound", "NaN", "result");
@@ -873,9 +978,9 @@ int report_stability(const fs::path& dir, const StabilityReportOptions& options)
         char value[64], bound[64];
         std::snprintf(value, sizeof value, "%.6g", o.m.value);
         std::snprintf(bound, sizeof bound, "%.6g", cases[i].bound);
-        csv << cases[i].name << "," << quoted(cases[i].stresses) << "," << value << "," << bound
-            << "," << quoted(cases[i].unit) << "," << o.m.nonfinite << "," << (ok ? "yes" : "no")
-            << "," << quoted(cases[i].why) << ","
+        csv << cases[i].name << "," << quoted(cases[i].stresses) << "," << quoted(cases[i].expected)
+            << "," << value << "," << bound << "," << quoted(cases[i].unit) << "," << o.m.nonfinite
+            << "," << (ok ? "yes" : "no") << "," << quoted(cases[i].why) << ","
             << quoted(o.error.empty() ? o.m.detail : "error: " + o.error) << "\n";
         std::printf("%-30s %12s %10s %6llu %s %s\n", cases[i].name.c_str(), value, bound,
                     static_cast<unsigned long long>(o.m.nonfinite), ok ? "pass" : "FAIL",

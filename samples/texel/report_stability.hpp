@@ -51,6 +51,7 @@ struct StabilityCase {
     double bound = 0.0;    // value <= bound passes
     std::string why;       // the bound's justification
     std::function<Result<StabilityMeasure>(StabilityEnv&)> run;
+    std::string expected;  // the expected value in words (report_stability.cpp's table)
 };
 
 const std::vector<StabilityCase>& stability_cases();

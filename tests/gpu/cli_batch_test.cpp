@@ -382,9 +382,12 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
         EXPECT_LT(hit[converged], std::string(converged) == "steep 32" ? 0.12 : 0.05) << converged;
     }
     const auto stability = csv_rows(out("all") + "/stability/stability.csv");
-    EXPECT_GE(stability.size(), 31u);
+    EXPECT_GE(stability.size(), 91u);
+    ASSERT_EQ(stability[0][2], "expected");
+    ASSERT_EQ(stability[0][7], "passed");
     for (std::size_t i = 1; i < stability.size(); ++i) {
-        EXPECT_EQ(stability[i][6], "yes") << stability[i][0];
+        EXPECT_EQ(stability[i][7], "yes") << stability[i][0];
+        EXPECT_FALSE(stability[i][2].empty()) << stability[i][0];
     }
     // Deterministic: the same errors again (times differ).
     const auto again = texel({"report", "filtering", "-o", out("again"), "--size", "128x80",

@@ -57,6 +57,7 @@ TEST(StabilityRegistry, HasNinetyNamedCasesEachHeldToAnExpectedValue) {
     EXPECT_GE(cases.size(), 90u);
     for (const cli::StabilityCase& c : cases) {
         EXPECT_NE(c.bound, 65504.0) << c.name << " is bounded by the half-float maximum only";
+        EXPECT_FALSE(c.expected.empty()) << c.name << " has no expected value";
     }
     std::set<std::string> names;
     for (const cli::StabilityCase& c : cases) {
