@@ -70,6 +70,8 @@ Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& me
 struct RenderOptions {
     std::string scene = "builtin:sphere";
     std::string output;
+    // texel batch: the job list the job came from, an input its output may not name.
+    std::string job_list;
     std::string size = "256x256";
     std::uint32_t msaa = 1;
     std::string camera = "default";

@@ -1,6 +1,7 @@
 // The job lists of `texel batch` (parse_jobs) and the output patterns of `--turntable`
 // (format_output_pattern), declared in texel/jobs.hpp: plain parsing, no GPU work.
 #include <cctype>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -34,8 +35,9 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
             return ok_status();
         };
         auto number = [&](std::optional<float>& out) -> Status {
-            if (!value.is_number()) {
-                return bad(key, "a number");
+            // Range-checked as a double before narrowing: 1e300 would become infinity.
+            if (!value.is_number() || !(std::fabs(value.get<double>()) <= 3.4e38)) {
+                return bad(key, "a finite number");
             }
             out = value.get<float>();
             return ok_status();
@@ -48,13 +50,19 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
         } else if (key == "size") {
             s = text(o.size);
         } else if (key == "msaa") {
-            if (!value.is_number_unsigned()) {
+            // Checked before narrowing: 4294967297 would wrap to 1.
+            if (!value.is_number_unsigned() ||
+                (value.get<std::uint64_t>() != 1 && value.get<std::uint64_t>() != 4)) {
                 return bad(key, "1 or 4");
             }
             o.msaa = value.get<std::uint32_t>();
         } else if (key == "camera") {
+            if (value.is_number() &&
+                (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0x7fffffffu)) {
+                return bad(key, "a camera index (0, 1, ...) or a camera string");
+            }
             s = value.is_number_unsigned()
-                    ? (o.camera = std::to_string(value.get<unsigned>()), ok_status())
+                    ? (o.camera = std::to_string(value.get<std::uint64_t>()), ok_status())
                     : text(o.camera);
         } else if (key == "azimuth") {
             s = number(o.azimuth);
@@ -260,7 +268,22 @@ Result<std::vector<BatchJob>> parse_jobs(const std::string& json_text) {
     if (!j.is_array()) {
         return make_error(ErrorCode::ParseError, "the top level must be a list of job objects");
     }
+    // Bounded before any job is built (issue 35: a 2 MB list of a million numbers built a
+    // million jobs, 1.2 GiB): at most kMaxBatchJobs entries, each an object.
+    if (j.size() > kMaxBatchJobs) {
+        return make_error(ErrorCode::InvalidArgument,
+                          std::to_string(j.size()) + " jobs; a list holds at most " +
+                              std::to_string(kMaxBatchJobs) + " (split it)");
+    }
+    for (std::size_t i = 0; i < j.size(); ++i) {
+        if (!j[i].is_object()) {
+            return make_error(ErrorCode::ParseError, "job " + std::to_string(i) +
+                                                         " is not an object (a job is {\"scene\": "
+                                                         "..., \"output\": ..., ...})");
+        }
+    }
     std::vector<BatchJob> jobs;
+    jobs.reserve(j.size());
     for (std::size_t i = 0; i < j.size(); ++i) {
         const bool named = j[i].is_object() && j[i].contains("scene") && j[i]["scene"].is_string();
         jobs.push_back({named ? j[i]["scene"].get<std::string>() : "?", job_from_json(j[i], i)});

@@ -259,7 +259,9 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     }
     if (has_output) {
         std::vector<std::pair<std::filesystem::path, std::string>> inputs = {
-            {job.ref.file, "the scene file"}, {o.texture, "the --texture file"}};
+            {job.ref.file, "the scene file"},
+            {o.texture, "the --texture file"},
+            {o.job_list, "the job list"}};
         for (const scene::Projector& p : job.env.projectors) {
             inputs.emplace_back(p.file, "the --projector file");
         }
@@ -1140,7 +1142,9 @@ int run_batch(const BatchOptions& b) {
             failure = usage_failure(options.error());
         } else {
             int code = kExitUsage;
-            auto job = plan_job(*options, true, &code);
+            RenderOptions with_list = *options;
+            with_list.job_list = b.jobs;
+            auto job = plan_job(with_list, true, &code);
             failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
         }
         char line[160];

@@ -18,7 +18,10 @@ int run_bench(const BenchOptions& options);
 // The JSON job list of `texel batch` as render options, or an error naming the job and
 // key: each job an object whose keys are `texel render`'s option names without their
 // dashes; scene and output required.
-// Malformed JSON or a top level other than a list fails as a whole; a bad job fails alone.
+// Malformed JSON, a top level other than a list, more than kMaxBatchJobs entries or an
+// entry that is not an object fail as a whole (before any job is built); a job with a bad
+// key fails alone.
+inline constexpr std::size_t kMaxBatchJobs = 100000;
 struct BatchJob {
     std::string scene;  // as the job names it ("?" when it names none)
     Result<RenderOptions> options;

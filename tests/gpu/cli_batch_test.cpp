@@ -93,6 +93,51 @@ TEST_F(Cli, BatchJobsWithBadKeysFailAloneAndNameTheJob) {
     EXPECT_TRUE(fs::exists(out("d.png")));
 }
 
+// Issue 35: a job's output may not name the job list (it rendered over it, exit 0); integer
+// keys are range-checked before narrowing ("msaa": 4294967297 wrapped to 1 and rendered);
+// a list is bounded and its entries checked before any job is built.
+TEST_F(Cli, BatchNeverOverwritesItsJobListAndRangeChecksBeforeNarrowing) {
+    const std::string list = out("J.png");
+    const std::string text =
+        R"([{"scene":"builtin:plane","output":")" + list + R"(","size":"8x8"}])";
+    write_text(list, text);
+    const auto own = texel({"batch", list});
+    EXPECT_EQ(own.exit_code, 1);
+    EXPECT_NE(own.err.find("is the job list"), std::string::npos) << own.err;
+    EXPECT_EQ(slurp(list), text) << "the job list was written over";
+
+    write_text(out("wrap.json"), R"([
+        {"scene": "builtin:plane", "output": ")" +
+                                     out("m.png") + R"(", "msaa": 4294967297},
+        {"scene": "builtin:plane", "output": ")" +
+                                     out("c.png") + R"(", "camera": 4294967296},
+        {"scene": "builtin:plane", "output": ")" +
+                                     out("f.png") + R"(", "fov": 1e300}
+    ])");
+    const auto wrap = texel({"batch", out("wrap.json")});
+    EXPECT_EQ(wrap.exit_code, 1);
+    EXPECT_NE(wrap.err.find("job 0: \"msaa\" must be 1 or 4"), std::string::npos) << wrap.err;
+    EXPECT_NE(wrap.err.find("job 1: \"camera\" must be a camera index"), std::string::npos)
+        << wrap.err;
+    EXPECT_NE(wrap.err.find("job 2: \"fov\" must be a finite number"), std::string::npos)
+        << wrap.err;
+    for (const char* f : {"m.png", "c.png", "f.png"}) {
+        EXPECT_FALSE(fs::exists(out(f))) << f;
+    }
+
+    // A million numbers: refused whole, by count, before a job is built.
+    std::string numbers = "[";
+    for (int i = 0; i < 1000000; ++i) {
+        numbers += i ? ",1" : "1";
+    }
+    write_text(out("numbers.json"), numbers + "]");
+    expect_failure({"batch", out("numbers.json")}, "1000000 jobs; a list holds at most 100000", 2);
+    write_text(out("mixed.json"),
+               R"([{"scene": "builtin:plane", "output": ")" + out("x.png") + R"("}, 7])");
+    expect_failure({"batch", out("mixed.json")}, "job 1 is not an object", 2);
+    EXPECT_FALSE(fs::exists(out("x.png")));
+}
+
 TEST_F(Cli, MalformedJobListsAreUsageErrorsThatWriteNothing) {
     write_text(out("jobs.json"), R"([{"scene": "builtin:sphere", "output": "x.png"},)");
     const std::vector<std::string> args = {"batch", out("jobs.json")};
