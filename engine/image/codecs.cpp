@@ -4,6 +4,7 @@
 
 #include <png.h>
 // jpeglib.h needs size_t and FILE declared first.
+#include <algorithm>
 #include <csetjmp>
 #include <cstddef>
 #include <cstdio>
@@ -40,7 +41,78 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
             return std::nullopt;
         }
         return ImageSize{info->width, info->height,
-                         static_cast<std::uint32_t>(pixel_type_size(info->type))};
+                         static_cast<std::uint32_t>(pixel_type_size(info->type)),
+                         std::uint64_t{std::max(info->layers, 1u)} * std::max(info->faces, 1u),
+                         info->payload != Ktx2Payload::Texels};
+    }
+    // Radiance HDR: text lines to an empty one, then the resolution, "-Y H +X W" (or
+    // another of the eight orientations: the Y axis first gives rows).
+    if (bytes.size() >= 10 && (std::memcmp(bytes.data(), "#?RADIANCE", 10) == 0 ||
+                               std::memcmp(bytes.data(), "#?RGBE", 6) == 0)) {
+        std::size_t at = 0;
+        bool blank = false;
+        while (at < bytes.size() && !blank) {
+            const std::size_t start = at;
+            while (at < bytes.size() && bytes[at] != '\n') {
+                ++at;
+            }
+            blank = at == start;
+            ++at;
+        }
+        if (!blank || at >= bytes.size()) {
+            return std::nullopt;
+        }
+        char a1 = 0, a2 = 0, s1 = 0, s2 = 0;
+        unsigned long n1 = 0, n2 = 0;
+        const std::string line(reinterpret_cast<const char*>(bytes.data()) + at,
+                               std::min<std::size_t>(64, bytes.size() - at));
+        if (std::sscanf(line.c_str(), "%c%c %lu %c%c %lu", &s1, &a1, &n1, &s2, &a2, &n2) != 6 ||
+            n1 > 0xffffffffu || n2 > 0xffffffffu) {
+            return std::nullopt;
+        }
+        const bool rows_first = a1 == 'Y';
+        return ImageSize{static_cast<std::uint32_t>(rows_first ? n2 : n1),
+                         static_cast<std::uint32_t>(rows_first ? n1 : n2), 4u};
+    }
+    // OpenEXR: magic 76 2f 31 01, version, then attributes (name, type, size, value) to an
+    // empty name; dataWindow is a box2i (xmin, ymin, xmax, ymax).
+    if (bytes.size() >= 8 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 &&
+        bytes[3] == 0x01) {
+        std::size_t at = 8;
+        auto cstring = [&](std::string& out) {
+            out.clear();
+            while (at < bytes.size() && bytes[at] != 0 && out.size() < 256) {
+                out += static_cast<char>(bytes[at++]);
+            }
+            return at++ < bytes.size();
+        };
+        const auto le32 = [&](std::size_t i) {
+            return static_cast<std::uint32_t>(bytes[i]) |
+                   static_cast<std::uint32_t>(bytes[i + 1]) << 8 |
+                   static_cast<std::uint32_t>(bytes[i + 2]) << 16 |
+                   static_cast<std::uint32_t>(bytes[i + 3]) << 24;
+        };
+        std::string name, type;
+        while (cstring(name) && !name.empty() && cstring(type) && at + 4 <= bytes.size()) {
+            const std::uint32_t size = le32(at);
+            at += 4;
+            if (size > bytes.size() - at) {
+                return std::nullopt;
+            }
+            if (name == "dataWindow" && type == "box2i" && size == 16) {
+                const auto x0 = static_cast<std::int32_t>(le32(at)),
+                           y0 = static_cast<std::int32_t>(le32(at + 4)),
+                           x1 = static_cast<std::int32_t>(le32(at + 8)),
+                           y1 = static_cast<std::int32_t>(le32(at + 12));
+                if (x1 < x0 || y1 < y0) {
+                    return std::nullopt;
+                }
+                return ImageSize{static_cast<std::uint32_t>(std::int64_t{x1} - x0 + 1),
+                                 static_cast<std::uint32_t>(std::int64_t{y1} - y0 + 1), 4u};
+            }
+            at += size;
+        }
+        return std::nullopt;
     }
     // WebP: the first chunk after "RIFF size WEBP" gives the canvas (VP8X), or the
     // lossless (VP8L) or lossy (VP8) bitstream's own size.
@@ -95,6 +167,21 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
         at += 2 + length;
     }
     return std::nullopt;
+}
+
+std::uint64_t decoded_claim(const ImageSize& size, bool with_mips) {
+    const std::uint64_t texels = std::uint64_t{size.width} * size.height;
+    std::uint64_t decoded = texels * 4 * size.bytes_per_channel;
+    if (with_mips) {
+        decoded += decoded / 3;
+    }
+    std::uint64_t stored = 0;
+    if (size.images > 1 || size.blocks) {
+        const std::uint64_t per_texel = size.blocks ? 2 : 4ull * size.bytes_per_channel;
+        stored = size.images * texels * per_texel;
+        stored += stored / 3;
+    }
+    return decoded + stored;
 }
 
 namespace {

@@ -17,15 +17,27 @@ namespace texel::image::codecs {
 
 bool is_png(std::span<const unsigned char> bytes);
 bool is_jpeg(std::span<const unsigned char> bytes);
-// Width and height from a PNG (IHDR), JPEG (the first start-of-frame) or WebP (VP8X
-// canvas, VP8L or VP8 frame) header without decoding (none for other formats or a header
-// that is not there).
+// Width and height from a PNG (IHDR), JPEG (the first start-of-frame), WebP (VP8X canvas,
+// VP8L or VP8 frame), KTX2 (its header: layers and faces too), Radiance HDR (the
+// resolution line) or OpenEXR (the dataWindow attribute) header without decoding (none
+// for other formats or a header that is not there).
 struct ImageSize {
     std::uint32_t width = 0;
     std::uint32_t height = 0;
-    std::uint32_t bytes_per_channel = 1;  // 2 for 16-bit PNG
+    std::uint32_t bytes_per_channel = 1;  // 2 for 16-bit PNG, 4 for HDR and EXR (float)
+    // KTX2: the images each level holds (layers x faces), all decompressed when the file is
+    // read, and whether they are stored as blocks (BC, UASTC, ETC1S) rather than texels.
+    std::uint64_t images = 1;
+    bool blocks = false;
 };
 std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes);
+
+// What reading and decoding the image takes, at most, from its header: the decoded RGBA
+// image at its bytes per channel (with a mip chain: + 1/3), and for KTX2 every image of the
+// file's levels as stored after supercompression is undone (blocks at most 2 bytes a
+// texel: ETC1S's decoded blocks with alpha; + 1/3 for the levels). What --max-memory is
+// checked against before anything is allocated.
+std::uint64_t decoded_claim(const ImageSize& size, bool with_mips);
 
 // 1 to 4 channels as stored (palette expanded to RGB, or RGBA with a tRNS chunk; grey
 // below 8 bits expanded), 8-bit -> U8, 16-bit -> U16; alpha straight, as PNG keeps it.

@@ -173,11 +173,13 @@ Status Loader::decode_images() {
         if (!size) {
             continue;  // not PNG, JPEG or WebP: the decoder checks its sides
         }
-        const std::uint64_t level0 =
-            std::uint64_t{size->width} * size->height * 4 * size->bytes_per_channel;
-        TEXEL_TRY(claim(m_options.cpu_mips ? level0 + level0 / 3 : level0, job.image_name,
-                        "its " + std::to_string(size->width) + "x" + std::to_string(size->height) +
-                            " texels decoded"));
+        // KTX2: every layer and face of its levels is decompressed when the file is read.
+        TEXEL_TRY(
+            claim(image::codecs::decoded_claim(*size, m_options.cpu_mips), job.image_name,
+                  "its " + std::to_string(size->width) + "x" + std::to_string(size->height) +
+                      " texels decoded" +
+                      (size->images > 1 ? " (" + std::to_string(size->images) + " layers and faces)"
+                                        : std::string())));
     }
     // Each job decodes and prepares one (image, use) into its scene texture; the
     // vector of textures does not change size meanwhile, so the threads write apart.

@@ -1,10 +1,16 @@
 #include "texel/environment_options.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "core/log.hpp"
+#include "core/memory_budget.hpp"
+#include "image/codecs.hpp"
 #include "image/environment_image.hpp"
 #include "image/texture_load.hpp"
 
@@ -249,6 +255,34 @@ std::string environment_scene_key(const RenderOptions& o) {
     return key.str();
 }
 
+Status claim_image_file(const std::string& path, const std::string& option, std::uint64_t budget) {
+    std::error_code ec;
+    if (budget == 0 || !std::filesystem::is_regular_file(path, ec)) {
+        return ok_status();  // a folder of faces, a pattern, builtin:NAME, or missing
+    }
+    // The header is in the first bytes (an EXR's attributes may run to some KB).
+    std::ifstream in(path, std::ios::binary);
+    std::vector<unsigned char> head(64 * 1024);
+    in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+    const auto size = image::codecs::peek_size(head);
+    if (!size) {
+        return ok_status();
+    }
+    const std::uint64_t claim = image::codecs::decoded_claim(*size, true);
+    if (claim > budget) {
+        return make_error(
+            ErrorCode::InvalidArgument,
+            option + " " + path + ": its " + std::to_string(size->width) + "x" +
+                std::to_string(size->height) + " texels" +
+                (size->images > 1 ? " (" + std::to_string(size->images) + " layers and faces)"
+                                  : std::string()) +
+                " take " + format_bytes(claim) + " decoded, more than the memory budget of " +
+                format_bytes(budget) + " (--max-memory)");
+    }
+    return ok_status();
+}
+
 Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
     if (plan.chrome) {
         for (scene::Material& m : scene.materials) {
@@ -273,6 +307,7 @@ Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
         }
     }
     if (!spec.empty()) {
+        TEXEL_TRY(claim_image_file(spec, "--environment", plan.max_memory));
         auto env = image::load_environment(spec);
         if (!env.ok()) {
             return make_error(env.error().code, "--environment " + env.error().message);
@@ -284,6 +319,7 @@ Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
     }
     for (const scene::Projector& planned : plan.projectors) {
         scene::Projector p = planned;
+        TEXEL_TRY(claim_image_file(p.file, "--projector", plan.max_memory));
         if (p.kind == scene::ProjectorKind::Spot) {
             auto tex = image::load_texture(p.file, image::TextureUsage::Color, 16384);
             if (!tex.ok()) {

@@ -32,7 +32,13 @@ struct EnvironmentPlan {
     render::Highlights highlights = render::Highlights::Direct;
     std::uint32_t highlight_size = 128;
     std::vector<scene::Projector> projectors;  // images not loaded yet
+    std::uint64_t max_memory = 0;              // the job's --max-memory (0: unchecked)
 };
+
+// An image file a side option reads (--texture, --environment, --projector): what its
+// header says decoding takes (codecs::decoded_claim), against `budget` before anything is
+// read further. Formats whose header is not read here pass (their decoders check sides).
+Status claim_image_file(const std::string& path, const std::string& option, std::uint64_t budget);
 
 // Usage errors name the option.
 Result<EnvironmentPlan> plan_environment(const RenderOptions& o);

@@ -207,6 +207,7 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto env = plan_environment(o);
     TEXEL_TRY(env);
     job.env = *env;
+    job.env.max_memory = job.max_memory;
     if (job.env.highlights == render::Highlights::Cube) {
         // The specular map's RGBA32F faces on the CPU, in the staging buffer and on the
         // device (the irradiance map is at most 32^2).
@@ -352,7 +353,9 @@ Status adjust_scene(const Job& job, scene::Scene& scene,
         }
     }
     if (!job.o.texture.empty()) {
-        // The device limit is checked again at upload; 16384 bounds what is read here.
+        // The device limit is checked again at upload; 16384 bounds what is read here, and
+        // the header's claim the memory budget first.
+        TEXEL_TRY(claim_image_file(job.o.texture, "--texture", job.max_memory));
         auto tex = image::load_texture(job.o.texture, image::TextureUsage::Color, 16384);
         TEXEL_TRY(tex);
         // Base colour only: a normal or metallic-roughness map replaced by a colour image

@@ -464,5 +464,61 @@ TEST_F(Cli, JsonNestedDeeperThanTheParserTakesIsRefused) {
     EXPECT_EQ(r.err.find("nested"), std::string::npos) << r.err;
 }
 
+// Issue 35: every image a side option reads is counted against --max-memory from its
+// header before anything is allocated (an 8 KB Radiance HDR claiming 16384x8192 took
+// 1.7 GiB under 512M), and a KTX2 file's layers count (each is decompressed when the file
+// is read): refused with exit 1, the option, the file and the budget named, nothing written.
+TEST_F(Cli, SideImagesAndKtx2LayersAreBudgetedFromTheirHeaders) {
+    {
+        std::ofstream hdr(out("huge.hdr"), std::ios::binary);
+        hdr << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8192 +X 16384\n";
+        hdr << std::string(8000, '\x7f');
+    }
+    const std::string huge = out("huge.hdr");
+    const std::vector<std::vector<std::string>> uses = {
+        {"--texture", huge},
+        {"--environment", huge},
+        {"--projector", "spot:" + huge + ",0,0,1,0,0,0,40"},
+        {"--projector", "omni:" + huge + ",0,0,0"}};
+    for (const auto& use : uses) {
+        std::vector<std::string> args = {"render", "builtin:stage", "--max-memory",
+                                         "512M",   "--size",        "32x32",
+                                         "-o",     out("side.png")};
+        args.insert(args.end(), use.begin(), use.end());
+        const ProcessResult r = texel(args);
+        EXPECT_EQ(r.exit_code, 1) << use[0] << ": " << r.err;
+        EXPECT_NE(r.err.find(use[0] + " " + huge + ": its 16384x8192 texels"), std::string::npos)
+            << r.err;
+        EXPECT_NE(r.err.find("512 MiB (--max-memory)"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(out("side.png")));
+    }
+    // 64 layers of a 1024^2 UASTC-sized block format (Zstandard: a few KB of file) in a
+    // glTF file: 64 MiB once decompressed, against a 32 MiB budget.
+    test_scenes::Spec spec = test_scenes::bc(145, 134, 16);  // BC7_UNORM, colour model BC7
+    spec.width = spec.height = 1024;
+    spec.layers = 64;
+    spec.supercompression = 2;
+    const test_scenes::Bytes level(std::size_t{64} * 1024 * 1024, 0);
+    const test_scenes::Bytes file = test_scenes::write_ktx2(spec, {level});
+    ASSERT_LT(file.size(), 200000u);
+    std::ofstream(out("layers.ktx2"), std::ios::binary)
+        .write(reinterpret_cast<const char*>(file.data()),
+               static_cast<std::streamsize>(file.size()));
+    test_scenes::write_unlit_quad(out("layers.gltf"), "layers.ktx2");
+    const ProcessResult g = texel({"render", out("layers.gltf"), "--max-memory", "32M", "--size",
+                                   "32x32", "-o", out("layers.png")});
+    EXPECT_EQ(g.exit_code, 1) << g.err;
+    EXPECT_NE(g.err.find("(64 layers and faces)"), std::string::npos) << g.err;
+    EXPECT_FALSE(fs::exists(out("layers.png")));
+    // The same file as --texture.
+    const ProcessResult t =
+        texel({"render", "builtin:plane", "--texture", out("layers.ktx2"), "--max-memory", "32M",
+               "--size", "32x32", "-o", out("layers2.png")});
+    EXPECT_EQ(t.exit_code, 1) << t.err;
+    EXPECT_NE(t.err.find("--texture"), std::string::npos) << t.err;
+    EXPECT_NE(t.err.find("(64 layers and faces)"), std::string::npos) << t.err;
+    EXPECT_FALSE(fs::exists(out("layers2.png")));
+}
+
 }  // namespace
 }  // namespace texel::test
