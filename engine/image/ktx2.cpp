@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <memory>
 #include <numeric>
 #include <optional>
 
@@ -437,6 +438,37 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
 
 // BasisLZ: each level's bytes hold its images' slices, which the global data's codebooks
 // and tables decode (image/etc1s.hpp) into ETC1S blocks.
+// One Zstandard frame decoded into `out` (cleared) in chunks, at most `limit` bytes: the
+// bytes written, or an error (the library's, or "more than stated").
+Result<std::uint64_t> zstd_stream(const unsigned char* src, std::uint64_t length,
+                                  std::uint64_t limit, std::vector<unsigned char>& out) {
+    std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> ctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
+    if (!ctx) {
+        return make_error(ErrorCode::ParseError, "no Zstandard context");
+    }
+    out.clear();
+    // Reserved, not filled: address space, not resident memory, until data arrives.
+    out.reserve(static_cast<std::size_t>(limit));
+    std::vector<unsigned char> chunk(std::size_t{1} << 18);
+    ZSTD_inBuffer in{src, static_cast<std::size_t>(length), 0};
+    std::size_t left = 1;
+    while (in.pos < in.size && left != 0) {
+        ZSTD_outBuffer o{chunk.data(), chunk.size(), 0};
+        left = ZSTD_decompressStream(ctx.get(), &o, &in);
+        if (ZSTD_isError(left)) {
+            return make_error(ErrorCode::ParseError, ZSTD_getErrorName(left));
+        }
+        if (out.size() + o.pos > limit) {
+            return make_error(ErrorCode::ParseError, "more than the stated size");
+        }
+        out.insert(out.end(), chunk.data(), chunk.data() + o.pos);
+    }
+    if (left != 0) {
+        return make_error(ErrorCode::ParseError, "the frame is truncated");
+    }
+    return static_cast<std::uint64_t>(out.size());
+}
+
 Result<Ktx2Texture> read_basislz(std::span<const unsigned char> b, std::uint64_t data_start,
                                  const std::string& where, Ktx2Texture t) {
     const Ktx2Info& info = t.info;
@@ -506,7 +538,18 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
     if (info.payload == Ktx2Payload::Etc1s) {
         return read_basislz(b, data_start, where, std::move(t));
     }
-    std::uint64_t total = 0;  // decompressed bytes so far
+    // Every level's stated size against what texel reads from one file first, before any
+    // is allocated (a file whose levels together claim too much allocated level 0 and then
+    // refused level 1).
+    std::uint64_t total = 0;
+    for (std::uint32_t l = 0; l < info.levels; ++l) {
+        total += u64(b, kHeaderBytes + l * kLevelEntryBytes + 16);
+        if (total > kMaxDecodedBytes) {
+            return fail(where, "levels[" + std::to_string(l) + "]",
+                        "the levels decompress to more than texel reads from one file (" +
+                            std::to_string(kMaxDecodedBytes >> 20) + " MiB)");
+        }
+    }
     for (std::uint32_t l = 0; l < info.levels; ++l) {
         auto level = level_bytes(b, l, data_start, where);
         TEXEL_TRY(level);
@@ -548,12 +591,6 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
                         std::to_string(uncompressed) + " bytes from " + std::to_string(length) +
                             " is more than Zstandard can expand to (32768:1)");
         }
-        total += uncompressed;
-        if (total > kMaxDecodedBytes) {
-            return fail(where, field,
-                        "the levels decompress to more than texel reads from one file (" +
-                            std::to_string(kMaxDecodedBytes >> 20) + " MiB)");
-        }
         const unsigned long long stated = ZSTD_getFrameContentSize(src, length);
         if (stated == ZSTD_CONTENTSIZE_ERROR) {
             return fail(where, field, "is not a Zstandard frame");
@@ -563,15 +600,16 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
                         "its Zstandard frame holds " + std::to_string(stated) +
                             " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
         }
-        t.levels[l].resize(uncompressed);
-        const std::size_t got = ZSTD_decompress(t.levels[l].data(), uncompressed, src, length);
-        if (ZSTD_isError(got)) {
-            return fail(where, field,
-                        std::string("does not decompress: ") + ZSTD_getErrorName(got));
+        // Streamed in chunks: memory is touched only as the frame really decodes (garbage
+        // after a header stating no size fails at its first block, instead of after a
+        // zero-filled buffer of the claimed size), and never beyond the stated size.
+        auto got = zstd_stream(src, length, uncompressed, t.levels[l]);
+        if (!got) {
+            return fail(where, field, "does not decompress: " + got.error().message);
         }
-        if (got != uncompressed) {
+        if (*got != uncompressed) {
             return fail(where, field,
-                        "decompresses to " + std::to_string(got) +
+                        "decompresses to " + std::to_string(*got) +
                             " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
         }
     }

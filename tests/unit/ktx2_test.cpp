@@ -3,6 +3,7 @@
 // uncompressed and Zstandard, BC1-BC5 blocks with known palettes, arrays and cubes, and
 // bad input at every section boundary.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <array>
 #include <cmath>
@@ -592,6 +593,69 @@ TEST(Ktx2, Bc6hCubeMapsAreEnvironments) {
         }
     }
     EXPECT_GT(brightest, 1000.0f);  // HDR kept
+}
+
+}  // namespace
+}  // namespace texel::image
+
+namespace texel::image {
+namespace {
+
+long ktx2_peak_rss_kib() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss;
+}
+
+// A Zstandard-supercompressed RGBA8 file whose levels are `payloads` as they are (not
+// compressed by the writer), each stating `stated[l]` uncompressed bytes.
+test_scenes::Bytes raw_zstd_file(std::uint32_t side, std::uint32_t layers,
+                                 const std::vector<test_scenes::Bytes>& payloads,
+                                 const std::vector<std::uint64_t>& stated) {
+    test_scenes::Spec spec = test_scenes::rgbsda(37, 4, 8, false);
+    spec.width = spec.height = side;
+    spec.layers = layers;
+    spec.level_count = static_cast<std::uint32_t>(payloads.size());
+    test_scenes::Bytes file = test_scenes::write_ktx2(spec, payloads);
+    test_scenes::put32(file, 44, 2);  // supercompressionScheme: Zstandard
+    for (std::size_t l = 0; l < stated.size(); ++l) {
+        test_scenes::put64(file, 80 + 24 * l + 16, stated[l]);
+    }
+    return file;
+}
+
+// Issue 35: levels that together claim more than texel reads from one file are refused
+// before any is allocated (level 0's 2 GiB was zero-filled before level 1 was refused),
+// and garbage after a frame header that states no content size fails at once instead of
+// after a zero-filled buffer of the claimed 1 GiB: the peak resident size grows by less
+// than 64 MiB in both.
+TEST(Ktx2, ZstandardLevelsAreBudgetedBeforeAllocationAndDecodedStreaming) {
+    const long before = ktx2_peak_rss_kib();
+    // Zstandard frame headers that state no content size, then bytes that are no block.
+    auto frame_of = [](std::size_t bytes) {
+        test_scenes::Bytes f = {0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x58};
+        for (std::size_t i = 0; f.size() < bytes; ++i) {
+            f.push_back(static_cast<unsigned char>((i * 2654435761u) >> 24));
+        }
+        return f;
+    };
+    // 2 layers of 16384^2 RGBA8 (2 GiB) and of 8192^2 (512 MiB).
+    const test_scenes::Bytes big = frame_of(70 * 1024), small = frame_of(20 * 1024);
+    const auto levels =
+        raw_zstd_file(16384, 2, {big, small}, {std::uint64_t{2} << 30, std::uint64_t{512} << 20});
+    auto r = read_ktx2(levels, "levels.ktx2", 16384);
+    ASSERT_FALSE(r);
+    EXPECT_NE(r.error().message.find("more than texel reads from one file"), std::string::npos)
+        << r.error().message;
+    // One level of 16384^2 (1 GiB) from a frame header with no content size, then 40 KB
+    // of garbage.
+    const test_scenes::Bytes frame = frame_of(40000);
+    const auto garbage = raw_zstd_file(16384, 0, {frame}, {std::uint64_t{1} << 30});
+    auto g = read_ktx2(garbage, "garbage.ktx2", 16384);
+    ASSERT_FALSE(g);
+    EXPECT_NE(g.error().message.find("does not decompress"), std::string::npos)
+        << g.error().message;
+    EXPECT_LT(ktx2_peak_rss_kib() - before, 64 * 1024) << "KiB of peak resident growth";
 }
 
 }  // namespace
