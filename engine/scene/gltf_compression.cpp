@@ -66,6 +66,20 @@ Status Loader::decode_meshopt() {
             return error(where, "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
                                     " lie outside buffers[" + std::to_string(buffer) + "]");
         }
+        // What `length` bytes can encode, at most, before anything is allocated (a 1,767-byte
+        // stream claiming 201,326,592 elements of 16 bytes zero-filled 3 GiB before the
+        // decoder refused it): the vertex codec spends at least 4 bytes on every byte
+        // channel of a 256-vertex block (16 groups' 2-bit headers); the index codec a byte
+        // per triangle (its code), the index sequence a byte per index.
+        const std::uint64_t least = mode == "ATTRIBUTES"  ? std::uint64_t{count} / 256 * stride * 4
+                                    : mode == "TRIANGLES" ? std::uint64_t{count} / 3
+                                                          : std::uint64_t{count};
+        if (length < least) {
+            return error(where, std::to_string(count) + " " + mode + " elements of " +
+                                    std::to_string(stride) + " bytes take at least " +
+                                    std::to_string(least) + " encoded bytes; the stream has " +
+                                    std::to_string(length));
+        }
         TEXEL_TRY(claim(std::uint64_t{count} * stride, where,
                         std::to_string(count) + " decoded elements"));
         std::vector<unsigned char> out(count * stride);

@@ -5,6 +5,7 @@
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 #include <gtest/gtest.h>
 #include <meshoptimizer.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <array>
@@ -415,6 +416,32 @@ TEST(GltfCompression, BadMeshoptDataIsNamed) {
     std::string plain = good;
     plain.erase(at, plain.find("}}}", at) + 2 - at);
     expect_error("meshopt_plain_view.gltf", plain, "fallback buffer with no data");
+}
+
+// Issue 35: a stream far too short for the elements it claims is refused before the
+// decoded view is allocated (201,326,592 x 12 bytes were zero-filled, 2.3 GiB, before
+// libmeshoptimizer refused the bytes): the peak resident size grows by under 64 MiB.
+TEST(GltfCompression, MeshoptStreamsTooShortForTheirCountAreRefusedBeforeAllocation) {
+    const MeshoptGrid g = meshopt_grid(4);
+    std::string huge = meshopt_gltf(g);
+    const std::uint64_t count = 201326592, bytes = count * 12;
+    huge = replaced(
+        huge, R"("byteOffset": 0, "byteLength": 300, "byteStride": 12)",
+        R"("byteOffset": 0, "byteLength": )" + std::to_string(bytes) + R"(, "byteStride": 12)");
+    huge = replaced(huge, R"("count": 25, "mode": "ATTRIBUTES", "filter")",
+                    R"("count": )" + std::to_string(count) + R"(, "mode": "ATTRIBUTES", "filter")");
+    const std::size_t fallback =
+        huge.find(R"(, "extensions": {"EXT_meshopt_compression": {"fallback")");
+    ASSERT_NE(fallback, std::string::npos);
+    const std::size_t length_at = huge.rfind("\"byteLength\": ", fallback);
+    huge = huge.substr(0, length_at) + "\"byteLength\": " + std::to_string(bytes + 4096) +
+           huge.substr(fallback);
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const long before = u.ru_maxrss;
+    expect_error("meshopt_huge_count.gltf", huge, "encoded bytes; the stream has");
+    getrusage(RUSAGE_SELF, &u);
+    EXPECT_LT(u.ru_maxrss - before, 64 * 1024) << "KiB of peak resident growth";
 }
 
 }  // namespace
