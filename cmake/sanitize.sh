@@ -6,7 +6,8 @@
 # 2. runs the unit tests, the loader and CLI tests (texel_gpu_tests' Cli* and GltfScene*
 #    suites: the texel program as a child process, sanitized too) and the in-process
 #    texture, upload and IBL tests (GpuTest, TextureTest, IblTest) under them;
-# 3. runs each fuzz target (fuzz-gltf, fuzz-image, fuzz-cli) for FUZZ_SECONDS from a
+# 3. runs each fuzz target (fuzz-gltf, fuzz-image, fuzz-cli, fuzz-ktx2, fuzz-header,
+#    fuzz-jobs) for FUZZ_SECONDS from a
 #    generated seed corpus (tests/fuzz/make_corpus.sh); findings land in
 #    build-sanitize/fuzz/<target>/ as crash-* files.
 # Any sanitizer report or fuzzer finding fails the script.
@@ -46,13 +47,16 @@ ASAN_OPTIONS="detect_leaks=0:$asan" \
 if [ "$fuzz_seconds" -gt 0 ]; then
   corpus=build-sanitize/fuzz/seeds
   bash tests/fuzz/make_corpus.sh build-sanitize "$corpus" >/dev/null
-  for target in gltf image cli; do
+  # Each target and its seeds: the KTX2 and header targets start from the image seeds,
+  # the job-list target from the CLI's.
+  for pair in gltf:gltf image:image cli:cli ktx2:image header:image jobs:cli; do
+    target="${pair%%:*}" seeds="${pair##*:}"
     work="build-sanitize/fuzz/$target"
     mkdir -p "$work/corpus"
     echo "sanitize: fuzz-$target for ${fuzz_seconds} s"
     # The corpus grows in $work/corpus; the seeds are read, never changed.
     (cd "$work" && "../../bin/fuzz-$target" -max_total_time="$fuzz_seconds" -timeout=10 \
-      -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 corpus "../seeds/$target" \
+      -rss_limit_mb=4096 -max_len=65536 -print_final_stats=1 corpus "../seeds/$seeds" \
       2>fuzz.log) || { tail -50 "$work/fuzz.log"; exit 1; }
     grep -E "stat::number_of_executed_units|cov:" "$work/fuzz.log" | tail -2
   done

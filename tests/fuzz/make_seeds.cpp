@@ -19,6 +19,7 @@
 
 #include "image/codecs.hpp"
 #include "image/image.hpp"
+#include "image/image_io.hpp"
 #include "scenes/gltf_writer.hpp"
 #include "scenes/hostile_inputs.hpp"
 #include "scenes/ktx2_writer.hpp"
@@ -133,6 +134,19 @@ void images(const fs::path& dir) {
     test_scenes::Spec bc3 = test_scenes::bc(137, 130, 16);
     bc3.width = bc3.height = 4;
     write_file(dir / "bc3.ktx2", test_scenes::write_ktx2(bc3, {test_scenes::Bytes(16, 0x33)}));
+    // Three layers of a Zstandard RGBA8 image (layers count in the claim), a BC6H block, and
+    // an OpenEXR image (its attributes are what the header peek reads).
+    test_scenes::Spec layered = test_scenes::rgbsda(37, 4, 8, false);
+    layered.width = layered.height = 4;
+    layered.layers = 3;
+    layered.supercompression = 2;
+    write_file(dir / "layers.ktx2", test_scenes::write_ktx2(layered, {test_scenes::Bytes(192, 7)}));
+    test_scenes::Spec bc6h = test_scenes::bc(143, 131, 16);
+    bc6h.width = bc6h.height = 4;
+    write_file(dir / "bc6h.ktx2", test_scenes::write_ktx2(bc6h, {test_scenes::Bytes(16, 0x63)}));
+    if (!image::save_image(dir / "exr.exr", gradient(6, 4, 4, image::PixelType::F32))) {
+        std::fprintf(stderr, "texel-fuzz-seeds: no EXR seed (OpenImageIO plugin?)\n");
+    }
     // ETC1S with BasisLZ and alpha, as the Basis Universal encoder made it (tests/data/basis).
     fs::copy_file(fs::path(TEXEL_SOURCE_DIR) / "tests/data/basis/etc1s_rgba.ktx2",
                   dir / "etc1s.ktx2", fs::copy_options::overwrite_existing);
