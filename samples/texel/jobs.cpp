@@ -1,5 +1,7 @@
 #include "texel/jobs.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -498,11 +500,23 @@ std::uint64_t texture_cache_limit() {
     return image::TextureCache::kDefaultLimitBytes;
 }
 
+// A file's identity for sharing: its canonical path (./m.gltf, ././m.gltf and m.gltf are
+// one file, loaded once), or the text as given where it cannot be resolved.
+std::string file_identity(const std::string& path) {
+    if (path.empty()) {
+        return path;
+    }
+    std::error_code ec;
+    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
+    return ec ? path : canonical.string();
+}
+
 // What a loaded scene is made from: jobs with the same key share it.
 std::string loaded_key(const Job& job) {
     const RenderOptions& o = job.o;
-    return o.scene + "\n" + std::to_string(o.gltf_scene) + "\n" + o.variant + "\n" + o.mips + "\n" +
-           o.basis_target + "\n" + o.filter + "\n" + o.texture + "\n" + o.uv_map + "\n" +
+    return (job.ref.file.empty() ? o.scene : file_identity(job.ref.file)) + "\n" +
+           std::to_string(o.gltf_scene) + "\n" + o.variant + "\n" + o.mips + "\n" + o.basis_target +
+           "\n" + o.filter + "\n" + file_identity(o.texture) + "\n" + o.uv_map + "\n" +
            (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o) + "\n" +
            std::to_string(job.max_memory);
 }
@@ -548,6 +562,15 @@ public:
     void release_pixels_after_upload() { m_release_pixels = true; }
 
     std::size_t scenes_loaded() const { return m_loads; }  // loads done, reloads included
+    // The most scenes held at once (texel batch releases each after its last job).
+    std::size_t scenes_held_at_most() const { return m_held_at_most; }
+    // Lets the scene `key` (loaded_key) go: no later job needs it.
+    void release(const std::string& key) {
+        if (auto it = m_scenes.find(key); it != m_scenes.end()) {
+            join_cache_writes();  // the writer may still read its pixels
+            m_scenes.erase(it);
+        }
+    }
     std::uint32_t uploads() const { return m_uploads; }
     samples::RenderSession* current_session() const { return m_session.get(); }
 
@@ -577,6 +600,7 @@ private:
     std::map<std::string, std::unique_ptr<Loaded>> m_scenes;
     std::uint32_t m_uploads = 0;
     std::size_t m_loads = 0;
+    std::size_t m_held_at_most = 0;
     std::shared_future<void> m_device_up;
     std::set<std::string> m_reloaded;  // scenes loaded again with every level
     // The footprints last measured (by the loader's level picker or on first need), with
@@ -761,6 +785,7 @@ Result<JobRunner::Loaded*> JobRunner::load(const Job& job, double* load_ms) {
     Loaded* p = loaded.get();
     m_scenes.emplace(key, std::move(loaded));
     ++m_loads;
+    m_held_at_most = std::max(m_held_at_most, m_scenes.size());
     return p;
 }
 
@@ -1134,6 +1159,21 @@ int run_batch(const BatchOptions& b) {
     const std::size_t n = parsed->size();
     std::size_t failed = 0;
     std::vector<std::pair<std::size_t, JobTimes>> done;
+    // Every job planned first (no file is read): then each loaded scene is kept only until
+    // the last job that uses it, so a batch of many models holds one at a time.
+    std::vector<std::optional<Result<Job>>> plans(n);
+    std::map<std::string, std::size_t> last_use;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (const Result<RenderOptions>& options = (*parsed)[i].options; options) {
+            RenderOptions with_list = *options;
+            with_list.job_list = b.jobs;
+            int code = kExitUsage;
+            plans[i] = plan_job(with_list, true, &code);
+            if (*plans[i]) {
+                last_use[loaded_key(**plans[i])] = i;
+            }
+        }
+    }
     std::optional<Progress> progress(std::in_place, n, Progress::style_for(stderr, b.quiet));
     for (std::size_t i = 0; i < n; ++i) {
         const Result<RenderOptions>& options = (*parsed)[i].options;
@@ -1144,11 +1184,13 @@ int run_batch(const BatchOptions& b) {
         if (!options) {
             failure = usage_failure(options.error());
         } else {
-            int code = kExitUsage;
-            RenderOptions with_list = *options;
-            with_list.job_list = b.jobs;
-            auto job = plan_job(with_list, true, &code);
+            const Result<Job>& job = *plans[i];
             failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
+            if (job) {
+                if (const std::string key = loaded_key(*job); last_use[key] == i) {
+                    runner.release(key);
+                }
+            }
         }
         char line[160];
         if (failure) {
@@ -1178,7 +1220,12 @@ int run_batch(const BatchOptions& b) {
                 i, t.total_ms, t.load_ms, t.prepare_ms, t.render_ms, gpu, t.write_ms);
         }
         std::printf("jobs: %zu (%zu failed)\n", n, failed);
-        std::printf("scenes loaded: %zu, uploads: %u\n", runner.scenes_loaded(), runner.uploads());
+        std::printf("scenes loaded: %zu, uploads: %u, held at once at most: %zu\n",
+                    runner.scenes_loaded(), runner.uploads(), runner.scenes_held_at_most());
+        rusage usage{};
+        getrusage(RUSAGE_SELF, &usage);
+        std::printf("peak resident memory: %.1f MiB\n",
+                    static_cast<double>(usage.ru_maxrss) / 1024.0);
         if (samples::RenderSession* s = runner.current_session()) {
             std::printf("pipelines built: %u\n", s->renderer->pipelines().built());
             std::printf("instance creation: %.1f ms, device creation: %.1f ms\n",

@@ -14,6 +14,7 @@
 #include "gpu/cli_fixture.hpp"
 #include "gpu/gpu_fixture.hpp"
 #include "image/image_io.hpp"
+#include "scenes/ktx2_writer.hpp"
 
 namespace texel::test {
 namespace {
@@ -136,6 +137,77 @@ TEST_F(Cli, BatchNeverOverwritesItsJobListAndRangeChecksBeforeNarrowing) {
                R"([{"scene": "builtin:plane", "output": ")" + out("x.png") + R"("}, 7])");
     expect_failure({"batch", out("mixed.json")}, "job 1 is not an object", 2);
     EXPECT_FALSE(fs::exists(out("x.png")));
+}
+
+// Issue 35: one model named through different spellings of its path is loaded once, and
+// distinct models are each kept only until the last job that uses it: a batch holds one
+// scene at a time, so its peak memory does not grow with the number of models.
+TEST_F(Cli, BatchKeysScenesByFileAndKeepsEachOnlyUntilItsLastJob) {
+    image::Image tex(1024, 1024, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < 1024; ++y) {
+        for (std::uint32_t x = 0; x < 1024; ++x) {
+            for (std::uint32_t c = 0; c < 4; ++c) {
+                tex.set(x, y, c,
+                        c == 3 ? 1.0f : static_cast<float>((x ^ y ^ (c * 77)) & 255) / 255.0f);
+            }
+        }
+    }
+    ASSERT_TRUE(image::save_image(out("tex.png"), tex).ok());
+    // Names built by appending (GCC 12's -Wrestrict misfires on "literal" + std::string).
+    auto numbered = [](const char* prefix, int k, const char* suffix) {
+        std::string n(prefix);
+        n += std::to_string(k);
+        n += suffix;
+        return n;
+    };
+    auto model = [&](int k) {
+        const std::string name = numbered("m", k, ".gltf");
+        test_scenes::write_unlit_quad(out(name), "tex.png");
+        std::string text = slurp(out(name));
+        const std::size_t mime = text.find("image/ktx2");
+        write_text(out(name), text.substr(0, mime) + "image/png" + text.substr(mime + 10));
+        return name;
+    };
+    auto batch = [&](int models, const std::string& list) {
+        std::string jobs = "[";
+        for (int k = 0; k < models; ++k) {
+            const std::string name = model(k);
+            jobs += std::string(k ? "," : "") + R"({"scene": ")" + out(name) + R"(", "output": ")" +
+                    out(numbered("o", k, ".png")) +
+                    R"(", "size": "16x16", "texture-levels": "all"})";
+        }
+        write_text(out(list), jobs + "]");
+        const auto r = texel({"batch", out(list), "--stats", "--quiet"});
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        return r.out;
+    };
+    auto number_after = [](const std::string& text, const std::string& what) {
+        const std::size_t at = text.find(what);
+        return at == std::string::npos ? -1.0 : std::stod(text.substr(at + what.size()));
+    };
+    const std::string two = batch(2, "two.json"), six = batch(6, "six.json");
+    EXPECT_NE(six.find("scenes loaded: 6, uploads: 6, held at once at most: 1"), std::string::npos)
+        << six;
+    const double peak2 = number_after(two, "peak resident memory: "),
+                 peak6 = number_after(six, "peak resident memory: ");
+    ASSERT_GT(peak2, 0.0) << two;
+    // Each model holds its 1024^2 texture decoded and uploaded (about 10 MiB): kept to the
+    // end, six would add some 40 MiB over two.
+    EXPECT_LT(peak6, peak2 + 15.0) << "MiB: two models " << peak2 << ", six " << peak6;
+    // One file, three spellings of its path: one load.
+    const std::string m0 = out("m0.gltf");
+    const fs::path dir = fs::path(m0).parent_path();
+    std::string jobs = "[";
+    const std::vector<std::string> spellings = {m0, (dir / "." / "m0.gltf").string(),
+                                                (dir / "." / "." / "m0.gltf").string()};
+    for (std::size_t k = 0; k < spellings.size(); ++k) {
+        jobs += std::string(k ? "," : "") + R"({"scene": ")" + spellings[k] + R"(", "output": ")" +
+                out(numbered("s", static_cast<int>(k), ".png")) + R"(", "size": "16x16"})";
+    }
+    write_text(out("spellings.json"), jobs + "]");
+    const auto r = texel({"batch", out("spellings.json"), "--stats", "--quiet"});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("scenes loaded: 1,"), std::string::npos) << r.out;
 }
 
 TEST_F(Cli, MalformedJobListsAreUsageErrorsThatWriteNothing) {
