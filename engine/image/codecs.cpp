@@ -131,8 +131,10 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
             const std::uint32_t bits = le24(21) | static_cast<std::uint32_t>(bytes[24]) << 24;
             return ImageSize{(bits & 0x3fff) + 1, ((bits >> 14) & 0x3fff) + 1, 1};
         }
-        if (std::memcmp(c, "VP8 ", 4) == 0 && bytes[23] == 0x9d && bytes[24] == 0x01 &&
-            bytes[25] == 0x2a) {
+        // The lossy frame's sizes end at byte 30 (fuzz-header: a 30-byte file read one
+        // past its end here).
+        if (std::memcmp(c, "VP8 ", 4) == 0 && bytes.size() >= 31 && bytes[23] == 0x9d &&
+            bytes[24] == 0x01 && bytes[25] == 0x2a) {
             return ImageSize{le24(26) & 0x3fff, le24(28) & 0x3fff, 1};
         }
         return std::nullopt;

@@ -176,5 +176,43 @@ TEST(Codecs, JpegPixelsAreWhatOpenImageIoDecodes) {
     }
 }
 
+// The header peeks behind the memory budget (issue 35): Radiance HDR's resolution line in
+// either axis order, OpenEXR's dataWindow, and the claim they make; a 30-byte WebP "VP8 "
+// header (fuzz-header's find: it read one byte past the end) is no size, not an overread.
+TEST(Codecs, HeaderPeeksGiveTheDecodedSize) {
+    auto bytes_of = [](const std::string& s) {
+        return std::vector<unsigned char>(s.begin(), s.end());
+    };
+    const auto hdr =
+        codecs::peek_size(bytes_of("#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 8192 +X 16384\nxxxx"));
+    ASSERT_TRUE(hdr);
+    EXPECT_EQ(hdr->width, 16384u);
+    EXPECT_EQ(hdr->height, 8192u);
+    EXPECT_EQ(codecs::decoded_claim(*hdr, false), std::uint64_t{16384} * 8192 * 16);
+    const auto columns = codecs::peek_size(bytes_of("#?RGBE\n\n+X 30 -Y 20\n"));
+    ASSERT_TRUE(columns);
+    EXPECT_EQ(columns->width, 30u);
+    EXPECT_EQ(columns->height, 20u);
+    EXPECT_FALSE(codecs::peek_size(bytes_of("#?RADIANCE\nno blank line")));
+
+    // An EXR written by OpenImageIO: its dataWindow.
+    image::Image img(6, 4, 4, image::PixelType::F32);
+    const fs::path exr = fs::path(TEXEL_TEST_OUTPUT_DIR) / "peek.exr";
+    ASSERT_TRUE(image::save_image(exr, img).ok());
+    std::ifstream in(exr, std::ios::binary);
+    const std::vector<unsigned char> file((std::istreambuf_iterator<char>(in)),
+                                          std::istreambuf_iterator<char>());
+    const auto e = codecs::peek_size(file);
+    ASSERT_TRUE(e);
+    EXPECT_EQ(e->width, 6u);
+    EXPECT_EQ(e->height, 4u);
+
+    const std::vector<unsigned char> webp = {
+        0x52, 0x49, 0x46, 0x46, 0x1a, 0x00, 0x00, 0x00, 0x57, 0x45, 0x42, 0x50, 0x56, 0x50, 0x38,
+        0x20, 0x0d, 0xfb, 0xff, 0x37, 0x50, 0x2f, 0x00, 0x9d, 0x01, 0x2a, 0x00, 0x10, 0x00, 0x07};
+    ASSERT_EQ(webp.size(), 30u);
+    EXPECT_FALSE(codecs::peek_size(std::vector<unsigned char>(webp.begin(), webp.end())));
+}
+
 }  // namespace
 }  // namespace texel::image
