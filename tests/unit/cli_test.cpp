@@ -184,11 +184,10 @@ TEST(CliJobs, JobListsMapKeysToRenderOptions) {
          "default-anisotropy": 4, "filter": "ripmap", "uv-map": "box", "uv-method": "centroid",
          "background": "transparent", "texture": "t.png", "gltf-scene": 2},
         {"scene": "b.gltf", "output": "b.png", "device": "0"},
-        {"scene": "c.gltf", "output": "c.png", "fov": "wide"},
-        3
+        {"scene": "c.gltf", "output": "c.png", "fov": "wide"}
     ])");
     ASSERT_TRUE(jobs.ok()) << jobs.error().message;
-    ASSERT_EQ(jobs->size(), 4u);
+    ASSERT_EQ(jobs->size(), 3u);
     const auto& a = (*jobs)[0].options;
     ASSERT_TRUE(a.ok()) << a.error().message;
     EXPECT_EQ(a->scene, "a.gltf");
@@ -208,10 +207,13 @@ TEST(CliJobs, JobListsMapKeysToRenderOptions) {
     EXPECT_EQ(a->gltf_scene, 2);
     EXPECT_NE((*jobs)[1].options.error().message.find("job 1: \"device\" applies to the whole"),
               std::string::npos);
-    EXPECT_NE((*jobs)[2].options.error().message.find("job 2: \"fov\" must be a number"),
+    EXPECT_NE((*jobs)[2].options.error().message.find("job 2: \"fov\" must be a finite number"),
               std::string::npos);
-    EXPECT_NE((*jobs)[3].options.error().message.find("job 3: not an object"), std::string::npos);
-    EXPECT_EQ((*jobs)[3].scene, "?");
+    // An entry that is not an object refuses the whole list, naming it, before any job is
+    // built (issue 35).
+    auto mixed = parse_jobs(R"([{"scene": "a.gltf", "output": "a.png"}, 3])");
+    ASSERT_FALSE(mixed.ok());
+    EXPECT_NE(mixed.error().message.find("job 1 is not an object"), std::string::npos);
     EXPECT_FALSE(parse_jobs("[").ok());
     EXPECT_FALSE(parse_jobs("{}").ok());
 }
