@@ -84,52 +84,38 @@ Result<Image> oiio::draw_scatter_plot(const PlotSpec& spec) {
     auto text = [&](int x, int y, const std::string& s, int size, const float* color) {
         text_ok = OIIO::ImageBufAlgo::render_text(buf, x, y, s, size, kFont, color) && text_ok;
     };
-    // Grid and ticks: decades on a log axis, five steps otherwise.
-    if (spec.log_x) {
-        for (int e = static_cast<int>(std::floor(x0)); e <= static_cast<int>(std::ceil(x1)); ++e) {
+    // Grid and ticks: decades on a log axis (within about a decade every step labelled,
+    // else 1, 2 and 5), five steps otherwise. `mark(value)` draws one.
+    auto ticks = [](bool log, double lo, double hi, const auto& mark) {
+        if (!log) {
+            for (int i = 0; i <= 5; ++i) {
+                mark(lo + (hi - lo) * i / 5.0, true);
+            }
+            return;
+        }
+        for (int e = static_cast<int>(std::floor(lo)); e <= static_cast<int>(std::ceil(hi)); ++e) {
             for (int m = 1; m < 10; ++m) {
                 const double v = m * std::pow(10.0, e);
-                if (std::log10(v) < x0 || std::log10(v) > x1) {
-                    continue;
-                }
-                const int x = px(v);
-                OIIO::ImageBufAlgo::render_line(buf, x, top, x, h - bottom, grid);
-                // Within about a decade every step is labelled, else 1, 2 and 5.
-                if (x1 - x0 < 1.2 || m == 1 || m == 2 || m == 5) {
-                    text(x - 8, h - bottom + 18, format_tick(v), 13, black);
+                if (std::log10(v) >= lo && std::log10(v) <= hi) {
+                    mark(v, hi - lo < 1.2 || m == 1 || m == 2 || m == 5);
                 }
             }
         }
-    } else {
-        for (int i = 0; i <= 5; ++i) {
-            const double v = x0 + (x1 - x0) * i / 5.0;
-            const int x = left + (w - left - right) * i / 5;
-            OIIO::ImageBufAlgo::render_line(buf, x, top, x, h - bottom, grid);
+    };
+    ticks(spec.log_x, x0, x1, [&](double v, bool label) {
+        const int x = px(v);
+        OIIO::ImageBufAlgo::render_line(buf, x, top, x, h - bottom, grid);
+        if (label) {
             text(x - 8, h - bottom + 18, format_tick(v), 13, black);
         }
-    }
-    if (spec.log_y) {
-        for (int e = static_cast<int>(std::floor(y0)); e <= static_cast<int>(std::ceil(y1)); ++e) {
-            for (int m = 1; m < 10; ++m) {
-                const double v = m * std::pow(10.0, e);
-                if (std::log10(v) < y0 || std::log10(v) > y1) {
-                    continue;
-                }
-                const int y = py(v);
-                OIIO::ImageBufAlgo::render_line(buf, left, y, w - right, y, grid);
-                if (y1 - y0 < 1.2 || m == 1 || m == 2 || m == 5) {
-                    text(8, y + 5, format_tick(v), 13, black);
-                }
-            }
-        }
-    } else {
-        for (int i = 0; i <= 5; ++i) {
-            const double v = y0 + (y1 - y0) * i / 5.0;
-            const int y = py(v);
-            OIIO::ImageBufAlgo::render_line(buf, left, y, w - right, y, grid);
+    });
+    ticks(spec.log_y, y0, y1, [&](double v, bool label) {
+        const int y = py(v);
+        OIIO::ImageBufAlgo::render_line(buf, left, y, w - right, y, grid);
+        if (label) {
             text(8, y + 5, format_tick(v), 13, black);
         }
-    }
+    });
     OIIO::ImageBufAlgo::render_box(buf, left, top, w - right, h - bottom, black);
     text(left, 26, spec.title, 18, black);
     text(w / 2 - 80, h - 15, spec.x_label, 15, black);

@@ -177,19 +177,21 @@ int run_report(const ReportOptions& o) {
         c.progress = progress;
         return report_compressed(o.output, c);
     }
+    // The reports with a reduced --quick sweep: that sweep or the full one, with the
+    // common options.
+    auto swept = [&](auto full, auto quick) {
+        auto r = o.quick ? quick : full;
+        r.validate = o.validate;
+        r.device = o.device;
+        r.progress = progress;
+        return r;
+    };
     if (o.name == "temporal") {
-        TemporalReportOptions t = o.quick ? quick_temporal_report() : TemporalReportOptions{};
-        t.validate = o.validate;
-        t.device = o.device;
-        t.progress = progress;
-        return report_temporal(o.output, t);
+        return report_temporal(o.output, swept(TemporalReportOptions{}, quick_temporal_report()));
     }
     if (o.name == "highlights") {
-        HighlightsReportOptions h = o.quick ? quick_highlights_report() : HighlightsReportOptions{};
-        h.validate = o.validate;
-        h.device = o.device;
-        h.progress = progress;
-        return report_highlights(o.output, h);
+        return report_highlights(o.output,
+                                 swept(HighlightsReportOptions{}, quick_highlights_report()));
     }
     if (o.name == "environment") {
         EnvironmentReportOptions e;

@@ -109,6 +109,18 @@ Measure spheres_under(StabilityEnv& env, const image::EnvironmentImage& source, 
     return m;
 }
 
+// A single-texel sun of `radiance` on black: the prefilter at roughness 0.5 against the
+// exact lobe, and the spheres rendered under it.
+Measure sun_case(StabilityEnv& env, float radiance) {
+    const image::EnvironmentImage sun = single_texel_sun(256, radiance);
+    auto m = prefilter_error(env, sun, 0.5);
+    TEXEL_TRY(m);
+    double hi = 0.0;
+    TEXEL_TRY(spheres_under(env, sun, *m, hi));
+    m->detail += "; render's largest value " + std::to_string(hi);
+    return m;
+}
+
 }  // namespace
 
 std::vector<StabilityCase> ibl_stability_cases() {
@@ -164,30 +176,14 @@ std::vector<StabilityCase> ibl_stability_cases() {
          "filtered importance sampling reads the sun at the level of each sample's solid angle, "
          "so it is spread, not a firefly; measured 0.21 against the exact lobe (no clamp; 0.49 "
          "with 64 samples)",
-         [](StabilityEnv& e) -> Measure {
-             const image::EnvironmentImage sun = single_texel_sun(256, 60000.0f);
-             auto m = prefilter_error(e, sun, 0.5);
-             TEXEL_TRY(m);
-             double hi = 0.0;
-             TEXEL_TRY(spheres_under(e, sun, *m, hi));
-             m->detail += "; render's largest value " + std::to_string(hi);
-             return m;
-         }},
+         [](StabilityEnv& e) { return sun_case(e, 60000.0f); }},
         {"ibl/prefilter-above-fp16",
          "one texel of 1e6 (above fp16's 65504) on black, prefiltered at roughness 0.5",
          "relative RMS error", 0.35,
          "expected: the exact lobe of the unclamped source, as the 60000 sun (the error is "
          "relative, so scaling the sun changes nothing) - unless the environment cube or a "
          "prefilter sample clamps the texel to fp16 on the way, which would lose 94 % of it",
-         [](StabilityEnv& e) -> Measure {
-             const image::EnvironmentImage sun = single_texel_sun(256, 1e6f);
-             auto m = prefilter_error(e, sun, 0.5);
-             TEXEL_TRY(m);
-             double hi = 0.0;
-             TEXEL_TRY(spheres_under(e, sun, *m, hi));
-             m->detail += "; render's largest value " + std::to_string(hi);
-             return m;
-         }},
+         [](StabilityEnv& e) { return sun_case(e, 1e6f); }},
         {"ibl/black-environment", "an all-black environment and no lights", "largest linear value",
          0.0,
          "nothing lights the spheres: exactly black, with no NaN from 0 / 0 (mean luminance "

@@ -99,34 +99,18 @@ Result<std::vector<ModeImage>> every_mode(StabilityEnv& env, StabilityMeasure& m
     return out;
 }
 
-// Expected: no value above the shading model's limit, in any mode. Value: the largest value
-// over the limit.
-Measure within_limit(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
-    StabilityMeasure m;
-    double limit = 0.0;
-    auto modes = every_mode(env, m, adjust, &limit);
-    TEXEL_TRY(modes);
-    double hi = 0.0;
-    for (const ModeImage& mi : *modes) {
-        hi = std::max(hi, mi.max);
-    }
-    m.value = hi / limit;
-    char d[96];
-    std::snprintf(d, sizeof d, "largest value %.4g, the limit %.4g", hi, limit);
-    m.detail = d;
-    return m;
-}
-
-// Expected: every mode's mean within `tolerance` (relative) of the flat surface's, and no
-// value above the shading model's limit. Value: the worst relative mean difference, or
-// (where a value passes the limit) 1 + its excess.
-Measure means_like_flat(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
+// Expected: no value above the shading model's limit in any mode, and (with `hold_means`)
+// every mode's mean within the case's bound (relative) of the flat surface's. Value: the
+// worst relative mean difference (0 without hold_means), or where a value passes the limit
+// 1 + its excess (the largest value over the limit without hold_means).
+Measure against_flat_and_limit(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust,
+                               bool hold_means) {
     StabilityMeasure m;
     double limit = 0.0;
     auto modes = every_mode(env, m, adjust, &limit);
     TEXEL_TRY(modes);
     const double flat = (*modes)[0].mean;
-    double worst = 0.0, hi = 0.0;
+    double worst = 0.0, hi = (*modes)[0].max;
     std::string worst_mode = "-";
     for (std::size_t i = 1; i < modes->size(); ++i) {
         const double rel = std::fabs((*modes)[i].mean - flat) / std::max(flat, 1e-6);
@@ -136,14 +120,27 @@ Measure means_like_flat(StabilityEnv& env, const std::function<void(scene::Scene
         }
         hi = std::max(hi, (*modes)[i].max);
     }
-    m.value = hi > limit ? 1.0 + (hi - limit) / limit : worst;
     char d[200];
-    std::snprintf(d, sizeof d,
-                  "flat's mean %.4g; worst mode %s (%.1f %%); largest value %.4g against the "
-                  "limit %.4g",
-                  flat, worst_mode.c_str(), 100.0 * worst, hi, limit);
+    if (hold_means) {
+        m.value = hi > limit ? 1.0 + (hi - limit) / limit : worst;
+        std::snprintf(d, sizeof d,
+                      "flat's mean %.4g; worst mode %s (%.1f %%); largest value %.4g against "
+                      "the limit %.4g",
+                      flat, worst_mode.c_str(), 100.0 * worst, hi, limit);
+    } else {
+        m.value = hi / limit;
+        std::snprintf(d, sizeof d, "largest value %.4g, the limit %.4g", hi, limit);
+    }
     m.detail = d;
     return m;
+}
+
+Measure within_limit(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
+    return against_flat_and_limit(env, adjust, false);
+}
+
+Measure means_like_flat(StabilityEnv& env, const std::function<void(scene::Scene&)>& adjust) {
+    return against_flat_and_limit(env, adjust, true);
 }
 
 // Expected: every mode's picture equals the flat surface's (the height has no effect).

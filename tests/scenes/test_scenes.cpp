@@ -1,9 +1,17 @@
 #include "scenes/test_scenes.hpp"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <cstdio>
 
 namespace texel::test_scenes {
+
+long peak_rss_kib() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss;
+}
 namespace fs = std::filesystem;
 namespace {
 

@@ -25,6 +25,10 @@ struct TestScene {
 };
 
 const std::vector<TestScene>& test_scenes();
+
+// This process's peak resident size so far, in KiB (getrusage): tests that a hostile file
+// does not make the loader take what it only claims read it before and after.
+long peak_rss_kib();
 const TestScene* find_test_scene(const std::string& name);
 
 // Writes `scene` into root/NAME/ and returns the .gltf path.

@@ -5,7 +5,6 @@
 #include <draco/mesh/triangle_soup_mesh_builder.h>
 #include <gtest/gtest.h>
 #include <meshoptimizer.h>
-#include <sys/resource.h>
 
 #include <algorithm>
 #include <array>
@@ -436,12 +435,9 @@ TEST(GltfCompression, MeshoptStreamsTooShortForTheirCountAreRefusedBeforeAllocat
     const std::size_t length_at = huge.rfind("\"byteLength\": ", fallback);
     huge = huge.substr(0, length_at) + "\"byteLength\": " + std::to_string(bytes + 4096) +
            huge.substr(fallback);
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    const long before = u.ru_maxrss;
+    const long before = test_scenes::peak_rss_kib();
     expect_error("meshopt_huge_count.gltf", huge, "encoded bytes; the stream has");
-    getrusage(RUSAGE_SELF, &u);
-    EXPECT_LT(u.ru_maxrss - before, 64 * 1024) << "KiB of peak resident growth";
+    EXPECT_LT(test_scenes::peak_rss_kib() - before, 64 * 1024) << "KiB of peak resident growth";
 }
 
 }  // namespace

@@ -3,22 +3,18 @@
 // file only claims (the process's peak resident size, which only grows, is read after
 // each case).
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <filesystem>
 
 #include "core/log.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scenes/hostile_inputs.hpp"
+#include "scenes/test_scenes.hpp"
 
 namespace texel::scene {
 namespace {
 
-long peak_rss_kib() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_maxrss;
-}
+using test_scenes::peak_rss_kib;
 
 TEST(GltfHostile, EveryCaseIsRefusedByNameWithinBoundedMemory) {
     const auto folder = std::filesystem::path(TEXEL_TEST_OUTPUT_DIR) / "gltf_hostile";

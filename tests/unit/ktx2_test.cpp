@@ -3,7 +3,6 @@
 // uncompressed and Zstandard, BC1-BC5 blocks with known palettes, arrays and cubes, and
 // bad input at every section boundary.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 
 #include <array>
 #include <cmath>
@@ -21,6 +20,7 @@
 #include "image/texture_load.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scenes/ktx2_writer.hpp"
+#include "scenes/test_scenes.hpp"
 
 namespace texel::image {
 namespace {
@@ -601,12 +601,6 @@ TEST(Ktx2, Bc6hCubeMapsAreEnvironments) {
 namespace texel::image {
 namespace {
 
-long ktx2_peak_rss_kib() {
-    rusage u{};
-    getrusage(RUSAGE_SELF, &u);
-    return u.ru_maxrss;
-}
-
 // A Zstandard-supercompressed RGBA8 file whose levels are `payloads` as they are (not
 // compressed by the writer), each stating `stated[l]` uncompressed bytes.
 test_scenes::Bytes raw_zstd_file(std::uint32_t side, std::uint32_t layers,
@@ -630,7 +624,7 @@ test_scenes::Bytes raw_zstd_file(std::uint32_t side, std::uint32_t layers,
 // after a zero-filled buffer of the claimed 1 GiB: the peak resident size grows by less
 // than 64 MiB in both.
 TEST(Ktx2, ZstandardLevelsAreBudgetedBeforeAllocationAndDecodedStreaming) {
-    const long before = ktx2_peak_rss_kib();
+    const long before = test_scenes::peak_rss_kib();
     // Zstandard frame headers that state no content size, then bytes that are no block.
     auto frame_of = [](std::size_t bytes) {
         test_scenes::Bytes f = {0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x58};
@@ -655,7 +649,7 @@ TEST(Ktx2, ZstandardLevelsAreBudgetedBeforeAllocationAndDecodedStreaming) {
     ASSERT_FALSE(g);
     EXPECT_NE(g.error().message.find("does not decompress"), std::string::npos)
         << g.error().message;
-    EXPECT_LT(ktx2_peak_rss_kib() - before, 64 * 1024) << "KiB of peak resident growth";
+    EXPECT_LT(test_scenes::peak_rss_kib() - before, 64 * 1024) << "KiB of peak resident growth";
 }
 
 }  // namespace
