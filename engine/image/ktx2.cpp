@@ -447,8 +447,6 @@ Result<std::uint64_t> zstd_stream(const unsigned char* src, std::uint64_t length
         return make_error(ErrorCode::ParseError, "no Zstandard context");
     }
     out.clear();
-    // Reserved, not filled: address space, not resident memory, until data arrives.
-    out.reserve(static_cast<std::size_t>(limit));
     std::vector<unsigned char> chunk(std::size_t{1} << 18);
     ZSTD_inBuffer in{src, static_cast<std::size_t>(length), 0};
     std::size_t left = 1;
@@ -460,6 +458,13 @@ Result<std::uint64_t> zstd_stream(const unsigned char* src, std::uint64_t length
         }
         if (out.size() + o.pos > limit) {
             return make_error(ErrorCode::ParseError, "more than the stated size");
+        }
+        // Grown as data arrives (doubling, never past the stated size): a frame that fails
+        // early has taken almost nothing (reserving the whole stated size up front cost
+        // address space, and under AddressSanitizer an eighth of it in shadow memory).
+        if (out.size() + o.pos > out.capacity()) {
+            out.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(
+                limit, std::max<std::uint64_t>(out.capacity() * 2, out.size() + o.pos))));
         }
         out.insert(out.end(), chunk.data(), chunk.data() + o.pos);
     }
@@ -600,7 +605,7 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
                         "its Zstandard frame holds " + std::to_string(stated) +
                             " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
         }
-        // Streamed in chunks: memory is touched only as the frame really decodes (garbage
+        // Streamed in chunks: memory is taken only as the frame really decodes (garbage
         // after a header stating no size fails at its first block, instead of after a
         // zero-filled buffer of the claimed size), and never beyond the stated size.
         auto got = zstd_stream(src, length, uncompressed, t.levels[l]);
