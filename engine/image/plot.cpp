@@ -163,13 +163,16 @@ Result<Image> oiio::draw_scatter_plot(const PlotSpec& spec) {
     });
     for (const Drawn& d : drawn) {
         blocked.push_back({d.x - 5, d.y - 5, d.x + 6, d.y + 6});
-        const OIIO::ROI e = OIIO::ImageBufAlgo::text_size(d.p->label, 12, kFont);
+        // No label, no box (text_size of "" is an inverted box: its width overflows).
+        const OIIO::ROI e =
+            d.p->label.empty() ? OIIO::ROI() : OIIO::ImageBufAlgo::text_size(d.p->label, 12, kFont);
+        const bool sized = e.defined() && e.xend > e.xbegin && e.yend > e.ybegin;
         extents.push_back(e);
-        anchors.push_back({d.x, d.y, e.defined() ? e.width() : 0, e.defined() ? e.height() : 0});
+        anchors.push_back({d.x, d.y, sized ? e.width() : 0, sized ? e.height() : 0});
     }
     const auto placed = place_labels(anchors, {left + 1, top + 1, w - right, h - bottom}, blocked);
     for (std::size_t i = 0; i < drawn.size(); ++i) {
-        if (!placed[i] || drawn[i].p->label.empty()) {
+        if (!placed[i] || drawn[i].p->label.empty() || anchors[i].width == 0) {
             continue;
         }
         // text_size's box is relative to the text's origin (its baseline's left end).

@@ -16,6 +16,15 @@
 #include "image/image_io.hpp"
 #include "scenes/ktx2_writer.hpp"
 
+// AddressSanitizer (GCC's macro, clang's feature test), whose quarantine keeps freed memory.
+#if defined(__SANITIZE_ADDRESS__)
+#define TEXEL_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TEXEL_TEST_ASAN 1
+#endif
+#endif
+
 namespace texel::test {
 namespace {
 
@@ -192,8 +201,11 @@ TEST_F(Cli, BatchKeysScenesByFileAndKeepsEachOnlyUntilItsLastJob) {
                  peak6 = number_after(six, "peak resident memory: ");
     ASSERT_GT(peak2, 0.0) << two;
     // Each model holds its 1024^2 texture decoded and uploaded (about 10 MiB): kept to the
-    // end, six would add some 40 MiB over two.
+    // end, six would add some 40 MiB over two. (Not under AddressSanitizer, whose quarantine
+    // keeps freed memory resident: there the scene count above is what is checked.)
+#ifndef TEXEL_TEST_ASAN
     EXPECT_LT(peak6, peak2 + 15.0) << "MiB: two models " << peak2 << ", six " << peak6;
+#endif
     // One file, three spellings of its path: one load.
     const std::string m0 = out("m0.gltf");
     const fs::path dir = fs::path(m0).parent_path();
