@@ -205,6 +205,8 @@ TEST_F(Cli, BatchKeysScenesByFileAndKeepsEachOnlyUntilItsLastJob) {
     // keeps freed memory resident: there the scene count above is what is checked.)
 #ifndef TEXEL_TEST_ASAN
     EXPECT_LT(peak6, peak2 + 15.0) << "MiB: two models " << peak2 << ", six " << peak6;
+#else
+    (void)peak6;
 #endif
     // One file, three spellings of its path: one load.
     const std::string m0 = out("m0.gltf");
