@@ -555,6 +555,9 @@ Command parse_command_line(int argc, const char* const* argv) {
         ->check(finite_range(0.0, 1.0))
         ->capture_default_str();
     diff->add_option("-o,--output", d.output, "Write a difference image (|a-b| x 8)");
+    diff->add_option("--max-memory", d.max_memory,
+                     "Memory budget for each image, e.g. 512M (default: half this machine's "
+                     "memory), checked from its header before it is read");
 
     HeightToNormalOptions& hn = cmd.height_to_normal;
     CLI::App* h2n = app.add_subcommand(
@@ -567,6 +570,9 @@ Command parse_command_line(int argc, const char* const* argv) {
                     "wide)")
         ->check(finite_range(0.0, 1e6))
         ->capture_default_str();
+    h2n->add_option("--max-memory", hn.max_memory,
+                    "Memory budget for the height map, e.g. 512M (default: half this "
+                    "machine's memory), checked from its header before it is read");
 
     ReportOptions& rep = cmd.report;
     CLI::App* report = app.add_subcommand(

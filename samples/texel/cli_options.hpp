@@ -169,14 +169,16 @@ struct DiffOptions {
     std::string b;
     float max_abs = 0.0f;
     double max_fail_fraction = 0.0;
-    std::string output;  // difference image, optional
+    std::string output;      // difference image, optional
+    std::string max_memory;  // "" : half this machine's memory
 };
 
 // `texel height-to-normal IN OUT --scale S`.
 struct HeightToNormalOptions {
     std::string input;
     std::string output;
-    float scale = 1.0f;  // height of white in texture-coordinate units
+    float scale = 1.0f;      // height of white in texture-coordinate units
+    std::string max_memory;  // "" : half this machine's memory
 };
 
 struct ReportOptions {

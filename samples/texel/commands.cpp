@@ -1,6 +1,7 @@
 #include "texel/commands.hpp"
 
 #include "image/height_to_normal.hpp"
+#include "texel/environment_options.hpp"
 #include "texel/report_all.hpp"
 #include "texel/report_compressed.hpp"
 #include "texel/report_environment.hpp"
@@ -17,6 +18,7 @@
 #include <cstdio>
 
 #include "core/log.hpp"
+#include "core/memory_budget.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "vk/context.hpp"
@@ -58,12 +60,27 @@ Status check_output_path(const fs::path& output,
     return ok_status();
 }
 
+// --max-memory as bytes (half this machine's memory when not given).
+Result<std::uint64_t> budget_of(const std::string& max_memory) {
+    return max_memory.empty() ? Result<std::uint64_t>(default_memory_budget())
+                              : parse_byte_size(max_memory, "--max-memory");
+}
+
 int run_diff(const DiffOptions& o) {
     if (!o.output.empty()) {
         if (auto output =
                 check_output_path(o.output, {{o.a, "the first image"}, {o.b, "the second image"}});
             !output) {
             return exit_usage(output.error());
+        }
+    }
+    auto budget = budget_of(o.max_memory);
+    if (!budget) {
+        return exit_usage(budget.error());
+    }
+    for (const std::string& file : {o.a, o.b}) {
+        if (auto claim = claim_image_file(file, "texel diff", *budget); !claim) {
+            return exit_failure(claim.error());
         }
     }
     auto a = image::load_image(o.a);
@@ -119,6 +136,13 @@ int run_height_to_normal(const HeightToNormalOptions& o) {
         *image::output_kind(o.output) != image::FileKind::Png) {
         return exit_usage(make_error(ErrorCode::InvalidArgument,
                                      o.output + ": a normal map is written as 8-bit .png"));
+    }
+    auto budget = budget_of(o.max_memory);
+    if (!budget) {
+        return exit_usage(budget.error());
+    }
+    if (auto claim = claim_image_file(o.input, "texel height-to-normal", *budget); !claim) {
+        return exit_failure(claim.error());
     }
     auto height = image::load_image(o.input, 16384);
     if (!height) {

@@ -518,6 +518,18 @@ TEST_F(Cli, SideImagesAndKtx2LayersAreBudgetedFromTheirHeaders) {
     EXPECT_NE(t.err.find("--texture"), std::string::npos) << t.err;
     EXPECT_NE(t.err.find("(64 layers and faces)"), std::string::npos) << t.err;
     EXPECT_FALSE(fs::exists(out("layers2.png")));
+    // texel diff and height-to-normal read images too: the same budget from the header.
+    const ProcessResult d =
+        texel({"diff", out("layers.ktx2"), out("layers.ktx2"), "--max-memory", "32M"});
+    EXPECT_EQ(d.exit_code, 1) << d.err;
+    EXPECT_NE(d.err.find("texel diff " + out("layers.ktx2") + ": its 1024x1024 texels"),
+              std::string::npos)
+        << d.err;
+    const ProcessResult n =
+        texel({"height-to-normal", huge, out("normals.png"), "--max-memory", "512M"});
+    EXPECT_EQ(n.exit_code, 1) << n.err;
+    EXPECT_NE(n.err.find("512 MiB (--max-memory)"), std::string::npos) << n.err;
+    EXPECT_FALSE(fs::exists(out("normals.png")));
 }
 
 }  // namespace
