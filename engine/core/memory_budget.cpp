@@ -67,6 +67,13 @@ Result<std::uint64_t> parse_byte_size(const std::string& text, const std::string
     return static_cast<std::uint64_t>(bytes);
 }
 
+Result<std::uint64_t> memory_budget(const std::string& max_memory) {
+    if (max_memory.empty()) {
+        return default_memory_budget();
+    }
+    return parse_byte_size(max_memory, "--max-memory");
+}
+
 std::string format_bytes(std::uint64_t bytes) {
     const char* units[] = {"KiB", "MiB", "GiB", "TiB"};
     if (bytes < 1024) {

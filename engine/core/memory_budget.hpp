@@ -20,6 +20,9 @@ std::uint64_t default_memory_budget();
 // "B" or "iB" is allowed). An error names `option` and says what is expected.
 Result<std::uint64_t> parse_byte_size(const std::string& text, const std::string& option);
 
+// A --max-memory value as bytes: parse_byte_size, or default_memory_budget() when empty.
+Result<std::uint64_t> memory_budget(const std::string& max_memory);
+
 // "1.5 GiB", "300 MiB", "12 KiB", "512 bytes".
 std::string format_bytes(std::uint64_t bytes);
 

@@ -436,8 +436,6 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
     return info;
 }
 
-// BasisLZ: each level's bytes hold its images' slices, which the global data's codebooks
-// and tables decode (image/etc1s.hpp) into ETC1S blocks.
 // One Zstandard frame decoded into `out` (cleared) in chunks, at most `limit` bytes: the
 // bytes written, or an error (the library's, or "more than stated").
 Result<std::uint64_t> zstd_stream(const unsigned char* src, std::uint64_t length,
@@ -474,6 +472,8 @@ Result<std::uint64_t> zstd_stream(const unsigned char* src, std::uint64_t length
     return static_cast<std::uint64_t>(out.size());
 }
 
+// BasisLZ: each level's bytes hold its images' slices, which the global data's codebooks
+// and tables decode (image/etc1s.hpp) into ETC1S blocks.
 Result<Ktx2Texture> read_basislz(std::span<const unsigned char> b, std::uint64_t data_start,
                                  const std::string& where, Ktx2Texture t) {
     const Ktx2Info& info = t.info;

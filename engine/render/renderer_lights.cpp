@@ -64,13 +64,7 @@ Status Renderer::Impl::bind_lights(PreparedScene& p, const RenderSettings& setti
         auto texture =
             vk::upload_texture(ctx, spot->image, spot->format, true, "projector " + spot->file);
         TEXEL_TRY(texture);
-        // Trilinear with the renderer's default anisotropy, as a texture that names no
-        // filter gets (the flag: max_anisotropy alone would stay 1).
-        scene::Sampler s;
-        s.default_filter = true;
-        s.wrap_s = s.wrap_t = spot->wrap;
-        s.border = scene::Border::OpaqueBlack;
-        auto sampler = samplers.get(sampler_key(s, p.anisotropy));
+        auto sampler = samplers.get(sampler_key(spot->slide_sampler(), p.anisotropy));
         TEXEL_TRY(sampler);
         p.spot_image = std::move(*texture);
         p.spot_sampler = *sampler;

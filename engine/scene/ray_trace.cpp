@@ -203,10 +203,9 @@ glm::dvec4 border_color(const Sampler& s) {
 
 // Bilinear at level 0, linear values (sRGB formats decoded per texel). Clamp to border
 // reads the border colour for texels outside the image, as the GPU's sampler does.
-dvec3 sample_texture(const Texture& tex, dvec2 uv, double* alpha) {
-    const image::Image& img = tex.pixels;
-    const bool srgb = image::is_srgb(tex.format);
-    const Sampler& sm = tex.sampler;
+dvec3 sample_image(const image::Image& img, image::TexelFormat format, const Sampler& sm, dvec2 uv,
+                   double* alpha) {
+    const bool srgb = image::is_srgb(format);
     const bool border_s = sm.wrap_s == Wrap::ClampToBorder;
     const bool border_t = sm.wrap_t == Wrap::ClampToBorder;
     // Far outside under clamp to border: every tap is the border (and the index stays in
@@ -260,6 +259,10 @@ dvec3 sample_texture(const Texture& tex, dvec2 uv, double* alpha) {
     return out;
 }
 
+dvec3 sample_texture(const Texture& tex, dvec2 uv, double* alpha) {
+    return sample_image(tex.pixels, tex.format, tex.sampler, uv, alpha);
+}
+
 class Tracer {
 public:
     Tracer(const Scene& scene, const TraceOptions& options, Bvh& bvh)
@@ -267,15 +270,11 @@ public:
         const double a = glm::radians(-static_cast<double>(scene.environment.rotation_deg));
         m_turn = glm::dmat3(dvec3(std::cos(a), 0.0, -std::sin(a)), dvec3(0.0, 1.0, 0.0),
                             dvec3(std::sin(a), 0.0, std::cos(a)));
-        // The slide projector's image as a texture with its sampler (the renderer's: its
-        // wrap mode, an opaque black border).
+        // The slide is read with the renderer's sampler (its wrap mode and border).
         m_spot = scene.projector(ProjectorKind::Spot);
         m_omni = scene.projector(ProjectorKind::Omni);
         if (m_spot) {
-            m_slide.pixels = m_spot->image;
-            m_slide.format = m_spot->format;
-            m_slide.sampler.wrap_s = m_slide.sampler.wrap_t = m_spot->wrap;
-            m_slide.sampler.border = Border::OpaqueBlack;
+            m_slide_sampler = m_spot->slide_sampler();
             m_slide_view_proj = glm::dmat4(m_spot->view_projection());
         }
     }
@@ -292,7 +291,8 @@ public:
                 const dvec3 to = dvec3(m_spot->position) - p;
                 const double d2 = std::max(glm::dot(to, to), 1e-8);
                 const dvec2 uv(0.5 * (q.x / q.w + 1.0), 0.5 * (q.y / q.w + 1.0));
-                const dvec3 image = sample_texture(m_slide, uv, nullptr);
+                const dvec3 image =
+                    sample_image(m_spot->image, m_spot->format, m_slide_sampler, uv, nullptr);
                 const dvec3 rad =
                     glm::min(image * (static_cast<double>(m_spot->resolved_intensity()) / d2),
                              dvec3(image::kMaxHalfRadiance));
@@ -399,7 +399,7 @@ private:
     glm::dmat3 m_turn{1.0};
     const Projector* m_spot = nullptr;
     const Projector* m_omni = nullptr;
-    Texture m_slide;
+    Sampler m_slide_sampler;
     glm::dmat4 m_slide_view_proj{1.0};
 };
 

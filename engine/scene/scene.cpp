@@ -95,6 +95,14 @@ float Projector::resolved_intensity() const {
     return std::max(glm::dot(d, d), 1e-8f);
 }
 
+Sampler Projector::slide_sampler() const {
+    Sampler s;
+    s.default_filter = true;  // max_anisotropy alone would stay 1
+    s.wrap_s = s.wrap_t = wrap;
+    s.border = Border::OpaqueBlack;
+    return s;
+}
+
 float Projector::aspect() const {
     return image.height() > 0
                ? static_cast<float>(image.width()) / static_cast<float>(image.height())

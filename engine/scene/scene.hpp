@@ -301,6 +301,10 @@ struct Projector {
     float intensity = 0.0f;               // 0: the default above
     Wrap wrap = Wrap::ClampToBorder;      // spot
     float resolved_intensity() const;
+    // Spot: how the slide is sampled (the renderer's and the traced reference's alike):
+    // trilinear with the renderer's default anisotropy, as a texture that names no filter,
+    // the wrap mode above, and an opaque black border.
+    Sampler slide_sampler() const;
     // Spot: world -> Vulkan clip space of the projector (x right, y down, depth 0..1).
     glm::mat4 view_projection() const;
     float aspect() const;  // spot: the image's width / height

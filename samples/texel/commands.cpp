@@ -60,12 +60,6 @@ Status check_output_path(const fs::path& output,
     return ok_status();
 }
 
-// --max-memory as bytes (half this machine's memory when not given).
-Result<std::uint64_t> budget_of(const std::string& max_memory) {
-    return max_memory.empty() ? Result<std::uint64_t>(default_memory_budget())
-                              : parse_byte_size(max_memory, "--max-memory");
-}
-
 int run_diff(const DiffOptions& o) {
     if (!o.output.empty()) {
         if (auto output =
@@ -74,7 +68,7 @@ int run_diff(const DiffOptions& o) {
             return exit_usage(output.error());
         }
     }
-    auto budget = budget_of(o.max_memory);
+    auto budget = memory_budget(o.max_memory);
     if (!budget) {
         return exit_usage(budget.error());
     }
@@ -137,7 +131,7 @@ int run_height_to_normal(const HeightToNormalOptions& o) {
         return exit_usage(make_error(ErrorCode::InvalidArgument,
                                      o.output + ": a normal map is written as 8-bit .png"));
     }
-    auto budget = budget_of(o.max_memory);
+    auto budget = memory_budget(o.max_memory);
     if (!budget) {
         return exit_usage(budget.error());
     }

@@ -129,12 +129,9 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto size = parse_size(o.size);
     TEXEL_TRY(size);
     job.size = *size;
-    job.max_memory = default_memory_budget();
-    if (!o.max_memory.empty()) {
-        auto budget = parse_byte_size(o.max_memory, "--max-memory");
-        TEXEL_TRY(budget);
-        job.max_memory = *budget;
-    }
+    auto budget = memory_budget(o.max_memory);
+    TEXEL_TRY(budget);
+    job.max_memory = *budget;
     // The render targets: per sample RGBA16F colour and 32-bit depth, per pixel the
     // resolved and tonemapped images, their read-back copies and the CPU images (peak RSS
     // on lavapipe at 4096^2: 43 bytes a pixel with 1 sample, 86 with 4).
@@ -1162,6 +1159,7 @@ int run_batch(const BatchOptions& b) {
     // Every job planned first (no file is read): then each loaded scene is kept only until
     // the last job that uses it, so a batch of many models holds one at a time.
     std::vector<std::optional<Result<Job>>> plans(n);
+    std::vector<std::string> keys(n);
     std::map<std::string, std::size_t> last_use;
     for (std::size_t i = 0; i < n; ++i) {
         if (const Result<RenderOptions>& options = (*parsed)[i].options; options) {
@@ -1170,7 +1168,8 @@ int run_batch(const BatchOptions& b) {
             int code = kExitUsage;
             plans[i] = plan_job(with_list, true, &code);
             if (*plans[i]) {
-                last_use[loaded_key(**plans[i])] = i;
+                keys[i] = loaded_key(**plans[i]);
+                last_use[keys[i]] = i;
             }
         }
     }
@@ -1186,10 +1185,8 @@ int run_batch(const BatchOptions& b) {
         } else {
             const Result<Job>& job = *plans[i];
             failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
-            if (job) {
-                if (const std::string key = loaded_key(*job); last_use[key] == i) {
-                    runner.release(key);
-                }
+            if (job && last_use[keys[i]] == i) {
+                runner.release(keys[i]);
             }
         }
         char line[160];

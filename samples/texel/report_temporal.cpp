@@ -28,7 +28,8 @@ struct Measured {
     Spread gpu;
 };
 
-// Display frames of `s` along the move (each frame a render of the prepared scene).
+// Display frames of `s` along the move (each frame a render of the prepared scene); with
+// `gpu`, each frame's time, after one untimed frame (pipelines, caches).
 Result<std::vector<image::Image>> frames_of(render::Renderer& renderer, const scene::Scene& s,
                                             const Move& move, std::uint32_t frames,
                                             render::RenderSettings settings, std::uint32_t factor,
@@ -38,6 +39,9 @@ Result<std::vector<image::Image>> frames_of(render::Renderer& renderer, const sc
     TEXEL_TRY(prepared);
     std::vector<image::Image> out;
     settings.tonemap = render::Tonemap::None;
+    if (gpu) {
+        TEXEL_TRY(renderer.render(**prepared, settings));
+    }
     for (std::uint32_t t = 0; t < frames; ++t) {
         moving.camera.pose = move(s.camera.pose, t);
         auto r = renderer.render(**prepared, settings);
@@ -238,10 +242,6 @@ int report_temporal(const std::filesystem::path& dir, const TemporalReportOption
     for (const Setting& st : settings_list) {
         progress.next(st.part + " " + st.name);
         const bool filters = st.part == "filters";
-        // One untimed frame first (pipelines, caches).
-        if (auto warm = renderer.render(st.scene, settings); !warm) {
-            return report_fail(warm.error());
-        }
         std::vector<double> gpu;
         auto frames =
             frames_of(renderer, st.scene, filters ? dolly : turn, o.frames, settings, 1, &gpu);
