@@ -78,6 +78,12 @@ add_custom_command(OUTPUT ${_brdf_inc}
 target_sources(texel_render PRIVATE ${_brdf_inc})
 target_include_directories(texel_render PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
+# Every header compiled alone in its layer (cmake/TexelHelpers.cmake): self-contained,
+# and an include of a layer it may not use fails to compile.
+foreach(_layer core math image scene shader vk render)
+  texel_check_headers(${_layer})
+endforeach()
+
 # The CMake package: find_package(texel) gives texel::core ... texel::render.
 include(CMakePackageConfigHelpers)
 install(EXPORT texelTargets NAMESPACE texel:: DESTINATION lib/cmake/texel)

@@ -127,4 +127,15 @@ add_test(NAME Browser.ReportPageLoadsInChromium
 set_tests_properties(Browser.ReportPageLoadsInChromium PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
                      LABELS browser SKIP_RETURN_CODE 77)
 
+# The layering, from what the compiler resolved (cmake/check_layers.py), and the seven ways
+# an include used to get past the old textual check, each shown to fail (tests/layers).
+add_test(NAME Layers.BuildDependencies
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/cmake/check_layers.py --build ${PROJECT_BINARY_DIR}
+                 --source-dir ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layers.BuildDependencies PROPERTIES LABELS layers)
+add_test(NAME Layers.BypassesFail
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/bypass_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CXX_COMPILER})
+set_tests_properties(Layers.BypassesFail PROPERTIES LABELS layers)
+
 add_subdirectory(fuzz)
