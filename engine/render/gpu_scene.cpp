@@ -236,13 +236,13 @@ MaterialUniforms material_uniforms(const scene::Material& m,
     return u;
 }
 
-std::vector<int> sampled_textures(const scene::Material& m, FeatureMask f) {
+std::vector<int> sampled_textures(const scene::Material& m, const ShaderVariant& f) {
     std::vector<int> out;
-    if ((f & kFeatureHeight) && m.height_texture >= 0) {
+    if (f.has(kFeatureHeight) && m.height_texture >= 0) {
         out.push_back(m.height_texture);
     }
     for (const MaterialTexture& t : kMaterialTextures) {
-        if ((f & t.feature) && m.texture(t.slot) >= 0) {
+        if (f.has(t.feature) && m.texture(t.slot) >= 0) {
             out.push_back(m.texture(t.slot));
         }
     }
@@ -409,8 +409,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
     std::map<int, FeatureMask> stream_features;
     for (const scene::Instance& inst : scene.instances) {
         used_meshes.insert(inst.mesh);
-        const FeatureMask features = instance_features(scene, inst);
-        stream_features[inst.mesh] |= features & (kVertexFeatures | kFeatureDisplacement);
+        const ShaderVariant features = instance_features(scene, inst);
+        stream_features[inst.mesh] |= features.flags & (kVertexFeatures | kFeatureDisplacement);
         for (int tex : sampled_textures(scene.materials[inst.material], features)) {
             used_textures.insert(tex);
         }

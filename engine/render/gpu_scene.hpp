@@ -96,7 +96,7 @@ MaterialUniforms material_uniforms(const scene::Material& material,
                                    const std::function<int(int)>& ripmap_table);
 
 // The scene textures a draw with `features` samples (-1 where a slot is unused).
-std::vector<int> sampled_textures(const scene::Material& material, FeatureMask features);
+std::vector<int> sampled_textures(const scene::Material& material, const ShaderVariant& features);
 
 struct GpuScene {
     std::vector<std::optional<GpuMesh>> meshes;       // indexed like Scene::meshes

@@ -52,28 +52,28 @@ constexpr const char* kFilterLabels[] = {"", "BICUBIC_BSPLINE", "CATMULL_ROM", "
 
 // Adds a slot view (the slot's texture is then sampled even where shading would not read
 // it) and each sampled slot's filter, from its texture's sampler.
-FeatureMask with_slot_filters(const scene::Scene& scene, const scene::Material& material,
-                              FeatureMask f, DebugView view) {
+ShaderVariant with_slot_filters(const scene::Scene& scene, const scene::Material& material,
+                                ShaderVariant v, DebugView view) {
     const int view_slot = static_cast<int>(view) - static_cast<int>(DebugView::BaseColor);
     for (const MaterialTexture& t : kMaterialTextures) {
         const int tex = material.texture(t.slot);
         if (view_slot == static_cast<int>(t.slot)) {
-            f |= t.view | (tex >= 0 ? t.feature : 0u);
+            v.flags |= t.view | (tex >= 0 ? t.feature : 0u);
         }
-        if (!(f & t.feature) || tex < 0) {
+        if (!v.has(t.feature) || tex < 0) {
             continue;
         }
         const SlotFilter filter = sampler_slot_filter(scene.textures[tex].sampler);
-        f |= slot_filter_bits(t.slot, filter);
+        v.slot_filters[static_cast<std::size_t>(t.slot)] = filter;
         if (filter == SlotFilter::Ripmap) {
-            f |= kFeatureRipmap;
+            v.flags |= kFeatureRipmap;
         }
         if (scene.textures[tex].sampler.shader_filter == scene::ShaderFilter::Footprint &&
             filter == SlotFilter::Hardware) {
-            f |= kFeatureFootprint;
+            v.flags |= kFeatureFootprint;
         }
     }
-    return f;
+    return v;
 }
 
 }  // namespace
@@ -95,9 +95,10 @@ SlotFilter sampler_slot_filter(const scene::Sampler& s) {
     return SlotFilter::Hardware;
 }
 
-FeatureMask material_features(const scene::Scene& scene, const scene::Material& material,
-                              DebugView view) {
-    FeatureMask f = 0;
+ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,
+                                DebugView view) {
+    ShaderVariant v;
+    FeatureMask& f = v.flags;
     switch (material.alpha_mode) {
         case scene::AlphaMode::Opaque:
             break;
@@ -132,7 +133,7 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
             !material.texcoords[scene::kSlotBaseColor].has_transform()) {
             f &= ~kFeatureTextureTransform;
         }
-        return with_slot_filters(scene, material, f, view);
+        return with_slot_filters(scene, material, v, view);
     }
     if (material.occlusion_texture >= 0) {
         f |= kFeatureOcclusionTexture;
@@ -161,7 +162,8 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
     const bool surface_view = view == DebugView::SurfaceUv || view == DebugView::ShadingNormal;
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
         (view == DebugView::None || surface_view)) {
-        f |= kFeatureHeight | surface_bits(material.surface);
+        f |= kFeatureHeight;
+        v.surface = material.surface;
         const bool parallax = material.surface >= scene::Surface::ParallaxOffset &&
                               material.surface <= scene::Surface::Relief;
         if (material.parallax_shadows && parallax) {
@@ -195,12 +197,13 @@ FeatureMask material_features(const scene::Scene& scene, const scene::Material& 
             f |= kFeatureMipLevelView;
         }
     }
-    return with_slot_filters(scene, material, f, view);
+    return with_slot_filters(scene, material, v, view);
 }
 
-FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& instance,
-                              DebugView view) {
-    FeatureMask f = material_features(scene, scene.materials[instance.material], view);
+ShaderVariant instance_features(const scene::Scene& scene, const scene::Instance& instance,
+                                DebugView view) {
+    ShaderVariant v = material_features(scene, scene.materials[instance.material], view);
+    FeatureMask& f = v.flags;
     const scene::Mesh& mesh = scene.meshes[instance.mesh];
     if (!mesh.colors.empty() && !(f & kFeatureDisplacement)) {
         f |= kFeatureVertexColor;
@@ -208,23 +211,23 @@ FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& 
     if (mesh.uv1.size() != mesh.vertices.size()) {
         f &= ~kFeatureUv1;
     }
-    return f;
+    return v;
 }
 
-shader::Defines feature_defines(FeatureMask features) {
+shader::Defines feature_defines(const ShaderVariant& variant) {
     shader::Defines d;
     for (const auto& f : kFeatures) {
-        if (features & f.bit) {
+        if (variant.has(f.bit)) {
             d.emplace_back(std::string("HAVE_") + f.name, "1");
         }
     }
     for (const MaterialTexture& t : kMaterialTextures) {
-        const auto filter = static_cast<std::uint32_t>(slot_filter(features, t.slot));
+        const auto filter = static_cast<std::uint32_t>(variant.filter(t.slot));
         if (filter != 0) {
             d.emplace_back(std::string(t.name) + "_FILTER", kFilterDefines[filter]);
         }
     }
-    if (features & kFeatureHeight) {
+    if (variant.has(kFeatureHeight)) {
         static constexpr const char* kSurfaceDefines[] = {"SURFACE_FLAT",
                                                           "SURFACE_BUMP",
                                                           "SURFACE_PARALLAX_OFFSET",
@@ -233,15 +236,15 @@ shader::Defines feature_defines(FeatureMask features) {
                                                           "SURFACE_OCCLUSION",
                                                           "SURFACE_RELIEF",
                                                           "SURFACE_DISPLACEMENT"};
-        d.emplace_back("SURFACE", kSurfaceDefines[static_cast<int>(surface_of(features)) % 8]);
+        d.emplace_back("SURFACE", kSurfaceDefines[static_cast<int>(variant.surface) % 8]);
     }
     return d;
 }
 
-std::string feature_label(FeatureMask features) {
+std::string feature_label(const ShaderVariant& variant) {
     std::string s;
     for (const auto& f : kFeatures) {
-        if (features & f.bit) {
+        if (variant.has(f.bit)) {
             if (!s.empty()) {
                 s += '|';
             }
@@ -249,7 +252,7 @@ std::string feature_label(FeatureMask features) {
         }
     }
     for (const MaterialTexture& t : kMaterialTextures) {
-        const auto filter = static_cast<std::uint32_t>(slot_filter(features, t.slot));
+        const auto filter = static_cast<std::uint32_t>(variant.filter(t.slot));
         if (filter != 0) {
             if (!s.empty()) {
                 s += '|';
@@ -259,31 +262,31 @@ std::string feature_label(FeatureMask features) {
             s += kFilterLabels[filter];
         }
     }
-    if (features & kFeatureHeight) {
-        s += std::string("|SURFACE_") + scene::surface_name(surface_of(features));
+    if (variant.has(kFeatureHeight)) {
+        s += std::string("|SURFACE_") + scene::surface_name(variant.surface);
     }
     return s.empty() ? "none" : s;
 }
 
-std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features) {
+std::vector<vk::DescriptorBinding> material_set_bindings(const ShaderVariant& variant) {
     std::vector<vk::DescriptorBinding> bindings;
     // Displacement reads the material block and the height in the tessellation stages.
     const VkShaderStageFlags tess =
-        (features & kFeatureDisplacement)
+        variant.has(kFeatureDisplacement)
             ? VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT
             : 0;
     for (const MaterialBuffer& b : kMaterialBuffers) {
-        if (b.feature == 0 || (features & b.feature)) {
+        if (b.feature == 0 || variant.has(b.feature)) {
             bindings.push_back({b.binding, b.type,
                                 b.binding == kMaterialUniformBinding ? b.stages | tess : b.stages});
         }
     }
     for (const MaterialTexture& t : kMaterialTextures) {
-        if (features & t.feature) {
+        if (variant.has(t.feature)) {
             bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, t.stages});
         }
     }
-    if (features & kFeatureHeight) {
+    if (variant.has(kFeatureHeight)) {
         bindings.push_back({kHeightBinding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
                             VK_SHADER_STAGE_FRAGMENT_BIT | tess});
     }

@@ -1,9 +1,11 @@
 #pragma once
-// A material's shader features as a bitmask. Each bit becomes a HAVE_* define, so a
-// scene compiles exactly the fragment-shader variants its materials use.
+// A draw's shader variant: feature flags (each a HAVE_* define), each texture slot's
+// filter and the surface mode, so a scene compiles exactly the variants its materials use.
 
 #include <vulkan/vulkan.h>
 
+#include <array>
+#include <compare>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,7 +16,7 @@
 
 namespace texel::render {
 
-// A draw's feature set: every bit below, and the slot-filter fields.
+// One bit per feature; the slot filters and the surface are ShaderVariant's own fields.
 using FeatureMask = std::uint64_t;
 
 enum MaterialFeature : std::uint64_t {
@@ -40,42 +42,41 @@ enum MaterialFeature : std::uint64_t {
     kFeatureAlphaMask = 1ull << 14,         // discard below the cutoff
     kFeatureAlphaBlend = 1ull << 15,        // blended pipeline, no depth writes, drawn last
     kFeatureUnlit = 1ull << 16,             // KHR_materials_unlit
-    // Bits 17..26: each texture slot's SlotFilter, two bits per slot (slot_filter_bits).
-    kFeatureViewBaseColor = 1ull << 27,  // debug: output the base-colour slot's filtered value
-    kFeatureViewMetallicRoughness = 1ull << 28,
-    kFeatureViewNormal = 1ull << 29,
-    kFeatureViewOcclusion = 1ull << 30,
-    kFeatureViewEmissive = 1ull << 31,
+    kFeatureViewBaseColor = 1ull << 17,     // debug: output the base-colour slot's filtered value
+    kFeatureViewMetallicRoughness = 1ull << 18,
+    kFeatureViewNormal = 1ull << 19,
+    kFeatureViewOcclusion = 1ull << 20,
+    kFeatureViewEmissive = 1ull << 21,
     // A height texture (scene::Material::height_texture, set 1 binding 7) shapes the surface
     // as Material::surface says (the SURFACE define; shaders/include/surface.glsl).
-    kFeatureHeight = 1ull << 32,
-    // Bits 33..35: the scene::Surface (surface_bits).
+    kFeatureHeight = 1ull << 22,
     // Debug: output the coordinates the surface mode settled on (rg) / the shading normal
     // (world space, signed; in the linear HDR image), unshaded.
-    kFeatureViewSurfaceUv = 1ull << 36,
-    kFeatureViewShadingNormal = 1ull << 37,
+    kFeatureViewSurfaceUv = 1ull << 23,
+    kFeatureViewShadingNormal = 1ull << 24,
     // The normal map's averaged length widens the specular lobe (Material::normal_toksvig).
-    kFeatureToksvig = 1ull << 38,
+    kFeatureToksvig = 1ull << 25,
     // Tessellated displacement (scene::Surface::Displacement): tess/displace.* stages, the
     // displacement-weight vertex stream (binding 4, location 6); fractional odd spacing.
-    kFeatureDisplacement = 1ull << 39,
-    kFeatureTessFractional = 1ull << 40,
+    kFeatureDisplacement = 1ull << 26,
+    kFeatureTessFractional = 1ull << 27,
     // Parallax modes: the height field shadows itself (Material::parallax_shadows).
-    kFeatureParallaxShadows = 1ull << 41,
+    kFeatureParallaxShadows = 1ull << 28,
     // Image-based lighting replaces the ambient term of a lit metallic-roughness material
     // (RenderSettings::ibl; set 3, shaders/include/ibl.glsl). Added per render, not by the
     // material.
-    kFeatureIbl = 1ull << 42,
+    kFeatureIbl = 1ull << 29,
     // Per-pixel displacement (Material::parallax_depth): gl_FragDepth from the parallax hit;
     // PARALLAX_CLIP: discard rays that leave the clamped height texture's square.
-    kFeatureParallaxDepth = 1ull << 43,
-    kFeatureParallaxClip = 1ull << 44,
+    kFeatureParallaxDepth = 1ull << 30,
+    kFeatureParallaxClip = 1ull << 31,
     // Lights from set 4 (shaders/include/projectors.glsl), added per render to lit draws:
     // the light cube maps replace the loop over the frame's lights (RenderSettings::
     // highlights); the slide and omni projectors (scene::Scene::projectors) add a light each.
-    kFeatureHighlightCube = 1ull << 45,
-    kFeatureSpotProjector = 1ull << 46,
-    kFeatureOmniProjector = 1ull << 47,
+    kFeatureHighlightCube = 1ull << 32,
+    kFeatureSpotProjector = 1ull << 33,
+    kFeatureOmniProjector = 1ull << 34,
+    // A new feature takes the next bit; a 65th does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =
     kFeatureHighlightCube | kFeatureSpotProjector | kFeatureOmniProjector;
@@ -84,22 +85,7 @@ inline constexpr FeatureMask kViewFeatures = kFeatureMipLevelView | kFeatureView
                                              kFeatureViewMetallicRoughness | kFeatureViewNormal |
                                              kFeatureViewOcclusion | kFeatureViewEmissive |
                                              kFeatureViewSurfaceUv | kFeatureViewShadingNormal;
-// A draw that the frame's lights light: shaded, not unlit.
-constexpr bool takes_lights(FeatureMask f) {
-    return !(f & kFeatureUnlit) && !(f & kViewFeatures);
-}
-// A draw that image-based lighting would light: lit metallic-roughness, shaded.
-constexpr bool takes_ibl(FeatureMask f) {
-    return (f & kFeaturePbr) && !(f & kFeatureUnlit) && !(f & kViewFeatures);
-}
 inline constexpr std::uint32_t kDisplacementWeightBinding = 4;
-inline constexpr std::uint32_t kSurfaceShift = 33;
-constexpr FeatureMask surface_bits(scene::Surface s) {
-    return static_cast<FeatureMask>(s) << kSurfaceShift;
-}
-constexpr scene::Surface surface_of(FeatureMask features) {
-    return static_cast<scene::Surface>((features >> kSurfaceShift) & 7u);
-}
 inline constexpr std::uint32_t kHeightBinding = 7;
 
 // How a texture slot is filtered in the shader, on top of its sampler
@@ -109,21 +95,42 @@ inline constexpr std::uint32_t kHeightBinding = 7;
 //     magnified; where it is minified, the sampler's own filter (trilinear).
 //   Ripmap: the texture is a rip-map atlas with wrap gutters; the level pair comes from
 //     the footprint along s and t.
-enum class SlotFilter : std::uint32_t {
+enum class SlotFilter : std::uint8_t {
     Hardware = 0,
     BicubicBSpline = 1,
     CatmullRom = 2,
     Ripmap = 3
 };
-inline constexpr std::uint32_t kSlotFilterShift = 17;
-constexpr FeatureMask slot_filter_bits(scene::TextureSlot slot, SlotFilter filter) {
-    return static_cast<FeatureMask>(filter)
-           << (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot));
+
+// What selects a scene pipeline's shaders: the feature flags, each slot's filter and the
+// surface mode (meaningful with kFeatureHeight). Plain and padding-free, so it is hashed
+// and compared as bytes in a PipelineKey; a slot beyond the capacity does not compile.
+inline constexpr std::size_t kVariantSlots = 7;
+static_assert(scene::kSlotCount <= kVariantSlots,
+              "ShaderVariant::slot_filters holds every texture slot: raise kVariantSlots");
+struct ShaderVariant {
+    FeatureMask flags = 0;
+    std::array<SlotFilter, kVariantSlots> slot_filters{};
+    scene::Surface surface = scene::Surface::Flat;
+
+    constexpr bool has(FeatureMask f) const { return (flags & f) != 0; }
+    constexpr SlotFilter filter(scene::TextureSlot slot) const {
+        return slot_filters[static_cast<std::size_t>(slot)];
+    }
+    auto operator<=>(const ShaderVariant&) const = default;
+};
+static_assert(sizeof(ShaderVariant) == 16 &&
+                  std::has_unique_object_representations_v<ShaderVariant>,
+              "ShaderVariant is hashed as bytes: no padding");
+// A draw that the frame's lights light: shaded, not unlit.
+constexpr bool takes_lights(const ShaderVariant& v) {
+    return !v.has(kFeatureUnlit) && !v.has(kViewFeatures);
 }
-constexpr SlotFilter slot_filter(FeatureMask features, scene::TextureSlot slot) {
-    return static_cast<SlotFilter>(
-        (features >> (kSlotFilterShift + 2 * static_cast<std::uint32_t>(slot))) & 3u);
+// A draw that image-based lighting would light: lit metallic-roughness, shaded.
+constexpr bool takes_ibl(const ShaderVariant& v) {
+    return v.has(kFeaturePbr) && !v.has(kFeatureUnlit) && !v.has(kViewFeatures);
 }
+
 // The slot filter a texture's sampler asks for.
 SlotFilter sampler_slot_filter(const scene::Sampler& sampler);
 
@@ -166,7 +173,7 @@ inline constexpr MaterialBuffer kMaterialBuffers[] = {
      VK_SHADER_STAGE_FRAGMENT_BIT},
 };
 // The material set's bindings for a draw with `features`.
-std::vector<vk::DescriptorBinding> material_set_bindings(FeatureMask features);
+std::vector<vk::DescriptorBinding> material_set_bindings(const ShaderVariant& variant);
 // Set 0 of every scene pipeline: the view's frame block at a dynamic offset.
 inline constexpr vk::DescriptorBinding kFrameBindings[] = {
     {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC,
@@ -175,6 +182,10 @@ inline constexpr vk::DescriptorBinding kFrameBindings[] = {
 // The features that change the vertex shader and the vertex input (the streams read).
 inline constexpr FeatureMask kVertexFeatures =
     kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
+// The variant of the vertex shader a draw with `v` uses: its vertex features alone.
+constexpr ShaderVariant vertex_variant(const ShaderVariant& v) {
+    return ShaderVariant{v.flags & kVertexFeatures, {}, scene::Surface::Flat};
+}
 
 // Debug views that replace shading (RenderSettings::debug_view). SurfaceUv and
 // ShadingNormal write the values themselves into the HDR image (texel report surface
@@ -194,16 +205,16 @@ enum class DebugView : std::uint8_t {
     ShadingNormal,  // the world-space shading normal, signed (read the HDR image)
 };
 
-FeatureMask material_features(const scene::Scene& scene, const scene::Material& material,
-                              DebugView view = DebugView::None);
+ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,
+                                DebugView view = DebugView::None);
 // The material's features with those the mesh decides: vertex colour when it has COLOR_0,
 // the second coordinate set only when it has TEXCOORD_1 (otherwise set 0 is read).
-FeatureMask instance_features(const scene::Scene& scene, const scene::Instance& instance,
-                              DebugView view = DebugView::None);
+ShaderVariant instance_features(const scene::Scene& scene, const scene::Instance& instance,
+                                DebugView view = DebugView::None);
 // HAVE_* = 1 for each bit, and SLOT_FILTER = FILTER_* for each slot filter other than
 // Hardware (e.g. BASE_COLOR_FILTER = FILTER_RIPMAP).
-shader::Defines feature_defines(FeatureMask features);
+shader::Defines feature_defines(const ShaderVariant& variant);
 // "BASE_COLOR_TEXTURE|...|BASE_COLOR_RIPMAP" or "none".
-std::string feature_label(FeatureMask features);
+std::string feature_label(const ShaderVariant& variant);
 
 }  // namespace texel::render

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "render/material_features.hpp"
 #include "vk/handle.hpp"
 
 namespace texel::render {
@@ -21,7 +22,7 @@ namespace texel::render {
 // modules (program_id of their files and defines); the rest is fixed-function state.
 struct PipelineKey {
     std::uint64_t program = 0;
-    std::uint64_t features = 0;      // material feature bits (scene pipelines)
+    ShaderVariant variant;           // the scene pipelines' shader variant
     std::uint32_t stages = 0;        // VkShaderStageFlags, tessellation included
     std::uint32_t vertex_input = 0;  // PipelineKey::kNoVertices or kSceneVertices
     std::uint32_t topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;

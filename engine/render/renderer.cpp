@@ -163,17 +163,17 @@ Result<PipelineEntry> Renderer::Impl::finish_pipeline(PipelineEntry e,
     return e;
 }
 
-Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features,
+Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant& features,
                                                             const char* env_define,
                                                             const View& view, RenderStats& stats) {
-    const shader::Defines vertex_defines = feature_defines(features & kVertexFeatures);
+    const shader::Defines vertex_defines = feature_defines(vertex_variant(features));
     shader::Defines fragment_defines = feature_defines(features);
-    if (features & kFeatureEnvironment) {
+    if (features.has(kFeatureEnvironment)) {
         fragment_defines.emplace_back(env_define, "1");
     }
     // Displacement: its own vertex stage and the tessellation stages, with the fragment
     // defines (they read the material block and the height texture).
-    const bool displace = features & kFeatureDisplacement;
+    const bool displace = features.has(kFeatureDisplacement);
     if (displace && !ctx.features().tessellation_shader) {
         std::string message = "--surface displacement needs tessellation shaders, which ";
         message.append(ctx.device_info().name).append(" does not have");
@@ -192,7 +192,7 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
     } else {
         key.program = program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
     }
-    key.features = features;
+    key.variant = features;
     key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
                  (displace ? VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
                                  VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT
@@ -205,7 +205,7 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
     key.color_format = view.color_format;
     key.depth_format = view.depth_format;
     key.samples = view.samples;
-    const bool blend = features & kFeatureAlphaBlend;
+    const bool blend = features.has(kFeatureAlphaBlend);
     key.blend = blend ? 1 : 0;
     key.depth_write = blend ? 0 : 1;  // blended surfaces are sorted instead
     return library.get(key, [&]() -> Result<PipelineEntry> {
@@ -226,20 +226,20 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
         PipelineEntry e;
         e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
         std::vector<VkDescriptorSetLayout> sets = {frame_layout, e.set_layouts[0]};
-        if (features & kFeatureEnvironment) {
+        if (features.has(kFeatureEnvironment)) {
             sets.push_back(environment_layout);
         }
-        if (features & kFeatureIbl) {
-            if (!(features & kFeatureEnvironment)) {
+        if (features.has(kFeatureIbl)) {
+            if (!features.has(kFeatureEnvironment)) {
                 sets.push_back(empty_layout);  // set 2 unused: no mirror map
             }
             sets.push_back(ibl_layout);
         }
-        if (features & kLightSetFeatures) {
+        if (features.has(kLightSetFeatures)) {
             while (sets.size() < 4) {
                 sets.push_back(empty_layout);  // sets 2 and 3 unused
             }
-            sets.push_back(lights_layout(features));
+            sets.push_back(lights_layout(features.flags));
         }
         e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
@@ -253,7 +253,7 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(FeatureMask features
             {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
         };
         for (const VertexStream& v : kVertexStreams) {
-            if (features & v.feature) {
+            if (features.has(v.feature)) {
                 desc.vertex_bindings.push_back({v.binding, v.stride, VK_VERTEX_INPUT_RATE_VERTEX});
                 desc.vertex_attributes.push_back({v.location, v.binding, v.format, 0});
             }
@@ -476,7 +476,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     // Only a frame with displaced draws counts its tessellation.
     std::optional<vk::TessellationStatistics> tess_stats;
     for (const Draw& d : draws) {
-        if (d.features & kFeatureDisplacement) {
+        if (d.features.has(kFeatureDisplacement)) {
             tess_stats.emplace(ctx);
             break;
         }

@@ -13,7 +13,7 @@
 namespace texel::render {
 
 Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int material,
-                                                     FeatureMask features,
+                                                     const ShaderVariant& features,
                                                      const PipelineEntry& pipeline) {
     VkDescriptorSet& set = p.material_sets[{material, features}];
     if (set != VK_NULL_HANDLE) {
@@ -24,11 +24,11 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
     vk::DescriptorWriter w(set);
     w.uniform(kMaterialUniformBinding, p.gpu.material_uniforms.handle(),
               material * p.gpu.material_stride, sizeof(MaterialUniforms));
-    if (features & kFeatureRipmap) {
+    if (features.has(kFeatureRipmap)) {
         w.storage_buffer(kRipmapTableBinding, p.gpu.ripmap_tables->handle());
     }
     for (const MaterialTexture& mt : kMaterialTextures) {
-        if (features & mt.feature) {
+        if (features.has(mt.feature)) {
             const int index = m.texture(mt.slot);
             if (index < 0 || !p.gpu.textures[index]) {
                 return make_error(ErrorCode::InvalidArgument,
@@ -40,7 +40,7 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
             w.sampled(mt.binding, t.texture->image.view(), t.sampler);
         }
     }
-    if (features & kFeatureHeight) {
+    if (features.has(kFeatureHeight)) {
         const int index = m.height_texture;
         if (index < 0 || !p.gpu.textures[index]) {
             return make_error(ErrorCode::InvalidArgument,
@@ -70,14 +70,14 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
             continue;
         }
         const scene::Instance& inst = scene.instances[i];
-        FeatureMask features = instance_features(scene, inst, debug_view);
+        ShaderVariant features = instance_features(scene, inst, debug_view);
         if (env && env->ibl_set && takes_ibl(features)) {
-            features |= kFeatureIbl;
+            features.flags |= kFeatureIbl;
         }
         // A mirror reads its dynamic probe, the view's map, or the static cube.
         const char* env_define = "";
         VkDescriptorSet env_set = VK_NULL_HANDLE;
-        if (features & kFeatureEnvironment) {
+        if (features.has(kFeatureEnvironment)) {
             if (!env) {
                 return make_error(ErrorCode::InvalidArgument,
                                   "scene " + scene.name + ": material " +
@@ -101,7 +101,7 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         }
         auto lights = lights_for(p, features, scene.materials[inst.material], stats);
         TEXEL_TRY(lights);
-        features |= lights->first;
+        features.flags |= lights->first;
         auto pipeline = scene_pipeline(features, env_define, view, stats);
         TEXEL_TRY(pipeline);
         auto set = material_set(p, inst.material, features, **pipeline);
@@ -116,9 +116,9 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
                         *set,
                         features,
                         env_set,
-                        (features & kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE,
+                        features.has(kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE,
                         lights->second};
-        if (!(features & kFeatureAlphaBlend)) {
+        if (!features.has(kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;
         }
@@ -219,13 +219,13 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
         vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
         for (std::size_t k = 0; k < kVertexStreamCount; ++k) {
             const VertexStream& v = kVertexStreams[k];
-            if ((d.features & v.feature) && mesh.streams[k]) {
+            if (d.features.has(v.feature) && mesh.streams[k]) {
                 const VkBuffer b = mesh.streams[k]->handle();
                 vkCmdBindVertexBuffers(cmd, v.binding, 1, &b, &offset);
             }
         }
         vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
-        if ((d.features & kFeatureDisplacement) && mesh.displacement_weights) {
+        if (d.features.has(kFeatureDisplacement) && mesh.displacement_weights) {
             const VkBuffer w = mesh.displacement_weights->handle();
             vkCmdBindVertexBuffers(cmd, kDisplacementWeightBinding, 1, &w, &offset);
             // lavapipe garbles a draw that tessellates into more than 65,536 vertices

@@ -48,7 +48,7 @@ struct Draw {
     std::size_t instance;  // kSkyboxDraw: the skybox, between the opaque and blended draws
     const PipelineEntry* pipeline;
     VkDescriptorSet material_set;  // the skybox: its environment set
-    FeatureMask features;
+    ShaderVariant features;
     VkDescriptorSet environment_set = VK_NULL_HANDLE;  // set 2 of mirror materials
     VkDescriptorSet ibl_set = VK_NULL_HANDLE;          // set 3 of image-based lit materials
     VkDescriptorSet lights_set = VK_NULL_HANDLE;       // set 4: light cubes and projectors
@@ -166,7 +166,7 @@ public:
     double upload_ms = 0.0;
     vk::DescriptorAllocator descriptors;
     // One material set per (material, feature set) drawn.
-    std::map<std::pair<int, FeatureMask>, VkDescriptorSet> material_sets;
+    std::map<std::pair<int, ShaderVariant>, VkDescriptorSet> material_sets;
     // Each mesh's bounding-box centre (blended draws are sorted by its view depth).
     std::vector<glm::vec3> mesh_centres;
     // Environment mapping: the scene's environment cube (made when first needed), the
@@ -231,11 +231,13 @@ struct Renderer::Impl {
     // Creates the pipeline of `desc` into `e` and counts it (`timer` started with the build).
     Result<PipelineEntry> finish_pipeline(PipelineEntry e, const GraphicsPipelineDesc& desc,
                                           const Timer& timer, RenderStats& stats);
-    Result<const PipelineEntry*> scene_pipeline(FeatureMask features, const char* env_define,
-                                                const View& view, RenderStats& stats);
+    Result<const PipelineEntry*> scene_pipeline(const ShaderVariant& features,
+                                                const char* env_define, const View& view,
+                                                RenderStats& stats);
     Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, std::uint32_t samples,
                                                   RenderStats& stats);
-    Result<VkDescriptorSet> material_set(PreparedScene& p, int material, FeatureMask features,
+    Result<VkDescriptorSet> material_set(PreparedScene& p, int material,
+                                         const ShaderVariant& features,
                                          const PipelineEntry& pipeline);
     Result<std::vector<Draw>> draw_list(PreparedScene& p, const View& view, DebugView debug_view,
                                         const EnvironmentBinding* env, RenderStats& stats);
@@ -309,7 +311,7 @@ struct Renderer::Impl {
     // The set-4 features of a draw with `features` of `material`, and its set (baking the
     // highlight cube of the material's lobe for the current lights when not yet baked).
     Result<std::pair<FeatureMask, VkDescriptorSet>> lights_for(PreparedScene& p,
-                                                               FeatureMask features,
+                                                               const ShaderVariant& features,
                                                                const scene::Material& material,
                                                                RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among

@@ -96,7 +96,8 @@ Status Renderer::Impl::bind_lights(PreparedScene& p, const RenderSettings& setti
 }
 
 Result<std::pair<FeatureMask, VkDescriptorSet>> Renderer::Impl::lights_for(
-    PreparedScene& p, FeatureMask features, const scene::Material& material, RenderStats& stats) {
+    PreparedScene& p, const ShaderVariant& features, const scene::Material& material,
+    RenderStats& stats) {
     if (!takes_lights(features)) {
         return std::pair<FeatureMask, VkDescriptorSet>{0, VK_NULL_HANDLE};
     }
