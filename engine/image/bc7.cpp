@@ -5,8 +5,8 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
+#include "core/parallel.hpp"
 #include "image/block_bits.hpp"
 
 namespace texel::image {
@@ -729,34 +729,25 @@ std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t wi
     const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
     std::vector<unsigned char> out(std::size_t{bw} * bh * 16);
     // Rows of blocks, shared among the cores (each block alone: the same bytes however split).
-    auto rows = [&](std::uint32_t from, std::uint32_t to) {
+    auto row = [&](std::size_t by_index) {
+        const auto by = static_cast<std::uint32_t>(by_index);
         std::array<std::uint8_t, 64> texels{};
-        for (std::uint32_t by = from; by < to; ++by) {
-            for (std::uint32_t bx = 0; bx < bw; ++bx) {
-                for (std::uint32_t y = 0; y < 4; ++y) {
-                    for (std::uint32_t x = 0; x < 4; ++x) {
-                        const std::uint32_t sx = std::min(bx * 4 + x, width - 1);
-                        const std::uint32_t sy = std::min(by * 4 + y, height - 1);
-                        std::memcpy(&texels[(y * 4 + x) * 4],
-                                    rgba + (std::size_t{sy} * width + sx) * 4, 4);
-                    }
+        for (std::uint32_t bx = 0; bx < bw; ++bx) {
+            for (std::uint32_t y = 0; y < 4; ++y) {
+                for (std::uint32_t x = 0; x < 4; ++x) {
+                    const std::uint32_t sx = std::min(bx * 4 + x, width - 1);
+                    const std::uint32_t sy = std::min(by * 4 + y, height - 1);
+                    std::memcpy(&texels[(y * 4 + x) * 4], rgba + (std::size_t{sy} * width + sx) * 4,
+                                4);
                 }
-                const std::size_t b = std::size_t{by} * bw + bx;
-                encode_bc7_block(texels.data(), out.data() + b * 16,
-                                 hints.empty() ? nullptr : &hints[b]);
             }
+            const std::size_t b = std::size_t{by} * bw + bx;
+            encode_bc7_block(texels.data(), out.data() + b * 16,
+                             hints.empty() ? nullptr : &hints[b]);
         }
     };
-    const std::uint32_t threads =
-        std::clamp(std::thread::hardware_concurrency(), 1u, std::max(1u, bh / 16));
-    std::vector<std::thread> pool;
-    for (std::uint32_t i = 1; i < threads; ++i) {
-        pool.emplace_back(rows, bh * i / threads, bh * (i + 1) / threads);
-    }
-    rows(0, bh / threads);
-    for (std::thread& t : pool) {
-        t.join();
-    }
+    // A thread per 16 rows at most: a small image is not worth the start-up.
+    parallel_for(bh, row, std::clamp<std::size_t>(hardware_threads(), 1, std::max(1u, bh / 16)));
     return out;
 }
 

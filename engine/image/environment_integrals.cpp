@@ -1,7 +1,6 @@
 #include "image/environment_integrals.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <numbers>
 
@@ -232,9 +231,10 @@ std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotatio
     for (Image& f : faces) {
         f = Image(size, size, 4, PixelType::F32);
     }
-    std::atomic<std::uint32_t> next{0};
-    auto work = [&]() {
-        for (std::uint32_t row; (row = next.fetch_add(1)) < 6 * size;) {
+    parallel_for(
+        std::size_t{6} * size,
+        [&](std::size_t item) {
+            const auto row = static_cast<std::uint32_t>(item);
             const std::uint32_t face = row / size, y = row % size;
             for (std::uint32_t x = 0; x < size; ++x) {
                 const glm::dvec3 n = glm::normalize(
@@ -251,9 +251,8 @@ std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotatio
                 }
                 faces[face].set(x, y, 3, 1.0f);
             }
-        }
-    };
-    run_on_threads(work, threads);
+        },
+        threads);
     return faces;
 }
 

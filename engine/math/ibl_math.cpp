@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <thread>
+
+#include "core/parallel.hpp"
 
 namespace texel::math {
 namespace {
@@ -100,24 +101,16 @@ BrdfTable make_brdf_table(std::uint32_t size, std::uint32_t samples) {
     t.values.resize(static_cast<std::size_t>(t.size) * t.size);
     // Rows on every core; each entry is computed alone, so the table is the same however
     // the rows are shared out.
-    const std::uint32_t workers =
-        std::clamp(std::thread::hardware_concurrency(), 1u, std::min(t.size, 16u));
-    std::vector<std::thread> pool;
-    for (std::uint32_t w = 0; w < workers; ++w) {
-        pool.emplace_back([&t, samples, w, workers] {
-            for (std::uint32_t j = w; j < t.size; j += workers) {
-                for (std::uint32_t i = 0; i < t.size; ++i) {
-                    const glm::dvec2 ab =
-                        brdf_integral(static_cast<double>(i) / (t.size - 1),
-                                      static_cast<double>(j) / (t.size - 1), samples);
-                    t.values[static_cast<std::size_t>(j) * t.size + i] = glm::vec2(ab);
-                }
+    parallel_for(
+        t.size,
+        [&t, samples](std::size_t j) {
+            for (std::uint32_t i = 0; i < t.size; ++i) {
+                const glm::dvec2 ab = brdf_integral(static_cast<double>(i) / (t.size - 1),
+                                                    static_cast<double>(j) / (t.size - 1), samples);
+                t.values[j * t.size + i] = glm::vec2(ab);
             }
-        });
-    }
-    for (std::thread& th : pool) {
-        th.join();
-    }
+        },
+        std::min<std::size_t>(hardware_threads(), 16));
     return t;
 }
 

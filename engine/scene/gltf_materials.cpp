@@ -2,7 +2,6 @@
 #include "scene/gltf_loader_internal.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 
 #include "core/log.hpp"
@@ -184,7 +183,6 @@ Status Loader::decode_images() {
     // Each job decodes and prepares one (image, use) into its scene texture; the
     // vector of textures does not change size meanwhile, so the threads write apart.
     std::vector<std::optional<Error>> errors(m_jobs.size());
-    std::atomic<std::size_t> next{0};
     std::optional<image::TextureCache> cache;
     if (m_options.texture_cache_dir) {
         cache.emplace(*m_options.texture_cache_dir, m_options.texture_cache_limit);
@@ -313,18 +311,14 @@ Status Loader::decode_images() {
         }
         keep(std::move(levels), origin);
     };
-    auto work = [&] {
-        for (std::size_t j = next++; j < m_jobs.size(); j = next++) {
-            try {  // nothing a decoder throws escapes a worker thread
-                one(j);
-            } catch (const std::exception& e) {
-                errors[j] =
-                    make_error(ErrorCode::ParseError, m_file + ": " + m_jobs[j].image_name +
-                                                          ": cannot decode image: " + e.what());
-            }
+    parallel_for(m_jobs.size(), [&](std::size_t j) {
+        try {  // nothing a decoder throws escapes a worker thread
+            one(j);
+        } catch (const std::exception& e) {
+            errors[j] = make_error(ErrorCode::ParseError, m_file + ": " + m_jobs[j].image_name +
+                                                              ": cannot decode image: " + e.what());
         }
-    };
-    run_on_threads(work, 0, m_jobs.size());
+    });
     for (const auto& e : errors) {
         if (e) {
             return *e;  // the first in file order, whichever thread finished first

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 
+#include "core/parallel.hpp"
 #include "core/timer.hpp"
 #include "math/environment_math.hpp"
 
@@ -61,21 +61,7 @@ double lobe_cutoff_cos(const HighlightLobe& lobe) {
 // Runs fn(face) for the six faces on up to six threads.
 template <typename Fn>
 void for_each_face(Fn&& fn) {
-    const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 6u);
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) {
-        pool.emplace_back([&fn, t, threads] {
-            for (std::uint32_t f = t; f < 6; f += threads) {
-                fn(f);
-            }
-        });
-    }
-    for (std::uint32_t f = 0; f < 6; f += threads) {
-        fn(f);
-    }
-    for (std::thread& th : pool) {
-        th.join();
-    }
+    parallel_for(6, [&fn](std::size_t f) { fn(static_cast<std::uint32_t>(f)); });
 }
 
 std::array<image::Image, 6> black_faces(std::uint32_t size) {

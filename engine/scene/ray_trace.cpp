@@ -449,10 +449,11 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
     image::Image out(options.width, options.height, 4, image::PixelType::F32);
     Tracer tracer(scene, options, bvh);
     std::atomic<std::uint64_t> rays{0};
-    std::atomic<std::uint32_t> next_row{0};
     const std::uint32_t n_samples = std::clamp(options.samples, 1u, 16u);
-    auto work = [&]() {
-        for (std::uint32_t y; (y = next_row.fetch_add(1)) < options.height;) {
+    parallel_for(
+        options.height,
+        [&](std::size_t row) {
+            const auto y = static_cast<std::uint32_t>(row);
             for (std::uint32_t x = 0; x < options.width; ++x) {
                 dvec3 c(0.0);
                 std::uint32_t hits = 0;
@@ -477,9 +478,8 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
                 out.set(x, y, 3,
                         options.transparent_misses ? static_cast<float>(hits / count) : 1.0f);
             }
-        }
-    };
-    run_on_threads(work, options.threads);
+        },
+        options.threads);
     if (stats) {
         stats->rays = rays.load();
         stats->triangles = bvh.size();

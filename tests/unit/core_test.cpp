@@ -3,9 +3,12 @@
 #include <vector>
 
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "core/hash.hpp"
 #include "core/memory_budget.hpp"
+#include "core/parallel.hpp"
 #include "core/result.hpp"
 
 namespace texel {
@@ -122,3 +125,38 @@ TEST(MemoryBudget, SizesParseAndPrint) {
 
 }  // namespace
 }  // namespace texel
+
+// parallel_for: every item exactly once whatever the thread count, the calling thread
+// working too, and a thrown exception is the lowest-numbered failing item's.
+TEST(ParallelFor, EveryItemOnceOnAnyThreadCount) {
+    for (std::size_t threads : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{64}}) {
+        std::vector<int> hits(1000, 0);
+        texel::parallel_for(
+            hits.size(), [&](std::size_t i) { hits[i] += 1; }, threads);
+        for (std::size_t i = 0; i < hits.size(); ++i) {
+            ASSERT_EQ(hits[i], 1) << "item " << i << " with " << threads << " threads";
+        }
+    }
+    int calls = 0;
+    texel::parallel_for(0, [&](std::size_t) { ++calls; });
+    EXPECT_EQ(calls, 0);
+}
+
+TEST(ParallelFor, RethrowsTheLowestFailingItem) {
+    for (std::size_t threads : {std::size_t{1}, std::size_t{4}}) {
+        try {
+            texel::parallel_for(
+                100,
+                [](std::size_t i) {
+                    if (i == 7 || i == 8) {
+                        throw std::runtime_error("item " + std::to_string(i));
+                    }
+                },
+                threads);
+            FAIL() << "nothing thrown";
+        } catch (const std::runtime_error& e) {
+            // With one thread item 8 never starts; with four, 8 may fail first but 7 wins.
+            EXPECT_STREQ(e.what(), "item 7") << threads << " threads";
+        }
+    }
+}
