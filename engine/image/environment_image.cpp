@@ -514,9 +514,10 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
         return environment_from_face_images(faces, EnvironmentLayout::Faces, spec);
     }
     // Only a regular file is opened to look at its head (a FIFO would block the open).
-    TEXEL_TRY(check_input_file(spec));
+    auto format = sniff_file(spec);
+    TEXEL_TRY(format);
     Result<Image> img = make_error(ErrorCode::NotFound, spec);
-    if (is_ktx2(file_head(spec, 12))) {
+    if (*format == FileFormat::Ktx2) {
         // A KTX2 file is read once: a cube map's six faces (+x, -x, +y, -y, +z, -z) of
         // level 0, layer 0, or a 2D image's base level for the layouts below.
         auto bytes = read_input_file(spec);

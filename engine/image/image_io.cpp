@@ -103,8 +103,8 @@ Status save_image(const fs::path& path, const Image& image) {
     return ok_status();
 }
 
-Result<std::string> image_format(std::span<const unsigned char> head, const std::string& extension,
-                                 const std::string& where) {
+Result<FileFormat> sniff_format(std::span<const unsigned char> head, const std::string& extension,
+                                const std::string& where) {
     const auto starts = [&](std::string_view magic) {
         return head.size() >= magic.size() &&
                std::equal(magic.begin(), magic.end(), head.begin(), [](char m, unsigned char b) {
@@ -112,24 +112,27 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
                });
     };
     if (codecs::is_png(head)) {
-        return std::string("png");
+        return FileFormat::Png;
     }
     if (codecs::is_jpeg(head)) {
-        return std::string("jpeg");
+        return FileFormat::Jpeg;
+    }
+    if (is_ktx2(head)) {
+        return FileFormat::Ktx2;
     }
     if (starts("BM")) {
-        return std::string("bmp");
+        return FileFormat::Bmp;
     }
     if (starts("#?RADIANCE") || starts("#?RGBE")) {
-        return std::string("hdr");
+        return FileFormat::RadianceHdr;
     }
     if (starts("\x76\x2f\x31\x01")) {
-        return std::string("openexr");
+        return FileFormat::OpenExr;
     }
     // A RIFF container whose form type is WEBP (other RIFF files are refused below).
     if (starts("RIFF") && head.size() >= 12 &&
         std::equal(head.begin() + 8, head.begin() + 12, "WEBP")) {
-        return std::string("webp");
+        return FileFormat::WebP;
     }
     // Formats texel recognises but does not read, named in the error.
     using namespace std::string_view_literals;  // signatures with NUL bytes
@@ -155,7 +158,7 @@ Result<std::string> image_format(std::span<const unsigned char> head, const std:
         }
     }
     if (extension == ".tga" || extension == ".tpic") {
-        return std::string("targa");  // no signature: trusted from the name
+        return FileFormat::Targa;  // no signature: trusted from the name
     }
     return make_error(ErrorCode::Unsupported,
                       where +
@@ -254,6 +257,33 @@ Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
     }
 }
 
+Result<FileFormat> sniff_file(const fs::path& path) {
+    TEXEL_TRY(check_input_file(path));
+    return sniff_format(file_head(path), lower_extension(path), path.string());
+}
+
+const char* format_reader_name(FileFormat format) {
+    switch (format) {
+        case FileFormat::Png:
+            return "png";
+        case FileFormat::Jpeg:
+            return "jpeg";
+        case FileFormat::Ktx2:
+            return "ktx2";
+        case FileFormat::Bmp:
+            return "bmp";
+        case FileFormat::RadianceHdr:
+            return "hdr";
+        case FileFormat::OpenExr:
+            return "openexr";
+        case FileFormat::WebP:
+            return "webp";
+        case FileFormat::Targa:
+            return "targa";
+    }
+    return "unknown";
+}
+
 std::vector<unsigned char> file_head(const fs::path& path, std::size_t n) {
     std::vector<unsigned char> head(n);
     std::ifstream in(path, std::ios::binary);
@@ -268,32 +298,25 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
                          bool* associated_alpha) {
     // Only a regular file of a bounded size: a device (/dev/zero) or FIFO would keep a
     // reader waiting for ever, a directory is no image.
-    TEXEL_TRY(check_input_file(path));
-    const std::vector<unsigned char> head = file_head(path);
-    if (is_ktx2(head)) {
-        auto bytes = read_input_file(path);
-        TEXEL_TRY(bytes);
-        return decode_image(*bytes, lower_extension(path), max_dimension, path.string());
-    }
-    auto format = image_format(head, lower_extension(path), path.string());
+    auto format = sniff_file(path);
     TEXEL_TRY(format);
-    if (*format == "png" || *format == "jpeg") {
+    if (*format == FileFormat::Ktx2 || *format == FileFormat::Png || *format == FileFormat::Jpeg) {
         auto bytes = read_input_file(path);
         TEXEL_TRY(bytes);
         auto decoded = decode_image(*bytes, lower_extension(path), max_dimension, path.string());
-        if (decoded && associated_alpha) {
+        if (decoded && associated_alpha && *format != FileFormat::Ktx2) {
             *associated_alpha = false;  // PNG alpha is straight; JPEG has none
         }
         return decoded;
     }
-    if (*format == "bmp") {
+    if (*format == FileFormat::Bmp) {
         std::error_code ec;
         const std::uint64_t size = fs::file_size(path, ec);
         TEXEL_TRY(check_bmp(file_head(path, 64), ec ? 0 : size, path.string()));
     }
     auto plugin = oiio::api();
     TEXEL_TRY(plugin);
-    return (*plugin)->read_file(path, *format, max_dimension, associated_alpha);
+    return (*plugin)->read_file(path, format_reader_name(*format), max_dimension, associated_alpha);
 }
 
 }  // namespace
@@ -301,30 +324,30 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
 Result<Image> decode_image(std::span<const unsigned char> bytes, const std::string& extension,
                            std::uint32_t max_dimension, const std::string& where, bool rgba) {
     try {
-        if (codecs::is_png(bytes)) {
+        auto format =
+            sniff_format(bytes.first(std::min<std::size_t>(bytes.size(), 16)), extension, where);
+        TEXEL_TRY(format);
+        if (*format == FileFormat::Png) {
             return codecs::read_png(bytes, max_dimension, where);
         }
-        if (codecs::is_jpeg(bytes)) {
+        if (*format == FileFormat::Jpeg) {
             auto jpeg = codecs::read_jpeg(bytes, max_dimension, where, rgba);
             if (jpeg || jpeg.error().code != ErrorCode::Unsupported) {
-                return jpeg;
+                return jpeg;  // else a JPEG texel's decoder leaves to OpenImageIO (CMYK)
             }
         }
-        if (is_ktx2(bytes)) {  // the base level's first image, as stored
+        if (*format == FileFormat::Ktx2) {  // the base level's first image, as stored
             auto ktx = read_ktx2(bytes, where, max_dimension);
             TEXEL_TRY(ktx);
             return ktx2_image(*ktx, 0, 0, 0, where);
         }
-        auto format =
-            image_format(bytes.first(std::min<std::size_t>(bytes.size(), 16)), extension, where);
-        TEXEL_TRY(format);
-        if (*format == "bmp") {
+        if (*format == FileFormat::Bmp) {
             TEXEL_TRY(check_bmp(bytes.first(std::min<std::size_t>(bytes.size(), 64)), bytes.size(),
                                 where));
         }
         auto plugin = oiio::api();
         TEXEL_TRY(plugin);
-        return (*plugin)->read_memory(bytes, *format, max_dimension, where);
+        return (*plugin)->read_memory(bytes, format_reader_name(*format), max_dimension, where);
     } catch (const std::bad_alloc&) {
         return make_error(ErrorCode::InvalidArgument,
                           where + ": cannot read image: it needs more memory than there is");

@@ -39,13 +39,20 @@ Status save_image(const std::filesystem::path& path, const Image& image);
 Result<Image> load_image(const std::filesystem::path& path, std::uint32_t max_dimension = 65536,
                          bool* associated_alpha = nullptr);
 
-// The reader for an image from its first bytes (16 are enough) and, for TGA, which has no
-// signature, its extension: "png", "jpeg", or OpenImageIO's "bmp", "targa", "hdr",
-// "openexr". Any other format is an error naming it where it can ("a GIF image: not a
-// format texel reads (PNG, JPEG, TGA, BMP, Radiance HDR, OpenEXR)"): OpenImageIO's other
-// readers are never handed untrusted bytes.
-Result<std::string> image_format(std::span<const unsigned char> head, const std::string& extension,
-                                 const std::string& where);
+// The formats texel reads. The one place a file's format is decided is sniff_format: from
+// its first bytes (16 are enough) and, for TGA, which has no signature, its extension. Any
+// other format is an error naming it where it can ("a GIF image: not a format texel reads
+// (PNG, JPEG, TGA, BMP, Radiance HDR, OpenEXR, WebP, KTX2)"): OpenImageIO's other readers
+// are never handed untrusted bytes.
+enum class FileFormat : std::uint8_t { Png, Jpeg, Ktx2, Bmp, RadianceHdr, OpenExr, WebP, Targa };
+Result<FileFormat> sniff_format(std::span<const unsigned char> head, const std::string& extension,
+                                const std::string& where);
+// A file's format (sniff_format of its head, its lower-case extension); only a regular file
+// is opened (check_input_file), so a FIFO or device never blocks the look.
+Result<FileFormat> sniff_file(const std::filesystem::path& path);
+// OpenImageIO's reader name for a format it reads for texel ("bmp", "targa", "hdr",
+// "openexr", "webp"); "png", "jpeg", "ktx2" for texel's own decoders.
+const char* format_reader_name(FileFormat format);
 
 // The first `n` bytes of a file (fewer when it is shorter; none when it cannot be read).
 std::vector<unsigned char> file_head(const std::filesystem::path& path, std::size_t n = 16);

@@ -281,8 +281,9 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
 
 Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsage usage,
                                   std::uint32_t max_dimension) {
-    TEXEL_TRY(check_input_file(path));
-    if (is_ktx2(file_head(path, 12))) {
+    auto format = sniff_file(path);
+    TEXEL_TRY(format);
+    if (*format == FileFormat::Ktx2) {
         auto bytes = read_input_file(path);
         TEXEL_TRY(bytes);
         auto levels = prepare_ktx2(*bytes, usage, max_dimension, path.string());
