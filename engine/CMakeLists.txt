@@ -43,6 +43,11 @@ if(_tinygltf_includes)
 endif()
 target_compile_definitions(texel_scene PRIVATE TINYGLTF_NO_STB_IMAGE TINYGLTF_NO_STB_IMAGE_WRITE)
 
+# The shaders' texture-slot declarations from scene::kSlots (shaders/CMakeLists.txt runs it).
+add_executable(texel-slot-glsl scene/slot_glsl_gen.cpp)
+target_link_libraries(texel-slot-glsl PRIVATE texel::scene texel::warnings)
+set_target_properties(texel-slot-glsl PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+
 texel_add_library(shader
   SOURCES shader/include_resolver.cpp shader/shader_compiler.cpp
   DEPS texel::core

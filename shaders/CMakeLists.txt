@@ -21,7 +21,16 @@ foreach(src IN LISTS TEXEL_SHADER_SOURCES)
     COMMENT "shader ${src}" VERBATIM)
   list(APPEND _outputs ${out})
 endforeach()
+# Generated from scene::kSlots (engine/scene/slot_glsl_gen.cpp).
+set(_slots ${PROJECT_BINARY_DIR}/share/texel/shaders/include/material_slots.glsl)
+add_custom_command(OUTPUT ${_slots}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/share/texel/shaders/include
+  COMMAND texel-slot-glsl ${_slots}
+  DEPENDS texel-slot-glsl
+  COMMENT "shader include/material_slots.glsl (from scene::kSlots)" VERBATIM)
+list(APPEND _outputs ${_slots})
 add_custom_target(texel_shaders ALL DEPENDS ${_outputs})
+install(FILES ${_slots} DESTINATION share/texel/shaders/include)
 
 foreach(src IN LISTS TEXEL_SHADER_SOURCES)
   get_filename_component(dir ${src} DIRECTORY)

@@ -241,8 +241,8 @@ std::vector<int> sampled_textures(const scene::Material& m, const ShaderVariant&
     if (f.has(kFeatureHeight) && m.height_texture >= 0) {
         out.push_back(m.height_texture);
     }
-    for (const MaterialTexture& t : kMaterialTextures) {
-        if (f.has(t.feature) && m.texture(t.slot) >= 0) {
+    for (const scene::TextureSlotInfo& t : scene::kSlots) {
+        if (f.has(slot_texture_feature(t.slot)) && m.texture(t.slot) >= 0) {
             out.push_back(m.texture(t.slot));
         }
     }

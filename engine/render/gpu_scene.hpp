@@ -82,13 +82,14 @@ struct MaterialUniforms {
     float chrome;  // environment mirror factor
     // Per slot two rows; row 0's w = coordinate set, row 1's w = rip-map table index.
     float uv_transform[2 * scene::kSlotCount][4];
-    // Per slot: the footprint filter's most taps (0: the slot's sampler alone).
-    float footprint_taps[8];
+    // Per slot: the footprint filter's most taps (0: the slot's sampler alone), in whole
+    // vec4s (material.glsl sizes it the same way from TEXEL_SLOT_COUNT).
+    float footprint_taps[4 * ((scene::kSlotCount + 3) / 4)];
     // Surface detail: height scale (world units), parallax min and max steps, relief
     // refinement steps.
     float surface[4];
 };
-static_assert(sizeof(MaterialUniforms) == 272);
+static_assert(sizeof(MaterialUniforms) % 16 == 0, "std140: the block is whole vec4s");
 // `ripmap_table(texture index)` gives a texture's rip-map table index (or -1); `textures`
 // are the scene's (for each slot's footprint tap count).
 MaterialUniforms material_uniforms(const scene::Material& material,

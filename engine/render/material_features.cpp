@@ -6,17 +6,13 @@ struct FeatureName {
     FeatureMask bit;
     const char* name;
 };
+// The features other than the slots' (whose names are scene::kSlots'), in label order.
 constexpr FeatureName kFeatures[] = {
-    {kFeatureBaseColorTexture, "BASE_COLOR_TEXTURE"},
     {kFeatureMipLevelView, "MIP_LEVEL_VIEW"},
     {kFeatureRipmap, "RIPMAP"},
     {kFeatureFootprint, "FOOTPRINT"},
     {kFeaturePbr, "PBR"},
-    {kFeatureMetallicRoughnessTexture, "METALLIC_ROUGHNESS_TEXTURE"},
-    {kFeatureNormalMap, "NORMAL_MAP"},
-    {kFeatureOcclusionTexture, "OCCLUSION_TEXTURE"},
     {kFeatureEmissive, "EMISSIVE"},
-    {kFeatureEmissiveTexture, "EMISSIVE_TEXTURE"},
     {kFeatureVertexColor, "VERTEX_COLOR"},
     {kFeatureTextureTransform, "TEXTURE_TRANSFORM"},
     {kFeatureUv1, "UV1"},
@@ -37,12 +33,27 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureHighlightCube, "HIGHLIGHT_CUBE"},
     {kFeatureSpotProjector, "SPOT_PROJECTOR"},
     {kFeatureOmniProjector, "OMNI_PROJECTOR"},
-    {kFeatureViewBaseColor, "VIEW_BASE_COLOR"},
-    {kFeatureViewMetallicRoughness, "VIEW_METALLIC_ROUGHNESS"},
-    {kFeatureViewNormal, "VIEW_NORMAL"},
-    {kFeatureViewOcclusion, "VIEW_OCCLUSION"},
-    {kFeatureViewEmissive, "VIEW_EMISSIVE"},
 };
+
+// Every feature's name, in label order: the slots' textures, the others, the slots' views.
+template <class Fn>
+void for_each_feature_name(const ShaderVariant& v, Fn&& fn) {
+    for (const scene::TextureSlotInfo& s : scene::kSlots) {
+        if (v.has(slot_texture_feature(s.slot))) {
+            fn(std::string(s.texture_define));
+        }
+    }
+    for (const FeatureName& f : kFeatures) {
+        if (v.has(f.bit)) {
+            fn(std::string(f.name));
+        }
+    }
+    for (const scene::TextureSlotInfo& s : scene::kSlots) {
+        if (v.has(slot_view_feature(s.slot))) {
+            fn(std::string("VIEW_") + s.name);
+        }
+    }
+}
 
 // The shader's names for SlotFilter values (shaders/include/texture_filter.glsl) and the
 // suffix labels use.
@@ -55,16 +66,16 @@ constexpr const char* kFilterLabels[] = {"", "BICUBIC_BSPLINE", "CATMULL_ROM", "
 ShaderVariant with_slot_filters(const scene::Scene& scene, const scene::Material& material,
                                 ShaderVariant v, DebugView view) {
     const int view_slot = static_cast<int>(view) - static_cast<int>(DebugView::BaseColor);
-    for (const MaterialTexture& t : kMaterialTextures) {
-        const int tex = material.texture(t.slot);
-        if (view_slot == static_cast<int>(t.slot)) {
-            v.flags |= t.view | (tex >= 0 ? t.feature : 0u);
+    for (const scene::TextureSlotInfo& s : scene::kSlots) {
+        const int tex = material.texture(s.slot);
+        if (view_slot == static_cast<int>(s.slot)) {
+            v.flags |= slot_view_feature(s.slot) | (tex >= 0 ? slot_texture_feature(s.slot) : 0u);
         }
-        if (!v.has(t.feature) || tex < 0) {
+        if (!v.has(slot_texture_feature(s.slot)) || tex < 0) {
             continue;
         }
         const SlotFilter filter = sampler_slot_filter(scene.textures[tex].sampler);
-        v.slot_filters[static_cast<std::size_t>(t.slot)] = filter;
+        v.slot_filters[static_cast<std::size_t>(s.slot)] = filter;
         if (filter == SlotFilter::Ripmap) {
             v.flags |= kFeatureRipmap;
         }
@@ -216,15 +227,12 @@ ShaderVariant instance_features(const scene::Scene& scene, const scene::Instance
 
 shader::Defines feature_defines(const ShaderVariant& variant) {
     shader::Defines d;
-    for (const auto& f : kFeatures) {
-        if (variant.has(f.bit)) {
-            d.emplace_back(std::string("HAVE_") + f.name, "1");
-        }
-    }
-    for (const MaterialTexture& t : kMaterialTextures) {
-        const auto filter = static_cast<std::uint32_t>(variant.filter(t.slot));
+    for_each_feature_name(variant,
+                          [&](const std::string& name) { d.emplace_back("HAVE_" + name, "1"); });
+    for (const scene::TextureSlotInfo& s : scene::kSlots) {
+        const auto filter = static_cast<std::uint32_t>(variant.filter(s.slot));
         if (filter != 0) {
-            d.emplace_back(std::string(t.name) + "_FILTER", kFilterDefines[filter]);
+            d.emplace_back(std::string(s.name) + "_FILTER", kFilterDefines[filter]);
         }
     }
     if (variant.has(kFeatureHeight)) {
@@ -243,23 +251,17 @@ shader::Defines feature_defines(const ShaderVariant& variant) {
 
 std::string feature_label(const ShaderVariant& variant) {
     std::string s;
-    for (const auto& f : kFeatures) {
-        if (variant.has(f.bit)) {
-            if (!s.empty()) {
-                s += '|';
-            }
-            s += f.name;
+    const auto add = [&](const std::string& name) {
+        if (!s.empty()) {
+            s += '|';
         }
-    }
-    for (const MaterialTexture& t : kMaterialTextures) {
-        const auto filter = static_cast<std::uint32_t>(variant.filter(t.slot));
+        s += name;
+    };
+    for_each_feature_name(variant, add);
+    for (const scene::TextureSlotInfo& slot : scene::kSlots) {
+        const auto filter = static_cast<std::uint32_t>(variant.filter(slot.slot));
         if (filter != 0) {
-            if (!s.empty()) {
-                s += '|';
-            }
-            s += t.name;
-            s += '_';
-            s += kFilterLabels[filter];
+            add(std::string(slot.name) + "_" + kFilterLabels[filter]);
         }
     }
     if (variant.has(kFeatureHeight)) {
@@ -281,9 +283,10 @@ std::vector<vk::DescriptorBinding> material_set_bindings(const ShaderVariant& va
                                 b.binding == kMaterialUniformBinding ? b.stages | tess : b.stages});
         }
     }
-    for (const MaterialTexture& t : kMaterialTextures) {
-        if (variant.has(t.feature)) {
-            bindings.push_back({t.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, t.stages});
+    for (const scene::TextureSlotInfo& s : scene::kSlots) {
+        if (variant.has(slot_texture_feature(s.slot))) {
+            bindings.push_back({s.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+                                VK_SHADER_STAGE_FRAGMENT_BIT});
         }
     }
     if (variant.has(kFeatureHeight)) {

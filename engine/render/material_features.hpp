@@ -19,64 +19,79 @@ namespace texel::render {
 // One bit per feature; the slot filters and the surface are ShaderVariant's own fields.
 using FeatureMask = std::uint64_t;
 
+// Room for this many texture slots in a variant (scene::kSlots): each slot has a texture
+// flag (bit slot) and a debug-view flag (bit kVariantSlots + slot).
+inline constexpr std::size_t kVariantSlots = 7;
+static_assert(scene::kSlotCount <= kVariantSlots,
+              "a ShaderVariant holds every texture slot: raise kVariantSlots");
+// The slot is sampled (HAVE_<kSlots texture_define>; set 1 at its kSlots binding).
+constexpr FeatureMask slot_texture_feature(scene::TextureSlot slot) {
+    return 1ull << static_cast<unsigned>(slot);
+}
+// Debug: output the slot's filtered value (HAVE_VIEW_<kSlots name>).
+constexpr FeatureMask slot_view_feature(scene::TextureSlot slot) {
+    return 1ull << (kVariantSlots + static_cast<unsigned>(slot));
+}
+inline constexpr unsigned kFirstFeature = 2 * kVariantSlots;
+
 enum MaterialFeature : std::uint64_t {
-    kFeatureBaseColorTexture = 1ull << 0,
+    kFeatureBaseColorTexture = slot_texture_feature(scene::kSlotBaseColor),
+    kFeatureMetallicRoughnessTexture = slot_texture_feature(scene::kSlotMetallicRoughness),
+    kFeatureNormalMap = slot_texture_feature(scene::kSlotNormal),  // reads the tangent stream
+    kFeatureOcclusionTexture = slot_texture_feature(scene::kSlotOcclusion),
+    kFeatureEmissiveTexture = slot_texture_feature(scene::kSlotEmissive),
+    kFeatureViewBaseColor = slot_view_feature(scene::kSlotBaseColor),
+    kFeatureViewMetallicRoughness = slot_view_feature(scene::kSlotMetallicRoughness),
+    kFeatureViewNormal = slot_view_feature(scene::kSlotNormal),
+    kFeatureViewOcclusion = slot_view_feature(scene::kSlotOcclusion),
+    kFeatureViewEmissive = slot_view_feature(scene::kSlotEmissive),
     // Some slot reads with the footprint filter (its Hardware slots with a tap count in the
     // material block, Material::footprint_taps; the others keep the sampler).
-    kFeatureFootprint = 1ull << 1,
+    kFeatureFootprint = 1ull << (kFirstFeature + 0),
     // The material mirrors the environment (Material::chrome > 0); the lookup method is a
     // define of its own (ENV_CUBE, ENV_PROXY, ENV_SPHERE, ENV_PARABOLOID; set 2, binding 0).
-    kFeatureEnvironment = 1ull << 2,
-    kFeatureMipLevelView = 1ull << 3,  // debug: colour by the mip level sampled
-    kFeatureRipmap =
-        1ull << 4,            // some slot reads a rip-map atlas (set 1, binding 2 = level tables)
-    kFeaturePbr = 1ull << 5,  // metallic-roughness shading
-    kFeatureMetallicRoughnessTexture = 1ull << 6,  // set 1, binding 3
-    kFeatureNormalMap = 1ull << 7,          // set 1, binding 4; reads the tangent vertex stream
-    kFeatureOcclusionTexture = 1ull << 8,   // set 1, binding 5
-    kFeatureEmissive = 1ull << 9,           // a non-zero emissive factor
-    kFeatureEmissiveTexture = 1ull << 10,   // set 1, binding 6
-    kFeatureVertexColor = 1ull << 11,       // the mesh has COLOR_0: vertex stream 2
-    kFeatureTextureTransform = 1ull << 12,  // some slot has a KHR_texture_transform
-    kFeatureUv1 = 1ull << 13,               // some slot reads TEXCOORD_1: vertex stream 3
-    kFeatureAlphaMask = 1ull << 14,         // discard below the cutoff
-    kFeatureAlphaBlend = 1ull << 15,        // blended pipeline, no depth writes, drawn last
-    kFeatureUnlit = 1ull << 16,             // KHR_materials_unlit
-    kFeatureViewBaseColor = 1ull << 17,     // debug: output the base-colour slot's filtered value
-    kFeatureViewMetallicRoughness = 1ull << 18,
-    kFeatureViewNormal = 1ull << 19,
-    kFeatureViewOcclusion = 1ull << 20,
-    kFeatureViewEmissive = 1ull << 21,
+    kFeatureEnvironment = 1ull << (kFirstFeature + 1),
+    kFeatureMipLevelView = 1ull << (kFirstFeature + 2),  // debug: colour by the mip level
+    // Some slot reads a rip-map atlas (set 1, binding 2 = level tables).
+    kFeatureRipmap = 1ull << (kFirstFeature + 3),
+    kFeaturePbr = 1ull << (kFirstFeature + 4),               // metallic-roughness shading
+    kFeatureEmissive = 1ull << (kFirstFeature + 5),          // a non-zero emissive factor
+    kFeatureVertexColor = 1ull << (kFirstFeature + 6),       // COLOR_0: vertex stream 2
+    kFeatureTextureTransform = 1ull << (kFirstFeature + 7),  // a KHR_texture_transform
+    kFeatureUv1 = 1ull << (kFirstFeature + 8),               // some slot reads TEXCOORD_1: stream 3
+    kFeatureAlphaMask = 1ull << (kFirstFeature + 9),         // discard below the cutoff
+    kFeatureAlphaBlend = 1ull << (kFirstFeature + 10),       // blended, no depth writes, drawn last
+    kFeatureUnlit = 1ull << (kFirstFeature + 11),            // KHR_materials_unlit
     // A height texture (scene::Material::height_texture, set 1 binding 7) shapes the surface
     // as Material::surface says (the SURFACE define; shaders/include/surface.glsl).
-    kFeatureHeight = 1ull << 22,
+    kFeatureHeight = 1ull << (kFirstFeature + 12),
     // Debug: output the coordinates the surface mode settled on (rg) / the shading normal
     // (world space, signed; in the linear HDR image), unshaded.
-    kFeatureViewSurfaceUv = 1ull << 23,
-    kFeatureViewShadingNormal = 1ull << 24,
+    kFeatureViewSurfaceUv = 1ull << (kFirstFeature + 13),
+    kFeatureViewShadingNormal = 1ull << (kFirstFeature + 14),
     // The normal map's averaged length widens the specular lobe (Material::normal_toksvig).
-    kFeatureToksvig = 1ull << 25,
+    kFeatureToksvig = 1ull << (kFirstFeature + 15),
     // Tessellated displacement (scene::Surface::Displacement): tess/displace.* stages, the
     // displacement-weight vertex stream (binding 4, location 6); fractional odd spacing.
-    kFeatureDisplacement = 1ull << 26,
-    kFeatureTessFractional = 1ull << 27,
+    kFeatureDisplacement = 1ull << (kFirstFeature + 16),
+    kFeatureTessFractional = 1ull << (kFirstFeature + 17),
     // Parallax modes: the height field shadows itself (Material::parallax_shadows).
-    kFeatureParallaxShadows = 1ull << 28,
+    kFeatureParallaxShadows = 1ull << (kFirstFeature + 18),
     // Image-based lighting replaces the ambient term of a lit metallic-roughness material
     // (RenderSettings::ibl; set 3, shaders/include/ibl.glsl). Added per render, not by the
     // material.
-    kFeatureIbl = 1ull << 29,
+    kFeatureIbl = 1ull << (kFirstFeature + 19),
     // Per-pixel displacement (Material::parallax_depth): gl_FragDepth from the parallax hit;
     // PARALLAX_CLIP: discard rays that leave the clamped height texture's square.
-    kFeatureParallaxDepth = 1ull << 30,
-    kFeatureParallaxClip = 1ull << 31,
+    kFeatureParallaxDepth = 1ull << (kFirstFeature + 20),
+    kFeatureParallaxClip = 1ull << (kFirstFeature + 21),
     // Lights from set 4 (shaders/include/projectors.glsl), added per render to lit draws:
     // the light cube maps replace the loop over the frame's lights (RenderSettings::
     // highlights); the slide and omni projectors (scene::Scene::projectors) add a light each.
-    kFeatureHighlightCube = 1ull << 32,
-    kFeatureSpotProjector = 1ull << 33,
-    kFeatureOmniProjector = 1ull << 34,
-    // A new feature takes the next bit; a 65th does not compile (the shift overflows).
+    kFeatureHighlightCube = 1ull << (kFirstFeature + 22),
+    kFeatureSpotProjector = 1ull << (kFirstFeature + 23),
+    kFeatureOmniProjector = 1ull << (kFirstFeature + 24),
+    // A new feature takes the next bit; past bit 63 it does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =
     kFeatureHighlightCube | kFeatureSpotProjector | kFeatureOmniProjector;
@@ -105,9 +120,6 @@ enum class SlotFilter : std::uint8_t {
 // What selects a scene pipeline's shaders: the feature flags, each slot's filter and the
 // surface mode (meaningful with kFeatureHeight). Plain and padding-free, so it is hashed
 // and compared as bytes in a PipelineKey; a slot beyond the capacity does not compile.
-inline constexpr std::size_t kVariantSlots = 7;
-static_assert(scene::kSlotCount <= kVariantSlots,
-              "ShaderVariant::slot_filters holds every texture slot: raise kVariantSlots");
 struct ShaderVariant {
     FeatureMask flags = 0;
     std::array<SlotFilter, kVariantSlots> slot_filters{};
@@ -134,30 +146,9 @@ constexpr bool takes_ibl(const ShaderVariant& v) {
 // The slot filter a texture's sampler asks for.
 SlotFilter sampler_slot_filter(const scene::Sampler& sampler);
 
-// The material textures: the feature that samples each, its binding in set 1
-// (shaders/include/material.glsl), its slot and the name its defines use.
-// Every binding of the material set is in these tables (its layout and its writes both come
-// from them, and so do the stages that read each binding).
-struct MaterialTexture {
-    FeatureMask feature;
-    std::uint32_t binding;
-    scene::TextureSlot slot;
-    const char* name;
-    std::uint32_t view;  // the debug view that outputs this slot
-    VkShaderStageFlags stages;
-};
-inline constexpr MaterialTexture kMaterialTextures[] = {
-    {kFeatureBaseColorTexture, 1, scene::kSlotBaseColor, "BASE_COLOR", kFeatureViewBaseColor,
-     VK_SHADER_STAGE_FRAGMENT_BIT},
-    {kFeatureMetallicRoughnessTexture, 3, scene::kSlotMetallicRoughness, "METALLIC_ROUGHNESS",
-     kFeatureViewMetallicRoughness, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {kFeatureNormalMap, 4, scene::kSlotNormal, "NORMAL", kFeatureViewNormal,
-     VK_SHADER_STAGE_FRAGMENT_BIT},
-    {kFeatureOcclusionTexture, 5, scene::kSlotOcclusion, "OCCLUSION", kFeatureViewOcclusion,
-     VK_SHADER_STAGE_FRAGMENT_BIT},
-    {kFeatureEmissiveTexture, 6, scene::kSlotEmissive, "EMISSIVE", kFeatureViewEmissive,
-     VK_SHADER_STAGE_FRAGMENT_BIT},
-};
+// The material textures are scene::kSlots: each slot's texture is sampled in the fragment
+// stage at its kSlots binding of set 1 (shaders/include/material.glsl and the generated
+// material_slots.glsl) when the variant has its slot_texture_feature.
 // Buffers of the material set; feature 0: every material has it.
 struct MaterialBuffer {
     FeatureMask feature;

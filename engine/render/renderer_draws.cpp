@@ -27,8 +27,8 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
     if (features.has(kFeatureRipmap)) {
         w.storage_buffer(kRipmapTableBinding, p.gpu.ripmap_tables->handle());
     }
-    for (const MaterialTexture& mt : kMaterialTextures) {
-        if (features.has(mt.feature)) {
+    for (const scene::TextureSlotInfo& mt : scene::kSlots) {
+        if (features.has(slot_texture_feature(mt.slot))) {
             const int index = m.texture(mt.slot);
             if (index < 0 || !p.gpu.textures[index]) {
                 return make_error(ErrorCode::InvalidArgument,

@@ -397,41 +397,56 @@ Result<int> Loader::texture_info(int index, int texcoord, const tinygltf::Extens
     return tex;
 }
 
+namespace {
+// Where glTF keeps a slot's textureInfo (every kind has index, texCoord and extensions).
+struct GltfTextureInfo {
+    int index;
+    int tex_coord;
+    const tinygltf::ExtensionMap* extensions;
+};
+template <class Info>
+GltfTextureInfo info_of(const Info& info) {
+    return {info.index, info.texCoord, &info.extensions};
+}
+GltfTextureInfo gltf_slot(const tinygltf::Material& gmat, TextureSlot slot) {
+    switch (slot) {
+        case kSlotBaseColor:
+            return info_of(gmat.pbrMetallicRoughness.baseColorTexture);
+        case kSlotMetallicRoughness:
+            return info_of(gmat.pbrMetallicRoughness.metallicRoughnessTexture);
+        case kSlotNormal:
+            return info_of(gmat.normalTexture);
+        case kSlotOcclusion:
+            return info_of(gmat.occlusionTexture);
+        case kSlotEmissive:
+            return info_of(gmat.emissiveTexture);
+        case kSlotCount:
+            break;
+    }
+    return {-1, 0, nullptr};
+}
+}  // namespace
+
 Status Loader::material_textures(const tinygltf::Material& gmat, const std::string& mat_name,
                                  Material& mat) {
-    // Each slot: its textureInfo (every kind has index, texCoord and extensions), its use
-    // (colour or data), where it is in the file, and where it goes.
-    const auto slot = [&](const auto& info, image::TextureUsage usage, const std::string& element,
-                          TextureSlot s, int Material::*texture) -> Status {
+    for (const TextureSlotInfo& s : kSlots) {
+        const GltfTextureInfo info = gltf_slot(gmat, s.slot);
         if (info.index < 0) {
-            return ok_status();
+            continue;
         }
-        auto tex = texture_info(info.index, info.texCoord, info.extensions, usage,
-                                mat_name + "." + element, &mat.texcoords[s]);
+        auto tex = texture_info(info.index, info.tex_coord, *info.extensions, s.usage,
+                                mat_name + "." + s.gltf, &mat.texcoords[s.slot]);
         TEXEL_TRY(tex);
-        mat.*texture = *tex;
-        return ok_status();
-    };
-    const auto& pbr = gmat.pbrMetallicRoughness;
-    using U = image::TextureUsage;
-    TEXEL_TRY(slot(pbr.baseColorTexture, U::Color, "pbrMetallicRoughness.baseColorTexture",
-                   kSlotBaseColor, &Material::base_color_texture));
-    TEXEL_TRY(slot(pbr.metallicRoughnessTexture, U::Data,
-                   "pbrMetallicRoughness.metallicRoughnessTexture", kSlotMetallicRoughness,
-                   &Material::metallic_roughness_texture));
-    TEXEL_TRY(
-        slot(gmat.normalTexture, U::Data, "normalTexture", kSlotNormal, &Material::normal_texture));
+        mat.*s.texture = *tex;
+    }
     if (gmat.normalTexture.index >= 0) {
         mat.normal_scale = static_cast<float>(gmat.normalTexture.scale);
     }
-    TEXEL_TRY(slot(gmat.occlusionTexture, U::Data, "occlusionTexture", kSlotOcclusion,
-                   &Material::occlusion_texture));
     if (gmat.occlusionTexture.index >= 0) {
         mat.occlusion_strength =
             std::clamp(static_cast<float>(gmat.occlusionTexture.strength), 0.0f, 1.0f);
     }
-    return slot(gmat.emissiveTexture, U::Color, "emissiveTexture", kSlotEmissive,
-                &Material::emissive_texture);
+    return ok_status();
 }
 
 Result<int> Loader::material(int index) {

@@ -153,21 +153,7 @@ std::uint32_t ripmap_ratio_limit(RipMap mode) {
 }
 
 int Material::texture(TextureSlot slot) const {
-    switch (slot) {
-        case kSlotBaseColor:
-            return base_color_texture;
-        case kSlotMetallicRoughness:
-            return metallic_roughness_texture;
-        case kSlotNormal:
-            return normal_texture;
-        case kSlotOcclusion:
-            return occlusion_texture;
-        case kSlotEmissive:
-            return emissive_texture;
-        case kSlotCount:
-            break;
-    }
-    return -1;
+    return slot >= 0 && slot < kSlotCount ? this->*kSlots[slot].texture : -1;
 }
 
 glm::mat4 Camera::projection_matrix(float aspect) const {

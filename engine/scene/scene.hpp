@@ -131,7 +131,8 @@ struct Texture {
 void replace_texture_image(Texture& t, const std::string& name, image::Image pixels,
                            image::TexelFormat format, std::vector<image::Image> mips);
 
-// The texture slots of a material, for per-slot coordinate choice and transform.
+// The texture slots of a material, for per-slot coordinate choice and transform. What
+// differs between slots is one row of kSlots (below Material).
 enum TextureSlot : int {
     kSlotBaseColor,
     kSlotMetallicRoughness,
@@ -246,6 +247,49 @@ struct Material {
 
     int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none
 };
+
+// The slot table: one row per TextureSlot, in slot order, and the only place a slot's
+// names and numbers are written. Material::texture, the glTF loader, the renderer's
+// feature flags, defines and material-set bindings, and the shaders' declarations
+// (material_slots.glsl, generated at build time by texel-slot-glsl) all read it. A new
+// slot is a row here, its Material member, where the glTF loader finds it, and the shader
+// code that reads it.
+struct TextureSlotInfo {
+    TextureSlot slot;
+    int Material::*texture;     // the material's texture index for the slot
+    image::TextureUsage usage;  // Color: sRGB format (reads linear); Data: UNORM, as stored
+    const char* gltf;           // where glTF has it, for messages ("normalTexture")
+    // Shader names: NAME_FILTER and HAVE_VIEW_NAME (the slot's filter, its debug view),
+    // HAVE_TEXTURE_DEFINE (the slot is sampled), the sampler and its binding in set 1.
+    const char* name;
+    const char* texture_define;
+    const char* sampler;
+    std::uint32_t binding;
+};
+inline constexpr TextureSlotInfo kSlots[] = {
+    {kSlotBaseColor, &Material::base_color_texture, image::TextureUsage::Color,
+     "pbrMetallicRoughness.baseColorTexture", "BASE_COLOR", "BASE_COLOR_TEXTURE",
+     "base_color_texture", 1},
+    {kSlotMetallicRoughness, &Material::metallic_roughness_texture, image::TextureUsage::Data,
+     "pbrMetallicRoughness.metallicRoughnessTexture", "METALLIC_ROUGHNESS",
+     "METALLIC_ROUGHNESS_TEXTURE", "metallic_roughness_texture", 3},
+    {kSlotNormal, &Material::normal_texture, image::TextureUsage::Data, "normalTexture", "NORMAL",
+     "NORMAL_MAP", "normal_texture", 4},
+    {kSlotOcclusion, &Material::occlusion_texture, image::TextureUsage::Data, "occlusionTexture",
+     "OCCLUSION", "OCCLUSION_TEXTURE", "occlusion_texture", 5},
+    {kSlotEmissive, &Material::emissive_texture, image::TextureUsage::Color, "emissiveTexture",
+     "EMISSIVE", "EMISSIVE_TEXTURE", "emissive_texture", 6},
+};
+static_assert(std::size(kSlots) == kSlotCount, "kSlots has one row per TextureSlot");
+constexpr bool slots_in_order() {
+    for (int i = 0; i < kSlotCount; ++i) {
+        if (kSlots[i].slot != i) {
+            return false;
+        }
+    }
+    return true;
+}
+static_assert(slots_in_order(), "kSlots rows are in TextureSlot order");
 
 struct Instance {
     int mesh = 0;

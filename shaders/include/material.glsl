@@ -2,11 +2,8 @@
 #ifndef TEXEL_MATERIAL_GLSL
 #define TEXEL_MATERIAL_GLSL
 
-const int kSlotBaseColor = 0;
-const int kSlotMetallicRoughness = 1;
-const int kSlotNormal = 2;
-const int kSlotOcclusion = 3;
-const int kSlotEmissive = 4;
+// The slots' numbers, filter defines and samplers (generated from scene::kSlots).
+#include <material_slots.glsl>
 
 layout(set = 1, binding = 0, std140) uniform Material {
     vec4 base_color;  // linear rgba
@@ -20,37 +17,20 @@ layout(set = 1, binding = 0, std140) uniform Material {
     float alpha_cutoff;
     float chrome;  // environment mirror factor (HAVE_ENVIRONMENT)
     // Per texture slot, two rows of the 2x3 coordinate transform; row 0's w is the set.
-    vec4 uv_transform[10];
+    vec4 uv_transform[2 * TEXEL_SLOT_COUNT];
     // Per slot (x, y, z, w of [0], then x of [1]): the footprint filter's most taps, 0 for
     // the slot's sampler alone.
-    vec4 footprint_taps[2];
+    vec4 footprint_taps[(TEXEL_SLOT_COUNT + 3) / 4];
     // Surface detail: x = height scale (world units), y, z = parallax min and max steps,
     // w = relief refinement steps.
     vec4 surface;
 } material;
 
-#ifdef HAVE_BASE_COLOR_TEXTURE
-layout(set = 1, binding = 1) uniform sampler2D base_color_texture;  // sRGB format: reads linear
-#endif
-
-#ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
-layout(set = 1, binding = 3) uniform sampler2D metallic_roughness_texture;  // UNORM: G roughness, B metal
-#endif
-
-#ifdef HAVE_NORMAL_MAP
-layout(set = 1, binding = 4) uniform sampler2D normal_texture;  // UNORM, tangent space, +Y green
-#endif
-
-#ifdef HAVE_OCCLUSION_TEXTURE
-layout(set = 1, binding = 5) uniform sampler2D occlusion_texture;  // UNORM: R occlusion
-#endif
-
+// The slots' textures are declared in material_slots.glsl: base colour (sRGB), metallic-
+// roughness (G roughness, B metal), normal (tangent space, +Y green), occlusion (R),
+// emissive (sRGB). The height texture is not a slot (it has no coordinate set of its own).
 #ifdef HAVE_HEIGHT
 layout(set = 1, binding = 7) uniform sampler2D height_texture;  // UNORM: R height 0..1
-#endif
-
-#ifdef HAVE_EMISSIVE_TEXTURE
-layout(set = 1, binding = 6) uniform sampler2D emissive_texture;  // sRGB
 #endif
 
 #endif

@@ -18,21 +18,7 @@
 #define FILTER_CATMULL_ROM 2
 #define FILTER_RIPMAP 3
 
-#ifndef BASE_COLOR_FILTER
-#define BASE_COLOR_FILTER FILTER_HARDWARE
-#endif
-#ifndef METALLIC_ROUGHNESS_FILTER
-#define METALLIC_ROUGHNESS_FILTER FILTER_HARDWARE
-#endif
-#ifndef NORMAL_FILTER
-#define NORMAL_FILTER FILTER_HARDWARE
-#endif
-#ifndef OCCLUSION_FILTER
-#define OCCLUSION_FILTER FILTER_HARDWARE
-#endif
-#ifndef EMISSIVE_FILTER
-#define EMISSIVE_FILTER FILTER_HARDWARE
-#endif
+// Each slot's NAME_FILTER defaults to FILTER_HARDWARE in material_slots.glsl.
 
 // Reads `tex` at `uv` with filter `kind`. Must be called in uniform control flow (it takes
 // screen-space derivatives). `rip_table` is the slot's table in the rip-map buffer;
