@@ -122,17 +122,7 @@ Renderer::Impl::Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCac
 Renderer::Impl::~Impl() = default;
 
 const char* env_method_name(EnvMethod m) {
-    switch (m) {
-        case EnvMethod::Cube:
-            return "cube";
-        case EnvMethod::Sphere:
-            return "sphere";
-        case EnvMethod::Paraboloid:
-            return "paraboloid";
-        case EnvMethod::Dynamic:
-            return "dynamic";
-    }
-    return "?";
+    return name_of(kEnvMethodNames, m).data();  // the names are literals: NUL-terminated
 }
 
 Result<vk::UniqueShaderModule> Renderer::Impl::module(const std::string& file,

@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 
+#include "core/names.hpp"
 #include "core/result.hpp"
 #include "image/image.hpp"
 #include "render/ibl.hpp"
@@ -46,6 +47,13 @@ class PipelineLibrary;
 //     (other mirrors shaded from the static cube), rendered again only when something it
 //     sees changed.
 enum class EnvMethod : std::uint8_t { Cube, Sphere, Paraboloid, Dynamic };
+// Its names (--env-method, job lists, reports).
+inline constexpr Named<EnvMethod> kEnvMethodNames[] = {
+    {"cube", EnvMethod::Cube},
+    {"sphere", EnvMethod::Sphere},
+    {"paraboloid", EnvMethod::Paraboloid},
+    {"dynamic", EnvMethod::Dynamic},
+};
 const char* env_method_name(EnvMethod m);
 
 enum class Highlights : std::uint8_t { Direct, Cube };

@@ -3,15 +3,7 @@
 namespace texel::render {
 
 const char* tonemap_name(Tonemap t) {
-    switch (t) {
-        case Tonemap::None:
-            return "none";
-        case Tonemap::Aces:
-            return "aces";
-        case Tonemap::PbrNeutral:
-            return "pbr-neutral";
-    }
-    return "?";
+    return name_of(kTonemapNames, t).data();  // the names are literals: NUL-terminated
 }
 
 const char* tonemap_define(Tonemap t) {
@@ -27,21 +19,15 @@ const char* tonemap_define(Tonemap t) {
 }
 
 std::vector<std::string> tonemap_names() {
-    return {"none", "aces", "pbr-neutral"};
+    return names_of(kTonemapNames);
 }
 
 Result<Tonemap> parse_tonemap(std::string_view name) {
-    if (name == "none" || name == "clamp") {
-        return Tonemap::None;
+    if (auto t = from_name(kTonemapNames, name)) {
+        return *t;
     }
-    if (name == "aces") {
-        return Tonemap::Aces;
-    }
-    if (name == "pbr-neutral" || name == "neutral") {
-        return Tonemap::PbrNeutral;
-    }
-    return make_error(ErrorCode::InvalidArgument,
-                      "unknown tonemap '" + std::string(name) + "' (none, aces, pbr-neutral)");
+    return make_error(ErrorCode::InvalidArgument, "unknown tonemap '" + std::string(name) + "' (" +
+                                                      names_list(kTonemapNames, ", ") + ")");
 }
 
 }  // namespace texel::render

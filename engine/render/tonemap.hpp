@@ -5,6 +5,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/names.hpp"
 #include "core/result.hpp"
 
 namespace texel::render {
@@ -18,6 +19,14 @@ enum class Tonemap : std::uint8_t {
 // The tonemap shader's define, e.g. "TONEMAP_ACES".
 const char* tonemap_define(Tonemap t);
 
+// Its names (--tonemap, job lists, reports); "clamp" and "neutral" are accepted too.
+inline constexpr Named<Tonemap> kTonemapNames[] = {
+    {"none", Tonemap::None},
+    {"clamp", Tonemap::None, true},
+    {"aces", Tonemap::Aces},
+    {"pbr-neutral", Tonemap::PbrNeutral},
+    {"neutral", Tonemap::PbrNeutral, true},
+};
 const char* tonemap_name(Tonemap t);
 std::vector<std::string> tonemap_names();
 Result<Tonemap> parse_tonemap(std::string_view name);

@@ -120,25 +120,7 @@ glm::mat4 Projector::view_projection() const {
 }
 
 const char* surface_name(Surface s) {
-    switch (s) {
-        case Surface::Flat:
-            return "flat";
-        case Surface::Bump:
-            return "bump";
-        case Surface::ParallaxOffset:
-            return "parallax-offset";
-        case Surface::ParallaxLimited:
-            return "parallax-limited";
-        case Surface::Steep:
-            return "steep";
-        case Surface::Occlusion:
-            return "occlusion";
-        case Surface::Relief:
-            return "relief";
-        case Surface::Displacement:
-            return "displacement";
-    }
-    return "?";
+    return name_of(kSurfaceNames, s).data();  // the names are literals: NUL-terminated
 }
 
 std::uint32_t Environment::resolved_face_size() const {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/names.hpp"
 #include "image/environment_image.hpp"
 #include "image/image.hpp"
 #include "image/texture_load.hpp"
@@ -186,6 +187,17 @@ enum class Surface : std::uint8_t {
     // moved along its interpolated normal by height_scale * (h - 1), faded to 0 on UV
     // seams and hard edges so charts stay joined (scene/displacement.hpp); bump-shaded.
     Displacement
+};
+// Its names (--surface, job lists, reports, --stats labels).
+inline constexpr Named<Surface> kSurfaceNames[] = {
+    {"flat", Surface::Flat},
+    {"bump", Surface::Bump},
+    {"parallax-offset", Surface::ParallaxOffset},
+    {"parallax-limited", Surface::ParallaxLimited},
+    {"steep", Surface::Steep},
+    {"occlusion", Surface::Occlusion},
+    {"relief", Surface::Relief},
+    {"displacement", Surface::Displacement},
 };
 const char* surface_name(Surface s);
 

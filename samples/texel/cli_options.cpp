@@ -10,6 +10,10 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/names.hpp"
+#include "scene/scene.hpp"
+#include "texel/environment_options.hpp"
+
 namespace texel::cli {
 namespace {
 
@@ -289,7 +293,7 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "(sphere map for the view), paraboloid (dual paraboloid), dynamic (a cube "
                      "rendered from each mirror's centre), traced (the CPU ray-traced "
                      "reference)")
-        ->check(CLI::IsMember({"cube", "sphere", "paraboloid", "dynamic", "traced"}))
+        ->check(CLI::IsMember(env_method_choices()))
         ->capture_default_str();
     render
         ->add_option("--surface", r.surface,
@@ -297,8 +301,7 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "derivatives), parallax-offset, parallax-limited (offset limiting), steep, "
                      "occlusion (parallax occlusion mapping), relief, displacement (tessellated "
                      "true geometry)")
-        ->check(CLI::IsMember({"flat", "bump", "parallax-offset", "parallax-limited", "steep",
-                               "occlusion", "relief", "displacement"}));
+        ->check(CLI::IsMember(names_of(scene::kSurfaceNames)));
     render
         ->add_option("--tess-pixels", r.tess_pixels,
                      "displacement: projected pixels per tessellated edge segment (default 4)")

@@ -145,6 +145,12 @@ Result<scene::Projector> parse_projector(const std::string& text) {
     return p;
 }
 
+std::vector<std::string> env_method_choices() {
+    std::vector<std::string> choices = names_of(render::kEnvMethodNames);
+    choices.emplace_back(kTracedMethod);
+    return choices;
+}
+
 Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     EnvironmentPlan plan;
     plan.environment = o.environment;
@@ -168,20 +174,14 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     } else if (o.chrome) {
         return make_error(ErrorCode::InvalidArgument, "--chrome needs --material mirror");
     }
-    if (o.env_method == "cube") {
-        plan.method = render::EnvMethod::Cube;
-    } else if (o.env_method == "sphere") {
-        plan.method = render::EnvMethod::Sphere;
-    } else if (o.env_method == "paraboloid") {
-        plan.method = render::EnvMethod::Paraboloid;
-    } else if (o.env_method == "dynamic") {
-        plan.method = render::EnvMethod::Dynamic;
-    } else if (o.env_method == "traced") {
+    if (auto method = from_name(render::kEnvMethodNames, o.env_method)) {
+        plan.method = *method;
+    } else if (o.env_method == kTracedMethod) {
         plan.traced = true;
     } else {
-        return make_error(
-            ErrorCode::InvalidArgument,
-            "--env-method " + o.env_method + ": cube, sphere, paraboloid, dynamic or traced");
+        return make_error(ErrorCode::InvalidArgument,
+                          "--env-method " + o.env_method + ": " +
+                              names_list(render::kEnvMethodNames, ", ") + " or " + kTracedMethod);
     }
     plan.trace_samples = o.trace_samples;
     auto highlights = parse_highlights(o.highlights);

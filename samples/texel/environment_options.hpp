@@ -16,6 +16,11 @@
 
 namespace texel::cli {
 
+// --env-method's values: the renderer's methods (render::kEnvMethodNames) and "traced", the
+// CPU ray-traced reference the CLI runs instead of the renderer.
+inline constexpr const char* kTracedMethod = "traced";
+std::vector<std::string> env_method_choices();
+
 struct EnvironmentPlan {
     std::string environment;  // "" none given
     std::uint32_t face_size = 0;

@@ -9,18 +9,11 @@
 namespace texel::cli {
 
 Result<scene::Surface> parse_surface(const std::string& name) {
-    for (auto s :
-         {scene::Surface::Flat, scene::Surface::Bump, scene::Surface::ParallaxOffset,
-          scene::Surface::ParallaxLimited, scene::Surface::Steep, scene::Surface::Occlusion,
-          scene::Surface::Relief, scene::Surface::Displacement}) {
-        if (name == scene::surface_name(s)) {
-            return s;
-        }
+    if (auto s = from_name(scene::kSurfaceNames, name)) {
+        return *s;
     }
     return make_error(ErrorCode::InvalidArgument,
-                      "--surface " + name +
-                          ": flat, bump, parallax-offset, parallax-limited, steep, occlusion, "
-                          "relief or displacement");
+                      "--surface " + name + ": " + names_list(scene::kSurfaceNames));
 }
 
 Result<SurfacePlan> plan_surface(const RenderOptions& o) {
