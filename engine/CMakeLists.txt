@@ -29,7 +29,9 @@ install(TARGETS texel_oiio LIBRARY DESTINATION lib/texel)
 texel_add_library(scene
   SOURCES scene/scene.cpp scene/primitives.cpp scene/procedural.cpp scene/builtin_scenes.cpp
           scene/uv_generation.cpp scene/uv_distortion.cpp scene/filter_presets.cpp
-          scene/gltf_loader.cpp scene/gltf_validate.cpp scene/gltf_accessors.cpp scene/gltf_materials.cpp
+          scene/gltf_loader.cpp scene/gltf_validate.cpp scene/gltf_validate_buffers.cpp
+          scene/gltf_validate_materials.cpp scene/gltf_validate_meshes.cpp scene/gltf_validate_nodes.cpp
+          scene/gltf_accessors.cpp scene/gltf_materials.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/gltf_compression.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
           scene/ray_trace.cpp scene/displacement.cpp scene/highlight_cube.cpp
   DEPS texel::core texel::math texel::image glm::glm Threads::Threads
