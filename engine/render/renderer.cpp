@@ -215,21 +215,26 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant&
         Timer timer;
         PipelineEntry e;
         e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
-        std::vector<VkDescriptorSetLayout> sets = {frame_layout, e.set_layouts[0]};
+        // Each set at its DrawSet number; an unused number below a used one gets the empty
+        // layout (a pipeline layout's sets are numbered from 0 without gaps).
+        std::array<VkDescriptorSetLayout, kDrawSetCount> by_number{};
+        by_number[kFrameSet] = frame_layout;
+        by_number[kMaterialSet] = e.set_layouts[0];
         if (features.has(kFeatureEnvironment)) {
-            sets.push_back(environment_layout);
+            by_number[kEnvironmentSet] = environment_layout;
         }
         if (features.has(kFeatureIbl)) {
-            if (!features.has(kFeatureEnvironment)) {
-                sets.push_back(empty_layout);  // set 2 unused: no mirror map
-            }
-            sets.push_back(ibl_layout);
+            by_number[kIblSet] = ibl_layout;
         }
         if (features.has(kLightSetFeatures)) {
-            while (sets.size() < 4) {
-                sets.push_back(empty_layout);  // sets 2 and 3 unused
+            by_number[kLightsSet] = lights_layout(features.flags);
+        }
+        std::vector<VkDescriptorSetLayout> sets;
+        for (std::size_t n = 0; n < by_number.size(); ++n) {
+            if (by_number[n]) {
+                sets.resize(n + 1, empty_layout);
+                sets[n] = by_number[n];
             }
-            sets.push_back(lights_layout(features.flags));
         }
         e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;

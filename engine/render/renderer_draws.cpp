@@ -54,6 +54,29 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
     return set;
 }
 
+namespace {
+// The view's frame set (set 0, at the view's offset) and each run of the draw's sets.
+void bind_draw_sets(VkCommandBuffer cmd, VkPipelineLayout layout, VkDescriptorSet frame_set,
+                    std::uint32_t frame_offset,
+                    const std::array<VkDescriptorSet, kDrawSetCount>& sets) {
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, kFrameSet, 1, &frame_set,
+                            1, &frame_offset);
+    for (std::uint32_t first = kFrameSet + 1; first < kDrawSetCount;) {
+        if (!sets[first]) {
+            ++first;
+            continue;
+        }
+        std::uint32_t end = first;
+        while (end < kDrawSetCount && sets[end]) {
+            ++end;
+        }
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, first, end - first,
+                                &sets[first], 0, nullptr);
+        first = end;
+    }
+}
+}  // namespace
+
 Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View& view,
                                                     DebugView debug_view,
                                                     const EnvironmentBinding* env,
@@ -111,13 +134,11 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         if (used.insert(label).second) {
             stats.pipeline_features.push_back(label);
         }
-        const Draw draw{i,
-                        *pipeline,
-                        *set,
-                        features,
-                        env_set,
-                        features.has(kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE,
-                        lights->second};
+        Draw draw{i, *pipeline, features};
+        draw.sets[kMaterialSet] = *set;
+        draw.sets[kEnvironmentSet] = env_set;
+        draw.sets[kIblSet] = features.has(kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE;
+        draw.sets[kLightsSet] = lights->second;
         if (!features.has(kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;
@@ -132,7 +153,9 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
     if (env && env->skybox_set) {
         auto sky = skybox_pipeline(view, stats);
         TEXEL_TRY(sky);
-        draws.push_back(Draw{kSkyboxDraw, *sky, env->skybox_set, 0});
+        Draw sky_draw{kSkyboxDraw, *sky, ShaderVariant{}};
+        sky_draw.sets[kMaterialSet] = env->skybox_set;
+        draws.push_back(sky_draw);
     }
     for (const auto& [depth, draw] : blended) {
         draws.push_back(draw);
@@ -182,17 +205,7 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
     for (const Draw& d : draws) {
         const PipelineEntry& pl = *d.pipeline;
         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.pipeline);
-        const VkDescriptorSet sets[] = {frame_set, d.material_set, d.environment_set};
-        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 0,
-                                d.environment_set ? 3 : 2, sets, 1, &frame_offset);
-        if (d.ibl_set) {
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 3, 1,
-                                    &d.ibl_set, 0, nullptr);
-        }
-        if (d.lights_set) {
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.layout, 4, 1,
-                                    &d.lights_set, 0, nullptr);
-        }
+        bind_draw_sets(cmd, pl.layout, frame_set, frame_offset, d.sets);
         if (d.instance == kSkyboxDraw) {
             vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
             vkCmdDraw(cmd, 3, 1, 0, 0);

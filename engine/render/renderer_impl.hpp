@@ -5,6 +5,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <array>
 #include <map>
 #include <memory>
 #include <optional>
@@ -43,15 +44,25 @@ static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size")
 // Views one render can have: the camera, or the six faces of a cube.
 constexpr std::uint32_t kMaxViews = 6;
 
+// The descriptor sets of a scene pipeline, by set number. Set 0 is the view's (bound with
+// its dynamic offset for each view); a technique's module owns the number it binds.
+enum DrawSet : std::uint32_t {
+    kFrameSet = 0,
+    kMaterialSet = 1,     // the skybox: its environment
+    kEnvironmentSet = 2,  // mirror materials (ENV_* lookups)
+    kIblSet = 3,          // image-based lit materials
+    kLightsSet = 4,       // light cubes and projectors
+    kDrawSetCount
+};
+
 // One draw of a view's list.
 struct Draw {
     std::size_t instance;  // kSkyboxDraw: the skybox, between the opaque and blended draws
     const PipelineEntry* pipeline;
-    VkDescriptorSet material_set;  // the skybox: its environment set
     ShaderVariant features;
-    VkDescriptorSet environment_set = VK_NULL_HANDLE;  // set 2 of mirror materials
-    VkDescriptorSet ibl_set = VK_NULL_HANDLE;          // set 3 of image-based lit materials
-    VkDescriptorSet lights_set = VK_NULL_HANDLE;       // set 4: light cubes and projectors
+    // Indexed by DrawSet; VK_NULL_HANDLE where the pipeline has no such set. Set 0 stays
+    // empty here: the view's frame set is bound for every draw.
+    std::array<VkDescriptorSet, kDrawSetCount> sets{};
 };
 inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
 
