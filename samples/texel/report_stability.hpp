@@ -59,6 +59,11 @@ const std::vector<StabilityCase>& stability_cases();
 // receives its largest finite colour value (R, G, B).
 void scan_image(const image::Image& img, StabilityMeasure& m, double* max_value = nullptr);
 
+// The quadratic, mapping and tangent cases (stability_math.cpp), part of stability_cases().
+std::vector<StabilityCase> math_stability_cases();
+// The shading, tonemap, texture, grazing and scale cases (stability_render.cpp), part of
+// stability_cases().
+std::vector<StabilityCase> render_stability_cases();
 // The environment-mapping cases (stability_environment.cpp), part of stability_cases().
 std::vector<StabilityCase> environment_stability_cases();
 // The surface-detail cases (stability_surface.cpp), part of stability_cases().
