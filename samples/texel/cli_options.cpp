@@ -485,6 +485,109 @@ static CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->capture_default_str();
 }
 
+namespace {
+// The options a batch job may carry: texel render's scene options (add_scene_options) and
+// its output, declared once; a job list's keys are their names without the dashes.
+struct JobApp {
+    CLI::App app{"texel batch job"};
+    CLI::Option* uv_method = nullptr;
+    explicit JobApp(RenderOptions& r) {
+        app.add_option("-o,--output", r.output);
+        uv_method = add_scene_options(&app, r);
+    }
+};
+
+// "job N": the option a key names ("scene" the positional scene, "gltf-scene" --scene N).
+std::string option_name(const std::string& key) {
+    return key == "scene" ? "scene" : key == "gltf-scene" ? "--scene" : "--" + key;
+}
+
+// CLI11's message about `key`'s option, as a job list's message ("--msaa: four" ->
+// "four is not UINT:{1,4}").
+std::string job_message(const CLI::Option& opt, const std::string& value, std::string what) {
+    const std::string name = opt.get_name();
+    for (const std::string& prefix : {"Could not convert: " + name + " = ", name + ": "}) {
+        if (what.rfind(prefix, 0) == 0) {
+            what.erase(0, prefix.size());
+        }
+    }
+    if (what == value) {
+        return "'" + value + "' is not " + opt.get_type_name();
+    }
+    return what;
+}
+}  // namespace
+
+namespace {
+// CLI11's arguments for `keys` (already checked against `app`), last first as
+// CLI::App::parse(vector) reads them: "--name=value" per value, the scene after "--".
+std::vector<std::string> job_arguments(const CLI::App& app, const std::vector<JobKey>& keys) {
+    std::vector<std::string> args;
+    std::string scene;
+    for (const JobKey& k : keys) {
+        const CLI::Option* opt = app.get_option_no_throw(option_name(k.key));
+        for (const std::string& v : k.values) {
+            if (k.key == "scene") {
+                scene = v;
+            } else {
+                args.push_back(opt->get_name() + "=" + v);
+            }
+        }
+    }
+    if (!scene.empty()) {
+        args.push_back("--");
+        args.push_back(scene);
+    }
+    std::reverse(args.begin(), args.end());
+    return args;
+}
+}  // namespace
+
+Result<RenderOptions> parse_job_options(const std::vector<JobKey>& keys, const std::string& where) {
+    RenderOptions r;
+    JobApp job(r);
+    const auto bad = [&](const std::string& key, const std::string& what) {
+        return make_error(ErrorCode::InvalidArgument, where + ": \"" + key + "\" " + what);
+    };
+    for (const JobKey& k : keys) {
+        const CLI::Option* opt = job.app.get_option_no_throw(option_name(k.key));
+        if (!opt) {
+            return make_error(ErrorCode::InvalidArgument,
+                              where + ": unknown key \"" + k.key + "\"");
+        }
+        const bool flag = opt->get_type_name().empty();  // flags show no type in --help
+        if (flag != k.boolean) {
+            return bad(k.key, flag ? "must be true or false" : "must be a string or a number");
+        }
+        if (k.values.size() != 1 && opt->get_items_expected_max() <= 1) {
+            return bad(k.key, "takes one value, not a list");
+        }
+    }
+    std::vector<std::string> args = job_arguments(job.app, keys);
+    try {
+        job.app.parse(args);
+    } catch (const CLI::ParseError& e) {
+        // Each key alone names the one at fault (only a failing job pays for it).
+        for (const JobKey& k : keys) {
+            RenderOptions alone;
+            JobApp one(alone);
+            std::vector<std::string> a = job_arguments(one.app, {k});
+            try {
+                one.app.parse(a);
+            } catch (const CLI::ParseError& ek) {
+                const CLI::Option& opt = *one.app.get_option_no_throw(option_name(k.key));
+                return make_error(
+                    ErrorCode::InvalidArgument,
+                    where + ": \"" + k.key + "\": " +
+                        job_message(opt, k.values.empty() ? "" : k.values.back(), ek.what()));
+            }
+        }
+        return make_error(ErrorCode::InvalidArgument, where + ": " + e.what());
+    }
+    r.uv_method_given = job.uv_method->count() > 0;
+    return r;
+}
+
 Command parse_command_line(int argc, const char* const* argv) {
     Command cmd;
     CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};

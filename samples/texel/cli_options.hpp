@@ -147,6 +147,18 @@ struct RenderOptions {
     std::uint32_t turntable = 0;
 };
 
+// One key of a texel batch job, as text: each value as the command line would give it
+// (a list gives several), and whether the JSON value was true/false (a flag's).
+struct JobKey {
+    std::string key;
+    std::vector<std::string> values;
+    bool boolean = false;
+};
+// A job's keys parsed with texel render's own option declarations (add_scene_options and
+// -o): the same names without dashes, the same types, ranges and choices, the same
+// defaults. `where` ("job 3") starts each message.
+Result<RenderOptions> parse_job_options(const std::vector<JobKey>& keys, const std::string& where);
+
 // `texel batch JOBS.json`: process-wide options; each job's options come from the file.
 struct BatchOptions {
     std::string jobs;  // the JSON file

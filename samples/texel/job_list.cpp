@@ -2,6 +2,7 @@
 // (format_output_pattern), declared in texel/jobs.hpp: plain parsing, no GPU work.
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -18,196 +19,63 @@ Result<RenderOptions> job_from_json(const nlohmann::json& j, std::size_t index) 
     if (!j.is_object()) {
         return make_error(ErrorCode::InvalidArgument, where + ": not an object");
     }
-    RenderOptions o;
     auto bad = [&](const std::string& key, const char* want) {
         return make_error(ErrorCode::InvalidArgument, where + ": \"" + key + "\" must be " + want);
     };
-    for (const auto& item : j.items()) {
-        // Named, not structured bindings: lambdas below use them (clang 14 cannot capture
-        // a structured binding).
-        const std::string& key = item.key();
-        const nlohmann::json& value = item.value();
-        auto text = [&](std::string& out) -> Status {
-            if (!value.is_string()) {
-                return bad(key, "a string");
-            }
-            out = value.get<std::string>();
-            return ok_status();
-        };
-        auto number = [&](std::optional<float>& out) -> Status {
-            // Range-checked as a double before narrowing: 1e300 would become infinity.
-            if (!value.is_number() || !(std::fabs(value.get<double>()) <= 3.4e38)) {
+    // One value as the command line would give it.
+    auto text_of = [&](const std::string& key, const nlohmann::json& v) -> Result<std::string> {
+        if (v.is_string()) {
+            return v.get<std::string>();
+        }
+        if (v.is_number_unsigned()) {
+            return std::to_string(v.get<std::uint64_t>());
+        }
+        if (v.is_number_integer()) {
+            return std::to_string(v.get<std::int64_t>());
+        }
+        if (v.is_number()) {
+            // Range-checked as a double: 1e300 would become infinity as a float.
+            const double d = v.get<double>();
+            if (!(std::fabs(d) <= 3.4e38)) {
                 return bad(key, "a finite number");
             }
-            out = value.get<float>();
-            return ok_status();
-        };
-        Status s = ok_status();
-        if (key == "scene") {
-            s = text(o.scene);
-        } else if (key == "output") {
-            s = text(o.output);
-        } else if (key == "size") {
-            s = text(o.size);
-        } else if (key == "msaa") {
-            // Checked before narrowing: 4294967297 would wrap to 1.
-            if (!value.is_number_unsigned() ||
-                (value.get<std::uint64_t>() != 1 && value.get<std::uint64_t>() != 4)) {
-                return bad(key, "1 or 4");
-            }
-            o.msaa = value.get<std::uint32_t>();
-        } else if (key == "camera") {
-            if (value.is_number() &&
-                (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0x7fffffffu)) {
-                return bad(key, "a camera index (0, 1, ...) or a camera string");
-            }
-            s = value.is_number_unsigned()
-                    ? (o.camera = std::to_string(value.get<std::uint64_t>()), ok_status())
-                    : text(o.camera);
-        } else if (key == "azimuth") {
-            s = number(o.azimuth);
-        } else if (key == "elevation") {
-            s = number(o.elevation);
-        } else if (key == "distance-scale") {
-            s = number(o.distance_scale);
-        } else if (key == "fov") {
-            s = number(o.fov);
-        } else if (key == "tonemap") {
-            s = text(o.tonemap);
-        } else if (key == "exposure") {
-            std::optional<float> e;
-            s = number(e);
-            o.exposure = e.value_or(0.0f);
-        } else if (key == "default-anisotropy") {
-            s = number(o.default_anisotropy);
-        } else if (key == "texture-levels") {
-            s = text(o.texture_levels);
-        } else if (key == "mips") {
-            s = text(o.mips);
-        } else if (key == "basis-target") {
-            s = text(o.basis_target);
-        } else if (key == "max-memory") {
-            s = text(o.max_memory);
-        } else if (key == "gltf-scene") {
-            // `--scene N` on the command line; "scene" here is the file, as it is there.
-            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 0x7fffffffu) {
-                return bad(key, "a scene index (0, 1, ...)");
-            }
-            o.gltf_scene = value.get<int>();
-        } else if (key == "variant") {
-            s = text(o.variant);
-        } else if (key == "texture") {
-            s = text(o.texture);
-        } else if (key == "filter") {
-            s = text(o.filter);
-        } else if (key == "uv-map") {
-            s = text(o.uv_map);
-        } else if (key == "uv-method") {
-            s = text(o.uv_method);
-            o.uv_method_given = true;
-        } else if (key == "background") {
-            s = text(o.background);
-        } else if (key == "environment") {
-            s = text(o.environment);
-        } else if (key == "environment-size") {
-            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 16384) {
-                return bad(key, "a face size 1..16384");
-            }
-            o.environment_size = value.get<std::uint32_t>();
-        } else if (key == "environment-rotation" || key == "environment-intensity" ||
-                   key == "chrome") {
-            std::optional<float> v;
-            s = number(v);
-            if (key == "chrome") {
-                o.chrome = v;
-            } else {
-                (key == "environment-rotation" ? o.environment_rotation : o.environment_intensity) =
-                    v.value_or(0.0f);
-            }
-        } else if (key == "cube-seams") {
-            s = text(o.cube_seams);
-        } else if (key == "material") {
-            s = text(o.material);
-        } else if (key == "env-method") {
-            s = text(o.env_method);
-        } else if (key == "env-proxy") {
-            s = text(o.env_proxy);
-        } else if (key == "highlights") {
-            s = text(o.highlights);
-        } else if (key == "projector-wrap") {
-            s = text(o.projector_wrap);
-        } else if (key == "projector") {
-            // One projector, or a list of them.
-            const std::vector<nlohmann::json> items = value.is_array()
-                                                          ? value.get<std::vector<nlohmann::json>>()
-                                                          : std::vector<nlohmann::json>{value};
-            for (const nlohmann::json& one : items) {
-                if (!one.is_string()) {
-                    return bad(key, "a projector string or a list of them");
-                }
-                o.projectors.push_back(one.get<std::string>());
-            }
-        } else if (key == "tess-pixels") {
-            s = number(o.tess_pixels);
-        } else if (key == "tess-max-level") {
-            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 64) {
-                return bad(key, "1..64");
-            }
-            o.tess_max_level = value.get<std::uint32_t>();
-        } else if (key == "tess-spacing") {
-            s = text(o.tess_spacing);
-        } else if (key == "parallax-shadows" || key == "parallax-depth") {
-            if (!value.is_boolean()) {
-                return bad(key, "true or false");
-            }
-            (key == "parallax-shadows" ? o.parallax_shadows : o.parallax_depth) = value.get<bool>();
-        } else if (key == "normal-filter") {
-            s = text(o.normal_filter);
-        } else if (key == "surface") {
-            s = text(o.surface);
-        } else if (key == "height") {
-            s = text(o.height);
-        } else if (key == "height-scale") {
-            s = number(o.height_scale);
-        } else if (key == "parallax-steps" || key == "parallax-refine") {
-            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 256) {
-                return bad(key, "a step count");
-            }
-            (key == "parallax-steps" ? o.parallax_steps : o.parallax_refine) =
-                value.get<std::uint32_t>();
-        } else if (key == "ibl") {
-            s = text(o.ibl);
-        } else if (key == "ibl-samples" || key == "ibl-size") {
-            const std::uint64_t limit = key == "ibl-samples" ? 65536 : 2048;
-            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > limit ||
-                value.get<std::uint64_t>() < (key == "ibl-size" ? 4u : 1u)) {
-                return bad(key, key == "ibl-samples" ? "1..65536" : "4..2048");
-            }
-            (key == "ibl-samples" ? o.ibl_samples : o.ibl_size) = value.get<std::uint32_t>();
-        } else if (key == "ibl-clamp") {
-            std::optional<float> v;
-            s = number(v);
-            o.ibl_clamp = v.value_or(0.0f);
-        } else if (key == "trace-samples") {
-            if (!value.is_number_unsigned() || value.get<std::uint64_t>() > 16) {
-                return bad(key, "1..16");
-            }
-            o.trace_samples = value.get<std::uint32_t>();
-        } else if (key == "device" || key == "validate" || key == "no-cache" || key == "stats" ||
-                   key == "turntable") {
+            char buf[32];
+            std::snprintf(buf, sizeof buf, "%.17g", d);
+            return std::string(buf);
+        }
+        return bad(key, "a string, a number or true/false");
+    };
+    std::vector<JobKey> keys;
+    for (const auto& item : j.items()) {
+        const std::string& key = item.key();
+        const nlohmann::json& value = item.value();
+        if (key == "device" || key == "validate" || key == "no-cache" || key == "stats" ||
+            key == "quiet" || key == "turntable") {
             return make_error(
                 ErrorCode::InvalidArgument,
                 where + ": \"" + key + "\" applies to the whole batch; give it to texel batch");
-        } else {
-            return make_error(ErrorCode::InvalidArgument, where + ": unknown key \"" + key + "\"");
         }
-        TEXEL_TRY(s);
+        JobKey k{key, {}, value.is_boolean()};
+        if (value.is_boolean()) {
+            k.values.push_back(value.get<bool>() ? "true" : "false");
+        } else if (value.is_array()) {
+            for (const nlohmann::json& one : value) {
+                auto t = text_of(key, one);
+                TEXEL_TRY(t);
+                k.values.push_back(std::move(*t));
+            }
+        } else {
+            auto t = text_of(key, value);
+            TEXEL_TRY(t);
+            k.values.push_back(std::move(*t));
+        }
+        keys.push_back(std::move(k));
     }
     if (!j.contains("scene") || !j.contains("output")) {
         return make_error(ErrorCode::InvalidArgument,
                           where + ": \"scene\" and \"output\" are required");
     }
-    return o;
+    return parse_job_options(keys, where);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ TEST_F(Cli, BatchJobsWithBadKeysFailAloneAndNameTheJob) {
     const auto r = texel({"batch", out("jobs.json")});
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_NE(r.err.find("job 0: unknown key \"colour\""), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("job 1: \"msaa\" must be 1 or 4"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("job 1: \"msaa\": 'four' is not UINT:{1,4}"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("job 2: \"scene\" and \"output\" are required"), std::string::npos);
     EXPECT_FALSE(fs::exists(out("a.png")));
     EXPECT_FALSE(fs::exists(out("b.png")));
@@ -126,8 +126,9 @@ TEST_F(Cli, BatchNeverOverwritesItsJobListAndRangeChecksBeforeNarrowing) {
     ])");
     const auto wrap = texel({"batch", out("wrap.json")});
     EXPECT_EQ(wrap.exit_code, 1);
-    EXPECT_NE(wrap.err.find("job 0: \"msaa\" must be 1 or 4"), std::string::npos) << wrap.err;
-    EXPECT_NE(wrap.err.find("job 1: \"camera\" must be a camera index"), std::string::npos)
+    EXPECT_NE(wrap.err.find("job 0: \"msaa\": '4294967297' is not UINT:{1,4}"), std::string::npos)
+        << wrap.err;
+    EXPECT_NE(wrap.err.find("--camera 4294967296: expected default, N"), std::string::npos)
         << wrap.err;
     EXPECT_NE(wrap.err.find("job 2: \"fov\" must be a finite number"), std::string::npos)
         << wrap.err;

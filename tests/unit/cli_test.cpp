@@ -207,8 +207,10 @@ TEST(CliJobs, JobListsMapKeysToRenderOptions) {
     EXPECT_EQ(a->gltf_scene, 2);
     EXPECT_NE((*jobs)[1].options.error().message.find("job 1: \"device\" applies to the whole"),
               std::string::npos);
-    EXPECT_NE((*jobs)[2].options.error().message.find("job 2: \"fov\" must be a finite number"),
-              std::string::npos);
+    // A key's value goes through texel render's own declaration of the option.
+    EXPECT_NE((*jobs)[2].options.error().message.find("job 2: \"fov\": 'wide' is not FLOAT"),
+              std::string::npos)
+        << (*jobs)[2].options.error().message;
     // An entry that is not an object refuses the whole list, naming it, before any job is
     // built (issue 35).
     auto mixed = parse_jobs(R"([{"scene": "a.gltf", "output": "a.png"}, 3])");
@@ -247,6 +249,72 @@ TEST(CliJobs, EnvironmentKeysMapToTheirOptions) {
     EXPECT_FLOAT_EQ(a->ibl_clamp, 16.0f);
     EXPECT_FALSE((*jobs)[1].options.ok());
     EXPECT_FALSE((*jobs)[2].options.ok());
+}
+
+// A job's keys are texel render's options, declared once: the command line's ranges and
+// choices hold in a job list (environment-rotation and env-method were unchecked there),
+// true/false set a flag, a list repeats an option, and a command line and a job with the
+// same settings give the same options.
+TEST(CliJobs, JobKeysTakeExactlyTheCommandLinesValues) {
+    auto jobs = parse_jobs(R"([
+        {"scene": "builtin:room", "output": "a.png", "environment-rotation": 1e5},
+        {"scene": "builtin:room", "output": "b.png", "env-method": "raytraced"},
+        {"scene": "builtin:room", "output": "c.png", "surface": "relief", "parallax-depth": true,
+         "parallax-shadows": false, "projector": ["spot:s.png,0,1,0,0,0,0,40", "omni:o.hdr,0,1,0"],
+         "exposure": -1.5, "tess-max-level": 8},
+        {"scene": "builtin:room", "output": "d.png", "parallax-depth": "yes"},
+        {"scene": "builtin:room", "output": "e.png", "size": ["8x8", "16x16"]},
+        {"scene": "-odd name.gltf", "output": "f.png"}
+    ])");
+    ASSERT_TRUE(jobs.ok()) << jobs.error().message;
+    const auto message = [&](std::size_t i) {
+        const auto& o = (*jobs)[i].options;
+        return o.ok() ? std::string("(accepted)") : o.error().message;
+    };
+    EXPECT_NE(message(0).find(
+                  "job 0: \"environment-rotation\": Value 100000 not in range [-36000 - 36000]"),
+              std::string::npos)
+        << message(0);
+    EXPECT_NE(message(1).find("job 1: \"env-method\": raytraced not in {cube,sphere"),
+              std::string::npos)
+        << message(1);
+    const auto& c = (*jobs)[2].options;
+    ASSERT_TRUE(c.ok()) << c.error().message;
+    EXPECT_EQ(c->surface, "relief");
+    EXPECT_TRUE(c->parallax_depth);
+    EXPECT_FALSE(c->parallax_shadows);
+    ASSERT_EQ(c->projectors.size(), 2u);
+    EXPECT_EQ(c->projectors[1], "omni:o.hdr,0,1,0");
+    EXPECT_FLOAT_EQ(c->exposure, -1.5f);
+    EXPECT_EQ(c->tess_max_level, 8u);
+    EXPECT_NE(message(3).find("job 3: \"parallax-depth\" must be true or false"), std::string::npos)
+        << message(3);
+    EXPECT_NE(message(4).find("job 4: \"size\" takes one value"), std::string::npos) << message(4);
+    ASSERT_TRUE((*jobs)[5].options.ok()) << message(5);
+    EXPECT_EQ((*jobs)[5].options->scene, "-odd name.gltf") << "a scene is never read as an option";
+
+    const char* argv[] = {"texel",
+                          "render",
+                          "builtin:room",
+                          "-o",
+                          "c.png",
+                          "--surface",
+                          "relief",
+                          "--parallax-depth",
+                          "--projector",
+                          "spot:s.png,0,1,0,0,0,0,40",
+                          "--projector",
+                          "omni:o.hdr,0,1,0",
+                          "--exposure",
+                          "-1.5",
+                          "--tess-max-level",
+                          "8"};
+    const Command cmd = parse_command_line(static_cast<int>(std::size(argv)), argv);
+    ASSERT_EQ(cmd.kind, Command::Kind::Render);
+    EXPECT_EQ(cmd.render.projectors, c->projectors);
+    EXPECT_EQ(cmd.render.parallax_depth, c->parallax_depth);
+    EXPECT_EQ(cmd.render.exposure, c->exposure);
+    EXPECT_EQ(cmd.render.tess_max_level, c->tess_max_level);
 }
 
 }  // namespace
