@@ -13,6 +13,11 @@
 #include "render/ibl.hpp"
 #include "render/tonemap.hpp"
 
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
 namespace texel::cli {
 
 inline constexpr int kExitOk = 0;
@@ -157,7 +162,11 @@ struct JobKey {
 // A job's keys parsed with texel render's own option declarations (add_scene_options and
 // -o): the same names without dashes, the same types, ranges and choices, the same
 // defaults. `where` ("job 3") starts each message.
+// (job_list.cpp)
 Result<RenderOptions> parse_job_options(const std::vector<JobKey>& keys, const std::string& where);
+// texel render's scene options, every one a batch job may carry too, added to `app` (render,
+// bench and a job each call it); returns the --uv-method option (whether it was given).
+CLI::Option* add_scene_options(CLI::App* app, RenderOptions& r);
 
 // `texel batch JOBS.json`: process-wide options; each job's options come from the file.
 struct BatchOptions {

@@ -1,16 +1,126 @@
 // The job lists of `texel batch` (parse_jobs) and the output patterns of `--turntable`
 // (format_output_pattern), declared in texel/jobs.hpp: plain parsing, no GPU work.
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <string>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "texel/jobs.hpp"
 
 namespace texel::cli {
+namespace {
+// The options a batch job may carry: texel render's scene options (add_scene_options) and
+// its output, declared once; a job list's keys are their names without the dashes. Made
+// once per thread and cleared for each parse (building it is most of a job's parse time).
+struct JobApp {
+    RenderOptions r;  // what a parse writes (bound by the options below)
+    CLI::App app{"texel batch job"};
+    CLI::Option* uv_method = nullptr;
+    JobApp() {
+        app.add_option("-o,--output", r.output);
+        uv_method = add_scene_options(&app, r);
+    }
+    JobApp(const JobApp&) = delete;
+    JobApp& operator=(const JobApp&) = delete;
+    // Parses `args` (as job_arguments gives them) from the defaults; throws CLI::ParseError.
+    void parse(std::vector<std::string> args) {
+        r = RenderOptions{};
+        app.clear();
+        app.parse(args);
+        r.uv_method_given = uv_method->count() > 0;
+    }
+};
+
+// "job N": the option a key names ("scene" the positional scene, "gltf-scene" --scene N).
+std::string option_name(const std::string& key) {
+    return key == "scene" ? "scene" : key == "gltf-scene" ? "--scene" : "--" + key;
+}
+
+// CLI11's message about `key`'s option, as a job list's message ("--msaa: four" ->
+// "four is not UINT:{1,4}").
+std::string job_message(const CLI::Option& opt, const std::string& value, std::string what) {
+    const std::string name = opt.get_name();
+    for (const std::string& prefix : {"Could not convert: " + name + " = ", name + ": "}) {
+        if (what.rfind(prefix, 0) == 0) {
+            what.erase(0, prefix.size());
+        }
+    }
+    if (what == value) {
+        return "'" + value + "' is not " + opt.get_type_name();
+    }
+    return what;
+}
+}  // namespace
+
+namespace {
+// CLI11's arguments for `keys` (already checked against `app`), last first as
+// CLI::App::parse(vector) reads them: "--name=value" per value, the scene after "--".
+std::vector<std::string> job_arguments(const CLI::App& app, const std::vector<JobKey>& keys) {
+    std::vector<std::string> args;
+    std::string scene;
+    for (const JobKey& k : keys) {
+        const CLI::Option* opt = app.get_option_no_throw(option_name(k.key));
+        for (const std::string& v : k.values) {
+            if (k.key == "scene") {
+                scene = v;
+            } else {
+                args.push_back(opt->get_name() + "=" + v);
+            }
+        }
+    }
+    if (!scene.empty()) {
+        args.push_back("--");
+        args.push_back(scene);
+    }
+    std::reverse(args.begin(), args.end());
+    return args;
+}
+}  // namespace
+
+Result<RenderOptions> parse_job_options(const std::vector<JobKey>& keys, const std::string& where) {
+    thread_local JobApp job;
+    const auto bad = [&](const std::string& key, const std::string& what) {
+        return make_error(ErrorCode::InvalidArgument, where + ": \"" + key + "\" " + what);
+    };
+    for (const JobKey& k : keys) {
+        const CLI::Option* opt = job.app.get_option_no_throw(option_name(k.key));
+        if (!opt) {
+            return make_error(ErrorCode::InvalidArgument,
+                              where + ": unknown key \"" + k.key + "\"");
+        }
+        const bool flag = opt->get_type_name().empty();  // flags show no type in --help
+        if (flag != k.boolean) {
+            return bad(k.key, flag ? "must be true or false" : "must be a string or a number");
+        }
+        if (k.values.size() != 1 && opt->get_items_expected_max() <= 1) {
+            return bad(k.key, "takes one value, not a list");
+        }
+    }
+    try {
+        job.parse(job_arguments(job.app, keys));
+    } catch (const CLI::ParseError& e) {
+        // Each key alone names the one at fault (only a failing job pays for it).
+        for (const JobKey& k : keys) {
+            try {
+                job.parse(job_arguments(job.app, {k}));
+            } catch (const CLI::ParseError& ek) {
+                const CLI::Option& opt = *job.app.get_option_no_throw(option_name(k.key));
+                return make_error(
+                    ErrorCode::InvalidArgument,
+                    where + ": \"" + k.key + "\": " +
+                        job_message(opt, k.values.empty() ? "" : k.values.back(), ek.what()));
+            }
+        }
+        return make_error(ErrorCode::InvalidArgument, where + ": " + e.what());
+    }
+    return job.r;
+}
+
 namespace {
 
 // A batch job's options from its JSON object.
