@@ -43,10 +43,19 @@ TEST_RULE = {"samples/common", "samples/texel", "tests/scenes"}  # a test folder
 
 # Third-party APIs: (name, predicate on the resolved path, engine units allowed to use it).
 # A unit is "engine/LAYER" for sources and "engine/LAYER/header" for headers compiled alone.
+# The render API a program uses (the renderer, its settings, results and statistics) holds
+# no Vulkan type: these headers may not depend on Vulkan even though render/ may.
+VULKAN_FREE = {
+    "engine/render/renderer.hpp",
+    "engine/render/debug_view.hpp",
+    "engine/render/render_stats.hpp",
+    "engine/render/tonemap.hpp",
+    "engine/render/ibl.hpp",
+}
 THIRD_PARTY = [
     ("Vulkan", lambda p: p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))
      or os.path.basename(p) in ("volk.h", "vulkan.h", "vulkan.hpp"),
-     lambda unit, src: unit in ("engine/vk", "engine/render")),
+     lambda unit, src: unit in ("engine/vk", "engine/render") and src not in VULKAN_FREE),
     ("glslang", lambda p: "/glslang/" in p,
      lambda unit, src: unit == "engine/shader" and src.endswith(".cpp")),
     ("OpenImageIO", lambda p: "/OpenImageIO/" in p,
@@ -169,8 +178,9 @@ def main():
                 continue
             for name, matches, may_use in THIRD_PARTY:
                 if unit.startswith("engine/") and matches(full) and not may_use(unit, source):
-                    problems.append(f"{source} depends on {full} ({name}): not allowed in {unit}"
-                                    + (" headers" if not source.endswith(".cpp") else ""))
+                    where = ("the public render API (VULKAN_FREE)" if source in VULKAN_FREE
+                             else unit + (" headers" if not source.endswith(".cpp") else ""))
+                    problems.append(f"{source} depends on {full} ({name}): not allowed in {where}")
 
     if args.deps_file is None:
         # Nothing in the engine escapes the check by not being compiled.

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "render/debug_view.hpp"
 #include "scene/scene.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/descriptors.hpp"
@@ -177,24 +178,6 @@ inline constexpr FeatureMask kVertexFeatures =
 constexpr ShaderVariant vertex_variant(const ShaderVariant& v) {
     return ShaderVariant{v.flags & kVertexFeatures, {}, scene::Surface::Flat};
 }
-
-// Debug views that replace shading (RenderSettings::debug_view). SurfaceUv and
-// ShadingNormal write the values themselves into the HDR image (texel report surface
-// measures parallax hits and bump normals with them). MipLevel colours the base
-// colour's level of detail; the slot views output one texture slot's filtered value as it
-// is read (colour slots linear, data slots as stored; black where the material has no
-// texture in the slot), before any shading, alpha test or normal decoding.
-enum class DebugView : std::uint8_t {
-    None,
-    MipLevel,
-    BaseColor,
-    MetallicRoughness,
-    Normal,
-    Occlusion,
-    Emissive,
-    SurfaceUv,      // the coordinates after the surface mode (parallax), r = s, g = t
-    ShadingNormal,  // the world-space shading normal, signed (read the HDR image)
-};
 
 ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,
                                 DebugView view = DebugView::None);

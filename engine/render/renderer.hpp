@@ -8,8 +8,6 @@
 // the drawn instances (kept in the renderer's PipelineLibrary for every later render), and
 // uploads per PreparedScene, which any number of renders and views reuse.
 
-#include <vulkan/vulkan.h>
-
 #include <array>
 #include <memory>
 #include <optional>
@@ -17,8 +15,8 @@
 #include "core/names.hpp"
 #include "core/result.hpp"
 #include "image/image.hpp"
+#include "render/debug_view.hpp"
 #include "render/ibl.hpp"
-#include "render/material_features.hpp"
 #include "render/render_stats.hpp"
 #include "render/tonemap.hpp"
 #include "scene/scene.hpp"
@@ -98,13 +96,6 @@ struct RenderSettings {
     std::uint32_t highlight_size = 128;
 };
 
-// The anisotropy given to samplers that name no filter when RenderSettings leaves it
-// unset: 16 on GPUs; 1 on CPU devices (lavapipe), where anisotropy costs 4-6x trilinear
-// at MSAA 1 and ~14x at MSAA 4 (docs/performance.md, "Notes on lavapipe").
-float default_anisotropy(VkPhysicalDeviceType type);
-// Where the default comes from, for --stats.
-const char* default_anisotropy_rule(VkPhysicalDeviceType type);
-
 struct RenderResult {
     image::Image ldr;  // width x height x 4, U8, sRGB-encoded, tonemapped; straight alpha (1
                        // without a background)
@@ -155,6 +146,12 @@ public:
     Result<CubeRenderResult> render_cube(PreparedScene& scene, const CubeSettings& settings);
 
     const PipelineLibrary& pipelines() const;
+    // The anisotropy given to samplers that name no filter when RenderSettings leaves it
+    // unset: 16 on GPUs; 1 on CPU devices (lavapipe), where anisotropy costs 4-6x trilinear
+    // at MSAA 1 and ~14x at MSAA 4 (docs/performance.md, "Notes on lavapipe").
+    float default_anisotropy() const;
+    // Where that default comes from, for --stats.
+    const char* default_anisotropy_rule() const;
 
 private:
     struct Impl;

@@ -41,6 +41,15 @@ struct DrawPush {
 };
 static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size");
 
+// Push constants of shaders/post/tonemap.frag (std430).
+struct TonemapPush {
+    float exposure_scale;
+    float composite;  // 1: the HDR image is premultiplied over nothing; composite over `background`
+    float pad[2];
+    glm::vec4 background;  // linear display colour, straight alpha
+};
+static_assert(sizeof(TonemapPush) == 32);
+
 // Views one render can have: the camera, or the six faces of a cube.
 constexpr std::uint32_t kMaxViews = 6;
 

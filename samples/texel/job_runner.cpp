@@ -239,8 +239,8 @@ bool JobRunner::needs_finer_levels(const Loaded& loaded, const Job& job) {
 }
 
 float JobRunner::job_anisotropy(const Job& job) const {
-    return job.o.default_anisotropy.value_or(
-        m_session ? render::default_anisotropy(m_session->context->device_info().type) : 1.0f);
+    return job.o.default_anisotropy.value_or(m_session ? m_session->renderer->default_anisotropy()
+                                                       : 1.0f);
 }
 
 JobRunner::ViewKey JobRunner::view_key(const Job& job, const scene::Camera& camera) const {

@@ -113,6 +113,24 @@ expect_reported engine-uses-samples engine/image/probe.cpp '#include "../../samp
 expect_reported sample-uses-cli samples/magnification/probe.cpp '#include "../texel/probe_cli.hpp"' \
   'samples/magnification may not use samples/texel' "${all_roots[@]}"
 
+# 8. The public render API (renderer.hpp and the headers it includes) holds no Vulkan type.
+mkdir -p "$tmp/build/header_checks/render"
+printf '#pragma once\n#include <vulkan/vulkan.h>\n' > "$tmp/engine/render/debug_view.hpp"
+printf '#include "render/debug_view.hpp"\n' > "$tmp/build/header_checks/render/debug_view.hpp.cpp"
+if ! preprocess vulkan-api "$tmp/build/header_checks/render/debug_view.hpp.cpp" "${all_roots[@]}"; then
+  fail "vulkan-api: did not compile: $(head -1 "$tmp/vulkan-api.err")"
+else
+  out=$(python3 "$source_dir/cmake/check_layers.py" --source-dir "$tmp" --build "$tmp/build" \
+        --deps-file "$tmp/vulkan-api.d" 2>&1)
+  if [[ $? -ne 0 && "$out" == *"(Vulkan): not allowed in the public render API"* ]]; then
+    echo "ok: vulkan-api reported: $(grep -m1 -F 'Vulkan' <<< "$out")"
+  else
+    fail "vulkan-api: Vulkan in the public render API was not reported: $out"
+  fi
+fi
+cp "$source_dir/engine/render/debug_view.hpp" "$tmp/engine/render/debug_view.hpp"
+rm -f "$tmp/build/header_checks/render/debug_view.hpp.cpp"
+
 # The control: a legal include compiles and passes.
 printf '#include "core/result.hpp"\n#include "image/image.hpp"\n' > "$tmp/engine/image/probe.cpp"
 if ! preprocess legal "$tmp/engine/image/probe.cpp" "${image_roots[@]}"; then
