@@ -24,7 +24,6 @@
 #include "scene/tangents.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
-#include "vk/texture.hpp"
 
 namespace texel::cli {
 namespace fs = std::filesystem;

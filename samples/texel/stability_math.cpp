@@ -26,7 +26,6 @@
 #include "scene/tangents.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
-#include "vk/texture.hpp"
 namespace texel::cli {
 namespace {
 namespace fs = std::filesystem;
