@@ -55,13 +55,12 @@ Result<VkDescriptorSet> Renderer::Impl::material_set(PreparedScene& p, int mater
 }
 
 namespace {
-// The view's frame set (set 0, at the view's offset) and each run of the draw's sets.
+// Each run of consecutive sets in one bind: the view's frame set (set 0, the only one with a
+// dynamic offset) leads the first, so a draw binds as few times as its set numbers allow.
 void bind_draw_sets(VkCommandBuffer cmd, VkPipelineLayout layout, VkDescriptorSet frame_set,
-                    std::uint32_t frame_offset,
-                    const std::array<VkDescriptorSet, kDrawSetCount>& sets) {
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, kFrameSet, 1, &frame_set,
-                            1, &frame_offset);
-    for (std::uint32_t first = kFrameSet + 1; first < kDrawSetCount;) {
+                    std::uint32_t frame_offset, std::array<VkDescriptorSet, kDrawSetCount> sets) {
+    sets[kFrameSet] = frame_set;
+    for (std::uint32_t first = kFrameSet; first < kDrawSetCount;) {
         if (!sets[first]) {
             ++first;
             continue;
@@ -70,8 +69,10 @@ void bind_draw_sets(VkCommandBuffer cmd, VkPipelineLayout layout, VkDescriptorSe
         while (end < kDrawSetCount && sets[end]) {
             ++end;
         }
+        const bool with_frame = first == kFrameSet;
         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, first, end - first,
-                                &sets[first], 0, nullptr);
+                                &sets[first], with_frame ? 1 : 0,
+                                with_frame ? &frame_offset : nullptr);
         first = end;
     }
 }

@@ -53,6 +53,10 @@ namespace fs = std::filesystem;
 
 // The largest rip-map atlas side accepted before any device is known (lavapipe's and most
 // GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
+constexpr std::uint32_t kMaxRipmapAtlasSide = 16384;
+
+// The largest rip-map atlas side accepted before any device is known (lavapipe's and most
+// GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
 
 namespace {
 // The automatic camera's settings from the options, or an error naming the bad one.

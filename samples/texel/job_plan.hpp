@@ -21,9 +21,6 @@ class Context;
 
 namespace texel::cli::job {
 
-// The largest rip-map atlas side accepted before any device is known (lavapipe's and most
-// GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
-constexpr std::uint32_t kMaxRipmapAtlasSide = 16384;
 constexpr float kDefaultAzimuth = 30.0f;  // scene::AutoCamera's
 
 // Why a job stopped, and the exit code a lone `texel render` gives for it.

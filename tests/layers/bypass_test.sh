@@ -57,8 +57,11 @@ expect_reported() {
   printf '%s\n' "$text" > "$tmp/$path"
   local source="$tmp/$path"
   if [[ "$path" != *.cpp ]]; then  # a header: compiled alone, as texel_check_headers does
-    source="$tmp/build/header_checks/image/$(basename "$path").cpp"
-    printf '#include "image/%s"\n' "$(basename "$path")" > "$source"
+    local layer=${path#engine/}
+    layer=${layer%%/*}
+    mkdir -p "$tmp/build/header_checks/$layer"
+    source="$tmp/build/header_checks/$layer/$(basename "$path").cpp"
+    printf '#include "%s/%s"\n' "$layer" "$(basename "$path")" > "$source"
   fi
   if ! preprocess "$name" "$source" "$@"; then
     fail "$name: did not compile: $(head -1 "$tmp/$name.err")"
@@ -114,22 +117,10 @@ expect_reported sample-uses-cli samples/magnification/probe.cpp '#include "../te
   'samples/magnification may not use samples/texel' "${all_roots[@]}"
 
 # 8. The public render API (renderer.hpp and the headers it includes) holds no Vulkan type.
-mkdir -p "$tmp/build/header_checks/render"
-printf '#pragma once\n#include <vulkan/vulkan.h>\n' > "$tmp/engine/render/debug_view.hpp"
-printf '#include "render/debug_view.hpp"\n' > "$tmp/build/header_checks/render/debug_view.hpp.cpp"
-if ! preprocess vulkan-api "$tmp/build/header_checks/render/debug_view.hpp.cpp" "${all_roots[@]}"; then
-  fail "vulkan-api: did not compile: $(head -1 "$tmp/vulkan-api.err")"
-else
-  out=$(python3 "$source_dir/cmake/check_layers.py" --source-dir "$tmp" --build "$tmp/build" \
-        --deps-file "$tmp/vulkan-api.d" 2>&1)
-  if [[ $? -ne 0 && "$out" == *"(Vulkan): not allowed in the public render API"* ]]; then
-    echo "ok: vulkan-api reported: $(grep -m1 -F 'Vulkan' <<< "$out")"
-  else
-    fail "vulkan-api: Vulkan in the public render API was not reported: $out"
-  fi
-fi
-cp "$source_dir/engine/render/debug_view.hpp" "$tmp/engine/render/debug_view.hpp"
-rm -f "$tmp/build/header_checks/render/debug_view.hpp.cpp"
+cp "$tmp/engine/render/debug_view.hpp" "$tmp/debug_view.hpp.orig"
+expect_reported vulkan-api engine/render/debug_view.hpp $'#pragma once\n#include <vulkan/vulkan.h>' \
+  '(Vulkan): not allowed in the public render API' "${all_roots[@]}"
+mv "$tmp/debug_view.hpp.orig" "$tmp/engine/render/debug_view.hpp"
 
 # The control: a legal include compiles and passes.
 printf '#include "core/result.hpp"\n#include "image/image.hpp"\n' > "$tmp/engine/image/probe.cpp"
