@@ -30,6 +30,7 @@ LAYERS = {
     "shader": {"core", "shader"},
     "vk": {"core", "math", "image", "vk"},
     "render": {"core", "math", "image", "scene", "shader", "vk", "render"},
+    "session": {"core", "math", "image", "scene", "shader", "vk", "render", "session"},
 }
 ENGINE = {"engine/" + layer for layer in LAYERS}
 # Folders outside the engine: what each may depend on besides the engine's layers.
@@ -38,7 +39,7 @@ OUTSIDE = {
     "samples/texel": {"samples/common", "samples/texel"},
     "tests/scenes": {"tests/scenes"},
 }
-SAMPLE_RULE = {"samples/common"}  # a technique's program: the shared session, itself
+SAMPLE_RULE = {"samples/common"}  # a technique's program: the shared options and sheet, itself
 TEST_RULE = {"samples/common", "samples/texel", "tests/scenes"}  # a test folder, plus itself
 
 # Third-party APIs: (name, predicate on the resolved path, engine units allowed to use it).
@@ -51,11 +52,13 @@ VULKAN_FREE = {
     "engine/render/render_stats.hpp",
     "engine/render/tonemap.hpp",
     "engine/render/ibl.hpp",
+    "engine/session/session.hpp",
 }
 THIRD_PARTY = [
     ("Vulkan", lambda p: p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))
      or os.path.basename(p) in ("volk.h", "vulkan.h", "vulkan.hpp"),
-     lambda unit, src: unit in ("engine/vk", "engine/render") and src not in VULKAN_FREE),
+     lambda unit, src: unit in ("engine/vk", "engine/render", "engine/session")
+     and src not in VULKAN_FREE),
     ("glslang", lambda p: "/glslang/" in p,
      lambda unit, src: unit == "engine/shader" and src.endswith(".cpp")),
     ("OpenImageIO", lambda p: "/OpenImageIO/" in p,

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the build in ./build into build/install-test/prefix (cmake --install) and checks
 # the install: a separate project (tests/install) finds the package with find_package(texel),
-# links texel::render and renders builtin:sphere; the installed texel CLI renders too.
+# links texel::render and renders builtin:sphere, links texel::session and renders a glTF
+# file through it; the installed texel CLI renders too.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 root="$PWD/build/install-test"
@@ -12,6 +13,7 @@ cmake -S tests/install -B "$root/build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
 cmake --build "$root/build" >/dev/null
 export TEXEL_DEVICE="${TEXEL_DEVICE:-llvmpipe}" TEXEL_CACHE_DIR="$root/cache"
 "$root/build/render_builtin" "$root/sphere.png" 64
+"$root/build/render_gltf" tests/assets/gltf/DamagedHelmet/DamagedHelmet.gltf "$root/helmet.png" 64
 "$root/prefix/bin/texel" render -o "$root/cli.png" --size 64x64 --validate
-test -s "$root/sphere.png" && test -s "$root/cli.png"
-echo "install_test: find_package(texel) + texel::render and the installed CLI both rendered"
+test -s "$root/sphere.png" && test -s "$root/helmet.png" && test -s "$root/cli.png"
+echo "install_test: find_package(texel) with texel::render and texel::session, and the installed CLI, all rendered"

@@ -85,13 +85,17 @@ add_custom_command(OUTPUT ${_brdf_inc}
 target_sources(texel_render PRIVATE ${_brdf_inc})
 target_include_directories(texel_render PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
+texel_add_library(session
+  SOURCES session/device.cpp session/session.cpp
+  DEPS texel::render texel::scene texel::image texel::core)
+
 # Every header compiled alone in its layer (cmake/TexelHelpers.cmake): self-contained,
 # and an include of a layer it may not use fails to compile.
-foreach(_layer core math image scene shader vk render)
+foreach(_layer core math image scene shader vk render session)
   texel_check_headers(${_layer})
 endforeach()
 
-# The CMake package: find_package(texel) gives texel::core ... texel::render.
+# The CMake package: find_package(texel) gives texel::core ... texel::render, texel::session.
 include(CMakePackageConfigHelpers)
 install(EXPORT texelTargets NAMESPACE texel:: DESTINATION lib/cmake/texel)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/texelConfig.cmake.in

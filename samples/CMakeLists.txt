@@ -1,8 +1,8 @@
-# Shared by the programs: context + compiler + renderer in one call.
-add_library(texel_sample_common STATIC common/render_session.cpp common/sheet_output.cpp)
+# Shared by the programs: their common options and the contact sheet they write.
+add_library(texel_sample_common STATIC common/sheet_output.cpp)
 add_library(texel::sample_common ALIAS texel_sample_common)
 target_include_directories(texel_sample_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_sample_common PUBLIC texel::render texel::image CLI11::CLI11 PRIVATE texel::warnings)
+target_link_libraries(texel_sample_common PUBLIC texel::session texel::render texel::image CLI11::CLI11 PRIVATE texel::warnings)
 
 # The texel CLI. Argument parsing lives in a library so unit tests can check it without
 # a GPU.

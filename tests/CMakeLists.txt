@@ -63,6 +63,7 @@ add_executable(texel_gpu_tests
   gpu/context_test.cpp
   gpu/texture_test.cpp
   gpu/cli_fixture.cpp
+  gpu/session_test.cpp
   gpu/cli_process_test.cpp
   gpu/cli_safety_test.cpp
   gpu/gltf_scene_test.cpp
@@ -81,7 +82,7 @@ add_executable(texel_gpu_tests
   gpu/combination_test.cpp
   gpu/pairwise_test.cpp)
 target_include_directories(texel_gpu_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_gpu_tests PRIVATE texel::cli texel::render texel::image texel::scene texel_test_scenes GTest::gtest
+target_link_libraries(texel_gpu_tests PRIVATE texel::cli texel::session texel::render texel::image texel::scene texel_test_scenes GTest::gtest
                       texel::warnings)
 target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -7,7 +7,7 @@
 
 namespace texel::samples {
 
-void add_sample_options(CLI::App& app, std::string& output, SessionOptions& options) {
+void add_sample_options(CLI::App& app, std::string& output, session::DeviceOptions& options) {
     app.add_option("-o,--output", output, "Contact sheet to write (.png)")->capture_default_str();
     app.add_flag("--validate", options.validate,
                  "Enable the Khronos validation layer; any message fails the run");
@@ -31,10 +31,10 @@ std::optional<int> parse_options(CLI::App& app, int argc, char** argv) {
     return std::nullopt;
 }
 
-Result<std::unique_ptr<RenderSession>> open_session(const std::string& output,
-                                                    const SessionOptions& options) {
+Result<std::unique_ptr<session::Device>> open_session(const std::string& output,
+                                                      const session::DeviceOptions& options) {
     TEXEL_TRY(image::check_writable(output));
-    return RenderSession::create(options);
+    return session::Device::create(options);
 }
 
 int fail(const Error& error) {
@@ -42,7 +42,7 @@ int fail(const Error& error) {
     return 1;
 }
 
-int write_sheet(const RenderSession& session, const std::vector<image::SheetCell>& cells,
+int write_sheet(const session::Device& session, const std::vector<image::SheetCell>& cells,
                 const image::SheetLayout& layout, const std::string& output) {
     if (auto v = session.check_validation(); !v) {
         return fail(v.error());

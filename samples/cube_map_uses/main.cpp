@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
         "cube-map-uses: reflection, skybox, highlights from a light cube map, projection textures"};
     std::string output = "cube-map-uses.png";
     std::uint32_t cell = 160;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
     if (auto stop = samples::parse_options(app, argc, argv)) {

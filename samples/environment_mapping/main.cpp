@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
     CLI::App app{"environment-mapping: every environment-mapping method against a ray tracer"};
     std::string output = "environment-mapping.png";
     std::uint32_t cell = 160;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
     if (auto stop = samples::parse_options(app, argc, argv)) {

@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
         "three beside their brute-force reference"};
     std::string output = "image-based-lighting.png";
     std::uint32_t cell = 112;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
     if (auto stop = samples::parse_options(app, argc, argv)) {

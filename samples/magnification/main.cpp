@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
         "magnification: nearest, bilinear and bicubic filtering of a 16x16 texture seen close up"};
     std::string output = "magnification.png";
     std::uint32_t cell = 128;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
     if (auto stop = samples::parse_options(app, argc, argv)) {

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
     std::string output = "minification.png";
     std::uint32_t width = 160;
     std::uint32_t height = 80;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     app.add_option("--cell-width", width, "Width of each view")
         ->check(CLI::Range(16u, 1024u))
         ->capture_default_str();

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     CLI::App app{"orange: a sphere built up into an orange with texture, environment and bumps"};
     std::string output = "orange.png";
     std::uint32_t cell = 160;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
     if (auto stop = samples::parse_options(app, argc, argv)) {

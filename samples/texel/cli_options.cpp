@@ -12,6 +12,7 @@
 
 #include "core/names.hpp"
 #include "scene/scene.hpp"
+#include "session/session.hpp"
 #include "texel/environment_options.hpp"
 
 namespace texel::cli {
@@ -250,13 +251,13 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--texture-levels", r.texture_levels,
                      "view: upload only the mip levels the camera can sample (the rest are "
                      "left out, said in --stats); all: every level")
-        ->check(CLI::IsMember({"view", "all"}));
+        ->check(CLI::IsMember(names_of(session::kTextureLevelNames)));
     render
         ->add_option("--mips", r.mips,
                      "Mip chains: cpu (file textures' made while decoding and kept in the "
                      "texture cache, the others by the faster path for the device) or blit "
                      "(every chain blitted on the device)")
-        ->check(CLI::IsMember({"cpu", "blit"}));
+        ->check(CLI::IsMember(names_of(session::kMipSourceNames)));
     render
         ->add_option("--scene", r.gltf_scene,
                      "glTF: which of the file's scenes (default: its default scene)")
@@ -266,7 +267,7 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "Basis Universal (KTX2 UASTC and ETC1S) textures on the GPU: bc7 "
                      "(transcoded to BC7 where the device samples it, a quarter of RGBA8's "
                      "memory; the default) or rgba8 (the decoded texels as they are)")
-        ->check(CLI::IsMember({"bc7", "rgba8"}));
+        ->check(CLI::IsMember(names_of(session::kBasisTargetNames)));
     render->add_option("--variant", r.variant,
                        "glTF: the KHR_materials_variants variant to show, by name (default: "
                        "each primitive's own material)");

@@ -19,7 +19,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/memory_budget.hpp"
@@ -55,10 +54,18 @@ namespace fs = std::filesystem;
 // GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
 constexpr std::uint32_t kMaxRipmapAtlasSide = 16384;
 
-// The largest rip-map atlas side accepted before any device is known (lavapipe's and most
-// GPUs' maxImageDimension2D); the device's own limit is checked again at upload.
-
 namespace {
+// One of an option's names (its table: core/names.hpp), or an error listing them.
+template <class E, std::size_t N>
+Result<E> parse_choice(const Named<E> (&table)[N], const std::string& option,
+                       const std::string& value) {
+    if (const std::optional<E> v = from_name(table, value)) {
+        return *v;
+    }
+    return make_error(ErrorCode::InvalidArgument,
+                      option + " " + value + ": expected " + names_list(table));
+}
+
 // The automatic camera's settings from the options, or an error naming the bad one.
 Result<std::optional<scene::AutoCamera>> auto_camera(const RenderOptions& o) {
     if (!o.azimuth && !o.elevation && !o.distance_scale && !o.fov) {
@@ -149,18 +156,15 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
         return make_error(ErrorCode::InvalidArgument, "--tonemap: " + tonemap.error().message);
     }
     job.tonemap = *tonemap;
-    if (o.texture_levels != "view" && o.texture_levels != "all") {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--texture-levels " + o.texture_levels + ": expected view or all");
-    }
-    if (o.mips != "cpu" && o.mips != "blit") {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--mips " + o.mips + ": expected cpu or blit");
-    }
-    if (o.basis_target != "bc7" && o.basis_target != "rgba8") {
-        return make_error(ErrorCode::InvalidArgument,
-                          "--basis-target " + o.basis_target + ": expected bc7 or rgba8");
-    }
+    auto levels = parse_choice(session::kTextureLevelNames, "--texture-levels", o.texture_levels);
+    TEXEL_TRY(levels);
+    job.texture_levels = *levels;
+    auto mips = parse_choice(session::kMipSourceNames, "--mips", o.mips);
+    TEXEL_TRY(mips);
+    job.mips = *mips;
+    auto basis = parse_choice(session::kBasisTargetNames, "--basis-target", o.basis_target);
+    TEXEL_TRY(basis);
+    job.basis_target = *basis;
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
         return make_error(ErrorCode::InvalidArgument,
                           "--exposure must be a finite EV between -64 and 64");
@@ -353,13 +357,14 @@ Status adjust_scene(const Job& job, scene::Scene& scene,
             }
             scene::Texture& t = scene.textures[i];
             const bool cpu_chain = !t.mips.empty() || !t.blocks.empty() || t.level > 0;
-            if (cpu_chain && job.o.mips == "cpu" && !mips_made) {
+            if (cpu_chain && job.mips == session::MipSource::Cpu && !mips_made) {
                 mips = image::build_mips(tex->pixels, image::is_srgb(tex->format));
                 mips_made = true;
             }
-            scene::replace_texture_image(
-                t, job.o.texture, tex->pixels, tex->format,
-                cpu_chain && job.o.mips == "cpu" ? mips : std::vector<image::Image>{});
+            scene::replace_texture_image(t, job.o.texture, tex->pixels, tex->format,
+                                         cpu_chain && job.mips == session::MipSource::Cpu
+                                             ? mips
+                                             : std::vector<image::Image>{});
             t.shared_key = "--texture";  // one upload for every base colour
             if (cache_writes) {
                 std::erase_if(*cache_writes, [&](const scene::TextureCacheWrite& w) {
@@ -450,40 +455,52 @@ render::RenderSettings render_settings(const Job& job, const scene::Camera& came
     return settings;
 }
 
-// $TEXEL_TEXTURE_CACHE_MB bounds the decoded-texture cache (default 2048 MiB).
-std::uint64_t texture_cache_limit() {
-    const char* env = std::getenv("TEXEL_TEXTURE_CACHE_MB");
-    if (env && *env) {
-        char* end = nullptr;
-        const unsigned long long mb = std::strtoull(env, &end, 10);
-        if (end && *end == '\0' && mb < (1ull << 40)) {
-            return static_cast<std::uint64_t>(mb) << 20;
-        }
-        log::warn("TEXEL_TEXTURE_CACHE_MB=" + std::string(env) +
-                  " is not a size in MiB; using the default");
-    }
-    return image::TextureCache::kDefaultLimitBytes;
-}
-
-// A file's identity for sharing: its canonical path (./m.gltf, ././m.gltf and m.gltf are
-// one file, loaded once), or the text as given where it cannot be resolved.
-std::string file_identity(const std::string& path) {
-    if (path.empty()) {
-        return path;
-    }
-    std::error_code ec;
-    const std::filesystem::path canonical = std::filesystem::weakly_canonical(path, ec);
-    return ec ? path : canonical.string();
-}
-
-// What a loaded scene is made from: jobs with the same key share it.
-std::string loaded_key(const Job& job) {
+session::SceneSource scene_source(const Job& job) {
     const RenderOptions& o = job.o;
-    return (job.ref.file.empty() ? o.scene : file_identity(job.ref.file)) + "\n" +
-           std::to_string(o.gltf_scene) + "\n" + o.variant + "\n" + o.mips + "\n" + o.basis_target +
-           "\n" + o.filter + "\n" + file_identity(o.texture) + "\n" + o.uv_map + "\n" +
-           (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o) + "\n" +
-           std::to_string(job.max_memory);
+    session::SceneSource source;
+    source.file = job.ref.file;
+    source.builtin = job.ref.builtin;
+    if (o.gltf_scene >= 0) {
+        source.gltf_scene = o.gltf_scene;
+    }
+    source.variant = o.variant;
+    source.mips = job.mips;
+    source.basis_target = job.basis_target;
+    source.max_memory = job.max_memory;
+    source.texture_cache = !o.no_cache;
+    source.key = o.filter + "\n" + session::file_identity(o.texture) + "\n" + o.uv_map + "\n" +
+                 (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o);
+    source.adjust_resamples = job.filter || !o.texture.empty() || job.uv.enabled ||
+                              !o.surface.empty() || !o.height.empty();
+    source.adjust = [job](scene::Scene& scene,
+                          std::vector<scene::TextureCacheWrite>* cache_writes) -> Status {
+        TEXEL_TRY(adjust_scene(job, scene, cache_writes));
+        TEXEL_TRY(apply_surface(job.surface, scene));
+        TEXEL_TRY(apply_environment(job.env, scene));
+        if (job.env.method == render::EnvMethod::Dynamic && !job.env.traced &&
+            !scene.has_reflections()) {
+            log::warn("--env-method dynamic: " + scene.name +
+                      " has no mirror material (--material mirror, or chrome above 0), so the "
+                      "probe has nothing to reflect into; the picture is as without it");
+        }
+        fit_environment_to_budget(job, scene);
+        return ok_status();
+    };
+    return source;
+}
+
+session::View job_view(const Job& job) {
+    session::View view;
+    view.camera = [job](const scene::Scene& scene) { return choose_camera(job, scene); };
+    view.width = job.size.width;
+    view.height = job.size.height;
+    view.default_anisotropy = job.o.default_anisotropy;
+    view.levels = job.texture_levels;
+    return view;
+}
+
+std::string loaded_key(const Job& job) {
+    return session::loaded_key(scene_source(job));
 }
 
 }  // namespace texel::cli::job

@@ -11,6 +11,7 @@
 #include "render/renderer.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/scene.hpp"
+#include "session/session.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/surface_options.hpp"
@@ -51,6 +52,9 @@ struct Job {
     SurfacePlan surface;
     bool has_output = true;        // texel bench renders without writing
     std::uint64_t max_memory = 0;  // --max-memory in bytes
+    session::TextureLevels texture_levels = session::TextureLevels::View;
+    session::MipSource mips = session::MipSource::Cpu;
+    session::BasisTarget basis_target = session::BasisTarget::Bc7;
 };
 
 struct JobTimes {
@@ -83,12 +87,12 @@ Status check_ripmaps(const Job& job, const scene::Scene& scene);
 // The job's size and sample count against the device, the error naming the option.
 Status check_device_limits(const vk::Context& ctx, const Job& job);
 render::RenderSettings render_settings(const Job& job, const scene::Camera& camera);
-// $TEXEL_TEXTURE_CACHE_MB bounds the decoded-texture cache (default 2048 MiB).
-std::uint64_t texture_cache_limit();
-// A file's identity for sharing: its canonical path (./m.gltf, ././m.gltf and m.gltf are
-// one file, loaded once), or the text as given where it cannot be resolved.
-std::string file_identity(const std::string& path);
-// What a loaded scene is made from: jobs with the same key share it.
+// What the job's scene is made from: the file or built-in scene, and the options that
+// change it once loaded (adjust_scene, the surface, the environment).
+session::SceneSource scene_source(const Job& job);
+// The job's camera, size and the choices that decide which texture levels it samples.
+session::View job_view(const Job& job);
+// What identifies a loaded scene: jobs with the same key share it.
 std::string loaded_key(const Job& job);
 
 }  // namespace texel::cli::job

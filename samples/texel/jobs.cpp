@@ -18,7 +18,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/memory_budget.hpp"
@@ -42,6 +41,7 @@
 #include "scene/gltf_loader.hpp"
 #include "scene/ray_trace.hpp"
 #include "scene/uv_generation.hpp"
+#include "session/device.hpp"
 #include "texel/commands.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/surface_options.hpp"
@@ -54,7 +54,7 @@ using namespace job;  // the job plan and runner (job_plan.hpp, job_runner.hpp)
 namespace {
 namespace fs = std::filesystem;
 
-samples::SessionOptions session_options(const RenderOptions& o) {
+session::DeviceOptions device_options(const RenderOptions& o) {
     return {o.validate, o.device, o.no_cache};
 }
 
@@ -110,8 +110,8 @@ int run_render(const RenderOptions& o) {
             log::error(job.error().message);
             return code;
         }
-        JobRunner runner(session_options(o));
-        runner.release_pixels_after_upload();  // one job: nothing reads them again
+        JobRunner runner(device_options(o));
+        runner.session().release_pixels_after_upload();  // one job: nothing reads them again
         JobTimes times;
         if (auto failure = runner.run(*job, &times, o.stats)) {
             log::error(failure->message);
@@ -125,7 +125,7 @@ int run_render(const RenderOptions& o) {
         log::error(jobs.error().message);
         return code;
     }
-    JobRunner runner(session_options(o));
+    JobRunner runner(device_options(o));
     code = kExitOk;
     Progress progress(jobs->size(), Progress::style_for(stderr, o.quiet));
     for (std::size_t i = 0; i < jobs->size(); ++i) {
@@ -191,7 +191,7 @@ int run_batch(const BatchOptions& b) {
             const Result<Job>& job = *plans[i];
             failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
             if (job && last_use[keys[i]] == i) {
-                runner.release(keys[i]);
+                runner.session().release(keys[i]);
             }
         }
         char line[160];
@@ -223,12 +223,13 @@ int run_batch(const BatchOptions& b) {
         }
         std::printf("jobs: %zu (%zu failed)\n", n, failed);
         std::printf("scenes loaded: %zu, uploads: %u, held at once at most: %zu\n",
-                    runner.scenes_loaded(), runner.uploads(), runner.scenes_held_at_most());
+                    runner.session().scenes_loaded(), runner.session().uploads(),
+                    runner.session().scenes_held_at_most());
         rusage usage{};
         getrusage(RUSAGE_SELF, &usage);
         std::printf("peak resident memory: %.1f MiB\n",
                     static_cast<double>(usage.ru_maxrss) / 1024.0);
-        if (samples::RenderSession* s = runner.current_session()) {
+        if (const session::Device* s = runner.session().current_device()) {
             std::printf("pipelines built: %u\n", s->renderer->pipelines().built());
             std::printf("instance creation: %.1f ms, device creation: %.1f ms\n",
                         s->context->instance_ms(), s->context->device_ms());
@@ -245,9 +246,10 @@ int run_bench(const BenchOptions& b) {
         log::error(job.error().message);
         return code;
     }
-    JobRunner runner(session_options(b.render));
+    session::Session session(device_options(b.render));
+    const session::View view = job_view(*job);
     double load_ms = 0.0;
-    auto loaded = runner.load(*job, &load_ms);
+    auto loaded = session.load(scene_source(*job), view, &load_ms);
     if (!loaded) {
         return exit_failure(loaded.error());
     }
@@ -258,20 +260,20 @@ int run_bench(const BenchOptions& b) {
     if (!camera) {
         return exit_failure(camera.error());
     }
-    auto session = runner.session();
-    if (!session) {
-        return exit_failure(session.error());
+    auto device = session.device();
+    if (!device) {
+        return exit_failure(device.error());
     }
-    const vk::Context& ctx = *(*session)->context;
+    const vk::Context& ctx = *(*device)->context;
     if (auto limits = check_device_limits(ctx, *job); !limits) {
         return exit_failure(limits.error());
     }
     double prepare_ms = 0.0;
-    auto prepared = runner.prepare(**loaded, *job, &prepare_ms);
+    auto prepared = session.prepare(**loaded, view, &prepare_ms);
     if (!prepared) {
         return exit_failure(prepared.error());
     }
-    runner.write_cache_in_background(**loaded, *job);
+    session.write_cache_in_background(**loaded, job->env.traced);
     const render::RenderSettings settings = render_settings(*job, *camera);
 
     nlohmann::json first;
@@ -280,7 +282,7 @@ int run_bench(const BenchOptions& b) {
     const std::uint32_t total = 1 + b.warmup + b.frames;
     for (std::uint32_t i = 0; i < total; ++i) {
         Timer call;
-        auto r = (*session)->renderer->render(**prepared, settings);
+        auto r = (*device)->renderer->render(**prepared, settings);
         if (!r) {
             return exit_failure(r.error());
         }
@@ -309,7 +311,7 @@ int run_bench(const BenchOptions& b) {
             }
         }
     }
-    if (auto v = (*session)->check_validation(); !v) {
+    if (auto v = (*device)->check_validation(); !v) {
         return exit_failure(v.error());
     }
     nlohmann::json pass_json = nlohmann::json::object();

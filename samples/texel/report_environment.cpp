@@ -7,13 +7,13 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "common/render_session.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_diff.hpp"
 #include "image/plot.hpp"
 #include "render/environment_maps.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/ray_trace.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
 #include "vk/sampler.hpp"

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <sstream>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -18,6 +17,7 @@
 #include "scene/builtin_scenes.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/procedural.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_magnification.hpp"
 #include "texel/report_output.hpp"
@@ -87,7 +87,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     if (!plane) {
         return fail(plane.error());
     }
-    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    auto session = session::Device::create({o.validate, o.device, false});
     if (!session) {
         return fail(session.error());
     }

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <sstream>
 
-#include "common/render_session.hpp"
 #include "image/plot.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/highlight_cube.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
 

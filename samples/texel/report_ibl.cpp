@@ -7,7 +7,6 @@
 #include <optional>
 #include <sstream>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -21,6 +20,7 @@
 #include "render/environment_maps.hpp"
 #include "render/ibl.hpp"
 #include "render/texture_probe.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "vk/sampler.hpp"
 #include "vk/texture.hpp"
@@ -153,7 +153,7 @@ Result<SunEnvironment> sun_environment(render::EnvironmentMaps& maps, std::uint3
 int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::error_code ec;
     fs::create_directories(dir, ec);
-    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    auto session = session::Device::create({o.validate, o.device, false});
     if (!session) {
         return fail(session.error());
     }

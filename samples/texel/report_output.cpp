@@ -15,12 +15,11 @@
 
 namespace texel::cli {
 
-Result<std::unique_ptr<samples::RenderSession>> open_report(const std::filesystem::path& dir,
-                                                            bool validate,
-                                                            const std::string& device) {
+Result<std::unique_ptr<session::Device>> open_report(const std::filesystem::path& dir,
+                                                     bool validate, const std::string& device) {
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    return samples::RenderSession::create({validate, device, false});
+    return session::Device::create({validate, device, false});
 }
 
 int report_fail(const Error& e) {

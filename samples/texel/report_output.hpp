@@ -11,18 +11,17 @@
 #include <utility>
 #include <vector>
 
-#include "common/render_session.hpp"
 #include "core/result.hpp"
 #include "image/image.hpp"
 #include "image/plot.hpp"
 #include "render/renderer.hpp"
+#include "session/device.hpp"
 
 namespace texel::cli {
 
 // Creates the report's folder and a session for it (validation and device as asked).
-Result<std::unique_ptr<samples::RenderSession>> open_report(const std::filesystem::path& dir,
-                                                            bool validate,
-                                                            const std::string& device);
+Result<std::unique_ptr<session::Device>> open_report(const std::filesystem::path& dir,
+                                                     bool validate, const std::string& device);
 
 // Prints the error and returns kExitFailure.
 int report_fail(const Error& e);

@@ -9,7 +9,6 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "image/image_io.hpp"
@@ -22,6 +21,7 @@
 #include "scene/filter_presets.hpp"
 #include "scene/primitives.hpp"
 #include "scene/tangents.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
 
@@ -78,9 +78,9 @@ StabilityEnv::StabilityEnv(bool validate, std::string device, fs::path scratch)
 
 StabilityEnv::~StabilityEnv() = default;
 
-Result<samples::RenderSession*> StabilityEnv::session() {
+Result<session::Device*> StabilityEnv::session() {
     if (!m_session) {
-        auto s = samples::RenderSession::create({m_validate, m_device, false});
+        auto s = session::Device::create({m_validate, m_device, false});
         TEXEL_TRY(s);
         m_session = std::move(*s);
     }

@@ -14,8 +14,8 @@
 #include "core/progress.hpp"
 #include "core/result.hpp"
 
-namespace texel::samples {
-struct RenderSession;
+namespace texel::session {
+struct Device;
 }
 namespace texel::image {
 class Image;
@@ -34,14 +34,14 @@ class StabilityEnv {
 public:
     StabilityEnv(bool validate, std::string device, std::filesystem::path scratch);
     ~StabilityEnv();
-    Result<samples::RenderSession*> session();
+    Result<session::Device*> session();
     const std::filesystem::path& scratch() const { return m_scratch; }  // for files a case writes
 
 private:
     bool m_validate;
     std::string m_device;
     std::filesystem::path m_scratch;
-    std::unique_ptr<samples::RenderSession> m_session;
+    std::unique_ptr<session::Device> m_session;
 };
 
 struct StabilityCase {

@@ -8,7 +8,6 @@
 #include <optional>
 #include <sstream>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/stats.hpp"
@@ -19,6 +18,7 @@
 #include "scene/displacement.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
 
@@ -80,7 +80,7 @@ int fail(const Error& e) {
 int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
     std::error_code ec;
     fs::create_directories(dir, ec);
-    auto session = samples::RenderSession::create({o.validate, o.device, false});
+    auto session = session::Device::create({o.validate, o.device, false});
     if (!session) {
         return fail(session.error());
     }

@@ -5,7 +5,6 @@
 #include <cstdio>
 #include <memory>
 
-#include "common/render_session.hpp"
 #include "image/environment_image.hpp"
 #include "math/environment_math.hpp"
 #include "render/environment_maps.hpp"
@@ -13,6 +12,7 @@
 #include "render/texture_probe.hpp"
 #include "scene/primitives.hpp"
 #include "scene/ray_trace.hpp"
+#include "session/device.hpp"
 #include "texel/report_stability.hpp"
 #include "vk/sampler.hpp"
 

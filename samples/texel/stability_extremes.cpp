@@ -10,7 +10,6 @@
 
 #include <Imath/half.h>
 
-#include "common/render_session.hpp"
 #include "image/bc6h.hpp"
 #include "image/bc7.hpp"
 #include "image/ktx2.hpp"
@@ -18,6 +17,7 @@
 #include "render/texture_levels.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/primitives.hpp"
+#include "session/device.hpp"
 #include "texel/report_stability.hpp"
 
 namespace texel::cli {

@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <memory>
 
-#include "common/render_session.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_diff.hpp"
 #include "render/renderer.hpp"
@@ -14,6 +13,7 @@
 #include "scene/highlight_cube.hpp"
 #include "scene/primitives.hpp"
 #include "scene/ray_trace.hpp"
+#include "session/device.hpp"
 #include "texel/report_stability.hpp"
 
 namespace texel::cli {

@@ -7,7 +7,6 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "common/render_session.hpp"
 #include "image/environment_image.hpp"
 #include "image/environment_integrals.hpp"
 #include "math/ibl_math.hpp"
@@ -16,6 +15,7 @@
 #include "render/renderer.hpp"
 #include "render/texture_probe.hpp"
 #include "scene/primitives.hpp"
+#include "session/device.hpp"
 #include "texel/report_ibl.hpp"
 #include "texel/report_stability.hpp"
 #include "vk/sampler.hpp"

@@ -11,7 +11,6 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "common/render_session.hpp"
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "image/image_io.hpp"
@@ -24,6 +23,7 @@
 #include "scene/filter_presets.hpp"
 #include "scene/primitives.hpp"
 #include "scene/tangents.hpp"
+#include "session/device.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/report_output.hpp"
 #include "vk/texture.hpp"

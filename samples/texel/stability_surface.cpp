@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <functional>
 
-#include "common/render_session.hpp"
 #include "image/image_diff.hpp"
 #include "image/pyramid.hpp"
 #include "render/renderer.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/primitives.hpp"
+#include "session/device.hpp"
 #include "texel/report_stability.hpp"
 
 namespace texel::cli {

@@ -14,7 +14,7 @@ using texel::math::Intermediate;
 using texel::math::ProjectionMethod;
 
 int run(const std::string& output, const std::string& object, std::uint32_t cell,
-        const texel::samples::SessionOptions& options) {
+        const texel::session::DeviceOptions& options) {
     using namespace texel;
     auto base = scene::make_builtin_scene(object);
     if (!base) {
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
     std::string output = "two-part-mapping.png";
     std::string object = "blob";
     std::uint32_t cell = 128;
-    texel::samples::SessionOptions options;
+    texel::session::DeviceOptions options;
     app.add_option("--object", object, "Built-in object: blob, sphere, cube, torus")
         ->capture_default_str();
     texel::samples::add_cell_option(app, cell);

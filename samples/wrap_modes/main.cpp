@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
     CLI::App app{"wrap-modes: texture coordinates -1..2 in every address mode, per axis"};
     std::string output = "wrap-modes.png";
     std::uint32_t cell = 96;
-    samples::SessionOptions options;
+    session::DeviceOptions options;
     samples::add_cell_option(app, cell);
     samples::add_sample_options(app, output, options);
     if (auto stop = samples::parse_options(app, argc, argv)) {

@@ -7,7 +7,7 @@
 #include <cctype>
 #include <set>
 
-#include "common/render_session.hpp"
+#include "session/device.hpp"
 #include "texel/report_stability.hpp"
 
 namespace texel::test {

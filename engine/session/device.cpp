@@ -1,12 +1,12 @@
-#include "common/render_session.hpp"
+#include "session/device.hpp"
 
 #include <cstdlib>
 
 #include "core/paths.hpp"
 
-namespace texel::samples {
+namespace texel::session {
 
-Result<std::unique_ptr<RenderSession>> RenderSession::create(const SessionOptions& options) {
+Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     const std::filesystem::path shader_root = paths::shader_dir();
     if (shader_root.empty()) {
         return make_error(ErrorCode::NotFound,
@@ -24,7 +24,7 @@ Result<std::unique_ptr<RenderSession>> RenderSession::create(const SessionOption
     }
     auto ctx = vk::Context::create(desc);
     TEXEL_TRY(ctx);
-    auto session = std::make_unique<RenderSession>();
+    auto session = std::make_unique<Device>();
     session->context = std::move(*ctx);
     const std::filesystem::path cache =
         options.no_cache ? std::filesystem::path() : paths::cache_dir();
@@ -36,7 +36,7 @@ Result<std::unique_ptr<RenderSession>> RenderSession::create(const SessionOption
     return session;
 }
 
-Status RenderSession::check_validation() const {
+Status Device::check_validation() const {
     const vk::ValidationCounts v = context->validation_counts();
     if (v.total() == 0) {
         return ok_status();
@@ -46,4 +46,4 @@ Status RenderSession::check_validation() const {
                           std::to_string(v.warnings) + " warnings; nothing was written");
 }
 
-}  // namespace texel::samples
+}  // namespace texel::session
