@@ -61,14 +61,14 @@ endif()
 
 texel_add_library(vk
   SOURCES vk/check.cpp vk/context.cpp vk/memory.cpp vk/buffer.cpp vk/image.cpp vk/commands.cpp
-          vk/barrier.cpp vk/texture.cpp vk/sampler.cpp vk/gpu_timer.cpp vk/pipeline_cache.cpp
-          vk/descriptors.cpp
+          vk/texture.cpp vk/sampler.cpp vk/gpu_timer.cpp vk/pipeline_cache.cpp
+          vk/descriptors.cpp vk/pass.cpp
   DEPS texel::core texel::image Vulkan::Vulkan)
 
 texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
           render/render_stats.cpp render/gpu_scene.cpp render/sampler_keys.cpp render/texture_levels.cpp render/renderer.cpp render/renderer_pipelines.cpp render/texture_probe.cpp
-          render/pass.cpp render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
+          render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
           render/environment_maps.cpp render/renderer_environment.cpp
           render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp render/renderer_lights.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)

@@ -1,7 +1,9 @@
 #pragma once
-// Wall-clock timing for the per-phase figures `--stats` prints.
+// Wall-clock timing for the per-phase figures `--stats` prints, and a pass's GPU time.
 
 #include <chrono>
+#include <optional>
+#include <string>
 
 namespace texel {
 
@@ -16,6 +18,12 @@ public:
 
 private:
     std::chrono::steady_clock::time_point m_start;
+};
+
+// GPU time of one pass of a submitted pass list (vk/pass.hpp).
+struct PassTime {
+    std::string name;
+    std::optional<double> gpu_ms;  // empty without timestamps
 };
 
 }  // namespace texel

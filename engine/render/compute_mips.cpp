@@ -49,7 +49,7 @@ Result<std::unique_ptr<ComputeMipChain>> ComputeMipChain::create(vk::Context& ct
     return chain;
 }
 
-Result<std::vector<Pass>> ComputeMipChain::passes(const vk::Image& image) {
+Result<std::vector<vk::Pass>> ComputeMipChain::passes(const vk::Image& image) {
     const vk::ImageDesc& desc = image.desc();
     if (desc.format != VK_FORMAT_R16G16B16A16_SFLOAT ||
         !(desc.usage & VK_IMAGE_USAGE_STORAGE_BIT) || !(desc.usage & VK_IMAGE_USAGE_SAMPLED_BIT)) {
@@ -58,7 +58,7 @@ Result<std::vector<Pass>> ComputeMipChain::passes(const vk::Image& image) {
                           "use");
     }
     m_descriptors.reset();
-    std::vector<Pass> passes;
+    std::vector<vk::Pass> passes;
     for (std::uint32_t level = 1; level < desc.mip_levels; ++level) {
         const VkDescriptorSet set = m_descriptors.allocate(m_set_layout);
         vk::DescriptorWriter(set)
@@ -67,11 +67,11 @@ Result<std::vector<Pass>> ComputeMipChain::passes(const vk::Image& image) {
             .update(m_ctx->device());
         const LevelPush push{static_cast<std::int32_t>(std::max(desc.width >> level, 1u)),
                              static_cast<std::int32_t>(std::max(desc.height >> level, 1u))};
-        Pass pass;
+        vk::Pass pass;
         pass.name = "mip " + std::to_string(level);
-        pass.images = {{&image, Access::Sampled, level - 1, 1, 0, kAllLayers,
+        pass.images = {{&image, vk::Access::Sampled, level - 1, 1, 0, vk::kAllLayers,
                         VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT},
-                       {&image, Access::StorageWrite, level, 1, 0, kAllLayers, 0, true}};
+                       {&image, vk::Access::StorageWrite, level, 1, 0, vk::kAllLayers, 0, true}};
         const VkPipeline pipeline = m_pipeline;
         const VkPipelineLayout layout = m_layout;
         pass.record = [pipeline, layout, set, push](VkCommandBuffer cmd) {

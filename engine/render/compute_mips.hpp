@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "core/result.hpp"
-#include "render/pass.hpp"
 #include "vk/descriptors.hpp"
 #include "vk/handle.hpp"
+#include "vk/pass.hpp"
 
 namespace texel::vk {
 class Context;
@@ -32,7 +32,7 @@ public:
 
     // One pass per level 1..n-1 of `image`, an RGBA16F image with storage and sampled use
     // (vk::ImageDesc::storage). The passes' descriptor sets live until the next call.
-    Result<std::vector<Pass>> passes(const vk::Image& image);
+    Result<std::vector<vk::Pass>> passes(const vk::Image& image);
 
 private:
     explicit ComputeMipChain(vk::Context& ctx) : m_ctx(&ctx), m_descriptors(ctx) {}

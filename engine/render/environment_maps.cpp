@@ -112,12 +112,12 @@ Result<EnvironmentMaps::Program*> EnvironmentMaps::program(Source source, Target
     return m_programs.emplace(id, std::move(p)).first->second.get();
 }
 
-Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageView source_view,
-                                        const vk::Image* tracked_source, std::uint32_t source_level,
-                                        const vk::Image& image, std::uint32_t level,
-                                        const glm::mat3& turn, float source_texel_angle,
-                                        float source_levels, float scale, std::uint32_t samples,
-                                        float extra) {
+Result<vk::Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageView source_view,
+                                            const vk::Image* tracked_source,
+                                            std::uint32_t source_level, const vk::Image& image,
+                                            std::uint32_t level, const glm::mat3& turn,
+                                            float source_texel_angle, float source_levels,
+                                            float scale, std::uint32_t samples, float extra) {
     auto prog = program(source, target);
     TEXEL_TRY(prog);
     auto smp = source == Source::Equirect ? equirect_sampler() : sampler(false);
@@ -134,7 +134,7 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
     params.size = glm::ivec4(side, side, static_cast<std::int32_t>(desc.layers),
                              static_cast<std::int32_t>(samples));
     params.source_info = glm::vec4(source_texel_angle, source_levels, scale, extra);
-    Pass pass;
+    vk::Pass pass;
     pass.name = std::string("environment ") +
                 (target == Target::Cube        ? "cube"
                  : target == Target::Sphere    ? "sphere"
@@ -142,10 +142,12 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
                                                : "paraboloid") +
                 " level " + std::to_string(level);
     if (tracked_source) {
-        pass.images.push_back({tracked_source, Access::Sampled, source_level, 1, 0, kAllLayers,
-                               VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT});
+        pass.images.push_back({tracked_source, vk::Access::Sampled,
+                               source_level == vk::kAllLevels ? 0 : source_level,
+                               source_level == vk::kAllLevels ? vk::kAllLevels : 1, 0,
+                               vk::kAllLayers, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT});
     }
-    pass.images.push_back({&image, Access::StorageWrite, level, 1, 0, kAllLayers, 0, true});
+    pass.images.push_back({&image, vk::Access::StorageWrite, level, 1, 0, vk::kAllLayers, 0, true});
     const VkPipeline pipeline = (*prog)->pipeline;
     const VkPipelineLayout layout = m_layout;
     pass.record = [pipeline, layout, set, params](VkCommandBuffer cmd) {
@@ -159,17 +161,11 @@ Result<Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageVie
     return pass;
 }
 
-Status EnvironmentMaps::run(std::vector<Pass>& passes, const vk::Image& result,
-                            const std::string& what) {
-    // Every level ends sampled by fragment (and compute) shaders.
-    passes.push_back(
-        {"environment ready",
-         {{&result, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
-           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
-         [](VkCommandBuffer) {}});
+// The passes' results are left as the passes wrote them: each later use (a draw, a
+// fill, a probe, a download) declares its read and gets the barrier it needs.
+Status EnvironmentMaps::run(std::span<const vk::Pass> passes, const std::string& what) {
     Timer timer;
-    ImageStates states;
-    auto ran = run_passes(m_ctx, passes, states);
+    auto ran = vk::run_passes(m_ctx, passes);
     m_descriptors.reset();
     TEXEL_TRY(ran);
     EnvironmentTiming t{what, timer.elapsed_ms(), std::nullopt};
@@ -227,7 +223,7 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
         vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT, mip_count(size), 6, true),
         "environment cube");
     TEXEL_TRY(cube);
-    std::vector<Pass> passes;
+    std::vector<vk::Pass> passes;
     for (std::uint32_t level = 0; level < cube->desc().mip_levels; ++level) {
         const std::uint32_t side = std::max(size >> level, 1u);
         // Faces copied at their own size and orientation need one tap per texel (an exact
@@ -235,20 +231,19 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
         const bool copy = source == Source::Cube && side == source_side && !turned;
         const std::uint32_t samples =
             copy ? 1 : samples_for(static_cast<double>(source_side) / side);
-        auto pass =
-            fill_pass(source, Target::Cube, source_view, nullptr, 0, *cube, level, turn,
-                      static_cast<float>(texel_angle), source_levels, env.intensity, samples);
+        auto pass = fill_pass(source, Target::Cube, source_view, &upload->image, vk::kAllLevels,
+                              *cube, level, turn, static_cast<float>(texel_angle), source_levels,
+                              env.intensity, samples);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(run(
-        passes, *cube,
-        "environment cube " + std::to_string(size) + "^2 from " + src.describe() +
-            (env.face_size ? " (face size given)" : " (face size from the source's resolution)")));
+    TEXEL_TRY(run(passes, "environment cube " + std::to_string(size) + "^2 from " + src.describe() +
+                              (env.face_size ? " (face size given)"
+                                             : " (face size from the source's resolution)")));
     return std::move(*cube);
 }
 
-Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<Pass>& passes) {
+Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<vk::Pass>& passes) {
     const std::uint32_t size = cube.desc().width;
     for (std::uint32_t level = 1; level < cube.desc().mip_levels; ++level) {
         const std::uint32_t above = std::max(size >> (level - 1), 1u);
@@ -259,11 +254,6 @@ Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<Pass
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    passes.push_back(
-        {"probe ready",
-         {{&cube, Access::Sampled, 0, kAllLevels, 0, kAllLayers,
-           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
-         [](VkCommandBuffer) {}});
     return ok_status();
 }
 
@@ -277,16 +267,16 @@ Result<vk::Image> EnvironmentMaps::make_from_cube(const vk::Image& cube, Target 
                                  what);
     TEXEL_TRY(map);
     // Every level from the cube directly, each texel over its own footprint.
-    std::vector<Pass> passes;
+    std::vector<vk::Pass> passes;
     const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
     for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
-        auto pass = fill_pass(Source::Cube, target, cube.cube_view(), nullptr, 0, *map, level, turn,
-                              angle, static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
+        auto pass =
+            fill_pass(Source::Cube, target, cube.cube_view(), &cube, vk::kAllLevels, *map, level,
+                      turn, angle, static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(
-        run(passes, *map, what + " " + (layers > 1 ? "2x" : "") + std::to_string(size) + "^2"));
+    TEXEL_TRY(run(passes, what + " " + (layers > 1 ? "2x" : "") + std::to_string(size) + "^2"));
     return std::move(*map);
 }
 
@@ -315,20 +305,19 @@ Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::
     const double side = cube.desc().width;
     const auto texel_omega = static_cast<float>(4.0 / (side * side));
     const float clamp = clamp_luminance > 0.0f ? clamp_luminance : 3.4e38f;
-    std::vector<Pass> passes;
+    std::vector<vk::Pass> passes;
     for (std::uint32_t level = 0; level < levels; ++level) {
         const float roughness = prefilter_level_roughness(level, levels, spacing);
         // The mirror level is one tap per texel at the texel's own footprint.
-        auto pass =
-            fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), nullptr, 0, *map, level,
-                      glm::mat3(1.0f), texel_omega, static_cast<float>(cube.desc().mip_levels),
-                      roughness, roughness == 0.0f ? 1u : samples, clamp);
+        auto pass = fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), &cube,
+                              vk::kAllLevels, *map, level, glm::mat3(1.0f), texel_omega,
+                              static_cast<float>(cube.desc().mip_levels), roughness,
+                              roughness == 0.0f ? 1u : samples, clamp);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(run(passes, *map,
-                  "prefilter " + std::to_string(size) + "^2, " + std::to_string(levels) +
-                      " levels, " + std::to_string(samples) + " samples"));
+    TEXEL_TRY(run(passes, "prefilter " + std::to_string(size) + "^2, " + std::to_string(levels) +
+                              " levels, " + std::to_string(samples) + " samples"));
     return std::move(*map);
 }
 
@@ -361,7 +350,7 @@ Result<std::vector<double>> seam_jumps(vk::Context& ctx, shader::ShaderCompiler&
             }
         }
     }
-    auto values = probe_cube(ctx, compiler, cube.cube_view(), sampler, points);
+    auto values = probe_cube(ctx, compiler, cube, sampler, points);
     TEXEL_TRY(values);
     auto luminance = [](const glm::vec4& v) { return 0.2126 * v.r + 0.7152 * v.g + 0.0722 * v.b; };
     std::vector<double> jumps(levels, 0.0);

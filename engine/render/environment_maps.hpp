@@ -16,17 +16,18 @@
 
 #include <map>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/result.hpp"
 #include "render/ibl.hpp"
-#include "render/pass.hpp"
 #include "render/render_stats.hpp"
 #include "scene/scene.hpp"
 #include "vk/descriptors.hpp"
 #include "vk/handle.hpp"
 #include "vk/image.hpp"
+#include "vk/pass.hpp"
 
 namespace texel::vk {
 class Context;
@@ -56,7 +57,7 @@ public:
     Result<vk::Image> make_cube(const scene::Environment& env);
     // Levels 1.. of `cube` from its level 0, which the caller has written (its level 0 is
     // expected in the state `states` tracks; the passes go after `passes`).
-    Status append_cube_mips(const vk::Image& cube, std::vector<Pass>& passes);
+    Status append_cube_mips(const vk::Image& cube, std::vector<vk::Pass>& passes);
     // A sphere map of `cube` for a view whose world -> eye rotation is `world_to_eye`.
     Result<vk::Image> make_sphere_map(const vk::Image& cube, const glm::mat3& world_to_eye,
                                       std::uint32_t size);
@@ -87,13 +88,15 @@ private:
     enum class Source { Equirect, Cube };
     enum class Target { Cube, Sphere, Paraboloid, Prefilter };
     Result<Program*> program(Source source, Target target);
-    // One pass writing `level` of `target` from `source` (a view over the levels it reads).
-    Result<Pass> fill_pass(Source source, Target target, VkImageView source_view,
-                           const vk::Image* tracked_source, std::uint32_t source_level,
-                           const vk::Image& image, std::uint32_t level, const glm::mat3& turn,
-                           float source_texel_angle, float source_levels, float scale,
-                           std::uint32_t samples, float extra = 0.0f);
-    Status run(std::vector<Pass>& passes, const vk::Image& result, const std::string& what);
+    // One pass writing `level` of `target` from `source` (a view over the levels it reads);
+    // `tracked_source` is the image it views, read at `source_level` (vk::kAllLevels: every
+    // level).
+    Result<vk::Pass> fill_pass(Source source, Target target, VkImageView source_view,
+                               const vk::Image* tracked_source, std::uint32_t source_level,
+                               const vk::Image& image, std::uint32_t level, const glm::mat3& turn,
+                               float source_texel_angle, float source_levels, float scale,
+                               std::uint32_t samples, float extra = 0.0f);
+    Status run(std::span<const vk::Pass> passes, const std::string& what);
     // A sphere map or paraboloid pair (`layers` of `size`^2) of `cube`, every level read
     // from it with target directions turned by `turn`.
     Result<vk::Image> make_from_cube(const vk::Image& cube, Target target, std::uint32_t layers,

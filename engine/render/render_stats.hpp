@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/timer.hpp"
+
 namespace texel::render {
 
 struct TextureStats {
@@ -21,12 +23,6 @@ struct TextureStats {
     std::string origin;            // "decoded", "texture cache"; empty: made in memory
     std::uint32_t uploaded_width = 0, uploaded_height = 0;  // the first level uploaded
     std::string levels_note;  // why levels above it were left out (or none were)
-};
-
-// GPU time of one pass of the render's pass list.
-struct PassTime {
-    std::string name;
-    std::optional<double> gpu_ms;  // empty without timestamps
 };
 
 struct RenderStats {

@@ -16,7 +16,6 @@
 #include "image/image.hpp"
 #include "render/gpu_scene.hpp"
 #include "render/material_features.hpp"
-#include "render/pass.hpp"
 #include "render/pipeline.hpp"
 #include "render/pipeline_library.hpp"
 #include "render/render_target.hpp"
@@ -27,6 +26,7 @@
 #include "vk/context.hpp"
 #include "vk/descriptors.hpp"
 #include "vk/gpu_timer.hpp"
+#include "vk/pass.hpp"
 #include "vk/pipeline_cache.hpp"
 
 namespace texel::render {
@@ -266,10 +266,10 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
             break;
         }
     }
-    std::vector<Pass> passes;
-    Pass scene_pass{
+    std::vector<vk::Pass> passes;
+    vk::Pass scene_pass{
         "scene",
-        {{&target.depth, Access::DepthAttachment}, {&target.hdr, Access::ColorAttachment}},
+        {{&target.depth, vk::Access::DepthAttachment}, {&target.hdr, vk::Access::ColorAttachment}},
         [&](VkCommandBuffer cmd) {
             if (tess_stats) {
                 tess_stats->begin(cmd);
@@ -279,9 +279,10 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
                 tess_stats->end(cmd);
             }
         }};
-    for (ImageUse& use : scene_pass.images) {
+    for (vk::ImageUse& use : scene_pass.images) {
         use.discard = true;  // cleared (or resolved over) by the pass
     }
+    declare_scene_reads(p, env ? &*env : nullptr, scene_pass);
     // An image made elsewhere (the ray-traced reference) replaces the scene pass.
     std::optional<vk::Buffer> staging;
     if (settings.hdr_image) {
@@ -299,16 +300,16 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         buffer->write(half.data(), half.size_bytes());
         staging = std::move(*buffer);
         scene_pass =
-            Pass{"upload", {{&target.hdr, Access::TransferDst}}, [&](VkCommandBuffer cmd) {
-                     vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
-                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                            static_cast<std::uint32_t>(camera.hdr_rows.size()),
-                                            camera.hdr_rows.data());
-                 }};
+            vk::Pass{"upload", {{&target.hdr, vk::Access::TransferDst}}, [&](VkCommandBuffer cmd) {
+                         vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
+                                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                                static_cast<std::uint32_t>(camera.hdr_rows.size()),
+                                                camera.hdr_rows.data());
+                     }};
         scene_pass.images[0].discard = true;
     }
     if (target.color_msaa && !settings.hdr_image) {
-        scene_pass.images.push_back({&*target.color_msaa, Access::ColorAttachment});
+        scene_pass.images.push_back({&*target.color_msaa, vk::Access::ColorAttachment});
         scene_pass.images.back().discard = true;
     }
     passes.push_back(std::move(scene_pass));
@@ -319,9 +320,9 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     tp.exposure_scale = std::exp2(settings.exposure_ev);
     tp.composite = settings.background ? 1.0f : 0.0f;
     tp.background = settings.background.value_or(glm::vec4(0.0f));
-    Pass tonemap_pass{
+    vk::Pass tonemap_pass{
         "tonemap",
-        {{&target.scene_color(), Access::Sampled}, {&target.ldr, Access::ColorAttachment}},
+        {{&target.scene_color(), vk::Access::Sampled}, {&target.ldr, vk::Access::ColorAttachment}},
         [&](VkCommandBuffer cmd) {
             VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
             out.imageView = target.ldr.view();
@@ -354,7 +355,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
 
     passes.push_back(
         {"readback",
-         {{&target.ldr, Access::TransferSrc}, {&target.hdr, Access::TransferSrc}},
+         {{&target.ldr, vk::Access::TransferSrc}, {&target.hdr, vk::Access::TransferSrc}},
          [&](VkCommandBuffer cmd) {
              VkBufferImageCopy copy{};
              copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
@@ -367,8 +368,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
                                     camera.hdr_rows.data());
          }});
 
-    ImageStates states;
-    auto run = run_passes(ctx, passes, states);
+    auto run = vk::run_passes(ctx, passes);
     TEXEL_TRY(run);
     stats.passes = run->timings;
     stats.barriers = run->barriers;

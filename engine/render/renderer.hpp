@@ -1,5 +1,5 @@
 #pragma once
-// Renders a scene offscreen as a list of passes over views (render/pass.hpp, view.hpp):
+// Renders a scene offscreen as a list of passes over views (vk/pass.hpp, view.hpp):
 // `scene -> tonemap -> readback` for the camera, six scene passes into the layers of a cube
 // target for a probe. The scene pass draws into linear RGBA16F (+ D32, optional 4x MSAA
 // with resolve); tonemap writes RGBA8 sRGB; both are read back to the CPU.

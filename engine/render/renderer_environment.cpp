@@ -53,7 +53,28 @@ void forget_sets(PreparedScene& p, VkImageView view) {
     }
 }
 
+// The images of image-based lighting a binding's IBL set samples.
+void read_ibl(const PreparedScene& p, const std::optional<vk::Texture>& brdf_table,
+              EnvironmentBinding& b) {
+    if (b.ibl_set && p.ibl && brdf_table) {
+        b.reads.push_back(&*p.ibl->prefiltered);
+        b.reads.push_back(&*p.ibl->irradiance);
+        b.reads.push_back(&brdf_table->image);
+    }
+}
+
 }  // namespace
+
+void declare_scene_reads(const PreparedScene& p, const EnvironmentBinding* env, vk::Pass& pass) {
+    if (env) {
+        for (const vk::Image* image : env->reads) {
+            pass.images.push_back({image, vk::Access::Sampled});
+        }
+    }
+    if (p.omni_cube) {
+        pass.images.push_back({&*p.omni_cube, vk::Access::Sampled});  // the lights' set
+    }
+}
 
 void note_variants(const EnvironmentMaps& maps, RenderStats& stats) {
     for (const std::string& v : maps.variants()) {
@@ -134,6 +155,38 @@ Status Renderer::Impl::ensure_environment(PreparedScene& p, RenderStats& stats) 
     return ok_status();
 }
 
+Status Renderer::Impl::cube_view_passes(PreparedScene& p, const std::array<View, 6>& views,
+                                        DebugView debug_view, const EnvironmentBinding* env,
+                                        const vk::Image& color, const vk::Image& depth,
+                                        std::string_view name,
+                                        std::array<std::vector<Draw>, 6>& draws,
+                                        std::vector<vk::Pass>& passes, RenderStats& stats) {
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        auto list = draw_list(p, views[f], debug_view, env, stats);
+        TEXEL_TRY(list);
+        draws[f] = std::move(*list);
+    }
+    TEXEL_TRY(write_frames(views, *p.scene));
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        SceneTarget t;
+        t.color = color.level_view(0, f);
+        t.depth = depth.level_view(0, f);
+        t.clear = p.scene->background;
+        vk::Pass pass{std::string(name) + " " + cube_face_name(f),
+                      {{&color, vk::Access::ColorAttachment, 0, 1, f, 1},
+                       {&depth, vk::Access::DepthAttachment, 0, 1, f, 1}},
+                      [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
+                          record_scene_pass(cmd, p, views[f], f, t, draws[f]);
+                      }};
+        for (vk::ImageUse& use : pass.images) {
+            use.discard = true;  // cleared by the pass
+        }
+        declare_scene_reads(p, env, pass);
+        passes.push_back(std::move(pass));
+    }
+    return ok_status();
+}
+
 Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,
                                const EnvironmentBinding& others, RenderStats& stats) {
     const scene::Scene& scene = *p.scene;
@@ -197,36 +250,14 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     const float far_plane = std::max(reach * 2.0f, 1.0f);
     const float near_plane = std::max(far_plane * 1e-4f, 1e-4f);
     const std::array<View, 6> views = cube_face_views(centre, size, near_plane, far_plane);
-    std::array<std::vector<Draw>, 6> draws;
-    for (std::uint32_t f = 0; f < 6; ++f) {
-        auto list = draw_list(p, views[f], DebugView::None, &others, stats);
-        TEXEL_TRY(list);
-        draws[f] = std::move(*list);
-    }
-    TEXEL_TRY(write_frames(views, scene));
     Timer timer;
-    std::vector<Pass> passes;
+    std::array<std::vector<Draw>, 6> draws;
+    std::vector<vk::Pass> passes;
     vk::Image& cube = *probe.cube;
-    vk::Image& depth = *probe.depth;
-    for (std::uint32_t f = 0; f < 6; ++f) {
-        SceneTarget t;
-        t.color = cube.level_view(0, f);
-        t.depth = depth.level_view(0, f);
-        t.clear = scene.background;
-        Pass pass{std::string("probe ") + cube_face_name(f),
-                  {{&cube, Access::ColorAttachment, 0, 1, f, 1},
-                   {&depth, Access::DepthAttachment, 0, 1, f, 1}},
-                  [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
-                      record_scene_pass(cmd, p, views[f], f, t, draws[f]);
-                  }};
-        for (ImageUse& use : pass.images) {
-            use.discard = true;
-        }
-        passes.push_back(std::move(pass));
-    }
+    TEXEL_TRY(cube_view_passes(p, views, DebugView::None, &others, cube, *probe.depth, "probe",
+                               draws, passes, stats));
     TEXEL_TRY(maps().append_cube_mips(cube, passes));
-    ImageStates states;
-    auto ran = run_passes(ctx, passes, states);
+    auto ran = vk::run_passes(ctx, passes);
     TEXEL_TRY(ran);
     probe.seen = seen;
     ++stats.probe_renders;
@@ -255,6 +286,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     EnvironmentBinding b;
     b.method = settings.env_method;
     b.ibl_set = ibl_set;
+    read_ibl(p, brdf_table, b);
     TEXEL_TRY(ensure_environment(p, stats));
     if (settings.background_environment) {
         if (!p.environment) {
@@ -265,6 +297,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
         auto set = environment_set(p, p.environment->cube_view(), settings.seamless_cube);
         TEXEL_TRY(set);
         b.skybox_set = *set;
+        b.reads.push_back(&*p.environment);
     }
     if (!scene.has_reflections()) {
         note_variants(maps(), stats);
@@ -293,6 +326,10 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
         inner.ibl_set = ibl_set;
         inner.skip = mirrors;
         inner.skybox_set = sky;
+        read_ibl(p, brdf_table, inner);
+        if (sky) {
+            inner.reads.push_back(&*p.environment);
+        }
         TEXEL_TRY(capture(p, p.static_probe, scene.capture_point(), probe_size, inner, stats));
         static_cube = &*p.static_probe.cube;
     } else if (p.environment) {
@@ -306,6 +343,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     auto static_set = environment_set(p, static_cube->cube_view(), settings.seamless_cube);
     TEXEL_TRY(static_set);
     b.static_set = *static_set;
+    b.reads.push_back(static_cube);
     b.proxy = scene.environment_proxy.has_value();
     const std::uint32_t map_size =
         settings.env_map_size ? settings.env_map_size : 2 * static_cube->desc().width;
@@ -338,6 +376,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                 p, img.view_of(VK_IMAGE_VIEW_TYPE_2D, 0, img.desc().mip_levels, 0, 1), true);
             TEXEL_TRY(set);
             b.map_set = *set;
+            b.reads.push_back(&img);
             break;
         }
         case EnvMethod::Paraboloid: {
@@ -356,6 +395,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
             auto set = environment_set(p, p.paraboloid.image->view(), true);
             TEXEL_TRY(set);
             b.map_set = *set;
+            b.reads.push_back(&*p.paraboloid.image);
             break;
         }
         case EnvMethod::Dynamic: {
@@ -383,11 +423,17 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                 others.skip[i] = true;
                 others.skybox_set = sky;
                 others.ibl_set = ibl_set;
+                read_ibl(p, brdf_table, others);
+                others.reads.push_back(static_cube);
+                if (sky) {
+                    others.reads.push_back(&*p.environment);
+                }
                 Probe& probe = p.dynamic_probes[i];
                 TEXEL_TRY(capture(p, probe, instance_centre(p, i), probe_size, others, stats));
                 auto set = environment_set(p, probe.cube->cube_view(), settings.seamless_cube);
                 TEXEL_TRY(set);
                 b.dynamic_sets[i] = *set;
+                b.reads.push_back(&*probe.cube);
             }
             break;
         }
@@ -419,6 +465,7 @@ Result<std::optional<EnvironmentBinding>> Renderer::Impl::bind_lighting(
     } else if (ibl_set) {
         env.emplace();
         env->ibl_set = ibl_set;
+        read_ibl(p, brdf_table, *env);
     }
     return env;
 }
@@ -459,34 +506,13 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
     TEXEL_TRY(bound);
     const std::optional<EnvironmentBinding> env = std::move(*bound);
     std::array<std::vector<Draw>, 6> draws;
-    for (std::uint32_t f = 0; f < 6; ++f) {
-        auto list = draw_list(p, views[f], settings.debug_view, env ? &*env : nullptr, stats);
-        TEXEL_TRY(list);
-        draws[f] = std::move(*list);
-    }
-    TEXEL_TRY(write_frames(views, *p.scene));
+    std::vector<vk::Pass> passes;
+    TEXEL_TRY(cube_view_passes(p, views, settings.debug_view, env ? &*env : nullptr, *color, *depth,
+                               "cube", draws, passes, stats));
     if (pipeline_cache && stats.pipelines_built > 0) {
         pipeline_cache->save();
     }
-
-    std::vector<Pass> passes;
-    for (std::uint32_t f = 0; f < 6; ++f) {
-        SceneTarget t;
-        t.color = color->level_view(0, f);
-        t.depth = depth->level_view(0, f);
-        t.clear = p.scene->background;
-        Pass pass{std::string("cube ") + cube_face_name(f),
-                  {{&*color, Access::ColorAttachment, 0, 1, f, 1},
-                   {&*depth, Access::DepthAttachment, 0, 1, f, 1}},
-                  [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
-                      record_scene_pass(cmd, p, views[f], f, t, draws[f]);
-                  }};
-        for (ImageUse& use : pass.images) {
-            use.discard = true;
-        }
-        passes.push_back(std::move(pass));
-    }
-    passes.push_back({"readback", {{&*color, Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
+    passes.push_back({"readback", {{&*color, vk::Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
                           VkBufferImageCopy copy{};
                           copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
                           copy.imageExtent = {size, size, 1};
@@ -494,8 +520,7 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
                                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                                  readback->handle(), 1, &copy);
                       }});
-    ImageStates states;
-    auto run = run_passes(ctx, passes, states);
+    auto run = vk::run_passes(ctx, passes);
     TEXEL_TRY(run);
     stats.passes = run->timings;
     stats.barriers = run->barriers;

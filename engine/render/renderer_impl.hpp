@@ -19,7 +19,6 @@
 #include "render/environment_maps.hpp"
 #include "render/gpu_scene.hpp"
 #include "render/material_features.hpp"
-#include "render/pass.hpp"
 #include "render/pipeline.hpp"
 #include "render/pipeline_library.hpp"
 #include "render/render_target.hpp"
@@ -29,6 +28,7 @@
 #include "vk/buffer.hpp"
 #include "vk/descriptors.hpp"
 #include "vk/image.hpp"
+#include "vk/pass.hpp"
 #include "vk/pipeline_cache.hpp"
 #include "vk/sampler.hpp"
 #include "vk/texture.hpp"
@@ -126,6 +126,8 @@ struct EnvironmentBinding {
     std::vector<bool> skip;                               // instances not drawn (probe captures)
     VkDescriptorSet skybox_set = VK_NULL_HANDLE;          // set: draw the skybox
     VkDescriptorSet ibl_set = VK_NULL_HANDLE;             // set: image-based lighting
+    // Every image the sets above sample: the passes that draw with them declare the reads.
+    std::vector<const vk::Image*> reads;
 };
 
 // Set 3 of image-based lit materials (shaders/include/ibl.glsl).
@@ -209,6 +211,9 @@ public:
     std::map<std::uint64_t, HighlightMaps> highlight_maps;
 };
 
+// Declares in `pass` the images its draws sample that passes made (the environment's and
+// the lights' cubes and maps: uploaded textures are ready to sample).
+void declare_scene_reads(const PreparedScene& p, const EnvironmentBinding* env, vk::Pass& pass);
 // The compute variants the maps were made with, in the render's variant list once each.
 void note_variants(const EnvironmentMaps& maps, RenderStats& stats);
 
@@ -334,6 +339,14 @@ struct Renderer::Impl {
                                                                const ShaderVariant& features,
                                                                const scene::Material& material,
                                                                RenderStats& stats);
+    // The draws of a cube view (`draws`, kept until the passes ran) and its six face passes
+    // into layer f of `color` and `depth` from views[f], appended to `passes`: a probe
+    // capture and Renderer::render_cube are this with their own binding and what follows.
+    Status cube_view_passes(PreparedScene& p, const std::array<View, 6>& views,
+                            DebugView debug_view, const EnvironmentBinding* env,
+                            const vk::Image& color, const vk::Image& depth, std::string_view name,
+                            std::array<std::vector<Draw>, 6>& draws, std::vector<vk::Pass>& passes,
+                            RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
     // them shaded by `others`) unless what it would see is what it saw.
     Status capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,

@@ -1,11 +1,12 @@
 #include "render/texture_probe.hpp"
 
-#include "render/pass.hpp"
 #include "render/pipeline.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/buffer.hpp"
 #include "vk/context.hpp"
 #include "vk/descriptors.hpp"
+#include "vk/image.hpp"
+#include "vk/pass.hpp"
 
 namespace texel::render {
 
@@ -13,8 +14,8 @@ namespace {
 
 // The probe shader with `defines` over coordinates already packed as vec4s.
 Result<std::vector<glm::vec4>> run_probe(vk::Context& ctx, shader::ShaderCompiler& compiler,
-                                         VkImageView view, VkSampler sampler,
-                                         const std::vector<glm::vec4>& coords,
+                                         const vk::Image& image, VkImageView view,
+                                         VkSampler sampler, const std::vector<glm::vec4>& coords,
                                          const shader::Defines& defines) {
     if (coords.empty()) {
         return std::vector<glm::vec4>{};
@@ -53,16 +54,18 @@ Result<std::vector<glm::vec4>> run_probe(vk::Context& ctx, shader::ShaderCompile
 
     const auto count = static_cast<std::uint32_t>(coords.size());
     // One pass; the pass list makes its buffer writes visible to the host read below.
-    const Pass probe{"probe", {}, [&](VkCommandBuffer cmd) {
-                         vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, *pipeline);
-                         vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1,
-                                                 &set, 0, nullptr);
-                         vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
-                                            sizeof count, &count);
-                         vkCmdDispatch(cmd, (count + 63) / 64, 1, 1);
-                     }};
-    ImageStates states;
-    TEXEL_TRY(run_passes(ctx, std::span<const Pass>(&probe, 1), states));
+    const vk::Pass probe{"probe",
+                         {{&image, vk::Access::Sampled, 0, vk::kAllLevels, 0, vk::kAllLayers,
+                           VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT}},
+                         [&](VkCommandBuffer cmd) {
+                             vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, *pipeline);
+                             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0,
+                                                     1, &set, 0, nullptr);
+                             vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0,
+                                                sizeof count, &count);
+                             vkCmdDispatch(cmd, (count + 63) / 64, 1, 1);
+                         }};
+    TEXEL_TRY(vk::run_passes(ctx, std::span<const vk::Pass>(&probe, 1)));
     std::vector<glm::vec4> results(coords.size());
     out->read(results.data(), bytes);
     return results;
@@ -71,7 +74,7 @@ Result<std::vector<glm::vec4>> run_probe(vk::Context& ctx, shader::ShaderCompile
 }  // namespace
 
 Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCompiler& compiler,
-                                             VkImageView view, VkSampler sampler,
+                                             const vk::Image& image, VkSampler sampler,
                                              std::span<const ProbePoint> points,
                                              scene::ShaderFilter filter) {
     shader::Defines defines;
@@ -85,18 +88,18 @@ Result<std::vector<glm::vec4>> probe_texture(vk::Context& ctx, shader::ShaderCom
     for (const ProbePoint& p : points) {
         coords.emplace_back(p.st, p.lod, 0.0f);
     }
-    return run_probe(ctx, compiler, view, sampler, coords, defines);
+    return run_probe(ctx, compiler, image, image.view(), sampler, coords, defines);
 }
 
 Result<std::vector<glm::vec4>> probe_cube(vk::Context& ctx, shader::ShaderCompiler& compiler,
-                                          VkImageView view, VkSampler sampler,
+                                          const vk::Image& cube, VkSampler sampler,
                                           std::span<const CubeProbePoint> points) {
     std::vector<glm::vec4> coords;
     coords.reserve(points.size());
     for (const CubeProbePoint& p : points) {
         coords.emplace_back(p.direction, p.lod);
     }
-    return run_probe(ctx, compiler, view, sampler, coords, {{"PROBE_CUBE", "1"}});
+    return run_probe(ctx, compiler, cube, cube.cube_view(), sampler, coords, {{"PROBE_CUBE", "1"}});
 }
 
 }  // namespace texel::render

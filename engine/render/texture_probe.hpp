@@ -16,7 +16,8 @@
 
 namespace texel::vk {
 class Context;
-}
+class Image;
+}  // namespace texel::vk
 namespace texel::shader {
 class ShaderCompiler;
 }
@@ -28,18 +29,19 @@ struct ProbePoint {
     float lod = 0.0f;  // explicit level of detail (bicubic: the level, rounded down)
 };
 
-// `view` must be in SHADER_READ_ONLY_OPTIMAL; `sampler` any sampler valid for it.
+// `image` through its whole view (every level and layer), in whatever state the commands
+// before left it (the probe declares its read); `sampler` any sampler valid for it.
 Result<std::vector<glm::vec4>> probe_texture(
-    vk::Context& ctx, shader::ShaderCompiler& compiler, VkImageView view, VkSampler sampler,
+    vk::Context& ctx, shader::ShaderCompiler& compiler, const vk::Image& image, VkSampler sampler,
     std::span<const ProbePoint> points, scene::ShaderFilter filter = scene::ShaderFilter::None);
 
 struct CubeProbePoint {
     glm::vec3 direction;
     float lod = 0.0f;
 };
-// The same for a cube view: textureLod(cube, direction, lod).
+// The same for a cube-compatible image seen as a cube: textureLod(cube, direction, lod).
 Result<std::vector<glm::vec4>> probe_cube(vk::Context& ctx, shader::ShaderCompiler& compiler,
-                                          VkImageView view, VkSampler sampler,
+                                          const vk::Image& cube, VkSampler sampler,
                                           std::span<const CubeProbePoint> points);
 
 }  // namespace texel::render

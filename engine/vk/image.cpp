@@ -177,6 +177,7 @@ Result<Image> Image::create(Context& ctx, const ImageDesc& desc, const std::stri
     Image img;
     img.m_desc = desc;
     img.m_image = UniqueImage(ctx.device(), handle);
+    img.m_states.resize(static_cast<std::size_t>(desc.mip_levels) * desc.layers);
 
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device(), handle, &req);

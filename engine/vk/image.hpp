@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "core/result.hpp"
 #include "vk/handle.hpp"
@@ -50,6 +51,20 @@ struct ImageDesc {
 
 bool is_depth_format(VkFormat format);
 
+// What the commands recorded so far did last to one subresource of an image: its layout, the
+// stages the last barrier made it available to (plus readers since) and the last write. The
+// barriers of vk/pass.hpp start from it and update it, so it holds across submits: texel
+// waits for each submit before recording the next.
+struct SubresourceState {
+    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
+    VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_NONE;
+    // The last write (kept after later reads, so a new reader can wait for it too).
+    VkPipelineStageFlags2 write_stages = VK_PIPELINE_STAGE_2_NONE;
+    VkAccessFlags2 write_access = VK_ACCESS_2_NONE;
+    bool pending_write = false;  // the last use wrote, and no barrier followed
+    bool operator==(const SubresourceState&) const = default;
+};
+
 class Image {
 public:
     static Result<Image> create(Context& ctx, const ImageDesc& desc, const std::string& name);
@@ -70,6 +85,9 @@ public:
     const ImageDesc& desc() const { return m_desc; }
     VkDeviceSize memory_bytes() const { return m_allocation.size(); }
     VkImageSubresourceRange full_range() const;
+    // Its subresources' states, level-major (level * layers + layer). Not part of the image's
+    // value: the barriers that use it record into it on a const image.
+    std::vector<SubresourceState>& states() const { return m_states; }
 
 private:
     ImageDesc m_desc;
@@ -80,6 +98,7 @@ private:
     // Views made on first use, keyed by (type, base level, level count, base layer, layers).
     using ViewKey = std::tuple<int, std::uint32_t, std::uint32_t, std::uint32_t, std::uint32_t>;
     mutable std::map<ViewKey, UniqueImageView> m_views;
+    mutable std::vector<SubresourceState> m_states;
     VkImageView make_view(VkImageViewType type, VkImageSubresourceRange range) const;
 };
 

@@ -6,11 +6,9 @@
 #include "core/timer.hpp"
 #include "image/mip.hpp"
 #include "image/pyramid.hpp"
-#include "vk/barrier.hpp"
 #include "vk/buffer.hpp"
-#include "vk/commands.hpp"
 #include "vk/context.hpp"
-#include "vk/gpu_timer.hpp"
+#include "vk/pass.hpp"
 
 namespace texel::vk {
 
@@ -35,18 +33,22 @@ bool can_blit_mips(const Context& ctx, VkFormat format) {
 
 namespace {
 
-void record_blit_chain(VkCommandBuffer cmd, const Image& img) {
+// Every stage a sampled texture is read in: an uploaded texture ends ready for any of them.
+constexpr VkPipelineStageFlags2 kSampledStages =
+    VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_TESSELLATION_EVALUATION_SHADER_BIT |
+    VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+
+// The use that leaves every level and layer of `img` sampled.
+Pass sampled_after(const Image& img) {
+    return {"ready to sample",
+            {{&img, Access::Sampled, 0, kAllLevels, 0, kAllLayers, kSampledStages}},
+            [](VkCommandBuffer) {}};
+}
+
+// Level L blitted from level L - 1, for every level after the first.
+void append_blit_chain(const Image& img, std::vector<Pass>& passes) {
     const ImageDesc& d = img.desc();
     for (std::uint32_t level = 1; level < d.mip_levels; ++level) {
-        // Level-1 was written by a copy or the previous blit; make it a blit source.
-        image_barrier(cmd, {img.handle(),
-                            {d.aspect, level - 1, 1, 0, d.layers},
-                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                            VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                            VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                            VK_PIPELINE_STAGE_2_BLIT_BIT,
-                            VK_ACCESS_2_TRANSFER_READ_BIT});
         VkImageBlit blit{};
         blit.srcSubresource = {d.aspect, level - 1, 0, d.layers};
         blit.srcOffsets[1] = {static_cast<std::int32_t>(image::mip_extent(d.width, level - 1)),
@@ -54,28 +56,16 @@ void record_blit_chain(VkCommandBuffer cmd, const Image& img) {
         blit.dstSubresource = {d.aspect, level, 0, d.layers};
         blit.dstOffsets[1] = {static_cast<std::int32_t>(image::mip_extent(d.width, level)),
                               static_cast<std::int32_t>(image::mip_extent(d.height, level)), 1};
-        vkCmdBlitImage(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, img.handle(),
-                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+        const VkImage handle = img.handle();
+        passes.push_back({"mip level " + std::to_string(level),
+                          {{&img, Access::TransferSrc, level - 1, 1},
+                           {&img, Access::TransferDst, level, 1, 0, kAllLayers, 0, true}},
+                          [handle, blit](VkCommandBuffer cmd) {
+                              vkCmdBlitImage(cmd, handle, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                             handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit,
+                                             VK_FILTER_LINEAR);
+                          }});
     }
-    // All but the last level are TRANSFER_SRC now; the last is TRANSFER_DST.
-    if (d.mip_levels > 1) {
-        image_barrier(cmd, {img.handle(),
-                            {d.aspect, 0, d.mip_levels - 1, 0, d.layers},
-                            VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                            VK_PIPELINE_STAGE_2_BLIT_BIT,
-                            VK_ACCESS_2_NONE,
-                            VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                            VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-    }
-    image_barrier(cmd, {img.handle(),
-                        {d.aspect, d.mip_levels - 1, 1, 0, d.layers},
-                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                        VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                        VK_PIPELINE_STAGE_2_TRANSFER_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                        VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                        VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
 }
 
 }  // namespace
@@ -99,66 +89,66 @@ VkFormat vk_format(image::TexelFormat format) {
 namespace {
 
 // Copies `uploads` into `tex`'s image through one staging buffer and, on the Blit path,
-// generates the levels the uploads left out; the image ends in SHADER_READ_ONLY_OPTIMAL.
+// generates the levels the uploads left out; the image ends ready to be sampled.
 struct LevelUpload {
-    const image::Image* pixels;
+    const void* data;
+    VkDeviceSize bytes;
     std::uint32_t level;
     std::uint32_t layer;
+    std::uint32_t width, height;
 };
+LevelUpload level_upload(const image::Image& pixels, std::uint32_t level, std::uint32_t layer) {
+    return {pixels.data(), pixels.size_bytes(), level, layer, pixels.width(), pixels.height()};
+}
+
 Status stage_and_submit(Context& ctx, Texture& tex, std::span<const LevelUpload> uploads,
                         Timer& timer) {
     const ImageDesc& d = tex.image.desc();
     VkDeviceSize staging_size = 0;
     for (const LevelUpload& u : uploads) {
-        staging_size += u.pixels->size_bytes();
+        staging_size += u.bytes;
     }
     auto staging = ctx.staging(staging_size);
     TEXEL_TRY(staging);
     std::vector<VkBufferImageCopy> copies;
     VkDeviceSize offset = 0;
     for (const LevelUpload& u : uploads) {
-        (*staging)->write(u.pixels->data(), u.pixels->size_bytes(), offset);
+        (*staging)->write(u.data, u.bytes, offset);
         VkBufferImageCopy copy{};
         copy.bufferOffset = offset;
         copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
-        copy.imageExtent = {u.pixels->width(), u.pixels->height(), 1};
+        copy.imageExtent = {u.width, u.height, 1};
         copies.push_back(copy);
-        offset += u.pixels->size_bytes();
+        offset += u.bytes;
     }
 
     tex.staging_ms = timer.elapsed_ms();
     timer.reset();
     const VkImage handle = tex.image.handle();
-    const MipPath path = tex.mip_path;
-    GpuTimer mip_timer(ctx);
-    const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(
-            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                  // Both the copy (level 0) and the blits (levels 1+) write after it.
-                  VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_BLIT_BIT,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT});
-        vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle,
-                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                               static_cast<std::uint32_t>(copies.size()), copies.data());
-        if (path == MipPath::Blit) {
-            mip_timer.begin(cmd);
-            record_blit_chain(cmd, tex.image);
-            mip_timer.end(cmd);
-        } else {
-            image_barrier(cmd,
-                          {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                           VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                           VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-        }
-    });
-    if (!submitted) {
-        return submitted;
+    const VkBuffer source = (*staging)->handle();
+    // The copy writes every level it was given; the blits (levels 1+) write after it.
+    std::vector<Pass> passes = {
+        {"copy",
+         {{&tex.image, Access::TransferDst, 0, kAllLevels, 0, kAllLayers, 0, true}},
+         [&](VkCommandBuffer cmd) {
+             vkCmdCopyBufferToImage(cmd, source, handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                    static_cast<std::uint32_t>(copies.size()), copies.data());
+         }}};
+    if (tex.mip_path == MipPath::Blit) {
+        append_blit_chain(tex.image, passes);
     }
+    passes.push_back(sampled_after(tex.image));
+    auto run = run_passes(ctx, passes);
+    TEXEL_TRY(run);
     tex.submit_ms = timer.elapsed_ms();
-    if (path == MipPath::Blit) {
-        tex.mip_gpu_ms = mip_timer.elapsed_ms();
+    if (tex.mip_path == MipPath::Blit) {
+        // The blits: every pass between the copy and the last.
+        std::optional<double> blits = 0.0;
+        for (std::size_t i = 1; i + 1 < run->timings.size(); ++i) {
+            const std::optional<double>& t = run->timings[i].gpu_ms;
+            blits = blits && t ? std::optional<double>(*blits + *t) : std::nullopt;
+        }
+        tex.mip_gpu_ms = blits;
     }
     return ok_status();
 }
@@ -235,12 +225,12 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
         if (tex.mip_path == MipPath::Cpu) {
             pyramids.push_back(image::build_pyramid(layers[layer], srgb));
         } else {
-            uploads.push_back({&layers[layer], 0, layer});
+            uploads.push_back(level_upload(layers[layer], 0, layer));
         }
     }
     for (std::uint32_t layer = 0; layer < pyramids.size(); ++layer) {
         for (std::uint32_t level = 0; level < pyramids[layer].size(); ++level) {
-            uploads.push_back({&pyramids[layer][level], level, layer});
+            uploads.push_back(level_upload(pyramids[layer][level], level, layer));
         }
     }
     tex.base_bytes = first.size_bytes() * layers.size();
@@ -294,7 +284,7 @@ Result<Texture> upload_given_levels(Context& ctx, std::span<const image::Image* 
                                   name + ": level " + std::to_string(level) + " layer " +
                                       std::to_string(layer) + " has the wrong size or format");
             }
-            uploads.push_back({&img, level, layer});
+            uploads.push_back(level_upload(img, level, layer));
             tex.total_bytes += img.size_bytes();
         }
     }
@@ -358,40 +348,41 @@ Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width
     tex.mip_path = MipPath::None;
     tex.base_bytes = levels[0].size();
     tex.total_bytes = total;
-    auto staging = ctx.staging(total);
-    TEXEL_TRY(staging);
-    std::vector<VkBufferImageCopy> copies;
-    VkDeviceSize offset = 0;
+    std::vector<LevelUpload> uploads;
     for (std::uint32_t l = 0; l < count; ++l) {
-        (*staging)->write(levels[l].data(), levels[l].size(), offset);
-        VkBufferImageCopy copy{};
-        copy.bufferOffset = offset;
-        copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, l, 0, 1};
-        copy.imageExtent = {image::mip_extent(width, l), image::mip_extent(height, l), 1};
-        copies.push_back(copy);
-        offset += levels[l].size();
+        uploads.push_back({levels[l].data(), levels[l].size(), l, 0, image::mip_extent(width, l),
+                           image::mip_extent(height, l)});
     }
-    tex.staging_ms = timer.elapsed_ms();
-    timer.reset();
-    const VkImage handle = tex.image.handle();
-    TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(
-            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_UNDEFINED,
-                  VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                  VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT});
-        vkCmdCopyBufferToImage(cmd, (*staging)->handle(), handle,
-                               VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                               static_cast<std::uint32_t>(copies.size()), copies.data());
-        image_barrier(
-            cmd, {handle, tex.image.full_range(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_TRANSFER_WRITE_BIT,
-                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-    }));
-    tex.submit_ms = timer.elapsed_ms();
+    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
     return tex;
 }
+
+namespace {
+
+// Copies `copies` of the subresources `use` names into `readback`, then leaves them sampled
+// again.
+Status copy_to_host(Context& ctx, const ImageUse& use, const Buffer& readback,
+                    std::span<const VkBufferImageCopy> copies) {
+    const VkImage image = use.image->handle();
+    const VkBuffer buffer = readback.handle();
+    ImageUse again = use;
+    again.access = Access::Sampled;
+    again.stages = kSampledStages;
+    const Pass passes[] = {
+        {"copy to the host",
+         {use},
+         [&](VkCommandBuffer cmd) {
+             vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer,
+                                    static_cast<std::uint32_t>(copies.size()), copies.data());
+         }},
+        {"ready to sample", {again}, [](VkCommandBuffer) {}},
+    };
+    auto run = run_passes(ctx, passes);
+    TEXEL_TRY(run);
+    return ok_status();
+}
+
+}  // namespace
 
 Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img,
                                                   image::TexelFormat format) {
@@ -413,23 +404,7 @@ Result<std::vector<image::Image>> download_levels(Context& ctx, const Image& img
     }
     auto readback = Buffer::create(ctx, BufferDesc::readback(bytes), "image levels readback");
     TEXEL_TRY(readback);
-    const VkImageSubresourceRange range = img.full_range();
-    TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(
-            cmd, {img.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
-        vkCmdCopyImageToBuffer(cmd, img.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               readback->handle(), static_cast<std::uint32_t>(copies.size()),
-                               copies.data());
-        image_barrier(
-            cmd, {img.handle(), range, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_NONE,
-                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-        transfer_to_host_barrier(cmd);
-    }));
+    TEXEL_TRY(copy_to_host(ctx, {&img, Access::TransferSrc}, *readback, copies));
     for (std::size_t i = 0; i < out.size(); ++i) {
         readback->read(out[i].data(), out[i].size_bytes(), copies[i].bufferOffset);
     }
@@ -449,25 +424,11 @@ Result<image::Image> download_level(Context& ctx, const Texture& texture, image:
     auto readback =
         Buffer::create(ctx, BufferDesc::readback(out.size_bytes()), "texture level readback");
     TEXEL_TRY(readback);
-    const VkImageSubresourceRange range{d.aspect, level, 1, layer, 1};
-    TEXEL_TRY(submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        image_barrier(
-            cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT,
-                  VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
-        VkBufferImageCopy copy{};
-        copy.imageSubresource = {d.aspect, level, layer, 1};
-        copy.imageExtent = {out.width(), out.height(), 1};
-        vkCmdCopyImageToBuffer(cmd, texture.image.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                               readback->handle(), 1, &copy);
-        image_barrier(
-            cmd, {texture.image.handle(), range, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                  VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
-                  VK_ACCESS_2_NONE,
-                  VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                  VK_ACCESS_2_SHADER_SAMPLED_READ_BIT});
-        transfer_to_host_barrier(cmd);
-    }));
+    VkBufferImageCopy copy{};
+    copy.imageSubresource = {d.aspect, level, layer, 1};
+    copy.imageExtent = {out.width(), out.height(), 1};
+    TEXEL_TRY(copy_to_host(ctx, {&texture.image, Access::TransferSrc, level, 1, layer, 1},
+                           *readback, std::span(&copy, 1)));
     readback->read(out.data(), out.size_bytes());
     return out;
 }

@@ -288,7 +288,7 @@ int run_bench(const BenchOptions& b) {
         }
         const double call_ms = call.elapsed_ms();
         std::optional<double> frame_gpu;
-        for (const render::PassTime& p : r->stats.passes) {
+        for (const PassTime& p : r->stats.passes) {
             if (p.gpu_ms) {
                 frame_gpu = frame_gpu.value_or(0.0) + *p.gpu_ms;
             }
@@ -304,7 +304,7 @@ int run_bench(const BenchOptions& b) {
             if (frame_gpu) {
                 gpu.push_back(*frame_gpu);
             }
-            for (const render::PassTime& p : r->stats.passes) {
+            for (const PassTime& p : r->stats.passes) {
                 if (p.gpu_ms) {
                     passes[p.name].push_back(*p.gpu_ms);
                 }

@@ -68,7 +68,7 @@ Result<std::vector<glm::dvec3>> probe(Gpu& g, const vk::Image& map,
                                       const std::vector<render::CubeProbePoint>& points) {
     auto sampler = g.maps.sampler(false);
     TEXEL_TRY(sampler);
-    auto v = render::probe_cube(g.ctx, g.compiler, map.cube_view(), *sampler, points);
+    auto v = render::probe_cube(g.ctx, g.compiler, map, *sampler, points);
     TEXEL_TRY(v);
     std::vector<glm::dvec3> out;
     for (const glm::vec4& x : *v) {

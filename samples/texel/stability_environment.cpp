@@ -77,7 +77,7 @@ Measure axis_reflections(StabilityEnv& env) {
     }
     auto sampler = maps.sampler(false);
     TEXEL_TRY(sampler);
-    auto v = render::probe_cube(ctx, *(*session)->compiler, cube->cube_view(), *sampler, points);
+    auto v = render::probe_cube(ctx, *(*session)->compiler, *cube, *sampler, points);
     TEXEL_TRY(v);
     StabilityMeasure m;
     for (std::size_t k = 0; k < points.size(); ++k) {

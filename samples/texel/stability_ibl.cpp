@@ -52,7 +52,7 @@ Measure prefilter_error(StabilityEnv& env, const image::EnvironmentImage& source
         points.push_back(
             {glm::vec3(d), render::prefilter_lod(static_cast<float>(roughness), levels)});
     }
-    auto got = render::probe_cube(ctx, *(*session)->compiler, map->cube_view(), *sampler, points);
+    auto got = render::probe_cube(ctx, *(*session)->compiler, *map, *sampler, points);
     TEXEL_TRY(got);
     const auto texels = image::environment_texels(source);
     StabilityMeasure m;

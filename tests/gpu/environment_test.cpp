@@ -54,7 +54,7 @@ protected:
         }
         auto sampler = maps.sampler(!seamless);
         EXPECT_TRUE(sampler.ok());
-        auto values = render::probe_cube(*m_ctx, *m_compiler, cube->cube_view(), *sampler, points);
+        auto values = render::probe_cube(*m_ctx, *m_compiler, *cube, *sampler, points);
         EXPECT_TRUE(values.ok()) << values.error().message;
         return values.ok() ? *values : std::vector<glm::vec4>{};
     }

@@ -202,7 +202,7 @@ TEST_F(IblTest, PrefilterMatchesTheBruteForceLobe) {
             points.push_back({glm::normalize(d), static_cast<float>(level)});
         }
     }
-    auto got = render::probe_cube(*m_ctx, *m_compiler, map->cube_view(), *sampler, points);
+    auto got = render::probe_cube(*m_ctx, *m_compiler, *map, *sampler, points);
     ASSERT_TRUE(got.ok());
     for (std::size_t i = 0; i < points.size(); ++i) {
         const double r =

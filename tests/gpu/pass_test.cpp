@@ -10,7 +10,6 @@
 #include "gpu/gpu_fixture.hpp"
 #include "math/camera.hpp"
 #include "render/compute_mips.hpp"
-#include "render/pass.hpp"
 #include "render/pipeline.hpp"
 #include "render/pipeline_library.hpp"
 #include "render/view.hpp"
@@ -18,15 +17,16 @@
 #include "vk/buffer.hpp"
 #include "vk/check.hpp"
 #include "vk/image.hpp"
+#include "vk/pass.hpp"
 #include "vk/sampler.hpp"
 #include "vk/texture.hpp"
 
 namespace texel::test {
 namespace {
 
-using render::Access;
-using render::ImageUse;
-using render::Pass;
+using vk::Access;
+using vk::ImageUse;
+using vk::Pass;
 
 // Vulkan's cube face selection (spec, "Cube Map Face Selection"), written out here apart
 // from the renderer: the face a direction lands on and its (s, t) in [0, 1].
@@ -251,8 +251,7 @@ TEST_F(GpuTest, ComputeMipChainEqualsTheBlitChain) {
                               readback->handle(), static_cast<std::uint32_t>(regions.size()),
                               regions.data());
                       }});
-    render::ImageStates states;
-    auto run = render::run_passes(*m_ctx, passes, states);
+    auto run = vk::run_passes(*m_ctx, passes);
     ASSERT_TRUE(run.ok()) << run.error().message;
     EXPECT_EQ(run->timings.size(), passes.size());
     EXPECT_EQ(run->timings[1].name, "mip 1");
@@ -410,8 +409,7 @@ TEST_F(GpuTest, TessellatedPatchAtLevel8DrawsItsTrianglesAndMatchesTheGolden) {
                                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                                  readback->handle(), 1, &copy);
                       }});
-    render::ImageStates states;
-    auto run = render::run_passes(*m_ctx, passes, states);
+    auto run = vk::run_passes(*m_ctx, passes);
     ASSERT_TRUE(run.ok()) << run.error().message;
 
     std::uint64_t primitives = 0;
@@ -458,12 +456,66 @@ TEST_F(GpuTest, BarriersComeFromDeclaredUses) {
         {"copy", {{x, Access::TransferSrc}}, nothing},
         {"draw over it", {{x, Access::ColorAttachment, 0, 1, 0, 1, 0, true}}, clear},
     };
-    render::ImageStates states;
-    auto run = render::run_passes(*m_ctx, passes, states);
+    auto run = vk::run_passes(*m_ctx, passes);
     ASSERT_TRUE(run.ok()) << run.error().message;
     // clear: 1; first read: 1 (layout, after a write); second read: none; compute read: 1
     // (a stage the last barrier did not reach); copy: 1 (layout); draw: 1 (write after reads).
     EXPECT_EQ(run->barriers, 5u);
+}
+
+// An image carries its state from one submit to the next: a read in a later pass list waits
+// for the write of an earlier one and changes the layout once; a further read needs nothing.
+TEST_F(GpuTest, ImageStatesCarryAcrossSubmits) {
+    auto image = vk::Image::create(
+        *m_ctx, vk::ImageDesc::attachment(8, 8, render::kHdrFormat, VK_SAMPLE_COUNT_1_BIT), "x");
+    ASSERT_TRUE(image.ok());
+    const vk::Image* x = &*image;
+    const auto clear = [&](VkCommandBuffer cmd) {
+        VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        color.imageView = x->view();
+        color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        info.renderArea = {{0, 0}, {8, 8}};
+        info.layerCount = 1;
+        info.colorAttachmentCount = 1;
+        info.pColorAttachments = &color;
+        vkCmdBeginRendering(cmd, &info);
+        vkCmdEndRendering(cmd);
+    };
+    const Pass write{"clear", {{x, Access::ColorAttachment, 0, 1, 0, 1, 0, true}}, clear};
+    const Pass read{"read", {{x, Access::Sampled}}, [](VkCommandBuffer) {}};
+    auto first = vk::run_passes(*m_ctx, std::span(&write, 1));
+    ASSERT_TRUE(first.ok()) << first.error().message;
+    EXPECT_EQ(first->barriers, 1u);
+    EXPECT_EQ(x->states()[0].layout, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+    EXPECT_TRUE(x->states()[0].pending_write);
+    auto second = vk::run_passes(*m_ctx, std::span(&read, 1));
+    ASSERT_TRUE(second.ok()) << second.error().message;
+    EXPECT_EQ(second->barriers, 1u);
+    EXPECT_EQ(x->states()[0].layout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    auto third = vk::run_passes(*m_ctx, std::span(&read, 1));
+    ASSERT_TRUE(third.ok()) << third.error().message;
+    EXPECT_EQ(third->barriers, 0u);
+}
+
+// An upload (its copy and blits, passes with derived barriers) leaves every level ready to
+// sample: a later read needs no barrier.
+TEST_F(GpuTest, UploadedChainsEndReadyToSample) {
+    image::Image pixels(64, 32, 4, image::PixelType::U8);
+    auto tex = vk::upload_texture(*m_ctx, pixels, image::TexelFormat::Rgba8Unorm, true, "chain",
+                                  vk::MipSource::Blit);
+    ASSERT_TRUE(tex.ok()) << tex.error().message;
+    ASSERT_EQ(tex->mip_path, vk::MipPath::Blit);
+    for (const vk::SubresourceState& s : tex->image.states()) {
+        EXPECT_EQ(s.layout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+        EXPECT_FALSE(s.pending_write);
+    }
+    const Pass read{"read", {{&tex->image, Access::Sampled}}, [](VkCommandBuffer) {}};
+    auto run = vk::run_passes(*m_ctx, std::span(&read, 1));
+    ASSERT_TRUE(run.ok()) << run.error().message;
+    EXPECT_EQ(run->barriers, 0u);
 }
 
 TEST_F(GpuTest, APreparedSceneRendersAgainWithoutUploadsOrNewPipelines) {

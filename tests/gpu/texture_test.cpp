@@ -62,8 +62,7 @@ protected:
                                  scene::ShaderFilter filter = scene::ShaderFilter::None) {
         auto sampler = m_samplers->get(key);
         EXPECT_TRUE(sampler.ok()) << (sampler.ok() ? "" : sampler.error().message);
-        auto r =
-            render::probe_texture(*m_ctx, *m_compiler, t.image.view(), *sampler, points, filter);
+        auto r = render::probe_texture(*m_ctx, *m_compiler, t.image, *sampler, points, filter);
         EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
         return r.ok() ? *r : std::vector<glm::vec4>(points.size());
     }

@@ -1,14 +1,16 @@
-#include "render/pass.hpp"
+#include "vk/pass.hpp"
+
+#include <map>
+#include <vector>
 
 #include "core/assert.hpp"
 #include "core/timer.hpp"
-#include "vk/barrier.hpp"
 #include "vk/commands.hpp"
 #include "vk/context.hpp"
 #include "vk/gpu_timer.hpp"
 #include "vk/image.hpp"
 
-namespace texel::render {
+namespace texel::vk {
 namespace {
 
 struct UseState {
@@ -62,17 +64,9 @@ constexpr VkAccessFlags2 kWriteBits =
 
 }  // namespace
 
-std::vector<ImageStates::State>& ImageStates::states_of(const vk::Image& image) {
-    auto& states = m_states[&image];
-    if (states.empty()) {
-        states.resize(static_cast<std::size_t>(image.desc().mip_levels) * image.desc().layers);
-    }
-    return states;
-}
-
-void ImageStates::transition(const ImageUse& use, std::vector<VkImageMemoryBarrier2>& out) {
+std::uint32_t transition(const ImageUse& use, std::vector<VkImageMemoryBarrier2>& out) {
     TEXEL_ASSERT(use.image, "an image use names its image");
-    const vk::ImageDesc& desc = use.image->desc();
+    const ImageDesc& desc = use.image->desc();
     const std::uint32_t levels =
         use.level_count == kAllLevels ? desc.mip_levels - use.base_level : use.level_count;
     const std::uint32_t layers =
@@ -81,11 +75,12 @@ void ImageStates::transition(const ImageUse& use, std::vector<VkImageMemoryBarri
         use.base_level + levels <= desc.mip_levels && use.base_layer + layers <= desc.layers,
         "an image use stays within the image");
     const UseState want = use_state(use);
-    std::vector<State>& states = states_of(*use.image);
+    std::vector<SubresourceState>& states = use.image->states();
+    TEXEL_ASSERT(states.size() == static_cast<std::size_t>(desc.mip_levels) * desc.layers,
+                 "an image use names a created image");
+    std::uint32_t barriers = 0;
 
-    // One barrier per run of subresources that start in the same state: a whole range in
-    // one state (the usual case) gets a single barrier.
-    auto barrier_for = [&](const State& old, std::uint32_t level, std::uint32_t level_n,
+    auto barrier_for = [&](const SubresourceState& old, std::uint32_t level, std::uint32_t level_n,
                            std::uint32_t layer, std::uint32_t layer_n) {
         VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
         b.srcStageMask = old.stages | old.write_stages;
@@ -99,25 +94,18 @@ void ImageStates::transition(const ImageUse& use, std::vector<VkImageMemoryBarri
         b.image = use.image->handle();
         b.subresourceRange = {desc.aspect, level, level_n, layer, layer_n};
         out.push_back(b);
-        ++m_barriers;
+        ++barriers;
     };
     auto index = [&](std::uint32_t level, std::uint32_t layer) {
         return static_cast<std::size_t>(level) * desc.layers + layer;
     };
-    const State first = states[index(use.base_level, use.base_layer)];
-    bool uniform = true;
-    for (std::uint32_t l = 0; l < levels && uniform; ++l) {
-        for (std::uint32_t a = 0; a < layers; ++a) {
-            uniform = uniform && states[index(use.base_level + l, use.base_layer + a)] == first;
-        }
-    }
-    auto needs_barrier = [&](const State& old) {
+    auto needs_barrier = [&](const SubresourceState& old) {
         // A layout change, a write to make visible, any write (after reads or writes), or a
         // read in a stage the last barrier did not reach.
         return old.layout != want.layout || old.pending_write || want.writes ||
                (want.stages & ~old.stages) != 0;
     };
-    auto update = [&](State& s, bool barrier) {
+    auto update = [&](SubresourceState& s, bool barrier) {
         if (!barrier) {
             return;  // a further read in stages already covered
         }
@@ -129,42 +117,73 @@ void ImageStates::transition(const ImageUse& use, std::vector<VkImageMemoryBarri
             s.write_access = want.access & kWriteBits;
         }
     };
-    if (uniform) {
-        const bool barrier = needs_barrier(first);
-        if (barrier) {
-            barrier_for(first, use.base_level, levels, use.base_layer, layers);
-        }
-        for (std::uint32_t l = 0; l < levels; ++l) {
-            for (std::uint32_t a = 0; a < layers; ++a) {
-                update(states[index(use.base_level + l, use.base_layer + a)], barrier);
+    // Every layer of level `l` in one state: that state, else none.
+    auto level_state = [&](std::uint32_t l) -> const SubresourceState* {
+        const SubresourceState& s = states[index(use.base_level + l, use.base_layer)];
+        for (std::uint32_t a = 1; a < layers; ++a) {
+            if (!(states[index(use.base_level + l, use.base_layer + a)] == s)) {
+                return nullptr;
             }
         }
-        return;
-    }
-    for (std::uint32_t l = 0; l < levels; ++l) {
+        return &s;
+    };
+    // One barrier per run of consecutive levels whose layers all start in one state: a whole
+    // range in one state (the usual case) gets a single barrier, a mip chain being made one
+    // per state it went through; a level whose layers differ gets one per layer.
+    for (std::uint32_t l = 0; l < levels;) {
+        if (const SubresourceState* s = level_state(l)) {
+            const SubresourceState old = *s;
+            std::uint32_t n = 1;
+            while (l + n < levels) {
+                const SubresourceState* next = level_state(l + n);
+                if (!next || !(*next == old)) {
+                    break;
+                }
+                ++n;
+            }
+            const bool barrier = needs_barrier(old);
+            if (barrier) {
+                barrier_for(old, use.base_level + l, n, use.base_layer, layers);
+            }
+            for (std::uint32_t k = l; k < l + n; ++k) {
+                for (std::uint32_t a = 0; a < layers; ++a) {
+                    update(states[index(use.base_level + k, use.base_layer + a)], barrier);
+                }
+            }
+            l += n;
+            continue;
+        }
         for (std::uint32_t a = 0; a < layers; ++a) {
-            State& s = states[index(use.base_level + l, use.base_layer + a)];
+            SubresourceState& s = states[index(use.base_level + l, use.base_layer + a)];
             const bool barrier = needs_barrier(s);
             if (barrier) {
                 barrier_for(s, use.base_level + l, 1, use.base_layer + a, 1);
             }
             update(s, barrier);
         }
+        ++l;
     }
+    return barriers;
 }
 
-Result<PassRun> run_passes(vk::Context& ctx, std::span<const Pass> passes, ImageStates& states) {
+Result<PassRun> run_passes(Context& ctx, std::span<const Pass> passes) {
     PassRun run;
-    vk::GpuTimer timer(ctx, static_cast<std::uint32_t>(passes.size()));
-    const std::uint32_t barriers_before = states.barriers();
+    GpuTimer timer(ctx, static_cast<std::uint32_t>(passes.size()));
+    // A submit that fails leaves its images as they were: the states it recorded go.
+    std::map<const Image*, std::vector<SubresourceState>> before;
+    for (const Pass& pass : passes) {
+        for (const ImageUse& use : pass.images) {
+            before.try_emplace(use.image, use.image->states());
+        }
+    }
     Timer wall;
-    TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
+    const Status submitted = submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
         std::vector<VkImageMemoryBarrier2> barriers;
         for (std::size_t i = 0; i < passes.size(); ++i) {
             const Pass& pass = passes[i];
             barriers.clear();
             for (const ImageUse& use : pass.images) {
-                states.transition(use, barriers);
+                run.barriers += transition(use, barriers);
             }
             if (!barriers.empty()) {
                 VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
@@ -177,15 +196,27 @@ Result<PassRun> run_passes(vk::Context& ctx, std::span<const Pass> passes, Image
             timer.end(cmd, static_cast<std::uint32_t>(i));
         }
         // Whatever the passes copied into host-visible buffers is read next.
-        vk::memory_barrier(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                           VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
-    }));
+        VkMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+        to_host.srcStageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+        to_host.srcAccessMask = VK_ACCESS_2_MEMORY_WRITE_BIT;
+        to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+        to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.memoryBarrierCount = 1;
+        dep.pMemoryBarriers = &to_host;
+        vkCmdPipelineBarrier2(cmd, &dep);
+    });
+    if (!submitted) {
+        for (auto& [image, states] : before) {
+            image->states() = std::move(states);
+        }
+        return submitted.error();
+    }
     run.submit_ms = wall.elapsed_ms();
-    run.barriers = states.barriers() - barriers_before;
     for (std::size_t i = 0; i < passes.size(); ++i) {
         run.timings.push_back({passes[i].name, timer.elapsed_ms(static_cast<std::uint32_t>(i))});
     }
     return run;
 }
 
-}  // namespace texel::render
+}  // namespace texel::vk
