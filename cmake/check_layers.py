@@ -31,6 +31,7 @@ LAYERS = {
     "vk": {"core", "math", "image", "vk"},
     "render": {"core", "math", "image", "scene", "shader", "vk", "render"},
     "session": {"core", "math", "image", "scene", "shader", "vk", "render", "session"},
+    "report": {"core", "math", "image", "scene", "shader", "vk", "render", "session", "report"},
 }
 ENGINE = {"engine/" + layer for layer in LAYERS}
 # Folders outside the engine: what each may depend on besides the engine's layers.
@@ -57,7 +58,7 @@ VULKAN_FREE = {
 THIRD_PARTY = [
     ("Vulkan", lambda p: p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))
      or os.path.basename(p) in ("volk.h", "vulkan.h", "vulkan.hpp"),
-     lambda unit, src: unit in ("engine/vk", "engine/render", "engine/session")
+     lambda unit, src: unit in ("engine/vk", "engine/render", "engine/session", "engine/report")
      and src not in VULKAN_FREE),
     ("glslang", lambda p: "/glslang/" in p,
      lambda unit, src: unit == "engine/shader" and src.endswith(".cpp")),

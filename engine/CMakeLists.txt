@@ -89,13 +89,19 @@ texel_add_library(session
   SOURCES session/device.cpp session/session.cpp
   DEPS texel::render texel::scene texel::image texel::core)
 
+# The reports and the stability suite (report/registry.hpp: one table of modules).
+texel_add_library(report
+  SOURCES report/compressed.cpp report/environment.cpp report/filtering.cpp report/highlights.cpp report/ibl.cpp report/magnification.cpp report/output.cpp report/projector.cpp report/registry.cpp report/stability.cpp report/stability_environment.cpp report/stability_extremes.cpp report/stability_highlights.cpp report/stability_ibl.cpp report/stability_math.cpp report/stability_render.cpp report/stability_surface.cpp report/surface.cpp report/temporal.cpp report/uv_distortion.cpp
+  DEPS texel::session texel::render texel::scene texel::image texel::math texel::core
+  PRIVATE_DEPS Imath::Imath)
+
 # Every header compiled alone in its layer (cmake/TexelHelpers.cmake): self-contained,
 # and an include of a layer it may not use fails to compile.
-foreach(_layer core math image scene shader vk render session)
+foreach(_layer core math image scene shader vk render session report)
   texel_check_headers(${_layer})
 endforeach()
 
-# The CMake package: find_package(texel) gives texel::core ... texel::render, texel::session.
+# The CMake package: find_package(texel) gives texel::core ... texel::render, texel::session, texel::report.
 include(CMakePackageConfigHelpers)
 install(EXPORT texelTargets NAMESPACE texel:: DESTINATION lib/cmake/texel)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/texelConfig.cmake.in

@@ -6,12 +6,10 @@ target_link_libraries(texel_sample_common PUBLIC texel::session texel::render te
 
 # The texel CLI. Argument parsing lives in a library so unit tests can check it without
 # a GPU.
-add_library(texel_cli STATIC texel/cli_options.cpp texel/cli_values.cpp texel/commands.cpp texel/jobs.cpp texel/job_plan.cpp texel/job_runner.cpp texel/job_list.cpp texel/environment_options.cpp texel/surface_options.cpp texel/report_environment.cpp texel/report_highlights.cpp texel/report_compressed.cpp texel/report_output.cpp texel/stability_environment.cpp texel/stability_surface.cpp texel/stability_ibl.cpp texel/stability_highlights.cpp texel/stability_extremes.cpp texel/stability_math.cpp texel/stability_render.cpp texel/report_surface.cpp texel/report_ibl.cpp texel/report_stability.cpp texel/report_all.cpp texel/report_uv_distortion.cpp
-            texel/report_filtering.cpp texel/report_magnification.cpp
-            texel/report_projector.cpp texel/report_temporal.cpp)
+add_library(texel_cli STATIC texel/cli_options.cpp texel/cli_values.cpp texel/commands.cpp texel/jobs.cpp texel/job_plan.cpp texel/job_runner.cpp texel/job_list.cpp texel/environment_options.cpp texel/surface_options.cpp)
 add_library(texel::cli ALIAS texel_cli)
 target_include_directories(texel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(texel_cli PUBLIC texel::sample_common texel::render texel::image texel::scene CLI11::CLI11
+target_link_libraries(texel_cli PUBLIC texel::sample_common texel::report texel::render texel::image texel::scene CLI11::CLI11
                       PRIVATE texel::warnings)
 
 add_executable(texel texel/main.cpp)

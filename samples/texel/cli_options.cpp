@@ -11,12 +11,30 @@
 #include <vector>
 
 #include "core/names.hpp"
+#include "report/registry.hpp"
 #include "scene/scene.hpp"
 #include "session/session.hpp"
 #include "texel/environment_options.hpp"
 
 namespace texel::cli {
 namespace {
+
+// The reports' names, and "NAME: what it measures; ..." for --help (report/registry.hpp).
+std::vector<std::string> report_names() {
+    std::vector<std::string> names;
+    for (const report::Module& m : report::modules()) {
+        names.emplace_back(m.name);
+    }
+    return names;
+}
+
+std::string report_names_help() {
+    std::string help;
+    for (const report::Module& m : report::modules()) {
+        help.append(help.empty() ? "" : "; ").append(m.name).append(": ").append(m.help);
+    }
+    return help;
+}
 
 CLI::Validator finite_range(double lo, double hi) {
     const std::string range =
@@ -390,28 +408,9 @@ Command parse_command_line(int argc, const char* const* argv) {
     ReportOptions& rep = cmd.report;
     CLI::App* report = app.add_subcommand(
         "report", "Measure a family of settings and write the figures into a folder");
-    report
-        ->add_option(
-            "name", rep.name,
-            "filtering: error against GPU time of every minification setting, and of the "
-            "magnification filters against exact functions (CSV + plots); uv-distortion: texture "
-            "stretch and CPU time of every two-part mapping on each built-in object (CSV + "
-            "plots); stability: the stiff and extreme cases with their bounds (CSV + plot); "
-            "temporal: frame-to-frame flicker of every filter and surface-detail mode along a "
-            "camera move, against a supersampled reference (CSV + plot); environment: "
-            "error against time of every environment-mapping method, parallax and seams (CSV + "
-            "plots); surface: every surface-detail mode and knob against true geometry (CSV + "
-            "plot); ibl: image-based lighting's split sum, sample counts, map sizes, firefly clamp "
-            "and irradiance against the brute-force integral (CSV + plot); highlights: highlights "
-            "from a light cube map against direct evaluation per lobe and cube size, and time "
-            "against the number of lights, and the projectors against the ray-traced "
-            "projection (CSV + plots); compressed: the compressed glTF sample "
-            "models (KTX2 Basis Universal textures, Draco and quantized geometry) against their "
-            "uncompressed forms: bytes, load time, GPU memory, error (CSV + plot); all: every "
-            "report and DIR/index.html")
+    report->add_option("name", rep.name, report_names_help())
         ->required()
-        ->check(CLI::IsMember({"filtering", "uv-distortion", "stability", "temporal", "environment",
-                               "surface", "ibl", "highlights", "compressed", "all"}));
+        ->check(CLI::IsMember(report_names()));
     report->add_option("-o,--output", rep.output, "Folder for the results (created if missing)")
         ->required();
     report->add_option("--size", rep.size, "filtering: image size WIDTHxHEIGHT")
@@ -435,8 +434,8 @@ Command parse_command_line(int argc, const char* const* argv) {
     report->add_flag("--quiet", rep.quiet,
                      "no progress line (a terminal) or per-measurement lines (a pipe)");
     report->add_flag("--quick", rep.quick,
-                     "all, environment, surface, ibl, highlights, temporal: a reduced sweep (small "
-                     "images, few frames)");
+                     "every report: a reduced sweep (small images, few frames; filtering's "
+                     "replaces --size, --supersample and --frames)");
     report->add_option("--device", rep.device, "Device index or part of its name");
 
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");

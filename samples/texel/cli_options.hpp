@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/exit_codes.hpp"
 #include "core/result.hpp"
 #include "math/two_part_mapping.hpp"
 #include "render/ibl.hpp"
@@ -19,11 +20,6 @@ class Option;
 }  // namespace CLI
 
 namespace texel::cli {
-
-inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure =
-    1;  // the command ran and failed (render, I/O, validation, diff mismatch)
-inline constexpr int kExitUsage = 2;  // the command line is wrong
 
 struct Size {
     std::uint32_t width = 0;
@@ -204,7 +200,7 @@ struct HeightToNormalOptions {
 
 struct ReportOptions {
     std::string name;                // which report: filtering, uv-distortion, stability, all
-    bool quick = false;              // all: the reduced sweep
+    bool quick = false;              // the reduced sweep
     std::string output;              // folder
     std::string size = "512x320";    // filtering: image size
     std::uint32_t supersample = 16;  // filtering: reference samples per pixel side

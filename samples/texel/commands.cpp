@@ -2,16 +2,6 @@
 
 #include "image/height_to_normal.hpp"
 #include "texel/environment_options.hpp"
-#include "texel/report_all.hpp"
-#include "texel/report_compressed.hpp"
-#include "texel/report_environment.hpp"
-#include "texel/report_filtering.hpp"
-#include "texel/report_highlights.hpp"
-#include "texel/report_ibl.hpp"
-#include "texel/report_stability.hpp"
-#include "texel/report_surface.hpp"
-#include "texel/report_temporal.hpp"
-#include "texel/report_uv_distortion.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,6 +11,7 @@
 #include "core/memory_budget.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
+#include "report/registry.hpp"
 #include "vk/context.hpp"
 
 namespace texel::cli {
@@ -165,76 +156,25 @@ int run_devices() {
 }
 
 int run_report(const ReportOptions& o) {
-    const Progress::Settings progress{Progress::style_for(stderr, o.quiet), {}};
-    if (o.name == "uv-distortion") {
-        return report_uv_distortion(o.output, progress);
-    }
-    if (o.name == "all") {
-        return report_all(o.output, {o.quick, o.validate, o.device, o.quiet});
-    }
-    if (o.name == "stability") {
-        return report_stability(o.output, {o.validate, o.device, progress});
-    }
-    if (o.name == "ibl") {
-        return report_ibl(o.output, {o.quick, o.validate, o.device, progress});
-    }
-    if (o.name == "surface") {
-        SurfaceReportOptions sr;
-        sr.quick = o.quick;
-        sr.frames = o.quick ? 1 : 5;
-        sr.validate = o.validate;
-        sr.device = o.device;
-        sr.progress = progress;
-        return report_surface(o.output, sr);
-    }
-    if (o.name == "compressed") {
-        CompressedReportOptions c;
-        c.runs = o.quick ? 1 : 5;
-        c.validate = o.validate;
-        c.device = o.device;
-        c.progress = progress;
-        return report_compressed(o.output, c);
-    }
-    // The reports with a reduced --quick sweep: that sweep or the full one, with the
-    // common options.
-    auto swept = [&](auto full, auto quick) {
-        auto r = o.quick ? quick : full;
-        r.validate = o.validate;
-        r.device = o.device;
-        r.progress = progress;
-        return r;
-    };
-    if (o.name == "temporal") {
-        return report_temporal(o.output, swept(TemporalReportOptions{}, quick_temporal_report()));
-    }
-    if (o.name == "highlights") {
-        return report_highlights(o.output,
-                                 swept(HighlightsReportOptions{}, quick_highlights_report()));
-    }
-    if (o.name == "environment") {
-        EnvironmentReportOptions e;
-        if (o.quick) {
-            e = quick_environment_report();
-        }
-        e.validate = o.validate;
-        e.device = o.device;
-        e.progress = progress;
-        return report_environment(o.output, e);
+    const report::Module* module = report::find_module(o.name);
+    if (!module) {  // the option's check lists every name
+        return exit_usage(make_error(ErrorCode::InvalidArgument, "report " + o.name + ": unknown"));
     }
     auto size = parse_size(o.size);
     if (!size) {
         return exit_usage(size.error());
     }
-    FilteringReportOptions f;
-    f.width = size->width;
-    f.height = size->height;
-    f.supersample = o.supersample;
-    f.frames = o.frames;
-    f.msaa = o.msaa;
-    f.validate = o.validate;
-    f.device = o.device;
-    f.progress = progress;
-    return report_filtering(o.output, f);
+    report::Request r;
+    r.quick = o.quick;
+    r.validate = o.validate;
+    r.device = o.device;
+    r.progress = {Progress::style_for(stderr, o.quiet), {}};
+    r.width = size->width;
+    r.height = size->height;
+    r.supersample = o.supersample;
+    r.frames = o.frames;
+    r.msaa = o.msaa;
+    return module->run(o.output, r);
 }
 
 int run(const Command& command) {

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string>
+#include <string_view>
 #include <vector>
 
+#include "report/registry.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/jobs.hpp"
@@ -109,6 +113,32 @@ TEST(CliParse, HelpExitsWithZero) {
     EXPECT_EQ(parse({"render", "--help"}).exit_code, kExitOk);
     EXPECT_EQ(parse({"diff", "--help"}).exit_code, kExitOk);
     EXPECT_EQ(parse({"--help"}).kind, Command::Kind::Exit);
+}
+
+// The report command takes exactly the registry's names (report/registry.hpp): each module
+// once, `all` runs every one with a section of index.html, and an unknown name is a usage
+// error.
+TEST(CliParse, ReportNamesAreTheRegistrysModules) {
+    std::set<std::string_view> names;
+    std::size_t in_all = 0;
+    for (const report::Module& m : report::modules()) {
+        EXPECT_TRUE(names.insert(m.name).second) << m.name << " is registered twice";
+        EXPECT_FALSE(m.title.empty() || m.help.empty()) << m.name;
+        ASSERT_NE(m.run, nullptr) << m.name;
+        EXPECT_EQ(report::find_module(m.name), &m);
+        const std::string name(m.name);
+        const Command c = parse({"report", name.c_str(), "-o", "dir"});
+        EXPECT_EQ(c.kind, Command::Kind::Report) << name;
+        EXPECT_EQ(c.report.name, name);
+        in_all += m.section != nullptr;
+    }
+    for (const char* expected : {"filtering", "uv-distortion", "environment", "surface", "temporal",
+                                 "ibl", "highlights", "stability", "compressed", "all"}) {
+        EXPECT_TRUE(names.count(expected)) << expected;
+    }
+    EXPECT_EQ(in_all, 8u);  // every report but compressed and all itself
+    EXPECT_EQ(report::find_module("nonsense"), nullptr);
+    EXPECT_EQ(parse({"report", "nonsense", "-o", "dir"}).exit_code, kExitUsage);
 }
 
 TEST(CliParse, DiffOptions) {

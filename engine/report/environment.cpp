@@ -1,0 +1,306 @@
+#include "report/environment.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/exit_codes.hpp"
+#include "image/environment_image.hpp"
+#include "image/image_diff.hpp"
+#include "image/plot.hpp"
+#include "render/environment_maps.hpp"
+#include "report/output.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/ray_trace.hpp"
+#include "session/device.hpp"
+#include "vk/sampler.hpp"
+
+namespace texel::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Error2 {
+    double rmse = 0.0;
+    double psnr = 0.0;
+};
+
+// The pixels where the camera sees a mirror: traced with every mirror made unlit magenta.
+std::vector<bool> mirror_mask(const scene::Scene& scene, const scene::Camera& camera,
+                              std::uint32_t size) {
+    scene::Scene flat = scene;
+    for (scene::Material& m : flat.materials) {
+        if (m.chrome > 0.0f) {
+            m.chrome = 0.0f;
+            m.unlit = true;
+            m.base_color = {1.0f, 0.0f, 1.0f, 1.0f};
+            m.base_color_texture = -1;
+        }
+    }
+    flat.environment.image.reset();
+    flat.background = {0.0f, 0.0f, 0.0f, 1.0f};
+    scene::TraceOptions t;
+    t.width = t.height = size;
+    auto img = scene::trace_reference(flat, camera, t);
+    std::vector<bool> mask(static_cast<std::size_t>(size) * size, false);
+    if (!img.ok()) {
+        return mask;
+    }
+    for (std::uint32_t y = 0; y < size; ++y) {
+        for (std::uint32_t x = 0; x < size; ++x) {
+            mask[static_cast<std::size_t>(y) * size + x] =
+                img->get(x, y, 0) > 0.99f && img->get(x, y, 1) < 0.01f && img->get(x, y, 2) > 0.99f;
+        }
+    }
+    // Eroded by a pixel: silhouette pixels are part mirror, part background, and their
+    // error is the pixel filter's (one sample against the reference's average), not the
+    // environment map's.
+    mask = image::erode_mask(mask, size, size);
+    return mask;
+}
+
+Error2 masked_error(const image::Image& a, const image::Image& ref, const std::vector<bool>& mask) {
+    Error2 e;
+    e.rmse = image::rmse_rgb(a, ref, mask);
+    const double mse = e.rmse * e.rmse;
+    e.psnr = mse > 0.0 ? 10.0 * std::log10(1.0 / mse) : 99.0;
+    return e;
+}
+
+}  // namespace
+
+EnvironmentReportOptions quick_environment_report() {
+    EnvironmentReportOptions o;
+    o.image = 64;
+    o.sizes = {16, 32};
+    o.offsets = {0.0, 0.5};
+    o.trace_samples = 2;
+    o.frames = 1;
+    return o;
+}
+
+int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
+    auto session = open_report(dir, o.validate, o.device);
+    if (!session) {
+        return report_fail(session.error());
+    }
+    render::Renderer& renderer = *(*session)->renderer;
+    const std::uint32_t n = o.image;
+
+    // 1. Methods x sizes: the mirror sphere under the sky.
+    auto sphere = scene::make_builtin_scene("sphere");
+    if (!sphere) {
+        return report_fail(sphere.error());
+    }
+    sphere->materials[0].chrome = 1.0f;
+    std::uint32_t largest = 1;
+    for (std::uint32_t s : o.sizes) {
+        largest = std::max(largest, s);
+    }
+    // The sky's own faces at the largest size measured, so every cube resamples one source;
+    // without the sun, whose 40:1 edge would make every method's error that of sampling
+    // one disc (the sun is a case of the stability report).
+    auto sky = image::builtin_environment("overcast", std::max(256u, largest));
+    if (!sky) {
+        return report_fail(sky.error());
+    }
+    sphere->environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*sky));
+    const render::EnvMethod methods[] = {render::EnvMethod::Cube, render::EnvMethod::Sphere,
+                                         render::EnvMethod::Paraboloid, render::EnvMethod::Dynamic};
+    // The traced reference, each method at each size, each parallax offset, the seams.
+    Progress progress(1 + std::size(methods) * o.sizes.size() + o.offsets.size() + 1, o.progress);
+    progress.begin(0, "traced reference");
+    scene::TraceOptions trace;
+    trace.width = trace.height = n;
+    trace.samples = o.trace_samples;
+    trace.background_environment = true;
+    scene::TraceStats trace_stats;
+    auto reference = scene::trace_reference(*sphere, sphere->camera, trace, &trace_stats);
+    if (!reference) {
+        return report_fail(reference.error());
+    }
+    if (auto st = save_strip(dir, "0_reference_traced", *reference); !st) {
+        return report_fail(st.error());
+    }
+    const std::vector<bool> mask = mirror_mask(*sphere, sphere->camera, n);
+    std::ostringstream csv;
+    // time_noisy: the steady frames' wall times spread too much to trust (or were too few);
+    // an empty frame_gpu_ms was not measured (no timestamps, or the traced row's CPU).
+    csv << "method,size,rmse,psnr_db,first_ms,frame_ms,frame_gpu_ms,time_noisy\n";
+    image::PlotSpec plot;
+    plot.title = "environment mapping: error against the traced reference vs frame time";
+    plot.x_label = "steady frame, median wall ms (log scale)";
+    plot.y_label = "RMSE, linear HDR, mirror pixels";
+    plot.log_x = true;
+    std::printf("%-10s %5s %8s %8s %9s %9s %9s\n", "method", "size", "rmse", "psnr", "first_ms",
+                "frame_ms", "gpu_ms");
+    for (std::size_t mi = 0; mi < std::size(methods); ++mi) {
+        image::PlotSeries series;
+        series.name = render::env_method_name(methods[mi]);
+        set_series_color(series, mi);
+        for (std::uint32_t size : o.sizes) {
+            progress.next(series.name + " " + std::to_string(size));
+            sphere->environment.face_size = size;
+            auto prepared = renderer.prepare(*sphere);
+            if (!prepared) {
+                return report_fail(prepared.error());
+            }
+            render::RenderSettings settings;
+            settings.width = settings.height = n;
+            settings.background_environment = true;
+            settings.env_method = methods[mi];
+            settings.probe_size = size;
+            auto t = timed_render(renderer, **prepared, settings, o.frames);
+            if (!t) {
+                return report_fail(t.error());
+            }
+            const Error2 e = masked_error(t->hdr, *reference, mask);
+            if (size == o.sizes.back()) {  // each method's largest map, for the page
+                if (auto st = save_strip(dir, series.name + "_" + std::to_string(size), t->hdr);
+                    !st) {
+                    return report_fail(st.error());
+                }
+            }
+            char row[256];
+            std::snprintf(row, sizeof row, "%s,%u,%.5f,%.2f,%.2f,%.2f,%s,%s\n", series.name.c_str(),
+                          size, e.rmse, e.psnr, t->first_ms, t->frame_ms,
+                          csv_number(t->frame_gpu_ms).c_str(), t->noisy ? "yes" : "no");
+            csv << row;
+            std::printf("%-10s %5u %8.5f %8.2f %9.2f %9.2f %9s%s\n", series.name.c_str(), size,
+                        e.rmse, e.psnr, t->first_ms, t->frame_ms,
+                        csv_number(t->frame_gpu_ms).c_str(), t->noisy ? " (noisy)" : "");
+            series.points.push_back({t->frame_ms, e.rmse, std::to_string(size), false, t->noisy});
+        }
+        plot.series.push_back(std::move(series));
+    }
+    {
+        char row[256];
+        // One trace, on the CPU: no GPU time, and no spread to judge its time by.
+        std::snprintf(row, sizeof row, "traced,%u,0,99,%.2f,%.2f,,yes\n", n, trace_stats.trace_ms,
+                      trace_stats.trace_ms);
+        csv << row;
+        std::printf("%-10s %5s %8s %8s %9.2f (%llu rays, %llu triangles)\n", "traced", "-", "0",
+                    "-", trace_stats.trace_ms, static_cast<unsigned long long>(trace_stats.rays),
+                    static_cast<unsigned long long>(trace_stats.triangles));
+    }
+
+    // 2. Parallax: the mirror sphere in the room, away from the capture point.
+    auto room = scene::make_builtin_scene("room");
+    if (!room) {
+        return report_fail(room.error());
+    }
+    room->instances.pop_back();  // the torus
+    const glm::vec3 capture = room->capture_point();
+    const float half_width = (scene::kRoomMax.x - scene::kRoomMin.x) * 0.5f;
+    scene::Camera cam = room->camera;
+    cam.pose = {{0.5f, 0.55f, 1.6f}, {0.5f, 0.25f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    cam.fov_y_deg = 40.0f;
+    std::ostringstream pcsv;
+    pcsv << "method,d_over_D,rmse,psnr_db\n";
+    image::PlotSpec pplot;
+    pplot.title = "parallax: mirror moved away from the capture point";
+    pplot.x_label = "d / D (D = the room's half width)";
+    pplot.y_label = "RMSE, linear HDR, mirror pixels";
+    const char* pnames[] = {"cube", "cube+proxy", "dynamic"};
+    std::vector<image::PlotSeries> pseries(3);
+    for (int k = 0; k < 3; ++k) {
+        pseries[k].name = pnames[k];
+        set_series_color(pseries[k], k);
+    }
+    for (double f : o.offsets) {
+        char item[48];
+        std::snprintf(item, sizeof item, "parallax d/D %.2f", f);
+        progress.next(item);
+        scene::Scene s = *room;
+        s.capture = capture;
+        // A small mirror (radius 0.15 m against walls 1.25-2 m away): its own size adds
+        // little parallax, so the error measures how far it is from the capture point.
+        s.instances.back().transform = glm::scale(
+            glm::translate(glm::mat4(1.0f),
+                           capture + glm::vec3(static_cast<float>(f) * half_width, 0.0f, 0.0f)),
+            glm::vec3(0.3f));
+        scene::TraceOptions rt;
+        rt.width = rt.height = n;
+        rt.samples = o.trace_samples;
+        auto ref = scene::trace_reference(s, cam, rt);
+        if (!ref) {
+            return report_fail(ref.error());
+        }
+        const std::vector<bool> m = mirror_mask(s, cam, n);
+        for (int k = 0; k < 3; ++k) {
+            scene::Scene variant = s;
+            if (k == 1) {
+                variant.environment_proxy = scene::Bounds{scene::kRoomMin, scene::kRoomMax};
+            }
+            render::RenderSettings settings;
+            settings.width = settings.height = n;
+            settings.camera = cam;
+            settings.probe_size = 256;
+            settings.env_method = k == 2 ? render::EnvMethod::Dynamic : render::EnvMethod::Cube;
+            auto r = renderer.render(variant, settings);
+            if (!r) {
+                return report_fail(r.error());
+            }
+            const Error2 e = masked_error(r->hdr, *ref, m);
+            char row[128];
+            std::snprintf(row, sizeof row, "%s,%.2f,%.5f,%.2f\n", pnames[k], f, e.rmse, e.psnr);
+            pcsv << row;
+            std::printf("parallax %-11s d/D %.2f: RMSE %.5f, PSNR %.2f dB\n", pnames[k], f, e.rmse,
+                        e.psnr);
+            pseries[k].points.push_back({f, e.rmse, "", false});
+        }
+    }
+    pplot.series = std::move(pseries);
+
+    // 3. Seams per mip level.
+    std::ostringstream scsv;
+    scsv << "level,texel_deg,seamless_jump,face_by_face_jump\n";
+    progress.next("seams");
+    {
+        vk::SamplerCache samplers(*(*session)->context);
+        render::EnvironmentMaps maps(*(*session)->context, *(*session)->compiler, samplers);
+        scene::Environment e = sphere->environment;
+        e.face_size = std::min(256u, largest);
+        auto cube = maps.make_cube(e);
+        if (!cube) {
+            return report_fail(cube.error());
+        }
+        auto seamless = maps.sampler(false);
+        auto faceted = maps.sampler(true);
+        if (!seamless || !faceted) {
+            return report_fail(seamless ? faceted.error() : seamless.error());
+        }
+        auto a = render::seam_jumps(*(*session)->context, *(*session)->compiler, *cube, *seamless);
+        auto b = render::seam_jumps(*(*session)->context, *(*session)->compiler, *cube, *faceted);
+        if (!a || !b) {
+            return report_fail(a ? b.error() : a.error());
+        }
+        for (std::size_t level = 0; level < a->size(); ++level) {
+            const double texel_deg = 90.0 / std::max(1u, e.face_size >> level);
+            char row[128];
+            std::snprintf(row, sizeof row, "%zu,%.3f,%.5f,%.5f\n", level, texel_deg, (*a)[level],
+                          (*b)[level]);
+            scsv << row;
+            std::printf(
+                "seams level %zu (%.2f deg texels): jump %.5f seamless, %.5f face by face\n", level,
+                texel_deg, (*a)[level], (*b)[level]);
+        }
+    }
+    progress.end();
+
+    if (auto w = write_report(dir,
+                              {{"environment_methods.csv", csv.str()},
+                               {"environment_parallax.csv", pcsv.str()},
+                               {"environment_seams.csv", scsv.str()}},
+                              {{"environment.png", &plot}, {"environment_parallax.png", &pplot}});
+        !w) {
+        return report_fail(w.error());
+    }
+    std::printf("wrote %s\n", (dir / "environment_methods.csv").c_str());
+    return kExitOk;
+}
+
+}  // namespace texel::report

@@ -1,0 +1,129 @@
+#include "report/uv_distortion.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+
+#include "core/exit_codes.hpp"
+#include "core/file_io.hpp"
+#include "core/log.hpp"
+#include "core/stats.hpp"
+#include "core/timer.hpp"
+#include "image/image_io.hpp"
+#include "image/plot.hpp"
+#include "report/output.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/uv_distortion.hpp"
+#include "scene/uv_generation.hpp"
+
+namespace texel::report {
+
+int report_uv_distortion(const std::filesystem::path& dir, const Progress::Settings& settings) {
+    using math::Intermediate;
+    using math::ProjectionMethod;
+    const char* objects[] = {"sphere", "cube", "torus", "blob"};
+    const Intermediate intermediates[] = {Intermediate::Cylinder, Intermediate::Sphere,
+                                          Intermediate::Box};
+    const ProjectionMethod methods[] = {ProjectionMethod::IntermediateNormal,
+                                        ProjectionMethod::ObjectNormal, ProjectionMethod::Centroid};
+    std::ostringstream csv;
+    csv << "object,intermediate,method,triangles,degenerate,flipped,area_mean,area_max,angle_mean,"
+           "angle_max,"
+           "seam_triangles,pole_triangles,face_triangles,added_vertices,fallback_vertices,"
+           "area_median,area_p95,angle_median,angle_p95,cpu_ms_median,cpu_ms_iqr,cpu_noisy\n";
+    std::printf("%-7s %-9s %-20s %8s %5s %5s %9s %9s %9s %9s %9s %9s %8s\n", "object", "interm.",
+                "method", "tris", "degen", "flip", "area_mean", "area_med", "area_p95",
+                "angle_mean", "angle_med", "angle_p95", "CPU ms");
+    // Error against time: the angle distortion against the mapping's CPU time (median of
+    // kRepeats runs of generate_uvs on one thread).
+    constexpr int kRepeats = 9;
+    image::PlotSpec time_plot;
+    time_plot.title = "two-part mapping: angle distortion against CPU time (per mesh)";
+    time_plot.x_label = "generate_uvs CPU time, ms (median of 9, log scale)";
+    time_plot.y_label = "angle distortion, median (1 = conformal)";
+    time_plot.log_x = true;
+    image::PlotSpec plot;
+    plot.title = "two-part mapping: texture stretch per object (area-weighted medians)";
+    plot.x_label = "area distortion, median (log scale; 1 = even texel density)";
+    plot.y_label = "angle distortion, median (1 = conformal)";
+    plot.log_x = true;
+    const float colors[4][3] = {
+        {0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f}, {0.6f, 0.2f, 0.6f}};
+    Progress progress(std::size(objects) * std::size(intermediates) * std::size(methods), settings);
+    for (const char* object : objects) {
+        auto scene = scene::make_builtin_scene(object);
+        if (!scene) {
+            log::error(scene.error().message);
+            return kExitFailure;
+        }
+        const scene::Mesh& mesh = scene->meshes.front();
+        image::PlotSeries series;
+        series.name = object;
+        std::copy(colors[plot.series.size()], colors[plot.series.size()] + 3, series.color);
+        image::PlotSeries time_series = series;
+        for (Intermediate im : intermediates) {
+            for (ProjectionMethod pm : methods) {
+                progress.next(std::string(object) + " " + math::intermediate_name(im) + " " +
+                              math::projection_method_name(pm));
+                scene::UvGenerationStats gen;
+                const scene::Mesh mapped = scene::generate_uvs(mesh, im, pm, &gen);
+                std::vector<double> times;
+                for (int k = 0; k < kRepeats; ++k) {
+                    Timer timer;
+                    const scene::Mesh again = scene::generate_uvs(mesh, im, pm, nullptr);
+                    times.push_back(timer.elapsed_ms());
+                    if (again.vertices.size() != mapped.vertices.size()) {
+                        log::error("uv-distortion: generate_uvs is not deterministic");
+                        return kExitFailure;
+                    }
+                }
+                const Spread cpu = spread(times);
+                const scene::UvDistortion d = scene::measure_uv_distortion(mapped);
+                char row[512];
+                std::snprintf(row, sizeof row,
+                              "%s,%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%zu,%zu,%zu,%.4f,%."
+                              "4f,%.4f,%.4f,%.4f,%.4f,%s\n",
+                              object, math::intermediate_name(im), math::projection_method_name(pm),
+                              d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_max,
+                              d.angle_mean, d.angle_max, gen.seam_triangles, gen.pole_triangles,
+                              gen.face_triangles, gen.added_vertices, gen.fallback_vertices,
+                              d.area_median, d.area_p95, d.angle_median, d.angle_p95, cpu.median,
+                              cpu.iqr, cpu.noisy() ? "yes" : "no");
+                csv << row;
+                std::printf(
+                    "%-7s %-9s %-20s %8zu %5zu %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f%s\n",
+                    object, math::intermediate_name(im), math::projection_method_name(pm),
+                    d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_median, d.area_p95,
+                    d.angle_mean, d.angle_median, d.angle_p95, cpu.median,
+                    cpu.noisy() ? " (noisy)" : "");
+                // Short labels: the intermediate's and the method's initials (cyl/in, sph/c ...).
+                const std::string label = std::string(math::intermediate_name(im)).substr(0, 3) +
+                                          "/" +
+                                          (pm == ProjectionMethod::IntermediateNormal ? "in"
+                                           : pm == ProjectionMethod::ObjectNormal     ? "on"
+                                                                                      : "c");
+                series.points.push_back({d.area_median, d.angle_median, label, false});
+                time_series.points.push_back(
+                    {cpu.median, d.angle_median, label, false, cpu.noisy()});
+            }
+        }
+        plot.series.push_back(std::move(series));
+        time_plot.series.push_back(std::move(time_series));
+    }
+    progress.end();
+    const std::filesystem::path file = dir / "uv_distortion.csv";
+    const std::filesystem::path picture = dir / "uv_distortion.png";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (auto written =
+            write_report(dir, {{"uv_distortion.csv", csv.str()}},
+                         {{"uv_distortion.png", &plot}, {"uv_distortion_time.png", &time_plot}});
+        !written) {
+        log::error(written.error().message);
+        return kExitFailure;
+    }
+    std::printf("wrote %s, %s and uv_distortion_time.png\n", file.c_str(), picture.c_str());
+    return kExitOk;
+}
+
+}  // namespace texel::report
