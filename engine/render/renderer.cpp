@@ -210,6 +210,65 @@ Result<std::shared_ptr<PreparedScene>> Renderer::Impl::prepare(
     return p;
 }
 
+vk::Pass Renderer::Impl::tonemap_pass(const Targets& camera, const PipelineEntry& post,
+                                      const TonemapPush& tp, VkExtent2D extent) {
+    const RenderTarget& target = camera.target;
+    const VkImageView out_view = target.ldr.view();
+    const VkPipeline pipeline = post.pipeline;
+    const VkPipelineLayout layout = post.layout;
+    const VkDescriptorSet set = camera.tonemap_set;
+    vk::Pass pass{
+        "tonemap",
+        {{&target.scene_color(), vk::Access::Sampled}, {&target.ldr, vk::Access::ColorAttachment}},
+        [=](VkCommandBuffer cmd) {
+            VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+            out.imageView = out_view;
+            out.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+            out.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+            out.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+            const VkRect2D scissor{{0, 0}, extent};
+            VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+            info.renderArea = scissor;
+            info.layerCount = 1;
+            info.colorAttachmentCount = 1;
+            info.pColorAttachments = &out;
+            vkCmdBeginRendering(cmd, &info);
+            const VkViewport viewport = full_viewport(extent);
+            vkCmdSetViewport(cmd, 0, 1, &viewport);
+            vkCmdSetScissor(cmd, 0, 1, &scissor);
+            vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &set, 0,
+                                    nullptr);
+            vkCmdPushConstants(cmd, layout,
+                               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                               sizeof tp, &tp);
+            vkCmdDraw(cmd, 3, 1, 0, 0);
+            vkCmdEndRendering(cmd);
+        }};
+    pass.images[1].discard = true;
+    return pass;
+}
+
+vk::Pass Renderer::Impl::readback_pass(const Targets& camera, VkExtent2D extent) {
+    const RenderTarget& target = camera.target;
+    return {"readback",
+            {{&target.ldr, vk::Access::TransferSrc}, {&target.hdr, vk::Access::TransferSrc}},
+            [&camera, extent](VkCommandBuffer cmd) {
+                const RenderTarget& t = camera.target;
+                VkBufferImageCopy copy{};
+                copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+                copy.imageExtent = {extent.width, extent.height, 1};
+                vkCmdCopyImageToBuffer(cmd, t.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                       camera.ldr_readback.handle(), 1, &copy);
+                vkCmdCopyImageToBuffer(cmd, t.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                       camera.hdr_readback.handle(),
+                                       static_cast<std::uint32_t>(camera.hdr_rows.size()),
+                                       camera.hdr_rows.data());
+            }};
+}
+
 Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettings& settings) {
     if (settings.default_anisotropy != p.requested_anisotropy) {
         return make_error(ErrorCode::InvalidArgument,
@@ -231,15 +290,7 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     std::optional<EnvironmentBinding> env;
     std::vector<Draw> draws;
     if (!settings.hdr_image) {
-        TEXEL_TRY(bind_lights(p, settings, stats));
-        auto bound = bind_lighting(p, settings,
-                                   p.scene->has_reflections() || settings.background_environment,
-                                   view, stats);
-        TEXEL_TRY(bound);
-        env = std::move(*bound);
-        auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);
-        TEXEL_TRY(list);
-        draws = std::move(*list);
+        TEXEL_TRY(bind_and_list(p, settings, view, env, draws, stats));
     }
     auto tonemap = tonemap_pipeline(settings.tonemap, target.samples, stats);
     TEXEL_TRY(tonemap);
@@ -250,6 +301,50 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     }
     TEXEL_TRY(write_frames(std::span<const View>(&view, 1), *p.scene));
 
+    std::optional<vk::TessellationStatistics> tess_stats;
+    std::vector<vk::Pass> passes;
+    vk::Pass scene_pass =
+        camera_scene_pass(p, view, settings, camera, env ? &*env : nullptr, draws, tess_stats);
+    // An image made elsewhere (the ray-traced reference) replaces the scene pass.
+    std::optional<vk::Buffer> staging;
+    if (settings.hdr_image) {
+        auto upload = hdr_image_pass(camera, settings, staging);
+        TEXEL_TRY(upload);
+        scene_pass = std::move(*upload);
+    }
+    passes.push_back(std::move(scene_pass));
+
+    const VkExtent2D extent{settings.width, settings.height};
+    TonemapPush tp{};
+    tp.exposure_scale = std::exp2(settings.exposure_ev);
+    tp.composite = settings.background ? 1.0f : 0.0f;
+    tp.background = settings.background.value_or(glm::vec4(0.0f));
+    passes.push_back(tonemap_pass(camera, **tonemap, tp, extent));
+    passes.push_back(readback_pass(camera, extent));
+
+    auto run = vk::run_passes(ctx, passes);
+    TEXEL_TRY(run);
+    stats.passes = run->timings;
+    stats.barriers = run->barriers;
+    stats.draw_submit_ms = run->submit_ms;
+    if (auto counts = tess_stats ? tess_stats->counts() : std::nullopt) {
+        stats.tessellated_vertices = counts->evaluation_invocations;
+        stats.tessellated_primitives = counts->primitives;
+    }
+    if (run->timings[0].gpu_ms && run->timings[1].gpu_ms) {
+        stats.scene_gpu_ms = run->timings[0].gpu_ms;
+        stats.draw_gpu_ms = *run->timings[0].gpu_ms + *run->timings[1].gpu_ms;
+    }
+    read_pictures(camera, settings, result);
+    return result;
+}
+
+vk::Pass Renderer::Impl::camera_scene_pass(PreparedScene& p, const View& view,
+                                           const RenderSettings& settings, const Targets& camera,
+                                           const EnvironmentBinding* env,
+                                           const std::vector<Draw>& draws,
+                                           std::optional<vk::TessellationStatistics>& tess_stats) {
+    const RenderTarget& target = camera.target;
     // With an explicit background the scene is drawn over nothing (premultiplied, alpha =
     // coverage) and the tonemap pass composites it over the background.
     SceneTarget scene_target;
@@ -259,18 +354,16 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     scene_target.clear = settings.background ? glm::vec4(0.0f) : p.scene->background;
 
     // Only a frame with displaced draws counts its tessellation.
-    std::optional<vk::TessellationStatistics> tess_stats;
     for (const Draw& d : draws) {
         if (d.features.has(kFeatureDisplacement)) {
             tess_stats.emplace(ctx);
             break;
         }
     }
-    std::vector<vk::Pass> passes;
-    vk::Pass scene_pass{
+    vk::Pass pass{
         "scene",
         {{&target.depth, vk::Access::DepthAttachment}, {&target.hdr, vk::Access::ColorAttachment}},
-        [&](VkCommandBuffer cmd) {
+        [this, &p, &view, scene_target, &draws, &tess_stats](VkCommandBuffer cmd) {
             if (tess_stats) {
                 tess_stats->begin(cmd);
             }
@@ -279,111 +372,58 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
                 tess_stats->end(cmd);
             }
         }};
-    for (vk::ImageUse& use : scene_pass.images) {
+    if (target.color_msaa) {
+        pass.images.push_back({&*target.color_msaa, vk::Access::ColorAttachment});
+    }
+    for (vk::ImageUse& use : pass.images) {
         use.discard = true;  // cleared (or resolved over) by the pass
     }
-    declare_scene_reads(p, env ? &*env : nullptr, scene_pass);
-    // An image made elsewhere (the ray-traced reference) replaces the scene pass.
-    std::optional<vk::Buffer> staging;
-    if (settings.hdr_image) {
-        const image::Image& given = *settings.hdr_image;
-        if (given.width() != settings.width || given.height() != settings.height ||
-            target.color_msaa) {
-            return make_error(ErrorCode::InvalidArgument,
-                              "render: the given HDR image must have the render's size, with "
-                              "MSAA 1");
-        }
-        const image::Image half = given.converted(image::PixelType::F16, 4);
-        auto buffer =
-            vk::Buffer::create(ctx, vk::BufferDesc::staging(half.size_bytes()), "HDR image upload");
-        TEXEL_TRY(buffer);
-        buffer->write(half.data(), half.size_bytes());
-        staging = std::move(*buffer);
-        scene_pass =
-            vk::Pass{"upload", {{&target.hdr, vk::Access::TransferDst}}, [&](VkCommandBuffer cmd) {
-                         vkCmdCopyBufferToImage(cmd, staging->handle(), target.hdr.handle(),
-                                                VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                                static_cast<std::uint32_t>(camera.hdr_rows.size()),
-                                                camera.hdr_rows.data());
-                     }};
-        scene_pass.images[0].discard = true;
-    }
-    if (target.color_msaa && !settings.hdr_image) {
-        scene_pass.images.push_back({&*target.color_msaa, vk::Access::ColorAttachment});
-        scene_pass.images.back().discard = true;
-    }
-    passes.push_back(std::move(scene_pass));
+    declare_scene_reads(p, env, pass);
+    return pass;
+}
 
-    const PipelineEntry& post = **tonemap;
-    const VkExtent2D extent{settings.width, settings.height};
-    TonemapPush tp{};
-    tp.exposure_scale = std::exp2(settings.exposure_ev);
-    tp.composite = settings.background ? 1.0f : 0.0f;
-    tp.background = settings.background.value_or(glm::vec4(0.0f));
-    vk::Pass tonemap_pass{
-        "tonemap",
-        {{&target.scene_color(), vk::Access::Sampled}, {&target.ldr, vk::Access::ColorAttachment}},
-        [&](VkCommandBuffer cmd) {
-            VkRenderingAttachmentInfo out{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-            out.imageView = target.ldr.view();
-            out.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-            out.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-            out.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-            const VkRect2D scissor{{0, 0}, extent};
-            VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-            info.renderArea = scissor;
-            info.layerCount = 1;
-            info.colorAttachmentCount = 1;
-            info.pColorAttachments = &out;
-            vkCmdBeginRendering(cmd, &info);
-            const VkViewport viewport = full_viewport(extent);
-            vkCmdSetViewport(cmd, 0, 1, &viewport);
-            vkCmdSetScissor(cmd, 0, 1, &scissor);
-            vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-            vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-            vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post.pipeline);
-            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, post.layout, 0, 1,
-                                    &camera.tonemap_set, 0, nullptr);
-            vkCmdPushConstants(cmd, post.layout,
-                               VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                               sizeof tp, &tp);
-            vkCmdDraw(cmd, 3, 1, 0, 0);
-            vkCmdEndRendering(cmd);
+Status Renderer::Impl::bind_and_list(PreparedScene& p, const RenderSettings& settings,
+                                     const View& view, std::optional<EnvironmentBinding>& env,
+                                     std::vector<Draw>& draws, RenderStats& stats) {
+    TEXEL_TRY(bind_lights(p, settings, stats));
+    auto bound = bind_lighting(
+        p, settings, p.scene->has_reflections() || settings.background_environment, view, stats);
+    TEXEL_TRY(bound);
+    env = std::move(*bound);
+    auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);
+    TEXEL_TRY(list);
+    draws = std::move(*list);
+    return ok_status();
+}
+
+Result<vk::Pass> Renderer::Impl::hdr_image_pass(const Targets& camera,
+                                                const RenderSettings& settings,
+                                                std::optional<vk::Buffer>& staging) {
+    const image::Image& given = *settings.hdr_image;
+    const RenderTarget& target = camera.target;
+    if (given.width() != settings.width || given.height() != settings.height || target.color_msaa) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "render: the given HDR image must have the render's size, with MSAA 1");
+    }
+    const image::Image half = given.converted(image::PixelType::F16, 4);
+    auto buffer =
+        vk::Buffer::create(ctx, vk::BufferDesc::staging(half.size_bytes()), "HDR image upload");
+    TEXEL_TRY(buffer);
+    buffer->write(half.data(), half.size_bytes());
+    staging = std::move(*buffer);
+    const VkBuffer source = staging->handle();
+    vk::Pass pass{
+        "upload", {{&target.hdr, vk::Access::TransferDst}}, [&camera, source](VkCommandBuffer cmd) {
+            vkCmdCopyBufferToImage(
+                cmd, source, camera.target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                static_cast<std::uint32_t>(camera.hdr_rows.size()), camera.hdr_rows.data());
         }};
-    tonemap_pass.images[1].discard = true;
-    passes.push_back(std::move(tonemap_pass));
+    pass.images[0].discard = true;
+    return pass;
+}
 
-    passes.push_back(
-        {"readback",
-         {{&target.ldr, vk::Access::TransferSrc}, {&target.hdr, vk::Access::TransferSrc}},
-         [&](VkCommandBuffer cmd) {
-             VkBufferImageCopy copy{};
-             copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-             copy.imageExtent = {extent.width, extent.height, 1};
-             vkCmdCopyImageToBuffer(cmd, target.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                    camera.ldr_readback.handle(), 1, &copy);
-             vkCmdCopyImageToBuffer(cmd, target.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                    camera.hdr_readback.handle(),
-                                    static_cast<std::uint32_t>(camera.hdr_rows.size()),
-                                    camera.hdr_rows.data());
-         }});
-
-    auto run = vk::run_passes(ctx, passes);
-    TEXEL_TRY(run);
-    stats.passes = run->timings;
-    stats.barriers = run->barriers;
-    stats.draw_submit_ms = run->submit_ms;
-    if (tess_stats) {
-        if (auto counts = tess_stats->counts()) {
-            stats.tessellated_vertices = counts->evaluation_invocations;
-            stats.tessellated_primitives = counts->primitives;
-        }
-    }
-    if (run->timings[0].gpu_ms && run->timings[1].gpu_ms) {
-        stats.scene_gpu_ms = run->timings[0].gpu_ms;
-        stats.draw_gpu_ms = *run->timings[0].gpu_ms + *run->timings[1].gpu_ms;
-    }
-
+void Renderer::Impl::read_pictures(const Targets& camera, const RenderSettings& settings,
+                                   RenderResult& result) {
     Timer timer;
     result.ldr = image::Image(settings.width, settings.height, 4, image::PixelType::U8);
     camera.ldr_readback.read(result.ldr.data(), result.ldr.size_bytes());
@@ -392,10 +432,10 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     if (settings.background) {
         composite_background(result.hdr, *settings.background);
     }
+    RenderStats& stats = result.stats;
     stats.readback_ms = timer.elapsed_ms();
     stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
     stats.memory_allocations = ctx.allocator().stats().total_allocations;
-    return result;
 }
 
 Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler,

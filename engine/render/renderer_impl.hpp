@@ -27,6 +27,7 @@
 #include "scene/highlight_cube.hpp"
 #include "vk/buffer.hpp"
 #include "vk/descriptors.hpp"
+#include "vk/gpu_timer.hpp"
 #include "vk/image.hpp"
 #include "vk/pass.hpp"
 #include "vk/pipeline_cache.hpp"
@@ -271,6 +272,28 @@ struct Renderer::Impl {
                            const std::vector<Draw>& draws) const;
     Status write_frames(std::span<const View> views, const scene::Scene& scene);
     Result<Targets*> camera_targets(const RenderSettings& settings);
+    // The display transform: the scene colour tonemapped (and composited over the
+    // background) into the 8-bit target.
+    static vk::Pass tonemap_pass(const Targets& camera, const PipelineEntry& post,
+                                 const TonemapPush& tp, VkExtent2D extent);
+    // Both pictures into the host-visible buffers, the HDR one row by row reversed.
+    static vk::Pass readback_pass(const Targets& camera, VkExtent2D extent);
+    // The camera's scene pass over `draws` (kept, with `view`, until the passes ran), with
+    // the images they sample declared; `tess_stats` is made when a draw is displaced.
+    vk::Pass camera_scene_pass(PreparedScene& p, const View& view, const RenderSettings& settings,
+                               const Targets& camera, const EnvironmentBinding* env,
+                               const std::vector<Draw>& draws,
+                               std::optional<vk::TessellationStatistics>& tess_stats);
+    // The camera's lights and environment bound, and its draw list.
+    Status bind_and_list(PreparedScene& p, const RenderSettings& settings, const View& view,
+                         std::optional<EnvironmentBinding>& env, std::vector<Draw>& draws,
+                         RenderStats& stats);
+    // The pass that copies RenderSettings::hdr_image (through `staging`, kept until the
+    // passes ran) into the scene colour in place of the scene pass.
+    Result<vk::Pass> hdr_image_pass(const Targets& camera, const RenderSettings& settings,
+                                    std::optional<vk::Buffer>& staging);
+    // The render's pictures from the readback buffers, with their timing and memory figures.
+    void read_pictures(const Targets& camera, const RenderSettings& settings, RenderResult& result);
     void begin_stats(RenderStats& stats, const PreparedScene& p) const;
 
     Result<std::shared_ptr<PreparedScene>> prepare(const scene::Scene& scene,

@@ -62,108 +62,108 @@ constexpr VkAccessFlags2 kWriteBits =
     VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT;
 
+// A layout change, a write to make visible, any write (after reads or writes), or a read in
+// a stage the last barrier did not reach.
+bool needs_barrier(const SubresourceState& old, const UseState& want) {
+    return old.layout != want.layout || old.pending_write || want.writes ||
+           (want.stages & ~old.stages) != 0;
+}
+
+// The state after a barrier to `want` (a further read in stages already covered needs none,
+// and changes nothing).
+void record_use(SubresourceState& s, const UseState& want) {
+    s.layout = want.layout;
+    s.stages = want.stages;
+    s.pending_write = want.writes;
+    if (want.writes) {
+        s.write_stages = want.stages;
+        s.write_access = want.access & kWriteBits;
+    }
+}
+
+// The subresources a use names, resolved against its image.
+struct Range {
+    std::uint32_t level, levels, layer, layers;
+};
+
+// The barrier from `old` to `want` over `r` of `use`'s image.
+VkImageMemoryBarrier2 barrier(const ImageUse& use, const UseState& want,
+                              const SubresourceState& old, const Range& r) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = old.stages | old.write_stages;
+    b.srcAccessMask = old.write_access;
+    b.dstStageMask = want.stages;
+    b.dstAccessMask = want.access;
+    b.oldLayout = use.discard ? VK_IMAGE_LAYOUT_UNDEFINED : old.layout;
+    b.newLayout = want.layout;
+    b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = use.image->handle();
+    b.subresourceRange = {use.image->desc().aspect, r.level, r.levels, r.layer, r.layers};
+    return b;
+}
+
 }  // namespace
 
 std::uint32_t transition(const ImageUse& use, std::vector<VkImageMemoryBarrier2>& out) {
     TEXEL_ASSERT(use.image, "an image use names its image");
     const ImageDesc& desc = use.image->desc();
-    const std::uint32_t levels =
-        use.level_count == kAllLevels ? desc.mip_levels - use.base_level : use.level_count;
-    const std::uint32_t layers =
-        use.layer_count == kAllLayers ? desc.layers - use.base_layer : use.layer_count;
+    const Range range{
+        use.base_level,
+        use.level_count == kAllLevels ? desc.mip_levels - use.base_level : use.level_count,
+        use.base_layer,
+        use.layer_count == kAllLayers ? desc.layers - use.base_layer : use.layer_count};
     TEXEL_ASSERT(
-        use.base_level + levels <= desc.mip_levels && use.base_layer + layers <= desc.layers,
+        range.level + range.levels <= desc.mip_levels && range.layer + range.layers <= desc.layers,
         "an image use stays within the image");
     const UseState want = use_state(use);
     std::vector<SubresourceState>& states = use.image->states();
     TEXEL_ASSERT(states.size() == static_cast<std::size_t>(desc.mip_levels) * desc.layers,
                  "an image use names a created image");
-    std::uint32_t barriers = 0;
-
-    auto barrier_for = [&](const SubresourceState& old, std::uint32_t level, std::uint32_t level_n,
-                           std::uint32_t layer, std::uint32_t layer_n) {
-        VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        b.srcStageMask = old.stages | old.write_stages;
-        b.srcAccessMask = old.write_access;
-        b.dstStageMask = want.stages;
-        b.dstAccessMask = want.access;
-        b.oldLayout = use.discard ? VK_IMAGE_LAYOUT_UNDEFINED : old.layout;
-        b.newLayout = want.layout;
-        b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.image = use.image->handle();
-        b.subresourceRange = {desc.aspect, level, level_n, layer, layer_n};
-        out.push_back(b);
-        ++barriers;
+    auto at = [&](std::uint32_t level, std::uint32_t layer) -> SubresourceState& {
+        return states[static_cast<std::size_t>(level) * desc.layers + layer];
     };
-    auto index = [&](std::uint32_t level, std::uint32_t layer) {
-        return static_cast<std::size_t>(level) * desc.layers + layer;
-    };
-    auto needs_barrier = [&](const SubresourceState& old) {
-        // A layout change, a write to make visible, any write (after reads or writes), or a
-        // read in a stage the last barrier did not reach.
-        return old.layout != want.layout || old.pending_write || want.writes ||
-               (want.stages & ~old.stages) != 0;
-    };
-    auto update = [&](SubresourceState& s, bool barrier) {
-        if (!barrier) {
-            return;  // a further read in stages already covered
-        }
-        s.layout = want.layout;
-        s.stages = want.stages;
-        s.pending_write = want.writes;
-        if (want.writes) {
-            s.write_stages = want.stages;
-            s.write_access = want.access & kWriteBits;
-        }
-    };
-    // Every layer of level `l` in one state: that state, else none.
-    auto level_state = [&](std::uint32_t l) -> const SubresourceState* {
-        const SubresourceState& s = states[index(use.base_level + l, use.base_layer)];
-        for (std::uint32_t a = 1; a < layers; ++a) {
-            if (!(states[index(use.base_level + l, use.base_layer + a)] == s)) {
+    // Every layer of `level` in one state: that state, else none.
+    auto level_state = [&](std::uint32_t level) -> const SubresourceState* {
+        for (std::uint32_t a = 1; a < range.layers; ++a) {
+            if (!(at(level, range.layer + a) == at(level, range.layer))) {
                 return nullptr;
             }
         }
-        return &s;
+        return &at(level, range.layer);
     };
     // One barrier per run of consecutive levels whose layers all start in one state: a whole
     // range in one state (the usual case) gets a single barrier, a mip chain being made one
     // per state it went through; a level whose layers differ gets one per layer.
-    for (std::uint32_t l = 0; l < levels;) {
-        if (const SubresourceState* s = level_state(l)) {
-            const SubresourceState old = *s;
-            std::uint32_t n = 1;
-            while (l + n < levels) {
-                const SubresourceState* next = level_state(l + n);
-                if (!next || !(*next == old)) {
-                    break;
-                }
-                ++n;
-            }
-            const bool barrier = needs_barrier(old);
-            if (barrier) {
-                barrier_for(old, use.base_level + l, n, use.base_layer, layers);
-            }
-            for (std::uint32_t k = l; k < l + n; ++k) {
-                for (std::uint32_t a = 0; a < layers; ++a) {
-                    update(states[index(use.base_level + k, use.base_layer + a)], barrier);
-                }
-            }
-            l += n;
-            continue;
+    const std::size_t before = out.size();
+    for (std::uint32_t l = range.level; l < range.level + range.levels;) {
+        Range run{l, 1, range.layer, range.layers};
+        const SubresourceState* s = level_state(l);
+        if (!s) {
+            run.layers = 1;  // layer by layer
         }
-        for (std::uint32_t a = 0; a < layers; ++a) {
-            SubresourceState& s = states[index(use.base_level + l, use.base_layer + a)];
-            const bool barrier = needs_barrier(s);
-            if (barrier) {
-                barrier_for(s, use.base_level + l, 1, use.base_layer + a, 1);
+        for (; s && l + run.levels < range.level + range.levels; ++run.levels) {
+            const SubresourceState* next = level_state(l + run.levels);
+            if (!next || !(*next == *s)) {
+                break;
             }
-            update(s, barrier);
         }
-        ++l;
+        for (std::uint32_t a = range.layer; a < range.layer + range.layers; a += run.layers) {
+            run.layer = a;
+            const SubresourceState old = at(l, a);
+            if (!needs_barrier(old, want)) {
+                continue;
+            }
+            out.push_back(barrier(use, want, old, run));
+            for (std::uint32_t k = l; k < l + run.levels; ++k) {
+                for (std::uint32_t b = a; b < a + run.layers; ++b) {
+                    record_use(at(k, b), want);
+                }
+            }
+        }
+        l += run.levels;
     }
-    return barriers;
+    return static_cast<std::uint32_t>(out.size() - before);
 }
 
 Result<PassRun> run_passes(Context& ctx, std::span<const Pass> passes) {
