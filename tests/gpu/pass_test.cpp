@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cmath>
 #include <cstring>
 
@@ -426,14 +428,12 @@ TEST_F(GpuTest, TessellatedPatchAtLevel8DrawsItsTrianglesAndMatchesTheGolden) {
     expect_image_matches(picture, "passes/tess_patch_level8", {1.0f / 255.0f, 0.01});
 }
 
-TEST_F(GpuTest, BarriersComeFromDeclaredUses) {
-    auto image = vk::Image::create(
-        *m_ctx, vk::ImageDesc::attachment(8, 8, render::kHdrFormat, VK_SAMPLE_COUNT_1_BIT), "x");
-    ASSERT_TRUE(image.ok());
-    const auto nothing = [](VkCommandBuffer) {};
-    const auto clear = [&](VkCommandBuffer cmd) {
+// Records the clear of an 8x8 colour attachment (a pass that writes it and nothing else).
+std::function<void(VkCommandBuffer)> clear_8x8(const vk::Image& image) {
+    const VkImageView view = image.view();
+    return [view](VkCommandBuffer cmd) {
         VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        color.imageView = image->view();
+        color.imageView = view;
         color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
         color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
@@ -445,6 +445,14 @@ TEST_F(GpuTest, BarriersComeFromDeclaredUses) {
         vkCmdBeginRendering(cmd, &info);
         vkCmdEndRendering(cmd);
     };
+}
+
+TEST_F(GpuTest, BarriersComeFromDeclaredUses) {
+    auto image = vk::Image::create(
+        *m_ctx, vk::ImageDesc::attachment(8, 8, render::kHdrFormat, VK_SAMPLE_COUNT_1_BIT), "x");
+    ASSERT_TRUE(image.ok());
+    const auto nothing = [](VkCommandBuffer) {};
+    const auto clear = clear_8x8(*image);
     const vk::Image* x = &*image;
     const std::vector<Pass> passes = {
         {"clear", {{x, Access::ColorAttachment, 0, 1, 0, 1, 0, true}}, clear},
@@ -470,20 +478,7 @@ TEST_F(GpuTest, ImageStatesCarryAcrossSubmits) {
         *m_ctx, vk::ImageDesc::attachment(8, 8, render::kHdrFormat, VK_SAMPLE_COUNT_1_BIT), "x");
     ASSERT_TRUE(image.ok());
     const vk::Image* x = &*image;
-    const auto clear = [&](VkCommandBuffer cmd) {
-        VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-        color.imageView = x->view();
-        color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-        color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-        color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-        VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-        info.renderArea = {{0, 0}, {8, 8}};
-        info.layerCount = 1;
-        info.colorAttachmentCount = 1;
-        info.pColorAttachments = &color;
-        vkCmdBeginRendering(cmd, &info);
-        vkCmdEndRendering(cmd);
-    };
+    const auto clear = clear_8x8(*x);
     const Pass write{"clear", {{x, Access::ColorAttachment, 0, 1, 0, 1, 0, true}}, clear};
     const Pass read{"read", {{x, Access::Sampled}}, [](VkCommandBuffer) {}};
     auto first = vk::run_passes(*m_ctx, std::span(&write, 1));
