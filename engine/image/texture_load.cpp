@@ -13,6 +13,16 @@
 
 namespace texel::image {
 
+BlockFormat block_format_from_ktx2(std::uint32_t vk_format) {
+    // KTX2 stores Vulkan's numbering: BC1_RGB_UNORM_BLOCK (131) to BC7_SRGB_BLOCK (146) in
+    // the order of BlockFormat.
+    constexpr std::uint32_t kFirst = 131, kLast = 146;
+    if (vk_format < kFirst || vk_format > kLast) {
+        return BlockFormat::None;
+    }
+    return static_cast<BlockFormat>(vk_format - kFirst + 1);
+}
+
 const char* texel_format_name(TexelFormat f) {
     switch (f) {
         case TexelFormat::Rgba8Srgb:
@@ -236,7 +246,7 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         out.levels.push_back(std::move(prepared->pixels));
     }
     if (info.payload == Ktx2Payload::Bc) {
-        out.block_format = info.vk_format;
+        out.block_format = block_format_from_ktx2(info.vk_format);
         out.block_format_name = info.format_name;
         for (std::uint32_t level = 0; level < info.levels; ++level) {
             const auto level_bytes = ktx2_image_bytes(*file, level, layer, face);

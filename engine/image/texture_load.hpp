@@ -42,6 +42,31 @@ const char* texel_format_name(TexelFormat f);
 PixelType texel_pixel_type(TexelFormat f);
 bool is_srgb(TexelFormat f);
 
+// API-neutral block-compressed formats (BC1-BC7), as KTX2 files store them; vk maps them to
+// VkFormat. None: not block-compressed.
+enum class BlockFormat : std::uint8_t {
+    None,
+    Bc1RgbUnorm,
+    Bc1RgbSrgb,
+    Bc1RgbaUnorm,
+    Bc1RgbaSrgb,
+    Bc2Unorm,
+    Bc2Srgb,
+    Bc3Unorm,
+    Bc3Srgb,
+    Bc4Unorm,
+    Bc4Snorm,
+    Bc5Unorm,
+    Bc5Snorm,
+    Bc6hUfloat,
+    Bc6hSfloat,
+    Bc7Unorm,
+    Bc7Srgb,
+};
+// The format a KTX2 file's vkFormat field names (a VkFormat number, 131 to 146); None for
+// one that is not block-compressed.
+BlockFormat block_format_from_ktx2(std::uint32_t vk_format);
+
 struct TextureImage {
     Image pixels;  // 4 channels, type texel_pixel_type(format)
     TexelFormat format = TexelFormat::Rgba8Srgb;
@@ -70,9 +95,9 @@ struct PreparedLevels {
     // For --stats: the file's payload and how it became these levels, with the time, e.g.
     // "KTX2 UASTC (Zstandard), 1 level, 2409079 bytes: decoded to RGBA8 on the CPU, 61.2 ms".
     std::string origin;
-    // BC files: each level's blocks as stored (layer and face picked), with the VkFormat.
+    // BC files: each level's blocks as stored (layer and face picked), with their format.
     std::vector<std::vector<unsigned char>> blocks;
-    std::uint32_t block_format = 0;
+    BlockFormat block_format = BlockFormat::None;
     std::string block_format_name;
     // Basis Universal (UASTC, ETC1S) as 8-bit RGBA: the renderer may transcode the levels
     // to BC7 where the device samples it (scene::Texture::transcode_bc7), UASTC levels

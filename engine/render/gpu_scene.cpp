@@ -225,7 +225,7 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
     const std::string name = "texture \"" + t.name + "\"";
     // A KTX2 file's BC blocks as they are: when the device samples the format, the upload
     // starts at level 0 and the file has every level the sampler may read.
-    const auto block_format = static_cast<VkFormat>(t.block_format);
+    const VkFormat block_format = vk::vk_format(t.block_format);
     const std::size_t needed =
         mipmapped ? image::mip_level_count(t.pixels.width(), t.pixels.height()) : 1;
     if (!t.blocks.empty() && t.level == 0 && first_level == 0 && t.blocks.size() >= needed &&
@@ -421,8 +421,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
-        const bool as_blocks = t.block_format != 0 &&
-                               tex->image.desc().format == static_cast<VkFormat>(t.block_format);
+        const bool as_blocks = t.block_format != image::BlockFormat::None &&
+                               tex->image.desc().format == vk::vk_format(t.block_format);
         const VkFormat vk_format = tex->image.desc().format;
         std::string format = as_blocks ? t.block_format_name + " (as stored)"
                                        : std::string(image::texel_format_name(t.format));

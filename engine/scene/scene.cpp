@@ -42,7 +42,7 @@ void replace_texture_image(Texture& t, const std::string& name, image::Image pix
     t.levels_note.clear();
     t.origin = "replaced by " + name;
     t.blocks.clear();
-    t.block_format = 0;
+    t.block_format = image::BlockFormat::None;
     t.block_format_name.clear();
     t.transcode_bc7 = false;
     t.bc7_hints.clear();

@@ -105,10 +105,10 @@ struct Texture {
     std::string origin;  // where the pixels came from, for --stats ("decoded", "texture cache")
     // Block-compressed levels (BC1-BC5) as a KTX2 file stored them, level 0 first: the GPU
     // samples them as they are where it can and the sampler reads no level they lack;
-    // `pixels` and `mips` hold their CPU decode for everything else. `block_format` is the
-    // VkFormat, `block_format_name` its name ("BC1_RGBA_SRGB_BLOCK").
+    // `pixels` and `mips` hold their CPU decode for everything else. `block_format` is their
+    // format, `block_format_name` its name ("BC1_RGBA_SRGB_BLOCK").
     std::vector<std::vector<unsigned char>> blocks;
-    std::uint32_t block_format = 0;
+    image::BlockFormat block_format = image::BlockFormat::None;
     std::string block_format_name;
     // A Basis Universal texture (8-bit RGBA decoded from UASTC or ETC1S): where the device
     // samples BC7, the upload encodes `pixels` and its chain as BC7 blocks (a quarter of

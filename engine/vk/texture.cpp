@@ -70,6 +70,19 @@ void append_blit_chain(const Image& img, std::vector<Pass>& passes) {
 
 }  // namespace
 
+VkFormat vk_format(image::BlockFormat format) {
+    // BlockFormat follows Vulkan's order of the BC formats.
+    static_assert(static_cast<int>(image::BlockFormat::Bc7Srgb) -
+                      static_cast<int>(image::BlockFormat::Bc1RgbUnorm) ==
+                  VK_FORMAT_BC7_SRGB_BLOCK - VK_FORMAT_BC1_RGB_UNORM_BLOCK);
+    if (format == image::BlockFormat::None) {
+        return VK_FORMAT_UNDEFINED;
+    }
+    return static_cast<VkFormat>(
+        VK_FORMAT_BC1_RGB_UNORM_BLOCK +
+        (static_cast<int>(format) - static_cast<int>(image::BlockFormat::Bc1RgbUnorm)));
+}
+
 VkFormat vk_format(image::TexelFormat format) {
     switch (format) {
         case image::TexelFormat::Rgba8Srgb:

@@ -46,6 +46,7 @@ struct Texture {
 bool can_blit_mips(const Context& ctx, VkFormat format);
 
 VkFormat vk_format(image::TexelFormat format);
+VkFormat vk_format(image::BlockFormat format);  // VK_FORMAT_UNDEFINED for None
 
 // `pixels` must be 4 channels of image::texel_pixel_type(format). On return the texture
 // is in SHADER_READ_ONLY_OPTIMAL with every level filled (blits, or a CPU pyramid filtered

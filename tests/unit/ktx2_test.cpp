@@ -21,6 +21,7 @@
 #include "scene/gltf_loader.hpp"
 #include "scenes/ktx2_writer.hpp"
 #include "scenes/test_scenes.hpp"
+#include "vk/texture.hpp"
 
 namespace texel::image {
 namespace {
@@ -33,6 +34,22 @@ using test_scenes::put64;
 using test_scenes::rgbsda;
 using test_scenes::Spec;
 using test_scenes::write_ktx2;
+
+// A KTX2 file's vkFormat number for a BC format becomes the API-neutral BlockFormat and
+// back to the same VkFormat; every other number is no block format.
+TEST(Ktx2, BlockFormatsMapToAndFromVulkansNumbers) {
+    for (std::uint32_t n = VK_FORMAT_BC1_RGB_UNORM_BLOCK; n <= VK_FORMAT_BC7_SRGB_BLOCK; ++n) {
+        const BlockFormat f = block_format_from_ktx2(n);
+        EXPECT_NE(f, BlockFormat::None) << n;
+        EXPECT_EQ(static_cast<std::uint32_t>(vk::vk_format(f)), n);
+    }
+    EXPECT_EQ(block_format_from_ktx2(VK_FORMAT_BC7_SRGB_BLOCK), BlockFormat::Bc7Srgb);
+    EXPECT_EQ(block_format_from_ktx2(VK_FORMAT_BC6H_SFLOAT_BLOCK), BlockFormat::Bc6hSfloat);
+    for (const std::uint32_t n : {0u, 37u, 130u, 147u, 1000156000u}) {
+        EXPECT_EQ(block_format_from_ktx2(n), BlockFormat::None) << n;
+    }
+    EXPECT_EQ(vk::vk_format(BlockFormat::None), VK_FORMAT_UNDEFINED);
+}
 
 // A procedural value for texel (x, y), channel c, level l, image k (layer * faces + face).
 std::uint32_t pattern(std::uint32_t x, std::uint32_t y, std::uint32_t c, std::uint32_t l,
