@@ -160,5 +160,20 @@ TEST(Session, AMissingFileFailsNamingItAndTheSessionRendersOn) {
     expect_no_validation_messages(session);
 }
 
+// A device that cannot be made fails the first request that needs it, after the scene
+// loaded, and every later one with the same error; the loaded scene stays shared.
+TEST(Session, ADeviceThatCannotBeMadeFailsEveryRequestAlike) {
+    session::Session session({.validate = true, .device = "no-such-device-name"});
+    auto first = session.render(quad(), framed(1.1f, 32), {});
+    ASSERT_FALSE(first.ok());
+    EXPECT_NE(first.error().message.find("no-such-device-name"), std::string::npos)
+        << first.error().message;
+    auto second = session.render(quad(), framed(1.1f, 32), {});
+    ASSERT_FALSE(second.ok());
+    EXPECT_EQ(second.error().message, first.error().message);
+    EXPECT_EQ(session.scenes_loaded(), 1u);
+    EXPECT_EQ(session.current_device(), nullptr);
+}
+
 }  // namespace
 }  // namespace texel::test
