@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A change's cost against an earlier commit, measured interleaved in one run (the machines
 # are noisy: only ratios from one run mean anything). Builds texel at REV in a worktree
-# (build/bench-compare/REV), then alternates the two programs ROUNDS times:
+# (build/bench-compare/REV, cmake/build_at.sh), then alternates the two programs ROUNDS times:
 #   bench_msaa4 / bench_msaa1  texel bench, DamagedHelmet 512^2, lookat:0,0,3,0,0,0, 5 warm-up
 #                              and 30 timed frames: median and IQR of the wall time per frame
 #   cold_single_shot_s         texel render with empty caches (MESA_SHADER_CACHE_DISABLE)
@@ -16,14 +16,8 @@ new="$here/build/bin/texel"
 [ -x "$new" ] || { echo "bench_compare: build texel first (bash cmake/bootstrap.sh)" >&2; exit 1; }
 helmet="$here/tests/assets/gltf/DamagedHelmet/DamagedHelmet.gltf"
 out="$here/build/bench-compare"
-base_tree="$out/$(git -C "$here" rev-parse --short "$rev")"
 mkdir -p "$out"
-if [ ! -d "$base_tree" ]; then
-  git -C "$here" worktree add --detach "$base_tree" "$rev" >/dev/null
-fi
-cmake -S "$base_tree" -B "$base_tree/build" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
-ninja -C "$base_tree/build" texel texel_shaders texel_oiio >/dev/null
-base="$base_tree/build/bin/texel"
+base="$(bash "$here/cmake/build_at.sh" "$rev")"
 
 export TEXEL_DEVICE="${TEXEL_DEVICE:-llvmpipe}"
 csv="$out/compare.csv"
