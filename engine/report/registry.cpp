@@ -391,12 +391,9 @@ constexpr Module kModules[] = {
      "geometry) against their uncompressed forms: bytes, load time, GPU memory, error (CSV + "
      "plot)",
      [](const fs::path& dir, const Request& r) {
-         CompressedReportOptions c;
-         c.runs = r.quick ? 1 : 5;
-         c.validate = r.validate;
-         c.device = r.device;
-         c.progress = r.progress;
-         return report_compressed(dir, c);
+         CompressedReportOptions quick;
+         quick.runs = 1;
+         return report_compressed(dir, swept(r, quick));
      },
      nullptr},
     {"all", "Every report", "every report and DIR/index.html", run_all, nullptr},

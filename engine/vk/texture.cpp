@@ -38,11 +38,12 @@ constexpr VkPipelineStageFlags2 kSampledStages =
     VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_TESSELLATION_EVALUATION_SHADER_BIT |
     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
 
-// The use that leaves every level and layer of `img` sampled.
-Pass sampled_after(const Image& img) {
-    return {"ready to sample",
-            {{&img, Access::Sampled, 0, kAllLevels, 0, kAllLayers, kSampledStages}},
-            [](VkCommandBuffer) {}};
+// A pass that leaves the subresources `use` names ready to be sampled in any stage.
+Pass ready_to_sample(ImageUse use) {
+    use.access = Access::Sampled;
+    use.stages = kSampledStages;
+    use.discard = false;
+    return {"ready to sample", {use}, [](VkCommandBuffer) {}};
 }
 
 // Level L blitted from level L - 1, for every level after the first.
@@ -150,7 +151,7 @@ Status stage_and_submit(Context& ctx, Texture& tex, std::span<const LevelUpload>
     if (tex.mip_path == MipPath::Blit) {
         append_blit_chain(tex.image, passes);
     }
-    passes.push_back(sampled_after(tex.image));
+    passes.push_back(ready_to_sample({&tex.image}));
     auto run = run_passes(ctx, passes);
     TEXEL_TRY(run);
     tex.submit_ms = timer.elapsed_ms();
@@ -378,9 +379,6 @@ Status copy_to_host(Context& ctx, const ImageUse& use, const Buffer& readback,
                     std::span<const VkBufferImageCopy> copies) {
     const VkImage image = use.image->handle();
     const VkBuffer buffer = readback.handle();
-    ImageUse again = use;
-    again.access = Access::Sampled;
-    again.stages = kSampledStages;
     const Pass passes[] = {
         {"copy to the host",
          {use},
@@ -388,7 +386,7 @@ Status copy_to_host(Context& ctx, const ImageUse& use, const Buffer& readback,
              vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer,
                                     static_cast<std::uint32_t>(copies.size()), copies.data());
          }},
-        {"ready to sample", {again}, [](VkCommandBuffer) {}},
+        ready_to_sample(use),
     };
     auto run = run_passes(ctx, passes);
     TEXEL_TRY(run);

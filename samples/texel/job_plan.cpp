@@ -455,7 +455,10 @@ render::RenderSettings render_settings(const Job& job, const scene::Camera& came
     return settings;
 }
 
-session::SceneSource scene_source(const Job& job) {
+namespace {
+
+// What identifies the job's scene: its source without the adjustment (which copies the job).
+session::SceneSource source_identity(const Job& job) {
     const RenderOptions& o = job.o;
     session::SceneSource source;
     source.file = job.ref.file;
@@ -472,6 +475,13 @@ session::SceneSource scene_source(const Job& job) {
                  (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o);
     source.adjust_resamples = job.filter || !o.texture.empty() || job.uv.enabled ||
                               !o.surface.empty() || !o.height.empty();
+    return source;
+}
+
+}  // namespace
+
+session::SceneSource scene_source(const Job& job) {
+    session::SceneSource source = source_identity(job);
     source.adjust = [job](scene::Scene& scene,
                           std::vector<scene::TextureCacheWrite>* cache_writes) -> Status {
         TEXEL_TRY(adjust_scene(job, scene, cache_writes));
@@ -500,7 +510,7 @@ session::View job_view(const Job& job) {
 }
 
 std::string loaded_key(const Job& job) {
-    return session::loaded_key(scene_source(job));
+    return session::loaded_key(source_identity(job));
 }
 
 }  // namespace texel::cli::job
