@@ -69,7 +69,7 @@ texel_add_library(render
   SOURCES render/tonemap.cpp render/render_target.cpp render/pipeline.cpp render/material_features.cpp
           render/render_stats.cpp render/gpu_scene.cpp render/sampler_keys.cpp render/texture_levels.cpp render/renderer.cpp render/renderer_pipelines.cpp render/texture_probe.cpp
           render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
-          render/environment_maps.cpp render/renderer_environment.cpp
+          render/environment_maps.cpp render/renderer_environment.cpp render/frame.cpp
           render/renderer_draws.cpp render/ibl.cpp render/renderer_ibl.cpp render/renderer_lights.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)
 # The split-sum BRDF table, computed when texel is built (render/brdf_table_gen.cpp).

@@ -65,7 +65,11 @@ struct EnvironmentMaps::Program {
 
 EnvironmentMaps::EnvironmentMaps(vk::Context& ctx, shader::ShaderCompiler& compiler,
                                  vk::SamplerCache& samplers)
-    : m_ctx(ctx), m_compiler(compiler), m_samplers(samplers), m_descriptors(ctx) {
+    : m_ctx(ctx),
+      m_compiler(compiler),
+      m_samplers(samplers),
+      m_descriptors(ctx),
+      m_frame_descriptors(ctx) {
     m_set_layout = vk::create_set_layout(ctx, kBindings);
     const VkDescriptorSetLayout sets[] = {m_set_layout};
     m_layout = create_pipeline_layout(ctx, sets, sizeof(Params), VK_SHADER_STAGE_COMPUTE_BIT);
@@ -112,7 +116,8 @@ Result<EnvironmentMaps::Program*> EnvironmentMaps::program(Source source, Target
     return m_programs.emplace(id, std::move(p)).first->second.get();
 }
 
-Result<vk::Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImageView source_view,
+Result<vk::Pass> EnvironmentMaps::fill_pass(vk::DescriptorAllocator& descriptors, Source source,
+                                            Target target, VkImageView source_view,
                                             const vk::Image* tracked_source,
                                             std::uint32_t source_level, const vk::Image& image,
                                             std::uint32_t level, const glm::mat3& turn,
@@ -123,7 +128,7 @@ Result<vk::Pass> EnvironmentMaps::fill_pass(Source source, Target target, VkImag
     auto smp = source == Source::Equirect ? equirect_sampler() : sampler(false);
     TEXEL_TRY(smp);
     const vk::ImageDesc& desc = image.desc();
-    const VkDescriptorSet set = m_descriptors.allocate(m_set_layout);
+    const VkDescriptorSet set = descriptors.allocate(m_set_layout);
     vk::DescriptorWriter(set)
         .sampled(0, source_view, *smp)
         .storage_image(1, image.view_of(VK_IMAGE_VIEW_TYPE_2D_ARRAY, level, 1, 0, desc.layers))
@@ -231,9 +236,9 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
         const bool copy = source == Source::Cube && side == source_side && !turned;
         const std::uint32_t samples =
             copy ? 1 : samples_for(static_cast<double>(source_side) / side);
-        auto pass = fill_pass(source, Target::Cube, source_view, &upload->image, vk::kAllLevels,
-                              *cube, level, turn, static_cast<float>(texel_angle), source_levels,
-                              env.intensity, samples);
+        auto pass = fill_pass(m_descriptors, source, Target::Cube, source_view, &upload->image,
+                              vk::kAllLevels, *cube, level, turn, static_cast<float>(texel_angle),
+                              source_levels, env.intensity, samples);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
@@ -247,7 +252,7 @@ Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<vk::
     const std::uint32_t size = cube.desc().width;
     for (std::uint32_t level = 1; level < cube.desc().mip_levels; ++level) {
         const std::uint32_t above = std::max(size >> (level - 1), 1u);
-        auto pass = fill_pass(Source::Cube, Target::Cube,
+        auto pass = fill_pass(m_frame_descriptors, Source::Cube, Target::Cube,
                               cube.view_of(VK_IMAGE_VIEW_TYPE_CUBE, level - 1, 1, 0, 6), &cube,
                               level - 1, cube, level, glm::mat3(1.0f),
                               static_cast<float>(kQuarterTurn / above), 1.0f, 1.0f, 1);
@@ -257,38 +262,41 @@ Status EnvironmentMaps::append_cube_mips(const vk::Image& cube, std::vector<vk::
     return ok_status();
 }
 
-Result<vk::Image> EnvironmentMaps::make_from_cube(const vk::Image& cube, Target target,
-                                                  std::uint32_t layers, const glm::mat3& turn,
-                                                  std::uint32_t size, const std::string& what) {
-    TEXEL_TRY(check_side(m_ctx, size, what + " size", false));
-    auto map = vk::Image::create(m_ctx,
-                                 vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT,
-                                                            mip_count(size), layers, false),
-                                 what);
-    TEXEL_TRY(map);
-    // Every level from the cube directly, each texel over its own footprint.
-    std::vector<vk::Pass> passes;
+void EnvironmentMaps::start_frame() {
+    m_frame_descriptors.reset();
+}
+
+std::string EnvironmentMaps::derived_name(Derived kind, std::uint32_t size) {
+    return (kind == Derived::Sphere ? "sphere map " : "paraboloid maps 2x") + std::to_string(size) +
+           "^2";
+}
+
+Result<vk::Image> EnvironmentMaps::create_derived(Derived kind, std::uint32_t size) {
+    const char* what = kind == Derived::Sphere ? "sphere map" : "paraboloid maps";
+    TEXEL_TRY(check_side(m_ctx, size, std::string(what) + " size", false));
+    const std::uint32_t layers = kind == Derived::Sphere ? 1 : 2;
+    return vk::Image::create(m_ctx,
+                             vk::ImageDesc::environment(size, VK_FORMAT_R16G16B16A16_SFLOAT,
+                                                        mip_count(size), layers, false),
+                             what);
+}
+
+Status EnvironmentMaps::append_derived(Derived kind, const vk::Image& cube,
+                                       const glm::mat3& world_to_eye, const vk::Image& map,
+                                       std::vector<vk::Pass>& passes) {
+    // Every level from the cube directly, each texel over its own footprint; a sphere map's
+    // target directions are turned from the eye's frame into the world's.
+    const Target target = kind == Derived::Sphere ? Target::Sphere : Target::Paraboloid;
+    const glm::mat3 turn = kind == Derived::Sphere ? glm::transpose(world_to_eye) : glm::mat3(1.0f);
     const auto angle = static_cast<float>(kQuarterTurn / cube.desc().width);
-    for (std::uint32_t level = 0; level < map->desc().mip_levels; ++level) {
-        auto pass =
-            fill_pass(Source::Cube, target, cube.cube_view(), &cube, vk::kAllLevels, *map, level,
-                      turn, angle, static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
+    for (std::uint32_t level = 0; level < map.desc().mip_levels; ++level) {
+        auto pass = fill_pass(m_frame_descriptors, Source::Cube, target, cube.cube_view(), &cube,
+                              vk::kAllLevels, map, level, turn, angle,
+                              static_cast<float>(cube.desc().mip_levels), 1.0f, 2);
         TEXEL_TRY(pass);
         passes.push_back(std::move(*pass));
     }
-    TEXEL_TRY(run(passes, what + " " + (layers > 1 ? "2x" : "") + std::to_string(size) + "^2"));
-    return std::move(*map);
-}
-
-Result<vk::Image> EnvironmentMaps::make_sphere_map(const vk::Image& cube,
-                                                   const glm::mat3& world_to_eye,
-                                                   std::uint32_t size) {
-    return make_from_cube(cube, Target::Sphere, 1, glm::transpose(world_to_eye), size,
-                          "sphere map");
-}
-
-Result<vk::Image> EnvironmentMaps::make_paraboloid(const vk::Image& cube, std::uint32_t size) {
-    return make_from_cube(cube, Target::Paraboloid, 2, glm::mat3(1.0f), size, "paraboloid maps");
+    return ok_status();
 }
 
 Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::uint32_t size,
@@ -309,8 +317,8 @@ Result<vk::Image> EnvironmentMaps::make_prefiltered(const vk::Image& cube, std::
     for (std::uint32_t level = 0; level < levels; ++level) {
         const float roughness = prefilter_level_roughness(level, levels, spacing);
         // The mirror level is one tap per texel at the texel's own footprint.
-        auto pass = fill_pass(Source::Cube, Target::Prefilter, cube.cube_view(), &cube,
-                              vk::kAllLevels, *map, level, glm::mat3(1.0f), texel_omega,
+        auto pass = fill_pass(m_descriptors, Source::Cube, Target::Prefilter, cube.cube_view(),
+                              &cube, vk::kAllLevels, *map, level, glm::mat3(1.0f), texel_omega,
                               static_cast<float>(cube.desc().mip_levels), roughness,
                               roughness == 0.0f ? 1u : samples, clamp);
         TEXEL_TRY(pass);

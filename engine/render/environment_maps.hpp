@@ -9,8 +9,10 @@
 //     above;
 //   - a sphere map of a cube for one view (view-dependent: remade when the view turns);
 //   - dual-paraboloid maps of a cube (two layers, view-independent).
-// Every call records its passes and runs them in one submit; images come back in
-// SHADER_READ_ONLY_OPTIMAL with every level filled.
+// The environment cube and the prefiltered cube are cached across renders: their make_*
+// calls run their passes in a submit of their own. A probe's mips and the derived maps are
+// made for a render: their append_* calls add passes to the render's frame (render/
+// frame.hpp), and their descriptor sets live until start_frame() begins the next one.
 
 #include <glm/glm.hpp>
 
@@ -55,14 +57,19 @@ public:
 
     // The scene's environment as a world-space cube (scene::Environment::resolved_face_size).
     Result<vk::Image> make_cube(const scene::Environment& env);
-    // Levels 1.. of `cube` from its level 0, which the caller has written (its level 0 is
-    // expected in the state `states` tracks; the passes go after `passes`).
+    // Drops the descriptor sets of the last frame's passes (which have run or were dropped).
+    void start_frame();
+    // Levels 1.. of `cube` from its level 0, which an earlier pass of `passes` writes.
     Status append_cube_mips(const vk::Image& cube, std::vector<vk::Pass>& passes);
-    // A sphere map of `cube` for a view whose world -> eye rotation is `world_to_eye`.
-    Result<vk::Image> make_sphere_map(const vk::Image& cube, const glm::mat3& world_to_eye,
-                                      std::uint32_t size);
-    // Dual-paraboloid maps of `cube` (layer 0 front +Z, 1 back), `size`^2 each.
-    Result<vk::Image> make_paraboloid(const vk::Image& cube, std::uint32_t size);
+
+    // The maps derived from a cube: a sphere map for a view whose world -> eye rotation is
+    // `world_to_eye`, or dual-paraboloid maps (layer 0 front +Z, 1 back), `size`^2 each.
+    enum class Derived { Sphere, Paraboloid };
+    static std::string derived_name(Derived kind, std::uint32_t size);
+    Result<vk::Image> create_derived(Derived kind, std::uint32_t size);
+    // The passes that fill every level of `map` (made by create_derived) from `cube`.
+    Status append_derived(Derived kind, const vk::Image& cube, const glm::mat3& world_to_eye,
+                          const vk::Image& map, std::vector<vk::Pass>& passes);
 
     // The prefiltered specular cube of image-based lighting (render/ibl.hpp) from the
     // environment cube `cube` (every level filled): `size`^2 at level 0, `levels` levels,
@@ -90,18 +97,14 @@ private:
     Result<Program*> program(Source source, Target target);
     // One pass writing `level` of `target` from `source` (a view over the levels it reads);
     // `tracked_source` is the image it views, read at `source_level` (vk::kAllLevels: every
-    // level).
-    Result<vk::Pass> fill_pass(Source source, Target target, VkImageView source_view,
-                               const vk::Image* tracked_source, std::uint32_t source_level,
-                               const vk::Image& image, std::uint32_t level, const glm::mat3& turn,
-                               float source_texel_angle, float source_levels, float scale,
-                               std::uint32_t samples, float extra = 0.0f);
+    // level). Its descriptor set comes from `descriptors`.
+    Result<vk::Pass> fill_pass(vk::DescriptorAllocator& descriptors, Source source, Target target,
+                               VkImageView source_view, const vk::Image* tracked_source,
+                               std::uint32_t source_level, const vk::Image& image,
+                               std::uint32_t level, const glm::mat3& turn, float source_texel_angle,
+                               float source_levels, float scale, std::uint32_t samples,
+                               float extra = 0.0f);
     Status run(std::span<const vk::Pass> passes, const std::string& what);
-    // A sphere map or paraboloid pair (`layers` of `size`^2) of `cube`, every level read
-    // from it with target directions turned by `turn`.
-    Result<vk::Image> make_from_cube(const vk::Image& cube, Target target, std::uint32_t layers,
-                                     const glm::mat3& turn, std::uint32_t size,
-                                     const std::string& what);
 
     vk::Context& m_ctx;
     shader::ShaderCompiler& m_compiler;
@@ -109,7 +112,8 @@ private:
     vk::UniqueDescriptorSetLayout m_set_layout;
     vk::UniquePipelineLayout m_layout;
     std::map<int, std::unique_ptr<Program>> m_programs;
-    vk::DescriptorAllocator m_descriptors;
+    vk::DescriptorAllocator m_descriptors;        // passes of a submit of their own
+    vk::DescriptorAllocator m_frame_descriptors;  // passes added to a render's frame
     EnvironmentTiming m_last_timing;
     std::vector<std::string> m_variants;
 };

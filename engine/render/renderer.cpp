@@ -97,29 +97,45 @@ const char* env_method_name(EnvMethod m) {
     return name_of(kEnvMethodNames, m).data();  // the names are literals: NUL-terminated
 }
 
-Status Renderer::Impl::write_frames(std::span<const View> views, const scene::Scene& scene) {
-    if (!frame_buffer) {
+Status Renderer::Impl::write_frames(const Frame& frame, const scene::Scene& scene) {
+    const std::uint32_t views = frame.view_count();
+    if (!frame_buffer || views > frame_capacity) {
+        // No submit is in flight between renders: the old buffer can go.
         const VkDeviceSize align =
             std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
         frame_stride = (sizeof(FrameUniforms) + align - 1) / align * align;
-        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::uniform(frame_stride * kMaxViews),
+        const std::uint32_t capacity = std::max(views, kInitialViews);
+        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::uniform(frame_stride * capacity),
                                          "frame uniforms");
         TEXEL_TRY(buffer);
         frame_buffer = std::move(*buffer);
-        frame_set = descriptors.allocate(frame_layout);
+        frame_capacity = capacity;
+        if (!frame_set) {
+            frame_set = descriptors.allocate(frame_layout);
+        }
         vk::DescriptorWriter(frame_set)
             .uniform_dynamic(0, frame_buffer->handle(), sizeof(FrameUniforms))
             .update(ctx.device());
     }
-    TEXEL_ASSERT(views.size() <= kMaxViews, "at most kMaxViews views per render");
-    for (std::size_t i = 0; i < views.size(); ++i) {
-        FrameUniforms frame = frame_uniforms(views[i], scene);
+    for (std::uint32_t i = 0; i < views; ++i) {
+        FrameUniforms block = frame_uniforms(frame.view(i), scene);
         if (stand_in_lights_off) {
-            frame.light_count = glm::ivec4(0);
+            block.light_count = glm::ivec4(0);
         }
-        frame_buffer->write(&frame, sizeof frame, i * frame_stride);
+        frame_buffer->write(&block, sizeof block, i * frame_stride);
     }
     return ok_status();
+}
+
+void Renderer::Impl::start_frame() {
+    if (environment_maps) {
+        environment_maps->start_frame();
+    }
+}
+
+Result<vk::PassRun> Renderer::Impl::run_frame(Frame& frame, const scene::Scene& scene) {
+    TEXEL_TRY(write_frames(frame, scene));
+    return frame.run(ctx);
 }
 
 Result<Renderer::Impl::Targets*> Renderer::Impl::camera_targets(const RenderSettings& settings) {
@@ -165,7 +181,7 @@ void Renderer::Impl::begin_stats(RenderStats& stats, const PreparedScene& p) con
     stats.textures = gpu.texture_count;
     stats.texture_bytes = gpu.texture_bytes;
     stats.texture_base_bytes = gpu.texture_base_bytes;
-    stats.buffer_bytes = gpu.buffer_bytes + frame_stride * kMaxViews;
+    stats.buffer_bytes = gpu.buffer_bytes + frame_stride * frame_capacity;
     stats.mip_paths = gpu.mip_paths;
     stats.texture_list = gpu.texture_list;
     stats.samplers = gpu.sampler_list;
@@ -287,10 +303,12 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
 
     const View view = camera_view(settings.camera.value_or(p.scene->camera), settings.width,
                                   settings.height, target.samples);
+    Frame frame;
+    start_frame();
     std::optional<EnvironmentBinding> env;
     std::vector<Draw> draws;
     if (!settings.hdr_image) {
-        TEXEL_TRY(bind_and_list(p, settings, view, env, draws, stats));
+        TEXEL_TRY(bind_and_list(frame, p, settings, view, env, draws, stats));
     }
     auto tonemap = tonemap_pipeline(settings.tonemap, target.samples, stats);
     TEXEL_TRY(tonemap);
@@ -299,12 +317,12 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     if (pipeline_cache && stats.pipelines_built > 0) {
         pipeline_cache->save();
     }
-    TEXEL_TRY(write_frames(std::span<const View>(&view, 1), *p.scene));
 
+    // The camera's passes follow what its draws sample (probe captures, derived maps).
+    const std::uint32_t camera_view_index = frame.add_views(std::span<const View>(&view, 1));
     std::optional<vk::TessellationStatistics> tess_stats;
-    std::vector<vk::Pass> passes;
-    vk::Pass scene_pass =
-        camera_scene_pass(p, view, settings, camera, env ? &*env : nullptr, draws, tess_stats);
+    vk::Pass scene_pass = camera_scene_pass(frame, p, camera_view_index, settings, camera,
+                                            env ? &*env : nullptr, draws, tess_stats);
     // An image made elsewhere (the ray-traced reference) replaces the scene pass.
     std::optional<vk::Buffer> staging;
     if (settings.hdr_image) {
@@ -312,17 +330,17 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         TEXEL_TRY(upload);
         scene_pass = std::move(*upload);
     }
-    passes.push_back(std::move(scene_pass));
+    const std::size_t scene_index = frame.add(std::move(scene_pass));
 
     const VkExtent2D extent{settings.width, settings.height};
     TonemapPush tp{};
     tp.exposure_scale = std::exp2(settings.exposure_ev);
     tp.composite = settings.background ? 1.0f : 0.0f;
     tp.background = settings.background.value_or(glm::vec4(0.0f));
-    passes.push_back(tonemap_pass(camera, **tonemap, tp, extent));
-    passes.push_back(readback_pass(camera, extent));
+    frame.add(tonemap_pass(camera, **tonemap, tp, extent));
+    frame.add(readback_pass(camera, extent));
 
-    auto run = vk::run_passes(ctx, passes);
+    auto run = run_frame(frame, *p.scene);
     TEXEL_TRY(run);
     stats.passes = run->timings;
     stats.barriers = run->barriers;
@@ -331,15 +349,17 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
         stats.tessellated_vertices = counts->evaluation_invocations;
         stats.tessellated_primitives = counts->primitives;
     }
-    if (run->timings[0].gpu_ms && run->timings[1].gpu_ms) {
-        stats.scene_gpu_ms = run->timings[0].gpu_ms;
-        stats.draw_gpu_ms = *run->timings[0].gpu_ms + *run->timings[1].gpu_ms;
+    const std::optional<double>& scene_gpu = run->timings[scene_index].gpu_ms;
+    const std::optional<double>& tonemap_gpu = run->timings[scene_index + 1].gpu_ms;
+    if (scene_gpu && tonemap_gpu) {
+        stats.scene_gpu_ms = scene_gpu;
+        stats.draw_gpu_ms = *scene_gpu + *tonemap_gpu;
     }
     read_pictures(camera, settings, result);
     return result;
 }
 
-vk::Pass Renderer::Impl::camera_scene_pass(PreparedScene& p, const View& view,
+vk::Pass Renderer::Impl::camera_scene_pass(const Frame& frame, PreparedScene& p, std::uint32_t view,
                                            const RenderSettings& settings, const Targets& camera,
                                            const EnvironmentBinding* env,
                                            const std::vector<Draw>& draws,
@@ -363,11 +383,11 @@ vk::Pass Renderer::Impl::camera_scene_pass(PreparedScene& p, const View& view,
     vk::Pass pass{
         "scene",
         {{&target.depth, vk::Access::DepthAttachment}, {&target.hdr, vk::Access::ColorAttachment}},
-        [this, &p, &view, scene_target, &draws, &tess_stats](VkCommandBuffer cmd) {
+        [this, &p, &frame, view, scene_target, &draws, &tess_stats](VkCommandBuffer cmd) {
             if (tess_stats) {
                 tess_stats->begin(cmd);
             }
-            record_scene_pass(cmd, p, view, 0, scene_target, draws);
+            record_scene_pass(cmd, p, frame.view(view), view, scene_target, draws);
             if (tess_stats) {
                 tess_stats->end(cmd);
             }
@@ -378,16 +398,17 @@ vk::Pass Renderer::Impl::camera_scene_pass(PreparedScene& p, const View& view,
     for (vk::ImageUse& use : pass.images) {
         use.discard = true;  // cleared (or resolved over) by the pass
     }
-    declare_scene_reads(p, env, pass);
+    declare_scene_reads(frame, p, env, pass);
     return pass;
 }
 
-Status Renderer::Impl::bind_and_list(PreparedScene& p, const RenderSettings& settings,
+Status Renderer::Impl::bind_and_list(Frame& frame, PreparedScene& p, const RenderSettings& settings,
                                      const View& view, std::optional<EnvironmentBinding>& env,
                                      std::vector<Draw>& draws, RenderStats& stats) {
-    TEXEL_TRY(bind_lights(p, settings, stats));
-    auto bound = bind_lighting(
-        p, settings, p.scene->has_reflections() || settings.background_environment, view, stats);
+    TEXEL_TRY(bind_lights(frame, p, settings, stats));
+    auto bound =
+        bind_lighting(frame, p, settings,
+                      p.scene->has_reflections() || settings.background_environment, view, stats);
     TEXEL_TRY(bound);
     env = std::move(*bound);
     auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);

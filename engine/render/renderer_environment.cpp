@@ -54,25 +54,33 @@ void forget_sets(PreparedScene& p, VkImageView view) {
 }
 
 // The images of image-based lighting a binding's IBL set samples.
-void read_ibl(const PreparedScene& p, const std::optional<vk::Texture>& brdf_table,
-              EnvironmentBinding& b) {
-    if (b.ibl_set && p.ibl && brdf_table) {
-        b.reads.push_back(&*p.ibl->prefiltered);
-        b.reads.push_back(&*p.ibl->irradiance);
-        b.reads.push_back(&brdf_table->image);
+void read_ibl(EnvironmentBinding& b) {
+    if (b.ibl_set) {
+        b.reads.insert(b.reads.end(), std::begin(kIblImages), std::end(kIblImages));
     }
+}
+
+// A probe's name on the frame's blackboard.
+std::string probe_name(const PreparedScene& p, const Probe& probe) {
+    for (const auto& [instance, dynamic] : p.dynamic_probes) {
+        if (&dynamic == &probe) {
+            return "dynamic probe " + std::to_string(instance);
+        }
+    }
+    return kStaticProbeImage;
 }
 
 }  // namespace
 
-void declare_scene_reads(const PreparedScene& p, const EnvironmentBinding* env, vk::Pass& pass) {
+void declare_scene_reads(const Frame& frame, const PreparedScene& p, const EnvironmentBinding* env,
+                         vk::Pass& pass) {
     if (env) {
-        for (const vk::Image* image : env->reads) {
-            pass.images.push_back({image, vk::Access::Sampled});
+        for (const std::string& name : env->reads) {
+            frame.read(pass, name);
         }
     }
     if (p.omni_cube) {
-        pass.images.push_back({&*p.omni_cube, vk::Access::Sampled});  // the lights' set
+        frame.read(pass, kOmniCubeImage);  // the lights' set
     }
 }
 
@@ -155,18 +163,18 @@ Status Renderer::Impl::ensure_environment(PreparedScene& p, RenderStats& stats) 
     return ok_status();
 }
 
-Status Renderer::Impl::cube_view_passes(PreparedScene& p, const std::array<View, 6>& views,
-                                        DebugView debug_view, const EnvironmentBinding* env,
-                                        const vk::Image& color, const vk::Image& depth,
-                                        std::string_view name,
-                                        std::array<std::vector<Draw>, 6>& draws,
-                                        std::vector<vk::Pass>& passes, RenderStats& stats) {
+Status Renderer::Impl::cube_view_passes(Frame& frame, PreparedScene& p,
+                                        const std::array<View, 6>& views, DebugView debug_view,
+                                        const EnvironmentBinding* env, const vk::Image& color,
+                                        const vk::Image& depth, std::string_view name,
+                                        RenderStats& stats) {
+    auto& draws = frame.keep(std::array<std::vector<Draw>, 6>{});
     for (std::uint32_t f = 0; f < 6; ++f) {
         auto list = draw_list(p, views[f], debug_view, env, stats);
         TEXEL_TRY(list);
         draws[f] = std::move(*list);
     }
-    TEXEL_TRY(write_frames(views, *p.scene));
+    const std::uint32_t first_view = frame.add_views(views);
     for (std::uint32_t f = 0; f < 6; ++f) {
         SceneTarget t;
         t.color = color.level_view(0, f);
@@ -175,20 +183,22 @@ Status Renderer::Impl::cube_view_passes(PreparedScene& p, const std::array<View,
         vk::Pass pass{std::string(name) + " " + cube_face_name(f),
                       {{&color, vk::Access::ColorAttachment, 0, 1, f, 1},
                        {&depth, vk::Access::DepthAttachment, 0, 1, f, 1}},
-                      [this, &p, &views, &draws, f, t](VkCommandBuffer cmd) {
-                          record_scene_pass(cmd, p, views[f], f, t, draws[f]);
+                      [this, &p, &frame, &draws, first_view, f, t](VkCommandBuffer cmd) {
+                          record_scene_pass(cmd, p, frame.view(first_view + f), first_view + f, t,
+                                            draws[f]);
                       }};
         for (vk::ImageUse& use : pass.images) {
             use.discard = true;  // cleared by the pass
         }
-        declare_scene_reads(p, env, pass);
-        passes.push_back(std::move(pass));
+        declare_scene_reads(frame, p, env, pass);
+        frame.add(std::move(pass));
     }
     return ok_status();
 }
 
-Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,
-                               const EnvironmentBinding& others, RenderStats& stats) {
+Status Renderer::Impl::capture(Frame& frame, PreparedScene& p, Probe& probe, glm::vec3 centre,
+                               std::uint32_t size, const EnvironmentBinding& others,
+                               RenderStats& stats) {
     const scene::Scene& scene = *p.scene;
     // What the capture would draw: its point and size, every instance it draws (mesh,
     // material, transform), the maps it reads. Only a change of these renders it again.
@@ -223,7 +233,9 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     if (&probe != &p.static_probe) {
         mix(&p.static_probe.seen, sizeof p.static_probe.seen);  // the mirrors it sees read it
     }
+    const std::string name = probe_name(p, probe);
     if (probe.cube && probe.seen == seen) {
+        frame.publish(name, *probe.cube);
         stats.environment.push_back("probe at " + point_text(centre) +
                                     " reused (nothing it sees changed)");
         return ok_status();
@@ -250,34 +262,79 @@ Status Renderer::Impl::capture(PreparedScene& p, Probe& probe, glm::vec3 centre,
     const float far_plane = std::max(reach * 2.0f, 1.0f);
     const float near_plane = std::max(far_plane * 1e-4f, 1e-4f);
     const std::array<View, 6> views = cube_face_views(centre, size, near_plane, far_plane);
-    Timer timer;
-    std::array<std::vector<Draw>, 6> draws;
-    std::vector<vk::Pass> passes;
-    vk::Image& cube = *probe.cube;
-    TEXEL_TRY(cube_view_passes(p, views, DebugView::None, &others, cube, *probe.depth, "probe",
-                               draws, passes, stats));
-    TEXEL_TRY(maps().append_cube_mips(cube, passes));
-    auto ran = vk::run_passes(ctx, passes);
-    TEXEL_TRY(ran);
+    const vk::Image& cube = *probe.cube;
+    const std::size_t first = frame.pass_count();
+    TEXEL_TRY(cube_view_passes(frame, p, views, DebugView::None, &others, cube, *probe.depth,
+                               "probe", stats));
+    std::vector<vk::Pass> mips;
+    TEXEL_TRY(maps().append_cube_mips(cube, mips));
+    for (vk::Pass& pass : mips) {
+        frame.add(std::move(pass));
+    }
+    const std::size_t end = frame.pass_count();
+    frame.publish(name, cube);
+    // What it saw is known now (later probes hash it); it is forgotten if the frame does not
+    // run. Its cost is known once it ran.
     probe.seen = seen;
-    ++stats.probe_renders;
-    double gpu = 0.0;
-    bool timed = true;
-    for (const PassTime& pass : ran->timings) {
-        timed = timed && pass.gpu_ms.has_value();
-        gpu += pass.gpu_ms.value_or(0.0);
-    }
-    if (timed) {
-        stats.probe_gpu_ms = stats.probe_gpu_ms.value_or(0.0) + gpu;
-    }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, ": %.1f ms", timer.elapsed_ms());
+    frame.on_undo([&probe] { probe.seen = 0; });
+    const std::size_t line = stats.environment.size();
     stats.environment.push_back("probe at " + point_text(centre) + " rendered, " +
-                                std::to_string(size) + "^2 faces" + buf);
+                                std::to_string(size) + "^2 faces");
+    frame.on_done([&stats, first, end, line](const vk::PassRun& run) {
+        ++stats.probe_renders;
+        if (const auto gpu = Frame::gpu_ms(run, first, end)) {
+            stats.probe_gpu_ms = stats.probe_gpu_ms.value_or(0.0) + *gpu;
+            char buf[64];
+            std::snprintf(buf, sizeof buf, ": GPU %.2f ms", *gpu);
+            stats.environment[line] += buf;
+        }
+    });
     return ok_status();
 }
 
-Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
+Status Renderer::Impl::derived_map(Frame& frame, PreparedScene& p, DerivedMap& map,
+                                   EnvironmentMaps::Derived kind, const vk::Image& cube,
+                                   const glm::mat3& world_to_eye, std::uint32_t size,
+                                   std::uint64_t key, const char* image_name, RenderStats& stats) {
+    const bool sphere = kind == EnvironmentMaps::Derived::Sphere;
+    if (map.image && map.made_from == key) {
+        frame.publish(image_name, *map.image);
+        stats.environment.push_back(sphere ? "sphere map reused (the view did not turn)"
+                                           : "paraboloid maps reused");
+        return ok_status();
+    }
+    auto made = maps().create_derived(kind, size);
+    TEXEL_TRY(made);
+    if (map.image) {
+        const vk::Image& old = *map.image;
+        forget_sets(p, sphere ? old.view_of(VK_IMAGE_VIEW_TYPE_2D, 0, old.desc().mip_levels, 0, 1)
+                              : old.view());
+    }
+    map.image = std::move(*made);
+    map.made_from = key;
+    frame.on_undo([&map] { map.made_from = 0; });
+    std::vector<vk::Pass> passes;
+    TEXEL_TRY(maps().append_derived(kind, cube, world_to_eye, *map.image, passes));
+    const std::size_t first = frame.pass_count();
+    for (vk::Pass& pass : passes) {
+        frame.add(std::move(pass));
+    }
+    const std::size_t end = frame.pass_count();
+    frame.publish(image_name, *map.image);
+    const std::size_t line = stats.environment.size();
+    stats.environment.push_back(EnvironmentMaps::derived_name(kind, size) +
+                                (sphere ? " (for this view)" : ""));
+    frame.on_done([&stats, first, end, line](const vk::PassRun& run) {
+        if (const auto gpu = Frame::gpu_ms(run, first, end)) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, ": GPU %.2f ms", *gpu);
+            stats.environment[line] += buf;
+        }
+    });
+    return ok_status();
+}
+
+Result<EnvironmentBinding> Renderer::Impl::bind_environment(Frame& frame, PreparedScene& p,
                                                             const RenderSettings& settings,
                                                             const View& camera,
                                                             VkDescriptorSet ibl_set,
@@ -286,8 +343,11 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     EnvironmentBinding b;
     b.method = settings.env_method;
     b.ibl_set = ibl_set;
-    read_ibl(p, brdf_table, b);
+    read_ibl(b);
     TEXEL_TRY(ensure_environment(p, stats));
+    if (p.environment) {
+        frame.publish(kEnvironmentImage, *p.environment);  // cached: imported
+    }
     if (settings.background_environment) {
         if (!p.environment) {
             return make_error(
@@ -297,7 +357,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
         auto set = environment_set(p, p.environment->cube_view(), settings.seamless_cube);
         TEXEL_TRY(set);
         b.skybox_set = *set;
-        b.reads.push_back(&*p.environment);
+        b.reads.push_back(kEnvironmentImage);
     }
     if (!scene.has_reflections()) {
         note_variants(maps(), stats);
@@ -321,17 +381,20 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
         sky = *set;
     }
     const vk::Image* static_cube = nullptr;
+    const char* static_name = kEnvironmentImage;
     if (surroundings) {
         EnvironmentBinding inner;
         inner.ibl_set = ibl_set;
         inner.skip = mirrors;
         inner.skybox_set = sky;
-        read_ibl(p, brdf_table, inner);
+        read_ibl(inner);
         if (sky) {
-            inner.reads.push_back(&*p.environment);
+            inner.reads.push_back(kEnvironmentImage);
         }
-        TEXEL_TRY(capture(p, p.static_probe, scene.capture_point(), probe_size, inner, stats));
+        TEXEL_TRY(
+            capture(frame, p, p.static_probe, scene.capture_point(), probe_size, inner, stats));
         static_cube = &*p.static_probe.cube;
+        static_name = kStaticProbeImage;
     } else if (p.environment) {
         static_cube = &*p.environment;
     } else {
@@ -343,7 +406,7 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
     auto static_set = environment_set(p, static_cube->cube_view(), settings.seamless_cube);
     TEXEL_TRY(static_set);
     b.static_set = *static_set;
-    b.reads.push_back(static_cube);
+    b.reads.push_back(static_name);
     b.proxy = scene.environment_proxy.has_value();
     const std::uint32_t map_size =
         settings.env_map_size ? settings.env_map_size : 2 * static_cube->desc().width;
@@ -357,45 +420,25 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
             // Made for this view's orientation: a turned camera needs a new map.
             const glm::mat3 world_to_eye(camera.view);
             const std::uint64_t key = hash_bytes(&world_to_eye, sizeof world_to_eye) ^ source;
-            if (!p.sphere_map.image || p.sphere_map.made_from != key) {
-                auto map = maps().make_sphere_map(*static_cube, world_to_eye, map_size);
-                TEXEL_TRY(map);
-                if (p.sphere_map.image) {
-                    const vk::Image& old = *p.sphere_map.image;
-                    forget_sets(p,
-                                old.view_of(VK_IMAGE_VIEW_TYPE_2D, 0, old.desc().mip_levels, 0, 1));
-                }
-                p.sphere_map.image = std::move(*map);
-                p.sphere_map.made_from = key;
-                stats.environment.push_back(timing_text(maps().last_timing()) + " (for this view)");
-            } else {
-                stats.environment.push_back("sphere map reused (the view did not turn)");
-            }
+            TEXEL_TRY(derived_map(frame, p, p.sphere_map, EnvironmentMaps::Derived::Sphere,
+                                  *static_cube, world_to_eye, map_size, key, kSphereMapImage,
+                                  stats));
             const vk::Image& img = *p.sphere_map.image;
             auto set = environment_set(
                 p, img.view_of(VK_IMAGE_VIEW_TYPE_2D, 0, img.desc().mip_levels, 0, 1), true);
             TEXEL_TRY(set);
             b.map_set = *set;
-            b.reads.push_back(&img);
+            b.reads.push_back(kSphereMapImage);
             break;
         }
         case EnvMethod::Paraboloid: {
-            if (!p.paraboloid.image || p.paraboloid.made_from != source) {
-                auto map = maps().make_paraboloid(*static_cube, map_size);
-                TEXEL_TRY(map);
-                if (p.paraboloid.image) {
-                    forget_sets(p, p.paraboloid.image->view());
-                }
-                p.paraboloid.image = std::move(*map);
-                p.paraboloid.made_from = source;
-                stats.environment.push_back(timing_text(maps().last_timing()));
-            } else {
-                stats.environment.push_back("paraboloid maps reused");
-            }
+            TEXEL_TRY(derived_map(frame, p, p.paraboloid, EnvironmentMaps::Derived::Paraboloid,
+                                  *static_cube, glm::mat3(1.0f), map_size, source, kParaboloidImage,
+                                  stats));
             auto set = environment_set(p, p.paraboloid.image->view(), true);
             TEXEL_TRY(set);
             b.map_set = *set;
-            b.reads.push_back(&*p.paraboloid.image);
+            b.reads.push_back(kParaboloidImage);
             break;
         }
         case EnvMethod::Dynamic: {
@@ -423,17 +466,18 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
                 others.skip[i] = true;
                 others.skybox_set = sky;
                 others.ibl_set = ibl_set;
-                read_ibl(p, brdf_table, others);
-                others.reads.push_back(static_cube);
+                read_ibl(others);
+                others.reads.push_back(static_name);
                 if (sky) {
-                    others.reads.push_back(&*p.environment);
+                    others.reads.push_back(kEnvironmentImage);
                 }
                 Probe& probe = p.dynamic_probes[i];
-                TEXEL_TRY(capture(p, probe, instance_centre(p, i), probe_size, others, stats));
+                TEXEL_TRY(
+                    capture(frame, p, probe, instance_centre(p, i), probe_size, others, stats));
                 auto set = environment_set(p, probe.cube->cube_view(), settings.seamless_cube);
                 TEXEL_TRY(set);
                 b.dynamic_sets[i] = *set;
-                b.reads.push_back(&*probe.cube);
+                b.reads.push_back(probe_name(p, probe));
             }
             break;
         }
@@ -443,14 +487,17 @@ Result<EnvironmentBinding> Renderer::Impl::bind_environment(PreparedScene& p,
 }
 
 Result<std::optional<EnvironmentBinding>> Renderer::Impl::bind_lighting(
-    PreparedScene& p, const RenderSettings& settings, bool wants_maps, const View& camera,
-    RenderStats& stats) {
+    Frame& frame, PreparedScene& p, const RenderSettings& settings, bool wants_maps,
+    const View& camera, RenderStats& stats) {
     // Image-based lighting first: probes see image-based lit surroundings.
     VkDescriptorSet ibl_set = VK_NULL_HANDLE;
     if (wants_ibl(p, settings.ibl, settings.debug_view)) {
         auto set = ensure_ibl(p, settings.ibl, stats);
         TEXEL_TRY(set);
         ibl_set = *set;
+        frame.publish(kIblImages[0], *p.ibl->prefiltered);
+        frame.publish(kIblImages[1], *p.ibl->irradiance);
+        frame.publish(kIblImages[2], brdf_table->image);
     }
     stand_in_lights_off = ibl_set && p.scene->stand_in_lights;
     if (stand_in_lights_off) {
@@ -459,13 +506,13 @@ Result<std::optional<EnvironmentBinding>> Renderer::Impl::bind_lighting(
     }
     std::optional<EnvironmentBinding> env;
     if (wants_maps) {
-        auto bound = bind_environment(p, settings, camera, ibl_set, stats);
+        auto bound = bind_environment(frame, p, settings, camera, ibl_set, stats);
         TEXEL_TRY(bound);
         env = std::move(*bound);
     } else if (ibl_set) {
         env.emplace();
         env->ibl_set = ibl_set;
-        read_ibl(p, brdf_table, *env);
+        read_ibl(*env);
     }
     return env;
 }
@@ -500,27 +547,27 @@ Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
     s.background_environment = p.scene->environment.image != nullptr;
     s.debug_view = settings.debug_view;
     s.ibl = settings.ibl;
-    TEXEL_TRY(bind_lights(p, s, stats));
-    auto bound = bind_lighting(p, s, p.scene->has_reflections() || p.scene->environment.image,
-                               views[0], stats);
+    Frame frame;
+    start_frame();
+    TEXEL_TRY(bind_lights(frame, p, s, stats));
+    auto bound = bind_lighting(
+        frame, p, s, p.scene->has_reflections() || p.scene->environment.image, views[0], stats);
     TEXEL_TRY(bound);
     const std::optional<EnvironmentBinding> env = std::move(*bound);
-    std::array<std::vector<Draw>, 6> draws;
-    std::vector<vk::Pass> passes;
-    TEXEL_TRY(cube_view_passes(p, views, settings.debug_view, env ? &*env : nullptr, *color, *depth,
-                               "cube", draws, passes, stats));
+    TEXEL_TRY(cube_view_passes(frame, p, views, settings.debug_view, env ? &*env : nullptr, *color,
+                               *depth, "cube", stats));
     if (pipeline_cache && stats.pipelines_built > 0) {
         pipeline_cache->save();
     }
-    passes.push_back({"readback", {{&*color, vk::Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
-                          VkBufferImageCopy copy{};
-                          copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
-                          copy.imageExtent = {size, size, 1};
-                          vkCmdCopyImageToBuffer(cmd, color->handle(),
-                                                 VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                                 readback->handle(), 1, &copy);
-                      }});
-    auto run = vk::run_passes(ctx, passes);
+    frame.add({"readback", {{&*color, vk::Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
+                   VkBufferImageCopy copy{};
+                   copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+                   copy.imageExtent = {size, size, 1};
+                   vkCmdCopyImageToBuffer(cmd, color->handle(),
+                                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
+                                          1, &copy);
+               }});
+    auto run = run_frame(frame, *p.scene);
     TEXEL_TRY(run);
     stats.passes = run->timings;
     stats.barriers = run->barriers;

@@ -17,6 +17,7 @@
 
 #include "core/timer.hpp"
 #include "render/environment_maps.hpp"
+#include "render/frame.hpp"
 #include "render/gpu_scene.hpp"
 #include "render/material_features.hpp"
 #include "render/pipeline.hpp"
@@ -51,8 +52,17 @@ struct TonemapPush {
 };
 static_assert(sizeof(TonemapPush) == 32);
 
-// Views one render can have: the camera, or the six faces of a cube.
-constexpr std::uint32_t kMaxViews = 6;
+// The frame blocks the frame buffer has room for at first: the camera, or the six faces of
+// a cube. A frame with probe captures has more views, and the buffer grows to hold them.
+constexpr std::uint32_t kInitialViews = 6;
+
+// Names of the images passes sample, on a frame's blackboard (render/frame.hpp).
+inline constexpr const char* kEnvironmentImage = "environment";
+inline constexpr const char* kStaticProbeImage = "static probe";
+inline constexpr const char* kSphereMapImage = "sphere map";
+inline constexpr const char* kParaboloidImage = "paraboloid maps";
+inline constexpr const char* kOmniCubeImage = "omni projector cube";
+inline constexpr const char* kIblImages[] = {"ibl prefiltered", "ibl irradiance", "brdf table"};
 
 // The descriptor sets of a scene pipeline, by set number. Set 0 is the view's (bound with
 // its dynamic offset for each view); a technique's module owns the number it binds.
@@ -127,8 +137,9 @@ struct EnvironmentBinding {
     std::vector<bool> skip;                               // instances not drawn (probe captures)
     VkDescriptorSet skybox_set = VK_NULL_HANDLE;          // set: draw the skybox
     VkDescriptorSet ibl_set = VK_NULL_HANDLE;             // set: image-based lighting
-    // Every image the sets above sample: the passes that draw with them declare the reads.
-    std::vector<const vk::Image*> reads;
+    // The blackboard names of every image the sets above sample: the passes that draw with
+    // them declare the reads.
+    std::vector<std::string> reads;
 };
 
 // Set 3 of image-based lit materials (shaders/include/ibl.glsl).
@@ -213,8 +224,10 @@ public:
 };
 
 // Declares in `pass` the images its draws sample that passes made (the environment's and
-// the lights' cubes and maps: uploaded textures are ready to sample).
-void declare_scene_reads(const PreparedScene& p, const EnvironmentBinding* env, vk::Pass& pass);
+// the lights' cubes and maps, by their names in `frame`: uploaded textures are ready to
+// sample).
+void declare_scene_reads(const Frame& frame, const PreparedScene& p, const EnvironmentBinding* env,
+                         vk::Pass& pass);
 // The compute variants the maps were made with, in the render's variant list once each.
 void note_variants(const EnvironmentMaps& maps, RenderStats& stats);
 
@@ -227,9 +240,10 @@ struct Renderer::Impl {
     vk::UniqueDescriptorSetLayout frame_layout;
     vk::UniqueDescriptorSetLayout tonemap_layout;
     vk::DescriptorAllocator descriptors;
-    // The frame blocks of up to kMaxViews views, one dynamic-offset set over them.
+    // One frame block per view of a frame, one dynamic-offset set over them.
     std::optional<vk::Buffer> frame_buffer;
     VkDeviceSize frame_stride = 0;
+    std::uint32_t frame_capacity = 0;  // views the buffer holds
     VkDescriptorSet frame_set = VK_NULL_HANDLE;
 
     // The camera's target, kept while renders keep its size and sample count.
@@ -270,7 +284,12 @@ struct Renderer::Impl {
     void record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p, const View& view,
                            std::uint32_t view_index, const SceneTarget& target,
                            const std::vector<Draw>& draws) const;
-    Status write_frames(std::span<const View> views, const scene::Scene& scene);
+    // The frame blocks of every view of `frame` (the buffer grows to hold them).
+    Status write_frames(const Frame& frame, const scene::Scene& scene);
+    // A new frame begins: the descriptor sets of the last one's passes are dropped.
+    void start_frame();
+    // The frame's blocks written and its passes submitted once.
+    Result<vk::PassRun> run_frame(Frame& frame, const scene::Scene& scene);
     Result<Targets*> camera_targets(const RenderSettings& settings);
     // The display transform: the scene colour tonemapped (and composited over the
     // background) into the 8-bit target.
@@ -280,14 +299,15 @@ struct Renderer::Impl {
     static vk::Pass readback_pass(const Targets& camera, VkExtent2D extent);
     // The camera's scene pass over `draws` (kept, with `view`, until the passes ran), with
     // the images they sample declared; `tess_stats` is made when a draw is displaced.
-    vk::Pass camera_scene_pass(PreparedScene& p, const View& view, const RenderSettings& settings,
-                               const Targets& camera, const EnvironmentBinding* env,
-                               const std::vector<Draw>& draws,
+    vk::Pass camera_scene_pass(const Frame& frame, PreparedScene& p, std::uint32_t view,
+                               const RenderSettings& settings, const Targets& camera,
+                               const EnvironmentBinding* env, const std::vector<Draw>& draws,
                                std::optional<vk::TessellationStatistics>& tess_stats);
-    // The camera's lights and environment bound, and its draw list.
-    Status bind_and_list(PreparedScene& p, const RenderSettings& settings, const View& view,
-                         std::optional<EnvironmentBinding>& env, std::vector<Draw>& draws,
-                         RenderStats& stats);
+    // The camera's lights and environment bound (their producers' passes added to `frame`),
+    // and its draw list.
+    Status bind_and_list(Frame& frame, PreparedScene& p, const RenderSettings& settings,
+                         const View& view, std::optional<EnvironmentBinding>& env,
+                         std::vector<Draw>& draws, RenderStats& stats);
     // The pass that copies RenderSettings::hdr_image (through `staging`, kept until the
     // passes ran) into the scene colour in place of the scene pass.
     Result<vk::Pass> hdr_image_pass(const Targets& camera, const RenderSettings& settings,
@@ -307,12 +327,20 @@ struct Renderer::Impl {
     EnvironmentMaps& maps();
     Result<const PipelineEntry*> skybox_pipeline(const View& view, RenderStats& stats);
     Result<VkDescriptorSet> environment_set(PreparedScene& p, VkImageView view, bool seams);
+    // The scene's environment cube, made when first needed and kept.
     Status ensure_environment(PreparedScene& p, RenderStats& stats);
     // The binding for the camera's view: the static cube (the environment, or a capture of
-    // the surroundings), dynamic probes, the sphere or paraboloid map, the skybox.
-    Result<EnvironmentBinding> bind_environment(PreparedScene& p, const RenderSettings& settings,
-                                                const View& camera, VkDescriptorSet ibl_set,
-                                                RenderStats& stats);
+    // the surroundings), dynamic probes, the sphere or paraboloid map, the skybox; what it
+    // renders or derives for this view is passes of `frame`.
+    Result<EnvironmentBinding> bind_environment(Frame& frame, PreparedScene& p,
+                                                const RenderSettings& settings, const View& camera,
+                                                VkDescriptorSet ibl_set, RenderStats& stats);
+    // `map` (a sphere map or paraboloid pair of `cube`, `size`^2) reused when it was made
+    // from `key`, else made again by passes of `frame`; published as `image_name`.
+    Status derived_map(Frame& frame, PreparedScene& p, DerivedMap& map,
+                       EnvironmentMaps::Derived kind, const vk::Image& cube,
+                       const glm::mat3& world_to_eye, std::uint32_t size, std::uint64_t key,
+                       const char* image_name, RenderStats& stats);
 
     // Image-based lighting (renderer_ibl.cpp): the BRDF table (made once), builtin:studio
     // (made when a scene without an environment first needs it), the empty set 2 of
@@ -333,8 +361,8 @@ struct Renderer::Impl {
                                        RenderStats& stats);
     // Image-based lighting (when a draw takes it), then, with `wants_maps`, the maps of
     // bind_environment; the binding the draws read, or none. Probe captures and derived maps
-    // are submits of their own.
-    Result<std::optional<EnvironmentBinding>> bind_lighting(PreparedScene& p,
+    // are passes of `frame`.
+    Result<std::optional<EnvironmentBinding>> bind_lighting(Frame& frame, PreparedScene& p,
                                                             const RenderSettings& settings,
                                                             bool wants_maps, const View& camera,
                                                             RenderStats& stats);
@@ -354,26 +382,28 @@ struct Renderer::Impl {
         std::uint64_t distant_hash = 0;
     };
     LightState light_state;
-    // Uploads the scene's projector textures (once) and notes the render's highlight mode.
-    Status bind_lights(PreparedScene& p, const RenderSettings& settings, RenderStats& stats);
+    // Uploads the scene's projector textures (once), publishes the omni cube in `frame`, and
+    // notes the render's highlight mode.
+    Status bind_lights(Frame& frame, PreparedScene& p, const RenderSettings& settings,
+                       RenderStats& stats);
     // The set-4 features of a draw with `features` of `material`, and its set (baking the
     // highlight cube of the material's lobe for the current lights when not yet baked).
     Result<std::pair<FeatureMask, VkDescriptorSet>> lights_for(PreparedScene& p,
                                                                const ShaderVariant& features,
                                                                const scene::Material& material,
                                                                RenderStats& stats);
-    // The draws of a cube view (`draws`, kept until the passes ran) and its six face passes
-    // into layer f of `color` and `depth` from views[f], appended to `passes`: a probe
-    // capture and Renderer::render_cube are this with their own binding and what follows.
-    Status cube_view_passes(PreparedScene& p, const std::array<View, 6>& views,
+    // The six views of a cube and their face passes into layer f of `color` and `depth`
+    // from views[f], with their draws, added to `frame`: a probe capture and
+    // Renderer::render_cube are this with their own binding and what follows.
+    Status cube_view_passes(Frame& frame, PreparedScene& p, const std::array<View, 6>& views,
                             DebugView debug_view, const EnvironmentBinding* env,
                             const vk::Image& color, const vk::Image& depth, std::string_view name,
-                            std::array<std::vector<Draw>, 6>& draws, std::vector<vk::Pass>& passes,
                             RenderStats& stats);
     // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
-    // them shaded by `others`) unless what it would see is what it saw.
-    Status capture(PreparedScene& p, Probe& probe, glm::vec3 centre, std::uint32_t size,
-                   const EnvironmentBinding& others, RenderStats& stats);
+    // them shaded by `others`) in `frame`, unless what it would see is what it saw; the
+    // probe is published in `frame` either way.
+    Status capture(Frame& frame, PreparedScene& p, Probe& probe, glm::vec3 centre,
+                   std::uint32_t size, const EnvironmentBinding& others, RenderStats& stats);
 };
 
 }  // namespace texel::render

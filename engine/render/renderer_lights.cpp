@@ -45,7 +45,7 @@ VkDescriptorSetLayout Renderer::Impl::lights_layout(FeatureMask features) {
     return layout;
 }
 
-Status Renderer::Impl::bind_lights(PreparedScene& p, const RenderSettings& settings,
+Status Renderer::Impl::bind_lights(Frame& frame, PreparedScene& p, const RenderSettings& settings,
                                    RenderStats& stats) {
     light_state = {};
     light_state.highlights = settings.highlights;
@@ -91,6 +91,9 @@ Status Renderer::Impl::bind_lights(PreparedScene& p, const RenderSettings& setti
     }
     if (omni) {
         light_state.projectors |= kFeatureOmniProjector;
+    }
+    if (p.omni_cube) {
+        frame.publish(kOmniCubeImage, *p.omni_cube);
     }
     return ok_status();
 }

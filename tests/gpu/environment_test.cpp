@@ -289,9 +289,16 @@ TEST_F(EnvironmentTest, DynamicProbeRendersOnlyWhenWhatItSeesChanges) {
     auto first = m_renderer->render(**prepared, settings);
     ASSERT_TRUE(first.ok()) << first.error().message;
     EXPECT_EQ(first->stats.probe_renders, 2u) << "the static probe and the sphere's";
-    // Their GPU time is the frame's too (a submit of its own, reported apart).
+    // Their GPU time is reported apart; their passes are the render's, in its one submit:
+    // per probe six faces and the mips of 32^2 (5 levels), then the camera's three.
     ASSERT_TRUE(first->stats.probe_gpu_ms.has_value());
     EXPECT_GT(*first->stats.probe_gpu_ms, 0.0);
+    const std::vector<PassTime>& passes = first->stats.passes;
+    ASSERT_EQ(passes.size(), 2u * (6u + 5u) + 3u);
+    EXPECT_EQ(passes[0].name, "probe +X");
+    EXPECT_EQ(passes[11].name, "probe +X");
+    EXPECT_EQ(passes[passes.size() - 3].name, "scene");
+    EXPECT_EQ(passes.back().name, "readback");
     // Only the camera moves: nothing re-rendered.
     scene::Camera moved = room->camera;
     moved.pose.eye += glm::vec3(0.3f, 0.1f, -0.2f);
@@ -300,6 +307,7 @@ TEST_F(EnvironmentTest, DynamicProbeRendersOnlyWhenWhatItSeesChanges) {
     ASSERT_TRUE(second.ok());
     EXPECT_EQ(second->stats.probe_renders, 0u);
     EXPECT_FALSE(second->stats.probe_gpu_ms.has_value());
+    EXPECT_EQ(second->stats.passes.size(), 3u) << "the probes are read, not rendered";
     // The mirror moves: its probe (and only its) is rendered again; the static probe
     // leaves mirrors out.
     room->instances.back().transform[3] += glm::vec4(0.2f, 0.0f, 0.0f, 0.0f);

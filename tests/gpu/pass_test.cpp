@@ -12,6 +12,7 @@
 #include "gpu/gpu_fixture.hpp"
 #include "math/camera.hpp"
 #include "render/compute_mips.hpp"
+#include "render/frame.hpp"
 #include "render/pipeline.hpp"
 #include "render/pipeline_library.hpp"
 #include "render/view.hpp"
@@ -493,6 +494,74 @@ TEST_F(GpuTest, ImageStatesCarryAcrossSubmits) {
     auto third = vk::run_passes(*m_ctx, std::span(&read, 1));
     ASSERT_TRUE(third.ok()) << third.error().message;
     EXPECT_EQ(third->barriers, 0u);
+}
+
+// A frame: its passes in one submit, a read declared by the name a producer published,
+// its views at consecutive frame-block indices, and its figures filled in once it ran.
+TEST_F(GpuTest, FrameRunsItsPassesInOneSubmitAndReadsByName) {
+    auto image = vk::Image::create(
+        *m_ctx, vk::ImageDesc::attachment(8, 8, render::kHdrFormat, VK_SAMPLE_COUNT_1_BIT), "x");
+    ASSERT_TRUE(image.ok());
+    std::vector<std::size_t> done;
+    bool undone = false;
+    {
+        render::Frame frame;
+        const std::array<render::View, 6> six{};
+        render::View camera;
+        camera.name = "camera";
+        EXPECT_EQ(frame.add_views(six), 0u);
+        EXPECT_EQ(frame.add_views(std::span(&camera, 1)), 6u);
+        EXPECT_EQ(frame.view_count(), 7u);
+        EXPECT_EQ(frame.view(6).name, "camera");
+        frame.publish("x", *image);
+        EXPECT_EQ(frame.find("x"), &*image);
+        EXPECT_EQ(frame.find("y"), nullptr);
+        EXPECT_EQ(frame.add({"clear",
+                             {{&*image, Access::ColorAttachment, 0, 1, 0, 1, 0, true}},
+                             clear_8x8(*image)}),
+                  0u);
+        Pass read{"read", {}, [](VkCommandBuffer) {}};
+        frame.read(read, "x");
+        ASSERT_EQ(read.images.size(), 1u);
+        EXPECT_EQ(read.images[0].image, &*image);
+        EXPECT_EQ(read.images[0].access, Access::Sampled);
+        EXPECT_EQ(frame.add(std::move(read)), 1u);
+        frame.on_done([&done](const vk::PassRun& run) { done.push_back(run.timings.size()); });
+        frame.on_undo([&undone] { undone = true; });
+        auto run = frame.run(*m_ctx);
+        ASSERT_TRUE(run.ok()) << run.error().message;
+        EXPECT_EQ(run->timings.size(), 2u);
+        EXPECT_EQ(run->barriers, 2u) << "to the attachment, then to sampling";
+        EXPECT_EQ(done, std::vector<std::size_t>{2});
+        if (run->timings[0].gpu_ms && run->timings[1].gpu_ms) {
+            EXPECT_DOUBLE_EQ(*render::Frame::gpu_ms(*run, 0, 2),
+                             *run->timings[0].gpu_ms + *run->timings[1].gpu_ms);
+        }
+    }
+    EXPECT_FALSE(undone) << "the frame ran";
+    EXPECT_EQ(image->states()[0].layout, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+}
+
+// A frame dropped before it ran (an error after a producer recorded its passes) undoes
+// what the producers registered, latest first, and touches no image.
+TEST_F(GpuTest, AFrameThatDoesNotRunUndoesWhatItRecorded) {
+    auto image = vk::Image::create(
+        *m_ctx, vk::ImageDesc::attachment(8, 8, render::kHdrFormat, VK_SAMPLE_COUNT_1_BIT), "x");
+    ASSERT_TRUE(image.ok());
+    std::vector<int> undone;
+    bool done = false;
+    {
+        render::Frame frame;
+        frame.add({"clear",
+                   {{&*image, Access::ColorAttachment, 0, 1, 0, 1, 0, true}},
+                   clear_8x8(*image)});
+        frame.on_undo([&undone] { undone.push_back(1); });
+        frame.on_undo([&undone] { undone.push_back(2); });
+        frame.on_done([&done](const vk::PassRun&) { done = true; });
+    }
+    EXPECT_EQ(undone, (std::vector<int>{2, 1}));
+    EXPECT_FALSE(done);
+    EXPECT_EQ(image->states()[0].layout, VK_IMAGE_LAYOUT_UNDEFINED);
 }
 
 // An upload (its copy and blits, passes with derived barriers) leaves every level ready to
