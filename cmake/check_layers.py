@@ -53,6 +53,7 @@ VULKAN_FREE = {
     "engine/render/render_stats.hpp",
     "engine/render/tonemap.hpp",
     "engine/render/ibl.hpp",
+    "engine/render/env_method.hpp",
     "engine/session/session.hpp",
 }
 THIRD_PARTY = [

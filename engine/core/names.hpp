@@ -53,6 +53,19 @@ std::vector<std::string> names_of(const Named<E> (&table)[N]) {
     return out;
 }
 
+// Every value, in table order, once (aliases skipped): what a sweep over the enumeration
+// runs.
+template <class E, std::size_t N>
+std::vector<E> values_of(const Named<E> (&table)[N]) {
+    std::vector<E> out;
+    for (const Named<E>& n : table) {
+        if (!n.alias) {
+            out.push_back(n.value);
+        }
+    }
+    return out;
+}
+
 // "a, b or c": the printed names for a message.
 template <class E, std::size_t N>
 std::string names_list(const Named<E> (&table)[N], std::string_view last_join = " or ") {

@@ -86,9 +86,8 @@ Renderer::Impl::Impl(vk::Context& c, shader::ShaderCompiler& sc, vk::PipelineCac
     frame_layout =
         vk::create_set_layout(ctx, std::span<const vk::DescriptorBinding>(&frame_binding, 1));
     tonemap_layout = vk::create_set_layout(ctx, kTonemapBindings);
-    environment_layout = vk::create_set_layout(ctx, kEnvironmentBindings);
-    ibl_layout = vk::create_set_layout(ctx, kIblBindings);
     empty_layout = vk::create_set_layout(ctx, std::span<const vk::DescriptorBinding>());
+    techniques = std::make_unique<Techniques>(*this);
 }
 
 Renderer::Impl::~Impl() = default;
@@ -119,7 +118,7 @@ Status Renderer::Impl::write_frames(const Frame& frame, const scene::Scene& scen
     }
     for (std::uint32_t i = 0; i < views; ++i) {
         FrameUniforms block = frame_uniforms(frame.view(i), scene);
-        if (stand_in_lights_off) {
+        if (techniques->ibl.stand_in_lights_off()) {
             block.light_count = glm::ivec4(0);
         }
         frame_buffer->write(&block, sizeof block, i * frame_stride);
@@ -136,6 +135,21 @@ void Renderer::Impl::start_frame() {
 Result<vk::PassRun> Renderer::Impl::run_frame(Frame& frame, const scene::Scene& scene) {
     TEXEL_TRY(write_frames(frame, scene));
     return frame.run(ctx);
+}
+
+EnvironmentMaps& Renderer::Impl::maps() {
+    if (!environment_maps) {
+        environment_maps = std::make_unique<EnvironmentMaps>(ctx, compiler, samplers);
+    }
+    return *environment_maps;
+}
+
+void note_variants(const EnvironmentMaps& maps, RenderStats& stats) {
+    for (const std::string& v : maps.variants()) {
+        if (std::find(stats.variants.begin(), stats.variants.end(), v) == stats.variants.end()) {
+            stats.variants.push_back(v);
+        }
+    }
 }
 
 Result<Renderer::Impl::Targets*> Renderer::Impl::camera_targets(const RenderSettings& settings) {
@@ -398,17 +412,16 @@ vk::Pass Renderer::Impl::camera_scene_pass(const Frame& frame, PreparedScene& p,
     for (vk::ImageUse& use : pass.images) {
         use.discard = true;  // cleared (or resolved over) by the pass
     }
-    declare_scene_reads(frame, p, env, pass);
+    techniques->declare_reads(frame, p, env, pass);
     return pass;
 }
 
 Status Renderer::Impl::bind_and_list(Frame& frame, PreparedScene& p, const RenderSettings& settings,
                                      const View& view, std::optional<EnvironmentBinding>& env,
                                      std::vector<Draw>& draws, RenderStats& stats) {
-    TEXEL_TRY(bind_lights(frame, p, settings, stats));
-    auto bound =
-        bind_lighting(frame, p, settings,
-                      p.scene->has_reflections() || settings.background_environment, view, stats);
+    auto bound = techniques->add_passes(
+        frame, p, settings, p.scene->has_reflections() || settings.background_environment, view,
+        stats);
     TEXEL_TRY(bound);
     env = std::move(*bound);
     auto list = draw_list(p, view, settings.debug_view, env ? &*env : nullptr, stats);
@@ -457,6 +470,69 @@ void Renderer::Impl::read_pictures(const Targets& camera, const RenderSettings& 
     stats.readback_ms = timer.elapsed_ms();
     stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
     stats.memory_allocations = ctx.allocator().stats().total_allocations;
+}
+
+Result<CubeRenderResult> Renderer::Impl::render_cube(PreparedScene& p,
+                                                     const CubeSettings& settings) {
+    CubeRenderResult result;
+    RenderStats& stats = result.stats;
+    begin_stats(stats, p);
+    if (!(settings.near_plane > 0.0f && settings.far_plane > settings.near_plane)) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "cube render: near plane must be above 0 and below the far plane");
+    }
+    const std::uint32_t size = settings.size;
+    TEXEL_TRY(RenderTarget::check_extent(ctx, size, size));
+    auto color = vk::Image::create(
+        ctx, vk::ImageDesc::attachment(size, size, kHdrFormat, VK_SAMPLE_COUNT_1_BIT, 6, true),
+        "cube colour target");
+    TEXEL_TRY(color);
+    auto depth = vk::Image::create(
+        ctx, vk::ImageDesc::attachment(size, size, kDepthFormat, VK_SAMPLE_COUNT_1_BIT, 6),
+        "cube depth target");
+    TEXEL_TRY(depth);
+    const VkDeviceSize face_bytes = static_cast<VkDeviceSize>(size) * size * 8;
+    auto readback =
+        vk::Buffer::create(ctx, vk::BufferDesc::readback(face_bytes * 6), "cube readback");
+    TEXEL_TRY(readback);
+
+    const std::array<View, 6> views =
+        cube_face_views(settings.centre, size, settings.near_plane, settings.far_plane);
+    RenderSettings s;
+    s.background_environment = p.scene->environment.image != nullptr;
+    s.debug_view = settings.debug_view;
+    s.ibl = settings.ibl;
+    Frame frame;
+    start_frame();
+    auto bound = techniques->add_passes(
+        frame, p, s, p.scene->has_reflections() || p.scene->environment.image, views[0], stats);
+    TEXEL_TRY(bound);
+    const std::optional<EnvironmentBinding> env = std::move(*bound);
+    TEXEL_TRY(cube_view_passes(frame, p, views, settings.debug_view, env ? &*env : nullptr, *color,
+                               *depth, "cube", stats));
+    if (pipeline_cache && stats.pipelines_built > 0) {
+        pipeline_cache->save();
+    }
+    frame.add({"readback", {{&*color, vk::Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
+                   VkBufferImageCopy copy{};
+                   copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+                   copy.imageExtent = {size, size, 1};
+                   vkCmdCopyImageToBuffer(cmd, color->handle(),
+                                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback->handle(),
+                                          1, &copy);
+               }});
+    auto run = run_frame(frame, *p.scene);
+    TEXEL_TRY(run);
+    stats.passes = run->timings;
+    stats.barriers = run->barriers;
+    stats.draw_submit_ms = run->submit_ms;
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        result.faces[f] = image::Image(size, size, 4, image::PixelType::F16);
+        readback->read(result.faces[f].data(), face_bytes, f * face_bytes);
+    }
+    stats.memory_peak_bytes = ctx.allocator().stats().peak_bytes;
+    stats.memory_allocations = ctx.allocator().stats().total_allocations;
+    return result;
 }
 
 Renderer::Renderer(vk::Context& ctx, shader::ShaderCompiler& compiler,

@@ -16,6 +16,7 @@
 #include "core/result.hpp"
 #include "image/image.hpp"
 #include "render/debug_view.hpp"
+#include "render/env_method.hpp"
 #include "render/ibl.hpp"
 #include "render/render_stats.hpp"
 #include "render/tonemap.hpp"
@@ -32,27 +33,6 @@ class ShaderCompiler;
 namespace texel::render {
 
 class PipelineLibrary;
-
-// How mirror materials (scene::Material::chrome) look the environment up:
-//   Cube: the static cube map: the scene's environment, or, where the scene has
-//     surroundings (instances that are not mirrors), those captured once from the capture
-//     point (scene::Scene::capture_point) with the environment behind them; parallax-
-//     corrected when the scene has a box proxy (scene::Scene::environment_proxy).
-//   Sphere: a sphere map of the static cube made for the current view (the lecture's
-//     formula; remade whenever the view turns).
-//   Paraboloid: dual-paraboloid maps of the static cube (view-independent).
-//   Dynamic: per mirror instance, a cube rendered from its centre of everything else
-//     (other mirrors shaded from the static cube), rendered again only when something it
-//     sees changed.
-enum class EnvMethod : std::uint8_t { Cube, Sphere, Paraboloid, Dynamic };
-// Its names (--env-method, job lists, reports).
-inline constexpr Named<EnvMethod> kEnvMethodNames[] = {
-    {"cube", EnvMethod::Cube},
-    {"sphere", EnvMethod::Sphere},
-    {"paraboloid", EnvMethod::Paraboloid},
-    {"dynamic", EnvMethod::Dynamic},
-};
-const char* env_method_name(EnvMethod m);
 
 enum class Highlights : std::uint8_t { Direct, Cube };
 
@@ -153,8 +133,11 @@ public:
     // Where that default comes from, for --stats.
     const char* default_anisotropy_rule() const;
 
-private:
+    // The implementation, which the technique modules use (render/renderer_impl.hpp); not
+    // part of the interface.
     struct Impl;
+
+private:
     std::unique_ptr<Impl> m_impl;
 };
 

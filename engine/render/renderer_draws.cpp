@@ -7,6 +7,7 @@
 #include <glm/gtc/matrix_inverse.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "render/displacement_module.hpp"
 #include "render/renderer_impl.hpp"
 #include "vk/context.hpp"
 
@@ -95,37 +96,9 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         }
         const scene::Instance& inst = scene.instances[i];
         ShaderVariant features = instance_features(scene, inst, debug_view);
-        if (env && env->ibl_set && takes_ibl(features)) {
-            features.flags |= kFeatureIbl;
-        }
-        // A mirror reads its dynamic probe, the view's map, or the static cube.
-        const char* env_define = "";
-        VkDescriptorSet env_set = VK_NULL_HANDLE;
-        if (features.has(kFeatureEnvironment)) {
-            if (!env) {
-                return make_error(ErrorCode::InvalidArgument,
-                                  "scene " + scene.name + ": material " +
-                                      scene.materials[inst.material].name +
-                                      " mirrors an environment the render has none of");
-            }
-            const auto dynamic = env->dynamic_sets.find(i);
-            if (env->method == EnvMethod::Dynamic && dynamic != env->dynamic_sets.end()) {
-                env_define = "ENV_CUBE";
-                env_set = dynamic->second;
-            } else if (env->method == EnvMethod::Sphere && env->map_set) {
-                env_define = "ENV_SPHERE";
-                env_set = env->map_set;
-            } else if (env->method == EnvMethod::Paraboloid && env->map_set) {
-                env_define = "ENV_PARABOLOID";
-                env_set = env->map_set;
-            } else {
-                env_define = env->proxy ? "ENV_PROXY" : "ENV_CUBE";
-                env_set = env->static_set;
-            }
-        }
-        auto lights = lights_for(p, features, scene.materials[inst.material], stats);
-        TEXEL_TRY(lights);
-        features.flags |= lights->first;
+        auto technique_sets = techniques->bind_draw(p, env, i, features, stats);
+        TEXEL_TRY(technique_sets);
+        const char* env_define = technique_sets->env_define;
         auto pipeline = scene_pipeline(features, env_define, view, stats);
         TEXEL_TRY(pipeline);
         auto set = material_set(p, inst.material, features, **pipeline);
@@ -137,9 +110,9 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
         }
         Draw draw{i, *pipeline, features};
         draw.sets[kMaterialSet] = *set;
-        draw.sets[kEnvironmentSet] = env_set;
-        draw.sets[kIblSet] = features.has(kFeatureIbl) ? env->ibl_set : VK_NULL_HANDLE;
-        draw.sets[kLightsSet] = lights->second;
+        draw.sets[kEnvironmentSet] = technique_sets->environment;
+        draw.sets[kIblSet] = technique_sets->ibl;
+        draw.sets[kLightsSet] = technique_sets->lights;
         if (!features.has(kFeatureAlphaBlend)) {
             draws.push_back(draw);
             continue;
@@ -152,7 +125,7 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
     // The skybox fills what the opaque draws left at the far plane; blended surfaces go
     // over it.
     if (env && env->skybox_set) {
-        auto sky = skybox_pipeline(view, stats);
+        auto sky = techniques->environment.skybox_pipeline(view, stats);
         TEXEL_TRY(sky);
         Draw sky_draw{kSkyboxDraw, *sky, ShaderVariant{}};
         sky_draw.sets[kMaterialSet] = env->skybox_set;
@@ -240,21 +213,45 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
         }
         vkCmdBindIndexBuffer(cmd, mesh.indices.handle(), 0, VK_INDEX_TYPE_UINT32);
         if (d.features.has(kFeatureDisplacement) && mesh.displacement_weights) {
-            const VkBuffer w = mesh.displacement_weights->handle();
-            vkCmdBindVertexBuffers(cmd, kDisplacementWeightBinding, 1, &w, &offset);
-            // lavapipe garbles a draw that tessellates into more than 65,536 vertices
-            // (../shared/LAVAPIPE.md): draws of at most that many at the highest level.
-            const std::uint32_t triangles =
-                displacement_triangles_per_draw(scene.materials[inst.material].tess_max_level);
-            for (std::uint32_t first = 0; first < mesh.index_count; first += 3 * triangles) {
-                const std::uint32_t count = std::min(3 * triangles, mesh.index_count - first);
-                vkCmdDrawIndexed(cmd, count, 1, first, 0, 0);
-            }
+            displacement::record_draws(cmd, mesh, scene.materials[inst.material]);
             continue;
         }
         vkCmdDrawIndexed(cmd, mesh.index_count, 1, 0, 0, 0);
     }
     vkCmdEndRendering(cmd);
+}
+
+Status Renderer::Impl::cube_view_passes(Frame& frame, PreparedScene& p,
+                                        const std::array<View, 6>& views, DebugView debug_view,
+                                        const EnvironmentBinding* env, const vk::Image& color,
+                                        const vk::Image& depth, std::string_view name,
+                                        RenderStats& stats) {
+    auto& draws = frame.keep(std::array<std::vector<Draw>, 6>{});
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        auto list = draw_list(p, views[f], debug_view, env, stats);
+        TEXEL_TRY(list);
+        draws[f] = std::move(*list);
+    }
+    const std::uint32_t first_view = frame.add_views(views);
+    for (std::uint32_t f = 0; f < 6; ++f) {
+        SceneTarget t;
+        t.color = color.level_view(0, f);
+        t.depth = depth.level_view(0, f);
+        t.clear = p.scene->background;
+        vk::Pass pass{std::string(name) + " " + cube_face_name(f),
+                      {{&color, vk::Access::ColorAttachment, 0, 1, f, 1},
+                       {&depth, vk::Access::DepthAttachment, 0, 1, f, 1}},
+                      [this, &p, &frame, &draws, first_view, f, t](VkCommandBuffer cmd) {
+                          record_scene_pass(cmd, p, frame.view(first_view + f), first_view + f, t,
+                                            draws[f]);
+                      }};
+        for (vk::ImageUse& use : pass.images) {
+            use.discard = true;  // cleared by the pass
+        }
+        techniques->declare_reads(frame, p, env, pass);
+        frame.add(std::move(pass));
+    }
+    return ok_status();
 }
 
 }  // namespace texel::render

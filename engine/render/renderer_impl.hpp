@@ -1,7 +1,8 @@
 #pragma once
-// The renderer's internals, shared by renderer.cpp (scene, tonemap, readback, cube
-// renders) and renderer_environment.cpp (environment cubes, probes, sphere and paraboloid
-// maps, the skybox). Not part of the engine's interface.
+// The renderer's core, shared by renderer.cpp (scene, tonemap, readback, frames),
+// renderer_draws.cpp (draw lists, scene passes), renderer_pipelines.cpp and the technique
+// modules (render/techniques.hpp), which it holds and asks. It keeps no technique's state.
+// Not part of the engine's interface.
 
 #include <vulkan/vulkan.h>
 
@@ -11,6 +12,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <typeindex>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -24,8 +26,8 @@
 #include "render/pipeline_library.hpp"
 #include "render/render_target.hpp"
 #include "render/renderer.hpp"
+#include "render/techniques.hpp"
 #include "render/view.hpp"
-#include "scene/highlight_cube.hpp"
 #include "vk/buffer.hpp"
 #include "vk/descriptors.hpp"
 #include "vk/gpu_timer.hpp"
@@ -56,14 +58,6 @@ static_assert(sizeof(TonemapPush) == 32);
 // a cube. A frame with probe captures has more views, and the buffer grows to hold them.
 constexpr std::uint32_t kInitialViews = 6;
 
-// Names of the images passes sample, on a frame's blackboard (render/frame.hpp).
-inline constexpr const char* kEnvironmentImage = "environment";
-inline constexpr const char* kStaticProbeImage = "static probe";
-inline constexpr const char* kSphereMapImage = "sphere map";
-inline constexpr const char* kParaboloidImage = "paraboloid maps";
-inline constexpr const char* kOmniCubeImage = "omni projector cube";
-inline constexpr const char* kIblImages[] = {"ibl prefiltered", "ibl irradiance", "brdf table"};
-
 // The descriptor sets of a scene pipeline, by set number. Set 0 is the view's (bound with
 // its dynamic offset for each view); a technique's module owns the number it binds.
 enum DrawSet : std::uint32_t {
@@ -86,20 +80,6 @@ struct Draw {
 };
 inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
 
-// Triangles per displaced draw: a triangle at tessellation level L makes at most
-// (L + 1)(L + 2) / 2 vertices (plus 3 L for odd fractional rings), and one draw must stay
-// within 65,536 of them (lavapipe's limit).
-constexpr std::uint32_t displacement_triangles_per_draw(std::uint32_t max_level) {
-    const std::uint32_t l = max_level < 1 ? 1 : (max_level > 64 ? 64 : max_level);
-    const std::uint32_t per_triangle = (l + 1) * (l + 2) / 2 + 3 * l;
-    const std::uint32_t n = 65536 / per_triangle;
-    return n < 1 ? 1 : n;
-}
-
-// Set 2 of mirror materials and set 1 of the skybox: the environment map they read.
-inline constexpr vk::DescriptorBinding kEnvironmentBindings[] = {
-    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-
 // The attachments of one scene pass.
 struct SceneTarget {
     VkImageView color = VK_NULL_HANDLE;
@@ -113,80 +93,26 @@ inline VkViewport full_viewport(VkExtent2D extent) {
             0.0f, 1.0f};
 }
 
-// A cube rendered from a point of the scene (static or dynamic environment map), kept
-// with what it saw so that it is rendered again only when that changes.
-struct Probe {
-    std::optional<vk::Image> cube;   // RGBA16F with mips (ImageDesc::environment)
-    std::optional<vk::Image> depth;  // six layers
-    std::uint64_t seen = 0;          // hash of everything the capture drew
-};
+// Per-scene state of the technique modules: one object per state type (a module's
+// SceneState), made when its module first asks for it.
+class TechniqueStates {
+public:
+    template <class T>
+    T& get() {
+        std::shared_ptr<void>& slot = m_states[std::type_index(typeid(T))];
+        if (!slot) {
+            slot = std::make_shared<T>();
+        }
+        return *static_cast<T*>(slot.get());
+    }
+    template <class T>
+    const T* find() const {
+        const auto it = m_states.find(std::type_index(typeid(T)));
+        return it == m_states.end() ? nullptr : static_cast<const T*>(it->second.get());
+    }
 
-// A view-dependent or derived map (sphere map, paraboloid maps) and what it was made from.
-struct DerivedMap {
-    std::optional<vk::Image> image;
-    std::uint64_t made_from = 0;
-};
-
-// How the draws of one view look the environment up.
-struct EnvironmentBinding {
-    EnvMethod method = EnvMethod::Cube;
-    VkDescriptorSet static_set = VK_NULL_HANDLE;          // the static cube
-    bool proxy = false;                                   // parallax-correct the static cube
-    VkDescriptorSet map_set = VK_NULL_HANDLE;             // sphere or paraboloid map
-    std::map<std::size_t, VkDescriptorSet> dynamic_sets;  // per mirror instance
-    std::vector<bool> skip;                               // instances not drawn (probe captures)
-    VkDescriptorSet skybox_set = VK_NULL_HANDLE;          // set: draw the skybox
-    VkDescriptorSet ibl_set = VK_NULL_HANDLE;             // set: image-based lighting
-    // The blackboard names of every image the sets above sample: the passes that draw with
-    // them declare the reads.
-    std::vector<std::string> reads;
-};
-
-// Set 3 of image-based lit materials (shaders/include/ibl.glsl).
-inline constexpr vk::DescriptorBinding kIblBindings[] = {
-    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-
-// Set 4 of lit draws (shaders/include/projectors.glsl): the highlight cube's specular and
-// diffuse maps, the slide projector's image, the omni projector's cube.
-inline constexpr vk::DescriptorBinding kLightBindings[] = {
-    {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT},
-    {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_SHADER_STAGE_FRAGMENT_BIT}};
-
-// One baked pair of light cubes (scene/highlight_cube.hpp) on the GPU, with the set that
-// reads it and the projectors.
-struct HighlightMaps {
-    std::optional<vk::Texture> specular;
-    std::optional<vk::Texture> diffuse;
-    VkDescriptorSet set = VK_NULL_HANDLE;
-};
-
-// The uniform block of set 3 (std140).
-struct IblUniforms {
-    glm::vec4 sh[9];
-    glm::vec4 info;  // x = prefiltered levels - 1, y = BRDF table size
-};
-
-// The prefiltered maps of one environment and parameter set, and their set.
-struct IblState {
-    // What the key was made from (the image by identity).
-    struct Inputs {
-        const image::EnvironmentImage* image = nullptr;
-        float rotation_deg = 0.0f, intensity = 0.0f;
-        std::uint32_t face_size = 0, samples = 0, size = 0;
-        float clamp = 0.0f;
-        bool operator==(const Inputs&) const = default;
-    };
-    Inputs inputs;
-    std::uint64_t key = 0;
-    std::optional<vk::Image> prefiltered;
-    std::optional<vk::Image> irradiance;
-    std::optional<vk::Buffer> uniforms;
-    VkDescriptorSet set = VK_NULL_HANDLE;
+private:
+    std::map<std::type_index, std::shared_ptr<void>> m_states;
 };
 
 class PreparedScene {
@@ -203,31 +129,10 @@ public:
     std::map<std::pair<int, ShaderVariant>, VkDescriptorSet> material_sets;
     // Each mesh's bounding-box centre (blended draws are sorted by its view depth).
     std::vector<glm::vec3> mesh_centres;
-    // Environment mapping: the scene's environment cube (made when first needed), the
-    // static probe, one dynamic probe per mirror instance, the derived maps.
-    std::optional<vk::Image> environment;
-    Probe static_probe;
-    std::map<std::size_t, Probe> dynamic_probes;
-    DerivedMap sphere_map;
-    DerivedMap paraboloid;
-    std::map<std::pair<VkImageView, VkSampler>, VkDescriptorSet> environment_sets;
-    // Image-based lighting: made when a render first lights a material with it.
-    std::optional<IblState> ibl;
-    // Set 4 (renderer_lights.cpp): the projectors' textures (uploaded when first drawn),
-    // the set of draws without a highlight cube, baked highlight cubes by what they were
-    // baked from (lights, lobe, size).
-    std::optional<vk::Texture> spot_image;
-    VkSampler spot_sampler = VK_NULL_HANDLE;
-    std::optional<vk::Image> omni_cube;
-    VkDescriptorSet projector_set = VK_NULL_HANDLE;
-    std::map<std::uint64_t, HighlightMaps> highlight_maps;
+    // The technique modules' state for this scene (their cubes, maps and sets).
+    TechniqueStates techniques;
 };
 
-// Declares in `pass` the images its draws sample that passes made (the environment's and
-// the lights' cubes and maps, by their names in `frame`: uploaded textures are ready to
-// sample).
-void declare_scene_reads(const Frame& frame, const PreparedScene& p, const EnvironmentBinding* env,
-                         vk::Pass& pass);
 // The compute variants the maps were made with, in the render's variant list once each.
 void note_variants(const EnvironmentMaps& maps, RenderStats& stats);
 
@@ -274,6 +179,9 @@ struct Renderer::Impl {
     Result<const PipelineEntry*> scene_pipeline(const ShaderVariant& features,
                                                 const char* env_define, const View& view,
                                                 RenderStats& stats);
+    // The pipeline layout of a scene pipeline with `features` into `e` (its material set
+    // layout kept there).
+    VkPipelineLayout scene_layout(const ShaderVariant& features, PipelineEntry& e);
     Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, std::uint32_t samples,
                                                   RenderStats& stats);
     Result<VkDescriptorSet> material_set(PreparedScene& p, int material,
@@ -321,77 +229,14 @@ struct Renderer::Impl {
     Result<RenderResult> render(PreparedScene& p, const RenderSettings& settings);
     Result<CubeRenderResult> render_cube(PreparedScene& p, const CubeSettings& settings);
 
-    // Environment mapping (renderer_environment.cpp).
+    // The compute service that makes environment cubes and maps (shared by the modules).
     std::unique_ptr<EnvironmentMaps> environment_maps;
-    vk::UniqueDescriptorSetLayout environment_layout;  // binding 0: the map, fragment stage
     EnvironmentMaps& maps();
-    Result<const PipelineEntry*> skybox_pipeline(const View& view, RenderStats& stats);
-    Result<VkDescriptorSet> environment_set(PreparedScene& p, VkImageView view, bool seams);
-    // The scene's environment cube, made when first needed and kept.
-    Status ensure_environment(PreparedScene& p, RenderStats& stats);
-    // The binding for the camera's view: the static cube (the environment, or a capture of
-    // the surroundings), dynamic probes, the sphere or paraboloid map, the skybox; what it
-    // renders or derives for this view is passes of `frame`.
-    Result<EnvironmentBinding> bind_environment(Frame& frame, PreparedScene& p,
-                                                const RenderSettings& settings, const View& camera,
-                                                VkDescriptorSet ibl_set, RenderStats& stats);
-    // `map` (a sphere map or paraboloid pair of `cube`, `size`^2) reused when it was made
-    // from `key`, else made again by passes of `frame`; published as `image_name`.
-    Status derived_map(Frame& frame, PreparedScene& p, DerivedMap& map,
-                       EnvironmentMaps::Derived kind, const vk::Image& cube,
-                       const glm::mat3& world_to_eye, std::uint32_t size, std::uint64_t key,
-                       const char* image_name, RenderStats& stats);
-
-    // Image-based lighting (renderer_ibl.cpp): the BRDF table (made once), builtin:studio
-    // (made when a scene without an environment first needs it), the empty set 2 of
-    // pipelines that read set 3 but no mirror map.
-    vk::UniqueDescriptorSetLayout ibl_layout;
+    // The layout of a set number a pipeline skips (its sets are numbered without gaps).
     vk::UniqueDescriptorSetLayout empty_layout;
-    std::optional<vk::Texture> brdf_table;
-    std::shared_ptr<const image::EnvironmentImage> studio;
-    // This render lights by the environment a scene whose lights are the loader's stand-in:
-    // the frames carry no lights.
-    bool stand_in_lights_off = false;
-    // The draws of `p` that image-based lighting lights (with `settings`), if any.
-    bool wants_ibl(const PreparedScene& p, const IblSettings& settings, DebugView view) const;
-    // The BRDF table, from the disk cache or computed, uploaded once per renderer.
-    Status ensure_brdf_table(RenderStats& stats);
-    // The set of the scene's IBL maps: reused, read from the disk cache, or prefiltered.
-    Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
-                                       RenderStats& stats);
-    // Image-based lighting (when a draw takes it), then, with `wants_maps`, the maps of
-    // bind_environment; the binding the draws read, or none. Probe captures and derived maps
-    // are passes of `frame`.
-    Result<std::optional<EnvironmentBinding>> bind_lighting(Frame& frame, PreparedScene& p,
-                                                            const RenderSettings& settings,
-                                                            bool wants_maps, const View& camera,
-                                                            RenderStats& stats);
-    // Lights of set 4 (renderer_lights.cpp), for the render in progress: how it shades the
-    // frame's lights and which projectors the scene has; bind_lights() sets it.
-    // One layout per combination of set-4 features, with only the bindings they read
-    // (lavapipe dereferences every combined image sampler of a bound set, written or not).
-    std::map<FeatureMask, vk::UniqueDescriptorSetLayout> lights_layouts;
-    VkDescriptorSetLayout lights_layout(FeatureMask features);
-    struct LightState {
-        Highlights highlights = Highlights::Direct;
-        std::uint32_t size = 128;
-        FeatureMask projectors = 0;  // kFeatureSpotProjector, kFeatureOmniProjector
-        // The frame's lights distant from the scene's centre and their hash, found by the
-        // render's first draw with a highlight cube (once per render, not per draw).
-        std::optional<std::vector<scene::DistantLight>> distant;
-        std::uint64_t distant_hash = 0;
-    };
-    LightState light_state;
-    // Uploads the scene's projector textures (once), publishes the omni cube in `frame`, and
-    // notes the render's highlight mode.
-    Status bind_lights(Frame& frame, PreparedScene& p, const RenderSettings& settings,
-                       RenderStats& stats);
-    // The set-4 features of a draw with `features` of `material`, and its set (baking the
-    // highlight cube of the material's lobe for the current lights when not yet baked).
-    Result<std::pair<FeatureMask, VkDescriptorSet>> lights_for(PreparedScene& p,
-                                                               const ShaderVariant& features,
-                                                               const scene::Material& material,
-                                                               RenderStats& stats);
+    // The technique modules, made with the renderer.
+    std::unique_ptr<Techniques> techniques;
+
     // The six views of a cube and their face passes into layer f of `color` and `depth`
     // from views[f], with their draws, added to `frame`: a probe capture and
     // Renderer::render_cube are this with their own binding and what follows.
@@ -399,11 +244,6 @@ struct Renderer::Impl {
                             DebugView debug_view, const EnvironmentBinding* env,
                             const vk::Image& color, const vk::Image& depth, std::string_view name,
                             RenderStats& stats);
-    // Renders `probe` from `centre` (every instance but those `skip` marks, mirrors among
-    // them shaded by `others`) in `frame`, unless what it would see is what it saw; the
-    // probe is published in `frame` either way.
-    Status capture(Frame& frame, PreparedScene& p, Probe& probe, glm::vec3 centre,
-                   std::uint32_t size, const EnvironmentBinding& others, RenderStats& stats);
 };
 
 }  // namespace texel::render

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/timer.hpp"
+#include "render/displacement_module.hpp"
 #include "render/material_features.hpp"
 #include "render/pipeline.hpp"
 #include "render/pipeline_library.hpp"
@@ -21,9 +22,6 @@ namespace {
 
 constexpr const char* kLitVertex = "basic/lit.vert";
 constexpr const char* kLitFragment = "basic/lit.frag";
-constexpr const char* kDisplaceVertex = "tess/displace.vert";
-constexpr const char* kDisplaceControl = "tess/displace.tesc";
-constexpr const char* kDisplaceEvaluation = "tess/displace.tese";
 constexpr const char* kFullscreenVertex = "post/fullscreen.vert";
 constexpr const char* kTonemapFragment = "post/tonemap.frag";
 
@@ -68,6 +66,26 @@ Result<PipelineEntry> Renderer::Impl::finish_pipeline(PipelineEntry e,
     return e;
 }
 
+VkPipelineLayout Renderer::Impl::scene_layout(const ShaderVariant& features, PipelineEntry& e) {
+    e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
+    // Each set at its DrawSet number; an unused number below a used one gets the empty
+    // layout (a pipeline layout's sets are numbered from 0 without gaps).
+    std::array<VkDescriptorSetLayout, kDrawSetCount> by_number{};
+    by_number[kFrameSet] = frame_layout;
+    by_number[kMaterialSet] = e.set_layouts[0];
+    techniques->layouts(features, by_number[kEnvironmentSet], by_number[kIblSet],
+                        by_number[kLightsSet]);
+    std::vector<VkDescriptorSetLayout> sets;
+    for (std::size_t n = 0; n < by_number.size(); ++n) {
+        if (by_number[n]) {
+            sets.resize(n + 1, empty_layout);
+            sets[n] = by_number[n];
+        }
+    }
+    e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
+    return e.layout;
+}
+
 Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant& features,
                                                             const char* env_define,
                                                             const View& view, RenderStats& stats) {
@@ -79,33 +97,19 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant&
     // Displacement: its own vertex stage and the tessellation stages, with the fragment
     // defines (they read the material block and the height texture).
     const bool displace = features.has(kFeatureDisplacement);
-    if (displace && !ctx.features().tessellation_shader) {
-        std::string message = "--surface displacement needs tessellation shaders, which ";
-        message.append(ctx.device_info().name).append(" does not have");
-        return make_error(ErrorCode::Unsupported, message);
+    if (displace) {
+        TEXEL_TRY(displacement::check_device(ctx));
     }
-    const char* vertex_file = displace ? kDisplaceVertex : kLitVertex;
+    const char* vertex_file = displace ? displacement::kVertex : kLitVertex;
     const shader::Defines& stage_defines = displace ? fragment_defines : vertex_defines;
     PipelineKey key;
-    // An if, not a conditional: GCC 12 reports the conditional's initializer-list
-    // temporaries as maybe uninitialized (-Wmaybe-uninitialized, a false positive).
+    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     if (displace) {
-        key.program = program_id({{vertex_file, stage_defines},
-                                  {kDisplaceControl, stage_defines},
-                                  {kDisplaceEvaluation, stage_defines},
-                                  {kLitFragment, fragment_defines}});
+        displacement::key_stages(key, stage_defines, fragment_defines, kLitFragment);
     } else {
         key.program = program_id({{kLitVertex, vertex_defines}, {kLitFragment, fragment_defines}});
     }
     key.variant = features;
-    key.stages = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT |
-                 (displace ? VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
-                                 VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT
-                           : 0u);
-    if (displace) {
-        key.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
-        key.patch_control_points = 3;
-    }
     key.vertex_input = PipelineKey::kSceneVertices;
     key.color_format = view.color_format;
     key.depth_format = view.depth_format;
@@ -120,42 +124,19 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant&
         TEXEL_TRY(fs);
         std::optional<vk::UniqueShaderModule> tcs, tes;
         if (displace) {
-            auto c = module(kDisplaceControl, stage_defines, stats);
+            auto c = module(displacement::kControl, stage_defines, stats);
             TEXEL_TRY(c);
-            auto t = module(kDisplaceEvaluation, stage_defines, stats);
+            auto t = module(displacement::kEvaluation, stage_defines, stats);
             TEXEL_TRY(t);
             tcs = std::move(*c);
             tes = std::move(*t);
         }
         Timer timer;
         PipelineEntry e;
-        e.set_layouts.push_back(vk::create_set_layout(ctx, material_set_bindings(features)));
-        // Each set at its DrawSet number; an unused number below a used one gets the empty
-        // layout (a pipeline layout's sets are numbered from 0 without gaps).
-        std::array<VkDescriptorSetLayout, kDrawSetCount> by_number{};
-        by_number[kFrameSet] = frame_layout;
-        by_number[kMaterialSet] = e.set_layouts[0];
-        if (features.has(kFeatureEnvironment)) {
-            by_number[kEnvironmentSet] = environment_layout;
-        }
-        if (features.has(kFeatureIbl)) {
-            by_number[kIblSet] = ibl_layout;
-        }
-        if (features.has(kLightSetFeatures)) {
-            by_number[kLightsSet] = lights_layout(features.flags);
-        }
-        std::vector<VkDescriptorSetLayout> sets;
-        for (std::size_t n = 0; n < by_number.size(); ++n) {
-            if (by_number[n]) {
-                sets.resize(n + 1, empty_layout);
-                sets[n] = by_number[n];
-            }
-        }
-        e.layout = create_pipeline_layout(ctx, sets, sizeof(DrawPush));
         GraphicsPipelineDesc desc;
         desc.vertex = *vs;
         desc.fragment = *fs;
-        desc.layout = e.layout;
+        desc.layout = scene_layout(features, e);
         desc.vertex_bindings = {{0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX}};
         desc.vertex_attributes = {
             {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, position)},
@@ -169,14 +150,7 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant&
             }
         }
         if (displace) {
-            desc.tess_control = *tcs;
-            desc.tess_evaluation = *tes;
-            desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
-            desc.patch_control_points = 3;
-            desc.vertex_bindings.push_back(
-                {kDisplacementWeightBinding, sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX});
-            desc.vertex_attributes.push_back(
-                {6, kDisplacementWeightBinding, VK_FORMAT_R32_SFLOAT, 0});
+            displacement::add_stages(desc, *tcs, *tes);
         }
         desc.alpha_blend = blend;
         desc.depth_write = !blend;

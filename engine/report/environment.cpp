@@ -108,10 +108,10 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
         return report_fail(sky.error());
     }
     sphere->environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*sky));
-    const render::EnvMethod methods[] = {render::EnvMethod::Cube, render::EnvMethod::Sphere,
-                                         render::EnvMethod::Paraboloid, render::EnvMethod::Dynamic};
+    // Every method the environment module names.
+    const std::vector<render::EnvMethod> methods = values_of(render::kEnvMethodNames);
     // The traced reference, each method at each size, each parallax offset, the seams.
-    Progress progress(1 + std::size(methods) * o.sizes.size() + o.offsets.size() + 1, o.progress);
+    Progress progress(1 + methods.size() * o.sizes.size() + o.offsets.size() + 1, o.progress);
     progress.begin(0, "traced reference");
     scene::TraceOptions trace;
     trace.width = trace.height = n;
@@ -137,7 +137,7 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     plot.log_x = true;
     std::printf("%-10s %5s %8s %8s %9s %9s %9s\n", "method", "size", "rmse", "psnr", "first_ms",
                 "frame_ms", "gpu_ms");
-    for (std::size_t mi = 0; mi < std::size(methods); ++mi) {
+    for (std::size_t mi = 0; mi < methods.size(); ++mi) {
         image::PlotSeries series;
         series.name = render::env_method_name(methods[mi]);
         set_series_color(series, mi);

@@ -116,8 +116,7 @@ Measure mirror_methods(StabilityEnv& env,
     TEXEL_TRY(prepared);
     StabilityMeasure m;
     double hi = 0.0;
-    for (auto method : {render::EnvMethod::Cube, render::EnvMethod::Sphere,
-                        render::EnvMethod::Paraboloid, render::EnvMethod::Dynamic}) {
+    for (const render::EnvMethod method : values_of(render::kEnvMethodNames)) {
         render::RenderSettings settings;
         settings.width = settings.height = 48;
         settings.background_environment = true;
