@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <vector>
 
 #include "core/names.hpp"
@@ -67,7 +69,44 @@ CLI::Validator index_value() {
         "INDEX");
 }
 
+// The options add_scene_options declares view-only (view_only below): a render applies them
+// to a loaded scene, so jobs that differ only in them share one load.
+std::mutex g_view_mutex;
+std::set<std::string>& view_options() {
+    static std::set<std::string> names;
+    return names;
+}
+
+// Marks `option` view-only where it is declared.
+CLI::Option* view_only(CLI::Option* option) {
+    const std::lock_guard<std::mutex> lock(g_view_mutex);
+    view_options().insert(option->get_name());
+    return option;
+}
+
 }  // namespace
+
+bool is_view_option(const std::string& name) {
+    const std::lock_guard<std::mutex> lock(g_view_mutex);
+    return view_options().count(name) > 0;
+}
+
+void record_scene_options(const CLI::App& app, RenderOptions& r) {
+    r.scene_options.clear();
+    for (const CLI::Option* opt : app.get_options()) {
+        const std::string name = opt->get_name();
+        if (opt->count() == 0 || name == "scene" || name == "--output" || name == "--help" ||
+            is_view_option(name)) {
+            continue;
+        }
+        for (const std::string& value : opt->results()) {
+            r.scene_options.append(name).append("=").append(value).append("\n");
+        }
+        if (opt->results().empty()) {
+            r.scene_options.append(name).append("\n");  // a flag
+        }
+    }
+}
 
 CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render
@@ -77,11 +116,11 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "builtin:blob")
         ->capture_default_str();
 
-    render->add_option(
+    view_only(render->add_option(
         "--background", r.background,
         "Colour where nothing is drawn, exactly as given (not lit or tonemapped): R,G,B[,A] linear "
         "0..1, #rrggbb[aa], or transparent (PNG and EXR then keep an alpha channel); or "
-        "environment: the --environment behind the scene (skybox)");
+        "environment: the --environment behind the scene (skybox)"));
     render->add_option(
         "--environment", r.environment,
         "Environment image: equirectangular 2:1 (HDR, EXR, PNG ...), a cross "
@@ -100,11 +139,12 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--environment-intensity", r.environment_intensity,
                      "Scale the environment's radiance")
         ->check(finite_range(0.0, 65504.0));
-    render
-        ->add_option("--cube-seams", r.cube_seams,
-                     "on: cube maps filtered across face edges (default); off: face by face "
-                     "(VK_EXT_non_seamless_cube_map), which shows the seams")
-        ->check(CLI::IsMember({"on", "off"}));
+    view_only(
+        render
+            ->add_option("--cube-seams", r.cube_seams,
+                         "on: cube maps filtered across face edges (default); off: face by face "
+                         "(VK_EXT_non_seamless_cube_map), which shows the seams")
+            ->check(CLI::IsMember({"on", "off"})));
     render
         ->add_option("--material", r.material,
                      "mirror: every lit material reflects the environment (unlit ones keep "
@@ -115,14 +155,15 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "Mirror factor of --material mirror: 0 the material's own shading, 1 a "
                      "perfect mirror (default 1)")
         ->check(finite_range(0.0, 1.0));
-    render
-        ->add_option("--env-method", r.env_method,
-                     "How mirrors look the environment up: cube (static cube map), sphere "
-                     "(sphere map for the view), paraboloid (dual paraboloid), dynamic (a cube "
-                     "rendered from each mirror's centre), traced (the CPU ray-traced "
-                     "reference)")
-        ->check(CLI::IsMember(env_method_choices()))
-        ->capture_default_str();
+    view_only(
+        render
+            ->add_option("--env-method", r.env_method,
+                         "How mirrors look the environment up: cube (static cube map), sphere "
+                         "(sphere map for the view), paraboloid (dual paraboloid), dynamic (a cube "
+                         "rendered from each mirror's centre), traced (the CPU ray-traced "
+                         "reference)")
+            ->check(CLI::IsMember(env_method_choices()))
+            ->capture_default_str());
     render
         ->add_option("--surface", r.surface,
                      "Surface detail from the height map: flat, bump (normal from the height's "
@@ -168,44 +209,49 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "specular lobe, so minified normal maps keep their highlight; none (default)")
         ->check(CLI::IsMember({"none", "toksvig"}))
         ->capture_default_str();
-    render
-        ->add_option("--trace-samples", r.trace_samples,
-                     "--env-method traced: N x N stratified rays per pixel (1: one through the "
-                     "centre, as the rasteriser samples at --msaa 1)")
-        ->check(CLI::Range(1u, 16u));
-    render
-        ->add_option("--ibl", r.ibl,
-                     "on (default): lit metallic-roughness materials are lit by the "
-                     "--environment (builtin:studio without one), prefiltered; off: a constant "
-                     "ambient term instead")
-        ->check(CLI::IsMember({"on", "off"}))
-        ->capture_default_str();
-    render
-        ->add_option("--ibl-samples", r.ibl_samples,
-                     "GGX samples per texel of the prefiltered specular cube")
-        ->check(CLI::Range(1u, 65536u))
-        ->capture_default_str();
-    render
-        ->add_option("--ibl-size", r.ibl_size,
-                     "Face side of the prefiltered specular cube at roughness 0 (levels down "
-                     "to 4^2, the last roughness 1)")
-        ->check(CLI::Range(4u, 2048u))
-        ->capture_default_str();
-    render
-        ->add_option("--ibl-clamp", r.ibl_clamp,
-                     "Firefly clamp: prefilter samples brighter than this many times the "
-                     "environment's mean luminance are scaled down to it (what it removes is "
-                     "printed by --stats); 0: none")
-        ->check(finite_range(0.0, 1e9))
-        ->capture_default_str();
-    render
-        ->add_option("--highlights", r.highlights,
-                     "direct (default): every light evaluated per pixel; cube[:SIZE]: the "
-                     "lights' specular lobes baked into a light cube map of SIZE^2 texels per "
-                     "face (default 128) looked up by the reflected view vector, and their "
-                     "diffuse light into a small irradiance cube (distant lights, one lobe per "
-                     "material)")
-        ->capture_default_str();
+    view_only(
+        render
+            ->add_option("--trace-samples", r.trace_samples,
+                         "--env-method traced: N x N stratified rays per pixel (1: one through the "
+                         "centre, as the rasteriser samples at --msaa 1)")
+            ->check(CLI::Range(1u, 16u)));
+    view_only(
+        render
+            ->add_option("--ibl", r.ibl,
+                         "on (default): lit metallic-roughness materials are lit by the "
+                         "--environment (builtin:studio without one), prefiltered; off: a constant "
+                         "ambient term instead")
+            ->check(CLI::IsMember({"on", "off"}))
+            ->capture_default_str());
+    view_only(render
+                  ->add_option("--ibl-samples", r.ibl_samples,
+                               "GGX samples per texel of the prefiltered specular cube")
+                  ->check(CLI::Range(1u, 65536u))
+                  ->capture_default_str());
+    view_only(
+        render
+            ->add_option("--ibl-size", r.ibl_size,
+                         "Face side of the prefiltered specular cube at roughness 0 (levels down "
+                         "to 4^2, the last roughness 1)")
+            ->check(CLI::Range(4u, 2048u))
+            ->capture_default_str());
+    view_only(
+        render
+            ->add_option("--ibl-clamp", r.ibl_clamp,
+                         "Firefly clamp: prefilter samples brighter than this many times the "
+                         "environment's mean luminance are scaled down to it (what it removes is "
+                         "printed by --stats); 0: none")
+            ->check(finite_range(0.0, 1e9))
+            ->capture_default_str());
+    view_only(
+        render
+            ->add_option("--highlights", r.highlights,
+                         "direct (default): every light evaluated per pixel; cube[:SIZE]: the "
+                         "lights' specular lobes baked into a light cube map of SIZE^2 texels per "
+                         "face (default 128) looked up by the reflected view vector, and their "
+                         "diffuse light into a small irradiance cube (distant lights, one lobe per "
+                         "material)")
+            ->capture_default_str());
     render->add_option("--projector", r.projectors,
                        "A light projecting an image: spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG (a slide "
                        "projector at E aimed at T, vertical field of view in degrees, the "
@@ -221,55 +267,62 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render->add_option("--env-proxy", r.env_proxy,
                        "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ: the static cube's geometry proxy, for "
                        "parallax-corrected reflections");
-    render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str();
-    render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
-        ->check(CLI::IsMember({1u, 4u}))
-        ->capture_default_str();
-    render
-        ->add_option("--camera", r.camera,
-                     "default | N (the glTF file's cameras[N]) | orbit:AZ,EL[,DIST] | "
-                     "lookat:EX,EY,EZ,TX,TY,TZ")
-        ->capture_default_str();
-    render->add_option("--azimuth", r.azimuth,
-                       "Automatic camera: degrees about +y from +z (default 30)");
-    render->add_option("--elevation", r.elevation,
-                       "Automatic camera: degrees above the horizon (default 20)");
-    render->add_option("--distance-scale", r.distance_scale,
-                       "Automatic camera: distance as a multiple of the one that just fits the "
-                       "scene (default 1.1)");
-    render->add_option(
+    view_only(
+        render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str());
+    view_only(render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
+                  ->check(CLI::IsMember({1u, 4u}))
+                  ->capture_default_str());
+    view_only(render
+                  ->add_option("--camera", r.camera,
+                               "default | N (the glTF file's cameras[N]) | orbit:AZ,EL[,DIST] | "
+                               "lookat:EX,EY,EZ,TX,TY,TZ")
+                  ->capture_default_str());
+    view_only(render->add_option("--azimuth", r.azimuth,
+                                 "Automatic camera: degrees about +y from +z (default 30)"));
+    view_only(render->add_option("--elevation", r.elevation,
+                                 "Automatic camera: degrees above the horizon (default 20)"));
+    view_only(
+        render->add_option("--distance-scale", r.distance_scale,
+                           "Automatic camera: distance as a multiple of the one that just fits the "
+                           "scene (default 1.1)"));
+    view_only(render->add_option(
         "--fov", r.fov,
         "Vertical field of view in degrees (default 45) of the automatic, orbit: and "
-        "lookat: cameras");
-    render
-        ->add_option("--tonemap", r.tonemap,
-                     "none (clamp), aces or pbr-neutral (Khronos PBR Neutral)")
-        ->capture_default_str();
-    render
-        ->add_option("--exposure", r.exposure, "Exposure in EV (colour x 2^EV before tonemapping)")
-        ->capture_default_str();
-    render->add_flag("--stats", r.stats,
-                     "Print per-phase times, shader variants, pipelines and memory");
-    render->add_option("--device", r.device,
-                       "Device index or part of its name (default: $TEXEL_DEVICE, else "
-                       "a discrete GPU, else lavapipe)");
-    render->add_flag("--validate", r.validate,
-                     "Enable the Khronos validation layer; any message fails the render");
+        "lookat: cameras"));
+    view_only(render
+                  ->add_option("--tonemap", r.tonemap,
+                               "none (clamp), aces or pbr-neutral (Khronos PBR Neutral)")
+                  ->capture_default_str());
+    view_only(render
+                  ->add_option("--exposure", r.exposure,
+                               "Exposure in EV (colour x 2^EV before tonemapping)")
+                  ->capture_default_str());
+    view_only(render->add_flag("--stats", r.stats,
+                               "Print per-phase times, shader variants, pipelines and memory"));
+    view_only(render->add_option("--device", r.device,
+                                 "Device index or part of its name (default: $TEXEL_DEVICE, else "
+                                 "a discrete GPU, else lavapipe)"));
+    view_only(
+        render->add_flag("--validate", r.validate,
+                         "Enable the Khronos validation layer; any message fails the render"));
     render->add_flag("--no-cache", r.no_cache, "Disable texel's SPIR-V and pipeline caches");
-    render->add_flag("--quiet", r.quiet,
-                     "--turntable: no progress line (a terminal) or per-view lines (a pipe); "
-                     "failures still print");
-    render
-        ->add_option("--default-anisotropy", r.default_anisotropy,
-                     "glTF samplers that name no filter get trilinear filtering with this "
-                     "anisotropy (1 = off; "
-                     "clamped to the device limit)")
-        ->check(finite_range(1.0, 64.0));
-    render
-        ->add_option("--texture-levels", r.texture_levels,
-                     "view: upload only the mip levels the camera can sample (the rest are "
-                     "left out, said in --stats); all: every level")
-        ->check(CLI::IsMember(names_of(session::kTextureLevelNames)));
+    view_only(
+        render->add_flag("--quiet", r.quiet,
+                         "--turntable: no progress line (a terminal) or per-view lines (a pipe); "
+                         "failures still print"));
+    view_only(
+        render
+            ->add_option("--default-anisotropy", r.default_anisotropy,
+                         "glTF samplers that name no filter get trilinear filtering with this "
+                         "anisotropy (1 = off; "
+                         "clamped to the device limit)")
+            ->check(finite_range(1.0, 64.0)));
+    view_only(
+        render
+            ->add_option("--texture-levels", r.texture_levels,
+                         "view: upload only the mip levels the camera can sample (the rest are "
+                         "left out, said in --stats); all: every level")
+            ->check(CLI::IsMember(names_of(session::kTextureLevelNames))));
     render
         ->add_option("--mips", r.mips,
                      "Mip chains: cpu (file textures' made while decoding and kept in the "
@@ -337,12 +390,12 @@ Command parse_command_line(int argc, const char* const* argv) {
             "failure before rendering leaves every file as it was")
         ->required();
     CLI::Option* uv_method = add_scene_options(render, r);
-    render
-        ->add_option("--turntable", r.turntable,
-                     "Render N views evenly spaced in azimuth (from --azimuth, default 30) in one "
-                     "process; -o is then a pattern with one integer conversion, e.g. "
-                     "out_%03d.png")
-        ->check(CLI::Range(1u, 3600u));
+    view_only(render
+                  ->add_option("--turntable", r.turntable,
+                               "Render N views evenly spaced in azimuth (from --azimuth, default "
+                               "30) in one process; -o is then a pattern with one integer "
+                               "conversion, e.g. out_%03d.png")
+                  ->check(CLI::Range(1u, 3600u)));
 
     BatchOptions& b = cmd.batch;
     CLI::App* batch = app.add_subcommand(
@@ -458,6 +511,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     if (render->parsed()) {
         cmd.kind = Command::Kind::Render;
         r.uv_method_given = uv_method->count() > 0;
+        record_scene_options(*render, r);
         device_from_env(r.device);
     } else if (batch->parsed()) {
         cmd.kind = Command::Kind::Batch;
@@ -465,6 +519,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     } else if (bench->parsed()) {
         cmd.kind = Command::Kind::Bench;
         bn.render.uv_method_given = bench_uv_method->count() > 0;
+        record_scene_options(*bench, bn.render);
         device_from_env(bn.render.device);
     } else if (diff->parsed()) {
         cmd.kind = Command::Kind::Diff;

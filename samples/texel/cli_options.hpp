@@ -108,6 +108,10 @@ struct RenderOptions {
     std::string uv_method = "intermediate-normal";
     std::string background;        // "" keeps the scene's background (lit and tonemapped)
     bool uv_method_given = false;  // --uv-method appeared (it needs --uv-map)
+    // Every option given that is not view-only (add_scene_options marks those where it
+    // declares them), "--name=value" one per line in declaration order: what the loaded
+    // scene is made with besides its file (the scene cache's key; record_scene_options).
+    std::string scene_options;
     // Environment mapping (texel/environment_options.hpp).
     std::string environment;  // a file, folder, %s pattern or builtin:sky / builtin:faces
     std::uint32_t environment_size = 0;  // cube face side; 0: from the source's resolution
@@ -163,6 +167,14 @@ Result<RenderOptions> parse_job_options(const std::vector<JobKey>& keys, const s
 // texel render's scene options, every one a batch job may carry too, added to `app` (render,
 // bench and a job each call it); returns the --uv-method option (whether it was given).
 CLI::Option* add_scene_options(CLI::App* app, RenderOptions& r);
+// After `app` parsed into `r`: every option given that changes the loaded scene (all but
+// the positional scene, -o and the options add_scene_options declares view-only: the
+// camera, size, samples, display and lighting settings a render applies to a loaded
+// scene) into r.scene_options. An option declared without a mark is in the key: a new
+// option can cost a reload, never a wrong scene.
+void record_scene_options(const CLI::App& app, RenderOptions& r);
+// Whether add_scene_options declared the option `name` ("--camera") view-only.
+bool is_view_option(const std::string& name);
 
 // `texel batch JOBS.json`: process-wide options; each job's options come from the file.
 struct BatchOptions {

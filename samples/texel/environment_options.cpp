@@ -239,22 +239,6 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     return plan;
 }
 
-std::string environment_scene_key(const RenderOptions& o) {
-    std::ostringstream key;
-    key << o.environment << '\n'
-        << o.environment_size << '\n'
-        << o.environment_rotation << '\n'
-        << o.environment_intensity << '\n'
-        << o.material << '\n'
-        << o.chrome.value_or(-1.0f) << '\n'
-        << o.env_proxy << '\n'
-        << o.projector_wrap;
-    for (const std::string& p : o.projectors) {
-        key << '\n' << p;
-    }
-    return key.str();
-}
-
 Status claim_image_file(const std::string& path, const std::string& option, std::uint64_t budget) {
     std::error_code ec;
     if (budget == 0 || !std::filesystem::is_regular_file(path, ec)) {

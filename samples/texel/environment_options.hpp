@@ -55,8 +55,6 @@ Result<std::pair<render::Highlights, std::uint32_t>> parse_highlights(const std:
 // "spot:FILE,EX,EY,EZ,TX,TY,TZ,FOV_DEG[,INTENSITY]" | "omni:FILE,X,Y,Z[,INTENSITY]": the
 // projector without its image (FILE may hold commas: the numbers are taken from the end).
 Result<scene::Projector> parse_projector(const std::string& text);
-// The key of everything the plan changes in a loaded scene (scene cache).
-std::string environment_scene_key(const RenderOptions& o);
 
 // Mirror materials, the proxy, and the environment image (loaded here: errors name the
 // file). A scene whose every instance is a mirror and that has no --environment gets

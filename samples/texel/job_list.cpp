@@ -33,6 +33,7 @@ struct JobApp {
         app.clear();
         app.parse(args);
         r.uv_method_given = uv_method->count() > 0;
+        record_scene_options(app, r);
     }
 };
 

@@ -471,8 +471,9 @@ session::SceneSource source_identity(const Job& job) {
     source.basis_target = job.basis_target;
     source.max_memory = job.max_memory;
     source.texture_cache = !o.no_cache;
-    source.key = o.filter + "\n" + session::file_identity(o.texture) + "\n" + o.uv_map + "\n" +
-                 (job.uv.enabled ? o.uv_method : "") + "\n" + environment_scene_key(o);
+    // Every option the loaded scene is made with (all but the view-only ones, as
+    // add_scene_options declares them), and what the --texture file holds now.
+    source.key = o.scene_options + session::file_identity(o.texture);
     source.adjust_resamples = job.filter || !o.texture.empty() || job.uv.enabled ||
                               !o.surface.empty() || !o.height.empty();
     return source;

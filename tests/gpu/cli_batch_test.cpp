@@ -83,6 +83,42 @@ TEST_F(Cli, BatchSharesOneSceneUploadAcrossItsJobs) {
     EXPECT_NE(*image::load_image(out("a.png")), *image::load_image(out("b.png")));
 }
 
+// Jobs on one file that differ in an option that changes the loaded scene (--surface,
+// --height-scale) each get their own load, and render as they render alone; jobs that
+// differ only in the view share one. The scene cache's key was a hand-kept list of options
+// that left the surface options out: the second job drew the first one's surface.
+TEST_F(Cli, BatchJobsThatChangeTheSceneDifferentlyEachLoadIt) {
+    write_text(out("jobs.json"), R"([
+        {"scene": "builtin:blob", "output": ")" +
+                                     out("bump.png") + R"(", "size": "64x64", "surface": "bump"},
+        {"scene": "builtin:blob", "output": ")" +
+                                     out("flat.png") + R"(", "size": "64x64", "surface": "flat"},
+        {"scene": "builtin:blob", "output": ")" +
+                                     out("flat_turned.png") +
+                                     R"(", "size": "64x64", "surface": "flat", "azimuth": 80},
+        {"scene": "builtin:blob", "output": ")" +
+                                     out("bump_low.png") +
+                                     R"(", "size": "64x64", "surface": "bump", "height-scale": 0.01}
+    ])");
+    const auto r = texel({"batch", out("jobs.json"), "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("scenes loaded: 3, uploads: 3"), std::string::npos) << r.out;
+    for (const auto& [name, args] : std::map<std::string, std::vector<std::string>>{
+             {"bump", {"--surface", "bump"}},
+             {"flat", {"--surface", "flat"}},
+             {"flat_turned", {"--surface", "flat", "--azimuth", "80"}},
+             {"bump_low", {"--surface", "bump", "--height-scale", "0.01"}}}) {
+        std::vector<std::string> alone = {"render", "builtin:blob", "-o", out(name + "_alone.png"),
+                                          "--size", "64x64"};
+        alone.insert(alone.end(), args.begin(), args.end());
+        ASSERT_EQ(texel(alone).exit_code, 0) << name;
+        EXPECT_EQ(*image::load_image(out(name + ".png")),
+                  *image::load_image(out(name + "_alone.png")))
+            << name;
+    }
+    EXPECT_NE(*image::load_image(out("bump.png")), *image::load_image(out("flat.png")));
+}
+
 TEST_F(Cli, BatchJobsWithBadKeysFailAloneAndNameTheJob) {
     write_text(out("jobs.json"), R"([
         {"scene": "builtin:sphere", "output": ")" +

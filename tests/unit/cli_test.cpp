@@ -285,6 +285,42 @@ TEST(CliJobs, EnvironmentKeysMapToTheirOptions) {
 // choices hold in a job list (environment-rotation and env-method were unchecked there),
 // true/false set a flag, a list repeats an option, and a command line and a job with the
 // same settings give the same options.
+// The scene cache's key is every option given that add_scene_options does not declare
+// view-only, the same from a job list as from the command line.
+TEST(CliJobs, SceneKeyHoldsEveryOptionButTheViewOnlyOnes) {
+    auto jobs = parse_jobs(R"([
+        {"scene": "builtin:blob", "output": "a.png", "surface": "bump"},
+        {"scene": "builtin:blob", "output": "b.png", "surface": "flat"},
+        {"scene": "builtin:blob", "output": "c.png", "surface": "flat", "camera": "orbit:10,20",
+         "size": "64x64", "exposure": 1, "msaa": 4, "ibl": "off", "highlights": "cube"},
+        {"scene": "builtin:blob", "output": "d.png", "surface": "flat", "height-scale": 0.5},
+        {"scene": "builtin:blob", "output": "e.png", "surface": "flat", "parallax-depth": true}
+    ])");
+    ASSERT_TRUE(jobs.ok()) << jobs.error().message;
+    std::vector<std::string> keys;
+    for (const BatchJob& job : *jobs) {
+        ASSERT_TRUE(job.options.ok()) << job.options.error().message;
+        keys.push_back(job.options->scene_options);
+    }
+    EXPECT_EQ(keys[0], "--surface=bump\n");
+    EXPECT_NE(keys[0], keys[1]);
+    EXPECT_EQ(keys[1], keys[2]) << "the view, samples, display and lighting are view-only";
+    EXPECT_NE(keys[1], keys[3]);
+    EXPECT_NE(keys[1], keys[4]);
+    EXPECT_EQ(parse({"render", "builtin:blob", "-o", "a.png", "--surface", "bump", "--camera",
+                     "orbit:1,2"})
+                  .render.scene_options,
+              keys[0]);
+    for (const char* view : {"--camera", "--size", "--msaa", "--exposure", "--tonemap",
+                             "--env-method", "--highlights", "--ibl", "--texture-levels"}) {
+        EXPECT_TRUE(is_view_option(view)) << view;
+    }
+    for (const char* scene : {"--surface", "--height", "--texture", "--filter", "--environment",
+                              "--normal-filter", "--tess-max-level", "--projector"}) {
+        EXPECT_FALSE(is_view_option(scene)) << scene;
+    }
+}
+
 TEST(CliJobs, JobKeysTakeExactlyTheCommandLinesValues) {
     auto jobs = parse_jobs(R"([
         {"scene": "builtin:room", "output": "a.png", "environment-rotation": 1e5},
