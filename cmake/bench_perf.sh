@@ -2,7 +2,8 @@
 # Issue 15's performance goals, measured side by side in one run (interleaved, RUNS times):
 #   1. cold single shot  (empty texel cache, MESA_SHADER_CACHE_DISABLE=true)
 #   2. warm single shot  (caches filled by the run before)
-#   3. steady frame      (texel bench against three.js's frame_ms_median)
+#   3. steady frame      (texel bench against three.js's frame_ms_median, and against the
+#                         floor: the same view with a constant shader, texel bench --floor)
 #   4. a small scene     (one-texture unlit glTF, cold, and its pipeline count)
 #   5. memory            (peak RSS from /usr/bin/time, device memory from --stats)
 # DamagedHelmet at 512^2, --msaa 4, camera lookat:0,0,3,0,0,0; three.js r187 through the peer
@@ -76,9 +77,12 @@ for run in $(seq 1 "$runs"); do
         frame=$(echo "$line" | sed -n 's/.*"frame_ms_median":\([0-9.]*\).*/\1/p')
         echo "$run,three_frames,,,frame_ms_median=$frame" >> "$csv"
     fi
-    frame=$(TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" "$texel" bench "$helmet" \
-            "${view[@]}" --frames 30 | tr -d '\n ' | sed -n 's/.*"wall_ms":{"iqr":[0-9.e-]*,"median":\([0-9.e-]*\).*/\1/p')
-    echo "$run,texel_bench_frame,,,frame_ms_median=$frame" >> "$csv"
+    TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" "$texel" bench "$helmet" \
+        "${view[@]}" --frames 30 --floor > "$out/bench.json"
+    # The frame's wall median, the floor's (texel bench --floor) and their ratio.
+    read -r frame floor < <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1]));
+print(d["wall_ms"]["median"], d["floor"]["wall_ms"]["median"])' "$out/bench.json")
+    echo "$run,texel_bench_frame,,,frame_ms_median=$frame floor_ms_median=$floor" >> "$csv"
 done
 
 # Summary: medians over the runs.
@@ -103,11 +107,13 @@ three = med(values("three_single_shot_default"))
 three_one = med(values("three_single_shot_1"))
 three_frame = med(extra("three_frames", "frame_ms_median"))
 frame = med(extra("texel_bench_frame", "frame_ms_median"))
+floor = med(extra("texel_bench_frame", "floor_ms_median"))
 print("| goal | texel | reference | ratio | target |")
 print("|---|---|---|---|---|")
 print(f"| 1 cold single shot | {cold:.2f} s | three.js {three:.2f} s (1 frame: {three_one:.2f} s) | {cold/three:.3f} ({cold/three_one:.3f}) | <= 1/7 = 0.143 |")
 print(f"| 2 warm single shot | {warm:.2f} s | three.js {three:.2f} s (1 frame: {three_one:.2f} s) | {warm/three:.3f} ({warm/three_one:.3f}) | <= 1/14 = 0.071 |")
 print(f"| 3 steady frame | {frame:.1f} ms | three.js {three_frame:.1f} ms | {frame/three_frame:.2f} | <= 0.5 |")
+print(f"| 3b frame over the floor | {frame:.1f} ms | floor {floor:.1f} ms (texel bench --floor) | {frame/floor:.2f} | <= 2 |")
 print(f"| 4 small scene cold | {small:.2f} s ({med(extra('small_cold','pipelines')):.0f} pipelines) | DamagedHelmet cold {cold:.2f} s | {small/cold:.2f} | <= 0.40, <= 2 pipelines |")
 mb = lambda kib: kib * 1024 / 1e6
 print(f"| 5 peak RSS | {mb(med(values('texel_cold','peak_rss_kb'))):.0f} MB cold, {mb(med(values('texel_warm','peak_rss_kb'))):.0f} MB warm; device memory {med(extra('texel_warm','device_memory'))/1e6:.0f} MB | | | <= 400 MB |")

@@ -21,6 +21,9 @@ enum class DebugView : std::uint8_t {
     Emissive,
     SurfaceUv,      // the coordinates after the surface mode (parallax), r = s, g = t
     ShadingNormal,  // the world-space shading normal, signed (read the HDR image)
+    // The floor of a frame's cost (texel bench --floor): every draw's geometry, blending and
+    // culling as the material has them, shaded by a constant (no texture, light or map).
+    Floor,
 };
 
 }  // namespace texel::render

@@ -281,82 +281,142 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
     return vk::upload_chain(ctx, chain, t.format, name);
 }
 
-}  // namespace
-
-Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
-                                  const scene::Scene& scene, float default_anisotropy) {
-    GpuScene g;
-    g.meshes.resize(scene.meshes.size());
-    g.textures.resize(scene.textures.size());
-
-    std::set<int> used_meshes;
-    std::set<int> used_textures;
-    // The optional vertex streams each mesh is drawn with: only those some variant reads.
+// What the scene's instances draw: meshes, the textures their variants sample, and the
+// optional vertex streams each mesh is drawn with (only those some variant reads).
+struct Drawn {
+    std::set<int> meshes;
+    std::set<int> textures;
     std::map<int, FeatureMask> stream_features;
+};
+Drawn drawn_parts(const scene::Scene& scene) {
+    Drawn d;
     for (const scene::Instance& inst : scene.instances) {
-        used_meshes.insert(inst.mesh);
+        d.meshes.insert(inst.mesh);
         const ShaderVariant features = instance_features(scene, inst);
-        stream_features[inst.mesh] |= features.flags & (kVertexFeatures | kFeatureDisplacement);
+        d.stream_features[inst.mesh] |= features.flags & (kVertexFeatures | kFeatureDisplacement);
         for (int tex : sampled_textures(scene.materials[inst.material], features)) {
-            used_textures.insert(tex);
+            d.textures.insert(tex);
         }
     }
+    return d;
+}
 
-    Timer timer;
-    for (int i : used_meshes) {
-        const scene::Mesh& mesh = scene.meshes[i];
-        if (mesh.vertices.empty() || mesh.indices.empty()) {
-            return make_error(
-                ErrorCode::InvalidArgument,
-                "mesh " + std::to_string(i) + " (\"" + mesh.name + "\"): no vertices or indices");
-        }
-        GpuMesh gm;
-        const VkDeviceSize vbytes = mesh.vertices.size() * sizeof(scene::Vertex);
-        const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
-        auto vb =
-            upload_buffer(ctx, mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                          "mesh \"" + mesh.name + "\" vertices");
-        TEXEL_TRY(vb);
-        auto ib = upload_buffer(ctx, mesh.indices.data(), ibytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
-                                "mesh \"" + mesh.name + "\" indices");
-        TEXEL_TRY(ib);
-        gm.vertices = std::move(*vb);
-        gm.indices = std::move(*ib);
-        // The optional per-vertex streams, each uploaded only when a drawn variant reads it.
-        for (std::size_t k = 0; k < kVertexStreamCount; ++k) {
-            const VertexStream& stream = kVertexStreams[k];
-            if (!(stream_features[i] & stream.feature)) {
-                continue;
-            }
-            const auto [values, count] = stream.values(mesh);
-            if (count != mesh.vertices.size()) {
-                return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" +
-                                                                  mesh.name + "\"): needs one " +
-                                                                  stream.what + " per vertex");
-            }
-            const VkDeviceSize bytes = count * stream.stride;
-            auto b = upload_buffer(ctx, values, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                   "mesh \"" + mesh.name + "\" " + stream.what);
-            TEXEL_TRY(b);
-            gm.streams[k] = std::move(*b);
-            g.buffer_bytes += bytes;
-        }
-        if (stream_features[i] & kFeatureDisplacement) {
-            const std::vector<float> weights = scene::displacement_weights(mesh);
-            const VkDeviceSize bytes = weights.size() * sizeof(float);
-            auto b = upload_buffer(ctx, weights.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                                   "mesh \"" + mesh.name + "\" displacement weights");
-            TEXEL_TRY(b);
-            gm.displacement_weights = std::move(*b);
-            g.buffer_bytes += bytes;
-        }
-        gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
-        g.buffer_bytes += vbytes + ibytes;
-        g.meshes[i] = std::move(gm);
+// Texture `i` as a rip-map atlas, its table appended to `tables`, counted in `g`.
+Status add_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Texture& t, int i,
+                  std::vector<RipTable>& tables, GpuScene& g) {
+    RipTable table;
+    auto rip = upload_ripmap(ctx, samplers, t, &table);
+    TEXEL_TRY(rip);
+    rip->ripmap_table = static_cast<int>(tables.size());
+    tables.push_back(table);
+    g.texture_bytes += rip->texture->total_bytes;
+    g.texture_base_bytes += t.pixels.size_bytes();
+    g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(),
+                              image::texel_format_name(t.format), rip->texture->total_bytes,
+                              t.pixels.size_bytes(), "ripmap (cpu)"});
+    g.textures[i] = std::move(*rip);
+    ++g.texture_count;
+    return ok_status();
+}
+
+// Mesh `i` on the GPU: its vertices and indices, and the optional streams `features`
+// read; what it uploaded is added to `buffer_bytes`.
+Result<GpuMesh> upload_mesh(vk::Context& ctx, const scene::Mesh& mesh, int i, FeatureMask features,
+                            VkDeviceSize& buffer_bytes) {
+    if (mesh.vertices.empty() || mesh.indices.empty()) {
+        return make_error(
+            ErrorCode::InvalidArgument,
+            "mesh " + std::to_string(i) + " (\"" + mesh.name + "\"): no vertices or indices");
     }
+    GpuMesh gm;
+    const VkDeviceSize vbytes = mesh.vertices.size() * sizeof(scene::Vertex);
+    const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
+    auto vb = upload_buffer(ctx, mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                            "mesh \"" + mesh.name + "\" vertices");
+    TEXEL_TRY(vb);
+    auto ib = upload_buffer(ctx, mesh.indices.data(), ibytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                            "mesh \"" + mesh.name + "\" indices");
+    TEXEL_TRY(ib);
+    gm.vertices = std::move(*vb);
+    gm.indices = std::move(*ib);
+    // The optional per-vertex streams, each uploaded only when a drawn variant reads it.
+    for (std::size_t k = 0; k < kVertexStreamCount; ++k) {
+        const VertexStream& stream = kVertexStreams[k];
+        if (!(features & stream.feature)) {
+            continue;
+        }
+        const auto [values, count] = stream.values(mesh);
+        if (count != mesh.vertices.size()) {
+            return make_error(ErrorCode::InvalidArgument, "mesh " + std::to_string(i) + " (\"" +
+                                                              mesh.name + "\"): needs one " +
+                                                              stream.what + " per vertex");
+        }
+        const VkDeviceSize bytes = count * stream.stride;
+        auto b = upload_buffer(ctx, values, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                               "mesh \"" + mesh.name + "\" " + stream.what);
+        TEXEL_TRY(b);
+        gm.streams[k] = std::move(*b);
+        buffer_bytes += bytes;
+    }
+    if (features & kFeatureDisplacement) {
+        const std::vector<float> weights = scene::displacement_weights(mesh);
+        const VkDeviceSize bytes = weights.size() * sizeof(float);
+        auto b = upload_buffer(ctx, weights.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                               "mesh \"" + mesh.name + "\" displacement weights");
+        TEXEL_TRY(b);
+        gm.displacement_weights = std::move(*b);
+        buffer_bytes += bytes;
+    }
+    gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
+    buffer_bytes += vbytes + ibytes;
+    return gm;
+}
 
-    g.mesh_upload_ms = timer.elapsed_ms();
-    timer.reset();
+// How texture `t` is held on the GPU, for --stats: its stored block format, a Basis
+// Universal transcode, or its texel format.
+std::string stored_format_text(const scene::Texture& t, const vk::Texture& tex,
+                               double transcode_ms) {
+    const bool as_blocks = t.block_format != image::BlockFormat::None &&
+                           tex.image.desc().format == vk::vk_format(t.block_format);
+    const VkFormat vk_format = tex.image.desc().format;
+    std::string format = as_blocks ? t.block_format_name + " (as stored)"
+                                   : std::string(image::texel_format_name(t.format));
+    if (t.transcode_bc7 &&
+        (vk_format == VK_FORMAT_BC7_SRGB_BLOCK || vk_format == VK_FORMAT_BC7_UNORM_BLOCK)) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, " (transcoded from Basis Universal, %.1f ms)", transcode_ms);
+        format = std::string(vk_format == VK_FORMAT_BC7_SRGB_BLOCK ? "BC7_SRGB_BLOCK"
+                                                                   : "BC7_UNORM_BLOCK") +
+                 buf;
+    }
+    return format;
+}
+
+// The material uniform blocks, one per material at the device's offset alignment.
+Status upload_materials(vk::Context& ctx, const scene::Scene& scene, GpuScene& g) {
+    const VkDeviceSize align =
+        std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
+    g.material_stride = (sizeof(MaterialUniforms) + align - 1) / align * align;
+    const VkDeviceSize material_bytes =
+        g.material_stride * std::max<std::size_t>(scene.materials.size(), 1);
+    auto ubo =
+        vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
+    TEXEL_TRY(ubo);
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        const MaterialUniforms u = render::material_uniforms(
+            scene.materials[i], scene.textures,
+            [&](int tex) { return g.textures[tex] ? g.textures[tex]->ripmap_table : -1; });
+        ubo->write(&u, sizeof u, i * g.material_stride);
+    }
+    g.material_uniforms = std::move(*ubo);
+    g.buffer_bytes += material_bytes;
+    return ok_status();
+}
+
+// The textures the draws sample (`used`), each image uploaded once however many samplers
+// read it, with the rip-map tables; counted and listed in `g`.
+Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
+                       const std::set<int>& used_textures, float default_anisotropy, GpuScene& g) {
     std::set<std::string> paths;
     std::map<std::string, std::shared_ptr<const vk::Texture>> shared;
     std::map<std::string, bool> shares_need_mips;  // by Texture::shared_key
@@ -385,19 +445,8 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
                                                               image::texel_format_name(t.format));
         }
         if (t.sampler.ripmap != scene::RipMap::None) {
-            RipTable table;
-            auto rip = upload_ripmap(ctx, samplers, t, &table);
-            TEXEL_TRY(rip);
-            rip->ripmap_table = static_cast<int>(rip_tables.size());
-            rip_tables.push_back(table);
-            g.texture_bytes += rip->texture->total_bytes;
-            g.texture_base_bytes += t.pixels.size_bytes();
+            TEXEL_TRY(add_ripmap(ctx, samplers, t, i, rip_tables, g));
             paths.insert("ripmap (cpu)");
-            g.texture_list.push_back({t.name, t.pixels.width(), t.pixels.height(),
-                                      image::texel_format_name(t.format), rip->texture->total_bytes,
-                                      t.pixels.size_bytes(), "ripmap (cpu)"});
-            g.textures[i] = std::move(*rip);
-            ++g.texture_count;
             continue;
         }
         // A sampler that never leaves level 0 needs no chain: leave it out (memory and time).
@@ -421,20 +470,7 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
-        const bool as_blocks = t.block_format != image::BlockFormat::None &&
-                               tex->image.desc().format == vk::vk_format(t.block_format);
-        const VkFormat vk_format = tex->image.desc().format;
-        std::string format = as_blocks ? t.block_format_name + " (as stored)"
-                                       : std::string(image::texel_format_name(t.format));
-        if (t.transcode_bc7 &&
-            (vk_format == VK_FORMAT_BC7_SRGB_BLOCK || vk_format == VK_FORMAT_BC7_UNORM_BLOCK)) {
-            char buf[96];
-            std::snprintf(buf, sizeof buf, " (transcoded from Basis Universal, %.1f ms)",
-                          transcode_ms);
-            format = std::string(vk_format == VK_FORMAT_BC7_SRGB_BLOCK ? "BC7_SRGB_BLOCK"
-                                                                       : "BC7_UNORM_BLOCK") +
-                     buf;
-        }
+        const std::string format = stored_format_text(t, *tex, transcode_ms);
         g.texture_list.push_back(
             {t.name, t.full_width ? t.full_width : t.pixels.width(),
              t.full_height ? t.full_height : t.pixels.height(), format, tex->total_bytes,
@@ -457,7 +493,6 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         g.ripmap_tables = std::move(*buffer);
         g.buffer_bytes += bytes;
     }
-    g.texture_upload_ms = timer.elapsed_ms();
     for (const auto& p : paths) {
         g.mip_paths += (g.mip_paths.empty() ? "" : ", ") + p;
     }
@@ -465,22 +500,32 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
         g.mip_paths = "none";
     }
 
-    const VkDeviceSize align =
-        std::max<VkDeviceSize>(ctx.limits().minUniformBufferOffsetAlignment, 16);
-    g.material_stride = (sizeof(MaterialUniforms) + align - 1) / align * align;
-    const VkDeviceSize material_bytes =
-        g.material_stride * std::max<std::size_t>(scene.materials.size(), 1);
-    auto ubo =
-        vk::Buffer::create(ctx, vk::BufferDesc::uniform(material_bytes), "material uniforms");
-    TEXEL_TRY(ubo);
-    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
-        const MaterialUniforms u = render::material_uniforms(
-            scene.materials[i], scene.textures,
-            [&](int tex) { return g.textures[tex] ? g.textures[tex]->ripmap_table : -1; });
-        ubo->write(&u, sizeof u, i * g.material_stride);
+    return ok_status();
+}
+
+}  // namespace
+
+Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
+                                  const scene::Scene& scene, float default_anisotropy) {
+    GpuScene g;
+    g.meshes.resize(scene.meshes.size());
+    g.textures.resize(scene.textures.size());
+
+    const Drawn drawn = drawn_parts(scene);
+    std::map<int, FeatureMask> stream_features = drawn.stream_features;
+
+    Timer timer;
+    for (int i : drawn.meshes) {
+        auto mesh = upload_mesh(ctx, scene.meshes[i], i, stream_features[i], g.buffer_bytes);
+        TEXEL_TRY(mesh);
+        g.meshes[i] = std::move(*mesh);
     }
-    g.material_uniforms = std::move(*ubo);
-    g.buffer_bytes += material_bytes;
+
+    g.mesh_upload_ms = timer.elapsed_ms();
+    timer.reset();
+    TEXEL_TRY(upload_textures(ctx, samplers, scene, drawn.textures, default_anisotropy, g));
+    g.texture_upload_ms = timer.elapsed_ms();
+    TEXEL_TRY(upload_materials(ctx, scene, g));
     return g;
 }
 

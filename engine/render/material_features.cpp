@@ -23,6 +23,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureHeight, "HEIGHT"},
     {kFeatureViewSurfaceUv, "VIEW_SURFACE_UV"},
     {kFeatureViewShadingNormal, "VIEW_SHADING_NORMAL"},
+    {kFeatureViewFloor, "VIEW_FLOOR"},
     {kFeatureToksvig, "TOKSVIG"},
     {kFeatureDisplacement, "DISPLACEMENT"},
     {kFeatureTessFractional, "TESS_FRACTIONAL"},
@@ -110,6 +111,13 @@ ShaderVariant material_features(const scene::Scene& scene, const scene::Material
                                 DebugView view) {
     ShaderVariant v;
     FeatureMask& f = v.flags;
+    if (view == DebugView::Floor) {
+        // The geometry and raster state only: blended draws stay blended (sorted, no depth
+        // writes), everything else is one constant.
+        f = kFeatureViewFloor |
+            (material.alpha_mode == scene::AlphaMode::Blend ? kFeatureAlphaBlend : FeatureMask{0});
+        return v;
+    }
     switch (material.alpha_mode) {
         case scene::AlphaMode::Opaque:
             break;
@@ -216,7 +224,7 @@ ShaderVariant instance_features(const scene::Scene& scene, const scene::Instance
     ShaderVariant v = material_features(scene, scene.materials[instance.material], view);
     FeatureMask& f = v.flags;
     const scene::Mesh& mesh = scene.meshes[instance.mesh];
-    if (!mesh.colors.empty() && !(f & kFeatureDisplacement)) {
+    if (!mesh.colors.empty() && !(f & (kFeatureDisplacement | kFeatureViewFloor))) {
         f |= kFeatureVertexColor;
     }
     if (mesh.uv1.size() != mesh.vertices.size()) {

@@ -92,15 +92,17 @@ enum MaterialFeature : std::uint64_t {
     kFeatureHighlightCube = 1ull << (kFirstFeature + 22),
     kFeatureSpotProjector = 1ull << (kFirstFeature + 23),
     kFeatureOmniProjector = 1ull << (kFirstFeature + 24),
+    // Debug: the floor view (DebugView::Floor): a constant colour, nothing sampled or lit.
+    kFeatureViewFloor = 1ull << (kFirstFeature + 25),
     // A new feature takes the next bit; past bit 63 it does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =
     kFeatureHighlightCube | kFeatureSpotProjector | kFeatureOmniProjector;
 // Debug views replace shading: they take no image-based light.
-inline constexpr FeatureMask kViewFeatures = kFeatureMipLevelView | kFeatureViewBaseColor |
-                                             kFeatureViewMetallicRoughness | kFeatureViewNormal |
-                                             kFeatureViewOcclusion | kFeatureViewEmissive |
-                                             kFeatureViewSurfaceUv | kFeatureViewShadingNormal;
+inline constexpr FeatureMask kViewFeatures =
+    kFeatureMipLevelView | kFeatureViewBaseColor | kFeatureViewMetallicRoughness |
+    kFeatureViewNormal | kFeatureViewOcclusion | kFeatureViewEmissive | kFeatureViewSurfaceUv |
+    kFeatureViewShadingNormal | kFeatureViewFloor;
 inline constexpr std::uint32_t kDisplacementWeightBinding = 4;
 inline constexpr std::uint32_t kHeightBinding = 7;
 

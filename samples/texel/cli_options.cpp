@@ -424,6 +424,12 @@ Command parse_command_line(int argc, const char* const* argv) {
     bench->add_option("--warmup", bn.warmup, "Untimed frames after the first")
         ->check(CLI::Range(0u, 100000u))
         ->capture_default_str();
+    bench->add_flag("--floor", bn.floor,
+                    "Also time the floor: the same geometry, view, size and MSAA with every "
+                    "draw shaded by a constant (no texture, light or environment map), whose "
+                    "tonemap pass is the full-screen pass alone; prints \"floor\" and "
+                    "\"over_floor\" (texel's medians as multiples of it, frame and pass by "
+                    "pass)");
 
     DiffOptions& d = cmd.diff;
     CLI::App* diff = app.add_subcommand(

@@ -191,6 +191,8 @@ struct BenchOptions {
     RenderOptions render;
     std::uint32_t frames = 30;
     std::uint32_t warmup = 3;
+    // Also time the floor (render::DebugView::Floor) and print texel's frame as a multiple.
+    bool floor = false;
 };
 
 struct DiffOptions {

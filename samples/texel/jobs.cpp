@@ -239,6 +239,82 @@ int run_batch(const BatchOptions& b) {
     return failed ? kExitFailure : kExitOk;
 }
 
+// The figures of one bench run: the first frame's, and each timed frame's GPU and wall
+// time, and each pass's GPU time.
+struct FrameTimes {
+    nlohmann::json first;
+    std::vector<double> gpu, wall;
+    std::map<std::string, std::vector<double>> passes;
+};
+
+// Renders `prepared` with `settings` 1 + warmup + frames times; the frames after the warmup
+// are timed.
+Result<FrameTimes> time_frames(render::Renderer& renderer, render::PreparedScene& prepared,
+                               const render::RenderSettings& settings, const BenchOptions& b) {
+    FrameTimes t;
+    const std::uint32_t total = 1 + b.warmup + b.frames;
+    for (std::uint32_t i = 0; i < total; ++i) {
+        Timer call;
+        auto r = renderer.render(prepared, settings);
+        TEXEL_TRY(r);
+        const double call_ms = call.elapsed_ms();
+        std::optional<double> frame_gpu;
+        for (const PassTime& p : r->stats.passes) {
+            if (p.gpu_ms) {
+                frame_gpu = frame_gpu.value_or(0.0) + *p.gpu_ms;
+            }
+        }
+        if (i == 0) {
+            // The first frame builds the pipelines; lavapipe compiles shaders at the first draw.
+            t.first = {{"render_ms", call_ms},
+                       {"wall_ms", r->stats.draw_submit_ms},
+                       {"gpu_ms", frame_gpu ? nlohmann::json(*frame_gpu) : nlohmann::json()},
+                       {"pipelines_built", r->stats.pipelines_built}};
+        } else if (i > b.warmup) {
+            t.wall.push_back(r->stats.draw_submit_ms);
+            if (frame_gpu) {
+                t.gpu.push_back(*frame_gpu);
+            }
+            for (const PassTime& p : r->stats.passes) {
+                if (p.gpu_ms) {
+                    t.passes[p.name].push_back(*p.gpu_ms);
+                }
+            }
+        }
+    }
+    return t;
+}
+
+nlohmann::json pass_summaries(const std::map<std::string, std::vector<double>>& passes) {
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [name, times] : passes) {
+        out[name] = summary(times);
+    }
+    return out;
+}
+
+// texel's medians as multiples of the floor's: the frame (GPU and wall) and each pass the
+// two share (scene, tonemap: the full-screen pass alone, readback).
+nlohmann::json over_floor(const FrameTimes& frame, const FrameTimes& floor) {
+    const auto ratio = [](const std::vector<double>& a, const std::vector<double>& b) {
+        if (a.empty() || b.empty()) {
+            return nlohmann::json();
+        }
+        const double fb = spread(b).median;
+        return fb > 0.0 ? nlohmann::json(spread(a).median / fb) : nlohmann::json();
+    };
+    nlohmann::json out = {{"gpu_ms", ratio(frame.gpu, floor.gpu)},
+                          {"wall_ms", ratio(frame.wall, floor.wall)}};
+    nlohmann::json passes = nlohmann::json::object();
+    for (const auto& [name, times] : frame.passes) {
+        if (const auto it = floor.passes.find(name); it != floor.passes.end()) {
+            passes[name] = ratio(times, it->second);
+        }
+    }
+    out["passes"] = passes;
+    return out;
+}
+
 int run_bench(const BenchOptions& b) {
     int code = kExitUsage;
     auto job = plan_job(b.render, false, &code);
@@ -276,56 +352,43 @@ int run_bench(const BenchOptions& b) {
     session.write_cache_in_background(**loaded, job->env.traced);
     const render::RenderSettings settings = render_settings(*job, *camera);
 
-    nlohmann::json first;
-    std::vector<double> gpu, wall;
-    std::map<std::string, std::vector<double>> passes;
-    const std::uint32_t total = 1 + b.warmup + b.frames;
-    for (std::uint32_t i = 0; i < total; ++i) {
-        Timer call;
-        auto r = (*device)->renderer->render(**prepared, settings);
-        if (!r) {
-            return exit_failure(r.error());
+    auto timed = time_frames(*(*device)->renderer, **prepared, settings, b);
+    if (!timed) {
+        return exit_failure(timed.error());
+    }
+    std::optional<FrameTimes> floor;
+    if (b.floor) {
+        render::RenderSettings floor_settings = settings;
+        floor_settings.debug_view = render::DebugView::Floor;
+        auto f = time_frames(*(*device)->renderer, **prepared, floor_settings, b);
+        if (!f) {
+            return exit_failure(f.error());
         }
-        const double call_ms = call.elapsed_ms();
-        std::optional<double> frame_gpu;
-        for (const PassTime& p : r->stats.passes) {
-            if (p.gpu_ms) {
-                frame_gpu = frame_gpu.value_or(0.0) + *p.gpu_ms;
-            }
-        }
-        if (i == 0) {
-            // The first frame builds the pipelines; lavapipe compiles shaders at the first draw.
-            first = {{"render_ms", call_ms},
-                     {"wall_ms", r->stats.draw_submit_ms},
-                     {"gpu_ms", frame_gpu ? nlohmann::json(*frame_gpu) : nlohmann::json()},
-                     {"pipelines_built", r->stats.pipelines_built}};
-        } else if (i > b.warmup) {
-            wall.push_back(r->stats.draw_submit_ms);
-            if (frame_gpu) {
-                gpu.push_back(*frame_gpu);
-            }
-            for (const PassTime& p : r->stats.passes) {
-                if (p.gpu_ms) {
-                    passes[p.name].push_back(*p.gpu_ms);
-                }
-            }
-        }
+        floor = std::move(*f);
     }
     if (auto v = (*device)->check_validation(); !v) {
         return exit_failure(v.error());
     }
-    nlohmann::json pass_json = nlohmann::json::object();
-    for (const auto& [name, times] : passes) {
-        pass_json[name] = summary(times);
-    }
-    const nlohmann::json out = {
-        {"scene", b.render.scene},  {"device", ctx.device_info().name},
-        {"size", b.render.size},    {"msaa", b.render.msaa},
-        {"frames", b.frames},       {"warmup", b.warmup},
-        {"scene_load_ms", load_ms}, {"upload_ms", prepare_ms},
-        {"first_frame", first},     {"gpu_ms", summary(gpu)},
-        {"wall_ms", summary(wall)}, {"passes", pass_json},
+    nlohmann::json out = {
+        {"scene", b.render.scene},
+        {"device", ctx.device_info().name},
+        {"size", b.render.size},
+        {"msaa", b.render.msaa},
+        {"frames", b.frames},
+        {"warmup", b.warmup},
+        {"scene_load_ms", load_ms},
+        {"upload_ms", prepare_ms},
+        {"first_frame", timed->first},
+        {"gpu_ms", summary(timed->gpu)},
+        {"wall_ms", summary(timed->wall)},
+        {"passes", pass_summaries(timed->passes)},
     };
+    if (floor) {
+        out["floor"] = {{"gpu_ms", summary(floor->gpu)},
+                        {"wall_ms", summary(floor->wall)},
+                        {"passes", pass_summaries(floor->passes)}};
+        out["over_floor"] = over_floor(*timed, *floor);
+    }
     std::printf("%s\n", out.dump(2).c_str());
     return kExitOk;
 }

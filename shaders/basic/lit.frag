@@ -188,6 +188,10 @@ vec3 shade_blinn_phong(vec3 base, vec3 n, vec3 v, vec3 l, vec3 radiance, float s
 #define PROJECTOR_LIGHTS(SHADE) SPOT_PROJECTOR_LIGHT(SHADE) OMNI_PROJECTOR_LIGHT(SHADE)
 
 void main() {
+#ifdef HAVE_VIEW_FLOOR
+    out_color = vec4(0.5, 0.5, 0.5, 1.0);  // the floor of a frame's cost: nothing shaded
+    return;
+#endif
     g_uv = v_uv;
 #ifdef HAVE_HEIGHT
     // Derivatives first, in uniform control flow; the height slot reads the base colour's

@@ -341,6 +341,27 @@ TEST_F(Cli, BenchPrintsJsonWithPositiveMedians) {
     EXPECT_EQ(j["first_frame"]["pipelines_built"], 2);
 }
 
+// --floor: the same view timed with the floor view, and texel's medians as multiples of its.
+TEST_F(Cli, BenchFloorTimesTheSameViewAndPrintsTheMultiples) {
+    const auto r = texel({"bench", "builtin:sphere", "--size", "64x64", "--frames", "3", "--warmup",
+                          "0", "--floor"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << r.out;
+    ASSERT_TRUE(j.contains("floor")) << r.out;
+    EXPECT_EQ(j["floor"]["wall_ms"]["samples"], 3);
+    EXPECT_GT(j["floor"]["gpu_ms"]["median"].get<double>(), 0.0);
+    for (const char* pass : {"scene", "tonemap", "readback"}) {
+        EXPECT_TRUE(j["floor"]["passes"].contains(pass)) << pass;
+        EXPECT_GT(j["over_floor"]["passes"][pass].get<double>(), 0.0) << pass;
+    }
+    EXPECT_GT(j["over_floor"]["gpu_ms"].get<double>(), 0.0);
+    const auto plain =
+        texel({"bench", "builtin:sphere", "--size", "64x64", "--frames", "1", "--warmup", "0"});
+    ASSERT_EQ(plain.exit_code, 0) << plain.err;
+    EXPECT_EQ(plain.out.find("floor"), std::string::npos) << "only with --floor";
+}
+
 TEST_F(Cli, StatsPrintOnePassLineEach) {
     const auto r =
         texel({"render", "builtin:sphere", "-o", out("s.png"), "--size", "32x32", "--stats"});

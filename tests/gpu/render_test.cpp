@@ -47,6 +47,36 @@ TEST_F(GpuTest, SphereMsaa4MatchesGolden) {
     EXPECT_LT(d->fail_fraction, 0.15);
 }
 
+// The floor view (texel bench --floor) draws the scene's geometry with one constant: every
+// covered pixel is 0.5 in the HDR image, the rest the background; its pipelines read no
+// texture and bind no set above the material's.
+TEST_F(GpuTest, FloorViewDrawsTheGeometryWithOneConstant) {
+    auto s = settings_256();
+    s.width = s.height = 64;
+    const auto shaded = render_builtin("sphere", s);
+    s.debug_view = render::DebugView::Floor;
+    const auto floor = render_builtin("sphere", s);
+    expect_finite(floor.hdr);
+    std::size_t covered = 0;
+    for (std::uint32_t y = 0; y < floor.hdr.height(); ++y) {
+        for (std::uint32_t x = 0; x < floor.hdr.width(); ++x) {
+            if (floor.hdr.get(x, y, 0) == 0.5f) {
+                ++covered;
+                EXPECT_EQ(floor.hdr.get(x, y, 1), 0.5f);
+                EXPECT_EQ(floor.hdr.get(x, y, 2), 0.5f);
+                continue;
+            }
+            for (int c = 0; c < 3; ++c) {  // the background, as the shaded render has it
+                EXPECT_EQ(floor.hdr.get(x, y, c), shaded.hdr.get(x, y, c)) << x << "," << y;
+            }
+        }
+    }
+    EXPECT_GT(covered, 64u * 64u / 8) << "the sphere covers the middle of the view";
+    ASSERT_EQ(floor.stats.pipeline_features.size(), 1u);
+    EXPECT_EQ(floor.stats.pipeline_features[0], "VIEW_FLOOR");
+    EXPECT_TRUE(floor.stats.ibl.empty()) << "no image-based light";
+}
+
 TEST_F(GpuTest, PlaneMatchesGolden) {
     const auto r = render_builtin("plane", settings_256());
     expect_finite(r.hdr);
