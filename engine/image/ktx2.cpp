@@ -5,6 +5,7 @@
 #include "image/bc6h.hpp"
 #include "image/bc7.hpp"
 #include "image/etc1s.hpp"
+#include "image/ktx2_internal.hpp"
 #include "image/uastc.hpp"
 
 #include <algorithm>
@@ -15,95 +16,7 @@
 #include <optional>
 
 namespace texel::image {
-namespace {
-
-constexpr unsigned char kIdentifier[12] = {0xAB, 'K',  'T',  'X',  ' ',  '2',
-                                           '0',  0xBB, '\r', '\n', 0x1A, '\n'};
-constexpr std::size_t kHeaderBytes = 80;  // identifier, nine fields, the index
-constexpr std::size_t kLevelEntryBytes = 24;
-// The most texel data one file may decompress to (every level, layer and face).
-constexpr std::uint64_t kMaxDecodedBytes = std::uint64_t{2} << 30;
-
-// Descriptor colour models (Khronos Data Format Specification).
-constexpr std::uint32_t kModelRgbsda = 1;
-constexpr std::uint32_t kModelBc1 = 128;  // BC2 129 ... BC5 132
-constexpr std::uint32_t kModelEtc1s = 163;
-constexpr std::uint32_t kModelUastc = 166;
-constexpr std::uint32_t kTransferSrgb = 2;
-
-// The VkFormats texel reads, with what each holds.
-struct FormatInfo {
-    std::uint32_t vk;
-    const char* name;
-    std::uint32_t channels;  // stored channels (BC: the decoded RGBA's 4)
-    PixelType type;
-    std::uint32_t type_size;    // KTX2 typeSize
-    std::uint32_t block_bytes;  // bytes per texel, or per 4x4 block for BC
-    bool srgb;
-    bool bgr;    // B8G8R8(A8): blue first
-    bool block;  // BC
-};
-
-constexpr FormatInfo kFormats[] = {
-    {9, "R8_UNORM", 1, PixelType::U8, 1, 1, false, false, false},
-    {15, "R8_SRGB", 1, PixelType::U8, 1, 1, true, false, false},
-    {16, "R8G8_UNORM", 2, PixelType::U8, 1, 2, false, false, false},
-    {22, "R8G8_SRGB", 2, PixelType::U8, 1, 2, true, false, false},
-    {23, "R8G8B8_UNORM", 3, PixelType::U8, 1, 3, false, false, false},
-    {29, "R8G8B8_SRGB", 3, PixelType::U8, 1, 3, true, false, false},
-    {30, "B8G8R8_UNORM", 3, PixelType::U8, 1, 3, false, true, false},
-    {36, "B8G8R8_SRGB", 3, PixelType::U8, 1, 3, true, true, false},
-    {37, "R8G8B8A8_UNORM", 4, PixelType::U8, 1, 4, false, false, false},
-    {43, "R8G8B8A8_SRGB", 4, PixelType::U8, 1, 4, true, false, false},
-    {44, "B8G8R8A8_UNORM", 4, PixelType::U8, 1, 4, false, true, false},
-    {50, "B8G8R8A8_SRGB", 4, PixelType::U8, 1, 4, true, true, false},
-    {70, "R16_UNORM", 1, PixelType::U16, 2, 2, false, false, false},
-    {76, "R16_SFLOAT", 1, PixelType::F16, 2, 2, false, false, false},
-    {77, "R16G16_UNORM", 2, PixelType::U16, 2, 4, false, false, false},
-    {83, "R16G16_SFLOAT", 2, PixelType::F16, 2, 4, false, false, false},
-    {84, "R16G16B16_UNORM", 3, PixelType::U16, 2, 6, false, false, false},
-    {90, "R16G16B16_SFLOAT", 3, PixelType::F16, 2, 6, false, false, false},
-    {91, "R16G16B16A16_UNORM", 4, PixelType::U16, 2, 8, false, false, false},
-    {97, "R16G16B16A16_SFLOAT", 4, PixelType::F16, 2, 8, false, false, false},
-    {100, "R32_SFLOAT", 1, PixelType::F32, 4, 4, false, false, false},
-    {103, "R32G32_SFLOAT", 2, PixelType::F32, 4, 8, false, false, false},
-    {106, "R32G32B32_SFLOAT", 3, PixelType::F32, 4, 12, false, false, false},
-    {109, "R32G32B32A32_SFLOAT", 4, PixelType::F32, 4, 16, false, false, false},
-    {131, "BC1_RGB_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
-    {132, "BC1_RGB_SRGB_BLOCK", 4, PixelType::U8, 1, 8, true, false, true},
-    {133, "BC1_RGBA_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
-    {134, "BC1_RGBA_SRGB_BLOCK", 4, PixelType::U8, 1, 8, true, false, true},
-    {135, "BC2_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
-    {136, "BC2_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
-    {137, "BC3_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
-    {138, "BC3_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
-    {139, "BC4_UNORM_BLOCK", 4, PixelType::U8, 1, 8, false, false, true},
-    {141, "BC5_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
-    {143, "BC6H_UFLOAT_BLOCK", 4, PixelType::F16, 1, 16, false, false, true},
-    {144, "BC6H_SFLOAT_BLOCK", 4, PixelType::F16, 1, 16, false, false, true},
-    {145, "BC7_UNORM_BLOCK", 4, PixelType::U8, 1, 16, false, false, true},
-    {146, "BC7_SRGB_BLOCK", 4, PixelType::U8, 1, 16, true, false, true},
-};
-
-// Formats that are known but not read, named in the refusal.
-std::string unsupported_format_name(std::uint32_t vk) {
-    if (vk == 140 || vk == 142) {
-        return vk == 140 ? "BC4_SNORM_BLOCK" : "BC5_SNORM_BLOCK";
-    }
-    if (vk >= 147 && vk <= 184) {
-        return "an ETC2, EAC or ASTC format";
-    }
-    return "VkFormat " + std::to_string(vk);
-}
-
-const FormatInfo* find_format(std::uint32_t vk) {
-    for (const FormatInfo& f : kFormats) {
-        if (f.vk == vk) {
-            return &f;
-        }
-    }
-    return nullptr;
-}
+namespace ktx2_detail {
 
 std::uint32_t u32(std::span<const unsigned char> b, std::size_t at) {
     std::uint32_t v = 0;
@@ -123,6 +36,19 @@ Error fail(const std::string& where, const std::string& field, const std::string
 Error refuse(const std::string& where, const std::string& field, const std::string& what) {
     return make_error(ErrorCode::Unsupported, where + ": KTX2 " + field + ": " + what);
 }
+
+}  // namespace ktx2_detail
+
+namespace {
+
+using namespace ktx2_detail;
+
+constexpr unsigned char kIdentifier[12] = {0xAB, 'K',  'T',  'X',  ' ',  '2',
+                                           '0',  0xBB, '\r', '\n', 0x1A, '\n'};
+constexpr std::size_t kHeaderBytes = 80;  // identifier, nine fields, the index
+constexpr std::size_t kLevelEntryBytes = 24;
+// The most texel data one file may decompress to (every level, layer and face).
+constexpr std::uint64_t kMaxDecodedBytes = std::uint64_t{2} << 30;
 
 std::uint32_t level_extent(std::uint32_t size, std::uint32_t level) {
     return std::max(1u, size >> level);
@@ -171,31 +97,10 @@ Result<std::span<const unsigned char>> level_bytes(std::span<const unsigned char
     return b.subspan(offset, length);
 }
 
-// The header and the descriptor (everything but the levels' contents).
-Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& where) {
-    if (b.size() < sizeof kIdentifier || std::memcmp(b.data(), kIdentifier, 12) != 0) {
-        return fail(where, "identifier", "the file does not start with «KTX 20»");
-    }
-    if (b.size() < kHeaderBytes) {
-        return fail(where, "header",
-                    "the file is " + std::to_string(b.size()) +
-                        " bytes long, shorter than the 80-byte header and index");
-    }
-    Ktx2Info info;
-    info.file_bytes = b.size();
-    info.vk_format = u32(b, 12);
-    const std::uint32_t type_size = u32(b, 16);
-    info.width = u32(b, 20);
-    info.height = u32(b, 24);
-    const std::uint32_t depth = u32(b, 28);
-    const std::uint32_t layers = u32(b, 32);
-    info.faces = u32(b, 36);
-    const std::uint32_t levels = u32(b, 40);
-    info.supercompression = u32(b, 44);
-    const std::uint32_t dfd_offset = u32(b, 48), dfd_length = u32(b, 52);
-    const std::uint32_t kvd_offset = u32(b, 56), kvd_length = u32(b, 60);
-    const std::uint64_t sgd_offset = u64(b, 64), sgd_length = u64(b, 72);
-
+// The image's extent, faces, layers and levels from the header (`depth`, `layers` and
+// `levels` as the file states them) into `info`.
+Status check_extent(const std::string& where, std::uint32_t depth, std::uint32_t layers,
+                    std::uint32_t levels, Ktx2Info& info) {
     if (info.width == 0) {
         return fail(where, "pixelWidth", "is 0");
     }
@@ -232,46 +137,28 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
     }
     info.levels = std::max(1u, levels);
     info.generate_mips = levels == 0;
-    if (info.supercompression == 3) {
-        return refuse(where, "supercompressionScheme",
-                      "ZLIB (3) is not supported (none, BasisLZ or Zstandard)");
-    }
-    if (info.supercompression > 3) {
-        return fail(where, "supercompressionScheme",
-                    std::to_string(info.supercompression) +
-                        " is not a scheme the specification "
-                        "defines (0-3)");
-    }
-    const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
-    if (index_end > b.size()) {
-        return fail(where, "level index",
-                    "the file ends inside the level index (" + std::to_string(info.levels) +
-                        " levels of 24 bytes after the header)");
-    }
-    // The descriptor, key/value data and supercompression data: inside the file, after
-    // the level index.
-    auto region = [&](const char* field, std::uint64_t offset, std::uint64_t length) -> Status {
-        if (length == 0) {
-            return ok_status();
-        }
-        if (offset < index_end || offset > b.size() || length > b.size() - offset) {
-            return fail(where, field,
-                        "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
-                            " are not inside the file's " + std::to_string(b.size()) +
-                            " bytes after the level index");
-        }
-        return ok_status();
-    };
-    TEXEL_TRY(region("dfdByteOffset", dfd_offset, dfd_length));
-    TEXEL_TRY(region("kvdByteOffset", kvd_offset, kvd_length));
-    TEXEL_TRY(region("sgdByteOffset", sgd_offset, sgd_length));
-    if (sgd_length != 0 && info.supercompression != 1) {
-        return fail(where, "sgdByteLength",
-                    "is " + std::to_string(sgd_length) +
-                        " but only BasisLZ has supercompression global data");
-    }
+    return ok_status();
+}
 
-    // Key/value data: entries of a length, a NUL-terminated key and a value, 4-aligned.
+// A region the header points at (`length` bytes at `offset`): inside the file, after the
+// level index (which ends at `index_end`), or absent.
+Status check_region(std::span<const unsigned char> b, const std::string& where, const char* field,
+                    std::uint64_t index_end, std::uint64_t offset, std::uint64_t length) {
+    if (length == 0) {
+        return ok_status();
+    }
+    if (offset < index_end || offset > b.size() || length > b.size() - offset) {
+        return fail(where, field,
+                    "bytes " + std::to_string(offset) + " + " + std::to_string(length) +
+                        " are not inside the file's " + std::to_string(b.size()) +
+                        " bytes after the level index");
+    }
+    return ok_status();
+}
+
+// Key/value data: entries of a length, a NUL-terminated key and a value, 4-aligned.
+Status check_key_values(std::span<const unsigned char> b, const std::string& where,
+                        std::uint32_t kvd_offset, std::uint32_t kvd_length) {
     for (std::uint64_t at = kvd_offset, end = std::uint64_t{kvd_offset} + kvd_length; at < end;) {
         if (end - at < 4) {
             return fail(where, "keyAndValueByteLength",
@@ -290,149 +177,65 @@ Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& wher
         }
         at += 4 + ((std::uint64_t{n} + 3) & ~std::uint64_t{3});
     }
+    return ok_status();
+}
 
-    // The basic descriptor block.
-    if (dfd_length < 4 + 24) {
-        return fail(where, "dfdByteLength",
-                    std::to_string(dfd_length) + " is too short for a basic descriptor block");
+// The header and the descriptor (everything but the levels' contents).
+Result<Ktx2Info> parse(std::span<const unsigned char> b, const std::string& where) {
+    if (b.size() < sizeof kIdentifier || std::memcmp(b.data(), kIdentifier, 12) != 0) {
+        return fail(where, "identifier", "the file does not start with «KTX 20»");
     }
-    const std::size_t d = dfd_offset;
-    if (u32(b, d) != dfd_length) {
-        return fail(
-            where, "dfdTotalSize",
-            std::to_string(u32(b, d)) + " is not dfdByteLength " + std::to_string(dfd_length));
+    if (b.size() < kHeaderBytes) {
+        return fail(where, "header",
+                    "the file is " + std::to_string(b.size()) +
+                        " bytes long, shorter than the 80-byte header and index");
     }
-    const std::uint32_t w0 = u32(b, d + 4), w1 = u32(b, d + 8), w2 = u32(b, d + 12);
-    const std::uint32_t w3 = u32(b, d + 16);
-    if ((w0 & 0x1FFFFu) != 0 || (w0 >> 17) != 0) {
-        return fail(where, "DFD vendorId/descriptorType",
-                    "the first block is not the Khronos basic descriptor block");
-    }
-    if ((w1 & 0xFFFFu) != 2) {
-        return fail(where, "DFD versionNumber",
-                    std::to_string(w1 & 0xFFFFu) + " is not 2 (Data Format 1.3)");
-    }
-    const std::uint32_t block_size = w1 >> 16;
-    if (block_size < 24 || (block_size - 24) % 16 != 0 || block_size > dfd_length - 4) {
-        return fail(where, "DFD descriptorBlockSize",
-                    std::to_string(block_size) +
-                        " is not 24 + 16 per sample inside the "
-                        "descriptor");
-    }
-    const std::uint32_t samples = (block_size - 24) / 16;
-    const std::uint32_t model = w2 & 0xFFu;
-    info.srgb = ((w2 >> 16) & 0xFFu) == kTransferSrgb;
-    info.premultiplied = ((w2 >> 24) & 1u) != 0;
-    const std::uint32_t block_dims = w3;  // each dimension minus one, 8 bits each
+    Ktx2Info info;
+    info.file_bytes = b.size();
+    info.vk_format = u32(b, 12);
+    const std::uint32_t type_size = u32(b, 16);
+    info.width = u32(b, 20);
+    info.height = u32(b, 24);
+    const std::uint32_t depth = u32(b, 28);
+    const std::uint32_t layers = u32(b, 32);
+    info.faces = u32(b, 36);
+    const std::uint32_t levels = u32(b, 40);
+    info.supercompression = u32(b, 44);
+    const std::uint32_t dfd_offset = u32(b, 48), dfd_length = u32(b, 52);
+    const std::uint32_t kvd_offset = u32(b, 56), kvd_length = u32(b, 60);
+    const std::uint64_t sgd_offset = u64(b, 64), sgd_length = u64(b, 72);
 
-    if (info.vk_format == 0) {
-        // Basis Universal: the descriptor says which.
-        if (model == kModelUastc) {
-            info.payload = Ktx2Payload::Uastc;
-            info.format_name = "UASTC";
-            if (info.supercompression == 1) {
-                return fail(where, "supercompressionScheme",
-                            "BasisLZ (1) with a UASTC descriptor: BasisLZ is for ETC1S");
-            }
-        } else if (model == kModelEtc1s) {
-            info.payload = Ktx2Payload::Etc1s;
-            info.format_name = "ETC1S";
-            // The second sample (AAA) says each image has an alpha slice.
-            info.basis_alpha = samples == 2;
-            if (samples != 1 && samples != 2) {
-                return fail(where, "DFD samples",
-                            std::to_string(samples) +
-                                " samples: ETC1S has 1 (RGB) or 2 (RGB, "
-                                "alpha)");
-            }
-            if (info.supercompression != 1) {
-                return fail(where, "supercompressionScheme",
-                            "an ETC1S descriptor needs BasisLZ (1), not " +
-                                std::to_string(info.supercompression));
-            }
-        } else {
-            return fail(where, "vkFormat",
-                        "is VK_FORMAT_UNDEFINED with DFD colorModel " + std::to_string(model) +
-                            ": only Basis Universal (UASTC 166, ETC1S 163) may leave it out");
-        }
-        if (block_dims != 0x0303u) {
-            return fail(where, "DFD texelBlockDimension",
-                        "Basis Universal blocks are 4x4, the descriptor says otherwise");
-        }
-        info.channels = 4;
-        info.type = PixelType::U8;
-        return info;
+    TEXEL_TRY(check_extent(where, depth, layers, levels, info));
+    if (info.supercompression == 3) {
+        return refuse(where, "supercompressionScheme",
+                      "ZLIB (3) is not supported (none, BasisLZ or Zstandard)");
     }
-    if (info.supercompression == 1) {
+    if (info.supercompression > 3) {
         return fail(where, "supercompressionScheme",
-                    "BasisLZ (1) needs vkFormat VK_FORMAT_UNDEFINED, not " +
-                        std::to_string(info.vk_format));
+                    std::to_string(info.supercompression) +
+                        " is not a scheme the specification "
+                        "defines (0-3)");
     }
-    const FormatInfo* f = find_format(info.vk_format);
-    if (f == nullptr) {
-        return make_error(ErrorCode::Unsupported,
-                          where + ": KTX2 vkFormat: " + unsupported_format_name(info.vk_format) +
-                              " (" + std::to_string(info.vk_format) +
-                              ") is not a format texel reads (8-bit UNORM/sRGB, 16-bit UNORM "
-                              "and half float, 32-bit float, BC1-BC5 UNORM, BC6H, BC7)");
+    const std::uint64_t index_end = kHeaderBytes + std::uint64_t{info.levels} * kLevelEntryBytes;
+    if (index_end > b.size()) {
+        return fail(where, "level index",
+                    "the file ends inside the level index (" + std::to_string(info.levels) +
+                        " levels of 24 bytes after the header)");
     }
-    info.format_name = f->name;
-    info.payload = f->block ? Ktx2Payload::Bc : Ktx2Payload::Texels;
-    info.channels = f->channels;
-    info.type = f->type;
-    if (type_size != f->type_size) {
-        return fail(where, "typeSize",
-                    std::to_string(type_size) + " is not " + std::to_string(f->type_size) +
-                        " for " + f->name);
+    // The descriptor, key/value data and supercompression data: inside the file, after
+    // the level index.
+    TEXEL_TRY(check_region(b, where, "dfdByteOffset", index_end, dfd_offset, dfd_length));
+    TEXEL_TRY(check_region(b, where, "kvdByteOffset", index_end, kvd_offset, kvd_length));
+    TEXEL_TRY(check_region(b, where, "sgdByteOffset", index_end, sgd_offset, sgd_length));
+    if (sgd_length != 0 && info.supercompression != 1) {
+        return fail(where, "sgdByteLength",
+                    "is " + std::to_string(sgd_length) +
+                        " but only BasisLZ has supercompression global data");
     }
-    if (f->block) {
-        if (model != kModelBc1 + (info.vk_format <= 134 ? 0 : (info.vk_format - 133) / 2)) {
-            return fail(where, "DFD colorModel",
-                        std::to_string(model) + " does not describe " + f->name);
-        }
-        if (block_dims != 0x0303u) {
-            return fail(where, "DFD texelBlockDimension",
-                        std::string(f->name) + " has 4x4 blocks, the descriptor says otherwise");
-        }
-    } else {
-        if (model != kModelRgbsda) {
-            return fail(where, "DFD colorModel",
-                        std::to_string(model) + " is not RGBSDA (1) for " + f->name);
-        }
-        if (block_dims != 0) {
-            return fail(where, "DFD texelBlockDimension",
-                        std::string(f->name) +
-                            " has 1x1 texel blocks, the descriptor says "
-                            "otherwise");
-        }
-        if (samples != f->channels) {
-            return fail(where, "DFD samples",
-                        std::to_string(samples) + " samples, " + f->name + " has " +
-                            std::to_string(f->channels) + " channels");
-        }
-        // Each sample a whole channel at its place, with the format's bit width.
-        const std::uint32_t bits = f->block_bytes / f->channels * 8;
-        for (std::uint32_t s = 0; s < samples; ++s) {
-            const std::uint32_t sw = u32(b, d + 4 + 24 + 16 * s);
-            const std::uint32_t offset = sw & 0xFFFFu, length = ((sw >> 16) & 0xFFu) + 1;
-            if (length != bits || offset != bits * s) {
-                return fail(where, "DFD sample " + std::to_string(s),
-                            "bits " + std::to_string(offset) + "+" + std::to_string(length) +
-                                " are not the format's channel " + std::to_string(s) + " (" +
-                                std::to_string(bits * s) + "+" + std::to_string(bits) + ")");
-            }
-        }
-    }
-    const std::uint32_t plane0 = u32(b, d + 20) & 0xFFu;
-    if (info.supercompression == 0 && plane0 != f->block_bytes) {
-        return fail(where, "DFD bytesPlane0",
-                    std::to_string(plane0) + " is not the " + std::to_string(f->block_bytes) +
-                        " bytes of a " + f->name + (f->block ? " block" : " texel"));
-    }
-    if (info.srgb != f->srgb) {
-        return fail(where, "DFD transferFunction",
-                    std::string(info.srgb ? "sRGB" : "linear") + " does not match " + f->name);
-    }
+
+    TEXEL_TRY(check_key_values(b, where, kvd_offset, kvd_length));
+
+    TEXEL_TRY(read_descriptor(b, where, dfd_offset, dfd_length, type_size, info));
     return info;
 }
 
