@@ -55,13 +55,6 @@ void forget_sets(SceneState& st, VkImageView view) {
     }
 }
 
-// The images of image-based lighting a binding's IBL set samples.
-void read_ibl(EnvironmentBinding& b) {
-    if (b.ibl_set) {
-        b.reads.insert(b.reads.end(), std::begin(kIblImages), std::end(kIblImages));
-    }
-}
-
 // A probe's name on the frame's blackboard.
 std::string probe_name(const SceneState& st, const Probe& probe) {
     for (const auto& [instance, dynamic] : st.dynamic_probes) {
@@ -85,6 +78,12 @@ void time_line_when_done(Frame& frame, RenderStats& stats, std::size_t first, st
 }
 
 }  // namespace
+
+void add_ibl_reads(EnvironmentBinding& b) {
+    if (b.ibl_set) {
+        b.reads.insert(b.reads.end(), std::begin(kIblImages), std::end(kIblImages));
+    }
+}
 
 EnvironmentModule::EnvironmentModule(Renderer::Impl& renderer)
     : m_r(renderer), m_layout(vk::create_set_layout(renderer.ctx, kEnvironmentBindings)) {}
@@ -347,7 +346,7 @@ Status EnvironmentModule::dynamic_probes(Frame& frame, PreparedScene& p,
         others.skip[i] = true;
         others.skybox_set = sky;
         others.ibl_set = b.ibl_set;
-        read_ibl(others);
+        add_ibl_reads(others);
         others.reads.push_back(static_name);
         if (sky) {
             others.reads.push_back(kEnvironmentImage);
@@ -418,7 +417,7 @@ Result<EnvironmentBinding> EnvironmentModule::add_environment_passes(Frame& fram
     EnvironmentBinding b;
     b.method = settings.env_method;
     b.ibl_set = ibl_set;
-    read_ibl(b);
+    add_ibl_reads(b);
     auto environment = ensure_environment(p, stats);
     TEXEL_TRY(environment);
     if (*environment) {
@@ -463,7 +462,7 @@ Result<EnvironmentBinding> EnvironmentModule::add_environment_passes(Frame& fram
         inner.ibl_set = ibl_set;
         inner.skip = mirrors;
         inner.skybox_set = sky;
-        read_ibl(inner);
+        add_ibl_reads(inner);
         if (sky) {
             inner.reads.push_back(kEnvironmentImage);
         }

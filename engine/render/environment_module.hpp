@@ -54,6 +54,9 @@ struct EnvironmentBinding {
     std::vector<std::string> reads;
 };
 
+// Adds the images a binding's IBL set samples (when it has one) to its reads.
+void add_ibl_reads(EnvironmentBinding& b);
+
 // What a mirror draw of one instance reads: its define and set 2.
 struct MirrorBinding {
     const char* define = "";

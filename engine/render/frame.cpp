@@ -33,12 +33,10 @@ const vk::Image* Frame::find(std::string_view name) const {
     return it == m_board.end() ? nullptr : it->second;
 }
 
-void Frame::read(vk::Pass& pass, std::string_view name, VkPipelineStageFlags2 stages) const {
+void Frame::read(vk::Pass& pass, std::string_view name) const {
     const vk::Image* image = find(name);
     TEXEL_ASSERT(image != nullptr, "a pass reads an image the frame has not published");
-    vk::ImageUse use{image, vk::Access::Sampled};
-    use.stages = stages;
-    pass.images.push_back(use);
+    pass.images.push_back({image, vk::Access::Sampled});
 }
 
 void Frame::on_done(std::function<void(const vk::PassRun&)> done) {

@@ -62,7 +62,7 @@ public:
     // read of the image published as `name` (which must have been).
     void publish(std::string name, const vk::Image& image);
     const vk::Image* find(std::string_view name) const;
-    void read(vk::Pass& pass, std::string_view name, VkPipelineStageFlags2 stages = 0) const;
+    void read(vk::Pass& pass, std::string_view name) const;
 
     // Keeps `value` alive until the frame is destroyed; returns it at its stable address.
     template <class T>

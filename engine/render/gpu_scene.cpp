@@ -512,11 +512,11 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
     g.textures.resize(scene.textures.size());
 
     const Drawn drawn = drawn_parts(scene);
-    std::map<int, FeatureMask> stream_features = drawn.stream_features;
 
     Timer timer;
     for (int i : drawn.meshes) {
-        auto mesh = upload_mesh(ctx, scene.meshes[i], i, stream_features[i], g.buffer_bytes);
+        auto mesh =
+            upload_mesh(ctx, scene.meshes[i], i, drawn.stream_features.at(i), g.buffer_bytes);
         TEXEL_TRY(mesh);
         g.meshes[i] = std::move(*mesh);
     }

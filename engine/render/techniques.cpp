@@ -33,7 +33,7 @@ Result<std::optional<EnvironmentBinding>> Techniques::add_passes(Frame& frame, P
     } else if (ibl_set) {
         env.emplace();
         env->ibl_set = ibl_set;
-        env->reads.assign(std::begin(kIblImages), std::end(kIblImages));
+        add_ibl_reads(*env);
     }
     return env;
 }
