@@ -31,7 +31,8 @@ LAYERS = {
     "vk": {"core", "math", "image", "vk"},
     "render": {"core", "math", "image", "scene", "shader", "vk", "render"},
     "session": {"core", "math", "image", "scene", "shader", "vk", "render", "session"},
-    "report": {"core", "math", "image", "scene", "shader", "vk", "render", "session", "report"},
+    # The reports measure through the renderer and render::GpuLab: no vk/, no Vulkan.
+    "report": {"core", "math", "image", "scene", "shader", "render", "session", "report"},
 }
 ENGINE = {"engine/" + layer for layer in LAYERS}
 # Folders outside the engine: what each may depend on besides the engine's layers.
@@ -54,12 +55,14 @@ VULKAN_FREE = {
     "engine/render/tonemap.hpp",
     "engine/render/ibl.hpp",
     "engine/render/env_method.hpp",
+    "engine/render/gpu_lab.hpp",
     "engine/session/session.hpp",
+    "engine/session/device.hpp",
 }
 THIRD_PARTY = [
     ("Vulkan", lambda p: p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))
      or os.path.basename(p) in ("volk.h", "vulkan.h", "vulkan.hpp"),
-     lambda unit, src: unit in ("engine/vk", "engine/render", "engine/session", "engine/report")
+     lambda unit, src: unit in ("engine/vk", "engine/render", "engine/session")
      and src not in VULKAN_FREE),
     ("glslang", lambda p: "/glslang/" in p,
      lambda unit, src: unit == "engine/shader" and src.endswith(".cpp")),

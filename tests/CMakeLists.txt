@@ -62,6 +62,7 @@ add_executable(texel_gpu_tests
   gpu/render_test.cpp
   gpu/context_test.cpp
   gpu/texture_test.cpp
+  gpu/gpu_lab_test.cpp
   gpu/cli_fixture.cpp
   gpu/session_test.cpp
   gpu/cli_process_test.cpp

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/result.hpp"
+#include "render/gpu_lab.hpp"
 #include "render/ibl.hpp"
 #include "render/render_stats.hpp"
 #include "scene/scene.hpp"
@@ -42,13 +43,6 @@ class ShaderCompiler;
 namespace texel::render {
 
 std::uint32_t mip_count(std::uint32_t size);
-
-// What making a map cost (printed by --stats).
-struct EnvironmentTiming {
-    std::string what;
-    double wall_ms = 0.0;
-    std::optional<double> gpu_ms;
-};
 
 class EnvironmentMaps {
 public:
@@ -86,7 +80,7 @@ public:
     // columns), v clamps (the poles).
     Result<VkSampler> equirect_sampler();
 
-    // What the last make_* call cost.
+    // What the last make_* call cost (printed by --stats).
     const EnvironmentTiming& last_timing() const { return m_last_timing; }
     const std::vector<std::string>& variants() const { return m_variants; }
 

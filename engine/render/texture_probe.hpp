@@ -12,6 +12,7 @@
 #include <glm/glm.hpp>
 
 #include "core/result.hpp"
+#include "render/gpu_lab.hpp"
 #include "scene/scene.hpp"
 
 namespace texel::vk {
@@ -24,21 +25,12 @@ class ShaderCompiler;
 
 namespace texel::render {
 
-struct ProbePoint {
-    glm::vec2 st;
-    float lod = 0.0f;  // explicit level of detail (bicubic: the level, rounded down)
-};
-
 // `image` through its whole view (every level and layer), in whatever state the commands
 // before left it (the probe declares its read); `sampler` any sampler valid for it.
 Result<std::vector<glm::vec4>> probe_texture(
     vk::Context& ctx, shader::ShaderCompiler& compiler, const vk::Image& image, VkSampler sampler,
     std::span<const ProbePoint> points, scene::ShaderFilter filter = scene::ShaderFilter::None);
 
-struct CubeProbePoint {
-    glm::vec3 direction;
-    float lod = 0.0f;
-};
 // The same for a cube-compatible image seen as a cube: textureLod(cube, direction, lod).
 Result<std::vector<glm::vec4>> probe_cube(vk::Context& ctx, shader::ShaderCompiler& compiler,
                                           const vk::Image& cube, VkSampler sampler,

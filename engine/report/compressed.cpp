@@ -17,9 +17,9 @@
 #include "image/plot.hpp"
 #include "image/pyramid.hpp"
 #include "image/texture_load.hpp"
+#include "render/gpu_lab.hpp"
 #include "report/output.hpp"
 #include "scene/gltf_loader.hpp"
-#include "vk/texture.hpp"
 
 namespace texel::report {
 namespace {
@@ -113,7 +113,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
     if (!session) {
         return report_fail(session.error());
     }
-    vk::Context& ctx = *(*session)->context;
+    render::GpuLab& lab = (*session)->lab();
     image::PlotSpec plot;
     plot.title = "compressed glTF: load time against file size";
     plot.x_label = "file bytes";
@@ -177,20 +177,21 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
         for (const image::Image& m : chain) {
             chain_ptrs.push_back(&m);
         }
-        auto up_ktx = vk::upload_chain(ctx, chain_ptrs, levels.format, std::string(name) + " KTX2");
-        auto up_png = vk::upload_texture(ctx, from_png.pixels, from_png.format, true,
-                                         std::string(name) + " PNG", vk::MipSource::Blit);
+        auto up_ktx = lab.upload_chain(chain_ptrs, levels.format, std::string(name) + " KTX2");
+        auto up_png = lab.upload_texture(from_png.pixels, from_png.format, true,
+                                         std::string(name) + " PNG", true);
         if (!up_ktx || !up_png) {
             return report_fail(up_ktx ? up_png.error() : up_ktx.error());
         }
         const int worst = difference(base, from_png.pixels).largest;
         // The renderer's default where the device samples BC7: the same chain encoded as BC7.
-        const VkFormat bc7_format =
-            image::is_srgb(levels.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
-        std::optional<vk::Texture> up_bc7;
+        const image::BlockFormat bc7_format = image::is_srgb(levels.format)
+                                                  ? image::BlockFormat::Bc7Srgb
+                                                  : image::BlockFormat::Bc7Unorm;
+        std::optional<render::GpuUpload> up_bc7;
         double bc7_ms = 0.0;
         Difference bc7_error;
-        if (vk::can_sample(ctx, bc7_format)) {
+        if (lab.can_sample(bc7_format)) {
             const auto bc7_start = Clock::now();
             std::vector<std::vector<unsigned char>> bc7;
             for (const image::Image* level : chain_ptrs) {
@@ -203,7 +204,7 @@ int report_compressed(const fs::path& dir, const CompressedReportOptions& option
                                : std::span<const image::Bc7Hint>()));
             }
             bc7_ms = ms_since(bc7_start);
-            auto up = vk::upload_blocks(ctx, bc7_format, base.width(), base.height(), bc7,
+            auto up = lab.upload_blocks(bc7_format, base.width(), base.height(), bc7,
                                         std::string(name) + " BC7");
             if (!up) {
                 return report_fail(up.error());

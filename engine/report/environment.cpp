@@ -11,12 +11,11 @@
 #include "image/environment_image.hpp"
 #include "image/image_diff.hpp"
 #include "image/plot.hpp"
-#include "render/environment_maps.hpp"
+#include "render/gpu_lab.hpp"
 #include "report/output.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/ray_trace.hpp"
 #include "session/device.hpp"
-#include "vk/sampler.hpp"
 
 namespace texel::report {
 namespace {
@@ -260,21 +259,15 @@ int report_environment(const fs::path& dir, const EnvironmentReportOptions& o) {
     scsv << "level,texel_deg,seamless_jump,face_by_face_jump\n";
     progress.next("seams");
     {
-        vk::SamplerCache samplers(*(*session)->context);
-        render::EnvironmentMaps maps(*(*session)->context, *(*session)->compiler, samplers);
+        render::GpuLab& lab = (*session)->lab();
         scene::Environment e = sphere->environment;
         e.face_size = std::min(256u, largest);
-        auto cube = maps.make_cube(e);
+        auto cube = lab.environment_cube(e);
         if (!cube) {
             return report_fail(cube.error());
         }
-        auto seamless = maps.sampler(false);
-        auto faceted = maps.sampler(true);
-        if (!seamless || !faceted) {
-            return report_fail(seamless ? faceted.error() : seamless.error());
-        }
-        auto a = render::seam_jumps(*(*session)->context, *(*session)->compiler, *cube, *seamless);
-        auto b = render::seam_jumps(*(*session)->context, *(*session)->compiler, *cube, *faceted);
+        auto a = lab.seam_jumps(*cube, render::CubeSampling::Seamless);
+        auto b = lab.seam_jumps(*cube, render::CubeSampling::FaceByFace);
         if (!a || !b) {
             return report_fail(a ? b.error() : a.error());
         }

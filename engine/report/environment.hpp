@@ -14,7 +14,7 @@
 //     away from the capture point by d (d/D from 0 to 0.5, D the room's half width): static
 //     cube, box proxy, dynamic cube;
 //   DIR/environment_seams.csv  the radiance jump across face edges per mip level, seamless
-//     and face by face (render::seam_jumps);
+//     and face by face (render::GpuLab::seam_jumps);
 //   DIR/environment.png and DIR/environment_parallax.png: the two plots.
 
 #include <cstdint>

@@ -18,12 +18,9 @@
 #include "image/plot.hpp"
 #include "math/environment_math.hpp"
 #include "math/ibl_math.hpp"
-#include "render/environment_maps.hpp"
+#include "render/gpu_lab.hpp"
 #include "render/ibl.hpp"
-#include "render/texture_probe.hpp"
 #include "session/device.hpp"
-#include "vk/sampler.hpp"
-#include "vk/texture.hpp"
 
 namespace texel::report {
 namespace {
@@ -57,18 +54,10 @@ std::string num(double v) {
     return buf;
 }
 
-struct Gpu {
-    vk::Context& ctx;
-    shader::ShaderCompiler& compiler;
-    render::EnvironmentMaps& maps;
-};
-
 // textureLod(prefiltered, direction, lod) for each point, as the shader reads it.
-Result<std::vector<glm::dvec3>> probe(Gpu& g, const vk::Image& map,
+Result<std::vector<glm::dvec3>> probe(render::GpuLab& lab, const render::GpuImage& map,
                                       const std::vector<render::CubeProbePoint>& points) {
-    auto sampler = g.maps.sampler(false);
-    TEXEL_TRY(sampler);
-    auto v = render::probe_cube(g.ctx, g.compiler, map, *sampler, points);
+    auto v = lab.sample_cube(map, points);
     TEXEL_TRY(v);
     std::vector<glm::dvec3> out;
     for (const glm::vec4& x : *v) {
@@ -79,16 +68,16 @@ Result<std::vector<glm::dvec3>> probe(Gpu& g, const vk::Image& map,
 
 // The error of a prefiltered map against the exact lobe, at every level's roughness over
 // `dirs` (levels above 0: level 0 is the mirror copy).
-Result<double> map_error(Gpu& g, const vk::Image& map, const Texels& texels,
+Result<double> map_error(render::GpuLab& lab, const render::GpuImage& map, const Texels& texels,
                          const std::vector<glm::dvec3>& dirs) {
-    const std::uint32_t levels = map.desc().mip_levels;
+    const std::uint32_t levels = map.levels();
     std::vector<render::CubeProbePoint> points;
     for (std::uint32_t level = 1; level < levels; ++level) {
         for (const glm::dvec3& d : dirs) {
             points.push_back({glm::vec3(d), static_cast<float>(level)});
         }
     }
-    auto got = probe(g, map, points);
+    auto got = probe(lab, map, points);
     TEXEL_TRY(got);
     ErrorSum e;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -139,13 +128,13 @@ image::EnvironmentImage single_texel_sun(std::uint32_t width, float radiance) {
 // A one-texel sun (single_texel_sun) as the reports read it: its texels and its cube.
 struct SunEnvironment {
     Texels texels;
-    vk::Image cube;
+    render::GpuImage cube;
 };
-Result<SunEnvironment> sun_environment(render::EnvironmentMaps& maps, std::uint32_t width) {
+Result<SunEnvironment> sun_environment(render::GpuLab& lab, std::uint32_t width) {
     const image::EnvironmentImage sun = single_texel_sun(width, 60000.0f);
     scene::Environment env;
     env.image = std::make_shared<const image::EnvironmentImage>(sun);
-    auto cube = maps.make_cube(env);
+    auto cube = lab.environment_cube(env);
     TEXEL_TRY(cube);
     return SunEnvironment{image::environment_texels(sun), std::move(*cube)};
 }
@@ -157,10 +146,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     if (!session) {
         return fail(session.error());
     }
-    vk::Context& ctx = *(*session)->context;
-    vk::SamplerCache samplers(ctx);
-    render::EnvironmentMaps maps(ctx, *(*session)->compiler, samplers);
-    Gpu gpu{ctx, *(*session)->compiler, maps};
+    render::GpuLab& lab = (*session)->lab();
 
     const std::uint32_t face = o.quick ? 16 : 64;
     auto sky_env = image::builtin_environment("sky", face);
@@ -170,7 +156,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     const Texels sky = image::environment_texels(*sky_env);
     scene::Environment env;
     env.image = std::make_shared<const image::EnvironmentImage>(*sky_env);
-    auto cube = maps.make_cube(env);
+    auto cube = lab.environment_cube(env);
     if (!cube) {
         return fail(cube.error());
     }
@@ -193,7 +179,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     // 1. The split sum per roughness and n.v, at the defaults.
     const render::IblSettings defaults;
     const std::uint32_t levels = render::prefilter_levels(defaults.size);
-    auto map = maps.make_prefiltered(*cube, defaults.size, levels, defaults.samples, 0.0f);
+    auto map = lab.prefiltered(*cube, defaults.size, levels, defaults.samples, 0.0f);
     if (!map) {
         return fail(map.error());
     }
@@ -218,7 +204,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
                 points.push_back({glm::vec3(2.0 * glm::dot(n, v) * n - v),
                                   render::prefilter_lod(static_cast<float>(r), levels)});
             }
-            auto got = probe(gpu, *map, points);
+            auto got = probe(lab, *map, points);
             if (!got) {
                 return fail(got.error());
             }
@@ -283,11 +269,11 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         // every figure of under three runs is).
         const std::uint32_t runs = o.quick ? 1 : 3;
         std::vector<double> wall, gpu_ms;
-        std::optional<vk::Image> m;
+        std::optional<render::GpuImage> m;
         for (std::uint32_t run = 0; run < runs; ++run) {
-            auto made = maps.make_prefiltered(*cube, size, lv, samples, 0.0f);
+            auto made = lab.prefiltered(*cube, size, lv, samples, 0.0f);
             TEXEL_TRY(made);
-            const render::EnvironmentTiming t = maps.last_timing();
+            const render::EnvironmentTiming t = lab.last_timing();
             wall.push_back(t.wall_ms);
             if (t.gpu_ms) {
                 gpu_ms.push_back(*t.gpu_ms);
@@ -295,7 +281,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             m = std::move(*made);
         }
         const Spread w = spread(wall);
-        auto err = map_error(gpu, *m, sky, normals);
+        auto err = map_error(lab, *m, sky, normals);
         TEXEL_TRY(err);
         samples_csv << size << ',' << samples << ',' << lv << ',' << num(w.median) << ','
                     << (gpu_ms.size() == runs ? num(percentile(gpu_ms, 0.5)) : "") << ','
@@ -325,7 +311,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     std::ostringstream levels_csv;
     levels_csv << "environment,spacing,roughness,lod,error\n";
     {
-        auto lamp = sun_environment(maps, o.quick ? 128 : 512);
+        auto lamp = sun_environment(lab, o.quick ? 128 : 512);
         if (!lamp) {
             return fail(lamp.error());
         }
@@ -349,8 +335,8 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
             const bool on_lamp = which == 1;
             progress.next(on_lamp ? "level spacing, lamp" : "level spacing, sky");
             for (const auto& sp : spacings) {
-                auto m = maps.make_prefiltered(on_lamp ? lamp->cube : *cube, defaults.size, lv,
-                                               defaults.samples, 0.0f, sp.spacing);
+                auto m = lab.prefiltered(on_lamp ? lamp->cube : *cube, defaults.size, lv,
+                                         defaults.samples, 0.0f, sp.spacing);
                 if (!m) {
                     return fail(m.error());
                 }
@@ -378,7 +364,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
                     for (const glm::dvec3& d : dirs) {
                         points.push_back({glm::vec3(d), lod});
                     }
-                    auto got = probe(gpu, *m, points);
+                    auto got = probe(lab, *m, points);
                     if (!got) {
                         return fail(got.error());
                     }
@@ -399,7 +385,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     clamp_csv << "clamp_x_mean,clamp_luminance,level,roughness,removed_fraction,error\n";
     progress.next("firefly clamp");
     {
-        auto sun = sun_environment(maps, o.quick ? 64 : 256);
+        auto sun = sun_environment(lab, o.quick ? 64 : 256);
         if (!sun) {
             return fail(sun.error());
         }
@@ -408,12 +394,12 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
         const std::uint32_t size = o.quick ? 16 : 64;
         const std::uint32_t lv = render::prefilter_levels(size);
         for (double k : {0.0, 1024.0, 64.0, 16.0}) {
-            auto m = maps.make_prefiltered(sun->cube, size, lv, defaults.samples,
-                                           static_cast<float>(k * mean));
+            auto m = lab.prefiltered(sun->cube, size, lv, defaults.samples,
+                                     static_cast<float>(k * mean));
             if (!m) {
                 return fail(m.error());
             }
-            auto pixels = vk::download_levels(ctx, *m, image::TexelFormat::Rgba16Float);
+            auto pixels = lab.download_levels(*m, image::TexelFormat::Rgba16Float);
             if (!pixels) {
                 return fail(pixels.error());
             }
@@ -427,7 +413,7 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
                 for (const glm::dvec3& d : normals) {
                     points.push_back({glm::vec3(d), static_cast<float>(level)});
                 }
-                auto got = probe(gpu, *m, points);
+                auto got = probe(lab, *m, points);
                 if (!got) {
                     return fail(got.error());
                 }

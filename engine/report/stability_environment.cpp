@@ -7,14 +7,11 @@
 
 #include "image/environment_image.hpp"
 #include "math/environment_math.hpp"
-#include "render/environment_maps.hpp"
 #include "render/renderer.hpp"
-#include "render/texture_probe.hpp"
 #include "report/stability.hpp"
 #include "scene/primitives.hpp"
 #include "scene/ray_trace.hpp"
 #include "session/device.hpp"
-#include "vk/sampler.hpp"
 
 namespace texel::report {
 namespace {
@@ -54,12 +51,10 @@ void scan_max(const image::Image& img, StabilityMeasure& m, double& hi) {
 Measure axis_reflections(StabilityEnv& env) {
     auto session = env.session();
     TEXEL_TRY(session);
-    vk::Context& ctx = *(*session)->context;
-    vk::SamplerCache samplers(ctx);
-    render::EnvironmentMaps maps(ctx, *(*session)->compiler, samplers);
+    render::GpuLab& lab = (*session)->lab();
     scene::Environment e;
     e.image = std::make_shared<const image::EnvironmentImage>(smooth_environment(32));
-    auto cube = maps.make_cube(e);
+    auto cube = lab.environment_cube(e);
     TEXEL_TRY(cube);
     std::vector<render::CubeProbePoint> points;
     for (int x = -1; x <= 1; ++x) {
@@ -75,9 +70,7 @@ Measure axis_reflections(StabilityEnv& env) {
             }
         }
     }
-    auto sampler = maps.sampler(false);
-    TEXEL_TRY(sampler);
-    auto v = render::probe_cube(ctx, *(*session)->compiler, *cube, *sampler, points);
+    auto v = lab.sample_cube(*cube, points);
     TEXEL_TRY(v);
     StabilityMeasure m;
     for (std::size_t k = 0; k < points.size(); ++k) {

@@ -10,15 +10,12 @@
 #include "image/environment_image.hpp"
 #include "image/environment_integrals.hpp"
 #include "math/ibl_math.hpp"
-#include "render/environment_maps.hpp"
 #include "render/ibl.hpp"
 #include "render/renderer.hpp"
-#include "render/texture_probe.hpp"
 #include "report/ibl.hpp"
 #include "report/stability.hpp"
 #include "scene/primitives.hpp"
 #include "session/device.hpp"
-#include "vk/sampler.hpp"
 
 namespace texel::report {
 namespace {
@@ -33,26 +30,22 @@ Measure prefilter_error(StabilityEnv& env, const image::EnvironmentImage& source
                         double roughness) {
     auto session = env.session();
     TEXEL_TRY(session);
-    vk::Context& ctx = *(*session)->context;
-    vk::SamplerCache samplers(ctx);
-    render::EnvironmentMaps maps(ctx, *(*session)->compiler, samplers);
+    render::GpuLab& lab = (*session)->lab();
     scene::Environment e;
     e.image = std::make_shared<const image::EnvironmentImage>(source);
-    auto cube = maps.make_cube(e);
+    auto cube = lab.environment_cube(e);
     TEXEL_TRY(cube);
     const render::IblSettings defaults;
     const std::uint32_t levels = render::prefilter_levels(defaults.size);
-    auto map = maps.make_prefiltered(*cube, defaults.size, levels, defaults.samples, 0.0f);
+    auto map = lab.prefiltered(*cube, defaults.size, levels, defaults.samples, 0.0f);
     TEXEL_TRY(map);
-    auto sampler = maps.sampler(false);
-    TEXEL_TRY(sampler);
     const std::vector<glm::dvec3> dirs = math::sphere_points(64);
     std::vector<render::CubeProbePoint> points;
     for (const glm::dvec3& d : dirs) {
         points.push_back(
             {glm::vec3(d), render::prefilter_lod(static_cast<float>(roughness), levels)});
     }
-    auto got = render::probe_cube(ctx, *(*session)->compiler, *map, *sampler, points);
+    auto got = lab.sample_cube(*map, points);
     TEXEL_TRY(got);
     const auto texels = image::environment_texels(source);
     StabilityMeasure m;

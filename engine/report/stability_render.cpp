@@ -20,13 +20,13 @@
 #include "math/camera.hpp"
 #include "math/quadratic.hpp"
 #include "math/two_part_mapping.hpp"
+#include "render/gpu_lab.hpp"
 #include "render/renderer.hpp"
 #include "report/output.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/primitives.hpp"
 #include "scene/tangents.hpp"
 #include "session/device.hpp"
-#include "vk/texture.hpp"
 namespace texel::report {
 namespace {
 namespace fs = std::filesystem;
@@ -194,7 +194,7 @@ Measure texture_case(StabilityEnv& env, std::uint32_t w, std::uint32_t h, float 
                      image::TexelFormat format) {
     auto session = env.session();
     TEXEL_TRY(session);
-    vk::Context& ctx = *(*session)->context;
+    render::GpuLab& lab = (*session)->lab();
     image::Image pixels(w, h, 4, image::texel_pixel_type(format));
     for (std::uint32_t y = 0; y < h; ++y) {
         for (std::uint32_t x = 0; x < w; ++x) {
@@ -203,10 +203,10 @@ Measure texture_case(StabilityEnv& env, std::uint32_t w, std::uint32_t h, float 
             }
         }
     }
-    auto tex = vk::upload_texture(ctx, pixels, format, true, "stability texture");
+    auto tex = lab.upload_texture(pixels, format, true, "stability texture");
     TEXEL_TRY(tex);
-    const std::uint32_t levels = tex->image.desc().mip_levels;
-    auto last = vk::download_level(ctx, *tex, format, levels - 1);
+    const std::uint32_t levels = tex->image.levels();
+    auto last = lab.download_level(tex->image, format, levels - 1);
     TEXEL_TRY(last);
     StabilityMeasure m;
     double hi = 0.0;
@@ -215,7 +215,7 @@ Measure texture_case(StabilityEnv& env, std::uint32_t w, std::uint32_t h, float 
         std::fabs(static_cast<double>(levels) - static_cast<double>(image::mip_level_count(w, h)));
     char d[160];
     std::snprintf(d, sizeof d, "%u levels, %s mips, last level max %.6g", levels,
-                  vk::mip_path_name(tex->mip_path), hi);
+                  tex->mip_path.c_str(), hi);
     m.detail = d;
     return m;
 }
@@ -238,17 +238,17 @@ Measure above_fp16_case(StabilityEnv& env) {
     TEXEL_TRY(loaded);
     auto session = env.session();
     TEXEL_TRY(session);
-    vk::Context& ctx = *(*session)->context;
-    auto tex = vk::upload_texture(ctx, loaded->pixels, loaded->format, true, "above fp16");
+    render::GpuLab& lab = (*session)->lab();
+    auto tex = lab.upload_texture(loaded->pixels, loaded->format, true, "above fp16");
     TEXEL_TRY(tex);
-    auto last = vk::download_level(ctx, *tex, loaded->format, tex->image.desc().mip_levels - 1);
+    auto last = lab.download_level(tex->image, loaded->format, tex->image.levels() - 1);
     TEXEL_TRY(last);
     StabilityMeasure m;
     double hi = 0.0;
     scan_image(*last, m, &hi);
     m.value = std::fabs(hi - 5e5) / 5e5;
     m.detail = std::string("stored as ") + image::texel_format_name(loaded->format) + ", " +
-               vk::mip_path_name(tex->mip_path) + " mips";
+               tex->mip_path + " mips";
     return m;
 }
 

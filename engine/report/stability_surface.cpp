@@ -266,7 +266,7 @@ std::vector<StabilityCase> surface_stability_cases() {
          [](StabilityEnv& e) -> Measure {
              auto session = e.session();
              TEXEL_TRY(session);
-             if (!(*session)->context->features().tessellation_shader) {
+             if (!(*session)->lab().has_tessellation()) {
                  return make_error(ErrorCode::Unsupported, "no tessellation shaders");
              }
              auto mean_at = [&](float pixels, std::uint32_t level,

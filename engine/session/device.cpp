@@ -3,6 +3,9 @@
 #include <cstdlib>
 
 #include "core/paths.hpp"
+#include "shader/shader_compiler.hpp"
+#include "vk/context.hpp"
+#include "vk/pipeline_cache.hpp"
 
 namespace texel::session {
 
@@ -34,6 +37,17 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
     session->renderer = std::make_unique<render::Renderer>(*session->context, *session->compiler,
                                                            session->pipeline_cache.get());
     return session;
+}
+
+Device::Device() = default;
+// Members go in reverse order: the lab and the renderer before the context they use.
+Device::~Device() = default;
+
+render::GpuLab& Device::lab() {
+    if (!m_lab) {
+        m_lab = std::make_unique<render::GpuLab>(*context, *compiler);
+    }
+    return *m_lab;
 }
 
 Status Device::check_validation() const {

@@ -45,6 +45,7 @@
 #include "texel/commands.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/surface_options.hpp"
+#include "vk/context.hpp"
 
 #include "texel/job_plan.hpp"
 #include "texel/job_runner.hpp"

@@ -6,6 +6,7 @@
 #include "common/sheet_output.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
+#include "vk/context.hpp"
 
 namespace {
 

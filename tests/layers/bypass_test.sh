@@ -12,7 +12,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cp -r "$source_dir/engine" "$source_dir/samples" "$tmp/"
 mkdir -p "$tmp/tests/gpu" "$tmp/tests/scenes" "$tmp/build/header_checks/image" "$tmp/third_party"
-for layer in core math image scene shader vk render; do
+for layer in core math image scene shader vk render session report; do
   mkdir -p "$tmp/include/layers/$layer"
   ln -s "$tmp/engine/$layer" "$tmp/include/layers/$layer/$layer"
 done
@@ -121,6 +121,26 @@ cp "$tmp/engine/render/debug_view.hpp" "$tmp/debug_view.hpp.orig"
 expect_reported vulkan-api engine/render/debug_view.hpp $'#pragma once\n#include <vulkan/vulkan.h>' \
   '(Vulkan): not allowed in the public render API' "${all_roots[@]}"
 mv "$tmp/debug_view.hpp.orig" "$tmp/engine/render/debug_view.hpp"
+
+# 9. The reports measure through the renderer and render::GpuLab: vk/ and Vulkan are out of
+#    reach, directly or through a header; the lab itself is in reach.
+report_roots=("${all_roots[@]}" -I "$tmp/include/layers/session" -I "$tmp/include/layers/report")
+expect_reported report-uses-vk engine/report/probe.cpp '#include "vk/texture.hpp"' \
+  'engine/report may not use engine/vk' "${report_roots[@]}"
+expect_reported report-uses-vulkan engine/report/probe.cpp '#include <vulkan/vulkan.h>' \
+  '(Vulkan): not allowed in engine/report' "${report_roots[@]}"
+expect_reported report-through-render engine/report/probe.cpp '#include "render/environment_maps.hpp"' \
+  'engine/report may not use engine/vk' "${report_roots[@]}"
+printf '#include "render/gpu_lab.hpp"\n#include "session/device.hpp"\n' > "$tmp/engine/report/probe.cpp"
+if ! preprocess report-legal "$tmp/engine/report/probe.cpp" "${report_roots[@]}"; then
+  fail "report-legal: did not compile: $(head -1 "$tmp/report-legal.err")"
+elif ! out=$(python3 "$source_dir/cmake/check_layers.py" --source-dir "$tmp" --build "$tmp/build" \
+       --deps-file "$tmp/report-legal.d" 2>&1); then
+  fail "report-legal: check_layers rejected a report including the lab and the device: $out"
+else
+  echo "ok: a report including render/gpu_lab.hpp and session/device.hpp passes"
+fi
+rm -f "$tmp/engine/report/probe.cpp"
 
 # The control: a legal include compiles and passes.
 printf '#include "core/result.hpp"\n#include "image/image.hpp"\n' > "$tmp/engine/image/probe.cpp"
