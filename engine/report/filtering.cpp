@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
+#include <span>
 #include <sstream>
 
 #include "core/exit_codes.hpp"
@@ -78,163 +79,156 @@ void mark_pareto(std::vector<Row>& rows) {
 
 }  // namespace
 
-int report_filtering(const std::filesystem::path& dir, const FilteringReportOptions& o) {
-    auto fail = [](const Error& e) {
-        log::error(e.message);
-        return kExitFailure;
-    };
-    auto plane = scene::make_builtin_scene("plane");
-    if (!plane) {
-        return fail(plane.error());
-    }
-    auto session = session::Device::create({o.validate, o.device, false});
-    if (!session) {
-        return fail(session.error());
-    }
-    render::Renderer& renderer = *(*session)->renderer;
-    const std::pair<std::string, image::Image> textures[] = {
-        {"checker", plane->textures[0].pixels}, {"text", scene::text_like_texture(256)}};
-    const auto presets = scene::render_filter_presets();
-    // Magnification: a square view as large as the plane's shorter side allows (a power of
-    // two, at least 64).
-    MagnificationOptions magnification;
-    magnification.side = std::max(64u, std::bit_floor(std::min(o.width, o.height)));
-    magnification.frames = o.frames;
-    const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames)) +
-                              magnification_items(magnification);
-    Progress progress(total, o.progress);
+namespace {
 
-    std::vector<Row> rows;
-    for (const auto& texture : textures) {
-        const std::string& texture_name = texture.first;  // captured below
-        const auto& pixels = texture.second;
-        scene::Scene base = *plane;
-        base.textures[0].pixels = pixels;
-        // Reference: supersampled, level 0 bilinear, box-filtered per output pixel.
-        progress.next(texture_name + " reference (" + std::to_string(o.supersample) + "x" +
+int fail(const Error& e) {
+    log::error(e.message);
+    return kExitFailure;
+}
+
+// DIR/strips/TEXTURE_NAME.png for the HTML page: the band just below the horizon, where
+// the settings differ most.
+Status save_band(const std::filesystem::path& dir, const std::string& texture_name,
+                 const image::Image& display, const std::string& name) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir / "strips", ec);
+    const std::uint32_t h = std::max(display.height() / 4, 1u);
+    const std::uint32_t y0 = std::min(display.height() * 9 / 20, display.height() - h);
+    image::Image strip(display.width(), h, 3, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < h; ++y) {
+        for (std::uint32_t x = 0; x < display.width(); ++x) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                strip.set(x, y, c, display.get(x, y0 + y, c));
+            }
+        }
+    }
+    return image::save_image(dir / "strips" / strip_file_name(texture_name, name), strip);
+}
+
+// What measuring one texture reads.
+struct FilteringRun {
+    render::Renderer& renderer;
+    const FilteringReportOptions& o;
+    const std::filesystem::path& dir;
+    const std::vector<scene::FilterPreset>& presets;
+    Progress& progress;
+};
+
+// The reference: supersampled, level 0 bilinear, box-filtered per output pixel (display
+// values), saved as the reference's strip.
+Result<image::Image> filtering_reference(FilteringRun& run, scene::Scene base,
+                                         const std::string& texture_name) {
+    const FilteringReportOptions& o = run.o;
+    run.progress.next(texture_name + " reference (" + std::to_string(o.supersample) + "x" +
                       std::to_string(o.supersample) + " supersampled)");
-        base.textures[0].sampler = scene::minification_presets()[1].sampler;  // bilinear
-        render::RenderSettings ref_settings;
-        ref_settings.width = o.width * o.supersample;
-        ref_settings.height = o.height * o.supersample;
-        ref_settings.tonemap = render::Tonemap::None;
-        auto ref = renderer.render(base, ref_settings);
-        if (!ref) {
-            return fail(ref.error());
-        }
-        const image::Image reference = encode_display(ref->hdr, o.supersample);
-        // Image strips for the HTML page: the band just below the horizon, where the
-        // settings differ most, of the reference and of every setting.
-        std::error_code strip_ec;
-        std::filesystem::create_directories(dir / "strips", strip_ec);
-        const auto save_strip = [&](const image::Image& display, const std::string& name) {
-            const std::uint32_t h = std::max(display.height() / 4, 1u);
-            const std::uint32_t y0 = std::min(display.height() * 9 / 20, display.height() - h);
-            image::Image strip(display.width(), h, 3, image::PixelType::U8);
-            for (std::uint32_t y = 0; y < h; ++y) {
-                for (std::uint32_t x = 0; x < display.width(); ++x) {
-                    for (std::uint32_t c = 0; c < 3; ++c) {
-                        strip.set(x, y, c, display.get(x, y0 + y, c));
-                    }
-                }
-            }
-            return image::save_image(dir / "strips" / strip_file_name(texture_name, name), strip);
-        };
-        if (auto st = save_strip(reference, "reference"); !st) {
-            return fail(st.error());
-        }
+    base.textures[0].sampler = scene::minification_presets()[1].sampler;  // bilinear
+    render::RenderSettings ref_settings;
+    ref_settings.width = o.width * o.supersample;
+    ref_settings.height = o.height * o.supersample;
+    ref_settings.tonemap = render::Tonemap::None;
+    auto ref = run.renderer.render(base, ref_settings);
+    TEXEL_TRY(ref);
+    image::Image reference = encode_display(ref->hdr, o.supersample);
+    TEXEL_TRY(save_band(run.dir, texture_name, reference, "reference"));
+    return reference;
+}
 
-        render::RenderSettings settings;
-        settings.width = o.width;
-        settings.height = o.height;
-        settings.tonemap = render::Tonemap::None;
-        settings.msaa = o.msaa;
-        // Every setting uploaded once, rendered twice untimed (pipelines, caches), its
-        // error measured on the first image.
-        std::vector<scene::Scene> scenes(presets.size(), base);
-        std::vector<std::shared_ptr<render::PreparedScene>> prepared;
-        std::vector<Row> measured;
-        std::vector<image::Image> images;
-        for (std::size_t k = 0; k < presets.size(); ++k) {
-            progress.next(texture_name + " " + presets[k].name);
-            scenes[k].textures[0].sampler = presets[k].sampler;
-            auto p = renderer.prepare(scenes[k]);
-            if (!p) {
-                return fail(p.error());
-            }
-            prepared.push_back(*p);
-            Row row{texture_name, presets[k].name};
-            for (int warm = 0; warm < 2; ++warm) {
-                auto frame = renderer.render(**p, settings);
-                if (!frame) {
-                    return fail(frame.error());
-                }
-                if (warm == 0) {
-                    const image::Image display = encode_display(frame->hdr, 1);
-                    auto d = image::compare_images(display, reference, {1.0f, 1.0});
-                    if (!d) {
-                        return fail(d.error());
-                    }
-                    if (auto st = save_strip(display, presets[k].name); !st) {
-                        return fail(st.error());
-                    }
-                    row.rmse = d->rmse;
-                    row.psnr = d->psnr;
-                    row.max_abs = d->max_abs;
-                    row.texture_bytes = frame->stats.texture_bytes;
-                    images.push_back(std::move(frame->hdr));
-                }
-            }
-            measured.push_back(row);
-        }
-        // Timed frames interleaved across the settings (A B C ... A B C ...), so a burst of
-        // background load reaches all of them alike.
-        for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
-            progress.next(texture_name + " timing round " + std::to_string(f + 1) + "/" +
-                          std::to_string(o.frames));
-            for (std::size_t k = 0; k < presets.size(); ++k) {
-                auto frame = renderer.render(*prepared[k], settings);
-                if (!frame) {
-                    return fail(frame.error());
-                }
-                measured[k].gpu.push_back(
-                    frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
-                measured[k].wall.push_back(frame->stats.draw_submit_ms);
+// Every setting of one texture: uploaded once, rendered twice untimed (pipelines, caches),
+// its error measured on the first image; then timed frames interleaved across the settings.
+struct Measured {
+    std::vector<Row> rows;
+    std::vector<image::Image> images;  // each setting's first HDR image
+};
+Result<Measured> measure_settings(FilteringRun& run, const scene::Scene& base,
+                                  const std::string& texture_name, const image::Image& reference,
+                                  const render::RenderSettings& settings) {
+    Measured out;
+    std::vector<scene::Scene> scenes(run.presets.size(), base);
+    std::vector<std::shared_ptr<render::PreparedScene>> prepared;
+    for (std::size_t k = 0; k < run.presets.size(); ++k) {
+        run.progress.next(texture_name + " " + run.presets[k].name);
+        scenes[k].textures[0].sampler = run.presets[k].sampler;
+        auto p = run.renderer.prepare(scenes[k]);
+        TEXEL_TRY(p);
+        prepared.push_back(*p);
+        Row row{texture_name, run.presets[k].name};
+        for (int warm = 0; warm < 2; ++warm) {
+            auto frame = run.renderer.render(**p, settings);
+            TEXEL_TRY(frame);
+            if (warm == 0) {
+                const image::Image display = encode_display(frame->hdr, 1);
+                auto d = image::compare_images(display, reference, {1.0f, 1.0});
+                TEXEL_TRY(d);
+                TEXEL_TRY(save_band(run.dir, texture_name, display, run.presets[k].name));
+                row.rmse = d->rmse;
+                row.psnr = d->psnr;
+                row.max_abs = d->max_abs;
+                row.texture_bytes = frame->stats.texture_bytes;
+                out.images.push_back(std::move(frame->hdr));
             }
         }
-        // Settings with bit-identical images are one group (one row, timings pooled).
-        std::vector<bool> merged(presets.size(), false);
-        for (std::size_t k = 0; k < presets.size(); ++k) {
-            if (merged[k]) {
-                continue;
-            }
-            Row group = measured[k];
-            for (std::size_t m = k + 1; m < presets.size(); ++m) {
-                if (!merged[m] && images[m] == images[k]) {
-                    merged[m] = true;
-                    group.same_image_as +=
-                        (group.same_image_as.empty() ? "" : " ") + measured[m].setting;
-                    group.gpu.insert(group.gpu.end(), measured[m].gpu.begin(),
-                                     measured[m].gpu.end());
-                    group.wall.insert(group.wall.end(), measured[m].wall.begin(),
-                                      measured[m].wall.end());
-                }
-            }
-            summarise(group);
-            rows.push_back(std::move(group));
+        out.rows.push_back(row);
+    }
+    // Timed frames interleaved across the settings (A B C ... A B C ...), so a burst of
+    // background load reaches all of them alike.
+    for (std::uint32_t f = 0; f < std::max(1u, run.o.frames); ++f) {
+        run.progress.next(texture_name + " timing round " + std::to_string(f + 1) + "/" +
+                          std::to_string(run.o.frames));
+        for (std::size_t k = 0; k < run.presets.size(); ++k) {
+            auto frame = run.renderer.render(*prepared[k], settings);
+            TEXEL_TRY(frame);
+            out.rows[k].gpu.push_back(
+                frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
+            out.rows[k].wall.push_back(frame->stats.draw_submit_ms);
         }
     }
-    std::error_code dir_ec;
-    std::filesystem::create_directories(dir, dir_ec);
-    if (auto mag = report_magnification(renderer, dir, magnification, progress); !mag) {
-        return fail(mag.error());
-    }
-    progress.end();
-    if (auto v = (*session)->check_validation(); !v) {
-        return fail(v.error());
-    }
-    mark_pareto(rows);
+    return out;
+}
 
+// Settings with bit-identical images are one group (one row, timings pooled).
+void group_identical(Measured& measured, std::vector<Row>& rows) {
+    const std::size_t count = measured.rows.size();
+    std::vector<bool> merged(count, false);
+    for (std::size_t k = 0; k < count; ++k) {
+        if (merged[k]) {
+            continue;
+        }
+        Row group = measured.rows[k];
+        for (std::size_t m = k + 1; m < count; ++m) {
+            if (!merged[m] && measured.images[m] == measured.images[k]) {
+                merged[m] = true;
+                const Row& same = measured.rows[m];
+                group.same_image_as += (group.same_image_as.empty() ? "" : " ") + same.setting;
+                group.gpu.insert(group.gpu.end(), same.gpu.begin(), same.gpu.end());
+                group.wall.insert(group.wall.end(), same.wall.begin(), same.wall.end());
+            }
+        }
+        summarise(group);
+        rows.push_back(std::move(group));
+    }
+}
+
+// One texture on the plane: its reference, every setting, the groups.
+Status measure_texture(FilteringRun& run, const scene::Scene& plane,
+                       const std::string& texture_name, const image::Image& pixels,
+                       std::vector<Row>& rows) {
+    scene::Scene base = plane;
+    base.textures[0].pixels = pixels;
+    auto reference = filtering_reference(run, base, texture_name);
+    TEXEL_TRY(reference);
+    render::RenderSettings settings;
+    settings.width = run.o.width;
+    settings.height = run.o.height;
+    settings.tonemap = render::Tonemap::None;
+    settings.msaa = run.o.msaa;
+    auto measured = measure_settings(run, base, texture_name, *reference, settings);
+    TEXEL_TRY(measured);
+    group_identical(*measured, rows);
+    return ok_status();
+}
+
+// filtering.csv, printed as a table too.
+std::string filtering_csv(const std::vector<Row>& rows, std::uint32_t msaa) {
     std::ostringstream csv;
     csv << "texture,setting,same_image_as,rmse,psnr_db,max_abs,gpu_ms_median,gpu_ms_min,"
            "gpu_ms_iqr,wall_ms_median,noisy,texture_bytes,pareto,msaa\n";
@@ -246,7 +240,7 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
             line, sizeof line, "%s,%s,%s,%.6f,%.3f,%.6f,%.3f,%.3f,%.3f,%.3f,%s,%llu,%s,%u\n",
             r.texture.c_str(), r.setting.c_str(), r.same_image_as.c_str(), r.rmse, r.psnr,
             r.max_abs, r.gpu_median, r.gpu_min, r.gpu_iqr, r.wall_median, r.noisy ? "yes" : "no",
-            static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "no", o.msaa);
+            static_cast<unsigned long long>(r.texture_bytes), r.pareto ? "yes" : "no", msaa);
         csv << line;
         std::printf("%-8s %-24s %8.5f %8.2f %9.3f %8.3f %9.3f %10llu %s%s%s\n", r.texture.c_str(),
                     r.setting.c_str(), r.rmse, r.psnr, r.gpu_median, r.gpu_iqr, r.wall_median,
@@ -254,9 +248,12 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
                     r.noisy ? " (noisy)" : "",
                     r.same_image_as.empty() ? "" : (" = " + r.same_image_as).c_str());
     }
+    return csv.str();
+}
 
-    // Memory: each claim of the lecture notes against the measured extra bytes over the base
-    // level (level data), and the rip-map atlas as allocated (its packing waste).
+// Memory: each claim of the lecture notes against the measured extra bytes over the base
+// level (level data), and the rip-map atlas as allocated (its packing waste).
+std::string memory_csv(const std::vector<Row>& rows) {
     std::ostringstream mem;
     mem << "what,claimed_extra,measured_extra,atlas_extra,atlas_waste,verdict\n";
     std::printf("\n%-28s %8s %9s %9s %8s %s\n", "memory (256x256 RGBA8)", "claimed", "measured",
@@ -291,7 +288,13 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
         std::printf("%-28s %8.4f %9.4f %9.4f %7.1f%% %s\n", c.what, c.claimed, measured, atlas,
                     100.0 * waste, confirmed ? "confirmed" : "wrong");
     }
+    return mem.str();
+}
 
+// Error against GPU time, one series per texture; filled points are on the Pareto front.
+image::PlotSpec filtering_plot(const std::vector<Row>& rows,
+                               std::span<const std::string> texture_names,
+                               const FilteringReportOptions& o) {
     image::PlotSpec plot;
     plot.title = "texture filtering: error against GPU time (" + std::to_string(o.width) + "x" +
                  std::to_string(o.height) + ", MSAA " + std::to_string(o.msaa) +
@@ -300,30 +303,73 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     plot.y_label = "RMSE vs supersampled reference";
     plot.log_x = true;
     const float colors[2][3] = {{0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}};
-    for (std::size_t t = 0; t < std::size(textures); ++t) {
+    for (std::size_t t = 0; t < texture_names.size(); ++t) {
         image::PlotSeries series;
-        series.name = textures[t].first;
-        std::copy(colors[t], colors[t] + 3, series.color);
+        series.name = texture_names[t];
+        std::copy(colors[t % 2], colors[t % 2] + 3, series.color);
         for (const Row& r : rows) {
-            if (r.texture == textures[t].first) {
+            if (r.texture == texture_names[t]) {
                 series.points.push_back({r.gpu_median, r.rmse, r.setting, r.pareto, r.noisy});
             }
         }
         plot.series.push_back(series);
     }
-    auto png = image::scatter_plot(plot);
+    return plot;
+}
+
+}  // namespace
+
+int report_filtering(const std::filesystem::path& dir, const FilteringReportOptions& o) {
+    auto plane = scene::make_builtin_scene("plane");
+    if (!plane) {
+        return fail(plane.error());
+    }
+    auto session = session::Device::create({o.validate, o.device, false});
+    if (!session) {
+        return fail(session.error());
+    }
+    render::Renderer& renderer = *(*session)->renderer;
+    const std::string texture_names[] = {"checker", "text"};
+    const image::Image textures[] = {plane->textures[0].pixels, scene::text_like_texture(256)};
+    const auto presets = scene::render_filter_presets();
+    // Magnification: a square view as large as the plane's shorter side allows (a power of
+    // two, at least 64).
+    MagnificationOptions magnification;
+    magnification.side = std::max(64u, std::bit_floor(std::min(o.width, o.height)));
+    magnification.frames = o.frames;
+    const std::size_t total = std::size(textures) * (presets.size() + 1 + std::max(1u, o.frames)) +
+                              magnification_items(magnification);
+    Progress progress(total, o.progress);
+    FilteringRun run{renderer, o, dir, presets, progress};
+    std::vector<Row> rows;
+    for (std::size_t t = 0; t < std::size(textures); ++t) {
+        if (auto m = measure_texture(run, *plane, texture_names[t], textures[t], rows); !m) {
+            return fail(m.error());
+        }
+    }
+    std::error_code dir_ec;
+    std::filesystem::create_directories(dir, dir_ec);
+    if (auto mag = report_magnification(renderer, dir, magnification, progress); !mag) {
+        return fail(mag.error());
+    }
+    progress.end();
+    if (auto v = (*session)->check_validation(); !v) {
+        return fail(v.error());
+    }
+    mark_pareto(rows);
+    const std::string csv = filtering_csv(rows, o.msaa);
+    const std::string mem = memory_csv(rows);
+    auto png = image::scatter_plot(filtering_plot(rows, texture_names, o));
     if (!png) {
         return fail(png.error());
     }
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (auto s1 = write_file_atomic(dir / "filtering.csv", csv.str()); !s1) {
+    if (auto s1 = write_file_atomic(dir / "filtering.csv", csv); !s1) {
         return fail(s1.error());
     }
     if (auto s2 = image::save_image(dir / "filtering.png", *png); !s2) {
         return fail(s2.error());
     }
-    if (auto s3 = write_file_atomic(dir / "filtering_memory.csv", mem.str()); !s3) {
+    if (auto s3 = write_file_atomic(dir / "filtering_memory.csv", mem); !s3) {
         return fail(s3.error());
     }
     std::printf("wrote %s and %s\n", (dir / "filtering.csv").c_str(),

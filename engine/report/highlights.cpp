@@ -101,6 +101,165 @@ HighlightsReportOptions quick_highlights_report() {
     return o;
 }
 
+namespace {
+
+// What every part of the highlights report reads: the sphere on black and the settings
+// of its renders (the lights alone, and the constant ambient term).
+struct HighlightsRun {
+    render::Renderer& renderer;
+    const HighlightsReportOptions& o;
+    Progress& progress;
+    const scene::Scene& base;
+    render::RenderSettings settings;
+};
+
+struct Lobe {
+    scene::LobeKind kind;
+    float parameter;
+};
+
+std::vector<Lobe> report_lobes(const HighlightsReportOptions& o) {
+    std::vector<Lobe> lobes;
+    for (float e : o.exponents) {
+        lobes.push_back({scene::LobeKind::BlinnPhong, e});
+    }
+    for (float r : o.roughness) {
+        lobes.push_back({scene::LobeKind::Ggx, r});
+    }
+    return lobes;
+}
+
+// One lobe under the four error lights: its direct render against the light cube at every
+// size, as CSV rows and one plot series.
+Status lobe_rows(HighlightsRun& run, const Lobe& lobe, std::size_t li, std::ostringstream& csv,
+                 image::PlotSpec& plot) {
+    scene::Scene s = run.base;
+    s.lights = error_lights();
+    scene::Material& m = s.materials[0];
+    const bool ggx = lobe.kind == scene::LobeKind::Ggx;
+    const std::string label =
+        std::string(ggx ? "GGX r " : "Blinn-Phong s ") + number(lobe.parameter);
+    run.progress.next(label);
+    if (ggx) {
+        m.shading = scene::Shading::MetallicRoughness;
+        m.metallic = 1.0f;
+        m.roughness = lobe.parameter;
+    } else {
+        m.specular = 0.5f;
+        m.shininess = lobe.parameter;
+    }
+    const char* name = ggx ? "ggx_roughness" : "blinn_phong_exponent";
+    auto direct = run.renderer.render(s, run.settings);
+    TEXEL_TRY(direct);
+    image::PlotSeries series;
+    series.name = label;
+    set_series_color(series, li);
+    for (std::uint32_t size : run.o.sizes) {
+        render::RenderSettings cube_settings = run.settings;
+        cube_settings.highlights = render::Highlights::Cube;
+        cube_settings.highlight_size = size;
+        auto cube = run.renderer.render(s, cube_settings);
+        TEXEL_TRY(cube);
+        const Errors e = errors_over_object(cube->hdr, direct->hdr);
+        csv << name << ',' << number(lobe.parameter) << ',' << size << ',' << number(e.rmse) << ','
+            << number(e.max_abs) << ',' << number(e.relative) << ','
+            << number(cube->stats.light_bake_ms) << ',' << cube->stats.lights_splatted << '\n';
+        std::printf("%s %g, cube %u^2: RMSE %.5f (%.2f%% of the mean), max %.4f, bake %.1f ms\n",
+                    name, static_cast<double>(lobe.parameter), size, e.rmse, 100.0 * e.relative,
+                    e.max_abs, cube->stats.light_bake_ms);
+        series.points.push_back({static_cast<double>(size), e.relative, std::to_string(size)});
+    }
+    plot.series.push_back(std::move(series));
+    return ok_status();
+}
+
+struct Mode {
+    const char* name;
+    render::Highlights highlights;
+    std::uint32_t size;
+};
+constexpr Mode kModes[] = {{"direct", render::Highlights::Direct, 0},
+                           {"cube:128", render::Highlights::Cube, 128},
+                           {"cube:512", render::Highlights::Cube, 512}};
+
+// `count` spread lights, each mode timed; the cube modes' error against the direct one.
+Status light_count_rows(HighlightsRun& run, std::uint32_t count, std::ostringstream& csv,
+                        std::vector<image::PlotSeries>& series) {
+    run.progress.next(std::to_string(count) + (count == 1 ? " light" : " lights"));
+    scene::Scene s = run.base;
+    s.lights = spread_lights(count);
+    s.materials[0].specular = 0.5f;
+    s.materials[0].shininess = 32.0f;
+    image::Image direct_hdr;
+    for (std::size_t k = 0; k < std::size(kModes); ++k) {
+        render::RenderSettings ms = run.settings;
+        ms.highlights = kModes[k].highlights;
+        ms.highlight_size = std::max(kModes[k].size, 1u);
+        auto prepared = run.renderer.prepare(s);
+        TEXEL_TRY(prepared);
+        auto t = timed_render(run.renderer, **prepared, ms, run.o.frames);
+        TEXEL_TRY(t);
+        const double bake = t->light_bake_ms;
+        double rmse = 0.0;
+        if (k == 0) {
+            direct_hdr = t->hdr;
+        } else {
+            rmse = errors_over_object(t->hdr, direct_hdr).rmse;
+        }
+        csv << count << ',' << kModes[k].name << ',' << number(bake) << ',' << number(t->first_ms)
+            << ',' << number(t->frame_ms) << ','
+            << (t->scene_gpu_ms ? number(*t->scene_gpu_ms) : "") << ',' << number(rmse) << ','
+            << (t->noisy ? "yes" : "no") << '\n';
+        std::printf("%u lights, %s: bake %.1f ms, first %.1f ms, frame %.2f ms (GPU %s)%s\n", count,
+                    kModes[k].name, bake, t->first_ms, t->frame_ms,
+                    csv_number(t->scene_gpu_ms).c_str(), t->noisy ? " (noisy)" : "");
+        if (t->scene_gpu_ms) {
+            series[k].points.push_back({static_cast<double>(count), *t->scene_gpu_ms,
+                                        std::to_string(count), false, t->noisy});
+        }
+    }
+    return ok_status();
+}
+
+// 1. Error per lobe and cube size.
+Result<std::string> lobe_csv(HighlightsRun& run, image::PlotSpec& plot) {
+    std::ostringstream csv;
+    csv << "lobe,parameter,size,rmse,max_abs,relative_rmse,bake_ms,splatted\n";
+    plot.title = "highlights from a light cube map: error against direct evaluation";
+    plot.x_label = "cube face size (log scale)";
+    plot.y_label = "RMSE relative to the direct render's mean, linear HDR";
+    plot.log_x = true;
+    const std::vector<Lobe> lobes = report_lobes(run.o);
+    for (std::size_t li = 0; li < lobes.size(); ++li) {
+        TEXEL_TRY(lobe_rows(run, lobes[li], li, csv, plot));
+    }
+    return csv.str();
+}
+
+// 2. Time against the number of lights.
+Result<std::string> light_count_csv(HighlightsRun& run, image::PlotSpec& plot) {
+    std::ostringstream csv;
+    // frame_gpu_ms: the scene pass (empty without timestamps); time_noisy: Spread::noisy of
+    // the steady wall times.
+    csv << "lights,mode,bake_ms,first_ms,frame_ms,frame_gpu_ms,rmse_vs_direct,time_noisy\n";
+    plot.title = "highlights: steady scene-pass GPU time against the number of lights";
+    plot.x_label = "lights (log scale)";
+    plot.y_label = "scene pass, median GPU ms";
+    plot.log_x = true;
+    std::vector<image::PlotSeries> series(std::size(kModes));
+    for (std::size_t k = 0; k < series.size(); ++k) {
+        series[k].name = kModes[k].name;
+        set_series_color(series[k], k);
+    }
+    for (std::uint32_t count : run.o.light_counts) {
+        TEXEL_TRY(light_count_rows(run, count, csv, series));
+    }
+    plot.series = std::move(series);
+    return csv.str();
+}
+
+}  // namespace
+
 int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
     auto session = open_report(dir, o.validate, o.device);
     if (!session) {
@@ -115,139 +274,16 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
     render::RenderSettings settings;
     settings.width = settings.height = o.image;
     settings.ibl.enabled = false;  // the lights alone (and the constant ambient term)
-
-    // 1. Error per lobe and cube size.
-    std::ostringstream csv;
-    csv << "lobe,parameter,size,rmse,max_abs,relative_rmse,bake_ms,splatted\n";
-    image::PlotSpec plot;
-    plot.title = "highlights from a light cube map: error against direct evaluation";
-    plot.x_label = "cube face size (log scale)";
-    plot.y_label = "RMSE relative to the direct render's mean, linear HDR";
-    plot.log_x = true;
-    struct Lobe {
-        scene::LobeKind kind;
-        float parameter;
-    };
-    std::vector<Lobe> lobes;
-    for (float e : o.exponents) {
-        lobes.push_back({scene::LobeKind::BlinnPhong, e});
-    }
-    for (float r : o.roughness) {
-        lobes.push_back({scene::LobeKind::Ggx, r});
-    }
-    const std::vector<scene::Light> lights4 = error_lights();
     // Each lobe (its direct render and its cube sizes), then each light count.
-    Progress progress(lobes.size() + o.light_counts.size() + projector_items(), o.progress);
-    for (std::size_t li = 0; li < lobes.size(); ++li) {
-        const Lobe& lobe = lobes[li];
-        scene::Scene s = *base;
-        s.lights = lights4;
-        scene::Material& m = s.materials[0];
-        const bool ggx = lobe.kind == scene::LobeKind::Ggx;
-        const std::string label =
-            std::string(ggx ? "GGX r " : "Blinn-Phong s ") + number(lobe.parameter);
-        progress.next(label);
-        if (ggx) {
-            m.shading = scene::Shading::MetallicRoughness;
-            m.metallic = 1.0f;
-            m.roughness = lobe.parameter;
-        } else {
-            m.specular = 0.5f;
-            m.shininess = lobe.parameter;
-        }
-        const char* name = ggx ? "ggx_roughness" : "blinn_phong_exponent";
-        render::RenderSettings direct_settings = settings;
-        auto direct = renderer.render(s, direct_settings);
-        if (!direct) {
-            return report_fail(direct.error());
-        }
-        image::PlotSeries series;
-        series.name = label;
-        set_series_color(series, li);
-        for (std::uint32_t size : o.sizes) {
-            render::RenderSettings cube_settings = settings;
-            cube_settings.highlights = render::Highlights::Cube;
-            cube_settings.highlight_size = size;
-            auto cube = renderer.render(s, cube_settings);
-            if (!cube) {
-                return report_fail(cube.error());
-            }
-            const Errors e = errors_over_object(cube->hdr, direct->hdr);
-            csv << name << ',' << number(lobe.parameter) << ',' << size << ',' << number(e.rmse)
-                << ',' << number(e.max_abs) << ',' << number(e.relative) << ','
-                << number(cube->stats.light_bake_ms) << ',' << cube->stats.lights_splatted << '\n';
-            std::printf(
-                "%s %g, cube %u^2: RMSE %.5f (%.2f%% of the mean), max %.4f, bake %.1f ms\n", name,
-                static_cast<double>(lobe.parameter), size, e.rmse, 100.0 * e.relative, e.max_abs,
-                cube->stats.light_bake_ms);
-            series.points.push_back({static_cast<double>(size), e.relative, std::to_string(size)});
-        }
-        plot.series.push_back(std::move(series));
+    Progress progress(report_lobes(o).size() + o.light_counts.size() + projector_items(),
+                      o.progress);
+    HighlightsRun run{renderer, o, progress, *base, settings};
+    image::PlotSpec plot, tplot;
+    auto csv = lobe_csv(run, plot);
+    auto tcsv = csv ? light_count_csv(run, tplot) : Result<std::string>(csv.error());
+    if (!tcsv) {
+        return report_fail(tcsv.error());
     }
-
-    // 2. Time against the number of lights.
-    std::ostringstream tcsv;
-    // frame_gpu_ms: the scene pass (empty without timestamps); time_noisy: Spread::noisy of
-    // the steady wall times.
-    tcsv << "lights,mode,bake_ms,first_ms,frame_ms,frame_gpu_ms,rmse_vs_direct,time_noisy\n";
-    image::PlotSpec tplot;
-    tplot.title = "highlights: steady scene-pass GPU time against the number of lights";
-    tplot.x_label = "lights (log scale)";
-    tplot.y_label = "scene pass, median GPU ms";
-    tplot.log_x = true;
-    struct Mode {
-        const char* name;
-        render::Highlights highlights;
-        std::uint32_t size;
-    };
-    const Mode modes[] = {{"direct", render::Highlights::Direct, 0},
-                          {"cube:128", render::Highlights::Cube, 128},
-                          {"cube:512", render::Highlights::Cube, 512}};
-    std::vector<image::PlotSeries> tseries(3);
-    for (std::size_t k = 0; k < 3; ++k) {
-        tseries[k].name = modes[k].name;
-        set_series_color(tseries[k], k);
-    }
-    for (std::uint32_t count : o.light_counts) {
-        progress.next(std::to_string(count) + (count == 1 ? " light" : " lights"));
-        scene::Scene s = *base;
-        s.lights = spread_lights(count);
-        s.materials[0].specular = 0.5f;
-        s.materials[0].shininess = 32.0f;
-        image::Image direct_hdr;
-        for (std::size_t k = 0; k < 3; ++k) {
-            render::RenderSettings ms = settings;
-            ms.highlights = modes[k].highlights;
-            ms.highlight_size = std::max(modes[k].size, 1u);
-            auto prepared = renderer.prepare(s);
-            if (!prepared) {
-                return report_fail(prepared.error());
-            }
-            auto t = timed_render(renderer, **prepared, ms, o.frames);
-            if (!t) {
-                return report_fail(t.error());
-            }
-            const double bake = t->light_bake_ms;
-            double rmse = 0.0;
-            if (k == 0) {
-                direct_hdr = t->hdr;
-            } else {
-                rmse = errors_over_object(t->hdr, direct_hdr).rmse;
-            }
-            tcsv << count << ',' << modes[k].name << ',' << number(bake) << ','
-                 << number(t->first_ms) << ',' << number(t->frame_ms) << ','
-                 << (t->scene_gpu_ms ? number(*t->scene_gpu_ms) : "") << ',' << number(rmse) << ','
-                 << (t->noisy ? "yes" : "no") << '\n';
-            std::printf("%u lights, %s: bake %.1f ms, first %.1f ms, frame %.2f ms (GPU %s)%s\n",
-                        count, modes[k].name, bake, t->first_ms, t->frame_ms,
-                        csv_number(t->scene_gpu_ms).c_str(), t->noisy ? " (noisy)" : "");
-            if (t->scene_gpu_ms) {
-                tseries[k].points.push_back({static_cast<double>(count), *t->scene_gpu_ms,
-                                             std::to_string(count), false, t->noisy});
-            }
-        }
-    }
-    tplot.series = std::move(tseries);
     // 3. The projection lights against the ray-traced projection.
     if (auto pr = report_projector(renderer, dir, o.projector, progress); !pr) {
         return report_fail(pr.error());
@@ -256,9 +292,8 @@ int report_highlights(const fs::path& dir, const HighlightsReportOptions& o) {
     if (auto v = (*session)->check_validation(); !v) {
         return report_fail(v.error());
     }
-    if (auto w = write_report(
-            dir, {{"highlights_error.csv", csv.str()}, {"highlights_time.csv", tcsv.str()}},
-            {{"highlights.png", &plot}, {"highlights_time.png", &tplot}});
+    if (auto w = write_report(dir, {{"highlights_error.csv", *csv}, {"highlights_time.csv", *tcsv}},
+                              {{"highlights.png", &plot}, {"highlights_time.png", &tplot}});
         !w) {
         return report_fail(w.error());
     }

@@ -179,13 +179,12 @@ Measure inside_case(StabilityEnv& env, const char* name, glm::vec3 eye, glm::vec
     return m;
 }
 
-}  // namespace
+constexpr const char* kHalfUnit = "largest |decoded - expected|";
+// VkFormat numbers of the BC formats (the KTX2 reader's).
+constexpr std::uint32_t kBc1Unorm = 133, kBc4Unorm = 139, kBc5Unorm = 141;
 
-std::vector<StabilityCase> extreme_stability_cases() {
-    const char* kHalfUnit = "largest |decoded - expected|";
-    // VkFormat numbers of the BC formats (the KTX2 reader's).
-    constexpr std::uint32_t kBc1Unorm = 133, kBc4Unorm = 139, kBc5Unorm = 141;
-    std::vector<StabilityCase> c = {
+std::vector<StabilityCase> extreme_stability_cases_1() {
+    return {
         {"bc6h/unsigned-max",
          "BC6H UFLOAT, mode 11, both endpoints 1023 (the largest 10-bit value)", kHalfUnit, 0.0,
          "expected 65504 exactly: the largest endpoint unquantizes to 0xFFFF, and 0xFFFF * 31 / "
@@ -247,6 +246,11 @@ std::vector<StabilityCase> extreme_stability_cases() {
                              bytes_of({0, 0, 0, 0, 0, 0, 0, 0, 255, 255})},
                             16, {{255, 255, 0, 255}, {0, 255, 0, 255}});
          }},
+    };
+}
+
+std::vector<StabilityCase> extreme_stability_cases_2() {
+    return {
         {"bc7/solid-extremes",
          "BC7: solid white, black, transparent black and opaque red encoded, then decoded",
          "largest |decoded - input| in 1/255 steps", 0.0,
@@ -311,6 +315,11 @@ std::vector<StabilityCase> extreme_stability_cases() {
                                   {{0.0f, 2.0f, 0.0f}, n, {0.5f, 1.0f}}}},
                                 false);
          }},
+    };
+}
+
+std::vector<StabilityCase> extreme_stability_cases_3() {
+    return {
         {"levels/behind-the-eye", "level picking with a textured triangle wholly behind the camera",
          "|first level - the quad's alone|", 0.0,
          "clipped away by the near plane, it is not in the view and reads nothing (its "
@@ -342,6 +351,18 @@ std::vector<StabilityCase> extreme_stability_cases() {
              return inside_case(e, "sphere", {0.0f, 0.0f, 1.0f}, {0.0f, 0.0f, 0.0f});
          }},
     };
+}
+
+}  // namespace
+
+std::vector<StabilityCase> extreme_stability_cases() {
+    std::vector<StabilityCase> c;
+    for (auto part :
+         {extreme_stability_cases_1, extreme_stability_cases_2, extreme_stability_cases_3}) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
     return c;
 }
 

@@ -166,9 +166,7 @@ image::Image white_slide() {
     return img;
 }
 
-}  // namespace
-
-std::vector<StabilityCase> highlight_stability_cases() {
+std::vector<StabilityCase> highlight_stability_cases_1() {
     return {
         {"highlights/exponent-infinite",
          "a Blinn-Phong exponent of 1e7 (a lobe far narrower than a texel) in a 128^2 light cube "
@@ -234,6 +232,11 @@ std::vector<StabilityCase> highlight_stability_cases() {
              m.value = d->max_abs;
              return m;
          }},
+    };
+}
+
+std::vector<StabilityCase> highlight_stability_cases_2() {
+    return {
         {"projector/surface-in-projector-plane",
          "a slide projector standing on the floor, aimed along it (the floor is at N.L = 0 and "
          "crosses the projector's plane w = 0), repeat wrap",
@@ -277,6 +280,18 @@ std::vector<StabilityCase> highlight_stability_cases() {
              return projector_render(e, std::move(s), cam);
          }},
     };
+}
+
+}  // namespace
+
+std::vector<StabilityCase> highlight_stability_cases() {
+    std::vector<StabilityCase> c;
+    for (auto part : {highlight_stability_cases_1, highlight_stability_cases_2}) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
+    return c;
 }
 
 }  // namespace texel::report

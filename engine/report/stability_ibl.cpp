@@ -114,9 +114,7 @@ Measure sun_case(StabilityEnv& env, float radiance) {
     return m;
 }
 
-}  // namespace
-
-std::vector<StabilityCase> ibl_stability_cases() {
+std::vector<StabilityCase> ibl_stability_cases_1() {
     return {
         {"ibl/roughness-0", "the mirror level (roughness exactly 0) of builtin:sky's prefilter",
          "relative RMS error", 0.05,
@@ -188,6 +186,11 @@ std::vector<StabilityCase> ibl_stability_cases() {
              m.value = hi;
              return m;
          }},
+    };
+}
+
+std::vector<StabilityCase> ibl_stability_cases_2() {
+    return {
         {"ibl/1x1-environment", "six 1x1 faces of radiance 0.5 (a one-texel cube, one level)",
          "largest |value - 0.5| of a white dielectric", 0.01,
          "a uniform environment: the white furnace, whatever the cube's size (fp16 and the BRDF "
@@ -234,6 +237,18 @@ std::vector<StabilityCase> ibl_stability_cases() {
              return m;
          }},
     };
+}
+
+}  // namespace
+
+std::vector<StabilityCase> ibl_stability_cases() {
+    std::vector<StabilityCase> c;
+    for (auto part : {ibl_stability_cases_1, ibl_stability_cases_2}) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
+    return c;
 }
 
 }  // namespace texel::report

@@ -141,12 +141,11 @@ Measure tangent_case(const std::array<glm::vec3, 3>& p, const std::array<glm::ve
     return m;
 }
 
-}  // namespace
+using math::ProjectionMethod;
+constexpr const char* kUlp = "float ulps";
+const std::string kUlpWhy = "the stable form is correctly rounded (<= 0.5 ulp measured); 1 ulp";
 
-std::vector<StabilityCase> math_stability_cases() {
-    using math::ProjectionMethod;
-    const char* kUlp = "float ulps";
-    const std::string kUlpWhy = "the stable form is correctly rounded (<= 0.5 ulp measured); 1 ulp";
+std::vector<StabilityCase> math_stability_cases_1() {
     return {
         {"quadratic/large-b", "b = 1e8 >> a = c = 1: the small root by cancellation", kUlp, 1.0,
          kUlpWhy, [](StabilityEnv&) { return quadratic_case(1.0f, 1e8f, 1.0f); }},
@@ -219,6 +218,11 @@ std::vector<StabilityCase> math_stability_cases() {
          [](StabilityEnv&) {
              return sphere_mapping({0.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, ProjectionMethod::Centroid);
          }},
+    };
+}
+
+std::vector<StabilityCase> math_stability_cases_2() {
+    return {
         {"mapping/inward-normal", "object normal pointing inward (object-normal method)",
          "outside [0,1]", 0.0, "the intersection behind is used, inside the texture",
          [](StabilityEnv&) {
@@ -272,6 +276,18 @@ std::vector<StabilityCase> math_stability_cases() {
                                  {glm::vec2(0), glm::vec2(1, 0), glm::vec2(0, 1)}, {0, 0, 0});
          }},
     };
+}
+
+}  // namespace
+
+std::vector<StabilityCase> math_stability_cases() {
+    std::vector<StabilityCase> c;
+    for (auto part : {math_stability_cases_1, math_stability_cases_2}) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
+    return c;
 }
 
 }  // namespace texel::report

@@ -391,15 +391,14 @@ scene::Light directional(glm::vec3 towards, float intensity = 3.0f) {
     return l;
 }
 
-}  // namespace
+constexpr const char* kRel = "largest relative error against the expected value";
+constexpr const char* kGrazing = "far rows' mean |v - 0.5|, or a step outside [0, 1]";
+const std::string kGrazingWhy =
+    "expected 0.5 (the checker's mean) where footprints span many squares, and no value "
+    "outside the texels' [0, 1]; a box average of k squares is within 1 / (2k) of the "
+    "mean, and k > 10 in those rows";
 
-std::vector<StabilityCase> render_stability_cases() {
-    const char* kRel = "largest relative error against the expected value";
-    const char* kGrazing = "far rows' mean |v - 0.5|, or a step outside [0, 1]";
-    const std::string kGrazingWhy =
-        "expected 0.5 (the checker's mean) where footprints span many squares, and no value "
-        "outside the texels' [0, 1]; a box average of k squares is within 1 / (2k) of the "
-        "mean, and k > 10 in those rows";
+std::vector<StabilityCase> render_stability_cases_1() {
     return {
         {"ggx/roughness-0",
          "GGX at roughness 0 (clamped to 0.045, alpha 0.002), light along the normal: the "
@@ -471,6 +470,11 @@ std::vector<StabilityCase> render_stability_cases() {
          [](StabilityEnv& e) {
              return texture_case(e, 2, 1, 1.0f, image::TexelFormat::Rgba8Srgb);
          }},
+    };
+}
+
+std::vector<StabilityCase> render_stability_cases_2() {
+    return {
         {"texture/max-dimension",
          "16384x4 (lavapipe's maxImageDimension2D wide; 16384^2 would "
          "need 1 GiB)",
@@ -524,6 +528,18 @@ std::vector<StabilityCase> render_stability_cases() {
              return tonemap_case(e, std::numeric_limits<float>::infinity(), 1.0f);
          }},
     };
+}
+
+}  // namespace
+
+std::vector<StabilityCase> render_stability_cases() {
+    std::vector<StabilityCase> c;
+    for (auto part : {render_stability_cases_1, render_stability_cases_2}) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
+    return c;
 }
 
 }  // namespace texel::report

@@ -182,17 +182,16 @@ const char* const kGrazingWhy =
     "and tilt the normals, but the field's mean albedo and mean normal are the same wherever "
     "it is read; and nothing past the shading model's limit";
 
-}  // namespace
+constexpr const char* kMean = "worst |mode mean / flat mean - 1| (above 1: past the shading limit)";
+constexpr const char* kSame = "largest |mode - flat|, relative to flat's largest value";
+constexpr const char* kLimit = "largest value / the shading model's limit";
+const std::string kLimitWhy =
+    "expected: no value past the limit Blinn-Phong gives for any normal (ambient, plus "
+    "Lambert at N.L = 1 and the normalised specular peak per light, for the brightest "
+    "texel); where the search clips, clamps or lifts the surface out of view the picture "
+    "may differ wholly from flat's, so its mean is not held";
 
-std::vector<StabilityCase> surface_stability_cases() {
-    const char* kMean = "worst |mode mean / flat mean - 1| (above 1: past the shading limit)";
-    const char* kSame = "largest |mode - flat|, relative to flat's largest value";
-    const char* kLimit = "largest value / the shading model's limit";
-    const std::string kLimitWhy =
-        "expected: no value past the limit Blinn-Phong gives for any normal (ambient, plus "
-        "Lambert at N.L = 1 and the normalised specular peak per light, for the brightest "
-        "texel); where the search clips, clamps or lifts the surface out of view the picture "
-        "may differ wholly from flat's, so its mean is not held";
+std::vector<StabilityCase> surface_stability_cases_1() {
     return {
         {"surface/grazing-89.9", "every surface mode seen at 89.9 degrees from the normal", kMean,
          kGrazingBound, kGrazingWhy,
@@ -258,6 +257,11 @@ std::vector<StabilityCase> surface_stability_cases() {
                  },
                  true);
          }},
+    };
+}
+
+std::vector<StabilityCase> surface_stability_cases_2() {
+    return {
         {"surface/tess-level-64",
          "displacement at tessellation level 64 (the device limit) everywhere",
          "|mean / level-16 mean - 1|", 0.02,
@@ -314,6 +318,18 @@ std::vector<StabilityCase> surface_stability_cases() {
              });
          }},
     };
+}
+
+}  // namespace
+
+std::vector<StabilityCase> surface_stability_cases() {
+    std::vector<StabilityCase> c;
+    for (auto part : {surface_stability_cases_1, surface_stability_cases_2}) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
+    return c;
 }
 
 }  // namespace texel::report

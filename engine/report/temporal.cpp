@@ -137,49 +137,36 @@ TemporalReportOptions quick_temporal_report() {
     return o;
 }
 
-int report_temporal(const std::filesystem::path& dir, const TemporalReportOptions& o) {
-    auto session = open_report(dir, o.validate, o.device);
-    if (!session) {
-        return report_fail(session.error());
-    }
-    render::Renderer& renderer = *(*session)->renderer;
-    render::RenderSettings settings;
-    settings.width = o.width;
-    settings.height = o.height;
-    render::RenderSettings ref_settings = settings;
-    ref_settings.width *= o.supersample;
-    ref_settings.height *= o.supersample;
+namespace {
 
-    // Filters: a dolly along the view of the grazing plane.
-    auto plane = scene::make_builtin_scene("plane");
-    if (!plane) {
-        return report_fail(plane.error());
-    }
-    const Move dolly = [](const math::CameraPose& p, std::uint32_t t) {
-        const glm::vec3 step = 0.02f * glm::normalize(p.target - p.eye) * static_cast<float>(t);
-        return math::CameraPose{p.eye + step, p.target + step, p.up};
-    };
-    // Parallax: the tile quad turning about its normal (the camera orbits the y axis).
-    const image::Image tiles = scene::tile_height_texture(64, 4);
-    const scene::Scene quad = surface_report_quad(tiles, 0.04f, 70.0f);
-    const Move turn = [](const math::CameraPose& p, std::uint32_t t) {
-        const float a = glm::radians(0.5f * static_cast<float>(t));
-        const float c = std::cos(a), s = std::sin(a);
-        auto rotate = [&](glm::vec3 v) {
-            return glm::vec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z);
-        };
-        return math::CameraPose{rotate(p.eye), rotate(p.target), p.up};
-    };
+// Filters: a dolly along the view of the grazing plane.
+math::CameraPose dolly(const math::CameraPose& p, std::uint32_t t) {
+    const glm::vec3 step = 0.02f * glm::normalize(p.target - p.eye) * static_cast<float>(t);
+    return math::CameraPose{p.eye + step, p.target + step, p.up};
+}
 
-    struct Setting {
-        std::string part, name;
-        scene::Scene scene;
+// Parallax: the tile quad turning about its normal (the camera orbits the y axis).
+math::CameraPose turn(const math::CameraPose& p, std::uint32_t t) {
+    const float a = glm::radians(0.5f * static_cast<float>(t));
+    const float c = std::cos(a), s = std::sin(a);
+    auto rotate = [&](glm::vec3 v) {
+        return glm::vec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z);
     };
-    std::vector<Setting> settings_list;
+    return math::CameraPose{rotate(p.eye), rotate(p.target), p.up};
+}
+
+struct Setting {
+    std::string part, name;
+    scene::Scene scene;
+};
+
+// Every filter preset on the plane, then every surface-detail mode on the tile quad.
+std::vector<Setting> temporal_settings(const scene::Scene& plane, const scene::Scene& quad) {
+    std::vector<Setting> settings;
     for (const scene::FilterPreset& f : scene::render_filter_presets()) {
-        scene::Scene s = *plane;
+        scene::Scene s = plane;
         s.textures[0].sampler = f.sampler;
-        settings_list.push_back({"filters", f.name, std::move(s)});
+        settings.push_back({"filters", f.name, std::move(s)});
     }
     struct Mode {
         scene::Surface surface;
@@ -208,61 +195,46 @@ int report_temporal(const std::filesystem::path& dir, const TemporalReportOption
             mat.tess_pixels = 4.0f;
             mat.tess_max_level = 64;
         }
-        settings_list.push_back({"parallax", m.name, std::move(s)});
+        settings.push_back({"parallax", m.name, std::move(s)});
     }
+    return settings;
+}
 
-    Progress progress(settings_list.size() + 2, o.progress);
+// The supersampled references along each move: the plane bilinear from level 0, and the
+// displaced mesh for the quad.
+struct References {
+    std::vector<image::Image> filters, parallax;
+};
+Result<References> temporal_references(render::Renderer& renderer, const TemporalReportOptions& o,
+                                       const scene::Scene& plane, const scene::Scene& quad,
+                                       const image::Image& tiles, Progress& progress) {
+    render::RenderSettings ref_settings;
+    ref_settings.width = o.width * o.supersample;
+    ref_settings.height = o.height * o.supersample;
     progress.next("filters reference (" + std::to_string(o.supersample) + "x" +
                   std::to_string(o.supersample) + " supersampled, " + std::to_string(o.frames) +
                   " frames)");
-    scene::Scene plane_ref = *plane;
+    scene::Scene plane_ref = plane;
     plane_ref.textures[0].sampler = scene::minification_presets()[1].sampler;  // bilinear
-    auto filters_ref =
+    auto filters =
         frames_of(renderer, plane_ref, dolly, o.frames, ref_settings, o.supersample, nullptr);
-    if (!filters_ref) {
-        return report_fail(filters_ref.error());
-    }
+    TEXEL_TRY(filters);
     progress.next("parallax reference (the displaced mesh, supersampled)");
     scene::Scene truth = quad;
     truth.meshes[0] = scene::displaced_quad(tiles, 0.04f, 257);
     truth.materials[0].height_texture = -1;
-    auto parallax_ref =
+    auto parallax =
         frames_of(renderer, truth, turn, o.frames, ref_settings, o.supersample, nullptr);
-    if (!parallax_ref) {
-        return report_fail(parallax_ref.error());
-    }
+    TEXEL_TRY(parallax);
+    return References{std::move(*filters), std::move(*parallax)};
+}
 
-    std::vector<Mask> interior;
-    for (std::uint32_t t = 0; t < o.frames; ++t) {
-        scene::Camera camera = quad.camera;
-        camera.pose = turn(quad.camera.pose, t);
-        interior.push_back(quad_interior(camera, o.width, o.height));
-    }
-    std::vector<Measured> rows;
-    for (const Setting& st : settings_list) {
-        progress.next(st.part + " " + st.name);
-        const bool filters = st.part == "filters";
-        std::vector<double> gpu;
-        auto frames =
-            frames_of(renderer, st.scene, filters ? dolly : turn, o.frames, settings, 1, &gpu);
-        if (!frames) {
-            return report_fail(frames.error());
-        }
-        Measured m{st.part, st.name};
-        score(*frames, filters ? *filters_ref : *parallax_ref,
-              filters ? std::vector<Mask>{} : interior, m);
-        m.gpu = spread(gpu);
-        rows.push_back(m);
-    }
-    progress.end();
-    if (auto v = (*session)->check_validation(); !v) {
-        return report_fail(v.error());
-    }
-
+// temporal.csv (printed as a table too) and its plot: flicker against GPU time.
+std::string temporal_csv(const std::vector<Measured>& rows, const TemporalReportOptions& o,
+                         image::PlotSpec& plot) {
     std::ostringstream csv;
     csv << "part,setting,frames,flicker,rmse_mean,gpu_ms_median,gpu_ms_iqr,noisy\n";
     std::printf("%-9s %-24s %9s %9s %9s %s\n", "part", "setting", "flicker", "RMSE", "GPU ms", "");
-    image::PlotSpec plot;
     plot.title = "temporal flicker against GPU time (" + std::to_string(o.width) + "x" +
                  std::to_string(o.height) + ", " + std::to_string(o.frames) + " frames)";
     plot.x_label = "scene pass GPU time, ms (median over the frames, log scale)";
@@ -284,7 +256,61 @@ int report_temporal(const std::filesystem::path& dir, const TemporalReportOption
         plot.series[m.part == "filters" ? 0 : 1].points.push_back(
             {m.gpu.median, m.flicker, m.setting, false, m.gpu.noisy()});
     }
-    if (auto w = write_report(dir, {{"temporal.csv", csv.str()}}, {{"temporal.png", &plot}}); !w) {
+    return csv.str();
+}
+
+}  // namespace
+
+int report_temporal(const std::filesystem::path& dir, const TemporalReportOptions& o) {
+    auto session = open_report(dir, o.validate, o.device);
+    if (!session) {
+        return report_fail(session.error());
+    }
+    render::Renderer& renderer = *(*session)->renderer;
+    render::RenderSettings settings;
+    settings.width = o.width;
+    settings.height = o.height;
+    auto plane = scene::make_builtin_scene("plane");
+    if (!plane) {
+        return report_fail(plane.error());
+    }
+    const image::Image tiles = scene::tile_height_texture(64, 4);
+    const scene::Scene quad = surface_report_quad(tiles, 0.04f, 70.0f);
+    const std::vector<Setting> settings_list = temporal_settings(*plane, quad);
+    Progress progress(settings_list.size() + 2, o.progress);
+    auto refs = temporal_references(renderer, o, *plane, quad, tiles, progress);
+    if (!refs) {
+        return report_fail(refs.error());
+    }
+    std::vector<Mask> interior;
+    for (std::uint32_t t = 0; t < o.frames; ++t) {
+        scene::Camera camera = quad.camera;
+        camera.pose = turn(quad.camera.pose, t);
+        interior.push_back(quad_interior(camera, o.width, o.height));
+    }
+    std::vector<Measured> rows;
+    for (const Setting& st : settings_list) {
+        progress.next(st.part + " " + st.name);
+        const bool filters = st.part == "filters";
+        std::vector<double> gpu;
+        auto frames = frames_of(renderer, st.scene, filters ? Move(dolly) : Move(turn), o.frames,
+                                settings, 1, &gpu);
+        if (!frames) {
+            return report_fail(frames.error());
+        }
+        Measured m{st.part, st.name};
+        score(*frames, filters ? refs->filters : refs->parallax,
+              filters ? std::vector<Mask>{} : interior, m);
+        m.gpu = spread(gpu);
+        rows.push_back(m);
+    }
+    progress.end();
+    if (auto v = (*session)->check_validation(); !v) {
+        return report_fail(v.error());
+    }
+    image::PlotSpec plot;
+    const std::string csv = temporal_csv(rows, o, plot);
+    if (auto w = write_report(dir, {{"temporal.csv", csv}}, {{"temporal.png", &plot}}); !w) {
         return report_fail(w.error());
     }
     std::printf("wrote %s\n", (dir / "temporal.csv").c_str());
