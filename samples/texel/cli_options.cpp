@@ -108,7 +108,10 @@ void record_scene_options(const CLI::App& app, RenderOptions& r) {
     }
 }
 
-CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
+namespace {
+
+// The scene, its background and environment, mirrors.
+void add_environment_options(CLI::App* render, RenderOptions& r) {
     render
         ->add_option("scene", r.scene,
                      "A .gltf/.glb file, or builtin:sphere (default), builtin:plane, builtin:cube, "
@@ -164,6 +167,10 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                          "reference)")
             ->check(CLI::IsMember(env_method_choices()))
             ->capture_default_str());
+}
+
+// Surface detail: the height map and its modes.
+void add_surface_options(CLI::App* render, RenderOptions& r) {
     render
         ->add_option("--surface", r.surface,
                      "Surface detail from the height map: flat, bump (normal from the height's "
@@ -209,6 +216,10 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                      "specular lobe, so minified normal maps keep their highlight; none (default)")
         ->check(CLI::IsMember({"none", "toksvig"}))
         ->capture_default_str();
+}
+
+// Lighting: traced reference, IBL, highlights, projectors, the proxy.
+void add_lighting_options(CLI::App* render, RenderOptions& r) {
     view_only(
         render
             ->add_option("--trace-samples", r.trace_samples,
@@ -267,6 +278,10 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
     render->add_option("--env-proxy", r.env_proxy,
                        "box:MINX,MINY,MINZ,MAXX,MAXY,MAXZ: the static cube's geometry proxy, for "
                        "parallax-corrected reflections");
+}
+
+// The view: size, MSAA, camera, tone mapping, and the run itself.
+void add_view_options(CLI::App* render, RenderOptions& r) {
     view_only(
         render->add_option("--size", r.size, "Image size WIDTHxHEIGHT")->capture_default_str());
     view_only(render->add_option("--msaa", r.msaa, "Samples per pixel: 1 or 4")
@@ -323,6 +338,11 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
                          "view: upload only the mip levels the camera can sample (the rest are "
                          "left out, said in --stats); all: every level")
             ->check(CLI::IsMember(names_of(session::kTextureLevelNames))));
+}
+
+// Textures: mip chains, glTF scene, Basis target, variant, budget, overrides and
+// two-part mapping; returns the last option added.
+CLI::Option* add_texture_options(CLI::App* render, RenderOptions& r) {
     render
         ->add_option("--mips", r.mips,
                      "Mip chains: cpu (file textures' made while decoding and kept in the "
@@ -366,19 +386,21 @@ CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
         ->capture_default_str();
 }
 
-Command parse_command_line(int argc, const char* const* argv) {
-    Command cmd;
-    CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
-    app.footer(
-        "Subcommands: render, batch, bench, diff, report, height-to-normal, devices "
-        "(texel SUBCOMMAND --help for each).\nDocumentation: docs/ in texel's source tree, "
-        "one page per topic (docs/cli.md: every option), linked from its README.md.");
-    app.require_subcommand(1);
-    // Options of the program (--verbose) may also follow the subcommand.
-    app.fallthrough();
-    app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
+}  // namespace
 
-    RenderOptions& r = cmd.render;
+CLI::Option* add_scene_options(CLI::App* render, RenderOptions& r) {
+    add_environment_options(render, r);
+    add_surface_options(render, r);
+    add_lighting_options(render, r);
+    add_view_options(render, r);
+    return add_texture_options(render, r);
+}
+
+namespace {
+
+// texel render: -o, the scene options, --turntable; `uv_method` the option whose count says
+// whether --uv-method was given.
+CLI::App* add_render_command(CLI::App& app, RenderOptions& r, CLI::Option*& uv_method) {
     CLI::App* render = app.add_subcommand(
         "render", "Render a scene to a PNG (8-bit sRGB) or EXR (linear half) file");
     render
@@ -389,15 +411,17 @@ Command parse_command_line(int argc, const char* const* argv) {
             "render itself fails, an earlier .png/.exr at that path is removed; a usage error or a "
             "failure before rendering leaves every file as it was")
         ->required();
-    CLI::Option* uv_method = add_scene_options(render, r);
+    uv_method = add_scene_options(render, r);
     view_only(render
                   ->add_option("--turntable", r.turntable,
                                "Render N views evenly spaced in azimuth (from --azimuth, default "
                                "30) in one process; -o is then a pattern with one integer "
                                "conversion, e.g. out_%03d.png")
                   ->check(CLI::Range(1u, 3600u)));
+    return render;
+}
 
-    BatchOptions& b = cmd.batch;
+CLI::App* add_batch_command(CLI::App& app, BatchOptions& b) {
     CLI::App* batch = app.add_subcommand(
         "batch",
         "Render many jobs in one process: JOBS.json is a list of objects whose keys are the "
@@ -411,13 +435,15 @@ Command parse_command_line(int argc, const char* const* argv) {
     batch->add_flag(
         "--quiet", b.quiet,
         "No progress line (a terminal) or per-job lines (a pipe); failures still print");
+    return batch;
+}
 
-    BenchOptions& bn = cmd.bench;
+CLI::App* add_bench_command(CLI::App& app, BenchOptions& bn, CLI::Option*& uv_method) {
     CLI::App* bench = app.add_subcommand(
         "bench",
         "Steady-frame cost: render the scene --warmup times, then --frames times, and print "
         "JSON with the median, min and inter-quartile range of the GPU and wall time per frame");
-    CLI::Option* bench_uv_method = add_scene_options(bench, bn.render);
+    uv_method = add_scene_options(bench, bn.render);
     bench->add_option("--frames", bn.frames, "Timed frames")
         ->check(CLI::Range(1u, 100000u))
         ->capture_default_str();
@@ -430,8 +456,10 @@ Command parse_command_line(int argc, const char* const* argv) {
                     "tonemap pass is the full-screen pass alone; prints \"floor\" and "
                     "\"over_floor\" (texel's medians as multiples of it, frame and pass by "
                     "pass)");
+    return bench;
+}
 
-    DiffOptions& d = cmd.diff;
+CLI::App* add_diff_command(CLI::App& app, DiffOptions& d) {
     CLI::App* diff = app.add_subcommand(
         "diff", "Compare two images; exit 0 when they match within tolerance, 1 when not");
     diff->add_option("a", d.a, "First image")->required();
@@ -448,8 +476,10 @@ Command parse_command_line(int argc, const char* const* argv) {
     diff->add_option("--max-memory", d.max_memory,
                      "Memory budget for each image, e.g. 512M (default: half this machine's "
                      "memory), checked from its header before it is read");
+    return diff;
+}
 
-    HeightToNormalOptions& hn = cmd.height_to_normal;
+CLI::App* add_height_to_normal_command(CLI::App& app, HeightToNormalOptions& hn) {
     CLI::App* h2n = app.add_subcommand(
         "height-to-normal",
         "Convert a height map (R channel) into a tangent-space normal map (glTF: +Y green up)");
@@ -463,8 +493,10 @@ Command parse_command_line(int argc, const char* const* argv) {
     h2n->add_option("--max-memory", hn.max_memory,
                     "Memory budget for the height map, e.g. 512M (default: half this "
                     "machine's memory), checked from its header before it is read");
+    return h2n;
+}
 
-    ReportOptions& rep = cmd.report;
+CLI::App* add_report_command(CLI::App& app, ReportOptions& rep) {
     CLI::App* report = app.add_subcommand(
         "report", "Measure a family of settings and write the figures into a folder");
     report->add_option("name", rep.name, report_names_help())
@@ -496,7 +528,38 @@ Command parse_command_line(int argc, const char* const* argv) {
                      "every report: a reduced sweep (small images, few frames; filtering's "
                      "replaces --size, --supersample and --frames)");
     report->add_option("--device", rep.device, "Device index or part of its name");
+    return report;
+}
 
+void device_from_env(std::string& device) {
+    if (device.empty()) {
+        if (const char* env = std::getenv("TEXEL_DEVICE")) {
+            device = env;
+        }
+    }
+}
+
+}  // namespace
+
+Command parse_command_line(int argc, const char* const* argv) {
+    Command cmd;
+    CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
+    app.footer(
+        "Subcommands: render, batch, bench, diff, report, height-to-normal, devices "
+        "(texel SUBCOMMAND --help for each).\nDocumentation: docs/ in texel's source tree, "
+        "one page per topic (docs/cli.md: every option), linked from its README.md.");
+    app.require_subcommand(1);
+    // Options of the program (--verbose) may also follow the subcommand.
+    app.fallthrough();
+    app.add_flag("-v,--verbose", cmd.verbose, "Print the chosen device and progress to stderr");
+    CLI::Option* uv_method = nullptr;
+    CLI::Option* bench_uv_method = nullptr;
+    CLI::App* render = add_render_command(app, cmd.render, uv_method);
+    CLI::App* batch = add_batch_command(app, cmd.batch);
+    CLI::App* bench = add_bench_command(app, cmd.bench, bench_uv_method);
+    CLI::App* diff = add_diff_command(app, cmd.diff);
+    CLI::App* h2n = add_height_to_normal_command(app, cmd.height_to_normal);
+    CLI::App* report = add_report_command(app, cmd.report);
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 
     try {
@@ -507,33 +570,26 @@ Command parse_command_line(int argc, const char* const* argv) {
         cmd.exit_code = code == 0 ? kExitOk : kExitUsage;
         return cmd;
     }
-    const auto device_from_env = [](std::string& device) {
-        if (device.empty()) {
-            if (const char* env = std::getenv("TEXEL_DEVICE")) {
-                device = env;
-            }
-        }
-    };
     if (render->parsed()) {
         cmd.kind = Command::Kind::Render;
-        r.uv_method_given = uv_method->count() > 0;
-        record_scene_options(*render, r);
-        device_from_env(r.device);
+        cmd.render.uv_method_given = uv_method->count() > 0;
+        record_scene_options(*render, cmd.render);
+        device_from_env(cmd.render.device);
     } else if (batch->parsed()) {
         cmd.kind = Command::Kind::Batch;
-        device_from_env(b.device);
+        device_from_env(cmd.batch.device);
     } else if (bench->parsed()) {
         cmd.kind = Command::Kind::Bench;
-        bn.render.uv_method_given = bench_uv_method->count() > 0;
-        record_scene_options(*bench, bn.render);
-        device_from_env(bn.render.device);
+        cmd.bench.render.uv_method_given = bench_uv_method->count() > 0;
+        record_scene_options(*bench, cmd.bench.render);
+        device_from_env(cmd.bench.render.device);
     } else if (diff->parsed()) {
         cmd.kind = Command::Kind::Diff;
     } else if (h2n->parsed()) {
         cmd.kind = Command::Kind::HeightToNormal;
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
-        device_from_env(rep.device);
+        device_from_env(cmd.report.device);
     } else {
         cmd.kind = Command::Kind::Devices;
     }
