@@ -24,125 +24,140 @@ bool is_jpeg(std::span<const unsigned char> bytes) {
     return bytes.size() >= 3 && bytes[0] == 0xff && bytes[1] == 0xd8 && bytes[2] == 0xff;
 }
 
-std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
-    const auto be16 = [&](std::size_t at) {
-        return static_cast<std::uint32_t>(bytes[at]) << 8 | bytes[at + 1];
-    };
-    if (is_png(bytes)) {
-        if (bytes.size() < 33 || std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) {
-            return std::nullopt;
-        }
-        return ImageSize{be16(16) << 16 | be16(18), be16(20) << 16 | be16(22),
-                         bytes[24] == 16 ? 2u : 1u};
+namespace {
+
+using Bytes = std::span<const unsigned char>;
+
+std::uint32_t be16(Bytes bytes, std::size_t at) {
+    return static_cast<std::uint32_t>(bytes[at]) << 8 | bytes[at + 1];
+}
+std::uint32_t le24(Bytes bytes, std::size_t at) {
+    return static_cast<std::uint32_t>(bytes[at]) | static_cast<std::uint32_t>(bytes[at + 1]) << 8 |
+           static_cast<std::uint32_t>(bytes[at + 2]) << 16;
+}
+std::uint32_t le32(Bytes bytes, std::size_t at) {
+    return le24(bytes, at) | static_cast<std::uint32_t>(bytes[at + 3]) << 24;
+}
+
+std::optional<ImageSize> peek_png(Bytes bytes) {
+    if (bytes.size() < 33 || std::memcmp(bytes.data() + 12, "IHDR", 4) != 0) {
+        return std::nullopt;
     }
-    if (is_ktx2(bytes)) {
-        auto info = peek_ktx2(bytes, "");
-        if (!info) {
-            return std::nullopt;
-        }
-        return ImageSize{info->width, info->height,
-                         static_cast<std::uint32_t>(pixel_type_size(info->type)),
-                         std::uint64_t{std::max(info->layers, 1u)} * std::max(info->faces, 1u),
-                         info->payload != Ktx2Payload::Texels};
+    return ImageSize{be16(bytes, 16) << 16 | be16(bytes, 18),
+                     be16(bytes, 20) << 16 | be16(bytes, 22), bytes[24] == 16 ? 2u : 1u};
+}
+
+std::optional<ImageSize> peek_ktx2_size(Bytes bytes) {
+    auto info = peek_ktx2(bytes, "");
+    if (!info) {
+        return std::nullopt;
     }
-    // Radiance HDR: text lines to an empty one, then the resolution, "-Y H +X W" (or
-    // another of the eight orientations: the Y axis first gives rows).
-    if (bytes.size() >= 10 && (std::memcmp(bytes.data(), "#?RADIANCE", 10) == 0 ||
-                               std::memcmp(bytes.data(), "#?RGBE", 6) == 0)) {
-        std::size_t at = 0;
-        bool blank = false;
-        while (at < bytes.size() && !blank) {
-            const std::size_t start = at;
-            while (at < bytes.size() && bytes[at] != '\n') {
-                ++at;
-            }
-            blank = at == start;
+    return ImageSize{info->width, info->height,
+                     static_cast<std::uint32_t>(pixel_type_size(info->type)),
+                     std::uint64_t{std::max(info->layers, 1u)} * std::max(info->faces, 1u),
+                     info->payload != Ktx2Payload::Texels};
+}
+
+bool is_radiance(Bytes bytes) {
+    return bytes.size() >= 10 && (std::memcmp(bytes.data(), "#?RADIANCE", 10) == 0 ||
+                                  std::memcmp(bytes.data(), "#?RGBE", 6) == 0);
+}
+
+// Radiance HDR: text lines to an empty one, then the resolution, "-Y H +X W" (or another of
+// the eight orientations: the Y axis first gives rows).
+std::optional<ImageSize> peek_radiance(Bytes bytes) {
+    std::size_t at = 0;
+    bool blank = false;
+    while (at < bytes.size() && !blank) {
+        const std::size_t start = at;
+        while (at < bytes.size() && bytes[at] != '\n') {
             ++at;
         }
-        if (!blank || at >= bytes.size()) {
-            return std::nullopt;
-        }
-        char a1 = 0, a2 = 0, s1 = 0, s2 = 0;
-        unsigned long n1 = 0, n2 = 0;
-        const std::string line(reinterpret_cast<const char*>(bytes.data()) + at,
-                               std::min<std::size_t>(64, bytes.size() - at));
-        if (std::sscanf(line.c_str(), "%c%c %lu %c%c %lu", &s1, &a1, &n1, &s2, &a2, &n2) != 6 ||
-            n1 > 0xffffffffu || n2 > 0xffffffffu) {
-            return std::nullopt;
-        }
-        const bool rows_first = a1 == 'Y';
-        return ImageSize{static_cast<std::uint32_t>(rows_first ? n2 : n1),
-                         static_cast<std::uint32_t>(rows_first ? n1 : n2), 4u};
+        blank = at == start;
+        ++at;
     }
-    // OpenEXR: magic 76 2f 31 01, version, then attributes (name, type, size, value) to an
-    // empty name; dataWindow is a box2i (xmin, ymin, xmax, ymax).
-    if (bytes.size() >= 8 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 &&
-        bytes[3] == 0x01) {
-        std::size_t at = 8;
-        auto cstring = [&](std::string& out) {
-            out.clear();
-            while (at < bytes.size() && bytes[at] != 0 && out.size() < 256) {
-                out += static_cast<char>(bytes[at++]);
-            }
-            return at++ < bytes.size();
-        };
-        const auto le32 = [&](std::size_t i) {
-            return static_cast<std::uint32_t>(bytes[i]) |
-                   static_cast<std::uint32_t>(bytes[i + 1]) << 8 |
-                   static_cast<std::uint32_t>(bytes[i + 2]) << 16 |
-                   static_cast<std::uint32_t>(bytes[i + 3]) << 24;
-        };
-        std::string name, type;
-        while (cstring(name) && !name.empty() && cstring(type) && at + 4 <= bytes.size()) {
-            const std::uint32_t size = le32(at);
-            at += 4;
-            if (size > bytes.size() - at) {
+    if (!blank || at >= bytes.size()) {
+        return std::nullopt;
+    }
+    char a1 = 0, a2 = 0, s1 = 0, s2 = 0;
+    unsigned long n1 = 0, n2 = 0;
+    const std::string line(reinterpret_cast<const char*>(bytes.data()) + at,
+                           std::min<std::size_t>(64, bytes.size() - at));
+    if (std::sscanf(line.c_str(), "%c%c %lu %c%c %lu", &s1, &a1, &n1, &s2, &a2, &n2) != 6 ||
+        n1 > 0xffffffffu || n2 > 0xffffffffu) {
+        return std::nullopt;
+    }
+    const bool rows_first = a1 == 'Y';
+    return ImageSize{static_cast<std::uint32_t>(rows_first ? n2 : n1),
+                     static_cast<std::uint32_t>(rows_first ? n1 : n2), 4u};
+}
+
+bool is_exr(Bytes bytes) {
+    return bytes.size() >= 8 && bytes[0] == 0x76 && bytes[1] == 0x2f && bytes[2] == 0x31 &&
+           bytes[3] == 0x01;
+}
+
+// OpenEXR: magic 76 2f 31 01, version, then attributes (name, type, size, value) to an
+// empty name; dataWindow is a box2i (xmin, ymin, xmax, ymax).
+std::optional<ImageSize> peek_exr(Bytes bytes) {
+    std::size_t at = 8;
+    auto cstring = [&](std::string& out) {
+        out.clear();
+        while (at < bytes.size() && bytes[at] != 0 && out.size() < 256) {
+            out += static_cast<char>(bytes[at++]);
+        }
+        return at++ < bytes.size();
+    };
+    std::string name, type;
+    while (cstring(name) && !name.empty() && cstring(type) && at + 4 <= bytes.size()) {
+        const std::uint32_t size = le32(bytes, at);
+        at += 4;
+        if (size > bytes.size() - at) {
+            return std::nullopt;
+        }
+        if (name == "dataWindow" && type == "box2i" && size == 16) {
+            const auto x0 = static_cast<std::int32_t>(le32(bytes, at)),
+                       y0 = static_cast<std::int32_t>(le32(bytes, at + 4)),
+                       x1 = static_cast<std::int32_t>(le32(bytes, at + 8)),
+                       y1 = static_cast<std::int32_t>(le32(bytes, at + 12));
+            if (x1 < x0 || y1 < y0) {
                 return std::nullopt;
             }
-            if (name == "dataWindow" && type == "box2i" && size == 16) {
-                const auto x0 = static_cast<std::int32_t>(le32(at)),
-                           y0 = static_cast<std::int32_t>(le32(at + 4)),
-                           x1 = static_cast<std::int32_t>(le32(at + 8)),
-                           y1 = static_cast<std::int32_t>(le32(at + 12));
-                if (x1 < x0 || y1 < y0) {
-                    return std::nullopt;
-                }
-                return ImageSize{static_cast<std::uint32_t>(std::int64_t{x1} - x0 + 1),
-                                 static_cast<std::uint32_t>(std::int64_t{y1} - y0 + 1), 4u};
-            }
-            at += size;
+            return ImageSize{static_cast<std::uint32_t>(std::int64_t{x1} - x0 + 1),
+                             static_cast<std::uint32_t>(std::int64_t{y1} - y0 + 1), 4u};
         }
-        return std::nullopt;
+        at += size;
     }
-    // WebP: the first chunk after "RIFF size WEBP" gives the canvas (VP8X), or the
-    // lossless (VP8L) or lossy (VP8) bitstream's own size.
-    if (bytes.size() >= 30 && std::memcmp(bytes.data(), "RIFF", 4) == 0 &&
-        std::memcmp(bytes.data() + 8, "WEBP", 4) == 0) {
-        const unsigned char* c = bytes.data() + 12;
-        const auto le24 = [&](std::size_t at) {
-            return static_cast<std::uint32_t>(bytes[at]) |
-                   static_cast<std::uint32_t>(bytes[at + 1]) << 8 |
-                   static_cast<std::uint32_t>(bytes[at + 2]) << 16;
-        };
-        if (std::memcmp(c, "VP8X", 4) == 0) {
-            return ImageSize{le24(24) + 1, le24(27) + 1, 1};
-        }
-        if (std::memcmp(c, "VP8L", 4) == 0 && bytes[20] == 0x2f) {
-            const std::uint32_t bits = le24(21) | static_cast<std::uint32_t>(bytes[24]) << 24;
-            return ImageSize{(bits & 0x3fff) + 1, ((bits >> 14) & 0x3fff) + 1, 1};
-        }
-        // The lossy frame's sizes end at byte 30 (fuzz-header: a 30-byte file read one
-        // past its end here).
-        if (std::memcmp(c, "VP8 ", 4) == 0 && bytes.size() >= 31 && bytes[23] == 0x9d &&
-            bytes[24] == 0x01 && bytes[25] == 0x2a) {
-            return ImageSize{le24(26) & 0x3fff, le24(28) & 0x3fff, 1};
-        }
-        return std::nullopt;
+    return std::nullopt;
+}
+
+bool is_webp(Bytes bytes) {
+    return bytes.size() >= 30 && std::memcmp(bytes.data(), "RIFF", 4) == 0 &&
+           std::memcmp(bytes.data() + 8, "WEBP", 4) == 0;
+}
+
+// WebP: the first chunk after "RIFF size WEBP" gives the canvas (VP8X), or the lossless
+// (VP8L) or lossy (VP8) bitstream's own size.
+std::optional<ImageSize> peek_webp(Bytes bytes) {
+    const unsigned char* c = bytes.data() + 12;
+    if (std::memcmp(c, "VP8X", 4) == 0) {
+        return ImageSize{le24(bytes, 24) + 1, le24(bytes, 27) + 1, 1};
     }
-    if (!is_jpeg(bytes)) {
-        return std::nullopt;
+    if (std::memcmp(c, "VP8L", 4) == 0 && bytes[20] == 0x2f) {
+        const std::uint32_t bits = le32(bytes, 21);
+        return ImageSize{(bits & 0x3fff) + 1, ((bits >> 14) & 0x3fff) + 1, 1};
     }
-    // Markers after SOI until a start-of-frame (SOF0-SOF15 but DHT, JPG and DAC) or SOS.
+    // The lossy frame's sizes end at byte 30 (fuzz-header: a 30-byte file read one past its
+    // end here).
+    if (std::memcmp(c, "VP8 ", 4) == 0 && bytes.size() >= 31 && bytes[23] == 0x9d &&
+        bytes[24] == 0x01 && bytes[25] == 0x2a) {
+        return ImageSize{le24(bytes, 26) & 0x3fff, le24(bytes, 28) & 0x3fff, 1};
+    }
+    return std::nullopt;
+}
+
+// JPEG: markers after SOI until a start-of-frame (SOF0-SOF15 but DHT, JPG and DAC) or SOS.
+std::optional<ImageSize> peek_jpeg(Bytes bytes) {
     for (std::size_t at = 2; at + 4 <= bytes.size();) {
         if (bytes[at] != 0xff) {
             return std::nullopt;
@@ -159,14 +174,38 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
         if (m == 0xda || m == 0xd9) {
             return std::nullopt;
         }
-        const std::uint32_t length = be16(at + 2);
+        const std::uint32_t length = be16(bytes, at + 2);
         if (m >= 0xc0 && m <= 0xcf && m != 0xc4 && m != 0xc8 && m != 0xcc) {
             if (at + 9 > bytes.size()) {
                 return std::nullopt;
             }
-            return ImageSize{be16(at + 7), be16(at + 5), 1u};
+            return ImageSize{be16(bytes, at + 7), be16(bytes, at + 5), 1u};
         }
         at += 2 + length;
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
+    if (is_png(bytes)) {
+        return peek_png(bytes);
+    }
+    if (is_ktx2(bytes)) {
+        return peek_ktx2_size(bytes);
+    }
+    if (is_radiance(bytes)) {
+        return peek_radiance(bytes);
+    }
+    if (is_exr(bytes)) {
+        return peek_exr(bytes);
+    }
+    if (is_webp(bytes)) {
+        return peek_webp(bytes);
+    }
+    if (is_jpeg(bytes)) {
+        return peek_jpeg(bytes);
     }
     return std::nullopt;
 }

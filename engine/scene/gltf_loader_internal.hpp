@@ -22,6 +22,7 @@
 
 #include <glm/glm.hpp>
 
+#include "image/texture_cache.hpp"
 #include "image/texture_load.hpp"
 #include "scene/gltf_loader.hpp"
 
@@ -83,6 +84,22 @@ private:
                              Material& mat);
     // Decodes every image the drawn materials use, on all cores.
     Status decode_images();
+    // The parts of decode_images(), in gltf_materials.cpp.
+    struct DecodeJob;
+    // What the images take decoded, from their headers, claimed before any is decoded.
+    Status claim_decoded_images() const;
+    // One (image, use) into its scene texture: from the texture cache, or decoded.
+    Status decode_job(const DecodeJob& job, image::TextureCache* cache,
+                      std::optional<TextureCacheWrite>& deferred);
+    // KTX2: the file's colour space and its own mip levels when it has them (kept on `tex`;
+    // nothing returned), else its base level to make the chain from.
+    Result<std::optional<image::TextureImage>> ktx2_base(const DecodeJob& job,
+                                                         const std::vector<unsigned char>& bytes,
+                                                         Texture& tex, std::string& origin);
+    // The level the view needs first (GltfOptions::pick_level), 0 without level picking.
+    std::uint32_t first_level(const DecodeJob& job, std::uint32_t w, std::uint32_t h) const;
+    // `base` and its CPU chain from first_level on (or `base` alone without CPU mips).
+    image::TextureLevels chain_levels(const DecodeJob& job, image::TextureImage& base) const;
     Status node(int index, const glm::mat4& parent, int depth);
     Status light(int index, const glm::mat4& world, const std::string& element);
     Status camera(int index, const glm::mat4& world, const std::string& element);

@@ -164,9 +164,48 @@ Result<int> Loader::texture(int index, image::TextureUsage usage, const std::str
     return id;
 }
 
-Status Loader::decode_images() {
-    // What the images will take decoded (RGBA, with mips), from their headers, counted
-    // against the budget before any is decoded.
+namespace {
+
+// A scene texture given its levels (the first of them its pixels) and where they came from.
+void keep_levels(Texture& tex, image::TextureLevels&& levels, const std::string& origin) {
+    tex.format = levels.format;
+    tex.level = levels.first_level;
+    tex.full_width = levels.full_width;
+    tex.full_height = levels.full_height;
+    tex.pixels = std::move(levels.levels[0]);
+    tex.mips.assign(std::make_move_iterator(levels.levels.begin() + 1),
+                    std::make_move_iterator(levels.levels.end()));
+    tex.origin = origin;
+}
+
+// A KTX2 file's blocks as stored (sampled as they are where the device can) and its BC7
+// transcoding hints.
+void keep_blocks(Texture& tex, image::PreparedLevels& ktx) {
+    tex.blocks = std::move(ktx.blocks);
+    tex.block_format = ktx.block_format;
+    tex.block_format_name = ktx.block_format_name;
+    tex.bc7_hints = std::move(ktx.bc7_hints);
+}
+
+// Everything a texture's pixels decide, from the one it shares them with.
+void share_pixels(Texture& copy, const Texture& from) {
+    copy.pixels = from.pixels;
+    copy.mips = from.mips;
+    copy.blocks = from.blocks;
+    copy.block_format = from.block_format;
+    copy.block_format_name = from.block_format_name;
+    copy.transcode_bc7 = from.transcode_bc7;
+    copy.bc7_hints = from.bc7_hints;
+    copy.format = from.format;
+    copy.origin = from.origin;
+    copy.level = from.level;
+    copy.full_width = from.full_width;
+    copy.full_height = from.full_height;
+}
+
+}  // namespace
+
+Status Loader::claim_decoded_images() const {
     for (const DecodeJob& job : m_jobs) {
         const auto size = image::codecs::peek_size(m_store.encoded.at(job.source));
         if (!size) {
@@ -180,6 +219,125 @@ Status Loader::decode_images() {
                       (size->images > 1 ? " (" + std::to_string(size->images) + " layers and faces)"
                                         : std::string())));
     }
+    return ok_status();
+}
+
+std::uint32_t Loader::first_level(const DecodeJob& job, std::uint32_t w, std::uint32_t h) const {
+    return m_options.cpu_mips && m_options.pick_level
+               ? m_options.pick_level(m_scene, job.texture, w, h)
+               : 0u;
+}
+
+Result<std::optional<image::TextureImage>> Loader::ktx2_base(
+    const DecodeJob& job, const std::vector<unsigned char>& bytes, Texture& tex,
+    std::string& origin) {
+    auto ktx = image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension,
+                                   m_file + ": " + job.image_name);
+    TEXEL_TRY(ktx);
+    tex.transcode_bc7 = ktx->basis;
+    if (ktx->levels.size() > 1) {
+        image::TextureLevels levels;
+        levels.format = ktx->format;
+        levels.source_channels = ktx->source_channels;
+        levels.full_width = ktx->levels[0].width();
+        levels.full_height = ktx->levels[0].height();
+        const std::uint32_t first =
+            std::min<std::uint32_t>(first_level(job, levels.full_width, levels.full_height),
+                                    static_cast<std::uint32_t>(ktx->levels.size() - 1));
+        levels.first_level = first;
+        levels.levels.assign(std::make_move_iterator(ktx->levels.begin() + first),
+                             std::make_move_iterator(ktx->levels.end()));
+        keep_levels(tex, std::move(levels), ktx->origin + " (the file's levels)");
+        if (first == 0) {
+            keep_blocks(tex, *ktx);
+        }
+        return std::optional<image::TextureImage>();
+    }
+    origin = ktx->origin;
+    keep_blocks(tex, *ktx);
+    return std::optional<image::TextureImage>(
+        image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels});
+}
+
+image::TextureLevels Loader::chain_levels(const DecodeJob& job, image::TextureImage& base) const {
+    image::TextureLevels levels;
+    levels.format = base.format;
+    levels.source_channels = base.source_channels;
+    levels.full_width = base.pixels.width();
+    levels.full_height = base.pixels.height();
+    if (!m_options.cpu_mips) {
+        levels.levels.push_back(std::move(base.pixels));
+        return levels;
+    }
+    std::vector<image::Image> mips = image::build_mips(base.pixels, image::is_srgb(base.format));
+    const std::uint32_t first =
+        std::min<std::uint32_t>(first_level(job, levels.full_width, levels.full_height),
+                                static_cast<std::uint32_t>(mips.size()));
+    levels.first_level = first;
+    if (first == 0) {
+        levels.levels.push_back(std::move(base.pixels));
+    }
+    for (std::uint32_t i = std::max(first, 1u); i <= mips.size(); ++i) {
+        levels.levels.push_back(std::move(mips[i - 1]));
+    }
+    return levels;
+}
+
+Status Loader::decode_job(const DecodeJob& job, image::TextureCache* cache,
+                          std::optional<TextureCacheWrite>& deferred) {
+    Texture& tex = m_scene.textures[job.texture];
+    const std::vector<unsigned char>& bytes = m_store.encoded.at(job.source);
+    const std::uint64_t key = image::texture_cache_key(bytes, job.usage, m_options.cpu_mips);
+    // KTX2 files are not cached: they load about as fast as the cache would, and a BC
+    // file's blocks (sampled as they are) must come with every load, not only the first.
+    const bool ktx2 = image::is_ktx2(bytes);
+    if (cache && !ktx2) {
+        auto pick = [&](std::uint32_t w, std::uint32_t h) { return first_level(job, w, h); };
+        if (auto hit = cache->load(key, pick);
+            hit && hit->full_width <= m_options.max_texture_dimension &&
+            hit->full_height <= m_options.max_texture_dimension) {
+            keep_levels(tex, std::move(*hit), "texture cache");
+            return ok_status();
+        }
+    }
+    std::optional<image::TextureImage> base;
+    std::string origin = "decoded";
+    if (ktx2) {
+        auto from_file = ktx2_base(job, bytes, tex, origin);
+        TEXEL_TRY(from_file);
+        if (!*from_file) {
+            return ok_status();  // the file's own levels, kept
+        }
+        base = std::move(**from_file);
+    } else {
+        auto decoded =
+            decode_image(bytes, m_model.images[job.source], m_options.max_texture_dimension,
+                         m_file + ": " + job.image_name);
+        TEXEL_TRY(decoded);
+        auto prepared =
+            image::prepare_texture(std::move(*decoded), job.usage, m_options.max_texture_dimension,
+                                   m_file + ": images[" + std::to_string(job.source) + "]");
+        TEXEL_TRY(prepared);
+        base = std::move(*prepared);
+    }
+    image::TextureLevels levels = chain_levels(job, *base);
+    if (cache && !ktx2 && !m_options.defer_cache_writes) {
+        if (auto stored = cache->store(key, levels); !stored) {
+            log::warn(m_file + ": " + job.image_name +
+                      ": not kept in the texture cache: " + stored.error().message);
+        }
+    }
+    if (!ktx2) {
+        deferred = TextureCacheWrite{job.texture, key, levels.source_channels};
+    }
+    keep_levels(tex, std::move(levels), origin);
+    return ok_status();
+}
+
+Status Loader::decode_images() {
+    // What the images will take decoded (RGBA, with mips), from their headers, counted
+    // against the budget before any is decoded.
+    TEXEL_TRY(claim_decoded_images());
     // Each job decodes and prepares one (image, use) into its scene texture; the
     // vector of textures does not change size meanwhile, so the threads write apart.
     std::vector<std::optional<Error>> errors(m_jobs.size());
@@ -188,132 +346,11 @@ Status Loader::decode_images() {
         cache.emplace(*m_options.texture_cache_dir, m_options.texture_cache_limit);
     }
     std::vector<std::optional<TextureCacheWrite>> deferred(m_jobs.size());
-    auto one = [&](std::size_t j) {
-        const DecodeJob& job = m_jobs[j];
-        Texture& tex = m_scene.textures[job.texture];
-        const std::vector<unsigned char>& bytes = m_store.encoded.at(job.source);
-        const std::uint64_t key = image::texture_cache_key(bytes, job.usage, m_options.cpu_mips);
-        auto pick = [&](std::uint32_t w, std::uint32_t h) -> std::uint32_t {
-            return m_options.cpu_mips && m_options.pick_level
-                       ? m_options.pick_level(m_scene, job.texture, w, h)
-                       : 0u;
-        };
-        auto keep = [&](image::TextureLevels&& levels, const std::string& origin) {
-            tex.format = levels.format;
-            tex.level = levels.first_level;
-            tex.full_width = levels.full_width;
-            tex.full_height = levels.full_height;
-            tex.pixels = std::move(levels.levels[0]);
-            tex.mips.assign(std::make_move_iterator(levels.levels.begin() + 1),
-                            std::make_move_iterator(levels.levels.end()));
-            tex.origin = origin;
-        };
-        // KTX2 files are not cached: they load about as fast as the cache would, and a BC
-        // file's blocks (sampled as they are) must come with every load, not only the first.
-        const bool ktx2 = image::is_ktx2(bytes);
-        if (cache && !ktx2) {
-            if (auto hit = cache->load(key, pick);
-                hit && hit->full_width <= m_options.max_texture_dimension &&
-                hit->full_height <= m_options.max_texture_dimension) {
-                keep(std::move(*hit), "texture cache");
-                return;
-            }
-        }
-        std::optional<image::TextureImage> prepared_base;
-        std::string origin = "decoded";
-        if (ktx2) {
-            // KTX2: the file's colour space and its own mip levels, when it has them.
-            auto ktx = image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension,
-                                           m_file + ": " + job.image_name);
-            if (!ktx) {
-                errors[j] = ktx.error();
-                return;
-            }
-            if (ktx->levels.size() > 1) {
-                image::TextureLevels levels;
-                levels.format = ktx->format;
-                levels.source_channels = ktx->source_channels;
-                levels.full_width = ktx->levels[0].width();
-                levels.full_height = ktx->levels[0].height();
-                const std::uint32_t first =
-                    std::min<std::uint32_t>(pick(levels.full_width, levels.full_height),
-                                            static_cast<std::uint32_t>(ktx->levels.size() - 1));
-                levels.first_level = first;
-                levels.levels.assign(std::make_move_iterator(ktx->levels.begin() + first),
-                                     std::make_move_iterator(ktx->levels.end()));
-                keep(std::move(levels), ktx->origin + " (the file's levels)");
-                if (first == 0) {
-                    tex.blocks = std::move(ktx->blocks);
-                    tex.block_format = ktx->block_format;
-                    tex.block_format_name = ktx->block_format_name;
-                }
-                tex.transcode_bc7 = ktx->basis;
-                if (first == 0) {
-                    tex.bc7_hints = std::move(ktx->bc7_hints);
-                }
-                return;
-            }
-            origin = ktx->origin;
-            tex.blocks = std::move(ktx->blocks);
-            tex.block_format = ktx->block_format;
-            tex.block_format_name = ktx->block_format_name;
-            tex.transcode_bc7 = ktx->basis;
-            tex.bc7_hints = std::move(ktx->bc7_hints);
-            prepared_base =
-                image::TextureImage{std::move(ktx->levels[0]), ktx->format, ktx->source_channels};
-        } else {
-            auto decoded =
-                decode_image(bytes, m_model.images[job.source], m_options.max_texture_dimension,
-                             m_file + ": " + job.image_name);
-            if (!decoded) {
-                errors[j] = decoded.error();
-                return;
-            }
-            auto prepared = image::prepare_texture(
-                std::move(*decoded), job.usage, m_options.max_texture_dimension,
-                m_file + ": images[" + std::to_string(job.source) + "]");
-            if (!prepared) {
-                errors[j] = prepared.error();
-                return;
-            }
-            prepared_base = std::move(*prepared);
-        }
-        image::TextureImage* prepared = &*prepared_base;
-        image::TextureLevels levels;
-        levels.format = prepared->format;
-        levels.source_channels = prepared->source_channels;
-        levels.full_width = prepared->pixels.width();
-        levels.full_height = prepared->pixels.height();
-        if (m_options.cpu_mips) {
-            std::vector<image::Image> mips =
-                image::build_mips(prepared->pixels, image::is_srgb(prepared->format));
-            const std::uint32_t first =
-                std::min<std::uint32_t>(pick(levels.full_width, levels.full_height),
-                                        static_cast<std::uint32_t>(mips.size()));
-            levels.first_level = first;
-            if (first == 0) {
-                levels.levels.push_back(std::move(prepared->pixels));
-            }
-            for (std::uint32_t i = std::max(first, 1u); i <= mips.size(); ++i) {
-                levels.levels.push_back(std::move(mips[i - 1]));
-            }
-        } else {
-            levels.levels.push_back(std::move(prepared->pixels));
-        }
-        if (cache && !ktx2 && !m_options.defer_cache_writes) {
-            if (auto stored = cache->store(key, levels); !stored) {
-                log::warn(m_file + ": " + job.image_name +
-                          ": not kept in the texture cache: " + stored.error().message);
-            }
-        }
-        if (!ktx2) {
-            deferred[j] = TextureCacheWrite{job.texture, key, levels.source_channels};
-        }
-        keep(std::move(levels), origin);
-    };
     parallel_for(m_jobs.size(), [&](std::size_t j) {
         try {  // nothing a decoder throws escapes a worker thread
-            one(j);
+            if (auto done = decode_job(m_jobs[j], cache ? &*cache : nullptr, deferred[j]); !done) {
+                errors[j] = done.error();
+            }
         } catch (const std::exception& e) {
             errors[j] = make_error(ErrorCode::ParseError, m_file + ": " + m_jobs[j].image_name +
                                                               ": cannot decode image: " + e.what());
@@ -332,18 +369,7 @@ Status Loader::decode_images() {
         }
     }
     for (const auto& [copy, from] : m_copies) {
-        m_scene.textures[copy].pixels = m_scene.textures[from].pixels;
-        m_scene.textures[copy].mips = m_scene.textures[from].mips;
-        m_scene.textures[copy].blocks = m_scene.textures[from].blocks;
-        m_scene.textures[copy].block_format = m_scene.textures[from].block_format;
-        m_scene.textures[copy].block_format_name = m_scene.textures[from].block_format_name;
-        m_scene.textures[copy].transcode_bc7 = m_scene.textures[from].transcode_bc7;
-        m_scene.textures[copy].bc7_hints = m_scene.textures[from].bc7_hints;
-        m_scene.textures[copy].format = m_scene.textures[from].format;
-        m_scene.textures[copy].origin = m_scene.textures[from].origin;
-        m_scene.textures[copy].level = m_scene.textures[from].level;
-        m_scene.textures[copy].full_width = m_scene.textures[from].full_width;
-        m_scene.textures[copy].full_height = m_scene.textures[from].full_height;
+        share_pixels(m_scene.textures[copy], m_scene.textures[from]);
     }
     return ok_status();
 }
