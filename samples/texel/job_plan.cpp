@@ -99,26 +99,23 @@ Result<std::optional<scene::AutoCamera>> auto_camera(const RenderOptions& o) {
     }
     return std::optional<scene::AutoCamera>{a};
 }
-}  // namespace
 
-// Errors are usage errors (exit 2) except a scene texel cannot read (exit 1): `code`
-// receives which.
-Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
-    *code = kExitUsage;
-    Job job;
-    job.o = o;
-    job.has_output = has_output;
+// The render targets: per sample RGBA16F colour and 32-bit depth, per pixel the resolved
+// and tonemapped images, their read-back copies and the CPU images (peak RSS on lavapipe at
+// 4096^2: 43 bytes a pixel with 1 sample, 86 with 4).
+std::uint64_t render_target_bytes(const Size& size, std::uint32_t msaa) {
+    return std::uint64_t{size.width} * size.height * (msaa * 14ull + 32ull);
+}
+
+// The image size, the memory budget and the render targets within it.
+Status plan_targets(Job& job, const RenderOptions& o) {
     auto size = parse_size(o.size);
     TEXEL_TRY(size);
     job.size = *size;
     auto budget = memory_budget(o.max_memory);
     TEXEL_TRY(budget);
     job.max_memory = *budget;
-    // The render targets: per sample RGBA16F colour and 32-bit depth, per pixel the
-    // resolved and tonemapped images, their read-back copies and the CPU images (peak RSS
-    // on lavapipe at 4096^2: 43 bytes a pixel with 1 sample, 86 with 4).
-    const std::uint64_t target_bytes =
-        std::uint64_t{job.size.width} * job.size.height * (o.msaa * 14ull + 32ull);
+    const std::uint64_t target_bytes = render_target_bytes(job.size, o.msaa);
     if (target_bytes > job.max_memory) {
         return make_error(ErrorCode::InvalidArgument,
                           "--size " + o.size +
@@ -129,6 +126,11 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
                                                       "sets it)"
                                                     : " (--max-memory)"));
     }
+    return ok_status();
+}
+
+// The camera: --camera, and the automatic camera's placement where it applies.
+Status plan_camera(Job& job, const RenderOptions& o) {
     auto camera = parse_camera(o.camera);
     TEXEL_TRY(camera);
     job.camera = *camera;
@@ -151,6 +153,11 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
                           "they cannot be combined with --camera " +
                               o.camera);
     }
+    return ok_status();
+}
+
+// The named choices: tone mapping, texture levels, mip chains, the Basis target.
+Status plan_choices(Job& job, const RenderOptions& o) {
     auto tonemap = render::parse_tonemap(o.tonemap);
     if (!tonemap) {
         return make_error(ErrorCode::InvalidArgument, "--tonemap: " + tonemap.error().message);
@@ -165,6 +172,11 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     auto basis = parse_choice(session::kBasisTargetNames, "--basis-target", o.basis_target);
     TEXEL_TRY(basis);
     job.basis_target = *basis;
+    return ok_status();
+}
+
+// Numbers CLI11 does not range-check for a job list's values.
+Status check_values(const RenderOptions& o) {
     if (!std::isfinite(o.exposure) || std::fabs(o.exposure) > 64.0f) {
         return make_error(ErrorCode::InvalidArgument,
                           "--exposure must be a finite EV between -64 and 64");
@@ -179,6 +191,13 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
         return make_error(ErrorCode::InvalidArgument,
                           "--default-anisotropy must be between 1 and 64");
     }
+    return ok_status();
+}
+
+// Two-part mapping, the environment and lights (the light cube within the budget), and
+// surface detail.
+Status plan_lighting(Job& job, const RenderOptions& o) {
+    const std::uint64_t target_bytes = render_target_bytes(job.size, o.msaa);
     auto uv = parse_uv_mapping(o.uv_map, o.uv_method, o.uv_method_given);
     TEXEL_TRY(uv);
     job.uv = *uv;
@@ -209,6 +228,11 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
                           "--env-method traced does not trace --surface " + o.surface +
                               " (the reference traces the base surface only)");
     }
+    return ok_status();
+}
+
+// The background colour and the filter preset.
+Status plan_looks(Job& job, const RenderOptions& o) {
     if (!o.background.empty() && o.background != "environment") {
         auto b = parse_background(o.background);
         TEXEL_TRY(b);
@@ -225,6 +249,12 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
                               "--filter " + o.filter + ": unknown (" + names + ")");
         }
     }
+    return ok_status();
+}
+
+// The scene (a scene texel cannot read: exit 1 in `code`) and -o, which may name none of
+// the job's inputs.
+Status plan_inputs(Job& job, const RenderOptions& o, bool has_output, int* code) {
     auto ref = parse_scene(o.scene);
     if (!ref) {
         *code = kExitFailure;
@@ -246,6 +276,25 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
         }
         TEXEL_TRY(check_output_path(o.output, inputs));
     }
+    return ok_status();
+}
+
+}  // namespace
+
+// Errors are usage errors (exit 2) except a scene texel cannot read (exit 1): `code`
+// receives which.
+Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
+    *code = kExitUsage;
+    Job job;
+    job.o = o;
+    job.has_output = has_output;
+    TEXEL_TRY(plan_targets(job, o));
+    TEXEL_TRY(plan_camera(job, o));
+    TEXEL_TRY(plan_choices(job, o));
+    TEXEL_TRY(check_values(o));
+    TEXEL_TRY(plan_lighting(job, o));
+    TEXEL_TRY(plan_looks(job, o));
+    TEXEL_TRY(plan_inputs(job, o, has_output, code));
     return job;
 }
 

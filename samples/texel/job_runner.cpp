@@ -38,6 +38,38 @@ std::optional<Failure> JobRunner::run(const Job& job, JobTimes* times, bool prin
     return failure;
 }
 
+namespace {
+
+// -o names a file of the scene (a buffer or an image): refused.
+std::optional<Failure> output_over_input(const Job& job, const scene::Scene& scene) {
+    if (!job.has_output) {
+        return std::nullopt;
+    }
+    for (const fs::path& input : scene.source_files) {
+        if (same_file(job.o.output, input)) {
+            return usage_failure(make_error(ErrorCode::InvalidArgument,
+                                            "-o " + job.o.output + " is a file of the scene " +
+                                                job.o.scene + " (" + input.string() +
+                                                "); refusing to write over an input"));
+        }
+    }
+    return std::nullopt;
+}
+
+// The ray-traced reference of the job's view, made on the CPU.
+Result<image::Image> trace_for(const Job& job, const scene::Scene& scene,
+                               const scene::Camera& camera) {
+    scene::TraceOptions trace;
+    trace.width = job.size.width;
+    trace.height = job.size.height;
+    trace.background_environment = job.env.background;
+    trace.transparent_misses = job.background.has_value();  // composited by the tonemap
+    trace.samples = job.env.trace_samples;
+    return scene::trace_reference(scene, camera, trace);
+}
+
+}  // namespace
+
 std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* times,
                                                    bool print_stats, bool* rendering) {
     Timer total;
@@ -55,15 +87,8 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         return run_failure(loaded.error());
     }
     const scene::Scene& scene = (*loaded)->scene;
-    if (job.has_output) {
-        for (const fs::path& input : scene.source_files) {
-            if (same_file(o.output, input)) {
-                return usage_failure(make_error(ErrorCode::InvalidArgument,
-                                                "-o " + o.output + " is a file of the scene " +
-                                                    o.scene + " (" + input.string() +
-                                                    "); refusing to write over an input"));
-            }
-        }
+    if (auto over = output_over_input(job, scene)) {
+        return over;
     }
     if (auto rip = check_ripmaps(job, scene); !rip) {
         return usage_failure(rip.error());
@@ -93,13 +118,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
     // The ray-traced reference is made on the CPU and shown through the same tonemap.
     image::Image traced;
     if (job.env.traced) {
-        scene::TraceOptions trace;
-        trace.width = job.size.width;
-        trace.height = job.size.height;
-        trace.background_environment = job.env.background;
-        trace.transparent_misses = job.background.has_value();  // composited by the tonemap
-        trace.samples = job.env.trace_samples;
-        auto image = scene::trace_reference(scene, *camera, trace);
+        auto image = trace_for(job, scene, *camera);
         if (!image) {
             // A material the reference does not shade: the combination never succeeds.
             return image.error().code == ErrorCode::Unsupported ? usage_failure(image.error())
@@ -122,31 +141,39 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
                 " errors and " + std::to_string(after.warnings - before.warnings) +
                 " warnings; nothing was written"));
     }
-    if (!job.has_output) {
-        times->total_ms = total.elapsed_ms();
-        return std::nullopt;
+    if (job.has_output) {
+        result->stats.scene_load_ms = (*loaded)->load_ms;
+        if (auto failed = write_output(job, *result, times, print_stats)) {
+            return failed;
+        }
     }
+    times->total_ms = total.elapsed_ms();
+    return std::nullopt;
+}
+
+std::optional<Failure> JobRunner::write_output(const Job& job, render::RenderResult& result,
+                                               JobTimes* times, bool print_stats) {
+    const RenderOptions& o = job.o;
     Timer write_timer;
     auto kind = image::output_kind(o.output);
     // A translucent background keeps the alpha channel (straight in PNG, associated in EXR).
     const bool alpha = job.background && (*job.background)[3] < 1.0f;
     const Status saved =
         *kind == image::FileKind::Exr
-            ? image::save_image(o.output, result->hdr)
-            : image::save_image(
-                  o.output, alpha ? result->ldr : result->ldr.converted(image::PixelType::U8, 3));
+            ? image::save_image(o.output, result.hdr)
+            : image::save_image(o.output,
+                                alpha ? result.ldr : result.ldr.converted(image::PixelType::U8, 3));
     if (!saved) {
         return run_failure(saved.error());
     }
     times->write_ms = write_timer.elapsed_ms();
-    result->stats.write_ms = times->write_ms;
-    result->stats.scene_load_ms = (*loaded)->load_ms;
-    result->stats.scene_uploaded = times->prepare_ms > 0.0;
+    result.stats.write_ms = times->write_ms;
+    result.stats.scene_uploaded = times->prepare_ms > 0.0;
     if (times->prepare_ms > 0.0) {
-        result->stats.upload_ms = times->prepare_ms;
+        result.stats.upload_ms = times->prepare_ms;
     }
     if (o.default_anisotropy) {
-        result->stats.default_anisotropy_source = "--default-anisotropy";
+        result.stats.default_anisotropy_source = "--default-anisotropy";
     }
     std::printf(
         "wrote %s (%ux%u, %s%s)\n", o.output.c_str(), job.size.width, job.size.height,
@@ -154,9 +181,8 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
         alpha ? (*kind == image::FileKind::Exr ? ", associated alpha" : " with straight alpha")
               : "");
     if (print_stats) {
-        render::print_stats(stdout, result->stats);
+        render::print_stats(stdout, result.stats);
     }
-    times->total_ms = total.elapsed_ms();
     return std::nullopt;
 }
 

@@ -26,6 +26,9 @@ public:
 private:
     std::optional<Failure> render_and_write(const Job& job, JobTimes* times, bool print_stats,
                                             bool* rendering);
+    // The rendered image written to -o (PNG or EXR) and its statistics printed.
+    std::optional<Failure> write_output(const Job& job, render::RenderResult& result,
+                                        JobTimes* times, bool print_stats);
 
     session::Session m_session;
 };

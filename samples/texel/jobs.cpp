@@ -148,6 +148,65 @@ int run_render(const RenderOptions& o) {
     return code;
 }
 
+namespace {
+
+// Every job planned first (no file is read): then each loaded scene is kept only until the
+// last job that uses it, so a batch of many models holds one at a time.
+struct BatchPlan {
+    std::vector<std::optional<Result<Job>>> jobs;
+    std::vector<std::string> keys;                // each planned job's loaded-scene key
+    std::map<std::string, std::size_t> last_use;  // key -> the last job that uses it
+};
+BatchPlan plan_batch(const std::vector<BatchJob>& parsed, const std::string& list) {
+    const std::size_t n = parsed.size();
+    BatchPlan plan;
+    plan.jobs.resize(n);
+    plan.keys.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (const Result<RenderOptions>& options = parsed[i].options; options) {
+            RenderOptions with_list = *options;
+            with_list.job_list = list;
+            int code = kExitUsage;
+            plan.jobs[i] = plan_job(with_list, true, &code);
+            if (*plan.jobs[i]) {
+                plan.keys[i] = loaded_key(**plan.jobs[i]);
+                plan.last_use[plan.keys[i]] = i;
+            }
+        }
+    }
+    return plan;
+}
+
+// texel batch --stats: each job's times, then the batch's.
+void print_batch_stats(const std::vector<std::pair<std::size_t, JobTimes>>& done, std::size_t n,
+                       std::size_t failed, JobRunner& runner, const Timer& wall) {
+    for (const auto& [i, t] : done) {
+        char gpu[32] = "n/a";
+        if (t.gpu_ms) {
+            std::snprintf(gpu, sizeof gpu, "%.2f ms", *t.gpu_ms);
+        }
+        std::printf(
+            "job %zu: %.1f ms (scene load %.1f ms, upload %.1f ms, render %.1f ms, GPU %s, "
+            "write %.1f ms)\n",
+            i, t.total_ms, t.load_ms, t.prepare_ms, t.render_ms, gpu, t.write_ms);
+    }
+    std::printf("jobs: %zu (%zu failed)\n", n, failed);
+    std::printf("scenes loaded: %zu, uploads: %u, held at once at most: %zu\n",
+                runner.session().scenes_loaded(), runner.session().uploads(),
+                runner.session().scenes_held_at_most());
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage);
+    std::printf("peak resident memory: %.1f MiB\n", static_cast<double>(usage.ru_maxrss) / 1024.0);
+    if (const session::Device* s = runner.session().current_device()) {
+        std::printf("pipelines built: %u\n", s->renderer->pipelines().built());
+        std::printf("instance creation: %.1f ms, device creation: %.1f ms\n",
+                    s->context->instance_ms(), s->context->device_ms());
+    }
+    std::printf("total: %.1f ms\n", wall.elapsed_ms());
+}
+
+}  // namespace
+
 int run_batch(const BatchOptions& b) {
     auto text = read_jobs_file(b.jobs);
     if (!text) {
@@ -162,23 +221,7 @@ int run_batch(const BatchOptions& b) {
     const std::size_t n = parsed->size();
     std::size_t failed = 0;
     std::vector<std::pair<std::size_t, JobTimes>> done;
-    // Every job planned first (no file is read): then each loaded scene is kept only until
-    // the last job that uses it, so a batch of many models holds one at a time.
-    std::vector<std::optional<Result<Job>>> plans(n);
-    std::vector<std::string> keys(n);
-    std::map<std::string, std::size_t> last_use;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (const Result<RenderOptions>& options = (*parsed)[i].options; options) {
-            RenderOptions with_list = *options;
-            with_list.job_list = b.jobs;
-            int code = kExitUsage;
-            plans[i] = plan_job(with_list, true, &code);
-            if (*plans[i]) {
-                keys[i] = loaded_key(**plans[i]);
-                last_use[keys[i]] = i;
-            }
-        }
-    }
+    const BatchPlan plan = plan_batch(*parsed, b.jobs);
     std::optional<Progress> progress(std::in_place, n, Progress::style_for(stderr, b.quiet));
     for (std::size_t i = 0; i < n; ++i) {
         const Result<RenderOptions>& options = (*parsed)[i].options;
@@ -189,10 +232,10 @@ int run_batch(const BatchOptions& b) {
         if (!options) {
             failure = usage_failure(options.error());
         } else {
-            const Result<Job>& job = *plans[i];
+            const Result<Job>& job = *plan.jobs[i];
             failure = job ? runner.run(*job, &times, false) : usage_failure(job.error());
-            if (job && last_use[keys[i]] == i) {
-                runner.session().release(keys[i]);
+            if (job && plan.last_use.at(plan.keys[i]) == i) {
+                runner.session().release(plan.keys[i]);
             }
         }
         char line[160];
@@ -212,30 +255,7 @@ int run_batch(const BatchOptions& b) {
     }
     progress.reset();  // the status line goes before the totals
     if (b.stats) {
-        for (const auto& [i, t] : done) {
-            char gpu[32] = "n/a";
-            if (t.gpu_ms) {
-                std::snprintf(gpu, sizeof gpu, "%.2f ms", *t.gpu_ms);
-            }
-            std::printf(
-                "job %zu: %.1f ms (scene load %.1f ms, upload %.1f ms, render %.1f ms, GPU %s, "
-                "write %.1f ms)\n",
-                i, t.total_ms, t.load_ms, t.prepare_ms, t.render_ms, gpu, t.write_ms);
-        }
-        std::printf("jobs: %zu (%zu failed)\n", n, failed);
-        std::printf("scenes loaded: %zu, uploads: %u, held at once at most: %zu\n",
-                    runner.session().scenes_loaded(), runner.session().uploads(),
-                    runner.session().scenes_held_at_most());
-        rusage usage{};
-        getrusage(RUSAGE_SELF, &usage);
-        std::printf("peak resident memory: %.1f MiB\n",
-                    static_cast<double>(usage.ru_maxrss) / 1024.0);
-        if (const session::Device* s = runner.session().current_device()) {
-            std::printf("pipelines built: %u\n", s->renderer->pipelines().built());
-            std::printf("instance creation: %.1f ms, device creation: %.1f ms\n",
-                        s->context->instance_ms(), s->context->device_ms());
-        }
-        std::printf("total: %.1f ms\n", wall.elapsed_ms());
+        print_batch_stats(done, n, failed, runner, wall);
     }
     return failed ? kExitFailure : kExitOk;
 }
