@@ -107,27 +107,23 @@ SlotFilter sampler_slot_filter(const scene::Sampler& s) {
     return SlotFilter::Hardware;
 }
 
-ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,
-                                DebugView view) {
-    ShaderVariant v;
-    FeatureMask& f = v.flags;
-    if (view == DebugView::Floor) {
-        // The geometry and raster state only: blended draws stay blended (sorted, no depth
-        // writes), everything else is one constant.
-        f = kFeatureViewFloor |
-            (material.alpha_mode == scene::AlphaMode::Blend ? kFeatureAlphaBlend : FeatureMask{0});
-        return v;
-    }
-    switch (material.alpha_mode) {
+namespace {
+
+FeatureMask alpha_features(scene::AlphaMode mode) {
+    switch (mode) {
         case scene::AlphaMode::Opaque:
             break;
         case scene::AlphaMode::Mask:
-            f |= kFeatureAlphaMask;
-            break;
+            return kFeatureAlphaMask;
         case scene::AlphaMode::Blend:
-            f |= kFeatureAlphaBlend;
-            break;
+            return kFeatureAlphaBlend;
     }
+    return 0;
+}
+
+// A transform or the second coordinate set on any texture the material reads.
+FeatureMask texcoord_features(const scene::Material& material) {
+    FeatureMask f = 0;
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
         if (material.texture(static_cast<scene::TextureSlot>(slot)) >= 0) {
             const scene::TexCoordMap& map = material.texcoords[slot];
@@ -139,21 +135,29 @@ ShaderVariant material_features(const scene::Scene& scene, const scene::Material
             }
         }
     }
-    if (material.unlit) {
-        // Unlit: base colour (texture, factor, vertex colour) and alpha only.
-        f |= kFeatureUnlit;
-        if (material.base_color_texture >= 0) {
-            f |= kFeatureBaseColorTexture;
-        }
-        if (!(f & kFeatureBaseColorTexture) || material.texcoords[scene::kSlotBaseColor].set != 1) {
-            f &= ~kFeatureUv1;
-        }
-        if (!(f & kFeatureBaseColorTexture) ||
-            !material.texcoords[scene::kSlotBaseColor].has_transform()) {
-            f &= ~kFeatureTextureTransform;
-        }
-        return with_slot_filters(scene, material, v, view);
+    return f;
+}
+
+// Unlit: base colour (texture, factor, vertex colour) and alpha only; the coordinate
+// features only where the base colour texture uses them.
+FeatureMask unlit_features(const scene::Material& material, FeatureMask f) {
+    f |= kFeatureUnlit;
+    if (material.base_color_texture >= 0) {
+        f |= kFeatureBaseColorTexture;
     }
+    if (!(f & kFeatureBaseColorTexture) || material.texcoords[scene::kSlotBaseColor].set != 1) {
+        f &= ~kFeatureUv1;
+    }
+    if (!(f & kFeatureBaseColorTexture) ||
+        !material.texcoords[scene::kSlotBaseColor].has_transform()) {
+        f &= ~kFeatureTextureTransform;
+    }
+    return f;
+}
+
+// Occlusion, emission, metallic-roughness shading, the normal map, the environment.
+FeatureMask shading_features(const scene::Material& material, DebugView view) {
+    FeatureMask f = 0;
     if (material.occlusion_texture >= 0) {
         f |= kFeatureOcclusionTexture;
     }
@@ -178,32 +182,62 @@ ShaderVariant material_features(const scene::Scene& scene, const scene::Material
     if (material.chrome > 0.0f && view == DebugView::None) {
         f |= kFeatureEnvironment;
     }
+    return f;
+}
+
+// Surface detail from the height map: its mode, parallax shadows and depth (clipped where
+// the height texture clamps), displacement.
+void surface_features(const scene::Scene& scene, const scene::Material& material,
+                      ShaderVariant& v) {
+    FeatureMask& f = v.flags;
+    f |= kFeatureHeight;
+    v.surface = material.surface;
+    const bool parallax = material.surface >= scene::Surface::ParallaxOffset &&
+                          material.surface <= scene::Surface::Relief;
+    if (material.parallax_shadows && parallax) {
+        f |= kFeatureParallaxShadows;
+    }
+    if (material.parallax_depth && parallax) {
+        f |= kFeatureParallaxDepth;
+        const scene::Sampler& hs = scene.textures[material.height_texture].sampler;
+        auto clamped = [](scene::Wrap w) {
+            return w == scene::Wrap::ClampToEdge || w == scene::Wrap::ClampToBorder;
+        };
+        if (clamped(hs.wrap_s) && clamped(hs.wrap_t)) {
+            f |= kFeatureParallaxClip;
+        }
+    }
+    if (material.surface == scene::Surface::Displacement) {
+        f |= kFeatureDisplacement |
+             (material.tess_fractional ? FeatureMask{kFeatureTessFractional} : FeatureMask{0});
+        // The tessellation stages carry position, normal and set 0 only.
+        f &= ~(kFeatureNormalMap | kFeatureToksvig | kFeatureUv1);
+    }
+}
+
+}  // namespace
+
+ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,
+                                DebugView view) {
+    ShaderVariant v;
+    FeatureMask& f = v.flags;
+    if (view == DebugView::Floor) {
+        // The geometry and raster state only: blended draws stay blended (sorted, no depth
+        // writes), everything else is one constant.
+        f = kFeatureViewFloor |
+            (material.alpha_mode == scene::AlphaMode::Blend ? kFeatureAlphaBlend : FeatureMask{0});
+        return v;
+    }
+    f = alpha_features(material.alpha_mode) | texcoord_features(material);
+    if (material.unlit) {
+        f = unlit_features(material, f);
+        return with_slot_filters(scene, material, v, view);
+    }
+    f |= shading_features(material, view);
     const bool surface_view = view == DebugView::SurfaceUv || view == DebugView::ShadingNormal;
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
         (view == DebugView::None || surface_view)) {
-        f |= kFeatureHeight;
-        v.surface = material.surface;
-        const bool parallax = material.surface >= scene::Surface::ParallaxOffset &&
-                              material.surface <= scene::Surface::Relief;
-        if (material.parallax_shadows && parallax) {
-            f |= kFeatureParallaxShadows;
-        }
-        if (material.parallax_depth && parallax) {
-            f |= kFeatureParallaxDepth;
-            const scene::Sampler& hs = scene.textures[material.height_texture].sampler;
-            auto clamped = [](scene::Wrap w) {
-                return w == scene::Wrap::ClampToEdge || w == scene::Wrap::ClampToBorder;
-            };
-            if (clamped(hs.wrap_s) && clamped(hs.wrap_t)) {
-                f |= kFeatureParallaxClip;
-            }
-        }
-        if (material.surface == scene::Surface::Displacement) {
-            f |= kFeatureDisplacement |
-                 (material.tess_fractional ? FeatureMask{kFeatureTessFractional} : FeatureMask{0});
-            // The tessellation stages carry position, normal and set 0 only.
-            f &= ~(kFeatureNormalMap | kFeatureToksvig | kFeatureUv1);
-        }
+        surface_features(scene, material, v);
     }
     if (view == DebugView::SurfaceUv) {
         f |= kFeatureViewSurfaceUv;

@@ -18,9 +18,60 @@
 
 namespace texel::report {
 
+namespace {
+
+using math::Intermediate;
+using math::ProjectionMethod;
+
+// Error against time: the angle distortion against the mapping's CPU time (median of
+// kRepeats runs of generate_uvs on one thread).
+constexpr int kRepeats = 9;
+
+// One mapping of one object's mesh: its CSV row (printed too) and its points on the
+// stretch and time series; an error when generate_uvs is not deterministic.
+Result<std::string> mapping_row(const char* object, const scene::Mesh& mesh, Intermediate im,
+                                ProjectionMethod pm, image::PlotSeries& series,
+                                image::PlotSeries& time_series) {
+    scene::UvGenerationStats gen;
+    const scene::Mesh mapped = scene::generate_uvs(mesh, im, pm, &gen);
+    std::vector<double> times;
+    for (int k = 0; k < kRepeats; ++k) {
+        Timer timer;
+        const scene::Mesh again = scene::generate_uvs(mesh, im, pm, nullptr);
+        times.push_back(timer.elapsed_ms());
+        if (again.vertices.size() != mapped.vertices.size()) {
+            return make_error(ErrorCode::InvalidArgument,
+                              "uv-distortion: generate_uvs is not deterministic");
+        }
+    }
+    const Spread cpu = spread(times);
+    const scene::UvDistortion d = scene::measure_uv_distortion(mapped);
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "%s,%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%zu,%zu,%zu,%.4f,%."
+                  "4f,%.4f,%.4f,%.4f,%.4f,%s\n",
+                  object, math::intermediate_name(im), math::projection_method_name(pm),
+                  d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_max, d.angle_mean,
+                  d.angle_max, gen.seam_triangles, gen.pole_triangles, gen.face_triangles,
+                  gen.added_vertices, gen.fallback_vertices, d.area_median, d.area_p95,
+                  d.angle_median, d.angle_p95, cpu.median, cpu.iqr, cpu.noisy() ? "yes" : "no");
+    std::printf("%-7s %-9s %-20s %8zu %5zu %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f%s\n",
+                object, math::intermediate_name(im), math::projection_method_name(pm), d.triangles,
+                d.degenerate, d.flipped, d.area_mean, d.area_median, d.area_p95, d.angle_mean,
+                d.angle_median, d.angle_p95, cpu.median, cpu.noisy() ? " (noisy)" : "");
+    // Short labels: the intermediate's and the method's initials (cyl/in, sph/c ...).
+    const std::string label = std::string(math::intermediate_name(im)).substr(0, 3) + "/" +
+                              (pm == ProjectionMethod::IntermediateNormal ? "in"
+                               : pm == ProjectionMethod::ObjectNormal     ? "on"
+                                                                          : "c");
+    series.points.push_back({d.area_median, d.angle_median, label, false});
+    time_series.points.push_back({cpu.median, d.angle_median, label, false, cpu.noisy()});
+    return std::string(row);
+}
+
+}  // namespace
+
 int report_uv_distortion(const std::filesystem::path& dir, const Progress::Settings& settings) {
-    using math::Intermediate;
-    using math::ProjectionMethod;
     const char* objects[] = {"sphere", "cube", "torus", "blob"};
     const Intermediate intermediates[] = {Intermediate::Cylinder, Intermediate::Sphere,
                                           Intermediate::Box};
@@ -34,9 +85,6 @@ int report_uv_distortion(const std::filesystem::path& dir, const Progress::Setti
     std::printf("%-7s %-9s %-20s %8s %5s %5s %9s %9s %9s %9s %9s %9s %8s\n", "object", "interm.",
                 "method", "tris", "degen", "flip", "area_mean", "area_med", "area_p95",
                 "angle_mean", "angle_med", "angle_p95", "CPU ms");
-    // Error against time: the angle distortion against the mapping's CPU time (median of
-    // kRepeats runs of generate_uvs on one thread).
-    constexpr int kRepeats = 9;
     image::PlotSpec time_plot;
     time_plot.title = "two-part mapping: angle distortion against CPU time (per mesh)";
     time_plot.x_label = "generate_uvs CPU time, ms (median of 9, log scale)";
@@ -47,8 +95,6 @@ int report_uv_distortion(const std::filesystem::path& dir, const Progress::Setti
     plot.x_label = "area distortion, median (log scale; 1 = even texel density)";
     plot.y_label = "angle distortion, median (1 = conformal)";
     plot.log_x = true;
-    const float colors[4][3] = {
-        {0.15f, 0.35f, 0.8f}, {0.85f, 0.4f, 0.1f}, {0.2f, 0.6f, 0.2f}, {0.6f, 0.2f, 0.6f}};
     Progress progress(std::size(objects) * std::size(intermediates) * std::size(methods), settings);
     for (const char* object : objects) {
         auto scene = scene::make_builtin_scene(object);
@@ -56,55 +102,20 @@ int report_uv_distortion(const std::filesystem::path& dir, const Progress::Setti
             log::error(scene.error().message);
             return kExitFailure;
         }
-        const scene::Mesh& mesh = scene->meshes.front();
         image::PlotSeries series;
         series.name = object;
-        std::copy(colors[plot.series.size()], colors[plot.series.size()] + 3, series.color);
+        set_series_color(series, plot.series.size());
         image::PlotSeries time_series = series;
         for (Intermediate im : intermediates) {
             for (ProjectionMethod pm : methods) {
                 progress.next(std::string(object) + " " + math::intermediate_name(im) + " " +
                               math::projection_method_name(pm));
-                scene::UvGenerationStats gen;
-                const scene::Mesh mapped = scene::generate_uvs(mesh, im, pm, &gen);
-                std::vector<double> times;
-                for (int k = 0; k < kRepeats; ++k) {
-                    Timer timer;
-                    const scene::Mesh again = scene::generate_uvs(mesh, im, pm, nullptr);
-                    times.push_back(timer.elapsed_ms());
-                    if (again.vertices.size() != mapped.vertices.size()) {
-                        log::error("uv-distortion: generate_uvs is not deterministic");
-                        return kExitFailure;
-                    }
+                auto row = mapping_row(object, scene->meshes.front(), im, pm, series, time_series);
+                if (!row) {
+                    log::error(row.error().message);
+                    return kExitFailure;
                 }
-                const Spread cpu = spread(times);
-                const scene::UvDistortion d = scene::measure_uv_distortion(mapped);
-                char row[512];
-                std::snprintf(row, sizeof row,
-                              "%s,%s,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%zu,%zu,%zu,%zu,%zu,%.4f,%."
-                              "4f,%.4f,%.4f,%.4f,%.4f,%s\n",
-                              object, math::intermediate_name(im), math::projection_method_name(pm),
-                              d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_max,
-                              d.angle_mean, d.angle_max, gen.seam_triangles, gen.pole_triangles,
-                              gen.face_triangles, gen.added_vertices, gen.fallback_vertices,
-                              d.area_median, d.area_p95, d.angle_median, d.angle_p95, cpu.median,
-                              cpu.iqr, cpu.noisy() ? "yes" : "no");
-                csv << row;
-                std::printf(
-                    "%-7s %-9s %-20s %8zu %5zu %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8.3f%s\n",
-                    object, math::intermediate_name(im), math::projection_method_name(pm),
-                    d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_median, d.area_p95,
-                    d.angle_mean, d.angle_median, d.angle_p95, cpu.median,
-                    cpu.noisy() ? " (noisy)" : "");
-                // Short labels: the intermediate's and the method's initials (cyl/in, sph/c ...).
-                const std::string label = std::string(math::intermediate_name(im)).substr(0, 3) +
-                                          "/" +
-                                          (pm == ProjectionMethod::IntermediateNormal ? "in"
-                                           : pm == ProjectionMethod::ObjectNormal     ? "on"
-                                                                                      : "c");
-                series.points.push_back({d.area_median, d.angle_median, label, false});
-                time_series.points.push_back(
-                    {cpu.median, d.angle_median, label, false, cpu.noisy()});
+                csv << *row;
             }
         }
         plot.series.push_back(std::move(series));

@@ -68,6 +68,90 @@ scene::Scene highlight_sphere() {
     return s;
 }
 
+// The sheet being filled: each render of a scene under settings becomes a labelled cell.
+struct Sheet {
+    render::Renderer& renderer;
+    render::RenderSettings settings;
+    std::vector<image::SheetCell> cells;
+
+    Result<render::RenderResult> add(const scene::Scene& s, const render::RenderSettings& rs,
+                                     const std::string& label) {
+        auto r = renderer.render(s, rs);
+        TEXEL_TRY(r);
+        cells.push_back({r->ldr, label});
+        return r;
+    }
+};
+
+// Reflection and skybox of one environment.
+Status add_reflection_and_skybox(Sheet& sheet, const scene::Scene& sphere,
+                                 std::shared_ptr<const image::EnvironmentImage> env) {
+    scene::Scene mirror = sphere;
+    mirror.materials[0].chrome = 1.0f;
+    mirror.environment.image = env;
+    TEXEL_TRY(sheet.add(mirror, sheet.settings, "reflection"));
+    scene::Scene skybox = sphere;
+    skybox.environment.image = env;
+    render::RenderSettings sky_settings = sheet.settings;
+    sky_settings.background_environment = true;
+    TEXEL_TRY(sheet.add(skybox, sky_settings, "skybox"));
+    return ok_status();
+}
+
+// Highlights: direct, then light cube maps, then the error.
+Status add_highlights(Sheet& sheet) {
+    const scene::Scene shiny = highlight_sphere();
+    auto direct = sheet.add(shiny, sheet.settings, "highlights: direct");
+    TEXEL_TRY(direct);
+    image::Image cube16_hdr;
+    for (std::uint32_t size : {16u, 256u}) {
+        render::RenderSettings cs = sheet.settings;
+        cs.highlights = render::Highlights::Cube;
+        cs.highlight_size = size;
+        auto r = sheet.renderer.render(shiny, cs);
+        TEXEL_TRY(r);
+        char label[64];
+        std::snprintf(label, sizeof label, "cube %u^2, RMSE %.3f", size,
+                      image::rmse_rgb(r->hdr, direct->hdr));
+        sheet.cells.push_back({r->ldr, label});
+        if (size == 16) {
+            cube16_hdr = r->hdr;
+        }
+    }
+    render::RenderSettings err_settings = sheet.settings;
+    const image::Image err = error_image(cube16_hdr, direct->hdr, 4.0f);
+    err_settings.hdr_image = &err;
+    err_settings.tonemap = render::Tonemap::None;
+    TEXEL_TRY(sheet.add(shiny, err_settings, "|16^2 - direct| x 4"));
+    return ok_status();
+}
+
+// Projection textures in the stage: a slide projector, an omni projector of `faces`, both.
+Status add_projectors(Sheet& sheet, const scene::Scene& stage,
+                      std::shared_ptr<const image::EnvironmentImage> faces) {
+    scene::Projector slide;
+    slide.kind = scene::ProjectorKind::Spot;
+    slide.file = "marked checker";
+    slide.image = scene::marked_checker_texture(128, 4);
+    slide.position = {-1.2f, 0.9f, 1.2f};
+    slide.target = {0.4f, -0.2f, -2.0f};
+    slide.fov_deg = 40.0f;
+    scene::Projector omni;
+    omni.kind = scene::ProjectorKind::Omni;
+    omni.file = "builtin:faces";
+    omni.cube = std::move(faces);
+    omni.position = {0.0f, 0.25f, 0.0f};
+    omni.intensity = 1.5f;
+    const std::pair<const char*, std::vector<scene::Projector>> rigs[] = {
+        {"slide projector", {slide}}, {"omni projector", {omni}}, {"both", {slide, omni}}};
+    for (const auto& [label, projectors] : rigs) {
+        scene::Scene s = stage;
+        s.projectors = projectors;
+        TEXEL_TRY(sheet.add(s, sheet.settings, label));
+    }
+    return ok_status();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -95,93 +179,23 @@ int main(int argc, char** argv) {
     if (!session) {
         return samples::fail(session.error());
     }
-    render::Renderer& renderer = *(*session)->renderer;
-    render::RenderSettings settings;
-    settings.width = settings.height = cell;
-    std::vector<image::SheetCell> cells;
-    auto add = [&](const scene::Scene& s, const render::RenderSettings& rs,
-                   const std::string& label) -> Result<render::RenderResult> {
-        auto r = renderer.render(s, rs);
-        TEXEL_TRY(r);
-        cells.push_back({r->ldr, label});
-        return r;
-    };
-
-    // Reflection and skybox.
+    Sheet sheet{*(*session)->renderer, {}, {}};
+    sheet.settings.width = sheet.settings.height = cell;
     const auto env = std::make_shared<const image::EnvironmentImage>(std::move(*sky));
-    scene::Scene mirror = *sphere;
-    mirror.materials[0].chrome = 1.0f;
-    mirror.environment.image = env;
-    if (auto r = add(mirror, settings, "reflection"); !r) {
-        return samples::fail(r.error());
+    const auto cube_faces = std::make_shared<const image::EnvironmentImage>(std::move(*faces));
+    if (auto st = add_reflection_and_skybox(sheet, *sphere, env); !st) {
+        return samples::fail(st.error());
     }
-    scene::Scene skybox = *sphere;
-    skybox.environment.image = env;
-    render::RenderSettings sky_settings = settings;
-    sky_settings.background_environment = true;
-    if (auto r = add(skybox, sky_settings, "skybox"); !r) {
-        return samples::fail(r.error());
+    if (auto st = add_highlights(sheet); !st) {
+        return samples::fail(st.error());
     }
-
-    // Highlights: direct, then light cube maps, then the error.
-    const scene::Scene shiny = highlight_sphere();
-    auto direct = add(shiny, settings, "highlights: direct");
-    if (!direct) {
-        return samples::fail(direct.error());
+    if (auto st = add_projectors(sheet, *stage, cube_faces); !st) {
+        return samples::fail(st.error());
     }
-    image::Image cube16_hdr;
-    for (std::uint32_t size : {16u, 256u}) {
-        render::RenderSettings cs = settings;
-        cs.highlights = render::Highlights::Cube;
-        cs.highlight_size = size;
-        auto r = renderer.render(shiny, cs);
-        if (!r) {
-            return samples::fail(r.error());
-        }
-        char label[64];
-        std::snprintf(label, sizeof label, "cube %u^2, RMSE %.3f", size,
-                      image::rmse_rgb(r->hdr, direct->hdr));
-        cells.push_back({r->ldr, label});
-        if (size == 16) {
-            cube16_hdr = r->hdr;
-        }
-    }
-    render::RenderSettings err_settings = settings;
-    const image::Image err = error_image(cube16_hdr, direct->hdr, 4.0f);
-    err_settings.hdr_image = &err;
-    err_settings.tonemap = render::Tonemap::None;
-    if (auto r = add(shiny, err_settings, "|16^2 - direct| x 4"); !r) {
-        return samples::fail(r.error());
-    }
-
-    // Projection textures in the stage.
-    scene::Projector slide;
-    slide.kind = scene::ProjectorKind::Spot;
-    slide.file = "marked checker";
-    slide.image = scene::marked_checker_texture(128, 4);
-    slide.position = {-1.2f, 0.9f, 1.2f};
-    slide.target = {0.4f, -0.2f, -2.0f};
-    slide.fov_deg = 40.0f;
-    scene::Projector omni;
-    omni.kind = scene::ProjectorKind::Omni;
-    omni.file = "builtin:faces";
-    omni.cube = std::make_shared<const image::EnvironmentImage>(std::move(*faces));
-    omni.position = {0.0f, 0.25f, 0.0f};
-    omni.intensity = 1.5f;
-    const std::pair<const char*, std::vector<scene::Projector>> rigs[] = {
-        {"slide projector", {slide}}, {"omni projector", {omni}}, {"both", {slide, omni}}};
-    for (const auto& [label, projectors] : rigs) {
-        scene::Scene s = *stage;
-        s.projectors = projectors;
-        if (auto r = add(s, settings, label); !r) {
-            return samples::fail(r.error());
-        }
-    }
-
     image::SheetLayout layout;
     layout.columns = 3;
     layout.label_height = 14;
     layout.title_height = 18;
     layout.title = "cube-map uses (highlights: RMSE vs direct, linear HDR)";
-    return samples::write_sheet(**session, cells, layout, output);
+    return samples::write_sheet(**session, sheet.cells, layout, output);
 }

@@ -17,54 +17,31 @@
 #include "scene/builtin_scenes.hpp"
 #include "scene/ray_trace.hpp"
 
-int main(int argc, char** argv) {
-    using namespace texel;
-    CLI::App app{"environment-mapping: every environment-mapping method against a ray tracer"};
-    std::string output = "environment-mapping.png";
-    std::uint32_t cell = 160;
-    session::DeviceOptions options;
-    samples::add_cell_option(app, cell);
-    samples::add_sample_options(app, output, options);
-    if (auto stop = samples::parse_options(app, argc, argv)) {
-        return *stop;
-    }
-    auto room = scene::make_builtin_scene("room");
-    if (!room) {
-        return samples::fail(room.error());
-    }
-    auto session = samples::open_session(output, options);
-    if (!session) {
-        return samples::fail(session.error());
-    }
-    render::Renderer& renderer = *(*session)->renderer;
+namespace {
 
+using namespace texel;
+
+// The traced reference of the room (its cell first), then each method's cell labelled with
+// its RMSE against the reference.
+Status add_methods(render::Renderer& renderer, const scene::Scene& room, std::uint32_t cell,
+                   std::vector<image::SheetCell>& cells) {
     scene::TraceOptions trace;
     trace.width = trace.height = cell;
     trace.samples = 3;  // the pixel's box filter, which the rasterised methods' mips approximate
-    auto reference = scene::trace_reference(*room, room->camera, trace);
-    if (!reference) {
-        return samples::fail(reference.error());
-    }
+    auto reference = scene::trace_reference(room, room.camera, trace);
+    TEXEL_TRY(reference);
     render::RenderSettings settings;
     settings.width = settings.height = cell;
     settings.hdr_image = &*reference;
-    auto prepared = renderer.prepare(*room);
-    if (!prepared) {
-        return samples::fail(prepared.error());
-    }
+    auto prepared = renderer.prepare(room);
+    TEXEL_TRY(prepared);
     auto traced = renderer.render(**prepared, settings);
-    if (!traced) {
-        return samples::fail(traced.error());
-    }
-    std::vector<image::SheetCell> cells;
+    TEXEL_TRY(traced);
     cells.push_back({std::move(traced->ldr), "traced"});
-
-    scene::Scene boxed = *room;
+    scene::Scene boxed = room;
     boxed.environment_proxy = scene::Bounds{scene::kRoomMin, scene::kRoomMax};
     auto boxed_prepared = renderer.prepare(boxed);
-    if (!boxed_prepared) {
-        return samples::fail(boxed_prepared.error());
-    }
+    TEXEL_TRY(boxed_prepared);
     struct Method {
         const char* name;
         render::EnvMethod method;
@@ -84,31 +61,60 @@ int main(int argc, char** argv) {
         s.seamless_cube = m.seamless;
         s.probe_size = 128;
         auto frame = renderer.render(m.proxy ? **boxed_prepared : **prepared, s);
-        if (!frame) {
-            return samples::fail(frame.error());
-        }
+        TEXEL_TRY(frame);
         char label[96];
         std::snprintf(label, sizeof label, "%s %.3f", m.name,
                       image::rmse_rgb(frame->hdr, *reference));
         cells.push_back({std::move(frame->ldr), label});
     }
+    return ok_status();
+}
 
+// The skybox: the mirror sphere under builtin:sky with the environment behind it.
+Status add_skybox(render::Renderer& renderer, std::uint32_t cell,
+                  std::vector<image::SheetCell>& cells) {
     auto sphere = scene::make_builtin_scene("sphere");
+    TEXEL_TRY(sphere);
     auto sky = image::builtin_environment("sky", 64);
-    if (!sphere || !sky) {
-        return samples::fail(sphere ? sky.error() : sphere.error());
-    }
+    TEXEL_TRY(sky);
     sphere->materials[0].chrome = 1.0f;
     sphere->environment.image = std::make_shared<const image::EnvironmentImage>(std::move(*sky));
     render::RenderSettings sky_settings;
     sky_settings.width = sky_settings.height = cell;
     sky_settings.background_environment = true;
     auto skybox = renderer.render(*sphere, sky_settings);
-    if (!skybox) {
-        return samples::fail(skybox.error());
-    }
+    TEXEL_TRY(skybox);
     cells.push_back({std::move(skybox->ldr), "skybox"});
+    return ok_status();
+}
 
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"environment-mapping: every environment-mapping method against a ray tracer"};
+    std::string output = "environment-mapping.png";
+    std::uint32_t cell = 160;
+    session::DeviceOptions options;
+    samples::add_cell_option(app, cell);
+    samples::add_sample_options(app, output, options);
+    if (auto stop = samples::parse_options(app, argc, argv)) {
+        return *stop;
+    }
+    auto room = scene::make_builtin_scene("room");
+    if (!room) {
+        return samples::fail(room.error());
+    }
+    auto session = samples::open_session(output, options);
+    if (!session) {
+        return samples::fail(session.error());
+    }
+    std::vector<image::SheetCell> cells;
+    if (auto st = add_methods(*(*session)->renderer, *room, cell, cells); !st) {
+        return samples::fail(st.error());
+    }
+    if (auto st = add_skybox(*(*session)->renderer, cell, cells); !st) {
+        return samples::fail(st.error());
+    }
     image::SheetLayout layout;
     layout.columns = 4;
     layout.label_height = 14;

@@ -59,6 +59,104 @@ image::Image reference(const std::vector<image::EnvironmentTexel>& texels, std::
     return img;
 }
 
+// The spheres' scene: one sphere of `base` colour under `env`, metallic-roughness shaded.
+scene::Scene ibl_sphere(std::shared_ptr<const image::EnvironmentImage> env, glm::dvec3 base) {
+    scene::Scene s;
+    s.name = "image-based lighting";
+    s.meshes.push_back(scene::make_uv_sphere(1.0f, 96, 48));
+    scene::Material m;
+    m.shading = scene::Shading::MetallicRoughness;
+    m.base_color = glm::vec4(glm::vec3(base), 1.0f);
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.lights.clear();
+    s.environment.image = std::move(env);
+    s.camera.pose = {{0.0f, 0.0f, kDistance}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
+    s.camera.fov_y_deg = kFov;
+    return s;
+}
+
+// A cell of the sheet's gap colour (a blank in the reference row).
+image::SheetCell blank_cell(std::uint32_t cell) {
+    image::SheetCell c;
+    c.image = image::Image(cell, cell, 4, image::PixelType::U8);
+    for (std::uint32_t y = 0; y < cell; ++y) {
+        for (std::uint32_t x = 0; x < cell; ++x) {
+            for (std::uint32_t ch = 0; ch < 4; ++ch) {
+                c.image.set(x, y, ch, ch < 3 ? 0.08f : 1.0f);
+            }
+        }
+    }
+    return c;
+}
+
+struct Reference {
+    float metallic, roughness;
+};
+constexpr Reference kReferences[] = {{0.0f, 0.5f}, {1.0f, 0.25f}, {1.0f, 1.0f}};
+constexpr float kRoughnesses[] = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
+
+// The brute-force reference of the sphere `frame` shows, as a cell, and the frame's RMSE
+// against it as its label.
+Result<image::SheetCell> reference_cell(render::Renderer& renderer, const scene::Scene& s,
+                                        const render::RenderSettings& settings,
+                                        const std::vector<image::EnvironmentTexel>& texels,
+                                        glm::dvec3 base, const image::Image& frame_hdr,
+                                        std::string& label) {
+    const scene::Material& m = s.materials[0];
+    std::vector<bool> inside;
+    const image::Image exact =
+        reference(texels, settings.width, base, m.metallic, m.roughness, s.background, inside);
+    const double err =
+        image::rmse_rgb(frame_hdr.converted(image::PixelType::F32, 4), exact, inside);
+    char text[32];
+    std::snprintf(text, sizeof text, "RMSE %.4f", err);
+    label = text;
+    render::RenderSettings shown = settings;
+    shown.hdr_image = &exact;
+    auto ref_frame = renderer.render(s, shown);
+    TEXEL_TRY(ref_frame);
+    return image::SheetCell{std::move(ref_frame->ldr),
+                            m.metallic > 0.5f ? "of the metal" : "of the dielectric"};
+}
+
+// Two rows of spheres (dielectric, metal) over the roughnesses, then the reference row:
+// each reference under its own sphere's column, blank elsewhere.
+Result<std::vector<image::SheetCell>> sphere_cells(render::Renderer& renderer,
+                                                   const image::EnvironmentImage& sky,
+                                                   std::uint32_t cell) {
+    const glm::dvec3 base(0.95, 0.64, 0.54);
+    const std::vector<image::EnvironmentTexel> texels = image::environment_texels(sky);
+    scene::Scene s = ibl_sphere(std::make_shared<const image::EnvironmentImage>(sky), base);
+    std::vector<image::SheetCell> cells;
+    std::vector<image::SheetCell> reference_row(5, blank_cell(cell));
+    for (float metallic : {0.0f, 1.0f}) {
+        for (int column = 0; column < 5; ++column) {
+            const float roughness = kRoughnesses[column];
+            s.materials[0].metallic = metallic;
+            s.materials[0].roughness = roughness;
+            render::RenderSettings settings;
+            settings.width = settings.height = cell;
+            auto frame = renderer.render(s, settings);
+            TEXEL_TRY(frame);
+            std::string text;
+            for (const Reference& r : kReferences) {
+                if (r.metallic == metallic && r.roughness == roughness) {
+                    auto ref =
+                        reference_cell(renderer, s, settings, texels, base, frame->hdr, text);
+                    TEXEL_TRY(ref);
+                    reference_row[column] = std::move(*ref);
+                }
+            }
+            cells.push_back({std::move(frame->ldr), text});
+        }
+    }
+    for (image::SheetCell& c : reference_row) {
+        cells.push_back(std::move(c));
+    }
+    return cells;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,78 +179,9 @@ int main(int argc, char** argv) {
     if (!sky) {
         return samples::fail(sky.error());
     }
-    const auto env = std::make_shared<const image::EnvironmentImage>(*sky);
-    const std::vector<image::EnvironmentTexel> texels = image::environment_texels(*sky);
-    const glm::dvec3 base(0.95, 0.64, 0.54);
-    scene::Scene s;
-    s.name = "image-based lighting";
-    s.meshes.push_back(scene::make_uv_sphere(1.0f, 96, 48));
-    scene::Material m;
-    m.shading = scene::Shading::MetallicRoughness;
-    m.base_color = glm::vec4(glm::vec3(base), 1.0f);
-    s.materials.push_back(m);
-    s.instances.push_back({0, 0, glm::mat4(1.0f)});
-    s.lights.clear();
-    s.environment.image = env;
-    s.camera.pose = {{0.0f, 0.0f, kDistance}, {0.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}};
-    s.camera.fov_y_deg = kFov;
-
-    struct Reference {
-        float metallic, roughness;
-    };
-    const Reference refs[] = {{0.0f, 0.5f}, {1.0f, 0.25f}, {1.0f, 1.0f}};
-    const float roughnesses[] = {0.0f, 0.25f, 0.5f, 0.75f, 1.0f};
-    std::vector<image::SheetCell> cells;
-    // The last row: each reference under its own sphere's column, blank elsewhere.
-    std::vector<image::SheetCell> reference_row(5);
-    for (image::SheetCell& c : reference_row) {
-        c.image = image::Image(cell, cell, 4, image::PixelType::U8);
-        for (std::uint32_t y = 0; y < cell; ++y) {
-            for (std::uint32_t x = 0; x < cell; ++x) {
-                for (std::uint32_t ch = 0; ch < 4; ++ch) {
-                    c.image.set(x, y, ch, ch < 3 ? 0.08f : 1.0f);  // the sheet's gap colour
-                }
-            }
-        }
-    }
-    for (float metallic : {0.0f, 1.0f}) {
-        for (int column = 0; column < 5; ++column) {
-            const float roughness = roughnesses[column];
-            s.materials[0].metallic = metallic;
-            s.materials[0].roughness = roughness;
-            render::RenderSettings settings;
-            settings.width = settings.height = cell;
-            auto frame = (*session)->renderer->render(s, settings);
-            if (!frame) {
-                return samples::fail(frame.error());
-            }
-            std::string text;
-            for (const Reference& r : refs) {
-                if (r.metallic != metallic || r.roughness != roughness) {
-                    continue;
-                }
-                std::vector<bool> inside;
-                const image::Image exact =
-                    reference(texels, cell, base, metallic, roughness, s.background, inside);
-                const double err =
-                    image::rmse_rgb(frame->hdr.converted(image::PixelType::F32, 4), exact, inside);
-                char label[32];
-                std::snprintf(label, sizeof label, "RMSE %.4f", err);
-                text = label;
-                render::RenderSettings shown = settings;
-                shown.hdr_image = &exact;
-                auto ref_frame = (*session)->renderer->render(s, shown);
-                if (!ref_frame) {
-                    return samples::fail(ref_frame.error());
-                }
-                reference_row[column] = {std::move(ref_frame->ldr),
-                                         metallic > 0.5f ? "of the metal" : "of the dielectric"};
-            }
-            cells.push_back({std::move(frame->ldr), text});
-        }
-    }
-    for (image::SheetCell& c : reference_row) {
-        cells.push_back(std::move(c));
+    auto cells = sphere_cells(*(*session)->renderer, *sky, cell);
+    if (!cells) {
+        return samples::fail(cells.error());
     }
     image::SheetLayout layout;
     layout.columns = 5;
@@ -162,5 +191,5 @@ int main(int argc, char** argv) {
     layout.column_headers = {"roughness 0", "0.25", "0.5", "0.75", "1"};
     layout.row_headers = {"dielectric", "metal", "exact"};
     layout.row_header_width = 64;
-    return samples::write_sheet(**session, cells, layout, output);
+    return samples::write_sheet(**session, *cells, layout, output);
 }

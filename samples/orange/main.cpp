@@ -15,8 +15,42 @@
 #include "scene/procedural.hpp"
 #include "scene/tangents.hpp"
 
+namespace {
+
+using namespace texel;
+
+// Height 0.008 over the unit sphere: in texture units (u spans 2 pi) that is 0.008 / 2 pi.
+constexpr float kHeight = 0.008f;
+
+// The plain orange sphere with the peel texture, its dimples' heights and their normals.
+scene::Scene orange_base() {
+    // The peel: 96 x 48 dimples over the sphere's lat-long coordinates.
+    const std::uint32_t w = 512, h = 256, cx = 96, cy = 48;
+    const image::Image dimples = scene::dimple_height_texture(w, h, cx, cy);
+    scene::Scene base;
+    base.name = "orange";
+    base.meshes.push_back(scene::generate_tangents(scene::make_uv_sphere(1.0f, 96, 48)));
+    base.textures.push_back({"peel", scene::orange_peel_texture(w, h, cx, cy)});
+    base.textures.push_back({"dimples", dimples, image::TexelFormat::Rgba8Unorm});
+    base.textures.push_back({"dimple normals",
+                             image::height_to_normal(dimples, kHeight / 6.2831853f),
+                             image::TexelFormat::Rgba8Unorm});
+    scene::Material plain;
+    plain.base_color = {0.95f, 0.5f, 0.1f, 1.0f};
+    plain.specular = 0.35f;
+    plain.shininess = 48.0f;
+    base.materials.push_back(plain);
+    base.instances.push_back({0, 0, glm::mat4(1.0f)});
+    base.camera.pose = math::orbit(glm::vec3(0.0f), 25.0f, 25.0f, 2.6f);
+    base.lights[0].direction = glm::normalize(glm::vec3(0.5f, 0.7f, 0.6f));
+    base.background = {0.05f, 0.055f, 0.07f, 1.0f};
+
+    return base;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-    using namespace texel;
     CLI::App app{"orange: a sphere built up into an orange with texture, environment and bumps"};
     std::string output = "orange.png";
     std::uint32_t cell = 160;
@@ -34,29 +68,7 @@ int main(int argc, char** argv) {
     if (!sky) {
         return samples::fail(sky.error());
     }
-    // The peel: 96 x 48 dimples over the sphere's lat-long coordinates.
-    const std::uint32_t w = 512, h = 256, cx = 96, cy = 48;
-    const image::Image dimples = scene::dimple_height_texture(w, h, cx, cy);
-    scene::Scene base;
-    base.name = "orange";
-    base.meshes.push_back(scene::generate_tangents(scene::make_uv_sphere(1.0f, 96, 48)));
-    base.textures.push_back({"peel", scene::orange_peel_texture(w, h, cx, cy)});
-    base.textures.push_back({"dimples", dimples, image::TexelFormat::Rgba8Unorm});
-    // Height 0.008 over the unit sphere: in texture units (u spans 2 pi) that is 0.008 / 2 pi.
-    const float height = 0.008f;
-    base.textures.push_back({"dimple normals",
-                             image::height_to_normal(dimples, height / 6.2831853f),
-                             image::TexelFormat::Rgba8Unorm});
-    scene::Material plain;
-    plain.base_color = {0.95f, 0.5f, 0.1f, 1.0f};
-    plain.specular = 0.35f;
-    plain.shininess = 48.0f;
-    base.materials.push_back(plain);
-    base.instances.push_back({0, 0, glm::mat4(1.0f)});
-    base.camera.pose = math::orbit(glm::vec3(0.0f), 25.0f, 25.0f, 2.6f);
-    base.lights[0].direction = glm::normalize(glm::vec3(0.5f, 0.7f, 0.6f));
-    base.background = {0.05f, 0.055f, 0.07f, 1.0f};
-
+    const scene::Scene base = orange_base();
     struct Step {
         const char* label;
         bool texture, gloss;
@@ -87,7 +99,7 @@ int main(int argc, char** argv) {
         m.surface = step.surface;
         if (step.surface != scene::Surface::Flat) {
             m.height_texture = 1;
-            m.height_scale = height;
+            m.height_scale = kHeight;
         }
         if (step.normal_map) {
             m.normal_texture = 2;
