@@ -22,23 +22,14 @@ std::uint32_t bc7_partition3(std::uint32_t index) {
     return kPartitions3[index & 63];
 }
 
-void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
-    std::uint32_t mode = 0;
-    while (mode < 8 && ((block[0] >> mode) & 1u) == 0) {
-        ++mode;
-    }
-    if (mode == 8) {
-        std::memset(rgba, 0, 64);
-        return;
-    }
-    const Mode& m = kModes[mode];
-    BlockBitReader in(block);
-    in.get(mode + 1);
-    const std::uint32_t partition = in.get(m.partition_bits);
-    const std::uint32_t rotation = in.get(m.rotation_bits);
-    const std::uint32_t selection = in.get(m.selection_bits);
-    const std::uint32_t n = 2u * m.subsets;  // endpoints
-    std::array<std::array<int, 4>, 6> e{};
+namespace {
+
+using Endpoints = std::array<std::array<int, 4>, 6>;
+
+// The mode's endpoints (colour, alpha, p-bits) read and expanded to 8 bits.
+Endpoints read_endpoints(BlockBitReader& in, const Mode& m) {
+    const std::uint32_t n = 2u * m.subsets;
+    Endpoints e{};
     for (int c = 0; c < 3; ++c) {
         for (std::uint32_t i = 0; i < n; ++i) {
             e[i][c] = static_cast<int>(in.get(m.colour_bits));
@@ -48,7 +39,7 @@ void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
         e[i][3] = m.alpha_bits ? static_cast<int>(in.get(m.alpha_bits)) : 255;
     }
     std::array<std::uint32_t, 6> p{};
-    bool has_p = m.endpoint_pbits || m.shared_pbits;
+    const bool has_p = m.endpoint_pbits || m.shared_pbits;
     if (m.endpoint_pbits) {
         for (std::uint32_t i = 0; i < n; ++i) {
             p[i] = in.get(1);
@@ -67,26 +58,50 @@ void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
                              has_p);
         }
     }
-    auto subset_of = [&](std::uint32_t t) -> std::uint32_t {
-        if (m.subsets == 1) {
-            return 0;
-        }
-        const std::uint32_t pattern =
-            m.subsets == 2 ? kPartitions2[partition] : kPartitions3[partition];
-        return (pattern >> (2 * t)) & 3u;
-    };
-    auto anchor = [&](std::uint32_t t) {
-        if (t == 0) {
-            return true;
-        }
-        if (m.subsets == 2) {
-            return t == kAnchor2[partition];
-        }
-        return m.subsets == 3 && (t == kAnchor3a[partition] || t == kAnchor3b[partition]);
-    };
+    return e;
+}
+
+std::uint32_t subset_of(const Mode& m, std::uint32_t partition, std::uint32_t t) {
+    if (m.subsets == 1) {
+        return 0;
+    }
+    const std::uint32_t pattern =
+        m.subsets == 2 ? kPartitions2[partition] : kPartitions3[partition];
+    return (pattern >> (2 * t)) & 3u;
+}
+
+// Whether texel t is an anchor of its subset (its index has one bit less).
+bool is_anchor(const Mode& m, std::uint32_t partition, std::uint32_t t) {
+    if (t == 0) {
+        return true;
+    }
+    if (m.subsets == 2) {
+        return t == kAnchor2[partition];
+    }
+    return m.subsets == 3 && (t == kAnchor3a[partition] || t == kAnchor3b[partition]);
+}
+
+}  // namespace
+
+void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
+    std::uint32_t mode = 0;
+    while (mode < 8 && ((block[0] >> mode) & 1u) == 0) {
+        ++mode;
+    }
+    if (mode == 8) {
+        std::memset(rgba, 0, 64);
+        return;
+    }
+    const Mode& m = kModes[mode];
+    BlockBitReader in(block);
+    in.get(mode + 1);
+    const std::uint32_t partition = in.get(m.partition_bits);
+    const std::uint32_t rotation = in.get(m.rotation_bits);
+    const std::uint32_t selection = in.get(m.selection_bits);
+    const Endpoints e = read_endpoints(in, m);
     std::array<std::uint32_t, 16> index{}, index2{};
     for (std::uint32_t t = 0; t < 16; ++t) {
-        index[t] = in.get(m.index_bits - (anchor(t) ? 1 : 0));
+        index[t] = in.get(m.index_bits - (is_anchor(m, partition, t) ? 1 : 0));
     }
     if (m.index2_bits) {
         for (std::uint32_t t = 0; t < 16; ++t) {
@@ -94,7 +109,7 @@ void decode_bc7_block(const unsigned char* block, std::uint8_t* rgba) {
         }
     }
     for (std::uint32_t t = 0; t < 16; ++t) {
-        const std::uint32_t s = subset_of(t);
+        const std::uint32_t s = subset_of(m, partition, t);
         const auto& a = e[2 * s];
         const auto& b = e[2 * s + 1];
         std::uint32_t ci = index[t], cb = m.index_bits, ai = index[t], ab = m.index_bits;

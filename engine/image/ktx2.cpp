@@ -325,6 +325,78 @@ Result<Ktx2Info> peek_ktx2(std::span<const unsigned char> bytes, const std::stri
     return parse(bytes, where);
 }
 
+namespace {
+
+// Level `l` of the file, checked against the format's size and the specification's mip
+// padding, copied as stored or decompressed (Zstandard) into `out`.
+Status read_level(std::span<const unsigned char> b, const Ktx2Info& info, const Layout& lay,
+                  std::uint32_t l, std::uint64_t data_start, const std::string& where,
+                  std::vector<unsigned char>& out) {
+    auto level = level_bytes(b, l, data_start, where);
+    TEXEL_TRY(level);
+    const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
+    const std::uint64_t offset = u64(b, e), length = level->size(), uncompressed = u64(b, e + 16);
+    const std::string field = "levels[" + std::to_string(l) + "]";
+    const std::uint64_t expected =
+        image_bytes(info, lay.block_bytes, lay.block, l) * info.layers * info.faces;
+    if (uncompressed != expected) {
+        return fail(where, field + ".uncompressedByteLength",
+                    std::to_string(uncompressed) + " is not the " + std::to_string(expected) +
+                        " bytes a " + std::to_string(level_extent(info.width, l)) + "x" +
+                        std::to_string(level_extent(info.height, l)) + " " + info.format_name +
+                        " level of " + std::to_string(info.layers) + " layer(s) and " +
+                        std::to_string(info.faces) + " face(s) holds");
+    }
+    const auto* src = b.data() + offset;
+    if (info.supercompression == 0) {
+        if (length != uncompressed) {
+            return fail(where, field + ".byteLength",
+                        std::to_string(length) + " differs from uncompressedByteLength " +
+                            std::to_string(uncompressed) + " without supercompression");
+        }
+        // Mip padding: levels start on multiples of lcm(texel block size, 4).
+        const std::uint64_t align = std::lcm<std::uint64_t>(lay.block_bytes, 4);
+        if (offset % align != 0) {
+            return fail(where, field + ".byteOffset",
+                        std::to_string(offset) + " is not a multiple of " + std::to_string(align) +
+                            " (the specification's mip padding)");
+        }
+        out.assign(src, src + length);
+        return ok_status();
+    }
+    // Zstandard: no more than it can expand to (a block of at most 128 KiB takes at
+    // least 4 bytes: 32768:1), then the frame's stated size, then the data itself.
+    if (uncompressed > length * 32768 + 1024) {
+        return fail(where, field + ".uncompressedByteLength",
+                    std::to_string(uncompressed) + " bytes from " + std::to_string(length) +
+                        " is more than Zstandard can expand to (32768:1)");
+    }
+    const unsigned long long stated = ZSTD_getFrameContentSize(src, length);
+    if (stated == ZSTD_CONTENTSIZE_ERROR) {
+        return fail(where, field, "is not a Zstandard frame");
+    }
+    if (stated != ZSTD_CONTENTSIZE_UNKNOWN && stated != uncompressed) {
+        return fail(where, field,
+                    "its Zstandard frame holds " + std::to_string(stated) +
+                        " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
+    }
+    // Streamed in chunks: memory is taken only as the frame really decodes (garbage
+    // after a header stating no size fails at its first block, instead of after a
+    // zero-filled buffer of the claimed size), and never beyond the stated size.
+    auto got = zstd_stream(src, length, uncompressed, out);
+    if (!got) {
+        return fail(where, field, "does not decompress: " + got.error().message);
+    }
+    if (*got != uncompressed) {
+        return fail(where, field,
+                    "decompresses to " + std::to_string(*got) +
+                        " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
+    }
+    return ok_status();
+}
+
+}  // namespace
+
 Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::string& where,
                               std::uint32_t max_dimension) {
     auto parsed = parse(b, where);
@@ -359,67 +431,7 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
         }
     }
     for (std::uint32_t l = 0; l < info.levels; ++l) {
-        auto level = level_bytes(b, l, data_start, where);
-        TEXEL_TRY(level);
-        const std::size_t e = kHeaderBytes + l * kLevelEntryBytes;
-        const std::uint64_t offset = u64(b, e), length = level->size(),
-                            uncompressed = u64(b, e + 16);
-        const std::string field = "levels[" + std::to_string(l) + "]";
-        const std::uint64_t expected =
-            image_bytes(info, lay.block_bytes, lay.block, l) * info.layers * info.faces;
-        if (uncompressed != expected) {
-            return fail(where, field + ".uncompressedByteLength",
-                        std::to_string(uncompressed) + " is not the " + std::to_string(expected) +
-                            " bytes a " + std::to_string(level_extent(info.width, l)) + "x" +
-                            std::to_string(level_extent(info.height, l)) + " " + info.format_name +
-                            " level of " + std::to_string(info.layers) + " layer(s) and " +
-                            std::to_string(info.faces) + " face(s) holds");
-        }
-        const auto* src = b.data() + offset;
-        if (info.supercompression == 0) {
-            if (length != uncompressed) {
-                return fail(where, field + ".byteLength",
-                            std::to_string(length) + " differs from uncompressedByteLength " +
-                                std::to_string(uncompressed) + " without supercompression");
-            }
-            // Mip padding: levels start on multiples of lcm(texel block size, 4).
-            const std::uint64_t align = std::lcm<std::uint64_t>(lay.block_bytes, 4);
-            if (offset % align != 0) {
-                return fail(where, field + ".byteOffset",
-                            std::to_string(offset) + " is not a multiple of " +
-                                std::to_string(align) + " (the specification's mip padding)");
-            }
-            t.levels[l].assign(src, src + length);
-            continue;
-        }
-        // Zstandard: no more than it can expand to (a block of at most 128 KiB takes at
-        // least 4 bytes: 32768:1), then the frame's stated size, then the data itself.
-        if (uncompressed > length * 32768 + 1024) {
-            return fail(where, field + ".uncompressedByteLength",
-                        std::to_string(uncompressed) + " bytes from " + std::to_string(length) +
-                            " is more than Zstandard can expand to (32768:1)");
-        }
-        const unsigned long long stated = ZSTD_getFrameContentSize(src, length);
-        if (stated == ZSTD_CONTENTSIZE_ERROR) {
-            return fail(where, field, "is not a Zstandard frame");
-        }
-        if (stated != ZSTD_CONTENTSIZE_UNKNOWN && stated != uncompressed) {
-            return fail(where, field,
-                        "its Zstandard frame holds " + std::to_string(stated) +
-                            " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
-        }
-        // Streamed in chunks: memory is taken only as the frame really decodes (garbage
-        // after a header stating no size fails at its first block, instead of after a
-        // zero-filled buffer of the claimed size), and never beyond the stated size.
-        auto got = zstd_stream(src, length, uncompressed, t.levels[l]);
-        if (!got) {
-            return fail(where, field, "does not decompress: " + got.error().message);
-        }
-        if (*got != uncompressed) {
-            return fail(where, field,
-                        "decompresses to " + std::to_string(*got) +
-                            " bytes, not uncompressedByteLength " + std::to_string(uncompressed));
-        }
+        TEXEL_TRY(read_level(b, info, lay, l, data_start, where, t.levels[l]));
     }
     return t;
 }

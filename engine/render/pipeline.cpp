@@ -1,5 +1,7 @@
 #include "render/pipeline.hpp"
 
+#include <iterator>
+
 #include "vk/check.hpp"
 #include "vk/context.hpp"
 
@@ -49,6 +51,85 @@ Result<vk::UniquePipeline> create_compute_pipeline(vk::Context& ctx, VkPipelineC
     return vk::UniquePipeline(ctx.device(), pipeline);
 }
 
+namespace {
+
+// Cull mode and front face are dynamic (core in 1.3) so one pipeline draws both ordinary
+// and mirrored (negative-determinant) instances.
+constexpr VkDynamicState kDynamicStates[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
+                                             VK_DYNAMIC_STATE_CULL_MODE,
+                                             VK_DYNAMIC_STATE_FRONT_FACE};
+
+// The fixed-function state of a graphics pipeline; its create infos point into it, so it
+// stays where it was made.
+struct FixedState {
+    VkPipelineVertexInputStateCreateInfo vertex_input{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineInputAssemblyStateCreateInfo assembly{
+        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    VkPipelineTessellationStateCreateInfo tessellation{
+        VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO};
+    VkPipelineViewportStateCreateInfo viewport{
+        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    VkPipelineRasterizationStateCreateInfo raster{
+        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo multisample{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineDepthStencilStateCreateInfo depth{
+        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    VkPipelineColorBlendAttachmentState blend_attachment{};
+    VkPipelineColorBlendStateCreateInfo blend{
+        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+
+    explicit FixedState(const GraphicsPipelineDesc& desc);
+    FixedState(const FixedState&) = delete;
+    FixedState& operator=(const FixedState&) = delete;
+};
+
+FixedState::FixedState(const GraphicsPipelineDesc& desc) {
+    vertex_input.vertexBindingDescriptionCount =
+        static_cast<std::uint32_t>(desc.vertex_bindings.size());
+    vertex_input.pVertexBindingDescriptions = desc.vertex_bindings.data();
+    vertex_input.vertexAttributeDescriptionCount =
+        static_cast<std::uint32_t>(desc.vertex_attributes.size());
+    vertex_input.pVertexAttributeDescriptions = desc.vertex_attributes.data();
+    assembly.topology = desc.topology;
+    tessellation.patchControlPoints = desc.patch_control_points;
+    viewport.viewportCount = 1;
+    viewport.scissorCount = 1;
+    raster.polygonMode = desc.polygon_mode;
+    raster.cullMode = desc.cull;
+    raster.frontFace = desc.front_face;
+    raster.lineWidth = 1.0f;
+    multisample.rasterizationSamples = desc.samples;
+    const bool has_depth = desc.depth_format != VK_FORMAT_UNDEFINED;
+    depth.depthTestEnable = has_depth && desc.depth_test;
+    depth.depthWriteEnable = has_depth && desc.depth_test && desc.depth_write;
+    depth.depthCompareOp = desc.depth_compare;
+    if (desc.alpha_blend) {
+        blend_attachment.blendEnable = VK_TRUE;
+        blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+        blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
+        blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
+    blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
+                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    const bool has_color = desc.color_format != VK_FORMAT_UNDEFINED;
+    blend.attachmentCount = has_color ? 1 : 0;
+    blend.pAttachments = &blend_attachment;
+    dynamic.dynamicStateCount = static_cast<std::uint32_t>(std::size(kDynamicStates));
+    dynamic.pDynamicStates = kDynamicStates;
+    rendering.colorAttachmentCount = has_color ? 1 : 0;
+    rendering.pColorAttachmentFormats = &desc.color_format;
+    rendering.depthAttachmentFormat = desc.depth_format;
+}
+
+}  // namespace
+
 Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipelineCache cache,
                                                     const GraphicsPipelineDesc& desc) {
     std::vector<VkPipelineShaderStageCreateInfo> stages;
@@ -63,83 +144,20 @@ Result<vk::UniquePipeline> create_graphics_pipeline(vk::Context& ctx, VkPipeline
     add_stage(VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, desc.tess_evaluation);
     add_stage(VK_SHADER_STAGE_FRAGMENT_BIT, desc.fragment);
     const bool tessellated = desc.tess_control != VK_NULL_HANDLE;
-    VkPipelineVertexInputStateCreateInfo vertex_input{
-        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-    vertex_input.vertexBindingDescriptionCount =
-        static_cast<std::uint32_t>(desc.vertex_bindings.size());
-    vertex_input.pVertexBindingDescriptions = desc.vertex_bindings.data();
-    vertex_input.vertexAttributeDescriptionCount =
-        static_cast<std::uint32_t>(desc.vertex_attributes.size());
-    vertex_input.pVertexAttributeDescriptions = desc.vertex_attributes.data();
-
-    VkPipelineInputAssemblyStateCreateInfo assembly{
-        VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-    assembly.topology = desc.topology;
-    VkPipelineTessellationStateCreateInfo tessellation{
-        VK_STRUCTURE_TYPE_PIPELINE_TESSELLATION_STATE_CREATE_INFO};
-    tessellation.patchControlPoints = desc.patch_control_points;
-    VkPipelineViewportStateCreateInfo viewport{
-        VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-    viewport.viewportCount = 1;
-    viewport.scissorCount = 1;
-    VkPipelineRasterizationStateCreateInfo raster{
-        VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    raster.polygonMode = desc.polygon_mode;
-    raster.cullMode = desc.cull;
-    raster.frontFace = desc.front_face;
-    raster.lineWidth = 1.0f;
-    VkPipelineMultisampleStateCreateInfo multisample{
-        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    multisample.rasterizationSamples = desc.samples;
-    VkPipelineDepthStencilStateCreateInfo depth{
-        VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    const bool has_depth = desc.depth_format != VK_FORMAT_UNDEFINED;
-    depth.depthTestEnable = has_depth && desc.depth_test;
-    depth.depthWriteEnable = has_depth && desc.depth_test && desc.depth_write;
-    depth.depthCompareOp = desc.depth_compare;
-    VkPipelineColorBlendAttachmentState blend_attachment{};
-    if (desc.alpha_blend) {
-        blend_attachment.blendEnable = VK_TRUE;
-        blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-        blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
-        blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
-    }
-    blend_attachment.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT |
-                                      VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
-    VkPipelineColorBlendStateCreateInfo blend{
-        VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    const bool has_color = desc.color_format != VK_FORMAT_UNDEFINED;
-    blend.attachmentCount = has_color ? 1 : 0;
-    blend.pAttachments = &blend_attachment;
-    // Cull mode and front face are dynamic (core in 1.3) so one pipeline draws both
-    // ordinary and mirrored (negative-determinant) instances.
-    const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR,
-                                             VK_DYNAMIC_STATE_CULL_MODE,
-                                             VK_DYNAMIC_STATE_FRONT_FACE};
-    VkPipelineDynamicStateCreateInfo dynamic{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-    dynamic.dynamicStateCount = 4;
-    dynamic.pDynamicStates = dynamic_states;
-
-    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    rendering.colorAttachmentCount = has_color ? 1 : 0;
-    rendering.pColorAttachmentFormats = &desc.color_format;
-    rendering.depthAttachmentFormat = desc.depth_format;
-
-    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
+    const FixedState fixed(desc);
+    VkGraphicsPipelineCreateInfo info{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO,
+                                      &fixed.rendering};
     info.stageCount = static_cast<std::uint32_t>(stages.size());
     info.pStages = stages.data();
-    info.pTessellationState = tessellated ? &tessellation : nullptr;
-    info.pVertexInputState = &vertex_input;
-    info.pInputAssemblyState = &assembly;
-    info.pViewportState = &viewport;
-    info.pRasterizationState = &raster;
-    info.pMultisampleState = &multisample;
-    info.pDepthStencilState = &depth;
-    info.pColorBlendState = &blend;
-    info.pDynamicState = &dynamic;
+    info.pTessellationState = tessellated ? &fixed.tessellation : nullptr;
+    info.pVertexInputState = &fixed.vertex_input;
+    info.pInputAssemblyState = &fixed.assembly;
+    info.pViewportState = &fixed.viewport;
+    info.pRasterizationState = &fixed.raster;
+    info.pMultisampleState = &fixed.multisample;
+    info.pDepthStencilState = &fixed.depth;
+    info.pColorBlendState = &fixed.blend;
+    info.pDynamicState = &fixed.dynamic;
     info.layout = desc.layout;
     VkPipeline pipeline = VK_NULL_HANDLE;
     const VkResult r = vkCreateGraphicsPipelines(ctx.device(), cache, 1, &info, nullptr, &pipeline);

@@ -2,6 +2,73 @@
 
 namespace texel::render {
 
+namespace {
+
+// One texture's line: size, format, bytes, mips and upload times; where its pixels came
+// from; which levels were uploaded.
+void print_texture(std::FILE* out, const TextureStats& t) {
+    std::fprintf(
+        out,
+        "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s, staging "
+        "%.1f ms, copy and mips %.1f ms\n",
+        t.name.c_str(), t.width, t.height, t.format.c_str(),
+        static_cast<unsigned long long>(t.bytes), static_cast<unsigned long long>(t.base_bytes),
+        t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0,
+        t.mips.c_str(), t.staging_ms, t.submit_ms);
+    if (!t.origin.empty()) {
+        std::fprintf(out, "    pixels: %s\n", t.origin.c_str());
+    }
+    if (t.uploaded_width && (t.uploaded_width != t.width || t.uploaded_height != t.height)) {
+        std::fprintf(out, "    levels: from %ux%u (%s)\n", t.uploaded_width, t.uploaded_height,
+                     t.levels_note.c_str());
+    } else if (!t.levels_note.empty()) {
+        std::fprintf(out, "    levels: all (%s)\n", t.levels_note.c_str());
+    }
+}
+
+// The frame's GPU time and each pass's.
+void print_passes(std::FILE* out, const RenderStats& s) {
+    if (s.draw_gpu_ms) {
+        std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n",
+                     *s.draw_gpu_ms, s.scene_gpu_ms.value_or(0.0), s.draw_submit_ms);
+    } else {
+        std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n",
+                     s.draw_submit_ms);
+    }
+    for (const PassTime& p : s.passes) {
+        if (p.gpu_ms) {
+            std::fprintf(out, "pass: %s %.3f ms\n", p.name.c_str(), *p.gpu_ms);
+        } else {
+            std::fprintf(out, "pass: %s n/a ms\n", p.name.c_str());
+        }
+    }
+}
+
+// The environment maps, the prefilter, the light maps and the IBL.
+void print_lighting(std::FILE* out, const RenderStats& s) {
+    for (const std::string& e : s.environment) {
+        std::fprintf(out, "environment: %s\n", e.c_str());
+    }
+    if (!s.environment.empty()) {
+        std::fprintf(out, "probe renders: %u", s.probe_renders);
+        if (s.probe_gpu_ms) {
+            std::fprintf(out, " (GPU %.2f ms)", *s.probe_gpu_ms);
+        }
+        std::fprintf(out, "\n");
+    }
+    if (!s.prefilter.empty()) {
+        std::fprintf(out, "prefilter: %s\n", s.prefilter.c_str());
+    }
+    for (const std::string& line : s.light_maps) {
+        std::fprintf(out, "light maps: %s\n", line.c_str());
+    }
+    for (const std::string& line : s.ibl) {
+        std::fprintf(out, "ibl: %s\n", line.c_str());
+    }
+}
+
+}  // namespace
+
 void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "device: %s%s\n", s.device.c_str(), s.validation ? " (validation on)" : "");
     std::fprintf(out, "scene load: %.1f ms\n", s.scene_load_ms);
@@ -34,23 +101,7 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "texture bytes without mips: %llu\n",
                  static_cast<unsigned long long>(s.texture_base_bytes));
     for (const TextureStats& t : s.texture_list) {
-        std::fprintf(
-            out,
-            "  texture: %s %ux%u %s, %llu bytes (%llu without mips, +%.1f%%), mips: %s, staging "
-            "%.1f ms, copy and mips %.1f ms\n",
-            t.name.c_str(), t.width, t.height, t.format.c_str(),
-            static_cast<unsigned long long>(t.bytes), static_cast<unsigned long long>(t.base_bytes),
-            t.base_bytes ? 100.0 * (static_cast<double>(t.bytes) / t.base_bytes - 1.0) : 0.0,
-            t.mips.c_str(), t.staging_ms, t.submit_ms);
-        if (!t.origin.empty()) {
-            std::fprintf(out, "    pixels: %s\n", t.origin.c_str());
-        }
-        if (t.uploaded_width && (t.uploaded_width != t.width || t.uploaded_height != t.height)) {
-            std::fprintf(out, "    levels: from %ux%u (%s)\n", t.uploaded_width, t.uploaded_height,
-                         t.levels_note.c_str());
-        } else if (!t.levels_note.empty()) {
-            std::fprintf(out, "    levels: all (%s)\n", t.levels_note.c_str());
-        }
+        print_texture(out, t);
     }
     std::fprintf(out, "default anisotropy: %g (%s)\n", static_cast<double>(s.default_anisotropy),
                  s.default_anisotropy_source.c_str());
@@ -58,45 +109,14 @@ void print_stats(std::FILE* out, const RenderStats& s) {
         std::fprintf(out, "  sampler: %s\n", sampler.c_str());
     }
     std::fprintf(out, "buffers: %llu bytes\n", static_cast<unsigned long long>(s.buffer_bytes));
-    if (s.draw_gpu_ms) {
-        std::fprintf(out, "draw: %.2f ms GPU, scene pass %.2f ms (submit and wait %.1f ms)\n",
-                     *s.draw_gpu_ms, s.scene_gpu_ms.value_or(0.0), s.draw_submit_ms);
-    } else {
-        std::fprintf(out, "draw: n/a GPU (no timestamps; submit and wait %.1f ms)\n",
-                     s.draw_submit_ms);
-    }
-    for (const PassTime& p : s.passes) {
-        if (p.gpu_ms) {
-            std::fprintf(out, "pass: %s %.3f ms\n", p.name.c_str(), *p.gpu_ms);
-        } else {
-            std::fprintf(out, "pass: %s n/a ms\n", p.name.c_str());
-        }
-    }
+    print_passes(out, s);
     std::fprintf(out, "barriers: %u (derived from the passes' image uses)\n", s.barriers);
     if (s.tessellated_vertices) {
         std::fprintf(out, "tessellation: %llu evaluated vertices, %llu primitives\n",
                      static_cast<unsigned long long>(*s.tessellated_vertices),
                      static_cast<unsigned long long>(s.tessellated_primitives.value_or(0)));
     }
-    for (const std::string& e : s.environment) {
-        std::fprintf(out, "environment: %s\n", e.c_str());
-    }
-    if (!s.environment.empty()) {
-        std::fprintf(out, "probe renders: %u", s.probe_renders);
-        if (s.probe_gpu_ms) {
-            std::fprintf(out, " (GPU %.2f ms)", *s.probe_gpu_ms);
-        }
-        std::fprintf(out, "\n");
-    }
-    if (!s.prefilter.empty()) {
-        std::fprintf(out, "prefilter: %s\n", s.prefilter.c_str());
-    }
-    for (const std::string& line : s.light_maps) {
-        std::fprintf(out, "light maps: %s\n", line.c_str());
-    }
-    for (const std::string& line : s.ibl) {
-        std::fprintf(out, "ibl: %s\n", line.c_str());
-    }
+    print_lighting(out, s);
     std::fprintf(out, "readback: %.1f ms\n", s.readback_ms);
     std::fprintf(out, "file write: %.1f ms\n", s.write_ms);
     std::fprintf(out, "device memory: %llu bytes peak, %u allocations\n",

@@ -134,66 +134,49 @@ std::size_t magnification_items(const MagnificationOptions& o) {
     return kFunctions.size() * kMagnifications.size() * kFilters.size() + std::max(1u, o.frames);
 }
 
-Status report_magnification(render::Renderer& renderer, const std::filesystem::path& dir,
-                            const MagnificationOptions& o, Progress& progress) {
-    render::RenderSettings settings;
-    settings.width = settings.height = o.side;
-    settings.tonemap = render::Tonemap::None;
-    std::vector<Setting> rows;
-    for (const char* function : kFunctions) {
-        for (std::uint32_t m : kMagnifications) {
-            for (const char* filter : kFilters) {
-                progress.next(std::string("magnification ") + function + " " + std::to_string(m) +
-                              "x " + filter);
-                const auto sampler = scene::find_render_filter(filter);
-                if (!sampler) {
-                    return make_error(ErrorCode::InvalidArgument,
-                                      std::string("magnification: no filter ") + filter);
-                }
-                auto s = std::make_shared<const scene::Scene>(
-                    magnified_quad(function, m, *sampler, o.side));
-                auto map = uv_map(s->meshes[0]);
-                TEXEL_TRY(map);
-                auto p = renderer.prepare(*s);
-                TEXEL_TRY(p);
-                auto frame = renderer.render(**p, settings);  // untimed: pipelines, caches
-                TEXEL_TRY(frame);
-                Setting row{function, m, filter, s, *p};
-                double sum = 0.0;
-                for (std::uint32_t py = 0; py < o.side; ++py) {
-                    for (std::uint32_t px = 0; px < o.side; ++px) {
-                        const double x = -1.0 + 2.0 * (px + 0.5) / o.side;
-                        const double z = -1.0 + 2.0 * (py + 0.5) / o.side;
-                        const glm::dvec2 uv = map->origin + map->du_dx * x + map->du_dz * z;
-                        const double d = frame->hdr.get(px, py, 0) -
-                                         magnification_function(function, uv.x, uv.y);
-                        sum += d * d;
-                        row.max_abs = std::max(row.max_abs, std::fabs(d));
-                    }
-                }
-                row.rmse = std::sqrt(sum / (static_cast<double>(o.side) * o.side));
-                rows.push_back(std::move(row));
-            }
-        }
-    }
-    // Timed frames interleaved across the settings, as the minification rows are.
-    for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
-        progress.next("magnification timing round " + std::to_string(f + 1) + "/" +
-                      std::to_string(o.frames));
-        for (Setting& r : rows) {
-            auto frame = renderer.render(*r.prepared, settings);
-            TEXEL_TRY(frame);
-            // Without timestamps, the frame's submit-to-done wall time (as the minification
-            // rows do).
-            r.gpu.push_back(frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
-        }
-    }
+namespace {
 
+// One function magnified m times through one filter: rendered once untimed (pipelines,
+// caches), its error against the exact function over every pixel.
+Result<Setting> measure_magnification(render::Renderer& renderer, const MagnificationOptions& o,
+                                      const render::RenderSettings& settings, const char* function,
+                                      std::uint32_t m, const char* filter) {
+    const auto sampler = scene::find_render_filter(filter);
+    if (!sampler) {
+        return make_error(ErrorCode::InvalidArgument,
+                          std::string("magnification: no filter ") + filter);
+    }
+    auto s = std::make_shared<const scene::Scene>(magnified_quad(function, m, *sampler, o.side));
+    auto map = uv_map(s->meshes[0]);
+    TEXEL_TRY(map);
+    auto p = renderer.prepare(*s);
+    TEXEL_TRY(p);
+    auto frame = renderer.render(**p, settings);
+    TEXEL_TRY(frame);
+    Setting row{function, m, filter, s, *p};
+    double sum = 0.0;
+    for (std::uint32_t py = 0; py < o.side; ++py) {
+        for (std::uint32_t px = 0; px < o.side; ++px) {
+            const double x = -1.0 + 2.0 * (px + 0.5) / o.side;
+            const double z = -1.0 + 2.0 * (py + 0.5) / o.side;
+            const glm::dvec2 uv = map->origin + map->du_dx * x + map->du_dz * z;
+            const double d =
+                frame->hdr.get(px, py, 0) - magnification_function(function, uv.x, uv.y);
+            sum += d * d;
+            row.max_abs = std::max(row.max_abs, std::fabs(d));
+        }
+    }
+    row.rmse = std::sqrt(sum / (static_cast<double>(o.side) * o.side));
+    return row;
+}
+
+// filtering_magnification.csv (printed as a table too) and its plot.
+std::string magnification_csv(std::vector<Setting>& rows, const MagnificationOptions& o,
+                              image::PlotSpec& plot) {
     std::ostringstream csv;
     csv << "function,magnification,filter,rmse,max_abs,gpu_ms_median,gpu_ms_iqr,noisy\n";
     std::printf("\n%-6s %5s %-16s %10s %10s %9s %s\n", "magnification", "", "filter", "RMSE", "max",
                 "GPU ms", "");
-    image::PlotSpec plot;
     plot.title = "magnification against the exact function (" + std::to_string(o.side) +
                  "^2; label: function, pixels per texel)";
     plot.x_label = "scene pass GPU time, ms (median, log scale)";
@@ -228,7 +211,43 @@ Status report_magnification(render::Renderer& renderer, const std::filesystem::p
             }
         }
     }
-    return write_report(dir, {{"filtering_magnification.csv", csv.str()}},
+    return csv.str();
+}
+
+}  // namespace
+
+Status report_magnification(render::Renderer& renderer, const std::filesystem::path& dir,
+                            const MagnificationOptions& o, Progress& progress) {
+    render::RenderSettings settings;
+    settings.width = settings.height = o.side;
+    settings.tonemap = render::Tonemap::None;
+    std::vector<Setting> rows;
+    for (const char* function : kFunctions) {
+        for (std::uint32_t m : kMagnifications) {
+            for (const char* filter : kFilters) {
+                progress.next(std::string("magnification ") + function + " " + std::to_string(m) +
+                              "x " + filter);
+                auto row = measure_magnification(renderer, o, settings, function, m, filter);
+                TEXEL_TRY(row);
+                rows.push_back(std::move(*row));
+            }
+        }
+    }
+    // Timed frames interleaved across the settings, as the minification rows are.
+    for (std::uint32_t f = 0; f < std::max(1u, o.frames); ++f) {
+        progress.next("magnification timing round " + std::to_string(f + 1) + "/" +
+                      std::to_string(o.frames));
+        for (Setting& r : rows) {
+            auto frame = renderer.render(*r.prepared, settings);
+            TEXEL_TRY(frame);
+            // Without timestamps, the frame's submit-to-done wall time (as the minification
+            // rows do).
+            r.gpu.push_back(frame->stats.scene_gpu_ms.value_or(frame->stats.draw_submit_ms));
+        }
+    }
+    image::PlotSpec plot;
+    const std::string csv = magnification_csv(rows, o, plot);
+    return write_report(dir, {{"filtering_magnification.csv", csv}},
                         {{"filtering_magnification.png", &plot}});
 }
 

@@ -65,6 +65,48 @@ std::size_t projector_items() {
     return n;
 }
 
+namespace {
+
+// One case at one MSAA and anisotropy: the stage with the projector and without it, timed,
+// against the traced reference; its CSV row (printed too) and its point on `series`.
+Status projector_row(render::Renderer& renderer, const ProjectorReportOptions& o, const Case& c,
+                     const scene::Scene& s, const scene::Scene& plain,
+                     const image::Image& reference, std::uint32_t msaa, float aniso,
+                     const std::string& label, std::ostringstream& csv, image::PlotSeries& series) {
+    render::RenderSettings settings;
+    settings.width = o.width;
+    settings.height = o.height;
+    settings.msaa = msaa;
+    settings.tonemap = render::Tonemap::None;
+    settings.default_anisotropy = aniso;
+    auto prepared = renderer.prepare(s, aniso);
+    TEXEL_TRY(prepared);
+    auto t = timed_render(renderer, **prepared, settings, o.frames);
+    TEXEL_TRY(t);
+    auto without_prepared = renderer.prepare(plain, aniso);
+    TEXEL_TRY(without_prepared);
+    auto without = timed_render(renderer, **without_prepared, settings, o.frames);
+    TEXEL_TRY(without);
+    auto d = image::compare_images(t->hdr, reference, {1.0f, 1.0});
+    TEXEL_TRY(d);
+    // Over the colour channels (alpha is 1 in both).
+    d->rmse = image::rmse_rgb(t->hdr, reference);
+    d->psnr = d->rmse > 0.0 ? -20.0 * std::log10(d->rmse) : 999.0;
+    const bool noisy = t->noisy || without->noisy;
+    csv << c.name << ',' << msaa << ',' << aniso << ',' << d->rmse << ',' << d->max_abs << ','
+        << d->psnr << ',' << csv_number(t->frame_gpu_ms, 3) << ','
+        << csv_number(without->frame_gpu_ms, 3) << ',' << (noisy ? "yes" : "no") << '\n';
+    std::printf("%-13s %4u %5g %9.5f %9.5f %7.2f %9s %9s%s\n", c.name, msaa, aniso, d->rmse,
+                d->max_abs, d->psnr, csv_number(t->frame_gpu_ms, 3).c_str(),
+                csv_number(without->frame_gpu_ms, 3).c_str(), noisy ? " (noisy)" : "");
+    if (t->frame_gpu_ms) {
+        series.points.push_back({*t->frame_gpu_ms, d->rmse, label, false, noisy});
+    }
+    return ok_status();
+}
+
+}  // namespace
+
 Status report_projector(render::Renderer& renderer, const std::filesystem::path& dir,
                         const ProjectorReportOptions& o, Progress& progress) {
     const image::Image slide = scene::text_like_texture(256);
@@ -73,7 +115,6 @@ Status report_projector(render::Renderer& renderer, const std::filesystem::path&
     const auto cube = std::make_shared<const image::EnvironmentImage>(std::move(*faces));
     auto plain = scene::make_builtin_scene("stage");
     TEXEL_TRY(plain);
-
     std::ostringstream csv;
     csv << "case,msaa,anisotropy,rmse,max_abs,psnr_db,frame_gpu_ms,without_projector_gpu_ms,"
            "noisy\n";
@@ -106,36 +147,8 @@ Status report_projector(render::Renderer& renderer, const std::filesystem::path&
                 char label[64];
                 std::snprintf(label, sizeof label, "MSAA %u, aniso %g", msaa, aniso);
                 progress.next(std::string(c.name) + " " + label);
-                render::RenderSettings settings;
-                settings.width = o.width;
-                settings.height = o.height;
-                settings.msaa = msaa;
-                settings.tonemap = render::Tonemap::None;
-                settings.default_anisotropy = aniso;
-                auto prepared = renderer.prepare(*s, aniso);
-                TEXEL_TRY(prepared);
-                auto t = timed_render(renderer, **prepared, settings, o.frames);
-                TEXEL_TRY(t);
-                auto without_prepared = renderer.prepare(*plain, aniso);
-                TEXEL_TRY(without_prepared);
-                auto without = timed_render(renderer, **without_prepared, settings, o.frames);
-                TEXEL_TRY(without);
-                auto d = image::compare_images(t->hdr, *reference, {1.0f, 1.0});
-                TEXEL_TRY(d);
-                // Over the colour channels (alpha is 1 in both).
-                d->rmse = image::rmse_rgb(t->hdr, *reference);
-                d->psnr = d->rmse > 0.0 ? -20.0 * std::log10(d->rmse) : 999.0;
-                const bool noisy = t->noisy || without->noisy;
-                csv << c.name << ',' << msaa << ',' << aniso << ',' << d->rmse << ',' << d->max_abs
-                    << ',' << d->psnr << ',' << csv_number(t->frame_gpu_ms, 3) << ','
-                    << csv_number(without->frame_gpu_ms, 3) << ',' << (noisy ? "yes" : "no")
-                    << '\n';
-                std::printf("%-13s %4u %5g %9.5f %9.5f %7.2f %9s %9s%s\n", c.name, msaa, aniso,
-                            d->rmse, d->max_abs, d->psnr, csv_number(t->frame_gpu_ms, 3).c_str(),
-                            csv_number(without->frame_gpu_ms, 3).c_str(), noisy ? " (noisy)" : "");
-                if (t->frame_gpu_ms) {
-                    series.points.push_back({*t->frame_gpu_ms, d->rmse, label, false, noisy});
-                }
+                TEXEL_TRY(projector_row(renderer, o, c, *s, *plain, *reference, msaa, aniso, label,
+                                        csv, series));
             }
         }
         plot.series.push_back(std::move(series));

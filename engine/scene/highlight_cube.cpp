@@ -169,6 +169,52 @@ std::vector<DistantLight> distant_lights(const std::vector<Light>& lights, glm::
     return out;
 }
 
+namespace {
+
+// A light whose lobe the texels miss: its exact energy splatted bilinearly into the four
+// texels about its direction (off the face's last texel centre the weight stays on the
+// edge texel).
+void splat_light(const DistantLight& light, double energy, std::uint32_t size,
+                 const std::vector<double>& omega, std::array<image::Image, 6>& specular) {
+    const math::CubeCoord cc = math::cube_coord(light.direction);
+    const double u = cc.st.x * size - 0.5, v = cc.st.y * size - 0.5;
+    const double fu = std::floor(u), fv = std::floor(v);
+    const double wu = u - fu, wv = v - fv;
+    for (int k = 0; k < 4; ++k) {
+        const int dx = k & 1, dy = k >> 1;
+        const double w = (dx ? wu : 1.0 - wu) * (dy ? wv : 1.0 - wv);
+        // Off the face's last texel centre the weight stays on the edge texel.
+        const auto x = static_cast<std::uint32_t>(
+            std::clamp(static_cast<long long>(fu) + dx, 0ll, static_cast<long long>(size) - 1));
+        const auto y = static_cast<std::uint32_t>(
+            std::clamp(static_cast<long long>(fv) + dy, 0ll, static_cast<long long>(size) - 1));
+        if (w > 0.0) {
+            add_rgb(specular[cc.face], x, y,
+                    light.radiance * (energy * w / omega[static_cast<std::size_t>(y) * size + x]));
+        }
+    }
+}
+
+// Lambert irradiance by the normal: smooth, sampled at the texel centres.
+void bake_irradiance(const std::vector<DistantLight>& lights, std::uint32_t diffuse_size,
+                     std::array<image::Image, 6>& diffuse) {
+    for_each_face([&](std::uint32_t face) {
+        const std::vector<glm::dvec3> dirs = face_directions(face, diffuse_size);
+        for (std::uint32_t y = 0; y < diffuse_size; ++y) {
+            for (std::uint32_t x = 0; x < diffuse_size; ++x) {
+                const glm::dvec3& n = dirs[static_cast<std::size_t>(y) * diffuse_size + x];
+                glm::dvec3 sum(0.0);
+                for (const DistantLight& l : lights) {
+                    sum += l.radiance * std::max(glm::dot(n, l.direction), 0.0);
+                }
+                add_rgb(diffuse[face], x, y, sum);
+            }
+        }
+    });
+}
+
+}  // namespace
+
 HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights,
                                   const HighlightLobe& lobe, std::uint32_t size,
                                   std::uint32_t diffuse_size) {
@@ -227,43 +273,12 @@ HighlightCube bake_highlight_cube(const std::vector<DistantLight>& lights,
         }
     });
     for (std::size_t i = 0; i < lights.size(); ++i) {
-        if (scale[i] > 0.0) {
-            continue;
-        }
-        ++cube.splatted;
-        const math::CubeCoord cc = math::cube_coord(lights[i].direction);
-        const double u = cc.st.x * size - 0.5, v = cc.st.y * size - 0.5;
-        const double fu = std::floor(u), fv = std::floor(v);
-        const double wu = u - fu, wv = v - fv;
-        for (int k = 0; k < 4; ++k) {
-            const int dx = k & 1, dy = k >> 1;
-            const double w = (dx ? wu : 1.0 - wu) * (dy ? wv : 1.0 - wv);
-            // Off the face's last texel centre the weight stays on the edge texel.
-            const auto x = static_cast<std::uint32_t>(
-                std::clamp(static_cast<long long>(fu) + dx, 0ll, static_cast<long long>(size) - 1));
-            const auto y = static_cast<std::uint32_t>(
-                std::clamp(static_cast<long long>(fv) + dy, 0ll, static_cast<long long>(size) - 1));
-            if (w > 0.0) {
-                add_rgb(cube.specular[cc.face], x, y,
-                        lights[i].radiance *
-                            (energy * w / omega[static_cast<std::size_t>(y) * size + x]));
-            }
+        if (scale[i] <= 0.0) {
+            ++cube.splatted;
+            splat_light(lights[i], energy, size, omega, cube.specular);
         }
     }
-    // Lambert irradiance by the normal: smooth, sampled at the texel centres.
-    for_each_face([&](std::uint32_t face) {
-        const std::vector<glm::dvec3> dirs = face_directions(face, diffuse_size);
-        for (std::uint32_t y = 0; y < diffuse_size; ++y) {
-            for (std::uint32_t x = 0; x < diffuse_size; ++x) {
-                const glm::dvec3& n = dirs[static_cast<std::size_t>(y) * diffuse_size + x];
-                glm::dvec3 sum(0.0);
-                for (const DistantLight& l : lights) {
-                    sum += l.radiance * std::max(glm::dot(n, l.direction), 0.0);
-                }
-                add_rgb(cube.diffuse[face], x, y, sum);
-            }
-        }
-    });
+    bake_irradiance(lights, diffuse_size, cube.diffuse);
     cube.bake_ms = timer.elapsed_ms();
     return cube;
 }

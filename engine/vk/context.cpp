@@ -341,36 +341,12 @@ Result<std::vector<DeviceInfo>> Context::list_devices() {
     return out;
 }
 
-Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
-    // Mesa creates only the last folder of MESA_SHADER_CACHE_DIR and silently runs without
-    // a cache when a parent is missing; make the whole path so the setting takes effect.
-    if (const char* mesa_cache = std::getenv("MESA_SHADER_CACHE_DIR"); mesa_cache && *mesa_cache) {
-        std::error_code ec;
-        std::filesystem::create_directories(mesa_cache, ec);
-    }
-    std::unique_ptr<Context> ctx(new Context());
-    Timer timer;
-    auto instance =
-        create_instance(desc.validation, desc.synchronization_validation, ctx->m_counters.get());
-    TEXEL_TRY(instance);
-    ctx->m_instance = *instance;
-    if (desc.validation) {
-        auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-            vkGetInstanceProcAddr(ctx->m_instance, "vkCreateDebugUtilsMessengerEXT"));
-        const VkDebugUtilsMessengerCreateInfoEXT info = messenger_info(ctx->m_counters.get());
-        VK_CHECK(create_messenger(ctx->m_instance, &info, nullptr, &ctx->m_messenger));
-    }
-    ctx->m_instance_ms = timer.elapsed_ms();
+namespace {
 
-    timer.reset();
-    auto chosen = choose_device(usable_devices(ctx->m_instance), desc.device);
-    TEXEL_TRY(chosen);
-    ctx->m_physical = chosen->physical;
-    ctx->m_info = chosen->info;
-    ctx->m_queue_family = chosen->queue_family;
-    vkGetPhysicalDeviceProperties(ctx->m_physical, &ctx->m_properties);
-
-    const EnabledFeatures have = chosen->info.features;
+// The logical device with one queue of `queue_family`, the Vulkan 1.3 features texel needs
+// and the optional ones the device has (`have`), each optional extension chained in front.
+Result<VkDevice> create_logical_device(VkPhysicalDevice physical, std::uint32_t queue_family,
+                                       const EnabledFeatures& have, const std::string& name) {
     VkPhysicalDeviceCustomBorderColorFeaturesEXT want_border{
         VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_CUSTOM_BORDER_COLOR_FEATURES_EXT};
     want_border.customBorderColors = VK_TRUE;
@@ -404,11 +380,10 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     want.features.tessellationShader = have.tessellation_shader;
     want.features.fillModeNonSolid = have.fill_mode_non_solid;
     want.features.pipelineStatisticsQuery = have.pipeline_statistics_query;
-    ctx->m_features = have;
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-    queue.queueFamilyIndex = ctx->m_queue_family;
+    queue.queueFamilyIndex = queue_family;
     queue.queueCount = 1;
     queue.pQueuePriorities = &priority;
     VkDeviceCreateInfo info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO, &want};
@@ -416,10 +391,51 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     info.pQueueCreateInfos = &queue;
     info.enabledExtensionCount = static_cast<std::uint32_t>(device_extensions.size());
     info.ppEnabledExtensionNames = device_extensions.data();
-    const VkResult r = vkCreateDevice(ctx->m_physical, &info, nullptr, &ctx->m_device);
+    VkDevice device = VK_NULL_HANDLE;
+    const VkResult r = vkCreateDevice(physical, &info, nullptr, &device);
     if (r != VK_SUCCESS) {
-        return vk_error(r, "vkCreateDevice on " + ctx->m_info.name);
+        return vk_error(r, "vkCreateDevice on " + name);
     }
+    return device;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
+    // Mesa creates only the last folder of MESA_SHADER_CACHE_DIR and silently runs without
+    // a cache when a parent is missing; make the whole path so the setting takes effect.
+    if (const char* mesa_cache = std::getenv("MESA_SHADER_CACHE_DIR"); mesa_cache && *mesa_cache) {
+        std::error_code ec;
+        std::filesystem::create_directories(mesa_cache, ec);
+    }
+    std::unique_ptr<Context> ctx(new Context());
+    Timer timer;
+    auto instance =
+        create_instance(desc.validation, desc.synchronization_validation, ctx->m_counters.get());
+    TEXEL_TRY(instance);
+    ctx->m_instance = *instance;
+    if (desc.validation) {
+        auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(ctx->m_instance, "vkCreateDebugUtilsMessengerEXT"));
+        const VkDebugUtilsMessengerCreateInfoEXT info = messenger_info(ctx->m_counters.get());
+        VK_CHECK(create_messenger(ctx->m_instance, &info, nullptr, &ctx->m_messenger));
+    }
+    ctx->m_instance_ms = timer.elapsed_ms();
+
+    timer.reset();
+    auto chosen = choose_device(usable_devices(ctx->m_instance), desc.device);
+    TEXEL_TRY(chosen);
+    ctx->m_physical = chosen->physical;
+    ctx->m_info = chosen->info;
+    ctx->m_queue_family = chosen->queue_family;
+    vkGetPhysicalDeviceProperties(ctx->m_physical, &ctx->m_properties);
+
+    const EnabledFeatures have = chosen->info.features;
+    auto device =
+        create_logical_device(ctx->m_physical, ctx->m_queue_family, have, ctx->m_info.name);
+    TEXEL_TRY(device);
+    ctx->m_device = *device;
+    ctx->m_features = have;
     vkGetDeviceQueue(ctx->m_device, ctx->m_queue_family, 0, &ctx->m_queue);
 
     VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
