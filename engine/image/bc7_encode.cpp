@@ -106,8 +106,12 @@ struct LineFit {
     float err = 0.0f;
 };
 
-LineFit fit_line(const std::array<std::array<float, 4>, 16>& px, std::uint32_t mask, int channels,
-                 const std::uint8_t* weights, int levels, const Storage& s) {
+using Texels = std::array<std::array<float, 4>, 16>;
+
+// The subset's end points along its principal axis: its mean, and the extremes of its
+// texels' projections on the axis (clamped to the channel range).
+void principal_endpoints(const Texels& px, std::uint32_t mask, int channels,
+                         std::array<float, 4>& fa, std::array<float, 4>& fb) {
     std::array<float, 4> mean{};
     int n = 0;
     for (int t = 0; t < 16; ++t) {
@@ -144,43 +148,53 @@ LineFit fit_line(const std::array<std::array<float, 4>, 16>& px, std::uint32_t m
             hi = std::max(hi, d);
         }
     }
-    std::array<float, 4> fa{255, 255, 255, 255}, fb{255, 255, 255, 255};
     for (int c = 0; c < channels; ++c) {
         fa[c] = std::clamp(mean[c] + lo * axis[c], 0.0f, 255.0f);
         fb[c] = std::clamp(mean[c] + hi * axis[c], 0.0f, 255.0f);
     }
-    auto assign = [&](const std::array<Endpoint, 2>& e, std::array<std::uint8_t, 16>& index) {
-        std::array<std::array<float, 4>, 16> palette{};
+}
+
+// Each texel of the subset given the nearest of the `levels` colours between `e`: its
+// index, and the summed squared error.
+float assign_indices(const Texels& px, std::uint32_t mask, int channels,
+                     const std::uint8_t* weights, int levels, const std::array<Endpoint, 2>& e,
+                     std::array<std::uint8_t, 16>& index) {
+    std::array<std::array<float, 4>, 16> palette{};
+    for (int k = 0; k < levels; ++k) {
+        for (int c = 0; c < channels; ++c) {
+            palette[k][c] =
+                static_cast<float>(interpolate(e[0].value[c], e[1].value[c], weights[k]));
+        }
+    }
+    float total = 0.0f;
+    for (int t = 0; t < 16; ++t) {
+        if (((mask >> t) & 1u) == 0) {
+            continue;
+        }
+        float best = 1e30f;
         for (int k = 0; k < levels; ++k) {
+            float d = 0.0f;
             for (int c = 0; c < channels; ++c) {
-                palette[k][c] =
-                    static_cast<float>(interpolate(e[0].value[c], e[1].value[c], weights[k]));
+                const float x = palette[k][c] - px[t][c];
+                d += x * x;
+            }
+            if (d < best) {
+                best = d;
+                index[t] = static_cast<std::uint8_t>(k);
             }
         }
-        float total = 0.0f;
-        for (int t = 0; t < 16; ++t) {
-            if (((mask >> t) & 1u) == 0) {
-                continue;
-            }
-            float best = 1e30f;
-            for (int k = 0; k < levels; ++k) {
-                float d = 0.0f;
-                for (int c = 0; c < channels; ++c) {
-                    const float x = palette[k][c] - px[t][c];
-                    d += x * x;
-                }
-                if (d < best) {
-                    best = d;
-                    index[t] = static_cast<std::uint8_t>(k);
-                }
-            }
-            total += best;
-        }
-        return total;
-    };
+        total += best;
+    }
+    return total;
+}
+
+LineFit fit_line(const Texels& px, std::uint32_t mask, int channels, const std::uint8_t* weights,
+                 int levels, const Storage& s) {
+    std::array<float, 4> fa{255, 255, 255, 255}, fb{255, 255, 255, 255};
+    principal_endpoints(px, mask, channels, fa, fb);
     LineFit fit;
     fit.e = quantize(fa, fb, s);
-    fit.err = assign(fit.e, fit.index);
+    fit.err = assign_indices(px, mask, channels, weights, levels, fit.e, fit.index);
     // Least squares for the end points given the indices, kept while it helps.
     for (int it = 0; it < 2 && fit.err > 0.0f; ++it) {
         float aa = 0, ab = 0, bb = 0;
@@ -208,7 +222,7 @@ LineFit fit_line(const std::array<std::array<float, 4>, 16>& px, std::uint32_t m
         }
         LineFit next;
         next.e = quantize(fa, fb, s);
-        next.err = assign(next.e, next.index);
+        next.err = assign_indices(px, mask, channels, weights, levels, next.e, next.index);
         if (next.err >= fit.err) {
             break;
         }

@@ -285,6 +285,70 @@ bool uastc_block_layout(std::span<const unsigned char, 16> block, UastcLayout& l
     return read_layout(block, bits, layout, pattern);
 }
 
+namespace {
+
+// Endpoints: the trit or quint groups first (a group's digits as one base-3 or base-5
+// number, 8 or 7 bits, fewer for a short last group), then each value's low bits; each
+// unquantized into `endpoints` (comps * 2 per subset).
+void read_endpoints(BitReader& bits, int mode, int subsets, std::uint8_t* endpoints) {
+    const Tables& t = tables();
+    const int comps = kComponents[mode];
+    const int values = comps * 2 * subsets;
+    const int range = kEndpointRange[mode];
+    const int low_bits = kRange[range][0];
+    const bool trits = kRange[range][1] != 0, quints = kRange[range][2] != 0;
+    const int group = trits ? 5 : 3, base = trits ? 3 : 5;
+    std::uint32_t groups[8] = {};
+    const int group_count = trits || quints ? (values + group - 1) / group : 0;
+    for (int g = 0; g < group_count; ++g) {
+        int n = trits ? 8 : 7;
+        if (g == group_count - 1) {
+            const int left = values - g * group;
+            static constexpr int kTritBits[6] = {0, 2, 4, 5, 7, 8};
+            static constexpr int kQuintBits[4] = {0, 3, 5, 7};
+            n = trits ? kTritBits[left] : kQuintBits[left];
+        }
+        groups[g] = bits.read(n);
+    }
+    for (int i = 0; i < values; ++i) {
+        std::uint32_t v = bits.read(low_bits);
+        if (group_count) {
+            std::uint32_t g = groups[i / group];
+            for (int k = 0; k < i % group; ++k) {
+                g /= static_cast<std::uint32_t>(base);
+            }
+            v |= (g % static_cast<std::uint32_t>(base)) << low_bits;
+        }
+        endpoints[i] = t.unquant[static_cast<std::size_t>(range)][v & 0xFF];
+    }
+}
+
+// Weights: per texel (per plane), the anchor texel of each subset one bit shorter (the
+// first texel of the subset in the pattern; subset 0's need not be texel 0).
+void read_weights(BitReader& bits, int mode, int subsets, const std::uint8_t* pattern,
+                  std::uint8_t* weights) {
+    const int planes = kPlanes[mode];
+    const int wbits = kWeightBits[mode];
+    int anchors[3] = {0, -1, -1};
+    for (int s = 0; pattern && s < subsets; ++s) {
+        for (int i = 0; i < 16; ++i) {
+            if (pattern[i] == s) {
+                anchors[s] = i;
+                break;
+            }
+        }
+    }
+    for (int i = 0; i < 16; ++i) {
+        const bool anchor = i == anchors[0] || i == anchors[1] || i == anchors[2];
+        for (int p = 0; p < planes; ++p) {
+            weights[i * planes + p] =
+                static_cast<std::uint8_t>(bits.read(anchor ? wbits - 1 : wbits));
+        }
+    }
+}
+
+}  // namespace
+
 bool decode_uastc_block(std::span<const unsigned char, 16> block, std::uint8_t* rgba) {
     auto fail = [rgba] {
         for (int i = 0; i < 16; ++i) {
@@ -310,65 +374,16 @@ bool decode_uastc_block(std::span<const unsigned char, 16> block, std::uint8_t* 
         }
         return true;
     }
-    const Tables& t = tables();
     const int subsets = layout.subsets;
     const int planes = kPlanes[mode];
     const int ccs = layout.second_plane;
 
-    // Endpoints: the trit or quint groups first (a group's digits as one base-3 or base-5
-    // number, 8 or 7 bits, fewer for a short last group), then each value's low bits.
-    const int comps = kComponents[mode];
-    const int values = comps * 2 * subsets;
-    const int range = kEndpointRange[mode];
-    const int low_bits = kRange[range][0];
-    const bool trits = kRange[range][1] != 0, quints = kRange[range][2] != 0;
-    const int group = trits ? 5 : 3, base = trits ? 3 : 5;
-    std::uint32_t groups[8] = {};
-    const int group_count = trits || quints ? (values + group - 1) / group : 0;
-    for (int g = 0; g < group_count; ++g) {
-        int n = trits ? 8 : 7;
-        if (g == group_count - 1) {
-            const int left = values - g * group;
-            static constexpr int kTritBits[6] = {0, 2, 4, 5, 7, 8};
-            static constexpr int kQuintBits[4] = {0, 3, 5, 7};
-            n = trits ? kTritBits[left] : kQuintBits[left];
-        }
-        groups[g] = bits.read(n);
-    }
     std::uint8_t endpoints[24];
-    for (int i = 0; i < values; ++i) {
-        std::uint32_t v = bits.read(low_bits);
-        if (group_count) {
-            std::uint32_t g = groups[i / group];
-            for (int k = 0; k < i % group; ++k) {
-                g /= static_cast<std::uint32_t>(base);
-            }
-            v |= (g % static_cast<std::uint32_t>(base)) << low_bits;
-        }
-        endpoints[i] = t.unquant[static_cast<std::size_t>(range)][v & 0xFF];
-    }
-
-    // Weights: per texel (per plane), the anchor texel of each subset one bit shorter.
-    const int wbits = kWeightBits[mode];
-    // (the first texel of the subset in the pattern; subset 0's need not be texel 0).
-    int anchors[3] = {0, -1, -1};
-    for (int s = 0; pattern && s < subsets; ++s) {
-        for (int i = 0; i < 16; ++i) {
-            if (pattern[i] == s) {
-                anchors[s] = i;
-                break;
-            }
-        }
-    }
+    read_endpoints(bits, mode, subsets, endpoints);
+    const int comps = kComponents[mode];
     std::uint8_t weights[32];
-    for (int i = 0; i < 16; ++i) {
-        const bool anchor = i == anchors[0] || i == anchors[1] || i == anchors[2];
-        for (int p = 0; p < planes; ++p) {
-            weights[i * planes + p] =
-                static_cast<std::uint8_t>(bits.read(anchor ? wbits - 1 : wbits));
-        }
-    }
-
+    read_weights(bits, mode, subsets, pattern, weights);
+    const int wbits = kWeightBits[mode];
     // Colours: endpoints per subset as RGBA (luminance replicated, alpha 255 for RGB),
     // interpolated in 16 bits (e * 257) by the weight's 0..64 value.
     const std::uint8_t* wtable = kWeightTables[wbits];

@@ -8,6 +8,8 @@
 #include <meshoptimizer.h>
 
 #include <cstring>
+#include <optional>
+#include <string>
 #include <tuple>
 
 namespace texel::scene::gltf {
@@ -112,6 +114,44 @@ bool is_draco(const tinygltf::Primitive& prim) {
     return prim.extensions.count("KHR_draco_mesh_compression") != 0;
 }
 
+namespace {
+
+// Why attribute `id` of the decoded Draco mesh cannot give `name`'s `components` values a
+// point, or nothing.
+std::optional<std::string> draco_attribute_problem(const draco::Mesh& mesh, int id,
+                                                   const std::string& name,
+                                                   std::size_t components) {
+    const draco::PointAttribute* a = mesh.GetAttributeByUniqueId(id);
+    if (a == nullptr) {
+        return "the Draco mesh has no attribute with id " + std::to_string(id);
+    }
+    if (static_cast<std::size_t>(a->num_components()) < components) {
+        return "Draco attribute " + std::to_string(id) + " has " +
+               std::to_string(a->num_components()) + " components, " + name + " needs " +
+               std::to_string(components);
+    }
+    return std::nullopt;
+}
+
+// Attribute `id` as `components` floats per point into `data`, or the point without one.
+std::optional<std::string> draco_floats(const draco::Mesh& mesh, int id, std::size_t components,
+                                        std::vector<float>& data) {
+    const draco::PointAttribute* a = mesh.GetAttributeByUniqueId(id);
+    const std::size_t points = mesh.num_points();
+    data.resize(points * components);
+    for (std::size_t p = 0; p < points; ++p) {
+        const auto value = a->mapped_index(draco::PointIndex(static_cast<std::uint32_t>(p)));
+        if (value.value() >= a->size() ||
+            !a->ConvertValue<float>(value, static_cast<std::int8_t>(components),
+                                    &data[p * components])) {
+            return "point " + std::to_string(p) + " has no value";
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
 Result<PrimitiveData> Loader::read_draco(const tinygltf::Primitive& prim, const std::string& where,
                                          std::vector<std::uint32_t>* indices) const {
     const std::string dw = where + ".extensions.KHR_draco_mesh_compression";
@@ -174,29 +214,13 @@ Result<PrimitiveData> Loader::read_draco(const tinygltf::Primitive& prim, const 
             *data = std::move(*values);
         } else {
             const int id = ids.Get(name).GetNumberAsInt();
-            const draco::PointAttribute* a = mesh.GetAttributeByUniqueId(id);
-            if (a == nullptr) {
-                return error(dw + ".attributes." + name,
-                             "the Draco mesh has no attribute with id " + std::to_string(id));
-            }
-            if (static_cast<std::size_t>(a->num_components()) < components) {
-                return error(dw + ".attributes." + name,
-                             "Draco attribute " + std::to_string(id) + " has " +
-                                 std::to_string(a->num_components()) + " components, " + name +
-                                 " needs " + std::to_string(components));
+            if (auto problem = draco_attribute_problem(mesh, id, name, components)) {
+                return error(dw + ".attributes." + name, *problem);
             }
             TEXEL_TRY(claim(points * components * sizeof(float), element,
                             std::to_string(points) + " decoded values"));
-            data->resize(points * components);
-            for (std::size_t p = 0; p < points; ++p) {
-                const auto value =
-                    a->mapped_index(draco::PointIndex(static_cast<std::uint32_t>(p)));
-                if (value.value() >= a->size() ||
-                    !a->ConvertValue<float>(value, static_cast<std::int8_t>(components),
-                                            &(*data)[p * components])) {
-                    return error(dw + ".attributes." + name,
-                                 "point " + std::to_string(p) + " has no value");
-                }
+            if (auto problem = draco_floats(mesh, id, components, *data)) {
+                return error(dw + ".attributes." + name, *problem);
             }
         }
         if (data->size() != d.count * components) {
