@@ -69,6 +69,47 @@ fs::path TextureCache::entry_path(std::uint64_t key) const {
     return m_dir / (name + ".tex");
 }
 
+namespace {
+
+// Why an entry's header cannot be read as `key`'s (a corrupt entry), or nothing.
+std::optional<std::string> header_problem(const Header& h, std::uint64_t key) {
+    if (h.magic != kMagic || h.version != kVersion) {
+        return "not a version-" + std::to_string(kVersion) + " entry";
+    }
+    if (h.key != key) {
+        return "holds another key";
+    }
+    if (h.format > static_cast<std::uint32_t>(TexelFormat::Rgba32Float) || h.level_count == 0 ||
+        h.level_count > kMaxLevels || h.full_width == 0 || h.full_height == 0 ||
+        h.full_width > (1u << 16) || h.full_height > (1u << 16) ||
+        h.first_level + h.level_count > mip_level_count(h.full_width, h.full_height)) {
+        return "header out of range";
+    }
+    return std::nullopt;
+}
+
+// Why the level table does not describe the header's chain in a file of `file_size` bytes
+// (`texel` bytes a texel), or nothing.
+std::optional<std::string> table_problem(const Header& h, const std::vector<LevelHeader>& table,
+                                         std::size_t texel, std::uint64_t file_size) {
+    std::uint64_t expected = sizeof h + table.size() * sizeof(LevelHeader) + sizeof(std::uint64_t);
+    for (std::uint32_t i = 0; i < h.level_count; ++i) {
+        const std::uint32_t level = h.first_level + i;
+        if (table[i].width != mip_extent(h.full_width, level) ||
+            table[i].height != mip_extent(h.full_height, level)) {
+            return "level " + std::to_string(level) + " has the wrong size";
+        }
+        expected += static_cast<std::uint64_t>(table[i].width) * table[i].height * texel;
+    }
+    if (expected != file_size) {
+        return "size " + std::to_string(file_size) + " where the table says " +
+               std::to_string(expected);
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<TextureLevels> TextureCache::load(
     std::uint64_t key, const std::function<std::uint32_t(std::uint32_t, std::uint32_t)>& pick,
     std::string* why) const {
@@ -98,17 +139,8 @@ std::optional<TextureLevels> TextureCache::load(
     if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) {
         return miss("shorter than its header", true);
     }
-    if (h.magic != kMagic || h.version != kVersion) {
-        return miss("not a version-" + std::to_string(kVersion) + " entry", true);
-    }
-    if (h.key != key) {
-        return miss("holds another key", true);
-    }
-    if (h.format > static_cast<std::uint32_t>(TexelFormat::Rgba32Float) || h.level_count == 0 ||
-        h.level_count > kMaxLevels || h.full_width == 0 || h.full_height == 0 ||
-        h.full_width > (1u << 16) || h.full_height > (1u << 16) ||
-        h.first_level + h.level_count > mip_level_count(h.full_width, h.full_height)) {
-        return miss("header out of range", true);
+    if (auto problem = header_problem(h, key)) {
+        return miss(*problem, true);
     }
     table.resize(h.level_count);
     if (!in.read(reinterpret_cast<char*>(table.data()),
@@ -124,19 +156,8 @@ std::optional<TextureLevels> TextureCache::load(
     }
     const PixelType type = texel_pixel_type(static_cast<TexelFormat>(h.format));
     const std::size_t texel = 4 * pixel_type_size(type);
-    std::uint64_t expected = sizeof h + table.size() * sizeof(LevelHeader) + sizeof table_sum;
-    for (std::uint32_t i = 0; i < h.level_count; ++i) {
-        const std::uint32_t level = h.first_level + i;
-        if (table[i].width != mip_extent(h.full_width, level) ||
-            table[i].height != mip_extent(h.full_height, level)) {
-            return miss("level " + std::to_string(level) + " has the wrong size", true);
-        }
-        expected += static_cast<std::uint64_t>(table[i].width) * table[i].height * texel;
-    }
-    if (expected != file_size) {
-        return miss("size " + std::to_string(file_size) + " where the table says " +
-                        std::to_string(expected),
-                    true);
+    if (auto problem = table_problem(h, table, texel, file_size)) {
+        return miss(*problem, true);
     }
     const std::uint32_t wanted = pick(h.full_width, h.full_height);
     if (wanted < h.first_level) {

@@ -8,6 +8,7 @@
 #include <meshoptimizer.h>
 
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <string>
 #include <tuple>
@@ -150,6 +151,48 @@ std::optional<std::string> draco_floats(const draco::Mesh& mesh, int id, std::si
     return std::nullopt;
 }
 
+// The mesh's triangles as point indices, or the face naming a point past the mesh's.
+std::optional<std::string> draco_indices(const draco::Mesh& mesh,
+                                         std::vector<std::uint32_t>& indices) {
+    const std::size_t points = mesh.num_points();
+    const std::size_t faces = mesh.num_faces();
+    indices.clear();
+    indices.reserve(faces * 3);
+    for (std::uint32_t f = 0; f < faces; ++f) {
+        for (const draco::PointIndex& p : mesh.face(draco::FaceIndex(f))) {
+            if (p.value() >= points) {
+                return "face " + std::to_string(f) + " names point " + std::to_string(p.value()) +
+                       " of " + std::to_string(points);
+            }
+            indices.push_back(p.value());
+        }
+    }
+    return std::nullopt;
+}
+
+// bufferViews[view]'s bytes as a Draco triangle mesh, or null and why not in `problem`.
+std::unique_ptr<draco::Mesh> decode_draco_mesh(const unsigned char* bytes, std::size_t length,
+                                               int view, std::string& problem) {
+    draco::DecoderBuffer buffer;
+    buffer.Init(reinterpret_cast<const char*>(bytes), length);
+    auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
+    if (!type.ok() || type.value() != draco::TRIANGULAR_MESH) {
+        problem =
+            "bufferViews[" + std::to_string(view) + "] (" + std::to_string(length) +
+            " bytes) is not a Draco triangle mesh" +
+            (type.ok() ? " (it holds a point cloud)" : ": " + type.status().error_msg_string());
+        return nullptr;
+    }
+    draco::Decoder decoder;
+    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+    if (!decoded.ok()) {
+        problem = "the Draco data in bufferViews[" + std::to_string(view) +
+                  "] does not decode: " + decoded.status().error_msg_string();
+        return nullptr;
+    }
+    return std::move(decoded).value();
+}
+
 }  // namespace
 
 Result<PrimitiveData> Loader::read_draco(const tinygltf::Primitive& prim, const std::string& where,
@@ -165,22 +208,13 @@ Result<PrimitiveData> Loader::read_draco(const tinygltf::Primitive& prim, const 
     const std::size_t length = m_model.bufferViews[view].byteLength;
     TEXEL_TRY(read_view(view, 0, length, 1, 1, dw, &bytes, &stride));
 
-    draco::DecoderBuffer buffer;
-    buffer.Init(reinterpret_cast<const char*>(bytes), length);
-    auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
-    if (!type.ok() || type.value() != draco::TRIANGULAR_MESH) {
-        return error(dw, "bufferViews[" + std::to_string(view) + "] (" + std::to_string(length) +
-                             " bytes) is not a Draco triangle mesh" +
-                             (type.ok() ? " (it holds a point cloud)"
-                                        : ": " + type.status().error_msg_string()));
+    std::string not_decoded;
+    const std::unique_ptr<draco::Mesh> decoded =
+        decode_draco_mesh(bytes, length, view, not_decoded);
+    if (!decoded) {
+        return error(dw, not_decoded);
     }
-    draco::Decoder decoder;
-    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-    if (!decoded.ok()) {
-        return error(dw, "the Draco data in bufferViews[" + std::to_string(view) +
-                             "] does not decode: " + decoded.status().error_msg_string());
-    }
-    const draco::Mesh& mesh = *decoded.value();
+    const draco::Mesh& mesh = *decoded;
     const std::size_t points = mesh.num_points();
     const std::size_t faces = mesh.num_faces();
     TEXEL_TRY(claim(faces * 3 * sizeof(std::uint32_t), dw, std::to_string(faces) + " triangles"));
@@ -232,16 +266,8 @@ Result<PrimitiveData> Loader::read_draco(const tinygltf::Primitive& prim, const 
         return error(where, "has no POSITION");
     }
     TEXEL_TRY(check_values(d, where));
-    indices->clear();
-    indices->reserve(faces * 3);
-    for (std::uint32_t f = 0; f < faces; ++f) {
-        for (const draco::PointIndex& p : mesh.face(draco::FaceIndex(f))) {
-            if (p.value() >= points) {
-                return error(dw, "face " + std::to_string(f) + " names point " +
-                                     std::to_string(p.value()) + " of " + std::to_string(points));
-            }
-            indices->push_back(p.value());
-        }
+    if (auto problem = draco_indices(mesh, *indices)) {
+        return error(dw, *problem);
     }
     return d;
 }

@@ -116,7 +116,19 @@ Result<Scene> Loader::run() {
 
 }  // namespace gltf
 
-Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
+namespace {
+
+// A glTF file read once and checked before tinygltf sees it: its bytes, its GLB chunks,
+// and the JSON rewritten by the checks (empty: as it was).
+struct CheckedFile {
+    std::vector<unsigned char> bytes;
+    bool glb = false;
+    std::optional<gltf::GlbChunks> chunks;
+    std::string rewritten;
+};
+
+Result<CheckedFile> read_checked(const fs::path& path) {
+    CheckedFile f;
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -125,17 +137,17 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     // tinygltf takes lengths as unsigned int: at most 4 GiB - 1.
     auto bytes = read_input_file(path, 0xffffffffull);
     TEXEL_TRY(bytes);
+    f.bytes = std::move(*bytes);
     // The container and the JSON's structure are checked before tinygltf sees them
     // (gltf_validate.hpp): every fault is named by its element.
-    const bool glb = ext == ".glb";
+    f.glb = ext == ".glb";
     std::vector<std::string> warnings;
-    std::string_view json{reinterpret_cast<const char*>(bytes->data()), bytes->size()};
-    std::optional<gltf::GlbChunks> chunks;
-    if (glb) {
-        auto checked = gltf::check_glb(*bytes, path.string(), &warnings);
+    std::string_view json{reinterpret_cast<const char*>(f.bytes.data()), f.bytes.size()};
+    if (f.glb) {
+        auto checked = gltf::check_glb(f.bytes, path.string(), &warnings);
         TEXEL_TRY(checked);
-        chunks = *checked;
-        json = chunks->json;
+        f.chunks = *checked;
+        json = f.chunks->json;
     }
     if (const std::size_t depth = json_nesting_depth(json); depth > gltf::kMaxJsonDepth) {
         return make_error(ErrorCode::ParseError, path.string() + ": JSON nested " +
@@ -143,11 +155,10 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
                                                      " levels deep; texel reads at most " +
                                                      std::to_string(gltf::kMaxJsonDepth));
     }
-    std::string rewritten;
     try {
         TEXEL_TRY(gltf::check_json(json, path.string(), path.parent_path(),
-                                   chunks ? &*chunks : nullptr, gltf::supported_extensions(),
-                                   &warnings, &rewritten));
+                                   f.chunks ? &*f.chunks : nullptr, gltf::supported_extensions(),
+                                   &warnings, &f.rewritten));
     } catch (const std::exception& e) {
         return make_error(ErrorCode::ParseError,
                           path.string() + ": cannot check glTF: " + e.what());
@@ -155,13 +166,13 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     for (const std::string& w : warnings) {
         log::warn(w);
     }
-    gltf::ImageStore store;
-    tinygltf::TinyGLTF gltf;
-    gltf.SetImageLoader(gltf::keep_image_bytes, &store);
-    // Every file tinygltf reads (buffers, images) is recorded: the scene's inputs, which a
-    // caller must never overwrite.
-    std::vector<fs::path> read_files{path};
-    tinygltf::FsCallbacks fs_callbacks{
+    return f;
+}
+
+// tinygltf's file access: only regular files, each recorded in `read_files` (the scene's
+// inputs, which a caller must never overwrite).
+tinygltf::FsCallbacks reading_callbacks(std::vector<fs::path>* read_files) {
+    return tinygltf::FsCallbacks{
         // tinygltf's FileExists opens the file, which blocks on a FIFO: ask the filesystem.
         [](const std::string& file, void*) {
             std::error_code ec;
@@ -180,7 +191,22 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
             *out = std::move(*read);
             return true;
         },
-        &tinygltf::WriteWholeFile, &read_files};
+        &tinygltf::WriteWholeFile, read_files};
+}
+
+}  // namespace
+
+Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
+    auto checked = read_checked(path);
+    TEXEL_TRY(checked);
+    const bool glb = checked->glb;
+    std::vector<unsigned char>* bytes = &checked->bytes;
+    gltf::ImageStore store;
+    tinygltf::TinyGLTF gltf;
+    gltf.SetImageLoader(gltf::keep_image_bytes, &store);
+    // Every file tinygltf reads (buffers, images) is recorded: the scene's inputs.
+    std::vector<fs::path> read_files{path};
+    const tinygltf::FsCallbacks fs_callbacks = reading_callbacks(&read_files);
     gltf.SetFsCallbacks(fs_callbacks);
     tinygltf::Model model;
     std::string err, warn;
@@ -188,8 +214,9 @@ Result<Scene> load_gltf(const fs::path& path, const GltfOptions& options) {
     try {  // nothing tinygltf throws (std::bad_alloc, std::length_error, json errors) escapes
         // From the bytes already read: the file is read once.
         const std::string base_dir = path.parent_path().string();
+        const std::string& rewritten = checked->rewritten;
         if (!rewritten.empty()) {
-            *bytes = glb ? gltf::rebuild_glb(rewritten, chunks->bin)
+            *bytes = glb ? gltf::rebuild_glb(rewritten, checked->chunks->bin)
                          : std::vector<unsigned char>(rewritten.begin(), rewritten.end());
         }
         const auto size = static_cast<unsigned int>(bytes->size());

@@ -61,6 +61,79 @@ math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermedia
     return math::TwoPartMapping::fitted(intermediate, method, lo, hi, max_radius, max_axis);
 }
 
+namespace {
+
+// Box: a triangle whose corners fall on different faces is mapped on the face its centroid
+// (and summed normal) picks; true when a corner moved.
+bool keep_on_one_face(const Mesh& mesh, const math::TwoPartMapping& mapping,
+                      const std::vector<math::MapResult>& samples, const std::uint32_t* idx,
+                      glm::dvec2* uv) {
+    const glm::dvec3 centroid =
+        (to_d(mesh.vertices[idx[0]].position) + to_d(mesh.vertices[idx[1]].position) +
+         to_d(mesh.vertices[idx[2]].position)) /
+        3.0;
+    const glm::dvec3 normal = to_d(mesh.vertices[idx[0]].normal) +
+                              to_d(mesh.vertices[idx[1]].normal) +
+                              to_d(mesh.vertices[idx[2]].normal);
+    const int face = mapping.map(centroid, normal).face;
+    bool moved = false;
+    for (int k = 0; k < 3; ++k) {
+        if (samples[idx[k]].face != face) {
+            uv[k] = mapping
+                        .map_on_face(to_d(mesh.vertices[idx[k]].position),
+                                     to_d(mesh.vertices[idx[k]].normal), face)
+                        .uv;
+            moved = true;
+        }
+    }
+    return moved;
+}
+
+// Cylinder and sphere: corners where the periodic coordinate is undefined (the poles) take
+// the others' circular mean, and the triangle is unwrapped so no edge spans more than half
+// a period, kept in [0, 1 + span).
+void unwrap_periodic(const std::vector<math::MapResult>& samples, const std::uint32_t* idx, int c,
+                     glm::dvec2* uv, UvGenerationStats& stats) {
+    std::vector<double> defined;
+    for (int k = 0; k < 3; ++k) {
+        if (!samples[idx[k]].periodic_undefined) {
+            defined.push_back(uv[k][c]);
+        }
+    }
+    if (defined.size() < 3) {
+        const double mean = circular_mean(defined);
+        for (int k = 0; k < 3; ++k) {
+            if (samples[idx[k]].periodic_undefined) {
+                uv[k][c] = mean;
+            }
+        }
+        ++stats.pole_triangles;
+    }
+    // Unwrap relative to the first vertex so no edge spans more than half a period.
+    bool shifted = false;
+    for (int k = 1; k < 3; ++k) {
+        const double d = uv[k][c] - uv[0][c];
+        if (d > 0.5) {
+            uv[k][c] -= 1.0;
+            shifted = true;
+        } else if (d < -0.5) {
+            uv[k][c] += 1.0;
+            shifted = true;
+        }
+    }
+    if (shifted) {
+        ++stats.seam_triangles;
+        // Keep the triangle in [0, 1 + span) rather than going negative.
+        if (std::min({uv[0][c], uv[1][c], uv[2][c]}) < 0.0) {
+            for (int k = 0; k < 3; ++k) {
+                uv[k][c] += 1.0;
+            }
+        }
+    }
+}
+
+}  // namespace
+
 Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::ProjectionMethod method,
                   UvGenerationStats* stats_out) {
     const math::TwoPartMapping mapping = fit_mapping(mesh, intermediate, method);
@@ -94,63 +167,9 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
             uv[k] = samples[idx[k]].uv;
         }
         if (intermediate == math::Intermediate::Box) {
-            const glm::dvec3 centroid =
-                (to_d(mesh.vertices[idx[0]].position) + to_d(mesh.vertices[idx[1]].position) +
-                 to_d(mesh.vertices[idx[2]].position)) /
-                3.0;
-            const glm::dvec3 normal = to_d(mesh.vertices[idx[0]].normal) +
-                                      to_d(mesh.vertices[idx[1]].normal) +
-                                      to_d(mesh.vertices[idx[2]].normal);
-            const int face = mapping.map(centroid, normal).face;
-            bool moved = false;
-            for (int k = 0; k < 3; ++k) {
-                if (samples[idx[k]].face != face) {
-                    uv[k] = mapping
-                                .map_on_face(to_d(mesh.vertices[idx[k]].position),
-                                             to_d(mesh.vertices[idx[k]].normal), face)
-                                .uv;
-                    moved = true;
-                }
-            }
-            stats.face_triangles += moved;
+            stats.face_triangles += keep_on_one_face(mesh, mapping, samples, idx, uv);
         } else if (periodic) {
-            const int c = *periodic;
-            std::vector<double> defined;
-            for (int k = 0; k < 3; ++k) {
-                if (!samples[idx[k]].periodic_undefined) {
-                    defined.push_back(uv[k][c]);
-                }
-            }
-            if (defined.size() < 3) {
-                const double mean = circular_mean(defined);
-                for (int k = 0; k < 3; ++k) {
-                    if (samples[idx[k]].periodic_undefined) {
-                        uv[k][c] = mean;
-                    }
-                }
-                ++stats.pole_triangles;
-            }
-            // Unwrap relative to the first vertex so no edge spans more than half a period.
-            bool shifted = false;
-            for (int k = 1; k < 3; ++k) {
-                const double d = uv[k][c] - uv[0][c];
-                if (d > 0.5) {
-                    uv[k][c] -= 1.0;
-                    shifted = true;
-                } else if (d < -0.5) {
-                    uv[k][c] += 1.0;
-                    shifted = true;
-                }
-            }
-            if (shifted) {
-                ++stats.seam_triangles;
-                // Keep the triangle in [0, 1 + span) rather than going negative.
-                if (std::min({uv[0][c], uv[1][c], uv[2][c]}) < 0.0) {
-                    for (auto& v : uv) {
-                        v[c] += 1.0;
-                    }
-                }
-            }
+            unwrap_periodic(samples, idx, *periodic, uv, stats);
         }
         for (int k = 0; k < 3; ++k) {
             emit(idx[k], uv[k]);
