@@ -167,6 +167,39 @@ glm::dvec3 mean_radiance(const std::vector<EnvironmentTexel>& texels) {
     return sum / (4.0 * kPi);
 }
 
+namespace {
+
+// A texel cut into k x k patches between its corners, each with the area it spans on the
+// sphere, scaled so that they add up to the texel's exact solid angle: (direction, solid
+// angle) per patch.
+std::vector<std::pair<glm::dvec3, double>> texel_patches(const EnvironmentTexel& t,
+                                                         std::uint32_t k) {
+    const glm::dvec3 c00(t.corners[0]), c10(t.corners[1]), c01(t.corners[2]), c11(t.corners[3]);
+    auto at = [&](double s, double u) {
+        return glm::normalize((1.0 - u) * ((1.0 - s) * c00 + s * c10) +
+                              u * ((1.0 - s) * c01 + s * c11));
+    };
+    std::vector<std::pair<glm::dvec3, double>> patches;
+    double total = 0.0;
+    for (std::uint32_t j = 0; j < k; ++j) {
+        for (std::uint32_t i = 0; i < k; ++i) {
+            const double s0 = static_cast<double>(i) / k, s1 = static_cast<double>(i + 1) / k;
+            const double u0 = static_cast<double>(j) / k, u1 = static_cast<double>(j + 1) / k;
+            const glm::dvec3 a = at(s0, u0), b = at(s1, u0), c = at(s0, u1), d = at(s1, u1);
+            const double area = 0.5 * (glm::length(glm::cross(b - a, c - a)) +
+                                       glm::length(glm::cross(b - d, c - d)));
+            patches.emplace_back(at(0.5 * (s0 + s1), 0.5 * (u0 + u1)), area);
+            total += area;
+        }
+    }
+    for (auto& [d, area] : patches) {
+        area = total > 0.0 ? area / total * t.solid_angle : t.solid_angle / (k * k);
+    }
+    return patches;
+}
+
+}  // namespace
+
 std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotation_deg,
                                      double intensity, std::uint32_t size, std::uint32_t threads) {
     constexpr std::uint32_t kBinsU = 128, kBinsV = 64;
@@ -194,27 +227,8 @@ std::array<Image, 6> irradiance_cube(const EnvironmentImage& env, double rotatio
             return;
         }
         const auto k = static_cast<std::uint32_t>(std::ceil(std::sqrt(t.solid_angle / bin_omega)));
-        const glm::dvec3 c00(t.corners[0]), c10(t.corners[1]), c01(t.corners[2]), c11(t.corners[3]);
-        auto at = [&](double s, double u) {
-            return glm::normalize((1.0 - u) * ((1.0 - s) * c00 + s * c10) +
-                                  u * ((1.0 - s) * c01 + s * c11));
-        };
-        std::vector<std::pair<glm::dvec3, double>> patches;
-        double total = 0.0;
-        for (std::uint32_t j = 0; j < k; ++j) {
-            for (std::uint32_t i = 0; i < k; ++i) {
-                const double s0 = static_cast<double>(i) / k, s1 = static_cast<double>(i + 1) / k;
-                const double u0 = static_cast<double>(j) / k, u1 = static_cast<double>(j + 1) / k;
-                const glm::dvec3 a = at(s0, u0), b = at(s1, u0), c = at(s0, u1), d = at(s1, u1);
-                const double area = 0.5 * (glm::length(glm::cross(b - a, c - a)) +
-                                           glm::length(glm::cross(b - d, c - d)));
-                patches.emplace_back(at(0.5 * (s0 + s1), 0.5 * (u0 + u1)), area);
-                total += area;
-            }
-        }
-        for (const auto& [d, area] : patches) {
-            add(d, total > 0.0 ? area / total * t.solid_angle : t.solid_angle / (k * k),
-                t.radiance);
+        for (const auto& [d, omega] : texel_patches(t, k)) {
+            add(d, omega, t.radiance);
         }
     });
     struct Source {

@@ -413,24 +413,67 @@ Status upload_materials(vk::Context& ctx, const scene::Scene& scene, GpuScene& g
     return ok_status();
 }
 
+// What the users of each shared image (Texture::shared_key) need of it: mips if any
+// samples them, and the finest level any reads.
+struct ShareNeeds {
+    std::map<std::string, bool> mips;
+    std::map<std::string, std::uint32_t> first_level;
+};
+ShareNeeds share_needs(const scene::Scene& scene, const std::set<int>& used_textures) {
+    ShareNeeds needs;
+    for (int i : used_textures) {
+        const scene::Texture& t = scene.textures[i];
+        if (!t.shared_key.empty() && t.sampler.ripmap == scene::RipMap::None) {
+            bool& need = needs.mips[t.shared_key];
+            need = need || (t.mipmapped && t.sampler.mip != scene::MipFilter::None);
+            auto [first, added] = needs.first_level.emplace(t.shared_key, t.first_level);
+            first->second = std::min(first->second, t.first_level);
+        }
+    }
+    return needs;
+}
+
+// The rip-map tables as one storage buffer (none without rip-maps).
+Status upload_rip_tables(vk::Context& ctx, const std::vector<RipTable>& rip_tables, GpuScene& g) {
+    if (rip_tables.empty()) {
+        return ok_status();
+    }
+    const VkDeviceSize bytes = rip_tables.size() * sizeof(RipTable);
+    auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload),
+                                     "rip-map tables");
+    TEXEL_TRY(buffer);
+    buffer->write(rip_tables.data(), bytes);
+    g.ripmap_tables = std::move(*buffer);
+    g.buffer_bytes += bytes;
+    return ok_status();
+}
+
+// --stats' line of one uploaded texture.
+TextureStats texture_line(const scene::Texture& t, const vk::Texture& tex, double transcode_ms) {
+    const std::string format = stored_format_text(t, tex, transcode_ms);
+    return {t.name,
+            t.full_width ? t.full_width : t.pixels.width(),
+            t.full_height ? t.full_height : t.pixels.height(),
+            format,
+            tex.total_bytes,
+            tex.base_bytes,
+            vk::mip_path_name(tex.mip_path),
+            tex.staging_ms,
+            tex.submit_ms,
+            t.origin,
+            tex.image.desc().width,
+            tex.image.desc().height,
+            t.levels_note};
+}
+
 // The textures the draws sample (`used`), each image uploaded once however many samplers
 // read it, with the rip-map tables; counted and listed in `g`.
 Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
                        const std::set<int>& used_textures, float default_anisotropy, GpuScene& g) {
     std::set<std::string> paths;
     std::map<std::string, std::shared_ptr<const vk::Texture>> shared;
-    std::map<std::string, bool> shares_need_mips;  // by Texture::shared_key
-    std::map<std::string, std::uint32_t> share_first_level;
+    const ShareNeeds needs = share_needs(scene, used_textures);
     std::vector<RipTable> rip_tables;
-    for (int i : used_textures) {
-        const scene::Texture& t = scene.textures[i];
-        if (!t.shared_key.empty() && t.sampler.ripmap == scene::RipMap::None) {
-            bool& need = shares_need_mips[t.shared_key];
-            need = need || (t.mipmapped && t.sampler.mip != scene::MipFilter::None);
-            auto [first, added] = share_first_level.emplace(t.shared_key, t.first_level);
-            first->second = std::min(first->second, t.first_level);
-        }
-    }
     const float device_anisotropy =
         ctx.features().sampler_anisotropy ? ctx.features().max_anisotropy : 1.0f;
     for (int i : used_textures) {
@@ -455,7 +498,7 @@ Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene
         TEXEL_TRY(sampler);
         // One image under several samplers is uploaded once (with mips if any user needs them).
         const std::string& key = t.shared_key;
-        const bool need_mips = key.empty() ? mips : shares_need_mips.at(key);
+        const bool need_mips = key.empty() ? mips : needs.mips.at(key);
         if (!key.empty()) {
             if (auto it = shared.find(key); it != shared.end()) {
                 g.textures[i] = GpuTexture{it->second, *sampler};
@@ -464,18 +507,13 @@ Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene
         }
         double transcode_ms = 0.0;
         auto tex = upload_scene_texture(ctx, t, need_mips,
-                                        key.empty() ? t.first_level : share_first_level.at(key),
+                                        key.empty() ? t.first_level : needs.first_level.at(key),
                                         &transcode_ms);
         TEXEL_TRY(tex);
         g.texture_bytes += tex->total_bytes;
         g.texture_base_bytes += tex->base_bytes;
         paths.insert(vk::mip_path_name(tex->mip_path));
-        const std::string format = stored_format_text(t, *tex, transcode_ms);
-        g.texture_list.push_back(
-            {t.name, t.full_width ? t.full_width : t.pixels.width(),
-             t.full_height ? t.full_height : t.pixels.height(), format, tex->total_bytes,
-             tex->base_bytes, vk::mip_path_name(tex->mip_path), tex->staging_ms, tex->submit_ms,
-             t.origin, tex->image.desc().width, tex->image.desc().height, t.levels_note});
+        g.texture_list.push_back(texture_line(t, *tex, transcode_ms));
         g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
         auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
         if (!key.empty()) {
@@ -484,15 +522,7 @@ Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene
         g.textures[i] = GpuTexture{std::move(uploaded), *sampler};
         ++g.texture_count;
     }
-    if (!rip_tables.empty()) {
-        const VkDeviceSize bytes = rip_tables.size() * sizeof(RipTable);
-        auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::storage(bytes, vk::MemoryUse::Upload),
-                                         "rip-map tables");
-        TEXEL_TRY(buffer);
-        buffer->write(rip_tables.data(), bytes);
-        g.ripmap_tables = std::move(*buffer);
-        g.buffer_bytes += bytes;
-    }
+    TEXEL_TRY(upload_rip_tables(ctx, rip_tables, g));
     for (const auto& p : paths) {
         g.mip_paths += (g.mip_paths.empty() ? "" : ", ") + p;
     }

@@ -130,6 +130,31 @@ float footprint_lod(const glm::mat2& uv_per_pixel, glm::vec2 texels, bool minor_
     return rho > 0.0f ? std::log2(rho) : -kInf;
 }
 
+// The footprints of a visible triangle: the part in front of the near plane, at its
+// corners, edge midpoints and centre.
+void sample_triangle(const ClipVertex (&tri)[3], glm::vec2 viewport,
+                     std::vector<glm::mat2>& samples) {
+    const std::vector<ClipVertex> poly = clip_near(tri);
+    if (poly.size() < 3) {
+        return;
+    }
+    const ClipVertex base[3] = {poly[0], poly[1], poly[2]};
+    auto add = [&](const glm::vec4& c) {
+        if (auto j = uv_jacobian(base, c, viewport)) {
+            samples.push_back(*j);
+        }
+    };
+    glm::vec4 centre(0.0f);
+    for (std::size_t p = 0; p < poly.size(); ++p) {
+        const glm::vec4& a = poly[p].clip;
+        const glm::vec4& b = poly[(p + 1) % poly.size()].clip;
+        centre += a;
+        add(a);
+        add(0.5f * (a + b));
+    }
+    add(centre / static_cast<float>(poly.size()));
+}
+
 }  // namespace
 
 SampledFootprints SampledFootprints::measure(const scene::Scene& scene, const scene::Camera& camera,
@@ -186,11 +211,6 @@ SampledFootprints SampledFootprints::measure(const scene::Scene& scene, const sc
             const bool second = map.set == 1 && mesh.uv1.size() == mesh.vertices.size();
             const auto rows = map.rows();
             const glm::mat2 transform(rows[0].x, rows[1].x, rows[0].y, rows[1].y);
-            auto add = [&](const ClipVertex(&base)[3], const glm::vec4& c) {
-                if (auto j = uv_jacobian(base, c, viewport)) {
-                    per.samples.push_back(*j);
-                }
-            };
             for (std::size_t k = 0; k + 2 < mesh.indices.size(); k += 3) {
                 ClipVertex tri[3];
                 bool valid = true;
@@ -202,23 +222,9 @@ SampledFootprints SampledFootprints::measure(const scene::Scene& scene, const sc
                     }
                     tri[c] = {clip[v], transform * (second ? mesh.uv1[v] : mesh.vertices[v].uv)};
                 }
-                if (!valid || outside_view(tri) || (cull_back && back_facing(tri, mirrored))) {
-                    continue;
+                if (valid && !outside_view(tri) && !(cull_back && back_facing(tri, mirrored))) {
+                    sample_triangle(tri, viewport, per.samples);
                 }
-                const std::vector<ClipVertex> poly = clip_near(tri);
-                if (poly.size() < 3) {
-                    continue;
-                }
-                const ClipVertex base[3] = {poly[0], poly[1], poly[2]};
-                glm::vec4 centre(0.0f);
-                for (std::size_t p = 0; p < poly.size(); ++p) {
-                    const glm::vec4& a = poly[p].clip;
-                    const glm::vec4& b = poly[(p + 1) % poly.size()].clip;
-                    centre += a;
-                    add(base, a);
-                    add(base, 0.5f * (a + b));
-                }
-                add(base, centre / static_cast<float>(poly.size()));
             }
         }
     }

@@ -26,6 +26,22 @@ double corner_angle(const glm::dvec3& at, const glm::dvec3& b, const glm::dvec3&
     return std::acos(std::clamp(glm::dot(u, v) / (lu * lv), -1.0, 1.0));
 }
 
+// The accumulated tangent made orthogonal to the vertex normal, with its handedness; a
+// tangent that vanishes (or is not finite) falls back to any perpendicular, counted.
+glm::vec4 vertex_tangent(glm::dvec3 normal, glm::dvec3 sum, int sign, TangentStats& stats) {
+    const glm::dvec3 n = glm::length(normal) > 0.0 ? glm::normalize(normal) : glm::dvec3(0, 1, 0);
+    glm::dvec3 t = sum - n * glm::dot(n, sum);
+    double w = sign;
+    if (!(glm::length(t) > 1e-12) || !std::isfinite(glm::length(t))) {
+        t = perpendicular(n);
+        w = 1.0;
+        ++stats.fallback_vertices;
+    } else {
+        t = glm::normalize(t);
+    }
+    return glm::vec4(glm::vec3(t), static_cast<float>(w));
+}
+
 }  // namespace
 
 Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out, int uv_set) {
@@ -92,19 +108,8 @@ Mesh generate_tangents(const Mesh& mesh, TangentStats* stats_out, int uv_set) {
         if (mesh.colors.size() == mesh.vertices.size()) {
             out.colors.push_back(mesh.colors[key.first]);
         }
-        const glm::dvec3 n = glm::length(glm::dvec3(mesh.vertices[key.first].normal)) > 0.0
-                                 ? glm::normalize(glm::dvec3(mesh.vertices[key.first].normal))
-                                 : glm::dvec3(0, 1, 0);
-        glm::dvec3 t = a.t - n * glm::dot(n, a.t);
-        double w = key.second;
-        if (!(glm::length(t) > 1e-12) || !std::isfinite(glm::length(t))) {
-            t = perpendicular(n);
-            w = 1.0;
-            ++stats.fallback_vertices;
-        } else {
-            t = glm::normalize(t);
-        }
-        out.tangents.emplace_back(glm::vec3(t), static_cast<float>(w));
+        out.tangents.push_back(
+            vertex_tangent(glm::dvec3(mesh.vertices[key.first].normal), a.t, key.second, stats));
     }
     for (const auto& [vertex, count] : sides) {
         stats.split_vertices += count - 1;

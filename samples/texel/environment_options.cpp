@@ -151,6 +151,41 @@ std::vector<std::string> env_method_choices() {
     return choices;
 }
 
+namespace {
+
+// --projector (one of each kind) with --projector-wrap.
+Result<std::vector<scene::Projector>> plan_projectors(const RenderOptions& o) {
+    std::vector<scene::Projector> projectors;
+    scene::Wrap wrap = scene::Wrap::ClampToBorder;
+    if (o.projector_wrap == "edge") {
+        wrap = scene::Wrap::ClampToEdge;
+    } else if (o.projector_wrap == "repeat") {
+        wrap = scene::Wrap::Repeat;
+    } else if (o.projector_wrap == "mirror") {
+        wrap = scene::Wrap::MirroredRepeat;
+    } else if (o.projector_wrap != "border") {
+        return make_error(ErrorCode::InvalidArgument, "--projector-wrap " + o.projector_wrap +
+                                                          ": border, edge, repeat or mirror");
+    }
+    for (const std::string& text : o.projectors) {
+        auto p = parse_projector(text);
+        TEXEL_TRY(p);
+        for (const scene::Projector& other : projectors) {
+            if (other.kind == p->kind) {
+                return make_error(ErrorCode::InvalidArgument,
+                                  "--projector " + text + ": a second " +
+                                      (p->kind == scene::ProjectorKind::Spot ? "spot" : "omni") +
+                                      " projector (one of each kind)");
+            }
+        }
+        p->wrap = wrap;
+        projectors.push_back(*p);
+    }
+    return projectors;
+}
+
+}  // namespace
+
 Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     EnvironmentPlan plan;
     plan.environment = o.environment;
@@ -188,31 +223,9 @@ Result<EnvironmentPlan> plan_environment(const RenderOptions& o) {
     TEXEL_TRY(highlights);
     plan.highlights = highlights->first;
     plan.highlight_size = highlights->second;
-    scene::Wrap wrap = scene::Wrap::ClampToBorder;
-    if (o.projector_wrap == "edge") {
-        wrap = scene::Wrap::ClampToEdge;
-    } else if (o.projector_wrap == "repeat") {
-        wrap = scene::Wrap::Repeat;
-    } else if (o.projector_wrap == "mirror") {
-        wrap = scene::Wrap::MirroredRepeat;
-    } else if (o.projector_wrap != "border") {
-        return make_error(ErrorCode::InvalidArgument, "--projector-wrap " + o.projector_wrap +
-                                                          ": border, edge, repeat or mirror");
-    }
-    for (const std::string& text : o.projectors) {
-        auto p = parse_projector(text);
-        TEXEL_TRY(p);
-        for (const scene::Projector& other : plan.projectors) {
-            if (other.kind == p->kind) {
-                return make_error(ErrorCode::InvalidArgument,
-                                  "--projector " + text + ": a second " +
-                                      (p->kind == scene::ProjectorKind::Spot ? "spot" : "omni") +
-                                      " projector (one of each kind)");
-            }
-        }
-        p->wrap = wrap;
-        plan.projectors.push_back(*p);
-    }
+    auto projectors = plan_projectors(o);
+    TEXEL_TRY(projectors);
+    plan.projectors = std::move(*projectors);
     if (o.trace_samples != 1 && !plan.traced) {
         return make_error(ErrorCode::InvalidArgument, "--trace-samples needs --env-method traced");
     }
