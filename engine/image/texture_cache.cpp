@@ -108,6 +108,25 @@ std::optional<std::string> table_problem(const Header& h, const std::vector<Leve
     return std::nullopt;
 }
 
+// The checksum of an entry's header and level table.
+std::uint64_t header_sum(const Header& h, const std::vector<LevelHeader>& table) {
+    Hasher hs;
+    hs.bytes(&h, sizeof h);
+    hs.bytes(table.data(), table.size() * sizeof(LevelHeader));
+    return hs.digest();
+}
+
+// Where the table's level `index` begins in the file (`texel` bytes a texel).
+std::uint64_t level_offset(const std::vector<LevelHeader>& table, std::uint32_t index,
+                           std::size_t texel) {
+    std::uint64_t offset =
+        sizeof(Header) + table.size() * sizeof(LevelHeader) + sizeof(std::uint64_t);
+    for (std::uint32_t i = 0; i < index; ++i) {
+        offset += static_cast<std::uint64_t>(table[i].width) * table[i].height * texel;
+    }
+    return offset;
+}
+
 }  // namespace
 
 std::optional<TextureLevels> TextureCache::load(
@@ -148,10 +167,7 @@ std::optional<TextureLevels> TextureCache::load(
         !in.read(reinterpret_cast<char*>(&table_sum), sizeof table_sum)) {
         return miss("level table truncated", true);
     }
-    Hasher hs;
-    hs.bytes(&h, sizeof h);
-    hs.bytes(table.data(), table.size() * sizeof(LevelHeader));
-    if (hs.digest() != table_sum) {
+    if (header_sum(h, table) != table_sum) {
         return miss("header checksum mismatch", true);
     }
     const PixelType type = texel_pixel_type(static_cast<TexelFormat>(h.format));
@@ -166,11 +182,7 @@ std::optional<TextureLevels> TextureCache::load(
                     false);
     }
     const std::uint32_t skip = std::min(wanted - h.first_level, h.level_count - 1);
-    std::uint64_t offset = sizeof h + table.size() * sizeof(LevelHeader) + sizeof table_sum;
-    for (std::uint32_t i = 0; i < skip; ++i) {
-        offset += static_cast<std::uint64_t>(table[i].width) * table[i].height * texel;
-    }
-    in.seekg(static_cast<std::streamoff>(offset));
+    in.seekg(static_cast<std::streamoff>(level_offset(table, skip, texel)));
     TextureLevels out;
     out.format = static_cast<TexelFormat>(h.format);
     out.source_channels = h.source_channels;

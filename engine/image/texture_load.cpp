@@ -101,6 +101,34 @@ void unpremultiply(Image& image) {
     }
 }
 
+namespace {
+
+// A float image's largest |value| (what its format must hold), or the first texel that is
+// not finite; 0 for integer images.
+Result<float> largest_magnitude(const Image& source, const std::string& name) {
+    float max_value = 0.0f;
+    if (source.type() != PixelType::F16 && source.type() != PixelType::F32) {
+        return max_value;
+    }
+    for (std::uint32_t y = 0; y < source.height(); ++y) {
+        for (std::uint32_t x = 0; x < source.width(); ++x) {
+            for (std::uint32_t c = 0; c < source.channels(); ++c) {
+                const float v = source.get(x, y, c);
+                if (!std::isfinite(v)) {
+                    return make_error(ErrorCode::InvalidArgument,
+                                      name + ": pixel (" + std::to_string(x) + ", " +
+                                          std::to_string(y) + ") channel " + std::to_string(c) +
+                                          " is not finite");
+                }
+                max_value = std::max(max_value, std::fabs(v));
+            }
+        }
+    }
+    return max_value;
+}
+
+}  // namespace
+
 Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
                                      std::uint32_t max_dimension, const std::string& name) {
     if (source.empty() || source.width() == 0 || source.height() == 0) {
@@ -113,26 +141,11 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
                 " exceeds the device's maxImageDimension2D of " + std::to_string(max_dimension));
     }
     const std::uint32_t channels = source.channels();
-    float max_value = 0.0f;
-    if (source.type() == PixelType::F16 || source.type() == PixelType::F32) {
-        for (std::uint32_t y = 0; y < source.height(); ++y) {
-            for (std::uint32_t x = 0; x < source.width(); ++x) {
-                for (std::uint32_t c = 0; c < channels; ++c) {
-                    const float v = source.get(x, y, c);
-                    if (!std::isfinite(v)) {
-                        return make_error(ErrorCode::InvalidArgument,
-                                          name + ": pixel (" + std::to_string(x) + ", " +
-                                              std::to_string(y) + ") channel " + std::to_string(c) +
-                                              " is not finite");
-                    }
-                    max_value = std::max(max_value, std::fabs(v));
-                }
-            }
-        }
-    }
+    auto max_value = largest_magnitude(source, name);
+    TEXEL_TRY(max_value);
     TextureImage out;
     out.source_channels = channels;
-    out.format = choose_format(source.type(), usage, max_value);
+    out.format = choose_format(source.type(), usage, *max_value);
     const bool colour = usage == TextureUsage::Color;
     // 16-bit colour is sRGB-encoded in the file but stored linear (no 16-bit sRGB format).
     const bool decode_srgb = colour && source.type() == PixelType::U16;
@@ -202,6 +215,41 @@ Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
     return out;
 }
 
+namespace {
+
+// Grey (and grey + alpha) as RGBA: the grey replicated, alpha 1 or the second channel.
+Image grey_as_rgba(const Image& img) {
+    Image grey = Image::uninitialized(img.width(), img.height(), 4, img.type());
+    for (std::uint32_t y = 0; y < img.height(); ++y) {
+        for (std::uint32_t x = 0; x < img.width(); ++x) {
+            const float g = img.get(x, y, 0);
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                grey.set(x, y, c, g);
+            }
+            grey.set(x, y, 3, img.channels() == 2 ? img.get(x, y, 1) : 1.0f);
+        }
+    }
+    return grey;
+}
+
+// Each UASTC block's partition, for the BC7 encoder to keep (image/bc7.hpp's hints).
+std::vector<Bc7Hint> uastc_hints(std::span<const unsigned char> level_bytes) {
+    std::vector<Bc7Hint> hints(level_bytes.size() / 16);
+    for (std::size_t b = 0; b < hints.size(); ++b) {
+        UastcLayout layout;
+        if (uastc_block_layout(level_bytes.subspan(b * 16).first<16>(), layout)) {
+            hints[b].subsets = static_cast<std::uint8_t>(layout.subsets);
+            hints[b].separate = static_cast<std::int8_t>(layout.second_plane);
+            for (std::uint32_t t = 0; t < 16; ++t) {
+                hints[b].pattern |= std::uint32_t{layout.subset[t]} << (2 * t);
+            }
+        }
+    }
+    return hints;
+}
+
+}  // namespace
+
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,
                                     std::uint32_t layer, std::uint32_t face) {
@@ -225,17 +273,7 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
             unpremultiply(*img);
         }
         if (as != usage && img->channels() < 3) {
-            Image grey = Image::uninitialized(img->width(), img->height(), 4, img->type());
-            for (std::uint32_t y = 0; y < img->height(); ++y) {
-                for (std::uint32_t x = 0; x < img->width(); ++x) {
-                    const float g = img->get(x, y, 0);
-                    for (std::uint32_t c = 0; c < 3; ++c) {
-                        grey.set(x, y, c, g);
-                    }
-                    grey.set(x, y, 3, img->channels() == 2 ? img->get(x, y, 1) : 1.0f);
-                }
-            }
-            *img = std::move(grey);
+            *img = grey_as_rgba(*img);
         }
         auto prepared = prepare_texture(std::move(*img), as, max_dimension, name);
         TEXEL_TRY(prepared);
@@ -258,18 +296,7 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         basis && (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
     if (out.basis && info.payload == Ktx2Payload::Uastc) {
         for (std::uint32_t level = 0; level < info.levels; ++level) {
-            const auto level_bytes = ktx2_image_bytes(*file, level, layer, face);
-            std::vector<Bc7Hint>& hints = out.bc7_hints.emplace_back(level_bytes.size() / 16);
-            for (std::size_t b = 0; b < hints.size(); ++b) {
-                UastcLayout layout;
-                if (uastc_block_layout(level_bytes.subspan(b * 16).first<16>(), layout)) {
-                    hints[b].subsets = static_cast<std::uint8_t>(layout.subsets);
-                    hints[b].separate = static_cast<std::int8_t>(layout.second_plane);
-                    for (std::uint32_t t = 0; t < 16; ++t) {
-                        hints[b].pattern |= std::uint32_t{layout.subset[t]} << (2 * t);
-                    }
-                }
-            }
+            out.bc7_hints.push_back(uastc_hints(ktx2_image_bytes(*file, level, layer, face)));
         }
     }
     const double ms =

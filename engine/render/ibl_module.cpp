@@ -222,9 +222,9 @@ Status IblModule::write_set(PreparedScene& p, const IblData& data, Maps& state) 
     return ok_status();
 }
 
-Result<VkDescriptorSet> IblModule::ensure_ibl(PreparedScene& p, const IblSettings& settings,
-                                              RenderStats& stats) {
-    std::optional<Maps>& current = p.techniques.get<SceneState>().maps;
+namespace {
+
+Status check_ibl_settings(const IblSettings& settings) {
     if (settings.samples < 1 || settings.samples > 65536) {
         return make_error(ErrorCode::InvalidArgument,
                           "image-based lighting: " + std::to_string(settings.samples) +
@@ -234,6 +234,31 @@ Result<VkDescriptorSet> IblModule::ensure_ibl(PreparedScene& p, const IblSetting
         return make_error(ErrorCode::InvalidArgument,
                           "image-based lighting: the clamp must be a finite value >= 0");
     }
+    return ok_status();
+}
+
+// The prefiltered maps of `key` from the IBL cache `file` (none when it is absent; a file
+// that cannot be read is said in --stats and ignored).
+std::optional<IblData> read_cached(const std::filesystem::path& file, std::uint64_t key,
+                                   RenderStats& stats) {
+    std::error_code ec;
+    if (file.empty() || !std::filesystem::exists(file, ec)) {
+        return std::nullopt;
+    }
+    auto read = read_ibl_cache(file, key);
+    if (!read.ok()) {
+        stats.ibl.push_back("cache file ignored: " + read.error().message);
+        return std::nullopt;
+    }
+    return std::move(*read);
+}
+
+}  // namespace
+
+Result<VkDescriptorSet> IblModule::ensure_ibl(PreparedScene& p, const IblSettings& settings,
+                                              RenderStats& stats) {
+    std::optional<Maps>& current = p.techniques.get<SceneState>().maps;
+    TEXEL_TRY(check_ibl_settings(settings));
     // The environment: the scene's, or builtin:studio (made once, only when needed).
     scene::Environment env = p.scene->environment;
     const bool studio_stands_in = !env.image;
@@ -270,18 +295,7 @@ Result<VkDescriptorSet> IblModule::ensure_ibl(PreparedScene& p, const IblSetting
     const std::filesystem::path file = settings.cache_dir.empty()
                                            ? std::filesystem::path()
                                            : ibl_cache_file(settings.cache_dir, key);
-    std::optional<IblData> data;
-    if (!file.empty()) {
-        std::error_code ec;
-        if (std::filesystem::exists(file, ec)) {
-            auto read = read_ibl_cache(file, key);
-            if (read.ok()) {
-                data = std::move(*read);
-            } else {
-                stats.ibl.push_back("cache file ignored: " + read.error().message);
-            }
-        }
-    }
+    std::optional<IblData> data = read_cached(file, key, stats);
     if (data) {
         auto t = vk::upload_levels(m_r.ctx, data->prefiltered, data->levels, 6,
                                    image::TexelFormat::Rgba16Float, true, "prefiltered cube");

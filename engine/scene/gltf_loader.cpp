@@ -30,6 +30,35 @@ const std::vector<std::string>& supported_extensions() {
     return kSupported;
 }
 
+namespace {
+
+// The index of KHR_materials_variants variant `variant` (by name) in `model`.
+Result<int> variant_index(const tinygltf::Model& model, const std::string& variant,
+                          const std::string& file) {
+    // The file's variant names (the checker has made sure they are well formed).
+    std::vector<std::string> names;
+    if (auto it = model.extensions.find("KHR_materials_variants"); it != model.extensions.end()) {
+        const tinygltf::Value& list = it->second.Get("variants");
+        for (std::size_t i = 0; list.IsArray() && i < list.ArrayLen(); ++i) {
+            names.push_back(list.Get(static_cast<int>(i)).Get("name").Get<std::string>());
+        }
+    }
+    const auto found = std::find(names.begin(), names.end(), variant);
+    if (found == names.end()) {
+        std::string known;
+        for (const std::string& n : names) {
+            known += (known.empty() ? "" : ", ") + ("\"" + n + "\"");
+        }
+        return make_error(ErrorCode::NotFound,
+                          file + ": --variant " + variant + ": " +
+                              (names.empty() ? "the file has no KHR_materials_variants"
+                                             : "not one of the file's variants (" + known + ")"));
+    }
+    return static_cast<int>(found - names.begin());
+}
+
+}  // namespace
+
 Result<Scene> Loader::run() {
     // extensionsRequired was checked before tinygltf parsed the file (check_json).
     const auto& supported = supported_extensions();
@@ -50,28 +79,9 @@ Result<Scene> Loader::run() {
                                                    std::to_string(m_model.scenes.size() - 1));
     }
     if (!m_options.variant.empty()) {
-        // The file's variant names (the checker has made sure they are well formed).
-        std::vector<std::string> names;
-        if (auto it = m_model.extensions.find("KHR_materials_variants");
-            it != m_model.extensions.end()) {
-            const tinygltf::Value& list = it->second.Get("variants");
-            for (std::size_t i = 0; list.IsArray() && i < list.ArrayLen(); ++i) {
-                names.push_back(list.Get(static_cast<int>(i)).Get("name").Get<std::string>());
-            }
-        }
-        const auto found = std::find(names.begin(), names.end(), m_options.variant);
-        if (found == names.end()) {
-            std::string known;
-            for (const std::string& n : names) {
-                known += (known.empty() ? "" : ", ") + ("\"" + n + "\"");
-            }
-            return make_error(
-                ErrorCode::NotFound,
-                m_file + ": --variant " + m_options.variant + ": " +
-                    (names.empty() ? "the file has no KHR_materials_variants"
-                                   : "not one of the file's variants (" + known + ")"));
-        }
-        m_variant = static_cast<int>(found - names.begin());
+        auto index = variant_index(m_model, m_options.variant, m_file);
+        TEXEL_TRY(index);
+        m_variant = *index;
     }
     m_scene.name = m_file;
     m_scene.cameras.resize(m_model.cameras.size());

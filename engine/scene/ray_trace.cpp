@@ -405,13 +405,11 @@ private:
 
 }  // namespace
 
-Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
-                                     const TraceOptions& options, TraceStats* stats) {
-    if (options.width == 0 || options.height == 0 || options.width > 16384 ||
-        options.height > 16384) {
-        return make_error(ErrorCode::InvalidArgument, "traced reference: size out of range");
-    }
-    Timer build_timer;
+namespace {
+
+// Every instance's triangles in world space (normals by the inverse transpose); refused for
+// a material the reference does not shade.
+Result<std::vector<Triangle>> world_triangles(const Scene& scene) {
     std::vector<Triangle> tris;
     for (const Instance& inst : scene.instances) {
         const Material& m = scene.materials[inst.material];
@@ -438,7 +436,21 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
             tris.push_back(t);
         }
     }
-    Bvh bvh(std::move(tris));
+    return tris;
+}
+
+}  // namespace
+
+Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
+                                     const TraceOptions& options, TraceStats* stats) {
+    if (options.width == 0 || options.height == 0 || options.width > 16384 ||
+        options.height > 16384) {
+        return make_error(ErrorCode::InvalidArgument, "traced reference: size out of range");
+    }
+    Timer build_timer;
+    auto tris = world_triangles(scene);
+    TEXEL_TRY(tris);
+    Bvh bvh(std::move(*tris));
     const double build_ms = build_timer.elapsed_ms();
 
     Timer trace_timer;

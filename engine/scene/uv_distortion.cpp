@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace texel::scene {
@@ -36,42 +37,57 @@ double weighted_percentile(std::vector<std::pair<double, double>>& values, doubl
     return values.back().first;
 }
 
+namespace {
+
+// A triangle's surface area, its texture map's singular values and the map's determinant
+// (its orientation), the map J = d(uv)/d(surface) in the triangle's own plane.
+struct Tri {
+    double area3;
+    double s1, s2;
+    double det;
+};
+
+// Nothing for a triangle with no surface area (nothing to distort).
+std::optional<Tri> triangle_map(const Vertex& v0, const Vertex& v1, const Vertex& v2) {
+    const glm::dvec3 e1 = glm::dvec3(v1.position) - glm::dvec3(v0.position);
+    const glm::dvec3 e2 = glm::dvec3(v2.position) - glm::dvec3(v0.position);
+    const glm::dvec3 n = glm::cross(e1, e2);
+    const double len1 = glm::length(e1);
+    const double nlen = glm::length(n);
+    if (!(len1 > 0.0) || !(nlen > 1e-14 * len1 * len1)) {
+        return std::nullopt;
+    }
+    // Triangle in its own plane: e1 along x.
+    const glm::dvec3 x = e1 / len1;
+    const glm::dvec3 y = glm::cross(n / nlen, x);
+    const double p11 = len1, p12 = glm::dot(e2, x),
+                 p22 = glm::dot(e2, y);  // P = [[p11, p12], [0, p22]]
+    const glm::dvec2 d1 = glm::dvec2(v1.uv) - glm::dvec2(v0.uv);
+    const glm::dvec2 d2 = glm::dvec2(v2.uv) - glm::dvec2(v0.uv);
+    // J = U P^-1 with U = [d1 d2] (columns), P^-1 = [[1/p11, -p12/(p11 p22)], [0, 1/p22]].
+    const double j11 = d1.x / p11, j21 = d1.y / p11;
+    const double j12 = (d2.x - j11 * p12) / p22, j22 = (d2.y - j21 * p12) / p22;
+    Tri t{0.5 * nlen, 0, 0, d1.x * d2.y - d1.y * d2.x};
+    singular_values_2x2(j11, j12, j21, j22, t.s1, t.s2);
+    return t;
+}
+
+}  // namespace
+
 UvDistortion measure_uv_distortion(const Mesh& mesh) {
-    struct Tri {
-        double area3;
-        double s1, s2;
-        double det;
-    };
     std::vector<Tri> tris;
     double area3_total = 0.0;
     double area_uv_total = 0.0;
     for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
-        const Vertex& v0 = mesh.vertices[mesh.indices[i]];
-        const Vertex& v1 = mesh.vertices[mesh.indices[i + 1]];
-        const Vertex& v2 = mesh.vertices[mesh.indices[i + 2]];
-        const glm::dvec3 e1 = glm::dvec3(v1.position) - glm::dvec3(v0.position);
-        const glm::dvec3 e2 = glm::dvec3(v2.position) - glm::dvec3(v0.position);
-        const glm::dvec3 n = glm::cross(e1, e2);
-        const double len1 = glm::length(e1);
-        const double nlen = glm::length(n);
-        if (!(len1 > 0.0) || !(nlen > 1e-14 * len1 * len1)) {
-            continue;  // no surface area: nothing to distort
+        const auto t =
+            triangle_map(mesh.vertices[mesh.indices[i]], mesh.vertices[mesh.indices[i + 1]],
+                         mesh.vertices[mesh.indices[i + 2]]);
+        if (!t) {
+            continue;
         }
-        // Triangle in its own plane: e1 along x.
-        const glm::dvec3 x = e1 / len1;
-        const glm::dvec3 y = glm::cross(n / nlen, x);
-        const double p11 = len1, p12 = glm::dot(e2, x),
-                     p22 = glm::dot(e2, y);  // P = [[p11, p12], [0, p22]]
-        const glm::dvec2 d1 = glm::dvec2(v1.uv) - glm::dvec2(v0.uv);
-        const glm::dvec2 d2 = glm::dvec2(v2.uv) - glm::dvec2(v0.uv);
-        // J = U P^-1 with U = [d1 d2] (columns), P^-1 = [[1/p11, -p12/(p11 p22)], [0, 1/p22]].
-        const double j11 = d1.x / p11, j21 = d1.y / p11;
-        const double j12 = (d2.x - j11 * p12) / p22, j22 = (d2.y - j21 * p12) / p22;
-        Tri t{0.5 * nlen, 0, 0, d1.x * d2.y - d1.y * d2.x};
-        singular_values_2x2(j11, j12, j21, j22, t.s1, t.s2);
-        tris.push_back(t);
-        area3_total += t.area3;
-        area_uv_total += 0.5 * std::fabs(t.det);
+        tris.push_back(*t);
+        area3_total += t->area3;
+        area_uv_total += 0.5 * std::fabs(t->det);
     }
     UvDistortion out;
     out.triangles = tris.size();

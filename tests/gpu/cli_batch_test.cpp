@@ -446,16 +446,9 @@ TEST_F(Cli, ReportCompressedMeasuresTheSampleModels) {
     }
 }
 
-TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
-    const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 8 of 8: stability"), std::string::npos) << "progress";
-    const std::string html = slurp(out("all") + "/index.html");
-    for (const char* id :
-         {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
-          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\""}) {
-        EXPECT_NE(html.find(id), std::string::npos) << id;
-    }
+// Every image and table the report page links to is in its folder: at least fourteen
+// plots, each texture's reference and settings.
+void expect_links_present(const std::string& dir, const std::string& html) {
     // Every image and table the page links to is in the folder.
     std::size_t images = 0;
     for (const char* attr : {"src=\"", "href=\""}) {
@@ -467,10 +460,108 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
                 continue;
             }
             images += attr[0] == 's';
-            EXPECT_TRUE(fs::exists(out("all") + "/" + link)) << link;
+            EXPECT_TRUE(fs::exists(dir + "/" + link)) << link;
         }
     }
     EXPECT_GE(images, 14u + 2u * 12u);  // fourteen plots, each texture's reference and settings
+}
+
+void expect_magnification_order(const std::string& dir) {
+    // Magnification against the exact band-limited functions (issue 31): at every
+    // magnification, Catmull-Rom (interpolating, cubic) beats bilinear, which beats nearest;
+    // the B-spline (approximating: it blurs the samples) is worse than Catmull-Rom.
+    const auto magnified = csv_rows(dir + "/filtering/filtering_magnification.csv");
+    ASSERT_EQ(magnified.size(), 1u + 2u * 4u * 4u);
+    for (std::size_t i = 1; i + 3 < magnified.size(); i += 4) {
+        const std::string what = magnified[i][0] + " " + magnified[i][1] + "x";
+        ASSERT_EQ(magnified[i][2], "point") << what;
+        const double point = std::stod(magnified[i][3]), bilinear = std::stod(magnified[i + 1][3]),
+                     bspline = std::stod(magnified[i + 2][3]),
+                     catmull = std::stod(magnified[i + 3][3]);
+        EXPECT_LT(catmull, bilinear) << what;
+        EXPECT_LT(bilinear, point) << what;
+        EXPECT_LT(catmull, bspline) << what;
+        EXPECT_GT(catmull, 0.0) << what;
+    }
+}
+
+void expect_temporal_flicker(const std::string& dir) {
+    // Temporal flicker (issue 31): point sampling shimmers along the dolly where trilinear
+    // does not (measured 0.17 against 0.043); every parallax search holds still better than
+    // the flat surface does against true geometry (0.072 against 0.107).
+    const auto temporal = csv_rows(dir + "/temporal/temporal.csv");
+    auto temporal_row = [&](const std::string& part, const std::string& setting) {
+        for (const auto& row : temporal) {
+            if (row.size() > 4 && row[0] == part && row[1] == setting) {
+                return std::pair{std::stod(row[3]), std::stod(row[4])};
+            }
+        }
+        ADD_FAILURE() << "no temporal row " << part << " " << setting;
+        return std::pair{0.0, 0.0};
+    };
+    EXPECT_GT(temporal_row("filters", "point").first,
+              2.0 * temporal_row("filters", "linear-mipmap-linear").first);
+    for (const char* m : {"steep 32", "occlusion 32", "relief 16"}) {
+        EXPECT_LT(temporal_row("parallax", m).second, 0.8 * temporal_row("parallax", "flat").second)
+            << m;
+    }
+}
+
+void expect_environment_rows(const std::string& dir) {
+    // Every environment method has a finite, positive error against the traced reference,
+    // and the box proxy beats the plain static cube away from the capture point.
+    const auto env = csv_rows(dir + "/environment/environment_methods.csv");
+    ASSERT_GE(env.size(), 1u + 4u * 2u + 1u);
+    for (std::size_t i = 1; i + 1 < env.size(); ++i) {
+        const double e = std::stod(env[i][2]);
+        EXPECT_TRUE(std::isfinite(e) && e > 0.0) << env[i][0] << " " << env[i][1];
+    }
+    // Times: --quick's are marked noisy (one or two frames), the traced row's GPU time is
+    // empty (not measured), never 0.
+    for (std::size_t i = 1; i < env.size(); ++i) {
+        ASSERT_EQ(env[i].size(), 8u) << env[i][0];
+        EXPECT_EQ(env[i][7], "yes") << env[i][0] << " " << env[i][1];
+        if (env[i][0] == "traced") {
+            EXPECT_EQ(env[i][6], "") << "traced frame_gpu_ms";
+        } else {
+            EXPECT_GT(std::stod(env[i][6]), 0.0) << env[i][0] << " " << env[i][1];
+        }
+    }
+    const auto parallax = csv_rows(dir + "/environment/environment_parallax.csv");
+    ASSERT_EQ(parallax.size(), 1u + 3u * 2u);
+    EXPECT_LT(std::stod(parallax[5][2]), std::stod(parallax[4][2])) << "proxy vs cube at d/D 0.5";
+}
+
+void expect_parallax_convergence(const std::string& dir) {
+    // The parallax searches converge on the exact hit of the tile field (issue 31: the
+    // reference used half the height scale, and they levelled off at 0.18 texels): steep
+    // falls with steps, occlusion and relief end within 0.05 texels (the ramp test's floor
+    // of 0.02 from the RGBA16F coordinates, plus the tiles' step edges).
+    const auto surface = csv_rows(dir + "/surface/surface.csv");
+    std::map<std::string, double> hit;
+    for (const auto& row : surface) {
+        if (row.size() > 4 && row[1] == "steps") {
+            hit[row[0] + " " + row[2]] = std::stod(row[4]);
+        }
+    }
+    ASSERT_EQ(hit.size(), 6u);
+    EXPECT_GT(hit["steep 4"], 2.0 * hit["steep 32"]);
+    for (const char* converged : {"steep 32", "occlusion 32", "relief 32"}) {
+        EXPECT_LT(hit[converged], std::string(converged) == "steep 32" ? 0.12 : 0.05) << converged;
+    }
+}
+
+TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
+    const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("report 8 of 8: stability"), std::string::npos) << "progress";
+    const std::string html = slurp(out("all") + "/index.html");
+    for (const char* id :
+         {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
+          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\""}) {
+        EXPECT_NE(html.find(id), std::string::npos) << id;
+    }
+    expect_links_present(out("all"), html);
     // Every CSV parses into rows as wide as its header.
     for (const char* csv :
          {"filtering/filtering.csv", "filtering/filtering_memory.csv",
@@ -491,85 +582,16 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     for (std::size_t i = 1; i < filtering.size(); ++i) {
         EXPECT_GT(std::stod(filtering[i][3]), 0.0) << filtering[i][1];
     }
-    // Magnification against the exact band-limited functions (issue 31): at every
-    // magnification, Catmull-Rom (interpolating, cubic) beats bilinear, which beats nearest;
-    // the B-spline (approximating: it blurs the samples) is worse than Catmull-Rom.
-    const auto magnified = csv_rows(out("all") + "/filtering/filtering_magnification.csv");
-    ASSERT_EQ(magnified.size(), 1u + 2u * 4u * 4u);
-    for (std::size_t i = 1; i + 3 < magnified.size(); i += 4) {
-        const std::string what = magnified[i][0] + " " + magnified[i][1] + "x";
-        ASSERT_EQ(magnified[i][2], "point") << what;
-        const double point = std::stod(magnified[i][3]), bilinear = std::stod(magnified[i + 1][3]),
-                     bspline = std::stod(magnified[i + 2][3]),
-                     catmull = std::stod(magnified[i + 3][3]);
-        EXPECT_LT(catmull, bilinear) << what;
-        EXPECT_LT(bilinear, point) << what;
-        EXPECT_LT(catmull, bspline) << what;
-        EXPECT_GT(catmull, 0.0) << what;
-    }
-    // Temporal flicker (issue 31): point sampling shimmers along the dolly where trilinear
-    // does not (measured 0.17 against 0.043); every parallax search holds still better than
-    // the flat surface does against true geometry (0.072 against 0.107).
-    const auto temporal = csv_rows(out("all") + "/temporal/temporal.csv");
-    auto temporal_row = [&](const std::string& part, const std::string& setting) {
-        for (const auto& row : temporal) {
-            if (row.size() > 4 && row[0] == part && row[1] == setting) {
-                return std::pair{std::stod(row[3]), std::stod(row[4])};
-            }
-        }
-        ADD_FAILURE() << "no temporal row " << part << " " << setting;
-        return std::pair{0.0, 0.0};
-    };
-    EXPECT_GT(temporal_row("filters", "point").first,
-              2.0 * temporal_row("filters", "linear-mipmap-linear").first);
-    for (const char* m : {"steep 32", "occlusion 32", "relief 16"}) {
-        EXPECT_LT(temporal_row("parallax", m).second, 0.8 * temporal_row("parallax", "flat").second)
-            << m;
-    }
+    expect_magnification_order(out("all"));
+    expect_temporal_flicker(out("all"));
     // The projectors against the traced projection: every setting within RMSE 0.05.
     const auto projector = csv_rows(out("all") + "/highlights/projector.csv");
     ASSERT_EQ(projector.size(), 1u + 4u + 4u + 2u);
     for (std::size_t i = 1; i < projector.size(); ++i) {
         EXPECT_LT(std::stod(projector[i][3]), 0.05) << projector[i][0];
     }
-    // Every environment method has a finite, positive error against the traced reference,
-    // and the box proxy beats the plain static cube away from the capture point.
-    const auto env = csv_rows(out("all") + "/environment/environment_methods.csv");
-    ASSERT_GE(env.size(), 1u + 4u * 2u + 1u);
-    for (std::size_t i = 1; i + 1 < env.size(); ++i) {
-        const double e = std::stod(env[i][2]);
-        EXPECT_TRUE(std::isfinite(e) && e > 0.0) << env[i][0] << " " << env[i][1];
-    }
-    // Times: --quick's are marked noisy (one or two frames), the traced row's GPU time is
-    // empty (not measured), never 0.
-    for (std::size_t i = 1; i < env.size(); ++i) {
-        ASSERT_EQ(env[i].size(), 8u) << env[i][0];
-        EXPECT_EQ(env[i][7], "yes") << env[i][0] << " " << env[i][1];
-        if (env[i][0] == "traced") {
-            EXPECT_EQ(env[i][6], "") << "traced frame_gpu_ms";
-        } else {
-            EXPECT_GT(std::stod(env[i][6]), 0.0) << env[i][0] << " " << env[i][1];
-        }
-    }
-    const auto parallax = csv_rows(out("all") + "/environment/environment_parallax.csv");
-    ASSERT_EQ(parallax.size(), 1u + 3u * 2u);
-    EXPECT_LT(std::stod(parallax[5][2]), std::stod(parallax[4][2])) << "proxy vs cube at d/D 0.5";
-    // The parallax searches converge on the exact hit of the tile field (issue 31: the
-    // reference used half the height scale, and they levelled off at 0.18 texels): steep
-    // falls with steps, occlusion and relief end within 0.05 texels (the ramp test's floor
-    // of 0.02 from the RGBA16F coordinates, plus the tiles' step edges).
-    const auto surface = csv_rows(out("all") + "/surface/surface.csv");
-    std::map<std::string, double> hit;
-    for (const auto& row : surface) {
-        if (row.size() > 4 && row[1] == "steps") {
-            hit[row[0] + " " + row[2]] = std::stod(row[4]);
-        }
-    }
-    ASSERT_EQ(hit.size(), 6u);
-    EXPECT_GT(hit["steep 4"], 2.0 * hit["steep 32"]);
-    for (const char* converged : {"steep 32", "occlusion 32", "relief 32"}) {
-        EXPECT_LT(hit[converged], std::string(converged) == "steep 32" ? 0.12 : 0.05) << converged;
-    }
+    expect_environment_rows(out("all"));
+    expect_parallax_convergence(out("all"));
     const auto stability = csv_rows(out("all") + "/stability/stability.csv");
     EXPECT_GE(stability.size(), 91u);
     ASSERT_EQ(stability[0][2], "expected");

@@ -283,6 +283,78 @@ TEST_F(GpuTest, ComputeMipChainEqualsTheBlitChain) {
     }
 }
 
+struct PatchPush {
+    glm::mat4 view_proj;
+    float level;
+    float pad[3];
+};
+
+// The wireframe patch pipeline of `stages` (vertex, control, evaluation, fragment).
+Result<render::PipelineEntry> make_patch_pipeline(
+    vk::Context& ctx, shader::ShaderCompiler& compiler,
+    const std::vector<render::ShaderStageSource>& stages) {
+    std::vector<vk::UniqueShaderModule> modules;
+    for (const auto& s : stages) {
+        auto spirv = compiler.compile_file(s.file);
+        TEXEL_TRY(spirv);
+        modules.push_back(render::create_shader_module(ctx, spirv->spirv));
+    }
+    render::PipelineEntry e;
+    e.layout = render::create_pipeline_layout(
+        ctx, {}, sizeof(PatchPush),
+        VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT);
+    render::GraphicsPipelineDesc desc;
+    desc.vertex = modules[0];
+    desc.tess_control = modules[1];
+    desc.tess_evaluation = modules[2];
+    desc.fragment = modules[3];
+    desc.layout = e.layout;
+    desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
+    desc.patch_control_points = 4;
+    desc.color_format = VK_FORMAT_R8G8B8A8_SRGB;
+    desc.depth_test = false;
+    desc.cull = VK_CULL_MODE_NONE;
+    desc.polygon_mode = VK_POLYGON_MODE_LINE;
+    auto pipeline = render::create_graphics_pipeline(ctx, VK_NULL_HANDLE, desc);
+    TEXEL_TRY(pipeline);
+    e.pipeline = std::move(*pipeline);
+    return e;
+}
+
+// One patch of four control points drawn into `target` (cleared to black), its clipping
+// invocations counted by `pool`.
+void record_patch(VkCommandBuffer cmd, const vk::Image& target, std::uint32_t size,
+                  const render::PipelineEntry& pl, const PatchPush& push, VkQueryPool pool) {
+    vkCmdResetQueryPool(cmd, pool, 0, 1);
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = target.view();
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    color.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
+    VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    info.renderArea = {{0, 0}, {size, size}};
+    info.layerCount = 1;
+    info.colorAttachmentCount = 1;
+    info.pColorAttachments = &color;
+    vkCmdBeginRendering(cmd, &info);
+    const VkViewport viewport{0, 0, static_cast<float>(size), static_cast<float>(size), 0, 1};
+    const VkRect2D scissor{{0, 0}, {size, size}};
+    vkCmdSetViewport(cmd, 0, 1, &viewport);
+    vkCmdSetScissor(cmd, 0, 1, &scissor);
+    vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
+    vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.pipeline);
+    vkCmdPushConstants(
+        cmd, pl.layout,
+        VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT, 0,
+        sizeof push, &push);
+    vkCmdBeginQuery(cmd, pool, 0, 0);
+    vkCmdDraw(cmd, 4, 1, 0, 0);
+    vkCmdEndQuery(cmd, pool, 0);
+    vkCmdEndRendering(cmd);
+}
+
 TEST_F(GpuTest, TessellatedPatchAtLevel8DrawsItsTrianglesAndMatchesTheGolden) {
     const vk::EnabledFeatures& f = m_ctx->features();
     if (!f.tessellation_shader || !f.fill_mode_non_solid || !f.pipeline_statistics_query) {
@@ -290,14 +362,9 @@ TEST_F(GpuTest, TessellatedPatchAtLevel8DrawsItsTrianglesAndMatchesTheGolden) {
     }
     const std::uint32_t size = 128;
     const float level = 8.0f;
-    struct Push {
-        glm::mat4 view_proj;
-        float level;
-        float pad[3];
-    };
     scene::Camera cam;
     cam.pose = math::orbit(glm::vec3(0.0f), 20.0f, 35.0f, 3.2f);
-    Push push{cam.view_projection(1.0f), level, {}};
+    PatchPush push{cam.view_projection(1.0f), level, {}};
 
     render::PipelineLibrary library;
     const std::vector<render::ShaderStageSource> stages = {{"tess/flat_patch.vert", {}},
@@ -315,34 +382,8 @@ TEST_F(GpuTest, TessellatedPatchAtLevel8DrawsItsTrianglesAndMatchesTheGolden) {
     key.depth_write = 0;
     key.cull = VK_CULL_MODE_NONE;
     key.polygon_mode = VK_POLYGON_MODE_LINE;
-    auto entry = library.get(key, [&]() -> Result<render::PipelineEntry> {
-        std::vector<vk::UniqueShaderModule> modules;
-        for (const auto& s : stages) {
-            auto spirv = m_compiler->compile_file(s.file);
-            TEXEL_TRY(spirv);
-            modules.push_back(render::create_shader_module(*m_ctx, spirv->spirv));
-        }
-        render::PipelineEntry e;
-        e.layout = render::create_pipeline_layout(
-            *m_ctx, {}, sizeof(Push),
-            VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT | VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT);
-        render::GraphicsPipelineDesc desc;
-        desc.vertex = modules[0];
-        desc.tess_control = modules[1];
-        desc.tess_evaluation = modules[2];
-        desc.fragment = modules[3];
-        desc.layout = e.layout;
-        desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
-        desc.patch_control_points = 4;
-        desc.color_format = VK_FORMAT_R8G8B8A8_SRGB;
-        desc.depth_test = false;
-        desc.cull = VK_CULL_MODE_NONE;
-        desc.polygon_mode = VK_POLYGON_MODE_LINE;
-        auto pipeline = render::create_graphics_pipeline(*m_ctx, VK_NULL_HANDLE, desc);
-        TEXEL_TRY(pipeline);
-        e.pipeline = std::move(*pipeline);
-        return e;
-    });
+    auto entry =
+        library.get(key, [&]() { return make_patch_pipeline(*m_ctx, *m_compiler, stages); });
     ASSERT_TRUE(entry.ok()) << entry.error().message;
     // Asked again, the library hands back the same pipeline.
     auto again = library.get(key, []() -> Result<render::PipelineEntry> {
@@ -368,42 +409,11 @@ TEST_F(GpuTest, TessellatedPatchAtLevel8DrawsItsTrianglesAndMatchesTheGolden) {
     VK_CHECK(vkCreateQueryPool(m_ctx->device(), &qi, nullptr, &pool_handle));
     const vk::UniqueQueryPool pool(m_ctx->device(), pool_handle);
 
-    const render::PipelineEntry& pl = **entry;
     std::vector<Pass> passes;
-    passes.push_back({"patch",
-                      {{&*target, Access::ColorAttachment, 0, 1, 0, 1, 0, true}},
-                      [&](VkCommandBuffer cmd) {
-                          vkCmdResetQueryPool(cmd, pool, 0, 1);
-                          VkRenderingAttachmentInfo color{
-                              VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-                          color.imageView = target->view();
-                          color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-                          color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-                          color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-                          color.clearValue.color = {{0.0f, 0.0f, 0.0f, 1.0f}};
-                          VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
-                          info.renderArea = {{0, 0}, {size, size}};
-                          info.layerCount = 1;
-                          info.colorAttachmentCount = 1;
-                          info.pColorAttachments = &color;
-                          vkCmdBeginRendering(cmd, &info);
-                          const VkViewport viewport{
-                              0, 0, static_cast<float>(size), static_cast<float>(size), 0, 1};
-                          const VkRect2D scissor{{0, 0}, {size, size}};
-                          vkCmdSetViewport(cmd, 0, 1, &viewport);
-                          vkCmdSetScissor(cmd, 0, 1, &scissor);
-                          vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE);
-                          vkCmdSetFrontFace(cmd, VK_FRONT_FACE_COUNTER_CLOCKWISE);
-                          vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pl.pipeline);
-                          vkCmdPushConstants(cmd, pl.layout,
-                                             VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT |
-                                                 VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT,
-                                             0, sizeof push, &push);
-                          vkCmdBeginQuery(cmd, pool, 0, 0);
-                          vkCmdDraw(cmd, 4, 1, 0, 0);
-                          vkCmdEndQuery(cmd, pool, 0);
-                          vkCmdEndRendering(cmd);
-                      }});
+    passes.push_back(
+        {"patch",
+         {{&*target, Access::ColorAttachment, 0, 1, 0, 1, 0, true}},
+         [&](VkCommandBuffer cmd) { record_patch(cmd, *target, size, **entry, push, pool); }});
     passes.push_back({"readback", {{&*target, Access::TransferSrc}}, [&](VkCommandBuffer cmd) {
                           VkBufferImageCopy copy{};
                           copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
