@@ -139,5 +139,12 @@ add_test(NAME Layers.BypassesFail
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/bypass_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CXX_COMPILER})
 set_tests_properties(Layers.BypassesFail PROPERTIES LABELS layers)
+# Sizes (issue 30): no file over 600 lines nor function over 80 in engine/ and samples/, no
+# test function over 120 (cmake/check_sizes.py), and the check itself reports what it must.
+add_test(NAME Sizes.FilesAndFunctions
+         COMMAND python3 ${PROJECT_SOURCE_DIR}/cmake/check_sizes.py --source-dir ${PROJECT_SOURCE_DIR})
+add_test(NAME Sizes.ViolationsAreReported
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers/sizes_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Sizes.FilesAndFunctions Sizes.ViolationsAreReported PROPERTIES LABELS layers)
 
 add_subdirectory(fuzz)
