@@ -58,6 +58,7 @@ VULKAN_FREE = {
     "engine/render/gpu_lab.hpp",
     "engine/session/session.hpp",
     "engine/session/device.hpp",
+    "engine/session/scene_policy.hpp",
 }
 THIRD_PARTY = [
     ("Vulkan", lambda p: p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))

@@ -86,7 +86,7 @@ target_sources(texel_render PRIVATE ${_brdf_inc})
 target_include_directories(texel_render PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 texel_add_library(session
-  SOURCES session/device.cpp session/session.cpp
+  SOURCES session/device.cpp session/session.cpp session/scene_policy.cpp
   DEPS texel::render texel::scene texel::image texel::core)
 
 # The reports and the stability suite (report/registry.hpp: one table of modules).

@@ -20,6 +20,7 @@
 #include "scene/builtin_scenes.hpp"
 #include "scene/gltf_loader.hpp"
 #include "session/device.hpp"
+#include "session/scene_policy.hpp"
 
 namespace texel::session {
 namespace fs = std::filesystem;
@@ -257,6 +258,8 @@ Result<LoadedScene*> Session::load(const SceneSource& source, const View& view, 
     if (source.adjust) {
         TEXEL_TRY(source.adjust(loaded->scene, &cache_writes));
     }
+    TEXEL_TRY(add_stand_in_sky(loaded->scene));
+    fit_environment_to_budget(loaded->scene, source.max_memory);
     for (scene::Texture& t : loaded->scene.textures) {
         t.device_mips = source.mips == MipSource::Blit;
         t.transcode_bc7 = t.transcode_bc7 && source.basis_target == BasisTarget::Bc7;

@@ -291,18 +291,9 @@ Status apply_environment(const EnvironmentPlan& plan, scene::Scene& scene) {
     if (plan.proxy) {
         scene.environment_proxy = plan.proxy;
     }
-    // Mirrors with nothing else to reflect get a sky; a scene with its own surroundings
-    // (builtin:room's walls) is captured as it is, without an environment it would not show.
-    std::string spec = plan.environment;
-    if (spec.empty() && scene.has_reflections() && !scene.environment.image) {
-        bool surroundings = false;
-        for (const scene::Instance& inst : scene.instances) {
-            surroundings = surroundings || scene.materials[inst.material].chrome <= 0.0f;
-        }
-        if (!surroundings) {
-            spec = "builtin:sky";
-        }
-    }
+    // Mirrors with nothing else to reflect get a sky from the session that loads the scene
+    // (session/scene_policy.hpp).
+    const std::string& spec = plan.environment;
     if (!spec.empty()) {
         TEXEL_TRY(claim_image_file(spec, "--environment", plan.max_memory));
         auto env = image::load_environment(spec);

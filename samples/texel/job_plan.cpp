@@ -428,27 +428,6 @@ Status adjust_scene(const Job& job, scene::Scene& scene,
     return ok_status();
 }
 
-// The environment cube's default face size follows the source (no detail lost); a quarter
-// of the memory budget bounds it (RGBA16F faces with their mips), halving it until it fits.
-void fit_environment_to_budget(const Job& job, scene::Scene& scene) {
-    scene::Environment& env = scene.environment;
-    if (!env.image || env.face_size != 0) {
-        return;
-    }
-    const std::uint32_t natural = env.resolved_face_size();
-    std::uint32_t side = natural;
-    auto cube_bytes = [](std::uint64_t n) { return 6ull * n * n * 8ull * 4ull / 3ull; };
-    while (side > 16 && cube_bytes(side) > job.max_memory / 4) {
-        side /= 2;
-    }
-    if (side != natural) {
-        log::warn("--environment " + job.o.environment + ": a " + std::to_string(natural) +
-                  "^2 cube would hold the source's detail; " + std::to_string(side) +
-                  "^2 fits a quarter of the memory budget (" + format_bytes(job.max_memory) + ")");
-        env.face_size = side;
-    }
-}
-
 // A rip-map atlas is about twice the texture's size along each axis: a combination that
 // cannot fit the largest image any Vulkan 1.3 device texel runs on accepts is a usage
 // error, not a failure halfway through the upload.
@@ -543,7 +522,6 @@ session::SceneSource scene_source(const Job& job) {
                       " has no mirror material (--material mirror, or chrome above 0), so the "
                       "probe has nothing to reflect into; the picture is as without it");
         }
-        fit_environment_to_budget(job, scene);
         return ok_status();
     };
     return source;

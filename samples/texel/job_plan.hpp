@@ -77,9 +77,6 @@ Result<scene::Camera> choose_camera(const Job& job, const scene::Scene& scene);
 // would store the --texture image under the file's key.
 Status adjust_scene(const Job& job, scene::Scene& scene,
                     std::vector<scene::TextureCacheWrite>* cache_writes);
-// The environment cube's default face size follows the source (no detail lost); a quarter
-// of the memory budget bounds it (RGBA16F faces with their mips), halving it until it fits.
-void fit_environment_to_budget(const Job& job, scene::Scene& scene);
 // A rip-map atlas is about twice the texture's size along each axis: a combination that
 // cannot fit the largest image any Vulkan 1.3 device texel runs on accepts is a usage
 // error, not a failure halfway through the upload.

@@ -146,6 +146,54 @@ TEST(Session, SourcesWithAnotherAdjustmentAreLoadedApart) {
     expect_no_validation_messages(session);
 }
 
+// The scene policy every session applies after the caller's adjustment (session/
+// scene_policy.hpp): mirrors alone get builtin:sky, a mirror among walls keeps its room, a
+// scene with its own environment keeps it; an environment too big for a quarter of the
+// budget is given a smaller face.
+TEST(Session, MirrorsAloneGetASkyAndAnEnvironmentFitsTheBudget) {
+    session::Session s({.validate = true});
+    auto mirrored = [](scene::Scene& scene, std::vector<scene::TextureCacheWrite>*) -> Status {
+        for (scene::Material& m : scene.materials) {
+            m.chrome = 1.0f;
+        }
+        return ok_status();
+    };
+    session::SceneSource sphere;
+    sphere.builtin = "sphere";
+    sphere.key = "mirror";
+    sphere.adjust = mirrored;
+    double ms = 0.0;
+    auto loaded = s.load(sphere, framed(1.1f, 32), &ms);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    ASSERT_TRUE((*loaded)->scene.environment.image);
+    EXPECT_EQ((*loaded)->scene.environment.image->name, "builtin:sky");
+
+    session::SceneSource room;
+    room.builtin = "room";  // a mirror sphere and torus among walls that are not mirrors
+    auto in_room = s.load(room, framed(1.1f, 32), &ms);
+    ASSERT_TRUE(in_room.ok()) << in_room.error().message;
+    ASSERT_TRUE((*in_room)->scene.has_reflections());
+    EXPECT_FALSE((*in_room)->scene.environment.image);
+
+    session::SceneSource plain;
+    plain.builtin = "sphere";  // not a mirror: nothing to reflect, no sky
+    auto lit = s.load(plain, framed(1.1f, 32), &ms);
+    ASSERT_TRUE(lit.ok()) << lit.error().message;
+    EXPECT_FALSE((*lit)->scene.environment.image);
+
+    // The sky's natural cube (64^2 faces with mips) in a budget of 256 KiB: a quarter of it
+    // holds a 32^2 face at most (6 * 32^2 * 8 bytes * 4/3 = 65536 bytes).
+    session::SceneSource small = sphere;
+    small.key = "mirror, small budget";
+    small.max_memory = 1u << 18;
+    auto fitted = s.load(small, framed(1.1f, 32), &ms);
+    ASSERT_TRUE(fitted.ok()) << fitted.error().message;
+    const scene::Environment& env = (*fitted)->scene.environment;
+    ASSERT_TRUE(env.image);
+    EXPECT_GT(env.image->natural_face_size(), 32u) << "the test needs a sky larger than the fit";
+    EXPECT_EQ(env.face_size, 32u);
+}
+
 TEST(Session, AMissingFileFailsNamingItAndTheSessionRendersOn) {
     session::Session session({.validate = true});
     session::SceneSource missing;
