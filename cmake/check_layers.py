@@ -36,6 +36,7 @@ LAYERS = {
 }
 ENGINE = {"engine/" + layer for layer in LAYERS}
 # Folders outside the engine: what each may depend on besides the engine's layers.
+# The programs (samples/) may use every engine layer but vk/, and never Vulkan itself.
 OUTSIDE = {
     "samples/common": {"samples/common"},
     "samples/texel": {"samples/common", "samples/texel"},
@@ -90,10 +91,13 @@ def allowed_units(unit):
     if unit in ENGINE:
         return {"engine/" + d for d in LAYERS[unit.split("/")[1]]}
     engine_all = set(ENGINE)
+    # The programs (the CLI, the samples) use the engine through its Vulkan-free interface:
+    # the renderer, the session and the layers below, never vk/ (nor Vulkan, THIRD_PARTY).
+    programs = engine_all - {"engine/vk"}
     if unit in OUTSIDE:
-        return engine_all | OUTSIDE[unit]
+        return (programs if unit.startswith("samples/") else engine_all) | OUTSIDE[unit]
     if unit.startswith("samples/"):
-        return engine_all | SAMPLE_RULE | {unit}
+        return programs | SAMPLE_RULE | {unit}
     if unit.startswith("tests/"):
         return engine_all | TEST_RULE | {unit}
     return set()
@@ -184,6 +188,10 @@ def main():
             if dep_unit is not None:
                 if dep_unit != unit and dep_unit not in allowed:
                     problems.append(f"{source} depends on {dep_rel}: {unit} may not use {dep_unit}")
+                continue
+            if unit.startswith("samples/") and THIRD_PARTY[0][1](full):
+                problems.append(f"{source} depends on {full} (Vulkan): not allowed in the "
+                                "programs (samples/), which use the engine's Vulkan-free API")
                 continue
             for name, matches, may_use in THIRD_PARTY:
                 if unit.startswith("engine/") and matches(full) and not may_use(unit, source):

@@ -575,4 +575,8 @@ const PipelineLibrary& Renderer::pipelines() const {
     return m_impl->library;
 }
 
+std::uint32_t Renderer::pipelines_built() const {
+    return pipelines().built();
+}
+
 }  // namespace texel::render

@@ -126,6 +126,8 @@ public:
     Result<CubeRenderResult> render_cube(PreparedScene& scene, const CubeSettings& settings);
 
     const PipelineLibrary& pipelines() const;
+    // How many pipelines the library has built (the others came from it).
+    std::uint32_t pipelines_built() const;
     // The anisotropy given to samplers that name no filter when RenderSettings leaves it
     // unset: 16 on GPUs; 1 on CPU devices (lavapipe), where anisotropy costs 4-6x trilinear
     // at MSAA 1 and ~14x at MSAA 4 (docs/performance.md, "Notes on lavapipe").

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "core/paths.hpp"
+#include "render/render_target.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/context.hpp"
 #include "vk/pipeline_cache.hpp"
@@ -42,6 +43,44 @@ Result<std::unique_ptr<Device>> Device::create(const DeviceOptions& options) {
 Device::Device() = default;
 // Members go in reverse order: the lab and the renderer before the context they use.
 Device::~Device() = default;
+
+ValidationCounts Device::validation_counts() const {
+    const vk::ValidationCounts v = context->validation_counts();
+    return {v.errors, v.warnings};
+}
+
+std::string Device::name() const {
+    return context->device_info().name;
+}
+
+Status Device::check_extent(std::uint32_t width, std::uint32_t height) const {
+    return render::RenderTarget::check_extent(*context, width, height);
+}
+
+Status Device::check_samples(std::uint32_t samples) const {
+    return render::RenderTarget::check_samples(*context, samples);
+}
+
+bool Device::custom_border_color() const {
+    return context->features().custom_border_color;
+}
+double Device::instance_ms() const {
+    return context->instance_ms();
+}
+double Device::device_ms() const {
+    return context->device_ms();
+}
+
+Result<std::vector<DeviceSummary>> list_devices() {
+    auto devices = vk::Context::list_devices();
+    TEXEL_TRY(devices);
+    std::vector<DeviceSummary> out;
+    for (const vk::DeviceInfo& d : *devices) {
+        out.push_back(
+            {d.index, d.name, vk::device_type_name(d.type), vk::describe_features(d.features)});
+    }
+    return out;
+}
 
 render::GpuLab& Device::lab() {
     if (!m_lab) {

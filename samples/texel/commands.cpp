@@ -12,7 +12,7 @@
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
 #include "report/registry.hpp"
-#include "vk/context.hpp"
+#include "session/device.hpp"
 
 namespace texel::cli {
 namespace fs = std::filesystem;
@@ -144,13 +144,13 @@ int run_height_to_normal(const HeightToNormalOptions& o) {
 }
 
 int run_devices() {
-    auto devices = vk::Context::list_devices();
+    auto devices = session::list_devices();
     if (!devices) {
         return exit_failure(devices.error());
     }
-    for (const auto& d : *devices) {
-        std::printf("%u: %s (%s)\n", d.index, d.name.c_str(), vk::device_type_name(d.type));
-        std::printf("   optional features: %s\n", vk::describe_features(d.features).c_str());
+    for (const session::DeviceSummary& d : *devices) {
+        std::printf("%u: %s (%s)\n", d.index, d.name.c_str(), d.type.c_str());
+        std::printf("   optional features: %s\n", d.features.c_str());
     }
     return devices->empty() ? kExitFailure : kExitOk;
 }

@@ -33,8 +33,6 @@
 #include "image/texture_cache.hpp"
 #include "image/texture_load.hpp"
 #include "math/camera.hpp"
-#include "render/pipeline_library.hpp"
-#include "render/render_target.hpp"
 #include "render/renderer.hpp"
 #include "render/texture_levels.hpp"
 #include "scene/builtin_scenes.hpp"
@@ -45,7 +43,6 @@
 #include "texel/commands.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/surface_options.hpp"
-#include "vk/context.hpp"
 
 namespace texel::cli::job {
 namespace fs = std::filesystem;
@@ -453,13 +450,12 @@ Status check_ripmaps(const Job& job, const scene::Scene& scene) {
 }
 
 // The job's size and sample count against the device, the error naming the option.
-Status check_device_limits(const vk::Context& ctx, const Job& job) {
-    if (auto extent = render::RenderTarget::check_extent(ctx, job.size.width, job.size.height);
-        !extent) {
+Status check_device_limits(const session::Device& device, const Job& job) {
+    if (auto extent = device.check_extent(job.size.width, job.size.height); !extent) {
         return make_error(extent.error().code,
                           "--size " + job.o.size + ": " + extent.error().message);
     }
-    if (auto samples = render::RenderTarget::check_samples(ctx, job.o.msaa); !samples) {
+    if (auto samples = device.check_samples(job.o.msaa); !samples) {
         return make_error(samples.error().code,
                           "--msaa " + std::to_string(job.o.msaa) + ": " + samples.error().message);
     }

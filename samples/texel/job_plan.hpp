@@ -11,14 +11,11 @@
 #include "render/renderer.hpp"
 #include "scene/gltf_loader.hpp"
 #include "scene/scene.hpp"
+#include "session/device.hpp"
 #include "session/session.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/surface_options.hpp"
-
-namespace texel::vk {
-class Context;
-}
 
 namespace texel::cli::job {
 
@@ -82,7 +79,7 @@ Status adjust_scene(const Job& job, scene::Scene& scene,
 // error, not a failure halfway through the upload.
 Status check_ripmaps(const Job& job, const scene::Scene& scene);
 // The job's size and sample count against the device, the error naming the option.
-Status check_device_limits(const vk::Context& ctx, const Job& job);
+Status check_device_limits(const session::Device& device, const Job& job);
 render::RenderSettings render_settings(const Job& job, const scene::Camera& camera);
 // What the job's scene is made from: the file or built-in scene, and the options that
 // change it once loaded (adjust_scene, the surface, the environment).

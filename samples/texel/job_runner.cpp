@@ -15,7 +15,6 @@
 #include "scene/ray_trace.hpp"
 #include "session/device.hpp"
 #include "texel/commands.hpp"
-#include "vk/context.hpp"
 
 namespace texel::cli::job {
 namespace fs = std::filesystem;
@@ -103,11 +102,10 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
     // From here on the device is up: a failure may leave a stale output to remove.
     *rendering = true;
     session::Device& device = **s;
-    const vk::Context& ctx = *device.context;
-    if (auto limits = check_device_limits(ctx, job); !limits) {
+    if (auto limits = check_device_limits(device, job); !limits) {
         return run_failure(limits.error());
     }
-    const vk::ValidationCounts before = ctx.validation_counts();
+    const session::ValidationCounts before = device.validation_counts();
     auto prepared = m_session.prepare(**loaded, view, &times->prepare_ms);
     if (!prepared) {
         return run_failure(prepared.error());
@@ -133,7 +131,7 @@ std::optional<Failure> JobRunner::render_and_write(const Job& job, JobTimes* tim
     }
     times->render_ms = render_timer.elapsed_ms();
     times->gpu_ms = result->stats.draw_gpu_ms;
-    const vk::ValidationCounts after = ctx.validation_counts();
+    const session::ValidationCounts after = device.validation_counts();
     if (after.total() != before.total()) {
         return run_failure(make_error(
             ErrorCode::ValidationError,

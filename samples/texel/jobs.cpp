@@ -32,8 +32,6 @@
 #include "image/texture_cache.hpp"
 #include "image/texture_load.hpp"
 #include "math/camera.hpp"
-#include "render/pipeline_library.hpp"
-#include "render/render_target.hpp"
 #include "render/renderer.hpp"
 #include "render/texture_levels.hpp"
 #include "scene/builtin_scenes.hpp"
@@ -45,7 +43,6 @@
 #include "texel/commands.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/surface_options.hpp"
-#include "vk/context.hpp"
 
 #include "texel/job_plan.hpp"
 #include "texel/job_runner.hpp"
@@ -198,9 +195,9 @@ void print_batch_stats(const std::vector<std::pair<std::size_t, JobTimes>>& done
     getrusage(RUSAGE_SELF, &usage);
     std::printf("peak resident memory: %.1f MiB\n", static_cast<double>(usage.ru_maxrss) / 1024.0);
     if (const session::Device* s = runner.session().current_device()) {
-        std::printf("pipelines built: %u\n", s->renderer->pipelines().built());
-        std::printf("instance creation: %.1f ms, device creation: %.1f ms\n",
-                    s->context->instance_ms(), s->context->device_ms());
+        std::printf("pipelines built: %u\n", s->renderer->pipelines_built());
+        std::printf("instance creation: %.1f ms, device creation: %.1f ms\n", s->instance_ms(),
+                    s->device_ms());
     }
     std::printf("total: %.1f ms\n", wall.elapsed_ms());
 }
@@ -361,8 +358,7 @@ int run_bench(const BenchOptions& b) {
     if (!device) {
         return exit_failure(device.error());
     }
-    const vk::Context& ctx = *(*device)->context;
-    if (auto limits = check_device_limits(ctx, *job); !limits) {
+    if (auto limits = check_device_limits(**device, *job); !limits) {
         return exit_failure(limits.error());
     }
     double prepare_ms = 0.0;
@@ -392,7 +388,7 @@ int run_bench(const BenchOptions& b) {
     }
     nlohmann::json out = {
         {"scene", b.render.scene},
-        {"device", ctx.device_info().name},
+        {"device", (*device)->name()},
         {"size", b.render.size},
         {"msaa", b.render.msaa},
         {"frames", b.frames},

@@ -6,7 +6,6 @@
 #include "common/sheet_output.hpp"
 #include "scene/primitives.hpp"
 #include "scene/procedural.hpp"
-#include "vk/context.hpp"
 
 namespace {
 
@@ -40,7 +39,7 @@ int main(int argc, char** argv) {
     if (!session) {
         return samples::fail(session.error());
     }
-    const bool custom_border = (*session)->context->features().custom_border_color;
+    const bool custom_border = (*session)->custom_border_color();
     render::RenderSettings settings;
     settings.width = settings.height = cell;
     settings.tonemap = render::Tonemap::None;

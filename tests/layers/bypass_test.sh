@@ -142,6 +142,13 @@ else
 fi
 rm -f "$tmp/engine/report/probe.cpp"
 
+# 10. The programs (samples/: the CLI and every technique's sample) use the engine's
+#     Vulkan-free interface: vk/ and Vulkan are out of their reach.
+expect_reported cli-uses-vk samples/texel/probe.cpp '#include "vk/context.hpp"' \
+  'samples/texel may not use engine/vk' "${report_roots[@]}"
+expect_reported sample-uses-vulkan samples/magnification/probe.cpp '#include <vulkan/vulkan.h>' \
+  '(Vulkan): not allowed in the programs' "${report_roots[@]}"
+
 # The control: a legal include compiles and passes.
 printf '#include "core/result.hpp"\n#include "image/image.hpp"\n' > "$tmp/engine/image/probe.cpp"
 if ! preprocess legal "$tmp/engine/image/probe.cpp" "${image_roots[@]}"; then
