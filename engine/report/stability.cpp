@@ -192,6 +192,17 @@ const std::map<std::string, std::string>& expected_values() {
     return table;
 }
 
+std::vector<StabilityCase> joined_cases(
+    std::initializer_list<std::vector<StabilityCase> (*)()> parts) {
+    std::vector<StabilityCase> c;
+    for (auto part : parts) {
+        std::vector<StabilityCase> cases = part();
+        c.insert(c.end(), std::make_move_iterator(cases.begin()),
+                 std::make_move_iterator(cases.end()));
+    }
+    return c;
+}
+
 const std::vector<StabilityCase>& stability_cases() {
     static const std::vector<StabilityCase> cases = [] {
         std::vector<StabilityCase> c = make_cases();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,6 +59,10 @@ const std::vector<StabilityCase>& stability_cases();
 // Adds the image's NaN/Inf values (any channel) to m.nonfinite; `max_value`, when given,
 // receives its largest finite colour value (R, G, B).
 void scan_image(const image::Image& img, StabilityMeasure& m, double* max_value = nullptr);
+
+// The cases of each part, in order, as one list (a family's table kept in parts).
+std::vector<StabilityCase> joined_cases(
+    std::initializer_list<std::vector<StabilityCase> (*)()> parts);
 
 // The quadratic, mapping and tangent cases (stability_math.cpp), part of stability_cases().
 std::vector<StabilityCase> math_stability_cases();

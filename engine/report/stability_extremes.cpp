@@ -356,14 +356,8 @@ std::vector<StabilityCase> extreme_stability_cases_3() {
 }  // namespace
 
 std::vector<StabilityCase> extreme_stability_cases() {
-    std::vector<StabilityCase> c;
-    for (auto part :
-         {extreme_stability_cases_1, extreme_stability_cases_2, extreme_stability_cases_3}) {
-        std::vector<StabilityCase> cases = part();
-        c.insert(c.end(), std::make_move_iterator(cases.begin()),
-                 std::make_move_iterator(cases.end()));
-    }
-    return c;
+    return joined_cases(
+        {extreme_stability_cases_1, extreme_stability_cases_2, extreme_stability_cases_3});
 }
 
 }  // namespace texel::report

@@ -285,13 +285,7 @@ std::vector<StabilityCase> highlight_stability_cases_2() {
 }  // namespace
 
 std::vector<StabilityCase> highlight_stability_cases() {
-    std::vector<StabilityCase> c;
-    for (auto part : {highlight_stability_cases_1, highlight_stability_cases_2}) {
-        std::vector<StabilityCase> cases = part();
-        c.insert(c.end(), std::make_move_iterator(cases.begin()),
-                 std::make_move_iterator(cases.end()));
-    }
-    return c;
+    return joined_cases({highlight_stability_cases_1, highlight_stability_cases_2});
 }
 
 }  // namespace texel::report

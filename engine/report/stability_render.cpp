@@ -533,13 +533,7 @@ std::vector<StabilityCase> render_stability_cases_2() {
 }  // namespace
 
 std::vector<StabilityCase> render_stability_cases() {
-    std::vector<StabilityCase> c;
-    for (auto part : {render_stability_cases_1, render_stability_cases_2}) {
-        std::vector<StabilityCase> cases = part();
-        c.insert(c.end(), std::make_move_iterator(cases.begin()),
-                 std::make_move_iterator(cases.end()));
-    }
-    return c;
+    return joined_cases({render_stability_cases_1, render_stability_cases_2});
 }
 
 }  // namespace texel::report

@@ -323,13 +323,7 @@ std::vector<StabilityCase> surface_stability_cases_2() {
 }  // namespace
 
 std::vector<StabilityCase> surface_stability_cases() {
-    std::vector<StabilityCase> c;
-    for (auto part : {surface_stability_cases_1, surface_stability_cases_2}) {
-        std::vector<StabilityCase> cases = part();
-        c.insert(c.end(), std::make_move_iterator(cases.begin()),
-                 std::make_move_iterator(cases.end()));
-    }
-    return c;
+    return joined_cases({surface_stability_cases_1, surface_stability_cases_2});
 }
 
 }  // namespace texel::report
