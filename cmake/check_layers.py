@@ -61,9 +61,13 @@ VULKAN_FREE = {
     "engine/session/device.hpp",
     "engine/session/scene_policy.hpp",
 }
+def is_vulkan(p):
+    return (p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))
+            or os.path.basename(p) in ("volk.h", "vulkan.h", "vulkan.hpp"))
+
+
 THIRD_PARTY = [
-    ("Vulkan", lambda p: p.startswith(("/usr/include/vulkan/", "/usr/include/vk_video/"))
-     or os.path.basename(p) in ("volk.h", "vulkan.h", "vulkan.hpp"),
+    ("Vulkan", is_vulkan,
      lambda unit, src: unit in ("engine/vk", "engine/render", "engine/session")
      and src not in VULKAN_FREE),
     ("glslang", lambda p: "/glslang/" in p,
@@ -189,7 +193,7 @@ def main():
                 if dep_unit != unit and dep_unit not in allowed:
                     problems.append(f"{source} depends on {dep_rel}: {unit} may not use {dep_unit}")
                 continue
-            if unit.startswith("samples/") and THIRD_PARTY[0][1](full):
+            if unit.startswith("samples/") and is_vulkan(full):
                 problems.append(f"{source} depends on {full} (Vulkan): not allowed in the "
                                 "programs (samples/), which use the engine's Vulkan-free API")
                 continue

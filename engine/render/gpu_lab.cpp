@@ -127,8 +127,4 @@ Result<image::Image> GpuLab::download_level(const GpuImage& image, image::TexelF
     return vk::download_level(m->ctx, image.held().texture, format, level);
 }
 
-bool GpuLab::has_tessellation() const {
-    return m->ctx.features().tessellation_shader;
-}
-
 }  // namespace texel::render

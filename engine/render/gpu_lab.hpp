@@ -121,8 +121,6 @@ public:
     Result<image::Image> download_level(const GpuImage& image, image::TexelFormat format,
                                         std::uint32_t level);
 
-    bool has_tessellation() const;
-
 private:
     struct State;
     std::unique_ptr<State> m;

@@ -9,7 +9,6 @@
 
 #include "core/exit_codes.hpp"
 #include "core/file_io.hpp"
-#include "core/log.hpp"
 #include "core/stats.hpp"
 #include "image/image_diff.hpp"
 #include "image/image_io.hpp"
@@ -80,11 +79,6 @@ void mark_pareto(std::vector<Row>& rows) {
 }  // namespace
 
 namespace {
-
-int fail(const Error& e) {
-    log::error(e.message);
-    return kExitFailure;
-}
 
 // DIR/strips/TEXTURE_NAME.png for the HTML page: the band just below the horizon, where
 // the settings differ most.
@@ -322,11 +316,11 @@ image::PlotSpec filtering_plot(const std::vector<Row>& rows,
 int report_filtering(const std::filesystem::path& dir, const FilteringReportOptions& o) {
     auto plane = scene::make_builtin_scene("plane");
     if (!plane) {
-        return fail(plane.error());
+        return report_fail(plane.error());
     }
     auto session = session::Device::create({o.validate, o.device, false});
     if (!session) {
-        return fail(session.error());
+        return report_fail(session.error());
     }
     render::Renderer& renderer = *(*session)->renderer;
     const std::string texture_names[] = {"checker", "text"};
@@ -344,33 +338,33 @@ int report_filtering(const std::filesystem::path& dir, const FilteringReportOpti
     std::vector<Row> rows;
     for (std::size_t t = 0; t < std::size(textures); ++t) {
         if (auto m = measure_texture(run, *plane, texture_names[t], textures[t], rows); !m) {
-            return fail(m.error());
+            return report_fail(m.error());
         }
     }
     std::error_code dir_ec;
     std::filesystem::create_directories(dir, dir_ec);
     if (auto mag = report_magnification(renderer, dir, magnification, progress); !mag) {
-        return fail(mag.error());
+        return report_fail(mag.error());
     }
     progress.end();
     if (auto v = (*session)->check_validation(); !v) {
-        return fail(v.error());
+        return report_fail(v.error());
     }
     mark_pareto(rows);
     const std::string csv = filtering_csv(rows, o.msaa);
     const std::string mem = memory_csv(rows);
     auto png = image::scatter_plot(filtering_plot(rows, texture_names, o));
     if (!png) {
-        return fail(png.error());
+        return report_fail(png.error());
     }
     if (auto s1 = write_file_atomic(dir / "filtering.csv", csv); !s1) {
-        return fail(s1.error());
+        return report_fail(s1.error());
     }
     if (auto s2 = image::save_image(dir / "filtering.png", *png); !s2) {
-        return fail(s2.error());
+        return report_fail(s2.error());
     }
     if (auto s3 = write_file_atomic(dir / "filtering_memory.csv", mem); !s3) {
-        return fail(s3.error());
+        return report_fail(s3.error());
     }
     std::printf("wrote %s and %s\n", (dir / "filtering.csv").c_str(),
                 (dir / "filtering.png").c_str());

@@ -9,7 +9,6 @@
 
 #include "core/exit_codes.hpp"
 #include "core/file_io.hpp"
-#include "core/log.hpp"
 #include "core/stats.hpp"
 #include "core/timer.hpp"
 #include "image/environment_image.hpp"
@@ -20,6 +19,7 @@
 #include "math/ibl_math.hpp"
 #include "render/gpu_lab.hpp"
 #include "render/ibl.hpp"
+#include "report/output.hpp"
 #include "session/device.hpp"
 
 namespace texel::report {
@@ -27,11 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Texels = std::vector<image::EnvironmentTexel>;
-
-int fail(const Error& e) {
-    log::error(e.message);
-    return kExitFailure;
-}
 
 using math::luminance;
 using math::sphere_points;
@@ -511,19 +506,19 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     fs::create_directories(dir, ec);
     auto session = session::Device::create({o.validate, o.device, false});
     if (!session) {
-        return fail(session.error());
+        return report_fail(session.error());
     }
     const std::uint32_t face = o.quick ? 16 : 64;
     auto sky_env = image::builtin_environment("sky", face);
     if (!sky_env) {
-        return fail(sky_env.error());
+        return report_fail(sky_env.error());
     }
     const Texels sky = image::environment_texels(*sky_env);
     scene::Environment env;
     env.image = std::make_shared<const image::EnvironmentImage>(*sky_env);
     auto cube = (*session)->lab().environment_cube(env);
     if (!cube) {
-        return fail(cube.error());
+        return report_fail(cube.error());
     }
     const std::vector<glm::dvec3> normals = sphere_points(o.quick ? 8 : 24);
     // The roughness rows, each sample count and size, the spacings on the sky and on a
@@ -539,12 +534,12 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
     auto clamp = levels ? clamp_csv(run) : Result<std::string>(levels.error());
     auto diffuse = clamp ? irradiance_csv(run) : Result<std::string>(clamp.error());
     if (!diffuse) {
-        return fail(diffuse.error());
+        return report_fail(diffuse.error());
     }
     progress.end();
     auto png = image::scatter_plot(plot);
     if (!png) {
-        return fail(png.error());
+        return report_fail(png.error());
     }
     const std::pair<const char*, std::string> files[] = {{"ibl_roughness.csv", *rough},
                                                          {"ibl_samples.csv", *samples},
@@ -553,15 +548,15 @@ int report_ibl(const fs::path& dir, const IblReportOptions& o) {
                                                          {"ibl_levels.csv", *levels}};
     for (const auto& [name, text] : files) {
         if (auto w = write_file_atomic(dir / name, text); !w) {
-            return fail(w.error());
+            return report_fail(w.error());
         }
         std::printf("wrote %s\n", (dir / name).c_str());
     }
     if (auto w = image::save_image(dir / "ibl.png", *png); !w) {
-        return fail(w.error());
+        return report_fail(w.error());
     }
     if (auto v = (*session)->check_validation(); !v) {
-        return fail(v.error());
+        return report_fail(v.error());
     }
     return kExitOk;
 }

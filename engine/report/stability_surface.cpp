@@ -270,7 +270,7 @@ std::vector<StabilityCase> surface_stability_cases_2() {
          [](StabilityEnv& e) -> Measure {
              auto session = e.session();
              TEXEL_TRY(session);
-             if (!(*session)->lab().has_tessellation()) {
+             if (!(*session)->tessellation()) {
                  return make_error(ErrorCode::Unsupported, "no tessellation shaders");
              }
              auto mean_at = [&](float pixels, std::uint32_t level,

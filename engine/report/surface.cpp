@@ -10,7 +10,6 @@
 
 #include "core/exit_codes.hpp"
 #include "core/file_io.hpp"
-#include "core/log.hpp"
 #include "core/stats.hpp"
 #include "image/image_io.hpp"
 #include "image/plot.hpp"
@@ -69,11 +68,6 @@ struct Row {
     // edges are UV seams and hard edges); -1 for the other modes.
     std::int64_t cracks = -1;
 };
-
-int fail(const Error& e) {
-    log::error(e.message);
-    return kExitFailure;
-}
 
 struct Setting {
     scene::Surface mode;
@@ -392,7 +386,7 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
     fs::create_directories(dir, ec);
     auto session = session::Device::create({o.validate, o.device, false});
     if (!session) {
-        return fail(session.error());
+        return report_fail(session.error());
     }
     render::Renderer& renderer = *(*session)->renderer;
     const std::uint32_t n = o.quick ? 96 : o.image;
@@ -402,14 +396,14 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
     // The cube the crack counts use, undisplaced, against magenta.
     auto cube = scene::make_builtin_scene("cube");
     if (!cube) {
-        return fail(cube.error());
+        return report_fail(cube.error());
     }
     render::RenderSettings crack_settings;
     crack_settings.width = crack_settings.height = n;
     crack_settings.background = glm::vec4(1.0f, 0.0f, 1.0f, 1.0f);
     auto cube_shape = renderer.render(*cube, crack_settings);
     if (!cube_shape) {
-        return fail(cube_shape.error());
+        return report_fail(cube_shape.error());
     }
     SurfaceRun run{renderer, o, dir, n, tiles, *cube, crack_settings, cube_shape->ldr, {}};
 
@@ -423,13 +417,13 @@ int report_surface(const fs::path& dir, const SurfaceReportOptions& o) {
         progress.begin(si, item);
         auto row = measure_setting(run, st, rows.empty());
         if (!row) {
-            return fail(row.error());
+            return report_fail(row.error());
         }
         rows.push_back(*row);
         progress.end();
     }
     if (auto w = write_surface(dir, rows); !w) {
-        return fail(w.error());
+        return report_fail(w.error());
     }
     return kExitOk;
 }

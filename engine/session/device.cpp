@@ -64,6 +64,9 @@ Status Device::check_samples(std::uint32_t samples) const {
 bool Device::custom_border_color() const {
     return context->features().custom_border_color;
 }
+bool Device::tessellation() const {
+    return context->features().tessellation_shader;
+}
 double Device::instance_ms() const {
     return context->instance_ms();
 }

@@ -57,11 +57,13 @@ struct Device {
     ValidationCounts validation_counts() const;
 
     // The device's name, and what it takes: a render target of width x height, a sample
-    // count (an error saying the device's limit otherwise), a border colour of any value.
+    // count (an error saying the device's limit otherwise), a border colour of any value,
+    // tessellation shaders.
     std::string name() const;
     Status check_extent(std::uint32_t width, std::uint32_t height) const;
     Status check_samples(std::uint32_t samples) const;
     bool custom_border_color() const;
+    bool tessellation() const;
     // Wall time of instance and device creation.
     double instance_ms() const;
     double device_ms() const;
