@@ -62,7 +62,7 @@ endif()
 texel_add_library(vk
   SOURCES vk/check.cpp vk/context.cpp vk/memory.cpp vk/buffer.cpp vk/image.cpp vk/commands.cpp
           vk/texture.cpp vk/sampler.cpp vk/gpu_timer.cpp vk/pipeline_cache.cpp
-          vk/descriptors.cpp vk/pass.cpp
+          vk/descriptors.cpp vk/pass.cpp vk/uploads.cpp
   DEPS texel::core texel::image Vulkan::Vulkan)
 
 texel_add_library(render

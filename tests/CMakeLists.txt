@@ -71,6 +71,7 @@ add_executable(texel_gpu_tests
   gpu/fidelity_test.cpp
   gpu/shared_model_test.cpp
   gpu/pass_test.cpp
+  gpu/uploads_test.cpp
   gpu/cli_batch_test.cpp
   gpu/stability_test.cpp
   gpu/environment_test.cpp

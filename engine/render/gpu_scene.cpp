@@ -14,8 +14,8 @@
 #include "image/pyramid.hpp"
 #include "image/ripmap.hpp"
 #include "render/material_features.hpp"
-#include "vk/commands.hpp"
 #include "vk/context.hpp"
+#include "vk/uploads.hpp"
 
 namespace texel::render {
 
@@ -36,23 +36,6 @@ const VertexStream kVertexStreams[kVertexStreamCount] = {
 };
 
 namespace {
-
-// Device-local buffer filled through a staging buffer.
-Result<vk::Buffer> upload_buffer(vk::Context& ctx, const void* data, VkDeviceSize size,
-                                 VkBufferUsageFlags usage, const std::string& name) {
-    auto buffer = vk::Buffer::create(ctx, vk::BufferDesc::device_local(size, usage), name);
-    TEXEL_TRY(buffer);
-    auto staging = ctx.staging(size);
-    TEXEL_TRY(staging);
-    (*staging)->write(data, size);
-    TEXEL_TRY(vk::submit_and_wait(ctx, [&](VkCommandBuffer cmd) {
-        const VkBufferCopy copy{0, 0, size};
-        vkCmdCopyBuffer(cmd, (*staging)->handle(), buffer->handle(), 1, &copy);
-        // The copy completes before the fence; the draw submission that follows is ordered
-        // after it by the fence wait, and its vertex-input reads see the data.
-    }));
-    return buffer;
-}
 
 image::RipEdge rip_edge(scene::Wrap w) {
     switch (w) {
@@ -94,8 +77,9 @@ glm::vec4 border_color(const scene::Sampler& s) {
 
 // The atlas of every kept rip-map level with its wrap gutters (no mip chain: the shader
 // picks levels itself), sampled bilinearly with clamping, and its level table.
-Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers,
+Result<GpuTexture> upload_ripmap(vk::Uploads& batch, vk::SamplerCache& samplers,
                                  const scene::Texture& t, RipTable* table) {
+    vk::Context& ctx = batch.context();
     const std::uint32_t limit = scene::ripmap_ratio_limit(t.sampler.ripmap);
     image::RipEdges edges;
     edges.s = rip_edge(t.sampler.wrap_s);
@@ -121,7 +105,7 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers,
                               std::to_string(kMaxRipLevels) + " levels per axis");
     }
     auto tex =
-        vk::upload_texture(ctx, rip.atlas, t.format, false, "rip-map atlas \"" + t.name + "\"");
+        vk::upload_texture(batch, rip.atlas, t.format, false, "rip-map atlas \"" + t.name + "\"");
     TEXEL_TRY(tex);
     vk::SamplerKey key;
     key.mag_filter = key.min_filter = VK_FILTER_LINEAR;
@@ -150,7 +134,7 @@ Result<GpuTexture> upload_ripmap(vk::Context& ctx, vk::SamplerCache& samplers,
             r[3] = static_cast<float>(l.height);
         }
     }
-    return GpuTexture{std::make_shared<const vk::Texture>(std::move(*tex)), *sampler};
+    return GpuTexture{std::move(*tex), *sampler};
 }
 
 }  // namespace
@@ -220,8 +204,11 @@ namespace {
 // A scene texture's upload: the chain the loader made on the CPU (Texture::mips) or, left
 // to the device, blits; from `first_level` on, the levels above it left out (made on the
 // CPU here when the loader made none).
-Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture& t, bool mipmapped,
-                                         std::uint32_t first_level, double* transcode_ms) {
+Result<std::shared_ptr<vk::Texture>> upload_scene_texture(vk::Uploads& batch,
+                                                          const scene::Texture& t, bool mipmapped,
+                                                          std::uint32_t first_level,
+                                                          double* transcode_ms) {
+    const vk::Context& ctx = batch.context();
     const std::string name = "texture \"" + t.name + "\"";
     // A KTX2 file's BC blocks as they are: when the device samples the format, the upload
     // starts at level 0 and the file has every level the sampler may read.
@@ -230,7 +217,7 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
         mipmapped ? image::mip_level_count(t.pixels.width(), t.pixels.height()) : 1;
     if (!t.blocks.empty() && t.level == 0 && first_level == 0 && t.blocks.size() >= needed &&
         vk::can_sample(ctx, block_format)) {
-        return vk::upload_blocks(ctx, block_format, t.pixels.width(), t.pixels.height(),
+        return vk::upload_blocks(batch, block_format, t.pixels.width(), t.pixels.height(),
                                  std::span(t.blocks.data(), needed), name);
     }
     // Basis Universal: every level the sampler may read encoded as BC7, where the device
@@ -256,10 +243,10 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
                     : std::span<const image::Bc7Hint>()));
         }
         *transcode_ms = timer.elapsed_ms();
-        return vk::upload_blocks(ctx, bc7, t.pixels.width(), t.pixels.height(), levels, name);
+        return vk::upload_blocks(batch, bc7, t.pixels.width(), t.pixels.height(), levels, name);
     }
     if (!mipmapped) {
-        return vk::upload_texture(ctx, t.pixels, t.format, false, name);
+        return vk::upload_texture(batch, t.pixels, t.format, false, name);
     }
     std::vector<image::Image> made;
     const std::vector<image::Image>* mips = &t.mips;
@@ -268,7 +255,7 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
         mips = &made;
     }
     if (mips->empty()) {
-        return vk::upload_texture(ctx, t.pixels, t.format, true, name,
+        return vk::upload_texture(batch, t.pixels, t.format, true, name,
                                   t.device_mips ? vk::MipSource::Blit : vk::MipSource::Auto);
     }
     std::vector<const image::Image*> chain{&t.pixels};
@@ -278,7 +265,7 @@ Result<vk::Texture> upload_scene_texture(vk::Context& ctx, const scene::Texture&
     const std::size_t first =
         std::min<std::size_t>(first_level > t.level ? first_level - t.level : 0, chain.size() - 1);
     chain.erase(chain.begin(), chain.begin() + static_cast<std::ptrdiff_t>(first));
-    return vk::upload_chain(ctx, chain, t.format, name);
+    return vk::upload_chain(batch, chain, t.format, name);
 }
 
 // What the scene's instances draw: meshes, the textures their variants sample, and the
@@ -302,10 +289,10 @@ Drawn drawn_parts(const scene::Scene& scene) {
 }
 
 // Texture `i` as a rip-map atlas, its table appended to `tables`, counted in `g`.
-Status add_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Texture& t, int i,
+Status add_ripmap(vk::Uploads& batch, vk::SamplerCache& samplers, const scene::Texture& t, int i,
                   std::vector<RipTable>& tables, GpuScene& g) {
     RipTable table;
-    auto rip = upload_ripmap(ctx, samplers, t, &table);
+    auto rip = upload_ripmap(batch, samplers, t, &table);
     TEXEL_TRY(rip);
     rip->ripmap_table = static_cast<int>(tables.size());
     tables.push_back(table);
@@ -321,8 +308,8 @@ Status add_ripmap(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Tex
 
 // Mesh `i` on the GPU: its vertices and indices, and the optional streams `features`
 // read; what it uploaded is added to `buffer_bytes`.
-Result<GpuMesh> upload_mesh(vk::Context& ctx, const scene::Mesh& mesh, int i, FeatureMask features,
-                            VkDeviceSize& buffer_bytes) {
+Result<GpuMesh> upload_mesh(vk::Uploads& batch, const scene::Mesh& mesh, int i,
+                            FeatureMask features, VkDeviceSize& buffer_bytes) {
     if (mesh.vertices.empty() || mesh.indices.empty()) {
         return make_error(
             ErrorCode::InvalidArgument,
@@ -331,11 +318,11 @@ Result<GpuMesh> upload_mesh(vk::Context& ctx, const scene::Mesh& mesh, int i, Fe
     GpuMesh gm;
     const VkDeviceSize vbytes = mesh.vertices.size() * sizeof(scene::Vertex);
     const VkDeviceSize ibytes = mesh.indices.size() * sizeof(std::uint32_t);
-    auto vb = upload_buffer(ctx, mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                            "mesh \"" + mesh.name + "\" vertices");
+    auto vb = batch.buffer(mesh.vertices.data(), vbytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                           "mesh \"" + mesh.name + "\" vertices");
     TEXEL_TRY(vb);
-    auto ib = upload_buffer(ctx, mesh.indices.data(), ibytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
-                            "mesh \"" + mesh.name + "\" indices");
+    auto ib = batch.buffer(mesh.indices.data(), ibytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT,
+                           "mesh \"" + mesh.name + "\" indices");
     TEXEL_TRY(ib);
     gm.vertices = std::move(*vb);
     gm.indices = std::move(*ib);
@@ -352,8 +339,8 @@ Result<GpuMesh> upload_mesh(vk::Context& ctx, const scene::Mesh& mesh, int i, Fe
                                                               stream.what + " per vertex");
         }
         const VkDeviceSize bytes = count * stream.stride;
-        auto b = upload_buffer(ctx, values, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                               "mesh \"" + mesh.name + "\" " + stream.what);
+        auto b = batch.buffer(values, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                              "mesh \"" + mesh.name + "\" " + stream.what);
         TEXEL_TRY(b);
         gm.streams[k] = std::move(*b);
         buffer_bytes += bytes;
@@ -361,8 +348,8 @@ Result<GpuMesh> upload_mesh(vk::Context& ctx, const scene::Mesh& mesh, int i, Fe
     if (features & kFeatureDisplacement) {
         const std::vector<float> weights = scene::displacement_weights(mesh);
         const VkDeviceSize bytes = weights.size() * sizeof(float);
-        auto b = upload_buffer(ctx, weights.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
-                               "mesh \"" + mesh.name + "\" displacement weights");
+        auto b = batch.buffer(weights.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                              "mesh \"" + mesh.name + "\" displacement weights");
         TEXEL_TRY(b);
         gm.displacement_weights = std::move(*b);
         buffer_bytes += bytes;
@@ -466,10 +453,19 @@ TextureStats texture_line(const scene::Texture& t, const vk::Texture& tex, doubl
             t.levels_note};
 }
 
+// A texture's --stats line (at `line` in GpuScene::texture_list), finished once its
+// batch ran.
+struct PendingLine {
+    std::size_t line = 0;
+    std::shared_ptr<const vk::Texture> texture;
+};
+
 // The textures the draws sample (`used`), each image uploaded once however many samplers
-// read it, with the rip-map tables; counted and listed in `g`.
-Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene::Scene& scene,
-                       const std::set<int>& used_textures, float default_anisotropy, GpuScene& g) {
+// read it, with the rip-map tables; counted and listed in `g`, their lines in `pending`.
+Status upload_textures(vk::Uploads& batch, vk::SamplerCache& samplers, const scene::Scene& scene,
+                       const std::set<int>& used_textures, float default_anisotropy, GpuScene& g,
+                       std::vector<PendingLine>& pending) {
+    const vk::Context& ctx = batch.context();
     std::set<std::string> paths;
     std::map<std::string, std::shared_ptr<const vk::Texture>> shared;
     const ShareNeeds needs = share_needs(scene, used_textures);
@@ -488,7 +484,7 @@ Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene
                                                               image::texel_format_name(t.format));
         }
         if (t.sampler.ripmap != scene::RipMap::None) {
-            TEXEL_TRY(add_ripmap(ctx, samplers, t, i, rip_tables, g));
+            TEXEL_TRY(add_ripmap(batch, samplers, t, i, rip_tables, g));
             paths.insert("ripmap (cpu)");
             continue;
         }
@@ -506,23 +502,23 @@ Status upload_textures(vk::Context& ctx, vk::SamplerCache& samplers, const scene
             }
         }
         double transcode_ms = 0.0;
-        auto tex = upload_scene_texture(ctx, t, need_mips,
+        auto tex = upload_scene_texture(batch, t, need_mips,
                                         key.empty() ? t.first_level : needs.first_level.at(key),
                                         &transcode_ms);
         TEXEL_TRY(tex);
-        g.texture_bytes += tex->total_bytes;
-        g.texture_base_bytes += tex->base_bytes;
-        paths.insert(vk::mip_path_name(tex->mip_path));
-        g.texture_list.push_back(texture_line(t, *tex, transcode_ms));
-        g.mip_gpu_ms += tex->mip_gpu_ms.value_or(0.0);
-        auto uploaded = std::make_shared<const vk::Texture>(std::move(*tex));
+        g.texture_bytes += (*tex)->total_bytes;
+        g.texture_base_bytes += (*tex)->base_bytes;
+        paths.insert(vk::mip_path_name((*tex)->mip_path));
+        pending.push_back({g.texture_list.size(), *tex});
+        g.texture_list.push_back(texture_line(t, **tex, transcode_ms));
+        std::shared_ptr<const vk::Texture> uploaded = std::move(*tex);
         if (!key.empty()) {
             shared[key] = uploaded;
         }
         g.textures[i] = GpuTexture{std::move(uploaded), *sampler};
         ++g.texture_count;
     }
-    TEXEL_TRY(upload_rip_tables(ctx, rip_tables, g));
+    TEXEL_TRY(upload_rip_tables(batch.context(), rip_tables, g));
     for (const auto& p : paths) {
         g.mip_paths += (g.mip_paths.empty() ? "" : ", ") + p;
     }
@@ -543,18 +539,28 @@ Result<GpuScene> GpuScene::upload(vk::Context& ctx, vk::SamplerCache& samplers,
 
     const Drawn drawn = drawn_parts(scene);
 
+    // Every upload in one batch: one submit where the staging bound allows.
+    vk::Uploads batch(ctx);
     Timer timer;
     for (int i : drawn.meshes) {
         auto mesh =
-            upload_mesh(ctx, scene.meshes[i], i, drawn.stream_features.at(i), g.buffer_bytes);
+            upload_mesh(batch, scene.meshes[i], i, drawn.stream_features.at(i), g.buffer_bytes);
         TEXEL_TRY(mesh);
         g.meshes[i] = std::move(*mesh);
     }
-
     g.mesh_upload_ms = timer.elapsed_ms();
     timer.reset();
-    TEXEL_TRY(upload_textures(ctx, samplers, scene, drawn.textures, default_anisotropy, g));
+    std::vector<PendingLine> pending;
+    TEXEL_TRY(
+        upload_textures(batch, samplers, scene, drawn.textures, default_anisotropy, g, pending));
     g.texture_upload_ms = timer.elapsed_ms();
+    TEXEL_TRY(batch.submit());
+    g.upload_submits = batch.submits();
+    g.upload_submit_ms = batch.submit_ms();
+    for (const PendingLine& p : pending) {
+        g.texture_list[p.line].submit_ms = p.texture->submit_ms;
+        g.mip_gpu_ms += p.texture->mip_gpu_ms.value_or(0.0);
+    }
     TEXEL_TRY(upload_materials(ctx, scene, g));
     return g;
 }

@@ -113,9 +113,13 @@ struct GpuScene {
     std::string mip_paths;
     std::vector<TextureStats> texture_list;
     std::vector<std::string> sampler_list;  // per texture used: describe_sampler
-    double mesh_upload_ms = 0.0;            // wall time, vertex + index buffers
-    double texture_upload_ms = 0.0;         // wall time, textures including mips
-    double mip_gpu_ms = 0.0;                // GPU time of blit mip chains (sum)
+    // Wall times: staging the vertex and index buffers; staging the textures, their CPU mips
+    // and transcodes included; and the batch's submits (copies, blits).
+    double mesh_upload_ms = 0.0;
+    double texture_upload_ms = 0.0;
+    double upload_submit_ms = 0.0;
+    std::uint32_t upload_submits = 0;
+    double mip_gpu_ms = 0.0;  // GPU time of blit mip chains (sum)
 
     // `default_anisotropy` applies to samplers with Sampler::default_filter.
     static Result<GpuScene> upload(vk::Context& ctx, vk::SamplerCache& samplers,

@@ -93,9 +93,12 @@ void print_stats(std::FILE* out, const RenderStats& s) {
     std::fprintf(out, "lights: %u\n", s.lights);
     std::fprintf(out, "scene upload: %s\n",
                  s.scene_uploaded ? "by this render" : "reused (prepared earlier)");
-    std::fprintf(
-        out, "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms; mips: %s, %.2f ms GPU)\n",
-        s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.mip_paths.c_str(), s.mip_gpu_ms);
+    std::fprintf(out,
+                 "upload and mips: %.1f ms (meshes %.1f ms, textures %.1f ms, %u submit%s %.1f ms; "
+                 "mips: %s, %.2f ms GPU)\n",
+                 s.upload_ms, s.mesh_upload_ms, s.texture_upload_ms, s.upload_submits,
+                 s.upload_submits == 1 ? "" : "s", s.upload_submit_ms, s.mip_paths.c_str(),
+                 s.mip_gpu_ms);
     std::fprintf(out, "textures: %u (%llu)\n", s.textures,
                  static_cast<unsigned long long>(s.texture_bytes));
     std::fprintf(out, "texture bytes without mips: %llu\n",

@@ -202,6 +202,8 @@ void Renderer::Impl::begin_stats(RenderStats& stats, const PreparedScene& p) con
     stats.upload_ms = p.upload_ms;
     stats.mesh_upload_ms = gpu.mesh_upload_ms;
     stats.texture_upload_ms = gpu.texture_upload_ms;
+    stats.upload_submit_ms = gpu.upload_submit_ms;
+    stats.upload_submits = gpu.upload_submits;
     stats.mip_gpu_ms = gpu.mip_gpu_ms;
     stats.lights = static_cast<std::uint32_t>(std::min(p.scene->lights.size(), scene::kMaxLights));
 }
@@ -571,12 +573,8 @@ const char* Renderer::default_anisotropy_rule() const {
     return anisotropy_rule_for(m_impl->ctx.device_info().type);
 }
 
-const PipelineLibrary& Renderer::pipelines() const {
-    return m_impl->library;
-}
-
 std::uint32_t Renderer::pipelines_built() const {
-    return pipelines().built();
+    return m_impl->library.built();
 }
 
 }  // namespace texel::render

@@ -32,8 +32,6 @@ class ShaderCompiler;
 
 namespace texel::render {
 
-class PipelineLibrary;
-
 enum class Highlights : std::uint8_t { Direct, Cube };
 
 struct RenderSettings {
@@ -125,7 +123,6 @@ public:
     Result<RenderResult> render(PreparedScene& scene, const RenderSettings& settings);
     Result<CubeRenderResult> render_cube(PreparedScene& scene, const CubeSettings& settings);
 
-    const PipelineLibrary& pipelines() const;
     // How many pipelines the library has built (the others came from it).
     std::uint32_t pipelines_built() const;
     // The anisotropy given to samplers that name no filter when RenderSettings leaves it

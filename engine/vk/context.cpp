@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string_view>
 
+#include "core/assert.hpp"
 #include "core/log.hpp"
 #include "core/timer.hpp"
 #include "vk/check.hpp"
@@ -456,13 +457,15 @@ Result<std::unique_ptr<Context>> Context::create(const ContextDesc& desc) {
     return ctx;
 }
 
-Result<Buffer*> Context::staging(VkDeviceSize size) {
+Result<Buffer*> Context::hold_staging(VkDeviceSize size) {
+    TEXEL_ASSERT(!m_staging_held, "the staging buffer has one holder at a time");
     if (!m_staging || m_staging->size() < size) {
-        m_staging.reset();  // the previous upload has completed: nothing uses it
+        m_staging.reset();  // its last holder's submit has completed: nothing uses it
         auto b = Buffer::create(*this, BufferDesc::staging(size), "staging (shared)");
         TEXEL_TRY(b);
         m_staging = std::make_unique<Buffer>(std::move(*b));
     }
+    m_staging_held = true;
     return m_staging.get();
 }
 

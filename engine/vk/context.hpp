@@ -85,11 +85,14 @@ public:
 
     Allocator& allocator() { return *m_allocator; }
 
-    // A host-visible staging buffer of at least `size` bytes, kept and reused by every
-    // upload: each one waits for its submission, so one buffer serves them all, and its
-    // pages are touched once instead of once per texture (a fresh 16 MB buffer cost
-    // about 45 ms on lavapipe, mostly page faults). Grows when a larger one is needed.
-    Result<Buffer*> staging(VkDeviceSize size);
+    // The host-visible staging buffer, of at least `size` bytes, kept and reused by every
+    // batch of uploads (vk::Uploads) in turn: each batch holds it from its first staged byte
+    // until its submit has completed, so one buffer serves them all, and its pages are
+    // touched once instead of once per upload (a fresh 16 MB buffer cost about 45 ms on
+    // lavapipe, mostly page faults). Grows when a larger one is needed. One holder at a
+    // time: holding it twice is a programming error.
+    Result<Buffer*> hold_staging(VkDeviceSize size);
+    void release_staging() { m_staging_held = false; }
 
     bool validation_enabled() const { return m_messenger != VK_NULL_HANDLE; }
     // Warnings and errors the validation layer reported since creation.
@@ -119,6 +122,7 @@ private:
     EnabledFeatures m_features;
     std::unique_ptr<Allocator> m_allocator;
     std::unique_ptr<Buffer> m_staging;
+    bool m_staging_held = false;
     std::unique_ptr<MessageCounters> m_counters = std::make_unique<MessageCounters>();
     double m_instance_ms = 0.0;
     double m_device_ms = 0.0;

@@ -1,6 +1,9 @@
 #include "vk/texture.hpp"
 
+#include <memory>
+#include <optional>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "core/timer.hpp"
@@ -9,6 +12,7 @@
 #include "vk/buffer.hpp"
 #include "vk/context.hpp"
 #include "vk/pass.hpp"
+#include "vk/uploads.hpp"
 
 namespace texel::vk {
 
@@ -115,19 +119,24 @@ LevelUpload level_upload(const image::Image& pixels, std::uint32_t level, std::u
     return {pixels.data(), pixels.size_bytes(), level, layer, pixels.width(), pixels.height()};
 }
 
-Status stage_and_submit(Context& ctx, Texture& tex, std::span<const LevelUpload> uploads,
-                        Timer& timer) {
-    const ImageDesc& d = tex.image.desc();
+// Stages `uploads` for `tex` (which stays at its address until the batch ran) and appends
+// the copy, on the Blit path the levels the uploads left out, and the pass that leaves the
+// image ready to be sampled. `timer` has timed the CPU work so far: staging_ms ends here,
+// less any earlier uploads' submit the staging waited for.
+Status stage(Uploads& batch, const std::shared_ptr<Texture>& tex,
+             std::span<const LevelUpload> uploads, Timer& timer) {
+    const ImageDesc& d = tex->image.desc();
     VkDeviceSize staging_size = 0;
     for (const LevelUpload& u : uploads) {
         staging_size += u.bytes;
     }
-    auto staging = ctx.staging(staging_size);
-    TEXEL_TRY(staging);
+    const double waited_before = batch.submit_ms();
+    auto room = batch.stage(staging_size);
+    TEXEL_TRY(room);
     std::vector<VkBufferImageCopy> copies;
-    VkDeviceSize offset = 0;
+    VkDeviceSize offset = room->offset;
     for (const LevelUpload& u : uploads) {
-        (*staging)->write(u.data, u.bytes, offset);
+        room->buffer->write(u.data, u.bytes, offset);
         VkBufferImageCopy copy{};
         copy.bufferOffset = offset;
         copy.imageSubresource = {d.aspect, u.level, u.layer, 1};
@@ -135,39 +144,60 @@ Status stage_and_submit(Context& ctx, Texture& tex, std::span<const LevelUpload>
         copies.push_back(copy);
         offset += u.bytes;
     }
+    tex->staging_ms = timer.elapsed_ms() - (batch.submit_ms() - waited_before);
 
-    tex.staging_ms = timer.elapsed_ms();
-    timer.reset();
-    const VkImage handle = tex.image.handle();
-    const VkBuffer source = (*staging)->handle();
+    const VkImage handle = tex->image.handle();
+    const VkBuffer source = room->buffer->handle();
     // The copy writes every level it was given; the blits (levels 1+) write after it.
-    std::vector<Pass> passes = {
-        {"copy",
-         {{&tex.image, Access::TransferDst, 0, kAllLevels, 0, kAllLayers, 0, true}},
-         [&](VkCommandBuffer cmd) {
-             vkCmdCopyBufferToImage(cmd, source, handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                    static_cast<std::uint32_t>(copies.size()), copies.data());
-         }}};
-    if (tex.mip_path == MipPath::Blit) {
-        append_blit_chain(tex.image, passes);
+    std::vector<Pass> passes;
+    passes.push_back({"copy",
+                      {{&tex->image, Access::TransferDst, 0, kAllLevels, 0, kAllLayers, 0, true}},
+                      [handle, source, copies = std::move(copies)](VkCommandBuffer cmd) {
+                          vkCmdCopyBufferToImage(
+                              cmd, source, handle, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                              static_cast<std::uint32_t>(copies.size()), copies.data());
+                      }});
+    if (tex->mip_path == MipPath::Blit) {
+        append_blit_chain(tex->image, passes);
     }
-    passes.push_back(ready_to_sample({&tex.image}));
-    auto run = run_passes(ctx, passes);
-    TEXEL_TRY(run);
-    tex.submit_ms = timer.elapsed_ms();
-    if (tex.mip_path == MipPath::Blit) {
-        // The blits: every pass between the copy and the last.
+    passes.push_back(ready_to_sample({&tex->image}));
+    // Its figures: the GPU time of its passes (the blits apart), or without timestamps the
+    // wall time of the submit that carried it.
+    batch.add(std::move(passes), [tex](std::span<const PassTime> timings, double submit_ms) {
+        std::optional<double> all = 0.0;
         std::optional<double> blits = 0.0;
-        for (std::size_t i = 1; i + 1 < run->timings.size(); ++i) {
-            const std::optional<double>& t = run->timings[i].gpu_ms;
-            blits = blits && t ? std::optional<double>(*blits + *t) : std::nullopt;
+        for (std::size_t i = 0; i < timings.size(); ++i) {
+            const std::optional<double>& t = timings[i].gpu_ms;
+            all = all && t ? std::optional<double>(*all + *t) : std::nullopt;
+            if (i > 0 && i + 1 < timings.size()) {
+                blits = blits && t ? std::optional<double>(*blits + *t) : std::nullopt;
+            }
         }
-        tex.mip_gpu_ms = blits;
-    }
+        tex->submit_ms = all.value_or(submit_ms);
+        if (tex->mip_path == MipPath::Blit) {
+            tex->mip_gpu_ms = blits;
+        }
+    });
     return ok_status();
 }
 
+// A texture uploaded by `upload` in a batch of its own, submitted at once.
+template <class Upload>
+Result<Texture> at_once(Context& ctx, Upload&& upload) {
+    Uploads batch(ctx);
+    auto tex = upload(batch);
+    TEXEL_TRY(tex);
+    TEXEL_TRY(batch.submit());
+    return std::move(**tex);
+}
+
 }  // namespace
+
+Result<std::shared_ptr<Texture>> upload_texture(Uploads& batch, const image::Image& pixels,
+                                                image::TexelFormat texel_format, bool mipmapped,
+                                                const std::string& name, MipSource mips) {
+    return upload_layers(batch, std::span(&pixels, 1), texel_format, mipmapped, false, name, mips);
+}
 
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels,
                                image::TexelFormat texel_format, bool mipmapped,
@@ -188,6 +218,15 @@ Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
 Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers,
                               image::TexelFormat texel_format, bool mipmapped, bool cube,
                               const std::string& name, MipSource mips) {
+    return at_once(ctx, [&](Uploads& batch) {
+        return upload_layers(batch, layers, texel_format, mipmapped, cube, name, mips);
+    });
+}
+
+Result<std::shared_ptr<Texture>> upload_layers(Uploads& batch, std::span<const image::Image> layers,
+                                               image::TexelFormat texel_format, bool mipmapped,
+                                               bool cube, const std::string& name, MipSource mips) {
+    Context& ctx = batch.context();
     if (layers.empty()) {
         return make_error(ErrorCode::InvalidArgument, name + ": no layers");
     }
@@ -218,17 +257,17 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     }
     auto created = Image::create(ctx, desc, name);
     TEXEL_TRY(created);
-    Texture tex;
-    tex.image = std::move(*created);
-    const ImageDesc& d = tex.image.desc();
-    tex.mip_path = d.mip_levels == 1
-                       ? MipPath::None
-                       : (can_blit_mips(ctx, format) &&
-                                  (mips == MipSource::Blit ||
-                                   (mips == MipSource::Auto &&
-                                    ctx.device_info().type != VK_PHYSICAL_DEVICE_TYPE_CPU))
-                              ? MipPath::Blit
-                              : MipPath::Cpu);
+    auto tex = std::make_shared<Texture>();
+    tex->image = std::move(*created);
+    const ImageDesc& d = tex->image.desc();
+    tex->mip_path = d.mip_levels == 1
+                        ? MipPath::None
+                        : (can_blit_mips(ctx, format) &&
+                                   (mips == MipSource::Blit ||
+                                    (mips == MipSource::Auto &&
+                                     ctx.device_info().type != VK_PHYSICAL_DEVICE_TYPE_CPU))
+                               ? MipPath::Blit
+                               : MipPath::Cpu);
 
     // What travels through the staging buffer, per layer: level 0 (the caller's pixels,
     // not copied), or the CPU pyramid (built here, kept in `pyramids`).
@@ -236,7 +275,7 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
     std::vector<std::vector<image::Image>> pyramids;
     std::vector<LevelUpload> uploads;
     for (std::uint32_t layer = 0; layer < layers.size(); ++layer) {
-        if (tex.mip_path == MipPath::Cpu) {
+        if (tex->mip_path == MipPath::Cpu) {
             pyramids.push_back(image::build_pyramid(layers[layer], srgb));
         } else {
             uploads.push_back(level_upload(layers[layer], 0, layer));
@@ -247,23 +286,26 @@ Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers
             uploads.push_back(level_upload(pyramids[layer][level], level, layer));
         }
     }
-    tex.base_bytes = first.size_bytes() * layers.size();
+    tex->base_bytes = first.size_bytes() * layers.size();
     for (std::uint32_t level = 0; level < d.mip_levels; ++level) {
-        tex.total_bytes += static_cast<VkDeviceSize>(image::mip_extent(d.width, level)) *
-                           image::mip_extent(d.height, level) * first.pixel_bytes() * layers.size();
+        tex->total_bytes += static_cast<VkDeviceSize>(image::mip_extent(d.width, level)) *
+                            image::mip_extent(d.height, level) * first.pixel_bytes() *
+                            layers.size();
     }
 
-    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
+    TEXEL_TRY(stage(batch, tex, uploads, timer));
     return tex;
 }
 
 namespace {
 
 // Given levels, held anywhere: `images` level-major (level L, layer k at L * layers + k).
-Result<Texture> upload_given_levels(Context& ctx, std::span<const image::Image* const> images,
-                                    std::uint32_t levels, std::uint32_t layers,
-                                    image::TexelFormat texel_format, bool cube,
-                                    const std::string& name) {
+Result<std::shared_ptr<Texture>> upload_given_levels(Uploads& batch,
+                                                     std::span<const image::Image* const> images,
+                                                     std::uint32_t levels, std::uint32_t layers,
+                                                     image::TexelFormat texel_format, bool cube,
+                                                     const std::string& name) {
+    Context& ctx = batch.context();
     if (levels == 0 || layers == 0 || images.size() != static_cast<std::size_t>(levels) * layers ||
         (cube && layers != 6)) {
         return make_error(ErrorCode::InvalidArgument, name + ": " + std::to_string(images.size()) +
@@ -287,7 +329,7 @@ Result<Texture> upload_given_levels(Context& ctx, std::span<const image::Image* 
         desc.view_type = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
     }
     std::vector<LevelUpload> uploads;
-    Texture tex;
+    auto tex = std::make_shared<Texture>();
     for (std::uint32_t level = 0; level < levels; ++level) {
         for (std::uint32_t layer = 0; layer < layers; ++layer) {
             const image::Image& img = *images[static_cast<std::size_t>(level) * layers + layer];
@@ -299,16 +341,16 @@ Result<Texture> upload_given_levels(Context& ctx, std::span<const image::Image* 
                                       std::to_string(layer) + " has the wrong size or format");
             }
             uploads.push_back(level_upload(img, level, layer));
-            tex.total_bytes += img.size_bytes();
+            tex->total_bytes += img.size_bytes();
         }
     }
     auto created = Image::create(ctx, desc, name);
     TEXEL_TRY(created);
-    tex.image = std::move(*created);
-    tex.mip_path = levels > 1 ? MipPath::Cpu : MipPath::None;
-    tex.base_bytes = first.size_bytes() * layers;
+    tex->image = std::move(*created);
+    tex->mip_path = levels > 1 ? MipPath::Cpu : MipPath::None;
+    tex->base_bytes = first.size_bytes() * layers;
     Timer timer;
-    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
+    TEXEL_TRY(stage(batch, tex, uploads, timer));
     return tex;
 }
 
@@ -321,13 +363,23 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
     for (const image::Image& img : images) {
         pointers.push_back(&img);
     }
-    return upload_given_levels(ctx, pointers, levels, layers, texel_format, cube, name);
+    return at_once(ctx, [&](Uploads& batch) {
+        return upload_given_levels(batch, pointers, levels, layers, texel_format, cube, name);
+    });
+}
+
+Result<std::shared_ptr<Texture>> upload_chain(Uploads& batch,
+                                              std::span<const image::Image* const> levels,
+                                              image::TexelFormat texel_format,
+                                              const std::string& name) {
+    return upload_given_levels(batch, levels, static_cast<std::uint32_t>(levels.size()), 1,
+                               texel_format, false, name);
 }
 
 Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> levels,
                              image::TexelFormat texel_format, const std::string& name) {
-    return upload_given_levels(ctx, levels, static_cast<std::uint32_t>(levels.size()), 1,
-                               texel_format, false, name);
+    return at_once(ctx,
+                   [&](Uploads& batch) { return upload_chain(batch, levels, texel_format, name); });
 }
 
 bool can_sample(const Context& ctx, VkFormat format) {
@@ -341,6 +393,16 @@ Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width
                               std::uint32_t height,
                               std::span<const std::vector<unsigned char>> levels,
                               const std::string& name) {
+    return at_once(ctx, [&](Uploads& batch) {
+        return upload_blocks(batch, format, width, height, levels, name);
+    });
+}
+
+Result<std::shared_ptr<Texture>> upload_blocks(Uploads& batch, VkFormat format, std::uint32_t width,
+                                               std::uint32_t height,
+                                               std::span<const std::vector<unsigned char>> levels,
+                                               const std::string& name) {
+    Context& ctx = batch.context();
     const auto count = static_cast<std::uint32_t>(levels.size());
     if (count == 0 || count > image::mip_level_count(width, height)) {
         return make_error(ErrorCode::InvalidArgument,
@@ -350,7 +412,7 @@ Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width
     ImageDesc desc = ImageDesc::texture_2d(width, height, format, false);
     desc.mip_levels = count;
     desc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    Texture tex;
+    auto tex = std::make_shared<Texture>();
     Timer timer;
     VkDeviceSize total = 0;
     for (const auto& level : levels) {
@@ -358,16 +420,16 @@ Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width
     }
     auto created = Image::create(ctx, desc, name);
     TEXEL_TRY(created);
-    tex.image = std::move(*created);
-    tex.mip_path = MipPath::None;
-    tex.base_bytes = levels[0].size();
-    tex.total_bytes = total;
+    tex->image = std::move(*created);
+    tex->mip_path = MipPath::None;
+    tex->base_bytes = levels[0].size();
+    tex->total_bytes = total;
     std::vector<LevelUpload> uploads;
     for (std::uint32_t l = 0; l < count; ++l) {
         uploads.push_back({levels[l].data(), levels[l].size(), l, 0, image::mip_extent(width, l),
                            image::mip_extent(height, l)});
     }
-    TEXEL_TRY(stage_and_submit(ctx, tex, uploads, timer));
+    TEXEL_TRY(stage(batch, tex, uploads, timer));
     return tex;
 }
 

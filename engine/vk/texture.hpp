@@ -3,6 +3,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -16,6 +17,7 @@
 namespace texel::vk {
 
 class Context;
+class Uploads;
 
 enum class MipPath : std::uint8_t {
     None,  // single level
@@ -38,7 +40,9 @@ struct Texture {
     VkDeviceSize total_bytes = 0;      // all levels' texel data
     std::optional<double> mip_gpu_ms;  // GPU time of the blit chain (timestamps), Blit path only
     double staging_ms = 0.0;  // wall time: CPU pyramid (Cpu path), staging buffer, its fill
-    double submit_ms = 0.0;   // wall time: copy (+ blits) submitted and waited for
+    // Copy (+ blits): their GPU time, or without timestamps the wall time of the submit that
+    // carried them (shared with the batch's other uploads).
+    double submit_ms = 0.0;
 };
 
 // True when `format` supports BLIT_SRC, BLIT_DST and SAMPLED_IMAGE_FILTER_LINEAR with
@@ -48,12 +52,21 @@ bool can_blit_mips(const Context& ctx, VkFormat format);
 VkFormat vk_format(image::TexelFormat format);
 VkFormat vk_format(image::BlockFormat format);  // VK_FORMAT_UNDEFINED for None
 
-// `pixels` must be 4 channels of image::texel_pixel_type(format). On return the texture
-// is in SHADER_READ_ONLY_OPTIMAL with every level filled (blits, or a CPU pyramid filtered
-// on linear values where the format cannot be blitted).
+// Each upload comes in two forms. Given a Context, it is submitted at once, and on return
+// the texture is in SHADER_READ_ONLY_OPTIMAL with every level filled. Given a batch
+// (vk::Uploads), its bytes are staged at once (the caller's images may go) and its passes
+// run with the batch's: the texture is filled, and its submit_ms and mip_gpu_ms known,
+// once the batch is submitted.
+
+// `pixels` must be 4 channels of image::texel_pixel_type(format). Every level is filled
+// (blits, or a CPU pyramid filtered on linear values where the format cannot be blitted).
 Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::TexelFormat format,
                                bool mipmapped, const std::string& name,
                                MipSource mips = MipSource::Auto);
+Result<std::shared_ptr<Texture>> upload_texture(Uploads& batch, const image::Image& pixels,
+                                                image::TexelFormat format, bool mipmapped,
+                                                const std::string& name,
+                                                MipSource mips = MipSource::Auto);
 
 // Several same-sized layers: a 2D array (`cube` false, more than one layer) or a cube
 // (`cube` true, six square faces in +x, -x, +y, -y, +z, -z order). Every layer of every
@@ -61,6 +74,10 @@ Result<Texture> upload_texture(Context& ctx, const image::Image& pixels, image::
 Result<Texture> upload_layers(Context& ctx, std::span<const image::Image> layers,
                               image::TexelFormat format, bool mipmapped, bool cube,
                               const std::string& name, MipSource mips = MipSource::Auto);
+Result<std::shared_ptr<Texture>> upload_layers(Uploads& batch, std::span<const image::Image> layers,
+                                               image::TexelFormat format, bool mipmapped, bool cube,
+                                               const std::string& name,
+                                               MipSource mips = MipSource::Auto);
 Result<Texture> upload_cube(Context& ctx, std::span<const image::Image> faces,
                             image::TexelFormat format, bool mipmapped, const std::string& name,
                             MipSource mips = MipSource::Auto);
@@ -75,6 +92,9 @@ Result<Texture> upload_levels(Context& ctx, std::span<const image::Image> images
 // made on the CPU) when there is more than one level.
 Result<Texture> upload_chain(Context& ctx, std::span<const image::Image* const> levels,
                              image::TexelFormat format, const std::string& name);
+Result<std::shared_ptr<Texture>> upload_chain(Uploads& batch,
+                                              std::span<const image::Image* const> levels,
+                                              image::TexelFormat format, const std::string& name);
 // True when `format` can be sampled with linear filtering in optimal tiling and copied
 // into (block-compressed formats are uploaded as they are where this holds).
 bool can_sample(const Context& ctx, VkFormat format);
@@ -86,6 +106,10 @@ Result<Texture> upload_blocks(Context& ctx, VkFormat format, std::uint32_t width
                               std::uint32_t height,
                               std::span<const std::vector<unsigned char>> levels,
                               const std::string& name);
+Result<std::shared_ptr<Texture>> upload_blocks(Uploads& batch, VkFormat format, std::uint32_t width,
+                                               std::uint32_t height,
+                                               std::span<const std::vector<unsigned char>> levels,
+                                               const std::string& name);
 
 // Every level and layer of an image in SHADER_READ_ONLY_OPTIMAL (4 channels of the
 // format's pixel type), level-major, in one submit; it stays in that layout.

@@ -131,6 +131,8 @@ TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
     EXPECT_EQ(r.stats.mip_paths,
               m_ctx->device_info().type == VK_PHYSICAL_DEVICE_TYPE_CPU ? "cpu" : "blit");
     EXPECT_TRUE(r.stats.draw_gpu_ms.has_value());
+    // The mesh and the texture with its chain fit in the staging bound: one submit.
+    EXPECT_EQ(r.stats.upload_submits, 1u);
 }
 
 TEST_F(GpuTest, UntexturedSceneCompilesNoTextureVariantAndUploadsNoTexture) {
