@@ -225,6 +225,16 @@ std::uint64_t decoded_claim(const ImageSize& size, bool with_mips) {
     return decoded + stored;
 }
 
+bool within_texels_per_byte(std::uint64_t texels, std::uint64_t file_bytes) {
+    return texels <= kFreeTexels || texels / kTexelsPerByte <= file_bytes;
+}
+
+std::string texels_per_byte_text(std::uint64_t texels, std::uint64_t file_bytes) {
+    return std::to_string(texels) + " texels from " + std::to_string(file_bytes) +
+           " bytes; texel decodes at most " + std::to_string(kFreeTexels) +
+           " texels from a file, or " + std::to_string(kTexelsPerByte) + " per byte of it";
+}
+
 namespace {
 
 Error too_large(const std::string& where, std::uint64_t w, std::uint64_t h,

@@ -39,6 +39,22 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes);
 // checked against before anything is allocated.
 std::uint64_t decoded_claim(const ImageSize& size, bool with_mips);
 
+// Decoding costs time per texel, so its work is bounded per byte of input. Formats whose
+// compression can state far more texels than they hold bytes (KTX2 with Zstandard or
+// BasisLZ: a 23 KB file of one UASTC block repeated stated 16384^2 texels and took 5.7 s to
+// transcode; lossless WebP, whose one-symbol codes cost no bits) decode up to kFreeTexels
+// texels (8192^2, 1-2 s here) whatever the file's size, and beyond that at most
+// kTexelsPerByte texels per byte of the file.
+// Real images stay far below it (UASTC with Zstandard 1-3 texels a byte, ETC1S 4-30); the
+// other formats cannot exceed it (PNG's deflate expands at most 1032:1, checked from its
+// header; JPEG spends bits on every 8x8 block; the RLEs of TGA, BMP and Radiance HDR hold
+// at most 128-255 texels in 2-5 bytes).
+inline constexpr std::uint64_t kFreeTexels = std::uint64_t{8192} * 8192;
+inline constexpr std::uint64_t kTexelsPerByte = 1024;
+bool within_texels_per_byte(std::uint64_t texels, std::uint64_t file_bytes);
+// "N texels from M bytes; texel decodes at most ... per byte of it", for the refusal.
+std::string texels_per_byte_text(std::uint64_t texels, std::uint64_t file_bytes);
+
 // 1 to 4 channels as stored (palette expanded to RGB, or RGBA with a tRNS chunk; grey
 // below 8 bits expanded), 8-bit -> U8, 16-bit -> U16; alpha straight, as PNG keeps it.
 // `where` names the source in messages; sides above `max_dimension` are refused from the

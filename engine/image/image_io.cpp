@@ -169,6 +169,24 @@ Result<FileFormat> sniff_format(std::span<const unsigned char> head, const std::
 namespace {
 Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension, bool* associated_alpha);
 
+// A WebP canvas against the bytes that state it: lossless WebP's one-symbol codes cost no
+// bits, so a few hundred bytes can state 16383^2 texels; the decoding work is bounded per
+// byte like KTX2's (codecs::within_texels_per_byte).
+Status check_webp(std::span<const unsigned char> head, std::uint64_t file_size,
+                  const std::string& where) {
+    const auto size = codecs::peek_size(head);
+    if (!size) {
+        return ok_status();  // OpenImageIO's reader names what is wrong
+    }
+    const std::uint64_t texels = std::uint64_t{size->width} * size->height;
+    if (codecs::within_texels_per_byte(texels, file_size)) {
+        return ok_status();
+    }
+    return make_error(ErrorCode::Unsupported, where + ": WebP " + std::to_string(size->width) +
+                                                  "x" + std::to_string(size->height) + " is " +
+                                                  codecs::texels_per_byte_text(texels, file_size));
+}
+
 // A BMP's header against what OpenImageIO's BMP reader handles safely: fuzz-image found it
 // crashing (a read at address -2) on an RLE4 file of 24 bits a pixel. The header size is
 // one of the known ones; bits per pixel 1, 4, 8, 16, 24 or 32; compression none, RLE8 with
@@ -309,10 +327,11 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
         }
         return decoded;
     }
-    if (*format == FileFormat::Bmp) {
+    if (*format == FileFormat::Bmp || *format == FileFormat::WebP) {
         std::error_code ec;
         const std::uint64_t size = fs::file_size(path, ec);
-        TEXEL_TRY(check_bmp(file_head(path, 64), ec ? 0 : size, path.string()));
+        TEXEL_TRY((*format == FileFormat::Bmp ? check_bmp : check_webp)(
+            file_head(path, 64), ec ? 0 : size, path.string()));
     }
     auto plugin = oiio::api();
     TEXEL_TRY(plugin);
@@ -341,9 +360,9 @@ Result<Image> decode_image(std::span<const unsigned char> bytes, const std::stri
             TEXEL_TRY(ktx);
             return ktx2_image(*ktx, 0, 0, 0, where);
         }
-        if (*format == FileFormat::Bmp) {
-            TEXEL_TRY(check_bmp(bytes.first(std::min<std::size_t>(bytes.size(), 64)), bytes.size(),
-                                where));
+        if (*format == FileFormat::Bmp || *format == FileFormat::WebP) {
+            TEXEL_TRY((*format == FileFormat::Bmp ? check_bmp : check_webp)(
+                bytes.first(std::min<std::size_t>(bytes.size(), 64)), bytes.size(), where));
         }
         auto plugin = oiio::api();
         TEXEL_TRY(plugin);

@@ -4,6 +4,7 @@
 
 #include "image/bc6h.hpp"
 #include "image/bc7.hpp"
+#include "image/codecs.hpp"
 #include "image/etc1s.hpp"
 #include "image/ktx2_internal.hpp"
 #include "image/uastc.hpp"
@@ -395,6 +396,24 @@ Status read_level(std::span<const unsigned char> b, const Ktx2Info& info, const 
     return ok_status();
 }
 
+// The work of decoding is bounded per byte of the file (image/codecs.hpp): every level,
+// layer and face counts.
+Status check_expansion(const Ktx2Info& info, std::uint64_t file_bytes, const std::string& where) {
+    std::uint64_t texels = 0;
+    for (std::uint32_t l = 0; l < info.levels; ++l) {
+        texels += std::uint64_t{level_extent(info.width, l)} * level_extent(info.height, l) *
+                  info.layers * info.faces;
+    }
+    if (codecs::within_texels_per_byte(texels, file_bytes)) {
+        return ok_status();
+    }
+    return refuse(where, "pixelWidth/pixelHeight/layerCount",
+                  std::to_string(info.width) + "x" + std::to_string(info.height) + " with " +
+                      std::to_string(info.levels) + " level(s) of " +
+                      std::to_string(info.layers * info.faces) + " image(s) is " +
+                      codecs::texels_per_byte_text(texels, file_bytes));
+}
+
 }  // namespace
 
 Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::string& where,
@@ -416,6 +435,7 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
     const std::uint64_t data_start = std::max<std::uint64_t>(index_end, dfd_end);
     t.levels.resize(info.levels);
     if (info.payload == Ktx2Payload::Etc1s) {
+        TEXEL_TRY(check_expansion(info, b.size(), where));
         return read_basislz(b, data_start, where, std::move(t));
     }
     // Every level's stated size against what texel reads from one file first, before any
@@ -430,6 +450,7 @@ Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> b, const std::strin
                             std::to_string(kMaxDecodedBytes >> 20) + " MiB)");
         }
     }
+    TEXEL_TRY(check_expansion(info, b.size(), where));
     for (std::uint32_t l = 0; l < info.levels; ++l) {
         TEXEL_TRY(read_level(b, info, lay, l, data_start, where, t.levels[l]));
     }

@@ -62,7 +62,9 @@ Result<Ktx2Info> peek_ktx2(std::span<const unsigned char> bytes, const std::stri
 // The whole file checked and its levels decompressed. Sides above `max_dimension` are
 // refused from the header; nothing is allocated beyond what the header's sizes imply,
 // and those are checked against the file's real size first (Zstandard levels against
-// their stated uncompressed size).
+// their stated uncompressed size). A file that states more texels, every level, layer and
+// face counted, than its bytes may decode to (codecs::within_texels_per_byte) is refused
+// before anything is decompressed.
 Result<Ktx2Texture> read_ktx2(std::span<const unsigned char> bytes, const std::string& where,
                               std::uint32_t max_dimension);
 

@@ -252,7 +252,7 @@ std::vector<Bc7Hint> uastc_hints(std::span<const unsigned char> level_bytes) {
 
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,
-                                    std::uint32_t layer, std::uint32_t face) {
+                                    std::uint32_t layer, std::uint32_t face, KtxLevels wanted) {
     const auto start = std::chrono::steady_clock::now();
     auto file = read_ktx2(bytes, name, max_dimension);
     TEXEL_TRY(file);
@@ -266,7 +266,12 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
     // with grey replicated as colour is.
     const TextureUsage as = colour && !info.srgb ? TextureUsage::Data : usage;
     PreparedLevels out;
-    for (std::uint32_t level = 0; level < info.levels; ++level) {
+    // Only the levels asked for are decoded (the last always exists).
+    const std::uint32_t first = std::min(wanted.first, info.levels - 1);
+    const std::uint32_t end =
+        std::min<std::uint64_t>(info.levels, std::uint64_t{first} + std::max(wanted.count, 1u));
+    out.first_level = first;
+    for (std::uint32_t level = first; level < end; ++level) {
         auto img = ktx2_image(*file, level, layer, face, name);
         TEXEL_TRY(img);
         if (info.premultiplied && usage != TextureUsage::Data) {
@@ -277,16 +282,17 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
         }
         auto prepared = prepare_texture(std::move(*img), as, max_dimension, name);
         TEXEL_TRY(prepared);
-        if (level == 0) {
+        if (level == first) {
             out.format = prepared->format;
             out.source_channels = info.channels;
         }
         out.levels.push_back(std::move(prepared->pixels));
     }
-    if (info.payload == Ktx2Payload::Bc) {
+    // The stored blocks, and the transcoding hints, serve an upload from level 0 on.
+    if (info.payload == Ktx2Payload::Bc && first == 0) {
         out.block_format = block_format_from_ktx2(info.vk_format);
         out.block_format_name = info.format_name;
-        for (std::uint32_t level = 0; level < info.levels; ++level) {
+        for (std::uint32_t level = 0; level < end; ++level) {
             const auto level_bytes = ktx2_image_bytes(*file, level, layer, face);
             out.blocks.emplace_back(level_bytes.begin(), level_bytes.end());
         }
@@ -294,8 +300,8 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
     const bool basis = info.payload == Ktx2Payload::Uastc || info.payload == Ktx2Payload::Etc1s;
     out.basis =
         basis && (out.format == TexelFormat::Rgba8Srgb || out.format == TexelFormat::Rgba8Unorm);
-    if (out.basis && info.payload == Ktx2Payload::Uastc) {
-        for (std::uint32_t level = 0; level < info.levels; ++level) {
+    if (out.basis && info.payload == Ktx2Payload::Uastc && first == 0) {
+        for (std::uint32_t level = 0; level < end; ++level) {
             out.bc7_hints.push_back(uastc_hints(ktx2_image_bytes(*file, level, layer, face)));
         }
     }
@@ -305,7 +311,11 @@ Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, Textur
                       : info.payload == Ktx2Payload::Bc ? "decoded to RGBA8 on the CPU"
                                                         : "read as stored";
     char buf[96];
-    std::snprintf(buf, sizeof buf, "%.1f ms", ms);
+    if (first > 0 || end < info.levels) {
+        std::snprintf(buf, sizeof buf, "levels %u-%u, %.1f ms", first, end - 1, ms);
+    } else {
+        std::snprintf(buf, sizeof buf, "%.1f ms", ms);
+    }
     out.origin = "KTX2 " + info.format_name +
                  (info.supercompression == 2   ? " (Zstandard)"
                   : info.supercompression == 1 ? " (BasisLZ)"
@@ -323,7 +333,7 @@ Result<TextureImage> load_texture(const std::filesystem::path& path, TextureUsag
     if (*format == FileFormat::Ktx2) {
         auto bytes = read_input_file(path);
         TEXEL_TRY(bytes);
-        auto levels = prepare_ktx2(*bytes, usage, max_dimension, path.string());
+        auto levels = prepare_ktx2(*bytes, usage, max_dimension, path.string(), 0, 0, {0, 1});
         TEXEL_TRY(levels);
         TextureImage t;
         t.format = levels->format;

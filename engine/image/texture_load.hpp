@@ -81,33 +81,42 @@ Result<TextureImage> prepare_texture(const Image& source, TextureUsage usage,
 Result<TextureImage> prepare_texture(Image&& source, TextureUsage usage,
                                      std::uint32_t max_dimension, const std::string& name);
 
-// A KTX2 file's levels (image/ktx2.hpp) prepared for `usage`: `levels[0]` the base, then
-// the file's mip levels when it has more than one (none are generated here). The file's
+// A KTX2 file's levels (image/ktx2.hpp) prepared for `usage`: `levels[0]` the finest level
+// asked for (`wanted`: from `first`, at most `count`; by default all), then the file's
+// coarser levels (none are generated here); only those are decoded. The file's
 // transfer function decides the colour space: sRGB 8-bit colour stays sRGB-encoded,
 // linear colour keeps its values (8-bit UNORM, 16-bit UNORM, floats); data textures are
 // never converted (an sRGB data file is read as stored, with a warning). Premultiplied
 // files are divided by alpha for Color and Hdr use. `layer` and `face` pick one image of
 // an array or cube.
+struct KtxLevels {
+    std::uint32_t first = 0;  // beyond the file's last level: its last
+    std::uint32_t count = ~0u;
+};
 struct PreparedLevels {
     TexelFormat format = TexelFormat::Rgba8Srgb;
+    std::uint32_t first_level = 0;  // the file's level that levels[0] is
     std::uint32_t source_channels = 0;
     std::vector<Image> levels;
     // For --stats: the file's payload and how it became these levels, with the time, e.g.
     // "KTX2 UASTC (Zstandard), 1 level, 2409079 bytes: decoded to RGBA8 on the CPU, 61.2 ms".
     std::string origin;
-    // BC files: each level's blocks as stored (layer and face picked), with their format.
+    // BC files read from level 0: each level's blocks as stored (layer and face picked),
+    // with their format.
     std::vector<std::vector<unsigned char>> blocks;
     BlockFormat block_format = BlockFormat::None;
     std::string block_format_name;
     // Basis Universal (UASTC, ETC1S) as 8-bit RGBA: the renderer may transcode the levels
     // to BC7 where the device samples it (scene::Texture::transcode_bc7), UASTC levels
-    // with each block's structure as a hint (one per block, level 0 first).
+    // with each block's structure as a hint (one per block, level 0 first, when read from
+    // level 0).
     bool basis = false;
     std::vector<std::vector<Bc7Hint>> bc7_hints;
 };
 Result<PreparedLevels> prepare_ktx2(std::span<const unsigned char> bytes, TextureUsage usage,
                                     std::uint32_t max_dimension, const std::string& name,
-                                    std::uint32_t layer = 0, std::uint32_t face = 0);
+                                    std::uint32_t layer = 0, std::uint32_t face = 0,
+                                    KtxLevels wanted = {});
 
 // Divides colour by alpha where 0 < alpha < 1 (4 or 2 channels; others unchanged).
 void unpremultiply(Image& image);

@@ -201,6 +201,17 @@ std::vector<int> sampled_textures(const scene::Material& m, const ShaderVariant&
 
 namespace {
 
+// BC7 encoding costs CPU time per texel (2048^2 with its chain took 237-562 ms here,
+// docs/reports.md) and saves three quarters of the texture's device memory. Up to 4096^2
+// texels at level 0 (1-2 s) it pays; a larger texture is uploaded as the decoded RGBA8,
+// which the load already claimed against the memory budget, instead of spending half a
+// minute (16384^2 with its chain: 33.8 s) before the first frame.
+constexpr std::uint64_t kMaxBc7Texels = std::uint64_t{4096} * 4096;
+
+bool bc7_pays(const scene::Texture& t) {
+    return std::uint64_t{t.pixels.width()} * t.pixels.height() <= kMaxBc7Texels;
+}
+
 // A scene texture's upload: the chain the loader made on the CPU (Texture::mips) or, left
 // to the device, blits; from `first_level` on, the levels above it left out (made on the
 // CPU here when the loader made none).
@@ -221,10 +232,11 @@ Result<std::shared_ptr<vk::Texture>> upload_scene_texture(vk::Uploads& batch,
                                  std::span(t.blocks.data(), needed), name);
     }
     // Basis Universal: every level the sampler may read encoded as BC7, where the device
-    // samples it; UASTC levels from the file with each block's structure as the hint.
+    // samples it and it pays; UASTC levels from the file with each block's structure as
+    // the hint.
     const VkFormat bc7 =
         image::is_srgb(t.format) ? VK_FORMAT_BC7_SRGB_BLOCK : VK_FORMAT_BC7_UNORM_BLOCK;
-    if (t.transcode_bc7 && t.level == 0 && first_level == 0 &&
+    if (t.transcode_bc7 && t.level == 0 && first_level == 0 && bc7_pays(t) &&
         t.pixels.type() == image::PixelType::U8 && t.pixels.channels() == 4 &&
         vk::can_sample(ctx, bc7)) {
         const Timer timer;
@@ -375,6 +387,11 @@ std::string stored_format_text(const scene::Texture& t, const vk::Texture& tex,
         format = std::string(vk_format == VK_FORMAT_BC7_SRGB_BLOCK ? "BC7_SRGB_BLOCK"
                                                                    : "BC7_UNORM_BLOCK") +
                  buf;
+    } else if (t.transcode_bc7 && t.level == 0 && tex.image.desc().width == t.pixels.width() &&
+               !bc7_pays(t)) {
+        format +=
+            " (Basis Universal as decoded: BC7 encoding is for textures of up to 4096x4096 "
+            "texels)";
     }
     return format;
 }

@@ -19,7 +19,7 @@ struct TextureStats {
     std::uint64_t base_bytes = 0;  // level 0 alone
     std::string mips;              // none, blit, cpu, ripmap (cpu)
     double staging_ms = 0.0;       // wall time: pyramid (cpu), staging buffer and its fill
-    double submit_ms = 0.0;        // wall time: copy and blits, submitted and waited for
+    double submit_ms = 0.0;        // copy and blits: GPU time, or the submit's wall time
     std::string origin;            // "decoded", "texture cache"; empty: made in memory
     std::uint32_t uploaded_width = 0, uploaded_height = 0;  // the first level uploaded
     std::string levels_note;  // why levels above it were left out (or none were)

@@ -231,22 +231,27 @@ std::uint32_t Loader::first_level(const DecodeJob& job, std::uint32_t w, std::ui
 Result<std::optional<image::TextureImage>> Loader::ktx2_base(
     const DecodeJob& job, const std::vector<unsigned char>& bytes, Texture& tex,
     std::string& origin) {
-    auto ktx = image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension,
-                                   m_file + ": " + job.image_name);
+    const std::string name = m_file + ": " + job.image_name;
+    // A file with levels: only those the view samples are decoded (its header says the
+    // size the pick needs). A file with one level gets a chain made from it (chain_levels).
+    auto header = image::peek_ktx2(bytes, name);
+    TEXEL_TRY(header);
+    const std::uint32_t first =
+        header->levels > 1
+            ? std::min(first_level(job, header->width, header->height), header->levels - 1)
+            : 0;
+    auto ktx =
+        image::prepare_ktx2(bytes, job.usage, m_options.max_texture_dimension, name, 0, 0, {first});
     TEXEL_TRY(ktx);
     tex.transcode_bc7 = ktx->basis;
-    if (ktx->levels.size() > 1) {
+    if (header->levels > 1) {
         image::TextureLevels levels;
         levels.format = ktx->format;
         levels.source_channels = ktx->source_channels;
-        levels.full_width = ktx->levels[0].width();
-        levels.full_height = ktx->levels[0].height();
-        const std::uint32_t first =
-            std::min<std::uint32_t>(first_level(job, levels.full_width, levels.full_height),
-                                    static_cast<std::uint32_t>(ktx->levels.size() - 1));
+        levels.full_width = header->width;
+        levels.full_height = header->height;
         levels.first_level = first;
-        levels.levels.assign(std::make_move_iterator(ktx->levels.begin() + first),
-                             std::make_move_iterator(ktx->levels.end()));
+        levels.levels = std::move(ktx->levels);
         keep_levels(tex, std::move(levels), ktx->origin + " (the file's levels)");
         if (first == 0) {
             keep_blocks(tex, *ktx);

@@ -532,5 +532,64 @@ TEST_F(Cli, SideImagesAndKtx2LayersAreBudgetedFromTheirHeaders) {
     EXPECT_FALSE(fs::exists(out("normals.png")));
 }
 
+// Issue 35 class 5: a 16384x8192 UASTC file of one block repeated is 23 KB with Zstandard
+// and took seconds to transcode (16384^2: 5.7 s, and 33.8 s more to encode as BC7). The
+// work is bounded per byte of the file: through a glTF file, --texture and texel diff it is
+// refused before decoding, with exit 1 naming the file, the field and the bound, and
+// nothing written; the same file at 4096x4096 renders.
+TEST_F(Cli, CompressedTexturesStatingMoreTexelsThanTheirBytesAllowAreRefused) {
+    test_scenes::Spec spec = test_scenes::bc(0, 166, 16);  // UASTC
+    spec.transfer = 2;
+    spec.supercompression = 2;
+    // One solid block (mode 8: code 0x17 in 5 bits, then RGBA 200, 10, 20, 255).
+    test_scenes::Bytes block(16, 0);
+    std::uint64_t bits = 0x17;
+    const std::uint32_t rgba[4] = {200, 10, 20, 255};
+    for (int c = 0; c < 4; ++c) {
+        bits |= std::uint64_t{rgba[c]} << (5 + 8 * c);
+    }
+    for (int i = 0; i < 8; ++i) {
+        block[static_cast<std::size_t>(i)] = static_cast<unsigned char>(bits >> (8 * i));
+    }
+    auto write = [&](const std::string& name, std::uint32_t w, std::uint32_t h) {
+        spec.width = w;
+        spec.height = h;
+        test_scenes::Bytes level(std::size_t{w / 4} * (h / 4) * 16);
+        for (std::size_t b = 0; b < level.size(); b += 16) {
+            std::copy(block.begin(), block.end(), level.begin() + static_cast<std::ptrdiff_t>(b));
+        }
+        const test_scenes::Bytes file = test_scenes::write_ktx2(spec, {level});
+        std::ofstream(out(name + ".ktx2"), std::ios::binary)
+            .write(reinterpret_cast<const char*>(file.data()),
+                   static_cast<std::streamsize>(file.size()));
+        test_scenes::write_unlit_quad(out(name + ".gltf"), name + ".ktx2");
+        return file.size();
+    };
+    ASSERT_LT(write("bomb", 16384, 8192), 65536u);
+    const std::vector<std::vector<std::string>> uses = {
+        {"render", out("bomb.gltf"), "-o", out("bomb.png")},
+        {"render", "builtin:plane", "--texture", out("bomb.ktx2"), "-o", out("bomb.png")},
+        {"diff", out("bomb.ktx2"), out("bomb.ktx2")}};
+    for (std::vector<std::string> args : uses) {
+        args.insert(args.end(), {"--max-memory", "4G"});
+        if (args[0] == "render") {
+            args.insert(args.end(), {"--size", "32x32"});
+        }
+        const ProcessResult r = texel(args);
+        EXPECT_EQ(r.exit_code, 1) << args[1] << ": " << r.err;
+        EXPECT_NE(r.err.find("bomb.ktx2"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("KTX2 pixelWidth/pixelHeight/layerCount: 16384x8192"),
+                  std::string::npos)
+            << r.err;
+        EXPECT_NE(r.err.find("1024 per byte of it"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(out("bomb.png")));
+    }
+    write("fine", 4096, 4096);
+    const ProcessResult f =
+        texel({"render", out("fine.gltf"), "--size", "32x32", "-o", out("fine.png")});
+    EXPECT_EQ(f.exit_code, 0) << f.err;
+    EXPECT_TRUE(fs::exists(out("fine.png")));
+}
+
 }  // namespace
 }  // namespace texel::test

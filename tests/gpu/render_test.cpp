@@ -1,5 +1,6 @@
 // Rendering the built-in scenes: goldens, determinism, what gets built, extreme inputs.
 #include <cmath>
+#include <cstring>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -133,6 +134,39 @@ TEST_F(GpuTest, SphereBuildsOnlyWhatItUses) {
     EXPECT_TRUE(r.stats.draw_gpu_ms.has_value());
     // The mesh and the texture with its chain fit in the staging bound: one submit.
     EXPECT_EQ(r.stats.upload_submits, 1u);
+}
+
+// Issue 35 class 5: BC7 encoding is for Basis Universal textures up to 4096^2 texels; a
+// larger one is uploaded as decoded (16384^2 with its chain took 33.8 s to encode) and
+// --stats says why. One texel past the limit: 16384 x 1025.
+TEST_F(GpuTest, BasisTexturesAboveTheBc7LimitUploadAsDecoded) {
+    scene::Scene s;
+    s.name = "basis sizes";
+    s.meshes.push_back(scene::make_plane(2.0f, 2.0f));
+    for (const auto& [w, h] : {std::pair{64u, 64u}, std::pair{16384u, 1025u}}) {
+        scene::Texture t;
+        t.name = std::to_string(w) + "x" + std::to_string(h);
+        t.pixels = image::Image(w, h, 4, image::PixelType::U8);
+        std::memset(t.pixels.data(), 0x80, t.pixels.size_bytes());
+        t.mipmapped = false;
+        t.sampler.mip = scene::MipFilter::None;
+        t.transcode_bc7 = true;
+        s.textures.push_back(std::move(t));
+        scene::Material m;
+        m.base_color_texture = static_cast<int>(s.textures.size()) - 1;
+        s.materials.push_back(m);
+        s.instances.push_back({0, static_cast<int>(s.materials.size()) - 1, glm::mat4(1.0f)});
+    }
+    s.camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 60.0f, 3.0f);
+    auto r = m_renderer->render(s, settings_256());
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_EQ(r->stats.texture_list.size(), 2u);
+    EXPECT_EQ(r->stats.texture_list[0].format.rfind("BC7_SRGB_BLOCK (transcoded", 0), 0u)
+        << r->stats.texture_list[0].format;
+    EXPECT_EQ(r->stats.texture_list[1].format,
+              "R8G8B8A8_SRGB (Basis Universal as decoded: BC7 encoding is for textures of up to "
+              "4096x4096 texels)");
+    EXPECT_EQ(r->stats.texture_list[1].bytes, 16384u * 1025u * 4u);
 }
 
 TEST_F(GpuTest, UntexturedSceneCompilesNoTextureVariantAndUploadsNoTexture) {

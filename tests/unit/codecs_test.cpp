@@ -214,5 +214,43 @@ TEST(Codecs, HeaderPeeksGiveTheDecodedSize) {
     EXPECT_FALSE(codecs::peek_size(std::vector<unsigned char>(webp.begin(), webp.end())));
 }
 
+// Issue 35 class 5: lossless WebP's one-symbol codes cost no bits, so a few dozen bytes can
+// state 16383^2 texels. Its decoding work is bounded per byte like KTX2's: the canvas is
+// refused from the header, from memory and from a file; 1000x1000 from the same bytes is
+// within the free amount and goes on to the decoder (which fails on the missing data).
+TEST(Codecs, LosslessWebPStatingMoreTexelsThanItsBytesAllowIsRefused) {
+    auto vp8l = [](std::uint32_t w, std::uint32_t h) {
+        std::vector<unsigned char> b = {'R', 'I', 'F', 'F', 32,  0,  0, 0, 'W', 'E', 'B',
+                                        'P', 'V', 'P', '8', 'L', 20, 0, 0, 0,   0x2f};
+        const std::uint32_t bits = (w - 1) | (h - 1) << 14;
+        for (int i = 0; i < 4; ++i) {
+            b.push_back(static_cast<unsigned char>(bits >> (8 * i)));
+        }
+        b.resize(40, 0);
+        return b;
+    };
+    const auto huge = vp8l(16383, 16383);
+    ASSERT_TRUE(codecs::peek_size(huge));
+    EXPECT_FALSE(codecs::within_texels_per_byte(std::uint64_t{16383} * 16383, huge.size()));
+    auto from_memory = decode_image(huge, ".webp", 16384, "huge.webp");
+    ASSERT_FALSE(from_memory);
+    EXPECT_EQ(from_memory.error().code, ErrorCode::Unsupported);
+    EXPECT_NE(from_memory.error().message.find("huge.webp: WebP 16383x16383 is 268402689 texels "
+                                               "from 40 bytes"),
+              std::string::npos)
+        << from_memory.error().message;
+    const fs::path file = fs::path(TEXEL_TEST_OUTPUT_DIR) / "huge.webp";
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(huge.data()),
+               static_cast<std::streamsize>(huge.size()));
+    auto from_file = load_image(file, 16384);
+    ASSERT_FALSE(from_file);
+    EXPECT_NE(from_file.error().message.find("per byte of it"), std::string::npos)
+        << from_file.error().message;
+    auto small = decode_image(vp8l(1000, 1000), ".webp", 16384, "small.webp");
+    ASSERT_FALSE(small);
+    EXPECT_EQ(small.error().message.find("per byte"), std::string::npos) << small.error().message;
+}
+
 }  // namespace
 }  // namespace texel::image

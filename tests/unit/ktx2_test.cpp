@@ -372,9 +372,11 @@ TEST(Ktx2, BadFilesAreNamedByField) {
     EXPECT_NE(e.find("64"), std::string::npos) << e;
     // A frame that claims more than Zstandard can expand to is refused before allocating.
     Bytes huge = small_rgba(2, 1);
-    put32(huge, 20, 16384);  // 16384^2 texels: 1 GiB from a few bytes
-    put32(huge, 24, 16384);
-    put64(huge, 80 + 16, 16384ull * 16384 * 4);
+    // 4096^2 texels (64 MiB from a few bytes; within what any file may decode, so this is
+    // Zstandard's own bound, not check_expansion's).
+    put32(huge, 20, 4096);
+    put32(huge, 24, 4096);
+    put64(huge, 80 + 16, 4096ull * 4096 * 4);
     const std::string h = error_of(huge);
     EXPECT_NE(h.find("more than Zstandard can expand to"), std::string::npos) << h;
     // Basis Universal is recognised from the descriptor. UASTC blocks with the reserved
@@ -411,6 +413,18 @@ TEST(Ktx2, TexturesTakeTheFilesColourSpaceAndLevels) {
     ASSERT_EQ(srgb->levels.size(), 2u);
     EXPECT_EQ(srgb->levels[1].width(), 2u);
     EXPECT_FLOAT_EQ(srgb->levels[1].get(0, 0, 0), 80.0f / 255.0f);
+    // Only the levels asked for are decoded: from level 1 (what a view that samples no
+    // finer level loads), and level 0 alone (what --texture reads).
+    auto coarse = prepare_ktx2(small_rgba(), TextureUsage::Color, 16384, "srgb.ktx2", 0, 0, {1});
+    ASSERT_TRUE(coarse.ok()) << coarse.error().message;
+    EXPECT_EQ(coarse->first_level, 1u);
+    ASSERT_EQ(coarse->levels.size(), 1u);
+    EXPECT_EQ(coarse->levels[0], srgb->levels[1]);
+    EXPECT_NE(coarse->origin.find("levels 1-1"), std::string::npos) << coarse->origin;
+    auto base = prepare_ktx2(small_rgba(), TextureUsage::Color, 16384, "srgb.ktx2", 0, 0, {0, 1});
+    ASSERT_TRUE(base.ok()) << base.error().message;
+    ASSERT_EQ(base->levels.size(), 1u);
+    EXPECT_EQ(base->levels[0], srgb->levels[0]);
     Spec s = rgbsda(9, 1, 8, false);  // linear grey as colour: replicated, values kept
     s.width = s.height = 2;
     auto grey = prepare_ktx2(write_ktx2(s, {Bytes{0, 64, 128, 255}}), TextureUsage::Color, 16384,
@@ -658,15 +672,52 @@ TEST(Ktx2, ZstandardLevelsAreBudgetedBeforeAllocationAndDecodedStreaming) {
     ASSERT_FALSE(r);
     EXPECT_NE(r.error().message.find("more than texel reads from one file"), std::string::npos)
         << r.error().message;
-    // One level of 16384^2 (1 GiB) from a frame header with no content size, then 40 KB
-    // of garbage.
-    const test_scenes::Bytes frame = frame_of(40000);
+    // One level of 16384^2 (1 GiB) from a frame header with no content size, then 270 KB
+    // of garbage (enough bytes for the texels they state: check_expansion passes).
+    const test_scenes::Bytes frame = frame_of(270000);
     const auto garbage = raw_zstd_file(16384, 0, {frame}, {std::uint64_t{1} << 30});
     auto g = read_ktx2(garbage, "garbage.ktx2", 16384);
     ASSERT_FALSE(g);
     EXPECT_NE(g.error().message.find("does not decompress"), std::string::npos)
         << g.error().message;
     EXPECT_LT(test_scenes::peak_rss_kib() - before, 64 * 1024) << "KiB of peak resident growth";
+}
+
+// Issue 35 class 5: the work of decoding is bounded per byte of the file. 16384^2 texels
+// (a 23 KB UASTC file of one block repeated took 5.7 s to transcode) stated by fewer than
+// 16384^2 / 1024 bytes are refused from the header, before any decompression, naming the
+// file and the fields; 8192^2 from the same few bytes, or 16384^2 from enough bytes, get
+// past the check (and fail later here, at the garbage).
+TEST(Ktx2, TexelsBeyondWhatTheFilesBytesCanHoldAreRefusedBeforeDecoding) {
+    auto frame_of = [](std::size_t bytes) {
+        test_scenes::Bytes f(bytes, 0x5a);
+        const unsigned char header[] = {0x28, 0xB5, 0x2F, 0xFD, 0x00, 0x58};
+        std::copy(std::begin(header), std::end(header), f.begin());
+        return f;
+    };
+    const std::uint64_t gib = std::uint64_t{1} << 30;
+    auto bomb = read_ktx2(raw_zstd_file(16384, 0, {frame_of(23000)}, {gib}), "bomb.ktx2", 16384);
+    ASSERT_FALSE(bomb);
+    const std::string m = bomb.error().message;
+    EXPECT_EQ(bomb.error().code, ErrorCode::Unsupported) << "a glTF fallback image may serve";
+    EXPECT_NE(m.find("bomb.ktx2: KTX2 pixelWidth/pixelHeight/layerCount: 16384x16384"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("268435456 texels from 23"), std::string::npos) << m;
+    EXPECT_NE(m.find("1024 per byte"), std::string::npos) << m;
+    // Layers count: 4 layers of 8192^2 from a few KB are four times the free amount.
+    auto layers = read_ktx2(raw_zstd_file(8192, 4, {frame_of(23000)}, {gib}), "l.ktx2", 16384);
+    ASSERT_FALSE(layers);
+    EXPECT_NE(layers.error().message.find("of 4 image(s)"), std::string::npos)
+        << layers.error().message;
+    for (const auto& [side, bytes] : {std::pair{8192u, std::size_t{23000}},
+                                      std::pair{16384u, std::size_t{16384} * 16384 / 1024}}) {
+        const std::uint64_t stated = std::uint64_t{side} * side * 4;
+        auto r = read_ktx2(raw_zstd_file(side, 0, {frame_of(bytes)}, {stated}), "ok.ktx2", 16384);
+        ASSERT_FALSE(r);
+        EXPECT_EQ(r.error().message.find("per byte"), std::string::npos)
+            << side << ": " << r.error().message;
+    }
 }
 
 }  // namespace
