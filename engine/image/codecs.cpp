@@ -31,6 +31,9 @@ using Bytes = std::span<const unsigned char>;
 std::uint32_t be16(Bytes bytes, std::size_t at) {
     return static_cast<std::uint32_t>(bytes[at]) << 8 | bytes[at + 1];
 }
+std::uint32_t le16(Bytes bytes, std::size_t at) {
+    return static_cast<std::uint32_t>(bytes[at]) | static_cast<std::uint32_t>(bytes[at + 1]) << 8;
+}
 std::uint32_t le24(Bytes bytes, std::size_t at) {
     return static_cast<std::uint32_t>(bytes[at]) | static_cast<std::uint32_t>(bytes[at + 1]) << 8 |
            static_cast<std::uint32_t>(bytes[at + 2]) << 16;
@@ -186,7 +189,33 @@ std::optional<ImageSize> peek_jpeg(Bytes bytes) {
     return std::nullopt;
 }
 
+// BMP: the DIB header's width and height after the 14-byte file header; a 12-byte core
+// header holds them as 16 bits, the others as 32 (a negative height is a top-down image).
+std::optional<ImageSize> peek_bmp(Bytes bytes) {
+    if (bytes.size() < 26) {
+        return std::nullopt;
+    }
+    const std::uint32_t header = le32(bytes, 14);
+    if (header == 12) {
+        return ImageSize{le16(bytes, 18), le16(bytes, 20), 1};
+    }
+    const auto w = static_cast<std::int32_t>(le32(bytes, 18));
+    const auto h = static_cast<std::int32_t>(le32(bytes, 22));
+    const auto side = [](std::int32_t v) {
+        return v < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(v))
+                     : static_cast<std::uint32_t>(v);
+    };
+    return ImageSize{side(w), side(h), 1};
+}
+
 }  // namespace
+
+std::optional<ImageSize> peek_tga(std::span<const unsigned char> bytes) {
+    if (bytes.size() < 18) {
+        return std::nullopt;
+    }
+    return ImageSize{le16(bytes, 12), le16(bytes, 14), 1};
+}
 
 std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
     if (is_png(bytes)) {
@@ -206,6 +235,9 @@ std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes) {
     }
     if (is_jpeg(bytes)) {
         return peek_jpeg(bytes);
+    }
+    if (bytes.size() >= 2 && bytes[0] == 'B' && bytes[1] == 'M') {
+        return peek_bmp(bytes);
     }
     return std::nullopt;
 }

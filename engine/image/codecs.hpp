@@ -19,8 +19,8 @@ bool is_png(std::span<const unsigned char> bytes);
 bool is_jpeg(std::span<const unsigned char> bytes);
 // Width and height from a PNG (IHDR), JPEG (the first start-of-frame), WebP (VP8X canvas,
 // VP8L or VP8 frame), KTX2 (its header: layers and faces too), Radiance HDR (the
-// resolution line) or OpenEXR (the dataWindow attribute) header without decoding (none
-// for other formats or a header that is not there).
+// resolution line), OpenEXR (the dataWindow attribute) or BMP (the DIB header) header
+// without decoding (none for other formats or a header that is not there).
 struct ImageSize {
     std::uint32_t width = 0;
     std::uint32_t height = 0;
@@ -31,6 +31,9 @@ struct ImageSize {
     bool blocks = false;
 };
 std::optional<ImageSize> peek_size(std::span<const unsigned char> bytes);
+// A TGA header's width and height (TGA has no signature: the caller knows it by its
+// extension, as the reader does).
+std::optional<ImageSize> peek_tga(std::span<const unsigned char> bytes);
 
 // What reading and decoding the image takes, at most, from its header: the decoded RGBA
 // image at its bytes per channel (with a mip chain: + 1/3), and for KTX2 every image of the

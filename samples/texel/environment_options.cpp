@@ -1,6 +1,7 @@
 #include "texel/environment_options.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -262,7 +263,12 @@ Status claim_image_file(const std::string& path, const std::string& option, std:
     std::vector<unsigned char> head(64 * 1024);
     in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
-    const auto size = image::codecs::peek_size(head);
+    // TGA has no signature: it is known by its extension, as the reader knows it.
+    std::string extension = std::filesystem::path(path).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const auto size =
+        extension == ".tga" ? image::codecs::peek_tga(head) : image::codecs::peek_size(head);
     if (!size) {
         return ok_status();
     }

@@ -492,6 +492,30 @@ TEST_F(Cli, SideImagesAndKtx2LayersAreBudgetedFromTheirHeaders) {
         EXPECT_NE(r.err.find("512 MiB (--max-memory)"), std::string::npos) << r.err;
         EXPECT_FALSE(fs::exists(out("side.png")));
     }
+    // BMP and TGA (found by its extension) headers are peeked too: 16384^2 claimed by a
+    // 54-byte RLE8 BMP and an 18-byte RLE TGA.
+    {
+        std::string bmp(54, '\0');
+        bmp[0] = 'B';
+        bmp[1] = 'M';
+        const unsigned char dib[] = {40, 0, 0, 0, 0, 0x40, 0, 0, 0, 0x40, 0, 0, 1, 0, 8, 0, 1};
+        std::copy(std::begin(dib), std::end(dib), bmp.begin() + 14);
+        std::ofstream(out("huge.bmp"), std::ios::binary) << bmp;
+        std::string tga(18, '\0');
+        tga[2] = 10;
+        tga[13] = 0x40;
+        tga[15] = 0x40;
+        tga[16] = 32;
+        std::ofstream(out("huge.tga"), std::ios::binary) << tga;
+    }
+    for (const std::string& file : {out("huge.bmp"), out("huge.tga")}) {
+        const ProcessResult r = texel({"render", "builtin:plane", "--texture", file, "--max-memory",
+                                       "512M", "--size", "32x32", "-o", out("side.png")});
+        EXPECT_EQ(r.exit_code, 1) << file << ": " << r.err;
+        EXPECT_NE(r.err.find("--texture " + file + ": its 16384x16384 texels"), std::string::npos)
+            << r.err;
+        EXPECT_FALSE(fs::exists(out("side.png")));
+    }
     // 64 layers of a 1024^2 UASTC-sized block format (Zstandard: a few KB of file) in a
     // glTF file: 64 MiB once decompressed, against a 32 MiB budget.
     test_scenes::Spec spec = test_scenes::bc(145, 134, 16);  // BC7_UNORM, colour model BC7

@@ -212,6 +212,41 @@ TEST(Codecs, HeaderPeeksGiveTheDecodedSize) {
         0x20, 0x0d, 0xfb, 0xff, 0x37, 0x50, 0x2f, 0x00, 0x9d, 0x01, 0x2a, 0x00, 0x10, 0x00, 0x07};
     ASSERT_EQ(webp.size(), 30u);
     EXPECT_FALSE(codecs::peek_size(std::vector<unsigned char>(webp.begin(), webp.end())));
+
+    // BMP's DIB header (40 bytes: 32-bit sides, a negative height for top-down; 12 bytes:
+    // 16-bit sides) and TGA's header, which the side options peek by the file's extension.
+    std::vector<unsigned char> bmp(54, 0);
+    bmp[0] = 'B';
+    bmp[1] = 'M';
+    auto put32 = [](std::vector<unsigned char>& b, std::size_t at, std::uint32_t v) {
+        for (int i = 0; i < 4; ++i) {
+            b[at + static_cast<std::size_t>(i)] = static_cast<unsigned char>(v >> (8 * i));
+        }
+    };
+    put32(bmp, 14, 40);
+    put32(bmp, 18, 16384);
+    put32(bmp, 22, static_cast<std::uint32_t>(-12000));
+    const auto b = codecs::peek_size(bmp);
+    ASSERT_TRUE(b);
+    EXPECT_EQ(b->width, 16384u);
+    EXPECT_EQ(b->height, 12000u);
+    put32(bmp, 14, 12);
+    put32(bmp, 18, 300 | 200u << 16);
+    const auto core = codecs::peek_size(bmp);
+    ASSERT_TRUE(core);
+    EXPECT_EQ(core->width, 300u);
+    EXPECT_EQ(core->height, 200u);
+    std::vector<unsigned char> tga(18, 0);
+    tga[2] = 10;  // RLE true colour
+    tga[12] = 0x00;
+    tga[13] = 0x40;  // 16384
+    tga[14] = 0x10;
+    tga[15] = 0x00;  // 16
+    const auto t = codecs::peek_tga(tga);
+    ASSERT_TRUE(t);
+    EXPECT_EQ(t->width, 16384u);
+    EXPECT_EQ(t->height, 16u);
+    EXPECT_FALSE(codecs::peek_tga(std::vector<unsigned char>(17, 0)));
 }
 
 // Issue 35 class 5: lossless WebP's one-symbol codes cost no bits, so a few dozen bytes can
