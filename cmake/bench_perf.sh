@@ -2,8 +2,10 @@
 # Issue 15's performance goals, measured side by side in one run (interleaved, RUNS times):
 #   1. cold single shot  (empty texel cache, MESA_SHADER_CACHE_DISABLE=true)
 #   2. warm single shot  (caches filled by the run before)
-#   3. steady frame      (texel bench against three.js's frame_ms_median, and against the
-#                         floor: the same view with a constant shader, texel bench --floor)
+#   3. steady frame      (texel bench against three.js's frame_ms_median at MSAA 4 and at
+#                         MSAA 1, three.js with --aa 0; and against the floor: the same view
+#                         with a constant shader, texel bench --floor), and a turntable of 36
+#                         views written as PNGs (wall time / 36, readback and write included)
 #   4. a small scene     (one-texture unlit glTF, cold, and its pipeline count)
 #   5. memory            (peak RSS from /usr/bin/time, device memory from --stats)
 # DamagedHelmet at 512^2, --msaa 4, camera lookat:0,0,3,0,0,0; three.js r187 through the peer
@@ -73,9 +75,12 @@ for run in $(seq 1 "$runs"); do
             wall=$(echo "$line" | sed -n 's/.*"wall_ms":\([0-9.]*\).*/\1/p')
             echo "$run,three_single_shot_$frames,$(awk -v w="$wall" 'BEGIN{print w/1000}'),," >> "$csv"
         done
-        line=$("${three[@]}" --frames 30 2>/dev/null | tail -1)
-        frame=$(echo "$line" | sed -n 's/.*"frame_ms_median":\([0-9.]*\).*/\1/p')
-        echo "$run,three_frames,,,frame_ms_median=$frame" >> "$csv"
+        for aa in 1 0; do
+            line=$("${three[@]}" --frames 30 --aa "$aa" 2>/dev/null | tail -1)
+            frame=$(echo "$line" | sed -n 's/.*"frame_ms_median":\([0-9.]*\).*/\1/p')
+            name=three_frames; [ "$aa" = 0 ] && name=three_frames_aa0
+            echo "$run,$name,,,frame_ms_median=$frame" >> "$csv"
+        done
     fi
     TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" "$texel" bench "$helmet" \
         "${view[@]}" --frames 30 --floor > "$out/bench.json"
@@ -83,6 +88,15 @@ for run in $(seq 1 "$runs"); do
     read -r frame floor < <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1]));
 print(d["wall_ms"]["median"], d["floor"]["wall_ms"]["median"])' "$out/bench.json")
     echo "$run,texel_bench_frame,,,frame_ms_median=$frame floor_ms_median=$floor" >> "$csv"
+    TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" "$texel" bench "$helmet" \
+        --size 512x512 --msaa 1 --camera lookat:0,0,3,0,0,0 --frames 30 --floor > "$out/bench1.json"
+    read -r frame floor < <(python3 -c 'import json,sys; d=json.load(open(sys.argv[1]));
+print(d["wall_ms"]["median"], d["floor"]["wall_ms"]["median"])' "$out/bench1.json")
+    echo "$run,texel_bench_frame_msaa1,,,frame_ms_median=$frame floor_ms_median=$floor" >> "$csv"
+    # A turntable: 36 views, each read back and written (the orbit of the automatic camera).
+    rm -rf "$out/turntable" && mkdir -p "$out/turntable"
+    timed texel_turntable "$run" TEXEL_CACHE_DIR="$cold" MESA_SHADER_CACHE_DIR="$out/mesa_warm" -- \
+        render "$helmet" --size 512x512 --msaa 4 --turntable 36 -o "$out/turntable/t_%02d.png"
 done
 
 # Summary: medians over the runs.
@@ -106,14 +120,21 @@ small = med(values("small_cold"))
 three = med(values("three_single_shot_default"))
 three_one = med(values("three_single_shot_1"))
 three_frame = med(extra("three_frames", "frame_ms_median"))
+three_frame1 = med(extra("three_frames_aa0", "frame_ms_median"))
 frame = med(extra("texel_bench_frame", "frame_ms_median"))
 floor = med(extra("texel_bench_frame", "floor_ms_median"))
+frame1 = med(extra("texel_bench_frame_msaa1", "frame_ms_median"))
+floor1 = med(extra("texel_bench_frame_msaa1", "floor_ms_median"))
+turn = med(values("texel_turntable")) * 1000 / 36
 print("| goal | texel | reference | ratio | target |")
 print("|---|---|---|---|---|")
 print(f"| 1 cold single shot | {cold:.2f} s | three.js {three:.2f} s (1 frame: {three_one:.2f} s) | {cold/three:.3f} ({cold/three_one:.3f}) | <= 1/7 = 0.143 |")
 print(f"| 2 warm single shot | {warm:.2f} s | three.js {three:.2f} s (1 frame: {three_one:.2f} s) | {warm/three:.3f} ({warm/three_one:.3f}) | <= 1/14 = 0.071 |")
-print(f"| 3 steady frame | {frame:.1f} ms | three.js {three_frame:.1f} ms | {frame/three_frame:.2f} | <= 0.5 |")
-print(f"| 3b frame over the floor | {frame:.1f} ms | floor {floor:.1f} ms (texel bench --floor) | {frame/floor:.2f} | <= 2 |")
+print(f"| 3 steady frame, MSAA 4 | {frame:.1f} ms | three.js {three_frame:.1f} ms | {frame/three_frame:.2f} | <= 0.5 |")
+print(f"| 3 steady frame, MSAA 1 | {frame1:.1f} ms | three.js --aa 0 {three_frame1:.1f} ms | {frame1/three_frame1:.2f} | <= 0.5 |")
+print(f"| 3 turntable, per view (36, PNGs written) | {turn:.1f} ms | three.js {three_frame:.1f} ms | {turn/three_frame:.2f} | <= 0.6 |")
+print(f"| 3b frame over the floor, MSAA 4 | {frame:.1f} ms | floor {floor:.1f} ms (texel bench --floor) | {frame/floor:.2f} | <= 2 |")
+print(f"| 3b frame over the floor, MSAA 1 | {frame1:.1f} ms | floor {floor1:.1f} ms | {frame1/floor1:.2f} | <= 2 |")
 print(f"| 4 small scene cold | {small:.2f} s ({med(extra('small_cold','pipelines')):.0f} pipelines) | DamagedHelmet cold {cold:.2f} s | {small/cold:.2f} | <= 0.40, <= 2 pipelines |")
 mb = lambda kib: kib * 1024 / 1e6
 print(f"| 5 peak RSS | {mb(med(values('texel_cold','peak_rss_kb'))):.0f} MB cold, {mb(med(values('texel_warm','peak_rss_kb'))):.0f} MB warm; device memory {med(extra('texel_warm','device_memory'))/1e6:.0f} MB | | | <= 400 MB |")
