@@ -45,8 +45,9 @@ timed() {  # timed LABEL RUN ENV... -- ARGS...
         > "$out/last_stats.txt" 2>&1
     read -r wall rss < "$out/time.txt"
     local extra=""
-    extra="device_memory=$(sed -n 's/^device memory: \([0-9]*\) bytes.*/\1/p' "$out/last_stats.txt")"
-    extra="$extra pipelines=$(sed -n 's/^pipelines: \([0-9]*\).*/\1/p' "$out/last_stats.txt")"
+    # The first render's figures (a turntable prints a block per view).
+    extra="device_memory=$(sed -n 's/^device memory: \([0-9]*\) bytes.*/\1/p' "$out/last_stats.txt" | head -1)"
+    extra="$extra pipelines=$(sed -n 's/^pipelines: \([0-9]*\).*/\1/p' "$out/last_stats.txt" | head -1)"
     echo "$run,$label,$wall,$rss,$extra" >> "$csv"
 }
 
