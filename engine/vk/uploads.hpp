@@ -28,11 +28,13 @@ class Context;
 
 class Uploads {
 public:
-    // The default bound. Each staged byte lands in a page the process touches once; on
-    // lavapipe a fresh page costs about 3 ms per MB (Context::hold_staging), so a bound far
-    // above the largest texture buys fewer submits (about 0.1 ms each there) with page
-    // faults. 64 MiB holds a 2048^2 RGBA8 texture with its chain twice over.
-    static constexpr VkDeviceSize kDefaultBound = VkDeviceSize{64} << 20;
+    // The default bound. Each staged byte lands in a page the process touches once (on
+    // lavapipe a fresh page costs about 3 ms per MB, Context::hold_staging) and keeps, so a
+    // bound far above the largest texture buys fewer submits (about 0.1 ms each there) with
+    // page faults and resident memory: at 64 MiB DamagedHelmet's cold render peaked 20-40 MB
+    // higher. 32 MiB holds a 2048^2 RGBA8 texture with its chain (22.4 MB) and the small
+    // textures and meshes of most scenes at once.
+    static constexpr VkDeviceSize kDefaultBound = VkDeviceSize{32} << 20;
 
     explicit Uploads(Context& ctx, VkDeviceSize bound = kDefaultBound);
     Uploads(const Uploads&) = delete;
