@@ -67,13 +67,29 @@ void main() {
     // values as every viewer composites a PNG's straight alpha (a colour background gives
     // the same picture as the transparent one laid over it), then averaged. The output is
     // straight alpha, decoded again for the sRGB target (which re-encodes it exactly).
-    vec4 sum = vec4(0.0);
+    vec4 texels[samples];
+    bool same = true;
     for (int i = 0; i < samples; ++i) {
-        vec4 texel = texelFetch(hdr_image, xy, i);
-        sum += post.composite < 0.5
-                   ? vec4(srgb_encode(display(sanitize_hdr(texel.rgb) * post.exposure_scale)), 1.0)
-                   : over_encoded(texel);
+        texels[i] = texelFetch(hdr_image, xy, i);
+        same = same && all(equal(floatBitsToUint(texels[i]), floatBitsToUint(texels[0])));
     }
-    vec4 mean = sum / float(samples);
+    vec4 mean;
+    if (same) {
+        // Samples alike to the bit (every pixel but the edges): one tonemap. The mean of n
+        // equal values e, summed in order and divided by n, is e exactly for n = 1, 2 and 4
+        // (e + e and 3e + e round to 2e and 4e, and the division by a power of two is
+        // exact), so this is the loop's picture bit for bit.
+        mean = post.composite < 0.5
+                   ? vec4(srgb_encode(display(sanitize_hdr(texels[0].rgb) * post.exposure_scale)), 1.0)
+                   : over_encoded(texels[0]);
+    } else {
+        vec4 sum = vec4(0.0);
+        for (int i = 0; i < samples; ++i) {
+            sum += post.composite < 0.5
+                       ? vec4(srgb_encode(display(sanitize_hdr(texels[i].rgb) * post.exposure_scale)), 1.0)
+                       : over_encoded(texels[i]);
+        }
+        mean = sum / float(samples);
+    }
     out_color = vec4(mean.a > 0.0 ? srgb_decode(mean.rgb / mean.a) : vec3(0.0), mean.a);
 }
