@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <optional>
+#include <span>
 #include <string>
 
 namespace texel {
@@ -25,5 +26,17 @@ struct PassTime {
     std::string name;
     std::optional<double> gpu_ms;  // empty without timestamps
 };
+
+// The GPU time of `passes` together; empty when any of them has none.
+inline std::optional<double> total_gpu_ms(std::span<const PassTime> passes) {
+    double sum = 0.0;
+    for (const PassTime& p : passes) {
+        if (!p.gpu_ms) {
+            return std::nullopt;
+        }
+        sum += *p.gpu_ms;
+    }
+    return sum;
+}
 
 }  // namespace texel

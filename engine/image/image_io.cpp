@@ -256,6 +256,17 @@ Status check_bmp(std::span<const unsigned char> head, std::uint64_t file_size,
     }
     return ok_status();
 }
+
+// The header checks made before OpenImageIO's reader sees a file (from its first 64 bytes
+// and its size): BMP's layout, WebP's texels per byte.
+bool has_header_check(FileFormat format) {
+    return format == FileFormat::Bmp || format == FileFormat::WebP;
+}
+Status check_header(FileFormat format, std::span<const unsigned char> head, std::uint64_t file_size,
+                    const std::string& where) {
+    return format == FileFormat::Bmp ? check_bmp(head, file_size, where)
+                                     : check_webp(head, file_size, where);
+}
 }  // namespace
 
 Result<Image> load_image(const fs::path& path, std::uint32_t max_dimension,
@@ -327,11 +338,10 @@ Result<Image> read_image(const fs::path& path, std::uint32_t max_dimension,
         }
         return decoded;
     }
-    if (*format == FileFormat::Bmp || *format == FileFormat::WebP) {
+    if (has_header_check(*format)) {
         std::error_code ec;
         const std::uint64_t size = fs::file_size(path, ec);
-        TEXEL_TRY((*format == FileFormat::Bmp ? check_bmp : check_webp)(
-            file_head(path, 64), ec ? 0 : size, path.string()));
+        TEXEL_TRY(check_header(*format, file_head(path, 64), ec ? 0 : size, path.string()));
     }
     auto plugin = oiio::api();
     TEXEL_TRY(plugin);
@@ -360,9 +370,9 @@ Result<Image> decode_image(std::span<const unsigned char> bytes, const std::stri
             TEXEL_TRY(ktx);
             return ktx2_image(*ktx, 0, 0, 0, where);
         }
-        if (*format == FileFormat::Bmp || *format == FileFormat::WebP) {
-            TEXEL_TRY((*format == FileFormat::Bmp ? check_bmp : check_webp)(
-                bytes.first(std::min<std::size_t>(bytes.size(), 64)), bytes.size(), where));
+        if (has_header_check(*format)) {
+            TEXEL_TRY(check_header(*format, bytes.first(std::min<std::size_t>(bytes.size(), 64)),
+                                   bytes.size(), where));
         }
         auto plugin = oiio::api();
         TEXEL_TRY(plugin);

@@ -1,5 +1,8 @@
 #include "render/frame.hpp"
 
+#include <algorithm>
+#include <span>
+
 #include "core/assert.hpp"
 
 namespace texel::render {
@@ -58,14 +61,9 @@ Result<vk::PassRun> Frame::run(vk::Context& ctx) {
 }
 
 std::optional<double> Frame::gpu_ms(const vk::PassRun& run, std::size_t begin, std::size_t end) {
-    double sum = 0.0;
-    for (std::size_t i = begin; i < end && i < run.timings.size(); ++i) {
-        if (!run.timings[i].gpu_ms) {
-            return std::nullopt;
-        }
-        sum += *run.timings[i].gpu_ms;
-    }
-    return sum;
+    end = std::min(end, run.timings.size());
+    begin = std::min(begin, end);
+    return total_gpu_ms(std::span(run.timings).subspan(begin, end - begin));
 }
 
 }  // namespace texel::render

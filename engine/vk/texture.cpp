@@ -164,18 +164,10 @@ Status stage(Uploads& batch, const std::shared_ptr<Texture>& tex,
     // Its figures: the GPU time of its passes (the blits apart), or without timestamps the
     // wall time of the submit that carried it.
     batch.add(std::move(passes), [tex](std::span<const PassTime> timings, double submit_ms) {
-        std::optional<double> all = 0.0;
-        std::optional<double> blits = 0.0;
-        for (std::size_t i = 0; i < timings.size(); ++i) {
-            const std::optional<double>& t = timings[i].gpu_ms;
-            all = all && t ? std::optional<double>(*all + *t) : std::nullopt;
-            if (i > 0 && i + 1 < timings.size()) {
-                blits = blits && t ? std::optional<double>(*blits + *t) : std::nullopt;
-            }
-        }
-        tex->submit_ms = all.value_or(submit_ms);
+        tex->submit_ms = total_gpu_ms(timings).value_or(submit_ms);
         if (tex->mip_path == MipPath::Blit) {
-            tex->mip_gpu_ms = blits;
+            // The blits: every pass between the copy and the last.
+            tex->mip_gpu_ms = total_gpu_ms(timings.subspan(1, timings.size() - 2));
         }
     });
     return ok_status();

@@ -13,6 +13,10 @@ namespace {
 // bytes: RGBA32F, BC2-BC7) and of 4.
 constexpr VkDeviceSize kAlignment = 16;
 
+VkDeviceSize aligned(VkDeviceSize offset) {
+    return (offset + kAlignment - 1) / kAlignment * kAlignment;
+}
+
 }  // namespace
 
 Uploads::Uploads(Context& ctx, VkDeviceSize bound) : m_ctx(ctx), m_bound(bound) {}
@@ -32,17 +36,15 @@ void Uploads::release() {
 }
 
 Result<Uploads::Room> Uploads::stage(VkDeviceSize bytes) {
-    const VkDeviceSize offset = (m_used + kAlignment - 1) / kAlignment * kAlignment;
-    if (m_staging != nullptr && offset + bytes > m_staging->size()) {
-        TEXEL_TRY(submit());
+    if (m_staging != nullptr && aligned(m_used) + bytes > m_staging->size()) {
+        TEXEL_TRY(submit());  // gives the staging back, emptied
     }
     if (m_staging == nullptr) {
         auto held = m_ctx.hold_staging(std::max(bytes, m_bound));
         TEXEL_TRY(held);
         m_staging = *held;
-        m_used = 0;
     }
-    const VkDeviceSize at = (m_used + kAlignment - 1) / kAlignment * kAlignment;
+    const VkDeviceSize at = aligned(m_used);
     m_used = at + bytes;
     return Room{m_staging, at};
 }

@@ -1,10 +1,8 @@
 #include "texel/environment_options.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <vector>
@@ -13,6 +11,7 @@
 #include "core/memory_budget.hpp"
 #include "image/codecs.hpp"
 #include "image/environment_image.hpp"
+#include "image/image_io.hpp"
 #include "image/texture_load.hpp"
 
 namespace texel::cli {
@@ -258,17 +257,13 @@ Status claim_image_file(const std::string& path, const std::string& option, std:
     if (budget == 0 || !std::filesystem::is_regular_file(path, ec)) {
         return ok_status();  // a folder of faces, a pattern, builtin:NAME, or missing
     }
-    // The header is in the first bytes (an EXR's attributes may run to some KB).
-    std::ifstream in(path, std::ios::binary);
-    std::vector<unsigned char> head(64 * 1024);
-    in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
-    head.resize(static_cast<std::size_t>(std::max<std::streamsize>(in.gcount(), 0)));
-    // TGA has no signature: it is known by its extension, as the reader knows it.
-    std::string extension = std::filesystem::path(path).extension().string();
-    std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    const auto size =
-        extension == ".tga" ? image::codecs::peek_tga(head) : image::codecs::peek_size(head);
+    // The header is in the first bytes (an EXR's attributes may run to some KB). TGA has
+    // no signature: sniff_file knows it by its extension, as the reader does.
+    const std::vector<unsigned char> head = image::file_head(path, 64 * 1024);
+    const auto format = image::sniff_file(path);
+    const auto size = format && *format == image::FileFormat::Targa
+                          ? image::codecs::peek_tga(head)
+                          : image::codecs::peek_size(head);
     if (!size) {
         return ok_status();
     }
