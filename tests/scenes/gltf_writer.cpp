@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
+#include <span>
 
+#include "core/file_io.hpp"
 #include "image/image_io.hpp"
 
 namespace texel::test_scenes {
@@ -38,14 +39,14 @@ std::vector<float> flatten(const auto& vectors, int components) {
 
 }  // namespace
 
+// Files are written beside their name and renamed into place: test processes that run at
+// once write the same scenes, and a reader must never see one half written.
 void write_file(const std::filesystem::path& path, const std::vector<unsigned char>& bytes) {
-    std::ofstream(path, std::ios::binary)
-        .write(reinterpret_cast<const char*>(bytes.data()),
-               static_cast<std::streamsize>(bytes.size()));
+    (void)write_file_atomic(path, std::as_bytes(std::span(bytes)));
 }
 
 void write_file(const std::filesystem::path& path, const std::string& text) {
-    std::ofstream(path, std::ios::binary) << text;
+    (void)write_file_atomic(path, text);
 }
 
 std::string base64(const std::vector<unsigned char>& in) {
@@ -273,11 +274,7 @@ Result<std::filesystem::path> GltfWriter::write(const std::string& name) const {
     json += "\n \"buffers\": [{\"byteLength\": " + std::to_string(m_buffer.size()) +
             ", \"uri\": \"data:application/octet-stream;base64," + base64(m_buffer) + "\"}]\n}\n";
     const std::filesystem::path path = m_folder / (name + ".gltf");
-    std::ofstream out(path, std::ios::binary);
-    out << json;
-    if (!out) {
-        return make_error(ErrorCode::IoError, path.string() + ": cannot write");
-    }
+    TEXEL_TRY(write_file_atomic(path, json));
     return path;
 }
 

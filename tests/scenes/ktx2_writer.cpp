@@ -1,11 +1,11 @@
 #include "scenes/ktx2_writer.hpp"
 
-#include <fstream>
-
 #include <zstd.h>
 
 #include <cstring>
 #include <numeric>
+
+#include "core/file_io.hpp"
 
 namespace texel::test_scenes {
 
@@ -99,19 +99,19 @@ Bytes write_ktx2(const Spec& s, const std::vector<Bytes>& levels) {
 
 // A unit quad with one unlit base-colour texture, the image `uri` (KTX2), as glTF.
 void write_unlit_quad(const std::filesystem::path& gltf, const std::string& uri) {
-    std::ofstream(gltf) << R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
+    (void)write_file_atomic(gltf, R"({"asset": {"version": "2.0"}, "scenes": [{"nodes": [0]}],
  "nodes": [{"mesh": 0}],
  "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
  "materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}, "extensions": {"KHR_materials_unlit": {}}}],
  "extensionsUsed": ["KHR_materials_unlit"],
  "textures": [{"source": 0}], "images": [{"uri": ")" +
-                               uri + R"(", "mimeType": "image/ktx2"}],
+                                      uri + R"(", "mimeType": "image/ktx2"}],
  "buffers": [{"byteLength": 92, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAACAPwAAgD8AAAAAAAAAAAAAgD8AAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAEAAgAAAAIAAwA="}],
  "bufferViews": [{"buffer": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
                  {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
  "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0,0,0], "max": [1,1,0]},
                {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
-               {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})";
+               {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]})");
 }
 
 }  // namespace texel::test_scenes
