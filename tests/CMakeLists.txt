@@ -37,6 +37,7 @@ add_executable(texel_unit_tests
   unit/etc1s_test.cpp
   unit/bc7_test.cpp
   unit/tangents_test.cpp
+  unit/normal_bake_test.cpp
   unit/image_test.cpp
   unit/scene_test.cpp
   unit/shader_test.cpp
@@ -72,6 +73,7 @@ add_executable(texel_gpu_tests
   gpu/shared_model_test.cpp
   gpu/pass_test.cpp
   gpu/uploads_test.cpp
+  gpu/normal_bake_test.cpp
   gpu/cli_batch_test.cpp
   gpu/stability_test.cpp
   gpu/environment_test.cpp
@@ -94,7 +96,7 @@ target_compile_definitions(texel_gpu_tests PRIVATE
   TEXEL_BIN_DIR="$<TARGET_FILE_DIR:texel>"
   TEXEL_ASSETS_DIR="${PROJECT_SOURCE_DIR}/tests/assets")
 add_dependencies(texel_gpu_tests texel_oiio texel two-part-mapping magnification wrap-modes minification
-                 environment-mapping orange image-based-lighting cube-map-uses texel_shaders)
+                 environment-mapping orange image-based-lighting cube-map-uses normal-baking texel_shaders)
 gtest_discover_tests(texel_gpu_tests PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}" LABELS gpu
                      DISCOVERY_TIMEOUT 60)
 

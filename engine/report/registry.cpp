@@ -15,6 +15,7 @@
 #include "report/filtering.hpp"
 #include "report/highlights.hpp"
 #include "report/ibl.hpp"
+#include "report/normal_bake.hpp"
 #include "report/stability.hpp"
 #include "report/surface.hpp"
 #include "report/temporal.hpp"
@@ -297,6 +298,20 @@ std::string highlights_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string bake_normals_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>texel bake-normals on a geodesic sphere (HIGH) and an icosahedron of 20 atlas "
+         "islands (LOW): the RMSE of LOW with the baked map against HIGH, rendered alike, over "
+         "the pixels both cover (LOW alone in rmse_low), per map side against the bake's "
+         "time; then the bake's time as HIGH's triangles grow (its bounding-volume "
+         "hierarchy).</p>\n";
+    h << "<p><img src=\"bake-normals/bake_normals.png\" alt=\"error against bake time\"> "
+         "<img src=\"bake-normals/bake_normals_time.png\" alt=\"time against triangles\"></p>\n";
+    h << html_table(read_csv(dir / "bake-normals" / "bake_normals.csv"));
+    h << "<p>CSV: <a href=\"bake-normals/bake_normals.csv\">bake_normals.csv</a>.</p>\n";
+    return h.str();
+}
+
 // The quick filtering sweep `all --quick` and the test suite run.
 FilteringReportOptions filtering_options(const Request& r) {
     FilteringReportOptions f;
@@ -396,6 +411,10 @@ constexpr Module kModules[] = {
          return report_compressed(dir, swept(r, quick));
      },
      nullptr},
+    {"bake-normals", "Baked normal maps against the fine mesh",
+     "a geodesic sphere's normals baked onto an icosahedron: render error against HIGH per map "
+     "side and bake time, and bake time against HIGH's triangles (CSV + plots)",
+     report_bake_normals, bake_normals_section},
     {"all", "Every report", "every report and DIR/index.html", run_all, nullptr},
 };
 

@@ -145,6 +145,91 @@ Mesh make_blob(std::uint32_t slices, std::uint32_t stacks) {
     return m;
 }
 
+Mesh make_icosphere(float radius, std::uint32_t subdivisions) {
+    const float g = (1.0f + std::sqrt(5.0f)) / 2.0f;
+    std::vector<glm::vec3> points = {{-1, g, 0}, {1, g, 0}, {-1, -g, 0}, {1, -g, 0},
+                                     {0, -1, g}, {0, 1, g}, {0, -1, -g}, {0, 1, -g},
+                                     {g, 0, -1}, {g, 0, 1}, {-g, 0, -1}, {-g, 0, 1}};
+    std::vector<std::uint32_t> tris = {0, 11, 5, 0, 5,  1,  0,  1,  7,  0,  7, 10, 0, 10, 11,
+                                       1, 5,  9, 5, 11, 4,  11, 10, 2,  10, 7, 6,  7, 1,  8,
+                                       3, 9,  4, 3, 4,  2,  3,  2,  6,  3,  6, 8,  3, 8,  9,
+                                       4, 9,  5, 2, 4,  11, 6,  2,  10, 8,  6, 7,  9, 8,  1};
+    for (glm::vec3& p : points) {
+        p = glm::normalize(p);
+    }
+    for (std::uint32_t level = 0; level < subdivisions; ++level) {
+        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> middles;
+        auto middle = [&](std::uint32_t a, std::uint32_t b) {
+            const auto key = std::minmax(a, b);
+            auto [it, added] = middles.try_emplace(key, static_cast<std::uint32_t>(points.size()));
+            if (added) {
+                points.push_back(glm::normalize(points[a] + points[b]));
+            }
+            return it->second;
+        };
+        std::vector<std::uint32_t> finer;
+        finer.reserve(tris.size() * 4);
+        for (std::size_t t = 0; t + 2 < tris.size(); t += 3) {
+            const std::uint32_t a = tris[t], b = tris[t + 1], c = tris[t + 2];
+            const std::uint32_t ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+            finer.insert(finer.end(), {a, ab, ca, ab, b, bc, ca, bc, c, ab, bc, ca});
+        }
+        tris = std::move(finer);
+    }
+    Mesh m;
+    m.name = "icosphere";
+    m.vertices.reserve(points.size());
+    for (const glm::vec3& p : points) {
+        m.vertices.push_back({p * radius, p, glm::vec2(0.0f)});
+    }
+    m.indices = std::move(tris);
+    return m;
+}
+
+Mesh make_triangle_atlas(const Mesh& mesh, float gutter) {
+    const std::size_t triangles = mesh.indices.size() / 3;
+    const std::size_t cells = (triangles + 1) / 2;
+    const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(cells))));
+    const std::size_t rows = columns == 0 ? 0 : (cells + columns - 1) / columns;
+    // The lower-left half of a unit cell, its long edge and its legs `gutter` inside.
+    const float far = 1.0f - gutter * (1.0f + std::sqrt(2.0f));
+    const glm::vec2 half[3] = {{gutter, gutter}, {far, gutter}, {gutter, far}};
+    Mesh m;
+    m.name = mesh.name + " atlas";
+    m.vertices.reserve(triangles * 3);
+    m.indices.reserve(triangles * 3);
+    for (std::size_t t = 0; t < triangles; ++t) {
+        const std::size_t cell = t / 2;
+        const glm::vec2 origin(static_cast<float>(cell % columns),
+                               static_cast<float>(cell / columns));
+        for (int k = 0; k < 3; ++k) {
+            Vertex v = mesh.vertices[mesh.indices[t * 3 + k]];
+            // The second triangle of a pair takes the other half, turned by half a turn.
+            const glm::vec2 local = t % 2 == 0 ? half[k] : glm::vec2(1.0f) - half[k];
+            v.uv =
+                (origin + local) / glm::vec2(static_cast<float>(columns), static_cast<float>(rows));
+            m.indices.push_back(static_cast<std::uint32_t>(m.vertices.size()));
+            m.vertices.push_back(v);
+        }
+    }
+    return m;
+}
+
+void set_face_normals(Mesh& mesh) {
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+        Vertex* v[3] = {&mesh.vertices[mesh.indices[t]], &mesh.vertices[mesh.indices[t + 1]],
+                        &mesh.vertices[mesh.indices[t + 2]]};
+        const glm::vec3 n =
+            glm::cross(v[1]->position - v[0]->position, v[2]->position - v[0]->position);
+        const float len = glm::length(n);
+        if (len > 0.0f) {
+            for (Vertex* corner : v) {
+                corner->normal = n / len;
+            }
+        }
+    }
+}
+
 void compute_smooth_normals(Mesh& mesh) {
     auto key = [](const glm::vec3& p) {
         std::uint32_t k[3];

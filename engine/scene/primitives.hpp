@@ -34,6 +34,21 @@ Mesh make_torus(float major, float minor, std::uint32_t segments, std::uint32_t 
 // between them. Texture coordinates are the sphere's; normals are recomputed.
 Mesh make_blob(std::uint32_t slices, std::uint32_t stacks);
 
+// Geodesic sphere: an icosahedron inscribed in the sphere of `radius`, each triangle split
+// into four `subdivisions` times (20 x 4^subdivisions triangles), new vertices pushed onto
+// the sphere; shared vertices, normals exactly radial, texture coordinates (0, 0).
+Mesh make_icosphere(float radius, std::uint32_t subdivisions);
+
+// `mesh` with every triangle an island of its own in one texture atlas: vertices unshared
+// (normals and positions kept), the triangles in pairs in the cells of a square grid, each
+// pair the two halves of its cell, moved `gutter` (a fraction of the cell side) away from
+// the cell's edges and from each other.
+Mesh make_triangle_atlas(const Mesh& mesh, float gutter);
+
+// Every corner of every triangle takes the triangle's own normal: flat shading for a mesh
+// whose triangles share no vertex (make_triangle_atlas); zero-area triangles keep theirs.
+void set_face_normals(Mesh& mesh);
+
 // Smooth vertex normals: area-weighted face normals summed over every vertex at the same
 // position (so seam and pole duplicates agree), normalised; zero sums get +y.
 void compute_smooth_normals(Mesh& mesh);

@@ -4,13 +4,13 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <vector>
 
 #include "core/parallel.hpp"
 #include "core/timer.hpp"
 #include "image/pyramid.hpp"
 #include "math/environment_math.hpp"
+#include "scene/bvh.hpp"
 
 namespace texel::scene {
 namespace {
@@ -24,155 +24,6 @@ struct Triangle {
     dvec2 uv[3];
     int material;
     bool mirrored;  // the instance's transform mirrors (winding reversed)
-};
-
-struct Node {
-    dvec3 lo, hi;
-    std::uint32_t first, count;  // leaf: triangles [first, first + count); inner: count 0
-    std::uint32_t left, right;
-};
-
-struct Hit {
-    double t = std::numeric_limits<double>::infinity();
-    std::uint32_t tri = 0;
-    double b1 = 0.0, b2 = 0.0;
-};
-
-class Bvh {
-public:
-    explicit Bvh(std::vector<Triangle> tris) : m_tris(std::move(tris)) {
-        m_order.resize(m_tris.size());
-        std::iota(m_order.begin(), m_order.end(), 0u);
-        if (!m_tris.empty()) {
-            build(0, static_cast<std::uint32_t>(m_tris.size()));
-        }
-    }
-    const Triangle& triangle(std::uint32_t i) const { return m_tris[i]; }
-    std::size_t size() const { return m_tris.size(); }
-
-    bool intersect(const dvec3& o, const dvec3& d, Hit& hit) const {
-        if (m_nodes.empty()) {
-            return false;
-        }
-        const dvec3 inv(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
-        std::uint32_t stack[64];
-        int top = 0;
-        stack[top++] = 0;
-        bool found = false;
-        while (top > 0) {
-            const Node& node = m_nodes[stack[--top]];
-            if (!box_hit(node, o, inv, hit.t)) {
-                continue;
-            }
-            if (node.count > 0) {
-                for (std::uint32_t k = node.first; k < node.first + node.count; ++k) {
-                    found = triangle_hit(m_order[k], o, d, hit) || found;
-                }
-            } else if (top + 2 <= 64) {
-                stack[top++] = node.left;
-                stack[top++] = node.right;
-            }
-        }
-        return found;
-    }
-
-private:
-    static bool box_hit(const Node& n, const dvec3& o, const dvec3& inv, double t_max) {
-        double t0 = 0.0, t1 = t_max;
-        for (int a = 0; a < 3; ++a) {
-            double ta = (n.lo[a] - o[a]) * inv[a];
-            double tb = (n.hi[a] - o[a]) * inv[a];
-            if (ta > tb) {
-                std::swap(ta, tb);
-            }
-            // NaN (0 * inf on a slab's plane) keeps the box: the comparisons below fail.
-            t0 = ta > t0 ? ta : t0;
-            t1 = tb < t1 ? tb : t1;
-            if (t0 > t1) {
-                return false;
-            }
-        }
-        return true;
-    }
-
-    // Moller-Trumbore in double; hits closer than a relative epsilon are the surface the
-    // ray leaves.
-    bool triangle_hit(std::uint32_t i, const dvec3& o, const dvec3& d, Hit& hit) const {
-        const Triangle& t = m_tris[i];
-        const dvec3 e1 = t.p[1] - t.p[0], e2 = t.p[2] - t.p[0];
-        const dvec3 pv = glm::cross(d, e2);
-        const double det = glm::dot(e1, pv);
-        if (std::fabs(det) < 1e-300) {
-            return false;
-        }
-        const double inv_det = 1.0 / det;
-        const dvec3 tv = o - t.p[0];
-        const double b1 = glm::dot(tv, pv) * inv_det;
-        if (b1 < 0.0 || b1 > 1.0) {
-            return false;
-        }
-        const dvec3 qv = glm::cross(tv, e1);
-        const double b2 = glm::dot(d, qv) * inv_det;
-        if (b2 < 0.0 || b1 + b2 > 1.0) {
-            return false;
-        }
-        const double dist = glm::dot(e2, qv) * inv_det;
-        const double eps = 1e-9 * (1.0 + glm::length(o));
-        if (dist <= eps || dist >= hit.t) {
-            return false;
-        }
-        hit.t = dist;
-        hit.tri = i;
-        hit.b1 = b1;
-        hit.b2 = b2;
-        return true;
-    }
-
-    std::uint32_t build(std::uint32_t first, std::uint32_t count) {
-        const auto index = static_cast<std::uint32_t>(m_nodes.size());
-        m_nodes.push_back({});
-        dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
-        dvec3 clo = lo, chi = hi;
-        for (std::uint32_t k = first; k < first + count; ++k) {
-            const Triangle& t = m_tris[m_order[k]];
-            for (const dvec3& p : t.p) {
-                lo = glm::min(lo, p);
-                hi = glm::max(hi, p);
-            }
-            const dvec3 c = (t.p[0] + t.p[1] + t.p[2]) / 3.0;
-            clo = glm::min(clo, c);
-            chi = glm::max(chi, c);
-        }
-        m_nodes[index].lo = lo;
-        m_nodes[index].hi = hi;
-        if (count <= 4) {
-            m_nodes[index].first = first;
-            m_nodes[index].count = count;
-            return index;
-        }
-        const dvec3 extent = chi - clo;
-        const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0
-                         : extent.y >= extent.z                       ? 1
-                                                                      : 2;
-        const std::uint32_t mid = first + count / 2;
-        std::nth_element(m_order.begin() + first, m_order.begin() + mid,
-                         m_order.begin() + first + count, [&](std::uint32_t a, std::uint32_t b) {
-                             const Triangle& ta = m_tris[a];
-                             const Triangle& tb = m_tris[b];
-                             return ta.p[0][axis] + ta.p[1][axis] + ta.p[2][axis] <
-                                    tb.p[0][axis] + tb.p[1][axis] + tb.p[2][axis];
-                         });
-        const std::uint32_t left = build(first, mid - first);
-        const std::uint32_t right = build(mid, first + count - mid);
-        m_nodes[index].count = 0;
-        m_nodes[index].left = left;
-        m_nodes[index].right = right;
-        return index;
-    }
-
-    std::vector<Triangle> m_tris;
-    std::vector<std::uint32_t> m_order;
-    std::vector<Node> m_nodes;
 };
 
 double wrap(double x, Wrap mode) {
@@ -265,8 +116,9 @@ dvec3 sample_texture(const Texture& tex, dvec2 uv, double* alpha) {
 
 class Tracer {
 public:
-    Tracer(const Scene& scene, const TraceOptions& options, Bvh& bvh)
-        : m_scene(scene), m_options(options), m_bvh(bvh) {
+    Tracer(const Scene& scene, const TraceOptions& options, const std::vector<Triangle>& tris,
+           const TriangleBvh& bvh)
+        : m_scene(scene), m_options(options), m_tris(tris), m_bvh(bvh) {
         const double a = glm::radians(-static_cast<double>(scene.environment.rotation_deg));
         m_turn = glm::dmat3(dvec3(std::cos(a), 0.0, -std::sin(a)), dvec3(0.0, 1.0, 0.0),
                             dvec3(std::sin(a), 0.0, std::cos(a)));
@@ -324,7 +176,7 @@ public:
     dvec3 radiance(const dvec3& o, const dvec3& d, std::uint32_t depth, bool primary,
                    std::atomic<std::uint64_t>& rays, bool* missed = nullptr) const {
         rays.fetch_add(1, std::memory_order_relaxed);
-        Hit hit;
+        RayHit hit;
         if (!m_bvh.intersect(o, d, hit)) {
             if (missed) {
                 *missed = true;
@@ -335,7 +187,7 @@ public:
             return primary && !m_options.background_environment ? dvec3(m_scene.background)
                                                                 : environment(d);
         }
-        const Triangle& t = m_bvh.triangle(hit.tri);
+        const Triangle& t = m_tris[hit.triangle];
         const double b0 = 1.0 - hit.b1 - hit.b2;
         const dvec3 p = o + hit.t * d;
         dvec3 n = b0 * t.n[0] + hit.b1 * t.n[1] + hit.b2 * t.n[2];
@@ -395,7 +247,8 @@ public:
 private:
     const Scene& m_scene;
     const TraceOptions& m_options;
-    Bvh& m_bvh;
+    const std::vector<Triangle>& m_tris;
+    const TriangleBvh& m_bvh;
     glm::dmat3 m_turn{1.0};
     const Projector* m_spot = nullptr;
     const Projector* m_omni = nullptr;
@@ -450,7 +303,12 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
     Timer build_timer;
     auto tris = world_triangles(scene);
     TEXEL_TRY(tris);
-    Bvh bvh(std::move(*tris));
+    std::vector<TriangleBvh::Corners> corners;
+    corners.reserve(tris->size());
+    for (const Triangle& t : *tris) {
+        corners.push_back({t.p[0], t.p[1], t.p[2]});
+    }
+    const TriangleBvh bvh(std::move(corners));
     const double build_ms = build_timer.elapsed_ms();
 
     Timer trace_timer;
@@ -459,7 +317,7 @@ Result<image::Image> trace_reference(const Scene& scene, const Camera& camera,
         glm::inverse(glm::dmat4(camera.projection_matrix(static_cast<float>(aspect))) *
                      glm::dmat4(math::view_matrix(camera.pose)));
     image::Image out(options.width, options.height, 4, image::PixelType::F32);
-    Tracer tracer(scene, options, bvh);
+    Tracer tracer(scene, options, *tris, bvh);
     std::atomic<std::uint64_t> rays{0};
     const std::uint32_t n_samples = std::clamp(options.samples, 1u, 16u);
     parallel_for(

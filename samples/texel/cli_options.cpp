@@ -38,23 +38,6 @@ std::string report_names_help() {
     return help;
 }
 
-CLI::Validator finite_range(double lo, double hi) {
-    const std::string range =
-        "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]";
-    return CLI::Validator(
-        [lo, hi, range](std::string& text) -> std::string {
-            double v = 0.0;
-            if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) {
-                return "'" + text + "' is not a finite number";
-            }
-            if (!(v >= lo && v <= hi)) {
-                return "Value " + text + " not in range " + range;
-            }
-            return {};
-        },
-        "FLOAT in " + range);
-}
-
 // An index into a file's list (0, 1, 2 ...): a plain decimal integer that fits an int.
 CLI::Validator index_value() {
     return CLI::Validator(
@@ -479,23 +462,6 @@ CLI::App* add_diff_command(CLI::App& app, DiffOptions& d) {
     return diff;
 }
 
-CLI::App* add_height_to_normal_command(CLI::App& app, HeightToNormalOptions& hn) {
-    CLI::App* h2n = app.add_subcommand(
-        "height-to-normal",
-        "Convert a height map (R channel) into a tangent-space normal map (glTF: +Y green up)");
-    h2n->add_option("input", hn.input, "Height map")->required();
-    h2n->add_option("output", hn.output, "Normal map, .png")->required();
-    h2n->add_option("--scale", hn.scale,
-                    "Height of white above black in texture-coordinate units (the texture is 1 "
-                    "wide)")
-        ->check(finite_range(0.0, 1e6))
-        ->capture_default_str();
-    h2n->add_option("--max-memory", hn.max_memory,
-                    "Memory budget for the height map, e.g. 512M (default: half this "
-                    "machine's memory), checked from its header before it is read");
-    return h2n;
-}
-
 CLI::App* add_report_command(CLI::App& app, ReportOptions& rep) {
     CLI::App* report = app.add_subcommand(
         "report", "Measure a family of settings and write the figures into a folder");
@@ -545,7 +511,8 @@ Command parse_command_line(int argc, const char* const* argv) {
     Command cmd;
     CLI::App app{"texel: a texture-focused Vulkan renderer that renders offscreen", "texel"};
     app.footer(
-        "Subcommands: render, batch, bench, diff, report, height-to-normal, devices "
+        "Subcommands: render, batch, bench, diff, report, height-to-normal, bake-normals, "
+        "devices "
         "(texel SUBCOMMAND --help for each).\nDocumentation: docs/ in texel's source tree, "
         "one page per topic (docs/cli.md: every option), linked from its README.md.");
     app.require_subcommand(1);
@@ -559,6 +526,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     CLI::App* bench = add_bench_command(app, cmd.bench, bench_uv_method);
     CLI::App* diff = add_diff_command(app, cmd.diff);
     CLI::App* h2n = add_height_to_normal_command(app, cmd.height_to_normal);
+    CLI::App* bake = add_bake_normals_command(app, cmd.bake_normals);
     CLI::App* report = add_report_command(app, cmd.report);
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 
@@ -587,6 +555,8 @@ Command parse_command_line(int argc, const char* const* argv) {
         cmd.kind = Command::Kind::Diff;
     } else if (h2n->parsed()) {
         cmd.kind = Command::Kind::HeightToNormal;
+    } else if (bake->parsed()) {
+        cmd.kind = Command::Kind::BakeNormals;
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
         device_from_env(cmd.report.device);

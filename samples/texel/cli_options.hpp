@@ -17,6 +17,7 @@
 namespace CLI {
 class App;
 class Option;
+class Validator;
 }  // namespace CLI
 
 namespace texel::cli {
@@ -212,6 +213,19 @@ struct HeightToNormalOptions {
     std::string max_memory;  // "" : half this machine's memory
 };
 
+// `texel bake-normals HIGH LOW -o OUT.png`.
+struct BakeNormalsOptions {
+    std::string high;
+    std::string low;
+    std::string output;
+    std::uint32_t size = 1024;
+    double cage = 0.0;  // 0: 5 % of LOW's bounding-box diagonal
+    int uv_set = 0;
+    std::uint32_t padding = 16;
+    std::uint32_t bits = 8;
+    std::string max_memory;  // "" : half this machine's memory
+};
+
 struct ReportOptions {
     std::string name;                // which report: filtering, uv-distortion, stability, all
     bool quick = false;              // the reduced sweep
@@ -234,6 +248,7 @@ struct Command {
         Report,
         Devices,
         HeightToNormal,
+        BakeNormals,
         Exit
     } kind = Kind::Exit;
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
@@ -243,8 +258,16 @@ struct Command {
     BenchOptions bench;
     DiffOptions diff;
     HeightToNormalOptions height_to_normal;
+    BakeNormalsOptions bake_normals;
     ReportOptions report;
 };
+
+// CLI11's check for a finite number in [lo, hi] (a plain range lets NaN through).
+CLI::Validator finite_range(double lo, double hi);
+
+// The texture tools' subcommands (tool_commands.cpp).
+CLI::App* add_height_to_normal_command(CLI::App& app, HeightToNormalOptions& options);
+CLI::App* add_bake_normals_command(CLI::App& app, BakeNormalsOptions& options);
 
 // Parses argv. Help and usage errors are printed here (help to stdout, errors to stderr)
 // and come back as Kind::Exit with the exit code to use.

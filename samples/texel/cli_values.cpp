@@ -2,6 +2,8 @@
 // colours and scene references (declared in texel/cli_options.hpp).
 #include "texel/cli_options.hpp"
 
+#include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -206,4 +208,21 @@ Result<SceneRef> parse_scene(const std::string& text) {
 }
 
 // The scene and image options `texel render` and `texel bench` share. Returns --uv-method.
+CLI::Validator finite_range(double lo, double hi) {
+    const std::string range =
+        "[" + CLI::detail::to_string(lo) + " - " + CLI::detail::to_string(hi) + "]";
+    return CLI::Validator(
+        [lo, hi, range](std::string& text) -> std::string {
+            double v = 0.0;
+            if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v)) {
+                return "'" + text + "' is not a finite number";
+            }
+            if (!(v >= lo && v <= hi)) {
+                return "Value " + text + " not in range " + range;
+            }
+            return {};
+        },
+        "FLOAT in " + range);
+}
+
 }  // namespace texel::cli

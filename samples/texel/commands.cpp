@@ -1,6 +1,5 @@
 #include "texel/commands.hpp"
 
-#include "image/height_to_normal.hpp"
 #include "texel/environment_options.hpp"
 
 #include <algorithm>
@@ -113,36 +112,6 @@ int run_diff(const DiffOptions& o) {
     return r->passed ? kExitOk : kExitFailure;
 }
 
-int run_height_to_normal(const HeightToNormalOptions& o) {
-    if (auto output = check_output_path(o.output, {{o.input, "the height map"}}); !output) {
-        return exit_usage(output.error());
-    }
-    if (image::output_kind(o.output).ok() &&
-        *image::output_kind(o.output) != image::FileKind::Png) {
-        return exit_usage(make_error(ErrorCode::InvalidArgument,
-                                     o.output + ": a normal map is written as 8-bit .png"));
-    }
-    auto budget = memory_budget(o.max_memory);
-    if (!budget) {
-        return exit_usage(budget.error());
-    }
-    if (auto claim = claim_image_file(o.input, "texel height-to-normal", *budget); !claim) {
-        return exit_failure(claim.error());
-    }
-    auto height = image::load_image(o.input, 16384);
-    if (!height) {
-        return exit_failure(height.error());
-    }
-    const image::Image normals = image::height_to_normal(*height, o.scale);
-    if (auto saved = image::save_image(o.output, normals.converted(image::PixelType::U8, 3));
-        !saved) {
-        return exit_failure(saved.error());
-    }
-    std::printf("wrote %s (%ux%u normal map, scale %g)\n", o.output.c_str(), normals.width(),
-                normals.height(), o.scale);
-    return kExitOk;
-}
-
 int run_devices() {
     auto devices = session::list_devices();
     if (!devices) {
@@ -194,6 +163,8 @@ int run(const Command& command) {
             return run_devices();
         case Command::Kind::HeightToNormal:
             return run_height_to_normal(command.height_to_normal);
+        case Command::Kind::BakeNormals:
+            return run_bake_normals(command.bake_normals);
         case Command::Kind::Exit:
             return command.exit_code;
     }

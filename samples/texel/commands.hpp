@@ -26,6 +26,9 @@ Status check_output_path(const std::filesystem::path& output,
 int run_diff(const DiffOptions& options);
 int run_report(const ReportOptions& options);
 int run_devices();
+// The texture tools (tool_commands.cpp).
+int run_height_to_normal(const HeightToNormalOptions& options);
+int run_bake_normals(const BakeNormalsOptions& options);
 
 int run(const Command& command);
 

@@ -554,11 +554,11 @@ void expect_parallax_convergence(const std::string& dir) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 8 of 8: stability"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 9 of 9: bake-normals"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
-    for (const char* id :
-         {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
-          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\""}) {
+    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
+                           "id=\"surface\"", "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"",
+                           "id=\"stability\"", "id=\"bake-normals\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     expect_links_present(out("all"), html);
@@ -570,7 +570,7 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
           "environment/environment_parallax.csv", "environment/environment_seams.csv",
           "surface/surface.csv", "ibl/ibl_roughness.csv", "ibl/ibl_samples.csv",
           "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv", "highlights/highlights_error.csv",
-          "highlights/highlights_time.csv"}) {
+          "highlights/highlights_time.csv", "bake-normals/bake_normals.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {

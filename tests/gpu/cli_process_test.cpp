@@ -492,7 +492,7 @@ TEST_P(SampleGolden, UsageErrorsExitTwoAndHelpZero) {
 INSTANTIATE_TEST_SUITE_P(TextureSamples, SampleGolden,
                          ::testing::Values("magnification", "wrap-modes", "minification",
                                            "environment-mapping", "orange", "image-based-lighting",
-                                           "cube-map-uses"),
+                                           "cube-map-uses", "normal-baking"),
                          [](const auto& param_info) {
                              std::string n = param_info.param;
                              std::replace(n.begin(), n.end(), '-', '_');

@@ -132,11 +132,12 @@ TEST(CliParse, ReportNamesAreTheRegistrysModules) {
         EXPECT_EQ(c.report.name, name);
         in_all += m.section != nullptr;
     }
-    for (const char* expected : {"filtering", "uv-distortion", "environment", "surface", "temporal",
-                                 "ibl", "highlights", "stability", "compressed", "all"}) {
+    for (const char* expected :
+         {"filtering", "uv-distortion", "environment", "surface", "temporal", "ibl", "highlights",
+          "stability", "compressed", "bake-normals", "all"}) {
         EXPECT_TRUE(names.count(expected)) << expected;
     }
-    EXPECT_EQ(in_all, 8u);  // every report but compressed and all itself
+    EXPECT_EQ(in_all, 9u);  // every report but compressed and all itself
     EXPECT_EQ(report::find_module("nonsense"), nullptr);
     EXPECT_EQ(parse({"report", "nonsense", "-o", "dir"}).exit_code, kExitUsage);
 }
