@@ -37,8 +37,8 @@ void add_stages(GraphicsPipelineDesc& desc, VkShaderModule control, VkShaderModu
     desc.topology = VK_PRIMITIVE_TOPOLOGY_PATCH_LIST;
     desc.patch_control_points = 3;
     desc.vertex_bindings.push_back(
-        {kDisplacementWeightBinding, sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX});
-    desc.vertex_attributes.push_back({6, kDisplacementWeightBinding, VK_FORMAT_R32_SFLOAT, 0});
+        {kDisplacementWeightBinding, 2 * sizeof(float), VK_VERTEX_INPUT_RATE_VERTEX});
+    desc.vertex_attributes.push_back({6, kDisplacementWeightBinding, VK_FORMAT_R32G32_SFLOAT, 0});
 }
 
 void record_draws(VkCommandBuffer cmd, const GpuMesh& mesh, const scene::Material& material) {

@@ -358,8 +358,8 @@ Result<GpuMesh> upload_mesh(vk::Uploads& batch, const scene::Mesh& mesh, int i,
         buffer_bytes += bytes;
     }
     if (features & kFeatureDisplacement) {
-        const std::vector<float> weights = scene::displacement_weights(mesh);
-        const VkDeviceSize bytes = weights.size() * sizeof(float);
+        const std::vector<glm::vec2> weights = scene::displacement_weights(mesh);
+        const VkDeviceSize bytes = weights.size() * sizeof(glm::vec2);
         auto b = batch.buffer(weights.data(), bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
                               "mesh \"" + mesh.name + "\" displacement weights");
         TEXEL_TRY(b);

@@ -31,7 +31,7 @@ struct GpuMesh {
     // The optional streams, indexed like kVertexStreams; each only when a drawn variant
     // reads it (tangents for normal maps, vertex colours, TEXCOORD_1).
     std::array<std::optional<vk::Buffer>, kVertexStreamCount> streams;
-    // One float per vertex for displaced draws (scene::displacement_weights).
+    // Two floats per vertex for displaced draws (scene::displacement_weights).
     std::optional<vk::Buffer> displacement_weights;
     std::uint32_t index_count = 0;
 };

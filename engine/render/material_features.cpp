@@ -27,6 +27,8 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureToksvig, "TOKSVIG"},
     {kFeatureDisplacement, "DISPLACEMENT"},
     {kFeatureTessFractional, "TESS_FRACTIONAL"},
+    {kFeatureTessPhong, "TESS_PHONG"},
+    {kFeatureTessPn, "TESS_PN"},
     {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
     {kFeatureIbl, "IBL"},
     {kFeatureParallaxDepth, "PARALLAX_DEPTH"},
@@ -210,6 +212,11 @@ void surface_features(const scene::Scene& scene, const scene::Material& material
     if (material.surface == scene::Surface::Displacement) {
         f |= kFeatureDisplacement |
              (material.tess_fractional ? FeatureMask{kFeatureTessFractional} : FeatureMask{0});
+        if (material.tess_surface == scene::TessSurface::Phong) {
+            f |= kFeatureTessPhong;
+        } else if (material.tess_surface == scene::TessSurface::Pn) {
+            f |= kFeatureTessPn;
+        }
         // The tessellation stages carry position, normal and set 0 only.
         f &= ~(kFeatureNormalMap | kFeatureToksvig | kFeatureUv1);
     }

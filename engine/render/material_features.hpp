@@ -94,6 +94,9 @@ enum MaterialFeature : std::uint64_t {
     kFeatureOmniProjector = 1ull << (kFirstFeature + 24),
     // Debug: the floor view (DebugView::Floor): a constant colour, nothing sampled or lit.
     kFeatureViewFloor = 1ull << (kFirstFeature + 25),
+    // Displacement's curved surfaces (scene::TessSurface): Phong tessellation, PN triangles.
+    kFeatureTessPhong = 1ull << (kFirstFeature + 26),
+    kFeatureTessPn = 1ull << (kFirstFeature + 27),
     // A new feature takes the next bit; past bit 63 it does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =

@@ -19,6 +19,7 @@
 #include "report/stability.hpp"
 #include "report/surface.hpp"
 #include "report/temporal.hpp"
+#include "report/tess_surface.hpp"
 #include "report/uv_distortion.hpp"
 
 namespace texel::report {
@@ -312,6 +313,21 @@ std::string bake_normals_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string tess_surface_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p><code>--tess-surface flat|phong|pn</code> on an icosahedron inscribed in the unit "
+         "sphere, nothing displaced: the mean distance in pixels between its outline and the "
+         "sphere's per tessellation level, against the scene pass's GPU time; then background "
+         "pixels inside the flat outline of a coarse UV sphere and the cube (cracks).</p>\n";
+    h << "<p><img src=\"tess-surface/tess_surface.png\" alt=\"silhouette error against GPU "
+         "time\"> <img src=\"tess-surface/tess_surface_sheet.png\" alt=\"the modes\"></p>\n";
+    h << html_table(read_csv(dir / "tess-surface" / "tess_surface.csv"));
+    h << html_table(read_csv(dir / "tess-surface" / "tess_surface_cracks.csv"));
+    h << "<p>CSV: <a href=\"tess-surface/tess_surface.csv\">tess_surface.csv</a>, <a "
+         "href=\"tess-surface/tess_surface_cracks.csv\">tess_surface_cracks.csv</a>.</p>\n";
+    return h.str();
+}
+
 // The quick filtering sweep `all --quick` and the test suite run.
 FilteringReportOptions filtering_options(const Request& r) {
     FilteringReportOptions f;
@@ -415,6 +431,10 @@ constexpr Module kModules[] = {
      "a geodesic sphere's normals baked onto an icosahedron: render error against HIGH per map "
      "side and bake time, and bake time against HIGH's triangles (CSV + plots)",
      report_bake_normals, bake_normals_section},
+    {"tess-surface", "Curved tessellated surfaces against the sphere",
+     "displacement's flat, Phong and PN surfaces on an icosahedron: silhouette error against "
+     "the analytic sphere and GPU time per tessellation level, and crack counts (CSV + plot)",
+     report_tess_surface, tess_surface_section},
     {"all", "Every report", "every report and DIR/index.html", run_all, nullptr},
 };
 

@@ -7,7 +7,7 @@
 
 namespace texel::scene {
 
-std::vector<float> displacement_weights(const Mesh& mesh) {
+std::vector<glm::vec2> displacement_weights(const Mesh& mesh) {
     // Positions compared bit for bit: duplicates made for seams copy the position exactly.
     using Key = std::tuple<std::uint32_t, std::uint32_t, std::uint32_t>;
     auto key = [](const glm::vec3& p) {
@@ -15,32 +15,27 @@ std::vector<float> displacement_weights(const Mesh& mesh) {
         std::memcpy(b, &p, sizeof b);
         return Key{b[0], b[1], b[2]};
     };
-    std::map<Key, std::size_t> first;  // position -> the first vertex there
-    std::vector<float> w(mesh.vertices.size(), 1.0f);
+    // Per position: its first vertex, and whether any vertex there differs from it in
+    // coordinates or normal exactly (a seam: x), or in normal beyond the tolerance (y).
+    struct Place {
+        std::size_t first;
+        bool seam = false, hard = false;
+    };
+    std::map<Key, Place> places;
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
         const Vertex& v = mesh.vertices[i];
-        const auto [it, inserted] = first.emplace(key(v.position), i);
+        const auto [it, inserted] = places.try_emplace(key(v.position), Place{i});
         if (inserted) {
             continue;
         }
-        const Vertex& o = mesh.vertices[it->second];
-        if (o.uv != v.uv || o.normal != v.normal) {
-            w[i] = 0.0f;
-            w[it->second] = 0.0f;
-        }
+        const Vertex& o = mesh.vertices[it->second.first];
+        it->second.seam = it->second.seam || o.uv != v.uv || o.normal != v.normal;
+        it->second.hard = it->second.hard || glm::length(o.normal - v.normal) > 1e-4f;
     }
-    // A third vertex at a seam may match the first in everything but differ from another:
-    // every vertex at a seam position gets 0.
-    std::map<Key, bool> seam;
+    std::vector<glm::vec2> w(mesh.vertices.size());
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-        if (w[i] == 0.0f) {
-            seam[key(mesh.vertices[i].position)] = true;
-        }
-    }
-    for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
-        if (seam.count(key(mesh.vertices[i].position))) {
-            w[i] = 0.0f;
-        }
+        const Place& place = places.at(key(mesh.vertices[i].position));
+        w[i] = glm::vec2(place.seam ? 0.0f : 1.0f, place.hard ? 0.0f : 1.0f);
     }
     return w;
 }

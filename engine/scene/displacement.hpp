@@ -1,10 +1,13 @@
 #pragma once
-// Crack-free displacement: a weight per vertex that fades the displacement to 0 where two
-// charts meet. A vertex whose position is shared by another vertex with a different
+// Crack-free displacement: two weights per vertex. x fades the displacement to 0 where two
+// charts meet: a vertex whose position is shared by another vertex with a different
 // texture coordinate (a UV seam) or normal (a hard edge) gets 0, every other vertex 1.
 // Both sides of a seam then stay on the undisplaced surface, whatever their height maps
 // read there, so the tessellated surface has no cracks; inside each chart the weight rises
-// over one triangle.
+// over one triangle. y fades the curved surfaces (scene::TessSurface) the same way, but on
+// hard edges only: across a UV seam both sides have the same corners and normals, so they
+// curve alike. Normals within 1e-4 of each other (|a - b|, about 0.006 degrees) are the
+// same normal: primitives that compute a seam's normals twice may differ in the last bit.
 
 #include <vector>
 
@@ -12,7 +15,7 @@
 
 namespace texel::scene {
 
-std::vector<float> displacement_weights(const Mesh& mesh);
+std::vector<glm::vec2> displacement_weights(const Mesh& mesh);
 
 // The references surface detail is measured against (texel report surface, the GPU tests):
 // A height map's R channel at uv, bilinear at level 0 with the texture repeating, as the

@@ -119,6 +119,10 @@ glm::mat4 Projector::view_projection() const {
     return math::perspective_vk(fov_deg, aspect(), 0.01f, 1000.0f) * math::view_matrix(pose);
 }
 
+const char* tess_surface_name(TessSurface s) {
+    return name_of(kTessSurfaceNames, s).data();
+}
+
 const char* surface_name(Surface s) {
     return name_of(kSurfaceNames, s).data();  // the names are literals: NUL-terminated
 }

@@ -201,6 +201,24 @@ inline constexpr Named<Surface> kSurfaceNames[] = {
 };
 const char* surface_name(Surface s);
 
+// The surface displacement tessellates before the height moves it (--tess-surface):
+// Flat, the mesh's own triangles; Phong, Phong tessellation (Boubekeur and Alexa 2008: the
+// point projected onto each corner's tangent plane, interpolated, and blended with the
+// flat point by kPhongShape); Pn, curved point-normal triangles (Vlachos et al. 2001: a
+// cubic Bezier triangle from the corners and their normals). Both curve an edge from its
+// two end points and their normals alone, so triangles sharing an edge curve it alike; on
+// hard edges (vertices at one position with different normals) the curving fades to flat,
+// as displacement does on seams (scene/displacement.hpp).
+enum class TessSurface : std::uint8_t { Flat, Phong, Pn };
+inline constexpr Named<TessSurface> kTessSurfaceNames[] = {
+    {"flat", TessSurface::Flat},
+    {"phong", TessSurface::Phong},
+    {"pn", TessSurface::Pn},
+};
+const char* tess_surface_name(TessSurface s);
+// Phong tessellation's shape factor: 3/4, the paper's choice.
+inline constexpr float kPhongShape = 0.75f;
+
 struct Material {
     std::string name;
     Shading shading = Shading::BlinnPhong;
@@ -251,6 +269,7 @@ struct Material {
     float tess_pixels = 4.0f;
     std::uint32_t tess_max_level = 64;
     bool tess_fractional = false;
+    TessSurface tess_surface = TessSurface::Flat;
     // Environment mapping: the shaded colour mixed with the environment seen in the
     // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.
     float chrome = 0.0f;

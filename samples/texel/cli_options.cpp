@@ -173,6 +173,12 @@ void add_surface_options(CLI::App* render, RenderOptions& r) {
         ->add_option("--tess-spacing", r.tess_spacing,
                      "displacement: equal (integer levels, default) or fractional (odd)")
         ->check(CLI::IsMember({"equal", "fractional"}));
+    render
+        ->add_option("--tess-surface", r.tess_surface,
+                     "displacement: the surface tessellated before the height moves it: flat "
+                     "(the triangles, default), phong (Phong tessellation) or pn (PN "
+                     "triangles); the curved ones round a coarse mesh's silhouette")
+        ->check(CLI::IsMember(names_of(scene::kTessSurfaceNames)));
     render->add_option("--height", r.height,
                        "Height map (single channel used: R; 8 or 16 bit) replacing every "
                        "material's; white is high");

@@ -148,6 +148,7 @@ struct RenderOptions {
     std::optional<float> tess_pixels;  // displacement
     std::optional<std::uint32_t> tess_max_level;
     std::string tess_spacing;  // "" | equal | fractional
+    std::string tess_surface;  // "" | flat | phong | pn
     // --turntable N: N renders evenly spaced in azimuth, `output` a printf pattern with one
     // integer conversion (out_%03d.png); 0 = one render.
     std::uint32_t turntable = 0;

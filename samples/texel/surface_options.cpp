@@ -31,6 +31,9 @@ Result<SurfacePlan> plan_surface(const RenderOptions& o) {
     plan.tess_pixels = o.tess_pixels;
     plan.tess_max_level = o.tess_max_level;
     plan.fractional = o.tess_spacing == "fractional";
+    if (!o.tess_surface.empty()) {
+        plan.tess_surface = from_name(scene::kTessSurfaceNames, o.tess_surface);
+    }
     plan.shadows = o.parallax_shadows;
     plan.depth = o.parallax_depth;
     const bool parallax = plan.surface && *plan.surface >= scene::Surface::ParallaxOffset &&
@@ -41,11 +44,11 @@ Result<SurfacePlan> plan_surface(const RenderOptions& o) {
                               " needs --surface parallax-offset, parallax-limited, steep, "
                               "occlusion or relief");
     }
-    if ((o.tess_pixels || o.tess_max_level || !o.tess_spacing.empty()) &&
+    if ((o.tess_pixels || o.tess_max_level || !o.tess_spacing.empty() || !o.tess_surface.empty()) &&
         (!plan.surface || *plan.surface != scene::Surface::Displacement)) {
         return make_error(ErrorCode::InvalidArgument,
-                          "--tess-pixels, --tess-max-level and --tess-spacing need --surface "
-                          "displacement");
+                          "--tess-pixels, --tess-max-level, --tess-spacing and --tess-surface "
+                          "need --surface displacement");
     }
     if ((o.height_scale || o.parallax_steps || o.parallax_refine || !o.height.empty()) &&
         (!plan.surface || *plan.surface == scene::Surface::Flat)) {
@@ -71,6 +74,7 @@ std::string surface_scene_key(const RenderOptions& o) {
         << o.tess_pixels.value_or(0.0f) << '\n'
         << o.tess_max_level.value_or(0) << '\n'
         << o.tess_spacing << '\n'
+        << o.tess_surface << '\n'
         << o.parallax_shadows << '\n'
         << o.parallax_depth;
     return key.str();
@@ -124,6 +128,9 @@ Status apply_surface(const SurfacePlan& plan, scene::Scene& scene) {
             m.tess_max_level = *plan.tess_max_level;
         }
         m.tess_fractional = plan.fractional;
+        if (plan.tess_surface) {
+            m.tess_surface = *plan.tess_surface;
+        }
         m.parallax_shadows = plan.shadows;
         m.parallax_depth = plan.depth;
         any = any || m.height_texture >= 0;

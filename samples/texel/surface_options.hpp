@@ -21,6 +21,7 @@ struct SurfacePlan {
     bool toksvig = false;  // --normal-filter toksvig
     std::optional<float> tess_pixels;
     std::optional<std::uint32_t> tess_max_level;
+    std::optional<scene::TessSurface> tess_surface;
     bool fractional = false;
     bool shadows = false;  // --parallax-shadows
     bool depth = false;    // --parallax-depth

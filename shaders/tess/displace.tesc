@@ -12,12 +12,12 @@ layout(vertices = 3) out;
 layout(location = 0) in vec3 in_world[];
 layout(location = 1) in vec3 in_normal[];
 layout(location = 2) in vec2 in_uv[];
-layout(location = 3) in float in_weight[];
+layout(location = 3) in vec2 in_weight[];
 
 layout(location = 0) out vec3 out_world[];
 layout(location = 1) out vec3 out_normal[];
 layout(location = 2) out vec2 out_uv[];
-layout(location = 3) out float out_weight[];
+layout(location = 3) out vec2 out_weight[];
 
 // A point in pixels, or nothing useful behind the eye (w <= 0).
 precise vec3 to_pixels(vec3 p) {

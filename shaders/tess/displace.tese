@@ -1,14 +1,17 @@
 #version 460
-// Displacement, stage 3: each new vertex interpolated and moved along the interpolated
-// geometric normal by material.surface.x * (h - 1) * weight (the height field below the
-// surface, as the parallax modes place it; weight 0 on seams keeps charts together).
-// Equal spacing, or fractional odd spacing with TESS_FRACTIONAL. Vulkan's tessellation
+// Displacement, stage 3: each new vertex placed on the surface the patch's corners and
+// normals define - the flat triangle, or with HAVE_TESS_PHONG Phong tessellation, with HAVE_TESS_PN
+// a PN triangle (scene::TessSurface), either faded to flat by the curving weight on hard
+// edges - then moved along the interpolated geometric normal by
+// material.surface.x * (h - 1) * weight (the height field below the surface, as the
+// parallax modes place it; weight 0 on seams keeps charts together).
+// Equal spacing, or fractional odd spacing with HAVE_TESS_FRACTIONAL. Vulkan's tessellation
 // domain has its origin at the upper left, so `cw` here keeps the triangles' own
 // counter-clockwise winding (and back-face culling) as drawn without tessellation.
 #include <frame.glsl>
 #include <material.glsl>
 
-#ifdef TESS_FRACTIONAL
+#ifdef HAVE_TESS_FRACTIONAL
 layout(triangles, fractional_odd_spacing, cw) in;
 #else
 layout(triangles, equal_spacing, cw) in;
@@ -17,7 +20,7 @@ layout(triangles, equal_spacing, cw) in;
 layout(location = 0) in vec3 in_world[];
 layout(location = 1) in vec3 in_normal[];
 layout(location = 2) in vec2 in_uv[];
-layout(location = 3) in float in_weight[];
+layout(location = 3) in vec2 in_weight[];
 
 layout(location = 0) out vec3 out_world;
 layout(location = 1) out vec3 out_normal;
@@ -51,12 +54,57 @@ float height_lod(vec3 b) {
     return max(log2(max(texels, 1.0)) - 1.0, 0.0);
 }
 
+// A corner's unit normal (a zero one stays zero: that corner does not curve).
+vec3 corner_normal(int i) {
+    float len = length(in_normal[i]);
+    return len > 0.0 ? in_normal[i] / len : vec3(0.0);
+}
+
+#if defined(HAVE_TESS_PHONG)
+// Phong tessellation: the flat point projected onto each corner's tangent plane, those
+// interpolated, mixed with the flat point by the shape factor (scene::kPhongShape).
+precise vec3 curved_point(vec3 b, vec3 p) {
+    precise vec3 q = vec3(0.0);
+    for (int i = 0; i < 3; ++i) {
+        vec3 n = corner_normal(i);
+        q += b[i] * (p - dot(p - in_world[i], n) * n);
+    }
+    return mix(p, q, 0.75);
+}
+#elif defined(HAVE_TESS_PN)
+// The control point a third of the way from corner i to corner j, pulled onto i's
+// tangent plane.
+vec3 pn_edge(int i, int j) {
+    vec3 n = corner_normal(i);
+    return (2.0 * in_world[i] + in_world[j] - dot(in_world[j] - in_world[i], n) * n) / 3.0;
+}
+
+// A PN triangle: the cubic Bezier triangle over the corners, the six edge points and the
+// centre point b111 = E + (E - V) / 2 (E the edge points' mean, V the corners').
+precise vec3 curved_point(vec3 b, vec3 p) {
+    vec3 e01 = pn_edge(0, 1), e10 = pn_edge(1, 0), e12 = pn_edge(1, 2);
+    vec3 e21 = pn_edge(2, 1), e20 = pn_edge(2, 0), e02 = pn_edge(0, 2);
+    vec3 e = (e01 + e10 + e12 + e21 + e20 + e02) / 6.0;
+    vec3 v = (in_world[0] + in_world[1] + in_world[2]) / 3.0;
+    vec3 centre = e + (e - v) * 0.5;
+    vec3 b2 = b * b;
+    return in_world[0] * b2.x * b.x + in_world[1] * b2.y * b.y + in_world[2] * b2.z * b.z +
+           3.0 * (e01 * b2.x * b.y + e10 * b2.y * b.x + e12 * b2.y * b.z + e21 * b2.z * b.y +
+                  e20 * b2.z * b.x + e02 * b2.x * b.z) +
+           6.0 * centre * b.x * b.y * b.z;
+}
+#endif
+
 void main() {
     precise vec3 b = gl_TessCoord;
     precise vec3 p = b.x * in_world[0] + b.y * in_world[1] + b.z * in_world[2];
     vec3 n = b.x * in_normal[0] + b.y * in_normal[1] + b.z * in_normal[2];
     vec2 uv = b.x * in_uv[0] + b.y * in_uv[1] + b.z * in_uv[2];
-    float w = b.x * in_weight[0] + b.y * in_weight[1] + b.z * in_weight[2];
+    vec2 weights = b.x * in_weight[0] + b.y * in_weight[1] + b.z * in_weight[2];
+    float w = weights.x;
+#if defined(HAVE_TESS_PHONG) || defined(HAVE_TESS_PN)
+    p = mix(p, curved_point(b, p), weights.y);
+#endif
     float len = length(n);
     vec3 dir = len > 0.0 ? n / len : vec3(0.0);
     float h = textureLod(height_texture, uv, height_lod(b)).r;

@@ -554,11 +554,11 @@ void expect_parallax_convergence(const std::string& dir) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 9 of 9: bake-normals"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 10 of 10: tess-surface"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
     for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
                            "id=\"surface\"", "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"",
-                           "id=\"stability\"", "id=\"bake-normals\""}) {
+                           "id=\"stability\"", "id=\"bake-normals\"", "id=\"tess-surface\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     expect_links_present(out("all"), html);
@@ -570,7 +570,8 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
           "environment/environment_parallax.csv", "environment/environment_seams.csv",
           "surface/surface.csv", "ibl/ibl_roughness.csv", "ibl/ibl_samples.csv",
           "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv", "highlights/highlights_error.csv",
-          "highlights/highlights_time.csv", "bake-normals/bake_normals.csv"}) {
+          "highlights/highlights_time.csv", "bake-normals/bake_normals.csv",
+          "tess-surface/tess_surface.csv", "tess-surface/tess_surface_cracks.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {

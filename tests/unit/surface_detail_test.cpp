@@ -117,19 +117,21 @@ TEST(SurfaceDetail, EdgeFactorsAgreeOnBothSidesOfAnEdge) {
 }
 
 TEST(SurfaceDetail, DisplacementWeightsVanishOnSeamsAndHardEdges) {
-    // Every vertex of the cube is on a hard edge; the sphere's seam column and poles are
-    // UV seams, its other vertices are not.
-    for (float w : scene::displacement_weights(scene::make_cube(1.0f))) {
-        EXPECT_EQ(w, 0.0f);
+    // Every vertex of the cube is on a hard edge: neither displaced nor curved. The
+    // sphere's seam column and poles are UV seams, its other vertices are not; the seams
+    // keep their curve (the same normals on both sides).
+    for (glm::vec2 w : scene::displacement_weights(scene::make_cube(1.0f))) {
+        EXPECT_EQ(w, glm::vec2(0.0f));
     }
     const scene::Mesh sphere = scene::make_uv_sphere(1.0f, 16, 8);
-    const std::vector<float> w = scene::displacement_weights(sphere);
+    const std::vector<glm::vec2> w = scene::displacement_weights(sphere);
     std::size_t zero = 0;
     for (std::size_t i = 0; i < w.size(); ++i) {
         const glm::vec2 uv = sphere.vertices[i].uv;
         const bool seam = uv.x == 0.0f || uv.x == 1.0f || uv.y == 0.0f || uv.y == 1.0f;
-        EXPECT_EQ(w[i], seam ? 0.0f : 1.0f) << "vertex " << i << " uv " << uv.x << "," << uv.y;
-        zero += w[i] == 0.0f;
+        EXPECT_EQ(w[i].x, seam ? 0.0f : 1.0f) << "vertex " << i << " uv " << uv.x << "," << uv.y;
+        EXPECT_EQ(w[i].y, 1.0f) << "vertex " << i;
+        zero += w[i].x == 0.0f;
     }
     EXPECT_GT(zero, 0u);
 }
