@@ -159,6 +159,10 @@ double notes_sphere_t(double y, double z) {
     return (std::atan(z / y) / glm::pi<double>() + 1.0) / 2.0;
 }
 
+BoxFace box_face_axes(int face) {
+    return {kFaces[face].right, kFaces[face].down};
+}
+
 int box_face(const glm::dvec3& half, const glm::dvec3& p) {
     const int i = dominant_axis(p / half);
     return 2 * i + (p[i] < 0.0 ? 1 : 0);

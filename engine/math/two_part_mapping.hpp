@@ -49,6 +49,13 @@ namespace texel::math {
 enum class Intermediate : std::uint8_t { Cylinder, Sphere, Box };
 enum class ProjectionMethod : std::uint8_t { IntermediateNormal, ObjectNormal, Centroid };
 
+// A box face's directions in the box's frame: s grows along `right`, t along `down`, seen
+// from outside (scene::make_cube's layout); faces +X, -X, +Y, -Y, +Z, -Z are 0..5.
+struct BoxFace {
+    glm::dvec3 right, down;
+};
+BoxFace box_face_axes(int face);
+
 const char* intermediate_name(Intermediate i);  // "cylinder", "sphere", "box"
 const char* projection_method_name(
     ProjectionMethod m);  // "intermediate-normal", "object-normal", "centroid"

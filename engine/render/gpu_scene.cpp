@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -367,6 +368,16 @@ Result<GpuMesh> upload_mesh(vk::Uploads& batch, const scene::Mesh& mesh, int i,
         buffer_bytes += bytes;
     }
     gm.index_count = static_cast<std::uint32_t>(mesh.indices.size());
+    if (features & kFeatureTriplanar) {
+        // The box scene::fit_mapping fits: the mesh's bounds (a flat side kept above zero).
+        glm::vec3 lo(std::numeric_limits<float>::max()), hi(-std::numeric_limits<float>::max());
+        for (const scene::Vertex& v : mesh.vertices) {
+            lo = glm::min(lo, v.position);
+            hi = glm::max(hi, v.position);
+        }
+        gm.box_centre = (lo + hi) * 0.5f;
+        gm.box_inverse_half = 1.0f / glm::max((hi - lo) * 0.5f, glm::vec3(1e-6f));
+    }
     buffer_bytes += vbytes + ibytes;
     return gm;
 }

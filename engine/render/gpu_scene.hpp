@@ -34,6 +34,10 @@ struct GpuMesh {
     // Two floats per vertex for displaced draws (scene::displacement_weights).
     std::optional<vk::Buffer> displacement_weights;
     std::uint32_t index_count = 0;
+    // Triplanar draws: the box fitted around the mesh (math::TwoPartMapping's), as its
+    // centre and the inverse of its half extents, which the draw's push constants carry.
+    glm::vec3 box_centre{0.0f};
+    glm::vec3 box_inverse_half{1.0f};
 };
 
 // The optional per-vertex streams of shaders/basic/lit.vert, in one table: the upload, the

@@ -29,6 +29,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureTessFractional, "TESS_FRACTIONAL"},
     {kFeatureTessPhong, "TESS_PHONG"},
     {kFeatureTessPn, "TESS_PN"},
+    {kFeatureTriplanar, "TRIPLANAR"},
     {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
     {kFeatureIbl, "IBL"},
     {kFeatureParallaxDepth, "PARALLAX_DEPTH"},
@@ -222,6 +223,19 @@ void surface_features(const scene::Scene& scene, const scene::Material& material
     }
 }
 
+// Triplanar reads every sampled slot through the box's three projections (not TEXCOORD_1);
+// a material that samples nothing is left as it is.
+ShaderVariant with_triplanar(const scene::Scene& scene, ShaderVariant v) {
+    FeatureMask sampled = 0;
+    for (const scene::TextureSlotInfo& s : scene::kSlots) {
+        sampled |= slot_texture_feature(s.slot);
+    }
+    if (scene.triplanar > 0.0f && (v.flags & sampled)) {
+        v.flags = (v.flags | kFeatureTriplanar) & ~kFeatureUv1;
+    }
+    return v;
+}
+
 }  // namespace
 
 ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,
@@ -238,7 +252,7 @@ ShaderVariant material_features(const scene::Scene& scene, const scene::Material
     f = alpha_features(material.alpha_mode) | texcoord_features(material);
     if (material.unlit) {
         f = unlit_features(material, f);
-        return with_slot_filters(scene, material, v, view);
+        return with_triplanar(scene, with_slot_filters(scene, material, v, view));
     }
     f |= shading_features(material, view);
     const bool surface_view = view == DebugView::SurfaceUv || view == DebugView::ShadingNormal;
@@ -257,7 +271,7 @@ ShaderVariant material_features(const scene::Scene& scene, const scene::Material
             f |= kFeatureMipLevelView;
         }
     }
-    return with_slot_filters(scene, material, v, view);
+    return with_triplanar(scene, with_slot_filters(scene, material, v, view));
 }
 
 ShaderVariant instance_features(const scene::Scene& scene, const scene::Instance& instance,

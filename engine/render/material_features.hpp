@@ -97,6 +97,9 @@ enum MaterialFeature : std::uint64_t {
     // Displacement's curved surfaces (scene::TessSurface): Phong tessellation, PN triangles.
     kFeatureTessPhong = 1ull << (kFirstFeature + 26),
     kFeatureTessPn = 1ull << (kFirstFeature + 27),
+    // Blended box mapping (scene::Scene::triplanar): every slot read from the three axis
+    // projections of the mesh's box (lit.vert passes the box coordinates).
+    kFeatureTriplanar = 1ull << (kFirstFeature + 28),
     // A new feature takes the next bit; past bit 63 it does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =
@@ -178,7 +181,7 @@ inline constexpr vk::DescriptorBinding kFrameBindings[] = {
 
 // The features that change the vertex shader and the vertex input (the streams read).
 inline constexpr FeatureMask kVertexFeatures =
-    kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1;
+    kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1 | kFeatureTriplanar;
 // The variant of the vertex shader a draw with `v` uses: its vertex features alone.
 constexpr ShaderVariant vertex_variant(const ShaderVariant& v) {
     return ShaderVariant{v.flags & kVertexFeatures, {}, scene::Surface::Flat};

@@ -140,6 +140,27 @@ Result<std::vector<Draw>> Renderer::Impl::draw_list(PreparedScene& p, const View
     return draws;
 }
 
+namespace {
+
+// The model matrix and its inverse transpose, whose unused corner carries the mirroring
+// sign (a mirrored instance reverses the tangent frame's handedness: shaders/basic/lit.vert)
+// and, for triplanar draws, whose last column and row carry the mesh's box, which no mat3
+// of it reads.
+DrawPush draw_push(const scene::Instance& inst, bool mirrored, bool triplanar,
+                   const GpuMesh& mesh) {
+    DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
+    push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
+    if (triplanar) {
+        for (int i = 0; i < 3; ++i) {
+            push.normal_matrix[3][i] = mesh.box_centre[i];
+            push.normal_matrix[i][3] = mesh.box_inverse_half[i];
+        }
+    }
+    return push;
+}
+
+}  // namespace
+
 void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene& p,
                                        const View& view, std::uint32_t view_index,
                                        const SceneTarget& target,
@@ -194,10 +215,7 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
                                                          : VK_FRONT_FACE_COUNTER_CLOCKWISE);
         vkCmdSetCullMode(cmd, scene.materials[inst.material].double_sided ? VK_CULL_MODE_NONE
                                                                           : VK_CULL_MODE_BACK_BIT);
-        DrawPush push{inst.transform, glm::mat4(glm::inverseTranspose(glm::mat3(inst.transform)))};
-        // The unused corner of the normal matrix carries the mirroring sign: a mirrored
-        // instance reverses the tangent frame's handedness (shaders/basic/lit.vert).
-        push.normal_matrix[3][3] = mirrored ? -1.0f : 1.0f;
+        const DrawPush push = draw_push(inst, mirrored, d.features.has(kFeatureTriplanar), mesh);
         vkCmdPushConstants(cmd, pl.layout,
                            VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                            sizeof push, &push);

@@ -136,6 +136,7 @@ FrameUniforms frame_uniforms(const View& view, const scene::Scene& scene) {
     if (const scene::Projector* omni = scene.projector(scene::ProjectorKind::Omni)) {
         frame.omni_position = glm::vec4(omni->position, omni->resolved_intensity());
     }
+    frame.triplanar = glm::vec4(scene.triplanar, 0.0f, 0.0f, 0.0f);
     return frame;
 }
 

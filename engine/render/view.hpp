@@ -75,8 +75,9 @@ struct FrameUniforms {
     glm::mat4 projector_view_proj;  // the slide projector's world -> clip
     glm::vec4 projector_position;   // xyz, w = intensity
     glm::vec4 omni_position;        // xyz, w = intensity
+    glm::vec4 triplanar;            // x: the blend sharpness (scene::Scene::triplanar)
 };
-static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights + 128 + 64 + 96);
+static_assert(sizeof(FrameUniforms) == 112 + 64 * scene::kMaxLights + 128 + 64 + 112);
 
 LightUniforms light_uniforms(const scene::Light& light);
 // The view's matrices and eye with the scene's ambient light and first kMaxLights lights,

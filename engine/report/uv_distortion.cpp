@@ -69,6 +69,26 @@ Result<std::string> mapping_row(const char* object, const scene::Mesh& mesh, Int
     return std::string(row);
 }
 
+// Blended box mapping at `sharpness`: no coordinates are generated (the shader blends the
+// projections), so its seam and time columns are empty.
+std::string triplanar_row(const char* object, const scene::Mesh& mesh, float sharpness,
+                          image::PlotSeries& series) {
+    const scene::UvDistortion d = scene::measure_triplanar_distortion(mesh, sharpness);
+    char method[32];
+    std::snprintf(method, sizeof method, "triplanar:%g", static_cast<double>(sharpness));
+    char row[512];
+    std::snprintf(
+        row, sizeof row, "%s,box,%s,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,,,,,,%.4f,%.4f,%.4f,%.4f,,,\n",
+        object, method, d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_max, d.angle_mean,
+        d.angle_max, d.area_median, d.area_p95, d.angle_median, d.angle_p95);
+    std::printf("%-7s %-9s %-20s %8zu %5zu %5zu %9.3f %9.3f %9.3f %9.3f %9.3f %9.3f %8s\n", object,
+                "box", method, d.triangles, d.degenerate, d.flipped, d.area_mean, d.area_median,
+                d.area_p95, d.angle_mean, d.angle_median, d.angle_p95, "-");
+    series.points.push_back(
+        {d.area_median, d.angle_median, std::string("box/t") + (method + 9), false});
+    return row;
+}
+
 }  // namespace
 
 int report_uv_distortion(const std::filesystem::path& dir, const Progress::Settings& settings) {
@@ -95,6 +115,7 @@ int report_uv_distortion(const std::filesystem::path& dir, const Progress::Setti
     plot.x_label = "area distortion, median (log scale; 1 = even texel density)";
     plot.y_label = "angle distortion, median (1 = conformal)";
     plot.log_x = true;
+    const float sharpnesses[] = {1.0f, 4.0f, 16.0f};
     Progress progress(std::size(objects) * std::size(intermediates) * std::size(methods), settings);
     for (const char* object : objects) {
         auto scene = scene::make_builtin_scene(object);
@@ -117,6 +138,9 @@ int report_uv_distortion(const std::filesystem::path& dir, const Progress::Setti
                 }
                 csv << *row;
             }
+        }
+        for (float k : sharpnesses) {
+            csv << triplanar_row(object, scene->meshes.front(), k, series);
         }
         plot.series.push_back(std::move(series));
         time_plot.series.push_back(std::move(time_series));

@@ -443,7 +443,12 @@ struct Scene {
     // `lights` is a stand-in the loader added because the file has none (glTF): image-based
     // lighting replaces it, as glTF viewers light such a file by their environment alone.
     bool stand_in_lights = false;
-    glm::vec3 ambient{0.12f};     // stands in for image-based lighting (a later issue)
+    glm::vec3 ambient{0.12f};  // stands in for image-based lighting (a later issue)
+    // Blended box mapping (triplanar, --uv-method triplanar:S): above 0, every texture is
+    // read through the box fitted around each mesh, from all three axis projections at once,
+    // weighted by |n_axis|^triplanar (the object-space normal), so the box's face edges blend
+    // instead of cutting; a normal map is read in each projection's own tangent frame. 0: off.
+    float triplanar = 0.0f;
     Camera camera;                // the camera a render uses
     std::vector<Camera> cameras;  // cameras the file defines (glTF), for --camera N
     glm::vec4 background{0.05f, 0.055f, 0.07f, 1.0f};  // linear

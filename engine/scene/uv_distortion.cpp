@@ -1,7 +1,10 @@
 #include "scene/uv_distortion.hpp"
 
+#include "math/two_part_mapping.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -74,6 +77,49 @@ std::optional<Tri> triangle_map(const Vertex& v0, const Vertex& v1, const Vertex
 
 }  // namespace
 
+namespace {
+
+// A triangle's figures: its area distortion before folding (density over the mesh's), its
+// angle distortion, its surface area.
+struct Sample {
+    double area, angle, area3;
+};
+
+// Area-weighted means, maxima and percentiles of the samples.
+void summarize(const std::vector<Sample>& samples, UvDistortion& out) {
+    double weight = 0.0, area_sum = 0.0, angle_sum = 0.0;
+    std::vector<std::pair<double, double>> areas, angles;
+    out.area_max = 1.0;
+    out.angle_max = 1.0;
+    for (const Sample& t : samples) {
+        const double area = std::max(t.area, 1.0 / t.area);
+        area_sum += area * t.area3;
+        angle_sum += t.angle * t.area3;
+        weight += t.area3;
+        areas.emplace_back(area, t.area3);
+        angles.emplace_back(t.angle, t.area3);
+        out.area_max = std::max(out.area_max, area);
+        out.angle_max = std::max(out.angle_max, t.angle);
+    }
+    if (weight > 0.0) {
+        out.area_mean = area_sum / weight;
+        out.angle_mean = angle_sum / weight;
+    }
+    out.area_median = weighted_percentile(areas, 0.5);
+    out.area_p95 = weighted_percentile(areas, 0.95);
+    out.angle_median = weighted_percentile(angles, 0.5);
+    out.angle_p95 = weighted_percentile(angles, 0.95);
+}
+
+// Collapsed: one direction shrinks a million times more than the other, or the triangle's
+// texel density is a millionth of the mesh's. Float texture coordinates (24-bit mantissa)
+// cannot resolve finer, so such figures would be rounding noise.
+bool collapsed(const Tri& t, double density) {
+    return !(t.s1 > 0.0) || !(t.s2 > 1e-6 * t.s1) || !(density > 1e-6);
+}
+
+}  // namespace
+
 UvDistortion measure_uv_distortion(const Mesh& mesh) {
     std::vector<Tri> tris;
     double area3_total = 0.0;
@@ -101,38 +147,116 @@ UvDistortion measure_uv_distortion(const Mesh& mesh) {
     }
     const bool majority_positive = positive * 2 >= tris.size();
     const double scale = area_uv_total / area3_total;  // texture area per unit surface area
-    double weight = 0.0, area_sum = 0.0, angle_sum = 0.0;
-    std::vector<std::pair<double, double>> areas, angles;
-    out.area_max = 1.0;
-    out.angle_max = 1.0;
+    std::vector<Sample> samples;
     for (const Tri& t : tris) {
-        // Collapsed: one direction shrinks a million times more than the other, or the
-        // triangle's texel density is a millionth of the mesh's. Float texture coordinates
-        // (24-bit mantissa) cannot resolve finer, so such figures would be rounding noise.
         const double a = t.s1 * t.s2 / scale;
-        if (!(t.s1 > 0.0) || !(t.s2 > 1e-6 * t.s1) || !(a > 1e-6)) {
+        if (collapsed(t, a)) {
             ++out.degenerate;
             continue;
         }
         out.flipped += (t.det > 0.0) != majority_positive;
-        const double area = std::max(a, 1.0 / a);
-        const double angle = t.s1 / t.s2;
-        area_sum += area * t.area3;
-        angle_sum += angle * t.area3;
-        weight += t.area3;
-        areas.emplace_back(area, t.area3);
-        angles.emplace_back(angle, t.area3);
-        out.area_max = std::max(out.area_max, area);
-        out.angle_max = std::max(out.angle_max, angle);
+        samples.push_back({a, t.s1 / t.s2, t.area3});
     }
-    if (weight > 0.0) {
-        out.area_mean = area_sum / weight;
-        out.angle_mean = angle_sum / weight;
+    summarize(samples, out);
+    return out;
+}
+
+namespace {
+
+// One triangle under blended box mapping: each projection's map and weight.
+struct Blend {
+    Tri map[3];
+    double weight[3];
+    double area3;
+};
+
+std::optional<Blend> triplanar_blend(Vertex v[3], const glm::dvec3& centre, const glm::dvec3& half,
+                                     float sharpness) {
+    const glm::dvec3 n = glm::cross(glm::dvec3(v[1].position - v[0].position),
+                                    glm::dvec3(v[2].position - v[0].position));
+    const double len = glm::length(n);
+    if (!(len > 0.0)) {
+        return std::nullopt;
     }
-    out.area_median = weighted_percentile(areas, 0.5);
-    out.area_p95 = weighted_percentile(areas, 0.95);
-    out.angle_median = weighted_percentile(angles, 0.5);
-    out.angle_p95 = weighted_percentile(angles, 0.95);
+    Blend b{};
+    b.area3 = 0.5 * len;
+    double sum = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        const math::BoxFace face = math::box_face_axes(2 * a + (n[a] < 0.0 ? 1 : 0));
+        for (int k = 0; k < 3; ++k) {
+            const glm::dvec3 q = (glm::dvec3(v[k].position) - centre) / half;
+            v[k].uv = glm::vec2((glm::dot(q, face.right) + 1.0) * 0.5,
+                                (glm::dot(q, face.down) + 1.0) * 0.5);
+        }
+        const auto t = triangle_map(v[0], v[1], v[2]);
+        b.weight[a] = t ? std::pow(std::fabs(n[a] / len), static_cast<double>(sharpness)) : 0.0;
+        if (t) {
+            b.map[a] = *t;
+        }
+        sum += b.weight[a];
+    }
+    if (!(sum > 0.0)) {
+        return std::nullopt;
+    }
+    for (double& w : b.weight) {
+        w /= sum;
+    }
+    return b;
+}
+
+}  // namespace
+
+UvDistortion measure_triplanar_distortion(const Mesh& mesh, float sharpness) {
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+    for (const Vertex& v : mesh.vertices) {
+        lo = glm::min(lo, glm::dvec3(v.position));
+        hi = glm::max(hi, glm::dvec3(v.position));
+    }
+    const glm::dvec3 centre = (lo + hi) * 0.5, half = glm::max((hi - lo) * 0.5, glm::dvec3(1e-6));
+    std::vector<Blend> blends;
+    double area3_total = 0.0, area_uv_total = 0.0;
+    for (std::size_t i = 0; i + 2 < mesh.indices.size(); i += 3) {
+        Vertex v[3] = {mesh.vertices[mesh.indices[i]], mesh.vertices[mesh.indices[i + 1]],
+                       mesh.vertices[mesh.indices[i + 2]]};
+        const auto b = triplanar_blend(v, centre, half, sharpness);
+        if (!b) {
+            continue;
+        }
+        area3_total += b->area3;
+        for (int a = 0; a < 3; ++a) {
+            area_uv_total += b->weight[a] * 0.5 * std::fabs(b->map[a].det);
+        }
+        blends.push_back(*b);
+    }
+    UvDistortion out;
+    out.triangles = blends.size();
+    if (blends.empty() || !(area_uv_total > 0.0)) {
+        out.degenerate = blends.size();
+        return out;
+    }
+    const double scale = area_uv_total / area3_total;
+    std::vector<Sample> samples;
+    for (const Blend& b : blends) {
+        // The blend's figures: each projection's, weighted; a collapsed projection (seen
+        // edge-on) drops out and the others' weights grow to fill its share.
+        double area = 0.0, angle = 0.0, weight = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const Tri& t = b.map[a];
+            const double density = t.s1 * t.s2 / scale;
+            if (b.weight[a] <= 0.0 || collapsed(t, density)) {
+                continue;
+            }
+            area += b.weight[a] * density;
+            angle += b.weight[a] * t.s1 / t.s2;
+            weight += b.weight[a];
+        }
+        if (!(weight > 0.0)) {
+            ++out.degenerate;
+            continue;
+        }
+        samples.push_back({area / weight, angle / weight, b.area3});
+    }
+    summarize(samples, out);
     return out;
 }
 

@@ -43,6 +43,13 @@ double weighted_percentile(std::vector<std::pair<double, double>>& values, doubl
 
 UvDistortion measure_uv_distortion(const Mesh& mesh);
 
+// Blended box mapping (scene::Scene::triplanar) at `sharpness`, which maps no vertex: per
+// triangle, each axis projection's figures onto the box fitted around the mesh (the face
+// its normal component points to), weighted as the shader weighs them, |n_axis|^sharpness
+// normalised, by the triangle's normal; a projection seen edge-on drops out. Summed up
+// over the mesh like measure_uv_distortion's.
+UvDistortion measure_triplanar_distortion(const Mesh& mesh, float sharpness);
+
 // Singular values (s1 >= s2 >= 0) of [[a, b], [c, d]], closed form.
 void singular_values_2x2(double a, double b, double c, double d, double& s1, double& s2);
 

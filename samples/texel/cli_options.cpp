@@ -371,7 +371,9 @@ CLI::Option* add_texture_options(CLI::App* render, RenderOptions& r) {
     return render
         ->add_option("--uv-method", r.uv_method,
                      "How object points meet the intermediate: intermediate-normal, "
-                     "object-normal or centroid")
+                     "object-normal or centroid; or, with --uv-map box, triplanar[:SHARPNESS] "
+                     "(the three axis projections blended by |normal|^SHARPNESS, 1..64, default "
+                     "4)")
         ->capture_default_str();
 }
 

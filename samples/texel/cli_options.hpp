@@ -65,6 +65,7 @@ struct UvMapSpec {
     bool enabled = false;
     math::Intermediate intermediate = math::Intermediate::Sphere;
     math::ProjectionMethod method = math::ProjectionMethod::IntermediateNormal;
+    float triplanar = 0.0f;  // --uv-method triplanar[:SHARPNESS] (box only): the sharpness
 };
 Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method,
                                    bool method_given);

@@ -166,6 +166,33 @@ Result<std::array<float, 4>> parse_background(const std::string& text) {
     return c;
 }
 
+// --uv-method triplanar[:SHARPNESS]: the box's three projections blended, sharpness 1..64
+// (default 4).
+Result<UvMapSpec> parse_triplanar(math::Intermediate intermediate, const std::string& method) {
+    if (intermediate != math::Intermediate::Box) {
+        return make_error(ErrorCode::InvalidArgument,
+                          "--uv-method " + method +
+                              ": triplanar blends the box's three axis projections; use "
+                              "--uv-map box");
+    }
+    UvMapSpec spec;
+    spec.enabled = true;
+    spec.intermediate = intermediate;
+    spec.triplanar = 4.0f;
+    if (method.rfind("triplanar:", 0) == 0) {
+        const std::string text = method.substr(10);
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !(v >= 1.0 && v <= 64.0)) {
+            return make_error(
+                ErrorCode::InvalidArgument,
+                "--uv-method " + method + ": the blend sharpness must be a number from 1 to 64");
+        }
+        spec.triplanar = static_cast<float>(v);
+    }
+    return spec;
+}
+
 Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& method,
                                    bool method_given) {
     UvMapSpec spec;
@@ -179,6 +206,9 @@ Result<UvMapSpec> parse_uv_mapping(const std::string& map, const std::string& me
     auto intermediate = math::parse_intermediate(map);
     if (!intermediate) {
         return make_error(ErrorCode::InvalidArgument, "--uv-map: " + intermediate.error().message);
+    }
+    if (method == "triplanar" || method.rfind("triplanar:", 0) == 0) {
+        return parse_triplanar(*intermediate, method);
     }
     auto projection = math::parse_projection_method(method);
     if (!projection) {

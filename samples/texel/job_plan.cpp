@@ -225,6 +225,17 @@ Status plan_lighting(Job& job, const RenderOptions& o) {
                           "--env-method traced does not trace --surface " + o.surface +
                               " (the reference traces the base surface only)");
     }
+    // Triplanar reads every texture from three projections in the fragment shader; the
+    // surface modes move or differentiate one set of coordinates, and the traced
+    // reference reads the mesh's own.
+    if (job.uv.triplanar > 0.0f &&
+        ((job.surface.surface && *job.surface.surface != scene::Surface::Flat) || job.env.traced)) {
+        return make_error(
+            ErrorCode::InvalidArgument,
+            "--uv-method " + o.uv_method + " cannot be combined with " +
+                (job.env.traced ? std::string("--env-method traced") : "--surface " + o.surface) +
+                " (they read one set of texture coordinates)");
+    }
     return ok_status();
 }
 
@@ -421,6 +432,7 @@ Status adjust_scene(const Job& job, scene::Scene& scene,
     }
     if (job.uv.enabled) {
         scene::apply_uv_mapping(scene, job.uv.intermediate, job.uv.method);
+        scene.triplanar = job.uv.triplanar;
     }
     return ok_status();
 }

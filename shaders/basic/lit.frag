@@ -46,6 +46,11 @@ layout(location = 4) in vec4 v_color;
 layout(location = 5) in vec2 v_uv1;
 #endif
 
+#ifdef HAVE_TRIPLANAR
+layout(location = 6) in vec3 v_box;         // the point in its mesh's box, -1..1
+layout(location = 7) in vec3 v_box_normal;  // object space
+#endif
+
 layout(location = 0) out vec4 out_color;
 
 #ifdef HAVE_HEIGHT
@@ -74,12 +79,66 @@ vec2 slot_uv(int slot) {
     return uv;
 }
 
+#ifdef HAVE_TRIPLANAR
+// Blended box mapping (scene::Scene::triplanar): for each axis, the box face its normal
+// component points to (math/two_part_mapping.cpp's kFaces: s to the right, t down, seen
+// from outside), the coordinates there, the face's right and up directions (a normal map's
+// +X and +Y), and the weight |n_axis|^sharpness, normalised.
+const vec3 kFaceRight[6] = vec3[6](vec3(0, 0, -1), vec3(0, 0, 1), vec3(1, 0, 0), vec3(1, 0, 0),
+                                   vec3(1, 0, 0), vec3(-1, 0, 0));
+const vec3 kFaceDown[6] = vec3[6](vec3(0, -1, 0), vec3(0, -1, 0), vec3(0, 0, 1), vec3(0, 0, -1),
+                                  vec3(0, -1, 0), vec3(0, -1, 0));
+vec2 g_tri_uv[3];
+float g_tri_w[3];
+vec3 g_tri_right[3], g_tri_up[3];  // object space
+
+void triplanar_setup() {
+    vec3 n = safe_normalize(v_box_normal, vec3(0.0, 1.0, 0.0));
+    float k = max(frame.triplanar.x, 1.0);
+    float sum = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        int face = 2 * a + (n[a] < 0.0 ? 1 : 0);
+        g_tri_uv[a] = vec2(dot(v_box, kFaceRight[face]), dot(v_box, kFaceDown[face])) * 0.5 + 0.5;
+        g_tri_right[a] = kFaceRight[face];
+        g_tri_up[a] = -kFaceDown[face];
+        g_tri_w[a] = pow(abs(n[a]), k);
+        sum += g_tri_w[a];
+    }
+    for (int a = 0; a < 3; ++a) {
+        g_tri_w[a] = sum > 1e-20 ? g_tri_w[a] / sum : 1.0 / 3.0;
+    }
+}
+
+// Projection `a`'s coordinates as slot `slot` reads them (its transform).
+vec2 triplanar_uv(int slot, int a) {
+    vec2 uv = g_tri_uv[a];
+#ifdef HAVE_TEXTURE_TRANSFORM
+    vec3 h = vec3(uv, 1.0);
+    uv = vec2(dot(material.uv_transform[2 * slot].xyz, h), dot(material.uv_transform[2 * slot + 1].xyz, h));
+#endif
+    return uv;
+}
+
+vec4 sample_projection(sampler2D tex, int slot, int kind, int a) {
+    return sample_filtered(tex, triplanar_uv(slot, a), kind, int(material.uv_transform[2 * slot + 1].w),
+                           material.footprint_taps[slot / 4][slot % 4]);
+}
+
+// The three projections blended (each read in uniform control flow: filters differentiate).
+vec4 sample_slot(sampler2D tex, int slot, int kind) {
+    vec4 p0 = sample_projection(tex, slot, kind, 0);
+    vec4 p1 = sample_projection(tex, slot, kind, 1);
+    vec4 p2 = sample_projection(tex, slot, kind, 2);
+    return p0 * g_tri_w[0] + p1 * g_tri_w[1] + p2 * g_tri_w[2];
+}
+#else
 // A slot's texture through the slot's filter (shaders/include/texture_filter.glsl); row 1's
 // w of the slot's transform holds its rip-map table index.
 vec4 sample_slot(sampler2D tex, int slot, int kind) {
     return sample_filtered(tex, slot_uv(slot), kind, int(material.uv_transform[2 * slot + 1].w),
                            material.footprint_taps[slot / 4][slot % 4]);
 }
+#endif
 
 // Debug slot views: one slot's filtered value, unshaded (black without its texture).
 #if defined(HAVE_VIEW_BASE_COLOR) && defined(HAVE_BASE_COLOR_TEXTURE)
@@ -193,6 +252,9 @@ void main() {
     return;
 #endif
     g_uv = v_uv;
+#ifdef HAVE_TRIPLANAR
+    triplanar_setup();
+#endif
 #ifdef HAVE_HEIGHT
     // Derivatives first, in uniform control flow; the height slot reads the base colour's
     // coordinates.
@@ -271,7 +333,19 @@ void main() {
     // Already facing the viewer's side (the turn below must not apply twice).
     n = gl_FrontFacing ? bumped_n : -bumped_n;
 #endif
-#ifdef HAVE_NORMAL_MAP
+#if defined(HAVE_NORMAL_MAP) && defined(HAVE_TRIPLANAR)
+    // Each projection's normal in its own frame (the face's right and up, turned into the
+    // world like tangents, and the surface normal), then blended: a flat map gives n.
+    vec3 blended = vec3(0.0);
+    for (int a = 0; a < 3; ++a) {
+        vec3 m = sample_projection(normal_texture, kSlotNormal, NORMAL_FILTER, a).xyz * 2.0 - 1.0;
+        m.xy *= material.normal_scale;
+        vec3 t = safe_normalize(mat3(draw.model) * g_tri_right[a], n);
+        vec3 b = safe_normalize(mat3(draw.model) * g_tri_up[a], n) * draw.normal_matrix[3][3];
+        blended += g_tri_w[a] * (t * m.x + b * m.y + n * m.z);
+    }
+    n = safe_normalize(blended, n);
+#elif defined(HAVE_NORMAL_MAP)
     // Read in uniform control flow: the filters take screen-space derivatives.
     vec3 mapped = sample_slot(normal_texture, kSlotNormal, NORMAL_FILTER).xyz * 2.0 - 1.0;
 #ifdef HAVE_TOKSVIG

@@ -20,6 +20,14 @@ layout(location = 5) in vec2 in_uv1;      // TEXCOORD_1 (stream 3)
 layout(location = 5) out vec2 v_uv1;
 #endif
 
+#ifdef HAVE_TRIPLANAR
+// Blended box mapping: the point in its mesh's box (-1..1 on each axis; the renderer puts
+// the box's centre in normal_matrix[3].xyz and its inverse half extents in the last row)
+// and the object-space normal, whose components weigh the three projections.
+layout(location = 6) out vec3 v_box;
+layout(location = 7) out vec3 v_box_normal;
+#endif
+
 layout(location = 0) out vec3 v_world;
 layout(location = 1) out vec3 v_normal;
 layout(location = 2) out vec2 v_uv;
@@ -29,6 +37,11 @@ void main() {
     v_world = world.xyz;
     v_normal = mat3(draw.normal_matrix) * in_normal;
     v_uv = in_uv;
+#ifdef HAVE_TRIPLANAR
+    vec3 inverse_half = vec3(draw.normal_matrix[0][3], draw.normal_matrix[1][3], draw.normal_matrix[2][3]);
+    v_box = (in_position - draw.normal_matrix[3].xyz) * inverse_half;
+    v_box_normal = in_normal;
+#endif
 #ifdef HAVE_NORMAL_MAP
     // Tangents transform with the model matrix; a mirroring transform (normal_matrix[3][3]
     // = -1, set by the renderer) reverses the frame's handedness.

@@ -30,6 +30,7 @@ layout(set = 0, binding = 0, std140) uniform Frame {
     mat4 projector_view_proj;  // the slide projector: world -> its clip space
     vec4 projector_position;   // xyz, w = intensity
     vec4 omni_position;        // the omni projector: xyz, w = intensity
+    vec4 triplanar;            // x: blended box mapping's sharpness (HAVE_TRIPLANAR)
 } frame;
 
 // The unit direction of the view ray through a fragment (any projection: from the points

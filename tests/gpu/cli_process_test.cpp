@@ -367,6 +367,7 @@ TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
     EXPECT_TRUE(fs::exists(out("report") + "/uv_distortion.png")) << "the plot beside the CSV";
     int rows = 0;
     bool cube_box_exact = false;
+    std::map<std::string, std::pair<double, double>> blob_p95;  // area, angle
     while (std::getline(csv, line)) {
         ++rows;
         // Near-collapsed triangles move the mean, not the median: torus through the cylinder
@@ -390,8 +391,23 @@ TEST_F(Cli, UvDistortionReportWritesOneRowPerCombination) {
         if (line.rfind("cube,box,intermediate-normal,", 0) == 0) {
             cube_box_exact = line.find(",1.0000,1.0000,1.0000,1.0000,") != std::string::npos;
         }
+        if (line.rfind("blob,box,intermediate-normal,", 0) == 0 ||
+            line.rfind("blob,box,triplanar:4,", 0) == 0) {
+            std::vector<std::string> f;
+            std::stringstream fields(line);
+            for (std::string x; std::getline(fields, x, ',');) {
+                f.push_back(x);
+            }
+            f.resize(22);
+            blob_p95[f[2]] = {std::atof(f[16].c_str()), std::atof(f[18].c_str())};
+        }
     }
-    EXPECT_EQ(rows, 36);
+    EXPECT_EQ(rows, 36 + 12);  // and triplanar at three sharpnesses per object
+    // Blending the box's projections stretches the blob's texture less than cutting it:
+    // area and angle p95 both lower (measured 1.30 against 2.34, 1.68 against 3.07).
+    ASSERT_EQ(blob_p95.size(), 2u);
+    EXPECT_LT(blob_p95["triplanar:4"].first, blob_p95["intermediate-normal"].first);
+    EXPECT_LT(blob_p95["triplanar:4"].second, blob_p95["intermediate-normal"].second);
     EXPECT_TRUE(cube_box_exact);
     EXPECT_EQ(texel({"report", "nonsense", "-o", out("report")}).exit_code, 2);
 }
