@@ -16,12 +16,18 @@
 namespace texel::cli {
 namespace {
 
-// A normal map is a PNG: 8-bit, or 16-bit where asked.
-Status check_png_output(const std::string& output) {
+// What a texture tool checks before it reads anything: its output is a .png (a normal map:
+// 8-bit, or 16-bit where asked) and none of its inputs, and the memory budget; the budget
+// in bytes, or the usage error.
+Result<std::uint64_t> tool_budget(
+    const std::string& output,
+    const std::vector<std::pair<std::filesystem::path, std::string>>& inputs,
+    const std::string& max_memory) {
+    TEXEL_TRY(check_output_path(output, inputs));
     if (image::output_kind(output).ok() && *image::output_kind(output) != image::FileKind::Png) {
         return make_error(ErrorCode::InvalidArgument, output + ": a normal map is written as .png");
     }
-    return ok_status();
+    return memory_budget(max_memory);
 }
 
 // A mesh to bake from or into: builtin:NAME or a glTF file, every instance in world space.
@@ -91,13 +97,7 @@ CLI::App* add_bake_normals_command(CLI::App& app, BakeNormalsOptions& b) {
 }
 
 int run_height_to_normal(const HeightToNormalOptions& o) {
-    if (auto output = check_output_path(o.output, {{o.input, "the height map"}}); !output) {
-        return exit_usage(output.error());
-    }
-    if (auto png = check_png_output(o.output); !png) {
-        return exit_usage(png.error());
-    }
-    auto budget = memory_budget(o.max_memory);
+    auto budget = tool_budget(o.output, {{o.input, "the height map"}}, o.max_memory);
     if (!budget) {
         return exit_usage(budget.error());
     }
@@ -119,13 +119,7 @@ int run_height_to_normal(const HeightToNormalOptions& o) {
 }
 
 int run_bake_normals(const BakeNormalsOptions& o) {
-    if (auto output = check_output_path(o.output, {{o.high, "HIGH"}, {o.low, "LOW"}}); !output) {
-        return exit_usage(output.error());
-    }
-    if (auto png = check_png_output(o.output); !png) {
-        return exit_usage(png.error());
-    }
-    auto budget = memory_budget(o.max_memory);
+    auto budget = tool_budget(o.output, {{o.high, "HIGH"}, {o.low, "LOW"}}, o.max_memory);
     if (!budget) {
         return exit_usage(budget.error());
     }
