@@ -96,7 +96,9 @@ Result<Scene> Loader::run() {
             ErrorCode::ParseError,
             m_file + ": scenes[" + std::to_string(scene_index) + "] has no triangles to draw");
     }
-    TEXEL_TRY(decode_images());
+    if (!m_options.geometry_only) {
+        TEXEL_TRY(decode_images());
+    }
     // The file's punctual lights, or the default rig when it has none: a key directional
     // light whose intensity is close to pi, so a white Lambert surface facing it comes
     // out near 1; it is only used without image-based lighting (Scene::stand_in_lights).

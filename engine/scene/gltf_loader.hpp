@@ -61,6 +61,9 @@ struct GltfOptions {
     // their mips, from the image headers), checked before each is allocated (--max-memory).
     // 0: no limit.
     std::uint64_t max_memory = 0;
+    // Geometry, materials and nodes only: no image is decoded (every Texture's pixels stay
+    // empty), for tools that read meshes alone (texel bake-normals). Not for rendering.
+    bool geometry_only = false;
 };
 
 // A texture-cache entry the loader left to its caller: scene texture `texture` as loaded.

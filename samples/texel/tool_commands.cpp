@@ -38,6 +38,7 @@ Result<scene::Mesh> bake_mesh(const std::string& input, std::uint64_t budget) {
     } else {
         scene::GltfOptions options;
         options.max_memory = budget;
+        options.geometry_only = true;  // the meshes are all a bake reads
         loaded = scene::load_gltf(input, options);
     }
     TEXEL_TRY(loaded);

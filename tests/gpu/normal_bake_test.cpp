@@ -131,6 +131,38 @@ TEST_F(BakeCli, WritesAnEightOrSixteenBitMapTheSameEveryRun) {
     EXPECT_GT(largest, 0.0f);  // the 16-bit map holds more than the 8-bit one
 }
 
+// The models' textures are never decoded: a HIGH whose texture is garbage bakes alike.
+TEST_F(BakeCli, TexturesOfTheModelsAreNotRead) {
+    test_scenes::MeshData d;
+    const scene::Mesh fine = scene::make_icosphere(1.0f, 4);
+    for (const scene::Vertex& v : fine.vertices) {
+        d.positions.push_back(v.position);
+        d.normals.push_back(v.normal);
+        d.uv0.push_back(v.uv);
+    }
+    d.indices = fine.indices;
+    test_scenes::GltfWriter writer(m_dir);
+    image::Image pixel(1, 1, 4, image::PixelType::U8);
+    auto img = writer.add_image("broken.png", pixel);
+    ASSERT_TRUE(img.ok());
+    const int material =
+        writer.add_material(R"({"pbrMetallicRoughness": {"baseColorTexture": {"index": )" +
+                            std::to_string(writer.add_texture(*img, -1)) + "}}}");
+    writer.add_node(R"({"mesh": )" + std::to_string(writer.add_mesh(d, material, "fine")) + "}");
+    auto textured = writer.write("textured");
+    ASSERT_TRUE(textured.ok());
+    std::ofstream(m_dir / "broken.png", std::ios::binary) << "not a PNG at all";
+    auto a = texel({"bake-normals", textured->string(), m_low, "-o", out("a.png"), "--size", "32",
+                    "--cage", "0.1"});
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    auto b =
+        texel({"bake-normals", m_high, m_low, "-o", out("b.png"), "--size", "32", "--cage", "0.1"});
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_EQ(slurp_binary(out("a.png")), slurp_binary(out("b.png")));
+    // Rendering the same file does read it, and fails naming it.
+    EXPECT_NE(texel({"render", textured->string(), "-o", out("r.png")}).exit_code, 0);
+}
+
 TEST_F(BakeCli, BadInputIsRefusedNamingItAndNothingIsWritten) {
     const std::string o = out("n.png");
     expect_failure({"bake-normals", out("missing.gltf"), m_low, "-o", o}, "missing.gltf", 1);
