@@ -1,5 +1,7 @@
 #include "scene/uv_generation.hpp"
 
+#include "scene/tangents.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -156,6 +158,16 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
         auto [it, inserted] = emitted.emplace(key, static_cast<std::uint32_t>(out.vertices.size()));
         if (inserted) {
             out.vertices.push_back(v);
+            // The optional streams follow their vertex (a duplicate copies them).
+            if (mesh.uv1.size() == mesh.vertices.size()) {
+                out.uv1.push_back(mesh.uv1[original]);
+            }
+            if (mesh.colors.size() == mesh.vertices.size()) {
+                out.colors.push_back(mesh.colors[original]);
+            }
+            if (mesh.tangents.size() == mesh.vertices.size()) {
+                out.tangents.push_back(mesh.tangents[original]);
+            }
         }
         out.indices.push_back(it->second);
     };
@@ -185,8 +197,20 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
 
 void apply_uv_mapping(Scene& scene, math::Intermediate intermediate,
                       math::ProjectionMethod method) {
-    for (Mesh& mesh : scene.meshes) {
-        mesh = generate_uvs(mesh, intermediate, method);
+    // Meshes drawn with a normal map on TEXCOORD_0: their tangents follow the new
+    // coordinates (the old ones belong to the file's).
+    std::vector<bool> retangent(scene.meshes.size(), false);
+    for (const Instance& inst : scene.instances) {
+        const Material& m = scene.materials[inst.material];
+        if (m.normal_texture >= 0 && m.texcoords[kSlotNormal].set == 0) {
+            retangent[inst.mesh] = true;
+        }
+    }
+    for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+        scene.meshes[i] = generate_uvs(scene.meshes[i], intermediate, method);
+        if (retangent[i]) {
+            scene.meshes[i] = generate_tangents(scene.meshes[i]);
+        }
     }
     const bool s_periodic = intermediate == math::Intermediate::Cylinder;
     const bool t_periodic = intermediate == math::Intermediate::Sphere;

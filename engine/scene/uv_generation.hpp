@@ -31,7 +31,8 @@ math::TwoPartMapping fit_mapping(const Mesh& mesh, math::Intermediate intermedia
                                  math::ProjectionMethod method);
 
 // A copy of `mesh` with new texture coordinates (positions, normals and triangles kept;
-// vertices duplicated where a fix needs it).
+// vertices duplicated where a fix needs it, their optional streams - TEXCOORD_1, colours,
+// tangents - copied with them).
 Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::ProjectionMethod method,
                   UvGenerationStats* stats = nullptr);
 
@@ -47,6 +48,7 @@ Mesh generate_uvs(const Mesh& mesh, math::Intermediate intermediate, math::Proje
 //    first and last rows and a checker's cap came out flat 50 % grey);
 //  - sphere poles (s = 0 or 1): the first or last column;
 //  - box faces: each face's own edge texels.
+// A mesh drawn with a normal map on TEXCOORD_0 gets tangents of its new coordinates.
 void apply_uv_mapping(Scene& scene, math::Intermediate intermediate, math::ProjectionMethod method);
 
 }  // namespace texel::scene

@@ -48,6 +48,7 @@ enum Dim {
     kProjector,
     kMsaa,
     kTurntable,
+    kUvMap,
     kDims
 };
 const std::vector<std::vector<std::string>> kValues = {
@@ -64,11 +65,12 @@ const std::vector<std::vector<std::string>> kValues = {
     {"direct", "cube:32"},
     {"none", "spot"},
     {"1", "4"},
-    {"none", "2"}};
-const char* kDimNames[kDims] = {"scene",        "--texture",  "--texture-levels", "cache",
-                                "--mips",       "--filter",   "--env-method",     "--ibl",
-                                "--background", "--surface",  "--highlights",     "--projector",
-                                "--msaa",       "--turntable"};
+    {"none", "2"},
+    {"none", "triplanar"}};
+const char* kDimNames[kDims] = {"scene",        "--texture",   "--texture-levels", "cache",
+                                "--mips",       "--filter",    "--env-method",     "--ibl",
+                                "--background", "--surface",   "--highlights",     "--projector",
+                                "--msaa",       "--turntable", "--uv-map"};
 
 using Row = std::array<int, kDims>;
 
@@ -96,6 +98,10 @@ const std::vector<Refusal> kRefusals = {
      "the reference traces the base surface only"},
     {kSurface, "bump", kScene, "gltf-basis", 1, "has only unlit materials",
      "unlit materials (the Basis quad's) have no surface detail"},
+    {kUvMap, "triplanar", kSurface, "bump", 2, "cannot be combined with --surface bump",
+     "triplanar reads three sets of coordinates; the surface modes differentiate one"},
+    {kUvMap, "triplanar", kEnv, "traced", 2, "cannot be combined with --env-method traced",
+     "the traced reference reads the mesh's own coordinates"},
 };
 
 // Pairs the test cannot express (not refusals of texel's): a job list has no turntable key
@@ -336,6 +342,9 @@ protected:
             add({"--projector", "spot:" + (m_inputs / "slide.png").string() + ",0,2,3,0,0,0,40"});
         }
         add({"--msaa", value(r, kMsaa)});
+        if (value(r, kUvMap) == "triplanar") {
+            add({"--uv-map", "box", "--uv-method", "triplanar:4"});
+        }
         return o;
     }
 

@@ -235,5 +235,21 @@ TEST_F(Cli, TriplanarIsAMethodOfTheBox) {
         "cannot be combined with --env-method traced", 2);
 }
 
+// Defect: --uv-map on a normal-mapped glTF model failed ("needs one tangent ... per
+// vertex"): the duplicated vertices lost their tangents. Every mapping renders it now, with
+// tangents of the new coordinates.
+TEST_F(Cli, TwoPartMappingOfANormalMappedModelRenders) {
+    const std::string helmet =
+        std::string(TEXEL_ASSETS_DIR) + "/gltf/DamagedHelmet/DamagedHelmet.gltf";
+    for (const std::vector<std::string>& mapping :
+         {std::vector<std::string>{"--uv-map", "sphere"},
+          std::vector<std::string>{"--uv-map", "box", "--uv-method", "triplanar:2"}}) {
+        std::vector<std::string> args = {"render", helmet, "--size", "64x64", "-o", out("h.png")};
+        args.insert(args.end(), mapping.begin(), mapping.end());
+        const ProcessResult r = texel(args);
+        EXPECT_EQ(r.exit_code, 0) << mapping[1] << ": " << r.err;
+    }
+}
+
 }  // namespace
 }  // namespace texel::test

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "scene/primitives.hpp"
+#include "scene/tangents.hpp"
 #include "scene/uv_distortion.hpp"
 #include "scene/uv_generation.hpp"
 
@@ -205,6 +206,48 @@ TEST(UvDistortion, OneSliverMovesTheMaxNotTheMedian) {
     EXPECT_GT(d.angle_max, 500.0);
     EXPECT_NEAR(d.angle_median, 1.0, 1e-6);
     EXPECT_NEAR(d.angle_p95, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace texel::scene
+
+namespace texel::scene {
+namespace {
+
+// Two-part mapping met normal-mapped glTF models ("needs one tangent per vertex"): the
+// duplicates a fix makes carry every optional stream of their vertex, and a mesh whose
+// material reads its normal map on TEXCOORD_0 gets tangents of the new coordinates.
+TEST(UvGeneration, OptionalStreamsFollowTheDuplicatesAndTangentsTheNewCoordinates) {
+    Mesh sphere = generate_tangents(make_uv_sphere(1.0f, 12, 6));
+    for (std::size_t i = 0; i < sphere.vertices.size(); ++i) {
+        sphere.uv1.emplace_back(static_cast<float>(i), 0.5f);
+        sphere.colors.emplace_back(0.25f, 0.5f, static_cast<float>(i), 1.0f);
+    }
+    UvGenerationStats stats;
+    const Mesh mapped = generate_uvs(sphere, math::Intermediate::Box,
+                                     math::ProjectionMethod::IntermediateNormal, &stats);
+    EXPECT_GT(stats.added_vertices, 0u);
+    ASSERT_EQ(mapped.uv1.size(), mapped.vertices.size());
+    ASSERT_EQ(mapped.colors.size(), mapped.vertices.size());
+    ASSERT_EQ(mapped.tangents.size(), mapped.vertices.size());
+    for (std::size_t i = 0; i < mapped.vertices.size(); ++i) {
+        // Each vertex kept its original's streams: its index rides in uv1.x and colour.b.
+        const auto original = static_cast<std::size_t>(mapped.uv1[i].x);
+        ASSERT_LT(original, sphere.vertices.size());
+        EXPECT_EQ(mapped.colors[i].b, static_cast<float>(original));
+        EXPECT_EQ(mapped.vertices[i].position, sphere.vertices[original].position);
+        EXPECT_EQ(mapped.tangents[i], sphere.tangents[original]);
+    }
+    Scene scene;
+    scene.meshes.push_back(sphere);
+    Material m;
+    m.normal_texture = 0;
+    scene.materials.push_back(m);
+    scene.instances.push_back({0, 0, glm::mat4(1.0f)});
+    apply_uv_mapping(scene, math::Intermediate::Box, math::ProjectionMethod::IntermediateNormal);
+    const Mesh& out = scene.meshes[0];
+    ASSERT_EQ(out.tangents.size(), out.vertices.size());
+    EXPECT_EQ(out.tangents, generate_tangents(mapped).tangents);
 }
 
 }  // namespace
