@@ -3,10 +3,36 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
+#include <cstring>
+
 #include "image/oiio_api.hpp"
 
 namespace texel::image::oiio {
 namespace {
+
+// OpenImageIO 2.4's IOMemReader reads past its buffer when a reader asks at an offset
+// beyond the end (its `size - offset` wraps around): a malformed OpenEXR file decoded
+// from memory made it copy from outside the buffer (fuzz-image, under ASan). This one
+// reads only what lies inside the buffer and returns 0 beyond it.
+class BoundedMemReader final : public OIIO::Filesystem::IOMemReader {
+public:
+    using IOMemReader::IOMemReader;
+    size_t read(void* buf, size_t size) override {
+        const size_t n = pread(buf, size, m_pos);
+        m_pos += static_cast<int64_t>(n);
+        return n;
+    }
+    size_t pread(void* buf, size_t size, int64_t offset) override {
+        const size_t total = m_buf.size();
+        if (!buf || size == 0 || offset < 0 || static_cast<size_t>(offset) >= total) {
+            return 0;
+        }
+        const size_t n = std::min(size, total - static_cast<size_t>(offset));
+        std::memcpy(buf, m_buf.data() + offset, n);
+        return n;
+    }
+};
 
 OIIO::TypeDesc oiio_type(PixelType type) {
     switch (type) {
@@ -84,7 +110,7 @@ Result<Image> read_file(const std::filesystem::path& path, const std::string& fo
 
 Result<Image> read_memory(std::span<const unsigned char> bytes, const std::string& format,
                           std::uint32_t max_dimension, const std::string& where) {
-    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+    BoundedMemReader proxy(bytes.data(), bytes.size());
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto in = OIIO::ImageInput::create(format, false, &config, &proxy);
