@@ -11,7 +11,7 @@ texel_add_library(math
   DEPS texel::core glm::glm Threads::Threads)
 
 texel_add_library(image
-  SOURCES image/image.cpp image/image_io.cpp image/codecs.cpp image/oiio_loader.cpp image/image_diff.cpp image/plot_layout.cpp image/pyramid.cpp image/texture_load.cpp image/texture_cache.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp image/ktx2.cpp image/ktx2_descriptor.cpp image/block_decode.cpp image/uastc.cpp image/etc1s.cpp image/etc1s_slice.cpp image/bc7.cpp image/bc7_encode.cpp image/bc6h.cpp
+  SOURCES image/image.cpp image/image_io.cpp image/codecs.cpp image/oiio_loader.cpp image/image_diff.cpp image/plot_layout.cpp image/pyramid.cpp image/texture_load.cpp image/texture_cache.cpp image/ripmap.cpp image/environment_image.cpp image/height_to_normal.cpp image/environment_integrals.cpp image/ktx2.cpp image/ktx2_descriptor.cpp image/block_decode.cpp image/uastc.cpp image/etc1s.cpp image/etc1s_slice.cpp image/bc7.cpp image/bc7_encode.cpp image/bc6h.cpp image/bc6h_encode.cpp image/ktx2_write.cpp
   DEPS texel::core texel::math glm::glm
   PRIVATE_DEPS Imath::Imath PNG::PNG JPEG::JPEG zstd::libzstd_shared ${CMAKE_DL_LIBS})
 # Image uses Imath's half in its .cpp only.

@@ -36,6 +36,7 @@ add_executable(texel_unit_tests
   unit/uastc_test.cpp
   unit/etc1s_test.cpp
   unit/bc7_test.cpp
+  unit/ktx2_write_test.cpp
   unit/tangents_test.cpp
   unit/normal_bake_test.cpp
   unit/image_test.cpp
@@ -74,6 +75,7 @@ add_executable(texel_gpu_tests
   gpu/pass_test.cpp
   gpu/uploads_test.cpp
   gpu/normal_bake_test.cpp
+  gpu/encode_test.cpp
   gpu/tess_surface_test.cpp
   gpu/triplanar_test.cpp
   gpu/cli_batch_test.cpp

@@ -7,11 +7,29 @@
 // 4-bit weights and scaled to half floats (by 31/64 unsigned, 31/32 signed).
 
 #include <cstdint>
+#include <vector>
+
+#include "image/image.hpp"
 
 namespace texel::image {
 
 // One 16-byte block to 16 RGB half floats (row-major, 48 halves). `is_signed`: the SFLOAT
 // format (negative values). A reserved mode code decodes to zeros, as the format defines.
 void decode_bc6h_block(const unsigned char* block, bool is_signed, std::uint16_t* rgb);
+
+// 16 RGB texels (row-major, 48 half floats' bits; negative values, NaN and infinities
+// are taken as 0, 0 and the largest half) to one UFLOAT block. The encoder works on the
+// half floats' bits, where a step is a constant relative error: each one-subset mode
+// (10-bit end points, and 11, 12 and 16 bits with deltas) from the texels' principal
+// axis, refined by least squares; blocks it fits worse than 4 steps (RMS) also try the
+// ten two-subset modes on the three of the 32 patterns whose subsets lie nearest their
+// lines (more patterns measured no better on the shared HDR environments). Values more
+// than 17 stops below a block's brightest count as that floor. The block that decodes
+// nearest wins.
+void encode_bc6h_block(const std::uint16_t* rgb, unsigned char* block);
+
+// A w x h image's RGB (any pixel type, linear values; alpha is dropped) to UFLOAT blocks
+// (rows of blocks, partial blocks padded by repeating the last row and column).
+std::vector<unsigned char> encode_bc6h(const Image& image);
 
 }  // namespace texel::image

@@ -535,6 +535,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     CLI::App* diff = add_diff_command(app, cmd.diff);
     CLI::App* h2n = add_height_to_normal_command(app, cmd.height_to_normal);
     CLI::App* bake = add_bake_normals_command(app, cmd.bake_normals);
+    CLI::App* encode = add_encode_command(app, cmd.encode);
     CLI::App* report = add_report_command(app, cmd.report);
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 
@@ -565,6 +566,8 @@ Command parse_command_line(int argc, const char* const* argv) {
         cmd.kind = Command::Kind::HeightToNormal;
     } else if (bake->parsed()) {
         cmd.kind = Command::Kind::BakeNormals;
+    } else if (encode->parsed()) {
+        cmd.kind = Command::Kind::Encode;
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
         device_from_env(cmd.report.device);

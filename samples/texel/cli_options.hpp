@@ -228,6 +228,18 @@ struct BakeNormalsOptions {
     std::string max_memory;  // "" : half this machine's memory
 };
 
+// `texel encode IN -o OUT.ktx2`.
+struct EncodeOptions {
+    std::string input;
+    std::string output;
+    std::string format;  // "" : rgba16f for a float source, rgba8 otherwise
+    bool mips = false;
+    bool srgb = false;
+    bool linear = false;
+    int zstd = 0;            // 0: no supercompression
+    std::string max_memory;  // "" : half this machine's memory
+};
+
 struct ReportOptions {
     std::string name;                // which report: filtering, uv-distortion, stability, all
     bool quick = false;              // the reduced sweep
@@ -251,6 +263,7 @@ struct Command {
         Devices,
         HeightToNormal,
         BakeNormals,
+        Encode,
         Exit
     } kind = Kind::Exit;
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
@@ -261,6 +274,7 @@ struct Command {
     DiffOptions diff;
     HeightToNormalOptions height_to_normal;
     BakeNormalsOptions bake_normals;
+    EncodeOptions encode;
     ReportOptions report;
 };
 
@@ -270,6 +284,7 @@ CLI::Validator finite_range(double lo, double hi);
 // The texture tools' subcommands (tool_commands.cpp).
 CLI::App* add_height_to_normal_command(CLI::App& app, HeightToNormalOptions& options);
 CLI::App* add_bake_normals_command(CLI::App& app, BakeNormalsOptions& options);
+CLI::App* add_encode_command(CLI::App& app, EncodeOptions& options);  // encode_command.cpp
 
 // Parses argv. Help and usage errors are printed here (help to stdout, errors to stderr)
 // and come back as Kind::Exit with the exit code to use.

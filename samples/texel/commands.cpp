@@ -165,6 +165,8 @@ int run(const Command& command) {
             return run_height_to_normal(command.height_to_normal);
         case Command::Kind::BakeNormals:
             return run_bake_normals(command.bake_normals);
+        case Command::Kind::Encode:
+            return run_encode(command.encode);
         case Command::Kind::Exit:
             return command.exit_code;
     }

@@ -29,6 +29,7 @@ int run_devices();
 // The texture tools (tool_commands.cpp).
 int run_height_to_normal(const HeightToNormalOptions& options);
 int run_bake_normals(const BakeNormalsOptions& options);
+int run_encode(const EncodeOptions& options);  // encode_command.cpp
 
 int run(const Command& command);
 
