@@ -134,7 +134,14 @@ add_test(NAME Browser.ReportPageLoadsInChromium
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_page.py ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(Browser.ReportPageLoadsInChromium PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
-                     LABELS browser SKIP_RETURN_CODE 77)
+                     LABELS browser SKIP_RETURN_CODE 77 RESOURCE_LOCK browser_packages)
+# texel encode's KTX2 files read by three.js's KTX2Loader in the same Chromium: another
+# reader's view of every level (tests/browser/ktx2_three.py).
+add_test(NAME Browser.Ktx2FilesLoadInThreeJs
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/ktx2_three.py ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(Browser.Ktx2FilesLoadInThreeJs PROPERTIES ENVIRONMENT "${TEXEL_TEST_ENV}"
+                     LABELS browser SKIP_RETURN_CODE 77 RESOURCE_LOCK browser_packages)
 
 # The layering, from what the compiler resolved (cmake/check_layers.py), and the seven ways
 # an include used to get past the old textual check, each shown to fail (tests/layers).

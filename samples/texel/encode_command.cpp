@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "core/file_io.hpp"
+#include "core/log.hpp"
 #include "core/memory_budget.hpp"
 #include "image/bc6h.hpp"
 #include "image/bc7.hpp"
@@ -189,6 +190,13 @@ int run_encode(const EncodeOptions& o) {
         return exit_failure(file.error());
     }
     const double encode_ms = ms_since(encode_start);
+    const bool blocks = encoding->vk_format >= 143;
+    if (blocks && (base.width() % 4 != 0 || base.height() % 4 != 0)) {
+        log::warn(o.output + ": " + std::to_string(base.width()) + "x" +
+                  std::to_string(base.height()) +
+                  " is not a multiple of 4 on both sides: Vulkan and texel read it, WebGL "
+                  "(three.js, browsers) refuses such a block-compressed texture");
+    }
     if (auto saved = write_file_atomic(o.output, std::as_bytes(std::span(*file))); !saved) {
         return exit_failure(saved.error());
     }

@@ -105,6 +105,9 @@ TEST_F(EncodeCli, UncompressedFormatsReadBackExactly) {
 TEST_F(EncodeCli, BlockFormatsAreTheEncodersBlocks) {
     auto r = texel({"encode", m_png, "-o", out("b.ktx2"), "--format", "bc7", "--mips"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
+    // Written, with a warning that browsers refuse it (tests/browser/ktx2_three.py saw
+    // WebGL's "not multiples of 4").
+    EXPECT_NE(r.err.find("37x21 is not a multiple of 4"), std::string::npos) << r.err;
     image::Ktx2Texture t = read(out("b.ktx2"));
     EXPECT_EQ(t.info.format_name, "BC7_SRGB_BLOCK");
     EXPECT_EQ(t.info.levels, 6u);
