@@ -70,7 +70,7 @@ texel_add_library(render
           render/render_stats.cpp render/gpu_scene.cpp render/sampler_keys.cpp render/texture_levels.cpp render/renderer.cpp render/renderer_pipelines.cpp render/texture_probe.cpp render/gpu_lab.cpp
           render/view.cpp render/pipeline_library.cpp render/compute_mips.cpp
           render/environment_maps.cpp render/environment_module.cpp render/frame.cpp
-          render/renderer_draws.cpp render/ibl.cpp render/ibl_module.cpp render/lights_module.cpp render/techniques.cpp render/displacement_module.cpp
+          render/renderer_draws.cpp render/ibl.cpp render/ibl_maps.cpp render/ibl_module.cpp render/lights_module.cpp render/techniques.cpp render/displacement_module.cpp
   DEPS texel::vk texel::shader texel::scene texel::math glm::glm)
 # The split-sum BRDF table, computed when texel is built (render/brdf_table_gen.cpp).
 add_executable(texel-brdf-table render/brdf_table_gen.cpp)

@@ -6,7 +6,7 @@ target_link_libraries(texel_sample_common PUBLIC texel::session texel::render te
 
 # The texel CLI. Argument parsing lives in a library so unit tests can check it without
 # a GPU.
-add_library(texel_cli STATIC texel/cli_options.cpp texel/cli_values.cpp texel/commands.cpp texel/jobs.cpp texel/job_plan.cpp texel/job_runner.cpp texel/job_list.cpp texel/environment_options.cpp texel/surface_options.cpp texel/tool_commands.cpp texel/encode_command.cpp)
+add_library(texel_cli STATIC texel/cli_options.cpp texel/cli_values.cpp texel/commands.cpp texel/jobs.cpp texel/job_plan.cpp texel/job_runner.cpp texel/job_list.cpp texel/environment_options.cpp texel/surface_options.cpp texel/tool_commands.cpp texel/encode_command.cpp texel/cube_command.cpp)
 add_library(texel::cli ALIAS texel_cli)
 target_include_directories(texel_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_cli PUBLIC texel::sample_common texel::report texel::render texel::image texel::scene CLI11::CLI11

@@ -76,6 +76,7 @@ add_executable(texel_gpu_tests
   gpu/uploads_test.cpp
   gpu/normal_bake_test.cpp
   gpu/encode_test.cpp
+  gpu/cube_test.cpp
   gpu/tess_surface_test.cpp
   gpu/triplanar_test.cpp
   gpu/cli_batch_test.cpp

@@ -10,6 +10,7 @@
 #include "core/file_io.hpp"
 #include "image/image_io.hpp"
 #include "image/ktx2.hpp"
+#include "image/mip.hpp"
 #include "image/pyramid.hpp"
 #include "math/environment_math.hpp"
 
@@ -18,7 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kFaceNames[6] = {"px", "nx", "py", "ny", "pz", "nz"};
 constexpr const char* kLayoutsAccepted =
     "equirectangular 2:1, horizontal cross 4:3, vertical cross 3:4, or six faces (a folder "
     "holding px ny ... nz, or a path with %s)";
@@ -287,7 +287,8 @@ Result<EnvironmentImage> environment_from_faces(const std::array<Image, 6>& face
                                                 EnvironmentLayout layout, const std::string& name) {
     for (std::uint32_t f = 0; f < 6; ++f) {
         const Image& img = faces[f];
-        const std::string which = name + ": face " + kFaceNames[f] + " (" + size_text(img) + ")";
+        const std::string which =
+            name + ": face " + kCubeFaceNames[f] + " (" + size_text(img) + ")";
         if (img.empty() || img.width() != img.height()) {
             return make_error(ErrorCode::InvalidArgument, which + " is not square");
         }
@@ -474,6 +475,37 @@ Result<EnvironmentImage> builtin_environment(const std::string& name, std::uint3
     return environment_from_faces(faces, EnvironmentLayout::Faces, "builtin:" + name);
 }
 
+namespace {
+
+// A KTX2 cube's six faces of level 0 (+x, -x, +y, -y, +z, -z, layer 0), and with a whole
+// mip chain its other levels, each sanitised as the faces are.
+Result<EnvironmentImage> environment_from_ktx2_cube(const Ktx2Texture& ktx,
+                                                    const std::string& spec) {
+    std::vector<std::array<Image, 6>> levels(ktx.info.levels);
+    for (std::uint32_t level = 0; level < ktx.info.levels; ++level) {
+        for (std::uint32_t f = 0; f < 6; ++f) {
+            auto face = ktx2_image(ktx, level, 0, f, spec);
+            TEXEL_TRY(face);
+            levels[level][f] = std::move(*face);
+        }
+    }
+    auto env = environment_from_faces(levels[0], EnvironmentLayout::Faces, spec);
+    TEXEL_TRY(env);
+    if (ktx.info.levels > 1 && ktx.info.levels == mip_level_count(ktx.info.width, ktx.info.width)) {
+        for (std::uint32_t level = 1; level < ktx.info.levels; ++level) {
+            auto sanitised = environment_from_faces(levels[level], EnvironmentLayout::Faces, spec);
+            TEXEL_TRY(sanitised);
+            env->replaced_nan += sanitised->replaced_nan;
+            env->clamped_negative += sanitised->clamped_negative;
+            env->clamped_high += sanitised->clamped_high;
+            env->stored_mips.push_back(std::move(sanitised->faces));
+        }
+    }
+    return env;
+}
+
+}  // namespace
+
 Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t max_dimension) {
     if (spec.rfind("builtin:", 0) == 0) {
         return builtin_environment(spec.substr(8));
@@ -487,7 +519,8 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
             fs::path file;
             if (folder) {
                 for (const char* ext : {".hdr", ".exr", ".png", ".jpg", ".jpeg", ".tga", ".tif"}) {
-                    const fs::path candidate = fs::path(spec) / (std::string(kFaceNames[f]) + ext);
+                    const fs::path candidate =
+                        fs::path(spec) / (std::string(kCubeFaceNames[f]) + ext);
                     if (fs::exists(candidate, ec)) {
                         file = candidate;
                         break;
@@ -495,19 +528,19 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
                 }
                 if (file.empty()) {
                     return make_error(ErrorCode::NotFound,
-                                      spec + ": face " + kFaceNames[f] + " is missing (no " +
-                                          kFaceNames[f] +
+                                      spec + ": face " + kCubeFaceNames[f] + " is missing (no " +
+                                          kCubeFaceNames[f] +
                                           ".hdr, .exr, .png or .jpg in the folder)");
                 }
             } else {
                 std::string path = spec;
-                path.replace(pattern, 2, kFaceNames[f]);
+                path.replace(pattern, 2, kCubeFaceNames[f]);
                 file = path;
             }
             auto img = load_image(file, max_dimension);
             if (!img.ok()) {
-                return make_error(img.error().code,
-                                  spec + ": face " + kFaceNames[f] + ": " + img.error().message);
+                return make_error(img.error().code, spec + ": face " + kCubeFaceNames[f] + ": " +
+                                                        img.error().message);
             }
             faces[f] = std::move(*img);
         }
@@ -525,13 +558,7 @@ Result<EnvironmentImage> load_environment(const std::string& spec, std::uint32_t
         auto ktx = read_ktx2(*bytes, spec, max_dimension);
         TEXEL_TRY(ktx);
         if (ktx->info.faces == 6) {
-            std::array<Image, 6> faces;
-            for (std::uint32_t f = 0; f < 6; ++f) {
-                auto face = ktx2_image(*ktx, 0, 0, f, spec);
-                TEXEL_TRY(face);
-                faces[f] = std::move(*face);
-            }
-            return environment_from_faces(faces, EnvironmentLayout::Faces, spec);
+            return environment_from_ktx2_cube(*ktx, spec);
         }
         img = ktx2_image(*ktx, 0, 0, 0, spec);
     } else {

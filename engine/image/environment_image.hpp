@@ -31,6 +31,8 @@
 namespace texel::image {
 
 enum class EnvironmentLayout : std::uint8_t { Equirect, HorizontalCross, VerticalCross, Faces };
+// The six face images' names, in the cube's layer order (+X -X +Y -Y +Z -Z).
+inline constexpr const char* kCubeFaceNames[6] = {"px", "nx", "py", "ny", "pz", "nz"};
 const char* environment_layout_name(EnvironmentLayout layout);
 
 // The largest finite half float: environment radiance is clamped to it.
@@ -41,6 +43,10 @@ struct EnvironmentImage {
     EnvironmentLayout layout = EnvironmentLayout::Equirect;
     Image equirect;              // Equirect: RGBA F32, 2:1
     std::array<Image, 6> faces;  // the other layouts: RGBA F32, square, equal sizes
+    // Levels 1.. of a cube read with its whole mip chain (a KTX2 cube), each RGBA F32: the
+    // renderer uploads them as they are where it makes the cube at the faces' size, as
+    // the renderer's own cube written out reads back bit for bit (texel cube).
+    std::vector<std::array<Image, 6>> stored_mips;
     std::uint64_t replaced_nan = 0;
     std::uint64_t clamped_negative = 0;
     std::uint64_t clamped_high = 0;  // above 65504, or +Inf

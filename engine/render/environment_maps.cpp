@@ -183,6 +183,60 @@ Status EnvironmentMaps::run(std::span<const vk::Pass> passes, const std::string&
     return ok_status();
 }
 
+namespace {
+
+// Level 0 of `from`'s six layers into level 0 of `to` (the same size and format).
+vk::Pass copy_level0_pass(const vk::Image& from, const vk::Image& to) {
+    vk::Pass pass;
+    pass.name = "environment cube level 0 (copy)";
+    pass.images = {{&from, vk::Access::TransferSrc, 0, 1, 0, 6},
+                   {&to, vk::Access::TransferDst, 0, 1, 0, 6, 0, true}};
+    const VkImage src = from.handle(), dst = to.handle();
+    const std::uint32_t side = to.desc().width;
+    pass.record = [src, dst, side](VkCommandBuffer cmd) {
+        VkImageCopy region{};
+        region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+        region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};
+        region.extent = {side, side, 1};
+        vkCmdCopyImage(cmd, src, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dst,
+                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+    };
+    return pass;
+}
+
+// A cube that came with its whole chain (a KTX2 file `texel cube` wrote) is the
+// environment cube as stored where making it would change nothing it holds: the same face
+// size, no turn, intensity 1.
+bool stored_chain_fits(const scene::Environment& env, std::uint32_t size) {
+    const image::EnvironmentImage& src = *env.image;
+    return !src.stored_mips.empty() && src.layout != image::EnvironmentLayout::Equirect &&
+           size == src.faces[0].width() && src.stored_mips.size() + 1 == mip_count(size) &&
+           env.rotation_deg == 0.0f && env.intensity == 1.0f;
+}
+
+}  // namespace
+
+Result<vk::Image> EnvironmentMaps::upload_stored_chain(const image::EnvironmentImage& src,
+                                                       std::uint32_t size) {
+    const Timer timer;
+    std::vector<image::Image> levels;
+    for (const image::Image& face : src.faces) {
+        levels.push_back(face.converted(image::PixelType::F16, 4));
+    }
+    for (const auto& level : src.stored_mips) {
+        for (const image::Image& face : level) {
+            levels.push_back(face.converted(image::PixelType::F16, 4));
+        }
+    }
+    auto stored = vk::upload_levels(m_ctx, levels, mip_count(size), 6,
+                                    image::TexelFormat::Rgba16Float, true, src.name);
+    TEXEL_TRY(stored);
+    m_last_timing = {"environment cube " + std::to_string(size) + "^2 as " + src.name +
+                         " stores it (every level)",
+                     timer.elapsed_ms(), std::nullopt};
+    return std::move(stored->image);
+}
+
 Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
     if (!env.image) {
         return make_error(ErrorCode::InvalidArgument, "environment: no image");
@@ -190,6 +244,9 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
     const image::EnvironmentImage& src = *env.image;
     const std::uint32_t size = env.resolved_face_size();
     TEXEL_TRY(check_side(m_ctx, size, src.name + ": environment face size", true));
+    if (stored_chain_fits(env, size)) {
+        return upload_stored_chain(src, size);
+    }
     // The rotation turns the environment; a world direction reads the source turned back.
     const float a = glm::radians(-env.rotation_deg);
     const glm::mat3 turn(glm::vec3(std::cos(a), 0.0f, -std::sin(a)), glm::vec3(0.0f, 1.0f, 0.0f),
@@ -231,8 +288,15 @@ Result<vk::Image> EnvironmentMaps::make_cube(const scene::Environment& env) {
     std::vector<vk::Pass> passes;
     for (std::uint32_t level = 0; level < cube->desc().mip_levels; ++level) {
         const std::uint32_t side = std::max(size >> level, 1u);
-        // Faces copied at their own size and orientation need one tap per texel (an exact
-        // copy); everything else several, at the level of each sample's footprint.
+        // Faces at their own size and orientation, unscaled, are copied as they are: a
+        // bilinear tap at each texel's centre direction lands a little off the centre on
+        // lavapipe and takes some of the neighbours (an ulp in smooth regions, up to 10/255
+        // of a rendered checker's edge), so a cube written out and read back drifted;
+        // everything else takes several taps, at the level of each sample's footprint.
+        if (source == Source::Cube && side == source_side && !turned && env.intensity == 1.0f) {
+            passes.push_back(copy_level0_pass(upload->image, *cube));
+            continue;
+        }
         const bool copy = source == Source::Cube && side == source_side && !turned;
         const std::uint32_t samples =
             copy ? 1 : samples_for(static_cast<double>(source_side) / side);

@@ -99,6 +99,8 @@ private:
                                float source_levels, float scale, std::uint32_t samples,
                                float extra = 0.0f);
     Status run(std::span<const vk::Pass> passes, const std::string& what);
+    // The cube as `src` stores it, every level (EnvironmentImage::stored_mips).
+    Result<vk::Image> upload_stored_chain(const image::EnvironmentImage& src, std::uint32_t size);
 
     vk::Context& m_ctx;
     shader::ShaderCompiler& m_compiler;

@@ -218,6 +218,11 @@ std::uint64_t ibl_key(const scene::Environment& env, const IblSettings& settings
             for (const image::Image& f : e.faces) {
                 hash_image(h, f);
             }
+            for (const auto& level : e.stored_mips) {  // the cube the prefilter reads
+                for (const image::Image& f : level) {
+                    hash_image(h, f);
+                }
+            }
         }
     }
     const float floats[] = {env.rotation_deg, env.intensity, settings.clamp};

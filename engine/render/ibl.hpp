@@ -24,6 +24,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@
 #include "scene/scene.hpp"
 
 namespace texel::render {
+
+struct IblData;
 
 struct IblSettings {
     // Lit metallic-roughness materials are lit by the environment (or builtin:studio when
@@ -45,6 +48,9 @@ struct IblSettings {
     // most of a small sun's light away; texel report ibl measures it).
     float clamp = 0.0f;
     std::filesystem::path cache_dir;  // <dir>/ibl/<key>.ibl; empty: no disk cache
+    // Maps read from files (--ibl-maps, read_ibl_maps): used as they are, in place of the
+    // environment's; the other settings above do not apply to them.
+    std::shared_ptr<const IblData> given;
 };
 
 inline constexpr std::uint32_t kBrdfTableSize = 64;
@@ -104,6 +110,28 @@ std::filesystem::path ibl_cache_file(const std::filesystem::path& cache_dir, std
 // file, or one made for another key: the caller prefilters again.
 Status write_ibl_cache(const std::filesystem::path& file, std::uint64_t key, const IblData& data);
 Result<IblData> read_ibl_cache(const std::filesystem::path& file, std::uint64_t key);
+
+// The environment's part of image-based lighting, computed on the CPU from its image: the
+// 9 SH coefficients of its radiance and their window, its mean and clamp luminance, and the
+// irradiance cube (exact cosine sums, clamped to the half range, RGBA F16). The size,
+// levels and prefiltered cube are the GPU's part (render/ibl_module.cpp).
+IblData ibl_environment_terms(const scene::Environment& env, const IblSettings& settings);
+
+// The maps as files other renderers read (texel cube --prefiltered), and texel too
+// (--ibl-maps): `ktx2` holds the prefiltered specular cube (R16G16B16A16_SFLOAT, six faces,
+// every level; alpha the luminance the clamp removed), ibl_maps_companions names the
+// irradiance cube (KTX2, 32^2) and a JSON file of the SH coefficients (radiance L_lm, bands
+// 0..2, in sh_basis's order), the levels' roughness and how they were made. All three are
+// encoded before any is written; each is written atomically.
+struct IblMapFiles {
+    std::filesystem::path prefiltered, irradiance, sh;
+};
+IblMapFiles ibl_maps_companions(const std::filesystem::path& ktx2);
+Status write_ibl_maps(const std::filesystem::path& ktx2, const IblData& data,
+                      const IblSettings& settings, const std::string& source);
+// The three files read back (errors name the file and what is wrong), as the renderer
+// made them: a render lit by them is the render lit by the environment they came from.
+Result<IblData> read_ibl_maps(const std::filesystem::path& ktx2);
 
 // The BRDF table, computed when texel was built (texel-brdf-table, the same
 // math::make_brdf_table) and compiled in.

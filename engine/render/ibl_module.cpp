@@ -144,15 +144,12 @@ Result<IblData> IblModule::prefilter(PreparedScene& p, const scene::Environment&
         TEXEL_TRY(environment);
         cube = *environment;
     }
-    IblData made;
+    const Timer irradiance_timer;
+    IblData made = ibl_environment_terms(env, settings);
+    stats.ibl.push_back("irradiance cube " + std::to_string(kIrradianceSize) +
+                        "^2, exact cosine sums: " + ms_text(irradiance_timer.elapsed_ms()));
     made.size = settings.size;
     made.levels = levels;
-    const image::ShProjection projection =
-        image::project_sh(*env.image, env.rotation_deg, env.intensity);
-    made.sh = projection.sh;
-    made.window_strength = math::sh_window_strength(made.sh);
-    made.mean_luminance = math::luminance(projection.mean);
-    made.clamp_luminance = settings.clamp > 0.0f ? settings.clamp * made.mean_luminance : 0.0;
     // An all-black environment has nothing to clamp (0: no clamp).
     auto map = m_r.maps().make_prefiltered(*cube, settings.size, levels, settings.samples,
                                            static_cast<float>(made.clamp_luminance));
@@ -162,21 +159,6 @@ Result<IblData> IblModule::prefilter(PreparedScene& p, const scene::Environment&
     made.prefiltered = std::move(*pixels);
     made.lost_fraction = clamp_losses(made);
     state.prefiltered = std::move(*map);
-    const Timer irradiance_timer;
-    for (image::Image& face :
-         image::irradiance_cube(*env.image, env.rotation_deg, env.intensity, kIrradianceSize)) {
-        // Half floats, clamped to their range (an irradiance above 65504 is a sun's).
-        for (std::uint32_t y = 0; y < face.height(); ++y) {
-            for (std::uint32_t x = 0; x < face.width(); ++x) {
-                for (int c = 0; c < 3; ++c) {
-                    face.set(x, y, c, std::min(face.get(x, y, c), image::kMaxHalfRadiance));
-                }
-            }
-        }
-        made.irradiance.push_back(face.converted(image::PixelType::F16, 4));
-    }
-    stats.ibl.push_back("irradiance cube " + std::to_string(kIrradianceSize) +
-                        "^2, exact cosine sums: " + ms_text(irradiance_timer.elapsed_ms()));
     auto irradiance = upload_irradiance(m_r.ctx, made.irradiance);
     TEXEL_TRY(irradiance);
     state.irradiance = std::move(*irradiance);
@@ -255,10 +237,41 @@ std::optional<IblData> read_cached(const std::filesystem::path& file, std::uint6
 
 }  // namespace
 
+Result<VkDescriptorSet> IblModule::use_given(PreparedScene& p, const IblData& data,
+                                             const IblSettings& settings, RenderStats& stats) {
+    std::optional<Maps>& current = p.techniques.get<SceneState>().maps;
+    // The maps are the key: the same read maps are the same set.
+    const auto key = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(&data));
+    stats.ibl.push_back("maps given (--ibl-maps): " + std::to_string(data.size) + "^2, " +
+                        std::to_string(data.levels) + " levels");
+    if (current && current->key == key && !current->inputs.image) {
+        stats.prefilter = "reused";
+        return current->set;
+    }
+    TEXEL_TRY(ensure_brdf_table(stats));
+    Maps state;
+    state.key = key;
+    auto t = vk::upload_levels(m_r.ctx, data.prefiltered, data.levels, 6,
+                               image::TexelFormat::Rgba16Float, true, "prefiltered cube");
+    TEXEL_TRY(t);
+    state.prefiltered = std::move(t->image);
+    auto irradiance = upload_irradiance(m_r.ctx, data.irradiance);
+    TEXEL_TRY(irradiance);
+    state.irradiance = std::move(*irradiance);
+    stats.prefilter = "given";
+    describe(data, settings, stats.ibl);
+    TEXEL_TRY(write_set(p, data, state));
+    current = std::move(state);
+    return current->set;
+}
+
 Result<VkDescriptorSet> IblModule::ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                               RenderStats& stats) {
     std::optional<Maps>& current = p.techniques.get<SceneState>().maps;
     TEXEL_TRY(check_ibl_settings(settings));
+    if (settings.given) {
+        return use_given(p, *settings.given, settings, stats);
+    }
     // The environment: the scene's, or builtin:studio (made once, only when needed).
     scene::Environment env = p.scene->environment;
     const bool studio_stands_in = !env.image;

@@ -95,6 +95,9 @@ private:
     Status ensure_brdf_table(RenderStats& stats);
     Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                        RenderStats& stats);
+    // The set of maps read from files (IblSettings::given).
+    Result<VkDescriptorSet> use_given(PreparedScene& p, const IblData& data,
+                                      const IblSettings& settings, RenderStats& stats);
     // The maps of `env` made here (`state` gets the GPU images), written to the disk cache
     // `file` when there is one; with `studio_stands_in`, the environment cube is made for
     // the prefilter and dropped after.

@@ -243,6 +243,11 @@ void add_lighting_options(CLI::App* render, RenderOptions& r) {
                          "printed by --stats); 0: none")
             ->check(finite_range(0.0, 1e9))
             ->capture_default_str());
+    view_only(render->add_option(
+        "--ibl-maps", r.ibl_maps,
+        "Image-based lighting from maps `texel cube ENV --prefiltered -o FILE.ktx2` wrote "
+        "(FILE.ktx2, "
+        "FILE.irradiance.ktx2, FILE.sh.json), used as they are: the render is the one lit by ENV"));
     view_only(
         render
             ->add_option("--highlights", r.highlights,
@@ -536,6 +541,7 @@ Command parse_command_line(int argc, const char* const* argv) {
     CLI::App* h2n = add_height_to_normal_command(app, cmd.height_to_normal);
     CLI::App* bake = add_bake_normals_command(app, cmd.bake_normals);
     CLI::App* encode = add_encode_command(app, cmd.encode);
+    CLI::App* cube = add_cube_command(app, cmd.cube);
     CLI::App* report = add_report_command(app, cmd.report);
     app.add_subcommand("devices", "List usable Vulkan 1.3 devices");
 
@@ -568,6 +574,9 @@ Command parse_command_line(int argc, const char* const* argv) {
         cmd.kind = Command::Kind::BakeNormals;
     } else if (encode->parsed()) {
         cmd.kind = Command::Kind::Encode;
+    } else if (cube->parsed()) {
+        cmd.kind = Command::Kind::Cube;
+        device_from_env(cmd.cube.device);
     } else if (report->parsed()) {
         cmd.kind = Command::Kind::Report;
         device_from_env(cmd.report.device);

@@ -137,6 +137,7 @@ struct RenderOptions {
     std::uint32_t ibl_samples = render::IblSettings{}.samples;
     std::uint32_t ibl_size = render::IblSettings{}.size;
     float ibl_clamp = render::IblSettings{}.clamp;
+    std::string ibl_maps;  // --ibl-maps: maps texel cube --prefiltered wrote, used as they are
     // Surface detail (texel/surface_options.hpp).
     std::string surface;                           // "" keeps the scene's; flat, bump, parallax-...
     std::string height;                            // a height map replacing every material's
@@ -240,6 +241,18 @@ struct EncodeOptions {
     std::string max_memory;  // "" : half this machine's memory
 };
 
+// `texel cube ENV -o OUT`.
+struct CubeOptions {
+    std::string environment;
+    std::string output;
+    std::uint32_t size = 0;  // 0: the renderer's face size
+    bool prefiltered = false;
+    render::IblSettings ibl;
+    bool validate = false;
+    std::string device;
+    std::string max_memory;  // "" : half this machine's memory
+};
+
 struct ReportOptions {
     std::string name;                // which report: filtering, uv-distortion, stability, all
     bool quick = false;              // the reduced sweep
@@ -264,6 +277,7 @@ struct Command {
         HeightToNormal,
         BakeNormals,
         Encode,
+        Cube,
         Exit
     } kind = Kind::Exit;
     int exit_code = kExitOk;  // for Kind::Exit (help printed, or a usage error)
@@ -275,6 +289,7 @@ struct Command {
     HeightToNormalOptions height_to_normal;
     BakeNormalsOptions bake_normals;
     EncodeOptions encode;
+    CubeOptions cube;
     ReportOptions report;
 };
 
@@ -285,6 +300,7 @@ CLI::Validator finite_range(double lo, double hi);
 CLI::App* add_height_to_normal_command(CLI::App& app, HeightToNormalOptions& options);
 CLI::App* add_bake_normals_command(CLI::App& app, BakeNormalsOptions& options);
 CLI::App* add_encode_command(CLI::App& app, EncodeOptions& options);  // encode_command.cpp
+CLI::App* add_cube_command(CLI::App& app, CubeOptions& options);      // cube_command.cpp
 
 // Parses argv. Help and usage errors are printed here (help to stdout, errors to stderr)
 // and come back as Kind::Exit with the exit code to use.

@@ -167,6 +167,8 @@ int run(const Command& command) {
             return run_bake_normals(command.bake_normals);
         case Command::Kind::Encode:
             return run_encode(command.encode);
+        case Command::Kind::Cube:
+            return run_cube(command.cube);
         case Command::Kind::Exit:
             return command.exit_code;
     }

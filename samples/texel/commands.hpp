@@ -30,6 +30,7 @@ int run_devices();
 int run_height_to_normal(const HeightToNormalOptions& options);
 int run_bake_normals(const BakeNormalsOptions& options);
 int run_encode(const EncodeOptions& options);  // encode_command.cpp
+int run_cube(const CubeOptions& options);      // cube_command.cpp
 
 int run(const Command& command);
 

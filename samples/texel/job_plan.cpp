@@ -201,6 +201,9 @@ Status plan_lighting(Job& job, const RenderOptions& o) {
     auto env = plan_environment(o);
     TEXEL_TRY(env);
     job.env = *env;
+    if (!o.ibl_maps.empty() && o.ibl == "off") {
+        return make_error(ErrorCode::InvalidArgument, "--ibl-maps needs --ibl on");
+    }
     job.env.max_memory = job.max_memory;
     if (job.env.highlights == render::Highlights::Cube) {
         // The specular map's RGBA32F faces on the CPU, in the staging buffer and on the
@@ -282,6 +285,12 @@ Status plan_inputs(Job& job, const RenderOptions& o, bool has_output, int* code)
         for (const scene::Projector& p : job.env.projectors) {
             inputs.emplace_back(p.file, "the --projector file");
         }
+        if (!o.ibl_maps.empty()) {
+            const render::IblMapFiles maps = render::ibl_maps_companions(o.ibl_maps);
+            for (const auto& file : {maps.prefiltered, maps.irradiance, maps.sh}) {
+                inputs.emplace_back(file, "an --ibl-maps file");
+            }
+        }
         TEXEL_TRY(check_output_path(o.output, inputs));
     }
     return ok_status();
@@ -303,6 +312,14 @@ Result<Job> plan_job(const RenderOptions& o, bool has_output, int* code) {
     TEXEL_TRY(plan_lighting(job, o));
     TEXEL_TRY(plan_looks(job, o));
     TEXEL_TRY(plan_inputs(job, o, has_output, code));
+    if (!o.ibl_maps.empty()) {  // maps texel cannot read: exit 1, as a scene
+        auto maps = render::read_ibl_maps(o.ibl_maps);
+        if (!maps) {
+            *code = kExitFailure;
+            return make_error(maps.error().code, "--ibl-maps " + maps.error().message);
+        }
+        job.env.ibl.given = std::make_shared<const render::IblData>(std::move(*maps));
+    }
     return job;
 }
 
