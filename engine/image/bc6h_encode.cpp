@@ -8,11 +8,11 @@
 #include <cmath>
 #include <limits>
 
-#include "core/parallel.hpp"
 #include "image/bc6h.hpp"
 #include "image/bc6h_tables.hpp"
 #include "image/bc7.hpp"
 #include "image/block_bits.hpp"
+#include "image/block_grid.hpp"
 
 namespace texel::image {
 namespace {
@@ -368,30 +368,21 @@ void encode_bc6h_block(const std::uint16_t* rgb, unsigned char* block) {
 }
 
 std::vector<unsigned char> encode_bc6h(const Image& image) {
-    const std::uint32_t width = image.width(), height = image.height();
-    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
-    std::vector<unsigned char> out(std::size_t{bw} * bh * 16);
+    std::vector<unsigned char> out(std::size_t{(image.width() + 3) / 4} *
+                                   ((image.height() + 3) / 4) * 16);
     const std::uint32_t channels = image.channels();
-    auto row = [&](std::size_t by_index) {
-        const auto by = static_cast<std::uint32_t>(by_index);
+    for_each_block(image.width(), image.height(), [&](std::size_t b, const BlockTexels& at) {
         std::array<std::uint16_t, 48> texels{};
-        for (std::uint32_t bx = 0; bx < bw; ++bx) {
-            for (std::uint32_t y = 0; y < 4; ++y) {
-                for (std::uint32_t x = 0; x < 4; ++x) {
-                    const std::uint32_t sx = std::min(bx * 4 + x, width - 1);
-                    const std::uint32_t sy = std::min(by * 4 + y, height - 1);
-                    for (std::uint32_t c = 0; c < 3; ++c) {
-                        // Grey images repeat their one channel; two-channel ones leave B 0.
-                        const std::uint32_t from = channels == 1 ? 0 : c;
-                        const float v = from < channels ? image.get(sx, sy, from) : 0.0f;
-                        texels[(y * 4 + x) * 3 + c] = half_bits(v);
-                    }
-                }
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            for (std::uint32_t c = 0; c < 3; ++c) {
+                // Grey images repeat their one channel; two-channel ones leave B 0.
+                const std::uint32_t from = channels == 1 ? 0 : c;
+                const float v = from < channels ? image.get(at[i].first, at[i].second, from) : 0.0f;
+                texels[i * 3 + c] = half_bits(v);
             }
-            encode_bc6h_block(texels.data(), out.data() + (std::size_t{by} * bw + bx) * 16);
         }
-    };
-    parallel_for(bh, row, std::clamp<std::size_t>(hardware_threads(), 1, std::max(1u, bh / 16)));
+        encode_bc6h_block(texels.data(), out.data() + b * 16);
+    });
     return out;
 }
 

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/parallel.hpp"
 #include "image/bc7_tables.hpp"
 #include "image/block_bits.hpp"
+#include "image/block_grid.hpp"
 
 namespace texel::image {
 using namespace bc7_detail;  // the shared tables (bc7_tables.hpp)
@@ -533,28 +533,15 @@ void encode_bc7_block(const std::uint8_t* rgba, unsigned char* block, const Bc7H
 
 std::vector<unsigned char> encode_bc7(const std::uint8_t* rgba, std::uint32_t width,
                                       std::uint32_t height, std::span<const Bc7Hint> hints) {
-    const std::uint32_t bw = (width + 3) / 4, bh = (height + 3) / 4;
-    std::vector<unsigned char> out(std::size_t{bw} * bh * 16);
-    // Rows of blocks, shared among the cores (each block alone: the same bytes however split).
-    auto row = [&](std::size_t by_index) {
-        const auto by = static_cast<std::uint32_t>(by_index);
+    std::vector<unsigned char> out(std::size_t{(width + 3) / 4} * ((height + 3) / 4) * 16);
+    for_each_block(width, height, [&](std::size_t b, const BlockTexels& at) {
         std::array<std::uint8_t, 64> texels{};
-        for (std::uint32_t bx = 0; bx < bw; ++bx) {
-            for (std::uint32_t y = 0; y < 4; ++y) {
-                for (std::uint32_t x = 0; x < 4; ++x) {
-                    const std::uint32_t sx = std::min(bx * 4 + x, width - 1);
-                    const std::uint32_t sy = std::min(by * 4 + y, height - 1);
-                    std::memcpy(&texels[(y * 4 + x) * 4], rgba + (std::size_t{sy} * width + sx) * 4,
-                                4);
-                }
-            }
-            const std::size_t b = std::size_t{by} * bw + bx;
-            encode_bc7_block(texels.data(), out.data() + b * 16,
-                             hints.empty() ? nullptr : &hints[b]);
+        for (std::uint32_t i = 0; i < 16; ++i) {
+            std::memcpy(&texels[i * 4],
+                        rgba + (std::size_t{at[i].second} * width + at[i].first) * 4, 4);
         }
-    };
-    // A thread per 16 rows at most: a small image is not worth the start-up.
-    parallel_for(bh, row, std::clamp<std::size_t>(hardware_threads(), 1, std::max(1u, bh / 16)));
+        encode_bc7_block(texels.data(), out.data() + b * 16, hints.empty() ? nullptr : &hints[b]);
+    });
     return out;
 }
 

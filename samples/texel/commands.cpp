@@ -50,6 +50,24 @@ Status check_output_path(const fs::path& output,
     return ok_status();
 }
 
+std::string lower_extension(const std::string& path) {
+    std::string ext = fs::path(path).extension().string();
+    for (char& ch : ext) {
+        ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    }
+    return ext;
+}
+
+Status check_output_folder(const std::string& output) {
+    std::error_code ec;
+    const fs::path parent = fs::absolute(output, ec).parent_path();
+    if (!fs::is_directory(parent, ec)) {
+        return make_error(ErrorCode::NotFound,
+                          "-o " + output + ": the folder " + parent.string() + " does not exist");
+    }
+    return ok_status();
+}
+
 int run_diff(const DiffOptions& o) {
     if (!o.output.empty()) {
         if (auto output =

@@ -23,6 +23,11 @@ bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
 Status check_output_path(const std::filesystem::path& output,
                          const std::vector<std::pair<std::filesystem::path, std::string>>& inputs);
 
+// A path's extension in lower case (".ktx2"), and a check that the folder an output goes
+// into exists (a usage error naming both otherwise).
+std::string lower_extension(const std::string& path);
+Status check_output_folder(const std::string& output);
+
 int run_diff(const DiffOptions& options);
 int run_report(const ReportOptions& options);
 int run_devices();

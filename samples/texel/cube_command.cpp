@@ -4,12 +4,12 @@
 // coefficients) as another renderer, or texel's --ibl-maps, reads them.
 #include <CLI/CLI.hpp>
 
-#include <chrono>
 #include <cstdio>
 
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/memory_budget.hpp"
+#include "core/timer.hpp"
 #include "image/environment_image.hpp"
 #include "image/image_io.hpp"
 #include "image/ktx2_write.hpp"
@@ -23,17 +23,7 @@
 namespace texel::cli {
 namespace {
 
-namespace fs = std::filesystem;
-
 enum class CubeOutput { Ktx2, Cross, Faces };
-
-std::string lower_extension(const std::string& path) {
-    std::string ext = fs::path(path).extension().string();
-    for (char& ch : ext) {
-        ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    }
-    return ext;
-}
 
 // What -o asks for, and every file it names, checked before anything is made.
 Result<CubeOutput> plan_output(const CubeOptions& o, std::vector<std::string>& files) {
@@ -66,17 +56,12 @@ Result<CubeOutput> plan_output(const CubeOptions& o, std::vector<std::string>& f
     } else {
         files = {o.output};
     }
-    std::error_code ec;
     for (const std::string& file : files) {
         if (o.environment.rfind("builtin:", 0) != 0 && same_file(file, o.environment)) {
             return make_error(ErrorCode::InvalidArgument,
                               "-o " + file + " is the environment; refusing to write over it");
         }
-        const fs::path parent = fs::absolute(file, ec).parent_path();
-        if (!fs::is_directory(parent, ec)) {
-            return make_error(ErrorCode::NotFound,
-                              "-o " + file + ": the folder " + parent.string() + " does not exist");
-        }
+        TEXEL_TRY(check_output_folder(file));
     }
     return kind;
 }
@@ -141,11 +126,6 @@ Status write_cube(const CubeOptions& o, CubeOutput kind, const std::vector<std::
         TEXEL_TRY(image::save_image(files[f], for_file(images[f], png)));
     }
     return ok_status();
-}
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-        .count();
 }
 
 }  // namespace
@@ -215,7 +195,7 @@ int run_cube(const CubeOptions& o) {
         return exit_failure(device.error());
     }
     render::GpuLab& lab = (*device)->lab();
-    const auto start = std::chrono::steady_clock::now();
+    const Timer timer;
     auto cube = lab.environment_cube(env);
     if (!cube) {
         return exit_failure(cube.error());
@@ -262,7 +242,7 @@ int run_cube(const CubeOptions& o) {
         names += (names.empty() ? "" : ", ") + f;
     }
     std::printf("wrote %s (%s, from %s): %.0f ms\n", names.c_str(), what.c_str(),
-                env.image->describe().c_str(), ms_since(start));
+                env.image->describe().c_str(), timer.elapsed_ms());
     return kExitOk;
 }
 

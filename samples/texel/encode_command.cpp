@@ -3,12 +3,12 @@
 // Zstandard supercompression.
 #include <CLI/CLI.hpp>
 
-#include <chrono>
 #include <cstdio>
 
 #include "core/file_io.hpp"
 #include "core/log.hpp"
 #include "core/memory_budget.hpp"
+#include "core/timer.hpp"
 #include "image/bc6h.hpp"
 #include "image/bc7.hpp"
 #include "image/image_io.hpp"
@@ -88,11 +88,7 @@ image::Image to_encoding(const image::Image& source, bool srgb_source, const Enc
 }
 
 Status check_ktx2_output(const EncodeOptions& o) {
-    std::string ext = fs::path(o.output).extension().string();
-    for (char& ch : ext) {
-        ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    }
-    if (ext != ".ktx2") {
+    if (lower_extension(o.output) != ".ktx2") {
         return make_error(ErrorCode::InvalidArgument,
                           "-o " + o.output + ": texel encode writes .ktx2 files");
     }
@@ -100,18 +96,7 @@ Status check_ktx2_output(const EncodeOptions& o) {
         return make_error(ErrorCode::InvalidArgument,
                           "-o " + o.output + " is the input; refusing to write over it");
     }
-    std::error_code ec;
-    const fs::path parent = fs::absolute(o.output, ec).parent_path();
-    if (!fs::is_directory(parent, ec)) {
-        return make_error(ErrorCode::NotFound,
-                          "-o " + o.output + ": the folder " + parent.string() + " does not exist");
-    }
-    return ok_status();
-}
-
-double ms_since(std::chrono::steady_clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-        .count();
+    return check_output_folder(o.output);
 }
 
 }  // namespace
@@ -155,7 +140,7 @@ int run_encode(const EncodeOptions& o) {
     if (auto claim = claim_image_file(o.input, "texel encode", *budget); !claim) {
         return exit_failure(claim.error());
     }
-    const auto start = std::chrono::steady_clock::now();
+    const Timer timer;
     auto source = image::load_image(o.input, 16384);
     if (!source) {
         return exit_failure(source.error());
@@ -167,8 +152,7 @@ int run_encode(const EncodeOptions& o) {
     if (!encoding) {
         return exit_usage(encoding.error());
     }
-    const double load_ms = ms_since(start);
-    const auto encode_start = std::chrono::steady_clock::now();
+    const double load_ms = timer.elapsed_ms();
     const image::Image base = to_encoding(*source, srgb && !o.linear, *encoding, srgb);
     const bool srgb_filter = !encoding->is_float && srgb;
     std::vector<image::Image> chain;
@@ -189,7 +173,7 @@ int run_encode(const EncodeOptions& o) {
     if (!file) {
         return exit_failure(file.error());
     }
-    const double encode_ms = ms_since(encode_start);
+    const double encode_ms = timer.elapsed_ms() - load_ms;
     const bool blocks = encoding->vk_format >= 143;
     if (blocks && (base.width() % 4 != 0 || base.height() % 4 != 0)) {
         log::warn(o.output + ": " + std::to_string(base.width()) + "x" +
