@@ -91,7 +91,7 @@ texel_add_library(session
 
 # The reports and the stability suite (report/registry.hpp: one table of modules).
 texel_add_library(report
-  SOURCES report/compressed.cpp report/environment.cpp report/filtering.cpp report/highlights.cpp report/ibl.cpp report/magnification.cpp report/normal_bake.cpp report/output.cpp report/projector.cpp report/registry.cpp report/stability.cpp report/stability_environment.cpp report/stability_extremes.cpp report/stability_highlights.cpp report/stability_ibl.cpp report/stability_math.cpp report/stability_render.cpp report/stability_surface.cpp report/surface.cpp report/temporal.cpp report/tess_surface.cpp report/uv_distortion.cpp
+  SOURCES report/compressed.cpp report/environment.cpp report/filtering.cpp report/highlights.cpp report/ibl.cpp report/magnification.cpp report/normal_bake.cpp report/output.cpp report/projector.cpp report/registry.cpp report/stability.cpp report/stability_environment.cpp report/stability_extremes.cpp report/stability_highlights.cpp report/stability_ibl.cpp report/stability_math.cpp report/stability_render.cpp report/stability_surface.cpp report/surface.cpp report/temporal.cpp report/scale.cpp report/tess_surface.cpp report/uv_distortion.cpp
   DEPS texel::session texel::render texel::scene texel::image texel::math texel::core
   PRIVATE_DEPS Imath::Imath)
 

@@ -16,6 +16,7 @@
 #include "report/highlights.hpp"
 #include "report/ibl.hpp"
 #include "report/normal_bake.hpp"
+#include "report/scale.hpp"
 #include "report/stability.hpp"
 #include "report/surface.hpp"
 #include "report/temporal.hpp"
@@ -313,6 +314,22 @@ std::string bake_normals_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string scale_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>How a render's cost grows with its work: steady frame and cold single shot "
+         "(prepare, upload and the first render) against an icosphere's triangles, the "
+         "output's pixels at MSAA 1 and 4, the number of textures (a quad each, 64^2) and a "
+         "texture's side, seen 64 pixels wide and across the view. The slope of each curve "
+         "on log-log axes: 1 is cost in proportion to the work, below 1 a fixed cost "
+         "dominating.</p>\n";
+    h << "<p><img src=\"scale/scale.png\" alt=\"cost against work\"></p>\n";
+    h << html_table(read_csv(dir / "scale" / "scale_slopes.csv"));
+    h << html_table(read_csv(dir / "scale" / "scale.csv"));
+    h << "<p>CSV: <a href=\"scale/scale.csv\">scale.csv</a>, <a "
+         "href=\"scale/scale_slopes.csv\">scale_slopes.csv</a>.</p>\n";
+    return h.str();
+}
+
 std::string tess_surface_section(const fs::path& dir) {
     std::ostringstream h;
     h << "<p><code>--tess-surface flat|phong|pn</code> on an icosahedron inscribed in the unit "
@@ -435,6 +452,10 @@ constexpr Module kModules[] = {
      "displacement's flat, Phong and PN surfaces on an icosahedron: silhouette error against "
      "the analytic sphere and GPU time per tessellation level, and crack counts (CSV + plot)",
      report_tess_surface, tess_surface_section},
+    {"scale", "How cost grows with the work",
+     "frame and cold single-shot time against triangles, output pixels (MSAA 1 and 4), "
+     "textures and texture side, with each curve's log-log slope (CSV + plot)",
+     report_scale, scale_section},
     {"all", "Every report", "every report and DIR/index.html", run_all, nullptr},
 };
 

@@ -554,24 +554,36 @@ void expect_parallax_convergence(const std::string& dir) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 10 of 10: tess-surface"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 11 of 11: scale"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
-    for (const char* id : {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"",
-                           "id=\"surface\"", "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"",
-                           "id=\"stability\"", "id=\"bake-normals\"", "id=\"tess-surface\""}) {
+    for (const char* id :
+         {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
+          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\"",
+          "id=\"bake-normals\"", "id=\"tess-surface\"", "id=\"scale\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     expect_links_present(out("all"), html);
     // Every CSV parses into rows as wide as its header.
-    for (const char* csv :
-         {"filtering/filtering.csv", "filtering/filtering_memory.csv",
-          "filtering/filtering_magnification.csv", "uv-distortion/uv_distortion.csv",
-          "stability/stability.csv", "environment/environment_methods.csv",
-          "environment/environment_parallax.csv", "environment/environment_seams.csv",
-          "surface/surface.csv", "ibl/ibl_roughness.csv", "ibl/ibl_samples.csv",
-          "ibl/ibl_clamp.csv", "ibl/ibl_diffuse.csv", "highlights/highlights_error.csv",
-          "highlights/highlights_time.csv", "bake-normals/bake_normals.csv",
-          "tess-surface/tess_surface.csv", "tess-surface/tess_surface_cracks.csv"}) {
+    for (const char* csv : {"filtering/filtering.csv",
+                            "filtering/filtering_memory.csv",
+                            "filtering/filtering_magnification.csv",
+                            "uv-distortion/uv_distortion.csv",
+                            "stability/stability.csv",
+                            "environment/environment_methods.csv",
+                            "environment/environment_parallax.csv",
+                            "environment/environment_seams.csv",
+                            "surface/surface.csv",
+                            "ibl/ibl_roughness.csv",
+                            "ibl/ibl_samples.csv",
+                            "ibl/ibl_clamp.csv",
+                            "ibl/ibl_diffuse.csv",
+                            "highlights/highlights_error.csv",
+                            "highlights/highlights_time.csv",
+                            "bake-normals/bake_normals.csv",
+                            "tess-surface/tess_surface.csv",
+                            "tess-surface/tess_surface_cracks.csv",
+                            "scale/scale.csv",
+                            "scale/scale_slopes.csv"}) {
         const auto rows = csv_rows(out("all") + "/" + csv);
         ASSERT_GT(rows.size(), 1u) << csv;
         for (const auto& row : rows) {

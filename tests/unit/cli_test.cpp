@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "report/registry.hpp"
+#include "report/scale.hpp"
 #include "texel/cli_options.hpp"
 #include "texel/environment_options.hpp"
 #include "texel/jobs.hpp"
@@ -134,12 +135,28 @@ TEST(CliParse, ReportNamesAreTheRegistrysModules) {
     }
     for (const char* expected :
          {"filtering", "uv-distortion", "environment", "surface", "temporal", "ibl", "highlights",
-          "stability", "compressed", "bake-normals", "tess-surface", "all"}) {
+          "stability", "compressed", "bake-normals", "tess-surface", "scale", "all"}) {
         EXPECT_TRUE(names.count(expected)) << expected;
     }
-    EXPECT_EQ(in_all, 10u);  // every report but compressed and all itself
+    EXPECT_EQ(in_all, 11u);  // every report but compressed and all itself
     EXPECT_EQ(report::find_module("nonsense"), nullptr);
     EXPECT_EQ(parse({"report", "nonsense", "-o", "dir"}).exit_code, kExitUsage);
+}
+
+// texel report scale's slopes: a power law's exponent, whatever its constant; a fixed
+// cost's 0; points without a positive value left out.
+TEST(ReportScale, LogLogSlopeIsThePowerLawsExponent) {
+    std::vector<std::pair<double, double>> square, fixed;
+    for (double x : {1.0, 10.0, 100.0, 1000.0}) {
+        square.emplace_back(x, 3.0 * x * x);
+        fixed.emplace_back(x, 7.0);
+    }
+    EXPECT_NEAR(report::log_log_slope(square), 2.0, 1e-12);
+    EXPECT_NEAR(report::log_log_slope(fixed), 0.0, 1e-12);
+    square.emplace_back(0.0, 5.0);
+    square.emplace_back(5.0, -1.0);
+    EXPECT_NEAR(report::log_log_slope(square), 2.0, 1e-12);
+    EXPECT_EQ(report::log_log_slope({{2.0, 3.0}}), 0.0);
 }
 
 TEST(CliParse, DiffOptions) {

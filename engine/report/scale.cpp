@@ -1,0 +1,292 @@
+#include "report/scale.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "core/exit_codes.hpp"
+#include "core/timer.hpp"
+#include "math/camera.hpp"
+#include "report/output.hpp"
+#include "scene/builtin_scenes.hpp"
+#include "scene/primitives.hpp"
+
+namespace texel::report {
+namespace {
+
+// One measured point of a curve: the work, and the costs measured for it.
+struct Point {
+    double work = 0.0;
+    double prepare_ms = 0.0;  // prepare: the scene's upload
+    double first_ms = 0.0;    // the first render (what it builds, on a warm renderer)
+    double frame_ms = 0.0;    // steady frames, median
+    bool noisy = true;
+};
+
+struct Curve {
+    std::string name;       // "triangles", "output pixels msaa 1" ...
+    std::string work_unit;  // "triangles", "pixels", "textures", "texels"
+    std::vector<Point> points;
+};
+
+// Prepare and render `s` once (cold), then `frames` steady frames.
+Result<Point> measure(render::Renderer& renderer, const scene::Scene& s,
+                      const render::RenderSettings& rs, std::uint32_t frames, double work) {
+    const Timer timer;
+    auto prepared = renderer.prepare(s);
+    TEXEL_TRY(prepared);
+    const double prepare_ms = timer.elapsed_ms();
+    auto timed = timed_render(renderer, **prepared, rs, frames);
+    TEXEL_TRY(timed);
+    Point p;
+    p.work = work;
+    p.prepare_ms = prepare_ms;
+    p.first_ms = timed->first_ms;
+    p.frame_ms = timed->frame_ms;
+    p.noisy = timed->noisy;
+    return p;
+}
+
+render::RenderSettings settings(std::uint32_t side, std::uint32_t msaa) {
+    render::RenderSettings rs;
+    rs.width = rs.height = side;
+    rs.msaa = msaa;
+    rs.background = glm::vec4(0.0f);
+    return rs;
+}
+
+scene::Scene one_mesh(scene::Mesh mesh, const std::string& name) {
+    scene::Scene s;
+    s.name = name;
+    s.meshes.push_back(std::move(mesh));
+    scene::Material m;
+    m.base_color = {0.8f, 0.7f, 0.6f, 1.0f};
+    s.materials.push_back(m);
+    s.instances.push_back({0, 0, glm::mat4(1.0f)});
+    s.camera.pose = math::orbit(glm::vec3(0.0f), 20.0f, 15.0f, 3.0f);
+    return s;
+}
+
+// A texture of `side`^2 texels, its content from `seed` (distinct per texture).
+image::Image pattern(std::uint32_t side, std::uint32_t seed) {
+    image::Image img(side, side, 4, image::PixelType::U8);
+    auto* p = reinterpret_cast<std::uint8_t*>(img.data());
+    for (std::uint32_t y = 0; y < side; ++y) {
+        for (std::uint32_t x = 0; x < side; ++x, p += 4) {
+            const std::uint32_t v = (x * 7 + y * 13 + seed * 31) & 255u;
+            p[0] = static_cast<std::uint8_t>(v);
+            p[1] = static_cast<std::uint8_t>(((x / 8 + y / 8 + seed) & 1u) * 200u);
+            p[2] = static_cast<std::uint8_t>(seed * 17u);
+            p[3] = 255;
+        }
+    }
+    return img;
+}
+
+// `count` quads in a square grid filling the view, each with its own texture.
+scene::Scene textured_quads(std::uint32_t count, std::uint32_t side) {
+    scene::Scene s;
+    s.name = std::to_string(count) + " textured quads";
+    const auto columns = static_cast<std::uint32_t>(std::ceil(std::sqrt(double(count))));
+    s.meshes.push_back(scene::make_quad(2.0f / columns, {0.0f, 0.0f}, {1.0f, 1.0f}));
+    for (std::uint32_t i = 0; i < count; ++i) {
+        std::string name = "texture ";  // (GCC 12 warns wrongly of "t" + a temporary)
+        name += std::to_string(i);
+        s.textures.push_back({std::move(name), pattern(side, i), image::TexelFormat::Rgba8Srgb});
+        scene::Material m;
+        m.base_color_texture = static_cast<int>(i);
+        s.materials.push_back(m);
+        const float x = -1.0f + (i % columns + 0.5f) * 2.0f / columns;
+        const float y = -1.0f + (i / columns + 0.5f) * 2.0f / columns;
+        s.instances.push_back(
+            {0, static_cast<int>(i), glm::translate(glm::mat4(1.0f), glm::vec3(x, y, 0.0f))});
+    }
+    s.camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 0.0f, 2.6f);
+    return s;
+}
+
+void print_point(const Curve& c, const Point& p) {
+    std::printf("%-30s %10.0f %-8s  prepare %8.1f ms  first %8.1f ms  frame %8.2f ms\n",
+                c.name.c_str(), p.work, c.work_unit.c_str(), p.prepare_ms, p.first_ms, p.frame_ms);
+}
+
+struct Sweep {
+    std::vector<std::uint32_t> subdivisions, sides, counts, texture_sides;
+    std::uint32_t frames = 5;
+};
+
+Status triangle_curve(render::Renderer& r, const Sweep& w, Progress& progress,
+                      std::vector<Curve>& out) {
+    Curve c{"triangles", "triangles", {}};
+    for (std::uint32_t sub : w.subdivisions) {
+        scene::Scene s = one_mesh(scene::make_icosphere(1.0f, sub), "icosphere");
+        const double tris = static_cast<double>(s.meshes[0].indices.size() / 3);
+        progress.next("triangles " + std::to_string(static_cast<std::uint64_t>(tris)));
+        auto p = measure(r, s, settings(256, 1), w.frames, tris);
+        TEXEL_TRY(p);
+        c.points.push_back(*p);
+        print_point(c, *p);
+    }
+    out.push_back(std::move(c));
+    return ok_status();
+}
+
+Status output_curves(render::Renderer& r, const Sweep& w, Progress& progress,
+                     std::vector<Curve>& out) {
+    auto sphere = scene::make_builtin_scene("sphere");
+    TEXEL_TRY(sphere);
+    for (std::uint32_t msaa : {1u, 4u}) {
+        Curve c{"output pixels, msaa " + std::to_string(msaa), "pixels", {}};
+        for (std::uint32_t side : w.sides) {
+            progress.next(c.name + " " + std::to_string(side) + "^2");
+            auto p = measure(r, *sphere, settings(side, msaa), w.frames, double(side) * side);
+            TEXEL_TRY(p);
+            c.points.push_back(*p);
+            print_point(c, *p);
+        }
+        out.push_back(std::move(c));
+    }
+    return ok_status();
+}
+
+Status texture_curves(render::Renderer& r, const Sweep& w, Progress& progress,
+                      std::vector<Curve>& out) {
+    Curve count{"textures (64^2 each)", "textures", {}};
+    for (std::uint32_t n : w.counts) {
+        progress.next("textures " + std::to_string(n));
+        auto p = measure(r, textured_quads(n, 64), settings(256, 1), w.frames, n);
+        TEXEL_TRY(p);
+        count.points.push_back(*p);
+        print_point(count, *p);
+    }
+    out.push_back(std::move(count));
+    // One quad, its texture seen 64 pixels wide (minified) and across the whole view.
+    for (const auto& [name, distance] :
+         {std::pair<const char*, float>{"texture side, seen at 64 px", 10.4f},
+          std::pair<const char*, float>{"texture side, full view", 2.6f}}) {
+        Curve c{name, "texels", {}};
+        for (std::uint32_t side : w.texture_sides) {
+            progress.next(std::string(name) + " " + std::to_string(side) + "^2");
+            scene::Scene s = textured_quads(1, side);
+            s.camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 0.0f, distance);
+            auto p = measure(r, s, settings(256, 1), w.frames, double(side) * side);
+            TEXEL_TRY(p);
+            c.points.push_back(*p);
+            print_point(c, *p);
+        }
+        out.push_back(std::move(c));
+    }
+    return ok_status();
+}
+
+// DIR/scale.csv (every point), DIR/scale_slopes.csv (each curve's slope per cost) and
+// DIR/scale.png (frame cost against work, each relative to its curve's smallest).
+Status write_scale(const std::filesystem::path& dir, const std::vector<Curve>& curves) {
+    std::ostringstream csv, slopes;
+    csv << "curve,work,work_unit,prepare_ms,first_ms,frame_ms,frame_noisy\n";
+    slopes << "curve,cost,slope,work_from,work_to\n";
+    image::PlotSpec plot;
+    plot.title = "scale: steady frame cost against the work, each relative to its smallest";
+    plot.x_label = "work / smallest work (log scale)";
+    plot.y_label = "frame time / smallest frame time (log scale)";
+    plot.log_x = plot.log_y = true;
+    for (const Curve& c : curves) {
+        image::PlotSeries series;
+        series.name = c.name;
+        set_series_color(series, plot.series.size());
+        std::vector<std::pair<double, double>> prepare, first, frame;
+        for (const Point& p : c.points) {
+            csv << '"' << c.name << "\"," << p.work << ',' << c.work_unit << ','
+                << csv_number(p.prepare_ms) << ',' << csv_number(p.first_ms) << ','
+                << csv_number(p.frame_ms, 3) << ',' << (p.noisy ? "yes" : "no") << '\n';
+            prepare.emplace_back(p.work, p.prepare_ms);
+            first.emplace_back(p.work, p.first_ms);
+            frame.emplace_back(p.work, p.frame_ms);
+            series.points.push_back({p.work / c.points.front().work,
+                                     p.frame_ms / c.points.front().frame_ms, "", false, p.noisy});
+        }
+        for (const auto& [cost, pts] : {std::pair{"prepare", &prepare}, std::pair{"first", &first},
+                                        std::pair{"frame", &frame}}) {
+            const double slope = log_log_slope(*pts);
+            slopes << '"' << c.name << "\"," << cost << ',' << csv_number(slope, 3) << ','
+                   << c.points.front().work << ',' << c.points.back().work << '\n';
+            std::printf("slope %-28s %-5s %6.3f\n", c.name.c_str(), cost, slope);
+        }
+        plot.series.push_back(std::move(series));
+    }
+    return write_report(dir, {{"scale.csv", csv.str()}, {"scale_slopes.csv", slopes.str()}},
+                        {{"scale.png", &plot}});
+}
+
+}  // namespace
+
+double log_log_slope(const std::vector<std::pair<double, double>>& points) {
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [x, y] : points) {
+        if (!(x > 0.0) || !(y > 0.0)) {
+            continue;
+        }
+        const double lx = std::log(x), ly = std::log(y);
+        n += 1;
+        sx += lx;
+        sy += ly;
+        sxx += lx * lx;
+        sxy += lx * ly;
+    }
+    const double d = n * sxx - sx * sx;
+    return n >= 2 && d > 0.0 ? (n * sxy - sx * sy) / d : 0.0;
+}
+
+int report_scale(const std::filesystem::path& dir, const Request& request) {
+    auto device = open_report(dir, request.validate, request.device);
+    if (!device) {
+        return report_fail(device.error());
+    }
+    render::Renderer& renderer = *(*device)->renderer;
+    Sweep w;
+    if (request.quick) {
+        w = {{3, 4, 5, 6}, {64, 128, 256, 512}, {1, 10, 100}, {256, 512, 1024}, 2};
+    } else {
+        w = {{3, 4, 5, 6, 7, 8},
+             {64, 128, 256, 512, 1024, 2048, 4096},
+             {1, 10, 100, 1000},
+             {256, 512, 1024, 2048, 4096},
+             7};
+    }
+    Progress progress(w.subdivisions.size() + 2 * w.sides.size() + w.counts.size() +
+                          2 * w.texture_sides.size() + 1,
+                      request.progress);
+    // What a renderer makes once (pipelines, the BRDF table) is made here, not in the
+    // first point of the first curve.
+    for (std::uint32_t msaa : {1u, 4u}) {
+        if (auto warm = measure(renderer, textured_quads(1, 64), settings(64, msaa), 0, 1); !warm) {
+            return report_fail(warm.error());
+        }
+        if (auto warm = measure(renderer, one_mesh(scene::make_icosphere(1.0f, 1), "warm-up"),
+                                settings(64, msaa), 0, 1);
+            !warm) {
+            return report_fail(warm.error());
+        }
+    }
+    std::vector<Curve> curves;
+    for (auto* sweep : {triangle_curve, output_curves, texture_curves}) {
+        if (auto ok = sweep(renderer, w, progress, curves); !ok) {
+            return report_fail(ok.error());
+        }
+    }
+    progress.next("slopes");
+    const Status written = write_scale(dir, curves);
+    progress.end();
+    if (auto ok = (*device)->check_validation(); !ok) {
+        return report_fail(ok.error());
+    }
+    if (!written) {
+        return report_fail(written.error());
+    }
+    std::printf("wrote %s\n", (dir / "scale.csv").c_str());
+    return kExitOk;
+}
+
+}  // namespace texel::report
