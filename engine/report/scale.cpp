@@ -12,6 +12,8 @@
 #include "report/output.hpp"
 #include "scene/builtin_scenes.hpp"
 #include "scene/primitives.hpp"
+#include "session/device.hpp"
+#include "session/session.hpp"
 
 namespace texel::report {
 namespace {
@@ -21,14 +23,16 @@ struct Point {
     double work = 0.0;
     double prepare_ms = 0.0;  // prepare: the scene's upload
     double first_ms = 0.0;    // the first render (what it builds, on a warm renderer)
-    double frame_ms = 0.0;    // steady frames, median
+    double frame_ms = 0.0;    // steady frames, median; a batch: its wall time per job
     bool noisy = true;
+    double batch_ms = 0.0;  // a batch: its whole wall time, the session's start included
 };
 
 struct Curve {
     std::string name;       // "triangles", "output pixels msaa 1" ...
-    std::string work_unit;  // "triangles", "pixels", "textures", "texels"
+    std::string work_unit;  // "triangles", "pixels", "textures", "texels", "jobs"
     std::vector<Point> points;
+    bool batch = false;  // points hold batch_ms and frame_ms only
 };
 
 // Prepare and render `s` once (cold), then `frames` steady frames.
@@ -113,7 +117,7 @@ void print_point(const Curve& c, const Point& p) {
 }
 
 struct Sweep {
-    std::vector<std::uint32_t> subdivisions, sides, counts, texture_sides;
+    std::vector<std::uint32_t> subdivisions, sides, counts, texture_sides, jobs;
     std::uint32_t frames = 5;
 };
 
@@ -181,11 +185,54 @@ Status texture_curves(render::Renderer& r, const Sweep& w, Progress& progress,
     return ok_status();
 }
 
+// Batches of `n` jobs in a session of their own (as texel batch runs them: the device made
+// once, the scene loaded once, each job a view of its own at 256^2 read back): the whole
+// batch's wall time and the time per job.
+Status batch_curve(const Request& request, const std::vector<std::uint32_t>& sizes,
+                   Progress& progress, std::vector<Curve>& out) {
+    Curve c{"batch jobs (per job)", "jobs", {}, true};
+    for (std::uint32_t n : sizes) {
+        progress.next("batch of " + std::to_string(n) + " jobs");
+        const Timer timer;
+        session::Session session({request.validate, request.device, false});
+        const session::SceneSource source;  // builtin:sphere
+        for (std::uint32_t i = 0; i < n; ++i) {
+            session::View view;
+            const float azimuth = 360.0f * static_cast<float>(i) / static_cast<float>(n);
+            view.camera = [azimuth](const scene::Scene& s) -> Result<scene::Camera> {
+                scene::Camera camera = s.camera;
+                camera.pose = math::orbit(glm::vec3(0.0f), azimuth, 15.0f, 3.0f);
+                return camera;
+            };
+            auto done = session.render(source, view, render::RenderSettings{});
+            TEXEL_TRY(done);
+        }
+        if (session::Device* d = session.current_device()) {
+            TEXEL_TRY(d->check_validation());
+        }
+        Point p;
+        p.work = n;
+        p.batch_ms = timer.elapsed_ms();
+        p.frame_ms = p.batch_ms / n;
+        p.noisy = false;
+        c.points.push_back(p);
+        std::printf("%-30s %10u jobs      batch %8.1f ms  per job %8.2f ms\n", c.name.c_str(), n,
+                    p.batch_ms, p.frame_ms);
+    }
+    out.push_back(std::move(c));
+    return ok_status();
+}
+
+// A count as the CSV writes it: all its digits.
+std::uint64_t whole(double work) {
+    return static_cast<std::uint64_t>(std::llround(work));
+}
+
 // DIR/scale.csv (every point), DIR/scale_slopes.csv (each curve's slope per cost) and
 // DIR/scale.png (frame cost against work, each relative to its curve's smallest).
 Status write_scale(const std::filesystem::path& dir, const std::vector<Curve>& curves) {
     std::ostringstream csv, slopes;
-    csv << "curve,work,work_unit,prepare_ms,first_ms,frame_ms,frame_noisy\n";
+    csv << "curve,work,work_unit,prepare_ms,first_ms,frame_ms,frame_noisy,batch_ms\n";
     slopes << "curve,cost,slope,work_from,work_to\n";
     image::PlotSpec plot;
     plot.title = "scale: steady frame cost against the work, each relative to its smallest";
@@ -196,22 +243,35 @@ Status write_scale(const std::filesystem::path& dir, const std::vector<Curve>& c
         image::PlotSeries series;
         series.name = c.name;
         set_series_color(series, plot.series.size());
-        std::vector<std::pair<double, double>> prepare, first, frame;
+        std::vector<std::pair<double, double>> prepare, first, frame, batch;
         for (const Point& p : c.points) {
-            csv << '"' << c.name << "\"," << p.work << ',' << c.work_unit << ','
+            if (c.batch) {
+                csv << '"' << c.name << "\"," << whole(p.work) << ',' << c.work_unit << ",,,"
+                    << csv_number(p.frame_ms, 3) << ",no," << csv_number(p.batch_ms) << '\n';
+                frame.emplace_back(p.work, p.frame_ms);
+                batch.emplace_back(p.work, p.batch_ms);
+                series.points.push_back({p.work / c.points.front().work,
+                                         p.frame_ms / c.points.front().frame_ms, "", false, false});
+                continue;
+            }
+            csv << '"' << c.name << "\"," << whole(p.work) << ',' << c.work_unit << ','
                 << csv_number(p.prepare_ms) << ',' << csv_number(p.first_ms) << ','
-                << csv_number(p.frame_ms, 3) << ',' << (p.noisy ? "yes" : "no") << '\n';
+                << csv_number(p.frame_ms, 3) << ',' << (p.noisy ? "yes" : "no") << ",\n";
             prepare.emplace_back(p.work, p.prepare_ms);
             first.emplace_back(p.work, p.first_ms);
             frame.emplace_back(p.work, p.frame_ms);
             series.points.push_back({p.work / c.points.front().work,
                                      p.frame_ms / c.points.front().frame_ms, "", false, p.noisy});
         }
-        for (const auto& [cost, pts] : {std::pair{"prepare", &prepare}, std::pair{"first", &first},
-                                        std::pair{"frame", &frame}}) {
+        for (const auto& [cost, pts] :
+             {std::pair{"prepare", &prepare}, std::pair{"first", &first},
+              std::pair{c.batch ? "per job" : "frame", &frame}, std::pair{"batch", &batch}}) {
+            if (pts->empty()) {
+                continue;
+            }
             const double slope = log_log_slope(*pts);
             slopes << '"' << c.name << "\"," << cost << ',' << csv_number(slope, 3) << ','
-                   << c.points.front().work << ',' << c.points.back().work << '\n';
+                   << whole(c.points.front().work) << ',' << whole(c.points.back().work) << '\n';
             std::printf("slope %-28s %-5s %6.3f\n", c.name.c_str(), cost, slope);
         }
         plot.series.push_back(std::move(series));
@@ -247,16 +307,14 @@ int report_scale(const std::filesystem::path& dir, const Request& request) {
     render::Renderer& renderer = *(*device)->renderer;
     Sweep w;
     if (request.quick) {
-        w = {{3, 4, 5, 6}, {64, 128, 256, 512}, {1, 10, 100}, {256, 512, 1024}, 2};
+        w = {{3, 4, 5, 6}, {64, 128, 256, 512}, {1, 10, 100}, {256, 512, 1024}, {1, 4, 16}, 2};
     } else {
-        w = {{3, 4, 5, 6, 7, 8},
-             {64, 128, 256, 512, 1024, 2048, 4096},
-             {1, 10, 100, 1000},
-             {256, 512, 1024, 2048, 4096},
-             7};
+        w = {{3, 4, 5, 6, 7, 8}, {64, 128, 256, 512, 1024, 2048, 4096},
+             {1, 10, 100, 1000}, {256, 512, 1024, 2048, 4096},
+             {1, 4, 16, 64},     7};
     }
     Progress progress(w.subdivisions.size() + 2 * w.sides.size() + w.counts.size() +
-                          2 * w.texture_sides.size() + 1,
+                          2 * w.texture_sides.size() + w.jobs.size() + 1,
                       request.progress);
     // What a renderer makes once (pipelines, the BRDF table) is made here, not in the
     // first point of the first curve.
@@ -275,6 +333,9 @@ int report_scale(const std::filesystem::path& dir, const Request& request) {
         if (auto ok = sweep(renderer, w, progress, curves); !ok) {
             return report_fail(ok.error());
         }
+    }
+    if (auto ok = batch_curve(request, w.jobs, progress, curves); !ok) {
+        return report_fail(ok.error());
     }
     progress.next("slopes");
     const Status written = write_scale(dir, curves);

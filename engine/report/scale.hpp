@@ -4,7 +4,8 @@
 // scene's upload), the first render on a warm renderer (with what it builds) and the
 // steady frame. Triangles (an icosphere, 1.3 k to 1.3 M), output pixels (64^2 to 4096^2,
 // MSAA 1 and 4), textures (1 to 1000 quads, each its own 64^2 texture) and texture side
-// (256^2 to 4096^2 on a quad seen 64 pixels wide and across the view). DIR/scale.csv,
+// (256^2 to 4096^2 on a quad seen 64 pixels wide and across the view); and batches of 1 to
+// 64 jobs in a session of their own (the whole batch's wall time, and per job). DIR/scale.csv,
 // DIR/scale_slopes.csv, DIR/scale.png.
 
 #include <filesystem>
