@@ -237,20 +237,20 @@ std::optional<IblData> read_cached(const std::filesystem::path& file, std::uint6
 
 }  // namespace
 
-Result<VkDescriptorSet> IblModule::use_given(PreparedScene& p, const IblData& data,
-                                             const IblSettings& settings, RenderStats& stats) {
+Result<VkDescriptorSet> IblModule::use_given(PreparedScene& p, const IblSettings& settings,
+                                             RenderStats& stats) {
     std::optional<Maps>& current = p.techniques.get<SceneState>().maps;
-    // The maps are the key: the same read maps are the same set.
-    const auto key = static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(&data));
+    const IblData& data = *settings.given;
     stats.ibl.push_back("maps given (--ibl-maps): " + std::to_string(data.size) + "^2, " +
                         std::to_string(data.levels) + " levels");
-    if (current && current->key == key && !current->inputs.image) {
+    // The same maps (held by the state, so never another's at their address) are the same set.
+    if (current && current->given == settings.given) {
         stats.prefilter = "reused";
         return current->set;
     }
     TEXEL_TRY(ensure_brdf_table(stats));
     Maps state;
-    state.key = key;
+    state.given = settings.given;
     auto t = vk::upload_levels(m_r.ctx, data.prefiltered, data.levels, 6,
                                image::TexelFormat::Rgba16Float, true, "prefiltered cube");
     TEXEL_TRY(t);
@@ -270,7 +270,7 @@ Result<VkDescriptorSet> IblModule::ensure_ibl(PreparedScene& p, const IblSetting
     std::optional<Maps>& current = p.techniques.get<SceneState>().maps;
     TEXEL_TRY(check_ibl_settings(settings));
     if (settings.given) {
-        return use_given(p, *settings.given, settings, stats);
+        return use_given(p, settings, stats);
     }
     // The environment: the scene's, or builtin:studio (made once, only when needed).
     scene::Environment env = p.scene->environment;

@@ -61,6 +61,8 @@ public:
         };
         Inputs inputs;
         std::uint64_t key = 0;
+        // Maps read from files (IblSettings::given), held so that they are these maps.
+        std::shared_ptr<const IblData> given;
         std::optional<vk::Image> prefiltered;
         std::optional<vk::Image> irradiance;
         std::optional<vk::Buffer> uniforms;
@@ -96,8 +98,8 @@ private:
     Result<VkDescriptorSet> ensure_ibl(PreparedScene& p, const IblSettings& settings,
                                        RenderStats& stats);
     // The set of maps read from files (IblSettings::given).
-    Result<VkDescriptorSet> use_given(PreparedScene& p, const IblData& data,
-                                      const IblSettings& settings, RenderStats& stats);
+    Result<VkDescriptorSet> use_given(PreparedScene& p, const IblSettings& settings,
+                                      RenderStats& stats);
     // The maps of `env` made here (`state` gets the GPU images), written to the disk cache
     // `file` when there is one; with `studio_stands_in`, the environment cube is made for
     // the prefilter and dropped after.

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/file_io.hpp"
@@ -133,8 +134,33 @@ TEST_F(CubeCli, PrefilteredMapsLightAsTheEnvironmentDoes) {
                      "64", "-o", in("studio.ktx2")})
                   .exit_code,
               0);
-    EXPECT_NE(render({"--environment", m_sky, "--ibl-maps", in("studio.ktx2")}, "studio").first,
-              reference.first);
+    const auto studio = render({"--environment", m_sky, "--ibl-maps", in("studio.ktx2")}, "studio");
+    EXPECT_NE(studio.first, reference.first);
+
+    // A batch whose jobs share the scene and differ in their maps (a view-only option):
+    // each job is lit by its own, as alone.
+    std::string jobs = "[";
+    for (const char* maps : {"maps", "studio", "maps"}) {
+        jobs += std::string(jobs.size() > 1 ? ", " : "") + R"({"scene": ")" + scene.string() +
+                R"(", "size": "96x96", "background": "environment", "environment": ")" + m_sky +
+                R"(", "ibl-maps": ")" + in(std::string(maps) + ".ktx2") + R"(", "output": ")" +
+                in(std::string("batch_") + maps + std::to_string(jobs.size()) + ".png") + R"("})";
+    }
+    ASSERT_TRUE(write_file_atomic(in("jobs.json"), jobs + "]").ok());
+    auto batch = texel({"batch", in("jobs.json")});
+    ASSERT_EQ(batch.exit_code, 0) << batch.err;
+    std::vector<std::string> pictures;
+    for (const auto& e : fs::directory_iterator(m_inputs)) {
+        if (e.path().filename().string().rfind("batch_", 0) == 0) {
+            pictures.push_back(e.path().filename().string());
+        }
+    }
+    std::sort(pictures.begin(), pictures.end());
+    ASSERT_EQ(pictures.size(), 3u);
+    for (const std::string& name : pictures) {
+        const bool studio_maps = name.find("studio") != std::string::npos;
+        EXPECT_EQ(slurp_binary(in(name)), studio_maps ? studio.first : given.first) << name;
+    }
 }
 
 TEST_F(CubeCli, BadInputIsRefusedNamingItAndNothingIsWritten) {
