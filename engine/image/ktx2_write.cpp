@@ -202,4 +202,29 @@ Result<std::vector<unsigned char>> write_ktx2(const Ktx2Contents& c) {
     return out;
 }
 
+Result<std::vector<unsigned char>> write_ktx2_cube(
+    std::span<const Image> faces, std::uint32_t levels,
+    std::vector<std::pair<std::string, std::string>> key_values) {
+    if (faces.size() != 6 * std::size_t{levels} || faces.empty()) {
+        return make_error(ErrorCode::InvalidArgument, "KTX2 cube: " + std::to_string(faces.size()) +
+                                                          " faces for " + std::to_string(levels) +
+                                                          " levels");
+    }
+    Ktx2Contents c;
+    c.vk_format = 97;  // R16G16B16A16_SFLOAT
+    c.width = c.height = faces.front().width();
+    c.faces = 6;
+    c.key_values = std::move(key_values);
+    for (std::uint32_t l = 0; l < levels; ++l) {
+        std::vector<unsigned char> level;
+        for (std::uint32_t f = 0; f < 6; ++f) {
+            const Image face = faces[l * 6 + f].converted(PixelType::F16, 4);
+            const auto* p = reinterpret_cast<const unsigned char*>(face.data());
+            level.insert(level.end(), p, p + face.size_bytes());
+        }
+        c.levels.push_back(std::move(level));
+    }
+    return write_ktx2(c);
+}
+
 }  // namespace texel::image

@@ -7,11 +7,13 @@
 // Formats: the uncompressed RGB(A) orders texel reads (image/ktx2.hpp) and BC6H, BC7.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/result.hpp"
+#include "image/image.hpp"
 
 namespace texel::image {
 
@@ -30,6 +32,13 @@ struct Ktx2Contents {
 // The whole file, or an error for a format texel does not write, sizes that do not match
 // the levels, or a failed compression.
 Result<std::vector<unsigned char>> write_ktx2(const Ktx2Contents& contents);
+
+// A cube of R16G16B16A16_SFLOAT faces as a whole KTX2 file: `faces` level-major (six
+// faces per level, +X -X +Y -Y +Z -Z, any pixel type, converted to RGBA half floats),
+// `levels` levels, with `key_values` besides the ones write_ktx2 always writes.
+Result<std::vector<unsigned char>> write_ktx2_cube(
+    std::span<const Image> faces, std::uint32_t levels,
+    std::vector<std::pair<std::string, std::string>> key_values);
 
 // The 32-bit words of the data format descriptor write_ktx2 gives `vk_format` (its total
 // size first), or an error for a format it does not write. For tests against the

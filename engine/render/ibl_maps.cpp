@@ -18,26 +18,6 @@ namespace {
 constexpr std::uint32_t kRgba16Float = 97;  // VkFormat R16G16B16A16_SFLOAT
 constexpr int kMapsVersion = 1;
 
-// The images of a cube's levels (level-major, six faces each, RGBA F16) as KTX2.
-Result<std::vector<unsigned char>> cube_file(std::span<const image::Image> faces,
-                                             std::uint32_t levels, const std::string& what) {
-    image::Ktx2Contents c;
-    c.vk_format = kRgba16Float;
-    c.width = c.height = faces.front().width();
-    c.faces = 6;
-    for (std::uint32_t l = 0; l < levels; ++l) {
-        std::vector<unsigned char> level;
-        for (std::uint32_t f = 0; f < 6; ++f) {
-            const image::Image face = faces[l * 6 + f].converted(image::PixelType::F16, 4);
-            const auto* p = reinterpret_cast<const unsigned char*>(face.data());
-            level.insert(level.end(), p, p + face.size_bytes());
-        }
-        c.levels.push_back(std::move(level));
-    }
-    c.key_values = {{"texel.ibl", what}};
-    return image::write_ktx2(c);
-}
-
 std::string sh_json(const IblData& data, const IblSettings& settings, const std::string& source) {
     nlohmann::ordered_json j;
     j["texel_ibl_maps"] = kMapsVersion;
@@ -145,9 +125,10 @@ IblMapFiles ibl_maps_companions(const std::filesystem::path& ktx2) {
 Status write_ibl_maps(const std::filesystem::path& ktx2, const IblData& data,
                       const IblSettings& settings, const std::string& source) {
     const IblMapFiles files = ibl_maps_companions(ktx2);
-    auto prefiltered = cube_file(data.prefiltered, data.levels, "prefiltered specular");
+    auto prefiltered = image::write_ktx2_cube(data.prefiltered, data.levels,
+                                              {{"texel.ibl", "prefiltered specular"}});
     TEXEL_TRY(prefiltered);
-    auto irradiance = cube_file(data.irradiance, 1, "irradiance");
+    auto irradiance = image::write_ktx2_cube(data.irradiance, 1, {{"texel.ibl", "irradiance"}});
     TEXEL_TRY(irradiance);
     const std::string json = sh_json(data, settings, source);
     TEXEL_TRY(write_file_atomic(files.prefiltered, std::as_bytes(std::span(*prefiltered))));

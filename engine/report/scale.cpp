@@ -116,6 +116,16 @@ void print_point(const Curve& c, const Point& p) {
                 c.name.c_str(), p.work, c.work_unit.c_str(), p.prepare_ms, p.first_ms, p.frame_ms);
 }
 
+// One point of `c`: `s` measured with `rs`, recorded and printed.
+Status add_point(Curve& c, render::Renderer& r, const scene::Scene& s,
+                 const render::RenderSettings& rs, std::uint32_t frames, double work) {
+    auto p = measure(r, s, rs, frames, work);
+    TEXEL_TRY(p);
+    c.points.push_back(*p);
+    print_point(c, *p);
+    return ok_status();
+}
+
 struct Sweep {
     std::vector<std::uint32_t> subdivisions, sides, counts, texture_sides, jobs;
     std::uint32_t frames = 5;
@@ -128,10 +138,7 @@ Status triangle_curve(render::Renderer& r, const Sweep& w, Progress& progress,
         scene::Scene s = one_mesh(scene::make_icosphere(1.0f, sub), "icosphere");
         const double tris = static_cast<double>(s.meshes[0].indices.size() / 3);
         progress.next("triangles " + std::to_string(static_cast<std::uint64_t>(tris)));
-        auto p = measure(r, s, settings(256, 1), w.frames, tris);
-        TEXEL_TRY(p);
-        c.points.push_back(*p);
-        print_point(c, *p);
+        TEXEL_TRY(add_point(c, r, s, settings(256, 1), w.frames, tris));
     }
     out.push_back(std::move(c));
     return ok_status();
@@ -145,10 +152,8 @@ Status output_curves(render::Renderer& r, const Sweep& w, Progress& progress,
         Curve c{"output pixels, msaa " + std::to_string(msaa), "pixels", {}};
         for (std::uint32_t side : w.sides) {
             progress.next(c.name + " " + std::to_string(side) + "^2");
-            auto p = measure(r, *sphere, settings(side, msaa), w.frames, double(side) * side);
-            TEXEL_TRY(p);
-            c.points.push_back(*p);
-            print_point(c, *p);
+            TEXEL_TRY(
+                add_point(c, r, *sphere, settings(side, msaa), w.frames, double(side) * side));
         }
         out.push_back(std::move(c));
     }
@@ -160,10 +165,7 @@ Status texture_curves(render::Renderer& r, const Sweep& w, Progress& progress,
     Curve count{"textures (64^2 each)", "textures", {}};
     for (std::uint32_t n : w.counts) {
         progress.next("textures " + std::to_string(n));
-        auto p = measure(r, textured_quads(n, 64), settings(256, 1), w.frames, n);
-        TEXEL_TRY(p);
-        count.points.push_back(*p);
-        print_point(count, *p);
+        TEXEL_TRY(add_point(count, r, textured_quads(n, 64), settings(256, 1), w.frames, n));
     }
     out.push_back(std::move(count));
     // One quad, its texture seen 64 pixels wide (minified) and across the whole view.
@@ -175,10 +177,7 @@ Status texture_curves(render::Renderer& r, const Sweep& w, Progress& progress,
             progress.next(std::string(name) + " " + std::to_string(side) + "^2");
             scene::Scene s = textured_quads(1, side);
             s.camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 0.0f, distance);
-            auto p = measure(r, s, settings(256, 1), w.frames, double(side) * side);
-            TEXEL_TRY(p);
-            c.points.push_back(*p);
-            print_point(c, *p);
+            TEXEL_TRY(add_point(c, r, s, settings(256, 1), w.frames, double(side) * side));
         }
         out.push_back(std::move(c));
     }

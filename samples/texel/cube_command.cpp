@@ -83,30 +83,11 @@ image::Image for_file(const image::Image& linear, bool png) {
     return out;
 }
 
-// The cube's levels (level-major, six faces each) as a KTX2 file of half floats.
-Result<std::vector<unsigned char>> cube_ktx2(const std::vector<image::Image>& levels,
-                                             const std::string& source) {
-    image::Ktx2Contents c;
-    c.vk_format = 97;  // R16G16B16A16_SFLOAT
-    c.width = c.height = levels.front().width();
-    c.faces = 6;
-    for (std::size_t l = 0; l * 6 < levels.size(); ++l) {
-        std::vector<unsigned char> level;
-        for (std::size_t f = 0; f < 6; ++f) {
-            const image::Image& face = levels[l * 6 + f];
-            const auto* p = reinterpret_cast<const unsigned char*>(face.data());
-            level.insert(level.end(), p, p + face.size_bytes());
-        }
-        c.levels.push_back(std::move(level));
-    }
-    c.key_values = {{"texel.environment", source}};
-    return image::write_ktx2(c);
-}
-
 Status write_cube(const CubeOptions& o, CubeOutput kind, const std::vector<std::string>& files,
                   const std::vector<image::Image>& levels, const std::string& source) {
     if (kind == CubeOutput::Ktx2) {
-        auto bytes = cube_ktx2(levels, source);
+        auto bytes = image::write_ktx2_cube(levels, static_cast<std::uint32_t>(levels.size() / 6),
+                                            {{"texel.environment", source}});
         TEXEL_TRY(bytes);
         return write_file_atomic(o.output, std::as_bytes(std::span(*bytes)));
     }
