@@ -3,7 +3,8 @@
 # are noisy: only ratios from one run mean anything). Builds texel at REV in a worktree
 # (build/bench-compare/REV, cmake/build_at.sh), then alternates the two programs ROUNDS times:
 #   bench_msaa4 / bench_msaa1  texel bench, DamagedHelmet 512^2, lookat:0,0,3,0,0,0, 5 warm-up
-#                              and 30 timed frames: median and IQR of the wall time per frame
+#                              and 30 timed frames: median and IQR of the wall time per frame,
+#                              then of each pass's GPU time (bench_msaa4_scene, _tonemap ...)
 #   cold_single_shot_s         texel render with empty caches (MESA_SHADER_CACHE_DISABLE)
 # and says whether the two cold renders are bit-identical.
 #
@@ -30,8 +31,10 @@ for round in $(seq 1 "$rounds"); do
     for msaa in 4 1; do
       "$bin" bench "$helmet" "${view[@]}" --msaa "$msaa" --warmup 5 --frames 30 2>/dev/null |
         python3 -c 'import json, sys
-d = json.load(sys.stdin)["wall_ms"]
-print("'"$round,$which,bench_msaa$msaa"',%.2f,%.2f" % (d["median"], d["iqr"]))' >> "$csv"
+j = json.load(sys.stdin)
+rows = [("", j["wall_ms"])] + [("_" + k, v) for k, v in sorted(j["passes"].items())]
+for name, d in rows:
+    print("'"$round,$which,bench_msaa$msaa"'%s,%.2f,%.2f" % (name, d["median"], d["iqr"]))' >> "$csv"
     done
     rm -rf "$out/cold_$which"
     start=$(date +%s.%N)

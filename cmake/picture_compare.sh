@@ -57,5 +57,9 @@ compare "$helmet" --environment "$env" --material mirror --background environmen
 compare "$lamp"
 compare "$lamp" --basis-target rgba8
 compare "$duck"
+compare "$helmet" --background 0.2,0.3,0.4
+compare "$helmet" --background 0,0,0,0 --msaa 4
+compare "$lamp" --msaa 4 --background 1,1,1,0.5
+compare "$helmet" --msaa 4 --tonemap pbr-neutral --exposure 1
 echo "picture_compare: $((cases - differ)) of $cases pictures identical to $rev's, $differ differ, $failed renders failed"
 [ "$differ" -eq 0 ] && [ "$failed" -eq 0 ]

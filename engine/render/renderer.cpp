@@ -283,22 +283,29 @@ vk::Pass Renderer::Impl::tonemap_pass(const Targets& camera, const PipelineEntry
     return pass;
 }
 
-vk::Pass Renderer::Impl::readback_pass(const Targets& camera, VkExtent2D extent) {
+vk::Pass Renderer::Impl::readback_pass(const Targets& camera, VkExtent2D extent, bool read_hdr) {
     const RenderTarget& target = camera.target;
-    return {"readback",
-            {{&target.ldr, vk::Access::TransferSrc}, {&target.hdr, vk::Access::TransferSrc}},
-            [&camera, extent](VkCommandBuffer cmd) {
-                const RenderTarget& t = camera.target;
-                VkBufferImageCopy copy{};
-                copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-                copy.imageExtent = {extent.width, extent.height, 1};
-                vkCmdCopyImageToBuffer(cmd, t.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                       camera.ldr_readback.handle(), 1, &copy);
+    vk::Pass pass{
+        "readback",
+        {{&target.ldr, vk::Access::TransferSrc}},
+        [&camera, extent, read_hdr](VkCommandBuffer cmd) {
+            const RenderTarget& t = camera.target;
+            VkBufferImageCopy copy{};
+            copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            copy.imageExtent = {extent.width, extent.height, 1};
+            vkCmdCopyImageToBuffer(cmd, t.ldr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                   camera.ldr_readback.handle(), 1, &copy);
+            if (read_hdr) {
                 vkCmdCopyImageToBuffer(cmd, t.hdr.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                        camera.hdr_readback.handle(),
                                        static_cast<std::uint32_t>(camera.hdr_rows.size()),
                                        camera.hdr_rows.data());
-            }};
+            }
+        }};
+    if (read_hdr) {
+        pass.images.push_back({&target.hdr, vk::Access::TransferSrc});
+    }
+    return pass;
 }
 
 Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettings& settings) {
@@ -326,7 +333,8 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     if (!settings.hdr_image) {
         TEXEL_TRY(bind_and_list(frame, p, settings, view, env, draws, stats));
     }
-    auto tonemap = tonemap_pipeline(settings.tonemap, target.samples, stats);
+    auto tonemap =
+        tonemap_pipeline(settings.tonemap, target.samples, settings.background.has_value(), stats);
     TEXEL_TRY(tonemap);
     stats.post_pipelines = 1;
     stats.pipeline_cache_loaded = pipeline_cache && pipeline_cache->loaded_from_disk();
@@ -351,10 +359,9 @@ Result<RenderResult> Renderer::Impl::render(PreparedScene& p, const RenderSettin
     const VkExtent2D extent{settings.width, settings.height};
     TonemapPush tp{};
     tp.exposure_scale = std::exp2(settings.exposure_ev);
-    tp.composite = settings.background ? 1.0f : 0.0f;
     tp.background = settings.background.value_or(glm::vec4(0.0f));
     frame.add(tonemap_pass(camera, **tonemap, tp, extent));
-    frame.add(readback_pass(camera, extent));
+    frame.add(readback_pass(camera, extent, settings.read_hdr));
 
     auto run = run_frame(frame, *p.scene);
     TEXEL_TRY(run);
@@ -385,7 +392,9 @@ vk::Pass Renderer::Impl::camera_scene_pass(const Frame& frame, PreparedScene& p,
     // coverage) and the tonemap pass composites it over the background.
     SceneTarget scene_target;
     scene_target.color = target.scene_color().view();
-    scene_target.resolve = target.color_msaa ? target.hdr.view() : VK_NULL_HANDLE;
+    scene_target.resolve =
+        target.color_msaa && settings.read_hdr ? target.hdr.view() : VK_NULL_HANDLE;
+    scene_target.keep_samples = true;
     scene_target.depth = target.depth.view();
     scene_target.clear = settings.background ? glm::vec4(0.0f) : p.scene->background;
 
@@ -396,18 +405,20 @@ vk::Pass Renderer::Impl::camera_scene_pass(const Frame& frame, PreparedScene& p,
             break;
         }
     }
-    vk::Pass pass{
-        "scene",
-        {{&target.depth, vk::Access::DepthAttachment}, {&target.hdr, vk::Access::ColorAttachment}},
-        [this, &p, &frame, view, scene_target, &draws, &tess_stats](VkCommandBuffer cmd) {
-            if (tess_stats) {
-                tess_stats->begin(cmd);
-            }
-            record_scene_pass(cmd, p, frame.view(view), view, scene_target, draws);
-            if (tess_stats) {
-                tess_stats->end(cmd);
-            }
-        }};
+    vk::Pass pass{"scene",
+                  {{&target.depth, vk::Access::DepthAttachment}},
+                  [this, &p, &frame, view, scene_target, &draws, &tess_stats](VkCommandBuffer cmd) {
+                      if (tess_stats) {
+                          tess_stats->begin(cmd);
+                      }
+                      record_scene_pass(cmd, p, frame.view(view), view, scene_target, draws);
+                      if (tess_stats) {
+                          tess_stats->end(cmd);
+                      }
+                  }};
+    if (!target.color_msaa || settings.read_hdr) {
+        pass.images.push_back({&target.hdr, vk::Access::ColorAttachment});
+    }
     if (target.color_msaa) {
         pass.images.push_back({&*target.color_msaa, vk::Access::ColorAttachment});
     }
@@ -463,10 +474,12 @@ void Renderer::Impl::read_pictures(const Targets& camera, const RenderSettings& 
     Timer timer;
     result.ldr = image::Image(settings.width, settings.height, 4, image::PixelType::U8);
     camera.ldr_readback.read(result.ldr.data(), result.ldr.size_bytes());
-    result.hdr = image::Image(settings.width, settings.height, 4, image::PixelType::F16);
-    camera.hdr_readback.read(result.hdr.data(), result.hdr.size_bytes());
-    if (settings.background) {
-        composite_background(result.hdr, *settings.background);
+    if (settings.read_hdr) {
+        result.hdr = image::Image(settings.width, settings.height, 4, image::PixelType::F16);
+        camera.hdr_readback.read(result.hdr.data(), result.hdr.size_bytes());
+        if (settings.background) {
+            composite_background(result.hdr, *settings.background);
+        }
     }
     RenderStats& stats = result.stats;
     stats.readback_ms = timer.elapsed_ms();

@@ -64,6 +64,10 @@ struct RenderSettings {
     // is drawn, and it is tonemapped and read back as a render would be (the ray-traced
     // reference goes through the same display transform). MSAA 1 only.
     const image::Image* hdr_image = nullptr;
+    // Whether RenderResult::hdr is filled. False leaves it empty and skips its work: with
+    // MSAA the linear resolve of the samples (the tonemap pass reads the samples
+    // themselves), and the image's readback.
+    bool read_hdr = true;
     // Image-based lighting of lit metallic-roughness materials (render/ibl.hpp).
     IblSettings ibl;
     // The frame's lights: Direct evaluates each per pixel; Cube bakes them into light cube

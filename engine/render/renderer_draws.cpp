@@ -170,8 +170,8 @@ void Renderer::Impl::record_scene_pass(VkCommandBuffer cmd, const PreparedScene&
     color.imageView = target.color;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    color.storeOp =
-        target.resolve ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
+    color.storeOp = target.resolve && !target.keep_samples ? VK_ATTACHMENT_STORE_OP_DONT_CARE
+                                                           : VK_ATTACHMENT_STORE_OP_STORE;
     std::memcpy(color.clearValue.color.float32, glm::value_ptr(target.clear), sizeof(float) * 4);
     if (target.resolve) {
         color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;

@@ -48,9 +48,8 @@ static_assert(sizeof(DrawPush) == 128, "fits the guaranteed push-constant size")
 // Push constants of shaders/post/tonemap.frag (std430).
 struct TonemapPush {
     float exposure_scale;
-    float composite;  // 1: the HDR image is premultiplied over nothing; composite over `background`
-    float pad[2];
-    glm::vec4 background;  // linear display colour, straight alpha
+    float pad[3];
+    glm::vec4 background;  // linear display colour, straight alpha (with a composite pipeline)
 };
 static_assert(sizeof(TonemapPush) == 32);
 
@@ -84,6 +83,9 @@ inline constexpr std::size_t kSkyboxDraw = ~std::size_t{0};
 struct SceneTarget {
     VkImageView color = VK_NULL_HANDLE;
     VkImageView resolve = VK_NULL_HANDLE;  // with MSAA
+    // The multisampled colour is read after the pass (the camera's tonemap pass reads the
+    // samples): stored, not left undefined as after a resolve alone.
+    bool keep_samples = false;
     VkImageView depth = VK_NULL_HANDLE;
     glm::vec4 clear{0.0f};
 };
@@ -182,8 +184,9 @@ struct Renderer::Impl {
     // The pipeline layout of a scene pipeline with `features` into `e` (its material set
     // layout kept there).
     VkPipelineLayout scene_layout(const ShaderVariant& features, PipelineEntry& e);
+    // The tonemap pass for `samples` per pixel; `composite`: over RenderSettings::background.
     Result<const PipelineEntry*> tonemap_pipeline(Tonemap tonemap, std::uint32_t samples,
-                                                  RenderStats& stats);
+                                                  bool composite, RenderStats& stats);
     Result<VkDescriptorSet> material_set(PreparedScene& p, int material,
                                          const ShaderVariant& features,
                                          const PipelineEntry& pipeline);
@@ -204,7 +207,7 @@ struct Renderer::Impl {
     static vk::Pass tonemap_pass(const Targets& camera, const PipelineEntry& post,
                                  const TonemapPush& tp, VkExtent2D extent);
     // Both pictures into the host-visible buffers, the HDR one row by row reversed.
-    static vk::Pass readback_pass(const Targets& camera, VkExtent2D extent);
+    static vk::Pass readback_pass(const Targets& camera, VkExtent2D extent, bool read_hdr);
     // The camera's scene pass over `draws` (kept, with `view`, until the passes ran), with
     // the images they sample declared; `tess_stats` is made when a draw is displaced.
     vk::Pass camera_scene_pass(const Frame& frame, PreparedScene& p, std::uint32_t view,

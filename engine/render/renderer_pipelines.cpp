@@ -162,11 +162,14 @@ Result<const PipelineEntry*> Renderer::Impl::scene_pipeline(const ShaderVariant&
 }
 
 Result<const PipelineEntry*> Renderer::Impl::tonemap_pipeline(Tonemap tonemap,
-                                                              std::uint32_t samples,
+                                                              std::uint32_t samples, bool composite,
                                                               RenderStats& stats) {
     shader::Defines defines = {{tonemap_define(tonemap), "1"}};
     if (samples > 1) {
         defines.emplace_back("HDR_SAMPLES", std::to_string(samples));
+    }
+    if (composite) {
+        defines.emplace_back("COMPOSITE", "1");
     }
     PipelineKey key;
     key.program = program_id({{kFullscreenVertex, {}}, {kTonemapFragment, defines}});

@@ -501,6 +501,9 @@ render::RenderSettings render_settings(const Job& job, const scene::Camera& came
     settings.default_anisotropy = job.o.default_anisotropy;
     settings.background = job.background;
     settings.camera = camera;
+    // Only an EXR output shows the linear image (a PNG and texel bench the tonemapped one).
+    const auto kind = image::output_kind(job.o.output);
+    settings.read_hdr = job.has_output && kind && *kind == image::FileKind::Exr;
     if (!job.o.no_cache) {
         settings.ibl.cache_dir = paths::cache_dir();
     }

@@ -1,7 +1,8 @@
 #version 460
 // HDR -> display: exposure, then TONEMAP_NONE (clamp), TONEMAP_ACES or TONEMAP_PBR_NEUTRAL,
-// optionally composited over a background. The render target is an _SRGB format, which
-// applies the sRGB encoding on write.
+// composited over a background with COMPOSITE. The render target is an _SRGB format,
+// which applies the sRGB encoding on write. Every choice is a define, not a uniform: a CPU
+// driver runs both sides of a branch, so a runtime test would pay for both paths.
 #include <tonemap.glsl>
 
 #ifdef HDR_SAMPLES
@@ -15,11 +16,11 @@ layout(set = 0, binding = 0) uniform sampler2D hdr_image;
 #endif
 layout(push_constant, std430) uniform Post {
     float exposure_scale;
-    // 1: the HDR image holds the scene drawn over nothing (colour premultiplied by
-    // coverage, alpha = coverage); the output is the tonemapped scene over `background`.
-    float composite;
-    vec2 pad;
-    vec4 background;  // linear display colour, straight alpha (not exposed or tonemapped)
+    float pad0, pad1, pad2;
+    // With COMPOSITE the HDR image holds the scene drawn over nothing (colour premultiplied
+    // by coverage, alpha = coverage) and the output is the tonemapped scene over this:
+    // linear display colour, straight alpha (not exposed or tonemapped).
+    vec4 background;
 } post;
 
 layout(location = 0) out vec4 out_color;
@@ -49,47 +50,51 @@ void main() {
     // The camera's target holds the picture bottom row first (render::camera_view).
 #ifdef HDR_SAMPLES
     ivec2 size = textureSize(hdr_image);
-#else
-    ivec2 size = textureSize(hdr_image, 0);
-#endif
-    ivec2 xy = ivec2(int(gl_FragCoord.x), size.y - 1 - int(gl_FragCoord.y));
-#ifdef HDR_SAMPLES
     const int samples = HDR_SAMPLES;
 #else
+    ivec2 size = textureSize(hdr_image, 0);
     const int samples = 1;
-    if (post.composite < 0.5) {
-        // One sample, nothing under it: the sRGB target encodes the display colour.
-        out_color = vec4(display(sanitize_hdr(texelFetch(hdr_image, xy, 0).rgb) * post.exposure_scale), 1.0);
-        return;
-    }
 #endif
+    ivec2 xy = ivec2(int(gl_FragCoord.x), size.y - 1 - int(gl_FragCoord.y));
+#if !defined(HDR_SAMPLES) && !defined(COMPOSITE)
+    // One sample, nothing under it: the sRGB target encodes the display colour.
+    out_color = vec4(display(sanitize_hdr(texelFetch(hdr_image, xy, 0).rgb) * post.exposure_scale), 1.0);
+#else
     // Each sample tonemapped and encoded, "over" the background in the encoded (sRGB)
     // values as every viewer composites a PNG's straight alpha (a colour background gives
     // the same picture as the transparent one laid over it), then averaged. The output is
     // straight alpha, decoded again for the sRGB target (which re-encodes it exactly).
-    vec4 texels[samples];
-    bool same = true;
-    for (int i = 0; i < samples; ++i) {
-        texels[i] = texelFetch(hdr_image, xy, i);
-        same = same && all(equal(floatBitsToUint(texels[i]), floatBitsToUint(texels[0])));
-    }
-    vec4 mean;
-    if (same) {
-        // Samples alike to the bit (every pixel but the edges): one tonemap. The mean of n
-        // equal values e, summed in order and divided by n, is e exactly for n = 1, 2 and 4
-        // (e + e and 3e + e round to 2e and 4e, and the division by a power of two is
-        // exact), so this is the loop's picture bit for bit.
-        mean = post.composite < 0.5
-                   ? vec4(srgb_encode(display(sanitize_hdr(texels[0].rgb) * post.exposure_scale)), 1.0)
-                   : over_encoded(texels[0]);
-    } else {
-        vec4 sum = vec4(0.0);
-        for (int i = 0; i < samples; ++i) {
-            sum += post.composite < 0.5
-                       ? vec4(srgb_encode(display(sanitize_hdr(texels[i].rgb) * post.exposure_scale)), 1.0)
-                       : over_encoded(texels[i]);
+    // Where the samples are alike to the bit (every pixel but the edges) one of them is
+    // tonemapped: the loop runs as many times as there are different samples to average,
+    // 1 or `samples`. A loop, not an if: a CPU driver runs both sides of a branch (its
+    // lanes share one instruction stream) but leaves a loop once no lane goes on, so
+    // blocks without an edge pay for one sample. The mean of n equal values e, summed in
+    // order and divided by n, is e exactly for n = 1, 2 and 4 (e + e and 3e + e round to
+    // 2e and 4e, and the division by a power of two is exact): either count gives the
+    // same bits.
+    int count = 1;
+#ifdef HDR_SAMPLES
+    const vec4 first = texelFetch(hdr_image, xy, 0);
+    for (int i = 1; i < samples; ++i) {
+        if (any(notEqual(floatBitsToUint(texelFetch(hdr_image, xy, i)), floatBitsToUint(first)))) {
+            count = samples;
         }
-        mean = sum / float(samples);
     }
+#endif
+    vec4 sum = vec4(0.0);
+    for (int i = 0; i < count; ++i) {
+#ifdef HDR_SAMPLES
+        vec4 texel = texelFetch(hdr_image, xy, i);
+#else
+        vec4 texel = texelFetch(hdr_image, xy, 0);
+#endif
+#ifdef COMPOSITE
+        sum += over_encoded(texel);
+#else
+        sum += vec4(srgb_encode(display(sanitize_hdr(texel.rgb) * post.exposure_scale)), 1.0);
+#endif
+    }
+    vec4 mean = sum / float(count);
     out_color = vec4(mean.a > 0.0 ? srgb_decode(mean.rgb / mean.a) : vec3(0.0), mean.a);
+#endif
 }

@@ -48,6 +48,33 @@ TEST_F(GpuTest, SphereMsaa4MatchesGolden) {
     EXPECT_LT(d->fail_fraction, 0.15);
 }
 
+// Without the HDR image (what a PNG output and texel bench ask for) the scene pass skips
+// the linear resolve and the readback its copy: the tonemapped picture is the same bits,
+// with and without MSAA and a background, and a later render with the HDR image gets it.
+TEST_F(GpuTest, RenderWithoutTheHdrImageGivesTheSamePicture) {
+    for (std::uint32_t msaa : {1u, 4u}) {
+        for (bool background : {false, true}) {
+            auto s = settings_256();
+            s.width = s.height = 64;
+            s.msaa = msaa;
+            if (background) {
+                s.background = glm::vec4(0.2f, 0.3f, 0.4f, 0.5f);
+            }
+            const auto with_hdr = render_builtin("sphere", s);
+            s.read_hdr = false;
+            const auto without = render_builtin("sphere", s);
+            SCOPED_TRACE(testing::Message() << "MSAA " << msaa << ", background " << background);
+            ASSERT_FALSE(with_hdr.hdr.empty());
+            EXPECT_TRUE(without.hdr.empty());
+            EXPECT_EQ(without.ldr, with_hdr.ldr);
+            s.read_hdr = true;
+            const auto again = render_builtin("sphere", s);
+            EXPECT_EQ(again.hdr, with_hdr.hdr);
+            EXPECT_EQ(again.ldr, with_hdr.ldr);
+        }
+    }
+}
+
 // The floor view (texel bench --floor) draws the scene's geometry with one constant: every
 // covered pixel is 0.5 in the HDR image, the rest the background; its pipelines read no
 // texture and bind no set above the material's.
