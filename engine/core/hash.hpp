@@ -15,8 +15,9 @@ class Hasher {
 public:
     void bytes(const void* data, std::size_t size);
     void string(std::string_view s);  // length-prefixed, so ("ab","c") != ("a","bc")
-    // Bulk data (pixels): eight bytes per step, about 8x faster than bytes() and a different
-    // digest for the same bytes (length-prefixed; a tail shorter than eight goes bytewise).
+    // Bulk data (pixels, files): eight bytes per step in four interleaved lanes, far faster
+    // than bytes() and a different digest for the same bytes (length-prefixed; what is left
+    // after the lanes' 32-byte blocks goes eight bytes, then a byte, at a time).
     void words(const void* data, std::size_t size);
     template <typename T>
     void value(const T& v) {

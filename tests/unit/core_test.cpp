@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <vector>
 
 #include <set>
@@ -31,10 +32,12 @@ TEST(Hash, StringsAreLengthPrefixed) {
     EXPECT_NE(a.digest(), b.digest());
 }
 
-// Pixel hashing eight bytes at a time: equal data, equal digests; any one bit changed
-// anywhere (the high bits of a word, the tail) or another length, another digest.
+// Pixel hashing eight bytes at a time in four lanes: equal data, equal digests; any one bit
+// changed anywhere (the high bits of a word, any lane, the words after the lanes' blocks,
+// the tail) or another length, another digest; two words of one block swapped (lanes
+// holding each other's data) another digest too.
 TEST(Hash, WordsSeeEveryBitAndTheLength) {
-    std::vector<unsigned char> data(37);
+    std::vector<unsigned char> data(32 * 3 + 8 + 5);
     for (std::size_t i = 0; i < data.size(); ++i) {
         data[i] = static_cast<unsigned char>(i * 7 + 3);
     }
@@ -53,6 +56,13 @@ TEST(Hash, WordsSeeEveryBitAndTheLength) {
             EXPECT_NE(digest(changed, changed.size()), base) << "byte " << i << " bit " << bit;
         }
     }
+    std::vector<unsigned char> swapped = data;
+    std::swap_ranges(swapped.begin() + 32, swapped.begin() + 40, swapped.begin() + 48);
+    EXPECT_NE(digest(swapped, swapped.size()), base);
+    std::vector<unsigned char> same_words(64, 0x5a);  // every lane sees the same words
+    std::vector<unsigned char> other_words(64, 0x5a);
+    other_words[63] = 0x5b;
+    EXPECT_NE(digest(same_words, 64), digest(other_words, 64));
 }
 
 TEST(Hash, HexIsSixteenDigits) {
