@@ -1,13 +1,19 @@
 #include "report/scale.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <optional>
 #include <sstream>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "core/exit_codes.hpp"
+#include "core/file_io.hpp"
 #include "core/timer.hpp"
+#include "image/image_io.hpp"
 #include "math/camera.hpp"
 #include "report/output.hpp"
 #include "scene/builtin_scenes.hpp"
@@ -26,6 +32,12 @@ struct Point {
     double frame_ms = 0.0;    // steady frames, median; a batch: its wall time per job
     bool noisy = true;
     double batch_ms = 0.0;  // a batch: its whole wall time, the session's start included
+    // A texture file (Curve::files): one render in a fresh session with an empty texture
+    // cache and one with the cache that render left, start to end, and the device memory of
+    // the textures uploaded.
+    double cold_ms = 0.0;
+    double warm_ms = 0.0;
+    double texture_mb = 0.0;
 };
 
 struct Curve {
@@ -33,6 +45,7 @@ struct Curve {
     std::string work_unit;  // "triangles", "pixels", "textures", "texels", "jobs"
     std::vector<Point> points;
     bool batch = false;  // points hold batch_ms and frame_ms only
+    bool files = false;  // points hold cold_ms, warm_ms and texture_mb only
 };
 
 // Prepare and render `s` once (cold), then `frames` steady frames.
@@ -127,7 +140,7 @@ Status add_point(Curve& c, render::Renderer& r, const scene::Scene& s,
 }
 
 struct Sweep {
-    std::vector<std::uint32_t> subdivisions, sides, counts, texture_sides, jobs;
+    std::vector<std::uint32_t> subdivisions, sides, counts, texture_sides, jobs, file_sides;
     std::uint32_t frames = 5;
 };
 
@@ -222,6 +235,160 @@ Status batch_curve(const Request& request, const std::vector<std::uint32_t>& siz
     return ok_status();
 }
 
+// A glTF file in `folder`: one 2x2 quad facing +Z whose base colour is a `side`^2 PNG.
+Result<std::filesystem::path> write_quad_file(const std::filesystem::path& folder,
+                                              std::uint32_t side) {
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    const image::Image texture = pattern(side, 1).converted(image::PixelType::U8, 3);
+    TEXEL_TRY(image::save_image(folder / "texture.png", texture));
+    // 4 positions, 4 coordinates, 6 16-bit indices.
+    const float positions[] = {-1, -1, 0, 1, -1, 0, 1, 1, 0, -1, 1, 0};
+    const float uvs[] = {0, 1, 1, 1, 1, 0, 0, 0};
+    const std::uint16_t indices[] = {0, 1, 2, 0, 2, 3};
+    std::string bin(sizeof positions + sizeof uvs + sizeof indices, '\0');
+    std::memcpy(bin.data(), positions, sizeof positions);
+    std::memcpy(bin.data() + sizeof positions, uvs, sizeof uvs);
+    std::memcpy(bin.data() + sizeof positions + sizeof uvs, indices, sizeof indices);
+    TEXEL_TRY(write_file_atomic(folder / "quad.bin", bin));
+    std::ostringstream gltf;
+    gltf << R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+"nodes": [{"mesh": 0}],
+"meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1}, "indices": 2, "material": 0}]}],
+"materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}, "metallicFactor": 0}, "extensions": {"KHR_materials_unlit": {}}}],
+"extensionsUsed": ["KHR_materials_unlit"],
+"textures": [{"source": 0, "sampler": 0}], "samplers": [{"magFilter": 9729, "minFilter": 9987}],
+"images": [{"uri": "texture.png"}],
+"buffers": [{"uri": "quad.bin", "byteLength": )"
+         << bin.size() << R"(}],
+"bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 32},
+                {"buffer": 0, "byteOffset": 80, "byteLength": 12}],
+"accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [-1, -1, 0], "max": [1, 1, 0]},
+              {"bufferView": 1, "componentType": 5126, "count": 4, "type": "VEC2"},
+              {"bufferView": 2, "componentType": 5123, "count": 6, "type": "SCALAR"}]}
+)";
+    TEXEL_TRY(write_file_atomic(folder / "quad.gltf", gltf.str()));
+    return folder / "quad.gltf";
+}
+
+// $TEXEL_CACHE_DIR set for a scope (the sessions below read and write their texture cache
+// there), the earlier value restored after.
+class CacheDirScope {
+public:
+    explicit CacheDirScope(const std::filesystem::path& dir) {
+        if (const char* old = std::getenv("TEXEL_CACHE_DIR")) {
+            m_old = old;
+        }
+        ::setenv("TEXEL_CACHE_DIR", dir.c_str(), 1);
+    }
+    ~CacheDirScope() {
+        if (m_old) {
+            ::setenv("TEXEL_CACHE_DIR", m_old->c_str(), 1);
+        } else {
+            ::unsetenv("TEXEL_CACHE_DIR");
+        }
+    }
+    CacheDirScope(const CacheDirScope&) = delete;
+    CacheDirScope& operator=(const CacheDirScope&) = delete;
+
+private:
+    std::optional<std::string> m_old;
+};
+
+// One render of `file` from `distance` in a session of its own (the device made, the file
+// loaded with the levels the view samples, uploaded, rendered at 256^2, the cache written):
+// its wall time and the textures' device memory.
+Result<std::pair<double, double>> single_shot(const Request& request,
+                                              const std::filesystem::path& file, float distance) {
+    const Timer timer;
+    session::Session session({request.validate, request.device, false});
+    session::SceneSource source;
+    source.file = file;
+    session::View view;
+    view.camera = [distance](const scene::Scene&) -> Result<scene::Camera> {
+        scene::Camera camera;  // not the file's automatic one: its planes fit a nearer view
+        camera.pose = math::orbit(glm::vec3(0.0f), 0.0f, 0.0f, distance);
+        return camera;
+    };
+    render::RenderSettings rs;
+    rs.read_hdr = false;
+    auto done = session.render(source, view, rs);
+    TEXEL_TRY(done);
+    session.join_cache_writes();
+    if (session::Device* d = session.current_device()) {
+        TEXEL_TRY(d->check_validation());
+    }
+    return std::pair{timer.elapsed_ms(),
+                     static_cast<double>(done->stats.texture_bytes) / (1 << 20)};
+}
+
+// A quad whose texture is a PNG file of each side, seen 64 pixels wide and across the
+// view: a cold single shot (empty texture cache) and a warm one (the cache it left), each
+// in a session of its own (warm: the median of three), and the textures' device memory. Only the
+// levels the view samples are loaded and uploaded (session::TextureLevels::View).
+Status texture_file_curves(const std::filesystem::path& dir, const Request& request,
+                           const std::vector<std::uint32_t>& sides, Progress& progress,
+                           std::vector<Curve>& out) {
+    const std::filesystem::path work = dir / "scale_files";
+    std::error_code ec;
+    std::filesystem::remove_all(work, ec);
+    std::vector<std::filesystem::path> files;
+    for (std::uint32_t side : sides) {
+        progress.next("texture file " + std::to_string(side) + "^2");
+        auto file = write_quad_file(work / std::to_string(side), side);
+        TEXEL_TRY(file);
+        files.push_back(*file);
+    }
+    // What a session's first render in this process pays once (the unlit pipeline, the
+    // driver's first use of a fresh device) is paid here, not by the first point.
+    if (!files.empty()) {
+        const CacheDirScope cache(work / "warm-up");
+        TEXEL_TRY(single_shot(request, files.front(), 2.6f));
+    }
+    for (const auto& [name, distance] :
+         {std::pair<const char*, float>{"texture file side, seen at 64 px", 10.4f},
+          std::pair<const char*, float>{"texture file side, full view", 2.6f}}) {
+        Curve c{name, "texels", {}, false, true};
+        for (std::size_t i = 0; i < sides.size(); ++i) {
+            progress.next(std::string(name) + " " + std::to_string(sides[i]) + "^2");
+            const CacheDirScope cache(work / ("cache " + std::to_string(c.points.size()) +
+                                              (distance > 5.0f ? " far" : " near")));
+            auto cold = single_shot(request, files[i], distance);
+            TEXEL_TRY(cold);
+            // Warm: the median of three (one shot is a few tens of milliseconds, noisy).
+            std::vector<double> warm_ms;
+            double texture_mb = 0.0;
+            for (int k = 0; k < 3; ++k) {
+                auto warm = single_shot(request, files[i], distance);
+                TEXEL_TRY(warm);
+                warm_ms.push_back(warm->first);
+                texture_mb = warm->second;
+            }
+            std::sort(warm_ms.begin(), warm_ms.end());
+            Point p;
+            p.work = double(sides[i]) * sides[i];
+            p.cold_ms = cold->first;
+            p.warm_ms = warm_ms[1];
+            p.texture_mb = texture_mb;
+            p.noisy = false;
+            c.points.push_back(p);
+            std::printf("%-34s %6u^2   cold %8.1f ms  warm %8.1f ms  textures %8.2f MiB\n", name,
+                        sides[i], p.cold_ms, p.warm_ms, p.texture_mb);
+        }
+        // Seen at 64 pixels a larger file should cost a warm shot little more than 1024^2.
+        const auto base = std::find(sides.begin(), sides.end(), 1024u);
+        for (std::size_t i = 0; distance > 5.0f && base != sides.end() && i < sides.size(); ++i) {
+            if (sides[i] > 1024u) {
+                std::printf("warm single shot at 64 px: %u^2 costs %.2fx 1024^2\n", sides[i],
+                            c.points[i].warm_ms / c.points[base - sides.begin()].warm_ms);
+            }
+        }
+        out.push_back(std::move(c));
+    }
+    std::filesystem::remove_all(work, ec);
+    return ok_status();
+}
+
 // A count as the CSV writes it: all its digits.
 std::uint64_t whole(double work) {
     return static_cast<std::uint64_t>(std::llround(work));
@@ -231,22 +398,34 @@ std::uint64_t whole(double work) {
 // DIR/scale.png (frame cost against work, each relative to its curve's smallest).
 Status write_scale(const std::filesystem::path& dir, const std::vector<Curve>& curves) {
     std::ostringstream csv, slopes;
-    csv << "curve,work,work_unit,prepare_ms,first_ms,frame_ms,frame_noisy,batch_ms\n";
+    csv << "curve,work,work_unit,prepare_ms,first_ms,frame_ms,frame_noisy,batch_ms,cold_ms,warm_ms,"
+           "texture_mb\n";
     slopes << "curve,cost,slope,work_from,work_to\n";
     image::PlotSpec plot;
-    plot.title = "scale: steady frame cost against the work, each relative to its smallest";
+    plot.title = "scale: steady frame (texture files: warm single shot) against the work";
     plot.x_label = "work / smallest work (log scale)";
-    plot.y_label = "frame time / smallest frame time (log scale)";
+    plot.y_label = "time / the curve's smallest (log scale)";
     plot.log_x = plot.log_y = true;
     for (const Curve& c : curves) {
         image::PlotSeries series;
         series.name = c.name;
         set_series_color(series, plot.series.size());
-        std::vector<std::pair<double, double>> prepare, first, frame, batch;
+        std::vector<std::pair<double, double>> prepare, first, frame, batch, cold, warm, memory;
         for (const Point& p : c.points) {
+            if (c.files) {
+                csv << '"' << c.name << "\"," << whole(p.work) << ',' << c.work_unit << ",,,,,,"
+                    << csv_number(p.cold_ms) << ',' << csv_number(p.warm_ms) << ','
+                    << csv_number(p.texture_mb, 3) << '\n';
+                cold.emplace_back(p.work, p.cold_ms);
+                warm.emplace_back(p.work, p.warm_ms);
+                memory.emplace_back(p.work, p.texture_mb);
+                series.points.push_back({p.work / c.points.front().work,
+                                         p.warm_ms / c.points.front().warm_ms, "", false, false});
+                continue;
+            }
             if (c.batch) {
                 csv << '"' << c.name << "\"," << whole(p.work) << ',' << c.work_unit << ",,,"
-                    << csv_number(p.frame_ms, 3) << ",no," << csv_number(p.batch_ms) << '\n';
+                    << csv_number(p.frame_ms, 3) << ",no," << csv_number(p.batch_ms) << ",,,\n";
                 frame.emplace_back(p.work, p.frame_ms);
                 batch.emplace_back(p.work, p.batch_ms);
                 series.points.push_back({p.work / c.points.front().work,
@@ -255,7 +434,7 @@ Status write_scale(const std::filesystem::path& dir, const std::vector<Curve>& c
             }
             csv << '"' << c.name << "\"," << whole(p.work) << ',' << c.work_unit << ','
                 << csv_number(p.prepare_ms) << ',' << csv_number(p.first_ms) << ','
-                << csv_number(p.frame_ms, 3) << ',' << (p.noisy ? "yes" : "no") << ",\n";
+                << csv_number(p.frame_ms, 3) << ',' << (p.noisy ? "yes" : "no") << ",,,,\n";
             prepare.emplace_back(p.work, p.prepare_ms);
             first.emplace_back(p.work, p.first_ms);
             frame.emplace_back(p.work, p.frame_ms);
@@ -264,7 +443,9 @@ Status write_scale(const std::filesystem::path& dir, const std::vector<Curve>& c
         }
         for (const auto& [cost, pts] :
              {std::pair{"prepare", &prepare}, std::pair{"first", &first},
-              std::pair{c.batch ? "per job" : "frame", &frame}, std::pair{"batch", &batch}}) {
+              std::pair{c.batch ? "per job" : "frame", &frame}, std::pair{"batch", &batch},
+              std::pair{"cold", &cold}, std::pair{"warm", &warm},
+              std::pair{"texture memory", &memory}}) {
             if (pts->empty()) {
                 continue;
             }
@@ -306,14 +487,24 @@ int report_scale(const std::filesystem::path& dir, const Request& request) {
     render::Renderer& renderer = *(*device)->renderer;
     Sweep w;
     if (request.quick) {
-        w = {{3, 4, 5, 6}, {64, 128, 256, 512}, {1, 10, 100}, {256, 512, 1024}, {1, 4, 16}, 2};
+        w = {{3, 4, 5, 6},
+             {64, 128, 256, 512},
+             {1, 10, 100},
+             {256, 512, 1024},
+             {1, 4, 16},
+             {256, 1024},
+             2};
     } else {
-        w = {{3, 4, 5, 6, 7, 8}, {64, 128, 256, 512, 1024, 2048, 4096},
-             {1, 10, 100, 1000}, {256, 512, 1024, 2048, 4096},
-             {1, 4, 16, 64},     7};
+        w = {{3, 4, 5, 6, 7, 8},
+             {64, 128, 256, 512, 1024, 2048, 4096},
+             {1, 10, 100, 1000},
+             {256, 512, 1024, 2048, 4096},
+             {1, 4, 16, 64},
+             {256, 1024, 4096, 16384},
+             7};
     }
     Progress progress(w.subdivisions.size() + 2 * w.sides.size() + w.counts.size() +
-                          2 * w.texture_sides.size() + w.jobs.size() + 1,
+                          2 * w.texture_sides.size() + w.jobs.size() + 3 * w.file_sides.size() + 1,
                       request.progress);
     // What a renderer makes once (pipelines, the BRDF table) is made here, not in the
     // first point of the first curve.
@@ -334,6 +525,9 @@ int report_scale(const std::filesystem::path& dir, const Request& request) {
         }
     }
     if (auto ok = batch_curve(request, w.jobs, progress, curves); !ok) {
+        return report_fail(ok.error());
+    }
+    if (auto ok = texture_file_curves(dir, request, w.file_sides, progress, curves); !ok) {
         return report_fail(ok.error());
     }
     progress.next("slopes");

@@ -507,6 +507,26 @@ void expect_temporal_flicker(const std::string& dir) {
     }
 }
 
+// texel report scale's texture files: only the levels a view samples are uploaded, so a
+// quad seen 64 pixels wide uploads as much from a 1024^2 file as from a 256^2 one, and seen
+// across the view more; every single shot took time.
+void expect_scale_files(const std::string& dir) {
+    std::map<std::string, double> memory;
+    for (const auto& row : csv_rows(dir + "/scale/scale.csv")) {
+        if (row.size() == 11 && row[0].rfind("texture file side", 0) == 0) {
+            memory[row[0] + " " + row[1]] = std::stod(row[10]);
+            EXPECT_GT(std::stod(row[8]), 0.0) << row[0] << " cold";
+            EXPECT_GT(std::stod(row[9]), 0.0) << row[0] << " warm";
+        }
+    }
+    ASSERT_EQ(memory.size(), 4u);
+    const double far_small = memory["texture file side, seen at 64 px 65536"];
+    EXPECT_GT(far_small, 0.0);
+    EXPECT_EQ(memory["texture file side, seen at 64 px 1048576"], far_small);
+    EXPECT_GT(memory["texture file side, full view 1048576"],
+              2.0 * memory["texture file side, full view 65536"]);
+}
+
 void expect_environment_rows(const std::string& dir) {
     // Every environment method has a finite, positive error against the traced reference,
     // and the box proxy beats the plain static cube away from the capture point.
@@ -604,6 +624,7 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
         EXPECT_LT(std::stod(projector[i][3]), 0.05) << projector[i][0];
     }
     expect_environment_rows(out("all"));
+    expect_scale_files(out("all"));
     expect_parallax_convergence(out("all"));
     const auto stability = csv_rows(out("all") + "/stability/stability.csv");
     EXPECT_GE(stability.size(), 91u);
