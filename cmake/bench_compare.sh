@@ -45,7 +45,7 @@ for name, d in rows:
   done
 done
 column -s, -t < "$csv"
-if cmp -s "$out/cold_base.png" "$out/cold_new.png"; then
+if "$new" diff "$out/cold_base.png" "$out/cold_new.png" --max-abs 0 >/dev/null 2>&1; then
   echo "bench_compare: the cold renders of $rev and of this tree are bit-identical"
 else
   echo "bench_compare: the cold renders of $rev and of this tree differ"

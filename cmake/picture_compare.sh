@@ -2,7 +2,8 @@
 # Whether a change keeps every picture: renders a matrix of option combinations (environment
 # methods, IBL, skybox, probes, mip paths, texture levels, light cubes and projectors,
 # surface detail, MSAA, compressed glTF) with texel at an earlier commit (cmake/build_at.sh)
-# and with this tree's, at 96^2, and compares each pair of PNGs byte for byte. Prints one
+# and with this tree's, at 96^2, and compares each pair of PNGs pixel for pixel (texel diff
+# --max-abs 0: the encoder's settings may change the files' bytes, not the pictures). Prints one
 # line per difference and a total; exits 1 when any picture differs or a render failed.
 #
 #   bash cmake/picture_compare.sh REV     (outputs in build/picture-compare/{base,new})
@@ -31,7 +32,7 @@ compare() {
       echo "picture_compare: case $cases ($which) failed: $* ($(tail -1 "$out/$which/$cases.err"))"
     fi
   done
-  if ! cmp -s "$out/base/$cases.png" "$out/new/$cases.png"; then
+  if ! "$new" diff "$out/base/$cases.png" "$out/new/$cases.png" --max-abs 0 >/dev/null 2>&1; then
     differ=$((differ + 1))
     echo "picture_compare: case $cases differs: $*"
   fi

@@ -3,6 +3,7 @@
 #include "image/ktx2.hpp"
 
 #include <png.h>
+#include <zlib.h>
 // jpeglib.h needs size_t and FILE declared first.
 #include <algorithm>
 #include <csetjmp>
@@ -437,7 +438,13 @@ Result<std::vector<unsigned char>> encode_png(const Image& image, const std::str
                                            PNG_COLOR_TYPE_RGB, PNG_COLOR_TYPE_RGB_ALPHA};
     png_set_write_fn(png, &state, png_write_bytes, png_flush);
     // zlib level 3: within a few per cent of level 6's size on renders, at half its time.
+    // One filter (Paeth) instead of libpng's per-row choice among all five, and zlib's
+    // run-length strategy: half the encoding time again on renders, within 3 % of the
+    // size either way (tests/golden: +3.2 %, -0.8 %, +2.1 %; a 512^2 DamagedHelmet view
+    // 9.7 -> 5.9 ms, 95.8 -> 95.0 kB). The pixels are the same; the bytes are not.
     png_set_compression_level(png, 3);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_PAETH);
+    png_set_compression_strategy(png, Z_RLE);
     png_set_IHDR(png, info, image.width(), image.height(), image.type() == PixelType::U16 ? 16 : 8,
                  kColourTypes[image.channels() - 1], PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
