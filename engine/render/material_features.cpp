@@ -30,6 +30,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureTessPhong, "TESS_PHONG"},
     {kFeatureTessPn, "TESS_PN"},
     {kFeatureTriplanar, "TRIPLANAR"},
+    {kFeatureOcclusionFromMetallicRoughness, "OCCLUSION_FROM_METALLIC_ROUGHNESS"},
     {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
     {kFeatureIbl, "IBL"},
     {kFeatureParallaxDepth, "PARALLAX_DEPTH"},
@@ -158,6 +159,16 @@ FeatureMask unlit_features(const scene::Material& material, FeatureMask f) {
     return f;
 }
 
+// The occlusion slot reads what the metallic-roughness slot reads: the same texture (so the
+// same sampler, filter and footprint) through the same coordinate set and transform.
+bool occlusion_shares_metallic_roughness(const scene::Material& material) {
+    const scene::TexCoordMap& o = material.texcoords[scene::kSlotOcclusion];
+    const scene::TexCoordMap& m = material.texcoords[scene::kSlotMetallicRoughness];
+    return material.occlusion_texture >= 0 &&
+           material.occlusion_texture == material.metallic_roughness_texture && o.set == m.set &&
+           o.offset == m.offset && o.rotation == m.rotation && o.scale == m.scale;
+}
+
 // Occlusion, emission, metallic-roughness shading, the normal map, the environment.
 FeatureMask shading_features(const scene::Material& material, DebugView view) {
     FeatureMask f = 0;
@@ -174,6 +185,9 @@ FeatureMask shading_features(const scene::Material& material, DebugView view) {
         f |= kFeaturePbr;
         if (material.metallic_roughness_texture >= 0) {
             f |= kFeatureMetallicRoughnessTexture;
+        }
+        if (occlusion_shares_metallic_roughness(material)) {
+            f |= kFeatureOcclusionFromMetallicRoughness;
         }
     }
     if (material.normal_texture >= 0) {

@@ -100,6 +100,9 @@ enum MaterialFeature : std::uint64_t {
     // Blended box mapping (scene::Scene::triplanar): every slot read from the three axis
     // projections of the mesh's box (lit.vert passes the box coordinates).
     kFeatureTriplanar = 1ull << (kFirstFeature + 28),
+    // Occlusion is the red channel of the metallic-roughness read: both slots name the same
+    // texture through the same coordinates (an ORM-packed glTF), so it is read once.
+    kFeatureOcclusionFromMetallicRoughness = 1ull << (kFirstFeature + 29),
     // A new feature takes the next bit; past bit 63 it does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =

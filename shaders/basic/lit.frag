@@ -372,9 +372,15 @@ void main() {
     return;
 #endif
     vec3 v = safe_normalize(frame.camera_position.xyz - v_world, n);
-    // Ambient occlusion darkens the ambient term only (glTF: indirect light).
+#if defined(HAVE_PBR) && defined(HAVE_METALLIC_ROUGHNESS_TEXTURE)
+    vec4 mr = sample_slot(metallic_roughness_texture, kSlotMetallicRoughness, METALLIC_ROUGHNESS_FILTER);
+#endif
+    // Ambient occlusion darkens the ambient term only (glTF: indirect light). An ORM-packed
+    // texture is read once: its red channel is the occlusion slot's read.
     float occlusion = 1.0;
-#ifdef HAVE_OCCLUSION_TEXTURE
+#if defined(HAVE_OCCLUSION_FROM_METALLIC_ROUGHNESS) && defined(HAVE_PBR) && defined(HAVE_METALLIC_ROUGHNESS_TEXTURE)
+    occlusion = 1.0 + material.occlusion_strength * (mr.r - 1.0);
+#elif defined(HAVE_OCCLUSION_TEXTURE)
     occlusion = 1.0 + material.occlusion_strength * (sample_slot(occlusion_texture, kSlotOcclusion, OCCLUSION_FILTER).r - 1.0);
 #endif
     int light_count = min(frame.light_count.x, kMaxLights);
@@ -387,7 +393,6 @@ void main() {
     float metallic = material.metallic;
     float roughness = material.roughness;
 #ifdef HAVE_METALLIC_ROUGHNESS_TEXTURE
-    vec4 mr = sample_slot(metallic_roughness_texture, kSlotMetallicRoughness, METALLIC_ROUGHNESS_FILTER);
     roughness *= mr.g;
     metallic *= mr.b;
 #endif

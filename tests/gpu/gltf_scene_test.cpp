@@ -131,6 +131,42 @@ TEST_F(GltfScene, OcclusionScalesTheAmbientTermByStrength) {
     EXPECT_NEAR(ratio[2] / ratio[0], 0.0f, 0.01f);
 }
 
+// An ORM-packed material (occlusion and metallic-roughness name one texture through the
+// same coordinates) reads the texture once and takes occlusion from that read: the same
+// bits as reading it twice, which a copy of the texture in the occlusion slot (or another
+// transform) still does.
+TEST_F(GltfScene, PackedOcclusionIsReadOnceWithTheSamePicture) {
+    auto features = [](const render::RenderResult& r) {
+        return r.stats.pipeline_features.empty() ? std::string() : r.stats.pipeline_features[0];
+    };
+    render("occlusion");
+    ASSERT_FALSE(m_scene.materials.empty());
+    scene::Material& m = m_scene.materials[0];
+    ASSERT_GE(m.occlusion_texture, 0);
+    m.shading = scene::Shading::MetallicRoughness;
+    m.metallic_roughness_texture = m.occlusion_texture;
+    render::RenderSettings settings = settings_256();
+    settings.ibl.enabled = false;
+    auto packed = m_renderer->render(m_scene, settings);
+    ASSERT_TRUE(packed.ok()) << packed.error().message;
+    EXPECT_NE(features(*packed).find("OCCLUSION_FROM_METALLIC_ROUGHNESS"), std::string::npos)
+        << features(*packed);
+    m_scene.textures.push_back(m_scene.textures[m.occlusion_texture]);
+    m.occlusion_texture = static_cast<int>(m_scene.textures.size()) - 1;
+    auto twice = m_renderer->render(m_scene, settings);
+    ASSERT_TRUE(twice.ok()) << twice.error().message;
+    EXPECT_EQ(features(*twice).find("OCCLUSION_FROM_METALLIC_ROUGHNESS"), std::string::npos);
+    EXPECT_EQ(packed->ldr, twice->ldr);
+    EXPECT_EQ(packed->hdr, twice->hdr);
+    // The same texture through another transform is another read.
+    m.occlusion_texture = m.metallic_roughness_texture;
+    m.texcoords[scene::kSlotOcclusion].scale = {2.0f, 2.0f};
+    auto moved = m_renderer->render(m_scene, settings);
+    ASSERT_TRUE(moved.ok()) << moved.error().message;
+    EXPECT_EQ(features(*moved).find("OCCLUSION_FROM_METALLIC_ROUGHNESS"), std::string::npos);
+    EXPECT_NE(moved->hdr, packed->hdr);
+}
+
 TEST_F(GltfScene, EmissionIsTextureTimesFactorTimesStrength) {
     const auto r = render("emissive");
     expect_image_matches(r.ldr, "gltf/emissive", kSceneTolerance);
