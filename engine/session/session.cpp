@@ -310,6 +310,7 @@ const render::SampledFootprints* Session::view_footprints(const std::string& key
         m_view->key = vkey;
         m_view->footprints = render::SampledFootprints::measure(scene, *camera, view.width,
                                                                 view.height, vkey.anisotropy);
+        ++m_footprint_measures;
     }
     return &*m_view->footprints;
 }
@@ -321,6 +322,18 @@ Result<std::shared_ptr<render::PreparedScene>> Session::prepare(LoadedScene& loa
     TEXEL_TRY(device());
     scene::Scene& scene = loaded.scene;
     const float by = view.default_anisotropy.value_or(-1.0f);
+    // An upload from the finest level loaded of every texture covers any view: no need to
+    // measure what this one samples (a turntable of a model seen closely measured each view).
+    if (auto it = loaded.prepared.find(by); it != loaded.prepared.end()) {
+        bool finest = true;
+        for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+            finest = finest && it->second.first_levels[i] <= scene.textures[i].level;
+        }
+        if (finest) {
+            *prepare_ms = 0.0;
+            return it->second.scene;
+        }
+    }
     std::vector<std::uint32_t> wanted(scene.textures.size(), 0);
     std::vector<std::string> notes(scene.textures.size(), "all levels: --texture-levels all");
     const render::SampledFootprints* footprints =

@@ -157,6 +157,8 @@ public:
     // Lets the scene `key` (loaded_key) go: no later request needs it.
     void release(const std::string& key);
     std::uint32_t uploads() const { return m_uploads; }
+    // How many times a view's sampled texture levels were measured (a probe render each).
+    std::uint32_t footprint_measures() const { return m_footprint_measures; }
 
 private:
     void start_device();
@@ -179,6 +181,7 @@ private:
     std::map<std::string, std::unique_ptr<LoadedScene>> m_scenes;
     std::set<std::string> m_reloaded;  // scenes loaded again with every level
     std::uint32_t m_uploads = 0;
+    std::uint32_t m_footprint_measures = 0;
     std::size_t m_loads = 0;
     std::size_t m_held_at_most = 0;
     // The footprints last measured (by the loader's level picker or on first need), with

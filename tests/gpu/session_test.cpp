@@ -114,6 +114,28 @@ TEST(Session, AViewThatSamplesFinerLevelsLoadsTheSceneAgain) {
     expect_no_validation_messages(session);
 }
 
+// Once every texture is uploaded from its finest level, no later view can want more: those
+// views reuse the upload without measuring what they sample, and draw what a session of
+// their own draws.
+TEST(Session, AnUploadOfEveryLevelServesLaterViewsWithoutMeasuringThem) {
+    session::Session session({.validate = true});
+    session::View all = framed(1.1f, 64);
+    all.levels = session::TextureLevels::All;
+    ASSERT_TRUE(session.render(quad(), all, {}).ok());
+    const std::uint32_t measures = session.footprint_measures();
+    for (float distance : {2.0f, 6.0f}) {
+        const session::View view = framed(distance, 48);
+        auto frame = session.render(quad(), view, {});
+        ASSERT_TRUE(frame.ok()) << frame.error().message;
+        EXPECT_FALSE(frame->stats.scene_uploaded);
+        EXPECT_TRUE(same_pixels(frame->ldr, render_alone(quad(), view))) << distance;
+    }
+    EXPECT_EQ(session.footprint_measures(), measures);
+    EXPECT_EQ(session.uploads(), 1u);
+    EXPECT_EQ(session.scenes_loaded(), 1u);
+    expect_no_validation_messages(session);
+}
+
 // The adjustment runs once per load, and sources that differ only in it (their key) are
 // two scenes; a released scene is loaded again when asked for.
 TEST(Session, SourcesWithAnotherAdjustmentAreLoadedApart) {
