@@ -171,6 +171,17 @@ Result<scene::Camera> view_camera(const View& view, const scene::Scene& scene) {
     return view.camera ? view.camera(scene) : Result<scene::Camera>(scene.camera);
 }
 
+// An upload from `first_levels` holds every texture's level `wanted` and those after it.
+bool covers(const std::vector<std::uint32_t>& first_levels,
+            const std::vector<std::uint32_t>& wanted) {
+    for (std::size_t i = 0; i < wanted.size(); ++i) {
+        if (first_levels[i] > wanted[i]) {
+            return false;
+        }
+    }
+    return true;
+}
+
 }  // namespace
 
 Session::ViewKey Session::view_key(const std::string& key, const View& view,
@@ -322,17 +333,16 @@ Result<std::shared_ptr<render::PreparedScene>> Session::prepare(LoadedScene& loa
     TEXEL_TRY(device());
     scene::Scene& scene = loaded.scene;
     const float by = view.default_anisotropy.value_or(-1.0f);
-    // An upload from the finest level loaded of every texture covers any view: no need to
-    // measure what this one samples (a turntable of a model seen closely measured each view).
-    if (auto it = loaded.prepared.find(by); it != loaded.prepared.end()) {
-        bool finest = true;
-        for (std::size_t i = 0; i < scene.textures.size(); ++i) {
-            finest = finest && it->second.first_levels[i] <= scene.textures[i].level;
-        }
-        if (finest) {
-            *prepare_ms = 0.0;
-            return it->second.scene;
-        }
+    const auto earlier = loaded.prepared.find(by);
+    // No view wants a level finer than the finest one loaded: an upload from those covers
+    // any view without measuring what it samples (a turntable measured every view).
+    std::vector<std::uint32_t> finest(scene.textures.size());
+    for (std::size_t i = 0; i < finest.size(); ++i) {
+        finest[i] = scene.textures[i].level;
+    }
+    if (earlier != loaded.prepared.end() && covers(earlier->second.first_levels, finest)) {
+        *prepare_ms = 0.0;
+        return earlier->second.scene;
     }
     std::vector<std::uint32_t> wanted(scene.textures.size(), 0);
     std::vector<std::string> notes(scene.textures.size(), "all levels: --texture-levels all");
@@ -357,20 +367,16 @@ Result<std::shared_ptr<render::PreparedScene>> Session::prepare(LoadedScene& loa
             notes[i] = levels[i].note;
         }
     }
-    if (auto it = loaded.prepared.find(by); it != loaded.prepared.end()) {
-        bool covered = true;
-        for (std::size_t i = 0; i < wanted.size(); ++i) {
-            covered = covered && it->second.first_levels[i] <= wanted[i];
-        }
-        if (covered) {
+    if (earlier != loaded.prepared.end()) {
+        if (covers(earlier->second.first_levels, wanted)) {
             *prepare_ms = 0.0;
-            return it->second.scene;
+            return earlier->second.scene;
         }
         // This view samples finer levels than were uploaded: upload again with both's.
         for (std::size_t i = 0; i < wanted.size(); ++i) {
-            wanted[i] = std::min(wanted[i], it->second.first_levels[i]);
+            wanted[i] = std::min(wanted[i], earlier->second.first_levels[i]);
         }
-        loaded.prepared.erase(it);
+        loaded.prepared.erase(earlier);
     }
     for (std::size_t i = 0; i < wanted.size(); ++i) {
         scene.textures[i].first_level = wanted[i];

@@ -46,19 +46,23 @@ vec4 over_encoded(vec4 texel) {
                 a + bg_a * (1.0 - a));
 }
 
+// The pixel's sample `i` (its only one without MSAA) and the image's size.
+#ifdef HDR_SAMPLES
+const int samples = HDR_SAMPLES;
+vec4 hdr_texel(ivec2 xy, int i) { return texelFetch(hdr_image, xy, i); }
+ivec2 hdr_size() { return textureSize(hdr_image); }
+#else
+const int samples = 1;
+vec4 hdr_texel(ivec2 xy, int i) { return texelFetch(hdr_image, xy, 0); }
+ivec2 hdr_size() { return textureSize(hdr_image, 0); }
+#endif
+
 void main() {
     // The camera's target holds the picture bottom row first (render::camera_view).
-#ifdef HDR_SAMPLES
-    ivec2 size = textureSize(hdr_image);
-    const int samples = HDR_SAMPLES;
-#else
-    ivec2 size = textureSize(hdr_image, 0);
-    const int samples = 1;
-#endif
-    ivec2 xy = ivec2(int(gl_FragCoord.x), size.y - 1 - int(gl_FragCoord.y));
+    ivec2 xy = ivec2(int(gl_FragCoord.x), hdr_size().y - 1 - int(gl_FragCoord.y));
 #if !defined(HDR_SAMPLES) && !defined(COMPOSITE)
     // One sample, nothing under it: the sRGB target encodes the display colour.
-    out_color = vec4(display(sanitize_hdr(texelFetch(hdr_image, xy, 0).rgb) * post.exposure_scale), 1.0);
+    out_color = vec4(display(sanitize_hdr(hdr_texel(xy, 0).rgb) * post.exposure_scale), 1.0);
 #else
     // Each sample tonemapped and encoded, "over" the background in the encoded (sRGB)
     // values as every viewer composites a PNG's straight alpha (a colour background gives
@@ -72,26 +76,20 @@ void main() {
     // order and divided by n, is e exactly for n = 1, 2 and 4 (e + e and 3e + e round to
     // 2e and 4e, and the division by a power of two is exact): either count gives the
     // same bits.
+    vec4 texels[samples];
     int count = 1;
-#ifdef HDR_SAMPLES
-    const vec4 first = texelFetch(hdr_image, xy, 0);
-    for (int i = 1; i < samples; ++i) {
-        if (any(notEqual(floatBitsToUint(texelFetch(hdr_image, xy, i)), floatBitsToUint(first)))) {
+    for (int i = 0; i < samples; ++i) {
+        texels[i] = hdr_texel(xy, i);
+        if (any(notEqual(floatBitsToUint(texels[i]), floatBitsToUint(texels[0])))) {
             count = samples;
         }
     }
-#endif
     vec4 sum = vec4(0.0);
     for (int i = 0; i < count; ++i) {
-#ifdef HDR_SAMPLES
-        vec4 texel = texelFetch(hdr_image, xy, i);
-#else
-        vec4 texel = texelFetch(hdr_image, xy, 0);
-#endif
 #ifdef COMPOSITE
-        sum += over_encoded(texel);
+        sum += over_encoded(texels[i]);
 #else
-        sum += vec4(srgb_encode(display(sanitize_hdr(texel.rgb) * post.exposure_scale)), 1.0);
+        sum += vec4(srgb_encode(display(sanitize_hdr(texels[i].rgb) * post.exposure_scale)), 1.0);
 #endif
     }
     vec4 mean = sum / float(count);
