@@ -3,9 +3,10 @@
 # model rendered by the three from the same camera (its bounding sphere framed from +Z,
 # 45 degrees), 512^2, no tone mapping, black background, and the PSNR of texel and of
 # three.js against Khronos (its gamma-2.2 output re-encoded as sRGB first).
-#   bash cmake/compare_ibl_peers.sh HDR [MSAA] [MODEL ...]   (models in tests/assets/gltf)
+#   bash cmake/compare_ibl_peers.sh HDR [MSAA] [MODEL ...]   (models in tests/assets/gltf, or
+#   paths to .gltf files; PEERS_OUT=DIR puts the pictures there)
 # Needs the peers in build/peers (../shared/peers/README.md) and a built texel. Prints a
-# Markdown table; the pictures stay in build/ibl_peers/.
+# Markdown table; the pictures stay in build/ibl_peers/ (or PEERS_OUT).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 hdr=$(realpath "$1")
@@ -17,13 +18,18 @@ khronos_ibl=${KHRONOS_IBL:-full}
 shift $(( $# >= 2 ? 2 : 1 ))
 models=("$@")
 [ ${#models[@]} -gt 0 ] || models=(DamagedHelmet WaterBottle Avocado BoxTextured NormalTangentTest Suzanne)
-out=build/ibl_peers
+out=${PEERS_OUT:-build/ibl_peers}
 mkdir -p "$out"
 aa=$([ "$msaa" = 1 ] && echo 0 || echo 1)
 echo "| model | texel vs Khronos (dB) | three.js vs Khronos (dB) |"
 echo "|---|---|---|"
 for m in "${models[@]}"; do
-  gltf=tests/assets/gltf/$m/$m.gltf
+  if [[ $m == */* ]]; then
+    gltf=$m
+    m=$(basename "${m%.*}")
+  else
+    gltf=tests/assets/gltf/$m/$m.gltf
+  fi
   # The camera: the scene's bounds (node transforms applied to each POSITION min/max).
   read -r eye target < <(python3 - "$gltf" <<'PY'
 import json, math, sys

@@ -9,7 +9,7 @@ set(TEXEL_TEST_ENV
 
 # The project's own glTF test scenes (tests/scenes): a library for the GPU tests and a
 # program that writes them all for a look.
-add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp scenes/hostile_inputs.cpp scenes/ktx2_writer.cpp)
+add_library(texel_test_scenes STATIC scenes/gltf_writer.cpp scenes/test_scenes.cpp scenes/material_scenes.cpp scenes/hostile_inputs.cpp scenes/ktx2_writer.cpp)
 target_include_directories(texel_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(texel_test_scenes PUBLIC texel::image texel::core glm::glm PRIVATE texel::warnings zstd::libzstd_shared)
 add_executable(texel-test-scenes scenes/main.cpp)
@@ -30,6 +30,7 @@ add_executable(texel_unit_tests
   unit/codecs_test.cpp
   unit/ripmap_test.cpp
   unit/gltf_test.cpp
+  unit/gltf_materials_test.cpp
   unit/gltf_hostile_test.cpp
   unit/gltf_compression_test.cpp
   unit/ktx2_test.cpp
@@ -70,6 +71,7 @@ add_executable(texel_gpu_tests
   gpu/cli_process_test.cpp
   gpu/cli_safety_test.cpp
   gpu/gltf_scene_test.cpp
+  gpu/material_test.cpp
   gpu/fidelity_test.cpp
   gpu/shared_model_test.cpp
   gpu/pass_test.cpp

@@ -21,7 +21,7 @@
 namespace texel::render {
 
 const VertexStream kVertexStreams[kVertexStreamCount] = {
-    {kFeatureNormalMap, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT,
+    {kTangentFeatures, 1, 3, sizeof(glm::vec4), VK_FORMAT_R32G32B32A32_SFLOAT,
      "tangent (for its normal-mapped material)",
      [](const scene::Mesh& m) {
          return std::pair<const void*, std::size_t>(m.tangents.data(), m.tangents.size());
@@ -158,6 +158,9 @@ MaterialUniforms material_uniforms(const scene::Material& m,
     u.occlusion_strength = m.occlusion_strength;
     u.alpha_cutoff = m.alpha_cutoff;
     u.chrome = std::clamp(m.chrome, 0.0f, 1.0f);
+    for (std::size_t i = 0; i < scene::kMaterialModuleCount; ++i) {
+        scene::kMaterialModules[i].params(m, u.modules[i]);
+    }
     u.surface[0] = std::isfinite(m.height_scale) ? m.height_scale : 0.0f;
     u.surface[1] = static_cast<float>(std::clamp(m.parallax_min_steps, 1u, 256u));
     u.surface[2] = static_cast<float>(std::clamp(m.parallax_max_steps, 1u, 256u));

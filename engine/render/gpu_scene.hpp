@@ -43,7 +43,7 @@ struct GpuMesh {
 // The optional per-vertex streams of shaders/basic/lit.vert, in one table: the upload, the
 // pipelines' vertex input and the draws all read it. Binding 0 is scene::Vertex.
 struct VertexStream {
-    std::uint32_t feature;  // a draw with this feature reads the stream
+    FeatureMask feature;  // a draw with any of these features reads the stream
     std::uint32_t binding;
     std::uint32_t location;
     std::uint32_t stride;
@@ -92,6 +92,8 @@ struct MaterialUniforms {
     // Surface detail: height scale (world units), parallax min and max steps, relief
     // refinement steps.
     float surface[4];
+    // Two vec4s per material module (scene::MaterialModule::params, row order).
+    scene::ModuleParams modules[scene::kMaterialModuleCount];
 };
 static_assert(sizeof(MaterialUniforms) % 16 == 0, "std140: the block is whole vec4s");
 // `ripmap_table(texture index)` gives a texture's rip-map table index (or -1); `textures`

@@ -40,7 +40,8 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureOmniProjector, "OMNI_PROJECTOR"},
 };
 
-// Every feature's name, in label order: the slots' textures, the others, the slots' views.
+// Every feature's name, in label order: the slots' textures, the others, the material
+// modules, the slot view.
 template <class Fn>
 void for_each_feature_name(const ShaderVariant& v, Fn&& fn) {
     for (const scene::TextureSlotInfo& s : scene::kSlots) {
@@ -53,10 +54,13 @@ void for_each_feature_name(const ShaderVariant& v, Fn&& fn) {
             fn(std::string(f.name));
         }
     }
-    for (const scene::TextureSlotInfo& s : scene::kSlots) {
-        if (v.has(slot_view_feature(s.slot))) {
-            fn(std::string("VIEW_") + s.name);
+    for (std::size_t i = 0; i < scene::kMaterialModuleCount; ++i) {
+        if (v.has_module(i)) {
+            fn(std::string(scene::kMaterialModules[i].define));
         }
+    }
+    if (v.view_slot < scene::kSlotCount) {
+        fn(std::string("VIEW_") + scene::kSlots[v.view_slot].name);
     }
 }
 
@@ -74,7 +78,8 @@ ShaderVariant with_slot_filters(const scene::Scene& scene, const scene::Material
     for (const scene::TextureSlotInfo& s : scene::kSlots) {
         const int tex = material.texture(s.slot);
         if (view_slot == static_cast<int>(s.slot)) {
-            v.flags |= slot_view_feature(s.slot) | (tex >= 0 ? slot_texture_feature(s.slot) : 0u);
+            v.view_slot = static_cast<std::uint8_t>(s.slot);
+            v.flags |= tex >= 0 ? slot_texture_feature(s.slot) : 0u;
         }
         if (!v.has(slot_texture_feature(s.slot)) || tex < 0) {
             continue;
@@ -126,10 +131,21 @@ FeatureMask alpha_features(scene::AlphaMode mode) {
 }
 
 // A transform or the second coordinate set on any texture the material reads.
+// A slot of a material module the material does not use: never sampled.
+bool unused_module_slot(const scene::Material& material, scene::TextureSlot slot) {
+    for (const scene::MaterialModule& m : scene::kMaterialModules) {
+        if ((m.slots & scene::slot_bit(slot)) && !m.used(material)) {
+            return true;
+        }
+    }
+    return false;
+}
+
 FeatureMask texcoord_features(const scene::Material& material) {
     FeatureMask f = 0;
     for (int slot = 0; slot < scene::kSlotCount; ++slot) {
-        if (material.texture(static_cast<scene::TextureSlot>(slot)) >= 0) {
+        const auto s = static_cast<scene::TextureSlot>(slot);
+        if (material.texture(s) >= 0 && !unused_module_slot(material, s)) {
             const scene::TexCoordMap& map = material.texcoords[slot];
             if (map.has_transform()) {
                 f |= kFeatureTextureTransform;
@@ -202,6 +218,24 @@ FeatureMask shading_features(const scene::Material& material, DebugView view) {
     return f;
 }
 
+// The material modules the material uses (scene::kMaterialModules), each with the
+// textures of its slots that the material has.
+void module_features(const scene::Material& material, ShaderVariant& v) {
+    for (std::size_t i = 0; i < scene::kMaterialModuleCount; ++i) {
+        const scene::MaterialModule& m = scene::kMaterialModules[i];
+        if (!m.used(material)) {
+            continue;
+        }
+        v.modules |= module_bit(i);
+        for (int slot = 0; slot < scene::kSlotCount; ++slot) {
+            const auto s = static_cast<scene::TextureSlot>(slot);
+            if ((m.slots & scene::slot_bit(s)) && material.texture(s) >= 0) {
+                v.flags |= slot_texture_feature(s);
+            }
+        }
+    }
+}
+
 // Surface detail from the height map: its mode, parallax shadows and depth (clipped where
 // the height texture clamps), displacement.
 void surface_features(const scene::Scene& scene, const scene::Material& material,
@@ -233,7 +267,7 @@ void surface_features(const scene::Scene& scene, const scene::Material& material
             f |= kFeatureTessPn;
         }
         // The tessellation stages carry position, normal and set 0 only.
-        f &= ~(kFeatureNormalMap | kFeatureToksvig | kFeatureUv1);
+        f &= ~(kTangentFeatures | kFeatureToksvig | kFeatureUv1);
     }
 }
 
@@ -245,7 +279,8 @@ ShaderVariant with_triplanar(const scene::Scene& scene, ShaderVariant v) {
         sampled |= slot_texture_feature(s.slot);
     }
     if (scene.triplanar > 0.0f && (v.flags & sampled)) {
-        v.flags = (v.flags | kFeatureTriplanar) & ~kFeatureUv1;
+        // The clear coat's normal map has no triplanar frame: the coat takes the surface's.
+        v.flags = (v.flags | kFeatureTriplanar) & ~(kFeatureUv1 | kFeatureClearcoatNormalTexture);
     }
     return v;
 }
@@ -269,6 +304,9 @@ ShaderVariant material_features(const scene::Scene& scene, const scene::Material
         return with_triplanar(scene, with_slot_filters(scene, material, v, view));
     }
     f |= shading_features(material, view);
+    if (view == DebugView::None) {
+        module_features(material, v);
+    }
     const bool surface_view = view == DebugView::SurfaceUv || view == DebugView::ShadingNormal;
     if (material.surface != scene::Surface::Flat && material.height_texture >= 0 &&
         (view == DebugView::None || surface_view)) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "render/debug_view.hpp"
+#include "scene/material_modules.hpp"
 #include "scene/scene.hpp"
 #include "shader/shader_compiler.hpp"
 #include "vk/descriptors.hpp"
@@ -21,19 +22,23 @@ namespace texel::render {
 using FeatureMask = std::uint64_t;
 
 // Room for this many texture slots in a variant (scene::kSlots): each slot has a texture
-// flag (bit slot) and a debug-view flag (bit kVariantSlots + slot).
-inline constexpr std::size_t kVariantSlots = 7;
+// flag (bit slot); a debug view of one slot is ShaderVariant::view_slot.
+inline constexpr std::size_t kVariantSlots = 18;
 static_assert(scene::kSlotCount <= kVariantSlots,
               "a ShaderVariant holds every texture slot: raise kVariantSlots");
 // The slot is sampled (HAVE_<kSlots texture_define>; set 1 at its kSlots binding).
 constexpr FeatureMask slot_texture_feature(scene::TextureSlot slot) {
     return 1ull << static_cast<unsigned>(slot);
 }
-// Debug: output the slot's filtered value (HAVE_VIEW_<kSlots name>).
-constexpr FeatureMask slot_view_feature(scene::TextureSlot slot) {
-    return 1ull << (kVariantSlots + static_cast<unsigned>(slot));
+inline constexpr unsigned kFirstFeature = kVariantSlots;
+// One bit per material module (scene::kMaterialModules row i: bit i; HAVE_<its define>).
+using ModuleMask = std::uint32_t;
+static_assert(scene::kMaterialModuleCount <= 32, "a ModuleMask holds every material module");
+constexpr ModuleMask module_bit(std::size_t row) {
+    return 1u << static_cast<unsigned>(row);
 }
-inline constexpr unsigned kFirstFeature = 2 * kVariantSlots;
+// ShaderVariant::view_slot when no slot is viewed.
+inline constexpr std::uint8_t kNoViewSlot = 0xff;
 
 enum MaterialFeature : std::uint64_t {
     kFeatureBaseColorTexture = slot_texture_feature(scene::kSlotBaseColor),
@@ -41,11 +46,8 @@ enum MaterialFeature : std::uint64_t {
     kFeatureNormalMap = slot_texture_feature(scene::kSlotNormal),  // reads the tangent stream
     kFeatureOcclusionTexture = slot_texture_feature(scene::kSlotOcclusion),
     kFeatureEmissiveTexture = slot_texture_feature(scene::kSlotEmissive),
-    kFeatureViewBaseColor = slot_view_feature(scene::kSlotBaseColor),
-    kFeatureViewMetallicRoughness = slot_view_feature(scene::kSlotMetallicRoughness),
-    kFeatureViewNormal = slot_view_feature(scene::kSlotNormal),
-    kFeatureViewOcclusion = slot_view_feature(scene::kSlotOcclusion),
-    kFeatureViewEmissive = slot_view_feature(scene::kSlotEmissive),
+    // The clear coat's normal map reads the tangent stream too.
+    kFeatureClearcoatNormalTexture = slot_texture_feature(scene::kSlotClearcoatNormal),
     // Some slot reads with the footprint filter (its Hardware slots with a tap count in the
     // material block, Material::footprint_taps; the others keep the sampler).
     kFeatureFootprint = 1ull << (kFirstFeature + 0),
@@ -107,11 +109,10 @@ enum MaterialFeature : std::uint64_t {
 };
 inline constexpr FeatureMask kLightSetFeatures =
     kFeatureHighlightCube | kFeatureSpotProjector | kFeatureOmniProjector;
-// Debug views replace shading: they take no image-based light.
+// Debug views replace shading: they take no image-based light (nor does a slot view,
+// ShaderVariant::view_slot).
 inline constexpr FeatureMask kViewFeatures =
-    kFeatureMipLevelView | kFeatureViewBaseColor | kFeatureViewMetallicRoughness |
-    kFeatureViewNormal | kFeatureViewOcclusion | kFeatureViewEmissive | kFeatureViewSurfaceUv |
-    kFeatureViewShadingNormal | kFeatureViewFloor;
+    kFeatureMipLevelView | kFeatureViewSurfaceUv | kFeatureViewShadingNormal | kFeatureViewFloor;
 inline constexpr std::uint32_t kDisplacementWeightBinding = 4;
 inline constexpr std::uint32_t kHeightBinding = 7;
 
@@ -129,30 +130,35 @@ enum class SlotFilter : std::uint8_t {
     Ripmap = 3
 };
 
-// What selects a scene pipeline's shaders: the feature flags, each slot's filter and the
-// surface mode (meaningful with kFeatureHeight). Plain and padding-free, so it is hashed
-// and compared as bytes in a PipelineKey; a slot beyond the capacity does not compile.
+// What selects a scene pipeline's shaders: the feature flags, the material modules, each
+// slot's filter, the surface mode (meaningful with kFeatureHeight) and the slot a debug
+// view shows (HAVE_VIEW_<kSlots name>). Plain and padding-free, so it is hashed and
+// compared as bytes in a PipelineKey; a slot beyond the capacity does not compile.
 struct ShaderVariant {
     FeatureMask flags = 0;
+    ModuleMask modules = 0;
     std::array<SlotFilter, kVariantSlots> slot_filters{};
     scene::Surface surface = scene::Surface::Flat;
+    std::uint8_t view_slot = kNoViewSlot;
 
     constexpr bool has(FeatureMask f) const { return (flags & f) != 0; }
+    constexpr bool has_module(std::size_t row) const { return (modules & module_bit(row)) != 0; }
+    constexpr bool views() const { return has(kViewFeatures) || view_slot != kNoViewSlot; }
     constexpr SlotFilter filter(scene::TextureSlot slot) const {
         return slot_filters[static_cast<std::size_t>(slot)];
     }
     auto operator<=>(const ShaderVariant&) const = default;
 };
-static_assert(sizeof(ShaderVariant) == 16 &&
+static_assert(sizeof(ShaderVariant) == 32 &&
                   std::has_unique_object_representations_v<ShaderVariant>,
               "ShaderVariant is hashed as bytes: no padding");
 // A draw that the frame's lights light: shaded, not unlit.
 constexpr bool takes_lights(const ShaderVariant& v) {
-    return !v.has(kFeatureUnlit) && !v.has(kViewFeatures);
+    return !v.has(kFeatureUnlit) && !v.views();
 }
 // A draw that image-based lighting would light: lit metallic-roughness, shaded.
 constexpr bool takes_ibl(const ShaderVariant& v) {
-    return v.has(kFeaturePbr) && !v.has(kFeatureUnlit) && !v.has(kViewFeatures);
+    return v.has(kFeaturePbr) && !v.has(kFeatureUnlit) && !v.views();
 }
 
 // The slot filter a texture's sampler asks for.
@@ -183,11 +189,14 @@ inline constexpr vk::DescriptorBinding kFrameBindings[] = {
      VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
 
 // The features that change the vertex shader and the vertex input (the streams read).
+inline constexpr FeatureMask kTangentFeatures = kFeatureNormalMap | kFeatureClearcoatNormalTexture;
 inline constexpr FeatureMask kVertexFeatures =
-    kFeatureNormalMap | kFeatureVertexColor | kFeatureUv1 | kFeatureTriplanar;
+    kTangentFeatures | kFeatureVertexColor | kFeatureUv1 | kFeatureTriplanar;
 // The variant of the vertex shader a draw with `v` uses: its vertex features alone.
 constexpr ShaderVariant vertex_variant(const ShaderVariant& v) {
-    return ShaderVariant{v.flags & kVertexFeatures, {}, scene::Surface::Flat};
+    ShaderVariant out;
+    out.flags = v.flags & kVertexFeatures;
+    return out;
 }
 
 ShaderVariant material_features(const scene::Scene& scene, const scene::Material& material,

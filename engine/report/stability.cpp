@@ -50,26 +50,9 @@ void scan_image(const image::Image& img, StabilityMeasure& m, double* max_value)
 
 namespace {
 std::vector<StabilityCase> make_cases() {
-    std::vector<StabilityCase> c = math_stability_cases();
-    for (StabilityCase& e : render_stability_cases()) {
-        c.push_back(std::move(e));
-    }
-    for (StabilityCase& e : environment_stability_cases()) {
-        c.push_back(std::move(e));
-    }
-    for (StabilityCase& e : surface_stability_cases()) {
-        c.push_back(std::move(e));
-    }
-    for (StabilityCase& e : ibl_stability_cases()) {
-        c.push_back(std::move(e));
-    }
-    for (StabilityCase& e : highlight_stability_cases()) {
-        c.push_back(std::move(e));
-    }
-    for (StabilityCase& e : extreme_stability_cases()) {
-        c.push_back(std::move(e));
-    }
-    return c;
+    return joined_cases({math_stability_cases, render_stability_cases, environment_stability_cases,
+                         surface_stability_cases, ibl_stability_cases, highlight_stability_cases,
+                         extreme_stability_cases, material_stability_cases});
 }
 
 }  // namespace
@@ -207,8 +190,10 @@ const std::vector<StabilityCase>& stability_cases() {
     static const std::vector<StabilityCase> cases = [] {
         std::vector<StabilityCase> c = make_cases();
         for (StabilityCase& one : c) {
-            const auto it = expected_values().find(one.name);
-            one.expected = it == expected_values().end() ? std::string() : it->second;
+            // A case states its expected value itself or in the table.
+            if (const auto it = expected_values().find(one.name); it != expected_values().end()) {
+                one.expected = it->second;
+            }
         }
         return c;
     }();

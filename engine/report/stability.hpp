@@ -80,6 +80,8 @@ std::vector<StabilityCase> highlight_stability_cases();
 // The decoder, level-picking and camera cases (stability_extremes.cpp), part of
 // stability_cases().
 std::vector<StabilityCase> extreme_stability_cases();
+// The material modules' cases (stability_materials.cpp), part of stability_cases().
+std::vector<StabilityCase> material_stability_cases();
 
 struct StabilityOutcome {
     const StabilityCase* c = nullptr;

@@ -23,6 +23,7 @@
 #include "render/gpu_lab.hpp"
 #include "render/renderer.hpp"
 #include "report/output.hpp"
+#include "report/stability_shading.hpp"
 #include "scene/filter_presets.hpp"
 #include "scene/primitives.hpp"
 #include "scene/tangents.hpp"
@@ -48,113 +49,6 @@ render::RenderSettings small_settings(std::uint32_t size = 48) {
     render::RenderSettings r;
     r.width = r.height = size;
     return r;
-}
-
-// The shader's direct metallic-roughness term (shaders/include/pbr.glsl) in double: the
-// expected value the shading cases hold the GPU to.
-glm::dvec3 cpu_metallic_roughness(glm::dvec3 base, double metallic, double roughness, glm::dvec3 n,
-                                  glm::dvec3 v, glm::dvec3 l, glm::dvec3 light) {
-    const double perceptual = std::clamp(roughness, 0.045, 1.0);
-    const double alpha = perceptual * perceptual, a2 = alpha * alpha;
-    metallic = std::clamp(metallic, 0.0, 1.0);
-    glm::dvec3 h = l + v;
-    h = glm::length(h) > 0.0 ? glm::normalize(h) : n;
-    const double ndl = std::clamp(glm::dot(n, l), 0.0, 1.0);
-    const double ndv = std::max(glm::dot(n, v), 1e-4);
-    const double ndh = std::clamp(glm::dot(n, h), 0.0, 1.0);
-    const double vdh = std::clamp(glm::dot(v, h), 0.0, 1.0);
-    const glm::dvec3 f0 = glm::mix(glm::dvec3(0.04), base, metallic);
-    const glm::dvec3 f = f0 + (1.0 - f0) * std::pow(1.0 - vdh, 5.0);
-    const double d = ndh * ndh * (a2 - 1.0) + 1.0;
-    const double dist = a2 / (3.14159265358979 * d * d);
-    const double nl = std::max(ndl, 1e-4);
-    const double gv = nl * std::sqrt(ndv * ndv * (1.0 - a2) + a2);
-    const double gl = ndv * std::sqrt(nl * nl * (1.0 - a2) + a2);
-    const double vis = 0.5 / std::max(gv + gl, 1e-8);
-    const glm::dvec3 diffuse = (1.0 - f) * (1.0 - metallic) * base / 3.14159265358979;
-    return (diffuse + f * dist * vis) * light * ndl;
-}
-
-struct QuadShading {
-    float roughness = 0.5f, metallic = 0.0f;
-    glm::vec3 base{0.8f, 0.6f, 0.4f};
-    glm::vec3 emissive{0.0f};
-    scene::Light light;
-};
-
-// A metallic-roughness quad (y = 0, normal +y) filling an orthographic view from 3 above,
-// one light, image-based lighting off (the constant ambient term): every pixel against
-// the shader's model evaluated in double at the pixel centre's world point (V = eye -
-// point, as the shader has it), the light's radiance and the result clamped to 65504 as
-// the shader clamps them. Value: the largest relative error; the detail gives the expected
-// and measured value at the centre.
-Measure shaded_quad_case(StabilityEnv& env, const QuadShading& q) {
-    auto session = env.session();
-    TEXEL_TRY(session);
-    constexpr std::uint32_t kSize = 32;
-    scene::Scene s;
-    s.name = "stability shaded quad";
-    s.meshes.push_back(scene::make_quad(4.0f, {0, 0}, {1, 1}));
-    scene::Material m;
-    m.shading = scene::Shading::MetallicRoughness;
-    m.roughness = q.roughness;
-    m.metallic = q.metallic;
-    m.base_color = glm::vec4(q.base, 1.0f);
-    m.emissive = q.emissive;
-    s.materials.push_back(m);
-    s.instances.push_back({0, 0, glm::mat4(1.0f)});
-    s.lights = {q.light};
-    s.ambient = glm::vec3(0.03f);
-    s.camera.pose = {{0.0f, 3.0f, 0.0f}, {0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -1.0f}};
-    s.camera.projection = scene::Projection::Orthographic;
-    s.camera.ortho_ymag = 1.0f;
-    render::RenderSettings settings = small_settings(kSize);
-    settings.ibl.enabled = false;
-    settings.tonemap = render::Tonemap::None;
-    auto r = (*session)->renderer->render(s, settings);
-    TEXEL_TRY(r);
-    StabilityMeasure out;
-    scan_image(r->hdr, out);
-    const glm::dvec3 base(q.base), n(0.0, 1.0, 0.0), eye(s.camera.pose.eye);
-    const double metallic = q.metallic;
-    const glm::dvec3 ambient = glm::dvec3(s.ambient) * (base * (1.0 - metallic) +
-                                                        glm::mix(glm::dvec3(0.04), base, metallic));
-    double centre_expected = 0.0, centre_measured = 0.0;
-    for (std::uint32_t y = 0; y < kSize; ++y) {
-        for (std::uint32_t x = 0; x < kSize; ++x) {
-            // Image right is +x, image up is -z.
-            const glm::dvec3 p(-1.0 + 2.0 * (x + 0.5) / kSize, 0.0, -1.0 + 2.0 * (y + 0.5) / kSize);
-            const glm::dvec3 v = glm::normalize(eye - p);
-            glm::dvec3 l, radiance;
-            if (q.light.type == scene::LightType::Directional) {
-                l = glm::normalize(glm::dvec3(q.light.direction));
-                radiance = glm::dvec3(q.light.color) * static_cast<double>(q.light.intensity);
-            } else {
-                const glm::dvec3 to = glm::dvec3(q.light.position) - p;
-                const double d2 = std::max(glm::dot(to, to), 1e-8);
-                l = to / std::sqrt(d2);
-                radiance = glm::dvec3(q.light.color) * static_cast<double>(q.light.intensity) / d2;
-            }
-            radiance = glm::min(radiance, glm::dvec3(65504.0));
-            glm::dvec3 want =
-                ambient + cpu_metallic_roughness(base, metallic, q.roughness, n, v, l, radiance) +
-                glm::dvec3(q.emissive);
-            want = glm::min(want, glm::dvec3(65504.0));
-            for (int c = 0; c < 3; ++c) {
-                const double got = r->hdr.get(x, y, static_cast<std::uint32_t>(c));
-                out.value = std::max(out.value, std::fabs(got - want[c]) / std::max(want[c], 1e-3));
-                if (x == kSize / 2 && y == kSize / 2 && c == 0) {
-                    centre_expected = want[c];
-                    centre_measured = got;
-                }
-            }
-        }
-    }
-    char d[160];
-    std::snprintf(d, sizeof d, "at the centre, red: expected %.6g, measured %.6g", centre_expected,
-                  centre_measured);
-    out.detail = d;
-    return out;
 }
 
 // A unlit quad filling the view: its one colour after each tonemap, against `expected`
@@ -382,13 +276,6 @@ Measure scale_case(StabilityEnv& env, float scale) {
     m.value = sum / (3.0 * unit->width() * unit->height());
     m.detail = "largest difference " + std::to_string(static_cast<int>(worst)) + "/255";
     return m;
-}
-
-scene::Light directional(glm::vec3 towards, float intensity = 3.0f) {
-    scene::Light l;
-    l.direction = towards;
-    l.intensity = intensity;
-    return l;
 }
 
 constexpr const char* kRel = "largest relative error against the expected value";

@@ -8,6 +8,7 @@
 #include "core/log.hpp"
 #include "scene/gltf_loader_internal.hpp"
 #include "scene/gltf_validate.hpp"
+#include "scene/material_modules.hpp"
 
 namespace texel::scene {
 namespace fs = std::filesystem;
@@ -27,7 +28,15 @@ const std::vector<std::string>& supported_extensions() {
         "KHR_lights_punctual",    "KHR_mesh_quantization",           "KHR_materials_variants",
         "EXT_texture_webp",       "KHR_draco_mesh_compression",      "KHR_texture_basisu",
         "EXT_meshopt_compression"};
-    return kSupported;
+    // With the material modules' extensions (scene/material_modules.hpp).
+    static const std::vector<std::string> kWithModules = [] {
+        std::vector<std::string> all = kSupported;
+        for (const MaterialModule& m : kMaterialModules) {
+            all.emplace_back(m.extension);
+        }
+        return all;
+    }();
+    return kWithModules;
 }
 
 namespace {

@@ -6,6 +6,7 @@
 //   gltf_materials.cpp  materials, textures, samplers, image decoding (in parallel)
 //   gltf_meshes.cpp     primitives -> meshes (attributes, triangle lists, tangents)
 //   gltf_nodes.cpp      the node hierarchy, KHR_lights_punctual, cameras
+//   gltf_extension_reader.cpp  material modules' extension objects (ExtensionReader)
 // Not part of the engine's interface: only these files include it.
 
 #include <tiny_gltf.h>
@@ -56,6 +57,7 @@ public:
     Result<Scene> run();
 
 private:
+    friend class ExtensionReader;  // material modules read their textures through texture_info
     Error error(const std::string& element, const std::string& what) const {
         return make_error(ErrorCode::ParseError, m_file + ": " + element + ": " + what);
     }
@@ -79,9 +81,12 @@ private:
                              image::TextureUsage usage, const std::string& element,
                              TexCoordMap* map);
     Result<int> material(int index);
-    // The material's five texture slots (called by material()).
+    // The material's core texture slots (called by material()).
     Status material_textures(const tinygltf::Material& gmat, const std::string& mat_name,
                              Material& mat);
+    // The material modules' extensions (scene/material_modules.hpp) the material has.
+    Status material_modules(const tinygltf::Material& gmat, const std::string& mat_name,
+                            Material& mat);
     // Decodes every image the drawn materials use, on all cores.
     Status decode_images();
     // The parts of decode_images(), in gltf_materials.cpp.

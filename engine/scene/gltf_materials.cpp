@@ -451,8 +451,13 @@ GltfTextureInfo gltf_slot(const tinygltf::Material& gmat, TextureSlot slot) {
             return info_of(gmat.occlusionTexture);
         case kSlotEmissive:
             return info_of(gmat.emissiveTexture);
+        case kSlotClearcoat:
+        case kSlotClearcoatRoughness:
+        case kSlotClearcoatNormal:
+        case kSlotSpecular:
+        case kSlotSpecularColor:
         case kSlotCount:
-            break;
+            break;  // the material modules' slots: read with their extension (material_modules)
     }
     return {-1, 0, nullptr};
 }
@@ -498,6 +503,7 @@ Result<int> Loader::material(int index) {
     mat.roughness = static_cast<float>(pbr.roughnessFactor);
     mat.double_sided = gmat.doubleSided;
     TEXEL_TRY(material_textures(gmat, mat_name, mat));
+    TEXEL_TRY(material_modules(gmat, mat_name, mat));
     if (gmat.emissiveFactor.size() == 3) {
         mat.emissive = {gmat.emissiveFactor[0], gmat.emissiveFactor[1], gmat.emissiveFactor[2]};
     }

@@ -213,14 +213,17 @@ Result<int> Loader::primitive_material(const tinygltf::Primitive& prim, const st
             }
         }
     }
-    // A normal map needs tangents: generated (MikkTSpace-style) when the file has none.
-    const int normal_set = used.texcoords[kSlotNormal].set;
-    if (used.normal_texture >= 0 && mesh.tangents.size() != mesh.vertices.size()) {
+    // A normal map (the material's, else its clear coat's) needs tangents: generated
+    // (MikkTSpace-style) from its coordinate set when the file has none.
+    const TextureSlot normal_slot = used.normal_texture >= 0 ? kSlotNormal : kSlotClearcoatNormal;
+    const int normal_set = used.texcoords[normal_slot].set;
+    if (used.texture(normal_slot) >= 0 && mesh.tangents.size() != mesh.vertices.size()) {
         if ((normal_set == 0 && data.uvs.empty()) || (normal_set == 1 && data.uvs1.empty())) {
             log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" +
                       std::to_string(normal_set) + "; the map is ignored");
             Material plain = used;
             plain.normal_texture = -1;
+            plain.clearcoat_normal_texture = -1;
             m_scene.materials.push_back(plain);
             material_id = static_cast<int>(m_scene.materials.size()) - 1;
         } else {

@@ -197,6 +197,7 @@ private:
     Status texture_info(const json& parent, const char* key, const std::string& where) const;
 
     Status materials() const;
+    Status module_textures(const json& material, const std::string& where) const;
 
     // True when the file lists `ext` in extensionsUsed (checked to be an array of names).
     bool uses(const char* ext) const;

@@ -1,6 +1,11 @@
 // glTF checks of images, samplers, textures and materials (gltf_validate_checker.hpp).
 #include "scene/gltf_validate_checker.hpp"
 
+#include <string_view>
+
+#include "scene/material_modules.hpp"
+#include "scene/scene.hpp"
+
 namespace texel::scene::gltf::detail {
 
 Status Checker::images() {
@@ -82,6 +87,33 @@ Status Checker::texture_info(const json& parent, const char* key, const std::str
     return ok_status();
 }
 
+// The material modules' extension objects (scene/material_modules.hpp) and their
+// textureInfos (the kSlots rows the module names, at "extensions.EXTENSION.key").
+Status Checker::module_textures(const json& material, const std::string& where) const {
+    const auto ext = material.find("extensions");
+    if (ext == material.end() || !ext->is_object()) {
+        return ok_status();
+    }
+    for (const MaterialModule& module : kMaterialModules) {
+        const auto e = ext->find(module.extension);
+        if (e == ext->end()) {
+            continue;
+        }
+        const std::string ew = where + ".extensions." + module.extension;
+        if (!e->is_object()) {
+            return fail(ew, "is " + article_type(*e) + ", expected an object");
+        }
+        for (const TextureSlotInfo& slot : kSlots) {
+            if (module.slots & slot_bit(slot.slot)) {
+                const std::string_view path = slot.gltf;
+                const std::string key(path.substr(path.rfind('.') + 1));
+                TEXEL_TRY(texture_info(*e, key.c_str(), ew));
+            }
+        }
+    }
+    return ok_status();
+}
+
 Status Checker::materials() const {
     const json& list = items("materials");
     for (std::size_t i = 0; i < list.size(); ++i) {
@@ -100,6 +132,7 @@ Status Checker::materials() const {
             TEXEL_TRY(texture_info(m, key, where));
         }
         TEXEL_TRY(numbers(m, "emissiveFactor", where, {3}));
+        TEXEL_TRY(module_textures(m, where));
         if (const auto mode = m.find("alphaMode"); mode != m.end()) {
             if (!mode->is_string() || (*mode != "OPAQUE" && *mode != "MASK" && *mode != "BLEND")) {
                 return fail(where + ".alphaMode", show(*mode) + " is not OPAQUE, MASK or BLEND");

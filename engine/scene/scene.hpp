@@ -140,6 +140,12 @@ enum TextureSlot : int {
     kSlotNormal,
     kSlotOcclusion,
     kSlotEmissive,
+    // Material modules' textures (KHR_materials_*; render/material_modules.hpp).
+    kSlotClearcoat,
+    kSlotClearcoatRoughness,
+    kSlotClearcoatNormal,
+    kSlotSpecular,
+    kSlotSpecularColor,
     kSlotCount
 };
 
@@ -273,7 +279,25 @@ struct Material {
     // Environment mapping: the shaded colour mixed with the environment seen in the
     // mirror direction, mix(shaded, reflection, chrome); 1 is a perfect mirror.
     float chrome = 0.0f;
-    bool double_sided = false;                        // no back-face culling (lit from both sides)
+    bool double_sided = false;  // no back-face culling (lit from both sides)
+    // KHR_materials_ior: the dielectric's index of refraction, F0 = ((ior - 1) / (ior + 1))^2
+    // (1.5 gives glTF's 0.04); 0 stands for infinity (F0 = 1).
+    float ior = 1.5f;
+    // KHR_materials_specular: the dielectric's specular strength (F90, and F0 scaled by it;
+    // texture alpha) and F0's colour (texture rgb, sRGB).
+    float specular_factor = 1.0f;
+    glm::vec3 specular_color{1.0f};
+    int specular_texture = -1;        // data texture: A = strength
+    int specular_color_texture = -1;  // colour texture
+    // KHR_materials_clearcoat: a clear dielectric coat over the material (its F0 from the
+    // IOR), with its own roughness and normal: factor (texture R), roughness (texture G),
+    // tangent-space normal map and its scale. 0 = no coat.
+    float clearcoat = 0.0f;
+    float clearcoat_roughness = 0.0f;
+    float clearcoat_normal_scale = 1.0f;
+    int clearcoat_texture = -1;            // data texture: R = factor
+    int clearcoat_roughness_texture = -1;  // data texture: G = roughness
+    int clearcoat_normal_texture = -1;     // tangent-space normal map; needs Mesh::tangents
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 
     int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none
@@ -310,6 +334,21 @@ inline constexpr TextureSlotInfo kSlots[] = {
      "OCCLUSION", "OCCLUSION_TEXTURE", "occlusion_texture", 5},
     {kSlotEmissive, &Material::emissive_texture, image::TextureUsage::Color, "emissiveTexture",
      "EMISSIVE", "EMISSIVE_TEXTURE", "emissive_texture", 6},
+    {kSlotClearcoat, &Material::clearcoat_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_clearcoat.clearcoatTexture", "CLEARCOAT", "CLEARCOAT_TEXTURE",
+     "clearcoat_texture", 8},
+    {kSlotClearcoatRoughness, &Material::clearcoat_roughness_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_clearcoat.clearcoatRoughnessTexture", "CLEARCOAT_ROUGHNESS",
+     "CLEARCOAT_ROUGHNESS_TEXTURE", "clearcoat_roughness_texture", 9},
+    {kSlotClearcoatNormal, &Material::clearcoat_normal_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_clearcoat.clearcoatNormalTexture", "CLEARCOAT_NORMAL",
+     "CLEARCOAT_NORMAL_TEXTURE", "clearcoat_normal_texture", 10},
+    {kSlotSpecular, &Material::specular_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_specular.specularTexture", "SPECULAR", "SPECULAR_TEXTURE",
+     "specular_texture", 11},
+    {kSlotSpecularColor, &Material::specular_color_texture, image::TextureUsage::Color,
+     "extensions.KHR_materials_specular.specularColorTexture", "SPECULAR_COLOR",
+     "SPECULAR_COLOR_TEXTURE", "specular_color_texture", 12},
 };
 static_assert(std::size(kSlots) == kSlotCount, "kSlots has one row per TextureSlot");
 constexpr bool slots_in_order() {

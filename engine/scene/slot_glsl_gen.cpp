@@ -1,17 +1,18 @@
 // Build step: the shaders' texture-slot declarations (shaders/include/material.glsl
-// includes the result) written from scene::kSlots, so a slot's number, filter define,
-// sampler name and binding exist once, in C++.
+// includes the result) written from scene::kSlots and scene::kMaterialModules, so a slot's
+// number, filter define, sampler name and binding, and a module's row, exist once, in C++.
 //   texel-slot-glsl OUT.glsl
 #include <cctype>
 #include <cstdio>
 #include <string>
 
+#include "scene/material_modules.hpp"
 #include "scene/scene.hpp"
 
 namespace {
-// "BASE_COLOR" -> "kSlotBaseColor".
-std::string constant_name(const char* name) {
-    std::string out = "kSlot";
+// ("kSlot", "BASE_COLOR") -> "kSlotBaseColor".
+std::string constant_name(const char* prefix, const char* name) {
+    std::string out = prefix;
     bool upper = true;
     for (const char* c = name; *c; ++c) {
         if (*c == '_') {
@@ -37,7 +38,16 @@ int main(int argc, char** argv) {
         "#ifndef TEXEL_MATERIAL_SLOTS_GLSL\n#define TEXEL_MATERIAL_SLOTS_GLSL\n\n";
     text += "#define TEXEL_SLOT_COUNT " + std::to_string(std::size(kSlots)) + "\n";
     for (const auto& s : kSlots) {
-        text += "const int " + constant_name(s.name) + " = " + std::to_string(s.slot) + ";\n";
+        text +=
+            "const int " + constant_name("kSlot", s.name) + " = " + std::to_string(s.slot) + ";\n";
+    }
+    // The material modules' rows (scene/material_modules.hpp): their parameters are
+    // material.modules[2 row], [2 row + 1].
+    text +=
+        "#define TEXEL_MODULE_COUNT " + std::to_string(texel::scene::kMaterialModuleCount) + "\n";
+    for (std::size_t i = 0; i < texel::scene::kMaterialModuleCount; ++i) {
+        text += "const int " + constant_name("kModule", texel::scene::kMaterialModules[i].define) +
+                " = " + std::to_string(i) + ";\n";
     }
     text +=
         "\n// Each slot's filter (engine/render/material_features.hpp SlotFilter): a define\n"

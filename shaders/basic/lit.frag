@@ -36,7 +36,7 @@ layout(set = 2, binding = 0) uniform samplerCube env_map;
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
-#ifdef HAVE_NORMAL_MAP
+#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE)
 layout(location = 3) in vec4 v_tangent;
 #endif
 #ifdef HAVE_VERTEX_COLOR
@@ -140,6 +140,18 @@ vec4 sample_slot(sampler2D tex, int slot, int kind) {
 }
 #endif
 
+// Material modules (scene::kMaterialModules: shaders/include/materials), after sample_slot,
+// which they read their slots with.
+#ifdef HAVE_IOR
+#include <materials/ior.glsl>
+#endif
+#ifdef HAVE_SPECULAR
+#include <materials/specular.glsl>
+#endif
+#ifdef HAVE_CLEARCOAT
+#include <materials/clearcoat.glsl>
+#endif
+
 // Debug slot views: one slot's filtered value, unshaded (black without its texture).
 #if defined(HAVE_VIEW_BASE_COLOR) && defined(HAVE_BASE_COLOR_TEXTURE)
 #define SLOT_VIEW sample_slot(base_color_texture, kSlotBaseColor, BASE_COLOR_FILTER)
@@ -223,28 +235,29 @@ vec3 shade_blinn_phong(vec3 base, vec3 n, vec3 v, vec3 l, vec3 radiance, float s
 }
 #endif
 
-// The lights that are not in the frame's list, each shaded by `SHADE(l, radiance)`.
+// The lights that are not in the frame's list, each added by the statement
+// `LIGHT(l, radiance)`.
 #ifdef HAVE_SPOT_PROJECTOR
-#define SPOT_PROJECTOR_LIGHT(SHADE)                     \
+#define SPOT_PROJECTOR_LIGHT(LIGHT)                     \
     {                                                   \
         vec3 pl;                                        \
         vec3 pr = spot_projector_radiance(v_world, pl); \
-        color += SHADE(pl, pr);                         \
+        LIGHT(pl, pr)                                   \
     }
 #else
-#define SPOT_PROJECTOR_LIGHT(SHADE)
+#define SPOT_PROJECTOR_LIGHT(LIGHT)
 #endif
 #ifdef HAVE_OMNI_PROJECTOR
-#define OMNI_PROJECTOR_LIGHT(SHADE)                     \
+#define OMNI_PROJECTOR_LIGHT(LIGHT)                     \
     {                                                   \
         vec3 pl;                                        \
         vec3 pr = omni_projector_radiance(v_world, pl); \
-        color += SHADE(pl, pr);                         \
+        LIGHT(pl, pr)                                   \
     }
 #else
-#define OMNI_PROJECTOR_LIGHT(SHADE)
+#define OMNI_PROJECTOR_LIGHT(LIGHT)
 #endif
-#define PROJECTOR_LIGHTS(SHADE) SPOT_PROJECTOR_LIGHT(SHADE) OMNI_PROJECTOR_LIGHT(SHADE)
+#define PROJECTOR_LIGHTS(LIGHT) SPOT_PROJECTOR_LIGHT(LIGHT) OMNI_PROJECTOR_LIGHT(LIGHT)
 
 void main() {
 #ifdef HAVE_VIEW_FLOOR
@@ -333,6 +346,9 @@ void main() {
     // Already facing the viewer's side (the turn below must not apply twice).
     n = gl_FrontFacing ? bumped_n : -bumped_n;
 #endif
+#ifdef HAVE_CLEARCOAT
+    vec3 surface_n = n;  // the clear coat's normal, unless it has a map of its own
+#endif
 #if defined(HAVE_NORMAL_MAP) && defined(HAVE_TRIPLANAR)
     // Each projection's normal in its own frame (the face's right and up, turned into the
     // world like tangents, and the surface normal), then blended: a flat map gives n.
@@ -367,6 +383,9 @@ void main() {
     if (!gl_FrontFacing) {
         n = -n;
     }
+#ifdef HAVE_CLEARCOAT
+    Clearcoat coat = clearcoat_setup(surface_n, gl_FrontFacing);
+#endif
 #ifdef HAVE_VIEW_SHADING_NORMAL
     out_color = vec4(n, 1.0);
     return;
@@ -404,18 +423,52 @@ void main() {
     roughness = sqrt(sqrt(min(toksvig_alpha2, 1.0)));
 #endif
     float m = clamp(metallic, 0.0, 1.0);
+    // The specular reflectance from f0 (normal incidence) to f90 (grazing): the dielectric's
+    // (glTF: 0.04 and 1; KHR_materials_ior and _specular change them) mixed with the metal's.
+#if defined(HAVE_IOR) || defined(HAVE_SPECULAR)
+    vec3 dielectric_f0 = vec3(0.04);
+    float dielectric_weight = 1.0;
+#ifdef HAVE_IOR
+    dielectric_f0 = ior_dielectric_f0();
+#endif
+#ifdef HAVE_SPECULAR
+    specular_dielectric(dielectric_f0, dielectric_weight);
+#endif
+    vec3 spec_f0 = mix(dielectric_f0 * dielectric_weight, base.rgb, m);
+    vec3 spec_f90 = mix(vec3(dielectric_weight), vec3(1.0), m);
+#define IBL_LIGHT ibl_radiance_f0(base.rgb, m, roughness, spec_f0, spec_f90, n, -view_ray(gl_FragCoord.xy))
+#define SHADE_LIGHT(l, radiance) shade_specular_f0(base.rgb, m, roughness, spec_f0, spec_f90, n, v, l, SHADOWED(l, radiance))
+#else
+    vec3 spec_f0 = mix(vec3(0.04), base.rgb, m);
+    vec3 spec_f90 = vec3(1.0);
+#define IBL_LIGHT ibl_radiance(base.rgb, m, roughness, n, -view_ray(gl_FragCoord.xy))
+#define SHADE_LIGHT(l, radiance) shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, SHADOWED(l, radiance))
+#endif
 #ifdef HAVE_IBL
     // The environment's light (shaders/include/ibl.glsl), darkened by ambient occlusion as
     // glTF specifies for indirect light; the view direction is the true view ray (parallel
     // for orthographic cameras).
-    vec3 color = occlusion * ibl_radiance(base.rgb, m, roughness, n, -view_ray(gl_FragCoord.xy));
+    vec3 color = occlusion * IBL_LIGHT;
+#ifdef HAVE_CLEARCOAT
+    coat.light += occlusion * ibl_prefiltered(coat.n, -view_ray(gl_FragCoord.xy), coat.roughness);
+#endif
 #else
     // Without image-based lighting (--ibl off) a constant ambient term: the diffuse colour
     // plus the specular colour f0, so metals are not black where the key light does not
     // reach.
-    vec3 color = frame.ambient.rgb * occlusion * (base.rgb * (1.0 - m) + mix(vec3(0.04), base.rgb, m));
+    vec3 color = frame.ambient.rgb * occlusion * (base.rgb * (1.0 - m) + spec_f0);
+#ifdef HAVE_CLEARCOAT
+    coat.light += frame.ambient.rgb * occlusion;  // a uniform environment's mirror image
 #endif
-#define SHADE_LIGHT(l, radiance) shade_metallic_roughness(base.rgb, metallic, roughness, n, v, l, SHADOWED(l, radiance))
+#endif
+#ifdef HAVE_CLEARCOAT
+#define COAT_LIGHT(l, radiance) coat.light += clearcoat_lobe(coat, v, l, SHADOWED(l, radiance));
+#else
+#define COAT_LIGHT(l, radiance)
+#endif
+#define PBR_LIGHT(l, radiance)           \
+    color += SHADE_LIGHT(l, radiance); \
+    COAT_LIGHT(l, radiance)
 #ifdef HAVE_HIGHLIGHT_CUBE
     // The light cube maps instead of the loop (scene/highlight_cube.hpp): the lobe's map by
     // the reflected view vector, N.L, Fresnel and visibility at the lobe's peak, where
@@ -427,22 +480,30 @@ void main() {
         float n_dot_v = max(dot(n, v), 1e-4);
         float alpha = clamp(roughness, 0.045, 1.0);
         alpha *= alpha;
-        vec3 f = schlick_fresnel(mix(vec3(0.04), base.rgb, m), n_dot_v);
+        vec3 f = schlick_fresnel_f90(spec_f0, spec_f90, n_dot_v);
         float r = clamp(roughness, 0.0, 1.0);
         float lobe_lod = prefilter_lod(r, float(textureQueryLevels(highlight_specular)));
         vec3 lobes = textureLod(highlight_specular, reflect(-v, n), lobe_lod).rgb;
         vec3 irradiance = texture(highlight_diffuse, n).rgb;
         color += lobes * f * smith_visibility(n_dot_v, n_dot_v, alpha) * n_dot_v +
                  irradiance * (1.0 - f) * (1.0 - m) * base.rgb / kPi;
+#ifdef HAVE_CLEARCOAT
+        // The coat's lobe from the same chain, at its roughness and mirror direction.
+        float coat_n_dot_v = max(dot(coat.n, v), 1e-4);
+        float coat_alpha = ggx_alpha(coat.roughness);
+        float coat_lod = prefilter_lod(coat.roughness, float(textureQueryLevels(highlight_specular)));
+        coat.light += textureLod(highlight_specular, reflect(-v, coat.n), coat_lod).rgb *
+                      (smith_visibility(coat_n_dot_v, coat_n_dot_v, coat_alpha) * coat_n_dot_v);
+#endif
     }
 #else
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
-        color += SHADE_LIGHT(l, radiance);
+        PBR_LIGHT(l, radiance)
     }
 #endif
-    PROJECTOR_LIGHTS(SHADE_LIGHT)
+    PROJECTOR_LIGHTS(PBR_LIGHT)
 #else
     vec3 color = base.rgb * frame.ambient.rgb * occlusion;
     float shininess = material.shininess;
@@ -450,6 +511,7 @@ void main() {
     shininess = toksvig_length * shininess / (toksvig_length + shininess * (1.0 - toksvig_length));
 #endif
 #define SHADE_LIGHT(l, radiance) shade_blinn_phong(base.rgb, n, v, l, SHADOWED(l, radiance), shininess)
+#define BLINN_PHONG_LIGHT(l, radiance) color += SHADE_LIGHT(l, radiance);
 #ifdef HAVE_HIGHLIGHT_CUBE
     // The light cube maps instead of the loop: N.L of the lobe's peak is N.R = N.V. The
     // map's lobe has the material's exponent (Toksvig's widening does not change it).
@@ -459,18 +521,26 @@ void main() {
     for (int i = 0; i < light_count; ++i) {
         vec3 l;
         vec3 radiance = light_radiance(i, v_world, l);
-        color += SHADE_LIGHT(l, radiance);
+        BLINN_PHONG_LIGHT(l, radiance)
     }
 #endif
-    PROJECTOR_LIGHTS(SHADE_LIGHT)
+    PROJECTOR_LIGHTS(BLINN_PHONG_LIGHT)
 #endif
 #ifdef HAVE_ENVIRONMENT
     color = mix(color, environment_reflection(n), material.chrome);
+#endif
+#ifdef HAVE_CLEARCOAT
+    // The coat over everything below it, emission included.
+    float coat_weight = clearcoat_weight(coat, v);
+    color = color * (1.0 - coat_weight) + coat.light * coat_weight;
 #endif
 #ifdef HAVE_EMISSIVE
     vec3 emissive = material.emissive.rgb;
 #ifdef HAVE_EMISSIVE_TEXTURE
     emissive *= sample_slot(emissive_texture, kSlotEmissive, EMISSIVE_FILTER).rgb;
+#endif
+#ifdef HAVE_CLEARCOAT
+    emissive *= 1.0 - coat_weight;
 #endif
     color += emissive;
 #endif

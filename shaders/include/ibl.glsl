@@ -33,6 +33,11 @@ vec3 ibl_irradiance_sh(vec3 n) {
     return max(e, vec3(0.0));
 }
 
+// The prefiltered environment in the mirror direction of v about n, at roughness r (0..1).
+vec3 ibl_prefiltered(vec3 n, vec3 v, float r) {
+    return textureLod(ibl_specular, reflect(-v, n), prefilter_lod(r, ibl.info.x + 1.0)).rgb;
+}
+
 // (A, B) of the split sum: f0 A + B integrates the specular BRDF times n.l. The table's
 // texels sit at n.v, roughness = i / (size - 1), so the lookup lands on texel centres.
 vec2 ibl_brdf_scale_bias(float n_dot_v, float roughness) {
@@ -44,22 +49,26 @@ vec2 ibl_brdf_scale_bias(float n_dot_v, float roughness) {
 // Specular and diffuse image-based light leaving towards v (occlusion applied by the
 // caller). Single scattering: the diffuse part takes what the specular split sum left,
 // 1 - (f0 A + B), so a white dielectric in a uniform environment L returns exactly L.
-vec3 ibl_radiance(vec3 base, float metallic, float roughness, vec3 n, vec3 v) {
+// The specular reflectance rises from f0 to f90 (the metallic mix already made; glTF's
+// dielectric: 0.04 and 1): the split sum is f0 A + f90 B.
+vec3 ibl_radiance_f0(vec3 base, float metallic, float roughness, vec3 f0, vec3 f90, vec3 n, vec3 v) {
     float n_dot_v = clamp(dot(n, v), 0.0, 1.0);
     float r = clamp(roughness, 0.0, 1.0);
-    vec3 f0 = mix(vec3(0.04), base, metallic);
     vec2 ab = ibl_brdf_scale_bias(n_dot_v, r);
-    vec3 specular_weight = f0 * ab.x + ab.y;
+    vec3 specular_weight = f0 * ab.x + f90 * ab.y;
     // Multiple scattering (Fdez-Aguera 2019, as the Khronos Sample Renderer and three.js
     // add it): single-scattering GGX loses the energy 1 - (A + B), up to half of a rough
-    // metal's light; a geometric series with the mean Fresnel f0 + (1 - f0) / 21 returns it.
+    // metal's light; a geometric series with the mean Fresnel f0 + (f90 - f0) / 21 returns it.
     float e_ms = 1.0 - (ab.x + ab.y);
-    vec3 f_avg = f0 + (1.0 - f0) / 21.0;
+    vec3 f_avg = f0 + (f90 - f0) / 21.0;
     specular_weight *= 1.0 + e_ms * f_avg / (1.0 - f_avg * e_ms);
-    vec3 reflected = reflect(-v, n);
-    vec3 prefiltered = textureLod(ibl_specular, reflected, prefilter_lod(r, ibl.info.x + 1.0)).rgb;
+    vec3 prefiltered = ibl_prefiltered(n, v, r);
     vec3 diffuse = ibl_irradiance(n) * (1.0 / 3.14159265358979) * base * (1.0 - metallic);
     return prefiltered * specular_weight + diffuse * (vec3(1.0) - specular_weight);
+}
+
+vec3 ibl_radiance(vec3 base, float metallic, float roughness, vec3 n, vec3 v) {
+    return ibl_radiance_f0(base, metallic, roughness, mix(vec3(0.04), base, metallic), vec3(1.0), n, v);
 }
 
 #endif

@@ -24,6 +24,8 @@ layout(set = 1, binding = 0, std140) uniform Material {
     // Surface detail: x = height scale (world units), y, z = parallax min and max steps,
     // w = relief refinement steps.
     vec4 surface;
+    // Per material module (scene::kMaterialModules row i): modules[2 i] and [2 i + 1].
+    vec4 modules[2 * TEXEL_MODULE_COUNT];
 } material;
 
 // The slots' textures are declared in material_slots.glsl: base colour (sRGB), metallic-

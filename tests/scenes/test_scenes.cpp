@@ -1,5 +1,7 @@
 #include "scenes/test_scenes.hpp"
 
+#include "scenes/scene_helpers.hpp"
+
 #include <sys/resource.h>
 
 #include <cmath>
@@ -13,7 +15,6 @@ long peak_rss_kib() {
     return u.ru_maxrss;
 }
 namespace fs = std::filesystem;
-namespace {
 
 using image::Image;
 using image::PixelType;
@@ -30,8 +31,7 @@ std::string vec(std::initializer_list<float> v) {
     return s + "]";
 }
 
-std::string node(int mesh, std::initializer_list<float> translation,
-                 const std::string& extra = "") {
+std::string node(int mesh, std::initializer_list<float> translation, const std::string& extra) {
     return R"({"mesh": )" + std::to_string(mesh) + R"(, "translation": )" + vec(translation) +
            extra + "}";
 }
@@ -46,7 +46,7 @@ std::string aim(glm::vec3 dir) {
 }
 
 // Camera 0 of every scene: perspective, at (0, 0, distance) looking down -z.
-void front_camera(GltfWriter& w, float distance = 3.0f) {
+void front_camera(GltfWriter& w, float distance) {
     const int cam = w.add_camera(
         R"({"type": "perspective", "name": "front", "perspective": {"yfov": 0.8, "znear": 0.1, "zfar": 50}})");
     w.add_node(R"({"camera": )" + std::to_string(cam) + R"(, "translation": )" +
@@ -76,6 +76,8 @@ Image rgba8(std::uint32_t w, std::uint32_t h, const std::function<glm::vec4(floa
     return img;
 }
 
+namespace {
+
 // Four coloured quadrants (red, green / blue, yellow) with a white bar along the top
 // edge and a dark dot near the top-left corner: any flip, turn or offset shows.
 Image quadrant_texture(std::uint32_t size) {
@@ -104,16 +106,20 @@ Image checker(std::uint32_t size, int cells, glm::vec4 a, glm::vec4 b) {
     });
 }
 
+}  // namespace
+
 Result<int> texture(GltfWriter& w, const std::string& file, const Image& img,
-                    const std::string& sampler = "") {
+                    const std::string& sampler) {
     auto image = w.add_image(file, img);
     TEXEL_TRY(image);
     return w.add_texture(*image, sampler.empty() ? -1 : w.add_sampler(sampler));
 }
 
-std::string tex_ref(int index, const std::string& extra = "") {
+std::string tex_ref(int index, const std::string& extra) {
     return R"({"index": )" + std::to_string(index) + extra + "}";
 }
+
+namespace {
 
 Status base_color(GltfWriter& w) {
     auto tex = texture(w, "quadrants.png", quadrant_texture(64));
@@ -148,7 +154,8 @@ Status metallic_roughness(GltfWriter& w) {
     return ok_status();
 }
 
-// Tangent-space bumps: one dome per cell, +Y (green) towards the top of the image.
+}  // namespace
+
 Image dome_normal_map(std::uint32_t size, int cells) {
     return rgba8(size, size, [=](float u, float v) {
         const float cu = (std::floor(u * cells) + 0.5f) / cells,
@@ -163,6 +170,8 @@ Image dome_normal_map(std::uint32_t size, int cells) {
         return glm::vec4(n * 0.5f + 0.5f, 1.0f);
     });
 }
+
+namespace {
 
 Status normal_mirrored(GltfWriter& w) {
     auto normal = texture(w, "domes_normal.png", dome_normal_map(128, 2));
@@ -430,7 +439,14 @@ const std::vector<TestScene>& test_scenes() {
          0.0f, lights},
         {"cameras", "a perspective camera 0 and an orthographic camera 1", 0.0f, cameras},
     };
-    return scenes;
+    static const std::vector<TestScene> all = [] {
+        std::vector<TestScene> s = scenes;
+        for (TestScene& m : material_test_scenes()) {
+            s.push_back(std::move(m));
+        }
+        return s;
+    }();
+    return all;
 }
 
 const TestScene* find_test_scene(const std::string& name) {

@@ -1,0 +1,25 @@
+#include "scene/material_modules.hpp"
+
+namespace texel::scene {
+
+// One row per module, in the order of their constants in the shaders.
+const std::array<MaterialModule, kMaterialModuleCount> kMaterialModules = {{
+    {"KHR_materials_ior", "IOR", materials::ior_used, materials::ior_read, materials::ior_params,
+     0},
+    {"KHR_materials_specular", "SPECULAR", materials::specular_used, materials::specular_read,
+     materials::specular_params, slot_bit(kSlotSpecular) | slot_bit(kSlotSpecularColor)},
+    {"KHR_materials_clearcoat", "CLEARCOAT", materials::clearcoat_used, materials::clearcoat_read,
+     materials::clearcoat_params,
+     slot_bit(kSlotClearcoat) | slot_bit(kSlotClearcoatRoughness) | slot_bit(kSlotClearcoatNormal)},
+}};
+
+const MaterialModule* find_material_module(const std::string& extension) {
+    for (const MaterialModule& m : kMaterialModules) {
+        if (extension == m.extension) {
+            return &m;
+        }
+    }
+    return nullptr;
+}
+
+}  // namespace texel::scene
