@@ -4,7 +4,8 @@
 # 45 degrees), 512^2, no tone mapping, black background, and the PSNR of texel and of
 # three.js against Khronos (its gamma-2.2 output re-encoded as sRGB first).
 #   bash cmake/compare_ibl_peers.sh HDR [MSAA] [MODEL ...]   (models in tests/assets/gltf, or
-#   paths to .gltf files; PEERS_OUT=DIR puts the pictures there)
+#   paths to .gltf files; PEERS_OUT=DIR puts the pictures there; PEERS_TIMEOUT_MS=N gives a
+#   slow model's page N ms instead of the peers' 300000)
 # Needs the peers in build/peers (../shared/peers/README.md) and a built texel. Prints a
 # Markdown table; the pictures stay in build/ibl_peers/ (or PEERS_OUT).
 set -euo pipefail
@@ -61,7 +62,8 @@ PY
 )
   near=$(python3 -c "print(max(1e-4, 0.01 * float('${eye##*,}') - 0.01 * float('${target##*,}')))")
   peer=(--width 512 --height 512 --eye "$eye" --target "$target" --up 0,1,0 --yfov 45
-        --near "$near" --far 1000 --angle vulkan --env "$hdr" --frames 1 --aa "$aa")
+        --near "$near" --far 1000 --angle vulkan --env "$hdr" --frames 1 --aa "$aa"
+        ${PEERS_TIMEOUT_MS:+--timeout "$PEERS_TIMEOUT_MS"})
   build/peers/render.sh khronos "$gltf" "$out/$m.khronos.png" "${peer[@]}" $([ "$khronos_ibl" = default ] || echo --ibl "$khronos_ibl") > /dev/null
   build/peers/render.sh three "$gltf" "$out/$m.three.png" "${peer[@]}" > /dev/null
   build/bin/texel render "$gltf" --environment "$hdr" --camera "lookat:$eye,$target" --fov 45 \

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The material modules (KHR_materials_clearcoat, _specular, _ior) against the Khronos glTF
+# The material modules (KHR_materials_clearcoat, _specular, _ior, _anisotropy) against the Khronos glTF
 # Sample Renderer, beside three.js: the project's own material scenes (texel-test-scenes)
 # and the shared models that use the extensions, each under HDR with the file's lights,
 # 512^2, MSAA 4, scored as cmake/compare_ibl_peers.sh scores them (PSNR against Khronos).
@@ -14,8 +14,9 @@ rm -rf "$out/scenes"
 mkdir -p "$out/scenes"
 build/bin/texel-test-scenes "$out/scenes" > /dev/null
 models=()
-for s in clearcoat clearcoat_normal specular ior; do
+for s in clearcoat clearcoat_normal specular ior anisotropy; do
   models+=("$out/scenes/$s/$s.gltf")
 done
 models+=(tests/assets/gltf-compressed/AnisotropyBarnLamp-KTX2-BasisU/AnisotropyBarnLamp.gltf)
-PEERS_OUT=$out bash cmake/compare_ibl_peers.sh "$hdr" 4 "${models[@]}"
+# The barn lamp's transmission takes the Khronos renderer over the peers' five minutes.
+PEERS_OUT=$out PEERS_TIMEOUT_MS=${PEERS_TIMEOUT_MS:-1800000} bash cmake/compare_ibl_peers.sh "$hdr" 4 "${models[@]}"

@@ -33,7 +33,7 @@ texel_add_library(scene
           scene/gltf_validate_materials.cpp scene/gltf_validate_meshes.cpp scene/gltf_validate_nodes.cpp
           scene/gltf_accessors.cpp scene/gltf_materials.cpp scene/gltf_extension_reader.cpp
           scene/material_modules.cpp scene/materials/ior.cpp scene/materials/specular.cpp
-          scene/materials/clearcoat.cpp
+          scene/materials/clearcoat.cpp scene/materials/anisotropy.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/gltf_compression.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
           scene/ray_trace.cpp scene/bvh.cpp scene/normal_bake.cpp scene/displacement.cpp scene/highlight_cube.cpp
   DEPS texel::core texel::math texel::image glm::glm Threads::Threads
@@ -93,7 +93,7 @@ texel_add_library(session
 
 # The reports and the stability suite (report/registry.hpp: one table of modules).
 texel_add_library(report
-  SOURCES report/compressed.cpp report/environment.cpp report/filtering.cpp report/highlights.cpp report/ibl.cpp report/magnification.cpp report/normal_bake.cpp report/output.cpp report/projector.cpp report/registry.cpp report/stability.cpp report/stability_environment.cpp report/stability_extremes.cpp report/stability_highlights.cpp report/stability_ibl.cpp report/stability_math.cpp report/stability_render.cpp report/stability_shading.cpp report/stability_materials.cpp report/stability_surface.cpp report/surface.cpp report/temporal.cpp report/scale.cpp report/tess_surface.cpp report/uv_distortion.cpp
+  SOURCES report/compressed.cpp report/environment.cpp report/filtering.cpp report/highlights.cpp report/ibl.cpp report/magnification.cpp report/materials.cpp report/normal_bake.cpp report/output.cpp report/projector.cpp report/registry.cpp report/stability.cpp report/stability_environment.cpp report/stability_extremes.cpp report/stability_highlights.cpp report/stability_ibl.cpp report/stability_math.cpp report/stability_render.cpp report/stability_shading.cpp report/stability_materials.cpp report/stability_surface.cpp report/surface.cpp report/temporal.cpp report/scale.cpp report/tess_surface.cpp report/uv_distortion.cpp
   DEPS texel::session texel::render texel::scene texel::image texel::math texel::core
   PRIVATE_DEPS Imath::Imath)
 

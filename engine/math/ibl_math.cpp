@@ -63,6 +63,26 @@ double smith_visibility(double n_dot_v, double n_dot_l, double alpha) {
     return 0.5 / std::max(gv + gl, 1e-12);
 }
 
+double anisotropic_ggx(double strength, double alpha, glm::dvec3 n, glm::dvec3 t, glm::dvec3 v,
+                       glm::dvec3 l) {
+    const double at = alpha + (1.0 - alpha) * strength * strength;
+    const double ab = std::clamp(alpha, 0.001, 1.0);
+    const glm::dvec3 b = glm::cross(n, t);
+    glm::dvec3 h = l + v;
+    h = glm::length(h) > 0.0 ? glm::normalize(h) : n;
+    const double ndl = std::clamp(glm::dot(n, l), 0.0, 1.0);
+    const double ndv = std::max(glm::dot(n, v), 1e-4);
+    const double ndh = std::clamp(glm::dot(n, h), 0.001, 1.0);
+    const double a2 = at * ab;
+    const glm::dvec3 f(ab * glm::dot(t, h), at * glm::dot(b, h), a2 * ndh);
+    const double w2 = a2 / glm::dot(f, f);
+    const double d = a2 * w2 * w2 / kPi;
+    const double gv = ndl * glm::length(glm::dvec3(at * glm::dot(t, v), ab * glm::dot(b, v), ndv));
+    const double gl = ndv * glm::length(glm::dvec3(at * glm::dot(t, l), ab * glm::dot(b, l),
+                                                   std::max(ndl, 1e-4)));
+    return d * std::clamp(0.5 / std::max(gv + gl, 1e-8), 0.0, 1.0);
+}
+
 glm::dvec3 from_tangent_space(glm::dvec3 t, glm::dvec3 n) {
     const glm::dvec3 up =
         std::abs(n.z) < 0.999 ? glm::dvec3(0.0, 0.0, 1.0) : glm::dvec3(1.0, 0.0, 0.0);

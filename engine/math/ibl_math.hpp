@@ -41,6 +41,12 @@ glm::dvec3 ggx_half_vector(glm::dvec2 xi, double alpha);
 double ggx_distribution(double n_dot_h, double alpha);
 // Smith height-correlated visibility V = G / (4 n.l n.v).
 double smith_visibility(double n_dot_v, double n_dot_l, double alpha);
+// D V of the anisotropic GGX lobe (KHR_materials_anisotropy as
+// shaders/include/materials/anisotropy.glsl has it): alpha mix(alpha, 1, strength^2) along
+// the unit tangent t, alpha across it (b = n x t), Smith's height-correlated visibility
+// with the two, n.h clamped to 0.001.
+double anisotropic_ggx(double strength, double alpha, glm::dvec3 n, glm::dvec3 t, glm::dvec3 v,
+                       glm::dvec3 l);
 // A unit vector's orthonormal frame: the world direction of tangent-space `t` about `n`.
 glm::dvec3 from_tangent_space(glm::dvec3 t, glm::dvec3 n);
 

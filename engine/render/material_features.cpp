@@ -31,6 +31,7 @@ constexpr FeatureName kFeatures[] = {
     {kFeatureTessPn, "TESS_PN"},
     {kFeatureTriplanar, "TRIPLANAR"},
     {kFeatureOcclusionFromMetallicRoughness, "OCCLUSION_FROM_METALLIC_ROUGHNESS"},
+    {kFeatureTangentFrame, "TANGENT_FRAME"},
     {kFeatureParallaxShadows, "PARALLAX_SHADOWS"},
     {kFeatureIbl, "IBL"},
     {kFeatureParallaxDepth, "PARALLAX_DEPTH"},
@@ -227,6 +228,9 @@ void module_features(const scene::Material& material, ShaderVariant& v) {
             continue;
         }
         v.modules |= module_bit(i);
+        if (m.tangents) {
+            v.flags |= kFeatureTangentFrame;
+        }
         for (int slot = 0; slot < scene::kSlotCount; ++slot) {
             const auto s = static_cast<scene::TextureSlot>(slot);
             if ((m.slots & scene::slot_bit(s)) && material.texture(s) >= 0) {
@@ -266,8 +270,15 @@ void surface_features(const scene::Scene& scene, const scene::Material& material
         } else if (material.tess_surface == scene::TessSurface::Pn) {
             f |= kFeatureTessPn;
         }
-        // The tessellation stages carry position, normal and set 0 only.
+        // The tessellation stages carry position, normal and set 0 only: no tangent frame
+        // for the modules that read it.
         f &= ~(kTangentFeatures | kFeatureToksvig | kFeatureUv1);
+        for (std::size_t i = 0; i < scene::kMaterialModuleCount; ++i) {
+            if (scene::kMaterialModules[i].tangents) {
+                v.modules &= ~module_bit(i);
+                f &= ~FeatureMask{scene::kMaterialModules[i].slots};
+            }
+        }
     }
 }
 

@@ -105,6 +105,8 @@ enum MaterialFeature : std::uint64_t {
     // Occlusion is the red channel of the metallic-roughness read: both slots name the same
     // texture through the same coordinates (an ORM-packed glTF), so it is read once.
     kFeatureOcclusionFromMetallicRoughness = 1ull << (kFirstFeature + 29),
+    // A used material module reads the tangent frame (scene::MaterialModule::tangents).
+    kFeatureTangentFrame = 1ull << (kFirstFeature + 30),
     // A new feature takes the next bit; past bit 63 it does not compile (the shift overflows).
 };
 inline constexpr FeatureMask kLightSetFeatures =
@@ -189,7 +191,8 @@ inline constexpr vk::DescriptorBinding kFrameBindings[] = {
      VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT}};
 
 // The features that change the vertex shader and the vertex input (the streams read).
-inline constexpr FeatureMask kTangentFeatures = kFeatureNormalMap | kFeatureClearcoatNormalTexture;
+inline constexpr FeatureMask kTangentFeatures =
+    kFeatureNormalMap | kFeatureClearcoatNormalTexture | kFeatureTangentFrame;
 inline constexpr FeatureMask kVertexFeatures =
     kTangentFeatures | kFeatureVertexColor | kFeatureUv1 | kFeatureTriplanar;
 // The variant of the vertex shader a draw with `v` uses: its vertex features alone.

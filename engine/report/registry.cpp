@@ -15,6 +15,7 @@
 #include "report/filtering.hpp"
 #include "report/highlights.hpp"
 #include "report/ibl.hpp"
+#include "report/materials.hpp"
 #include "report/normal_bake.hpp"
 #include "report/scale.hpp"
 #include "report/stability.hpp"
@@ -314,6 +315,20 @@ std::string bake_normals_section(const fs::path& dir) {
     return h.str();
 }
 
+std::string materials_section(const fs::path& dir) {
+    std::ostringstream h;
+    h << "<p>Each material module's image-based lobe as the shader weighs the prefiltered "
+         "cube, against the exact integral of its BRDF under builtin:sky (relative RMS of "
+         "luminance over the normals), and what each module adds to the scene pass of nine "
+         "spheres under image-based light.</p>\n";
+    h << "<p><img src=\"materials/materials.png\" alt=\"lobe error against roughness\"></p>\n";
+    h << html_table(read_csv(dir / "materials" / "materials_cost.csv"));
+    h << html_table(read_csv(dir / "materials" / "materials_lobes.csv"));
+    h << "<p>CSV: <a href=\"materials/materials_lobes.csv\">materials_lobes.csv</a>, <a "
+         "href=\"materials/materials_cost.csv\">materials_cost.csv</a>.</p>\n";
+    return h.str();
+}
+
 std::string scale_section(const fs::path& dir) {
     std::ostringstream h;
     h << "<p>How a render's cost grows with its work: steady frame and cold single shot "
@@ -428,6 +443,11 @@ constexpr Module kModules[] = {
          return report_highlights(dir, swept(r, quick_highlights_report()));
      },
      highlights_section},
+    {"materials", "Material modules: their lobes against the brute-force integral, their cost",
+     "the clear coat's and the dielectric's (KHR_materials_specular, _ior) image-based lobes "
+     "against the brute-force integral per roughness and n.v, and each module's scene-pass GPU "
+     "time (CSV + plot)",
+     report_materials, materials_section},
     {"stability", "Stiff and extreme cases",
      "the stiff and extreme cases with their bounds (CSV + plot)",
      [](const fs::path& dir, const Request& r) {

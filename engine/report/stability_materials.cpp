@@ -1,7 +1,7 @@
 // The material modules' cases of `texel report stability` (report_stability.hpp): a clear
 // coat of roughness 0 and one lit at a grazing angle, the IOR at 1 (no reflection head-on),
 // 3 and 0 (the extension's infinity), specular strength 0 and a specular colour far above
-// 1. Each is the shaded quad held pixel by pixel to the shader's model in double
+// 1, anisotropy 1. Each is the shaded quad held pixel by pixel to the shader's model in double
 // (stability_shading.hpp).
 #include "report/stability_shading.hpp"
 
@@ -43,6 +43,15 @@ QuadShading dielectric(float ior, float specular = 1.0f, glm::vec3 color = glm::
     return q;
 }
 
+QuadShading anisotropic(float strength) {
+    QuadShading q;
+    q.anisotropy = strength;
+    q.metallic = 1.0f;
+    q.roughness = 0.3f;
+    q.light = directional({0.3f, 1.0f, 0.2f}, 3.0f);
+    return q;
+}
+
 }  // namespace
 
 std::vector<StabilityCase> material_stability_cases() {
@@ -71,6 +80,11 @@ std::vector<StabilityCase> material_stability_cases() {
         quad_case("specular/factor-0", "KHR_materials_specular strength 0: no specular lobe", 0.002,
                   kSmoothWhy, "Lambert diffuse and the ambient term alone, per pixel",
                   dielectric(1.5f, 0.0f)),
+        quad_case("anisotropy/strength-1",
+                  "anisotropy 1 along the tangent (alpha 1 along it, 0.09 across), light 20 "
+                  "degrees off the normal",
+                  0.002, kSmoothWhy, "the anisotropic GGX lobe in double, per pixel",
+                  anisotropic(1.0f)),
         quad_case("specular/colour-1000",
                   "a specular colour of 1000: F0 = 0.04 x 1000 clamped to 1", 0.002, kSmoothWhy,
                   "F0 = 1 (the clamp), per pixel", dielectric(1.5f, 1.0f, glm::vec3(1000.0f))),

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdio>
 
+#include "math/ibl_math.hpp"
 #include "render/renderer.hpp"
 #include "scene/material_modules.hpp"
 #include "scene/primitives.hpp"
+#include "scene/tangents.hpp"
 #include "session/device.hpp"
 
 namespace texel::report {
@@ -39,9 +41,10 @@ void reflectance(const QuadShading& q, glm::dvec3& f0, glm::dvec3& f90) {
     f90 = glm::mix(glm::dvec3(w), glm::dvec3(1.0), m);
 }
 
-// The shader's direct metallic-roughness term (shaders/include/pbr.glsl) in double.
-glm::dvec3 direct_light(const QuadShading& q, glm::dvec3 n, glm::dvec3 v, glm::dvec3 l,
-                        glm::dvec3 light) {
+// The shader's direct metallic-roughness term (shaders/include/pbr.glsl) in double; `t`:
+// the tangent (for the anisotropic lobe).
+glm::dvec3 direct_light(const QuadShading& q, glm::dvec3 n, glm::dvec3 t, glm::dvec3 v,
+                        glm::dvec3 l, glm::dvec3 light) {
     const glm::dvec3 base(q.base);
     const double metallic = std::clamp(static_cast<double>(q.metallic), 0.0, 1.0);
     glm::dvec3 h = l + v;
@@ -54,19 +57,23 @@ glm::dvec3 direct_light(const QuadShading& q, glm::dvec3 n, glm::dvec3 v, glm::d
     reflectance(q, f0, f90);
     const glm::dvec3 f = f0 + (f90 - f0) * std::pow(1.0 - vdh, 5.0);
     const glm::dvec3 diffuse = (1.0 - f) * (1.0 - metallic) * base / kPi;
-    return (diffuse + f * ggx_lobe(ndh, ndv, ndl, q.roughness)) * light * ndl;
+    const double lobe =
+        q.anisotropy > 0.0f
+            ? math::anisotropic_ggx(q.anisotropy, math::ggx_alpha(q.roughness), n, t, v, l)
+            : ggx_lobe(ndh, ndv, ndl, q.roughness);
+    return (diffuse + f * lobe) * light * ndl;
 }
 
 // What leaves towards v: ambient, the light, emission, under the clear coat (its lobe on
 // the same normal, its share factor x Fresnel at n.v; materials/clearcoat.glsl).
 glm::dvec3 expected_radiance(const QuadShading& q, glm::dvec3 ambient_light, glm::dvec3 n,
-                             glm::dvec3 v, glm::dvec3 l, glm::dvec3 radiance) {
+                             glm::dvec3 t, glm::dvec3 v, glm::dvec3 l, glm::dvec3 radiance) {
     const glm::dvec3 base(q.base);
     const double metallic = std::clamp(static_cast<double>(q.metallic), 0.0, 1.0);
     glm::dvec3 f0, f90;
     reflectance(q, f0, f90);
     const glm::dvec3 below =
-        ambient_light * (base * (1.0 - metallic) + f0) + direct_light(q, n, v, l, radiance);
+        ambient_light * (base * (1.0 - metallic) + f0) + direct_light(q, n, t, v, l, radiance);
     if (q.clearcoat <= 0.0f) {
         return below + glm::dvec3(q.emissive);
     }
@@ -105,7 +112,7 @@ Result<StabilityMeasure> shaded_quad_case(StabilityEnv& env, const QuadShading& 
     constexpr std::uint32_t kSize = 32;
     scene::Scene s;
     s.name = "stability shaded quad";
-    s.meshes.push_back(scene::make_quad(4.0f, {0, 0}, {1, 1}));
+    s.meshes.push_back(scene::generate_tangents(scene::make_quad(4.0f, {0, 0}, {1, 1})));
     scene::Material m;
     m.shading = scene::Shading::MetallicRoughness;
     m.roughness = q.roughness;
@@ -117,6 +124,7 @@ Result<StabilityMeasure> shaded_quad_case(StabilityEnv& env, const QuadShading& 
     m.specular_color = q.specular_color;
     m.clearcoat = q.clearcoat;
     m.clearcoat_roughness = q.clearcoat_roughness;
+    m.anisotropy = q.anisotropy;
     s.materials.push_back(m);
     s.instances.push_back({0, 0, glm::mat4(1.0f)});
     s.lights = {q.light};
@@ -132,6 +140,7 @@ Result<StabilityMeasure> shaded_quad_case(StabilityEnv& env, const QuadShading& 
     StabilityMeasure out;
     scan_image(r->hdr, out);
     const glm::dvec3 n(0.0, 1.0, 0.0), eye(s.camera.pose.eye);
+    const glm::dvec3 t = glm::normalize(glm::dvec3(glm::vec3(s.meshes[0].tangents[0])));
     double centre_expected = 0.0, centre_measured = 0.0;
     for (std::uint32_t y = 0; y < kSize; ++y) {
         for (std::uint32_t x = 0; x < kSize; ++x) {
@@ -150,7 +159,7 @@ Result<StabilityMeasure> shaded_quad_case(StabilityEnv& env, const QuadShading& 
             }
             radiance = glm::min(radiance, glm::dvec3(65504.0));
             const glm::dvec3 want =
-                glm::min(expected_radiance(q, glm::dvec3(s.ambient), n, v, l, radiance),
+                glm::min(expected_radiance(q, glm::dvec3(s.ambient), n, t, v, l, radiance),
                          glm::dvec3(65504.0));
             for (int c = 0; c < 3; ++c) {
                 const double got = r->hdr.get(x, y, static_cast<std::uint32_t>(c));

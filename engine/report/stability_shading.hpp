@@ -20,6 +20,7 @@ struct QuadShading {
     float specular_factor = 1.0f;
     glm::vec3 specular_color{1.0f};
     float clearcoat = 0.0f, clearcoat_roughness = 0.0f;
+    float anisotropy = 0.0f;  // along the quad's tangent (its generated tangents)
 };
 
 // A metallic-roughness quad (y = 0, normal +y) filling an orthographic view from 3 above,

@@ -456,6 +456,7 @@ GltfTextureInfo gltf_slot(const tinygltf::Material& gmat, TextureSlot slot) {
         case kSlotClearcoatNormal:
         case kSlotSpecular:
         case kSlotSpecularColor:
+        case kSlotAnisotropy:
         case kSlotCount:
             break;  // the material modules' slots: read with their extension (material_modules)
     }

@@ -1,5 +1,6 @@
 // glTF primitives as scene meshes: attributes, triangle lists, flat normals, tangents.
 #include "scene/gltf_loader_internal.hpp"
+#include "scene/material_modules.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -213,17 +214,19 @@ Result<int> Loader::primitive_material(const tinygltf::Primitive& prim, const st
             }
         }
     }
-    // A normal map (the material's, else its clear coat's) needs tangents: generated
-    // (MikkTSpace-style) from its coordinate set when the file has none.
+    // A normal map (the material's, else its clear coat's) or an anisotropic lobe needs
+    // tangents: generated (MikkTSpace-style) from the map's coordinate set when the file has
+    // none.
     const TextureSlot normal_slot = used.normal_texture >= 0 ? kSlotNormal : kSlotClearcoatNormal;
-    const int normal_set = used.texcoords[normal_slot].set;
-    if (used.texture(normal_slot) >= 0 && mesh.tangents.size() != mesh.vertices.size()) {
+    const int normal_set = used.texture(normal_slot) >= 0 ? used.texcoords[normal_slot].set : 0;
+    if (needs_tangents(used) && mesh.tangents.size() != mesh.vertices.size()) {
         if ((normal_set == 0 && data.uvs.empty()) || (normal_set == 1 && data.uvs1.empty())) {
-            log::warn(m_file + ": " + where + ": normal map without TEXCOORD_" +
-                      std::to_string(normal_set) + "; the map is ignored");
+            log::warn(m_file + ": " + where + ": normal map or anisotropy without TEXCOORD_" +
+                      std::to_string(normal_set) + "; they are ignored");
             Material plain = used;
             plain.normal_texture = -1;
             plain.clearcoat_normal_texture = -1;
+            plain.anisotropy = 0.0f;
             m_scene.materials.push_back(plain);
             material_id = static_cast<int>(m_scene.materials.size()) - 1;
         } else {

@@ -11,7 +11,21 @@ const std::array<MaterialModule, kMaterialModuleCount> kMaterialModules = {{
     {"KHR_materials_clearcoat", "CLEARCOAT", materials::clearcoat_used, materials::clearcoat_read,
      materials::clearcoat_params,
      slot_bit(kSlotClearcoat) | slot_bit(kSlotClearcoatRoughness) | slot_bit(kSlotClearcoatNormal)},
+    {"KHR_materials_anisotropy", "ANISOTROPY", materials::anisotropy_used,
+     materials::anisotropy_read, materials::anisotropy_params, slot_bit(kSlotAnisotropy), true},
 }};
+
+bool needs_tangents(const Material& material) {
+    if (material.normal_texture >= 0 || material.clearcoat_normal_texture >= 0) {
+        return true;
+    }
+    for (const MaterialModule& m : kMaterialModules) {
+        if (m.tangents && m.used(material)) {
+            return true;
+        }
+    }
+    return false;
+}
 
 const MaterialModule* find_material_module(const std::string& extension) {
     for (const MaterialModule& m : kMaterialModules) {

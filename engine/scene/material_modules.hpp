@@ -41,13 +41,19 @@ struct MaterialModule {
     // Its texture slots (bit TextureSlot): sampled where the module is used and the
     // material has a texture there.
     std::uint32_t slots;
+    // It reads the tangent frame (the vertex tangents, generated when the file has none).
+    bool tangents = false;
 };
 constexpr std::uint32_t slot_bit(TextureSlot slot) {
     return 1u << static_cast<unsigned>(slot);
 }
 
-inline constexpr std::size_t kMaterialModuleCount = 3;
+inline constexpr std::size_t kMaterialModuleCount = 4;
 extern const std::array<MaterialModule, kMaterialModuleCount> kMaterialModules;
+
+// The material needs the tangent frame: a normal map (its own or its coat's), or a used
+// module that reads the frame.
+bool needs_tangents(const Material& material);
 
 // The row of `extension`, or nullptr.
 const MaterialModule* find_material_module(const std::string& extension);
@@ -63,6 +69,9 @@ void specular_params(const Material& m, ModuleParams& out);
 bool clearcoat_used(const Material& m);
 Status clearcoat_read(gltf::ExtensionReader& r, Material& m);
 void clearcoat_params(const Material& m, ModuleParams& out);
+bool anisotropy_used(const Material& m);
+Status anisotropy_read(gltf::ExtensionReader& r, Material& m);
+void anisotropy_params(const Material& m, ModuleParams& out);
 // The dielectric's F0 from an index of refraction (0 = infinity: 1).
 float ior_f0(float ior);
 }  // namespace materials

@@ -146,6 +146,7 @@ enum TextureSlot : int {
     kSlotClearcoatNormal,
     kSlotSpecular,
     kSlotSpecularColor,
+    kSlotAnisotropy,
     kSlotCount
 };
 
@@ -298,6 +299,13 @@ struct Material {
     int clearcoat_texture = -1;            // data texture: R = factor
     int clearcoat_roughness_texture = -1;  // data texture: G = roughness
     int clearcoat_normal_texture = -1;     // tangent-space normal map; needs Mesh::tangents
+    // KHR_materials_anisotropy: the specular lobe stretched along a direction of the tangent
+    // frame (needs Mesh::tangents): strength 0..1 (texture B), the direction's rotation from
+    // the tangent (radians, counter-clockwise), and the direction texture (RG: the
+    // direction in tangent space, 2 x - 1). 0 = isotropic.
+    float anisotropy = 0.0f;
+    float anisotropy_rotation = 0.0f;
+    int anisotropy_texture = -1;                      // data texture
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 
     int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none
@@ -349,6 +357,9 @@ inline constexpr TextureSlotInfo kSlots[] = {
     {kSlotSpecularColor, &Material::specular_color_texture, image::TextureUsage::Color,
      "extensions.KHR_materials_specular.specularColorTexture", "SPECULAR_COLOR",
      "SPECULAR_COLOR_TEXTURE", "specular_color_texture", 12},
+    {kSlotAnisotropy, &Material::anisotropy_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_anisotropy.anisotropyTexture", "ANISOTROPY", "ANISOTROPY_TEXTURE",
+     "anisotropy_texture", 13},
 };
 static_assert(std::size(kSlots) == kSlotCount, "kSlots has one row per TextureSlot");
 constexpr bool slots_in_order() {

@@ -1,4 +1,5 @@
 #include "scene/uv_generation.hpp"
+#include "scene/material_modules.hpp"
 
 #include "scene/tangents.hpp"
 
@@ -202,8 +203,8 @@ void apply_uv_mapping(Scene& scene, math::Intermediate intermediate,
     std::vector<bool> retangent(scene.meshes.size(), false);
     for (const Instance& inst : scene.instances) {
         const Material& m = scene.materials[inst.material];
-        if ((m.normal_texture >= 0 && m.texcoords[kSlotNormal].set == 0) ||
-            (m.clearcoat_normal_texture >= 0 && m.texcoords[kSlotClearcoatNormal].set == 0)) {
+        if (needs_tangents(m) && m.texcoords[kSlotNormal].set == 0 &&
+            m.texcoords[kSlotClearcoatNormal].set == 0) {
             retangent[inst.mesh] = true;
         }
     }

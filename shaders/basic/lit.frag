@@ -36,7 +36,7 @@ layout(set = 2, binding = 0) uniform samplerCube env_map;
 layout(location = 0) in vec3 v_world;
 layout(location = 1) in vec3 v_normal;
 layout(location = 2) in vec2 v_uv;
-#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE)
+#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE) || defined(HAVE_TANGENT_FRAME)
 layout(location = 3) in vec4 v_tangent;
 #endif
 #ifdef HAVE_VERTEX_COLOR
@@ -150,6 +150,9 @@ vec4 sample_slot(sampler2D tex, int slot, int kind) {
 #endif
 #ifdef HAVE_CLEARCOAT
 #include <materials/clearcoat.glsl>
+#endif
+#ifdef HAVE_ANISOTROPY
+#include <materials/anisotropy.glsl>
 #endif
 
 // Debug slot views: one slot's filtered value, unshaded (black without its texture).
@@ -386,6 +389,9 @@ void main() {
 #ifdef HAVE_CLEARCOAT
     Clearcoat coat = clearcoat_setup(surface_n, gl_FrontFacing);
 #endif
+#ifdef HAVE_ANISOTROPY
+    anisotropy_setup(n);
+#endif
 #ifdef HAVE_VIEW_SHADING_NORMAL
     out_color = vec4(n, 1.0);
     return;
@@ -425,7 +431,8 @@ void main() {
     float m = clamp(metallic, 0.0, 1.0);
     // The specular reflectance from f0 (normal incidence) to f90 (grazing): the dielectric's
     // (glTF: 0.04 and 1; KHR_materials_ior and _specular change them) mixed with the metal's.
-#if defined(HAVE_IOR) || defined(HAVE_SPECULAR)
+    // The modules' path also carries the anisotropic lobe (pbr.glsl, ibl.glsl).
+#if defined(HAVE_IOR) || defined(HAVE_SPECULAR) || defined(HAVE_ANISOTROPY)
     vec3 dielectric_f0 = vec3(0.04);
     float dielectric_weight = 1.0;
 #ifdef HAVE_IOR
@@ -450,7 +457,7 @@ void main() {
     // for orthographic cameras).
     vec3 color = occlusion * IBL_LIGHT;
 #ifdef HAVE_CLEARCOAT
-    coat.light += occlusion * ibl_prefiltered(coat.n, -view_ray(gl_FragCoord.xy), coat.roughness);
+    coat.environment = occlusion * clearcoat_environment(coat, -view_ray(gl_FragCoord.xy));
 #endif
 #else
     // Without image-based lighting (--ibl off) a constant ambient term: the diffuse colour
@@ -532,7 +539,7 @@ void main() {
 #ifdef HAVE_CLEARCOAT
     // The coat over everything below it, emission included.
     float coat_weight = clearcoat_weight(coat, v);
-    color = color * (1.0 - coat_weight) + coat.light * coat_weight;
+    color = color * (1.0 - coat_weight) + coat.light * coat_weight + coat.factor * coat.environment;
 #endif
 #ifdef HAVE_EMISSIVE
     vec3 emissive = material.emissive.rgb;

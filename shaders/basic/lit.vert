@@ -7,7 +7,7 @@
 layout(location = 0) in vec3 in_position;
 layout(location = 1) in vec3 in_normal;
 layout(location = 2) in vec2 in_uv;
-#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE)
+#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE) || defined(HAVE_TANGENT_FRAME)
 layout(location = 3) in vec4 in_tangent;  // xyz tangent, w handedness (stream 1)
 layout(location = 3) out vec4 v_tangent;
 #endif
@@ -42,7 +42,7 @@ void main() {
     v_box = (in_position - draw.normal_matrix[3].xyz) * inverse_half;
     v_box_normal = in_normal;
 #endif
-#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE)
+#if defined(HAVE_NORMAL_MAP) || defined(HAVE_CLEARCOAT_NORMAL_TEXTURE) || defined(HAVE_TANGENT_FRAME)
     // Tangents transform with the model matrix; a mirroring transform (normal_matrix[3][3]
     // = -1, set by the renderer) reverses the frame's handedness.
     v_tangent = vec4(mat3(draw.model) * in_tangent.xyz, in_tangent.w * draw.normal_matrix[3][3]);

@@ -46,6 +46,11 @@ vec2 ibl_brdf_scale_bias(float n_dot_v, float roughness) {
     return textureLod(ibl_brdf, uv, 0.0).rg;
 }
 
+#ifdef HAVE_ANISOTROPY
+// The normal an anisotropic lobe reads the environment about (materials/anisotropy.glsl).
+vec3 anisotropic_bent_normal(vec3 n, vec3 v, float roughness);
+#endif
+
 // Specular and diffuse image-based light leaving towards v (occlusion applied by the
 // caller). Single scattering: the diffuse part takes what the specular split sum left,
 // 1 - (f0 A + B), so a white dielectric in a uniform environment L returns exactly L.
@@ -62,7 +67,11 @@ vec3 ibl_radiance_f0(vec3 base, float metallic, float roughness, vec3 f0, vec3 f
     float e_ms = 1.0 - (ab.x + ab.y);
     vec3 f_avg = f0 + (f90 - f0) / 21.0;
     specular_weight *= 1.0 + e_ms * f_avg / (1.0 - f_avg * e_ms);
+#ifdef HAVE_ANISOTROPY
+    vec3 prefiltered = ibl_prefiltered(anisotropic_bent_normal(n, v, r), v, r);
+#else
     vec3 prefiltered = ibl_prefiltered(n, v, r);
+#endif
     vec3 diffuse = ibl_irradiance(n) * (1.0 / 3.14159265358979) * base * (1.0 - metallic);
     return prefiltered * specular_weight + diffuse * (vec3(1.0) - specular_weight);
 }

@@ -35,6 +35,11 @@ float ggx_alpha(float roughness) {
     return perceptual * perceptual;
 }
 
+#ifdef HAVE_ANISOTROPY
+// D V of the anisotropic lobe (shaders/include/materials/anisotropy.glsl).
+float anisotropic_lobe(vec3 n, vec3 v, vec3 l, vec3 h, float alpha);
+#endif
+
 // Outgoing radiance towards v for light l of radiance `light` (linear rgb), the specular
 // reflectance rising from f0 to f90 (the metallic mix already made: glTF's dielectric has
 // 0.04 and 1, KHR_materials_ior and _specular change them).
@@ -48,7 +53,11 @@ vec3 shade_specular_f0(vec3 base, float metallic, float roughness, vec3 f0, vec3
     float n_dot_h = clamp(dot(n, h), 0.0, 1.0);
     float v_dot_h = clamp(dot(v, h), 0.0, 1.0);
     vec3 f = schlick_fresnel_f90(f0, f90, v_dot_h);
+#ifdef HAVE_ANISOTROPY
+    vec3 specular = f * anisotropic_lobe(n, v, l, h, alpha);
+#else
     vec3 specular = f * ggx_distribution(n_dot_h, alpha) * smith_visibility(n_dot_v, max(n_dot_l, 1e-4), alpha);
+#endif
     vec3 diffuse = (1.0 - f) * (1.0 - metallic) * base / kPi;
     return (diffuse + specular) * light * n_dot_l;
 }

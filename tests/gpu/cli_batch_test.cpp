@@ -507,6 +507,34 @@ void expect_temporal_flicker(const std::string& dir) {
     }
 }
 
+// texel report materials: the clear coat's split sum is never further from the exact
+// integral than the Khronos renderer's prefiltered x F(n.v) (1 %), and at roughness 1 seen
+// head-on the latter is more than half off where the split sum is within 10 %; every
+// module's cost row was timed.
+void expect_material_lobes(const std::string& dir) {
+    const auto rows = csv_rows(dir + "/materials/materials_lobes.csv");
+    ASSERT_EQ(rows[0][5], "relative_rmse");
+    std::map<std::pair<std::string, std::string>, double> khronos, split;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+        const double e = std::stod(rows[i][5]);
+        EXPECT_TRUE(std::isfinite(e)) << rows[i][0];
+        if (rows[i][0].rfind("clearcoat, prefiltered", 0) == 0) {
+            khronos[{rows[i][1], rows[i][2]}] = e;
+        } else if (rows[i][0].rfind("clearcoat, split sum", 0) == 0) {
+            split[{rows[i][1], rows[i][2]}] = e;
+        }
+    }
+    ASSERT_FALSE(split.empty());
+    for (const auto& [at, e] : split) {
+        // Alike where the lobe is a mirror (A + B is then 1 and F0 A close to F(n.v)).
+        EXPECT_LE(e, 1.01 * khronos.at(at)) << "roughness " << at.first << ", n.v " << at.second;
+    }
+    EXPECT_LT(split.at({"1", "1"}), 0.1);
+    EXPECT_GT(khronos.at({"1", "1"}), 0.5);
+    const auto cost = csv_rows(dir + "/materials/materials_cost.csv");
+    EXPECT_EQ(cost.size(), 9u);
+}
+
 // texel report scale's texture files: only the levels a view samples are uploaded, so a
 // quad seen 64 pixels wide uploads as much from a 1024^2 file as from a 256^2 one, and seen
 // across the view more; every single shot took time.
@@ -574,12 +602,12 @@ void expect_parallax_convergence(const std::string& dir) {
 TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     const auto r = texel({"report", "all", "--quick", "-o", out("all"), "--validate"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_NE(r.err.find("report 11 of 11: scale"), std::string::npos) << "progress";
+    EXPECT_NE(r.err.find("report 12 of 12: scale"), std::string::npos) << "progress";
     const std::string html = slurp(out("all") + "/index.html");
     for (const char* id :
          {"id=\"filtering\"", "id=\"uv-distortion\"", "id=\"environment\"", "id=\"surface\"",
-          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"stability\"",
-          "id=\"bake-normals\"", "id=\"tess-surface\"", "id=\"scale\""}) {
+          "id=\"temporal\"", "id=\"ibl\"", "id=\"highlights\"", "id=\"materials\"",
+          "id=\"stability\"", "id=\"bake-normals\"", "id=\"tess-surface\"", "id=\"scale\""}) {
         EXPECT_NE(html.find(id), std::string::npos) << id;
     }
     expect_links_present(out("all"), html);
@@ -599,6 +627,8 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
                             "ibl/ibl_diffuse.csv",
                             "highlights/highlights_error.csv",
                             "highlights/highlights_time.csv",
+                            "materials/materials_lobes.csv",
+                            "materials/materials_cost.csv",
                             "bake-normals/bake_normals.csv",
                             "tess-surface/tess_surface.csv",
                             "tess-surface/tess_surface_cracks.csv",
@@ -625,6 +655,7 @@ TEST_F(Cli, ReportAllQuickWritesOneSelfContainedFolder) {
     }
     expect_environment_rows(out("all"));
     expect_scale_files(out("all"));
+    expect_material_lobes(out("all"));
     expect_parallax_convergence(out("all"));
     const auto stability = csv_rows(out("all") + "/stability/stability.csv");
     EXPECT_GE(stability.size(), 91u);

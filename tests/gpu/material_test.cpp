@@ -133,6 +133,48 @@ TEST_F(Materials, IorSetsTheFresnelReflectance) {
     EXPECT_EQ(f, (std::vector<std::string>{"PBR", "PBR|IOR"}));
 }
 
+// The anisotropic lobe stretches the highlight along the direction: the spread of the
+// highlight's pixels (weighted by their luminance above half the peak) is wider
+// horizontally than vertically with the direction along the tangent, narrower with the
+// direction texture's (0, 1), and about even without anisotropy.
+TEST_F(Materials, AnisotropyStretchesTheHighlightAlongItsDirection) {
+    const auto r = render("anisotropy");
+    expect_image_matches(r.ldr, "gltf/anisotropy", kSceneTolerance);
+    auto spread = [&](int i) {
+        const glm::vec3 c(-1.0f + 1.0f * i, 0, 0);
+        const glm::vec2 q = pixel(highlight(c, 0.42f, kUpperLeft));
+        const float top = peak(r, highlight(c, 0.42f, kUpperLeft));
+        double w = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0;
+        for (int y = static_cast<int>(q.y) - 20; y <= static_cast<int>(q.y) + 20; ++y) {
+            for (int x = static_cast<int>(q.x) - 20; x <= static_cast<int>(q.x) + 20; ++x) {
+                if (x < 0 || y < 0 || x > 255 || y > 255) {
+                    continue;
+                }
+                const auto ux = static_cast<std::uint32_t>(x), uy = static_cast<std::uint32_t>(y);
+                const double k = std::max(
+                    0.0f,
+                    luminance({r.hdr.get(ux, uy, 0), r.hdr.get(ux, uy, 1), r.hdr.get(ux, uy, 2)}) -
+                        0.5f * top);
+                w += k;
+                sx += k * x;
+                sy += k * y;
+                sxx += k * x * x;
+                syy += k * y * y;
+            }
+        }
+        const double mx = sx / w, my = sy / w;
+        return (sxx / w - mx * mx) / std::max(syy / w - my * my, 1e-6);  // var x / var y
+    };
+    EXPECT_GT(spread(0), 0.6);
+    EXPECT_LT(spread(0), 1.6);
+    EXPECT_GT(spread(1), 2.5 * spread(0)) << "stretched along the tangent (horizontally)";
+    EXPECT_LT(spread(2), spread(0) / 2.5) << "stretched across it (vertically)";
+    std::vector<std::string> f = r.stats.pipeline_features;
+    std::sort(f.begin(), f.end());
+    EXPECT_EQ(f, (std::vector<std::string>{"ANISOTROPY_TEXTURE|PBR|TANGENT_FRAME|ANISOTROPY", "PBR",
+                                           "PBR|TANGENT_FRAME|ANISOTROPY"}));
+}
+
 // The modules with the renderer's other lighting paths: image-based light (the coat
 // mirrors the environment: the coated sphere is brighter on average than the plain one),
 // light cube maps and MSAA 4. Every picture finite (the fixture checks), validation clean.
@@ -152,7 +194,7 @@ TEST_F(Materials, CombineWithImageBasedLightLightCubesAndMsaa) {
         return sum / n;
     };
     EXPECT_GT(disc_mean(lit, {0, 0, 0}), disc_mean(lit, {-1.0f, 0, 0}));
-    for (const char* name : {"clearcoat", "clearcoat_normal", "specular", "ior"}) {
+    for (const char* name : {"clearcoat", "clearcoat_normal", "specular", "ior", "anisotropy"}) {
         const auto cubes = render(name, 0, true, [](render::RenderSettings& s) {
             s.highlights = render::Highlights::Cube;
             s.msaa = 4;

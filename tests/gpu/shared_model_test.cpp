@@ -468,9 +468,9 @@ TEST_F(GpuTest, BasisTexturesAreTranscodedToBc7) {
 }
 
 // KTX2 + Basis Universal (KHR_texture_basisu, UASTC in Zstandard): AnisotropyBarnLamp's
-// textures are transcoded on the CPU and the lamp renders under validation, copper where
-// the textures say copper (red above green above blue over the lamp's pixels) and never
-// the magenta of an undecodable block.
+// textures (its anisotropy direction's among them) are transcoded on the CPU and the lamp renders
+// under validation, copper where the textures say copper (red above green above blue over the
+// lamp's pixels) and never the magenta of an undecodable block.
 TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
     TEXEL_REQUIRE_ASSETS();
     auto lamp = scene::load_gltf(test_assets_dir() / "gltf-compressed" /
@@ -480,7 +480,8 @@ TEST_F(GpuTest, BasisUniversalBarnLampRenders) {
     for (const scene::Texture& t : lamp->textures) {
         uastc += t.origin.find("KTX2 UASTC") != std::string::npos;
     }
-    EXPECT_EQ(uastc, 3) << "base colour, normal and occlusion-roughness-metal";
+    EXPECT_EQ(uastc, 4)
+        << "base colour, normal (the coat's too), occlusion-roughness-metal, anisotropy";
     lamp->camera = front_orthographic(*lamp);
     const image::Image img = render_saved(*m_renderer, *lamp, 256, "barn_lamp_basisu");
     const glm::vec3 bg = glm::vec3(img.get(0, 0, 0), img.get(0, 0, 1), img.get(0, 0, 2));

@@ -1,4 +1,5 @@
-// The material modules' test scenes (KHR_materials_clearcoat, _specular, _ior): spheres or
+// The material modules' test scenes (KHR_materials_clearcoat, _specular, _ior,
+// _anisotropy): spheres or
 // quads that differ in one extension's value or texture each, under directional lights
 // whose highlights land where tests/gpu/material_test.cpp measures them.
 #include <cmath>
@@ -143,6 +144,37 @@ Status ior(GltfWriter& w) {
     return ok_status();
 }
 
+// Three white metal spheres (roughness 0.25), lit from the upper left: isotropic;
+// anisotropy 0.8 along the tangent (around the sphere: the highlight stretches
+// horizontally); anisotropy 0.8 with a direction texture of (0, 1), across the tangent
+// (vertically).
+Status anisotropy(GltfWriter& w) {
+    w.use_extension("KHR_materials_anisotropy");
+    auto across =
+        texture(w, "anisotropy_direction.png",
+                rgba8(4, 4, [](float, float) { return glm::vec4(0.5f, 1.0f, 1.0f, 1.0f); }));
+    TEXEL_TRY(across);
+    const std::string base =
+        R"({"baseColorFactor": [0.9, 0.9, 0.9, 1], "metallicFactor": 1, "roughnessFactor": 0.25})";
+    const int materials[3] = {
+        w.add_material(sphere_material("isotropic", base, "")),
+        w.add_material(
+            sphere_material("along the tangent", base,
+                            R"("KHR_materials_anisotropy": {"anisotropyStrength": 0.8})")),
+        w.add_material(sphere_material(
+            "across the tangent", base,
+            R"("KHR_materials_anisotropy": {"anisotropyStrength": 0.8, "anisotropyTexture": )" +
+                tex_ref(*across) + "}")),
+    };
+    const MeshData sphere = make_sphere(0.42f, 64, 32);
+    for (int i = 0; i < 3; ++i) {
+        w.add_node(node(w.add_mesh(sphere, materials[i]), {-1.0f + 1.0f * i, 0, 0}));
+    }
+    key_light(w, {1.0f, -1.0f, -1.0f});
+    front_camera(w, 3.9f);
+    return ok_status();
+}
+
 }  // namespace
 
 std::vector<TestScene> material_test_scenes() {
@@ -157,6 +189,9 @@ std::vector<TestScene> material_test_scenes() {
          "KHR_materials_specular: the default, factor 0, a colour, strength and colour textures",
          0.0f, specular},
         {"ior", "KHR_materials_ior: 1, 1.5 and 3 on black spheres", 0.0f, ior},
+        {"anisotropy",
+         "KHR_materials_anisotropy: isotropic, along the tangent, across it (direction texture)",
+         0.0f, anisotropy},
     };
 }
 

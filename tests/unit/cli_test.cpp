@@ -135,10 +135,10 @@ TEST(CliParse, ReportNamesAreTheRegistrysModules) {
     }
     for (const char* expected :
          {"filtering", "uv-distortion", "environment", "surface", "temporal", "ibl", "highlights",
-          "stability", "compressed", "bake-normals", "tess-surface", "scale", "all"}) {
+          "materials", "stability", "compressed", "bake-normals", "tess-surface", "scale", "all"}) {
         EXPECT_TRUE(names.count(expected)) << expected;
     }
-    EXPECT_EQ(in_all, 11u);  // every report but compressed and all itself
+    EXPECT_EQ(in_all, 12u);  // every report but compressed and all itself
     EXPECT_EQ(report::find_module("nonsense"), nullptr);
     EXPECT_EQ(parse({"report", "nonsense", "-o", "dir"}).exit_code, kExitUsage);
 }

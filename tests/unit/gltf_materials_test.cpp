@@ -65,7 +65,9 @@ TEST(GltfMaterials, ModulesReadTheirFactorsAndTexturesWithTransforms) {
          "KHR_materials_clearcoat": {"clearcoatFactor": 0.7, "clearcoatRoughnessFactor": 0.2,
            "clearcoatTexture": {"index": TEX, "extensions": {"KHR_texture_transform": {"offset": [0.5, 0]}}},
            "clearcoatRoughnessTexture": {"index": TEX, "texCoord": 0},
-           "clearcoatNormalTexture": {"index": TEX, "scale": 0.5}}}})");
+           "clearcoatNormalTexture": {"index": TEX, "scale": 0.5}},
+         "KHR_materials_anisotropy": {"anisotropyStrength": 0.6, "anisotropyRotation": 1.5,
+           "anisotropyTexture": {"index": TEX}}}})");
     ASSERT_TRUE(l.scene.ok()) << l.scene.error().message;
     EXPECT_EQ(l.warnings.find("not supported"), std::string::npos) << l.warnings;
     const Scene& s = *l.scene;
@@ -77,8 +79,10 @@ TEST(GltfMaterials, ModulesReadTheirFactorsAndTexturesWithTransforms) {
     EXPECT_FLOAT_EQ(m.clearcoat, 0.7f);
     EXPECT_FLOAT_EQ(m.clearcoat_roughness, 0.2f);
     EXPECT_FLOAT_EQ(m.clearcoat_normal_scale, 0.5f);
+    EXPECT_FLOAT_EQ(m.anisotropy, 0.6f);
+    EXPECT_FLOAT_EQ(m.anisotropy_rotation, 1.5f);
     for (TextureSlot slot : {kSlotSpecular, kSlotSpecularColor, kSlotClearcoat,
-                             kSlotClearcoatRoughness, kSlotClearcoatNormal}) {
+                             kSlotClearcoatRoughness, kSlotClearcoatNormal, kSlotAnisotropy}) {
         ASSERT_GE(m.texture(slot), 0) << kSlots[slot].gltf;
         EXPECT_EQ(s.textures[m.texture(slot)].format,
                   kSlots[slot].usage == image::TextureUsage::Color ? image::TexelFormat::Rgba8Srgb
@@ -103,7 +107,7 @@ TEST(GltfMaterials, ModulesReadTheirFactorsAndTexturesWithTransforms) {
 TEST(GltfMaterials, DefaultValuesUseNoModule) {
     const Loaded l = load_material("defaults", R"({"extensions": {"KHR_materials_ior": {"ior": 1.5},
         "KHR_materials_specular": {}, "KHR_materials_clearcoat": {"clearcoatFactor": 0,
-        "clearcoatTexture": {"index": TEX}}}})");
+        "clearcoatTexture": {"index": TEX}}, "KHR_materials_anisotropy": {"anisotropyTexture": {"index": TEX}}}})");
     ASSERT_TRUE(l.scene.ok()) << l.scene.error().message;
     for (const MaterialModule& module : kMaterialModules) {
         EXPECT_FALSE(module.used(l.scene->materials[0])) << module.extension;
@@ -139,6 +143,10 @@ TEST(GltfMaterials, BadValuesNameTheElement) {
         {"coat_texture_kind",
          R"({"extensions": {"KHR_materials_clearcoat": {"clearcoatNormalTexture": 3}}})",
          "KHR_materials_clearcoat.clearcoatNormalTexture"},
+        {"anisotropy_strength",
+         R"({"extensions": {"KHR_materials_anisotropy": {"anisotropyStrength": 1.5}}})",
+         "materials[0].extensions.KHR_materials_anisotropy.anisotropyStrength: must be a finite "
+         "number in [0, 1]"},
         {"not_object", R"({"extensions": {"KHR_materials_clearcoat": 5}})",
          "materials[0].extensions.KHR_materials_clearcoat: is a number, expected an object"},
         {"ior_not_object", R"({"extensions": {"KHR_materials_ior": [1.5]}})",
