@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The material modules (KHR_materials_clearcoat, _specular, _ior, _anisotropy) against the Khronos glTF
+# The material modules (KHR_materials_clearcoat, _specular, _ior, _anisotropy, _iridescence)
+# against the Khronos glTF
 # Sample Renderer, beside three.js: the project's own material scenes (texel-test-scenes)
 # and the shared models that use the extensions, each under HDR with the file's lights,
 # 512^2, MSAA 4, scored as cmake/compare_ibl_peers.sh scores them (PSNR against Khronos).
@@ -14,7 +15,7 @@ rm -rf "$out/scenes"
 mkdir -p "$out/scenes"
 build/bin/texel-test-scenes "$out/scenes" > /dev/null
 models=()
-for s in clearcoat clearcoat_normal specular ior anisotropy; do
+for s in clearcoat clearcoat_normal specular ior anisotropy iridescence; do
   models+=("$out/scenes/$s/$s.gltf")
 done
 models+=(tests/assets/gltf-compressed/AnisotropyBarnLamp-KTX2-BasisU/AnisotropyBarnLamp.gltf)

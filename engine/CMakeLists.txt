@@ -33,7 +33,7 @@ texel_add_library(scene
           scene/gltf_validate_materials.cpp scene/gltf_validate_meshes.cpp scene/gltf_validate_nodes.cpp
           scene/gltf_accessors.cpp scene/gltf_materials.cpp scene/gltf_extension_reader.cpp
           scene/material_modules.cpp scene/materials/ior.cpp scene/materials/specular.cpp
-          scene/materials/clearcoat.cpp scene/materials/anisotropy.cpp
+          scene/materials/clearcoat.cpp scene/materials/anisotropy.cpp scene/materials/iridescence.cpp
           scene/gltf_meshes.cpp scene/gltf_nodes.cpp scene/gltf_compression.cpp scene/tinygltf_impl.cpp scene/tangents.cpp
           scene/ray_trace.cpp scene/bvh.cpp scene/normal_bake.cpp scene/displacement.cpp scene/highlight_cube.cpp
   DEPS texel::core texel::math texel::image glm::glm Threads::Threads

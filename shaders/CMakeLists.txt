@@ -5,7 +5,7 @@ set(TEXEL_SHADER_SOURCES
   include/frame.glsl include/material.glsl include/math.glsl include/tonemap.glsl include/bicubic.glsl
   include/ripmap.glsl include/texture_filter.glsl include/footprint.glsl include/pbr.glsl include/lights.glsl include/projectors.glsl
   include/materials/ior.glsl include/materials/specular.glsl include/materials/clearcoat.glsl
-  include/materials/anisotropy.glsl
+  include/materials/anisotropy.glsl include/materials/iridescence.glsl
   include/environment.glsl include/surface.glsl env/skybox.vert env/skybox.frag compute/environment.comp compute/prefilter.comp include/ibl.glsl
   basic/lit.vert basic/lit.frag
   post/fullscreen.vert post/tonemap.frag

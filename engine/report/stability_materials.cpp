@@ -1,8 +1,8 @@
 // The material modules' cases of `texel report stability` (report_stability.hpp): a clear
 // coat of roughness 0 and one lit at a grazing angle, the IOR at 1 (no reflection head-on),
 // 3 and 0 (the extension's infinity), specular strength 0 and a specular colour far above
-// 1, anisotropy 1. Each is the shaded quad held pixel by pixel to the shader's model in double
-// (stability_shading.hpp).
+// 1, anisotropy 1, a thin film of thickness 0. Each is the shaded quad held pixel by pixel to the
+// shader's model in double (stability_shading.hpp).
 #include "report/stability_shading.hpp"
 
 namespace texel::report {
@@ -85,6 +85,14 @@ std::vector<StabilityCase> material_stability_cases() {
                   "degrees off the normal",
                   0.002, kSmoothWhy, "the anisotropic GGX lobe in double, per pixel",
                   anisotropic(1.0f)),
+        quad_case("iridescence/thickness-0",
+                  "a thin film of factor 1 and thickness 0 nm (the film's IOR fades to air)", 0.002,
+                  kSmoothWhy, "the bare surface's BRDF in double, per pixel",
+                  [] {
+                      QuadShading q = dielectric(1.5f);
+                      q.iridescence_without_thickness = 1.0f;
+                      return q;
+                  }()),
         quad_case("specular/colour-1000",
                   "a specular colour of 1000: F0 = 0.04 x 1000 clamped to 1", 0.002, kSmoothWhy,
                   "F0 = 1 (the clamp), per pixel", dielectric(1.5f, 1.0f, glm::vec3(1000.0f))),

@@ -125,6 +125,8 @@ Result<StabilityMeasure> shaded_quad_case(StabilityEnv& env, const QuadShading& 
     m.clearcoat = q.clearcoat;
     m.clearcoat_roughness = q.clearcoat_roughness;
     m.anisotropy = q.anisotropy;
+    m.iridescence = q.iridescence_without_thickness;
+    m.iridescence_thickness_min = m.iridescence_thickness_max = 0.0f;
     s.materials.push_back(m);
     s.instances.push_back({0, 0, glm::mat4(1.0f)});
     s.lights = {q.light};

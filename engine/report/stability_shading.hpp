@@ -21,6 +21,9 @@ struct QuadShading {
     glm::vec3 specular_color{1.0f};
     float clearcoat = 0.0f, clearcoat_roughness = 0.0f;
     float anisotropy = 0.0f;  // along the quad's tangent (its generated tangents)
+    // A thin film of this factor and no thickness: the model has no film, so a case holds
+    // such a film to the bare surface.
+    float iridescence_without_thickness = 0.0f;
 };
 
 // A metallic-roughness quad (y = 0, normal +y) filling an orthographic view from 3 above,

@@ -457,6 +457,8 @@ GltfTextureInfo gltf_slot(const tinygltf::Material& gmat, TextureSlot slot) {
         case kSlotSpecular:
         case kSlotSpecularColor:
         case kSlotAnisotropy:
+        case kSlotIridescence:
+        case kSlotIridescenceThickness:
         case kSlotCount:
             break;  // the material modules' slots: read with their extension (material_modules)
     }

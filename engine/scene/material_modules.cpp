@@ -13,6 +13,9 @@ const std::array<MaterialModule, kMaterialModuleCount> kMaterialModules = {{
      slot_bit(kSlotClearcoat) | slot_bit(kSlotClearcoatRoughness) | slot_bit(kSlotClearcoatNormal)},
     {"KHR_materials_anisotropy", "ANISOTROPY", materials::anisotropy_used,
      materials::anisotropy_read, materials::anisotropy_params, slot_bit(kSlotAnisotropy), true},
+    {"KHR_materials_iridescence", "IRIDESCENCE", materials::iridescence_used,
+     materials::iridescence_read, materials::iridescence_params,
+     slot_bit(kSlotIridescence) | slot_bit(kSlotIridescenceThickness)},
 }};
 
 bool needs_tangents(const Material& material) {

@@ -48,7 +48,7 @@ constexpr std::uint32_t slot_bit(TextureSlot slot) {
     return 1u << static_cast<unsigned>(slot);
 }
 
-inline constexpr std::size_t kMaterialModuleCount = 4;
+inline constexpr std::size_t kMaterialModuleCount = 5;
 extern const std::array<MaterialModule, kMaterialModuleCount> kMaterialModules;
 
 // The material needs the tangent frame: a normal map (its own or its coat's), or a used
@@ -72,6 +72,9 @@ void clearcoat_params(const Material& m, ModuleParams& out);
 bool anisotropy_used(const Material& m);
 Status anisotropy_read(gltf::ExtensionReader& r, Material& m);
 void anisotropy_params(const Material& m, ModuleParams& out);
+bool iridescence_used(const Material& m);
+Status iridescence_read(gltf::ExtensionReader& r, Material& m);
+void iridescence_params(const Material& m, ModuleParams& out);
 // The dielectric's F0 from an index of refraction (0 = infinity: 1).
 float ior_f0(float ior);
 }  // namespace materials

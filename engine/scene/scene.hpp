@@ -147,6 +147,8 @@ enum TextureSlot : int {
     kSlotSpecular,
     kSlotSpecularColor,
     kSlotAnisotropy,
+    kSlotIridescence,
+    kSlotIridescenceThickness,
     kSlotCount
 };
 
@@ -305,7 +307,16 @@ struct Material {
     // direction in tangent space, 2 x - 1). 0 = isotropic.
     float anisotropy = 0.0f;
     float anisotropy_rotation = 0.0f;
-    int anisotropy_texture = -1;                      // data texture
+    int anisotropy_texture = -1;  // data texture
+    // KHR_materials_iridescence: a thin film over the surface (its Fresnel replaces the
+    // surface's by `iridescence`, texture R): the film's IOR and its thickness in nanometres
+    // (the thickness texture's G from minimum to maximum; without it, the maximum).
+    float iridescence = 0.0f;
+    float iridescence_ior = 1.3f;
+    float iridescence_thickness_min = 100.0f;
+    float iridescence_thickness_max = 400.0f;
+    int iridescence_texture = -1;                     // data texture: R = factor
+    int iridescence_thickness_texture = -1;           // data texture: G = thickness, min..max
     std::array<TexCoordMap, kSlotCount> texcoords{};  // per TextureSlot
 
     int texture(TextureSlot slot) const;  // the slot's texture index, -1 = none
@@ -360,6 +371,12 @@ inline constexpr TextureSlotInfo kSlots[] = {
     {kSlotAnisotropy, &Material::anisotropy_texture, image::TextureUsage::Data,
      "extensions.KHR_materials_anisotropy.anisotropyTexture", "ANISOTROPY", "ANISOTROPY_TEXTURE",
      "anisotropy_texture", 13},
+    {kSlotIridescence, &Material::iridescence_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_iridescence.iridescenceTexture", "IRIDESCENCE",
+     "IRIDESCENCE_TEXTURE", "iridescence_texture", 14},
+    {kSlotIridescenceThickness, &Material::iridescence_thickness_texture, image::TextureUsage::Data,
+     "extensions.KHR_materials_iridescence.iridescenceThicknessTexture", "IRIDESCENCE_THICKNESS",
+     "IRIDESCENCE_THICKNESS_TEXTURE", "iridescence_thickness_texture", 15},
 };
 static_assert(std::size(kSlots) == kSlotCount, "kSlots has one row per TextureSlot");
 constexpr bool slots_in_order() {

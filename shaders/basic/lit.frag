@@ -154,6 +154,9 @@ vec4 sample_slot(sampler2D tex, int slot, int kind) {
 #ifdef HAVE_ANISOTROPY
 #include <materials/anisotropy.glsl>
 #endif
+#ifdef HAVE_IRIDESCENCE
+#include <materials/iridescence.glsl>
+#endif
 
 // Debug slot views: one slot's filtered value, unshaded (black without its texture).
 #if defined(HAVE_VIEW_BASE_COLOR) && defined(HAVE_BASE_COLOR_TEXTURE)
@@ -431,8 +434,9 @@ void main() {
     float m = clamp(metallic, 0.0, 1.0);
     // The specular reflectance from f0 (normal incidence) to f90 (grazing): the dielectric's
     // (glTF: 0.04 and 1; KHR_materials_ior and _specular change them) mixed with the metal's.
-    // The modules' path also carries the anisotropic lobe (pbr.glsl, ibl.glsl).
-#if defined(HAVE_IOR) || defined(HAVE_SPECULAR) || defined(HAVE_ANISOTROPY)
+    // The modules' path also carries the anisotropic lobe and the thin film's Fresnel
+    // (pbr.glsl, ibl.glsl).
+#if defined(HAVE_IOR) || defined(HAVE_SPECULAR) || defined(HAVE_ANISOTROPY) || defined(HAVE_IRIDESCENCE)
     vec3 dielectric_f0 = vec3(0.04);
     float dielectric_weight = 1.0;
 #ifdef HAVE_IOR
@@ -443,6 +447,9 @@ void main() {
 #endif
     vec3 spec_f0 = mix(dielectric_f0 * dielectric_weight, base.rgb, m);
     vec3 spec_f90 = mix(vec3(dielectric_weight), vec3(1.0), m);
+#ifdef HAVE_IRIDESCENCE
+    iridescence_setup(clamp(dot(n, v), 0.0, 1.0), dielectric_f0, base.rgb, m);
+#endif
 #define IBL_LIGHT ibl_radiance_f0(base.rgb, m, roughness, spec_f0, spec_f90, n, -view_ray(gl_FragCoord.xy))
 #define SHADE_LIGHT(l, radiance) shade_specular_f0(base.rgb, m, roughness, spec_f0, spec_f90, n, v, l, SHADOWED(l, radiance))
 #else
@@ -488,6 +495,9 @@ void main() {
         float alpha = clamp(roughness, 0.045, 1.0);
         alpha *= alpha;
         vec3 f = schlick_fresnel_f90(spec_f0, spec_f90, n_dot_v);
+#ifdef HAVE_IRIDESCENCE
+        f = iridescent_fresnel(f);
+#endif
         float r = clamp(roughness, 0.0, 1.0);
         float lobe_lod = prefilter_lod(r, float(textureQueryLevels(highlight_specular)));
         vec3 lobes = textureLod(highlight_specular, reflect(-v, n), lobe_lod).rgb;

@@ -67,6 +67,9 @@ vec3 ibl_radiance_f0(vec3 base, float metallic, float roughness, vec3 f0, vec3 f
     float e_ms = 1.0 - (ab.x + ab.y);
     vec3 f_avg = f0 + (f90 - f0) / 21.0;
     specular_weight *= 1.0 + e_ms * f_avg / (1.0 - f_avg * e_ms);
+#ifdef HAVE_IRIDESCENCE
+    specular_weight = iridescent_fresnel(specular_weight);
+#endif
 #ifdef HAVE_ANISOTROPY
     vec3 prefiltered = ibl_prefiltered(anisotropic_bent_normal(n, v, r), v, r);
 #else

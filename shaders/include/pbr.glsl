@@ -39,6 +39,10 @@ float ggx_alpha(float roughness) {
 // D V of the anisotropic lobe (shaders/include/materials/anisotropy.glsl).
 float anisotropic_lobe(vec3 n, vec3 v, vec3 l, vec3 h, float alpha);
 #endif
+#ifdef HAVE_IRIDESCENCE
+// The thin film's Fresnel mixed in (shaders/include/materials/iridescence.glsl).
+vec3 iridescent_fresnel(vec3 f);
+#endif
 
 // Outgoing radiance towards v for light l of radiance `light` (linear rgb), the specular
 // reflectance rising from f0 to f90 (the metallic mix already made: glTF's dielectric has
@@ -53,6 +57,9 @@ vec3 shade_specular_f0(vec3 base, float metallic, float roughness, vec3 f0, vec3
     float n_dot_h = clamp(dot(n, h), 0.0, 1.0);
     float v_dot_h = clamp(dot(v, h), 0.0, 1.0);
     vec3 f = schlick_fresnel_f90(f0, f90, v_dot_h);
+#ifdef HAVE_IRIDESCENCE
+    f = iridescent_fresnel(f);
+#endif
 #ifdef HAVE_ANISOTROPY
     vec3 specular = f * anisotropic_lobe(n, v, l, h, alpha);
 #else

@@ -175,6 +175,32 @@ TEST_F(Materials, AnisotropyStretchesTheHighlightAlongItsDirection) {
                                            "PBR|TANGENT_FRAME|ANISOTROPY"}));
 }
 
+// The thin film tints the reflection (its interference depends on wavelength): the
+// highlight of the 400 nm film is coloured where the bare one is grey; a film of 0 nm is
+// no film.
+TEST_F(Materials, IridescenceTintsTheReflectionAndAFilmOfZeroIsNone) {
+    const auto r = render("iridescence");
+    expect_image_matches(r.ldr, "gltf/iridescence", kSceneTolerance);
+    auto chroma = [&](int i) {
+        const glm::vec3 c = hdr_at(r, highlight({-1.0f + 1.0f * i, 0, 0}, 0.42f, kUpperLeft));
+        const float hi = std::max({c.r, c.g, c.b}), lo = std::min({c.r, c.g, c.b});
+        return (hi - lo) / std::max(hi, 1e-6f);
+    };
+    EXPECT_LT(chroma(0), 0.05f);
+    EXPECT_GT(chroma(1), 0.2f);
+    // A film of 0 nm: grey like the bare sphere, its highlight as bright (the stability case
+    // iridescence/thickness-0 holds it to the bare BRDF per pixel).
+    EXPECT_LT(chroma(2), 0.05f);
+    auto top = [&](int i) {
+        return peak(r, highlight({-1.0f + 1.0f * i, 0, 0}, 0.42f, kUpperLeft));
+    };
+    EXPECT_NEAR(top(2) / top(0), 1.0f, 0.1f);
+    std::vector<std::string> f = r.stats.pipeline_features;
+    std::sort(f.begin(), f.end());
+    EXPECT_EQ(f, (std::vector<std::string>{"IRIDESCENCE_THICKNESS_TEXTURE|PBR|IRIDESCENCE", "PBR",
+                                           "PBR|IRIDESCENCE"}));
+}
+
 // The modules with the renderer's other lighting paths: image-based light (the coat
 // mirrors the environment: the coated sphere is brighter on average than the plain one),
 // light cube maps and MSAA 4. Every picture finite (the fixture checks), validation clean.
@@ -194,7 +220,8 @@ TEST_F(Materials, CombineWithImageBasedLightLightCubesAndMsaa) {
         return sum / n;
     };
     EXPECT_GT(disc_mean(lit, {0, 0, 0}), disc_mean(lit, {-1.0f, 0, 0}));
-    for (const char* name : {"clearcoat", "clearcoat_normal", "specular", "ior", "anisotropy"}) {
+    for (const char* name :
+         {"clearcoat", "clearcoat_normal", "specular", "ior", "anisotropy", "iridescence"}) {
         const auto cubes = render(name, 0, true, [](render::RenderSettings& s) {
             s.highlights = render::Highlights::Cube;
             s.msaa = 4;

@@ -1,5 +1,5 @@
 // The material modules' test scenes (KHR_materials_clearcoat, _specular, _ior,
-// _anisotropy): spheres or
+// _anisotropy, _iridescence): spheres or
 // quads that differ in one extension's value or texture each, under directional lights
 // whose highlights land where tests/gpu/material_test.cpp measures them.
 #include <cmath>
@@ -175,6 +175,35 @@ Status anisotropy(GltfWriter& w) {
     return ok_status();
 }
 
+// Three dark dielectric spheres (roughness 0.25) lit from the upper left: no film; a film
+// of 400 nm (the default maximum, IOR 1.3) whose interference tints the reflection; a film
+// whose thickness texture is 0 with a minimum of 0 (no film: as the first).
+Status iridescence(GltfWriter& w) {
+    w.use_extension("KHR_materials_iridescence");
+    auto thin =
+        texture(w, "iridescence_thickness.png",
+                rgba8(4, 4, [](float, float) { return glm::vec4(0.0f, 0.0f, 0.0f, 1.0f); }));
+    TEXEL_TRY(thin);
+    const std::string base =
+        R"({"baseColorFactor": [0.05, 0.05, 0.05, 1], "metallicFactor": 0, "roughnessFactor": 0.25})";
+    const int materials[3] = {
+        w.add_material(sphere_material("no film", base, "")),
+        w.add_material(sphere_material("film 400 nm", base,
+                                       R"("KHR_materials_iridescence": {"iridescenceFactor": 1})")),
+        w.add_material(sphere_material(
+            "film 0 nm", base,
+            R"("KHR_materials_iridescence": {"iridescenceFactor": 1, "iridescenceThicknessMinimum": 0, "iridescenceThicknessTexture": )" +
+                tex_ref(*thin) + "}")),
+    };
+    const MeshData sphere = make_sphere(0.42f, 48, 24);
+    for (int i = 0; i < 3; ++i) {
+        w.add_node(node(w.add_mesh(sphere, materials[i]), {-1.0f + 1.0f * i, 0, 0}));
+    }
+    key_light(w, {1.0f, -1.0f, -1.0f});
+    front_camera(w, 3.9f);
+    return ok_status();
+}
+
 }  // namespace
 
 std::vector<TestScene> material_test_scenes() {
@@ -192,6 +221,8 @@ std::vector<TestScene> material_test_scenes() {
         {"anisotropy",
          "KHR_materials_anisotropy: isotropic, along the tangent, across it (direction texture)",
          0.0f, anisotropy},
+        {"iridescence", "KHR_materials_iridescence: no film, 400 nm, a thickness texture of 0",
+         0.0f, iridescence},
     };
 }
 

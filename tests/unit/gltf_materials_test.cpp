@@ -67,7 +67,10 @@ TEST(GltfMaterials, ModulesReadTheirFactorsAndTexturesWithTransforms) {
            "clearcoatRoughnessTexture": {"index": TEX, "texCoord": 0},
            "clearcoatNormalTexture": {"index": TEX, "scale": 0.5}},
          "KHR_materials_anisotropy": {"anisotropyStrength": 0.6, "anisotropyRotation": 1.5,
-           "anisotropyTexture": {"index": TEX}}}})");
+           "anisotropyTexture": {"index": TEX}},
+         "KHR_materials_iridescence": {"iridescenceFactor": 0.9, "iridescenceIor": 1.8,
+           "iridescenceThicknessMinimum": 50, "iridescenceThicknessMaximum": 700,
+           "iridescenceTexture": {"index": TEX}, "iridescenceThicknessTexture": {"index": TEX}}}})");
     ASSERT_TRUE(l.scene.ok()) << l.scene.error().message;
     EXPECT_EQ(l.warnings.find("not supported"), std::string::npos) << l.warnings;
     const Scene& s = *l.scene;
@@ -81,8 +84,13 @@ TEST(GltfMaterials, ModulesReadTheirFactorsAndTexturesWithTransforms) {
     EXPECT_FLOAT_EQ(m.clearcoat_normal_scale, 0.5f);
     EXPECT_FLOAT_EQ(m.anisotropy, 0.6f);
     EXPECT_FLOAT_EQ(m.anisotropy_rotation, 1.5f);
-    for (TextureSlot slot : {kSlotSpecular, kSlotSpecularColor, kSlotClearcoat,
-                             kSlotClearcoatRoughness, kSlotClearcoatNormal, kSlotAnisotropy}) {
+    EXPECT_FLOAT_EQ(m.iridescence, 0.9f);
+    EXPECT_FLOAT_EQ(m.iridescence_ior, 1.8f);
+    EXPECT_FLOAT_EQ(m.iridescence_thickness_min, 50.0f);
+    EXPECT_FLOAT_EQ(m.iridescence_thickness_max, 700.0f);
+    for (TextureSlot slot :
+         {kSlotSpecular, kSlotSpecularColor, kSlotClearcoat, kSlotClearcoatRoughness,
+          kSlotClearcoatNormal, kSlotAnisotropy, kSlotIridescence, kSlotIridescenceThickness}) {
         ASSERT_GE(m.texture(slot), 0) << kSlots[slot].gltf;
         EXPECT_EQ(s.textures[m.texture(slot)].format,
                   kSlots[slot].usage == image::TextureUsage::Color ? image::TexelFormat::Rgba8Srgb
@@ -147,6 +155,12 @@ TEST(GltfMaterials, BadValuesNameTheElement) {
          R"({"extensions": {"KHR_materials_anisotropy": {"anisotropyStrength": 1.5}}})",
          "materials[0].extensions.KHR_materials_anisotropy.anisotropyStrength: must be a finite "
          "number in [0, 1]"},
+        {"film_ior", R"({"extensions": {"KHR_materials_iridescence": {"iridescenceIor": 0.5}}})",
+         "KHR_materials_iridescence.iridescenceIor: must be a finite number >= 1"},
+        {"film_thickness",
+         R"({"extensions": {"KHR_materials_iridescence": {"iridescenceThicknessMaximum": -4}}})",
+         "KHR_materials_iridescence.iridescenceThicknessMaximum: must be a finite number in [0, "
+         "100000]"},
         {"not_object", R"({"extensions": {"KHR_materials_clearcoat": 5}})",
          "materials[0].extensions.KHR_materials_clearcoat: is a number, expected an object"},
         {"ior_not_object", R"({"extensions": {"KHR_materials_ior": [1.5]}})",
