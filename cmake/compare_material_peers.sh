@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The material modules (KHR_materials_clearcoat, _specular, _ior, _anisotropy, _iridescence)
-# against the Khronos glTF
-# Sample Renderer, beside three.js: the project's own material scenes (texel-test-scenes)
+# against the Khronos glTF Sample Renderer, beside three.js: the project's own material
+# scenes (texel-test-scenes)
 # and the shared models that use the extensions, each under HDR with the file's lights,
 # 512^2, MSAA 4, scored as cmake/compare_ibl_peers.sh scores them (PSNR against Khronos).
 #   bash cmake/compare_material_peers.sh HDR
