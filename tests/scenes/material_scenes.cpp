@@ -3,6 +3,8 @@
 // quads that differ in one extension's value or texture each, under directional lights
 // whose highlights land where tests/gpu/material_test.cpp measures them.
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "scenes/scene_helpers.hpp"
 
@@ -34,6 +36,19 @@ std::string sphere_material(const std::string& name, const std::string& base,
            (extensions.empty() ? "" : R"(, "extensions": {)" + extensions + "}") + "}";
 }
 
+// Spheres of `radius` in a row along x, one apart and centred on 0, one per material, lit by
+// the key light from the upper left and seen by the front camera from 3.9.
+void sphere_row(GltfWriter& w, const std::vector<int>& materials, float radius, int segments,
+                int rings) {
+    const MeshData sphere = make_sphere(radius, segments, rings);
+    const float first = -0.5f * static_cast<float>(materials.size() - 1);
+    for (std::size_t i = 0; i < materials.size(); ++i) {
+        w.add_node(node(w.add_mesh(sphere, materials[i]), {first + static_cast<float>(i), 0, 0}));
+    }
+    key_light(w, {1.0f, -1.0f, -1.0f});
+    front_camera(w, 3.9f);
+}
+
 // Three spheres of a rough red dielectric: no coat; a coat of factor 1, roughness 0.4;
 // a coat whose factor texture is 1 on the northern half and 0 on the southern, roughness
 // 1 x a roughness texture of 0.4. The light comes from the upper left, so the coat's
@@ -57,12 +72,7 @@ Status clearcoat(GltfWriter& w) {
         R"("KHR_materials_clearcoat": {"clearcoatFactor": 1, "clearcoatTexture": )" +
             tex_ref(*factor) + R"(, "clearcoatRoughnessFactor": 1, "clearcoatRoughnessTexture": )" +
             tex_ref(*rough) + "}"));
-    const MeshData sphere = make_sphere(0.42f, 48, 24);
-    w.add_node(node(w.add_mesh(sphere, plain, "no coat"), {-1.0f, 0, 0}));
-    w.add_node(node(w.add_mesh(sphere, coat, "coat"), {0, 0, 0}));
-    w.add_node(node(w.add_mesh(sphere, textured, "coat textures"), {1.0f, 0, 0}));
-    key_light(w, {1.0f, -1.0f, -1.0f});
-    front_camera(w, 3.9f);
+    sphere_row(w, {plain, coat, textured}, 0.42f, 48, 24);
     return ok_status();
 }
 
@@ -131,16 +141,12 @@ Status ior(GltfWriter& w) {
     w.use_extension("KHR_materials_ior");
     const std::string base =
         R"({"baseColorFactor": [0, 0, 0, 1], "metallicFactor": 0, "roughnessFactor": 0.3})";
-    const MeshData sphere = make_sphere(0.42f, 48, 24);
-    const char* values[] = {"1", "1.5", "3"};
-    for (int i = 0; i < 3; ++i) {
-        const std::string v = values[i];
-        const int mat = w.add_material(
-            sphere_material("ior " + v, base, R"("KHR_materials_ior": {"ior": )" + v + "}"));
-        w.add_node(node(w.add_mesh(sphere, mat), {-1.0f + 1.0f * i, 0, 0}));
+    std::vector<int> materials;
+    for (const std::string v : {"1", "1.5", "3"}) {
+        materials.push_back(w.add_material(
+            sphere_material("ior " + v, base, R"("KHR_materials_ior": {"ior": )" + v + "}")));
     }
-    key_light(w, {1.0f, -1.0f, -1.0f});
-    front_camera(w, 3.9f);
+    sphere_row(w, materials, 0.42f, 48, 24);
     return ok_status();
 }
 
@@ -156,7 +162,7 @@ Status anisotropy(GltfWriter& w) {
     TEXEL_TRY(across);
     const std::string base =
         R"({"baseColorFactor": [0.9, 0.9, 0.9, 1], "metallicFactor": 1, "roughnessFactor": 0.25})";
-    const int materials[3] = {
+    const std::vector<int> materials = {
         w.add_material(sphere_material("isotropic", base, "")),
         w.add_material(
             sphere_material("along the tangent", base,
@@ -166,12 +172,7 @@ Status anisotropy(GltfWriter& w) {
             R"("KHR_materials_anisotropy": {"anisotropyStrength": 0.8, "anisotropyTexture": )" +
                 tex_ref(*across) + "}")),
     };
-    const MeshData sphere = make_sphere(0.42f, 64, 32);
-    for (int i = 0; i < 3; ++i) {
-        w.add_node(node(w.add_mesh(sphere, materials[i]), {-1.0f + 1.0f * i, 0, 0}));
-    }
-    key_light(w, {1.0f, -1.0f, -1.0f});
-    front_camera(w, 3.9f);
+    sphere_row(w, materials, 0.42f, 64, 32);
     return ok_status();
 }
 
@@ -186,7 +187,7 @@ Status iridescence(GltfWriter& w) {
     TEXEL_TRY(thin);
     const std::string base =
         R"({"baseColorFactor": [0.05, 0.05, 0.05, 1], "metallicFactor": 0, "roughnessFactor": 0.25})";
-    const int materials[3] = {
+    const std::vector<int> materials = {
         w.add_material(sphere_material("no film", base, "")),
         w.add_material(sphere_material("film 400 nm", base,
                                        R"("KHR_materials_iridescence": {"iridescenceFactor": 1})")),
@@ -195,12 +196,7 @@ Status iridescence(GltfWriter& w) {
             R"("KHR_materials_iridescence": {"iridescenceFactor": 1, "iridescenceThicknessMinimum": 0, "iridescenceThicknessTexture": )" +
                 tex_ref(*thin) + "}")),
     };
-    const MeshData sphere = make_sphere(0.42f, 48, 24);
-    for (int i = 0; i < 3; ++i) {
-        w.add_node(node(w.add_mesh(sphere, materials[i]), {-1.0f + 1.0f * i, 0, 0}));
-    }
-    key_light(w, {1.0f, -1.0f, -1.0f});
-    front_camera(w, 3.9f);
+    sphere_row(w, materials, 0.42f, 48, 24);
     return ok_status();
 }
 
